@@ -1,0 +1,103 @@
+"""The ``empathy-rules`` command line: argument parsing and output only; the work is the API's.
+
+``run(argv, stdout=..., stderr=...)`` returns the exit code, so tests call it with StringIO
+streams. Each verb is a module ``_<verb>.py`` with ``NAME``, ``HELP``, ``configure(parser)``
+and ``execute(args, out, err) -> int``, listed in :data:`VERBS`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+from typing import IO, Any, NoReturn, TextIO
+
+from empathy_rules._version import __version__
+from empathy_rules.errors import EmpathyRulesError
+
+__all__ = ["VERBS", "main", "run"]
+
+VERBS: tuple[str, ...] = ("check",)
+"""The verbs, in the order ``--help`` lists them."""
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+
+
+class _Exit(Exception):
+    def __init__(self, status: int) -> None:
+        self.status = status
+
+
+def _parser_class(out: TextIO, err: TextIO) -> type[argparse.ArgumentParser]:
+    """An ArgumentParser that writes to the given streams and never calls ``sys.exit``."""
+
+    class Parser(argparse.ArgumentParser):
+        def _print_message(self, message: str, file: IO[str] | None = None) -> None:
+            if message:
+                (err if file is sys.stderr else out).write(message)
+
+        def exit(self, status: int = 0, message: str | None = None) -> NoReturn:
+            if message:
+                err.write(message)
+            raise _Exit(status)
+
+        def error(self, message: str) -> NoReturn:
+            self.print_usage(sys.stderr)
+            self.exit(EXIT_USAGE, f"{self.prog}: error: {message}\n")
+
+    return Parser
+
+
+def _build(out: TextIO, err: TextIO) -> tuple[argparse.ArgumentParser, dict[str, Any]]:
+    parser_class = _parser_class(out, err)
+    parser = parser_class(
+        prog="empathy-rules",
+        description="Check, run and measure empathy_rules knowledge bases.",
+    )
+    parser.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
+    verbs = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=parser_class)
+    modules: dict[str, Any] = {}
+    for verb in VERBS:
+        module = importlib.import_module(f"empathy_rules.cli._{verb.replace('-', '_')}")
+        sub = verbs.add_parser(verb, help=module.HELP, description=module.HELP)
+        sub.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
+        module.configure(sub)
+        modules[verb] = module
+    return parser, modules
+
+
+def run(
+    argv: Sequence[str] | None = None,
+    *,
+    stdout: TextIO | None = None,
+    stderr: TextIO | None = None,
+) -> int:
+    """Run the command line with ``argv``; returns the exit code (0 ok, 1 failed, 2 usage)."""
+    out = stdout if stdout is not None else sys.stdout
+    err = stderr if stderr is not None else sys.stderr
+    parser, modules = _build(out, err)
+    try:
+        args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
+    except _Exit as stop:
+        return stop.status
+    if args.verb is None:
+        parser.print_help(out)
+        return EXIT_USAGE
+    try:
+        return int(modules[args.verb].execute(args, out, err))
+    except _Exit as stop:
+        return stop.status
+    except EmpathyRulesError as exc:
+        err.write(f"empathy-rules {args.verb}: error: {exc}\n")
+        return EXIT_FAILED
+    except KeyboardInterrupt:
+        err.write("interrupted\n")
+        return 130
+    except BrokenPipeError:
+        return EXIT_FAILED
+
+
+def main() -> None:
+    """Console-script entry point."""
+    sys.exit(run())

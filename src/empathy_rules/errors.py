@@ -1,0 +1,45 @@
+"""The error tree of empathy_rules.
+
+::
+
+    EmpathyRulesError            root of everything this library raises on purpose
+    ├── RuleSetError             a knowledge file (YAML, grammar, schema) is wrong;
+    │                            carries every Diagnostic found, not just the first
+    └── InputError               a runtime input (utterance, touch, feature record,
+                                 log row, argument) is wrong
+
+Author errors and data errors are different classes so that a robot can keep
+running after a bad input while a bad rule set fails at load time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from empathy_rules.diagnostics import Diagnostic
+
+__all__ = ["EmpathyRulesError", "InputError", "RuleSetError"]
+
+
+class EmpathyRulesError(Exception):
+    """Root of the errors empathy_rules raises on purpose."""
+
+
+class RuleSetError(EmpathyRulesError):
+    """A rule set could not be loaded or compiled; ``diagnostics`` lists every problem."""
+
+    def __init__(self, diagnostics: Iterable[Diagnostic]) -> None:
+        self.diagnostics: tuple[Diagnostic, ...] = tuple(diagnostics)
+        errors = [d for d in self.diagnostics if d.is_error]
+        first = errors[0] if errors else (self.diagnostics[0] if self.diagnostics else None)
+        summary = first.format() if first is not None else "invalid rule set"
+        more = len(errors) - 1
+        if more > 0:
+            summary += f" (and {more} more error{'s' if more > 1 else ''})"
+        super().__init__(summary)
+
+
+class InputError(EmpathyRulesError, ValueError):
+    """A runtime input is wrong: the message names what and why; the session stays usable."""

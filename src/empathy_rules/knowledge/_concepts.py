@@ -1,0 +1,274 @@
+"""The concept hierarchy: UPPER-CASE concepts with is-a parents, contrasts and synonyms.
+
+A reference to a concept may be written ``COLD``, ``<COLD>`` (the papers' spelling), in any
+case (``cold``, ``left hand``), or as an is-a path such as ``TEMPERATURE/COLD``; every
+spelling resolves to the one canonical name.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from empathy_rules.diagnostics import SourceLocation
+from empathy_rules.errors import InputError
+from empathy_rules.knowledge._context import CompileContext, did_you_mean
+from empathy_rules.knowledge._document import Document
+
+__all__ = [
+    "Concept",
+    "ConceptHierarchy",
+    "compile_concepts",
+    "link_concepts",
+    "normalise_reference",
+    "resolve_ref",
+]
+
+SECTION = "concepts"
+_SPACES = re.compile(r"[\s_]+")
+
+
+def normalise_reference(text: str) -> str:
+    """``" <left hand> "`` → ``"LEFT-HAND"``: strip, drop angle brackets, upper-case."""
+    ref = text.strip()
+    if ref.startswith("<") and ref.endswith(">"):
+        ref = ref[1:-1].strip()
+    return _SPACES.sub("-", ref).upper()
+
+
+@dataclass(frozen=True)
+class Concept:
+    """One concept as written in a concept-hierarchy file."""
+
+    name: str
+    parents: tuple[str, ...] = ()
+    contrast: tuple[str, ...] = ()
+    synonyms: tuple[str, ...] = ()
+    label: str = ""
+    description: str = ""
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True, eq=True)
+class ConceptHierarchy:
+    """The compiled hierarchy: lookups, is-a, contrast and labels, all precomputed."""
+
+    concepts: Mapping[str, Concept]
+    aliases: Mapping[str, str] = field(repr=False)
+    ancestors: Mapping[str, frozenset[str]] = field(repr=False)
+    contrasted: Mapping[str, frozenset[str]] = field(repr=False)
+
+    def __contains__(self, reference: object) -> bool:
+        return isinstance(reference, str) and self.lookup(reference) is not None
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.concepts)
+
+    def __len__(self) -> int:
+        return len(self.concepts)
+
+    def lookup(self, reference: str) -> str | None:
+        """The canonical name ``reference`` denotes, or None."""
+        ref = normalise_reference(reference)
+        if "/" not in ref:
+            return self.aliases.get(ref)
+        parts = [self.aliases.get(normalise_reference(p)) for p in ref.split("/")]
+        if any(p is None for p in parts):
+            return None
+        names = [p for p in parts if p is not None]
+        for upper, lower in zip(names, names[1:], strict=False):
+            if not self.is_a(lower, upper):
+                return None
+        return names[-1]
+
+    def resolve(self, reference: str) -> str:
+        """Like :meth:`lookup` but raises :class:`InputError` with a suggestion."""
+        if not isinstance(reference, str):
+            raise InputError(f"a concept is named by a string, not {type(reference).__name__}")
+        name = self.lookup(reference)
+        if name is None:
+            hint = did_you_mean(normalise_reference(reference), self.aliases)
+            raise InputError(
+                f"unknown concept `{reference}`" + (f"; {hint}" if hint else "")
+            )
+        return name
+
+    def is_a(self, concept: str, ancestor: str) -> bool:
+        """True if ``concept`` is ``ancestor`` or descends from it."""
+        return ancestor in self.ancestors.get(concept, frozenset())
+
+    def contrasts(self, first: str, second: str) -> bool:
+        """True if the two concepts (or any of their ancestors) are declared contrasting."""
+        opposed = self.contrasted.get(first, frozenset())
+        return not opposed.isdisjoint(self.ancestors.get(second, frozenset()))
+
+    def parents(self, concept: str) -> tuple[str, ...]:
+        """The direct is-a parents of ``concept``."""
+        return self.concepts[concept].parents
+
+    def path(self, concept: str) -> str:
+        """The canonical is-a path from a root, following first parents: ``STATE/TEMPERATURE/COLD``."""
+        chain = [concept]
+        while self.concepts[chain[-1]].parents:
+            chain.append(self.concepts[chain[-1]].parents[0])
+        return "/".join(reversed(chain))
+
+    def label(self, concept: str) -> str:
+        """The words a reply uses for the concept: ``left hand`` for ``LEFT-HAND``."""
+        found = self.concepts.get(concept)
+        if found is not None and found.label:
+            return found.label
+        return concept.replace("-", " ").lower()
+
+
+def _names(value: Any) -> list[str]:
+    if value is None:
+        return []
+    return [value] if isinstance(value, str) else [str(v) for v in value]
+
+
+def compile_concepts(doc: Document, ctx: CompileContext) -> None:
+    """Define every concept of a ``concept-hierarchy`` document."""
+    for raw_name, body in doc.data.get("concepts", {}).items():
+        body = body or {}
+        name = normalise_reference(raw_name)
+        at = doc.key_loc("concepts", raw_name)
+        concept = Concept(
+            name=name,
+            parents=tuple(_names(body.get("is_a"))),
+            contrast=tuple(_names(body.get("contrast"))),
+            synonyms=tuple(normalise_reference(s) for s in _names(body.get("synonyms"))),
+            label=str(body.get("label", "")),
+            description=str(body.get("description", "")),
+            location=at,
+        )
+        ctx.define(SECTION, name, (concept, doc.file, raw_name), at,
+                   override=bool(body.get("override")), what="concept")  # fmt: skip
+
+
+def link_concepts(ctx: CompileContext) -> None:
+    """Check the hierarchy as a whole and publish it as ``ctx.concepts``."""
+    entries = {name: d.value for name, d in ctx.section(SECTION).items()}
+    aliases: dict[str, str] = {name: name for name in entries}
+    for name, (concept, file, raw) in entries.items():
+        doc = ctx.document(file)
+        for index, synonym in enumerate(concept.synonyms):
+            at = doc.loc("concepts", raw, "synonyms", index) if doc else concept.location
+            owner = aliases.get(synonym)
+            if owner is not None and owner != name:
+                ctx.error("E307", f"`{synonym}` already names concept `{owner}`; it cannot also "
+                          f"be a synonym of `{name}`", at)  # fmt: skip
+                continue
+            aliases[synonym] = name
+
+    def ref(value: str, file: str, path: tuple[str | int, ...], fallback: Any) -> str | None:
+        found = aliases.get(normalise_reference(value))
+        if found is None:
+            doc = ctx.document(file)
+            at = doc.loc(*path) if doc else fallback
+            ctx.error("E301", f"unknown concept `{value}`", at,
+                      hint=did_you_mean(normalise_reference(value), aliases))  # fmt: skip
+        return found
+
+    resolved: dict[str, Concept] = {}
+    for name, (concept, file, raw) in entries.items():
+        parents = tuple(
+            p for i, v in enumerate(concept.parents)
+            if (p := ref(v, file, ("concepts", raw, "is_a", i), concept.location)) is not None
+        )  # fmt: skip
+        contrast = tuple(
+            c for i, v in enumerate(concept.contrast)
+            if (c := ref(v, file, ("concepts", raw, "contrast", i), concept.location)) is not None
+        )  # fmt: skip
+        resolved[name] = Concept(name, parents, contrast, concept.synonyms, concept.label,
+                                 concept.description, concept.location)  # fmt: skip
+
+    ancestors = _ancestors(resolved, ctx)
+    direct: dict[str, set[str]] = {name: set() for name in resolved}
+    for name, concept in resolved.items():
+        for other in concept.contrast:
+            if other == name or other in ancestors[name] or name in ancestors[other]:
+                relation = "itself" if other == name else "a concept it is-a, or that is-a it"
+                ctx.error("E305", f"`{name}` contrasts `{other}`, {relation}",
+                          concept.location or SourceLocation("?"),
+                          hint="a concept cannot contrast itself, an ancestor or a descendant")
+                continue
+            direct[name].add(other)
+            direct[other].add(name)
+    for name in resolved:  # two concepts with a common descendant cannot contrast
+        for other in direct[name]:
+            if name < other and _common_descendant(name, other, ancestors):
+                ctx.error("E305", f"`{name}` contrasts `{other}` but some concept is-a both",
+                          resolved[name].location or SourceLocation("?"))  # fmt: skip
+    contrasted = {
+        name: frozenset(c for a in ancestors[name] for c in direct.get(a, ()))
+        for name in resolved
+    }
+    ctx.concepts = ConceptHierarchy(
+        MappingProxyType(resolved),
+        MappingProxyType(aliases),
+        MappingProxyType(ancestors),
+        MappingProxyType(contrasted),
+    )
+
+
+def _common_descendant(a: str, b: str, ancestors: Mapping[str, frozenset[str]]) -> bool:
+    return any(a in anc and b in anc for anc in ancestors.values())
+
+
+def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str, frozenset[str]]:
+    """Reflexive-transitive is-a closure; reports each cycle once (iterative DFS)."""
+    done: dict[str, frozenset[str]] = {}
+    reported: set[frozenset[str]] = set()
+    for root in concepts:
+        if root in done:
+            continue
+        stack: list[tuple[str, int]] = [(root, 0)]
+        on_path: list[str] = [root]
+        while stack:
+            node, index = stack[-1]
+            parents = concepts[node].parents
+            if index < len(parents):
+                stack[-1] = (node, index + 1)
+                parent = parents[index]
+                if parent in on_path:
+                    cycle = on_path[on_path.index(parent):]
+                    if frozenset(cycle) not in reported:
+                        reported.add(frozenset(cycle))
+                        shown = " → ".join([*cycle, parent])
+                        ctx.error("E302", f"cyclic is-a hierarchy: {shown}",
+                                  concepts[node].location or SourceLocation("?"),
+                                  hint="remove one of the `is_a` links")  # fmt: skip
+                    continue
+                if parent not in done:
+                    stack.append((parent, 0))
+                    on_path.append(parent)
+                continue
+            stack.pop()
+            on_path.pop()
+            closure = {node}
+            for parent in parents:
+                closure |= done.get(parent, {parent})
+            done[node] = frozenset(closure)
+    return done
+
+
+def resolve_ref(
+    ctx: CompileContext, doc: Document, value: Any, *path: str | int, what: str = "concept"
+) -> str | None:
+    """Resolve a concept reference written in ``doc`` at ``path``; E301 with a hint if unknown."""
+    hierarchy = ctx.concepts
+    if hierarchy is None or not isinstance(value, str):
+        return None
+    found = hierarchy.lookup(value)
+    if found is None:
+        if "/" in value and all(hierarchy.lookup(p) for p in value.split("/")):
+            ctx.error("E308", f"`{value}` is not an is-a path of the concept hierarchy",
+                      doc.loc(*path), hint="write the path from ancestor to descendant")  # fmt: skip
+        else:
+            ctx.error("E301", f"unknown {what} `{value}`", doc.loc(*path),
+                      hint=did_you_mean(normalise_reference(value), hierarchy.aliases))  # fmt: skip
+    return found

@@ -1,0 +1,84 @@
+"""PRIORITY tables: for each answer × touch attribute cell, whose reply wins (paper 000, Table 4)."""
+
+from __future__ import annotations
+
+import enum
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any
+
+from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
+from empathy_rules.diagnostics import SourceLocation
+from empathy_rules.knowledge._concepts import normalise_reference
+from empathy_rules.knowledge._context import CompileContext
+from empathy_rules.knowledge._document import Document
+
+__all__ = ["PriorityCell", "PriorityTable", "Winner", "compile_priority_tables"]
+
+SECTION = "priority-tables"
+
+
+class Winner(enum.Enum):
+    """Which reply a PRIORITY cell chooses."""
+
+    ACTION = "action"
+    """REPLY(C_a1): the reply to the touch attribute."""
+    UTTERANCE = "utterance"
+    """REPLY(C_u1): the reply to the answer attribute."""
+
+
+@dataclass(frozen=True)
+class PriorityCell:
+    """One cell: the winner, the paper's case number (if any) and a note."""
+
+    winner: Winner
+    case: int | None = None
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class PriorityTable:
+    """PRIORITY(C_u1, C_a1) for every (answer attribute, touch attribute) pair."""
+
+    name: str
+    cells: Mapping[tuple[str, str], PriorityCell]
+    description: str = ""
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def winner(self, answer: str, touch: str) -> Winner:
+        """Whose reply wins in the cell (answer, touch)."""
+        return self.cells[(answer, touch)].winner
+
+
+def compile_priority_tables(doc: Document, ctx: CompileContext) -> None:
+    """Define each table of a ``priority-tables`` document; every cell must be present."""
+    for raw_name, body in doc.data.get("tables", {}).items():
+        name = normalise_reference(raw_name)
+        at = doc.key_loc("tables", raw_name)
+        rows: Mapping[str, Any] = body.get("cells", {})
+        cells: dict[tuple[str, str], PriorityCell] = {}
+        for answer in ANSWER_ATTRIBUTES:
+            row = rows.get(answer)
+            if row is None:
+                ctx.error("E402", f"PRIORITY table `{name}` has no row for {answer}",
+                          doc.key_loc("tables", raw_name, "cells"),
+                          hint=f"add `{answer}: {{TOUCHED: action, MIS-TOUCHED: action, "
+                               "NON-TOUCHED: utterance}`")  # fmt: skip
+                continue
+            for touch in TOUCH_ATTRIBUTES:
+                value = row.get(touch)
+                if value is None:
+                    ctx.error("E402", f"PRIORITY table `{name}` misses the cell {answer} × {touch}",
+                              doc.key_loc("tables", raw_name, "cells", answer),
+                              hint="add the cell with `action` or `utterance`")  # fmt: skip
+                    continue
+                if isinstance(value, str):
+                    cells[(answer, touch)] = PriorityCell(Winner(value))
+                else:
+                    cells[(answer, touch)] = PriorityCell(
+                        Winner(value["use"]), value.get("case"), str(value.get("note", ""))
+                    )
+        table = PriorityTable(name, MappingProxyType(cells), str(body.get("description", "")), at)
+        ctx.define(SECTION, name, table, at, override=bool(body.get("override")),
+                   what="PRIORITY table")  # fmt: skip

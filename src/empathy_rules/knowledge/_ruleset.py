@@ -1,0 +1,278 @@
+"""Finding a rule set's files: a folder, a manifest (``kind: rule-set``), and ``extends`` chains.
+
+Every file a rule set reads must lie inside its own folder (after resolving symlinks); the
+only way out is ``extends: default``, the bundled default rule set. A chain of ``extends`` is
+returned innermost base first, so each later layer may ``override`` entries of earlier ones.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
+from empathy_rules.knowledge._context import did_you_mean
+from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge._yaml import LoadLimits, parse_yaml, read_text
+from empathy_rules.knowledge.resources import bundled
+
+__all__ = ["MANIFEST", "Layer", "display_path", "discover"]
+
+MANIFEST = "ruleset.yaml"
+DEFAULT_NAME = "default"
+_SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass
+class Layer:
+    """One rule set in an ``extends`` chain: its folder, manifest and knowledge files."""
+
+    root: Path
+    name: str
+    manifest: Document | None
+    files: list[Path] = field(default_factory=list)
+
+
+def display_path(path: Path) -> str:
+    """A path as diagnostics show it: relative to the working directory when inside it."""
+    try:
+        relative = os.path.relpath(path)
+    except ValueError:
+        return str(path)
+    return str(path) if relative.startswith("..") else relative
+
+
+def _error(file: str, code: str, message: str, hint: str | None = None,
+           line: int = 1, column: int = 1) -> Diagnostic:  # fmt: skip
+    return Diagnostic(SourceLocation(file, line, column), Severity.ERROR, code, message, hint)
+
+
+def _resolve(path: Path) -> Path:
+    """``path`` with every symlink resolved; raises OSError/RuntimeError on loops."""
+    return path.resolve(strict=True)
+
+
+def _inside(path: Path, root: Path) -> bool:
+    return path == root or root in path.parents
+
+
+def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
+    """Every YAML file below ``root`` (sorted), following symlinks that stay inside it."""
+    visited: set[Path] = set()
+    pending = [root]
+    while pending:
+        folder = pending.pop()
+        if folder in visited:
+            continue
+        visited.add(folder)
+        try:
+            entries = sorted(os.scandir(folder), key=lambda e: e.name)
+        except OSError as exc:
+            diagnostics.append(_error(display_path(folder), "E001",
+                                      f"cannot list folder: {exc.strerror}"))  # fmt: skip
+            continue
+        subfolders: list[Path] = []
+        for entry in entries:
+            path = Path(entry.path)
+            if entry.name.startswith("."):
+                continue
+            if entry.is_symlink():
+                try:
+                    target = _resolve(path)
+                except (OSError, RuntimeError):
+                    if path.suffix in _SUFFIXES or not path.suffix:
+                        diagnostics.append(_error(display_path(path), "E202",
+                                                  "symlink loop or broken symlink",
+                                                  hint="remove or fix the link"))  # fmt: skip
+                    continue
+                if not _inside(target, root):
+                    if target.is_dir() or path.suffix in _SUFFIXES:
+                        diagnostics.append(_error(display_path(path), "E201",
+                                                  f"symlink leads outside the rule-set folder "
+                                                  f"(to {target})"))  # fmt: skip
+                    continue
+                if target.is_dir():
+                    subfolders.append(target)
+                elif path.suffix in _SUFFIXES:
+                    yield path
+            elif entry.is_dir(follow_symlinks=False):
+                subfolders.append(path)
+            elif path.suffix in _SUFFIXES:
+                yield path
+        pending.extend(reversed(subfolders))
+
+
+def _glob_regex(pattern: str) -> re.Pattern[str]:
+    """Translate a ``**``-aware glob over POSIX relative paths into a regex."""
+    out = []
+    i = 0
+    while i < len(pattern):
+        if pattern.startswith("**/", i):
+            out.append("(?:.*/)?")
+            i += 3
+        elif pattern.startswith("**", i):
+            out.append(".*")
+            i += 2
+        elif pattern[i] == "*":
+            out.append("[^/]*")
+            i += 1
+        elif pattern[i] == "?":
+            out.append("[^/]")
+            i += 1
+        else:
+            out.append(re.escape(pattern[i]))
+            i += 1
+    return re.compile("".join(out) + r"\Z")
+
+
+def _read_manifest(path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]) -> Document | None:
+    from empathy_rules.knowledge._header import to_document  # header checks live with the kinds
+
+    display = display_path(path)
+    text, problems = read_text(path, display, limits)
+    diagnostics.extend(problems)
+    if text is None:
+        return None
+    raw, problems = parse_yaml(text, display, limits)
+    diagnostics.extend(problems)
+    if raw is None:
+        return None
+    doc, problems = to_document(raw, expect="rule-set")
+    diagnostics.extend(problems)
+    return doc
+
+
+def discover(source: Path, limits: LoadLimits) -> tuple[list[Layer], list[Diagnostic]]:
+    """The layers of the rule set at ``source`` (folder, manifest, or single knowledge file)."""
+    diagnostics: list[Diagnostic] = []
+    layers: list[Layer] = []
+    seen: set[Path] = set()
+    current: Path | None = source
+    while current is not None:
+        try:
+            resolved = _resolve(current)
+        except FileNotFoundError:
+            diagnostics.append(_error(display_path(current), "E001", "no such file or folder"))
+            break
+        except (OSError, RuntimeError):
+            diagnostics.append(_error(display_path(current), "E202", "symlink loop or broken symlink"))
+            break
+        if resolved in seen:
+            diagnostics.append(_error(display_path(current), "E203",
+                                      "`extends` leads back to a rule set already in the chain",
+                                      hint="break the cycle"))  # fmt: skip
+            break
+        seen.add(resolved)
+        layer, parent = _layer(resolved, limits, diagnostics)
+        if layer is None:
+            break
+        layers.append(layer)
+        current = parent
+    layers.reverse()
+    return layers, diagnostics
+
+
+def _layer(
+    path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]
+) -> tuple[Layer | None, Path | None]:
+    """Read one rule set; also return the rule set it extends (None at the end of the chain)."""
+    if path.is_dir():
+        root, manifest_path = path, path / MANIFEST
+        manifest = (
+            _read_manifest(manifest_path, limits, diagnostics) if manifest_path.is_file() else None
+        )
+        if manifest_path.is_file() and manifest is None:
+            return None, None
+    else:
+        root = path.parent
+        first = _peek_kind(path, limits)
+        if first != "rule-set":  # a lone knowledge file is checked on top of the default
+            layer = Layer(root, path.stem, None, [path])
+            return layer, bundled(f"rules/{DEFAULT_NAME}")
+        manifest_path = path
+        manifest = _read_manifest(path, limits, diagnostics)
+        if manifest is None:
+            return None, None
+    data = manifest.data if manifest is not None else {}
+    name = str(data.get("name", root.name))
+    layer = Layer(root, name, manifest)
+    candidates = [p for p in _walk(root, diagnostics) if p != manifest_path]
+    includes = data.get("include")
+    if includes is None:
+        layer.files = [p for p in candidates if p.name != MANIFEST or p.parent == root]
+    else:
+        layer.files = _select(root, candidates, includes, manifest, diagnostics)
+    parent: Path | None = None
+    extends = data.get("extends")
+    if extends is not None and manifest is not None:
+        parent = _extends(root, str(extends), manifest, diagnostics)
+    return layer, parent
+
+
+def _peek_kind(path: Path, limits: LoadLimits) -> str | None:
+    text, _ = read_text(path, display_path(path), limits)
+    if text is None:
+        return None
+    match = re.search(r"^kind:\s*['\"]?([\w-]+)", text, re.MULTILINE)
+    return match.group(1) if match else None
+
+
+def _extends(root: Path, value: str, manifest: Document, diagnostics: list[Diagnostic]) -> Path | None:
+    if value == DEFAULT_NAME:
+        return bundled(f"rules/{DEFAULT_NAME}")
+    target = (root / value)
+    try:
+        resolved = _resolve(target)
+    except FileNotFoundError:
+        at = manifest.loc("extends")
+        diagnostics.append(_error(at.file, "E204", f"`extends: {value}` names nothing",
+                                  hint="use `default` or a folder inside this rule set",
+                                  line=at.line, column=at.column))  # fmt: skip
+        return None
+    except (OSError, RuntimeError):
+        at = manifest.loc("extends")
+        diagnostics.append(_error(at.file, "E202", f"`extends: {value}` is a symlink loop",
+                                  line=at.line, column=at.column))  # fmt: skip
+        return None
+    if not _inside(resolved, root) or resolved == root:
+        at = manifest.loc("extends")
+        diagnostics.append(_error(at.file, "E201", f"`extends: {value}` leaves the rule-set folder",
+                                  hint="extend `default`, or a rule set inside this folder",
+                                  line=at.line, column=at.column))  # fmt: skip
+        return None
+    return resolved
+
+
+def _select(
+    root: Path, candidates: list[Path], includes: list[str], manifest: Document | None,
+    diagnostics: list[Diagnostic],
+) -> list[Path]:  # fmt: skip
+    relative = {p.relative_to(root).as_posix(): p for p in candidates}
+    chosen: dict[Path, None] = {}
+    for index, pattern in enumerate(includes):
+        at = manifest.loc("include", index) if manifest else SourceLocation(str(root))
+        parts = Path(pattern).parts
+        if Path(pattern).is_absolute() or ".." in parts:
+            diagnostics.append(_error(at.file, "E201", f"`{pattern}` leaves the rule-set folder",
+                                      hint="name files inside the folder",
+                                      line=at.line, column=at.column))  # fmt: skip
+            continue
+        regex = _glob_regex(pattern)
+        matched = [p for name, p in relative.items() if regex.match(name)]
+        if not matched:
+            literal = not any(ch in pattern for ch in "*?[")
+            target = root / pattern
+            if literal and target.exists():
+                diagnostics.append(_error(at.file, "E201", f"`{pattern}` is a symlink leading "
+                                          "outside the rule-set folder, or not a YAML file",
+                                          line=at.line, column=at.column))  # fmt: skip
+                continue
+            diagnostics.append(_error(at.file, "E204", f"`{pattern}` matches no knowledge file",
+                                      hint=did_you_mean(pattern, relative),
+                                      line=at.line, column=at.column))  # fmt: skip
+        for path in matched:
+            chosen.setdefault(path, None)
+    return list(chosen)

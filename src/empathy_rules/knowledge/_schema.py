@@ -1,0 +1,95 @@
+"""JSON Schema validation of knowledge documents, with errors placed at file:line:col."""
+
+from __future__ import annotations
+
+import functools
+import json
+import re
+from collections.abc import Iterator
+
+from jsonschema import Draft202012Validator
+from jsonschema.exceptions import ValidationError, best_match
+
+from empathy_rules.diagnostics import Diagnostic, Severity
+from empathy_rules.knowledge._context import did_you_mean
+from empathy_rules.knowledge._document import Document, Path
+from empathy_rules.knowledge.resources import bundled
+
+__all__ = ["load_schema", "schema_diagnostics"]
+
+
+@functools.cache
+def load_schema(name: str) -> Draft202012Validator:
+    """The compiled validator for a bundled schema file (checked against draft 2020-12)."""
+    with bundled(f"schemas/{name}").open(encoding="utf-8") as handle:
+        schema = json.load(handle)
+    Draft202012Validator.check_schema(schema)
+    return Draft202012Validator(schema)
+
+
+def _describe(path: Path) -> str:
+    text = ""
+    for part in path:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text or "document"
+
+
+def _leaves(error: ValidationError) -> Iterator[ValidationError]:
+    """The most specific error of a oneOf/anyOf, or the error itself."""
+    if error.context:
+        deepest = best_match(error.context)
+        if deepest is not None:
+            yield from _leaves(deepest)
+            return
+    yield error
+
+
+def schema_diagnostics(document: Document, schema_name: str) -> list[Diagnostic]:
+    """Every schema violation of ``document``, located and explained."""
+    validator = load_schema(schema_name)
+    found: list[Diagnostic] = []
+    seen: set[tuple[int, int, str]] = set()
+    for top in validator.iter_errors(document.data):
+        for error in _leaves(top):
+            diagnostic = _diagnostic(document, error)
+            key = (diagnostic.location.line, diagnostic.location.column, diagnostic.message)
+            if key not in seen:
+                seen.add(key)
+                found.append(diagnostic)
+    return found
+
+
+def _diagnostic(document: Document, error: ValidationError) -> Diagnostic:
+    path: Path = tuple(error.absolute_path)
+    where = _describe(path)
+    location = document.loc(*path)
+    message = f"{where}: {error.message}"
+    hint: str | None = None
+    if error.validator == "additionalProperties" and isinstance(error.instance, dict):
+        allowed = set(error.schema.get("properties", {}))
+        extra = [k for k in error.instance if k not in allowed]
+        patterns = error.schema.get("patternProperties", {})
+        if patterns:
+            extra = [k for k in extra if not any(_matches(p, k) for p in patterns)]
+        if extra:
+            location = document.key_loc(*path, extra[0])
+            message = f"{where}: unknown key `{extra[0]}`"
+            hint = did_you_mean(extra[0], allowed)
+            if hint is None and allowed:
+                hint = "allowed keys: " + ", ".join(f"`{k}`" for k in sorted(allowed))
+    elif error.validator == "required" and isinstance(error.instance, dict):
+        location = document.key_loc(*path) if path else document.loc()
+    elif error.validator == "enum":
+        options = [str(v) for v in error.validator_value]
+        hint = did_you_mean(str(error.instance), options) or (
+            "one of: " + ", ".join(f"`{o}`" for o in options)
+        )
+    if "propertyNames" in error.absolute_schema_path and isinstance(error.instance, str):
+        location = document.key_loc(*path, error.instance)
+        message = f"{where}: `{error.instance}` is not a valid name here ({error.message})"
+    source = document.line_text(location.line)
+    return Diagnostic(location, Severity.ERROR, "E104", message, hint, source)
+
+
+def _matches(pattern: str, key: str) -> bool:
+    return re.search(pattern, key) is not None
