@@ -11,14 +11,14 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
-from typing import IO, Any, NoReturn, TextIO
+from typing import Any, NoReturn, TextIO
 
 from empathy_rules._version import __version__
 from empathy_rules.errors import EmpathyRulesError
 
 __all__ = ["VERBS", "main", "run"]
 
-VERBS: tuple[str, ...] = ("check",)
+VERBS: tuple[str, ...] = ("check", "simulate", "features")
 """The verbs, in the order ``--help`` lists them."""
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
@@ -33,7 +33,7 @@ def _parser_class(out: TextIO, err: TextIO) -> type[argparse.ArgumentParser]:
     """An ArgumentParser that writes to the given streams and never calls ``sys.exit``."""
 
     class Parser(argparse.ArgumentParser):
-        def _print_message(self, message: str, file: IO[str] | None = None) -> None:
+        def _print_message(self, message: str, file: Any = None) -> None:
             if message:
                 (err if file is sys.stderr else out).write(message)
 

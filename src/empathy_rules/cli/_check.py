@@ -15,11 +15,16 @@ HELP = "validate and compile rule sets (the bundled default when no PATH is give
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
-    parser.add_argument("paths", nargs="*", metavar="PATH",
-                        help="a rule-set folder, a `ruleset.yaml` manifest, or one knowledge "
-                             "file (checked on top of the bundled default)")  # fmt: skip
-    parser.add_argument("--format", choices=("text", "json"), default="text",
-                        help="output format (default: text)")  # fmt: skip
+    parser.add_argument(
+        "paths",
+        nargs="*",
+        metavar="PATH",
+        help="a rule-set folder, a `ruleset.yaml` manifest, or one knowledge "
+        "file (checked on top of the bundled default)",
+    )
+    parser.add_argument(
+        "--format", choices=("text", "json"), default="text", help="output format (default: text)"
+    )
     parser.add_argument("--strict", action="store_true", help="fail on warnings too")
 
 
@@ -35,8 +40,12 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     warnings = len(diagnostics) - errors
     valid = errors == 0 and not (args.strict and warnings)
     if args.format == "json":
-        json.dump({"valid": valid, "diagnostics": [d.to_json() for d in diagnostics]}, out,
-                  indent=2, ensure_ascii=False)  # fmt: skip
+        json.dump(
+            {"valid": valid, "diagnostics": [d.to_json() for d in diagnostics]},
+            out,
+            indent=2,
+            ensure_ascii=False,
+        )
         out.write("\n")
     else:
         for diagnostic in diagnostics:

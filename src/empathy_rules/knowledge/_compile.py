@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any
@@ -52,10 +52,16 @@ def compile_rule_set(
     layers, diagnostics = discover(root, limits)
     if not layers:
         return None, sorted(diagnostics, key=sort_key)
-    if not any(layer.files for layer in layers):
-        diagnostics.append(Diagnostic(SourceLocation(display_path(root)), Severity.ERROR, "E205",
-                                      "the rule set has no knowledge files",
-                                      hint="add YAML files, or point at the right folder"))  # fmt: skip
+    if not any(layer.files for layer in layers) and not diagnostics:
+        diagnostics.append(
+            Diagnostic(
+                SourceLocation(display_path(root)),
+                Severity.ERROR,
+                "E205",
+                "the rule set has no knowledge files",
+                hint="add YAML files, or point at the right folder",
+            )
+        )
     ctx = CompileContext()
     per_layer: list[list[Document]] = []
     for layer in layers:
@@ -71,12 +77,11 @@ def compile_rule_set(
             for doc in docs:
                 kind = KINDS[doc.kind]
                 if kind.phase == phase:
-                    _guarded(ctx, doc.file, lambda: kind.compile(doc, ctx))
+                    _guarded(ctx, doc.file, kind.compile, doc, ctx)
         ctx.layer = len(per_layer) - 1
         for kind in KINDS.values():
             if kind.phase == phase and kind.link is not None:
-                link = kind.link
-                _guarded(ctx, display_path(root), lambda: link(ctx))
+                _guarded(ctx, display_path(root), kind.link, ctx)
     diagnostics.extend(ctx.diagnostics)
     diagnostics.sort(key=sort_key)
     if any(d.is_error for d in diagnostics) or ctx.concepts is None:
@@ -95,13 +100,16 @@ def compile_rule_set(
     return kb, diagnostics
 
 
-def _guarded(ctx: CompileContext, file: str, step: Any) -> None:
+def _guarded(ctx: CompileContext, file: str, step: Callable[..., None], *args: Any) -> None:
     """Run a compile step; a bug in it becomes a diagnostic instead of a traceback."""
     try:
-        step()
+        step(*args)
     except Exception as exc:  # an internal error must not hide the user's other diagnostics
-        ctx.error("E000", f"internal error while compiling ({type(exc).__name__}: {exc}); "
-                  "please report it", SourceLocation(file))  # fmt: skip
+        ctx.error(
+            "E000",
+            f"internal error while compiling ({type(exc).__name__}: {exc}); please report it",
+            SourceLocation(file),
+        )
 
 
 def load(source: Source | None = None, *, limits: LoadLimits | None = None) -> KnowledgeBase:

@@ -7,6 +7,7 @@ spelling resolves to the one canonical name.
 
 from __future__ import annotations
 
+import itertools
 import re
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -72,14 +73,13 @@ class ConceptHierarchy:
 
     def lookup(self, reference: str) -> str | None:
         """The canonical name ``reference`` denotes, or None."""
-        ref = normalise_reference(reference)
-        if "/" not in ref:
-            return self.aliases.get(ref)
-        parts = [self.aliases.get(normalise_reference(p)) for p in ref.split("/")]
+        if "/" not in reference:
+            return self.aliases.get(normalise_reference(reference))
+        parts = [self.aliases.get(normalise_reference(p)) for p in reference.split("/")]
         if any(p is None for p in parts):
             return None
         names = [p for p in parts if p is not None]
-        for upper, lower in zip(names, names[1:], strict=False):
+        for upper, lower in itertools.pairwise(names):
             if not self.is_a(lower, upper):
                 return None
         return names[-1]
@@ -91,9 +91,7 @@ class ConceptHierarchy:
         name = self.lookup(reference)
         if name is None:
             hint = did_you_mean(normalise_reference(reference), self.aliases)
-            raise InputError(
-                f"unknown concept `{reference}`" + (f"; {hint}" if hint else "")
-            )
+            raise InputError(f"unknown concept `{reference}`" + (f"; {hint}" if hint else ""))
         return name
 
     def is_a(self, concept: str, ancestor: str) -> bool:
@@ -110,7 +108,7 @@ class ConceptHierarchy:
         return self.concepts[concept].parents
 
     def path(self, concept: str) -> str:
-        """The canonical is-a path from a root, following first parents: ``STATE/TEMPERATURE/COLD``."""
+        """The is-a path from a root along first parents: ``STATE/TEMPERATURE/COLD``."""
         chain = [concept]
         while self.concepts[chain[-1]].parents:
             chain.append(self.concepts[chain[-1]].parents[0])
@@ -132,8 +130,8 @@ def _names(value: Any) -> list[str]:
 
 def compile_concepts(doc: Document, ctx: CompileContext) -> None:
     """Define every concept of a ``concept-hierarchy`` document."""
-    for raw_name, body in doc.data.get("concepts", {}).items():
-        body = body or {}
+    for raw_name, given in doc.data.get("concepts", {}).items():
+        body = given or {}
         name = normalise_reference(raw_name)
         at = doc.key_loc("concepts", raw_name)
         concept = Concept(
@@ -145,8 +143,14 @@ def compile_concepts(doc: Document, ctx: CompileContext) -> None:
             description=str(body.get("description", "")),
             location=at,
         )
-        ctx.define(SECTION, name, (concept, doc.file, raw_name), at,
-                   override=bool(body.get("override")), what="concept")  # fmt: skip
+        ctx.define(
+            SECTION,
+            name,
+            (concept, doc.file, raw_name),
+            at,
+            override=bool(body.get("override")),
+            what="concept",
+        )
 
 
 def link_concepts(ctx: CompileContext) -> None:
@@ -159,8 +163,12 @@ def link_concepts(ctx: CompileContext) -> None:
             at = doc.loc("concepts", raw, "synonyms", index) if doc else concept.location
             owner = aliases.get(synonym)
             if owner is not None and owner != name:
-                ctx.error("E307", f"`{synonym}` already names concept `{owner}`; it cannot also "
-                          f"be a synonym of `{name}`", at)  # fmt: skip
+                ctx.error(
+                    "E307",
+                    f"`{synonym}` already names concept `{owner}`; it cannot also "
+                    f"be a synonym of `{name}`",
+                    at,
+                )
                 continue
             aliases[synonym] = name
 
@@ -169,22 +177,35 @@ def link_concepts(ctx: CompileContext) -> None:
         if found is None:
             doc = ctx.document(file)
             at = doc.loc(*path) if doc else fallback
-            ctx.error("E301", f"unknown concept `{value}`", at,
-                      hint=did_you_mean(normalise_reference(value), aliases))  # fmt: skip
+            ctx.error(
+                "E301",
+                f"unknown concept `{value}`",
+                at,
+                hint=did_you_mean(normalise_reference(value), aliases),
+            )
         return found
 
     resolved: dict[str, Concept] = {}
     for name, (concept, file, raw) in entries.items():
         parents = tuple(
-            p for i, v in enumerate(concept.parents)
+            p
+            for i, v in enumerate(concept.parents)
             if (p := ref(v, file, ("concepts", raw, "is_a", i), concept.location)) is not None
-        )  # fmt: skip
+        )
         contrast = tuple(
-            c for i, v in enumerate(concept.contrast)
+            c
+            for i, v in enumerate(concept.contrast)
             if (c := ref(v, file, ("concepts", raw, "contrast", i), concept.location)) is not None
-        )  # fmt: skip
-        resolved[name] = Concept(name, parents, contrast, concept.synonyms, concept.label,
-                                 concept.description, concept.location)  # fmt: skip
+        )
+        resolved[name] = Concept(
+            name,
+            parents,
+            contrast,
+            concept.synonyms,
+            concept.label,
+            concept.description,
+            concept.location,
+        )
 
     ancestors = _ancestors(resolved, ctx)
     direct: dict[str, set[str]] = {name: set() for name in resolved}
@@ -192,20 +213,25 @@ def link_concepts(ctx: CompileContext) -> None:
         for other in concept.contrast:
             if other == name or other in ancestors[name] or name in ancestors[other]:
                 relation = "itself" if other == name else "a concept it is-a, or that is-a it"
-                ctx.error("E305", f"`{name}` contrasts `{other}`, {relation}",
-                          concept.location or SourceLocation("?"),
-                          hint="a concept cannot contrast itself, an ancestor or a descendant")
+                ctx.error(
+                    "E305",
+                    f"`{name}` contrasts `{other}`, {relation}",
+                    concept.location or SourceLocation("?"),
+                    hint="a concept cannot contrast itself, an ancestor or a descendant",
+                )
                 continue
             direct[name].add(other)
             direct[other].add(name)
-    for name in resolved:  # two concepts with a common descendant cannot contrast
-        for other in direct[name]:
+    for name, opposed in direct.items():  # two concepts with a common descendant cannot contrast
+        for other in opposed:
             if name < other and _common_descendant(name, other, ancestors):
-                ctx.error("E305", f"`{name}` contrasts `{other}` but some concept is-a both",
-                          resolved[name].location or SourceLocation("?"))  # fmt: skip
+                ctx.error(
+                    "E305",
+                    f"`{name}` contrasts `{other}` but some concept is-a both",
+                    resolved[name].location or SourceLocation("?"),
+                )
     contrasted = {
-        name: frozenset(c for a in ancestors[name] for c in direct.get(a, ()))
-        for name in resolved
+        name: frozenset(c for a in ancestors[name] for c in direct.get(a, ())) for name in resolved
     }
     ctx.concepts = ConceptHierarchy(
         MappingProxyType(resolved),
@@ -235,13 +261,16 @@ def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str
                 stack[-1] = (node, index + 1)
                 parent = parents[index]
                 if parent in on_path:
-                    cycle = on_path[on_path.index(parent):]
+                    cycle = on_path[on_path.index(parent) :]
                     if frozenset(cycle) not in reported:
                         reported.add(frozenset(cycle))
                         shown = " → ".join([*cycle, parent])
-                        ctx.error("E302", f"cyclic is-a hierarchy: {shown}",
-                                  concepts[node].location or SourceLocation("?"),
-                                  hint="remove one of the `is_a` links")  # fmt: skip
+                        ctx.error(
+                            "E302",
+                            f"cyclic is-a hierarchy: {shown}",
+                            concepts[node].location or SourceLocation("?"),
+                            hint="remove one of the `is_a` links",
+                        )
                     continue
                 if parent not in done:
                     stack.append((parent, 0))
@@ -266,9 +295,17 @@ def resolve_ref(
     found = hierarchy.lookup(value)
     if found is None:
         if "/" in value and all(hierarchy.lookup(p) for p in value.split("/")):
-            ctx.error("E308", f"`{value}` is not an is-a path of the concept hierarchy",
-                      doc.loc(*path), hint="write the path from ancestor to descendant")  # fmt: skip
+            ctx.error(
+                "E308",
+                f"`{value}` is not an is-a path of the concept hierarchy",
+                doc.loc(*path),
+                hint="write the path from ancestor to descendant",
+            )
         else:
-            ctx.error("E301", f"unknown {what} `{value}`", doc.loc(*path),
-                      hint=did_you_mean(normalise_reference(value), hierarchy.aliases))  # fmt: skip
+            ctx.error(
+                "E301",
+                f"unknown {what} `{value}`",
+                doc.loc(*path),
+                hint=did_you_mean(normalise_reference(value), hierarchy.aliases),
+            )
     return found

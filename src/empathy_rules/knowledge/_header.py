@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from empathy_rules.diagnostics import Diagnostic, Severity
+from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._kinds import KINDS
@@ -12,10 +12,9 @@ from empathy_rules.knowledge._yaml import RawDocument
 __all__ = ["to_document"]
 
 
-def _diag(raw: RawDocument, where: tuple[int, int], code: str, message: str,
-          hint: str | None = None) -> Diagnostic:  # fmt: skip
-    from empathy_rules.diagnostics import SourceLocation
-
+def _diag(
+    raw: RawDocument, where: tuple[int, int], code: str, message: str, hint: str | None = None
+) -> Diagnostic:
     lines = raw.text.splitlines()
     source = lines[where[0] - 1] if 0 < where[0] <= len(lines) else None
     return Diagnostic(SourceLocation(raw.file, *where), Severity.ERROR, code, message, hint, source)
@@ -29,25 +28,46 @@ def to_document(
     start = raw.values.get((), (1, 1))
     kind = data.get("kind")
     if kind is None:
-        return None, [_diag(raw, start, "E101", "missing `kind`",
-                            hint="start the file with `kind: <kind>`; kinds: "
-                            + ", ".join(sorted(KINDS)))]  # fmt: skip
+        return None, [
+            _diag(
+                raw,
+                start,
+                "E101",
+                "missing `kind`",
+                hint="start the file with `kind: <kind>`; kinds: " + ", ".join(sorted(KINDS)),
+            )
+        ]
     kind_at = raw.values.get(("kind",), start)
     if not isinstance(kind, str) or kind not in KINDS:
         hint = did_you_mean(str(kind), KINDS) or "kinds: " + ", ".join(sorted(KINDS))
         return None, [_diag(raw, kind_at, "E102", f"unknown kind `{kind}`", hint)]
     if expect is not None and kind != expect:
-        return None, [_diag(raw, kind_at, "E206", f"expected a `{expect}` document, found `{kind}`")]
+        return None, [
+            _diag(raw, kind_at, "E206", f"expected a `{expect}` document, found `{kind}`")
+        ]
     spec = KINDS[kind]
     supported = ", ".join(str(v) for v in sorted(spec.versions))
     version = data.get("version")
     if version is None:
-        return None, [_diag(raw, raw.keys.get(("kind",), start), "E103", "missing `version`",
-                            hint=f"add `version: {max(spec.versions)}`")]  # fmt: skip
+        return None, [
+            _diag(
+                raw,
+                raw.keys.get(("kind",), start),
+                "E103",
+                "missing `version`",
+                hint=f"add `version: {max(spec.versions)}`",
+            )
+        ]
     if isinstance(version, bool) or not isinstance(version, int) or version not in spec.versions:
-        return None, [_diag(raw, raw.values.get(("version",), start), "E103",
-                            f"`{kind}` version {version!r} is not supported",
-                            hint=f"supported: {supported}")]  # fmt: skip
+        return None, [
+            _diag(
+                raw,
+                raw.values.get(("version",), start),
+                "E103",
+                f"`{kind}` version {version!r} is not supported",
+                hint=f"supported: {supported}",
+            )
+        ]
     document = Document(raw.file, kind, version, data, raw.text, raw.values, raw.keys)
     problems = schema_diagnostics(document, spec.schema)
     return (None if problems else document), problems

@@ -61,6 +61,6 @@ class KnowledgeBase:
 
     def meaning(self, utterance: str) -> Meaning:
         """MEANING(u): the concept pair and intention of an utterance (see ``language``)."""
-        from empathy_rules.language import meaning
+        from empathy_rules.language import meaning  # noqa: PLC0415 - language builds on knowledge
 
         return meaning(self, utterance)

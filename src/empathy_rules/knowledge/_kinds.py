@@ -9,31 +9,120 @@ from __future__ import annotations
 from collections.abc import Mapping
 from types import MappingProxyType
 
+from empathy_rules.devices._profile import compile_device_profiles
+from empathy_rules.emotion._compile import (
+    compile_decision_trees,
+    compile_emotion_games,
+    compile_emotion_models,
+    link_decision_trees,
+    link_emotion_games,
+    link_emotion_models,
+)
 from empathy_rules.knowledge._concepts import compile_concepts, link_concepts
 from empathy_rules.knowledge._context import CompileContext, Kind
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._priority import compile_priority_tables
 from empathy_rules.knowledge._questions import compile_questions, link_questions
+from empathy_rules.language._compile import (
+    compile_intentions,
+    compile_vocabulary,
+    link_languages,
+)
 
 __all__ = ["KINDS"]
 
 
 def _manifest(doc: Document, ctx: CompileContext) -> None:
     """A manifest is read by the rule-set layout, not compiled; one elsewhere is a mistake."""
-    ctx.error("E206", "a `rule-set` manifest must be the `ruleset.yaml` at the top of its folder",
-              doc.loc("kind"), hint="rename it to `ruleset.yaml` in the rule set's folder")  # fmt: skip
+    ctx.error(
+        "E206",
+        "a `rule-set` manifest must be the `ruleset.yaml` at the top of its folder",
+        doc.loc("kind"),
+        hint="rename it to `ruleset.yaml` in the rule set's folder",
+    )
 
 
 _TABLE: tuple[Kind, ...] = (
-    Kind("rule-set", frozenset({1}), "rule-set.schema.json", _manifest,
-         description="a rule set's manifest: name, extends, include"),
-    Kind("concept-hierarchy", frozenset({1}), "concept-hierarchy.schema.json", compile_concepts,
-         link=link_concepts, phase=0, description="concepts with is-a, contrast and synonyms"),
-    Kind("priority-tables", frozenset({1}), "priority-tables.schema.json", compile_priority_tables,
-         description="PRIORITY(C_u1, C_a1) tables"),
-    Kind("conditional-questions", frozenset({1}), "conditional-questions.schema.json",
-         compile_questions, link=link_questions,
-         description="conditional questions with CONDITION, SPEECH and REPLY tables"),
-)  # fmt: skip
+    Kind(
+        "rule-set",
+        frozenset({1}),
+        "rule-set.schema.json",
+        _manifest,
+        description="a rule set's manifest: name, extends, include",
+    ),
+    Kind(
+        "concept-hierarchy",
+        frozenset({1}),
+        "concept-hierarchy.schema.json",
+        compile_concepts,
+        link=link_concepts,
+        phase=0,
+        description="concepts with is-a, contrast and synonyms",
+    ),
+    Kind(
+        "priority-tables",
+        frozenset({1}),
+        "priority-tables.schema.json",
+        compile_priority_tables,
+        description="PRIORITY(C_u1, C_a1) tables",
+    ),
+    Kind(
+        "conditional-questions",
+        frozenset({1}),
+        "conditional-questions.schema.json",
+        compile_questions,
+        link=link_questions,
+        description="conditional questions with CONDITION, SPEECH and REPLY tables",
+    ),
+    Kind(
+        "vocabulary",
+        frozenset({1}),
+        "vocabulary.schema.json",
+        compile_vocabulary,
+        link=link_languages,
+        description="words of one language: categories, concepts, contractions, fillers",
+    ),
+    Kind(
+        "intentions",
+        frozenset({1}),
+        "intentions.schema.json",
+        compile_intentions,
+        description="speech intentions: concept pair, match rules, examples, GIR reply",
+    ),
+    Kind(
+        "device-profile",
+        frozenset({1}),
+        "device-profile.schema.json",
+        compile_device_profiles,
+        description="touch array, microphone and camera settings",
+    ),
+    Kind(
+        "decision-trees",
+        frozenset({1}),
+        "decision-trees.schema.json",
+        compile_decision_trees,
+        link=link_decision_trees,
+        phase=2,
+        description="decision trees over input features emitting f_friend and f_foe",
+    ),
+    Kind(
+        "emotion-model",
+        frozenset({1}),
+        "emotion-model.schema.json",
+        compile_emotion_models,
+        link=link_emotion_models,
+        phase=2,
+        description="emotion models: w, rate, Figure 1 levels, dwell, absorbed cycle",
+    ),
+    Kind(
+        "emotion-game",
+        frozenset({1}),
+        "emotion-game.schema.json",
+        compile_emotion_games,
+        link=link_emotion_games,
+        phase=2,
+        description="one-player and Tug of War games and desired behaviours",
+    ),
+)
 
 KINDS: Mapping[str, Kind] = MappingProxyType({kind.name: kind for kind in _TABLE})

@@ -1,4 +1,4 @@
-"""PRIORITY tables: for each answer × touch attribute cell, whose reply wins (paper 000, Table 4)."""
+"""PRIORITY tables: whose reply wins in each answer × touch attribute cell (paper 000, Table 4)."""
 
 from __future__ import annotations
 
@@ -61,17 +61,23 @@ def compile_priority_tables(doc: Document, ctx: CompileContext) -> None:
         for answer in ANSWER_ATTRIBUTES:
             row = rows.get(answer)
             if row is None:
-                ctx.error("E402", f"PRIORITY table `{name}` has no row for {answer}",
-                          doc.key_loc("tables", raw_name, "cells"),
-                          hint=f"add `{answer}: {{TOUCHED: action, MIS-TOUCHED: action, "
-                               "NON-TOUCHED: utterance}`")  # fmt: skip
+                ctx.error(
+                    "E402",
+                    f"PRIORITY table `{name}` has no row for {answer}",
+                    doc.key_loc("tables", raw_name, "cells"),
+                    hint=f"add `{answer}: {{TOUCHED: action, MIS-TOUCHED: action, "
+                    "NON-TOUCHED: utterance}`",
+                )
                 continue
             for touch in TOUCH_ATTRIBUTES:
                 value = row.get(touch)
                 if value is None:
-                    ctx.error("E402", f"PRIORITY table `{name}` misses the cell {answer} × {touch}",
-                              doc.key_loc("tables", raw_name, "cells", answer),
-                              hint="add the cell with `action` or `utterance`")  # fmt: skip
+                    ctx.error(
+                        "E402",
+                        f"PRIORITY table `{name}` misses the cell {answer} × {touch}",
+                        doc.key_loc("tables", raw_name, "cells", answer),
+                        hint="add the cell with `action` or `utterance`",
+                    )
                     continue
                 if isinstance(value, str):
                     cells[(answer, touch)] = PriorityCell(Winner(value))
@@ -80,5 +86,6 @@ def compile_priority_tables(doc: Document, ctx: CompileContext) -> None:
                         Winner(value["use"]), value.get("case"), str(value.get("note", ""))
                     )
         table = PriorityTable(name, MappingProxyType(cells), str(body.get("description", "")), at)
-        ctx.define(SECTION, name, table, at, override=bool(body.get("override")),
-                   what="PRIORITY table")  # fmt: skip
+        ctx.define(
+            SECTION, name, table, at, override=bool(body.get("override")), what="PRIORITY table"
+        )

@@ -144,23 +144,39 @@ def _template(ctx: CompileContext, doc: Document, text: str, path: Path) -> Temp
         line = doc.line_text(base.line) or ""
         quoted = line[base.column - 1 : base.column] in ("'", '"')
         at = SourceLocation(base.file, base.line, base.column + int(quoted) + exc.column - 1)
-        ctx.error("E406", f"malformed reply template: {exc}", at,
-                  hint="write `{{` and `}}` for literal braces")  # fmt: skip
+        ctx.error(
+            "E406",
+            f"malformed reply template: {exc}",
+            at,
+            hint="write `{{` and `}}` for literal braces",
+        )
         return None
 
 
 def _check_placeholders(
-    ctx: CompileContext, doc: Document, template: Template, path: Path, fillable: frozenset[str],
+    ctx: CompileContext,
+    doc: Document,
+    template: Template,
+    path: Path,
+    fillable: frozenset[str],
     where: str,
-) -> None:  # fmt: skip
+) -> None:
     for name in template.placeholders:
         if name not in PLACEHOLDERS:
-            ctx.error("E405", f"unknown placeholder `{{{name}}}`", doc.loc(*path),
-                      hint=did_you_mean(name, PLACEHOLDERS)
-                      or "placeholders: " + ", ".join(f"{{{p}}}" for p in PLACEHOLDERS))  # fmt: skip
+            ctx.error(
+                "E405",
+                f"unknown placeholder `{{{name}}}`",
+                doc.loc(*path),
+                hint=did_you_mean(name, PLACEHOLDERS)
+                or "placeholders: " + ", ".join(f"{{{p}}}" for p in PLACEHOLDERS),
+            )
         elif name not in fillable:
-            ctx.error("E404", f"placeholder `{{{name}}}` can never be filled in {where}",
-                      doc.loc(*path), hint=f"{{{name}}} is {PLACEHOLDERS[name]}")  # fmt: skip
+            ctx.error(
+                "E404",
+                f"placeholder `{{{name}}}` can never be filled in {where}",
+                doc.loc(*path),
+                hint=f"{{{name}}} is {PLACEHOLDERS[name]}",
+            )
 
 
 def _reply(
@@ -219,17 +235,25 @@ def _subsumes(
 
 
 def _shadow_check(
-    ctx: CompileContext, doc: Document, rules: list[ReplyRule], path: Path,
-    hierarchy: ConceptHierarchy, listed: bool,
-) -> None:  # fmt: skip
+    ctx: CompileContext,
+    doc: Document,
+    rules: list[ReplyRule],
+    path: Path,
+    hierarchy: ConceptHierarchy,
+    listed: bool,
+) -> None:
     for j, later in enumerate(rules):
         for i in range(j):
             if _subsumes(rules[i].when, later.when, hierarchy):
                 at = doc.loc(*path, j) if listed else doc.loc(*path)
                 what = "an unconditional variant" if rules[i].when is None else f"variant {i + 1}"
-                ctx.warning("W401", f"reply variant {j + 1} can never be chosen: {what} before "
-                            "it matches everything it matches", at,
-                            hint="put the more specific variant first")  # fmt: skip
+                ctx.warning(
+                    "W401",
+                    f"reply variant {j + 1} can never be chosen: {what} before "
+                    "it matches everything it matches",
+                    at,
+                    hint="put the more specific variant first",
+                )
                 break
 
 
@@ -241,9 +265,12 @@ def compile_questions(doc: Document, ctx: CompileContext) -> None:
 
 
 def _compile_question(
-    ctx: CompileContext, doc: Document, raw_id: str, body: Mapping[str, Any],
+    ctx: CompileContext,
+    doc: Document,
+    raw_id: str,
+    body: Mapping[str, Any],
     defaults: Mapping[str, Any],
-) -> None:  # fmt: skip
+) -> None:
     at = doc.key_loc("questions", raw_id)
     base: Path = ("questions", raw_id)
     parts = [p for p in raw_id.split("/") if p.strip()]
@@ -263,8 +290,9 @@ def _compile_question(
         touch_raw = touch_raw.get("position")
     touch_position = None
     if touch_raw is not None:
-        touch_path = (*base, "touch") if isinstance(body.get("touch"), str) else (
-            *base, "touch", "position")  # fmt: skip
+        touch_path = (
+            (*base, "touch") if isinstance(body.get("touch"), str) else (*base, "touch", "position")
+        )
         touch_position = resolve_ref(ctx, doc, touch_raw, *touch_path, what="touch position")
         if touch_position is None:
             return
@@ -276,20 +304,30 @@ def _compile_question(
     wanted_touch = set(TOUCH_ATTRIBUTES) if touch_position is not None else set()
     missing = (wanted_answers | wanted_touch) - condition
     if missing and ctx.concepts is not None and all(c in ctx.concepts for c in CORE_CONCEPTS):
-        ctx.error("E408", f"CONDITION({qid}) lacks " + ", ".join(sorted(missing)),
-                  doc.key_loc(*base, "condition"),
-                  hint="a conditional question expects AFFIRMATIVE, NEGATIVE, NOTHING and OTHERS; "
-                       "a touch request also TOUCHED, MIS-TOUCHED and NON-TOUCHED")  # fmt: skip
+        ctx.error(
+            "E408",
+            f"CONDITION({qid}) lacks " + ", ".join(sorted(missing)),
+            doc.key_loc(*base, "condition"),
+            hint="a conditional question expects AFFIRMATIVE, NEGATIVE, NOTHING and OTHERS; "
+            "a touch request also TOUCHED, MIS-TOUCHED and NON-TOUCHED",
+        )
     if touch_position is None and condition & set(TOUCH_ATTRIBUTES):
-        ctx.error("E407", f"CONDITION({qid}) has touch attributes but the question names no "
-                  "position to touch", doc.key_loc(*base, "condition"),
-                  hint="add `touch: HEAD` (the requested position)")  # fmt: skip
+        ctx.error(
+            "E407",
+            f"CONDITION({qid}) has touch attributes but the question names no position to touch",
+            doc.key_loc(*base, "condition"),
+            hint="add `touch: HEAD` (the requested position)",
+        )
     speech = tuple(str(s) for s in body["speech"])
     seen: dict[str, int] = {}
     for index, line in enumerate(speech):
         if line in seen:
-            ctx.warning("W402", f"SPEECH variant repeats variant {seen[line] + 1}",
-                        doc.loc(*base, "speech", index), hint="remove the duplicate")  # fmt: skip
+            ctx.warning(
+                "W402",
+                f"SPEECH variant repeats variant {seen[line] + 1}",
+                doc.loc(*base, "speech", index),
+                hint="remove the duplicate",
+            )
         seen.setdefault(line, index)
     requested = frozenset({"requested"}) if touch_position is not None else frozenset()
     replies: dict[str, Reply] = {}
@@ -297,25 +335,35 @@ def _compile_question(
     for raw_attr, spec in reply_table.items():
         attr = normalise_reference(raw_attr)
         if attr not in ANSWER_ATTRIBUTES:
-            ctx.warning("W401", f"reply for `{raw_attr}` is never used: REPLY(C_u1) is chosen by "
-                        "answer attributes (AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS)",
-                        doc.key_loc(*base, "reply", raw_attr))  # fmt: skip
+            ctx.warning(
+                "W401",
+                f"reply for `{raw_attr}` is never used: REPLY(C_u1) is chosen by "
+                "answer attributes (AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS)",
+                doc.key_loc(*base, "reply", raw_attr),
+            )
             continue
-        compiled = _reply(ctx, doc, spec, (*base, "reply", raw_attr), requested,
-                          f"the {attr} reply")  # fmt: skip
+        compiled = _reply(
+            ctx, doc, spec, (*base, "reply", raw_attr), requested, f"the {attr} reply"
+        )
         if compiled is not None:
             replies[attr] = compiled
     for attr in ANSWER_ATTRIBUTES:
         if attr not in reply_table and attr in condition:
-            ctx.error("E401", f"REPLY table of `{qid}` has no reply for {attr}",
-                      doc.key_loc(*base, "reply") if "reply" in body else at,
-                      hint=f"add `{attr}: \"...\"` under `reply:`")  # fmt: skip
+            ctx.error(
+                "E401",
+                f"REPLY table of `{qid}` has no reply for {attr}",
+                doc.key_loc(*base, "reply") if "reply" in body else at,
+                hint=f'add `{attr}: "..."` under `reply:`',
+            )
     uses: dict[tuple[str, str], Winner | None] = {}
     cells: dict[tuple[str, str], Cell] = {}
     cell_table: Mapping[str, Any] = body.get("cells", {})
     if touch_position is None and cell_table:
-        ctx.warning("W401", f"`cells` of `{qid}` are never used: the question requests no touch",
-                    doc.key_loc(*base, "cells"))  # fmt: skip
+        ctx.warning(
+            "W401",
+            f"`cells` of `{qid}` are never used: the question requests no touch",
+            doc.key_loc(*base, "cells"),
+        )
     elif touch_position is not None:
         _compile_cells(ctx, doc, qid, base, cell_table, replies, uses, cells)
     window = body.get("answer_window", defaults.get("answer_window", DEFAULT_ANSWER_WINDOW))
@@ -334,49 +382,73 @@ def _compile_question(
         location=at,
     )
     if touch_position is not None and "priority" not in body:
-        ctx.error("E403", f"touch request `{qid}` names no PRIORITY table", at,
-                  hint="add `priority: PAPER-TABLE-2`")  # fmt: skip
-    ctx.define(SECTION, qid, _Pending(question, doc.file, raw_id, MappingProxyType(uses)), at,
-               override=bool(body.get("override")), what="conditional question")  # fmt: skip
+        ctx.error(
+            "E403",
+            f"touch request `{qid}` names no PRIORITY table",
+            at,
+            hint="add `priority: PAPER-TABLE-2`",
+        )
+    ctx.define(
+        SECTION,
+        qid,
+        _Pending(question, doc.file, raw_id, MappingProxyType(uses)),
+        at,
+        override=bool(body.get("override")),
+        what="conditional question",
+    )
 
 
 def _compile_cells(
-    ctx: CompileContext, doc: Document, qid: str, base: Path, table: Mapping[str, Any],
-    replies: Mapping[str, Reply], uses: dict[tuple[str, str], Winner | None],
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    base: Path,
+    table: Mapping[str, Any],
+    replies: Mapping[str, Reply],
+    uses: dict[tuple[str, str], Winner | None],
     cells: dict[tuple[str, str], Cell],
-) -> None:  # fmt: skip
+) -> None:
     for answer in ANSWER_ATTRIBUTES:
         row = table.get(answer)
         if row is None:
-            ctx.error("E401", f"`{qid}` has no cells for {answer} (× TOUCHED, MIS-TOUCHED, "
-                      "NON-TOUCHED)", doc.key_loc(*base, "cells") if table else doc.key_loc(*base),
-                      hint=f"add `{answer}: {{TOUCHED: {{action: ...}}, ...}}` under `cells:`")  # fmt: skip
+            ctx.error(
+                "E401",
+                f"`{qid}` has no cells for {answer} (× TOUCHED, MIS-TOUCHED, NON-TOUCHED)",
+                doc.key_loc(*base, "cells") if table else doc.key_loc(*base),
+                hint=f"add `{answer}: {{TOUCHED: {{action: ...}}, ...}}` under `cells:`",
+            )
             continue
         for touch in TOUCH_ATTRIBUTES:
             spec = row.get(touch)
             cell_path = (*base, "cells", answer, touch)
             if spec is None:
-                ctx.error("E401", f"`{qid}` misses the cell {answer} × {touch}",
-                          doc.key_loc(*base, "cells", answer),
-                          hint="add it; `{}` means no touch reply and the answer's reply")  # fmt: skip
+                ctx.error(
+                    "E401",
+                    f"`{qid}` misses the cell {answer} × {touch}",
+                    doc.key_loc(*base, "cells", answer),
+                    hint="add it; `{}` means no touch reply and the answer's reply",
+                )
                 continue
             fill = {"requested"} | ({"touched"} if touch != "NON-TOUCHED" else set())
             where = f"the {answer} × {touch} cell"
             action = None
             if spec.get("action") is not None:
-                action = _reply(ctx, doc, spec["action"], (*cell_path, "action"),
-                                frozenset(fill), where)  # fmt: skip
+                action = _reply(
+                    ctx, doc, spec["action"], (*cell_path, "action"), frozenset(fill), where
+                )
             if spec.get("utterance") is not None:
-                utterance = _reply(ctx, doc, spec["utterance"], (*cell_path, "utterance"),
-                                   frozenset(fill), where)  # fmt: skip
+                utterance = _reply(
+                    ctx, doc, spec["utterance"], (*cell_path, "utterance"), frozenset(fill), where
+                )
             else:
                 utterance = replies.get(answer)
             if utterance is None:
                 continue
             use = Winner(spec["use"]) if "use" in spec else None
             uses[(answer, touch)] = use
-            cells[(answer, touch)] = Cell(answer, touch, action, utterance,
-                                          use or Winner.ACTION, use is not None)  # fmt: skip
+            cells[(answer, touch)] = Cell(
+                answer, touch, action, utterance, use or Winner.ACTION, use is not None
+            )
 
 
 def link_questions(ctx: CompileContext) -> None:
@@ -386,9 +458,13 @@ def link_questions(ctx: CompileContext) -> None:
         missing = [c for c in CORE_CONCEPTS if c not in ctx.concepts]
         if missing:
             first = next(iter(table.values()))
-            ctx.error("E306", "the rule set has conditional questions but lacks the core "
-                      "concepts " + ", ".join(missing), first.location,
-                      hint="extend the bundled default (`extends: default`) or define them")  # fmt: skip
+            ctx.error(
+                "E306",
+                "the rule set has conditional questions but lacks the core "
+                "concepts " + ", ".join(missing),
+                first.location,
+                hint="extend the bundled default (`extends: default`) or define them",
+            )
     priorities = ctx.section(PRIORITY_SECTION)
     for qid, defined in list(table.items()):
         pending: _Pending = defined.value
@@ -408,8 +484,12 @@ def _bind(
     assert question.priority is not None  # checked by the caller
     found = priorities.get(question.priority)
     if found is None:
-        ctx.error("E403", f"unknown PRIORITY table `{question.priority}`", where,
-                  hint=did_you_mean(question.priority, priorities))  # fmt: skip
+        ctx.error(
+            "E403",
+            f"unknown PRIORITY table `{question.priority}`",
+            where,
+            hint=did_you_mean(question.priority, priorities),
+        )
         return question
     priority: PriorityTable = found.value
     cells: dict[tuple[str, str], Cell] = {}
@@ -421,9 +501,13 @@ def _bind(
         entry = priority.cells[key]
         use = explicit or entry.winner
         if use is Winner.ACTION and cell.action is None:
-            ctx.error("E409", f"PRIORITY `{priority.name}` picks REPLY(C_a1) for {key[0]} × "
-                      f"{key[1]} of `{question.id}`, but that reply is NULL", where,
-                      hint="give the cell an `action:` reply, `use: utterance`, or another "
-                           "PRIORITY table")  # fmt: skip
+            ctx.error(
+                "E409",
+                f"PRIORITY `{priority.name}` picks REPLY(C_a1) for {key[0]} × "
+                f"{key[1]} of `{question.id}`, but that reply is NULL",
+                where,
+                hint="give the cell an `action:` reply, `use: utterance`, or another "
+                "PRIORITY table",
+            )
         cells[key] = dataclasses.replace(cell, use=use, case=entry.case)
     return dataclasses.replace(question, cells=MappingProxyType(cells))

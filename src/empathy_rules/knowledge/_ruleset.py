@@ -16,10 +16,11 @@ from pathlib import Path
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge._header import to_document
 from empathy_rules.knowledge._yaml import LoadLimits, parse_yaml, read_text
 from empathy_rules.knowledge.resources import bundled
 
-__all__ = ["MANIFEST", "Layer", "display_path", "discover"]
+__all__ = ["MANIFEST", "Layer", "discover", "display_path"]
 
 MANIFEST = "ruleset.yaml"
 DEFAULT_NAME = "default"
@@ -45,8 +46,9 @@ def display_path(path: Path) -> str:
     return str(path) if relative.startswith("..") else relative
 
 
-def _error(file: str, code: str, message: str, hint: str | None = None,
-           line: int = 1, column: int = 1) -> Diagnostic:  # fmt: skip
+def _error(
+    file: str, code: str, message: str, hint: str | None = None, line: int = 1, column: int = 1
+) -> Diagnostic:
     return Diagnostic(SourceLocation(file, line, column), Severity.ERROR, code, message, hint)
 
 
@@ -71,8 +73,9 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
         try:
             entries = sorted(os.scandir(folder), key=lambda e: e.name)
         except OSError as exc:
-            diagnostics.append(_error(display_path(folder), "E001",
-                                      f"cannot list folder: {exc.strerror}"))  # fmt: skip
+            diagnostics.append(
+                _error(display_path(folder), "E001", f"cannot list folder: {exc.strerror}")
+            )
             continue
         subfolders: list[Path] = []
         for entry in entries:
@@ -84,15 +87,24 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
                     target = _resolve(path)
                 except (OSError, RuntimeError):
                     if path.suffix in _SUFFIXES or not path.suffix:
-                        diagnostics.append(_error(display_path(path), "E202",
-                                                  "symlink loop or broken symlink",
-                                                  hint="remove or fix the link"))  # fmt: skip
+                        diagnostics.append(
+                            _error(
+                                display_path(path),
+                                "E202",
+                                "symlink loop or broken symlink",
+                                hint="remove or fix the link",
+                            )
+                        )
                     continue
                 if not _inside(target, root):
                     if target.is_dir() or path.suffix in _SUFFIXES:
-                        diagnostics.append(_error(display_path(path), "E201",
-                                                  f"symlink leads outside the rule-set folder "
-                                                  f"(to {target})"))  # fmt: skip
+                        diagnostics.append(
+                            _error(
+                                display_path(path),
+                                "E201",
+                                f"symlink leads outside the rule-set folder (to {target})",
+                            )
+                        )
                     continue
                 if target.is_dir():
                     subfolders.append(target)
@@ -128,9 +140,9 @@ def _glob_regex(pattern: str) -> re.Pattern[str]:
     return re.compile("".join(out) + r"\Z")
 
 
-def _read_manifest(path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]) -> Document | None:
-    from empathy_rules.knowledge._header import to_document  # header checks live with the kinds
-
+def _read_manifest(
+    path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]
+) -> Document | None:
     display = display_path(path)
     text, problems = read_text(path, display, limits)
     diagnostics.extend(problems)
@@ -158,12 +170,19 @@ def discover(source: Path, limits: LoadLimits) -> tuple[list[Layer], list[Diagno
             diagnostics.append(_error(display_path(current), "E001", "no such file or folder"))
             break
         except (OSError, RuntimeError):
-            diagnostics.append(_error(display_path(current), "E202", "symlink loop or broken symlink"))
+            diagnostics.append(
+                _error(display_path(current), "E202", "symlink loop or broken symlink")
+            )
             break
         if resolved in seen:
-            diagnostics.append(_error(display_path(current), "E203",
-                                      "`extends` leads back to a rule set already in the chain",
-                                      hint="break the cycle"))  # fmt: skip
+            diagnostics.append(
+                _error(
+                    display_path(current),
+                    "E203",
+                    "`extends` leads back to a rule set already in the chain",
+                    hint="break the cycle",
+                )
+            )
             break
         seen.add(resolved)
         layer, parent = _layer(resolved, limits, diagnostics)
@@ -220,45 +239,91 @@ def _peek_kind(path: Path, limits: LoadLimits) -> str | None:
     return match.group(1) if match else None
 
 
-def _extends(root: Path, value: str, manifest: Document, diagnostics: list[Diagnostic]) -> Path | None:
+def _extends(
+    root: Path, value: str, manifest: Document, diagnostics: list[Diagnostic]
+) -> Path | None:
     if value == DEFAULT_NAME:
         return bundled(f"rules/{DEFAULT_NAME}")
-    target = (root / value)
+    target = root / value
     try:
         resolved = _resolve(target)
     except FileNotFoundError:
         at = manifest.loc("extends")
-        diagnostics.append(_error(at.file, "E204", f"`extends: {value}` names nothing",
-                                  hint="use `default` or a folder inside this rule set",
-                                  line=at.line, column=at.column))  # fmt: skip
+        diagnostics.append(
+            _error(
+                at.file,
+                "E204",
+                f"`extends: {value}` names nothing",
+                hint="use `default` or a folder inside this rule set",
+                line=at.line,
+                column=at.column,
+            )
+        )
         return None
     except (OSError, RuntimeError):
         at = manifest.loc("extends")
-        diagnostics.append(_error(at.file, "E202", f"`extends: {value}` is a symlink loop",
-                                  line=at.line, column=at.column))  # fmt: skip
+        diagnostics.append(
+            _error(
+                at.file,
+                "E202",
+                f"`extends: {value}` is a symlink loop",
+                line=at.line,
+                column=at.column,
+            )
+        )
         return None
-    if not _inside(resolved, root) or resolved == root:
+    if resolved in (root, root / MANIFEST):
         at = manifest.loc("extends")
-        diagnostics.append(_error(at.file, "E201", f"`extends: {value}` leaves the rule-set folder",
-                                  hint="extend `default`, or a rule set inside this folder",
-                                  line=at.line, column=at.column))  # fmt: skip
+        diagnostics.append(
+            _error(
+                at.file,
+                "E203",
+                f"`extends: {value}` names this rule set itself",
+                hint="extend `default` or another folder",
+                line=at.line,
+                column=at.column,
+            )
+        )
+        return None
+    if not _inside(resolved, root):
+        at = manifest.loc("extends")
+        diagnostics.append(
+            _error(
+                at.file,
+                "E201",
+                f"`extends: {value}` leaves the rule-set folder",
+                hint="extend `default`, or a rule set inside this folder",
+                line=at.line,
+                column=at.column,
+            )
+        )
         return None
     return resolved
 
 
 def _select(
-    root: Path, candidates: list[Path], includes: list[str], manifest: Document | None,
+    root: Path,
+    candidates: list[Path],
+    includes: list[str],
+    manifest: Document | None,
     diagnostics: list[Diagnostic],
-) -> list[Path]:  # fmt: skip
+) -> list[Path]:
     relative = {p.relative_to(root).as_posix(): p for p in candidates}
     chosen: dict[Path, None] = {}
     for index, pattern in enumerate(includes):
         at = manifest.loc("include", index) if manifest else SourceLocation(str(root))
         parts = Path(pattern).parts
         if Path(pattern).is_absolute() or ".." in parts:
-            diagnostics.append(_error(at.file, "E201", f"`{pattern}` leaves the rule-set folder",
-                                      hint="name files inside the folder",
-                                      line=at.line, column=at.column))  # fmt: skip
+            diagnostics.append(
+                _error(
+                    at.file,
+                    "E201",
+                    f"`{pattern}` leaves the rule-set folder",
+                    hint="name files inside the folder",
+                    line=at.line,
+                    column=at.column,
+                )
+            )
             continue
         regex = _glob_regex(pattern)
         matched = [p for name, p in relative.items() if regex.match(name)]
@@ -266,13 +331,27 @@ def _select(
             literal = not any(ch in pattern for ch in "*?[")
             target = root / pattern
             if literal and target.exists():
-                diagnostics.append(_error(at.file, "E201", f"`{pattern}` is a symlink leading "
-                                          "outside the rule-set folder, or not a YAML file",
-                                          line=at.line, column=at.column))  # fmt: skip
+                diagnostics.append(
+                    _error(
+                        at.file,
+                        "E201",
+                        f"`{pattern}` is a symlink leading "
+                        "outside the rule-set folder, or not a YAML file",
+                        line=at.line,
+                        column=at.column,
+                    )
+                )
                 continue
-            diagnostics.append(_error(at.file, "E204", f"`{pattern}` matches no knowledge file",
-                                      hint=did_you_mean(pattern, relative),
-                                      line=at.line, column=at.column))  # fmt: skip
+            diagnostics.append(
+                _error(
+                    at.file,
+                    "E204",
+                    f"`{pattern}` matches no knowledge file",
+                    hint=did_you_mean(pattern, relative),
+                    line=at.line,
+                    column=at.column,
+                )
+            )
         for path in matched:
             chosen.setdefault(path, None)
     return list(chosen)

@@ -6,6 +6,7 @@ import functools
 import json
 import re
 from collections.abc import Iterator
+from typing import Any
 
 from jsonschema import Draft202012Validator
 from jsonschema.exceptions import ValidationError, best_match
@@ -19,7 +20,7 @@ __all__ = ["load_schema", "schema_diagnostics"]
 
 
 @functools.cache
-def load_schema(name: str) -> Draft202012Validator:
+def load_schema(name: str) -> Any:
     """The compiled validator for a bundled schema file (checked against draft 2020-12)."""
     with bundled(f"schemas/{name}").open(encoding="utf-8") as handle:
         schema = json.load(handle)
@@ -35,13 +36,34 @@ def _describe(path: Path) -> str:
 
 
 def _leaves(error: ValidationError) -> Iterator[ValidationError]:
-    """The most specific error of a oneOf/anyOf, or the error itself."""
-    if error.context:
-        deepest = best_match(error.context)
-        if deepest is not None:
-            yield from _leaves(deepest)
-            return
-    yield error
+    """The most specific errors of a oneOf/anyOf, or the error itself.
+
+    Branches rejected only because the value has another type are dropped; when one branch
+    is left, its own errors are the real problems (``is_a: 3`` inside an object, not
+    "not of type null").
+    """
+    if not error.context:
+        yield error
+        return
+    branches: dict[int, list[ValidationError]] = {}
+    for sub in error.context:
+        branches.setdefault(int(sub.relative_schema_path[0]), []).append(sub)
+    plausible = {
+        index: subs
+        for index, subs in branches.items()
+        if not any(s.validator == "type" and not s.relative_path for s in subs)
+    }
+    if len(plausible) == 1:
+        for sub in next(iter(plausible.values())):
+            yield from _leaves(sub)
+        return
+    if not plausible:
+        types = sorted({str(s.validator_value) for s in error.context if s.validator == "type"})
+        error.message = f"{error.instance!r} is not of type " + " or ".join(types)
+        yield error
+        return
+    deepest = best_match(error.context)  # type: ignore[no-untyped-call]
+    yield from _leaves(deepest) if deepest is not None else iter([error])
 
 
 def schema_diagnostics(document: Document, schema_name: str) -> list[Diagnostic]:
@@ -66,9 +88,10 @@ def _diagnostic(document: Document, error: ValidationError) -> Diagnostic:
     message = f"{where}: {error.message}"
     hint: str | None = None
     if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-        allowed = set(error.schema.get("properties", {}))
+        schema: Any = error.schema
+        allowed = set(schema.get("properties", {}))
         extra = [k for k in error.instance if k not in allowed]
-        patterns = error.schema.get("patternProperties", {})
+        patterns = schema.get("patternProperties", {})
         if patterns:
             extra = [k for k in extra if not any(_matches(p, k) for p in patterns)]
         if extra:

@@ -3,8 +3,11 @@
 Only plain data is ever constructed: mappings with string keys, sequences and YAML 1.2 core
 scalars (null, bool, int, float, str). Composition is iterative, so depth, size and alias
 expansion are bounded by :class:`LoadLimits` instead of by the interpreter's stack or memory.
-Mapping keys keep their text (``1:`` is the key ``"1"``); ``yes``/``no``/``on``/``off`` stay
-strings (YAML 1.2), so an utterance like ``yes`` is never turned into ``True``.
+Mapping keys keep their text (``1:`` is the key ``"1"``). A plain scalar becomes a number,
+boolean or null only where YAML 1.1 and YAML 1.2 agree that it is one, so a value means the
+same to every YAML tool: ``yes``/``no``/``on``/``off`` stay strings (an utterance ``yes`` is
+never ``True``), and so do ``08``, ``1e5``, ``0o17`` and ``1_000``; write ``"..."`` or use the
+unambiguous forms (``8``, ``1.0e+5``) instead.
 """
 
 from __future__ import annotations
@@ -29,14 +32,22 @@ _CORE = "tag:yaml.org,2002:"
 _ALLOWED_TAGS = {f"{_CORE}{t}" for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 _NULL = re.compile(r"^(?:~|null|Null|NULL|)$")
 _BOOL = {"true": True, "True": True, "TRUE": True, "false": False, "False": False, "FALSE": False}
-_INT = re.compile(r"^[-+]?[0-9]+$|^0o[0-7]+$|^0x[0-9a-fA-F]+$")
-_FLOAT = re.compile(r"^[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?$")
+_INT = re.compile(r"^[-+]?(?:0|[1-9][0-9]*)$|^0x[0-9a-fA-F]+$")
+_FLOAT = re.compile(r"^[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+][0-9]+)?$")
 _SPECIAL_FLOAT = {
-    ".inf": math.inf, ".Inf": math.inf, ".INF": math.inf,
-    "+.inf": math.inf, "+.Inf": math.inf, "+.INF": math.inf,
-    "-.inf": -math.inf, "-.Inf": -math.inf, "-.INF": -math.inf,
-    ".nan": math.nan, ".NaN": math.nan, ".NAN": math.nan,
-}  # fmt: skip
+    ".inf": math.inf,
+    ".Inf": math.inf,
+    ".INF": math.inf,
+    "+.inf": math.inf,
+    "+.Inf": math.inf,
+    "+.INF": math.inf,
+    "-.inf": -math.inf,
+    "-.Inf": -math.inf,
+    "-.INF": -math.inf,
+    ".nan": math.nan,
+    ".NaN": math.nan,
+    ".NAN": math.nan,
+}
 
 
 @dataclass(frozen=True)
@@ -196,7 +207,7 @@ class _Composer:
                         f"alias `*{event.anchor}` refers to no finished anchor",
                     )
                 if self._expecting_key():
-                    raise self.fail(event.start_mark, "E005", "an alias cannot be a mapping key")
+                    raise self.fail(event.start_mark, "E013", "an alias cannot be a mapping key")
                 value, size = self.anchors[event.anchor]
                 self._attach(value, size, event.start_mark)
             elif isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
@@ -204,7 +215,7 @@ class _Composer:
                 if self._expecting_key():
                     raise self.fail(
                         event.start_mark,
-                        "E005",
+                        "E013",
                         "mapping keys must be plain scalars, not mappings or sequences",
                     )
                 self._open(event)
@@ -285,10 +296,7 @@ class _Composer:
         container: dict[str, Any] | list[Any] = (
             {} if isinstance(event, yaml.MappingStartEvent) else []
         )
-        if self.stack:
-            path = self._child_path()
-        else:
-            path = ()
+        path = self._child_path() if self.stack else ()
         self.values.setdefault(path, _pos(event.start_mark))
         self.stack.append(_Frame(container, path, event.anchor))
         self._start_marks.append(event.start_mark)
@@ -329,7 +337,9 @@ class _Composer:
         if expected is float and isinstance(resolved, int) and not isinstance(resolved, bool):
             return float(resolved)
         if not isinstance(resolved, expected) or (expected is int and isinstance(resolved, bool)):
-            raise self.fail(event.start_mark, "E005", f"`{value}` is not a valid {tag[len(_CORE):]}")
+            raise self.fail(
+                event.start_mark, "E005", f"`{value}` is not a valid {tag[len(_CORE) :]}"
+            )
         return resolved
 
 
@@ -339,8 +349,6 @@ def _resolve_plain(value: str) -> Any:
     if value in _BOOL:
         return _BOOL[value]
     if _INT.match(value):
-        if value.startswith("0o"):
-            return int(value[2:], 8)
         if value.startswith("0x"):
             return int(value[2:], 16)
         return int(value)
@@ -397,7 +405,8 @@ def parse_yaml(
         composer.report(
             None,
             "E012",
-            f"the top level of a knowledge file must be a mapping, not a {_type_name(composer.root)}",
+            "the top level of a knowledge file must be a mapping, "
+            f"not a {_type_name(composer.root)}",
             hint="start the file with `kind:` and `version:` keys",
         )
         return None, composer.diagnostics
@@ -429,4 +438,3 @@ def _type_name(value: Any) -> str:
     return {list: "sequence", str: "string", int: "number", float: "number", bool: "boolean"}.get(
         type(value), type(value).__name__
     )
-

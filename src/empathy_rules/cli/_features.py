@@ -1,0 +1,211 @@
+"""``empathy-rules features``: per-step features of audio, video, touch and feature-log files."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+from typing import Any, TextIO
+
+from empathy_rules.devices import (
+    ArrayAudioSource,
+    DeviceProfile,
+    FeatureLogSource,
+    FrameSource,
+    HaarFaceDetector,
+    TouchRecording,
+    TouchReplaySource,
+    feature_steps,
+)
+from empathy_rules.devices._video import FaceDetector
+from empathy_rules.errors import InputError
+from empathy_rules.knowledge import load, load_default
+
+NAME = "features"
+HELP = "print per-step features of audio (.wav), video (.npy, folder, video file) and touch (.npz)"
+
+_VIDEO = (".npy", ".avi", ".mp4", ".mov", ".mkv", ".webm")
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the verb's arguments."""
+    parser.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="recordings: .wav audio, .npy/.avi/.mp4 or an image folder for video, "
+        ".npz touch, .jsonl feature logs",
+    )
+    parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
+    parser.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        default=None,
+        help="draw pitch, motion and touches over time (needs matplotlib)",
+    )
+    parser.add_argument(
+        "--rules",
+        metavar="PATH",
+        default=None,
+        help="rule set holding the device profile (default: the bundled one)",
+    )
+    parser.add_argument(
+        "--profile", default="default", help="device profile name (default: default)"
+    )
+    parser.add_argument(
+        "--rate", type=float, default=None, help="steps per second (default: the profile's)"
+    )
+    parser.add_argument("--no-faces", action="store_true", help="skip face detection")
+
+
+def _profile(args: argparse.Namespace) -> DeviceProfile:
+    kb = load(args.rules) if args.rules else load_default()
+    profiles = kb.section("device-profiles")
+    found = profiles.get(args.profile)
+    if not isinstance(found, DeviceProfile):
+        raise InputError(
+            f"no device profile `{args.profile}`; the rule set has: {', '.join(profiles) or 'none'}"
+        )
+    return found
+
+
+def _classify(files: list[str]) -> dict[str, Path]:
+    chosen: dict[str, Path] = {}
+    for name in files:
+        path = Path(name)
+        if not path.exists():
+            raise InputError(f"{name}: no such file or folder")
+        suffix = path.suffix.lower()
+        kind = (
+            "audio"
+            if suffix == ".wav"
+            else "touch"
+            if suffix == ".npz"
+            else "log"
+            if suffix in (".jsonl", ".ndjson")
+            else "video"
+            if path.is_dir() or suffix in _VIDEO
+            else None
+        )
+        if kind is None:
+            raise InputError(
+                f"{name}: unknown recording type `{suffix}` (.wav, .npy, .npz, .jsonl, video)"
+            )
+        if kind in chosen:
+            raise InputError(
+                f"{name}: give one {kind} recording at a time (already {chosen[kind]})"
+            )
+        chosen[kind] = path
+    return chosen
+
+
+def _clean(value: Any) -> Any:
+    if isinstance(value, float):
+        return round(value, 6) if math.isfinite(value) else None
+    if isinstance(value, list):
+        return [_clean(v) for v in value]
+    return value
+
+
+def _text(record: dict[str, Any]) -> str:
+    parts = [f"t={record['t']:.2f}"]
+    for key, value in record.items():
+        if key == "t" or value is None or value == [] or value is False:
+            continue
+        shown = f"{value:.4g}" if isinstance(value, float) else str(value)
+        parts.append(f"{key}={shown}")
+    return "  ".join(parts)
+
+
+def _plot(records: list[dict[str, Any]], target: str) -> None:
+    try:
+        import matplotlib  # noqa: PLC0415  (optional)
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt  # noqa: PLC0415
+    except ImportError:
+        raise InputError("--plot needs matplotlib: pip install matplotlib") from None
+    keys = [
+        k
+        for k in (
+            "pitch",
+            "pitch_mean",
+            "pitch_variance",
+            "bpm",
+            "screen_motion",
+            "face_motion_variance",
+        )
+        if any(r.get(k) is not None for r in records)
+    ]
+    if not keys:
+        raise InputError("nothing to plot: no numeric features in the recordings")
+    figure, axes = plt.subplots(
+        len(keys), 1, figsize=(8, 1.8 * len(keys)), sharex=True, squeeze=False
+    )
+    t = [r["t"] for r in records]
+    for axis, key in zip(axes[:, 0], keys, strict=True):
+        axis.plot(
+            t, [r.get(key) if r.get(key) is not None else float("nan") for r in records], ".-"
+        )
+        axis.set_ylabel(key, fontsize=8)
+    axes[-1, 0].set_xlabel("t (s)")
+    figure.tight_layout()
+    figure.savefig(target)
+    plt.close(figure)
+
+
+def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Print the features of the recordings; 1 with a one-line message on a bad input."""
+    chosen = _classify(list(args.files))
+    records: list[dict[str, Any]] = []
+    if "log" in chosen:
+        if len(chosen) > 1:
+            raise InputError(
+                "a feature log is printed on its own; give it without other recordings"
+            )
+        records = list(FeatureLogSource(chosen["log"]).records())
+    else:
+        profile = _profile(args)
+        audio = ArrayAudioSource.from_wav(chosen["audio"]) if "audio" in chosen else None
+        video = None
+        detector: FaceDetector | None = None
+        if "video" in chosen:
+            fps = profile.camera.fps if profile.camera is not None else 10.0
+            video = FrameSource(chosen["video"], fps=fps)
+            if not args.no_faces and profile.camera is not None:
+                try:
+                    detector = HaarFaceDetector(profile.camera)
+                except InputError as exc:
+                    err.write(f"empathy-rules features: note: {exc}; faces are not detected\n")
+        touch = None
+        if "touch" in chosen:
+            recording = TouchRecording.load(chosen["touch"])
+            if profile.touch is not None and recording.sensors != profile.touch.sensor_ids:
+                raise InputError(
+                    f"{chosen['touch']}: sensors {', '.join(recording.sensors)} do not match "
+                    f"profile `{profile.name}` ({', '.join(profile.touch.sensor_ids)})"
+                )
+            touch = TouchReplaySource(recording)
+        for step in feature_steps(
+            profile, audio=audio, video=video, touch=touch, rate=args.rate, detector=detector
+        ):
+            record = {k: _clean(v) for k, v in step.features.items()}
+            if touch is None:
+                record.pop("touch_positions", None)
+            if audio is None:
+                for key in [k for k in record if k.startswith(("pitch", "bpm"))]:
+                    record.pop(key)
+            if video is None:
+                for key in [
+                    k
+                    for k in record
+                    if k.startswith(("face", "screen")) or k in ("brightness", "facing")
+                ]:
+                    record.pop(key)
+            records.append(record)
+    for record in records:
+        out.write((json.dumps(record, allow_nan=False) if args.json else _text(record)) + "\n")
+    if args.plot:
+        _plot(records, args.plot)
+    return 0

@@ -1,0 +1,42 @@
+"""The public surface changes only on purpose."""
+
+from __future__ import annotations
+
+import empathy_rules as er
+
+
+def test_public_names_are_pinned() -> None:
+    assert sorted(er.__all__) == sorted(
+        [
+            "AnswerAttribute",
+            "ConceptHierarchy",
+            "ConditionalQuestion",
+            "Diagnostic",
+            "EmpathyRulesError",
+            "InputError",
+            "KnowledgeBase",
+            "LoadLimits",
+            "RuleSetError",
+            "Severity",
+            "SourceLocation",
+            "TouchAttribute",
+            "__version__",
+            "check",
+            "load",
+            "load_default",
+        ]
+    )
+    for name in er.__all__:
+        assert hasattr(er, name), name
+
+
+def test_error_tree() -> None:
+    assert issubclass(er.RuleSetError, er.EmpathyRulesError)
+    assert issubclass(er.InputError, er.EmpathyRulesError)
+    assert not issubclass(er.RuleSetError, er.InputError)
+
+
+def test_check_returns_diagnostics_without_raising(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    (tmp_path / "a.yaml").write_text("kind: nope\nversion: 1\n")
+    found = er.check(tmp_path)
+    assert [d.code for d in found] == ["E102"]
