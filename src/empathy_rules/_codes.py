@@ -271,6 +271,14 @@ _TABLE: tuple[Code, ...] = (
         "`use: action` in a NON-TOUCHED cell whose REPLY(C_a) is NULL",
         "choose `utterance`, or give the cell an action reply",
     ),
+    Code("E601", "policy uses neither speech nor touch", "`speech: false` and `touch: false`",
+         "turn one of them on"),
+    Code("E602", "touch-only policy misses a reply", "a `tbc`-like policy without a NON-TOUCHED "
+         "reply", "add every touch attribute under `touch_replies:`"),
+    Code("E603", "rule test asks an unknown question", "`question: REQUEST/TOUCH/HAED`",
+         "name a question of the rule set (the hint suggests one)"),
+    Code("E604", "rule test uses an unknown policy", "`policy: tcb`", "use `combined`, `tbc`, "
+         "`dbc` or a policy the rule set defines"),
     Code(
         "W401",
         "unreachable or shadowed entry",
@@ -421,6 +429,43 @@ _TABLE: tuple[Code, ...] = (
         "default for a feature the tree never reads",
         "`defaults: {bpm: 0}` in a tree that splits on pitch and motion only",
         "remove the default or fix its name",
+    ),
+    # -- experiments: questionnaires ------------------------------------------------------------
+    Code(
+        "E901",
+        "questionnaire item names an undeclared factor",
+        "`factors: [familiarty]` on an item of a questionnaire declaring `familiarity`",
+        "name one of the questionnaire's `factors:`, or declare the factor",
+    ),
+    Code(
+        "E902",
+        "positive pole is not one of the item's two adjectives",
+        "`pair: [kind, cruel]` with `positive: kindly`",
+        "write one of the two adjectives of `pair:` exactly as printed",
+    ),
+    Code(
+        "E903",
+        "impossible rating scale",
+        "`scale: {min: 7, max: 1}`, or `min: -3` with `score: of-maximum`",
+        "keep 0 <= min < max (use `score: of-range` for scales that start below 0)",
+    ),
+    Code(
+        "E904",
+        "adjective pair repeated",
+        "two items with `pair: [warm, cold]`, or `pair: [warm, warm]`",
+        "give each item its own two different adjectives",
+    ),
+    Code(
+        "E905",
+        "condition attribute of the wrong kind",
+        "`TC1: {answer: TOUCHED}` (a touch attribute given as the answer)",
+        "`answer:` takes an ANSWER attribute (AFFIRMATIVE ...), `touch:` a TOUCH-RESULT",
+    ),
+    Code(
+        "W901",
+        "factor without items",
+        "`factors: {familiarity: {}, enjoyment: {}}` with no item listing `enjoyment`",
+        "add the factor to the items that measure it, or remove it",
     ),
 )
 

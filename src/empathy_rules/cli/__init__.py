@@ -14,11 +14,11 @@ from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO
 
 from empathy_rules._version import __version__
-from empathy_rules.errors import EmpathyRulesError
+from empathy_rules.errors import EmpathyRulesError, RuleSetError
 
 __all__ = ["VERBS", "main", "run"]
 
-VERBS: tuple[str, ...] = ("check", "simulate", "features")
+VERBS: tuple[str, ...] = ("check", "respond", "chat", "test", "simulate", "features")
 """The verbs, in the order ``--help`` lists them."""
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
@@ -72,6 +72,7 @@ def run(
     *,
     stdout: TextIO | None = None,
     stderr: TextIO | None = None,
+    stdin: TextIO | None = None,
 ) -> int:
     """Run the command line with ``argv``; returns the exit code (0 ok, 1 failed, 2 usage)."""
     out = stdout if stdout is not None else sys.stdout
@@ -84,10 +85,16 @@ def run(
     if args.verb is None:
         parser.print_help(out)
         return EXIT_USAGE
+    args.stdin = stdin
     try:
         return int(modules[args.verb].execute(args, out, err))
     except _Exit as stop:
         return stop.status
+    except RuleSetError as exc:
+        err.write(f"empathy-rules {args.verb}: the rule set is not valid:\n")
+        for diagnostic in exc.diagnostics:
+            err.write(diagnostic.format(with_source=True) + "\n")
+        return EXIT_FAILED
     except EmpathyRulesError as exc:
         err.write(f"empathy-rules {args.verb}: error: {exc}\n")
         return EXIT_FAILED

@@ -10,6 +10,8 @@ from collections.abc import Mapping
 from types import MappingProxyType
 
 from empathy_rules.devices._profile import compile_device_profiles
+from empathy_rules.dialogue._policies import compile_policies
+from empathy_rules.dialogue._rule_tests import compile_dialogue_tests, link_dialogue_tests
 from empathy_rules.emotion._compile import (
     compile_decision_trees,
     compile_emotion_games,
@@ -18,6 +20,7 @@ from empathy_rules.emotion._compile import (
     link_emotion_games,
     link_emotion_models,
 )
+from empathy_rules.experiments._questionnaire import compile_questionnaires
 from empathy_rules.knowledge._concepts import compile_concepts, link_concepts
 from empathy_rules.knowledge._context import CompileContext, Kind
 from empathy_rules.knowledge._document import Document
@@ -75,6 +78,21 @@ _TABLE: tuple[Kind, ...] = (
         description="conditional questions with CONDITION, SPEECH and REPLY tables",
     ),
     Kind(
+        "policies",
+        frozenset({1}),
+        "policies.schema.json",
+        compile_policies,
+        description="response policies: combined (robot A), tbc (robot B), dbc",
+    ),
+    Kind(
+        "dialogue-tests",
+        frozenset({1}),
+        "dialogue-tests.schema.json",
+        compile_dialogue_tests,
+        link=link_dialogue_tests,
+        description="rule tests: a turn and the reply it must give",
+    ),
+    Kind(
         "vocabulary",
         frozenset({1}),
         "vocabulary.schema.json",
@@ -122,6 +140,13 @@ _TABLE: tuple[Kind, ...] = (
         link=link_emotion_games,
         phase=2,
         description="one-player and Tug of War games and desired behaviours",
+    ),
+    Kind(
+        "questionnaire",
+        frozenset({1}),
+        "questionnaire.schema.json",
+        compile_questionnaires,
+        description="semantic-differential questionnaires: adjective pairs, factors, TC_n",
     ),
 )
 

@@ -1,0 +1,64 @@
+"""``empathy-rules respond``: run one turn of the Conversation Algorithm and show the reply."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import TextIO
+
+from empathy_rules.cli._common import add_rules_option, load_rules
+from empathy_rules.dialogue import Conversation, Touch
+from empathy_rules.dialogue._rule_tests import tick_clock
+
+NAME = "respond"
+HELP = "run one conversation turn: the robot asks, the person answers and touches"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the verb's arguments."""
+    add_rules_option(parser)
+    parser.add_argument(
+        "--question",
+        required=True,
+        metavar="ID",
+        help="the conditional question, e.g. REQUEST/TOUCH/HEAD",
+    )
+    parser.add_argument("--utterance", metavar="TEXT", help="what the person says (omit: silence)")
+    parser.add_argument(
+        "--touch",
+        action="append",
+        default=[],
+        metavar="POSITION",
+        help="a touched position (head, left-hand, ...); repeat for several",
+    )
+    parser.add_argument(
+        "--policy", default="combined", help="response policy: combined (default), tbc or dbc"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed for choosing SPEECH variants")
+    parser.add_argument("--json", action="store_true", help="print the turn as JSON")
+    parser.add_argument("--explain", action="store_true", help="print the decision trace")
+
+
+def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Ask, answer, print."""
+    kb = load_rules(args)
+    conversation = Conversation(kb, policy=args.policy, seed=args.seed, clock=tick_clock())
+    turn = conversation.ask(args.question)
+    response = conversation.respond(turn, args.utterance, [Touch(p) for p in args.touch])
+    if args.json:
+        json.dump(response.to_json(), out, ensure_ascii=False, indent=2)
+        out.write("\n")
+        return 0
+    out.write(f"robot: {turn.speech}\n")
+    said = "(silence)" if args.utterance is None else args.utterance
+    touched = f"  [touches: {', '.join(args.touch)}]" if args.touch else ""
+    out.write(f"you:   {said}{touched}\n")
+    out.write(f"robot: {response.text}\n")
+    attrs = [
+        f"answer {response.answer.value}" if response.answer else "",
+        f"touch {response.touch.value}" if response.touch else "",
+    ]
+    out.write("       (" + ", ".join(a for a in attrs if a) + f"; policy {response.policy})\n")
+    if args.explain:
+        out.write(response.trace.explain() + "\n")
+    return 0

@@ -1,0 +1,92 @@
+"""``empathy-rules test``: run the YAML rule tests of rule sets; report failures and coverage."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any, TextIO
+
+from empathy_rules.dialogue._rule_tests import coverage, run_rule_tests
+from empathy_rules.knowledge import load
+
+NAME = "test"
+HELP = "run the rule tests (kind: dialogue-tests) of rule sets"
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the verb's arguments."""
+    parser.add_argument(
+        "paths",
+        nargs="*",
+        metavar="PATH",
+        help="rule sets whose tests to run (default: the bundled rules)",
+    )
+    parser.add_argument(
+        "--coverage",
+        action="store_true",
+        help="report PRIORITY cells, REPLY entries and intentions no test uses",
+    )
+    parser.add_argument(
+        "--min-coverage",
+        type=float,
+        metavar="PERCENT",
+        help="fail when coverage is below PERCENT (implies --coverage)",
+    )
+    parser.add_argument("--format", choices=("text", "json"), default="text")
+
+
+def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Run every rule set's tests; exit 1 on a failure or too little coverage."""
+    failed = False
+    reports: list[dict[str, Any]] = []
+    for source in args.paths or [None]:
+        kb = load(source)
+        outcomes = run_rule_tests(kb)
+        bad = [o for o in outcomes if not o.passed]
+        failed |= bool(bad)
+        report: dict[str, Any] = {
+            "rule_set": kb.name,
+            "passed": len(outcomes) - len(bad),
+            "failed": len(bad),
+            "failures": [
+                {
+                    "test": o.test.name,
+                    "location": str(o.test.location),
+                    "problems": list(o.failures) or [o.error],
+                }
+                for o in bad
+            ],
+        }
+        if args.coverage or args.min_coverage is not None:
+            cov = coverage(kb, outcomes)
+            report["coverage"] = cov.to_json()
+            if args.min_coverage is not None and cov.percent < args.min_coverage:
+                failed = True
+                report["coverage"]["below_minimum"] = args.min_coverage
+        reports.append(report)
+    if args.format == "json":
+        json.dump(reports if len(reports) > 1 else reports[0], out, indent=2, ensure_ascii=False)
+        out.write("\n")
+    else:
+        for report in reports:
+            _text(report, out)
+    return 1 if failed else 0
+
+
+def _text(report: dict[str, Any], out: TextIO) -> None:
+    for failure in report["failures"]:
+        out.write(f"{failure['location']}: FAILED {failure['test']}\n")
+        for problem in failure["problems"]:
+            out.write(f"    {problem}\n")
+    cov = report.get("coverage")
+    if cov is not None:
+        for part in ("cells", "replies", "intentions"):
+            item = cov[part]
+            out.write(f"coverage {part}: {item['covered']}/{item['total']}\n")
+            for missing in item["missing"]:
+                out.write(f"    not exercised: {missing}\n")
+        line = f"coverage: {cov['percent']:.1f}%"
+        if "below_minimum" in cov:
+            line += f" (below the minimum {cov['below_minimum']}%)"
+        out.write(line + "\n")
+    out.write(f"{report['rule_set']}: {report['passed']} passed, {report['failed']} failed\n")

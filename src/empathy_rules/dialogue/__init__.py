@@ -1,0 +1,29 @@
+"""The conversation engine of paper 000: conditional questions, MATCH, MEANING(a), PRIORITY.
+
+``Conversation(kb).ask(question)`` is Step 1; ``respond(turn, utterance, touches)`` runs
+Steps 2-5 and returns a :class:`Response` with the reply text, the answer and touch
+attributes and a :class:`Trace` of every decision.
+"""
+
+from empathy_rules.dialogue._conversation import Conversation, Response, Turn
+from empathy_rules.dialogue._log import SCHEMA as LOG_SCHEMA
+from empathy_rules.dialogue._log import InteractionLog
+from empathy_rules.dialogue._match import match_answer
+from empathy_rules.dialogue._policies import Policy, TouchSelection
+from empathy_rules.dialogue._touch import Touch, TouchReading
+from empathy_rules.dialogue._trace import CellChoice, Trace
+
+__all__ = [
+    "LOG_SCHEMA",
+    "CellChoice",
+    "Conversation",
+    "InteractionLog",
+    "Policy",
+    "Response",
+    "Touch",
+    "TouchReading",
+    "TouchSelection",
+    "Trace",
+    "Turn",
+    "match_answer",
+]

@@ -1,0 +1,420 @@
+"""The Conversation Algorithm of paper 000 (Section 3, Steps 1-5; Figures 3 and 4).
+
+A :class:`Conversation` holds one session's state (the clock, the RNG, the last SPEECH variant
+per question, the component counter, the log); the :class:`KnowledgeBase` it reads is shared and
+immutable, so many conversations may run at once, from many threads.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import random
+import time
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from empathy_rules.attributes import AnswerAttribute, TouchAttribute
+from empathy_rules.dialogue._log import InteractionLog
+from empathy_rules.dialogue._match import match_answer
+from empathy_rules.dialogue._policies import SECTION as POLICIES
+from empathy_rules.dialogue._policies import Policy
+from empathy_rules.dialogue._touch import Touch, TouchReading, normalise_touches, read_touches
+from empathy_rules.dialogue._trace import CellChoice, Trace
+from empathy_rules.errors import InputError
+from empathy_rules.knowledge._context import did_you_mean
+from empathy_rules.knowledge._priority import Winner
+from empathy_rules.knowledge._questions import ConditionalQuestion, Reply
+from empathy_rules.knowledge._templates import Template
+
+if TYPE_CHECKING:
+    from empathy_rules.knowledge._kb import KnowledgeBase
+    from empathy_rules.language import Meaning
+
+__all__ = ["Conversation", "Response", "Turn"]
+
+SPEECH_ORDERS = ("random", "cycle")
+
+
+@dataclass(frozen=True)
+class Turn:
+    """Step 1 done: the robot asked ``speech`` (SPEECH(c_qi)) at ``asked_at``."""
+
+    question: ConditionalQuestion
+    speech: str
+    asked_at: float
+    component: int
+    session: str
+
+    @property
+    def window(self) -> tuple[float, float]:
+        """The answer window on the conversation's clock."""
+        return (self.asked_at, self.asked_at + self.question.answer_window)
+
+
+@dataclass(frozen=True)
+class Response:
+    """The robot's reply r for one turn, with the attributes and the trace behind it."""
+
+    turn: Turn
+    text: str
+    answer: AnswerAttribute | None
+    touch: TouchAttribute | None
+    meaning: Meaning | None
+    action: tuple[str | None, str | None] | None
+    touched: str | None
+    policy: str
+    trace: Trace
+    wizard: bool = False
+
+    def to_json(self) -> dict[str, Any]:
+        """The ``respond --json`` record."""
+        return {
+            "question": self.turn.question.id,
+            "speech": self.turn.speech,
+            "utterance": self.trace.utterance,
+            "answer": None if self.answer is None else self.answer.value,
+            "touch": None if self.touch is None else self.touch.value,
+            "touched": self.touched,
+            "meaning": {
+                "utterance": None if self.meaning is None else list(self.meaning.concepts),
+                "action": None if self.action is None else list(self.action),
+            },
+            "intention": None if self.meaning is None else self.meaning.intention,
+            "reply": self.text,
+            "policy": self.policy,
+            "wizard": self.wizard,
+            "trace": self.trace.to_json(),
+        }
+
+
+class Conversation:
+    """One robot–human session over a shared knowledge base.
+
+    ``policy`` names a policy of the rule set (``combined``, ``tbc``, ``dbc`` in the default).
+    ``clock`` returns seconds (tests pass a fake clock and never sleep). ``rng`` or ``seed``
+    picks SPEECH variants when ``speech_order`` is ``random``; ``cycle`` takes them in order.
+    ``log`` is an :class:`InteractionLog` or a path to append JSON Lines records to.
+    """
+
+    def __init__(
+        self,
+        kb: KnowledgeBase,
+        *,
+        policy: str = "combined",
+        clock: Callable[[], float] = time.monotonic,
+        rng: random.Random | None = None,
+        seed: int | None = None,
+        speech_order: str = "random",
+        log: InteractionLog | str | None = None,
+        session: str = "session",
+    ) -> None:
+        policies: Mapping[str, Policy] = kb.section(POLICIES)
+        if policy not in policies:
+            hint = did_you_mean(policy, policies)
+            raise InputError(
+                f"unknown policy `{policy}`"
+                + (f"; {hint}" if hint else "")
+                + (f" (policies: {', '.join(sorted(policies))})" if policies else "")
+            )
+        if speech_order not in SPEECH_ORDERS:
+            raise InputError(f"speech_order must be one of {', '.join(SPEECH_ORDERS)}")
+        self.kb = kb
+        self.policy = policies[policy]
+        self.clock = clock
+        self.rng = rng if rng is not None else random.Random(seed)
+        self.speech_order = speech_order
+        self.session = session
+        self.log = InteractionLog(log) if isinstance(log, str) else log
+        self._last_speech: dict[str, int] = {}
+        self._components = itertools.count(1)
+
+    # -- Step 1 ------------------------------------------------------------------------------
+    def ask(self, question: str | ConditionalQuestion) -> Turn:
+        """Step 1: choose SPEECH(c_qi), never the same variant twice in a row if there are more."""
+        q = question if isinstance(question, ConditionalQuestion) else self.kb.question(question)
+        count = len(q.speech)
+        last = self._last_speech.get(q.id)
+        if count == 1:
+            index = 0
+        elif self.speech_order == "cycle":
+            index = 0 if last is None else (last + 1) % count
+        else:
+            choices = [i for i in range(count) if i != last]
+            index = self.rng.choice(choices)
+        self._last_speech[q.id] = index
+        turn = Turn(q, q.speech[index], self._now(), next(self._components), self.session)
+        self._write(turn, "ROBOT APPROACH", {"speech": turn.speech})
+        return turn
+
+    # -- Steps 2-5 ---------------------------------------------------------------------------
+    def respond(
+        self,
+        turn: Turn,
+        utterance: str | None = None,
+        touches: Iterable[Touch | Any] = (),
+        *,
+        said_at: float | None = None,
+    ) -> Response:
+        """Steps 2-5: the reply to ``utterance`` (None: silence) and ``touches`` for ``turn``."""
+        if not isinstance(turn, Turn):
+            raise InputError("respond() needs the Turn that ask() returned")
+        if utterance is not None and not isinstance(utterance, str):
+            raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
+        q = turn.question
+        touch_list = normalise_touches(touches, self.kb.concepts)
+        start, end = turn.window
+        said = self._now() if said_at is None else _finite(said_at, "said_at")
+        if said < start:
+            raise InputError(f"said_at {said} is before the question was asked ({start})")
+        late = utterance is not None and said > end
+        heard = None if late else utterance
+        meaning = self.kb.meaning(heard or "") if self.policy.speech else None
+        answer = match_answer(self.kb.concepts, q, meaning) if meaning is not None else None
+        reading = None
+        if q.is_touch_request and self.policy.touch:
+            assert q.touch_position is not None  # is_touch_request
+            reading = read_touches(
+                touch_list,
+                q.touch_position,
+                self.kb.concepts,
+                window=turn.window,
+                selection=self.policy.touch_selection,
+            )
+        response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        self._write(
+            turn,
+            "HUMAN REACTION",
+            {"utterance": utterance, "touches": [t.to_json() for t in touch_list]},
+            at=said,
+        )
+        self._write_response(response)
+        return response
+
+    def respond_attributes(
+        self,
+        turn: Turn,
+        *,
+        answer: AnswerAttribute | str,
+        touch: TouchAttribute | str | None = None,
+        touched: str | None = None,
+        utterance: str | None = None,
+    ) -> Response:
+        """Wizard-of-Oz: the reply to attributes an experimenter observed, skipping MATCH."""
+        if not isinstance(turn, Turn):
+            raise InputError("respond_attributes() needs the Turn that ask() returned")
+        q = turn.question
+        answer_attr = _enum(AnswerAttribute, answer, "answer attribute")
+        touch_attr = None if touch is None else _enum(TouchAttribute, touch, "touch attribute")
+        if q.is_touch_request and touch_attr is None and self.policy.touch:
+            raise InputError(f"`{q.id}` requests a touch: give the touch attribute too")
+        reading = None
+        if touch_attr is not None and q.is_touch_request:
+            assert q.touch_position is not None
+            position = None
+            if touch_attr is TouchAttribute.TOUCHED:
+                position = q.touch_position
+            elif touch_attr is TouchAttribute.MIS_TOUCHED:
+                if touched is None:
+                    raise InputError("MIS-TOUCHED needs the position that was touched")
+                [only] = normalise_touches([Touch(touched)], self.kb.concepts)
+                position = only.position
+            concepts = ("NOTHING", None) if position is None else ("TOUCH", position)
+            reading = TouchReading(touch_attr, concepts, position, (), ())
+        heard_answer = answer_attr if self.policy.speech else None
+        heard_touch = reading if self.policy.touch else None
+        response = self._decide(
+            turn, utterance, False, None, heard_answer, heard_touch, wizard=True
+        )
+        self._write(
+            turn,
+            "HUMAN REACTION",
+            {
+                "utterance": utterance,
+                "touches": [],
+                "observed": {
+                    "answer": answer_attr.value,
+                    "touch": None if touch_attr is None else touch_attr.value,
+                    "touched": touched,
+                },
+            },
+            wizard=True,
+        )
+        self._write_response(response)
+        return response
+
+    # -- the decision --------------------------------------------------------------------------
+    def _decide(
+        self,
+        turn: Turn,
+        utterance: str | None,
+        late: bool,
+        meaning: Meaning | None,
+        answer: AnswerAttribute | None,
+        reading: TouchReading | None,
+        *,
+        wizard: bool,
+    ) -> Response:
+        q = turn.question
+        concepts = meaning.concepts if meaning is not None else (None, None)
+        values = self._values(q, reading)
+        cell_choice: CellChoice | None = None
+        action_text: str | None = None
+        utterance_text: str | None = None
+        variant: int | None = None
+        gir = False
+        if answer is not None and reading is not None:
+            cell = q.cells[(answer.value, reading.attribute.value)]
+            cell_choice = CellChoice(
+                q.priority, cell.answer, cell.touch, cell.use.value, cell.case, cell.explicit
+            )
+            if cell.action is not None:
+                action_text, _, _ = self._render(cell.action, concepts, values, meaning)
+            utterance_text, u_variant, u_gir = self._render(
+                cell.utterance, concepts, values, meaning
+            )
+            if cell.use is Winner.ACTION and cell.action is not None:
+                chosen = "action"
+                text, variant, gir = self._render(cell.action, concepts, values, meaning)
+            else:
+                chosen = "utterance"
+                text, variant, gir = utterance_text, u_variant, u_gir
+            step = "TBC"
+        elif answer is not None:
+            reply = q.replies[answer.value]
+            utterance_text, variant, gir = self._render(reply, concepts, values, meaning)
+            text, chosen, step = utterance_text, "utterance", "DBC"
+        else:
+            attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
+            template = self.policy.touch_replies[attribute]
+            text = template.render(values)
+            action_text, chosen, step = text, "policy", "TOUCH-ONLY"
+        if wizard:
+            step = "WIZARD"
+        trace = Trace(
+            policy=self.policy.name,
+            question=q.id,
+            step=step,
+            utterance=utterance,
+            late=late,
+            meaning=meaning,
+            answer=answer,
+            touch=reading,
+            cell=cell_choice,
+            action_reply=action_text,
+            utterance_reply=utterance_text,
+            chosen=chosen,
+            variant=variant,
+            gir=gir,
+            reply=text,
+        )
+        return Response(
+            turn=turn,
+            text=text,
+            answer=answer,
+            touch=None if reading is None else reading.attribute,
+            meaning=meaning,
+            action=None if reading is None else reading.concepts,
+            touched=None if reading is None else reading.touched,
+            policy=self.policy.name,
+            trace=trace,
+            wizard=wizard,
+        )
+
+    def _values(self, q: ConditionalQuestion, reading: TouchReading | None) -> dict[str, str]:
+        labels = self.kb.concepts.label
+        values: dict[str, str] = {}
+        if q.touch_position is not None:
+            values["requested"] = labels(q.touch_position)
+            values["touched"] = labels(q.touch_position)
+        if reading is not None and reading.touched is not None:
+            values["touched"] = labels(reading.touched)
+        return values
+
+    def _render(
+        self,
+        reply: Reply,
+        concepts: tuple[str | None, str | None],
+        values: Mapping[str, str],
+        meaning: Meaning | None,
+    ) -> tuple[str, int, bool]:
+        rule = reply.select(concepts, self.kb.concepts)
+        index = reply.rules.index(rule)
+        if rule.gir and meaning is not None and meaning.reply:
+            return meaning.reply, index, True
+        return _fill(rule.template, values), index, False
+
+    # -- clock and log -------------------------------------------------------------------------
+    def _now(self) -> float:
+        return _finite(self.clock(), "the clock")
+
+    def _write(
+        self,
+        turn: Turn,
+        element: str,
+        fields: dict[str, Any],
+        *,
+        at: float | None = None,
+        wizard: bool = False,
+    ) -> None:
+        if self.log is None:
+            return
+        self.log.write(
+            {
+                "session": turn.session,
+                "component": turn.component,
+                "element": element,
+                "t": turn.asked_at
+                if element == "ROBOT APPROACH"
+                else (self._now() if at is None else at),
+                "question": turn.question.id,
+                "policy": self.policy.name,
+                "touch_request": turn.question.is_touch_request,
+                "wizard": wizard,
+                **fields,
+            }
+        )
+
+    def _write_response(self, response: Response) -> None:
+        record = response.to_json()
+        self._write(
+            response.turn,
+            "ROBOT RESPONSE",
+            {
+                "answer": record["answer"],
+                "touch": record["touch"],
+                "touched": record["touched"],
+                "meaning": record["meaning"],
+                "intention": record["intention"],
+                "cell": None if response.trace.cell is None else response.trace.cell.to_json(),
+                "reply": response.text,
+                "replies": {
+                    "action": response.trace.action_reply,
+                    "utterance": response.trace.utterance_reply,
+                },
+            },
+            wizard=response.wizard,
+        )
+
+
+def _fill(template: Template, values: Mapping[str, str]) -> str:
+    return template.render(values)
+
+
+def _finite(value: Any, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise InputError(f"{what} must give a finite number of seconds, not {value!r}")
+    return float(value)
+
+
+def _enum(kind: Any, value: Any, what: str) -> Any:
+    if isinstance(value, kind):
+        return value
+    if isinstance(value, str):
+        text = value.strip().strip("<>").upper().replace("_", "-").replace(" ", "-")
+        for member in kind:
+            if member.value == text:
+                return member
+    options = ", ".join(m.value for m in kind)
+    raise InputError(f"unknown {what} `{value}` (one of {options})")

@@ -1,0 +1,255 @@
+"""Rule tests written in YAML next to the rules (``kind: dialogue-tests``), and their coverage.
+
+Each test is one turn — a question, an utterance, touches — and the answer attribute, touch
+attribute, reply or intention it must give. ``run_rule_tests`` runs them against a knowledge
+base; ``coverage`` reports the PRIORITY cells, REPLY entries and intentions no test exercises.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
+
+from empathy_rules.diagnostics import SourceLocation
+from empathy_rules.dialogue._conversation import Conversation, Response
+from empathy_rules.dialogue._policies import SECTION as POLICIES
+from empathy_rules.dialogue._touch import Touch
+from empathy_rules.errors import InputError
+from empathy_rules.knowledge._context import CompileContext, did_you_mean
+from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge._questions import SECTION as QUESTIONS
+
+if TYPE_CHECKING:
+    from empathy_rules.knowledge._kb import KnowledgeBase
+
+__all__ = [
+    "Coverage",
+    "DialogueTest",
+    "TestOutcome",
+    "compile_dialogue_tests",
+    "coverage",
+    "link_dialogue_tests",
+    "run_rule_tests",
+]
+
+SECTION = "dialogue-tests"
+EXPECTABLE = ("answer", "touch", "reply", "intention", "touched")
+
+
+@dataclass(frozen=True)
+class DialogueTest:
+    """One rule test: a turn and what it must give."""
+
+    name: str
+    question: str
+    utterance: str | None
+    touches: tuple[Touch, ...]
+    expect: Mapping[str, str | None]
+    policy: str = "combined"
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class TestOutcome:
+    """The result of one rule test."""
+
+    test: DialogueTest
+    response: Response | None
+    failures: tuple[str, ...]
+    error: str | None = None
+
+    @property
+    def passed(self) -> bool:
+        """True when every expectation held."""
+        return not self.failures and self.error is None
+
+
+def compile_dialogue_tests(doc: Document, ctx: CompileContext) -> None:
+    """Define each test of a ``dialogue-tests`` document (question ids are checked in link)."""
+    defaults = doc.data.get("defaults", {})
+    for index, body in enumerate(doc.data.get("tests", [])):
+        at = doc.loc("tests", index)
+        touches = []
+        for t_index, raw in enumerate(body.get("touches", [])):
+            spec = {"position": raw} if isinstance(raw, str) else raw
+            found = ctx.concepts.lookup(spec["position"]) if ctx.concepts else None
+            if found is None:
+                ctx.error(
+                    "E301",
+                    f"unknown touch position `{spec['position']}`",
+                    doc.loc("tests", index, "touches", t_index),
+                    hint=did_you_mean(
+                        str(spec["position"]).upper(), ctx.concepts.aliases if ctx.concepts else {}
+                    ),
+                )
+                continue
+            touches.append(
+                Touch(
+                    found,
+                    _optional_float(spec.get("onset")),
+                    float(spec.get("duration", 0.0)),
+                    _optional_float(spec.get("pressure")),
+                    spec.get("gesture"),
+                )
+            )
+        expect = {k: body["expect"][k] for k in EXPECTABLE if k in body["expect"]}
+        test = DialogueTest(
+            name=str(body.get("name", f"{body['question']} #{index + 1}")),
+            question=str(body["question"]),
+            utterance=body.get("utterance"),
+            touches=tuple(touches),
+            expect=MappingProxyType(expect),
+            policy=str(body.get("policy", defaults.get("policy", "combined"))),
+            location=at,
+        )
+        ctx.define(SECTION, f"{doc.file}:{at.line}", test, at, what="rule test")
+
+
+def _optional_float(value: Any) -> float | None:
+    return None if value is None else float(value)
+
+
+def tick_clock() -> Callable[[], float]:
+    """A clock that advances one second per reading: deterministic turns without sleeping."""
+    ticks = itertools.count()
+    return lambda: float(next(ticks))
+
+
+def link_dialogue_tests(ctx: CompileContext) -> None:
+    """Each test must name a question and a policy the rule set defines."""
+    questions = ctx.section(QUESTIONS)
+    policies = ctx.section(POLICIES)
+    for defined in ctx.section(SECTION).values():
+        test: DialogueTest = defined.value
+        wanted = "/".join(p.strip().strip("<>").upper() for p in test.question.split("/"))
+        if wanted not in questions:
+            ctx.error(
+                "E603",
+                f"rule test `{test.name}` asks unknown question `{test.question}`",
+                defined.location,
+                hint=did_you_mean(wanted, questions),
+            )
+        if test.policy not in policies:
+            ctx.error(
+                "E604",
+                f"rule test `{test.name}` uses unknown policy `{test.policy}`",
+                defined.location,
+                hint=did_you_mean(test.policy, policies),
+            )
+
+
+def run_rule_tests(
+    kb: KnowledgeBase, tests: Iterable[DialogueTest] | None = None
+) -> list[TestOutcome]:
+    """Run rule tests (default: every test in ``kb``) each in a fresh conversation."""
+    chosen = list(kb.section(SECTION).values()) if tests is None else list(tests)
+    outcomes = []
+    for test in chosen:
+        conversation = Conversation(kb, policy=test.policy, clock=tick_clock(), seed=0)
+        try:
+            turn = conversation.ask(test.question)
+            response = conversation.respond(turn, test.utterance, test.touches)
+        except InputError as exc:
+            outcomes.append(TestOutcome(test, None, (), str(exc)))
+            continue
+        outcomes.append(TestOutcome(test, response, tuple(_compare(test, response))))
+    return outcomes
+
+
+def _compare(test: DialogueTest, response: Response) -> Iterable[str]:
+    got: dict[str, str | None] = {
+        "answer": None if response.answer is None else response.answer.value,
+        "touch": None if response.touch is None else response.touch.value,
+        "reply": response.text,
+        "intention": None if response.meaning is None else response.meaning.intention,
+        "touched": response.touched,
+    }
+    for key, wanted in test.expect.items():
+        if got[key] != wanted:
+            yield f"{key}: expected {wanted!r}, got {got[key]!r}"
+
+
+@dataclass(frozen=True)
+class Coverage:
+    """What the rule tests exercised, and what they did not."""
+
+    cells: tuple[int, int]
+    replies: tuple[int, int]
+    intentions: tuple[int, int]
+    missing_cells: tuple[str, ...]
+    missing_replies: tuple[str, ...]
+    missing_intentions: tuple[str, ...]
+
+    @property
+    def percent(self) -> float:
+        """Covered items over all items, in percent (100 when there is nothing to cover)."""
+        covered = self.cells[0] + self.replies[0] + self.intentions[0]
+        total = self.cells[1] + self.replies[1] + self.intentions[1]
+        return 100.0 if total == 0 else 100.0 * covered / total
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-compatible report."""
+        return {
+            "percent": self.percent,
+            "cells": {
+                "covered": self.cells[0],
+                "total": self.cells[1],
+                "missing": list(self.missing_cells),
+            },
+            "replies": {
+                "covered": self.replies[0],
+                "total": self.replies[1],
+                "missing": list(self.missing_replies),
+            },
+            "intentions": {
+                "covered": self.intentions[0],
+                "total": self.intentions[1],
+                "missing": list(self.missing_intentions),
+            },
+        }
+
+
+def coverage(kb: KnowledgeBase, outcomes: Iterable[TestOutcome]) -> Coverage:
+    """Which PRIORITY cells, REPLY variants and intentions the outcomes exercised."""
+    all_cells = {f"{q.id} {a} × {t}" for q in kb.questions.values() for (a, t) in q.cells}
+    all_replies = {
+        f"{q.id} {attr} variant {i + 1}"
+        for q in kb.questions.values()
+        for attr, reply in q.replies.items()
+        for i in range(len(reply.rules))
+    }
+    all_intentions = set(kb.section("intentions"))
+    cells: set[str] = set()
+    replies: set[str] = set()
+    intentions: set[str] = set()
+    for outcome in outcomes:
+        response = outcome.response
+        if response is None:
+            continue
+        trace = response.trace
+        qid = response.turn.question.id
+        if trace.cell is not None:
+            cells.add(f"{qid} {trace.cell.answer} × {trace.cell.touch}")
+        question = response.turn.question
+        speaks_reply_table = trace.step == "DBC" or (
+            trace.cell is not None
+            and trace.chosen == "utterance"
+            and trace.answer is not None
+            and question.cells[(trace.cell.answer, trace.cell.touch)].utterance
+            is question.replies.get(trace.answer.value)
+        )
+        if speaks_reply_table and trace.answer is not None and trace.variant is not None:
+            replies.add(f"{qid} {trace.answer.value} variant {trace.variant + 1}")
+        if response.meaning is not None and response.meaning.intention is not None:
+            intentions.add(response.meaning.intention)
+    return Coverage(
+        cells=(len(cells & all_cells), len(all_cells)),
+        replies=(len(replies & all_replies), len(all_replies)),
+        intentions=(len(intentions & all_intentions), len(all_intentions)),
+        missing_cells=tuple(sorted(all_cells - cells)),
+        missing_replies=tuple(sorted(all_replies - replies)),
+        missing_intentions=tuple(sorted(all_intentions - intentions)),
+    )

@@ -1,0 +1,143 @@
+"""One trace per turn: grammar match → intention → concepts → MATCH → touch → PRIORITY → reply."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+from empathy_rules.attributes import AnswerAttribute
+from empathy_rules.dialogue._touch import TouchReading
+
+if TYPE_CHECKING:
+    from empathy_rules.language import Meaning
+
+__all__ = ["CellChoice", "Trace"]
+
+
+@dataclass(frozen=True)
+class CellChoice:
+    """The PRIORITY cell a touch request's turn landed in, and whose reply it chose."""
+
+    table: str | None
+    answer: str
+    touch: str
+    use: str
+    case: int | None
+    explicit: bool
+
+    def to_json(self) -> dict[str, Any]:
+        """The log's shape of the cell."""
+        return {
+            "table": self.table,
+            "answer": self.answer,
+            "touch": self.touch,
+            "use": self.use,
+            "case": self.case,
+            "explicit": self.explicit,
+        }
+
+
+@dataclass(frozen=True)
+class Trace:
+    """Everything that decided one reply, in the order the algorithm decided it."""
+
+    policy: str
+    question: str
+    step: str
+    """``DBC`` (Step 3), ``TBC`` (Steps 4-5), ``TOUCH-ONLY`` or ``WIZARD``."""
+    utterance: str | None
+    late: bool
+    meaning: Meaning | None
+    answer: AnswerAttribute | None
+    touch: TouchReading | None
+    cell: CellChoice | None
+    action_reply: str | None
+    """REPLY(C_a1) as it would be spoken (None is NULL or not applicable)."""
+    utterance_reply: str | None
+    """REPLY(C_u1) as it would be spoken."""
+    chosen: str
+    """``action``, ``utterance`` or ``policy`` (a touch-only policy's own reply)."""
+    variant: int | None
+    gir: bool
+    reply: str
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-compatible record of every step."""
+        meaning = self.meaning
+        return {
+            "step": self.step,
+            "policy": self.policy,
+            "question": self.question,
+            "utterance": self.utterance,
+            "late": self.late,
+            "grammar": None
+            if meaning is None
+            else {
+                "shape": meaning.shape,
+                "span": meaning.span,
+                "partial": meaning.partial,
+                "confidence": meaning.confidence,
+            },
+            "intention": None if meaning is None else meaning.intention,
+            "concepts": None if meaning is None else list(meaning.concepts),
+            "negated": None if meaning is None else meaning.negated,
+            "answer": None if self.answer is None else self.answer.value,
+            "touch": None
+            if self.touch is None
+            else {
+                "attribute": self.touch.attribute.value,
+                "meaning": list(self.touch.concepts),
+                "touched": self.touch.touched,
+                "considered": [t.to_json() for t in self.touch.considered],
+                "ignored": [t.to_json() for t in self.touch.ignored],
+            },
+            "cell": None if self.cell is None else self.cell.to_json(),
+            "replies": {"action": self.action_reply, "utterance": self.utterance_reply},
+            "chosen": self.chosen,
+            "variant": self.variant,
+            "gir": self.gir,
+            "reply": self.reply,
+        }
+
+    def explain(self) -> str:
+        """The trace as numbered, human-readable steps."""
+        lines = [f"policy {self.policy}: {self.step} for {self.question}"]
+        meaning = self.meaning
+        if meaning is not None:
+            said = "(silence)" if self.utterance is None else repr(self.utterance)
+            late = " (after the answer window: read as silence)" if self.late else ""
+            lines.append(f"1. utterance {said}{late}")
+            lines.append(
+                f"2. grammar: shape {meaning.shape or '-'}, span {meaning.span}, "
+                f"confidence {meaning.confidence:.2f}" + (" (partial)" if meaning.partial else "")
+            )
+            lines.append(f"3. intention: {meaning.intention or '-'}")
+            c1, c2 = (c or "NULL" for c in meaning.concepts)
+            lines.append(f"4. MEANING(u) = [{c1}, {c2}]" + (", negated" if meaning.negated else ""))
+            if self.answer is not None:
+                lines.append(f"5. MATCH(C_u, C) → C_u1 = [{self.answer.value}, {self.question}]")
+        if self.touch is not None:
+            a1, a2 = (c or "NULL" for c in self.touch.concepts)
+            ignored = (
+                f", {len(self.touch.ignored)} outside the window" if self.touch.ignored else ""
+            )
+            lines.append(
+                f"6. MEANING(a) = [{a1}, {a2}] from {len(self.touch.considered)} touch(es)"
+                f"{ignored} → C_a1 = [{self.touch.attribute.value}, {self.question}]"
+            )
+        if self.cell is not None:
+            case = f", case {self.cell.case}" if self.cell.case else ""
+            source = "the question's own choice" if self.cell.explicit else f"{self.cell.table}"
+            lines.append(
+                f"7. PRIORITY({self.cell.answer}, {self.cell.touch}) = {self.cell.use}"
+                f" ({source}{case})"
+            )
+        lines.append(f"   REPLY(C_a1) = {_show(self.action_reply)}")
+        lines.append(f"   REPLY(C_u1) = {_show(self.utterance_reply)}")
+        gir = " (GIR's reply)" if self.gir else ""
+        lines.append(f"8. reply ({self.chosen}{gir}): {self.reply!r}")
+        return "\n".join(lines)
+
+
+def _show(text: str | None) -> str:
+    return "NULL" if text is None else repr(text)
