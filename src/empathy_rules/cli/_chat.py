@@ -13,6 +13,7 @@ from typing import TextIO
 
 from empathy_rules.cli._common import add_rules_option, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
+from empathy_rules.dialogue._touch import normalise_touches
 from empathy_rules.errors import InputError
 
 NAME = "chat"
@@ -77,7 +78,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                         out.write("usage: :touch POSITION\n")
                         continue
                     try:
-                        conversation_touch = Touch(kb.concepts.resolve(position))
+                        [conversation_touch] = normalise_touches([Touch(position)], kb.concepts)
                     except InputError as exc:
                         out.write(f"error: {exc}\n")
                         continue

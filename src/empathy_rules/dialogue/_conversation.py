@@ -7,13 +7,14 @@ immutable, so many conversations may run at once, from many threads.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import random
 import time
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._log import InteractionLog
@@ -21,12 +22,11 @@ from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import Touch, TouchReading, normalise_touches, read_touches
-from empathy_rules.dialogue._trace import CellChoice, Trace
+from empathy_rules.dialogue._trace import CellChoice, Renderer, Trace
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._priority import Winner
-from empathy_rules.knowledge._questions import ConditionalQuestion, Reply
-from empathy_rules.knowledge._templates import Template
+from empathy_rules.knowledge._questions import Cell, ConditionalQuestion, Reply
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge._kb import KnowledgeBase
@@ -53,6 +53,29 @@ class Turn:
         return (self.asked_at, self.asked_at + self.question.answer_window)
 
 
+class _Decision(NamedTuple):
+    """What ``_decide`` found; the :class:`Trace` is built from it only when someone asks."""
+
+    policy: str
+    question: str
+    step: str
+    utterance: str | None
+    late: bool
+    meaning: Meaning | None
+    answer: AnswerAttribute | None
+    touch: TouchReading | None
+    cell: Cell | None
+    table: str | None
+    chosen: str
+    variant: int | None
+    gir: bool
+    reply: str
+    action_spec: Reply | None
+    utterance_spec: Reply | None
+    policy_text: str | None
+    renderer: Renderer
+
+
 @dataclass(frozen=True)
 class Response:
     """The robot's reply r for one turn, with the attributes and the trace behind it."""
@@ -65,15 +88,44 @@ class Response:
     action: tuple[str | None, str | None] | None
     touched: str | None
     policy: str
-    trace: Trace
-    wizard: bool = False
+    wizard: bool
+    decision: _Decision = field(repr=False, compare=False)
+
+    @functools.cached_property
+    def trace(self) -> Trace:
+        """Every decision behind this reply (built on first use)."""
+        d = self.decision
+        cell = d.cell
+        return Trace(
+            policy=d.policy,
+            question=d.question,
+            step=d.step,
+            utterance=d.utterance,
+            late=d.late,
+            meaning=d.meaning,
+            answer=d.answer,
+            touch=d.touch,
+            cell=None
+            if cell is None
+            else CellChoice(
+                d.table, cell.answer, cell.touch, cell.use.value, cell.case, cell.explicit
+            ),
+            chosen=d.chosen,
+            variant=d.variant,
+            gir=d.gir,
+            reply=d.reply,
+            action_spec=d.action_spec,
+            utterance_spec=d.utterance_spec,
+            policy_text=d.policy_text,
+            renderer=d.renderer,
+        )
 
     def to_json(self) -> dict[str, Any]:
         """The ``respond --json`` record."""
         return {
             "question": self.turn.question.id,
             "speech": self.turn.speech,
-            "utterance": self.trace.utterance,
+            "utterance": self.decision.utterance,
             "answer": None if self.answer is None else self.answer.value,
             "touch": None if self.touch is None else self.touch.value,
             "touched": self.touched,
@@ -129,6 +181,10 @@ class Conversation:
         self.log = InteractionLog(log) if isinstance(log, str) else log
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
+        # per-session memos of pure functions of the knowledge base (no shared state)
+        self._positions: dict[str, str] = {}
+        self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
+        self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
 
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
@@ -163,7 +219,7 @@ class Conversation:
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         q = turn.question
-        touch_list = normalise_touches(touches, self.kb.concepts)
+        touch_list = normalise_touches(touches, self.kb.concepts, self._positions)
         start, end = turn.window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
         if said < start:
@@ -171,7 +227,7 @@ class Conversation:
         late = utterance is not None and said > end
         heard = None if late else utterance
         meaning = self.kb.meaning(heard or "") if self.policy.speech else None
-        answer = match_answer(self.kb.concepts, q, meaning) if meaning is not None else None
+        answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:
             assert q.touch_position is not None  # is_touch_request
@@ -183,6 +239,8 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        if self.log is None:
+            return response
         self._write(
             turn,
             "HUMAN REACTION",
@@ -257,93 +315,72 @@ class Conversation:
         wizard: bool,
     ) -> Response:
         q = turn.question
-        concepts = meaning.concepts if meaning is not None else (None, None)
-        values = self._values(q, reading)
-        cell_choice: CellChoice | None = None
-        action_text: str | None = None
-        utterance_text: str | None = None
-        variant: int | None = None
-        gir = False
+        render = Renderer(
+            self.kb.concepts,
+            meaning.concepts if meaning is not None else (None, None),
+            self._values(q, reading),
+            meaning,
+        )
+        cell: Cell | None = None
+        action: Reply | None = None
+        spoken: Reply | None = None
+        policy_text: str | None = None
         if answer is not None and reading is not None:
             cell = q.cells[(answer.value, reading.attribute.value)]
-            cell_choice = CellChoice(
-                q.priority, cell.answer, cell.touch, cell.use.value, cell.case, cell.explicit
-            )
-            if cell.action is not None:
-                action_text, _, _ = self._render(cell.action, concepts, values, meaning)
-            utterance_text, u_variant, u_gir = self._render(
-                cell.utterance, concepts, values, meaning
-            )
-            if cell.use is Winner.ACTION and cell.action is not None:
+            action, spoken = cell.action, cell.utterance
+            if cell.use is Winner.ACTION and action is not None:
                 chosen = "action"
-                text, variant, gir = self._render(cell.action, concepts, values, meaning)
+                text, variant, gir = render(action)
             else:
                 chosen = "utterance"
-                text, variant, gir = utterance_text, u_variant, u_gir
+                text, variant, gir = render(spoken)
             step = "TBC"
         elif answer is not None:
-            reply = q.replies[answer.value]
-            utterance_text, variant, gir = self._render(reply, concepts, values, meaning)
-            text, chosen, step = utterance_text, "utterance", "DBC"
+            spoken = q.replies[answer.value]
+            text, variant, gir = render(spoken)
+            chosen, step = "utterance", "DBC"
         else:
             attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
-            template = self.policy.touch_replies[attribute]
-            text = template.render(values)
-            action_text, chosen, step = text, "policy", "TOUCH-ONLY"
-        if wizard:
-            step = "WIZARD"
-        trace = Trace(
-            policy=self.policy.name,
-            question=q.id,
-            step=step,
-            utterance=utterance,
-            late=late,
-            meaning=meaning,
-            answer=answer,
-            touch=reading,
-            cell=cell_choice,
-            action_reply=action_text,
-            utterance_reply=utterance_text,
-            chosen=chosen,
-            variant=variant,
-            gir=gir,
-            reply=text,
-        )
+            policy_text = text = self.policy.touch_replies[attribute].render(render.values)
+            chosen, step, variant, gir = "policy", "TOUCH-ONLY", None, False
+        decision = _Decision(
+            self.policy.name, q.id, "WIZARD" if wizard else step, utterance, late, meaning,
+            answer, reading, cell, q.priority, chosen, variant, gir, text, action, spoken,
+            policy_text, render,
+        )  # fmt: skip
         return Response(
-            turn=turn,
-            text=text,
-            answer=answer,
-            touch=None if reading is None else reading.attribute,
-            meaning=meaning,
-            action=None if reading is None else reading.concepts,
-            touched=None if reading is None else reading.touched,
-            policy=self.policy.name,
-            trace=trace,
-            wizard=wizard,
+            turn,
+            text,
+            answer,
+            None if reading is None else reading.attribute,
+            meaning,
+            None if reading is None else reading.concepts,
+            None if reading is None else reading.touched,
+            self.policy.name,
+            wizard,
+            decision,
         )
+
+    def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
+        """MATCH(C_u, C), memoised on what it depends on: the question and MEANING(u)."""
+        key = (q.id, meaning.concepts, meaning.negated)
+        found = self._answers.get(key)
+        if found is None:
+            found = self._answers[key] = match_answer(self.kb.concepts, q, meaning)
+        return found
 
     def _values(self, q: ConditionalQuestion, reading: TouchReading | None) -> dict[str, str]:
-        labels = self.kb.concepts.label
-        values: dict[str, str] = {}
-        if q.touch_position is not None:
-            values["requested"] = labels(q.touch_position)
-            values["touched"] = labels(q.touch_position)
-        if reading is not None and reading.touched is not None:
-            values["touched"] = labels(reading.touched)
-        return values
-
-    def _render(
-        self,
-        reply: Reply,
-        concepts: tuple[str | None, str | None],
-        values: Mapping[str, str],
-        meaning: Meaning | None,
-    ) -> tuple[str, int, bool]:
-        rule = reply.select(concepts, self.kb.concepts)
-        index = reply.rules.index(rule)
-        if rule.gir and meaning is not None and meaning.reply:
-            return meaning.reply, index, True
-        return _fill(rule.template, values), index, False
+        if q.touch_position is None:
+            return {}
+        touched = reading.touched if reading is not None else None
+        key = (q.id, touched)
+        found = self._labels.get(key)
+        if found is None:
+            labels = self.kb.concepts.label
+            requested = labels(q.touch_position)
+            found = {"requested": requested, "touched": labels(touched) if touched else requested}
+            self._labels[key] = found
+        return found
 
     # -- clock and log -------------------------------------------------------------------------
     def _now(self) -> float:
@@ -377,6 +414,8 @@ class Conversation:
         )
 
     def _write_response(self, response: Response) -> None:
+        if self.log is None:
+            return
         record = response.to_json()
         self._write(
             response.turn,
@@ -396,10 +435,6 @@ class Conversation:
             },
             wizard=response.wizard,
         )
-
-
-def _fill(template: Template, values: Mapping[str, str]) -> str:
-    return template.render(values)
 
 
 def _finite(value: Any, what: str) -> float:

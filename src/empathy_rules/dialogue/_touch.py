@@ -68,6 +68,8 @@ class TouchReading:
 def _number(value: Any, what: str, index: int) -> float | None:
     if value is None:
         return None
+    if type(value) is float and math.isfinite(value):
+        return value
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"touch {index + 1}: {what} must be a number, not {value!r}")
     if not math.isfinite(value):
@@ -75,8 +77,15 @@ def _number(value: Any, what: str, index: int) -> float | None:
     return float(value)
 
 
-def normalise_touches(touches: Iterable[Any], concepts: ConceptHierarchy) -> tuple[Touch, ...]:
-    """Validate touch inputs: known positions, non-negative durations, onsets in order."""
+def normalise_touches(
+    touches: Iterable[Any],
+    concepts: ConceptHierarchy,
+    positions: dict[str, str] | None = None,
+) -> tuple[Touch, ...]:
+    """Validate touch inputs: known positions, non-negative durations, onsets in order.
+
+    ``positions`` caches position spellings already resolved (one per conversation).
+    """
     if isinstance(touches, (str, bytes)):
         raise InputError("touches must be a sequence of touches, not a string")
     result: list[Touch] = []
@@ -86,10 +95,16 @@ def normalise_touches(touches: Iterable[Any], concepts: ConceptHierarchy) -> tup
         position_text = getattr(raw, "position", None)
         if not isinstance(position_text, str):
             raise InputError(f"touch {index + 1}: a touch needs a position name, got {raw!r}")
-        position = concepts.lookup(position_text)
-        if position is None or not concepts.is_a(position, POSITION):
-            hint = _position_hint(position_text, concepts)
-            raise InputError(f"touch {index + 1}: unknown touch position `{position_text}`{hint}")
+        position = positions.get(position_text) if positions is not None else None
+        if position is None:
+            position = concepts.lookup(position_text)
+            if position is None or not concepts.is_a(position, POSITION):
+                hint = _position_hint(position_text, concepts)
+                raise InputError(
+                    f"touch {index + 1}: unknown touch position `{position_text}`{hint}"
+                )
+            if positions is not None:
+                positions[position_text] = position
         onset = _number(getattr(raw, "onset", None), "onset", index)
         duration = _number(getattr(raw, "duration", 0.0), "duration", index) or 0.0
         if duration < 0:
@@ -105,15 +120,17 @@ def normalise_touches(touches: Iterable[Any], concepts: ConceptHierarchy) -> tup
         if pressure is None:
             pressure = getattr(raw, "peak", None)
         gesture = getattr(raw, "gesture", None)
-        result.append(
-            Touch(
-                position,
-                onset,
-                duration,
-                _number(pressure, "pressure", index),
-                gesture if isinstance(gesture, str) else None,
-            )
-        )
+        gesture = gesture if isinstance(gesture, str) else None
+        pressure = _number(pressure, "pressure", index)
+        if (
+            type(raw) is Touch
+            and raw.position == position
+            and raw.onset == onset
+            and raw.duration == duration
+        ):
+            result.append(raw)  # already canonical: no copy
+        else:
+            result.append(Touch(position, onset, duration, pressure, gesture))
     return tuple(result)
 
 

@@ -2,16 +2,38 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+import functools
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.dialogue._touch import TouchReading
+from empathy_rules.knowledge._concepts import ConceptHierarchy
+from empathy_rules.knowledge._questions import Reply
 
 if TYPE_CHECKING:
     from empathy_rules.language import Meaning
 
-__all__ = ["CellChoice", "Trace"]
+__all__ = ["CellChoice", "Renderer", "Trace"]
+
+
+class Renderer(NamedTuple):
+    """Turns a REPLY into text for one turn: picks the variant, fills placeholders, or GIR."""
+
+    concepts: ConceptHierarchy
+    meaning_concepts: tuple[str | None, str | None]
+    values: Mapping[str, str]
+    meaning: Meaning | None
+
+    def __call__(self, reply: Reply) -> tuple[str, int, bool]:
+        """(text, variant index, whether GIR's reply was used)."""
+        rule = reply.select(self.meaning_concepts, self.concepts)
+        index = reply.rules.index(rule)
+        meaning = self.meaning
+        if rule.gir and meaning is not None and meaning.reply:
+            return meaning.reply, index, True
+        return rule.template.render(self.values), index, False
 
 
 @dataclass(frozen=True)
@@ -51,15 +73,32 @@ class Trace:
     answer: AnswerAttribute | None
     touch: TouchReading | None
     cell: CellChoice | None
-    action_reply: str | None
-    """REPLY(C_a1) as it would be spoken (None is NULL or not applicable)."""
-    utterance_reply: str | None
-    """REPLY(C_u1) as it would be spoken."""
     chosen: str
     """``action``, ``utterance`` or ``policy`` (a touch-only policy's own reply)."""
     variant: int | None
     gir: bool
     reply: str
+    action_spec: Reply | None = field(default=None, repr=False)
+    utterance_spec: Reply | None = field(default=None, repr=False)
+    policy_text: str | None = None
+    renderer: Renderer | None = field(default=None, repr=False, compare=False)
+
+    @functools.cached_property
+    def action_reply(self) -> str | None:
+        """REPLY(C_a1) as it would be spoken (None is NULL or not applicable)."""
+        if self.policy_text is not None:
+            return self.policy_text
+        return self._render(self.action_spec)
+
+    @functools.cached_property
+    def utterance_reply(self) -> str | None:
+        """REPLY(C_u1) as it would be spoken (None when speech was not used)."""
+        return self._render(self.utterance_spec)
+
+    def _render(self, reply: Reply | None) -> str | None:
+        if reply is None or self.renderer is None:
+            return None
+        return self.renderer(reply)[0]
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-compatible record of every step."""

@@ -9,12 +9,26 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-__all__ = ["assert_valid", "rule_sets", "write_rule_set"]
+__all__ = [
+    "TurnInput",
+    "assert_valid",
+    "positions",
+    "rule_sets",
+    "touch_events",
+    "turns",
+    "utterances",
+    "write_rule_set",
+]
 
 _WHERE = {
     "assert_valid": "_strategies",
     "rule_sets": "_strategies",
     "write_rule_set": "_strategies",
+    "TurnInput": "_dialogue",
+    "positions": "_dialogue",
+    "touch_events": "_dialogue",
+    "turns": "_dialogue",
+    "utterances": "_dialogue",
 }
 
 

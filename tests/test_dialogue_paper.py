@@ -1,0 +1,117 @@
+"""The paper's tables through the whole engine: utterance + touch → MATCH → PRIORITY → reply."""
+
+from __future__ import annotations
+
+import pytest
+
+import empathy_rules as er
+from empathy_rules.dialogue import Conversation, Touch
+from empathy_rules.dialogue._rule_tests import run_rule_tests, tick_clock
+
+from .test_knowledge_questions import TABLE_1, TABLE_2, TABLE_4
+
+KB = er.load_default()
+SAY = {
+    "AFFIRMATIVE": "O.K. I will do it",
+    "NOTHING": None,
+    "NEGATIVE": "I don't want to touch.",
+    "OTHERS": "I am tired.",
+}
+TOUCH = {"TOUCHED": [Touch("head")], "MIS-TOUCHED": [Touch("left-hand")], "NON-TOUCHED": []}
+
+
+def turn(question: str, utterance: str | None, touches: list[Touch], policy: str = "combined"):  # type: ignore[no-untyped-def]
+    conversation = Conversation(KB, policy=policy, clock=tick_clock(), seed=0)
+    return conversation.respond(conversation.ask(question), utterance, touches)
+
+
+@pytest.mark.parametrize("cell", sorted(TABLE_2))
+def test_table_2_every_cell(cell: tuple[str, str]) -> None:
+    answer, touch = cell
+    response = turn("REQUEST/TOUCH/HEAD", SAY[answer], TOUCH[touch])
+    assert (response.answer.value, response.touch.value) == cell  # type: ignore[union-attr]
+    assert response.text == TABLE_2[cell]
+
+
+@pytest.mark.parametrize("cell", sorted(TABLE_4))
+def test_table_4_pairs_appear_in_the_trace(cell: tuple[str, str]) -> None:
+    answer, touch = cell
+    trace = turn("REQUEST/TOUCH/HEAD", SAY[answer], TOUCH[touch]).trace
+    assert (trace.action_reply, trace.utterance_reply) == TABLE_4[cell]
+    assert trace.cell is not None and trace.cell.table == "PAPER-TABLE-2"
+    assert trace.to_json()["replies"] == {"action": TABLE_4[cell][0], "utterance": TABLE_4[cell][1]}
+
+
+def test_table_4_reading_is_one_switch_away() -> None:
+    response = turn("REQUEST/TOUCH/HEAD", SAY["AFFIRMATIVE"], TOUCH["MIS-TOUCHED"])
+    assert response.trace.chosen == "utterance"
+    action = response.trace.action_reply
+    assert action == "It is my left hand, but I'm happy."
+
+
+@pytest.mark.parametrize("answer", sorted(TABLE_1))
+def test_table_1_speech_only(answer: str) -> None:
+    response = turn("REQUEST/TOUCH/HEAD", SAY[answer], [Touch("head")], policy="dbc")
+    assert response.touch is None and response.answer.value == answer  # type: ignore[union-attr]
+    assert response.text == TABLE_1[answer]
+
+
+@pytest.mark.parametrize(
+    ("utterance", "answer", "concepts", "reply"),
+    [
+        ("yes", "AFFIRMATIVE", ("AFFIRMATIVE", None), "Thanks, how nice of you."),
+        ("sure", "AFFIRMATIVE", ("AFFIRMATIVE", None), "Thanks, how nice of you."),
+        (None, "NOTHING", ("NOTHING", None), "Oh, you might not hear."),
+        ("I feel hot", "NEGATIVE", ("FEEL", "HOT"), "I think you are exciting now."),
+        ("no", "NEGATIVE", ("NEGATIVE", None), "I think you are exciting now."),
+        ("it is hot", "NEGATIVE", None, "I think you are exciting now."),
+        ("I don't feel cold", "NEGATIVE", ("FEEL", "COLD"), "I think you are exciting now."),
+        ("I'm tired now", "OTHERS", ("TIRED", None), "Sleeping and eating is very important"),
+        ("Hungry", "OTHERS", None, "Sleeping and eating is very important"),
+        ("I have no money", "OTHERS", None, "Sleeping and eating is very important"),
+        ("I feel cold", "AFFIRMATIVE", ("FEEL", "COLD"), "It is better to turn on heating."),
+    ],
+)
+def test_table_3_and_example_3_1(
+    utterance: str | None, answer: str, concepts: tuple[str | None, ...] | None, reply: str
+) -> None:
+    response = turn("QUESTION/TEMPERATURE/COLD", utterance, [])
+    assert response.answer is not None and response.answer.value == answer
+    assert response.touch is None and response.action is None
+    if concepts is not None:
+        assert response.meaning is not None and response.meaning.concepts == concepts
+    assert response.text == reply
+
+
+@pytest.mark.parametrize(
+    ("touches", "reply"),
+    [
+        ([Touch("head")], "Thank you for touching me"),
+        ([Touch("right-foot")], "That is not the place I want"),
+        ([], "Don't you want to touch me? I'm sad."),
+    ],
+)
+def test_robot_b_touch_only(touches: list[Touch], reply: str) -> None:
+    response = turn("REQUEST/TOUCH/HEAD", "I don't want to touch.", touches, policy="tbc")
+    assert response.answer is None and response.meaning is None
+    assert response.text == reply
+
+
+def test_table_10_example_communication() -> None:
+    conversation = Conversation(KB, clock=tick_clock(), speech_order="cycle")
+    first = conversation.ask("REQUEST/SHAKE-HANDS/ARM")
+    assert first.speech == "Hey, touch my arm and let's shake hands."
+    assert conversation.respond(first, None, [Touch("right-hand")]).text == (
+        "Thank you! Let's be good friends!"
+    )
+    second = conversation.ask("QUESTION/LIKE/CHOCOLATE")
+    assert second.speech == "Do you like chocolates?"
+    assert conversation.respond(second, "Yes, I like chocolates.").text == (
+        "Chocolates are delicious."
+    )
+
+
+def test_bundled_rule_tests_pass() -> None:
+    outcomes = run_rule_tests(KB)
+    assert len(outcomes) >= 30
+    assert [o.test.name for o in outcomes if not o.passed] == []
