@@ -50,13 +50,17 @@ def decisions(kb: er.KnowledgeBase, n: int) -> dict[str, Any]:
     text = {key: cell.chosen.rules[0].template.source for key, cell in cells.items()}
     expected = [text[key] for key in inputs]
 
+    decide = question.decide
+    replies = {key: decide(*key) for key in cells}
+    expected_replies = [replies[key] for key in inputs]
+
     def ours() -> int:
-        out = [cells[key].chosen.rules[0].template.source for key in inputs]
-        assert out == expected
+        out = [decide(answer, touch) for answer, touch in inputs]
+        assert out == expected_replies
         return len(out)
 
     def floor() -> int:
-        out = [text[key] for key in inputs]
+        out = [text[answer, touch] for answer, touch in inputs]
         assert out == expected
         return len(out)
 

@@ -114,10 +114,19 @@ class ConditionalQuestion:
     description: str = ""
     location: SourceLocation | None = field(default=None, compare=False)
 
+    decisions: Mapping[tuple[str, str], Reply] = field(
+        default_factory=lambda: MappingProxyType({}), repr=False, compare=False
+    )
+    """The reply each (answer, touch) cell speaks, precomputed from ``cells``."""
+
     @property
     def is_touch_request(self) -> bool:
         """True for a touch-based request (Step 2 of the Conversation Algorithm)."""
         return self.touch_position is not None
+
+    def decide(self, answer: str, touch: str) -> Reply:
+        """PRIORITY(C_u1, C_a1) and REPLY: the reply the cell (answer, touch) speaks."""
+        return self.decisions[(answer, touch)]
 
 
 @dataclass(frozen=True)
@@ -510,4 +519,7 @@ def _bind(
                 "PRIORITY table",
             )
         cells[key] = dataclasses.replace(cell, use=use, case=entry.case)
-    return dataclasses.replace(question, cells=MappingProxyType(cells))
+    decisions = {key: cell.chosen for key, cell in cells.items()}
+    return dataclasses.replace(
+        question, cells=MappingProxyType(cells), decisions=MappingProxyType(decisions)
+    )
