@@ -8,24 +8,13 @@ import empathy_rules as er
 def test_public_names_are_pinned() -> None:
     assert sorted(er.__all__) == sorted(
         [
-            "AnswerAttribute",
-            "ConceptHierarchy",
-            "ConditionalQuestion",
-            "Diagnostic",
-            "EmpathyRulesError",
-            "InputError",
-            "KnowledgeBase",
-            "LoadLimits",
-            "RuleSetError",
-            "Severity",
-            "SourceLocation",
-            "TouchAttribute",
-            "__version__",
-            "check",
-            "load",
-            "load_default",
+            "AnswerAttribute", "ConceptHierarchy", "ConditionalQuestion", "Conversation",
+            "Diagnostic", "EmotionModel", "EmpathyRulesError", "Expression", "InputError",
+            "InteractionLog", "KnowledgeBase", "LoadLimits", "Response", "RuleSetError",
+            "Severity", "SourceLocation", "Touch", "TouchAttribute", "Turn", "__version__",
+            "check", "load", "load_default",
         ]
-    )
+    )  # fmt: skip
     for name in er.__all__:
         assert hasattr(er, name), name
 
@@ -34,6 +23,13 @@ def test_error_tree() -> None:
     assert issubclass(er.RuleSetError, er.EmpathyRulesError)
     assert issubclass(er.InputError, er.EmpathyRulesError)
     assert not issubclass(er.RuleSetError, er.InputError)
+
+
+def test_testing_helpers_are_exported() -> None:
+    import empathy_rules.testing as testing
+
+    for name in testing.__all__:
+        assert getattr(testing, name) is not None, name
 
 
 def test_check_returns_diagnostics_without_raising(tmp_path) -> None:  # type: ignore[no-untyped-def]

@@ -10,12 +10,18 @@ import importlib
 from typing import Any
 
 __all__ = [
+    "FEATURE_KEYS",
+    "ScriptedParticipant",
+    "SimulatedTouch",
+    "SimulatedTouchStream",
+    "StochasticParticipant",
     "TurnInput",
     "assert_valid",
     "positions",
     "rule_sets",
     "touch_events",
     "turns",
+    "simulate_touch_stream",
     "utterances",
     "write_rule_set",
 ]
@@ -29,6 +35,12 @@ _WHERE = {
     "touch_events": "_dialogue",
     "turns": "_dialogue",
     "utterances": "_dialogue",
+    "FEATURE_KEYS": "_participants",
+    "ScriptedParticipant": "_participants",
+    "StochasticParticipant": "_participants",
+    "SimulatedTouch": "_touch_sim",
+    "SimulatedTouchStream": "_touch_sim",
+    "simulate_touch_stream": "_touch_sim",
 }
 
 
