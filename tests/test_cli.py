@@ -68,7 +68,7 @@ def test_strict_fails_on_warnings(cli: RunCli, write_rule_set: WriteRuleSet) -> 
     kind: conditional-questions
     version: 1
     questions:
-      QUESTION/TIRED:
+      QUESTION/DIZZY:
         speech: ["Tired?", "Tired?"]
         condition: [AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS]
         reply: {AFFIRMATIVE: a, NEGATIVE: b, NOTHING: c, OTHERS: d}

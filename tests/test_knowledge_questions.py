@@ -294,7 +294,7 @@ def test_shadowed_variant_and_unused_cells_warn(write_rule_set: WriteRuleSet) ->
     kind: conditional-questions
     version: 1
     questions:
-      QUESTION/TIRED:
+      QUESTION/DIZZY:
         speech: ["Are you tired?", "Are you tired?"]
         condition: [AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS]
         reply:
@@ -315,7 +315,7 @@ def test_specific_variant_before_general_is_fine(write_rule_set: WriteRuleSet) -
     kind: conditional-questions
     version: 1
     questions:
-      QUESTION/TIRED:
+      QUESTION/DIZZY:
         speech: ["Are you tired?"]
         condition: [AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS]
         reply:

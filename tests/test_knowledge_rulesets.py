@@ -77,10 +77,10 @@ def test_override_within_one_rule_set_is_still_an_error(write_rule_set: WriteRul
     root = write_rule_set(
         {
             "ruleset.yaml": EXTENDS_DEFAULT,
-            "a.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/TIRED").replace(
+            "a.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/DIZZY").replace(
                 "{override}", ""
             ),
-            "b.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/TIRED").replace(
+            "b.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/DIZZY").replace(
                 "{override}", "override: true"
             ),
         }
@@ -93,7 +93,7 @@ def test_override_of_nothing(write_rule_set: WriteRuleSet) -> None:
     root = write_rule_set(
         {
             "ruleset.yaml": EXTENDS_DEFAULT,
-            "a.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/TIRED").replace(
+            "a.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/DIZZY").replace(
                 "{override}", "override: true"
             ),
         }
@@ -142,13 +142,13 @@ def test_extends_a_folder_inside(write_rule_set: WriteRuleSet) -> None:
 def test_single_file_is_checked_on_top_of_the_default(write_rule_set: WriteRuleSet) -> None:
     root = write_rule_set(
         {
-            "q.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/TIRED").replace(
+            "q.yaml": COLD_AGAIN.replace("QUESTION/TEMPERATURE/COLD", "QUESTION/DIZZY").replace(
                 "{override}", ""
             )
         }
     )
     kb = er.load(root / "q.yaml")
-    assert "QUESTION/TIRED" in kb.questions and "REQUEST/TOUCH/HEAD" in kb.questions
+    assert "QUESTION/DIZZY" in kb.questions and "REQUEST/TOUCH/HEAD" in kb.questions
 
 
 def test_manifest_elsewhere_is_an_error(write_rule_set: WriteRuleSet) -> None:
