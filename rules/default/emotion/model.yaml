@@ -1,0 +1,31 @@
+kind: emotion-model
+version: 1
+description: >
+  Danny, the emotional robot of paper 001 §3: state s = [friend, foe, absorbed], updated with
+  s_i <- s_i + w * f_i and L1-normalised every step; Figure 1's levels, faces, motions and score.
+models:
+  default:
+    description: The paper's robot with its low-variance desired behaviour.
+    tree: low-variance
+    w: 0.05            # the low-pass constant of §3.1 (the paper gives no value)
+    rate: 10.0         # steps per second (the web cam's 10 fps, §4.1)
+    dwell: 3           # a level is expressed for at least 3 steps (§3.1)
+    rate_limit: 1      # the level changes by at most one degree per step (§3.1)
+    initial: {friend: 0.25, foe: 0.25, absorbed: 0.5}
+    absorbed:
+      # f_absorbed rises slowly for the first third of each period, then falls fast and rests
+      # at 0 for the remaining two thirds (see docs/emotion.md for this reading).
+      period: 30.0       # seconds
+      rise_time: 10.0    # seconds: one third of the period
+      rise: 0.06         # per second: peaks at 0.6 after 10 s
+      fall: 0.6          # per second: back to 0 within 1 s
+      phase: 0.0         # fraction of a period at t = 0
+      active_above: 0.5  # self-absorbed while s_absorbed > 0.5: target neutral, dwell waived
+    levels:
+      - {level: 3, above: 0.80, face: beaming, motion: approach-3, steps: 3, score: 3}
+      - {level: 2, above: 0.65, face: smiling, motion: approach-2, steps: 2, score: 2}
+      - {level: 1, above: 0.55, face: content, motion: approach-1, steps: 1, score: 1}
+      - {level: 0, face: neutral, motion: none, steps: 0, score: 0}
+      - {level: -1, above: 0.55, face: wary, motion: withdraw-1, steps: -1, score: 0}
+      - {level: -2, above: 0.65, face: frowning, motion: withdraw-2, steps: -2, score: 0}
+      - {level: -3, above: 0.80, face: scowling, motion: withdraw-3, steps: -3, score: 0}

@@ -1,0 +1,65 @@
+"""The emotion engine of paper 001: state vector, decision trees, expression and the games.
+
+::
+
+    robot = EmotionModel(kb.section("emotion-models")["default"])
+    expr = robot.step(features)      # Expression(level, face, motion, steps, score, ...)
+"""
+
+from empathy_rules.emotion._batch import BatchExpression, EmotionBatch
+from empathy_rules.emotion._games import (
+    AtTimeout,
+    Behaviour,
+    Ending,
+    OnePlayerRules,
+    OnePlayerStep,
+    OnePlayerTrial,
+    ParticipantProfile,
+    Pull,
+    TugOfWarRules,
+    TugOfWarStep,
+    TugOfWarTrial,
+    Winner,
+    play_one_player,
+    play_tug_of_war,
+)
+from empathy_rules.emotion._model import (
+    AbsorbedCycle,
+    EmotionModel,
+    EmotionModelSpec,
+    Expression,
+    LevelRow,
+    StateComponent,
+)
+from empathy_rules.emotion._trees import Band, Branch, Categories, DecisionTree, Leaf, Split
+
+__all__ = [
+    "AbsorbedCycle",
+    "AtTimeout",
+    "Band",
+    "BatchExpression",
+    "Behaviour",
+    "Branch",
+    "Categories",
+    "DecisionTree",
+    "EmotionBatch",
+    "EmotionModel",
+    "EmotionModelSpec",
+    "Ending",
+    "Expression",
+    "Leaf",
+    "LevelRow",
+    "OnePlayerRules",
+    "OnePlayerStep",
+    "OnePlayerTrial",
+    "ParticipantProfile",
+    "Pull",
+    "Split",
+    "StateComponent",
+    "TugOfWarRules",
+    "TugOfWarStep",
+    "TugOfWarTrial",
+    "Winner",
+    "play_one_player",
+    "play_tug_of_war",
+]

@@ -1,0 +1,424 @@
+"""Decision trees over named input features (paper 001, Figures 2 and 3).
+
+A tree is data: split nodes compare one feature against threshold bands (or a set of
+categories) and leaves emit ``(f_friend, f_foe)``. Siblings are tried in the order written and
+the first that matches wins; ``else`` catches the rest. A compiled tree evaluates one feature
+record through plain Python closures and a batch of records through numpy threshold arrays.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, TypeAlias
+
+import numpy as np
+import numpy.typing as npt
+
+from empathy_rules.diagnostics import SourceLocation
+from empathy_rules.errors import InputError
+
+__all__ = [
+    "Band",
+    "Branch",
+    "Categories",
+    "DecisionTree",
+    "FeatureValue",
+    "Leaf",
+    "Node",
+    "Split",
+]
+
+FeatureValue: TypeAlias = float | int | bool | str
+"""A feature a tree can read: a number (bool counts as 0/1) or a category name."""
+
+FloatArray: TypeAlias = npt.NDArray[np.float64]
+BoolArray: TypeAlias = npt.NDArray[np.bool_]
+
+
+@dataclass(frozen=True)
+class Band:
+    """A numeric interval: ``lower < x`` (or ``<=`` when ``lower_closed``) and likewise above."""
+
+    lower: float = -math.inf
+    upper: float = math.inf
+    lower_closed: bool = False
+    upper_closed: bool = False
+
+    def __post_init__(self) -> None:
+        if math.isnan(self.lower) or math.isnan(self.upper):
+            raise InputError("a band bound is NaN")
+        if not self.lower < self.upper and not (
+            self.lower == self.upper and self.lower_closed and self.upper_closed
+        ):
+            raise InputError(f"band {self} is empty: its lower bound is not below its upper bound")
+
+    def contains(self, x: float) -> bool:
+        """True when ``x`` lies in the band."""
+        low = x >= self.lower if self.lower_closed else x > self.lower
+        high = x <= self.upper if self.upper_closed else x < self.upper
+        return low and high
+
+    def mask(self, x: FloatArray) -> BoolArray:
+        """Elementwise :meth:`contains` (an infinite bound costs no comparison)."""
+        low: BoolArray | None = None
+        if self.lower != -math.inf:
+            low = x >= self.lower if self.lower_closed else x > self.lower
+        if self.upper == math.inf:
+            return low if low is not None else np.ones(x.shape, dtype=np.bool_)
+        high: BoolArray = x <= self.upper if self.upper_closed else x < self.upper
+        if low is None:
+            return high
+        low &= high
+        return low
+
+    def intersection(self, other: Band) -> Band | None:
+        """The common part of two bands, or None when they share no value."""
+        if (self.lower, not self.lower_closed) >= (other.lower, not other.lower_closed):
+            lower, lower_closed = self.lower, self.lower_closed
+        else:
+            lower, lower_closed = other.lower, other.lower_closed
+        if (self.upper, self.upper_closed) <= (other.upper, other.upper_closed):
+            upper, upper_closed = self.upper, self.upper_closed
+        else:
+            upper, upper_closed = other.upper, other.upper_closed
+        if lower < upper or (lower == upper and lower_closed and upper_closed):
+            return Band(lower, upper, lower_closed, upper_closed)
+        return None
+
+    def __str__(self) -> str:
+        left = "[" if self.lower_closed else "("
+        right = "]" if self.upper_closed else ")"
+        return f"{left}{_num(self.lower)}, {_num(self.upper)}{right}"
+
+
+def _num(x: float) -> str:
+    if math.isinf(x):
+        return "-inf" if x < 0 else "inf"
+    return f"{x:g}"
+
+
+@dataclass(frozen=True)
+class Categories:
+    """A categorical test: the feature equals one of ``values``."""
+
+    values: tuple[str | bool | int, ...]
+
+    def __str__(self) -> str:
+        return "{" + ", ".join(repr(v) for v in self.values) + "}"
+
+
+@dataclass(frozen=True)
+class Leaf:
+    """An outcome: the inputs ``f_friend`` and ``f_foe`` of the state update, each in [0, 1]."""
+
+    friend: float
+    foe: float
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        for name, value in (("friend", self.friend), ("foe", self.foe)):
+            if not (isinstance(value, int | float) and 0.0 <= value <= 1.0):
+                raise InputError(f"leaf `{name}` must be a number in [0, 1], got {value!r}")
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One sibling of a split: a test and the node reached when it holds."""
+
+    test: Band | Categories
+    then: Node
+    location: SourceLocation | None = field(default=None, compare=False)
+
+
+@dataclass(frozen=True)
+class Split:
+    """Test one feature against each branch in order; ``otherwise`` when none holds."""
+
+    feature: str
+    branches: tuple[Branch, ...]
+    otherwise: Node
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    @property
+    def numeric(self) -> bool:
+        """True when the branches compare numbers (bands), False for categories."""
+        return all(isinstance(b.test, Band) for b in self.branches)
+
+
+Node: TypeAlias = Leaf | Split
+"""A tree node."""
+
+_Evaluator = Callable[[Mapping[str, Any]], tuple[float, float]]
+
+
+def _compile_node(node: Node) -> _Evaluator:
+    """A closure evaluating ``node`` on already validated feature values."""
+    if isinstance(node, Leaf):
+        out = (float(node.friend), float(node.foe))
+        return lambda _values: out
+    name = node.feature
+    tests = tuple(b.test for b in node.branches)
+    children = tuple(_compile_node(b.then) for b in node.branches)
+    otherwise = _compile_node(node.otherwise)
+    if node.numeric:
+        bands = tuple(
+            (t.lower, t.lower_closed, t.upper, t.upper_closed, child)
+            for t, child in zip(tests, children, strict=True)
+            if isinstance(t, Band)
+        )
+
+        def numeric(values: Mapping[str, Any]) -> tuple[float, float]:
+            x = values[name]
+            for lo, lo_closed, hi, hi_closed, child in bands:
+                if (x >= lo if lo_closed else x > lo) and (x <= hi if hi_closed else x < hi):
+                    return child(values)
+            return otherwise(values)
+
+        return numeric
+    sets = tuple(
+        (frozenset(t.values), child)
+        for t, child in zip(tests, children, strict=True)
+        if isinstance(t, Categories)
+    )
+
+    def categorical(values: Mapping[str, Any]) -> tuple[float, float]:
+        x = values[name]
+        for allowed, child in sets:
+            if x in allowed:
+                return child(values)
+        return otherwise(values)
+
+    return categorical
+
+
+def _walk(node: Node) -> list[Split]:
+    if isinstance(node, Leaf):
+        return []
+    found = [node]
+    for branch in node.branches:
+        found.extend(_walk(branch.then))
+    found.extend(_walk(node.otherwise))
+    return found
+
+
+def _check_number(tree: str, name: str, value: object) -> float:
+    if isinstance(value, bool | np.bool_):
+        return 1.0 if value else 0.0
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+        x = float(value)
+        if math.isfinite(x):
+            return x
+        raise InputError(f"feature `{name}` (tree `{tree}`) is {x}: features must be finite")
+    raise InputError(
+        f"feature `{name}` (tree `{tree}`) must be a number, got {type(value).__name__} {value!r}"
+    )
+
+
+def _check_category(tree: str, name: str, value: object) -> str | bool | int:
+    if isinstance(value, str | bool | int):
+        return value
+    if isinstance(value, np.bool_ | np.integer | np.str_):
+        converted: str | bool | int = value.item()
+        return converted
+    raise InputError(
+        f"feature `{name}` (tree `{tree}`) must be a category name, "
+        f"got {type(value).__name__} {value!r}"
+    )
+
+
+@dataclass(frozen=True)
+class DecisionTree:
+    """A named decision tree mapping a feature record to ``(f_friend, f_foe)``.
+
+    ``defaults`` gives values for features a record may lack (or report as None); any other
+    missing feature is an :class:`InputError`.
+    """
+
+    name: str
+    root: Node
+    defaults: Mapping[str, FeatureValue] = field(default_factory=dict)
+    description: str = ""
+    location: SourceLocation | None = field(default=None, compare=False)
+    numeric_features: frozenset[str] = field(init=False, compare=False)
+    categorical_features: frozenset[str] = field(init=False, compare=False)
+    _fn: _Evaluator = field(init=False, compare=False, repr=False)
+    _checks: tuple[tuple[str, bool, Any], ...] = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        splits = _walk(self.root)
+        numeric = frozenset(s.feature for s in splits if s.numeric)
+        categorical = frozenset(s.feature for s in splits if not s.numeric)
+        both = numeric & categorical
+        if both:
+            raise InputError(
+                f"tree `{self.name}` compares feature `{sorted(both)[0]}` both as a number "
+                "and as a category"
+            )
+        defaults = dict(self.defaults)
+        for key, value in defaults.items():
+            if key in numeric:
+                _check_number(self.name, key, value)
+            elif key in categorical:
+                _check_category(self.name, key, value)
+        object.__setattr__(self, "defaults", MappingProxyType(defaults))
+        object.__setattr__(self, "numeric_features", numeric)
+        object.__setattr__(self, "categorical_features", categorical)
+        object.__setattr__(self, "_fn", _compile_node(self.root))
+        checks = tuple(
+            (name, name in numeric, defaults.get(name)) for name in sorted(numeric | categorical)
+        )
+        object.__setattr__(self, "_checks", checks)
+
+    def __hash__(self) -> int:
+        return hash((self.name, self.root, tuple(sorted(self.defaults.items())), self.description))
+
+    @property
+    def features(self) -> frozenset[str]:
+        """Every feature name the tree reads."""
+        return self.numeric_features | self.categorical_features
+
+    def splits(self) -> list[Split]:
+        """Every split node, depth first in document order."""
+        return _walk(self.root)
+
+    def values(self, features: Mapping[str, object]) -> dict[str, FeatureValue]:
+        """The validated values this tree reads from one feature record."""
+        if not isinstance(features, Mapping):
+            raise InputError(f"a feature record must be a mapping, got {type(features).__name__}")
+        out: dict[str, FeatureValue] = {}
+        tree = self.name
+        for name, is_numeric, default in self._checks:
+            value = features.get(name)
+            if value is None:
+                if default is None:
+                    raise InputError(
+                        f"feature `{name}` is missing from the step record and tree `{tree}` "
+                        "declares no default for it"
+                    )
+                value = default
+            if is_numeric:
+                if type(value) is float and math.isfinite(value):
+                    out[name] = value
+                else:
+                    out[name] = _check_number(tree, name, value)
+            else:
+                out[name] = _check_category(tree, name, value)
+        return out
+
+    def evaluate(self, features: Mapping[str, object]) -> tuple[float, float]:
+        """``(f_friend, f_foe)`` for one feature record."""
+        return self._fn(self.values(features))
+
+    # -- vectorised -------------------------------------------------------------------------------
+    def arrays(self, features: Mapping[str, object], n: int) -> dict[str, npt.NDArray[Any]]:
+        """Validated per-agent arrays (length ``n``) of the features this tree reads."""
+        out: dict[str, npt.NDArray[Any]] = {}
+        for name, is_numeric, default in self._checks:
+            raw = features.get(name)
+            if raw is None:
+                if default is None:
+                    raise InputError(
+                        f"feature `{name}` is missing from the batch and tree `{self.name}` "
+                        "declares no default for it"
+                    )
+                raw = default
+            if is_numeric:
+                try:
+                    arr = np.asarray(raw, dtype=np.float64)
+                except (TypeError, ValueError):
+                    raise InputError(
+                        f"feature `{name}` (tree `{self.name}`) must be numbers"
+                    ) from None
+                if arr.ndim == 0:
+                    arr = np.full(n, float(arr))
+                if arr.shape != (n,):
+                    raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
+                bad = ~np.isfinite(arr)
+                if bad.any():
+                    i = int(np.argmax(bad))
+                    raise InputError(
+                        f"feature `{name}` of agent {i} is {arr[i]}: features must be finite"
+                    )
+            else:
+                arr = np.asarray(raw)
+                if arr.ndim == 0:
+                    arr = np.full(n, arr.item(), dtype=arr.dtype)
+                if arr.shape != (n,):
+                    raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
+                if arr.dtype.kind == "f":
+                    raise InputError(
+                        f"feature `{name}` (tree `{self.name}`) must be category names"
+                    )
+            out[name] = arr
+        return out
+
+    def evaluate_batch(
+        self, features: Mapping[str, object], n: int
+    ) -> tuple[FloatArray, FloatArray]:
+        """``(f_friend, f_foe)`` for ``n`` agents, as ``n`` calls of :meth:`evaluate` give."""
+        arrays = self.arrays(features, n)
+        friend, foe = _evaluate_node(self.root, arrays, n)
+        return friend, foe
+
+
+def _evaluate_node(
+    node: Node, arrays: Mapping[str, npt.NDArray[Any]], n: int
+) -> tuple[FloatArray, FloatArray]:
+    """Route every agent to its leaf with boolean masks, then add up the leaf values.
+
+    Each agent reaches exactly one leaf, so ``sum(mask_leaf * value_leaf)`` is that leaf's
+    value exactly; leaves sharing a value share one multiplication. Masked copies
+    (``np.where``) are several times slower than this arithmetic on random masks.
+    """
+    leaves: list[tuple[BoolArray | None, float, float]] = []
+    _route(node, arrays, None, leaves)
+    return _sum(leaves, 1, n), _sum(leaves, 2, n)
+
+
+def _route(
+    node: Node,
+    arrays: Mapping[str, npt.NDArray[Any]],
+    active: BoolArray | None,
+    leaves: list[tuple[BoolArray | None, float, float]],
+) -> None:
+    if isinstance(node, Leaf):
+        leaves.append((active, float(node.friend), float(node.foe)))
+        return
+    x = arrays[node.feature]
+    remaining = active
+    for branch in node.branches:  # the first matching sibling wins
+        test = branch.test
+        hit = test.mask(x) if isinstance(test, Band) else np.isin(x, list(test.values))
+        if remaining is not None:
+            hit = hit & remaining
+        if not hit.any():
+            continue
+        _route(branch.then, arrays, hit, leaves)
+        remaining = ~hit if remaining is None else remaining & ~hit
+        if not remaining.any():
+            return
+    _route(node.otherwise, arrays, remaining, leaves)
+
+
+def _sum(leaves: list[tuple[BoolArray | None, float, float]], part: int, n: int) -> FloatArray:
+    by_value: dict[float, BoolArray | None] = {}
+    for mask, friend, foe in leaves:
+        value = friend if part == 1 else foe
+        if value == 0.0:
+            continue
+        if value in by_value:
+            known = by_value[value]
+            by_value[value] = None if known is None or mask is None else known | mask
+        else:
+            by_value[value] = mask
+    out = np.zeros(n, dtype=np.float64)
+    for value, where in by_value.items():
+        if where is None:
+            out += value
+        else:
+            out += np.multiply(where, value)
+    return out

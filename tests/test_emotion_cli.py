@@ -1,0 +1,161 @@
+"""``empathy-rules simulate``: JSON Lines, determinism, plots and user errors."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+from empathy_rules.knowledge.resources import bundled
+from tests.conftest import RunCli
+
+
+def emotion_rules(root: Path) -> Path:
+    """The bundled emotion, device and core-concept files, alone in a fresh rule set."""
+    default = bundled("rules/default")
+    root.mkdir(parents=True, exist_ok=True)
+    shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
+    for area in ("devices", "emotion"):
+        shutil.copytree(default / area, root / area)
+    return root
+
+
+@pytest.fixture(scope="module")
+def rules(tmp_path_factory: pytest.TempPathFactory) -> str:
+    return str(emotion_rules(tmp_path_factory.mktemp("emotion") / "rules"))
+
+
+def test_one_player_json_lines(cli: RunCli, rules: str) -> None:
+    code, out, err = cli("simulate", "--rules", rules, "--seconds", "2", "--json")
+    assert code == 0, err
+    rows = [json.loads(line) for line in out.splitlines()]
+    assert len(rows) == 20
+    for key in ("t", "state", "level", "face", "motion", "score"):
+        assert key in rows[0]
+    assert set(rows[0]["state"]) == {"friend", "foe", "absorbed"}
+    assert [r["t"] for r in rows[:3]] == [0.0, 0.1, 0.2]
+
+
+def test_two_player_json_lines(cli: RunCli, rules: str) -> None:
+    code, out, err = cli(
+        "simulate",
+        "--rules",
+        rules,
+        "--players",
+        "2",
+        "--seconds",
+        "1",
+        "--json",
+        "--behavior",
+        "medium",
+        "--opponent",
+        "either",
+    )
+    assert code == 0, err
+    rows = [json.loads(line) for line in out.splitlines()]
+    assert len(rows) == 10
+    for player in ("a", "b"):
+        for key in ("state", "level", "face", "motion", "score"):
+            assert key in rows[0]["players"][player]
+    assert "offset" in rows[0]
+
+
+def test_same_seed_same_bytes(cli: RunCli, rules: str) -> None:
+    args = ("simulate", "--rules", rules, "--seconds", "5", "--json", "--behavior", "high")
+    first = cli(*args, "--seed", "11")[1]
+    assert first == cli(*args, "--seed", "11")[1]
+    assert first != cli(*args, "--seed", "12")[1]
+
+
+def test_text_summary(cli: RunCli, rules: str) -> None:
+    code, out, _ = cli("simulate", "--rules", rules, "--players", "2")
+    assert code == 0 and "winner" in out
+    code, out, _ = cli("simulate", "--rules", rules)
+    assert code == 0 and out.startswith("low: score ")
+
+
+def test_plot(cli: RunCli, rules: str, tmp_path: Path) -> None:
+    pytest.importorskip("matplotlib")
+    target = tmp_path / "trial.png"
+    code, _, err = cli("simulate", "--rules", rules, "--seconds", "3", "--plot", str(target))
+    assert code == 0, err
+    assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plot_without_matplotlib(
+    cli: RunCli, rules: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    code, _, err = cli(
+        "simulate", "--rules", rules, "--seconds", "1", "--plot", str(tmp_path / "x.png")
+    )
+    assert code == 1
+    assert "matplotlib" in err and "[plot]" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    ("args", "status", "words"),
+    [
+        (("--behavior", "mediun"), 1, "unknown behaviour `mediun`"),
+        (("--seconds", "-1"), 1, "--seconds"),
+        (("--seed", "-3"), 1, "--seed"),
+        (("--players", "3"), 2, "invalid choice"),
+        (("--seconds", "abc"), 2, "invalid float"),
+    ],
+)
+def test_user_errors(
+    cli: RunCli, rules: str, args: tuple[str, ...], status: int, words: str
+) -> None:
+    code, _, err = cli("simulate", "--rules", rules, *args)
+    assert code == status
+    assert words in err and "Traceback" not in err
+
+
+def _recordings(tmp_path: Path) -> tuple[Path, Path]:
+    import wave
+
+    import numpy as np
+
+    rate = 16000
+    t = np.arange(rate * 2) / rate
+    tone = 0.3 * np.sin(2 * np.pi * (180 + 20 * np.sin(2 * np.pi * 2 * t)) * t)
+    audio = tmp_path / "voice.wav"
+    with wave.open(str(audio), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(rate)
+        out.writeframes((tone * 32767).astype("<i2").tobytes())
+    video = tmp_path / "frames.npy"
+    frames = np.random.default_rng(0).integers(0, 255, (20, 48, 64, 3), dtype=np.uint8)
+    np.save(video, frames)
+    return audio, video
+
+
+def test_recordings_drive_player_a(cli: RunCli, rules: str, tmp_path: Path) -> None:
+    audio, video = _recordings(tmp_path)
+    code, out, err = cli(
+        "simulate", "--rules", rules, "--audio", str(audio), "--video", str(video), "--json"
+    )
+    assert code == 0, err
+    rows = [json.loads(line) for line in out.splitlines()]
+    assert 15 <= len(rows) <= 20  # the recording is 2 s long: the trial ends with it
+
+
+def test_recordings_errors(cli: RunCli, rules: str, tmp_path: Path) -> None:
+    audio, _ = _recordings(tmp_path)
+    code, _, err = cli("simulate", "--rules", rules, "--audio", str(tmp_path / "nope.wav"))
+    assert code == 1 and "nope.wav" in err and "Traceback" not in err
+    code, _, err = cli("simulate", "--rules", rules, "--audio", str(audio))
+    assert code == 1 and "facing" in err  # audio alone does not say whether the person faces
+
+
+def test_check_reports_the_papers_overlap(cli: RunCli, rules: str) -> None:
+    code, out, err = cli("check", rules)
+    assert code == 0, out + err
+    assert out.count("warning[W701]") == 3
+    assert "(10000, 40000]" in out and "0 errors, 3 warnings" in err
+    code, _, _ = cli("check", "--strict", rules)
+    assert code == 1

@@ -1,0 +1,337 @@
+"""The emotion model of paper 001 §3.1: state, Figure 1, dwell, rate limit, absorbed cycle."""
+
+from __future__ import annotations
+
+import itertools
+import math
+import shutil
+from pathlib import Path
+from typing import Any
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from empathy_rules import emotion
+from empathy_rules.emotion import AbsorbedCycle, EmotionModel, EmotionModelSpec, Expression
+from empathy_rules.errors import InputError
+from empathy_rules.knowledge import KnowledgeBase, load
+from empathy_rules.knowledge.resources import bundled
+
+
+def emotion_rules(root: Path) -> Path:
+    """The bundled emotion, device and core-concept files, alone in a fresh rule set."""
+    default = bundled("rules/default")
+    root.mkdir(parents=True, exist_ok=True)
+    shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
+    for area in ("devices", "emotion"):
+        shutil.copytree(default / area, root / area)
+    return root
+
+
+@pytest.fixture(scope="module")
+def kb(tmp_path_factory: pytest.TempPathFactory) -> KnowledgeBase:
+    return load(emotion_rules(tmp_path_factory.mktemp("emotion") / "rules"))
+
+
+@pytest.fixture(scope="module")
+def spec(kb: KnowledgeBase) -> EmotionModelSpec:
+    value = kb.section("emotion-models")["default"]
+    assert isinstance(value, EmotionModelSpec)
+    return value
+
+
+LIKED = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 0.5}
+DISLIKED = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 5.0}
+IGNORED = {"facing": False, "pitch_variance": 30.0, "face_motion_variance": 0.5}
+
+
+def test_public_api_is_pinned() -> None:
+    assert sorted(emotion.__all__) == sorted(
+        [
+            "AbsorbedCycle",
+            "AtTimeout",
+            "Band",
+            "BatchExpression",
+            "Behaviour",
+            "Branch",
+            "Categories",
+            "DecisionTree",
+            "EmotionBatch",
+            "EmotionModel",
+            "EmotionModelSpec",
+            "Ending",
+            "Expression",
+            "Leaf",
+            "LevelRow",
+            "OnePlayerRules",
+            "OnePlayerStep",
+            "OnePlayerTrial",
+            "ParticipantProfile",
+            "Pull",
+            "Split",
+            "StateComponent",
+            "TugOfWarRules",
+            "TugOfWarStep",
+            "TugOfWarTrial",
+            "Winner",
+            "play_one_player",
+            "play_tug_of_war",
+        ]
+    )
+
+
+def test_the_yaml_holds_the_papers_numbers(spec: EmotionModelSpec) -> None:
+    assert spec.friend_thresholds == (0.55, 0.65, 0.80)
+    assert spec.foe_thresholds == (0.55, 0.65, 0.80)
+    assert (spec.dwell, spec.rate_limit, spec.rate) == (3, 1, 10.0)
+    assert 0 < spec.w < 1
+    assert len({row.face for row in spec.levels}) == 7
+    assert len({row.motion for row in spec.levels}) == 7
+    assert spec.absorbed.rise_time == pytest.approx(spec.absorbed.period / 3)
+
+
+# Figure 1: state value -> (level, steps towards person, change in score)
+FIGURE_1 = [
+    (0.81, 0.10, 3, 3, 3),
+    (0.80, 0.10, 2, 2, 2),  # "friend > 0.80": exactly 0.80 is not above it
+    (0.66, 0.10, 2, 2, 2),
+    (0.65, 0.10, 1, 1, 1),
+    (0.56, 0.10, 1, 1, 1),
+    (0.55, 0.10, 0, 0, 0),  # "friend & foe <= 0.55": neutral
+    (0.30, 0.30, 0, 0, 0),
+    (0.10, 0.56, -1, -1, 0),
+    (0.10, 0.66, -2, -2, 0),
+    (0.05, 0.81, -3, -3, 0),
+]
+
+
+@pytest.mark.parametrize(("friend", "foe", "level", "steps", "score"), FIGURE_1)
+def test_figure_1(
+    spec: EmotionModelSpec, friend: float, foe: float, level: int, steps: int, score: int
+) -> None:
+    assert spec.target_level(friend, foe) == level
+    row = spec.rows[level]
+    assert (row.steps, row.score) == (steps, score)
+
+
+def test_absorbed_cycle_rises_for_a_third_then_falls_fast() -> None:
+    cycle = AbsorbedCycle(period=30.0, rise_time=10.0, rise=0.06, fall=0.6)
+    assert cycle.value(0.0) == 0.0
+    assert cycle.value(5.0) == pytest.approx(0.3)
+    assert cycle.value(9.99) == pytest.approx(0.5994)
+    assert cycle.value(10.5) == pytest.approx(0.3)
+    assert cycle.value(11.0) == pytest.approx(0.0)
+    assert cycle.value(20.0) == 0.0
+    assert cycle.value(35.0) == pytest.approx(0.3)  # periodic
+    shifted = AbsorbedCycle(period=30.0, rise_time=10.0, rise=0.06, fall=0.6, phase=0.5)
+    assert shifted.value(0.0) == cycle.value(15.0)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"rise_time": 30.0},
+        {"rise_time": 0.0},
+        {"fall": 0.01},
+        {"phase": 1.0},
+        {"rise": -1.0},
+        {"period": math.nan},
+    ],
+)
+def test_impossible_cycles_are_refused(changes: dict[str, float]) -> None:
+    base: dict[str, Any] = {"period": 30.0, "rise_time": 10.0, "rise": 0.06, "fall": 0.6}
+    with pytest.raises(InputError):
+        AbsorbedCycle(**(base | changes))
+
+
+def test_the_papers_interaction(spec: EmotionModelSpec) -> None:
+    """§3.4: facing and rocking slowly makes it smile and approach; moving faster displeases it."""
+    robot = EmotionModel(spec)
+    out = [robot.step(LIKED) for _ in range(150)]  # past the absorbed cycle's first rise
+    assert out[-1].level == 3 and out[-1].face == "beaming" and out[-1].steps > 0
+    assert out[20].level > 0 and out[20].motion.startswith("approach")
+    faster = [robot.step(DISLIKED) for _ in range(30)]
+    assert faster[-1].level < 0 and faster[-1].steps < 0
+    assert all(b.level <= a.level for a, b in itertools.pairwise(faster))
+
+
+def test_not_facing_gives_no_input(spec: EmotionModelSpec) -> None:
+    robot = EmotionModel(spec)
+    first = robot.step(IGNORED)
+    assert first.friend / first.foe == pytest.approx(spec.initial[0] / spec.initial[1])
+
+
+def test_the_absorbed_cycle_makes_friendliness_harder(spec: EmotionModelSpec) -> None:
+    robot = EmotionModel(spec)
+    out = [robot.step(LIKED) for _ in range(150)]
+    # while f_absorbed rises (first 10 s) the friend share stays lower than after it fell
+    assert max(e.friend for e in out[:100]) < min(e.friend for e in out[120:])
+
+
+def test_self_absorbed_forces_neutral_without_waiting(spec: EmotionModelSpec) -> None:
+    needy = spec.with_options(
+        w=0.5, absorbed=AbsorbedCycle(period=30.0, rise_time=10.0, rise=5.0, fall=0.1, phase=0.5)
+    )  # rises from t = 15 s
+    robot = EmotionModel(needy)
+    assert [robot.step(LIKED) for _ in range(150)][-1].level == 3
+    out = [robot.step(IGNORED) for _ in range(10)]
+    levels = [e.level for e in out]
+    first = next(i for i, e in enumerate(out) if e.self_absorbed)
+    assert levels[first - 1] == 2 and levels[first - 2] == 2  # 2 held for only two steps ...
+    assert levels[first : first + 2] == [1, 0]  # ... then forced down, one degree per step
+    assert all(e.self_absorbed and e.level == 0 for e in out[first + 1 :])
+    robot.reset((0.05, 0.05, 0.9))
+    assert robot.level == 0 and robot.state == (0.05, 0.05, 0.9)
+
+
+# -- property-based ------------------------------------------------------------------------------
+feature_records = st.fixed_dictionaries(
+    {
+        "facing": st.booleans(),
+        "pitch_variance": st.one_of(
+            st.floats(0.0, 50000.0), st.sampled_from([1.0, 1000.0, 40000.0])
+        ),
+        "face_motion_variance": st.one_of(st.floats(0.0, 12.0), st.sampled_from([0.2, 1.5, 3.5])),
+    }
+)
+
+
+@st.composite
+def models(draw: st.DrawFn, base: EmotionModelSpec) -> EmotionModelSpec:
+    thresholds = sorted(draw(st.lists(st.floats(0.5, 0.99), min_size=3, max_size=3, unique=True)))
+    levels = []
+    for row in base.levels:
+        above = None if row.level == 0 else thresholds[abs(row.level) - 1]
+        levels.append(
+            emotion.LevelRow(row.level, row.face, row.motion, row.steps, row.score, above)
+        )
+    return base.with_options(
+        w=draw(st.floats(0.01, 0.99)),
+        dwell=draw(st.integers(1, 5)),
+        rate_limit=draw(st.integers(1, 3)),
+        levels=tuple(levels),
+        initial=draw(st.tuples(st.floats(0, 1), st.floats(0, 1), st.floats(0.01, 1))),
+    )
+
+
+def _reference_level(spec: EmotionModelSpec, friend: float, foe: float) -> int:
+    """Figure 1 written out independently of the model's own code."""
+    for k in range(len(spec.friend_thresholds), 0, -1):
+        if friend > spec.friend_thresholds[k - 1]:
+            return k
+    for k in range(len(spec.foe_thresholds), 0, -1):
+        if foe > spec.foe_thresholds[k - 1]:
+            return -k
+    return 0
+
+
+def _run(spec: EmotionModelSpec, records: list[dict[str, Any]]) -> list[Expression]:
+    robot = EmotionModel(spec)
+    return [robot.step(r) for r in records]
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data(), records=st.lists(feature_records, min_size=1, max_size=80))
+def test_state_invariants(
+    spec: EmotionModelSpec, data: st.DataObject, records: list[dict[str, Any]]
+) -> None:
+    model = data.draw(models(spec))
+    for e in _run(model, records):
+        assert abs(e.friend + e.foe + e.absorbed - 1.0) <= 1e-9
+        for part in (e.friend, e.foe, e.absorbed):
+            assert 0.0 <= part <= 1.0
+
+
+@settings(max_examples=150, deadline=None)
+@given(data=st.data(), records=st.lists(feature_records, min_size=1, max_size=80))
+def test_rate_limit_dwell_and_figure_1(
+    spec: EmotionModelSpec, data: st.DataObject, records: list[dict[str, Any]]
+) -> None:
+    model = data.draw(models(spec))
+    previous, held = 0, 0
+    for e in _run(model, records):
+        assert abs(e.level - previous) <= model.rate_limit
+        expected_target = 0 if e.self_absorbed else _reference_level(model, e.friend, e.foe)
+        assert e.target == expected_target
+        changed = e.level != previous
+        if changed:
+            # a level changes only after being held for the dwell, unless forced neutral
+            assert held >= model.dwell or e.self_absorbed
+            assert abs(e.level - e.target) < abs(previous - e.target)  # towards the target
+        if e.level != e.target:
+            # the level disagrees with Figure 1 only while the dwell or the rate limit holds it
+            blocked_by_dwell = not changed and held < model.dwell and not e.self_absorbed
+            blocked_by_rate = changed and abs(e.target - previous) > model.rate_limit
+            assert blocked_by_dwell or blocked_by_rate
+        held = 1 if changed else held + 1
+        previous = e.level
+
+
+# -- bad input -----------------------------------------------------------------------------------
+@pytest.mark.parametrize(
+    ("record", "words"),
+    [
+        (LIKED | {"pitch_variance": math.nan}, "pitch_variance"),
+        (LIKED | {"face_motion_variance": math.inf}, "face_motion_variance"),
+        (LIKED | {"pitch_variance": "loud"}, "must be a number"),
+        (LIKED | {"facing": [1]}, "facing"),
+        ({"pitch_variance": 30.0, "face_motion_variance": 0.5}, "missing"),
+        (LIKED | {"facing": None}, "missing"),
+    ],
+)
+def test_bad_features_are_input_errors(
+    spec: EmotionModelSpec, record: dict[str, Any], words: str
+) -> None:
+    robot = EmotionModel(spec)
+    robot.step(LIKED)
+    before = robot.state
+    with pytest.raises(InputError, match=words):
+        robot.step(record)
+    assert robot.state == before  # nothing propagated into the state
+    assert all(math.isfinite(v) for v in robot.state)
+
+
+def test_a_record_must_be_a_mapping(spec: EmotionModelSpec) -> None:
+    with pytest.raises(InputError, match="mapping"):
+        EmotionModel(spec).step([("facing", True)])  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("w", [0.0, 1.0, 1.5, -0.1, math.nan, math.inf])
+def test_w_outside_the_open_unit_interval(spec: EmotionModelSpec, w: float) -> None:
+    with pytest.raises(InputError, match="w"):
+        spec.with_options(w=w)
+
+
+def test_zero_state_is_refused(spec: EmotionModelSpec) -> None:
+    robot = EmotionModel(spec)
+    with pytest.raises(InputError, match="all zero"):
+        robot.reset((0.0, 0.0, 0.0))
+    with pytest.raises(InputError, match="all zero"):
+        spec.with_options(initial=(0.0, 0.0, 0.0))
+    with pytest.raises(InputError):
+        robot.reset((math.nan, 0.5, 0.5))
+
+
+def test_thresholds_out_of_order_in_python(spec: EmotionModelSpec) -> None:
+    rows = list(spec.levels)
+    rows[0] = emotion.LevelRow(3, "beaming", "approach-3", 3, 3, 0.60)  # below level 2's 0.65
+    with pytest.raises(InputError, match="rise"):
+        spec.with_options(levels=tuple(rows))
+
+
+def test_model_without_tree(spec: EmotionModelSpec) -> None:
+    bare = spec.with_options(tree=None)
+    with pytest.raises(InputError, match="no decision tree"):
+        EmotionModel(bare)
+    assert EmotionModel(bare, tree=spec.tree).step(LIKED).step == 0
+
+
+def test_numpy_scalars_are_accepted(spec: EmotionModelSpec) -> None:
+    import numpy as np
+
+    robot, twin = EmotionModel(spec), EmotionModel(spec)
+    record = {"facing": np.bool_(True), "pitch_variance": np.float32(30.0),
+              "face_motion_variance": np.int64(1)}  # fmt: skip
+    plain = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 1.0}
+    assert robot.step(record) == twin.step(plain)
