@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import io
+import os
+import tempfile
 import textwrap
 from collections.abc import Callable
 from pathlib import Path
@@ -10,6 +12,9 @@ from pathlib import Path
 import pytest
 
 from empathy_rules.cli import run
+
+# keep the check-once cache of these tests out of the user's cache folder
+os.environ.setdefault("EMPATHY_RULES_CACHE", tempfile.mkdtemp(prefix="empathy-rules-cache-"))
 
 WriteRuleSet = Callable[..., Path]
 RunCli = Callable[..., tuple[int, str, str]]

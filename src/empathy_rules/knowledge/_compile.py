@@ -10,6 +10,7 @@ from typing import Any
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation, sort_key
 from empathy_rules.errors import RuleSetError
+from empathy_rules.knowledge._cache import is_verified, mark_verified, rule_set_digest
 from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
@@ -25,27 +26,36 @@ __all__ = ["check", "compile_rule_set", "load", "load_default"]
 Source = str | os.PathLike[str]
 
 
-def _documents(path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]) -> Document | None:
+def _read(path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]) -> tuple[str, str] | None:
     display = display_path(path)
     text, problems = read_text(path, display, limits)
     diagnostics.extend(problems)
-    if text is None:
-        return None
+    return None if text is None else (display, text)
+
+
+def _document(
+    display: str, text: str, limits: LoadLimits, diagnostics: list[Diagnostic], *, verify: bool
+) -> Document | None:
     raw, problems = parse_yaml(text, display, limits)
     diagnostics.extend(problems)
     if raw is None:
         return None
-    document, problems = to_document(raw)
+    document, problems = to_document(raw, validate=verify)
     diagnostics.extend(problems)
     return document
 
 
 def compile_rule_set(
-    source: Source | None = None, *, limits: LoadLimits | None = None
+    source: Source | None = None,
+    *,
+    limits: LoadLimits | None = None,
+    verify: bool | None = True,
 ) -> tuple[KnowledgeBase | None, list[Diagnostic]]:
     """Compile the rule set at ``source`` (default: the bundled one); never raises for bad input.
 
     Returns the knowledge base (None when there are errors) and every diagnostic, sorted.
+    ``verify=True`` runs every check; ``None`` skips the expensive ones (schema validation,
+    example parsing) for files that already passed them unchanged (see ``_cache``).
     """
     limits = limits or LoadLimits()
     root = Path(source) if source is not None else bundled(f"rules/{DEFAULT_NAME}")
@@ -62,10 +72,20 @@ def compile_rule_set(
                 hint="add YAML files, or point at the right folder",
             )
         )
-    ctx = CompileContext()
+    texts = [
+        [read for p in layer.files if (read := _read(p, limits, diagnostics)) is not None]
+        for layer in layers
+    ]
+    key = rule_set_digest(t for layer_texts in texts for t in layer_texts)
+    full = verify is not False and not (verify is None and is_verified(key))
+    ctx = CompileContext(verify=full)
     per_layer: list[list[Document]] = []
-    for layer in layers:
-        docs = [d for p in layer.files if (d := _documents(p, limits, diagnostics)) is not None]
+    for layer, layer_texts in zip(layers, texts, strict=True):
+        docs = [
+            d
+            for display, text in layer_texts
+            if (d := _document(display, text, limits, diagnostics, verify=full)) is not None
+        ]
         if layer.manifest is not None:
             ctx.attach(layer.manifest)
         for doc in docs:
@@ -86,6 +106,8 @@ def compile_rule_set(
     diagnostics.sort(key=sort_key)
     if any(d.is_error for d in diagnostics) or ctx.concepts is None:
         return None, diagnostics
+    if full:
+        mark_verified(key)
     sections: dict[str, Any] = {
         name: MappingProxyType({key: d.value for key, d in sorted(entries.items())})
         for name, entries in sorted(ctx.sections.items())
@@ -114,7 +136,7 @@ def _guarded(ctx: CompileContext, file: str, step: Callable[..., None], *args: A
 
 def load(source: Source | None = None, *, limits: LoadLimits | None = None) -> KnowledgeBase:
     """Compile a rule set; raises :class:`RuleSetError` listing every problem."""
-    kb, diagnostics = compile_rule_set(source, limits=limits)
+    kb, diagnostics = compile_rule_set(source, limits=limits, verify=None)
     if kb is None:
         raise RuleSetError(diagnostics)
     return kb

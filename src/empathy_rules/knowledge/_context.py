@@ -51,6 +51,8 @@ class CompileContext:
     sections: dict[str, dict[str, Defined]] = field(default_factory=dict)
     concepts: ConceptHierarchy | None = None
     layer: int = 0
+    verify: bool = True
+    """False when the files passed every check before: kinds may skip expensive checks."""
     _documents: dict[str, Document] = field(default_factory=dict, repr=False)
 
     # -- diagnostics -----------------------------------------------------------------------------

@@ -6,7 +6,6 @@ from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._kinds import KINDS
-from empathy_rules.knowledge._schema import schema_diagnostics
 from empathy_rules.knowledge._yaml import RawDocument
 
 __all__ = ["to_document"]
@@ -21,7 +20,7 @@ def _diag(
 
 
 def to_document(
-    raw: RawDocument, *, expect: str | None = None
+    raw: RawDocument, *, expect: str | None = None, validate: bool = True
 ) -> tuple[Document | None, list[Diagnostic]]:
     """Check ``kind`` and ``version``, validate against the kind's schema, build a Document."""
     data = raw.data
@@ -69,5 +68,9 @@ def to_document(
             )
         ]
     document = Document(raw.file, kind, version, data, raw.text, raw.values, raw.keys)
+    if not validate:
+        return document, []
+    from empathy_rules.knowledge._schema import schema_diagnostics  # noqa: PLC0415 - jsonschema loads only to validate
+
     problems = schema_diagnostics(document, spec.schema)
     return (None if problems else document), problems
