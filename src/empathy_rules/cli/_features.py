@@ -42,7 +42,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--plot",
         metavar="FILE.png",
         default=None,
-        help="draw pitch, motion and touches over time (needs matplotlib)",
+        help="draw pitch, tempo and motion over time (needs matplotlib)",
     )
     parser.add_argument(
         "--rules",
@@ -187,9 +187,16 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                     f"profile `{profile.name}` ({', '.join(profile.touch.sensor_ids)})"
                 )
             touch = TouchReplaySource(recording)
-        for step in feature_steps(
-            profile, audio=audio, video=video, touch=touch, rate=args.rate, detector=detector
-        ):
+        steps = feature_steps(
+            profile,
+            audio=audio,
+            video=video,
+            touch=touch,
+            rate=args.rate,
+            detector=detector,
+            until="longest",
+        )
+        for step in steps:
             record = {k: _clean(v) for k, v in step.features.items()}
             if touch is None:
                 record.pop("touch_positions", None)

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
+import math
 from collections.abc import Iterable, Mapping
 from dataclasses import replace
 from typing import Any, TextIO
@@ -63,6 +65,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--video", metavar="FILE", default=None,
                         help="player A from a video recording (.npy frames, image folder, "
                              "video file); with --audio, both")  # fmt: skip
+    parser.add_argument("--assume", action="append", default=[], metavar="FEATURE=VALUE",
+                        help="fill a feature the recordings do not provide, e.g. facing=1 with "
+                             "--audio alone (no camera sees the person); repeatable")  # fmt: skip
     parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
     parser.add_argument(
         "--plot",
@@ -86,6 +91,32 @@ def _behaviour(kb: KnowledgeBase, name: str) -> Any:
         raise InputError(f"unknown behaviour `{name}`; the rule set has: "
                          + ", ".join(sorted(behaviours)))  # fmt: skip
     return behaviours[name]
+
+
+def _assumptions(items: list[str]) -> dict[str, float]:
+    """``["facing=1"]`` → ``{"facing": 1.0}``; a malformed item is an InputError."""
+    found: dict[str, float] = {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        try:
+            number = float(value)
+        except ValueError:
+            number = float("nan")
+        if not sep or not name.strip() or not math.isfinite(number):
+            raise InputError(f"--assume takes FEATURE=NUMBER, not `{item}`")
+        found[name.strip()] = number
+    return found
+
+
+def _filled(
+    steps: Iterable[Mapping[str, object]], assumed: Mapping[str, float]
+) -> Iterable[Mapping[str, object]]:
+    """Each step with the assumed features where the recording has none."""
+    for step in steps:
+        if assumed:
+            yield {**step, **{k: v for k, v in assumed.items() if step.get(k) is None}}
+        else:
+            yield step
 
 
 def _state(expr: Any) -> dict[str, float]:
@@ -177,9 +208,27 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if not profiles:
             raise InputError("--audio/--video need a device profile in the rule set")
         profile = profiles.get("default", next(iter(profiles.values())))
-        player = recorded_feature_steps(
-            audio=args.audio, video=args.video, rate=spec.rate, profile=profile
+        assumed = _assumptions(args.assume)
+        recorded = iter(
+            recorded_feature_steps(
+                audio=args.audio, video=args.video, rate=spec.rate, profile=profile
+            )
         )
+        first = next(recorded, None)  # opens the recordings: a bad file is reported first
+        if first is not None:
+            recorded = itertools.chain([first], recorded)
+        needed = tree.numeric_features | tree.categorical_features
+        if (
+            args.video is None
+            and "facing" in needed
+            and "facing" not in tree.defaults
+            and "facing" not in assumed
+        ):
+            raise InputError(
+                "--audio without --video: no camera sees whether the person faces the robot; "
+                "add --assume facing=1 (or facing=0), or give --video"
+            )
+        player = _filled(recorded, assumed)
     trial: OnePlayerTrial | TugOfWarTrial
     if isinstance(rules, OnePlayerRules):
         trial = play_one_player(spec, rules, player)

@@ -1,0 +1,82 @@
+kind: device-profile
+version: 1
+description: >
+  The devices of the papers' robots: the six pressure sensors of the paper-000 stuffed-animal
+  robot (paper 000 §2.2, Figure 2) and the microphone and webcam of paper 001 (§3.2, §4.1).
+profiles:
+  default:
+    description: Paper 000's touch robot with paper 001's microphone and webcam.
+    step_rate: 10.0              # engine steps per second (paper 001 runs at the camera's 10 fps)
+    touch:
+      description: >
+        Threshold processing of raw pressure (paper 000 §2.2: "detects touch positions by
+        threshold processing"). Pressures are in sensor units; thresholds are above baseline.
+      sample_rate: 100.0         # samples per second per sensor
+      touch_threshold: 0.25      # above baseline: a contact starts ...
+      release_threshold: 0.12    # ... and ends below this (hysteresis)
+      debounce: 3                # samples an edge must hold (30 ms)
+      baseline:
+        time_constant: 2.0       # seconds; the baseline follows slower drift only
+        update_every: 100        # samples between baseline updates (1 s)
+        init_samples: 5          # the median of the first samples starts the baseline
+      gesture_gap: 0.6           # seconds between contacts of one gesture
+      sensors:                   # row order of a samples array
+        - {id: head, position: HEAD, neighbours: [left-hand, right-hand, abdomen]}
+        - {id: left-hand, position: LEFT-HAND, neighbours: [abdomen, left-foot]}
+        - {id: right-hand, position: RIGHT-HAND, neighbours: [abdomen, right-foot]}
+        - {id: left-foot, position: LEFT-FOOT, neighbours: [abdomen]}
+        - {id: right-foot, position: RIGHT-FOOT, neighbours: [abdomen]}
+        - {id: abdomen, position: ABDOMEN}
+      gestures:                  # first matching rule names a group of contacts
+        - {gesture: STROKE, min_sensors: 2, description: movement across neighbouring sensors}
+        - {gesture: HOLD, min_duration: 1.5, description: one long contact}
+        - {gesture: PAT, min_count: 2, max_duration: 0.5, description: repeated short contacts}
+        - {gesture: TAP, max_count: 1, max_duration: 0.5, description: one short contact}
+        - {gesture: STROKE, min_duration: 0.5, max_duration: 1.5, description: a sustained contact on one sensor}
+    microphone:
+      description: Mono microphone at 44.1 kHz (paper 001 §4.1).
+      sample_rate: 44100
+      channels: 1
+      min_sample_rate: 8000      # recordings below are refused; others are analysed at their rate
+      clip_level: 0.999          # |sample| counted as clipped
+      pitch:                     # YIN (de Cheveigné & Kawahara 2002)
+        fmin: 60.0               # Hz; a human voice lies within 60..500 Hz
+        fmax: 500.0
+        window: 0.025            # s integration window
+        hop: 0.01                # s between frames
+        threshold: 0.15          # absolute threshold on the normalised difference
+        fallback_margin: 0.1     # no dip below threshold: first dip this close to the minimum
+        voicing_threshold: 0.4   # aperiodicity below which a frame is voiced
+        energy_gate_db: -50.0    # dBFS below which a frame is unvoiced
+      features:
+        window: 1.0              # s: "average pitch in the last second" (paper 001 §3.2)
+        min_voiced_frames: 3     # fewer voiced frames in the window: no pitch summaries
+        mode_bin_cents: 100.0    # a semitone per histogram bin for the mode pitch
+      pitch_bands:               # mean pitch → low / medium / high (paper 001 §3.2)
+        - {name: low, low: 0.0, high: 150.0}
+        - {name: medium, low: 150.0, high: 300.0}
+        - {name: high, low: 300.0}
+      rhythm:
+        window: 6.0              # s of onset envelope the tempo is taken over
+        frame: 0.023             # s spectral frame of the onset envelope
+        bpm_min: 40.0
+        bpm_max: 240.0
+        prior_bpm: 120.0         # log-normal tempo prior against octave errors
+        prior_octaves: 1.0
+        min_confidence: 0.35     # below this, no BPM (speech has no tempo)
+    camera:
+      description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
+      width: 640
+      height: 480
+      fps: 10.0
+      analysis_stride: 2         # every 2nd pixel for motion and brightness
+      pixel_threshold: 25        # grey levels a pixel must change to count as motion
+      face:
+        scale: 0.4               # detect faces on a 0.4-size image (256×192 for 640×480)
+        min_size: 0.12           # smallest face, as a fraction of the frame width (77 px of 640)
+        scale_factor: 1.1
+        min_neighbors: 4         # overlapping detections a face needs (fewer: more faces, more false ones)
+      motion:
+        window: 7                # steps: "computed over a seven step period" (paper 001 §3.2)
+        still_px: 1.5            # mean face motion below this (px/step) is no motion
+        continuous_consistency: 0.6   # |Σv| / Σ|v| at or above this is continuous, else jitter

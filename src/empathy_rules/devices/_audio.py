@@ -1,0 +1,331 @@
+"""Audio features of paper 001 §3.2 per step: pitch, mean/mode/variance of the last second, BPM.
+
+:class:`AudioFeatures` is streaming: feed chunks of any size and it yields a record per
+completed step; one chunk or many give the same records. :func:`audio_feature_steps` runs it
+over a whole signal.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from empathy_rules.devices._config import AudioConfig
+from empathy_rules.devices._validate import check_rate
+from empathy_rules.devices._yin import PitchTrack, YinSettings, yin
+from empathy_rules.errors import InputError
+
+__all__ = [
+    "AudioFeatures",
+    "AudioStats",
+    "as_audio",
+    "audio_feature_steps",
+    "onset_envelope",
+    "pitch_summary",
+    "pitch_track",
+    "tempo",
+]
+
+MAX_AMPLITUDE = 1000.0
+"""Float samples beyond this are refused: they are not audio at full scale ±1."""
+
+_INT_SCALE = {1: 128.0, 2: 32768.0, 4: 2147483648.0, 8: 9223372036854775808.0}
+
+
+def as_audio(samples: ArrayLike, what: str = "audio samples") -> NDArray[np.float64]:
+    """Mono samples as float64 in [-1, 1]; integer PCM is scaled by its full-scale value.
+
+    Raises InputError for a wrong rank or dtype, for NaN or infinite samples and for
+    float samples beyond ±``MAX_AMPLITUDE`` (not audio at full scale 1).
+    """
+    try:
+        raw = np.asarray(samples)
+    except (ValueError, TypeError) as exc:
+        raise InputError(f"{what} must be a 1-D array of numbers ({exc})") from None
+    if raw.ndim != 1:
+        raise InputError(f"{what} must be mono, a 1-D array; got shape {raw.shape}")
+    if raw.dtype.kind == "u" and raw.dtype.itemsize == 1:
+        return (raw.astype(np.float64) - 128.0) / 128.0
+    if raw.dtype.kind == "i":
+        return raw.astype(np.float64) / _INT_SCALE[raw.dtype.itemsize]
+    if raw.dtype.kind != "f":
+        raise InputError(f"{what} must be float or integer PCM, not dtype {raw.dtype}")
+    x = raw.astype(np.float64, copy=False)
+    bad = ~np.isfinite(x)
+    if bad.any():
+        at = int(np.argmax(bad))
+        raise InputError(f"{what} contain a non-finite value ({x[at]}) at sample {at}")
+    if x.size and float(np.abs(x).max()) > MAX_AMPLITUDE:
+        at = int(np.argmax(np.abs(x)))
+        raise InputError(f"{what} must be float audio at full scale ±1; sample {at} is {x[at]:g}")
+    return x
+
+
+def _settings(config: AudioConfig, sample_rate: float) -> YinSettings:
+    if sample_rate < config.min_sample_rate:
+        raise InputError(
+            f"audio at {sample_rate:g} Hz is below the profile's minimum of "
+            f"{config.min_sample_rate:g} Hz"
+        )
+    return YinSettings.create(
+        sample_rate,
+        fmin=config.fmin,
+        fmax=config.fmax,
+        window=config.window,
+        hop=config.hop,
+        threshold=config.yin_threshold,
+        fallback_margin=config.fallback_margin,
+        voicing_threshold=config.voicing_threshold,
+        energy_gate_db=config.energy_gate_db,
+    )
+
+
+def pitch_track(samples: ArrayLike, sample_rate: float, config: AudioConfig) -> PitchTrack:
+    """YIN pitch per frame of a whole signal with the profile's settings."""
+    rate = check_rate(sample_rate, "audio sample rate")
+    return yin(as_audio(samples), _settings(config, rate))
+
+
+def _flux(frames: NDArray[np.float64], window: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Log-magnitude spectra of frames (one row each)."""
+    spectrum = np.abs(np.fft.rfft(frames * window, axis=1))
+    return np.log1p(100.0 * spectrum)
+
+
+def onset_envelope(
+    samples: ArrayLike, sample_rate: float, config: AudioConfig
+) -> NDArray[np.float64]:
+    """Spectral flux per hop: the half-wave rectified rise of log-magnitude spectra."""
+    rate = check_rate(sample_rate, "audio sample rate")
+    x = as_audio(samples)
+    hop = max(1, round(config.hop * rate))
+    size = max(16, round(config.rhythm_frame * rate))
+    if x.size < size:
+        return np.zeros(0)
+    view = np.lib.stride_tricks.sliding_window_view(x, size)[::hop]
+    logmag = _flux(np.ascontiguousarray(view), np.hanning(size))
+    rise: NDArray[np.float64] = np.maximum(np.diff(logmag, axis=0, prepend=logmag[:1]), 0.0).sum(
+        axis=1
+    )
+    return rise
+
+
+def tempo(
+    envelope: NDArray[np.float64], frame_rate: float, config: AudioConfig
+) -> tuple[float | None, float]:
+    """(BPM or None, confidence in [0, 1]) from an onset envelope by autocorrelation.
+
+    The confidence is the normalised autocorrelation at the chosen beat lag; lags are
+    weighted by a log-normal prior around ``bpm_prior``. BPM is None below
+    ``rhythm_min_confidence`` (speech and steady tones have no tempo).
+    """
+    lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
+    lag_max = math.ceil(60.0 * frame_rate / config.bpm_min)
+    e = envelope - envelope.mean() if envelope.size else envelope
+    if e.size < 2 * lag_max + 2:
+        return None, 0.0
+    power = float(np.dot(e, e))
+    if power <= 1e-12 * max(1.0, float(np.abs(envelope).max()) ** 2):
+        return None, 0.0
+    n = e.size
+    nfft = 1 << (2 * n - 1).bit_length()
+    spec = np.fft.rfft(e, nfft)
+    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: lag_max + 2]
+    ac = ac / power * n / (n - np.arange(ac.size))
+    lags = np.arange(lag_min, lag_max + 1)
+    bpm_of = 60.0 * frame_rate / lags
+    prior = np.exp(-0.5 * (np.log2(bpm_of / config.bpm_prior) / config.bpm_prior_octaves) ** 2)
+    score = ac[lags] * prior
+    best = int(lags[int(np.argmax(score))])
+    y0, y1, y2 = ac[best - 1], ac[best], ac[best + 1]
+    curve = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / curve if abs(curve) > 1e-12 else 0.0
+    shift = float(np.clip(shift, -0.5, 0.5))
+    confidence = float(np.clip(y1, 0.0, 1.0))
+    bpm = 60.0 * frame_rate / (best + shift)
+    return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+
+
+def pitch_summary(voiced_f0: NDArray[np.float64], config: AudioConfig) -> dict[str, Any]:
+    """Mean, band, mode and variance (Hz² and cents²) of the voiced pitches of a window."""
+    if voiced_f0.size < max(1, config.min_voiced_frames):
+        return {
+            "pitch_mean": None,
+            "pitch_band": None,
+            "pitch_mode": None,
+            "pitch_variance": None,
+            "pitch_variance_cents": None,
+        }
+    mean = float(voiced_f0.mean())
+    cents = 1200.0 * np.log2(voiced_f0 / 440.0)
+    bins = np.floor(cents / config.mode_bin_cents + 0.5).astype(np.int64)
+    values, counts = np.unique(bins, return_counts=True)
+    modal = values[int(np.argmax(counts))]
+    return {
+        "pitch_mean": mean,
+        "pitch_band": config.band_of(mean),
+        "pitch_mode": float(np.median(voiced_f0[bins == modal])),
+        "pitch_variance": float(voiced_f0.var()),
+        "pitch_variance_cents": float(cents.var()),
+    }
+
+
+@dataclass
+class AudioStats:
+    """Counts of what the stream repaired or flagged (never silently)."""
+
+    samples: int = 0
+    clipped_samples: int = 0
+    silent_steps: int = 0
+
+
+class AudioFeatures:
+    """Streaming per-step audio features; ``feed`` chunks, then ``finish``.
+
+    Step ``i`` ends at ``t = t0 + (i + 1) / rate``; its record holds the pitch of the frames
+    centred in ``[t − 1/rate, t)`` (median of voiced frames when at least half are voiced)
+    and the summaries of the frames centred in ``[t − feature_window, t)``.
+    """
+
+    def __init__(
+        self, config: AudioConfig, sample_rate: float, *, rate: float = 10.0, t0: float = 0.0
+    ) -> None:
+        self.config = config
+        self.sample_rate = check_rate(sample_rate, "audio sample rate")
+        self.rate = check_rate(rate, "step rate")
+        self.t0 = float(t0)
+        self._yin = _settings(config, self.sample_rate)
+        self._rsize = max(16, round(config.rhythm_frame * self.sample_rate))
+        self._rwindow = np.hanning(self._rsize)
+        self._buffer = np.zeros(0)
+        self._buffer_start = 0  # absolute sample index of _buffer[0]
+        self._frames = 0  # pitch frames computed so far
+        self._rframes = 0  # rhythm frames computed so far
+        self._last_logmag: NDArray[np.float64] | None = None
+        self._times = np.zeros(0)
+        self._f0 = np.zeros(0)
+        self._voiced = np.zeros(0, dtype=bool)
+        self._envelope = np.zeros(0)
+        self._steps = 0
+        self.stats = AudioStats()
+
+    @property
+    def hop_seconds(self) -> float:
+        """Seconds between pitch frames (and onset-envelope frames)."""
+        return self._yin.hop / self.sample_rate
+
+    def feed(self, samples: ArrayLike) -> list[dict[str, Any]]:
+        """Add samples; returns the records of every step that became complete."""
+        x = as_audio(samples)
+        self.stats.samples += x.size
+        self.stats.clipped_samples += int(np.count_nonzero(np.abs(x) >= self.config.clip_level))
+        self._buffer = np.concatenate([self._buffer, x])
+        self._analyse()
+        return self._emit(final=False)
+
+    def finish(self) -> list[dict[str, Any]]:
+        """Records of the remaining steps that end within the audio fed."""
+        return self._emit(final=True)
+
+    # -- internals -------------------------------------------------------------------------
+    def _analyse(self) -> None:
+        s = self._yin
+        end = self._buffer_start + self._buffer.size
+        count = 0 if end < s.frame else (end - s.frame) // s.hop + 1
+        if count > self._frames:
+            start = self._frames * s.hop - self._buffer_start
+            part = self._buffer[start : (count - 1) * s.hop + s.frame - self._buffer_start]
+            track = yin(part, s, first_frame=self._frames)
+            self._times = np.concatenate([self._times, self.t0 + track.times])
+            self._f0 = np.concatenate([self._f0, track.f0])
+            self._voiced = np.concatenate([self._voiced, track.voiced])
+            self._frames = count
+        rcount = 0 if end < self._rsize else (end - self._rsize) // s.hop + 1
+        if rcount > self._rframes:
+            start = self._rframes * s.hop - self._buffer_start
+            part = self._buffer[start : (rcount - 1) * s.hop + self._rsize - self._buffer_start]
+            view = np.lib.stride_tricks.sliding_window_view(part, self._rsize)[:: s.hop]
+            logmag = _flux(np.ascontiguousarray(view), self._rwindow)
+            prev = logmag[:1] if self._last_logmag is None else self._last_logmag[None, :]
+            rise = np.maximum(np.diff(logmag, axis=0, prepend=prev), 0.0).sum(axis=1)
+            self._envelope = np.concatenate([self._envelope, rise])
+            self._last_logmag = logmag[-1]
+            self._rframes = rcount
+        keep_from = min(self._frames * s.hop, self._rframes * s.hop)
+        drop = keep_from - self._buffer_start
+        if drop > 0:
+            self._buffer = self._buffer[drop:]
+            self._buffer_start = keep_from
+        self._trim_history()
+
+    def _trim_history(self) -> None:
+        hop = self.hop_seconds
+        keep = max(self.config.feature_window, self.config.rhythm_window) + 2.0 / self.rate
+        frames = int(keep / hop) + 2
+        if self._times.size > 4 * frames:
+            cut = self._times.size - frames
+            self._times, self._f0 = self._times[cut:], self._f0[cut:]
+            self._voiced = self._voiced[cut:]
+        if self._envelope.size > 4 * frames:
+            self._envelope = self._envelope[self._envelope.size - frames :]
+
+    def _next_frame_time(self) -> float:
+        s = self._yin
+        return self.t0 + (self._frames * s.hop + 0.5 * s.frame) / self.sample_rate
+
+    def _envelope_end(self, t: float) -> int:
+        """Number of onset-envelope frames centred before ``t``."""
+        centre = (t - self.t0) * self.sample_rate - 0.5 * self._rsize
+        return max(0, math.ceil(centre / self._yin.hop - 1e-9))
+
+    def _emit(self, *, final: bool) -> list[dict[str, Any]]:
+        records: list[dict[str, Any]] = []
+        audio_end = self.t0 + (self._buffer_start + self._buffer.size) / self.sample_rate
+        while True:
+            t = self.t0 + (self._steps + 1) / self.rate
+            if final:
+                if t > audio_end + 1e-9:
+                    break
+            elif self._next_frame_time() < t or self._rframes < self._envelope_end(t):
+                break
+            records.append(self._record(t))
+            self._steps += 1
+        return records
+
+    def _record(self, t: float) -> dict[str, Any]:
+        cfg = self.config
+        step = (self._times >= t - 1.0 / self.rate) & (self._times < t)
+        pitch: float | None = None
+        if step.any() and self._voiced[step].mean() >= 0.5:
+            pitch = float(np.median(self._f0[step & self._voiced]))
+        window = (self._times >= t - cfg.feature_window) & (self._times < t) & self._voiced
+        record: dict[str, Any] = {"t": round(t, 9), "pitch": pitch}
+        record.update(pitch_summary(self._f0[window], cfg))
+        frames_wanted = round(cfg.rhythm_window / self.hop_seconds)
+        k_end = min(self._envelope_end(t), self._rframes)
+        env_first = self._rframes - self._envelope.size
+        lo = max(env_first, k_end - frames_wanted)
+        bpm, confidence = (None, 0.0)
+        if k_end - lo >= frames_wanted // 2:
+            bpm, confidence = tempo(
+                self._envelope[lo - env_first : k_end - env_first], 1.0 / self.hop_seconds, cfg
+            )
+        record["bpm"] = bpm
+        record["bpm_confidence"] = confidence
+        if pitch is None and record["pitch_mean"] is None:
+            self.stats.silent_steps += 1
+        return record
+
+
+def audio_feature_steps(
+    samples: ArrayLike, sample_rate: float, config: AudioConfig, *, rate: float = 10.0
+) -> Iterator[dict[str, Any]]:
+    """Per-step audio records of a whole signal (the same as streaming it in any chunks)."""
+    extractor = AudioFeatures(config, sample_rate, rate=rate)
+    yield from extractor.feed(samples)
+    yield from extractor.finish()

@@ -1,0 +1,432 @@
+"""Sources: where raw device data comes from — files, recordings, replays and live devices.
+
+Each source is a small class with the same shape per modality, so a file can stand in for a
+live device (paper 001 §4.1: simulated drivers "can be swapped for the drivers of the real
+cameras"). Audio sources yield ``(t, samples)`` chunks, video sources ``(t, frame)``, touch
+sources ``(t, samples[sensors, n])``; ``t`` is seconds on the source's clock.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import struct
+import time
+import wave
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from empathy_rules.devices._audio import as_audio
+from empathy_rules.devices._validate import as_finite_array, check_rate
+from empathy_rules.devices._video import MissingExtraError, as_frame
+from empathy_rules.errors import InputError
+
+__all__ = [
+    "ArrayAudioSource",
+    "AudioSource",
+    "CameraSource",
+    "FeatureLogSource",
+    "FrameSource",
+    "MicrophoneSource",
+    "TouchRecording",
+    "TouchReplaySource",
+    "VideoSource",
+    "WavAudio",
+    "read_wav",
+    "write_wav",
+]
+
+ImagePath = str | os.PathLike[str]
+
+
+class AudioSource(Protocol):
+    """Yields mono ``(t, samples)`` chunks at ``sample_rate``."""
+
+    sample_rate: float
+
+    def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
+        """Chunks in time order."""
+        ...
+
+
+class VideoSource(Protocol):
+    """Yields ``(t, frame)`` at about ``fps`` frames per second."""
+
+    fps: float
+
+    def frames(self) -> Iterator[tuple[float, NDArray[np.uint8]]]:
+        """Frames in time order."""
+        ...
+
+
+# -- WAV ---------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class WavAudio:
+    """A decoded WAV file: mono float samples in [-1, 1] and what was repaired."""
+
+    samples: NDArray[np.float64] = field(repr=False)
+    sample_rate: float
+    channels: int
+    encoding: str
+
+
+def _riff_chunks(data: bytes, name: str) -> dict[bytes, bytes]:
+    if len(data) == 0:
+        raise InputError(f"{name}: the file is empty (0 bytes)")
+    if len(data) < 12 or data[:4] != b"RIFF" or data[8:12] != b"WAVE":
+        raise InputError(f"{name}: not a WAV file (no RIFF/WAVE header)")
+    chunks: dict[bytes, bytes] = {}
+    at = 12
+    while at + 8 <= len(data):
+        tag, size = data[at : at + 4], struct.unpack("<I", data[at + 4 : at + 8])[0]
+        body = data[at + 8 : at + 8 + size]
+        chunks.setdefault(tag, body)
+        at += 8 + size + (size & 1)
+    if b"fmt " not in chunks or len(chunks[b"fmt "]) < 16:
+        raise InputError(f"{name}: WAV file has no valid `fmt ` chunk (truncated?)")
+    if b"data" not in chunks:
+        raise InputError(f"{name}: WAV file has no `data` chunk (truncated?)")
+    return chunks
+
+
+def read_wav(path: ImagePath) -> WavAudio:
+    """Decode 8/16/24/32-bit PCM or 32/64-bit float WAV; several channels are averaged."""
+    name = os.fspath(path)
+    try:
+        data = Path(name).read_bytes()
+    except OSError as exc:
+        raise InputError(f"{name}: cannot read ({exc.strerror})") from None
+    chunks = _riff_chunks(data, name)
+    fmt = chunks[b"fmt "]
+    tag, channels, rate, _, align, bits = struct.unpack("<HHIIHH", fmt[:16])
+    if tag == 0xFFFE and len(fmt) >= 26:  # WAVE_FORMAT_EXTENSIBLE: the sub-format's first word
+        tag = struct.unpack("<H", fmt[24:26])[0]
+    if rate == 0:
+        raise InputError(f"{name}: WAV header says the sample rate is 0 Hz")
+    if channels == 0 or align == 0:
+        raise InputError(f"{name}: WAV header says 0 channels")
+    body = chunks[b"data"]
+    usable = len(body) - len(body) % align
+    if tag == 1:
+        if bits not in (8, 16, 24, 32):
+            raise InputError(f"{name}: {bits}-bit PCM is not supported (8, 16, 24 or 32)")
+        try:
+            with wave.open(name, "rb") as reader:
+                raw = reader.readframes(reader.getnframes())
+        except (wave.Error, EOFError, struct.error):
+            raw = body[:usable]
+        raw = raw[: len(raw) - len(raw) % align]
+        width = bits // 8
+        if width == 3:
+            b = np.frombuffer(raw, dtype=np.uint8).reshape(-1, 3)
+            ints = (
+                b[:, 0].astype(np.int32)
+                | (b[:, 1].astype(np.int32) << 8)
+                | (b[:, 2].astype(np.int32) << 16)
+            )
+            ints = np.where(ints >= 1 << 23, ints - (1 << 24), ints)
+            x = ints / float(1 << 23)
+        elif width == 1:
+            x = (np.frombuffer(raw, dtype=np.uint8).astype(np.float64) - 128.0) / 128.0
+        else:
+            dtype = np.dtype(f"<i{width}")
+            x = np.frombuffer(raw, dtype=dtype).astype(np.float64) / float(1 << (bits - 1))
+        encoding = f"pcm{bits}"
+    elif tag == 3:
+        if bits not in (32, 64):
+            raise InputError(f"{name}: {bits}-bit float WAV is not supported (32 or 64)")
+        x = np.frombuffer(body[:usable], dtype=np.dtype(f"<f{bits // 8}")).astype(np.float64)
+        encoding = f"float{bits}"
+    else:
+        raise InputError(f"{name}: WAV encoding {tag} is not supported (PCM or IEEE float only)")
+    if x.size == 0:
+        raise InputError(f"{name}: WAV file holds no samples")
+    x = x.reshape(-1, channels).mean(axis=1)
+    as_audio(x, f"{name}: samples")  # NaN / inf in a float WAV are an error, not a repair
+    return WavAudio(x, float(rate), int(channels), encoding)
+
+
+def write_wav(path: ImagePath, samples: NDArray[np.float64], sample_rate: int) -> None:
+    """Write mono 16-bit PCM (values clipped to [-1, 1])."""
+    x = as_audio(samples)
+    pcm = np.round(np.clip(x, -1.0, 1.0) * 32767.0).astype("<i2")
+    with wave.open(os.fspath(path), "wb") as writer:
+        writer.setnchannels(1)
+        writer.setsampwidth(2)
+        writer.setframerate(int(sample_rate))
+        writer.writeframes(pcm.tobytes())
+
+
+class ArrayAudioSource:
+    """Audio from an array (or a decoded WAV), cut into ``chunk`` second pieces."""
+
+    def __init__(
+        self, samples: NDArray[np.float64], sample_rate: float, *, chunk: float = 0.1
+    ) -> None:
+        self.samples = as_audio(samples)
+        self.sample_rate = check_rate(sample_rate, "audio sample rate")
+        self.chunk = max(1, round(chunk * self.sample_rate))
+
+    @classmethod
+    def from_wav(cls, path: ImagePath, *, chunk: float = 0.1) -> ArrayAudioSource:
+        """A source reading a WAV file."""
+        wav = read_wav(path)
+        return cls(wav.samples, wav.sample_rate, chunk=chunk)
+
+    def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
+        """Consecutive chunks from t = 0."""
+        for at in range(0, self.samples.size, self.chunk):
+            yield at / self.sample_rate, self.samples[at : at + self.chunk]
+
+
+# -- frames ------------------------------------------------------------------------------------
+def _cv2() -> Any:
+    try:
+        import cv2  # noqa: PLC0415  (optional extra)
+    except ImportError:
+        raise MissingExtraError(
+            "reading images and video needs OpenCV: pip install 'empathy-rules[vision]'"
+        ) from None
+    return cv2
+
+
+class FrameSource:
+    """Frames from a ``.npy`` array (T, H, W[, 3]), a folder of images or a video file."""
+
+    IMAGE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".npy")
+    VIDEO_SUFFIXES = (".avi", ".mp4", ".mov", ".mkv", ".webm")
+
+    def __init__(self, path: ImagePath, *, fps: float = 10.0) -> None:
+        self.path = Path(path)
+        self.fps = check_rate(fps, "frame rate")
+        if not self.path.exists():
+            raise InputError(f"{self.path}: no such file or folder")
+        if self.path.is_file() and self.path.suffix.lower() not in (".npy", *self.VIDEO_SUFFIXES):
+            raise InputError(
+                f"{self.path}: not a frame source (.npy, a video file or an image folder)"
+            )
+
+    def frames(self) -> Iterator[tuple[float, NDArray[np.uint8]]]:
+        """``(i / fps, frame i)`` for every frame (video files use their own timestamps)."""
+        if self.path.is_dir():
+            files = sorted(
+                p for p in self.path.iterdir() if p.suffix.lower() in self.IMAGE_SUFFIXES
+            )
+            if not files:
+                raise InputError(f"{self.path}: the folder holds no images")
+            for i, file in enumerate(files):
+                yield i / self.fps, self._image(file)
+        elif self.path.suffix.lower() == ".npy":
+            try:
+                stack = np.load(self.path, allow_pickle=False, mmap_mode="r")
+            except (OSError, ValueError) as exc:
+                raise InputError(f"{self.path}: not a readable .npy array ({exc})") from None
+            if stack.ndim not in (3, 4):
+                raise InputError(
+                    f"{self.path}: frames must have shape (T, H, W[, 3]), got {stack.shape}"
+                )
+            for i in range(stack.shape[0]):
+                yield i / self.fps, as_frame(np.asarray(stack[i]), f"{self.path} frame {i}")
+        else:
+            yield from self._video()
+
+    def _image(self, file: Path) -> NDArray[np.uint8]:
+        if file.suffix.lower() == ".npy":
+            return as_frame(np.load(file, allow_pickle=False), str(file))
+        image = _cv2().imread(str(file), 1)
+        if image is None:
+            raise InputError(f"{file}: not a readable image")
+        return as_frame(image[:, :, ::-1], str(file))
+
+    def _video(self) -> Iterator[tuple[float, NDArray[np.uint8]]]:
+        cv2 = _cv2()
+        capture = cv2.VideoCapture(str(self.path))
+        if not capture.isOpened():
+            raise InputError(f"{self.path}: OpenCV cannot open this video")
+        try:
+            i = 0
+            while True:
+                ok, image = capture.read()
+                if not ok:
+                    break
+                msec = capture.get(cv2.CAP_PROP_POS_MSEC)
+                t = msec / 1000.0 if msec and msec > 0 else i / self.fps
+                yield t, as_frame(image[:, :, ::-1], f"{self.path} frame {i}")
+                i += 1
+        finally:
+            capture.release()
+
+
+# -- feature logs ------------------------------------------------------------------------------
+class FeatureLogSource:
+    """Recorded feature records, one JSON object per line with a numeric ``"t"``."""
+
+    def __init__(self, path: ImagePath) -> None:
+        self.path = Path(path)
+
+    def records(self) -> Iterator[dict[str, Any]]:
+        """Each record in file order; InputError for a bad line, NaN or a time going back."""
+        try:
+            handle = self.path.open(encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"{self.path}: cannot read ({exc.strerror})") from None
+
+        def refuse(token: str) -> float:
+            raise InputError(f"{self.path}: `{token}` is not a feature value")
+
+        last = -math.inf
+        with handle:
+            for number, line in enumerate(handle, 1):
+                if not line.strip():
+                    continue
+                try:
+                    record = json.loads(line, parse_constant=refuse)
+                except json.JSONDecodeError as exc:
+                    raise InputError(f"{self.path}:{number}: not JSON ({exc.msg})") from None
+                if not isinstance(record, dict):
+                    raise InputError(f"{self.path}:{number}: a record must be a JSON object")
+                t = record.get("t")
+                if isinstance(t, bool) or not isinstance(t, int | float) or not math.isfinite(t):
+                    raise InputError(f"{self.path}:{number}: a record needs a numeric `t`")
+                if t < last:
+                    raise InputError(f"{self.path}:{number}: time goes back ({t} after {last})")
+                last = float(t)
+                yield record
+
+
+# -- touch recordings and replay ---------------------------------------------------------------
+@dataclass(frozen=True)
+class TouchRecording:
+    """Raw pressure samples (sensors × samples) at ``rate`` Hz with the sensor ids of the rows."""
+
+    samples: NDArray[np.float64] = field(repr=False)
+    rate: float
+    sensors: tuple[str, ...]
+
+    @classmethod
+    def load(cls, path: ImagePath) -> TouchRecording:
+        """Read an ``.npz`` with arrays ``samples``, ``rate`` and ``sensors``."""
+        try:
+            with np.load(path, allow_pickle=False) as data:
+                samples = as_finite_array(data["samples"], f"{path}: samples", ndim=2)
+                rate = check_rate(float(data["rate"]), f"{path}: rate")
+                sensors = tuple(str(s) for s in data["sensors"])
+        except (OSError, ValueError, KeyError) as exc:
+            raise InputError(
+                f"{path}: not a touch recording (.npz with samples, rate, sensors): {exc}"
+            ) from None
+        if len(sensors) != samples.shape[0]:
+            raise InputError(
+                f"{path}: {samples.shape[0]} rows of samples but {len(sensors)} sensor ids"
+            )
+        return cls(samples, rate, sensors)
+
+    def save(self, path: ImagePath) -> None:
+        """Write as ``.npz``."""
+        np.savez(
+            path, samples=self.samples, rate=np.float64(self.rate), sensors=np.array(self.sensors)
+        )
+
+
+class TouchReplaySource:
+    """Replays a recording in chunks, at real time (``speed=1``), faster, or at once (``0``)."""
+
+    def __init__(
+        self,
+        recording: TouchRecording,
+        *,
+        chunk: float = 0.1,
+        speed: float = 0.0,
+        clock: Callable[[], float] = time.monotonic,
+        sleep: Callable[[float], None] = time.sleep,
+    ) -> None:
+        if speed < 0 or not math.isfinite(speed):
+            raise InputError(
+                f"replay speed must be 0 (as fast as possible) or positive, not {speed}"
+            )
+        self.recording = recording
+        self.rate = recording.rate
+        self.chunk = max(1, round(chunk * recording.rate))
+        self.speed = speed
+        self._clock = clock
+        self._sleep = sleep
+
+    def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
+        """``(t, samples)`` chunks, each released no earlier than its end time / speed."""
+        start = self._clock()
+        n = self.recording.samples.shape[1]
+        for at in range(0, n, self.chunk):
+            part = self.recording.samples[:, at : at + self.chunk]
+            if self.speed > 0:
+                due = start + (at + part.shape[1]) / self.rate / self.speed
+                wait = due - self._clock()
+                if wait > 0:
+                    self._sleep(wait)
+            yield at / self.rate, part
+
+
+# -- live devices (optional extras) ------------------------------------------------------------
+class MicrophoneSource:
+    """Live mono microphone through ``sounddevice`` (the ``live`` extra)."""
+
+    def __init__(
+        self, *, sample_rate: float = 44_100.0, chunk: float = 0.1, device: int | str | None = None
+    ) -> None:
+        try:
+            import sounddevice  # noqa: PLC0415  (optional extra)
+        except (ImportError, OSError):
+            raise MissingExtraError(
+                "the live microphone needs sounddevice: pip install 'empathy-rules[live]'"
+            ) from None
+        self._sd = sounddevice
+        self.sample_rate = check_rate(sample_rate, "microphone sample rate")
+        self.chunk = max(1, round(chunk * self.sample_rate))
+        self.device = device
+
+    def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
+        """Blocks as they are recorded; stop by closing the generator."""
+        done = 0
+        with self._sd.InputStream(
+            samplerate=self.sample_rate,
+            channels=1,
+            dtype="float32",
+            blocksize=self.chunk,
+            device=self.device,
+        ) as stream:
+            while True:
+                block, _overflow = stream.read(self.chunk)
+                yield done / self.sample_rate, np.asarray(block, dtype=np.float64)[:, 0]
+                done += self.chunk
+
+
+class CameraSource:
+    """Live camera through OpenCV (the ``vision`` extra)."""
+
+    def __init__(
+        self, index: int = 0, *, fps: float = 10.0, clock: Callable[[], float] = time.monotonic
+    ) -> None:
+        self._cv2 = _cv2()
+        self.index = index
+        self.fps = check_rate(fps, "camera frame rate")
+        self._clock = clock
+
+    def frames(self) -> Iterator[tuple[float, NDArray[np.uint8]]]:
+        """Frames stamped with the clock, relative to the first; stop by closing the generator."""
+        capture = self._cv2.VideoCapture(self.index)
+        if not capture.isOpened():
+            raise InputError(f"camera {self.index} cannot be opened")
+        try:
+            start = self._clock()
+            while True:
+                ok, image = capture.read()
+                if not ok:
+                    raise InputError(f"camera {self.index} stopped delivering frames")
+                yield self._clock() - start, as_frame(image[:, :, ::-1])
+        finally:
+            capture.release()

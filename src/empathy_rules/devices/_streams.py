@@ -1,0 +1,301 @@
+"""Streams and clocks: run sources at the engines' step rate and align modalities by time.
+
+Alignment rules (each repair is counted in :class:`StreamStats`, never silent):
+
+* audio chunks must be contiguous: a chunk starting after the expected time is preceded by
+  zeros for the gap (``audio_gap_samples``); the part of a chunk that overlaps audio already
+  taken is dropped (``audio_overlap_samples``); a chunk entirely in the past is dropped
+  (``late_chunks``);
+* step ``i`` covers ``[i/rate, (i+1)/rate)`` and is stamped ``t = (i+1)/rate``; it takes the
+  newest video frame stamped in that span — older frames of the span are ``skipped_frames``;
+  a span without a frame gives ``None`` visual features (``missing_frames``); a frame
+  stamped at or before the previous frame is dropped (``out_of_order_frames``);
+* touch chunks follow the audio rule; each step lists the positions in contact during it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Iterable, Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from empathy_rules.devices._audio import AudioFeatures
+from empathy_rules.devices._config import AUDIO_FEATURES, VISUAL_FEATURES, DeviceProfile
+from empathy_rules.devices._sources import ArrayAudioSource, AudioSource, FrameSource, VideoSource
+from empathy_rules.devices._touch import TouchEvent, TouchTracker
+from empathy_rules.devices._validate import check_rate
+from empathy_rules.devices._video import FaceDetector, HaarFaceDetector, VideoFeatures
+from empathy_rules.errors import InputError
+
+__all__ = [
+    "FeatureStep",
+    "StepConsumer",
+    "StreamStats",
+    "TouchSource",
+    "default_profile",
+    "drive",
+    "feature_steps",
+    "recorded_feature_steps",
+]
+
+
+class TouchSource(Protocol):
+    """Yields ``(t, samples[sensors, n])`` chunks at ``rate`` Hz."""
+
+    rate: float
+
+    def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
+        """Chunks in time order."""
+        ...
+
+
+class StepConsumer(Protocol):
+    """Anything with a ``step(features)`` method, such as an emotion model."""
+
+    def step(self, features: Mapping[str, Any]) -> Any:
+        """Consume one step's features."""
+        ...
+
+
+@dataclass
+class StreamStats:
+    """Counts of every repair the stream made."""
+
+    steps: int = 0
+    audio_gap_samples: int = 0
+    audio_overlap_samples: int = 0
+    late_chunks: int = 0
+    skipped_frames: int = 0
+    missing_frames: int = 0
+    out_of_order_frames: int = 0
+    touch_gap_samples: int = 0
+    touch_overlap_samples: int = 0
+
+
+@dataclass(frozen=True)
+class FeatureStep:
+    """One engine step: its time, the feature record, and contacts that started in it."""
+
+    t: float
+    features: Mapping[str, Any]
+    touches: tuple[TouchEvent, ...] = field(default=())
+
+
+def _contiguous(
+    chunks: Iterable[tuple[float, NDArray[np.float64]]], rate: float, stats: StreamStats, kind: str
+) -> Iterator[NDArray[np.float64]]:
+    """Chunks made contiguous by the module's rule; yields arrays with time on the last axis."""
+    expected = 0  # next sample index
+    for t, data in chunks:
+        if not math.isfinite(t):
+            raise InputError(f"{kind} chunk has a non-finite timestamp {t}")
+        start = round(t * rate)
+        n = data.shape[-1]
+        if start + n <= expected:
+            stats.late_chunks += 1
+            continue
+        if start > expected:
+            gap = start - expected
+            setattr(stats, f"{kind}_gap_samples", getattr(stats, f"{kind}_gap_samples") + gap)
+            yield np.zeros((*data.shape[:-1], gap))
+            expected = start
+        if start < expected:
+            cut = expected - start
+            setattr(
+                stats, f"{kind}_overlap_samples", getattr(stats, f"{kind}_overlap_samples") + cut
+            )
+            yield data[..., cut:]
+        else:
+            yield data
+        expected = start + n
+
+
+def feature_steps(
+    profile: DeviceProfile,
+    *,
+    audio: AudioSource | None = None,
+    video: VideoSource | None = None,
+    touch: TouchSource | None = None,
+    rate: float | None = None,
+    detector: FaceDetector | None = None,
+    stats: StreamStats | None = None,
+    until: Literal["shortest", "longest"] = "shortest",
+) -> Iterator[FeatureStep]:
+    """Steps at ``rate`` (the profile's step rate by default) while the sources have data.
+
+    ``until="shortest"`` stops at the first step a source has nothing for (the modalities
+    stay aligned); ``"longest"`` goes on until every source is exhausted, with None
+    features for the ended ones. Every record holds ``"t"``, the audio and visual keys
+    (None for a modality without data) and, with a touch source, ``touch_positions``.
+    """
+    if until not in ("shortest", "longest"):
+        raise InputError(f"until must be 'shortest' or 'longest', not {until!r}")
+    step_rate = check_rate(rate if rate is not None else profile.step_rate, "step rate")
+    counts = stats if stats is not None else StreamStats()
+    audio_records: Iterator[dict[str, Any]] = iter(())
+    if audio is not None:
+        if profile.microphone is None:
+            raise InputError(f"device profile `{profile.name}` has no microphone")
+        extractor = AudioFeatures(profile.microphone, audio.sample_rate, rate=step_rate)
+
+        def run_audio() -> Iterator[dict[str, Any]]:
+            for block in _contiguous(
+                ((t, np.asarray(x, dtype=np.float64)) for t, x in audio.chunks()),
+                audio.sample_rate,
+                counts,
+                "audio",
+            ):
+                yield from extractor.feed(block)
+            yield from extractor.finish()
+
+        audio_records = run_audio()
+    frames: Iterator[tuple[float, NDArray[np.uint8]]] = iter(())
+    visual: VideoFeatures | None = None
+    if video is not None:
+        if profile.camera is None:
+            raise InputError(f"device profile `{profile.name}` has no camera")
+        visual = VideoFeatures(profile.camera, detector=detector)
+        frames = iter(video.frames())
+    tracker: TouchTracker | None = None
+    touch_blocks: Iterator[NDArray[np.float64]] = iter(())
+    if touch is not None:
+        if profile.touch is None:
+            raise InputError(f"device profile `{profile.name}` has no touch array")
+        tracker = TouchTracker(profile.touch)
+        touch_blocks = _contiguous(touch.chunks(), touch.rate, counts, "touch")
+    pending_frame: tuple[float, NDArray[np.uint8]] | None = None
+    last_frame_t = -math.inf
+    frames_done = video is None
+    touch_done = touch is None
+    touch_time = 0.0
+    audio_done = audio is None
+    active: dict[str, TouchEvent] = {}
+    i = 0
+    while True:
+        t = (i + 1) / step_rate
+        record: dict[str, Any] = {"t": round(t, 9)}
+        record.update(dict.fromkeys(AUDIO_FEATURES))
+        record.update(dict.fromkeys(VISUAL_FEATURES))
+        ended: list[bool] = []
+        if not audio_done:
+            got = next(audio_records, None)
+            if got is None:
+                audio_done = True
+            else:
+                record.update({k: v for k, v in got.items() if k != "t"})
+        if audio is not None:
+            ended.append(audio_done)
+        chosen = None
+        if not frames_done and visual is not None:
+            while True:
+                if pending_frame is None:
+                    pending_frame = next(frames, None)
+                    if pending_frame is None:
+                        frames_done = True
+                        break
+                ft = pending_frame[0]
+                if ft <= last_frame_t:
+                    counts.out_of_order_frames += 1
+                    pending_frame = None
+                    continue
+                if ft >= t:
+                    break
+                if chosen is not None:
+                    counts.skipped_frames += 1
+                chosen = pending_frame
+                last_frame_t = ft
+                pending_frame = None
+            if chosen is not None:
+                record.update(visual.feed(chosen[1]))
+            elif not frames_done:
+                counts.missing_frames += 1
+        if video is not None:
+            ended.append(frames_done and chosen is None)
+        started: list[TouchEvent] = []
+        if tracker is not None:
+            positions = {e.position for e in active.values()}
+            while not touch_done and touch_time < t:
+                block = next(touch_blocks, None)
+                if block is None:
+                    touch_done = True
+                    break
+                changes = tracker.feed(block)
+                touch_time = tracker.time
+                for event in changes.started:
+                    active[event.sensor] = event
+                    started.append(event)
+                    positions.add(event.position)
+                for event in changes.finished:
+                    active.pop(event.sensor, None)
+                    positions.add(event.position)
+            record["touch_positions"] = sorted(positions)
+            ended.append(touch_done and touch_time <= t - 1.0 / step_rate + 1e-9)
+        if not ended or (any(ended) if until == "shortest" else all(ended)):
+            return
+        counts.steps += 1
+        yield FeatureStep(record["t"], record, tuple(started))
+        i += 1
+
+
+def recorded_feature_steps(
+    audio: str | os.PathLike[str] | AudioSource | None = None,
+    video: str | os.PathLike[str] | VideoSource | None = None,
+    rate: float = 10.0,
+    *,
+    profile: DeviceProfile | None = None,
+    detect_faces: bool | None = None,
+) -> Iterator[dict[str, Any]]:
+    """Feature records of recordings, one dict per step with ``"t"`` and every feature key.
+
+    ``audio`` is a WAV path or an audio source, ``video`` a frame source path (``.npy``,
+    image folder, video file) or a video source. Faces are detected when OpenCV is
+    installed (``detect_faces=None``), always (``True``: error without it) or never.
+    """
+    if audio is None and video is None:
+        raise InputError("give at least one recording: audio, video or both")
+    if profile is None:
+        profile = default_profile()
+    audio_source: AudioSource | None = None
+    if isinstance(audio, str | os.PathLike):
+        audio_source = ArrayAudioSource.from_wav(os.fspath(audio))
+    elif audio is not None:
+        audio_source = audio
+    video_source: VideoSource | None = None
+    if isinstance(video, str | os.PathLike):
+        fps = profile.camera.fps if profile.camera is not None else rate
+        video_source = FrameSource(os.fspath(video), fps=fps)
+    elif video is not None:
+        video_source = video
+    detector: FaceDetector | None = None
+    if video_source is not None and detect_faces is not False and profile.camera is not None:
+        try:
+            detector = HaarFaceDetector(profile.camera)
+        except InputError:
+            if detect_faces:
+                raise
+    for step in feature_steps(
+        profile, audio=audio_source, video=video_source, rate=rate, detector=detector
+    ):
+        yield dict(step.features)
+
+
+def default_profile(name: str = "default") -> DeviceProfile:
+    """A device profile of the bundled default rule set (loads and compiles it)."""
+    from empathy_rules.knowledge import load_default  # noqa: PLC0415  (keeps imports light)
+
+    profiles = load_default().section("device-profiles")
+    found = profiles.get(name)
+    if not isinstance(found, DeviceProfile):
+        have = ", ".join(profiles) or "none"
+        raise InputError(f"no device profile `{name}`; the default rule set has: {have}")
+    return found
+
+
+def drive(steps: Iterable[FeatureStep], consumer: StepConsumer) -> list[Any]:
+    """Hand each step's features to ``consumer.step`` and collect what it returns."""
+    return [consumer.step(step.features) for step in steps]

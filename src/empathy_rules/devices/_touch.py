@@ -1,0 +1,303 @@
+"""Touch array: raw pressure samples → touch events by threshold processing (paper 000 §2.2).
+
+Per sensor: a baseline that follows slow drift only while the sensor is untouched, a touch
+threshold and a lower release threshold (hysteresis), and an N-sample debounce on both edges.
+Everything inside a chunk is vectorised over sensors and time; :class:`TouchTracker` carries
+the few numbers a chunk boundary needs, so any chunking gives the same events.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from empathy_rules.devices._config import TouchConfig
+from empathy_rules.devices._validate import as_finite_array
+from empathy_rules.errors import InputError
+
+__all__ = [
+    "Gesture",
+    "TouchChanges",
+    "TouchEvent",
+    "TouchTracker",
+    "classify_gestures",
+    "detect_touches",
+    "touches_between",
+]
+
+
+@dataclass(frozen=True)
+class TouchEvent:
+    """One contact on one sensor.
+
+    ``onset`` and ``release`` are seconds on the stream's clock (``release`` is None while
+    the contact lasts); ``duration`` is release − onset, or time so far; ``peak`` is the
+    highest pressure above baseline during the contact.
+    """
+
+    sensor: str
+    position: str
+    onset: float
+    release: float | None
+    duration: float
+    peak: float
+
+
+@dataclass(frozen=True)
+class TouchChanges:
+    """What one chunk changed: contacts that started and contacts that ended in it."""
+
+    started: tuple[TouchEvent, ...] = ()
+    finished: tuple[TouchEvent, ...] = ()
+
+
+@dataclass(frozen=True)
+class Gesture:
+    """A group of contacts classified by the profile's gesture rules (tap, pat, stroke, hold)."""
+
+    gesture: str
+    positions: tuple[str, ...]
+    onset: float
+    end: float
+    events: tuple[TouchEvent, ...] = field(repr=False)
+
+
+def _run_lengths(flags: NDArray[np.bool_], carry: NDArray[np.int64]) -> NDArray[np.int64]:
+    """Length of the run of True ending at each sample, continuing ``carry`` from before."""
+    n = flags.shape[1]
+    pos = np.arange(n, dtype=np.int64)
+    last_false = np.maximum.accumulate(np.where(flags, -1, pos), axis=1)
+    runs = pos - last_false
+    fresh = last_false < 0
+    runs = np.where(fresh, pos + 1 + carry[:, None], runs)
+    return np.where(flags, runs, 0)
+
+
+class TouchTracker:
+    """Streaming threshold processing for one sensor array; feed chunks of (sensors × samples)."""
+
+    def __init__(self, config: TouchConfig, *, t0: float = 0.0) -> None:
+        if config.debounce < 1:
+            raise InputError(f"touch debounce must be at least 1 sample, not {config.debounce}")
+        if not config.sample_rate > 0 or not math.isfinite(config.sample_rate):
+            raise InputError(f"touch sample rate must be positive, not {config.sample_rate}")
+        self.config = config
+        self.t0 = float(t0)
+        k = len(config.sensors)
+        self._k = k
+        self._alpha = -math.expm1(-1.0 / (config.baseline_time_constant * config.sample_rate))
+        self._pending = np.empty((k, 0))
+        self._baseline: NDArray[np.float64] | None = None
+        self._next_index = 0  # absolute index of the next sample to process
+        self._state = np.zeros(k, dtype=bool)
+        self._run_above = np.zeros(k, dtype=np.int64)
+        self._run_below = np.zeros(k, dtype=np.int64)
+        self._onset = np.zeros(k, dtype=np.int64)
+        self._candidate = np.full(k, -1, dtype=np.int64)  # first sample above since last quiet
+        self._peak = np.zeros(k)
+        self._block_sum = np.zeros(k)
+        self._block_count = np.zeros(k, dtype=np.int64)
+
+    # -- public ----------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Stream time of the next sample."""
+        return self.t0 + (self._next_index + self._pending.shape[1]) / self.config.sample_rate
+
+    def active(self) -> tuple[TouchEvent, ...]:
+        """Contacts in progress now (release None)."""
+        end = self._next_index
+        return tuple(
+            self._event(int(i), int(self._onset[i]), None, end) for i in np.flatnonzero(self._state)
+        )
+
+    def feed(self, samples: ArrayLike) -> TouchChanges:
+        """Process a (sensors, samples) chunk; returns the contacts it started and ended."""
+        chunk = as_finite_array(samples, "touch samples", ndim=2)
+        if chunk.shape[0] != self._k:
+            raise InputError(
+                f"touch samples have {chunk.shape[0]} rows but the profile has {self._k} sensors"
+                f" ({', '.join(self.config.sensor_ids)})"
+            )
+        if self._baseline is None:
+            self._pending = np.concatenate([self._pending, chunk], axis=1)
+            if self._pending.shape[1] < self.config.baseline_init:
+                return TouchChanges()
+            self._baseline = np.median(self._pending[:, : self.config.baseline_init], axis=1)
+            chunk, self._pending = self._pending, np.empty((self._k, 0))
+        started: list[TouchEvent] = []
+        finished: list[TouchEvent] = []
+        if chunk.shape[1]:
+            self._process(chunk, self._baselines(chunk), started, finished)
+        return TouchChanges(tuple(started), tuple(finished))
+
+    def finish(self) -> tuple[TouchEvent, ...]:
+        """Contacts still in progress at the end of the stream (release None)."""
+        return self.active()
+
+    # -- internals -------------------------------------------------------------------------
+    def _event(self, i: int, onset: int, release: int | None, end: int) -> TouchEvent:
+        rate = self.config.sample_rate
+        sensor = self.config.sensors[i]
+        stop = end if release is None else release
+        return TouchEvent(
+            sensor=sensor.id,
+            position=sensor.position,
+            onset=self.t0 + onset / rate,
+            release=None if release is None else self.t0 + release / rate,
+            duration=(stop - onset) / rate,
+            peak=float(self._peak[i]),
+        )
+
+    def _baselines(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
+        """The baseline in force at every sample of a chunk (constant within a block).
+
+        A block's samples below the release threshold update the baseline when the block
+        completes, so a contact (whose pressure stays above it) never enters the baseline.
+        """
+        assert self._baseline is not None  # set before the first chunk is processed
+        block = self.config.baseline_block
+        release = self.config.release_threshold
+        decay = math.log1p(-self._alpha)
+        n = x.shape[1]
+        levels: list[NDArray[np.float64]] = []
+        widths: list[int] = []
+        index, at = self._next_index, 0
+        base = self._baseline
+        total, count = self._block_sum, self._block_count
+        while at < n:
+            width = min(block - (index % block), n - at)
+            part = x[:, at : at + width]
+            rest = part < (base + release)[:, None]
+            levels.append(base)
+            widths.append(width)
+            total = total + (part * rest).sum(axis=1)
+            count = count + rest.sum(axis=1)
+            index, at = index + width, at + width
+            if index % block == 0:
+                mean = np.where(count > 0, total / np.maximum(count, 1), base)
+                base = base + -np.expm1(count * decay) * (mean - base)
+                total, count = np.zeros_like(total), np.zeros_like(count)
+        self._baseline, self._block_sum, self._block_count = base, total, count
+        return np.repeat(np.stack(levels, axis=1), widths, axis=1)
+
+    def _process(
+        self,
+        x: NDArray[np.float64],
+        baseline: NDArray[np.float64],
+        started: list[TouchEvent],
+        finished: list[TouchEvent],
+    ) -> None:
+        cfg = self.config
+        n = x.shape[1]
+        base = self._next_index
+        height = x - baseline
+        above = height > cfg.touch_threshold
+        below = height < cfg.release_threshold
+        run_above = _run_lengths(above, self._run_above)
+        run_below = _run_lengths(below, self._run_below)
+        d = cfg.debounce
+        event = np.where(run_above >= d, 1, np.where(run_below >= d, 0, -1))
+        pos = np.arange(n)
+        last = np.maximum.accumulate(np.where(event >= 0, pos, -1), axis=1)
+        rows = np.arange(self._k)[:, None]
+        state = np.where(last >= 0, event[rows, np.maximum(last, 0)] == 1, self._state[:, None])
+        previous = np.concatenate([self._state[:, None], state[:, :-1]], axis=1)
+        changes = np.argwhere(state != previous)
+        quiet = np.maximum.accumulate(np.where(run_below >= d, pos, -1), axis=1)
+        # walk the (few) edges in time order per sensor; segments between edges set the peak
+        cursor = np.zeros(self._k, dtype=np.int64)
+        for row, col in changes:
+            i, t = int(row), int(col)
+            if state[i, t]:  # onset confirmed at t
+                self._onset[i] = self._start_of(i, t, quiet, above)
+                self._peak[i] = float(height[i, t])
+                cursor[i] = t
+                started.append(self._event(i, int(self._onset[i]), None, base + t + 1))
+            else:  # release confirmed at t
+                seg = height[i, cursor[i] : t]
+                if seg.size:
+                    self._peak[i] = max(self._peak[i], float(seg.max()))
+                release = base + t - int(run_below[i, t]) + 1
+                finished.append(self._event(i, int(self._onset[i]), release, release))
+                cursor[i] = t
+        for k in np.flatnonzero(state[:, -1]):
+            seg = height[k, cursor[k] :]
+            if seg.size:
+                self._peak[k] = max(self._peak[k], float(seg.max()))
+        for i in range(self._k):
+            q = int(quiet[i, -1])
+            if q >= 0:
+                rest = above[i, q + 1 :]
+                self._candidate[i] = base + q + 1 + int(rest.argmax()) if rest.any() else -1
+            elif self._candidate[i] < 0 and above[i].any():
+                self._candidate[i] = base + int(above[i].argmax())
+        self._state = state[:, -1].copy()
+        self._run_above = run_above[:, -1].copy()
+        self._run_below = run_below[:, -1].copy()
+        self._next_index += n
+
+    def _start_of(self, i: int, t: int, quiet: NDArray[np.int64], above: NDArray[np.bool_]) -> int:
+        """Onset of a contact confirmed at chunk sample ``t``: its first sample above the
+        touch threshold since the sensor was last quiet (``debounce`` samples below release),
+        so chatter right after contact does not delay the onset."""
+        q = int(quiet[i, t])
+        if q >= 0:
+            return self._next_index + q + 1 + int(above[i, q + 1 : t + 1].argmax())
+        if self._candidate[i] >= 0:
+            return int(self._candidate[i])
+        return self._next_index + int(above[i, : t + 1].argmax())
+
+
+def detect_touches(
+    samples: ArrayLike, config: TouchConfig, *, t0: float = 0.0
+) -> tuple[TouchEvent, ...]:
+    """All contacts in a whole recording of shape (sensors, samples), ordered by onset."""
+    tracker = TouchTracker(config, t0=t0)
+    changes = tracker.feed(samples)
+    events = list(changes.finished) + list(tracker.finish())
+    return tuple(sorted(events, key=lambda e: (e.onset, e.sensor)))
+
+
+def touches_between(
+    events: Iterable[TouchEvent], start: float, end: float
+) -> tuple[TouchEvent, ...]:
+    """The contacts whose onset falls in ``[start, end)`` — a conversation's answer window."""
+    return tuple(e for e in events if start <= e.onset < end)
+
+
+def classify_gestures(events: Sequence[TouchEvent], config: TouchConfig) -> tuple[Gesture, ...]:
+    """Group contacts into gestures and name each by the first matching rule of the profile.
+
+    Contacts join one group when each starts within ``gesture_gap`` seconds of the previous
+    one's end on the same or a neighbouring sensor. A group no rule matches is named ``TOUCH``.
+    """
+    neighbours = {s.id: set(s.neighbours) | {s.id} for s in config.sensors}
+    groups: list[list[TouchEvent]] = []
+    for event in sorted(events, key=lambda e: e.onset):
+        for group in reversed(groups):
+            last = group[-1]
+            last_end = last.onset + last.duration
+            if event.onset - last_end <= config.gesture_gap and event.sensor in neighbours.get(
+                last.sensor, {last.sensor}
+            ):
+                group.append(event)
+                break
+        else:
+            groups.append([event])
+    result: list[Gesture] = []
+    for group in groups:
+        sensors = len({e.sensor for e in group})
+        duration = max(e.duration for e in group)
+        name = next(
+            (r.gesture for r in config.gestures if r.matches(sensors, len(group), duration)),
+            "TOUCH",
+        )
+        positions = tuple(dict.fromkeys(e.position for e in group))
+        end = max(e.onset + e.duration for e in group)
+        result.append(Gesture(name, positions, group[0].onset, end, tuple(group)))
+    return tuple(result)

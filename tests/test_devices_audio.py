@@ -1,0 +1,273 @@
+"""Audio: our YIN on signals with known f0, speech from espeak-ng, tempo, streaming, bad input."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from numpy.typing import NDArray
+
+from empathy_rules.devices import (
+    AudioConfig,
+    AudioFeatures,
+    audio_feature_steps,
+    pitch_summary,
+    pitch_track,
+    read_wav,
+)
+from empathy_rules.errors import InputError
+
+SR = 44_100
+
+
+def _config() -> AudioConfig:
+    from tests.test_devices_touch import _profile
+
+    mic = _profile().microphone
+    assert mic is not None
+    return mic
+
+
+def _harmonic(f0: NDArray[np.float64], sr: int = SR) -> NDArray[np.float64]:
+    phase = 2 * np.pi * np.cumsum(f0) / sr
+    return sum((0.6**k) * np.sin((k + 1) * phase) for k in range(5))  # type: ignore[return-value]
+
+
+def _signals(seconds: float = 3.0) -> dict[str, NDArray[np.float64]]:
+    t = np.arange(round(seconds * SR)) / SR
+    return {
+        "vibrato": 220.0 * 2 ** (0.5 / 12 * np.sin(2 * np.pi * 5.5 * t)),
+        "glide": 100.0 * 2 ** (1.5 * t / seconds),
+        "steady-low": np.full(t.size, 90.0),
+        "steady-high": np.full(t.size, 420.0),
+    }
+
+
+def _noisy(f0: NDArray[np.float64], snr_db: float, seed: int) -> NDArray[np.float64]:
+    x = _harmonic(f0)
+    rng = np.random.default_rng(seed)
+    x = x + rng.standard_normal(x.size) * math.sqrt(float(np.mean(x**2)) / 10 ** (snr_db / 10))
+    return 0.3 * x / float(np.abs(x).max())
+
+
+@pytest.mark.parametrize("name", sorted(_signals()))
+def test_raw_pitch_accuracy_at_10_db(name: str) -> None:
+    f0 = _signals()[name]
+    track = pitch_track(_noisy(f0, 10.0, 1), SR, _config())
+    truth = f0[np.clip(np.round(track.times * SR).astype(int), 0, f0.size - 1)]
+    cents = 1200 * np.abs(np.log2(np.where(track.voiced, track.f0, 1.0) / truth))
+    assert float(np.mean(track.voiced & (cents < 50))) >= 0.99
+
+
+@pytest.mark.parametrize("name", sorted(_signals()))
+def test_gross_pitch_error_at_0_db(name: str) -> None:
+    """GPE on every (truly voiced) frame's pitch estimate; 0 dB is too noisy to call voiced."""
+    f0 = _signals()[name]
+    track = pitch_track(_noisy(f0, 0.0, 2), SR, _config())
+    truth = f0[np.clip(np.round(track.times * SR).astype(int), 0, f0.size - 1)]
+    gross = np.abs(track.candidate / truth - 1.0) > 0.2
+    assert float(gross.mean()) <= 0.05
+
+
+def test_noise_and_silence_are_unvoiced() -> None:
+    rng = np.random.default_rng(0)
+    for x in (0.2 * rng.standard_normal(SR * 2), np.zeros(SR * 2)):
+        track = pitch_track(x, SR, _config())
+        assert track.voiced.mean() < 0.02
+        assert all(p is None for p in track.pitches()[5:])
+
+
+def test_pitch_record_keys_and_units() -> None:
+    t = np.arange(SR * 2) / SR
+    records = list(audio_feature_steps(0.3 * np.sin(2 * np.pi * 220 * t), SR, _config()))
+    assert len(records) == 20 and records[-1]["t"] == pytest.approx(2.0)
+    last = records[-1]
+    assert set(last) >= {
+        "t",
+        "pitch",
+        "pitch_mean",
+        "pitch_band",
+        "pitch_mode",
+        "pitch_variance",
+        "bpm",
+    }
+    assert last["pitch"] == pytest.approx(220, rel=1e-3)
+    assert last["pitch_band"] == "medium" and last["bpm"] is None
+    assert last["pitch_variance"] == pytest.approx(0.0, abs=1e-3)
+
+
+def test_pitch_summary_variance_in_hz_squared_and_cents() -> None:
+    cfg = _config()
+    f = np.array([100.0, 200.0] * 5)
+    summary = pitch_summary(f, cfg)
+    assert summary["pitch_variance"] == pytest.approx(2500.0)  # Hz²: the paper's 1…40000
+    assert summary["pitch_variance_cents"] == pytest.approx(600.0**2)  # an octave apart: ±600 ¢
+    assert summary["pitch_mean"] == 150.0 and summary["pitch_band"] == "medium"
+    assert pitch_summary(f[:2], cfg)["pitch_mean"] is None  # fewer than min_voiced_frames
+
+
+@pytest.mark.parametrize("low", [0.0, 149.9, 150.0, 299.9, 300.0, 2000.0])
+def test_bands_from_yaml(low: float) -> None:
+    cfg = _config()
+    expected = "low" if low < 150 else "medium" if low < 300 else "high"
+    assert cfg.band_of(low) == expected
+
+
+def _clicks(bpm: float, seconds: float = 9.0, seed: int = 0) -> NDArray[np.float64]:
+    rng = np.random.default_rng(seed)
+    x = np.zeros(round(SR * seconds))
+    for at in np.arange(0.05, seconds, 60.0 / bpm):
+        i = int(at * SR)
+        x[i : i + 300] += rng.standard_normal(300) * np.exp(-np.arange(300) / 60)
+    return np.asarray(0.4 * x / np.abs(x).max(), dtype=np.float64)
+
+
+@pytest.mark.parametrize("bpm", [80.0, 120.0, 150.0])
+def test_tempo_of_a_click_track(bpm: float) -> None:
+    records = list(audio_feature_steps(_clicks(bpm), SR, _config()))
+    assert records[-1]["bpm"] == pytest.approx(bpm, abs=1.5)
+    assert records[-1]["bpm_confidence"] >= 0.5
+    assert records[5]["bpm"] is None  # not enough envelope yet
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.lists(st.integers(300, 30_000), min_size=1, max_size=12))
+def test_streaming_in_any_chunks_equals_whole(sizes: list[int]) -> None:
+    cfg = _config()
+    x = _clicks(120.0, seconds=7.0) + 0.2 * _harmonic(np.full(round(SR * 7.0), 180.0))
+    whole = list(audio_feature_steps(x, SR, cfg))
+    stream = AudioFeatures(cfg, SR)
+    pieces: list[dict[str, object]] = []
+    at, i = 0, 0
+    while at < x.size:
+        pieces += stream.feed(x[at : at + sizes[i % len(sizes)]])
+        at, i = at + sizes[i % len(sizes)], i + 1
+    pieces += stream.finish()
+    assert len(pieces) == len(whole) == 70
+    for a, b in zip(whole, pieces, strict=True):
+        assert a.keys() == b.keys()
+        for key in a:
+            if isinstance(a[key], float):
+                assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), key
+            else:
+                assert a[key] == b[key], key
+
+
+@pytest.mark.parametrize(
+    ("samples", "message"),
+    [
+        (np.array([0.0, np.nan, 0.0]), "non-finite"),
+        (np.array([0.0, np.inf]), "non-finite"),
+        (np.zeros((100, 2)), "mono"),
+        (np.array(["a", "b"]), "float or integer"),
+        (np.zeros(10, dtype=complex), "float or integer"),
+    ],
+)
+def test_bad_samples(samples: NDArray[np.float64], message: str) -> None:
+    with pytest.raises(InputError, match=message):
+        list(audio_feature_steps(samples, SR, _config()))
+
+
+@pytest.mark.parametrize(("rate", "message"), [(0, "positive"), (-5, "positive"), (4000, "below")])
+def test_bad_sample_rates(rate: float, message: str) -> None:
+    with pytest.raises(InputError, match=message):
+        AudioFeatures(_config(), rate)
+
+
+def test_clipped_audio_is_counted_and_features_stay_finite() -> None:
+    t = np.arange(SR) / SR
+    x = np.clip(3.0 * np.sin(2 * np.pi * 150 * t), -1.0, 1.0)
+    stream = AudioFeatures(_config(), SR)
+    records = stream.feed(x) + stream.finish()
+    assert stream.stats.clipped_samples > SR // 4
+    assert records[-1]["pitch"] == pytest.approx(150, rel=0.01)
+    for record in records:
+        assert all(not (isinstance(v, float) and not math.isfinite(v)) for v in record.values())
+
+
+def test_int16_input_is_scaled() -> None:
+    t = np.arange(SR) / SR
+    pcm = (10_000 * np.sin(2 * np.pi * 200 * t)).astype(np.int16)
+    assert list(audio_feature_steps(pcm, SR, _config()))[-1]["pitch"] == pytest.approx(
+        200, rel=0.01
+    )
+
+
+def test_other_sample_rates_are_analysed_at_their_rate() -> None:
+    cfg = _config()
+    for sr in (16_000, 22_050, 48_000):
+        t = np.arange(sr) / sr
+        last = list(audio_feature_steps(0.3 * np.sin(2 * np.pi * 240 * t), sr, cfg))[-1]
+        assert last["pitch"] == pytest.approx(240, rel=0.01)
+
+
+def _espeak(tmp_path: Path, *args: str) -> Path:
+    exe = shutil.which("espeak-ng")
+    if exe is None:
+        pytest.skip("espeak-ng is not installed (.ci/os-packages.sh installs it where apt works)")
+    out = tmp_path / f"speech{len(args)}.wav"
+    text = "Hello. I have a headache. Please stroke my head. Thank you, how nice of you."
+    subprocess.run([exe, *args, "-w", str(out), text], check=True, capture_output=True, timeout=60)
+    return out
+
+
+def test_espeak_speech_has_pitch_in_the_voice_range(tmp_path: Path) -> None:
+    cfg = _config()
+    wav = read_wav(_espeak(tmp_path))
+    records = list(audio_feature_steps(wav.samples, wav.sample_rate, cfg))
+    pitches = np.array([r["pitch"] for r in records if r["pitch"] is not None])
+    assert len(pitches) >= 0.4 * len(records)
+    # espeak-ng's default English voice speaks at about 80..130 Hz
+    assert 70 <= float(np.median(pitches)) <= 140
+    assert float(np.percentile(pitches, 95)) < 200
+    assert sum(r["bpm"] is None for r in records) >= 0.9 * len(records)  # speech has no tempo
+    variances = [r["pitch_variance"] for r in records if r["pitch_variance"] is not None]
+    assert variances and all(v >= 0 for v in variances)
+    # a higher-pitched voice (espeak's -p 90) moves the median up
+    high = read_wav(_espeak(tmp_path, "-p", "90"))
+    high_pitch = [
+        r["pitch"] for r in audio_feature_steps(high.samples, high.sample_rate, cfg) if r["pitch"]
+    ]
+    assert float(np.median(high_pitch)) > 1.15 * float(np.median(pitches))
+
+
+def test_config_defaults_match_the_bundled_yaml() -> None:
+    """The dataclass defaults are only fallbacks: the bundled YAML states the same numbers."""
+    assert dataclasses.replace(_config()) == AudioConfig()
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(66.0, 450.0), st.floats(0.05, 0.9), st.sampled_from([16_000, 22_050, 44_100]))
+def test_any_steady_tone_in_range_is_found_within_10_cents(
+    f0: float, level: float, sr: int
+) -> None:
+    t = np.arange(sr // 2) / sr
+    track = pitch_track(level * np.sin(2 * np.pi * f0 * t), sr, _config())
+    assert track.voiced.all()
+    assert np.all(np.abs(1200 * np.log2(track.f0 / f0)) < 10)
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    st.lists(st.floats(-2.0, 2.0, allow_nan=False), min_size=0, max_size=200),
+    st.integers(0, 3),
+    st.sampled_from([8_000, 44_100]),
+)
+def test_any_finite_audio_gives_finite_features(values: list[float], repeat: int, sr: int) -> None:
+    """Whatever finite samples arrive, no record carries NaN or infinity."""
+    x = np.tile(np.array(values, dtype=np.float64), 40 * (repeat + 1)) if values else np.zeros(0)
+    for record in audio_feature_steps(x, sr, _config()):
+        for key, value in record.items():
+            assert not (isinstance(value, float) and not math.isfinite(value)), key
+
+
+def test_audio_far_beyond_full_scale_is_refused() -> None:
+    with pytest.raises(InputError, match="full scale"):
+        list(audio_feature_steps(np.full(1000, 1e200), SR, _config()))
