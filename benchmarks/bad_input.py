@@ -16,6 +16,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 HEADER = "kind: concept-hierarchy\nversion: 1\n"
 PROBE = (
@@ -68,15 +69,21 @@ def cases(root: Path) -> dict[str, Path]:
 
 
 def main() -> None:
-    results = {}
+    results: dict[str, dict[str, Any]] = {}
     with tempfile.TemporaryDirectory() as tmp:
         env = {**os.environ, "EMPATHY_RULES_CACHE": "off"}
         for name, path in cases(Path(tmp)).items():
             start = time.perf_counter()
-            done = subprocess.run([sys.executable, "-c", PROBE, str(path)], capture_output=True,
-                                  text=True, env=env, check=False, timeout=120)  # fmt: skip
+            done = subprocess.run(
+                [sys.executable, "-c", PROBE, str(path)],
+                capture_output=True,
+                text=True,
+                env=env,
+                check=False,
+                timeout=120,
+            )
             seconds = time.perf_counter() - start
-            code, rss_kb = (done.stdout.split() + ["?", "0"])[:2]
+            code, rss_kb = [*done.stdout.split(), "?", "0"][:2]
             results[name] = {
                 "first_diagnostic": code,
                 "seconds": round(seconds, 3),
@@ -85,7 +92,7 @@ def main() -> None:
                 "traceback": "Traceback" in done.stderr,
             }
     floor = results["valid (floor)"]
-    for name, row in results.items():
+    for row in results.values():
         row["seconds_over_floor"] = round(row["seconds"] / floor["seconds"], 2)
         row["within_2s_300mb"] = row["seconds"] < 2.0 and row["peak_mb"] < 300
     print(json.dumps(results, indent=2))

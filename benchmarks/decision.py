@@ -71,8 +71,9 @@ def decisions(kb: er.KnowledgeBase, n: int) -> dict[str, Any]:
     return results
 
 
-def _rule_engine(inputs: list[tuple[str, str]], text: dict[tuple[str, str], str],
-                 expected: list[str]) -> dict[str, Any]:  # fmt: skip
+def _rule_engine(
+    inputs: list[tuple[str, str]], text: dict[tuple[str, str], str], expected: list[str]
+) -> dict[str, Any]:
     try:
         import rule_engine
     except ImportError as exc:
@@ -92,8 +93,9 @@ def _rule_engine(inputs: list[tuple[str, str]], text: dict[tuple[str, str], str]
     return {"rule_engine": best_rate(run, repeat=1)}
 
 
-def _durable(inputs: list[tuple[str, str]], text: dict[tuple[str, str], str],
-             expected: list[str]) -> dict[str, Any]:  # fmt: skip
+def _durable(
+    inputs: list[tuple[str, str]], text: dict[tuple[str, str], str], expected: list[str]
+) -> dict[str, Any]:
     try:
         from durable.lang import m, post, ruleset, when_all
     except ImportError as exc:
@@ -118,8 +120,9 @@ def _durable(inputs: list[tuple[str, str]], text: dict[tuple[str, str], str],
     return {"durable_rules": best_rate(run, repeat=1)}
 
 
-def _experta(inputs: list[tuple[str, str]], text: dict[tuple[str, str], str],
-             expected: list[str]) -> dict[str, Any]:  # fmt: skip
+def _experta(
+    inputs: list[tuple[str, str]], text: dict[tuple[str, str], str], expected: list[str]
+) -> dict[str, Any]:
     try:
         import experta  # noqa: F401
     except Exception as exc:  # experta 1.9.4 fails to import on Python >= 3.10
@@ -160,13 +163,21 @@ def main() -> None:
         "ours_over_durable_rules": ratio("durable_rules"),
     }
     full = turns(kb)
-    print(json.dumps({
-        "decisions_per_s": rates,
-        "ratios": ratios,
-        "targets": {"ours_over_peers": ">= 25", "dict_floor_over_ours": "<= 5",
-                    "turns_per_s": ">= 20000"},
-        "full_turns": full,
-    }, indent=2))  # fmt: skip
+    print(
+        json.dumps(
+            {
+                "decisions_per_s": rates,
+                "ratios": ratios,
+                "targets": {
+                    "ours_over_peers": ">= 25",
+                    "dict_floor_over_ours": "<= 5",
+                    "turns_per_s": ">= 20000",
+                },
+                "full_turns": full,
+            },
+            indent=2,
+        )
+    )
 
 
 if __name__ == "__main__":

@@ -8,13 +8,31 @@ import empathy_rules as er
 def test_public_names_are_pinned() -> None:
     assert sorted(er.__all__) == sorted(
         [
-            "AnswerAttribute", "ConceptHierarchy", "ConditionalQuestion", "Conversation",
-            "Diagnostic", "EmotionModel", "EmpathyRulesError", "Expression", "InputError",
-            "InteractionLog", "KnowledgeBase", "LoadLimits", "Response", "RuleSetError",
-            "Severity", "SourceLocation", "Touch", "TouchAttribute", "Turn", "__version__",
-            "check", "load", "load_default",
+            "AnswerAttribute",
+            "ConceptHierarchy",
+            "ConditionalQuestion",
+            "Conversation",
+            "Diagnostic",
+            "EmotionModel",
+            "EmpathyRulesError",
+            "Expression",
+            "InputError",
+            "InteractionLog",
+            "KnowledgeBase",
+            "LoadLimits",
+            "Response",
+            "RuleSetError",
+            "Severity",
+            "SourceLocation",
+            "Touch",
+            "TouchAttribute",
+            "Turn",
+            "__version__",
+            "check",
+            "load",
+            "load_default",
         ]
-    )  # fmt: skip
+    )
     for name in er.__all__:
         assert hasattr(er, name), name
 
@@ -26,7 +44,7 @@ def test_error_tree() -> None:
 
 
 def test_testing_helpers_are_exported() -> None:
-    import empathy_rules.testing as testing
+    from empathy_rules import testing
 
     for name in testing.__all__:
         assert getattr(testing, name) is not None, name

@@ -12,12 +12,29 @@ from .conftest import EXTENDS_DEFAULT, RunCli, WriteRuleSet
 
 
 def test_respond_json_shape(cli: RunCli) -> None:
-    code, out, _ = cli("respond", "--question", "REQUEST/TOUCH/HEAD", "--utterance", "I am tired.",
-                       "--touch", "left-hand", "--json")  # fmt: skip
+    code, out, _ = cli(
+        "respond",
+        "--question",
+        "REQUEST/TOUCH/HEAD",
+        "--utterance",
+        "I am tired.",
+        "--touch",
+        "left-hand",
+        "--json",
+    )
     assert code == 0
     record = json.loads(out)
-    assert {"question", "speech", "utterance", "answer", "touch", "meaning", "reply", "policy",
-            "trace"} <= set(record)  # fmt: skip
+    assert {
+        "question",
+        "speech",
+        "utterance",
+        "answer",
+        "touch",
+        "meaning",
+        "reply",
+        "policy",
+        "trace",
+    } <= set(record)
     assert record["answer"] == "OTHERS" and record["touch"] == "MIS-TOUCHED"
     assert record["meaning"]["utterance"] == ["TIRED", None]
     assert record["meaning"]["action"] == ["TOUCH", "LEFT-HAND"]
@@ -26,21 +43,29 @@ def test_respond_json_shape(cli: RunCli) -> None:
 
 
 def test_respond_non_touch_question_has_null_touch(cli: RunCli) -> None:
-    code, out, _ = cli("respond", "--question", "<QUESTION>/<TEMPERATURE>/<COLD>",
-                       "--utterance", "I feel cold", "--json")  # fmt: skip
+    code, out, _ = cli(
+        "respond",
+        "--question",
+        "<QUESTION>/<TEMPERATURE>/<COLD>",
+        "--utterance",
+        "I feel cold",
+        "--json",
+    )
     record = json.loads(out)
     assert code == 0 and record["touch"] is None and record["meaning"]["action"] is None
     assert record["reply"] == "It is better to turn on heating."
 
 
 def test_respond_explain_and_policies(cli: RunCli) -> None:
-    code, out, _ = cli("respond", "--question", "REQUEST/TOUCH/HEAD", "--touch", "head",
-                       "--explain")  # fmt: skip
+    code, out, _ = cli(
+        "respond", "--question", "REQUEST/TOUCH/HEAD", "--touch", "head", "--explain"
+    )
     assert code == 0
     assert "PRIORITY(NOTHING, TOUCHED) = action (PAPER-TABLE-2, case 2)" in out
     assert "robot: I think I feel better. Thank you." in out
-    code, out, _ = cli("respond", "--question", "REQUEST/TOUCH/HEAD", "--policy", "tbc",
-                       "--touch", "head")  # fmt: skip
+    code, out, _ = cli(
+        "respond", "--question", "REQUEST/TOUCH/HEAD", "--policy", "tbc", "--touch", "head"
+    )
     assert "robot: Thank you for touching me" in out
 
 
@@ -58,9 +83,20 @@ def test_chat_scripted() -> None:
         ":touch left-hand\nI am tired.\n:explain\n:silence\n:touch tail\nyes\n:quit\n"
     )
     out, err = io.StringIO(), io.StringIO()
-    code = run(["chat", "--question", "REQUEST/TOUCH/HEAD", "--question",
-                "QUESTION/TEMPERATURE/COLD", "--seed", "1"], stdout=out, stderr=err,
-               stdin=script)  # fmt: skip
+    code = run(
+        [
+            "chat",
+            "--question",
+            "REQUEST/TOUCH/HEAD",
+            "--question",
+            "QUESTION/TEMPERATURE/COLD",
+            "--seed",
+            "1",
+        ],
+        stdout=out,
+        stderr=err,
+        stdin=script,
+    )
     text = out.getvalue()
     assert code == 0, err.getvalue()
     assert "robot: You touch my left hand, but you make me happy by your action." in text
@@ -72,8 +108,12 @@ def test_chat_scripted() -> None:
 
 def test_chat_logs(tmp_path) -> None:  # type: ignore[no-untyped-def]
     log = tmp_path / "chat.jsonl"
-    run(["chat", "--question", "QUESTION/TEMPERATURE/COLD", "--log", str(log)],
-        stdout=io.StringIO(), stderr=io.StringIO(), stdin=io.StringIO("yes\n"))  # fmt: skip
+    run(
+        ["chat", "--question", "QUESTION/TEMPERATURE/COLD", "--log", str(log)],
+        stdout=io.StringIO(),
+        stderr=io.StringIO(),
+        stdin=io.StringIO("yes\n"),
+    )
     elements = [json.loads(line)["element"] for line in log.read_text().splitlines()]
     assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE", "ROBOT APPROACH"]
 

@@ -1,7 +1,8 @@
-"""The conversation engine's behaviour: SPEECH, timing, touch selection, bad input, logs, threads."""
+"""The conversation engine: SPEECH, timing, touch selection, bad input, logs, threads."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import threading
 from collections.abc import Callable
@@ -41,7 +42,7 @@ def clock(*readings: float) -> Callable[[], float]:
 def test_speech_never_repeats_back_to_back(seed: int) -> None:
     conversation = Conversation(KB, seed=seed, clock=tick_clock())
     said = [conversation.ask("REQUEST/SHAKE-HANDS/ARM").speech for _ in range(30)]
-    assert all(a != b for a, b in zip(said, said[1:], strict=False))
+    assert all(a != b for a, b in itertools.pairwise(said))
     assert len(set(said)) == 3
 
 
@@ -54,8 +55,11 @@ def test_speech_seeded_and_cycled() -> None:
     cycled = Conversation(KB, speech_order="cycle", clock=tick_clock())
     speech = KB.question("REQUEST/SHAKE-HANDS/ARM").speech
     assert [cycled.ask("REQUEST/SHAKE-HANDS/ARM").speech for _ in range(4)] == [
-        speech[0], speech[1], speech[2], speech[0]
-    ]  # fmt: skip
+        speech[0],
+        speech[1],
+        speech[2],
+        speech[0],
+    ]
 
 
 # -- timing ---------------------------------------------------------------------------------------
@@ -118,8 +122,9 @@ def test_a_narrower_position_is_the_requested_one() -> None:
 def test_device_touch_events_are_accepted() -> None:
     from empathy_rules.devices import TouchEvent
 
-    event = TouchEvent(sensor="head", position="HEAD", onset=0.5, release=1.5, duration=1.0,
-                       peak=0.8)  # fmt: skip
+    event = TouchEvent(
+        sensor="head", position="HEAD", onset=0.5, release=1.5, duration=1.0, peak=0.8
+    )
     conversation = Conversation(KB, clock=tick_clock())
     response = conversation.respond(conversation.ask(HEAD), None, [event])
     assert response.touch is er.TouchAttribute.TOUCHED
@@ -199,9 +204,13 @@ def test_log_records_each_element_and_survives_a_crash(tmp_path: Path) -> None:
     # no close(): a crash now must leave every record readable
     records = [json.loads(line) for line in path.read_text(encoding="utf-8").splitlines()]
     assert [(r["component"], r["element"]) for r in records] == [
-        (1, "ROBOT APPROACH"), (1, "HUMAN REACTION"), (1, "ROBOT RESPONSE"),
-        (2, "ROBOT APPROACH"), (2, "HUMAN REACTION"), (2, "ROBOT RESPONSE"),
-    ]  # fmt: skip
+        (1, "ROBOT APPROACH"),
+        (1, "HUMAN REACTION"),
+        (1, "ROBOT RESPONSE"),
+        (2, "ROBOT APPROACH"),
+        (2, "HUMAN REACTION"),
+        (2, "ROBOT RESPONSE"),
+    ]
     response = records[2]
     assert response["schema"] == "empathy-rules/interaction-log/1"
     assert response["answer"] == "AFFIRMATIVE" and response["touch"] == "MIS-TOUCHED"
@@ -262,6 +271,7 @@ def test_every_turn_gets_exactly_one_nonempty_reply(turn_input, policy: str) -> 
 @given(turns(KB, [q for q in sorted(KB.questions) if KB.questions[q].is_touch_request]), st.data())
 def test_requested_touch_is_touched_and_priority_follows_the_table(turn_input, data) -> None:  # type: ignore[no-untyped-def]
     question = KB.questions[turn_input.question]
+    assert question.touch_position is not None
     touches = (
         *turn_input.touches,
         Touch(question.touch_position, onset=data.draw(st.floats(0, 1))),

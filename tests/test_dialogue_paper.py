@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 import empathy_rules as er
-from empathy_rules.dialogue import Conversation, Touch
+from empathy_rules.dialogue import Conversation, Response, Touch
 from empathy_rules.dialogue._rule_tests import run_rule_tests, tick_clock
 
 from .test_knowledge_questions import TABLE_1, TABLE_2, TABLE_4
@@ -20,7 +20,9 @@ SAY = {
 TOUCH = {"TOUCHED": [Touch("head")], "MIS-TOUCHED": [Touch("left-hand")], "NON-TOUCHED": []}
 
 
-def turn(question: str, utterance: str | None, touches: list[Touch], policy: str = "combined"):  # type: ignore[no-untyped-def]
+def turn(
+    question: str, utterance: str | None, touches: list[Touch], policy: str = "combined"
+) -> Response:
     conversation = Conversation(KB, policy=policy, clock=tick_clock(), seed=0)
     return conversation.respond(conversation.ask(question), utterance, touches)
 

@@ -344,10 +344,25 @@ class Conversation:
             policy_text = text = self.policy.touch_replies[attribute].render(render.values)
             chosen, step, variant, gir = "policy", "TOUCH-ONLY", None, False
         decision = _Decision(
-            self.policy.name, q.id, "WIZARD" if wizard else step, utterance, late, meaning,
-            answer, reading, cell, q.priority, chosen, variant, gir, text, action, spoken,
-            policy_text, render,
-        )  # fmt: skip
+            self.policy.name,
+            q.id,
+            "WIZARD" if wizard else step,
+            utterance,
+            late,
+            meaning,
+            answer,
+            reading,
+            cell,
+            q.priority,
+            chosen,
+            variant,
+            gir,
+            text,
+            action,
+            spoken,
+            policy_text,
+            render,
+        )
         return Response(
             turn,
             text,

@@ -221,7 +221,7 @@ def coverage(kb: KnowledgeBase, outcomes: Iterable[TestOutcome]) -> Coverage:
         for attr, reply in q.replies.items()
         for i in range(len(reply.rules))
     }
-    all_intentions = set(kb.section("intentions"))
+    all_intentions = {getattr(i, "id", str(i)) for i in kb.section("intentions").values()}
     cells: set[str] = set()
     replies: set[str] = set()
     intentions: set[str] = set()

@@ -19,9 +19,9 @@ __all__ = [
     "assert_valid",
     "positions",
     "rule_sets",
+    "simulate_touch_stream",
     "touch_events",
     "turns",
-    "simulate_touch_stream",
     "utterances",
     "write_rule_set",
 ]

@@ -51,10 +51,12 @@ def _words(kb: KnowledgeBase) -> list[str]:
 
 def _noisy(draw: st.DrawFn, text: str) -> str:
     words = text.split()
-    if words and draw(st.booleans()):
+    insert_filler: bool = draw(st.booleans())
+    if words and insert_filler:
         at = draw(st.integers(0, len(words)))
         words.insert(at, draw(st.sampled_from(_FILLERS)))
-    if words and draw(st.booleans()):
+    repeat_word: bool = draw(st.booleans())
+    if words and repeat_word:
         at = draw(st.integers(0, len(words) - 1))
         words.insert(at, words[at])  # a repeated word
     out = " ".join(words)

@@ -1,0 +1,385 @@
+kind: vocabulary
+version: 1
+language: en
+grammar: en.lark
+description: >
+  English words for the sentence shapes of grammars/en.lark. Each category (a terminal of the
+  grammar) maps concepts to the words that denote them; `-` collects words with no concept.
+  Multi-word entries ("thank you", "of course not") win over their parts. A word listed
+  under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
+max_tokens: 48
+fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite,
+  too, bit, little, lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on,
+  with, about, from, and, but, or, then, now, today, tonight, yesterday, again, already,
+  still, also, actually, honestly, please, anyway, sort, robot, dear, sweetie, all, much,
+  more, extremely, totally, awfully, terribly, rather, kinda, sorta, lately, recently,
+  always, usually, sometimes, often, outside, here, up, out, over, by, as, if, because,
+  since, even, ever, yet, last, tomorrow, morning's, inside, around, back, away, one,
+  two, three, four, five, six, seven, eight, nine, ten]
+rewrites:
+  "won't": "will not"
+  "wont": "will not"
+  "can't": "can not"
+  "cant": "can not"
+  "cannot": "can not"
+  "shan't": "shall not"
+  "ain't": "am not"
+  "dont": "do not"
+  "doesnt": "does not"
+  "didnt": "did not"
+  "isnt": "is not"
+  "arent": "are not"
+  "wasnt": "was not"
+  "couldnt": "could not"
+  "wouldnt": "would not"
+  "shouldnt": "should not"
+  "havent": "have not"
+  "hasnt": "has not"
+  "im": "i am"
+  "ive": "i have"
+  "youre": "you are"
+  "thats": "that is"
+  "whats": "what is"
+  "hows": "how is"
+  "let's": "let us"
+  "lets": "let us"
+  "gonna": "going to"
+  "wanna": "want to"
+  "gotta": "have to"
+  "okey": "okay"
+  "let me": "i will"
+  "i would like": "i want"
+  "would you like": "do you like"
+  "i would love to": "i will"
+  "i would love": "i want"
+  "i would rather not": "i do not want to"
+  "i will pass": "never mind"
+  "what is up": "how are you"
+  "what are you up to": "what are you doing"
+  "do not let me forget": "remind me"
+  "let us": ""
+  "am feeling": "feel"
+  "am not feeling": "do not feel"
+  "is feeling": "feels"
+  "is not feeling": "does not feel"
+  "are feeling": "feel"
+  "are not feeling": "do not feel"
+  "was feeling": "felt"
+  "been feeling": "felt"
+  "am fond of": "like"
+  "is fond of": "likes"
+  "am a fan of": "like"
+  "am keen on": "like"
+  "am sick of": "hate"
+  "am tired of": "hate"
+  "am fed up with": "hate"
+  "o k": "okay"
+  "is it going to": "will it"
+  "are you going to": "will you"
+  "am i going to": "will i"
+  "am going to": "will"
+  "is going to": "will"
+  "are going to": "will"
+  "kind of": ""
+  "sort of": ""
+  "right now": ""
+  "at the moment": ""
+  "a little": ""
+  "a bit": ""
+  "so much": ""
+  "a lot": ""
+  "to be honest": ""
+  "you know": ""
+  "i mean": ""
+suffixes:
+  "n't": [not]
+  "'m": [am]
+  "'re": [are]
+  "'ll": [will]
+  "'ve": [have]
+  "'d": [would]
+  "'s": [is]
+choose:
+  "no":
+    - {next: [NOUN, ADJ], category: NOT}
+    - {category: ANSWER}
+  do:
+    - {prev: [MODAL, WANT, NOT, YOU], category: VERB}
+    - {next: [IT, END], category: VERB}
+    - {category: DO}
+  what:
+    - {next: [END], category: SOCIAL}
+    - {category: WH}
+  does:
+    - {prev: [MODAL, WANT, NOT, YOU], category: VERB}
+    - {next: [IT, END], category: VERB}
+    - {category: DO}
+  did:
+    - {prev: [MODAL, WANT, NOT, YOU], category: VERB}
+    - {next: [IT, END, NOUN], category: VERB}
+    - {category: DO}
+  phone:
+    - {prev: [START, MODAL, YOU, I, WE, NOT, WANT, DO], category: VERB}
+    - {category: NOUN}
+  pet:
+    - {prev: [POSS], category: NOUN}
+    - {category: VERB}
+  well:
+    - {prev: [START], category: ""}
+    - {category: ADJ}
+  like:
+    - {prev: [START, ADJ, BE], category: ""}
+    - {category: PREF}
+words:
+  I:
+    -: [i, me, myself, mine]
+  WE:
+    -: [we, us, ourselves]
+  IT:
+    -: [it, this, that, everything, something, everyone, nobody, he, she, they, him, her,
+        them, there, things, weather's]
+  YOU:
+    ROBOT: [you, yourself, ya, u]
+  POSS:
+    -: [my, your, our, his, their, its]
+  BE:
+    -: [am, is, are, was, were, be, been, being, seem, seems, look, looks, sound, sounds,
+        going, get, getting, gets, got, became, become, stay]
+  FEEL:
+    FEEL: [feel, feels, felt, feeling]
+  HAVE:
+    -: [have, has, had, having]
+  WANT:
+    WANT: [want, wants, wanted, need, needs, needed, wish, hope]
+  MODAL:
+    WILL: [will, would, shall, should, must, might, may, "going to", "have to", "has to",
+           "had to", "need to", "try to", "ought"]
+    CAN: [can, could]
+  DO:
+    -: [do, does, did]
+  NOT:
+    -: [not, never, "no", "not very"]
+  PREF:
+    LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore, prefer,
+           "fond of", "crazy about", "a fan of", "keen on"]
+    DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
+              "fed up with", "tired of"]
+  WH:
+    WHAT: [what, which]
+    HOW: [how]
+    WHY: [why]
+    WHERE: [where]
+    WHEN: [when]
+    WHO: [who, whom]
+  ANSWER:
+    AFFIRMATIVE: ["yes", yeah, yep, yup, yea, sure, okay, ok, alright, "all right", "of course",
+                  certainly, definitely, absolutely, "why not", "i think so", "sounds good",
+                  "go ahead", "yes please", "you bet", "that would be nice", indeed, aye,
+                  "i would love that", "with pleasure", "that is fine", uhuh, "mm hmm"]
+    NEGATIVE: ["no", nope, nah, "not really", "of course not", "not at all", "no thanks",
+               "no thank you", "i do not think so", "absolutely not", "definitely not",
+               "certainly not", "not today", "not exactly", "i would rather not",
+               "not for me", "no sir"]
+    UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
+                "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
+                "dunno", "no idea", "no clue"]
+    LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
+            "give me a minute", "just a moment", "one moment", "another time", "not yet",
+            "wait a moment", "some other time"]
+    REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
+             "not a chance"]
+    NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
+              "nothing to say", "no answer", "nothing really"]
+    AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
+            "good idea", "fair enough", "i agree", "me too", "same here", precisely]
+    DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
+               "that is not right", "i disagree", nonsense, rubbish]
+    OFFER: ["here you go", "here you are", "there you go", "here it is"]
+  SOCIAL:
+    GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
+               "hello there", yo]
+    MORNING: ["good morning", morning]
+    AFTERNOON: ["good afternoon", afternoon]
+    EVENING: ["good evening", evening]
+    NIGHT: ["good night", goodnight, "night night", "sweet dreams",
+            "sleep tight", nighty, "nighty night"]
+    FAREWELL: [bye, goodbye, "good bye", "bye bye", "see you", "see you later", "take care",
+               "see ya", farewell, cheerio, "talk to you later", "catch you later",
+               "see you soon", "see you tomorrow"]
+    THANKS: [thanks, "thank you", thx, cheers, "many thanks", "thanks a lot", "much obliged",
+             grateful, appreciate, "thank you so much", "thank you very much", "ta"]
+    APOLOGY: [sorry, "excuse me", apologise, apologize, apologies, "my bad", "my fault",
+              "forgive me", "pardon me", "i am sorry", oops]
+    WELCOME: ["you are welcome", "no problem", "do not mention it", "my pleasure",
+              "any time", anytime, "no worries", "not at all thank you", "it is nothing"]
+    AFFECTION: ["i love you", "i like you", "love you", "i missed you", "you are my friend",
+                "you are my best friend", "i adore you", "you mean a lot to me", kiss,
+                "i really like you", "i am fond of you", "i love you so much"]
+    ARRIVE: ["i am home", "i am back", "i am here", "i have come back", "i came back",
+             "i have arrived", "i got back", "i just got home", "honey i am home", "back home"]
+    LEAVE: ["i am going out", "i am leaving", "i have to go", "i must go", "i am off",
+            "i will be back", "i am going shopping", "i am heading out", "got to go",
+            "i need to go", "i am going now", "i will go out"]
+    REPEAT: [pardon, "come again", "say again", "say that again", "what did you say",
+             "i did not hear", "i did not catch that", "repeat", "once more", "one more time",
+             "i can not hear you", "speak up", "what was that", eh, huh, "sorry what", what]
+  PHRASE:
+    HOW: ["how are you", "how are you doing", "how do you do", "how is it going",
+          "how are things", "how have you been", "how is everything", "how are you today"]
+    PRAISE: ["good robot", "well done", "good job", "nice job", "clever robot", "good boy",
+             "good girl", "you are the best", "you are amazing", "you are so cute",
+             "aw cute", bravo, "how cute", "how sweet", "so cute", "you are so sweet",
+             "you are so kind", "you are wonderful"]
+    COMPLAINT: ["bad robot", "stupid robot", "go away", "what a pain", "you never listen",
+                "you are no help", "you are getting on my nerves", "you are doing it wrong"]
+  ADJ:
+    COLD: [cold, chilly, cool, nippy, icy, "a bit cold", shivering, frozen]
+    FREEZING: [freezing]
+    HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
+          stuffy]
+    WARM: [warm]
+    TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
+            fatigued, beat]
+    HUNGRY: [hungry, starving, starved, peckish, famished]
+    FULL: [full, stuffed]
+    THIRSTY: [thirsty, parched, dry]
+    SLEEPY: [sleepy, drowsy, "half asleep", yawning]
+    PAIN: [sore, painful, aching, achy, hurting, ouch, ow]
+    ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
+          "not well", terrible, awful, horrible, rough, crappy, lousy]
+    FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now"]
+    GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
+           nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
+    BAD: [bad, "not good", "not great", worse, poor]
+    DIZZY: [dizzy, lightheaded, "light headed", giddy, faint, wobbly, spinning]
+    HAPPY: [happy, glad, cheerful, joyful, delighted, pleased, merry, "in a good mood",
+            chuffed, overjoyed]
+    SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
+          "in a bad mood", crying, tearful]
+    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself"]
+    BORED: [bored, boring, dull, "nothing to do", "fed up"]
+    WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
+    SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
+    ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
+            irritable]
+    CALM: [calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
+           chilled]
+    EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
+    SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
+                unbelievable, stunned]
+    EMBARRASSED: [embarrassed, ashamed, shy, awkward, humiliated]
+    GOOD-QUALITY: [cute, kind, sweet, clever, smart, funny, adorable, pretty, gentle, helpful,
+                   friendly, handsome, soft, fluffy, "the best", amazing, charming]
+    BAD-QUALITY: [annoying, stupid, useless, dumb, rude, loud, noisy, mean, irritating,
+                  creepy, ugly, lazy, slow, silly, hopeless, "too loud"]
+    RIGHT: [right, correct]
+    WRONG: [wrong, incorrect, mistaken]
+    AGE: [old, young, age]
+    QUIET: [quiet, silent, quieter]
+  NOUN:
+    COLD: ["cold feet", "cold hands"]
+    HEADACHE: [headache, migraine, "head ache", "sore head", "splitting headache"]
+    PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
+           arthritis, "sore throat"]
+    ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
+          "runny nose"]
+    HUNGRY: [hunger, appetite]
+    THIRSTY: [thirst]
+    SLEEPY: [rest, snooze]
+    SLEEP: [insomnia, dream, dreams, nightmare, nightmares]
+    BED: [bed, bedtime]
+    TOILET: [toilet, bathroom, loo, restroom, "the toilet", wee, pee]
+    DIZZY: [dizziness]
+    FOOD: [food, lunch, dinner, breakfast, supper, meal, snack, soup, rice, bread, sushi,
+           curry, fish, meat, chicken, fruit, apple, apples, banana, bananas, vegetables,
+           noodles, pasta, sandwich, cake, cakes, biscuits, cookies, pie, eggs, egg, stew,
+           porridge, cereal, salad, potatoes, cheese, pizza]
+    CHOCOLATE: [chocolate, chocolates]
+    SWEETS: [sweets, candy, "ice cream", dessert, pudding]
+    BEVERAGE: [beer, wine, water, juice, tea, coffee, milk, cuppa, "cup of tea"]
+    FAMILY: [family, daughter, son, grandson, granddaughter, grandchildren, grandkids,
+             children, kids, husband, wife, sister, brother, mother, father, mum, mom, dad,
+             niece, nephew, cousin, "son in law", "daughter in law", grandchild, baby,
+             parents, grandma, grandpa, relatives]
+    FRIEND: [friend, friends, neighbour, neighbor, neighbours, neighbors, "best friend",
+             colleague, visitor, visitors, buddy, mate, mates]
+    PET: [cat, dog, puppy, kitten, bird, parrot, pet, pets, goldfish, hamster, rabbit]
+    WEATHER: [weather, rain, raining, snow, snowing, sun, sunny, sunshine, cloudy, windy,
+              wind, storm, thunder, fog, foggy, forecast, umbrella, rainy, showers, frost]
+    MONEY: [money, cash, pension, bills, bill, rent, prices, price, savings, debt, bank,
+            wallet, purse, expensive, broke, penny, pennies, budget, salary, coins]
+    HEALTH: [doctor, doctors, medicine, pills, tablets, hospital, nurse, dentist,
+             "blood pressure", appointment, prescription, pharmacy, clinic, checkup,
+             "check up", physio, operation, injection, "blood test", health, heart]
+    BODY-PART: [knee, knees, hip, hips, back, neck, shoulder, shoulders, chest, throat, teeth,
+                tooth, ear, ears, eye, eyes, skin, joints, wrist, ankle, elbow, body]
+    MEMORY: [memory, memories, "old days", "the old days", "back then", childhood,
+             "when i was young", "when i was a child", "when i was little", "years ago",
+             "long ago", "long time ago", "in my day", past, war, school,
+             "younger days", youth, photo, photos, album]
+    OUTING: [park, shopping, shop, shops, market, garden, church, town, supermarket, trip,
+             bus, beach, "day out", drive, library, cafe, outing]
+    TV: [tv, television, telly, programme, program, show, news, film, movie, films, movies,
+         series, "quiz show", drama, documentary, channel, radio]
+    HOBBY: [gardening, book, books, reading, crossword, puzzle, puzzles,
+            drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
+            novel, magazine, newspaper, paper, hobby]
+    MUSIC: [music, tune, tunes, piano, guitar, concert]
+    SONG: [song, songs, lullaby, "a song"]
+    STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
+    JOKE: [joke, jokes, "something funny", riddle, laugh]
+    GAME: [game, games, quiz, "game time"]
+    THING: [glasses, keys, phone, blanket, slippers, remote, cup, bag, coat, hat, scarf,
+            picture, clothes, present, gift, letter, box]
+    NAME: [name]
+    TIME: [time, clock, oclock, hour, late, early]
+    DATE: [date, day, month, year, week, monday, tuesday, wednesday, thursday, friday,
+           saturday, sunday, weekday, calendar]
+    HOME: [house, room, flat, "my place"]
+    NOISE: [noise, volume, racket]
+    HEAD: [head, forehead, hair]
+    HAND: [hand, hands, paw, paws, fingers]
+    ARM: [arm, arms]
+    FOOT: [foot, feet, leg, legs, toes]
+    ABDOMEN: [tummy, belly, stomach, abdomen, tum]
+    MORNING: [breakfast time]
+  VERB:
+    DO: [do, does, did, done, doing, make, manage, handle]
+    TRY: [try, tried, attempt]
+    TOUCH: [touch, touching, touched, hold, holding, pet, petting, rub, rubbing, tickle,
+            cuddle, hug, squeeze, "hug me"]
+    STROKE: [stroke, stroking, stroked, pat, patting, caress]
+    SHAKE-HANDS: ["shake hands", shake, "shake your hand"]
+    GIVE: [give, gave, giving, bring, brought]
+    COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
+           "dropped by"]
+    EAT: [eat, ate, eaten, eating, "had lunch", "had dinner", "had breakfast", munch]
+    DRINK: [drink, drank, drinking]
+    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep]
+    GO: [go, went, gone, goes, leave, left, "go out", travel]
+    WALK: [walk, walked, walking, stroll, strolled, "went for a walk"]
+    SING: [sing, sang, singing, hum]
+    TELL: [tell, told, telling, read, recite, share]
+    SAY: [say, said, saying, meant]
+    HEAR: [hear, heard, catch, understand, understood, follow]
+    KNOW: [know, knew, think, thought, decide]
+    HELP: [help, helped, helping, assist, "help me", rescue, fell, "fallen down", "fell down"]
+    CALL: [call, called, phone, phoned, ring, rang, text, email, contact, "get in touch"]
+    PLAY: [play, played, playing]
+    LISTEN: [listen, listening, listened, "put on", "turn on", "switch on"]
+    REMIND: [remind, reminded, reminder, "set a reminder", "not forget", "do not forget"]
+    REMEMBER: [remember, remembered, recall, "think back", "used to", reminds]
+    TALK: [talk, talked, talking, chat, chatted, chatting, speak, "have a chat",
+           "keep me company"]
+    WATCH: [watch, watched, watching, saw, see, seen]
+    STOP: [stop, stopped, quit, "stop talking", "pipe down"]
+    MISS: [miss, missed, missing]
+    COOK: [cook, cooked, cooking, bake, baked, baking]
+    HOBBY: [knit, knitted, knitting, paint, painted, painting, draw, drew, sew, sewed, gardened,
+            planted, "did a crossword", "doing a puzzle", "did a puzzle"]
+    WORK: [work, worked, working, job, retired]
+    PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me"]
+    ILL: [vomited, "threw up", "caught a cold", coughing, sneezing, "caught the flu"]
+    OUTING: ["went out", "went shopping", "go shopping"]
+    BE-QUIET: [hush, shush, shh, "be quiet", "keep quiet", "keep it down", "quiet down",
+               "shut up"]

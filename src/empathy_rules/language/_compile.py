@@ -1,0 +1,355 @@
+"""Compiling ``vocabulary`` and ``intentions`` documents into languages, with authoring checks.
+
+Each vocabulary document defines one language (its ``language`` tag); intentions documents
+add intentions to a language. After every document compiled, :func:`link_languages` builds
+each language's Lark parser and engine and checks the whole: grammar errors with
+file:line:col, categories the grammar lacks, shapes intentions name, ambiguous words, and
+every example utterance against its own intention.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any
+
+from lark.exceptions import GrammarError, LarkError, UnexpectedInput
+
+from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
+from empathy_rules.knowledge._concepts import resolve_ref
+from empathy_rules.knowledge._context import CompileContext, did_you_mean
+from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge.resources import bundled
+from empathy_rules.language._engine import Engine
+from empathy_rules.language._model import (
+    SLOT,
+    Choice,
+    Intention,
+    MatchRule,
+    Sense,
+    Vocabulary,
+)
+
+__all__ = [
+    "INTENTIONS",
+    "LANGUAGES",
+    "VOCABULARIES",
+    "Language",
+    "compile_intentions",
+    "compile_vocabulary",
+    "link_languages",
+]
+
+VOCABULARIES = "vocabularies"
+INTENTIONS = "intentions"
+LANGUAGES = "languages"
+_NO_CONCEPT = "-"
+_EDGES = frozenset({"START", "END"})
+_MAX_GRAMMAR_BYTES = 1_000_000
+
+
+@dataclass(frozen=True)
+class Language:
+    """A compiled language: vocabulary, grammar text and intentions, plus its engine."""
+
+    code: str
+    grammar_file: str
+    grammar: str = field(repr=False)
+    vocabulary: Vocabulary = field(repr=False)
+    intentions: MappingProxyType[str, Intention] = field(repr=False)
+    engine: Engine = field(compare=False, repr=False)
+
+
+def _intention_key(language: str, intention: str) -> str:
+    return f"{language}:{intention}"
+
+
+# -- vocabulary ------------------------------------------------------------------------------
+def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
+    """Define the vocabulary of one language (concepts resolved, senses collected)."""
+    data = doc.data
+    language = str(data["language"])
+    senses: dict[str, list[Sense]] = {}
+    where: dict[str, list[SourceLocation]] = {}
+    for category, table in data["words"].items():
+        for raw_concept, words in table.items():
+            concept: str | None = None
+            if raw_concept != _NO_CONCEPT:
+                concept = resolve_ref(ctx, doc, raw_concept, "words", category, raw_concept)
+                if concept is None:
+                    continue
+            for index, word in enumerate(words):
+                key = " ".join(str(word).lower().split())
+                sense = Sense(str(category), concept)
+                if sense in senses.get(key, []):
+                    continue
+                senses.setdefault(key, []).append(sense)
+                where.setdefault(key, []).append(doc.loc("words", category, raw_concept, index))
+    choose: dict[str, tuple[Choice, ...]] = {}
+    for word, rules in data.get("choose", {}).items():
+        key = " ".join(word.lower().split())
+        choose[key] = tuple(
+            Choice(
+                str(rule["category"]),
+                frozenset(rule["prev"]) if "prev" in rule else None,
+                frozenset(rule["next"]) if "next" in rule else None,
+            )
+            for rule in rules
+        )
+        known = {s.category for s in senses.get(key, [])}
+        if not known:
+            ctx.error("E506", f"`choose` names `{word}`, which no category of the vocabulary lists",
+                      doc.key_loc("choose", word), hint="list the word under `words` first")
+            continue
+        for index, rule in enumerate(rules):
+            if rule["category"] and rule["category"] not in known:
+                ctx.error("E506", f"`{word}` has no sense in category `{rule['category']}`",
+                          doc.loc("choose", word, index, "category"),
+                          hint="senses: " + ", ".join(sorted(known)))
+    for word, found in senses.items():
+        if len(found) > 1 and word not in choose:
+            listed = ", ".join(f"{s.category}:{s.concept or '-'}" for s in found)
+            ctx.warning("W501", f"`{word}` is mapped to {len(found)} senses ({listed}) and no "
+                        "`choose` rule picks one; the first is used", where[word][1],
+                        hint=f"add a `choose: {{{word}: [...]}}` rule or keep one sense")
+    rewrites = {
+        " ".join(k.lower().split()): tuple(str(v).lower().split())
+        for k, v in data.get("rewrites", {}).items()
+    }
+    suffixes = tuple(
+        sorted(
+            ((str(k).lower(), tuple(str(w).lower() for w in v))
+             for k, v in data.get("suffixes", {}).items()),
+            key=lambda item: -len(item[0]),
+        )
+    )
+    vocabulary = Vocabulary(
+        language=language,
+        grammar=str(data["grammar"]),
+        words=MappingProxyType({k: tuple(v) for k, v in sorted(senses.items())}),
+        rewrites=MappingProxyType(dict(sorted(rewrites.items()))),
+        suffixes=suffixes,
+        fillers=frozenset(str(w).lower() for w in data.get("fillers", [])),
+        choose=MappingProxyType(dict(sorted(choose.items()))),
+        max_tokens=int(data.get("max_tokens", 48)),
+        location=doc.loc("language"),
+        file=doc.file,
+    )
+    ctx.define(VOCABULARIES, language, vocabulary, doc.loc("language"),
+               override=bool(data.get("override")), what="vocabulary of language")
+
+
+# -- intentions ------------------------------------------------------------------------------
+def compile_intentions(doc: Document, ctx: CompileContext) -> None:
+    """Define the intentions of a document's language (concepts resolved)."""
+    language = str(doc.data["language"])
+    for raw_id, body in doc.data["intentions"].items():
+        at = doc.key_loc("intentions", raw_id)
+        iid = resolve_ref(ctx, doc, raw_id, "intentions", raw_id, what="intention concept")
+        if iid is None:
+            continue
+        pair: list[str | None] = []
+        for index, value in enumerate(body["concepts"]):
+            if value is None or value == SLOT:
+                pair.append(value)
+            else:
+                pair.append(resolve_ref(ctx, doc, value, "intentions", raw_id, "concepts", index))
+        rules: list[MatchRule] = []
+        for index, rule in enumerate(body["match"]):
+            path = ("intentions", raw_id, "match", index)
+            key = resolve_ref(ctx, doc, rule["key"], *path, "key") if "key" in rule else None
+            obj = (resolve_ref(ctx, doc, rule["object"], *path, "object")
+                   if "object" in rule else None)
+            subj = (resolve_ref(ctx, doc, rule["subject"], *path, "subject")
+                    if "subject" in rule else None)
+            shape = rule.get("shape")
+            shapes = None if shape is None else frozenset([shape] if isinstance(shape, str)
+                                                          else shape)
+            rules.append(MatchRule(shapes, key, obj, rule.get("negated"), subj))
+        examples = tuple(str(e) for e in body["examples"])
+        intention = Intention(
+            id=iid,
+            language=language,
+            description=str(body["description"]),
+            concepts=(pair[0], pair[1]),
+            match=tuple(rules),
+            examples=examples,
+            reply=str(body["reply"]),
+            weight=int(body.get("weight", 1)),
+            location=at,
+            example_locations=tuple(
+                doc.loc("intentions", raw_id, "examples", i) for i in range(len(examples))
+            ),
+        )
+        ctx.define(INTENTIONS, _intention_key(language, iid), intention, at,
+                   override=bool(body.get("override")), what="intention")
+
+
+# -- languages -------------------------------------------------------------------------------
+_POSITION = re.compile(r"line (\d+)(?:,? col(?:umn)? (\d+))?", re.IGNORECASE)
+
+
+def display_path(path: Path) -> str:
+    """A path as diagnostics show it (as the rule-set loader does): relative when inside the
+    working directory."""
+    try:
+        relative = os.path.relpath(path)
+    except ValueError:
+        return str(path)
+    return str(path) if relative.startswith("..") else relative
+
+
+def _grammar_path(vocabulary: Vocabulary) -> Path | None:
+    """The grammar file: next to the vocabulary file, else among the bundled grammars."""
+    candidates = []
+    if vocabulary.file:
+        candidates.append(Path(vocabulary.file).parent / vocabulary.grammar)
+    candidates.append(bundled("grammars") / vocabulary.grammar)
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
+    """Report a Lark grammar error at the grammar's file:line:col."""
+    line, column = 1, 1
+    if isinstance(error, UnexpectedInput):
+        line, column = max(1, error.line or 1), max(1, error.column or 1)
+    else:
+        found = _POSITION.search(str(error))
+        if found:
+            line = int(found.group(1))
+            column = int(found.group(2) or 1)
+    message = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except (OSError, UnicodeDecodeError):
+        lines = []
+    source = lines[line - 1] if 0 < line <= len(lines) else None
+    ctx.diagnostics.append(Diagnostic(
+        SourceLocation(display_path(path), line, column), Severity.ERROR, "E504",
+        f"Lark grammar error: {message}",
+        "fix the grammar; it must be LALR(1) without reduce/reduce conflicts", source,
+    ))
+
+
+def _build(ctx: CompileContext, vocabulary: Vocabulary,
+           intentions: dict[str, Intention]) -> Language | None:
+    at = vocabulary.location or SourceLocation(vocabulary.file or "?")
+    path = _grammar_path(vocabulary)
+    if path is None:
+        ctx.error("E503", f"grammar file `{vocabulary.grammar}` not found", at,
+                  hint="put it next to the vocabulary file or name a bundled grammar (en.lark)")
+        return None
+    try:
+        if path.stat().st_size > _MAX_GRAMMAR_BYTES:
+            ctx.error("E504", f"grammar file is larger than {_MAX_GRAMMAR_BYTES} bytes",
+                      SourceLocation(display_path(path)))
+            return None
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        ctx.error("E503", f"grammar file `{path}` cannot be read: {exc}", at)
+        return None
+    if ctx.concepts is None:  # the concept hierarchy failed; its errors are reported
+        return None
+    try:
+        engine = Engine(vocabulary, text, ctx.concepts, intentions)
+    except (GrammarError, LarkError) as exc:
+        _grammar_error(ctx, path, exc)
+        return None
+    used = {s.category for senses in vocabulary.words.values() for s in senses}
+    for category in sorted(used - engine.terminals):
+        ctx.error("E505", f"category `{category}` is not a terminal of grammar "
+                  f"`{vocabulary.grammar}`", at,
+                  hint=did_you_mean(category, engine.terminals) or
+                  "declare it in the grammar (%declare) or move its words")
+    for word, choices in vocabulary.choose.items():
+        for choice in choices:
+            for side in (choice.prev or frozenset()) | (choice.next or frozenset()):
+                if side not in engine.terminals and side not in _EDGES:
+                    ctx.error("E506", f"`choose` rule of `{word}` names `{side}`, not a "
+                              "category of the grammar", at,
+                              hint=did_you_mean(side, engine.terminals | _EDGES))
+    for intention in intentions.values():
+        for rule in intention.match:
+            for shape in sorted(rule.shape or ()):
+                if shape in engine.shapes:
+                    continue
+                ctx.error("E507", f"intention `{intention.id}` matches shape `{shape}`, "
+                          f"which grammar `{vocabulary.grammar}` does not define",
+                          intention.location or at,
+                          hint=did_you_mean(shape, engine.shapes) or
+                          "shapes: " + ", ".join(sorted(engine.shapes)))
+    _check_examples(ctx, engine, intentions)
+    return Language(vocabulary.language, vocabulary.grammar, text, vocabulary,
+                    MappingProxyType(dict(intentions)), engine)
+
+
+def _check_examples(ctx: CompileContext, engine: Engine,
+                    intentions: dict[str, Intention]) -> None:
+    """Every example yields its own intention; no two intentions share an example."""
+    owners: dict[tuple[str, ...], tuple[str, SourceLocation]] = {}
+    for intention in intentions.values():
+        locations = intention.example_locations
+        for index, example in enumerate(intention.examples):
+            at = locations[index] if index < len(locations) else (
+                intention.location or SourceLocation("?"))
+            tokens = engine.tokenize(example)
+            normal = tokens.words
+            owner = owners.get(normal)
+            if owner is not None and owner[0] != intention.id and normal:
+                ctx.error("E502", f"example `{example}` of `{intention.id}` reads the same as an "
+                          f"example of `{owner[0]}` (at {owner[1]})", at,
+                          hint="an example belongs to one intention; reword or remove it")
+            else:
+                owners.setdefault(normal, (intention.id, at))
+            got = engine.meaning(example)
+            if got.intention != intention.id:
+                shown = f"`{got.intention}`" if got.intention else "no intention"
+                ctx.error("E501", f"example `{example}` of `{intention.id}` yields {shown} "
+                          f"(concepts {_pair(got.concepts)}, shape {got.shape})", at,
+                          hint="add the words to the vocabulary, or a `match` rule")
+
+
+def _pair(concepts: tuple[str | None, str | None]) -> str:
+    return "[" + ", ".join(c or "NULL" for c in concepts) + "]"
+
+
+def link_languages(ctx: CompileContext) -> None:
+    """Build every language's engine and run the whole-language authoring checks."""
+    vocabularies = {name: d.value for name, d in ctx.section(VOCABULARIES).items()}
+    by_language: dict[str, dict[str, Intention]] = {}
+    for defined in ctx.section(INTENTIONS).values():
+        intention: Intention = defined.value
+        by_language.setdefault(intention.language, {})[intention.id] = intention
+    for language, found in sorted(by_language.items()):
+        if language not in vocabularies:
+            first = next(iter(found.values()))
+            ctx.error("E508", f"intentions for language `{language}` but no vocabulary of it",
+                      first.location or SourceLocation("?"),
+                      hint=did_you_mean(language, vocabularies)
+                      or f"add a `kind: vocabulary` file with `language: {language}`")
+    if ctx.concepts is None:
+        return
+    for language, vocabulary in sorted(vocabularies.items()):
+        intentions = dict(sorted(by_language.get(language, {}).items()))
+        built = _build(ctx, vocabulary, intentions)
+        if built is not None:
+            ctx.define(LANGUAGES, language, built,
+                       vocabulary.location or SourceLocation(vocabulary.file),
+                       override=False, what="language")
+
+
+def language_of(kb_sections: Any, code: str | None) -> Language | None:
+    """The language ``code`` (default: ``en``, else the first) of a knowledge base's sections."""
+    languages = kb_sections
+    if not languages:
+        return None
+    if code is None:
+        code = "en" if "en" in languages else sorted(languages)[0]
+    found: Language | None = languages.get(code)
+    return found

@@ -1,0 +1,92 @@
+"""Intention accuracy on the labelled corpus: the rules' examples and the held-out file.
+
+Run with ``-rP`` (or ``-s``) to see the accuracy report and its confusion pairs.
+Regenerate ``examples.yaml`` after editing the rules' examples with
+``python -m tests.test_language_corpus``.
+"""
+
+from __future__ import annotations
+
+import collections
+from pathlib import Path
+
+import pytest
+import yaml
+
+import empathy_rules as er
+from empathy_rules.knowledge import KnowledgeBase
+from empathy_rules.language import language
+
+DATA = Path(__file__).parent / "data" / "language"
+EXAMPLES_TARGET = 0.97
+HELDOUT_TARGET = 0.90
+
+
+@pytest.fixture(scope="module")
+def kb() -> KnowledgeBase:
+    return er.load_default()
+
+
+def _rows(name: str) -> list[tuple[str, str, bool | None]]:
+    rows = yaml.safe_load((DATA / name).read_text(encoding="utf-8"))
+    return [(str(r[0]), str(r[1]), bool(r[2]) if len(r) > 2 else None) for r in rows]
+
+
+def _report(kb: KnowledgeBase, rows: list[tuple[str, str, bool | None]], title: str) -> float:
+    confusion: collections.Counter[tuple[str, str]] = collections.Counter()
+    right = 0
+    for text, label, _ in rows:
+        got = kb.meaning(text).intention or "NULL"
+        if got == label:
+            right += 1
+        else:
+            confusion[(label, got)] += 1
+    accuracy = right / len(rows)
+    print(f"\n{title}: {right}/{len(rows)} = {accuracy:.2%} intention accuracy")
+    for (label, got), count in confusion.most_common():
+        print(f"  {count:3d} × expected {label:22s} got {got}")
+    return accuracy
+
+
+def test_examples_file_is_the_rules_examples(kb: KnowledgeBase) -> None:
+    """tests/data/language/examples.yaml is the examples of the bundled intentions, labelled."""
+    rows = {(t, label) for t, label, _ in _rows("examples.yaml")}
+    bundled = {(e, i.id) for i in language(kb).intentions.values() for e in i.examples}
+    assert rows == bundled, "regenerate tests/data/language/examples.yaml from the rules"
+
+
+def test_accuracy_on_the_examples(kb: KnowledgeBase) -> None:
+    assert _report(kb, _rows("examples.yaml"), "examples") >= EXAMPLES_TARGET
+
+
+def test_accuracy_on_the_heldout_file(kb: KnowledgeBase) -> None:
+    rows = _rows("heldout.yaml")
+    assert len(rows) >= 400
+    examples = {t.lower() for t, _, _ in _rows("examples.yaml")}
+    assert not [t for t, _, _ in rows if t.lower() in examples], "held-out overlaps examples"
+    assert _report(kb, rows, "held-out") >= HELDOUT_TARGET
+
+
+def test_negation_labels_of_the_heldout_file(kb: KnowledgeBase) -> None:
+    labelled = [(t, n) for t, _, n in _rows("heldout.yaml") if n is not None]
+    assert labelled
+    assert all(kb.meaning(t).negated is n for t, n in labelled)
+
+
+def write_examples(kb: KnowledgeBase, path: Path = DATA / "examples.yaml") -> int:
+    """Write the bundled examples, labelled, to ``path``; returns how many."""
+    lines = [
+        "# The examples of rules/default/language/intentions.yaml, labelled with their intention.",
+        "# Generated from the rules (test_language_corpus.py keeps it in step); the held-out",
+        "# utterances are in heldout.yaml.",
+    ]
+    for intention in language(kb).intentions.values():
+        for example in intention.examples:
+            row = yaml.safe_dump([example, intention.id], default_flow_style=True, width=1000)
+            lines.append("- " + row.strip())
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return len(lines) - 3
+
+
+if __name__ == "__main__":
+    print(write_examples(er.load_default()), "examples written")
