@@ -24,6 +24,7 @@ from lark import Lark, Token, Transformer, Tree
 from lark.lexer import Lexer
 
 from empathy_rules.errors import InputError
+from empathy_rules.knowledge._cache import cache_folder
 from empathy_rules.knowledge._concepts import ConceptHierarchy
 from empathy_rules.language._lalr import TableParser
 from empathy_rules.language._model import SLOT, Intention, MatchRule, Meaning, Vocabulary
@@ -124,9 +125,18 @@ def build_parser(
 def cached_parser(grammar: str) -> Lark:
     """:func:`build_parser` memoised by grammar text: loading a rule set again is cheap.
 
-    A Lark LALR parser with the stateless inline transformer is immutable after
-    construction, so sharing one between knowledge bases and threads is safe.
+    Within a process the parser is shared; across processes Lark's analysed tables are kept
+    in the library's cache folder (``EMPATHY_RULES_CACHE``; ``off`` disables it), keyed by the
+    grammar's digest. A Lark LALR parser with the stateless inline transformer is immutable
+    after construction, so sharing one between knowledge bases and threads is safe.
     """
+    folder = cache_folder()
+    if folder is not None:
+        try:
+            (folder / "grammars").mkdir(parents=True, exist_ok=True)
+            return build_parser(grammar, cache_dir=folder / "grammars")
+        except OSError:
+            pass  # an unwritable cache only costs time
     return build_parser(grammar)
 
 
