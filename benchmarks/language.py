@@ -82,8 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     utterances = [str(row[0]) for row in rows]
     bare = build_parser(lang.grammar, inline=False)
     token_lists = [
-        [Token(c, str(i)) for i, c in enumerate(engine.tokenize(u).categories)]
-        for u in utterances
+        [Token(c, str(i)) for i, c in enumerate(engine.tokenize(u).categories)] for u in utterances
     ]
 
     def run_bare() -> None:

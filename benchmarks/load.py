@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -30,8 +31,23 @@ FRESH = (
 ANSWERS = ["AFFIRMATIVE", "NEGATIVE", "NOTHING", "OTHERS"]
 
 
+def first_ever_load() -> float:
+    """Import + load in a fresh process with an empty cache: every check runs once."""
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "EMPATHY_RULES_CACHE": cache}
+        out = subprocess.run(
+            [sys.executable, "-c", FRESH], check=True, capture_output=True, text=True, env=env
+        ).stdout.split()
+    return float(out[0]) + float(out[1])
+
+
 def fresh_process(repeat: int) -> dict[str, float]:
-    """Wall time of a fresh interpreter importing and loading, against a bare interpreter."""
+    """Wall time of a fresh interpreter importing and loading, against a bare interpreter.
+
+    The first run fills the check-once cache (``knowledge._cache``); the medians are of the
+    runs after it, as a robot that starts again would see them.
+    """
+    subprocess.run([sys.executable, "-c", FRESH], check=True, capture_output=True)
     bare, total, imports, loads = [], [], [], []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -50,6 +66,7 @@ def fresh_process(repeat: int) -> dict[str, float]:
         "load_default_s": statistics.median(loads),
         "fresh_process_total_s": statistics.median(total),
         "import_plus_load_s": statistics.median(imports) + statistics.median(loads),
+        "first_ever_import_plus_load_s": first_ever_load(),
         "target_import_plus_load_s": 0.5,
     }
 

@@ -185,6 +185,12 @@ def test_wizard_attributes_skip_match(tmp_path: Path) -> None:
     log.close()
     records = [json.loads(line) for line in (tmp_path / "log.jsonl").read_text().splitlines()]
     assert [r["wizard"] for r in records] == [False, True, True, False]
+    marked = Conversation(KB, clock=tick_clock(), log=str(tmp_path / "w.jsonl"), wizard=True)
+    marked.respond_attributes(marked.ask(HEAD), answer="NOTHING", touch="TOUCHED")
+    assert marked.log is not None
+    marked.log.close()
+    lines = (tmp_path / "w.jsonl").read_text().splitlines()
+    assert [json.loads(line)["wizard"] for line in lines] == [True, True, True]
     assert records[1]["observed"] == {
         "answer": "OTHERS",
         "touch": "MIS-TOUCHED",

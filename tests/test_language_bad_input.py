@@ -36,8 +36,11 @@ def test_any_unicode_string(kb: KnowledgeBase, text: str) -> None:
 
 
 @_SETTINGS
-@given(text=st.text(alphabet=st.sampled_from("cold hot I'm no  not yes \u00e9\u0130\u00df.,!"),
-                    max_size=2000))
+@given(
+    text=st.text(
+        alphabet=st.sampled_from("cold hot I'm no  not yes \u00e9\u0130\u00df.,!"), max_size=2000
+    )
+)
 def test_work_is_bounded_by_the_length(kb: KnowledgeBase, text: str) -> None:
     """Linear work: one pass over the words, at most ``max_tokens`` of them reach the parser,
     and no span points outside the text."""
@@ -57,8 +60,14 @@ def test_binary_garbage_decoded_as_latin_1(kb: KnowledgeBase, data: bytes) -> No
 
 
 @_SETTINGS
-@given(words=st.lists(st.sampled_from(sorted(
-    {w for w in er.load_default().section("languages")["en"].vocabulary.words})), max_size=30))
+@given(
+    words=st.lists(
+        st.sampled_from(
+            sorted({w for w in er.load_default().section("languages")["en"].vocabulary.words})
+        ),
+        max_size=30,
+    )
+)
 def test_utterances_built_from_the_vocabulary(kb: KnowledgeBase, words: list[str]) -> None:
     text = " ".join(words)
     found = kb.meaning(text)

@@ -92,8 +92,12 @@ def test_unrecognised_speech_is_others(kb: KnowledgeBase) -> None:
 
 def test_attribute_outside_condition_is_others(kb: KnowledgeBase) -> None:
     question = ConditionalQuestion(
-        id=COLD, path=("QUESTION", "TEMPERATURE", "COLD"), focus="COLD", speech=("?",),
-        condition=frozenset({"AFFIRMATIVE", "OTHERS"}), replies={},
+        id=COLD,
+        path=("QUESTION", "TEMPERATURE", "COLD"),
+        focus="COLD",
+        speech=("?",),
+        condition=frozenset({"AFFIRMATIVE", "OTHERS"}),
+        replies={},
     )
     assert match_answer(kb.concepts, question, kb.meaning("no")) is R
     assert match_answer(kb.concepts, question, kb.meaning("yes")) is A

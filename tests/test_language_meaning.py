@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import pytest
 
 import empathy_rules as er
@@ -197,8 +199,8 @@ def test_table_driver_builds_what_lark_builds(kb: KnowledgeBase) -> None:
         expected: tuple[object, ...] | None
         got: tuple[object, ...] | None
         try:
-            expected = tuple(engine.parser.parse(
-                [Token(c, str(i)) for i, c in enumerate(sequence)]))  # type: ignore[arg-type]
+            tree: Any = engine.parser.parse([Token(c, str(i)) for i, c in enumerate(sequence)])
+            expected = tuple(tree)
             parsed += 1
         except UnexpectedInput:
             expected = None

@@ -110,9 +110,9 @@ def test_example_that_yields_another_intention(write_rule_set: WriteRuleSet) -> 
     assert "STATE-COLD" in overlap.message
 
 
-def _spanish(extra_words: str = "", grammar: str | None = None, shape: str = "state") -> dict[
-    str, str
-]:
+def _spanish(
+    extra_words: str = "", grammar: str | None = None, shape: str = "state"
+) -> dict[str, str]:
     return {
         "ruleset.yaml": EXTENDS_DEFAULT,
         "es/es.lark": grammar if grammar is not None else SPANISH_GRAMMAR,
@@ -251,7 +251,8 @@ def test_reduce_reduce_conflict_is_a_grammar_error(write_rule_set: WriteRuleSet)
 def test_unknown_category_shape_and_grammar_file(write_rule_set: WriteRuleSet) -> None:
     files = _spanish(shape="estado")
     files["es/vocabulary.yaml"] = files["es/vocabulary.yaml"].replace(
-        "  RESP:", "  ADVERB:\n    AFFIRMATIVE: [bien]\n  RESP:")
+        "  RESP:", "  ADVERB:\n    AFFIRMATIVE: [bien]\n  RESP:"
+    )
     kb, found = compile_rule_set(write_rule_set(files))
     codes = _codes(found)
     assert kb is None
@@ -259,7 +260,8 @@ def test_unknown_category_shape_and_grammar_file(write_rule_set: WriteRuleSet) -
     assert "`estado`" in codes["E507"][0].message and "state" in (codes["E507"][0].hint or "")
     files = _spanish()
     files["es/vocabulary.yaml"] = files["es/vocabulary.yaml"].replace(
-        "grammar: es.lark", "grammar: ex.lark")
+        "grammar: es.lark", "grammar: ex.lark"
+    )
     _, found = compile_rule_set(write_rule_set(files))
     assert "E503" in _codes(found)
 

@@ -271,14 +271,30 @@ _TABLE: tuple[Code, ...] = (
         "`use: action` in a NON-TOUCHED cell whose REPLY(C_a) is NULL",
         "choose `utterance`, or give the cell an action reply",
     ),
-    Code("E601", "policy uses neither speech nor touch", "`speech: false` and `touch: false`",
-         "turn one of them on"),
-    Code("E602", "touch-only policy misses a reply", "a `tbc`-like policy without a NON-TOUCHED "
-         "reply", "add every touch attribute under `touch_replies:`"),
-    Code("E603", "rule test asks an unknown question", "`question: REQUEST/TOUCH/HAED`",
-         "name a question of the rule set (the hint suggests one)"),
-    Code("E604", "rule test uses an unknown policy", "`policy: tcb`", "use `combined`, `tbc`, "
-         "`dbc` or a policy the rule set defines"),
+    Code(
+        "E601",
+        "policy uses neither speech nor touch",
+        "`speech: false` and `touch: false`",
+        "turn one of them on",
+    ),
+    Code(
+        "E602",
+        "touch-only policy misses a reply",
+        "a `tbc`-like policy without a NON-TOUCHED reply",
+        "add every touch attribute under `touch_replies:`",
+    ),
+    Code(
+        "E603",
+        "rule test asks an unknown question",
+        "`question: REQUEST/TOUCH/HAED`",
+        "name a question of the rule set (the hint suggests one)",
+    ),
+    Code(
+        "E604",
+        "rule test uses an unknown policy",
+        "`policy: tcb`",
+        "use `combined`, `tbc`, `dbc` or a policy the rule set defines",
+    ),
     Code(
         "W401",
         "unreachable or shadowed entry",
@@ -468,30 +484,63 @@ _TABLE: tuple[Code, ...] = (
         "add the factor to the items that measure it, or remove it",
     ),
     # -- language (issue 3) -------------------------------------------------------------------
-    Code("E501", "example does not yield its intention",
-         "`examples: [\"I feel cold\"]` under `STATE-HOT`, or an example with a word the "
-         "vocabulary lacks", "add the words to the vocabulary, add a `match` rule, or move the "
-         "example to the intention it yields"),
-    Code("E502", "two intentions share an example",
-         "`\"yes\"` listed under both `ANSWER-YES` and `ANSWER-ACCEPT` (also after normalising "
-         "case, fillers and contractions)", "keep the example under one intention"),
-    Code("E503", "grammar file not found or unreadable", "`grammar: en.lak`",
-         "put the `.lark` file next to the vocabulary file, or name a bundled grammar"),
-    Code("E504", "Lark grammar error", "`state: _subject BE key_state |` (dangling `|`), or a "
-         "reduce/reduce conflict", "fix the grammar at the reported line; it must be LALR(1)"),
-    Code("E505", "vocabulary category is not a terminal of the grammar",
-         "`words: {ADJECTIVE: ...}` where the grammar declares `ADJ`",
-         "use a category the grammar declares (`%declare`), or declare it"),
-    Code("E506", "bad `choose` rule", "`choose: {no: [{category: VERB}]}` where `no` has no VERB "
-         "sense, or `next: [NOUNS]`", "name a sense the word has and categories the grammar has"),
-    Code("E507", "intention matches a shape the grammar lacks", "`match: [{shape: statement}]`",
-         "use a rule name of the grammar (the hint lists them)"),
-    Code("E508", "intentions for a language without a vocabulary",
-         "`kind: intentions` with `language: de` and no `kind: vocabulary` for `de`",
-         "add the vocabulary file of that language, or fix the `language` tag"),
-    Code("W501", "word with several senses and no rule to choose",
-         "`bank` listed under `NOUN: {MONEY: [bank]}` and `NOUN: {RIVER: [bank]}`",
-         "add a `choose:` rule for the word, or keep one sense (the first listed is used)"),
+    Code(
+        "E501",
+        "example does not yield its intention",
+        '`examples: ["I feel cold"]` under `STATE-HOT`, or an example with a word the '
+        "vocabulary lacks",
+        "add the words to the vocabulary, add a `match` rule, or move the "
+        "example to the intention it yields",
+    ),
+    Code(
+        "E502",
+        "two intentions share an example",
+        '`"yes"` listed under both `ANSWER-YES` and `ANSWER-ACCEPT` (also after normalising '
+        "case, fillers and contractions)",
+        "keep the example under one intention",
+    ),
+    Code(
+        "E503",
+        "grammar file not found or unreadable",
+        "`grammar: en.lak`",
+        "put the `.lark` file next to the vocabulary file, or name a bundled grammar",
+    ),
+    Code(
+        "E504",
+        "Lark grammar error",
+        "`state: _subject BE key_state |` (dangling `|`), or a reduce/reduce conflict",
+        "fix the grammar at the reported line; it must be LALR(1)",
+    ),
+    Code(
+        "E505",
+        "vocabulary category is not a terminal of the grammar",
+        "`words: {ADJECTIVE: ...}` where the grammar declares `ADJ`",
+        "use a category the grammar declares (`%declare`), or declare it",
+    ),
+    Code(
+        "E506",
+        "bad `choose` rule",
+        "`choose: {no: [{category: VERB}]}` where `no` has no VERB sense, or `next: [NOUNS]`",
+        "name a sense the word has and categories the grammar has",
+    ),
+    Code(
+        "E507",
+        "intention matches a shape the grammar lacks",
+        "`match: [{shape: statement}]`",
+        "use a rule name of the grammar (the hint lists them)",
+    ),
+    Code(
+        "E508",
+        "intentions for a language without a vocabulary",
+        "`kind: intentions` with `language: de` and no `kind: vocabulary` for `de`",
+        "add the vocabulary file of that language, or fix the `language` tag",
+    ),
+    Code(
+        "W501",
+        "word with several senses and no rule to choose",
+        "`bank` listed under `NOUN: {MONEY: [bank]}` and `NOUN: {RIVER: [bank]}`",
+        "add a `choose:` rule for the word, or keep one sense (the first listed is used)",
+    ),
 )
 
 CODES: dict[str, Code] = {c.code: c for c in _TABLE}

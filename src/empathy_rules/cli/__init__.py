@@ -18,7 +18,17 @@ from empathy_rules.errors import EmpathyRulesError, RuleSetError
 
 __all__ = ["VERBS", "main", "run"]
 
-VERBS: tuple[str, ...] = ("check", "respond", "chat", "test", "simulate", "features")
+VERBS: tuple[str, ...] = (
+    "check",
+    "meaning",
+    "respond",
+    "chat",
+    "test",
+    "simulate",
+    "features",
+    "metrics",
+    "wizard",
+)
 """The verbs, in the order ``--help`` lists them."""
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2

@@ -42,9 +42,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     kb = load(args.rules)
     question = kb.question(args.question) if args.question is not None else None
     found = meaning(kb, args.text, language_code=args.language)
-    answer = (
-        match_answer(kb.concepts, question, found).value if question is not None else None
-    )
+    answer = match_answer(kb.concepts, question, found).value if question is not None else None
     if args.json:
         record: dict[str, object] = {
             "utterance": args.text,

@@ -148,6 +148,7 @@ class Conversation:
     ``clock`` returns seconds (tests pass a fake clock and never sleep). ``rng`` or ``seed``
     picks SPEECH variants when ``speech_order`` is ``random``; ``cycle`` takes them in order.
     ``log`` is an :class:`InteractionLog` or a path to append JSON Lines records to.
+    ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
     """
 
     def __init__(
@@ -161,6 +162,7 @@ class Conversation:
         speech_order: str = "random",
         log: InteractionLog | str | None = None,
         session: str = "session",
+        wizard: bool = False,
     ) -> None:
         policies: Mapping[str, Policy] = kb.section(POLICIES)
         if policy not in policies:
@@ -178,6 +180,7 @@ class Conversation:
         self.rng = rng if rng is not None else random.Random(seed)
         self.speech_order = speech_order
         self.session = session
+        self.wizard = wizard
         self.log = InteractionLog(log) if isinstance(log, str) else log
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
@@ -423,7 +426,7 @@ class Conversation:
                 "question": turn.question.id,
                 "policy": self.policy.name,
                 "touch_request": turn.question.is_touch_request,
-                "wizard": wizard,
+                "wizard": wizard or self.wizard,
                 **fields,
             }
         )

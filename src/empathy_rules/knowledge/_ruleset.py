@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
+from empathy_rules.knowledge._cache import is_verified, mark_verified, rule_set_digest
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._header import to_document
@@ -152,8 +153,12 @@ def _read_manifest(
     diagnostics.extend(problems)
     if raw is None:
         return None
-    doc, problems = to_document(raw, expect="rule-set")
+    key = rule_set_digest([(display, text)])
+    known = is_verified(key)  # a manifest is validated once, then remembered
+    doc, problems = to_document(raw, expect="rule-set", validate=not known)
     diagnostics.extend(problems)
+    if doc is not None and not problems and not known:
+        mark_verified(key)
     return doc
 
 

@@ -101,28 +101,41 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
         )
         known = {s.category for s in senses.get(key, [])}
         if not known:
-            ctx.error("E506", f"`choose` names `{word}`, which no category of the vocabulary lists",
-                      doc.key_loc("choose", word), hint="list the word under `words` first")
+            ctx.error(
+                "E506",
+                f"`choose` names `{word}`, which no category of the vocabulary lists",
+                doc.key_loc("choose", word),
+                hint="list the word under `words` first",
+            )
             continue
         for index, rule in enumerate(rules):
             if rule["category"] and rule["category"] not in known:
-                ctx.error("E506", f"`{word}` has no sense in category `{rule['category']}`",
-                          doc.loc("choose", word, index, "category"),
-                          hint="senses: " + ", ".join(sorted(known)))
+                ctx.error(
+                    "E506",
+                    f"`{word}` has no sense in category `{rule['category']}`",
+                    doc.loc("choose", word, index, "category"),
+                    hint="senses: " + ", ".join(sorted(known)),
+                )
     for word, found in senses.items():
         if len(found) > 1 and word not in choose:
             listed = ", ".join(f"{s.category}:{s.concept or '-'}" for s in found)
-            ctx.warning("W501", f"`{word}` is mapped to {len(found)} senses ({listed}) and no "
-                        "`choose` rule picks one; the first is used", where[word][1],
-                        hint=f"add a `choose: {{{word}: [...]}}` rule or keep one sense")
+            ctx.warning(
+                "W501",
+                f"`{word}` is mapped to {len(found)} senses ({listed}) and no "
+                "`choose` rule picks one; the first is used",
+                where[word][1],
+                hint=f"add a `choose: {{{word}: [...]}}` rule or keep one sense",
+            )
     rewrites = {
         " ".join(k.lower().split()): tuple(str(v).lower().split())
         for k, v in data.get("rewrites", {}).items()
     }
     suffixes = tuple(
         sorted(
-            ((str(k).lower(), tuple(str(w).lower() for w in v))
-             for k, v in data.get("suffixes", {}).items()),
+            (
+                (str(k).lower(), tuple(str(w).lower() for w in v))
+                for k, v in data.get("suffixes", {}).items()
+            ),
             key=lambda item: -len(item[0]),
         )
     )
@@ -138,8 +151,14 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
         location=doc.loc("language"),
         file=doc.file,
     )
-    ctx.define(VOCABULARIES, language, vocabulary, doc.loc("language"),
-               override=bool(data.get("override")), what="vocabulary of language")
+    ctx.define(
+        VOCABULARIES,
+        language,
+        vocabulary,
+        doc.loc("language"),
+        override=bool(data.get("override")),
+        what="vocabulary of language",
+    )
 
 
 # -- intentions ------------------------------------------------------------------------------
@@ -161,13 +180,18 @@ def compile_intentions(doc: Document, ctx: CompileContext) -> None:
         for index, rule in enumerate(body["match"]):
             path = ("intentions", raw_id, "match", index)
             key = resolve_ref(ctx, doc, rule["key"], *path, "key") if "key" in rule else None
-            obj = (resolve_ref(ctx, doc, rule["object"], *path, "object")
-                   if "object" in rule else None)
-            subj = (resolve_ref(ctx, doc, rule["subject"], *path, "subject")
-                    if "subject" in rule else None)
+            obj = (
+                resolve_ref(ctx, doc, rule["object"], *path, "object") if "object" in rule else None
+            )
+            subj = (
+                resolve_ref(ctx, doc, rule["subject"], *path, "subject")
+                if "subject" in rule
+                else None
+            )
             shape = rule.get("shape")
-            shapes = None if shape is None else frozenset([shape] if isinstance(shape, str)
-                                                          else shape)
+            shapes = (
+                None if shape is None else frozenset([shape] if isinstance(shape, str) else shape)
+            )
             rules.append(MatchRule(shapes, key, obj, rule.get("negated"), subj))
         examples = tuple(str(e) for e in body["examples"])
         intention = Intention(
@@ -184,8 +208,14 @@ def compile_intentions(doc: Document, ctx: CompileContext) -> None:
                 doc.loc("intentions", raw_id, "examples", i) for i in range(len(examples))
             ),
         )
-        ctx.define(INTENTIONS, _intention_key(language, iid), intention, at,
-                   override=bool(body.get("override")), what="intention")
+        ctx.define(
+            INTENTIONS,
+            _intention_key(language, iid),
+            intention,
+            at,
+            override=bool(body.get("override")),
+            what="intention",
+        )
 
 
 # -- languages -------------------------------------------------------------------------------
@@ -230,25 +260,38 @@ def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
     except (OSError, UnicodeDecodeError):
         lines = []
     source = lines[line - 1] if 0 < line <= len(lines) else None
-    ctx.diagnostics.append(Diagnostic(
-        SourceLocation(display_path(path), line, column), Severity.ERROR, "E504",
-        f"Lark grammar error: {message}",
-        "fix the grammar; it must be LALR(1) without reduce/reduce conflicts", source,
-    ))
+    ctx.diagnostics.append(
+        Diagnostic(
+            SourceLocation(display_path(path), line, column),
+            Severity.ERROR,
+            "E504",
+            f"Lark grammar error: {message}",
+            "fix the grammar; it must be LALR(1) without reduce/reduce conflicts",
+            source,
+        )
+    )
 
 
-def _build(ctx: CompileContext, vocabulary: Vocabulary,
-           intentions: dict[str, Intention]) -> Language | None:
+def _build(
+    ctx: CompileContext, vocabulary: Vocabulary, intentions: dict[str, Intention]
+) -> Language | None:
     at = vocabulary.location or SourceLocation(vocabulary.file or "?")
     path = _grammar_path(vocabulary)
     if path is None:
-        ctx.error("E503", f"grammar file `{vocabulary.grammar}` not found", at,
-                  hint="put it next to the vocabulary file or name a bundled grammar (en.lark)")
+        ctx.error(
+            "E503",
+            f"grammar file `{vocabulary.grammar}` not found",
+            at,
+            hint="put it next to the vocabulary file or name a bundled grammar (en.lark)",
+        )
         return None
     try:
         if path.stat().st_size > _MAX_GRAMMAR_BYTES:
-            ctx.error("E504", f"grammar file is larger than {_MAX_GRAMMAR_BYTES} bytes",
-                      SourceLocation(display_path(path)))
+            ctx.error(
+                "E504",
+                f"grammar file is larger than {_MAX_GRAMMAR_BYTES} bytes",
+                SourceLocation(display_path(path)),
+            )
             return None
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
@@ -263,56 +306,82 @@ def _build(ctx: CompileContext, vocabulary: Vocabulary,
         return None
     used = {s.category for senses in vocabulary.words.values() for s in senses}
     for category in sorted(used - engine.terminals):
-        ctx.error("E505", f"category `{category}` is not a terminal of grammar "
-                  f"`{vocabulary.grammar}`", at,
-                  hint=did_you_mean(category, engine.terminals) or
-                  "declare it in the grammar (%declare) or move its words")
+        ctx.error(
+            "E505",
+            f"category `{category}` is not a terminal of grammar `{vocabulary.grammar}`",
+            at,
+            hint=did_you_mean(category, engine.terminals)
+            or "declare it in the grammar (%declare) or move its words",
+        )
     for word, choices in vocabulary.choose.items():
         for choice in choices:
             for side in (choice.prev or frozenset()) | (choice.next or frozenset()):
                 if side not in engine.terminals and side not in _EDGES:
-                    ctx.error("E506", f"`choose` rule of `{word}` names `{side}`, not a "
-                              "category of the grammar", at,
-                              hint=did_you_mean(side, engine.terminals | _EDGES))
+                    ctx.error(
+                        "E506",
+                        f"`choose` rule of `{word}` names `{side}`, not a category of the grammar",
+                        at,
+                        hint=did_you_mean(side, engine.terminals | _EDGES),
+                    )
     for intention in intentions.values():
         for rule in intention.match:
             for shape in sorted(rule.shape or ()):
                 if shape in engine.shapes:
                     continue
-                ctx.error("E507", f"intention `{intention.id}` matches shape `{shape}`, "
-                          f"which grammar `{vocabulary.grammar}` does not define",
-                          intention.location or at,
-                          hint=did_you_mean(shape, engine.shapes) or
-                          "shapes: " + ", ".join(sorted(engine.shapes)))
-    _check_examples(ctx, engine, intentions)
-    return Language(vocabulary.language, vocabulary.grammar, text, vocabulary,
-                    MappingProxyType(dict(intentions)), engine)
+                ctx.error(
+                    "E507",
+                    f"intention `{intention.id}` matches shape `{shape}`, "
+                    f"which grammar `{vocabulary.grammar}` does not define",
+                    intention.location or at,
+                    hint=did_you_mean(shape, engine.shapes)
+                    or "shapes: " + ", ".join(sorted(engine.shapes)),
+                )
+    if ctx.verify:  # skipped when these files already passed unchanged (knowledge._cache)
+        _check_examples(ctx, engine, intentions)
+    return Language(
+        vocabulary.language,
+        vocabulary.grammar,
+        text,
+        vocabulary,
+        MappingProxyType(dict(intentions)),
+        engine,
+    )
 
 
-def _check_examples(ctx: CompileContext, engine: Engine,
-                    intentions: dict[str, Intention]) -> None:
+def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, Intention]) -> None:
     """Every example yields its own intention; no two intentions share an example."""
     owners: dict[tuple[str, ...], tuple[str, SourceLocation]] = {}
     for intention in intentions.values():
         locations = intention.example_locations
         for index, example in enumerate(intention.examples):
-            at = locations[index] if index < len(locations) else (
-                intention.location or SourceLocation("?"))
+            at = (
+                locations[index]
+                if index < len(locations)
+                else (intention.location or SourceLocation("?"))
+            )
             tokens = engine.tokenize(example)
             normal = tokens.words
             owner = owners.get(normal)
             if owner is not None and owner[0] != intention.id and normal:
-                ctx.error("E502", f"example `{example}` of `{intention.id}` reads the same as an "
-                          f"example of `{owner[0]}` (at {owner[1]})", at,
-                          hint="an example belongs to one intention; reword or remove it")
+                ctx.error(
+                    "E502",
+                    f"example `{example}` of `{intention.id}` reads the same as an "
+                    f"example of `{owner[0]}` (at {owner[1]})",
+                    at,
+                    hint="an example belongs to one intention; reword or remove it",
+                )
             else:
                 owners.setdefault(normal, (intention.id, at))
             got = engine.meaning(example)
             if got.intention != intention.id:
                 shown = f"`{got.intention}`" if got.intention else "no intention"
-                ctx.error("E501", f"example `{example}` of `{intention.id}` yields {shown} "
-                          f"(concepts {_pair(got.concepts)}, shape {got.shape})", at,
-                          hint="add the words to the vocabulary, or a `match` rule")
+                ctx.error(
+                    "E501",
+                    f"example `{example}` of `{intention.id}` yields {shown} "
+                    f"(concepts {_pair(got.concepts)}, shape {got.shape})",
+                    at,
+                    hint="add the words to the vocabulary, or a `match` rule",
+                )
 
 
 def _pair(concepts: tuple[str | None, str | None]) -> str:
@@ -329,19 +398,27 @@ def link_languages(ctx: CompileContext) -> None:
     for language, found in sorted(by_language.items()):
         if language not in vocabularies:
             first = next(iter(found.values()))
-            ctx.error("E508", f"intentions for language `{language}` but no vocabulary of it",
-                      first.location or SourceLocation("?"),
-                      hint=did_you_mean(language, vocabularies)
-                      or f"add a `kind: vocabulary` file with `language: {language}`")
+            ctx.error(
+                "E508",
+                f"intentions for language `{language}` but no vocabulary of it",
+                first.location or SourceLocation("?"),
+                hint=did_you_mean(language, vocabularies)
+                or f"add a `kind: vocabulary` file with `language: {language}`",
+            )
     if ctx.concepts is None:
         return
     for language, vocabulary in sorted(vocabularies.items()):
         intentions = dict(sorted(by_language.get(language, {}).items()))
         built = _build(ctx, vocabulary, intentions)
         if built is not None:
-            ctx.define(LANGUAGES, language, built,
-                       vocabulary.location or SourceLocation(vocabulary.file),
-                       override=False, what="language")
+            ctx.define(
+                LANGUAGES,
+                language,
+                built,
+                vocabulary.location or SourceLocation(vocabulary.file),
+                override=False,
+                what="language",
+            )
 
 
 def language_of(kb_sections: Any, code: str | None) -> Language | None:

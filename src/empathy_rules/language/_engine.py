@@ -41,8 +41,16 @@ _NOTHING = "NOTHING"
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
 """A parsed clause: (shape, key, subject, object token indexes, negations, first, last)."""
 _Reading = tuple[
-    tuple[str | None, str | None], str | None, bool, float, int, int,
-    str | None, str | None, str | None, str | None,
+    tuple[str | None, str | None],
+    str | None,
+    bool,
+    float,
+    int,
+    int,
+    str | None,
+    str | None,
+    str | None,
+    str | None,
 ]
 _TRAILING_RETRIES = 2
 
@@ -218,12 +226,15 @@ class Engine:
             str(sym.name) for r in self.parser.rules for sym in r.expansion if sym.is_term
         )
         self.shapes = frozenset(
-            str(r.origin.name) for r in self.parser.rules
-            if not str(r.origin.name).startswith(("_", "key")) and r.origin.name not in
-            ("obj", "subj", "neg", "start")
+            str(r.origin.name)
+            for r in self.parser.rules
+            if not str(r.origin.name).startswith(("_", "key"))
+            and r.origin.name not in ("obj", "subj", "neg", "start")
         )
         self.negators = frozenset(
-            str(sym.name) for r in self.parser.rules if r.origin.name == "neg"
+            str(sym.name)
+            for r in self.parser.rules
+            if r.origin.name == "neg"
             for sym in r.expansion
         )
         self._words = dict(vocabulary.words)
@@ -259,8 +270,9 @@ class Engine:
         )
         self._readings: dict[tuple[tuple[str, ...], tuple[str | None, ...]], _Reading] = {}
         self._skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
-        self._resolved: dict[tuple[str, str | None, str | None, tuple[str, ...], bool],
-                             tuple[str | None, bool]] = {}
+        self._resolved: dict[
+            tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
+        ] = {}
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -398,8 +410,9 @@ class Engine:
             spans.append((start, end))
         if ambiguous:
             self._disambiguate(words, cats, concepts, spans, ambiguous)
-        return Tokens(tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, unknown,
-                      fillers)
+        return Tokens(
+            tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, unknown, fillers
+        )
 
     def _disambiguate(
         self,
@@ -507,7 +520,8 @@ class Engine:
                 if rule.object is not None:
                     found = [
                         d[rule.object] + position
-                        for position, d in enumerate(obj_dists) if rule.object in d
+                        for position, d in enumerate(obj_dists)
+                        if rule.object in d
                     ]
                     if not found:
                         continue
@@ -553,9 +567,19 @@ class Engine:
         pair, iid, negated, factor, lo, hi, shape, key, obj, reply = reading
         coverage = (tokens.total - tokens.unknown) / tokens.total if tokens.total else 1.0
         spans = tokens.spans
-        return _meaning(pair, iid, negated, coverage * factor if iid is not None else 0.0,
-                        (spans[lo][0], spans[hi][1]), reply, shape, key, obj, self.language,
-                        factor < 1.0)
+        return _meaning(
+            pair,
+            iid,
+            negated,
+            coverage * factor if iid is not None else 0.0,
+            (spans[lo][0], spans[hi][1]),
+            reply,
+            shape,
+            key,
+            obj,
+            self.language,
+            factor < 1.0,
+        )
 
     def _read(self, tokens: Tokens) -> _Reading:
         """Parse (memoised by category sequence) and interpret a token sequence."""
@@ -584,9 +608,7 @@ class Engine:
                 negations = 0
         return tuple(out)
 
-    def _interpret(
-        self, tokens: Tokens, clauses: tuple[Clause, ...], factor: float
-    ) -> _Reading:
+    def _interpret(self, tokens: Tokens, clauses: tuple[Clause, ...], factor: float) -> _Reading:
         concepts = tokens.concepts
         best: tuple[int, Intention, Clause, bool] | None = None
         for clause in clauses:
@@ -635,8 +657,16 @@ def _meaning(
     """
     made = object.__new__(Meaning)
     made.__dict__.update(
-        concepts=concepts, intention=intention, negated=negated, confidence=confidence,
-        span=span, reply=reply, shape=shape, key=key, object=obj, language=language,
+        concepts=concepts,
+        intention=intention,
+        negated=negated,
+        confidence=confidence,
+        span=span,
+        reply=reply,
+        shape=shape,
+        key=key,
+        object=obj,
+        language=language,
         partial=partial,
     )
     return made

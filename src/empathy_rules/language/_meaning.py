@@ -22,8 +22,11 @@ def language(kb: KnowledgeBase, code: str | None = None) -> Language:
     found = language_of(languages, code)
     if found is None:
         known = ", ".join(sorted(languages)) or "none"
-        raise InputError(f"the rule set has no language `{code}` (languages: {known})"
-                         if code else "the rule set defines no language (no vocabulary file)")
+        raise InputError(
+            f"the rule set has no language `{code}` (languages: {known})"
+            if code
+            else "the rule set defines no language (no vocabulary file)"
+        )
     return found
 
 

@@ -1,0 +1,209 @@
+"""The measuring side of the papers' experiments: questionnaires, interaction metrics, ANOVA.
+
+::
+
+    q = kb.section("questionnaires")["paper-000-sd"]
+    report = analyse_questionnaire(read_responses("responses.csv", q))   # FFV, EFV, t-tests
+    log = read_interaction_logs(["s1.jsonl", "s2.jsonl"])
+    table = measure_interactions(log, read_annotations("annotations.csv"))  # IC ... LTE, F(X, Y)
+    rr = measure_recognition(log, read_annotations("truth.csv"))            # RRT, RRV
+    print(render(table, "text"))
+
+This layer reads logs and records; it never drives the engines, except in
+:func:`simulate_study` (rehearsing paper 001's study) and the Wizard-of-Oz console.
+
+Names are imported on first use (the kind table needs only the questionnaire compiler).
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from empathy_rules.experiments._common import MissingExtraError, SkippedRow
+    from empathy_rules.experiments._examples import EXAMPLE_LABEL, EXAMPLES, example_file
+    from empathy_rules.experiments._interactions import (
+        Annotation,
+        Annotations,
+        InteractionReport,
+        InteractionSet,
+        Measure,
+        MeasureResult,
+        RecognitionReport,
+        SequenceMode,
+        f_measure,
+        indicators,
+        measure_interactions,
+        measure_recognition,
+        normalise_utterance,
+        read_annotations,
+        transitions,
+    )
+    from empathy_rules.experiments._logs import (
+        ELEMENTS,
+        LOG_SCHEMA,
+        InteractionComponent,
+        InteractionLog,
+        read_interaction_logs,
+    )
+    from empathy_rules.experiments._questionnaire import (
+        Condition,
+        Factor,
+        Item,
+        Questionnaire,
+        Robot,
+        Scale,
+        ScaleHigh,
+        ScoreBasis,
+    )
+    from empathy_rules.experiments._report import ReportFormat, paper_rounding, render
+    from empathy_rules.experiments._sd import (
+        FactorValue,
+        QuestionnaireReport,
+        Rating,
+        Responses,
+        TTest,
+        TTestKind,
+        analyse_questionnaire,
+        read_responses,
+    )
+    from empathy_rules.experiments._study import (
+        DEFAULT_FEEDBACK,
+        AnovaReport,
+        AnovaRow,
+        Trial,
+        box_plots,
+        mixed_anova,
+        one_way_anova,
+        read_trials,
+        simulate_study,
+        study_report,
+    )
+
+__all__ = [
+    "DEFAULT_FEEDBACK",
+    "ELEMENTS",
+    "EXAMPLES",
+    "EXAMPLE_LABEL",
+    "LOG_SCHEMA",
+    "Annotation",
+    "Annotations",
+    "AnovaReport",
+    "AnovaRow",
+    "Condition",
+    "Factor",
+    "FactorValue",
+    "InteractionComponent",
+    "InteractionLog",
+    "InteractionReport",
+    "InteractionSet",
+    "Item",
+    "Measure",
+    "MeasureResult",
+    "MissingExtraError",
+    "Questionnaire",
+    "QuestionnaireReport",
+    "Rating",
+    "RecognitionReport",
+    "ReportFormat",
+    "Responses",
+    "Robot",
+    "Scale",
+    "ScaleHigh",
+    "ScoreBasis",
+    "SequenceMode",
+    "SkippedRow",
+    "TTest",
+    "TTestKind",
+    "Trial",
+    "analyse_questionnaire",
+    "box_plots",
+    "example_file",
+    "f_measure",
+    "indicators",
+    "measure_interactions",
+    "measure_recognition",
+    "mixed_anova",
+    "normalise_utterance",
+    "one_way_anova",
+    "paper_rounding",
+    "read_annotations",
+    "read_interaction_logs",
+    "read_responses",
+    "read_trials",
+    "render",
+    "simulate_study",
+    "study_report",
+    "transitions",
+]
+
+_WHERE: dict[str, tuple[str, str]] = {
+    "Annotation": ("_interactions", "Annotation"),
+    "Annotations": ("_interactions", "Annotations"),
+    "AnovaReport": ("_study", "AnovaReport"),
+    "AnovaRow": ("_study", "AnovaRow"),
+    "Condition": ("_questionnaire", "Condition"),
+    "DEFAULT_FEEDBACK": ("_study", "DEFAULT_FEEDBACK"),
+    "ELEMENTS": ("_logs", "ELEMENTS"),
+    "EXAMPLES": ("_examples", "EXAMPLES"),
+    "EXAMPLE_LABEL": ("_examples", "EXAMPLE_LABEL"),
+    "Factor": ("_questionnaire", "Factor"),
+    "FactorValue": ("_sd", "FactorValue"),
+    "InteractionComponent": ("_logs", "InteractionComponent"),
+    "InteractionLog": ("_logs", "InteractionLog"),
+    "InteractionReport": ("_interactions", "InteractionReport"),
+    "InteractionSet": ("_interactions", "InteractionSet"),
+    "Item": ("_questionnaire", "Item"),
+    "LOG_SCHEMA": ("_logs", "LOG_SCHEMA"),
+    "Measure": ("_interactions", "Measure"),
+    "MeasureResult": ("_interactions", "MeasureResult"),
+    "MissingExtraError": ("_common", "MissingExtraError"),
+    "Questionnaire": ("_questionnaire", "Questionnaire"),
+    "QuestionnaireReport": ("_sd", "QuestionnaireReport"),
+    "Rating": ("_sd", "Rating"),
+    "RecognitionReport": ("_interactions", "RecognitionReport"),
+    "ReportFormat": ("_report", "ReportFormat"),
+    "Responses": ("_sd", "Responses"),
+    "Robot": ("_questionnaire", "Robot"),
+    "Scale": ("_questionnaire", "Scale"),
+    "ScaleHigh": ("_questionnaire", "ScaleHigh"),
+    "ScoreBasis": ("_questionnaire", "ScoreBasis"),
+    "SequenceMode": ("_interactions", "SequenceMode"),
+    "SkippedRow": ("_common", "SkippedRow"),
+    "TTest": ("_sd", "TTest"),
+    "TTestKind": ("_sd", "TTestKind"),
+    "Trial": ("_study", "Trial"),
+    "analyse_questionnaire": ("_sd", "analyse_questionnaire"),
+    "box_plots": ("_study", "box_plots"),
+    "example_file": ("_examples", "example_file"),
+    "f_measure": ("_interactions", "f_measure"),
+    "indicators": ("_interactions", "indicators"),
+    "measure_interactions": ("_interactions", "measure_interactions"),
+    "measure_recognition": ("_interactions", "measure_recognition"),
+    "mixed_anova": ("_study", "mixed_anova"),
+    "normalise_utterance": ("_interactions", "normalise_utterance"),
+    "one_way_anova": ("_study", "one_way_anova"),
+    "paper_rounding": ("_report", "paper_rounding"),
+    "read_annotations": ("_interactions", "read_annotations"),
+    "read_interaction_logs": ("_logs", "read_interaction_logs"),
+    "read_responses": ("_sd", "read_responses"),
+    "read_trials": ("_study", "read_trials"),
+    "render": ("_report", "render"),
+    "simulate_study": ("_study", "simulate_study"),
+    "study_report": ("_study", "study_report"),
+    "transitions": ("_interactions", "transitions"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    where = _WHERE.get(name)
+    if where is None:
+        raise AttributeError(f"module 'empathy_rules.experiments' has no attribute {name!r}")
+    value = getattr(importlib.import_module(f"empathy_rules.experiments.{where[0]}"), where[1])
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -1,0 +1,43 @@
+"""The bundled example data sets, found through the package (``empathy_rules/_data/examples``).
+
+Every file there is *constructed to the paper's counts, not the paper's raw data*
+(see :mod:`empathy_rules.experiments._construct` and each folder's README.md).
+"""
+
+from __future__ import annotations
+
+import io
+from importlib import resources
+from importlib.resources.abc import Traversable
+from pathlib import Path
+
+from empathy_rules.errors import InputError
+from empathy_rules.experiments._common import Source
+
+__all__ = ["EXAMPLES", "EXAMPLE_LABEL", "example_file", "example_root"]
+
+EXAMPLES: tuple[str, ...] = ("paper-000",)
+"""The names of the bundled example data sets."""
+
+EXAMPLE_LABEL = "constructed to the paper's counts, not the paper's raw data"
+
+
+def example_root(example: str) -> Traversable:
+    """The folder of one bundled example data set."""
+    if example not in EXAMPLES:
+        raise InputError(f"unknown example `{example}` (bundled: {', '.join(EXAMPLES)})")
+    return resources.files("empathy_rules") / "_data" / "examples" / example
+
+
+def example_file(example: str, relative: str) -> Source:
+    """One file of a bundled example, as a path (or a named text stream inside a zip)."""
+    found = example_root(example)
+    for part in relative.split("/"):
+        found = found / part
+    if not found.is_file():
+        raise InputError(f"example `{example}` has no file `{relative}`")
+    if isinstance(found, Path):
+        return found
+    stream = io.StringIO(found.read_text(encoding="utf-8"))  # pragma: no cover - zip installs
+    stream.name = f"{example}/{relative}"  # pragma: no cover
+    return stream  # pragma: no cover

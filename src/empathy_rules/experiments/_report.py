@@ -1,0 +1,248 @@
+"""Reports of the experiments layer: text tables aligned like the paper's, Markdown, CSV, JSON."""
+
+from __future__ import annotations
+
+import csv
+import enum
+import io
+import json
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from empathy_rules.errors import InputError
+from empathy_rules.experiments._common import SkippedRow
+from empathy_rules.experiments._interactions import (
+    InteractionReport,
+    InteractionSet,
+    Measure,
+    RecognitionReport,
+)
+from empathy_rules.experiments._sd import QuestionnaireReport
+
+__all__ = ["ReportFormat", "paper_rounding", "render"]
+
+
+class ReportFormat(enum.Enum):
+    """Output formats of a report."""
+
+    TEXT = "text"
+    """Aligned plain-text tables, shaped like the paper's."""
+    MARKDOWN = "markdown"
+    """GitHub-flavoured Markdown tables; significant values in bold."""
+    CSV = "csv"
+    """One CSV table, one row per value."""
+    JSON = "json"
+    """The report's ``to_dict()`` as JSON, for scripts."""
+
+
+def paper_rounding(value: float | None, digits: int = 2) -> str:
+    """``value`` to ``digits`` significant figures the way the paper prints it (0.87, 98, 55.5)."""
+    if value is None or not math.isfinite(value):
+        return "-"
+    return f"{value:.{digits}g}"
+
+
+def _num(value: float | None, places: int | None = None) -> str:
+    if value is None or not math.isfinite(value):
+        return "-"
+    return repr(value) if places is None else f"{value:.{places}f}"
+
+
+def _p(value: float | None) -> str:
+    return "-" if value is None else f"{value:.3g}"
+
+
+def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], fmt: ReportFormat) -> str:
+    if fmt is ReportFormat.CSV:
+        out = io.StringIO()
+        writer = csv.writer(out, lineterminator="\n")
+        writer.writerow(headers)
+        writer.writerows(rows)
+        return out.getvalue()
+    if fmt is ReportFormat.MARKDOWN:
+        lines = ["| " + " | ".join(headers) + " |", "|" + "|".join(" --- " for _ in headers) + "|"]
+        lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
+        return "\n".join(lines) + "\n"
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
+    lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True)).rstrip()]
+    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _skipped(skipped: Sequence[SkippedRow], fmt: ReportFormat) -> str:
+    if not skipped:
+        return ""
+    lines = [f"{len(skipped)} row(s) skipped:"] + [f"  {s}" for s in skipped]
+    if fmt is ReportFormat.MARKDOWN:
+        lines = [f"**{len(skipped)} row(s) skipped:**", ""] + [f"- `{s}`" for s in skipped]
+    return "\n" + "\n".join(lines) + "\n"
+
+
+def _title(text: str, fmt: ReportFormat) -> str:
+    return f"### {text}\n\n" if fmt is ReportFormat.MARKDOWN else f"{text}\n"
+
+
+Reference = Mapping[str, Mapping[str, tuple[float, float]]]
+"""Printed values to show beside a questionnaire report: label -> condition ("all") -> (A, B)."""
+
+
+def _questionnaire(
+    report: QuestionnaireReport, fmt: ReportFormat, note: str, reference: Reference | None
+) -> str:
+    a, b = report.tests[0].robots if report.tests else ((*report.robots, "", ""))[:2]
+    conditions = {c.id: c for c in report.conditions}
+    if fmt is ReportFormat.CSV:
+        headers = ["factor", "condition", "answer", "touch", f"robot_{a}", f"robot_{b}",
+                   "difference", "test", "t", "df", "p", "significant"]  # fmt: skip
+        rows = []
+        for t in report.tests:
+            c = conditions.get(t.condition or "")
+            rows.append([t.label, t.condition or "all", (c.answer or "") if c else "",
+                         (c.touch or "") if c else "", repr(t.percents[0]), repr(t.percents[1]),
+                         repr(t.difference), t.test.value, _num(t.statistic), _num(t.df),
+                         _num(t.pvalue), str(t.significant).lower()])  # fmt: skip
+        return _table(headers, rows, fmt)
+    bold = fmt is ReportFormat.MARKDOWN
+    parts = []
+    if note:
+        parts.append(f"_{note}_\n" if bold else f"({note})\n")
+    for factor in report.factors:
+        tests = [t for t in report.tests if t.factor == factor.id]
+        title = (
+            f"{factor.label} ({factor.description or factor.id}) of questionnaire "
+            f"`{report.questionnaire}`, {report.subjects} subjects: robot {a} vs robot {b}, "
+            f"{report.test.value} t-test, significant at p < {report.alpha:g} "
+            + ("in bold" if bold else "marked *")
+        )
+        rows = []
+        for t in tests:
+            c = conditions.get(t.condition or "")
+
+            def cell(value: float, sig: bool = t.significant) -> str:
+                text = f"{value:.2f}%"
+                return (f"**{text}**" if bold else f"{text}*") if sig else text
+
+            rows.append([
+                t.condition or "all",
+                (c.answer or "") if c else "",
+                (c.touch or "") if c else "",
+                cell(t.percents[0]),
+                cell(t.percents[1]),
+                f"{t.difference:+.2f}",
+                _num(t.statistic, 3),
+                _num(t.df, 1),
+                _p(t.pvalue),
+            ])  # fmt: skip
+            if reference is not None:
+                printed = reference.get(factor.label, {}).get(t.condition or "all")
+                rows[-1].append("-" if printed is None else f"{printed[0]:.1f} / {printed[1]:.1f}")
+        headers = ["TC", "answer", "touch", f"robot {a}", f"robot {b}", f"{a}-{b}", "t", "df", "p"]
+        if reference is not None:
+            headers.append(f"paper ({a} / {b})")
+        parts.append(_title(title, fmt) + _table(headers, rows, fmt))
+    return "\n".join(parts) + _skipped(report.skipped, fmt)
+
+
+def _interactions(report: InteractionReport, fmt: ReportFormat, note: str) -> str:
+    if fmt is ReportFormat.CSV:
+        headers = ["set", "measure", "sum", "count", "rate", "paper_rounding"]
+        rows = [[r.set.value, r.measure.value, str(r.sum), str(r.count), repr(r.rate),
+                 paper_rounding(r.rate)] for r in report.results]  # fmt: skip
+        return _table(headers, rows, fmt)
+    headers = ["", "Σ", "count(X)", "rate [%]", "paper's rounding"]
+    parts = []
+    if note:
+        parts.append(f"_{note}_\n" if fmt is ReportFormat.MARKDOWN else f"({note})\n")
+    tables = (
+        ("Table 11. Concentration rates", (Measure.IC, Measure.CC)),
+        ("Table 12. Expression rates", (Measure.IE, Measure.CE, Measure.LTE)),
+    )
+    for title, measures in tables:
+        rows = [
+            [f"F({r.set.value}, {r.measure.value}(i_m))", str(r.sum), str(r.count), repr(r.rate),
+             paper_rounding(r.rate)]
+            for m in measures
+            for r in report.results
+            if r.measure is m
+        ]  # fmt: skip
+        parts.append(
+            _title(f"{title} (i_(m-1): previous component of the {report.sequence.value})", fmt)
+            + _table(headers, rows, fmt)
+        )
+    moves = [
+        [s.value, *map(str, report.cr_transitions[s]), *map(str, report.er_transitions[s])]
+        for s in InteractionSet
+        if s in report.cr_transitions
+    ]
+    parts.append(
+        _title("Transitions (every one counted once)", fmt)
+        + _table(["set", "CR up", "CR down", "CR same", "ER up", "ER down", "ER same"], moves, fmt)
+    )
+    return "\n".join(parts) + _skipped(report.skipped, fmt)
+
+
+def _recognition(report: RecognitionReport, fmt: ReportFormat, note: str) -> str:
+    rows = [
+        [f"NCT (={report.nct})", f"TIN (={report.tin})", f"RRT (={_num(report.rrt)})",
+         paper_rounding(report.rrt, 3)],
+        [f"NCV (={report.ncv})", f"DIN (={report.din})", f"RRV (={_num(report.rrv)})",
+         paper_rounding(report.rrv, 3)],
+    ]  # fmt: skip
+    if fmt is ReportFormat.CSV:
+        rows = [
+            ["RRT", str(report.nct), str(report.tin), _num(report.rrt),
+             paper_rounding(report.rrt, 3)],
+            ["RRV", str(report.ncv), str(report.din), _num(report.rrv),
+             paper_rounding(report.rrv, 3)],
+        ]  # fmt: skip
+        return _table(["measure", "correct", "total", "rate", "paper_rounding"], rows, fmt)
+    head = (
+        f"_{note}_\n\n"
+        if note and fmt is ReportFormat.MARKDOWN
+        else (f"({note})\n\n" if note else "")
+    )
+    text = head + _title("Table 13. Recognition rates", fmt)
+    text += _table(["Y'", "X'", "(Y'/X')100", "paper's rounding"], rows, fmt)
+    if report.false_touches:
+        text += f"\n{report.false_touches} touch(es) read where the truth is NON-TOUCHED\n"
+    return text + _skipped(report.skipped, fmt)
+
+
+def render(
+    report: Any,
+    fmt: ReportFormat | str = ReportFormat.TEXT,
+    *,
+    note: str = "",
+    reference: Reference | None = None,
+) -> str:
+    """A report (questionnaire, interactions, recognition, ANOVA) in ``fmt``.
+
+    ``note`` heads it; ``reference`` adds printed values beside a questionnaire report's
+    (text and Markdown).
+    """
+    try:
+        form = ReportFormat(fmt) if isinstance(fmt, str) else fmt
+    except ValueError:
+        raise InputError(f"unknown format `{fmt}` (text, markdown, csv, json)") from None
+    if form is ReportFormat.JSON:
+        data = report.to_dict()
+        if note:
+            data = {"note": note, **data}
+        return json.dumps(data, indent=2, allow_nan=False, default=_json_default) + "\n"
+    if isinstance(report, QuestionnaireReport):
+        return _questionnaire(report, form, note, reference)
+    if isinstance(report, InteractionReport):
+        return _interactions(report, form, note)
+    if isinstance(report, RecognitionReport):
+        return _recognition(report, form, note)
+    renderer = getattr(report, "render", None)
+    if renderer is not None:
+        return str(renderer(form.value, note=note))
+    raise InputError(f"cannot render a {type(report).__name__}")
+
+
+def _json_default(value: Any) -> Any:
+    if isinstance(value, enum.Enum):
+        return value.value
+    raise TypeError(f"not JSON: {type(value).__name__}")

@@ -1,0 +1,489 @@
+"""Questionnaire responses and their factor values: FFV, EFV and the t-tests of Tables 7-9.
+
+Responses are CSV rows ``subject, robot, tc, item, rating``. A factor value is the
+percentage of the total ratings over the factor's items (paper 000 §4.1): the sum of the
+(scored) ratings over the largest possible sum, per test condition TC_n and robot (Tables 7
+and 8) and per robot over all conditions (Table 9). Robots are compared per condition with a
+paired (default: each subject rated both robots) or Welch t-test on the subjects' own values.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from empathy_rules.errors import InputError
+from empathy_rules.experiments._common import (
+    Problems,
+    SkippedRow,
+    Source,
+    finite_or_none,
+    natural_key,
+    read_csv,
+    scipy_stats,
+)
+from empathy_rules.experiments._questionnaire import (
+    Condition,
+    Factor,
+    Questionnaire,
+    ScoreBasis,
+)
+from empathy_rules.knowledge._context import did_you_mean
+
+__all__ = [
+    "FactorValue",
+    "QuestionnaireReport",
+    "Rating",
+    "Responses",
+    "TTest",
+    "TTestKind",
+    "analyse_questionnaire",
+    "read_responses",
+]
+
+_COLUMNS = ("subject", "robot", "tc", "item", "rating")
+
+
+class TTestKind(enum.Enum):
+    """Which t-test compares two robots."""
+
+    PAIRED = "paired"
+    """Paired (dependent) t-test over subjects who rated both robots: the paper's design."""
+    WELCH = "welch"
+    """Welch's unequal-variance t-test over two independent groups of subjects."""
+
+
+@dataclass(frozen=True)
+class Rating:
+    """One rating of one item by one subject for one robot in one test condition."""
+
+    subject: str
+    robot: str
+    condition: str
+    item: str
+    rating: int
+    score: int
+
+
+@dataclass(frozen=True)
+class Responses:
+    """Validated questionnaire responses: every block (subject, robot, TC) rates every item once."""
+
+    questionnaire: Questionnaire
+    ratings: tuple[Rating, ...]
+    skipped: tuple[SkippedRow, ...] = ()
+    source: str = "<records>"
+
+    @classmethod
+    def from_records(
+        cls,
+        questionnaire: Questionnaire,
+        records: Iterable[Mapping[str, Any]],
+        *,
+        skip_bad: bool = False,
+        source: str = "<records>",
+    ) -> Responses:
+        """Validate records with keys subject, robot, tc, item, rating (line = position + 1)."""
+        rows = (
+            (n + 1, {k: "" if v is None else str(v).strip() for k, v in r.items()})
+            for n, r in enumerate(records)
+        )
+        return _validate(questionnaire, rows, source, skip_bad=skip_bad)
+
+
+def read_responses(
+    source: Source, questionnaire: Questionnaire, *, skip_bad: bool = False
+) -> Responses:
+    """Read responses from CSV (columns subject, robot, tc, item, rating; any order)."""
+    name, rows = read_csv(source, _COLUMNS)
+    return _validate(questionnaire, rows, name, skip_bad=skip_bad)
+
+
+def _canonical(text: str) -> str:
+    return text.strip().upper().replace("_", "").replace(" ", "")
+
+
+def _validate(
+    q: Questionnaire,
+    rows: Iterable[tuple[int, Mapping[str, str]]],
+    source: str,
+    *,
+    skip_bad: bool,
+) -> Responses:
+    problems = Problems(skip_bad=skip_bad)
+    conditions = {_canonical(c.id): c.id for c in q.conditions}
+    robots = {_canonical(r.id): r.id for r in q.robots}
+    items = {i.id: i for i in q.items}
+    lo, hi = q.scale.min, q.scale.max
+    seen: dict[tuple[str, str, str, str], int] = {}
+    block_rows: dict[tuple[str, str, str], list[tuple[int, Rating]]] = {}
+    for line, row in rows:
+        if "\0" in row:
+            problems.bad(source, line, row["\0"])
+            continue
+        missing = [c for c in _COLUMNS if not row.get(c, "")]
+        if missing:
+            problems.bad(source, line, f"empty {', '.join(missing)}")
+            continue
+        subject, raw_robot, raw_tc, item_id, raw_rating = (row[c] for c in _COLUMNS)
+        if conditions:
+            tc = conditions.get(_canonical(raw_tc))
+            if tc is None:
+                problems.bad(
+                    source,
+                    line,
+                    f"unknown test condition `{raw_tc}` (questionnaire `{q.name}` defines "
+                    f"{', '.join(c.id for c in q.conditions)})",
+                )
+                continue
+        else:
+            tc = raw_tc
+        if robots:
+            robot = robots.get(_canonical(raw_robot))
+            if robot is None:
+                problems.bad(
+                    source,
+                    line,
+                    f"unknown robot `{raw_robot}` (questionnaire `{q.name}` compares "
+                    f"{', '.join(r.id for r in q.robots)})",
+                )
+                continue
+        else:
+            robot = raw_robot
+        item = items.get(item_id) or items.get(item_id.lower())
+        if item is None:
+            hint = did_you_mean(item_id, items)
+            problems.bad(source, line, f"unknown item `{item_id}`" + (f"; {hint}" if hint else ""))
+            continue
+        try:
+            value = float(raw_rating)
+        except ValueError:
+            problems.bad(source, line, f"rating `{raw_rating}` is not a number")
+            continue
+        if not math.isfinite(value) or value != int(value) or not lo <= value <= hi:
+            problems.bad(
+                source,
+                line,
+                f"rating `{raw_rating}` is outside the scale {lo}-{hi} (whole numbers)",
+            )
+            continue
+        key = (subject, robot, tc, item.id)
+        if key in seen:
+            problems.bad(
+                source,
+                line,
+                f"subject `{subject}` rated `{item.id}` for robot {robot} in {tc} twice "
+                f"(first on line {seen[key]})",
+            )
+            continue
+        seen[key] = line
+        rating = int(value)
+        block_rows.setdefault((subject, robot, tc), []).append(
+            (line, Rating(subject, robot, tc, item.id, rating, q.score(item, rating)))
+        )
+    kept: list[Rating] = []
+    for (subject, robot, tc), block in block_rows.items():
+        have = {r.item for _, r in block}
+        lacking = [i.id for i in q.items if i.id not in have]
+        if lacking:
+            first = min(line for line, _ in block)
+            problems.bad(
+                source,
+                first,
+                f"subject `{subject}` misses item{'s' if len(lacking) > 1 else ''} "
+                f"{', '.join(lacking)} for robot {robot} in {tc} "
+                f"({len(block)} row{'s' if len(block) > 1 else ''} of this block "
+                f"{'left out' if skip_bad else 'found'})",
+            )
+            continue
+        kept.extend(r for _, r in block)
+    return Responses(q, tuple(kept), tuple(problems.skipped), source)
+
+
+@dataclass(frozen=True)
+class FactorValue:
+    """A factor value in percent for one robot, in one condition (None: over all conditions)."""
+
+    factor: str
+    label: str
+    robot: str
+    condition: str | None
+    percent: float
+    ratings: int
+    subjects: int
+
+
+@dataclass(frozen=True)
+class TTest:
+    """A t-test of one factor between two robots, in one condition (None: over all)."""
+
+    factor: str
+    label: str
+    condition: str | None
+    robots: tuple[str, str]
+    percents: tuple[float, float]
+    n: tuple[int, int]
+    test: TTestKind
+    statistic: float | None
+    pvalue: float | None
+    df: float | None
+    significant: bool
+
+    @property
+    def difference(self) -> float:
+        """First robot's value minus the second's, in percentage points."""
+        return self.percents[0] - self.percents[1]
+
+
+@dataclass(frozen=True)
+class QuestionnaireReport:
+    """FFV/EFV per condition and robot (Tables 7-8), per robot (Table 9), and their t-tests."""
+
+    questionnaire: str
+    factors: tuple[Factor, ...]
+    robots: tuple[str, ...]
+    conditions: tuple[Condition, ...]
+    values: tuple[FactorValue, ...]
+    tests: tuple[TTest, ...]
+    alpha: float
+    test: TTestKind
+    subjects: int
+    skipped: tuple[SkippedRow, ...] = ()
+
+    def _factor_id(self, factor: str) -> str:
+        for f in self.factors:
+            if factor in (f.id, f.label):
+                return f.id
+        raise InputError(
+            f"unknown factor `{factor}` (known: "
+            + ", ".join(f"{f.id} ({f.label})" for f in self.factors)
+            + ")"
+        )
+
+    def value(self, factor: str, robot: str, condition: str | None = None) -> float:
+        """The factor value (id or label, e.g. ``"FFV"``) in percent."""
+        fid = self._factor_id(factor)
+        for v in self.values:
+            if v.factor == fid and v.robot == robot and v.condition == condition:
+                return v.percent
+        raise InputError(f"no {factor} for robot `{robot}` in `{condition or 'all conditions'}`")
+
+    def ttest(self, factor: str, condition: str | None = None) -> TTest:
+        """The t-test of a factor in one condition (None: over all conditions)."""
+        fid = self._factor_id(factor)
+        for t in self.tests:
+            if t.factor == fid and t.condition == condition:
+                return t
+        raise InputError(f"no t-test of {factor} in `{condition or 'all conditions'}`")
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-compatible form."""
+        return {
+            "questionnaire": self.questionnaire,
+            "test": self.test.value,
+            "alpha": self.alpha,
+            "subjects": self.subjects,
+            "robots": list(self.robots),
+            "factors": {f.id: f.label for f in self.factors},
+            "conditions": [
+                {"id": c.id, "answer": c.answer, "touch": c.touch} for c in self.conditions
+            ],
+            "values": [
+                {
+                    "factor": v.label,
+                    "robot": v.robot,
+                    "condition": v.condition,
+                    "percent": v.percent,
+                    "ratings": v.ratings,
+                    "subjects": v.subjects,
+                }
+                for v in self.values
+            ],
+            "tests": [
+                {
+                    "factor": t.label,
+                    "condition": t.condition,
+                    "robots": list(t.robots),
+                    "percents": list(t.percents),
+                    "difference": t.difference,
+                    "n": list(t.n),
+                    "test": t.test.value,
+                    "t": t.statistic,
+                    "p": t.pvalue,
+                    "df": t.df,
+                    "significant": t.significant,
+                }
+                for t in self.tests
+            ],
+            "skipped": [s.to_dict() for s in self.skipped],
+        }
+
+
+def _percent(q: Questionnaire, scores: Sequence[int]) -> float:
+    if not scores:
+        return math.nan
+    lo, hi = q.scale.min, q.scale.max
+    if q.basis is ScoreBasis.OF_RANGE:
+        return 100.0 * sum(s - lo for s in scores) / ((hi - lo) * len(scores))
+    return 100.0 * sum(scores) / (hi * len(scores))
+
+
+def _ttest(
+    kind: TTestKind,
+    first: Mapping[str, float],
+    second: Mapping[str, float],
+    where: str,
+) -> tuple[float | None, float | None, float | None, tuple[int, int]]:
+    stats = scipy_stats()
+    if kind is TTestKind.PAIRED:
+        unpaired = sorted(set(first) ^ set(second), key=natural_key)
+        if unpaired:
+            raise InputError(
+                f"{where}: a paired t-test needs every subject to rate both robots; "
+                f"{', '.join(unpaired)} rated only one (use the Welch test, or --skip-bad "
+                "to leave their rows out)"
+            )
+        subjects = sorted(first, key=natural_key)
+        a = [first[s] for s in subjects]
+        b = [second[s] for s in subjects]
+        n = (len(a), len(b))
+        if len(a) < 2 or len({x - y for x, y in zip(a, b, strict=True)}) < 2:
+            return None, None, None, n
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            result = stats.ttest_rel(a, b)
+        return finite_or_none(result.statistic), finite_or_none(result.pvalue), len(a) - 1.0, n
+    a = [first[s] for s in sorted(first, key=natural_key)]
+    b = [second[s] for s in sorted(second, key=natural_key)]
+    n = (len(a), len(b))
+    if len(a) < 2 or len(b) < 2 or (len(set(a)) < 2 and len(set(b)) < 2):
+        return None, None, None, n
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        result = stats.ttest_ind(a, b, equal_var=False)
+    df = getattr(result, "df", None)
+    return finite_or_none(result.statistic), finite_or_none(result.pvalue), finite_or_none(df), n
+
+
+def analyse_questionnaire(
+    responses: Responses,
+    *,
+    test: TTestKind | str = TTestKind.PAIRED,
+    alpha: float = 0.05,
+    robots: tuple[str, str] | None = None,
+) -> QuestionnaireReport:
+    """FFV/EFV (every factor) per condition and robot and overall, with t-tests between robots.
+
+    ``robots`` picks the two robots compared (default: the questionnaire's first two, or the
+    two found in the data). Significance is ``p < alpha``.
+    """
+    try:
+        kind = TTestKind(test) if isinstance(test, str) else test
+    except ValueError:
+        raise InputError(f"unknown t-test `{test}` (use paired or welch)") from None
+    if not (isinstance(alpha, int | float) and 0.0 < float(alpha) < 1.0):
+        raise InputError(f"alpha must lie strictly between 0 and 1, not {alpha!r}")
+    q = responses.questionnaire
+    ratings = responses.ratings
+    if not ratings:
+        raise InputError(f"{responses.source}: no usable ratings")
+    found_robots = {r.robot for r in ratings}
+    declared = [r.id for r in q.robots if r.id in found_robots]
+    order = declared + sorted(found_robots - set(declared), key=natural_key)
+    if robots is None:
+        if len(order) != 2:
+            raise InputError(
+                f"{responses.source}: the data holds {len(order)} robot(s) "
+                f"({', '.join(order)}); name the two to compare"
+            )
+        pair = (order[0], order[1])
+    else:
+        if len(robots) != 2 or robots[0] == robots[1]:
+            raise InputError(f"compare two different robots, not {list(robots)}")
+        pair = (robots[0], robots[1])
+        for r in pair:
+            if r not in found_robots:
+                raise InputError(f"robot `{r}` has no ratings (found: {', '.join(order)})")
+    found_tcs = {r.condition for r in ratings}
+    conditions = tuple(c for c in q.conditions if c.id in found_tcs) + tuple(
+        Condition(tc) for tc in sorted(found_tcs - {c.id for c in q.conditions}, key=natural_key)
+    )
+    # scores[factor][robot][condition][subject] -> list of scores
+    by: dict[tuple[str, str, str], dict[str, list[int]]] = {}
+    factor_of = {i.id: i.factors for i in q.items}
+    for rating in ratings:
+        for fid in factor_of[rating.item]:
+            by.setdefault((fid, rating.robot, rating.condition), {}).setdefault(
+                rating.subject, []
+            ).append(rating.score)
+    values: list[FactorValue] = []
+    tests: list[TTest] = []
+    for factor in q.factors:
+        if not q.items_of(factor.id):
+            continue
+        for cond in [*(c.id for c in conditions), None]:
+            tcs = [c.id for c in conditions] if cond is None else [cond]
+            per_robot: dict[str, dict[str, list[int]]] = {}
+            for robot in order:
+                subjects: dict[str, list[int]] = {}
+                for tc in tcs:
+                    for s, scores in by.get((factor.id, robot, tc), {}).items():
+                        subjects.setdefault(s, []).extend(scores)
+                if not subjects:
+                    continue
+                per_robot[robot] = subjects
+                pooled = [x for scores in subjects.values() for x in scores]
+                values.append(
+                    FactorValue(
+                        factor.id,
+                        factor.label,
+                        robot,
+                        cond,
+                        _percent(q, pooled),
+                        len(pooled),
+                        len(subjects),
+                    )
+                )
+            if pair[0] not in per_robot or pair[1] not in per_robot:
+                continue
+            first, second = per_robot[pair[0]], per_robot[pair[1]]
+            statistic, pvalue, df, n = _ttest(
+                kind,
+                {s: _percent(q, v) for s, v in first.items()},
+                {s: _percent(q, v) for s, v in second.items()},
+                f"{factor.label} in {cond or 'all conditions'}",
+            )
+            tests.append(
+                TTest(
+                    factor.id,
+                    factor.label,
+                    cond,
+                    pair,
+                    (
+                        _percent(q, [x for v in first.values() for x in v]),
+                        _percent(q, [x for v in second.values() for x in v]),
+                    ),
+                    n,
+                    kind,
+                    statistic,
+                    pvalue,
+                    df,
+                    pvalue is not None and pvalue < alpha,
+                )
+            )
+    return QuestionnaireReport(
+        questionnaire=q.name,
+        factors=tuple(f for f in q.factors if q.items_of(f.id)),
+        robots=tuple(order),
+        conditions=conditions,
+        values=tuple(values),
+        tests=tuple(tests),
+        alpha=float(alpha),
+        test=kind,
+        subjects=len({r.subject for r in ratings}),
+        skipped=responses.skipped,
+    )
