@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import math
-import shutil
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,17 +12,7 @@ from hypothesis import strategies as st
 from empathy_rules.emotion import EmotionBatch, EmotionModel, EmotionModelSpec, LevelRow
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import KnowledgeBase, load
-from empathy_rules.knowledge.resources import bundled
-
-
-def emotion_rules(root: Path) -> Path:
-    """The bundled emotion, device and core-concept files, alone in a fresh rule set."""
-    default = bundled("rules/default")
-    root.mkdir(parents=True, exist_ok=True)
-    shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
-    for area in ("devices", "emotion"):
-        shutil.copytree(default / area, root / area)
-    return root
+from tests.emotion_support import emotion_rules
 
 
 @pytest.fixture(scope="module")

@@ -3,24 +3,13 @@
 from __future__ import annotations
 
 import json
-import shutil
 import sys
 from pathlib import Path
 
 import pytest
 
-from empathy_rules.knowledge.resources import bundled
 from tests.conftest import RunCli
-
-
-def emotion_rules(root: Path) -> Path:
-    """The bundled emotion, device and core-concept files, alone in a fresh rule set."""
-    default = bundled("rules/default")
-    root.mkdir(parents=True, exist_ok=True)
-    shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
-    for area in ("devices", "emotion"):
-        shutil.copytree(default / area, root / area)
-    return root
+from tests.emotion_support import emotion_rules
 
 
 @pytest.fixture(scope="module")

@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
-import shutil
 import statistics
-from pathlib import Path
 from typing import Any
 
 import pytest
@@ -26,22 +24,12 @@ from empathy_rules.emotion import (
 )
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import KnowledgeBase, load
-from empathy_rules.knowledge.resources import bundled
 from empathy_rules.testing._participants import (
     FEATURE_KEYS,
     ScriptedParticipant,
     StochasticParticipant,
 )
-
-
-def emotion_rules(root: Path) -> Path:
-    """The bundled emotion, device and core-concept files, alone in a fresh rule set."""
-    default = bundled("rules/default")
-    root.mkdir(parents=True, exist_ok=True)
-    shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
-    for area in ("devices", "emotion"):
-        shutil.copytree(default / area, root / area)
-    return root
+from tests.emotion_support import emotion_rules
 
 
 @pytest.fixture(scope="module")

@@ -17,16 +17,7 @@ from empathy_rules.emotion import Band, DecisionTree
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import KnowledgeBase, compile_rule_set, load
 from empathy_rules.knowledge.resources import bundled
-
-
-def emotion_rules(root: Path) -> Path:
-    """The bundled emotion, device and core-concept files, alone in a fresh rule set."""
-    default = bundled("rules/default")
-    root.mkdir(parents=True, exist_ok=True)
-    shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
-    for area in ("devices", "emotion"):
-        shutil.copytree(default / area, root / area)
-    return root
+from tests.emotion_support import emotion_rules
 
 
 @pytest.fixture(scope="module")

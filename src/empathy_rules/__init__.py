@@ -8,9 +8,9 @@ a program that only reads a microphone never loads the rule-set machinery.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from empathy_rules._lazy import lazy_exports
 from empathy_rules._version import __version__
 
 if TYPE_CHECKING:
@@ -55,7 +55,7 @@ __all__ = [
     "load_default",
 ]
 
-_WHERE = {
+_WHERE: dict[str, str | tuple[str, str]] = {
     "AnswerAttribute": "attributes",
     "TouchAttribute": "attributes",
     "Diagnostic": "diagnostics",
@@ -81,14 +81,4 @@ _WHERE = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _WHERE.get(name)
-    if module is None:
-        raise AttributeError(f"module 'empathy_rules' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"empathy_rules.{module}"), name)
-    globals()[name] = value  # later lookups skip this function
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE, __all__)

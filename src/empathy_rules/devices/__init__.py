@@ -8,8 +8,9 @@ Names are imported on first use: reading a device profile does not load numpy.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from empathy_rules._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from empathy_rules.devices._audio import (
@@ -192,14 +193,4 @@ _WHERE: dict[str, tuple[str, str]] = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    where = _WHERE.get(name)
-    if where is None:
-        raise AttributeError(f"module 'empathy_rules.devices' has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"empathy_rules.devices.{where[0]}"), where[1])
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE, __all__)

@@ -6,8 +6,7 @@ first use, so the simulators work with numpy alone.
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from empathy_rules._lazy import lazy_exports
 
 __all__ = [
     "FEATURE_KEYS",
@@ -26,7 +25,7 @@ __all__ = [
     "write_rule_set",
 ]
 
-_WHERE = {
+_WHERE: dict[str, str | tuple[str, str]] = {
     "assert_valid": "_strategies",
     "rule_sets": "_strategies",
     "write_rule_set": "_strategies",
@@ -44,12 +43,4 @@ _WHERE = {
 }
 
 
-def __getattr__(name: str) -> Any:
-    module = _WHERE.get(name)
-    if module is None:
-        raise AttributeError(f"module 'empathy_rules.testing' has no attribute {name!r}")
-    return getattr(importlib.import_module(f"empathy_rules.testing.{module}"), name)
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE, __all__)
