@@ -118,3 +118,14 @@ def test_python_dash_m_runs_the_cli() -> None:
     )
     assert done.returncode == 0, done.stderr
     assert json.loads(done.stdout)["valid"] is True
+
+
+def test_bundled_warnings_are_not_the_users(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT})
+    code, out, err = cli("check", str(root), "--strict")
+    assert code == 0 and "W701" not in out
+    assert "3 more in the bundled default" in err
+    code, out, _ = cli("check", str(root), "--strict", "--inherited")
+    assert code == 1 and out.count("warning[W701]") == 3
+    code, out, _ = cli("check", "--strict")  # the default itself: its warnings are shown
+    assert code == 1 and out.count("warning[W701]") == 3

@@ -122,8 +122,9 @@ def test_include_of_a_missing_file_suggests_one(write_rule_set: WriteRuleSet) ->
         }
     )
     _, found = compile_rule_set(root)
-    assert found[0].code == "E204"
-    assert found[0].hint == "did you mean `questions.yaml`?"
+    [error] = [d for d in found if d.is_error]
+    assert error.code == "E204"
+    assert error.hint == "did you mean `questions.yaml`?"
 
 
 def test_extends_a_folder_inside(write_rule_set: WriteRuleSet) -> None:
