@@ -25,16 +25,22 @@ import yaml
 import empathy_rules as er
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
 from empathy_rules.dialogue import Conversation, Touch
+from empathy_rules.language import language
 
 HELD_OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "language" / "heldout.yaml"
 QUESTION = "REQUEST/TOUCH/HEAD"
 
 
-def best_rate(run: Callable[[], int], repeat: int = 3) -> float:
-    """Items per second of the fastest of ``repeat`` runs (the least disturbed one)."""
+def best_rate(
+    run: Callable[[], int], repeat: int = 3, before: Callable[[], None] | None = None
+) -> float:
+    """Items per second of the fastest of ``repeat`` runs (the least disturbed one);
+    ``before`` runs untimed before each."""
     best = float("inf")
     count = 0
     for _ in range(repeat):
+        if before is not None:
+            before()
         start = time.perf_counter()
         count = run()
         best = min(best, time.perf_counter() - start)
@@ -131,20 +137,47 @@ def _experta(
 
 
 def turns(kb: er.KnowledgeBase) -> dict[str, Any]:
-    """Full turns/s over the held-out utterances, touches cycling TOUCHED/MIS/NON."""
+    """Full turns/s over the held-out utterances, touches cycling TOUCHED/MIS/NON.
+
+    ``turns_per_s``: steady state, 20 passes over the utterances (the language engine's memos
+    of parse skeletons and readings warm, as in a long session; no memo is keyed by the text).
+    ``turns_per_s_unseen``: one pass in a new session with those memos emptied first, so every
+    category sequence is parsed afresh.
+    """
     rows = yaml.safe_load(HELD_OUT.read_text(encoding="utf-8"))
     utterances = [str(row[0]) for row in rows]
     touch_sets = [[Touch("head")], [Touch("left-hand")], []]
     conversation = Conversation(kb, clock=lambda: 0.0)
     turn = conversation.ask(QUESTION)
-    work = [(u, touch_sets[i % 3]) for i, u in enumerate(utterances)] * 20
+    once = [(u, touch_sets[i % 3]) for i, u in enumerate(utterances)]
+    work = once * 20
 
     def run() -> int:
         for utterance, touches in work:
             conversation.respond(turn, utterance, touches)
         return len(work)
 
-    return {"turns_per_s": best_rate(run), "utterances": len(utterances), "target": 20_000}
+    fresh: list[tuple[Conversation, Any]] = []
+
+    def new_session() -> None:
+        language(kb).engine.clear_memos()
+        session = Conversation(kb, clock=lambda: 0.0)
+        fresh[:] = [(session, session.ask(QUESTION))]
+
+    def run_unseen() -> int:
+        [(session, first)] = fresh
+        for utterance, touches in once:
+            session.respond(first, utterance, touches)
+        return len(once)
+
+    steady = best_rate(run)
+    unseen = best_rate(run_unseen, repeat=10, before=new_session)
+    return {
+        "turns_per_s": steady,
+        "turns_per_s_unseen": unseen,
+        "utterances": len(utterances),
+        "target": 20_000,
+    }
 
 
 def main() -> None:

@@ -98,10 +98,7 @@ def main(argv: list[str] | None = None) -> int:
         for utterance in utterances:
             meaning(utterance)
 
-    def clear() -> None:
-        engine._readings.clear()
-        engine._skeletons.clear()
-        engine._resolved.clear()
+    clear = engine.clear_memos
 
     run_meaning()  # warm the memos (steady state)
     n = len(utterances)

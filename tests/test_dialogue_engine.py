@@ -130,6 +130,30 @@ def test_device_touch_events_are_accepted() -> None:
     assert response.touch is er.TouchAttribute.TOUCHED
 
 
+def test_touches_seen_before_are_still_checked_for_order() -> None:
+    """A session remembers the touches it validated; the order of each window is still checked."""
+    conversation = Conversation(KB, clock=tick_clock())
+    early, late = Touch("head", onset=1.0), Touch("left-hand", onset=2.0)
+    turn = conversation.ask(HEAD)
+    assert conversation.respond(turn, None, [early, late]).touch is er.TouchAttribute.TOUCHED
+    with pytest.raises(er.InputError, match=r"touch 2: onset 1\.0 is before"):
+        conversation.respond(turn, None, [late, early])
+    again = conversation.respond(turn, None, ["left hand", "left hand"])
+    assert again.touched == "LEFT-HAND" and again.trace.touch is not None
+    assert [t.position for t in again.trace.touch.considered] == ["LEFT-HAND", "LEFT-HAND"]
+
+
+def test_a_touch_spelled_loosely_is_stored_canonically() -> None:
+    conversation = Conversation(KB, clock=tick_clock())
+    given = Touch("left hand", onset=None, duration=1, pressure=2)
+    for _ in range(2):  # the second time from the session's table of validated touches
+        response = conversation.respond(conversation.ask(HEAD), None, [given])
+        assert response.trace.touch is not None
+        [stored] = response.trace.touch.considered
+        assert stored == Touch("LEFT-HAND", None, 1.0, 2.0)
+        assert type(stored.duration) is float and type(stored.pressure) is float
+
+
 # -- bad input ------------------------------------------------------------------------------------
 
 

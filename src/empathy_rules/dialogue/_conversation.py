@@ -16,6 +16,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NamedTuple
 
+from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
@@ -27,6 +28,7 @@ from empathy_rules.errors import InputError
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._priority import Winner
 from empathy_rules.knowledge._questions import Cell, ConditionalQuestion, Reply
+from empathy_rules.language import language as language_of
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge._kb import KnowledgeBase
@@ -141,6 +143,9 @@ class Response:
         }
 
 
+_response = positional_constructor(Response)
+
+
 class Conversation:
     """One robot–human session over a shared knowledge base.
 
@@ -186,6 +191,8 @@ class Conversation:
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
         self._positions: dict[str, str] = {}
+        self._checked: dict[int, tuple[Any, Touch]] = {}
+        self._meaning_of: Callable[[str], Meaning] | None = None
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
 
@@ -222,14 +229,15 @@ class Conversation:
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         q = turn.question
-        touch_list = normalise_touches(touches, self.kb.concepts, self._positions)
-        start, end = turn.window
+        touch_list = normalise_touches(touches, self.kb.concepts, self._positions, self._checked)
+        window = turn.window
+        start, end = window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
         if said < start:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
         heard = None if late else utterance
-        meaning = self.kb.meaning(heard or "") if self.policy.speech else None
+        meaning = self._meaning(heard or "") if self.policy.speech else None
         answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:
@@ -238,7 +246,7 @@ class Conversation:
                 touch_list,
                 q.touch_position,
                 self.kb.concepts,
-                window=turn.window,
+                window=window,
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
@@ -329,7 +337,7 @@ class Conversation:
         spoken: Reply | None = None
         policy_text: str | None = None
         if answer is not None and reading is not None:
-            cell = q.cells[(answer.value, reading.attribute.value)]
+            cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
             action, spoken = cell.action, cell.utterance
             if cell.use is Winner.ACTION and action is not None:
                 chosen = "action"
@@ -366,7 +374,7 @@ class Conversation:
             policy_text,
             render,
         )
-        return Response(
+        return _response(
             turn,
             text,
             answer,
@@ -378,6 +386,13 @@ class Conversation:
             wizard,
             decision,
         )
+
+    def _meaning(self, utterance: str) -> Meaning:
+        """MEANING(u) by the rule set's language engine (looked up once per session)."""
+        found = self._meaning_of
+        if found is None:
+            found = self._meaning_of = language_of(self.kb).engine.meaning
+        return found(utterance)
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
         """MATCH(C_u, C), memoised on what it depends on: the question and MEANING(u)."""

@@ -5,8 +5,9 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, NoReturn, Protocol
 
+from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import TouchAttribute
 from empathy_rules.dialogue._policies import TouchSelection
 from empathy_rules.errors import InputError
@@ -65,6 +66,9 @@ class TouchReading:
     """Touches outside the answer window."""
 
 
+_reading = positional_constructor(TouchReading)
+
+
 def _number(value: Any, what: str, index: int) -> float | None:
     if value is None:
         return None
@@ -77,20 +81,37 @@ def _number(value: Any, what: str, index: int) -> float | None:
     return float(value)
 
 
+_CHECKED_LIMIT = 4096
+
+
 def normalise_touches(
     touches: Iterable[Any],
     concepts: ConceptHierarchy,
     positions: dict[str, str] | None = None,
+    checked: dict[int, tuple[Any, Touch]] | None = None,
 ) -> tuple[Touch, ...]:
     """Validate touch inputs: known positions, non-negative durations, onsets in order.
 
-    ``positions`` caches position spellings already resolved (one per conversation).
+    ``positions`` caches position spellings already resolved and ``checked`` the canonical
+    :class:`Touch` of each immutable input (a ``Touch`` or a position string) already
+    validated, by identity (the table holds the input, so its id cannot be reused while it
+    is there); both are one per conversation and bounded.
     """
     if isinstance(touches, (str, bytes)):
         raise InputError("touches must be a sequence of touches, not a string")
     result: list[Touch] = []
     previous: float | None = None
     for index, given in enumerate(touches):
+        known = checked.get(id(given)) if checked is not None else None
+        if known is not None and known[0] is given:
+            canonical = known[1]  # validated before: only the order is left to check
+            onset = canonical.onset
+            if onset is not None:
+                if previous is not None and onset < previous:
+                    _out_of_order(index, onset, previous)
+                previous = onset
+            result.append(canonical)
+            continue
         raw = Touch(given) if isinstance(given, str) else given
         position_text = getattr(raw, "position", None)
         if not isinstance(position_text, str):
@@ -110,10 +131,7 @@ def normalise_touches(
         if duration < 0:
             raise InputError(f"touch {index + 1}: duration {duration} is negative")
         if onset is not None and previous is not None and onset < previous:
-            raise InputError(
-                f"touch {index + 1}: onset {onset} is before the previous touch's onset "
-                f"{previous}; give touches in time order"
-            )
+            _out_of_order(index, onset, previous)
         if onset is not None:
             previous = onset
         pressure = getattr(raw, "pressure", None)
@@ -127,11 +145,25 @@ def normalise_touches(
             and raw.position == position
             and raw.onset == onset
             and raw.duration == duration
+            and raw.pressure is pressure
+            and raw.gesture is gesture
         ):
-            result.append(raw)  # already canonical: no copy
+            canonical = raw  # already canonical: no copy
         else:
-            result.append(Touch(position, onset, duration, pressure, gesture))
+            canonical = Touch(position, onset, duration, pressure, gesture)
+        result.append(canonical)
+        if checked is not None and (type(given) is Touch or type(given) is str):
+            if len(checked) >= _CHECKED_LIMIT:
+                checked.clear()
+            checked[id(given)] = (given, canonical)  # immutable inputs only
     return tuple(result)
+
+
+def _out_of_order(index: int, onset: float, previous: float) -> NoReturn:
+    raise InputError(
+        f"touch {index + 1}: onset {onset} is before the previous touch's onset "
+        f"{previous}; give touches in time order"
+    )
 
 
 def _position_hint(text: str, concepts: ConceptHierarchy) -> str:
@@ -160,11 +192,12 @@ def read_touches(
         inside = window is None or touch.onset is None or window[0] <= touch.onset <= window[1]
         (considered if inside else ignored).append(touch)
     if not considered:
-        return TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), tuple(ignored))
+        return _reading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), tuple(ignored))
     deciding: Touch
     if selection is TouchSelection.REQUESTED:
-        on_target = [t for t in considered if concepts.is_a(t.position, requested)]
-        deciding = on_target[0] if on_target else considered[0]
+        deciding = next(
+            (t for t in considered if concepts.is_a(t.position, requested)), considered[0]
+        )
     elif selection is TouchSelection.FIRST:
         deciding = considered[0]
     else:
@@ -175,7 +208,7 @@ def read_touches(
         else TouchAttribute.MIS_TOUCHED
     )
     action = (concepts.lookup(deciding.gesture) if deciding.gesture else None) or "TOUCH"
-    return TouchReading(
+    return _reading(
         attribute,
         (action, deciding.position),
         deciding.position,

@@ -23,6 +23,7 @@ from typing import Any
 from lark import Lark, Token, Transformer, Tree
 from lark.lexer import Lexer
 
+from empathy_rules._frozen import positional_constructor
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge._cache import cache_folder
 from empathy_rules.knowledge._concepts import ConceptHierarchy
@@ -161,6 +162,8 @@ class Tokens:
     fillers: int
 
 
+_tokens = positional_constructor(Tokens)
+
 _Index = dict[tuple[str, str], tuple[tuple[str, ...], ...]]
 
 
@@ -238,6 +241,15 @@ class Engine:
             for sym in r.expansion
         )
         self._words = dict(vocabulary.words)
+        # word → (first sense's category, its concept, whether `choose` may pick another)
+        self._entries = {
+            word: (
+                senses[0].category,
+                senses[0].concept,
+                len(senses) > 1 or word in vocabulary.choose,
+            )
+            for word, senses in vocabulary.words.items()
+        }
         self._rewrites = dict(vocabulary.rewrites)
         self._word_index = _index(vocabulary.words)
         self._word_firsts = frozenset(first for first, _ in self._word_index)
@@ -274,21 +286,37 @@ class Engine:
             tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
         ] = {}
 
+    def clear_memos(self) -> None:
+        """Empty the memo tables (parse skeletons, clause intentions, token readings).
+
+        They hold only derived data and are bounded; clearing frees their memory or lets a
+        benchmark measure utterances the engine has not seen.
+        """
+        self._readings.clear()
+        self._skeletons.clear()
+        self._resolved.clear()
+
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
-        self, words: list[str], starts: list[int], ends: list[int]
+        self, words: list[str], starts: list[int], ends: list[int], apostrophe: bool
     ) -> tuple[list[str], list[int], list[int]]:
-        """Expand contractions (single-word rewrites, suffixes), then multi-word rewrites."""
+        """Expand contractions (single-word rewrites, suffixes), then multi-word rewrites.
+
+        ``apostrophe``: whether any word holds one (the suffix rules only apply then)."""
         single = self._single_rewrites
         ws: list[str] = []
         st: list[int] = []
         en: list[int] = []
-        if single.keys().isdisjoint(words) and not any("'" in w for w in words):
+        if not apostrophe and single.keys().isdisjoint(words):
             ws, st, en = words, starts, ends
         else:
             self._expand(words, starts, ends, ws, st, en)
         index = self._rewrite_index
-        if not index or index.keys().isdisjoint(zip(ws, islice(ws, 1, None), strict=False)):
+        if (
+            not index
+            or self._rewrite_firsts.isdisjoint(ws)
+            or index.keys().isdisjoint(zip(ws, islice(ws, 1, None), strict=False))
+        ):
             return ws, st, en
         out_w: list[str] = []
         out_s: list[int] = []
@@ -364,7 +392,8 @@ class Engine:
         if "’" in text:
             raw_w = [w.replace("’", "'") for w in raw_w]
         if self._rewrites or self._suffixes:
-            raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
+            apostrophe = "'" in text or "’" in text
+            raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e, apostrophe)
         words: list[str] = []
         cats: list[str] = []
         concepts: list[str | None] = []
@@ -372,45 +401,45 @@ class Engine:
         ambiguous: list[int] = []
         unknown = fillers = 0
         limit = self.vocabulary.max_tokens
-        table = self._words
+        entries = self._entries
         index = self._word_index
         firsts = self._word_firsts
         filler = self._fillers
-        choose = self._choose
+        last: str | None = None
         n = len(raw_w)
         i = 0
         while i < n:
             word = raw_w[i]
             start = raw_s[i]
-            end = raw_e[i]
-            if word in firsts:
-                hit = _longest(index, raw_w, i)
-                if hit is not None:
-                    word = " ".join(hit)
-                    end = raw_e[i + len(hit) - 1]
-                    i += len(hit) - 1
-            i += 1
-            senses = table.get(word)
-            if senses is None:
+            if word in firsts and (hit := _longest(index, raw_w, i)) is not None:
+                word = " ".join(hit)
+                i += len(hit)
+                end = raw_e[i - 1]
+            else:
+                end = raw_e[i]
+                i += 1
+            entry = entries.get(word)
+            if entry is None:
                 if word in filler:
                     fillers += 1
                 else:
                     unknown += 1
                 continue
-            if words and words[-1] == word:
+            if word == last:
                 continue  # a repeated word ("no no no", "I I am")
             if len(words) >= limit:
                 break
-            if len(senses) > 1 or word in choose:
+            last = word
+            category, concept, choice = entry
+            if choice:
                 ambiguous.append(len(words))
-            sense = senses[0]
             words.append(word)
-            cats.append(sense.category)
-            concepts.append(sense.concept)
+            cats.append(category)
+            concepts.append(concept)
             spans.append((start, end))
         if ambiguous:
             self._disambiguate(words, cats, concepts, spans, ambiguous)
-        return Tokens(
+        return _tokens(
             tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, unknown, fillers
         )
 
