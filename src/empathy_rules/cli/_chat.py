@@ -11,7 +11,7 @@ import contextlib
 import sys
 from typing import TextIO
 
-from empathy_rules.cli._common import add_rules_option, load_rules
+from empathy_rules.cli._common import add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
 from empathy_rules.dialogue._touch import normalise_touches
 from empathy_rules.errors import InputError
@@ -23,17 +23,7 @@ COMMANDS = ":touch POSITION, :silence, :explain, :quit"
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
-    add_rules_option(parser)
-    parser.add_argument("--policy", default="combined", help="combined (default), tbc or dbc")
-    parser.add_argument(
-        "--question",
-        action="append",
-        default=[],
-        metavar="ID",
-        help="ask these questions in turn (default: every question)",
-    )
-    parser.add_argument("--seed", type=int, default=None, help="seed for SPEECH variants")
-    parser.add_argument("--log", metavar="FILE", help="append the interaction log (JSON Lines)")
+    add_session_options(parser)
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import TextIO
 
-from empathy_rules.cli._common import add_rules_option, load_rules
+from empathy_rules.cli._common import add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._wizard import WizardConsole
@@ -17,18 +17,8 @@ HELP = "Wizard-of-Oz console: type the observed answer/touch attributes, the rob
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
-    add_rules_option(parser)
-    parser.add_argument("--policy", default="combined", help="combined (default), tbc or dbc")
-    parser.add_argument(
-        "--question",
-        action="append",
-        default=[],
-        metavar="ID",
-        help="ask these questions in turn (default: every question)",
-    )
-    parser.add_argument("--log", metavar="FILE", help="append the interaction log (JSON Lines)")
+    add_session_options(parser)
     parser.add_argument("--session", default="wizard", help="session id in the log")
-    parser.add_argument("--seed", type=int, default=None, help="seed for SPEECH variants")
     parser.add_argument("--turns", type=int, default=None, help="stop after this many turns")
     parser.add_argument(
         "--questionnaire",
