@@ -88,7 +88,7 @@ def main() -> None:
                 "first_diagnostic": code,
                 "seconds": round(seconds, 3),
                 "peak_mb": round(int(rss_kb) / 1024, 1),
-                "exit": done.returncode,
+                "probe_exit": done.returncode,  # the library call returned (0), not the CLI
                 "traceback": "Traceback" in done.stderr,
             }
     floor = results["valid (floor)"]
