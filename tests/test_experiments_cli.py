@@ -130,6 +130,29 @@ def test_anova_simulated_with_plots(cli: RunCli, tmp_path: Path) -> None:
     assert "One-way ANOVA per factor (8 trials pooled)" in out
 
 
+def test_anova_example_paper_001_prints_the_papers_figures(cli: RunCli, tmp_path: Path) -> None:
+    code, out, err = cli("metrics", "anova", "--example", "paper-001", "--format", "json",
+                         "--plot", str(tmp_path))  # fmt: skip
+    assert code == 0, err
+    data = json.loads(out)
+    assert "constructed to the paper's counts" in data["note"] and data["trials"] == 192
+    one_way = {r["effect"]: r for r in data["one_way"]}
+    assert (
+        round(one_way["feedback"]["F"], 2) == 1.92 and round(one_way["feedback"]["p"], 3) == 0.127
+    )
+    assert round(one_way["behaviour"]["F"], 2) == 8.86 and one_way["behaviour"]["df"] == 3
+    assert data["paper"]["behaviour"] == {"F": 8.86, "p": 0.003}
+    assert (tmp_path / "figure-7-medium-by-participant.png").is_file()
+    code, out, _ = cli("metrics", "anova", "--example", "paper-001")
+    assert code == 0
+    [feedback] = [line for line in out.splitlines() if line.startswith("feedback  ")][:1]
+    assert feedback.endswith("F 1.92, p 0.127       F 1.92, p 0.127")
+    code, _, err = cli("metrics", "anova", "--example", "paper-001", "--simulate")
+    assert code == 2 and "give one of a trials CSV, --simulate or --example" in err
+    assert cli("metrics", "anova", "--example", "paper-000")[0] == 2  # no trials in paper-000
+    assert cli("metrics", "questionnaire", "--example", "paper-001")[0] == 2
+
+
 def test_wizard_scripted_session_is_logged(tmp_path: Path) -> None:
     log = tmp_path / "wizard.jsonl"
     script = io.StringIO(

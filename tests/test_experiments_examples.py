@@ -9,6 +9,12 @@ import pytest
 import empathy_rules as er
 from empathy_rules.experiments import EXAMPLE_LABEL, example_file
 from empathy_rules.experiments._construct import example_files
+from empathy_rules.experiments._construct_study import (
+    PAPER_001_ANOVA,
+    construct_study,
+    one_way_f,
+    study_example_files,
+)
 
 
 def test_bundled_files_are_the_constructors_output() -> None:
@@ -17,6 +23,31 @@ def test_bundled_files_are_the_constructors_output() -> None:
     for relative, text in example_files(q).items():
         shipped = root.joinpath(*relative.split("/")).read_text(encoding="utf-8")
         assert shipped == text, f"rebuild {relative} with experiments._construct.example_files"
+
+
+def test_bundled_study_is_the_constructors_output() -> None:
+    root = resources.files("empathy_rules") / "_data" / "examples" / "paper-001"
+    for relative, text in study_example_files().items():
+        shipped = root.joinpath(*relative.split("/")).read_text(encoding="utf-8")
+        assert shipped == text, f"rebuild {relative} with _construct_study.study_example_files"
+    assert EXAMPLE_LABEL in root.joinpath("README.md").read_text(encoding="utf-8")
+
+
+def test_constructed_study_has_the_papers_design_and_f_values() -> None:
+    rows = construct_study()
+    assert len(rows) == 192 and len({r["participant"] for r in rows}) == 16
+    groups: dict[str, set[str]] = {}
+    for r in rows:
+        groups.setdefault(r["feedback"], set()).add(r["participant"])
+        assert isinstance(r["score"], int) and 0 <= r["score"] <= 1800
+    assert sorted(len(g) for g in groups.values()) == [4, 4, 4, 4]
+    assert round(one_way_f(rows, "feedback"), 2) == PAPER_001_ANOVA["feedback"][0]
+    assert round(one_way_f(rows, "behaviour"), 2) == PAPER_001_ANOVA["behaviour"][0]
+    mean = {b: sum(r["score"] for r in rows if r["behaviour"] == b) / 48 for b in
+            ("low", "medium", "high", "either")}  # fmt: skip
+    ranked = sorted(mean, key=mean.__getitem__)
+    assert ranked[0] == "medium" and set(ranked[2:]) == {"low", "either"}
+    assert round(one_way_f(construct_study(3.0, 5.0), "feedback"), 2) == 3.0
 
 
 def test_examples_are_labelled_as_constructed() -> None:

@@ -110,11 +110,19 @@ def test_report_renders_and_plots(tmp_path: Path) -> None:
     assert render(report, "csv").startswith("design,effect,SS,df,MS,F,p,error term\n")
     assert '"mixed"' in render(report, "json")
     paths = box_plots(trials, tmp_path / "plots")
+    lowest = min(report.means, key=lambda b: report.means[b]["all"])
     assert [p.name for p in paths] == [
         "figure-5-score-by-behaviour.png",
         "figure-6-score-by-feedback.png",
+        f"figure-7-{lowest}-by-participant.png",
     ]
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in paths)
+    chosen = next(b for b in report.means if b != lowest)
+    assert box_plots(trials, tmp_path, detail=chosen)[-1].name == (
+        f"figure-7-{chosen}-by-participant.png"
+    )
+    with pytest.raises(er.InputError, match="no trials in behaviour `nope`"):
+        box_plots(trials, tmp_path, detail="nope")
 
 
 @pytest.fixture(scope="module")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 from collections.abc import Callable
 from typing import Any, TextIO
@@ -24,6 +25,7 @@ from empathy_rules.experiments import (
     simulate_study,
     study_report,
 )
+from empathy_rules.experiments._examples import EXAMPLE_MEASURES
 from empathy_rules.experiments._plots import plot_report
 
 NAME = "metrics"
@@ -113,14 +115,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
     a.add_argument("--trials-per-behaviour", type=int, default=3, help="trials each (3)")
     a.add_argument("--seconds", type=float, default=None, help="seconds per trial (the game's)")
     a.add_argument("--seed", type=int, default=0, help="seed of the simulation (0)")
-    for sub in (q, *(measures.choices[n] for n in ("interactions", "recognition")), a):
+    for name, sub in (("questionnaire", q), *((n, measures.choices[n]) for n in
+                      ("interactions", "recognition")), ("anova", a)):  # fmt: skip
         _common(sub)
-        if sub is not a:
-            sub.add_argument(
-                "--example",
-                choices=EXAMPLES,
-                help="run on a bundled example data set (constructed, not the paper's data)",
-            )
+        sub.add_argument(
+            "--example",
+            choices=[e for e in EXAMPLES if name in EXAMPLE_MEASURES[e]],
+            help="run on a bundled example data set (constructed, not the paper's data)",
+        )
 
 
 class _Bar:
@@ -213,8 +215,9 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         else:
             report = measure_recognition(log, notes, skip_bad=args.skip_bad)
     else:
-        if (args.trials is None) == (not args.simulate):
-            return _usage(err, "give a trials CSV or --simulate, not both")
+        given = [x for x in (args.trials, args.simulate or None, example) if x is not None]
+        if len(given) != 1:
+            return _usage(err, "give one of a trials CSV, --simulate or --example")
         if args.simulate:
             trials = simulate_study(
                 _kb(args),
@@ -227,8 +230,15 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             skipped: list[Any] = []
             note = "simulated participants: a rehearsal of the analysis, not data"
         else:
-            trials, skipped = read_trials(args.trials, skip_bad=args.skip_bad)
+            source = example_file(example, "trials.csv") if example else args.trials
+            trials, skipped = read_trials(source, skip_bad=args.skip_bad)
         report = study_report(trials, skipped=skipped, simulated=args.simulate)
+        if example == "paper-001":
+            from empathy_rules.experiments._construct_study import (  # noqa: PLC0415
+                PAPER_001_ANOVA,
+            )
+
+            report = dataclasses.replace(report, paper=PAPER_001_ANOVA)
         if args.plot:
             for path in box_plots(trials, args.plot):
                 err.write(f"wrote {os.fspath(path)}\n")

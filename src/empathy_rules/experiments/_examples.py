@@ -1,7 +1,8 @@
 """The bundled example data sets, found through the package (``empathy_rules/_data/examples``).
 
 Every file there is *constructed to the paper's counts, not the paper's raw data*
-(see :mod:`empathy_rules.experiments._construct` and each folder's README.md).
+(see ``experiments._construct`` and ``experiments._construct_study``, and each folder's
+README.md).
 """
 
 from __future__ import annotations
@@ -14,10 +15,16 @@ from pathlib import Path
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import Source
 
-__all__ = ["EXAMPLES", "EXAMPLE_LABEL", "example_file", "example_root"]
+__all__ = ["EXAMPLES", "EXAMPLE_LABEL", "EXAMPLE_MEASURES", "example_file", "example_root"]
 
-EXAMPLES: tuple[str, ...] = ("paper-000",)
+EXAMPLES: tuple[str, ...] = ("paper-000", "paper-001")
 """The names of the bundled example data sets."""
+
+EXAMPLE_MEASURES: dict[str, tuple[str, ...]] = {
+    "paper-000": ("questionnaire", "interactions", "recognition"),
+    "paper-001": ("anova",),
+}
+"""Which ``empathy-rules metrics`` measures each example has data for."""
 
 EXAMPLE_LABEL = "constructed to the paper's counts, not the paper's raw data"
 

@@ -98,6 +98,8 @@ class AnovaReport:
     participants: int = 0
     skipped: tuple[SkippedRow, ...] = ()
     simulated: bool = False
+    paper: Mapping[str, tuple[float, float]] | None = field(default=None, compare=False)
+    """Printed (F, p) per one-way effect, shown beside the computed ones (an example's)."""
 
     def effect(self, name: str, *, design: str = "one-way") -> AnovaRow:
         """The row of one effect (``feedback``, ``behaviour``, ``feedback x behaviour``)."""
@@ -122,6 +124,11 @@ class AnovaReport:
             "mixed": [row(r) for r in self.mixed],
             "means": {k: dict(v) for k, v in self.means.items()},
             "skipped": [s.to_dict() for s in self.skipped],
+            **(
+                {"paper": {k: {"F": f, "p": p} for k, (f, p) in self.paper.items()}}
+                if self.paper
+                else {}
+            ),
         }
 
     def render(self, fmt: str, *, note: str = "") -> str:
@@ -144,7 +151,22 @@ class AnovaReport:
         head = "### " if md else ""
         text = f"_{note}_\n\n" if note and md else (f"({note})\n\n" if note else "")
         text += f"{head}One-way ANOVA per factor ({self.trials} trials pooled)\n\n"
-        text += _table(headers, [cells(r) for r in self.one_way], form)
+        if self.paper:
+            printed = self.paper
+
+            def with_paper(r: AnovaRow) -> list[str]:
+                f, p = printed.get(r.effect, (None, None))
+                shown = "" if f is None else f"F {f:g}, p {p:g}"
+                rounded = "" if r.f is None or f is None else f"F {r.f:.2f}, p {r.p:.3f}"
+                return [*cells(r), rounded, shown]
+
+            text += _table(
+                [*headers, "rounded as the paper", "paper"],
+                [with_paper(r) for r in self.one_way],
+                form,
+            )
+        else:
+            text += _table(headers, [cells(r) for r in self.one_way], form)
         text += f"\n{head}Mixed two-way ANOVA ({self.participants} participants; "
         text += "feedback between, behaviour within)\n\n"
         text += _table(headers, [cells(r) for r in self.mixed], form)
@@ -395,8 +417,16 @@ def simulate_study(
     return out
 
 
-def box_plots(report_trials: Sequence[Trial], folder: str | os.PathLike[str]) -> list[Path]:
-    """Figures 5 and 6 as PNGs in ``folder``: score by behaviour; by feedback per behaviour."""
+def box_plots(
+    report_trials: Sequence[Trial],
+    folder: str | os.PathLike[str],
+    *,
+    detail: str | None = None,
+) -> list[Path]:
+    """Figures 5-7 as PNGs in ``folder``: score by behaviour; by feedback per behaviour; and
+    each participant's trials in the ``detail`` behaviour, one panel per feedback condition
+    (default: the behaviour with the lowest mean score, as the paper's Figure 7 shows its
+    hardest, medium variance)."""
     try:
         import matplotlib  # noqa: PLC0415
 
@@ -437,4 +467,45 @@ def box_plots(report_trials: Sequence[Trial], folder: str | os.PathLike[str]) ->
     paths.append(target / "figure-6-score-by-feedback.png")
     fig.savefig(paths[-1], dpi=100)
     plt.close(fig)
+    paths.append(_participant_plot(plt, report_trials, feedbacks, target, detail))
     return paths
+
+
+def _participant_plot(
+    plt: Any, trials: Sequence[Trial], feedbacks: Sequence[str], target: Path, detail: str | None
+) -> Path:
+    """Figure 7: each participant's score per trial in one behaviour, a panel per feedback."""
+    behaviours = sorted({t.behaviour for t in trials}, key=natural_key)
+    if detail is None:
+        mean = {b: _mean([t.score for t in trials if t.behaviour == b]) for b in behaviours}
+        detail = min(behaviours, key=lambda b: (mean[b], natural_key(b)))
+    elif detail not in behaviours:
+        raise InputError(f"no trials in behaviour `{detail}` (behaviours: {', '.join(behaviours)})")
+    columns = math.ceil(math.sqrt(len(feedbacks)))
+    rows = math.ceil(len(feedbacks) / columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(4 * columns, 3 * rows), sharey=True,
+                             squeeze=False)  # fmt: skip
+    numbers = sorted({t.trial for t in trials if t.behaviour == detail})
+    for ax, f in zip(axes.flat, feedbacks, strict=False):
+        chosen = [t for t in trials if t.behaviour == detail and t.feedback == f]
+        ax.set_xticks(numbers)
+        for who in sorted({t.participant for t in chosen}, key=natural_key):
+            mine = sorted((t.trial, t.score) for t in chosen if t.participant == who)
+            ax.plot([n for n, _ in mine], [v for _, v in mine], marker="o", label=who)
+        ax.set_title(f)
+        ax.set_xlabel("trial")
+        ax.legend(fontsize="small")
+    for ax in axes.flat[len(feedbacks) :]:
+        ax.set_visible(False)
+    for row in axes:
+        row[0].set_ylabel("score")
+    fig.suptitle(f"Each participant's trials, {detail} (paper 001, Figure 7)")
+    fig.tight_layout()
+    path = target / f"figure-7-{detail}-by-participant.png"
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _mean(values: Sequence[float]) -> float:
+    return sum(values) / len(values) if values else math.inf
