@@ -102,6 +102,14 @@ def test_every_verb_has_version_and_help(cli: RunCli, verb: str) -> None:
     assert code == 0 and out.startswith("usage: empathy-rules " + verb)
 
 
+@pytest.mark.parametrize("measure", ["questionnaire", "interactions", "recognition", "anova"])
+def test_metrics_measures_have_version_and_help(cli: RunCli, measure: str) -> None:
+    code, out, _ = cli("metrics", measure, "--version")
+    assert (code, out.strip()) == (0, f"empathy-rules {__version__}")
+    code, out, _ = cli("metrics", measure, "--help")
+    assert code == 0 and out.startswith(f"usage: empathy-rules metrics {measure}")
+
+
 def test_top_level_version_and_help(cli: RunCli) -> None:
     assert cli("--version")[1].strip() == f"empathy-rules {__version__}"
     code, out, _ = cli("--help")

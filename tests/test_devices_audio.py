@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import shutil
 import subprocess
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -120,11 +122,11 @@ def test_bands_from_yaml(low: float) -> None:
     assert cfg.band_of(low) == expected
 
 
-def _clicks(bpm: float, seconds: float = 9.0, seed: int = 0) -> NDArray[np.float64]:
+def _clicks(bpm: float, seconds: float = 9.0, seed: int = 0, sr: int = SR) -> NDArray[np.float64]:
     rng = np.random.default_rng(seed)
-    x = np.zeros(round(SR * seconds))
+    x = np.zeros(round(sr * seconds))
     for at in np.arange(0.05, seconds, 60.0 / bpm):
-        i = int(at * SR)
+        i = int(at * sr)
         x[i : i + 300] += rng.standard_normal(300) * np.exp(-np.arange(300) / 60)
     return np.asarray(0.4 * x / np.abs(x).max(), dtype=np.float64)
 
@@ -158,6 +160,82 @@ def test_streaming_in_any_chunks_equals_whole(sizes: list[int]) -> None:
                 assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), key
             else:
                 assert a[key] == b[key], key
+
+
+def _assert_same_records(expected: list[dict[str, object]], got: list[dict[str, object]]) -> None:
+    assert len(got) == len(expected)
+    for a, b in zip(expected, got, strict=True):
+        assert a.keys() == b.keys()
+        for key in a:
+            if isinstance(a[key], float):
+                assert b[key] == pytest.approx(a[key], rel=1e-9, abs=1e-9), (a["t"], key)
+            else:
+                assert a[key] == b[key], (a["t"], key)
+
+
+LONG_SR, LONG_SECONDS = 8_000, 40.0
+
+
+@functools.cache
+def _long_signal() -> NDArray[np.float64]:
+    """40 s of a 180 Hz voice over a 120 BPM click track: longer than the history kept."""
+    n = round(LONG_SR * LONG_SECONDS)
+    clicks = _clicks(120.0, seconds=LONG_SECONDS, sr=LONG_SR)
+    return clicks + 0.2 * _harmonic(np.full(n, 180.0), sr=LONG_SR)
+
+
+def _stream(x: NDArray[np.float64], sizes: list[int], sr: int) -> tuple[list[Any], int]:
+    """Records of ``x`` fed in chunks of ``sizes`` (cycled), and the most frames ever held."""
+    stream = AudioFeatures(_config(), sr)
+    records: list[Any] = []
+    held = 0
+    at, i = 0, 0
+    while at < x.size:
+        records += stream.feed(x[at : at + sizes[i % len(sizes)]])
+        at, i = at + sizes[i % len(sizes)], i + 1
+        # internal state, read to show memory stays bounded on a long stream
+        held = max(held, stream._times.size, stream._envelope.size)
+    return records + stream.finish(), held
+
+
+@functools.cache
+def _long_reference() -> tuple[list[Any], int]:
+    return _stream(_long_signal(), [LONG_SR // 10], LONG_SR)
+
+
+def test_a_long_stream_in_tenth_second_chunks_is_right_and_bounded() -> None:
+    cfg = _config()
+    records, held = _long_reference()
+    assert len(records) == 400
+    assert all(r["pitch"] == pytest.approx(180.0, rel=1e-3) for r in records)
+    assert all(r["pitch_mean"] == pytest.approx(180.0, rel=1e-3) for r in records[10:])
+    assert records[-1]["bpm"] == pytest.approx(120.0, abs=1.5)
+    hop = cfg.hop
+    assert held <= (max(cfg.feature_window, cfg.rhythm_window) + 1.0) / hop
+
+
+@pytest.mark.parametrize(
+    "sizes",
+    [
+        "whole",  # audio_feature_steps: one call with the whole signal
+        [round(LONG_SR * LONG_SECONDS)],  # one 40 s chunk
+        [round(LONG_SR * 13.0) + 1],  # 13 s chunks, each past the history kept
+        [37, 5_000, 123_457, 1, 250_001],
+    ],
+    ids=["audio_feature_steps", "one-chunk", "13s-chunks", "ragged"],
+)
+def test_a_long_stream_in_any_chunks_equals_tenth_second_chunks(sizes: str | list[int]) -> None:
+    """A signal longer than the history kept gives the same records whatever the chunking."""
+    x = _long_signal()
+    if sizes == "whole":
+        got = list(audio_feature_steps(x, LONG_SR, _config()))
+    else:
+        assert isinstance(sizes, list)
+        got, held = _stream(x, sizes, LONG_SR)
+        cfg = _config()
+        bound = max(cfg.feature_window, cfg.rhythm_window) + AudioFeatures.SLICE_SECONDS + 1.0
+        assert held <= bound / cfg.hop  # however large a chunk, memory stays bounded
+    _assert_same_records(_long_reference()[0], got)
 
 
 @pytest.mark.parametrize(

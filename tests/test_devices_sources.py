@@ -27,16 +27,26 @@ def _tone(seconds: float = 0.5, f: float = 200.0) -> np.ndarray:
     return 0.5 * np.sin(2 * np.pi * f * np.arange(round(seconds * SR)) / SR)
 
 
-def _riff(fmt_tag: int, channels: int, bits: int, payload: bytes, rate: int = SR) -> bytes:
-    align = channels * bits // 8
+def _riff(
+    fmt_tag: int,
+    channels: int,
+    bits: int,
+    payload: bytes,
+    rate: int = SR,
+    *,
+    align: int | None = None,
+    data_size: int | None = None,
+) -> bytes:
+    align = channels * bits // 8 if align is None else align
     fmt = struct.pack("<HHIIHH", fmt_tag, channels, rate, rate * align, align, bits)
+    size = len(payload) if data_size is None else data_size
     body = (
         b"WAVE"
         + b"fmt "
         + struct.pack("<I", len(fmt))
         + fmt
         + b"data"
-        + struct.pack("<I", len(payload))
+        + struct.pack("<I", size)
         + payload
     )
     return b"RIFF" + struct.pack("<I", len(body)) + body
@@ -88,6 +98,14 @@ def test_8_bit(tmp_path: Path) -> None:
         (_riff(1, 1, 16, b""), "no samples"),
         (_riff(2, 1, 16, b"\x00\x00" * 10), "encoding 2"),
         (_riff(3, 1, 32, np.array([0.0, np.nan], dtype="<f4").tobytes()), "non-finite"),
+        # float32 whose header says 3 bytes a frame: numpy cannot split the data
+        (_riff(3, 1, 32, b"\x00" * 1001, align=3), "block_align is 3 bytes"),
+        # stereo 16-bit whose header says 2 bytes a frame (one channel's worth)
+        (_riff(1, 2, 16, b"\x00" * 1002, align=2), r"2 channels × 2 bytes .* = 4"),
+        (_riff(1, 1, 16, b"\x00" * 100, align=0), "block_align is 0"),
+        (_riff(1, 0, 16, b"\x00" * 100, align=2), "0 channels"),
+        (_riff(1, 1, 12, b"\x00" * 100, align=2), "12-bit PCM"),
+        (_riff(3, 1, 16, b"\x00" * 100), "16-bit float"),
     ],
 )
 def test_bad_wav_files(tmp_path: Path, content: bytes, message: str) -> None:
@@ -97,13 +115,45 @@ def test_bad_wav_files(tmp_path: Path, content: bytes, message: str) -> None:
         read_wav(path)
 
 
-def test_truncated_wav_keeps_the_whole_frames(tmp_path: Path) -> None:
+def test_truncated_wav_keeps_the_whole_frames_and_says_so(tmp_path: Path) -> None:
     path = tmp_path / "t.wav"
     write_wav(path, _tone(), SR)
+    sound = read_wav(path)
+    assert (sound.truncated_frames, sound.partial_frame_bytes, sound.repairs) == (0, 0, ())
     data = path.read_bytes()
     path.write_bytes(data[: len(data) - 1001])  # cut mid-sample, data size now lies
     wav = read_wav(path)
-    assert wav.samples.size == (len(data) - 1001 - 44) // 2
+    held = (len(data) - 1001 - 44) // 2
+    assert wav.samples.size == wav.frames == held
+    assert np.array_equal(wav.samples, sound.samples[:held])
+    assert wav.truncated_frames == _tone().size - held == 501
+    assert wav.partial_frame_bytes == 1
+    (repair,) = wav.repairs
+    assert f"promises {_tone().size} frames, it holds {held}" in repair
+    assert "1 byte of a partial frame" in repair
+    source = ArrayAudioSource.from_wav(path)
+    assert source.repairs == wav.repairs and source.truncated_frames == 501
+
+
+def test_incomplete_last_frame_is_dropped_and_said(tmp_path: Path) -> None:
+    """Data whose size is no whole number of frames (here stereo, 1002 bytes of 4-byte frames)."""
+    pcm = np.round(_tone(0.1) * 32767).astype("<i2")
+    payload = np.stack([pcm, pcm], axis=1).tobytes()[:1002]
+    path = tmp_path / "s.wav"
+    path.write_bytes(_riff(1, 2, 16, payload))
+    wav = read_wav(path)
+    assert wav.frames == 250 and wav.truncated_frames == 0 and wav.partial_frame_bytes == 2
+    assert wav.repairs == ("the audio data ends in an incomplete frame; its 2 bytes are dropped",)
+    assert np.allclose(wav.samples, _tone(0.1)[:250], atol=1e-4)
+
+
+def test_truncated_float_wav(tmp_path: Path) -> None:
+    raw = _tone().astype("<f4").tobytes()
+    path = tmp_path / "f.wav"
+    path.write_bytes(_riff(3, 1, 32, raw[: len(raw) // 2 + 3], data_size=len(raw)))
+    wav = read_wav(path)
+    assert wav.frames == _tone().size // 2 and wav.truncated_frames == _tone().size // 2
+    assert wav.partial_frame_bytes == 3 and "cut short" in wav.repairs[0]
 
 
 def test_missing_file(tmp_path: Path) -> None:

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import math
+import re
+import struct
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -21,6 +23,7 @@ from empathy_rules.devices import (
     StreamStats,
     TouchRecording,
     TouchReplaySource,
+    detect_touches,
     drive,
     feature_steps,
     recorded_feature_steps,
@@ -140,6 +143,105 @@ def test_touch_events_and_positions_per_step() -> None:
         assert step.t - 0.1 - 1e-9 <= event.onset + (cfg.debounce + 3) / cfg.sample_rate
 
 
+def _clipped(seconds: float) -> tuple[NDArray[np.float64], int]:
+    """A 150 Hz tone driven 3× past full scale and clipped, and how many samples clip."""
+    x = np.clip(3.0 * np.sin(2 * np.pi * 150 * np.arange(round(seconds * SR)) / SR), -1.0, 1.0)
+    mic = _profile().microphone
+    assert mic is not None
+    return x, int(np.count_nonzero(np.abs(x) >= mic.clip_level))
+
+
+def test_clipped_audio_is_counted_in_the_stream_stats(tmp_path: Path) -> None:
+    x, clipped = _clipped(1.0)
+    assert clipped > SR // 4
+    stats = StreamStats()
+    steps = list(feature_steps(_profile(), audio=ArrayAudioSource(x, SR), stats=stats))
+    assert len(steps) == 10
+    assert stats.audio_clipped_samples == clipped and stats.audio_samples == SR
+    assert stats.repairs == [] and stats.audio_truncated_frames == 0
+    write_wav(tmp_path / "c.wav", x, SR)
+    recorded = StreamStats()
+    list(recorded_feature_steps(tmp_path / "c.wav", profile=_profile(), stats=recorded))
+    assert recorded.audio_clipped_samples >= clipped  # 16-bit rounding may clip a few more
+    assert recorded.audio_samples == SR
+    clean = StreamStats()
+    list(feature_steps(_profile(), audio=ArrayAudioSource(_tone(1.0), SR), stats=clean))
+    assert clean.audio_clipped_samples == 0 and clean.audio_samples == SR
+
+
+def _truncated_wav(path: Path, seconds: float = 1.0) -> int:
+    """Write a 16-bit WAV and cut it mid-sample; returns the frames it lost."""
+    write_wav(path, _tone(seconds), SR)
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) - 1001])
+    return 501
+
+
+def test_a_truncated_wav_is_a_counted_repair_of_the_stream(tmp_path: Path) -> None:
+    lost = _truncated_wav(tmp_path / "t.wav", 2.0)
+    stats = StreamStats()
+    steps = list(recorded_feature_steps(tmp_path / "t.wav", profile=_profile(), stats=stats))
+    assert len(steps) == 19  # 2 s less 501 samples: the last step is incomplete
+    assert stats.audio_truncated_frames == lost
+    ((kind, message),) = stats.repairs
+    assert kind == "audio" and "cut short" in message and f"{SR * 2} frames" in message
+
+
+def _touch_recording(rate: float) -> TouchRecording:
+    """10 s of six untouched sensors at ``rate`` Hz but for one contact on the head at 2–4 s."""
+    cfg = _profile().touch
+    assert cfg is not None
+    n = round(10 * rate)
+    samples = np.zeros((len(cfg.sensors), n))
+    samples[0, round(2 * rate) : round(4 * rate)] = 1.0
+    return TouchRecording(samples, rate, cfg.sensor_ids)
+
+
+@pytest.mark.parametrize("rate", [50.0, 100.0, 200.0])
+def test_touch_recorded_at_another_rate_keeps_its_timing(rate: float) -> None:
+    """A 50 Hz recording with a 100 Hz profile: the contact at 2–4 s comes out at 2–4 s."""
+    profile = _profile()
+    assert profile.touch is not None and profile.touch.sample_rate == 100.0
+    stats = StreamStats()
+    steps = list(
+        feature_steps(profile, touch=TouchReplaySource(_touch_recording(rate)), stats=stats)
+    )
+    assert len(steps) == 100
+    (event,) = (e for s in steps for e in s.touches)
+    assert event.position == "HEAD" and event.onset == pytest.approx(2.0)
+    touched = [s.t for s in steps if "HEAD" in s.features["touch_positions"]]
+    # the steps (2.0, 4.0] hold the contact; the step confirming the release may list it too
+    assert touched[0] == pytest.approx(2.1) and 4.0 - 1e-9 <= touched[-1] <= 4.1 + 1e-9
+    assert len(touched) >= 20
+    (released,) = detect_touches(_touch_recording(rate).samples, profile.touch.at_rate(rate))
+    assert released.onset == pytest.approx(2.0) and released.release == pytest.approx(4.0)
+    if rate == profile.touch.sample_rate:
+        assert stats.repairs == []
+    else:
+        ((kind, message),) = stats.repairs
+        assert kind == "touch" and f"recorded at {rate:g} Hz" in message
+        assert "debounce 3 → " in message
+
+
+def test_touch_config_at_another_rate_keeps_durations() -> None:
+    cfg = _profile().touch
+    assert cfg is not None
+    assert cfg.at_rate(cfg.sample_rate) is cfg
+    half = cfg.at_rate(50.0)
+    assert (half.sample_rate, half.debounce, half.baseline_block, half.baseline_init) == (
+        50.0,
+        2,  # 30 ms is 1.5 samples at 50 Hz: rounded half up
+        50,
+        3,
+    )
+    assert half.baseline_time_constant == cfg.baseline_time_constant
+    assert half.touch_threshold == cfg.touch_threshold and half.sensors == cfg.sensors
+    slow = cfg.at_rate(5.0)
+    assert slow.debounce == 1 and slow.baseline_init == 1  # never below one sample
+    fast = cfg.at_rate(1000.0)
+    assert (fast.debounce, fast.baseline_block, fast.baseline_init) == (30, 1000, 50)
+
+
 def test_missing_device_is_an_input_error() -> None:
     profile = DeviceProfile("bare")
     with pytest.raises(InputError, match="no microphone"):
@@ -208,10 +310,71 @@ def test_cli_features_text_video_touch_and_plot(cli: RunCli, tmp_path: Path) -> 
     assert code == 0, err and (tmp_path / "p.png").stat().st_size > 0
 
 
+def test_cli_warns_about_a_truncated_wav(cli: RunCli, tmp_path: Path) -> None:
+    path = tmp_path / "t.wav"
+    _truncated_wav(path)
+    code, out, err = cli("features", str(path), "--json", "--rules", str(_rules_dir(tmp_path)))
+    assert code == 0, err
+    assert len([json.loads(line) for line in out.splitlines()]) == 9
+    (line,) = err.splitlines()
+    assert line.startswith(f"empathy-rules features: warning: {path}: the file is cut short")
+    assert f"promises {SR} frames, it holds {SR - 501}" in line
+
+
+def test_cli_warns_about_clipped_audio(cli: RunCli, tmp_path: Path) -> None:
+    x, clipped = _clipped(1.0)
+    path = tmp_path / "c.wav"
+    write_wav(path, x, SR)
+    rules = str(_rules_dir(tmp_path))
+    for extra in ((), ("--json",)):
+        code, out, err = cli("features", str(path), *extra, "--rules", rules)
+        assert code == 0, err
+        assert len(out.splitlines()) == 10
+        (line,) = err.splitlines()
+        assert line.startswith(f"empathy-rules features: warning: {path}: ")
+        found = re.search(rf": (\d+) of {SR} samples \(\S+\) are clipped", line)
+        assert found is not None and int(found.group(1)) >= clipped, line
+    write_wav(path, _tone(1.0), SR)
+    code, _, err = cli("features", str(path), "--rules", rules)
+    assert code == 0 and err == ""
+
+
+def test_cli_warns_about_a_touch_recording_at_another_rate(cli: RunCli, tmp_path: Path) -> None:
+    path = tmp_path / "t50.npz"
+    _touch_recording(50.0).save(path)
+    code, out, err = cli("features", str(path), "--json", "--rules", str(_rules_dir(tmp_path)))
+    assert code == 0, err
+    rows = [json.loads(line) for line in out.splitlines()]
+    touched = [r["t"] for r in rows if r["touch_positions"] == ["HEAD"]]
+    assert touched[0] == pytest.approx(2.1) and touched[-1] <= 4.1 + 1e-9
+    (line,) = err.splitlines()
+    assert line.startswith(f"empathy-rules features: warning: {path}: recorded at 50 Hz")
+
+
+def test_cli_says_when_a_recording_is_shorter_than_a_step(cli: RunCli, tmp_path: Path) -> None:
+    write_wav(tmp_path / "s.wav", _tone(0.05), SR)
+    code, out, err = cli("features", str(tmp_path / "s.wav"), "--rules", str(_rules_dir(tmp_path)))
+    assert code == 0 and out == ""
+    assert "shorter than one step" in err and len(err.splitlines()) == 1
+
+
+def _wav_header(channels: int, bits: int, align: int, payload: bytes, tag: int = 1) -> bytes:
+    fmt = struct.pack("<HHIIHH", tag, channels, SR, SR * align, align, bits)
+    body = b"WAVEfmt " + struct.pack("<I", 16) + fmt + b"data"
+    return (
+        b"RIFF"
+        + struct.pack("<I", len(body) + 4 + len(payload))
+        + body
+        + (struct.pack("<I", len(payload)) + payload)
+    )
+
+
 @pytest.mark.parametrize(
     ("name", "content", "message"),
     [
         ("empty.wav", b"", "empty"),
+        ("badalign.wav", _wav_header(1, 32, 3, b"\x00" * 1001, tag=3), "block_align is 3"),
+        ("stereo_odd.wav", _wav_header(2, 16, 2, b"\x00" * 1002), "block_align is 2"),
         ("x.txt", b"hello", "unknown recording type"),
         ("nan.jsonl", b'{"t": 0, "pitch": NaN}\n', "NaN"),
     ],

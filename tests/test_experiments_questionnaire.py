@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import csv
 import io
+import json
 import math
 import random
+import re
 import shutil
 import textwrap
+from collections.abc import Iterable
 from pathlib import Path
 
 import pytest
@@ -23,12 +27,15 @@ from empathy_rules.experiments import (
     example_file,
     read_responses,
 )
+from empathy_rules.experiments._common import SkippedRow, open_text
 from empathy_rules.experiments._construct import (
     NOT_SIGNIFICANT,
     PAPER_TABLE_7,
     PAPER_TABLE_8,
 )
 from empathy_rules.knowledge.resources import bundled
+
+from .conftest import RunCli
 
 
 @pytest.fixture(scope="module")
@@ -239,8 +246,199 @@ def test_skip_bad_names_every_skipped_row(tmp_path: Path) -> None:
     reasons = [str(s) for s in responses.skipped]
     assert len(reasons) == 2
     assert "<stream>:8: rating `9` is outside the scale" in reasons[0]
+    assert reasons[1].startswith("<stream>:9: left out with the incomplete block of subject")
     assert "misses items dull-exciting, good-bad" in reasons[1]
     assert len(responses.ratings) == 6
+
+
+def test_skip_bad_names_each_row_of_an_incomplete_block(tmp_path: Path) -> None:
+    q = _mini(tmp_path)
+    lines = GOOD.splitlines()
+    lines[2] = "s1,A,TC1,dull-exciting,0"  # line 3: the block's other rows are lines 2 and 4
+    text = "\n".join(lines) + "\n"
+    with pytest.raises(er.InputError, match=r"^<stream>:3: rating `0` is outside"):
+        read_responses(io.StringIO(text), q)
+    skipped = read_responses(io.StringIO(text), q, skip_bad=True).skipped
+    assert [(s.line, s.reason.split(",")[0]) for s in skipped] == [
+        (3, "rating `0` is outside the scale 1-7 (whole numbers)"),
+        (2, "left out with the incomplete block of subject `s1` / robot A / TC1"),
+        (4, "left out with the incomplete block of subject `s1` / robot A / TC1"),
+    ]
+    assert all("misses item dull-exciting" in s.reason for s in skipped[1:])
+
+
+# a paired design over three subjects and two TCs; s1's robot A block in TC1 gets a bad rating
+PAIRED = {
+    (s, r, tc): v
+    for (s, r, tc), v in zip(
+        [(s, r, tc) for tc in ("TC1", "TC2") for r in "AB" for s in ("s1", "s2", "s3")],
+        [[7, 6, 5], [6, 6, 7], [7, 4, 6], [3, 2, 4], [4, 5, 3], [2, 2, 4],
+         [5, 6, 6], [7, 7, 5], [6, 5, 7], [4, 3, 3], [2, 4, 5], [5, 3, 2]],
+        strict=True,
+    )
+}  # fmt: skip
+
+
+def _csv(rows: list[dict[str, object]]) -> str:
+    return "subject,robot,tc,item,rating\n" + "".join(
+        f"{r['subject']},{r['robot']},{r['tc']},{r['item']},{r['rating']}\n" for r in rows
+    )
+
+
+def _lines_of(rows: list[dict[str, object]], subject: str, tc: str) -> set[int]:
+    return {n + 2 for n, r in enumerate(rows) if (r["subject"], r["tc"]) == (subject, tc)}
+
+
+def _numbers(skipped: Iterable[SkippedRow]) -> list[int]:
+    """The line of every skipped row, sorted; each must have one."""
+    lines = [s.line for s in skipped]
+    assert None not in lines
+    return sorted(line for line in lines if line is not None)
+
+
+def test_skip_bad_paired_leaves_the_unpaired_block_out(tmp_path: Path) -> None:
+    q = _mini(tmp_path)
+    rows = _rows(PAIRED)
+    bad = next(
+        n for n, r in enumerate(rows) if (r["subject"], r["robot"], r["tc"]) == ("s1", "A", "TC1")
+    )
+    rows[bad] = dict(rows[bad], rating=8)
+    path = tmp_path / "r.csv"
+    path.write_text(_csv(rows), encoding="utf-8")
+    with pytest.raises(er.InputError, match=rf"^{re.escape(str(path))}:{bad + 2}: rating `8`"):
+        read_responses(path, q)
+    responses = read_responses(path, q, skip_bad=True)
+    report = analyse_questionnaire(responses)
+    # every row of s1 in TC1 is named, each once: the bad one, the rest of its block, and the
+    # robot B block it leaves unpaired
+    assert _numbers(report.skipped) == sorted(_lines_of(rows, "s1", "TC1"))
+    unpaired = [s for s in report.skipped if s.reason.startswith("unpaired after skipping")]
+    assert len(unpaired) == 3 and all("robot B / TC1" in s.reason for s in unpaired)
+    assert all(str(s).startswith(f"{path}:") for s in report.skipped)
+    # TC1 is over s2 and s3 for both robots and both factors; s1 still counts in TC2 and overall
+    for label in ("FFV", "EFV"):
+        assert report.ttest(label, "TC1").n == (2, 2)
+        assert report.ttest(label, "TC2").n == (3, 3)
+        assert report.ttest(label).n == (3, 3)
+    ffv = {(s, r, tc): 100 * (v[0] + v[2]) / 14 for (s, r, tc), v in PAIRED.items()}
+    assert report.value("FFV", "B", "TC1") == pytest.approx(
+        (ffv[("s2", "B", "TC1")] + ffv[("s3", "B", "TC1")]) / 2
+    )
+    pooled_b = [v for (s, r, tc), v in PAIRED.items() if r == "B" and (s, tc) != ("s1", "TC1")]
+    assert report.value("FFV", "B") == pytest.approx(
+        100 * sum(v[0] + v[2] for v in pooled_b) / (14 * len(pooled_b))
+    )
+    assert report.ttest("FFV", "TC1").pvalue == pytest.approx(
+        stats.ttest_rel(
+            [ffv[(s, "A", "TC1")] for s in ("s2", "s3")],
+            [ffv[(s, "B", "TC1")] for s in ("s2", "s3")],
+        ).pvalue
+    )
+    # Welch needs no pairs: s1's robot B block stays in TC1
+    welch = analyse_questionnaire(responses, test="welch")
+    assert welch.ttest("FFV", "TC1").n == (2, 3)
+    assert not any(s.reason.startswith("unpaired") for s in welch.skipped)
+    # asking for errors on the same responses names the block's first line, no skipping
+    with pytest.raises(er.InputError, match="in TC1, s1 rated only one") as caught:
+        analyse_questionnaire(responses, skip_bad=False)
+    assert str(caught.value).startswith(f"{path}:{_numbers(unpaired)[0]}:")
+
+
+def test_unpaired_block_is_an_error_with_file_and_line(tmp_path: Path) -> None:
+    q = _mini(tmp_path)
+    rows = [r for r in _rows(PAIRED) if (r["subject"], r["robot"], r["tc"]) != ("s2", "A", "TC2")]
+    path = tmp_path / "r.csv"
+    path.write_text(_csv(rows), encoding="utf-8")
+    responses = read_responses(path, q)  # every row is well-formed
+    first_b = min(_lines_of(rows, "s2", "TC2"))
+    with pytest.raises(er.InputError, match="in TC2, s2 rated only one") as caught:
+        analyse_questionnaire(responses)
+    assert str(caught.value).startswith(f"{path}:{first_b}: a paired t-test")
+    assert "--skip-bad" in str(caught.value)  # the flag was not given: it is a way out
+    report = analyse_questionnaire(read_responses(path, q, skip_bad=True))
+    assert _numbers(report.skipped) == sorted(_lines_of(rows, "s2", "TC2"))
+    assert report.ttest("EFV", "TC2").n == (2, 2)
+    # a between-subjects design has nothing left to pair: an error, not an empty report
+    between = _rows({("s1", "A", "TC1"): [5, 5, 5], ("s2", "B", "TC1"): [4, 4, 4]})
+    responses = Responses.from_records(q, between, skip_bad=True)
+    with pytest.raises(er.InputError, match="no subject rated both robots A and B"):
+        analyse_questionnaire(responses)
+    assert analyse_questionnaire(responses, test="welch").ttest("FFV").n == (1, 1)
+
+
+def test_hand_built_partial_blocks_are_an_error(tmp_path: Path) -> None:
+    q = _mini(tmp_path)
+    full = Responses.from_records(q, _rows(PAIRED))
+    # s1's robot A block in TC1 holds only its EFV item: FFV in TC1 cannot be paired
+    dropped = {("s1", "A", "TC1", "kind-cruel"), ("s1", "A", "TC1", "good-bad")}
+    ratings = tuple(
+        r for r in full.ratings if (r.subject, r.robot, r.condition, r.item) not in dropped
+    )
+    partial = Responses(q, ratings, skip_bad=True)
+    with pytest.raises(er.InputError, match=r"FFV in TC1: .* s1 rated only one") as caught:
+        analyse_questionnaire(partial)
+    assert "skip" not in str(caught.value)
+
+
+def _audit_copies(tmp_path: Path) -> dict[str, tuple[Path, int, set[int]]]:
+    """The audit's broken copies of the bundled responses: first bad line, lines left out."""
+    lines = open_text(example_file("paper-000", "questionnaire/responses.csv"))[1].splitlines()
+    rows = list(csv.DictReader(lines))
+    assert (rows[3]["item"], rows[8]["item"], rows[18]["item"]) == (
+        "warm-cold", "altruistic-selfish", "safe-dangerous")  # fmt: skip
+    assert all((r["subject"], r["robot"]) == ("S01", "A") for r in rows[:32])
+
+    def s01(keep: list[dict[str, str]], tcs: tuple[str, ...]) -> set[int]:
+        return {n + 2 for n, r in enumerate(keep) if r["subject"] == "S01" and r["tc"] in tcs}
+
+    bad = [*lines]
+    for line, value in ((5, "8"), (10, "0"), (20, "4.5")):
+        bad[line - 1] = bad[line - 1].rsplit(",", 1)[0] + "," + value
+    miss = lines[:6] + lines[7:]  # drops line 7, S01 / A / TC1 / distinct-vague
+    tc = [*lines]
+    tc[2] = tc[2].replace(",TC1,", ",TC14,")
+    out = {}
+    for name, copy, first, tcs in (("q_bad", bad, 5, ("TC1", "TC2")), ("q_miss", miss, 2, ("TC1",)),
+                                   ("q_tc", tc, 3, ("TC1", "TC14"))):  # fmt: skip
+        path = tmp_path / f"{name}.csv"
+        path.write_text("\n".join(copy) + "\n", encoding="utf-8")
+        out[name] = (path, first, s01(list(csv.DictReader(copy)), tcs))
+    return out
+
+
+def _named_lines(text: str, path: Path) -> list[int]:
+    """Every line number the text report names for ``path`` (``path:2, 3, 4: reason``)."""
+    found: list[int] = []
+    for entry in text.split("row(s) skipped:", 1)[1].splitlines():
+        head = entry.strip().removeprefix(f"{path}:")
+        if head != entry.strip():
+            numbers = head.split(": ", 1)[0]
+            found += [int(n) for n in numbers.split(", ")]
+    return found
+
+
+@pytest.mark.parametrize("case", ["q_bad", "q_miss", "q_tc"])
+def test_cli_skip_bad_paired_reports_every_row(cli: RunCli, tmp_path: Path, case: str) -> None:
+    path, first_bad, left_out = _audit_copies(tmp_path)[case]
+    code, out, err = cli("metrics", "questionnaire", str(path))
+    assert code == 1 and out == "" and err.count("\n") == 1
+    assert f"error: {path}:{first_bad}: " in err
+    code, out, err = cli("metrics", "questionnaire", str(path), "--skip-bad")
+    assert code == 0, err
+    assert err == ""
+    assert "paired t-test" in out and f"{len(left_out)} row(s) skipped:" in out
+    named = _named_lines(out, path)
+    assert sorted(named) == sorted(left_out)  # every row once, no other
+    assert "unpaired after skipping" in out and "--skip-bad" not in out
+    code, out, _ = cli("metrics", "questionnaire", str(path), "--skip-bad", "--format", "json")
+    data = json.loads(out)
+    assert sorted(s["line"] for s in data["skipped"]) == sorted(left_out)
+    tc1 = [t for t in data["tests"] if t["condition"] == "TC1"]
+    assert [t["n"] for t in tc1] == [[10, 10], [10, 10]]  # FFV and EFV over the same subjects
+    code, out, _ = cli("metrics", "questionnaire", str(path), "--skip-bad", "--test", "welch",
+                       "--format", "json")  # fmt: skip
+    tc1 = [t for t in json.loads(out)["tests"] if t["condition"] == "TC1"]
+    assert [t["n"] for t in tc1] == [[10, 11], [10, 11]]
 
 
 def test_header_and_file_problems(tmp_path: Path) -> None:

@@ -107,7 +107,7 @@ def _hierarchy(body: str) -> str:
         ("  A: {is_a: HAED}\n", "E301", 4),
         ("  A: {contrast: A}\n", "E305", 4),
         ("  A: null\n  B: {is_a: A, contrast: A}\n", "E305", 5),
-        ("  A: null\n  B: {contrast: A}\n  C: {is_a: [A, B]}\n", "E305", 4),
+        ("  A: null\n  B: {contrast: A}\n  C: {is_a: [A, B]}\n", "E305", 6),  # at C
         ("  A: {synonyms: [X]}\n  B: {synonyms: [X]}\n", "E307", 5),
         ("  a-lower: null\n", "E104", 4),
     ],
@@ -129,6 +129,14 @@ def test_hierarchy_mistakes(write_rule_set: WriteRuleSet, body: str, code: str, 
     assert [(d.code, d.location.line) for d in found if d.is_error][:1] == [(code, line)], [
         d.format() for d in found
     ]
+
+
+def test_common_descendant_of_contrasting_concepts_is_named(write_rule_set: WriteRuleSet) -> None:
+    body = "  A: null\n  B: {contrast: A}\n  C: {is_a: [A, B]}\n  D: {is_a: C}\n"
+    _, found = compile_rule_set(write_rule_set({"c.yaml": _hierarchy(body)}))
+    [diag] = [d for d in found if d.code == "E305"]
+    assert diag.message.startswith("`C` is-a both `A` and `B`, which contrast (declared at ")
+    assert diag.location.line == 6 and diag.hint is not None and "`C`" in diag.hint
 
 
 def test_unknown_parent_hint(write_rule_set: WriteRuleSet) -> None:

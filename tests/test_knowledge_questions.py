@@ -268,6 +268,56 @@ def test_question_mistakes(
     assert (code, line) in found, found
 
 
+def test_bracketed_attribute_keys_compile_like_plain_ones(write_rule_set: WriteRuleSet) -> None:
+    """`<AFFIRMATIVE>` and `AFFIRMATIVE` are the same key in REPLY tables, cells and PRIORITY."""
+    bracketed = BASE_QUESTION
+    for name in ("AFFIRMATIVE", "NEGATIVE", "NOTHING", "OTHERS", "MIS-TOUCHED", "NON-TOUCHED"):
+        bracketed = bracketed.replace(f"      {name}:", f"      <{name}>:")
+        bracketed = bracketed.replace(f"        {name}:", f"        <{name}>:")
+    bracketed = bracketed.replace("        TOUCHED:", "        <TOUCHED>:")
+    assert bracketed.count("<") == 20  # 4 reply keys, 4 rows of cells, 12 cells
+    table = """\
+    kind: priority-tables
+    version: 1
+    tables:
+      MINE:
+        cells:
+          <AFFIRMATIVE>: {<TOUCHED>: action, MIS-TOUCHED: action, <NON-TOUCHED>: utterance}
+          NEGATIVE: {TOUCHED: action, MIS-TOUCHED: action, NON-TOUCHED: utterance}
+          <NOTHING>: {TOUCHED: utterance, MIS-TOUCHED: action, NON-TOUCHED: utterance}
+          OTHERS: {TOUCHED: action, MIS-TOUCHED: action, NON-TOUCHED: utterance}
+    """
+    plain_root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "q.yaml": BASE_QUESTION})
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "q.yaml": bracketed, "p.yaml": table})
+    kb, diagnostics = compile_rule_set(root)
+    assert kb is not None and [d for d in diagnostics if d.is_error] == []
+    plain, _ = compile_rule_set(plain_root)
+    assert plain is not None
+    mine, theirs = kb.question("REQUEST/TOUCH/ABDOMEN"), plain.question("REQUEST/TOUCH/ABDOMEN")
+    assert dict(mine.replies) == dict(theirs.replies) and dict(mine.cells) == dict(theirs.cells)
+    assert kb.priority_tables["MINE"].winner("NOTHING", "TOUCHED") is Winner.UTTERANCE
+    twice = BASE_QUESTION.replace(
+        '      NEGATIVE: "Oh."\n', '      NEGATIVE: "Oh."\n      <NEGATIVE>: "Hm."\n', 1
+    )
+    found = [(d.code, d.location.line) for d in _diagnose(write_rule_set, twice) if d.is_error]
+    assert ("E303", 12) in found, found  # at the second spelling
+
+
+def test_unknown_concept_in_an_id_is_pointed_at_and_the_rest_still_checked(
+    write_rule_set: WriteRuleSet,
+) -> None:
+    text = BASE_QUESTION.replace("REQUEST/TOUCH/ABDOMEN:", "REQUEST/TOUCH/ABDOMN:").replace(
+        '      NOTHING: "Did you hear me?"\n', ""
+    )
+    found = [d for d in _diagnose(write_rule_set, text) if d.is_error]
+    codes = {(d.code, d.location.line, d.location.column) for d in found}
+    assert ("E301", 4, 17) in codes, codes  # the caret under ABDOMN, not under the body
+    assert any(d.code == "E401" and "NOTHING" in d.message for d in found), codes
+    quoted = BASE_QUESTION.replace("REQUEST/TOUCH/ABDOMEN:", '"REQUEST/TOUCH/ABDOMN":')
+    [diag] = [d for d in _diagnose(write_rule_set, quoted) if d.code == "E301"]
+    assert (diag.location.line, diag.location.column) == (4, 18)
+
+
 def test_malformed_template_caret_points_into_the_string(write_rule_set: WriteRuleSet) -> None:
     text = BASE_QUESTION.replace('"Will you pat me?"', '"Will you pat me}?"')
     [diag] = [d for d in _diagnose(write_rule_set, text) if d.code == "E406"]

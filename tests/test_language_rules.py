@@ -240,12 +240,35 @@ def test_grammar_error_has_file_line_column(write_rule_set: WriteRuleSet) -> Non
     assert (error.location.line, error.location.column) == (4, 21)
 
 
+@pytest.mark.parametrize(
+    ("old", "new", "position", "message"),
+    [
+        ("bare: neg? key_any", "bare: neg? key_any undefined_rule", (4, 20), "'undefined_rule'"),
+        ("key_state: ADJ | NOUN", "key_state: ADJ\n    | NOUN | NOPE", (8, 14), "'NOPE'"),
+        ("neg: NO", "neg: NO\nneg: YO", (9, 1), "'neg' defined more than once"),
+    ],
+    ids=["undefined-rule", "undeclared-terminal", "defined-twice"],
+)
+def test_grammar_errors_without_a_lark_position_are_located(
+    write_rule_set: WriteRuleSet, old: str, new: str, position: tuple[int, int], message: str
+) -> None:
+    broken = SPANISH_GRAMMAR.replace(old, new, 1)
+    assert broken != SPANISH_GRAMMAR
+    kb, found = compile_rule_set(write_rule_set(_spanish(grammar=broken)))
+    assert kb is None
+    (error,) = _codes(found)["E504"]
+    assert (error.location.line, error.location.column) == position, error.format()
+    assert message in error.message
+
+
 def test_reduce_reduce_conflict_is_a_grammar_error(write_rule_set: WriteRuleSet) -> None:
     conflicting = SPANISH_GRAMMAR.replace("_clause: bare | state", "_clause: bare | state | x")
     conflicting = conflicting.replace("neg: NO", "neg: NO\nx: neg? key_state")
     kb, found = compile_rule_set(write_rule_set(_spanish(grammar=conflicting)))
     assert kb is None
-    assert "E504" in _codes(found)
+    (error,) = _codes(found)["E504"]
+    assert "reduce/reduce conflict: <key_any : ADJ> vs <key_state : ADJ> on $END" in error.message
+    assert error.location.line == 6 and len(error.message) < 300  # at `key_any:`, summarised
 
 
 def test_unknown_category_shape_and_grammar_file(write_rule_set: WriteRuleSet) -> None:

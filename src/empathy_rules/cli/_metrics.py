@@ -8,6 +8,7 @@ import os
 from collections.abc import Callable
 from typing import Any, TextIO
 
+from empathy_rules._version import __version__
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import (
     EXAMPLE_LABEL,
@@ -39,6 +40,7 @@ _FILES = {
 
 
 def _common(sub: argparse.ArgumentParser) -> None:
+    sub.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
     sub.add_argument(
         "--format",
         choices=("text", "json", "csv", "markdown"),

@@ -190,7 +190,13 @@ class AudioFeatures:
     Step ``i`` ends at ``t = t0 + (i + 1) / rate``; its record holds the pitch of the frames
     centred in ``[t − 1/rate, t)`` (median of voiced frames when at least half are voiced)
     and the summaries of the frames centred in ``[t − feature_window, t)``.
+
+    Memory stays bounded on a long stream: a chunk longer than ``SLICE_SECONDS`` is analysed
+    slice by slice, and frames are dropped once no later step reads them.
     """
+
+    SLICE_SECONDS = 5.0
+    """A chunk is analysed in slices of at most this many seconds (bounded memory)."""
 
     def __init__(
         self, config: AudioConfig, sample_rate: float, *, rate: float = 10.0, t0: float = 0.0
@@ -224,9 +230,14 @@ class AudioFeatures:
         x = as_audio(samples)
         self.stats.samples += x.size
         self.stats.clipped_samples += int(np.count_nonzero(np.abs(x) >= self.config.clip_level))
-        self._buffer = np.concatenate([self._buffer, x])
-        self._analyse()
-        return self._emit(final=False)
+        records: list[dict[str, Any]] = []
+        piece = max(1, round(self.SLICE_SECONDS * self.sample_rate))
+        for at in range(0, x.size, piece):  # a long chunk is taken in slices: bounded memory
+            self._buffer = np.concatenate([self._buffer, x[at : at + piece]])
+            self._analyse()
+            records += self._emit(final=False)
+            self._trim_history()
+        return records
 
     def finish(self) -> list[dict[str, Any]]:
         """Records of the remaining steps that end within the audio fed."""
@@ -261,18 +272,25 @@ class AudioFeatures:
         if drop > 0:
             self._buffer = self._buffer[drop:]
             self._buffer_start = keep_from
-        self._trim_history()
 
     def _trim_history(self) -> None:
-        hop = self.hop_seconds
-        keep = max(self.config.feature_window, self.config.rhythm_window) + 2.0 / self.rate
-        frames = int(keep / hop) + 2
-        if self._times.size > 4 * frames:
-            cut = self._times.size - frames
+        """Drop the pitch and envelope frames no step still to come reads.
+
+        Runs after ``_emit``: what is kept is exactly what the next step's record reads (and
+        later steps read nothing older), so trimming never changes a record, and a long
+        stream holds about ``max(feature_window, rhythm_window)`` seconds of frames.
+        """
+        t = self.t0 + (self._steps + 1) / self.rate  # the next step to emit
+        oldest = min(t - self.config.feature_window, t - 1.0 / self.rate)
+        cut = int(np.searchsorted(self._times, oldest, side="left"))
+        if cut > 0:
             self._times, self._f0 = self._times[cut:], self._f0[cut:]
             self._voiced = self._voiced[cut:]
-        if self._envelope.size > 4 * frames:
-            self._envelope = self._envelope[self._envelope.size - frames :]
+        frames_wanted = round(self.config.rhythm_window / self.hop_seconds)
+        keep_from = min(self._envelope_end(t), self._rframes) - frames_wanted
+        env_first = self._rframes - self._envelope.size
+        if keep_from > env_first:
+            self._envelope = self._envelope[keep_from - env_first :]
 
     def _next_frame_time(self) -> float:
         s = self._yin

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 
 from empathy_rules.diagnostics import SourceLocation
@@ -114,6 +114,28 @@ class TouchConfig:
     baseline_init: int = 5
     gesture_gap: float = 0.6
     gestures: tuple[GestureRule, ...] = ()
+
+    def at_rate(self, sample_rate: float) -> TouchConfig:
+        """These settings for samples at ``sample_rate`` Hz (a recording at another rate).
+
+        The sample counts (``debounce``, ``baseline_block``, ``baseline_init``) are durations
+        at ``self.sample_rate``: each is rescaled to the new rate and rounded half up to
+        whole samples, at least 1; the settings in seconds stay as they are.
+        """
+        if sample_rate == self.sample_rate:
+            return self
+        scale = sample_rate / self.sample_rate
+
+        def count(samples: int) -> int:
+            return max(1, math.floor(samples * scale + 0.5))
+
+        return replace(
+            self,
+            sample_rate=sample_rate,
+            debounce=count(self.debounce),
+            baseline_block=count(self.baseline_block),
+            baseline_init=count(self.baseline_init),
+        )
 
     @property
     def sensor_ids(self) -> tuple[str, ...]:

@@ -68,88 +68,141 @@ class VideoSource(Protocol):
 # -- WAV ---------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class WavAudio:
-    """A decoded WAV file: mono float samples in [-1, 1] and what was repaired."""
+    """A decoded WAV file: mono float samples in [-1, 1] and what was repaired.
+
+    ``truncated_frames`` counts the frames the header's data size promises that the file
+    does not hold (a file cut short: the frames present are read); ``partial_frame_bytes``
+    the bytes of an incomplete last frame, which are dropped. ``repairs`` says both in words.
+    """
 
     samples: NDArray[np.float64] = field(repr=False)
     sample_rate: float
     channels: int
     encoding: str
+    truncated_frames: int = 0
+    partial_frame_bytes: int = 0
+
+    @property
+    def frames(self) -> int:
+        """Frames read (one mono sample each after the channels are averaged)."""
+        return int(self.samples.size)
+
+    @property
+    def repairs(self) -> tuple[str, ...]:
+        """One line per repair made while decoding; empty for a sound file."""
+        found: list[str] = []
+        partial = self.partial_frame_bytes
+        bytes_ = f"{partial} byte{'s' * (partial != 1)}"
+        if self.truncated_frames:
+            promised = self.frames + self.truncated_frames
+            rest = f" (and {bytes_} of a partial frame, dropped)" if partial else ""
+            found.append(
+                f"the file is cut short: its header promises {promised} frames, it holds "
+                f"{self.frames}{rest}; the {self.frames} present are read "
+                f"({self.truncated_frames / self.sample_rate:.3g} s missing)"
+            )
+        elif partial:
+            found.append(f"the audio data ends in an incomplete frame; its {bytes_} are dropped")
+        return tuple(found)
 
 
-def _riff_chunks(data: bytes, name: str) -> dict[bytes, bytes]:
+def _riff_chunks(data: bytes, name: str) -> dict[bytes, tuple[int, bytes]]:
+    """Chunk tag → (size the chunk header states, the bytes the file holds of it)."""
     if len(data) == 0:
         raise InputError(f"{name}: the file is empty (0 bytes)")
     if len(data) < 12 or data[:4] != b"RIFF" or data[8:12] != b"WAVE":
         raise InputError(f"{name}: not a WAV file (no RIFF/WAVE header)")
-    chunks: dict[bytes, bytes] = {}
+    chunks: dict[bytes, tuple[int, bytes]] = {}
     at = 12
     while at + 8 <= len(data):
         tag, size = data[at : at + 4], struct.unpack("<I", data[at + 4 : at + 8])[0]
         body = data[at + 8 : at + 8 + size]
-        chunks.setdefault(tag, body)
+        chunks.setdefault(tag, (size, body))
         at += 8 + size + (size & 1)
-    if b"fmt " not in chunks or len(chunks[b"fmt "]) < 16:
+    if b"fmt " not in chunks or len(chunks[b"fmt "][1]) < 16:
         raise InputError(f"{name}: WAV file has no valid `fmt ` chunk (truncated?)")
     if b"data" not in chunks:
         raise InputError(f"{name}: WAV file has no `data` chunk (truncated?)")
     return chunks
 
 
+_PCM, _FLOAT, _EXTENSIBLE = 1, 3, 0xFFFE
+_BITS = {_PCM: (8, 16, 24, 32), _FLOAT: (32, 64)}
+
+
+def _check_format(name: str, tag: int, channels: int, rate: int, align: int, bits: int) -> None:
+    """InputError unless the ``fmt `` chunk describes audio this reader decodes exactly."""
+    if tag not in _BITS:
+        raise InputError(f"{name}: WAV encoding {tag} is not supported (PCM or IEEE float only)")
+    if bits not in _BITS[tag]:
+        kind, allowed = ("PCM", "8, 16, 24 or 32") if tag == _PCM else ("float", "32 or 64")
+        raise InputError(f"{name}: {bits}-bit {kind} WAV is not supported ({allowed})")
+    if rate == 0:
+        raise InputError(f"{name}: WAV header says the sample rate is 0 Hz")
+    if channels == 0:
+        raise InputError(f"{name}: WAV header says 0 channels")
+    expected = channels * (bits // 8)
+    if align != expected:
+        raise InputError(
+            f"{name}: inconsistent WAV header: block_align is {align} bytes, but {channels} "
+            f"channel{'s' * (channels != 1)} × {bits // 8} bytes per {bits}-bit sample "
+            f"= {expected}"
+        )
+
+
+def _decode(raw: bytes, tag: int, bits: int) -> NDArray[np.float64]:
+    """Interleaved samples of whole frames as float64 (PCM scaled to full scale 1)."""
+    if tag == _FLOAT:
+        return np.frombuffer(raw, dtype=np.dtype(f"<f{bits // 8}")).astype(np.float64)
+    if bits == 24:
+        b = np.frombuffer(raw, dtype=np.uint8).reshape(-1, 3)
+        ints = (
+            b[:, 0].astype(np.int32)
+            | (b[:, 1].astype(np.int32) << 8)
+            | (b[:, 2].astype(np.int32) << 16)
+        )
+        ints = np.where(ints >= 1 << 23, ints - (1 << 24), ints)
+        return ints / float(1 << 23)
+    if bits == 8:
+        return (np.frombuffer(raw, dtype=np.uint8).astype(np.float64) - 128.0) / 128.0
+    dtype = np.dtype(f"<i{bits // 8}")
+    return np.frombuffer(raw, dtype=dtype).astype(np.float64) / float(1 << (bits - 1))
+
+
 def read_wav(path: ImagePath) -> WavAudio:
-    """Decode 8/16/24/32-bit PCM or 32/64-bit float WAV; several channels are averaged."""
+    """Decode 8/16/24/32-bit PCM or 32/64-bit float WAV; several channels are averaged.
+
+    A header that does not describe such audio exactly (encoding, bit depth, 0 Hz,
+    0 channels, a ``block_align`` other than channels × bytes per sample) is an InputError.
+    A file cut short is read up to its last whole frame, and the repair is recorded in the
+    result (``truncated_frames``, ``partial_frame_bytes``, ``repairs``).
+    """
     name = os.fspath(path)
     try:
         data = Path(name).read_bytes()
     except OSError as exc:
         raise InputError(f"{name}: cannot read ({exc.strerror})") from None
     chunks = _riff_chunks(data, name)
-    fmt = chunks[b"fmt "]
+    fmt = chunks[b"fmt "][1]
     tag, channels, rate, _, align, bits = struct.unpack("<HHIIHH", fmt[:16])
-    if tag == 0xFFFE and len(fmt) >= 26:  # WAVE_FORMAT_EXTENSIBLE: the sub-format's first word
+    if tag == _EXTENSIBLE and len(fmt) >= 26:  # the sub-format's first word is the encoding
         tag = struct.unpack("<H", fmt[24:26])[0]
-    if rate == 0:
-        raise InputError(f"{name}: WAV header says the sample rate is 0 Hz")
-    if channels == 0 or align == 0:
-        raise InputError(f"{name}: WAV header says 0 channels")
-    body = chunks[b"data"]
+    _check_format(name, tag, channels, rate, align, bits)
+    declared, body = chunks[b"data"]
     usable = len(body) - len(body) % align
-    if tag == 1:
-        if bits not in (8, 16, 24, 32):
-            raise InputError(f"{name}: {bits}-bit PCM is not supported (8, 16, 24 or 32)")
-        try:
-            with wave.open(name, "rb") as reader:
-                raw = reader.readframes(reader.getnframes())
-        except (wave.Error, EOFError, struct.error):
-            raw = body[:usable]
-        raw = raw[: len(raw) - len(raw) % align]
-        width = bits // 8
-        if width == 3:
-            b = np.frombuffer(raw, dtype=np.uint8).reshape(-1, 3)
-            ints = (
-                b[:, 0].astype(np.int32)
-                | (b[:, 1].astype(np.int32) << 8)
-                | (b[:, 2].astype(np.int32) << 16)
-            )
-            ints = np.where(ints >= 1 << 23, ints - (1 << 24), ints)
-            x = ints / float(1 << 23)
-        elif width == 1:
-            x = (np.frombuffer(raw, dtype=np.uint8).astype(np.float64) - 128.0) / 128.0
-        else:
-            dtype = np.dtype(f"<i{width}")
-            x = np.frombuffer(raw, dtype=dtype).astype(np.float64) / float(1 << (bits - 1))
-        encoding = f"pcm{bits}"
-    elif tag == 3:
-        if bits not in (32, 64):
-            raise InputError(f"{name}: {bits}-bit float WAV is not supported (32 or 64)")
-        x = np.frombuffer(body[:usable], dtype=np.dtype(f"<f{bits // 8}")).astype(np.float64)
-        encoding = f"float{bits}"
-    else:
-        raise InputError(f"{name}: WAV encoding {tag} is not supported (PCM or IEEE float only)")
+    x = _decode(body[:usable], tag, bits)
     if x.size == 0:
         raise InputError(f"{name}: WAV file holds no samples")
     x = x.reshape(-1, channels).mean(axis=1)
     as_audio(x, f"{name}: samples")  # NaN / inf in a float WAV are an error, not a repair
-    return WavAudio(x, float(rate), int(channels), encoding)
+    return WavAudio(
+        x,
+        float(rate),
+        int(channels),
+        f"{'pcm' if tag == _PCM else 'float'}{bits}",
+        truncated_frames=max(0, declared // align - usable // align),
+        partial_frame_bytes=len(body) % align,
+    )
 
 
 def write_wav(path: ImagePath, samples: NDArray[np.float64], sample_rate: int) -> None:
@@ -164,20 +217,38 @@ def write_wav(path: ImagePath, samples: NDArray[np.float64], sample_rate: int) -
 
 
 class ArrayAudioSource:
-    """Audio from an array (or a decoded WAV), cut into ``chunk`` second pieces."""
+    """Audio from an array (or a decoded WAV), cut into ``chunk`` second pieces.
+
+    ``repairs`` and ``truncated_frames`` carry what decoding repaired (see :class:`WavAudio`);
+    :func:`~empathy_rules.devices.feature_steps` copies them into its ``StreamStats``.
+    """
 
     def __init__(
-        self, samples: NDArray[np.float64], sample_rate: float, *, chunk: float = 0.1
+        self,
+        samples: NDArray[np.float64],
+        sample_rate: float,
+        *,
+        chunk: float = 0.1,
+        repairs: tuple[str, ...] = (),
+        truncated_frames: int = 0,
     ) -> None:
         self.samples = as_audio(samples)
         self.sample_rate = check_rate(sample_rate, "audio sample rate")
         self.chunk = max(1, round(chunk * self.sample_rate))
+        self.repairs = tuple(repairs)
+        self.truncated_frames = int(truncated_frames)
 
     @classmethod
     def from_wav(cls, path: ImagePath, *, chunk: float = 0.1) -> ArrayAudioSource:
-        """A source reading a WAV file."""
+        """A source reading a WAV file, with the repairs decoding made."""
         wav = read_wav(path)
-        return cls(wav.samples, wav.sample_rate, chunk=chunk)
+        return cls(
+            wav.samples,
+            wav.sample_rate,
+            chunk=chunk,
+            repairs=wav.repairs,
+            truncated_frames=wav.truncated_frames,
+        )
 
     def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
         """Consecutive chunks from t = 0."""

@@ -10,7 +10,13 @@ Alignment rules (each repair is counted in :class:`StreamStats`, never silent):
   newest video frame stamped in that span — older frames of the span are ``skipped_frames``;
   a span without a frame gives ``None`` visual features (``missing_frames``); a frame
   stamped at or before the previous frame is dropped (``out_of_order_frames``);
-* touch chunks follow the audio rule; each step lists the positions in contact during it.
+* touch chunks follow the audio rule; each step lists the positions in contact during it;
+  a touch source at another sample rate than the profile's is analysed at its own rate,
+  with the profile's sample counts kept as durations (:meth:`TouchConfig.at_rate`) — said
+  in ``repairs``;
+* audio samples at or beyond the profile's ``clip_level`` are kept as they are and counted
+  (``audio_clipped_samples``); what a source repaired while decoding (a WAV file cut short)
+  is copied from its ``repairs`` and ``truncated_frames`` attributes.
 """
 
 from __future__ import annotations
@@ -25,7 +31,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from empathy_rules.devices._audio import AudioFeatures
-from empathy_rules.devices._config import AUDIO_FEATURES, VISUAL_FEATURES, DeviceProfile
+from empathy_rules.devices._config import (
+    AUDIO_FEATURES,
+    VISUAL_FEATURES,
+    DeviceProfile,
+    TouchConfig,
+)
 from empathy_rules.devices._sources import ArrayAudioSource, AudioSource, FrameSource, VideoSource
 from empathy_rules.devices._touch import TouchEvent, TouchTracker
 from empathy_rules.devices._validate import check_rate
@@ -64,9 +75,18 @@ class StepConsumer(Protocol):
 
 @dataclass
 class StreamStats:
-    """Counts of every repair the stream made."""
+    """Counts of every repair the stream made, and one line for each that is not a count.
+
+    ``audio_samples`` counts the audio samples analysed (gap zeros included), a base for
+    ``audio_clipped_samples``; ``repairs`` holds ``(modality, message)`` pairs such as
+    ``("audio", "the file is cut short: ...")`` or a touch recording analysed at its own
+    sample rate.
+    """
 
     steps: int = 0
+    audio_samples: int = 0
+    audio_clipped_samples: int = 0
+    audio_truncated_frames: int = 0
     audio_gap_samples: int = 0
     audio_overlap_samples: int = 0
     late_chunks: int = 0
@@ -75,6 +95,7 @@ class StreamStats:
     out_of_order_frames: int = 0
     touch_gap_samples: int = 0
     touch_overlap_samples: int = 0
+    repairs: list[tuple[str, str]] = field(default_factory=list)
 
 
 @dataclass(frozen=True)
@@ -115,6 +136,25 @@ def _contiguous(
         expected = start + n
 
 
+def _rate_note(profile: DeviceProfile, used: TouchConfig) -> str:
+    """What analysing a touch recording at its own sample rate changed, in one line."""
+    given = profile.touch
+    assert given is not None  # only called for a profile with a touch array
+
+    def ms(samples: int, rate: float) -> str:
+        return f"{1000.0 * samples / rate:.3g} ms"
+
+    return (
+        f"recorded at {used.sample_rate:g} Hz, profile `{profile.name}` expects "
+        f"{given.sample_rate:g} Hz; analysed at {used.sample_rate:g} Hz with the profile's "
+        f"sample counts kept as durations: debounce {given.debounce} → {used.debounce} "
+        f"samples ({ms(given.debounce, given.sample_rate)} → "
+        f"{ms(used.debounce, used.sample_rate)}), baseline update every "
+        f"{given.baseline_block} → {used.baseline_block} samples, initial baseline "
+        f"{given.baseline_init} → {used.baseline_init} samples"
+    )
+
+
 def feature_steps(
     profile: DeviceProfile,
     *,
@@ -142,15 +182,22 @@ def feature_steps(
         if profile.microphone is None:
             raise InputError(f"device profile `{profile.name}` has no microphone")
         extractor = AudioFeatures(profile.microphone, audio.sample_rate, rate=step_rate)
+        counts.audio_truncated_frames += int(getattr(audio, "truncated_frames", 0))
+        counts.repairs.extend(("audio", str(r)) for r in getattr(audio, "repairs", ()))
 
         def run_audio() -> Iterator[dict[str, Any]]:
+            done = extractor.stats.samples, extractor.stats.clipped_samples
             for block in _contiguous(
                 ((t, np.asarray(x, dtype=np.float64)) for t, x in audio.chunks()),
                 audio.sample_rate,
                 counts,
                 "audio",
             ):
-                yield from extractor.feed(block)
+                records = extractor.feed(block)
+                counts.audio_samples += extractor.stats.samples - done[0]
+                counts.audio_clipped_samples += extractor.stats.clipped_samples - done[1]
+                done = extractor.stats.samples, extractor.stats.clipped_samples
+                yield from records
             yield from extractor.finish()
 
         audio_records = run_audio()
@@ -166,7 +213,10 @@ def feature_steps(
     if touch is not None:
         if profile.touch is None:
             raise InputError(f"device profile `{profile.name}` has no touch array")
-        tracker = TouchTracker(profile.touch)
+        touch_config = profile.touch.at_rate(check_rate(touch.rate, "touch sample rate"))
+        if touch_config is not profile.touch:
+            counts.repairs.append(("touch", _rate_note(profile, touch_config)))
+        tracker = TouchTracker(touch_config)
         touch_blocks = _contiguous(touch.chunks(), touch.rate, counts, "touch")
     pending_frame: tuple[float, NDArray[np.uint8]] | None = None
     last_frame_t = -math.inf
@@ -249,12 +299,15 @@ def recorded_feature_steps(
     *,
     profile: DeviceProfile | None = None,
     detect_faces: bool | None = None,
+    stats: StreamStats | None = None,
 ) -> Iterator[dict[str, Any]]:
     """Feature records of recordings, one dict per step with ``"t"`` and every feature key.
 
     ``audio`` is a WAV path or an audio source, ``video`` a frame source path (``.npy``,
     image folder, video file) or a video source. Faces are detected when OpenCV is
     installed (``detect_faces=None``), always (``True``: error without it) or never.
+    ``stats``, when given, receives the counts and repairs of :func:`feature_steps` (a
+    truncated WAV file, clipped samples, ...).
     """
     if audio is None and video is None:
         raise InputError("give at least one recording: audio, video or both")
@@ -279,7 +332,7 @@ def recorded_feature_steps(
             if detect_faces:
                 raise
     for step in feature_steps(
-        profile, audio=audio_source, video=video_source, rate=rate, detector=detector
+        profile, audio=audio_source, video=video_source, rate=rate, detector=detector, stats=stats
     ):
         yield dict(step.features)
 

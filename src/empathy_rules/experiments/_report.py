@@ -70,12 +70,33 @@ def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], fmt: ReportFor
     return "\n".join(lines) + "\n"
 
 
-def _skipped(skipped: Sequence[SkippedRow], fmt: ReportFormat) -> str:
+def _grouped(skipped: Sequence[SkippedRow]) -> list[str]:
+    """One entry per run of consecutive rows of one file skipped for the same reason.
+
+    Every line number is kept: ``f.csv:2, 3, 4, 6: reason``.
+    """
+    runs: list[tuple[str, str, list[int]]] = []
+    for s in skipped:
+        if s.line is None:
+            runs.append((s.file, s.reason, []))
+        elif runs and runs[-1][:2] == (s.file, s.reason) and runs[-1][2]:
+            runs[-1][2].append(s.line)
+        else:
+            runs.append((s.file, s.reason, [s.line]))
+    return [
+        f"{file}:{', '.join(map(str, lines))}: {reason}" if lines else f"{file}: {reason}"
+        for file, reason, lines in runs
+    ]
+
+
+def _skipped(skipped: Sequence[SkippedRow], fmt: ReportFormat, *, group: bool = False) -> str:
     if not skipped:
         return ""
-    lines = [f"{len(skipped)} row(s) skipped:"] + [f"  {s}" for s in skipped]
+    entries = _grouped(skipped) if group else [str(s) for s in skipped]
+    lines = [f"{len(skipped)} row(s) skipped:"] + [f"  {e}" for e in entries]
     if fmt is ReportFormat.MARKDOWN:
-        lines = [f"**{len(skipped)} row(s) skipped:**", ""] + [f"- `{s}`" for s in skipped]
+        # double backticks: the reasons quote values in single ones
+        lines = [f"**{len(skipped)} row(s) skipped:**", ""] + [f"- `` {e} ``" for e in entries]
     return "\n" + "\n".join(lines) + "\n"
 
 
@@ -141,7 +162,7 @@ def _questionnaire(
         if reference is not None:
             headers.append(f"paper ({a} / {b})")
         parts.append(_title(title, fmt) + _table(headers, rows, fmt))
-    return "\n".join(parts) + _skipped(report.skipped, fmt)
+    return "\n".join(parts) + _skipped(report.skipped, fmt, group=True)
 
 
 def _interactions(report: InteractionReport, fmt: ReportFormat, note: str) -> str:

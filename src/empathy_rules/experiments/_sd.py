@@ -5,6 +5,11 @@ percentage of the total ratings over the factor's items (paper 000 §4.1): the s
 (scored) ratings over the largest possible sum, per test condition TC_n and robot (Tables 7
 and 8) and per robot over all conditions (Table 9). Robots are compared per condition with a
 paired (default: each subject rated both robots) or Welch t-test on the subjects' own values.
+
+Bad rows are errors naming the file and line, or, with ``skip_bad``, left out and named one by
+one in ``skipped``: a bad row itself, every row of a block (subject, robot, TC) it leaves
+incomplete, and, for the paired test, every row of a block whose subject no longer has the other
+robot in that TC ("unpaired after skipping").
 """
 
 from __future__ import annotations
@@ -13,7 +18,7 @@ import enum
 import math
 import warnings
 from collections.abc import Iterable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 from empathy_rules.errors import InputError
@@ -67,16 +72,23 @@ class Rating:
     item: str
     rating: int
     score: int
+    line: int | None = field(default=None, compare=False)
+    """The line of the responses file it was read from (for messages), if known."""
 
 
 @dataclass(frozen=True)
 class Responses:
-    """Validated questionnaire responses: every block (subject, robot, TC) rates every item once."""
+    """Validated questionnaire responses: every block (subject, robot, TC) rates every item once.
+
+    ``skip_bad`` records whether bad rows were left out (and listed in ``skipped``) rather than
+    raised; :func:`analyse_questionnaire` then also leaves out blocks left unpaired.
+    """
 
     questionnaire: Questionnaire
     ratings: tuple[Rating, ...]
     skipped: tuple[SkippedRow, ...] = ()
     source: str = "<records>"
+    skip_bad: bool = False
 
     @classmethod
     def from_records(
@@ -183,25 +195,32 @@ def _validate(
         seen[key] = line
         rating = int(value)
         block_rows.setdefault((subject, robot, tc), []).append(
-            (line, Rating(subject, robot, tc, item.id, rating, q.score(item, rating)))
+            (line, Rating(subject, robot, tc, item.id, rating, q.score(item, rating), line))
         )
     kept: list[Rating] = []
     for (subject, robot, tc), block in block_rows.items():
         have = {r.item for _, r in block}
         lacking = [i.id for i in q.items if i.id not in have]
         if lacking:
-            first = min(line for line, _ in block)
-            problems.bad(
-                source,
-                first,
-                f"subject `{subject}` misses item{'s' if len(lacking) > 1 else ''} "
-                f"{', '.join(lacking)} for robot {robot} in {tc} "
-                f"({len(block)} row{'s' if len(block) > 1 else ''} of this block "
-                f"{'left out' if skip_bad else 'found'})",
-            )
+            misses = f"misses item{'s' if len(lacking) > 1 else ''} {', '.join(lacking)}"
+            if skip_bad:  # every row of the incomplete block is named, each with its line
+                for line in sorted(line for line, _ in block):
+                    problems.bad(
+                        source,
+                        line,
+                        f"left out with the incomplete block of subject `{subject}` / robot "
+                        f"{robot} / {tc}, which {misses}",
+                    )
+            else:  # raises
+                problems.bad(
+                    source,
+                    min(line for line, _ in block),
+                    f"subject `{subject}` {misses} for robot {robot} in {tc} "
+                    f"({len(block)} row{'s' if len(block) > 1 else ''} of this block found)",
+                )
             continue
         kept.extend(r for _, r in block)
-    return Responses(q, tuple(kept), tuple(problems.skipped), source)
+    return Responses(q, tuple(kept), tuple(problems.skipped), source, skip_bad)
 
 
 @dataclass(frozen=True)
@@ -341,11 +360,10 @@ def _ttest(
     stats = scipy_stats()
     if kind is TTestKind.PAIRED:
         unpaired = sorted(set(first) ^ set(second), key=natural_key)
-        if unpaired:
+        if unpaired:  # only hand-built responses with incomplete blocks get here
             raise InputError(
                 f"{where}: a paired t-test needs every subject to rate both robots; "
-                f"{', '.join(unpaired)} rated only one (use the Welch test, or --skip-bad "
-                "to leave their rows out)"
+                f"{', '.join(unpaired)} rated only one (use the Welch test)"
             )
         subjects = sorted(first, key=natural_key)
         a = [first[s] for s in subjects]
@@ -369,17 +387,78 @@ def _ttest(
     return finite_or_none(result.statistic), finite_or_none(result.pvalue), finite_or_none(df), n
 
 
+def _line_key(rating: Rating) -> tuple[int, int]:
+    return (0, rating.line) if rating.line is not None else (1, 0)
+
+
+def _pair_blocks(
+    responses: Responses,
+    ratings: Sequence[Rating],
+    pair: tuple[str, str],
+    *,
+    skip_bad: bool,
+) -> tuple[list[Rating], list[SkippedRow]]:
+    """The ratings a paired test can use, and the rows left out as unpaired (one per row).
+
+    A block (subject, robot, TC) of one compared robot whose subject has no block of the other
+    robot in that TC is an error naming its first line, or, with ``skip_bad``, left out of that
+    TC altogether (values and tests alike, so FFV and EFV stay over the same subjects).
+    """
+    blocks: dict[tuple[str, str], dict[str, list[Rating]]] = {}
+    for r in ratings:
+        if r.robot in pair:
+            blocks.setdefault((r.condition, r.subject), {}).setdefault(r.robot, []).append(r)
+    unpaired = sorted(
+        (sorted(rows, key=_line_key) for by_robot in blocks.values() if len(by_robot) == 1
+         for rows in by_robot.values()),
+        key=lambda rows: _line_key(rows[0]),
+    )  # fmt: skip
+    if not unpaired:
+        return list(ratings), []
+    source = responses.source
+    if not skip_bad:
+        first = unpaired[0][0]
+        tc = first.condition
+        names = sorted({rows[0].subject for rows in unpaired if rows[0].condition == tc},
+                       key=natural_key)  # fmt: skip
+        at = f"{source}:{first.line}" if first.line is not None else source
+        raise InputError(
+            f"{at}: a paired t-test needs every subject to rate both robots {pair[0]} and "
+            f"{pair[1]} in each TC; in {tc}, {', '.join(names)} rated only one (use the Welch "
+            "test, test='welch' / --test welch, or skip_bad=True / --skip-bad to leave the "
+            "unpaired blocks out)"
+        )
+    left_out: set[tuple[str, str, str]] = set()
+    skipped: list[SkippedRow] = []
+    for rows in unpaired:
+        r = rows[0]
+        other = pair[1] if r.robot == pair[0] else pair[0]
+        reason = (
+            f"unpaired after skipping: the block of subject `{r.subject}` / robot {r.robot} / "
+            f"{r.condition} is left out of {r.condition} (values and paired t-test), as "
+            f"`{r.subject}` has no usable ratings of robot {other} there"
+        )
+        skipped.extend(SkippedRow(source, x.line, reason) for x in rows)
+        left_out.add((r.subject, r.robot, r.condition))
+    return [r for r in ratings if (r.subject, r.robot, r.condition) not in left_out], skipped
+
+
 def analyse_questionnaire(
     responses: Responses,
     *,
     test: TTestKind | str = TTestKind.PAIRED,
     alpha: float = 0.05,
     robots: tuple[str, str] | None = None,
+    skip_bad: bool | None = None,
 ) -> QuestionnaireReport:
     """FFV/EFV (every factor) per condition and robot and overall, with t-tests between robots.
 
     ``robots`` picks the two robots compared (default: the questionnaire's first two, or the
     two found in the data). Significance is ``p < alpha``.
+
+    With the paired test, a subject who rated only one of the two robots in a TC is an error,
+    or, with ``skip_bad`` (default: as the responses were read), that block is left out of
+    that TC, its values and the overall ones, and every row of it is named in ``skipped``.
     """
     try:
         kind = TTestKind(test) if isinstance(test, str) else test
@@ -408,6 +487,20 @@ def analyse_questionnaire(
         for r in pair:
             if r not in found_robots:
                 raise InputError(f"robot `{r}` has no ratings (found: {', '.join(order)})")
+    unpaired: list[SkippedRow] = []
+    if kind is TTestKind.PAIRED:
+        keep, unpaired = _pair_blocks(
+            responses,
+            ratings,
+            pair,
+            skip_bad=responses.skip_bad if skip_bad is None else skip_bad,
+        )
+        if not any(r.robot == pair[0] for r in keep):
+            raise InputError(
+                f"{responses.source}: no subject rated both robots {pair[0]} and {pair[1]} in "
+                "the same TC, so a paired t-test has nothing to compare (use the Welch test)"
+            )
+        ratings = tuple(keep)
     found_tcs = {r.condition for r in ratings}
     conditions = tuple(c for c in q.conditions if c.id in found_tcs) + tuple(
         Condition(tc) for tc in sorted(found_tcs - {c.id for c in q.conditions}, key=natural_key)
@@ -485,5 +578,5 @@ def analyse_questionnaire(
         alpha=float(alpha),
         test=kind,
         subjects=len({r.subject for r in ratings}),
-        skipped=responses.skipped,
+        skipped=(*responses.skipped, *unpaired),
     )

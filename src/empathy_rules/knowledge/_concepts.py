@@ -22,6 +22,7 @@ from empathy_rules.knowledge._document import Document
 __all__ = [
     "Concept",
     "ConceptHierarchy",
+    "attribute_keys",
     "compile_concepts",
     "link_concepts",
     "normalise_reference",
@@ -223,12 +224,20 @@ def link_concepts(ctx: CompileContext) -> None:
             direct[name].add(other)
             direct[other].add(name)
     for name, opposed in direct.items():  # two concepts with a common descendant cannot contrast
-        for other in opposed:
-            if name < other and _common_descendant(name, other, ancestors):
+        for other in sorted(opposed):
+            if name >= other:
+                continue
+            both = _common_descendants(name, other, ancestors)
+            if both:
+                # report at the concept where the two lines meet (the fewest ancestors)
+                meet = min(both, key=lambda c: (len(ancestors[c]), c))
+                where = resolved[name].location
                 ctx.error(
                     "E305",
-                    f"`{name}` contrasts `{other}` but some concept is-a both",
-                    resolved[name].location or SourceLocation("?"),
+                    f"`{meet}` is-a both `{name}` and `{other}`, which contrast"
+                    + (f" (declared at {where})" if where is not None else ""),
+                    resolved[meet].location or where or SourceLocation("?"),
+                    hint=f"drop one of `{meet}`'s is-a links, or the contrast",
                 )
     contrasted = {
         name: frozenset(c for a in ancestors[name] for c in direct.get(a, ())) for name in resolved
@@ -241,8 +250,8 @@ def link_concepts(ctx: CompileContext) -> None:
     )
 
 
-def _common_descendant(a: str, b: str, ancestors: Mapping[str, frozenset[str]]) -> bool:
-    return any(a in anc and b in anc for anc in ancestors.values())
+def _common_descendants(a: str, b: str, ancestors: Mapping[str, frozenset[str]]) -> list[str]:
+    return [c for c, anc in ancestors.items() if a in anc and b in anc]
 
 
 def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str, frozenset[str]]:
@@ -285,27 +294,54 @@ def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str
     return done
 
 
+def attribute_keys(
+    ctx: CompileContext, doc: Document, table: Mapping[str, Any], *path: str | int
+) -> dict[str, str]:
+    """The keys of a mapping keyed by attributes (``AFFIRMATIVE`` or ``<AFFIRMATIVE>``):
+    canonical name -> the key as written. Two spellings of one name are E303."""
+    found: dict[str, str] = {}
+    for raw in table:
+        name = normalise_reference(str(raw))
+        if name in found:
+            ctx.error(
+                "E303",
+                f"`{raw}` and `{found[name]}` both name {name}",
+                doc.key_loc(*path, raw),
+                hint="keep one of them",
+            )
+            continue
+        found[name] = str(raw)
+    return found
+
+
 def resolve_ref(
-    ctx: CompileContext, doc: Document, value: Any, *path: str | int, what: str = "concept"
+    ctx: CompileContext,
+    doc: Document,
+    value: Any,
+    *path: str | int,
+    what: str = "concept",
+    at: SourceLocation | None = None,
 ) -> str | None:
-    """Resolve a concept reference written in ``doc`` at ``path``; E301 with a hint if unknown."""
+    """Resolve a concept reference written in ``doc`` at ``path`` (or exactly ``at``); E301
+    with a hint if unknown."""
     hierarchy = ctx.concepts
     if hierarchy is None or not isinstance(value, str):
         return None
     found = hierarchy.lookup(value)
     if found is None:
+        where = at if at is not None else doc.loc(*path)
         if "/" in value and all(hierarchy.lookup(p) for p in value.split("/")):
             ctx.error(
                 "E308",
                 f"`{value}` is not an is-a path of the concept hierarchy",
-                doc.loc(*path),
+                where,
                 hint="write the path from ancestor to descendant",
             )
         else:
             ctx.error(
                 "E301",
                 f"unknown {what} `{value}`",
-                doc.loc(*path),
+                where,
                 hint=did_you_mean(normalise_reference(value), hierarchy.aliases),
             )
     return found

@@ -10,7 +10,7 @@ from typing import Any
 
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._concepts import normalise_reference
+from empathy_rules.knowledge._concepts import attribute_keys, normalise_reference
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
 
@@ -58,9 +58,10 @@ def compile_priority_tables(doc: Document, ctx: CompileContext) -> None:
         at = doc.key_loc("tables", raw_name)
         rows: Mapping[str, Any] = body.get("cells", {})
         cells: dict[tuple[str, str], PriorityCell] = {}
+        answers = attribute_keys(ctx, doc, rows, "tables", raw_name, "cells")
         for answer in ANSWER_ATTRIBUTES:
-            row = rows.get(answer)
-            if row is None:
+            raw_answer = answers.get(answer)
+            if raw_answer is None:
                 ctx.error(
                     "E402",
                     f"PRIORITY table `{name}` has no row for {answer}",
@@ -69,13 +70,16 @@ def compile_priority_tables(doc: Document, ctx: CompileContext) -> None:
                     "NON-TOUCHED: utterance}`",
                 )
                 continue
+            row = rows[raw_answer]
+            touches = attribute_keys(ctx, doc, row, "tables", raw_name, "cells", raw_answer)
             for touch in TOUCH_ATTRIBUTES:
-                value = row.get(touch)
+                raw_touch = touches.get(touch)
+                value = None if raw_touch is None else row[raw_touch]
                 if value is None:
                     ctx.error(
                         "E402",
                         f"PRIORITY table `{name}` misses the cell {answer} × {touch}",
-                        doc.key_loc("tables", raw_name, "cells", answer),
+                        doc.key_loc("tables", raw_name, "cells", raw_answer),
                         hint="add the cell with `action` or `utterance`",
                     )
                     continue

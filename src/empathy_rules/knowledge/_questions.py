@@ -15,7 +15,12 @@ from typing import Any
 
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._concepts import ConceptHierarchy, normalise_reference, resolve_ref
+from empathy_rules.knowledge._concepts import (
+    ConceptHierarchy,
+    attribute_keys,
+    normalise_reference,
+    resolve_ref,
+)
 from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document, Path
 from empathy_rules.knowledge._priority import SECTION as PRIORITY_SECTION
@@ -282,11 +287,23 @@ def _compile_question(
 ) -> None:
     at = doc.key_loc("questions", raw_id)
     base: Path = ("questions", raw_id)
-    parts = [p for p in raw_id.split("/") if p.strip()]
-    path = tuple(
-        resolved for p in parts if (resolved := resolve_ref(ctx, doc, p, *base)) is not None
-    )
-    if len(path) != len(parts) or not path:
+    # an unknown concept is reported where it is written; the rest of the question is still
+    # checked (under its id as written) but not defined
+    valid = True
+    resolved_parts: list[str] = []
+    line = doc.line_text(at.line) or ""
+    offset = 1 if line[at.column - 1 : at.column] in ("'", '"') else 0  # a quoted key
+    for part in raw_id.split("/"):
+        column = at.column + offset + (len(part) - len(part.lstrip()))
+        offset += len(part) + 1
+        if not part.strip():
+            continue
+        where = SourceLocation(at.file, at.line, column)
+        found = resolve_ref(ctx, doc, part, *base, what="concept", at=where)
+        valid = valid and found is not None
+        resolved_parts.append(found if found is not None else normalise_reference(part))
+    path = tuple(resolved_parts)
+    if not path:
         return
     qid = "/".join(path)
     condition: set[str] = set()
@@ -304,11 +321,13 @@ def _compile_question(
         )
         touch_position = resolve_ref(ctx, doc, touch_raw, *touch_path, what="touch position")
         if touch_position is None:
-            return
+            valid = False
+            touch_position = normalise_reference(str(touch_raw))
     focus_raw = body.get("focus", path[-1])
     focus = resolve_ref(ctx, doc, focus_raw, *base, "focus") if "focus" in body else path[-1]
     if focus is None:
-        return
+        valid = False
+        focus = normalise_reference(str(focus_raw))
     wanted_answers = set(ANSWER_ATTRIBUTES)
     wanted_touch = set(TOUCH_ATTRIBUTES) if touch_position is not None else set()
     missing = (wanted_answers | wanted_touch) - condition
@@ -341,8 +360,9 @@ def _compile_question(
     requested = frozenset({"requested"}) if touch_position is not None else frozenset()
     replies: dict[str, Reply] = {}
     reply_table: Mapping[str, Any] = body.get("reply", {})
-    for raw_attr, spec in reply_table.items():
-        attr = normalise_reference(raw_attr)
+    written = attribute_keys(ctx, doc, reply_table, *base, "reply")
+    for attr, raw_attr in written.items():
+        spec = reply_table[raw_attr]
         if attr not in ANSWER_ATTRIBUTES:
             ctx.warning(
                 "W401",
@@ -357,7 +377,7 @@ def _compile_question(
         if compiled is not None:
             replies[attr] = compiled
     for attr in ANSWER_ATTRIBUTES:
-        if attr not in reply_table and attr in condition:
+        if attr not in written and attr in condition:
             ctx.error(
                 "E401",
                 f"REPLY table of `{qid}` has no reply for {attr}",
@@ -397,6 +417,8 @@ def _compile_question(
             at,
             hint="add `priority: PAPER-TABLE-2`",
         )
+    if not valid:
+        return
     ctx.define(
         SECTION,
         qid,
@@ -417,9 +439,10 @@ def _compile_cells(
     uses: dict[tuple[str, str], Winner | None],
     cells: dict[tuple[str, str], Cell],
 ) -> None:
+    answers = attribute_keys(ctx, doc, table, *base, "cells")
     for answer in ANSWER_ATTRIBUTES:
-        row = table.get(answer)
-        if row is None:
+        raw_answer = answers.get(answer)
+        if raw_answer is None:
             ctx.error(
                 "E401",
                 f"`{qid}` has no cells for {answer} (× TOUCHED, MIS-TOUCHED, NON-TOUCHED)",
@@ -427,17 +450,20 @@ def _compile_cells(
                 hint=f"add `{answer}: {{TOUCHED: {{action: ...}}, ...}}` under `cells:`",
             )
             continue
+        row = table[raw_answer]
+        touches = attribute_keys(ctx, doc, row, *base, "cells", raw_answer)
         for touch in TOUCH_ATTRIBUTES:
-            spec = row.get(touch)
-            cell_path = (*base, "cells", answer, touch)
-            if spec is None:
+            raw_touch = touches.get(touch)
+            if raw_touch is None:
                 ctx.error(
                     "E401",
                     f"`{qid}` misses the cell {answer} × {touch}",
-                    doc.key_loc(*base, "cells", answer),
+                    doc.key_loc(*base, "cells", raw_answer),
                     hint="add it; `{}` means no touch reply and the answer's reply",
                 )
                 continue
+            spec = row[raw_touch]
+            cell_path = (*base, "cells", raw_answer, raw_touch)
             fill = {"requested"} | ({"touched"} if touch != "NON-TOUCHED" else set())
             where = f"the {answer} × {touch} cell"
             action = None

@@ -244,21 +244,97 @@ def _grammar_path(vocabulary: Vocabulary) -> Path | None:
     return None
 
 
+_USED = re.compile(r"(?:Rule|Terminal) '([^']+)' used but not defined \(in rule ([^)]+)\)")
+_TWICE = re.compile(r"(?:Rule|Terminal) '([^']+)' defined more than once")
+_LISTED = re.compile(r"<([?!]?[\w.]+) :")
+_NAMED = re.compile(r"'([\w.]+)'")
+
+
+def _definitions(lines: list[str], name: str) -> list[int]:
+    """0-based indexes of the lines that define rule or terminal ``name``."""
+    head = re.compile(rf"^\s*[?!]?{re.escape(name)}(?:\.-?\d+)?\s*:")
+    return [i for i, text in enumerate(lines) if head.match(text)]
+
+
+def _word(lines: list[str], name: str, start: int) -> tuple[int, int] | None:
+    """1-based (line, column) of the first use of ``name`` as a word from line ``start`` on,
+    within that rule (its line and the ``|`` continuation lines after it)."""
+    word = re.compile(rf"(?<![\w.]){re.escape(name)}(?![\w])")
+    for i in range(start, len(lines)):
+        if i > start and not lines[i].lstrip().startswith("|"):
+            break
+        code = lines[i].split("//", 1)[0]
+        body = code.split(":", 1)[1] if i == start and ":" in code else code
+        found = word.search(body)
+        if found:
+            return i + 1, len(code) - len(body) + found.start() + 1
+    return None
+
+
+_COLLISION = re.compile(
+    r"Reduce/Reduce collision in Terminal\('([^']*)'\) between the following rules: "
+    r"((?:- <[^>]*> ?)+)"
+)
+
+
+def _summarise_collisions(message: str) -> str:
+    """Lark lists a reduce/reduce collision per terminal; group them by the rules involved."""
+    by_rules: dict[tuple[str, ...], list[str]] = {}
+    for terminal, rules in _COLLISION.findall(message):
+        key = tuple(sorted(r.strip() for r in re.findall(r"<[^>]*>", rules)))
+        by_rules.setdefault(key, []).append(terminal)
+    if not by_rules:
+        return message
+    parts = []
+    for rules, found in sorted(by_rules.items()):
+        terminals = sorted(set(found))
+        shown = ", ".join(terminals[:5]) + (
+            f" and {len(terminals) - 5} more" if len(terminals) > 5 else ""
+        )
+        parts.append(f"{' vs '.join(rules)} on {shown}")
+    return "reduce/reduce conflict: " + "; ".join(parts)
+
+
+def _grammar_position(lines: list[str], message: str) -> tuple[int, int]:
+    """Where in the grammar a Lark error without a position is: the undefined name's use,
+    the second definition of a name, or the first rule a conflict lists."""
+    if (found := _USED.search(message)) is not None:
+        for start in _definitions(lines, found.group(2).strip()):
+            if (at := _word(lines, found.group(1), start)) is not None:
+                return at
+    if (found := _TWICE.search(message)) is not None:
+        defined = _definitions(lines, found.group(1))
+        if len(defined) > 1:
+            index = defined[1]
+            return index + 1, len(lines[index]) - len(lines[index].lstrip()) + 1
+    for pattern in (_LISTED, _NAMED):
+        for name in pattern.findall(message):
+            defined = _definitions(lines, name.lstrip("?!"))
+            if defined:
+                index = defined[0]
+                return index + 1, len(lines[index]) - len(lines[index].lstrip()) + 1
+    return 1, 1
+
+
 def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
     """Report a Lark grammar error at the grammar's file:line:col."""
-    line, column = 1, 1
-    if isinstance(error, UnexpectedInput):
-        line, column = max(1, error.line or 1), max(1, error.column or 1)
-    else:
-        found = _POSITION.search(str(error))
-        if found:
-            line = int(found.group(1))
-            column = int(found.group(2) or 1)
-    message = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
     try:
         lines = path.read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError):
         lines = []
+    text = str(error).strip()
+    message = " ".join(part.strip() for part in text.splitlines() if part.strip())
+    if "Reduce/Reduce collision" in message:
+        message = _summarise_collisions(message)  # sorted: the same text and place every run
+    line, column = 1, 1
+    if isinstance(error, UnexpectedInput):
+        line, column = max(1, error.line or 1), max(1, error.column or 1)
+    elif (found := _POSITION.search(text)) is not None:
+        line = int(found.group(1))
+        column = int(found.group(2) or 1)
+    else:
+        line, column = _grammar_position(lines, message)
+    message = message or type(error).__name__
     source = lines[line - 1] if 0 < line <= len(lines) else None
     ctx.diagnostics.append(
         Diagnostic(
