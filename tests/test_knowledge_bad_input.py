@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -150,6 +151,17 @@ def test_symlink_loop(write_rule_set: WriteRuleSet) -> None:
     kb, found = compile_rule_set(root)
     assert kb is None
     assert {d.code for d in found} == {"E202"}
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs named pipes")
+def test_a_fifo_is_refused_not_waited_on(write_rule_set: WriteRuleSet) -> None:
+    root = write_rule_set({"a.yaml": HEADER + "concepts: {A: null}\n"})
+    os.mkfifo(root / "b.yaml")  # opening it for reading would block until a writer came
+    kb, found = compile_rule_set(root)
+    assert kb is None
+    [diag] = found
+    assert diag.code == "E001" and "a FIFO, not a regular file" in diag.message
+    assert diag.location.file.endswith("b.yaml")
 
 
 def test_extends_cycle(write_rule_set: WriteRuleSet) -> None:

@@ -32,3 +32,24 @@ def test_one_engine_serves_many_threads() -> None:
     for thread in threads:
         thread.join()
     assert all(found == serial for found in results.values())
+
+
+def test_memo_tables_are_per_thread() -> None:
+    """Threads that share a knowledge base share no mutable state: each has its memos."""
+    engine = lang.language(er.load_default()).engine
+    engine.clear_memos()
+    seen: list[int] = []
+
+    def work() -> None:
+        engine.meaning("I feel cold")
+        memos = engine._memos()
+        seen.append(len(memos.readings) + len(memos.skeletons) + len(memos.resolved))
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    thread.join()
+    mine = engine._memos()
+    assert seen[0] > 0
+    assert len(mine.readings) == len(mine.skeletons) == len(mine.resolved) == 0
+    engine.meaning("I feel cold")
+    assert len(mine.readings) == 1

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import re
+import stat
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path as FsPath
@@ -89,9 +90,21 @@ def read_text(
     """Read a knowledge file as UTF-8 text, refusing huge, unreadable or non-UTF-8 files."""
     start = SourceLocation(display, 1, 1)
     try:
-        size = path.stat().st_size
+        status = path.stat()
     except OSError as exc:
         return None, [Diagnostic(start, Severity.ERROR, "E001", f"cannot read file: {_os(exc)}")]
+    if not stat.S_ISREG(status.st_mode):  # a FIFO would block the reader, a device never end
+        what = "a FIFO" if stat.S_ISFIFO(status.st_mode) else "a device or special file"
+        return None, [
+            Diagnostic(
+                start,
+                Severity.ERROR,
+                "E001",
+                f"cannot read file: it is {what}, not a regular file",
+                hint="knowledge files are regular files",
+            )
+        ]
+    size = status.st_size
     if size > limits.max_file_bytes:
         return None, [
             Diagnostic(

@@ -3,9 +3,9 @@
 Everything that does not depend on the utterance is built once, in :class:`Engine`'s
 constructor: the Lark LALR analysis of the grammar (shared per grammar text), first-two-word
 indexes of multi-word entries and rewrites, is-a distances and the intention rules indexed
-by key concept. Three bounded memo tables (category sequence → parse skeleton, clause →
-intention, token reading → MEANING without its span) hold only derived data, so sharing one
-engine between threads is safe: a race at worst computes an entry twice.
+by key concept; none of it changes afterwards. Three bounded memo tables (category sequence
+→ parse skeleton, clause → intention, token reading → MEANING without its span) hold only
+derived data and are kept per thread, so threads sharing one engine share no mutable state.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import functools
 import hashlib
 import os
 import re
+import threading
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from itertools import islice
@@ -149,6 +150,19 @@ def cached_parser(grammar: str) -> Lark:
     return build_parser(grammar)
 
 
+class _Memos:
+    """One thread's bounded memo tables: derived data only, never shared between threads."""
+
+    __slots__ = ("readings", "resolved", "skeletons")
+
+    def __init__(self) -> None:
+        self.readings: dict[tuple[tuple[str, ...], tuple[str | None, ...]], _Reading] = {}
+        self.skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
+        self.resolved: dict[
+            tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
+        ] = {}
+
+
 @dataclass(frozen=True)
 class Tokens:
     """An utterance after normalisation: parallel per-token tuples plus word counts."""
@@ -280,21 +294,26 @@ class Engine:
         self._by_key, self._by_subject, self._by_object, self._by_shape = (
             {k: tuple(v) for k, v in table.items()} for table in tables
         )
-        self._readings: dict[tuple[tuple[str, ...], tuple[str | None, ...]], _Reading] = {}
-        self._skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
-        self._resolved: dict[
-            tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
-        ] = {}
+        self._local = threading.local()  # the memo tables, one set per thread
 
     def clear_memos(self) -> None:
-        """Empty the memo tables (parse skeletons, clause intentions, token readings).
+        """Empty this thread's memo tables (parse skeletons, clause intentions, readings).
 
         They hold only derived data and are bounded; clearing frees their memory or lets a
         benchmark measure utterances the engine has not seen.
         """
-        self._readings.clear()
-        self._skeletons.clear()
-        self._resolved.clear()
+        memos = self._memos()
+        memos.readings.clear()
+        memos.skeletons.clear()
+        memos.resolved.clear()
+
+    def _memos(self) -> _Memos:
+        """This thread's memo tables (made on the thread's first utterance)."""
+        try:
+            found: _Memos = self._local.memos
+        except AttributeError:
+            found = self._local.memos = _Memos()
+        return found
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -478,7 +497,7 @@ class Engine:
     # -- parsing -------------------------------------------------------------------------------
     def skeleton(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
         """The clauses of a category sequence and whether tokens had to be skipped (memoised)."""
-        memo = self._skeletons
+        memo = self._memos().skeletons
         found = memo.get(categories, memo)
         if found is not memo:
             return found  # type: ignore[return-value]
@@ -513,13 +532,14 @@ class Engine:
     ) -> tuple[str | None, bool]:
         """The intention for a clause and whether it absorbs the clause's negation."""
         memo_key = (shape, key, subj, objs, negated)
-        found = self._resolved.get(memo_key)
+        memo = self._memos().resolved
+        found = memo.get(memo_key)
         if found is not None:
             return found
         result = self._best(shape, key, subj, objs, negated)
-        if len(self._resolved) >= _MEMO_LIMIT:
-            self._resolved.clear()
-        self._resolved[memo_key] = result
+        if len(memo) >= _MEMO_LIMIT:
+            memo.clear()
+        memo[memo_key] = result
         return result
 
     def _best(
@@ -587,12 +607,13 @@ class Engine:
                 return Meaning((_NOTHING, None), None, False, 1.0, None, language=self.language)
             return Meaning((None, None), None, False, 0.0, None, language=self.language)
         memo_key = (tokens.categories, tokens.concepts)
-        reading = self._readings.get(memo_key)
+        readings = self._memos().readings
+        reading = readings.get(memo_key)
         if reading is None:
             reading = self._read(tokens)
-            if len(self._readings) >= _MEMO_LIMIT:
-                self._readings.clear()
-            self._readings[memo_key] = reading
+            if len(readings) >= _MEMO_LIMIT:
+                readings.clear()
+            readings[memo_key] = reading
         pair, iid, negated, factor, lo, hi, shape, key, obj, reply = reading
         coverage = (tokens.total - tokens.unknown) / tokens.total if tokens.total else 1.0
         spans = tokens.spans
