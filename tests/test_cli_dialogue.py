@@ -2,11 +2,23 @@
 
 from __future__ import annotations
 
+import builtins
+import importlib.util
 import io
 import json
+import math
+import re
+import sys
+from pathlib import Path
+
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import empathy_rules as er
 from empathy_rules.cli import run
+from empathy_rules.cli._chat import history_file
+from empathy_rules.cli._test import coverage_line
 
 from .conftest import EXTENDS_DEFAULT, RunCli, WriteRuleSet
 
@@ -157,3 +169,207 @@ def test_test_verb_coverage(cli: RunCli) -> None:
 
 def test_test_verb_usage(cli: RunCli) -> None:
     assert cli("test", "--format", "xml")[0] == 2
+
+
+# -- chat: readline at a terminal, lines from a stream otherwise -----------------------------------
+
+COLD = "QUESTION/TEMPERATURE/COLD"
+
+
+class FakeTerminal(io.StringIO):
+    """A stdin that says it is a terminal; reading it directly is a mistake the test catches."""
+
+    def isatty(self) -> bool:
+        return True
+
+    def readline(self, size: int | None = -1) -> str:  # type: ignore[override]
+        raise AssertionError("a terminal session must read with input(), not readline()")
+
+
+def _typed(monkeypatch: pytest.MonkeyPatch, lines: list[str]) -> list[str]:
+    """Make input() answer ``lines`` (then end of input); returns the prompts it was given."""
+    prompts: list[str] = []
+    answers = iter(lines)
+
+    def fake_input(prompt: str = "") -> str:
+        prompts.append(prompt)
+        try:
+            return next(answers)
+        except StopIteration:
+            raise EOFError from None
+
+    monkeypatch.setattr(builtins, "input", fake_input)
+    return prompts
+
+
+def test_chat_at_a_terminal_reads_with_input(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    terminal = FakeTerminal()
+    monkeypatch.setattr(sys, "stdin", terminal)
+    prompts = _typed(monkeypatch, ["I feel cold", ":explain", ":touch hand", ":quit"])
+    history = tmp_path / "cache" / "chat_history"
+    out, err = io.StringIO(), io.StringIO()
+    code = run(
+        ["chat", "--question", COLD, "--seed", "1", "--history", str(history)],
+        stdout=out,
+        stderr=err,
+        stdin=terminal,
+    )
+    assert code == 0, err.getvalue()
+    text = out.getvalue()
+    assert "robot: It is better to turn on heating.  (AFFIRMATIVE)" in text
+    assert "MATCH" in text  # :explain printed the trace
+    assert "error: touch 1: no single sensor is at `hand`" in text
+    assert prompts == ["> "] * 4
+    if importlib.util.find_spec("readline") is not None:
+        assert history.is_file()  # readline saved the session's history
+
+
+def test_chat_at_a_terminal_ends_at_end_of_input_and_survives_a_bad_history(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    terminal = FakeTerminal()
+    monkeypatch.setattr(sys, "stdin", terminal)
+    prompts = _typed(monkeypatch, ["yes"])
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    out = io.StringIO()
+    code = run(
+        ["chat", "--question", COLD, "--history", str(blocker / "chat_history")],
+        stdout=out,
+        stderr=io.StringIO(),
+        stdin=terminal,
+    )
+    assert code == 0 and prompts == ["> ", "> "]  # the answer, then end of input (Ctrl-D)
+    assert "robot: Thanks, how nice of you.  (AFFIRMATIVE)" in out.getvalue()
+    assert blocker.read_text() == "not a folder"
+
+
+def test_chat_history_off_and_default(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    assert history_file("off") is None and history_file("") is None
+    assert history_file(str(tmp_path / "h")) == tmp_path / "h"
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert history_file(None) == tmp_path / "empathy_rules" / "chat_history"
+    terminal = FakeTerminal()
+    monkeypatch.setattr(sys, "stdin", terminal)
+    _typed(monkeypatch, ["yes"])
+    run(["chat", "--question", COLD, "--history", "off"], stdout=io.StringIO(), stdin=terminal)
+    assert not (tmp_path / "empathy_rules").exists()
+
+
+def test_chat_scripted_input_does_not_use_input(monkeypatch: pytest.MonkeyPatch) -> None:
+    def no_input(prompt: str = "") -> str:
+        raise AssertionError("scripted input must be read from the stream")
+
+    monkeypatch.setattr(builtins, "input", no_input)
+    out = io.StringIO()
+    code = run(
+        ["chat", "--question", COLD], stdout=out, stderr=io.StringIO(), stdin=io.StringIO("yes\n")
+    )
+    assert code == 0
+    assert "robot: Thanks, how nice of you.  (AFFIRMATIVE)" in out.getvalue()
+    assert "> " not in out.getvalue()  # no prompt for scripted input
+
+
+def test_chat_bad_log_is_one_line(cli: RunCli, tmp_path: Path) -> None:
+    code, _, err = cli("chat", "--log", str(tmp_path / "no" / "such" / "log.jsonl"))
+    assert code == 1 and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "cannot open the interaction log" in err
+
+
+# -- touch positions come from the device profile -------------------------------------------------
+
+
+@pytest.mark.parametrize("position", ["position", "limb", "leg", "arm", "foot", "hand"])
+def test_respond_refuses_a_position_no_sensor_provides(cli: RunCli, position: str) -> None:
+    code, out, err = cli(
+        "respond", "--question", "REQUEST/TOUCH/FOOT", "--touch", position, "--json"
+    )
+    assert code == 1 and out == "" and "Traceback" not in err
+    assert f"no single sensor is at `{position}`" in err
+    assert "limb" not in err.replace(f"`{position}`", "")  # the hint lists sensor positions
+
+
+def test_respond_unknown_position_hint_lists_the_profile(cli: RunCli) -> None:
+    code, _, err = cli("respond", "--question", "REQUEST/TOUCH/FOOT", "--touch", "tail")
+    assert code == 1
+    assert err.strip().endswith(
+        "unknown touch position `tail`; "
+        "positions: abdomen, head, left-foot, left-hand, right-foot, right-hand"
+    )
+    code, out, _ = cli("respond", "--question", "REQUEST/TOUCH/FOOT", "--touch", "left-foot")
+    assert code == 0 and "touch TOUCHED" in out
+
+
+def test_rule_test_touch_positions_follow_the_device_profile(
+    cli: RunCli, write_rule_set: WriteRuleSet
+) -> None:
+    tests = """\
+    kind: dialogue-tests
+    version: 1
+    tests:
+      - question: REQUEST/TOUCH/HEAD
+        touches: [tail]
+        expect: {touch: MIS-TOUCHED}
+      - question: REQUEST/TOUCH/HEAD
+        touches: [{position: foot}]
+        expect: {touch: MIS-TOUCHED}
+    """
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "t.yaml": tests})
+    code, _, err = cli("test", str(root))
+    assert code == 1
+    assert "t.yaml:5:" in err and "error[E301]: unknown touch position `tail`" in err
+    assert "hint: positions: abdomen, head, left-foot, left-hand, right-foot, right-hand" in err
+    assert "TALK" not in err
+    assert "t.yaml:8:" in err and "error[E301]: no single sensor is at `foot`" in err
+    assert "hint: touch one of the positions under it: left-foot, right-foot" in err
+
+
+def test_wizard_mis_touch_position_is_checked_at_start(cli: RunCli) -> None:
+    code, _, err = cli("wizard", "--mis-touch-position", "hand", "--turns", "1")
+    assert code == 1 and "Traceback" not in err
+    assert "--mis-touch-position: no single sensor is at `hand`" in err
+
+
+# -- test --min-coverage ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("value", ["nan", "-5", "150", "inf", "-inf", "100.5", "lots"])
+def test_min_coverage_is_a_percentage(cli: RunCli, value: str) -> None:
+    code, out, err = cli("test", f"--min-coverage={value}")
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert "--min-coverage" in err and f"`{value}`" in err
+
+
+def test_min_coverage_bounds_are_accepted(cli: RunCli) -> None:
+    assert cli("test", "--min-coverage", "0")[0] == 0
+    code, out, _ = cli("test", "--min-coverage", "100")
+    assert code == 1 and "(below the minimum 100%)" in out
+
+
+def test_coverage_below_the_minimum_reads_below_it(cli: RunCli) -> None:
+    percent = json.loads(cli("test", "--coverage", "--format", "json")[1])["coverage"]["percent"]
+    minimum = math.ceil(percent * 10) / 10  # the figure rounded to one decimal, from above
+    assert percent < minimum and f"{percent:.1f}" == f"{minimum:.1f}"
+    code, out, _ = cli("test", "--min-coverage", str(minimum))
+    assert code == 1
+    found = re.search(r"coverage: ([\d.]+)% \(below the minimum ([\d.]+)%\)", out)
+    assert found is not None, out
+    shown, wanted = found.groups()
+    assert float(shown) < float(wanted) == minimum and shown != wanted
+
+
+@given(st.floats(0, 100), st.floats(0, 100))
+def test_the_coverage_line_never_shows_equal_figures_below_the_minimum(
+    percent: float, minimum: float
+) -> None:
+    line = coverage_line(percent, minimum)
+    if percent >= minimum:
+        assert line == f"coverage: {percent:.1f}%"
+        return
+    found = re.fullmatch(r"coverage: ([\d.]+)% \(below the minimum ([\d.e+-]+)%\)", line)
+    assert found is not None, line
+    shown, wanted = found.groups()
+    assert float(wanted) == minimum and float(shown) < minimum
+    assert len(shown.partition(".")[2]) >= 1

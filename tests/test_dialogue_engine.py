@@ -2,20 +2,26 @@
 
 from __future__ import annotations
 
+import dataclasses
+import io
 import itertools
 import json
+import re
 import threading
 from collections.abc import Callable
 from pathlib import Path
+from typing import NamedTuple
 
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.dialogue import Conversation, InteractionLog, Touch
+from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
 from empathy_rules.dialogue._rule_tests import tick_clock
-from empathy_rules.testing import turns
+from empathy_rules.dialogue._touch import TouchPositions
+from empathy_rules.knowledge import Winner
+from empathy_rules.testing import positions, turns, utterances
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet
 
@@ -164,6 +170,8 @@ def test_a_touch_spelled_loosely_is_stored_canonically() -> None:
         (lambda c, t: c.respond(t, None, [Touch("tail")]), "unknown touch position `tail`"),
         (lambda c, t: c.respond(t, None, [Touch("hed")]), "did you mean `head`"),
         (lambda c, t: c.respond(t, None, [Touch("TEMPERATURE")]), "unknown touch position"),
+        (lambda c, t: c.respond(t, None, [Touch("hand")]), "no single sensor is at `hand`"),
+        (lambda c, t: c.respond(t, None, [Touch("position")]), "no single sensor"),
         (lambda c, t: c.respond(t, None, [Touch("head", duration=-1.0)]), "negative"),
         (lambda c, t: c.respond(t, None, [Touch("head", 3.0), Touch("head", 2.0)]), "time order"),
         (lambda c, t: c.respond(t, None, [Touch("head", float("nan"))]), "finite"),
@@ -183,6 +191,117 @@ def test_bad_input_is_an_input_error_and_the_session_goes_on(
         call(conversation, turn)
     response = conversation.respond(conversation.ask(HEAD), "O.K. I will do it", [Touch("head")])
     assert response.text == "Thanks, how nice of you. I can forget a headache."
+
+
+# -- touch positions come from the device profile -------------------------------------------------
+
+PROFILE_POSITIONS = "abdomen, head, left-foot, left-hand, right-foot, right-hand"
+
+
+@pytest.mark.parametrize(
+    ("position", "under"),
+    [
+        ("position", PROFILE_POSITIONS),
+        ("limb", "left-foot, left-hand, right-foot, right-hand"),
+        ("leg", "left-foot, right-foot"),
+        ("foot", "left-foot, right-foot"),
+        ("arm", "left-hand, right-hand"),
+        ("Hand", "left-hand, right-hand"),
+    ],
+)
+def test_a_position_no_single_sensor_provides_is_refused(position: str, under: str) -> None:
+    conversation = Conversation(KB, clock=tick_clock())
+    turn = conversation.ask("REQUEST/TOUCH/FOOT")
+    with pytest.raises(er.InputError) as caught:
+        conversation.respond(turn, None, [Touch(position)])
+    assert str(caught.value) == (
+        f"touch 1: no single sensor is at `{position}`; "
+        f"touch one of the positions under it: {under}"
+    )
+    again = conversation.respond(conversation.ask("REQUEST/TOUCH/FOOT"), None, ["left-foot"])
+    assert again.touch is er.TouchAttribute.TOUCHED
+
+
+def test_an_unknown_position_lists_the_profiles_positions() -> None:
+    conversation = Conversation(KB, clock=tick_clock())
+    with pytest.raises(er.InputError) as caught:
+        conversation.respond(conversation.ask(HEAD), None, [Touch("tail")])
+    assert str(caught.value) == (
+        f"touch 1: unknown touch position `tail`; positions: {PROFILE_POSITIONS}"
+    )
+    assert "limb" not in str(caught.value) and "arm" not in str(caught.value)
+
+
+@pytest.mark.parametrize(
+    ("touched", "attribute"),
+    [
+        ("left-foot", er.TouchAttribute.TOUCHED),  # LEFT-FOOT is-a FOOT, the requested position
+        ("RIGHT FOOT", er.TouchAttribute.TOUCHED),
+        ("left-hand", er.TouchAttribute.MIS_TOUCHED),
+        ("belly", er.TouchAttribute.MIS_TOUCHED),  # a synonym of ABDOMEN
+    ],
+)
+def test_a_request_for_a_broad_position_takes_the_sensors_under_it(
+    touched: str, attribute: er.TouchAttribute
+) -> None:
+    conversation = Conversation(KB, clock=tick_clock())
+    response = conversation.respond(conversation.ask("REQUEST/TOUCH/FOOT"), None, [touched])
+    assert response.touch is attribute
+
+
+def test_touch_positions_fall_back_to_the_concepts_without_a_profile() -> None:
+    fallback = TouchPositions.from_profiles(KB.concepts, [])
+    assert fallback.sensors == ()
+    assert {"HAND", "ARM", "LIMB", "LEFT-HAND", "HEAD"} <= set(fallback.names())
+    assert "POSITION" not in fallback.names() and "TEMPERATURE" not in fallback.names()
+    assert fallback.resolve("hand") == "HAND"
+    with pytest.raises(er.InputError, match="unknown touch position `position`; positions: "):
+        fallback.resolve("position")
+    with pytest.raises(er.InputError, match="unknown touch position `cold`"):
+        fallback.resolve("cold")
+    profiled = TouchPositions.of(KB)
+    assert profiled.sensors == tuple(positions(KB))
+    assert not profiled.accepts("HAND") and profiled.accepts("LEFT-HAND")
+
+
+ROBOT_WITH_A_TAIL = {
+    "concepts.yaml": """\
+        kind: concept-hierarchy
+        version: 1
+        concepts:
+          TAIL: {is_a: POSITION}
+          LEFT-PALM: {is_a: LEFT-HAND, label: left palm}
+          WING: {is_a: POSITION}
+        """,
+    "devices.yaml": """\
+        kind: device-profile
+        version: 1
+        profiles:
+          tailed:
+            touch:
+              sample_rate: 50.0
+              touch_threshold: 0.3
+              release_threshold: 0.1
+              debounce: 2
+              sensors:
+                - {id: tail, position: TAIL}
+        """,
+}
+
+
+def test_a_new_sensor_is_a_new_file(write_rule_set: WriteRuleSet) -> None:
+    kb = er.load(write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, **ROBOT_WITH_A_TAIL}))
+    assert "TAIL" in positions(kb)
+    conversation = Conversation(kb, clock=tick_clock())
+    response = conversation.respond(conversation.ask(HEAD), "I am tired.", ["tail"])
+    assert response.text == "You touch my tail, but you make me happy by your action."
+    palm = conversation.respond(conversation.ask("REQUEST/HOLD/HAND"), None, ["left palm"])
+    assert palm.touch is er.TouchAttribute.TOUCHED and palm.touched == "LEFT-PALM"
+    with pytest.raises(er.InputError, match="no single sensor is at `hand`"):
+        conversation.respond(conversation.ask(HEAD), None, ["hand"])
+    with pytest.raises(er.InputError, match=r"no sensor of the device profile is at `wing`"):
+        conversation.respond(conversation.ask(HEAD), None, ["wing"])
+    assert "TAIL" not in positions(KB)  # the bundled robot has no tail
 
 
 def test_unknown_policy() -> None:
@@ -222,6 +341,32 @@ def test_wizard_attributes_skip_match(tmp_path: Path) -> None:
     }
 
 
+@pytest.mark.parametrize(
+    ("touched", "message"),
+    [
+        ("hand", "no single sensor is at `hand`; touch one of the positions under it: left-hand"),
+        ("tail", "unknown touch position `tail`; positions: abdomen, head"),
+        ("head", "`head` is the position `REQUEST/TOUCH/HEAD` requests: that is TOUCHED"),
+        (7, "a touched position is a string"),
+    ],
+)
+def test_wizard_mis_touched_position_follows_the_device_profile(
+    touched: object, message: str
+) -> None:
+    conversation = Conversation(KB, clock=tick_clock())
+    with pytest.raises(er.InputError, match=re.escape(message)):
+        conversation.respond_attributes(
+            conversation.ask(HEAD),
+            answer="OTHERS",
+            touch="MIS-TOUCHED",
+            touched=touched,  # type: ignore[arg-type]
+        )
+    response = conversation.respond_attributes(
+        conversation.ask(HEAD), answer="OTHERS", touch="MIS-TOUCHED", touched="right-foot"
+    )
+    assert response.text == "You touch my right foot, but you make me happy by your action."
+
+
 # -- interaction log ------------------------------------------------------------------------------
 
 
@@ -250,6 +395,54 @@ def test_log_records_each_element_and_survives_a_crash(tmp_path: Path) -> None:
     assert records[1]["touches"][0]["position"] == "LEFT-HAND"
     assert all(r["session"] == "s1" for r in records)
     assert records[0]["t"] <= records[1]["t"] <= records[2]["t"]
+
+
+@pytest.mark.parametrize("kind", ["str", "path"])
+def test_log_paths_may_be_str_or_pathlike(tmp_path: Path, kind: str) -> None:
+    path = tmp_path / "session.jsonl"
+    conversation = Conversation(KB, clock=tick_clock(), log=str(path) if kind == "str" else path)
+    conversation.respond(conversation.ask(HEAD), "yes", ["head"])
+    assert isinstance(conversation.log, InteractionLog)
+    conversation.log.close()
+    elements = [json.loads(line)["element"] for line in path.read_text().splitlines()]
+    assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
+
+
+def test_log_to_a_text_stream() -> None:
+    stream = io.StringIO()
+    log = InteractionLog(stream)
+    conversation = Conversation(KB, clock=tick_clock(), log=log)
+    conversation.respond(conversation.ask(HEAD), "yes", ["head"])
+    direct = Conversation(KB, clock=tick_clock(), log=io.StringIO())
+    direct.respond(direct.ask(HEAD), "yes", ["head"])
+    log.close()  # flushes; the caller's stream stays open
+    assert not stream.closed
+    records = [json.loads(line) for line in stream.getvalue().splitlines()]
+    assert [r["element"] for r in records][-1] == "ROBOT RESPONSE" and len(records) == 3
+    assert records[2]["reply"] == "Thanks, how nice of you. I can forget a headache."
+    assert direct.log is not None and direct.log.path is None
+
+
+@pytest.mark.parametrize(
+    ("target", "message"),
+    [
+        (io.BytesIO(), "a text stream, not a binary one"),
+        (42, "a path or a text stream with write(), not int"),
+        (b"log.jsonl", "not bytes"),
+        ("", "needs a file name"),
+        ("{tmp}", "cannot open the interaction log"),  # a folder
+        ("{tmp}/no/such/folder/log.jsonl", "No such file or directory"),
+    ],
+)
+def test_a_bad_log_is_an_input_error_at_construction(
+    tmp_path: Path, target: object, message: str
+) -> None:
+    if isinstance(target, str):
+        target = target.replace("{tmp}", str(tmp_path))
+    with pytest.raises(er.InputError, match=re.escape(message)):
+        InteractionLog(target)  # type: ignore[arg-type]
+    with pytest.raises(er.InputError, match=re.escape(message)):
+        Conversation(KB, log=target)  # type: ignore[arg-type]
 
 
 # -- sessions are independent ---------------------------------------------------------------------
@@ -297,23 +490,126 @@ def test_every_turn_gets_exactly_one_nonempty_reply(turn_input, policy: str) -> 
     assert "{" not in response.text or "{" in (turn_input.utterance or "")
 
 
-@SETTINGS
-@given(turns(KB, [q for q in sorted(KB.questions) if KB.questions[q].is_touch_request]), st.data())
-def test_requested_touch_is_touched_and_priority_follows_the_table(turn_input, data) -> None:  # type: ignore[no-untyped-def]
-    question = KB.questions[turn_input.question]
-    assert question.touch_position is not None
-    touches = (
-        *turn_input.touches,
-        Touch(question.touch_position, onset=data.draw(st.floats(0, 1))),
-    )
-    touches = tuple(sorted(touches, key=lambda t: t.onset or 0.0))
-    conversation = Conversation(KB, clock=lambda: 0.0)
-    response = conversation.respond(conversation.ask(question.id), turn_input.utterance, touches)
-    assert response.touch is er.TouchAttribute.TOUCHED
+TOUCH_REQUESTS = sorted(q for q in KB.questions if KB.questions[q].is_touch_request)
+SENSORS = positions(KB)  # the device profile's sensor positions
+SAY = {"AFFIRMATIVE": "yes", "NEGATIVE": "no", "NOTHING": None, "OTHERS": "I am tired."}
+TOUCH_KINDS = ("TOUCHED", "MIS-TOUCHED", "NON-TOUCHED")
+
+
+class TouchCase(NamedTuple):
+    """A drawn touch request: what is said, the touches, and what MEANING(a) must find."""
+
+    question: str
+    utterance: str | None
+    touches: tuple[Touch, ...]
+    touch: str
+    touched: str | None
+
+
+def _sensors_for(question: str) -> tuple[list[str], list[str]]:
+    """(sensor positions that are the requested one, every other sensor position)."""
+    requested = KB.questions[question].touch_position
+    assert requested is not None
+    mine = [p for p in SENSORS if KB.concepts.is_a(p, requested)]
+    return mine, [p for p in SENSORS if p not in mine]
+
+
+@st.composite
+def touch_cases(draw: st.DrawFn, kind: str | None = None) -> TouchCase:
+    """A touch request with touches of one touch attribute: requested, another sensor, none."""
+    question = draw(st.sampled_from(TOUCH_REQUESTS))
+    kind = kind or draw(st.sampled_from(TOUCH_KINDS))
+    mine, others = _sensors_for(question)
+    touched: str | None
+    if kind == "TOUCHED":  # the requested position among any other touches
+        extra = draw(st.lists(st.sampled_from(SENSORS), max_size=2))
+        chosen = draw(st.permutations([draw(st.sampled_from(mine)), *extra]))
+        touched = next(p for p in chosen if p in mine)
+    elif kind == "MIS-TOUCHED":  # only other sensors: the first one decides
+        chosen = draw(st.lists(st.sampled_from(others), min_size=1, max_size=3))
+        touched = chosen[0]
+    else:  # nothing inside the window (touches after it are ignored)
+        chosen, touched = [], None
+    window = KB.questions[question].answer_window
+    count = len(chosen)
+    onsets = sorted(draw(st.lists(st.floats(0.0, window), min_size=count, max_size=count)))
+    touches = [
+        Touch(p, onset=t, duration=draw(st.floats(0.0, 3.0)))
+        for p, t in zip(chosen, onsets, strict=True)
+    ]
+    late = draw(st.lists(st.sampled_from(SENSORS), max_size=2))
+    touches += [Touch(p, onset=window + 1.0 + i) for i, p in enumerate(late)]
+    said = draw(st.sampled_from(sorted(SAY.values(), key=str)) | utterances(KB) | st.none())
+    return TouchCase(question, said, tuple(touches), kind, touched)
+
+
+def expected_reply(response: Response, touched: str | None) -> str:
+    """The reply the PRIORITY table's winner names for the response's cell, rendered."""
+    question = response.turn.question
+    assert response.answer is not None and response.touch is not None
+    assert response.meaning is not None and question.touch_position is not None
+    answer, touch = response.answer.value, response.touch.value
+    cell = question.cells[(answer, touch)]
     table = KB.priority_tables[question.priority]  # type: ignore[index]
-    cell = response.trace.cell
-    assert cell is not None
-    assert cell.use == table.winner(cell.answer, cell.touch).value
+    winner = cell.use if cell.explicit else table.winner(answer, touch)
+    use_action = winner is Winner.ACTION and cell.action is not None
+    spoken = cell.action if use_action and cell.action is not None else cell.utterance
+    rule = spoken.select(response.meaning.concepts, KB.concepts)
+    if rule.gir and response.meaning.reply:
+        return response.meaning.reply
+    label = KB.concepts.label
+    requested = label(question.touch_position)
+    return rule.template.render(
+        {"requested": requested, "touched": label(touched) if touched else requested}
+    )
+
+
+@SETTINGS
+@given(touch_cases())
+def test_priority_speaks_the_winners_reply_for_every_touch_attribute(case: TouchCase) -> None:
+    conversation = Conversation(KB, clock=lambda: 0.0)
+    response = conversation.respond(conversation.ask(case.question), case.utterance, case.touches)
+    assert response.touch is not None and response.touch.value == case.touch
+    assert response.touched == case.touched
+    assert response.text == expected_reply(response, case.touched)
+
+
+@SETTINGS
+@given(touch_cases("TOUCHED"))
+def test_a_touch_on_the_requested_position_is_touched(case: TouchCase) -> None:
+    conversation = Conversation(KB, clock=lambda: 0.0)
+    response = conversation.respond(conversation.ask(case.question), case.utterance, case.touches)
+    assert response.touch is er.TouchAttribute.TOUCHED
+    assert response.touched is not None
+    assert KB.concepts.is_a(response.touched, KB.questions[case.question].touch_position or "")
+
+
+@pytest.mark.parametrize("question", TOUCH_REQUESTS)
+def test_every_cell_speaks_the_winners_reply(question: str) -> None:
+    """All 12 cells of every touch request, the same check as the property above."""
+    mine, others = _sensors_for(question)
+    touches = {"TOUCHED": [Touch(mine[-1])], "MIS-TOUCHED": [Touch(others[0])], "NON-TOUCHED": []}
+    touched = {"TOUCHED": mine[-1], "MIS-TOUCHED": others[0], "NON-TOUCHED": None}
+    seen = set()
+    for answer, said in SAY.items():
+        for kind in TOUCH_KINDS:
+            conversation = Conversation(KB, clock=lambda: 0.0)
+            response = conversation.respond(conversation.ask(question), said, touches[kind])
+            assert response.answer is not None and response.touch is not None
+            got = (response.answer.value, response.touch.value)
+            assert got == (answer, kind)
+            seen.add(got)
+            assert response.text == expected_reply(response, touched[kind])
+    assert seen == set(KB.questions[question].cells) and len(seen) == 12
+
+
+def test_the_expected_reply_is_not_what_the_engine_said_by_construction() -> None:
+    """The check can fail: a reply from the losing side of a cell is caught."""
+    conversation = Conversation(KB, clock=lambda: 0.0)
+    response = conversation.respond(conversation.ask(HEAD), "no", [Touch("head")])
+    assert response.trace.utterance_reply != response.text  # NEGATIVE × TOUCHED: action wins
+    loser = dataclasses.replace(response, text=response.trace.utterance_reply or "")
+    assert loser.text != expected_reply(loser, "HEAD")
 
 
 @settings(max_examples=25, deadline=None)

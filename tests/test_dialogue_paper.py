@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import pytest
 
 import empathy_rules as er
@@ -117,3 +119,37 @@ def test_bundled_rule_tests_pass() -> None:
     outcomes = run_rule_tests(KB)
     assert len(outcomes) >= 30
     assert [o.test.name for o in outcomes if not o.passed] == []
+
+
+PAPER_SPEECH = {
+    "REQUEST/TOUCH/HEAD": "I have a headache. Please stroke my head.",
+    "QUESTION/TEMPERATURE/COLD": "Is it cold now?",
+}
+
+
+@pytest.mark.parametrize(("question", "paper"), sorted(PAPER_SPEECH.items()))
+def test_the_papers_questions_have_several_phrasings_the_papers_first(
+    question: str, paper: str
+) -> None:
+    speech = KB.question(question).speech
+    assert speech[0] == paper and len(speech) >= 2 and len(set(speech)) == len(speech)
+    cycled = Conversation(KB, clock=tick_clock(), speech_order="cycle")
+    said = [cycled.ask(question).speech for _ in range(2 * len(speech))]
+    assert said == [*speech, *speech]  # cycle starts with the paper's phrasing
+    seeded = Conversation(KB, clock=tick_clock(), seed=3)
+    drawn = [seeded.ask(question).speech for _ in range(40)]
+    assert set(drawn) == set(speech) and all(a != b for a, b in itertools.pairwise(drawn))
+
+
+@pytest.mark.parametrize("question", sorted(PAPER_SPEECH))
+def test_replies_do_not_depend_on_the_phrasing(question: str) -> None:
+    conversation = Conversation(KB, clock=tick_clock(), speech_order="cycle")
+    replies = set()
+    for _ in KB.question(question).speech:
+        turn = conversation.ask(question)
+        replies.add(conversation.respond(turn, "yes", [Touch("head")]).text)
+    assert len(replies) == 1
+
+
+def test_every_bundled_question_has_several_phrasings() -> None:
+    assert all(len(q.speech) >= 2 for q in KB.questions.values())

@@ -3,13 +3,21 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from empathy_rules.emotion import EmotionBatch, EmotionModel, EmotionModelSpec, LevelRow
+from empathy_rules.emotion import (
+    AbsorbedCycle,
+    EmotionBatch,
+    EmotionModel,
+    EmotionModelSpec,
+    LevelRow,
+    WhileAbsorbed,
+)
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import KnowledgeBase, load
 from tests.emotion_support import emotion_rules
@@ -82,11 +90,27 @@ def test_a_sweep_equals_scalar_runs(kb: KnowledgeBase, spec: EmotionModelSpec) -
     n=st.integers(1, 12),
     w=st.floats(0.01, 0.99),
     dwell=st.integers(1, 4),
+    phase=st.floats(0.0, 0.99),
+    while_absorbed=st.sampled_from(WhileAbsorbed),
 )
 def test_batch_equals_scalar_property(
-    spec: EmotionModelSpec, seed: int, n: int, w: float, dwell: int
+    spec: EmotionModelSpec,
+    seed: int,
+    n: int,
+    w: float,
+    dwell: int,
+    phase: float,
+    while_absorbed: WhileAbsorbed,
 ) -> None:
-    _compare([spec.with_options(w=w, dwell=dwell)] * n, steps=60, seed=seed)
+    # a fast cycle (3 s) so that a 60-step trial goes in and out of absorption
+    cycle = AbsorbedCycle(period=3.0, rise_time=1.0, rise=1.0, fall=2.0, phase=phase)
+    model = spec.with_options(w=w, dwell=dwell, absorbed=cycle, while_absorbed=while_absorbed)
+    _compare([model] * n, steps=60, seed=seed)
+
+
+def test_from_specs_needs_one_reading_of_absorption(spec: EmotionModelSpec) -> None:
+    with pytest.raises(InputError, match="while_absorbed"):
+        EmotionBatch.from_specs([spec, spec.with_options(while_absorbed="rate-limited")])
 
 
 def test_keyword_sweep(spec: EmotionModelSpec) -> None:
@@ -150,3 +174,103 @@ def test_bad_batch_features(spec: EmotionModelSpec) -> None:
         batch.step([1, 2, 3])  # type: ignore[arg-type]
     with pytest.raises(InputError):
         EmotionBatch(spec, 0)
+
+
+# -- the batch checks each agent's features as the scalar model checks a record -----------------
+FEATURE_VALUES = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.sampled_from([-1.0, 0.0, 0.3, 1.0, 2.0, 30.0, 500.0, math.nan, math.inf]),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(-2, 3),
+    st.sampled_from(["", "loud", 1 + 2j]),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(
+        st.fixed_dictionaries(
+            {
+                "facing": FEATURE_VALUES,
+                "pitch_variance": FEATURE_VALUES,
+                "face_motion_variance": FEATURE_VALUES,
+            }
+        ),
+        min_size=1,
+        max_size=6,
+    )
+)
+def test_batch_and_scalar_accept_the_same_records(
+    spec: EmotionModelSpec, records: list[dict[str, object]]
+) -> None:
+    """None takes the tree's default (or is an error) in both; bools, ranges, types likewise."""
+    scalar: list[tuple[float, float] | None] = []
+    for record in records:
+        robot = EmotionModel(spec)
+        try:
+            e = robot.step(record)
+        except InputError:
+            scalar.append(None)
+        else:
+            scalar.append((e.friend, e.foe))
+    n = len(records)
+    columns = {}
+    for key in records[0]:
+        column = np.empty(n, dtype=object)
+        column[:] = [r[key] for r in records]
+        columns[key] = column
+    batch = EmotionBatch(spec, n)
+    try:
+        out = batch.step(columns)
+    except InputError as exc:
+        named = re.search(r"agent (\d+)", str(exc))
+        assert named is not None and scalar[int(named[1])] is None  # a record the model refuses
+        assert batch.friend.tolist() == [spec.initial[0]] * n  # nothing propagated
+    else:
+        assert None not in scalar
+        assert list(zip(out.friend.tolist(), out.foe.tolist(), strict=True)) == scalar
+
+
+def test_batch_features_of_the_wrong_type(spec: EmotionModelSpec) -> None:
+    good: dict[str, object] = {
+        "facing": np.array([True, False, True]),  # a flag: bools are fine
+        "pitch_variance": np.array([30.0, 30.0, 30.0]),
+        "face_motion_variance": np.array([0.5, 0.5, 0.5]),
+    }
+    EmotionBatch(spec, 3).step(good)
+    cases: list[tuple[dict[str, object], str]] = [
+        ({"pitch_variance": np.array([True, False, True])}, "got booleans"),
+        ({"face_motion_variance": np.ones(3, dtype=bool)}, "got booleans"),
+        ({"facing": np.array([0.0, 1.0, 2.0])}, r"agent 2: .*`facing`.* outside its range"),
+        ({"pitch_variance": np.array([30.0, -1.0, 30.0])}, r"agent 1: .* is -1, outside"),
+        (
+            {"facing": np.array([1.0, None, 1.0], dtype=object)},
+            "missing from the batch for agent 1",
+        ),
+        ({"pitch_variance": np.array([1 + 2j, 1, 1])}, "must be numbers"),
+        ({"pitch_variance": "loud"}, "must be numbers"),
+    ]
+    for change, words in cases:
+        batch = EmotionBatch(spec, 3)
+        with pytest.raises(InputError, match=words):
+            batch.step(good | change)
+        assert batch.friend.tolist() == [spec.initial[0]] * 3
+    # None where the tree declares a default: the default, as in the scalar model
+    defaulted = good | {"pitch_variance": np.array([None, 30.0, None], dtype=object)}
+    out = EmotionBatch(spec, 3).step(defaulted)
+    for i in range(3):
+        record = {k: np.asarray(v)[i] for k, v in defaulted.items()}
+        assert EmotionModel(spec).step(record).friend == out.friend[i]
+
+
+def test_errors_name_the_agent_in_a_mixed_batch(kb: KnowledgeBase, spec: EmotionModelSpec) -> None:
+    trees = list(kb.section("decision-trees").values())
+    batch = EmotionBatch(spec, 4, trees=trees[:2], tree_index=[0, 1, 0, 1])
+    features = {
+        "facing": np.ones(4),
+        "pitch_variance": np.array([30.0, 30.0, 30.0, -5.0]),
+        "face_motion_variance": np.ones(4),
+    }
+    with pytest.raises(InputError, match="agent 3"):
+        batch.step(features)

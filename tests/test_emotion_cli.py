@@ -90,6 +90,12 @@ def test_plot_without_matplotlib(
     [
         (("--behavior", "mediun"), 1, "unknown behaviour `mediun`"),
         (("--seconds", "-1"), 1, "--seconds"),
+        (("--seconds", "0"), 1, "--seconds must lie in (0, 86400]"),
+        (("--seconds=inf",), 2, "must be a finite number of seconds, not 'inf'"),
+        (("--seconds", "nan"), 2, "must be a finite number of seconds, not 'nan'"),
+        (("--seconds=-inf",), 2, "finite"),
+        (("--seconds", "1e12"), 1, "at most 24 h of simulated time"),
+        (("--seconds", "86400.5"), 1, "--seconds must lie in (0, 86400]"),
         (("--seed", "-3"), 1, "--seed"),
         (("--players", "3"), 2, "invalid choice"),
         (("--seconds", "abc"), 2, "invalid float"),
@@ -131,6 +137,49 @@ def test_recordings_drive_player_a(cli: RunCli, rules: str, tmp_path: Path) -> N
     assert code == 0, err
     rows = [json.loads(line) for line in out.splitlines()]
     assert 15 <= len(rows) <= 20  # the recording is 2 s long: the trial ends with it
+
+
+def test_the_longest_trial_is_24_hours() -> None:
+    from empathy_rules.cli._simulate import MAX_SECONDS
+
+    assert MAX_SECONDS == 24 * 3600
+
+
+def _wav(path: Path, samples: object, rate: int = 16000) -> Path:
+    import wave
+
+    import numpy as np
+
+    data = (np.clip(np.asarray(samples), -1.0, 1.0) * 32767).astype("<i2")
+    with wave.open(str(path), "wb") as out:
+        out.setnchannels(1)
+        out.setsampwidth(2)
+        out.setframerate(rate)
+        out.writeframes(data.tobytes())
+    return path
+
+
+def test_audio_repairs_are_reported(cli: RunCli, rules: str, tmp_path: Path) -> None:
+    """As `empathy-rules features` does: clipped samples and a file cut short, on stderr."""
+    import numpy as np
+
+    t = np.arange(16000 * 2) / 16000
+    loud = _wav(tmp_path / "loud.wav", 1.5 * np.sin(2 * np.pi * 180 * t))  # clipped
+    args = ("simulate", "--rules", rules, "--assume", "facing=1", "--json", "--audio")
+    code, out, err = cli(*args, str(loud))
+    assert code == 0, err
+    [warning] = err.splitlines()
+    assert warning.startswith(f"empathy-rules simulate: warning: {loud}: ")
+    assert "are clipped" in warning and "of 32000 samples" in warning
+    assert len(out.splitlines()) == 20  # the rows themselves are unchanged on stdout
+    cut = tmp_path / "cut.wav"
+    whole = _wav(tmp_path / "whole.wav", 0.3 * np.sin(2 * np.pi * 180 * t)).read_bytes()
+    cut.write_bytes(whole[: len(whole) // 2])
+    code, _, err = cli(*args, str(cut))
+    assert code == 0, err
+    assert "cut short" in err and "32000 frames" in err and str(cut) in err
+    code, _, err = cli(*args, str(_wav(tmp_path / "clean.wav", 0.3 * np.sin(2 * np.pi * 180 * t))))
+    assert code == 0 and "warning" not in err
 
 
 def test_recordings_errors(cli: RunCli, rules: str, tmp_path: Path) -> None:

@@ -6,12 +6,19 @@ import itertools
 import math
 from typing import Any
 
+import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from empathy_rules import emotion
-from empathy_rules.emotion import AbsorbedCycle, EmotionModel, EmotionModelSpec, Expression
+from empathy_rules.emotion import (
+    AbsorbedCycle,
+    EmotionModel,
+    EmotionModelSpec,
+    Expression,
+    WhileAbsorbed,
+)
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import KnowledgeBase, load
 from tests.emotion_support import emotion_rules
@@ -50,6 +57,7 @@ def test_public_api_is_pinned() -> None:
             "EmotionModelSpec",
             "Ending",
             "Expression",
+            "FeatureDomain",
             "Leaf",
             "LevelRow",
             "OnePlayerRules",
@@ -62,6 +70,7 @@ def test_public_api_is_pinned() -> None:
             "TugOfWarRules",
             "TugOfWarStep",
             "TugOfWarTrial",
+            "WhileAbsorbed",
             "Winner",
             "play_one_player",
             "play_tug_of_war",
@@ -73,6 +82,7 @@ def test_the_yaml_holds_the_papers_numbers(spec: EmotionModelSpec) -> None:
     assert spec.friend_thresholds == (0.55, 0.65, 0.80)
     assert spec.foe_thresholds == (0.55, 0.65, 0.80)
     assert (spec.dwell, spec.rate_limit, spec.rate) == (3, 1, 10.0)
+    assert spec.while_absorbed is WhileAbsorbed.NEUTRAL  # "takes on the neutral expression"
     assert 0 < spec.w < 1
     assert len({row.face for row in spec.levels}) == 7
     assert len({row.motion for row in spec.levels}) == 7
@@ -157,20 +167,47 @@ def test_the_absorbed_cycle_makes_friendliness_harder(spec: EmotionModelSpec) ->
     assert max(e.friend for e in out[:100]) < min(e.friend for e in out[120:])
 
 
-def test_self_absorbed_forces_neutral_without_waiting(spec: EmotionModelSpec) -> None:
-    needy = spec.with_options(
-        w=0.5, absorbed=AbsorbedCycle(period=30.0, rise_time=10.0, rise=5.0, fall=0.1, phase=0.5)
-    )  # rises from t = 15 s
-    robot = EmotionModel(needy)
-    assert [robot.step(LIKED) for _ in range(150)][-1].level == 3
-    out = [robot.step(IGNORED) for _ in range(10)]
-    levels = [e.level for e in out]
-    first = next(i for i, e in enumerate(out) if e.self_absorbed)
-    assert levels[first - 1] == 2 and levels[first - 2] == 2  # 2 held for only two steps ...
-    assert levels[first : first + 2] == [1, 0]  # ... then forced down, one degree per step
-    assert all(e.self_absorbed and e.level == 0 for e in out[first + 1 :])
+def _needy(spec: EmotionModelSpec, **changes: Any) -> EmotionModelSpec:
+    """A robot whose absorbed input rises steeply from t = 15 s (the audit's example)."""
+    cycle = AbsorbedCycle(period=30.0, rise_time=10.0, rise=5.0, fall=0.1, phase=0.5)
+    return spec.with_options(w=0.5, absorbed=cycle, **changes)
+
+
+def test_self_absorbed_shows_the_neutral_face_at_once(spec: EmotionModelSpec) -> None:
+    """The paper: "in this self-absorbed state, it takes on the neutral expression"."""
+    robot = EmotionModel(_needy(spec))
+    out = [robot.step(LIKED) for _ in range(150)] + [robot.step(IGNORED) for _ in range(10)]
+    before = [(e.level, e.self_absorbed) for e in out[150:153]]
+    assert before == [(3, False), (2, False), (2, False)]  # 2 held for two steps only ...
+    first = out[153]
+    assert first.self_absorbed  # ... and it shows neutral on that very step: no 1 in between
+    assert (first.level, first.face, first.motion, first.steps, first.score) == (
+        0,
+        "neutral",
+        "none",
+        0,
+        0,
+    )
+    assert all(e.self_absorbed and e.face == "neutral" for e in out[153:])
+    # once absorption ends, the dwell and the rate limit hold again, starting from neutral
+    out += [robot.step(LIKED) for _ in range(300)]
+    last = max(i for i, e in enumerate(out) if e.self_absorbed)
+    runs = [(k, len(list(g))) for k, g in itertools.groupby(e.level for e in out[last + 1 :])]
+    assert [k for k, _ in runs[:4]] == [0, 1, 2, 3]
+    assert all(length >= spec.dwell for _, length in runs[1:3])
     robot.reset((0.05, 0.05, 0.9))
     assert robot.level == 0 and robot.state == (0.05, 0.05, 0.9)
+
+
+def test_the_rate_limited_reading_is_a_parameter(spec: EmotionModelSpec) -> None:
+    """``while_absorbed: rate-limited``: towards neutral one degree a step, dwell waived."""
+    robot = EmotionModel(_needy(spec, while_absorbed="rate-limited"))
+    assert robot.spec.while_absorbed is WhileAbsorbed.RATE_LIMITED
+    out = [robot.step(LIKED) for _ in range(150)] + [robot.step(IGNORED) for _ in range(10)]
+    assert [e.level for e in out[151:156]] == [2, 2, 1, 0, 0]
+    assert [e.self_absorbed for e in out[151:156]] == [False, False, True, True, True]
+    with pytest.raises(InputError, match="while_absorbed"):
+        spec.with_options(while_absorbed="sulking")
 
 
 # -- property-based ------------------------------------------------------------------------------
@@ -186,6 +223,22 @@ feature_records = st.fixed_dictionaries(
 
 
 @st.composite
+def trials(draw: st.DrawFn) -> list[dict[str, Any]]:
+    """Feature streams: random records, or runs of liked, disliked and ignored ones (the runs
+    lift the level far enough for absorption to cut it short)."""
+    if draw(st.booleans()):
+        return draw(st.lists(feature_records, min_size=1, max_size=80))
+    runs = draw(
+        st.lists(
+            st.tuples(st.sampled_from([LIKED, LIKED, DISLIKED, IGNORED]), st.integers(1, 40)),
+            min_size=1,
+            max_size=8,
+        )
+    )
+    return [record for record, count in runs for _ in range(count)]
+
+
+@st.composite
 def models(draw: st.DrawFn, base: EmotionModelSpec) -> EmotionModelSpec:
     thresholds = sorted(draw(st.lists(st.floats(0.5, 0.99), min_size=3, max_size=3, unique=True)))
     levels = []
@@ -197,9 +250,29 @@ def models(draw: st.DrawFn, base: EmotionModelSpec) -> EmotionModelSpec:
     return base.with_options(
         w=draw(st.floats(0.01, 0.99)),
         dwell=draw(st.integers(1, 5)),
-        rate_limit=draw(st.integers(1, 3)),
+        rate_limit=draw(st.sampled_from([1, 1, 2, 3])),
         levels=tuple(levels),
         initial=draw(st.tuples(st.floats(0, 1), st.floats(0, 1), st.floats(0.01, 1))),
+        absorbed=draw(cycles()),
+        while_absorbed=draw(st.sampled_from(WhileAbsorbed)),
+    )
+
+
+@st.composite
+def cycles(draw: st.DrawFn) -> AbsorbedCycle:
+    """Absorbed cycles short and strong enough that trials of 80 steps are often absorbed."""
+    period = draw(st.floats(0.5, 12.0))
+    rise_time = period * draw(st.floats(0.1, 0.9))
+    rise = draw(st.one_of(st.just(0.0), st.floats(0.01, 5.0)))
+    peak = min(1.0, rise * rise_time)
+    fall = peak / (period - rise_time) * draw(st.floats(1.01, 20.0))
+    return AbsorbedCycle(
+        period,
+        rise_time,
+        rise,
+        fall,
+        phase=draw(st.floats(0.0, 0.99)),
+        active_above=draw(st.floats(0.2, 0.8)),
     )
 
 
@@ -220,7 +293,7 @@ def _run(spec: EmotionModelSpec, records: list[dict[str, Any]]) -> list[Expressi
 
 
 @settings(max_examples=150, deadline=None)
-@given(data=st.data(), records=st.lists(feature_records, min_size=1, max_size=80))
+@given(data=st.data(), records=trials())
 def test_state_invariants(
     spec: EmotionModelSpec, data: st.DataObject, records: list[dict[str, Any]]
 ) -> None:
@@ -231,29 +304,55 @@ def test_state_invariants(
             assert 0.0 <= part <= 1.0
 
 
-@settings(max_examples=150, deadline=None)
-@given(data=st.data(), records=st.lists(feature_records, min_size=1, max_size=80))
+def check_expression_rules(model: EmotionModelSpec, run: list[Expression]) -> None:
+    """The issue's rules for the expressed level, step by step.
+
+    ``while_absorbed: neutral`` (the paper): every self-absorbed step shows neutral (level 0);
+    outside absorption each change is at most ``rate_limit`` degrees, and every expressed level
+    is held for at least ``dwell`` steps unless absorption cuts it short. ``rate-limited``:
+    the rate limit holds on every step and absorption only waives the dwell.
+    """
+    neutral = model.while_absorbed is WhileAbsorbed.NEUTRAL
+    previous, held = 0, 0  # held: steps the previous level was shown (from step 0 on)
+    for e in run:
+        row = model.rows[e.level]
+        assert (e.face, e.motion, e.steps, e.score) == (row.face, row.motion, row.steps, row.score)
+        expected_target = 0 if e.self_absorbed else _reference_level(model, e.friend, e.foe)
+        assert e.target == expected_target
+        changed = e.level != previous
+        if e.self_absorbed and neutral:
+            assert e.level == 0 and e.face == model.rows[0].face
+        else:
+            assert abs(e.level - previous) <= model.rate_limit
+            if changed:
+                assert abs(e.level - e.target) < abs(previous - e.target)  # towards the target
+                # only absorption may cut a level short of the dwell
+                assert held >= model.dwell or e.self_absorbed
+            if e.level != e.target:
+                # the level disagrees with Figure 1 only while the dwell or the rate limit holds it
+                blocked_by_dwell = not changed and held < model.dwell and not e.self_absorbed
+                blocked_by_rate = changed and abs(e.target - previous) > model.rate_limit
+                assert blocked_by_dwell or blocked_by_rate
+        held = 1 if changed else held + 1
+        previous = e.level
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data(), records=trials())
 def test_rate_limit_dwell_and_figure_1(
     spec: EmotionModelSpec, data: st.DataObject, records: list[dict[str, Any]]
 ) -> None:
     model = data.draw(models(spec))
-    previous, held = 0, 0
-    for e in _run(model, records):
-        assert abs(e.level - previous) <= model.rate_limit
-        expected_target = 0 if e.self_absorbed else _reference_level(model, e.friend, e.foe)
-        assert e.target == expected_target
-        changed = e.level != previous
-        if changed:
-            # a level changes only after being held for the dwell, unless forced neutral
-            assert held >= model.dwell or e.self_absorbed
-            assert abs(e.level - e.target) < abs(previous - e.target)  # towards the target
-        if e.level != e.target:
-            # the level disagrees with Figure 1 only while the dwell or the rate limit holds it
-            blocked_by_dwell = not changed and held < model.dwell and not e.self_absorbed
-            blocked_by_rate = changed and abs(e.target - previous) > model.rate_limit
-            assert blocked_by_dwell or blocked_by_rate
-        held = 1 if changed else held + 1
-        previous = e.level
+    check_expression_rules(model, _run(model, records))
+
+
+def test_the_property_can_fail(spec: EmotionModelSpec) -> None:
+    """The audit's counterexample breaks the rules when judged by the paper's reading."""
+    robot = EmotionModel(_needy(spec, while_absorbed="rate-limited"))
+    run = [robot.step(LIKED) for _ in range(150)] + [robot.step(IGNORED) for _ in range(10)]
+    check_expression_rules(robot.spec, run)  # right for its own reading ...
+    with pytest.raises(AssertionError):  # ... but a face other than neutral while absorbed
+        check_expression_rules(robot.spec.with_options(while_absorbed="neutral"), run)
 
 
 # -- bad input -----------------------------------------------------------------------------------
@@ -266,6 +365,13 @@ def test_rate_limit_dwell_and_figure_1(
         (LIKED | {"facing": [1]}, "facing"),
         ({"pitch_variance": 30.0, "face_motion_variance": 0.5}, "missing"),
         (LIKED | {"facing": None}, "missing"),
+        (LIKED | {"pitch_variance": True}, "must be a number, got bool"),
+        (LIKED | {"face_motion_variance": np.bool_(False)}, "must be a number, got bool"),
+        (LIKED | {"facing": 2.0}, r"`facing` .* is 2, outside its range \[0, 1\]"),
+        (LIKED | {"facing": -1}, "outside its range"),
+        (LIKED | {"pitch_variance": -1.0}, r"is -1, outside its range \[0, inf\)"),
+        (LIKED | {"face_motion_variance": -0.001}, "outside its range"),
+        (LIKED | {"pitch_variance": 1 + 2j}, "must be a number"),
     ],
 )
 def test_bad_features_are_input_errors(
@@ -315,9 +421,17 @@ def test_model_without_tree(spec: EmotionModelSpec) -> None:
     assert EmotionModel(bare, tree=spec.tree).step(LIKED).step == 0
 
 
-def test_numpy_scalars_are_accepted(spec: EmotionModelSpec) -> None:
-    import numpy as np
+def test_flags_take_bools_and_numbers_in_the_unit_interval(spec: EmotionModelSpec) -> None:
+    """`facing` is a flag in the vocabulary: True/False read as 1/0, or a number in [0, 1]."""
+    for facing, same in ((True, 1.0), (False, 0.0), (np.bool_(True), 1), (0.7, 0.7)):
+        robot, twin = EmotionModel(spec), EmotionModel(spec)
+        assert robot.step(LIKED | {"facing": facing}) == twin.step(LIKED | {"facing": same})
+    assert spec.tree is not None
+    assert spec.tree.domains["facing"].flag
+    assert not spec.tree.domains["pitch_variance"].flag
 
+
+def test_numpy_scalars_are_accepted(spec: EmotionModelSpec) -> None:
     robot, twin = EmotionModel(spec), EmotionModel(spec)
     record = {"facing": np.bool_(True), "pitch_variance": np.float32(30.0),
               "face_motion_variance": np.int64(1)}  # fmt: skip

@@ -215,26 +215,26 @@ def model(old: str, new: str) -> str:
         ("w: 0.05 ", "w: 1.5 ", "E104", 10),
         ("w: 0.05 ", "w: 0 ", "E104", 10),
         ("w: 0.05 ", "w: .nan ", "E712", 10),
-        ("rise: 0.06 ", "rise: .inf ", "E712", 20),
-        ("{level: 2, above: 0.65,", "{level: 2, above: 0.85,", "E705", 25),
-        ("{level: -2, above: 0.65,", "{level: -2, above: 0.45,", "E705", 30),
+        ("rise: 0.06 ", "rise: .inf ", "E712", 21),
+        ("{level: 2, above: 0.65,", "{level: 2, above: 0.85,", "E705", 26),
+        ("{level: -2, above: 0.65,", "{level: -2, above: 0.45,", "E705", 31),
         (
             "initial: {friend: 0.25, foe: 0.25, absorbed: 0.5}",
             "initial: {friend: 0, foe: 0, absorbed: 0}",
             "E707",
-            14,
+            15,
         ),
-        ("rise_time: 10.0", "rise_time: 40.0", "E708", 15),
-        ("fall: 0.6 ", "fall: 0.01 ", "E708", 15),
+        ("rise_time: 10.0", "rise_time: 40.0", "E708", 16),
+        ("fall: 0.6 ", "fall: 0.01 ", "E708", 16),
         ("tree: low-variance", "tree: low-varience", "E709", 9),
         (
             "      - {level: 1, above: 0.55, face: content, motion: approach-1, "
             "steps: 1, score: 1}\n",
             "",
             "E706",
-            24,
+            25,
         ),
-        ("{level: 0, face", "{level: 0, above: 0.5, face", "E706", 28),
+        ("{level: 0, face", "{level: 0, above: 0.5, face", "E706", 29),
     ],
 )
 def test_bad_models_are_located(tmp_path: Path, old: str, new: str, code: str, line: int) -> None:
@@ -246,6 +246,138 @@ def test_bad_models_are_located(tmp_path: Path, old: str, new: str, code: str, l
     assert found[0].location.line == line
     if code == "E709":
         assert found[0].hint is not None and "low-variance" in found[0].hint
+
+
+def test_while_absorbed_is_data(tmp_path: Path) -> None:
+    from empathy_rules.emotion import WhileAbsorbed
+
+    text = model("while_absorbed: neutral", "while_absorbed: rate-limited")
+    kb, _ = compiled(tmp_path, "", replace={"emotion/model.yaml": text})
+    assert kb is not None
+    assert kb.section("emotion-models")["default"].while_absorbed is WhileAbsorbed.RATE_LIMITED
+    text = model("while_absorbed: neutral", "while_absorbed: sulking")
+    kb, diagnostics = compiled(tmp_path / "b", "", replace={"emotion/model.yaml": text})
+    assert kb is None
+    [error] = [d for d in diagnostics if d.code == "E104"]
+    assert error.location.line == 14 and "sulking" in error.message
+
+
+# -- the feature vocabulary ----------------------------------------------------------------------
+def test_the_vocabulary_covers_the_devices_numbers(kb: KnowledgeBase) -> None:
+    """Every numeric or true/false feature the device layer reports has a domain."""
+    from empathy_rules.devices._config import AUDIO_FEATURES, VISUAL_FEATURES
+
+    domains = kb.section("emotion-features")
+    assert set(domains) == set(VISUAL_FEATURES + AUDIO_FEATURES) - {"pitch_band"}
+    flags = {name for name, d in domains.items() if d.flag}
+    assert flags == {"facing", "face_jitter", "face_continuous_motion", "face_no_motion"}
+    for name in ("pitch_variance", "face_motion_variance", "pitch_variance_cents"):
+        assert (domains[name].lower, domains[name].upper) == (0.0, float("inf"))  # variances
+    for tree in kb.section("decision-trees").values():  # every tree carries it
+        assert dict(tree.domains) == {k: domains[k] for k in tree.features}
+
+
+def test_bundled_trees_check_the_vocabulary(kb: KnowledgeBase) -> None:
+    t = kb.section("decision-trees")["either"]
+    liked: dict[str, object] = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 0.5}
+    assert t.evaluate(liked) == (1.0, 0.0)
+    assert t.evaluate(liked | {"facing": 1}) == t.evaluate(liked | {"facing": np.bool_(True)})
+    changes: list[tuple[dict[str, object], str]] = [
+        ({"pitch_variance": True}, "got bool"),
+        ({"facing": 1.5}, r"outside its range \[0, 1\]"),
+        ({"face_motion_variance": -0.5}, r"outside its range \[0, inf\)"),
+    ]
+    for change, words in changes:
+        with pytest.raises(InputError, match=words):
+            t.evaluate(liked | change)
+        with pytest.raises(InputError, match=words.replace("got bool", "got booleans")):
+            t.evaluate_batch({k: np.array([v]) for k, v in (liked | change).items()}, 1)
+
+
+def test_a_tree_without_vocabulary_reads_bools_as_numbers(kb: KnowledgeBase) -> None:
+    from empathy_rules.emotion import FeatureDomain
+
+    bare = DecisionTree("bare", kb.section("decision-trees")["low-variance"].root)
+    record = {"facing": True, "pitch_variance": True, "face_motion_variance": 0.5}
+    assert bare.evaluate(record) == (0.0, 1.0)  # the tree alone cannot know what they mean
+    assert bare.evaluate(record | {"face_motion_variance": -1.0}) == (0.0, 1.0)
+    strict = bare.with_domains(kb.section("emotion-features"))
+    with pytest.raises(InputError, match=r"`pitch_variance` .* got bool"):
+        strict.evaluate(record)
+    with pytest.raises(InputError, match="outside its range"):
+        strict.evaluate(record | {"pitch_variance": 30.0, "face_motion_variance": -1.0})
+    assert set(strict.domains) == strict.features  # only the features it reads
+    with pytest.raises(InputError, match="no `min` or `max`"):
+        FeatureDomain("flag", 0.0, 2.0)
+    with pytest.raises(InputError, match="empty"):
+        FeatureDomain("number", 5.0, 1.0)
+    with pytest.raises(InputError, match="outside its range"):
+        DecisionTree(
+            "neg",
+            bare.root,
+            {"pitch_variance": -1.0},
+            domains={"pitch_variance": FeatureDomain(lower=0.0)},
+        )
+
+
+VOCABULARY = """\
+kind: emotion-model
+version: 1
+models:
+  other:
+    tree: low-variance
+    w: 0.1
+    rate: 10.0
+    dwell: 3
+    rate_limit: 1
+    initial: {friend: 0.25, foe: 0.25, absorbed: 0.5}
+    absorbed: {period: 30.0, rise_time: 10.0, rise: 0.06, fall: 0.6}
+    levels:
+      - {level: 1, above: 0.55, face: content, motion: approach-1, steps: 1, score: 1}
+      - {level: 0, face: neutral, motion: none, steps: 0, score: 0}
+      - {level: -1, above: 0.55, face: wary, motion: withdraw-1, steps: -1, score: 0}
+features:
+  %s
+"""
+
+
+@pytest.mark.parametrize(
+    ("feature", "code", "words"),
+    [
+        ("loudness: {type: number, min: 5.0, max: 1.0}", "E713", "empty"),
+        ("loudness: {type: flag, max: 2.0}", "E104", ""),
+        ("loudness: {type: count}", "E104", ""),
+        ("loudness: {min: 0.0}", "E104", "type"),
+        ("facing: {type: flag}", "E303", "defined again"),
+        ("loudness: {type: number, min: .nan}", "E712", ""),
+    ],
+)
+def test_bad_vocabulary_is_located(tmp_path: Path, feature: str, code: str, words: str) -> None:
+    kb, diagnostics = compiled(tmp_path, VOCABULARY % feature)
+    assert kb is None
+    [error] = [d for d in diagnostics if d.code == code]
+    assert words in error.message
+    if code == "E303":  # reported at whichever of the two definitions is read second
+        assert "model.yaml" in error.message + error.location.file
+    else:
+        assert error.location.file.endswith("extra.yaml") and error.location.line == 17
+
+
+def test_a_default_outside_the_vocabulary(tmp_path: Path) -> None:
+    text = tree().replace("    root:", "    defaults: {pitch_variance: -1.0}\n    root:")
+    kb, diagnostics = compiled(tmp_path, text)
+    assert kb is None
+    [error] = [d for d in diagnostics if d.code == "E713"]
+    assert (error.location.file.endswith("extra.yaml"), error.location.line) == (True, 5)
+    assert "pitch_variance" in error.message and "[0, inf)" in error.message
+
+
+def test_a_flag_compared_as_a_category(tmp_path: Path) -> None:
+    text = tree(feature="facing", first="{in: [true]}", second="{in: [false]}")
+    kb, diagnostics = compiled(tmp_path, text)
+    assert kb is None
+    [error] = [d for d in diagnostics if d.code == "E713"]
+    assert error.location.line == 6 and "declares it a flag" in error.message
 
 
 def test_bad_games_are_located(tmp_path: Path) -> None:

@@ -113,7 +113,7 @@ def test_table_1_dbc_replies(answer: str) -> None:
 
 
 def test_table_3_and_example_3_1() -> None:
-    assert COLD.speech == ("Is it cold now?",)
+    assert COLD.speech[0] == "Is it cold now?" and len(COLD.speech) >= 2  # the paper's first
     assert not COLD.is_touch_request and COLD.focus == "COLD"
     assert _text(COLD.replies["AFFIRMATIVE"], ("AFFIRMATIVE", None)) == "Thanks, how nice of you."
     assert (
@@ -126,7 +126,7 @@ def test_table_3_and_example_3_1() -> None:
 
 def test_head_request_shape() -> None:
     assert HEAD.is_touch_request and HEAD.touch_position == "HEAD"
-    assert HEAD.speech == ("I have a headache. Please stroke my head.",)
+    assert HEAD.speech[0] == "I have a headache. Please stroke my head." and len(HEAD.speech) >= 2
     assert HEAD.condition == frozenset(
         {"AFFIRMATIVE", "NEGATIVE", "NOTHING", "OTHERS", "TOUCHED", "MIS-TOUCHED", "NON-TOUCHED"}
     )

@@ -70,7 +70,7 @@ def test_explicit_override_replaces_the_entry(write_rule_set: WriteRuleSet) -> N
     )
     kb = er.load(root)
     assert kb.questions["QUESTION/TEMPERATURE/COLD"].speech == ("Are you cold?",)
-    assert er.load_default().questions["QUESTION/TEMPERATURE/COLD"].speech == ("Is it cold now?",)
+    assert er.load_default().questions["QUESTION/TEMPERATURE/COLD"].speech[0] == "Is it cold now?"
 
 
 def test_override_within_one_rule_set_is_still_an_error(write_rule_set: WriteRuleSet) -> None:

@@ -7,7 +7,9 @@ questions:
   QUESTION/TEMPERATURE/COLD:
     description: Example 3.1 and Table 3; whether the human is cold.
     speech:
-      - "Is it cold now?"
+      - "Is it cold now?"                    # the paper's phrasing first
+      - "Do you feel cold right now?"
+      - "Is it chilly for you at the moment?"
     condition: [AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS]
     reply:
       AFFIRMATIVE:
@@ -20,7 +22,9 @@ questions:
   REQUEST/TOUCH/HEAD:
     description: Tables 1, 2 and 4; the robot asks to have its head stroked.
     speech:
-      - "I have a headache. Please stroke my head."
+      - "I have a headache. Please stroke my head."   # the paper's phrasing first
+      - "My head hurts. Would you stroke my head, please?"
+      - "I've got a headache. Could you stroke my head for me?"
     condition: [AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS, TOUCHED, MIS-TOUCHED, NON-TOUCHED]
     touch: HEAD
     priority: PAPER-TABLE-2

@@ -428,6 +428,14 @@ _TABLE: tuple[Code, ...] = (
     ),
     Code("E712", "NaN or infinite number", "`w: .nan` or `le: .inf`", "write a finite number"),
     Code(
+        "E713",
+        "feature vocabulary inconsistent",
+        "`loudness: {type: number, min: 5, max: 1}`, a tree default `pitch_variance: -1` "
+        "below the vocabulary's `min: 0`, or the flag `facing` compared with `{in: [true]}`",
+        "keep min ≤ max; give defaults inside the feature's range; compare numbers and flags "
+        "with bands (`gt`, `ge`, `lt`, `le`)",
+    ),
+    Code(
         "W701",
         "sibling threshold bands overlap",
         "`{gt: 1000.0, le: 40000.0}` then "

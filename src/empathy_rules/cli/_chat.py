@@ -2,13 +2,21 @@
 
 The robot asks; type an answer. Commands: ``:touch POSITION`` (before answering; several
 allowed), ``:silence`` (no answer), ``:explain`` (the last turn's trace), ``:quit``.
+
+At a terminal, answers are read with :func:`input`, so ``readline`` gives line editing and
+history (kept in ``--history FILE``, by default ``$XDG_CACHE_HOME/empathy_rules/chat_history``;
+``--history off`` keeps none; a history file that cannot be read or written is skipped
+silently). When stdin is not a terminal, each line of it is one answer (scripted input).
 """
 
 from __future__ import annotations
 
 import argparse
 import contextlib
+import os
 import sys
+from collections.abc import Callable
+from pathlib import Path
 from typing import TextIO
 
 from empathy_rules.cli._common import add_session_options, load_rules
@@ -19,77 +27,156 @@ from empathy_rules.errors import InputError
 NAME = "chat"
 HELP = "talk with the robot in the terminal (scripted input works too)"
 COMMANDS = ":touch POSITION, :silence, :explain, :quit"
+PROMPT = "> "
+HISTORY_LENGTH = 1000
+OFF = ("", "off", "none", "no")
+
+Reader = Callable[[], str | None]
+"""Reads one answer line (without its newline), or None at the end of input."""
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
     add_session_options(parser)
+    parser.add_argument(
+        "--history",
+        metavar="FILE",
+        default=None,
+        help="readline history at a terminal (default: "
+        "$XDG_CACHE_HOME/empathy_rules/chat_history; `off`: none)",
+    )
+
+
+def default_history() -> Path:
+    """Where a terminal session keeps its answer history unless ``--history`` says otherwise."""
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "empathy_rules" / "chat_history"
+
+
+def history_file(choice: str | None) -> Path | None:
+    """The history file ``--history`` chooses (None: keep no history)."""
+    if choice is None:
+        return default_history()
+    if choice.strip().lower() in OFF:
+        return None
+    return Path(choice).expanduser()
+
+
+def terminal_reader(history: Path | None) -> tuple[Reader, Callable[[], None]]:
+    """Read with :func:`input` (readline editing and history); returns (read, save history)."""
+    try:
+        import readline  # noqa: PLC0415 - line editing only for a terminal session
+    except ImportError:  # no readline on this platform: plain input()
+        readline = None  # type: ignore[assignment]
+    if readline is not None and history is not None:
+        readline.set_history_length(HISTORY_LENGTH)
+        with contextlib.suppress(OSError, ValueError):
+            readline.read_history_file(history)
+
+    def read() -> str | None:
+        try:
+            return input(PROMPT)
+        except EOFError:
+            return None
+
+    def save() -> None:
+        if readline is None or history is None:
+            return
+        with contextlib.suppress(OSError, ValueError):
+            history.parent.mkdir(parents=True, exist_ok=True)
+            readline.write_history_file(history)
+
+    return read, save
+
+
+def stream_reader(stdin: TextIO) -> Reader:
+    """Read scripted answers, one line of ``stdin`` each."""
+
+    def read() -> str | None:
+        line = stdin.readline()
+        return line.rstrip("\r\n") if line else None
+
+    return read
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run the session until :quit or end of input."""
     kb = load_rules(args)
     stdin: TextIO = getattr(args, "stdin", None) or sys.stdin
-    interactive = stdin.isatty()
-    if interactive:
-        with contextlib.suppress(ImportError):  # line editing and history when available
-            import readline  # noqa: F401, PLC0415
     questions = [kb.question(q).id for q in args.question] or sorted(kb.questions)
     if not questions:
         err.write("the rule set has no conditional questions\n")
         return 1
     log = InteractionLog(args.log) if args.log else None
-    conversation = Conversation(kb, policy=args.policy, seed=args.seed, log=log)
-    out.write(f"(answer the robot; commands: {COMMANDS})\n")
+    save_history: Callable[[], None] = _keep_no_history
+    try:
+        conversation = Conversation(kb, policy=args.policy, seed=args.seed, log=log)
+        # input() is what readline hooks: use it when the session's stdin is the terminal
+        if stdin is sys.stdin and _isatty(stdin):
+            read, save_history = terminal_reader(history_file(args.history))
+        else:
+            read = stream_reader(stdin)
+        out.write(f"(answer the robot; commands: {COMMANDS})\n")
+        return _session(conversation, questions, read, out)
+    finally:
+        save_history()
+        if log is not None:
+            log.close()
+
+
+def _keep_no_history() -> None:
+    """Scripted input keeps no history."""
+
+
+def _isatty(stream: TextIO) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError):  # no isatty, or a closed stream
+        return False
+
+
+def _session(conversation: Conversation, questions: list[str], read: Reader, out: TextIO) -> int:
     last: Response | None = None
     number = 0
-    try:
+    while True:
+        turn = conversation.ask(questions[number % len(questions)])
+        number += 1
+        out.write(f"robot: {turn.speech}\n")
+        touches: list[Touch] = []
         while True:
-            turn = conversation.ask(questions[number % len(questions)])
-            number += 1
-            out.write(f"robot: {turn.speech}\n")
-            touches: list[Touch] = []
-            while True:
-                if interactive:
-                    out.write("> ")
-                out.flush()
-                line = stdin.readline()
-                if not line:
-                    return 0
-                text = line.strip()
-                if text == ":quit":
-                    return 0
-                if text == ":explain":
-                    out.write((last.trace.explain() if last else "(no turn yet)") + "\n")
+            out.flush()
+            line = read()
+            if line is None:
+                return 0
+            text = line.strip()
+            if text == ":quit":
+                return 0
+            if text == ":explain":
+                out.write((last.trace.explain() if last else "(no turn yet)") + "\n")
+                continue
+            if text.startswith(":touch"):
+                position = text[len(":touch") :].strip()
+                if not position:
+                    out.write("usage: :touch POSITION\n")
                     continue
-                if text.startswith(":touch"):
-                    position = text[len(":touch") :].strip()
-                    if not position:
-                        out.write("usage: :touch POSITION\n")
-                        continue
-                    try:
-                        [conversation_touch] = normalise_touches([Touch(position)], kb.concepts)
-                    except InputError as exc:
-                        out.write(f"error: {exc}\n")
-                        continue
-                    touches.append(conversation_touch)
-                    continue
-                if text.startswith(":") and text != ":silence":
-                    out.write(f"unknown command {text}; commands: {COMMANDS}\n")
-                    continue
-                utterance = None if text in (":silence", "") else line.rstrip("\r\n")
                 try:
-                    last = conversation.respond(turn, utterance, touches)
+                    [touch] = normalise_touches([Touch(position)], conversation.touch_positions)
                 except InputError as exc:
                     out.write(f"error: {exc}\n")
                     continue
-                attrs = ", ".join(
-                    a
-                    for a in (last.answer and last.answer.value, last.touch and last.touch.value)
-                    if a
-                )
-                out.write(f"robot: {last.text}  ({attrs})\n")
-                break
-    finally:
-        if log is not None:
-            log.close()
+                touches.append(touch)
+                continue
+            if text.startswith(":") and text != ":silence":
+                out.write(f"unknown command {text}; commands: {COMMANDS}\n")
+                continue
+            utterance = None if text in (":silence", "") else line
+            try:
+                last = conversation.respond(turn, utterance, touches)
+            except InputError as exc:
+                out.write(f"error: {exc}\n")
+                continue
+            attrs = ", ".join(
+                a for a in (last.answer and last.answer.value, last.touch and last.touch.value) if a
+            )
+            out.write(f"robot: {last.text}  ({attrs})\n")
+            break

@@ -6,12 +6,16 @@ import argparse
 import itertools
 import json
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import replace
+from pathlib import Path
 from typing import Any, TextIO
 
-from empathy_rules.devices import recorded_feature_steps
+from empathy_rules.cli._features import _warnings as stream_warnings
+from empathy_rules.devices import DeviceProfile, StreamStats, recorded_feature_steps
 from empathy_rules.emotion import (
+    Behaviour,
+    EmotionModelSpec,
     OnePlayerRules,
     OnePlayerTrial,
     TugOfWarRules,
@@ -25,6 +29,21 @@ from empathy_rules.testing._participants import StochasticParticipant
 
 NAME = "simulate"
 HELP = "play a simulated emotion-game trial (paper 001) and print or plot it"
+
+MAX_SECONDS = 86_400.0
+"""The longest trial ``--seconds`` may ask for: 24 h of simulated time (864,000 steps at the
+bundled 10 steps/s; the paper's trials last one minute)."""
+
+
+def _seconds(text: str) -> float:
+    """``--seconds``: a finite number (argparse reports anything else as a usage error)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid float value: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number of seconds, not {text!r}")
+    return value
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -53,7 +72,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="1: one-player game, 2: Tug of War (default: 1)",
     )
     parser.add_argument(
-        "--seconds", type=float, default=None, help="trial length (default: the game's, one minute)"
+        "--seconds",
+        type=_seconds,
+        default=None,
+        help="trial length, above 0 and at most 86400 (24 h) (default: the game's, one minute)",
     )
     parser.add_argument("--seed", type=int, default=0, help="participant seed (default: 0)")
     parser.add_argument(
@@ -123,28 +145,26 @@ def _state(expr: Any) -> dict[str, float]:
     return {"friend": expr.friend, "foe": expr.foe, "absorbed": expr.absorbed}
 
 
-def _one_rows(trial: OnePlayerTrial) -> list[dict[str, Any]]:
+def _one_rows(trial: OnePlayerTrial) -> Iterator[dict[str, Any]]:
     unit = trial.rules.unit
-    return [{
+    return ({
         "t": s.expression.t, "step": s.expression.step, "state": _state(s.expression),
         "target": s.expression.target, "level": s.expression.level, "face": s.expression.face,
         "motion": s.expression.motion, "score_delta": s.expression.score, "score": s.score,
         "self_absorbed": s.expression.self_absorbed, "distance": s.distance,
         "distance_m": round(s.distance * unit, 9),
-    } for s in trial.steps]  # fmt: skip
+    } for s in trial.steps)  # fmt: skip
 
 
-def _tug_rows(trial: TugOfWarTrial) -> list[dict[str, Any]]:
-    rows = []
+def _tug_rows(trial: TugOfWarTrial) -> Iterator[dict[str, Any]]:
     for s in trial.steps:
         players = {}
         for key, expr, score in (("a", s.a, s.score_a), ("b", s.b, s.score_b)):
             players[key] = {"state": _state(expr), "target": expr.target, "level": expr.level,
                             "face": expr.face, "motion": expr.motion, "score_delta": expr.score,
                             "score": score, "self_absorbed": expr.self_absorbed}  # fmt: skip
-        rows.append({"t": s.a.t, "step": s.a.step, "players": players, "offset": s.offset,
-                     "offset_m": round(s.offset * trial.rules.unit, 9)})  # fmt: skip
-    return rows
+        yield {"t": s.a.t, "step": s.a.step, "players": players, "offset": s.offset,
+               "offset_m": round(s.offset * trial.rules.unit, 9)}  # fmt: skip
 
 
 def _plot(path: str, trial: OnePlayerTrial | TugOfWarTrial) -> None:
@@ -190,8 +210,11 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one trial and print it (text summary or JSON Lines); optionally plot it."""
     if args.seed < 0:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
-    if args.seconds is not None and not args.seconds > 0:
-        raise InputError(f"--seconds must be positive, got {args.seconds}")
+    if args.seconds is not None and not 0 < args.seconds <= MAX_SECONDS:
+        raise InputError(
+            f"--seconds must lie in (0, {MAX_SECONDS:.0f}] (at most 24 h of simulated time), "
+            f"got {args.seconds:g}"
+        )
     kb = load(args.rules)
     rules = _game(kb, args.players)
     if args.seconds is not None:
@@ -203,15 +226,17 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     player: Iterable[Mapping[str, object]] = StochasticParticipant(
         behaviour.participant, seed=args.seed
     )
+    repairs: tuple[StreamStats, dict[str, Path], DeviceProfile] | None = None
     if args.audio is not None or args.video is not None:
         profiles = kb.section("device-profiles")
         if not profiles:
             raise InputError("--audio/--video need a device profile in the rule set")
         profile = profiles.get("default", next(iter(profiles.values())))
         assumed = _assumptions(args.assume)
+        stats = StreamStats()
         recorded = iter(
             recorded_feature_steps(
-                audio=args.audio, video=args.video, rate=spec.rate, profile=profile
+                audio=args.audio, video=args.video, rate=spec.rate, profile=profile, stats=stats
             )
         )
         first = next(recorded, None)  # opens the recordings: a bad file is reported first
@@ -229,6 +254,35 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 "add --assume facing=1 (or facing=0), or give --video"
             )
         player = _filled(recorded, assumed)
+        files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
+                 if name is not None}  # fmt: skip
+        repairs = (stats, files, profile)
+    try:
+        trial, rows, summary = _play(kb, spec, rules, behaviour, player, args)
+    finally:  # what the stream repaired is said even when the trial stops on a bad record
+        if repairs is not None:
+            for line in stream_warnings(*repairs):
+                err.write(f"empathy-rules simulate: warning: {line}\n")
+    if args.json:
+        for row in rows:
+            out.write(json.dumps(row, separators=(",", ":")) + "\n")
+    else:
+        out.write(summary + "\n")
+    if args.plot:
+        _plot(args.plot, trial)
+        err.write(f"plot written to {args.plot}\n")
+    return 0
+
+
+def _play(
+    kb: KnowledgeBase,
+    spec: EmotionModelSpec,
+    rules: OnePlayerRules | TugOfWarRules,
+    behaviour: Behaviour,
+    player: Iterable[Mapping[str, object]],
+    args: argparse.Namespace,
+) -> tuple[OnePlayerTrial | TugOfWarTrial, Iterator[dict[str, Any]], str]:
+    """Play the trial; its JSON rows (lazily) and its one-line summary."""
     trial: OnePlayerTrial | TugOfWarTrial
     if isinstance(rules, OnePlayerRules):
         trial = play_one_player(spec, rules, player)
@@ -245,12 +299,4 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         summary = (f"{behaviour.name} vs {opponent.name}: winner {trial.winner.value} "
                    f"({trial.ending.value}) after {len(trial.steps)} steps; scores "
                    f"{last.score_a if last else 0} : {last.score_b if last else 0}")  # fmt: skip
-    if args.json:
-        for row in rows:
-            out.write(json.dumps(row, separators=(",", ":")) + "\n")
-    else:
-        out.write(summary + "\n")
-    if args.plot:
-        _plot(args.plot, trial)
-        err.write(f"plot written to {args.plot}\n")
-    return 0
+    return trial, rows, summary

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 from typing import Any, TextIO
 
 from empathy_rules.dialogue._rule_tests import coverage, run_rule_tests
@@ -28,11 +29,43 @@ def configure(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--min-coverage",
-        type=float,
+        type=percentage,
         metavar="PERCENT",
-        help="fail when coverage is below PERCENT (implies --coverage)",
+        help="fail when coverage is below PERCENT, 0 to 100 (implies --coverage)",
     )
     parser.add_argument("--format", choices=("text", "json"), default="text")
+
+
+def percentage(text: str) -> float:
+    """``--min-coverage``: a finite percentage from 0 to 100 (else a usage error, exit 2)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"`{text}` is not a number") from None
+    if not math.isfinite(value) or not 0.0 <= value <= 100.0:
+        raise argparse.ArgumentTypeError(f"`{text}` is not a percentage from 0 to 100")
+    return value
+
+
+def coverage_line(percent: float, minimum: float | None) -> str:
+    """``coverage: 87.5%``, and when it is below ``minimum`` a figure that reads below it.
+
+    The comparison is on the exact figure; the coverage is printed with one decimal, or with
+    as many more as it takes to differ from the minimum at that precision (15.09% below 15.1%,
+    never "15.1% (below the minimum 15.1%)").
+    """
+    if minimum is None or percent >= minimum:
+        return f"coverage: {percent:.1f}%"
+    digits = 1
+    while digits < 20 and f"{percent:.{digits}f}" == f"{minimum:.{digits}f}":
+        digits += 1
+    return f"coverage: {percent:.{digits}f}% (below the minimum {_number(minimum)}%)"
+
+
+def _number(value: float) -> str:
+    """The shortest text that reads back as ``value``: 15.1, 99, 12.3456789."""
+    short = f"{value:g}"
+    return short if float(short) == value else repr(value)
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -85,8 +118,5 @@ def _text(report: dict[str, Any], out: TextIO) -> None:
             out.write(f"coverage {part}: {item['covered']}/{item['total']}\n")
             for missing in item["missing"]:
                 out.write(f"    not exercised: {missing}\n")
-        line = f"coverage: {cov['percent']:.1f}%"
-        if "below_minimum" in cov:
-            line += f" (below the minimum {cov['below_minimum']}%)"
-        out.write(line + "\n")
+        out.write(coverage_line(cov["percent"], cov.get("below_minimum")) + "\n")
     out.write(f"{report['rule_set']}: {report['passed']} passed, {report['failed']} failed\n")

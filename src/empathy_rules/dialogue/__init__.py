@@ -10,7 +10,7 @@ from empathy_rules.dialogue._log import SCHEMA as LOG_SCHEMA
 from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import Policy, TouchSelection
-from empathy_rules.dialogue._touch import Touch, TouchReading
+from empathy_rules.dialogue._touch import Touch, TouchPositions, TouchReading
 from empathy_rules.dialogue._trace import CellChoice, Trace
 
 __all__ = [
@@ -21,6 +21,7 @@ __all__ = [
     "Policy",
     "Response",
     "Touch",
+    "TouchPositions",
     "TouchReading",
     "TouchSelection",
     "Trace",

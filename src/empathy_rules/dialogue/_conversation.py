@@ -10,11 +10,12 @@ from __future__ import annotations
 import functools
 import itertools
 import math
+import os
 import random
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
@@ -22,7 +23,13 @@ from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
-from empathy_rules.dialogue._touch import Touch, TouchReading, normalise_touches, read_touches
+from empathy_rules.dialogue._touch import (
+    Touch,
+    TouchPositions,
+    TouchReading,
+    normalise_touches,
+    read_touches,
+)
 from empathy_rules.dialogue._trace import CellChoice, Renderer, Trace
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge._context import did_you_mean
@@ -152,8 +159,11 @@ class Conversation:
     ``policy`` names a policy of the rule set (``combined``, ``tbc``, ``dbc`` in the default).
     ``clock`` returns seconds (tests pass a fake clock and never sleep). ``rng`` or ``seed``
     picks SPEECH variants when ``speech_order`` is ``random``; ``cycle`` takes them in order.
-    ``log`` is an :class:`InteractionLog` or a path to append JSON Lines records to.
+    ``log`` is an :class:`InteractionLog`, a path (``str`` or ``os.PathLike``) to append JSON
+    Lines records to, or a text stream with ``write``.
     ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
+    A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
+    profile provides (see :class:`~empathy_rules.dialogue.TouchPositions`).
     """
 
     def __init__(
@@ -165,7 +175,7 @@ class Conversation:
         rng: random.Random | None = None,
         seed: int | None = None,
         speech_order: str = "random",
-        log: InteractionLog | str | None = None,
+        log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
         session: str = "session",
         wizard: bool = False,
     ) -> None:
@@ -186,7 +196,9 @@ class Conversation:
         self.speech_order = speech_order
         self.session = session
         self.wizard = wizard
-        self.log = InteractionLog(log) if isinstance(log, str) else log
+        self.log = log if log is None or isinstance(log, InteractionLog) else InteractionLog(log)
+        self.touch_positions = TouchPositions.of(kb)
+        """Where a touch may be: the device profile's sensor positions (and narrower ones)."""
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
@@ -229,7 +241,9 @@ class Conversation:
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         q = turn.question
-        touch_list = normalise_touches(touches, self.kb.concepts, self._positions, self._checked)
+        touch_list = normalise_touches(
+            touches, self.touch_positions, self._positions, self._checked
+        )
         window = turn.window
         start, end = window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
@@ -287,8 +301,14 @@ class Conversation:
             elif touch_attr is TouchAttribute.MIS_TOUCHED:
                 if touched is None:
                     raise InputError("MIS-TOUCHED needs the position that was touched")
-                [only] = normalise_touches([Touch(touched)], self.kb.concepts)
-                position = only.position
+                if not isinstance(touched, str):
+                    raise InputError(f"a touched position is a string, not {touched!r}")
+                position = self.touch_positions.resolve(touched)
+                if self.kb.concepts.is_a(position, q.touch_position):
+                    raise InputError(
+                        f"`{touched}` is the position `{q.id}` requests: that is TOUCHED, "
+                        "not MIS-TOUCHED"
+                    )
             concepts = ("NOTHING", None) if position is None else ("TOUCH", position)
             reading = TouchReading(touch_attr, concepts, position, (), ())
         heard_answer = answer_attr if self.policy.speech else None

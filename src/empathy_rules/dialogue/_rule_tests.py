@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.dialogue._conversation import Conversation, Response
 from empathy_rules.dialogue._policies import SECTION as POLICIES
-from empathy_rules.dialogue._touch import Touch
+from empathy_rules.dialogue._touch import DEVICE_PROFILES, Touch, TouchPositions
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge._context import CompileContext, did_you_mean
 from empathy_rules.knowledge._document import Document
@@ -50,6 +50,10 @@ class DialogueTest:
     expect: Mapping[str, str | None]
     policy: str = "combined"
     location: SourceLocation | None = field(default=None, compare=False)
+    touch_sources: tuple[tuple[str, SourceLocation], ...] = field(
+        default=(), compare=False, repr=False
+    )
+    """Each touch's position as written and where: checked against the device profile in link."""
 
 
 @dataclass(frozen=True)
@@ -73,22 +77,15 @@ def compile_dialogue_tests(doc: Document, ctx: CompileContext) -> None:
     for index, body in enumerate(doc.data.get("tests", [])):
         at = doc.loc("tests", index)
         touches = []
+        sources = []
         for t_index, raw in enumerate(body.get("touches", [])):
             spec = {"position": raw} if isinstance(raw, str) else raw
-            found = ctx.concepts.lookup(spec["position"]) if ctx.concepts else None
-            if found is None:
-                ctx.error(
-                    "E301",
-                    f"unknown touch position `{spec['position']}`",
-                    doc.loc("tests", index, "touches", t_index),
-                    hint=did_you_mean(
-                        str(spec["position"]).upper(), ctx.concepts.aliases if ctx.concepts else {}
-                    ),
-                )
-                continue
+            written = str(spec["position"])
+            sources.append((written, doc.loc("tests", index, "touches", t_index)))
+            found = ctx.concepts.lookup(written) if ctx.concepts else None
             touches.append(
                 Touch(
-                    found,
+                    found or written,  # an unknown position is reported in link
                     _optional_float(spec.get("onset")),
                     float(spec.get("duration", 0.0)),
                     _optional_float(spec.get("pressure")),
@@ -104,6 +101,7 @@ def compile_dialogue_tests(doc: Document, ctx: CompileContext) -> None:
             expect=MappingProxyType(expect),
             policy=str(body.get("policy", defaults.get("policy", "combined"))),
             location=at,
+            touch_sources=tuple(sources),
         )
         ctx.define(SECTION, f"{doc.file}:{at.line}", test, at, what="rule test")
 
@@ -119,11 +117,23 @@ def tick_clock() -> Callable[[], float]:
 
 
 def link_dialogue_tests(ctx: CompileContext) -> None:
-    """Each test must name a question and a policy the rule set defines."""
+    """Each test must name a question, a policy and touch positions the rule set defines.
+
+    A touch position is one a sensor of the rule set's device profile provides (or a narrower
+    one), as at run time (:class:`~empathy_rules.dialogue.TouchPositions`).
+    """
     questions = ctx.section(QUESTIONS)
     policies = ctx.section(POLICIES)
+    where = None
+    if ctx.concepts is not None:
+        profiles = (d.value for d in ctx.section(DEVICE_PROFILES).values())
+        where = TouchPositions.from_profiles(ctx.concepts, profiles)
     for defined in ctx.section(SECTION).values():
         test: DialogueTest = defined.value
+        for written, at in test.touch_sources:
+            found, problem, hint = where.diagnose(written) if where else (written, "", "")
+            if found is None:
+                ctx.error("E301", problem, at, hint=hint)
         wanted = "/".join(p.strip().strip("<>").upper() for p in test.question.split("/"))
         if wanted not in questions:
             ctx.error(

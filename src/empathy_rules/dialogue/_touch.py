@@ -5,17 +5,21 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Any, NoReturn, Protocol
+from typing import TYPE_CHECKING, Any, NoReturn, Protocol
 
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import TouchAttribute
 from empathy_rules.dialogue._policies import TouchSelection
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge._concepts import ConceptHierarchy
+from empathy_rules.knowledge._concepts import ConceptHierarchy, normalise_reference
 
-__all__ = ["Touch", "TouchReading", "read_touches"]
+if TYPE_CHECKING:
+    from empathy_rules.knowledge._kb import KnowledgeBase
+
+__all__ = ["Touch", "TouchPositions", "TouchReading", "read_touches"]
 
 POSITION = "POSITION"
+DEVICE_PROFILES = "device-profiles"
 
 
 class TouchLike(Protocol):
@@ -69,6 +73,88 @@ class TouchReading:
 _reading = positional_constructor(TouchReading)
 
 
+@dataclass(frozen=True)
+class TouchPositions:
+    """Where a touch can be: the positions the sensors of the rule set's device profile provide.
+
+    A touch names the position concept a sensor sits on (``LEFT-HAND``) or a narrower concept
+    beneath one (a ``LEFT-PALM`` is-a ``LEFT-HAND`` a rule set might add). A broader concept —
+    ``hand`` above LEFT-HAND and RIGHT-HAND, ``limb``, ``position`` — is refused with the sensor
+    positions beneath it: no one sensor reports it, so the robot cannot have felt it. Positions
+    come from every device profile of the rule set that has touch sensors (the bundled default
+    has one); a rule set without any falls back to every concept below POSITION.
+    """
+
+    concepts: ConceptHierarchy
+    sensors: tuple[str, ...]
+    """The sensors' position concepts, sorted; empty when no device profile has touch sensors."""
+
+    @classmethod
+    def of(cls, kb: KnowledgeBase) -> TouchPositions:
+        """The touch positions of a compiled knowledge base."""
+        return cls.from_profiles(kb.concepts, kb.section(DEVICE_PROFILES).values())
+
+    @classmethod
+    def from_profiles(cls, concepts: ConceptHierarchy, profiles: Iterable[Any]) -> TouchPositions:
+        """The touch positions of device profiles (``DeviceProfile`` objects)."""
+        found: set[str] = set()
+        for profile in profiles:
+            touch = getattr(profile, "touch", None)
+            for sensor in getattr(touch, "sensors", ()) or ():
+                if sensor.position in concepts.concepts:
+                    found.add(sensor.position)
+        return cls(concepts, tuple(sorted(found)))
+
+    def accepts(self, concept: str) -> bool:
+        """True when a touch may name the (canonical) concept ``concept``."""
+        if self.sensors:
+            return any(self.concepts.is_a(concept, s) for s in self.sensors)
+        return concept != POSITION and self.concepts.is_a(concept, POSITION)
+
+    def names(self) -> tuple[str, ...]:
+        """The positions to offer: the sensors' positions, else every concept below POSITION."""
+        if self.sensors:
+            return self.sensors
+        return tuple(sorted(c for c in self.concepts if self.accepts(c)))
+
+    def diagnose(self, text: str) -> tuple[str | None, str, str]:
+        """(canonical position or None, what is wrong, a hint) for a typed position ``text``."""
+        concept = self.concepts.lookup(text)
+        if concept is not None and self.accepts(concept):
+            return concept, "", ""
+        offered = self.names()
+        listing = "positions: " + (", ".join(_spelling(n) for n in offered) or "none")
+        if self.sensors and concept is not None and self.concepts.is_a(concept, POSITION):
+            beneath = [n for n in offered if self.concepts.is_a(n, concept)]
+            if beneath:
+                return (
+                    None,
+                    f"no single sensor is at `{text}`",
+                    "touch one of the positions under it: "
+                    + ", ".join(_spelling(n) for n in beneath),
+                )
+            return None, f"no sensor of the device profile is at `{text}`", listing
+        import difflib  # noqa: PLC0415 - only on the error path
+
+        spelled = {_spelling(n): n for n in offered}
+        typed = normalise_reference(text).lower()
+        close = difflib.get_close_matches(typed, list(spelled), n=1, cutoff=0.6)
+        hint = f"did you mean `{close[0]}`?" if close else listing
+        return None, f"unknown touch position `{text}`", hint
+
+    def resolve(self, text: str) -> str:
+        """The canonical position ``text`` names; :class:`InputError` (with a hint) if none."""
+        concept, problem, hint = self.diagnose(text)
+        if concept is None:
+            raise InputError(f"{problem}; {hint}")
+        return concept
+
+
+def _spelling(concept: str) -> str:
+    """How a user types a position: ``LEFT-HAND`` → ``left-hand``."""
+    return concept.lower()
+
+
 def _number(value: Any, what: str, index: int) -> float | None:
     if value is None:
         return None
@@ -86,11 +172,11 @@ _CHECKED_LIMIT = 4096
 
 def normalise_touches(
     touches: Iterable[Any],
-    concepts: ConceptHierarchy,
+    where: TouchPositions,
     positions: dict[str, str] | None = None,
     checked: dict[int, tuple[Any, Touch]] | None = None,
 ) -> tuple[Touch, ...]:
-    """Validate touch inputs: known positions, non-negative durations, onsets in order.
+    """Validate touch inputs: positions ``where`` accepts, non-negative durations, onsets in order.
 
     ``positions`` caches position spellings already resolved and ``checked`` the canonical
     :class:`Touch` of each immutable input (a ``Touch`` or a position string) already
@@ -118,12 +204,10 @@ def normalise_touches(
             raise InputError(f"touch {index + 1}: a touch needs a position name, got {raw!r}")
         position = positions.get(position_text) if positions is not None else None
         if position is None:
-            position = concepts.lookup(position_text)
-            if position is None or not concepts.is_a(position, POSITION):
-                hint = _position_hint(position_text, concepts)
-                raise InputError(
-                    f"touch {index + 1}: unknown touch position `{position_text}`{hint}"
-                )
+            found, problem, hint = where.diagnose(position_text)
+            if found is None:
+                raise InputError(f"touch {index + 1}: {problem}; {hint}")
+            position = found
             if positions is not None:
                 positions[position_text] = position
         onset = _number(getattr(raw, "onset", None), "onset", index)
@@ -164,17 +248,6 @@ def _out_of_order(index: int, onset: float, previous: float) -> NoReturn:
         f"touch {index + 1}: onset {onset} is before the previous touch's onset "
         f"{previous}; give touches in time order"
     )
-
-
-def _position_hint(text: str, concepts: ConceptHierarchy) -> str:
-    import difflib  # noqa: PLC0415 - only on the error path
-
-    names = [n for n in concepts if concepts.is_a(n, POSITION)]
-    labels = {concepts.label(n): n for n in names}
-    close = difflib.get_close_matches(text.strip().lower(), list(labels), n=1, cutoff=0.6)
-    if close:
-        return f"; did you mean `{close[0]}`?"
-    return "; positions: " + ", ".join(sorted(labels))
 
 
 def read_touches(

@@ -30,8 +30,17 @@ from empathy_rules.emotion._model import (
     Expression,
     LevelRow,
     StateComponent,
+    WhileAbsorbed,
 )
-from empathy_rules.emotion._trees import Band, Branch, Categories, DecisionTree, Leaf, Split
+from empathy_rules.emotion._trees import (
+    Band,
+    Branch,
+    Categories,
+    DecisionTree,
+    FeatureDomain,
+    Leaf,
+    Split,
+)
 
 __all__ = [
     "AbsorbedCycle",
@@ -47,6 +56,7 @@ __all__ = [
     "EmotionModelSpec",
     "Ending",
     "Expression",
+    "FeatureDomain",
     "Leaf",
     "LevelRow",
     "OnePlayerRules",
@@ -59,6 +69,7 @@ __all__ = [
     "TugOfWarRules",
     "TugOfWarStep",
     "TugOfWarTrial",
+    "WhileAbsorbed",
     "Winner",
     "play_one_player",
     "play_tug_of_war",

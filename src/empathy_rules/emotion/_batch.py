@@ -1,9 +1,10 @@
 """The emotion model vectorised over N independent robots (parameter sweeps, cohorts).
 
 Every agent may have its own ``w``, thresholds, dwell, rate limit, initial state and decision
-tree; the step rate, the absorbed cycle and Figure 1's outputs (faces, motions, steps, scores)
-are shared. The arithmetic is the scalar model's, operation for operation, so a batch of N
-gives bit-for-bit the results of N :class:`EmotionModel` runs.
+tree; the step rate, the absorbed cycle, what the robot shows while absorbed
+(``while_absorbed``) and Figure 1's outputs (faces, motions, steps, scores) are shared. The
+arithmetic is the scalar model's, operation for operation, so a batch of N gives bit-for-bit
+the results of N :class:`EmotionModel` runs.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from empathy_rules.emotion._model import EmotionModelSpec, check_thresholds
+from empathy_rules.emotion._model import EmotionModelSpec, WhileAbsorbed, check_thresholds
 from empathy_rules.emotion._trees import DecisionTree
 from empathy_rules.errors import InputError
 
@@ -140,6 +141,7 @@ class EmotionBatch:
         self._foe_columns = _columns(self.foe_thresholds)
         limits = np.unique(self.rate_limit)
         self._uniform_limit = int(limits[0]) if limits.size == 1 else None
+        self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
         self._bottom = spec.levels[-1].level
         self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
         self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
@@ -147,7 +149,8 @@ class EmotionBatch:
 
     @classmethod
     def from_specs(cls, specs: Sequence[EmotionModelSpec]) -> EmotionBatch:
-        """A batch of the given models; they must share rate, cycle and Figure 1's outputs."""
+        """A batch of the given models; they must share rate, cycle, ``while_absorbed`` and
+        Figure 1's outputs."""
         if not specs:
             raise InputError("from_specs needs at least one model")
         first = specs[0]
@@ -156,10 +159,15 @@ class EmotionBatch:
         index: list[int] = []
         for i, spec in enumerate(specs):
             outputs = [(r.level, r.face, r.motion, r.steps, r.score) for r in spec.levels]
-            if (spec.rate, spec.absorbed) != (first.rate, first.absorbed) or outputs != shared:
+            same = (spec.rate, spec.absorbed, spec.while_absorbed) == (
+                first.rate,
+                first.absorbed,
+                first.while_absorbed,
+            )
+            if not same or outputs != shared:
                 raise InputError(
-                    f"model {i} differs from model 0 in rate, absorbed cycle or level outputs; "
-                    "a batch shares those"
+                    f"model {i} differs from model 0 in rate, absorbed cycle, while_absorbed or "
+                    "level outputs; a batch shares those"
                 )
             if spec.tree is None:
                 raise InputError(f"model {i} (`{spec.name}`) has no decision tree")
@@ -213,7 +221,7 @@ class EmotionBatch:
                         f"feature `{name}` must have shape ({self.n},), got {arr.shape}"
                     )
                 subset[name] = arr[idx]
-            friend, foe = tree.evaluate_batch(subset, idx.size)
+            friend, foe = tree.evaluate_batch(subset, idx.size, agents=idx)
             f_friend[idx] = friend
             f_foe[idx] = foe
         return f_friend, f_foe
@@ -258,6 +266,9 @@ class EmotionBatch:
         else:
             np.clip(diff, -self.rate_limit, self.rate_limit, out=diff)
         diff *= move
+        if self._absorbed_neutral:  # neutral at once: overrides the rate limit and the dwell
+            # (an absorbed agent's target is 0, so ``move`` already holds where level != 0)
+            np.negative(level, out=diff, where=is_absorbed)
         level = level + diff
         held = self.held + 1
         held[move] = 1

@@ -1,8 +1,8 @@
 """Compile functions for the emotion kinds: ``decision-trees``, ``emotion-model``, ``emotion-game``.
 
 The schema has already checked shapes; these functions check meaning (band order, sibling
-overlaps and gaps, Figure 1 thresholds, the absorbed cycle, names that must resolve) and report
-each problem at its file:line:col.
+overlaps and gaps, Figure 1 thresholds, the absorbed cycle, names that must resolve, the
+feature vocabulary) and report each problem at its file:line:col.
 """
 
 from __future__ import annotations
@@ -20,12 +20,18 @@ from empathy_rules.emotion._games import (
     Pull,
     TugOfWarRules,
 )
-from empathy_rules.emotion._model import AbsorbedCycle, EmotionModelSpec, LevelRow
+from empathy_rules.emotion._model import (
+    AbsorbedCycle,
+    EmotionModelSpec,
+    LevelRow,
+    WhileAbsorbed,
+)
 from empathy_rules.emotion._trees import (
     Band,
     Branch,
     Categories,
     DecisionTree,
+    FeatureDomain,
     FeatureValue,
     Leaf,
     Node,
@@ -37,6 +43,7 @@ from empathy_rules.knowledge._document import Document
 
 __all__ = [
     "BEHAVIOURS",
+    "FEATURES",
     "GAMES",
     "MODELS",
     "TREES",
@@ -53,6 +60,7 @@ MODELS = "emotion-models"
 GAMES = "emotion-games"
 BEHAVIOURS = "emotion-behaviours"
 DEVICES = "device-profiles"
+FEATURES = "emotion-features"
 
 Path = tuple[str | int, ...]
 
@@ -280,8 +288,30 @@ def _levels(
     return tuple(rows) if ok else None
 
 
+def _feature_domains(doc: Document, ctx: CompileContext) -> None:
+    """Define the document's feature vocabulary: each feature's type and range (E713)."""
+    for name, body in doc.data.get("features", {}).items():
+        at = doc.key_loc("features", name)
+        if not _finite(doc, ctx, body, ("features", name)):
+            continue
+        try:
+            domain = FeatureDomain(
+                body.get("type", "number"),
+                float(body.get("min", -math.inf)),
+                float(body.get("max", math.inf)),
+                str(body.get("description", "")),
+                at,
+            )
+        except InputError as exc:
+            ctx.error("E713", f"feature `{name}`: {exc}", at,
+                      hint="a number's `min` must not exceed its `max`")  # fmt: skip
+            continue
+        ctx.define(FEATURES, name, domain, at, override=bool(body.get("override")), what="feature")
+
+
 def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
     """Define each model of an ``emotion-model`` document (its tree is resolved at link time)."""
+    _feature_domains(doc, ctx)
     for name, body in doc.data["models"].items():
         at = doc.key_loc("models", name)
         if not _finite(doc, ctx, body, ("models", name)):
@@ -326,6 +356,7 @@ def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
                 description=str(body.get("description", "")),
                 location=at,
                 tree_location=doc.loc("models", name, "tree"),
+                while_absorbed=WhileAbsorbed(body.get("while_absorbed", "neutral")),
             )
         except InputError as exc:  # anything the checks above did not name
             ctx.error("E706", f"model `{name}`: {exc}", at)
@@ -335,8 +366,43 @@ def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
         )
 
 
+def _attach_domains(ctx: CompileContext) -> None:
+    """Give every tree the feature vocabulary; a default outside it, or a category use, is E713."""
+    domains = {name: defined.value for name, defined in ctx.section(FEATURES).items()}
+    if not domains:
+        return
+    table = ctx.sections.get(TREES, {})
+    for name, defined in list(table.items()):
+        tree: DecisionTree = defined.value
+        ok = True
+        for split in tree.splits():
+            domain = domains.get(split.feature)
+            if domain is not None and not split.numeric:
+                ctx.error("E713", f"tree `{name}` compares feature `{split.feature}` as a "
+                          f"category, but the feature vocabulary declares it a {domain.type} "
+                          f"(at {domain.location})", split.location or defined.location,
+                          hint="compare it with bands (`gt`, `ge`, `lt`, `le`)")  # fmt: skip
+                ok = False
+                break
+        for key in tree.defaults:
+            domain = domains.get(key)
+            if domain is None or key not in tree.numeric_features:
+                continue
+            try:
+                tree.with_domains({key: domain})
+            except InputError as exc:
+                ctx.error("E713", f"tree `{name}`: the default for `{key}` does not fit the "
+                          f"feature vocabulary (at {domain.location}): {exc}",
+                          _location(ctx, defined.location, "trees", name, "defaults", key),
+                          hint=f"give `{key}` a default in {domain}")  # fmt: skip
+                ok = False
+        if ok:
+            table[name] = Defined(tree.with_domains(domains), defined.location, defined.layer)
+
+
 def link_emotion_models(ctx: CompileContext) -> None:
-    """Resolve each model's decision tree (E709 when it names none)."""
+    """Attach the feature vocabulary to the trees; resolve each model's tree (E709 if none)."""
+    _attach_domains(ctx)
     trees = ctx.section(TREES)
     table = ctx.sections.get(MODELS, {})
     for name, defined in list(table.items()):

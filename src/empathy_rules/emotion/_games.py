@@ -9,6 +9,7 @@ participant, a recording); a trial also ends when a player's stream ends.
 from __future__ import annotations
 
 import enum
+import math
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
@@ -76,6 +77,13 @@ class Ending(enum.Enum):
     """A player's feature stream ended early."""
 
 
+def _check_seconds(seconds: float) -> None:
+    if isinstance(seconds, bool) or not isinstance(seconds, int | float):
+        raise InputError(f"a trial's `seconds` must be a number, got {seconds!r}")
+    if not (math.isfinite(seconds) and seconds > 0):
+        raise InputError(f"a trial must last a finite time above 0 seconds, got {seconds}")
+
+
 @dataclass(frozen=True)
 class OnePlayerRules:
     """The one-player game: the robot starts ``start`` units away and moves by its motion.
@@ -93,8 +101,7 @@ class OnePlayerRules:
     location: SourceLocation | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        if not self.seconds > 0:
-            raise InputError(f"a trial must last more than 0 seconds, got {self.seconds}")
+        _check_seconds(self.seconds)
         if not 0 <= self.start <= self.far:
             raise InputError(
                 f"one-player game needs 0 <= start <= far, got {self.start}, {self.far}"
@@ -116,8 +123,7 @@ class TugOfWarRules:
     location: SourceLocation | None = field(default=None, compare=False)
 
     def __post_init__(self) -> None:
-        if not self.seconds > 0:
-            raise InputError(f"a trial must last more than 0 seconds, got {self.seconds}")
+        _check_seconds(self.seconds)
         if self.reach < 1:
             raise InputError(f"Tug of War needs reach >= 1, got {self.reach}")
 

@@ -3,8 +3,10 @@
 Each step: ``s_i <- s_i + w * f_i`` for friend, foe (from a decision tree over the step's
 features) and absorbed (from the self-absorbed cycle), then L1 normalisation. The target level
 follows Figure 1's thresholds; the expressed level moves towards it by at most ``rate_limit``
-degrees per step and only after the current level was held ``dwell`` steps, unless the robot
-is self-absorbed (then the target is neutral and the dwell is waived).
+degrees per step and only after the current level was held ``dwell`` steps. While the robot
+is self-absorbed it shows neutral at once (``while_absorbed: neutral``, the paper's "takes on
+the neutral expression"), or moves towards neutral under the rate limit with the dwell waived
+(``while_absorbed: rate-limited``).
 """
 
 from __future__ import annotations
@@ -29,6 +31,7 @@ __all__ = [
     "Expression",
     "LevelRow",
     "StateComponent",
+    "WhileAbsorbed",
 ]
 
 
@@ -41,6 +44,18 @@ class StateComponent(enum.Enum):
     """Mistrust of the person: drives the negative levels."""
     ABSORBED = "absorbed"
     """Self interest: the robot's own needs; keeps the expression neutral."""
+
+
+class WhileAbsorbed(enum.Enum):
+    """What the robot shows while it is self-absorbed (``s_absorbed > active_above``)."""
+
+    NEUTRAL = "neutral"
+    """The neutral face on every self-absorbed step: the absorbed state overrides the rate
+    limit and the dwell (the paper: "in this self-absorbed state, it takes on the neutral
+    expression"). Afterwards the dwell and the rate limit apply again, from neutral."""
+    RATE_LIMITED = "rate-limited"
+    """The target is neutral and the dwell is waived, but the level still moves by at most
+    ``rate_limit`` degrees a step (from level 2: 1, then neutral)."""
 
 
 @dataclass(frozen=True)
@@ -159,6 +174,7 @@ class EmotionModelSpec:
     description: str = ""
     location: SourceLocation | None = field(default=None, compare=False)
     tree_location: SourceLocation | None = field(default=None, compare=False)
+    while_absorbed: WhileAbsorbed = WhileAbsorbed.NEUTRAL
     friend_thresholds: tuple[float, ...] = field(init=False, compare=False)
     foe_thresholds: tuple[float, ...] = field(init=False, compare=False)
     rows: Mapping[int, LevelRow] = field(init=False, compare=False, repr=False)
@@ -170,6 +186,14 @@ class EmotionModelSpec:
         rate = _finite("rate", self.rate)
         if rate <= 0:
             raise InputError(f"`rate` (steps per second) must be positive, got {rate:g}")
+        try:
+            object.__setattr__(self, "while_absorbed", WhileAbsorbed(self.while_absorbed))
+        except ValueError:
+            raise InputError(
+                "`while_absorbed` must be one of "
+                + ", ".join(repr(v.value) for v in WhileAbsorbed)
+                + f", got {self.while_absorbed!r}"
+            ) from None
         for name in ("dwell", "rate_limit"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, int) or value < 1:
@@ -310,6 +334,7 @@ class EmotionModel:
         self.spec = spec
         self.rng = rng
         self._tree: DecisionTree = spec.tree
+        self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
         self.reset()
 
     def reset(self, state: tuple[float, float, float] | None = None) -> None:
@@ -348,7 +373,13 @@ class EmotionModel:
         is_absorbed = absorbed > spec.absorbed.active_above
         target = 0 if is_absorbed else spec.target_level(friend, foe)
         level = self._level
-        if target != level and (self._held >= spec.dwell or is_absorbed):
+        if is_absorbed and self._absorbed_neutral:
+            if level:  # the absorbed state overrides the rate limit and the dwell
+                level = self._level = 0
+                self._held = 1
+            else:
+                self._held += 1
+        elif target != level and (self._held >= spec.dwell or is_absorbed):
             limit = spec.rate_limit
             level += max(-limit, min(limit, target - level))
             self._level = level

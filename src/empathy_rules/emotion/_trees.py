@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 import numbers
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, TypeAlias
+from typing import Any, Literal, TypeAlias
 
 import numpy as np
 import numpy.typing as npt
@@ -26,6 +26,7 @@ __all__ = [
     "Branch",
     "Categories",
     "DecisionTree",
+    "FeatureDomain",
     "FeatureValue",
     "Leaf",
     "Node",
@@ -152,7 +153,58 @@ class Split:
 Node: TypeAlias = Leaf | Split
 """A tree node."""
 
+FeatureType: TypeAlias = Literal["number", "flag"]
+"""``number``: a real number, never a bool; ``flag``: a bool or a number in [0, 1]."""
+
+
+@dataclass(frozen=True)
+class FeatureDomain:
+    """The values one input feature may take: an entry of the feature vocabulary (data).
+
+    ``type="number"``: a real number in ``[lower, upper]`` (a bool is refused: ``True`` is
+    not a pitch variance). ``type="flag"``: a bool (read as 0 or 1) or a number in [0, 1],
+    such as ``facing``. A feature without a domain is read as any finite number, a bool as
+    0 or 1 (the tree alone cannot know what the feature means).
+    """
+
+    type: FeatureType = "number"
+    lower: float = -math.inf
+    upper: float = math.inf
+    description: str = ""
+    location: SourceLocation | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.type not in ("number", "flag"):
+            raise InputError(f"a feature type is `number` or `flag`, not {self.type!r}")
+        for bound in (self.lower, self.upper):
+            if isinstance(bound, bool) or not isinstance(bound, int | float) or math.isnan(bound):
+                raise InputError(f"a feature range bound must be a number, got {bound!r}")
+        if self.type == "flag":
+            if (self.lower, self.upper) not in ((-math.inf, math.inf), (0, 1)):
+                raise InputError("a `flag` feature lies in [0, 1]; give it no `min` or `max`")
+            object.__setattr__(self, "lower", 0.0)
+            object.__setattr__(self, "upper", 1.0)
+        if not self.lower <= self.upper:
+            raise InputError(
+                f"feature range is empty: `min` {self.lower:g} is above `max` {self.upper:g}"
+            )
+        object.__setattr__(self, "lower", float(self.lower))
+        object.__setattr__(self, "upper", float(self.upper))
+
+    @property
+    def flag(self) -> bool:
+        """True when the feature takes a bool (read as 0 or 1)."""
+        return self.type == "flag"
+
+    def __str__(self) -> str:
+        left = "(" if self.lower == -math.inf else "["
+        right = ")" if self.upper == math.inf else "]"
+        return f"{left}{_num(self.lower)}, {_num(self.upper)}{right}"
+
+
 _Evaluator = Callable[[Mapping[str, Any]], tuple[float, float]]
+_Check: TypeAlias = tuple[str, bool, Any, FeatureDomain | None, float, float]
+"""Per feature: name, numeric?, default, domain, lower and upper bound (the hot path's)."""
 
 
 def _compile_node(node: Node) -> _Evaluator:
@@ -205,16 +257,45 @@ def _walk(node: Node) -> list[Split]:
     return found
 
 
-def _check_number(tree: str, name: str, value: object) -> float:
+def _check_number(
+    tree: str, name: str, value: object, domain: FeatureDomain | None = None
+) -> float:
+    """``value`` as a float, or an InputError naming the feature (type, NaN, range)."""
     if isinstance(value, bool | np.bool_):
+        if domain is not None and not domain.flag:
+            raise InputError(
+                f"feature `{name}` (tree `{tree}`) must be a number, got bool {value!r}: only "
+                "a feature the vocabulary declares `type: flag` (such as `facing`) takes "
+                "true/false"
+            )
         return 1.0 if value else 0.0
-    if isinstance(value, numbers.Real) and not isinstance(value, bool):
+    if isinstance(value, numbers.Real):
         x = float(value)
-        if math.isfinite(x):
-            return x
-        raise InputError(f"feature `{name}` (tree `{tree}`) is {x}: features must be finite")
+        if not math.isfinite(x):
+            raise InputError(f"feature `{name}` (tree `{tree}`) is {x}: features must be finite")
+        if domain is not None and not domain.lower <= x <= domain.upper:
+            raise InputError(_outside(tree, name, x, domain))
+        return x
     raise InputError(
         f"feature `{name}` (tree `{tree}`) must be a number, got {type(value).__name__} {value!r}"
+    )
+
+
+def _outside(tree: str, name: str, x: float, domain: FeatureDomain) -> str:
+    kind = "a flag" if domain.flag else "a number"
+    return (
+        f"feature `{name}` (tree `{tree}`) is {x:g}, outside its range {domain} "
+        f"({kind} in the feature vocabulary)"
+    )
+
+
+def _agent(agents: npt.NDArray[Any] | None, i: int) -> int:
+    return i if agents is None else int(agents[i])
+
+
+def _missing(name: str, tree: str, where: str) -> InputError:
+    return InputError(
+        f"feature `{name}` is missing from {where} and tree `{tree}` declares no default for it"
     )
 
 
@@ -235,7 +316,9 @@ class DecisionTree:
     """A named decision tree mapping a feature record to ``(f_friend, f_foe)``.
 
     ``defaults`` gives values for features a record may lack (or report as None); any other
-    missing feature is an :class:`InputError`.
+    missing feature is an :class:`InputError`. ``domains`` (the feature vocabulary, see
+    :class:`FeatureDomain`) says which values each numeric feature may take; a rule set
+    attaches its vocabulary to every tree (:meth:`with_domains`).
     """
 
     name: str
@@ -243,10 +326,11 @@ class DecisionTree:
     defaults: Mapping[str, FeatureValue] = field(default_factory=dict)
     description: str = ""
     location: SourceLocation | None = field(default=None, compare=False)
+    domains: Mapping[str, FeatureDomain] = field(default_factory=dict)
     numeric_features: frozenset[str] = field(init=False, compare=False)
     categorical_features: frozenset[str] = field(init=False, compare=False)
     _fn: _Evaluator = field(init=False, compare=False, repr=False)
-    _checks: tuple[tuple[str, bool, Any], ...] = field(init=False, compare=False, repr=False)
+    _checks: tuple[_Check, ...] = field(init=False, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         splits = _walk(self.root)
@@ -258,28 +342,53 @@ class DecisionTree:
                 f"tree `{self.name}` compares feature `{sorted(both)[0]}` both as a number "
                 "and as a category"
             )
+        domains = dict(self.domains)
+        for key, declared in domains.items():
+            if not isinstance(declared, FeatureDomain):
+                raise InputError(f"the domain of feature `{key}` must be a FeatureDomain")
+            if key in categorical:
+                raise InputError(
+                    f"tree `{self.name}` compares feature `{key}` as a category, but the "
+                    f"feature vocabulary declares it a {declared.type}"
+                )
         defaults = dict(self.defaults)
         for key, value in defaults.items():
             if key in numeric:
-                _check_number(self.name, key, value)
+                _check_number(self.name, key, value, domains.get(key))
             elif key in categorical:
                 _check_category(self.name, key, value)
         object.__setattr__(self, "defaults", MappingProxyType(defaults))
+        object.__setattr__(self, "domains", MappingProxyType(domains))
         object.__setattr__(self, "numeric_features", numeric)
         object.__setattr__(self, "categorical_features", categorical)
         object.__setattr__(self, "_fn", _compile_node(self.root))
-        checks = tuple(
-            (name, name in numeric, defaults.get(name)) for name in sorted(numeric | categorical)
-        )
-        object.__setattr__(self, "_checks", checks)
+        checks: list[_Check] = []
+        for name in sorted(numeric | categorical):
+            domain: FeatureDomain | None = domains.get(name) if name in numeric else None
+            lower, upper = (domain.lower, domain.upper) if domain else (-math.inf, math.inf)
+            checks.append((name, name in numeric, defaults.get(name), domain, lower, upper))
+        object.__setattr__(self, "_checks", tuple(checks))
 
     def __hash__(self) -> int:
-        return hash((self.name, self.root, tuple(sorted(self.defaults.items())), self.description))
+        return hash(
+            (
+                self.name,
+                self.root,
+                tuple(sorted(self.defaults.items())),
+                self.description,
+                tuple(sorted(self.domains.items())),
+            )
+        )
 
     @property
     def features(self) -> frozenset[str]:
         """Every feature name the tree reads."""
         return self.numeric_features | self.categorical_features
+
+    def with_domains(self, domains: Mapping[str, FeatureDomain]) -> DecisionTree:
+        """This tree checking its features against ``domains`` (those it reads are kept)."""
+        kept = {k: v for k, v in domains.items() if k in self.features}
+        return replace(self, domains=kept)
 
     def splits(self) -> list[Split]:
         """Every split node, depth first in document order."""
@@ -291,20 +400,17 @@ class DecisionTree:
             raise InputError(f"a feature record must be a mapping, got {type(features).__name__}")
         out: dict[str, FeatureValue] = {}
         tree = self.name
-        for name, is_numeric, default in self._checks:
+        for name, is_numeric, default, domain, lower, upper in self._checks:
             value = features.get(name)
             if value is None:
                 if default is None:
-                    raise InputError(
-                        f"feature `{name}` is missing from the step record and tree `{tree}` "
-                        "declares no default for it"
-                    )
+                    raise _missing(name, tree, "the step record")
                 value = default
             if is_numeric:
-                if type(value) is float and math.isfinite(value):
+                if type(value) is float and lower <= value <= upper and math.isfinite(value):
                     out[name] = value
                 else:
-                    out[name] = _check_number(tree, name, value)
+                    out[name] = _check_number(tree, name, value, domain)
             else:
                 out[name] = _check_category(tree, name, value)
         return out
@@ -314,53 +420,107 @@ class DecisionTree:
         return self._fn(self.values(features))
 
     # -- vectorised -------------------------------------------------------------------------------
-    def arrays(self, features: Mapping[str, object], n: int) -> dict[str, npt.NDArray[Any]]:
-        """Validated per-agent arrays (length ``n``) of the features this tree reads."""
+    def arrays(
+        self, features: Mapping[str, object], n: int, *, agents: npt.NDArray[Any] | None = None
+    ) -> dict[str, npt.NDArray[Any]]:
+        """Validated per-agent arrays (length ``n``) of the features this tree reads.
+
+        The checks are those of :meth:`values`, agent by agent: a None (in an object array)
+        takes the tree's default or is an error, a bool is a number only for a flag, every
+        number must be finite and inside its domain. ``agents`` numbers the agents in error
+        messages (a batch evaluating a subset of its agents passes their indices).
+        """
         out: dict[str, npt.NDArray[Any]] = {}
-        for name, is_numeric, default in self._checks:
+        for name, is_numeric, default, domain, _, _ in self._checks:
             raw = features.get(name)
             if raw is None:
                 if default is None:
-                    raise InputError(
-                        f"feature `{name}` is missing from the batch and tree `{self.name}` "
-                        "declares no default for it"
-                    )
+                    raise _missing(name, self.name, "the batch")
                 raw = default
+            arr = np.asarray(raw)
+            if arr.ndim == 0:
+                arr = np.full(n, arr.item(), dtype=arr.dtype)
+            if arr.shape != (n,):
+                raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
             if is_numeric:
-                try:
-                    arr = np.asarray(raw, dtype=np.float64)
-                except (TypeError, ValueError):
-                    raise InputError(
-                        f"feature `{name}` (tree `{self.name}`) must be numbers"
-                    ) from None
-                if arr.ndim == 0:
-                    arr = np.full(n, float(arr))
-                if arr.shape != (n,):
-                    raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
-                bad = ~np.isfinite(arr)
-                if bad.any():
-                    i = int(np.argmax(bad))
-                    raise InputError(
-                        f"feature `{name}` of agent {i} is {arr[i]}: features must be finite"
-                    )
+                out[name] = self._numbers(name, arr, default, domain, agents)
             else:
-                arr = np.asarray(raw)
-                if arr.ndim == 0:
-                    arr = np.full(n, arr.item(), dtype=arr.dtype)
-                if arr.shape != (n,):
-                    raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
-                if arr.dtype.kind == "f":
-                    raise InputError(
-                        f"feature `{name}` (tree `{self.name}`) must be category names"
-                    )
-            out[name] = arr
+                out[name] = self._categories(name, arr, default, agents)
         return out
 
+    def _numbers(
+        self,
+        name: str,
+        arr: npt.NDArray[Any],
+        default: Any,
+        domain: FeatureDomain | None,
+        agents: npt.NDArray[Any] | None,
+    ) -> FloatArray:
+        tree = self.name
+        kind = arr.dtype.kind
+        if kind == "O":
+            values = np.empty(arr.shape, dtype=np.float64)
+            for i, item in enumerate(arr.tolist()):
+                if item is None:
+                    if default is None:
+                        raise _missing(name, tree, f"the batch for agent {_agent(agents, i)}")
+                    item = default  # noqa: PLW2901
+                try:
+                    values[i] = _check_number(tree, name, item, domain)
+                except InputError as exc:
+                    raise InputError(f"agent {_agent(agents, i)}: {exc}") from None
+            return values
+        if kind == "b":
+            if domain is not None and not domain.flag:
+                raise InputError(
+                    f"feature `{name}` (tree `{tree}`) must be numbers, got booleans: only a "
+                    "feature the vocabulary declares `type: flag` (such as `facing`) takes "
+                    "true/false"
+                )
+        elif kind not in "iuf":
+            raise InputError(f"feature `{name}` (tree `{tree}`) must be numbers")
+        values = arr.astype(np.float64)
+        bad = ~np.isfinite(values)
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise InputError(
+                f"feature `{name}` of agent {_agent(agents, i)} is {values[i]}: features must "
+                "be finite"
+            )
+        if domain is not None:
+            outside = (values < domain.lower) | (values > domain.upper)
+            if outside.any():
+                i = int(np.argmax(outside))
+                where = _agent(agents, i)
+                raise InputError(f"agent {where}: {_outside(tree, name, float(values[i]), domain)}")
+        return values
+
+    def _categories(
+        self, name: str, arr: npt.NDArray[Any], default: Any, agents: npt.NDArray[Any] | None
+    ) -> npt.NDArray[Any]:
+        if arr.dtype.kind == "O":
+            values: list[str | bool | int] = []
+            for i, item in enumerate(arr.tolist()):
+                if item is None:
+                    if default is None:
+                        raise _missing(name, self.name, f"the batch for agent {_agent(agents, i)}")
+                    item = default  # noqa: PLW2901
+                try:
+                    values.append(_check_category(self.name, name, item))
+                except InputError as exc:
+                    raise InputError(f"agent {_agent(agents, i)}: {exc}") from None
+            out = np.empty(len(values), dtype=object)
+            out[:] = values
+            return out
+        if arr.dtype.kind not in "biuUS":
+            raise InputError(f"feature `{name}` (tree `{self.name}`) must be category names")
+        return arr
+
     def evaluate_batch(
-        self, features: Mapping[str, object], n: int
+        self, features: Mapping[str, object], n: int, *, agents: npt.NDArray[Any] | None = None
     ) -> tuple[FloatArray, FloatArray]:
         """``(f_friend, f_foe)`` for ``n`` agents, as ``n`` calls of :meth:`evaluate` give."""
-        arrays = self.arrays(features, n)
+        arrays = self.arrays(features, n, agents=agents)
         friend, foe = _evaluate_node(self.root, arrays, n)
         return friend, foe
 

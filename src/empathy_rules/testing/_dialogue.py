@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from hypothesis import strategies as st
 
-from empathy_rules.dialogue._touch import POSITION, Touch
+from empathy_rules.dialogue._touch import Touch, TouchPositions
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge._kb import KnowledgeBase
@@ -92,15 +92,12 @@ def utterances(kb: KnowledgeBase) -> st.SearchStrategy[str]:
 
 
 def positions(kb: KnowledgeBase) -> list[str]:
-    """The touchable positions: the device profiles' sensors, else every POSITION concept."""
-    found: set[str] = set()
-    for profile in kb.section("device-profiles").values():
-        touch = getattr(profile, "touch", None)
-        for sensor in getattr(touch, "sensors", ()) or ():
-            found.add(sensor.position)
-    if not found:
-        found = {c for c in kb.concepts if kb.concepts.is_a(c, POSITION) and c != POSITION}
-    return sorted(found)
+    """The touchable positions: the device profiles' sensors, else every POSITION concept.
+
+    These are the positions :class:`~empathy_rules.dialogue.Conversation` accepts as touches
+    (:class:`~empathy_rules.dialogue.TouchPositions`).
+    """
+    return list(TouchPositions.of(kb).names())
 
 
 def touch_events(
