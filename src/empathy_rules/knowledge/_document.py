@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -43,8 +44,13 @@ class Document:
 
     def line_text(self, line: int) -> str | None:
         """The text of 1-based ``line``, or None past the end."""
-        lines = self.text.splitlines()
+        lines = self._lines
         return lines[line - 1] if 0 < line <= len(lines) else None
+
+    @functools.cached_property
+    def _lines(self) -> list[str]:
+        """The file's lines, split once (diagnostics ask for many)."""
+        return self.text.splitlines()
 
     def _nearest(self, table: Mapping[Path, tuple[int, int]], path: Path) -> SourceLocation:
         probe = tuple(path)
