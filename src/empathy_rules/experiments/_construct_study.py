@@ -24,6 +24,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from empathy_rules.experiments._construct import to_csv
+from empathy_rules.experiments._study import one_way_sums
 
 __all__ = [
     "PAPER_001_ANOVA",
@@ -123,12 +124,8 @@ def one_way_f(rows: Sequence[Mapping[str, Any]], factor: str) -> float:
     groups: dict[str, list[float]] = {}
     for row in rows:
         groups.setdefault(str(row[factor]), []).append(float(row["score"]))
-    scores = [v for g in groups.values() for v in g]
-    grand = sum(scores) / len(scores)
-    between = sum(len(g) * (sum(g) / len(g) - grand) ** 2 for g in groups.values())
-    within = sum((v - sum(g) / len(g)) ** 2 for g in groups.values() for v in g)
-    k = len(groups)
-    return (between / (k - 1)) / (within / (len(scores) - k))
+    between, df_between, within, df_within = one_way_sums(groups.values())
+    return (between / df_between) / (within / df_within)
 
 
 def _build(f_feedback: float, f_behaviour: float) -> list[dict[str, Any]]:

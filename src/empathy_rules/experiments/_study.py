@@ -45,6 +45,7 @@ __all__ = [
     "box_plots",
     "mixed_anova",
     "one_way_anova",
+    "one_way_sums",
     "read_trials",
     "simulate_study",
     "study_report",
@@ -246,6 +247,17 @@ def _f_row(effect: str, ss: float, df: float, error_ss: float, error_df: float,
     return AnovaRow(effect, ss, df, ms, f, p, error)
 
 
+def one_way_sums(groups: Iterable[Sequence[float]]) -> tuple[float, int, float, int]:
+    """(SS between, its df, SS within, its df) of scores in groups (no scipy needed)."""
+    listed = [list(g) for g in groups]
+    scores = [s for g in listed for s in g]
+    grand = sum(scores) / len(scores)
+    means = [sum(g) / len(g) for g in listed]
+    ss_between = sum(len(g) * (m - grand) ** 2 for g, m in zip(listed, means, strict=True))
+    ss_within = sum((s - m) ** 2 for g, m in zip(listed, means, strict=True) for s in g)
+    return ss_between, len(listed) - 1, ss_within, len(scores) - len(listed)
+
+
 def one_way_anova(trials: Sequence[Trial], factor: str) -> tuple[AnovaRow, AnovaRow]:
     """One-way ANOVA of the scores grouped by ``factor`` (``feedback`` or ``behaviour``)."""
     if factor not in ("feedback", "behaviour"):
@@ -255,11 +267,7 @@ def one_way_anova(trials: Sequence[Trial], factor: str) -> tuple[AnovaRow, Anova
         groups.setdefault(getattr(t, factor), []).append(t.score)
     if len(groups) < 2:
         raise InputError(f"a one-way ANOVA of {factor} needs two levels or more")
-    scores = [s for g in groups.values() for s in g]
-    grand = sum(scores) / len(scores)
-    ss_between = sum(len(g) * (sum(g) / len(g) - grand) ** 2 for g in groups.values())
-    ss_within = sum((s - sum(g) / len(g)) ** 2 for g in groups.values() for s in g)
-    df_b, df_w = len(groups) - 1, len(scores) - len(groups)
+    ss_between, df_b, ss_within, df_w = one_way_sums(groups.values())
     row = _f_row(factor, ss_between, df_b, ss_within, df_w, "residual")
     return row, AnovaRow("residual", ss_within, df_w, ss_within / df_w if df_w else math.nan,
                          None, None)  # fmt: skip

@@ -177,6 +177,7 @@ class Tokens:
 
 
 _tokens = positional_constructor(Tokens)
+_meaning = positional_constructor(Meaning)  # the hot path of every utterance
 
 _Index = dict[tuple[str, str], tuple[tuple[str, ...], ...]]
 
@@ -685,38 +686,3 @@ class Engine:
         first, second = intention.concepts
         pair = (obj if first == SLOT else first, obj if second == SLOT else second)
         return (pair, intention.id, negated, factor, lo, hi, shape, key, obj, intention.reply)
-
-
-def _meaning(
-    concepts: tuple[str | None, str | None],
-    intention: str | None,
-    negated: bool,
-    confidence: float,
-    span: tuple[int, int] | None,
-    reply: str | None,
-    shape: str | None,
-    key: str | None,
-    obj: str | None,
-    language: str,
-    partial: bool,
-) -> Meaning:
-    """A :class:`Meaning` without the frozen dataclass's per-field ``__setattr__`` calls.
-
-    Equivalent to ``Meaning(...)`` with the same arguments (a test pins that); this is the
-    hot path of every utterance.
-    """
-    made = object.__new__(Meaning)
-    made.__dict__.update(
-        concepts=concepts,
-        intention=intention,
-        negated=negated,
-        confidence=confidence,
-        span=span,
-        reply=reply,
-        shape=shape,
-        key=key,
-        object=obj,
-        language=language,
-        partial=partial,
-    )
-    return made
