@@ -193,3 +193,11 @@ def test_compare_names_the_robots(cli: RunCli) -> None:
     assert first["robots"] == ["B", "A"] and first["difference"] < 0
     code, _, err = cli("metrics", "questionnaire", "--example", "paper-000", "--compare", "A", "A")
     assert code == 1 and "two different robots" in err
+
+
+def test_examples_carry_the_papers_values_in_json(cli: RunCli) -> None:
+    code, out, err = cli("metrics", "questionnaire", "--example", "paper-000", "--format", "json")
+    assert code == 0, err
+    assert json.loads(out)["paper"]["FFV"]["TC1"] == [84.4, 78.5]  # Table 7 as printed
+    code, out, _ = cli("metrics", "interactions", "--example", "paper-000", "--format", "json")
+    assert code == 0 and "paper" not in json.loads(out)  # printed beside only where it exists

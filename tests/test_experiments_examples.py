@@ -41,8 +41,8 @@ def test_constructed_study_has_the_papers_design_and_f_values() -> None:
         groups.setdefault(r["feedback"], set()).add(r["participant"])
         assert isinstance(r["score"], int) and 0 <= r["score"] <= 1800
     assert sorted(len(g) for g in groups.values()) == [4, 4, 4, 4]
-    assert round(one_way_f(rows, "feedback"), 2) == PAPER_001_ANOVA["feedback"][0]
-    assert round(one_way_f(rows, "behaviour"), 2) == PAPER_001_ANOVA["behaviour"][0]
+    assert round(one_way_f(rows, "feedback"), 2) == PAPER_001_ANOVA["feedback"]["F"]
+    assert round(one_way_f(rows, "behaviour"), 2) == PAPER_001_ANOVA["behaviour"]["F"]
     mean = {b: sum(r["score"] for r in rows if r["behaviour"] == b) / 48 for b in
             ("low", "medium", "high", "either")}  # fmt: skip
     ranked = sorted(mean, key=mean.__getitem__)

@@ -43,6 +43,10 @@ def _parser_class(out: TextIO, err: TextIO) -> type[argparse.ArgumentParser]:
     """An ArgumentParser that writes to the given streams and never calls ``sys.exit``."""
 
     class Parser(argparse.ArgumentParser):
+        def __init__(self, *args: Any, **kwargs: Any) -> None:
+            super().__init__(*args, **kwargs)  # every verb and measure answers --version
+            self.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
+
         def _print_message(self, message: str, file: Any = None) -> None:
             if message:
                 (err if file is sys.stderr else out).write(message)
@@ -65,13 +69,11 @@ def _build(out: TextIO, err: TextIO) -> tuple[argparse.ArgumentParser, dict[str,
         prog="empathy-rules",
         description="Check, run and measure empathy_rules knowledge bases.",
     )
-    parser.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
     verbs = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=parser_class)
     modules: dict[str, Any] = {}
     for verb in VERBS:
         module = importlib.import_module(f"empathy_rules.cli._{verb.replace('-', '_')}")
         sub = verbs.add_parser(verb, help=module.HELP, description=module.HELP)
-        sub.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
         module.configure(sub)
         modules[verb] = module
     return parser, modules

@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import os
 from collections.abc import Callable
 from typing import Any, TextIO
 
-from empathy_rules._version import __version__
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import (
     EXAMPLE_LABEL,
@@ -26,7 +24,7 @@ from empathy_rules.experiments import (
     simulate_study,
     study_report,
 )
-from empathy_rules.experiments._examples import EXAMPLE_MEASURES
+from empathy_rules.experiments._examples import EXAMPLE_MEASURES, example_reference
 from empathy_rules.experiments._plots import plot_report
 
 NAME = "metrics"
@@ -36,11 +34,11 @@ _FILES = {
     "questionnaire": ("questionnaire/responses.csv", None),
     "interactions": ("interactions/sessions.jsonl", "interactions/annotations.csv"),
     "recognition": ("recognition/sessions.jsonl", "recognition/annotations.csv"),
+    "anova": ("trials.csv", None),
 }
 
 
 def _common(sub: argparse.ArgumentParser) -> None:
-    sub.add_argument("--version", action="version", version=f"empathy-rules {__version__}")
     sub.add_argument(
         "--format",
         choices=("text", "json", "csv", "markdown"),
@@ -107,7 +105,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                 help="CE counts an unchanged ER at this level or above (default 1)",
             )
     a = measures.add_parser(
-        "anova", help="one-way and mixed ANOVA of emotion-game scores; box plots (Figures 5-6)"
+        "anova", help="one-way and mixed ANOVA of emotion-game scores; plots (Figures 5-7)"
     )
     a.add_argument("trials", nargs="?", help="CSV: participant, feedback, behaviour, trial, score")
     a.add_argument(
@@ -117,8 +115,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     a.add_argument("--trials-per-behaviour", type=int, default=3, help="trials each (3)")
     a.add_argument("--seconds", type=float, default=None, help="seconds per trial (the game's)")
     a.add_argument("--seed", type=int, default=0, help="seed of the simulation (0)")
-    for name, sub in (("questionnaire", q), *((n, measures.choices[n]) for n in
-                      ("interactions", "recognition")), ("anova", a)):  # fmt: skip
+    for name, sub in measures.choices.items():
         _common(sub)
         sub.add_argument(
             "--example",
@@ -232,23 +229,13 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             skipped: list[Any] = []
             note = "simulated participants: a rehearsal of the analysis, not data"
         else:
-            source = example_file(example, "trials.csv") if example else args.trials
+            source = example_file(example, _FILES["anova"][0]) if example else args.trials
             trials, skipped = read_trials(source, skip_bad=args.skip_bad)
         report = study_report(trials, skipped=skipped, simulated=args.simulate)
-        if example == "paper-001":
-            from empathy_rules.experiments._construct_study import (  # noqa: PLC0415
-                PAPER_001_ANOVA,
-            )
-
-            report = dataclasses.replace(report, paper=PAPER_001_ANOVA)
         if args.plot:
             for path in box_plots(trials, args.plot):
                 err.write(f"wrote {os.fspath(path)}\n")
-    reference = None
-    if args.measure == "questionnaire" and example == "paper-000":
-        from empathy_rules.experiments._construct import PAPER_REFERENCE  # noqa: PLC0415
-
-        reference = PAPER_REFERENCE
+    reference = example_reference(example, args.measure) if example else None
     out.write(render(report, args.format, note=note, reference=reference))
     if args.plot and args.measure != "anova":
         for path in plot_report(report, args.plot):

@@ -23,7 +23,12 @@ from empathy_rules._lazy import lazy_exports
 
 if TYPE_CHECKING:
     from empathy_rules.experiments._common import MissingExtraError, SkippedRow
-    from empathy_rules.experiments._examples import EXAMPLE_LABEL, EXAMPLES, example_file
+    from empathy_rules.experiments._examples import (
+        EXAMPLE_LABEL,
+        EXAMPLES,
+        example_file,
+        example_reference,
+    )
     from empathy_rules.experiments._interactions import (
         Annotation,
         Annotations,
@@ -121,6 +126,7 @@ __all__ = [
     "analyse_questionnaire",
     "box_plots",
     "example_file",
+    "example_reference",
     "f_measure",
     "indicators",
     "measure_interactions",
@@ -178,6 +184,7 @@ _WHERE: dict[str, tuple[str, str]] = {
     "analyse_questionnaire": ("_sd", "analyse_questionnaire"),
     "box_plots": ("_study", "box_plots"),
     "example_file": ("_examples", "example_file"),
+    "example_reference": ("_examples", "example_reference"),
     "f_measure": ("_interactions", "f_measure"),
     "indicators": ("_interactions", "indicators"),
     "measure_interactions": ("_interactions", "measure_interactions"),

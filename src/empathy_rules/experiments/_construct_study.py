@@ -24,7 +24,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from empathy_rules.experiments._construct import to_csv
-from empathy_rules.experiments._study import one_way_sums
+from empathy_rules.experiments._study import DEFAULT_FEEDBACK, one_way_sums
 
 __all__ = [
     "PAPER_001_ANOVA",
@@ -34,15 +34,16 @@ __all__ = [
     "study_example_files",
 ]
 
-PAPER_001_ANOVA: Mapping[str, tuple[float, float]] = {
-    "feedback": (1.92, 0.127),
-    "behaviour": (8.86, 0.003),
+PAPER_001_ANOVA: Mapping[str, Mapping[str, float]] = {
+    "feedback": {"F": 1.92, "p": 0.127},
+    "behaviour": {"F": 8.86, "p": 0.003},
 }
-"""The paper's "analysis of variance" of each main effect: effect -> (F, p), as printed."""
+"""The paper's "analysis of variance" of each main effect: effect -> {"F", "p"}, as printed."""
 
 STUDY_COLUMNS = ("participant", "feedback", "behaviour", "trial", "score")
 
-FEEDBACK = ("motion", "motion+face", "motion+score", "motion+face+score")
+FEEDBACK = tuple(DEFAULT_FEEDBACK)  # the rehearsal's four conditions, in its order
+MAX_SCORE = 1800  # a one-minute trial at 10 steps/s and at most +3 a step
 BEHAVIOURS = ("low", "medium", "high", "either")
 PARTICIPANTS = 16
 TRIALS = 3
@@ -67,7 +68,6 @@ itself gives p = 0.1278; F in [1.9218, 1.925) prints as both)."""
 
 F_BEHAVIOUR = 8.86
 _TOLERANCE = 2e-4
-_STEPS = 8
 _MOVES = 200
 
 
@@ -77,12 +77,10 @@ def construct_study(
     """192 trial rows (participant, feedback, behaviour, trial, score) with these one-way F
     values to within 0.001.
 
-    Rounding the scores to whole points moves each F by a few thousandths. The aims are
-    first corrected by what rounding did (a few fixed-point steps); then single scores, one
-    per feedback x behaviour cell, are moved by one point at a time while that brings both F
-    values closer (each move shifts an F by well under 0.001).
+    Rounding the scores to whole points moves each F by a few thousandths; single scores,
+    one per feedback x behaviour cell, are then moved by one point at a time while that brings
+    both F values closer (each move shifts an F by well under 0.001).
     """
-    aim_f, aim_b = f_feedback, f_behaviour
 
     def error(rows: Sequence[Mapping[str, Any]]) -> float:
         return max(
@@ -90,13 +88,7 @@ def construct_study(
             abs(one_way_f(rows, "behaviour") - f_behaviour),
         )
 
-    best = _build(aim_f, aim_b)
-    for _ in range(_STEPS):
-        rows = _build(aim_f, aim_b)
-        if error(rows) < error(best):
-            best = rows
-        aim_f += f_feedback - one_way_f(rows, "feedback")
-        aim_b += f_behaviour - one_way_f(rows, "behaviour")
+    best = _build(f_feedback, f_behaviour)
     first_of_cell: dict[tuple[str, str], int] = {}
     for index, row in enumerate(best):
         first_of_cell.setdefault((row["feedback"], row["behaviour"]), index)
@@ -108,11 +100,11 @@ def construct_study(
         for index in first_of_cell.values():
             for step in (1, -1):
                 score = best[index]["score"] + step
-                if 0 <= score <= 1800:
+                if 0 <= score <= MAX_SCORE:
                     best[index]["score"] = score
                     moves.append((error(best), index, step))
                     best[index]["score"] = score - step
-        if not moves or min(moves)[0] >= current:
+        if min(moves)[0] >= current:
             break
         current, index, step = min(moves)
         best[index]["score"] += step
@@ -159,7 +151,7 @@ def _build(f_feedback: float, f_behaviour: float) -> list[dict[str, Any]]:
         for b in BEHAVIOURS:
             for t in range(1, TRIALS + 1):
                 value = BASE + a_scale * a[group[p]] + c_scale * c[b] + noise[(p, b, t)]
-                score = min(1800, max(0, round(value)))
+                score = min(MAX_SCORE, max(0, round(value)))
                 rows.append({"participant": p, "feedback": group[p], "behaviour": b,
                              "trial": t, "score": score})  # fmt: skip
     return rows

@@ -8,14 +8,23 @@ README.md).
 from __future__ import annotations
 
 import io
+from collections.abc import Mapping
 from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
+from typing import Any
 
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import Source
 
-__all__ = ["EXAMPLES", "EXAMPLE_LABEL", "EXAMPLE_MEASURES", "example_file", "example_root"]
+__all__ = [
+    "EXAMPLES",
+    "EXAMPLE_LABEL",
+    "EXAMPLE_MEASURES",
+    "example_file",
+    "example_reference",
+    "example_root",
+]
 
 EXAMPLES: tuple[str, ...] = ("paper-000", "paper-001")
 """The names of the bundled example data sets."""
@@ -48,3 +57,16 @@ def example_file(example: str, relative: str) -> Source:
     stream = io.StringIO(found.read_text(encoding="utf-8"))  # pragma: no cover - zip installs
     stream.name = f"{example}/{relative}"  # pragma: no cover
     return stream  # pragma: no cover
+
+
+def example_reference(example: str, measure: str) -> Mapping[str, Any] | None:
+    """The paper's printed values that a measure of a bundled example is shown beside."""
+    if (example, measure) == ("paper-000", "questionnaire"):
+        from empathy_rules.experiments._construct import PAPER_REFERENCE  # noqa: PLC0415
+
+        return PAPER_REFERENCE
+    if (example, measure) == ("paper-001", "anova"):
+        from empathy_rules.experiments._construct_study import PAPER_001_ANOVA  # noqa: PLC0415
+
+        return PAPER_001_ANOVA
+    return None

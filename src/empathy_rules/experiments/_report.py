@@ -8,7 +8,7 @@ import io
 import json
 import math
 from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import Any, cast
 
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import SkippedRow
@@ -19,6 +19,7 @@ from empathy_rules.experiments._interactions import (
     RecognitionReport,
 )
 from empathy_rules.experiments._sd import QuestionnaireReport
+from empathy_rules.experiments._study import AnovaReport
 
 __all__ = ["ReportFormat", "paper_rounding", "render"]
 
@@ -235,12 +236,13 @@ def render(
     fmt: ReportFormat | str = ReportFormat.TEXT,
     *,
     note: str = "",
-    reference: Reference | None = None,
+    reference: Mapping[str, Any] | None = None,
 ) -> str:
     """A report (questionnaire, interactions, recognition, ANOVA) in ``fmt``.
 
-    ``note`` heads it; ``reference`` adds printed values beside a questionnaire report's
-    (text and Markdown).
+    ``note`` heads it; ``reference`` adds printed values beside the report's (text and
+    Markdown; JSON holds them under ``"paper"``): a questionnaire's :data:`Reference`, an
+    ANOVA's effect -> {"F", "p"} (see :func:`~empathy_rules.experiments.example_reference`).
     """
     try:
         form = ReportFormat(fmt) if isinstance(fmt, str) else fmt
@@ -250,13 +252,17 @@ def render(
         data = report.to_dict()
         if note:
             data = {"note": note, **data}
+        if reference:
+            data["paper"] = reference
         return json.dumps(data, indent=2, allow_nan=False, default=_json_default) + "\n"
     if isinstance(report, QuestionnaireReport):
-        return _questionnaire(report, form, note, reference)
+        return _questionnaire(report, form, note, cast("Reference | None", reference))
     if isinstance(report, InteractionReport):
         return _interactions(report, form, note)
     if isinstance(report, RecognitionReport):
         return _recognition(report, form, note)
+    if isinstance(report, AnovaReport):
+        return report.render(form.value, note=note, reference=reference)
     renderer = getattr(report, "render", None)
     if renderer is not None:
         return str(renderer(form.value, note=note))

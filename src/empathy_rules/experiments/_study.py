@@ -24,7 +24,6 @@ from typing import TYPE_CHECKING, Any
 
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import (
-    MissingExtraError,
     Problems,
     SkippedRow,
     Source,
@@ -99,8 +98,6 @@ class AnovaReport:
     participants: int = 0
     skipped: tuple[SkippedRow, ...] = ()
     simulated: bool = False
-    paper: Mapping[str, tuple[float, float]] | None = field(default=None, compare=False)
-    """Printed (F, p) per one-way effect, shown beside the computed ones (an example's)."""
 
     def effect(self, name: str, *, design: str = "one-way") -> AnovaRow:
         """The row of one effect (``feedback``, ``behaviour``, ``feedback x behaviour``)."""
@@ -125,15 +122,18 @@ class AnovaReport:
             "mixed": [row(r) for r in self.mixed],
             "means": {k: dict(v) for k, v in self.means.items()},
             "skipped": [s.to_dict() for s in self.skipped],
-            **(
-                {"paper": {k: {"F": f, "p": p} for k, (f, p) in self.paper.items()}}
-                if self.paper
-                else {}
-            ),
         }
 
-    def render(self, fmt: str, *, note: str = "") -> str:
-        """Text, Markdown or CSV tables (see :func:`empathy_rules.experiments.render`)."""
+    def render(
+        self,
+        fmt: str,
+        *,
+        note: str = "",
+        reference: Mapping[str, Mapping[str, float]] | None = None,
+    ) -> str:
+        """Text, Markdown or CSV tables (see :func:`empathy_rules.experiments.render`);
+        ``reference`` holds printed values (effect -> {"F", "p"}) to show beside the one-way
+        ANOVA."""
         from empathy_rules.experiments._report import ReportFormat, _table  # noqa: PLC0415
 
         form = ReportFormat(fmt)
@@ -152,13 +152,15 @@ class AnovaReport:
         head = "### " if md else ""
         text = f"_{note}_\n\n" if note and md else (f"({note})\n\n" if note else "")
         text += f"{head}One-way ANOVA per factor ({self.trials} trials pooled)\n\n"
-        if self.paper:
-            printed = self.paper
+        if reference:
+            printed = reference
 
             def with_paper(r: AnovaRow) -> list[str]:
-                f, p = printed.get(r.effect, (None, None))
-                shown = "" if f is None else f"F {f:g}, p {p:g}"
-                rounded = "" if r.f is None or f is None else f"F {r.f:.2f}, p {r.p:.3f}"
+                found = printed.get(r.effect)
+                if found is None:
+                    return [*cells(r), "", ""]
+                shown = f"F {found['F']:g}, p {found['p']:g}"
+                rounded = "" if r.f is None or r.p is None else f"F {r.f:.2f}, p {r.p:.3f}"
                 return [*cells(r), rounded, shown]
 
             text += _table(
@@ -435,20 +437,10 @@ def box_plots(
     each participant's trials in the ``detail`` behaviour, one panel per feedback condition
     (default: the behaviour with the lowest mean score, as the paper's Figure 7 shows its
     hardest, medium variance)."""
-    try:
-        import matplotlib  # noqa: PLC0415
+    from empathy_rules.experiments._plots import _folder, _pyplot  # noqa: PLC0415 - matplotlib
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # noqa: PLC0415
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise MissingExtraError(
-            "plots need matplotlib: pip install 'empathy-rules[analysis]'"
-        ) from None
-    target = Path(folder)
-    try:
-        target.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise InputError(f"{target}: cannot create the plot folder ({exc.strerror})") from None
+    plt = _pyplot()
+    target = _folder(folder)
     behaviours = sorted({t.behaviour for t in report_trials}, key=natural_key)
     feedbacks = list(dict.fromkeys(t.feedback for t in report_trials))
     paths: list[Path] = []
@@ -475,18 +467,22 @@ def box_plots(
     paths.append(target / "figure-6-score-by-feedback.png")
     fig.savefig(paths[-1], dpi=100)
     plt.close(fig)
-    paths.append(_participant_plot(plt, report_trials, feedbacks, target, detail))
+    paths.append(_participant_plot(plt, report_trials, behaviours, feedbacks, target, detail))
     return paths
 
 
 def _participant_plot(
-    plt: Any, trials: Sequence[Trial], feedbacks: Sequence[str], target: Path, detail: str | None
+    plt: Any,
+    trials: Sequence[Trial],
+    behaviours: Sequence[str],
+    feedbacks: Sequence[str],
+    target: Path,
+    detail: str | None,
 ) -> Path:
     """Figure 7: each participant's score per trial in one behaviour, a panel per feedback."""
-    behaviours = sorted({t.behaviour for t in trials}, key=natural_key)
     if detail is None:
-        mean = {b: _mean([t.score for t in trials if t.behaviour == b]) for b in behaviours}
-        detail = min(behaviours, key=lambda b: (mean[b], natural_key(b)))
+        scores = {b: [t.score for t in trials if t.behaviour == b] for b in behaviours}
+        detail = min(behaviours, key=lambda b: (sum(scores[b]) / len(scores[b]), natural_key(b)))
     elif detail not in behaviours:
         raise InputError(f"no trials in behaviour `{detail}` (behaviours: {', '.join(behaviours)})")
     columns = math.ceil(math.sqrt(len(feedbacks)))
@@ -513,7 +509,3 @@ def _participant_plot(
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path
-
-
-def _mean(values: Sequence[float]) -> float:
-    return sum(values) / len(values) if values else math.inf
