@@ -134,7 +134,11 @@ class AnovaReport:
         """Text, Markdown or CSV tables (see :func:`empathy_rules.experiments.render`);
         ``reference`` holds printed values (effect -> {"F", "p"}) to show beside the one-way
         ANOVA."""
-        from empathy_rules.experiments._report import ReportFormat, _table  # noqa: PLC0415
+        from empathy_rules.experiments._report import (  # noqa: PLC0415 - _report imports this
+            ReportFormat,
+            _skipped,
+            _table,
+        )
 
         form = ReportFormat(fmt)
 
@@ -182,11 +186,7 @@ class AnovaReport:
             for b, v in self.means.items()
         ]
         text += _table(["behaviour", *feedbacks, "all"], rows, form)
-        if self.skipped:
-            text += f"\n{len(self.skipped)} row(s) skipped:\n" + "".join(
-                f"  {s}\n" for s in self.skipped
-            )
-        return text
+        return text + _skipped(self.skipped, form, group=True)
 
 
 _COLUMNS = ("participant", "feedback", "behaviour", "trial", "score")
