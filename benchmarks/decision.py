@@ -146,11 +146,19 @@ def turns(kb: er.KnowledgeBase) -> dict[str, Any]:
     """
     rows = yaml.safe_load(HELD_OUT.read_text(encoding="utf-8"))
     utterances = [str(row[0]) for row in rows]
-    touch_sets = [[Touch("head")], [Touch("left-hand")], []]
+    positions = ["head", "left-hand", None]  # TOUCHED, MIS-TOUCHED, NON-TOUCHED in turn
     conversation = Conversation(kb, clock=lambda: 0.0)
     turn = conversation.ask(QUESTION)
-    once = [(u, touch_sets[i % 3]) for i, u in enumerate(utterances)]
-    work = once * 20
+
+    def inputs() -> list[tuple[str, list[Touch]]]:
+        """Pre-generated turns, each with touch objects of its own (as a device gives them)."""
+        return [
+            (u, [] if (p := positions[i % 3]) is None else [Touch(p)])
+            for i, u in enumerate(utterances)
+        ]
+
+    once = inputs()
+    work = [turn_input for _ in range(20) for turn_input in inputs()]
 
     def run() -> int:
         for utterance, touches in work:

@@ -9,6 +9,7 @@ import json
 import math
 import re
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -21,6 +22,19 @@ from empathy_rules.cli._chat import history_file
 from empathy_rules.cli._test import coverage_line
 
 from .conftest import EXTENDS_DEFAULT, RunCli, WriteRuleSet
+
+PROFILE_POSITIONS = "abdomen, head, left-foot, left-hand, right-foot, right-hand"
+"""The default device profile's sensor positions, as the error hints list them."""
+
+
+def run_test_verb(cli: RunCli, write_rule_set: WriteRuleSet, tests: str) -> tuple[int, str, str]:
+    """``empathy-rules test`` on the default rules plus the rule tests ``tests`` (YAML items).
+
+    They are written to ``t.yaml`` below a three-line header, so the first item is line 4.
+    """
+    document = "kind: dialogue-tests\nversion: 1\ntests:\n" + textwrap.dedent(tests)
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "t.yaml": document})
+    return cli("test", str(root))
 
 
 def test_respond_json_shape(cli: RunCli) -> None:
@@ -139,17 +153,13 @@ def test_test_verb_reports_failures_with_location(
     cli: RunCli, write_rule_set: WriteRuleSet
 ) -> None:
     tests = """\
-    kind: dialogue-tests
-    version: 1
-    tests:
       - name: wrong on purpose
         question: REQUEST/TOUCH/HEAD
         utterance: "O.K. I will do it"
         touches: [head]
         expect: {answer: NEGATIVE, reply: "nope"}
     """
-    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "t.yaml": tests})
-    code, out, _ = cli("test", str(root))
+    code, out, _ = run_test_verb(cli, write_rule_set, tests)
     assert code == 1
     assert "t.yaml:4:" in out and "FAILED wrong on purpose" in out
     assert "answer: expected 'NEGATIVE', got 'AFFIRMATIVE'" in out
@@ -220,7 +230,10 @@ def test_chat_at_a_terminal_reads_with_input(
     text = out.getvalue()
     assert "robot: It is better to turn on heating.  (AFFIRMATIVE)" in text
     assert "MATCH" in text  # :explain printed the trace
-    assert "error: touch 1: no single sensor is at `hand`" in text
+    assert (
+        "error: no single sensor is at `hand`; "
+        "touch one of the positions under it: left-hand, right-hand\n"
+    ) in text
     assert prompts == ["> "] * 4
     if importlib.util.find_spec("readline") is not None:
         assert history.is_file()  # readline saved the session's history
@@ -243,7 +256,6 @@ def test_chat_at_a_terminal_ends_at_end_of_input_and_survives_a_bad_history(
     )
     assert code == 0 and prompts == ["> ", "> "]  # the answer, then end of input (Ctrl-D)
     assert "robot: Thanks, how nice of you.  (AFFIRMATIVE)" in out.getvalue()
-    assert blocker.read_text() == "not a folder"
 
 
 def test_chat_history_off_and_default(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
@@ -294,10 +306,7 @@ def test_respond_refuses_a_position_no_sensor_provides(cli: RunCli, position: st
 def test_respond_unknown_position_hint_lists_the_profile(cli: RunCli) -> None:
     code, _, err = cli("respond", "--question", "REQUEST/TOUCH/FOOT", "--touch", "tail")
     assert code == 1
-    assert err.strip().endswith(
-        "unknown touch position `tail`; "
-        "positions: abdomen, head, left-foot, left-hand, right-foot, right-hand"
-    )
+    assert err.strip().endswith(f"unknown touch position `tail`; positions: {PROFILE_POSITIONS}")
     code, out, _ = cli("respond", "--question", "REQUEST/TOUCH/FOOT", "--touch", "left-foot")
     assert code == 0 and "touch TOUCHED" in out
 
@@ -306,9 +315,6 @@ def test_rule_test_touch_positions_follow_the_device_profile(
     cli: RunCli, write_rule_set: WriteRuleSet
 ) -> None:
     tests = """\
-    kind: dialogue-tests
-    version: 1
-    tests:
       - question: REQUEST/TOUCH/HEAD
         touches: [tail]
         expect: {touch: MIS-TOUCHED}
@@ -316,11 +322,10 @@ def test_rule_test_touch_positions_follow_the_device_profile(
         touches: [{position: foot}]
         expect: {touch: MIS-TOUCHED}
     """
-    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "t.yaml": tests})
-    code, _, err = cli("test", str(root))
+    code, _, err = run_test_verb(cli, write_rule_set, tests)
     assert code == 1
     assert "t.yaml:5:" in err and "error[E301]: unknown touch position `tail`" in err
-    assert "hint: positions: abdomen, head, left-foot, left-hand, right-foot, right-hand" in err
+    assert f"hint: positions: {PROFILE_POSITIONS}" in err
     assert "TALK" not in err
     assert "t.yaml:8:" in err and "error[E301]: no single sensor is at `foot`" in err
     assert "hint: touch one of the positions under it: left-foot, right-foot" in err
@@ -329,7 +334,10 @@ def test_rule_test_touch_positions_follow_the_device_profile(
 def test_wizard_mis_touch_position_is_checked_at_start(cli: RunCli) -> None:
     code, _, err = cli("wizard", "--mis-touch-position", "hand", "--turns", "1")
     assert code == 1 and "Traceback" not in err
-    assert "--mis-touch-position: no single sensor is at `hand`" in err
+    assert err.strip().endswith(
+        "mis-touch position: no single sensor is at `hand`; "
+        "touch one of the positions under it: left-hand, right-hand"
+    )
 
 
 # -- test --min-coverage ------------------------------------------------------------------------

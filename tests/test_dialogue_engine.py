@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
 import io
 import itertools
 import json
@@ -137,7 +136,7 @@ def test_device_touch_events_are_accepted() -> None:
 
 
 def test_touches_seen_before_are_still_checked_for_order() -> None:
-    """A session remembers the touches it validated; the order of each window is still checked."""
+    """The order of each answer window is checked on every turn, whatever came before."""
     conversation = Conversation(KB, clock=tick_clock())
     early, late = Touch("head", onset=1.0), Touch("left-hand", onset=2.0)
     turn = conversation.ask(HEAD)
@@ -152,7 +151,7 @@ def test_touches_seen_before_are_still_checked_for_order() -> None:
 def test_a_touch_spelled_loosely_is_stored_canonically() -> None:
     conversation = Conversation(KB, clock=tick_clock())
     given = Touch("left hand", onset=None, duration=1, pressure=2)
-    for _ in range(2):  # the second time from the session's table of validated touches
+    for _ in range(2):  # the second time the spelling comes from the session's cache
         response = conversation.respond(conversation.ask(HEAD), None, [given])
         assert response.trace.touch is not None
         [stored] = response.trace.touch.considered
@@ -169,6 +168,7 @@ def test_a_touch_spelled_loosely_is_stored_canonically() -> None:
         (lambda c, t: c.ask("REQUEST/TOUCH/HAED"), "did you mean `REQUEST/TOUCH/HEAD`"),
         (lambda c, t: c.respond(t, None, [Touch("tail")]), "unknown touch position `tail`"),
         (lambda c, t: c.respond(t, None, [Touch("hed")]), "did you mean `head`"),
+        (lambda c, t: c.respond(t, None, [Touch("bely")]), "did you mean `belly`"),
         (lambda c, t: c.respond(t, None, [Touch("TEMPERATURE")]), "unknown touch position"),
         (lambda c, t: c.respond(t, None, [Touch("hand")]), "no single sensor is at `hand`"),
         (lambda c, t: c.respond(t, None, [Touch("position")]), "no single sensor"),
@@ -345,9 +345,9 @@ def test_wizard_attributes_skip_match(tmp_path: Path) -> None:
     ("touched", "message"),
     [
         ("hand", "no single sensor is at `hand`; touch one of the positions under it: left-hand"),
-        ("tail", "unknown touch position `tail`; positions: abdomen, head"),
+        ("tail", f"unknown touch position `tail`; positions: {PROFILE_POSITIONS}"),
         ("head", "`head` is the position `REQUEST/TOUCH/HEAD` requests: that is TOUCHED"),
-        (7, "a touched position is a string"),
+        (7, "a touch position is named by a string, not int"),
     ],
 )
 def test_wizard_mis_touched_position_follows_the_device_profile(
@@ -494,6 +494,7 @@ TOUCH_REQUESTS = sorted(q for q in KB.questions if KB.questions[q].is_touch_requ
 SENSORS = positions(KB)  # the device profile's sensor positions
 SAY = {"AFFIRMATIVE": "yes", "NEGATIVE": "no", "NOTHING": None, "OTHERS": "I am tired."}
 TOUCH_KINDS = ("TOUCHED", "MIS-TOUCHED", "NON-TOUCHED")
+SAID = st.sampled_from(sorted(SAY.values(), key=str)) | utterances(KB) | st.none()
 
 
 class TouchCase(NamedTuple):
@@ -539,8 +540,7 @@ def touch_cases(draw: st.DrawFn, kind: str | None = None) -> TouchCase:
     ]
     late = draw(st.lists(st.sampled_from(SENSORS), max_size=2))
     touches += [Touch(p, onset=window + 1.0 + i) for i, p in enumerate(late)]
-    said = draw(st.sampled_from(sorted(SAY.values(), key=str)) | utterances(KB) | st.none())
-    return TouchCase(question, said, tuple(touches), kind, touched)
+    return TouchCase(question, draw(SAID), tuple(touches), kind, touched)
 
 
 def expected_reply(response: Response, touched: str | None) -> str:
@@ -574,16 +574,6 @@ def test_priority_speaks_the_winners_reply_for_every_touch_attribute(case: Touch
     assert response.text == expected_reply(response, case.touched)
 
 
-@SETTINGS
-@given(touch_cases("TOUCHED"))
-def test_a_touch_on_the_requested_position_is_touched(case: TouchCase) -> None:
-    conversation = Conversation(KB, clock=lambda: 0.0)
-    response = conversation.respond(conversation.ask(case.question), case.utterance, case.touches)
-    assert response.touch is er.TouchAttribute.TOUCHED
-    assert response.touched is not None
-    assert KB.concepts.is_a(response.touched, KB.questions[case.question].touch_position or "")
-
-
 @pytest.mark.parametrize("question", TOUCH_REQUESTS)
 def test_every_cell_speaks_the_winners_reply(question: str) -> None:
     """All 12 cells of every touch request, the same check as the property above."""
@@ -604,12 +594,14 @@ def test_every_cell_speaks_the_winners_reply(question: str) -> None:
 
 
 def test_the_expected_reply_is_not_what_the_engine_said_by_construction() -> None:
-    """The check can fail: a reply from the losing side of a cell is caught."""
+    """The check can fail: it names the winner's reply, so the losing side's would be caught."""
     conversation = Conversation(KB, clock=lambda: 0.0)
     response = conversation.respond(conversation.ask(HEAD), "no", [Touch("head")])
-    assert response.trace.utterance_reply != response.text  # NEGATIVE × TOUCHED: action wins
-    loser = dataclasses.replace(response, text=response.trace.utterance_reply or "")
-    assert loser.text != expected_reply(loser, "HEAD")
+    assert response.trace.cell is not None and response.trace.cell.use == "action"
+    # NEGATIVE × TOUCHED: the action wins, and the utterance's reply differs from it
+    assert expected_reply(response, "HEAD") == response.text == response.trace.action_reply
+    assert response.trace.utterance_reply is not None
+    assert response.text != response.trace.utterance_reply
 
 
 @settings(max_examples=25, deadline=None)

@@ -6,8 +6,14 @@ import io
 import json
 from pathlib import Path
 
+import pytest
+
+import empathy_rules as er
 from empathy_rules.cli import run
+from empathy_rules.dialogue import Conversation
+from empathy_rules.dialogue._rule_tests import tick_clock
 from empathy_rules.experiments import read_interaction_logs
+from empathy_rules.experiments._wizard import WizardConsole
 
 from .conftest import RunCli
 
@@ -183,6 +189,32 @@ def test_wizard_tbc_robot_ignores_the_answer(tmp_path: Path) -> None:
                stdout=out, stderr=err, stdin=io.StringIO("affirmative non-touched\n"))  # fmt: skip
     assert code == 0, err.getvalue()
     assert "robot: Don't you want to touch me? I'm sad." in out.getvalue()
+
+
+def test_wizard_console_checks_its_mis_touch_position() -> None:
+    conversation = Conversation(er.load_default(), clock=tick_clock())
+    with pytest.raises(er.InputError) as caught:
+        WizardConsole(
+            conversation,
+            ["REQUEST/TOUCH/HEAD"],
+            stdin=io.StringIO(),
+            stdout=io.StringIO(),
+            mis_touch_position="tail",
+        )
+    assert str(caught.value) == (
+        "mis-touch position: unknown touch position `tail`; "
+        "positions: abdomen, head, left-foot, left-hand, right-foot, right-hand"
+    )
+    out = io.StringIO()
+    console = WizardConsole(
+        conversation,
+        ["REQUEST/TOUCH/HEAD"],
+        stdin=io.StringIO("others mis\n"),
+        stdout=out,
+        mis_touch_position="left hand",
+    )
+    assert console.run(turns=1) == 1
+    assert "robot: You touch my left hand, but you make me happy by your action." in out.getvalue()
 
 
 def test_compare_names_the_robots(cli: RunCli) -> None:

@@ -21,7 +21,6 @@ from typing import TextIO
 
 from empathy_rules.cli._common import add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
-from empathy_rules.dialogue._touch import normalise_touches
 from empathy_rules.errors import InputError
 
 NAME = "chat"
@@ -160,11 +159,9 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
                     out.write("usage: :touch POSITION\n")
                     continue
                 try:
-                    [touch] = normalise_touches([Touch(position)], conversation.touch_positions)
+                    touches.append(Touch(conversation.touch_positions.resolve(position)))
                 except InputError as exc:
                     out.write(f"error: {exc}\n")
-                    continue
-                touches.append(touch)
                 continue
             if text.startswith(":") and text != ":silence":
                 out.write(f"unknown command {text}; commands: {COMMANDS}\n")

@@ -3,10 +3,43 @@
 from __future__ import annotations
 
 import argparse
+import math
+from collections.abc import Callable
 
 from empathy_rules.knowledge import KnowledgeBase, load
 
-__all__ = ["add_rules_option", "add_session_options", "load_rules"]
+__all__ = ["add_rules_option", "add_session_options", "finite_float", "load_rules"]
+
+
+def finite_float(low: float | None = None, high: float | None = None) -> Callable[[str], float]:
+    """An argparse ``type``: a finite number, from ``low`` to ``high`` inclusive when given.
+
+    Anything else (``nan``, ``inf``, a word, a number out of range) is an
+    :class:`argparse.ArgumentTypeError`, which argparse reports as a usage error (exit 2).
+    """
+    if low is not None and high is not None:
+        wanted = f"a number from {low:g} to {high:g}"
+    elif low is not None:
+        wanted = f"a number of at least {low:g}"
+    elif high is not None:
+        wanted = f"a number of at most {high:g}"
+    else:
+        wanted = "a finite number"
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"`{text}` is not a number") from None
+        if (
+            not math.isfinite(value)
+            or (low is not None and value < low)
+            or (high is not None and value > high)
+        ):
+            raise argparse.ArgumentTypeError(f"`{text}` is not {wanted}")
+        return value
+
+    return parse
 
 
 def add_rules_option(parser: argparse.ArgumentParser) -> None:

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 from typing import Any, TextIO
 
+from empathy_rules.cli._common import finite_float
 from empathy_rules.dialogue._rule_tests import coverage, run_rule_tests
 from empathy_rules.knowledge import load
 
@@ -29,22 +29,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--min-coverage",
-        type=percentage,
+        type=finite_float(0.0, 100.0),  # a percentage; anything else: usage error, exit 2
         metavar="PERCENT",
         help="fail when coverage is below PERCENT, 0 to 100 (implies --coverage)",
     )
     parser.add_argument("--format", choices=("text", "json"), default="text")
-
-
-def percentage(text: str) -> float:
-    """``--min-coverage``: a finite percentage from 0 to 100 (else a usage error, exit 2)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"`{text}` is not a number") from None
-    if not math.isfinite(value) or not 0.0 <= value <= 100.0:
-        raise argparse.ArgumentTypeError(f"`{text}` is not a percentage from 0 to 100")
-    return value
 
 
 def coverage_line(percent: float, minimum: float | None) -> str:

@@ -47,11 +47,6 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         conversation = Conversation(
             kb, policy=args.policy, seed=args.seed, log=log, session=args.session, wizard=True
         )
-        if args.mis_touch_position is not None:  # a position a sensor provides, checked once
-            try:
-                conversation.touch_positions.resolve(args.mis_touch_position)
-            except InputError as exc:
-                raise InputError(f"--mis-touch-position: {exc}") from None
         console = WizardConsole(
             conversation,
             questions,

@@ -35,7 +35,6 @@ from empathy_rules.errors import InputError
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._priority import Winner
 from empathy_rules.knowledge._questions import Cell, ConditionalQuestion, Reply
-from empathy_rules.language import language as language_of
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge._kb import KnowledgeBase
@@ -203,8 +202,6 @@ class Conversation:
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
         self._positions: dict[str, str] = {}
-        self._checked: dict[int, tuple[Any, Touch]] = {}
-        self._meaning_of: Callable[[str], Meaning] | None = None
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
 
@@ -241,9 +238,7 @@ class Conversation:
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         q = turn.question
-        touch_list = normalise_touches(
-            touches, self.touch_positions, self._positions, self._checked
-        )
+        touch_list = normalise_touches(touches, self.touch_positions, self._positions)
         window = turn.window
         start, end = window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
@@ -251,7 +246,7 @@ class Conversation:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
         heard = None if late else utterance
-        meaning = self._meaning(heard or "") if self.policy.speech else None
+        meaning = self.kb.meaning(heard or "") if self.policy.speech else None
         answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:
@@ -301,8 +296,6 @@ class Conversation:
             elif touch_attr is TouchAttribute.MIS_TOUCHED:
                 if touched is None:
                     raise InputError("MIS-TOUCHED needs the position that was touched")
-                if not isinstance(touched, str):
-                    raise InputError(f"a touched position is a string, not {touched!r}")
                 position = self.touch_positions.resolve(touched)
                 if self.kb.concepts.is_a(position, q.touch_position):
                     raise InputError(
@@ -406,13 +399,6 @@ class Conversation:
             wizard,
             decision,
         )
-
-    def _meaning(self, utterance: str) -> Meaning:
-        """MEANING(u) by the rule set's language engine (looked up once per session)."""
-        found = self._meaning_of
-        if found is None:
-            found = self._meaning_of = language_of(self.kb).engine.meaning
-        return found(utterance)
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
         """MATCH(C_u, C), memoised on what it depends on: the question and MEANING(u)."""

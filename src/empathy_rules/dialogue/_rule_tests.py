@@ -13,10 +13,11 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
+from empathy_rules.devices._profile import SECTION as DEVICE_PROFILES
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.dialogue._conversation import Conversation, Response
 from empathy_rules.dialogue._policies import SECTION as POLICIES
-from empathy_rules.dialogue._touch import DEVICE_PROFILES, Touch, TouchPositions
+from empathy_rules.dialogue._touch import Touch, TouchPositions
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge._context import CompileContext, did_you_mean
 from empathy_rules.knowledge._document import Document
@@ -50,10 +51,8 @@ class DialogueTest:
     expect: Mapping[str, str | None]
     policy: str = "combined"
     location: SourceLocation | None = field(default=None, compare=False)
-    touch_sources: tuple[tuple[str, SourceLocation], ...] = field(
-        default=(), compare=False, repr=False
-    )
-    """Each touch's position as written and where: checked against the device profile in link."""
+    touch_locations: tuple[SourceLocation, ...] = field(default=(), compare=False, repr=False)
+    """Where each touch is written: its position is checked against the device profile in link."""
 
 
 @dataclass(frozen=True)
@@ -77,15 +76,13 @@ def compile_dialogue_tests(doc: Document, ctx: CompileContext) -> None:
     for index, body in enumerate(doc.data.get("tests", [])):
         at = doc.loc("tests", index)
         touches = []
-        sources = []
+        locations = []
         for t_index, raw in enumerate(body.get("touches", [])):
             spec = {"position": raw} if isinstance(raw, str) else raw
-            written = str(spec["position"])
-            sources.append((written, doc.loc("tests", index, "touches", t_index)))
-            found = ctx.concepts.lookup(written) if ctx.concepts else None
+            locations.append(doc.loc("tests", index, "touches", t_index))
             touches.append(
                 Touch(
-                    found or written,  # an unknown position is reported in link
+                    str(spec["position"]),  # as written: checked in link, resolved at run time
                     _optional_float(spec.get("onset")),
                     float(spec.get("duration", 0.0)),
                     _optional_float(spec.get("pressure")),
@@ -101,7 +98,7 @@ def compile_dialogue_tests(doc: Document, ctx: CompileContext) -> None:
             expect=MappingProxyType(expect),
             policy=str(body.get("policy", defaults.get("policy", "combined"))),
             location=at,
-            touch_sources=tuple(sources),
+            touch_locations=tuple(locations),
         )
         ctx.define(SECTION, f"{doc.file}:{at.line}", test, at, what="rule test")
 
@@ -130,10 +127,11 @@ def link_dialogue_tests(ctx: CompileContext) -> None:
         where = TouchPositions.from_profiles(ctx.concepts, profiles)
     for defined in ctx.section(SECTION).values():
         test: DialogueTest = defined.value
-        for written, at in test.touch_sources:
-            found, problem, hint = where.diagnose(written) if where else (written, "", "")
-            if found is None:
-                ctx.error("E301", problem, at, hint=hint)
+        if where is not None:
+            for touch, at in zip(test.touches, test.touch_locations, strict=True):
+                found, problem, hint = where.diagnose(touch.position)
+                if found is None:
+                    ctx.error("E301", problem, at, hint=hint)
         wanted = "/".join(p.strip().strip("<>").upper() for p in test.question.split("/"))
         if wanted not in questions:
             ctx.error(

@@ -12,14 +12,15 @@ from empathy_rules.attributes import TouchAttribute
 from empathy_rules.dialogue._policies import TouchSelection
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge._concepts import ConceptHierarchy, normalise_reference
+from empathy_rules.knowledge._context import did_you_mean
 
 if TYPE_CHECKING:
+    from empathy_rules.devices._config import DeviceProfile
     from empathy_rules.knowledge._kb import KnowledgeBase
 
 __all__ = ["Touch", "TouchPositions", "TouchReading", "read_touches"]
 
 POSITION = "POSITION"
-DEVICE_PROFILES = "device-profiles"
 
 
 class TouchLike(Protocol):
@@ -92,17 +93,19 @@ class TouchPositions:
     @classmethod
     def of(cls, kb: KnowledgeBase) -> TouchPositions:
         """The touch positions of a compiled knowledge base."""
-        return cls.from_profiles(kb.concepts, kb.section(DEVICE_PROFILES).values())
+        from empathy_rules.devices._profile import SECTION  # noqa: PLC0415 - keeps imports light
+
+        return cls.from_profiles(kb.concepts, kb.section(SECTION).values())
 
     @classmethod
-    def from_profiles(cls, concepts: ConceptHierarchy, profiles: Iterable[Any]) -> TouchPositions:
-        """The touch positions of device profiles (``DeviceProfile`` objects)."""
+    def from_profiles(
+        cls, concepts: ConceptHierarchy, profiles: Iterable[DeviceProfile]
+    ) -> TouchPositions:
+        """The touch positions of device profiles: their touch sensors' positions."""
         found: set[str] = set()
         for profile in profiles:
-            touch = getattr(profile, "touch", None)
-            for sensor in getattr(touch, "sensors", ()) or ():
-                if sensor.position in concepts.concepts:
-                    found.add(sensor.position)
+            if profile.touch is not None:
+                found.update(p for p in profile.touch.positions.values() if p in concepts.concepts)
         return cls(concepts, tuple(sorted(found)))
 
     def accepts(self, concept: str) -> bool:
@@ -118,41 +121,36 @@ class TouchPositions:
         return tuple(sorted(c for c in self.concepts if self.accepts(c)))
 
     def diagnose(self, text: str) -> tuple[str | None, str, str]:
-        """(canonical position or None, what is wrong, a hint) for a typed position ``text``."""
+        """(canonical position or None, what is wrong, a hint) for a typed position ``text``.
+
+        Positions are offered as a user types them, lower-cased (``left-hand``).
+        """
         concept = self.concepts.lookup(text)
         if concept is not None and self.accepts(concept):
             return concept, "", ""
         offered = self.names()
-        listing = "positions: " + (", ".join(_spelling(n) for n in offered) or "none")
+        listing = "positions: " + (", ".join(n.lower() for n in offered) or "none")
         if self.sensors and concept is not None and self.concepts.is_a(concept, POSITION):
-            beneath = [n for n in offered if self.concepts.is_a(n, concept)]
+            beneath = [n.lower() for n in offered if self.concepts.is_a(n, concept)]
             if beneath:
                 return (
                     None,
                     f"no single sensor is at `{text}`",
-                    "touch one of the positions under it: "
-                    + ", ".join(_spelling(n) for n in beneath),
+                    "touch one of the positions under it: " + ", ".join(beneath),
                 )
             return None, f"no sensor of the device profile is at `{text}`", listing
-        import difflib  # noqa: PLC0415 - only on the error path
-
-        spelled = {_spelling(n): n for n in offered}
-        typed = normalise_reference(text).lower()
-        close = difflib.get_close_matches(typed, list(spelled), n=1, cutoff=0.6)
-        hint = f"did you mean `{close[0]}`?" if close else listing
+        accepted = [a.lower() for a, c in self.concepts.aliases.items() if self.accepts(c)]
+        hint = did_you_mean(normalise_reference(text).lower(), accepted) or listing
         return None, f"unknown touch position `{text}`", hint
 
     def resolve(self, text: str) -> str:
         """The canonical position ``text`` names; :class:`InputError` (with a hint) if none."""
+        if not isinstance(text, str):
+            raise InputError(f"a touch position is named by a string, not {type(text).__name__}")
         concept, problem, hint = self.diagnose(text)
         if concept is None:
             raise InputError(f"{problem}; {hint}")
         return concept
-
-
-def _spelling(concept: str) -> str:
-    """How a user types a position: ``LEFT-HAND`` → ``left-hand``."""
-    return concept.lower()
 
 
 def _number(value: Any, what: str, index: int) -> float | None:
@@ -167,37 +165,22 @@ def _number(value: Any, what: str, index: int) -> float | None:
     return float(value)
 
 
-_CHECKED_LIMIT = 4096
+_SPELLINGS_LIMIT = 1024
 
 
 def normalise_touches(
-    touches: Iterable[Any],
-    where: TouchPositions,
-    positions: dict[str, str] | None = None,
-    checked: dict[int, tuple[Any, Touch]] | None = None,
+    touches: Iterable[Any], where: TouchPositions, positions: dict[str, str] | None = None
 ) -> tuple[Touch, ...]:
     """Validate touch inputs: positions ``where`` accepts, non-negative durations, onsets in order.
 
-    ``positions`` caches position spellings already resolved and ``checked`` the canonical
-    :class:`Touch` of each immutable input (a ``Touch`` or a position string) already
-    validated, by identity (the table holds the input, so its id cannot be reused while it
-    is there); both are one per conversation and bounded.
+    ``positions`` caches position spellings already resolved to their concept (one per
+    conversation; only accepted spellings, at most ``_SPELLINGS_LIMIT`` of them).
     """
     if isinstance(touches, (str, bytes)):
         raise InputError("touches must be a sequence of touches, not a string")
     result: list[Touch] = []
     previous: float | None = None
     for index, given in enumerate(touches):
-        known = checked.get(id(given)) if checked is not None else None
-        if known is not None and known[0] is given:
-            canonical = known[1]  # validated before: only the order is left to check
-            onset = canonical.onset
-            if onset is not None:
-                if previous is not None and onset < previous:
-                    _out_of_order(index, onset, previous)
-                previous = onset
-            result.append(canonical)
-            continue
         raw = Touch(given) if isinstance(given, str) else given
         position_text = getattr(raw, "position", None)
         if not isinstance(position_text, str):
@@ -208,7 +191,7 @@ def normalise_touches(
             if found is None:
                 raise InputError(f"touch {index + 1}: {problem}; {hint}")
             position = found
-            if positions is not None:
+            if positions is not None and len(positions) < _SPELLINGS_LIMIT:
                 positions[position_text] = position
         onset = _number(getattr(raw, "onset", None), "onset", index)
         duration = _number(getattr(raw, "duration", 0.0), "duration", index) or 0.0
@@ -232,14 +215,9 @@ def normalise_touches(
             and raw.pressure is pressure
             and raw.gesture is gesture
         ):
-            canonical = raw  # already canonical: no copy
+            result.append(raw)  # already canonical: no copy
         else:
-            canonical = Touch(position, onset, duration, pressure, gesture)
-        result.append(canonical)
-        if checked is not None and (type(given) is Touch or type(given) is str):
-            if len(checked) >= _CHECKED_LIMIT:
-                checked.clear()
-            checked[id(given)] = (given, canonical)  # immutable inputs only
+            result.append(Touch(position, onset, duration, pressure, gesture))
     return tuple(result)
 
 

@@ -106,6 +106,9 @@ class WizardConsole:
 
     Reads one line per turn from ``stdin`` and writes the robot's speech and reply to
     ``stdout``; a line that cannot be used is answered with a message and asked again.
+    ``mis_touch_position`` is the position a MIS-TOUCHED entry that names none means; it must
+    be one the conversation's :attr:`~empathy_rules.dialogue.Conversation.touch_positions`
+    accept (checked here, once).
     """
 
     def __init__(
@@ -121,6 +124,11 @@ class WizardConsole:
     ) -> None:
         if not questions:
             raise InputError("the wizard needs at least one question to ask")
+        if mis_touch_position is not None:
+            try:
+                conversation.touch_positions.resolve(mis_touch_position)
+            except InputError as exc:
+                raise InputError(f"mis-touch position: {exc}") from None
         self.conversation = conversation
         self.questions = list(questions)
         self.stdin, self.stdout = stdin, stdout

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from hypothesis import strategies as st
 
@@ -81,10 +81,11 @@ def utterances(kb: KnowledgeBase) -> st.SearchStrategy[str]:
         choices.append(st.lists(st.sampled_from(words), min_size=1, max_size=6).map(" ".join))
     if not choices:
         choices.append(st.text(max_size=40))
+    base = st.one_of(choices)
 
     @st.composite
     def build(draw: st.DrawFn) -> str:
-        text: str = draw(st.one_of(choices))
+        text: str = draw(base)
         noisy: bool = draw(st.booleans())
         return _noisy(draw, text) if noisy else text
 
@@ -105,21 +106,15 @@ def touch_events(
 ) -> st.SearchStrategy[tuple[Touch, ...]]:
     """Touches in time order within the question's answer window (asked at t = 0)."""
     window = question.answer_window if question is not None else 10.0
-    where = positions(kb)
+    where = st.sampled_from(positions(kb))
+    counts, onset = st.integers(0, max_touches), st.floats(0.0, window)
+    durations, pressures = st.floats(0.0, 5.0), st.none() | st.floats(0.0, 1.0)
 
     @st.composite
     def build(draw: st.DrawFn) -> tuple[Touch, ...]:
-        count = draw(st.integers(0, max_touches))
-        onsets = sorted(draw(st.lists(st.floats(0.0, window), min_size=count, max_size=count)))
-        return tuple(
-            Touch(
-                draw(st.sampled_from(where)),
-                onset,
-                draw(st.floats(0.0, 5.0)),
-                draw(st.none() | st.floats(0.0, 1.0)),
-            )
-            for onset in onsets
-        )
+        count = draw(counts)
+        onsets = sorted(draw(st.lists(onset, min_size=count, max_size=count)))
+        return tuple(Touch(draw(where), at, draw(durations), draw(pressures)) for at in onsets)
 
     return build()
 
@@ -129,13 +124,19 @@ def turns(
 ) -> st.SearchStrategy[TurnInput]:
     """Whole turns over ``questions`` (default: every question of the rule set)."""
     ids = sorted(questions if questions is not None else kb.questions)
+    chosen = st.sampled_from(ids)
+    said = st.none() | utterances(kb)
+    events = {
+        qid: touch_events(kb, kb.questions[qid])
+        for qid in ids
+        if kb.questions[qid].is_touch_request
+    }  # built once: a strategy per touch request, not per example
 
     @st.composite
     def build(draw: st.DrawFn) -> TurnInput:
-        qid: str = draw(st.sampled_from(ids))
-        question = kb.questions[qid]
-        said: Any = draw(st.none() | utterances(kb))
-        touches = draw(touch_events(kb, question)) if question.is_touch_request else ()
-        return TurnInput(qid, said, touches)
+        qid: str = draw(chosen)
+        utterance: str | None = draw(said)
+        touches = draw(events[qid]) if qid in events else ()
+        return TurnInput(qid, utterance, touches)
 
     return build()
