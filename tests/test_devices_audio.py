@@ -7,6 +7,8 @@ import functools
 import math
 import shutil
 import subprocess
+import tracemalloc
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -20,6 +22,7 @@ from empathy_rules.devices import (
     AudioConfig,
     AudioFeatures,
     audio_feature_steps,
+    onset_envelope,
     pitch_summary,
     pitch_track,
     read_wav,
@@ -177,24 +180,36 @@ LONG_SR, LONG_SECONDS = 8_000, 40.0
 
 
 @functools.cache
-def _long_signal() -> NDArray[np.float64]:
-    """40 s of a 180 Hz voice over a 120 BPM click track: longer than the history kept."""
-    n = round(LONG_SR * LONG_SECONDS)
-    clicks = _clicks(120.0, seconds=LONG_SECONDS, sr=LONG_SR)
+def _long_signal(seconds: float = LONG_SECONDS) -> NDArray[np.float64]:
+    """A 180 Hz voice over a 120 BPM click track, by default 40 s: longer than the history
+    kept."""
+    n = round(LONG_SR * seconds)
+    clicks = _clicks(120.0, seconds=seconds, sr=LONG_SR)
     return clicks + 0.2 * _harmonic(np.full(n, 180.0), sr=LONG_SR)
 
 
 def _stream(x: NDArray[np.float64], sizes: list[int], sr: int) -> tuple[list[Any], int]:
-    """Records of ``x`` fed in chunks of ``sizes`` (cycled), and the most frames ever held."""
+    """Records of ``x`` fed in chunks of ``sizes`` (cycled), and the most frames ever held.
+
+    The frames held are read after every analysis, inside ``feed`` and before it trims the
+    history: the peak, not what is left when ``feed`` returns.
+    """
     stream = AudioFeatures(_config(), sr)
     records: list[Any] = []
     held = 0
+    analyse = stream._analyse
+
+    def watched() -> None:
+        nonlocal held
+        analyse()
+        # internal state, read to show memory stays bounded on a long stream
+        held = max(held, stream._times.size, stream._envelope.size)
+
+    stream._analyse = watched  # type: ignore[method-assign]
     at, i = 0, 0
     while at < x.size:
         records += stream.feed(x[at : at + sizes[i % len(sizes)]])
         at, i = at + sizes[i % len(sizes)], i + 1
-        # internal state, read to show memory stays bounded on a long stream
-        held = max(held, stream._times.size, stream._envelope.size)
     return records + stream.finish(), held
 
 
@@ -233,9 +248,57 @@ def test_a_long_stream_in_any_chunks_equals_tenth_second_chunks(sizes: str | lis
         assert isinstance(sizes, list)
         got, held = _stream(x, sizes, LONG_SR)
         cfg = _config()
-        bound = max(cfg.feature_window, cfg.rhythm_window) + AudioFeatures.SLICE_SECONDS + 1.0
-        assert held <= bound / cfg.hop  # however large a chunk, memory stays bounded
+        # the history kept, one slice of at most 5 s and a second: however large a chunk
+        bound = max(cfg.feature_window, cfg.rhythm_window) + 5.0 + 1.0
+        assert held <= bound / cfg.hop
     _assert_same_records(_long_reference()[0], got)
+
+
+def _peak_bytes(run: Callable[[], object]) -> int:
+    """Bytes allocated (numpy's included) at the peak of ``run()``, beyond those before it."""
+    tracing = tracemalloc.is_tracing()
+    if not tracing:
+        tracemalloc.start()
+    try:
+        tracemalloc.reset_peak()
+        before = tracemalloc.get_traced_memory()[0]
+        run()
+        return tracemalloc.get_traced_memory()[1] - before
+    finally:
+        if not tracing:
+            tracemalloc.stop()
+
+
+def _feed_peak(seconds: float) -> int:
+    """Peak bytes of one ``feed`` of ``seconds`` of audio at once (after a first second)."""
+    x = _long_signal(60.0)[: round(seconds * LONG_SR)]
+    stream = AudioFeatures(_config(), LONG_SR)
+    stream.feed(x[:LONG_SR])
+    rest = x[LONG_SR:]
+    return _peak_bytes(lambda: stream.feed(rest))
+
+
+def test_memory_of_one_feed_does_not_grow_with_the_chunk() -> None:
+    """60 s fed at once take about the memory 15 s take: far less than 45 s more of samples.
+
+    Measured during ``feed`` (tracemalloc's peak), so it fails when a chunk is analysed
+    whole — its samples held at once, its frames' spectra computed in one piece.
+    """
+    grown = _feed_peak(60.0) - _feed_peak(15.0)
+    samples_bytes = 45.0 * LONG_SR * 8  # float64 samples of the 45 s more
+    assert grown < samples_bytes / 4
+
+
+def test_the_onset_envelope_of_a_long_signal_takes_bounded_memory() -> None:
+    """The spectra of a minute's rhythm frames are never held at once: far from it."""
+    cfg = _config()
+    x = _long_signal(60.0)
+    size, hop = max(16, round(cfg.rhythm_frame * LONG_SR)), round(cfg.hop * LONG_SR)
+    whole_copy = ((x.size - size) // hop + 1) * size * 8  # bytes of every frame copied at once
+    envelope: list[NDArray[np.float64]] = []
+    peak = _peak_bytes(lambda: envelope.append(onset_envelope(x, LONG_SR, cfg)))
+    assert peak < whole_copy / 2
+    assert envelope[0].size == (x.size - size) // hop + 1
 
 
 @pytest.mark.parametrize(
@@ -349,3 +412,20 @@ def test_any_finite_audio_gives_finite_features(values: list[float], repeat: int
 def test_audio_far_beyond_full_scale_is_refused() -> None:
     with pytest.raises(InputError, match="full scale"):
         list(audio_feature_steps(np.full(1000, 1e200), SR, _config()))
+
+
+def test_a_bad_sample_deep_in_a_long_chunk_is_named_and_changes_nothing() -> None:
+    """The whole chunk is checked, block by block, before any of it is analysed."""
+    stream = AudioFeatures(_config(), LONG_SR)
+    x = _long_signal(60.0).copy()
+    x[100_000] = 2000.0  # too loud, but the NaN after it is said first
+    x[300_000] = np.nan
+    with pytest.raises(
+        InputError, match=r"^audio samples contain a non-finite value \(nan\) at sample 300000$"
+    ):
+        stream.feed(x)
+    x[300_000], x[200_000] = 0.0, -2500.0
+    with pytest.raises(InputError, match=r"; sample 200000 is -2500$"):
+        stream.feed(x)
+    assert stream.stats.samples == 0
+    assert len(stream.feed(x[:LONG_SR]) + stream.finish()) == 10

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import struct
 import wave
 from pathlib import Path
 
@@ -19,37 +18,13 @@ from empathy_rules.devices import (
     write_wav,
 )
 from empathy_rules.errors import InputError
+from tests.wav_support import riff
 
 SR = 16_000
 
 
 def _tone(seconds: float = 0.5, f: float = 200.0) -> np.ndarray:
     return 0.5 * np.sin(2 * np.pi * f * np.arange(round(seconds * SR)) / SR)
-
-
-def _riff(
-    fmt_tag: int,
-    channels: int,
-    bits: int,
-    payload: bytes,
-    rate: int = SR,
-    *,
-    align: int | None = None,
-    data_size: int | None = None,
-) -> bytes:
-    align = channels * bits // 8 if align is None else align
-    fmt = struct.pack("<HHIIHH", fmt_tag, channels, rate, rate * align, align, bits)
-    size = len(payload) if data_size is None else data_size
-    body = (
-        b"WAVE"
-        + b"fmt "
-        + struct.pack("<I", len(fmt))
-        + fmt
-        + b"data"
-        + struct.pack("<I", size)
-        + payload
-    )
-    return b"RIFF" + struct.pack("<I", len(body)) + body
 
 
 def test_16_bit_round_trip(tmp_path: Path) -> None:
@@ -63,7 +38,7 @@ def test_16_bit_round_trip(tmp_path: Path) -> None:
 @pytest.mark.parametrize("bits", [32, 64])
 def test_float_wav(tmp_path: Path, bits: int) -> None:
     path = tmp_path / "f.wav"
-    path.write_bytes(_riff(3, 1, bits, _tone().astype(f"<f{bits // 8}").tobytes()))
+    path.write_bytes(riff(3, 1, bits, _tone().astype(f"<f{bits // 8}").tobytes()))
     wav = read_wav(path)
     assert wav.encoding == f"float{bits}" and np.allclose(wav.samples, _tone(), atol=1e-6)
 
@@ -73,7 +48,7 @@ def test_24_bit_and_stereo_mixdown(tmp_path: Path) -> None:
     frames = np.stack([ints, ints], axis=1).reshape(-1)
     raw = b"".join(int(v).to_bytes(3, "little", signed=True) for v in frames)
     path = tmp_path / "s.wav"
-    path.write_bytes(_riff(1, 2, 24, raw))
+    path.write_bytes(riff(1, 2, 24, raw))
     wav = read_wav(path)
     assert wav.channels == 2 and np.allclose(wav.samples, _tone(), atol=1e-5)
 
@@ -94,18 +69,18 @@ def test_8_bit(tmp_path: Path) -> None:
         (b"", "empty"),
         (b"RIFF\x00\x00\x00\x00WAVEfmt ", "fmt"),
         (b"not a wav file at all", "not a WAV"),
-        (_riff(1, 1, 16, b"", rate=0), "0 Hz"),
-        (_riff(1, 1, 16, b""), "no samples"),
-        (_riff(2, 1, 16, b"\x00\x00" * 10), "encoding 2"),
-        (_riff(3, 1, 32, np.array([0.0, np.nan], dtype="<f4").tobytes()), "non-finite"),
+        (riff(1, 1, 16, b"", rate=0), "0 Hz"),
+        (riff(1, 1, 16, b""), "no samples"),
+        (riff(2, 1, 16, b"\x00\x00" * 10), "encoding 2"),
+        (riff(3, 1, 32, np.array([0.0, np.nan], dtype="<f4").tobytes()), "non-finite"),
         # float32 whose header says 3 bytes a frame: numpy cannot split the data
-        (_riff(3, 1, 32, b"\x00" * 1001, align=3), "block_align is 3 bytes"),
+        (riff(3, 1, 32, b"\x00" * 1001, align=3), "block_align is 3 bytes"),
         # stereo 16-bit whose header says 2 bytes a frame (one channel's worth)
-        (_riff(1, 2, 16, b"\x00" * 1002, align=2), r"2 channels × 2 bytes .* = 4"),
-        (_riff(1, 1, 16, b"\x00" * 100, align=0), "block_align is 0"),
-        (_riff(1, 0, 16, b"\x00" * 100, align=2), "0 channels"),
-        (_riff(1, 1, 12, b"\x00" * 100, align=2), "12-bit PCM"),
-        (_riff(3, 1, 16, b"\x00" * 100), "16-bit float"),
+        (riff(1, 2, 16, b"\x00" * 1002, align=2), r"2 channels × 2 bytes .* = 4"),
+        (riff(1, 1, 16, b"\x00" * 100, align=0), "block_align is 0"),
+        (riff(1, 0, 16, b"\x00" * 100, align=2), "0 channels"),
+        (riff(1, 1, 12, b"\x00" * 100, align=2), "12-bit PCM"),
+        (riff(3, 1, 16, b"\x00" * 100), "16-bit float"),
     ],
 )
 def test_bad_wav_files(tmp_path: Path, content: bytes, message: str) -> None:
@@ -140,7 +115,7 @@ def test_incomplete_last_frame_is_dropped_and_said(tmp_path: Path) -> None:
     pcm = np.round(_tone(0.1) * 32767).astype("<i2")
     payload = np.stack([pcm, pcm], axis=1).tobytes()[:1002]
     path = tmp_path / "s.wav"
-    path.write_bytes(_riff(1, 2, 16, payload))
+    path.write_bytes(riff(1, 2, 16, payload))
     wav = read_wav(path)
     assert wav.frames == 250 and wav.truncated_frames == 0 and wav.partial_frame_bytes == 2
     assert wav.repairs == ("the audio data ends in an incomplete frame; its 2 bytes are dropped",)
@@ -150,7 +125,7 @@ def test_incomplete_last_frame_is_dropped_and_said(tmp_path: Path) -> None:
 def test_truncated_float_wav(tmp_path: Path) -> None:
     raw = _tone().astype("<f4").tobytes()
     path = tmp_path / "f.wav"
-    path.write_bytes(_riff(3, 1, 32, raw[: len(raw) // 2 + 3], data_size=len(raw)))
+    path.write_bytes(riff(3, 1, 32, raw[: len(raw) // 2 + 3], data_size=len(raw)))
     wav = read_wav(path)
     assert wav.frames == _tone().size // 2 and wav.truncated_frames == _tone().size // 2
     assert wav.partial_frame_bytes == 3 and "cut short" in wav.repairs[0]

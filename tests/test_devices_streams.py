@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import re
-import struct
 from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
@@ -18,11 +18,14 @@ from empathy_rules.devices import (
     AUDIO_FEATURES,
     VISUAL_FEATURES,
     ArrayAudioSource,
+    AudioStats,
     DeviceProfile,
     FrameSource,
+    RepairedAudioSource,
     StreamStats,
     TouchRecording,
     TouchReplaySource,
+    TouchTracker,
     detect_touches,
     drive,
     feature_steps,
@@ -31,6 +34,7 @@ from empathy_rules.devices import (
 )
 from empathy_rules.errors import InputError
 from empathy_rules.testing._touch_sim import simulate_touch_stream
+from tests.wav_support import riff
 
 SR = 16_000
 RunCli = Callable[..., tuple[int, str, str]]
@@ -169,6 +173,61 @@ def test_clipped_audio_is_counted_in_the_stream_stats(tmp_path: Path) -> None:
     assert clean.audio_clipped_samples == 0 and clean.audio_samples == SR
 
 
+def test_the_stream_stats_are_the_audio_extractors_and_count_as_it_goes() -> None:
+    x, clipped = _clipped(1.0)
+    stats = StreamStats()
+    steps = feature_steps(_profile(), audio=ArrayAudioSource(x, SR, chunk=0.5), stats=stats)
+    next(steps)
+    assert stats.audio_samples == SR // 2  # the first half-second chunk, counted already
+    list(steps)
+    mic = _profile().microphone
+    assert mic is not None and stats.audio.clip_level == mic.clip_level
+    assert (stats.audio.samples, stats.audio.clipped_samples) == (SR, clipped)
+    assert stats.warnings({"audio": Path("c.wav")}) == [
+        f"c.wav: {clipped} of {SR} samples ({clipped / SR:.1%}) are clipped "
+        f"(|x| ≥ {mic.clip_level:g}); kept as they are, so pitch and tempo may be off"
+    ]
+
+
+def _counters(record: type) -> list[dataclasses.Field[Any]]:
+    return [f for f in dataclasses.fields(record) if f.type in ("int", int)]
+
+
+@pytest.mark.parametrize("record", [StreamStats, AudioStats])
+def test_every_counter_is_said_or_says_why_not(record: type) -> None:
+    """Each counter has its warning, or a reason for none: a new one cannot go unsaid."""
+    files = {"audio": Path("a.wav"), "video": Path("v.npy"), "touch": Path("t.npz")}
+    assert _counters(record)
+    for item in _counters(record):
+        assert "warning" in item.metadata, f"{record.__name__}.{item.name}: no warning declared"
+        stats = StreamStats()
+        setattr(stats.audio if record is AudioStats else stats, item.name, 7)
+        lines = stats.warnings(files)
+        if item.metadata["warning"] is None:
+            assert item.metadata["reason"] and lines == [], item.name
+            continue
+        modality = item.metadata["warning"][0]
+        named = f"{files[modality]}: " if modality else ""
+        (line,) = lines
+        assert line.startswith(f"{named}7 "), (item.name, line)
+    assert StreamStats().warnings(files) == []
+
+
+def test_warnings_say_the_sources_repairs_first_then_the_counts_in_order() -> None:
+    stats = StreamStats(late_chunks=2, missing_frames=1, audio_gap_samples=40)
+    stats.repairs.append(("touch", "recorded at 50 Hz, ..."))
+    stats.audio.clipped_samples, stats.audio.samples, stats.audio.clip_level = 1, 4, 0.9
+    assert stats.warnings({"audio": "a.wav", "touch": "t.npz"}) == [
+        "t.npz: recorded at 50 Hz, ...",
+        "a.wav: 1 of 4 samples (25.0%) are clipped (|x| ≥ 0.9); kept as they are, so pitch "
+        "and tempo may be off",
+        "a.wav: 40 silent samples filled into gaps between chunks",
+        "2 chunks entirely in the past dropped",
+        "1 steps without a frame (visual features None)",
+    ]
+    assert stats.warnings()[0] == "recorded at 50 Hz, ..."
+
+
 def _truncated_wav(path: Path, seconds: float = 1.0) -> int:
     """Write a 16-bit WAV and cut it mid-sample; returns the frames it lost."""
     write_wav(path, _tone(seconds), SR)
@@ -185,6 +244,24 @@ def test_a_truncated_wav_is_a_counted_repair_of_the_stream(tmp_path: Path) -> No
     assert stats.audio_truncated_frames == lost
     ((kind, message),) = stats.repairs
     assert kind == "audio" and "cut short" in message and f"{SR * 2} frames" in message
+
+
+def test_what_a_source_repaired_is_copied_only_from_a_repaired_source() -> None:
+    class Repaired(Chunks):
+        repairs = ("the file is cut short: ...",)
+        truncated_frames = 12
+
+    chunks = [(0.0, _tone(0.5))]
+    assert isinstance(ArrayAudioSource(_tone(0.5), SR), RepairedAudioSource)
+    assert isinstance(Repaired(chunks), RepairedAudioSource)
+    assert not isinstance(Chunks(chunks), RepairedAudioSource)
+    stats = StreamStats()
+    list(feature_steps(_profile(), audio=Repaired(chunks), stats=stats))
+    assert stats.audio_truncated_frames == 12
+    assert stats.repairs == [("audio", "the file is cut short: ...")]
+    plain = StreamStats()
+    list(feature_steps(_profile(), audio=Chunks(chunks), stats=plain))
+    assert plain.audio_truncated_frames == 0 and plain.repairs == []
 
 
 def _touch_recording(rate: float) -> TouchRecording:
@@ -213,7 +290,8 @@ def test_touch_recorded_at_another_rate_keeps_its_timing(rate: float) -> None:
     # the steps (2.0, 4.0] hold the contact; the step confirming the release may list it too
     assert touched[0] == pytest.approx(2.1) and 4.0 - 1e-9 <= touched[-1] <= 4.1 + 1e-9
     assert len(touched) >= 20
-    (released,) = detect_touches(_touch_recording(rate).samples, profile.touch.at_rate(rate))
+    recording = _touch_recording(rate)
+    (released,) = detect_touches(recording.samples, profile.touch, sample_rate=recording.rate)
     assert released.onset == pytest.approx(2.0) and released.release == pytest.approx(4.0)
     if rate == profile.touch.sample_rate:
         assert stats.repairs == []
@@ -221,6 +299,25 @@ def test_touch_recorded_at_another_rate_keeps_its_timing(rate: float) -> None:
         ((kind, message),) = stats.repairs
         assert kind == "touch" and f"recorded at {rate:g} Hz" in message
         assert "debounce 3 → " in message
+
+
+def test_detect_touches_and_the_tracker_take_the_recordings_rate() -> None:
+    """A 50 Hz recording with the 100 Hz profile, straight to detect_touches / TouchTracker."""
+    cfg = _profile().touch
+    assert cfg is not None and cfg.sample_rate == 100.0
+    recording = _touch_recording(50.0)
+    (event,) = detect_touches(recording.samples, cfg, sample_rate=recording.rate)
+    assert (event.position, event.onset, event.release) == ("HEAD", 2.0, 4.0)
+    assert detect_touches(recording.samples, cfg.at_rate(50.0)) == (event,)
+    # without the rate, the samples are taken to be at the profile's 100 Hz: half the times
+    (assumed,) = detect_touches(recording.samples, cfg)
+    assert (assumed.onset, assumed.release) == (1.0, 2.0)
+    tracker = TouchTracker(cfg, sample_rate=50.0)
+    assert tracker.config == cfg.at_rate(50.0) and tracker.config.debounce == 2
+    assert TouchTracker(cfg, sample_rate=100.0).config is cfg
+    for bad in (0.0, -50.0, math.nan):
+        with pytest.raises(InputError, match=r"^touch sample rate must be a positive number"):
+            TouchTracker(cfg, sample_rate=bad)
 
 
 def test_touch_config_at_another_rate_keeps_durations() -> None:
@@ -358,23 +455,12 @@ def test_cli_says_when_a_recording_is_shorter_than_a_step(cli: RunCli, tmp_path:
     assert "shorter than one step" in err and len(err.splitlines()) == 1
 
 
-def _wav_header(channels: int, bits: int, align: int, payload: bytes, tag: int = 1) -> bytes:
-    fmt = struct.pack("<HHIIHH", tag, channels, SR, SR * align, align, bits)
-    body = b"WAVEfmt " + struct.pack("<I", 16) + fmt + b"data"
-    return (
-        b"RIFF"
-        + struct.pack("<I", len(body) + 4 + len(payload))
-        + body
-        + (struct.pack("<I", len(payload)) + payload)
-    )
-
-
 @pytest.mark.parametrize(
     ("name", "content", "message"),
     [
         ("empty.wav", b"", "empty"),
-        ("badalign.wav", _wav_header(1, 32, 3, b"\x00" * 1001, tag=3), "block_align is 3"),
-        ("stereo_odd.wav", _wav_header(2, 16, 2, b"\x00" * 1002), "block_align is 2"),
+        ("badalign.wav", riff(3, 1, 32, b"\x00" * 1001, SR, align=3), "block_align is 3"),
+        ("stereo_odd.wav", riff(1, 2, 16, b"\x00" * 1002, SR, align=2), "block_align is 2"),
         ("x.txt", b"hello", "unknown recording type"),
         ("nan.jsonl", b'{"t": 0, "pitch": NaN}\n', "NaN"),
     ],

@@ -244,6 +244,10 @@ def test_batch_features_of_the_wrong_type(spec: EmotionModelSpec) -> None:
         ({"face_motion_variance": np.ones(3, dtype=bool)}, "got booleans"),
         ({"facing": np.array([0.0, 1.0, 2.0])}, r"agent 2: .*`facing`.* outside its range"),
         ({"pitch_variance": np.array([30.0, -1.0, 30.0])}, r"agent 1: .* is -1, outside"),
+        ({"pitch_variance": np.array([30, 30, -1])}, r"agent 2: .* is -1, outside"),  # ints
+        ({"pitch_variance": np.array([30.0, np.inf, 30.0])}, "of agent 1 is inf: .* finite"),
+        ({"face_motion_variance": np.array([-1.0, -np.inf, 1.0])}, "agent 1 is -inf: "),
+        ({"pitch_variance": np.array([-1.0, 30.0, np.nan])}, "agent 2 is nan: "),  # NaN first
         (
             {"facing": np.array([1.0, None, 1.0], dtype=object)},
             "missing from the batch for agent 1",
@@ -274,3 +278,42 @@ def test_errors_name_the_agent_in_a_mixed_batch(kb: KnowledgeBase, spec: Emotion
     }
     with pytest.raises(InputError, match="agent 3"):
         batch.step(features)
+
+
+def test_defaults_are_shared_read_only_arrays_safe_across_threads(spec: EmotionModelSpec) -> None:
+    """A feature a batch lacks takes the tree's default: one read-only array per batch size,
+    shared by every batch and thread stepping the tree, giving what explicit values give."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    assert spec.tree is not None
+    tree = spec.tree.with_domains(spec.tree.domains)  # a fresh tree: nothing cached yet
+    shared = spec.with_tree(tree)
+    default = float(tree.defaults["pitch_variance"])
+    facing = np.ones(7, dtype=bool)
+    first, again = tree.arrays({"facing": facing}, 7), tree.arrays({"facing": facing}, 7)
+    assert first["pitch_variance"] is again["pitch_variance"]
+    assert first["pitch_variance"].tolist() == [default] * 7
+    with pytest.raises(ValueError, match="read-only"):
+        first["pitch_variance"][0] = 1.0
+
+    def run(n: int, explicit: bool) -> tuple[list[float], list[int]]:
+        batch = EmotionBatch(spec if explicit else shared, n)
+        rng = np.random.default_rng(n)
+        friend: list[float] = []
+        levels: list[int] = []
+        for _ in range(40):
+            features: dict[str, object] = {
+                "facing": rng.random(n) < 0.9,
+                "face_motion_variance": np.exp(rng.normal(0.4, 1.0, n)),
+            }
+            if explicit:
+                features["pitch_variance"] = np.full(n, default)
+            out = batch.step(features)
+            friend += out.friend.tolist()
+            levels += out.level.tolist()
+        return friend, levels
+
+    sizes = list(range(1, 100))  # more sizes than a tree keeps: the cache starts afresh too
+    with ThreadPoolExecutor(max_workers=8) as pool:
+        threaded = list(pool.map(lambda n: run(n, explicit=False), sizes))
+    assert threaded == [run(n, explicit=True) for n in sizes]

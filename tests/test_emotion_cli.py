@@ -90,12 +90,14 @@ def test_plot_without_matplotlib(
     [
         (("--behavior", "mediun"), 1, "unknown behaviour `mediun`"),
         (("--seconds", "-1"), 1, "--seconds"),
-        (("--seconds", "0"), 1, "--seconds must lie in (0, 86400]"),
+        (("--seconds", "0"), 1, "--seconds must be above 0, got 0"),
         (("--seconds=inf",), 2, "must be a finite number of seconds, not 'inf'"),
         (("--seconds", "nan"), 2, "must be a finite number of seconds, not 'nan'"),
         (("--seconds=-inf",), 2, "finite"),
-        (("--seconds", "1e12"), 1, "at most 24 h of simulated time"),
-        (("--seconds", "86400.5"), 1, "--seconds must lie in (0, 86400]"),
+        (("--seconds", "1e12"), 1, "is 10,000,000,000,000 steps at the model's 10 steps/s"),
+        (("--seconds", "1e308"), 1, "--seconds 1e+308 is inf steps"),
+        (("--seconds", "86400.1"), 1, "--seconds 86400.1 is 864,001 steps at the model's 10 "),
+        (("--seconds", "86400.1"), 1, "at most 864,000 steps (86400 s at this rate, 24 h at"),
         (("--seed", "-3"), 1, "--seed"),
         (("--players", "3"), 2, "invalid choice"),
         (("--seconds", "abc"), 2, "invalid float"),
@@ -139,10 +141,25 @@ def test_recordings_drive_player_a(cli: RunCli, rules: str, tmp_path: Path) -> N
     assert 15 <= len(rows) <= 20  # the recording is 2 s long: the trial ends with it
 
 
-def test_the_longest_trial_is_24_hours() -> None:
-    from empathy_rules.cli._simulate import MAX_SECONDS
-
-    assert MAX_SECONDS == 24 * 3600
+def test_the_longest_trial_is_bounded_in_steps(
+    cli: RunCli, rules: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The bound is on steps: the seconds it allows follow the model's rate."""
+    fast = emotion_rules(tmp_path / "fast")
+    model = fast / "emotion" / "model.yaml"
+    text = model.read_text(encoding="utf-8")
+    assert "rate: 10.0 " in text
+    model.write_text(text.replace("rate: 10.0 ", "rate: 20.0 "), encoding="utf-8")
+    code, _, err = cli("simulate", "--rules", str(fast), "--seconds", "43200.1")
+    assert code == 1 and "Traceback" not in err
+    assert "--seconds 43200.1 is 864,002 steps at the model's 20 steps/s" in err
+    assert "at most 864,000 steps (43200 s at this rate" in err
+    monkeypatch.setattr("empathy_rules.cli._simulate.MAX_STEPS", 20)  # the edge, cheaply
+    code, out, err = cli("simulate", "--rules", rules, "--seconds", "2", "--json")
+    assert code == 0, err
+    assert len(out.splitlines()) == 20  # exactly the bound: played
+    code, _, err = cli("simulate", "--rules", rules, "--seconds", "2.1")
+    assert code == 1 and "--seconds 2.1 is 21 steps" in err and "at most 20 steps (2 s" in err
 
 
 def _wav(path: Path, samples: object, rate: int = 16000) -> Path:

@@ -168,8 +168,11 @@ def test_bad_game_inputs(kb: KnowledgeBase, spec: EmotionModelSpec) -> None:
         play_one_player(spec, kb.section("emotion-games")["one-player"], 42)  # type: ignore[arg-type]
     with pytest.raises(InputError, match="EmotionModelSpec"):
         play_one_player("default", kb.section("emotion-games")["one-player"], player)  # type: ignore[arg-type]
-    with pytest.raises(InputError):
+    with pytest.raises(InputError, match="above 0 seconds"):
         OnePlayerRules("x", "default", seconds=0.0, start=1, far=2)
+    for seconds in (float("inf"), float("nan"), True, "60"):
+        with pytest.raises(InputError, match="`seconds` must be a finite number"):
+            TugOfWarRules("x", "default", seconds=seconds, reach=1)  # type: ignore[arg-type]
     with pytest.raises(InputError):
         OnePlayerRules("x", "default", seconds=1.0, start=3, far=2)
     with pytest.raises(InputError):

@@ -323,19 +323,6 @@ def test_a_tree_without_vocabulary_reads_bools_as_numbers(kb: KnowledgeBase) -> 
 VOCABULARY = """\
 kind: emotion-model
 version: 1
-models:
-  other:
-    tree: low-variance
-    w: 0.1
-    rate: 10.0
-    dwell: 3
-    rate_limit: 1
-    initial: {friend: 0.25, foe: 0.25, absorbed: 0.5}
-    absorbed: {period: 30.0, rise_time: 10.0, rise: 0.06, fall: 0.6}
-    levels:
-      - {level: 1, above: 0.55, face: content, motion: approach-1, steps: 1, score: 1}
-      - {level: 0, face: neutral, motion: none, steps: 0, score: 0}
-      - {level: -1, above: 0.55, face: wary, motion: withdraw-1, steps: -1, score: 0}
 features:
   %s
 """
@@ -345,11 +332,11 @@ features:
     ("feature", "code", "words"),
     [
         ("loudness: {type: number, min: 5.0, max: 1.0}", "E713", "empty"),
-        ("loudness: {type: flag, max: 2.0}", "E104", ""),
-        ("loudness: {type: count}", "E104", ""),
-        ("loudness: {min: 0.0}", "E104", "type"),
+        ("loudness: {type: flag, max: 2.0}", "E104", "should not be valid"),  # no min/max
+        ("loudness: {type: count}", "E104", "'count' is not one of ['number', 'flag']"),
+        ("loudness: {min: 0.0}", "E104", "'type' is a required property"),
         ("facing: {type: flag}", "E303", "defined again"),
-        ("loudness: {type: number, min: .nan}", "E712", ""),
+        ("loudness: {type: number, min: .nan}", "E712", "nan is not a usable number"),
     ],
 )
 def test_bad_vocabulary_is_located(tmp_path: Path, feature: str, code: str, words: str) -> None:
@@ -360,7 +347,39 @@ def test_bad_vocabulary_is_located(tmp_path: Path, feature: str, code: str, word
     if code == "E303":  # reported at whichever of the two definitions is read second
         assert "model.yaml" in error.message + error.location.file
     else:
-        assert error.location.file.endswith("extra.yaml") and error.location.line == 17
+        assert error.location.file.endswith("extra.yaml") and error.location.line == 4
+
+
+def test_a_misspelt_vocabulary_name_is_an_error(tmp_path: Path) -> None:
+    """A name no device provides would check nothing: E713 at the key, with a suggestion."""
+    kb, diagnostics = compiled(tmp_path, VOCABULARY % "pitch_varianse: {type: number, min: 0.0}")
+    assert kb is None
+    [error] = [d for d in diagnostics if d.code == "E713"]
+    assert (Path(error.location.file).name, error.location.line, error.location.column) == (
+        "extra.yaml",
+        4,
+        3,
+    )
+    assert "`pitch_varianse`, which no device provides" in error.message
+    assert error.hint == "did you mean `pitch_variance`?"
+    _, diagnostics = compiled(tmp_path / "b", VOCABULARY % "loudness: {type: number}")
+    [error] = [d for d in diagnostics if d.code == "E713"]
+    assert error.hint is not None and error.hint.startswith("device features: bpm, ")
+
+
+def test_the_vocabulary_stands_alone(tmp_path: Path, kb: KnowledgeBase) -> None:
+    """A document of the `emotion-model` kind may hold only the feature vocabulary."""
+    models, features = MODEL.split("\nfeatures:\n")
+    alone = "kind: emotion-model\nversion: 1\nfeatures:\n" + features
+    split, diagnostics = compiled(tmp_path, alone, replace={"emotion/model.yaml": models + "\n"})
+    assert split is not None, diagnostics
+    assert dict(split.section("emotion-features")) == dict(kb.section("emotion-features"))
+    trees = split.section("decision-trees")
+    assert {k: dict(t.domains) for k, t in trees.items()} == {
+        k: dict(t.domains) for k, t in kb.section("decision-trees").items()
+    }
+    _, diagnostics = compiled(tmp_path / "b", "kind: emotion-model\nversion: 1\n")
+    assert "E104" in codes(diagnostics)  # neither models nor features
 
 
 def test_a_default_outside_the_vocabulary(tmp_path: Path) -> None:
@@ -455,6 +474,12 @@ def test_batch_bad_inputs(kb: KnowledgeBase) -> None:
         t.evaluate_batch(good | {"pitch_variance": np.array(["a", "b", "c"])}, 3)
     with pytest.raises(InputError, match="missing"):
         t.evaluate_batch({"pitch_variance": np.ones(3)}, 3)
+    bare = DecisionTree("bare", t.root)  # no vocabulary: any finite number
+    huge = np.array([-np.finfo(np.float64).max, 30.0, np.finfo(np.float64).max])
+    bare.evaluate_batch(good | {"pitch_variance": huge}, 3)
+    for bad in (-np.inf, np.inf, np.nan):
+        with pytest.raises(InputError, match=f"of agent 1 is {bad}: features must be finite"):
+            bare.evaluate_batch(good | {"pitch_variance": np.array([30.0, bad, 3.0])}, 3)
 
 
 def test_bundled_default_emotion_part() -> None:

@@ -431,9 +431,10 @@ _TABLE: tuple[Code, ...] = (
         "E713",
         "feature vocabulary inconsistent",
         "`loudness: {type: number, min: 5, max: 1}`, a tree default `pitch_variance: -1` "
-        "below the vocabulary's `min: 0`, or the flag `facing` compared with `{in: [true]}`",
+        "below the vocabulary's `min: 0`, the flag `facing` compared with `{in: [true]}`, or "
+        "a vocabulary entry `pitch_varianse` that no device provides",
         "keep min ≤ max; give defaults inside the feature's range; compare numbers and flags "
-        "with bands (`gt`, `ge`, `lt`, `le`)",
+        "with bands (`gt`, `ge`, `lt`, `le`); name features as the device profile does",
     ),
     Code(
         "W701",

@@ -156,43 +156,6 @@ def _plot(records: list[dict[str, Any]], target: str) -> None:
     plt.close(figure)
 
 
-_COUNTED = {  # StreamStats counters → (modality, what the count is); said on stderr when > 0
-    "audio_gap_samples": ("audio", "silent samples filled into gaps between chunks"),
-    "audio_overlap_samples": ("audio", "overlapping samples dropped"),
-    "late_chunks": ("", "chunks entirely in the past dropped"),
-    "skipped_frames": ("video", "frames skipped for a newer frame of the same step"),
-    "missing_frames": ("video", "steps without a frame (visual features None)"),
-    "out_of_order_frames": ("video", "frames stamped at or before the previous one dropped"),
-    "touch_gap_samples": ("touch", "samples filled into gaps between chunks"),
-    "touch_overlap_samples": ("touch", "overlapping samples dropped"),
-}
-
-
-def _warnings(stats: StreamStats, files: dict[str, Path], profile: DeviceProfile) -> list[str]:
-    """One line per repair the stream made, each naming its recording."""
-
-    def named(kind: str, text: str) -> str:
-        return f"{files[kind]}: {text}" if kind in files else text
-
-    lines = [named(kind, text) for kind, text in stats.repairs]
-    if stats.audio_clipped_samples:
-        level = profile.microphone.clip_level if profile.microphone is not None else 1.0
-        share = stats.audio_clipped_samples / max(1, stats.audio_samples)
-        lines.append(
-            named(
-                "audio",
-                f"{stats.audio_clipped_samples} of {stats.audio_samples} samples "
-                f"({share:.1%}) are clipped (|x| ≥ {level:g}); kept as they are, so pitch "
-                "and tempo may be off",
-            )
-        )
-    for key, (kind, text) in _COUNTED.items():
-        count = getattr(stats, key)
-        if count:
-            lines.append(named(kind, f"{count} {text}"))
-    return lines
-
-
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Print the features of the recordings; 1 with a one-line message on a bad input."""
     chosen = _classify(list(args.files))
@@ -251,7 +214,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 ]:
                     record.pop(key)
             records.append(record)
-        for line in _warnings(stats, chosen, profile):
+        for line in stats.warnings(chosen):
             err.write(f"empathy-rules features: warning: {line}\n")
         if not records:
             err.write(

@@ -11,8 +11,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
-from empathy_rules.cli._features import _warnings as stream_warnings
-from empathy_rules.devices import DeviceProfile, StreamStats, recorded_feature_steps
+from empathy_rules.devices import StreamStats, recorded_feature_steps
 from empathy_rules.emotion import (
     Behaviour,
     EmotionModelSpec,
@@ -30,9 +29,10 @@ from empathy_rules.testing._participants import StochasticParticipant
 NAME = "simulate"
 HELP = "play a simulated emotion-game trial (paper 001) and print or plot it"
 
-MAX_SECONDS = 86_400.0
-"""The longest trial ``--seconds`` may ask for: 24 h of simulated time (864,000 steps at the
-bundled 10 steps/s; the paper's trials last one minute)."""
+MAX_STEPS = 864_000
+"""The most steps a trial ``--seconds`` may ask for: 24 h of simulated time at the bundled 10
+steps/s (the paper's trials last one minute). A trial costs time and memory per step, and the
+step rate comes from the rule set, so the bound is on steps, not seconds."""
 
 
 def _seconds(text: str) -> float:
@@ -44,6 +44,19 @@ def _seconds(text: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"must be a finite number of seconds, not {text!r}")
     return value
+
+
+def _check_steps(seconds: float, rate: float) -> None:
+    """``--seconds`` at the model's ``rate`` (steps/s), counted as the games count steps:
+    at most :data:`MAX_STEPS`."""
+    steps = seconds * rate
+    count = round(steps) if math.isfinite(steps) else math.inf
+    if count > MAX_STEPS:
+        raise InputError(
+            f"--seconds {seconds:g} is {count:,} steps at the model's {rate:g} steps/s; a trial "
+            f"may take at most {MAX_STEPS:,} steps ({MAX_STEPS / rate:g} s at this rate, 24 h "
+            "at 10 steps/s)"
+        )
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -75,7 +88,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--seconds",
         type=_seconds,
         default=None,
-        help="trial length, above 0 and at most 86400 (24 h) (default: the game's, one minute)",
+        help="trial length in seconds, above 0 and at most 864,000 steps at the model's rate "
+        "(24 h at 10 steps/s) (default: the game's, one minute)",
     )
     parser.add_argument("--seed", type=int, default=0, help="participant seed (default: 0)")
     parser.add_argument(
@@ -210,23 +224,21 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one trial and print it (text summary or JSON Lines); optionally plot it."""
     if args.seed < 0:
         raise InputError(f"--seed must be >= 0, got {args.seed}")
-    if args.seconds is not None and not 0 < args.seconds <= MAX_SECONDS:
-        raise InputError(
-            f"--seconds must lie in (0, {MAX_SECONDS:.0f}] (at most 24 h of simulated time), "
-            f"got {args.seconds:g}"
-        )
+    if args.seconds is not None and not args.seconds > 0:
+        raise InputError(f"--seconds must be above 0, got {args.seconds:g}")
     kb = load(args.rules)
     rules = _game(kb, args.players)
+    model = kb.section("emotion-models")[rules.model]
     if args.seconds is not None:
+        _check_steps(args.seconds, model.rate)
         rules = replace(rules, seconds=args.seconds)
     behaviour = _behaviour(kb, args.behaviour)
-    model = kb.section("emotion-models")[rules.model]
     tree = kb.section("decision-trees")[behaviour.tree]
     spec = model.with_tree(tree)
     player: Iterable[Mapping[str, object]] = StochasticParticipant(
         behaviour.participant, seed=args.seed
     )
-    repairs: tuple[StreamStats, dict[str, Path], DeviceProfile] | None = None
+    repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
         profiles = kb.section("device-profiles")
         if not profiles:
@@ -256,12 +268,12 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         player = _filled(recorded, assumed)
         files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
                  if name is not None}  # fmt: skip
-        repairs = (stats, files, profile)
+        repairs = (stats, files)
     try:
         trial, rows, summary = _play(kb, spec, rules, behaviour, player, args)
     finally:  # what the stream repaired is said even when the trial stops on a bad record
         if repairs is not None:
-            for line in stream_warnings(*repairs):
+            for line in repairs[0].warnings(repairs[1]):
                 err.write(f"empathy-rules simulate: warning: {line}\n")
     if args.json:
         for row in rows:

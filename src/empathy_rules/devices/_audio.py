@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import AudioConfig
+from empathy_rules.devices._repairs import counted, not_said
 from empathy_rules.devices._validate import check_rate
 from empathy_rules.devices._yin import PitchTrack, YinSettings, yin
 from empathy_rules.errors import InputError
@@ -36,6 +37,12 @@ MAX_AMPLITUDE = 1000.0
 
 _INT_SCALE = {1: 128.0, 2: 32768.0, 4: 2147483648.0, 8: 9223372036854775808.0}
 
+_CHECK_BLOCK = 1 << 16
+"""Samples checked at a time (bounded temporaries on a long signal)."""
+
+_BATCH = 512
+"""Rhythm frames whose spectra are computed at a time (bounded memory, as in YIN)."""
+
 
 def as_audio(samples: ArrayLike, what: str = "audio samples") -> NDArray[np.float64]:
     """Mono samples as float64 in [-1, 1]; integer PCM is scaled by its full-scale value.
@@ -43,27 +50,52 @@ def as_audio(samples: ArrayLike, what: str = "audio samples") -> NDArray[np.floa
     Raises InputError for a wrong rank or dtype, for NaN or infinite samples and for
     float samples beyond ±``MAX_AMPLITUDE`` (not audio at full scale 1).
     """
+    return _to_float(_checked(samples, what))
+
+
+def _checked(samples: ArrayLike, what: str) -> NDArray[Any]:
+    """``samples`` as a 1-D array of their own dtype, checked as :func:`as_audio` says.
+
+    Float samples are checked block by block: the temporaries stay small however long the
+    signal is.
+    """
     try:
         raw = np.asarray(samples)
     except (ValueError, TypeError) as exc:
         raise InputError(f"{what} must be a 1-D array of numbers ({exc})") from None
     if raw.ndim != 1:
         raise InputError(f"{what} must be mono, a 1-D array; got shape {raw.shape}")
-    if raw.dtype.kind == "u" and raw.dtype.itemsize == 1:
+    if (raw.dtype.kind == "u" and raw.dtype.itemsize == 1) or raw.dtype.kind == "i":
+        return raw
+    if raw.dtype.kind != "f":
+        raise InputError(f"{what} must be float or integer PCM, not dtype {raw.dtype}")
+    for at in range(0, raw.size, _CHECK_BLOCK):
+        finite = np.isfinite(raw[at : at + _CHECK_BLOCK])
+        if not finite.all():
+            bad = at + int(np.argmin(finite))
+            raise InputError(
+                f"{what} contain a non-finite value ({float(raw[bad])}) at sample {bad}"
+            )
+    peak, where = 0.0, 0
+    for at in range(0, raw.size, _CHECK_BLOCK):
+        magnitude = np.abs(raw[at : at + _CHECK_BLOCK])
+        if float(magnitude.max()) > peak:  # the first sample of the largest, as argmax
+            peak, where = float(magnitude.max()), at + int(magnitude.argmax())
+    if peak > MAX_AMPLITUDE:
+        value = float(raw[where])
+        raise InputError(
+            f"{what} must be float audio at full scale ±1; sample {where} is {value:g}"
+        )
+    return raw
+
+
+def _to_float(raw: NDArray[Any]) -> NDArray[np.float64]:
+    """Checked samples (see :func:`_checked`) as float64 at full scale 1."""
+    if raw.dtype.kind == "u":
         return (raw.astype(np.float64) - 128.0) / 128.0
     if raw.dtype.kind == "i":
         return raw.astype(np.float64) / _INT_SCALE[raw.dtype.itemsize]
-    if raw.dtype.kind != "f":
-        raise InputError(f"{what} must be float or integer PCM, not dtype {raw.dtype}")
-    x = raw.astype(np.float64, copy=False)
-    bad = ~np.isfinite(x)
-    if bad.any():
-        at = int(np.argmax(bad))
-        raise InputError(f"{what} contain a non-finite value ({x[at]}) at sample {at}")
-    if x.size and float(np.abs(x).max()) > MAX_AMPLITUDE:
-        at = int(np.argmax(np.abs(x)))
-        raise InputError(f"{what} must be float audio at full scale ±1; sample {at} is {x[at]:g}")
-    return x
+    return raw.astype(np.float64, copy=False)
 
 
 def _settings(config: AudioConfig, sample_rate: float) -> YinSettings:
@@ -97,6 +129,30 @@ def _flux(frames: NDArray[np.float64], window: NDArray[np.float64]) -> NDArray[n
     return np.log1p(100.0 * spectrum)
 
 
+def _rises(
+    samples: NDArray[np.float64],
+    window: NDArray[np.float64],
+    hop: int,
+    previous: NDArray[np.float64] | None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """Spectral-flux rise of every complete frame of ``samples`` (frame k at sample k·hop).
+
+    ``previous`` is the log spectrum of the frame before the first (None: the first frame
+    rises by 0). Returns the rises and the log spectrum of the last frame. Frames are copied
+    and transformed ``_BATCH`` at a time, so memory does not grow with the signal.
+    """
+    size = window.size
+    count = 0 if samples.size < size else (samples.size - size) // hop + 1
+    view = np.lib.stride_tricks.sliding_window_view(samples, size)[::hop][:count]
+    rises: list[NDArray[np.float64]] = []
+    for at in range(0, count, _BATCH):
+        logmag = _flux(np.ascontiguousarray(view[at : at + _BATCH]), window)
+        before = logmag[:1] if previous is None else previous[None, :]
+        rises.append(np.maximum(np.diff(logmag, axis=0, prepend=before), 0.0).sum(axis=1))
+        previous = logmag[-1].copy()  # a copy: the batch's spectra are not kept alive
+    return (np.concatenate(rises) if rises else np.zeros(0)), previous
+
+
 def onset_envelope(
     samples: ArrayLike, sample_rate: float, config: AudioConfig
 ) -> NDArray[np.float64]:
@@ -105,14 +161,7 @@ def onset_envelope(
     x = as_audio(samples)
     hop = max(1, round(config.hop * rate))
     size = max(16, round(config.rhythm_frame * rate))
-    if x.size < size:
-        return np.zeros(0)
-    view = np.lib.stride_tricks.sliding_window_view(x, size)[::hop]
-    logmag = _flux(np.ascontiguousarray(view), np.hanning(size))
-    rise: NDArray[np.float64] = np.maximum(np.diff(logmag, axis=0, prepend=logmag[:1]), 0.0).sum(
-        axis=1
-    )
-    return rise
+    return _rises(x, np.hanning(size), hop, None)[0]
 
 
 def tempo(
@@ -175,13 +224,39 @@ def pitch_summary(voiced_f0: NDArray[np.float64], config: AudioConfig) -> dict[s
     }
 
 
+def _clipped(stats: AudioStats, count: int) -> str:
+    """The warning for ``count`` clipped samples."""
+    level = "" if stats.clip_level is None else f" (|x| ≥ {stats.clip_level:g})"
+    return (
+        f"{count} of {stats.samples} samples ({count / max(1, stats.samples):.1%}) are "
+        f"clipped{level}; kept as they are, so pitch and tempo may be off"
+    )
+
+
 @dataclass
 class AudioStats:
-    """Counts of what the stream repaired or flagged (never silently)."""
+    """Counts of what the stream repaired or flagged (never silently).
 
-    samples: int = 0
-    clipped_samples: int = 0
-    silent_steps: int = 0
+    ``clipped_samples`` counts the samples at or beyond ``clip_level`` (the profile's, set
+    by :class:`AudioFeatures`) out of the ``samples`` analysed.
+    """
+
+    samples: int = not_said("the base of clipped_samples")
+    clipped_samples: int = counted("audio", _clipped)
+    silent_steps: int = not_said("a silent step is no repair")
+    clip_level: float | None = None
+
+
+@dataclass(frozen=True)
+class _Reads:
+    """What one step's record reads: frame times from ``pitch_from`` (its pitch) and from
+    ``summary_from`` (its summaries) up to its end, and onset-envelope frames
+    ``[envelope_from, envelope_to)`` (absolute indices; those not computed are not read)."""
+
+    pitch_from: float
+    summary_from: float
+    envelope_from: int
+    envelope_to: int
 
 
 class AudioFeatures:
@@ -191,15 +266,25 @@ class AudioFeatures:
     centred in ``[t − 1/rate, t)`` (median of voiced frames when at least half are voiced)
     and the summaries of the frames centred in ``[t − feature_window, t)``.
 
-    Memory stays bounded on a long stream: a chunk longer than ``SLICE_SECONDS`` is analysed
-    slice by slice, and frames are dropped once no later step reads them.
+    Memory stays bounded on a long stream, whatever the chunk size: a chunk is checked block
+    by block, then analysed ``SLICE_SECONDS`` at a time; pitch and rhythm frames are
+    transformed in batches; and frames are dropped once no later step reads them.
+
+    ``stats`` receives the counts (a fresh :class:`AudioStats` by default), so a caller can
+    supply the record it reports, as :func:`~empathy_rules.devices.feature_steps` does.
     """
 
     SLICE_SECONDS = 5.0
     """A chunk is analysed in slices of at most this many seconds (bounded memory)."""
 
     def __init__(
-        self, config: AudioConfig, sample_rate: float, *, rate: float = 10.0, t0: float = 0.0
+        self,
+        config: AudioConfig,
+        sample_rate: float,
+        *,
+        rate: float = 10.0,
+        t0: float = 0.0,
+        stats: AudioStats | None = None,
     ) -> None:
         self.config = config
         self.sample_rate = check_rate(sample_rate, "audio sample rate")
@@ -218,7 +303,8 @@ class AudioFeatures:
         self._voiced = np.zeros(0, dtype=bool)
         self._envelope = np.zeros(0)
         self._steps = 0
-        self.stats = AudioStats()
+        self.stats = AudioStats() if stats is None else stats
+        self.stats.clip_level = config.clip_level
 
     @property
     def hop_seconds(self) -> float:
@@ -227,13 +313,14 @@ class AudioFeatures:
 
     def feed(self, samples: ArrayLike) -> list[dict[str, Any]]:
         """Add samples; returns the records of every step that became complete."""
-        x = as_audio(samples)
-        self.stats.samples += x.size
-        self.stats.clipped_samples += int(np.count_nonzero(np.abs(x) >= self.config.clip_level))
+        raw = _checked(samples, "audio samples")  # all of it, before any state changes
         records: list[dict[str, Any]] = []
         piece = max(1, round(self.SLICE_SECONDS * self.sample_rate))
-        for at in range(0, x.size, piece):  # a long chunk is taken in slices: bounded memory
-            self._buffer = np.concatenate([self._buffer, x[at : at + piece]])
+        for at in range(0, raw.size, piece):  # a long chunk is taken in slices: bounded memory
+            x = _to_float(raw[at : at + piece])
+            self.stats.samples += x.size
+            self.stats.clipped_samples += int(np.count_nonzero(np.abs(x) >= self.config.clip_level))
+            self._buffer = np.concatenate([self._buffer, x])
             self._analyse()
             records += self._emit(final=False)
             self._trim_history()
@@ -260,12 +347,8 @@ class AudioFeatures:
         if rcount > self._rframes:
             start = self._rframes * s.hop - self._buffer_start
             part = self._buffer[start : (rcount - 1) * s.hop + self._rsize - self._buffer_start]
-            view = np.lib.stride_tricks.sliding_window_view(part, self._rsize)[:: s.hop]
-            logmag = _flux(np.ascontiguousarray(view), self._rwindow)
-            prev = logmag[:1] if self._last_logmag is None else self._last_logmag[None, :]
-            rise = np.maximum(np.diff(logmag, axis=0, prepend=prev), 0.0).sum(axis=1)
+            rise, self._last_logmag = _rises(part, self._rwindow, s.hop, self._last_logmag)
             self._envelope = np.concatenate([self._envelope, rise])
-            self._last_logmag = logmag[-1]
             self._rframes = rcount
         keep_from = min(self._frames * s.hop, self._rframes * s.hop)
         drop = keep_from - self._buffer_start
@@ -280,17 +363,26 @@ class AudioFeatures:
         later steps read nothing older), so trimming never changes a record, and a long
         stream holds about ``max(feature_window, rhythm_window)`` seconds of frames.
         """
-        t = self.t0 + (self._steps + 1) / self.rate  # the next step to emit
-        oldest = min(t - self.config.feature_window, t - 1.0 / self.rate)
+        reads = self._reads(self.t0 + (self._steps + 1) / self.rate)  # the next step's
+        oldest = min(reads.pitch_from, reads.summary_from)
         cut = int(np.searchsorted(self._times, oldest, side="left"))
         if cut > 0:
             self._times, self._f0 = self._times[cut:], self._f0[cut:]
             self._voiced = self._voiced[cut:]
-        frames_wanted = round(self.config.rhythm_window / self.hop_seconds)
-        keep_from = min(self._envelope_end(t), self._rframes) - frames_wanted
         env_first = self._rframes - self._envelope.size
-        if keep_from > env_first:
-            self._envelope = self._envelope[keep_from - env_first :]
+        if reads.envelope_from > env_first:
+            self._envelope = self._envelope[reads.envelope_from - env_first :]
+
+    def _reads(self, t: float) -> _Reads:
+        """What the record of the step ending at ``t`` reads (:meth:`_record` and
+        :meth:`_trim_history` both take it from here, so they cannot disagree)."""
+        envelope_to = min(self._envelope_end(t), self._rframes)
+        return _Reads(
+            pitch_from=t - 1.0 / self.rate,
+            summary_from=t - self.config.feature_window,
+            envelope_from=envelope_to - round(self.config.rhythm_window / self.hop_seconds),
+            envelope_to=envelope_to,
+        )
 
     def _next_frame_time(self) -> float:
         s = self._yin
@@ -317,22 +409,20 @@ class AudioFeatures:
 
     def _record(self, t: float) -> dict[str, Any]:
         cfg = self.config
-        step = (self._times >= t - 1.0 / self.rate) & (self._times < t)
+        reads = self._reads(t)
+        step = (self._times >= reads.pitch_from) & (self._times < t)
         pitch: float | None = None
         if step.any() and self._voiced[step].mean() >= 0.5:
             pitch = float(np.median(self._f0[step & self._voiced]))
-        window = (self._times >= t - cfg.feature_window) & (self._times < t) & self._voiced
+        window = (self._times >= reads.summary_from) & (self._times < t) & self._voiced
         record: dict[str, Any] = {"t": round(t, 9), "pitch": pitch}
         record.update(pitch_summary(self._f0[window], cfg))
-        frames_wanted = round(cfg.rhythm_window / self.hop_seconds)
-        k_end = min(self._envelope_end(t), self._rframes)
-        env_first = self._rframes - self._envelope.size
-        lo = max(env_first, k_end - frames_wanted)
+        wanted = reads.envelope_to - reads.envelope_from
+        env_first = self._rframes - self._envelope.size  # absolute index of _envelope[0]
+        lo, hi = max(env_first, reads.envelope_from) - env_first, reads.envelope_to - env_first
         bpm, confidence = (None, 0.0)
-        if k_end - lo >= frames_wanted // 2:
-            bpm, confidence = tempo(
-                self._envelope[lo - env_first : k_end - env_first], 1.0 / self.hop_seconds, cfg
-            )
+        if hi - lo >= wanted // 2:
+            bpm, confidence = tempo(self._envelope[lo:hi], 1.0 / self.hop_seconds, cfg)
         record["bpm"] = bpm
         record["bpm_confidence"] = confidence
         if pitch is None and record["pitch_mean"] is None:

@@ -17,7 +17,7 @@ import wave
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -34,6 +34,7 @@ __all__ = [
     "FeatureLogSource",
     "FrameSource",
     "MicrophoneSource",
+    "RepairedAudioSource",
     "TouchRecording",
     "TouchReplaySource",
     "VideoSource",
@@ -53,6 +54,19 @@ class AudioSource(Protocol):
     def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
         """Chunks in time order."""
         ...
+
+
+@runtime_checkable
+class RepairedAudioSource(AudioSource, Protocol):
+    """An audio source that also says what it repaired while decoding (see :class:`WavAudio`).
+
+    ``repairs`` says each repair in words; ``truncated_frames`` counts the frames a file cut
+    short lacks. :func:`~empathy_rules.devices.feature_steps` copies both into its
+    ``StreamStats``; a source without them (a live microphone) repaired nothing.
+    """
+
+    repairs: tuple[str, ...]
+    truncated_frames: int
 
 
 class VideoSource(Protocol):
@@ -219,8 +233,8 @@ def write_wav(path: ImagePath, samples: NDArray[np.float64], sample_rate: int) -
 class ArrayAudioSource:
     """Audio from an array (or a decoded WAV), cut into ``chunk`` second pieces.
 
-    ``repairs`` and ``truncated_frames`` carry what decoding repaired (see :class:`WavAudio`);
-    :func:`~empathy_rules.devices.feature_steps` copies them into its ``StreamStats``.
+    ``repairs`` and ``truncated_frames`` carry what decoding repaired (see :class:`WavAudio`),
+    so it is a :class:`RepairedAudioSource`.
     """
 
     def __init__(

@@ -16,7 +16,9 @@ Alignment rules (each repair is counted in :class:`StreamStats`, never silent):
   in ``repairs``;
 * audio samples at or beyond the profile's ``clip_level`` are kept as they are and counted
   (``audio_clipped_samples``); what a source repaired while decoding (a WAV file cut short)
-  is copied from its ``repairs`` and ``truncated_frames`` attributes.
+  is copied from its ``repairs`` and ``truncated_frames`` (a :class:`RepairedAudioSource`).
+
+:meth:`StreamStats.warnings` says every repair in one line each.
 """
 
 from __future__ import annotations
@@ -30,14 +32,21 @@ from typing import Any, Literal, Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from empathy_rules.devices._audio import AudioFeatures
+from empathy_rules.devices._audio import AudioFeatures, AudioStats
 from empathy_rules.devices._config import (
     AUDIO_FEATURES,
     VISUAL_FEATURES,
     DeviceProfile,
     TouchConfig,
 )
-from empathy_rules.devices._sources import ArrayAudioSource, AudioSource, FrameSource, VideoSource
+from empathy_rules.devices._repairs import counted, not_said, said
+from empathy_rules.devices._sources import (
+    ArrayAudioSource,
+    AudioSource,
+    FrameSource,
+    RepairedAudioSource,
+    VideoSource,
+)
 from empathy_rules.devices._touch import TouchEvent, TouchTracker
 from empathy_rules.devices._validate import check_rate
 from empathy_rules.devices._video import FaceDetector, HaarFaceDetector, VideoFeatures
@@ -77,25 +86,50 @@ class StepConsumer(Protocol):
 class StreamStats:
     """Counts of every repair the stream made, and one line for each that is not a count.
 
-    ``audio_samples`` counts the audio samples analysed (gap zeros included), a base for
-    ``audio_clipped_samples``; ``repairs`` holds ``(modality, message)`` pairs such as
-    ``("audio", "the file is cut short: ...")`` or a touch recording analysed at its own
-    sample rate.
+    ``audio`` is what the audio extractor counted (:class:`AudioStats`, which it writes
+    into): the samples analysed, gap zeros included, and those clipped, also read as
+    ``audio_samples`` and ``audio_clipped_samples``. ``repairs`` holds ``(modality,
+    message)`` pairs such as ``("audio", "the file is cut short: ...")`` or a touch
+    recording analysed at its own sample rate. Each counter is declared with its warning;
+    :meth:`warnings` says them all.
     """
 
-    steps: int = 0
-    audio_samples: int = 0
-    audio_clipped_samples: int = 0
-    audio_truncated_frames: int = 0
-    audio_gap_samples: int = 0
-    audio_overlap_samples: int = 0
-    late_chunks: int = 0
-    skipped_frames: int = 0
-    missing_frames: int = 0
-    out_of_order_frames: int = 0
-    touch_gap_samples: int = 0
-    touch_overlap_samples: int = 0
+    steps: int = not_said("the steps made, not a repair")
+    audio: AudioStats = field(default_factory=AudioStats)
+    audio_truncated_frames: int = not_said("said in `repairs`, in the source's words")
+    audio_gap_samples: int = counted("audio", "silent samples filled into gaps between chunks")
+    audio_overlap_samples: int = counted("audio", "overlapping samples dropped")
+    late_chunks: int = counted("", "chunks entirely in the past dropped")
+    skipped_frames: int = counted("video", "frames skipped for a newer frame of the same step")
+    missing_frames: int = counted("video", "steps without a frame (visual features None)")
+    out_of_order_frames: int = counted(
+        "video", "frames stamped at or before the previous one dropped"
+    )
+    touch_gap_samples: int = counted("touch", "samples filled into gaps between chunks")
+    touch_overlap_samples: int = counted("touch", "overlapping samples dropped")
     repairs: list[tuple[str, str]] = field(default_factory=list)
+
+    @property
+    def audio_samples(self) -> int:
+        """Audio samples analysed, gap zeros included (``audio.samples``)."""
+        return self.audio.samples
+
+    @property
+    def audio_clipped_samples(self) -> int:
+        """Audio samples at or beyond the profile's ``clip_level`` (``audio.clipped_samples``)."""
+        return self.audio.clipped_samples
+
+    def warnings(self, files: Mapping[str, str | os.PathLike[str]] | None = None) -> list[str]:
+        """One line per repair: the sources' own, then each counter that is not 0.
+
+        A line starts with the recording of its modality when ``files`` (modality →
+        path, such as ``{"audio": "a.wav"}``) names one.
+        """
+        named = files or {}
+        found = [*self.repairs, *said(self.audio), *said(self)]
+        return [
+            f"{os.fspath(named[kind])}: {text}" if kind in named else text for kind, text in found
+        ]
 
 
 @dataclass(frozen=True)
@@ -181,23 +215,21 @@ def feature_steps(
     if audio is not None:
         if profile.microphone is None:
             raise InputError(f"device profile `{profile.name}` has no microphone")
-        extractor = AudioFeatures(profile.microphone, audio.sample_rate, rate=step_rate)
-        counts.audio_truncated_frames += int(getattr(audio, "truncated_frames", 0))
-        counts.repairs.extend(("audio", str(r)) for r in getattr(audio, "repairs", ()))
+        extractor = AudioFeatures(
+            profile.microphone, audio.sample_rate, rate=step_rate, stats=counts.audio
+        )
+        if isinstance(audio, RepairedAudioSource):
+            counts.audio_truncated_frames += audio.truncated_frames
+            counts.repairs.extend(("audio", repair) for repair in audio.repairs)
 
         def run_audio() -> Iterator[dict[str, Any]]:
-            done = extractor.stats.samples, extractor.stats.clipped_samples
             for block in _contiguous(
                 ((t, np.asarray(x, dtype=np.float64)) for t, x in audio.chunks()),
                 audio.sample_rate,
                 counts,
                 "audio",
             ):
-                records = extractor.feed(block)
-                counts.audio_samples += extractor.stats.samples - done[0]
-                counts.audio_clipped_samples += extractor.stats.clipped_samples - done[1]
-                done = extractor.stats.samples, extractor.stats.clipped_samples
-                yield from records
+                yield from extractor.feed(block)  # which counts into counts.audio
             yield from extractor.finish()
 
         audio_records = run_audio()
@@ -213,10 +245,9 @@ def feature_steps(
     if touch is not None:
         if profile.touch is None:
             raise InputError(f"device profile `{profile.name}` has no touch array")
-        touch_config = profile.touch.at_rate(check_rate(touch.rate, "touch sample rate"))
-        if touch_config is not profile.touch:
-            counts.repairs.append(("touch", _rate_note(profile, touch_config)))
-        tracker = TouchTracker(touch_config)
+        tracker = TouchTracker(profile.touch, sample_rate=touch.rate)
+        if tracker.config is not profile.touch:
+            counts.repairs.append(("touch", _rate_note(profile, tracker.config)))
         touch_blocks = _contiguous(touch.chunks(), touch.rate, counts, "touch")
     pending_frame: tuple[float, NDArray[np.uint8]] | None = None
     last_frame_t = -math.inf

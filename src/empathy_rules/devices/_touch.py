@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import TouchConfig
-from empathy_rules.devices._validate import as_finite_array
+from empathy_rules.devices._validate import as_finite_array, check_rate
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -78,9 +78,18 @@ def _run_lengths(flags: NDArray[np.bool_], carry: NDArray[np.int64]) -> NDArray[
 
 
 class TouchTracker:
-    """Streaming threshold processing for one sensor array; feed chunks of (sensors × samples)."""
+    """Streaming threshold processing for one sensor array; feed chunks of (sensors × samples).
 
-    def __init__(self, config: TouchConfig, *, t0: float = 0.0) -> None:
+    The samples are at ``config.sample_rate`` unless ``sample_rate`` says otherwise; then
+    the profile's sample counts are kept as durations (:meth:`TouchConfig.at_rate`) and
+    ``self.config`` is the rescaled configuration.
+    """
+
+    def __init__(
+        self, config: TouchConfig, *, t0: float = 0.0, sample_rate: float | None = None
+    ) -> None:
+        if sample_rate is not None:
+            config = config.at_rate(check_rate(sample_rate, "touch sample rate"))
         if config.debounce < 1:
             raise InputError(f"touch debounce must be at least 1 sample, not {config.debounce}")
         if not config.sample_rate > 0 or not math.isfinite(config.sample_rate):
@@ -254,10 +263,14 @@ class TouchTracker:
 
 
 def detect_touches(
-    samples: ArrayLike, config: TouchConfig, *, t0: float = 0.0
+    samples: ArrayLike, config: TouchConfig, *, t0: float = 0.0, sample_rate: float | None = None
 ) -> tuple[TouchEvent, ...]:
-    """All contacts in a whole recording of shape (sensors, samples), ordered by onset."""
-    tracker = TouchTracker(config, t0=t0)
+    """All contacts in a whole recording of shape (sensors, samples), ordered by onset.
+
+    ``sample_rate`` is the recording's rate when it is not the profile's (see
+    :class:`TouchTracker`); without it the samples are taken to be at ``config.sample_rate``.
+    """
+    tracker = TouchTracker(config, t0=t0, sample_rate=sample_rate)
     changes = tracker.feed(samples)
     events = list(changes.finished) + list(tracker.finish())
     return tuple(sorted(events, key=lambda e: (e.onset, e.sensor)))

@@ -249,13 +249,16 @@ class EmotionBatch:
         absorbed /= total
         self.friend, self.foe, self.absorbed = friend, foe, absorbed
         is_absorbed = absorbed > spec.absorbed.active_above
+        # masks multiplied in: a masked store is several times slower on a random mask
+        not_absorbed = ~is_absorbed if is_absorbed.any() else None  # None: nobody is absorbed
         # thresholds rise strictly, so the count of those passed is the level
         target = np.zeros(self.n, dtype=np.int64)
         for column in self._friend_columns:
             target += friend > column
         for column in self._foe_columns:
             target -= foe > column
-        target[is_absorbed] = 0
+        if not_absorbed is not None:
+            target *= not_absorbed  # an absorbed agent's target is neutral
         level = self.level
         diff = target - level
         move = self.held >= self.dwell
@@ -266,10 +269,11 @@ class EmotionBatch:
         else:
             np.clip(diff, -self.rate_limit, self.rate_limit, out=diff)
         diff *= move
-        if self._absorbed_neutral:  # neutral at once: overrides the rate limit and the dwell
-            # (an absorbed agent's target is 0, so ``move`` already holds where level != 0)
-            np.negative(level, out=diff, where=is_absorbed)
         level = level + diff
+        if self._absorbed_neutral and not_absorbed is not None:
+            # neutral at once: overrides the rate limit and the dwell (an absorbed agent's
+            # target is 0, so ``move`` already holds where level != 0)
+            level *= not_absorbed
         held = self.held + 1
         held[move] = 1
         self.held = held

@@ -20,12 +20,7 @@ from empathy_rules.emotion._games import (
     Pull,
     TugOfWarRules,
 )
-from empathy_rules.emotion._model import (
-    AbsorbedCycle,
-    EmotionModelSpec,
-    LevelRow,
-    WhileAbsorbed,
-)
+from empathy_rules.emotion._model import AbsorbedCycle, EmotionModelSpec, LevelRow
 from empathy_rules.emotion._trees import (
     Band,
     Branch,
@@ -194,11 +189,18 @@ def compile_decision_trees(doc: Document, ctx: CompileContext) -> None:
         )
 
 
-def link_decision_trees(ctx: CompileContext) -> None:
-    """Every feature a tree reads must be provided by some device profile (E704)."""
+def _provided(ctx: CompileContext) -> set[str]:
+    """Every feature some device profile of the rule set provides."""
     provided: set[str] = set()
     for defined in ctx.section(DEVICES).values():
         provided |= set(getattr(defined.value, "features", ()))
+    return provided
+
+
+def link_decision_trees(ctx: CompileContext) -> None:
+    """Every feature a tree reads, or the vocabulary declares, must be provided by some device
+    profile (E704, E713); then every tree gets the feature vocabulary (:func:`_attach_domains`)."""
+    provided = _provided(ctx)
     for name, defined in ctx.section(TREES).items():
         tree: DecisionTree = defined.value
         for split in tree.splits():
@@ -216,6 +218,7 @@ def link_decision_trees(ctx: CompileContext) -> None:
                 )
                 hint = "extend the bundled default (it has the device profile) or add one"
             ctx.error("E704", message, split.location or defined.location, hint=hint)
+    _attach_domains(ctx, provided)
 
 
 # -- emotion models ------------------------------------------------------------------------------
@@ -296,7 +299,7 @@ def _feature_domains(doc: Document, ctx: CompileContext) -> None:
             continue
         try:
             domain = FeatureDomain(
-                body.get("type", "number"),
+                body["type"],
                 float(body.get("min", -math.inf)),
                 float(body.get("max", math.inf)),
                 str(body.get("description", "")),
@@ -312,7 +315,7 @@ def _feature_domains(doc: Document, ctx: CompileContext) -> None:
 def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
     """Define each model of an ``emotion-model`` document (its tree is resolved at link time)."""
     _feature_domains(doc, ctx)
-    for name, body in doc.data["models"].items():
+    for name, body in doc.data.get("models", {}).items():
         at = doc.key_loc("models", name)
         if not _finite(doc, ctx, body, ("models", name)):
             continue
@@ -356,7 +359,7 @@ def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
                 description=str(body.get("description", "")),
                 location=at,
                 tree_location=doc.loc("models", name, "tree"),
-                while_absorbed=WhileAbsorbed(body.get("while_absorbed", "neutral")),
+                while_absorbed=body.get("while_absorbed", "neutral"),  # the spec converts it
             )
         except InputError as exc:  # anything the checks above did not name
             ctx.error("E706", f"model `{name}`: {exc}", at)
@@ -366,9 +369,18 @@ def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
         )
 
 
-def _attach_domains(ctx: CompileContext) -> None:
-    """Give every tree the feature vocabulary; a default outside it, or a category use, is E713."""
-    domains = {name: defined.value for name, defined in ctx.section(FEATURES).items()}
+def _attach_domains(ctx: CompileContext, provided: set[str]) -> None:
+    """Give every tree the feature vocabulary (E713: a name no device provides, a default
+    outside its range, a number or flag compared as a category)."""
+    vocabulary = ctx.section(FEATURES)
+    if provided:  # (without any device, E704 has said so for every feature a tree reads)
+        for key, defined in vocabulary.items():
+            if key not in provided:
+                ctx.error("E713", f"the feature vocabulary declares `{key}`, which no device "
+                          "provides: its checks would never apply", defined.location,
+                          hint=did_you_mean(key, provided) or
+                          "device features: " + ", ".join(sorted(provided)))  # fmt: skip
+    domains: dict[str, FeatureDomain] = {key: d.value for key, d in vocabulary.items()}
     if not domains:
         return
     table = ctx.sections.get(TREES, {})
@@ -377,19 +389,22 @@ def _attach_domains(ctx: CompileContext) -> None:
         ok = True
         for split in tree.splits():
             domain = domains.get(split.feature)
-            if domain is not None and not split.numeric:
-                ctx.error("E713", f"tree `{name}` compares feature `{split.feature}` as a "
-                          f"category, but the feature vocabulary declares it a {domain.type} "
-                          f"(at {domain.location})", split.location or defined.location,
+            if domain is None:
+                continue
+            try:
+                domain.check_split(split, tree=name)
+            except InputError as exc:
+                ctx.error("E713", f"{exc} (at {domain.location})",
+                          split.location or defined.location,
                           hint="compare it with bands (`gt`, `ge`, `lt`, `le`)")  # fmt: skip
                 ok = False
                 break
-        for key in tree.defaults:
+        for key, value in tree.defaults.items():
             domain = domains.get(key)
             if domain is None or key not in tree.numeric_features:
                 continue
             try:
-                tree.with_domains({key: domain})
+                domain.check(value, feature=key, tree=name)
             except InputError as exc:
                 ctx.error("E713", f"tree `{name}`: the default for `{key}` does not fit the "
                           f"feature vocabulary (at {domain.location}): {exc}",
@@ -401,8 +416,7 @@ def _attach_domains(ctx: CompileContext) -> None:
 
 
 def link_emotion_models(ctx: CompileContext) -> None:
-    """Attach the feature vocabulary to the trees; resolve each model's tree (E709 if none)."""
-    _attach_domains(ctx)
+    """Resolve each model's decision tree, vocabulary attached (E709 if there is none)."""
     trees = ctx.section(TREES)
     table = ctx.sections.get(MODELS, {})
     for name, defined in list(table.items()):

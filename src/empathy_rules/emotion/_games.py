@@ -9,12 +9,11 @@ participant, a recording); a trial also ends when a player's stream ends.
 from __future__ import annotations
 
 import enum
-import math
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.emotion._model import EmotionModel, EmotionModelSpec, Expression
+from empathy_rules.emotion._model import EmotionModel, EmotionModelSpec, Expression, _finite
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -78,9 +77,7 @@ class Ending(enum.Enum):
 
 
 def _check_seconds(seconds: float) -> None:
-    if isinstance(seconds, bool) or not isinstance(seconds, int | float):
-        raise InputError(f"a trial's `seconds` must be a number, got {seconds!r}")
-    if not (math.isfinite(seconds) and seconds > 0):
+    if _finite("seconds", seconds) <= 0:
         raise InputError(f"a trial must last a finite time above 0 seconds, got {seconds}")
 
 

@@ -13,7 +13,7 @@ import numbers
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Literal, TypeAlias
+from typing import Any, Literal, TypeAlias, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -196,12 +196,33 @@ class FeatureDomain:
         """True when the feature takes a bool (read as 0 or 1)."""
         return self.type == "flag"
 
+    def check(self, value: object, *, feature: str, tree: str) -> float:
+        """``value`` as a float when this domain admits it (a number, a bool only for a flag;
+        finite, inside the range), else an InputError naming ``feature`` and ``tree``."""
+        return _check_number(tree, feature, value, self)
+
+    def check_split(self, split: Split, *, tree: str) -> None:
+        """Raise unless ``split`` compares this feature with bands: it is a number or a flag,
+        never a category."""
+        if not split.numeric:
+            raise InputError(
+                f"tree `{tree}` compares feature `{split.feature}` as a category, but the "
+                f"feature vocabulary declares it a {self.type}"
+            )
+
     def __str__(self) -> str:
         left = "(" if self.lower == -math.inf else "["
         right = ")" if self.upper == math.inf else "]"
         return f"{left}{_num(self.lower)}, {_num(self.upper)}{right}"
 
 
+_FMAX = float(np.finfo(np.float64).max)
+_CACHED_DEFAULTS = 64
+"""How many default arrays (feature, batch size) a tree keeps before starting afresh."""
+_FLAG_ONLY = (
+    "only a feature the vocabulary declares `type: flag` (such as `facing`) takes true/false"
+)
+_T = TypeVar("_T")
 _Evaluator = Callable[[Mapping[str, Any]], tuple[float, float]]
 _Check: TypeAlias = tuple[str, bool, Any, FeatureDomain | None, float, float]
 """Per feature: name, numeric?, default, domain, lower and upper bound (the hot path's)."""
@@ -264,9 +285,8 @@ def _check_number(
     if isinstance(value, bool | np.bool_):
         if domain is not None and not domain.flag:
             raise InputError(
-                f"feature `{name}` (tree `{tree}`) must be a number, got bool {value!r}: only "
-                "a feature the vocabulary declares `type: flag` (such as `facing`) takes "
-                "true/false"
+                f"feature `{name}` (tree `{tree}`) must be a number, got bool {value!r}: "
+                + _FLAG_ONLY
             )
         return 1.0 if value else 0.0
     if isinstance(value, numbers.Real):
@@ -297,6 +317,28 @@ def _missing(name: str, tree: str, where: str) -> InputError:
     return InputError(
         f"feature `{name}` is missing from {where} and tree `{tree}` declares no default for it"
     )
+
+
+def _each_agent(
+    tree: str,
+    name: str,
+    arr: npt.NDArray[Any],
+    default: Any,
+    agents: npt.NDArray[Any] | None,
+    check: Callable[[object], _T],
+) -> list[_T]:
+    """``check`` of each item of an object array (None takes ``default``); errors name the agent."""
+    values: list[_T] = []
+    for i, item in enumerate(arr.tolist()):
+        if item is None:
+            if default is None:
+                raise _missing(name, tree, f"the batch for agent {_agent(agents, i)}")
+            item = default  # noqa: PLW2901
+        try:
+            values.append(check(item))
+        except InputError as exc:
+            raise InputError(f"agent {_agent(agents, i)}: {exc}") from None
+    return values
 
 
 def _check_category(tree: str, name: str, value: object) -> str | bool | int:
@@ -331,6 +373,9 @@ class DecisionTree:
     categorical_features: frozenset[str] = field(init=False, compare=False)
     _fn: _Evaluator = field(init=False, compare=False, repr=False)
     _checks: tuple[_Check, ...] = field(init=False, compare=False, repr=False)
+    _default_arrays: dict[tuple[str, int], npt.NDArray[Any]] = field(
+        init=False, compare=False, repr=False
+    )
 
     def __post_init__(self) -> None:
         splits = _walk(self.root)
@@ -346,11 +391,9 @@ class DecisionTree:
         for key, declared in domains.items():
             if not isinstance(declared, FeatureDomain):
                 raise InputError(f"the domain of feature `{key}` must be a FeatureDomain")
-            if key in categorical:
-                raise InputError(
-                    f"tree `{self.name}` compares feature `{key}` as a category, but the "
-                    f"feature vocabulary declares it a {declared.type}"
-                )
+        for split in splits:
+            if split.feature in domains:
+                domains[split.feature].check_split(split, tree=self.name)
         defaults = dict(self.defaults)
         for key, value in defaults.items():
             if key in numeric:
@@ -364,10 +407,11 @@ class DecisionTree:
         object.__setattr__(self, "_fn", _compile_node(self.root))
         checks: list[_Check] = []
         for name in sorted(numeric | categorical):
-            domain: FeatureDomain | None = domains.get(name) if name in numeric else None
+            domain = domains.get(name)  # never a category's: checked above
             lower, upper = (domain.lower, domain.upper) if domain else (-math.inf, math.inf)
             checks.append((name, name in numeric, defaults.get(name), domain, lower, upper))
         object.__setattr__(self, "_checks", tuple(checks))
+        object.__setattr__(self, "_default_arrays", {})
 
     def __hash__(self) -> int:
         return hash(
@@ -429,6 +473,9 @@ class DecisionTree:
         takes the tree's default or is an error, a bool is a number only for a flag, every
         number must be finite and inside its domain. ``agents`` numbers the agents in error
         messages (a batch evaluating a subset of its agents passes their indices).
+
+        Nothing is copied that needs no conversion: a float64 input array comes back as
+        itself, and a default is one read-only array shared by every call for ``n`` agents.
         """
         out: dict[str, npt.NDArray[Any]] = {}
         for name, is_numeric, default, domain, _, _ in self._checks:
@@ -436,7 +483,8 @@ class DecisionTree:
             if raw is None:
                 if default is None:
                     raise _missing(name, self.name, "the batch")
-                raw = default
+                out[name] = self._default_array(name, n, is_numeric, default)
+                continue
             arr = np.asarray(raw)
             if arr.ndim == 0:
                 arr = np.full(n, arr.item(), dtype=arr.dtype)
@@ -447,6 +495,24 @@ class DecisionTree:
             else:
                 out[name] = self._categories(name, arr, default, agents)
         return out
+
+    def _default_array(
+        self, name: str, n: int, is_numeric: bool, default: FeatureValue
+    ) -> npt.NDArray[Any]:
+        """``default`` for ``n`` agents: built once per size, read-only, shared by every batch.
+
+        Threads stepping batches over one tree may both build it: each stores an equal
+        immutable array, and a dict read or write is atomic.
+        """
+        key = (name, n)
+        cached = self._default_arrays.get(key)
+        if cached is None:  # the default was checked when the tree was built
+            cached = np.full(n, _check_number(self.name, name, default) if is_numeric else default)
+            cached.flags.writeable = False
+            if len(self._default_arrays) >= _CACHED_DEFAULTS:
+                self._default_arrays.clear()  # many batch sizes: bound the memory kept
+            self._default_arrays[key] = cached
+        return cached
 
     def _numbers(
         self,
@@ -459,38 +525,34 @@ class DecisionTree:
         tree = self.name
         kind = arr.dtype.kind
         if kind == "O":
-            values = np.empty(arr.shape, dtype=np.float64)
-            for i, item in enumerate(arr.tolist()):
-                if item is None:
-                    if default is None:
-                        raise _missing(name, tree, f"the batch for agent {_agent(agents, i)}")
-                    item = default  # noqa: PLW2901
-                try:
-                    values[i] = _check_number(tree, name, item, domain)
-                except InputError as exc:
-                    raise InputError(f"agent {_agent(agents, i)}: {exc}") from None
-            return values
+            return np.array(
+                _each_agent(
+                    tree, name, arr, default, agents, lambda x: _check_number(tree, name, x, domain)
+                ),
+                dtype=np.float64,
+            )
         if kind == "b":
             if domain is not None and not domain.flag:
                 raise InputError(
-                    f"feature `{name}` (tree `{tree}`) must be numbers, got booleans: only a "
-                    "feature the vocabulary declares `type: flag` (such as `facing`) takes "
-                    "true/false"
+                    f"feature `{name}` (tree `{tree}`) must be numbers, got booleans: " + _FLAG_ONLY
                 )
-        elif kind not in "iuf":
+            return arr.astype(np.float64)  # 0 or 1: finite, and inside a flag's [0, 1]
+        if kind not in "iuf":
             raise InputError(f"feature `{name}` (tree `{tree}`) must be numbers")
-        values = arr.astype(np.float64)
-        bad = ~np.isfinite(values)
-        if bad.any():
-            i = int(np.argmax(bad))
-            raise InputError(
-                f"feature `{name}` of agent {_agent(agents, i)} is {values[i]}: features must "
-                "be finite"
-            )
-        if domain is not None:
-            outside = (values < domain.lower) | (values > domain.upper)
-            if outside.any():
-                i = int(np.argmax(outside))
+        values = arr.astype(np.float64, copy=False)
+        lower, upper = (domain.lower, domain.upper) if domain is not None else (-_FMAX, _FMAX)
+        ok = values >= max(lower, -_FMAX)
+        ok &= values <= min(upper, _FMAX)  # one check refuses NaN, infinities, the outside
+        if not ok.all():
+            bad = ~np.isfinite(values)
+            if bad.any():
+                i = int(np.argmax(bad))
+                raise InputError(
+                    f"feature `{name}` of agent {_agent(agents, i)} is {values[i]}: features "
+                    "must be finite"
+                )
+            if domain is not None:  # (without one, only a non-finite value fails the bounds)
+                i = int(np.argmin(ok))
                 where = _agent(agents, i)
                 raise InputError(f"agent {where}: {_outside(tree, name, float(values[i]), domain)}")
         return values
@@ -499,16 +561,10 @@ class DecisionTree:
         self, name: str, arr: npt.NDArray[Any], default: Any, agents: npt.NDArray[Any] | None
     ) -> npt.NDArray[Any]:
         if arr.dtype.kind == "O":
-            values: list[str | bool | int] = []
-            for i, item in enumerate(arr.tolist()):
-                if item is None:
-                    if default is None:
-                        raise _missing(name, self.name, f"the batch for agent {_agent(agents, i)}")
-                    item = default  # noqa: PLW2901
-                try:
-                    values.append(_check_category(self.name, name, item))
-                except InputError as exc:
-                    raise InputError(f"agent {_agent(agents, i)}: {exc}") from None
+            tree = self.name
+            values = _each_agent(
+                tree, name, arr, default, agents, lambda x: _check_category(tree, name, x)
+            )
             out = np.empty(len(values), dtype=object)
             out[:] = values
             return out
