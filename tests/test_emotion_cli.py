@@ -91,8 +91,8 @@ def test_plot_without_matplotlib(
         (("--behavior", "mediun"), 1, "unknown behaviour `mediun`"),
         (("--seconds", "-1"), 1, "--seconds"),
         (("--seconds", "0"), 1, "--seconds must be above 0, got 0"),
-        (("--seconds=inf",), 2, "must be a finite number of seconds, not 'inf'"),
-        (("--seconds", "nan"), 2, "must be a finite number of seconds, not 'nan'"),
+        (("--seconds=inf",), 2, "argument --seconds: `inf` is not a finite number"),
+        (("--seconds", "nan"), 2, "argument --seconds: `nan` is not a finite number"),
         (("--seconds=-inf",), 2, "finite"),
         (("--seconds", "1e12"), 1, "is 10,000,000,000,000 steps at the model's 10 steps/s"),
         (("--seconds", "1e308"), 1, "--seconds 1e+308 is inf steps"),
@@ -100,7 +100,7 @@ def test_plot_without_matplotlib(
         (("--seconds", "86400.1"), 1, "at most 864,000 steps (86400 s at this rate, 24 h at"),
         (("--seed", "-3"), 1, "--seed"),
         (("--players", "3"), 2, "invalid choice"),
-        (("--seconds", "abc"), 2, "invalid float"),
+        (("--seconds", "abc"), 2, "argument --seconds: `abc` is not a number"),
     ],
 )
 def test_user_errors(

@@ -19,6 +19,7 @@ from empathy_rules.devices import (
     TouchReplaySource,
     feature_steps,
 )
+from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.devices._video import FaceDetector
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import load, load_default
@@ -62,7 +63,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def _profile(args: argparse.Namespace) -> DeviceProfile:
     kb = load(args.rules) if args.rules else load_default()
-    profiles = kb.section("device-profiles")
+    profiles = kb.section(PROFILES)
     found = profiles.get(args.profile)
     if not isinstance(found, DeviceProfile):
         raise InputError(

@@ -11,7 +11,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
+from empathy_rules.cli._common import finite_float
 from empathy_rules.devices import StreamStats, recorded_feature_steps
+from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.emotion import (
     Behaviour,
     EmotionModelSpec,
@@ -33,17 +35,6 @@ MAX_STEPS = 864_000
 """The most steps a trial ``--seconds`` may ask for: 24 h of simulated time at the bundled 10
 steps/s (the paper's trials last one minute). A trial costs time and memory per step, and the
 step rate comes from the rule set, so the bound is on steps, not seconds."""
-
-
-def _seconds(text: str) -> float:
-    """``--seconds``: a finite number (argparse reports anything else as a usage error)."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"invalid float value: {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number of seconds, not {text!r}")
-    return value
 
 
 def _check_steps(seconds: float, rate: float) -> None:
@@ -86,7 +77,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--seconds",
-        type=_seconds,
+        type=finite_float(),
         default=None,
         help="trial length in seconds, above 0 and at most 864,000 steps at the model's rate "
         "(24 h at 10 steps/s) (default: the game's, one minute)",
@@ -240,7 +231,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     )
     repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
-        profiles = kb.section("device-profiles")
+        profiles = kb.section(PROFILES)
         if not profiles:
             raise InputError("--audio/--video need a device profile in the rule set")
         profile = profiles.get("default", next(iter(profiles.values())))

@@ -39,6 +39,7 @@ from empathy_rules.devices._config import (
     DeviceProfile,
     TouchConfig,
 )
+from empathy_rules.devices._profile import SECTION
 from empathy_rules.devices._repairs import counted, not_said, said
 from empathy_rules.devices._sources import (
     ArrayAudioSource,
@@ -372,7 +373,7 @@ def default_profile(name: str = "default") -> DeviceProfile:
     """A device profile of the bundled default rule set (loads and compiles it)."""
     from empathy_rules.knowledge import load_default  # noqa: PLC0415  (keeps imports light)
 
-    profiles = load_default().section("device-profiles")
+    profiles = load_default().section(SECTION)
     found = profiles.get(name)
     if not isinstance(found, DeviceProfile):
         have = ", ".join(profiles) or "none"

@@ -11,6 +11,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
+from empathy_rules.devices._profile import SECTION as DEVICES
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.emotion._games import (
     AtTimeout,
@@ -54,7 +55,6 @@ TREES = "decision-trees"
 MODELS = "emotion-models"
 GAMES = "emotion-games"
 BEHAVIOURS = "emotion-behaviours"
-DEVICES = "device-profiles"
 FEATURES = "emotion-features"
 
 Path = tuple[str | int, ...]
