@@ -20,7 +20,7 @@ from typing import Any
 
 HEADER = "kind: concept-hierarchy\nversion: 1\n"
 PROBE = (
-    "import resource, sys; from empathy_rules.knowledge import compile_rule_set;"
+    "import resource, sys; from empathy_rules import compile_rule_set;"
     " kb, d = compile_rule_set(sys.argv[1]);"
     " print(d[0].code if d else 'ok', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)"
 )

@@ -28,6 +28,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import empathy_rules.devices as devices_module
+from empathy_rules import load
 from empathy_rules.devices import (
     DeviceProfile,
     HaarFaceDetector,
@@ -36,7 +37,6 @@ from empathy_rules.devices import (
     detect_touches,
     pitch_track,
 )
-from empathy_rules.knowledge import load
 from empathy_rules.knowledge.resources import bundled
 from empathy_rules.testing._touch_sim import simulate_touch_stream
 

@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from empathy_rules import load
 from empathy_rules.emotion import EmotionBatch, EmotionModel, EmotionModelSpec
-from empathy_rules.knowledge import load
 from empathy_rules.knowledge.resources import bundled
 
 

@@ -17,6 +17,7 @@ import time
 from collections.abc import Callable
 from typing import Any
 
+from empathy_rules import load_default
 from empathy_rules.experiments import (
     Annotations,
     Responses,
@@ -32,7 +33,6 @@ from empathy_rules.experiments._construct import (
     to_csv,
     to_jsonl,
 )
-from empathy_rules.knowledge import load_default
 
 COPIES = 40
 

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import yaml
 
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import compile_rule_set
 
 FRESH = (
     "import time; t0 = time.perf_counter(); import empathy_rules as er; t1 = time.perf_counter();"

@@ -9,6 +9,7 @@ def test_public_names_are_pinned() -> None:
     assert sorted(er.__all__) == sorted(
         [
             "AnswerAttribute",
+            "Checks",
             "ConceptHierarchy",
             "ConditionalQuestion",
             "Conversation",
@@ -18,6 +19,8 @@ def test_public_names_are_pinned() -> None:
             "Expression",
             "InputError",
             "InteractionLog",
+            "Kind",
+            "KindRegistry",
             "KnowledgeBase",
             "LoadLimits",
             "Response",
@@ -27,8 +30,11 @@ def test_public_names_are_pinned() -> None:
             "Touch",
             "TouchAttribute",
             "Turn",
+            "UnknownNameError",
             "__version__",
             "check",
+            "compile_rule_set",
+            "default_kinds",
             "load",
             "load_default",
         ]

@@ -8,6 +8,7 @@ from empathy_rules import devices
 def test_public_names_are_pinned() -> None:
     assert sorted(devices.__all__) == sorted(
         [
+            "KINDS", "PROFILES",
             "AUDIO_FEATURES", "TOUCH_FEATURES", "VISUAL_FEATURES", "ArrayAudioSource",
             "AudioConfig", "AudioFeatures", "AudioSource", "AudioStats", "CameraSource",
             "DeviceProfile", "FaceBox", "FaceDetector", "FeatureLogSource", "FeatureStep",

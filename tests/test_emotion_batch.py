@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from empathy_rules import KnowledgeBase, load
 from empathy_rules.emotion import (
     AbsorbedCycle,
     EmotionBatch,
@@ -19,7 +20,6 @@ from empathy_rules.emotion import (
     WhileAbsorbed,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import KnowledgeBase, load
 from tests.emotion_support import emotion_rules
 
 

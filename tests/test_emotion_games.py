@@ -10,6 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from empathy_rules import KnowledgeBase, load
 from empathy_rules.emotion import (
     AtTimeout,
     EmotionModelSpec,
@@ -23,7 +24,6 @@ from empathy_rules.emotion import (
     play_tug_of_war,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import KnowledgeBase, load
 from empathy_rules.testing._participants import (
     FEATURE_KEYS,
     ScriptedParticipant,

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from empathy_rules import emotion
+from empathy_rules import KnowledgeBase, emotion, load
 from empathy_rules.emotion import (
     AbsorbedCycle,
     EmotionModel,
@@ -20,7 +20,6 @@ from empathy_rules.emotion import (
     WhileAbsorbed,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import KnowledgeBase, load
 from tests.emotion_support import emotion_rules
 
 
@@ -45,6 +44,7 @@ def test_public_api_is_pinned() -> None:
     assert sorted(emotion.__all__) == sorted(
         [
             "AbsorbedCycle",
+            "KINDS",
             "AtTimeout",
             "Band",
             "BatchExpression",

@@ -12,10 +12,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from empathy_rules import KnowledgeBase, compile_rule_set, load
 from empathy_rules.diagnostics import Diagnostic
 from empathy_rules.emotion import Band, DecisionTree
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import KnowledgeBase, compile_rule_set, load
 from empathy_rules.knowledge.resources import bundled
 from tests.emotion_support import emotion_rules
 

@@ -9,8 +9,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from empathy_rules import Diagnostic, LoadLimits
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import Diagnostic, LoadLimits, compile_rule_set
 from empathy_rules.knowledge._yaml import parse_yaml
 
 from .conftest import WriteRuleSet

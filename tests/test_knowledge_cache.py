@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import empathy_rules as er
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import compile_rule_set
 from empathy_rules.knowledge._cache import cache_folder, is_verified, rule_set_digest
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet

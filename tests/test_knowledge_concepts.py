@@ -7,7 +7,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import compile_rule_set
 
 from .conftest import WriteRuleSet
 

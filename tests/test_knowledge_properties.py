@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import compile_rule_set
 from empathy_rules.testing import assert_valid, rule_sets, write_rule_set
 from empathy_rules.testing._strategies import RuleSetDocuments
 

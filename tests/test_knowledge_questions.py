@@ -7,7 +7,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.knowledge import Template, Winner, compile_rule_set
+from empathy_rules import compile_rule_set
+from empathy_rules.knowledge import Template, Winner
 from empathy_rules.knowledge._templates import TemplateSyntaxError
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet

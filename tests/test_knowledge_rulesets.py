@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 import empathy_rules as er
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import compile_rule_set
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet
 

@@ -10,7 +10,7 @@ import empathy_rules.language as lang
 
 def test_public_names() -> None:
     assert sorted(lang.__all__) == sorted([
-        "MAX_UTTERANCE", "SLOT", "Choice", "Intention", "Language", "MatchRule", "Meaning",
+        "MAX_UTTERANCE", "KINDS", "SLOT", "Choice", "Intention", "Language", "MatchRule", "Meaning",
         "Sense", "Tokens", "Vocabulary", "build_parser", "language", "meaning",
     ])  # fmt: skip
     for name in lang.__all__:

@@ -7,7 +7,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.knowledge import KnowledgeBase
+from empathy_rules import KnowledgeBase
 from empathy_rules.language import MAX_UTTERANCE, Meaning, language
 
 

@@ -14,7 +14,7 @@ import pytest
 import yaml
 
 import empathy_rules as er
-from empathy_rules.knowledge import KnowledgeBase
+from empathy_rules import KnowledgeBase
 from empathy_rules.language import language
 
 DATA = Path(__file__).parent / "data" / "language"

@@ -7,9 +7,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
+from empathy_rules import KnowledgeBase
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.dialogue._match import match_answer, relation
-from empathy_rules.knowledge import ConditionalQuestion, KnowledgeBase
+from empathy_rules.knowledge import ConditionalQuestion
 from empathy_rules.language import Meaning
 
 A = AnswerAttribute.AFFIRMATIVE

@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 
 import empathy_rules as er
-from empathy_rules.knowledge import KnowledgeBase
+from empathy_rules import KnowledgeBase
 from empathy_rules.language import Meaning, meaning
 from empathy_rules.language._engine import _meaning
 

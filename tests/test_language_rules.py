@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 
 import empathy_rules as er
+from empathy_rules import KnowledgeBase, compile_rule_set
 from empathy_rules.diagnostics import Diagnostic
-from empathy_rules.knowledge import KnowledgeBase, compile_rule_set
 from empathy_rules.language import SLOT, Intention, Language, language
 from tests.conftest import EXTENDS_DEFAULT, WriteRuleSet
 

@@ -14,23 +14,31 @@ from empathy_rules._lazy import lazy_exports
 from empathy_rules._version import __version__
 
 if TYPE_CHECKING:
+    from empathy_rules._assembly import (
+        KnowledgeBase,
+        check,
+        compile_rule_set,
+        default_kinds,
+        load,
+        load_default,
+    )
     from empathy_rules.attributes import AnswerAttribute, TouchAttribute
     from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
     from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch, Turn
     from empathy_rules.emotion import EmotionModel, Expression
-    from empathy_rules.errors import EmpathyRulesError, InputError, RuleSetError
+    from empathy_rules.errors import EmpathyRulesError, InputError, RuleSetError, UnknownNameError
     from empathy_rules.knowledge import (
+        Checks,
         ConceptHierarchy,
         ConditionalQuestion,
-        KnowledgeBase,
+        Kind,
+        KindRegistry,
         LoadLimits,
-        check,
-        load,
-        load_default,
     )
 
 __all__ = [
     "AnswerAttribute",
+    "Checks",
     "ConceptHierarchy",
     "ConditionalQuestion",
     "Conversation",
@@ -40,6 +48,8 @@ __all__ = [
     "Expression",
     "InputError",
     "InteractionLog",
+    "Kind",
+    "KindRegistry",
     "KnowledgeBase",
     "LoadLimits",
     "Response",
@@ -49,8 +59,11 @@ __all__ = [
     "Touch",
     "TouchAttribute",
     "Turn",
+    "UnknownNameError",
     "__version__",
     "check",
+    "compile_rule_set",
+    "default_kinds",
     "load",
     "load_default",
 ]
@@ -64,6 +77,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "EmpathyRulesError": "errors",
     "InputError": "errors",
     "RuleSetError": "errors",
+    "UnknownNameError": "errors",
     "Conversation": "dialogue",
     "InteractionLog": "dialogue",
     "Response": "dialogue",
@@ -71,13 +85,18 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "Turn": "dialogue",
     "EmotionModel": "emotion",
     "Expression": "emotion",
+    "Checks": "knowledge",
     "ConceptHierarchy": "knowledge",
     "ConditionalQuestion": "knowledge",
-    "KnowledgeBase": "knowledge",
+    "Kind": "knowledge",
+    "KindRegistry": "knowledge",
     "LoadLimits": "knowledge",
-    "check": "knowledge",
-    "load": "knowledge",
-    "load_default": "knowledge",
+    "KnowledgeBase": "_assembly",
+    "check": "_assembly",
+    "compile_rule_set": "_assembly",
+    "default_kinds": "_assembly",
+    "load": "_assembly",
+    "load_default": "_assembly",
 }
 
 

@@ -6,7 +6,10 @@
     ├── RuleSetError             a knowledge file (YAML, grammar, schema) is wrong;
     │                            carries every Diagnostic found, not just the first
     └── InputError               a runtime input (utterance, touch, feature record,
-                                 log row, argument) is wrong
+        │                        log row, argument) is wrong
+        └── UnknownNameError     a name looked up in a knowledge base is not there; the
+                                 message says "did you mean"; also a KeyError, so
+                                 ``in`` and ``.get`` work as on any mapping
 
 Author errors and data errors are different classes so that a robot can keep
 running after a bad input while a bad rule set fails at load time.
@@ -20,7 +23,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from empathy_rules.diagnostics import Diagnostic
 
-__all__ = ["EmpathyRulesError", "InputError", "RuleSetError"]
+__all__ = ["EmpathyRulesError", "InputError", "RuleSetError", "UnknownNameError"]
 
 
 class EmpathyRulesError(Exception):
@@ -43,3 +46,10 @@ class RuleSetError(EmpathyRulesError):
 
 class InputError(EmpathyRulesError, ValueError):
     """A runtime input is wrong: the message names what and why; the session stays usable."""
+
+
+class UnknownNameError(InputError, KeyError):
+    """A section, entry or question name that the knowledge base does not define."""
+
+    def __str__(self) -> str:
+        return str(self.args[0]) if self.args else ""

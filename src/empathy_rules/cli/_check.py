@@ -7,8 +7,8 @@ import json
 from pathlib import Path
 from typing import TextIO
 
+from empathy_rules import compile_rule_set
 from empathy_rules.diagnostics import Diagnostic
-from empathy_rules.knowledge import compile_rule_set
 from empathy_rules.knowledge.resources import bundled
 
 NAME = "check"

@@ -6,7 +6,7 @@ import argparse
 import math
 from collections.abc import Callable
 
-from empathy_rules.knowledge import KnowledgeBase, load
+from empathy_rules import KnowledgeBase, load
 
 __all__ = ["add_rules_option", "add_session_options", "finite_float", "load_rules"]
 

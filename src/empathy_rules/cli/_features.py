@@ -8,6 +8,7 @@ import math
 from pathlib import Path
 from typing import Any, TextIO
 
+from empathy_rules import load, load_default
 from empathy_rules.devices import (
     ArrayAudioSource,
     DeviceProfile,
@@ -19,10 +20,8 @@ from empathy_rules.devices import (
     TouchReplaySource,
     feature_steps,
 )
-from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.devices._video import FaceDetector
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import load, load_default
 
 NAME = "features"
 HELP = "print per-step features of audio (.wav), video (.npy, folder, video file) and touch (.npz)"
@@ -63,7 +62,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def _profile(args: argparse.Namespace) -> DeviceProfile:
     kb = load(args.rules) if args.rules else load_default()
-    profiles = kb.section(PROFILES)
+    profiles = kb.devices
     found = profiles.get(args.profile)
     if not isinstance(found, DeviceProfile):
         raise InputError(

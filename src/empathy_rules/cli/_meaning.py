@@ -6,8 +6,8 @@ import argparse
 import json
 from typing import TextIO
 
+from empathy_rules import load
 from empathy_rules.dialogue._match import match_answer
-from empathy_rules.knowledge import load
 from empathy_rules.language import meaning
 
 NAME = "meaning"

@@ -154,7 +154,7 @@ def _bar(args: argparse.Namespace, err: TextIO, unit: str) -> Callable[[int, int
 
 
 def _kb(args: argparse.Namespace) -> Any:
-    from empathy_rules.knowledge import load, load_default  # noqa: PLC0415
+    from empathy_rules import load, load_default  # noqa: PLC0415
 
     return load(args.rules) if args.rules else load_default()
 
@@ -175,7 +175,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if (args.responses is None) == (example is None):
             return _usage(err, "give a responses CSV or --example, not both")
         source = example_file(example, _FILES["questionnaire"][0]) if example else args.responses
-        questionnaires = _kb(args).section("questionnaires")
+        questionnaires = _kb(args).questionnaires
         if args.questionnaire not in questionnaires:
             raise InputError(
                 f"unknown questionnaire `{args.questionnaire}` (the rule set has "

@@ -11,9 +11,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
+from empathy_rules import KnowledgeBase, load
 from empathy_rules.cli._common import finite_float
 from empathy_rules.devices import StreamStats, recorded_feature_steps
-from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.emotion import (
     Behaviour,
     EmotionModelSpec,
@@ -25,7 +25,6 @@ from empathy_rules.emotion import (
     play_tug_of_war,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import KnowledgeBase, load
 from empathy_rules.testing._participants import StochasticParticipant
 
 NAME = "simulate"
@@ -231,7 +230,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     )
     repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
-        profiles = kb.section(PROFILES)
+        profiles = kb.devices
         if not profiles:
             raise InputError("--audio/--video need a device profile in the rule set")
         profile = profiles.get("default", next(iter(profiles.values())))

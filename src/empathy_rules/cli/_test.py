@@ -6,9 +6,9 @@ import argparse
 import json
 from typing import Any, TextIO
 
+from empathy_rules import load
 from empathy_rules.cli._common import finite_float
 from empathy_rules.dialogue._rule_tests import coverage, run_rule_tests
-from empathy_rules.knowledge import load
 
 NAME = "test"
 HELP = "run the rule tests (kind: dialogue-tests) of rule sets"

@@ -39,7 +39,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise InputError(f"--turns must be 1 or more, not {args.turns}")
     kb = load_rules(args)
     questions = [kb.question(q).id for q in args.question] or sorted(kb.questions)
-    questionnaire = kb.section("questionnaires").get(args.questionnaire)
+    questionnaire = kb.questionnaires.get(args.questionnaire)
     conditions = questionnaire.conditions if questionnaire is not None else ()
     stdin: TextIO = getattr(args, "stdin", None) or sys.stdin
     log = InteractionLog(args.log) if args.log else None

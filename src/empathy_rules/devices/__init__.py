@@ -35,6 +35,7 @@ if TYPE_CHECKING:
         TouchSensor,
         VideoConfig,
     )
+    from empathy_rules.devices._kinds import KINDS, PROFILES
     from empathy_rules.devices._sources import (
         ArrayAudioSource,
         AudioSource,
@@ -81,6 +82,8 @@ if TYPE_CHECKING:
 
 __all__ = [
     "AUDIO_FEATURES",
+    "KINDS",
+    "PROFILES",
     "TOUCH_FEATURES",
     "VISUAL_FEATURES",
     "ArrayAudioSource",
@@ -150,6 +153,8 @@ _WHERE: dict[str, tuple[str, str]] = {
     "FaceDetector": ("_video", "FaceDetector"),
     "FeatureLogSource": ("_sources", "FeatureLogSource"),
     "FeatureStep": ("_streams", "FeatureStep"),
+    "KINDS": ("_kinds", "KINDS"),
+    "PROFILES": ("_kinds", "PROFILES"),
     "FrameSource": ("_sources", "FrameSource"),
     "Gesture": ("_touch", "Gesture"),
     "GestureRule": ("_config", "GestureRule"),

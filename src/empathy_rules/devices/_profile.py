@@ -21,9 +21,7 @@ from empathy_rules.devices._config import (
     TouchSensor,
     VideoConfig,
 )
-from empathy_rules.knowledge._concepts import resolve_ref
-from empathy_rules.knowledge._context import CompileContext
-from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge import CompileContext, Document, resolve_ref
 
 __all__ = ["SECTION", "compile_device_profiles"]
 

@@ -39,6 +39,7 @@ from empathy_rules.devices._config import (
     DeviceProfile,
     TouchConfig,
 )
+from empathy_rules.devices._kinds import KINDS
 from empathy_rules.devices._profile import SECTION
 from empathy_rules.devices._repairs import counted, not_said, said
 from empathy_rules.devices._sources import (
@@ -52,6 +53,8 @@ from empathy_rules.devices._touch import TouchEvent, TouchTracker
 from empathy_rules.devices._validate import check_rate
 from empathy_rules.devices._video import FaceDetector, HaarFaceDetector, VideoFeatures
 from empathy_rules.errors import InputError
+from empathy_rules.knowledge import KINDS as KNOWLEDGE_KINDS
+from empathy_rules.knowledge import KindRegistry, load_rule_set
 
 __all__ = [
     "FeatureStep",
@@ -370,10 +373,9 @@ def recorded_feature_steps(
 
 
 def default_profile(name: str = "default") -> DeviceProfile:
-    """A device profile of the bundled default rule set (loads and compiles it)."""
-    from empathy_rules.knowledge import load_default  # noqa: PLC0415  (keeps imports light)
-
-    profiles = load_default().section(SECTION)
+    """A device profile of the bundled default rule set (reads only its device profiles)."""
+    kinds = KindRegistry([*KNOWLEDGE_KINDS, *KINDS], partial=True)
+    profiles = load_rule_set(None, kinds).section(SECTION)
     found = profiles.get(name)
     if not isinstance(found, DeviceProfile):
         have = ", ".join(profiles) or "none"

@@ -1,7 +1,7 @@
 """The Conversation Algorithm of paper 000 (Section 3, Steps 1-5; Figures 3 and 4).
 
 A :class:`Conversation` holds one session's state (the clock, the RNG, the last SPEECH variant
-per question, the component counter, the log); the :class:`KnowledgeBase` it reads is shared and
+per question, the component counter, the log); the :class:`CompiledRuleSet` it reads is shared and
 immutable, so many conversations may run at once, from many threads.
 """
 
@@ -32,12 +32,11 @@ from empathy_rules.dialogue._touch import (
 )
 from empathy_rules.dialogue._trace import CellChoice, Renderer, Trace
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge._context import did_you_mean
-from empathy_rules.knowledge._priority import Winner
-from empathy_rules.knowledge._questions import Cell, ConditionalQuestion, Reply
+from empathy_rules.knowledge import Cell, ConditionalQuestion, Reply, Winner, did_you_mean
+from empathy_rules.language import meaning as language_meaning
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge._kb import KnowledgeBase
+    from empathy_rules.knowledge import CompiledRuleSet
     from empathy_rules.language import Meaning
 
 __all__ = ["Conversation", "Response", "Turn"]
@@ -167,7 +166,7 @@ class Conversation:
 
     def __init__(
         self,
-        kb: KnowledgeBase,
+        kb: CompiledRuleSet,
         *,
         policy: str = "combined",
         clock: Callable[[], float] = time.monotonic,
@@ -196,14 +195,20 @@ class Conversation:
         self.session = session
         self.wizard = wizard
         self.log = log if log is None or isinstance(log, InteractionLog) else InteractionLog(log)
-        self.touch_positions = TouchPositions.of(kb)
-        """Where a touch may be: the device profile's sensor positions (and narrower ones)."""
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
+
+    @functools.cached_property
+    def touch_positions(self) -> TouchPositions:
+        """Where a touch may be: the device profile's sensor positions (and narrower ones).
+
+        Read on the first touch, so a speech-only conversation never compiles device profiles.
+        """
+        return TouchPositions.of(self.kb)
 
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
@@ -238,7 +243,11 @@ class Conversation:
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         q = turn.question
-        touch_list = normalise_touches(touches, self.touch_positions, self._positions)
+        touch_list = (
+            ()
+            if isinstance(touches, tuple | list) and not touches
+            else normalise_touches(touches, self.touch_positions, self._positions)
+        )
         window = turn.window
         start, end = window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
@@ -246,7 +255,7 @@ class Conversation:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
         heard = None if late else utterance
-        meaning = self.kb.meaning(heard or "") if self.policy.speech else None
+        meaning = language_meaning(self.kb, heard or "") if self.policy.speech else None
         answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:

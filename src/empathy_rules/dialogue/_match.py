@@ -27,8 +27,7 @@ from typing import TYPE_CHECKING
 from empathy_rules.attributes import AnswerAttribute
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge._concepts import ConceptHierarchy
-    from empathy_rules.knowledge._questions import ConditionalQuestion
+    from empathy_rules.knowledge import ConceptHierarchy, ConditionalQuestion
     from empathy_rules.language import Meaning
 
 __all__ = ["match_answer", "relation"]

@@ -14,9 +14,7 @@ from types import MappingProxyType
 
 from empathy_rules.attributes import TOUCH_ATTRIBUTES
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._context import CompileContext
-from empathy_rules.knowledge._document import Document
-from empathy_rules.knowledge._templates import Template, TemplateSyntaxError
+from empathy_rules.knowledge import CompileContext, Document, Template, TemplateSyntaxError
 
 __all__ = ["Policy", "TouchSelection", "compile_policies"]
 

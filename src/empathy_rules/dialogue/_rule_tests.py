@@ -13,18 +13,15 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
-from empathy_rules.devices._profile import SECTION as DEVICE_PROFILES
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.dialogue._conversation import Conversation, Response
 from empathy_rules.dialogue._policies import SECTION as POLICIES
-from empathy_rules.dialogue._touch import Touch, TouchPositions
+from empathy_rules.dialogue._touch import DEVICE_PROFILES, Touch, TouchPositions
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge._context import CompileContext, did_you_mean
-from empathy_rules.knowledge._document import Document
-from empathy_rules.knowledge._questions import SECTION as QUESTIONS
+from empathy_rules.knowledge import QUESTIONS, CompileContext, Document, did_you_mean
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge._kb import KnowledgeBase
+    from empathy_rules.knowledge import CompiledRuleSet
 
 __all__ = [
     "Coverage",
@@ -150,7 +147,7 @@ def link_dialogue_tests(ctx: CompileContext) -> None:
 
 
 def run_rule_tests(
-    kb: KnowledgeBase, tests: Iterable[DialogueTest] | None = None
+    kb: CompiledRuleSet, tests: Iterable[DialogueTest] | None = None
 ) -> list[TestOutcome]:
     """Run rule tests (default: every test in ``kb``) each in a fresh conversation."""
     chosen = list(kb.section(SECTION).values()) if tests is None else list(tests)
@@ -220,7 +217,7 @@ class Coverage:
         }
 
 
-def coverage(kb: KnowledgeBase, outcomes: Iterable[TestOutcome]) -> Coverage:
+def coverage(kb: CompiledRuleSet, outcomes: Iterable[TestOutcome]) -> Coverage:
     """Which PRIORITY cells, REPLY variants and intentions the outcomes exercised."""
     all_cells = {f"{q.id} {a} × {t}" for q in kb.questions.values() for (a, t) in q.cells}
     all_replies = {

@@ -11,14 +11,17 @@ from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import TouchAttribute
 from empathy_rules.dialogue._policies import TouchSelection
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge._concepts import ConceptHierarchy, normalise_reference
-from empathy_rules.knowledge._context import did_you_mean
+from empathy_rules.knowledge import ConceptHierarchy, did_you_mean, normalise_reference
 
 if TYPE_CHECKING:
-    from empathy_rules.devices._config import DeviceProfile
-    from empathy_rules.knowledge._kb import KnowledgeBase
+    from empathy_rules.devices import DeviceProfile
+    from empathy_rules.knowledge import CompiledRuleSet
 
 __all__ = ["Touch", "TouchPositions", "TouchReading", "read_touches"]
+
+DEVICE_PROFILES = "device-profiles"
+"""The device layer's section of profiles (``devices.PROFILES``), read by its name so that a
+conversation never imports the device layer: its profiles compile only when a touch comes."""
 
 POSITION = "POSITION"
 
@@ -91,11 +94,9 @@ class TouchPositions:
     """The sensors' position concepts, sorted; empty when no device profile has touch sensors."""
 
     @classmethod
-    def of(cls, kb: KnowledgeBase) -> TouchPositions:
+    def of(cls, kb: CompiledRuleSet) -> TouchPositions:
         """The touch positions of a compiled knowledge base."""
-        from empathy_rules.devices._profile import SECTION  # noqa: PLC0415 - keeps imports light
-
-        return cls.from_profiles(kb.concepts, kb.section(SECTION).values())
+        return cls.from_profiles(kb.concepts, kb.section(DEVICE_PROFILES).values())
 
     @classmethod
     def from_profiles(

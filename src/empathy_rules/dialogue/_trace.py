@@ -9,8 +9,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.dialogue._touch import TouchReading
-from empathy_rules.knowledge._concepts import ConceptHierarchy
-from empathy_rules.knowledge._questions import Reply
+from empathy_rules.knowledge import ConceptHierarchy, Reply
 
 if TYPE_CHECKING:
     from empathy_rules.language import Meaning

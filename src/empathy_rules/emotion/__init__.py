@@ -23,6 +23,7 @@ from empathy_rules.emotion._games import (
     play_one_player,
     play_tug_of_war,
 )
+from empathy_rules.emotion._kinds import KINDS
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
@@ -43,6 +44,7 @@ from empathy_rules.emotion._trees import (
 )
 
 __all__ = [
+    "KINDS",
     "AbsorbedCycle",
     "AtTimeout",
     "Band",

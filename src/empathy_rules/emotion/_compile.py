@@ -11,7 +11,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from empathy_rules.devices._profile import SECTION as DEVICES
+from empathy_rules.devices import PROFILES as DEVICES
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.emotion._games import (
     AtTimeout,
@@ -34,8 +34,7 @@ from empathy_rules.emotion._trees import (
     Split,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
-from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge import CompileContext, Defined, Document, did_you_mean
 
 __all__ = [
     "BEHAVIOURS",

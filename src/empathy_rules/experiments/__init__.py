@@ -12,7 +12,7 @@
 This layer reads logs and records; it never drives the engines, except in
 :func:`simulate_study` (rehearsing paper 001's study) and the Wizard-of-Oz console.
 
-Names are imported on first use (the kind table needs only the questionnaire compiler).
+Names are imported on first use (the questionnaire kind needs only its compiler).
 """
 
 from __future__ import annotations
@@ -46,6 +46,7 @@ if TYPE_CHECKING:
         read_annotations,
         transitions,
     )
+    from empathy_rules.experiments._kinds import KINDS
     from empathy_rules.experiments._logs import (
         ELEMENTS,
         LOG_SCHEMA,
@@ -92,6 +93,7 @@ __all__ = [
     "ELEMENTS",
     "EXAMPLES",
     "EXAMPLE_LABEL",
+    "KINDS",
     "LOG_SCHEMA",
     "Annotation",
     "Annotations",
@@ -146,6 +148,7 @@ __all__ = [
 ]
 
 _WHERE: dict[str, tuple[str, str]] = {
+    "KINDS": ("_kinds", "KINDS"),
     "Annotation": ("_interactions", "Annotation"),
     "Annotations": ("_interactions", "Annotations"),
     "AnovaReport": ("_study", "AnovaReport"),

@@ -14,9 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._concepts import resolve_ref
-from empathy_rules.knowledge._context import CompileContext, did_you_mean
-from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge import CompileContext, Document, did_you_mean, resolve_ref
 
 __all__ = [
     "SECTION",

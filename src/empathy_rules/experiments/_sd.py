@@ -37,7 +37,7 @@ from empathy_rules.experiments._questionnaire import (
     Questionnaire,
     ScoreBasis,
 )
-from empathy_rules.knowledge._context import did_you_mean
+from empathy_rules.knowledge import did_you_mean
 
 __all__ = [
     "FactorValue",

@@ -34,7 +34,7 @@ from empathy_rules.experiments._common import (
 )
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge._kb import KnowledgeBase
+    from empathy_rules.knowledge import CompiledRuleSet
 
 __all__ = [
     "DEFAULT_FEEDBACK",
@@ -355,7 +355,7 @@ def study_report(
 
 
 def simulate_study(
-    kb: KnowledgeBase,
+    kb: CompiledRuleSet,
     *,
     participants: int = 16,
     trials_per_behaviour: int = 3,

@@ -1,36 +1,77 @@
-"""Knowledge files: loading with positions, schemas, the concept hierarchy, compiling."""
+"""Knowledge files: loading with positions, schemas, concepts, questions, and the kind mechanism.
 
-from empathy_rules.knowledge._compile import check, compile_rule_set, load, load_default
-from empathy_rules.knowledge._concepts import Concept, ConceptHierarchy
-from empathy_rules.knowledge._context import CompileContext, Kind
+This layer knows no engine. It reads YAML with source positions, validates it against a
+kind's JSON Schema, and compiles it with the kinds it is given (a :class:`KindRegistry`):
+its own (:data:`KINDS`: the manifest, concepts, PRIORITY tables, conditional questions) and
+those each engine declares. ``empathy_rules.load`` composes them; see ``docs/architecture.md``.
+"""
+
+from empathy_rules.knowledge._cache import cache_folder
+from empathy_rules.knowledge._compile import Checks, compile_rule_set, load_rule_set
+from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
+from empathy_rules.knowledge._concepts import (
+    Concept,
+    ConceptHierarchy,
+    normalise_reference,
+    resolve_ref,
+)
+from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document
-from empathy_rules.knowledge._kb import KnowledgeBase
-from empathy_rules.knowledge._kinds import KINDS
+from empathy_rules.knowledge._kb import CompiledRuleSet, Entries, Section, SectionTable
+from empathy_rules.knowledge._kinds import (
+    ENTRY_POINT_GROUP,
+    KINDS,
+    CompileFunction,
+    Kind,
+    KindRef,
+    KindRegistry,
+    LinkFunction,
+    entry_point_kinds,
+)
+from empathy_rules.knowledge._priority import SECTION as PRIORITY_TABLES
 from empathy_rules.knowledge._priority import PriorityCell, PriorityTable, Winner
+from empathy_rules.knowledge._questions import SECTION as QUESTIONS
 from empathy_rules.knowledge._questions import Cell, ConditionalQuestion, Reply, ReplyRule
-from empathy_rules.knowledge._templates import PLACEHOLDERS, Template
+from empathy_rules.knowledge._templates import PLACEHOLDERS, Template, TemplateSyntaxError
 from empathy_rules.knowledge._yaml import LoadLimits
 
 __all__ = [
+    "CONCEPTS",
+    "ENTRY_POINT_GROUP",
     "KINDS",
     "PLACEHOLDERS",
+    "PRIORITY_TABLES",
+    "QUESTIONS",
     "Cell",
+    "Checks",
     "CompileContext",
+    "CompileFunction",
+    "CompiledRuleSet",
     "Concept",
     "ConceptHierarchy",
     "ConditionalQuestion",
+    "Defined",
     "Document",
+    "Entries",
     "Kind",
-    "KnowledgeBase",
+    "KindRef",
+    "KindRegistry",
+    "LinkFunction",
     "LoadLimits",
     "PriorityCell",
     "PriorityTable",
     "Reply",
     "ReplyRule",
+    "Section",
+    "SectionTable",
     "Template",
+    "TemplateSyntaxError",
     "Winner",
-    "check",
+    "cache_folder",
     "compile_rule_set",
-    "load",
-    "load_default",
+    "did_you_mean",
+    "entry_point_kinds",
+    "load_rule_set",
+    "normalise_reference",
+    "resolve_ref",
 ]

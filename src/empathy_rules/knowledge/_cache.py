@@ -46,9 +46,9 @@ def _library_digest() -> str:
     return digest.hexdigest()
 
 
-def rule_set_digest(texts: Iterable[tuple[str, str]]) -> str:
-    """The digest of a rule set's files (display path and text, in load order)."""
-    digest = hashlib.sha256(_library_digest().encode())
+def rule_set_digest(texts: Iterable[tuple[str, str]], kinds: str = "") -> str:
+    """The digest of a rule set's files (display path and text, in load order) and kinds."""
+    digest = hashlib.sha256(_library_digest().encode() + kinds.encode())
     for name, text in texts:
         digest.update(b"\0" + name.encode() + b"\0" + text.encode())
     return digest.hexdigest()

@@ -1,11 +1,21 @@
-"""Load → validate → compile: from a rule set on disk to a :class:`KnowledgeBase`."""
+"""Load → validate → compile: from a rule set on disk to a :class:`CompiledRuleSet`.
+
+The kinds are passed in (a :class:`KindRegistry`); this layer knows none of the engines'.
+With :attr:`Checks.ALL` every kind compiles at once with every check. With
+:attr:`Checks.UNLESS_VERIFIED`, files that passed every check before, unchanged (see
+``_cache``), skip the expensive checks, and a kind known only by reference (a
+:class:`KindRef`) compiles when one of its sections is first read: its diagnostics were all
+seen when the files were checked, so nothing is lost, and a program that never reads, say,
+the emotion sections never imports the emotion engine.
+"""
 
 from __future__ import annotations
 
+import enum
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
-from types import MappingProxyType
 from typing import Any
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation, sort_key
@@ -15,15 +25,25 @@ from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._header import to_document
-from empathy_rules.knowledge._kb import KnowledgeBase
-from empathy_rules.knowledge._kinds import KINDS
-from empathy_rules.knowledge._ruleset import DEFAULT_NAME, discover, display_path
+from empathy_rules.knowledge._kb import CompiledRuleSet, SectionTable
+from empathy_rules.knowledge._kinds import Kind, KindRegistry
+from empathy_rules.knowledge._ruleset import DEFAULT_NAME, Layer, discover, display_path
 from empathy_rules.knowledge._yaml import LoadLimits, parse_yaml, read_text
 from empathy_rules.knowledge.resources import bundled
 
-__all__ = ["check", "compile_rule_set", "load", "load_default"]
+__all__ = ["Checks", "compile_rule_set", "load_rule_set"]
 
 Source = str | os.PathLike[str]
+
+
+class Checks(enum.Enum):
+    """How much checking a compile does."""
+
+    ALL = "all"
+    """Every check, every time, every kind compiled at once (``check``, the CLI's ``check``)."""
+    UNLESS_VERIFIED = "unless-verified"
+    """Skip the expensive checks for files that passed them unchanged; compile referenced
+    kinds on first use (``load``)."""
 
 
 def _read(path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]) -> tuple[str, str] | None:
@@ -34,92 +54,178 @@ def _read(path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]) -> tupl
 
 
 def _document(
-    display: str, text: str, limits: LoadLimits, diagnostics: list[Diagnostic], *, verify: bool
+    display: str,
+    text: str,
+    limits: LoadLimits,
+    kinds: KindRegistry,
+    diagnostics: list[Diagnostic],
+    *,
+    verify: bool,
 ) -> Document | None:
     raw, problems = parse_yaml(text, display, limits)
     diagnostics.extend(problems)
     if raw is None:
         return None
-    document, problems = to_document(raw, validate=verify)
+    document, problems = to_document(raw, kinds, validate=verify)
     diagnostics.extend(problems)
     return document
 
 
-def compile_rule_set(
-    source: Source | None = None,
-    *,
-    limits: LoadLimits | None = None,
-    verify: bool | None = True,
-) -> tuple[KnowledgeBase | None, list[Diagnostic]]:
-    """Compile the rule set at ``source`` (default: the bundled one); never raises for bad input.
+@dataclass
+class _Run:
+    """One compile in progress: the context, the documents per layer, and what is done."""
 
-    Returns the knowledge base (None when there are errors) and every diagnostic, sorted.
-    ``verify=True`` runs every check; ``None`` skips the expensive ones (schema validation,
-    example parsing) for files that already passed them unchanged (see ``_cache``).
-    """
-    limits = limits or LoadLimits()
-    root = Path(source) if source is not None else bundled(f"rules/{DEFAULT_NAME}")
-    layers, diagnostics = discover(root, limits)
-    if not layers:
-        return None, sorted(diagnostics, key=sort_key)
-    if not any(layer.files for layer in layers) and not diagnostics:
-        diagnostics.append(
-            Diagnostic(
-                SourceLocation(display_path(root)),
-                Severity.ERROR,
-                "E205",
-                "the rule set has no knowledge files",
-                hint="add YAML files, or point at the right folder",
-            )
-        )
+    ctx: CompileContext
+    kinds: KindRegistry
+    layers: list[list[Document]]
+    root: str
+    done: set[str]
+
+    def compile_phased(self, names: list[str]) -> None:
+        """Compile the kinds ``names`` together, phase by phase (every check's order)."""
+        chosen = {name: self.kinds.kind(name) for name in names}
+        for phase in sorted({kind.phase for kind in chosen.values()}):
+            for index, docs in enumerate(self.layers):
+                self.ctx.layer = index
+                for doc in docs:
+                    kind = chosen.get(doc.kind)
+                    if kind is not None and kind.phase == phase:
+                        _guarded(self.ctx, doc.file, kind.compile, doc, self.ctx)
+            self.ctx.layer = len(self.layers) - 1
+            for kind in chosen.values():
+                if kind.phase == phase and kind.link is not None:
+                    _guarded(self.ctx, self.root, kind.link, self.ctx)
+        self.done.update(names)
+
+    def compile_deferred(self, name: str) -> None:
+        """Compile a deferred kind together with every kind it needs that is not done yet."""
+        self.compile_phased([n for n in self.kinds if n in _closure(self.kinds, [name], self.done)])
+
+    def sections(self) -> dict[str, Mapping[str, Any]]:
+        """The sections compiled so far, entries sorted by name."""
+        return {
+            name: {key: d.value for key, d in sorted(entries.items())}
+            for name, entries in sorted(self.ctx.sections.items())
+            if name != CONCEPTS
+        }
+
+    def deferred(self, owners: Mapping[str, str]) -> Callable[[str], Mapping[str, Any]]:
+        """Compiles the kind owning a section on first read; raises if that finds errors."""
+
+        def compile_section(section: str) -> Mapping[str, Mapping[str, Any]]:
+            owner = owners.get(section)
+            if owner is not None and owner not in self.done:
+                self.compile_deferred(owner)
+            errors = [d for d in self.ctx.diagnostics if d.is_error]
+            if errors:
+                raise RuleSetError(sorted(errors, key=sort_key))
+            return self.sections()
+
+        return compile_section
+
+
+def _closure(kinds: KindRegistry, names: list[str], done: set[str]) -> set[str]:
+    """``names`` and every kind they need, transitively, that is not in ``done``."""
+    found: set[str] = set()
+    pending = [n for n in names if n in kinds]
+    while pending:
+        name = pending.pop()
+        if name in found or name in done:
+            continue
+        found.add(name)
+        pending.extend(n for n in kinds[name].needs if n in kinds)
+    return found
+
+
+def _eager(kinds: KindRegistry, full: bool) -> list[str]:
+    """The kinds to compile now: all with every check, else the imported ones and their needs."""
+    if full:
+        return list(kinds)
+    imported = [name for name, declared in kinds.items() if isinstance(declared, Kind)]
+    chosen = _closure(kinds, imported, set())
+    return [name for name in kinds if name in chosen]
+
+
+def _no_files(root: Path) -> Diagnostic:
+    return Diagnostic(
+        SourceLocation(display_path(root)),
+        Severity.ERROR,
+        "E205",
+        "the rule set has no knowledge files",
+        hint="add YAML files, or point at the right folder",
+    )
+
+
+def _documents(
+    layers: list[Layer],
+    limits: LoadLimits,
+    kinds: KindRegistry,
+    checks: Checks,
+    diagnostics: list[Diagnostic],
+) -> tuple[str, bool, list[list[Document]]]:
+    """Read and parse every file: the rule set's digest, whether to check fully, the docs."""
     texts = [
         [read for p in layer.files if (read := _read(p, limits, diagnostics)) is not None]
         for layer in layers
     ]
-    key = rule_set_digest(t for layer_texts in texts for t in layer_texts)
-    full = verify is not False and not (verify is None and is_verified(key))
-    ctx = CompileContext(verify=full)
-    per_layer: list[list[Document]] = []
-    for layer, layer_texts in zip(layers, texts, strict=True):
-        docs = [
+    key = rule_set_digest((t for layer_texts in texts for t in layer_texts), kinds.fingerprint())
+    full = checks is Checks.ALL or not is_verified(key)
+    documents = [
+        [
             d
             for display, text in layer_texts
-            if (d := _document(display, text, limits, diagnostics, verify=full)) is not None
+            if (d := _document(display, text, limits, kinds, diagnostics, verify=full)) is not None
         ]
+        for layer_texts in texts
+    ]
+    return key, full, documents
+
+
+def compile_rule_set(
+    source: Source | None,
+    kinds: KindRegistry,
+    *,
+    limits: LoadLimits | None = None,
+    checks: Checks = Checks.ALL,
+) -> tuple[CompiledRuleSet | None, list[Diagnostic]]:
+    """Compile the rule set at ``source`` (None: the bundled one); never raises for bad input.
+
+    Returns the compiled rule set (None when there are errors) and every diagnostic, sorted.
+    """
+    limits = limits or LoadLimits()
+    root = Path(source) if source is not None else bundled(f"rules/{DEFAULT_NAME}")
+    layers, diagnostics = discover(root, limits, kinds)
+    if not layers:
+        return None, sorted(diagnostics, key=sort_key)
+    if not any(layer.files for layer in layers) and not diagnostics:
+        diagnostics.append(_no_files(root))
+    key, full, per_layer = _documents(layers, limits, kinds, checks, diagnostics)
+    run = _Run(CompileContext(verify=full), kinds, per_layer, display_path(root), set())
+    for layer in layers:
         if layer.manifest is not None:
-            ctx.attach(layer.manifest)
-        for doc in docs:
-            ctx.attach(doc)
-        per_layer.append(docs)
-    for phase in sorted({kind.phase for kind in KINDS.values()}):
-        for index, docs in enumerate(per_layer):
-            ctx.layer = index
-            for doc in docs:
-                kind = KINDS[doc.kind]
-                if kind.phase == phase:
-                    _guarded(ctx, doc.file, kind.compile, doc, ctx)
-        ctx.layer = len(per_layer) - 1
-        for kind in KINDS.values():
-            if kind.phase == phase and kind.link is not None:
-                _guarded(ctx, display_path(root), kind.link, ctx)
-    diagnostics.extend(ctx.diagnostics)
+            run.ctx.attach(layer.manifest)
+    for doc in (d for docs in per_layer for d in docs):
+        run.ctx.attach(doc)
+    run.compile_phased(_eager(kinds, full))
+    diagnostics.extend(run.ctx.diagnostics)
     diagnostics.sort(key=sort_key)
-    if any(d.is_error for d in diagnostics) or ctx.concepts is None:
+    if any(d.is_error for d in diagnostics) or run.ctx.concepts is None:
         return None, diagnostics
     if full:
         mark_verified(key)
-    sections: dict[str, Any] = {
-        name: MappingProxyType({key: d.value for key, d in sorted(entries.items())})
-        for name, entries in sorted(ctx.sections.items())
-        if name != CONCEPTS
-    }
-    kb = KnowledgeBase(
+    owners = {s: k for s, k in kinds.section_owners().items() if k not in run.done}
+    table = SectionTable(
+        run.sections(),
+        known=frozenset(kinds.section_owners()) - {CONCEPTS},
+        deferred=run.deferred(owners) if owners else None,
+    )
+    compiled = CompiledRuleSet(
         name=layers[-1].name,
-        concepts=ctx.concepts,
-        sections=MappingProxyType(sections),
+        concepts=run.ctx.concepts,
+        sections=table,
         files=tuple(display_path(p) for layer in layers for p in layer.files),
     )
-    return kb, diagnostics
+    return compiled, diagnostics
 
 
 def _guarded(ctx: CompileContext, file: str, step: Callable[..., None], *args: Any) -> None:
@@ -134,23 +240,13 @@ def _guarded(ctx: CompileContext, file: str, step: Callable[..., None], *args: A
         )
 
 
-def load(source: Source | None = None, *, limits: LoadLimits | None = None) -> KnowledgeBase:
-    """Compile a rule set; raises :class:`RuleSetError` listing every problem."""
-    kb, diagnostics = compile_rule_set(source, limits=limits, verify=None)
-    if kb is None:
+def load_rule_set(
+    source: Source | None, kinds: KindRegistry, *, limits: LoadLimits | None = None
+) -> CompiledRuleSet:
+    """Compile a rule set, checks skipped where they passed before; raises RuleSetError."""
+    compiled, diagnostics = compile_rule_set(
+        source, kinds, limits=limits, checks=Checks.UNLESS_VERIFIED
+    )
+    if compiled is None:
         raise RuleSetError(diagnostics)
-    return kb
-
-
-def load_default() -> KnowledgeBase:
-    """The bundled default rule set."""
-    return load(None)
-
-
-def check(*sources: Source, limits: LoadLimits | None = None) -> list[Diagnostic]:
-    """Every diagnostic of the given rule sets (the bundled default when none is given)."""
-    found: list[Diagnostic] = []
-    targets: Iterable[Source | None] = sources or (None,)
-    for source in targets:
-        found.extend(compile_rule_set(source, limits=limits)[1])
-    return found
+    return compiled

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import difflib
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -13,7 +13,7 @@ if TYPE_CHECKING:
     from empathy_rules.knowledge._concepts import ConceptHierarchy
     from empathy_rules.knowledge._document import Document
 
-__all__ = ["CompileContext", "Defined", "Kind", "did_you_mean"]
+__all__ = ["CompileContext", "Defined", "did_you_mean"]
 
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
@@ -136,26 +136,3 @@ class CompileContext:
     def document(self, file: str) -> Document | None:
         """A document attached to this context, by its display path."""
         return self._documents.get(file)
-
-
-CompileFunction = Callable[["Document", CompileContext], None]
-LinkFunction = Callable[[CompileContext], None]
-FinishFunction = Callable[[CompileContext], Mapping[str, Any]]
-
-
-@dataclass(frozen=True)
-class Kind:
-    """A document kind: its JSON Schema plus the function that compiles one document.
-
-    ``compile`` turns one validated document into entries (``ctx.define``); the optional
-    ``link`` runs once after every document compiled, for checks that need the whole rule set.
-    ``phase`` orders compilation (the concept hierarchy is phase 0).
-    """
-
-    name: str
-    versions: frozenset[int]
-    schema: str
-    compile: CompileFunction
-    link: LinkFunction | None = None
-    phase: int = 1
-    description: str = ""

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
-from empathy_rules.knowledge._kinds import KINDS
 from empathy_rules.knowledge._yaml import RawDocument
+
+if TYPE_CHECKING:
+    from empathy_rules.knowledge._kinds import KindRegistry
 
 __all__ = ["to_document"]
 
@@ -20,9 +24,9 @@ def _diag(
 
 
 def to_document(
-    raw: RawDocument, *, expect: str | None = None, validate: bool = True
+    raw: RawDocument, kinds: KindRegistry, *, expect: str | None = None, validate: bool = True
 ) -> tuple[Document | None, list[Diagnostic]]:
-    """Check ``kind`` and ``version``, validate against the kind's schema, build a Document."""
+    """Check ``kind`` (one of ``kinds``) and ``version``, validate against the kind's schema."""
     data = raw.data
     start = raw.values.get((), (1, 1))
     kind = data.get("kind")
@@ -33,18 +37,20 @@ def to_document(
                 start,
                 "E101",
                 "missing `kind`",
-                hint="start the file with `kind: <kind>`; kinds: " + ", ".join(sorted(KINDS)),
+                hint="start the file with `kind: <kind>`; kinds: " + ", ".join(sorted(kinds)),
             )
         ]
     kind_at = raw.values.get(("kind",), start)
-    if not isinstance(kind, str) or kind not in KINDS:
-        hint = did_you_mean(str(kind), KINDS) or "kinds: " + ", ".join(sorted(KINDS))
+    if kinds.partial and isinstance(kind, str) and kind not in kinds and kind != expect:
+        return None, []  # another layer's document: not this registry's to read
+    if not isinstance(kind, str) or kind not in kinds:
+        hint = did_you_mean(str(kind), kinds) or "kinds: " + ", ".join(sorted(kinds))
         return None, [_diag(raw, kind_at, "E102", f"unknown kind `{kind}`", hint)]
     if expect is not None and kind != expect:
         return None, [
             _diag(raw, kind_at, "E206", f"expected a `{expect}` document, found `{kind}`")
         ]
-    spec = KINDS[kind]
+    spec = kinds[kind]
     supported = ", ".join(str(v) for v in sorted(spec.versions))
     version = data.get("version")
     if version is None:
@@ -72,5 +78,5 @@ def to_document(
         return document, []
     from empathy_rules.knowledge._schema import schema_diagnostics  # noqa: PLC0415 - jsonschema loads only to validate
 
-    problems = schema_diagnostics(document, spec.schema)
+    problems = schema_diagnostics(document, kinds.kind(kind).schema)
     return (None if problems else document), problems

@@ -18,6 +18,7 @@ from empathy_rules.knowledge._cache import is_verified, mark_verified, rule_set_
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._header import to_document
+from empathy_rules.knowledge._kinds import KindRegistry
 from empathy_rules.knowledge._yaml import LoadLimits, parse_yaml, read_text
 from empathy_rules.knowledge.resources import bundled
 
@@ -142,7 +143,7 @@ def _glob_regex(pattern: str) -> re.Pattern[str]:
 
 
 def _read_manifest(
-    path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]
+    path: Path, limits: LoadLimits, kinds: KindRegistry, diagnostics: list[Diagnostic]
 ) -> Document | None:
     display = display_path(path)
     text, problems = read_text(path, display, limits)
@@ -155,14 +156,16 @@ def _read_manifest(
         return None
     key = rule_set_digest([(display, text)])
     known = is_verified(key)  # a manifest is validated once, then remembered
-    doc, problems = to_document(raw, expect="rule-set", validate=not known)
+    doc, problems = to_document(raw, kinds, expect="rule-set", validate=not known)
     diagnostics.extend(problems)
     if doc is not None and not problems and not known:
         mark_verified(key)
     return doc
 
 
-def discover(source: Path, limits: LoadLimits) -> tuple[list[Layer], list[Diagnostic]]:
+def discover(
+    source: Path, limits: LoadLimits, kinds: KindRegistry
+) -> tuple[list[Layer], list[Diagnostic]]:
     """The layers of the rule set at ``source`` (folder, manifest, or single knowledge file)."""
     diagnostics: list[Diagnostic] = []
     layers: list[Layer] = []
@@ -190,7 +193,7 @@ def discover(source: Path, limits: LoadLimits) -> tuple[list[Layer], list[Diagno
             )
             break
         seen.add(resolved)
-        layer, parent = _layer(resolved, limits, diagnostics)
+        layer, parent = _layer(resolved, limits, kinds, diagnostics)
         if layer is None:
             break
         layers.append(layer)
@@ -200,13 +203,15 @@ def discover(source: Path, limits: LoadLimits) -> tuple[list[Layer], list[Diagno
 
 
 def _layer(
-    path: Path, limits: LoadLimits, diagnostics: list[Diagnostic]
+    path: Path, limits: LoadLimits, kinds: KindRegistry, diagnostics: list[Diagnostic]
 ) -> tuple[Layer | None, Path | None]:
     """Read one rule set; also return the rule set it extends (None at the end of the chain)."""
     if path.is_dir():
         root, manifest_path = path, path / MANIFEST
         manifest = (
-            _read_manifest(manifest_path, limits, diagnostics) if manifest_path.is_file() else None
+            _read_manifest(manifest_path, limits, kinds, diagnostics)
+            if manifest_path.is_file()
+            else None
         )
         if manifest_path.is_file() and manifest is None:
             return None, None
@@ -217,7 +222,7 @@ def _layer(
             layer = Layer(root, path.stem, None, [path])
             return layer, bundled(f"rules/{DEFAULT_NAME}")
         manifest_path = path
-        manifest = _read_manifest(path, limits, diagnostics)
+        manifest = _read_manifest(path, limits, kinds, diagnostics)
         if manifest is None:
             return None, None
     data = manifest.data if manifest is not None else {}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import json
 import re
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from typing import Any
 
 from jsonschema import Draft202012Validator
@@ -20,12 +20,27 @@ __all__ = ["load_schema", "schema_diagnostics"]
 
 
 @functools.cache
-def load_schema(name: str) -> Any:
-    """The compiled validator for a bundled schema file (checked against draft 2020-12)."""
-    with bundled(f"schemas/{name}").open(encoding="utf-8") as handle:
-        schema = json.load(handle)
+def _validator(text: str) -> Any:
+    """The compiled validator for a schema's JSON text (checked against draft 2020-12)."""
+    schema = json.loads(text)
     Draft202012Validator.check_schema(schema)
     return Draft202012Validator(schema)
+
+
+@functools.cache
+def _bundled_text(name: str) -> str:
+    return bundled(f"schemas/{name}").read_text(encoding="utf-8")
+
+
+def load_schema(schema: Any) -> Any:
+    """The validator for a kind's schema: a bundled file name, a path or file, or a mapping."""
+    if isinstance(schema, str):
+        text = _bundled_text(schema)
+    elif isinstance(schema, Mapping):
+        text = json.dumps(schema, sort_keys=True)
+    else:
+        text = schema.read_text(encoding="utf-8")
+    return _validator(text)
 
 
 def _describe(path: Path) -> str:
@@ -66,9 +81,9 @@ def _leaves(error: ValidationError) -> Iterator[ValidationError]:
     yield from _leaves(deepest) if deepest is not None else iter([error])
 
 
-def schema_diagnostics(document: Document, schema_name: str) -> list[Diagnostic]:
-    """Every schema violation of ``document``, located and explained."""
-    validator = load_schema(schema_name)
+def schema_diagnostics(document: Document, schema: Any) -> list[Diagnostic]:
+    """Every schema violation of ``document`` against ``schema``, located and explained."""
+    validator = load_schema(schema)
     found: list[Diagnostic] = []
     seen: set[tuple[int, int, str]] = set()
     for top in validator.iter_errors(document.data):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from empathy_rules.language._compile import Language
 from empathy_rules.language._engine import MAX_UTTERANCE, Tokens, build_parser
+from empathy_rules.language._kinds import KINDS
 from empathy_rules.language._meaning import language, meaning
 from empathy_rules.language._model import (
     SLOT,
@@ -20,6 +21,7 @@ from empathy_rules.language._model import (
 )
 
 __all__ = [
+    "KINDS",
     "MAX_UTTERANCE",
     "SLOT",
     "Choice",

@@ -19,9 +19,7 @@ from typing import Any
 from lark.exceptions import GrammarError, LarkError, UnexpectedInput
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
-from empathy_rules.knowledge._concepts import resolve_ref
-from empathy_rules.knowledge._context import CompileContext, did_you_mean
-from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge import CompileContext, Document, did_you_mean, resolve_ref
 from empathy_rules.knowledge.resources import bundled
 from empathy_rules.language._engine import Engine
 from empathy_rules.language._model import (

@@ -26,8 +26,7 @@ from lark.lexer import Lexer
 
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge._cache import cache_folder
-from empathy_rules.knowledge._concepts import ConceptHierarchy
+from empathy_rules.knowledge import ConceptHierarchy, cache_folder
 from empathy_rules.language._lalr import TableParser
 from empathy_rules.language._model import SLOT, Intention, MatchRule, Meaning, Vocabulary
 

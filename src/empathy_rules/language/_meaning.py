@@ -9,12 +9,12 @@ from empathy_rules.language._compile import LANGUAGES, Language, language_of
 from empathy_rules.language._model import Meaning
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge import KnowledgeBase
+    from empathy_rules.knowledge import CompiledRuleSet
 
 __all__ = ["language", "meaning"]
 
 
-def language(kb: KnowledgeBase, code: str | None = None) -> Language:
+def language(kb: CompiledRuleSet, code: str | None = None) -> Language:
     """The compiled language ``code`` of ``kb`` (default ``en``, else its only/first one)."""
     languages = kb.section(LANGUAGES)
     if code is not None and not isinstance(code, str):
@@ -30,7 +30,7 @@ def language(kb: KnowledgeBase, code: str | None = None) -> Language:
     return found
 
 
-def meaning(kb: KnowledgeBase, utterance: str, *, language_code: str | None = None) -> Meaning:
+def meaning(kb: CompiledRuleSet, utterance: str, *, language_code: str | None = None) -> Meaning:
     """MEANING(u) = [c_u1, c_u2], the intention, negation, confidence and span of ``utterance``.
 
     An empty or whitespace-only utterance is [NOTHING, NULL]. Raises :class:`InputError` for

@@ -18,8 +18,8 @@ from hypothesis import strategies as st
 from empathy_rules.dialogue._touch import Touch, TouchPositions
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge._kb import KnowledgeBase
-    from empathy_rules.knowledge._questions import ConditionalQuestion
+    from empathy_rules import KnowledgeBase
+    from empathy_rules.knowledge import ConditionalQuestion
 
 __all__ = ["TurnInput", "positions", "touch_events", "turns", "utterances"]
 
@@ -37,14 +37,14 @@ class TurnInput:
 
 def _examples(kb: KnowledgeBase) -> list[str]:
     found: list[str] = []
-    for intention in kb.section("intentions").values():
+    for intention in kb.language.intentions.values():
         found.extend(getattr(intention, "examples", ()))
     return sorted(set(found))
 
 
 def _words(kb: KnowledgeBase) -> list[str]:
     words: set[str] = set()
-    for vocabulary in kb.section("vocabularies").values():
+    for vocabulary in kb.language.vocabularies.values():
         words.update(getattr(vocabulary, "words", {}))
     return sorted(words)
 

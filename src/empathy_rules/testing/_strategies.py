@@ -14,8 +14,8 @@ from typing import Any
 import yaml
 from hypothesis import strategies as st
 
+from empathy_rules import compile_rule_set
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
-from empathy_rules.knowledge import compile_rule_set
 
 __all__ = ["assert_valid", "rule_sets", "write_rule_set"]
 
