@@ -27,6 +27,7 @@ def test_public_names_are_pinned() -> None:
             "RuleSetError",
             "Severity",
             "SourceLocation",
+            "TestRun",
             "Touch",
             "TouchAttribute",
             "Turn",
@@ -37,6 +38,7 @@ def test_public_names_are_pinned() -> None:
             "default_kinds",
             "load",
             "load_default",
+            "run_tests",
         ]
     )
     for name in er.__all__:

@@ -16,8 +16,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
-from empathy_rules.dialogue._rule_tests import tick_clock
+from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch, tick_clock
 from empathy_rules.dialogue._touch import TouchPositions
 from empathy_rules.knowledge import Winner
 from empathy_rules.testing import positions, turns, utterances

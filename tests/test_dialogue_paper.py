@@ -7,8 +7,7 @@ import itertools
 import pytest
 
 import empathy_rules as er
-from empathy_rules.dialogue import Conversation, Response, Touch
-from empathy_rules.dialogue._rule_tests import run_rule_tests, tick_clock
+from empathy_rules.dialogue import Conversation, Response, Touch, tick_clock
 
 from .test_knowledge_questions import TABLE_1, TABLE_2, TABLE_4
 
@@ -116,7 +115,7 @@ def test_table_10_example_communication() -> None:
 
 
 def test_bundled_rule_tests_pass() -> None:
-    outcomes = run_rule_tests(KB)
+    outcomes = er.run_tests(KB).outcomes
     assert len(outcomes) >= 30
     assert [o.test.name for o in outcomes if not o.passed] == []
 

@@ -9,7 +9,7 @@ import empathy_rules.experiments as ex
 from empathy_rules.experiments._plots import plot_report
 
 PINNED = [
-    "KINDS",
+    "KINDS", "EXAMPLE_MEASURES", "WizardConsole", "plot_report",
     "DEFAULT_FEEDBACK", "ELEMENTS", "EXAMPLES", "EXAMPLE_LABEL", "LOG_SCHEMA", "Annotation",
     "Annotations", "AnovaReport", "AnovaRow", "Condition", "Factor", "FactorValue",
     "InteractionComponent", "InteractionLog", "InteractionReport", "InteractionSet", "Item",

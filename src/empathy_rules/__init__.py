@@ -24,7 +24,15 @@ if TYPE_CHECKING:
     )
     from empathy_rules.attributes import AnswerAttribute, TouchAttribute
     from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
-    from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch, Turn
+    from empathy_rules.dialogue import (
+        Conversation,
+        InteractionLog,
+        Response,
+        TestRun,
+        Touch,
+        Turn,
+        run_tests,
+    )
     from empathy_rules.emotion import EmotionModel, Expression
     from empathy_rules.errors import EmpathyRulesError, InputError, RuleSetError, UnknownNameError
     from empathy_rules.knowledge import (
@@ -56,6 +64,7 @@ __all__ = [
     "RuleSetError",
     "Severity",
     "SourceLocation",
+    "TestRun",
     "Touch",
     "TouchAttribute",
     "Turn",
@@ -66,6 +75,7 @@ __all__ = [
     "default_kinds",
     "load",
     "load_default",
+    "run_tests",
 ]
 
 _WHERE: dict[str, str | tuple[str, str]] = {
@@ -81,7 +91,9 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "Conversation": "dialogue",
     "InteractionLog": "dialogue",
     "Response": "dialogue",
+    "TestRun": "dialogue",
     "Touch": "dialogue",
+    "run_tests": "dialogue",
     "Turn": "dialogue",
     "EmotionModel": "emotion",
     "Expression": "emotion",

@@ -12,6 +12,7 @@ from empathy_rules import load, load_default
 from empathy_rules.devices import (
     ArrayAudioSource,
     DeviceProfile,
+    FaceDetector,
     FeatureLogSource,
     FrameSource,
     HaarFaceDetector,
@@ -20,7 +21,6 @@ from empathy_rules.devices import (
     TouchReplaySource,
     feature_steps,
 )
-from empathy_rules.devices._video import FaceDetector
 from empathy_rules.errors import InputError
 
 NAME = "features"

@@ -7,7 +7,7 @@ import json
 from typing import TextIO
 
 from empathy_rules import load
-from empathy_rules.dialogue._match import match_answer
+from empathy_rules.dialogue import match_answer
 from empathy_rules.language import meaning
 
 NAME = "meaning"

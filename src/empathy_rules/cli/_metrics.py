@@ -10,12 +10,15 @@ from typing import Any, TextIO
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import (
     EXAMPLE_LABEL,
+    EXAMPLE_MEASURES,
     EXAMPLES,
     analyse_questionnaire,
     box_plots,
     example_file,
+    example_reference,
     measure_interactions,
     measure_recognition,
+    plot_report,
     read_annotations,
     read_interaction_logs,
     read_responses,
@@ -24,8 +27,6 @@ from empathy_rules.experiments import (
     simulate_study,
     study_report,
 )
-from empathy_rules.experiments._examples import EXAMPLE_MEASURES, example_reference
-from empathy_rules.experiments._plots import plot_report
 
 NAME = "metrics"
 HELP = "measure a study: questionnaire (FFV/EFV), interactions, recognition, anova"

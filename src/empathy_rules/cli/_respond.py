@@ -7,8 +7,7 @@ import json
 from typing import TextIO
 
 from empathy_rules.cli._common import add_rules_option, load_rules
-from empathy_rules.dialogue import Conversation, Touch
-from empathy_rules.dialogue._rule_tests import tick_clock
+from empathy_rules.dialogue import Conversation, Touch, tick_clock
 
 NAME = "respond"
 HELP = "run one conversation turn: the robot asks, the person answers and touches"

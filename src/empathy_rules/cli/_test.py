@@ -6,9 +6,8 @@ import argparse
 import json
 from typing import Any, TextIO
 
-from empathy_rules import load
+from empathy_rules import load, run_tests
 from empathy_rules.cli._common import finite_float
-from empathy_rules.dialogue._rule_tests import coverage, run_rule_tests
 
 NAME = "test"
 HELP = "run the rule tests (kind: dialogue-tests) of rule sets"
@@ -62,29 +61,12 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     failed = False
     reports: list[dict[str, Any]] = []
     for source in args.paths or [None]:
-        kb = load(source)
-        outcomes = run_rule_tests(kb)
-        bad = [o for o in outcomes if not o.passed]
-        failed |= bool(bad)
-        report: dict[str, Any] = {
-            "rule_set": kb.name,
-            "passed": len(outcomes) - len(bad),
-            "failed": len(bad),
-            "failures": [
-                {
-                    "test": o.test.name,
-                    "location": str(o.test.location),
-                    "problems": list(o.failures) or [o.error],
-                }
-                for o in bad
-            ],
-        }
-        if args.coverage or args.min_coverage is not None:
-            cov = coverage(kb, outcomes)
-            report["coverage"] = cov.to_json()
-            if args.min_coverage is not None and cov.percent < args.min_coverage:
-                failed = True
-                report["coverage"]["below_minimum"] = args.min_coverage
+        run = run_tests(load(source))
+        failed |= not run.passed
+        report = run.to_json(with_coverage=args.coverage or args.min_coverage is not None)
+        if args.min_coverage is not None and run.coverage.percent < args.min_coverage:
+            failed = True
+            report["coverage"]["below_minimum"] = args.min_coverage
         reports.append(report)
     if args.format == "json":
         json.dump(reports if len(reports) > 1 else reports[0], out, indent=2, ensure_ascii=False)

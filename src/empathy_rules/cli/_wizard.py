@@ -9,7 +9,7 @@ from typing import TextIO
 from empathy_rules.cli._common import add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog
 from empathy_rules.errors import InputError
-from empathy_rules.experiments._wizard import WizardConsole
+from empathy_rules.experiments import WizardConsole
 
 NAME = "wizard"
 HELP = "Wizard-of-Oz console: type the observed answer/touch attributes, the robot replies"

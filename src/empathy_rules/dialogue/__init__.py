@@ -5,6 +5,7 @@ Steps 2-5 and returns a :class:`Response` with the reply text, the answer and to
 attributes and a :class:`Trace` of every decision.
 """
 
+from empathy_rules.dialogue._clocks import tick_clock
 from empathy_rules.dialogue._conversation import Conversation, Response, Turn
 from empathy_rules.dialogue._kinds import KINDS
 from empathy_rules.dialogue._log import SCHEMA as LOG_SCHEMA
@@ -15,9 +16,8 @@ from empathy_rules.dialogue._rule_tests import (
     Coverage,
     DialogueTest,
     TestOutcome,
-    coverage,
-    run_rule_tests,
-    tick_clock,
+    TestRun,
+    run_tests,
 )
 from empathy_rules.dialogue._touch import Touch, TouchPositions, TouchReading
 from empathy_rules.dialogue._trace import CellChoice, Trace
@@ -33,14 +33,14 @@ __all__ = [
     "Policy",
     "Response",
     "TestOutcome",
+    "TestRun",
     "Touch",
     "TouchPositions",
     "TouchReading",
     "TouchSelection",
     "Trace",
     "Turn",
-    "coverage",
     "match_answer",
-    "run_rule_tests",
+    "run_tests",
     "tick_clock",
 ]

@@ -1,19 +1,19 @@
 """Rule tests written in YAML next to the rules (``kind: dialogue-tests``), and their coverage.
 
 Each test is one turn — a question, an utterance, touches — and the answer attribute, touch
-attribute, reply or intention it must give. ``run_rule_tests`` runs them against a knowledge
-base; ``coverage`` reports the PRIORITY cells, REPLY entries and intentions no test exercises.
+attribute, reply or intention it must give. :func:`run_tests` runs them against a knowledge
+base and reports the PRIORITY cells, REPLY entries and intentions no test exercises.
 """
 
 from __future__ import annotations
 
-import itertools
-from collections.abc import Callable, Iterable, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
 
 from empathy_rules.diagnostics import SourceLocation
+from empathy_rules.dialogue._clocks import tick_clock
 from empathy_rules.dialogue._conversation import Conversation, Response
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._touch import DEVICE_PROFILES, Touch, TouchPositions
@@ -27,10 +27,10 @@ __all__ = [
     "Coverage",
     "DialogueTest",
     "TestOutcome",
+    "TestRun",
     "compile_dialogue_tests",
-    "coverage",
     "link_dialogue_tests",
-    "run_rule_tests",
+    "run_tests",
 ]
 
 SECTION = "dialogue-tests"
@@ -104,12 +104,6 @@ def _optional_float(value: Any) -> float | None:
     return None if value is None else float(value)
 
 
-def tick_clock() -> Callable[[], float]:
-    """A clock that advances one second per reading: deterministic turns without sleeping."""
-    ticks = itertools.count()
-    return lambda: float(next(ticks))
-
-
 def link_dialogue_tests(ctx: CompileContext) -> None:
     """Each test must name a question, a policy and touch positions the rule set defines.
 
@@ -146,10 +140,14 @@ def link_dialogue_tests(ctx: CompileContext) -> None:
             )
 
 
-def run_rule_tests(
-    kb: CompiledRuleSet, tests: Iterable[DialogueTest] | None = None
-) -> list[TestOutcome]:
-    """Run rule tests (default: every test in ``kb``) each in a fresh conversation."""
+def run_tests(kb: CompiledRuleSet, tests: Iterable[DialogueTest] | None = None) -> TestRun:
+    """Run rule tests (default: every test in ``kb``), each in a fresh conversation on a
+    :func:`tick_clock`; the result says which failed and what the tests covered."""
+    outcomes = tuple(_outcomes(kb, tests))
+    return TestRun(kb.name, outcomes, _coverage(kb, outcomes))
+
+
+def _outcomes(kb: CompiledRuleSet, tests: Iterable[DialogueTest] | None) -> list[TestOutcome]:
     chosen = list(kb.section(SECTION).values()) if tests is None else list(tests)
     outcomes = []
     for test in chosen:
@@ -217,7 +215,7 @@ class Coverage:
         }
 
 
-def coverage(kb: CompiledRuleSet, outcomes: Iterable[TestOutcome]) -> Coverage:
+def _coverage(kb: CompiledRuleSet, outcomes: Iterable[TestOutcome]) -> Coverage:
     """Which PRIORITY cells, REPLY variants and intentions the outcomes exercised."""
     all_cells = {f"{q.id} {a} × {t}" for q in kb.questions.values() for (a, t) in q.cells}
     all_replies = {
@@ -258,3 +256,42 @@ def coverage(kb: CompiledRuleSet, outcomes: Iterable[TestOutcome]) -> Coverage:
         missing_replies=tuple(sorted(all_replies - replies)),
         missing_intentions=tuple(sorted(all_intentions - intentions)),
     )
+
+
+@dataclass(frozen=True)
+class TestRun:
+    """The rule tests of one rule set: every outcome, and what the tests covered."""
+
+    rule_set: str
+    outcomes: tuple[TestOutcome, ...]
+    coverage: Coverage
+
+    @property
+    def failures(self) -> tuple[TestOutcome, ...]:
+        """The outcomes that did not pass."""
+        return tuple(o for o in self.outcomes if not o.passed)
+
+    @property
+    def passed(self) -> bool:
+        """True when every test passed."""
+        return not self.failures
+
+    def to_json(self, *, with_coverage: bool = False) -> dict[str, Any]:
+        """The run as ``empathy-rules test --format json`` prints it."""
+        bad = self.failures
+        report: dict[str, Any] = {
+            "rule_set": self.rule_set,
+            "passed": len(self.outcomes) - len(bad),
+            "failed": len(bad),
+            "failures": [
+                {
+                    "test": o.test.name,
+                    "location": str(o.test.location),
+                    "problems": list(o.failures) or [o.error],
+                }
+                for o in bad
+            ],
+        }
+        if with_coverage:
+            report["coverage"] = self.coverage.to_json()
+        return report

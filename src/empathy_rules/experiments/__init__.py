@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from empathy_rules.experiments._common import MissingExtraError, SkippedRow
     from empathy_rules.experiments._examples import (
         EXAMPLE_LABEL,
+        EXAMPLE_MEASURES,
         EXAMPLES,
         example_file,
         example_reference,
@@ -54,6 +55,7 @@ if TYPE_CHECKING:
         InteractionLog,
         read_interaction_logs,
     )
+    from empathy_rules.experiments._plots import plot_report
     from empathy_rules.experiments._questionnaire import (
         Condition,
         Factor,
@@ -87,12 +89,14 @@ if TYPE_CHECKING:
         simulate_study,
         study_report,
     )
+    from empathy_rules.experiments._wizard import WizardConsole
 
 __all__ = [
     "DEFAULT_FEEDBACK",
     "ELEMENTS",
     "EXAMPLES",
     "EXAMPLE_LABEL",
+    "EXAMPLE_MEASURES",
     "KINDS",
     "LOG_SCHEMA",
     "Annotation",
@@ -125,6 +129,7 @@ __all__ = [
     "TTest",
     "TTestKind",
     "Trial",
+    "WizardConsole",
     "analyse_questionnaire",
     "box_plots",
     "example_file",
@@ -137,6 +142,7 @@ __all__ = [
     "normalise_utterance",
     "one_way_anova",
     "paper_rounding",
+    "plot_report",
     "read_annotations",
     "read_interaction_logs",
     "read_responses",
@@ -158,6 +164,9 @@ _WHERE: dict[str, tuple[str, str]] = {
     "ELEMENTS": ("_logs", "ELEMENTS"),
     "EXAMPLES": ("_examples", "EXAMPLES"),
     "EXAMPLE_LABEL": ("_examples", "EXAMPLE_LABEL"),
+    "EXAMPLE_MEASURES": ("_examples", "EXAMPLE_MEASURES"),
+    "WizardConsole": ("_wizard", "WizardConsole"),
+    "plot_report": ("_plots", "plot_report"),
     "Factor": ("_questionnaire", "Factor"),
     "FactorValue": ("_sd", "FactorValue"),
     "InteractionComponent": ("_logs", "InteractionComponent"),

@@ -19,6 +19,7 @@ __all__ = [
     "positions",
     "rule_sets",
     "simulate_touch_stream",
+    "tick_clock",
     "touch_events",
     "turns",
     "utterances",
@@ -40,6 +41,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "SimulatedTouch": "_touch_sim",
     "SimulatedTouchStream": "_touch_sim",
     "simulate_touch_stream": "_touch_sim",
+    "tick_clock": ("empathy_rules.dialogue", "tick_clock"),
 }
 
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 from hypothesis import strategies as st
 
-from empathy_rules.dialogue._touch import Touch, TouchPositions
+from empathy_rules.dialogue import Touch, TouchPositions
 
 if TYPE_CHECKING:
     from empathy_rules import KnowledgeBase
