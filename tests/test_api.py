@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 import empathy_rules as er
 
 
@@ -18,11 +20,12 @@ def test_public_names_are_pinned() -> None:
             "EmpathyRulesError",
             "Expression",
             "InputError",
-            "InteractionLog",
+            "InteractionLogWriter",
             "Kind",
             "KindRegistry",
             "KnowledgeBase",
             "LoadLimits",
+            "MissingExtraError",
             "Response",
             "RuleSetError",
             "Severity",
@@ -62,3 +65,13 @@ def test_check_returns_diagnostics_without_raising(tmp_path) -> None:  # type: i
     (tmp_path / "a.yaml").write_text("kind: nope\nversion: 1\n")
     found = er.check(tmp_path)
     assert [d.code for d in found] == ["E102"]
+
+
+def test_the_log_writer_has_its_own_name() -> None:
+    with pytest.warns(DeprecationWarning, match="InteractionLogWriter"):
+        assert er.InteractionLog is er.InteractionLogWriter
+    from empathy_rules import experiments
+
+    read_back: object = experiments.InteractionLog  # the log read back: another thing
+    assert read_back is not er.InteractionLogWriter
+    assert experiments.LOG_SCHEMA is er.dialogue.LOG_SCHEMA

@@ -16,9 +16,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch, tick_clock
+from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch, tick_clock
 from empathy_rules.dialogue._touch import TouchPositions
-from empathy_rules.knowledge import Winner
+from empathy_rules.knowledge import PriorityChoice
 from empathy_rules.testing import positions, turns, utterances
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet
@@ -312,7 +312,7 @@ def test_unknown_policy() -> None:
 
 
 def test_wizard_attributes_skip_match(tmp_path: Path) -> None:
-    log = InteractionLog(tmp_path / "log.jsonl")
+    log = InteractionLogWriter(tmp_path / "log.jsonl")
     conversation = Conversation(KB, clock=tick_clock(), log=log)
     turn = conversation.ask(HEAD)
     response = conversation.respond_attributes(
@@ -371,7 +371,9 @@ def test_wizard_mis_touched_position_follows_the_device_profile(
 
 def test_log_records_each_element_and_survives_a_crash(tmp_path: Path) -> None:
     path = tmp_path / "session.jsonl"
-    conversation = Conversation(KB, clock=tick_clock(), log=InteractionLog(path), session="s1")
+    conversation = Conversation(
+        KB, clock=tick_clock(), log=InteractionLogWriter(path), session="s1"
+    )
     for utterance in ("O.K. I will do it", None):
         turn = conversation.ask(HEAD)
         conversation.respond(turn, utterance, [Touch("left-hand", onset=turn.asked_at + 0.5)])
@@ -401,7 +403,7 @@ def test_log_paths_may_be_str_or_pathlike(tmp_path: Path, kind: str) -> None:
     path = tmp_path / "session.jsonl"
     conversation = Conversation(KB, clock=tick_clock(), log=str(path) if kind == "str" else path)
     conversation.respond(conversation.ask(HEAD), "yes", ["head"])
-    assert isinstance(conversation.log, InteractionLog)
+    assert isinstance(conversation.log, InteractionLogWriter)
     conversation.log.close()
     elements = [json.loads(line)["element"] for line in path.read_text().splitlines()]
     assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
@@ -409,7 +411,7 @@ def test_log_paths_may_be_str_or_pathlike(tmp_path: Path, kind: str) -> None:
 
 def test_log_to_a_text_stream() -> None:
     stream = io.StringIO()
-    log = InteractionLog(stream)
+    log = InteractionLogWriter(stream)
     conversation = Conversation(KB, clock=tick_clock(), log=log)
     conversation.respond(conversation.ask(HEAD), "yes", ["head"])
     direct = Conversation(KB, clock=tick_clock(), log=io.StringIO())
@@ -439,7 +441,7 @@ def test_a_bad_log_is_an_input_error_at_construction(
     if isinstance(target, str):
         target = target.replace("{tmp}", str(tmp_path))
     with pytest.raises(er.InputError, match=re.escape(message)):
-        InteractionLog(target)  # type: ignore[arg-type]
+        InteractionLogWriter(target)  # type: ignore[arg-type]
     with pytest.raises(er.InputError, match=re.escape(message)):
         Conversation(KB, log=target)  # type: ignore[arg-type]
 
@@ -551,7 +553,7 @@ def expected_reply(response: Response, touched: str | None) -> str:
     cell = question.cells[(answer, touch)]
     table = KB.priority_tables[question.priority]  # type: ignore[index]
     winner = cell.use if cell.explicit else table.winner(answer, touch)
-    use_action = winner is Winner.ACTION and cell.action is not None
+    use_action = winner is PriorityChoice.ACTION and cell.action is not None
     spoken = cell.action if use_action and cell.action is not None else cell.utterance
     rule = spoken.select(response.meaning.concepts, KB.concepts)
     if rule.gir and response.meaning.reply:

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 import empathy_rules as er
 from empathy_rules import compile_rule_set
-from empathy_rules.knowledge import Template, Winner
+from empathy_rules.knowledge import PriorityChoice, Template
 from empathy_rules.knowledge._templates import TemplateSyntaxError
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet
@@ -105,7 +105,7 @@ def test_table_4_rule_differs_only_in_affirmative_mis_touched() -> None:
     t2, t4 = KB.priority_tables["PAPER-TABLE-2"], KB.priority_tables["PAPER-TABLE-4"]
     differ = [k for k in t2.cells if t2.winner(*k) is not t4.winner(*k)]
     assert differ == [("AFFIRMATIVE", "MIS-TOUCHED")]
-    assert t4.winner("AFFIRMATIVE", "MIS-TOUCHED") is Winner.ACTION
+    assert t4.winner("AFFIRMATIVE", "MIS-TOUCHED") is PriorityChoice.ACTION
 
 
 @pytest.mark.parametrize("answer", sorted(TABLE_1))
@@ -296,7 +296,7 @@ def test_bracketed_attribute_keys_compile_like_plain_ones(write_rule_set: WriteR
     assert plain is not None
     mine, theirs = kb.question("REQUEST/TOUCH/ABDOMEN"), plain.question("REQUEST/TOUCH/ABDOMEN")
     assert dict(mine.replies) == dict(theirs.replies) and dict(mine.cells) == dict(theirs.cells)
-    assert kb.priority_tables["MINE"].winner("NOTHING", "TOUCHED") is Winner.UTTERANCE
+    assert kb.priority_tables["MINE"].winner("NOTHING", "TOUCHED") is PriorityChoice.UTTERANCE
     twice = BASE_QUESTION.replace(
         '      NEGATIVE: "Oh."\n', '      NEGATIVE: "Oh."\n      <NEGATIVE>: "Hm."\n', 1
     )

@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
     from empathy_rules.dialogue import (
         Conversation,
-        InteractionLog,
+        InteractionLogWriter,
         Response,
         TestRun,
         Touch,
@@ -34,7 +34,13 @@ if TYPE_CHECKING:
         run_tests,
     )
     from empathy_rules.emotion import EmotionModel, Expression
-    from empathy_rules.errors import EmpathyRulesError, InputError, RuleSetError, UnknownNameError
+    from empathy_rules.errors import (
+        EmpathyRulesError,
+        InputError,
+        MissingExtraError,
+        RuleSetError,
+        UnknownNameError,
+    )
     from empathy_rules.knowledge import (
         Checks,
         ConceptHierarchy,
@@ -55,11 +61,12 @@ __all__ = [
     "EmpathyRulesError",
     "Expression",
     "InputError",
-    "InteractionLog",
+    "InteractionLogWriter",
     "Kind",
     "KindRegistry",
     "KnowledgeBase",
     "LoadLimits",
+    "MissingExtraError",
     "Response",
     "RuleSetError",
     "Severity",
@@ -87,9 +94,11 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "EmpathyRulesError": "errors",
     "InputError": "errors",
     "RuleSetError": "errors",
+    "MissingExtraError": "errors",
     "UnknownNameError": "errors",
     "Conversation": "dialogue",
-    "InteractionLog": "dialogue",
+    "InteractionLogWriter": "dialogue",
+    "InteractionLog": ("dialogue", "InteractionLog"),  # deprecated: InteractionLogWriter
     "Response": "dialogue",
     "TestRun": "dialogue",
     "Touch": "dialogue",

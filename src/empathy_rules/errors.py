@@ -7,9 +7,11 @@
     │                            carries every Diagnostic found, not just the first
     └── InputError               a runtime input (utterance, touch, feature record,
         │                        log row, argument) is wrong
-        └── UnknownNameError     a name looked up in a knowledge base is not there; the
-                                 message says "did you mean"; also a KeyError, so
-                                 ``in`` and ``.get`` work as on any mapping
+        ├── UnknownNameError     a name looked up in a knowledge base is not there; the
+        │                        message says "did you mean"; also a KeyError, so
+        │                        ``in`` and ``.get`` work as on any mapping
+        └── MissingExtraError    an optional dependency is not installed; the message
+                                 names the extra that brings it; also an ImportError
 
 Author errors and data errors are different classes so that a robot can keep
 running after a bad input while a bad rule set fails at load time.
@@ -23,7 +25,13 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from empathy_rules.diagnostics import Diagnostic
 
-__all__ = ["EmpathyRulesError", "InputError", "RuleSetError", "UnknownNameError"]
+__all__ = [
+    "EmpathyRulesError",
+    "InputError",
+    "MissingExtraError",
+    "RuleSetError",
+    "UnknownNameError",
+]
 
 
 class EmpathyRulesError(Exception):
@@ -53,3 +61,14 @@ class UnknownNameError(InputError, KeyError):
 
     def __str__(self) -> str:
         return str(self.args[0]) if self.args else ""
+
+
+class MissingExtraError(InputError, ImportError):
+    """An optional dependency is not installed: ``feature`` needs ``requirement`` from ``extra``.
+
+    The message is always ``<feature> needs <requirement>: pip install 'empathy-rules[<extra>]'``.
+    """
+
+    def __init__(self, feature: str, requirement: str, extra: str) -> None:
+        self.extra = extra
+        super().__init__(f"{feature} needs {requirement}: pip install 'empathy-rules[{extra}]'")

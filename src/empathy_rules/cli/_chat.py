@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import TextIO
 
 from empathy_rules.cli._common import add_session_options, load_rules
-from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
+from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch
 from empathy_rules.errors import InputError
 
 NAME = "chat"
@@ -106,7 +106,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if not questions:
         err.write("the rule set has no conditional questions\n")
         return 1
-    log = InteractionLog(args.log) if args.log else None
+    log = InteractionLogWriter(args.log) if args.log else None
     save_history: Callable[[], None] = _keep_no_history
     try:
         conversation = Conversation(kb, policy=args.policy, seed=args.seed, log=log)

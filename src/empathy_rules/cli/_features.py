@@ -9,6 +9,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import load, load_default
+from empathy_rules._extras import pyplot
 from empathy_rules.devices import (
     ArrayAudioSource,
     DeviceProfile,
@@ -120,13 +121,7 @@ def _text(record: dict[str, Any]) -> str:
 
 
 def _plot(records: list[dict[str, Any]], target: str) -> None:
-    try:
-        import matplotlib  # noqa: PLC0415  (optional)
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # noqa: PLC0415
-    except ImportError:
-        raise InputError("--plot needs matplotlib: pip install matplotlib") from None
+    plt = pyplot("--plot")
     keys = [
         k
         for k in (

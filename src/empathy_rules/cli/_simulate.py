@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import KnowledgeBase, load
+from empathy_rules._extras import pyplot
 from empathy_rules.cli._common import finite_float
 from empathy_rules.devices import StreamStats, recorded_feature_steps
 from empathy_rules.emotion import (
@@ -172,13 +173,7 @@ def _tug_rows(trial: TugOfWarTrial) -> Iterator[dict[str, Any]]:
 
 
 def _plot(path: str, trial: OnePlayerTrial | TugOfWarTrial) -> None:
-    try:
-        import matplotlib  # noqa: PLC0415 (an optional extra)
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # noqa: PLC0415
-    except ImportError:
-        raise InputError("--plot needs matplotlib: pip install 'empathy-rules[plot]'") from None
+    plt = pyplot("--plot")
     fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
     if isinstance(trial, OnePlayerTrial):
         series = [("", [s.expression for s in trial.steps])]

@@ -7,7 +7,7 @@ import sys
 from typing import TextIO
 
 from empathy_rules.cli._common import add_session_options, load_rules
-from empathy_rules.dialogue import Conversation, InteractionLog
+from empathy_rules.dialogue import Conversation, InteractionLogWriter
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import WizardConsole
 
@@ -42,7 +42,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     questionnaire = kb.questionnaires.get(args.questionnaire)
     conditions = questionnaire.conditions if questionnaire is not None else ()
     stdin: TextIO = getattr(args, "stdin", None) or sys.stdin
-    log = InteractionLog(args.log) if args.log else None
+    log = InteractionLogWriter(args.log) if args.log else None
     try:
         conversation = Conversation(
             kb, policy=args.policy, seed=args.seed, log=log, session=args.session, wizard=True

@@ -275,9 +275,7 @@ def _cv2() -> Any:
     try:
         import cv2  # noqa: PLC0415  (optional extra)
     except ImportError:
-        raise MissingExtraError(
-            "reading images and video needs OpenCV: pip install 'empathy-rules[vision]'"
-        ) from None
+        raise MissingExtraError("reading images and video", "OpenCV", "vision") from None
     return cv2
 
 
@@ -466,9 +464,7 @@ class MicrophoneSource:
         try:
             import sounddevice  # noqa: PLC0415  (optional extra)
         except (ImportError, OSError):
-            raise MissingExtraError(
-                "the live microphone needs sounddevice: pip install 'empathy-rules[live]'"
-            ) from None
+            raise MissingExtraError("the live microphone", "sounddevice", "live") from None
         self._sd = sounddevice
         self.sample_rate = check_rate(sample_rate, "microphone sample rate")
         self.chunk = max(1, round(chunk * self.sample_rate))

@@ -16,7 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import VideoConfig
-from empathy_rules.errors import InputError
+from empathy_rules.errors import InputError, MissingExtraError
 
 __all__ = [
     "FaceBox",
@@ -29,10 +29,6 @@ __all__ = [
     "gray",
     "screen_motion",
 ]
-
-
-class MissingExtraError(InputError):
-    """An optional dependency is not installed; the message names the extra to install."""
 
 
 @dataclass(frozen=True)
@@ -117,14 +113,14 @@ class HaarFaceDetector:
         try:
             import cv2  # noqa: PLC0415  (optional extra)
         except ImportError:
-            raise MissingExtraError(
-                "face detection needs OpenCV: pip install 'empathy-rules[vision]'"
-            ) from None
+            raise MissingExtraError("face detection", "OpenCV", "vision") from None
         self._cv2 = cv2
         path = str(cv2.data.haarcascades) + "haarcascade_frontalface_default.xml"  # type: ignore[attr-defined]
         self._cascade = cv2.CascadeClassifier(path)
         if self._cascade.empty():
-            raise MissingExtraError(f"OpenCV's face cascade is missing ({path}); use opencv<5")
+            raise MissingExtraError(
+                "face detection", f"OpenCV's face cascade {path} (opencv<5)", "vision"
+            )
         self.config = config
 
     def detect(self, image: NDArray[np.uint8]) -> Sequence[FaceBox]:

@@ -5,11 +5,13 @@ Steps 2-5 and returns a :class:`Response` with the reply text, the answer and to
 attributes and a :class:`Trace` of every decision.
 """
 
+import warnings
+from typing import Any
+
 from empathy_rules.dialogue._clocks import tick_clock
 from empathy_rules.dialogue._conversation import Conversation, Response, Turn
 from empathy_rules.dialogue._kinds import KINDS
-from empathy_rules.dialogue._log import SCHEMA as LOG_SCHEMA
-from empathy_rules.dialogue._log import InteractionLog
+from empathy_rules.dialogue._log import LOG_SCHEMA, InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import Policy, TouchSelection
 from empathy_rules.dialogue._rule_tests import (
@@ -29,7 +31,7 @@ __all__ = [
     "Conversation",
     "Coverage",
     "DialogueTest",
-    "InteractionLog",
+    "InteractionLogWriter",
     "Policy",
     "Response",
     "TestOutcome",
@@ -44,3 +46,14 @@ __all__ = [
     "run_tests",
     "tick_clock",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name == "InteractionLog":  # the writer's name before 0.x; the reader keeps the name
+        warnings.warn(
+            "empathy_rules.dialogue.InteractionLog is now InteractionLogWriter",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return InteractionLogWriter
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
-from empathy_rules.dialogue._log import InteractionLog
+from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
@@ -32,7 +32,7 @@ from empathy_rules.dialogue._touch import (
 )
 from empathy_rules.dialogue._trace import CellChoice, Renderer, Trace
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import Cell, ConditionalQuestion, Reply, Winner, did_you_mean
+from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, Reply, did_you_mean
 from empathy_rules.language import meaning as language_meaning
 
 if TYPE_CHECKING:
@@ -157,7 +157,7 @@ class Conversation:
     ``policy`` names a policy of the rule set (``combined``, ``tbc``, ``dbc`` in the default).
     ``clock`` returns seconds (tests pass a fake clock and never sleep). ``rng`` or ``seed``
     picks SPEECH variants when ``speech_order`` is ``random``; ``cycle`` takes them in order.
-    ``log`` is an :class:`InteractionLog`, a path (``str`` or ``os.PathLike``) to append JSON
+    ``log`` is an :class:`InteractionLogWriter`, a path (``str`` or ``os.PathLike``) to append JSON
     Lines records to, or a text stream with ``write``.
     ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
     A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
@@ -173,7 +173,7 @@ class Conversation:
         rng: random.Random | None = None,
         seed: int | None = None,
         speech_order: str = "random",
-        log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
+        log: InteractionLogWriter | str | os.PathLike[str] | TextIO | None = None,
         session: str = "session",
         wizard: bool = False,
     ) -> None:
@@ -194,7 +194,11 @@ class Conversation:
         self.speech_order = speech_order
         self.session = session
         self.wizard = wizard
-        self.log = log if log is None or isinstance(log, InteractionLog) else InteractionLog(log)
+        self.log = (
+            log
+            if log is None or isinstance(log, InteractionLogWriter)
+            else InteractionLogWriter(log)
+        )
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
@@ -361,7 +365,7 @@ class Conversation:
         if answer is not None and reading is not None:
             cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
             action, spoken = cell.action, cell.utterance
-            if cell.use is Winner.ACTION and action is not None:
+            if cell.use is PriorityChoice.ACTION and action is not None:
                 chosen = "action"
                 text, variant, gir = render(action)
             else:

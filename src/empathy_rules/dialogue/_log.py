@@ -18,12 +18,13 @@ from typing import IO, Any
 
 from empathy_rules.errors import InputError
 
-__all__ = ["SCHEMA", "InteractionLog"]
+__all__ = ["LOG_SCHEMA", "InteractionLogWriter"]
 
-SCHEMA = "empathy-rules/interaction-log/1"
+LOG_SCHEMA = "empathy-rules/interaction-log/1"
+"""The ``schema`` of every record; ``experiments.read_interaction_logs`` reads this one."""
 
 
-class InteractionLog:
+class InteractionLogWriter:
     """Append interaction records to a JSON Lines file (or any text stream with ``write``).
 
     ``target`` is a path (``str`` or ``os.PathLike``), opened for appending, or an open text
@@ -69,7 +70,7 @@ class InteractionLog:
 
     def write(self, record: dict[str, Any]) -> None:
         """Append one record as one line."""
-        line = json.dumps({"schema": SCHEMA, **record}, ensure_ascii=False, allow_nan=False)
+        line = json.dumps({"schema": LOG_SCHEMA, **record}, ensure_ascii=False, allow_nan=False)
         with self._lock:
             self._handle.write(line + "\n")
             self._handle.flush()
@@ -95,7 +96,7 @@ class InteractionLog:
             elif not getattr(self._handle, "closed", False):
                 self._handle.flush()
 
-    def __enter__(self) -> InteractionLog:
+    def __enter__(self) -> InteractionLogWriter:
         return self
 
     def __exit__(

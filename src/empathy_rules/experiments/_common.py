@@ -12,7 +12,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, TextIO
 
-from empathy_rules.errors import EmpathyRulesError, InputError
+from empathy_rules.errors import InputError, MissingExtraError
 
 __all__ = [
     "MissingExtraError",
@@ -29,10 +29,6 @@ __all__ = [
 
 Source = str | os.PathLike[str] | TextIO
 """A file to read: a path, or an open text stream (its ``name`` is used in messages)."""
-
-
-class MissingExtraError(EmpathyRulesError, ImportError):
-    """An optional dependency is missing; the message names the extra to install."""
 
 
 @dataclass(frozen=True)
@@ -153,9 +149,7 @@ def scipy_stats() -> ModuleType:
     try:
         from scipy import stats  # noqa: PLC0415 - optional dependency
     except ImportError:  # pragma: no cover - depends on the environment
-        raise MissingExtraError(
-            "statistics need scipy: pip install 'empathy-rules[analysis]'"
-        ) from None
+        raise MissingExtraError("statistics", "scipy", "analysis") from None
     module: ModuleType = stats
     return module
 

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
+from empathy_rules.dialogue import LOG_SCHEMA
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import (
     Problems,
@@ -32,9 +33,6 @@ __all__ = [
     "InteractionLog",
     "read_interaction_logs",
 ]
-
-LOG_SCHEMA = "empathy-rules/interaction-log/1"
-"""The ``schema`` value of every record this reader understands."""
 
 ELEMENTS = ("ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE")
 """The interaction elements of one component, in their order (paper 000 §4.2)."""

@@ -6,8 +6,8 @@ import os
 from pathlib import Path
 from typing import Any
 
+from empathy_rules._extras import pyplot
 from empathy_rules.errors import InputError
-from empathy_rules.experiments._common import MissingExtraError
 from empathy_rules.experiments._interactions import InteractionReport, RecognitionReport
 from empathy_rules.experiments._sd import QuestionnaireReport
 
@@ -15,16 +15,7 @@ __all__ = ["plot_report"]
 
 
 def _pyplot() -> Any:
-    try:
-        import matplotlib  # noqa: PLC0415
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # noqa: PLC0415
-    except ImportError:  # pragma: no cover - depends on the environment
-        raise MissingExtraError(
-            "plots need matplotlib: pip install 'empathy-rules[analysis]'"
-        ) from None
-    return plt
+    return pyplot("plots")
 
 
 def _folder(folder: str | os.PathLike[str]) -> Path:

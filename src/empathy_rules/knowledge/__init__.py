@@ -29,7 +29,7 @@ from empathy_rules.knowledge._kinds import (
     entry_point_kinds,
 )
 from empathy_rules.knowledge._priority import SECTION as PRIORITY_TABLES
-from empathy_rules.knowledge._priority import PriorityCell, PriorityTable, Winner
+from empathy_rules.knowledge._priority import PriorityCell, PriorityChoice, PriorityTable
 from empathy_rules.knowledge._questions import SECTION as QUESTIONS
 from empathy_rules.knowledge._questions import Cell, ConditionalQuestion, Reply, ReplyRule
 from empathy_rules.knowledge._templates import PLACEHOLDERS, Template, TemplateSyntaxError
@@ -59,6 +59,7 @@ __all__ = [
     "LinkFunction",
     "LoadLimits",
     "PriorityCell",
+    "PriorityChoice",
     "PriorityTable",
     "Reply",
     "ReplyRule",
@@ -66,7 +67,6 @@ __all__ = [
     "SectionTable",
     "Template",
     "TemplateSyntaxError",
-    "Winner",
     "cache_folder",
     "compile_rule_set",
     "did_you_mean",

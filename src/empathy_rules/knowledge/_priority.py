@@ -14,12 +14,12 @@ from empathy_rules.knowledge._concepts import attribute_keys, normalise_referenc
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
 
-__all__ = ["PriorityCell", "PriorityTable", "Winner", "compile_priority_tables"]
+__all__ = ["PriorityCell", "PriorityChoice", "PriorityTable", "compile_priority_tables"]
 
 SECTION = "priority-tables"
 
 
-class Winner(enum.Enum):
+class PriorityChoice(enum.Enum):
     """Which reply a PRIORITY cell chooses."""
 
     ACTION = "action"
@@ -32,7 +32,7 @@ class Winner(enum.Enum):
 class PriorityCell:
     """One cell: the winner, the paper's case number (if any) and a note."""
 
-    winner: Winner
+    winner: PriorityChoice
     case: int | None = None
     note: str = ""
 
@@ -46,7 +46,7 @@ class PriorityTable:
     description: str = ""
     location: SourceLocation | None = field(default=None, compare=False)
 
-    def winner(self, answer: str, touch: str) -> Winner:
+    def winner(self, answer: str, touch: str) -> PriorityChoice:
         """Whose reply wins in the cell (answer, touch)."""
         return self.cells[(answer, touch)].winner
 
@@ -84,10 +84,10 @@ def compile_priority_tables(doc: Document, ctx: CompileContext) -> None:
                     )
                     continue
                 if isinstance(value, str):
-                    cells[(answer, touch)] = PriorityCell(Winner(value))
+                    cells[(answer, touch)] = PriorityCell(PriorityChoice(value))
                 else:
                     cells[(answer, touch)] = PriorityCell(
-                        Winner(value["use"]), value.get("case"), str(value.get("note", ""))
+                        PriorityChoice(value["use"]), value.get("case"), str(value.get("note", ""))
                     )
         table = PriorityTable(name, MappingProxyType(cells), str(body.get("description", "")), at)
         ctx.define(

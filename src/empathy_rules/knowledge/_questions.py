@@ -24,7 +24,7 @@ from empathy_rules.knowledge._concepts import (
 from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document, Path
 from empathy_rules.knowledge._priority import SECTION as PRIORITY_SECTION
-from empathy_rules.knowledge._priority import PriorityTable, Winner
+from empathy_rules.knowledge._priority import PriorityChoice, PriorityTable
 from empathy_rules.knowledge._templates import PLACEHOLDERS, Template, TemplateSyntaxError
 
 __all__ = [
@@ -89,7 +89,7 @@ class Cell:
     touch: str
     action: Reply | None
     utterance: Reply
-    use: Winner
+    use: PriorityChoice
     explicit: bool = False
     """True when the question itself chose ``use`` instead of its PRIORITY table."""
     case: int | None = None
@@ -97,7 +97,7 @@ class Cell:
     @property
     def chosen(self) -> Reply:
         """The reply this cell speaks."""
-        if self.use is Winner.ACTION and self.action is not None:
+        if self.use is PriorityChoice.ACTION and self.action is not None:
             return self.action
         return self.utterance
 
@@ -141,7 +141,7 @@ class _Pending:
     question: ConditionalQuestion
     file: str
     key: str
-    uses: Mapping[tuple[str, str], Winner | None]
+    uses: Mapping[tuple[str, str], PriorityChoice | None]
 
 
 def _as_list(value: Any) -> list[Any]:
@@ -384,7 +384,7 @@ def _compile_question(
                 doc.key_loc(*base, "reply") if "reply" in body else at,
                 hint=f'add `{attr}: "..."` under `reply:`',
             )
-    uses: dict[tuple[str, str], Winner | None] = {}
+    uses: dict[tuple[str, str], PriorityChoice | None] = {}
     cells: dict[tuple[str, str], Cell] = {}
     cell_table: Mapping[str, Any] = body.get("cells", {})
     if touch_position is None and cell_table:
@@ -436,7 +436,7 @@ def _compile_cells(
     base: Path,
     table: Mapping[str, Any],
     replies: Mapping[str, Reply],
-    uses: dict[tuple[str, str], Winner | None],
+    uses: dict[tuple[str, str], PriorityChoice | None],
     cells: dict[tuple[str, str], Cell],
 ) -> None:
     answers = attribute_keys(ctx, doc, table, *base, "cells")
@@ -479,10 +479,10 @@ def _compile_cells(
                 utterance = replies.get(answer)
             if utterance is None:
                 continue
-            use = Winner(spec["use"]) if "use" in spec else None
+            use = PriorityChoice(spec["use"]) if "use" in spec else None
             uses[(answer, touch)] = use
             cells[(answer, touch)] = Cell(
-                answer, touch, action, utterance, use or Winner.ACTION, use is not None
+                answer, touch, action, utterance, use or PriorityChoice.ACTION, use is not None
             )
 
 
@@ -535,7 +535,7 @@ def _bind(
             continue
         entry = priority.cells[key]
         use = explicit or entry.winner
-        if use is Winner.ACTION and cell.action is None:
+        if use is PriorityChoice.ACTION and cell.action is None:
             ctx.error(
                 "E409",
                 f"PRIORITY `{priority.name}` picks REPLY(C_a1) for {key[0]} × "
