@@ -1,4 +1,6 @@
-"""The positional constructors of the per-turn records equal the dataclasses' own."""
+"""The positional constructor the language engine still uses equals the dataclasses' own;
+the dialogue's per-turn records are plain frozen, slotted dataclasses (the trace a
+NamedTuple)."""
 
 from __future__ import annotations
 
@@ -9,8 +11,7 @@ import pytest
 
 import empathy_rules as er
 from empathy_rules._frozen import positional_constructor
-from empathy_rules.dialogue import Conversation, Response, Touch
-from empathy_rules.dialogue._touch import TouchReading
+from empathy_rules.dialogue import Conversation, Response, Touch, TouchReading, Trace, Turn
 from empathy_rules.language import Tokens, language
 
 KB = er.load_default()
@@ -23,26 +24,41 @@ def _rebuilt(record: Any) -> tuple[Any, Any]:
 
 
 def test_records_built_fast_equal_those_built_by_the_class() -> None:
+    record = language(KB).engine.tokenize("I don't feel cold")
+    assert type(record) is Tokens
+    slow, fast = _rebuilt(record)
+    assert fast == slow == record and hash(fast) == hash(slow)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        fast.text = "changed"
+
+
+def test_the_turn_records_are_plain_frozen_slotted_dataclasses() -> None:
     conversation = Conversation(KB, clock=lambda: 0.0)
-    response = conversation.respond(
-        conversation.ask("REQUEST/TOUCH/HEAD"), "I feel cold", [Touch("left-hand")]
-    )
+    turn = conversation.ask("REQUEST/TOUCH/HEAD")
+    response = conversation.respond(turn, "I feel cold", [Touch("left-hand")])
     assert response.trace.touch is not None
-    records = [response, response.trace.touch, language(KB).engine.tokenize("I don't feel cold")]
-    assert {type(r) for r in records} == {Response, TouchReading, Tokens}
+    records = [turn, response, response.trace, response.trace.touch]
+    assert [type(r) for r in records] == [Turn, Response, Trace, TouchReading]
     for record in records:
-        slow, fast = _rebuilt(record)
-        assert fast == slow == record
-        if type(record) is not Response:  # a Response's question holds mappings: unhashable
-            assert hash(fast) == hash(slow)
-        with pytest.raises(dataclasses.FrozenInstanceError):
-            fast.text = "changed"
+        assert not hasattr(record, "__dict__")  # slotted (or a NamedTuple): no instance dict
+        names = getattr(record, "_fields", None) or [
+            f.name
+            for f in dataclasses.fields(record)  # type: ignore[arg-type]
+        ]
+        assert type(record)(*[getattr(record, n) for n in names]) == record
+        with pytest.raises(AttributeError):  # FrozenInstanceError for the dataclasses
+            setattr(record, names[0], None)
 
 
 def test_a_constructor_takes_every_field_and_only_dataclasses() -> None:
-    make = positional_constructor(TouchReading)
-    with pytest.raises(TypeError, match="takes 5 fields, got 2"):
-        make(er.TouchAttribute.TOUCHED, ("TOUCH", "HEAD"))
+    @dataclasses.dataclass(frozen=True)
+    class Pair:
+        a: int
+        b: int
+
+    make = positional_constructor(Pair)
+    with pytest.raises(TypeError, match="takes 2 fields, got 1"):
+        make(1)
 
     @dataclasses.dataclass(frozen=True, slots=True)
     class Slotted:

@@ -15,9 +15,8 @@ import random
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
-from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
@@ -30,7 +29,7 @@ from empathy_rules.dialogue._touch import (
     normalise_touches,
     read_touches,
 )
-from empathy_rules.dialogue._trace import CellChoice, Renderer, Trace
+from empathy_rules.dialogue._trace import Renderer, Trace
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, Reply, did_you_mean
 from empathy_rules.language import meaning as language_meaning
@@ -44,7 +43,7 @@ __all__ = ["Conversation", "Response", "Turn"]
 SPEECH_ORDERS = ("random", "cycle")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Turn:
     """Step 1 done: the robot asked ``speech`` (SPEECH(c_qi)) at ``asked_at``."""
 
@@ -60,30 +59,7 @@ class Turn:
         return (self.asked_at, self.asked_at + self.question.answer_window)
 
 
-class _Decision(NamedTuple):
-    """What ``_decide`` found; the :class:`Trace` is built from it only when someone asks."""
-
-    policy: str
-    question: str
-    step: str
-    utterance: str | None
-    late: bool
-    meaning: Meaning | None
-    answer: AnswerAttribute | None
-    touch: TouchReading | None
-    cell: Cell | None
-    table: str | None
-    chosen: str
-    variant: int | None
-    gir: bool
-    reply: str
-    action_spec: Reply | None
-    utterance_spec: Reply | None
-    policy_text: str | None
-    renderer: Renderer
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Response:
     """The robot's reply r for one turn, with the attributes and the trace behind it."""
 
@@ -96,43 +72,15 @@ class Response:
     touched: str | None
     policy: str
     wizard: bool
-    decision: _Decision = field(repr=False, compare=False)
-
-    @functools.cached_property
-    def trace(self) -> Trace:
-        """Every decision behind this reply (built on first use)."""
-        d = self.decision
-        cell = d.cell
-        return Trace(
-            policy=d.policy,
-            question=d.question,
-            step=d.step,
-            utterance=d.utterance,
-            late=d.late,
-            meaning=d.meaning,
-            answer=d.answer,
-            touch=d.touch,
-            cell=None
-            if cell is None
-            else CellChoice(
-                d.table, cell.answer, cell.touch, cell.use.value, cell.case, cell.explicit
-            ),
-            chosen=d.chosen,
-            variant=d.variant,
-            gir=d.gir,
-            reply=d.reply,
-            action_spec=d.action_spec,
-            utterance_spec=d.utterance_spec,
-            policy_text=d.policy_text,
-            renderer=d.renderer,
-        )
+    trace: Trace = field(repr=False, compare=False)
+    """Every decision behind this reply."""
 
     def to_json(self) -> dict[str, Any]:
         """The ``respond --json`` record."""
         return {
             "question": self.turn.question.id,
             "speech": self.turn.speech,
-            "utterance": self.decision.utterance,
+            "utterance": self.trace.utterance,
             "answer": None if self.answer is None else self.answer.value,
             "touch": None if self.touch is None else self.touch.value,
             "touched": self.touched,
@@ -146,9 +94,6 @@ class Response:
             "wizard": self.wizard,
             "trace": self.trace.to_json(),
         }
-
-
-_response = positional_constructor(Response)
 
 
 class Conversation:
@@ -380,7 +325,7 @@ class Conversation:
             attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
             policy_text = text = self.policy.touch_replies[attribute].render(render.values)
             chosen, step, variant, gir = "policy", "TOUCH-ONLY", None, False
-        decision = _Decision(
+        trace = Trace(
             self.policy.name,
             q.id,
             "WIZARD" if wizard else step,
@@ -400,7 +345,7 @@ class Conversation:
             policy_text,
             render,
         )
-        return _response(
+        return Response(
             turn,
             text,
             answer,
@@ -410,7 +355,7 @@ class Conversation:
             None if reading is None else reading.touched,
             self.policy.name,
             wizard,
-            decision,
+            trace,
         )
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:

@@ -7,7 +7,6 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NoReturn, Protocol
 
-from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import TouchAttribute
 from empathy_rules.dialogue._policies import TouchSelection
 from empathy_rules.errors import InputError
@@ -60,7 +59,7 @@ class Touch:
         return record
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class TouchReading:
     """The result of MEANING(a) and MATCH for one answer window."""
 
@@ -72,9 +71,6 @@ class TouchReading:
     considered: tuple[Touch, ...]
     ignored: tuple[Touch, ...]
     """Touches outside the answer window."""
-
-
-_reading = positional_constructor(TouchReading)
 
 
 @dataclass(frozen=True)
@@ -244,7 +240,7 @@ def read_touches(
         inside = window is None or touch.onset is None or window[0] <= touch.onset <= window[1]
         (considered if inside else ignored).append(touch)
     if not considered:
-        return _reading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), tuple(ignored))
+        return TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), tuple(ignored))
     deciding: Touch
     if selection is TouchSelection.REQUESTED:
         deciding = next(
@@ -260,7 +256,7 @@ def read_touches(
         else TouchAttribute.MIS_TOUCHED
     )
     action = (concepts.lookup(deciding.gesture) if deciding.gesture else None) or "TOUCH"
-    return _reading(
+    return TouchReading(
         attribute,
         (action, deciding.position),
         deciding.position,

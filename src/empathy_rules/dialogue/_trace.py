@@ -1,15 +1,20 @@
-"""One trace per turn: grammar match → intention → concepts → MATCH → touch → PRIORITY → reply."""
+"""One trace per turn: grammar match → intention → concepts → MATCH → touch → PRIORITY → reply.
+
+The :class:`Trace` is the turn's one decision record: the conversation builds it as it
+decides, the :class:`~empathy_rules.dialogue.Response` carries it, and ``explain``, the
+logs, ``--json`` and the rule tests all read it. Rendering the reply not chosen happens
+only when someone asks for it.
+"""
 
 from __future__ import annotations
 
-import functools
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.dialogue._touch import TouchReading
-from empathy_rules.knowledge import ConceptHierarchy, Reply
+from empathy_rules.knowledge import Cell, ConceptHierarchy, Reply
 
 if TYPE_CHECKING:
     from empathy_rules.language import Meaning
@@ -35,7 +40,7 @@ class Renderer(NamedTuple):
         return rule.template.render(self.values), index, False
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class CellChoice:
     """The PRIORITY cell a touch request's turn landed in, and whose reply it chose."""
 
@@ -58,9 +63,12 @@ class CellChoice:
         }
 
 
-@dataclass(frozen=True)
-class Trace:
-    """Everything that decided one reply, in the order the algorithm decided it."""
+class Trace(NamedTuple):
+    """Everything that decided one reply, in the order the algorithm decided it.
+
+    A NamedTuple, not a dataclass: it is built on every turn, and a tuple is built in a
+    fifth of the time a frozen dataclass's ``__init__`` takes for its eighteen fields.
+    """
 
     policy: str
     question: str
@@ -71,25 +79,40 @@ class Trace:
     meaning: Meaning | None
     answer: AnswerAttribute | None
     touch: TouchReading | None
-    cell: CellChoice | None
+    priority_cell: Cell | None
+    """The question's PRIORITY cell the turn landed in (see :attr:`cell`)."""
+    table: str | None
+    """The PRIORITY table the question uses."""
     chosen: str
     """``action``, ``utterance`` or ``policy`` (a touch-only policy's own reply)."""
     variant: int | None
     gir: bool
     reply: str
-    action_spec: Reply | None = field(default=None, repr=False)
-    utterance_spec: Reply | None = field(default=None, repr=False)
+    action_spec: Reply | None = None
+    utterance_spec: Reply | None = None
     policy_text: str | None = None
-    renderer: Renderer | None = field(default=None, repr=False, compare=False)
+    renderer: Renderer | None = None
 
-    @functools.cached_property
+    def __repr__(self) -> str:
+        shown = ("policy", "question", "step", "utterance", "answer", "chosen", "reply")
+        return "Trace(" + ", ".join(f"{k}={getattr(self, k)!r}" for k in shown) + ")"
+
+    @property
+    def cell(self) -> CellChoice | None:
+        """The PRIORITY cell the turn landed in and whose reply it chose (touch requests)."""
+        c = self.priority_cell
+        if c is None:
+            return None
+        return CellChoice(self.table, c.answer, c.touch, c.use.value, c.case, c.explicit)
+
+    @property
     def action_reply(self) -> str | None:
         """REPLY(C_a1) as it would be spoken (None is NULL or not applicable)."""
         if self.policy_text is not None:
             return self.policy_text
         return self._render(self.action_spec)
 
-    @functools.cached_property
+    @property
     def utterance_reply(self) -> str | None:
         """REPLY(C_u1) as it would be spoken (None when speech was not used)."""
         return self._render(self.utterance_spec)
@@ -163,13 +186,11 @@ class Trace:
                 f"6. MEANING(a) = [{a1}, {a2}] from {len(self.touch.considered)} touch(es)"
                 f"{ignored} → C_a1 = [{self.touch.attribute.value}, {self.question}]"
             )
-        if self.cell is not None:
-            case = f", case {self.cell.case}" if self.cell.case else ""
-            source = "the question's own choice" if self.cell.explicit else f"{self.cell.table}"
-            lines.append(
-                f"7. PRIORITY({self.cell.answer}, {self.cell.touch}) = {self.cell.use}"
-                f" ({source}{case})"
-            )
+        cell = self.cell
+        if cell is not None:
+            case = f", case {cell.case}" if cell.case else ""
+            source = "the question's own choice" if cell.explicit else f"{cell.table}"
+            lines.append(f"7. PRIORITY({cell.answer}, {cell.touch}) = {cell.use} ({source}{case})")
         lines.append(f"   REPLY(C_a1) = {_show(self.action_reply)}")
         lines.append(f"   REPLY(C_u1) = {_show(self.utterance_reply)}")
         gir = " (GIR's reply)" if self.gir else ""
