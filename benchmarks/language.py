@@ -1,4 +1,4 @@
-"""Benchmark of MEANING(u) (issue 3): ``python benchmarks/language.py [--repeat N]``.
+"""Benchmark of MEANING(u): ``python benchmarks/language.py [--repeat N]``.
 
 Prints one JSON object. Throughput is measured on the held-out corpus
 (``tests/data/language/heldout.yaml``), one core, best of ``--repeat`` passes:

@@ -521,7 +521,7 @@ def test_shortest_recording_ends_the_steps_unless_longest_is_asked(tmp_path: Pat
 
 
 def test_recorded_steps_drive_the_bundled_emotion_model(tmp_path: Path) -> None:
-    """The records carry what the emotion engine's trees read (integration with issue 5)."""
+    """The records carry what the emotion engine's trees read (devices to emotion)."""
     import empathy_rules as er
     from empathy_rules.emotion import EmotionModel
 

@@ -492,7 +492,7 @@ _TABLE: tuple[Code, ...] = (
         "`factors: {familiarity: {}, enjoyment: {}}` with no item listing `enjoyment`",
         "add the factor to the items that measure it, or remove it",
     ),
-    # -- language (issue 3) -------------------------------------------------------------------
+    # -- language -------------------------------------------------------------------------
     Code(
         "E501",
         "example does not yield its intention",

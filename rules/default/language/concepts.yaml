@@ -1,7 +1,7 @@
 kind: concept-hierarchy
 version: 1
 description: >
-  Concepts of the language layer (issue 3): the 81 speech intentions (each intention id is a
+  Concepts of the language layer: the 81 speech intentions (each intention id is a
   concept, placed under an intention group) and the concepts the English vocabulary maps
   words to. The core concepts (AFFIRMATIVE, COLD, HOT, FEEL, TIRED, HEAD ...) live in
   rules/default/concepts.yaml.

@@ -1,4 +1,4 @@
-# Held-out utterances for intention accuracy (issue 3). Written as users of a companion robot
+# Held-out utterances for intention accuracy. Written as users of a companion robot
 # would say them to speech recognition (any case, missing punctuation, fillers, repeats),
 # independently of rules/default/language/*.yaml. Each row: [utterance, intention] or
 # [utterance, intention, negated]. Do not tune the rules on this file.
