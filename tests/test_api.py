@@ -57,8 +57,8 @@ def test_error_tree() -> None:
 def test_testing_helpers_are_exported() -> None:
     from empathy_rules import testing
 
-    for name in testing.__all__:
-        assert getattr(testing, name) is not None, name
+    assert not [name for name in testing.__all__ if not hasattr(testing, name)]
+    assert dir(testing) == sorted(testing.__all__)
 
 
 def test_check_returns_diagnostics_without_raising(tmp_path) -> None:  # type: ignore[no-untyped-def]

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from empathy_rules import KnowledgeBase, load
+from empathy_rules import KnowledgeBase
 from empathy_rules.emotion import (
     AtTimeout,
     EmotionModelSpec,
@@ -29,18 +29,10 @@ from empathy_rules.testing._participants import (
     ScriptedParticipant,
     StochasticParticipant,
 )
-from tests.emotion_support import emotion_rules
+from tests import emotion_support
 
-
-@pytest.fixture(scope="module")
-def kb(tmp_path_factory: pytest.TempPathFactory) -> KnowledgeBase:
-    return load(emotion_rules(tmp_path_factory.mktemp("emotion") / "rules"))
-
-
-@pytest.fixture(scope="module")
-def spec(kb: KnowledgeBase) -> EmotionModelSpec:
-    value: EmotionModelSpec = kb.section("emotion-models")["default"]
-    return value
+kb = emotion_support.kb  # the shared fixture
+spec = emotion_support.spec  # the shared fixture
 
 
 def behaviour_spec(kb: KnowledgeBase, name: str) -> tuple[EmotionModelSpec, ParticipantProfile]:

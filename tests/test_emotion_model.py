@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from empathy_rules import KnowledgeBase, emotion, load
+from empathy_rules import emotion
 from empathy_rules.emotion import (
     AbsorbedCycle,
     EmotionModel,
@@ -20,20 +20,10 @@ from empathy_rules.emotion import (
     WhileAbsorbed,
 )
 from empathy_rules.errors import InputError
-from tests.emotion_support import emotion_rules
+from tests import emotion_support
 
-
-@pytest.fixture(scope="module")
-def kb(tmp_path_factory: pytest.TempPathFactory) -> KnowledgeBase:
-    return load(emotion_rules(tmp_path_factory.mktemp("emotion") / "rules"))
-
-
-@pytest.fixture(scope="module")
-def spec(kb: KnowledgeBase) -> EmotionModelSpec:
-    value = kb.section("emotion-models")["default"]
-    assert isinstance(value, EmotionModelSpec)
-    return value
-
+kb = emotion_support.kb  # the shared fixture
+spec = emotion_support.spec  # the shared fixture
 
 LIKED = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 0.5}
 DISLIKED = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 5.0}

@@ -17,12 +17,10 @@ from empathy_rules.diagnostics import Diagnostic
 from empathy_rules.emotion import Band, DecisionTree
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge.resources import bundled
+from tests import emotion_support
 from tests.emotion_support import emotion_rules
 
-
-@pytest.fixture(scope="module")
-def kb(tmp_path_factory: pytest.TempPathFactory) -> KnowledgeBase:
-    return load(emotion_rules(tmp_path_factory.mktemp("emotion") / "rules"))
+kb = emotion_support.kb  # the shared fixture
 
 
 def compiled(

@@ -26,8 +26,7 @@ PINNED = [
 
 def test_all_is_pinned_and_importable() -> None:
     assert sorted(ex.__all__) == sorted(PINNED)
-    for name in ex.__all__:
-        assert getattr(ex, name) is not None
+    assert not [name for name in ex.__all__ if not hasattr(ex, name)]
 
 
 def test_log_schema_is_the_conversation_engines() -> None:

@@ -14,7 +14,7 @@ def test_public_names() -> None:
         "Sense", "Tokens", "Vocabulary", "build_parser", "language", "meaning",
     ])  # fmt: skip
     for name in lang.__all__:
-        assert getattr(lang, name) is not None
+        assert hasattr(lang, name), name
 
 
 def test_one_engine_serves_many_threads() -> None:

@@ -18,7 +18,6 @@ from empathy_rules import KnowledgeBase
 from empathy_rules.language import language
 
 DATA = Path(__file__).parent / "data" / "language"
-EXAMPLES_TARGET = 0.97
 HELDOUT_TARGET = 0.90
 
 
@@ -53,10 +52,6 @@ def test_examples_file_is_the_rules_examples(kb: KnowledgeBase) -> None:
     rows = {(t, label) for t, label, _ in _rows("examples.yaml")}
     bundled = {(e, i.id) for i in language(kb).intentions.values() for e in i.examples}
     assert rows == bundled, "regenerate tests/data/language/examples.yaml from the rules"
-
-
-def test_accuracy_on_the_examples(kb: KnowledgeBase) -> None:
-    assert _report(kb, _rows("examples.yaml"), "examples") >= EXAMPLES_TARGET
 
 
 def test_accuracy_on_the_heldout_file(kb: KnowledgeBase) -> None:

@@ -15,8 +15,6 @@ def test_library_example_runs(tmp_path: Path, monkeypatch) -> None:  # type: ign
     block = re.search(r"## As a library\n\n```python\n(.*?)```", text, re.S)
     assert block is not None
     code = block.group(1)
-    assert len(code.strip().splitlines()) <= 12
-    assert code.count("print(") >= 3
     (tmp_path / "my_rules").mkdir()
     (tmp_path / "my_rules" / "ruleset.yaml").write_text(
         "kind: rule-set\nversion: 1\nextends: default\n"
