@@ -84,39 +84,42 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
             path = Path(entry.path)
             if entry.name.startswith("."):
                 continue
-            if entry.is_symlink():
-                try:
-                    target = _resolve(path)
-                except (OSError, RuntimeError):
-                    if path.suffix in _SUFFIXES or not path.suffix:
-                        diagnostics.append(
-                            _error(
-                                display_path(path),
-                                "E202",
-                                "symlink loop or broken symlink",
-                                hint="remove or fix the link",
-                            )
-                        )
-                    continue
-                if not _inside(target, root):
-                    if target.is_dir() or path.suffix in _SUFFIXES:
-                        diagnostics.append(
-                            _error(
-                                display_path(path),
-                                "E201",
-                                f"symlink leads outside the rule-set folder (to {target})",
-                            )
-                        )
-                    continue
-                if target.is_dir():
-                    subfolders.append(target)
-                elif path.suffix in _SUFFIXES:
-                    yield path
-            elif entry.is_dir(follow_symlinks=False):
-                subfolders.append(path)
+            target = _followed(path, root, diagnostics) if entry.is_symlink() else path
+            if target is None:
+                continue
+            if target.is_dir() if entry.is_symlink() else entry.is_dir(follow_symlinks=False):
+                subfolders.append(target)
             elif path.suffix in _SUFFIXES:
                 yield path
         pending.extend(reversed(subfolders))
+
+
+def _followed(path: Path, root: Path, diagnostics: list[Diagnostic]) -> Path | None:
+    """Where the symlink ``path`` leads, or None (with a diagnostic) when it may not be read."""
+    try:
+        target = _resolve(path)
+    except (OSError, RuntimeError):
+        if path.suffix in _SUFFIXES or not path.suffix:
+            diagnostics.append(
+                _error(
+                    display_path(path),
+                    "E202",
+                    "symlink loop or broken symlink",
+                    hint="remove or fix the link",
+                )
+            )
+        return None
+    if not _inside(target, root):
+        if target.is_dir() or path.suffix in _SUFFIXES:
+            diagnostics.append(
+                _error(
+                    display_path(path),
+                    "E201",
+                    f"symlink leads outside the rule-set folder (to {target})",
+                )
+            )
+        return None
+    return target
 
 
 def _glob_regex(pattern: str) -> re.Pattern[str]:
@@ -252,63 +255,41 @@ def _peek_kind(path: Path, limits: LoadLimits) -> str | None:
 def _extends(
     root: Path, value: str, manifest: Document, diagnostics: list[Diagnostic]
 ) -> Path | None:
+    """The rule set ``extends: value`` names, or None (and a diagnostic at the key)."""
     if value == DEFAULT_NAME:
         return bundled(f"rules/{DEFAULT_NAME}")
-    target = root / value
-    try:
-        resolved = _resolve(target)
-    except FileNotFoundError:
+    resolved, problem = _extended(root, value)
+    if problem is not None:
         at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E204",
-                f"`extends: {value}` names nothing",
-                hint="use `default` or a folder inside this rule set",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
-    except (OSError, RuntimeError):
-        at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E202",
-                f"`extends: {value}` is a symlink loop",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
-    if resolved in (root, root / MANIFEST):
-        at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E203",
-                f"`extends: {value}` names this rule set itself",
-                hint="extend `default` or another folder",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
-    if not _inside(resolved, root):
-        at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E201",
-                f"`extends: {value}` leaves the rule-set folder",
-                hint="extend `default`, or a rule set inside this folder",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
+        diagnostics.append(_error(at.file, *problem, line=at.line, column=at.column))
     return resolved
+
+
+def _extended(root: Path, value: str) -> tuple[Path | None, tuple[str, str, str | None] | None]:
+    """The folder ``extends: value`` names inside ``root``, or what is wrong with it."""
+    try:
+        resolved = _resolve(root / value)
+    except FileNotFoundError:
+        return None, (
+            "E204",
+            f"`extends: {value}` names nothing",
+            "use `default` or a folder inside this rule set",
+        )
+    except (OSError, RuntimeError):
+        return None, ("E202", f"`extends: {value}` is a symlink loop", None)
+    if resolved in (root, root / MANIFEST):
+        return None, (
+            "E203",
+            f"`extends: {value}` names this rule set itself",
+            "extend `default` or another folder",
+        )
+    if not _inside(resolved, root):
+        return None, (
+            "E201",
+            f"`extends: {value}` leaves the rule-set folder",
+            "extend `default`, or a rule set inside this folder",
+        )
+    return resolved, None
 
 
 def _select(
