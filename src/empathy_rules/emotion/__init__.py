@@ -2,7 +2,7 @@
 
 ::
 
-    robot = EmotionModel(kb.section("emotion-models")["default"])
+    robot = EmotionModel(kb.emotion.models["default"])
     expr = robot.step(features)      # Expression(level, face, motion, steps, score, ...)
 """
 

@@ -2,7 +2,7 @@
 
 ::
 
-    q = kb.section("questionnaires")["paper-000-sd"]
+    q = kb.questionnaires["paper-000-sd"]
     report = analyse_questionnaire(read_responses("responses.csv", q))   # FFV, EFV, t-tests
     log = read_interaction_logs(["s1.jsonl", "s2.jsonl"])
     table = measure_interactions(log, read_annotations("annotations.csv"))  # IC ... LTE, F(X, Y)
