@@ -360,6 +360,30 @@ def measure_interactions(
     problems = Problems(skip_bad=skip_bad)
     problems.skipped.extend(log.skipped)
     problems.skipped.extend(annotations.skipped)
+    series = _series(log, annotations, set_of_policy, problems)
+    results: list[MeasureResult] = []
+    cr_moves: dict[InteractionSet, tuple[int, int, int]] = {}
+    er_moves: dict[InteractionSet, tuple[int, int, int]] = {}
+    for set_ in InteractionSet:
+        entries = series.get(set_)
+        if not entries:
+            continue
+        totals, steps, cr_moves[set_], er_moves[set_] = _measure_set(entries, mode, ce_min_level)
+        results.extend(MeasureResult(set_, m, totals[m], len(entries), steps) for m in Measure)
+    if not results:
+        raise InputError("no annotated components to measure")
+    return InteractionReport(
+        tuple(results), mode, ce_min_level, cr_moves, er_moves, tuple(problems.skipped)
+    )
+
+
+def _series(
+    log: InteractionLog,
+    annotations: Annotations,
+    set_of_policy: Mapping[str, InteractionSet],
+    problems: Problems,
+) -> dict[InteractionSet, list[tuple[str, int, int]]]:
+    """(session, CR, ER) of every annotated component, in log order, by set TI / DI."""
     pairs = _joined(log, annotations, problems)
     annotated = {c.key for c, _ in pairs}
     for c in log.components:
@@ -386,40 +410,35 @@ def measure_interactions(
             )
             continue
         series.setdefault(set_, []).append((component.session, a.cr, a.er))
-    results: list[MeasureResult] = []
-    cr_moves: dict[InteractionSet, tuple[int, int, int]] = {}
-    er_moves: dict[InteractionSet, tuple[int, int, int]] = {}
-    for set_ in InteractionSet:
-        entries = series.get(set_)
-        if not entries:
-            continue
-        chains: list[list[tuple[int, int]]] = []
-        last_session: str | None = None
-        for session, cr, er in entries:
-            if not chains or (mode is SequenceMode.SESSION and session != last_session):
-                chains.append([])
-            chains[-1].append((cr, er))
-            last_session = session
-        totals = dict.fromkeys(Measure, 0)
-        steps = cr_up = cr_down = er_up = er_down = 0
-        for chain in chains:
-            crs = [lv[0] for lv in chain]
-            ers = [lv[1] for lv in chain]
-            for measure, values in indicators(crs, ers, ce_min_level=ce_min_level).items():
-                totals[measure] += sum(values)
-            steps += len(chain) - 1
-            up, down, _ = transitions(crs)
-            cr_up, cr_down = cr_up + up, cr_down + down
-            up, down, _ = transitions(ers)
-            er_up, er_down = er_up + up, er_down + down
-        results.extend(MeasureResult(set_, m, totals[m], len(entries), steps) for m in Measure)
-        cr_moves[set_] = (cr_up, cr_down, steps - cr_up - cr_down)
-        er_moves[set_] = (er_up, er_down, steps - er_up - er_down)
-    if not results:
-        raise InputError("no annotated components to measure")
-    return InteractionReport(
-        tuple(results), mode, ce_min_level, cr_moves, er_moves, tuple(problems.skipped)
-    )
+    return series
+
+
+def _measure_set(
+    entries: list[tuple[str, int, int]], mode: SequenceMode, ce_min_level: int
+) -> tuple[dict[Measure, int], int, tuple[int, int, int], tuple[int, int, int]]:
+    """One set's indicator totals, its steps, and its CR and ER moves (up, down, level)."""
+    chains: list[list[tuple[int, int]]] = []
+    last_session: str | None = None
+    for session, cr, er in entries:
+        if not chains or (mode is SequenceMode.SESSION and session != last_session):
+            chains.append([])
+        chains[-1].append((cr, er))
+        last_session = session
+    totals = dict.fromkeys(Measure, 0)
+    steps = cr_up = cr_down = er_up = er_down = 0
+    for chain in chains:
+        crs = [lv[0] for lv in chain]
+        ers = [lv[1] for lv in chain]
+        for measure, values in indicators(crs, ers, ce_min_level=ce_min_level).items():
+            totals[measure] += sum(values)
+        steps += len(chain) - 1
+        up, down, _ = transitions(crs)
+        cr_up, cr_down = cr_up + up, cr_down + down
+        up, down, _ = transitions(ers)
+        er_up, er_down = er_up + up, er_down + down
+    cr_moves = (cr_up, cr_down, steps - cr_up - cr_down)
+    er_moves = (er_up, er_down, steps - er_up - er_down)
+    return totals, steps, cr_moves, er_moves
 
 
 # -- recognition rates -------------------------------------------------------------------------

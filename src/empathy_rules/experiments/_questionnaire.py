@@ -144,79 +144,85 @@ def _compile_one(
     doc: Document, ctx: CompileContext, name: str, body: Mapping[str, Any]
 ) -> Questionnaire | None:
     at: tuple[str, ...] = ("questionnaires", name)
-    ok = True
-    raw_scale = body["scale"]
     basis = ScoreBasis(body.get("score", ScoreBasis.OF_MAXIMUM.value))
-    if raw_scale["min"] >= raw_scale["max"]:
-        ctx.error(
-            "E903",
-            f"scale min {raw_scale['min']} is not below max {raw_scale['max']}",
-            doc.loc(*at, "scale", "min"),
-            hint="write the lowest rating as `min` and the highest as `max`",
-        )
-        ok = False
-    elif basis is ScoreBasis.OF_MAXIMUM and raw_scale["min"] < 0:
-        ctx.error(
-            "E903",
-            f"scale min {raw_scale['min']} is below 0, so a percentage of the maximum "
-            "could be negative",
-            doc.loc(*at, "scale", "min"),
-            hint="use `score: of-range`, or shift the scale to start at 0 or 1",
-        )
-        ok = False
-    scale = Scale(
-        int(raw_scale["min"]),
-        int(raw_scale["max"]),
-        ScaleHigh(raw_scale.get("high", ScaleHigh.POSITIVE.value)),
-    )
+    scale, scale_ok = _scale(doc, ctx, at, body["scale"], basis)
     factors = tuple(
         Factor(fid, str(f.get("label", fid)), str(f.get("description", "")))
         for fid, f in body["factors"].items()
     )
-    factor_ids = [f.id for f in factors]
+    items, items_ok = _items(doc, ctx, at, name, body["items"], [f.id for f in factors])
+    conditions, conditions_ok = _conditions(doc, ctx, at, body.get("conditions", {}))
+    robots = tuple(
+        Robot(rid, raw.get("policy"), raw.get("description", ""))
+        for rid, raw in body.get("robots", {}).items()
+    )
+    if not (scale_ok and items_ok and conditions_ok):
+        return None
+    return Questionnaire(
+        name=name,
+        scale=scale,
+        basis=basis,
+        factors=factors,
+        items=items,
+        conditions=conditions,
+        robots=robots,
+        description=str(body.get("description", "")),
+        location=doc.key_loc(*at),
+    )
+
+
+def _refuse(
+    ctx: CompileContext, code: str, message: str, at: SourceLocation, hint: str | None = None
+) -> bool:
+    """Report that a questionnaire's value cannot be used; False, for ``ok = _refuse(...)``."""
+    ctx.error(code, message, at, hint=hint)
+    return False
+
+
+def _scale(
+    doc: Document,
+    ctx: CompileContext,
+    at: tuple[str, ...],
+    raw: Mapping[str, Any],
+    basis: ScoreBasis,
+) -> tuple[Scale, bool]:
+    """The rating scale; False when its bounds cannot be scored (E903)."""
+    ok = True
+    if raw["min"] >= raw["max"]:
+        ok = _refuse(
+            ctx,
+            "E903",
+            f"scale min {raw['min']} is not below max {raw['max']}",
+            doc.loc(*at, "scale", "min"),
+            hint="write the lowest rating as `min` and the highest as `max`",
+        )
+    elif basis is ScoreBasis.OF_MAXIMUM and raw["min"] < 0:
+        ok = _refuse(
+            ctx,
+            "E903",
+            f"scale min {raw['min']} is below 0, so a percentage of the maximum could be negative",
+            doc.loc(*at, "scale", "min"),
+            hint="use `score: of-range`, or shift the scale to start at 0 or 1",
+        )
+    high = ScaleHigh(raw.get("high", ScaleHigh.POSITIVE.value))
+    return Scale(int(raw["min"]), int(raw["max"]), high), ok
+
+
+def _items(
+    doc: Document,
+    ctx: CompileContext,
+    at: tuple[str, ...],
+    name: str,
+    raw_items: Mapping[str, Any],
+    factor_ids: list[str],
+) -> tuple[tuple[Item, ...], bool]:
+    """The adjective pairs (E901, E902, E904); a factor without items is W901."""
+    ok = True
     items: list[Item] = []
     seen_pairs: dict[frozenset[str], str] = {}
-    for iid, raw in body["items"].items():
+    for iid, raw in raw_items.items():
+        ok = _item(doc, ctx, (*at, "items", iid), name, iid, raw, factor_ids, seen_pairs) and ok
         pair = (str(raw["pair"][0]), str(raw["pair"][1]))
-        where = (*at, "items", iid)
-        if pair[0].casefold() == pair[1].casefold():
-            ctx.error(
-                "E904",
-                f"item `{iid}` pairs `{pair[0]}` with itself",
-                doc.loc(*where, "pair"),
-                hint="an SD item is two opposite adjectives",
-            )
-            ok = False
-        key = frozenset(p.casefold() for p in pair)
-        if key in seen_pairs:
-            ctx.error(
-                "E904",
-                f"item `{iid}` repeats the pair of item `{seen_pairs[key]}`",
-                doc.loc(*where, "pair"),
-                hint="remove one of the two items",
-            )
-            ok = False
-        seen_pairs.setdefault(key, iid)
-        if raw["positive"] not in pair:
-            hint = did_you_mean(raw["positive"], pair) or f"write `{pair[0]}` or `{pair[1]}`"
-            ctx.error(
-                "E902",
-                f"item `{iid}`: positive pole `{raw['positive']}` is not one of "
-                f"`{pair[0]}`, `{pair[1]}`",
-                doc.loc(*where, "positive"),
-                hint=hint,
-            )
-            ok = False
-        for j, fid in enumerate(raw["factors"]):
-            if fid not in factor_ids:
-                ctx.error(
-                    "E901",
-                    f"item `{iid}` names factor `{fid}`, which questionnaire `{name}` "
-                    "does not declare",
-                    doc.loc(*where, "factors", j),
-                    hint=did_you_mean(fid, factor_ids) or f"declare `{fid}` under `factors:`",
-                )
-                ok = False
         items.append(
             Item(iid, pair, str(raw["positive"]), tuple(raw["factors"]), raw.get("description", ""))
         )
@@ -228,8 +234,69 @@ def _compile_one(
                 doc.key_loc(*at, "factors", fid),
                 hint="list it in the `factors:` of the items that measure it",
             )
+    return tuple(items), ok
+
+
+def _item(
+    doc: Document,
+    ctx: CompileContext,
+    where: tuple[str, ...],
+    name: str,
+    iid: str,
+    raw: Mapping[str, Any],
+    factor_ids: list[str],
+    seen_pairs: dict[frozenset[str], str],
+) -> bool:
+    """Check one item: two different adjectives, not seen before, its positive pole one of
+    them, and factors the questionnaire declares."""
+    ok = True
+    pair = (str(raw["pair"][0]), str(raw["pair"][1]))
+    if pair[0].casefold() == pair[1].casefold():
+        ok = _refuse(
+            ctx,
+            "E904",
+            f"item `{iid}` pairs `{pair[0]}` with itself",
+            doc.loc(*where, "pair"),
+            hint="an SD item is two opposite adjectives",
+        )
+    key = frozenset(p.casefold() for p in pair)
+    if key in seen_pairs:
+        ok = _refuse(
+            ctx,
+            "E904",
+            f"item `{iid}` repeats the pair of item `{seen_pairs[key]}`",
+            doc.loc(*where, "pair"),
+            hint="remove one of the two items",
+        )
+    seen_pairs.setdefault(key, iid)
+    if raw["positive"] not in pair:
+        ok = _refuse(
+            ctx,
+            "E902",
+            f"item `{iid}`: positive pole `{raw['positive']}` is not one of "
+            f"`{pair[0]}`, `{pair[1]}`",
+            doc.loc(*where, "positive"),
+            hint=did_you_mean(raw["positive"], pair) or f"write `{pair[0]}` or `{pair[1]}`",
+        )
+    for j, fid in enumerate(raw["factors"]):
+        if fid not in factor_ids:
+            ok = _refuse(
+                ctx,
+                "E901",
+                f"item `{iid}` names factor `{fid}`, which questionnaire `{name}` does not declare",
+                doc.loc(*where, "factors", j),
+                hint=did_you_mean(fid, factor_ids) or f"declare `{fid}` under `factors:`",
+            )
+    return ok
+
+
+def _conditions(
+    doc: Document, ctx: CompileContext, at: tuple[str, ...], raw_conditions: Mapping[str, Any]
+) -> tuple[tuple[Condition, ...], bool]:
+    """The experiment's conditions: an answer and a touch attribute each (E905)."""
+    ok = True
     conditions: list[Condition] = []
-    for cid, raw in body.get("conditions", {}).items():
+    for cid, raw in raw_conditions.items():
         values: dict[str, str | None] = {"answer": None, "touch": None}
         for attr, parent in (("answer", "ANSWER"), ("touch", "TOUCH-RESULT")):
             if attr not in raw:
@@ -245,35 +312,19 @@ def _compile_one(
                 and parent in hierarchy.concepts
                 and not hierarchy.is_a(found, parent)
             ):
-                ctx.error(
+                ok = _refuse(
+                    ctx,
                     "E905",
                     f"condition `{cid}`: `{found}` is not a {parent} concept",
                     doc.loc(*where),
                     hint=f"`{attr}:` takes a {parent} concept",
                 )
-                ok = False
                 continue
             values[attr] = found
         conditions.append(
             Condition(cid, values["answer"], values["touch"], raw.get("description", ""))
         )
-    robots = tuple(
-        Robot(rid, raw.get("policy"), raw.get("description", ""))
-        for rid, raw in body.get("robots", {}).items()
-    )
-    if not ok:
-        return None
-    return Questionnaire(
-        name=name,
-        scale=scale,
-        basis=basis,
-        factors=factors,
-        items=tuple(items),
-        conditions=tuple(conditions),
-        robots=robots,
-        description=str(body.get("description", "")),
-        location=doc.key_loc(*at),
-    )
+    return tuple(conditions), ok
 
 
 def compile_questionnaires(doc: Document, ctx: CompileContext) -> None:

@@ -34,6 +34,7 @@ from empathy_rules.experiments._common import (
 from empathy_rules.experiments._questionnaire import (
     Condition,
     Factor,
+    Item,
     Questionnaire,
     ScoreBasis,
 )
@@ -119,6 +120,68 @@ def _canonical(text: str) -> str:
     return text.strip().upper().replace("_", "").replace(" ", "")
 
 
+@dataclass(frozen=True)
+class _Names:
+    """How a questionnaire's rows name its conditions, robots and items."""
+
+    q: Questionnaire
+    conditions: Mapping[str, str]
+    robots: Mapping[str, str]
+    items: Mapping[str, Item]
+
+    @classmethod
+    def of(cls, q: Questionnaire) -> _Names:
+        return cls(
+            q,
+            {_canonical(c.id): c.id for c in q.conditions},
+            {_canonical(r.id): r.id for r in q.robots},
+            {i.id: i for i in q.items},
+        )
+
+    def condition(self, raw: str) -> str:
+        """The condition a row names (any spelling), or ValueError saying which exist."""
+        if not self.conditions:
+            return raw
+        found = self.conditions.get(_canonical(raw))
+        if found is None:
+            raise ValueError(
+                f"unknown test condition `{raw}` (questionnaire `{self.q.name}` defines "
+                f"{', '.join(c.id for c in self.q.conditions)})"
+            )
+        return found
+
+    def robot(self, raw: str) -> str:
+        """The robot a row names (any spelling), or ValueError saying which are compared."""
+        if not self.robots:
+            return raw
+        found = self.robots.get(_canonical(raw))
+        if found is None:
+            raise ValueError(
+                f"unknown robot `{raw}` (questionnaire `{self.q.name}` compares "
+                f"{', '.join(r.id for r in self.q.robots)})"
+            )
+        return found
+
+    def item(self, raw: str) -> Item:
+        """The item a row names, or ValueError with a "did you mean"."""
+        found = self.items.get(raw) or self.items.get(raw.lower())
+        if found is None:
+            hint = did_you_mean(raw, self.items)
+            raise ValueError(f"unknown item `{raw}`" + (f"; {hint}" if hint else ""))
+        return found
+
+    def rating(self, raw: str) -> int:
+        """A whole rating on the scale, or ValueError."""
+        lo, hi = self.q.scale.min, self.q.scale.max
+        try:
+            value = float(raw)
+        except ValueError:
+            raise ValueError(f"rating `{raw}` is not a number") from None
+        if not math.isfinite(value) or value != int(value) or not lo <= value <= hi:
+            raise ValueError(f"rating `{raw}` is outside the scale {lo}-{hi} (whole numbers)")
+        return int(value)
+
+
 def _validate(
     q: Questionnaire,
     rows: Iterable[tuple[int, Mapping[str, str]]],
@@ -127,10 +190,7 @@ def _validate(
     skip_bad: bool,
 ) -> Responses:
     problems = Problems(skip_bad=skip_bad)
-    conditions = {_canonical(c.id): c.id for c in q.conditions}
-    robots = {_canonical(r.id): r.id for r in q.robots}
-    items = {i.id: i for i in q.items}
-    lo, hi = q.scale.min, q.scale.max
+    names = _Names.of(q)
     seen: dict[tuple[str, str, str, str], int] = {}
     block_rows: dict[tuple[str, str, str], list[tuple[int, Rating]]] = {}
     for line, row in rows:
@@ -142,46 +202,11 @@ def _validate(
             problems.bad(source, line, f"empty {', '.join(missing)}")
             continue
         subject, raw_robot, raw_tc, item_id, raw_rating = (row[c] for c in _COLUMNS)
-        if conditions:
-            tc = conditions.get(_canonical(raw_tc))
-            if tc is None:
-                problems.bad(
-                    source,
-                    line,
-                    f"unknown test condition `{raw_tc}` (questionnaire `{q.name}` defines "
-                    f"{', '.join(c.id for c in q.conditions)})",
-                )
-                continue
-        else:
-            tc = raw_tc
-        if robots:
-            robot = robots.get(_canonical(raw_robot))
-            if robot is None:
-                problems.bad(
-                    source,
-                    line,
-                    f"unknown robot `{raw_robot}` (questionnaire `{q.name}` compares "
-                    f"{', '.join(r.id for r in q.robots)})",
-                )
-                continue
-        else:
-            robot = raw_robot
-        item = items.get(item_id) or items.get(item_id.lower())
-        if item is None:
-            hint = did_you_mean(item_id, items)
-            problems.bad(source, line, f"unknown item `{item_id}`" + (f"; {hint}" if hint else ""))
-            continue
         try:
-            value = float(raw_rating)
-        except ValueError:
-            problems.bad(source, line, f"rating `{raw_rating}` is not a number")
-            continue
-        if not math.isfinite(value) or value != int(value) or not lo <= value <= hi:
-            problems.bad(
-                source,
-                line,
-                f"rating `{raw_rating}` is outside the scale {lo}-{hi} (whole numbers)",
-            )
+            tc, robot = names.condition(raw_tc), names.robot(raw_robot)
+            item, rating = names.item(item_id), names.rating(raw_rating)
+        except ValueError as exc:
+            problems.bad(source, line, str(exc))
             continue
         key = (subject, robot, tc, item.id)
         if key in seen:
@@ -193,10 +218,23 @@ def _validate(
             )
             continue
         seen[key] = line
-        rating = int(value)
         block_rows.setdefault((subject, robot, tc), []).append(
             (line, Rating(subject, robot, tc, item.id, rating, q.score(item, rating), line))
         )
+    kept = _complete_blocks(q, block_rows, source, problems, skip_bad=skip_bad)
+    return Responses(q, tuple(kept), tuple(problems.skipped), source, skip_bad)
+
+
+def _complete_blocks(
+    q: Questionnaire,
+    block_rows: Mapping[tuple[str, str, str], list[tuple[int, Rating]]],
+    source: str,
+    problems: Problems,
+    *,
+    skip_bad: bool,
+) -> list[Rating]:
+    """The ratings of blocks (subject, robot, condition) that rate every item; the others
+    are an error, or with ``skip_bad`` each of their rows is left out, named by its line."""
     kept: list[Rating] = []
     for (subject, robot, tc), block in block_rows.items():
         have = {r.item for _, r in block}
@@ -220,7 +258,7 @@ def _validate(
                 )
             continue
         kept.extend(r for _, r in block)
-    return Responses(q, tuple(kept), tuple(problems.skipped), source, skip_bad)
+    return kept
 
 
 @dataclass(frozen=True)
@@ -470,23 +508,7 @@ def analyse_questionnaire(
     ratings = responses.ratings
     if not ratings:
         raise InputError(f"{responses.source}: no usable ratings")
-    found_robots = {r.robot for r in ratings}
-    declared = [r.id for r in q.robots if r.id in found_robots]
-    order = declared + sorted(found_robots - set(declared), key=natural_key)
-    if robots is None:
-        if len(order) != 2:
-            raise InputError(
-                f"{responses.source}: the data holds {len(order)} robot(s) "
-                f"({', '.join(order)}); name the two to compare"
-            )
-        pair = (order[0], order[1])
-    else:
-        if len(robots) != 2 or robots[0] == robots[1]:
-            raise InputError(f"compare two different robots, not {list(robots)}")
-        pair = (robots[0], robots[1])
-        for r in pair:
-            if r not in found_robots:
-                raise InputError(f"robot `{r}` has no ratings (found: {', '.join(order)})")
+    order, pair = _robots(responses, robots)
     unpaired: list[SkippedRow] = []
     if kind is TTestKind.PAIRED:
         keep, unpaired = _pair_blocks(
@@ -505,14 +527,7 @@ def analyse_questionnaire(
     conditions = tuple(c for c in q.conditions if c.id in found_tcs) + tuple(
         Condition(tc) for tc in sorted(found_tcs - {c.id for c in q.conditions}, key=natural_key)
     )
-    # scores[factor][robot][condition][subject] -> list of scores
-    by: dict[tuple[str, str, str], dict[str, list[int]]] = {}
-    factor_of = {i.id: i.factors for i in q.items}
-    for rating in ratings:
-        for fid in factor_of[rating.item]:
-            by.setdefault((fid, rating.robot, rating.condition), {}).setdefault(
-                rating.subject, []
-            ).append(rating.score)
+    scores = _scores_by_subject(q, ratings)
     values: list[FactorValue] = []
     tests: list[TTest] = []
     for factor in q.factors:
@@ -520,54 +535,14 @@ def analyse_questionnaire(
             continue
         for cond in [*(c.id for c in conditions), None]:
             tcs = [c.id for c in conditions] if cond is None else [cond]
-            per_robot: dict[str, dict[str, list[int]]] = {}
-            for robot in order:
-                subjects: dict[str, list[int]] = {}
-                for tc in tcs:
-                    for s, scores in by.get((factor.id, robot, tc), {}).items():
-                        subjects.setdefault(s, []).extend(scores)
-                if not subjects:
-                    continue
-                per_robot[robot] = subjects
-                pooled = [x for scores in subjects.values() for x in scores]
-                values.append(
-                    FactorValue(
-                        factor.id,
-                        factor.label,
-                        robot,
-                        cond,
-                        _percent(q, pooled),
-                        len(pooled),
-                        len(subjects),
-                    )
-                )
-            if pair[0] not in per_robot or pair[1] not in per_robot:
-                continue
-            first, second = per_robot[pair[0]], per_robot[pair[1]]
-            statistic, pvalue, df, n = _ttest(
-                kind,
-                {s: _percent(q, v) for s, v in first.items()},
-                {s: _percent(q, v) for s, v in second.items()},
-                f"{factor.label} in {cond or 'all conditions'}",
+            per_robot = _per_robot(scores, factor.id, order, tcs)
+            values.extend(
+                _factor_value(q, factor, robot, cond, subjects)
+                for robot, subjects in per_robot.items()
             )
-            tests.append(
-                TTest(
-                    factor.id,
-                    factor.label,
-                    cond,
-                    pair,
-                    (
-                        _percent(q, [x for v in first.values() for x in v]),
-                        _percent(q, [x for v in second.values() for x in v]),
-                    ),
-                    n,
-                    kind,
-                    statistic,
-                    pvalue,
-                    df,
-                    pvalue is not None and pvalue < alpha,
-                )
-            )
+            if pair[0] in per_robot and pair[1] in per_robot:
+                first, second = per_robot[pair[0]], per_robot[pair[1]]
+                tests.append(_t_test(q, kind, alpha, factor, cond, pair, first, second))
     return QuestionnaireReport(
         questionnaire=q.name,
         factors=tuple(f for f in q.factors if q.items_of(f.id)),
@@ -579,4 +554,104 @@ def analyse_questionnaire(
         test=kind,
         subjects=len({r.subject for r in ratings}),
         skipped=(*responses.skipped, *unpaired),
+    )
+
+
+Scores = dict[tuple[str, str, str], dict[str, list[int]]]
+"""(factor, robot, condition) → subject → that subject's item scores."""
+
+
+def _robots(
+    responses: Responses, robots: tuple[str, str] | None
+) -> tuple[list[str], tuple[str, str]]:
+    """Every robot in the data (declared first) and the two to compare."""
+    found_robots = {r.robot for r in responses.ratings}
+    declared = [r.id for r in responses.questionnaire.robots if r.id in found_robots]
+    order = declared + sorted(found_robots - set(declared), key=natural_key)
+    if robots is None:
+        if len(order) != 2:
+            raise InputError(
+                f"{responses.source}: the data holds {len(order)} robot(s) "
+                f"({', '.join(order)}); name the two to compare"
+            )
+        return order, (order[0], order[1])
+    if len(robots) != 2 or robots[0] == robots[1]:
+        raise InputError(f"compare two different robots, not {list(robots)}")
+    for r in robots:
+        if r not in found_robots:
+            raise InputError(f"robot `{r}` has no ratings (found: {', '.join(order)})")
+    return order, (robots[0], robots[1])
+
+
+def _scores_by_subject(q: Questionnaire, ratings: Iterable[Rating]) -> Scores:
+    by: Scores = {}
+    factor_of = {i.id: i.factors for i in q.items}
+    for rating in ratings:
+        for fid in factor_of[rating.item]:
+            by.setdefault((fid, rating.robot, rating.condition), {}).setdefault(
+                rating.subject, []
+            ).append(rating.score)
+    return by
+
+
+def _per_robot(
+    scores: Scores, factor: str, order: list[str], tcs: list[str]
+) -> dict[str, dict[str, list[int]]]:
+    """Each robot's scores by subject for one factor over the conditions ``tcs``."""
+    per_robot: dict[str, dict[str, list[int]]] = {}
+    for robot in order:
+        subjects: dict[str, list[int]] = {}
+        for tc in tcs:
+            for s, got in scores.get((factor, robot, tc), {}).items():
+                subjects.setdefault(s, []).extend(got)
+        if subjects:
+            per_robot[robot] = subjects
+    return per_robot
+
+
+def _factor_value(
+    q: Questionnaire,
+    factor: Factor,
+    robot: str,
+    cond: str | None,
+    subjects: Mapping[str, list[int]],
+) -> FactorValue:
+    pooled = [x for got in subjects.values() for x in got]
+    return FactorValue(
+        factor.id, factor.label, robot, cond, _percent(q, pooled), len(pooled), len(subjects)
+    )
+
+
+def _t_test(
+    q: Questionnaire,
+    kind: TTestKind,
+    alpha: float,
+    factor: Factor,
+    cond: str | None,
+    pair: tuple[str, str],
+    first: Mapping[str, list[int]],
+    second: Mapping[str, list[int]],
+) -> TTest:
+    """The t-test between the two robots' factor values, subject by subject."""
+    statistic, pvalue, df, n = _ttest(
+        kind,
+        {s: _percent(q, v) for s, v in first.items()},
+        {s: _percent(q, v) for s, v in second.items()},
+        f"{factor.label} in {cond or 'all conditions'}",
+    )
+    return TTest(
+        factor.id,
+        factor.label,
+        cond,
+        pair,
+        (
+            _percent(q, [x for v in first.values() for x in v]),
+            _percent(q, [x for v in second.values() for x in v]),
+        ),
+        n,
+        kind,
+        statistic,
+        pvalue,
+        df,
+        pvalue is not None and pvalue < alpha,
     )

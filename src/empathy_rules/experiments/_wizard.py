@@ -72,14 +72,28 @@ def parse_wizard_line(
     table = {k.upper().replace("_", ""): v for k, v in (conditions or {}).items()}
     condition = table.get(words[0].upper().replace("_", ""))
     if condition is not None:
-        if condition.answer is None:
-            raise InputError(f"condition `{condition.id}` sets no answer attribute")
-        touched = words[1].upper() if len(words) > 1 else None
-        if condition.touch == "MIS-TOUCHED" and touched is None:
-            touched = mis_touch_position
-        if condition.touch == "MIS-TOUCHED" and touched is None:
-            raise InputError(f"{condition.id} is MIS-TOUCHED: name the position touched")
-        return WizardEntry(condition.answer, condition.touch, touched, utterance)
+        return _condition_entry(condition, words, utterance, mis_touch_position)
+    return _attribute_entry(text, words, utterance, mis_touch_position)
+
+
+def _condition_entry(
+    condition: Condition, words: list[str], utterance: str | None, mis_touch_position: str | None
+) -> WizardEntry:
+    """``TC3 [POSITION]``: a test condition's answer and touch attributes."""
+    if condition.answer is None:
+        raise InputError(f"condition `{condition.id}` sets no answer attribute")
+    touched = words[1].upper() if len(words) > 1 else None
+    if condition.touch == "MIS-TOUCHED" and touched is None:
+        touched = mis_touch_position
+    if condition.touch == "MIS-TOUCHED" and touched is None:
+        raise InputError(f"{condition.id} is MIS-TOUCHED: name the position touched")
+    return WizardEntry(condition.answer, condition.touch, touched, utterance)
+
+
+def _attribute_entry(
+    text: str, words: list[str], utterance: str | None, mis_touch_position: str | None
+) -> WizardEntry:
+    """``ANSWER [TOUCH [POSITION]]``: the attributes written out."""
     answer = _ANSWERS.get(words[0].lower())
     if answer is None:
         raise InputError(f"unknown answer `{words[0]}`; " + HELP)

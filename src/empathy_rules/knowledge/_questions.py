@@ -289,20 +289,7 @@ def _compile_question(
     base: Path = ("questions", raw_id)
     # an unknown concept is reported where it is written; the rest of the question is still
     # checked (under its id as written) but not defined
-    valid = True
-    resolved_parts: list[str] = []
-    line = doc.line_text(at.line) or ""
-    offset = 1 if line[at.column - 1 : at.column] in ("'", '"') else 0  # a quoted key
-    for part in raw_id.split("/"):
-        column = at.column + offset + (len(part) - len(part.lstrip()))
-        offset += len(part) + 1
-        if not part.strip():
-            continue
-        where = SourceLocation(at.file, at.line, column)
-        found = resolve_ref(ctx, doc, part, *base, what="concept", at=where)
-        valid = valid and found is not None
-        resolved_parts.append(found if found is not None else normalise_reference(part))
-    path = tuple(resolved_parts)
+    path, valid = _question_path(ctx, doc, raw_id, at, base)
     if not path:
         return
     qid = "/".join(path)
@@ -311,79 +298,10 @@ def _compile_question(
         found = resolve_ref(ctx, doc, raw, *base, "condition", index, what="CONDITION concept")
         if found is not None:
             condition.add(found)
-    touch_raw = body.get("touch")
-    if isinstance(touch_raw, dict):
-        touch_raw = touch_raw.get("position")
-    touch_position = None
-    if touch_raw is not None:
-        touch_path = (
-            (*base, "touch") if isinstance(body.get("touch"), str) else (*base, "touch", "position")
-        )
-        touch_position = resolve_ref(ctx, doc, touch_raw, *touch_path, what="touch position")
-        if touch_position is None:
-            valid = False
-            touch_position = normalise_reference(str(touch_raw))
-    focus_raw = body.get("focus", path[-1])
-    focus = resolve_ref(ctx, doc, focus_raw, *base, "focus") if "focus" in body else path[-1]
-    if focus is None:
-        valid = False
-        focus = normalise_reference(str(focus_raw))
-    wanted_answers = set(ANSWER_ATTRIBUTES)
-    wanted_touch = set(TOUCH_ATTRIBUTES) if touch_position is not None else set()
-    missing = (wanted_answers | wanted_touch) - condition
-    if missing and ctx.concepts is not None and all(c in ctx.concepts for c in CORE_CONCEPTS):
-        ctx.error(
-            "E408",
-            f"CONDITION({qid}) lacks " + ", ".join(sorted(missing)),
-            doc.key_loc(*base, "condition"),
-            hint="a conditional question expects AFFIRMATIVE, NEGATIVE, NOTHING and OTHERS; "
-            "a touch request also TOUCHED, MIS-TOUCHED and NON-TOUCHED",
-        )
-    if touch_position is None and condition & set(TOUCH_ATTRIBUTES):
-        ctx.error(
-            "E407",
-            f"CONDITION({qid}) has touch attributes but the question names no position to touch",
-            doc.key_loc(*base, "condition"),
-            hint="add `touch: HEAD` (the requested position)",
-        )
-    speech = tuple(str(s) for s in body["speech"])
-    seen: dict[str, int] = {}
-    for index, line in enumerate(speech):
-        if line in seen:
-            ctx.warning(
-                "W402",
-                f"SPEECH variant repeats variant {seen[line] + 1}",
-                doc.loc(*base, "speech", index),
-                hint="remove the duplicate",
-            )
-        seen.setdefault(line, index)
-    requested = frozenset({"requested"}) if touch_position is not None else frozenset()
-    replies: dict[str, Reply] = {}
-    reply_table: Mapping[str, Any] = body.get("reply", {})
-    written = attribute_keys(ctx, doc, reply_table, *base, "reply")
-    for attr, raw_attr in written.items():
-        spec = reply_table[raw_attr]
-        if attr not in ANSWER_ATTRIBUTES:
-            ctx.warning(
-                "W401",
-                f"reply for `{raw_attr}` is never used: REPLY(C_u1) is chosen by "
-                "answer attributes (AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS)",
-                doc.key_loc(*base, "reply", raw_attr),
-            )
-            continue
-        compiled = _reply(
-            ctx, doc, spec, (*base, "reply", raw_attr), requested, f"the {attr} reply"
-        )
-        if compiled is not None:
-            replies[attr] = compiled
-    for attr in ANSWER_ATTRIBUTES:
-        if attr not in written and attr in condition:
-            ctx.error(
-                "E401",
-                f"REPLY table of `{qid}` has no reply for {attr}",
-                doc.key_loc(*base, "reply") if "reply" in body else at,
-                hint=f'add `{attr}: "..."` under `reply:`',
-            )
+    touch_position, focus, resolved = _touch_and_focus(ctx, doc, body, base, path)
+    _check_condition(ctx, doc, qid, base, condition, touch_position)
+    speech = _speech(ctx, doc, base, body)
+    replies = _replies(ctx, doc, qid, at, base, body, condition, touch_position)
     uses: dict[tuple[str, str], PriorityChoice | None] = {}
     cells: dict[tuple[str, str], Cell] = {}
     cell_table: Mapping[str, Any] = body.get("cells", {})
@@ -417,7 +335,7 @@ def _compile_question(
             at,
             hint="add `priority: PAPER-TABLE-2`",
         )
-    if not valid:
+    if not (valid and resolved):
         return
     ctx.define(
         SECTION,
@@ -427,6 +345,140 @@ def _compile_question(
         override=bool(body.get("override")),
         what="conditional question",
     )
+
+
+def _question_path(
+    ctx: CompileContext, doc: Document, raw_id: str, at: SourceLocation, base: Path
+) -> tuple[tuple[str, ...], bool]:
+    """The id's concepts, each resolved where it is written; False if one is unknown."""
+    valid = True
+    resolved_parts: list[str] = []
+    line = doc.line_text(at.line) or ""
+    offset = 1 if line[at.column - 1 : at.column] in ("'", '"') else 0  # a quoted key
+    for part in raw_id.split("/"):
+        column = at.column + offset + (len(part) - len(part.lstrip()))
+        offset += len(part) + 1
+        if not part.strip():
+            continue
+        where = SourceLocation(at.file, at.line, column)
+        found = resolve_ref(ctx, doc, part, *base, what="concept", at=where)
+        valid = valid and found is not None
+        resolved_parts.append(found if found is not None else normalise_reference(part))
+    return tuple(resolved_parts), valid
+
+
+def _touch_and_focus(
+    ctx: CompileContext, doc: Document, body: Mapping[str, Any], base: Path, path: tuple[str, ...]
+) -> tuple[str | None, str, bool]:
+    """The requested touch position (None: not a touch request), the focus, and whether both
+    resolved."""
+    valid = True
+    touch_raw = body.get("touch")
+    if isinstance(touch_raw, dict):
+        touch_raw = touch_raw.get("position")
+    touch_position = None
+    if touch_raw is not None:
+        touch_path = (
+            (*base, "touch") if isinstance(body.get("touch"), str) else (*base, "touch", "position")
+        )
+        touch_position = resolve_ref(ctx, doc, touch_raw, *touch_path, what="touch position")
+        if touch_position is None:
+            valid = False
+            touch_position = normalise_reference(str(touch_raw))
+    focus_raw = body.get("focus", path[-1])
+    focus = resolve_ref(ctx, doc, focus_raw, *base, "focus") if "focus" in body else path[-1]
+    if focus is None:
+        valid = False
+        focus = normalise_reference(str(focus_raw))
+    return touch_position, focus, valid
+
+
+def _check_condition(
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    base: Path,
+    condition: set[str],
+    touch_position: str | None,
+) -> None:
+    """CONDITION holds every answer attribute, and touch attributes only for a touch request."""
+    wanted_answers = set(ANSWER_ATTRIBUTES)
+    wanted_touch = set(TOUCH_ATTRIBUTES) if touch_position is not None else set()
+    missing = (wanted_answers | wanted_touch) - condition
+    if missing and ctx.concepts is not None and all(c in ctx.concepts for c in CORE_CONCEPTS):
+        ctx.error(
+            "E408",
+            f"CONDITION({qid}) lacks " + ", ".join(sorted(missing)),
+            doc.key_loc(*base, "condition"),
+            hint="a conditional question expects AFFIRMATIVE, NEGATIVE, NOTHING and OTHERS; "
+            "a touch request also TOUCHED, MIS-TOUCHED and NON-TOUCHED",
+        )
+    if touch_position is None and condition & set(TOUCH_ATTRIBUTES):
+        ctx.error(
+            "E407",
+            f"CONDITION({qid}) has touch attributes but the question names no position to touch",
+            doc.key_loc(*base, "condition"),
+            hint="add `touch: HEAD` (the requested position)",
+        )
+
+
+def _speech(
+    ctx: CompileContext, doc: Document, base: Path, body: Mapping[str, Any]
+) -> tuple[str, ...]:
+    """SPEECH(c_qi): the variants, a repeated one warned about."""
+    speech = tuple(str(s) for s in body["speech"])
+    seen: dict[str, int] = {}
+    for index, line in enumerate(speech):
+        if line in seen:
+            ctx.warning(
+                "W402",
+                f"SPEECH variant repeats variant {seen[line] + 1}",
+                doc.loc(*base, "speech", index),
+                hint="remove the duplicate",
+            )
+        seen.setdefault(line, index)
+    return speech
+
+
+def _replies(
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    at: SourceLocation,
+    base: Path,
+    body: Mapping[str, Any],
+    condition: set[str],
+    touch_position: str | None,
+) -> dict[str, Reply]:
+    """The REPLY(C_u1) table: one reply per answer attribute of CONDITION."""
+    requested = frozenset({"requested"}) if touch_position is not None else frozenset()
+    replies: dict[str, Reply] = {}
+    reply_table: Mapping[str, Any] = body.get("reply", {})
+    written = attribute_keys(ctx, doc, reply_table, *base, "reply")
+    for attr, raw_attr in written.items():
+        spec = reply_table[raw_attr]
+        if attr not in ANSWER_ATTRIBUTES:
+            ctx.warning(
+                "W401",
+                f"reply for `{raw_attr}` is never used: REPLY(C_u1) is chosen by "
+                "answer attributes (AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS)",
+                doc.key_loc(*base, "reply", raw_attr),
+            )
+            continue
+        compiled = _reply(
+            ctx, doc, spec, (*base, "reply", raw_attr), requested, f"the {attr} reply"
+        )
+        if compiled is not None:
+            replies[attr] = compiled
+    for attr in ANSWER_ATTRIBUTES:
+        if attr not in written and attr in condition:
+            ctx.error(
+                "E401",
+                f"REPLY table of `{qid}` has no reply for {attr}",
+                doc.key_loc(*base, "reply") if "reply" in body else at,
+                hint=f'add `{attr}: "..."` under `reply:`',
+            )
+    return replies
 
 
 def _compile_cells(

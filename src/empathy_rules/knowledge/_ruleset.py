@@ -275,8 +275,12 @@ def _extended(root: Path, value: str) -> tuple[Path | None, tuple[str, str, str 
             f"`extends: {value}` names nothing",
             "use `default` or a folder inside this rule set",
         )
-    except (OSError, RuntimeError):
-        return None, ("E202", f"`extends: {value}` is a symlink loop", None)
+    except (OSError, RuntimeError, ValueError):  # a loop, a too-long name, a NUL byte
+        return None, (
+            "E202",
+            f"`extends: {value}` is a symlink loop or not a usable folder name",
+            None,
+        )
     if resolved in (root, root / MANIFEST):
         return None, (
             "E203",
