@@ -19,7 +19,6 @@ from empathy_rules.experiments._interactions import (
     RecognitionReport,
 )
 from empathy_rules.experiments._sd import QuestionnaireReport
-from empathy_rules.experiments._study import AnovaReport
 
 __all__ = ["ReportFormat", "paper_rounding", "render"]
 
@@ -261,11 +260,10 @@ def render(
         return _interactions(report, form, note)
     if isinstance(report, RecognitionReport):
         return _recognition(report, form, note)
-    if isinstance(report, AnovaReport):
-        return report.render(form.value, note=note, reference=reference)
-    renderer = getattr(report, "render", None)
+    renderer = getattr(report, "render", None)  # a report that renders itself (ANOVA, ...)
     if renderer is not None:
-        return str(renderer(form.value, note=note))
+        extra = {"reference": reference} if reference else {}
+        return str(renderer(form.value, note=note, **extra))
     raise InputError(f"cannot render a {type(report).__name__}")
 
 
