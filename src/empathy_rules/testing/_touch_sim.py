@@ -76,30 +76,54 @@ def simulate_touch_stream(
             start, stop = round(cursor * rate), round((cursor + length) * rate)
             if stop >= n - 1:
                 break
-            height = rng.uniform(*level)
-            shape = np.full(stop - start, height)
-            rise = min(ramp, (stop - start) // 3)
-            if rise:
-                steps = np.arange(1, rise + 1) / (rise + 1)
-                shape[:rise] *= steps
-                shape[-rise:] *= steps[::-1]
-            shape *= 1.0 + 0.05 * rng.standard_normal(shape.size)
-            for edge in (0, 1):
-                if rng.random() < chatter and shape.size > 8:
-                    width = int(rng.integers(1, 3))
-                    at = int(rng.integers(rise + 1, rise + 3))
-                    if edge == 0:
-                        shape[at : at + width] = 0.0
-                    else:
-                        shape[shape.size - at - width : shape.size - at] = 0.0
+            shape = _press(rng, stop - start, level, ramp, chatter)
             pressure[start:stop] = shape
             contact[k, start:stop] = True
             truth.append(SimulatedTouch(k, start, stop, start / rate, stop / rate))
             cursor += length + min_gap + float(rng.exponential(60.0 / touches_per_minute))
-        phase = rng.uniform(0, 2 * np.pi)
-        period = rng.uniform(0.5, 2.0) * duration
-        wander = 0.5 * drift * np.sin(2 * np.pi * t / period + phase)
-        rest = rng.uniform(*offset) + wander
-        samples[k] = rest + pressure + noise * rng.standard_normal(n)
+        samples[k] = _rest(rng, t, duration, drift, offset) + pressure
+        samples[k] += noise * rng.standard_normal(n)
     truth.sort(key=lambda s: (s.onset, s.sensor))
     return SimulatedTouchStream(samples, float(rate), tuple(truth), contact)
+
+
+def _press(
+    rng: np.random.Generator,
+    size: int,
+    level: tuple[float, float],
+    ramp: int,
+    chatter: float,
+) -> NDArray[np.float64]:
+    """One contact's pressure: a level, ramped in and out, jittered, its edges maybe bouncing."""
+    height = rng.uniform(*level)
+    shape = np.full(size, height)
+    rise = min(ramp, size // 3)
+    if rise:
+        steps = np.arange(1, rise + 1) / (rise + 1)
+        shape[:rise] *= steps
+        shape[-rise:] *= steps[::-1]
+    shape *= 1.0 + 0.05 * rng.standard_normal(shape.size)
+    for edge in (0, 1):
+        if rng.random() < chatter and shape.size > 8:
+            width = int(rng.integers(1, 3))
+            at = int(rng.integers(rise + 1, rise + 3))
+            if edge == 0:
+                shape[at : at + width] = 0.0
+            else:
+                shape[shape.size - at - width : shape.size - at] = 0.0
+    return shape
+
+
+def _rest(
+    rng: np.random.Generator,
+    t: NDArray[np.float64],
+    duration: float,
+    drift: float,
+    offset: tuple[float, float],
+) -> NDArray[np.float64]:
+    """A sensor's rest level: an offset plus a slow sine wander of ``drift`` peak to peak."""
+    phase = rng.uniform(0, 2 * np.pi)
+    period = rng.uniform(0.5, 2.0) * duration
+    wander = 0.5 * drift * np.sin(2 * np.pi * t / period + phase)
+    rest: NDArray[np.float64] = rng.uniform(*offset) + wander
+    return rest
