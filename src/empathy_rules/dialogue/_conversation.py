@@ -32,7 +32,7 @@ from empathy_rules.dialogue._touch import (
 from empathy_rules.dialogue._trace import Renderer, Trace
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, Reply, did_you_mean
-from empathy_rules.language import meaning as language_meaning
+from empathy_rules.language import Language, language
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge import CompiledRuleSet
@@ -159,6 +159,11 @@ class Conversation:
         """
         return TouchPositions.of(self.kb)
 
+    @functools.cached_property
+    def _language(self) -> Language:
+        """The rule set's language (compiled on the first utterance, then looked up once)."""
+        return language(self.kb)
+
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
         """Step 1: choose SPEECH(c_qi), never the same variant twice in a row if there are more."""
@@ -204,7 +209,7 @@ class Conversation:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
         heard = None if late else utterance
-        meaning = language_meaning(self.kb, heard or "") if self.policy.speech else None
+        meaning = self._language.engine.meaning(heard or "") if self.policy.speech else None
         answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:
