@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 
 import pytest
@@ -152,3 +153,16 @@ def test_replies_do_not_depend_on_the_phrasing(question: str) -> None:
 
 def test_every_bundled_question_has_several_phrasings() -> None:
     assert all(len(q.speech) >= 2 for q in KB.questions.values())
+
+
+def test_run_tests_is_the_library_side_of_the_test_verb() -> None:
+    run = er.run_tests(KB)
+    assert run.passed and run.rule_set == KB.name and len(run.outcomes) == len(KB.tests)
+    assert 0.0 < run.coverage.percent <= 100.0
+    report = run.to_json(with_coverage=True)
+    assert report["failed"] == 0 and report["coverage"]["percent"] == run.coverage.percent
+    first = next(iter(KB.tests.values()))
+    wrong = dataclasses.replace(first, expect={"reply": "not what the robot says"})
+    failed = er.run_tests(KB, [wrong])
+    assert not failed.passed and failed.failures[0].test is wrong
+    assert failed.to_json()["failures"][0]["problems"][0].startswith("reply: expected")
