@@ -498,31 +498,17 @@ def analyse_questionnaire(
     or, with ``skip_bad`` (default: as the responses were read), that block is left out of
     that TC, its values and the overall ones, and every row of it is named in ``skipped``.
     """
-    try:
-        kind = TTestKind(test) if isinstance(test, str) else test
-    except ValueError:
-        raise InputError(f"unknown t-test `{test}` (use paired or welch)") from None
-    if not (isinstance(alpha, int | float) and 0.0 < float(alpha) < 1.0):
-        raise InputError(f"alpha must lie strictly between 0 and 1, not {alpha!r}")
+    kind = _test_kind(test, alpha)
     q = responses.questionnaire
-    ratings = responses.ratings
-    if not ratings:
+    if not responses.ratings:
         raise InputError(f"{responses.source}: no usable ratings")
     order, pair = _robots(responses, robots)
+    ratings: tuple[Rating, ...] = responses.ratings
     unpaired: list[SkippedRow] = []
     if kind is TTestKind.PAIRED:
-        keep, unpaired = _pair_blocks(
-            responses,
-            ratings,
-            pair,
-            skip_bad=responses.skip_bad if skip_bad is None else skip_bad,
+        ratings, unpaired = _paired(
+            responses, pair, skip_bad=responses.skip_bad if skip_bad is None else skip_bad
         )
-        if not any(r.robot == pair[0] for r in keep):
-            raise InputError(
-                f"{responses.source}: no subject rated both robots {pair[0]} and {pair[1]} in "
-                "the same TC, so a paired t-test has nothing to compare (use the Welch test)"
-            )
-        ratings = tuple(keep)
     found_tcs = {r.condition for r in ratings}
     conditions = tuple(c for c in q.conditions if c.id in found_tcs) + tuple(
         Condition(tc) for tc in sorted(found_tcs - {c.id for c in q.conditions}, key=natural_key)
@@ -555,6 +541,30 @@ def analyse_questionnaire(
         subjects=len({r.subject for r in ratings}),
         skipped=(*responses.skipped, *unpaired),
     )
+
+
+def _test_kind(test: TTestKind | str, alpha: float) -> TTestKind:
+    """The t-test asked for, with a usable significance level."""
+    try:
+        kind = TTestKind(test) if isinstance(test, str) else test
+    except ValueError:
+        raise InputError(f"unknown t-test `{test}` (use paired or welch)") from None
+    if not (isinstance(alpha, int | float) and 0.0 < float(alpha) < 1.0):
+        raise InputError(f"alpha must lie strictly between 0 and 1, not {alpha!r}")
+    return kind
+
+
+def _paired(
+    responses: Responses, pair: tuple[str, str], *, skip_bad: bool
+) -> tuple[tuple[Rating, ...], list[SkippedRow]]:
+    """The ratings a paired t-test can use, and the unpaired blocks left out."""
+    keep, unpaired = _pair_blocks(responses, responses.ratings, pair, skip_bad=skip_bad)
+    if not any(r.robot == pair[0] for r in keep):
+        raise InputError(
+            f"{responses.source}: no subject rated both robots {pair[0]} and {pair[1]} in "
+            "the same TC, so a paired t-test has nothing to compare (use the Welch test)"
+        )
+    return tuple(keep), unpaired
 
 
 Scores = dict[tuple[str, str, str], dict[str, list[int]]]

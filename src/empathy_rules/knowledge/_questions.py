@@ -302,17 +302,7 @@ def _compile_question(
     _check_condition(ctx, doc, qid, base, condition, touch_position)
     speech = _speech(ctx, doc, base, body)
     replies = _replies(ctx, doc, qid, at, base, body, condition, touch_position)
-    uses: dict[tuple[str, str], PriorityChoice | None] = {}
-    cells: dict[tuple[str, str], Cell] = {}
-    cell_table: Mapping[str, Any] = body.get("cells", {})
-    if touch_position is None and cell_table:
-        ctx.warning(
-            "W401",
-            f"`cells` of `{qid}` are never used: the question requests no touch",
-            doc.key_loc(*base, "cells"),
-        )
-    elif touch_position is not None:
-        _compile_cells(ctx, doc, qid, base, cell_table, replies, uses, cells)
+    uses, cells = _question_cells(ctx, doc, qid, base, body, touch_position, replies)
     window = body.get("answer_window", defaults.get("answer_window", DEFAULT_ANSWER_WINDOW))
     question = ConditionalQuestion(
         id=qid,
@@ -345,6 +335,30 @@ def _compile_question(
         override=bool(body.get("override")),
         what="conditional question",
     )
+
+
+def _question_cells(
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    base: Path,
+    body: Mapping[str, Any],
+    touch_position: str | None,
+    replies: Mapping[str, Reply],
+) -> tuple[dict[tuple[str, str], PriorityChoice | None], dict[tuple[str, str], Cell]]:
+    """A touch request's cells (C_u1, C_a1) and the choice each cell writes out, if any."""
+    uses: dict[tuple[str, str], PriorityChoice | None] = {}
+    cells: dict[tuple[str, str], Cell] = {}
+    cell_table: Mapping[str, Any] = body.get("cells", {})
+    if touch_position is None and cell_table:
+        ctx.warning(
+            "W401",
+            f"`cells` of `{qid}` are never used: the question requests no touch",
+            doc.key_loc(*base, "cells"),
+        )
+    elif touch_position is not None:
+        _compile_cells(ctx, doc, qid, base, cell_table, dict(replies), uses, cells)
+    return uses, cells
 
 
 def _question_path(
