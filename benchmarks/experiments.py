@@ -71,7 +71,7 @@ def main() -> None:
     t_read = _best(read_log)
     t_measure = _best(lambda: measure_interactions(log, annotations))
 
-    q = load_default().section("questionnaires")["paper-000-sd"]
+    q = load_default().questionnaires["paper-000-sd"]
     responses_csv = to_csv(construct_questionnaire(q), QUESTIONNAIRE_COLUMNS)
     t_csv = _best(lambda: list(csv.reader(io.StringIO(responses_csv))))
     t_responses = _best(lambda: read_responses(io.StringIO(responses_csv), q))

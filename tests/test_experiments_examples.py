@@ -18,7 +18,7 @@ from empathy_rules.experiments._construct_study import (
 
 
 def test_bundled_files_are_the_constructors_output() -> None:
-    q = er.load_default().section("questionnaires")["paper-000-sd"]
+    q = er.load_default().questionnaires["paper-000-sd"]
     root = resources.files("empathy_rules") / "_data" / "examples" / "paper-000"
     for relative, text in example_files(q).items():
         shipped = root.joinpath(*relative.split("/")).read_text(encoding="utf-8")

@@ -45,7 +45,7 @@ def kb() -> er.KnowledgeBase:
 
 @pytest.fixture(scope="module")
 def sd(kb: er.KnowledgeBase) -> Questionnaire:
-    q: Questionnaire = kb.section("questionnaires")["paper-000-sd"]
+    q: Questionnaire = kb.questionnaires["paper-000-sd"]
     return q
 
 
@@ -80,7 +80,7 @@ questionnaires:
 
 
 def _mini(tmp_path: Path, extra: str = "") -> Questionnaire:
-    q: Questionnaire = er.load(_rule_set(tmp_path, MINI % extra)).section("questionnaires")["mini"]
+    q: Questionnaire = er.load(_rule_set(tmp_path, MINI % extra)).questionnaires["mini"]
     return q
 
 
@@ -97,7 +97,7 @@ def test_bundled_table_6_reading(sd: Questionnaire) -> None:
 
 
 def test_compiles_equal_twice(tmp_path: Path) -> None:
-    assert _mini(tmp_path) == er.load(tmp_path / "rules").section("questionnaires")["mini"]
+    assert _mini(tmp_path) == er.load(tmp_path / "rules").questionnaires["mini"]
 
 
 @pytest.mark.parametrize(
@@ -165,7 +165,7 @@ def test_reverse_scored_and_of_range(tmp_path: Path) -> None:
 
 def test_of_range_basis(tmp_path: Path) -> None:
     text = (MINI % "").replace("    factors:\n", "    score: of-range\n    factors:\n", 1)
-    q = er.load(_rule_set(tmp_path, text)).section("questionnaires")["mini"]
+    q = er.load(_rule_set(tmp_path, text)).questionnaires["mini"]
     data = {("s1", "A", "TC1"): [1, 1, 1], ("s1", "B", "TC1"): [4, 4, 4]}
     report = analyse_questionnaire(Responses.from_records(q, _rows(data)), test="welch")
     assert report.value("FFV", "A") == 0.0
