@@ -1,7 +1,7 @@
 """Device-layer speed and accuracy, each beside a baseline measured in the same run.
 
 Run: ``.venv/bin/python benchmarks/devices.py`` (prints one JSON object; librosa comes from
-the ``bench`` extra and is skipped with a note when missing). Targets:
+the ``bench`` extra and is skipped with a note when missing). Targets (issue 6):
 
 * pitch: our YIN's real-time factor (CPU s per audio s) ≤ ``librosa.yin``'s on the same
   10 s signals, raw pitch accuracy within 0.5 points of it, and a fresh process reaching

@@ -1,6 +1,6 @@
 """Emotion-engine speed: scalar steps/s and vectorised agent-steps/s beside a Python loop.
 
-Run: ``.venv/bin/python benchmarks/emotion.py`` (prints one JSON object). Targets:
+Run: ``.venv/bin/python benchmarks/emotion.py`` (prints one JSON object). Targets (issue 5):
 a scalar step under 10 µs; the vectorised model >= 10,000,000 agent-steps/s at N = 100,000
 and >= 100x the pure-Python loop over the same N, both measured in this run.
 """

@@ -21,7 +21,6 @@ from empathy_rules.devices._config import (
     TouchSensor,
     VideoConfig,
 )
-from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.knowledge import CompileContext, Document, resolve_ref
 
 __all__ = ["SECTION", "compile_device_profiles"]
@@ -29,39 +28,31 @@ __all__ = ["SECTION", "compile_device_profiles"]
 SECTION = "device-profiles"
 
 
-def _refuse(
-    ctx: CompileContext, code: str, message: str, at: SourceLocation, hint: str | None = None
-) -> bool:
-    """Report that a profile's value cannot be used; False, for ``ok = _refuse(...)``."""
-    ctx.error(code, message, at, hint=hint)
-    return False
-
-
 def _touch(
     doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
 ) -> TouchConfig | None:
     ok = True
     if body["release_threshold"] >= body["touch_threshold"]:
-        ok = _refuse(
-            ctx,
+        ctx.error(
             "E802",
             "release_threshold must be below touch_threshold (hysteresis)",
             doc.loc(*at, "release_threshold"),
             hint=f"use a value below {body['touch_threshold']}",
         )
+        ok = False
     seen: dict[str, int] = {}
     sensors: list[tuple[str, str, list[str]]] = []
     for i, raw in enumerate(body["sensors"]):
         sid = raw["id"]
         if sid in seen:
             first = doc.loc(*at, "sensors", seen[sid], "id")
-            ok = _refuse(
-                ctx,
+            ctx.error(
                 "E801",
                 f"sensor `{sid}` is named twice (first at {first})",
                 doc.loc(*at, "sensors", i, "id"),
                 hint="give each sensor its own id",
             )
+            ok = False
             continue
         seen[sid] = i
         position = resolve_ref(
@@ -87,13 +78,13 @@ def _touch(
         for j, other in enumerate(raw.get("neighbours", [])):
             if other not in seen or other == raw["id"]:
                 why = "itself" if other == raw["id"] else "no sensor of this profile"
-                ok = _refuse(
-                    ctx,
+                ctx.error(
                     "E803",
                     f"neighbour `{other}` of sensor `{raw['id']}` names {why}",
                     doc.loc(*at, "sensors", i, "neighbours", j),
                     hint=f"use one of: {', '.join(seen)}",
                 )
+                ok = False
             elif raw["id"] in links:
                 links[raw["id"]].add(other)
                 links.setdefault(other, set()).add(raw["id"])
@@ -111,13 +102,13 @@ def _touch(
             ("min_duration", "max_duration"),
         ):
             if low in raw and high in raw and raw[low] > raw[high]:
-                ok = _refuse(
-                    ctx,
+                ctx.error(
                     "E807",
                     f"gesture `{name}` has {low} above {high}",
                     doc.loc(*at, "gestures", i, low),
                     hint="swap the two bounds",
                 )
+                ok = False
         fields = {
             k: raw[k]
             for k in (
@@ -165,20 +156,20 @@ def _microphone(
     rate = float(body["sample_rate"])
     min_rate = float(body.get("min_sample_rate", base.min_sample_rate))
     if fmin >= fmax:
-        ok = _refuse(
-            ctx,
+        ctx.error(
             "E805",
             f"pitch fmin ({fmin:g} Hz) must be below fmax ({fmax:g} Hz)",
             doc.loc(*at, "pitch", "fmin"),
         )
+        ok = False
     elif min(rate, min_rate) < 2.5 * fmax:
-        ok = _refuse(
-            ctx,
+        ctx.error(
             "E805",
             f"a sample rate of {min(rate, min_rate):g} Hz cannot carry pitch up to {fmax:g} Hz",
             doc.loc(*at, "pitch", "fmax"),
             hint=f"sample at {2.5 * fmax:g} Hz or more, or lower fmax",
         )
+        ok = False
     bands: list[PitchBand] = []
     raw_bands = body.get("pitch_bands")
     if raw_bands is not None:
@@ -188,34 +179,33 @@ def _microphone(
             low = float(raw["low"])
             where = doc.loc(*at, "pitch_bands", i)
             if raw["name"] in names:
-                ok = _refuse(ctx, "E804", f"pitch band `{raw['name']}` is named twice", where)
+                ctx.error("E804", f"pitch band `{raw['name']}` is named twice", where)
+                ok = False
             names.add(raw["name"])
             if low >= high:
-                ok = _refuse(
-                    ctx,
-                    "E804",
-                    f"pitch band `{raw['name']}` has low {low:g} ≥ high {high:g}",
-                    where,
+                ctx.error(
+                    "E804", f"pitch band `{raw['name']}` has low {low:g} ≥ high {high:g}", where
                 )
+                ok = False
             elif bands and not math.isclose(low, bands[-1].high):
                 gap = "overlaps" if low < bands[-1].high else "leaves a gap after"
-                ok = _refuse(
-                    ctx,
+                ctx.error(
                     "E804",
                     f"pitch band `{raw['name']}` {gap} band `{bands[-1].name}`",
                     where,
                     hint=f"start it at {bands[-1].high:g} Hz",
                 )
+                ok = False
             bands.append(PitchBand(str(raw["name"]), low, high))
     bpm_min = float(rhythm.get("bpm_min", base.bpm_min))
     bpm_max = float(rhythm.get("bpm_max", base.bpm_max))
     if bpm_min >= bpm_max:
-        ok = _refuse(
-            ctx,
+        ctx.error(
             "E806",
             f"rhythm bpm_min ({bpm_min:g}) must be below bpm_max ({bpm_max:g})",
             doc.loc(*at, "rhythm", "bpm_min"),
         )
+        ok = False
     if not ok:
         return None
     return AudioConfig(

@@ -63,7 +63,7 @@ def _inside(path: Path, root: Path) -> bool:
     return path == root or root in path.parents
 
 
-def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
+def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:  # noqa: PLR0912
     """Every YAML file below ``root`` (sorted), following symlinks that stay inside it."""
     visited: set[Path] = set()
     pending = [root]
@@ -84,42 +84,39 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
             path = Path(entry.path)
             if entry.name.startswith("."):
                 continue
-            target = _followed(path, root, diagnostics) if entry.is_symlink() else path
-            if target is None:
-                continue
-            if target.is_dir() if entry.is_symlink() else entry.is_dir(follow_symlinks=False):
-                subfolders.append(target)
+            if entry.is_symlink():
+                try:
+                    target = _resolve(path)
+                except (OSError, RuntimeError):
+                    if path.suffix in _SUFFIXES or not path.suffix:
+                        diagnostics.append(
+                            _error(
+                                display_path(path),
+                                "E202",
+                                "symlink loop or broken symlink",
+                                hint="remove or fix the link",
+                            )
+                        )
+                    continue
+                if not _inside(target, root):
+                    if target.is_dir() or path.suffix in _SUFFIXES:
+                        diagnostics.append(
+                            _error(
+                                display_path(path),
+                                "E201",
+                                f"symlink leads outside the rule-set folder (to {target})",
+                            )
+                        )
+                    continue
+                if target.is_dir():
+                    subfolders.append(target)
+                elif path.suffix in _SUFFIXES:
+                    yield path
+            elif entry.is_dir(follow_symlinks=False):
+                subfolders.append(path)
             elif path.suffix in _SUFFIXES:
                 yield path
         pending.extend(reversed(subfolders))
-
-
-def _followed(path: Path, root: Path, diagnostics: list[Diagnostic]) -> Path | None:
-    """Where the symlink ``path`` leads, or None (with a diagnostic) when it may not be read."""
-    try:
-        target = _resolve(path)
-    except (OSError, RuntimeError):
-        if path.suffix in _SUFFIXES or not path.suffix:
-            diagnostics.append(
-                _error(
-                    display_path(path),
-                    "E202",
-                    "symlink loop or broken symlink",
-                    hint="remove or fix the link",
-                )
-            )
-        return None
-    if not _inside(target, root):
-        if target.is_dir() or path.suffix in _SUFFIXES:
-            diagnostics.append(
-                _error(
-                    display_path(path),
-                    "E201",
-                    f"symlink leads outside the rule-set folder (to {target})",
-                )
-            )
-        return None
-    return target
 
 
 def _glob_regex(pattern: str) -> re.Pattern[str]:
