@@ -13,7 +13,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO
 
-from empathy_rules._version import __version__
+from empathy_rules import __version__
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
 
 __all__ = ["VERBS", "main", "run"]
