@@ -4,11 +4,12 @@
 #   sox              resampling and measuring that speech
 #   redis-server     the scale-out store's integration and fault tests
 #   chromium, chromium-driver   the browser platform's tests (Selenium, headless)
+#   firefox-esr      the platform's second browser (WebDriver BiDi, no driver download)
 # Idempotent and quiet; never fails CI: where apt is missing or offline the dependent tests
 # skip themselves with a reason.
 set -u
-PACKAGES=(espeak-ng sox redis-server chromium chromium-driver)
-COMMANDS=(espeak-ng sox redis-server chromium chromedriver)
+PACKAGES=(espeak-ng sox redis-server chromium chromium-driver firefox-esr)
+COMMANDS=(espeak-ng sox redis-server chromium chromedriver firefox-esr)
 
 missing=()
 for i in "${!PACKAGES[@]}"; do
