@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import concurrent.futures
 import json
 import os
 import subprocess
 import sys
 import textwrap
+import threading
 from pathlib import Path
 
 import pytest
@@ -93,3 +95,17 @@ def test_a_cached_load_equals_a_checked_compile() -> None:
     assert checked is not None and loaded == checked
     for name in sorted(checked.sections.names):
         assert dict(loaded.section(name)) == dict(checked.section(name)), name
+
+
+def test_a_deferred_section_compiles_once_under_many_threads() -> None:
+    er.check()  # the bundled rules are verified, so the load below defers the engines' kinds
+    kb = er.load_default()
+    barrier = threading.Barrier(8)
+
+    def first_read() -> object:
+        barrier.wait()
+        return kb.emotion.models["default"]
+
+    with concurrent.futures.ThreadPoolExecutor(8) as pool:
+        found = list(pool.map(lambda _: first_read(), range(8)))
+    assert all(spec is found[0] for spec in found)  # one compile, one object for everyone
