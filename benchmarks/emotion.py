@@ -1,15 +1,20 @@
-"""Emotion-engine speed: scalar steps/s and vectorised agent-steps/s beside a Python loop.
+"""Emotion-engine speed: the batch model beside a loop of single agents doing the same work.
 
-Run: ``.venv/bin/python benchmarks/emotion.py`` (prints one JSON object). Targets (issue 5):
-a scalar step under 10 µs; the vectorised model >= 10,000,000 agent-steps/s at N = 100,000
-and >= 100x the pure-Python loop over the same N, both measured in this run.
+Run: ``.venv/bin/python benchmarks/emotion.py [--out FILE.json] [--rounds R]``. Both sides step
+N robots of the bundled default model through the same feature records (the loop reads each
+agent's record as a dict, the batch one array per feature), both are warmed up first, rounds
+alternate batch and loop, each timing is process CPU time, and the figure per N is the median
+of the per-round ratios (best-of-rounds rates are reported beside it). Goals (this machine):
+the batch >= 1x the loop at N = 1, >= 20x at N = 100, >= 150x at N = 10,000.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import platform
 import shutil
+import statistics
 import sys
 import tempfile
 import time
@@ -23,6 +28,11 @@ from empathy_rules.emotion import EmotionBatch, EmotionModel, EmotionModelSpec
 from empathy_rules.knowledge import load
 from empathy_rules.knowledge.resources import bundled
 
+GOALS = {1: 1.0, 100: 20.0, 10_000: 150.0}
+SIZES = (1, 10, 100, 1_000, 10_000, 100_000)
+RECORDS = 8
+"""Distinct feature records cycled through (the same ones on both sides)."""
+
 
 def _spec() -> EmotionModelSpec:
     """The bundled default model, compiled from the emotion, device and concept files alone."""
@@ -33,92 +43,101 @@ def _spec() -> EmotionModelSpec:
         shutil.copy(default / "concepts.yaml", root / "concepts.yaml")
         for area in ("devices", "emotion"):
             shutil.copytree(default / area, root / area)
-        spec: EmotionModelSpec = load(root).section("emotion-models")["default"]
+        kb = load(root)
+        spec: EmotionModelSpec = kb.section("emotion-models")["default"]
     return spec
 
 
-def _best(run: Callable[[], int], repeats: int = 3) -> tuple[float, int]:
-    """Fastest of ``repeats`` runs: (seconds, units of work done)."""
-    best, work = float("inf"), 0
-    for _ in range(repeats):
-        start = time.perf_counter()
-        work = run()
-        best = min(best, time.perf_counter() - start)
-    return best, work
-
-
-def _batch_features(rng: np.random.Generator, n: int, k: int) -> list[dict[str, np.ndarray]]:
+def _features(rng: np.random.Generator, n: int) -> list[dict[str, np.ndarray]]:
     return [
         {
             "facing": rng.random(n) < 0.9,
             "pitch_variance": np.exp(rng.normal(np.log(500.0), 2.0, n)),
             "face_motion_variance": np.exp(rng.normal(np.log(1.5), 1.0, n)),
         }
-        for _ in range(k)
+        for _ in range(RECORDS)
     ]
 
 
-def main() -> dict[str, Any]:
-    """Measure and return the figures."""
+def _cpu(run: Callable[[], int]) -> tuple[float, int]:
+    start = time.process_time()
+    work = run()
+    return time.process_time() - start, work
+
+
+def _sides(spec: EmotionModelSpec, n: int, rng: np.random.Generator) -> tuple[Any, Any]:
+    """The batch and the loop over the same records, each stepping until ~0.05 s of work."""
+    features = _features(rng, n)
+    rows = [[{k: v[i].item() for k, v in f.items()} for i in range(n)] for f in features]
+    batch_steps = max(RECORDS, min(4000, 2_000_000 // n))
+    loop_steps = max(1, min(4000, 20_000 // n))
+
+    def batched() -> int:
+        batch = EmotionBatch(spec, n)
+        step = batch.step
+        for i in range(batch_steps):
+            step(features[i % RECORDS])
+        return batch_steps * n
+
+    def looped() -> int:
+        robots = [EmotionModel(spec) for _ in range(n)]
+        for i in range(loop_steps):
+            for robot, record in zip(robots, rows[i % RECORDS], strict=True):
+                robot.step(record)
+        return loop_steps * n
+
+    return batched, looped
+
+
+def measure(sizes: tuple[int, ...] = SIZES, rounds: int = 5) -> dict[str, Any]:
+    """Every figure, its baseline and the ratio, per N."""
     spec = _spec()
     rng = np.random.default_rng(0)
-    records = [{k: v[0].item() for k, v in f.items()} for f in _batch_features(rng, 1, 64)]
-
-    robot = EmotionModel(spec)
-
-    def scalar() -> int:
-        step = robot.step
-        for _ in range(50):
-            for record in records:
-                step(record)
-        return 50 * len(records)
-
-    seconds, steps = _best(scalar, repeats=5)
     result: dict[str, Any] = {
         "python": platform.python_version(),
         "numpy": np.__version__,
-        "scalar": {"steps_per_s": steps / seconds, "us_per_step": seconds / steps * 1e6},
-        "vectorised": {},
+        "clock": "process CPU time",
+        "rounds": rounds,
+        "sizes": {},
     }
-    for n, batch_steps, loop_steps in ((1, 2000, 2000), (1_000, 500, 5), (100_000, 40, 1)):
-        features = _batch_features(rng, n, 8)
-        batch = EmotionBatch(spec, n)
-
-        def vectorised(
-            batch: EmotionBatch = batch, features: list[Any] = features, count: int = batch_steps
-        ) -> int:
-            for i in range(count):
-                batch.step(features[i % len(features)])
-            return count * batch.n
-
-        v_seconds, v_work = _best(vectorised)
-        robots = [EmotionModel(spec) for _ in range(n)]
-        rows = [[{k: v[i].item() for k, v in f.items()} for i in range(n)] for f in features]
-
-        def loop(
-            robots: list[EmotionModel] = robots, rows: list[Any] = rows, count: int = loop_steps
-        ) -> int:
-            for i in range(count):
-                for robot, record in zip(robots, rows[i % len(rows)], strict=True):
-                    robot.step(record)
-            return count * len(robots)
-
-        l_seconds, l_work = _best(loop, repeats=2 if n > 1_000 else 3)
-        v_rate, l_rate = v_work / v_seconds, l_work / l_seconds
-        result["vectorised"][str(n)] = {
-            "agent_steps_per_s": v_rate,
-            "python_loop_agent_steps_per_s": l_rate,
-            "ratio_vs_python_loop": v_rate / l_rate,
+    for n in sizes:
+        batched, looped = _sides(spec, n, rng)
+        batched(), looped()  # warm-up on both sides
+        ratios, batch_rates, loop_rates = [], [], []
+        for _ in range(rounds):
+            b_s, b_work = _cpu(batched)
+            l_s, l_work = _cpu(looped)
+            batch_rates.append(b_work / b_s)
+            loop_rates.append(l_work / l_s)
+            ratios.append(batch_rates[-1] / loop_rates[-1])
+        result["sizes"][str(n)] = {
+            "batch_agent_steps_per_s": max(batch_rates),
+            "loop_agent_steps_per_s": max(loop_rates),
+            "ratio_median": statistics.median(ratios),
+            "ratio_best_of_rounds": max(batch_rates) / max(loop_rates),
+            "goal": GOALS.get(n),
         }
-    big = result["vectorised"]["100000"]
-    result["targets"] = {
-        "scalar_step_under_10us": result["scalar"]["us_per_step"] < 10.0,
-        "vectorised_10M_agent_steps_at_100k": big["agent_steps_per_s"] >= 1e7,
-        "vectorised_100x_python_loop_at_100k": big["ratio_vs_python_loop"] >= 100.0,
+    result["goals_met"] = {
+        str(n): result["sizes"][str(n)]["ratio_median"] >= goal
+        for n, goal in GOALS.items()
+        if str(n) in result["sizes"]
     }
     return result
 
 
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    """Measure, print the JSON and optionally write it to ``--out``."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--out", type=Path, default=None, help="also write the JSON here")
+    parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds (5)")
+    args = parser.parse_args(argv)
+    result = measure(rounds=args.rounds)
+    text = json.dumps(result, indent=2)
+    sys.stdout.write(text + "\n")
+    if args.out is not None:
+        args.out.write_text(text + "\n", encoding="utf-8")
+    return result
+
+
 if __name__ == "__main__":
-    json.dump(main(), sys.stdout, indent=2)
-    sys.stdout.write("\n")
+    main()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,8 @@ from empathy_rules.emotion import (
     EmotionModel,
     EmotionModelSpec,
     Expression,
+    Leaf,
+    Split,
     WhileAbsorbed,
 )
 from empathy_rules.errors import InputError
@@ -56,6 +59,7 @@ def test_public_api_is_pinned() -> None:
             "EmotionModel",
             "EmotionModelSpec",
             "Ending",
+            "FallShape",
             "Expression",
             "FeatureDomain",
             "Leaf",
@@ -65,6 +69,7 @@ def test_public_api_is_pinned() -> None:
             "OnePlayerTrial",
             "ParticipantProfile",
             "Pull",
+            "SharedAbsorbed",
             "Split",
             "StateComponent",
             "TugOfWarRules",
@@ -146,7 +151,7 @@ def test_impossible_cycles_are_refused(changes: dict[str, float]) -> None:
 def test_the_papers_interaction(spec: EmotionModelSpec) -> None:
     """§3.4: facing and rocking slowly makes it smile and approach; moving faster displeases it."""
     robot = EmotionModel(spec)
-    out = [robot.step(LIKED) for _ in range(150)]  # past the absorbed cycle's first rise
+    out = [robot.step(LIKED) for _ in range(250)]  # past the absorbed cycle's first peak
     assert out[-1].level == 3 and out[-1].face == "beaming" and out[-1].steps > 0
     assert out[20].level > 0 and out[20].motion.startswith("approach")
     faster = [robot.step(DISLIKED) for _ in range(30)]
@@ -154,23 +159,38 @@ def test_the_papers_interaction(spec: EmotionModelSpec) -> None:
     assert all(b.level <= a.level for a, b in itertools.pairwise(faster))
 
 
-def test_not_facing_gives_no_input(spec: EmotionModelSpec) -> None:
+def test_turning_away_counts_against_the_player(spec: EmotionModelSpec) -> None:
     robot = EmotionModel(spec)
+    first = robot.step(IGNORED)
+    assert first.foe > spec.initial[1] and first.friend < spec.initial[0]
+
+
+def test_no_input_when_turned_away_is_the_earlier_reading(spec: EmotionModelSpec) -> None:
+    """The leaf `{friend: 0, foe: 0}` (the reading before) leaves friend : foe unchanged."""
+    robot = EmotionModel(_no_input_when_away(spec))
     first = robot.step(IGNORED)
     assert first.friend / first.foe == pytest.approx(spec.initial[0] / spec.initial[1])
 
 
 def test_the_absorbed_cycle_makes_friendliness_harder(spec: EmotionModelSpec) -> None:
     robot = EmotionModel(spec)
-    out = [robot.step(LIKED) for _ in range(150)]
-    # while f_absorbed rises (first 10 s) the friend share stays lower than after it fell
-    assert max(e.friend for e in out[:100]) < min(e.friend for e in out[120:])
+    out = [robot.step(LIKED) for _ in range(300)]
+    # near the drive's peak (8-12 s) the friend share is lower than late in the period
+    assert max(e.friend for e in out[80:120]) < min(e.friend for e in out[220:300])
+
+
+def _no_input_when_away(spec: EmotionModelSpec) -> EmotionModelSpec:
+    """``spec`` whose tree gives no input at all to a player who does not face the robot."""
+    assert spec.tree is not None and isinstance(spec.tree.root, Split)
+    tree = replace(spec.tree, root=replace(spec.tree.root, otherwise=Leaf(0.0, 0.0)))
+    return spec.with_tree(tree)
 
 
 def _needy(spec: EmotionModelSpec, **changes: Any) -> EmotionModelSpec:
-    """A robot whose absorbed input rises steeply from t = 15 s (the audit's example)."""
+    """A robot whose absorbed input rises steeply from t = 15 s (the audit's example); a player
+    who turns away gives it no input (the reading these tests were written for)."""
     cycle = AbsorbedCycle(period=30.0, rise_time=10.0, rise=5.0, fall=0.1, phase=0.5)
-    return spec.with_options(w=0.5, absorbed=cycle, **changes)
+    return _no_input_when_away(spec).with_options(w=0.5, absorbed=cycle, **changes)
 
 
 def test_self_absorbed_shows_the_neutral_face_at_once(spec: EmotionModelSpec) -> None:

@@ -50,7 +50,7 @@ def codes(diagnostics: list[Diagnostic]) -> list[str]:
         ("low-variance", True, 500.0, 2.0, (0.0, 1.0)),
         ("low-variance", True, 5000.0, 1.0, (0.0, 1.0)),
         ("low-variance", True, 0.5, 1.0, (0.0, 1.0)),  # silent
-        ("low-variance", False, 500.0, 1.0, (0.0, 0.0)),  # not addressed
+        ("low-variance", False, 500.0, 1.0, (0.0, 1.0)),  # turned away
         ("low-variance", True, 1000.0, 1.5, (1.0, 0.0)),  # closed upper ends
         ("medium-variance", True, 5000.0, 2.0, (1.0, 0.0)),
         (
@@ -67,7 +67,7 @@ def codes(diagnostics: list[Diagnostic]) -> list[str]:
         ("either", True, 30.0, 0.0, (1.0, 0.0)),  # pitch only
         ("either", True, 0.0, 3.0, (1.0, 0.0)),  # motion only
         ("either", True, 0.0, 0.1, (0.0, 1.0)),  # neither
-        ("either", 0.2, 30.0, 3.0, (0.0, 0.0)),  # facing as a 0-1 value
+        ("either", 0.2, 30.0, 3.0, (0.0, 1.0)),  # facing as a 0-1 value
     ],
 )
 def test_figures_2_and_3(
@@ -215,7 +215,8 @@ def model(old: str, new: str) -> str:
         ("w: 0.05 ", "w: 1.5 ", "E104", 10),
         ("w: 0.05 ", "w: 0 ", "E104", 10),
         ("w: 0.05 ", "w: .nan ", "E712", 10),
-        ("rise: 0.06 ", "rise: .inf ", "E712", 21),
+        ("rise: 0.1 ", "rise: .inf ", "E104", 20),
+        ("phase: 0.0 ", "phase: .nan ", "E712", 23),
         ("{level: 2, above: 0.65,", "{level: 2, above: 0.85,", "E705", 26),
         ("{level: -2, above: 0.65,", "{level: -2, above: 0.45,", "E705", 31),
         (
@@ -225,7 +226,6 @@ def model(old: str, new: str) -> str:
             15,
         ),
         ("rise_time: 10.0", "rise_time: 40.0", "E708", 16),
-        ("fall: 0.6 ", "fall: 0.01 ", "E708", 16),
         ("tree: low-variance", "tree: low-varience", "E709", 9),
         (
             "      - {level: 1, above: 0.55, face: content, motion: approach-1, "
@@ -246,6 +246,18 @@ def test_bad_models_are_located(tmp_path: Path, old: str, new: str, code: str, l
     assert found[0].location.line == line
     if code == "E709":
         assert found[0].hint is not None and "low-variance" in found[0].hint
+
+
+def test_a_linear_fall_must_return_to_zero(tmp_path: Path) -> None:
+    """E708 applies to the linear fall; an exponential fall never needs to reach 0."""
+    slow = model("fall: 0.2 ", "fall: 0.01 ")
+    kb, _ = compiled(tmp_path / "a", "", replace={"emotion/model.yaml": slow})
+    assert kb is not None
+    linear = slow.replace("fall_shape: exponential", "fall_shape: linear")
+    kb, diagnostics = compiled(tmp_path / "b", "", replace={"emotion/model.yaml": linear})
+    assert kb is None
+    found = [d for d in diagnostics if d.code == "E708"]
+    assert found and found[0].location.line == 16
 
 
 def test_while_absorbed_is_data(tmp_path: Path) -> None:

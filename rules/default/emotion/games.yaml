@@ -15,7 +15,8 @@ games:
     unit: 0.02    # metres per motion unit
   tug-of-war:
     description: >
-      Two players 300 units (6 m) apart, the robot midway, one state toward each player. Each step the
+      Two players 300 units (6 m) apart, the robot midway, a friend and a foe value toward each
+      player and one self-absorbed value, in one state vector. Each step the
       robot moves by the difference of its two motion outputs (net pull); reaching a player wins,
       otherwise the closer player wins when the minute is up (a draw exactly in the middle).
     players: 2
@@ -24,6 +25,7 @@ games:
     reach: 150    # units from the middle to each player (3 m)
     pull: net
     at_timeout: closer
+    absorbed: shared  # one self-absorbed value for the robot ("the robot has other needs")
     unit: 0.02
 behaviours:
   low:

@@ -14,14 +14,14 @@ models:
     while_absorbed: neutral  # "in this self-absorbed state, it takes on the neutral expression"
     initial: {friend: 0.25, foe: 0.25, absorbed: 0.5}
     absorbed:
-      # f_absorbed rises slowly for the first third of each period, then falls fast and rests
-      # at 0 for the remaining two thirds (see docs/emotion.md for this reading).
+      # a slow rise for a third of the period, then a fast fall for the two thirds (§3.1)
       period: 30.0       # seconds
       rise_time: 10.0    # seconds: one third of the period
-      rise: 0.06         # per second: peaks at 0.6 after 10 s
-      fall: 0.6          # per second: back to 0 within 1 s
+      rise: 0.1          # per second: peaks at 1.0 after 10 s
+      fall: 0.2          # per second: exponential rate (0.2/s = twice the rise at first)
+      fall_shape: exponential  # `linear`: falls at `fall` per second, then rests at 0
       phase: 0.0         # fraction of a period at t = 0
-      active_above: 0.5  # self-absorbed while s_absorbed > 0.5: the face is neutral
+      active_above: 0.4  # self-absorbed (neutral) while s_absorbed > 0.4; docs/emotion.md
     levels:
       - {level: 3, above: 0.80, face: beaming, motion: approach-3, steps: 3, score: 3}
       - {level: 2, above: 0.65, face: smiling, motion: approach-2, steps: 2, score: 2}

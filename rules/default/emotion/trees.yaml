@@ -12,7 +12,10 @@ description: >
   (1000, 40000) and high (10000, 40000) pitch bands overlap; `empathy-rules check` says so
   (W701). Recordings report no pitch variance without voice and no face motion variance without
   a face (None); the defaults read those as 0. `facing` has no default: a record without it is an
-  error. See docs/emotion.md.
+  error. A player who does not face the robot is disliked (foe 1): "Facing the agent with which
+  we communicate is an important feature of human communication" (§3.2); the earlier reading,
+  no input at all ({friend: 0, foe: 0}), froze the state of a player who looked away. See
+  docs/emotion.md.
 trees:
   low-variance:
     description: "Figure 2, low thresholds: facing, 1.0 < P <= 1000.0 and 0.2 < M <= 1.5."
@@ -41,7 +44,7 @@ trees:
                 when: {gt: 10000.0, le: 40000.0}
                 then: {friend: 0.0, foe: 1.0}
             else: {friend: 0.0, foe: 1.0, note: silent or yelling}
-      else: {friend: 0.0, foe: 0.0, note: "not addressed: no input"}
+      else: {friend: 0.0, foe: 1.0, note: "turned away: counts against the player"}
 
   medium-variance:
     description: "Figure 2, medium thresholds: facing, 1000.0 < P <= 40000.0 and 1.5 < M <= 3.5."
@@ -70,7 +73,7 @@ trees:
                 when: {gt: 10000.0, le: 40000.0}
                 then: {friend: 0.0, foe: 1.0}
             else: {friend: 0.0, foe: 1.0, note: silent or yelling}
-      else: {friend: 0.0, foe: 0.0, note: "not addressed: no input"}
+      else: {friend: 0.0, foe: 1.0, note: "turned away: counts against the player"}
 
   high-variance:
     description: "Figure 2, high thresholds as printed: facing, 10000.0 < P <= 40000.0 and 3.5 < M <= 10.0."
@@ -99,7 +102,7 @@ trees:
                 when: {gt: 1.0, le: 1000.0}
                 then: {friend: 0.0, foe: 1.0}
             else: {friend: 0.0, foe: 1.0, note: silent or yelling}
-      else: {friend: 0.0, foe: 0.0, note: "not addressed: no input"}
+      else: {friend: 0.0, foe: 1.0, note: "turned away: counts against the player"}
 
   either:
     description: >
@@ -124,4 +127,4 @@ trees:
                   when: {gt: 0.2}
                   then: {friend: 1.0, foe: 0.0}
               else: {friend: 0.0, foe: 1.0, note: neither speaking nor moving}
-      else: {friend: 0.0, foe: 0.0, note: "not addressed: no input"}
+      else: {friend: 0.0, foe: 1.0, note: "turned away: counts against the player"}

@@ -19,9 +19,10 @@ from empathy_rules.emotion._games import (
     OnePlayerRules,
     ParticipantProfile,
     Pull,
+    SharedAbsorbed,
     TugOfWarRules,
 )
-from empathy_rules.emotion._model import AbsorbedCycle, EmotionModelSpec, LevelRow
+from empathy_rules.emotion._model import AbsorbedCycle, EmotionModelSpec, FallShape, LevelRow
 from empathy_rules.emotion._trees import (
     Band,
     Branch,
@@ -337,6 +338,7 @@ def compile_emotion_models(doc: Document, ctx: CompileContext) -> None:
                 float(cyc["fall"]),
                 float(cyc.get("phase", 0.0)),
                 float(cyc.get("active_above", 0.5)),
+                FallShape(cyc.get("fall_shape", "linear")),
             )
         except InputError as exc:
             ctx.error("E708", f"model `{name}`: {exc}", doc.key_loc("models", name, "absorbed"),
@@ -462,6 +464,7 @@ def compile_emotion_games(doc: Document, ctx: CompileContext) -> None:
                     float(body.get("unit", 0.05)),
                     str(body.get("description", "")),
                     at,
+                    SharedAbsorbed(body.get("absorbed", "shared")),
                 )
         except InputError as exc:
             ctx.error("E711", f"game `{name}`: {exc}", at)

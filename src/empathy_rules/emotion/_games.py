@@ -13,7 +13,14 @@ from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.emotion._model import EmotionModel, EmotionModelSpec, Expression, _finite
+from empathy_rules.emotion._model import (
+    EmotionModel,
+    EmotionModelSpec,
+    Expression,
+    WhileAbsorbed,
+    _finite,
+    next_level,
+)
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -25,6 +32,7 @@ __all__ = [
     "OnePlayerTrial",
     "ParticipantProfile",
     "Pull",
+    "SharedAbsorbed",
     "TugOfWarRules",
     "TugOfWarStep",
     "TugOfWarTrial",
@@ -52,6 +60,17 @@ class AtTimeout(enum.Enum):
     """The player the robot is closer to; a draw when it stands exactly in the middle."""
     DRAW = "draw"
     """Nobody: only reaching a player wins."""
+
+
+class SharedAbsorbed(enum.Enum):
+    """Whether the Tug of War robot has one self-absorbed value or one per player."""
+
+    SHARED = "shared"
+    """One state vector ``[friend_a, foe_a, friend_b, foe_b, absorbed]``, updated and
+    L1-normalised as in §3.1: the robot's own needs are one value. Each player's expression
+    reads that player's view ``(friend_p, foe_p, absorbed)``, renormalised."""
+    PER_PLAYER = "per-player"
+    """An independent model toward each player, each with its own absorbed value."""
 
 
 class Winner(enum.Enum):
@@ -118,9 +137,16 @@ class TugOfWarRules:
     unit: float = 0.05
     description: str = ""
     location: SourceLocation | None = field(default=None, compare=False)
+    absorbed: SharedAbsorbed = SharedAbsorbed.SHARED
 
     def __post_init__(self) -> None:
         _check_seconds(self.seconds)
+        try:
+            object.__setattr__(self, "absorbed", SharedAbsorbed(self.absorbed))
+        except ValueError:
+            raise InputError(
+                f"Tug of War `absorbed` is shared or per-player, not {self.absorbed!r}"
+            ) from None
         if self.reach < 1:
             raise InputError(f"Tug of War needs reach >= 1, got {self.reach}")
 
@@ -259,6 +285,79 @@ def _pull(rule: Pull, a: int, b: int) -> int:
     return 0
 
 
+class _PerPlayerRobot:
+    """Two independent models (``absorbed: per-player``)."""
+
+    def __init__(self, model: EmotionModelSpec) -> None:
+        self._a, self._b = EmotionModel(model), EmotionModel(model)
+
+    def step(
+        self, fa: Mapping[str, object], fb: Mapping[str, object]
+    ) -> tuple[Expression, Expression]:
+        return self._a.step(fa), self._b.step(fb)
+
+
+class _SharedRobot:
+    """One state vector ``[friend_a, foe_a, friend_b, foe_b, absorbed]`` (``absorbed: shared``).
+
+    The update is §3.1's: ``s_i <- s_i + w * f_i``, then L1 normalisation. The robot is
+    self-absorbed when the absorbed value exceeds ``active_above`` in the view of the mean
+    player, ``absorbed / (absorbed + (engaged_a + engaged_b) / 2)`` (the one-player reading
+    when both players engage it alike); each player's level follows their own view.
+    """
+
+    def __init__(self, model: EmotionModelSpec) -> None:
+        if model.tree is None:
+            raise InputError(f"emotion model `{model.name}` has no decision tree")
+        self._spec, self._tree = model, model.tree
+        friend, foe, absorbed = model.initial
+        self._a = [friend, foe]
+        self._b = [friend, foe]
+        self._absorbed = absorbed
+        self._levels = [0, 0]
+        self._held = [0, 0]
+        self._step = 0
+        self._neutral = model.while_absorbed is WhileAbsorbed.NEUTRAL
+
+    def step(
+        self, fa: Mapping[str, object], fb: Mapping[str, object]
+    ) -> tuple[Expression, Expression]:
+        spec, w = self._spec, self._spec.w
+        t = self._step / spec.rate
+        inputs = (self._tree.evaluate(fa), self._tree.evaluate(fb))
+        for state, (f_friend, f_foe) in zip((self._a, self._b), inputs, strict=True):
+            state[0] += w * f_friend
+            state[1] += w * f_foe
+        absorbed = self._absorbed + w * spec.absorbed.value(t)
+        engaged_a, engaged_b = self._a[0] + self._a[1], self._b[0] + self._b[1]
+        total = (engaged_a + engaged_b) + absorbed
+        for state in (self._a, self._b):
+            state[0] /= total
+            state[1] /= total
+        self._absorbed = absorbed = absorbed / total
+        mean = (engaged_a + engaged_b) / total / 2
+        is_absorbed = absorbed / (absorbed + mean) > spec.absorbed.active_above
+        out = tuple(self._express(k, t, is_absorbed) for k in (0, 1))
+        self._step += 1
+        return out[0], out[1]
+
+    def _express(self, k: int, t: float, is_absorbed: bool) -> Expression:
+        spec = self._spec
+        friend, foe = self._a if k == 0 else self._b
+        view = friend + foe + self._absorbed
+        friend, foe, absorbed = friend / view, foe / view, self._absorbed / view
+        target = 0 if is_absorbed else spec.target_level(friend, foe)
+        level, self._held[k] = next_level(
+            spec, self._levels[k], self._held[k], target, is_absorbed, self._neutral
+        )
+        self._levels[k] = level
+        row = spec.rows[level]
+        return Expression(
+            self._step, t, friend, foe, absorbed, target, level, row.face, row.motion,
+            row.steps, row.score, is_absorbed,
+        )  # fmt: skip
+
+
 def play_tug_of_war(
     model: EmotionModelSpec,
     rules: TugOfWarRules,
@@ -268,7 +367,11 @@ def play_tug_of_war(
     total = _check_model(model, rules)
     if not isinstance(players, tuple | list) or len(players) != 2:
         raise InputError("Tug of War needs exactly two players")
-    robot_a, robot_b = EmotionModel(model), EmotionModel(model)
+    robot = (
+        _SharedRobot(model)
+        if rules.absorbed is SharedAbsorbed.SHARED
+        else _PerPlayerRobot(model)
+    )
     stream_a = _stream(players[0], "player A")
     stream_b = _stream(players[1], "player B")
     offset = score_a = score_b = 0
@@ -279,7 +382,7 @@ def play_tug_of_war(
         if fa is None or fb is None:
             ending = Ending.STREAM_END
             break
-        ea, eb = robot_a.step(fa), robot_b.step(fb)
+        ea, eb = robot.step(fa, fb)
         offset = max(-rules.reach, min(rules.reach, offset + _pull(rules.pull, ea.steps, eb.steps)))
         score_a += ea.score
         score_b += eb.score

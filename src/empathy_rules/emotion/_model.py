@@ -26,6 +26,7 @@ from empathy_rules.errors import InputError
 
 __all__ = [
     "AbsorbedCycle",
+    "FallShape",
     "EmotionModel",
     "EmotionModelSpec",
     "Expression",
@@ -76,14 +77,25 @@ class LevelRow:
     location: SourceLocation | None = field(default=None, compare=False)
 
 
+class FallShape(enum.Enum):
+    """How the self-absorbed drive falls after its rise (the last two thirds of a period)."""
+
+    LINEAR = "linear"
+    """At ``fall`` per second, clamped at 0 (then it rests at 0 until the next period)."""
+    EXPONENTIAL = "exponential"
+    """``peak * exp(-fall * s)``, ``s`` seconds after the rise: fast at first, falling for the
+    whole rest of the period (the paper: "decreases at a fast rate for the other two thirds")."""
+
+
 @dataclass(frozen=True)
 class AbsorbedCycle:
-    """The self-absorbed cycle ``f_absorbed(t)``: a clamped piecewise-linear wave.
+    """The self-absorbed cycle ``f_absorbed(t)``: a slow rise, then a fast fall.
 
     In each ``period`` (seconds) the value rises from 0 at ``rise`` per second for the first
-    ``rise_time`` seconds (the paper: one third of the period), then falls at ``fall`` per
-    second, clamped at 0, for the rest. ``phase`` (a fraction of a period) shifts the wave. The
-    robot counts as self-absorbed while ``s_absorbed > active_above``.
+    ``rise_time`` seconds (the paper: one third of the period), then falls for the rest:
+    linearly at ``fall`` per second clamped at 0, or exponentially at rate ``fall`` (see
+    :class:`FallShape`). ``phase`` (a fraction of a period) shifts the wave. The robot counts
+    as self-absorbed while ``s_absorbed > active_above``.
     """
 
     period: float
@@ -92,12 +104,22 @@ class AbsorbedCycle:
     fall: float
     phase: float = 0.0
     active_above: float = 0.5
+    fall_shape: FallShape = FallShape.LINEAR
 
     def __post_init__(self) -> None:
         for name in ("period", "rise_time", "rise", "fall", "phase", "active_above"):
             value = getattr(self, name)
             if not isinstance(value, int | float) or not math.isfinite(value):
                 raise InputError(f"absorbed cycle `{name}` must be a finite number, got {value!r}")
+        try:
+            object.__setattr__(self, "fall_shape", FallShape(self.fall_shape))
+        except ValueError:
+            raise InputError(
+                f"absorbed cycle `fall_shape` must be linear or exponential, got {self.fall_shape!r}"
+            ) from None
+        self._check_ranges()
+
+    def _check_ranges(self) -> None:
         if self.period <= 0 or not 0 < self.rise_time < self.period:
             raise InputError(
                 f"absorbed cycle needs 0 < rise_time < period, got rise_time={self.rise_time}, "
@@ -109,9 +131,11 @@ class AbsorbedCycle:
             raise InputError(f"absorbed cycle `phase` must lie in [0, 1), got {self.phase}")
         if not 0 <= self.active_above <= 1:
             raise InputError(
-                f"absorbed cycle `active_above` must lie in [0, 1), got {self.active_above}"
+                f"absorbed cycle `active_above` must lie in [0, 1], got {self.active_above}"
             )
-        if self.fall * (self.period - self.rise_time) < self.peak:
+        if self.fall_shape is FallShape.LINEAR and (
+            self.fall * (self.period - self.rise_time) < self.peak
+        ):
             raise InputError(
                 f"absorbed cycle does not return to 0 within a period: it peaks at {self.peak:g} "
                 f"but falls only {self.fall * (self.period - self.rise_time):g}"
@@ -127,6 +151,8 @@ class AbsorbedCycle:
         u = math.fmod(t + self.phase * self.period, self.period)
         if u < self.rise_time:
             return min(1.0, self.rise * u)
+        if self.fall_shape is FallShape.EXPONENTIAL:
+            return self.peak * math.exp(-self.fall * (u - self.rise_time))
         return max(0.0, self.peak - self.fall * (u - self.rise_time))
 
 
@@ -372,24 +398,28 @@ class EmotionModel:
         self._friend, self._foe, self._absorbed = friend, foe, absorbed
         is_absorbed = absorbed > spec.absorbed.active_above
         target = 0 if is_absorbed else spec.target_level(friend, foe)
-        level = self._level
-        if is_absorbed and self._absorbed_neutral:
-            if level:  # the absorbed state overrides the rate limit and the dwell
-                level = self._level = 0
-                self._held = 1
-            else:
-                self._held += 1
-        elif target != level and (self._held >= spec.dwell or is_absorbed):
-            limit = spec.rate_limit
-            level += max(-limit, min(limit, target - level))
-            self._level = level
-            self._held = 1
-        else:
-            self._held += 1
-        row = spec.rows[level]
+        level, self._held = next_level(
+            spec, self._level, self._held, target, is_absorbed, self._absorbed_neutral
+        )
+        self._level = level
         step = self._step
         self._step = step + 1
+        row = spec.rows[level]
         return _expression(step, t, friend, foe, absorbed, target, level, row, is_absorbed)
+
+
+def next_level(
+    spec: EmotionModelSpec, level: int, held: int, target: int, absorbed: bool, neutral: bool
+) -> tuple[int, int]:
+    """The expressed level after one step and how long it has been held (dwell, rate limit,
+    and what shows while self-absorbed: ``neutral`` is ``while_absorbed: neutral``)."""
+    if absorbed and neutral:
+        # the absorbed state overrides the rate limit and the dwell
+        return (0, 1) if level else (0, held + 1)
+    if target != level and (held >= spec.dwell or absorbed):
+        limit = spec.rate_limit
+        return level + max(-limit, min(limit, target - level)), 1
+    return level, held + 1
 
 
 def _normalised(state: tuple[float, float, float]) -> tuple[float, float, float]:
