@@ -182,7 +182,8 @@ def test_audio_repairs_are_reported(cli: RunCli, rules: str, tmp_path: Path) -> 
 
     t = np.arange(16000 * 2) / 16000
     loud = _wav(tmp_path / "loud.wav", 1.5 * np.sin(2 * np.pi * 180 * t))  # clipped
-    args = ("simulate", "--rules", rules, "--assume", "facing=1", "--json", "--audio")
+    args = ("simulate", "--rules", rules, "--assume", "facing=1", "--assume",
+            "face_motion_variance=0.5", "--json", "--audio")  # fmt: skip
     code, out, err = cli(*args, str(loud))
     assert code == 0, err
     [warning] = err.splitlines()
@@ -199,12 +200,29 @@ def test_audio_repairs_are_reported(cli: RunCli, rules: str, tmp_path: Path) -> 
     assert code == 0 and "warning" not in err
 
 
+def test_a_feature_no_recording_provides_is_a_warning(
+    cli: RunCli, rules: str, tmp_path: Path
+) -> None:
+    """`--audio X --assume facing=1 --behavior low`: M is not silently 0."""
+    audio, _ = _recordings(tmp_path)
+    code, _, err = cli("simulate", "--rules", rules, "--audio", str(audio), "--assume", "facing=1")
+    assert code == 0, err
+    [warning] = [line for line in err.splitlines() if "face_motion_variance" in line]
+    assert warning.startswith("empathy-rules simulate: warning: tree `low-variance` reads ")
+    assert "--audio does not provide" in warning and "default 0.0" in warning
+    assert "--assume face_motion_variance=VALUE" in warning
+    code, _, err = cli("simulate", "--rules", rules, "--audio", str(audio), "--assume", "facing=1",
+                       "--assume", "face_motion_variance=0.5")  # fmt: skip
+    assert code == 0 and "face_motion_variance" not in err
+
+
 def test_recordings_errors(cli: RunCli, rules: str, tmp_path: Path) -> None:
     audio, _ = _recordings(tmp_path)
     code, _, err = cli("simulate", "--rules", rules, "--audio", str(tmp_path / "nope.wav"))
     assert code == 1 and "nope.wav" in err and "Traceback" not in err
     code, _, err = cli("simulate", "--rules", rules, "--audio", str(audio))
     assert code == 1 and "facing" in err  # audio alone does not say whether the person faces
+    assert "--assume facing=VALUE (e.g. facing=1)" in err
 
 
 def test_check_reports_the_papers_overlap(cli: RunCli, rules: str) -> None:

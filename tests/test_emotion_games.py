@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import statistics
 from typing import Any
 
@@ -221,3 +222,18 @@ def test_scripted_participants() -> None:
         StochasticParticipant(ParticipantProfile(1.0, 1.0), seed=-1)
     with pytest.raises(InputError):
         ParticipantProfile(pitch_variance=0.0, motion_variance=1.0)
+
+
+def test_participants_use_the_device_profiles_pitch_bands(kb: KnowledgeBase) -> None:
+    """One pitch-band definition: the device profile's (150/300 Hz bundled), not 150/250."""
+    from empathy_rules.devices import AudioConfig, PitchBand
+
+    _, profile = behaviour_spec(kb, "low")
+    records = list(itertools.islice(StochasticParticipant(profile, seed=3), 400))
+    bundled = AudioConfig()
+    assert all(r["pitch_band"] == bundled.band_of(r["pitch_mean"]) for r in records)
+    assert bundled.band_of(260.0) == "medium"  # (150/250 Hz would call it high)
+    two = dataclasses.replace(bundled, bands=(PitchBand("low", 0.0, 200.0),
+                                              PitchBand("high", 200.0, float("inf"))))  # fmt: skip
+    mine = list(itertools.islice(StochasticParticipant(profile, seed=3, audio=two), 400))
+    assert {r["pitch_band"] for r in mine} == {"low", "high"}

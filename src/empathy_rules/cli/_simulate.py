@@ -12,10 +12,17 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules.cli._common import finite_float
-from empathy_rules.devices import StreamStats, recorded_feature_steps
+from empathy_rules.devices import (
+    AUDIO_FEATURES,
+    VISUAL_FEATURES,
+    AudioConfig,
+    StreamStats,
+    recorded_feature_steps,
+)
 from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.emotion import (
     Behaviour,
+    DecisionTree,
     EmotionModelSpec,
     OnePlayerRules,
     OnePlayerTrial,
@@ -120,6 +127,16 @@ def _behaviour(kb: KnowledgeBase, name: str) -> Any:
     return behaviours[name]
 
 
+def _audio(kb: KnowledgeBase) -> AudioConfig | None:
+    """The rule set's device profile's audio settings (its pitch bands), if it has one."""
+    profiles = kb.section(PROFILES)
+    if not profiles:
+        return None
+    profile = profiles.get("default", next(iter(profiles.values())))
+    audio: AudioConfig | None = profile.microphone
+    return audio
+
+
 def _assumptions(items: list[str]) -> dict[str, float]:
     """``["facing=1"]`` → ``{"facing": 1.0}``; a malformed item is an InputError."""
     found: dict[str, float] = {}
@@ -144,6 +161,31 @@ def _filled(
             yield {**step, **{k: v for k, v in assumed.items() if step.get(k) is None}}
         else:
             yield step
+
+
+def _unprovided(tree: DecisionTree, args: argparse.Namespace, assumed: Mapping[str, float]) -> list[str]:
+    """Warnings for each feature the tree reads that the recordings do not provide (it takes
+    the tree's default on every step); an InputError when the tree has no default for it."""
+    provided = set(AUDIO_FEATURES if args.audio is not None else ())
+    provided |= set(VISUAL_FEATURES if args.video is not None else ())
+    given = " and ".join(f"--{k}" for k in ("audio", "video") if getattr(args, k) is not None)
+    missing = [name for name in sorted(tree.features) if name not in provided | set(assumed)]
+    warnings: list[str] = []
+    for name in missing:
+        if name not in tree.defaults:
+            other = "--video" if args.video is None else "--audio"
+            raise InputError(
+                f"tree `{tree.name}` reads `{name}`, which {given} does not provide and the "
+                f"tree has no default for: add --assume {name}=VALUE"
+                + (" (e.g. facing=1)" if name == "facing" else "")
+                + f", or give {other}"
+            )
+        warnings.append(
+            f"tree `{tree.name}` reads `{name}`, which {given} does not provide: every step "
+            f"takes the tree's default {tree.defaults[name]!r}; say what to use with "
+            f"--assume {name}=VALUE"
+        )
+    return warnings
 
 
 def _state(expr: Any) -> dict[str, float]:
@@ -227,7 +269,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     tree = kb.section("decision-trees")[behaviour.tree]
     spec = model.with_tree(tree)
     player: Iterable[Mapping[str, object]] = StochasticParticipant(
-        behaviour.participant, seed=args.seed
+        behaviour.participant, seed=args.seed, audio=_audio(kb)
     )
     repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
@@ -245,17 +287,8 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         first = next(recorded, None)  # opens the recordings: a bad file is reported first
         if first is not None:
             recorded = itertools.chain([first], recorded)
-        needed = tree.numeric_features | tree.categorical_features
-        if (
-            args.video is None
-            and "facing" in needed
-            and "facing" not in tree.defaults
-            and "facing" not in assumed
-        ):
-            raise InputError(
-                "--audio without --video: no camera sees whether the person faces the robot; "
-                "add --assume facing=1 (or facing=0), or give --video"
-            )
+        for line in _unprovided(tree, args, assumed):
+            err.write(f"empathy-rules simulate: warning: {line}\n")
         player = _filled(recorded, assumed)
         files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
                  if name is not None}  # fmt: skip
@@ -295,7 +328,10 @@ def _play(
                    if trial.steps else "no steps")  # fmt: skip
     else:
         opponent = _behaviour(kb, args.opponent or args.behaviour)
-        pair = (player, StochasticParticipant(opponent.participant, seed=args.seed + 1))
+        pair = (
+            player,
+            StochasticParticipant(opponent.participant, seed=args.seed + 1, audio=_audio(kb)),
+        )
         trial = play_tug_of_war(spec, rules, pair)
         rows = _tug_rows(trial)
         last = trial.steps[-1] if trial.steps else None

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from empathy_rules.devices import AudioConfig
 from empathy_rules.emotion import ParticipantProfile
 from empathy_rules.errors import InputError
 
@@ -33,12 +34,22 @@ _NEUTRAL: Mapping[str, Any] = {
 }  # fmt: skip
 
 
+_BANDS = AudioConfig()
+"""The device layer's pitch bands when no profile is given (the bundled profile's 150/300 Hz)."""
+
+
 def _record(
-    facing: bool, pitch_variance: float, motion_variance: float, pitch_mean: float, face_x: float
+    facing: bool,
+    pitch_variance: float,
+    motion_variance: float,
+    pitch_mean: float,
+    face_x: float,
+    audio: AudioConfig = _BANDS,
 ) -> dict[str, Any]:
-    """A full feature record consistent with the three quantities the trees read."""
+    """A full feature record consistent with the three quantities the trees read; the pitch
+    band is the device profile's (``audio.band_of``), the one definition everywhere."""
     motion = math.sqrt(motion_variance)
-    band = "low" if pitch_mean < 150.0 else "medium" if pitch_mean < 250.0 else "high"
+    band = audio.band_of(pitch_mean)
     return {
         "screen_motion": motion, "brightness": 0.5, "facing": facing, "face_x": face_x,
         "face_y": 0.5, "face_motion": motion, "face_jitter": min(1.0, motion_variance / 10.0),
@@ -90,16 +101,21 @@ class StochasticParticipant:
 
     ``log x_t = log x + rho * (log x_{t-1} - log x) + sqrt(1 - rho^2) * spread * z_t`` for the
     pitch and motion variances (``rho`` is the profile's persistence); facing holds with
-    probability ``persistence`` and is otherwise redrawn with probability ``facing``.
+    probability ``persistence`` and is otherwise redrawn with probability ``facing``. The
+    pitch band of each record is ``audio``'s (a device profile's ``audio``; default: the
+    device layer's bands).
     """
 
-    def __init__(self, profile: ParticipantProfile, *, seed: int) -> None:
+    def __init__(
+        self, profile: ParticipantProfile, *, seed: int, audio: AudioConfig | None = None
+    ) -> None:
         if not isinstance(profile, ParticipantProfile):
             raise InputError(f"expected a ParticipantProfile, got {type(profile).__name__}")
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
             raise InputError(f"a seed is a whole number >= 0, got {seed!r}")
         self.profile = profile
         self.seed = seed
+        self.audio = _BANDS if audio is None else audio
 
     def __iter__(self) -> Iterator[dict[str, Any]]:
         p = self.profile
@@ -118,4 +134,6 @@ class StochasticParticipant:
             log_p = mu_p + rho * (log_p - mu_p) + kick * float(z[0])
             log_m = mu_m + rho * (log_m - mu_m) + kick * float(z[1])
             pitch_mean = 180.0 + 20.0 * float(z[2])
-            yield _record(facing, math.exp(log_p), math.exp(log_m), pitch_mean, 0.5)
+            yield _record(
+                facing, math.exp(log_p), math.exp(log_m), pitch_mean, 0.5, self.audio
+            )
