@@ -49,6 +49,11 @@ def test_public_api_is_pinned() -> None:
         [
             "AbsorbedCycle",
             "AtTimeout",
+            "Channel",
+            "ChannelNoise",
+            "LearnerProfile",
+            "LearningParticipant",
+            "Prior",
             "Band",
             "BatchExpression",
             "Behaviour",

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 
 import pytest
@@ -64,7 +65,7 @@ def test_turning_away_at_any_beaming_moment(spec: EmotionModelSpec) -> None:
     beaming = [t for t in range(10 * RATE, 50 * RATE, 5) if liked[t - 1].level == 3]
     assert len(beaming) > 20
     for start in beaming:
-        away = run(spec, lambda i, s=start: i < s, start + 10 * RATE)
+        away = run(spec, start.__gt__, start + 10 * RATE)
         left = next(i for i in range(start, len(away)) if away[i].level <= 0)
         assert left - start <= 12  # 1.2 s
         assert points(away, start, start + 10 * RATE) <= 24  # 8% of a beaming robot's 300
@@ -72,7 +73,7 @@ def test_turning_away_at_any_beaming_moment(spec: EmotionModelSpec) -> None:
 
 def test_the_earlier_no_input_reading_kept_the_points(spec: EmotionModelSpec) -> None:
     """Not facing as no input ({friend: 0, foe: 0}) froze the state: the issue's bug."""
-    from tests.test_emotion_model import _no_input_when_away  # noqa: PLC0415
+    from tests.test_emotion_model import _no_input_when_away
 
     frozen = _no_input_when_away(spec)
     away = run(frozen, lambda i: i < 20 * RATE, 30 * RATE)
@@ -133,12 +134,8 @@ def test_tug_of_war_has_one_absorbed_value(kb: KnowledgeBase, spec: EmotionModel
     assert all(s.a.self_absorbed == s.b.self_absorbed for s in trial.steps)
     assert any(s.a.self_absorbed for s in trial.steps)
     # one robot: both views hold the same absorbed value relative to the robot's whole state
-    per_player = play_tug_of_war(spec, TugOfWarRules(**{**_fields(rules), "absorbed": "per-player"}),
-                                 (a, b))  # fmt: skip
+    apart = dataclasses.replace(rules, absorbed=SharedAbsorbed.PER_PLAYER)
+    per_player = play_tug_of_war(spec, apart, (a, b))
     assert any(s.a.self_absorbed != s.b.self_absorbed for s in per_player.steps) or any(
         s.a.absorbed != s.b.absorbed for s in per_player.steps
     )
-
-
-def _fields(rules: TugOfWarRules) -> dict[str, object]:
-    return {f: getattr(rules, f) for f in rules.__dataclass_fields__}

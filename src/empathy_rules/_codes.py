@@ -437,6 +437,18 @@ _TABLE: tuple[Code, ...] = (
         "with bands (`gt`, `ge`, `lt`, `le`); name features as the device profile does",
     ),
     Code(
+        "E720",
+        "inconsistent learning participant",
+        "a condition `motion+face: [motion, face]` without a `face:` entry under `channels`",
+        "give every channel a condition shows a perception entry (weight, noise)",
+    ),
+    Code(
+        "E721",
+        "inconsistent survey",
+        "a question offering `conditions` when the survey lists none",
+        "list the conditions and feedback types the questions offer",
+    ),
+    Code(
         "W701",
         "sibling threshold bands overlap",
         "`{gt: 1000.0, le: 40000.0}` then "

@@ -115,6 +115,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
     a.add_argument("--trials-per-behaviour", type=int, default=3, help="trials each (3)")
     a.add_argument("--seconds", type=float, default=None, help="seconds per trial (the game's)")
     a.add_argument("--seed", type=int, default=0, help="seed of the simulation (0)")
+    a.add_argument(
+        "--learner",
+        default="default",
+        help="simulated participants who learn (an emotion-participants entry; default: "
+        "default), or `none` for participants who aim from the start",
+    )
     for name, sub in measures.choices.items():
         _common(sub)
         sub.add_argument(
@@ -225,9 +231,12 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 seconds=args.seconds,
                 seed=args.seed,
                 progress=_bar(args, err, "trials"),
+                learner=None if args.learner == "none" else args.learner,
             )
             skipped: list[Any] = []
             note = "simulated participants: a rehearsal of the analysis, not data"
+            if args.learner != "none":
+                note = f"simulated participants who learn (`{args.learner}`): a rehearsal, not data"
         else:
             source = example_file(example, _FILES["anova"][0]) if example else args.trials
             trials, skipped = read_trials(source, skip_bad=args.skip_bad)

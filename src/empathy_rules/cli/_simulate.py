@@ -32,6 +32,7 @@ from empathy_rules.emotion import (
     play_tug_of_war,
 )
 from empathy_rules.errors import InputError
+from empathy_rules.experiments import simulate_study
 from empathy_rules.knowledge import KnowledgeBase, load
 from empathy_rules.testing._participants import StochasticParticipant
 
@@ -102,6 +103,23 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--assume", action="append", default=[], metavar="FEATURE=VALUE",
                         help="fill a feature the recordings do not provide, e.g. facing=1 with "
                              "--audio alone (no camera sees the person); repeatable")  # fmt: skip
+    study = {
+        "--participants": ("N", int, None, "a study: N simulated participants who learn, dealt "
+                           "to the --feedback conditions, each playing --trials trials"),
+        "--trials": ("K", int, 3, "with --participants: trials per participant (default: 3)"),
+        "--learner": ("NAME", str, "default", "with --participants: the emotion-participants "
+                      "entry (default: default)"),
+    }  # fmt: skip
+    for flag, (metavar, kind, default, text) in study.items():
+        parser.add_argument(flag, metavar=metavar, type=kind, default=default, help=text)
+    parser.add_argument(
+        "--feedback",
+        action="append",
+        default=[],
+        metavar="CONDITION",
+        help="with --participants: a feedback condition (motion, motion+face, motion+score, "
+        "motion+face+score); repeatable (default: all)",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
     parser.add_argument(
         "--plot",
@@ -163,7 +181,9 @@ def _filled(
             yield step
 
 
-def _unprovided(tree: DecisionTree, args: argparse.Namespace, assumed: Mapping[str, float]) -> list[str]:
+def _unprovided(
+    tree: DecisionTree, args: argparse.Namespace, assumed: Mapping[str, float]
+) -> list[str]:
     """Warnings for each feature the tree reads that the recordings do not provide (it takes
     the tree's default on every step); an InputError when the tree has no default for it."""
     provided = set(AUDIO_FEATURES if args.audio is not None else ())
@@ -260,6 +280,10 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.seconds is not None and not args.seconds > 0:
         raise InputError(f"--seconds must be above 0, got {args.seconds:g}")
     kb = load(args.rules)
+    if args.participants is not None:
+        return _study(kb, args, out)
+    if args.feedback:
+        raise InputError("--feedback needs --participants N (a study of learning participants)")
     rules = _game(kb, args.players)
     model = kb.section("emotion-models")[rules.model]
     if args.seconds is not None:
@@ -307,6 +331,42 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.plot:
         _plot(args.plot, trial)
         err.write(f"plot written to {args.plot}\n")
+    return 0
+
+
+def _study(kb: KnowledgeBase, args: argparse.Namespace, out: TextIO) -> int:
+    """``--participants N``: learning participants in the --feedback conditions, one behaviour."""
+    if args.players != 1 or args.audio is not None or args.video is not None:
+        raise InputError("--participants runs one-player trials of simulated participants only")
+    if args.plot:
+        raise InputError("--plot draws one trial; with --participants use `metrics anova --plot`")
+    if args.trials < 1:
+        raise InputError(f"--trials must be >= 1, got {args.trials}")
+    if args.seconds is not None:
+        _check_steps(args.seconds, kb.section("emotion-models")[_game(kb, 1).model].rate)
+    conditions = [c for item in args.feedback for c in item.split(",") if c]
+    trials = simulate_study(
+        kb, participants=args.participants, trials_per_behaviour=args.trials,
+        seconds=args.seconds, behaviours=[args.behaviour], seed=args.seed,
+        learner=args.learner, conditions=conditions or None,
+    )  # fmt: skip
+    if args.json:
+        for t in trials:
+            out.write(json.dumps({"simulated": True, "participant": t.participant,
+                                  "feedback": t.feedback, "behaviour": t.behaviour,
+                                  "trial": t.trial, "score": t.score}) + "\n")  # fmt: skip
+        return 0
+    out.write(
+        f"simulated participants who learn (`{args.learner}`), behaviour {args.behaviour}, "
+        f"seed {args.seed}: mean score per trial (a rehearsal, not data)\n"
+    )
+    for condition in dict.fromkeys(t.feedback for t in trials):
+        means = []
+        for k in range(1, args.trials + 1):
+            scores = [t.score for t in trials if t.feedback == condition and t.trial == k]
+            means.append(f"{sum(scores) / len(scores):7.1f}")
+        count = len({t.participant for t in trials if t.feedback == condition})
+        out.write(f"  {condition:<18} n={count:<3} " + " ".join(means) + "\n")
     return 0
 
 

@@ -24,6 +24,13 @@ from empathy_rules.emotion._games import (
     play_one_player,
     play_tug_of_war,
 )
+from empathy_rules.emotion._learners import (
+    Channel,
+    ChannelNoise,
+    LearnerProfile,
+    LearningParticipant,
+    Prior,
+)
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
@@ -52,6 +59,8 @@ __all__ = [
     "Behaviour",
     "Branch",
     "Categories",
+    "Channel",
+    "ChannelNoise",
     "DecisionTree",
     "EmotionBatch",
     "EmotionModel",
@@ -61,11 +70,14 @@ __all__ = [
     "FallShape",
     "FeatureDomain",
     "Leaf",
+    "LearnerProfile",
+    "LearningParticipant",
     "LevelRow",
     "OnePlayerRules",
     "OnePlayerStep",
     "OnePlayerTrial",
     "ParticipantProfile",
+    "Prior",
     "Pull",
     "SharedAbsorbed",
     "Split",

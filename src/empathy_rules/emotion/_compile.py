@@ -22,6 +22,7 @@ from empathy_rules.emotion._games import (
     SharedAbsorbed,
     TugOfWarRules,
 )
+from empathy_rules.emotion._learners import Channel, ChannelNoise, LearnerProfile, Prior
 from empathy_rules.emotion._model import AbsorbedCycle, EmotionModelSpec, FallShape, LevelRow
 from empathy_rules.emotion._trees import (
     Band,
@@ -42,11 +43,13 @@ __all__ = [
     "BEHAVIOURS",
     "FEATURES",
     "GAMES",
+    "LEARNERS",
     "MODELS",
     "TREES",
     "compile_decision_trees",
     "compile_emotion_games",
     "compile_emotion_models",
+    "compile_emotion_participants",
     "link_decision_trees",
     "link_emotion_games",
     "link_emotion_models",
@@ -57,6 +60,7 @@ MODELS = "emotion-models"
 GAMES = "emotion-games"
 BEHAVIOURS = "emotion-behaviours"
 FEATURES = "emotion-features"
+LEARNERS = "emotion-learners"
 
 Path = tuple[str | int, ...]
 
@@ -515,3 +519,42 @@ def link_emotion_games(ctx: CompileContext) -> None:
                       "which is not defined",
                       _location(ctx, defined.location, "behaviours", name, "tree"),
                       hint=did_you_mean(defined.value.tree, trees))  # fmt: skip
+
+
+# -- learning participants -----------------------------------------------------------------------
+def _learner(name: str, body: Mapping[str, Any], at: SourceLocation) -> LearnerProfile:
+    prior = body["prior"]
+    channels = {
+        Channel(key): ChannelNoise(float(v.get("weight", 1.0)), float(v.get("noise", 0.0)))
+        for key, v in body["channels"].items()
+    }
+    return LearnerProfile(
+        name=name,
+        pitch_variance=Prior(**{k: float(v) for k, v in prior["pitch_variance"].items()}),
+        motion_variance=Prior(**{k: float(v) for k, v in prior["motion_variance"].items()}),
+        facing=float(prior.get("facing", 1.0)),
+        jitter=float(body.get("jitter", 0.35)),
+        persistence=float(body.get("persistence", 0.8)),
+        episode=float(body["episode"]),
+        step=float(body["step"]),
+        forget=float(body.get("forget", 0.3)),
+        channels=channels,
+        conditions={k: tuple(Channel(c) for c in v) for k, v in body["conditions"].items()},
+        description=str(body.get("description", "")),
+        location=at,
+    )
+
+
+def compile_emotion_participants(doc: Document, ctx: CompileContext) -> None:
+    """Define each learning-participant profile of an ``emotion-participants`` document."""
+    for name, body in doc.data.get("learners", {}).items():
+        at = doc.key_loc("learners", name)
+        if not _finite(doc, ctx, body, ("learners", name)):
+            continue
+        try:
+            profile = _learner(name, body, at)
+        except InputError as exc:
+            hint = "every channel a condition shows needs an entry under `channels`"
+            ctx.error("E720", f"learner `{name}`: {exc}", at, hint=hint)
+            continue
+        ctx.define(LEARNERS, name, profile, at, override=bool(body.get("override")), what="learner")

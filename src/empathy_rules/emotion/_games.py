@@ -9,7 +9,7 @@ participant, a recording); a trial also ends when a player's stream ends.
 from __future__ import annotations
 
 import enum
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 
 from empathy_rules.diagnostics import SourceLocation
@@ -254,9 +254,14 @@ def _check_model(model: EmotionModelSpec, rules: OnePlayerRules | TugOfWarRules)
 
 
 def play_one_player(
-    model: EmotionModelSpec, rules: OnePlayerRules, player: Iterable[Mapping[str, object]]
+    model: EmotionModelSpec,
+    rules: OnePlayerRules,
+    player: Iterable[Mapping[str, object]],
+    *,
+    observer: Callable[[OnePlayerStep], None] | None = None,
 ) -> OnePlayerTrial:
-    """Run one trial: the robot reads ``player``'s records for ``rules.seconds``."""
+    """Run one trial: the robot reads ``player``'s records for ``rules.seconds``; ``observer``
+    (e.g. a learning participant's ``observe``) sees each step as it is played."""
     total = _check_model(model, rules)
     robot = EmotionModel(model)
     stream = _stream(player, "player")
@@ -272,6 +277,8 @@ def play_one_player(
         distance = min(rules.far, max(0, distance - expr.steps))
         score += expr.score
         steps.append(OnePlayerStep(expr, distance, score))
+        if observer is not None:
+            observer(steps[-1])
     return OnePlayerTrial(rules, tuple(steps), ending)
 
 
@@ -368,9 +375,7 @@ def play_tug_of_war(
     if not isinstance(players, tuple | list) or len(players) != 2:
         raise InputError("Tug of War needs exactly two players")
     robot = (
-        _SharedRobot(model)
-        if rules.absorbed is SharedAbsorbed.SHARED
-        else _PerPlayerRobot(model)
+        _SharedRobot(model) if rules.absorbed is SharedAbsorbed.SHARED else _PerPlayerRobot(model)
     )
     stream_a = _stream(players[0], "player A")
     stream_b = _stream(players[1], "player B")

@@ -26,10 +26,10 @@ from empathy_rules.errors import InputError
 
 __all__ = [
     "AbsorbedCycle",
-    "FallShape",
     "EmotionModel",
     "EmotionModelSpec",
     "Expression",
+    "FallShape",
     "LevelRow",
     "StateComponent",
     "WhileAbsorbed",
@@ -115,7 +115,8 @@ class AbsorbedCycle:
             object.__setattr__(self, "fall_shape", FallShape(self.fall_shape))
         except ValueError:
             raise InputError(
-                f"absorbed cycle `fall_shape` must be linear or exponential, got {self.fall_shape!r}"
+                "absorbed cycle `fall_shape` must be linear or exponential, got "
+                f"{self.fall_shape!r}"
             ) from None
         self._check_ranges()
 

@@ -365,8 +365,15 @@ def simulate_study(
     game: str = "one-player",
     seed: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    learner: str | None = None,
+    conditions: Sequence[str] | None = None,
 ) -> list[Trial]:
     """Run the 4 x 4 design on simulated participants (paper 001 §4.2) and return the scores.
+
+    With ``learner`` (an ``emotion-participants`` entry, e.g. ``"default"``) the participants
+    learn from the feedback their condition shows (``conditions``: default all of the
+    learner's), see :mod:`empathy_rules.experiments._learning`; ``feedback`` is then unused.
+    Without it they aim at each behaviour's bands from the start, as follows.
 
     Participants are dealt round-robin to the feedback groups; each plays
     ``trials_per_behaviour`` one-player trials per behaviour, behaviours in a seeded random
@@ -384,6 +391,13 @@ def simulate_study(
         raise InputError(f"trials_per_behaviour must be >= 1, not {trials_per_behaviour!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError(f"seed must be a whole number >= 0, not {seed!r}")
+    if learner is not None:
+        from empathy_rules.experiments._learning import design, learning_study  # noqa: PLC0415
+
+        plan = design(kb, learner=learner, participants=participants, seconds=seconds,
+                      trials_per_behaviour=trials_per_behaviour, conditions=conditions,
+                      behaviours=behaviours, game=game, seed=seed)  # fmt: skip
+        return learning_study(kb, plan, progress=progress)
     if not feedback or any(not (isinstance(v, int | float) and v > 0) for v in feedback.values()):
         raise InputError("feedback maps each condition to a positive spread factor")
     games = kb.section("emotion-games")

@@ -41,6 +41,7 @@ def _table() -> Mapping[str, Kind]:
         compile_decision_trees,
         compile_emotion_games,
         compile_emotion_models,
+        compile_emotion_participants,
         link_decision_trees,
         link_emotion_games,
         link_emotion_models,
@@ -147,6 +148,13 @@ def _table() -> Mapping[str, Kind]:
             link=link_emotion_games,
             phase=2,
             description="one-player and Tug of War games and desired behaviours",
+        ),
+        Kind(
+            "emotion-participants",
+            frozenset({1}),
+            "emotion-participants.schema.json",
+            compile_emotion_participants,
+            description="simulated participants who learn what the robot likes",
         ),
         Kind(
             "questionnaire",

@@ -15,6 +15,7 @@ import numpy as np
 
 from empathy_rules.devices import AudioConfig
 from empathy_rules.emotion import ParticipantProfile
+from empathy_rules.emotion._records import feature_record
 from empathy_rules.errors import InputError
 
 __all__ = ["FEATURE_KEYS", "ScriptedParticipant", "StochasticParticipant"]
@@ -46,18 +47,8 @@ def _record(
     face_x: float,
     audio: AudioConfig = _BANDS,
 ) -> dict[str, Any]:
-    """A full feature record consistent with the three quantities the trees read; the pitch
-    band is the device profile's (``audio.band_of``), the one definition everywhere."""
-    motion = math.sqrt(motion_variance)
-    band = audio.band_of(pitch_mean)
-    return {
-        "screen_motion": motion, "brightness": 0.5, "facing": facing, "face_x": face_x,
-        "face_y": 0.5, "face_motion": motion, "face_jitter": min(1.0, motion_variance / 10.0),
-        "face_continuous_motion": 1.0 if motion > 0.45 else 0.0,
-        "face_no_motion": 1.0 if motion_variance <= 0.2 else 0.0,
-        "face_motion_variance": motion_variance, "bpm": None, "pitch_mean": pitch_mean,
-        "pitch_band": band, "pitch_mode": round(pitch_mean), "pitch_variance": pitch_variance,
-    }  # fmt: skip
+    """A full feature record consistent with the three quantities the trees read."""
+    return feature_record(facing, pitch_variance, motion_variance, pitch_mean, audio, face_x)
 
 
 class ScriptedParticipant:
@@ -134,6 +125,4 @@ class StochasticParticipant:
             log_p = mu_p + rho * (log_p - mu_p) + kick * float(z[0])
             log_m = mu_m + rho * (log_m - mu_m) + kick * float(z[1])
             pitch_mean = 180.0 + 20.0 * float(z[2])
-            yield _record(
-                facing, math.exp(log_p), math.exp(log_m), pitch_mean, 0.5, self.audio
-            )
+            yield _record(facing, math.exp(log_p), math.exp(log_m), pitch_mean, 0.5, self.audio)
