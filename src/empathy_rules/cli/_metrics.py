@@ -35,6 +35,7 @@ _FILES = {
     "interactions": ("interactions/sessions.jsonl", "interactions/annotations.csv"),
     "recognition": ("recognition/sessions.jsonl", "recognition/annotations.csv"),
     "anova": ("trials.csv", None),
+    "survey": ("survey.csv", None),
 }
 
 
@@ -121,6 +122,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="simulated participants who learn (an emotion-participants entry; default: "
         "default), or `none` for participants who aim from the start",
     )
+    v = measures.add_parser(
+        "survey", help="answers to a closing survey: counts per group, exact and chi-square tests"
+    )
+    v.add_argument("answers", nargs="?", help="CSV: participant, feedback, question, answer")
+    v.add_argument("--survey", default="paper-001", help="survey name (default: paper-001)")
     for name, sub in measures.choices.items():
         _common(sub)
         sub.add_argument(
@@ -170,6 +176,20 @@ def _usage(err: TextIO, message: str) -> int:
     return 2
 
 
+def _survey(args: argparse.Namespace, example: str | None) -> Any:
+    from empathy_rules.experiments._survey import analyse_survey, read_survey  # noqa: PLC0415
+
+    if (args.answers is None) == (example is None):
+        raise InputError("give a survey answers CSV or --example, not both")
+    surveys = _kb(args).section("surveys")
+    if args.survey not in surveys:
+        raise InputError(f"unknown survey `{args.survey}` (the rule set has "
+                         f"{', '.join(sorted(surveys)) or 'none'})")  # fmt: skip
+    source = example_file(example, _FILES["survey"][0]) if example else args.answers
+    answers, skipped = read_survey(source, surveys[args.survey], skip_bad=args.skip_bad)
+    return analyse_survey(answers, surveys[args.survey], skipped=skipped)
+
+
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one measure and print its report."""
     note = ""
@@ -196,6 +216,8 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             alpha=args.alpha,
             robots=tuple(args.compare) if args.compare else None,
         )
+    elif args.measure == "survey":
+        report = _survey(args, example)
     elif args.measure in ("interactions", "recognition"):
         if example is not None:
             if args.logs or args.annotations:
@@ -246,7 +268,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 err.write(f"wrote {os.fspath(path)}\n")
     reference = example_reference(example, args.measure) if example else None
     out.write(render(report, args.format, note=note, reference=reference))
-    if args.plot and args.measure != "anova":
+    if args.plot and args.measure not in ("anova", "survey"):
         for path in plot_report(report, args.plot):
             err.write(f"wrote {os.fspath(path)}\n")
     return 0

@@ -31,7 +31,7 @@ EXAMPLES: tuple[str, ...] = ("paper-000", "paper-001")
 
 EXAMPLE_MEASURES: dict[str, tuple[str, ...]] = {
     "paper-000": ("questionnaire", "interactions", "recognition"),
-    "paper-001": ("anova",),
+    "paper-001": ("anova", "survey"),
 }
 """Which ``empathy-rules metrics`` measures each example has data for."""
 

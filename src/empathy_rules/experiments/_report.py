@@ -255,6 +255,8 @@ def render(
         if reference:
             data["paper"] = reference
         return json.dumps(data, indent=2, allow_nan=False, default=_json_default) + "\n"
+    if hasattr(report, "survey") and hasattr(report, "render"):  # a SurveyReport
+        return str(report.render(form.value, note))
     if isinstance(report, QuestionnaireReport):
         return _questionnaire(report, form, note, cast("Reference | None", reference))
     if isinstance(report, InteractionReport):

@@ -47,6 +47,7 @@ def _table() -> Mapping[str, Kind]:
         link_emotion_models,
     )
     from empathy_rules.experiments._questionnaire import compile_questionnaires  # noqa: PLC0415
+    from empathy_rules.experiments._survey import compile_surveys  # noqa: PLC0415
     from empathy_rules.language._compile import (  # noqa: PLC0415
         compile_intentions,
         compile_vocabulary,
@@ -155,6 +156,13 @@ def _table() -> Mapping[str, Kind]:
             "emotion-participants.schema.json",
             compile_emotion_participants,
             description="simulated participants who learn what the robot likes",
+        ),
+        Kind(
+            "survey",
+            frozenset({1}),
+            "survey.schema.json",
+            compile_surveys,
+            description="multiple-choice surveys after a study (paper 001 §4.3)",
         ),
         Kind(
             "questionnaire",
