@@ -264,7 +264,9 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             trials, skipped = read_trials(source, skip_bad=args.skip_bad)
         report = study_report(trials, skipped=skipped, simulated=args.simulate)
         if args.plot:
-            for path in box_plots(trials, args.plot):
+            source = ("constructed example data, not the paper's" if example else
+                      "simulated participants: a rehearsal" if args.simulate else "")  # fmt: skip
+            for path in box_plots(trials, args.plot, source=source):
                 err.write(f"wrote {os.fspath(path)}\n")
     reference = example_reference(example, args.measure) if example else None
     out.write(render(report, args.format, note=note, reference=reference))

@@ -31,6 +31,7 @@ from empathy_rules.emotion import (
     play_one_player,
     play_tug_of_war,
 )
+from empathy_rules.emotion._plot import plot_trial
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import simulate_study
 from empathy_rules.knowledge import KnowledgeBase, load
@@ -234,43 +235,20 @@ def _tug_rows(trial: TugOfWarTrial) -> Iterator[dict[str, Any]]:
                "offset_m": round(s.offset * trial.rules.unit, 9)}  # fmt: skip
 
 
-def _plot(path: str, trial: OnePlayerTrial | TugOfWarTrial) -> None:
-    try:
-        import matplotlib  # noqa: PLC0415 (an optional extra)
+def _about(args: argparse.Namespace) -> str:
+    """Behaviour(s), seed and game for a plot's title."""
+    if args.players == 2:
+        return (f"Tug of War, A {args.behaviour} vs B {args.opponent or args.behaviour}, "
+                f"seed {args.seed}")  # fmt: skip
+    return f"one player, behaviour {args.behaviour}, seed {args.seed}"
 
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # noqa: PLC0415
-    except ImportError:
-        raise InputError("--plot needs matplotlib: pip install 'empathy-rules[plot]'") from None
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    if isinstance(trial, OnePlayerTrial):
-        series = [("", [s.expression for s in trial.steps])]
-        position = [s.distance * trial.rules.unit for s in trial.steps]
-        where = "distance to the player (m)"
-    else:
-        series = [(" A", [s.a for s in trial.steps]), (" B", [s.b for s in trial.steps])]
-        position = [s.offset * trial.rules.unit for s in trial.steps]
-        where = "offset towards A (m)"
-    for label, exprs in series:
-        t = [e.t for e in exprs]
-        for part in ("friend", "foe", "absorbed"):
-            axes[0].plot(t, [getattr(e, part) for e in exprs], label=part + label)
-        axes[1].step(t, [e.level for e in exprs], where="post", label="level" + label)
-    axes[0].set_ylabel("state")
-    axes[0].legend(loc="upper right", fontsize="small")
-    axes[1].set_ylabel("expressed level")
-    axes[1].legend(loc="upper right", fontsize="small")
-    times = [e.t for e in series[0][1]]
-    axes[2].plot(times, position)
-    axes[2].set_ylabel(where)
-    axes[2].set_xlabel("time (s)")
-    fig.tight_layout()
-    try:
-        fig.savefig(path)
-    except OSError as exc:
-        raise InputError(f"cannot write the plot to {path}: {exc.strerror}") from None
-    finally:
-        plt.close(fig)
+
+def _source(args: argparse.Namespace) -> str:
+    """Where the player's data came from: recordings, or a simulated (aiming) participant."""
+    files = [Path(f).name for f in (args.audio, args.video) if f is not None]
+    if files:
+        return "recording " + " + ".join(files) + (" (B simulated)" if args.players == 2 else "")
+    return "simulated participant (aiming, no feedback condition)"
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -329,7 +307,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     else:
         out.write(summary + "\n")
     if args.plot:
-        _plot(args.plot, trial)
+        plot_trial(trial, spec, args.plot, about=_about(args), source=_source(args))
         err.write(f"plot written to {args.plot}\n")
     return 0
 

@@ -151,7 +151,8 @@ class AnovaReport:
         if form is ReportFormat.CSV:
             rows = [["one-way", *cells(r)] for r in self.one_way]
             rows += [["mixed", *cells(r)] for r in self.mixed]
-            return _table(["design", *headers], rows, form)
+            said = f"# {note}\n" if note else ""  # constructed or simulated data says so
+            return said + _table(["design", *headers], rows, form)
         md = form is ReportFormat.MARKDOWN
         head = "### " if md else ""
         text = f"_{note}_\n\n" if note and md else (f"({note})\n\n" if note else "")
@@ -446,11 +447,13 @@ def box_plots(
     folder: str | os.PathLike[str],
     *,
     detail: str | None = None,
+    source: str = "",
 ) -> list[Path]:
     """Figures 5-7 as PNGs in ``folder``: score by behaviour; by feedback per behaviour; and
     each participant's trials in the ``detail`` behaviour, one panel per feedback condition
     (default: the behaviour with the lowest mean score, as the paper's Figure 7 shows its
-    hardest, medium variance)."""
+    hardest, medium variance). ``source`` (e.g. "simulated participants") ends each title."""
+    tail = f"\n{source}" if source else ""
     from empathy_rules.experiments._plots import _folder, _pyplot  # noqa: PLC0415 - matplotlib
 
     plt = _pyplot()
@@ -463,7 +466,7 @@ def box_plots(
     ax.set_xticks(range(1, len(behaviours) + 1), behaviours)
     ax.set_xlabel("desired behaviour")
     ax.set_ylabel("score")
-    ax.set_title("Score by desired behaviour (paper 001, Figure 5)")
+    ax.set_title("Score by desired behaviour (paper 001, Figure 5)" + tail, fontsize="medium")
     fig.tight_layout()
     paths.append(target / "figure-5-score-by-behaviour.png")
     fig.savefig(paths[-1], dpi=100)
@@ -476,12 +479,14 @@ def box_plots(
         ax.set_xticks(range(1, len(feedbacks) + 1), feedbacks, rotation=45, ha="right")
         ax.set_title(b)
     axes[0][0].set_ylabel("score")
-    fig.suptitle("Score by feedback within each behaviour (paper 001, Figure 6)")
+    fig.suptitle("Score by feedback within each behaviour (paper 001, Figure 6)" + tail)
     fig.tight_layout()
     paths.append(target / "figure-6-score-by-feedback.png")
     fig.savefig(paths[-1], dpi=100)
     plt.close(fig)
-    paths.append(_participant_plot(plt, report_trials, behaviours, feedbacks, target, detail))
+    paths.append(
+        _participant_plot(plt, report_trials, behaviours, feedbacks, target, detail, tail)
+    )
     return paths
 
 
@@ -492,6 +497,7 @@ def _participant_plot(
     feedbacks: Sequence[str],
     target: Path,
     detail: str | None,
+    tail: str = "",
 ) -> Path:
     """Figure 7: each participant's score per trial in one behaviour, a panel per feedback."""
     if detail is None:
@@ -517,7 +523,7 @@ def _participant_plot(
         ax.set_visible(False)
     for row in axes:
         row[0].set_ylabel("score")
-    fig.suptitle(f"Each participant's trials, {detail} (paper 001, Figure 7)")
+    fig.suptitle(f"Each participant's trials, {detail} (paper 001, Figure 7){tail}")
     fig.tight_layout()
     path = target / f"figure-7-{detail}-by-participant.png"
     fig.savefig(path, dpi=100)
