@@ -166,7 +166,7 @@ def _bar(args: argparse.Namespace, err: TextIO, unit: str) -> Callable[[int, int
 
 
 def _kb(args: argparse.Namespace) -> Any:
-    from empathy_rules.knowledge import load, load_default  # noqa: PLC0415
+    from empathy_rules import load, load_default  # noqa: PLC0415
 
     return load(args.rules) if args.rules else load_default()
 
@@ -181,7 +181,7 @@ def _survey(args: argparse.Namespace, example: str | None) -> Any:
 
     if (args.answers is None) == (example is None):
         raise InputError("give a survey answers CSV or --example, not both")
-    surveys = _kb(args).section("surveys")
+    surveys = _kb(args).surveys
     if args.survey not in surveys:
         raise InputError(f"unknown survey `{args.survey}` (the rule set has "
                          f"{', '.join(sorted(surveys)) or 'none'})")  # fmt: skip
@@ -201,7 +201,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if (args.responses is None) == (example is None):
             return _usage(err, "give a responses CSV or --example, not both")
         source = example_file(example, _FILES["questionnaire"][0]) if example else args.responses
-        questionnaires = _kb(args).section("questionnaires")
+        questionnaires = _kb(args).questionnaires
         if args.questionnaire not in questionnaires:
             raise InputError(
                 f"unknown questionnaire `{args.questionnaire}` (the rule set has "

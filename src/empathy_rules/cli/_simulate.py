@@ -11,6 +11,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
+from empathy_rules import KnowledgeBase, load
 from empathy_rules.cli._common import finite_float
 from empathy_rules.devices import (
     AUDIO_FEATURES,
@@ -19,7 +20,6 @@ from empathy_rules.devices import (
     StreamStats,
     recorded_feature_steps,
 )
-from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.emotion import (
     Behaviour,
     DecisionTree,
@@ -34,7 +34,6 @@ from empathy_rules.emotion import (
 from empathy_rules.emotion._plot import plot_trial
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import simulate_study
-from empathy_rules.knowledge import KnowledgeBase, load
 from empathy_rules.testing._participants import StochasticParticipant
 
 NAME = "simulate"
@@ -148,7 +147,7 @@ def _behaviour(kb: KnowledgeBase, name: str) -> Any:
 
 def _audio(kb: KnowledgeBase) -> AudioConfig | None:
     """The rule set's device profile's audio settings (its pitch bands), if it has one."""
-    profiles = kb.section(PROFILES)
+    profiles = kb.devices
     if not profiles:
         return None
     profile = profiles.get("default", next(iter(profiles.values())))
@@ -275,7 +274,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     )
     repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
-        profiles = kb.section(PROFILES)
+        profiles = kb.devices
         if not profiles:
             raise InputError("--audio/--video need a device profile in the rule set")
         profile = profiles.get("default", next(iter(profiles.values())))
@@ -321,7 +320,7 @@ def _study(kb: KnowledgeBase, args: argparse.Namespace, out: TextIO) -> int:
     if args.trials < 1:
         raise InputError(f"--trials must be >= 1, got {args.trials}")
     if args.seconds is not None:
-        _check_steps(args.seconds, kb.section("emotion-models")[_game(kb, 1).model].rate)
+        _check_steps(args.seconds, kb.emotion.models[_game(kb, 1).model].rate)
     conditions = [c for item in args.feedback for c in item.split(",") if c]
     trials = simulate_study(
         kb, participants=args.participants, trials_per_behaviour=args.trials,

@@ -31,6 +31,7 @@ from empathy_rules.emotion._learners import (
     LearningParticipant,
     Prior,
 )
+from empathy_rules.emotion._kinds import KINDS
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
@@ -52,6 +53,7 @@ from empathy_rules.emotion._trees import (
 )
 
 __all__ = [
+    "KINDS",
     "AbsorbedCycle",
     "AtTimeout",
     "Band",

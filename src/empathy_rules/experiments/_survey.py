@@ -18,8 +18,7 @@ from typing import Any
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import Problems, SkippedRow, Source, read_csv, scipy_stats
-from empathy_rules.knowledge._context import CompileContext
-from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge import CompileContext, Document
 
 __all__ = [
     "SECTION",
