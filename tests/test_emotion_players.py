@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 import pytest
 
+from empathy_rules import KnowledgeBase, load
 from empathy_rules.emotion import (
     EmotionModel,
     EmotionModelSpec,
@@ -16,7 +17,6 @@ from empathy_rules.emotion import (
     TugOfWarRules,
     play_tug_of_war,
 )
-from empathy_rules.knowledge import KnowledgeBase, load
 from empathy_rules.testing._participants import ScriptedParticipant
 from tests.emotion_support import emotion_rules
 

@@ -165,8 +165,8 @@ def test_the_knowledge_layer_declares_no_engine_kind() -> None:
         "dialogue": {"policies", "dialogue-tests"},
         "language": {"vocabulary", "intentions"},
         "devices": {"device-profile"},
-        "emotion": {"decision-trees", "emotion-model", "emotion-game"},
-        "experiments": {"questionnaire"},
+        "emotion": {"decision-trees", "emotion-model", "emotion-game", "emotion-participants"},
+        "experiments": {"questionnaire", "survey"},
     }
     for package, names in engines.items():
         module = __import__(f"empathy_rules.{package}", fromlist=["KINDS"])

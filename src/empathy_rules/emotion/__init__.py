@@ -24,6 +24,7 @@ from empathy_rules.emotion._games import (
     play_one_player,
     play_tug_of_war,
 )
+from empathy_rules.emotion._kinds import KINDS
 from empathy_rules.emotion._learners import (
     Channel,
     ChannelNoise,
@@ -31,7 +32,6 @@ from empathy_rules.emotion._learners import (
     LearningParticipant,
     Prior,
 )
-from empathy_rules.emotion._kinds import KINDS
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,

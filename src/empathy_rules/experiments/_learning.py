@@ -20,7 +20,7 @@ from empathy_rules.experiments._common import natural_key
 if TYPE_CHECKING:
     from empathy_rules.emotion import LearnerProfile
     from empathy_rules.experiments._study import Trial
-    from empathy_rules import KnowledgeBase
+    from empathy_rules.knowledge import CompiledRuleSet as KnowledgeBase
 
 __all__ = ["LearningDesign", "learning_study"]
 
@@ -39,7 +39,7 @@ class LearningDesign:
 
 
 def _audio(kb: KnowledgeBase) -> Any:
-    profiles = kb.devices
+    profiles = kb.section("device-profiles")
     if not profiles:
         return None
     return profiles.get("default", next(iter(profiles.values()))).microphone
@@ -58,7 +58,7 @@ def design(
     seed: int,
 ) -> LearningDesign:
     """Resolve and check the names of a learning rehearsal against the rule set."""
-    learners = kb.emotion.learners
+    learners = kb.section("emotion-learners")
     if learner not in learners:
         raise InputError(
             f"unknown learner `{learner}` (the rule set has {', '.join(learners) or 'none'})"
@@ -67,12 +67,12 @@ def design(
     chosen = tuple(conditions) if conditions else tuple(profile.conditions)
     for condition in chosen:
         profile.shows(condition)  # an unknown condition is an InputError naming the known
-    rules = kb.emotion.games.get(game)
+    rules = kb.section("emotion-games").get(game)
     if not isinstance(rules, OnePlayerRules):
         raise InputError(f"`{game}` is not a one-player game of the rule set")
     if seconds is not None:
         rules = replace(rules, seconds=float(seconds))
-    known = kb.emotion.behaviours
+    known = kb.section("emotion-behaviours")
     names = tuple(behaviours) if behaviours is not None else tuple(sorted(known, key=natural_key))
     for name in names:
         if name not in known:
@@ -89,9 +89,9 @@ def learning_study(
     """Run ``plan`` and return one :class:`Trial` per trial played."""
     from empathy_rules.experiments._study import Trial  # noqa: PLC0415 - _study imports this
 
-    known = kb.emotion.behaviours
-    model = kb.emotion.models[plan.rules.model]
-    trees = kb.emotion.trees
+    known = kb.section("emotion-behaviours")
+    model = kb.section("emotion-models")[plan.rules.model]
+    trees = kb.section("decision-trees")
     audio = _audio(kb)
     order_rng = random.Random(plan.seed)
     total = plan.participants * len(plan.behaviours) * plan.trials_per_behaviour

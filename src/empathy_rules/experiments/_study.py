@@ -484,9 +484,7 @@ def box_plots(
     paths.append(target / "figure-6-score-by-feedback.png")
     fig.savefig(paths[-1], dpi=100)
     plt.close(fig)
-    paths.append(
-        _participant_plot(plt, report_trials, behaviours, feedbacks, target, detail, tail)
-    )
+    paths.append(_participant_plot(plt, report_trials, behaviours, feedbacks, target, detail, tail))
     return paths
 
 
