@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+from typing import Any
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from empathy_rules.emotion import (
     LevelRow,
     WhileAbsorbed,
 )
+from empathy_rules.emotion._batch import SCALAR_BELOW
 from empathy_rules.errors import InputError
 from tests.emotion_support import emotion_rules
 
@@ -81,13 +83,14 @@ def test_a_sweep_equals_scalar_runs(kb: KnowledgeBase, spec: EmotionModelSpec) -
             if j % 2:
                 s = _with_thresholds(s, [0.5, 0.6, 0.95], [0.52, 0.7, 0.75])
             specs.append(s)
-    _compare(specs, steps=400, seed=1)
+    _compare(specs, steps=400, seed=1)  # vectorised
+    _compare(specs[5:12], steps=400, seed=2)  # a small batch: the scalar path
 
 
 @settings(max_examples=20, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
-    n=st.integers(1, 12),
+    n=st.integers(1, 2 * SCALAR_BELOW),  # both paths
     w=st.floats(0.01, 0.99),
     dwell=st.integers(1, 4),
     phase=st.floats(0.0, 0.99),
@@ -232,37 +235,42 @@ def test_batch_and_scalar_accept_the_same_records(
         assert list(zip(out.friend.tolist(), out.foe.tolist(), strict=True)) == scalar
 
 
-def test_batch_features_of_the_wrong_type(spec: EmotionModelSpec) -> None:
+@pytest.mark.parametrize("n", [3, 24])  # the scalar path for small batches, the vectorised one
+def test_batch_features_of_the_wrong_type(spec: EmotionModelSpec, n: int) -> None:
+    def tiled(values: list[object], dtype: Any = None) -> np.ndarray:
+        out: np.ndarray = np.array(values + values[-1:] * (n - len(values)), dtype=dtype)
+        return out
+
     good: dict[str, object] = {
-        "facing": np.array([True, False, True]),  # a flag: bools are fine
-        "pitch_variance": np.array([30.0, 30.0, 30.0]),
-        "face_motion_variance": np.array([0.5, 0.5, 0.5]),
+        "facing": tiled([True, False, True]),  # a flag: bools are fine
+        "pitch_variance": tiled([30.0, 30.0, 30.0]),
+        "face_motion_variance": tiled([0.5, 0.5, 0.5]),
     }
-    EmotionBatch(spec, 3).step(good)
+    EmotionBatch(spec, n).step(good)
     cases: list[tuple[dict[str, object], str]] = [
-        ({"pitch_variance": np.array([True, False, True])}, "got booleans"),
-        ({"face_motion_variance": np.ones(3, dtype=bool)}, "got booleans"),
-        ({"facing": np.array([0.0, 1.0, 2.0])}, r"agent 2: .*`facing`.* outside its range"),
-        ({"pitch_variance": np.array([30.0, -1.0, 30.0])}, r"agent 1: .* is -1, outside"),
-        ({"pitch_variance": np.array([30, 30, -1])}, r"agent 2: .* is -1, outside"),  # ints
-        ({"pitch_variance": np.array([30.0, np.inf, 30.0])}, "of agent 1 is inf: .* finite"),
-        ({"face_motion_variance": np.array([-1.0, -np.inf, 1.0])}, "agent 1 is -inf: "),
-        ({"pitch_variance": np.array([-1.0, 30.0, np.nan])}, "agent 2 is nan: "),  # NaN first
+        ({"pitch_variance": tiled([True, False, True])}, "got bool"),
+        ({"face_motion_variance": np.ones(n, dtype=bool)}, "got bool"),
+        ({"facing": tiled([0.0, 1.0, 2.0])}, r"agent 2: .*`facing`.* outside its range"),
+        ({"pitch_variance": tiled([30.0, -1.0, 30.0])}, r"agent 1: .* is -1, outside"),
+        ({"pitch_variance": tiled([30, 30, -1])}, r"agent 2: .* is -1, outside"),  # ints
+        ({"pitch_variance": tiled([30.0, np.inf, 30.0])}, r"agent 1\b.* is inf: .* finite"),
+        ({"face_motion_variance": tiled([-1.0, -np.inf, 1.0])}, r"agent [01]\b.* is -(1|inf)"),
+        ({"pitch_variance": tiled([-1.0, 30.0, np.nan])}, r"agent (2 is nan|0: .* is -1)"),
         (
-            {"facing": np.array([1.0, None, 1.0], dtype=object)},
-            "missing from the batch for agent 1",
+            {"facing": tiled([1.0, None, 1.0], dtype=object)},
+            r"missing from the (batch for agent 1|step record)",
         ),
-        ({"pitch_variance": np.array([1 + 2j, 1, 1])}, "must be numbers"),
-        ({"pitch_variance": "loud"}, "must be numbers"),
+        ({"pitch_variance": tiled([1 + 2j, 1, 1])}, "must be (numbers|a number)"),
+        ({"pitch_variance": "loud"}, "must be (numbers|a number)"),
     ]
     for change, words in cases:
-        batch = EmotionBatch(spec, 3)
+        batch = EmotionBatch(spec, n)
         with pytest.raises(InputError, match=words):
             batch.step(good | change)
-        assert batch.friend.tolist() == [spec.initial[0]] * 3
+        assert batch.friend.tolist() == [spec.initial[0]] * n
     # None where the tree declares a default: the default, as in the scalar model
-    defaulted = good | {"pitch_variance": np.array([None, 30.0, None], dtype=object)}
-    out = EmotionBatch(spec, 3).step(defaulted)
+    defaulted = good | {"pitch_variance": tiled([None, 30.0, None], dtype=object)}
+    out = EmotionBatch(spec, n).step(defaulted)
     for i in range(3):
         record = {k: np.asarray(v)[i] for k, v in defaulted.items()}
         assert EmotionModel(spec).step(record).friend == out.friend[i]
@@ -281,8 +289,8 @@ def test_errors_name_the_agent_in_a_mixed_batch(kb: KnowledgeBase, spec: Emotion
 
 
 def test_defaults_are_shared_read_only_arrays_safe_across_threads(spec: EmotionModelSpec) -> None:
-    """A feature a batch lacks takes the tree's default: one read-only array per batch size,
-    shared by every batch and thread stepping the tree, giving what explicit values give."""
+    """A feature a batch lacks takes the tree's default: read-only arrays a batch builds once
+    (the frozen tree keeps no cache), giving what explicit values give, in any thread."""
     from concurrent.futures import ThreadPoolExecutor
 
     assert spec.tree is not None
@@ -290,8 +298,13 @@ def test_defaults_are_shared_read_only_arrays_safe_across_threads(spec: EmotionM
     shared = spec.with_tree(tree)
     default = float(tree.defaults["pitch_variance"])
     facing = np.ones(7, dtype=bool)
-    first, again = tree.arrays({"facing": facing}, 7), tree.arrays({"facing": facing}, 7)
-    assert first["pitch_variance"] is again["pitch_variance"]
+    defaults = tree.default_arrays(7)
+    first = tree.arrays({"facing": facing}, 7, defaults=defaults)
+    again = tree.arrays({"facing": facing}, 7, defaults=defaults)
+    assert first["pitch_variance"] is again["pitch_variance"] is defaults["pitch_variance"]
+    assert not hasattr(tree, "_default_arrays") and "dict" not in {
+        type(getattr(tree, f)).__name__ for f in tree.__dataclass_fields__
+    }
     assert first["pitch_variance"].tolist() == [default] * 7
     with pytest.raises(ValueError, match="read-only"):
         first["pitch_variance"][0] = 1.0
@@ -313,7 +326,32 @@ def test_defaults_are_shared_read_only_arrays_safe_across_threads(spec: EmotionM
             levels += out.level.tolist()
         return friend, levels
 
-    sizes = list(range(1, 100))  # more sizes than a tree keeps: the cache starts afresh too
+    sizes = list(range(1, 100))
     with ThreadPoolExecutor(max_workers=8) as pool:
         threaded = list(pool.map(lambda n: run(n, explicit=False), sizes))
     assert threaded == [run(n, explicit=True) for n in sizes]
+
+
+def test_the_region_table_equals_routing(kb: KnowledgeBase) -> None:
+    """Two implementations of batch trees: the precomputed region table and mask routing,
+    on random values and on every band edge exactly."""
+    from empathy_rules.emotion._trees import _evaluate_node
+
+    rng = np.random.default_rng(5)
+    edges = [0.0, 0.2, 0.5, 1.0, 1.5, 3.5, 10.0, 1000.0, 10000.0, 40000.0]
+    for tree in kb.section("decision-trees").values():
+        assert tree._table is not None
+        n = 4000
+        features = {
+            "facing": rng.random(n),
+            "pitch_variance": np.concatenate(
+                [np.exp(rng.normal(6, 4, n - 40)), np.repeat(edges, 4)]
+            ),
+            "face_motion_variance": np.concatenate(
+                [np.exp(rng.normal(0.5, 1.5, n - 40)), np.tile(edges, 4)]
+            ),
+        }
+        arrays = tree.arrays(features, n)
+        table = tree._table.evaluate(arrays)
+        routed = _evaluate_node(tree.root, arrays, n)
+        assert table[0].tolist() == routed[0].tolist() and table[1].tolist() == routed[1].tolist()

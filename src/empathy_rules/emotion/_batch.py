@@ -10,14 +10,19 @@ the results of N :class:`EmotionModel` runs.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from empathy_rules.emotion._model import EmotionModelSpec, WhileAbsorbed, check_thresholds
-from empathy_rules.emotion._trees import DecisionTree
+from empathy_rules.emotion._model import (
+    EmotionModelSpec,
+    WhileAbsorbed,
+    check_thresholds,
+    next_level,
+    target_level,
+)
+from empathy_rules.emotion._trees import SEARCH_UP_TO, DecisionTree
 from empathy_rules.errors import InputError
 
 __all__ = ["BatchExpression", "EmotionBatch"]
@@ -27,20 +32,45 @@ IntArray = npt.NDArray[np.int64]
 BoolArray = npt.NDArray[np.bool_]
 
 
-@dataclass(frozen=True, eq=False)
-class BatchExpression:
-    """One step of N agents: the arrays behind N :class:`Expression` records."""
+_FIELDS = ("friend", "foe", "absorbed", "target", "level", "steps", "score", "self_absorbed")
+_DTYPES = (np.float64,) * 3 + (np.int64,) * 4 + (np.bool_,)
 
-    step: int
-    t: float
-    friend: FloatArray
-    foe: FloatArray
-    absorbed: FloatArray
-    target: IntArray
-    level: IntArray
-    steps: IntArray
-    score: IntArray
-    self_absorbed: BoolArray
+
+class BatchExpression:
+    """One step of N agents: the arrays behind N :class:`Expression` records.
+
+    ``friend``, ``foe``, ``absorbed`` (float64), ``target``, ``level``, ``steps``, ``score``
+    (int64) and ``self_absorbed`` (bool), one entry per agent. A small batch's scalar path
+    hands over lists, turned into arrays when first read.
+    """
+
+    __slots__ = ("_data", "step", "t")
+
+    def __init__(self, step: int, t: float, *values: Any) -> None:
+        if len(values) != len(_FIELDS):
+            raise InputError(f"a batch expression needs {len(_FIELDS)} arrays")
+        self.step, self.t = step, t
+        self._data = list(values)
+
+    def _get(self, k: int) -> Any:
+        value = self._data[k]
+        if isinstance(value, list):
+            value = self._data[k] = np.array(value, dtype=_DTYPES[k])
+        return value
+
+    friend = property(lambda self: self._get(0), doc="s_friend per agent")
+    foe = property(lambda self: self._get(1), doc="s_foe per agent")
+    absorbed = property(lambda self: self._get(2), doc="s_absorbed per agent")
+    target = property(lambda self: self._get(3), doc="Figure 1's level per agent")
+    level = property(lambda self: self._get(4), doc="the expressed level per agent")
+    steps = property(lambda self: self._get(5), doc="motion towards the person per agent")
+    score = property(lambda self: self._get(6), doc="change in score per agent")
+    self_absorbed = property(lambda self: self._get(7), doc="True where self-absorbed")
+
+
+SCALAR_BELOW = 16
+"""Batches of fewer agents step agent by agent in plain Python (numpy's per-call overhead
+would cost more than the arithmetic); the arithmetic is the same either way."""
 
 
 def _per_agent(name: str, value: Any, n: int, default: Any, dtype: Any) -> npt.NDArray[Any]:
@@ -137,14 +167,7 @@ class EmotionBatch:
             raise InputError(f"`tree_index` must lie in [0, {len(self.trees)})")
         self.tree_index = index
         self._groups = [np.flatnonzero(index == k) for k in range(len(self.trees))]
-        self._friend_columns = _columns(self.friend_thresholds)
-        self._foe_columns = _columns(self.foe_thresholds)
-        limits = np.unique(self.rate_limit)
-        self._uniform_limit = int(limits[0]) if limits.size == 1 else None
-        self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
-        self._bottom = spec.levels[-1].level
-        self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
-        self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
+        self._setup()
         self.reset()
 
     @classmethod
@@ -193,19 +216,64 @@ class EmotionBatch:
 
     def reset(self) -> None:
         """Back to step 0: initial states, neutral levels."""
-        self.friend = self._initial[:, 0].copy()
-        self.foe = self._initial[:, 1].copy()
-        self.absorbed = self._initial[:, 2].copy()
-        self.level = np.zeros(self.n, dtype=np.int64)
-        self.held = np.zeros(self.n, dtype=np.int64)
+        n = self.n
+        self._friend = self._initial[:, 0].copy()
+        self._foe = self._initial[:, 1].copy()
+        self._absorbed = self._initial[:, 2].copy()
+        self._level = np.zeros(n, dtype=np.int64)
+        self._held = np.zeros(n, dtype=np.int64)
+        self._rows: list[list[Any]] | None = None
+        if n < SCALAR_BELOW:  # friend, foe, absorbed, level, held per agent
+            self._rows = [[*map(float, row), 0, 0] for row in self._initial]
         self._step = 0
+
+    def _state(self, k: int) -> npt.NDArray[Any]:
+        if self._rows is not None:
+            return np.array([row[k] for row in self._rows], dtype=_DTYPES[k if k < 3 else 4])
+        return (self._friend, self._foe, self._absorbed, self._level, self._held)[k]
+
+    friend = property(lambda self: self._state(0), doc="s_friend per agent")
+    foe = property(lambda self: self._state(1), doc="s_foe per agent")
+    absorbed = property(lambda self: self._state(2), doc="s_absorbed per agent")
+    level = property(lambda self: self._state(3), doc="the expressed level per agent")
+    held = property(lambda self: self._state(4), doc="steps the level has been held per agent")
+
+    def _setup(self) -> None:
+        """What each step reuses: threshold tables, the scalar path's per-agent parameters."""
+        self._friend_columns = _columns(self.friend_thresholds)
+        self._foe_columns = _columns(self.foe_thresholds)
+        self._shared_thresholds = all(isinstance(c, float) for c in self._friend_columns) and all(
+            isinstance(c, float) for c in self._foe_columns
+        )
+        self._friend_edges = np.array(self.friend_thresholds[0])
+        self._foe_edges = np.array(self.foe_thresholds[0])
+        limits = np.unique(self.rate_limit)
+        self._uniform_limit = int(limits[0]) if limits.size == 1 else None
+        dwells = np.unique(self.dwell)
+        self._uniform_dwell = int(dwells[0]) if dwells.size == 1 else None
+        spec = self.spec
+        self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
+        self._bottom = spec.levels[-1].level
+        self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
+        self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
+        self._steps_list = self._steps_table.tolist()
+        self._score_list = self._score_table.tolist()
+        self._params = [
+            (self.trees[int(self.tree_index[i])], float(self.w[i]),
+             tuple(self.friend_thresholds[i].tolist()), tuple(self.foe_thresholds[i].tolist()),
+             int(self.dwell[i]), int(self.rate_limit[i]))
+            for i in range(self.n if self.n < SCALAR_BELOW else 0)
+        ]  # fmt: skip
+        self._names = sorted({name for tree in self.trees for name in tree.features})
+        sizes = [self.n] if len(self.trees) == 1 else [g.size for g in self._groups]
+        self._defaults = [t.default_arrays(k) for t, k in zip(self.trees, sizes, strict=True)]
 
     def _inputs(self, features: Mapping[str, object]) -> tuple[FloatArray, FloatArray]:
         if len(self.trees) == 1:
-            return self.trees[0].evaluate_batch(features, self.n)
+            return self.trees[0].evaluate_batch(features, self.n, defaults=self._defaults[0])
         f_friend = np.empty(self.n)
         f_foe = np.empty(self.n)
-        for tree, idx in zip(self.trees, self._groups, strict=True):
+        for tree, idx, defaults in zip(self.trees, self._groups, self._defaults, strict=True):
             if idx.size == 0:
                 continue
             subset: dict[str, object] = {}
@@ -221,7 +289,7 @@ class EmotionBatch:
                         f"feature `{name}` must have shape ({self.n},), got {arr.shape}"
                     )
                 subset[name] = arr[idx]
-            friend, foe = tree.evaluate_batch(subset, idx.size, agents=idx)
+            friend, foe = tree.evaluate_batch(subset, idx.size, agents=idx, defaults=defaults)
             f_friend[idx] = friend
             f_foe[idx] = foe
         return f_friend, f_foe
@@ -230,69 +298,140 @@ class EmotionBatch:
         """Read one array per feature (length n), update every agent and return the arrays."""
         if not isinstance(features, Mapping):
             raise InputError(f"batch features must be a mapping, got {type(features).__name__}")
+        if self._rows is not None:
+            return self._scalar_step(features)
         f_friend, f_foe = self._inputs(features)
         spec = self.spec
         t = self._step / spec.rate
-        f_absorbed = spec.absorbed.value(t)
+        friend, foe, absorbed = self._update(f_friend, f_foe, spec.absorbed.value(t))
+        is_absorbed = absorbed > spec.absorbed.active_above
+        # masks multiplied in: a masked store is several times slower on a random mask
+        not_absorbed = ~is_absorbed if is_absorbed.any() else None  # None: nobody is absorbed
+        target = self._target(friend, foe)
+        if not_absorbed is not None:
+            target *= not_absorbed  # an absorbed agent's target is neutral
+        level = self._advance(target, is_absorbed, not_absorbed)
+        row = level - self._bottom
+        step = self._step
+        self._step = step + 1
+        return BatchExpression(
+            step, t, friend, foe, absorbed, target, level,
+            self._steps_table.take(row), self._score_table.take(row), is_absorbed,
+        )  # fmt: skip
+
+    def _update(
+        self, f_friend: FloatArray, f_foe: FloatArray, f_absorbed: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The scalar model's operations, in its order: ``s_i + w * f_i``, then divide by the
+        sum."""
         w = self.w
-        # the scalar model's operations, in its order: s_i + w * f_i, then divide by the sum
         friend = np.multiply(w, f_friend, out=f_friend)
-        friend += self.friend
+        friend += self._friend
         foe = np.multiply(w, f_foe, out=f_foe)
-        foe += self.foe
+        foe += self._foe
         absorbed = w * f_absorbed
-        absorbed += self.absorbed
+        absorbed += self._absorbed
         total = friend + foe
         total += absorbed
         friend /= total
         foe /= total
         absorbed /= total
-        self.friend, self.foe, self.absorbed = friend, foe, absorbed
-        is_absorbed = absorbed > spec.absorbed.active_above
-        # masks multiplied in: a masked store is several times slower on a random mask
-        not_absorbed = ~is_absorbed if is_absorbed.any() else None  # None: nobody is absorbed
-        # thresholds rise strictly, so the count of those passed is the level
+        self._friend, self._foe, self._absorbed = friend, foe, absorbed
+        return friend, foe, absorbed
+
+    def _target(self, friend: FloatArray, foe: FloatArray) -> IntArray:
+        """Figure 1's level: thresholds rise strictly, so the count of those passed is it."""
+        if self._shared_thresholds and self.n <= SEARCH_UP_TO:  # the count of thresholds < x
+            ups = np.searchsorted(self._friend_edges, friend, side="left")
+            downs = np.searchsorted(self._foe_edges, foe, side="left")
+            return np.where(ups > 0, ups, -downs)
         target = np.zeros(self.n, dtype=np.int64)
         for column in self._friend_columns:
             target += friend > column
+        none_up = target == 0
         for column in self._foe_columns:
-            target -= foe > column
-        if not_absorbed is not None:
-            target *= not_absorbed  # an absorbed agent's target is neutral
-        level = self.level
+            target -= (foe > column) & none_up
+        return target
+
+    def _advance(
+        self, target: IntArray, is_absorbed: BoolArray, not_absorbed: BoolArray | None
+    ) -> IntArray:
+        """Dwell and rate limit towards ``target``; neutral at once while absorbed."""
+        level = self._level
         diff = target - level
-        move = self.held >= self.dwell
-        move |= is_absorbed
+        move = self._held >= (self._uniform_dwell or self.dwell)
+        if not_absorbed is not None:
+            move |= is_absorbed
         move &= diff != 0
-        if self._uniform_limit is not None:
-            np.clip(diff, -self._uniform_limit, self._uniform_limit, out=diff)
-        else:
-            np.clip(diff, -self.rate_limit, self.rate_limit, out=diff)
+        limit: Any = self._uniform_limit or self.rate_limit
+        np.minimum(diff, limit, out=diff)
+        np.maximum(diff, -limit, out=diff)
         diff *= move
-        level = level + diff
+        diff += level
         if self._absorbed_neutral and not_absorbed is not None:
             # neutral at once: overrides the rate limit and the dwell (an absorbed agent's
             # target is 0, so ``move`` already holds where level != 0)
-            level *= not_absorbed
-        held = self.held + 1
-        held[move] = 1
-        self.held = held
-        self.level = level
-        row = level - self._bottom
+            diff *= not_absorbed
+        held = self._held + 1
+        held *= ~move
+        held += move
+        self._held, self._level = held, diff
+        return diff
+
+    def _records(self, features: Mapping[str, object]) -> list[dict[str, object]]:
+        """Each agent's feature record (Python scalars; None where a feature is missing)."""
+        n = self.n
+        columns: dict[str, list[Any]] = {}
+        for name in self._names:
+            raw = features.get(name)
+            if raw is None:
+                continue
+            arr = np.asarray(raw)
+            if arr.ndim == 0:
+                columns[name] = [arr.item()] * n
+                continue
+            if arr.shape != (n,):
+                raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
+            columns[name] = arr.tolist()
+        return [{k: v[i] for k, v in columns.items()} for i in range(n)]
+
+    def _scalar_step(self, features: Mapping[str, object]) -> BatchExpression:
+        """A small batch, agent by agent: :class:`EmotionModel`'s arithmetic, no numpy."""
+        inputs = []
+        for i, (record, params) in enumerate(zip(self._records(features), self._params,
+                                                 strict=True)):  # fmt: skip
+            try:
+                inputs.append(params[0].evaluate(record))
+            except InputError as exc:  # nothing has changed yet: the state stays as it was
+                raise InputError(f"agent {i}: {exc}") from None
+        spec = self.spec
+        t = self._step / spec.rate
+        f_absorbed = spec.absorbed.value(t)
+        active, neutral, bottom = spec.absorbed.active_above, self._absorbed_neutral, self._bottom
+        out: list[list[Any]] = [[] for _ in _FIELDS]
+        assert self._rows is not None
+        for row, (_, w, up, down, dwell, limit), (f_friend, f_foe) in zip(
+            self._rows, self._params, inputs, strict=True
+        ):
+            friend = row[0] + w * f_friend
+            foe = row[1] + w * f_foe
+            absorbed = row[2] + w * f_absorbed
+            total = friend + foe + absorbed
+            friend /= total
+            foe /= total
+            absorbed /= total
+            is_absorbed = absorbed > active
+            target = 0 if is_absorbed else target_level(friend, foe, up, down)
+            level, held = next_level(dwell, limit, row[3], row[4], target, is_absorbed, neutral)
+            row[:] = friend, foe, absorbed, level, held
+            for column, value in zip(out, (friend, foe, absorbed, target, level,
+                                           self._steps_list[level - bottom],
+                                           self._score_list[level - bottom], is_absorbed),
+                                     strict=True):  # fmt: skip
+                column.append(value)
         step = self._step
         self._step = step + 1
-        return BatchExpression(
-            step,
-            t,
-            friend,
-            foe,
-            absorbed,
-            target,
-            level,
-            self._steps_table[row],
-            self._score_table[row],
-            is_absorbed,
-        )
+        return BatchExpression(step, t, *out)
 
     def faces(self, level: IntArray) -> list[str]:
         """The face name for each level in ``level``."""

@@ -355,8 +355,9 @@ class _SharedRobot:
         friend, foe, absorbed = friend / view, foe / view, self._absorbed / view
         target = 0 if is_absorbed else spec.target_level(friend, foe)
         level, self._held[k] = next_level(
-            spec, self._levels[k], self._held[k], target, is_absorbed, self._neutral
-        )
+            spec.dwell, spec.rate_limit, self._levels[k], self._held[k], target, is_absorbed,
+            self._neutral,
+        )  # fmt: skip
         self._levels[k] = level
         row = spec.rows[level]
         return Expression(

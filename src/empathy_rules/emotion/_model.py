@@ -265,20 +265,31 @@ class EmotionModelSpec:
 
     def target_level(self, friend: float, foe: float) -> int:
         """Figure 1: the level the state calls for, before dwell and rate limits."""
-        level = 0
-        for threshold in self.friend_thresholds:
-            if friend > threshold:
-                level += 1
-            else:
-                break
-        if level:
-            return level
-        for threshold in self.foe_thresholds:
-            if foe > threshold:
-                level -= 1
-            else:
-                break
+        return target_level(friend, foe, self.friend_thresholds, self.foe_thresholds)
+
+
+def target_level(
+    friend: float,
+    foe: float,
+    friend_thresholds: tuple[float, ...],
+    foe_thresholds: tuple[float, ...],
+) -> int:
+    """Figure 1 with the given thresholds (each side rising): +k when ``friend`` passes the
+    k-th friend threshold, else -k for ``foe`` likewise, else 0."""
+    level = 0
+    for threshold in friend_thresholds:
+        if friend > threshold:
+            level += 1
+        else:
+            break
+    if level:
         return level
+    for threshold in foe_thresholds:
+        if foe > threshold:
+            level -= 1
+        else:
+            break
+    return level
 
 
 def _threshold(row: LevelRow) -> float:
@@ -400,8 +411,9 @@ class EmotionModel:
         is_absorbed = absorbed > spec.absorbed.active_above
         target = 0 if is_absorbed else spec.target_level(friend, foe)
         level, self._held = next_level(
-            spec, self._level, self._held, target, is_absorbed, self._absorbed_neutral
-        )
+            spec.dwell, spec.rate_limit, self._level, self._held, target, is_absorbed,
+            self._absorbed_neutral,
+        )  # fmt: skip
         self._level = level
         step = self._step
         self._step = step + 1
@@ -410,15 +422,14 @@ class EmotionModel:
 
 
 def next_level(
-    spec: EmotionModelSpec, level: int, held: int, target: int, absorbed: bool, neutral: bool
+    dwell: int, limit: int, level: int, held: int, target: int, absorbed: bool, neutral: bool
 ) -> tuple[int, int]:
-    """The expressed level after one step and how long it has been held (dwell, rate limit,
-    and what shows while self-absorbed: ``neutral`` is ``while_absorbed: neutral``)."""
+    """The expressed level after one step and how long it has been held (``dwell``, rate
+    ``limit``, and what shows while self-absorbed: ``neutral`` is ``while_absorbed: neutral``)."""
     if absorbed and neutral:
         # the absorbed state overrides the rate limit and the dwell
         return (0, 1) if level else (0, held + 1)
-    if target != level and (held >= spec.dwell or absorbed):
-        limit = spec.rate_limit
+    if target != level and (held >= dwell or absorbed):
         return level + max(-limit, min(limit, target - level)), 1
     return level, held + 1
 

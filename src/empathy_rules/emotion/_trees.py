@@ -8,6 +8,7 @@ record through plain Python closures and a batch of records through numpy thresh
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
 from collections.abc import Callable, Mapping
@@ -217,8 +218,12 @@ class FeatureDomain:
 
 
 _FMAX = float(np.finfo(np.float64).max)
-_CACHED_DEFAULTS = 64
-"""How many default arrays (feature, batch size) a tree keeps before starting afresh."""
+SEARCH_UP_TO = 2048
+"""Batches up to this size look their leaves up in the region table (a binary search costs
+less than several masks while numpy's per-call overhead dominates); larger ones route with
+masks (an elementwise comparison is cheaper than a binary search per value)."""
+_MAX_CELLS = 4096
+"""The largest region table a tree precomputes for batches (else it routes with masks)."""
 _FLAG_ONLY = (
     "only a feature the vocabulary declares `type: flag` (such as `facing`) takes true/false"
 )
@@ -373,9 +378,7 @@ class DecisionTree:
     categorical_features: frozenset[str] = field(init=False, compare=False)
     _fn: _Evaluator = field(init=False, compare=False, repr=False)
     _checks: tuple[_Check, ...] = field(init=False, compare=False, repr=False)
-    _default_arrays: dict[tuple[str, int], npt.NDArray[Any]] = field(
-        init=False, compare=False, repr=False
-    )
+    _table: _RegionTable | None = field(init=False, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         splits = _walk(self.root)
@@ -411,7 +414,7 @@ class DecisionTree:
             lower, upper = (domain.lower, domain.upper) if domain else (-math.inf, math.inf)
             checks.append((name, name in numeric, defaults.get(name), domain, lower, upper))
         object.__setattr__(self, "_checks", tuple(checks))
-        object.__setattr__(self, "_default_arrays", {})
+        object.__setattr__(self, "_table", _region_table(self))
 
     def __hash__(self) -> int:
         return hash(
@@ -465,7 +468,12 @@ class DecisionTree:
 
     # -- vectorised -------------------------------------------------------------------------------
     def arrays(
-        self, features: Mapping[str, object], n: int, *, agents: npt.NDArray[Any] | None = None
+        self,
+        features: Mapping[str, object],
+        n: int,
+        *,
+        agents: npt.NDArray[Any] | None = None,
+        defaults: Mapping[str, npt.NDArray[Any]] | None = None,
     ) -> dict[str, npt.NDArray[Any]]:
         """Validated per-agent arrays (length ``n``) of the features this tree reads.
 
@@ -475,7 +483,8 @@ class DecisionTree:
         messages (a batch evaluating a subset of its agents passes their indices).
 
         Nothing is copied that needs no conversion: a float64 input array comes back as
-        itself, and a default is one read-only array shared by every call for ``n`` agents.
+        itself; a default comes from ``defaults`` (:meth:`default_arrays`, built once by a
+        batch) or is built for this call.
         """
         out: dict[str, npt.NDArray[Any]] = {}
         for name, is_numeric, default, domain, _, _ in self._checks:
@@ -483,7 +492,8 @@ class DecisionTree:
             if raw is None:
                 if default is None:
                     raise _missing(name, self.name, "the batch")
-                out[name] = self._default_array(name, n, is_numeric, default)
+                known = None if defaults is None else defaults.get(name)
+                out[name] = known if known is not None else _filled(default, n, is_numeric)
                 continue
             arr = np.asarray(raw)
             if arr.ndim == 0:
@@ -496,23 +506,13 @@ class DecisionTree:
                 out[name] = self._categories(name, arr, default, agents)
         return out
 
-    def _default_array(
-        self, name: str, n: int, is_numeric: bool, default: FeatureValue
-    ) -> npt.NDArray[Any]:
-        """``default`` for ``n`` agents: built once per size, read-only, shared by every batch.
-
-        Threads stepping batches over one tree may both build it: each stores an equal
-        immutable array, and a dict read or write is atomic.
-        """
-        key = (name, n)
-        cached = self._default_arrays.get(key)
-        if cached is None:  # the default was checked when the tree was built
-            cached = np.full(n, _check_number(self.name, name, default) if is_numeric else default)
-            cached.flags.writeable = False
-            if len(self._default_arrays) >= _CACHED_DEFAULTS:
-                self._default_arrays.clear()  # many batch sizes: bound the memory kept
-            self._default_arrays[key] = cached
-        return cached
+    def default_arrays(self, n: int) -> dict[str, npt.NDArray[Any]]:
+        """Each default as a read-only array for ``n`` agents (a batch builds them once)."""
+        return {
+            name: _filled(default, n, is_numeric)
+            for name, is_numeric, default, _, _, _ in self._checks
+            if default is not None
+        }
 
     def _numbers(
         self,
@@ -541,9 +541,9 @@ class DecisionTree:
             raise InputError(f"feature `{name}` (tree `{tree}`) must be numbers")
         values = arr.astype(np.float64, copy=False)
         lower, upper = (domain.lower, domain.upper) if domain is not None else (-_FMAX, _FMAX)
-        ok = values >= max(lower, -_FMAX)
-        ok &= values <= min(upper, _FMAX)  # one check refuses NaN, infinities, the outside
-        if not ok.all():
+        # two reductions refuse NaN (it fails both comparisons), infinities and the outside
+        if not (max(lower, -_FMAX) <= values.min() and values.max() <= min(upper, _FMAX)):
+            ok = (values >= max(lower, -_FMAX)) & (values <= min(upper, _FMAX))
             bad = ~np.isfinite(values)
             if bad.any():
                 i = int(np.argmax(bad))
@@ -573,12 +573,93 @@ class DecisionTree:
         return arr
 
     def evaluate_batch(
-        self, features: Mapping[str, object], n: int, *, agents: npt.NDArray[Any] | None = None
+        self,
+        features: Mapping[str, object],
+        n: int,
+        *,
+        agents: npt.NDArray[Any] | None = None,
+        defaults: Mapping[str, npt.NDArray[Any]] | None = None,
     ) -> tuple[FloatArray, FloatArray]:
         """``(f_friend, f_foe)`` for ``n`` agents, as ``n`` calls of :meth:`evaluate` give."""
-        arrays = self.arrays(features, n, agents=agents)
+        arrays = self.arrays(features, n, agents=agents, defaults=defaults)
+        if self._table is not None and n <= SEARCH_UP_TO:
+            return self._table.evaluate(arrays)
         friend, foe = _evaluate_node(self.root, arrays, n)
         return friend, foe
+
+
+def _filled(default: Any, n: int, is_numeric: bool) -> npt.NDArray[Any]:
+    """``default`` for ``n`` agents, read-only (it was checked when the tree was built)."""
+    arr = np.full(n, float(default) if is_numeric else default)
+    arr.flags.writeable = False
+    return arr
+
+
+@dataclass(frozen=True)
+class _RegionTable:
+    """A numeric tree as a lookup table over the regions its band edges cut each feature into.
+
+    Between (and on) consecutive edges every value takes the same branches, so one
+    representative value per region, run through the tree, gives that region's leaf exactly.
+    A value's region is the number of edges below it plus the number at or below it, one
+    binary search among each edge and its float predecessor (``edges`` holds both).
+    """
+
+    features: tuple[str, ...]
+    edges: tuple[FloatArray, ...]
+    strides: tuple[int, ...]
+    friend: FloatArray
+    foe: FloatArray
+
+    def evaluate(self, arrays: Mapping[str, npt.NDArray[Any]]) -> tuple[FloatArray, FloatArray]:
+        """``(f_friend, f_foe)`` of every agent: a few binary searches and two lookups."""
+        index: Any = None
+        for name, edges, stride in zip(self.features, self.edges, self.strides, strict=True):
+            region = edges.searchsorted(arrays[name], side="left")
+            if stride != 1:
+                region *= stride
+            index = region if index is None else index + region
+        return self.friend.take(index), self.foe.take(index)
+
+
+def _representatives(edges: list[float]) -> list[float]:
+    """One value per region: below the first edge, each edge, between edges, above the last."""
+    values = [edges[0] - 1.0] if edges else [0.0]
+    for i, edge in enumerate(edges):
+        values.append(edge)
+        values.append((edge + edges[i + 1]) / 2 if i + 1 < len(edges) else edge + 1.0)
+    return values
+
+
+def _region_table(tree: DecisionTree) -> _RegionTable | None:
+    """The tree's region table, or None (a category split, or too many regions)."""
+    splits = _walk(tree.root)
+    if not splits or tree.categorical_features:
+        return None
+    cuts: dict[str, set[float]] = {}
+    for split in splits:
+        for branch in split.branches:
+            band = branch.test
+            assert isinstance(band, Band)
+            cuts.setdefault(split.feature, set()).update(
+                b for b in (band.lower, band.upper) if math.isfinite(b)
+            )
+    names = tuple(sorted(cuts))
+    edges = [sorted(cuts[name]) for name in names]
+    sizes = [2 * len(e) + 1 for e in edges]
+    if math.prod(sizes) > _MAX_CELLS:
+        return None
+    strides = [math.prod(sizes[k + 1 :]) for k in range(len(sizes))]
+    cells = itertools.product(*(_representatives(e) for e in edges))
+    leaves = [tree._fn(dict(zip(names, cell, strict=True))) for cell in cells]
+    friend = np.array([f for f, _ in leaves], dtype=np.float64)
+    foe = np.array([f for _, f in leaves], dtype=np.float64)
+    for arr in (friend, foe):
+        arr.flags.writeable = False
+    doubled = tuple(
+        np.array(sorted(v for e in cut for v in (math.nextafter(e, -math.inf), e))) for cut in edges
+    )
+    return _RegionTable(names, doubled, tuple(strides), friend, foe)
 
 
 def _evaluate_node(
