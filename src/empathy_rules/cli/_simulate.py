@@ -91,6 +91,19 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "(24 h at 10 steps/s) (default: the game's, one minute)",
     )
     parser.add_argument("--seed", type=int, default=0, help="participant seed (default: 0)")
+    _recording_arguments(parser)
+    _study_arguments(parser)
+    parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
+    parser.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        default=None,
+        help="draw state, faces, score and position over time (needs matplotlib)",
+    )
+
+
+def _recording_arguments(parser: argparse.ArgumentParser) -> None:
+    """Player A from recordings instead of a simulated participant."""
     parser.add_argument(
         "--audio",
         metavar="FILE",
@@ -103,6 +116,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--assume", action="append", default=[], metavar="FEATURE=VALUE",
                         help="fill a feature the recordings do not provide, e.g. facing=1 with "
                              "--audio alone (no camera sees the person); repeatable")  # fmt: skip
+
+
+def _study_arguments(parser: argparse.ArgumentParser) -> None:
+    """A study of learning participants instead of one trial."""
     study = {
         "--participants": ("N", int, None, "a study: N simulated participants who learn, dealt "
                            "to the --feedback conditions, each playing --trials trials"),
@@ -119,13 +136,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="CONDITION",
         help="with --participants: a feedback condition (motion, motion+face, motion+score, "
         "motion+face+score); repeatable (default: all)",
-    )
-    parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
-    parser.add_argument(
-        "--plot",
-        metavar="FILE.png",
-        default=None,
-        help="draw state, level and position over time (needs matplotlib)",
     )
 
 

@@ -226,60 +226,41 @@ def link_decision_trees(ctx: CompileContext) -> None:
 
 
 # -- emotion models ------------------------------------------------------------------------------
-def _levels(
-    doc: Document, ctx: CompileContext, name: str, raw: list[Mapping[str, Any]]
-) -> tuple[LevelRow, ...] | None:
-    rows: list[LevelRow] = []
-    seen: dict[int, int] = {}
+def _level_row(
+    doc: Document, ctx: CompileContext, name: str, index: int, item: Mapping[str, Any]
+) -> tuple[LevelRow, bool]:
+    """One row of Figure 1 and whether its threshold is where the level needs one."""
+    at = ("models", name, "levels", index)
+    level, above = int(item["level"]), item.get("above")
     ok = True
-    for index, item in enumerate(raw):
-        at = ("models", name, "levels", index)
-        level = int(item["level"])
-        above = item.get("above")
-        if level in seen:
-            ctx.error("E706", f"model `{name}`: level {level} appears twice", doc.loc(*at, "level"),
-                      hint=f"the first is item {seen[level] + 1} of `levels`")  # fmt: skip
-            ok = False
-        seen[level] = index
-        if level == 0 and above is not None:
-            ctx.error("E706", f"model `{name}`: the neutral level 0 takes no threshold",
-                      doc.key_loc(*at, "above"), hint="remove `above` from level 0")  # fmt: skip
-            ok = False
-        if level != 0 and above is None:
-            ctx.error("E706", f"model `{name}`: level {level} needs a threshold `above`",
-                      doc.loc(*at), hint="e.g. `above: 0.55`")  # fmt: skip
-            ok = False
-        if above is not None and level != 0 and not 0.5 <= float(above) < 1.0:
-            ctx.error("E705", f"model `{name}`: threshold {float(above):g} of level {level} must "
-                      "lie in [0.5, 1)", doc.loc(*at, "above"),
-                      hint="at or below 1/2 friend and foe could both pass it; at 1 it can "
-                           "never be passed")  # fmt: skip
-            ok = False
-        rows.append(
-            LevelRow(
-                level,
-                str(item["face"]),
-                str(item["motion"]),
-                int(item["steps"]),
-                int(item["score"]),
-                None if above is None else float(above),
-                doc.loc(*at),
-            )
-        )
-    if not ok:
-        return None
-    levels = set(seen)
-    top, bottom = max(levels), min(levels)
-    missing = sorted(set(range(bottom, top + 1)) - levels) or ([] if 0 in levels else [0])
-    if missing:
-        ctx.error("E706", f"model `{name}`: levels must run from {min(bottom, 0)} to "
-                  f"{max(top, 0)} without a gap; missing {', '.join(map(str, missing))}",
-                  doc.key_loc("models", name, "levels"),
-                  hint="add the missing rows (level 0 is neutral)")  # fmt: skip
-        return None
+    if level == 0 and above is not None:
+        ctx.error("E706", f"model `{name}`: the neutral level 0 takes no threshold",
+                  doc.key_loc(*at, "above"), hint="remove `above` from level 0")  # fmt: skip
+        ok = False
+    if level != 0 and above is None:
+        ctx.error("E706", f"model `{name}`: level {level} needs a threshold `above`",
+                  doc.loc(*at), hint="e.g. `above: 0.55`")  # fmt: skip
+        ok = False
+    if above is not None and level != 0 and not 0.5 <= float(above) < 1.0:
+        ctx.error("E705", f"model `{name}`: threshold {float(above):g} of level {level} must "
+                  "lie in [0.5, 1)", doc.loc(*at, "above"),
+                  hint="at or below 1/2 friend and foe could both pass it; at 1 it can "
+                       "never be passed")  # fmt: skip
+        ok = False
+    threshold = None if above is None else float(above)
+    outputs = (str(item["face"]), str(item["motion"]), int(item["steps"]), int(item["score"]))
+    row = LevelRow(level, *outputs, threshold, doc.loc(*at))
+    return row, ok
+
+
+def _thresholds_rise(
+    doc: Document, ctx: CompileContext, name: str, rows: list[LevelRow], seen: dict[int, int]
+) -> bool:
+    """E705 for each threshold not above the one of the level before it (each side)."""
+    ok = True
     for sign in (1, -1):
         previous: tuple[float, int] | None = None
-        for k in range(1, (top if sign > 0 else -bottom) + 1):
+        for k in range(1, max(sign * level for level in seen) + 1):
             row = rows[seen[sign * k]]
             if row.above is None:
                 continue
@@ -292,7 +273,38 @@ def _levels(
                           hint="a stronger level needs a higher threshold")  # fmt: skip
                 ok = False
             previous = (row.above, sign * k)
-    return tuple(rows) if ok else None
+    return ok
+
+
+def _levels(
+    doc: Document, ctx: CompileContext, name: str, raw: list[Mapping[str, Any]]
+) -> tuple[LevelRow, ...] | None:
+    """Figure 1's rows (E705, E706): each level once, without a gap through 0, thresholds
+    rising with the level."""
+    rows: list[LevelRow] = []
+    seen: dict[int, int] = {}
+    ok = True
+    for index, item in enumerate(raw):
+        row, fine = _level_row(doc, ctx, name, index, item)
+        if row.level in seen:
+            ctx.error("E706", f"model `{name}`: level {row.level} appears twice",
+                      doc.loc("models", name, "levels", index, "level"),
+                      hint=f"the first is item {seen[row.level] + 1} of `levels`")  # fmt: skip
+            fine = False
+        seen[row.level] = index
+        rows.append(row)
+        ok = ok and fine
+    if not ok:
+        return None
+    top, bottom = max(seen), min(seen)
+    missing = sorted(set(range(bottom, top + 1)) - set(seen)) or ([] if 0 in seen else [0])
+    if missing:
+        ctx.error("E706", f"model `{name}`: levels must run from {min(bottom, 0)} to "
+                  f"{max(top, 0)} without a gap; missing {', '.join(map(str, missing))}",
+                  doc.key_loc("models", name, "levels"),
+                  hint="add the missing rows (level 0 is neutral)")  # fmt: skip
+        return None
+    return tuple(rows) if _thresholds_rise(doc, ctx, name, rows, seen) else None
 
 
 def _feature_domains(doc: Document, ctx: CompileContext) -> None:
@@ -437,66 +449,56 @@ def link_emotion_models(ctx: CompileContext) -> None:
 
 
 # -- games and behaviours ------------------------------------------------------------------------
+def _game(name: str, body: Mapping[str, Any], at: SourceLocation) -> OnePlayerRules | TugOfWarRules:
+    """One game's rules (an InputError for inconsistent values)."""
+    common = (name, str(body["model"]), float(body["seconds"]))
+    unit, text = float(body.get("unit", 0.05)), str(body.get("description", ""))
+    if body["players"] == 1:
+        return OnePlayerRules(*common, int(body["start"]), int(body["far"]), unit, text, at)
+    return TugOfWarRules(
+        *common, int(body["reach"]), Pull(body.get("pull", "net")),
+        AtTimeout(body.get("at_timeout", "closer")), unit, text, at,
+        SharedAbsorbed(body.get("absorbed", "shared")),
+    )  # fmt: skip
+
+
+def _behaviour(doc: Document, ctx: CompileContext, name: str, body: Mapping[str, Any]) -> None:
+    """Define one desired behaviour and the participant who aims at it (E711)."""
+    at = doc.key_loc("behaviours", name)
+    p = body["participant"]
+    try:
+        profile = ParticipantProfile(
+            float(p["pitch_variance"]),
+            float(p["motion_variance"]),
+            float(p.get("facing", 1.0)),
+            float(p.get("spread", 0.5)),
+            float(p.get("persistence", 0.8)),
+        )
+    except InputError as exc:
+        ctx.error(
+            "E711", f"behaviour `{name}`: {exc}", doc.key_loc("behaviours", name, "participant")
+        )
+        return
+    behaviour = Behaviour(name, str(body["tree"]), profile, str(body.get("description", "")), at)
+    ctx.define(BEHAVIOURS, name, behaviour, at, override=bool(body.get("override")),
+               what="behaviour")  # fmt: skip
+
+
 def compile_emotion_games(doc: Document, ctx: CompileContext) -> None:
     """Define the games and desired behaviours of an ``emotion-game`` document."""
     for name, body in doc.data.get("games", {}).items():
         at = doc.key_loc("games", name)
         if not _finite(doc, ctx, body, ("games", name)):
             continue
-        rules: OnePlayerRules | TugOfWarRules
         try:
-            if body["players"] == 1:
-                rules = OnePlayerRules(
-                    name,
-                    str(body["model"]),
-                    float(body["seconds"]),
-                    int(body["start"]),
-                    int(body["far"]),
-                    float(body.get("unit", 0.05)),
-                    str(body.get("description", "")),
-                    at,
-                )
-            else:
-                rules = TugOfWarRules(
-                    name,
-                    str(body["model"]),
-                    float(body["seconds"]),
-                    int(body["reach"]),
-                    Pull(body.get("pull", "net")),
-                    AtTimeout(body.get("at_timeout", "closer")),
-                    float(body.get("unit", 0.05)),
-                    str(body.get("description", "")),
-                    at,
-                    SharedAbsorbed(body.get("absorbed", "shared")),
-                )
+            rules = _game(name, body, at)
         except InputError as exc:
             ctx.error("E711", f"game `{name}`: {exc}", at)
             continue
         ctx.define(GAMES, name, rules, at, override=bool(body.get("override")), what="game")
     for name, body in doc.data.get("behaviours", {}).items():
-        at = doc.key_loc("behaviours", name)
-        if not _finite(doc, ctx, body, ("behaviours", name)):
-            continue
-        p = body["participant"]
-        try:
-            profile = ParticipantProfile(
-                float(p["pitch_variance"]),
-                float(p["motion_variance"]),
-                float(p.get("facing", 1.0)),
-                float(p.get("spread", 0.5)),
-                float(p.get("persistence", 0.8)),
-            )
-        except InputError as exc:
-            ctx.error(
-                "E711", f"behaviour `{name}`: {exc}", doc.key_loc("behaviours", name, "participant")
-            )
-            continue
-        behaviour = Behaviour(
-            name, str(body["tree"]), profile, str(body.get("description", "")), at
-        )
-        ctx.define(
-            BEHAVIOURS, name, behaviour, at, override=bool(body.get("override")), what="behaviour"
-        )
+        if _finite(doc, ctx, body, ("behaviours", name)):
+            _behaviour(doc, ctx, name, body)
 
 
 def _location(ctx: CompileContext, at: SourceLocation, *path: str | int) -> SourceLocation:
