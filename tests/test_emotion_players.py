@@ -139,3 +139,18 @@ def test_tug_of_war_has_one_absorbed_value(kb: KnowledgeBase, spec: EmotionModel
     assert any(s.a.self_absorbed != s.b.self_absorbed for s in per_player.steps) or any(
         s.a.absorbed != s.b.absorbed for s in per_player.steps
     )
+
+
+def test_the_texts_one_half_is_a_threshold_option(spec: EmotionModelSpec) -> None:
+    """The text's "above ½" as the first degree instead of Figure 1's 0.55."""
+    from empathy_rules.emotion import LevelRow
+
+    rows = tuple(
+        LevelRow(r.level, r.face, r.motion, r.steps, r.score, 0.5 if abs(r.level) == 1 else r.above)
+        for r in spec.levels
+    )
+    half = spec.with_options(levels=rows)
+    assert half.friend_thresholds == (0.5, 0.65, 0.80)
+    assert (half.target_level(0.52, 0.1), spec.target_level(0.52, 0.1)) == (1, 0)
+    assert (half.target_level(0.1, 0.52), spec.target_level(0.1, 0.52)) == (-1, 0)
+    assert half.target_level(0.5, 0.5) == 0  # exactly ½ is not above it

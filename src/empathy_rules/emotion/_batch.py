@@ -41,7 +41,7 @@ class BatchExpression:
 
     ``friend``, ``foe``, ``absorbed`` (float64), ``target``, ``level``, ``steps``, ``score``
     (int64) and ``self_absorbed`` (bool), one entry per agent. A small batch's scalar path
-    hands over lists, turned into arrays when first read.
+    hands over tuples, turned into arrays when first read.
     """
 
     __slots__ = ("_data", "step", "t")
@@ -54,7 +54,7 @@ class BatchExpression:
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if isinstance(value, list):
+        if type(value) is not np.ndarray:
             value = self._data[k] = np.array(value, dtype=_DTYPES[k])
         return value
 
@@ -379,21 +379,24 @@ class EmotionBatch:
         return diff
 
     def _records(self, features: Mapping[str, object]) -> list[dict[str, object]]:
-        """Each agent's feature record (Python scalars; None where a feature is missing)."""
+        """Each agent's feature record (Python scalars; a feature left out stays out)."""
         n = self.n
-        columns: dict[str, list[Any]] = {}
+        records: list[dict[str, object]] = [{} for _ in range(n)]
         for name in self._names:
             raw = features.get(name)
             if raw is None:
                 continue
-            arr = np.asarray(raw)
-            if arr.ndim == 0:
-                columns[name] = [arr.item()] * n
-                continue
-            if arr.shape != (n,):
-                raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
-            columns[name] = arr.tolist()
-        return [{k: v[i] for k, v in columns.items()} for i in range(n)]
+            if type(raw) is not np.ndarray or raw.shape != (n,):
+                arr = np.asarray(raw)
+                if arr.ndim == 0:
+                    raw = np.full(n, arr.item(), dtype=arr.dtype)
+                elif arr.shape != (n,):
+                    raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
+                else:
+                    raw = arr
+            for record, value in zip(records, raw.tolist(), strict=True):
+                record[name] = value
+        return records
 
     def _scalar_step(self, features: Mapping[str, object]) -> BatchExpression:
         """A small batch, agent by agent: :class:`EmotionModel`'s arithmetic, no numpy."""
@@ -408,7 +411,7 @@ class EmotionBatch:
         t = self._step / spec.rate
         f_absorbed = spec.absorbed.value(t)
         active, neutral, bottom = spec.absorbed.active_above, self._absorbed_neutral, self._bottom
-        out: list[list[Any]] = [[] for _ in _FIELDS]
+        out: list[tuple[Any, ...]] = []
         assert self._rows is not None
         for row, (_, w, up, down, dwell, limit), (f_friend, f_foe) in zip(
             self._rows, self._params, inputs, strict=True
@@ -424,14 +427,12 @@ class EmotionBatch:
             target = 0 if is_absorbed else target_level(friend, foe, up, down)
             level, held = next_level(dwell, limit, row[3], row[4], target, is_absorbed, neutral)
             row[:] = friend, foe, absorbed, level, held
-            for column, value in zip(out, (friend, foe, absorbed, target, level,
-                                           self._steps_list[level - bottom],
-                                           self._score_list[level - bottom], is_absorbed),
-                                     strict=True):  # fmt: skip
-                column.append(value)
+            k = level - bottom
+            out.append((friend, foe, absorbed, target, level, self._steps_list[k],
+                        self._score_list[k], is_absorbed))  # fmt: skip
         step = self._step
         self._step = step + 1
-        return BatchExpression(step, t, *out)
+        return BatchExpression(step, t, *zip(*out, strict=True))
 
     def faces(self, level: IntArray) -> list[str]:
         """The face name for each level in ``level``."""

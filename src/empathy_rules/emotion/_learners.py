@@ -5,7 +5,8 @@ pitch and motion variance), holds an *aim* for an episode of a few seconds, and 
 what its feedback condition shows (paper 001 §4.2: motion only, + face, + score, + both): the
 robot's motion towards or away, its face level, the score's increase — each read with its own
 perception noise. A better episode becomes the new aim (a (1+1) hill climb in log space); a
-worse one is dropped, and the memory of the aim's worth fades. The parameters are data
+worse one is dropped, and the memory of the aim's worth fades; a newly kept aim is held for one
+more episode, whose worth replaces the first impression (the robot answers with a lag). The parameters are data
 (``emotion-participants`` kind); this is a rehearsal model, not a model of real people.
 """
 
@@ -181,6 +182,7 @@ class LearningParticipant:
         self._try = self._natural
         self._seen: list[float] = []
         self._distance = 0
+        self._confirming = False
 
     def observe(self, step: OnePlayerStep) -> None:
         """Read one step of a one-player trial through the condition's channels (with noise).
@@ -205,8 +207,12 @@ class LearningParticipant:
         late = self._seen[len(self._seen) // 2 :]  # the robot answers a try with a lag
         worth = sum(late) / len(late)
         self._seen = []
-        if worth >= self._worth:
+        if self._confirming:  # the aim again: a fresh measure of what it is worth
+            self._worth, self._confirming = worth, False
+        elif worth >= self._worth:
             self._aim, self._worth = self._try, worth
+            self._confirming = True  # "that worked": do it again before trying anything new
+            return
         elif math.isfinite(self._worth):
             self._worth -= p.forget * (self._worth - worth)
         # a pleased participant keeps what works; a displeased one searches wider
