@@ -6,8 +6,9 @@ what its feedback condition shows (paper 001 §4.2: motion only, + face, + score
 robot's motion towards or away, its face level, the score's increase — each read with its own
 perception noise. A better episode becomes the new aim (a (1+1) hill climb in log space); a
 worse one is dropped, and the memory of the aim's worth fades; a newly kept aim is held for one
-more episode, whose worth replaces the first impression (the robot answers with a lag). The parameters are data
-(``emotion-participants`` kind); this is a rehearsal model, not a model of real people.
+more episode, whose worth replaces the first impression (the robot answers with a lag). The
+parameters are data (``emotion-participants`` kind); this is a rehearsal model, not a model of
+real people.
 """
 
 from __future__ import annotations
