@@ -509,3 +509,24 @@ def test_compiled_values_are_hashable(kb: KnowledgeBase) -> None:
     spec = kb.section("emotion-models")["default"]
     assert hash(spec) == hash(spec.with_options())
     assert len(set(kb.section("decision-trees").values())) == 4
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "line"),
+    [
+        ("spread: 0.35, persistence: 0.8}", "spread: 1e300, persistence: 0.8}", 34),
+        ("seconds: 60\n    start", "seconds: 1e300\n    start", 12),
+        ("reach: 150", "reach: 100000000000", 25),
+    ],
+)
+def test_game_numbers_have_finite_ranges(tmp_path: Path, old: str, new: str, line: int) -> None:
+    """`spread: 1e300` and friends are schema errors at their line, never a run-time hang."""
+    games = (bundled("rules/default") / "emotion" / "games.yaml").read_text(encoding="utf-8")
+    assert old in games
+    kb, diagnostics = compiled(
+        tmp_path, "", replace={"emotion/games.yaml": games.replace(old, new, 1)}
+    )
+    assert kb is None
+    found = [d for d in diagnostics if d.code == "E104"]
+    at = [(d.location.file.rsplit("/", 1)[-1], d.location.line) for d in found if d.location]
+    assert ("games.yaml", line) in at, at

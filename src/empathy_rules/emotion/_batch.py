@@ -378,35 +378,45 @@ class EmotionBatch:
         self._held, self._level = held, diff
         return diff
 
-    def _records(self, features: Mapping[str, object]) -> list[dict[str, object]]:
-        """Each agent's feature record (Python scalars; a feature left out stays out)."""
+    def _columns(self, features: Mapping[str, object]) -> dict[str, list[Any]]:
+        """One list of Python values per feature the trees read."""
         n = self.n
-        records: list[dict[str, object]] = [{} for _ in range(n)]
+        columns: dict[str, list[Any]] = {}
         for name in self._names:
             raw = features.get(name)
             if raw is None:
                 continue
-            if type(raw) is not np.ndarray or raw.shape != (n,):
-                arr = np.asarray(raw)
-                if arr.ndim == 0:
-                    raw = np.full(n, arr.item(), dtype=arr.dtype)
-                elif arr.shape != (n,):
-                    raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
-                else:
-                    raw = arr
-            for record, value in zip(records, raw.tolist(), strict=True):
-                record[name] = value
-        return records
+            if type(raw) is np.ndarray and raw.shape == (n,):
+                columns[name] = raw.tolist()
+                continue
+            arr = np.asarray(raw)
+            if arr.ndim == 0:
+                columns[name] = [arr.item()] * n
+            elif arr.shape != (n,):
+                raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
+            else:
+                columns[name] = arr.tolist()
+        return columns
+
+    def _scalar_inputs(self, features: Mapping[str, object]) -> list[tuple[float, float]]:
+        """``(f_friend, f_foe)`` per agent, before any state changes (an error changes none)."""
+        columns = self._columns(features)
+        if len(self.trees) == 1:
+            found = self.trees[0].evaluate_columns(columns, self.n)
+            if found is not None:
+                return found
+        inputs = []
+        for i, params in enumerate(self._params):
+            record = {name: values[i] for name, values in columns.items()}
+            try:
+                inputs.append(params[0].evaluate(record))
+            except InputError as exc:
+                raise InputError(f"agent {i}: {exc}") from None
+        return inputs
 
     def _scalar_step(self, features: Mapping[str, object]) -> BatchExpression:
         """A small batch, agent by agent: :class:`EmotionModel`'s arithmetic, no numpy."""
-        inputs = []
-        for i, (record, params) in enumerate(zip(self._records(features), self._params,
-                                                 strict=True)):  # fmt: skip
-            try:
-                inputs.append(params[0].evaluate(record))
-            except InputError as exc:  # nothing has changed yet: the state stays as it was
-                raise InputError(f"agent {i}: {exc}") from None
+        inputs = self._scalar_inputs(features)
         spec = self.spec
         t = self._step / spec.rate
         f_absorbed = spec.absorbed.value(t)

@@ -8,6 +8,7 @@ record through plain Python closures and a batch of records through numpy thresh
 
 from __future__ import annotations
 
+import bisect
 import itertools
 import math
 import numbers
@@ -379,6 +380,7 @@ class DecisionTree:
     _fn: _Evaluator = field(init=False, compare=False, repr=False)
     _checks: tuple[_Check, ...] = field(init=False, compare=False, repr=False)
     _table: _RegionTable | None = field(init=False, compare=False, repr=False)
+    _plan: tuple[tuple[Any, ...], ...] = field(init=False, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         splits = _walk(self.root)
@@ -414,7 +416,18 @@ class DecisionTree:
             lower, upper = (domain.lower, domain.upper) if domain else (-math.inf, math.inf)
             checks.append((name, name in numeric, defaults.get(name), domain, lower, upper))
         object.__setattr__(self, "_checks", tuple(checks))
-        object.__setattr__(self, "_table", _region_table(self))
+        table = _region_table(self)
+        object.__setattr__(self, "_table", table)
+        plan = ()
+        if table is not None:  # per feature: what the scalar batch path checks and looks up
+            by_name = {c[0]: c for c in checks}
+            plan = tuple(
+                (name, by_name[name][2], by_name[name][3], by_name[name][4], by_name[name][5],
+                 tuple(edges.tolist()), stride)
+                for name, edges, stride in zip(table.features, table.edges, table.strides,
+                                               strict=True)
+            )  # fmt: skip
+        object.__setattr__(self, "_plan", plan)
 
     def __hash__(self) -> int:
         return hash(
@@ -505,6 +518,35 @@ class DecisionTree:
             else:
                 out[name] = self._categories(name, arr, default, agents)
         return out
+
+    def evaluate_columns(
+        self, columns: Mapping[str, list[Any]], n: int
+    ) -> list[tuple[float, float]] | None:
+        """``(f_friend, f_foe)`` of ``n`` agents from one list of Python values per feature
+        (a missing feature or a None takes the default), through the region table with a
+        binary search per value; the checks of :meth:`values`, errors naming the agent. None
+        when the tree has no region table."""
+        table = self._table
+        if table is None:
+            return None
+        index = [0] * n
+        tree = self.name
+        for name, default, domain, lower, upper, edges, stride in self._plan:
+            values = columns.get(name)
+            for i in range(n):
+                x = None if values is None else values[i]
+                if x is None:
+                    if default is None:
+                        raise _missing(name, tree, f"the batch for agent {i}")
+                    x = float(default)
+                if type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
+                    try:
+                        x = _check_number(tree, name, x, domain)
+                    except InputError as exc:
+                        raise InputError(f"agent {i}: {exc}") from None
+                index[i] += bisect.bisect_left(edges, x) * stride
+        friend, foe = table.friend_list, table.foe_list
+        return [(friend[k], foe[k]) for k in index]
 
     def default_arrays(self, n: int) -> dict[str, npt.NDArray[Any]]:
         """Each default as a read-only array for ``n`` agents (a batch builds them once)."""
@@ -610,6 +652,8 @@ class _RegionTable:
     strides: tuple[int, ...]
     friend: FloatArray
     foe: FloatArray
+    friend_list: tuple[float, ...] = ()
+    foe_list: tuple[float, ...] = ()
 
     def evaluate(self, arrays: Mapping[str, npt.NDArray[Any]]) -> tuple[FloatArray, FloatArray]:
         """``(f_friend, f_foe)`` of every agent: a few binary searches and two lookups."""
@@ -659,7 +703,8 @@ def _region_table(tree: DecisionTree) -> _RegionTable | None:
     doubled = tuple(
         np.array(sorted(v for e in cut for v in (math.nextafter(e, -math.inf), e))) for cut in edges
     )
-    return _RegionTable(names, doubled, tuple(strides), friend, foe)
+    return _RegionTable(names, doubled, tuple(strides), friend, foe, tuple(friend.tolist()),
+                        tuple(foe.tolist()))  # fmt: skip
 
 
 def _evaluate_node(
