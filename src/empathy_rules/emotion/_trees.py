@@ -418,7 +418,7 @@ class DecisionTree:
         object.__setattr__(self, "_checks", tuple(checks))
         table = _region_table(self)
         object.__setattr__(self, "_table", table)
-        plan = ()
+        plan: tuple[tuple[Any, ...], ...] = ()
         if table is not None:  # per feature: what the scalar batch path checks and looks up
             by_name = {c[0]: c for c in checks}
             plan = tuple(
