@@ -355,3 +355,31 @@ def test_the_region_table_equals_routing(kb: KnowledgeBase) -> None:
         table = tree._table.evaluate(arrays)
         routed = _evaluate_node(tree.root, arrays, n)
         assert table[0].tolist() == routed[0].tolist() and table[1].tolist() == routed[1].tolist()
+
+
+def test_a_batch_of_one(spec: EmotionModelSpec) -> None:
+    """N = 1 has its own path: the scalar model's results and its checks, naming agent 0."""
+    _compare([spec], steps=400, seed=11)
+    _compare([spec.with_options(w=0.3, dwell=2)], steps=200, seed=12)
+    good: dict[str, object] = {
+        "facing": np.array([True]),
+        "pitch_variance": np.array([30.0]),
+        "face_motion_variance": np.array([0.5]),
+    }
+    cases: list[tuple[dict[str, object], str]] = [
+        ({"pitch_variance": np.array([np.nan])}, r"agent 0: .* is nan"),
+        ({"pitch_variance": np.array([-1.0])}, r"agent 0: .* outside its range"),
+        ({"facing": np.array([None], dtype=object)}, "missing from the batch for agent 0"),
+        ({"facing": None}, "missing from the batch for agent 0"),
+        ({"pitch_variance": np.array([True])}, "got bool"),
+        ({"pitch_variance": np.array([1.0, 2.0])}, r"shape \(1,\)"),
+    ]
+    for change, words in cases:
+        batch = EmotionBatch(spec, 1)
+        with pytest.raises(InputError, match=words):
+            batch.step(good | change)
+        assert batch.friend.tolist() == [spec.initial[0]]
+    out = EmotionBatch(spec, 1).step(good | {"pitch_variance": None})  # the tree's default
+    assert out.friend.shape == (1,) and out.level.dtype == np.int64
+    alone = EmotionModel(spec).step({"facing": True, "face_motion_variance": 0.5})
+    assert out.friend[0] == alone.friend

@@ -9,6 +9,8 @@ the results of N :class:`EmotionModel` runs.
 
 from __future__ import annotations
 
+import bisect
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -22,7 +24,7 @@ from empathy_rules.emotion._model import (
     next_level,
     target_level,
 )
-from empathy_rules.emotion._trees import SEARCH_UP_TO, DecisionTree
+from empathy_rules.emotion._trees import SEARCH_UP_TO, DecisionTree, _check_number, _missing
 from empathy_rules.errors import InputError
 
 __all__ = ["BatchExpression", "EmotionBatch"]
@@ -67,6 +69,8 @@ class BatchExpression:
     score = property(lambda self: self._get(6), doc="change in score per agent")
     self_absorbed = property(lambda self: self._get(7), doc="True where self-absorbed")
 
+
+_new = object.__new__
 
 SCALAR_BELOW = 16
 """Batches of fewer agents step agent by agent in plain Python (numpy's per-call overhead
@@ -265,6 +269,9 @@ class EmotionBatch:
             for i in range(self.n if self.n < SCALAR_BELOW else 0)
         ]  # fmt: skip
         self._names = sorted({name for tree in self.trees for name in tree.features})
+        tree = self.trees[0]
+        one = self.n == 1 and bool(tree._plan) and tree.features == set(self._names)
+        self._one = tree if one else None
         sizes = [self.n] if len(self.trees) == 1 else [g.size for g in self._groups]
         self._defaults = [t.default_arrays(k) for t, k in zip(self.trees, sizes, strict=True)]
 
@@ -296,8 +303,10 @@ class EmotionBatch:
 
     def step(self, features: Mapping[str, object]) -> BatchExpression:
         """Read one array per feature (length n), update every agent and return the arrays."""
-        if not isinstance(features, Mapping):
+        if type(features) is not dict and not isinstance(features, Mapping):
             raise InputError(f"batch features must be a mapping, got {type(features).__name__}")
+        if self._one is not None:
+            return self._one_step(features)
         if self._rows is not None:
             return self._scalar_step(features)
         f_friend, f_foe = self._inputs(features)
@@ -413,6 +422,62 @@ class EmotionBatch:
             except InputError as exc:
                 raise InputError(f"agent {i}: {exc}") from None
         return inputs
+
+    def _one_input(self, tree: DecisionTree, features: Mapping[str, object]) -> tuple[float, float]:
+        """``(f_friend, f_foe)`` of a batch of one: each feature read once, its region found by
+        binary search (the checks of :meth:`DecisionTree.values`)."""
+        index = 0
+        for name, default, domain, lower, upper, edges, stride in tree._plan:
+            raw = features.get(name)
+            if type(raw) is np.ndarray and raw.shape == (1,):
+                x = raw.item()
+            elif raw is None:
+                x = default
+            else:
+                x = self._columns({name: raw})[name][0]
+            if x is None:
+                x = default
+                if x is None:
+                    raise _missing(name, tree.name, "the batch for agent 0")
+            if type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
+                try:
+                    x = _check_number(tree.name, name, x, domain)
+                except InputError as exc:
+                    raise InputError(f"agent 0: {exc}") from None
+            index += bisect.bisect_left(edges, x) * stride
+        table = tree._table
+        assert table is not None
+        return table.friend_list[index], table.foe_list[index]
+
+    def _one_step(self, features: Mapping[str, object]) -> BatchExpression:
+        """A batch of one agent: :class:`EmotionModel`'s arithmetic on one row, no lists."""
+        assert self._one is not None and self._rows is not None
+        f_friend, f_foe = self._one_input(self._one, features)
+        spec = self.spec
+        t = self._step / spec.rate
+        _, w, up, down, dwell, limit = self._params[0]
+        row = self._rows[0]
+        friend = row[0] + w * f_friend
+        foe = row[1] + w * f_foe
+        absorbed = row[2] + w * spec.absorbed.value(t)
+        total = friend + foe + absorbed
+        friend /= total
+        foe /= total
+        absorbed /= total
+        is_absorbed = absorbed > spec.absorbed.active_above
+        target = 0 if is_absorbed else target_level(friend, foe, up, down)
+        level, held = next_level(
+            dwell, limit, row[3], row[4], target, is_absorbed, self._absorbed_neutral
+        )
+        row[:] = friend, foe, absorbed, level, held
+        k = level - self._bottom
+        step = self._step
+        self._step = step + 1
+        out: BatchExpression = _new(BatchExpression)
+        out.step, out.t = step, t
+        out._data = [(friend,), (foe,), (absorbed,), (target,), (level,),
+                     (self._steps_list[k],), (self._score_list[k],), (is_absorbed,)]  # fmt: skip
+        return out
 
     def _scalar_step(self, features: Mapping[str, object]) -> BatchExpression:
         """A small batch, agent by agent: :class:`EmotionModel`'s arithmetic, no numpy."""
