@@ -262,15 +262,10 @@ def _source(args: argparse.Namespace) -> str:
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one trial and print it (text summary or JSON Lines); optionally plot it."""
-    if args.seed < 0:
-        raise InputError(f"--seed must be >= 0, got {args.seed}")
-    if args.seconds is not None and not args.seconds > 0:
-        raise InputError(f"--seconds must be above 0, got {args.seconds:g}")
+    _check_arguments(args)
     kb = load(args.rules)
     if args.participants is not None:
         return _study(kb, args, out)
-    if args.feedback:
-        raise InputError("--feedback needs --participants N (a study of learning participants)")
     rules = _game(kb, args.players)
     model = kb.section("emotion-models")[rules.model]
     if args.seconds is not None:
@@ -284,26 +279,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     )
     repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
-        profiles = kb.devices
-        if not profiles:
-            raise InputError("--audio/--video need a device profile in the rule set")
-        profile = profiles.get("default", next(iter(profiles.values())))
-        assumed = _assumptions(args.assume)
-        stats = StreamStats()
-        recorded = iter(
-            recorded_feature_steps(
-                audio=args.audio, video=args.video, rate=spec.rate, profile=profile, stats=stats
-            )
-        )
-        first = next(recorded, None)  # opens the recordings: a bad file is reported first
-        if first is not None:
-            recorded = itertools.chain([first], recorded)
-        for line in _unprovided(tree, args, assumed):
-            err.write(f"empathy-rules simulate: warning: {line}\n")
-        player = _filled(recorded, assumed)
-        files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
-                 if name is not None}  # fmt: skip
-        repairs = (stats, files)
+        player, repairs = _recorded(kb, args, tree, spec.rate, err)
     try:
         trial, rows, summary = _play(kb, spec, rules, behaviour, player, args)
     finally:  # what the stream repaired is said even when the trial stops on a bad record
@@ -319,6 +295,42 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         plot_trial(trial, spec, args.plot, about=_about(args), source=_source(args))
         err.write(f"plot written to {args.plot}\n")
     return 0
+
+
+def _check_arguments(args: argparse.Namespace) -> None:
+    """The options' ranges and combinations that argparse does not check."""
+    if args.seed < 0:
+        raise InputError(f"--seed must be >= 0, got {args.seed}")
+    if args.seconds is not None and not args.seconds > 0:
+        raise InputError(f"--seconds must be above 0, got {args.seconds:g}")
+    if args.feedback and args.participants is None:
+        raise InputError("--feedback needs --participants N (a study of learning participants)")
+
+
+def _recorded(
+    kb: KnowledgeBase, args: argparse.Namespace, tree: DecisionTree, rate: float, err: TextIO
+) -> tuple[Iterable[Mapping[str, object]], tuple[StreamStats, dict[str, Path]]]:
+    """Player A from ``--audio``/``--video``: the feature steps (with ``--assume`` filled in),
+    and what the stream repairs, to be said afterwards."""
+    profiles = kb.devices
+    if not profiles:
+        raise InputError("--audio/--video need a device profile in the rule set")
+    profile = profiles.get("default", next(iter(profiles.values())))
+    assumed = _assumptions(args.assume)
+    stats = StreamStats()
+    recorded = iter(
+        recorded_feature_steps(
+            audio=args.audio, video=args.video, rate=rate, profile=profile, stats=stats
+        )
+    )
+    first = next(recorded, None)  # opens the recordings: a bad file is reported first
+    if first is not None:
+        recorded = itertools.chain([first], recorded)
+    for line in _unprovided(tree, args, assumed):
+        err.write(f"empathy-rules simulate: warning: {line}\n")
+    files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
+             if name is not None}  # fmt: skip
+    return _filled(recorded, assumed), (stats, files)
 
 
 def _study(kb: KnowledgeBase, args: argparse.Namespace, out: TextIO) -> int:
