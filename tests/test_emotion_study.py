@@ -127,6 +127,12 @@ def test_metrics_survey_cli(cli: RunCli, tmp_path: Path) -> None:
     code, out, err = cli("metrics", "survey", "--example", "paper-001", "--format", "csv")
     assert code == 0, err
     assert out.startswith("# example data paper-001: constructed")
+    code, _, err = cli("metrics", "survey", "--example", "paper-001", "--plot", str(tmp_path))
+    assert code == 0, err
+    assert sorted(p.name for p in tmp_path.glob("survey-*.png")) == [
+        "survey-easiest.png", "survey-hardest.png", "survey-most_useful.png",
+        "survey-would_like.png",
+    ]  # fmt: skip
     code, _, err = cli("metrics", "survey", "--example", "paper-001", "--survey", "nope")
     assert code == 1 and "unknown survey" in err
 

@@ -270,6 +270,12 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 err.write(f"wrote {os.fspath(path)}\n")
     reference = example_reference(example, args.measure) if example else None
     out.write(render(report, args.format, note=note, reference=reference))
+    if args.plot and args.measure == "survey":
+        from empathy_rules.experiments._survey import plot_survey  # noqa: PLC0415
+
+        source = "constructed example data, not the paper's" if example else ""
+        for path in plot_survey(report, args.plot, source=source):
+            err.write(f"wrote {os.fspath(path)}\n")
     if args.plot and args.measure not in ("anova", "survey"):
         for path in plot_report(report, args.plot):
             err.write(f"wrote {os.fspath(path)}\n")

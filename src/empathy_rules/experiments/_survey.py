@@ -292,3 +292,31 @@ def analyse_survey(
     groups = [g for g in survey.groups if any(a.group == g for a in answers)]
     results = tuple(_question(q, answers, groups) for q in survey.questions)
     return SurveyReport(survey.name, results, _face(survey, answers), tuple(skipped))
+
+
+def plot_survey(report: SurveyReport, folder: Any, *, source: str = "") -> list[Any]:
+    """One bar chart per question (answers per feedback group) as PNGs in ``folder``;
+    ``source`` (e.g. "constructed example data") ends each title."""
+    from empathy_rules.experiments._plots import _folder, _pyplot  # noqa: PLC0415 - matplotlib
+
+    plt = _pyplot()
+    target = _folder(folder)
+    paths = []
+    for r in report.results:
+        groups = [g for g in r.counts if g != "all"]
+        fig, ax = plt.subplots(figsize=(7, 4))
+        width = 0.8 / max(len(groups), 1)
+        for k, group in enumerate(groups):
+            xs = [x + (k - (len(groups) - 1) / 2) * width for x in range(len(r.question.options))]
+            ax.bar(xs, [r.counts[group].get(o, 0) for o in r.question.options], width,
+                   label=group)  # fmt: skip
+        ax.set_xticks(range(len(r.question.options)), r.question.options)
+        ax.set_ylabel("participants")
+        ax.set_title(f"{report.survey}: {r.question.text}" + (f"\n{source}" if source else ""),
+                     fontsize="medium")  # fmt: skip
+        ax.legend(fontsize="small")
+        fig.tight_layout()
+        paths.append(target / f"survey-{r.question.id}.png")
+        fig.savefig(paths[-1], dpi=100)
+        plt.close(fig)
+    return paths
