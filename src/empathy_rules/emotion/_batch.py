@@ -56,8 +56,8 @@ class BatchExpression:
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if type(value) is not np.ndarray:
-            value = self._data[k] = np.array(value, dtype=_DTYPES[k])
+        if type(value) is not np.ndarray or value.dtype != _DTYPES[k]:
+            value = self._data[k] = np.asarray(value, dtype=_DTYPES[k])
         return value
 
     friend = property(lambda self: self._get(0), doc="s_friend per agent")
@@ -224,8 +224,8 @@ class EmotionBatch:
         self._friend = self._initial[:, 0].copy()
         self._foe = self._initial[:, 1].copy()
         self._absorbed = self._initial[:, 2].copy()
-        self._level = np.zeros(n, dtype=np.int64)
-        self._held = np.zeros(n, dtype=np.int64)
+        self._level = np.zeros(n, dtype=self._small)
+        self._held = np.zeros(n, dtype=np.int32)
         self._rows: list[list[Any]] | None = None
         if n < SCALAR_BELOW:  # friend, foe, absorbed, level, held per agent
             self._rows = [[*map(float, row), 0, 0] for row in self._initial]
@@ -234,7 +234,8 @@ class EmotionBatch:
     def _state(self, k: int) -> npt.NDArray[Any]:
         if self._rows is not None:
             return np.array([row[k] for row in self._rows], dtype=_DTYPES[k if k < 3 else 4])
-        return (self._friend, self._foe, self._absorbed, self._level, self._held)[k]
+        state = (self._friend, self._foe, self._absorbed, self._level, self._held)[k]
+        return state if k < 3 else state.astype(np.int64)
 
     friend = property(lambda self: self._state(0), doc="s_friend per agent")
     foe = property(lambda self: self._state(1), doc="s_foe per agent")
@@ -258,6 +259,9 @@ class EmotionBatch:
         spec = self.spec
         self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
         self._bottom = spec.levels[-1].level
+        # levels and their differences in bytes when they fit (at most ±63 each way)
+        widest = max(abs(spec.levels[0].level), abs(self._bottom))
+        self._small: Any = np.int8 if widest <= 63 else np.int16
         self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
         self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
         self._steps_list = self._steps_table.tolist()
@@ -354,13 +358,18 @@ class EmotionBatch:
             ups = np.searchsorted(self._friend_edges, friend, side="left")
             downs = np.searchsorted(self._foe_edges, foe, side="left")
             return np.where(ups > 0, ups, -downs)
-        target = np.zeros(self.n, dtype=np.int64)
+        # bytes: a comparison's bools read as int8 and added up, the foe side only where no
+        # friend threshold is passed
+        small = self._small
+        up = np.zeros(self.n, dtype=small)
         for column in self._friend_columns:
-            target += friend > column
-        none_up = target == 0
+            up += (friend > column).view(np.int8)
+        down = np.zeros(self.n, dtype=small)
         for column in self._foe_columns:
-            target -= (foe > column) & none_up
-        return target
+            down += (foe > column).view(np.int8)
+        down *= up == 0
+        up -= down
+        return up
 
     def _advance(
         self, target: IntArray, is_absorbed: BoolArray, not_absorbed: BoolArray | None
