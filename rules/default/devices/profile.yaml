@@ -39,15 +39,23 @@ profiles:
       channels: 1
       min_sample_rate: 8000      # recordings below are refused; others are analysed at their rate
       clip_level: 0.999          # |sample| counted as clipped
-      pitch:                     # YIN (de Cheveigné & Kawahara 2002)
+      pitch:
+        # YIN candidates joined by a Viterbi path (Boersma 1993's path finder, as in Praat and
+        # pYIN); `tracker: praat` uses Praat itself (the `praat` extra) with these numbers.
+        tracker: yin
         fmin: 60.0               # Hz; a human voice lies within 60..500 Hz
         fmax: 500.0
         window: 0.025            # s integration window
         hop: 0.01                # s between frames
-        threshold: 0.15          # absolute threshold on the normalised difference
-        fallback_margin: 0.1     # no dip below threshold: first dip this close to the minimum
-        voicing_threshold: 0.4   # aperiodicity below which a frame is voiced
-        energy_gate_db: -50.0    # dBFS below which a frame is unvoiced
+        analysis_rate: 8000.0    # Hz; decimated by the whole factor bringing the rate nearest this
+        candidates: 5            # deepest d'(τ) minima per frame the path chooses from
+        octave_cost: 0.02        # strength bonus per octave up (undertones lose; Praat: 0.01)
+        octave_jump_cost: 0.35   # path cost per octave of a voiced step (per 10 ms; Praat's)
+        voiced_unvoiced_cost: 0.14   # path cost of a voicing change (per 10 ms; Praat's)
+        voicing_threshold: 0.45  # strength of the unvoiced choice: 1 − d' must beat it
+        energy_gate_db: -50.0    # dBFS; quieter frames add up to 2 to the unvoiced strength
+        lookahead: 0.15          # s of later frames seen before a frame is decided
+        pitch_memory: 0.1        # s; a voice resuming after a gap is held to the pitch it left
       features:
         window: 1.0              # s: "average pitch in the last second" (paper 001 §3.2)
         min_voiced_frames: 3     # fewer voiced frames in the window: no pitch summaries

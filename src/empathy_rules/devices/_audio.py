@@ -16,9 +16,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import AudioConfig
+from empathy_rules.devices._praat import PraatStream
 from empathy_rules.devices._repairs import counted, not_said
 from empathy_rules.devices._validate import check_rate
-from empathy_rules.devices._yin import PitchTrack, YinSettings, yin
+from empathy_rules.devices._yin import PitchStream, PitchTrack, YinSettings
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -110,17 +111,31 @@ def _settings(config: AudioConfig, sample_rate: float) -> YinSettings:
         fmax=config.fmax,
         window=config.window,
         hop=config.hop,
-        threshold=config.yin_threshold,
-        fallback_margin=config.fallback_margin,
+        analysis_rate=config.analysis_rate,
+        candidates=config.candidates,
+        octave_cost=config.octave_cost,
+        octave_jump_cost=config.octave_jump_cost,
+        voiced_unvoiced_cost=config.voiced_unvoiced_cost,
         voicing_threshold=config.voicing_threshold,
         energy_gate_db=config.energy_gate_db,
+        lookahead=config.lookahead,
+        pitch_memory=config.pitch_memory,
     )
 
 
 def pitch_track(samples: ArrayLike, sample_rate: float, config: AudioConfig) -> PitchTrack:
-    """YIN pitch per frame of a whole signal with the profile's settings."""
+    """Pitch per frame of a whole signal with the profile's tracker and settings."""
     rate = check_rate(sample_rate, "audio sample rate")
-    return yin(as_audio(samples), _settings(config, rate))
+    stream = _pitch_stream(config, rate, 0.0)
+    return PitchTrack.join([stream.feed(as_audio(samples)), stream.finish()])
+
+
+def _pitch_stream(config: AudioConfig, sample_rate: float, t0: float) -> PitchStream | PraatStream:
+    """The profile's pitch tracker for audio at ``sample_rate``."""
+    settings = _settings(config, sample_rate)
+    if config.tracker == "praat":
+        return PraatStream(config, sample_rate, t0=t0)
+    return PitchStream(settings, t0=t0)
 
 
 def _flux(frames: NDArray[np.float64], window: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -290,12 +305,12 @@ class AudioFeatures:
         self.sample_rate = check_rate(sample_rate, "audio sample rate")
         self.rate = check_rate(rate, "step rate")
         self.t0 = float(t0)
-        self._yin = _settings(config, self.sample_rate)
+        self._pitch = _pitch_stream(config, self.sample_rate, self.t0)
+        self._hop = max(1, round(config.hop * self.sample_rate))  # onset-envelope hop
         self._rsize = max(16, round(config.rhythm_frame * self.sample_rate))
         self._rwindow = np.hanning(self._rsize)
-        self._buffer = np.zeros(0)
+        self._buffer = np.zeros(0)  # samples for the onset envelope
         self._buffer_start = 0  # absolute sample index of _buffer[0]
-        self._frames = 0  # pitch frames computed so far
         self._rframes = 0  # rhythm frames computed so far
         self._last_logmag: NDArray[np.float64] | None = None
         self._times = np.zeros(0)
@@ -303,13 +318,14 @@ class AudioFeatures:
         self._voiced = np.zeros(0, dtype=bool)
         self._envelope = np.zeros(0)
         self._steps = 0
+        self._ended = False
         self.stats = AudioStats() if stats is None else stats
         self.stats.clip_level = config.clip_level
 
     @property
     def hop_seconds(self) -> float:
-        """Seconds between pitch frames (and onset-envelope frames)."""
-        return self._yin.hop / self.sample_rate
+        """Seconds between onset-envelope frames (about the profile's pitch hop)."""
+        return self._hop / self.sample_rate
 
     def feed(self, samples: ArrayLike) -> list[dict[str, Any]]:
         """Add samples; returns the records of every step that became complete."""
@@ -321,6 +337,7 @@ class AudioFeatures:
             self.stats.samples += x.size
             self.stats.clipped_samples += int(np.count_nonzero(np.abs(x) >= self.config.clip_level))
             self._buffer = np.concatenate([self._buffer, x])
+            self._add_pitch(self._pitch.feed(x))
             self._analyse()
             records += self._emit(final=False)
             self._trim_history()
@@ -328,29 +345,30 @@ class AudioFeatures:
 
     def finish(self) -> list[dict[str, Any]]:
         """Records of the remaining steps that end within the audio fed."""
+        self._add_pitch(self._pitch.finish())
+        self._ended = True
         return self._emit(final=True)
 
     # -- internals -------------------------------------------------------------------------
-    def _analyse(self) -> None:
-        s = self._yin
-        end = self._buffer_start + self._buffer.size
-        count = 0 if end < s.frame else (end - s.frame) // s.hop + 1
-        if count > self._frames:
-            start = self._frames * s.hop - self._buffer_start
-            part = self._buffer[start : (count - 1) * s.hop + s.frame - self._buffer_start]
-            track = yin(part, s, first_frame=self._frames)
-            self._times = np.concatenate([self._times, self.t0 + track.times])
+    def _add_pitch(self, track: PitchTrack) -> None:
+        """Append decided pitch frames."""
+        if track.times.size:
+            self._times = np.concatenate([self._times, track.times])
             self._f0 = np.concatenate([self._f0, track.f0])
             self._voiced = np.concatenate([self._voiced, track.voiced])
-            self._frames = count
-        rcount = 0 if end < self._rsize else (end - self._rsize) // s.hop + 1
+
+    def _analyse(self) -> None:
+        """Onset-envelope frames of the buffered samples; drop samples no frame needs."""
+        hop = self._hop
+        end = self._buffer_start + self._buffer.size
+        rcount = 0 if end < self._rsize else (end - self._rsize) // hop + 1
         if rcount > self._rframes:
-            start = self._rframes * s.hop - self._buffer_start
-            part = self._buffer[start : (rcount - 1) * s.hop + self._rsize - self._buffer_start]
-            rise, self._last_logmag = _rises(part, self._rwindow, s.hop, self._last_logmag)
+            start = self._rframes * hop - self._buffer_start
+            part = self._buffer[start : (rcount - 1) * hop + self._rsize - self._buffer_start]
+            rise, self._last_logmag = _rises(part, self._rwindow, hop, self._last_logmag)
             self._envelope = np.concatenate([self._envelope, rise])
             self._rframes = rcount
-        keep_from = min(self._frames * s.hop, self._rframes * s.hop)
+        keep_from = self._rframes * hop
         drop = keep_from - self._buffer_start
         if drop > 0:
             self._buffer = self._buffer[drop:]
@@ -384,14 +402,10 @@ class AudioFeatures:
             envelope_to=envelope_to,
         )
 
-    def _next_frame_time(self) -> float:
-        s = self._yin
-        return self.t0 + (self._frames * s.hop + 0.5 * s.frame) / self.sample_rate
-
     def _envelope_end(self, t: float) -> int:
         """Number of onset-envelope frames centred before ``t``."""
         centre = (t - self.t0) * self.sample_rate - 0.5 * self._rsize
-        return max(0, math.ceil(centre / self._yin.hop - 1e-9))
+        return max(0, math.ceil(centre / self._hop - 1e-9))
 
     def _emit(self, *, final: bool) -> list[dict[str, Any]]:
         records: list[dict[str, Any]] = []
@@ -401,7 +415,7 @@ class AudioFeatures:
             if final:
                 if t > audio_end + 1e-9:
                     break
-            elif self._next_frame_time() < t or self._rframes < self._envelope_end(t):
+            elif self._pitch.next_time < t or self._rframes < self._envelope_end(t):
                 break
             records.append(self._record(t))
             self._steps += 1
