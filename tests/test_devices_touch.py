@@ -273,3 +273,45 @@ def test_event_invariants_on_any_stream(
 def test_absurd_pressures_are_refused() -> None:
     with pytest.raises(InputError, match="beyond"):
         detect_touches(np.full((6, 10), 1e300), _config())
+
+
+def _precision_recall(
+    stream: SimulatedTouchStream, events: tuple[TouchEvent, ...]
+) -> tuple[float, float]:
+    rows = {s: i for i, s in enumerate(_config().sensor_ids)}
+    used: set[int] = set()
+    for e in events:
+        k = rows[e.sensor]
+        match = [
+            i
+            for i, t in enumerate(stream.truth)
+            if t.sensor == k and i not in used and t.start - 1 <= e.onset * stream.rate < t.stop
+        ]
+        if match:
+            used.add(match[0])
+    return len(used) / max(1, len(events)), len(used) / max(1, len(stream.truth))
+
+
+@pytest.mark.parametrize("change", ["drift", "step-down"])
+def test_the_baseline_keeps_learning_under_drift_and_steps(change: str) -> None:
+    """A rest level drifting 0.03 units/s, or stepping by -0.3, is followed (issue 12)."""
+    cfg = _config()
+    stream = simulate_touch_stream(1, rate=cfg.sample_rate, duration=300.0)
+    x = stream.samples.copy()
+    n = x.shape[1]
+    if change == "drift":
+        x += 0.03 * np.arange(n) / cfg.sample_rate
+    else:
+        x[:, n // 3 :] -= 0.3
+    precision, recall = _precision_recall(stream, detect_touches(x, cfg))
+    assert precision >= 0.9 and recall >= 0.9
+
+
+def test_touch_config_defaults_equal_the_bundled_profile() -> None:
+    bundled = _config()
+    assert TouchConfig(sensors=bundled.sensors, gestures=bundled.gestures) == bundled
+    for f in dataclasses.fields(TouchConfig):
+        assert getattr(TouchConfig(), f.name) == getattr(bundled, f.name) or f.name in (
+            "sensors",
+            "gestures",
+        ), f.name

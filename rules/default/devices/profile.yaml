@@ -16,9 +16,11 @@ profiles:
       release_threshold: 0.12    # ... and ends below this (hysteresis)
       debounce: 3                # samples an edge must hold (30 ms)
       baseline:
-        time_constant: 2.0       # seconds; the baseline follows slower drift only
+        time_constant: 1.0       # seconds; the level follows the rest samples this slowly
         update_every: 100        # samples between baseline updates (1 s)
         init_samples: 5          # the median of the first samples starts the baseline
+        trend_time_constant: 5.0 # seconds; the slope of a drifting rest level (Holt's trend)
+        max_hold: 45.0           # seconds pressed without rest: a moved rest level, not a touch
       gesture_gap: 0.6           # seconds between contacts of one gesture
       sensors:                   # row order of a samples array
         - {id: head, position: HEAD, neighbours: [left-hand, right-hand, abdomen]}

@@ -97,21 +97,30 @@ class TouchConfig:
 
     Pressures are in the sensors' own units; thresholds are heights above the tracked
     baseline. A contact starts after ``debounce`` samples above ``touch_threshold`` and ends
-    after ``debounce`` samples below ``release_threshold`` (hysteresis). The baseline is the
-    median of the first ``baseline_init`` samples and then follows slow drift as an
-    exponential average with time constant ``baseline_time_constant`` seconds, updated every
-    ``baseline_block`` samples from the samples below the release threshold only — a
-    contact, whose pressure stays above it, never enters the baseline.
+    after ``debounce`` samples below ``release_threshold`` (hysteresis).
+
+    The baseline is the median of the first ``baseline_init`` samples, then a Holt linear
+    trend (a level and a slope) updated every ``baseline_block`` samples from the samples
+    below the release threshold: the level with time constant ``baseline_time_constant``
+    seconds, the slope with ``baseline_trend_time_constant``. While a sensor is pressed
+    (no sample of a block below release) the level moves along the slope only, so a rest
+    level drifting under a contact is still followed and a contact never enters the
+    baseline. A block pressed for ``max_hold`` seconds in a row is a moved rest level (a
+    re-seated sensor), not a touch: the baseline restarts at its mean.
+
+    Every default equals the bundled profile (``rules/default/devices/profile.yaml``).
     """
 
-    sample_rate: float
-    touch_threshold: float
-    release_threshold: float
-    debounce: int
-    sensors: tuple[TouchSensor, ...]
-    baseline_time_constant: float = 5.0
+    sample_rate: float = 100.0
+    touch_threshold: float = 0.25
+    release_threshold: float = 0.12
+    debounce: int = 3
+    sensors: tuple[TouchSensor, ...] = ()
+    baseline_time_constant: float = 1.0
     baseline_block: int = 100
     baseline_init: int = 5
+    baseline_trend_time_constant: float = 5.0
+    max_hold: float = 45.0
     gesture_gap: float = 0.6
     gestures: tuple[GestureRule, ...] = ()
 

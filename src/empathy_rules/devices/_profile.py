@@ -127,7 +127,7 @@ def _touch(
     if not ok:
         return None
     baseline = body.get("baseline", {})
-    defaults = TouchConfig(1.0, 1.0, 0.5, 1, ())
+    defaults = TouchConfig()
     return TouchConfig(
         sample_rate=float(body["sample_rate"]),
         touch_threshold=float(body["touch_threshold"]),
@@ -141,6 +141,10 @@ def _touch(
         ),
         baseline_block=int(baseline.get("update_every", defaults.baseline_block)),
         baseline_init=int(baseline.get("init_samples", defaults.baseline_init)),
+        baseline_trend_time_constant=float(
+            baseline.get("trend_time_constant", defaults.baseline_trend_time_constant)
+        ),
+        max_hold=float(baseline.get("max_hold", defaults.max_hold)),
         gesture_gap=float(body.get("gesture_gap", defaults.gesture_gap)),
         gestures=tuple(rules),
     )

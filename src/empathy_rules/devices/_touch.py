@@ -98,7 +98,11 @@ class TouchTracker:
         self.t0 = float(t0)
         k = len(config.sensors)
         self._k = k
-        self._alpha = -math.expm1(-1.0 / (config.baseline_time_constant * config.sample_rate))
+        block_s = config.baseline_block / config.sample_rate
+        self._alpha = -math.expm1(-block_s / config.baseline_time_constant)
+        self._beta = -math.expm1(-block_s / config.baseline_trend_time_constant)
+        self._hold_blocks = max(1, math.ceil(config.max_hold / block_s))
+        self._thresholds = np.array([config.touch_threshold, config.release_threshold])
         self._pending = np.empty((k, 0))
         self._baseline: NDArray[np.float64] | None = None
         self._next_index = 0  # absolute index of the next sample to process
@@ -108,8 +112,11 @@ class TouchTracker:
         self._onset = np.zeros(k, dtype=np.int64)
         self._candidate = np.full(k, -1, dtype=np.int64)  # first sample above since last quiet
         self._peak = np.zeros(k)
-        self._block_sum = np.zeros(k)
+        self._slope = np.zeros(k)  # baseline change per block (Holt's trend)
+        self._block_sum = np.zeros(k)  # rest samples of the current block: sum, count
         self._block_count = np.zeros(k, dtype=np.int64)
+        self._block_all = np.zeros(k)  # sum of every sample of the current block
+        self._pressed = np.zeros(k, dtype=np.int64)  # blocks in a row without a rest sample
 
     # -- public ----------------------------------------------------------------------------
     @property
@@ -165,34 +172,63 @@ class TouchTracker:
     def _baselines(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
         """The baseline in force at every sample of a chunk (constant within a block).
 
-        A block's samples below the release threshold update the baseline when the block
-        completes, so a contact (whose pressure stays above it) never enters the baseline.
+        At the end of each block the level and slope are updated from the block's samples
+        below the release threshold (see :class:`TouchConfig`); a chunk inside one block
+        costs a few array operations.
         """
         assert self._baseline is not None  # set before the first chunk is processed
         block = self.config.baseline_block
-        release = self.config.release_threshold
-        decay = math.log1p(-self._alpha)
         n = x.shape[1]
+        index, at = self._next_index, 0
         levels: list[NDArray[np.float64]] = []
         widths: list[int] = []
-        index, at = self._next_index, 0
-        base = self._baseline
-        total, count = self._block_sum, self._block_count
         while at < n:
             width = min(block - (index % block), n - at)
-            part = x[:, at : at + width]
-            rest = part < (base + release)[:, None]
-            levels.append(base)
+            part = x[:, at : at + width] if width < n else x
+            rest = part < (self._baseline + self.config.release_threshold)[:, None]
+            levels.append(self._baseline)
             widths.append(width)
-            total = total + (part * rest).sum(axis=1)
-            count = count + rest.sum(axis=1)
+            self._block_sum += np.where(rest, part, 0.0).sum(axis=1)
+            self._block_count += rest.sum(axis=1)
+            self._block_all += part.sum(axis=1)
             index, at = index + width, at + width
             if index % block == 0:
-                mean = np.where(count > 0, total / np.maximum(count, 1), base)
-                base = base + -np.expm1(count * decay) * (mean - base)
-                total, count = np.zeros_like(total), np.zeros_like(count)
-        self._baseline, self._block_sum, self._block_count = base, total, count
+                self._end_block()
+        if len(levels) == 1:
+            return np.broadcast_to(levels[0][:, None], x.shape)
         return np.repeat(np.stack(levels, axis=1), widths, axis=1)
+
+    def _end_block(self) -> None:
+        """Holt's update of level and slope from a completed block's rest samples."""
+        assert self._baseline is not None
+        level, slope, count = self._baseline, self._slope, self._block_count
+        predicted = level + slope
+        mean = self._block_sum / np.maximum(count, 1)
+        weight = -np.expm1(count / self.config.baseline_block * math.log1p(-self._alpha))
+        new = np.where(count > 0, predicted + weight * (mean - predicted), predicted)
+        trend = np.where(count > 0, slope + self._beta * (new - level - slope), slope)
+        self._pressed = np.where(count > 0, 0, self._pressed + 1)
+        moved = self._pressed >= self._hold_blocks  # pressed too long: the rest level moved
+        if moved.any():
+            new = np.where(moved, self._block_all / self.config.baseline_block, new)
+            trend = np.where(moved, 0.0, trend)
+            self._pressed = np.where(moved, 0, self._pressed)
+        self._baseline, self._slope = new, trend
+        self._block_sum = np.zeros_like(self._block_sum)
+        self._block_count = np.zeros_like(self._block_count)
+        self._block_all = np.zeros_like(self._block_all)
+
+    def _idle(self, height: NDArray[np.float64]) -> bool:
+        """Fast path: every sensor at rest before and throughout the chunk (nothing changes
+        but the quiet runs). False when the full state machine must run."""
+        if self._state.any() or self._run_above.any():
+            return False
+        if not bool((height < self.config.release_threshold).all()):
+            return False
+        self._run_below += height.shape[1]
+        self._candidate[self._run_below >= self.config.debounce] = -1
+        self._next_index += height.shape[1]
+        return True
 
     def _process(
         self,
@@ -205,6 +241,8 @@ class TouchTracker:
         n = x.shape[1]
         base = self._next_index
         height = x - baseline
+        if self._idle(height):
+            return
         above = height > cfg.touch_threshold
         below = height < cfg.release_threshold
         run_above = _run_lengths(above, self._run_above)
