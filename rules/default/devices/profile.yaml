@@ -90,3 +90,15 @@ profiles:
         window: 7                # steps: "computed over a seven step period" (paper 001 §3.2)
         still_px: 1.5            # mean face motion below this (px/step) is no motion
         continuous_consistency: 0.6   # |Σv| / Σ|v| at or above this is continuous, else jitter
+      tracking:                  # the face is followed, not re-detected (see docs/devices.md)
+        search: 0.5              # detect within this many face sizes around the track (full resolution)
+        detect_every: 5          # frames between detections while registration holds the face
+        gate: 0.35               # a box counts when its centre is within this many face widths ...
+        size_ratio: 1.3          # ... and its width within this ratio of the track's
+        max_jump: 0.5            # face widths per frame beyond which a displacement is rejected
+        lost_after: 3            # frames without the face before the track is dropped
+        anchor: 0.05             # share of the way a consistent box pulls the track per frame
+        min_peak: 0.05           # phase-correlation peak below which registration is not trusted
+        min_texture: 4.0         # grey-level spread a patch needs to be registered
+        min_cutoff: 1.0          # Hz: one-euro filter on detector centres (no texture to register)
+        beta: 0.5                # one-euro speed coefficient (s/px: the cut-off rises with speed)

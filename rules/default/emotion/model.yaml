@@ -40,6 +40,8 @@ features:
   # visual (one record per camera frame)
   screen_motion: {type: number, min: 0.0, max: 1.0, description: "fraction of pixels that changed"}
   brightness: {type: number, min: 0.0, max: 1.0, description: "mean grey level"}
+  face_region_motion: {type: number, min: 0.0, max: 1.0, description: "fraction of face pixels that changed"}
+  face_brightness: {type: number, min: 0.0, max: 1.0, description: "mean grey level of the face"}
   facing: {type: flag, description: "a face looks at the robot"}
   face_x: {type: number, min: 0.0, max: 1.0, description: "face centre, fraction of the width"}
   face_y: {type: number, min: 0.0, max: 1.0, description: "face centre, fraction of the height"}

@@ -38,8 +38,12 @@ VISUAL_FEATURES: tuple[str, ...] = (
     "face_continuous_motion",
     "face_no_motion",
     "face_motion_variance",
+    "face_region_motion",
+    "face_brightness",
 )
-"""Keys of a visual feature record (the ten of paper 001 §3.2, position split into x and y)."""
+"""Keys of a visual feature record: the ten of paper 001 §3.2 (position split into x and y),
+with "motion on the screen **or face**" and "brightness of screen **or face**" as both
+whole-frame (``screen_motion``, ``brightness``) and face-region features."""
 
 AUDIO_FEATURES: tuple[str, ...] = (
     "bpm",
@@ -228,6 +232,17 @@ class VideoConfig:
     motion_window: int = 7
     still_px: float = 1.5
     continuous_consistency: float = 0.6
+    track_search: float = 0.5
+    track_detect_every: int = 5
+    track_gate: float = 0.35
+    track_size_ratio: float = 1.3
+    track_max_jump: float = 0.5
+    track_lost_after: int = 3
+    track_anchor: float = 0.05
+    track_min_peak: float = 0.05
+    track_min_texture: float = 4.0
+    track_min_cutoff: float = 1.0
+    track_beta: float = 0.5
 
 
 @dataclass(frozen=True)

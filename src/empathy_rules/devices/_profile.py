@@ -29,6 +29,21 @@ __all__ = ["SECTION", "compile_device_profiles"]
 
 SECTION = "device-profiles"
 
+_TRACKING: dict[str, type[int] | type[float]] = {
+    "search": float,
+    "detect_every": int,
+    "gate": float,
+    "size_ratio": float,
+    "max_jump": float,
+    "lost_after": int,
+    "anchor": float,
+    "min_peak": float,
+    "min_texture": float,
+    "min_cutoff": float,
+    "beta": float,
+}
+"""The camera's ``tracking`` keys, each a ``track_<key>`` field of :class:`VideoConfig`."""
+
 
 def _touch(
     doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
@@ -251,6 +266,12 @@ def _camera(body: Mapping[str, Any]) -> VideoConfig:
     base = VideoConfig()
     face = body.get("face", {})
     motion = body.get("motion", {})
+    tracking = body.get("tracking", {})
+    tracked: dict[str, Any] = {
+        f"track_{key}": cast(float(tracking[key]))
+        for key, cast in _TRACKING.items()
+        if key in tracking
+    }
     return VideoConfig(
         width=int(body["width"]),
         height=int(body["height"]),
@@ -266,6 +287,7 @@ def _camera(body: Mapping[str, Any]) -> VideoConfig:
         continuous_consistency=float(
             motion.get("continuous_consistency", base.continuous_consistency)
         ),
+        **tracked,
     )
 
 

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import VideoConfig
+from empathy_rules.devices._face import FaceTracker, TrackedFace
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -149,21 +150,45 @@ class HaarFaceDetector:
             for x, y, w, h in found
         ]
 
+    def detect_near(
+        self, image: NDArray[np.uint8], hint: tuple[float, float, float, float], search: float
+    ) -> Sequence[FaceBox]:
+        """Faces in the region ``search`` box sizes around ``hint`` (x, y, w, h), at full
+        resolution and of a size near the hint's, in the image's pixel coordinates."""
+        x, y, w, h = hint
+        x0, y0 = max(0, round(x - search * w)), max(0, round(y - search * h))
+        x1 = min(image.shape[1], round(x + w + search * w))
+        y1 = min(image.shape[0], round(y + h + search * h))
+        if x1 - x0 < 16 or y1 - y0 < 16:
+            return []
+        lo, hi = max(12, round(w / 1.4)), max(13, round(w * 1.4))
+        found = self._cascade.detectMultiScale(
+            np.ascontiguousarray(image[y0:y1, x0:x1]),
+            scaleFactor=self.config.face_scale_factor,
+            minNeighbors=self.config.face_min_neighbors,
+            minSize=(lo, lo),
+            maxSize=(hi, hi),
+        )
+        return [FaceBox(float(a + x0), float(b + y0), float(c), float(d)) for a, b, c, d in found]
+
 
 class VideoFeatures:
     """Streaming visual features, one record per frame (a frame is a step at the camera rate).
 
-    ``face_motion`` is the face centre's displacement since the previous frame, in pixels
-    of a frame scaled to the profile's width; window features use the last
-    ``motion_window`` displacements.
+    The face is tracked (:class:`~empathy_rules.devices._face.FaceTracker`): ``face_motion``
+    is its registered displacement since the previous frame, in pixels of a frame scaled to
+    the profile's width; window features use the last ``motion_window`` displacements.
+    ``face_region_motion`` and ``face_brightness`` are the whole-frame features measured
+    inside the face box (paper 001: "motion on the screen or face", "brightness of screen
+    or face").
     """
 
     def __init__(self, config: VideoConfig, *, detector: FaceDetector | None = None) -> None:
         self.config = config
         self.detector = detector
+        self._tracker = None if detector is None else FaceTracker(config, detector)
         self._shape: tuple[int, ...] | None = None
         self._previous: NDArray[np.uint8] | None = None
-        self._centre: tuple[float, float] | None = None
         self._moves: deque[tuple[float, float] | None] = deque(maxlen=config.motion_window)
         self.frames = 0
 
@@ -178,11 +203,8 @@ class VideoFeatures:
             )
         cfg = self.config
         small = gray(image, cfg.analysis_stride)
-        motion = (
-            0.0
-            if self._previous is None
-            else screen_motion(small, self._previous, cfg.pixel_threshold)
-        )
+        previous = self._previous
+        motion = 0.0 if previous is None else screen_motion(small, previous, cfg.pixel_threshold)
         self._previous = small
         record: dict[str, Any] = {
             "screen_motion": motion,
@@ -192,37 +214,49 @@ class VideoFeatures:
             "face_y": None,
             "face_size": None,
             "face_motion": None,
+            "face_region_motion": None,
+            "face_brightness": None,
         }
-        centre = None
-        if self.detector is not None:
-            height, width = image.shape[:2]
-            faces = self.detector.detect(gray(image) if image.ndim == 3 else image)
-            if faces:
-                face = self._choose(faces)
-                unit = cfg.width / width
-                centre = (float(face.centre[0]) * unit, float(face.centre[1]) * unit)
-                record.update(
-                    facing=True,
-                    face_x=face.centre[0] / width,
-                    face_y=face.centre[1] / height,
-                    face_size=face.w / width,
-                )
         move = None
-        if centre is not None and self._centre is not None:
-            move = (centre[0] - self._centre[0], centre[1] - self._centre[1])
-            record["face_motion"] = float(np.hypot(*move))
-        self._centre = centre
+        if self._tracker is not None:
+            face = self._tracker.update(gray(image) if image.ndim == 3 else image)
+            if face is not None and face.measured:
+                move = self._face_record(record, face, image.shape, small, previous)
         self._moves.append(move)
         record.update(self._window())
         self.frames += 1
         return record
 
-    def _choose(self, faces: Sequence[FaceBox]) -> FaceBox:
-        if self._centre is None:
-            return max(faces, key=lambda f: f.w * f.h)
-        unit = self.config.width / (self._shape[1] if self._shape else self.config.width)
-        cx, cy = self._centre
-        return min(faces, key=lambda f: np.hypot(f.centre[0] * unit - cx, f.centre[1] * unit - cy))
+    def _face_record(
+        self,
+        record: dict[str, Any],
+        face: TrackedFace,
+        shape: tuple[int, ...],
+        small: NDArray[np.uint8],
+        previous: NDArray[np.uint8] | None,
+    ) -> tuple[float, float] | None:
+        """Fill the face keys of ``record``; the displacement in profile pixels, if any."""
+        height, width = shape[:2]
+        cx, cy = face.centre
+        record.update(facing=True, face_x=cx / width, face_y=cy / height, face_size=face.w / width)
+        stride = self.config.analysis_stride
+        x0, y0 = max(0, int(face.x // stride)), max(0, int(face.y // stride))
+        x1 = min(small.shape[1], int((face.x + face.w) // stride) + 1)
+        y1 = min(small.shape[0], int((face.y + face.h) // stride) + 1)
+        if x1 > x0 and y1 > y0:
+            region = small[y0:y1, x0:x1]
+            record["face_brightness"] = brightness(region)
+            if previous is not None:
+                before = previous[y0:y1, x0:x1]
+                record["face_region_motion"] = screen_motion(
+                    region, before, self.config.pixel_threshold
+                )
+        if face.motion is None:
+            return None
+        unit = self.config.width / width
+        move = (face.motion[0] * unit, face.motion[1] * unit)
+        record["face_motion"] = float(np.hypot(*move))
+        return move
 
     def _window(self) -> dict[str, Any]:
         moves = [m for m in self._moves if m is not None]
