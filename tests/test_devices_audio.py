@@ -73,7 +73,7 @@ def test_raw_pitch_accuracy_at_10_db(name: str) -> None:
 
 @pytest.mark.parametrize("name", sorted(_signals()))
 def test_gross_pitch_error_at_0_db(name: str) -> None:
-    """GPE on every (truly voiced) frame's pitch estimate; 0 dB is too noisy to call voiced."""
+    """GPE on every (truly voiced) frame's pitch before the voicing decision, at 0 dB SNR."""
     f0 = _signals()[name]
     track = pitch_track(_noisy(f0, 0.0, 2), SR, _config())
     truth = f0[np.clip(np.round(track.times * SR).astype(int), 0, f0.size - 1)]
