@@ -1,17 +1,27 @@
-"""Device-layer speed and accuracy, each beside a baseline measured in the same run.
+"""Device-layer accuracy and speed, each beside a reference measured in the same run.
 
-Run: ``.venv/bin/python benchmarks/devices.py`` (prints one JSON object; librosa comes from
-the ``bench`` extra and is skipped with a note when missing). Targets (issue 6):
+Run: ``.venv/bin/python benchmarks/devices.py [--quick]`` (prints one JSON object). Peers come
+from the ``bench`` extra (praat-parselmouth, librosa); a missing one is a note, not an error.
+Every timing is process CPU time, best of N rounds, the two sides interleaved round by round,
+with the median of the per-round ratios beside the best-of ratio. Targets (issue 12, 17):
 
-* pitch: our YIN's real-time factor (CPU s per audio s) ≤ ``librosa.yin``'s on the same
-  10 s signals, raw pitch accuracy within 0.5 points of it, and a fresh process reaching
-  its first pitch ≥ 10× sooner than one using librosa;
-* video: ≤ 1 ms per 640×480 frame for the face-free features, ≤ 20 ms with face detection;
-* touch: ≥ 1,000,000 samples/s over six channels.
+* pitch vs Praat on espeak-ng speech (several voices and languages, 16-48 kHz): gross error
+  ≤ 5 %, voicing agreement ≥ 85 %, per-step variance within 0.5-2x on ≥ 90 % of steps,
+  P band agreement ≥ 95 %, ``pitch_mean`` within 50 cents on ≥ 95 %, never outside
+  [fmin, fmax]; at 0 dB voicing recall ≥ 50 %, noise alone ≤ 2 %; CPU time ≤ Praat's;
+* face motion on a photo moved by known offsets: mean error ≤ 1 px, M ≤ 0.2 on ≥ 90 % of
+  true-zero steps, M band right on ≥ 80 %, no spike > 20 px where the face moved < 10 px;
+* touch: precision and recall ≥ 0.9 under drift (0.03/s) and ±0.3 steps; live ``feed`` with
+  100 ms chunks ≥ 1 M samples/s (≥ 5 M/s and ≤ 15x one numpy threshold pass, issue 17);
+* tempo: none on steady tones and speech; clicks, drums, metronomes at 60-150 BPM within 4 %.
+
+The script uses only the public API of ``empathy_rules.devices`` so that it also runs against
+an older checkout (``PYTHONPATH=old/src``) for before → after figures.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import platform
@@ -27,21 +37,41 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-import empathy_rules.devices as devices_module
 from empathy_rules.devices import (
+    AudioConfig,
     DeviceProfile,
     HaarFaceDetector,
     TouchConfig,
+    TouchTracker,
     VideoFeatures,
+    audio_feature_steps,
     detect_touches,
     pitch_track,
+    read_wav,
 )
 from empathy_rules.knowledge import load
 from empathy_rules.knowledge.resources import bundled
-from empathy_rules.testing._touch_sim import simulate_touch_stream
+from empathy_rules.testing._touch_sim import SimulatedTouchStream, simulate_touch_stream
 
-SR = 44_100
-SECONDS = 10.0
+QUICK = "--quick" in sys.argv
+ROUNDS = 3 if QUICK else 7
+RATES = (16_000, 22_050, 44_100, 48_000)
+UTTERANCES = [
+    ("en", 50, 160, "The quick brown fox jumps over the lazy dog near the river bank."),
+    ("en+f3", 70, 150, "Would you like to play a little game with me today?"),
+    ("de", 40, 140, "Guten Morgen, ich bin ein kleiner Roboter und ich freue mich."),
+    ("fr", 60, 170, "Bonjour, je suis content de te voir aujourd'hui, mon ami."),
+    ("ja", 70, 170, "わたしはちいさなロボットです。"),
+    ("es", 30, 150, "Hola, me llamo Robi y me gusta mucho hablar contigo."),
+    ("it+m3", 55, 130, "Che bella giornata, andiamo a fare una passeggiata insieme."),
+    ("ru", 45, 160, "Привет, как твои дела сегодня? Мне очень интересно."),
+    ("en-us+f2", 80, 180, "Oh really? That is wonderful news, tell me more about it!"),
+    ("nl", 35, 140, "Dit is een test van de stem van de robot met een lage toon."),
+    ("pt", 65, 160, "Eu gosto muito de conversar com as pessoas na escola."),
+    ("hi", 50, 150, "नमस्ते, आप कैसे हैं? मैं एक रोबोट हूँ।"),
+]
+P_BANDS = (1.0, 1000.0, 40000.0)
+M_BANDS = (0.2, 1.5, 3.5, 10.0)
 
 
 def _profile() -> DeviceProfile:
@@ -56,303 +86,446 @@ def _profile() -> DeviceProfile:
     return profile
 
 
-def _cpu(run: Callable[[], Any], repeats: int = 3) -> tuple[float, Any]:
-    """Least CPU time (all threads) of ``repeats`` runs, and the last result."""
-    best, out = math.inf, None
-    for _ in range(repeats):
+def _side_by_side(
+    ours: Callable[[], Any], theirs: Callable[[], Any], rounds: int = ROUNDS
+) -> dict[str, float]:
+    """CPU seconds of both, interleaved; best of ``rounds`` each and the median round ratio."""
+    ours(), theirs()  # warm-up on both sides
+    a: list[float] = []
+    b: list[float] = []
+    for _ in range(rounds):
         start = time.process_time()
-        out = run()
-        best = min(best, time.process_time() - start)
-    return best, out
-
-
-def _wall(run: Callable[[], Any], repeats: int = 3) -> tuple[float, Any]:
-    best, out = math.inf, None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = run()
-        best = min(best, time.perf_counter() - start)
-    return best, out
-
-
-def _signals() -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]]:
-    """10 s harmonic signals at 10 dB SNR with known f0: (samples, f0 per sample)."""
-    rng = np.random.default_rng(0)
-    t = np.arange(round(SECONDS * SR)) / SR
-    tracks = {
-        "vibrato": 220.0 * 2 ** (0.5 / 12 * np.sin(2 * np.pi * 5.5 * t)),
-        "glide": 100.0 * 2 ** (2.0 * np.abs(((t / 5.0) % 2.0) - 1.0)),
-        "steps": np.repeat([110.0, 165.0, 247.0, 330.0, 196.0], t.size // 5 + 1)[: t.size],
+        ours()
+        a.append(time.process_time() - start)
+        start = time.process_time()
+        theirs()
+        b.append(time.process_time() - start)
+    ratios = sorted(x / y for x, y in zip(a, b, strict=True))
+    return {
+        "ours_s": min(a),
+        "theirs_s": min(b),
+        "ours_over_theirs_best": min(a) / min(b),
+        "ours_over_theirs_median": ratios[len(ratios) // 2],
     }
-    out = {}
-    for name, f0 in tracks.items():
-        phase = 2 * np.pi * np.cumsum(f0) / SR
-        x = sum((0.6**k) * np.sin((k + 1) * phase) for k in range(5))
-        x = x + rng.standard_normal(t.size) * math.sqrt(float(np.mean(x**2)) / 10.0)
-        out[name] = (0.3 * x / float(np.abs(x).max()), f0)
+
+
+# -- pitch -------------------------------------------------------------------------------------
+def _resample(x: NDArray[np.float64], rate: int, to: int) -> NDArray[np.float64]:
+    n = round(x.size * to / rate)
+    spectrum = np.fft.rfft(x)
+    keep = min(spectrum.size, n // 2 + 1)
+    out = np.zeros(n // 2 + 1, dtype=complex)
+    out[:keep] = spectrum[:keep]
+    return np.asarray(np.fft.irfft(out, n) * (n / x.size), dtype=np.float64)
+
+
+@functools.cache
+def _speech() -> list[tuple[str, NDArray[np.float64], int]] | str:
+    exe = shutil.which("espeak-ng")
+    if exe is None:
+        return "espeak-ng is not installed"
+    out: list[tuple[str, NDArray[np.float64], int]] = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i, (voice, pitch, speed, text) in enumerate(UTTERANCES):
+            path = Path(tmp) / f"u{i}.wav"
+            args = [exe, "-v", voice, "-p", str(pitch), "-s", str(speed), "-w", str(path), text]
+            subprocess.run(args, check=True, capture_output=True, timeout=60)
+            wav = read_wav(path)
+            for to in RATES:
+                name = f"{voice}@{to}"
+                out.append((name, _resample(wav.samples, round(wav.sample_rate), to), to))
     return out
 
 
-def _rpa(
-    estimate: NDArray[np.float64], voiced: NDArray[np.bool_], truth: NDArray[np.float64]
-) -> float:
-    ok = voiced & (estimate > 0)
-    cents = 1200 * np.abs(np.log2(np.where(ok, estimate, 1.0) / truth))
-    return float(np.mean(ok & (cents < 50)))
+def _praat_track(pm: Any, x: NDArray[np.float64], rate: int, mic: AudioConfig) -> Any:
+    return pm.Sound(x, rate).to_pitch_ac(
+        time_step=mic.hop, pitch_floor=mic.fmin, pitch_ceiling=mic.fmax
+    )
 
 
-def _first_pitch_seconds(code: str, repeats: int = 3) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, timeout=600)
-        best = min(best, time.perf_counter() - start)
-    return best
+def _steps(times: NDArray[np.float64], f0: NDArray[np.float64], end: float) -> list[Any]:
+    """(mean, variance) of the voiced frames centred in each 1 s window ending every 0.1 s."""
+    out: list[Any] = []
+    for t in np.arange(0.1, end + 1e-9, 0.1):
+        v = f0[(times >= t - 1.0) & (times < t) & (f0 > 0)]
+        out.append(None if v.size < 3 else (float(v.mean()), float(v.var())))
+    return out
 
 
-OURS_FIRST = """
-import numpy as np
-from empathy_rules.devices import AudioConfig, pitch_track
-x = 0.3 * np.sin(2 * np.pi * 200 * np.arange(4410) / 44100)
-assert abs(pitch_track(x, 44100, AudioConfig()).f0[0] - 200) < 2
-"""
-# The same, with the root package's __init__ skipped: what a lazy (PEP 562) root would cost.
-OURS_FIRST_LAZY_ROOT = (
-    "import sys, types\n"
-    "pkg = types.ModuleType('empathy_rules')\n"
-    "pkg.__path__ = [{path!r}]\n"
-    "sys.modules['empathy_rules'] = pkg\n" + OURS_FIRST
-)
-LIBROSA_FIRST = """
-import numpy as np, librosa
-x = 0.3 * np.sin(2 * np.pi * 200 * np.arange(4410) / 44100)
-assert abs(librosa.yin(x, fmin=60, fmax=500, sr=44100, frame_length=2048, hop_length=441,
-                       center=False)[0] - 200) < 2
-"""
+def _band(v: float, edges: tuple[float, ...]) -> int:
+    return sum(v > e for e in edges)
+
+
+def _agreement(
+    ours_t: NDArray[np.float64],
+    ours_f: NDArray[np.float64],
+    ref_t: NDArray[np.float64],
+    ref_f: NDArray[np.float64],
+    end: float,
+    mic: AudioConfig,
+) -> dict[str, list[bool]]:
+    """Frame and step comparisons of one recording (pooled by the caller)."""
+    idx = np.clip(np.searchsorted(ref_t, ours_t), 1, ref_t.size - 1)
+    idx = np.where(np.abs(ref_t[idx - 1] - ours_t) < np.abs(ref_t[idx] - ours_t), idx - 1, idx)
+    inside = (ours_t >= ref_t[0]) & (ours_t <= ref_t[-1])
+    theirs = ref_f[idx]
+    voiced = ours_f > 0
+    both = inside & voiced & (theirs > 0)
+    out: dict[str, list[bool]] = {
+        "gross": list(np.abs(ours_f[both] / theirs[both] - 1) > 0.2),
+        "voicing": list((voiced == (theirs > 0))[inside]),
+        "in_range": list((ours_f[voiced] >= mic.fmin) & (ours_f[voiced] <= mic.fmax)),
+        "variance": [],
+        "band": [],
+        "mean": [],
+    }
+    for a, b in zip(_steps(ours_t, ours_f, end), _steps(ref_t, ref_f, end), strict=True):
+        if a is None and b is None:
+            continue
+        if a is None or b is None:
+            for key in ("variance", "band", "mean"):
+                out[key].append(False)
+            continue
+        out["variance"].append((a[1] <= 1 and b[1] <= 1) or 0.5 <= a[1] / max(b[1], 1e-12) <= 2)
+        out["band"].append(_band(a[1], P_BANDS) == _band(b[1], P_BANDS))
+        out["mean"].append(abs(1200 * math.log2(a[0] / b[0])) <= 50)
+    return out
+
+
+def _harmonic(f0: NDArray[np.float64], rate: int) -> NDArray[np.float64]:
+    phase = 2 * np.pi * np.cumsum(f0) / rate
+    return np.asarray(sum((0.6**k) * np.sin((k + 1) * phase) for k in range(5)))
+
+
+def _noise_figures(mic: AudioConfig, pm: Any) -> dict[str, Any]:
+    """Voicing at 0 dB SNR on harmonic tones and on noise alone, ours beside Praat."""
+    rate = 44_100
+    rng = np.random.default_rng(5)
+    rows: dict[str, Any] = {}
+    for f0 in (90.0, 220.0, 420.0):
+        x = _harmonic(np.full(3 * rate, f0), rate)
+        y = x + rng.standard_normal(x.size) * math.sqrt(float(np.mean(x**2)))
+        y = 0.3 * y / float(np.abs(y).max())
+        row = {"ours_voiced": float(pitch_track(y, rate, mic).voiced.mean())}
+        if pm is not None:
+            row["praat_voiced"] = float(
+                (_praat_track(pm, y, rate, mic).selected_array["frequency"] > 0).mean()
+            )
+        rows[f"0dB_{f0:g}Hz"] = row
+    alone = 0.3 * rng.standard_normal(3 * rate)
+    rows["noise_alone"] = {"ours_voiced": float(pitch_track(alone, rate, mic).voiced.mean())}
+    if pm is not None:
+        rows["noise_alone"]["praat_voiced"] = float(
+            (_praat_track(pm, alone, rate, mic).selected_array["frequency"] > 0).mean()
+        )
+    return rows
+
+
+def _time_bias(mic: AudioConfig) -> dict[str, float]:
+    """Median stamp error (ms) of our frames on ±1 octave/s glides at three rates."""
+    out = {}
+    for rate in (16_000, 44_100, 48_000):
+        t = np.arange(2 * rate) / rate
+        errors = []
+        for direction in (1.0, -1.0):
+            f0 = 200.0 * 2 ** (direction * (t - 1.0))
+            track = pitch_track(0.3 * _harmonic(f0, rate), rate, mic)
+            ok = track.voiced & (track.times > 0.1) & (track.times < 1.9)
+            measured = np.log2(track.f0[ok] / 200.0)
+            errors.append(
+                float(np.median((direction * (track.times[ok] - 1) - measured) / direction))
+            )
+        out[str(rate)] = 1000 * max(errors, key=abs)
+    return out
 
 
 def bench_pitch(profile: DeviceProfile) -> dict[str, Any]:
-    """RTF and RPA of our YIN beside librosa.yin and librosa.pyin."""
+    """Our pitch beside Praat's on espeak-ng speech: agreement figures and CPU time."""
     mic = profile.microphone
     assert mic is not None
-    signals = _signals()
-    audio_seconds = SECONDS * len(signals)
-    hop = round(mic.hop * SR)
-
-    def ours() -> list[float]:
-        scores = []
-        for x, f0 in signals.values():
-            track = pitch_track(x, SR, mic)
-            truth = f0[np.clip(np.round(track.times * SR).astype(int), 0, f0.size - 1)]
-            scores.append(_rpa(track.f0, track.voiced, truth))
-        return scores
-
-    cpu, scores = _cpu(ours)
-    result: dict[str, Any] = {
-        "ours": {
-            "rtf": cpu / audio_seconds,
-            "rpa": float(np.mean(scores)),
-            "per_signal": dict(zip(signals, scores, strict=True)),
-        },
-        "first_pitch_s": {
-            "ours": _first_pitch_seconds(OURS_FIRST),
-            "ours_lazy_root_package": _first_pitch_seconds(
-                OURS_FIRST_LAZY_ROOT.format(path=str(Path(devices_module.__file__).parents[1]))
-            ),
-        },
-    }
     try:
-        import librosa
+        import parselmouth as pm
     except ImportError:
-        result["librosa"] = "not installed: pip install 'empathy-rules[bench]'"
+        pm = None
+    result: dict[str, Any] = {"frame_time_bias_ms": _time_bias(mic)}
+    result["noise"] = _noise_figures(mic, pm)
+    speech = _speech()
+    if pm is None or isinstance(speech, str):
+        result["praat"] = "needs praat-parselmouth (bench extra) and espeak-ng"
         return result
-    frame_length = 2048
-
-    def run_librosa(kind: str) -> list[float]:
-        scores = []
-        for x, f0 in signals.values():
-            if kind == "yin":
-                est = librosa.yin(
-                    x,
-                    fmin=mic.fmin,
-                    fmax=mic.fmax,
-                    sr=SR,
-                    frame_length=frame_length,
-                    hop_length=hop,
-                    center=False,
-                )
-                voiced = np.ones(est.size, dtype=bool)
-            else:
-                est, voiced, _ = librosa.pyin(
-                    x,
-                    fmin=mic.fmin,
-                    fmax=mic.fmax,
-                    sr=SR,
-                    frame_length=frame_length,
-                    hop_length=hop,
-                    center=False,
-                )
-                est = np.nan_to_num(est)
-            centres = np.arange(est.size) * hop + frame_length // 2
-            truth = f0[np.clip(centres, 0, f0.size - 1)]
-            scores.append(_rpa(est, voiced, truth))
-        return scores
-
-    run_librosa("yin")  # warm numba caches: we time steady state, not compilation
-    yin_cpu, yin_scores = _cpu(lambda: run_librosa("yin"))
-    pyin_cpu, pyin_scores = _cpu(lambda: run_librosa("pyin"), repeats=1)
-    result["librosa_yin"] = {"rtf": yin_cpu / audio_seconds, "rpa": float(np.mean(yin_scores))}
-    result["librosa_pyin"] = {"rtf": pyin_cpu / audio_seconds, "rpa": float(np.mean(pyin_scores))}
-    result["first_pitch_s"]["librosa"] = _first_pitch_seconds(LIBROSA_FIRST)
-    result["ratios"] = {
-        "rtf_librosa_yin_over_ours": yin_cpu / cpu,
-        "rtf_librosa_pyin_over_ours": pyin_cpu / cpu,
-        "rpa_points_ours_minus_librosa_yin": 100
-        * (result["ours"]["rpa"] - result["librosa_yin"]["rpa"]),
-        "first_pitch_librosa_over_ours": result["first_pitch_s"]["librosa"]
-        / result["first_pitch_s"]["ours"],
-        "first_pitch_librosa_over_ours_lazy_root": result["first_pitch_s"]["librosa"]
-        / result["first_pitch_s"]["ours_lazy_root_package"],
-    }
+    pooled: dict[str, list[bool]] = {}
+    per_rate: dict[int, list[NDArray[np.float64]]] = {r: [] for r in RATES}
+    for _, x, rate in speech:
+        track = pitch_track(x, rate, mic)
+        ref = _praat_track(pm, x, rate, mic)
+        got = _agreement(
+            track.times, track.f0, ref.xs(), ref.selected_array["frequency"], x.size / rate, mic
+        )
+        for key, values in got.items():
+            pooled.setdefault(key, []).extend(values)
+        per_rate[rate].append(x)
+    share = {k: float(np.mean(v)) for k, v in pooled.items()}
+    result["vs_praat"] = {**share, "steps": len(pooled["band"]), "recordings": len(speech)}
     result["targets_met"] = {
-        "rtf_le_librosa_yin": cpu <= yin_cpu,
-        "rpa_within_half_point": result["ratios"]["rpa_points_ours_minus_librosa_yin"] >= -0.5,
-        "first_pitch_10x": result["ratios"]["first_pitch_librosa_over_ours"] >= 10,
+        "gross_le_5pct": share["gross"] <= 0.05,
+        "voicing_ge_85pct": share["voicing"] >= 0.85,
+        "variance_ratio_ge_90pct": share["variance"] >= 0.90,
+        "band_ge_95pct": share["band"] >= 0.95,
+        "mean_ge_95pct": share["mean"] >= 0.95,
+        "never_outside_range": share["in_range"] == 1.0,
     }
+    speed = {}
+    for rate, parts in per_rate.items():
+        x = np.concatenate(parts)
+        timing = _side_by_side(
+            functools.partial(pitch_track, x, rate, mic),
+            functools.partial(_praat_track, pm, x, rate, mic),
+        )
+        timing["audio_s"] = x.size / rate
+        timing["ours_rtf"] = timing["ours_s"] / timing["audio_s"]
+        speed[str(rate)] = timing
+    result["cpu_vs_praat"] = speed
+    result["targets_met"]["cpu_le_praat_every_rate"] = all(
+        v["ours_over_theirs_best"] <= 1.0 for v in speed.values()
+    )
     return result
 
 
-def _naive_frame_features(
-    frame: NDArray[np.uint8], previous: NDArray[np.float64] | None
-) -> NDArray[np.float64]:
-    """Baseline: full-resolution float64 luma, difference and mean."""
-    g: NDArray[np.float64] = frame.astype(np.float64) @ np.array([0.299, 0.587, 0.114])
-    if previous is not None:
-        _ = float(np.mean(np.abs(g - previous) > 25))
-    _ = float(g.mean())
-    return g
+# -- tempo -------------------------------------------------------------------------------------
+def _tempo_signals(rate: int) -> dict[str, tuple[NDArray[np.float64], float | None]]:
+    """Steady tones and speech (no tempo), clicks, drums and metronomes (known BPM)."""
+    rng = np.random.default_rng(11)
+    seconds = 9.0
+    n = round(seconds * rate)
+    t = np.arange(n) / rate
+    out: dict[str, tuple[NDArray[np.float64], float | None]] = {}
+    for f in (130.0, 150.0, 220.0):
+        out[f"tone_{f:g}Hz"] = (0.3 * _harmonic(np.full(n, f), rate), None)
+    vib = 220 * 2 ** (0.5 / 12 * np.sin(2 * np.pi * 5.5 * t))
+    out["vibrato_tone"] = (0.3 * _harmonic(vib, rate), None)
+    for bpm in (60.0, 75.0, 90.0, 110.0, 128.0, 150.0):
+        beat = 60.0 / bpm
+        clicks = np.zeros(n)
+        drums = np.zeros(n)
+        metro = np.zeros(n)
+        for k, at in enumerate(np.arange(0.05, seconds, beat)):
+            i = int(at * rate)
+            m = min(300, n - i)
+            clicks[i : i + m] += rng.standard_normal(m) * np.exp(-np.arange(m) / 60)
+            d = min(int(0.15 * rate), n - i)
+            tt = np.arange(d) / rate
+            kick = np.sin(2 * np.pi * (50 + 100 * np.exp(-tt * 30)) * tt) * np.exp(-tt * 20)
+            hat = rng.standard_normal(d) * np.exp(-tt * 80) * 0.3
+            drums[i : i + d] += kick if k % 2 == 0 else hat + 0.5 * kick
+            b = min(int(0.03 * rate), n - i)
+            pitch = 1500.0 if k % 4 == 0 else 1000.0
+            metro[i : i + b] += np.sin(2 * np.pi * pitch * np.arange(b) / rate) * np.hanning(b)
+        for name, x in (("clicks", clicks), ("drums", drums), ("metronome", metro)):
+            out[f"{name}_{bpm:g}"] = (0.4 * x / float(np.abs(x).max()), bpm)
+    return out
+
+
+def bench_tempo(profile: DeviceProfile, speech: Any) -> dict[str, Any]:
+    mic = profile.microphone
+    assert mic is not None
+    rate = 44_100
+    rows: dict[str, Any] = {}
+    signals = _tempo_signals(rate)
+    if not isinstance(speech, str):
+        chosen = [(name, x) for name, x, r in speech if r == rate][:4]
+        for name, x in chosen:
+            signals[f"speech_{name}"] = (np.tile(x, 4), None)
+    ok_none, ok_bpm = [], []
+    for name, (x, bpm) in signals.items():
+        records = list(audio_feature_steps(x, rate, mic))
+        last = [rec["bpm"] for rec in records[60:]]  # once the 6 s window is full
+        found = [b for b in last if b is not None]
+        if bpm is None:
+            share = len(found) / max(1, len(last))
+            rows[name] = {"steps_with_tempo": share}
+            ok_none.append(share == 0)
+        else:
+            err = float(np.median([abs(b / bpm - 1) for b in found])) if found else 1.0
+            rows[name] = {"median_error": err, "steps_with_tempo": len(found) / max(1, len(last))}
+            ok_bpm.append(err <= 0.04 and len(found) == len(last))
+    rows["targets_met"] = {
+        "no_tempo_on_tones_and_speech": all(ok_none),
+        "bpm_within_4pct": all(ok_bpm),
+        "bpm_cases_met": f"{sum(ok_bpm)}/{len(ok_bpm)}",
+    }
+    return rows
+
+
+# -- video -------------------------------------------------------------------------------------
+_FACE = (224.5, 113.5)
+
+
+def _face_frames(offsets: NDArray[np.float64], scales: NDArray[np.float64], noise: float) -> Any:
+    import cv2
+    from skimage import data
+
+    photo = data.astronaut()  # type: ignore[no-untyped-call]
+    rng = np.random.default_rng(0)
+    frames = []
+    for (dx, dy), s in zip(offsets, scales, strict=True):
+        m = np.array([[s, 0, 320 + dx - s * _FACE[0]], [0, s, 200 + dy - s * _FACE[1]]])
+        frame = cv2.warpAffine(photo, m, (640, 480), flags=cv2.INTER_LINEAR)
+        if noise:
+            grain = rng.standard_normal(frame.shape, dtype=np.float32) * np.float32(noise)
+            frame = np.clip(frame + grain, 0, 255)
+        frames.append(np.asarray(frame, dtype=np.uint8))
+    return frames
+
+
+def _face_scenarios(n: int = 40) -> dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]]:
+    z, one, i = np.zeros(n), np.ones(n), np.arange(n, dtype=np.float64)
+    return {
+        "still": (np.stack([z, z], 1), one),
+        "constant_4px": (np.stack([4.0 * i - 80, z], 1), one),
+        "drift_0.5px": (np.stack([0.5 * i, 0.25 * i], 1), one),
+        "jitter_3px": (np.random.default_rng(3).uniform(-3, 3, (n, 2)), one),
+        "zoom_25pct": (np.stack([z, z], 1), np.linspace(1.0, 1.25, n)),
+    }
 
 
 def bench_video(profile: DeviceProfile) -> dict[str, Any]:
-    """ms per 640×480 frame: face-free features, a naive numpy baseline, face detection."""
+    """Face-motion accuracy on a photo moved by known offsets, and ms per frame."""
     camera = profile.camera
     assert camera is not None
-    rng = np.random.default_rng(1)
-    base = rng.integers(0, 256, (480, 640, 3), dtype=np.uint8)
-    frames = [np.roll(base, 4 * i, axis=1) for i in range(50)]
-
-    def face_free() -> int:
-        features = VideoFeatures(camera)
-        for frame in frames:
-            features.feed(frame)
-        return len(frames)
-
-    def naive() -> int:
-        previous = None
-        for frame in frames:
-            previous = _naive_frame_features(frame, previous)
-        return len(frames)
-
-    ours_s, n = _wall(face_free)
-    naive_s, _ = _wall(naive)
-    result: dict[str, Any] = {
-        "face_free_ms_per_frame": 1000 * ours_s / n,
-        "naive_float64_ms_per_frame": 1000 * naive_s / n,
-        "naive_over_ours": naive_s / ours_s,
-    }
     try:
-        import cv2
-        from skimage import data
+        import cv2  # noqa: F401
+        from skimage import data  # noqa: F401
     except ImportError:
-        result["face"] = "needs the vision and test extras (opencv, scikit-image)"
-        return result
-    photo = np.asarray(cv2.resize(data.astronaut(), (640, 480)), dtype=np.uint8)  # type: ignore[no-untyped-call]
-    moving = [np.roll(photo, 3 * i, axis=1) for i in range(20)]
+        return {"face": "needs the vision and test extras (opencv, scikit-image)"}
     detector = HaarFaceDetector(camera)
-
-    def with_faces() -> int:
-        features = VideoFeatures(camera, detector=detector)
-        found = 0
-        for frame in moving:
-            found += bool(features.feed(frame)["facing"])
-        return found
-
-    face_s, found = _wall(with_faces)
-    result["with_face_ms_per_frame"] = 1000 * face_s / len(moving)
-    result["faces_found"] = f"{found}/{len(moving)}"
-    result["face_settings"] = {"scale": camera.face_scale, "min_size": camera.face_min_size}
-    result["targets_met"] = {
-        "face_free_le_1ms": result["face_free_ms_per_frame"] <= 1.0,
-        "with_face_le_20ms": result["with_face_ms_per_frame"] <= 20.0,
+    pooled: dict[str, list[float]] = {"error": [], "still_m_ok": [], "band_ok": []}
+    spikes, frames_fed, seconds = 0, 0, 0.0
+    rows: dict[str, Any] = {}
+    for noise in (0.0, 8.0):
+        for name, (offsets, scales) in _face_scenarios().items():
+            frames = _face_frames(offsets, scales, noise)
+            features = VideoFeatures(camera, detector=detector)
+            start = time.perf_counter()
+            records = [features.feed(f) for f in frames]
+            seconds += time.perf_counter() - start
+            frames_fed += len(frames)
+            speed = np.hypot(*np.diff(offsets, axis=0).T)
+            errs, bands = [], []
+            for k, rec in enumerate(records[1:], 1):
+                if rec["face_motion"] is not None:
+                    errs.append(abs(rec["face_motion"] - speed[k - 1]))
+                    spikes += rec["face_motion"] > 20 and speed[k - 1] < 10
+                if k >= camera.motion_window:
+                    truth = float(np.var(speed[k - camera.motion_window : k]))
+                    m = rec["face_motion_variance"]
+                    bands.append(m is not None and _band(m, M_BANDS) == _band(truth, M_BANDS))
+                    if truth < 1e-12:
+                        pooled["still_m_ok"].append(m is not None and m <= 0.2)
+            pooled["error"] += errs
+            pooled["band_ok"] += bands
+            rows[f"{name}_noise{noise:g}"] = {
+                "mean_error_px": float(np.mean(errs)) if errs else None,
+                "band_right": float(np.mean(bands)),
+            }
+    share = {k: float(np.mean(v)) for k, v in pooled.items()}
+    return {
+        "mean_error_px": share["error"],
+        "still_steps_with_m_le_0.2": share["still_m_ok"],
+        "m_band_right": share["band_ok"],
+        "spikes_over_20px": int(spikes),
+        "with_face_ms_per_frame": 1000 * seconds / frames_fed,
+        "scenarios": rows,
+        "targets_met": {
+            "error_le_1px": share["error"] <= 1.0,
+            "still_m_ge_90pct": share["still_m_ok"] >= 0.9,
+            "band_ge_80pct": share["band_ok"] >= 0.8,
+            "no_spikes": spikes == 0,
+        },
     }
-    return result
 
 
-def _python_touch(samples: NDArray[np.float64], cfg: TouchConfig) -> int:
-    """Baseline: the same threshold processing as a per-sample Python loop."""
-    on, off, d, block = cfg.touch_threshold, cfg.release_threshold, cfg.debounce, cfg.baseline_block
-    decay = -1.0 / (cfg.baseline_time_constant * cfg.sample_rate)  # log(1 - alpha)
-    events = 0
-    for row in samples.tolist():
-        base = float(np.median(row[: cfg.baseline_init]))
-        total, count = 0.0, 0
-        state, run_a, run_b, candidate, peak = False, 0, 0, -1, 0.0
-        for t, x in enumerate(row):
-            h = x - base
-            if h < off:
-                total, count = total + x, count + 1
-                run_b += 1
-            else:
-                run_b = 0
-            if h > on:
-                run_a += 1
-                if candidate < 0:
-                    candidate = t
-            else:
-                run_a = 0
-            if not state and run_a >= d:
-                state, peak = True, h
-            elif state:
-                peak = max(peak, h)
-                if run_b >= d:
-                    state, events = False, events + 1
-            if not state and run_b >= d:
-                candidate = -1
-            if (t + 1) % block == 0:
-                if count:
-                    base += -math.expm1(count * decay) * (total / count - base)
-                total, count = 0.0, 0
-    return events
+# -- touch -------------------------------------------------------------------------------------
+def _precision_recall(stream: SimulatedTouchStream, events: Any, cfg: TouchConfig) -> Any:
+    rows = {s: i for i, s in enumerate(cfg.sensor_ids)}
+    used: set[int] = set()
+    for e in events:
+        k = rows[e.sensor]
+        match = [
+            i
+            for i, t in enumerate(stream.truth)
+            if t.sensor == k and i not in used and t.start - 1 <= e.onset * stream.rate < t.stop
+        ]
+        if match:
+            used.add(match[0])
+    return len(used) / max(1, len(events)), len(used) / max(1, len(stream.truth))
 
 
 def bench_touch(profile: DeviceProfile) -> dict[str, Any]:
-    """Samples per second over six channels, beside a Python per-sample loop."""
+    """Precision/recall under drift and steps; live feed speed beside a numpy threshold pass."""
     touch = profile.touch
     assert touch is not None
+    out: dict[str, Any] = {}
+    for name in ("clean", "drift_0.03", "step_+0.3", "step_-0.3"):
+        scores = []
+        for seed in range(3):
+            stream = simulate_touch_stream(seed, rate=touch.sample_rate, duration=300.0)
+            x = stream.samples.copy()
+            n = x.shape[1]
+            if name == "drift_0.03":
+                x += 0.03 * np.arange(n) / touch.sample_rate
+            elif name.startswith("step"):
+                x[:, n // 3 :] += 0.3 if "+" in name else -0.3
+            scores.append(_precision_recall(stream, detect_touches(x, touch), touch))
+        out[name] = {"precision": min(p for p, _ in scores), "recall": min(r for _, r in scores)}
+    hold = np.zeros((len(touch.sensors), 6000))
+    hold[2, 1000:5000] = 0.6
+    held = detect_touches(hold, touch)
+    out["hold_40s_events"] = len(held)
     stream = simulate_touch_stream(0, rate=touch.sample_rate, duration=600.0)
-    short = stream.samples[:, :30_000]
-    ours_s, _ = _wall(lambda: detect_touches(stream.samples, touch))
-    py_s, _ = _wall(lambda: _python_touch(short, touch), repeats=1)
-    ours_rate = stream.samples.size / ours_s
-    py_rate = short.size / py_s
-    return {
-        "channels": stream.samples.shape[0],
-        "samples_per_s": ours_rate,
-        "python_loop_samples_per_s": py_rate,
-        "ours_over_python_loop": ours_rate / py_rate,
-        "targets_met": {"ge_1M_samples_per_s": ours_rate >= 1_000_000},
+    size = round(0.1 * touch.sample_rate)
+    chunks = [
+        np.ascontiguousarray(stream.samples[:, i : i + size])
+        for i in range(0, stream.samples.shape[1], size)
+    ]
+
+    def live() -> None:
+        tracker = TouchTracker(touch)
+        for c in chunks:
+            tracker.feed(c)
+
+    def threshold() -> None:
+        for c in chunks:
+            _ = c > touch.touch_threshold
+
+    timing = _side_by_side(live, threshold, rounds=max(3, ROUNDS // 2))
+    whole = _side_by_side(lambda: detect_touches(stream.samples, touch), threshold, rounds=3)
+    out["live_feed_samples_per_s"] = stream.samples.size / timing["ours_s"]
+    out["live_over_threshold_pass"] = timing["ours_over_theirs_best"]
+    out["whole_file_samples_per_s"] = stream.samples.size / whole["ours_s"]
+    out["targets_met"] = {
+        "pr_ge_0.9_everywhere": all(
+            min(v["precision"], v["recall"]) >= 0.9
+            for k, v in out.items()
+            if isinstance(v, dict) and "precision" in v
+        ),
+        "hold_is_one_touch": len(held) == 1,
+        "live_ge_1M": out["live_feed_samples_per_s"] >= 1e6,
+        "live_ge_5M": out["live_feed_samples_per_s"] >= 5e6,
+        "live_le_15x_threshold": timing["ours_over_theirs_best"] <= 15,
     }
+    return out
 
 
 def main() -> None:
     """Run every benchmark and print one JSON object."""
     profile = _profile()
-    report = {
+    report: dict[str, Any] = {
         "machine": {"python": platform.python_version(), "cpu_count": __import__("os").cpu_count()},
-        "pitch": bench_pitch(profile),
-        "video": bench_video(profile),
-        "touch": bench_touch(profile),
     }
+    report["pitch"] = bench_pitch(profile)
+    report["tempo"] = bench_tempo(profile, _speech())
+    report["video"] = bench_video(profile)
+    report["touch"] = bench_touch(profile)
     print(json.dumps(report, indent=2))
 
 
