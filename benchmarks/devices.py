@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from empathy_rules import load
 from empathy_rules.devices import (
     AudioConfig,
     DeviceProfile,
@@ -49,7 +50,6 @@ from empathy_rules.devices import (
     pitch_track,
     read_wav,
 )
-from empathy_rules.knowledge import load
 from empathy_rules.knowledge.resources import bundled
 from empathy_rules.testing._touch_sim import SimulatedTouchStream, simulate_touch_stream
 
