@@ -113,10 +113,77 @@ def test_sensor_on_a_non_position_is_a_warning(write_rule_set: WriteRuleSet) -> 
 
 
 def test_every_device_code_is_documented() -> None:
-    for code in ("E801", "E802", "E803", "E804", "E805", "E806", "E807", "W801"):
+    for code in ("E801", "E802", "E803", "E804", "E805", "E806", "E807", "E820", "W801"):
         assert CODES[code].title and CODES[code].fix
 
 
 def test_the_bundled_default_rule_set_has_the_profile() -> None:
     profile = er.load_default().section("device-profiles")["default"]
     assert isinstance(profile, DeviceProfile) and len(profile.sensors) == 6
+
+
+NUMBERS = """\
+kind: device-profile
+version: 1
+profiles:
+  robot:
+    step_rate: {step_rate}
+    touch:
+      sample_rate: {touch_rate}
+      touch_threshold: 0.3
+      release_threshold: 0.1
+      debounce: 3
+      baseline: {{time_constant: {time_constant}}}
+      sensors:
+        - {{id: head, position: HEAD}}
+    microphone:
+      sample_rate: {sample_rate}
+      pitch: {{fmin: {fmin}, fmax: 500, window: {window}, hop: {hop}}}
+"""
+NUMBERS_OK = {
+    "step_rate": 10,
+    "touch_rate": 100,
+    "time_constant": 1.0,
+    "sample_rate": 44100,
+    "fmin": 60,
+    "window": 0.025,
+    "hop": 0.01,
+}
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "line"),
+    [
+        ("step_rate", "5e-324", 5),
+        ("step_rate", "1e300", 5),
+        ("step_rate", ".nan", 5),
+        ("window", ".nan", 16),
+        ("hop", ".inf", 16),
+        ("hop", "1e300", 16),
+        ("sample_rate", ".nan", 15),
+        ("sample_rate", "4294967295", 15),
+        ("fmin", "5e-324", 16),
+        ("time_constant", "5e-324", 11),
+        ("touch_rate", "1e7", 7),
+    ],
+)
+def test_device_numbers_are_finite_and_in_range_at_check_time(
+    write_rule_set: WriteRuleSet, key: str, value: str, line: int
+) -> None:
+    """Issue 18 item 5: numbers that used to pass `check` and then crash or hang at run time."""
+    concepts = bundled("rules/default/concepts.yaml").read_text(encoding="utf-8")
+    text = NUMBERS.format(**{**NUMBERS_OK, key: value})
+    root = write_rule_set({"concepts.yaml": concepts, "devices.yaml": text})
+    errors = [d for d in er.check(root) if d.is_error]
+    assert errors, text
+    assert errors[0].code in ("E104", "E820", "E020", "E021", "E022", "E023"), errors
+    assert errors[0].location.file.endswith("devices.yaml")
+    assert errors[0].location.line == line, errors
+    with pytest.raises(er.RuleSetError):
+        er.load(root)
+
+
+def test_a_good_numbers_profile_compiles(write_rule_set: WriteRuleSet) -> None:
+    concepts = bundled("rules/default/concepts.yaml").read_text(encoding="utf-8")
+    root = write_rule_set({"concepts.yaml": concepts, "devices.yaml": NUMBERS.format(**NUMBERS_OK)})
+    assert isinstance(er.load(root).section("device-profiles")["robot"], DeviceProfile)

@@ -352,6 +352,12 @@ _TABLE: tuple[Code, ...] = (
         "swap the two bounds",
     ),
     Code(
+        "E820",
+        "device-profile number not finite",
+        "`hop: .nan` or `sample_rate: .inf`",
+        "write a finite number in the range the schema documents",
+    ),
+    Code(
         "W801",
         "touch sensor not on a body position",
         "`position: COLD`",

@@ -1,9 +1,9 @@
 """The ``device-profile`` kind: YAML → :class:`DeviceProfile`, with checks that need meaning.
 
-The schema has already checked shapes and signs; this module checks what a schema cannot:
-a sensor named twice, inverted hysteresis, unknown neighbours, overlapping pitch bands,
-a pitch range the sample rate cannot carry, and it resolves positions and gestures through
-the concept hierarchy.
+The schema has already checked shapes and ranges; this module checks what a schema cannot:
+a number that is not finite (NaN passes every schema bound), a sensor named twice, inverted
+hysteresis, unknown neighbours, overlapping pitch bands, a pitch range the sample rate
+cannot carry, and it resolves positions and gestures through the concept hierarchy.
 """
 
 from __future__ import annotations
@@ -27,36 +27,63 @@ __all__ = ["SECTION", "compile_device_profiles"]
 
 SECTION = "device-profiles"
 
-_TRACKING: dict[str, type[int] | type[float]] = {
-    "search": float,
-    "detect_every": int,
-    "gate": float,
-    "size_ratio": float,
-    "max_jump": float,
-    "lost_after": int,
-    "anchor": float,
-    "min_peak": float,
-    "min_texture": float,
-    "min_cutoff": float,
-    "beta": float,
-}
+_TRACKING = (
+    "search",
+    "detect_every",
+    "gate",
+    "size_ratio",
+    "max_jump",
+    "lost_after",
+    "anchor",
+    "min_peak",
+    "min_texture",
+    "min_cutoff",
+    "beta",
+)
 """The camera's ``tracking`` keys, each a ``track_<key>`` field of :class:`VideoConfig`."""
 
 
-def _touch(
-    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
-) -> TouchConfig | None:
-    ok = True
-    if body["release_threshold"] >= body["touch_threshold"]:
+def _finite(doc: Document, ctx: CompileContext, value: Any, at: tuple[str | int, ...]) -> bool:
+    """True when every number under ``value`` is finite; E820 at each one that is not.
+
+    The schema bounds every number, but NaN compares false with any bound and passes it.
+    """
+    if isinstance(value, float) and not math.isfinite(value):
         ctx.error(
-            "E802",
-            "release_threshold must be below touch_threshold (hysteresis)",
-            doc.loc(*at, "release_threshold"),
-            hint=f"use a value below {body['touch_threshold']}",
+            "E820",
+            f"`{at[-1]}` must be a finite number, not {value}",
+            doc.loc(*at),
+            hint="write a number in the range the schema documents",
         )
-        ok = False
+        return False
+    if isinstance(value, Mapping):
+        return all([_finite(doc, ctx, v, (*at, k)) for k, v in value.items()])
+    if isinstance(value, list):
+        return all([_finite(doc, ctx, v, (*at, i)) for i, v in enumerate(value)])
+    return True
+
+
+def _hysteresis(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> bool:
+    if body["release_threshold"] < body["touch_threshold"]:
+        return True
+    ctx.error(
+        "E802",
+        "release_threshold must be below touch_threshold (hysteresis)",
+        doc.loc(*at, "release_threshold"),
+        hint=f"use a value below {body['touch_threshold']}",
+    )
+    return False
+
+
+def _sensors(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> tuple[bool, dict[str, int], list[tuple[str, str]]]:
+    """(ok, sensor id → row, (id, position) of each sensor resolved)."""
+    ok = True
     seen: dict[str, int] = {}
-    sensors: list[tuple[str, str, list[str]]] = []
+    sensors: list[tuple[str, str]] = []
     for i, raw in enumerate(body["sensors"]):
         sid = raw["id"]
         if sid in seen:
@@ -87,8 +114,20 @@ def _touch(
                 doc.loc(*at, "sensors", i, "position"),
                 hint="name a body position such as HEAD or LEFT-HAND",
             )
-        sensors.append((sid, position, list(raw.get("neighbours", []))))
-    links: dict[str, set[str]] = {sid: set() for sid, _, _ in sensors}
+        sensors.append((sid, position))
+    return ok, seen, sensors
+
+
+def _links(
+    doc: Document,
+    ctx: CompileContext,
+    body: Mapping[str, Any],
+    at: tuple[str, ...],
+    seen: Mapping[str, int],
+) -> tuple[bool, dict[str, set[str]]]:
+    """(ok, sensor id → its neighbours, both ways)."""
+    ok = True
+    links: dict[str, set[str]] = {sid: set() for sid in seen}
     for i, raw in enumerate(body["sensors"]):
         for j, other in enumerate(raw.get("neighbours", [])):
             if other not in seen or other == raw["id"]:
@@ -100,9 +139,23 @@ def _touch(
                     hint=f"use one of: {', '.join(seen)}",
                 )
                 ok = False
-            elif raw["id"] in links:
+            else:
                 links[raw["id"]].add(other)
-                links.setdefault(other, set()).add(raw["id"])
+                links[other].add(raw["id"])
+    return ok, links
+
+
+_BOUNDS = (
+    ("min_sensors", "max_sensors"),
+    ("min_count", "max_count"),
+    ("min_duration", "max_duration"),
+)
+
+
+def _gestures(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> tuple[bool, list[GestureRule]]:
+    ok = True
     rules: list[GestureRule] = []
     for i, raw in enumerate(body.get("gestures", [])):
         name = resolve_ref(
@@ -111,11 +164,7 @@ def _touch(
         if name is None:
             ok = False
             continue
-        for low, high in (
-            ("min_sensors", "max_sensors"),
-            ("min_count", "max_count"),
-            ("min_duration", "max_duration"),
-        ):
+        for low, high in _BOUNDS:
             if low in raw and high in raw and raw[low] > raw[high]:
                 ctx.error(
                     "E807",
@@ -124,53 +173,45 @@ def _touch(
                     hint="swap the two bounds",
                 )
                 ok = False
-        fields = {
-            k: raw[k]
-            for k in (
-                "min_sensors",
-                "max_sensors",
-                "min_count",
-                "max_count",
-                "min_duration",
-                "max_duration",
-            )
-            if k in raw
-        }
+        fields = {k: raw[k] for pair in _BOUNDS for k in pair if k in raw}
         rules.append(GestureRule(name, **fields))
-    if not ok:
+    return ok, rules
+
+
+def _touch(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> TouchConfig | None:
+    ok = _hysteresis(doc, ctx, body, at)
+    named, seen, sensors = _sensors(doc, ctx, body, at)
+    linked, links = _links(doc, ctx, body, at, seen)
+    ruled, rules = _gestures(doc, ctx, body, at)
+    if not (ok and named and linked and ruled):
         return None
     baseline = body.get("baseline", {})
-    defaults = TouchConfig()
+    d = TouchConfig()
     return TouchConfig(
         sample_rate=float(body["sample_rate"]),
         touch_threshold=float(body["touch_threshold"]),
         release_threshold=float(body["release_threshold"]),
         debounce=int(body["debounce"]),
-        sensors=tuple(
-            TouchSensor(sid, pos, tuple(sorted(links.get(sid, ())))) for sid, pos, _ in sensors
-        ),
-        baseline_time_constant=float(
-            baseline.get("time_constant", defaults.baseline_time_constant)
-        ),
-        baseline_block=int(baseline.get("update_every", defaults.baseline_block)),
-        baseline_init=int(baseline.get("init_samples", defaults.baseline_init)),
+        sensors=tuple(TouchSensor(sid, pos, tuple(sorted(links[sid]))) for sid, pos in sensors),
+        baseline_time_constant=float(baseline.get("time_constant", d.baseline_time_constant)),
+        baseline_block=int(baseline.get("update_every", d.baseline_block)),
+        baseline_init=int(baseline.get("init_samples", d.baseline_init)),
         baseline_trend_time_constant=float(
-            baseline.get("trend_time_constant", defaults.baseline_trend_time_constant)
+            baseline.get("trend_time_constant", d.baseline_trend_time_constant)
         ),
-        max_hold=float(baseline.get("max_hold", defaults.max_hold)),
-        gesture_gap=float(body.get("gesture_gap", defaults.gesture_gap)),
+        max_hold=float(baseline.get("max_hold", d.max_hold)),
+        gesture_gap=float(body.get("gesture_gap", d.gesture_gap)),
         gestures=tuple(rules),
     )
 
 
-def _microphone(
+def _pitch_range(
     doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
-) -> AudioConfig | None:
+) -> bool:
     base = AudioConfig()
     pitch = body.get("pitch", {})
-    feats = body.get("features", {})
-    rhythm = body.get("rhythm", {})
-    ok = True
     fmin, fmax = float(pitch.get("fmin", base.fmin)), float(pitch.get("fmax", base.fmax))
     rate = float(body["sample_rate"])
     min_rate = float(body.get("min_sample_rate", base.min_sample_rate))
@@ -180,119 +221,170 @@ def _microphone(
             f"pitch fmin ({fmin:g} Hz) must be below fmax ({fmax:g} Hz)",
             doc.loc(*at, "pitch", "fmin"),
         )
-        ok = False
-    elif min(rate, min_rate) < 2.5 * fmax:
+        return False
+    if min(rate, min_rate) < 2.5 * fmax:
         ctx.error(
             "E805",
             f"a sample rate of {min(rate, min_rate):g} Hz cannot carry pitch up to {fmax:g} Hz",
             doc.loc(*at, "pitch", "fmax"),
             hint=f"sample at {2.5 * fmax:g} Hz or more, or lower fmax",
         )
-        ok = False
+        return False
+    return True
+
+
+def _bands(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> tuple[bool, tuple[PitchBand, ...]]:
+    ok = True
     bands: list[PitchBand] = []
-    raw_bands = body.get("pitch_bands")
-    if raw_bands is not None:
-        names: set[str] = set()
-        for i, raw in enumerate(raw_bands):
-            high = float(raw.get("high", math.inf))
-            low = float(raw["low"])
-            where = doc.loc(*at, "pitch_bands", i)
-            if raw["name"] in names:
-                ctx.error("E804", f"pitch band `{raw['name']}` is named twice", where)
-                ok = False
-            names.add(raw["name"])
-            if low >= high:
-                ctx.error(
-                    "E804", f"pitch band `{raw['name']}` has low {low:g} ≥ high {high:g}", where
-                )
-                ok = False
-            elif bands and not math.isclose(low, bands[-1].high):
-                gap = "overlaps" if low < bands[-1].high else "leaves a gap after"
-                ctx.error(
-                    "E804",
-                    f"pitch band `{raw['name']}` {gap} band `{bands[-1].name}`",
-                    where,
-                    hint=f"start it at {bands[-1].high:g} Hz",
-                )
-                ok = False
-            bands.append(PitchBand(str(raw["name"]), low, high))
+    names: set[str] = set()
+    for i, raw in enumerate(body.get("pitch_bands") or []):
+        high = float(raw.get("high", math.inf))
+        low = float(raw["low"])
+        where = doc.loc(*at, "pitch_bands", i)
+        if raw["name"] in names:
+            ctx.error("E804", f"pitch band `{raw['name']}` is named twice", where)
+            ok = False
+        names.add(raw["name"])
+        if low >= high:
+            ctx.error("E804", f"pitch band `{raw['name']}` has low {low:g} ≥ high {high:g}", where)
+            ok = False
+        elif bands and not math.isclose(low, bands[-1].high):
+            gap = "overlaps" if low < bands[-1].high else "leaves a gap after"
+            ctx.error(
+                "E804",
+                f"pitch band `{raw['name']}` {gap} band `{bands[-1].name}`",
+                where,
+                hint=f"start it at {bands[-1].high:g} Hz",
+            )
+            ok = False
+        bands.append(PitchBand(str(raw["name"]), low, high))
+    return ok, tuple(bands) if bands else AudioConfig().bands
+
+
+def _tempo_range(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> bool:
+    base = AudioConfig()
+    rhythm = body.get("rhythm", {})
     bpm_min = float(rhythm.get("bpm_min", base.bpm_min))
     bpm_max = float(rhythm.get("bpm_max", base.bpm_max))
-    if bpm_min >= bpm_max:
-        ctx.error(
-            "E806",
-            f"rhythm bpm_min ({bpm_min:g}) must be below bpm_max ({bpm_max:g})",
-            doc.loc(*at, "rhythm", "bpm_min"),
-        )
-        ok = False
-    if not ok:
+    if bpm_min < bpm_max:
+        return True
+    ctx.error(
+        "E806",
+        f"rhythm bpm_min ({bpm_min:g}) must be below bpm_max ({bpm_max:g})",
+        doc.loc(*at, "rhythm", "bpm_min"),
+    )
+    return False
+
+
+_PITCH_KEYS = {  # YAML key under `pitch` → AudioConfig field
+    "tracker": "tracker",
+    "fmin": "fmin",
+    "fmax": "fmax",
+    "window": "window",
+    "hop": "hop",
+    "analysis_rate": "analysis_rate",
+    "candidates": "candidates",
+    "octave_cost": "octave_cost",
+    "octave_jump_cost": "octave_jump_cost",
+    "voiced_unvoiced_cost": "voiced_unvoiced_cost",
+    "voicing_threshold": "voicing_threshold",
+    "energy_gate_db": "energy_gate_db",
+    "lookahead": "lookahead",
+    "pitch_memory": "pitch_memory",
+}
+_FEATURE_KEYS = {
+    "window": "feature_window",
+    "min_voiced_frames": "min_voiced_frames",
+    "mode_bin_cents": "mode_bin_cents",
+}
+_RHYTHM_KEYS = {
+    "window": "rhythm_window",
+    "frame": "rhythm_frame",
+    "bpm_min": "bpm_min",
+    "bpm_max": "bpm_max",
+    "prior_bpm": "bpm_prior",
+    "prior_octaves": "bpm_prior_octaves",
+    "min_confidence": "rhythm_min_confidence",
+}
+_MIC_KEYS = {
+    "sample_rate": "sample_rate",
+    "channels": "channels",
+    "min_sample_rate": "min_sample_rate",
+    "clip_level": "clip_level",
+}
+
+
+def _fields(section: Mapping[str, Any], keys: Mapping[str, str]) -> dict[str, Any]:
+    """AudioConfig fields from one YAML section, each cast to the field's default's type."""
+    base = AudioConfig()
+    out: dict[str, Any] = {}
+    for key, name in keys.items():
+        if key in section:
+            out[name] = type(getattr(base, name))(section[key])
+    return out
+
+
+def _microphone(
+    doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
+) -> AudioConfig | None:
+    ranges = _pitch_range(doc, ctx, body, at)
+    banded, bands = _bands(doc, ctx, body, at)
+    tempo = _tempo_range(doc, ctx, body, at)
+    if not (ranges and banded and tempo):
         return None
     return AudioConfig(
-        sample_rate=rate,
-        channels=int(body.get("channels", base.channels)),
-        min_sample_rate=min_rate,
-        fmin=fmin,
-        fmax=fmax,
-        window=float(pitch.get("window", base.window)),
-        hop=float(pitch.get("hop", base.hop)),
-        tracker=str(pitch.get("tracker", base.tracker)),
-        analysis_rate=float(pitch.get("analysis_rate", base.analysis_rate)),
-        candidates=int(pitch.get("candidates", base.candidates)),
-        octave_cost=float(pitch.get("octave_cost", base.octave_cost)),
-        octave_jump_cost=float(pitch.get("octave_jump_cost", base.octave_jump_cost)),
-        voiced_unvoiced_cost=float(pitch.get("voiced_unvoiced_cost", base.voiced_unvoiced_cost)),
-        voicing_threshold=float(pitch.get("voicing_threshold", base.voicing_threshold)),
-        energy_gate_db=float(pitch.get("energy_gate_db", base.energy_gate_db)),
-        lookahead=float(pitch.get("lookahead", base.lookahead)),
-        pitch_memory=float(pitch.get("pitch_memory", base.pitch_memory)),
-        feature_window=float(feats.get("window", base.feature_window)),
-        min_voiced_frames=int(feats.get("min_voiced_frames", base.min_voiced_frames)),
-        mode_bin_cents=float(feats.get("mode_bin_cents", base.mode_bin_cents)),
-        bands=tuple(bands) if bands else base.bands,
-        rhythm_window=float(rhythm.get("window", base.rhythm_window)),
-        rhythm_frame=float(rhythm.get("frame", base.rhythm_frame)),
-        bpm_min=bpm_min,
-        bpm_max=bpm_max,
-        bpm_prior=float(rhythm.get("prior_bpm", base.bpm_prior)),
-        bpm_prior_octaves=float(rhythm.get("prior_octaves", base.bpm_prior_octaves)),
-        rhythm_min_confidence=float(rhythm.get("min_confidence", base.rhythm_min_confidence)),
-        clip_level=float(body.get("clip_level", base.clip_level)),
+        bands=bands,
+        **_fields(body, _MIC_KEYS),
+        **_fields(body.get("pitch", {}), _PITCH_KEYS),
+        **_fields(body.get("features", {}), _FEATURE_KEYS),
+        **_fields(body.get("rhythm", {}), _RHYTHM_KEYS),
     )
+
+
+_CAMERA_KEYS = {
+    (): {
+        "width": "width",
+        "height": "height",
+        "fps": "fps",
+        "analysis_stride": "analysis_stride",
+        "pixel_threshold": "pixel_threshold",
+    },
+    ("face",): {
+        "scale": "face_scale",
+        "min_size": "face_min_size",
+        "scale_factor": "face_scale_factor",
+        "min_neighbors": "face_min_neighbors",
+    },
+    ("motion",): {
+        "window": "motion_window",
+        "still_px": "still_px",
+        "continuous_consistency": "continuous_consistency",
+    },
+    ("tracking",): {key: f"track_{key}" for key in _TRACKING},
+}
 
 
 def _camera(body: Mapping[str, Any]) -> VideoConfig:
     base = VideoConfig()
-    face = body.get("face", {})
-    motion = body.get("motion", {})
-    tracking = body.get("tracking", {})
-    tracked: dict[str, Any] = {
-        f"track_{key}": cast(float(tracking[key]))
-        for key, cast in _TRACKING.items()
-        if key in tracking
-    }
-    return VideoConfig(
-        width=int(body["width"]),
-        height=int(body["height"]),
-        fps=float(body["fps"]),
-        analysis_stride=int(body.get("analysis_stride", base.analysis_stride)),
-        pixel_threshold=int(body.get("pixel_threshold", base.pixel_threshold)),
-        face_scale=float(face.get("scale", base.face_scale)),
-        face_min_size=float(face.get("min_size", base.face_min_size)),
-        face_scale_factor=float(face.get("scale_factor", base.face_scale_factor)),
-        face_min_neighbors=int(face.get("min_neighbors", base.face_min_neighbors)),
-        motion_window=int(motion.get("window", base.motion_window)),
-        still_px=float(motion.get("still_px", base.still_px)),
-        continuous_consistency=float(
-            motion.get("continuous_consistency", base.continuous_consistency)
-        ),
-        **tracked,
-    )
+    fields: dict[str, Any] = {}
+    for path, keys in _CAMERA_KEYS.items():
+        section = body.get(path[0], {}) if path else body
+        for key, name in keys.items():
+            if key in section:
+                fields[name] = type(getattr(base, name))(section[key])
+    return VideoConfig(**fields)
 
 
 def compile_device_profiles(doc: Document, ctx: CompileContext) -> None:
     """Compile every profile of a ``device-profile`` document into ``device-profiles``."""
     for name, body in doc.data["profiles"].items():
         at = ("profiles", name)
+        if not _finite(doc, ctx, body, at):
+            continue
         touch = _touch(doc, ctx, body["touch"], (*at, "touch")) if "touch" in body else None
         mic = (
             _microphone(doc, ctx, body["microphone"], (*at, "microphone"))
