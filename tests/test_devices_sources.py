@@ -221,7 +221,7 @@ def test_touch_recording_round_trip_and_paced_replay(tmp_path: Path) -> None:
     with pytest.raises(InputError, match="speed"):
         TouchReplaySource(back, speed=-1)
     (tmp_path / "bad.npz").write_bytes(b"junk")
-    with pytest.raises(InputError, match="touch recording"):
+    with pytest.raises(InputError, match=r"not an \.npz archive"):
         TouchRecording.load(tmp_path / "bad.npz")
 
 

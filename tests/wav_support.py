@@ -23,7 +23,8 @@ def riff(
     ``align`` (block_align) defaults to channels × bytes per sample.
     """
     align = channels * bits // 8 if align is None else align
-    fmt = struct.pack("<HHIIHH", fmt_tag, channels, rate, rate * align, align, bits)
+    byte_rate = (rate * align) & 0xFFFFFFFF  # a lying rate may overflow the 32-bit field
+    fmt = struct.pack("<HHIIHH", fmt_tag, channels, rate, byte_rate, align, bits)
     size = len(payload) if data_size is None else data_size
     body = (
         b"WAVE"

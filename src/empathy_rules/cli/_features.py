@@ -9,8 +9,8 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import load, load_default
+from empathy_rules.cli._common import finite_float
 from empathy_rules.devices import (
-    ArrayAudioSource,
     DeviceProfile,
     FeatureLogSource,
     FrameSource,
@@ -18,6 +18,7 @@ from empathy_rules.devices import (
     StreamStats,
     TouchRecording,
     TouchReplaySource,
+    WavFileSource,
     feature_steps,
 )
 from empathy_rules.devices._video import FaceDetector
@@ -55,7 +56,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--profile", default="default", help="device profile name (default: default)"
     )
     parser.add_argument(
-        "--rate", type=float, default=None, help="steps per second (default: the profile's)"
+        "--rate",
+        type=finite_float(0.1, 1000.0),
+        default=None,
+        help="steps per second, 0.1 to 1000 (default: the profile's)",
     )
     parser.add_argument("--no-faces", action="store_true", help="skip face detection")
 
@@ -156,10 +160,85 @@ def _plot(records: list[dict[str, Any]], target: str) -> None:
     plt.close(figure)
 
 
+def _video(
+    args: argparse.Namespace, profile: DeviceProfile, path: Path, err: TextIO
+) -> tuple[FrameSource, FaceDetector | None]:
+    """The frame source and, unless --no-faces or OpenCV is missing, a face detector."""
+    fps = profile.camera.fps if profile.camera is not None else 10.0
+    video = FrameSource(path, fps=fps)
+    detector: FaceDetector | None = None
+    if not args.no_faces and profile.camera is not None:
+        try:
+            detector = HaarFaceDetector(profile.camera)
+        except InputError as exc:
+            err.write(f"empathy-rules features: note: {exc}; faces are not detected\n")
+    return video, detector
+
+
+def _touch(profile: DeviceProfile, path: Path) -> TouchReplaySource:
+    recording = TouchRecording.load(path)
+    if profile.touch is not None and recording.sensors != profile.touch.sensor_ids:
+        raise InputError(
+            f"{path}: sensors {', '.join(recording.sensors)} do not match "
+            f"profile `{profile.name}` ({', '.join(profile.touch.sensor_ids)})"
+        )
+    return TouchReplaySource(recording)
+
+
+def _shown(record: dict[str, Any], chosen: dict[str, Path]) -> dict[str, Any]:
+    """A step's record with the keys of the modalities not given removed."""
+    shown = {k: _clean(v) for k, v in record.items()}
+    if "touch" not in chosen:
+        shown.pop("touch_positions", None)
+    if "audio" not in chosen:
+        for key in [k for k in shown if k.startswith(("pitch", "bpm"))]:
+            shown.pop(key)
+    if "video" not in chosen:
+        for key in [
+            k for k in shown if k.startswith(("face", "screen")) or k in ("brightness", "facing")
+        ]:
+            shown.pop(key)
+    return shown
+
+
+def _recorded(args: argparse.Namespace, chosen: dict[str, Path], err: TextIO) -> list[Any]:
+    """Feature records of the audio, video and touch recordings, warnings on ``err``."""
+    profile = _profile(args)
+    audio = WavFileSource(chosen["audio"]) if "audio" in chosen else None  # streamed
+    video, detector = (
+        _video(args, profile, chosen["video"], err)
+        if "video" in chosen
+        else (
+            None,
+            None,
+        )
+    )
+    touch = _touch(profile, chosen["touch"]) if "touch" in chosen else None
+    stats = StreamStats()
+    steps = feature_steps(
+        profile,
+        audio=audio,
+        video=video,
+        touch=touch,
+        rate=args.rate,
+        detector=detector,
+        stats=stats,
+        until="longest",
+    )
+    records = [_shown(dict(step.features), chosen) for step in steps]
+    for line in stats.warnings(chosen):
+        err.write(f"empathy-rules features: warning: {line}\n")
+    if not records:
+        err.write(
+            "empathy-rules features: note: the recordings are shorter than one step; "
+            "no features to print\n"
+        )
+    return records
+
+
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Print the features of the recordings; 1 with a one-line message on a bad input."""
     chosen = _classify(list(args.files))
-    records: list[dict[str, Any]] = []
     if "log" in chosen:
         if len(chosen) > 1:
             raise InputError(
@@ -167,60 +246,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             )
         records = list(FeatureLogSource(chosen["log"]).records())
     else:
-        profile = _profile(args)
-        audio = ArrayAudioSource.from_wav(chosen["audio"]) if "audio" in chosen else None
-        video = None
-        detector: FaceDetector | None = None
-        if "video" in chosen:
-            fps = profile.camera.fps if profile.camera is not None else 10.0
-            video = FrameSource(chosen["video"], fps=fps)
-            if not args.no_faces and profile.camera is not None:
-                try:
-                    detector = HaarFaceDetector(profile.camera)
-                except InputError as exc:
-                    err.write(f"empathy-rules features: note: {exc}; faces are not detected\n")
-        touch = None
-        if "touch" in chosen:
-            recording = TouchRecording.load(chosen["touch"])
-            if profile.touch is not None and recording.sensors != profile.touch.sensor_ids:
-                raise InputError(
-                    f"{chosen['touch']}: sensors {', '.join(recording.sensors)} do not match "
-                    f"profile `{profile.name}` ({', '.join(profile.touch.sensor_ids)})"
-                )
-            touch = TouchReplaySource(recording)
-        stats = StreamStats()
-        steps = feature_steps(
-            profile,
-            audio=audio,
-            video=video,
-            touch=touch,
-            rate=args.rate,
-            detector=detector,
-            stats=stats,
-            until="longest",
-        )
-        for step in steps:
-            record = {k: _clean(v) for k, v in step.features.items()}
-            if touch is None:
-                record.pop("touch_positions", None)
-            if audio is None:
-                for key in [k for k in record if k.startswith(("pitch", "bpm"))]:
-                    record.pop(key)
-            if video is None:
-                for key in [
-                    k
-                    for k in record
-                    if k.startswith(("face", "screen")) or k in ("brightness", "facing")
-                ]:
-                    record.pop(key)
-            records.append(record)
-        for line in stats.warnings(chosen):
-            err.write(f"empathy-rules features: warning: {line}\n")
-        if not records:
-            err.write(
-                "empathy-rules features: note: the recordings are shorter than one step; "
-                "no features to print\n"
-            )
+        records = _recorded(args, chosen, err)
     for record in records:
         out.write((json.dumps(record, allow_nan=False) if args.json else _text(record)) + "\n")
     if args.plot:

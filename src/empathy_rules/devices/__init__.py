@@ -48,6 +48,7 @@ if TYPE_CHECKING:
         TouchReplaySource,
         VideoSource,
         WavAudio,
+        WavFileSource,
         read_wav,
         write_wav,
     )
@@ -120,6 +121,7 @@ __all__ = [
     "VideoFeatures",
     "VideoSource",
     "WavAudio",
+    "WavFileSource",
     "YinSettings",
     "as_audio",
     "as_frame",
@@ -180,6 +182,7 @@ _WHERE: dict[str, tuple[str, str]] = {
     "VideoFeatures": ("_video", "VideoFeatures"),
     "VideoSource": ("_sources", "VideoSource"),
     "WavAudio": ("_sources", "WavAudio"),
+    "WavFileSource": ("_sources", "WavFileSource"),
     "YinSettings": ("_yin", "YinSettings"),
     "as_audio": ("_audio", "as_audio"),
     "as_frame": ("_video", "as_frame"),

@@ -18,7 +18,12 @@ from numpy.typing import ArrayLike, NDArray
 from empathy_rules.devices._config import AudioConfig
 from empathy_rules.devices._praat import PraatStream
 from empathy_rules.devices._repairs import counted, not_said
-from empathy_rules.devices._validate import check_rate
+from empathy_rules.devices._validate import (
+    MAX_AUDIO_RATE,
+    MAX_STEP_RATE,
+    MIN_STEP_RATE,
+    check_rate,
+)
 from empathy_rules.devices._yin import PitchStream, PitchTrack, YinSettings
 from empathy_rules.errors import InputError
 
@@ -125,7 +130,7 @@ def _settings(config: AudioConfig, sample_rate: float) -> YinSettings:
 
 def pitch_track(samples: ArrayLike, sample_rate: float, config: AudioConfig) -> PitchTrack:
     """Pitch per frame of a whole signal with the profile's tracker and settings."""
-    rate = check_rate(sample_rate, "audio sample rate")
+    rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
     stream = _pitch_stream(config, rate, 0.0)
     return PitchTrack.join([stream.feed(as_audio(samples)), stream.finish()])
 
@@ -172,7 +177,7 @@ def onset_envelope(
     samples: ArrayLike, sample_rate: float, config: AudioConfig
 ) -> NDArray[np.float64]:
     """Spectral flux per hop: the half-wave rectified rise of log-magnitude spectra."""
-    rate = check_rate(sample_rate, "audio sample rate")
+    rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
     x = as_audio(samples)
     hop = max(1, round(config.hop * rate))
     size = max(16, round(config.rhythm_frame * rate))
@@ -302,8 +307,8 @@ class AudioFeatures:
         stats: AudioStats | None = None,
     ) -> None:
         self.config = config
-        self.sample_rate = check_rate(sample_rate, "audio sample rate")
-        self.rate = check_rate(rate, "step rate")
+        self.sample_rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
+        self.rate = check_rate(rate, "step rate", MAX_STEP_RATE, low=MIN_STEP_RATE)
         self.t0 = float(t0)
         self._pitch = _pitch_stream(config, self.sample_rate, self.t0)
         self._hop = max(1, round(config.hop * self.sample_rate))  # onset-envelope hop

@@ -11,19 +11,28 @@ from __future__ import annotations
 import json
 import math
 import os
+import stat
 import struct
 import time
 import wave
+import zipfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, BinaryIO, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
 from empathy_rules.devices._audio import as_audio
-from empathy_rules.devices._validate import as_finite_array, check_rate
+from empathy_rules.devices._validate import (
+    MAX_AUDIO_RATE,
+    MAX_FRAME_RATE,
+    MAX_TOUCH_RATE,
+    MIN_TOUCH_RATE,
+    as_finite_array,
+    check_rate,
+)
 from empathy_rules.devices._video import MissingExtraError, as_frame
 from empathy_rules.errors import InputError
 
@@ -39,6 +48,7 @@ __all__ = [
     "TouchReplaySource",
     "VideoSource",
     "WavAudio",
+    "WavFileSource",
     "read_wav",
     "write_wav",
 ]
@@ -104,40 +114,102 @@ class WavAudio:
     @property
     def repairs(self) -> tuple[str, ...]:
         """One line per repair made while decoding; empty for a sound file."""
-        found: list[str] = []
-        partial = self.partial_frame_bytes
-        bytes_ = f"{partial} byte{'s' * (partial != 1)}"
-        if self.truncated_frames:
-            promised = self.frames + self.truncated_frames
-            rest = f" (and {bytes_} of a partial frame, dropped)" if partial else ""
-            found.append(
-                f"the file is cut short: its header promises {promised} frames, it holds "
-                f"{self.frames}{rest}; the {self.frames} present are read "
-                f"({self.truncated_frames / self.sample_rate:.3g} s missing)"
-            )
-        elif partial:
-            found.append(f"the audio data ends in an incomplete frame; its {bytes_} are dropped")
-        return tuple(found)
+        return _repair_lines(
+            self.frames, self.truncated_frames, self.partial_frame_bytes, self.sample_rate
+        )
 
 
-def _riff_chunks(data: bytes, name: str) -> dict[bytes, tuple[int, bytes]]:
-    """Chunk tag → (size the chunk header states, the bytes the file holds of it)."""
-    if len(data) == 0:
+def _repair_lines(frames: int, truncated: int, partial: int, rate: float) -> tuple[str, ...]:
+    """What reading a file cut short repaired, one line each."""
+    found: list[str] = []
+    bytes_ = f"{partial} byte{'s' * (partial != 1)}"
+    if truncated:
+        promised = frames + truncated
+        rest = f" (and {bytes_} of a partial frame, dropped)" if partial else ""
+        found.append(
+            f"the file is cut short: its header promises {promised} frames, it holds "
+            f"{frames}{rest}; the {frames} present are read ({truncated / rate:.3g} s missing)"
+        )
+    elif partial:
+        found.append(f"the audio data ends in an incomplete frame; its {bytes_} are dropped")
+    return tuple(found)
+
+
+MAX_SAMPLE_RATE = round(MAX_AUDIO_RATE)
+"""WAV files claiming a higher rate (Hz) are refused: no microphone records faster."""
+
+MAX_WAV_FRAMES = 1 << 25
+""":func:`read_wav` decodes at most this many frames (268 MB as float64 mono; 12.7 minutes
+at 44.1 kHz); a longer file is refused there and streamed by :class:`WavFileSource`."""
+
+_BLOCK_FRAMES = 1 << 18
+"""Frames decoded at a time (bounded temporaries whatever the file's size)."""
+
+
+@dataclass(frozen=True)
+class _WavLayout:
+    """Where a WAV file's audio is and how it is encoded, from its header alone."""
+
+    tag: int
+    channels: int
+    rate: int
+    align: int
+    bits: int
+    offset: int  # byte offset of the first frame
+    frames: int  # whole frames the file holds
+    declared_frames: int  # frames the `data` chunk's size promises
+    partial_bytes: int  # bytes of an incomplete last frame
+
+    @property
+    def encoding(self) -> str:
+        return f"{'pcm' if self.tag == _PCM else 'float'}{self.bits}"
+
+
+def _chunk_table(handle: BinaryIO, size: int, name: str) -> dict[bytes, tuple[int, int, bytes]]:
+    """Chunk tag → (declared size, body offset, first bytes of the body) by seeking."""
+    head = handle.read(12)
+    if not head:
         raise InputError(f"{name}: the file is empty (0 bytes)")
-    if len(data) < 12 or data[:4] != b"RIFF" or data[8:12] != b"WAVE":
+    if len(head) < 12 or head[:4] != b"RIFF" or head[8:12] != b"WAVE":
         raise InputError(f"{name}: not a WAV file (no RIFF/WAVE header)")
-    chunks: dict[bytes, tuple[int, bytes]] = {}
+    chunks: dict[bytes, tuple[int, int, bytes]] = {}
     at = 12
-    while at + 8 <= len(data):
-        tag, size = data[at : at + 4], struct.unpack("<I", data[at + 4 : at + 8])[0]
-        body = data[at + 8 : at + 8 + size]
-        chunks.setdefault(tag, (size, body))
-        at += 8 + size + (size & 1)
-    if b"fmt " not in chunks or len(chunks[b"fmt "][1]) < 16:
+    while at + 8 <= size and len(chunks) < 64:
+        handle.seek(at)
+        tag, length = struct.unpack("<4sI", handle.read(8))
+        body = handle.read(min(length, 64)) if tag == b"fmt " else b""
+        chunks.setdefault(tag, (length, at + 8, body))
+        at += 8 + length + (length & 1)
+    if b"fmt " not in chunks or len(chunks[b"fmt "][2]) < 16:
         raise InputError(f"{name}: WAV file has no valid `fmt ` chunk (truncated?)")
     if b"data" not in chunks:
         raise InputError(f"{name}: WAV file has no `data` chunk (truncated?)")
     return chunks
+
+
+def _layout(handle: BinaryIO, name: str) -> _WavLayout:
+    """The layout of an open WAV file; InputError for a header this reader cannot decode."""
+    size = handle.seek(0, os.SEEK_END)
+    handle.seek(0)
+    chunks = _chunk_table(handle, size, name)
+    fmt = chunks[b"fmt "][2]
+    tag, channels, rate, _, align, bits = struct.unpack("<HHIIHH", fmt[:16])
+    if tag == _EXTENSIBLE and len(fmt) >= 26:  # the sub-format's first word is the encoding
+        tag = struct.unpack("<H", fmt[24:26])[0]
+    _check_format(name, tag, channels, rate, align, bits)
+    declared, offset, _ = chunks[b"data"]
+    present = max(0, min(declared, size - offset))
+    return _WavLayout(
+        tag,
+        channels,
+        rate,
+        align,
+        bits,
+        offset,
+        present // align,
+        declared // align,
+        present % align,
+    )
 
 
 _PCM, _FLOAT, _EXTENSIBLE = 1, 3, 0xFFFE
@@ -153,6 +225,10 @@ def _check_format(name: str, tag: int, channels: int, rate: int, align: int, bit
         raise InputError(f"{name}: {bits}-bit {kind} WAV is not supported ({allowed})")
     if rate == 0:
         raise InputError(f"{name}: WAV header says the sample rate is 0 Hz")
+    if rate > MAX_SAMPLE_RATE:
+        raise InputError(
+            f"{name}: WAV header says {rate} Hz; rates above {MAX_SAMPLE_RATE} Hz are refused"
+        )
     if channels == 0:
         raise InputError(f"{name}: WAV header says 0 channels")
     expected = channels * (bits // 8)
@@ -183,40 +259,100 @@ def _decode(raw: bytes, tag: int, bits: int) -> NDArray[np.float64]:
     return np.frombuffer(raw, dtype=dtype).astype(np.float64) / float(1 << (bits - 1))
 
 
+def _frames(handle: BinaryIO, layout: _WavLayout, count: int, name: str) -> NDArray[np.float64]:
+    """The next ``count`` frames, mono, checked (NaN or inf in a float WAV is an error)."""
+    raw = handle.read(count * layout.align)
+    raw = raw[: len(raw) - len(raw) % layout.align]
+    x = _decode(raw, layout.tag, layout.bits).reshape(-1, layout.channels).mean(axis=1)
+    return as_audio(x, f"{name}: samples")
+
+
+def _open(path: ImagePath) -> tuple[str, BinaryIO]:
+    """(name, binary handle) of a regular file; InputError otherwise (a FIFO would block)."""
+    name = os.fspath(path)
+    try:
+        if not stat.S_ISREG(Path(name).stat().st_mode):
+            raise InputError(f"{name}: not a regular file")
+        handle = Path(name).open("rb")  # noqa: SIM115  (the callers close it with `with`)
+    except OSError as exc:
+        raise InputError(f"{name}: cannot read ({exc.strerror})") from None
+    return name, handle
+
+
 def read_wav(path: ImagePath) -> WavAudio:
     """Decode 8/16/24/32-bit PCM or 32/64-bit float WAV; several channels are averaged.
 
-    A header that does not describe such audio exactly (encoding, bit depth, 0 Hz,
-    0 channels, a ``block_align`` other than channels × bytes per sample) is an InputError.
-    A file cut short is read up to its last whole frame, and the repair is recorded in the
-    result (``truncated_frames``, ``partial_frame_bytes``, ``repairs``).
+    A header that does not describe such audio exactly (encoding, bit depth, 0 Hz, a rate
+    above ``MAX_SAMPLE_RATE``, 0 channels, a ``block_align`` other than channels × bytes per
+    sample) is an InputError, and so is a file of more than ``MAX_WAV_FRAMES`` frames (use
+    :class:`WavFileSource`, which streams). A file cut short is read up to its last whole
+    frame, and the repair is recorded (``truncated_frames``, ``partial_frame_bytes``).
     """
-    name = os.fspath(path)
-    try:
-        data = Path(name).read_bytes()
-    except OSError as exc:
-        raise InputError(f"{name}: cannot read ({exc.strerror})") from None
-    chunks = _riff_chunks(data, name)
-    fmt = chunks[b"fmt "][1]
-    tag, channels, rate, _, align, bits = struct.unpack("<HHIIHH", fmt[:16])
-    if tag == _EXTENSIBLE and len(fmt) >= 26:  # the sub-format's first word is the encoding
-        tag = struct.unpack("<H", fmt[24:26])[0]
-    _check_format(name, tag, channels, rate, align, bits)
-    declared, body = chunks[b"data"]
-    usable = len(body) - len(body) % align
-    x = _decode(body[:usable], tag, bits)
-    if x.size == 0:
-        raise InputError(f"{name}: WAV file holds no samples")
-    x = x.reshape(-1, channels).mean(axis=1)
-    as_audio(x, f"{name}: samples")  # NaN / inf in a float WAV are an error, not a repair
+    name, handle = _open(path)
+    with handle:
+        layout = _layout(handle, name)
+        if layout.frames > MAX_WAV_FRAMES:
+            raise InputError(
+                f"{name}: {layout.frames} frames is more than read_wav decodes at once "
+                f"({MAX_WAV_FRAMES}); stream it with WavFileSource"
+            )
+        if layout.frames == 0:
+            raise InputError(f"{name}: WAV file holds no samples")
+        handle.seek(layout.offset)
+        x = np.empty(layout.frames)
+        for at in range(0, layout.frames, _BLOCK_FRAMES):
+            block = _frames(handle, layout, min(_BLOCK_FRAMES, layout.frames - at), name)
+            x[at : at + block.size] = block
     return WavAudio(
         x,
-        float(rate),
-        int(channels),
-        f"{'pcm' if tag == _PCM else 'float'}{bits}",
-        truncated_frames=max(0, declared // align - usable // align),
-        partial_frame_bytes=len(body) % align,
+        float(layout.rate),
+        int(layout.channels),
+        layout.encoding,
+        truncated_frames=max(0, layout.declared_frames - layout.frames),
+        partial_frame_bytes=layout.partial_bytes,
     )
+
+
+class WavFileSource:
+    """Audio streamed from a WAV file in ``chunk``-second pieces: memory stays bounded.
+
+    Only the header is read up front; ``seconds`` (when given) stops after that much audio
+    (a prefix is enough). ``repairs`` and ``truncated_frames`` say what a file cut short
+    lacks, as :class:`WavAudio` does, so it is a :class:`RepairedAudioSource`.
+    """
+
+    def __init__(
+        self, path: ImagePath, *, chunk: float = 0.1, seconds: float | None = None
+    ) -> None:
+        self.name, handle = _open(path)
+        with handle:
+            self._layout = _layout(handle, self.name)
+        if self._layout.frames == 0:
+            raise InputError(f"{self.name}: WAV file holds no samples")
+        self.sample_rate = float(self._layout.rate)
+        if not (math.isfinite(chunk) and chunk > 0):
+            raise InputError(f"chunk must be a positive number of seconds, not {chunk!r}")
+        self.chunk = max(1, round(min(chunk, 60.0) * self.sample_rate))
+        limit = self._layout.frames
+        if seconds is not None:
+            limit = min(limit, max(0, math.floor(seconds * self.sample_rate)))
+        self.frames = limit
+        layout = self._layout
+        self.truncated_frames = max(0, layout.declared_frames - layout.frames)
+        self.repairs = _repair_lines(
+            layout.frames, self.truncated_frames, layout.partial_bytes, self.sample_rate
+        )
+
+    def chunks(self) -> Iterator[tuple[float, NDArray[np.float64]]]:
+        """Consecutive chunks from t = 0, read from the file as they are needed."""
+        name, handle = _open(self.name)
+        with handle:
+            handle.seek(self._layout.offset)
+            for at in range(0, self.frames, self.chunk):
+                block = _frames(handle, self._layout, min(self.chunk, self.frames - at), name)
+                if not block.size:
+                    return
+                yield at / self.sample_rate, block
 
 
 def write_wav(path: ImagePath, samples: NDArray[np.float64], sample_rate: int) -> None:
@@ -247,7 +383,7 @@ class ArrayAudioSource:
         truncated_frames: int = 0,
     ) -> None:
         self.samples = as_audio(samples)
-        self.sample_rate = check_rate(sample_rate, "audio sample rate")
+        self.sample_rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
         self.chunk = max(1, round(chunk * self.sample_rate))
         self.repairs = tuple(repairs)
         self.truncated_frames = int(truncated_frames)
@@ -289,7 +425,7 @@ class FrameSource:
 
     def __init__(self, path: ImagePath, *, fps: float = 10.0) -> None:
         self.path = Path(path)
-        self.fps = check_rate(fps, "frame rate")
+        self.fps = check_rate(fps, "frame rate", MAX_FRAME_RATE)
         if not self.path.exists():
             raise InputError(f"{self.path}: no such file or folder")
         if self.path.is_file() and self.path.suffix.lower() not in (".npy", *self.VIDEO_SUFFIXES):
@@ -386,6 +522,33 @@ class FeatureLogSource:
 
 
 # -- touch recordings and replay ---------------------------------------------------------------
+MAX_TOUCH_BYTES = 256 << 20
+"""The members of a touch ``.npz`` may inflate to at most this many bytes together."""
+
+
+def _check_archive(name: str) -> None:
+    """InputError unless ``name`` is a zip archive whose members inflate to a bounded size."""
+    try:
+        with zipfile.ZipFile(name) as archive:
+            total = sum(info.file_size for info in archive.infolist())
+    except (OSError, zipfile.BadZipFile, ValueError) as exc:
+        raise InputError(f"{name}: not an .npz archive ({exc})") from None
+    if total > MAX_TOUCH_BYTES:
+        raise InputError(
+            f"{name}: the archive inflates to {total} bytes, more than the "
+            f"{MAX_TOUCH_BYTES} a touch recording may hold"
+        )
+
+
+def _one_number(value: NDArray[Any], what: str) -> float:
+    """The single real number ``value`` holds; InputError for arrays, complex, text."""
+    if value.dtype.kind not in "iuf" or value.size != 1 or value.ndim > 1:
+        raise InputError(
+            f"{what} must be one real number of Hz, got shape {value.shape} of {value.dtype}"
+        )
+    return float(value.reshape(-1)[0])
+
+
 @dataclass(frozen=True)
 class TouchRecording:
     """Raw pressure samples (sensors × samples) at ``rate`` Hz with the sensor ids of the rows."""
@@ -396,19 +559,40 @@ class TouchRecording:
 
     @classmethod
     def load(cls, path: ImagePath) -> TouchRecording:
-        """Read an ``.npz`` with arrays ``samples``, ``rate`` and ``sensors``."""
+        """Read an ``.npz`` with arrays ``samples``, ``rate`` and ``sensors``.
+
+        The archive's members may inflate to at most ``MAX_TOUCH_BYTES`` together (a zip
+        bomb is refused before anything is inflated); ``rate`` must be one real number of
+        Hz up to ``MAX_TOUCH_RATE``, ``sensors`` a 1-D array of ids. Anything else is an
+        InputError that says what is wrong.
+        """
+        name = os.fspath(path)
+        _open(name)[1].close()  # a regular, readable file
+        _check_archive(name)
         try:
-            with np.load(path, allow_pickle=False) as data:
-                samples = as_finite_array(data["samples"], f"{path}: samples", ndim=2)
-                rate = check_rate(float(data["rate"]), f"{path}: rate")
-                sensors = tuple(str(s) for s in data["sensors"])
-        except (OSError, ValueError, KeyError) as exc:
+            with np.load(name, allow_pickle=False) as data:
+                raw = {key: data[key] for key in ("samples", "rate", "sensors")}
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
             raise InputError(
-                f"{path}: not a touch recording (.npz with samples, rate, sensors): {exc}"
+                f"{name}: not a touch recording (.npz with samples, rate, sensors): {exc}"
             ) from None
+        samples = as_finite_array(raw["samples"], f"{name}: samples", ndim=2)
+        rate = check_rate(
+            _one_number(raw["rate"], f"{name}: rate"),
+            f"{name}: rate",
+            MAX_TOUCH_RATE,
+            low=MIN_TOUCH_RATE,
+        )
+        ids = raw["sensors"]
+        if ids.ndim != 1 or ids.dtype.kind not in "US":
+            raise InputError(
+                f"{name}: sensors must be a 1-D array of sensor ids, got shape {ids.shape} of "
+                f"{ids.dtype}"
+            )
+        sensors = tuple(str(s) for s in ids)
         if len(sensors) != samples.shape[0]:
             raise InputError(
-                f"{path}: {samples.shape[0]} rows of samples but {len(sensors)} sensor ids"
+                f"{name}: {samples.shape[0]} rows of samples but {len(sensors)} sensor ids"
             )
         return cls(samples, rate, sensors)
 
@@ -470,7 +654,7 @@ class MicrophoneSource:
                 "the live microphone needs sounddevice: pip install 'empathy-rules[live]'"
             ) from None
         self._sd = sounddevice
-        self.sample_rate = check_rate(sample_rate, "microphone sample rate")
+        self.sample_rate = check_rate(sample_rate, "microphone sample rate", MAX_AUDIO_RATE)
         self.chunk = max(1, round(chunk * self.sample_rate))
         self.device = device
 
@@ -498,7 +682,7 @@ class CameraSource:
     ) -> None:
         self._cv2 = _cv2()
         self.index = index
-        self.fps = check_rate(fps, "camera frame rate")
+        self.fps = check_rate(fps, "camera frame rate", MAX_FRAME_RATE)
         self._clock = clock
 
     def frames(self) -> Iterator[tuple[float, NDArray[np.uint8]]]:

@@ -43,14 +43,14 @@ from empathy_rules.devices._kinds import KINDS
 from empathy_rules.devices._profile import SECTION
 from empathy_rules.devices._repairs import counted, not_said, said
 from empathy_rules.devices._sources import (
-    ArrayAudioSource,
     AudioSource,
     FrameSource,
     RepairedAudioSource,
     VideoSource,
+    WavFileSource,
 )
 from empathy_rules.devices._touch import TouchEvent, TouchTracker
-from empathy_rules.devices._validate import check_rate
+from empathy_rules.devices._validate import MAX_STEP_RATE, MIN_STEP_RATE, check_rate
 from empathy_rules.devices._video import FaceDetector, HaarFaceDetector, VideoFeatures
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import KINDS as KNOWLEDGE_KINDS
@@ -213,7 +213,12 @@ def feature_steps(
     """
     if until not in ("shortest", "longest"):
         raise InputError(f"until must be 'shortest' or 'longest', not {until!r}")
-    step_rate = check_rate(rate if rate is not None else profile.step_rate, "step rate")
+    step_rate = check_rate(
+        rate if rate is not None else profile.step_rate,
+        "step rate",
+        MAX_STEP_RATE,
+        low=MIN_STEP_RATE,
+    )
     counts = stats if stats is not None else StreamStats()
     audio_records: Iterator[dict[str, Any]] = iter(())
     if audio is not None:
@@ -350,7 +355,7 @@ def recorded_feature_steps(
         profile = default_profile()
     audio_source: AudioSource | None = None
     if isinstance(audio, str | os.PathLike):
-        audio_source = ArrayAudioSource.from_wav(os.fspath(audio))
+        audio_source = WavFileSource(os.fspath(audio))  # streamed, not decoded whole
     elif audio is not None:
         audio_source = audio
     video_source: VideoSource | None = None

@@ -16,7 +16,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import TouchConfig
-from empathy_rules.devices._validate import as_finite_array, check_rate
+from empathy_rules.devices._validate import (
+    MAX_TOUCH_RATE,
+    MIN_TOUCH_RATE,
+    as_finite_array,
+    check_rate,
+)
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -89,7 +94,9 @@ class TouchTracker:
         self, config: TouchConfig, *, t0: float = 0.0, sample_rate: float | None = None
     ) -> None:
         if sample_rate is not None:
-            config = config.at_rate(check_rate(sample_rate, "touch sample rate"))
+            config = config.at_rate(
+                check_rate(sample_rate, "touch sample rate", MAX_TOUCH_RATE, low=MIN_TOUCH_RATE)
+            )
         if config.debounce < 1:
             raise InputError(f"touch debounce must be at least 1 sample, not {config.debounce}")
         if not config.sample_rate > 0 or not math.isfinite(config.sample_rate):

@@ -7,7 +7,35 @@ from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.errors import InputError
 
-__all__ = ["as_finite_array", "check_rate"]
+__all__ = [
+    "MAX_AUDIO_RATE",
+    "MAX_FRAME_RATE",
+    "MAX_STEP_RATE",
+    "MAX_TOUCH_RATE",
+    "MIN_STEP_RATE",
+    "MIN_TOUCH_RATE",
+    "as_finite_array",
+    "check_rate",
+]
+
+MAX_AUDIO_RATE = 384_000.0
+"""Highest audio sample rate accepted (Hz): no microphone records faster, and the frame
+sizes a rate implies (window, rhythm frame) stay small."""
+
+MAX_TOUCH_RATE = 100_000.0
+"""Highest touch sample rate accepted (Hz per sensor)."""
+
+MAX_STEP_RATE = 1_000.0
+"""Most engine steps per second (the device profile's ``step_rate`` has the same bound)."""
+
+MIN_TOUCH_RATE = 1.0
+"""Lowest touch sample rate accepted (Hz per sensor)."""
+
+MIN_STEP_RATE = 0.1
+"""Fewest engine steps per second (as the profile's ``step_rate``)."""
+
+MAX_FRAME_RATE = 1_000.0
+"""Highest video frame rate accepted (frames per second)."""
 
 
 def as_finite_array(
@@ -48,12 +76,18 @@ def as_finite_array(
     return array
 
 
-def check_rate(rate: float, what: str) -> float:
-    """A positive, finite rate in Hz, or InputError."""
+def check_rate(
+    rate: float, what: str, high: float | None = None, *, low: float | None = None
+) -> float:
+    """A positive, finite rate in Hz (from ``low`` to ``high`` when given), or InputError."""
     try:
         value = float(rate)
     except (TypeError, ValueError):
         raise InputError(f"{what} must be a number, not {rate!r}") from None
     if not np.isfinite(value) or value <= 0:
         raise InputError(f"{what} must be a positive number of Hz, not {rate!r}")
+    if high is not None and value > high:
+        raise InputError(f"{what} must be at most {high:g} Hz, not {value:g}")
+    if low is not None and value < low:
+        raise InputError(f"{what} must be at least {low:g} Hz, not {value:g}")
     return value
