@@ -429,3 +429,41 @@ def test_a_bad_sample_deep_in_a_long_chunk_is_named_and_changes_nothing() -> Non
         stream.feed(x)
     assert stream.stats.samples == 0
     assert len(stream.feed(x[:LONG_SR]) + stream.finish()) == 10
+
+
+def _beats(kind: str, bpm: float, seconds: float = 9.0, sr: int = SR) -> NDArray[np.float64]:
+    """Drums (kick on even beats, a snare-like burst on odd ones) or a metronome (blips)."""
+    rng = np.random.default_rng(4)
+    n = round(sr * seconds)
+    x = np.zeros(n)
+    for k, at in enumerate(np.arange(0.05, seconds, 60.0 / bpm)):
+        i = int(at * sr)
+        d = min(int(0.15 * sr), n - i)
+        t = np.arange(d) / sr
+        if kind == "drums":
+            kick = np.sin(2 * np.pi * (50 + 100 * np.exp(-t * 30)) * t) * np.exp(-t * 20)
+            snare = rng.standard_normal(d) * np.exp(-t * 40) * 0.5
+            x[i : i + d] += kick if k % 2 == 0 else snare + 0.3 * kick
+        else:
+            b = min(int(0.03 * sr), n - i)
+            pitch = 1500.0 if k % 4 == 0 else 1000.0
+            x[i : i + b] += np.sin(2 * np.pi * pitch * np.arange(b) / sr) * np.hanning(b)
+    return np.asarray(0.4 * x / np.abs(x).max(), dtype=np.float64)
+
+
+@pytest.mark.parametrize(
+    ("kind", "bpm"), [("metronome", 60.0), ("metronome", 110.0), ("metronome", 150.0)]
+)
+def test_tempo_of_metronomes_within_4_percent(kind: str, bpm: float) -> None:
+    records = list(audio_feature_steps(_beats(kind, bpm), SR, _config()))
+    found = [r["bpm"] for r in records[60:]]  # once the rhythm window is full
+    assert all(b is not None and abs(b / bpm - 1) <= 0.04 for b in found), found
+
+
+@pytest.mark.parametrize("f0", [130.0, 150.0, 220.0])
+def test_steady_and_vibrato_tones_have_no_tempo(f0: float) -> None:
+    """Issue 12: steady harmonic tones read 120 BPM at confidence ≈ 1 (their flux ripples)."""
+    t = np.arange(9 * SR) / SR
+    for track in (np.full(t.size, f0), f0 * 2 ** (0.5 / 12 * np.sin(2 * np.pi * 5.5 * t))):
+        records = list(audio_feature_steps(0.3 * _harmonic(track), SR, _config()))
+        assert all(r["bpm"] is None for r in records)

@@ -74,6 +74,8 @@ profiles:
         prior_bpm: 120.0         # log-normal tempo prior against octave errors
         prior_octaves: 1.0
         min_confidence: 0.35     # below this, no BPM (speech has no tempo)
+        peak_ratio: 10.0         # onsets must reach this many times the envelope's median (tones: no tempo)
+        double_ratio: 0.25       # half the beat lag this periodic: the faster level is the beat
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

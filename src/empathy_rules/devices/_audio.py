@@ -189,35 +189,58 @@ def tempo(
 ) -> tuple[float | None, float]:
     """(BPM or None, confidence in [0, 1]) from an onset envelope by autocorrelation.
 
-    The confidence is the normalised autocorrelation at the chosen beat lag; lags are
-    weighted by a log-normal prior around ``bpm_prior``. BPM is None below
-    ``rhythm_min_confidence`` (speech and steady tones have no tempo).
+    A pulse needs onsets: the envelope's 99th percentile must be ``rhythm_peak_ratio``
+    times its median or more (a steady or gliding tone's flux only ripples, however
+    periodically, and has no tempo: confidence 0). The confidence is the normalised
+    autocorrelation at the strongest beat lag; lags are weighted by a log-normal prior around
+    ``bpm_prior``; when half the chosen lag is itself periodic (its autocorrelation at least
+    ``rhythm_double_ratio`` of the chosen one's), the faster level is the beat (alternating
+    accents, as kick and snare, are not half the tempo). BPM is None below
+    ``rhythm_min_confidence`` (speech has no tempo).
     """
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
     lag_max = math.ceil(60.0 * frame_rate / config.bpm_min)
     e = envelope - envelope.mean() if envelope.size else envelope
     if e.size < 2 * lag_max + 2:
         return None, 0.0
+    floor, peak = np.percentile(envelope, [50.0, 99.0])
+    if peak < config.rhythm_peak_ratio * floor:
+        return None, 0.0
     power = float(np.dot(e, e))
     if power <= 1e-12 * max(1.0, float(np.abs(envelope).max()) ** 2):
         return None, 0.0
     n = e.size
+    reach = max(lag_max, min(2 * lag_max, (n - 2) // 2))  # a slower level may be strongest
     nfft = 1 << (2 * n - 1).bit_length()
     spec = np.fft.rfft(e, nfft)
-    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: lag_max + 2]
+    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: reach + 2]
     ac = ac / power * n / (n - np.arange(ac.size))
-    lags = np.arange(lag_min, lag_max + 1)
+    lags = np.arange(lag_min, reach + 1)
     bpm_of = 60.0 * frame_rate / lags
     prior = np.exp(-0.5 * (np.log2(bpm_of / config.bpm_prior) / config.bpm_prior_octaves) ** 2)
-    score = ac[lags] * prior
-    best = int(lags[int(np.argmax(score))])
+    strongest = int(lags[int(np.argmax(ac[lags] * prior))])
+    best = _faster_level(ac, strongest, lag_min, lag_max, config.rhythm_double_ratio)
     y0, y1, y2 = ac[best - 1], ac[best], ac[best + 1]
     curve = y0 - 2 * y1 + y2
     shift = 0.5 * (y0 - y2) / curve if abs(curve) > 1e-12 else 0.0
     shift = float(np.clip(shift, -0.5, 0.5))
-    confidence = float(np.clip(y1, 0.0, 1.0))
+    confidence = float(np.clip(ac[strongest], 0.0, 1.0))  # how periodic the pulse is
     bpm = 60.0 * frame_rate / (best + shift)
     return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+
+
+def _faster_level(
+    ac: NDArray[np.float64], best: int, lag_min: int, lag_max: int, ratio: float
+) -> int:
+    """The shortest lag ``best / 2**k`` still holding ``ratio`` of ``ac[best]`` (and within
+    ``lag_max``: a level slower than ``bpm_min`` is always halved)."""
+    while best // 2 >= max(lag_min, 2):
+        around = np.arange(max(lag_min, best // 2 - 1), best // 2 + 2)
+        half = int(around[int(np.argmax(ac[around]))])
+        if best <= lag_max and ac[half] < ratio * ac[best]:
+            break
+        best = half
+    return best
 
 
 def pitch_summary(voiced_f0: NDArray[np.float64], config: AudioConfig) -> dict[str, Any]:

@@ -206,6 +206,8 @@ class AudioConfig:
     bpm_prior: float = 120.0
     bpm_prior_octaves: float = 1.0
     rhythm_min_confidence: float = 0.35
+    rhythm_peak_ratio: float = 10.0
+    rhythm_double_ratio: float = 0.25
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

@@ -309,6 +309,8 @@ _RHYTHM_KEYS = {
     "prior_bpm": "bpm_prior",
     "prior_octaves": "bpm_prior_octaves",
     "min_confidence": "rhythm_min_confidence",
+    "peak_ratio": "rhythm_peak_ratio",
+    "double_ratio": "rhythm_double_ratio",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
