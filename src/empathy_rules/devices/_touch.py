@@ -124,6 +124,7 @@ class TouchTracker:
         self._block_count = np.zeros(k, dtype=np.int64)
         self._block_all = np.zeros(k)  # sum of every sample of the current block
         self._pressed = np.zeros(k, dtype=np.int64)  # blocks in a row without a rest sample
+        self._pos = np.arange(0)
 
     # -- public ----------------------------------------------------------------------------
     @property
@@ -177,7 +178,8 @@ class TouchTracker:
         )
 
     def _baselines(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The baseline in force at every sample of a chunk (constant within a block).
+        """The baseline in force at every sample of a chunk (constant within a block; a
+        (sensors, 1) column when the chunk lies inside one block).
 
         At the end of each block the level and slope are updated from the block's samples
         below the release threshold (see :class:`TouchConfig`); a chunk inside one block
@@ -195,14 +197,14 @@ class TouchTracker:
             rest = part < (self._baseline + self.config.release_threshold)[:, None]
             levels.append(self._baseline)
             widths.append(width)
-            self._block_sum += np.where(rest, part, 0.0).sum(axis=1)
-            self._block_count += rest.sum(axis=1)
+            self._block_sum += (part * rest).sum(axis=1)
+            self._block_count += np.count_nonzero(rest, axis=1)
             self._block_all += part.sum(axis=1)
             index, at = index + width, at + width
             if index % block == 0:
                 self._end_block()
         if len(levels) == 1:
-            return np.broadcast_to(levels[0][:, None], x.shape)
+            return levels[0][:, None]  # broadcast over the chunk's samples
         return np.repeat(np.stack(levels, axis=1), widths, axis=1)
 
     def _end_block(self) -> None:
@@ -245,32 +247,59 @@ class TouchTracker:
         finished: list[TouchEvent],
     ) -> None:
         cfg = self.config
-        n = x.shape[1]
-        base = self._next_index
         height = x - baseline
         if self._idle(height):
             return
         above = height > cfg.touch_threshold
-        below = height < cfg.release_threshold
         run_above = _run_lengths(above, self._run_above)
-        run_below = _run_lengths(below, self._run_below)
+        run_below = _run_lengths(height < cfg.release_threshold, self._run_below)
         d = cfg.debounce
+        n = x.shape[1]
+        pos = self._positions(n)
         event = np.where(run_above >= d, 1, np.where(run_below >= d, 0, -1))
-        pos = np.arange(n)
         last = np.maximum.accumulate(np.where(event >= 0, pos, -1), axis=1)
-        rows = np.arange(self._k)[:, None]
-        state = np.where(last >= 0, event[rows, np.maximum(last, 0)] == 1, self._state[:, None])
-        previous = np.concatenate([self._state[:, None], state[:, :-1]], axis=1)
-        changes = np.argwhere(state != previous)
+        state = np.where(
+            last >= 0,
+            np.take_along_axis(event, np.maximum(last, 0), axis=1) == 1,
+            self._state[:, None],
+        )
         quiet = np.maximum.accumulate(np.where(run_below >= d, pos, -1), axis=1)
-        # walk the (few) edges in time order per sensor; segments between edges set the peak
+        cursor = self._edges(state, height, quiet, above, run_below, started, finished)
+        held = state[:, -1]
+        if held.any():  # the peak of contacts still in progress, from their last edge on
+            tail = np.where(pos >= cursor[:, None], height, -np.inf).max(axis=1)
+            self._peak = np.where(held, np.maximum(self._peak, tail), self._peak)
+        self._carry_candidates(quiet[:, -1], above, pos)
+        self._state = held.copy()
+        self._run_above = run_above[:, -1].copy()
+        self._run_below = run_below[:, -1].copy()
+        self._next_index += n
+
+    def _positions(self, n: int) -> NDArray[np.int64]:
+        """``arange(n)`` (kept: live chunks are mostly of one size)."""
+        if self._pos.size != n:
+            self._pos = np.arange(n)
+        return self._pos
+
+    def _edges(
+        self,
+        state: NDArray[np.bool_],
+        height: NDArray[np.float64],
+        quiet: NDArray[np.int64],
+        above: NDArray[np.bool_],
+        run_below: NDArray[np.int64],
+        started: list[TouchEvent],
+        finished: list[TouchEvent],
+    ) -> NDArray[np.int64]:
+        """Walk the (few) edges in time order; returns each sensor's last edge position."""
+        base = self._next_index
+        previous = np.concatenate([self._state[:, None], state[:, :-1]], axis=1)
         cursor = np.zeros(self._k, dtype=np.int64)
-        for row, col in changes:
+        for row, col in np.argwhere(state != previous):
             i, t = int(row), int(col)
             if state[i, t]:  # onset confirmed at t
                 self._onset[i] = self._start_of(i, t, quiet, above)
                 self._peak[i] = float(height[i, t])
-                cursor[i] = t
                 started.append(self._event(i, int(self._onset[i]), None, base + t + 1))
             else:  # release confirmed at t
                 seg = height[i, cursor[i] : t]
@@ -278,22 +307,19 @@ class TouchTracker:
                     self._peak[i] = max(self._peak[i], float(seg.max()))
                 release = base + t - int(run_below[i, t]) + 1
                 finished.append(self._event(i, int(self._onset[i]), release, release))
-                cursor[i] = t
-        for k in np.flatnonzero(state[:, -1]):
-            seg = height[k, cursor[k] :]
-            if seg.size:
-                self._peak[k] = max(self._peak[k], float(seg.max()))
-        for i in range(self._k):
-            q = int(quiet[i, -1])
-            if q >= 0:
-                rest = above[i, q + 1 :]
-                self._candidate[i] = base + q + 1 + int(rest.argmax()) if rest.any() else -1
-            elif self._candidate[i] < 0 and above[i].any():
-                self._candidate[i] = base + int(above[i].argmax())
-        self._state = state[:, -1].copy()
-        self._run_above = run_above[:, -1].copy()
-        self._run_below = run_below[:, -1].copy()
-        self._next_index += n
+            cursor[i] = t
+        return cursor
+
+    def _carry_candidates(
+        self, quiet: NDArray[np.int64], above: NDArray[np.bool_], pos: NDArray[np.int64]
+    ) -> None:
+        """Each sensor's first sample above the touch threshold since it was last quiet."""
+        base = self._next_index
+        after = above & (pos[None, :] > quiet[:, None])
+        since_quiet = np.where(after.any(axis=1), base + after.argmax(axis=1), -1)
+        first = np.where(above.any(axis=1), base + above.argmax(axis=1), -1)
+        keep = np.where(self._candidate < 0, first, self._candidate)
+        self._candidate = np.where(quiet >= 0, since_quiet, keep)
 
     def _start_of(self, i: int, t: int, quiet: NDArray[np.int64], above: NDArray[np.bool_]) -> int:
         """Onset of a contact confirmed at chunk sample ``t``: its first sample above the

@@ -64,6 +64,8 @@ def as_finite_array(
     array = raw.astype(np.float64, copy=False)
     if array.size < min_size:
         raise InputError(f"{what} needs at least {min_size} values, got {array.size}")
+    if bool((np.abs(array) <= max_abs).all()):  # one pass: NaN compares false too
+        return array
     finite = np.isfinite(array)
     if not finite.all():
         bad = np.argwhere(~finite)[0]
@@ -71,9 +73,7 @@ def as_finite_array(
         raise InputError(
             f"{what} contain a non-finite value ({array[tuple(bad)]}) at index {where}"
         )
-    if array.size and float(np.abs(array).max()) > max_abs:
-        raise InputError(f"{what} contain values beyond ±{max_abs:g}")
-    return array
+    raise InputError(f"{what} contain values beyond ±{max_abs:g}")
 
 
 def check_rate(
