@@ -220,116 +220,149 @@ def feature_steps(
         low=MIN_STEP_RATE,
     )
     counts = stats if stats is not None else StreamStats()
-    audio_records: Iterator[dict[str, Any]] = iter(())
+    lanes: list[_AudioLane | _VideoLane | _TouchLane] = []
     if audio is not None:
-        if profile.microphone is None:
-            raise InputError(f"device profile `{profile.name}` has no microphone")
-        extractor = AudioFeatures(
-            profile.microphone, audio.sample_rate, rate=step_rate, stats=counts.audio
-        )
-        if isinstance(audio, RepairedAudioSource):
-            counts.audio_truncated_frames += audio.truncated_frames
-            counts.repairs.extend(("audio", repair) for repair in audio.repairs)
-
-        def run_audio() -> Iterator[dict[str, Any]]:
-            for block in _contiguous(
-                ((t, np.asarray(x, dtype=np.float64)) for t, x in audio.chunks()),
-                audio.sample_rate,
-                counts,
-                "audio",
-            ):
-                yield from extractor.feed(block)  # which counts into counts.audio
-            yield from extractor.finish()
-
-        audio_records = run_audio()
-    frames: Iterator[tuple[float, NDArray[np.uint8]]] = iter(())
-    visual: VideoFeatures | None = None
+        lanes.append(_AudioLane(profile, audio, step_rate, counts))
     if video is not None:
-        if profile.camera is None:
-            raise InputError(f"device profile `{profile.name}` has no camera")
-        visual = VideoFeatures(profile.camera, detector=detector)
-        frames = iter(video.frames())
-    tracker: TouchTracker | None = None
-    touch_blocks: Iterator[NDArray[np.float64]] = iter(())
+        lanes.append(_VideoLane(profile, video, detector, counts))
     if touch is not None:
-        if profile.touch is None:
-            raise InputError(f"device profile `{profile.name}` has no touch array")
-        tracker = TouchTracker(profile.touch, sample_rate=touch.rate)
-        if tracker.config is not profile.touch:
-            counts.repairs.append(("touch", _rate_note(profile, tracker.config)))
-        touch_blocks = _contiguous(touch.chunks(), touch.rate, counts, "touch")
-    pending_frame: tuple[float, NDArray[np.uint8]] | None = None
-    last_frame_t = -math.inf
-    frames_done = video is None
-    touch_done = touch is None
-    touch_time = 0.0
-    audio_done = audio is None
-    active: dict[str, TouchEvent] = {}
+        lanes.append(_TouchLane(profile, touch, step_rate, counts))
     i = 0
     while True:
         t = (i + 1) / step_rate
         record: dict[str, Any] = {"t": round(t, 9)}
         record.update(dict.fromkeys(AUDIO_FEATURES))
         record.update(dict.fromkeys(VISUAL_FEATURES))
-        ended: list[bool] = []
-        if not audio_done:
-            got = next(audio_records, None)
-            if got is None:
-                audio_done = True
-            else:
-                record.update({k: v for k, v in got.items() if k != "t"})
-        if audio is not None:
-            ended.append(audio_done)
-        chosen = None
-        if not frames_done and visual is not None:
-            while True:
-                if pending_frame is None:
-                    pending_frame = next(frames, None)
-                    if pending_frame is None:
-                        frames_done = True
-                        break
-                ft = pending_frame[0]
-                if ft <= last_frame_t:
-                    counts.out_of_order_frames += 1
-                    pending_frame = None
-                    continue
-                if ft >= t:
-                    break
-                if chosen is not None:
-                    counts.skipped_frames += 1
-                chosen = pending_frame
-                last_frame_t = ft
-                pending_frame = None
-            if chosen is not None:
-                record.update(visual.feed(chosen[1]))
-            elif not frames_done:
-                counts.missing_frames += 1
-        if video is not None:
-            ended.append(frames_done and chosen is None)
         started: list[TouchEvent] = []
-        if tracker is not None:
-            positions = {e.position for e in active.values()}
-            while not touch_done and touch_time < t:
-                block = next(touch_blocks, None)
-                if block is None:
-                    touch_done = True
-                    break
-                changes = tracker.feed(block)
-                touch_time = tracker.time
-                for event in changes.started:
-                    active[event.sensor] = event
-                    started.append(event)
-                    positions.add(event.position)
-                for event in changes.finished:
-                    active.pop(event.sensor, None)
-                    positions.add(event.position)
-            record["touch_positions"] = sorted(positions)
-            ended.append(touch_done and touch_time <= t - 1.0 / step_rate + 1e-9)
+        ended = [lane.step(t, record, started) for lane in lanes]
         if not ended or (any(ended) if until == "shortest" else all(ended)):
             return
         counts.steps += 1
         yield FeatureStep(record["t"], record, tuple(started))
         i += 1
+
+
+class _AudioLane:
+    """The audio records of a source, one per step (gaps and overlaps repaired, counted)."""
+
+    def __init__(
+        self, profile: DeviceProfile, audio: AudioSource, step_rate: float, counts: StreamStats
+    ) -> None:
+        if profile.microphone is None:
+            raise InputError(f"device profile `{profile.name}` has no microphone")
+        self.extractor = AudioFeatures(
+            profile.microphone, audio.sample_rate, rate=step_rate, stats=counts.audio
+        )
+        if isinstance(audio, RepairedAudioSource):
+            counts.audio_truncated_frames += audio.truncated_frames
+            counts.repairs.extend(("audio", repair) for repair in audio.repairs)
+        self.audio, self.counts = audio, counts
+        self.records = self._run()
+        self.done = False
+
+    def _run(self) -> Iterator[dict[str, Any]]:
+        chunks = ((t, np.asarray(x, dtype=np.float64)) for t, x in self.audio.chunks())
+        for block in _contiguous(chunks, self.audio.sample_rate, self.counts, "audio"):
+            yield from self.extractor.feed(block)  # which counts into counts.audio
+        yield from self.extractor.finish()
+
+    def step(self, t: float, record: dict[str, Any], started: list[TouchEvent]) -> bool:
+        """Fill the audio keys of the step ending at ``t``; True once the audio has ended."""
+        if not self.done:
+            got = next(self.records, None)
+            if got is None:
+                self.done = True
+            else:
+                record.update({k: v for k, v in got.items() if k != "t"})
+        return self.done
+
+
+class _VideoLane:
+    """The newest frame of each step's span (older, late and missing frames counted)."""
+
+    def __init__(
+        self,
+        profile: DeviceProfile,
+        video: VideoSource,
+        detector: FaceDetector | None,
+        counts: StreamStats,
+    ) -> None:
+        if profile.camera is None:
+            raise InputError(f"device profile `{profile.name}` has no camera")
+        self.visual = VideoFeatures(profile.camera, detector=detector)
+        self.frames = iter(video.frames())
+        self.counts = counts
+        self.pending: tuple[float, NDArray[np.uint8]] | None = None
+        self.last_t = -math.inf
+        self.done = False
+
+    def _newest_before(self, t: float) -> tuple[float, NDArray[np.uint8]] | None:
+        chosen = None
+        while True:
+            if self.pending is None:
+                self.pending = next(self.frames, None)
+                if self.pending is None:
+                    self.done = True
+                    return chosen
+            ft = self.pending[0]
+            if ft <= self.last_t:
+                self.counts.out_of_order_frames += 1
+                self.pending = None
+                continue
+            if ft >= t:
+                return chosen
+            if chosen is not None:
+                self.counts.skipped_frames += 1
+            chosen, self.last_t, self.pending = self.pending, ft, None
+
+    def step(self, t: float, record: dict[str, Any], started: list[TouchEvent]) -> bool:
+        """Fill the visual keys of the step ending at ``t``; True once the frames ended."""
+        if self.done:
+            return True
+        chosen = self._newest_before(t)
+        if chosen is not None:
+            record.update(self.visual.feed(chosen[1]))
+        elif not self.done:
+            self.counts.missing_frames += 1
+        return self.done and chosen is None
+
+
+class _TouchLane:
+    """Touch chunks up to each step's end: positions in contact, contacts started."""
+
+    def __init__(
+        self, profile: DeviceProfile, touch: TouchSource, step_rate: float, counts: StreamStats
+    ) -> None:
+        if profile.touch is None:
+            raise InputError(f"device profile `{profile.name}` has no touch array")
+        self.tracker = TouchTracker(profile.touch, sample_rate=touch.rate)
+        if self.tracker.config is not profile.touch:
+            counts.repairs.append(("touch", _rate_note(profile, self.tracker.config)))
+        self.blocks = _contiguous(touch.chunks(), touch.rate, counts, "touch")
+        self.step_s = 1.0 / step_rate
+        self.active: dict[str, TouchEvent] = {}
+        self.time = 0.0
+        self.done = False
+
+    def step(self, t: float, record: dict[str, Any], started: list[TouchEvent]) -> bool:
+        """``touch_positions`` of the step ending at ``t``; True once the touch data ended."""
+        positions = {e.position for e in self.active.values()}
+        while not self.done and self.time < t:
+            block = next(self.blocks, None)
+            if block is None:
+                self.done = True
+                break
+            changes = self.tracker.feed(block)
+            self.time = self.tracker.time
+            for event in changes.started:
+                self.active[event.sensor] = event
+                started.append(event)
+                positions.add(event.position)
+            for event in changes.finished:
+                self.active.pop(event.sensor, None)
+                positions.add(event.position)
+        record["touch_positions"] = sorted(positions)
+        return self.done and self.time <= t - self.step_s + 1e-9
 
 
 def recorded_feature_steps(
