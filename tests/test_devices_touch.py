@@ -292,9 +292,9 @@ def _precision_recall(
     return len(used) / max(1, len(events)), len(used) / max(1, len(stream.truth))
 
 
-@pytest.mark.parametrize("change", ["drift", "step-down"])
+@pytest.mark.parametrize("change", ["drift", "step-down", "step-up"])
 def test_the_baseline_keeps_learning_under_drift_and_steps(change: str) -> None:
-    """A rest level drifting 0.03 units/s, or stepping by -0.3, is followed (issue 12)."""
+    """A rest level drifting 0.03 units/s, or stepping by ±0.3, is followed (issue 12)."""
     cfg = _config()
     stream = simulate_touch_stream(1, rate=cfg.sample_rate, duration=300.0)
     x = stream.samples.copy()
@@ -302,7 +302,7 @@ def test_the_baseline_keeps_learning_under_drift_and_steps(change: str) -> None:
     if change == "drift":
         x += 0.03 * np.arange(n) / cfg.sample_rate
     else:
-        x[:, n // 3 :] -= 0.3
+        x[:, n // 3 :] += 0.3 if change == "step-up" else -0.3
     precision, recall = _precision_recall(stream, detect_touches(x, cfg))
     assert precision >= 0.9 and recall >= 0.9
 

@@ -21,6 +21,7 @@ profiles:
         init_samples: 5          # the median of the first samples starts the baseline
         trend_time_constant: 5.0 # seconds; the slope of a drifting rest level (Holt's trend)
         max_hold: 45.0           # seconds pressed without rest: a moved rest level, not a touch
+        rest_settle: 3.0         # seconds pressed, then touches riding on a floor: the floor is the rest level
       gesture_gap: 0.6           # seconds between contacts of one gesture
       sensors:                   # row order of a samples array
         - {id: head, position: HEAD, neighbours: [left-hand, right-hand, abdomen]}

@@ -109,8 +109,10 @@ class TouchConfig:
     seconds, the slope with ``baseline_trend_time_constant``. While a sensor is pressed
     (no sample of a block below release) the level moves along the slope only, so a rest
     level drifting under a contact is still followed and a contact never enters the
-    baseline. A block pressed for ``max_hold`` seconds in a row is a moved rest level (a
-    re-seated sensor), not a touch: the baseline restarts at its mean.
+    baseline. A rest level that moved up (a re-seated sensor) shows as a sensor pressed for
+    ``rest_settle`` seconds whose pressure still rises and falls by twice the touch
+    threshold within one block (touches riding on a floor): the baseline restarts at that
+    floor. A sensor pressed for ``max_hold`` seconds in a row is a moved rest level too.
 
     Every default equals the bundled profile (``rules/default/devices/profile.yaml``).
     """
@@ -125,6 +127,7 @@ class TouchConfig:
     baseline_init: int = 5
     baseline_trend_time_constant: float = 5.0
     max_hold: float = 45.0
+    rest_settle: float = 3.0
     gesture_gap: float = 0.6
     gestures: tuple[GestureRule, ...] = ()
 

@@ -202,6 +202,7 @@ def _touch(
             baseline.get("trend_time_constant", d.baseline_trend_time_constant)
         ),
         max_hold=float(baseline.get("max_hold", d.max_hold)),
+        rest_settle=float(baseline.get("rest_settle", d.rest_settle)),
         gesture_gap=float(body.get("gesture_gap", d.gesture_gap)),
         gestures=tuple(rules),
     )

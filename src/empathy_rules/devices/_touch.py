@@ -109,6 +109,7 @@ class TouchTracker:
         self._alpha = -math.expm1(-block_s / config.baseline_time_constant)
         self._beta = -math.expm1(-block_s / config.baseline_trend_time_constant)
         self._hold_blocks = max(1, math.ceil(config.max_hold / block_s))
+        self._settle_blocks = max(1, math.ceil(config.rest_settle / block_s))
         self._thresholds = np.array([config.touch_threshold, config.release_threshold])
         self._pending = np.empty((k, 0))
         self._baseline: NDArray[np.float64] | None = None
@@ -123,6 +124,8 @@ class TouchTracker:
         self._block_sum = np.zeros(k)  # rest samples of the current block: sum, count
         self._block_count = np.zeros(k, dtype=np.int64)
         self._block_all = np.zeros(k)  # sum of every sample of the current block
+        self._block_low = np.full(k, np.inf)  # lowest and highest sample of the block
+        self._block_high = np.full(k, -np.inf)
         self._pressed = np.zeros(k, dtype=np.int64)  # blocks in a row without a rest sample
         self._pos = np.arange(0)
 
@@ -200,6 +203,8 @@ class TouchTracker:
             self._block_sum += (part * rest).sum(axis=1)
             self._block_count += np.count_nonzero(rest, axis=1)
             self._block_all += part.sum(axis=1)
+            np.minimum(self._block_low, part.min(axis=1), out=self._block_low)
+            np.maximum(self._block_high, part.max(axis=1), out=self._block_high)
             index, at = index + width, at + width
             if index % block == 0:
                 self._end_block()
@@ -216,16 +221,27 @@ class TouchTracker:
         weight = -np.expm1(count / self.config.baseline_block * math.log1p(-self._alpha))
         new = np.where(count > 0, predicted + weight * (mean - predicted), predicted)
         trend = np.where(count > 0, slope + self._beta * (new - level - slope), slope)
+        cfg = self.config
+        # pressed a while, yet pressed and released on top of a floor within one block: the
+        # floor is the new rest level (a re-seated sensor), and touches ride on it
+        riding = (
+            (count == 0)
+            & (self._pressed >= self._settle_blocks)
+            & (self._block_high - self._block_low >= 2.0 * cfg.touch_threshold)
+        )
         self._pressed = np.where(count > 0, 0, self._pressed + 1)
         moved = self._pressed >= self._hold_blocks  # pressed too long: the rest level moved
-        if moved.any():
-            new = np.where(moved, self._block_all / self.config.baseline_block, new)
-            trend = np.where(moved, 0.0, trend)
-            self._pressed = np.where(moved, 0, self._pressed)
+        if moved.any() or riding.any():
+            new = np.where(moved, self._block_all / cfg.baseline_block, new)
+            new = np.where(riding, self._block_low, new)
+            trend = np.where(moved | riding, 0.0, trend)
+            self._pressed = np.where(moved | riding, 0, self._pressed)
         self._baseline, self._slope = new, trend
         self._block_sum = np.zeros_like(self._block_sum)
         self._block_count = np.zeros_like(self._block_count)
         self._block_all = np.zeros_like(self._block_all)
+        self._block_low = np.full_like(self._block_low, np.inf)
+        self._block_high = np.full_like(self._block_high, -np.inf)
 
     def _idle(self, height: NDArray[np.float64]) -> bool:
         """Fast path: every sensor at rest before and throughout the chunk (nothing changes
