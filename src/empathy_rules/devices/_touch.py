@@ -60,6 +60,10 @@ class TouchChanges:
     finished: tuple[TouchEvent, ...] = ()
 
 
+_NO_CHANGES = TouchChanges()
+"""What a chunk that starts and ends no contact changed (frozen: safe to share)."""
+
+
 @dataclass(frozen=True)
 class Gesture:
     """A group of contacts classified by the profile's gesture rules (tap, pat, stroke, hold)."""
@@ -121,13 +125,10 @@ class TouchTracker:
         self._candidate = np.full(k, -1, dtype=np.int64)  # first sample above since last quiet
         self._peak = np.zeros(k)
         self._slope = np.zeros(k)  # baseline change per block (Holt's trend)
-        self._block_sum = np.zeros(k)  # rest samples of the current block: sum, count
-        self._block_count = np.zeros(k, dtype=np.int64)
-        self._block_all = np.zeros(k)  # sum of every sample of the current block
-        self._block_low = np.full(k, np.inf)  # lowest and highest sample of the block
-        self._block_high = np.full(k, -np.inf)
+        self._block_parts: list[NDArray[np.float64]] = []  # the current block's samples
         self._pressed = np.zeros(k, dtype=np.int64)  # blocks in a row without a rest sample
         self._pos = np.arange(0)
+        self._rows = np.arange(k)[:, None]
 
     # -- public ----------------------------------------------------------------------------
     @property
@@ -160,6 +161,8 @@ class TouchTracker:
         finished: list[TouchEvent] = []
         if chunk.shape[1]:
             self._process(chunk, self._baselines(chunk), started, finished)
+        if not (started or finished):
+            return _NO_CHANGES
         return TouchChanges(tuple(started), tuple(finished))
 
     def finish(self) -> tuple[TouchEvent, ...]:
@@ -184,9 +187,9 @@ class TouchTracker:
         """The baseline in force at every sample of a chunk (constant within a block; a
         (sensors, 1) column when the chunk lies inside one block).
 
-        At the end of each block the level and slope are updated from the block's samples
-        below the release threshold (see :class:`TouchConfig`); a chunk inside one block
-        costs a few array operations.
+        A block's samples are kept until it completes; then its statistics update the
+        level and slope (see :class:`TouchConfig`). A chunk inside one block costs no array
+        operation, and any chunking gives the same sums.
         """
         assert self._baseline is not None  # set before the first chunk is processed
         block = self.config.baseline_block
@@ -196,15 +199,9 @@ class TouchTracker:
         widths: list[int] = []
         while at < n:
             width = min(block - (index % block), n - at)
-            part = x[:, at : at + width] if width < n else x
-            rest = part < (self._baseline + self.config.release_threshold)[:, None]
+            self._block_parts.append(x[:, at : at + width] if width < n else x)
             levels.append(self._baseline)
             widths.append(width)
-            self._block_sum += (part * rest).sum(axis=1)
-            self._block_count += np.count_nonzero(rest, axis=1)
-            self._block_all += part.sum(axis=1)
-            np.minimum(self._block_low, part.min(axis=1), out=self._block_low)
-            np.maximum(self._block_high, part.max(axis=1), out=self._block_high)
             index, at = index + width, at + width
             if index % block == 0:
                 self._end_block()
@@ -215,44 +212,64 @@ class TouchTracker:
     def _end_block(self) -> None:
         """Holt's update of level and slope from a completed block's rest samples."""
         assert self._baseline is not None
-        level, slope, count = self._baseline, self._slope, self._block_count
+        cfg = self.config
+        part = np.concatenate(self._block_parts, axis=1)
+        self._block_parts = []
+        level, slope = self._baseline, self._slope
+        rest = part < (level + cfg.release_threshold)[:, None]
+        count = rest.sum(axis=1)
+        low, high = part.min(axis=1), part.max(axis=1)
         predicted = level + slope
-        mean = self._block_sum / np.maximum(count, 1)
-        weight = -np.expm1(count / self.config.baseline_block * math.log1p(-self._alpha))
+        mean = (part * rest).sum(axis=1) / np.maximum(count, 1)
+        weight = -np.expm1(count / cfg.baseline_block * math.log1p(-self._alpha))
         new = np.where(count > 0, predicted + weight * (mean - predicted), predicted)
         trend = np.where(count > 0, slope + self._beta * (new - level - slope), slope)
-        cfg = self.config
         # pressed a while, yet pressed and released on top of a floor within one block: the
         # floor is the new rest level (a re-seated sensor), and touches ride on it
         riding = (
             (count == 0)
             & (self._pressed >= self._settle_blocks)
-            & (self._block_high - self._block_low >= 2.0 * cfg.touch_threshold)
+            & (high - low >= 2.0 * cfg.touch_threshold)
         )
         self._pressed = np.where(count > 0, 0, self._pressed + 1)
         moved = self._pressed >= self._hold_blocks  # pressed too long: the rest level moved
         if moved.any() or riding.any():
-            new = np.where(moved, self._block_all / cfg.baseline_block, new)
-            new = np.where(riding, self._block_low, new)
+            new = np.where(moved, part.mean(axis=1), new)
+            new = np.where(riding, low, new)
             trend = np.where(moved | riding, 0.0, trend)
             self._pressed = np.where(moved | riding, 0, self._pressed)
         self._baseline, self._slope = new, trend
-        self._block_sum = np.zeros_like(self._block_sum)
-        self._block_count = np.zeros_like(self._block_count)
-        self._block_all = np.zeros_like(self._block_all)
-        self._block_low = np.full_like(self._block_low, np.inf)
-        self._block_high = np.full_like(self._block_high, -np.inf)
 
-    def _idle(self, height: NDArray[np.float64]) -> bool:
-        """Fast path: every sensor at rest before and throughout the chunk (nothing changes
-        but the quiet runs). False when the full state machine must run."""
-        if self._state.any() or self._run_above.any():
+    def _steady(self, height: NDArray[np.float64]) -> bool:
+        """Fast path: no contact can start or end in this chunk (sensors in contact stay at
+        or above the release threshold, the others below it with no onset run pending);
+        then only the runs, peaks and candidates move. False: the full machine must run."""
+        cfg = self.config
+        state = self._state
+        if not state.any():  # every sensor at rest: the leanest case
+            if self._run_above.any() or not bool((height < cfg.release_threshold).all()):
+                return False
+            self._run_below += height.shape[1]
+            self._candidate[self._run_below >= cfg.debounce] = -1
+            self._next_index += height.shape[1]
+            return True
+        if bool((self._run_above * ~state).any()):
             return False
-        if not bool((height < self.config.release_threshold).all()):
+        n = height.shape[1]
+        low_n = (height < cfg.release_threshold).sum(axis=1)
+        if not bool(np.where(state, low_n == 0, low_n == n).all()):
             return False
-        self._run_below += height.shape[1]
-        self._candidate[self._run_below >= self.config.debounce] = -1
-        self._next_index += height.shape[1]
+        above = height > cfg.touch_threshold
+        above_n = above.sum(axis=1)
+        last_not = n - 1 - np.argmin(above[:, ::-1], axis=1)  # the last sample not above
+        run = np.where(above_n == n, self._run_above + n, n - 1 - last_not)
+        self._run_above = np.where(state, run, 0)
+        self._peak = np.where(state, np.maximum(self._peak, height.max(axis=1)), self._peak)
+        first = np.where(above_n > 0, self._next_index + above.argmax(axis=1), -1)
+        self._candidate = np.where(state & (self._candidate < 0), first, self._candidate)
+        self._run_below = np.where(state, 0, self._run_below + n)
+        self._candidate[~state & (self._run_below >= cfg.debounce)] = -1
+        self._next_index += n
         return True
 
     def _process(
@@ -264,7 +281,7 @@ class TouchTracker:
     ) -> None:
         cfg = self.config
         height = x - baseline
-        if self._idle(height):
+        if self._steady(height):
             return
         above = height > cfg.touch_threshold
         run_above = _run_lengths(above, self._run_above)
@@ -276,7 +293,7 @@ class TouchTracker:
         last = np.maximum.accumulate(np.where(event >= 0, pos, -1), axis=1)
         state = np.where(
             last >= 0,
-            np.take_along_axis(event, np.maximum(last, 0), axis=1) == 1,
+            event[self._rows, np.maximum(last, 0)] == 1,
             self._state[:, None],
         )
         quiet = np.maximum.accumulate(np.where(run_below >= d, pos, -1), axis=1)

@@ -64,7 +64,7 @@ def as_finite_array(
     array = raw.astype(np.float64, copy=False)
     if array.size < min_size:
         raise InputError(f"{what} needs at least {min_size} values, got {array.size}")
-    if bool((np.abs(array) <= max_abs).all()):  # one pass: NaN compares false too
+    if not array.size or float(np.abs(array).max()) <= max_abs:  # NaN compares false
         return array
     finite = np.isfinite(array)
     if not finite.all():
