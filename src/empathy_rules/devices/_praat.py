@@ -15,8 +15,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from empathy_rules.devices._config import AudioConfig
-from empathy_rules.devices._video import MissingExtraError
 from empathy_rules.devices._yin import PitchTrack
+from empathy_rules.errors import MissingExtraError
 
 __all__ = ["PraatStream"]
 
@@ -25,9 +25,7 @@ def _parselmouth() -> Any:
     try:
         import parselmouth  # noqa: PLC0415  (optional extra)
     except ImportError:
-        raise MissingExtraError(
-            "the praat pitch tracker needs praat-parselmouth: pip install 'empathy-rules[praat]'"
-        ) from None
+        raise MissingExtraError("the praat pitch tracker", "praat-parselmouth", "praat") from None
     return parselmouth
 
 
