@@ -40,10 +40,11 @@ if TYPE_CHECKING:
         DecisionTree,
         EmotionModelSpec,
         FeatureDomain,
+        LearnerProfile,
         OnePlayerRules,
         TugOfWarRules,
     )
-    from empathy_rules.experiments import Questionnaire
+    from empathy_rules.experiments import Questionnaire, Survey
     from empathy_rules.language import Intention, Language, Meaning, Vocabulary
 
 __all__ = [
@@ -103,7 +104,9 @@ BUILTIN_KINDS = KindRegistry(
             ("emotion-games", "emotion-behaviours"),
             needs=("emotion-model", "decision-trees"),
         ),
+        KindRef("emotion-participants", "empathy_rules.emotion", _ONE, ("emotion-learners",)),
         KindRef("questionnaire", "empathy_rules.experiments", _ONE, ("questionnaires",)),
+        KindRef("survey", "empathy_rules.experiments", _ONE, ("surveys",)),
     ]
 )
 """The kinds of the knowledge layer and of every engine, in compile order."""
@@ -169,6 +172,11 @@ class EmotionSections:
         """The feature vocabulary: each input feature's type and range."""
         return self._sections.get("emotion-features")
 
+    @property
+    def learners(self) -> Entries[LearnerProfile]:
+        """Simulated participants who learn (``emotion-participants``) by name."""
+        return self._sections.get("emotion-learners")
+
 
 @dataclass(frozen=True, eq=True)
 class KnowledgeBase(CompiledRuleSet):
@@ -208,6 +216,11 @@ class KnowledgeBase(CompiledRuleSet):
     def questionnaires(self) -> Entries[Questionnaire]:
         """Semantic-differential questionnaires by name."""
         return self.sections.get("questionnaires")
+
+    @property
+    def surveys(self) -> Entries[Survey]:
+        """Multiple-choice surveys after a study (paper 001 §4.3) by name."""
+        return self.sections.get("surveys")
 
     def meaning(self, utterance: str, *, language_code: str | None = None) -> Meaning:
         """MEANING(u): the concept pair and intention of an utterance (see ``language``)."""

@@ -9,15 +9,22 @@ the results of N :class:`EmotionModel` runs.
 
 from __future__ import annotations
 
+import bisect
+import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from empathy_rules.emotion._model import EmotionModelSpec, WhileAbsorbed, check_thresholds
-from empathy_rules.emotion._trees import DecisionTree
+from empathy_rules.emotion._model import (
+    EmotionModelSpec,
+    WhileAbsorbed,
+    check_thresholds,
+    next_level,
+    target_level,
+)
+from empathy_rules.emotion._trees import SEARCH_UP_TO, DecisionTree, _check_number, _missing
 from empathy_rules.errors import InputError
 
 __all__ = ["BatchExpression", "EmotionBatch"]
@@ -27,20 +34,47 @@ IntArray = npt.NDArray[np.int64]
 BoolArray = npt.NDArray[np.bool_]
 
 
-@dataclass(frozen=True, eq=False)
-class BatchExpression:
-    """One step of N agents: the arrays behind N :class:`Expression` records."""
+_FIELDS = ("friend", "foe", "absorbed", "target", "level", "steps", "score", "self_absorbed")
+_DTYPES = (np.float64,) * 3 + (np.int64,) * 4 + (np.bool_,)
 
-    step: int
-    t: float
-    friend: FloatArray
-    foe: FloatArray
-    absorbed: FloatArray
-    target: IntArray
-    level: IntArray
-    steps: IntArray
-    score: IntArray
-    self_absorbed: BoolArray
+
+class BatchExpression:
+    """One step of N agents: the arrays behind N :class:`Expression` records.
+
+    ``friend``, ``foe``, ``absorbed`` (float64), ``target``, ``level``, ``steps``, ``score``
+    (int64) and ``self_absorbed`` (bool), one entry per agent. A small batch's scalar path
+    hands over tuples, turned into arrays when first read.
+    """
+
+    __slots__ = ("_data", "step", "t")
+
+    def __init__(self, step: int, t: float, *values: Any) -> None:
+        if len(values) != len(_FIELDS):
+            raise InputError(f"a batch expression needs {len(_FIELDS)} arrays")
+        self.step, self.t = step, t
+        self._data = list(values)
+
+    def _get(self, k: int) -> Any:
+        value = self._data[k]
+        if type(value) is not np.ndarray or value.dtype != _DTYPES[k]:
+            value = self._data[k] = np.asarray(value, dtype=_DTYPES[k])
+        return value
+
+    friend = property(lambda self: self._get(0), doc="s_friend per agent")
+    foe = property(lambda self: self._get(1), doc="s_foe per agent")
+    absorbed = property(lambda self: self._get(2), doc="s_absorbed per agent")
+    target = property(lambda self: self._get(3), doc="Figure 1's level per agent")
+    level = property(lambda self: self._get(4), doc="the expressed level per agent")
+    steps = property(lambda self: self._get(5), doc="motion towards the person per agent")
+    score = property(lambda self: self._get(6), doc="change in score per agent")
+    self_absorbed = property(lambda self: self._get(7), doc="True where self-absorbed")
+
+
+_new = object.__new__
+
+SCALAR_BELOW = 16
+"""Batches of fewer agents step agent by agent in plain Python (numpy's per-call overhead
+would cost more than the arithmetic); the arithmetic is the same either way."""
 
 
 def _per_agent(name: str, value: Any, n: int, default: Any, dtype: Any) -> npt.NDArray[Any]:
@@ -137,14 +171,7 @@ class EmotionBatch:
             raise InputError(f"`tree_index` must lie in [0, {len(self.trees)})")
         self.tree_index = index
         self._groups = [np.flatnonzero(index == k) for k in range(len(self.trees))]
-        self._friend_columns = _columns(self.friend_thresholds)
-        self._foe_columns = _columns(self.foe_thresholds)
-        limits = np.unique(self.rate_limit)
-        self._uniform_limit = int(limits[0]) if limits.size == 1 else None
-        self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
-        self._bottom = spec.levels[-1].level
-        self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
-        self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
+        self._setup()
         self.reset()
 
     @classmethod
@@ -193,19 +220,71 @@ class EmotionBatch:
 
     def reset(self) -> None:
         """Back to step 0: initial states, neutral levels."""
-        self.friend = self._initial[:, 0].copy()
-        self.foe = self._initial[:, 1].copy()
-        self.absorbed = self._initial[:, 2].copy()
-        self.level = np.zeros(self.n, dtype=np.int64)
-        self.held = np.zeros(self.n, dtype=np.int64)
+        n = self.n
+        self._friend = self._initial[:, 0].copy()
+        self._foe = self._initial[:, 1].copy()
+        self._absorbed = self._initial[:, 2].copy()
+        self._level = np.zeros(n, dtype=self._small)
+        self._held = np.zeros(n, dtype=np.int32)
+        self._rows: list[list[Any]] | None = None
+        if n < SCALAR_BELOW:  # friend, foe, absorbed, level, held per agent
+            self._rows = [[*map(float, row), 0, 0] for row in self._initial]
         self._step = 0
+
+    def _state(self, k: int) -> npt.NDArray[Any]:
+        if self._rows is not None:
+            return np.array([row[k] for row in self._rows], dtype=_DTYPES[k if k < 3 else 4])
+        state = (self._friend, self._foe, self._absorbed, self._level, self._held)[k]
+        return state if k < 3 else state.astype(np.int64)
+
+    friend = property(lambda self: self._state(0), doc="s_friend per agent")
+    foe = property(lambda self: self._state(1), doc="s_foe per agent")
+    absorbed = property(lambda self: self._state(2), doc="s_absorbed per agent")
+    level = property(lambda self: self._state(3), doc="the expressed level per agent")
+    held = property(lambda self: self._state(4), doc="steps the level has been held per agent")
+
+    def _setup(self) -> None:
+        """What each step reuses: threshold tables, the scalar path's per-agent parameters."""
+        self._friend_columns = _columns(self.friend_thresholds)
+        self._foe_columns = _columns(self.foe_thresholds)
+        self._shared_thresholds = all(isinstance(c, float) for c in self._friend_columns) and all(
+            isinstance(c, float) for c in self._foe_columns
+        )
+        self._friend_edges = np.array(self.friend_thresholds[0])
+        self._foe_edges = np.array(self.foe_thresholds[0])
+        limits = np.unique(self.rate_limit)
+        self._uniform_limit = int(limits[0]) if limits.size == 1 else None
+        dwells = np.unique(self.dwell)
+        self._uniform_dwell = int(dwells[0]) if dwells.size == 1 else None
+        spec = self.spec
+        self._absorbed_neutral = spec.while_absorbed is WhileAbsorbed.NEUTRAL
+        self._bottom = spec.levels[-1].level
+        # levels and their differences in bytes when they fit (at most ±63 each way)
+        widest = max(abs(spec.levels[0].level), abs(self._bottom))
+        self._small: Any = np.int8 if widest <= 63 else np.int16
+        self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
+        self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
+        self._steps_list = self._steps_table.tolist()
+        self._score_list = self._score_table.tolist()
+        self._params = [
+            (self.trees[int(self.tree_index[i])], float(self.w[i]),
+             tuple(self.friend_thresholds[i].tolist()), tuple(self.foe_thresholds[i].tolist()),
+             int(self.dwell[i]), int(self.rate_limit[i]))
+            for i in range(self.n if self.n < SCALAR_BELOW else 0)
+        ]  # fmt: skip
+        self._names = sorted({name for tree in self.trees for name in tree.features})
+        tree = self.trees[0]
+        one = self.n == 1 and bool(tree._plan) and tree.features == set(self._names)
+        self._one = tree if one else None
+        sizes = [self.n] if len(self.trees) == 1 else [g.size for g in self._groups]
+        self._defaults = [t.default_arrays(k) for t, k in zip(self.trees, sizes, strict=True)]
 
     def _inputs(self, features: Mapping[str, object]) -> tuple[FloatArray, FloatArray]:
         if len(self.trees) == 1:
-            return self.trees[0].evaluate_batch(features, self.n)
+            return self.trees[0].evaluate_batch(features, self.n, defaults=self._defaults[0])
         f_friend = np.empty(self.n)
         f_foe = np.empty(self.n)
-        for tree, idx in zip(self.trees, self._groups, strict=True):
+        for tree, idx, defaults in zip(self.trees, self._groups, self._defaults, strict=True):
             if idx.size == 0:
                 continue
             subset: dict[str, object] = {}
@@ -221,78 +300,223 @@ class EmotionBatch:
                         f"feature `{name}` must have shape ({self.n},), got {arr.shape}"
                     )
                 subset[name] = arr[idx]
-            friend, foe = tree.evaluate_batch(subset, idx.size, agents=idx)
+            friend, foe = tree.evaluate_batch(subset, idx.size, agents=idx, defaults=defaults)
             f_friend[idx] = friend
             f_foe[idx] = foe
         return f_friend, f_foe
 
     def step(self, features: Mapping[str, object]) -> BatchExpression:
         """Read one array per feature (length n), update every agent and return the arrays."""
-        if not isinstance(features, Mapping):
+        if type(features) is not dict and not isinstance(features, Mapping):
             raise InputError(f"batch features must be a mapping, got {type(features).__name__}")
+        if self._one is not None:
+            return self._one_step(features)
+        if self._rows is not None:
+            return self._scalar_step(features)
         f_friend, f_foe = self._inputs(features)
         spec = self.spec
         t = self._step / spec.rate
-        f_absorbed = spec.absorbed.value(t)
+        friend, foe, absorbed = self._update(f_friend, f_foe, spec.absorbed.value(t))
+        is_absorbed = absorbed > spec.absorbed.active_above
+        # masks multiplied in: a masked store is several times slower on a random mask
+        not_absorbed = ~is_absorbed if is_absorbed.any() else None  # None: nobody is absorbed
+        target = self._target(friend, foe)
+        if not_absorbed is not None:
+            target *= not_absorbed  # an absorbed agent's target is neutral
+        level = self._advance(target, is_absorbed, not_absorbed)
+        row = level - self._bottom
+        step = self._step
+        self._step = step + 1
+        return BatchExpression(
+            step, t, friend, foe, absorbed, target, level,
+            self._steps_table.take(row), self._score_table.take(row), is_absorbed,
+        )  # fmt: skip
+
+    def _update(
+        self, f_friend: FloatArray, f_foe: FloatArray, f_absorbed: float
+    ) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The scalar model's operations, in its order: ``s_i + w * f_i``, then divide by the
+        sum."""
         w = self.w
-        # the scalar model's operations, in its order: s_i + w * f_i, then divide by the sum
         friend = np.multiply(w, f_friend, out=f_friend)
-        friend += self.friend
+        friend += self._friend
         foe = np.multiply(w, f_foe, out=f_foe)
-        foe += self.foe
+        foe += self._foe
         absorbed = w * f_absorbed
-        absorbed += self.absorbed
+        absorbed += self._absorbed
         total = friend + foe
         total += absorbed
         friend /= total
         foe /= total
         absorbed /= total
-        self.friend, self.foe, self.absorbed = friend, foe, absorbed
-        is_absorbed = absorbed > spec.absorbed.active_above
-        # masks multiplied in: a masked store is several times slower on a random mask
-        not_absorbed = ~is_absorbed if is_absorbed.any() else None  # None: nobody is absorbed
-        # thresholds rise strictly, so the count of those passed is the level
-        target = np.zeros(self.n, dtype=np.int64)
+        self._friend, self._foe, self._absorbed = friend, foe, absorbed
+        return friend, foe, absorbed
+
+    def _target(self, friend: FloatArray, foe: FloatArray) -> IntArray:
+        """Figure 1's level: thresholds rise strictly, so the count of those passed is it."""
+        if self._shared_thresholds and self.n <= SEARCH_UP_TO:  # the count of thresholds < x
+            ups = np.searchsorted(self._friend_edges, friend, side="left")
+            downs = np.searchsorted(self._foe_edges, foe, side="left")
+            return np.where(ups > 0, ups, -downs)
+        # bytes: a comparison's bools read as int8 and added up, the foe side only where no
+        # friend threshold is passed
+        small = self._small
+        up = np.zeros(self.n, dtype=small)
         for column in self._friend_columns:
-            target += friend > column
+            up += (friend > column).view(np.int8)
+        down = np.zeros(self.n, dtype=small)
         for column in self._foe_columns:
-            target -= foe > column
-        if not_absorbed is not None:
-            target *= not_absorbed  # an absorbed agent's target is neutral
-        level = self.level
+            down += (foe > column).view(np.int8)
+        down *= up == 0
+        up -= down
+        return up
+
+    def _advance(
+        self, target: IntArray, is_absorbed: BoolArray, not_absorbed: BoolArray | None
+    ) -> IntArray:
+        """Dwell and rate limit towards ``target``; neutral at once while absorbed."""
+        level = self._level
         diff = target - level
-        move = self.held >= self.dwell
-        move |= is_absorbed
+        move = self._held >= (self._uniform_dwell or self.dwell)
+        if not_absorbed is not None:
+            move |= is_absorbed
         move &= diff != 0
-        if self._uniform_limit is not None:
-            np.clip(diff, -self._uniform_limit, self._uniform_limit, out=diff)
-        else:
-            np.clip(diff, -self.rate_limit, self.rate_limit, out=diff)
+        limit: Any = self._uniform_limit or self.rate_limit
+        np.minimum(diff, limit, out=diff)
+        np.maximum(diff, -limit, out=diff)
         diff *= move
-        level = level + diff
+        diff += level
         if self._absorbed_neutral and not_absorbed is not None:
             # neutral at once: overrides the rate limit and the dwell (an absorbed agent's
             # target is 0, so ``move`` already holds where level != 0)
-            level *= not_absorbed
-        held = self.held + 1
-        held[move] = 1
-        self.held = held
-        self.level = level
-        row = level - self._bottom
+            diff *= not_absorbed
+        held = self._held + 1
+        held *= ~move
+        held += move
+        self._held, self._level = held, diff
+        return diff
+
+    def _columns(self, features: Mapping[str, object]) -> dict[str, list[Any]]:
+        """One list of Python values per feature the trees read."""
+        n = self.n
+        columns: dict[str, list[Any]] = {}
+        for name in self._names:
+            raw = features.get(name)
+            if raw is None:
+                continue
+            if type(raw) is np.ndarray and raw.shape == (n,):
+                columns[name] = raw.tolist()
+                continue
+            arr = np.asarray(raw)
+            if arr.ndim == 0:
+                columns[name] = [arr.item()] * n
+            elif arr.shape != (n,):
+                raise InputError(f"feature `{name}` must have shape ({n},), got {arr.shape}")
+            else:
+                columns[name] = arr.tolist()
+        return columns
+
+    def _scalar_inputs(self, features: Mapping[str, object]) -> list[tuple[float, float]]:
+        """``(f_friend, f_foe)`` per agent, before any state changes (an error changes none)."""
+        columns = self._columns(features)
+        if len(self.trees) == 1:
+            found = self.trees[0].evaluate_columns(columns, self.n)
+            if found is not None:
+                return found
+        inputs = []
+        for i, params in enumerate(self._params):
+            record = {name: values[i] for name, values in columns.items()}
+            try:
+                inputs.append(params[0].evaluate(record))
+            except InputError as exc:
+                raise InputError(f"agent {i}: {exc}") from None
+        return inputs
+
+    def _one_input(self, tree: DecisionTree, features: Mapping[str, object]) -> tuple[float, float]:
+        """``(f_friend, f_foe)`` of a batch of one: each feature read once, its region found by
+        binary search (the checks of :meth:`DecisionTree.values`)."""
+        index = 0
+        for name, default, domain, lower, upper, edges, stride in tree._plan:
+            raw = features.get(name)
+            if type(raw) is np.ndarray and raw.shape == (1,):
+                x = raw.item()
+            elif raw is None:
+                x = default
+            else:
+                x = self._columns({name: raw})[name][0]
+            if x is None:
+                x = default
+                if x is None:
+                    raise _missing(name, tree.name, "the batch for agent 0")
+            if type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
+                try:
+                    x = _check_number(tree.name, name, x, domain)
+                except InputError as exc:
+                    raise InputError(f"agent 0: {exc}") from None
+            index += bisect.bisect_left(edges, x) * stride
+        table = tree._table
+        assert table is not None
+        return table.friend_list[index], table.foe_list[index]
+
+    def _one_step(self, features: Mapping[str, object]) -> BatchExpression:
+        """A batch of one agent: :class:`EmotionModel`'s arithmetic on one row, no lists."""
+        assert self._one is not None and self._rows is not None
+        f_friend, f_foe = self._one_input(self._one, features)
+        spec = self.spec
+        t = self._step / spec.rate
+        _, w, up, down, dwell, limit = self._params[0]
+        row = self._rows[0]
+        friend = row[0] + w * f_friend
+        foe = row[1] + w * f_foe
+        absorbed = row[2] + w * spec.absorbed.value(t)
+        total = friend + foe + absorbed
+        friend /= total
+        foe /= total
+        absorbed /= total
+        is_absorbed = absorbed > spec.absorbed.active_above
+        target = 0 if is_absorbed else target_level(friend, foe, up, down)
+        level, held = next_level(
+            dwell, limit, row[3], row[4], target, is_absorbed, self._absorbed_neutral
+        )
+        row[:] = friend, foe, absorbed, level, held
+        k = level - self._bottom
         step = self._step
         self._step = step + 1
-        return BatchExpression(
-            step,
-            t,
-            friend,
-            foe,
-            absorbed,
-            target,
-            level,
-            self._steps_table[row],
-            self._score_table[row],
-            is_absorbed,
-        )
+        out: BatchExpression = _new(BatchExpression)
+        out.step, out.t = step, t
+        out._data = [(friend,), (foe,), (absorbed,), (target,), (level,),
+                     (self._steps_list[k],), (self._score_list[k],), (is_absorbed,)]  # fmt: skip
+        return out
+
+    def _scalar_step(self, features: Mapping[str, object]) -> BatchExpression:
+        """A small batch, agent by agent: :class:`EmotionModel`'s arithmetic, no numpy."""
+        inputs = self._scalar_inputs(features)
+        spec = self.spec
+        t = self._step / spec.rate
+        f_absorbed = spec.absorbed.value(t)
+        active, neutral, bottom = spec.absorbed.active_above, self._absorbed_neutral, self._bottom
+        out: list[tuple[Any, ...]] = []
+        assert self._rows is not None
+        for row, (_, w, up, down, dwell, limit), (f_friend, f_foe) in zip(
+            self._rows, self._params, inputs, strict=True
+        ):
+            friend = row[0] + w * f_friend
+            foe = row[1] + w * f_foe
+            absorbed = row[2] + w * f_absorbed
+            total = friend + foe + absorbed
+            friend /= total
+            foe /= total
+            absorbed /= total
+            is_absorbed = absorbed > active
+            target = 0 if is_absorbed else target_level(friend, foe, up, down)
+            level, held = next_level(dwell, limit, row[3], row[4], target, is_absorbed, neutral)
+            row[:] = friend, foe, absorbed, level, held
+            k = level - bottom
+            out.append((friend, foe, absorbed, target, level, self._steps_list[k],
+                        self._score_list[k], is_absorbed))  # fmt: skip
+        step = self._step
+        self._step = step + 1
+        return BatchExpression(step, t, *zip(*out, strict=True))
 
     def faces(self, level: IntArray) -> list[str]:
         """The face name for each level in ``level``."""

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from empathy_rules.experiments._questionnaire import SECTION as QUESTIONNAIRES
 from empathy_rules.experiments._questionnaire import compile_questionnaires
+from empathy_rules.experiments._survey import SECTION as SURVEYS
+from empathy_rules.experiments._survey import compile_surveys
 from empathy_rules.knowledge import Kind
 
 __all__ = ["KINDS"]
@@ -16,5 +18,13 @@ KINDS: tuple[Kind, ...] = (
         compile_questionnaires,
         description="semantic-differential questionnaires: adjective pairs, factors, TC_n",
         sections=(QUESTIONNAIRES,),
+    ),
+    Kind(
+        "survey",
+        frozenset({1}),
+        "survey.schema.json",
+        compile_surveys,
+        description="multiple-choice surveys after a study (paper 001 §4.3)",
+        sections=(SURVEYS,),
     ),
 )
