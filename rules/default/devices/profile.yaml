@@ -16,9 +16,12 @@ profiles:
       release_threshold: 0.12    # ... and ends below this (hysteresis)
       debounce: 3                # samples an edge must hold (30 ms)
       baseline:
-        time_constant: 2.0       # seconds; the baseline follows slower drift only
+        time_constant: 1.0       # seconds; the level follows the rest samples this slowly
         update_every: 100        # samples between baseline updates (1 s)
         init_samples: 5          # the median of the first samples starts the baseline
+        trend_time_constant: 5.0 # seconds; the slope of a drifting rest level (Holt's trend)
+        max_hold: 45.0           # seconds pressed without rest: a moved rest level, not a touch
+        rest_settle: 3.0         # seconds pressed, then touches riding on a floor: the floor is the rest level
       gesture_gap: 0.6           # seconds between contacts of one gesture
       sensors:                   # row order of a samples array
         - {id: head, position: HEAD, neighbours: [left-hand, right-hand, abdomen]}
@@ -39,15 +42,23 @@ profiles:
       channels: 1
       min_sample_rate: 8000      # recordings below are refused; others are analysed at their rate
       clip_level: 0.999          # |sample| counted as clipped
-      pitch:                     # YIN (de Cheveigné & Kawahara 2002)
+      pitch:
+        # YIN candidates joined by a Viterbi path (Boersma 1993's path finder, as in Praat and
+        # pYIN); `tracker: praat` uses Praat itself (the `praat` extra) with these numbers.
+        tracker: yin
         fmin: 60.0               # Hz; a human voice lies within 60..500 Hz
         fmax: 500.0
         window: 0.025            # s integration window
         hop: 0.01                # s between frames
-        threshold: 0.15          # absolute threshold on the normalised difference
-        fallback_margin: 0.1     # no dip below threshold: first dip this close to the minimum
-        voicing_threshold: 0.4   # aperiodicity below which a frame is voiced
-        energy_gate_db: -50.0    # dBFS below which a frame is unvoiced
+        analysis_rate: 8000.0    # Hz; decimated by the whole factor bringing the rate nearest this
+        candidates: 5            # deepest d'(τ) minima per frame the path chooses from
+        octave_cost: 0.02        # strength bonus per octave up (undertones lose; Praat: 0.01)
+        octave_jump_cost: 0.35   # path cost per octave of a voiced step (per 10 ms; Praat's)
+        voiced_unvoiced_cost: 0.14   # path cost of a voicing change (per 10 ms; Praat's)
+        voicing_threshold: 0.45  # strength of the unvoiced choice: 1 − d' must beat it
+        energy_gate_db: -50.0    # dBFS; quieter frames add up to 2 to the unvoiced strength
+        lookahead: 0.15          # s of later frames seen before a frame is decided
+        pitch_memory: 0.1        # s; a voice resuming after a gap is held to the pitch it left
       features:
         window: 1.0              # s: "average pitch in the last second" (paper 001 §3.2)
         min_voiced_frames: 3     # fewer voiced frames in the window: no pitch summaries
@@ -64,6 +75,8 @@ profiles:
         prior_bpm: 120.0         # log-normal tempo prior against octave errors
         prior_octaves: 1.0
         min_confidence: 0.35     # below this, no BPM (speech has no tempo)
+        peak_ratio: 10.0         # onsets must reach this many times the envelope's median (tones: no tempo)
+        double_ratio: 0.25       # half the beat lag this periodic: the faster level is the beat
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640
@@ -80,3 +93,15 @@ profiles:
         window: 7                # steps: "computed over a seven step period" (paper 001 §3.2)
         still_px: 1.5            # mean face motion below this (px/step) is no motion
         continuous_consistency: 0.6   # |Σv| / Σ|v| at or above this is continuous, else jitter
+      tracking:                  # the face is followed, not re-detected (see docs/devices.md)
+        search: 0.5              # detect within this many face sizes around the track (full resolution)
+        detect_every: 5          # frames between detections while registration holds the face
+        gate: 0.35               # a box counts when its centre is within this many face widths ...
+        size_ratio: 1.3          # ... and its width within this ratio of the track's
+        max_jump: 0.5            # face widths per frame beyond which a displacement is rejected
+        lost_after: 3            # frames without the face before the track is dropped
+        anchor: 0.05             # share of the way a consistent box pulls the track per frame
+        min_peak: 0.05           # phase-correlation peak below which registration is not trusted
+        min_texture: 4.0         # grey-level spread a patch needs to be registered
+        min_cutoff: 1.0          # Hz: one-euro filter on detector centres (no texture to register)
+        beta: 0.5                # one-euro speed coefficient (s/px: the cut-off rises with speed)

@@ -38,8 +38,12 @@ VISUAL_FEATURES: tuple[str, ...] = (
     "face_continuous_motion",
     "face_no_motion",
     "face_motion_variance",
+    "face_region_motion",
+    "face_brightness",
 )
-"""Keys of a visual feature record (the ten of paper 001 §3.2, position split into x and y)."""
+"""Keys of a visual feature record: the ten of paper 001 §3.2 (position split into x and y),
+with "motion on the screen **or face**" and "brightness of screen **or face**" as both
+whole-frame (``screen_motion``, ``brightness``) and face-region features."""
 
 AUDIO_FEATURES: tuple[str, ...] = (
     "bpm",
@@ -97,21 +101,33 @@ class TouchConfig:
 
     Pressures are in the sensors' own units; thresholds are heights above the tracked
     baseline. A contact starts after ``debounce`` samples above ``touch_threshold`` and ends
-    after ``debounce`` samples below ``release_threshold`` (hysteresis). The baseline is the
-    median of the first ``baseline_init`` samples and then follows slow drift as an
-    exponential average with time constant ``baseline_time_constant`` seconds, updated every
-    ``baseline_block`` samples from the samples below the release threshold only — a
-    contact, whose pressure stays above it, never enters the baseline.
+    after ``debounce`` samples below ``release_threshold`` (hysteresis).
+
+    The baseline is the median of the first ``baseline_init`` samples, then a Holt linear
+    trend (a level and a slope) updated every ``baseline_block`` samples from the samples
+    below the release threshold: the level with time constant ``baseline_time_constant``
+    seconds, the slope with ``baseline_trend_time_constant``. While a sensor is pressed
+    (no sample of a block below release) the level moves along the slope only, so a rest
+    level drifting under a contact is still followed and a contact never enters the
+    baseline. A rest level that moved up (a re-seated sensor) shows as a sensor pressed for
+    ``rest_settle`` seconds whose pressure still rises and falls by twice the touch
+    threshold within one block (touches riding on a floor): the baseline restarts at that
+    floor. A sensor pressed for ``max_hold`` seconds in a row is a moved rest level too.
+
+    Every default equals the bundled profile (``rules/default/devices/profile.yaml``).
     """
 
-    sample_rate: float
-    touch_threshold: float
-    release_threshold: float
-    debounce: int
-    sensors: tuple[TouchSensor, ...]
-    baseline_time_constant: float = 5.0
+    sample_rate: float = 100.0
+    touch_threshold: float = 0.25
+    release_threshold: float = 0.12
+    debounce: int = 3
+    sensors: tuple[TouchSensor, ...] = ()
+    baseline_time_constant: float = 1.0
     baseline_block: int = 100
     baseline_init: int = 5
+    baseline_trend_time_constant: float = 5.0
+    max_hold: float = 45.0
+    rest_settle: float = 3.0
     gesture_gap: float = 0.6
     gestures: tuple[GestureRule, ...] = ()
 
@@ -168,10 +184,16 @@ class AudioConfig:
     fmax: float = 500.0
     window: float = 0.025
     hop: float = 0.01
-    yin_threshold: float = 0.15
-    fallback_margin: float = 0.1
-    voicing_threshold: float = 0.4
+    tracker: str = "yin"
+    analysis_rate: float = 8_000.0
+    candidates: int = 5
+    octave_cost: float = 0.02
+    octave_jump_cost: float = 0.35
+    voiced_unvoiced_cost: float = 0.14
+    voicing_threshold: float = 0.45
     energy_gate_db: float = -50.0
+    lookahead: float = 0.15
+    pitch_memory: float = 0.1
     feature_window: float = 1.0
     min_voiced_frames: int = 3
     mode_bin_cents: float = 100.0
@@ -187,6 +209,8 @@ class AudioConfig:
     bpm_prior: float = 120.0
     bpm_prior_octaves: float = 1.0
     rhythm_min_confidence: float = 0.35
+    rhythm_peak_ratio: float = 10.0
+    rhythm_double_ratio: float = 0.25
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:
@@ -213,6 +237,17 @@ class VideoConfig:
     motion_window: int = 7
     still_px: float = 1.5
     continuous_consistency: float = 0.6
+    track_search: float = 0.5
+    track_detect_every: int = 5
+    track_gate: float = 0.35
+    track_size_ratio: float = 1.3
+    track_max_jump: float = 0.5
+    track_lost_after: int = 3
+    track_anchor: float = 0.05
+    track_min_peak: float = 0.05
+    track_min_texture: float = 4.0
+    track_min_cutoff: float = 1.0
+    track_beta: float = 0.5
 
 
 @dataclass(frozen=True)
