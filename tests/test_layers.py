@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -12,7 +13,8 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_the_import_contracts_hold() -> None:
-    command = shutil.which("lint-imports")
+    beside = Path(sys.executable).with_name("lint-imports")  # the venv's, even when not on PATH
+    command = str(beside) if beside.is_file() else shutil.which("lint-imports")
     if command is None:
         pytest.skip("import-linter is not installed (pip install -e '.[dev]')")
     result = subprocess.run(
