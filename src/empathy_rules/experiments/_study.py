@@ -376,12 +376,7 @@ def simulate_study(
     from empathy_rules.emotion import OnePlayerRules, play_one_player  # noqa: PLC0415
     from empathy_rules.testing._participants import StochasticParticipant  # noqa: PLC0415
 
-    if isinstance(participants, bool) or not isinstance(participants, int) or participants < 2:
-        raise InputError(f"participants must be a whole number >= 2, not {participants!r}")
-    if not isinstance(trials_per_behaviour, int) or trials_per_behaviour < 1:
-        raise InputError(f"trials_per_behaviour must be >= 1, not {trials_per_behaviour!r}")
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise InputError(f"seed must be a whole number >= 0, not {seed!r}")
+    _check_design(participants, trials_per_behaviour, seed)
     if learner is not None:
         from empathy_rules.experiments._learning import design, learning_study  # noqa: PLC0415
 
@@ -430,6 +425,16 @@ def simulate_study(
                 if progress is not None:
                     progress(done, total)
     return out
+
+
+def _check_design(participants: int, trials_per_behaviour: int, seed: int) -> None:
+    """The study's size and seed are whole numbers in range, or :class:`InputError`."""
+    if isinstance(participants, bool) or not isinstance(participants, int) or participants < 2:
+        raise InputError(f"participants must be a whole number >= 2, not {participants!r}")
+    if not isinstance(trials_per_behaviour, int) or trials_per_behaviour < 1:
+        raise InputError(f"trials_per_behaviour must be >= 1, not {trials_per_behaviour!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"seed must be a whole number >= 0, not {seed!r}")
 
 
 def box_plots(
