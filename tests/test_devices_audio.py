@@ -462,7 +462,7 @@ def test_tempo_of_metronomes_within_4_percent(kind: str, bpm: float) -> None:
 
 @pytest.mark.parametrize("f0", [130.0, 150.0, 220.0])
 def test_steady_and_vibrato_tones_have_no_tempo(f0: float) -> None:
-    """Issue 12: steady harmonic tones read 120 BPM at confidence ≈ 1 (their flux ripples)."""
+    """Steady harmonic tones read 120 BPM at confidence ≈ 1 (their flux ripples)."""
     t = np.arange(9 * SR) / SR
     for track in (np.full(t.size, f0), f0 * 2 ** (0.5 / 12 * np.sin(2 * np.pi * 5.5 * t))):
         records = list(audio_feature_steps(0.3 * _harmonic(track), SR, _config()))

@@ -1,4 +1,4 @@
-"""Hostile device inputs (issue 18 items 6, 7, 13): a clear error, bounded memory, no traceback."""
+"""Hostile device inputs: a clear error, bounded memory, no traceback."""
 
 from __future__ import annotations
 

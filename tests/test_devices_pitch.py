@@ -1,6 +1,6 @@
 """Pitch against references: Praat (praat-parselmouth) on espeak-ng speech, known-f0 signals.
 
-The figures are issue 12's: on TTS speech at 16-48 kHz, gross pitch error <= 5 %, voicing
+The figures required: on TTS speech at 16-48 kHz, gross pitch error <= 5 %, voicing
 agreement >= 85 %, per-step ``pitch_variance`` within 0.5-2x of Praat's on >= 90 % of steps,
 P band agreement >= 95 %, ``pitch_mean`` within 50 cents on >= 95 %; pitches never outside
 [fmin, fmax]; frame times unbiased (<= 5 ms) on glides; at 0 dB SNR a periodic signal is

@@ -170,7 +170,7 @@ NUMBERS_OK = {
 def test_device_numbers_are_finite_and_in_range_at_check_time(
     write_rule_set: WriteRuleSet, key: str, value: str, line: int
 ) -> None:
-    """Issue 18 item 5: numbers that used to pass `check` and then crash or hang at run time."""
+    """Numbers that used to pass `check` and then crash or hang at run time."""
     concepts = bundled("rules/default/concepts.yaml").read_text(encoding="utf-8")
     text = NUMBERS.format(**{**NUMBERS_OK, key: value})
     root = write_rule_set({"concepts.yaml": concepts, "devices.yaml": text})

@@ -294,7 +294,7 @@ def _precision_recall(
 
 @pytest.mark.parametrize("change", ["drift", "step-down", "step-up"])
 def test_the_baseline_keeps_learning_under_drift_and_steps(change: str) -> None:
-    """A rest level drifting 0.03 units/s, or stepping by ±0.3, is followed (issue 12)."""
+    """A rest level drifting 0.03 units/s, or stepping by ±0.3, is followed."""
     cfg = _config()
     stream = simulate_touch_stream(1, rate=cfg.sample_rate, duration=300.0)
     x = stream.samples.copy()

@@ -200,7 +200,7 @@ def _band(m: float) -> int:
 
 @pytest.mark.parametrize("noise", [0.0, 8.0])
 def test_face_motion_of_a_photo_moved_by_known_offsets(noise: float) -> None:
-    """Issue 12: mean error ≤ 1 px, M ≤ 0.2 on ≥ 90 % of still steps, band right on ≥ 80 %."""
+    """Face tracking: mean error ≤ 1 px, M ≤ 0.2 on ≥ 90 % of still steps, band right on ≥ 80 %."""
     cfg = _config()
     detector = HaarFaceDetector(cfg)
     errors: list[float] = []
