@@ -1,12 +1,15 @@
 """``empathy-rules chat``: an interactive session in the terminal (or scripted on stdin).
 
 The robot asks; type an answer. Commands: ``:touch POSITION`` (before answering; several
-allowed), ``:silence`` (no answer), ``:explain`` (the last turn's trace), ``:quit``.
+allowed), ``:silence`` (no answer), ``:explain`` (the last turn's trace), ``:help``, ``:quit``.
+An answer (or touch) typed after the answer window (``--answer-window``, default the
+question's) is read as silence (or ignored), and chat says so at once.
 
 At a terminal, answers are read with :func:`input`, so ``readline`` gives line editing and
 history (kept in ``--history FILE``, by default ``$XDG_CACHE_HOME/empathy_rules/chat_history``;
 ``--history off`` keeps none; a history file that cannot be read or written is skipped
-silently). When stdin is not a terminal, each line of it is one answer (scripted input).
+silently). When stdin is not a terminal, each line of it is one answer (scripted input),
+echoed after ``you:`` so the transcript reads as a dialogue.
 """
 
 from __future__ import annotations
@@ -15,20 +18,32 @@ import argparse
 import contextlib
 import os
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
-from empathy_rules.cli._common import add_session_options, load_rules
-from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch
+from empathy_rules.cli._common import add_answer_window_option, add_session_options, load_rules
+from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch, Turn
 from empathy_rules.errors import InputError
 
 NAME = "chat"
 HELP = "talk with the robot in the terminal (scripted input works too)"
-COMMANDS = ":touch POSITION, :silence, :explain, :quit"
+COMMANDS = ":touch POSITION, :silence, :explain, :help, :quit"
+HELP_TEXT = """\
+  type an answer and press Enter; an empty line or :silence is no answer
+  :touch POSITION   touch the robot before answering (head, left-hand, ...; repeatable)
+  :silence          answer nothing
+  :explain          the last turn's decision trace
+  :help             this list
+  :quit             end the session (end of input does too)
+"""
 PROMPT = "> "
 HISTORY_LENGTH = 1000
 OFF = ("", "off", "none", "no")
+
+CLOCK: Callable[[], float] = time.monotonic
+"""The session's clock (seconds); tests replace it to type an answer late without waiting."""
 
 Reader = Callable[[], str | None]
 """Reads one answer line (without its newline), or None at the end of input."""
@@ -37,6 +52,12 @@ Reader = Callable[[], str | None]
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
     add_session_options(parser)
+    parser.add_argument(
+        "--session",
+        default=None,
+        help="session id in the log (default: a unique name: robot, UTC time, process, suffix)",
+    )
+    add_answer_window_option(parser)
     parser.add_argument(
         "--history",
         metavar="FILE",
@@ -109,18 +130,39 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     log = InteractionLogWriter(args.log) if args.log else None
     save_history: Callable[[], None] = _keep_no_history
     try:
-        conversation = Conversation(kb, policy=args.policy, seed=args.seed, log=log)
+        conversation = Conversation(
+            kb,
+            policy=args.policy,
+            seed=args.seed,
+            log=log,
+            session=args.session,
+            speech_order=args.speech_order,
+            answer_window=args.answer_window,
+            clock=CLOCK,
+        )
         # input() is what readline hooks: use it when the session's stdin is the terminal
         if stdin is sys.stdin and _isatty(stdin):
             read, save_history = terminal_reader(history_file(args.history))
         else:
-            read = stream_reader(stdin)
+            read = _echoed(stream_reader(stdin), out)
         out.write(f"(answer the robot; commands: {COMMANDS})\n")
         return _session(conversation, questions, read, out)
     finally:
         save_history()
         if log is not None:
             log.close()
+
+
+def _echoed(read: Reader, out: TextIO) -> Reader:
+    """Scripted input shown after ``you:``, as a person at a terminal would see it."""
+
+    def echo() -> str | None:
+        line = read()
+        if line is not None:
+            out.write(f"you: {line}\n")
+        return line
+
+    return echo
 
 
 def _keep_no_history() -> None:
@@ -150,6 +192,9 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
             text = line.strip()
             if text == ":quit":
                 return 0
+            if text in (":help", ":?"):
+                out.write(HELP_TEXT)
+                continue
             if text == ":explain":
                 out.write((last.trace.explain() if last else "(no turn yet)") + "\n")
                 continue
@@ -159,7 +204,8 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
                     out.write("usage: :touch POSITION\n")
                     continue
                 try:
-                    touches.append(Touch(conversation.touch_positions.resolve(position)))
+                    where = conversation.touch_positions.resolve(position)
+                    touches.append(Touch(where, onset=conversation.clock()))
                 except InputError as exc:
                     out.write(f"error: {exc}\n")
                 continue
@@ -167,13 +213,30 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
                 out.write(f"unknown command {text}; commands: {COMMANDS}\n")
                 continue
             utterance = None if text in (":silence", "") else line
+            said = conversation.clock()
             try:
-                last = conversation.respond(turn, utterance, touches)
+                last = conversation.respond(turn, utterance, touches, said_at=said)
             except InputError as exc:
                 out.write(f"error: {exc}\n")
                 continue
+            _say_if_late(turn, last, said, out)
             attrs = ", ".join(
                 a for a in (last.answer and last.answer.value, last.touch and last.touch.value) if a
             )
             out.write(f"robot: {last.text}  ({attrs})\n")
             break
+
+
+def _say_if_late(turn: Turn, response: Response, said: float, out: TextIO) -> None:
+    """Lateness is shown when it happens, not only in ``:explain``."""
+    end = turn.window[1]
+    ignored = response.trace.touch is not None and bool(response.trace.touch.ignored)
+    if not response.trace.late and not ignored:
+        return
+    what = "your answer was read as silence" if response.trace.late else "touches ignored"
+    if response.trace.late and ignored:
+        what += ", touches ignored"
+    out.write(
+        f"(late: {said - turn.asked_at:.1f} s after the question; the answer window is "
+        f"{turn.seconds:g} s ({said - end:.1f} s over): {what})\n"
+    )

@@ -8,7 +8,13 @@ from collections.abc import Callable
 
 from empathy_rules import KnowledgeBase, load
 
-__all__ = ["add_rules_option", "add_session_options", "finite_float", "load_rules"]
+__all__ = [
+    "add_answer_window_option",
+    "add_rules_option",
+    "add_session_options",
+    "finite_float",
+    "load_rules",
+]
 
 
 def finite_float(low: float | None = None, high: float | None = None) -> Callable[[str], float]:
@@ -64,6 +70,25 @@ def add_session_options(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--seed", type=int, default=None, help="seed for SPEECH variants")
     parser.add_argument("--log", metavar="FILE", help="append the interaction log (JSON Lines)")
+    parser.add_argument(
+        "--speech-order",
+        choices=("random", "cycle"),
+        default="random",
+        help="SPEECH variants: random (never the same twice running; default) or cycle "
+        "(in the order written)",
+    )
+
+
+def add_answer_window_option(parser: argparse.ArgumentParser) -> None:
+    """``--answer-window SECONDS``: how long an answer may take (default: the question's)."""
+    parser.add_argument(
+        "--answer-window",
+        type=finite_float(low=0.001),
+        default=None,
+        metavar="SECONDS",
+        help="seconds the person has to answer; later is read as silence "
+        "(default: each question's answer_window)",
+    )
 
 
 def load_rules(args: argparse.Namespace) -> KnowledgeBase:

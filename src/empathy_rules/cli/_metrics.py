@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules.errors import InputError
@@ -12,7 +14,9 @@ from empathy_rules.experiments import (
     EXAMPLE_LABEL,
     EXAMPLE_MEASURES,
     EXAMPLES,
+    TEMPLATE_COLUMNS,
     analyse_questionnaire,
+    annotation_template,
     box_plots,
     example_file,
     example_reference,
@@ -123,6 +127,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
             choices=[e for e in EXAMPLES if name in EXAMPLE_MEASURES[e]],
             help="run on a bundled example data set (constructed, not the paper's data)",
         )
+    n = measures.add_parser(
+        "annotate", help="write the annotation CSV template (a row per component) from logs"
+    )
+    n.add_argument("logs", nargs="+", metavar="LOG", help="interaction logs, or folders of them")
+    n.add_argument("-o", "--output", metavar="CSV", help="write here (default: standard output)")
+    n.add_argument("--skip-bad", action="store_true", help="leave bad log lines out, named")
 
 
 class _Bar:
@@ -165,8 +175,34 @@ def _usage(err: TextIO, message: str) -> int:
     return 2
 
 
+def _annotate(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """``metrics annotate``: the CSV an observer fills in, one row per logged component."""
+    log = read_interaction_logs(list(args.logs), skip_bad=args.skip_bad)
+    for row in log.skipped:
+        err.write(f"left out: {row}\n")
+    rows = annotation_template(log)
+    if args.output:
+        try:
+            with Path(args.output).open("w", encoding="utf-8", newline="") as stream:
+                _write_template(stream, rows)
+        except OSError as exc:
+            raise InputError(f"cannot write {args.output}: {exc.strerror}") from None
+        err.write(f"wrote {len(rows)} component{'s' * (len(rows) != 1)} to {args.output}\n")
+    else:
+        _write_template(out, rows)
+    return 0
+
+
+def _write_template(stream: TextIO, rows: list[dict[str, str]]) -> None:
+    writer = csv.DictWriter(stream, TEMPLATE_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+
+
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one measure and print its report."""
+    if args.measure == "annotate":
+        return _annotate(args, out, err)
     note = ""
     example = getattr(args, "example", None)
     if example is not None:

@@ -6,7 +6,12 @@ import argparse
 import json
 from typing import TextIO
 
-from empathy_rules.cli._common import add_rules_option, load_rules
+from empathy_rules.cli._common import (
+    add_answer_window_option,
+    add_rules_option,
+    finite_float,
+    load_rules,
+)
 from empathy_rules.dialogue import Conversation, Touch, tick_clock
 
 NAME = "respond"
@@ -34,6 +39,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--policy", default="combined", help="response policy: combined (default), tbc or dbc"
     )
     parser.add_argument("--seed", type=int, default=0, help="seed for choosing SPEECH variants")
+    add_answer_window_option(parser)
+    parser.add_argument(
+        "--answered-after",
+        type=finite_float(low=0),
+        default=None,
+        metavar="SECONDS",
+        help="the person answers (and touches) this long after the question (default: at once)",
+    )
+    parser.add_argument(
+        "--speech-order",
+        choices=("random", "cycle"),
+        default="random",
+        help="SPEECH variants: random (default) or cycle (the first, in the order written)",
+    )
     parser.add_argument("--json", action="store_true", help="print the turn as JSON")
     parser.add_argument("--explain", action="store_true", help="print the decision trace")
 
@@ -41,9 +60,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Ask, answer, print."""
     kb = load_rules(args)
-    conversation = Conversation(kb, policy=args.policy, seed=args.seed, clock=tick_clock())
+    conversation = Conversation(
+        kb,
+        policy=args.policy,
+        seed=args.seed,
+        clock=tick_clock(),
+        speech_order=args.speech_order,
+        answer_window=args.answer_window,
+    )
     turn = conversation.ask(args.question)
-    response = conversation.respond(turn, args.utterance, [Touch(p) for p in args.touch])
+    said = None if args.answered_after is None else turn.asked_at + args.answered_after
+    onset = said if said is not None else None
+    response = conversation.respond(
+        turn, args.utterance, [Touch(p, onset=onset) for p in args.touch], said_at=said
+    )
     if args.json:
         json.dump(response.to_json(), out, ensure_ascii=False, indent=2)
         out.write("\n")
@@ -58,6 +88,11 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         f"touch {response.touch.value}" if response.touch else "",
     ]
     out.write("       (" + ", ".join(a for a in attrs if a) + f"; policy {response.policy})\n")
+    if response.trace.late:
+        out.write(
+            f"       (late: answered {args.answered_after:g} s after the question; the answer "
+            f"window is {turn.seconds:g} s: read as silence)\n"
+        )
     if args.explain:
         out.write(response.trace.explain() + "\n")
     return 0

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import TextIO
 
-from empathy_rules.cli._common import add_session_options, load_rules
+from empathy_rules.cli._common import add_answer_window_option, add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLogWriter
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import WizardConsole
@@ -18,7 +18,10 @@ HELP = "Wizard-of-Oz console: type the observed answer/touch attributes, the rob
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
     add_session_options(parser)
-    parser.add_argument("--session", default="wizard", help="session id in the log")
+    parser.add_argument(
+        "--session", default=None, help="session id in the log (default: a unique name)"
+    )
+    add_answer_window_option(parser)
     parser.add_argument("--turns", type=int, default=None, help="stop after this many turns")
     parser.add_argument(
         "--questionnaire",
@@ -45,7 +48,14 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     log = InteractionLogWriter(args.log) if args.log else None
     try:
         conversation = Conversation(
-            kb, policy=args.policy, seed=args.seed, log=log, session=args.session, wizard=True
+            kb,
+            policy=args.policy,
+            seed=args.seed,
+            log=log,
+            session=args.session,
+            wizard=True,
+            speech_order=args.speech_order,
+            answer_window=args.answer_window,
         )
         console = WizardConsole(
             conversation,

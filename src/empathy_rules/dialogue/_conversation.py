@@ -7,11 +7,13 @@ immutable, so many conversations may run at once, from many threads.
 
 from __future__ import annotations
 
+import datetime
 import functools
 import itertools
 import math
 import os
 import random
+import secrets
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -52,11 +54,18 @@ class Turn:
     asked_at: float
     component: int
     session: str
+    answer_window: float | None = None
+    """Seconds the answer may take (None: the question's ``answer_window``)."""
+
+    @property
+    def seconds(self) -> float:
+        """How long the answer window is."""
+        return self.question.answer_window if self.answer_window is None else self.answer_window
 
     @property
     def window(self) -> tuple[float, float]:
         """The answer window on the conversation's clock."""
-        return (self.asked_at, self.asked_at + self.question.answer_window)
+        return (self.asked_at, self.asked_at + self.seconds)
 
 
 @dataclass(frozen=True, slots=True)
@@ -96,6 +105,12 @@ class Response:
         }
 
 
+def default_session(robot: str) -> str:
+    """A session name no other conversation shares: ``ROBOT-YYYYmmddTHHMMSSZ-PID-XXXX``."""
+    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
+    return f"{robot}-{stamp}-{os.getpid()}-{secrets.token_hex(2)}"
+
+
 class Conversation:
     """One robot–human session over a shared knowledge base.
 
@@ -105,6 +120,11 @@ class Conversation:
     ``log`` is an :class:`InteractionLogWriter`, a path (``str`` or ``os.PathLike``) to append JSON
     Lines records to, or a text stream with ``write``.
     ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
+    ``answer_window`` (seconds) replaces every question's own ``answer_window``; an answer
+    after it is read as silence, its touches outside it are ignored, and the log's HUMAN
+    REACTION says ``"late": true`` with the window's length.
+    ``session`` names the session in the log; by default a name unique to this conversation
+    (robot, UTC time, process, random suffix), so two sessions appended to one log stay apart.
     A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
     profile provides (see :class:`~empathy_rules.dialogue.TouchPositions`).
     """
@@ -119,8 +139,9 @@ class Conversation:
         seed: int | None = None,
         speech_order: str = "random",
         log: InteractionLogWriter | str | os.PathLike[str] | TextIO | None = None,
-        session: str = "session",
+        session: str | None = None,
         wizard: bool = False,
+        answer_window: float | None = None,
     ) -> None:
         policies: Mapping[str, Policy] = kb.section(POLICIES)
         if policy not in policies:
@@ -137,8 +158,15 @@ class Conversation:
         self.clock = clock
         self.rng = rng if rng is not None else random.Random(seed)
         self.speech_order = speech_order
-        self.session = session
+        self.session = session if session is not None else default_session(kb.name)
         self.wizard = wizard
+        if answer_window is not None and not (
+            isinstance(answer_window, int | float) and 0 < answer_window < math.inf
+        ):
+            raise InputError(
+                f"answer_window must be a positive number of seconds, not {answer_window!r}"
+            )
+        self.answer_window = None if answer_window is None else float(answer_window)
         self.log = (
             log
             if log is None or isinstance(log, InteractionLogWriter)
@@ -178,7 +206,14 @@ class Conversation:
             choices = [i for i in range(count) if i != last]
             index = self.rng.choice(choices)
         self._last_speech[q.id] = index
-        turn = Turn(q, q.speech[index], self._now(), next(self._components), self.session)
+        turn = Turn(
+            q,
+            q.speech[index],
+            self._now(),
+            next(self._components),
+            self.session,
+            self.answer_window,
+        )
         self._write(turn, "ROBOT APPROACH", {"speech": turn.speech})
         return turn
 
@@ -227,7 +262,12 @@ class Conversation:
         self._write(
             turn,
             "HUMAN REACTION",
-            {"utterance": utterance, "touches": [t.to_json() for t in touch_list]},
+            {
+                "utterance": utterance,
+                "touches": [t.to_json() for t in touch_list],
+                "late": late,
+                "answer_window": turn.seconds,
+            },
             at=said,
         )
         self._write_response(response)
@@ -283,6 +323,8 @@ class Conversation:
                     "touch": None if touch_attr is None else touch_attr.value,
                     "touched": touched,
                 },
+                "late": self._now() > turn.window[1],
+                "answer_window": turn.seconds,
             },
             wizard=True,
         )

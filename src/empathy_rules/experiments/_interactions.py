@@ -30,6 +30,7 @@ from empathy_rules.experiments._logs import InteractionComponent, InteractionLog
 
 __all__ = [
     "DEFAULT_SET_OF_POLICY",
+    "TEMPLATE_COLUMNS",
     "Annotation",
     "Annotations",
     "InteractionReport",
@@ -38,6 +39,7 @@ __all__ = [
     "MeasureResult",
     "RecognitionReport",
     "SequenceMode",
+    "annotation_template",
     "f_measure",
     "indicators",
     "measure_interactions",
@@ -86,6 +88,31 @@ DEFAULT_SET_OF_POLICY: Mapping[str, InteractionSet] = {
     "dbc": InteractionSet.DI,
 }
 """The set of a component whose annotation leaves ``set`` blank, by the log's policy."""
+
+TEMPLATE_COLUMNS = ("session", "component", "set", "cr", "er", "note")
+"""The columns of :func:`annotation_template`: the observer fills ``cr`` and ``er``."""
+
+
+def annotation_template(log: InteractionLog) -> list[dict[str, str]]:
+    """One blank annotation row per logged component (``set`` from the policy when known).
+
+    Write it with :mod:`csv` (``metrics annotate`` does), fill ``cr`` (0/1) and ``er``
+    (0/1/2), and pass it to :func:`read_annotations`.
+    """
+    rows = []
+    for c in log.components:
+        known = DEFAULT_SET_OF_POLICY.get(c.policy)
+        rows.append(
+            {
+                "session": c.session,
+                "component": str(c.component),
+                "set": known.value if known is not None else "",
+                "cr": "",
+                "er": "",
+                "note": f"{c.question}: {c.utterance or '(silence)'}",
+            }
+        )
+    return rows
 
 
 @dataclass(frozen=True)

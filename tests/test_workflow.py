@@ -1,0 +1,177 @@
+"""Issue 16: a researcher's workflow — sessions, answer windows, templates, chat manners."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from pathlib import Path
+
+import pytest
+
+import empathy_rules as er
+from empathy_rules.cli import _chat, run
+from tests.conftest import RunCli
+
+COLD = "QUESTION/TEMPERATURE/COLD"
+HEAD = "REQUEST/TOUCH/HEAD"
+
+
+def _chat_run(*argv: str, script: str) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    code = run(["chat", *argv], stdout=out, stderr=err, stdin=io.StringIO(script))
+    return code, out.getvalue(), err.getvalue()
+
+
+def _records(log: Path) -> list[dict[str, object]]:
+    return [json.loads(line) for line in log.read_text(encoding="utf-8").splitlines()]
+
+
+# -- 1: sessions named, unique by default, analysed together -------------------------------------
+def test_two_participants_chat_logs_are_measured_together(tmp_path: Path, cli: RunCli) -> None:
+    """The complaint: every chat log said ``"session": "session"``, so a second file was refused."""
+    logs = [tmp_path / "p1.jsonl", tmp_path / "p2.jsonl"]
+    for log, answer in zip(logs, ("yes", "no"), strict=True):
+        code, _, err = _chat_run("--question", COLD, "--log", str(log), script=f"{answer}\n")
+        assert code == 0, err
+    sessions = {r["session"] for log in logs for r in _records(log)}
+    assert len(sessions) == 2 and all(str(s).startswith("default-") for s in sessions)
+
+    notes = tmp_path / "notes.csv"
+    code, _, err = cli("metrics", "annotate", *map(str, logs), "-o", str(notes))
+    assert code == 0 and "wrote 2 components" in err
+    rows = list(csv.DictReader(notes.open(encoding="utf-8")))
+    assert [r["set"] for r in rows] == ["TI", "TI"] and {r["session"] for r in rows} == sessions
+    for row in rows:
+        row.update(cr="1", er="2")
+    with notes.open("w", encoding="utf-8", newline="") as stream:
+        writer = csv.DictWriter(stream, list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    code, out, err = cli("metrics", "interactions", *map(str, logs), "--annotations", str(notes))
+    assert code == 0, err
+    assert "F(TI, IC(i_m))" in out
+
+
+def test_chat_session_option_names_the_session(tmp_path: Path) -> None:
+    log = tmp_path / "p1.jsonl"
+    _chat_run("--question", COLD, "--log", str(log), "--session", "P01", script="yes\n")
+    assert {r["session"] for r in _records(log)} == {"P01"}
+
+
+def test_conversations_get_distinct_default_sessions() -> None:
+    kb = er.load_default()
+    first, second = er.Conversation(kb), er.Conversation(kb)
+    assert first.session != second.session
+    assert first.session.startswith(f"{kb.name}-")
+
+
+def test_annotation_template_from_the_api(tmp_path: Path) -> None:
+    from empathy_rules.experiments import annotation_template, read_interaction_logs
+
+    log = tmp_path / "p.jsonl"
+    conversation = er.Conversation(er.load_default(), log=str(log), session="S", policy="dbc")
+    conversation.respond(conversation.ask(COLD), "yes")
+    conversation.log.close()  # type: ignore[union-attr]
+    rows = annotation_template(read_interaction_logs([log]))
+    assert rows == [
+        {"session": "S", "component": "1", "set": "DI", "cr": "", "er": "", "note": f"{COLD}: yes"}
+    ]
+
+
+# -- 2: the answer window is an option; lateness is shown and logged -----------------------------
+class _Typist:
+    """A clock that moves on only when the person 'types': each read advances it."""
+
+    def __init__(self, seconds_per_line: float) -> None:
+        self.now, self.step = 0.0, seconds_per_line
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_a_late_chat_answer_is_shown_and_logged(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The complaint: an answer typed 11 s late silently became NOTHING; the log had no field."""
+    clock = _Typist(11.0)
+    monkeypatch.setattr(_chat, "CLOCK", clock)
+    real = _chat.stream_reader
+
+    def slow_reader(stdin: io.TextIOBase) -> _chat.Reader:
+        read = real(stdin)  # type: ignore[arg-type]
+
+        def typed() -> str | None:
+            clock.now += clock.step
+            return read()
+
+        return typed
+
+    monkeypatch.setattr(_chat, "stream_reader", slow_reader)
+    log = tmp_path / "late.jsonl"
+    code, out, err = _chat_run(
+        "--question", HEAD, "--answer-window", "10", "--log", str(log), script=":touch head\nyes\n"
+    )
+    assert code == 0, err
+    assert "(late: 22.0 s after the question; the answer window is 10 s" in out
+    assert "your answer was read as silence, touches ignored" in out
+    reaction = next(r for r in _records(log) if r["element"] == "HUMAN REACTION")
+    assert reaction["late"] is True and reaction["answer_window"] == 10.0
+
+
+def test_an_answer_in_the_window_is_not_late(tmp_path: Path) -> None:
+    log = tmp_path / "ok.jsonl"
+    code, out, _ = _chat_run("--question", COLD, "--log", str(log), script="yes\n")
+    assert code == 0 and "(late:" not in out
+    reaction = next(r for r in _records(log) if r["element"] == "HUMAN REACTION")
+    assert reaction["late"] is False
+
+
+def test_respond_answer_window_and_answered_after(cli: RunCli) -> None:
+    args = ("respond", "--question", COLD, "--utterance", "yes", "--answer-window", "5")
+    code, out, _ = cli(*args, "--answered-after", "11")
+    assert code == 0 and "answer NOTHING" in out and "(late: answered 11 s" in out
+    code, out, _ = cli(*args, "--answered-after", "4")
+    assert code == 0 and "answer AFFIRMATIVE" in out and "late" not in out
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "nan", "soon"])
+def test_answer_window_must_be_positive(cli: RunCli, value: str) -> None:
+    code, _, err = cli("respond", "--question", COLD, "--answer-window", value)
+    assert code == 2 and "--answer-window" in err
+
+
+def test_conversation_answer_window_is_checked() -> None:
+    with pytest.raises(er.InputError, match="answer_window"):
+        er.Conversation(er.load_default(), answer_window=0)
+
+
+def test_wizard_takes_the_answer_window(cli: RunCli) -> None:
+    code, _, err = cli("wizard", "--answer-window", "x")
+    assert code == 2 and "--answer-window" in err
+
+
+# -- 10: chat manners -----------------------------------------------------------------------------
+def test_chat_help_lists_the_commands() -> None:
+    code, out, _ = _chat_run("--question", COLD, script=":help\n:quit\n")
+    assert code == 0
+    assert ":touch POSITION" in out and ":explain" in out and "unknown command" not in out
+
+
+def test_piped_chat_echoes_the_persons_lines() -> None:
+    code, out, _ = _chat_run("--question", COLD, script="yes\n")
+    lines = out.splitlines()
+    assert code == 0
+    assert (
+        lines.index("you: yes") == lines.index(next(x for x in lines if x.startswith("robot:"))) + 1
+    )
+
+
+def test_speech_order_cycle_from_the_cli() -> None:
+    question = er.load_default().question(HEAD)
+    script = "yes\n" * len(question.speech)
+    _, out, _ = _chat_run("--question", HEAD, "--speech-order", "cycle", script=script)
+    asked = [
+        x[len("robot: ") :] for x in out.splitlines() if x.startswith("robot: ") and "(" not in x
+    ]
+    assert asked[: len(question.speech)] == list(question.speech)
