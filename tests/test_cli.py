@@ -129,11 +129,11 @@ def test_python_dash_m_runs_the_cli() -> None:
 
 
 def test_bundled_warnings_are_not_the_users(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
+    """Issue 16: ``check --strict`` on the bundled default (and on an extension) exits 0."""
     root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT})
     code, out, err = cli("check", str(root), "--strict")
-    assert code == 0 and "W701" not in out
-    assert "3 more in the bundled default" in err
+    assert code == 0 and "W701" not in out, out + err
     code, out, _ = cli("check", str(root), "--strict", "--inherited")
-    assert code == 1 and out.count("warning[W701]") == 3
-    code, out, _ = cli("check", "--strict")  # the default itself: its warnings are shown
-    assert code == 1 and out.count("warning[W701]") == 3
+    assert code == 0 and "warning" not in out
+    code, out, err = cli("check", "--strict")  # the default itself
+    assert code == 0 and "0 errors, 0 warnings" in err

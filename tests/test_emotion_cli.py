@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 import sys
 from pathlib import Path
 
@@ -208,9 +209,19 @@ def test_recordings_errors(cli: RunCli, rules: str, tmp_path: Path) -> None:
 
 
 def test_check_reports_the_papers_overlap(cli: RunCli, rules: str) -> None:
-    code, out, err = cli("check", rules)
+    code, out, err = cli("check", "--strict", rules)  # marked `overlap: first-wins`: meant
+    assert code == 0 and "W701" not in out, out + err
+    trees = Path(rules) / "emotion" / "trees.yaml"
+    unmarked = Path(rules).parent / "unmarked"
+    shutil.copytree(rules, unmarked)
+    text = trees.read_text(encoding="utf-8")
+    (unmarked / "emotion" / "trees.yaml").write_text(
+        "\n".join(x for x in text.splitlines() if "overlap: first-wins" not in x) + "\n",
+        encoding="utf-8",
+    )
+    code, out, err = cli("check", str(unmarked))
     assert code == 0, out + err
     assert out.count("warning[W701]") == 3
     assert "(10000, 40000]" in out and "0 errors, 3 warnings" in err
-    code, _, _ = cli("check", "--strict", rules)
+    code, _, _ = cli("check", "--strict", str(unmarked))
     assert code == 1

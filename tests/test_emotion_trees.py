@@ -90,8 +90,23 @@ def test_the_four_behaviours_are_bundled(kb: KnowledgeBase) -> None:
         }
 
 
-def test_the_check_reports_the_papers_overlap(tmp_path: Path) -> None:
+def without_overlap_flags() -> dict[str, str]:
+    """The bundled trees without their ``overlap: first-wins`` (the paper's overlap unmarked)."""
+    text = (bundled("rules/default") / "emotion" / "trees.yaml").read_text(encoding="utf-8")
+    lines = [
+        x for x in text.splitlines() if x.strip().split("#")[0].strip() != "overlap: first-wins"
+    ]
+    return {"emotion/trees.yaml": "\n".join(lines) + "\n"}
+
+
+def test_the_papers_overlap_is_marked_meant(tmp_path: Path) -> None:
+    """Issue 16: the bundled default's own W701 leaked into every check; it is marked meant."""
     kb, diagnostics = compiled(tmp_path, "")
+    assert kb is not None and codes(diagnostics) == []
+
+
+def test_the_check_reports_the_papers_overlap(tmp_path: Path) -> None:
+    kb, diagnostics = compiled(tmp_path, "", replace=without_overlap_flags())
     assert kb is not None
     overlaps = [d for d in diagnostics if d.code == "W701"]
     assert len(overlaps) == 3  # one per variance tree: medium (1000, 40000] vs high (10000, 40000]
@@ -138,7 +153,7 @@ def tree(
 def test_a_clean_tree_has_no_diagnostic(tmp_path: Path) -> None:
     kb, diagnostics = compiled(tmp_path, tree())
     assert kb is not None and "mine" in kb.section("decision-trees")
-    assert codes(diagnostics) == ["W701"] * 3
+    assert codes(diagnostics) == []
 
 
 def test_band_bounds_out_of_order(tmp_path: Path) -> None:
@@ -481,11 +496,9 @@ def test_batch_bad_inputs(kb: KnowledgeBase) -> None:
 
 
 def test_bundled_default_emotion_part() -> None:
-    """The bundled default adds no emotion error, and warns about the paper's overlap."""
+    """The bundled default adds no emotion diagnostic (the paper's overlap is marked meant)."""
     kb, diagnostics = compile_rule_set()
-    mine = [d for d in diagnostics if d.code[1] == "7"]
-    assert [d.code for d in mine] == ["W701"] * 3
-    assert all(d.location.file.endswith("emotion/trees.yaml") for d in mine)
+    assert [d.code for d in diagnostics if d.code[1] == "7"] == []
     if kb is not None:  # the whole default compiles once every area is in place
         assert "default" in kb.section("emotion-models")
         assert kb.section("emotion-models")["default"].tree is not None

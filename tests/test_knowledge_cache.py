@@ -11,6 +11,7 @@ from empathy_rules import compile_rule_set
 from empathy_rules.knowledge._cache import cache_folder, is_verified, rule_set_digest
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet
+from .emotion_support import emotion_rules
 
 GOOD = "kind: concept-hierarchy\nversion: 1\nconcepts: {EXTRA-A: {is_a: STATE}}\n"
 
@@ -42,11 +43,18 @@ def test_check_always_checks(
     write_rule_set: WriteRuleSet, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setenv("EMPATHY_RULES_CACHE", str(tmp_path / "cache"))
-    assert compile_rule_set(None)[0] is not None
-    _, warm = compile_rule_set(None)
-    _, again = compile_rule_set(None)
+    root = emotion_rules(tmp_path / "rules")  # the paper's bands, overlap left unmarked
+    trees = root / "emotion" / "trees.yaml"
+    text = trees.read_text(encoding="utf-8")
+    trees.write_text(
+        "\n".join(x for x in text.splitlines() if "overlap: first-wins" not in x) + "\n",
+        encoding="utf-8",
+    )
+    assert compile_rule_set(root)[0] is not None
+    _, warm = compile_rule_set(root)
+    _, again = compile_rule_set(root)
     assert [d.code for d in warm] == [d.code for d in again]
-    assert any(d.code == "W701" for d in warm)  # the paper's overlapping bands, every time
+    assert any(d.code == "W701" for d in warm)  # the overlapping bands, every time
 
 
 def test_cache_can_be_turned_off(monkeypatch: pytest.MonkeyPatch) -> None:

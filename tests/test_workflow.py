@@ -11,7 +11,10 @@ import pytest
 
 import empathy_rules as er
 from empathy_rules.cli import _chat, run
-from tests.conftest import RunCli
+from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
+from empathy_rules.errors import RuleSetError
+from empathy_rules.knowledge.resources import bundled
+from tests.conftest import EXTENDS_DEFAULT, RunCli, WriteRuleSet
 
 COLD = "QUESTION/TEMPERATURE/COLD"
 HEAD = "REQUEST/TOUCH/HEAD"
@@ -175,3 +178,47 @@ def test_speech_order_cycle_from_the_cli() -> None:
         x[len("robot: ") :] for x in out.splitlines() if x.startswith("robot: ") and "(" not in x
     ]
     assert asked[: len(question.speech)] == list(question.speech)
+
+
+# -- 4: the bundled default's diagnostics are not the user's --------------------------------------
+def _bundled_warning() -> Diagnostic:
+    where = bundled("rules/default") / "emotion" / "trees.yaml"
+    return Diagnostic(SourceLocation(str(where), 3, 1), Severity.WARNING, "W701", "bundled")
+
+
+def test_er_check_leaves_the_bundled_warnings_out(
+    write_rule_set: WriteRuleSet, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The complaint: ``er.check("my_rules/")`` returned the bundled warnings the CLI hides."""
+    import empathy_rules._assembly as assembly
+
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT})
+    mine = Diagnostic(SourceLocation(str(root / "ruleset.yaml")), Severity.WARNING, "W999", "mine")
+    monkeypatch.setattr(
+        assembly, "compile_rule_set", lambda *a, **k: (None, [_bundled_warning(), mine])
+    )
+    assert er.check(root) == [mine]
+    assert er.check(root, inherited=True) == [_bundled_warning(), mine]
+    assert er.check() == [_bundled_warning(), mine]  # the default itself: its own
+
+
+def test_a_failing_user_rule_set_shows_only_its_own_diagnostics(
+    cli: RunCli, write_rule_set: WriteRuleSet, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The complaint: ``meaning``/``simulate`` printed bundled W701 before the user's errors."""
+    from empathy_rules.cli import _common
+
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT})
+    error = Diagnostic(SourceLocation(str(root / "ruleset.yaml")), Severity.ERROR, "E104", "mine")
+
+    def failing(path: object) -> None:
+        raise RuleSetError([_bundled_warning(), error])
+
+    monkeypatch.setattr(_common, "load", failing)
+    code, _, err = cli("chat", "--rules", str(root))
+    assert code == 1 and "error[E104]: mine" in err and "W701" not in err
+
+
+def test_check_strict_on_the_bundled_default_exits_0(cli: RunCli) -> None:
+    code, out, err = cli("check", "--strict")
+    assert code == 0 and "warning" not in out, out + err

@@ -15,6 +15,7 @@ import functools
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 from empathy_rules.diagnostics import Diagnostic
@@ -260,11 +261,33 @@ def load_default() -> KnowledgeBase:
 
 
 def check(
-    *sources: Source, limits: LoadLimits | None = None, kinds: KindRegistry | None = None
+    *sources: Source,
+    limits: LoadLimits | None = None,
+    kinds: KindRegistry | None = None,
+    inherited: bool = False,
 ) -> list[Diagnostic]:
-    """Every diagnostic of the given rule sets (the bundled default when none is given)."""
+    """Every diagnostic of the given rule sets (the bundled default when none is given).
+
+    Warnings located in the bundled default that a given rule set extends are not the
+    user's and are left out unless ``inherited`` (as ``check --inherited`` shows them).
+    """
     found: list[Diagnostic] = []
     targets: Iterable[Source | None] = sources or (None,)
     for source in targets:
-        found.extend(compile_rule_set(source, limits=limits, kinds=kinds)[1])
+        for diagnostic in compile_rule_set(source, limits=limits, kinds=kinds)[1]:
+            if source is None or inherited or not is_inherited(diagnostic):
+                found.append(diagnostic)
     return found
+
+
+def is_inherited(diagnostic: Diagnostic) -> bool:
+    """True for a warning located in the bundled default (not a user's own problem)."""
+    if diagnostic.is_error:
+        return False
+    from empathy_rules.knowledge.resources import bundled  # noqa: PLC0415 - cheap, rare
+
+    try:
+        root = bundled("rules/default").resolve()
+        return Path(diagnostic.location.file).resolve().is_relative_to(root)
+    except OSError:
+        return False

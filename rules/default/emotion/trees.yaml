@@ -24,6 +24,7 @@ trees:
           when: {ge: 0.5}
           then:
             feature: pitch_variance
+            overlap: first-wins  # Figure 2 prints medium and high bands that overlap; first wins
             branches:
               - label: low pitch variance (desired)
                 when: {gt: 1.0, le: 1000.0}
@@ -53,6 +54,7 @@ trees:
           when: {ge: 0.5}
           then:
             feature: pitch_variance
+            overlap: first-wins  # Figure 2 prints medium and high bands that overlap; first wins
             branches:
               - label: medium pitch variance (desired)
                 when: {gt: 1000.0, le: 40000.0}
@@ -82,6 +84,7 @@ trees:
           when: {ge: 0.5}
           then:
             feature: pitch_variance
+            overlap: first-wins  # Figure 2 prints medium and high bands that overlap; first wins
             branches:
               - label: high pitch variance (desired)
                 when: {gt: 10000.0, le: 40000.0}

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO
 
 from empathy_rules import __version__
+from empathy_rules.diagnostics import Diagnostic
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
 
 __all__ = ["VERBS", "main", "run"]
@@ -104,7 +105,7 @@ def run(
         return stop.status
     except RuleSetError as exc:
         err.write(f"empathy-rules {args.verb}: the rule set is not valid:\n")
-        for diagnostic in exc.diagnostics:
+        for diagnostic in _own(exc.diagnostics, args):
             err.write(diagnostic.format(with_source=True) + "\n")
         return EXIT_FAILED
     except EmpathyRulesError as exc:
@@ -115,6 +116,15 @@ def run(
         return 130
     except BrokenPipeError:
         return EXIT_FAILED
+
+
+def _own(diagnostics: Sequence[Diagnostic], args: argparse.Namespace) -> list[Diagnostic]:
+    """A user's rule set's diagnostics, without the bundled default's warnings."""
+    if getattr(args, "rules", None) is None:
+        return list(diagnostics)
+    from empathy_rules._assembly import is_inherited  # noqa: PLC0415 - only on failure
+
+    return [d for d in diagnostics if not is_inherited(d)]
 
 
 def main() -> None:

@@ -87,10 +87,13 @@ def _band(doc: Document, ctx: CompileContext, when: Mapping[str, Any], at: Path)
         return None
 
 
-def _sibling_checks(doc: Document, ctx: CompileContext, tree: str, split: Split) -> None:
-    """Warn about sibling bands that overlap (W701) or leave a gap between them (W702)."""
+def _sibling_checks(
+    doc: Document, ctx: CompileContext, tree: str, split: Split, *, overlap_meant: bool = False
+) -> None:
+    """Warn about sibling bands that overlap (W701, unless ``overlap: first-wins`` says the
+    overlap is meant) or leave a gap between them (W702)."""
     bands = [(i, b, b.test) for i, b in enumerate(split.branches) if isinstance(b.test, Band)]
-    for k, (i, first, band_i) in enumerate(bands):
+    for k, (i, first, band_i) in enumerate([] if overlap_meant else bands):
         for j, second, band_j in bands[k + 1 :]:
             common = band_i.intersection(band_j)
             if common is not None:
@@ -150,7 +153,7 @@ def _node(
     if not ok or otherwise is None:
         return None
     split = Split(data["feature"], tuple(branches), otherwise, doc.loc(*at, "feature"))
-    _sibling_checks(doc, ctx, tree, split)
+    _sibling_checks(doc, ctx, tree, split, overlap_meant=data.get("overlap") == "first-wins")
     return split
 
 
