@@ -21,6 +21,7 @@ PINNED = [
     "measure_interactions", "measure_recognition", "mixed_anova", "normalise_utterance",
     "one_way_anova", "paper_rounding", "read_annotations", "read_interaction_logs",
     "read_responses", "read_trials", "render", "simulate_study", "study_report", "transitions",
+    "Survey", "SurveyQuestion", "SurveyReport", "analyse_survey", "plot_survey", "read_survey",
 ]  # fmt: skip
 
 

@@ -16,6 +16,7 @@ from empathy_rules.emotion._games import (
     OnePlayerTrial,
     ParticipantProfile,
     Pull,
+    SharedAbsorbed,
     TugOfWarRules,
     TugOfWarStep,
     TugOfWarTrial,
@@ -24,15 +25,25 @@ from empathy_rules.emotion._games import (
     play_tug_of_war,
 )
 from empathy_rules.emotion._kinds import KINDS
+from empathy_rules.emotion._learners import (
+    Channel,
+    ChannelNoise,
+    LearnerProfile,
+    LearningParticipant,
+    Prior,
+)
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
     EmotionModelSpec,
     Expression,
+    FallShape,
     LevelRow,
     StateComponent,
     WhileAbsorbed,
 )
+from empathy_rules.emotion._plot import plot_trial
+from empathy_rules.emotion._records import PitchBands, feature_record
 from empathy_rules.emotion._trees import (
     Band,
     Branch,
@@ -52,20 +63,28 @@ __all__ = [
     "Behaviour",
     "Branch",
     "Categories",
+    "Channel",
+    "ChannelNoise",
     "DecisionTree",
     "EmotionBatch",
     "EmotionModel",
     "EmotionModelSpec",
     "Ending",
     "Expression",
+    "FallShape",
     "FeatureDomain",
     "Leaf",
+    "LearnerProfile",
+    "LearningParticipant",
     "LevelRow",
     "OnePlayerRules",
     "OnePlayerStep",
     "OnePlayerTrial",
     "ParticipantProfile",
+    "PitchBands",
+    "Prior",
     "Pull",
+    "SharedAbsorbed",
     "Split",
     "StateComponent",
     "TugOfWarRules",
@@ -73,6 +92,8 @@ __all__ = [
     "TugOfWarTrial",
     "WhileAbsorbed",
     "Winner",
+    "feature_record",
     "play_one_player",
     "play_tug_of_war",
+    "plot_trial",
 ]
