@@ -222,3 +222,96 @@ def test_a_failing_user_rule_set_shows_only_its_own_diagnostics(
 def test_check_strict_on_the_bundled_default_exits_0(cli: RunCli) -> None:
     code, out, err = cli("check", "--strict")
     assert code == 0 and "warning" not in out, out + err
+
+
+# -- 3: one diagnostic per mistake ---------------------------------------------------------------
+LONELYISH = """\
+kind: conditional-questions
+version: 1
+questions:
+  QUESTION/FEELING/BORED:
+    speech:
+    - Do you feel lonely?
+    condition: [AFFIRMATIVE, NEGATIVE, NOTHING, OTHERS]
+    priority: PAPER-TABLE-3
+    reply:
+      AFFIRMATIVE: I am here.
+      NEGATIVE: Good.
+      NOTHING: Hello?
+      OTHERS: I see.
+{slip}cells: {{}}
+"""
+ITS_TESTS = """\
+kind: dialogue-tests
+version: 1
+tests:
+- name: one
+  question: QUESTION/FEELING/BORED
+  utterance: yes
+  expect: {answer: AFFIRMATIVE}
+- name: two
+  question: QUESTION/FEELING/BORED
+  expect: {answer: NOTHING}
+"""
+
+
+def test_a_file_that_does_not_parse_makes_its_dependants_one_note(
+    cli: RunCli, write_rule_set: WriteRuleSet
+) -> None:
+    """The complaint: a one-space slip dropped questions.yaml and each rule test using it failed
+    with a misleading "did you mean `QUESTION/FEELING/LONELY`?"."""
+    root = write_rule_set(
+        {
+            "ruleset.yaml": EXTENDS_DEFAULT,
+            "questions.yaml": LONELYISH.format(slip="   "),
+            "tests.yaml": ITS_TESTS,
+        }
+    )
+    code, out, err = cli("check", str(root))
+    assert code == 1
+    assert out.count("error[") == 1 and "error[E005]" in out
+    assert out.count("warning[W230]") == 1 and "2 unknown-name errors" in out
+    assert "did you mean" not in out and "1 error, 1 warning" in err
+    fixed = write_rule_set(
+        {
+            "ruleset.yaml": EXTENDS_DEFAULT,
+            "questions.yaml": LONELYISH.format(slip="    "),
+            "tests.yaml": ITS_TESTS,
+        }
+    )
+    code, out, err = cli("check", str(fixed))
+    assert code == 0 and "W230" not in out, out + err
+
+
+def test_later_stage_errors_of_files_that_parsed_show_in_the_same_run(
+    cli: RunCli, write_rule_set: WriteRuleSet
+) -> None:
+    """The complaint: E405 appeared only after the E104s were fixed."""
+    typo = LONELYISH.format(slip="    ").replace("speech:", "speach:")
+    placeholder = (
+        LONELYISH.format(slip="    ")
+        .replace("BORED", "SAD")
+        .replace("I am here.", '"I am here, {nam}."')
+    )
+    root = write_rule_set(
+        {"ruleset.yaml": EXTENDS_DEFAULT, "q1.yaml": typo, "q2.yaml": placeholder}
+    )
+    code, out, _ = cli("check", str(root))
+    assert code == 1 and "error[E104]" in out and "error[E405]" in out
+
+
+def test_the_e405_caret_points_at_the_placeholder(write_rule_set: WriteRuleSet) -> None:
+    text = LONELYISH.format(slip="    ").replace("I am here.", '"I am here, {nam}."')
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "questions.yaml": text})
+    [error] = [d for d in er.check(root) if d.code == "E405"]
+    line = text.splitlines()[error.location.line - 1]
+    assert line[error.location.column - 1 :].startswith("{nam}")
+
+
+def test_a_touch_typo_suggests_a_position(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
+    tests = ITS_TESTS.replace("QUESTION/FEELING/BORED", "REQUEST/TOUCH/HEAD").replace(
+        "  utterance: yes\n", "  touches: [ABDOMIN]\n"
+    )
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "tests.yaml": tests})
+    code, out, _ = cli("check", str(root))
+    assert code == 1 and "did you mean `abdomen`?" in out and "REQUEST/" not in out.split("hint")[1]

@@ -165,6 +165,12 @@ _TABLE: tuple[Code, ...] = (
         "`kind: rule-set` in a file that is not the top-level `ruleset.yaml` of a folder",
         "name the manifest `ruleset.yaml`",
     ),
+    Code(
+        "W230",
+        "errors that may follow from a file that did not load",
+        "a rule test asking a question of `questions.yaml`, which has a YAML syntax error",
+        "fix the file that did not load first; the folded errors usually go with it",
+    ),
     # -- concepts and entries -------------------------------------------------------------------
     Code(
         "E301",

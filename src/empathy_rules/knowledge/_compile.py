@@ -207,7 +207,7 @@ def compile_rule_set(
     for doc in (d for docs in per_layer for d in docs):
         run.ctx.attach(doc)
     run.compile_phased(_eager(kinds, full))
-    diagnostics.extend(run.ctx.diagnostics)
+    diagnostics.extend(fold_cascade(diagnostics, run.ctx.diagnostics))
     diagnostics.sort(key=sort_key)
     if any(d.is_error for d in diagnostics) or run.ctx.concepts is None:
         return None, diagnostics
@@ -226,6 +226,33 @@ def compile_rule_set(
         files=tuple(display_path(p) for layer in layers for p in layer.files),
     )
     return compiled, diagnostics
+
+
+REFERENCE_CODES = frozenset({"E301", "E403", "E603", "E604", "E709", "E710", "E803"})
+"""Errors naming something another file should define: a dropped file may be the cause."""
+
+
+def fold_cascade(early: list[Diagnostic], later: list[Diagnostic]) -> list[Diagnostic]:
+    """One mistake, one diagnostic: when a file did not load or validate (``early`` errors),
+    the unknown-name errors of other files (``later``) are folded into one W230 note."""
+    dropped = sorted({d.location.file for d in early if d.is_error})
+    folded = [d for d in later if d.code in REFERENCE_CODES and d.location.file not in dropped]
+    if not dropped or not folded:
+        return later
+    first = min(folded, key=sort_key)
+    names = ", ".join(f"`{f}`" for f in dropped)
+    count = len(folded)
+    note = Diagnostic(
+        first.location,
+        Severity.WARNING,
+        "W230",
+        f"{count} unknown-name error{'s' * (count != 1)} (the first: {first.message}) may "
+        f"follow from {names} not loading; not listed",
+        hint="fix the file that did not load and check again",
+        source_line=first.source_line,
+    )
+    gone = {id(d) for d in folded}
+    return [d for d in later if id(d) not in gone] + [note]
 
 
 def _guarded(ctx: CompileContext, file: str, step: Callable[..., None], *args: Any) -> None:

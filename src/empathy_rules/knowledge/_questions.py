@@ -167,6 +167,13 @@ def _template(ctx: CompileContext, doc: Document, text: str, path: Path) -> Temp
         return None
 
 
+def _inside(doc: Document, at: SourceLocation, needle: str) -> SourceLocation:
+    """``at`` moved onto ``needle`` when the scalar starting there shows it on the same line."""
+    line = doc.line_text(at.line)
+    found = -1 if line is None else line.find(needle, at.column - 1)
+    return at if found < 0 else SourceLocation(at.file, at.line, found + 1)
+
+
 def _check_placeholders(
     ctx: CompileContext,
     doc: Document,
@@ -180,7 +187,7 @@ def _check_placeholders(
             ctx.error(
                 "E405",
                 f"unknown placeholder `{{{name}}}`",
-                doc.loc(*path),
+                _inside(doc, doc.loc(*path), f"{{{name}}}"),
                 hint=did_you_mean(name, PLACEHOLDERS)
                 or "placeholders: " + ", ".join(f"{{{p}}}" for p in PLACEHOLDERS),
             )
@@ -188,7 +195,7 @@ def _check_placeholders(
             ctx.error(
                 "E404",
                 f"placeholder `{{{name}}}` can never be filled in {where}",
-                doc.loc(*path),
+                _inside(doc, doc.loc(*path), f"{{{name}}}"),
                 hint=f"{{{name}}} is {PLACEHOLDERS[name]}",
             )
 
