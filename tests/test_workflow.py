@@ -315,3 +315,49 @@ def test_a_touch_typo_suggests_a_position(cli: RunCli, write_rule_set: WriteRule
     root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "tests.yaml": tests})
     code, out, _ = cli("check", str(root))
     assert code == 1 and "did you mean `abdomen`?" in out and "REQUEST/" not in out.split("hint")[1]
+
+
+# -- 5: coverage of the user's own files ---------------------------------------------------------
+def _extension(write_rule_set: WriteRuleSet, expect: str = "NOTHING") -> Path:
+    return write_rule_set(
+        {
+            "ruleset.yaml": EXTENDS_DEFAULT,
+            "questions.yaml": LONELYISH.format(slip="    "),
+            "tests.yaml": ITS_TESTS.replace("{answer: NOTHING}", f"{{answer: {expect}}}"),
+        }
+    )
+
+
+def test_coverage_of_an_extension_is_its_own(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
+    """The complaint: ``test my_rules/ --coverage`` listed 150+ bundled entries, said 17.3%."""
+    root = _extension(write_rule_set)
+    code, out, err = cli("test", str(root), "--coverage")
+    assert code == 0, out + err
+    assert "coverage replies: 2/4" in out and "coverage: 50.0%" in out
+    assert "REQUEST/TOUCH/HEAD" not in out and "own files" in out
+    code, out, _ = cli("test", str(root), "--coverage", "--all")
+    assert code == 0 and "REQUEST/HOLD/HAND" in out and "own files" not in out
+
+
+def test_verbose_lists_the_tests_that_passed(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
+    root = _extension(write_rule_set)
+    _, quiet, _ = cli("test", str(root))
+    _, loud, _ = cli("test", str(root), "-v")
+    assert "passed one" not in quiet and "passed one" in loud and "passed two" in loud
+
+
+def test_a_failure_shows_its_trace(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
+    root = _extension(write_rule_set, expect="OTHERS")
+    code, out, _ = cli("test", str(root))
+    assert code == 1 and "FAILED two" in out and "expected 'OTHERS', got 'NOTHING'" in out
+    assert "trace:" in out and "MEANING(u) = [NOTHING, NULL]" in out
+    code, out, _ = cli("test", str(root), "--format", "json")
+    [failure] = json.loads(out)["failures"]
+    assert "MEANING(u)" in failure["trace"]
+
+
+def test_run_tests_covering_by_file() -> None:
+    kb = er.load_default()
+    everything = er.run_tests(kb).coverage
+    nothing = er.run_tests(kb, covering=lambda file: False).coverage
+    assert everything.cells[1] > 0 and nothing.cells == (0, 0) and nothing.percent == 100.0

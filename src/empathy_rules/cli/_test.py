@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import load, run_tests
 from empathy_rules.cli._common import finite_float
+from empathy_rules.knowledge.resources import bundled
 
 NAME = "test"
 HELP = "run the rule tests (kind: dialogue-tests) of rule sets"
@@ -31,6 +33,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
         type=finite_float(0.0, 100.0),  # a percentage; anything else: usage error, exit 2
         metavar="PERCENT",
         help="fail when coverage is below PERCENT, 0 to 100 (implies --coverage)",
+    )
+    parser.add_argument(
+        "--all",
+        action="store_true",
+        help="coverage of every entry, the bundled default's too (default: the PATH's own files)",
+    )
+    parser.add_argument(
+        "-v", "--verbose", action="store_true", help="list every test that passed too"
     )
     parser.add_argument("--format", choices=("text", "json"), default="text")
 
@@ -61,9 +71,16 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     failed = False
     reports: list[dict[str, Any]] = []
     for source in args.paths or [None]:
-        run = run_tests(load(source))
+        own = None if source is None or args.all else _own_file
+        run = run_tests(load(source), covering=own)
         failed |= not run.passed
         report = run.to_json(with_coverage=args.coverage or args.min_coverage is not None)
+        report["passed_tests"] = [o.test.name for o in run.outcomes if o.passed]
+        for failure, outcome in zip(report["failures"], run.failures, strict=True):
+            response = outcome.response
+            failure["trace"] = response.trace.explain() if response is not None else None
+        if own is not None and "coverage" in report:
+            report["coverage"]["scope"] = "the rule set's own files (--all: every entry)"
         if args.min_coverage is not None and run.coverage.percent < args.min_coverage:
             failed = True
             report["coverage"]["below_minimum"] = args.min_coverage
@@ -73,17 +90,33 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         out.write("\n")
     else:
         for report in reports:
-            _text(report, out)
+            _text(report, out, verbose=args.verbose)
     return 1 if failed else 0
 
 
-def _text(report: dict[str, Any], out: TextIO) -> None:
+def _own_file(file: str) -> bool:
+    """True for a file outside the bundled default (the user's own)."""
+    root = bundled("rules/default").resolve()
+    try:
+        return not Path(file).resolve().is_relative_to(root)
+    except OSError:
+        return True
+
+
+def _text(report: dict[str, Any], out: TextIO, *, verbose: bool = False) -> None:
+    if verbose:
+        for name in report["passed_tests"]:
+            out.write(f"passed {name}\n")
     for failure in report["failures"]:
         out.write(f"{failure['location']}: FAILED {failure['test']}\n")
         for problem in failure["problems"]:
             out.write(f"    {problem}\n")
+        if trace := failure.get("trace"):
+            out.write("    trace:\n" + "".join(f"      {x}\n" for x in trace.splitlines()))
     cov = report.get("coverage")
     if cov is not None:
+        if "scope" in cov:
+            out.write(f"coverage of {cov['scope']}\n")
         for part in ("cells", "replies", "intentions"):
             item = cov[part]
             out.write(f"coverage {part}: {item['covered']}/{item['total']}\n")

@@ -7,7 +7,7 @@ base and reports the PRIORITY cells, REPLY entries and intentions no test exerci
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
@@ -140,11 +140,25 @@ def link_dialogue_tests(ctx: CompileContext) -> None:
             )
 
 
-def run_tests(kb: CompiledRuleSet, tests: Iterable[DialogueTest] | None = None) -> TestRun:
+def run_tests(
+    kb: CompiledRuleSet,
+    tests: Iterable[DialogueTest] | None = None,
+    *,
+    covering: Callable[[str], bool] | None = None,
+) -> TestRun:
     """Run rule tests (default: every test in ``kb``), each in a fresh conversation on a
-    :func:`tick_clock`; the result says which failed and what the tests covered."""
+    :func:`tick_clock`; the result says which failed and what the tests covered.
+
+    ``covering(file)`` chooses whose entries coverage counts, by the file that defines them
+    (``empathy-rules test my_rules/`` counts the user's own files; None: every entry).
+    """
     outcomes = tuple(_outcomes(kb, tests))
-    return TestRun(kb.name, outcomes, _coverage(kb, outcomes))
+    return TestRun(kb.name, outcomes, _coverage(kb, outcomes, covering))
+
+
+def _counted(entry: object, covering: Callable[[str], bool] | None) -> bool:
+    where = getattr(entry, "location", None)
+    return covering is None or where is None or covering(where.file)
 
 
 def _outcomes(kb: CompiledRuleSet, tests: Iterable[DialogueTest] | None) -> list[TestOutcome]:
@@ -215,16 +229,23 @@ class Coverage:
         }
 
 
-def _coverage(kb: CompiledRuleSet, outcomes: Iterable[TestOutcome]) -> Coverage:
+def _coverage(
+    kb: CompiledRuleSet,
+    outcomes: Iterable[TestOutcome],
+    covering: Callable[[str], bool] | None = None,
+) -> Coverage:
     """Which PRIORITY cells, REPLY variants and intentions the outcomes exercised."""
-    all_cells = {f"{q.id} {a} × {t}" for q in kb.questions.values() for (a, t) in q.cells}
+    questions = [q for q in kb.questions.values() if _counted(q, covering)]
+    all_cells = {f"{q.id} {a} × {t}" for q in questions for (a, t) in q.cells}
     all_replies = {
         f"{q.id} {attr} variant {i + 1}"
-        for q in kb.questions.values()
+        for q in questions
         for attr, reply in q.replies.items()
         for i in range(len(reply.rules))
     }
-    all_intentions = {getattr(i, "id", str(i)) for i in kb.section("intentions").values()}
+    all_intentions = {
+        getattr(i, "id", str(i)) for i in kb.section("intentions").values() if _counted(i, covering)
+    }
     cells: set[str] = set()
     replies: set[str] = set()
     intentions: set[str] = set()
