@@ -361,3 +361,19 @@ def test_run_tests_covering_by_file() -> None:
     everything = er.run_tests(kb).coverage
     nothing = er.run_tests(kb, covering=lambda file: False).coverage
     assert everything.cells[1] > 0 and nothing.cells == (0, 0) and nothing.percent == 100.0
+
+
+# -- 9: messages speak the language of the place they appear --------------------------------------
+def test_a_bad_row_names_the_cli_flag_in_the_cli_and_the_parameter_in_the_api(
+    cli: RunCli, tmp_path: Path
+) -> None:
+    """The complaint: "pass skip_bad=True / --skip-bad" mixed the Python API into the CLI."""
+    from empathy_rules.experiments import read_interaction_logs
+
+    log = tmp_path / "bad.jsonl"
+    log.write_text("not json\n", encoding="utf-8")
+    code, _, err = cli("metrics", "annotate", str(log))
+    assert code == 1 and "--skip-bad" in err and "skip_bad" not in err
+    with pytest.raises(er.InputError) as caught:
+        read_interaction_logs([log])
+    assert "skip_bad=True" in str(caught.value) and "--skip-bad" not in str(caught.value)

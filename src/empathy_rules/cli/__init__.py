@@ -109,13 +109,28 @@ def run(
             err.write(diagnostic.format(with_source=True) + "\n")
         return EXIT_FAILED
     except EmpathyRulesError as exc:
-        err.write(f"empathy-rules {args.verb}: error: {exc}\n")
+        err.write(f"empathy-rules {args.verb}: error: {in_cli_words(str(exc))}\n")
         return EXIT_FAILED
     except KeyboardInterrupt:
         err.write("interrupted\n")
         return 130
     except BrokenPipeError:
         return EXIT_FAILED
+
+
+API_TO_CLI = (
+    ("pass skip_bad=True", "give --skip-bad"),
+    ("skip_bad=True", "--skip-bad"),
+    ("test='welch'", "--test welch"),
+)
+"""The library's parameter names as the command line spells them (its messages speak API)."""
+
+
+def in_cli_words(message: str) -> str:
+    """An error message with the API's parameters named as the CLI's options."""
+    for api, flag in API_TO_CLI:
+        message = message.replace(api, flag)
+    return message
 
 
 def _own(diagnostics: Sequence[Diagnostic], args: argparse.Namespace) -> list[Diagnostic]:

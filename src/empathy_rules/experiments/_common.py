@@ -62,7 +62,7 @@ class Problems:
         """Report one bad row: raises :class:`InputError` unless bad rows are skipped."""
         row = SkippedRow(file, line, reason)
         if not self.skip_bad:
-            raise InputError(f"{row} (pass skip_bad=True / --skip-bad to leave such rows out)")
+            raise InputError(f"{row} (pass skip_bad=True to leave such rows out)")
         self.skipped.append(row)
 
 

@@ -463,8 +463,7 @@ def _pair_blocks(
         raise InputError(
             f"{at}: a paired t-test needs every subject to rate both robots {pair[0]} and "
             f"{pair[1]} in each TC; in {tc}, {', '.join(names)} rated only one (use the Welch "
-            "test, test='welch' / --test welch, or skip_bad=True / --skip-bad to leave the "
-            "unpaired blocks out)"
+            "test, test='welch', or skip_bad=True to leave the unpaired blocks out)"
         )
     left_out: set[tuple[str, str, str]] = set()
     skipped: list[SkippedRow] = []
