@@ -50,7 +50,8 @@ def test_questionnaire_example_formats(cli: RunCli, tmp_path: Path) -> None:
     code, out, err = cli("metrics", "questionnaire", "--example", "paper-000", "--format",
                          "markdown", "--plot", str(tmp_path))  # fmt: skip
     assert code == 0, err
-    assert "| TC1 | AFFIRMATIVE | TOUCHED | **84.42%** | **78.46%** |" in out
+    assert "| TC1 | AFFIRMATIVE | TOUCHED | 84.42% | 78.46% |" in out
+    assert "| **4.5e-09** |" in out  # significance marks p, not the values
     assert "| TC4 | NOTHING | TOUCHED | 87.55% | 85.50% |" in out  # no significant difference
     assert "| 84.4 / 78.5 |" in out  # the printed Table 7 beside the constructed value
     assert "| 84.7 / 64.0 |" in out  # Table 9 as printed (not what Tables 7-8 imply)

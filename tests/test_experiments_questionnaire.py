@@ -354,7 +354,7 @@ def test_unpaired_block_is_an_error_with_file_and_line(tmp_path: Path) -> None:
     with pytest.raises(er.InputError, match="in TC2, s2 rated only one") as caught:
         analyse_questionnaire(responses)
     assert str(caught.value).startswith(f"{path}:{first_b}: a paired t-test")
-    assert "--skip-bad" in str(caught.value)  # the flag was not given: it is a way out
+    assert "skip_bad=True" in str(caught.value)  # not given: a way out (the CLI says --skip-bad)
     report = analyse_questionnaire(read_responses(path, q, skip_bad=True))
     assert _numbers(report.skipped) == sorted(_lines_of(rows, "s2", "TC2"))
     assert report.ttest("EFV", "TC2").n == (2, 2)

@@ -107,7 +107,9 @@ def test_report_renders_and_plots(tmp_path: Path) -> None:
     text = render(report, "text")
     assert "Mixed two-way ANOVA (8 participants" in text
     assert "feedback x behaviour" in text
-    assert render(report, "csv").startswith("design,effect,SS,df,MS,F,p,error term\n")
+    assert render(report, "csv").startswith(
+        "design,effect,SS,df,MS,F,p,eta_squared,partial_eta_squared,error term\n"
+    )
     assert '"mixed"' in render(report, "json")
     paths = box_plots(trials, tmp_path / "plots")
     lowest = min(report.means, key=lambda b: report.means[b]["all"])

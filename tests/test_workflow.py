@@ -377,3 +377,41 @@ def test_a_bad_row_names_the_cli_flag_in_the_cli_and_the_parameter_in_the_api(
     with pytest.raises(er.InputError) as caught:
         read_interaction_logs([log])
     assert "skip_bad=True" in str(caught.value) and "--skip-bad" not in str(caught.value)
+
+
+# -- 9: reports star p and carry effect sizes ----------------------------------------------------
+def test_questionnaire_report_stars_p_and_gives_cohens_d(cli: RunCli) -> None:
+    """The complaint: both robots' values were starred, not p; and no effect sizes."""
+    code, out, _ = cli("metrics", "questionnaire", "--example", "paper-000")
+    assert code == 0
+    tc1 = next(x for x in out.splitlines() if x.startswith("TC1 "))
+    assert "%*" not in tc1 and "e-09*" in tc1 and "5.59" in tc1
+    code, out, _ = cli("metrics", "questionnaire", "--example", "paper-000", "--format", "csv")
+    header, first = out.splitlines()[:2]
+    assert header.endswith(",cohens_d") and float(first.split(",")[-1]) > 0
+
+
+def test_cohens_d_matches_its_definition() -> None:
+    from empathy_rules.experiments._sd import TTestKind, _cohens_d
+
+    a, b = {"s1": 10.0, "s2": 12.0, "s3": 15.0}, {"s1": 9.0, "s2": 10.0, "s3": 11.0}
+    diffs = [1.0, 2.0, 4.0]
+    mean = sum(diffs) / 3
+    sd = (sum((d - mean) ** 2 for d in diffs) / 2) ** 0.5
+    assert _cohens_d(TTestKind.PAIRED, a, b) == pytest.approx(mean / sd)
+    assert _cohens_d(TTestKind.PAIRED, a, a) is None
+
+
+def test_anova_rows_carry_eta_squared(cli: RunCli) -> None:
+    code, out, _ = cli("metrics", "anova", "--example", "paper-001", "--format", "json")
+    assert code == 0
+    report = json.loads(out)
+    for row in report["one_way"]:
+        if row["F"] is not None:
+            assert row["eta_squared"] == pytest.approx(row["partial_eta_squared"])
+            assert 0 <= row["eta_squared"] <= 1
+    effects = [r for r in report["mixed"] if r["F"] is not None]
+    total = sum(r["ss"] for r in report["mixed"])
+    for row in effects:
+        assert row["eta_squared"] == pytest.approx(row["ss"] / total)
+        assert row["partial_eta_squared"] >= row["eta_squared"]

@@ -115,14 +115,15 @@ def _questionnaire(
     conditions = {c.id: c for c in report.conditions}
     if fmt is ReportFormat.CSV:
         headers = ["factor", "condition", "answer", "touch", f"robot_{a}", f"robot_{b}",
-                   "difference", "test", "t", "df", "p", "significant"]  # fmt: skip
+                   "difference", "test", "t", "df", "p", "significant", "cohens_d"]  # fmt: skip
         rows = []
         for t in report.tests:
             c = conditions.get(t.condition or "")
             rows.append([t.label, t.condition or "all", (c.answer or "") if c else "",
                          (c.touch or "") if c else "", repr(t.percents[0]), repr(t.percents[1]),
                          repr(t.difference), t.test.value, _num(t.statistic), _num(t.df),
-                         _num(t.pvalue), str(t.significant).lower()])  # fmt: skip
+                         _num(t.pvalue), str(t.significant).lower(),
+                         _num(t.cohens_d)])  # fmt: skip
         return _table(headers, rows, fmt)
     bold = fmt is ReportFormat.MARKDOWN
     parts = []
@@ -133,16 +134,19 @@ def _questionnaire(
         title = (
             f"{factor.label} ({factor.description or factor.id}) of questionnaire "
             f"`{report.questionnaire}`, {report.subjects} subjects: robot {a} vs robot {b}, "
-            f"{report.test.value} t-test, significant at p < {report.alpha:g} "
+            f"{report.test.value} t-test, p < {report.alpha:g} "
             + ("in bold" if bold else "marked *")
+            + "; d: Cohen's d"
         )
         rows = []
         for t in tests:
             c = conditions.get(t.condition or "")
 
-            def cell(value: float, sig: bool = t.significant) -> str:
-                text = f"{value:.2f}%"
+            def starred(text: str, sig: bool = t.significant) -> str:
                 return (f"**{text}**" if bold else f"{text}*") if sig else text
+
+            def cell(value: float) -> str:
+                return f"{value:.2f}%"
 
             rows.append([
                 t.condition or "all",
@@ -153,12 +157,14 @@ def _questionnaire(
                 f"{t.difference:+.2f}",
                 _num(t.statistic, 3),
                 _num(t.df, 1),
-                _p(t.pvalue),
+                starred(_p(t.pvalue)),
+                _num(t.cohens_d, 2),
             ])  # fmt: skip
             if reference is not None:
                 printed = reference.get(factor.label, {}).get(t.condition or "all")
                 rows[-1].append("-" if printed is None else f"{printed[0]:.1f} / {printed[1]:.1f}")
-        headers = ["TC", "answer", "touch", f"robot {a}", f"robot {b}", f"{a}-{b}", "t", "df", "p"]
+        headers = ["TC", "answer", "touch", f"robot {a}", f"robot {b}", f"{a}-{b}", "t", "df", "p",
+                   "d"]  # fmt: skip
         if reference is not None:
             headers.append(f"paper ({a} / {b})")
         parts.append(_title(title, fmt) + _table(headers, rows, fmt))

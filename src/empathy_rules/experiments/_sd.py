@@ -289,6 +289,9 @@ class TTest:
     pvalue: float | None
     df: float | None
     significant: bool
+    cohens_d: float | None = None
+    """Cohen's d: d_z (mean difference / SD of the differences) for the paired test, the
+    difference over the root mean square of the two SDs for Welch's (None: undefined)."""
 
     @property
     def difference(self) -> float:
@@ -663,4 +666,24 @@ def _t_test(
         pvalue,
         df,
         pvalue is not None and pvalue < alpha,
-    )
+        _cohens_d(kind, {s: _percent(q, v) for s, v in first.items()},
+                  {s: _percent(q, v) for s, v in second.items()}),
+    )  # fmt: skip
+
+
+def _cohens_d(
+    kind: TTestKind, first: Mapping[str, float], second: Mapping[str, float]
+) -> float | None:
+    """The t-test's effect size (see :attr:`TTest.cohens_d`)."""
+    import statistics  # noqa: PLC0415
+
+    if kind is TTestKind.PAIRED:
+        diffs = [first[s] - second[s] for s in first if s in second]
+        if len(diffs) < 2 or statistics.stdev(diffs) == 0:
+            return None
+        return statistics.fmean(diffs) / statistics.stdev(diffs)
+    a, b = list(first.values()), list(second.values())
+    if len(a) < 2 or len(b) < 2:
+        return None
+    spread = math.sqrt((statistics.variance(a) + statistics.variance(b)) / 2)
+    return None if spread == 0 else (statistics.fmean(a) - statistics.fmean(b)) / spread

@@ -15,6 +15,7 @@ low, medium, high variance, either pitch or motion), 3 one-minute trials per beh
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
@@ -75,6 +76,10 @@ class AnovaRow:
     f: float | None
     p: float | None
     error: str | None = None
+    eta_squared: float | None = None
+    """η² = SS_effect / SS_total (an effect size; None for an error row)."""
+    partial_eta_squared: float | None = None
+    """Partial η² = SS_effect / (SS_effect + SS_error term)."""
 
 
 @dataclass(frozen=True)
@@ -102,7 +107,9 @@ class AnovaReport:
 
         def row(r: AnovaRow) -> dict[str, Any]:
             return {"effect": r.effect, "ss": finite_or_none(r.ss), "df": r.df,
-                    "ms": finite_or_none(r.ms), "F": r.f, "p": r.p, "error": r.error}  # fmt: skip
+                    "ms": finite_or_none(r.ms), "F": r.f, "p": r.p, "error": r.error,
+                    "eta_squared": r.eta_squared,
+                    "partial_eta_squared": r.partial_eta_squared}  # fmt: skip
 
         return {
             "simulated": self.simulated,
@@ -135,10 +142,11 @@ class AnovaReport:
         def cells(r: AnovaRow) -> list[str]:
             return [r.effect, f"{r.ss:.4g}", f"{r.df:g}", f"{r.ms:.4g}",
                     "-" if r.f is None else f"{r.f:.3f}", "-" if r.p is None else f"{r.p:.3g}",
-                    r.error or ""]  # fmt: skip
+                    _es(r.eta_squared), _es(r.partial_eta_squared), r.error or ""]  # fmt: skip
 
-        headers = ["effect", "SS", "df", "MS", "F", "p", "error term"]
+        headers = ["effect", "SS", "df", "MS", "F", "p", "η²", "partial η²", "error term"]
         if form is ReportFormat.CSV:
+            headers[6:8] = ["eta_squared", "partial_eta_squared"]
             rows = [["one-way", *cells(r)] for r in self.one_way]
             rows += [["mixed", *cells(r)] for r in self.mixed]
             said = f"# {note}\n" if note else ""  # constructed or simulated data says so
@@ -229,6 +237,10 @@ def read_trials(source: Source, *, skip_bad: bool = False) -> tuple[list[Trial],
     return trials, list(problems.skipped)
 
 
+def _es(value: float | None) -> str:
+    return "-" if value is None else f"{value:.3f}"
+
+
 def _f_row(effect: str, ss: float, df: float, error_ss: float, error_df: float,
            error: str) -> AnovaRow:  # fmt: skip
     ms = ss / df if df > 0 else math.nan
@@ -237,7 +249,17 @@ def _f_row(effect: str, ss: float, df: float, error_ss: float, error_df: float,
         return AnovaRow(effect, ss, df, ms, None, None, error)
     f = ms / ms_error
     p = float(scipy_stats().f.sf(f, df, error_df))
-    return AnovaRow(effect, ss, df, ms, f, p, error)
+    partial = ss / (ss + error_ss) if ss + error_ss > 0 else None
+    return AnovaRow(effect, ss, df, ms, f, p, error, partial, partial)
+
+
+def _with_eta_squared(rows: tuple[AnovaRow, ...]) -> tuple[AnovaRow, ...]:
+    """η² of each effect row over the table's total sum of squares."""
+    total = sum(r.ss for r in rows)
+    return tuple(
+        dataclasses.replace(r, eta_squared=r.ss / total) if r.f is not None and total > 0 else r
+        for r in rows
+    )
 
 
 def one_way_sums(groups: Iterable[Sequence[float]]) -> tuple[float, int, float, int]:
@@ -305,7 +327,7 @@ def mixed_anova(trials: Sequence[Trial]) -> tuple[AnovaRow, ...]:
     df_a, df_sa = a - 1, n_people - a
     df_b, df_ab, df_bsa = b_levels - 1, (a - 1) * (b_levels - 1), (n_people - a) * (b_levels - 1)
     within = "behaviour x participants(feedback)"
-    return (
+    return _with_eta_squared((
         _f_row("feedback", ss_a, df_a, ss_sa, df_sa, "participants(feedback)"),
         AnovaRow(
             "participants(feedback)", ss_sa, df_sa, ss_sa / df_sa if df_sa else math.nan, None, None
@@ -313,7 +335,7 @@ def mixed_anova(trials: Sequence[Trial]) -> tuple[AnovaRow, ...]:
         _f_row("behaviour", ss_b, df_b, ss_bsa, df_bsa, within),
         _f_row("feedback x behaviour", ss_ab, df_ab, ss_bsa, df_bsa, within),
         AnovaRow(within, ss_bsa, df_bsa, ss_bsa / df_bsa if df_bsa else math.nan, None, None),
-    )
+    ))  # fmt: skip
 
 
 def study_report(
