@@ -545,6 +545,19 @@ _TABLE: tuple[Code, ...] = (
         "add the vocabulary file of that language, or fix the `language` tag",
     ),
     Code(
+        "E520",
+        "marker that is also a grammar word",
+        "`markers: {PAST: [was]}` while `words: {BE: {-: [was]}}` lists it",
+        "a word is either kept beside the parse (marker) or parsed (word); remove one",
+    ),
+    Code(
+        "E521",
+        "example of an extending rule set clashes with a bundled one",
+        "a user's `examples: [\"no problem\"]` under `ANSWER-ACCEPT` while the bundled "
+        "`SOCIAL-WELCOME` lists it",
+        "reword the example, or give the bundled intention `override: true` without it",
+    ),
+    Code(
         "W501",
         "word with several senses and no rule to choose",
         "`bank` listed under `NOUN: {MONEY: [bank]}` and `NOUN: {RIVER: [bank]}`",

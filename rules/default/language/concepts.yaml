@@ -17,7 +17,7 @@ concepts:
   OFFER: {is_a: [RESPONSE, AFFIRMATIVE], description: "Here you go."}
   # -- evaluations and states -----------------------------------------------------------------
   EVALUATION: {description: "Good or bad, of oneself or of something."}
-  GOOD: {is_a: EVALUATION, contrast: BAD}
+  GOOD: {is_a: [EVALUATION, COMFORT], contrast: BAD}
   BAD: {is_a: EVALUATION}
   QUALITY: {description: "What a person says the robot is like."}
   GOOD-QUALITY: {is_a: QUALITY, contrast: BAD-QUALITY}
@@ -33,7 +33,7 @@ concepts:
   PAIN: {is_a: BODILY-STATE}
   HEADACHE: {is_a: PAIN}
   ILL: {is_a: BODILY-STATE, contrast: FINE}
-  FINE: {is_a: [BODILY-STATE, GOOD]}
+  FINE: {is_a: [BODILY-STATE, GOOD, COMFORT]}
   DIZZY: {is_a: BODILY-STATE}
   TOILET: {is_a: BODILY-STATE, description: "Needing the toilet."}
   FEELING: {is_a: STATE, description: "Emotions a person reports."}
@@ -44,7 +44,7 @@ concepts:
   WORRIED: {is_a: FEELING, contrast: CALM}
   SCARED: {is_a: FEELING}
   ANGRY: {is_a: FEELING}
-  CALM: {is_a: FEELING}
+  CALM: {is_a: [FEELING, COMFORT]}
   EXCITED: {is_a: FEELING}
   SURPRISED: {is_a: FEELING}
   EMBARRASSED: {is_a: FEELING}
@@ -105,13 +105,13 @@ concepts:
   REMIND: {is_a: ACTIVITY}
   REMEMBER: {is_a: [ACTIVITY, MEMORY]}
   TALK: {is_a: ACTIVITY}
-  WATCH: {is_a: ACTIVITY}
+  WATCH: {is_a: [ACTIVITY, BUSY-WITH]}
   STOP: {is_a: ACTIVITY}
   MISS: {is_a: ACTIVITY}
   VISIT: {is_a: ACTIVITY}
-  COOK: {is_a: [ACTIVITY, FOOD]}
+  COOK: {is_a: [ACTIVITY, FOOD, BUSY-WITH]}
   HOBBY: {is_a: ACTIVITY}
-  WORK: {is_a: ACTIVITY}
+  WORK: {is_a: [ACTIVITY, BUSY-WITH]}
   BE-QUIET: {is_a: ACTIVITY, label: "be quiet"}
   # -- things and topics ----------------------------------------------------------------------
   TOPIC: {description: "Everyday topics."}
@@ -232,3 +232,29 @@ concepts:
   TOPIC-FRIEND: {is_a: TOPIC-INTENTION, description: "Talking about friends and neighbours."}
   TOPIC-PET: {is_a: TOPIC-INTENTION, description: "Talking about pets."}
   TOPIC-HOBBY: {is_a: TOPIC-INTENTION, description: "Talking about hobbies."}
+  # -- meaning beside the grammar: markers and the relations relevance uses (docs/language.md) --
+  BOUNDARY: {description: "Where an answer splits into parts that are read one by one."}
+  SENTENCE-END: {is_a: BOUNDARY, description: "A full stop, question or exclamation mark."}
+  CONTRAST: {is_a: BOUNDARY, description: "But, though, although: the later part answers."}
+  TIME-REFERENCE: {description: "When a clause is about."}
+  PAST: {is_a: TIME-REFERENCE, description: "Yesterday, this morning, was: not an answer about now."}
+  PRESENT: {is_a: TIME-REFERENCE, description: "Now, today, at the moment: beats a past marker."}
+  DEGREE: {description: "How much: a little, sometimes."}
+  SOMEWHAT: {is_a: [DEGREE, AFFIRMATIVE], description: "A little, a bit: a weak yes on its own."}
+  SOMETIMES: {is_a: [DEGREE, AFFIRMATIVE], description: "Sometimes, now and then: a weak yes on its own."}
+  YES-DEGREE: {is_a: [DEGREE, AFFIRMATIVE], description: "Absolutely, definitely: a yes on its own."}
+  HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
+  PERSON: {description: "People an answer can be about."}
+  OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
+  ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
+  EXCUSE: {description: "Busy, my hands are full: a polite no to a request."}
+  BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
+  COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
+  ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
+  COMPANY: {description: "Having people around: not lonely."}
+  NEED-WARMTH: {description: "Heating, a blanket, closing the window: presupposes feeling cold."}
+  NEED-COOLING: {description: "A fan, opening the window: presupposes feeling hot."}
+  NEED-REST: {is_a: SLEEPY, description: "A nap, a lie down: presupposes being tired or sleepy."}
+  NEED-COMPANY: {description: "Wanting someone to talk to: presupposes feeling lonely."}
+  ATE: {is_a: EAT, description: "Having eaten: not hungry."}
+  FAVOURITE: {is_a: LIKE, description: "A favourite thing is liked."}

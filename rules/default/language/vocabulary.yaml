@@ -8,14 +8,61 @@ description: >
   Multi-word entries ("thank you", "of course not") win over their parts. A word listed
   under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
 max_tokens: 48
-fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite,
-  too, bit, little, lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on,
-  with, about, from, and, but, or, then, now, today, tonight, yesterday, again, already,
-  still, also, actually, honestly, please, anyway, sort, robot, dear, sweetie, all, much,
-  more, extremely, totally, awfully, terribly, rather, kinda, sorta, lately, recently,
-  always, usually, sometimes, often, outside, here, up, out, over, by, as, if, because,
-  since, even, ever, yet, last, tomorrow, morning's, inside, around, back, away, one,
-  two, three, four, five, six, seven, eight, nine, ten]
+fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
+  lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
+  and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
+  all, much, more, extremely, totally, awfully, terribly, outside, here, up, out, over, by, as,
+  if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
+  six, seven, eight, nine, ten]
+markers:
+  # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
+  SENTENCE-END: [".", "!", "?", ";", ","]
+  CONTRAST: [but, though, although, however, "even though", "mind you", "then again",
+             whereas, "except that"]
+  PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
+         earlier, ago, "an hour ago", "used to", "in the past", previously, before,
+         "when i was younger", "the other day", once, formerly]
+  PRESENT: [now, "right now", "at the moment", today, tonight, currently, "these days",
+            anymore, "any more", "at present", "just now", "for now", presently]
+  SOMEWHAT: ["a little", "a bit", "a little bit", "a wee bit", "wee bit", bit, little,
+             slightly, somewhat, "kind of", "sort of", kinda, sorta, "a tad", tad,
+             "a touch", "a smidge", "a little yes", partly]
+  SOMETIMES: [sometimes, "now and then", "now and again", occasionally, "from time to time",
+              "at times", "quite often", often, "every now and then"]
+  YES-DEGREE: [absolutely, definitely, certainly, totally, completely, "very much",
+               "very much so", "for sure"]
+  HEDGE: [probably, "i reckon", "i would say", apparently, presumably, "i believe",
+          "more or less", rather, usually, always, lately, recently, still, already]
+relevance:
+  # which clause answers a question (docs/language.md); a researcher edits this, not Python
+  others: [OTHER-PERSON, FAMILY, FRIEND, PET]   # subjects that are someone else
+  past: [PAST]
+  present: [PRESENT]
+  boundaries: [BOUNDARY]
+  contrast: [CONTRAST]
+  hedges: [HEDGE]
+  incomplete: [short]          # "I am ..." with words nobody knows after it answers nothing
+  free: [ACTION]               # committing to any action answers a request
+  clarify: 0.5                 # ask once below this confidence; false reproduces the paper
+  others_answer: false
+  past_answers: false
+  acts:
+    REQUEST: {affirmative: [ACCEPTANCE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
+  relations:                   # focus (or a concept on the question's path) -> yes / no
+    COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
+    HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
+    HUNGRY: {affirmative: [FOOD, EAT], negative: [ATE, COMFORT]}
+    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
+    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
+    LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
+    PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
+    LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
+  questions:
+    QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
+    QUESTION/LIKE/MUSIC:
+      relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG]}}
+    QUESTION/PAIN:
+      relations: {PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT, NOTHING]}}
 rewrites:
   "won't": "will not"
   "wont": "will not"
@@ -53,6 +100,27 @@ rewrites:
   "i would love to": "i will"
   "i would love": "i want"
   "i would rather not": "i do not want to"
+  "could do with": "want"
+  "would not mind": "want"
+  "fancy": "want"
+  "what is for": "what about"
+  "if you do not mind": ""
+  "am not keen on": "do not like"
+  "not keen on": "do not like"
+  "am not a big fan of": "do not like"
+  "am not a big fan": "do not like it"
+  "am not a fan of": "do not like"
+  "am not a fan": "do not like it"
+  "am a big fan of": "like"
+  "am a big fan": "like it"
+  "do not care for": "do not like"
+  "care for": "like"
+  "nothing hurts": "it does not hurt"
+  "nothing is hurting": "it does not hurt"
+  "i do not feel like it": "i do not want to"
+  "do not feel like it": "do not want to"
+  "i am partial to": "i like"
+  "am very partial to": "like"
   "i will pass": "never mind"
   "what is up": "how are you"
   "what are you up to": "what are you doing"
@@ -80,12 +148,6 @@ rewrites:
   "am going to": "will"
   "is going to": "will"
   "are going to": "will"
-  "kind of": ""
-  "sort of": ""
-  "right now": ""
-  "at the moment": ""
-  "a little": ""
-  "a bit": ""
   "so much": ""
   "a lot": ""
   "to be honest": ""
@@ -127,6 +189,15 @@ choose:
   well:
     - {prev: [START], category: ""}
     - {category: ADJ}
+  alright:
+    - {prev: [BE, FEEL], category: ADJ}
+    - {category: ANSWER}
+  okay:
+    - {prev: [BE, FEEL], category: ADJ}
+    - {category: ANSWER}
+  ok:
+    - {prev: [BE, FEEL], category: ADJ}
+    - {category: ANSWER}
   like:
     - {prev: [START, ADJ, BE], category: ""}
     - {category: PREF}
@@ -136,19 +207,23 @@ words:
   WE:
     -: [we, us, ourselves]
   IT:
-    -: [it, this, that, everything, something, everyone, nobody, he, she, they, him, her,
-        them, there, things, weather's]
+    -: [it, this, that, everything, something, everyone, nobody, him, them, there, things,
+        weather's]
+    OTHER-PERSON: [he, she, they, somebody, someone]
   YOU:
     ROBOT: [you, yourself, ya, u]
   POSS:
-    -: [my, your, our, his, their, its]
+    -: [my, your, our, its]
+    OTHER-PERSON: [his, her, their]
   BE:
-    -: [am, is, are, was, were, be, been, being, seem, seems, look, looks, sound, sounds,
-        going, get, getting, gets, got, became, become, stay]
+    -: [am, is, are, be, being, seem, seems, look, looks, sound, sounds,
+        going, get, getting, gets, got, become, stay]
+    PAST: [was, were, been, became]
   FEEL:
     FEEL: [feel, feels, felt, feeling]
   HAVE:
-    -: [have, has, had, having]
+    -: [have, has, having]
+    PAST: [had]
   WANT:
     WANT: [want, wants, wanted, need, needs, needed, wish, hope]
   MODAL:
@@ -158,7 +233,7 @@ words:
   DO:
     -: [do, does, did]
   NOT:
-    -: [not, never, "no", "not very"]
+    -: [not, never, "no"]
   PREF:
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore, prefer,
            "fond of", "crazy about", "a fan of", "keen on"]
@@ -173,13 +248,29 @@ words:
     WHO: [who, whom]
   ANSWER:
     AFFIRMATIVE: ["yes", yeah, yep, yup, yea, sure, okay, ok, alright, "all right", "of course",
-                  certainly, definitely, absolutely, "why not", "i think so", "sounds good",
+                  "why not", "i think so", "sounds good",
                   "go ahead", "yes please", "you bet", "that would be nice", indeed, aye,
-                  "i would love that", "with pleasure", "that is fine", uhuh, "mm hmm"]
+                  "i would love that", "with pleasure", "that is fine", uhuh, "mm hmm",
+                  mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
+                  "who does not", "sure thing", "sure is", "sure am", "sure do", yes-yes,
+                  "would be lovely", "would be nice", "would be great", "that would be lovely",
+                  "sounds lovely", "that sounds nice"]
+    ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
+                 "do not mind", "i would be glad to", "glad to", "i would be happy to",
+                 "no problem", "come here", "there there", "okie dokie", "okey dokey",
+                 "fine by me", "put it there", "alright then", "okay then", "course",
+                 "poor thing", "you poor thing", "here you are then", "give it here",
+                 "pleased to meet you", "nice to meet you", "i do not mind at all",
+                 "let us do it", "why not let us"]
     NEGATIVE: ["no", nope, nah, "not really", "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
-               "not for me", "no sir"]
+               "not for me", "no sir", uh-uh, nuh-uh, "uh uh", mm-mm, "not much",
+               "not that much", "not especially", "not particularly", "not anymore",
+               "not any more", "no longer", "i am afraid not", "no can do", "not very",
+               "not my thing", "not my cup of tea", "not keen", "i am not keen",
+               "not so much", "not just now", "not at the moment", "not right now",
+               "not this time"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
@@ -187,7 +278,7 @@ words:
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
             "wait a moment", "some other time"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
-             "not a chance"]
+             "not a chance", "can not reach", "can not bend down", "ask someone else"]
     NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
               "nothing to say", "no answer", "nothing really"]
     AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
@@ -210,7 +301,7 @@ words:
              grateful, appreciate, "thank you so much", "thank you very much", "ta"]
     APOLOGY: [sorry, "excuse me", apologise, apologize, apologies, "my bad", "my fault",
               "forgive me", "pardon me", "i am sorry", oops]
-    WELCOME: ["you are welcome", "no problem", "do not mention it", "my pleasure",
+    WELCOME: ["you are welcome", "do not mention it", "my pleasure",
               "any time", anytime, "no worries", "not at all thank you", "it is nothing"]
     AFFECTION: ["i love you", "i like you", "love you", "i missed you", "you are my friend",
                 "you are my best friend", "i adore you", "you mean a lot to me", kiss,
@@ -233,21 +324,30 @@ words:
     COMPLAINT: ["bad robot", "stupid robot", "go away", "what a pain", "you never listen",
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
-    COLD: [cold, chilly, cool, nippy, icy, "a bit cold", shivering, frozen]
+    COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
+           "chilled to the bone", bitter, "like ice"]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
-          stuffy]
-    WARM: [warm]
+          stuffy, melting, stifling, "sweating buckets"]
+    WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm"]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
-            fatigued, beat]
-    HUNGRY: [hungry, starving, starved, peckish, famished]
-    FULL: [full, stuffed]
+            fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out"]
+    ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
+             "full of energy", "full of beans", "fit as a fiddle"]
+    EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
+             "hands are sticky", "in the middle of something", "in a hurry", rushing,
+             "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
+    HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
+             "tummy is rumbling", "stomach is rumbling"]
+    FULL: [full, stuffed, "full up", satisfied]
     THIRSTY: [thirsty, parched, dry]
-    SLEEPY: [sleepy, drowsy, "half asleep", yawning]
+    SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
+             "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy]
-    FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now"]
+    FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
+           grand, "right as rain", "pain free", alright, okay, ok]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
@@ -257,13 +357,14 @@ words:
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
           "in a bad mood", crying, tearful]
     LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself"]
+    COMPANY: ["plenty of company", "lots of friends", "good company"]
     BORED: [bored, boring, dull, "nothing to do", "fed up"]
     WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
     CALM: [calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
-           chilled]
+           "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
                 unbelievable, stunned]
@@ -274,11 +375,18 @@ words:
                   creepy, ugly, lazy, slow, silly, hopeless, "too loud"]
     RIGHT: [right, correct]
     WRONG: [wrong, incorrect, mistaken]
+    FAVOURITE: [favourite, favorite]
     AGE: [old, young, age]
     QUIET: [quiet, silent, quieter]
   NOUN:
     COLD: ["cold feet", "cold hands"]
-    HEADACHE: [headache, migraine, "head ache", "sore head", "splitting headache"]
+    HEADACHE: [headache, migraine, "head ache", "sore head", "splitting headache", pounding]
+    NEED-WARMTH: [heating, heater, blanket, blankets, "hot water bottle", "close the window",
+                  "shut the window", "close the door", "shut the door", "heating up",
+                  "heating on", "turn the heating up", "turn the heating on"]
+    NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
+                   "heating down", "turn the heating down", "heating off"]
+    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap"]
     PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
            arthritis, "sore throat"]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
@@ -308,7 +416,8 @@ words:
               wind, storm, thunder, fog, foggy, forecast, umbrella, rainy, showers, frost]
     MONEY: [money, cash, pension, bills, bill, rent, prices, price, savings, debt, bank,
             wallet, purse, expensive, broke, penny, pennies, budget, salary, coins]
-    HEALTH: [doctor, doctors, medicine, pills, tablets, hospital, nurse, dentist,
+    HEALTH: [doctor, doctors, medicine, pills, tablets, hospital, nurse, dentist, painkiller,
+             painkillers, paracetamol, aspirin,
              "blood pressure", appointment, prescription, pharmacy, clinic, checkup,
              "check up", physio, operation, injection, "blood test", health, heart]
     BODY-PART: [knee, knees, hip, hips, back, neck, shoulder, shoulders, chest, throat, teeth,
@@ -324,12 +433,13 @@ words:
     HOBBY: [gardening, book, books, reading, crossword, puzzle, puzzles,
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
-    MUSIC: [music, tune, tunes, piano, guitar, concert]
+    MUSIC: [music, tune, tunes, piano, guitar, concert, jazz, classical, opera, choir, dance,
+            dancing, beatles, sinatra]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
     JOKE: [joke, jokes, "something funny", riddle, laugh]
     GAME: [game, games, quiz, "game time"]
-    THING: [glasses, keys, phone, blanket, slippers, remote, cup, bag, coat, hat, scarf,
+    THING: [glasses, keys, phone, slippers, remote, cup, bag, coat, hat, scarf,
             picture, clothes, present, gift, letter, box]
     NAME: [name]
     TIME: [time, clock, oclock, hour, late, early]
@@ -353,7 +463,9 @@ words:
     GIVE: [give, gave, giving, bring, brought]
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
            "dropped by"]
-    EAT: [eat, ate, eaten, eating, "had lunch", "had dinner", "had breakfast", munch]
+    EAT: [eat, eating, munch, "a bite to eat"]
+    ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
+          "had my lunch"]
     DRINK: [drink, drank, drinking]
     SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep]
     GO: [go, went, gone, goes, leave, left, "go out", travel]
@@ -368,7 +480,7 @@ words:
     PLAY: [play, played, playing]
     LISTEN: [listen, listening, listened, "put on", "turn on", "switch on"]
     REMIND: [remind, reminded, reminder, "set a reminder", "not forget", "do not forget"]
-    REMEMBER: [remember, remembered, recall, "think back", "used to", reminds]
+    REMEMBER: [remember, remembered, recall, "think back", reminds]
     TALK: [talk, talked, talking, chat, chatted, chatting, speak, "have a chat",
            "keep me company"]
     WATCH: [watch, watched, watching, saw, see, seen]

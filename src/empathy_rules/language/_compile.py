@@ -29,6 +29,9 @@ from empathy_rules.language._model import (
     Choice,
     Intention,
     MatchRule,
+    Polar,
+    QuestionRelevance,
+    Relevance,
     Sense,
     Vocabulary,
 )
@@ -141,6 +144,8 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
     )
     vocabulary = Vocabulary(
         language=language,
+        markers=MappingProxyType(_markers(doc, ctx, senses)),
+        relevance=_relevance(doc, ctx),
         grammar=str(data["grammar"]),
         words=MappingProxyType({k: tuple(v) for k, v in sorted(senses.items())}),
         rewrites=MappingProxyType(dict(sorted(rewrites.items()))),
@@ -158,6 +163,84 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
         doc.loc("language"),
         override=bool(data.get("override")),
         what="vocabulary of language",
+    )
+
+
+def _markers(doc: Document, ctx: CompileContext, senses: dict[str, list[Sense]]) -> dict[str, str]:
+    """``markers:`` word → concept; a word cannot be both a marker and a grammar word."""
+    found: dict[str, str] = {}
+    for raw_concept, words in doc.data.get("markers", {}).items():
+        concept = resolve_ref(ctx, doc, raw_concept, "markers", raw_concept)
+        if concept is None:
+            continue
+        for index, word in enumerate(words):
+            key = " ".join(str(word).lower().split())
+            if key in senses:
+                ctx.error(
+                    "E520",
+                    f"marker `{word}` is also a word of the grammar's categories",
+                    doc.loc("markers", raw_concept, index),
+                    hint="a word is either a marker or a grammar word; remove one",
+                )
+                continue
+            found[key] = concept
+    return found
+
+
+def _concept_set(doc: Document, ctx: CompileContext, value: Any, *path: str | int) -> frozenset[str]:
+    out: set[str] = set()
+    for index, raw in enumerate(value or ()):
+        concept = resolve_ref(ctx, doc, raw, *path, index)
+        if concept is not None:
+            out.add(concept)
+    return frozenset(out)
+
+
+def _polar(doc: Document, ctx: CompileContext, table: Any, *path: str | int) -> dict[str, Polar]:
+    out: dict[str, Polar] = {}
+    for raw, body in (table or {}).items():
+        concept = resolve_ref(ctx, doc, raw, *path, raw)
+        if concept is None:
+            continue
+        out[concept] = (
+            _concept_set(doc, ctx, body.get("affirmative"), *path, raw, "affirmative"),
+            _concept_set(doc, ctx, body.get("negative"), *path, raw, "negative"),
+        )
+    return out
+
+
+def _question_relevance(
+    doc: Document, ctx: CompileContext, body: Any, base: QuestionRelevance, *path: str | int
+) -> QuestionRelevance:
+    clarify = body.get("clarify", base.clarify if base.clarify is not None else False)
+    relations = dict(base.relations)
+    relations.update(_polar(doc, ctx, body.get("relations"), *path, "relations"))
+    return QuestionRelevance(
+        others_answer=bool(body.get("others_answer", base.others_answer)),
+        past_answers=bool(body.get("past_answers", base.past_answers)),
+        clarify=None if clarify is False else float(clarify),
+        relations=MappingProxyType(relations),
+    )
+
+
+def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
+    """The ``relevance:`` section: clause choice and clarification as data."""
+    data = doc.data.get("relevance") or {}
+    sets = {
+        name: _concept_set(doc, ctx, data.get(name), "relevance", name)
+        for name in ("others", "past", "present", "boundaries", "contrast", "hedges", "free")
+    }
+    default = _question_relevance(doc, ctx, data, QuestionRelevance(), "relevance")
+    questions = {
+        str(qid): _question_relevance(doc, ctx, body, default, "relevance", "questions", qid)
+        for qid, body in (data.get("questions") or {}).items()
+    }
+    return Relevance(
+        **sets,
+        incomplete=frozenset(str(s) for s in data.get("incomplete", ())),
+        acts=MappingProxyType(_polar(doc, ctx, data.get("acts"), "relevance", "acts")),
+        default=default,
+        questions=MappingProxyType(questions),
     )
 
 

@@ -10,6 +10,7 @@ derived data and are kept per thread, so threads sharing one engine share no mut
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import hashlib
 import os
@@ -29,14 +30,24 @@ from empathy_rules.errors import InputError
 from empathy_rules.knowledge._cache import cache_folder
 from empathy_rules.knowledge._concepts import ConceptHierarchy
 from empathy_rules.language._lalr import TableParser
-from empathy_rules.language._model import SLOT, Intention, MatchRule, Meaning, Vocabulary
+from empathy_rules.language._model import (
+    SLOT,
+    ClauseMeaning,
+    Intention,
+    MatchRule,
+    Meaning,
+    Vocabulary,
+)
 
 __all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Tokens", "build_parser", "cached_parser"]
 
 MAX_UTTERANCE = 1_000_000
 """The longest utterance (characters) :meth:`Engine.meaning` accepts."""
 
-_WORD = re.compile(r"[^\W\d_]+(?:['’][^\W\d_]+)*|\d+")
+_WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+|[.!?;,]+(?=\s|$)")
+_PUNCT = frozenset(".!?;,")
+_FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
+_WINDOW_CHARS = 64  # characters scanned per kept token before the rest is left unread
 _MEMO_LIMIT = 50_000
 _NOTHING = "NOTHING"
 
@@ -53,6 +64,7 @@ _Reading = tuple[
     str | None,
     str | None,
     str | None,
+    tuple[ClauseMeaning, ...],
 ]
 _TRAILING_RETRIES = 2
 
@@ -153,10 +165,11 @@ def cached_parser(grammar: str) -> Lark:
 class _Memos:
     """One thread's bounded memo tables: derived data only, never shared between threads."""
 
-    __slots__ = ("readings", "resolved", "skeletons")
+    __slots__ = ("readings", "resolved", "skeletons", "typos")
 
     def __init__(self) -> None:
-        self.readings: dict[tuple[tuple[str, ...], tuple[str | None, ...]], _Reading] = {}
+        self.typos: dict[str, str | None] = {}
+        self.readings: dict[tuple[Any, ...], _Reading] = {}
         self.skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
         self.resolved: dict[
             tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
@@ -174,9 +187,16 @@ class Tokens:
     total: int
     unknown: int
     fillers: int
+    markers: tuple[tuple[int, str], ...] = ()
+    """(index of the next kept token, concept) of each marker, in order."""
+    unknown_at: tuple[int, ...] = ()
+    """For each unknown word, the index of the next kept token."""
+    corrected: int = 0
+    truncated: bool = False
 
 
 _tokens = positional_constructor(Tokens)
+_clause = positional_constructor(ClauseMeaning)
 _meaning = positional_constructor(Meaning)  # the hot path of every utterance
 
 _Index = dict[tuple[str, str], tuple[tuple[str, ...], ...]]
@@ -204,6 +224,77 @@ def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None
         if size == 2 or tuple(words[at : at + size]) == seq:
             return seq
     return None
+
+
+class _Collect:
+    """The growing token lists of one utterance (see :meth:`Engine._token`)."""
+
+    __slots__ = (
+        "ambiguous", "cats", "concepts", "corrected", "fillers", "last", "markers",
+        "spans", "unknown", "unknown_at", "words",
+    )  # fmt: skip
+
+    def __init__(self) -> None:
+        self.words: list[str] = []
+        self.cats: list[str] = []
+        self.concepts: list[str | None] = []
+        self.spans: list[tuple[int, int]] = []
+        self.ambiguous: list[int] = []
+        self.markers: list[tuple[int, str]] = []
+        self.unknown_at: list[int] = []
+        self.unknown = 0
+        self.fillers = 0
+        self.corrected = 0
+        self.last: str | None = None
+
+
+def _deletions(word: str) -> set[str]:
+    return {word[:i] + word[i + 1 :] for i in range(len(word))}
+
+
+def _typo_index(words: Iterable[str]) -> dict[str, frozenset[str]]:
+    """Every one-letter deletion (and the word itself) → the words it comes from."""
+    table: dict[str, set[str]] = {}
+    for word in words:
+        if len(word) < _FUZZY_MIN - 1 or not word.isalpha():
+            continue
+        for key in _deletions(word) | {word}:
+            table.setdefault(key, set()).add(word)
+    return {k: frozenset(v) for k, v in table.items()}
+
+
+def _one_edit(a: str, b: str) -> bool:
+    """True if ``a`` and ``b`` differ by one insertion, deletion, substitution or swap."""
+    if a == b or abs(len(a) - len(b)) > 1:
+        return False
+    if len(a) == len(b):
+        diff = [i for i in range(len(a)) if a[i] != b[i]]
+        if len(diff) == 1:
+            return True
+        i, j = diff[0], diff[-1]
+        return len(diff) == 2 and j == i + 1 and a[i] == b[j] and a[j] == b[i]
+    short, long_ = (a, b) if len(a) < len(b) else (b, a)
+    return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
+
+
+def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
+    """The single word of ``index`` one edit from ``word`` (None if none or several)."""
+    found: set[str] = set(index.get(word, ()))
+    for key in _deletions(word):
+        found.update(index.get(key, ()))
+    # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking"
+    # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking";
+    # a changed letter only in longer words ("sings" is not "songs"); the first letter stays
+    doubled = any(word[i] == word[i + 1] for i in range(len(word) - 1))
+    found = {
+        w
+        for w in found
+        if w[0] == word[0]
+        and _one_edit(word, w)
+        and (len(w) >= len(word) or doubled)
+        and (len(w) != len(word) or len(word) > _FUZZY_MIN or sorted(w) == sorted(word))
+    }
+    return next(iter(found)) if len(found) == 1 else None
 
 
 def _distances(concepts: ConceptHierarchy) -> dict[str, dict[str, int]]:
@@ -266,13 +357,19 @@ class Engine:
             for word, senses in vocabulary.words.items()
         }
         self._rewrites = dict(vocabulary.rewrites)
-        self._word_index = _index(vocabulary.words)
+        self._markers = dict(vocabulary.markers)
+        self._word_index = _index([*vocabulary.words, *vocabulary.markers])
         self._word_firsts = frozenset(first for first, _ in self._word_index)
         self._rewrite_index = _index(vocabulary.rewrites)
         self._rewrite_firsts = frozenset(first for first, _ in self._rewrite_index)
         self._single_rewrites = {k: v for k, v in vocabulary.rewrites.items() if " " not in k}
         self._suffixes = vocabulary.suffixes
         self._fillers = vocabulary.fillers
+        function = {"I", "WE", "IT", "YOU", "POSS", "BE", "DO", "NOT", "NO", "HAVE", "MODAL"}
+        self._typo_index = _typo_index(
+            [w for w, e in self._entries.items() if e[0] not in function]
+            + [w for w in vocabulary.markers if w.isalpha()]
+        )
         self._choose = dict(vocabulary.choose)
         self._distance = _distances(concepts)
         self.intentions = dict(intentions)
@@ -295,6 +392,15 @@ class Engine:
         self._by_key, self._by_subject, self._by_object, self._by_shape = (
             {k: tuple(v) for k, v in table.items()} for table in tables
         )
+        relevance = vocabulary.relevance
+        marker_concepts = set(vocabulary.markers.values())
+        self._boundary = frozenset(
+            c for c in marker_concepts if any(concepts.is_a(c, b) for b in relevance.boundaries)
+        )
+        self._contrast = frozenset(
+            c for c in marker_concepts if any(concepts.is_a(c, b) for b in relevance.contrast)
+        )
+        self._incomplete = relevance.incomplete
         self._local = threading.local()  # the memo tables, one set per thread
 
     def clear_memos(self) -> None:
@@ -390,78 +496,135 @@ class Engine:
                 en.append(end)
 
     def tokenize(self, text: str) -> Tokens:
-        """Normalise ``text``: case, contractions, fillers, repeats, multi-word entries."""
+        """Normalise ``text``: case, contractions, fillers, markers, repeats, multi-word entries.
+
+        Only a window of the text long enough for the kept tokens is read when that fills
+        them; the rest is left unread (``truncated``), so the cost does not grow with it.
+        """
+        window = self.vocabulary.max_tokens * _WINDOW_CHARS
+        if len(text) > window:
+            cut = text.rfind(" ", 0, window)
+            tokens = self._tokenize(text[: cut if cut > 0 else window])
+            if len(tokens.words) >= self.vocabulary.max_tokens:
+                return dataclasses.replace(tokens, truncated=True)
+        return self._tokenize(text)
+
+    def _raw(self, text: str) -> tuple[list[str], list[int], list[int]]:
+        """Words (lower case) with their character spans; hyphenated unknowns split."""
         lowered = text.lower()
         if len(lowered) != len(text):  # lower() changed lengths: find words in the original
             found = [(m.group().lower(), m.start(), m.end()) for m in _WORD.finditer(text)]
-            raw_w = [w for w, _, _ in found]
-            raw_s = [s for _, s, _ in found]
-            raw_e = [e for _, _, e in found]
         else:
-            raw_w = _WORD.findall(lowered)
-            raw_s = []
-            raw_e = []
-            find = lowered.find
-            at = 0
-            for word in raw_w:
-                at = find(word, at)
-                raw_s.append(at)
-                at += len(word)
-                raw_e.append(at)
-        total = len(raw_w)
+            found = [(m.group(), m.start(), m.end()) for m in _WORD.finditer(lowered)]
+        if "-" in text:
+            found = self._split_hyphens(found)
+        words = [w for w, _, _ in found]
         if "’" in text:
-            raw_w = [w.replace("’", "'") for w in raw_w]
+            words = [w.replace("’", "'") for w in words]
+        return words, [s for _, s, _ in found], [e for _, _, e in found]
+
+    def _split_hyphens(self, found: list[tuple[str, int, int]]) -> list[tuple[str, int, int]]:
+        """``mm-hm`` stays one word when the vocabulary knows it, else splits at hyphens."""
+        out: list[tuple[str, int, int]] = []
+        known = self._entries
+        for word, start, end in found:
+            if "-" not in word or word in known or word in self._markers:
+                out.append((word, start, end))
+                continue
+            at = start
+            for part in word.split("-"):
+                out.append((part, at, at + len(part)))
+                at += len(part) + 1
+        return out
+
+    def _tokenize(self, text: str) -> Tokens:
+        raw_w, raw_s, raw_e = self._raw(text)
+        total = sum(1 for w in raw_w if w[0] not in _PUNCT)
         if self._rewrites or self._suffixes:
             apostrophe = "'" in text or "’" in text
             raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e, apostrophe)
-        words: list[str] = []
-        cats: list[str] = []
-        concepts: list[str | None] = []
-        spans: list[tuple[int, int]] = []
-        ambiguous: list[int] = []
-        unknown = fillers = 0
+        out = _Collect()
         limit = self.vocabulary.max_tokens
-        entries = self._entries
         index = self._word_index
         firsts = self._word_firsts
-        filler = self._fillers
-        last: str | None = None
         n = len(raw_w)
         i = 0
-        while i < n:
+        while i < n and len(out.words) < limit:
             word = raw_w[i]
             start = raw_s[i]
             if word in firsts and (hit := _longest(index, raw_w, i)) is not None:
                 word = " ".join(hit)
                 i += len(hit)
-                end = raw_e[i - 1]
             else:
-                end = raw_e[i]
                 i += 1
-            entry = entries.get(word)
-            if entry is None:
-                if word in filler:
-                    fillers += 1
-                else:
-                    unknown += 1
-                continue
-            if word == last:
-                continue  # a repeated word ("no no no", "I I am")
-            if len(words) >= limit:
-                break
-            last = word
-            category, concept, choice = entry
-            if choice:
-                ambiguous.append(len(words))
-            words.append(word)
-            cats.append(category)
-            concepts.append(concept)
-            spans.append((start, end))
-        if ambiguous:
-            self._disambiguate(words, cats, concepts, spans, ambiguous)
+            self._token(out, word, start, raw_e[i - 1])
+        if out.ambiguous:
+            self._disambiguate(out.words, out.cats, out.concepts, out.spans, out.ambiguous)
         return _tokens(
-            tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, unknown, fillers
+            tuple(out.words),
+            tuple(out.cats),
+            tuple(out.concepts),
+            tuple(out.spans),
+            total,
+            out.unknown,
+            out.fillers,
+            tuple(out.markers),
+            tuple(out.unknown_at),
+            out.corrected,
+            i < n,
         )
+
+    def _token(self, out: _Collect, word: str, start: int, end: int) -> None:
+        """Classify one normalised word: grammar token, marker, filler, unknown or typo."""
+        if word[0] in _PUNCT:
+            stop = self._markers.get(word[-1])
+            if stop is not None:
+                out.markers.append((len(out.words), stop))
+            out.last = None
+            return
+        entry = self._entries.get(word)
+        if entry is None:
+            marker = self._markers.get(word)
+            if marker is None and word not in self._fillers:
+                fixed = self._correct(word)
+                if fixed is not None:
+                    out.corrected += 1
+                    word = fixed
+                    entry = self._entries.get(word)
+                    marker = self._markers.get(word)
+            if entry is None:
+                if marker is not None:
+                    out.markers.append((len(out.words), marker))
+                elif word in self._fillers:
+                    out.fillers += 1
+                else:
+                    out.unknown += 1
+                    out.unknown_at.append(len(out.words))
+                return
+        category, concept, choice = entry
+        if word == out.last and category not in self.negators:
+            return  # a repeated word ("yes yes", "I I am"), but "not not" is two negations
+        out.last = word
+        if choice:
+            out.ambiguous.append(len(out.words))
+        out.words.append(word)
+        out.cats.append(category)
+        out.concepts.append(concept)
+        out.spans.append((start, end))
+
+    def _correct(self, word: str) -> str | None:
+        """The one vocabulary word ``word`` is a misspelling of (edit distance 1), if any."""
+        if len(word) < _FUZZY_MIN or not word.isalpha():
+            return None  # short words stay unknown
+        memo = self._memos().typos
+        found = memo.get(word, memo)
+        if found is not memo:
+            return found  # type: ignore[return-value]
+        result = _nearest(word, self._typo_index)
+        if len(memo) >= _MEMO_LIMIT:
+            memo.clear()
+        memo[word] = result
+        return result
 
     def _disambiguate(
         self,
@@ -603,11 +766,14 @@ class Engine:
                 f"{MAX_UTTERANCE:,}"
             )
         tokens = self.tokenize(utterance)
-        if not tokens.categories:
-            if tokens.total == tokens.fillers and (tokens.total or not utterance.strip()):
+        if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
+            if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
                 return Meaning((_NOTHING, None), None, False, 1.0, None, language=self.language)
-            return Meaning((None, None), None, False, 0.0, None, language=self.language)
-        memo_key = (tokens.categories, tokens.concepts)
+            return _meaning(
+                (None, None), None, False, 0.0, None, None, None, None, None,
+                self.language, False, (), tokens.unknown, tokens.total, tokens.corrected,
+            )  # fmt: skip
+        memo_key = (tokens.categories, tokens.concepts, tokens.markers, tokens.unknown_at)
         readings = self._memos().readings
         reading = readings.get(memo_key)
         if reading is None:
@@ -615,74 +781,206 @@ class Engine:
             if len(readings) >= _MEMO_LIMIT:
                 readings.clear()
             readings[memo_key] = reading
-        pair, iid, negated, factor, lo, hi, shape, key, obj, reply = reading
+        return self._finish(tokens, reading)
+
+    def _finish(self, tokens: Tokens, reading: _Reading) -> Meaning:
+        """MEANING(u) from a (memoised) reading and this utterance's spans and counts."""
+        pair, iid, negated, factor, lo, hi, shape, key, obj, reply, clauses = reading
         coverage = (tokens.total - tokens.unknown) / tokens.total if tokens.total else 1.0
+        if tokens.truncated:
+            factor *= 0.5  # an unread remainder lowers confidence
         spans = tokens.spans
+        span = (spans[lo][0], spans[hi][1]) if spans else None
+        located = tuple(
+            dataclasses.replace(c, span=(spans[c.span[0]][0], spans[c.span[1]][1]))
+            if spans and c.span[1] >= 0
+            else c
+            for c in clauses
+        )
         return _meaning(
             pair,
             iid,
             negated,
             coverage * factor if iid is not None else 0.0,
-            (spans[lo][0], spans[hi][1]),
+            span,
             reply,
             shape,
             key,
             obj,
             self.language,
             factor < 1.0,
+            located,
+            tokens.unknown,
+            tokens.total,
+            tokens.corrected,
         )
 
-    def _read(self, tokens: Tokens) -> _Reading:
-        """Parse (memoised by category sequence) and interpret a token sequence."""
-        parsed = self.skeleton(tokens.categories)
-        factor = 1.0
-        if parsed is None:
-            clauses = self._fallback(tokens)
-            factor = 0.5
-        else:
-            clauses, skipped = parsed
-            if skipped:
-                factor = 0.75
-        return self._interpret(tokens, clauses, factor)
+    def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
+        """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
+        bounds: list[tuple[int, int, bool, tuple[tuple[int, str], ...]]] = []
+        start = 0
+        contrast = False
+        inside: list[tuple[int, str]] = []
+        for at, concept in tokens.markers:
+            if concept in self._boundary:
+                bounds.append((start, at, contrast, tuple(inside)))
+                start, contrast, inside = at, concept in self._contrast, []
+            else:
+                inside.append((at, concept))
+        bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
+        return [b for b in bounds if b[1] > b[0] or b[3]]
 
-    def _fallback(self, tokens: Tokens) -> tuple[Clause, ...]:
+    def _read(self, tokens: Tokens) -> _Reading:
+        """Parse each segment (memoised by category sequence) and interpret the clauses."""
+        found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
+        factor = 1.0
+        for number, (lo, hi, contrast, markers) in enumerate(self._segments(tokens)):
+            if hi == lo:  # markers alone ("a little", "sometimes")
+                alone = tuple(c for _, c in markers)
+                found.append((("", None, None, (), 0, -1, -1), number, contrast, alone, hi))
+                continue
+            parsed = self.skeleton(tokens.categories[lo:hi])
+            if parsed is None:
+                clauses = self._fallback(tokens, lo, hi)
+                factor = min(factor, 0.5)
+            else:
+                clauses = tuple(_shift(c, lo) for c in parsed[0])
+                if parsed[1]:
+                    factor = min(factor, 0.75)
+                    clauses += self._leftovers(tokens, clauses, lo, hi)
+            found.extend(
+                (c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses
+            )
+        return self._interpret(tokens, found, factor)
+
+    def _leftovers(
+        self, tokens: Tokens, clauses: tuple[Clause, ...], lo: int, hi: int
+    ) -> tuple[Clause, ...]:
+        """Concept words a skipping parse left out, each read as a bare clause."""
+        covered = {i for c in clauses for i in range(c[5], c[6] + 1)}
+        return tuple(
+            ("bare", i, None, (), 0, i, i)
+            for i in range(lo, hi)
+            if i not in covered and tokens.concepts[i] is not None
+        )
+
+    def _fallback(self, tokens: Tokens, lo: int, hi: int) -> tuple[Clause, ...]:
         """No parse at all: each concept-bearing word is read as a bare clause."""
         out: list[Clause] = []
         negations = 0
-        for index, (category, concept) in enumerate(
-            zip(tokens.categories, tokens.concepts, strict=True)
-        ):
-            if category in self.negators:
+        for index in range(lo, hi):
+            if tokens.categories[index] in self.negators:
                 negations += 1
-            elif concept is not None:
+            elif tokens.concepts[index] is not None:
                 out.append(("bare", index, None, (), negations, index, index))
                 negations = 0
         return tuple(out)
 
-    def _interpret(self, tokens: Tokens, clauses: tuple[Clause, ...], factor: float) -> _Reading:
+    def _clause_meaning(
+        self,
+        tokens: Tokens,
+        item: tuple[Clause, int, bool, tuple[str, ...], int],
+    ) -> tuple[ClauseMeaning, Intention | None, bool]:
+        """One clause's intention, concept pair and what stands beside it."""
+        (shape, key_at, subj_at, obj_at, neg, lo, hi), segment, contrast, markers, end = item
         concepts = tokens.concepts
-        best: tuple[int, Intention, Clause, bool] | None = None
-        for clause in clauses:
-            shape, key_at, subj_at, obj_at, neg, _, _ = clause
-            key = concepts[key_at] if key_at is not None else None
-            subj = concepts[subj_at] if subj_at is not None else None
-            objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
-            negated = neg % 2 == 1
-            iid, absorbed = self.resolve(shape, key, subj, objs, negated)
-            if iid is None:
-                continue
-            intention = self.intentions[iid]
-            if best is None or intention.weight >= best[0]:
-                best = (intention.weight, intention, clause, negated and not absorbed)
-        if best is None:
-            last = len(tokens.categories) - 1
-            return ((None, None), None, False, factor, 0, last, None, None, None, None)
-        _, intention, clause, negated = best
-        shape, key_at, subj_at, obj_at, _, lo, hi = clause
+        if lo < 0:  # a segment of markers only: its first marker is its meaning
+            pair = (markers[0], None)
+            iid, _ = self.resolve("bare", markers[0], None, (), False)
+            found = self.intentions[iid] if iid is not None else None
+            marker = _clause(
+                pair, iid, False, markers, segment, contrast, False, (-1, -1),
+                found.weight if found else 0, found.reply if found else None, None, markers,
+            )  # fmt: skip
+            return marker, found, False
         key = concepts[key_at] if key_at is not None else None
-        obj = next((c for c in (concepts[i] for i in obj_at) if c is not None), None)
+        subj = concepts[subj_at] if subj_at is not None else concepts[lo]
+        objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
+        negated = neg % 2 == 1
+        iid, absorbed = self.resolve(shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated)
+        intention = self.intentions[iid] if iid is not None else None
+        obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
+        pair: tuple[str | None, str | None] = (None, None)
+        if intention is not None:
+            first, second = intention.concepts
+            pair = (obj if first == SLOT else first, obj if second == SLOT else second)
+        mentions = tuple(c for c in concepts[lo : hi + 1] if c is not None)
+        if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
+            mentions = tuple(c for c in pair if c is not None)
+        unfinished = shape in self._incomplete and (
+            hi + 1 < end or any(hi < at <= end for at in tokens.unknown_at)
+        )
+        clause = _clause(
+            pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
+            unfinished, (lo, hi), intention.weight if intention else 0,
+            intention.reply if intention else None, subj, markers,
+        )  # fmt: skip
+        return clause, intention, negated and not absorbed
+
+    def _interpret(
+        self,
+        tokens: Tokens,
+        found: list[tuple[Clause, int, bool, tuple[str, ...], int]],
+        factor: float,
+    ) -> _Reading:
+        """The clauses' meanings, and the main reading: the heaviest intention, later on a tie."""
+        clauses: list[ClauseMeaning] = []
+        best: tuple[int, Intention, ClauseMeaning, Clause] | None = None
+        for item in found:
+            clause, intention, _ = self._clause_meaning(tokens, item)
+            clauses.append(clause)
+            if intention is not None and (best is None or intention.weight >= best[0]):
+                best = (intention.weight, intention, clause, item[0])
+        last = max(len(tokens.categories) - 1, 0)
+        if best is None:
+            return ((None, None), None, False, factor, 0, last, None, None, None, None, tuple(clauses))
+        _, intention, chosen, (shape, key_at, _, _, _, lo, hi) = best
+        if lo < 0:  # a marker alone: its concept is the key, the span is the utterance's
+            lo, hi = 0, last
+            return (
+                chosen.concepts, intention.id, False, factor, lo, hi, "bare", chosen.concepts[0],
+                None, intention.reply, tuple(clauses),
+            )  # fmt: skip
+        key = tokens.concepts[key_at] if key_at is not None else None
+        obj = self._object_of(tokens, best[3])
+        return (
+            chosen.concepts, intention.id, chosen.negated, factor, lo, hi, shape, key, obj,
+            intention.reply, tuple(clauses),
+        )  # fmt: skip
+
+    @staticmethod
+    def _object_of(tokens: Tokens, clause: Clause) -> str | None:
+        """The clause's first object concept, else its subject's (the ``object`` field)."""
+        _, _, subj_at, obj_at, _, _, _ = clause
+        obj = next((c for c in (tokens.concepts[i] for i in obj_at) if c is not None), None)
         if obj is None and subj_at is not None:
-            obj = concepts[subj_at]
-        first, second = intention.concepts
-        pair = (obj if first == SLOT else first, obj if second == SLOT else second)
-        return (pair, intention.id, negated, factor, lo, hi, shape, key, obj, intention.reply)
+            obj = tokens.concepts[subj_at]
+        return obj
+
+
+def _attached(
+    clause: Clause, clauses: tuple[Clause, ...], markers: tuple[tuple[int, str], ...]
+) -> tuple[str, ...]:
+    """The markers standing in ``clause``: inside its span, else right after its end when no
+    clause starts there ("I was cold yesterday")."""
+    lo, hi = clause[5], clause[6]
+    starts = {c[5] for c in clauses}
+    return tuple(
+        concept for at, concept in markers if lo <= at <= hi or (at == hi + 1 and at not in starts)
+    )
+
+
+def _shift(clause: Clause, offset: int) -> Clause:
+    """A segment's clause with token indexes of the whole utterance."""
+    if not offset:
+        return clause
+    shape, key, subj, objs, neg, lo, hi = clause
+    return (
+        shape,
+        None if key is None else key + offset,
+        None if subj is None else subj + offset,
+        tuple(o + offset for o in objs),
+        neg,
+        lo + offset,
+        hi + offset,
+    )

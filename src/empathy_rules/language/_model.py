@@ -8,7 +8,17 @@ from typing import Any
 
 from empathy_rules.diagnostics import SourceLocation
 
-__all__ = ["SLOT", "Choice", "Intention", "MatchRule", "Meaning", "Sense", "Vocabulary"]
+__all__ = [
+    "SLOT",
+    "Choice",
+    "ClauseMeaning",
+    "Intention",
+    "MatchRule",
+    "Meaning",
+    "Relevance",
+    "Sense",
+    "Vocabulary",
+]
 
 SLOT = "*"
 """In an intention's concept pair: the concept the utterance supplies (its object, else NULL)."""
@@ -36,6 +46,47 @@ class Choice:
     next: frozenset[str] | None = None
 
 
+Polar = tuple[frozenset[str], frozenset[str]]
+"""(concepts that answer yes, concepts that answer no)."""
+
+
+@dataclass(frozen=True)
+class QuestionRelevance:
+    """What one question (or the default) lets answer it, and when to ask again."""
+
+    others_answer: bool = False
+    past_answers: bool = False
+    clarify: float | None = 0.5
+    relations: Mapping[str, Polar] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Relevance:
+    """Which clause of an answer answers a question (the vocabulary's ``relevance:`` data).
+
+    ``others``/``past``/``present``/``boundaries``/``contrast``/``hedges`` are concept sets
+    (a token or marker is-a one of them); ``incomplete`` are shapes that need a complement;
+    ``acts`` maps a question's speech act (REQUEST) and ``relations`` a question's focus to
+    the concepts that answer it yes / no. ``questions`` overrides the defaults per question.
+    """
+
+    others: frozenset[str] = frozenset()
+    past: frozenset[str] = frozenset()
+    present: frozenset[str] = frozenset()
+    boundaries: frozenset[str] = frozenset()
+    contrast: frozenset[str] = frozenset()
+    hedges: frozenset[str] = frozenset()
+    incomplete: frozenset[str] = frozenset()
+    free: frozenset[str] = frozenset()
+    acts: Mapping[str, Polar] = field(default_factory=dict)
+    default: QuestionRelevance = field(default_factory=QuestionRelevance)
+    questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
+
+    def of(self, question: str) -> QuestionRelevance:
+        """The settings of question ``question`` (its overrides, else the default)."""
+        return self.questions.get(question, self.default)
+
+
 @dataclass(frozen=True)
 class Vocabulary:
     """The words of one language: categories, concepts, rewrites, fillers and choice rules."""
@@ -48,6 +99,8 @@ class Vocabulary:
     fillers: frozenset[str]
     choose: Mapping[str, tuple[Choice, ...]]
     max_tokens: int = 48
+    markers: Mapping[str, str] = field(default_factory=dict)
+    relevance: Relevance = field(default_factory=Relevance)
     location: SourceLocation | None = field(default=None, compare=False)
     file: str = field(default="", compare=False)
 
@@ -84,6 +137,30 @@ class Intention:
 
 
 @dataclass(frozen=True)
+class ClauseMeaning:
+    """One clause of an answer: its reading and the meaning beside the grammar.
+
+    ``concepts``/``intention``/``negated`` as in :class:`Meaning`; ``mentions`` every concept
+    its words and markers carry, in order; ``segment`` the clause's part of the answer (split
+    at boundaries such as "but" or a full stop); ``after_contrast`` whether a contrast marker
+    opened that part; ``unfinished`` an incomplete shape followed by words nobody knows.
+    """
+
+    concepts: tuple[str | None, str | None]
+    intention: str | None
+    negated: bool
+    mentions: tuple[str, ...]
+    segment: int
+    after_contrast: bool
+    unfinished: bool
+    span: tuple[int, int]
+    weight: int = 1
+    reply: str | None = None
+    subject: str | None = None
+    markers: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
 class Meaning:
     """MEANING(u) = [c_u1, c_u2] plus how it was found.
 
@@ -103,6 +180,10 @@ class Meaning:
     object: str | None = None
     language: str = ""
     partial: bool = False
+    clauses: tuple[ClauseMeaning, ...] = ()
+    unknown: int = 0
+    words: int = 0
+    corrected: int = 0
 
     @property
     def is_nothing(self) -> bool:
@@ -123,4 +204,17 @@ class Meaning:
             "object": self.object,
             "language": self.language,
             "partial": self.partial,
+            "clauses": [
+                {
+                    "intention": c.intention,
+                    "concepts": list(c.concepts),
+                    "negated": c.negated,
+                    "mentions": list(c.mentions),
+                    "segment": c.segment,
+                }
+                for c in self.clauses
+            ],
+            "unknown": self.unknown,
+            "words": self.words,
+            "corrected": self.corrected,
         }

@@ -1,0 +1,241 @@
+"""MATCH with relevance: which clause of an answer answers the question, and how surely.
+
+MEANING(u) keeps every clause of an utterance (:attr:`Meaning.clauses`). For a conditional
+question c_qi this module judges each clause as the paper's MATCH does — the polarity of
+c_u1 (is-a AFFIRMATIVE / NEGATIVE) times its relation to the question (is-a the focus, or
+contrasting it) — and then lets *relevance* decide, from the vocabulary's ``relevance:``
+data (``docs/language.md``):
+
+1. A clause about someone else (its subject is-a one of ``others``) or about the past (a
+   word or marker is-a ``past`` and none is-a ``present``) does not answer, unless the
+   question's settings allow it (``others_answer`` / ``past_answers``).
+2. A clause about the question's own topic decides (relation ≠ 0: the focus, its contrast,
+   or a concept ``relations`` / ``acts`` list for the focus or the question's speech act);
+   of several, the last one (after "but", the later, present clause answers "now").
+3. Otherwise an explicit yes/no decides (the last one); a yes/no about an unrelated object
+   ("I hate music" to "do you like chocolates?") is not one.
+4. Otherwise OTHERS: GIR understands it. A clause left unfinished by unknown words never
+   decides, so an unknown word cannot make a yes.
+
+The confidence says how sure the reading is: the share of known words, a partial parse,
+corrected spellings, hedges and clauses that disagree all lower it. A question whose
+``clarify`` threshold the confidence is below asks once ("Sorry — was that a yes?").
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from empathy_rules.attributes import AnswerAttribute
+
+if TYPE_CHECKING:
+    from empathy_rules.knowledge._concepts import ConceptHierarchy
+    from empathy_rules.knowledge._questions import ConditionalQuestion
+    from empathy_rules.language._model import (
+        ClauseMeaning,
+        Meaning,
+        QuestionRelevance,
+        Relevance,
+    )
+
+__all__ = ["Answer", "answer"]
+
+_AFFIRMATIVE = AnswerAttribute.AFFIRMATIVE.value
+_NEGATIVE = AnswerAttribute.NEGATIVE.value
+_NOTHING = AnswerAttribute.NOTHING.value
+_MIN_COVERAGE = 0.4  # fewer known words than this: not understood (another language, noise)
+
+
+@dataclass(frozen=True)
+class Answer:
+    """MATCH's answer attribute C_u1 with its confidence and the clause that decided it.
+
+    ``clause`` indexes :attr:`Meaning.clauses` (None: no clause decided); ``reason`` says
+    in a few words why (``topic``, ``yes/no``, ``others``, ``nothing``, ``not understood``).
+    """
+
+    attribute: AnswerAttribute
+    confidence: float
+    clause: int | None
+    reason: str
+
+    def summary(self) -> str:
+        """One line for traces and ``evaluate``'s misses."""
+        at = "" if self.clause is None else f" (clause {self.clause + 1})"
+        return f"{self.attribute.value} {self.confidence:.2f}: {self.reason}{at}"
+
+
+class _Judge:
+    """The question-dependent half of MATCH for one question (built per call; cheap)."""
+
+    def __init__(
+        self, concepts: ConceptHierarchy, question: ConditionalQuestion, relevance: Relevance
+    ) -> None:
+        self.concepts = concepts
+        self.question = question
+        self.relevance = relevance
+        self.settings: QuestionRelevance = relevance.of(question.id)
+        self.focus = question.focus
+        self.path = tuple(c for c in question.path if c in concepts.ancestors)
+        polar = [self.settings.relations.get(c) for c in self.path[1:]]
+        self.own = [p for c, p in zip(self.path[1:], polar, strict=True) if c == self.focus and p]
+        self.wider = [p for c, p in zip(self.path[1:], polar, strict=True) if c != self.focus and p]
+        act = relevance.acts.get(self.path[0]) if self.path else None
+        self.act = [act] if act else []
+        # a request is answered by accepting or refusing it: the robot's own body part
+        # ("my feet are cold too") is not what it asks about
+        self.by_act = bool(act)
+
+    def is_any(self, concept: str, group: Iterable[str]) -> bool:
+        return any(self.concepts.is_a(concept, g) for g in group)
+
+    def focus_relation(self, concept: str) -> int:
+        """+1 is-a the focus, -1 contrasts it, else what the focus's relations say."""
+        hierarchy = self.concepts
+        if concept not in hierarchy.ancestors:
+            return 0
+        focus = self.focus
+        if not self.by_act:
+            if hierarchy.contrasts(concept, focus) or hierarchy.contrasts(focus, concept):
+                return -1
+            if hierarchy.is_a(concept, focus) or concept in hierarchy.parents(focus):
+                return 1
+        return self._polar(concept, self.own)
+
+    def _polar(self, concept: str, tables: list[tuple[frozenset[str], frozenset[str]]]) -> int:
+        for yes, no in tables:
+            if self.is_any(concept, no):
+                return -1
+            if self.is_any(concept, yes):
+                return 1
+        return 0
+
+    def polarity(self, concept: str | None) -> int:
+        if concept is None or concept not in self.concepts.ancestors:
+            return 0
+        if self.concepts.is_a(concept, _NEGATIVE):
+            return -1
+        if self.concepts.is_a(concept, _AFFIRMATIVE):
+            return 1
+        return 0
+
+    def off_topic(self, obj: str | None) -> bool:
+        """The clause's object is a thing the question is not about ("music" for chocolate)."""
+        if self.by_act or obj is None or obj not in self.concepts.ancestors:
+            return False
+        if self.focus_relation(obj) or self.is_any(obj, self.path[1:]):
+            return False
+        return not self.is_any(obj, self.relevance.free)
+
+    def judge(self, clause: ClauseMeaning) -> tuple[int, int]:
+        """(polarity of c_u1, relation to the question) of one clause."""
+        first, second = clause.concepts
+        polarity = self.polarity(first)
+        off = self.off_topic(second)
+        if off:
+            polarity = 0
+        elif not polarity:  # "yes" read as a part of a larger clause still says yes
+            words = clause.mentions[: len(clause.mentions) - len(clause.markers)]
+            polarity = next((p for p in map(self.polarity, words) if p), 0)
+        candidates = [c for c in (second, *clause.mentions, first) if c is not None]
+        if polarity:  # a yes/no word gives the polarity; it does not relate it again
+            candidates = [c for c in candidates if not self.polarity(c)]
+        for concept in candidates:
+            related = self.focus_relation(concept)
+            if not related and not off:
+                related = self._polar(concept, self.wider)
+            if related:
+                return polarity, related
+            related = self._polar(concept, self.act)
+            if related:  # an excuse or an acceptance is the answer itself
+                return 0, related
+        return polarity, 0
+
+    def silent(self, clause: ClauseMeaning) -> str | None:
+        """Why a clause cannot answer this question (None: it can)."""
+        if clause.unfinished:
+            return "unfinished"
+        rel = self.relevance
+        if (
+            not self.settings.others_answer
+            and clause.subject is not None
+            and self.is_any(clause.subject, rel.others)
+        ):
+            return "someone else"
+        if not self.settings.past_answers and any(self.is_any(c, rel.past) for c in clause.mentions):
+            if not any(self.is_any(c, rel.present) for c in clause.mentions):
+                return "the past"
+        return None
+
+
+def answer(
+    concepts: ConceptHierarchy,
+    question: ConditionalQuestion,
+    meaning: Meaning,
+    relevance: Relevance,
+) -> Answer:
+    """MATCH(MEANING(u), [c, c_qi]) over c in CONDITION(c_qi), choosing the relevant clause."""
+    if meaning.concepts == (_NOTHING, None) and meaning.intention is None:
+        return _allowed(question, Answer(AnswerAttribute.NOTHING, meaning.confidence, None, "nothing"))
+    words = meaning.words or 1
+    coverage = (words - meaning.unknown) / words
+    if not meaning.clauses or coverage < _MIN_COVERAGE:
+        return _allowed(question, Answer(AnswerAttribute.OTHERS, 0.3 * coverage, None, "not understood"))
+    judge = _Judge(concepts, question, relevance)
+    topic: tuple[int, int] | None = None  # (clause index, sign)
+    explicit: tuple[int, int] | None = None
+    signs: set[int] = set()
+    skipped = 0
+    for index, clause in enumerate(meaning.clauses):
+        if judge.silent(clause) is not None:
+            skipped += 1
+            continue
+        polarity, related = judge.judge(clause)
+        if not polarity and not related:
+            continue
+        if related:
+            sign = (polarity or 1) * related * (-1 if clause.negated else 1)
+        else:  # an explicit answer word keeps its polarity ("I'm not, no")
+            sign = polarity
+        signs.add(sign)
+        if related:
+            topic = (index, sign)
+        else:
+            explicit = (index, sign)
+    chosen = topic or explicit
+    if chosen is None and any(c.concepts == (_NOTHING, None) for c in meaning.clauses):
+        return _allowed(question, Answer(AnswerAttribute.NOTHING, 0.7, None, "declined"))
+    if chosen is None:
+        confidence = 0.6 * coverage * (0.9 if skipped else 1.0)
+        return _allowed(question, Answer(AnswerAttribute.OTHERS, confidence, None, "others"))
+    index, sign = chosen
+    attribute = AnswerAttribute.AFFIRMATIVE if sign > 0 else AnswerAttribute.NEGATIVE
+    confidence = _confidence(meaning, meaning.clauses[index], judge, coverage, len(signs) > 1)
+    reason = "topic" if chosen is topic else "yes/no"
+    return _allowed(question, Answer(attribute, confidence, index, reason))
+
+
+def _confidence(
+    meaning: Meaning, clause: ClauseMeaning, judge: _Judge, coverage: float, conflict: bool
+) -> float:
+    """How sure a yes/no is: known words, parse, spelling, hedges and agreement."""
+    value = 0.97 * (0.4 + 0.6 * coverage)
+    if meaning.partial:
+        value *= 0.85
+    if meaning.corrected:
+        value *= 0.92
+    if conflict:
+        value *= 0.7
+    if clause.intention is None and clause.concepts[1] is None and not clause.mentions[1:]:
+        value *= 0.85  # a marker alone ("a little", "sometimes")
+    if any(judge.is_any(c, judge.relevance.hedges) for c in clause.mentions):
+        value *= 0.88
+    return value
+
+
+def _allowed(question: ConditionalQuestion, found: Answer) -> Answer:
+    if question.condition and found.attribute.value not in question.condition:
+        return Answer(AnswerAttribute.OTHERS, found.confidence, found.clause, found.reason)
+    return found
