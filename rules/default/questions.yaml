@@ -18,7 +18,9 @@ questions:
         - "Thanks, how nice of you."         # Table 3: "yes", "sure"
       NOTHING: "Oh, you might not hear."
       NEGATIVE: "I think you are exciting now."
-      OTHERS: "Sleeping and eating is very important"
+      OTHERS:                                # GIR: an off-topic answer gets its intention's reply
+        - text: "Sleeping and eating is very important"
+          gir: true
   REQUEST/TOUCH/HEAD:
     description: Tables 1, 2 and 4; the robot asks to have its head stroked.
     speech:

@@ -21,6 +21,7 @@ __all__ = ["VERBS", "main", "run"]
 VERBS: tuple[str, ...] = (
     "check",
     "meaning",
+    "evaluate",
     "respond",
     "chat",
     "test",

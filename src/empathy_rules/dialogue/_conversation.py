@@ -7,6 +7,7 @@ immutable, so many conversations may run at once, from many threads.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import itertools
 import math
@@ -19,6 +20,7 @@ from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
+from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import SECTION as POLICIES
@@ -98,6 +100,14 @@ class Response:
     policy: str
     wizard: bool
     decision: _Decision = field(repr=False, compare=False)
+    clarify: str | None = None
+    """The clarifying question asked instead of a reply (answer it with
+    :meth:`Conversation.clarify`); None when the robot replied."""
+
+    @property
+    def needs_clarification(self) -> bool:
+        """True when the robot asked "was that a yes?" instead of replying."""
+        return self.clarify is not None
 
     @functools.cached_property
     def trace(self) -> Trace:
@@ -204,6 +214,7 @@ class Conversation:
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
+        self._clarifier = Clarifier(kb)
 
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
@@ -259,6 +270,10 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        if meaning is not None and self._clarifier.unclear(
+            q, self._clarifier.match(q, meaning), reading
+        ):
+            response = dataclasses.replace(response, text=CLARIFY_QUESTION, clarify=CLARIFY_QUESTION)
         if self.log is None:
             return response
         self._write(
@@ -267,8 +282,31 @@ class Conversation:
             {"utterance": utterance, "touches": [t.to_json() for t in touch_list]},
             at=said,
         )
+        if response.clarify is not None:
+            self._write(turn, "CLARIFY", {"speech": response.clarify, "tentative": answer.value if answer else None})
+            return response
         self._write_response(response)
         return response
+
+    def clarify(self, response: Response, utterance: str | None) -> Response:
+        """The reply after asking "was that a yes?": MATCH ``utterance`` against the same
+        question; if it is unclear again, the answer is OTHERS (GIR or the OTHERS reply)."""
+        if not isinstance(response, Response) or response.clarify is None:
+            raise InputError("clarify() needs a Response that asked a clarifying question")
+        if utterance is not None and not isinstance(utterance, str):
+            raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
+        turn, q = response.turn, response.turn.question
+        meaning = self.kb.meaning(utterance or "")
+        found = self._clarifier.match(q, meaning)
+        answer = self._match(q, meaning)
+        if found is None or self._clarifier.unclear(q, found, None):
+            answer = AnswerAttribute.OTHERS
+        reading = response.decision.touch
+        final = self._decide(turn, utterance, False, meaning, answer, reading, wizard=False)
+        if self.log is not None:
+            self._write(turn, "HUMAN REACTION", {"utterance": utterance, "touches": [], "clarified": True})
+            self._write_response(final)
+        return final
 
     def respond_attributes(
         self,
@@ -398,10 +436,14 @@ class Conversation:
             self.policy.name,
             wizard,
             decision,
+            None,
         )
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
-        """MATCH(C_u, C), memoised on what it depends on: the question and MEANING(u)."""
+        """MATCH(C_u, C): the relevant clause's answer (language.answer), else the paper's."""
+        relevant = self._clarifier.match(q, meaning)
+        if relevant is not None:
+            return relevant.attribute
         key = (q.id, meaning.concepts, meaning.negated)
         found = self._answers.get(key)
         if found is None:

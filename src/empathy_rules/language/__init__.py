@@ -6,15 +6,26 @@ intention="STATE-COLD", negated=True, ...)``; see ``docs/language.md``.
 
 from __future__ import annotations
 
+from empathy_rules.language._answer import Answer, answer
 from empathy_rules.language._compile import Language
 from empathy_rules.language._engine import MAX_UTTERANCE, Tokens, build_parser
+from empathy_rules.language._evaluate import (
+    Evaluation,
+    LabelledAnswer,
+    Miss,
+    evaluate,
+    read_answers,
+)
 from empathy_rules.language._meaning import language, meaning
 from empathy_rules.language._model import (
     SLOT,
     Choice,
+    ClauseMeaning,
     Intention,
     MatchRule,
     Meaning,
+    QuestionRelevance,
+    Relevance,
     Sense,
     Vocabulary,
 )
@@ -22,15 +33,25 @@ from empathy_rules.language._model import (
 __all__ = [
     "MAX_UTTERANCE",
     "SLOT",
+    "Answer",
     "Choice",
+    "ClauseMeaning",
+    "Evaluation",
     "Intention",
+    "LabelledAnswer",
     "Language",
     "MatchRule",
     "Meaning",
+    "Miss",
+    "QuestionRelevance",
+    "Relevance",
     "Sense",
     "Tokens",
     "Vocabulary",
+    "answer",
     "build_parser",
+    "evaluate",
     "language",
     "meaning",
+    "read_answers",
 ]

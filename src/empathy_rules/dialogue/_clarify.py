@@ -1,0 +1,66 @@
+"""Asking once when an answer is unclear: the CLARIFY step around MATCH.
+
+Below a question's ``clarify`` threshold (the vocabulary's ``relevance:`` data; ``false``
+reproduces the paper exactly) the robot does not guess: it asks ``CLARIFY_QUESTION`` and
+MATCHes the reply against the same question. A second unclear answer falls back to OTHERS,
+so GIR or the question's OTHERS reply answers it.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from empathy_rules.attributes import AnswerAttribute, TouchAttribute
+from empathy_rules.errors import InputError
+from empathy_rules.language import Relevance, answer, language
+
+if TYPE_CHECKING:
+    from empathy_rules.dialogue._touch import TouchReading
+    from empathy_rules.knowledge._kb import KnowledgeBase
+    from empathy_rules.knowledge._questions import ConditionalQuestion
+    from empathy_rules.language import Answer, Meaning
+
+__all__ = ["CLARIFY_QUESTION", "Clarifier"]
+
+CLARIFY_QUESTION = "Sorry — was that a yes?"
+"""What the robot asks when it is not sure of an answer."""
+
+
+class Clarifier:
+    """MATCH with confidence for one session, and whether a reading needs asking again."""
+
+    def __init__(self, kb: KnowledgeBase) -> None:
+        self.kb = kb
+        try:
+            self.relevance: Relevance | None = language(kb).vocabulary.relevance
+        except InputError:  # a rule set without a language: the paper's MATCH only
+            self.relevance = None
+        self._memo: dict[tuple[str, Meaning], Answer] = {}
+
+    def match(self, question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
+        """The relevant answer with its confidence (None without a language)."""
+        if self.relevance is None or not meaning.clauses:
+            return None
+        key = (question.id, meaning)
+        found = self._memo.get(key)
+        if found is None:
+            if len(self._memo) > 10_000:
+                self._memo.clear()
+            found = self._memo[key] = answer(
+                self.kb.concepts, question, meaning, self.relevance
+            )
+        return found
+
+    def unclear(
+        self, question: ConditionalQuestion, found: Answer | None, reading: TouchReading | None
+    ) -> bool:
+        """True when the robot should ask once: confidence below the question's threshold,
+        and no touch result that would decide the reply anyway."""
+        if found is None or self.relevance is None:
+            return False
+        threshold = self.relevance.of(question.id).clarify
+        if threshold is None or found.attribute is AnswerAttribute.NOTHING:
+            return False
+        if reading is not None and reading.attribute is not TouchAttribute.NON_TOUCHED:
+            return False
+        return found.confidence < threshold
