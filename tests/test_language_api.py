@@ -10,8 +10,10 @@ import empathy_rules.language as lang
 
 def test_public_names() -> None:
     assert sorted(lang.__all__) == sorted([
-        "MAX_UTTERANCE", "SLOT", "Choice", "Intention", "Language", "MatchRule", "Meaning",
-        "Sense", "Tokens", "Vocabulary", "build_parser", "language", "meaning",
+        "MAX_UTTERANCE", "SLOT", "Answer", "Choice", "ClauseMeaning", "Evaluation", "Intention",
+        "LabelledAnswer", "Language", "MatchRule", "Meaning", "Miss", "QuestionRelevance",
+        "Relevance", "Sense", "Tokens", "Vocabulary", "answer", "build_parser", "evaluate",
+        "language", "meaning", "read_answers",
     ])  # fmt: skip
     for name in lang.__all__:
         assert getattr(lang, name) is not None

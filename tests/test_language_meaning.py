@@ -164,7 +164,7 @@ def test_meaning_function_and_kb_method_agree(kb: KnowledgeBase) -> None:
 
 def test_fast_constructor_equals_the_dataclass() -> None:
     args = (("FEEL", "COLD"), "STATE-COLD", True, 0.5, (1, 4), "r", "state", "COLD", None,
-            "en", True)  # fmt: skip
+            "en", True, (), 0, 4, 0)  # fmt: skip
     made = _meaning(*args)
     assert made == Meaning(*args)
     assert hash(made) == hash(Meaning(*args))

@@ -85,7 +85,9 @@ def test_huge_and_odd_input_gives_a_result(kb: KnowledgeBase) -> None:
 
 def test_evaluate_cli_and_bad_tsv(tmp_path: Path) -> None:
     out, err = io.StringIO(), io.StringIO()
-    code = run(["evaluate", str(DATA / "answers-dev.tsv"), "--format", "json"], stdout=out, stderr=err)
+    code = run(
+        ["evaluate", str(DATA / "answers-dev.tsv"), "--format", "json"], stdout=out, stderr=err
+    )
     assert code == 0 and '"accuracy"' in out.getvalue()
     code = run(
         ["evaluate", str(DATA / "answers-dev.tsv"), "--min-accuracy", "1"], stdout=out, stderr=err

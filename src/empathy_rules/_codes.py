@@ -553,7 +553,7 @@ _TABLE: tuple[Code, ...] = (
     Code(
         "E521",
         "example of an extending rule set clashes with a bundled one",
-        "a user's `examples: [\"no problem\"]` under `ANSWER-ACCEPT` while the bundled "
+        'a user\'s `examples: ["no problem"]` under `ANSWER-ACCEPT` while the bundled '
         "`SOCIAL-WELCOME` lists it",
         "reword the example, or give the bundled intention `override: true` without it",
     ),

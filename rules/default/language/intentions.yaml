@@ -377,7 +377,7 @@ intentions:
     concepts: [WELCOME, null]
     match: [{key: WELCOME}]
     weight: 1
-    examples: ["you're welcome", "don't mention it", "my pleasure", "any time",
+    examples: ["you're welcome", "no worries at all", "don't mention it", "my pleasure", "any time",
                "no worries", "you are welcome", "it's nothing"]
     reply: "You are very kind."
   SOCIAL-PRAISE:
@@ -656,7 +656,7 @@ intentions:
     match: [{key: MEMORY}, {object: MEMORY, shape: [event, possess, bare, phrase, commit]}, {subject: MEMORY}, {key: REMEMBER}]
     weight: 2
     examples: ["I remember when I was young", "in the old days", "when I was a child",
-               "back then", "I remember my school",
+               "back then", "I remember my school", "I remember the war",
                "years ago", "I recall my childhood"]
     reply: "What a lovely memory. Tell me more."
   TOPIC-OUTING:

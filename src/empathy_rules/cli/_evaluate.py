@@ -49,7 +49,9 @@ def _text(found: Evaluation, out: TextIO) -> None:
     out.write("calibration (confidence band: right/total):\n")
     for lo, hi, right, total in found.calibration:
         share = f"{right / total:.2%}" if total else "-"
-        out.write(f"  [{lo:.1f}, {min(hi, 1.0):.1f}{']' if hi > 1 else ')'} {right}/{total} {share}\n")
+        out.write(
+            f"  [{lo:.1f}, {min(hi, 1.0):.1f}{']' if hi > 1 else ')'} {right}/{total} {share}\n"
+        )
     out.write(f"misses ({len(found.misses)}):\n")
     for miss in found.misses:
         row = miss.row
@@ -72,6 +74,8 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     else:
         _text(found, out)
     if args.min_accuracy is not None and found.accuracy < args.min_accuracy:
-        err.write(f"accuracy {found.accuracy:.2%} is below --min-accuracy {args.min_accuracy:.2%}\n")
+        err.write(
+            f"accuracy {found.accuracy:.2%} is below --min-accuracy {args.min_accuracy:.2%}\n"
+        )
         return 1
     return 0

@@ -46,9 +46,7 @@ class Clarifier:
         if found is None:
             if len(self._memo) > 10_000:
                 self._memo.clear()
-            found = self._memo[key] = answer(
-                self.kb.concepts, question, meaning, self.relevance
-            )
+            found = self._memo[key] = answer(self.kb.concepts, question, meaning, self.relevance)
         return found
 
     def unclear(

@@ -273,7 +273,9 @@ class Conversation:
         if meaning is not None and self._clarifier.unclear(
             q, self._clarifier.match(q, meaning), reading
         ):
-            response = dataclasses.replace(response, text=CLARIFY_QUESTION, clarify=CLARIFY_QUESTION)
+            response = dataclasses.replace(
+                response, text=CLARIFY_QUESTION, clarify=CLARIFY_QUESTION
+            )
         if self.log is None:
             return response
         self._write(
@@ -283,7 +285,11 @@ class Conversation:
             at=said,
         )
         if response.clarify is not None:
-            self._write(turn, "CLARIFY", {"speech": response.clarify, "tentative": answer.value if answer else None})
+            self._write(
+                turn,
+                "CLARIFY",
+                {"speech": response.clarify, "tentative": answer.value if answer else None},
+            )
             return response
         self._write_response(response)
         return response
@@ -304,7 +310,9 @@ class Conversation:
         reading = response.decision.touch
         final = self._decide(turn, utterance, False, meaning, answer, reading, wizard=False)
         if self.log is not None:
-            self._write(turn, "HUMAN REACTION", {"utterance": utterance, "touches": [], "clarified": True})
+            self._write(
+                turn, "HUMAN REACTION", {"utterance": utterance, "touches": [], "clarified": True}
+            )
             self._write_response(final)
         return final
 

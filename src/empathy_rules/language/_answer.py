@@ -164,9 +164,10 @@ class _Judge:
             and self.is_any(clause.subject, rel.others)
         ):
             return "someone else"
-        if not self.settings.past_answers and any(self.is_any(c, rel.past) for c in clause.mentions):
-            if not any(self.is_any(c, rel.present) for c in clause.mentions):
-                return "the past"
+        past = any(self.is_any(c, rel.past) for c in clause.mentions)
+        present = any(self.is_any(c, rel.present) for c in clause.mentions)
+        if past and not present and not self.settings.past_answers:
+            return "the past"
         return None
 
 
@@ -178,11 +179,15 @@ def answer(
 ) -> Answer:
     """MATCH(MEANING(u), [c, c_qi]) over c in CONDITION(c_qi), choosing the relevant clause."""
     if meaning.concepts == (_NOTHING, None) and meaning.intention is None:
-        return _allowed(question, Answer(AnswerAttribute.NOTHING, meaning.confidence, None, "nothing"))
+        return _allowed(
+            question, Answer(AnswerAttribute.NOTHING, meaning.confidence, None, "nothing")
+        )
     words = meaning.words or 1
     coverage = (words - meaning.unknown) / words
     if not meaning.clauses or coverage < _MIN_COVERAGE:
-        return _allowed(question, Answer(AnswerAttribute.OTHERS, 0.3 * coverage, None, "not understood"))
+        return _allowed(
+            question, Answer(AnswerAttribute.OTHERS, 0.3 * coverage, None, "not understood")
+        )
     judge = _Judge(concepts, question, relevance)
     topic: tuple[int, int] | None = None  # (clause index, sign)
     explicit: tuple[int, int] | None = None
@@ -195,10 +200,8 @@ def answer(
         polarity, related = judge.judge(clause)
         if not polarity and not related:
             continue
-        if related:
-            sign = (polarity or 1) * related * (-1 if clause.negated else 1)
-        else:  # an explicit answer word keeps its polarity ("I'm not, no")
-            sign = polarity
+        # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
+        sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity
         signs.add(sign)
         if related:
             topic = (index, sign)

@@ -187,7 +187,9 @@ def _markers(doc: Document, ctx: CompileContext, senses: dict[str, list[Sense]])
     return found
 
 
-def _concept_set(doc: Document, ctx: CompileContext, value: Any, *path: str | int) -> frozenset[str]:
+def _concept_set(
+    doc: Document, ctx: CompileContext, value: Any, *path: str | int
+) -> frozenset[str]:
     out: set[str] = set()
     for index, raw in enumerate(value or ()):
         concept = resolve_ref(ctx, doc, raw, *path, index)

@@ -559,7 +559,12 @@ class Engine:
                 i += 1
             self._token(out, word, start, raw_e[i - 1])
         if out.ambiguous:
-            self._disambiguate(out.words, out.cats, out.concepts, out.spans, out.ambiguous)
+            dropped = self._disambiguate(
+                out.words, out.cats, out.concepts, out.spans, out.ambiguous
+            )
+            for at in dropped:  # keep markers and unknown words before the same token
+                out.markers = [(p - (p > at), c) for p, c in out.markers]
+                out.unknown_at = [p - (p > at) for p in out.unknown_at]
         return _tokens(
             tuple(out.words),
             tuple(out.cats),
@@ -633,8 +638,9 @@ class Engine:
         concepts: list[str | None],
         spans: list[tuple[int, int]],
         ambiguous: list[int],
-    ) -> None:
-        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense)."""
+    ) -> list[int]:
+        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense);
+        the indexes of the words dropped, last first."""
         first = list(cats)
         drop: list[int] = []
         for at in ambiguous:
@@ -657,6 +663,7 @@ class Engine:
                 break
         for at in reversed(drop):
             del words[at], cats[at], concepts[at], spans[at]
+        return drop[::-1]
 
     # -- parsing -------------------------------------------------------------------------------
     def skeleton(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
@@ -848,9 +855,7 @@ class Engine:
                 if parsed[1]:
                     factor = min(factor, 0.75)
                     clauses += self._leftovers(tokens, clauses, lo, hi)
-            found.extend(
-                (c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses
-            )
+            found.extend((c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses)
         return self._interpret(tokens, found, factor)
 
     def _leftovers(
@@ -876,6 +881,18 @@ class Engine:
                 negations = 0
         return tuple(out)
 
+    def _marker_clause(
+        self, markers: tuple[str, ...], segment: int, contrast: bool
+    ) -> tuple[ClauseMeaning, Intention | None, bool]:
+        """A part of the answer with markers only ("a little", "definitely")."""
+        iid, _ = self.resolve("bare", markers[0], None, (), False)
+        found = self.intentions[iid] if iid is not None else None
+        clause = _clause(
+            (markers[0], None), iid, False, markers, segment, contrast, False, (-1, -1),
+            found.weight if found else 0, found.reply if found else None, None, markers,
+        )  # fmt: skip
+        return clause, found, False
+
     def _clause_meaning(
         self,
         tokens: Tokens,
@@ -885,19 +902,17 @@ class Engine:
         (shape, key_at, subj_at, obj_at, neg, lo, hi), segment, contrast, markers, end = item
         concepts = tokens.concepts
         if lo < 0:  # a segment of markers only: its first marker is its meaning
-            pair = (markers[0], None)
-            iid, _ = self.resolve("bare", markers[0], None, (), False)
-            found = self.intentions[iid] if iid is not None else None
-            marker = _clause(
-                pair, iid, False, markers, segment, contrast, False, (-1, -1),
-                found.weight if found else 0, found.reply if found else None, None, markers,
-            )  # fmt: skip
-            return marker, found, False
+            return self._marker_clause(markers, segment, contrast)
         key = concepts[key_at] if key_at is not None else None
-        subj = concepts[subj_at] if subj_at is not None else concepts[lo]
+        # the subject: "he"/"his" (the first word's concept), else the noun of "my X"
+        subj = concepts[lo]
+        if subj_at is not None and (subj is None or lo == subj_at):
+            subj = concepts[subj_at]
         objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
         negated = neg % 2 == 1
-        iid, absorbed = self.resolve(shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated)
+        iid, absorbed = self.resolve(
+            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated
+        )
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
         pair: tuple[str | None, str | None] = (None, None)
@@ -933,7 +948,19 @@ class Engine:
                 best = (intention.weight, intention, clause, item[0])
         last = max(len(tokens.categories) - 1, 0)
         if best is None:
-            return ((None, None), None, False, factor, 0, last, None, None, None, None, tuple(clauses))
+            return (
+                (None, None),
+                None,
+                False,
+                factor,
+                0,
+                last,
+                None,
+                None,
+                None,
+                None,
+                tuple(clauses),
+            )
         _, intention, chosen, (shape, key_at, _, _, _, lo, hi) = best
         if lo < 0:  # a marker alone: its concept is the key, the span is the utterance's
             lo, hi = 0, last

@@ -87,10 +87,13 @@ class Evaluation:
             "yes_no": self.yes_no,
             "flips": self.flips,
             "flip_rate": round(self.flip_rate, 4),
-            "per_question": {q: {"correct": c, "total": t} for q, (c, t) in self.per_question.items()},
+            "per_question": {
+                q: {"correct": c, "total": t} for q, (c, t) in self.per_question.items()
+            },
             "per_label": {k: {"correct": c, "total": t} for k, (c, t) in self.per_label.items()},
             "confusion": [
-                {"expected": e, "got": g, "count": n} for (e, g), n in sorted(self.confusion.items())
+                {"expected": e, "got": g, "count": n}
+                for (e, g), n in sorted(self.confusion.items())
             ],
             "calibration": [
                 {"from": lo, "to": min(hi, 1.0), "correct": c, "total": t}
