@@ -10,8 +10,9 @@ import empathy_rules.language as lang
 
 def test_public_names() -> None:
     assert sorted(lang.__all__) == sorted([
-        "MAX_UTTERANCE", "SLOT", "Answer", "Choice", "ClauseMeaning", "Evaluation", "Intention",
-        "LabelledAnswer", "Language", "MatchRule", "Meaning", "Miss", "QuestionRelevance",
+        "MAX_UTTERANCE", "SLOT", "Answer", "AnswerMatcher", "Choice", "ClauseMeaning",
+        "Evaluation", "Intention", "LabelledAnswer", "Language", "MatchRule", "Meaning", "Miss",
+        "QuestionRelevance",
         "Relevance", "Sense", "Tokens", "Vocabulary", "answer", "build_parser", "evaluate",
         "language", "meaning", "read_answers",
     ])  # fmt: skip

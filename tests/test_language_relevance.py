@@ -33,7 +33,7 @@ def test_corpus_accuracy_and_flips(kb: KnowledgeBase) -> None:
     assert {r.question for r in rows} == set(kb.questions) if hasattr(kb, "questions") else True
     found = evaluate(kb, rows)
     assert found.accuracy >= 0.95
-    assert found.flip_rate <= 0.01  # the goal is 0.005; see the closing note
+    assert found.flip_rate <= 0.005
 
 
 def test_confident_answers_are_right(kb: KnowledgeBase) -> None:

@@ -257,4 +257,5 @@ concepts:
   NEED-REST: {is_a: SLEEPY, description: "A nap, a lie down: presupposes being tired or sleepy."}
   NEED-COMPANY: {description: "Wanting someone to talk to: presupposes feeling lonely."}
   ATE: {is_a: EAT, description: "Having eaten: not hungry."}
+  PREFER: {is_a: PREFERENCE, description: "Liking one thing more than another (not a yes to the other)."}
   FAVOURITE: {is_a: LIKE, description: "A favourite thing is liked."}

@@ -105,6 +105,10 @@ rewrites:
   "fancy": "want"
   "what is for": "what about"
   "if you do not mind": ""
+  "do not really": "do not"
+  "does not really": "does not"
+  "did not really": "did not"
+  "am not really": "am not"
   "am not keen on": "do not like"
   "not keen on": "do not like"
   "am not a big fan of": "do not like"
@@ -235,7 +239,8 @@ words:
   NOT:
     -: [not, never, "no"]
   PREF:
-    LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore, prefer,
+    PREFER: [prefer, prefers, preferred]
+    LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
            "fond of", "crazy about", "a fan of", "keen on"]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
               "fed up with", "tired of"]
@@ -363,7 +368,7 @@ words:
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
-    CALM: [calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
+    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
@@ -383,7 +388,8 @@ words:
     HEADACHE: [headache, migraine, "head ache", "sore head", "splitting headache", pounding]
     NEED-WARMTH: [heating, heater, blanket, blankets, "hot water bottle", "close the window",
                   "shut the window", "close the door", "shut the door", "heating up",
-                  "heating on", "turn the heating up", "turn the heating on"]
+                  "turn the heating up", "turn the heating on", "put the heating on",
+                  "switch the heating on"]
     NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
                    "heating down", "turn the heating down", "heating off"]
     NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap"]

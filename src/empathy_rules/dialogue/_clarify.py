@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.errors import InputError
-from empathy_rules.language import Relevance, answer, language
+from empathy_rules.language import AnswerMatcher, Relevance, language
 
 if TYPE_CHECKING:
     from empathy_rules.dialogue._touch import TouchReading
@@ -36,17 +36,20 @@ class Clarifier:
         except InputError:  # a rule set without a language: the paper's MATCH only
             self.relevance = None
         self._memo: dict[tuple[str, Meaning], Answer] = {}
+        self._matcher = (
+            AnswerMatcher(kb.concepts, self.relevance) if self.relevance is not None else None
+        )
 
     def match(self, question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
         """The relevant answer with its confidence (None without a language)."""
-        if self.relevance is None or not meaning.clauses:
+        if self._matcher is None or not meaning.clauses:
             return None
         key = (question.id, meaning)
         found = self._memo.get(key)
         if found is None:
             if len(self._memo) > 10_000:
                 self._memo.clear()
-            found = self._memo[key] = answer(self.kb.concepts, question, meaning, self.relevance)
+            found = self._memo[key] = self._matcher.answer(question, meaning)
         return found
 
     def unclear(

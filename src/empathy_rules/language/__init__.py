@@ -6,7 +6,7 @@ intention="STATE-COLD", negated=True, ...)``; see ``docs/language.md``.
 
 from __future__ import annotations
 
-from empathy_rules.language._answer import Answer, answer
+from empathy_rules.language._answer import Answer, AnswerMatcher, answer
 from empathy_rules.language._compile import Language
 from empathy_rules.language._engine import MAX_UTTERANCE, Tokens, build_parser
 from empathy_rules.language._evaluate import (
@@ -34,6 +34,7 @@ __all__ = [
     "MAX_UTTERANCE",
     "SLOT",
     "Answer",
+    "AnswerMatcher",
     "Choice",
     "ClauseMeaning",
     "Evaluation",

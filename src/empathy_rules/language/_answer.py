@@ -24,7 +24,6 @@ corrected spellings, hedges and clauses that disagree all lower it. A question w
 
 from __future__ import annotations
 
-from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -40,11 +39,12 @@ if TYPE_CHECKING:
         Relevance,
     )
 
-__all__ = ["Answer", "answer"]
+__all__ = ["Answer", "AnswerMatcher", "answer"]
 
 _AFFIRMATIVE = AnswerAttribute.AFFIRMATIVE.value
 _NEGATIVE = AnswerAttribute.NEGATIVE.value
 _NOTHING = AnswerAttribute.NOTHING.value
+_NONE: frozenset[str] = frozenset()
 _MIN_COVERAGE = 0.4  # fewer known words than this: not understood (another language, noise)
 
 
@@ -87,9 +87,23 @@ class _Judge:
         # a request is answered by accepting or refusing it: the robot's own body part
         # ("my feet are cold too") is not what it asks about
         self.by_act = bool(act)
+        self.topics = frozenset(self.path[1:])
+        self._related: dict[str, tuple[int, int, int]] = {}  # concept → its three relations
 
-    def is_any(self, concept: str, group: Iterable[str]) -> bool:
-        return any(self.concepts.is_a(concept, g) for g in group)
+    def is_any(self, concept: str, group: frozenset[str]) -> bool:
+        """True if ``concept`` is-a any concept of ``group``."""
+        return not self.concepts.ancestors.get(concept, _NONE).isdisjoint(group)
+
+    def relations(self, concept: str) -> tuple[int, int, int]:
+        """(to the focus, to the wider path, to the speech act) of ``concept``, memoised."""
+        found = self._related.get(concept)
+        if found is None:
+            found = self._related[concept] = (
+                self.focus_relation(concept),
+                self._polar(concept, self.wider),
+                self._polar(concept, self.act),
+            )
+        return found
 
     def focus_relation(self, concept: str) -> int:
         """+1 is-a the focus, -1 contrasts it, else what the focus's relations say."""
@@ -125,7 +139,7 @@ class _Judge:
         """The clause's object is a thing the question is not about ("music" for chocolate)."""
         if self.by_act or obj is None or obj not in self.concepts.ancestors:
             return False
-        if self.focus_relation(obj) or self.is_any(obj, self.path[1:]):
+        if self.relations(obj)[0] or self.is_any(obj, self.topics):
             return False
         return not self.is_any(obj, self.relevance.free)
 
@@ -143,14 +157,12 @@ class _Judge:
         if polarity:  # a yes/no word gives the polarity; it does not relate it again
             candidates = [c for c in candidates if not self.polarity(c)]
         for concept in candidates:
-            related = self.focus_relation(concept)
-            if not related and not off:
-                related = self._polar(concept, self.wider)
+            focus, wider, act = self.relations(concept)
+            related = focus or (0 if off else wider)
             if related:
                 return polarity, related
-            related = self._polar(concept, self.act)
-            if related:  # an excuse or an acceptance is the answer itself
-                return 0, related
+            if act:  # an excuse or an acceptance is the answer itself
+                return 0, act
         return polarity, 0
 
     def silent(self, clause: ClauseMeaning) -> str | None:
@@ -171,6 +183,24 @@ class _Judge:
         return None
 
 
+class AnswerMatcher:
+    """:func:`answer` for many utterances: each question's judge (and its memo of concept
+    relations) is built once. Keep one per session or evaluation; it is not shared state of
+    the knowledge base."""
+
+    def __init__(self, concepts: ConceptHierarchy, relevance: Relevance) -> None:
+        self.concepts = concepts
+        self.relevance = relevance
+        self._judges: dict[str, _Judge] = {}
+
+    def answer(self, question: ConditionalQuestion, meaning: Meaning) -> Answer:
+        """MATCH with relevance for one utterance (see :func:`answer`)."""
+        judge = self._judges.get(question.id)
+        if judge is None or judge.question is not question:
+            judge = self._judges[question.id] = _Judge(self.concepts, question, self.relevance)
+        return _answer(judge, question, meaning)
+
+
 def answer(
     concepts: ConceptHierarchy,
     question: ConditionalQuestion,
@@ -178,6 +208,10 @@ def answer(
     relevance: Relevance,
 ) -> Answer:
     """MATCH(MEANING(u), [c, c_qi]) over c in CONDITION(c_qi), choosing the relevant clause."""
+    return _answer(_Judge(concepts, question, relevance), question, meaning)
+
+
+def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> Answer:
     if meaning.concepts == (_NOTHING, None) and meaning.intention is None:
         return _allowed(
             question, Answer(AnswerAttribute.NOTHING, meaning.confidence, None, "nothing")
@@ -188,7 +222,6 @@ def answer(
         return _allowed(
             question, Answer(AnswerAttribute.OTHERS, 0.3 * coverage, None, "not understood")
         )
-    judge = _Judge(concepts, question, relevance)
     topic: tuple[int, int] | None = None  # (clause index, sign)
     explicit: tuple[int, int] | None = None
     signs: set[int] = set()

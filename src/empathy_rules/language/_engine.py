@@ -199,30 +199,38 @@ _tokens = positional_constructor(Tokens)
 _clause = positional_constructor(ClauseMeaning)
 _meaning = positional_constructor(Meaning)  # the hot path of every utterance
 
-_Index = dict[tuple[str, str], tuple[tuple[str, ...], ...]]
+_Index = dict[tuple[str, str], tuple[tuple[int, ...], frozenset[tuple[str, ...]]]]
 
 
 def _index(entries: Iterable[str]) -> _Index:
-    """First two words → the multi-word keys starting with them, longest first."""
-    table: dict[tuple[str, str], list[tuple[str, ...]]] = {}
+    """First two words → (the lengths of the multi-word keys starting with them, longest
+    first; the keys). Finding the longest key at a word costs one set lookup per distinct
+    length, however many keys share the first two words."""
+    table: dict[tuple[str, str], set[tuple[str, ...]]] = {}
     for entry in entries:
         parts = tuple(entry.split())
         if len(parts) > 1:
-            table.setdefault((parts[0], parts[1]), []).append(parts)
-    return {k: tuple(sorted(v, key=len, reverse=True)) for k, v in table.items()}
+            table.setdefault((parts[0], parts[1]), set()).add(parts)
+    return {
+        k: (tuple(sorted({len(p) for p in v}, reverse=True)), frozenset(v))
+        for k, v in table.items()
+    }
 
 
 def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None:
     """The longest multi-word key of ``index`` starting at ``words[at]``, if any."""
     if at + 1 >= len(words):
         return None
-    seqs = index.get((words[at], words[at + 1]))
-    if seqs is None:
+    found = index.get((words[at], words[at + 1]))
+    if found is None:
         return None
-    for seq in seqs:
-        size = len(seq)
-        if size == 2 or tuple(words[at : at + size]) == seq:
-            return seq
+    lengths, keys = found
+    left = len(words) - at
+    for size in lengths:
+        if size <= left:
+            seq = tuple(words[at : at + size])
+            if seq in keys:
+                return seq
     return None
 
 
@@ -359,7 +367,6 @@ class Engine:
         self._rewrites = dict(vocabulary.rewrites)
         self._markers = dict(vocabulary.markers)
         self._word_index = _index([*vocabulary.words, *vocabulary.markers])
-        self._word_firsts = frozenset(first for first, _ in self._word_index)
         self._rewrite_index = _index(vocabulary.rewrites)
         self._rewrite_firsts = frozenset(first for first, _ in self._rewrite_index)
         self._single_rewrites = {k: v for k, v in vocabulary.rewrites.items() if " " not in k}
@@ -450,7 +457,7 @@ class Engine:
         n = len(ws)
         i = 0
         while i < n:
-            hit = _longest(index, ws, i) if ws[i] in self._rewrite_firsts else None
+            hit = _longest(index, ws, i) if i + 1 < n and (ws[i], ws[i + 1]) in index else None
             if hit is not None:
                 stop = en[i + len(hit) - 1]
                 for part in self._rewrites[" ".join(hit)]:
@@ -546,13 +553,16 @@ class Engine:
         out = _Collect()
         limit = self.vocabulary.max_tokens
         index = self._word_index
-        firsts = self._word_firsts
         n = len(raw_w)
         i = 0
         while i < n and len(out.words) < limit:
             word = raw_w[i]
             start = raw_s[i]
-            if word in firsts and (hit := _longest(index, raw_w, i)) is not None:
+            if (
+                i + 1 < n
+                and (word, raw_w[i + 1]) in index
+                and (hit := _longest(index, raw_w, i)) is not None
+            ):
                 word = " ".join(hit)
                 i += len(hit)
             else:
@@ -798,12 +808,6 @@ class Engine:
             factor *= 0.5  # an unread remainder lowers confidence
         spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
-        located = tuple(
-            dataclasses.replace(c, span=(spans[c.span[0]][0], spans[c.span[1]][1]))
-            if spans and c.span[1] >= 0
-            else c
-            for c in clauses
-        )
         return _meaning(
             pair,
             iid,
@@ -816,7 +820,7 @@ class Engine:
             obj,
             self.language,
             factor < 1.0,
-            located,
+            clauses,
             tokens.unknown,
             tokens.total,
             tokens.corrected,
@@ -923,7 +927,7 @@ class Engine:
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
             mentions = tuple(c for c in pair if c is not None)
         unfinished = shape in self._incomplete and (
-            hi + 1 < end or any(hi < at <= end for at in tokens.unknown_at)
+            hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
         clause = _clause(
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,

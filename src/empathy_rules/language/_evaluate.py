@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.errors import InputError
-from empathy_rules.language._answer import Answer, answer
+from empathy_rules.language._answer import Answer, AnswerMatcher
 from empathy_rules.language._meaning import language, meaning
 
 if TYPE_CHECKING:
@@ -157,7 +157,7 @@ def evaluate(
     kb: KnowledgeBase, rows: Iterable[LabelledAnswer], *, language_code: str | None = None
 ) -> Evaluation:
     """MATCH every row's utterance against its question and tally the results."""
-    relevance = language(kb, language_code).vocabulary.relevance
+    matcher = AnswerMatcher(kb.concepts, language(kb, language_code).vocabulary.relevance)
     per_question: dict[str, list[int]] = {}
     per_label: dict[str, list[int]] = {}
     confusion: Counter[tuple[str, str]] = Counter()
@@ -170,7 +170,7 @@ def evaluate(
         except (KeyError, InputError) as exc:
             raise InputError(f"line {row.line}: column 1: {exc}") from None
         read = meaning(kb, row.utterance, language_code=language_code)
-        found = answer(kb.concepts, question, read, relevance)
+        found = matcher.answer(question, read)
         got = found.attribute.value
         right = got == row.expected
         total += 1

@@ -143,7 +143,9 @@ class ClauseMeaning:
     ``concepts``/``intention``/``negated`` as in :class:`Meaning`; ``mentions`` every concept
     its words and markers carry, in order; ``segment`` the clause's part of the answer (split
     at boundaries such as "but" or a full stop); ``after_contrast`` whether a contrast marker
-    opened that part; ``unfinished`` an incomplete shape followed by words nobody knows.
+    opened that part; ``unfinished`` an incomplete shape followed by words nobody knows;
+    ``span`` the first and last kept-token index (``(-1, -1)`` for markers alone), so one
+    reading serves every utterance with the same tokens.
     """
 
     concepts: tuple[str | None, str | None]
