@@ -8,10 +8,10 @@ from pathlib import Path
 import pytest
 
 import empathy_rules as er
+from empathy_rules import KnowledgeBase
 from empathy_rules.cli import run
 from empathy_rules.dialogue import Conversation
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import KnowledgeBase
 from empathy_rules.language import answer, evaluate, language, read_answers
 
 DATA = Path(__file__).parent / "data" / "language"
@@ -67,7 +67,7 @@ def test_unknown_words_never_make_a_yes(kb: KnowledgeBase) -> None:
 def test_clarify_asks_once_then_falls_back(kb: KnowledgeBase) -> None:
     conversation = Conversation(kb, seed=1)
     turn = conversation.ask("QUESTION/TEMPERATURE/COLD")
-    asked = conversation.respond(turn, "hmm the garden gnome")
+    asked = conversation.respond(turn, "zorp blick wibble")
     assert asked.needs_clarification and asked.text == "Sorry — was that a yes?"
     assert conversation.clarify(asked, "yes").answer is not None
     assert conversation.clarify(asked, "yes").answer.value == "AFFIRMATIVE"  # type: ignore[union-attr]

@@ -7,7 +7,7 @@ import argparse
 import json
 from typing import TextIO
 
-from empathy_rules.knowledge import load
+from empathy_rules import load
 from empathy_rules.language import Evaluation, evaluate, read_answers
 
 NAME = "evaluate"

@@ -16,8 +16,8 @@ from empathy_rules.language import AnswerMatcher, Relevance, language
 
 if TYPE_CHECKING:
     from empathy_rules.dialogue._touch import TouchReading
-    from empathy_rules.knowledge._kb import KnowledgeBase
-    from empathy_rules.knowledge._questions import ConditionalQuestion
+    from empathy_rules.knowledge import CompiledRuleSet as KnowledgeBase
+    from empathy_rules.knowledge import ConditionalQuestion
     from empathy_rules.language import Answer, Meaning
 
 __all__ = ["CLARIFY_QUESTION", "Clarifier"]
@@ -53,11 +53,18 @@ class Clarifier:
         return found
 
     def unclear(
-        self, question: ConditionalQuestion, found: Answer | None, reading: TouchReading | None
+        self,
+        question: ConditionalQuestion,
+        found: Answer | None,
+        reading: TouchReading | None,
+        meaning: Meaning | None = None,
     ) -> bool:
         """True when the robot should ask once: confidence below the question's threshold,
-        and no touch result that would decide the reply anyway."""
+        no touch result that decides the reply anyway, and not an off-topic answer GIR
+        understood (an OTHERS answer with an intention gets its own reply)."""
         if found is None or self.relevance is None:
+            return False
+        if found.attribute is AnswerAttribute.OTHERS and meaning is not None and meaning.intention:
             return False
         threshold = self.relevance.of(question.id).clarify
         if threshold is None or found.attribute is AnswerAttribute.NOTHING:

@@ -16,6 +16,7 @@ from empathy_rules.language._evaluate import (
     evaluate,
     read_answers,
 )
+from empathy_rules.language._kinds import KINDS
 from empathy_rules.language._meaning import language, meaning
 from empathy_rules.language._model import (
     SLOT,
@@ -31,6 +32,7 @@ from empathy_rules.language._model import (
 )
 
 __all__ = [
+    "KINDS",
     "MAX_UTTERANCE",
     "SLOT",
     "Answer",

@@ -20,7 +20,7 @@ from empathy_rules.language._answer import Answer, AnswerMatcher
 from empathy_rules.language._meaning import language, meaning
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge import KnowledgeBase
+    from empathy_rules.knowledge import CompiledRuleSet as KnowledgeBase
     from empathy_rules.language._model import Meaning
 
 __all__ = ["BANDS", "Evaluation", "LabelledAnswer", "Miss", "evaluate", "read_answers"]
