@@ -567,7 +567,7 @@ def expected_reply(response: Response, touched: str | None) -> str:
 @SETTINGS
 @given(touch_cases())
 def test_priority_speaks_the_winners_reply_for_every_touch_attribute(case: TouchCase) -> None:
-    conversation = Conversation(KB, clock=lambda: 0.0)
+    conversation = Conversation(KB, clock=lambda: 0.0, clarify=False)  # the paper's algorithm
     response = conversation.respond(conversation.ask(case.question), case.utterance, case.touches)
     assert response.touch is not None and response.touch.value == case.touch
     assert response.touched == case.touched

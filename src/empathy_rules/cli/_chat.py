@@ -168,9 +168,15 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
                 continue
             utterance = None if text in (":silence", "") else line
             try:
-                last = conversation.respond(turn, utterance, touches)
+                if last is not None and last.needs_clarification and last.turn is turn:
+                    last = conversation.clarify(last, utterance)
+                else:
+                    last = conversation.respond(turn, utterance, touches)
             except InputError as exc:
                 out.write(f"error: {exc}\n")
+                continue
+            if last.needs_clarification:
+                out.write(f"robot: {last.text}\n")
                 continue
             attrs = ", ".join(
                 a for a in (last.answer and last.answer.value, last.touch and last.touch.value) if a

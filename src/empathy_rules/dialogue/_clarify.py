@@ -42,7 +42,7 @@ class Clarifier:
 
     def match(self, question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
         """The relevant answer with its confidence (None without a language)."""
-        if self._matcher is None or not meaning.clauses:
+        if self._matcher is None:
             return None
         key = (question.id, meaning)
         found = self._memo.get(key)

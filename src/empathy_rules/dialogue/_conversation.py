@@ -170,6 +170,9 @@ class Conversation:
     ``log`` is an :class:`InteractionLog`, a path (``str`` or ``os.PathLike``) to append JSON
     Lines records to, or a text stream with ``write``.
     ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
+    ``clarify=False`` never asks "was that a yes?" (the paper's algorithm exactly); with it,
+    questions whose ``clarify`` threshold (vocabulary ``relevance:``) an answer's confidence
+    is below get one clarifying question, answered through :meth:`clarify`.
     A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
     profile provides (see :class:`~empathy_rules.dialogue.TouchPositions`).
     """
@@ -186,6 +189,7 @@ class Conversation:
         log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
         session: str = "session",
         wizard: bool = False,
+        clarify: bool = True,
     ) -> None:
         policies: Mapping[str, Policy] = kb.section(POLICIES)
         if policy not in policies:
@@ -212,6 +216,9 @@ class Conversation:
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
         self._clarifier = Clarifier(kb)
+        self.clarify_unclear = clarify
+        """Whether an unclear answer gets "was that a yes?" (the rule set's thresholds);
+        False is the paper's algorithm exactly."""
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
@@ -279,7 +286,7 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
-        if meaning is not None and self._clarifier.unclear(
+        if self.clarify_unclear and meaning is not None and self._clarifier.unclear(
             q, self._clarifier.match(q, meaning), reading, meaning
         ):
             response = dataclasses.replace(
