@@ -98,3 +98,86 @@ def test_evaluate_cli_and_bad_tsv(tmp_path: Path) -> None:
     err = io.StringIO()
     assert run(["evaluate", str(bad)], stdout=io.StringIO(), stderr=err) == 1
     assert "bad.tsv:1:" in err.getvalue() and "column 3" in err.getvalue()
+
+
+EXTENDS = "kind: rule-set\nversion: 1\nname: mine\nextends: default\n"
+
+
+def _user_rules(tmp_path: Path, vocabulary: str, intentions: str) -> Path:
+    (tmp_path / "ruleset.yaml").write_text(EXTENDS, encoding="utf-8")
+    (tmp_path / "vocabulary.yaml").write_text(vocabulary, encoding="utf-8")
+    (tmp_path / "intentions.yaml").write_text(intentions, encoding="utf-8")
+    return tmp_path
+
+
+VOCAB = """kind: vocabulary
+version: 1
+language: en
+grammar: en.lark
+words:
+  ADJ:
+    COLD: [perishing]
+"""
+
+
+def test_an_extending_rule_set_adds_words_and_examples(tmp_path: Path) -> None:
+    intentions = """kind: intentions
+version: 1
+language: en
+intentions:
+  STATE-COLD:
+    examples: ["I'm perishing"]
+"""
+    kb = er.load(_user_rules(tmp_path, VOCAB, intentions))
+    assert kb.meaning("I'm perishing").intention == "STATE-COLD"
+    assert kb.meaning("I feel cold").intention == "STATE-COLD"  # the bundled words stay
+    cold = language(kb).intentions["STATE-COLD"]
+    assert "I'm perishing" in cold.examples and "I feel cold" in cold.examples
+    assert _answer(kb, "QUESTION/TEMPERATURE/COLD", "i'm perishing") == "AFFIRMATIVE"
+
+
+def test_override_replaces_one_intention(tmp_path: Path) -> None:
+    intentions = """kind: intentions
+version: 1
+language: en
+intentions:
+  STATE-COLD:
+    override: true
+    description: Feeling cold, my way.
+    concepts: [FEEL, COLD]
+    match: [{key: COLD}]
+    examples: ["I'm perishing"]
+    reply: "Brr."
+"""
+    kb = er.load(_user_rules(tmp_path, VOCAB, intentions))
+    cold = language(kb).intentions["STATE-COLD"]
+    assert cold.examples == ("I'm perishing",) and cold.reply == "Brr."
+    assert language(kb).intentions["STATE-HOT"].examples  # the others are untouched
+
+
+def test_a_clashing_example_is_reported_at_the_users_line(tmp_path: Path) -> None:
+    intentions = """kind: intentions
+version: 1
+language: en
+intentions:
+  STATE-HOT:
+    examples: ["I'm perishing", "I feel cold"]
+"""
+    diagnostics = er.check(_user_rules(tmp_path, VOCAB, intentions))
+    found = [d for d in diagnostics if d.code == "E521"]
+    assert found, [d.format() for d in diagnostics]
+    assert found[0].location.file.endswith("intentions.yaml") and found[0].location.line == 6
+    assert "rules/default/language/intentions.yaml" in found[0].message
+    assert found[0].hint and "extend" in found[0].hint
+
+
+def test_a_new_intention_needs_every_field(tmp_path: Path) -> None:
+    intentions = """kind: intentions
+version: 1
+language: en
+intentions:
+  STATE-TIRED-ISH:
+    examples: ["I'm perishing"]
+"""
+    diagnostics = er.check(_user_rules(tmp_path, VOCAB, intentions))
+    assert any(d.code in ("E522", "E301") for d in diagnostics)

@@ -558,6 +558,13 @@ _TABLE: tuple[Code, ...] = (
         "reword the example, or give the bundled intention `override: true` without it",
     ),
     Code(
+        "E522",
+        "new intention without all its fields",
+        "`intentions: {STATE-PERISHING: {examples: [...]}}` where no base rule set defines it",
+        "give description, concepts, match, examples and reply; only an intention the "
+        "extended rule set defines may give just some (they are added to it)",
+    ),
+    Code(
         "W501",
         "word with several senses and no rule to choose",
         "`bank` listed under `NOUN: {MONEY: [bank]}` and `NOUN: {RIVER: [bank]}`",

@@ -286,8 +286,10 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
-        if self.clarify_unclear and meaning is not None and self._clarifier.unclear(
-            q, self._clarifier.match(q, meaning), reading, meaning
+        if (
+            self.clarify_unclear
+            and meaning is not None
+            and self._clarifier.unclear(q, self._clarifier.match(q, meaning), reading, meaning)
         ):
             response = dataclasses.replace(
                 response, text=CLARIFY_QUESTION, clarify=CLARIFY_QUESTION

@@ -9,6 +9,7 @@ every example utterance against its own intention.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import re
 from dataclasses import dataclass, field
@@ -154,13 +155,42 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
         location=doc.loc("language"),
         file=doc.file,
     )
+    base = ctx.section(VOCABULARIES).get(language)
+    extends = base is not None and base.layer < ctx.layer and not data.get("override")
+    if extends and base is not None:
+        vocabulary = _merge(base.value, vocabulary, data)
     ctx.define(
         VOCABULARIES,
         language,
         vocabulary,
         doc.loc("language"),
-        override=bool(data.get("override")),
+        override=extends or bool(data.get("override")),
         what="vocabulary of language",
+    )
+
+
+def _merge(base: Vocabulary, own: Vocabulary, data: Any) -> Vocabulary:
+    """An extending rule set's vocabulary merged into its base's: its words' senses first,
+    its rewrites, markers and choose rules replacing the base's of the same key."""
+    words = {w: list(senses) for w, senses in own.words.items()}
+    for word, senses in base.words.items():
+        words.setdefault(word, []).extend(s for s in senses if s not in words[word])
+    relevance = own.relevance if "relevance" in data else base.relevance
+    if "relevance" in data:
+        questions = {**base.relevance.questions, **own.relevance.questions}
+        relevance = dataclasses.replace(relevance, questions=MappingProxyType(questions))
+    return dataclasses.replace(
+        own,
+        words=MappingProxyType({k: tuple(v) for k, v in sorted(words.items())}),
+        rewrites=MappingProxyType({**base.rewrites, **own.rewrites}),
+        suffixes=tuple(
+            sorted({**dict(base.suffixes), **dict(own.suffixes)}.items(), key=lambda i: -len(i[0]))
+        ),
+        fillers=base.fillers | own.fillers,
+        choose=MappingProxyType({**base.choose, **own.choose}),
+        markers=MappingProxyType({**base.markers, **own.markers}),
+        relevance=relevance,
+        max_tokens=own.max_tokens if "max_tokens" in data else base.max_tokens,
     )
 
 
@@ -245,60 +275,101 @@ def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
 
 
 # -- intentions ------------------------------------------------------------------------------
+_REQUIRED = ("description", "concepts", "match", "examples", "reply")
+
+
+def _match_rules(doc: Document, ctx: CompileContext, raw_id: str, body: Any) -> list[MatchRule]:
+    rules: list[MatchRule] = []
+    for index, rule in enumerate(body.get("match", ())):
+        path = ("intentions", raw_id, "match", index)
+        key = resolve_ref(ctx, doc, rule["key"], *path, "key") if "key" in rule else None
+        obj = resolve_ref(ctx, doc, rule["object"], *path, "object") if "object" in rule else None
+        subj = (
+            resolve_ref(ctx, doc, rule["subject"], *path, "subject") if "subject" in rule else None
+        )
+        shape = rule.get("shape")
+        shapes = None if shape is None else frozenset([shape] if isinstance(shape, str) else shape)
+        rules.append(MatchRule(shapes, key, obj, rule.get("negated"), subj))
+    return rules
+
+
+def _pair_of(doc: Document, ctx: CompileContext, raw_id: str, body: Any) -> tuple[Any, Any]:
+    pair: list[str | None] = []
+    for index, value in enumerate(body.get("concepts", (None, None))):
+        if value is None or value == SLOT:
+            pair.append(value)
+        else:
+            pair.append(resolve_ref(ctx, doc, value, "intentions", raw_id, "concepts", index))
+    return pair[0], pair[1]
+
+
 def compile_intentions(doc: Document, ctx: CompileContext) -> None:
-    """Define the intentions of a document's language (concepts resolved)."""
+    """Define the intentions of a document's language (concepts resolved).
+
+    In a rule set that extends another, an intention the base defines is *extended*: its
+    ``examples`` and ``match`` rules are added and any other field given replaces the base's;
+    ``override: true`` replaces the whole intention instead.
+    """
     language = str(doc.data["language"])
     for raw_id, body in doc.data["intentions"].items():
         at = doc.key_loc("intentions", raw_id)
         iid = resolve_ref(ctx, doc, raw_id, "intentions", raw_id, what="intention concept")
         if iid is None:
             continue
-        pair: list[str | None] = []
-        for index, value in enumerate(body["concepts"]):
-            if value is None or value == SLOT:
-                pair.append(value)
-            else:
-                pair.append(resolve_ref(ctx, doc, value, "intentions", raw_id, "concepts", index))
-        rules: list[MatchRule] = []
-        for index, rule in enumerate(body["match"]):
-            path = ("intentions", raw_id, "match", index)
-            key = resolve_ref(ctx, doc, rule["key"], *path, "key") if "key" in rule else None
-            obj = (
-                resolve_ref(ctx, doc, rule["object"], *path, "object") if "object" in rule else None
+        key = _intention_key(language, iid)
+        base = ctx.section(INTENTIONS).get(key)
+        extends = base is not None and base.layer < ctx.layer and not body.get("override")
+        missing = [f for f in _REQUIRED if f not in body]
+        if missing and not extends:
+            ctx.error(
+                "E522",
+                f"intention `{iid}` lacks {', '.join(missing)}",
+                at,
+                hint="a new intention needs description, concepts, match, examples and reply; "
+                "only an intention of the rule set you extend may give just some of them",
             )
-            subj = (
-                resolve_ref(ctx, doc, rule["subject"], *path, "subject")
-                if "subject" in rule
-                else None
-            )
-            shape = rule.get("shape")
-            shapes = (
-                None if shape is None else frozenset([shape] if isinstance(shape, str) else shape)
-            )
-            rules.append(MatchRule(shapes, key, obj, rule.get("negated"), subj))
-        examples = tuple(str(e) for e in body["examples"])
-        intention = Intention(
+            continue
+        examples = tuple(str(e) for e in body.get("examples", ()))
+        locations = tuple(
+            doc.loc("intentions", raw_id, "examples", i) for i in range(len(examples))
+        )
+        own = Intention(
             id=iid,
             language=language,
-            description=str(body["description"]),
-            concepts=(pair[0], pair[1]),
-            match=tuple(rules),
+            description=str(body.get("description", "")),
+            concepts=_pair_of(doc, ctx, raw_id, body),
+            match=tuple(_match_rules(doc, ctx, raw_id, body)),
             examples=examples,
-            reply=str(body["reply"]),
+            reply=str(body.get("reply", "")),
             weight=int(body.get("weight", 1)),
             location=at,
-            example_locations=tuple(
-                doc.loc("intentions", raw_id, "examples", i) for i in range(len(examples))
-            ),
+            example_locations=locations,
+            layer=ctx.layer,
         )
+        intention = _extend(base.value, own, body) if extends and base is not None else own
         ctx.define(
             INTENTIONS,
-            _intention_key(language, iid),
+            key,
             intention,
             at,
-            override=bool(body.get("override")),
+            override=extends or bool(body.get("override")),
             what="intention",
         )
+
+
+def _extend(base: Intention, own: Intention, body: Any) -> Intention:
+    """``base`` with ``own``'s examples and match rules added and its given fields."""
+    return dataclasses.replace(
+        base,
+        description=own.description if "description" in body else base.description,
+        concepts=own.concepts if "concepts" in body else base.concepts,
+        reply=own.reply if "reply" in body else base.reply,
+        weight=own.weight if "weight" in body else base.weight,
+        match=base.match + own.match,
+        examples=base.examples + own.examples,
+        example_locations=base.example_locations + own.example_locations,
+        example_layers=base.layers_of_examples() + (own.layer,) * len(own.examples),
+    )
 
 
 # -- languages -------------------------------------------------------------------------------
@@ -507,40 +578,64 @@ def _build(
     )
 
 
-def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, Intention]) -> None:
-    """Every example yields its own intention; no two intentions share an example."""
-    owners: dict[tuple[str, ...], tuple[str, SourceLocation]] = {}
+_Example = tuple[int, str, str, SourceLocation]  # (layer, intention, example, where)
+
+
+def _examples(intentions: dict[str, Intention]) -> list[_Example]:
+    """Every example with its layer, the base rule set's first."""
+    found: list[_Example] = []
     for intention in intentions.values():
         locations = intention.example_locations
+        layers = intention.layers_of_examples()
         for index, example in enumerate(intention.examples):
-            at = (
-                locations[index]
-                if index < len(locations)
-                else (intention.location or SourceLocation("?"))
+            at = locations[index] if index < len(locations) else intention.location
+            found.append((layers[index], intention.id, example, at or SourceLocation("?")))
+    found.sort(key=lambda item: item[0])  # stable: file order within a layer
+    return found
+
+
+def _clash(ctx: CompileContext, item: _Example, owner: _Example) -> None:
+    """Two intentions share an example: reported at the later (the user's) one."""
+    layer, iid, example, at = item
+    if layer > owner[0]:
+        ctx.error(
+            "E521",
+            f"example `{example}` of `{iid}` reads the same as an example of `{owner[1]}` "
+            f"in the rule set this one extends (note: defined at {owner[3]})",
+            at,
+            hint=f"reword or remove the example, or extend `{owner[1]}` instead",
+        )
+        return
+    ctx.error(
+        "E502",
+        f"example `{example}` of `{iid}` reads the same as an example of `{owner[1]}` "
+        f"(at {owner[3]})",
+        at,
+        hint="an example belongs to one intention; reword or remove it",
+    )
+
+
+def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, Intention]) -> None:
+    """Every example yields its own intention; no two intentions share an example."""
+    owners: dict[tuple[str, ...], _Example] = {}
+    for item in _examples(intentions):
+        _, iid, example, at = item
+        normal = engine.tokenize(example).words
+        owner = owners.get(normal)
+        if owner is not None and owner[1] != iid and normal:
+            _clash(ctx, item, owner)
+        else:
+            owners.setdefault(normal, item)
+        got = engine.meaning(example)
+        if got.intention != iid:
+            shown = f"`{got.intention}`" if got.intention else "no intention"
+            ctx.error(
+                "E501",
+                f"example `{example}` of `{iid}` yields {shown} "
+                f"(concepts {_pair(got.concepts)}, shape {got.shape})",
+                at,
+                hint="add the words to the vocabulary, or a `match` rule",
             )
-            tokens = engine.tokenize(example)
-            normal = tokens.words
-            owner = owners.get(normal)
-            if owner is not None and owner[0] != intention.id and normal:
-                ctx.error(
-                    "E502",
-                    f"example `{example}` of `{intention.id}` reads the same as an "
-                    f"example of `{owner[0]}` (at {owner[1]})",
-                    at,
-                    hint="an example belongs to one intention; reword or remove it",
-                )
-            else:
-                owners.setdefault(normal, (intention.id, at))
-            got = engine.meaning(example)
-            if got.intention != intention.id:
-                shown = f"`{got.intention}`" if got.intention else "no intention"
-                ctx.error(
-                    "E501",
-                    f"example `{example}` of `{intention.id}` yields {shown} "
-                    f"(concepts {_pair(got.concepts)}, shape {got.shape})",
-                    at,
-                    hint="add the words to the vocabulary, or a `match` rule",
-                )
 
 
 def _pair(concepts: tuple[str | None, str | None]) -> str:

@@ -134,6 +134,16 @@ class Intention:
     weight: int = 1
     location: SourceLocation | None = field(default=None, compare=False)
     example_locations: tuple[SourceLocation, ...] = field(default=(), compare=False, repr=False)
+    layer: int = field(default=0, compare=False, repr=False)
+    """The rule-set layer that defined it (0: the innermost base)."""
+    example_layers: tuple[int, ...] = field(default=(), compare=False, repr=False)
+    """The layer of each example when an extending rule set added some."""
+
+    def layers_of_examples(self) -> tuple[int, ...]:
+        """The rule-set layer each example comes from."""
+        if len(self.example_layers) == len(self.examples):
+            return self.example_layers
+        return (self.layer,) * len(self.examples)
 
 
 @dataclass(frozen=True)
