@@ -50,7 +50,10 @@ INTENTIONS = "intentions"
 LANGUAGES = "languages"
 _NO_CONCEPT = "-"
 _EDGES = frozenset({"START", "END"})
-_MAX_GRAMMAR_BYTES = 1_000_000
+_MAX_GRAMMAR_BYTES = 32_000  # the bundled en.lark is ~4 KB; Lark's analysis is super-linear
+_MAX_GRAMMAR_RULES = 300
+_IMPORT = re.compile(r"\s*%import\s+([\w.]+)")
+_RULE = re.compile(r"\s*[?!]?[_a-z][_a-z0-9]*(?:\.\d+)?\s*:")
 
 
 @dataclass(frozen=True)
@@ -153,6 +156,7 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
         choose=MappingProxyType(dict(sorted(choose.items()))),
         max_tokens=int(data.get("max_tokens", 48)),
         location=doc.loc("language"),
+        grammar_location=doc.loc("grammar"),
         file=doc.file,
     )
     base = ctx.section(VOCABULARIES).get(language)
@@ -502,10 +506,10 @@ def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
     )
 
 
-def _build(
-    ctx: CompileContext, vocabulary: Vocabulary, intentions: dict[str, Intention]
-) -> Language | None:
-    at = vocabulary.location or SourceLocation(vocabulary.file or "?")
+def _grammar_text(ctx: CompileContext, vocabulary: Vocabulary) -> tuple[Path, str] | None:
+    """The grammar file's path and text, or None after an E503/E504 (size and shape bounds
+    keep Lark's analysis of a hostile grammar short)."""
+    at = vocabulary.grammar_location or vocabulary.location or SourceLocation(vocabulary.file)
     path = _grammar_path(vocabulary)
     if path is None:
         ctx.error(
@@ -519,19 +523,48 @@ def _build(
         if path.stat().st_size > _MAX_GRAMMAR_BYTES:
             ctx.error(
                 "E504",
-                f"grammar file is larger than {_MAX_GRAMMAR_BYTES} bytes",
+                f"grammar file is larger than {_MAX_GRAMMAR_BYTES:,} bytes",
                 SourceLocation(display_path(path)),
+                hint="a grammar holds sentence shapes only; words belong in the vocabulary",
             )
             return None
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        ctx.error("E503", f"grammar file `{path}` cannot be read: {exc}", at)
+        ctx.error("E503", f"grammar file `{vocabulary.grammar}` cannot be read: {exc}", at)
         return None
-    if ctx.concepts is None:  # the concept hierarchy failed; its errors are reported
+    lines = text.splitlines()
+    for number, line in enumerate(lines, 1):
+        found = _IMPORT.match(line)
+        if found and not found.group(1).startswith("common."):
+            ctx.error(
+                "E504",
+                f"`%import {found.group(1)}`: a grammar may import only from Lark's `common`",
+                SourceLocation(display_path(path), number, 1),
+                hint="copy the rule into the grammar instead",
+            )
+            return None
+    if sum(1 for line in lines if _RULE.match(line)) > _MAX_GRAMMAR_RULES:
+        ctx.error(
+            "E504",
+            f"grammar defines more than {_MAX_GRAMMAR_RULES} rules",
+            SourceLocation(display_path(path)),
+            hint="a grammar holds sentence shapes only; words belong in the vocabulary",
+        )
         return None
+    return path, text
+
+
+def _build(
+    ctx: CompileContext, vocabulary: Vocabulary, intentions: dict[str, Intention]
+) -> Language | None:
+    at = vocabulary.location or SourceLocation(vocabulary.file or "?")
+    found = _grammar_text(ctx, vocabulary)
+    if found is None or ctx.concepts is None:  # a failed hierarchy has its own errors
+        return None
+    path, text = found
     try:
         engine = Engine(vocabulary, text, ctx.concepts, intentions)
-    except (GrammarError, LarkError) as exc:
+    except (GrammarError, LarkError, OSError) as exc:
         _grammar_error(ctx, path, exc)
         return None
     used = {s.category for senses in vocabulary.words.values() for s in senses}

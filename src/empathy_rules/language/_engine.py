@@ -28,7 +28,7 @@ from lark.lexer import Lexer
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import ConceptHierarchy, cache_folder
-from empathy_rules.language._lalr import TableParser
+from empathy_rules.language._lalr import parser_for
 from empathy_rules.language._model import (
     SLOT,
     ClauseMeaning,
@@ -37,6 +37,7 @@ from empathy_rules.language._model import (
     Meaning,
     Vocabulary,
 )
+from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
 
 __all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Tokens", "build_parser", "cached_parser"]
 
@@ -79,44 +80,15 @@ class _PassThrough(Lexer):
 
 
 class _Skeleton(Transformer[Token, Any]):
-    """Inline LALR callbacks: roles (``key_*``, ``obj``, ``neg``) and shapes → clause tuples."""
+    """Lark's inline callbacks: each reduction goes through :func:`~._skeleton.reduce`."""
 
     def __default__(self, data: Any, children: list[Any], meta: Any) -> Any:
         name = str(data)
-        if name.startswith("_"):
+        kind = kind_of(name)
+        if kind == INLINE:  # Lark inlines these itself; kept for expansions it does not
             return Tree(data, children)
-        if name.startswith("key"):
-            return ("k", int(children[0]))
-        if name == "obj":
-            return ("o", int(children[0]))
-        if name == "subj":
-            return ("s", int(children[0]))
-        if name == "neg":
-            return ("n", int(children[0]))
-        if name == "start":
-            return tuple(children)
-        key: int | None = None
-        subj: int | None = None
-        objs: list[int] = []
-        neg = 0
-        lo = 1 << 30
-        hi = -1
-        for child in children:
-            if isinstance(child, tuple):
-                role, index = child
-                if role == "k" and key is None:
-                    key = index
-                elif role == "o":
-                    objs.append(index)
-                elif role == "s":
-                    subj = index
-                elif role == "n":
-                    neg += 1
-            else:
-                index = int(child)
-            lo = min(lo, index)
-            hi = max(hi, index)
-        return (name, key, subj, tuple(objs), neg, lo, hi)
+        items = [child if isinstance(child, tuple) else int(child) for child in children]
+        return reduce(name, kind, items)
 
 
 def build_parser(
@@ -337,15 +309,12 @@ class Engine:
         self.vocabulary = vocabulary
         self.language = vocabulary.language
         self.parser = cached_parser(grammar)
-        self._table = TableParser(self.parser)
+        self._table = parser_for(self.parser)
         self.terminals = frozenset(
             str(sym.name) for r in self.parser.rules for sym in r.expansion if sym.is_term
         )
         self.shapes = frozenset(
-            str(r.origin.name)
-            for r in self.parser.rules
-            if not str(r.origin.name).startswith(("_", "key"))
-            and r.origin.name not in ("obj", "subj", "neg", "start")
+            str(r.origin.name) for r in self.parser.rules if kind_of(str(r.origin.name)) == SHAPE
         )
         self.negators = frozenset(
             str(sym.name)

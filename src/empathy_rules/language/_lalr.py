@@ -1,41 +1,43 @@
-"""A small driver over the LALR(1) tables Lark computed for a grammar, building clause skeletons.
+"""Running the LALR(1) tables Lark computed for a grammar, building clause skeletons.
 
-Lark analyses the grammar (``parser="lalr"``) and owns the parse table; this driver only runs
-it, specialised for what the engine needs: tokens are category names, values are token
-indexes, and reductions build the same skeletons as :class:`~._engine._Skeleton` does as a
-Lark inline transformer (a test compares the two on random category sequences). It avoids
-Lark's per-token ``Token`` objects and callbacks, which dominate the cost of short utterances.
-
-Rule kinds, from the rule's name: ``_name`` (and Lark's ``__name_plus_0`` expansions) are
-inlined; ``key_*``, ``obj``, ``subj`` and ``neg`` are roles; ``start`` collects the clauses;
-any other rule is a shape and becomes a clause tuple.
+Lark analyses the grammar (``parser="lalr"``). :class:`TableParser` runs its parse table
+directly: tokens are category names, values are token indexes, and reductions go through
+:func:`~._skeleton.reduce` — it avoids Lark's per-token ``Token`` objects and callbacks,
+which dominate the cost of short utterances. The table is Lark's internal layout, so
+:func:`parser_for` checks it at start-up against :class:`LarkParser` (Lark's own parser via
+its public API, with the same reductions) and falls back to that one, with a warning, when
+the layout differs or the two disagree. ``pyproject.toml`` pins the tested Lark range.
 """
 
 from __future__ import annotations
 
-from typing import Any
+import warnings
+from collections.abc import Callable, Iterable
+from typing import Any, Protocol
 
-from lark import Lark
+from lark import Lark, Token
+from lark.exceptions import LarkError, UnexpectedInput
 
-__all__ = ["TableParser"]
+from empathy_rules.language._skeleton import INLINE, kind_of, reduce
 
-_INLINE, _KEY, _OBJ, _SUBJ, _NEG, _START, _SHAPE = range(7)
+__all__ = ["LarkParser", "Parser", "TableParser", "parser_for"]
+
 _END = "$END"
 
 
-def _kind(name: str) -> int:
-    if name.startswith("_"):
-        return _INLINE
-    if name.startswith("key"):
-        return _KEY
-    return {"obj": _OBJ, "subj": _SUBJ, "neg": _NEG, "start": _START}.get(name, _SHAPE)
+class Parser(Protocol):
+    """Parses a tuple of category names into clauses (see :meth:`TableParser.parse`)."""
+
+    def parse(self, categories: tuple[str, ...], *, skip: bool = False) -> tuple[Any, int]:
+        """The clauses of ``categories`` and how many tokens were skipped."""
+        ...
 
 
 class TableParser:
     """Parses a tuple of category names with a Lark LALR parser's tables."""
 
     def __init__(self, lark: Lark) -> None:
-        table = lark.parser.parser._parse_table
+        table = lark.parser.parser._parse_table  # Lark's internal layout: see parser_for
         rules: dict[Any, int] = {}
         self._rules: list[tuple[str, int, int]] = []
         actions: dict[int, dict[str, tuple[bool, int]]] = {}
@@ -49,7 +51,7 @@ class TableParser:
                     if index is None:
                         index = rules[arg] = len(self._rules)
                         name = str(arg.origin.name)
-                        self._rules.append((name, len(arg.expansion), _kind(name)))
+                        self._rules.append((name, len(arg.expansion), kind_of(name)))
                     encoded[symbol] = (False, index)
             actions[state] = encoded
         self._actions = actions
@@ -67,13 +69,11 @@ class TableParser:
         rules = self._rules
         states = [self._start]
         values: list[Any] = []
-        skipped = 0
-        position = 0
+        skipped = position = 0
         count = len(categories)
         while True:
             symbol = categories[position] if position < count else _END
-            row = actions[states[-1]]
-            step = row.get(symbol)
+            step = actions[states[-1]].get(symbol)
             if step is None:
                 if symbol is _END or not skip:
                     raise ValueError(f"unexpected {symbol} at token {position}")
@@ -87,65 +87,96 @@ class TableParser:
                 position += 1
                 continue
             name, size, kind = rules[arg]
+            children = values[-size:] if size else []
             if size:
-                children = values[-size:]
                 del values[-size:]
                 del states[-size:]
-            else:
-                children = []
             values.append(_reduce(name, kind, children))
-            goto = actions[states[-1]][name]
-            states.append(goto[1])
+            states.append(actions[states[-1]][name][1])
             if symbol is _END and states[-1] == self._end:
                 return values[-1], skipped
 
 
 def _reduce(name: str, kind: int, children: list[Any]) -> Any:
-    """The value of one reduction (see the module docstring)."""
-    if kind == _INLINE:
-        flat: list[Any] = []
-        for child in children:
-            if type(child) is list:
-                flat.extend(child)
-            else:
-                flat.append(child)
-        return flat
-    if kind == _KEY:
-        return ("k", children[0])
-    if kind == _OBJ:
-        return ("o", children[0])
-    if kind == _SUBJ:
-        return ("s", children[0])
-    if kind == _NEG:
-        return ("n", children[0])
-    items: list[Any] = []
+    """Inline rules stay lists of their children; others reduce (see ``_skeleton``)."""
+    flat: list[Any] = []
     for child in children:
         if type(child) is list:
-            items.extend(child)
+            flat.extend(child)
         else:
-            items.append(child)
-    if kind == _START:
-        return tuple(items)
-    key: int | None = None
-    subj: int | None = None
-    objs: list[int] = []
-    neg = 0
-    lo = 1 << 30
-    hi = -1
-    for item in items:
-        if type(item) is tuple:
-            role, index = item
-            if role == "k":
-                if key is None:
-                    key = index
-            elif role == "o":
-                objs.append(index)
-            elif role == "s":
-                subj = index
-            else:
-                neg += 1
-        else:
-            index = item
-        lo = min(lo, index)
-        hi = max(hi, index)
-    return (name, key, subj, tuple(objs), neg, lo, hi)
+            flat.append(child)
+    return flat if kind == INLINE else reduce(name, kind, flat)
+
+
+class LarkParser:
+    """The same parse through Lark's public API: ``Lark.parse`` with ``on_error`` recovery
+    (the grammar is built with the inline skeleton transformer, so no tree is made)."""
+
+    def __init__(self, lark: Lark) -> None:
+        self._lark = lark
+
+    def parse(self, categories: tuple[str, ...], *, skip: bool = False) -> tuple[Any, int]:
+        """As :meth:`TableParser.parse`."""
+        # one iterator: resuming after an error goes on after the skipped token
+        tokens = iter([Token(c, str(i)) for i, c in enumerate(categories)])
+        skipped = 0
+
+        def recover(error: UnexpectedInput) -> bool:
+            nonlocal skipped
+            token = getattr(error, "token", None)
+            if token is None or token.type == _END:
+                return False
+            skipped += 1
+            return True
+
+        try:
+            found = self._lark.parse(tokens, on_error=recover if skip else None)
+        except (LarkError, UnexpectedInput) as exc:
+            raise ValueError(str(exc)) from None
+        return found, skipped
+
+
+def _probes(lark: Lark) -> list[tuple[str, ...]]:
+    """A few category sequences to compare the two parsers on: each terminal alone and the
+    shortest expansion of every rule, with its terminals."""
+    terminals = sorted({str(s.name) for r in lark.rules for s in r.expansion if s.is_term})
+    probes: list[tuple[str, ...]] = [(t,) for t in terminals]
+    for rule in lark.rules:
+        names = tuple(str(s.name) for s in rule.expansion if s.is_term)
+        if names:
+            probes.append(names)
+    return probes[:200]
+
+
+def parser_for(
+    lark: Lark, *, table: Callable[[Lark], Parser] = TableParser, warn: bool = True
+) -> Parser:
+    """The table driver when Lark's internal layout is the one it was written for (it agrees
+    with :class:`LarkParser` on probe sequences), else Lark's own parser with a warning."""
+    reference = LarkParser(lark)
+    try:
+        fast = table(lark)
+        for probe in _probes(lark):
+            if _outcome(fast, probe) != _outcome(reference, probe):
+                raise ValueError(f"the table driver and Lark disagree on {' '.join(probe)}")
+    except (AttributeError, KeyError, TypeError, ValueError, IndexError) as exc:
+        if warn:
+            warnings.warn(
+                f"Lark's parse-table layout is not the one empathy_rules knows ({exc}); "
+                "using Lark's own parser (slower)",
+                RuntimeWarning,
+                stacklevel=2,
+            )
+        return reference
+    return fast
+
+
+def _outcome(parser: Parser, probe: Iterable[str]) -> Any:
+    categories = tuple(probe)
+    out: list[tuple[Any, int] | None] = []
+    for skip in (False, True):
+        try:
+            out.append(parser.parse(categories, skip=skip))
+        except ValueError:
+            out.append(None)
+    return out

@@ -103,6 +103,7 @@ class Vocabulary:
     relevance: Relevance = field(default_factory=Relevance)
     location: SourceLocation | None = field(default=None, compare=False)
     file: str = field(default="", compare=False)
+    grammar_location: SourceLocation | None = field(default=None, compare=False)
 
 
 @dataclass(frozen=True)
