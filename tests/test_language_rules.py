@@ -106,8 +106,9 @@ def test_example_that_yields_another_intention(write_rule_set: WriteRuleSet) -> 
     assert mismatch.location.file.endswith("hot.yaml")
     assert (mismatch.location.line, mismatch.location.column) == (10, 29)
     assert "`STATE-COLD`" in mismatch.message and "I feel cold" in mismatch.message
-    (overlap,) = codes["E502"]
-    assert "STATE-COLD" in overlap.message
+    (overlap,) = codes["E521"]  # the user's example clashes with a bundled one: at the user's line
+    assert "STATE-COLD" in overlap.message and overlap.location.file.endswith("hot.yaml")
+    assert "rules/default/language/intentions.yaml" in overlap.message
 
 
 def _spanish(
