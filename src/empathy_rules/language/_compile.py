@@ -73,13 +73,13 @@ def _intention_key(language: str, intention: str) -> str:
 
 
 # -- vocabulary ------------------------------------------------------------------------------
-def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
-    """Define the vocabulary of one language (concepts resolved, senses collected)."""
-    data = doc.data
-    language = str(data["language"])
+def _senses(
+    doc: Document, ctx: CompileContext
+) -> tuple[dict[str, list[Sense]], dict[str, list[SourceLocation]]]:
+    """``words:`` → each word's senses (category, concept) and where each is listed."""
     senses: dict[str, list[Sense]] = {}
     where: dict[str, list[SourceLocation]] = {}
-    for category, table in data["words"].items():
+    for category, table in doc.data["words"].items():
         for raw_concept, words in table.items():
             concept: str | None = None
             if raw_concept != _NO_CONCEPT:
@@ -93,8 +93,15 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
                     continue
                 senses.setdefault(key, []).append(sense)
                 where.setdefault(key, []).append(doc.loc("words", category, raw_concept, index))
+    return senses, where
+
+
+def _choose(
+    doc: Document, ctx: CompileContext, senses: dict[str, list[Sense]]
+) -> dict[str, tuple[Choice, ...]]:
+    """``choose:`` rules, each checked against the senses its word has (E506)."""
     choose: dict[str, tuple[Choice, ...]] = {}
-    for word, rules in data.get("choose", {}).items():
+    for word, rules in doc.data.get("choose", {}).items():
         key = " ".join(word.lower().split())
         choose[key] = tuple(
             Choice(
@@ -121,6 +128,15 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
                     doc.loc("choose", word, index, "category"),
                     hint="senses: " + ", ".join(sorted(known)),
                 )
+    return choose
+
+
+def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
+    """Define the vocabulary of one language (concepts resolved, senses collected)."""
+    data = doc.data
+    language = str(data["language"])
+    senses, where = _senses(doc, ctx)
+    choose = _choose(doc, ctx, senses)
     for word, found in senses.items():
         if len(found) > 1 and word not in choose:
             listed = ", ".join(f"{s.category}:{s.concept or '-'}" for s in found)

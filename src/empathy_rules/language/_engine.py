@@ -49,6 +49,8 @@ _PUNCT = frozenset(".!?;,")
 _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
 _WINDOW_CHARS = 64  # characters scanned per kept token before the rest is left unread
 _MEMO_LIMIT = 50_000
+_TEXT_MEMO_LIMIT = 4096  # MEANING(u) of the most recent texts, per thread
+_TEXT_MEMO_CHARS = 200  # longer texts are rarely said twice
 _NOTHING = "NOTHING"
 
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
@@ -136,10 +138,11 @@ def cached_parser(grammar: str) -> Lark:
 class _Memos:
     """One thread's bounded memo tables: derived data only, never shared between threads."""
 
-    __slots__ = ("readings", "resolved", "skeletons", "typos")
+    __slots__ = ("readings", "resolved", "skeletons", "texts", "typos")
 
     def __init__(self) -> None:
         self.typos: dict[str, str | None] = {}
+        self.texts: dict[str, Meaning] = {}  # least recently used first
         self.readings: dict[tuple[Any, ...], _Reading] = {}
         self.skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
         self.resolved: dict[
@@ -276,6 +279,40 @@ def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     return next(iter(found)) if len(found) == 1 else None
 
 
+_RuleTable = dict[str | None, tuple[tuple[MatchRule, str], ...]]
+
+
+def _rule_tables(
+    intentions: Mapping[str, Intention],
+) -> tuple[_RuleTable, _RuleTable, _RuleTable, _RuleTable]:
+    """Each match rule indexed once, by the first of key, subject, object it names, else by
+    each of its shapes (None: any shape): a clause looks up only what it could match."""
+    tables: tuple[dict[str | None, list[tuple[MatchRule, str]]], ...] = ({}, {}, {}, {})
+    for iid, intention in intentions.items():
+        for rule in intention.match:
+            item = (rule, iid)
+            if rule.key is not None:
+                tables[0].setdefault(rule.key, []).append(item)
+            elif rule.subject is not None:
+                tables[1].setdefault(rule.subject, []).append(item)
+            elif rule.object is not None:
+                tables[2].setdefault(rule.object, []).append(item)
+            else:
+                for shape in rule.shape or (None,):
+                    tables[3].setdefault(shape, []).append(item)
+    by_key, by_subject, by_object, by_shape = ({k: tuple(v) for k, v in t.items()} for t in tables)
+    return by_key, by_subject, by_object, by_shape
+
+
+def _markers_under(
+    vocabulary: Vocabulary, concepts: ConceptHierarchy, groups: frozenset[str]
+) -> frozenset[str]:
+    """The marker concepts that are-a one of ``groups`` (boundaries, contrasts)."""
+    return frozenset(
+        c for c in set(vocabulary.markers.values()) if any(concepts.is_a(c, g) for g in groups)
+    )
+
+
 def _distances(concepts: ConceptHierarchy) -> dict[str, dict[str, int]]:
     """For every concept, each ancestor (itself included) and its is-a distance."""
     table: dict[str, dict[str, int]] = {}
@@ -349,32 +386,10 @@ class Engine:
         self._distance = _distances(concepts)
         self.intentions = dict(intentions)
         self._order = {iid: n for n, iid in enumerate(intentions)}
-        # each rule is indexed once, by the first of key, subject, object it names, else by
-        # each of its shapes (None: any shape); a clause looks up only what it could match
-        tables: tuple[dict[str | None, list[tuple[MatchRule, str]]], ...] = ({}, {}, {}, {})
-        for iid, intention in intentions.items():
-            for rule in intention.match:
-                item = (rule, iid)
-                if rule.key is not None:
-                    tables[0].setdefault(rule.key, []).append(item)
-                elif rule.subject is not None:
-                    tables[1].setdefault(rule.subject, []).append(item)
-                elif rule.object is not None:
-                    tables[2].setdefault(rule.object, []).append(item)
-                else:
-                    for shape in rule.shape or (None,):
-                        tables[3].setdefault(shape, []).append(item)
-        self._by_key, self._by_subject, self._by_object, self._by_shape = (
-            {k: tuple(v) for k, v in table.items()} for table in tables
-        )
+        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
         relevance = vocabulary.relevance
-        marker_concepts = set(vocabulary.markers.values())
-        self._boundary = frozenset(
-            c for c in marker_concepts if any(concepts.is_a(c, b) for b in relevance.boundaries)
-        )
-        self._contrast = frozenset(
-            c for c in marker_concepts if any(concepts.is_a(c, b) for b in relevance.contrast)
-        )
+        self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
+        self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
         self._local = threading.local()  # the memo tables, one set per thread
 
@@ -388,6 +403,8 @@ class Engine:
         memos.readings.clear()
         memos.skeletons.clear()
         memos.resolved.clear()
+        memos.texts.clear()
+        memos.typos.clear()
 
     def _memos(self) -> _Memos:
         """This thread's memo tables (made on the thread's first utterance)."""
@@ -750,6 +767,19 @@ class Engine:
                 f"utterance of {len(utterance):,} characters is longer than the limit of "
                 f"{MAX_UTTERANCE:,}"
             )
+        texts = self._memos().texts
+        known = texts.pop(utterance, None)
+        if known is not None:  # "yes" is said a lot: a bounded LRU by text
+            texts[utterance] = known
+            return known
+        found = self._meaning_of(utterance)
+        if len(utterance) <= _TEXT_MEMO_CHARS:
+            if len(texts) >= _TEXT_MEMO_LIMIT:
+                del texts[next(iter(texts))]
+            texts[utterance] = found
+        return found
+
+    def _meaning_of(self, utterance: str) -> Meaning:
         tokens = self.tokenize(utterance)
         if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
             if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
