@@ -88,10 +88,17 @@ class _Judge:
         self.by_act = bool(act)
         self.topics = frozenset(self.path[1:])
         self._related: dict[str, tuple[int, int, int]] = {}  # concept → its three relations
+        self._is: dict[tuple[str, frozenset[str]], bool] = {}
 
     def is_any(self, concept: str, group: frozenset[str]) -> bool:
-        """True if ``concept`` is-a any concept of ``group``."""
-        return not self.concepts.ancestors.get(concept, _NONE).isdisjoint(group)
+        """True if ``concept`` is-a any concept of ``group`` (memoised)."""
+        key = (concept, group)
+        found = self._is.get(key)
+        if found is None:
+            found = self._is[key] = not self.concepts.ancestors.get(concept, _NONE).isdisjoint(
+                group
+            )
+        return found
 
     def relations(self, concept: str) -> tuple[int, int, int]:
         """(to the focus, to the wider path, to the speech act) of ``concept``, memoised."""
