@@ -79,7 +79,7 @@ def test_clarify_asks_once_then_falls_back(kb: KnowledgeBase) -> None:
 
 
 def test_huge_and_odd_input_gives_a_result(kb: KnowledgeBase) -> None:
-    for text in ("yes " * 250_000, "\x00\x1b[31m no", "はい yes 👍", "🙂" * 1000):
+    for text in ("yes " * 250_000, "a" * 1_000_000, "\x00\x1b[31m no", "はい yes 👍", "🙂" * 1000):
         kb.meaning(text[:1_000_000])
 
 

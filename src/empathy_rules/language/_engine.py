@@ -47,6 +47,7 @@ MAX_UTTERANCE = 1_000_000
 _WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+|[.!?;,]+(?=\s|$)")
 _PUNCT = frozenset(".!?;,")
 _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
+_FUZZY_MAX = 30
 _WINDOW_CHARS = 64  # characters scanned per kept token before the rest is left unread
 _MEMO_LIMIT = 50_000
 _TEXT_MEMO_LIMIT = 4096  # MEANING(u) of the most recent texts, per thread
@@ -614,8 +615,8 @@ class Engine:
 
     def _correct(self, word: str) -> str | None:
         """The one vocabulary word ``word`` is a misspelling of (edit distance 1), if any."""
-        if len(word) < _FUZZY_MIN or not word.isalpha():
-            return None  # short words stay unknown
+        if not _FUZZY_MIN <= len(word) <= _FUZZY_MAX or not word.isalpha():
+            return None  # short words stay unknown, and no vocabulary word is that long
         memo = self._memos().typos
         found = memo.get(word, memo)
         if found is not memo:
