@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import pytest
+
 import empathy_rules as er
 
 
@@ -18,15 +20,17 @@ def test_public_names_are_pinned() -> None:
             "EmpathyRulesError",
             "Expression",
             "InputError",
-            "InteractionLog",
+            "InteractionLogWriter",
             "Kind",
             "KindRegistry",
             "KnowledgeBase",
             "LoadLimits",
+            "MissingExtraError",
             "Response",
             "RuleSetError",
             "Severity",
             "SourceLocation",
+            "TestRun",
             "Touch",
             "TouchAttribute",
             "Turn",
@@ -37,6 +41,7 @@ def test_public_names_are_pinned() -> None:
             "default_kinds",
             "load",
             "load_default",
+            "run_tests",
         ]
     )
     for name in er.__all__:
@@ -52,11 +57,21 @@ def test_error_tree() -> None:
 def test_testing_helpers_are_exported() -> None:
     from empathy_rules import testing
 
-    for name in testing.__all__:
-        assert getattr(testing, name) is not None, name
+    assert not [name for name in testing.__all__ if not hasattr(testing, name)]
+    assert dir(testing) == sorted(testing.__all__)
 
 
 def test_check_returns_diagnostics_without_raising(tmp_path) -> None:  # type: ignore[no-untyped-def]
     (tmp_path / "a.yaml").write_text("kind: nope\nversion: 1\n")
     found = er.check(tmp_path)
     assert [d.code for d in found] == ["E102"]
+
+
+def test_the_log_writer_has_its_own_name() -> None:
+    with pytest.warns(DeprecationWarning, match="InteractionLogWriter"):
+        assert er.InteractionLog is er.InteractionLogWriter
+    from empathy_rules import experiments
+
+    read_back: object = experiments.InteractionLog  # the log read back: another thing
+    assert read_back is not er.InteractionLogWriter
+    assert experiments.LOG_SCHEMA is er.dialogue.LOG_SCHEMA

@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import TextIO
 
 from empathy_rules.cli._common import add_session_options, load_rules
-from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
+from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch, Turn
 from empathy_rules.errors import InputError
 
 NAME = "chat"
@@ -106,7 +106,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if not questions:
         err.write("the rule set has no conditional questions\n")
         return 1
-    log = InteractionLog(args.log) if args.log else None
+    log = InteractionLogWriter(args.log) if args.log else None
     save_history: Callable[[], None] = _keep_no_history
     try:
         conversation = Conversation(kb, policy=args.policy, seed=args.seed, log=log)
@@ -132,6 +132,19 @@ def _isatty(stream: TextIO) -> bool:
         return bool(stream.isatty())
     except (AttributeError, ValueError):  # no isatty, or a closed stream
         return False
+
+
+def _reply(
+    conversation: Conversation,
+    last: Response | None,
+    turn: Turn,
+    utterance: str | None,
+    touches: list[Touch],
+) -> Response:
+    """The robot's reply, or, after it asked "was that a yes?", the clarified one."""
+    if last is not None and last.needs_clarification and last.turn is turn:
+        return conversation.clarify(last, utterance)
+    return conversation.respond(turn, utterance, touches)
 
 
 def _session(conversation: Conversation, questions: list[str], read: Reader, out: TextIO) -> int:
@@ -168,10 +181,7 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
                 continue
             utterance = None if text in (":silence", "") else line
             try:
-                if last is not None and last.needs_clarification and last.turn is turn:
-                    last = conversation.clarify(last, utterance)
-                else:
-                    last = conversation.respond(turn, utterance, touches)
+                last = _reply(conversation, last, turn, utterance, touches)
             except InputError as exc:
                 out.write(f"error: {exc}\n")
                 continue

@@ -9,9 +9,11 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import load, load_default
+from empathy_rules._extras import pyplot
 from empathy_rules.devices import (
     ArrayAudioSource,
     DeviceProfile,
+    FaceDetector,
     FeatureLogSource,
     FrameSource,
     HaarFaceDetector,
@@ -20,7 +22,6 @@ from empathy_rules.devices import (
     TouchReplaySource,
     feature_steps,
 )
-from empathy_rules.devices._video import FaceDetector
 from empathy_rules.errors import InputError
 
 NAME = "features"
@@ -120,13 +121,7 @@ def _text(record: dict[str, Any]) -> str:
 
 
 def _plot(records: list[dict[str, Any]], target: str) -> None:
-    try:
-        import matplotlib  # noqa: PLC0415  (optional)
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # noqa: PLC0415
-    except ImportError:
-        raise InputError("--plot needs matplotlib: pip install matplotlib") from None
+    plt = pyplot("--plot")
     keys = [
         k
         for k in (

@@ -2,7 +2,7 @@
 
 ::
 
-    q = kb.section("questionnaires")["paper-000-sd"]
+    q = kb.questionnaires["paper-000-sd"]
     report = analyse_questionnaire(read_responses("responses.csv", q))   # FFV, EFV, t-tests
     log = read_interaction_logs(["s1.jsonl", "s2.jsonl"])
     table = measure_interactions(log, read_annotations("annotations.csv"))  # IC ... LTE, F(X, Y)
@@ -25,6 +25,7 @@ if TYPE_CHECKING:
     from empathy_rules.experiments._common import MissingExtraError, SkippedRow
     from empathy_rules.experiments._examples import (
         EXAMPLE_LABEL,
+        EXAMPLE_MEASURES,
         EXAMPLES,
         example_file,
         example_reference,
@@ -54,6 +55,7 @@ if TYPE_CHECKING:
         InteractionLog,
         read_interaction_logs,
     )
+    from empathy_rules.experiments._plots import plot_report
     from empathy_rules.experiments._questionnaire import (
         Condition,
         Factor,
@@ -87,12 +89,22 @@ if TYPE_CHECKING:
         simulate_study,
         study_report,
     )
+    from empathy_rules.experiments._survey import (
+        Survey,
+        SurveyQuestion,
+        SurveyReport,
+        analyse_survey,
+        plot_survey,
+        read_survey,
+    )
+    from empathy_rules.experiments._wizard import WizardConsole
 
 __all__ = [
     "DEFAULT_FEEDBACK",
     "ELEMENTS",
     "EXAMPLES",
     "EXAMPLE_LABEL",
+    "EXAMPLE_MEASURES",
     "KINDS",
     "LOG_SCHEMA",
     "Annotation",
@@ -122,10 +134,15 @@ __all__ = [
     "ScoreBasis",
     "SequenceMode",
     "SkippedRow",
+    "Survey",
+    "SurveyQuestion",
+    "SurveyReport",
     "TTest",
     "TTestKind",
     "Trial",
+    "WizardConsole",
     "analyse_questionnaire",
+    "analyse_survey",
     "box_plots",
     "example_file",
     "example_reference",
@@ -137,9 +154,12 @@ __all__ = [
     "normalise_utterance",
     "one_way_anova",
     "paper_rounding",
+    "plot_report",
+    "plot_survey",
     "read_annotations",
     "read_interaction_logs",
     "read_responses",
+    "read_survey",
     "read_trials",
     "render",
     "simulate_study",
@@ -158,6 +178,15 @@ _WHERE: dict[str, tuple[str, str]] = {
     "ELEMENTS": ("_logs", "ELEMENTS"),
     "EXAMPLES": ("_examples", "EXAMPLES"),
     "EXAMPLE_LABEL": ("_examples", "EXAMPLE_LABEL"),
+    "EXAMPLE_MEASURES": ("_examples", "EXAMPLE_MEASURES"),
+    "WizardConsole": ("_wizard", "WizardConsole"),
+    "Survey": ("_survey", "Survey"),
+    "SurveyQuestion": ("_survey", "SurveyQuestion"),
+    "SurveyReport": ("_survey", "SurveyReport"),
+    "analyse_survey": ("_survey", "analyse_survey"),
+    "plot_survey": ("_survey", "plot_survey"),
+    "read_survey": ("_survey", "read_survey"),
+    "plot_report": ("_plots", "plot_report"),
     "Factor": ("_questionnaire", "Factor"),
     "FactorValue": ("_sd", "FactorValue"),
     "InteractionComponent": ("_logs", "InteractionComponent"),

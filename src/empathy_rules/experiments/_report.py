@@ -19,7 +19,6 @@ from empathy_rules.experiments._interactions import (
     RecognitionReport,
 )
 from empathy_rules.experiments._sd import QuestionnaireReport
-from empathy_rules.experiments._study import AnovaReport
 
 __all__ = ["ReportFormat", "paper_rounding", "render"]
 
@@ -255,17 +254,18 @@ def render(
         if reference:
             data["paper"] = reference
         return json.dumps(data, indent=2, allow_nan=False, default=_json_default) + "\n"
+    if hasattr(report, "survey") and hasattr(report, "render"):  # a SurveyReport
+        return str(report.render(form.value, note))
     if isinstance(report, QuestionnaireReport):
         return _questionnaire(report, form, note, cast("Reference | None", reference))
     if isinstance(report, InteractionReport):
         return _interactions(report, form, note)
     if isinstance(report, RecognitionReport):
         return _recognition(report, form, note)
-    if isinstance(report, AnovaReport):
-        return report.render(form.value, note=note, reference=reference)
-    renderer = getattr(report, "render", None)
+    renderer = getattr(report, "render", None)  # a report that renders itself (ANOVA, ...)
     if renderer is not None:
-        return str(renderer(form.value, note=note))
+        extra = {"reference": reference} if reference else {}
+        return str(renderer(form.value, note=note, **extra))
     raise InputError(f"cannot render a {type(report).__name__}")
 
 

@@ -27,6 +27,7 @@ from empathy_rules.experiments._common import (
     Problems,
     SkippedRow,
     Source,
+    Trial,
     finite_or_none,
     natural_key,
     read_csv,
@@ -61,17 +62,6 @@ DEFAULT_FEEDBACK: Mapping[str, float] = {
 Richer feedback is modelled as a steadier aim (smaller log-normal spread). This is a guess
 for rehearsing the analysis, not a finding of the paper; pass your own mapping.
 """
-
-
-@dataclass(frozen=True)
-class Trial:
-    """One trial's score: participant, feedback condition (between), behaviour (within)."""
-
-    participant: str
-    feedback: str
-    behaviour: str
-    trial: int
-    score: float
 
 
 @dataclass(frozen=True)
@@ -151,7 +141,8 @@ class AnovaReport:
         if form is ReportFormat.CSV:
             rows = [["one-way", *cells(r)] for r in self.one_way]
             rows += [["mixed", *cells(r)] for r in self.mixed]
-            return _table(["design", *headers], rows, form)
+            said = f"# {note}\n" if note else ""  # constructed or simulated data says so
+            return said + _table(["design", *headers], rows, form)
         md = form is ReportFormat.MARKDOWN
         head = "### " if md else ""
         text = f"_{note}_\n\n" if note and md else (f"({note})\n\n" if note else "")
@@ -365,8 +356,15 @@ def simulate_study(
     game: str = "one-player",
     seed: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    learner: str | None = None,
+    conditions: Sequence[str] | None = None,
 ) -> list[Trial]:
     """Run the 4 x 4 design on simulated participants (paper 001 §4.2) and return the scores.
+
+    With ``learner`` (an ``emotion-participants`` entry, e.g. ``"default"``) the participants
+    learn from the feedback their condition shows (``conditions``: default all of the
+    learner's), see :mod:`empathy_rules.experiments._learning`; ``feedback`` is then unused.
+    Without it they aim at each behaviour's bands from the start, as follows.
 
     Participants are dealt round-robin to the feedback groups; each plays
     ``trials_per_behaviour`` one-player trials per behaviour, behaviours in a seeded random
@@ -384,6 +382,13 @@ def simulate_study(
         raise InputError(f"trials_per_behaviour must be >= 1, not {trials_per_behaviour!r}")
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InputError(f"seed must be a whole number >= 0, not {seed!r}")
+    if learner is not None:
+        from empathy_rules.experiments._learning import design, learning_study  # noqa: PLC0415
+
+        plan = design(kb, learner=learner, participants=participants, seconds=seconds,
+                      trials_per_behaviour=trials_per_behaviour, conditions=conditions,
+                      behaviours=behaviours, game=game, seed=seed)  # fmt: skip
+        return learning_study(kb, plan, progress=progress)
     if not feedback or any(not (isinstance(v, int | float) and v > 0) for v in feedback.values()):
         raise InputError("feedback maps each condition to a positive spread factor")
     games = kb.section("emotion-games")
@@ -432,11 +437,13 @@ def box_plots(
     folder: str | os.PathLike[str],
     *,
     detail: str | None = None,
+    source: str = "",
 ) -> list[Path]:
     """Figures 5-7 as PNGs in ``folder``: score by behaviour; by feedback per behaviour; and
     each participant's trials in the ``detail`` behaviour, one panel per feedback condition
     (default: the behaviour with the lowest mean score, as the paper's Figure 7 shows its
-    hardest, medium variance)."""
+    hardest, medium variance). ``source`` (e.g. "simulated participants") ends each title."""
+    tail = f"\n{source}" if source else ""
     from empathy_rules.experiments._plots import _folder, _pyplot  # noqa: PLC0415 - matplotlib
 
     plt = _pyplot()
@@ -449,7 +456,7 @@ def box_plots(
     ax.set_xticks(range(1, len(behaviours) + 1), behaviours)
     ax.set_xlabel("desired behaviour")
     ax.set_ylabel("score")
-    ax.set_title("Score by desired behaviour (paper 001, Figure 5)")
+    ax.set_title("Score by desired behaviour (paper 001, Figure 5)" + tail, fontsize="medium")
     fig.tight_layout()
     paths.append(target / "figure-5-score-by-behaviour.png")
     fig.savefig(paths[-1], dpi=100)
@@ -462,12 +469,12 @@ def box_plots(
         ax.set_xticks(range(1, len(feedbacks) + 1), feedbacks, rotation=45, ha="right")
         ax.set_title(b)
     axes[0][0].set_ylabel("score")
-    fig.suptitle("Score by feedback within each behaviour (paper 001, Figure 6)")
+    fig.suptitle("Score by feedback within each behaviour (paper 001, Figure 6)" + tail)
     fig.tight_layout()
     paths.append(target / "figure-6-score-by-feedback.png")
     fig.savefig(paths[-1], dpi=100)
     plt.close(fig)
-    paths.append(_participant_plot(plt, report_trials, behaviours, feedbacks, target, detail))
+    paths.append(_participant_plot(plt, report_trials, behaviours, feedbacks, target, detail, tail))
     return paths
 
 
@@ -478,6 +485,7 @@ def _participant_plot(
     feedbacks: Sequence[str],
     target: Path,
     detail: str | None,
+    tail: str = "",
 ) -> Path:
     """Figure 7: each participant's score per trial in one behaviour, a panel per feedback."""
     if detail is None:
@@ -503,7 +511,7 @@ def _participant_plot(
         ax.set_visible(False)
     for row in axes:
         row[0].set_ylabel("score")
-    fig.suptitle(f"Each participant's trials, {detail} (paper 001, Figure 7)")
+    fig.suptitle(f"Each participant's trials, {detail} (paper 001, Figure 7){tail}")
     fig.tight_layout()
     path = target / f"figure-7-{detail}-by-participant.png"
     fig.savefig(path, dpi=100)

@@ -24,7 +24,7 @@ from empathy_rules.knowledge._concepts import (
 from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document, Path
 from empathy_rules.knowledge._priority import SECTION as PRIORITY_SECTION
-from empathy_rules.knowledge._priority import PriorityTable, Winner
+from empathy_rules.knowledge._priority import PriorityChoice, PriorityTable
 from empathy_rules.knowledge._templates import PLACEHOLDERS, Template, TemplateSyntaxError
 
 __all__ = [
@@ -89,7 +89,7 @@ class Cell:
     touch: str
     action: Reply | None
     utterance: Reply
-    use: Winner
+    use: PriorityChoice
     explicit: bool = False
     """True when the question itself chose ``use`` instead of its PRIORITY table."""
     case: int | None = None
@@ -97,7 +97,7 @@ class Cell:
     @property
     def chosen(self) -> Reply:
         """The reply this cell speaks."""
-        if self.use is Winner.ACTION and self.action is not None:
+        if self.use is PriorityChoice.ACTION and self.action is not None:
             return self.action
         return self.utterance
 
@@ -141,7 +141,7 @@ class _Pending:
     question: ConditionalQuestion
     file: str
     key: str
-    uses: Mapping[tuple[str, str], Winner | None]
+    uses: Mapping[tuple[str, str], PriorityChoice | None]
 
 
 def _as_list(value: Any) -> list[Any]:
@@ -289,6 +289,82 @@ def _compile_question(
     base: Path = ("questions", raw_id)
     # an unknown concept is reported where it is written; the rest of the question is still
     # checked (under its id as written) but not defined
+    path, valid = _question_path(ctx, doc, raw_id, at, base)
+    if not path:
+        return
+    qid = "/".join(path)
+    condition: set[str] = set()
+    for index, raw in enumerate(body["condition"]):
+        found = resolve_ref(ctx, doc, raw, *base, "condition", index, what="CONDITION concept")
+        if found is not None:
+            condition.add(found)
+    touch_position, focus, resolved = _touch_and_focus(ctx, doc, body, base, path)
+    _check_condition(ctx, doc, qid, base, condition, touch_position)
+    speech = _speech(ctx, doc, base, body)
+    replies = _replies(ctx, doc, qid, at, base, body, condition, touch_position)
+    uses, cells = _question_cells(ctx, doc, qid, base, body, touch_position, replies)
+    window = body.get("answer_window", defaults.get("answer_window", DEFAULT_ANSWER_WINDOW))
+    question = ConditionalQuestion(
+        id=qid,
+        path=path,
+        focus=focus,
+        speech=speech,
+        condition=frozenset(condition),
+        replies=MappingProxyType(replies),
+        touch_position=touch_position,
+        cells=MappingProxyType(cells),
+        priority=normalise_reference(body["priority"]) if "priority" in body else None,
+        answer_window=float(window),
+        description=str(body.get("description", "")),
+        location=at,
+    )
+    if touch_position is not None and "priority" not in body:
+        ctx.error(
+            "E403",
+            f"touch request `{qid}` names no PRIORITY table",
+            at,
+            hint="add `priority: PAPER-TABLE-2`",
+        )
+    if not (valid and resolved):
+        return
+    ctx.define(
+        SECTION,
+        qid,
+        _Pending(question, doc.file, raw_id, MappingProxyType(uses)),
+        at,
+        override=bool(body.get("override")),
+        what="conditional question",
+    )
+
+
+def _question_cells(
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    base: Path,
+    body: Mapping[str, Any],
+    touch_position: str | None,
+    replies: Mapping[str, Reply],
+) -> tuple[dict[tuple[str, str], PriorityChoice | None], dict[tuple[str, str], Cell]]:
+    """A touch request's cells (C_u1, C_a1) and the choice each cell writes out, if any."""
+    uses: dict[tuple[str, str], PriorityChoice | None] = {}
+    cells: dict[tuple[str, str], Cell] = {}
+    cell_table: Mapping[str, Any] = body.get("cells", {})
+    if touch_position is None and cell_table:
+        ctx.warning(
+            "W401",
+            f"`cells` of `{qid}` are never used: the question requests no touch",
+            doc.key_loc(*base, "cells"),
+        )
+    elif touch_position is not None:
+        _compile_cells(ctx, doc, qid, base, cell_table, dict(replies), uses, cells)
+    return uses, cells
+
+
+def _question_path(
+    ctx: CompileContext, doc: Document, raw_id: str, at: SourceLocation, base: Path
+) -> tuple[tuple[str, ...], bool]:
+    """The id's concepts, each resolved where it is written; False if one is unknown."""
     valid = True
     resolved_parts: list[str] = []
     line = doc.line_text(at.line) or ""
@@ -302,15 +378,15 @@ def _compile_question(
         found = resolve_ref(ctx, doc, part, *base, what="concept", at=where)
         valid = valid and found is not None
         resolved_parts.append(found if found is not None else normalise_reference(part))
-    path = tuple(resolved_parts)
-    if not path:
-        return
-    qid = "/".join(path)
-    condition: set[str] = set()
-    for index, raw in enumerate(body["condition"]):
-        found = resolve_ref(ctx, doc, raw, *base, "condition", index, what="CONDITION concept")
-        if found is not None:
-            condition.add(found)
+    return tuple(resolved_parts), valid
+
+
+def _touch_and_focus(
+    ctx: CompileContext, doc: Document, body: Mapping[str, Any], base: Path, path: tuple[str, ...]
+) -> tuple[str | None, str, bool]:
+    """The requested touch position (None: not a touch request), the focus, and whether both
+    resolved."""
+    valid = True
     touch_raw = body.get("touch")
     if isinstance(touch_raw, dict):
         touch_raw = touch_raw.get("position")
@@ -328,6 +404,18 @@ def _compile_question(
     if focus is None:
         valid = False
         focus = normalise_reference(str(focus_raw))
+    return touch_position, focus, valid
+
+
+def _check_condition(
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    base: Path,
+    condition: set[str],
+    touch_position: str | None,
+) -> None:
+    """CONDITION holds every answer attribute, and touch attributes only for a touch request."""
     wanted_answers = set(ANSWER_ATTRIBUTES)
     wanted_touch = set(TOUCH_ATTRIBUTES) if touch_position is not None else set()
     missing = (wanted_answers | wanted_touch) - condition
@@ -346,6 +434,12 @@ def _compile_question(
             doc.key_loc(*base, "condition"),
             hint="add `touch: HEAD` (the requested position)",
         )
+
+
+def _speech(
+    ctx: CompileContext, doc: Document, base: Path, body: Mapping[str, Any]
+) -> tuple[str, ...]:
+    """SPEECH(c_qi): the variants, a repeated one warned about."""
     speech = tuple(str(s) for s in body["speech"])
     seen: dict[str, int] = {}
     for index, line in enumerate(speech):
@@ -357,6 +451,20 @@ def _compile_question(
                 hint="remove the duplicate",
             )
         seen.setdefault(line, index)
+    return speech
+
+
+def _replies(
+    ctx: CompileContext,
+    doc: Document,
+    qid: str,
+    at: SourceLocation,
+    base: Path,
+    body: Mapping[str, Any],
+    condition: set[str],
+    touch_position: str | None,
+) -> dict[str, Reply]:
+    """The REPLY(C_u1) table: one reply per answer attribute of CONDITION."""
     requested = frozenset({"requested"}) if touch_position is not None else frozenset()
     replies: dict[str, Reply] = {}
     reply_table: Mapping[str, Any] = body.get("reply", {})
@@ -384,49 +492,7 @@ def _compile_question(
                 doc.key_loc(*base, "reply") if "reply" in body else at,
                 hint=f'add `{attr}: "..."` under `reply:`',
             )
-    uses: dict[tuple[str, str], Winner | None] = {}
-    cells: dict[tuple[str, str], Cell] = {}
-    cell_table: Mapping[str, Any] = body.get("cells", {})
-    if touch_position is None and cell_table:
-        ctx.warning(
-            "W401",
-            f"`cells` of `{qid}` are never used: the question requests no touch",
-            doc.key_loc(*base, "cells"),
-        )
-    elif touch_position is not None:
-        _compile_cells(ctx, doc, qid, base, cell_table, replies, uses, cells)
-    window = body.get("answer_window", defaults.get("answer_window", DEFAULT_ANSWER_WINDOW))
-    question = ConditionalQuestion(
-        id=qid,
-        path=path,
-        focus=focus,
-        speech=speech,
-        condition=frozenset(condition),
-        replies=MappingProxyType(replies),
-        touch_position=touch_position,
-        cells=MappingProxyType(cells),
-        priority=normalise_reference(body["priority"]) if "priority" in body else None,
-        answer_window=float(window),
-        description=str(body.get("description", "")),
-        location=at,
-    )
-    if touch_position is not None and "priority" not in body:
-        ctx.error(
-            "E403",
-            f"touch request `{qid}` names no PRIORITY table",
-            at,
-            hint="add `priority: PAPER-TABLE-2`",
-        )
-    if not valid:
-        return
-    ctx.define(
-        SECTION,
-        qid,
-        _Pending(question, doc.file, raw_id, MappingProxyType(uses)),
-        at,
-        override=bool(body.get("override")),
-        what="conditional question",
-    )
+    return replies
 
 
 def _compile_cells(
@@ -436,7 +502,7 @@ def _compile_cells(
     base: Path,
     table: Mapping[str, Any],
     replies: Mapping[str, Reply],
-    uses: dict[tuple[str, str], Winner | None],
+    uses: dict[tuple[str, str], PriorityChoice | None],
     cells: dict[tuple[str, str], Cell],
 ) -> None:
     answers = attribute_keys(ctx, doc, table, *base, "cells")
@@ -479,10 +545,10 @@ def _compile_cells(
                 utterance = replies.get(answer)
             if utterance is None:
                 continue
-            use = Winner(spec["use"]) if "use" in spec else None
+            use = PriorityChoice(spec["use"]) if "use" in spec else None
             uses[(answer, touch)] = use
             cells[(answer, touch)] = Cell(
-                answer, touch, action, utterance, use or Winner.ACTION, use is not None
+                answer, touch, action, utterance, use or PriorityChoice.ACTION, use is not None
             )
 
 
@@ -535,7 +601,7 @@ def _bind(
             continue
         entry = priority.cells[key]
         use = explicit or entry.winner
-        if use is Winner.ACTION and cell.action is None:
+        if use is PriorityChoice.ACTION and cell.action is None:
             ctx.error(
                 "E409",
                 f"PRIORITY `{priority.name}` picks REPLY(C_a1) for {key[0]} × "

@@ -63,7 +63,7 @@ def _inside(path: Path, root: Path) -> bool:
     return path == root or root in path.parents
 
 
-def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
+def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:  # noqa: PLR0912
     """Every YAML file below ``root`` (sorted), following symlinks that stay inside it."""
     visited: set[Path] = set()
     pending = [root]
@@ -252,63 +252,45 @@ def _peek_kind(path: Path, limits: LoadLimits) -> str | None:
 def _extends(
     root: Path, value: str, manifest: Document, diagnostics: list[Diagnostic]
 ) -> Path | None:
+    """The rule set ``extends: value`` names, or None (and a diagnostic at the key)."""
     if value == DEFAULT_NAME:
         return bundled(f"rules/{DEFAULT_NAME}")
-    target = root / value
-    try:
-        resolved = _resolve(target)
-    except FileNotFoundError:
+    resolved, problem = _extended(root, value)
+    if problem is not None:
         at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E204",
-                f"`extends: {value}` names nothing",
-                hint="use `default` or a folder inside this rule set",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
-    except (OSError, RuntimeError):
-        at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E202",
-                f"`extends: {value}` is a symlink loop",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
-    if resolved in (root, root / MANIFEST):
-        at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E203",
-                f"`extends: {value}` names this rule set itself",
-                hint="extend `default` or another folder",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
-    if not _inside(resolved, root):
-        at = manifest.loc("extends")
-        diagnostics.append(
-            _error(
-                at.file,
-                "E201",
-                f"`extends: {value}` leaves the rule-set folder",
-                hint="extend `default`, or a rule set inside this folder",
-                line=at.line,
-                column=at.column,
-            )
-        )
-        return None
+        diagnostics.append(_error(at.file, *problem, line=at.line, column=at.column))
     return resolved
+
+
+def _extended(root: Path, value: str) -> tuple[Path | None, tuple[str, str, str | None] | None]:
+    """The folder ``extends: value`` names inside ``root``, or what is wrong with it."""
+    try:
+        resolved = _resolve(root / value)
+    except FileNotFoundError:
+        return None, (
+            "E204",
+            f"`extends: {value}` names nothing",
+            "use `default` or a folder inside this rule set",
+        )
+    except (OSError, RuntimeError, ValueError):  # a loop, a too-long name, a NUL byte
+        return None, (
+            "E202",
+            f"`extends: {value}` is a symlink loop or not a usable folder name",
+            None,
+        )
+    if resolved in (root, root / MANIFEST):
+        return None, (
+            "E203",
+            f"`extends: {value}` names this rule set itself",
+            "extend `default` or another folder",
+        )
+    if not _inside(resolved, root):
+        return None, (
+            "E201",
+            f"`extends: {value}` leaves the rule-set folder",
+            "extend `default`, or a rule set inside this folder",
+        )
+    return resolved, None
 
 
 def _select(
