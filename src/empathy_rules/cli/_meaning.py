@@ -7,8 +7,8 @@ import json
 from typing import TextIO
 
 from empathy_rules import load
-from empathy_rules.dialogue import match_answer
-from empathy_rules.language import meaning
+from empathy_rules.language import answer as answer_of
+from empathy_rules.language import language, meaning
 
 NAME = "meaning"
 HELP = "print the intention and concept pair MEANING(u) of an utterance"
@@ -42,7 +42,12 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     kb = load(args.rules)
     question = kb.question(args.question) if args.question is not None else None
     found = meaning(kb, args.text, language_code=args.language)
-    answer = match_answer(kb.concepts, question, found).value if question is not None else None
+    relevance = language(kb, args.language).vocabulary.relevance
+    answer = (
+        answer_of(kb.concepts, question, found, relevance).attribute.value
+        if question is not None
+        else None
+    )
     if args.json:
         record: dict[str, object] = {
             "utterance": args.text,
