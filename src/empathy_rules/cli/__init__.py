@@ -22,6 +22,7 @@ __all__ = ["VERBS", "main", "run"]
 VERBS: tuple[str, ...] = (
     "check",
     "meaning",
+    "evaluate",
     "respond",
     "chat",
     "test",

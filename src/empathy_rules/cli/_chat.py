@@ -176,6 +176,20 @@ def _isatty(stream: TextIO) -> bool:
         return False
 
 
+def _reply(
+    conversation: Conversation,
+    last: Response | None,
+    turn: Turn,
+    utterance: str | None,
+    touches: list[Touch],
+    said: float,
+) -> Response:
+    """The robot's reply, or, after it asked "was that a yes?", the clarified one."""
+    if last is not None and last.needs_clarification and last.turn is turn:
+        return conversation.clarify(last, utterance)
+    return conversation.respond(turn, utterance, touches, said_at=said)
+
+
 def _session(conversation: Conversation, questions: list[str], read: Reader, out: TextIO) -> int:
     last: Response | None = None
     number = 0
@@ -215,9 +229,12 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
             utterance = None if text in (":silence", "") else line
             said = conversation.clock()
             try:
-                last = conversation.respond(turn, utterance, touches, said_at=said)
+                last = _reply(conversation, last, turn, utterance, touches, said)
             except InputError as exc:
                 out.write(f"error: {exc}\n")
+                continue
+            if last.needs_clarification:
+                out.write(f"robot: {last.text}\n")
                 continue
             _say_if_late(turn, last, said, out)
             attrs = ", ".join(

@@ -7,6 +7,7 @@ immutable, so many conversations may run at once, from many threads.
 
 from __future__ import annotations
 
+import dataclasses
 import datetime
 import functools
 import itertools
@@ -20,6 +21,7 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TextIO
 
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
+from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import SECTION as POLICIES
@@ -83,6 +85,14 @@ class Response:
     wizard: bool
     trace: Trace = field(repr=False, compare=False)
     """Every decision behind this reply."""
+    clarify: str | None = None
+    """The clarifying question asked instead of a reply (answer it with
+    :meth:`Conversation.clarify`); None when the robot replied."""
+
+    @property
+    def needs_clarification(self) -> bool:
+        """True when the robot asked "was that a yes?" instead of replying."""
+        return self.clarify is not None
 
     def to_json(self) -> dict[str, Any]:
         """The ``respond --json`` record."""
@@ -125,6 +135,9 @@ class Conversation:
     REACTION says ``"late": true`` with the window's length.
     ``session`` names the session in the log; by default a name unique to this conversation
     (robot, UTC time, process, random suffix), so two sessions appended to one log stay apart.
+    ``clarify=False`` never asks "was that a yes?" (the paper's algorithm exactly); with it,
+    questions whose ``clarify`` threshold (vocabulary ``relevance:``) an answer's confidence
+    is below get one clarifying question, answered through :meth:`clarify`.
     A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
     profile provides (see :class:`~empathy_rules.dialogue.TouchPositions`).
     """
@@ -142,6 +155,7 @@ class Conversation:
         session: str | None = None,
         wizard: bool = False,
         answer_window: float | None = None,
+        clarify: bool = True,
     ) -> None:
         policies: Mapping[str, Policy] = kb.section(POLICIES)
         if policy not in policies:
@@ -178,6 +192,10 @@ class Conversation:
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
+        self._clarifier = Clarifier(kb)
+        self.clarify_unclear = clarify
+        """Whether an unclear answer gets "was that a yes?" (the rule set's thresholds);
+        False is the paper's algorithm exactly."""
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
@@ -257,6 +275,14 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        if (
+            self.clarify_unclear
+            and meaning is not None
+            and self._clarifier.unclear(q, self._clarifier.match(q, meaning), reading, meaning)
+        ):
+            response = dataclasses.replace(
+                response, text=CLARIFY_QUESTION, clarify=CLARIFY_QUESTION
+            )
         if self.log is None:
             return response
         self._write(
@@ -270,8 +296,33 @@ class Conversation:
             },
             at=said,
         )
+        if response.clarify is not None:
+            tentative = answer.value if answer is not None else None
+            self._write(turn, "CLARIFY", {"speech": response.clarify, "tentative": tentative})
+            return response
         self._write_response(response)
         return response
+
+    def clarify(self, response: Response, utterance: str | None) -> Response:
+        """The reply after asking "was that a yes?": MATCH ``utterance`` against the same
+        question; if it is unclear again, the answer is OTHERS (GIR or the OTHERS reply)."""
+        if not isinstance(response, Response) or response.clarify is None:
+            raise InputError("clarify() needs a Response that asked a clarifying question")
+        if utterance is not None and not isinstance(utterance, str):
+            raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
+        turn, q = response.turn, response.turn.question
+        meaning = self._language.engine.meaning(utterance or "")
+        found = self._clarifier.match(q, meaning)
+        answer = self._match(q, meaning)
+        if found is None or self._clarifier.unclear(q, found, None, meaning):
+            answer = AnswerAttribute.OTHERS
+        reading = response.trace.touch
+        final = self._decide(turn, utterance, False, meaning, answer, reading, wizard=False)
+        if self.log is not None:
+            clarified: dict[str, Any] = {"utterance": utterance, "touches": [], "clarified": True}
+            self._write(turn, "HUMAN REACTION", clarified)
+            self._write_response(final)
+        return final
 
     def respond_attributes(
         self,
@@ -406,7 +457,10 @@ class Conversation:
         )
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
-        """MATCH(C_u, C), memoised on what it depends on: the question and MEANING(u)."""
+        """MATCH(C_u, C): the relevant clause's answer (language.answer), else the paper's."""
+        relevant = self._clarifier.match(q, meaning)
+        if relevant is not None:
+            return relevant.attribute
         key = (q.id, meaning.concepts, meaning.negated)
         found = self._answers.get(key)
         if found is None:

@@ -9,6 +9,7 @@ every example utterance against its own intention.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import re
 from dataclasses import dataclass, field
@@ -27,6 +28,9 @@ from empathy_rules.language._model import (
     Choice,
     Intention,
     MatchRule,
+    Polar,
+    QuestionRelevance,
+    Relevance,
     Sense,
     Vocabulary,
 )
@@ -46,7 +50,10 @@ INTENTIONS = "intentions"
 LANGUAGES = "languages"
 _NO_CONCEPT = "-"
 _EDGES = frozenset({"START", "END"})
-_MAX_GRAMMAR_BYTES = 1_000_000
+_MAX_GRAMMAR_BYTES = 32_000  # the bundled en.lark is ~4 KB; Lark's analysis is super-linear
+_MAX_GRAMMAR_RULES = 300
+_IMPORT = re.compile(r"\s*%import\s+([\w.]+)")
+_RULE = re.compile(r"\s*[?!]?[_a-z][_a-z0-9]*(?:\.\d+)?\s*:")
 
 
 @dataclass(frozen=True)
@@ -66,13 +73,13 @@ def _intention_key(language: str, intention: str) -> str:
 
 
 # -- vocabulary ------------------------------------------------------------------------------
-def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
-    """Define the vocabulary of one language (concepts resolved, senses collected)."""
-    data = doc.data
-    language = str(data["language"])
+def _senses(
+    doc: Document, ctx: CompileContext
+) -> tuple[dict[str, list[Sense]], dict[str, list[SourceLocation]]]:
+    """``words:`` → each word's senses (category, concept) and where each is listed."""
     senses: dict[str, list[Sense]] = {}
     where: dict[str, list[SourceLocation]] = {}
-    for category, table in data["words"].items():
+    for category, table in doc.data["words"].items():
         for raw_concept, words in table.items():
             concept: str | None = None
             if raw_concept != _NO_CONCEPT:
@@ -86,8 +93,15 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
                     continue
                 senses.setdefault(key, []).append(sense)
                 where.setdefault(key, []).append(doc.loc("words", category, raw_concept, index))
+    return senses, where
+
+
+def _choose(
+    doc: Document, ctx: CompileContext, senses: dict[str, list[Sense]]
+) -> dict[str, tuple[Choice, ...]]:
+    """``choose:`` rules, each checked against the senses its word has (E506)."""
     choose: dict[str, tuple[Choice, ...]] = {}
-    for word, rules in data.get("choose", {}).items():
+    for word, rules in doc.data.get("choose", {}).items():
         key = " ".join(word.lower().split())
         choose[key] = tuple(
             Choice(
@@ -114,6 +128,15 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
                     doc.loc("choose", word, index, "category"),
                     hint="senses: " + ", ".join(sorted(known)),
                 )
+    return choose
+
+
+def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
+    """Define the vocabulary of one language (concepts resolved, senses collected)."""
+    data = doc.data
+    language = str(data["language"])
+    senses, where = _senses(doc, ctx)
+    choose = _choose(doc, ctx, senses)
     for word, found in senses.items():
         if len(found) > 1 and word not in choose:
             listed = ", ".join(f"{s.category}:{s.concept or '-'}" for s in found)
@@ -139,6 +162,8 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
     )
     vocabulary = Vocabulary(
         language=language,
+        markers=MappingProxyType(_markers(doc, ctx, senses)),
+        relevance=_relevance(doc, ctx),
         grammar=str(data["grammar"]),
         words=MappingProxyType({k: tuple(v) for k, v in sorted(senses.items())}),
         rewrites=MappingProxyType(dict(sorted(rewrites.items()))),
@@ -147,73 +172,224 @@ def compile_vocabulary(doc: Document, ctx: CompileContext) -> None:
         choose=MappingProxyType(dict(sorted(choose.items()))),
         max_tokens=int(data.get("max_tokens", 48)),
         location=doc.loc("language"),
+        grammar_location=doc.loc("grammar"),
         file=doc.file,
     )
+    base = ctx.section(VOCABULARIES).get(language)
+    extends = base is not None and base.layer < ctx.layer and not data.get("override")
+    if extends and base is not None:
+        vocabulary = _merge(base.value, vocabulary, data)
     ctx.define(
         VOCABULARIES,
         language,
         vocabulary,
         doc.loc("language"),
-        override=bool(data.get("override")),
+        override=extends or bool(data.get("override")),
         what="vocabulary of language",
     )
 
 
+def _merge(base: Vocabulary, own: Vocabulary, data: Any) -> Vocabulary:
+    """An extending rule set's vocabulary merged into its base's: its words' senses first,
+    its rewrites, markers and choose rules replacing the base's of the same key."""
+    words = {w: list(senses) for w, senses in own.words.items()}
+    for word, senses in base.words.items():
+        words.setdefault(word, []).extend(s for s in senses if s not in words[word])
+    relevance = own.relevance if "relevance" in data else base.relevance
+    if "relevance" in data:
+        questions = {**base.relevance.questions, **own.relevance.questions}
+        relevance = dataclasses.replace(relevance, questions=MappingProxyType(questions))
+    return dataclasses.replace(
+        own,
+        words=MappingProxyType({k: tuple(v) for k, v in sorted(words.items())}),
+        rewrites=MappingProxyType({**base.rewrites, **own.rewrites}),
+        suffixes=tuple(
+            sorted({**dict(base.suffixes), **dict(own.suffixes)}.items(), key=lambda i: -len(i[0]))
+        ),
+        fillers=base.fillers | own.fillers,
+        choose=MappingProxyType({**base.choose, **own.choose}),
+        markers=MappingProxyType({**base.markers, **own.markers}),
+        relevance=relevance,
+        max_tokens=own.max_tokens if "max_tokens" in data else base.max_tokens,
+    )
+
+
+def _markers(doc: Document, ctx: CompileContext, senses: dict[str, list[Sense]]) -> dict[str, str]:
+    """``markers:`` word → concept; a word cannot be both a marker and a grammar word."""
+    found: dict[str, str] = {}
+    for raw_concept, words in doc.data.get("markers", {}).items():
+        concept = resolve_ref(ctx, doc, raw_concept, "markers", raw_concept)
+        if concept is None:
+            continue
+        for index, word in enumerate(words):
+            key = " ".join(str(word).lower().split())
+            if key in senses:
+                ctx.error(
+                    "E520",
+                    f"marker `{word}` is also a word of the grammar's categories",
+                    doc.loc("markers", raw_concept, index),
+                    hint="a word is either a marker or a grammar word; remove one",
+                )
+                continue
+            found[key] = concept
+    return found
+
+
+def _concept_set(
+    doc: Document, ctx: CompileContext, value: Any, *path: str | int
+) -> frozenset[str]:
+    out: set[str] = set()
+    for index, raw in enumerate(value or ()):
+        concept = resolve_ref(ctx, doc, raw, *path, index)
+        if concept is not None:
+            out.add(concept)
+    return frozenset(out)
+
+
+def _polar(doc: Document, ctx: CompileContext, table: Any, *path: str | int) -> dict[str, Polar]:
+    out: dict[str, Polar] = {}
+    for raw, body in (table or {}).items():
+        concept = resolve_ref(ctx, doc, raw, *path, raw)
+        if concept is None:
+            continue
+        out[concept] = (
+            _concept_set(doc, ctx, body.get("affirmative"), *path, raw, "affirmative"),
+            _concept_set(doc, ctx, body.get("negative"), *path, raw, "negative"),
+        )
+    return out
+
+
+def _question_relevance(
+    doc: Document, ctx: CompileContext, body: Any, base: QuestionRelevance, *path: str | int
+) -> QuestionRelevance:
+    clarify = body.get("clarify", base.clarify if base.clarify is not None else False)
+    relations = dict(base.relations)
+    relations.update(_polar(doc, ctx, body.get("relations"), *path, "relations"))
+    return QuestionRelevance(
+        others_answer=bool(body.get("others_answer", base.others_answer)),
+        past_answers=bool(body.get("past_answers", base.past_answers)),
+        clarify=None if clarify is False else float(clarify),
+        relations=MappingProxyType(relations),
+    )
+
+
+def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
+    """The ``relevance:`` section: clause choice and clarification as data."""
+    data = doc.data.get("relevance") or {}
+    sets = {
+        name: _concept_set(doc, ctx, data.get(name), "relevance", name)
+        for name in ("others", "past", "present", "boundaries", "contrast", "hedges", "free")
+    }
+    default = _question_relevance(doc, ctx, data, QuestionRelevance(), "relevance")
+    questions = {
+        str(qid): _question_relevance(doc, ctx, body, default, "relevance", "questions", qid)
+        for qid, body in (data.get("questions") or {}).items()
+    }
+    return Relevance(
+        **sets,
+        incomplete=frozenset(str(s) for s in data.get("incomplete", ())),
+        acts=MappingProxyType(_polar(doc, ctx, data.get("acts"), "relevance", "acts")),
+        default=default,
+        questions=MappingProxyType(questions),
+    )
+
+
 # -- intentions ------------------------------------------------------------------------------
+_REQUIRED = ("description", "concepts", "match", "examples", "reply")
+
+
+def _match_rules(doc: Document, ctx: CompileContext, raw_id: str, body: Any) -> list[MatchRule]:
+    rules: list[MatchRule] = []
+    for index, rule in enumerate(body.get("match", ())):
+        path = ("intentions", raw_id, "match", index)
+        key = resolve_ref(ctx, doc, rule["key"], *path, "key") if "key" in rule else None
+        obj = resolve_ref(ctx, doc, rule["object"], *path, "object") if "object" in rule else None
+        subj = (
+            resolve_ref(ctx, doc, rule["subject"], *path, "subject") if "subject" in rule else None
+        )
+        shape = rule.get("shape")
+        shapes = None if shape is None else frozenset([shape] if isinstance(shape, str) else shape)
+        rules.append(MatchRule(shapes, key, obj, rule.get("negated"), subj))
+    return rules
+
+
+def _pair_of(doc: Document, ctx: CompileContext, raw_id: str, body: Any) -> tuple[Any, Any]:
+    pair: list[str | None] = []
+    for index, value in enumerate(body.get("concepts", (None, None))):
+        if value is None or value == SLOT:
+            pair.append(value)
+        else:
+            pair.append(resolve_ref(ctx, doc, value, "intentions", raw_id, "concepts", index))
+    return pair[0], pair[1]
+
+
 def compile_intentions(doc: Document, ctx: CompileContext) -> None:
-    """Define the intentions of a document's language (concepts resolved)."""
+    """Define the intentions of a document's language (concepts resolved).
+
+    In a rule set that extends another, an intention the base defines is *extended*: its
+    ``examples`` and ``match`` rules are added and any other field given replaces the base's;
+    ``override: true`` replaces the whole intention instead.
+    """
     language = str(doc.data["language"])
     for raw_id, body in doc.data["intentions"].items():
         at = doc.key_loc("intentions", raw_id)
         iid = resolve_ref(ctx, doc, raw_id, "intentions", raw_id, what="intention concept")
         if iid is None:
             continue
-        pair: list[str | None] = []
-        for index, value in enumerate(body["concepts"]):
-            if value is None or value == SLOT:
-                pair.append(value)
-            else:
-                pair.append(resolve_ref(ctx, doc, value, "intentions", raw_id, "concepts", index))
-        rules: list[MatchRule] = []
-        for index, rule in enumerate(body["match"]):
-            path = ("intentions", raw_id, "match", index)
-            key = resolve_ref(ctx, doc, rule["key"], *path, "key") if "key" in rule else None
-            obj = (
-                resolve_ref(ctx, doc, rule["object"], *path, "object") if "object" in rule else None
+        key = _intention_key(language, iid)
+        base = ctx.section(INTENTIONS).get(key)
+        extends = base is not None and base.layer < ctx.layer and not body.get("override")
+        missing = [f for f in _REQUIRED if f not in body]
+        if missing and not extends:
+            ctx.error(
+                "E522",
+                f"intention `{iid}` lacks {', '.join(missing)}",
+                at,
+                hint="a new intention needs description, concepts, match, examples and reply; "
+                "only an intention of the rule set you extend may give just some of them",
             )
-            subj = (
-                resolve_ref(ctx, doc, rule["subject"], *path, "subject")
-                if "subject" in rule
-                else None
-            )
-            shape = rule.get("shape")
-            shapes = (
-                None if shape is None else frozenset([shape] if isinstance(shape, str) else shape)
-            )
-            rules.append(MatchRule(shapes, key, obj, rule.get("negated"), subj))
-        examples = tuple(str(e) for e in body["examples"])
-        intention = Intention(
+            continue
+        examples = tuple(str(e) for e in body.get("examples", ()))
+        locations = tuple(
+            doc.loc("intentions", raw_id, "examples", i) for i in range(len(examples))
+        )
+        own = Intention(
             id=iid,
             language=language,
-            description=str(body["description"]),
-            concepts=(pair[0], pair[1]),
-            match=tuple(rules),
+            description=str(body.get("description", "")),
+            concepts=_pair_of(doc, ctx, raw_id, body),
+            match=tuple(_match_rules(doc, ctx, raw_id, body)),
             examples=examples,
-            reply=str(body["reply"]),
+            reply=str(body.get("reply", "")),
             weight=int(body.get("weight", 1)),
             location=at,
-            example_locations=tuple(
-                doc.loc("intentions", raw_id, "examples", i) for i in range(len(examples))
-            ),
+            example_locations=locations,
+            layer=ctx.layer,
         )
+        intention = _extend(base.value, own, body) if extends and base is not None else own
         ctx.define(
             INTENTIONS,
-            _intention_key(language, iid),
+            key,
             intention,
             at,
-            override=bool(body.get("override")),
+            override=extends or bool(body.get("override")),
             what="intention",
         )
+
+
+def _extend(base: Intention, own: Intention, body: Any) -> Intention:
+    """``base`` with ``own``'s examples and match rules added and its given fields."""
+    return dataclasses.replace(
+        base,
+        description=own.description if "description" in body else base.description,
+        concepts=own.concepts if "concepts" in body else base.concepts,
+        reply=own.reply if "reply" in body else base.reply,
+        weight=own.weight if "weight" in body else base.weight,
+        match=base.match + own.match,
+        examples=base.examples + own.examples,
+        example_locations=base.example_locations + own.example_locations,
+        example_layers=base.layers_of_examples() + (own.layer,) * len(own.examples),
+    )
 
 
 # -- languages -------------------------------------------------------------------------------
@@ -346,10 +522,10 @@ def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
     )
 
 
-def _build(
-    ctx: CompileContext, vocabulary: Vocabulary, intentions: dict[str, Intention]
-) -> Language | None:
-    at = vocabulary.location or SourceLocation(vocabulary.file or "?")
+def _grammar_text(ctx: CompileContext, vocabulary: Vocabulary) -> tuple[Path, str] | None:
+    """The grammar file's path and text, or None after an E503/E504 (size and shape bounds
+    keep Lark's analysis of a hostile grammar short)."""
+    at = vocabulary.grammar_location or vocabulary.location or SourceLocation(vocabulary.file)
     path = _grammar_path(vocabulary)
     if path is None:
         ctx.error(
@@ -363,19 +539,48 @@ def _build(
         if path.stat().st_size > _MAX_GRAMMAR_BYTES:
             ctx.error(
                 "E504",
-                f"grammar file is larger than {_MAX_GRAMMAR_BYTES} bytes",
+                f"grammar file is larger than {_MAX_GRAMMAR_BYTES:,} bytes",
                 SourceLocation(display_path(path)),
+                hint="a grammar holds sentence shapes only; words belong in the vocabulary",
             )
             return None
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
-        ctx.error("E503", f"grammar file `{path}` cannot be read: {exc}", at)
+        ctx.error("E503", f"grammar file `{vocabulary.grammar}` cannot be read: {exc}", at)
         return None
-    if ctx.concepts is None:  # the concept hierarchy failed; its errors are reported
+    lines = text.splitlines()
+    for number, line in enumerate(lines, 1):
+        found = _IMPORT.match(line)
+        if found and not found.group(1).startswith("common."):
+            ctx.error(
+                "E504",
+                f"`%import {found.group(1)}`: a grammar may import only from Lark's `common`",
+                SourceLocation(display_path(path), number, 1),
+                hint="copy the rule into the grammar instead",
+            )
+            return None
+    if sum(1 for line in lines if _RULE.match(line)) > _MAX_GRAMMAR_RULES:
+        ctx.error(
+            "E504",
+            f"grammar defines more than {_MAX_GRAMMAR_RULES} rules",
+            SourceLocation(display_path(path)),
+            hint="a grammar holds sentence shapes only; words belong in the vocabulary",
+        )
         return None
+    return path, text
+
+
+def _build(
+    ctx: CompileContext, vocabulary: Vocabulary, intentions: dict[str, Intention]
+) -> Language | None:
+    at = vocabulary.location or SourceLocation(vocabulary.file or "?")
+    found = _grammar_text(ctx, vocabulary)
+    if found is None or ctx.concepts is None:  # a failed hierarchy has its own errors
+        return None
+    path, text = found
     try:
         engine = Engine(vocabulary, text, ctx.concepts, intentions)
-    except (GrammarError, LarkError) as exc:
+    except (GrammarError, LarkError, OSError) as exc:
         _grammar_error(ctx, path, exc)
         return None
     used = {s.category for senses in vocabulary.words.values() for s in senses}
@@ -422,40 +627,64 @@ def _build(
     )
 
 
-def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, Intention]) -> None:
-    """Every example yields its own intention; no two intentions share an example."""
-    owners: dict[tuple[str, ...], tuple[str, SourceLocation]] = {}
+_Example = tuple[int, str, str, SourceLocation]  # (layer, intention, example, where)
+
+
+def _examples(intentions: dict[str, Intention]) -> list[_Example]:
+    """Every example with its layer, the base rule set's first."""
+    found: list[_Example] = []
     for intention in intentions.values():
         locations = intention.example_locations
+        layers = intention.layers_of_examples()
         for index, example in enumerate(intention.examples):
-            at = (
-                locations[index]
-                if index < len(locations)
-                else (intention.location or SourceLocation("?"))
+            at = locations[index] if index < len(locations) else intention.location
+            found.append((layers[index], intention.id, example, at or SourceLocation("?")))
+    found.sort(key=lambda item: item[0])  # stable: file order within a layer
+    return found
+
+
+def _clash(ctx: CompileContext, item: _Example, owner: _Example) -> None:
+    """Two intentions share an example: reported at the later (the user's) one."""
+    layer, iid, example, at = item
+    if layer > owner[0]:
+        ctx.error(
+            "E521",
+            f"example `{example}` of `{iid}` reads the same as an example of `{owner[1]}` "
+            f"in the rule set this one extends (note: defined at {owner[3]})",
+            at,
+            hint=f"reword or remove the example, or extend `{owner[1]}` instead",
+        )
+        return
+    ctx.error(
+        "E502",
+        f"example `{example}` of `{iid}` reads the same as an example of `{owner[1]}` "
+        f"(at {owner[3]})",
+        at,
+        hint="an example belongs to one intention; reword or remove it",
+    )
+
+
+def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, Intention]) -> None:
+    """Every example yields its own intention; no two intentions share an example."""
+    owners: dict[tuple[str, ...], _Example] = {}
+    for item in _examples(intentions):
+        _, iid, example, at = item
+        normal = engine.tokenize(example).words
+        owner = owners.get(normal)
+        if owner is not None and owner[1] != iid and normal:
+            _clash(ctx, item, owner)
+        else:
+            owners.setdefault(normal, item)
+        got = engine.meaning(example)
+        if got.intention != iid:
+            shown = f"`{got.intention}`" if got.intention else "no intention"
+            ctx.error(
+                "E501",
+                f"example `{example}` of `{iid}` yields {shown} "
+                f"(concepts {_pair(got.concepts)}, shape {got.shape})",
+                at,
+                hint="add the words to the vocabulary, or a `match` rule",
             )
-            tokens = engine.tokenize(example)
-            normal = tokens.words
-            owner = owners.get(normal)
-            if owner is not None and owner[0] != intention.id and normal:
-                ctx.error(
-                    "E502",
-                    f"example `{example}` of `{intention.id}` reads the same as an "
-                    f"example of `{owner[0]}` (at {owner[1]})",
-                    at,
-                    hint="an example belongs to one intention; reword or remove it",
-                )
-            else:
-                owners.setdefault(normal, (intention.id, at))
-            got = engine.meaning(example)
-            if got.intention != intention.id:
-                shown = f"`{got.intention}`" if got.intention else "no intention"
-                ctx.error(
-                    "E501",
-                    f"example `{example}` of `{intention.id}` yields {shown} "
-                    f"(concepts {_pair(got.concepts)}, shape {got.shape})",
-                    at,
-                    hint="add the words to the vocabulary, or a `match` rule",
-                )
 
 
 def _pair(concepts: tuple[str | None, str | None]) -> str:

@@ -1,0 +1,74 @@
+"""Asking once when an answer is unclear: the CLARIFY step around MATCH.
+
+Below a question's ``clarify`` threshold (the vocabulary's ``relevance:`` data; ``false``
+reproduces the paper exactly) the robot does not guess: it asks ``CLARIFY_QUESTION`` and
+MATCHes the reply against the same question. A second unclear answer falls back to OTHERS,
+so GIR or the question's OTHERS reply answers it.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from empathy_rules.attributes import AnswerAttribute, TouchAttribute
+from empathy_rules.errors import InputError
+from empathy_rules.language import AnswerMatcher, Relevance, language
+
+if TYPE_CHECKING:
+    from empathy_rules.dialogue._touch import TouchReading
+    from empathy_rules.knowledge import CompiledRuleSet as KnowledgeBase
+    from empathy_rules.knowledge import ConditionalQuestion
+    from empathy_rules.language import Answer, Meaning
+
+__all__ = ["CLARIFY_QUESTION", "Clarifier"]
+
+CLARIFY_QUESTION = "Sorry — was that a yes?"
+"""What the robot asks when it is not sure of an answer."""
+
+
+class Clarifier:
+    """MATCH with confidence for one session, and whether a reading needs asking again."""
+
+    def __init__(self, kb: KnowledgeBase) -> None:
+        self.kb = kb
+        try:
+            self.relevance: Relevance | None = language(kb).vocabulary.relevance
+        except InputError:  # a rule set without a language: the paper's MATCH only
+            self.relevance = None
+        self._memo: dict[tuple[str, Meaning], Answer] = {}
+        self._matcher = (
+            AnswerMatcher(kb.concepts, self.relevance) if self.relevance is not None else None
+        )
+
+    def match(self, question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
+        """The relevant answer with its confidence (None without a language)."""
+        if self._matcher is None:
+            return None
+        key = (question.id, meaning)
+        found = self._memo.get(key)
+        if found is None:
+            if len(self._memo) > 10_000:
+                self._memo.clear()
+            found = self._memo[key] = self._matcher.answer(question, meaning)
+        return found
+
+    def unclear(
+        self,
+        question: ConditionalQuestion,
+        found: Answer | None,
+        reading: TouchReading | None,
+        meaning: Meaning | None = None,
+    ) -> bool:
+        """True when the robot should ask once: confidence below the question's threshold,
+        no touch result that decides the reply anyway, and not an off-topic answer GIR
+        understood (an OTHERS answer with an intention gets its own reply)."""
+        if found is None or self.relevance is None:
+            return False
+        if found.attribute is AnswerAttribute.OTHERS and meaning is not None and meaning.intention:
+            return False
+        threshold = self.relevance.of(question.id).clarify
+        if threshold is None or found.attribute is AnswerAttribute.NOTHING:
+            return False
+        if reading is not None and reading.attribute is not TouchAttribute.NON_TOUCHED:
+            return False
+        return found.confidence < threshold
