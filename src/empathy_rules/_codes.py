@@ -296,6 +296,24 @@ _TABLE: tuple[Code, ...] = (
         "use `combined`, `tbc`, `dbc` or a policy the rule set defines",
     ),
     Code(
+        "E650",
+        "session script asks an unknown question",
+        "`ask: REQUEST/TOUCH/HAED` in a `session-script`",
+        "name a conditional question the rule set defines (see `did you mean`)",
+    ),
+    Code(
+        "E651",
+        "session script uses an unknown policy",
+        "`policy: tcb` in a `session-script`",
+        "use `combined`, `tbc`, `dbc` or a policy the rule set defines",
+    ),
+    Code(
+        "E652",
+        "session script names an unknown device profile",
+        "`profile: defualt` in a `session-script`",
+        "name a `device-profile` entry of the rule set",
+    ),
+    Code(
         "W401",
         "unreachable or shadowed entry",
         "a reply variant after an unconditional one, or a "

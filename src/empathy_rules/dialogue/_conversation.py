@@ -205,6 +205,56 @@ class Conversation:
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
 
+    # -- state (for a server's store) --------------------------------------------------------
+    def snapshot(self) -> dict[str, Any]:
+        """This session's state as JSON data; :meth:`restore` continues it exactly.
+
+        The policy, speech order, session name and wizard flag, the last SPEECH variant per
+        question, the next component number and the RNG's ``getstate()`` (tuples as lists).
+        The knowledge base, clock and log are not state: :meth:`restore` takes them again.
+        """
+        following = next(self._components)
+        self._components = itertools.count(following)
+        return {
+            "policy": self.policy.name,
+            "speech_order": self.speech_order,
+            "session": self.session,
+            "wizard": self.wizard,
+            "last_speech": dict(self._last_speech),
+            "next_component": following,
+            "rng": _jsonable(self.rng.getstate()),
+        }
+
+    @classmethod
+    def restore(
+        cls,
+        kb: KnowledgeBase,
+        state: Mapping[str, Any],
+        *,
+        clock: Callable[[], float] = time.monotonic,
+        rng: random.Random | None = None,
+        log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
+    ) -> Conversation:
+        """The conversation a :meth:`snapshot` describes; ``rng`` is a generator of the
+        snapshot's class to load the state into (default :class:`random.Random`)."""
+        try:
+            conversation = cls(
+                kb,
+                policy=state["policy"],
+                clock=clock,
+                rng=rng if rng is not None else random.Random(),
+                speech_order=state["speech_order"],
+                log=log,
+                session=str(state["session"]),
+                wizard=bool(state["wizard"]),
+            )
+            conversation._last_speech = {str(k): int(v) for k, v in state["last_speech"].items()}
+            conversation._components = itertools.count(int(state["next_component"]))
+            conversation.rng.setstate(_tupled(state["rng"]))
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            raise InputError(f"not a conversation snapshot: {type(exc).__name__}: {exc}") from None
+        return conversation
+
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
         """Step 1: choose SPEECH(c_qi), never the same variant twice in a row if there are more."""
@@ -492,3 +542,13 @@ def _enum(kind: Any, value: Any, what: str) -> Any:
                 return member
     options = ", ".join(m.value for m in kind)
     raise InputError(f"unknown {what} `{value}` (one of {options})")
+
+
+def _jsonable(value: Any) -> Any:
+    """Tuples as lists, recursively (an RNG state for JSON)."""
+    return [_jsonable(v) for v in value] if isinstance(value, (tuple, list)) else value
+
+
+def _tupled(value: Any) -> Any:
+    """Lists as tuples, recursively (the inverse of :func:`_jsonable`)."""
+    return tuple(_tupled(v) for v in value) if isinstance(value, list) else value

@@ -355,6 +355,41 @@ class EmotionModel:
         """The currently expressed level."""
         return self._level
 
+    def snapshot(self) -> dict[str, Any]:
+        """The model's state as JSON data (state vector, step, level, dwell count);
+        :meth:`restore` continues from it exactly."""
+        return {
+            "model": self.spec.name,
+            "state": [self._friend, self._foe, self._absorbed],
+            "step": self._step,
+            "level": self._level,
+            "held": self._held,
+        }
+
+    @classmethod
+    def restore(
+        cls,
+        spec: EmotionModelSpec,
+        state: Mapping[str, Any],
+        *,
+        tree: DecisionTree | None = None,
+        rng: random.Random | np.random.Generator | None = None,
+    ) -> EmotionModel:
+        """The model a :meth:`snapshot` of ``spec``'s model describes."""
+        model = cls(spec, tree=tree, rng=rng)
+        try:
+            friend, foe, absorbed = (_finite("state component", v) for v in state["state"])
+            step, level, held = (int(state[k]) for k in ("step", "level", "held"))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError(
+                f"not an emotion model snapshot: {type(exc).__name__}: {exc}"
+            ) from None
+        if level not in spec.rows or step < 0 or held < 0:
+            raise InputError(f"not an emotion model snapshot of `{spec.name}`: level {level}")
+        model._friend, model._foe, model._absorbed = friend, foe, absorbed
+        model._step, model._level, model._held = step, level, held
+        return model
+
     def step(self, features: Mapping[str, object]) -> Expression:
         """Read one feature record, update the state and return the expression."""
         spec = self.spec

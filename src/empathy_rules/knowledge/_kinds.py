@@ -51,6 +51,10 @@ def _table() -> Mapping[str, Kind]:
         compile_vocabulary,
         link_languages,
     )
+    from empathy_rules.server._script import (  # noqa: PLC0415
+        compile_session_scripts,
+        link_session_scripts,
+    )
 
     table: tuple[Kind, ...] = (
         Kind(
@@ -154,6 +158,15 @@ def _table() -> Mapping[str, Kind]:
             "questionnaire.schema.json",
             compile_questionnaires,
             description="semantic-differential questionnaires: adjective pairs, factors, TC_n",
+        ),
+        Kind(
+            "session-script",
+            frozenset({1}),
+            "session-script.schema.json",
+            compile_session_scripts,
+            link=link_session_scripts,
+            phase=2,
+            description="sessions as data: questions in order, pauses, policy, robot profile",
         ),
     )
     return MappingProxyType({kind.name: kind for kind in table})

@@ -1,0 +1,57 @@
+"""The robot server: many robots talk to one dialogue server over HTTP and WebSocket.
+
+``create_app(kb, store, config=...)`` builds the Starlette application; ``empathy-rules serve``
+runs it on uvicorn. Needs the ``server`` extra (starlette, uvicorn, redis). See
+``docs/server.md`` for the wire protocol.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from empathy_rules._lazy import lazy_exports
+
+if TYPE_CHECKING:
+    from empathy_rules.server._app import create_app
+    from empathy_rules.server._auth import Principal, new_token, token_hash
+    from empathy_rules.server._config import ServerConfig
+    from empathy_rules.server._errors import CATALOGUE, WireError
+    from empathy_rules.server._script import ScriptStep, SessionScript
+    from empathy_rules.server._sessions import SessionService
+    from empathy_rules.server._store import Conflict, Store, default_store_url, open_store
+
+__all__ = [
+    "CATALOGUE",
+    "Conflict",
+    "Principal",
+    "ScriptStep",
+    "ServerConfig",
+    "SessionScript",
+    "SessionService",
+    "Store",
+    "WireError",
+    "create_app",
+    "default_store_url",
+    "new_token",
+    "open_store",
+    "token_hash",
+]
+
+_WHERE: dict[str, str | tuple[str, str]] = {
+    "create_app": "_app",
+    "Principal": "_auth",
+    "new_token": "_auth",
+    "token_hash": "_auth",
+    "ServerConfig": "_config",
+    "CATALOGUE": "_errors",
+    "WireError": "_errors",
+    "ScriptStep": "_script",
+    "SessionScript": "_script",
+    "SessionService": "_sessions",
+    "Conflict": "_store",
+    "Store": "_store",
+    "default_store_url": "_store",
+    "open_store": "_store",
+}
+
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE, __all__)

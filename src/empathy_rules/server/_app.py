@@ -1,0 +1,201 @@
+"""The Starlette application: the route list, the error handling, the lifespan.
+
+``create_app(kb, store, config=...)`` builds the SessionService and puts it (and the
+authenticator, metrics and settings) on ``app.state`` for every endpoint, the live channel's
+included. Every error reaches the client as ``{"error": {"code", "message"}}``; a bug is
+logged here with its traceback and answered ``internal-error`` without one.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import json
+import logging
+import os
+from collections.abc import AsyncIterator, Callable
+from typing import TYPE_CHECKING, Any
+
+from starlette.applications import Starlette
+from starlette.exceptions import HTTPException
+from starlette.requests import Request
+from starlette.responses import JSONResponse, Response
+from starlette.routing import BaseRoute, Route
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from empathy_rules.server import _http as http
+from empathy_rules.server._auth import Authenticator, FailureLimiter
+from empathy_rules.server._config import ServerConfig
+from empathy_rules.server._errors import WireError, error_body
+from empathy_rules.server._metrics import Metrics
+from empathy_rules.server._sessions import SessionService
+from empathy_rules.server._store import Store, open_store
+
+if TYPE_CHECKING:
+    from empathy_rules.knowledge import KnowledgeBase
+
+__all__ = ["CONFIG_ENV", "app_from_env", "create_app", "routes"]
+
+CONFIG_ENV = "EMPATHY_RULES_SERVE_CONFIG"
+log = logging.getLogger("empathy_rules.server")
+
+
+def _optional_routes(module: str, function: str) -> list[BaseRoute]:
+    """Routes another part of the server adds (the live channel, the pages), if present."""
+    try:
+        found = importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name == module:
+            return []
+        raise
+    make: Callable[[], list[BaseRoute]] = getattr(found, function)
+    return list(make())
+
+
+def routes() -> list[BaseRoute]:
+    """Every route, top to bottom."""
+    return [
+        Route("/healthz", http.healthz, methods=["GET"]),
+        Route("/metrics", http.metrics, methods=["GET"]),
+        Route("/v1/openapi.json", http.openapi, methods=["GET"]),
+        Route("/v1/profile", http.profile, methods=["GET"]),
+        Route("/v1/sessions", http.create_session, methods=["POST"]),
+        Route("/v1/sessions", http.list_sessions, methods=["GET"]),
+        Route("/v1/sessions/{session}", http.get_session, methods=["GET"]),
+        Route("/v1/sessions/{session}/ask", http.ask, methods=["POST"]),
+        Route("/v1/sessions/{session}/answer", http.answer, methods=["POST"]),
+        Route("/v1/sessions/{session}/wizard", http.wizard, methods=["POST"]),
+        Route("/v1/sessions/{session}/emotion", http.emotion_step, methods=["POST"]),
+        Route("/v1/sessions/{session}/close", http.close_session, methods=["POST"]),
+        Route("/v1/sessions/{session}/log", http.session_log, methods=["GET"]),
+        *_optional_routes("empathy_rules.server._live", "live_routes"),
+        *_optional_routes("empathy_rules.server._platform", "platform_routes"),
+    ]
+
+
+def _error(code: str, message: str, status: int) -> Response:
+    return JSONResponse(error_body(code, message), status_code=status)
+
+
+async def _wire_error(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, WireError)
+    request.app.state.metrics.error(exc.code)
+    headers = {"Retry-After": "1"} if exc.status in (429, 503) else None
+    response = _error(exc.code, exc.message, exc.status)
+    if headers:
+        response.headers.update(headers)
+    return response
+
+
+async def _http_error(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, HTTPException)
+    code = {404: "not-found", 405: "method-not-allowed"}.get(exc.status_code, "invalid-field")
+    request.app.state.metrics.error(code)
+    message = {
+        "not-found": f"no route {request.method} {request.url.path[:200]}",
+        "method-not-allowed": f"{request.url.path[:200]} does not take {request.method}",
+    }.get(code, str(exc.detail))
+    return _error(code, message, exc.status_code)
+
+
+class _Guard:
+    """Opens the store on first use and turns any escaped exception into ``internal-error``."""
+
+    def __init__(self, app: ASGIApp, store: Store, metrics: Metrics) -> None:
+        self.app = app
+        self.store = store
+        self.metrics = metrics
+        self.opened = False
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] not in ("http", "websocket"):
+            await self.app(scope, receive, send)
+            return
+        if not self.opened:
+            await self.store.open()
+            self.opened = True
+        started = False
+
+        async def tracked(message: Message) -> None:
+            nonlocal started
+            if message["type"] in ("http.response.start", "websocket.accept"):
+                started = True
+            await send(message)
+
+        try:
+            await self.app(scope, receive, tracked)
+        except Exception:
+            log.exception("internal error on %s %s", scope.get("method", "WS"), scope.get("path"))
+            self.metrics.error("internal-error")
+            if scope["type"] == "http" and not started:
+                body = json.dumps(error_body("internal-error", "a bug in the server; see its log"))
+                await send({"type": "http.response.start", "status": 500,
+                            "headers": [(b"content-type", b"application/json")]})  # fmt: skip
+                await send({"type": "http.response.body", "body": body.encode()})
+
+
+def _profile(kb: KnowledgeBase) -> dict[str, Any]:
+    profiles = kb.section("device-profiles")
+    chosen = profiles.get("default") or next(iter(profiles.values()), None)
+    if chosen is None:
+        return {"profile": None, "touch": None, "features": []}
+    touch = chosen.touch
+    return {
+        "profile": chosen.name,
+        "step_rate": chosen.step_rate,
+        "touch": None
+        if touch is None
+        else {
+            "sample_rate": touch.sample_rate,
+            "sensors": [{"id": s, "position": p} for s, p in chosen.sensors.items()],
+        },
+        "microphone": None
+        if chosen.microphone is None
+        else {"sample_rate": chosen.microphone.sample_rate},
+        "features": sorted(chosen.features),
+    }
+
+
+def create_app(
+    kb: KnowledgeBase,
+    store: Store,
+    *,
+    config: ServerConfig | None = None,
+    synthesizer: Any = None,
+) -> Starlette:
+    """The ASGI application serving ``kb`` from ``store``."""
+    config = ServerConfig() if config is None else config
+    metrics = Metrics()
+    sessions = SessionService(kb, store, synthesizer=synthesizer, observe=metrics.observe)
+
+    @contextlib.asynccontextmanager
+    async def lifespan(app: Starlette) -> AsyncIterator[None]:
+        await store.open()
+        yield
+        await store.close()
+
+    app = Starlette(
+        routes=routes(),
+        exception_handlers={WireError: _wire_error, HTTPException: _http_error},
+        lifespan=lifespan,
+    )
+    app.state.kb = kb
+    app.state.config = config
+    app.state.metrics = metrics
+    app.state.sessions = sessions
+    app.state.profile = _profile(kb)
+    app.state.auth = Authenticator(
+        store,
+        limiter=FailureLimiter(config.auth_failures, config.auth_window),
+        ttl=config.token_ttl,
+    )
+    app.add_middleware(_Guard, store=store, metrics=metrics)
+    return app
+
+
+def app_from_env() -> Starlette:
+    """The app a worker process builds from ``$EMPATHY_RULES_SERVE_CONFIG`` (``serve``)."""
+    from empathy_rules.knowledge import load  # noqa: PLC0415
+
+    config = ServerConfig.from_json(os.environ.get(CONFIG_ENV, "{}"))
+    return create_app(load(config.rules), open_store(config.store), config=config)

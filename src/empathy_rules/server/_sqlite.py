@@ -1,0 +1,297 @@
+"""The embedded store: one SQLite file in WAL mode.
+
+Durability reading: WAL with ``synchronous=NORMAL`` (the default here) writes each commit to
+the WAL before :meth:`commit` returns, so a committed component survives ``kill -9`` of the
+server; only a power cut or OS crash may lose the last commits before the next checkpoint.
+``sqlite:///PATH?synchronous=FULL`` fsyncs every commit and survives those too, slower.
+
+Calls run on the event loop's thread: each is a few indexed rows (tens of µs), cheaper than
+handing them to a thread. A per-session ``asyncio.Lock`` orders one process's requests; with
+several processes on one file the version check in :meth:`commit` makes the loser retry.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import sqlite3
+import time
+from collections.abc import AsyncIterator, Mapping, Sequence
+from contextlib import AbstractAsyncContextManager
+from pathlib import Path
+from typing import Any
+from urllib.parse import parse_qs, unquote
+
+from empathy_rules.errors import InputError
+from empathy_rules.server._auth import Principal
+from empathy_rules.server._errors import WireError
+from empathy_rules.server._store import Conflict
+
+__all__ = ["LocalLocks", "SqliteStore", "dumps"]
+
+SYNCHRONOUS = ("OFF", "NORMAL", "FULL", "EXTRA")
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS principals (
+    name TEXT PRIMARY KEY, role TEXT NOT NULL, token_hash TEXT,
+    created REAL NOT NULL, revoked REAL);
+CREATE UNIQUE INDEX IF NOT EXISTS principals_hash ON principals(token_hash);
+CREATE TABLE IF NOT EXISTS sessions (
+    id TEXT PRIMARY KEY, owner TEXT NOT NULL, open INTEGER NOT NULL,
+    version INTEGER NOT NULL, created REAL NOT NULL, state TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS sessions_owner ON sessions(owner, created);
+CREATE TABLE IF NOT EXISTS turns (
+    session TEXT NOT NULL, turn INTEGER NOT NULL, record TEXT NOT NULL,
+    PRIMARY KEY (session, turn)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS log (
+    id INTEGER PRIMARY KEY, session TEXT NOT NULL, line TEXT NOT NULL);
+CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
+"""
+
+
+def dumps(value: Any) -> str:
+    """Compact JSON, refusing NaN and infinities."""
+    return json.dumps(value, ensure_ascii=False, allow_nan=False, separators=(",", ":"))
+
+
+class LocalLocks:
+    """One ``asyncio.Lock`` per key, dropped when nobody holds or waits for it."""
+
+    def __init__(self) -> None:
+        self._locks: dict[str, list[Any]] = {}
+
+    @contextlib.asynccontextmanager
+    async def hold(self, key: str) -> AsyncIterator[None]:
+        """Hold the key's lock for the ``async with`` block."""
+        entry = self._locks.get(key)
+        if entry is None:
+            entry = self._locks[key] = [asyncio.Lock(), 0]
+        entry[1] += 1
+        try:
+            async with entry[0]:
+                yield
+        finally:
+            entry[1] -= 1
+            if entry[1] == 0:
+                self._locks.pop(key, None)
+
+
+def parse_sqlite_url(url: str) -> tuple[str, str]:
+    """``(path, synchronous)`` of ``sqlite:///PATH[?synchronous=NORMAL|FULL]``."""
+    rest = url.removeprefix("sqlite://")
+    if not rest.startswith("/") or len(rest) < 2:
+        raise InputError(f"a SQLite store URL is sqlite:///PATH, not `{url}`")
+    path, _, query = rest[1:].partition("?")
+    options = parse_qs(query)
+    unknown = sorted(set(options) - {"synchronous"})
+    if unknown:
+        raise InputError(f"unknown SQLite store option `{unknown[0]}` (known: synchronous)")
+    synchronous = options.get("synchronous", ["NORMAL"])[-1].upper()
+    if synchronous not in SYNCHRONOUS:
+        raise InputError(f"synchronous must be one of {', '.join(SYNCHRONOUS)}")
+    return unquote(path), synchronous
+
+
+class SqliteStore:
+    """Sessions, logs and principals in one SQLite file (WAL)."""
+
+    def __init__(self, url: str) -> None:
+        self.url = url
+        self.path, self.synchronous = parse_sqlite_url(url)
+        self._db: sqlite3.Connection | None = None
+        self._locks = LocalLocks()
+
+    # -- connection ------------------------------------------------------------------------
+    async def open(self) -> None:
+        """Open (creating the file and its folder) and set WAL mode."""
+        if self._db is not None:
+            return
+        try:
+            if self.path != ":memory:":
+                Path(self.path).expanduser().parent.mkdir(parents=True, exist_ok=True)
+            db = sqlite3.connect(
+                str(Path(self.path).expanduser()) if self.path != ":memory:" else ":memory:",
+                isolation_level=None,
+                check_same_thread=False,
+                timeout=10.0,
+            )
+            db.execute("PRAGMA journal_mode=WAL")
+            db.execute(f"PRAGMA synchronous={self.synchronous}")
+            db.execute("PRAGMA busy_timeout=10000")
+            db.executescript(_SCHEMA)
+        except (sqlite3.Error, OSError) as exc:
+            raise InputError(f"cannot open the SQLite store {self.path}: {exc}") from None
+        self._db = db
+
+    async def close(self) -> None:
+        """Close the connection."""
+        if self._db is not None:
+            self._db.close()
+            self._db = None
+
+    @property
+    def db(self) -> sqlite3.Connection:
+        if self._db is None:
+            raise WireError("store-unavailable", "the SQLite store is not open")
+        return self._db
+
+    async def ping(self) -> bool:
+        """True when a query runs."""
+        try:
+            self.db.execute("SELECT 1").fetchone()
+        except (sqlite3.Error, WireError):
+            return False
+        return True
+
+    def lock(self, session: str) -> AbstractAsyncContextManager[None]:
+        """This process's lock for one session."""
+        return self._locks.hold(session)
+
+    # -- sessions --------------------------------------------------------------------------
+    async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
+        """Insert a new session."""
+        with _errors():
+            self.db.execute(
+                "INSERT INTO sessions (id, owner, open, version, created, state) "
+                "VALUES (?, ?, ?, ?, ?, ?)",
+                (session, owner, int(not state.get("closed")), state["version"], time.time(),
+                 dumps(state)),
+            )  # fmt: skip
+
+    async def load(self, session: str) -> dict[str, Any] | None:
+        """The stored state, or None."""
+        with _errors():
+            row = self.db.execute("SELECT state FROM sessions WHERE id = ?", (session,)).fetchone()
+        return None if row is None else dict(json.loads(row[0]))
+
+    async def commit(
+        self,
+        session: str,
+        version: int,
+        state: Mapping[str, Any],
+        *,
+        log: Sequence[str] = (),
+        turn: tuple[int, Mapping[str, Any]] | None = None,
+    ) -> None:
+        """State, turn record and log lines in one transaction, if the version still holds."""
+        db = self.db
+        with _errors():
+            db.execute("BEGIN IMMEDIATE")
+            try:
+                changed = db.execute(
+                    "UPDATE sessions SET state = ?, version = ?, open = ? "
+                    "WHERE id = ? AND version = ?",
+                    (dumps(state), state["version"], int(not state.get("closed")), session,
+                     version),
+                ).rowcount  # fmt: skip
+                if changed != 1:
+                    raise Conflict(session)
+                if turn is not None:
+                    db.execute(
+                        "INSERT INTO turns (session, turn, record) VALUES (?, ?, ?)",
+                        (session, turn[0], dumps(turn[1])),
+                    )
+                if log:
+                    db.executemany(
+                        "INSERT INTO log (session, line) VALUES (?, ?)",
+                        [(session, line) for line in log],
+                    )
+            except BaseException:
+                db.execute("ROLLBACK")
+                raise
+            db.execute("COMMIT")
+
+    async def turn(self, session: str, turn: int) -> dict[str, Any] | None:
+        """A completed turn's record."""
+        with _errors():
+            row = self.db.execute(
+                "SELECT record FROM turns WHERE session = ? AND turn = ?", (session, turn)
+            ).fetchone()
+        return None if row is None else dict(json.loads(row[0]))
+
+    async def log(self, session: str) -> list[str]:
+        """The session's log lines in order."""
+        with _errors():
+            rows = self.db.execute(
+                "SELECT line FROM log WHERE session = ? ORDER BY id", (session,)
+            ).fetchall()
+        return [row[0] for row in rows]
+
+    async def sessions(self, owner: str | None) -> list[dict[str, Any]]:
+        """States of one owner's sessions, or of all."""
+        with _errors():
+            if owner is None:
+                rows = self.db.execute("SELECT state FROM sessions ORDER BY created").fetchall()
+            else:
+                rows = self.db.execute(
+                    "SELECT state FROM sessions WHERE owner = ? ORDER BY created", (owner,)
+                ).fetchall()
+        return [dict(json.loads(row[0])) for row in rows]
+
+    async def open_sessions(self) -> int:
+        """Sessions not closed."""
+        with _errors():
+            row = self.db.execute("SELECT count(*) FROM sessions WHERE open = 1").fetchone()
+        return int(row[0])
+
+    # -- principals ------------------------------------------------------------------------
+    async def add_principal(self, name: str, role: str, token_hash: str) -> None:
+        """Add (or re-add a revoked) robot or operator."""
+        db = self.db
+        with _errors():
+            db.execute("BEGIN IMMEDIATE")
+            try:
+                row = db.execute(
+                    "SELECT revoked FROM principals WHERE name = ?", (name,)
+                ).fetchone()
+                if row is not None and row[0] is None:
+                    raise InputError(f"`{name}` already has a token; `robots revoke {name}` first")
+                db.execute(
+                    "INSERT OR REPLACE INTO principals (name, role, token_hash, created, revoked)"
+                    " VALUES (?, ?, ?, ?, NULL)",
+                    (name, role, token_hash, time.time()),
+                )
+            except BaseException:
+                db.execute("ROLLBACK")
+                raise
+            db.execute("COMMIT")
+
+    async def principal(self, token_hash: str) -> tuple[str, Principal] | None:
+        """The active principal with this token hash."""
+        with _errors():
+            row = self.db.execute(
+                "SELECT token_hash, name, role FROM principals "
+                "WHERE token_hash = ? AND revoked IS NULL",
+                (token_hash,),
+            ).fetchone()
+        return None if row is None else (row[0], Principal(row[1], row[2]))
+
+    async def principals(self) -> list[dict[str, Any]]:
+        """Every principal, without hashes."""
+        with _errors():
+            rows = self.db.execute(
+                "SELECT name, role, created, revoked FROM principals ORDER BY name"
+            ).fetchall()
+        return [{"name": n, "role": r, "created": c, "revoked": v} for n, r, c, v in rows]
+
+    async def revoke(self, name: str) -> bool:
+        """Revoke and forget the hash."""
+        with _errors():
+            changed = self.db.execute(
+                "UPDATE principals SET revoked = ?, token_hash = NULL "
+                "WHERE name = ? AND revoked IS NULL",
+                (time.time(), name),
+            ).rowcount
+        return bool(changed)
+
+
+@contextlib.contextmanager
+def _errors() -> Any:
+    """SQLite's operational errors (a locked or broken file) as ``store-unavailable``."""
+    try:
+        yield
+    except sqlite3.IntegrityError as exc:
+        raise Conflict(str(exc)) from None
+    except sqlite3.Error as exc:
+        raise WireError("store-unavailable", f"the SQLite store failed: {exc}") from None
