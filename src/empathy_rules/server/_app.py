@@ -79,7 +79,8 @@ def _error(code: str, message: str, status: int) -> Response:
 
 async def _wire_error(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, WireError)
-    request.app.state.metrics.error(exc.code)
+    if not exc.counted:
+        request.app.state.metrics.error(exc.code)
     headers = {"Retry-After": "1"} if exc.status in (429, 503) else None
     response = _error(exc.code, exc.message, exc.status)
     if headers:

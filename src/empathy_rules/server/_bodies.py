@@ -30,12 +30,19 @@ def _no_constant(name: str) -> Any:
     raise ValueError(f"{name} is not JSON")
 
 
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if value in (float("inf"), float("-inf")):
+        raise ValueError(f"{text[:20]} is too large a number")
+    return value
+
+
 def parse_json(data: bytes | str) -> dict[str, Any]:
     """A JSON object from a body; ``malformed-json`` / ``body-not-object`` otherwise."""
     if not data or not data.strip():
         return {}
     try:
-        value = json.loads(data, parse_constant=_no_constant)
+        value = json.loads(data, parse_constant=_no_constant, parse_float=_finite_float)
     except (ValueError, RecursionError, UnicodeDecodeError) as exc:
         reason = str(exc).split(":")[0] if not isinstance(exc, RecursionError) else "too deep"
         raise WireError("malformed-json", f"the body is not valid JSON ({reason})") from None

@@ -53,6 +53,8 @@ class WireError(Exception):
         self.code = code
         self.message = message
         self.status = CATALOGUE[code][0] if status is None else status
+        self.counted = False
+        """True once a metrics counter has counted this error."""
 
     def to_json(self) -> dict[str, Any]:
         """The ``{"error": {...}}`` body."""

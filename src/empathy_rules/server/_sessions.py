@@ -108,14 +108,26 @@ class SessionService:
                 state = self._new_conversation(who, session, body)
             else:
                 state = self._new_emotion_game(who, session, body)
-            await self.store.create(session, who.name, state)
-        except (WireError, Conflict) as exc:
+            await self._insert(session, who, state)
+        except WireError as exc:
             self._observed("create", started, exc)
             raise
         self._observed("create", started, None)
         summary = _summary(state)
         self._publish(session, {"type": "created", **summary})
         return summary
+
+    async def _insert(self, session: str, who: Principal, state: dict[str, Any]) -> None:
+        for _attempt in range(3):
+            try:
+                await self.store.create(session, who.name, state)
+                return
+            except Conflict:  # an id that exists already (vanishingly rare): draw another
+                session = "s-" + secrets.token_hex(8)
+                state["id"] = session
+                if state.get("conversation"):
+                    state["conversation"]["session"] = session
+        raise WireError("session-busy", "could not find a free session id; retry")
 
     async def list(self, who: Principal) -> builtins.list[dict[str, Any]]:
         """Summaries of the sessions ``who`` may see."""
@@ -186,7 +198,7 @@ class SessionService:
                 return _Step(state, stored, keep=False)
             return self._answer(state, int(turn), utterance, touches, said_at)
 
-        return await self._run("answer", who, session, step, replay=True)
+        return await self._run("answer", who, session, step)
 
     async def wizard(
         self,
@@ -219,7 +231,7 @@ class SessionService:
                 raise WireError("invalid-field", str(exc)) from None
             return self._finish(state, conversation, response, lines.lines)
 
-        return await self._run("wizard", who, session, step, replay=True)
+        return await self._run("wizard", who, session, step)
 
     # -- emotion game ---------------------------------------------------------------------
     async def emotion_step(
@@ -271,16 +283,15 @@ class SessionService:
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         *,
         allow_closed: bool = False,
-        replay: bool = False,
     ) -> dict[str, Any]:
         """Lock, load, compute, commit (retrying when another process committed first)."""
         started = time.perf_counter()
         try:
-            reply = await self._locked(session, who, compute, allow_closed)
-        except (WireError, Conflict) as exc:
+            reply, changed = await self._locked(session, who, compute, allow_closed)
+        except WireError as exc:
             self._observed(operation, started, exc)
             raise
-        self._observed(operation, started, None)
+        self._observed(operation if changed else "replay", started, None)
         return reply
 
     async def _locked(
@@ -289,7 +300,7 @@ class SessionService:
         who: Principal,
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         allow_closed: bool,
-    ) -> dict[str, Any]:
+    ) -> tuple[dict[str, Any], bool]:
         _check_id(session)
         for _attempt in range(RETRIES):
             async with self.store.lock(session):
@@ -298,7 +309,7 @@ class SessionService:
                     raise WireError("session-closed", f"session `{session}` was closed")
                 result = await compute(state)
                 if result.state is state:  # nothing changed (a replay or a repeated ask)
-                    return result.reply
+                    return result.reply, False
                 result.state["version"] = state["version"] + 1
                 try:
                     await self.store.commit(
@@ -310,7 +321,7 @@ class SessionService:
                 self._remember(session, result.state["version"], result.keep)
             if result.event is not None:
                 self._publish(session, result.event)
-            return result.reply
+            return result.reply, True
         raise WireError("session-busy", f"session `{session}` kept changing under this request")
 
     async def _load(self, who: Principal, session: str) -> dict[str, Any]:
@@ -334,9 +345,11 @@ class SessionService:
             return found[1]
         return None
 
-    def _observed(self, operation: str, started: float, error: Exception | None) -> None:
+    def _observed(self, operation: str, started: float, error: WireError | None) -> None:
+        if error is not None:
+            error.counted = True  # the HTTP layer does not count it again
         if self.observe is not None:
-            code = None if error is None else getattr(error, "code", "conflict")
+            code = None if error is None else error.code
             self.observe(operation, time.perf_counter() - started, code)
 
     # -- conversation internals -----------------------------------------------------------

@@ -1,0 +1,125 @@
+"""``empathy-rules serve``: the robot server (Starlette on uvicorn; the ``server`` extra)."""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import ipaddress
+import os
+from typing import TextIO
+
+from empathy_rules.cli._common import add_rules_option
+from empathy_rules.errors import InputError
+
+NAME = "serve"
+HELP = "run the robot server: HTTP + WebSocket API for many robots (loopback by default)"
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"`{text}` is not a port number") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"`{text}` is not a port number (0-65535)")
+    return value
+
+
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"`{text}` is not a number of workers") from None
+    if not 1 <= value <= 64:
+        raise argparse.ArgumentTypeError(f"`{text}`: workers must be from 1 to 64")
+    return value
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the verb's arguments."""
+    add_rules_option(parser)
+    parser.add_argument("--host", default="127.0.0.1", help="address to bind (default loopback)")
+    parser.add_argument("--port", type=_port, default=8765, help="TCP port (default 8765)")
+    parser.add_argument(
+        "--store",
+        metavar="URL",
+        help="sqlite:///PATH (default: a file in the user's data directory) or "
+        "redis://HOST:PORT/DB (several processes or machines share it)",
+    )
+    parser.add_argument(
+        "--workers", type=_workers, default=1, help="server processes on this machine (default 1)"
+    )
+    parser.add_argument(
+        "--max-body", type=int, default=64 * 1024, metavar="BYTES", help="request body limit"
+    )
+    parser.add_argument(
+        "--log-level", default="warning", choices=("critical", "error", "warning", "info", "debug")
+    )
+
+
+def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Check the rules and the store, then serve until interrupted."""
+    try:
+        import uvicorn  # noqa: PLC0415
+
+        from empathy_rules.server._app import CONFIG_ENV, create_app  # noqa: PLC0415
+    except ImportError as exc:
+        raise InputError(
+            f"serving needs the `server` extra ({exc.name} is missing): "
+            "pip install 'empathy-rules[server]'"
+        ) from None
+    from empathy_rules.knowledge import load  # noqa: PLC0415
+    from empathy_rules.server._config import ServerConfig  # noqa: PLC0415
+    from empathy_rules.server._store import default_store_url, open_store  # noqa: PLC0415
+
+    kb = load(args.rules)  # a RuleSetError is printed by the CLI core
+    url = args.store or default_store_url()
+    asyncio.run(_check_store(url))
+    if args.max_body < 1024:
+        raise InputError("--max-body must be at least 1024 bytes")
+    config = ServerConfig(
+        rules=args.rules, host=args.host, port=args.port, store=url, workers=args.workers,
+        max_body=args.max_body,
+    )  # fmt: skip
+    if not _loopback(args.host):
+        err.write(f"empathy-rules serve: binding {args.host}: reachable from other machines\n")
+    out.write(f"empathy-rules serve: http://{args.host}:{args.port} (store {url})\n")
+    out.flush()
+    if args.workers == 1:
+        app = create_app(kb, open_store(url), config=config)
+        uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level)
+    else:
+        os.environ[CONFIG_ENV] = config.to_json()
+        uvicorn.run(
+            "empathy_rules.server._app:app_from_env",
+            factory=True,
+            host=args.host,
+            port=args.port,
+            workers=args.workers,
+            log_level=args.log_level,
+        )
+    return 0
+
+
+async def _check_store(url: str) -> None:
+    from empathy_rules.server._errors import WireError  # noqa: PLC0415
+    from empathy_rules.server._store import open_store  # noqa: PLC0415
+
+    store = open_store(url)
+    try:
+        await store.open()
+        if not await store.ping():
+            raise InputError(f"the store {url} does not answer")
+    except WireError as exc:
+        raise InputError(exc.message) from None
+    finally:
+        await store.close()
+
+
+def _loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False

@@ -1,0 +1,286 @@
+"""The scale-out store: session state, logs and a per-session lock in Redis.
+
+Several server processes (on one machine or many) share one Redis: a request takes the
+session's lock (``SET NX PX``, as Rasa's lock store does; released by a token-checked script),
+reads the state and commits with one Lua script that checks the version, stores the turn's
+record (``HSETNX``: at most once), replaces the state and appends the log lines atomically.
+A lock that expired under a slow request cannot cause a duplicate: the version check refuses
+the late commit.
+
+Durability is Redis's: run it with ``appendonly yes`` and ``appendfsync always`` for every
+acknowledged component to survive a Redis crash (``everysec`` may lose the last second).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import time
+from collections.abc import AsyncIterator, Mapping, Sequence
+from contextlib import AbstractAsyncContextManager
+from typing import Any
+
+from empathy_rules.errors import InputError
+from empathy_rules.server._auth import Principal
+from empathy_rules.server._errors import WireError
+from empathy_rules.server._sqlite import dumps
+from empathy_rules.server._store import Conflict
+
+__all__ = ["RedisStore"]
+
+PREFIX = "er:"
+LOCK_TIMEOUT = 10.0
+"""Seconds a session lock lives if its holder dies (a request takes milliseconds)."""
+LOCK_WAIT = 5.0
+"""Seconds a request waits for a session's lock before ``session-busy``."""
+
+_COMMIT = """
+local v = redis.call('HGET', KEYS[1], 'version')
+if not v then return -1 end
+if v ~= ARGV[1] then return 0 end
+if ARGV[6] ~= '' then
+  if redis.call('HSETNX', KEYS[2], ARGV[6], ARGV[7]) == 0 then return -2 end
+end
+redis.call('HSET', KEYS[1], 'version', ARGV[2], 'state', ARGV[3])
+if ARGV[4] == '1' then redis.call('SADD', KEYS[4], ARGV[5])
+else redis.call('SREM', KEYS[4], ARGV[5]) end
+for i = 8, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+return 1
+"""
+
+_ADD_PRINCIPAL = """
+local revoked = redis.call('HGET', KEYS[1], 'revoked')
+local hash = redis.call('HGET', KEYS[1], 'token_hash')
+if hash and (not revoked or revoked == '') then return 0 end
+if hash then redis.call('DEL', ARGV[5] .. hash) end
+redis.call('HSET', KEYS[1], 'role', ARGV[1], 'token_hash', ARGV[2], 'created', ARGV[3],
+           'revoked', '')
+redis.call('SET', KEYS[2], ARGV[4])
+redis.call('SADD', KEYS[3], ARGV[4])
+return 1
+"""
+
+_REVOKE = """
+local hash = redis.call('HGET', KEYS[1], 'token_hash')
+local revoked = redis.call('HGET', KEYS[1], 'revoked')
+if not hash or (revoked and revoked ~= '') then return 0 end
+redis.call('DEL', ARGV[2] .. hash)
+redis.call('HSET', KEYS[1], 'revoked', ARGV[1])
+return 1
+"""
+
+
+class RedisStore:
+    """Sessions, logs, principals and session locks in Redis (``redis://HOST:PORT/DB``)."""
+
+    def __init__(self, url: str, *, lock_timeout: float = LOCK_TIMEOUT) -> None:
+        self.url = url
+        self.lock_timeout = lock_timeout
+        self._redis: Any = None
+        self._scripts: dict[str, Any] = {}
+
+    # -- connection ------------------------------------------------------------------------
+    async def open(self) -> None:
+        """Connect (lazily: the first command opens the socket)."""
+        if self._redis is not None:
+            return
+        try:
+            import redis.asyncio as aioredis  # noqa: PLC0415
+        except ImportError:
+            raise InputError(
+                "the Redis store needs the `redis` package: pip install 'empathy-rules[server]'"
+            ) from None
+        try:
+            self._redis = aioredis.from_url(
+                self.url, decode_responses=True, socket_timeout=5.0, socket_connect_timeout=2.0
+            )
+        except ValueError as exc:
+            raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
+        for name, source in (
+            ("commit", _COMMIT),
+            ("add_principal", _ADD_PRINCIPAL),
+            ("revoke", _REVOKE),
+        ):
+            self._scripts[name] = self._redis.register_script(source)
+
+    async def close(self) -> None:
+        """Close the connection pool."""
+        if self._redis is not None:
+            with contextlib.suppress(Exception):
+                await self._redis.aclose()
+            self._redis = None
+
+    @property
+    def redis(self) -> Any:
+        if self._redis is None:
+            raise WireError("store-unavailable", "the Redis store is not open")
+        return self._redis
+
+    async def ping(self) -> bool:
+        """True when Redis answers PING."""
+        try:
+            async with _errors():
+                return bool(await self.redis.ping())
+        except WireError:
+            return False
+
+    def lock(self, session: str) -> AbstractAsyncContextManager[None]:
+        """The session's lock in Redis, shared by every process."""
+        return self._hold(session)
+
+    @contextlib.asynccontextmanager
+    async def _hold(self, session: str) -> AsyncIterator[None]:
+        from redis.exceptions import LockError  # noqa: PLC0415
+
+        lock = self.redis.lock(
+            f"{PREFIX}lock:{session}", timeout=self.lock_timeout, blocking_timeout=LOCK_WAIT
+        )
+        async with _errors():
+            acquired = await lock.acquire()
+        if not acquired:
+            raise WireError("session-busy", f"session `{session}` is busy in another request")
+        try:
+            yield
+        finally:
+            with contextlib.suppress(LockError, WireError):  # expired or Redis gone: harmless
+                async with _errors():
+                    await lock.release()
+
+    # -- sessions --------------------------------------------------------------------------
+    async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
+        """Store a new session and index it by owner."""
+        created = time.time()
+        async with _errors():
+            pipe = self.redis.pipeline(transaction=True)
+            pipe.hsetnx(f"{PREFIX}s:{session}", "version", str(state["version"]))
+            pipe.hset(f"{PREFIX}s:{session}", mapping={"state": dumps(state), "owner": owner})
+            pipe.zadd(f"{PREFIX}owner:{owner}", {session: created})
+            pipe.zadd(f"{PREFIX}sessions", {session: created})
+            if not state.get("closed"):
+                pipe.sadd(f"{PREFIX}open", session)
+            created_new, *_ = await pipe.execute()
+        if not created_new:
+            raise Conflict(session)
+
+    async def load(self, session: str) -> dict[str, Any] | None:
+        """The stored state, or None."""
+        async with _errors():
+            text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
+        return None if text is None else dict(json.loads(text))
+
+    async def commit(
+        self,
+        session: str,
+        version: int,
+        state: Mapping[str, Any],
+        *,
+        log: Sequence[str] = (),
+        turn: tuple[int, Mapping[str, Any]] | None = None,
+    ) -> None:
+        """One Lua script: version check, turn record, state, log lines."""
+        keys = [
+            f"{PREFIX}s:{session}",
+            f"{PREFIX}turns:{session}",
+            f"{PREFIX}log:{session}",
+            f"{PREFIX}open",
+        ]
+        args = [
+            str(version),
+            str(state["version"]),
+            dumps(state),
+            "0" if state.get("closed") else "1",
+            session,
+            "" if turn is None else str(turn[0]),
+            "" if turn is None else dumps(turn[1]),
+            *log,
+        ]
+        async with _errors():
+            result = await self._scripts["commit"](keys=keys, args=args)
+        if int(result) != 1:
+            raise Conflict(session)
+
+    async def turn(self, session: str, turn: int) -> dict[str, Any] | None:
+        """A completed turn's record."""
+        async with _errors():
+            text = await self.redis.hget(f"{PREFIX}turns:{session}", str(turn))
+        return None if text is None else dict(json.loads(text))
+
+    async def log(self, session: str) -> list[str]:
+        """The session's log lines in order."""
+        async with _errors():
+            return list(await self.redis.lrange(f"{PREFIX}log:{session}", 0, -1))
+
+    async def sessions(self, owner: str | None) -> list[dict[str, Any]]:
+        """States of one owner's sessions (or all), oldest first."""
+        index = f"{PREFIX}sessions" if owner is None else f"{PREFIX}owner:{owner}"
+        async with _errors():
+            ids = await self.redis.zrange(index, 0, -1)
+            pipe = self.redis.pipeline(transaction=False)
+            for session in ids:
+                pipe.hget(f"{PREFIX}s:{session}", "state")
+            texts = await pipe.execute() if ids else []
+        return [dict(json.loads(t)) for t in texts if t is not None]
+
+    async def open_sessions(self) -> int:
+        """Sessions not closed."""
+        async with _errors():
+            return int(await self.redis.scard(f"{PREFIX}open"))
+
+    # -- principals ------------------------------------------------------------------------
+    async def add_principal(self, name: str, role: str, token_hash: str) -> None:
+        """Add (or re-add a revoked) robot or operator."""
+        keys = [f"{PREFIX}principal:{name}", f"{PREFIX}token:{token_hash}", f"{PREFIX}principals"]
+        args = [role, token_hash, repr(time.time()), name, f"{PREFIX}token:"]
+        async with _errors():
+            added = await self._scripts["add_principal"](keys=keys, args=args)
+        if not int(added):
+            raise InputError(f"`{name}` already has a token; `robots revoke {name}` first")
+
+    async def principal(self, token_hash: str) -> tuple[str, Principal] | None:
+        """The active principal with this token hash."""
+        async with _errors():
+            name = await self.redis.get(f"{PREFIX}token:{token_hash}")
+            if name is None:
+                return None
+            record = await self.redis.hgetall(f"{PREFIX}principal:{name}")
+        if not record or record.get("revoked") or record.get("token_hash") != token_hash:
+            return None
+        return record["token_hash"], Principal(name, record["role"])
+
+    async def principals(self) -> list[dict[str, Any]]:
+        """Every principal, without hashes."""
+        async with _errors():
+            names = sorted(await self.redis.smembers(f"{PREFIX}principals"))
+            pipe = self.redis.pipeline(transaction=False)
+            for name in names:
+                pipe.hgetall(f"{PREFIX}principal:{name}")
+            records = await pipe.execute() if names else []
+        return [
+            {
+                "name": name,
+                "role": r.get("role"),
+                "created": float(r["created"]) if r.get("created") else None,
+                "revoked": float(r["revoked"]) if r.get("revoked") else None,
+            }
+            for name, r in zip(names, records, strict=True)
+        ]
+
+    async def revoke(self, name: str) -> bool:
+        """Revoke a name's token."""
+        async with _errors():
+            done = await self._scripts["revoke"](
+                keys=[f"{PREFIX}principal:{name}"], args=[repr(time.time()), f"{PREFIX}token:"]
+            )
+        return bool(int(done))
+
+
+@contextlib.asynccontextmanager
+async def _errors() -> AsyncIterator[None]:
+    """Connection problems as ``store-unavailable`` (the client may retry)."""
+    from redis.exceptions import ConnectionError as RedisConnectionError  # noqa: PLC0415
+    from redis.exceptions import TimeoutError as RedisTimeoutError  # noqa: PLC0415
+
+    try:
+        yield
+    except (RedisConnectionError, RedisTimeoutError, OSError) as exc:
+        raise WireError("store-unavailable", f"the Redis store does not answer: {exc}") from None
