@@ -28,6 +28,8 @@ VERBS: tuple[str, ...] = (
     "features",
     "metrics",
     "wizard",
+    "serve",
+    "robots",
 )
 """The verbs, in the order ``--help`` lists them."""
 
