@@ -6,6 +6,7 @@ attributes and a :class:`Trace` of every decision.
 """
 
 from empathy_rules.dialogue._conversation import Conversation, Response, Turn
+from empathy_rules.dialogue._live import AnswerWindow, LiveConversation, TouchStream
 from empathy_rules.dialogue._log import SCHEMA as LOG_SCHEMA
 from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
@@ -15,15 +16,18 @@ from empathy_rules.dialogue._trace import CellChoice, Trace
 
 __all__ = [
     "LOG_SCHEMA",
+    "AnswerWindow",
     "CellChoice",
     "Conversation",
     "InteractionLog",
+    "LiveConversation",
     "Policy",
     "Response",
     "Touch",
     "TouchPositions",
     "TouchReading",
     "TouchSelection",
+    "TouchStream",
     "Trace",
     "Turn",
     "match_answer",

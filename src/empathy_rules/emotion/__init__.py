@@ -23,6 +23,7 @@ from empathy_rules.emotion._games import (
     play_one_player,
     play_tug_of_war,
 )
+from empathy_rules.emotion._live import LiveEmotion, StepClock, drive_live
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
@@ -59,6 +60,7 @@ __all__ = [
     "FeatureDomain",
     "Leaf",
     "LevelRow",
+    "LiveEmotion",
     "OnePlayerRules",
     "OnePlayerStep",
     "OnePlayerTrial",
@@ -66,11 +68,13 @@ __all__ = [
     "Pull",
     "Split",
     "StateComponent",
+    "StepClock",
     "TugOfWarRules",
     "TugOfWarStep",
     "TugOfWarTrial",
     "WhileAbsorbed",
     "Winner",
+    "drive_live",
     "play_one_player",
     "play_tug_of_war",
 ]
