@@ -11,9 +11,11 @@ import pytest
 pytest.importorskip("starlette")
 pytest.importorskip("httpx")
 
-from empathy_rules import Conversation, load_default  # noqa: E402
-from empathy_rules.experiments import read_interaction_logs  # noqa: E402
-from tests.server_support import Site, site  # noqa: E402
+import itertools
+
+from empathy_rules import Conversation, load_default
+from empathy_rules.experiments import read_interaction_logs
+from tests.server_support import Site, site
 
 HEAD = "REQUEST/TOUCH/HEAD"
 
@@ -114,7 +116,7 @@ def test_speech_variants_never_repeat_back_to_back(web: Site) -> None:
     for turn in range(1, 9):
         spoken.append(web.post(f"/v1/sessions/{sid}/ask", {"question": HEAD}).json()["speech"])
         web.post(f"/v1/sessions/{sid}/answer", {"turn": turn})
-    assert all(a != b for a, b in zip(spoken, spoken[1:], strict=False))
+    assert all(a != b for a, b in itertools.pairwise(spoken))
 
 
 def test_another_robots_session_is_404_and_the_operator_sees_all(web: Site) -> None:

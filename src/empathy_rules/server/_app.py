@@ -180,6 +180,7 @@ def create_app(
         exception_handlers={WireError: _wire_error, HTTPException: _http_error},
         lifespan=lifespan,
     )
+    app.router.redirect_slashes = False  # `/v1/sessions/` is a 404 with a code, not a redirect
     app.state.kb = kb
     app.state.config = config
     app.state.metrics = metrics

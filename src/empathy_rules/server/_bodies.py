@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import functools
 import json
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from importlib import resources
 from typing import Any
 
 import jsonschema
 
+from empathy_rules.server._check import compile_check
 from empathy_rules.server._errors import WireError
 
 __all__ = ["BODIES", "parse_json", "schema", "validate"]
@@ -74,6 +75,11 @@ def schema(name: str) -> dict[str, Any]:
 
 
 @functools.cache
+def _fast(name: str) -> Callable[[Any], bool]:
+    return compile_check(schema(name))
+
+
+@functools.cache
 def _validator(name: str) -> Any:
     return jsonschema.Draft202012Validator(schema(name))
 
@@ -84,6 +90,8 @@ def validate(name: str, body: Any) -> dict[str, Any]:
         raise WireError(
             "body-not-object", f"the body must be a JSON object, not {_json_type(body)}"
         )
+    if _fast(name)(body):
+        return dict(body)
     error = _best_match(_validator(name).iter_errors(body))
     if error is None:
         return dict(body)

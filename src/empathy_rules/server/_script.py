@@ -100,9 +100,12 @@ def link_session_scripts(ctx: CompileContext) -> None:
     profiles = ctx.section("device-profiles")
     for name, defined in ctx.section(SECTION).items():
         script: SessionScript = defined.value
+        reported: set[SourceLocation] = set()  # a repeated step is reported once
         for step in script.steps:
-            if _key(step.question) not in questions and step.location is not None:
-                _missing(ctx, "E650", "question", step.question, questions, step.location, name)
+            at_step = step.location
+            if _key(step.question) not in questions and at_step and at_step not in reported:
+                reported.add(at_step)
+                _missing(ctx, "E650", "question", step.question, questions, at_step, name)
         at = script.location or defined.location
         if script.policy not in policies:
             _missing(ctx, "E651", "policy", script.policy, policies, at, name)
