@@ -111,13 +111,16 @@ class AnswerWindow:
 class TouchStream:
     """Raw pressure samples of one session's touch array → contacts on the session clock.
 
-    The first chunk's samples end when it arrives (``at``); later chunks follow on by sample
-    count, so the tracker's stream time is ``t0 +`` samples / rate. ``keep`` bounds the
-    contacts remembered for :meth:`between`.
+    A chunk's samples end when it arrives (``at``): the first chunk sets the stream clock,
+    later ones follow on by sample count, and when a chunk arrives later than its samples
+    account for (the robot paused its stream), the stream clock moves on to its arrival —
+    the gap is counted in ``realigned``; it never moves back. ``keep`` bounds the contacts
+    remembered for :meth:`between`.
     """
 
     def __init__(self, tracker: TouchTracker, *, keep: int = 256) -> None:
         self.tracker = tracker
+        self.realigned = 0.0
         self._events: deque[TouchEvent] = deque(maxlen=keep)
         self._started = False
 
@@ -140,10 +143,15 @@ class TouchStream:
         import numpy as np  # noqa: PLC0415
 
         chunk = np.asarray(samples, dtype=np.float64)
+        width = chunk.shape[1] if chunk.ndim == 2 else 0
+        start = _finite(at, "chunk time") - width / self.tracker.config.sample_rate
         if not self._started:
-            width = chunk.shape[1] if chunk.ndim == 2 else 0
-            self.tracker.t0 = _finite(at, "chunk time") - width / self.tracker.config.sample_rate
+            self.tracker.t0 = start
             self._started = True
+        elif start > self.tracker.time + 1.0 / self.tracker.config.sample_rate:
+            gap = start - self.tracker.time
+            self.tracker.t0 += gap
+            self.realigned += gap
         changes = self.tracker.feed(chunk)
         for event in changes.finished:
             self._events.append(event)

@@ -1,0 +1,1047 @@
+"""The live channel: one WebSocket per robot (or browser page) at ``GET /v1/live``.
+
+The first message, ``hello``, authenticates and binds a session (an existing one, a new one,
+or a Tug of War room). Then the robot streams what it senses — touch events or raw pressure
+samples, PCM16 audio, its own recogniser's text, camera frames or precomputed face features —
+and the server runs the device layer on the streams, the Conversation Algorithm with the
+question's answer window on the server's clock, and the emotion model at its step rate,
+sending ``say``, ``reply``, ``recognised``, ``expression`` and ``error`` messages.
+
+Every message is validated at the edge against its schema (``_schemas/live-<type>.schema.json``);
+the engines never see unvalidated input. A session's server messages are numbered (``seq``)
+and kept until acknowledged, so a robot that reconnects with ``resume_from`` gets what it
+missed. A session's live state (the open answer window, the streams) outlives its socket: a
+dropped robot's turn still closes on time and its reply is logged and kept for the resume.
+``docs/server.md`` ("Live channel") documents the messages.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import base64
+import binascii
+import contextlib
+import functools
+import json
+import logging
+import math
+from collections import deque
+from collections.abc import Awaitable, Callable, Mapping
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import TYPE_CHECKING, Any
+
+from starlette.routing import BaseRoute, WebSocketRoute
+from starlette.websockets import WebSocket, WebSocketDisconnect
+
+from empathy_rules.dialogue import AnswerWindow, Touch, TouchPositions, TouchStream
+from empathy_rules.emotion import StepClock
+from empathy_rules.errors import InputError
+from empathy_rules.server._auth import Principal
+from empathy_rules.server._bodies import parse_json
+from empathy_rules.server._errors import CATALOGUE, WireError
+
+if TYPE_CHECKING:
+    from empathy_rules.devices import DeviceProfile
+    from empathy_rules.server._rooms import Room, Rooms
+    from empathy_rules.server._sessions import SessionService
+
+__all__ = [
+    "CLIENT_TYPES",
+    "LIVE_ERRORS",
+    "MAX_FRAME",
+    "SERVER_TYPES",
+    "LiveHub",
+    "live_routes",
+]
+
+log = logging.getLogger("empathy_rules.server.live")
+
+MAX_FRAME = 1024 * 1024
+"""Largest accepted WebSocket message in bytes (``frame-too-large`` above)."""
+OUTBOX = 1024
+"""Server messages kept per session until acknowledged (for resume)."""
+SEND_QUEUE = 512
+"""Messages waiting for a slow socket before it is closed (the session keeps them)."""
+IDLE_SECONDS = 120.0
+"""A socket that sends nothing for this long is closed (the session stays)."""
+HELLO_SECONDS = 10.0
+"""A socket must say ``hello`` within this many seconds."""
+MAX_WATCHES = 8
+DEFAULT_GRACE = 1.0
+
+CLIENT_TYPES = (
+    "hello", "ask", "text", "touch", "touch-samples", "audio", "audio-end", "features",
+    "frame", "wizard", "watch", "ack", "bye", "ping",
+)  # fmt: skip
+"""Message types a client may send (each has ``_schemas/live-<type>.schema.json``)."""
+SERVER_TYPES = (
+    "welcome", "say", "reply", "expression", "recognised", "event", "error", "pong",
+)  # fmt: skip
+"""Message types the server sends."""
+STREAM_TYPES = frozenset({"say", "reply", "expression", "recognised"})
+"""Server messages that are numbered per session, kept and replayed on resume."""
+
+LIVE_ERRORS: Mapping[str, str] = {
+    "frame-too-large": f"a WebSocket message over {MAX_FRAME} bytes",
+    "binary-frame": "a binary WebSocket message; every message is JSON text",
+    "unknown-type": "a `type` the live channel does not define",
+    "not-authenticated": "a message before a successful `hello`",
+    "already-bound": "a second `hello` on one socket",
+    "duplicate-seq": "a client `seq` at or below one already applied (ignored)",
+    "speech-unavailable": "audio sent but this server has no recogniser (send `text`)",
+    "room-not-found": "no Tug of War room with this name on this server",
+    "room-full": "the Tug of War room has both players",
+    "no-session": "the socket is not bound to a session (operators: hello with `session`)",
+    "slow-client": "the socket read too slowly; it is closed and the session keeps its messages",
+    "idle-timeout": "the socket sent nothing for too long; it is closed, the session stays",
+}
+"""Wire error codes of the live channel, beyond the server's :data:`CATALOGUE`."""
+
+
+class LiveError(Exception):
+    """A live-channel error with a code of :data:`LIVE_ERRORS` (or :data:`CATALOGUE`)."""
+
+    def __init__(self, code: str, message: str, *, fatal: bool = False) -> None:
+        if code not in LIVE_ERRORS and code not in CATALOGUE:
+            raise ValueError(f"unknown live error code {code!r}")
+        super().__init__(message)
+        self.code, self.message, self.fatal = code, message, fatal
+
+
+def live_routes() -> list[BaseRoute]:
+    """The live channel's route (CORE's route list includes it)."""
+    return [WebSocketRoute("/v1/live", live_endpoint)]
+
+
+# -- the hub: every session's live state in this process ------
+class LiveHub:
+    """The live state of this process: a :class:`Channel` per session, rooms, speech."""
+
+    def __init__(self, app_state: Any) -> None:
+        from empathy_rules.server._rooms import Rooms  # noqa: PLC0415 - one-way at runtime
+
+        self.state = app_state
+        self.service: SessionService = app_state.sessions
+        self.kb = self.service.kb
+        self.grace: float = float(getattr(app_state, "live_grace", DEFAULT_GRACE))
+        self.channels: dict[str, Channel] = {}
+        self.rooms: Rooms = Rooms(self)
+        self.positions = TouchPositions.of(self.kb)
+        self.profile: DeviceProfile | None = _default_profile(self.kb)
+        self._recognizer: Any = None
+        self._recognizer_error: str | None = None
+        self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
+        self._synthesizer_error: str | None = None
+
+    @classmethod
+    def of(cls, app_state: Any) -> LiveHub:
+        """The hub on ``app.state`` (made on first use)."""
+        hub = getattr(app_state, "live", None)
+        if not isinstance(hub, LiveHub):
+            hub = cls(app_state)
+            app_state.live = hub
+        return hub
+
+    def channel(
+        self, session: str, who: Principal, kind: str, summary: Mapping[str, Any]
+    ) -> Channel:
+        """The live state of ``session`` (kept across reconnects, bounded in number)."""
+        found = self.channels.get(session)
+        if found is None:
+            if len(self.channels) >= 10_000:
+                self._forget_one()
+            found = Channel(self, session, who, kind, summary)
+            self.channels[session] = found
+        return found
+
+    def _forget_one(self) -> None:
+        for name, channel in self.channels.items():
+            if channel.socket is None:
+                channel.stop()
+                del self.channels[name]
+                return
+
+    def recognizer(self) -> Any:
+        """The speech recogniser (PocketSphinx, made once), or :class:`LiveError`."""
+        if self._recognizer is None and self._recognizer_error is None:
+            given = getattr(self.state, "live_recognizer", None)
+            try:
+                if given is not None:
+                    self._recognizer = given
+                else:
+                    from empathy_rules.speech import PocketSphinxRecognizer  # noqa: PLC0415
+
+                    self._recognizer = PocketSphinxRecognizer()
+            except InputError as exc:
+                self._recognizer_error = str(exc)
+        if self._recognizer is None:
+            raise LiveError(
+                "speech-unavailable", f"{self._recognizer_error}; send `text` messages instead"
+            )
+        return self._recognizer
+
+    async def speak(self, text: str) -> tuple[str | None, str | None]:
+        """``(base64 WAV, None)`` of ``text`` spoken, or ``(None, why not)``."""
+        synthesizer = self._synthesizer or self.service.synthesizer
+        if synthesizer is None and self._synthesizer_error is None:
+            try:
+                from empathy_rules.speech import EspeakSynthesizer  # noqa: PLC0415
+
+                synthesizer = self._synthesizer = EspeakSynthesizer()
+            except InputError as exc:
+                self._synthesizer_error = str(exc)
+        if synthesizer is None:
+            return None, self._synthesizer_error
+        rate = (
+            self.profile.microphone.sample_rate
+            if self.profile and self.profile.microphone
+            else None
+        )
+        try:
+            wav = await asyncio.to_thread(synthesizer.synthesize, text, sample_rate=rate)
+        except InputError as exc:
+            return None, str(exc)
+        return base64.b64encode(wav).decode("ascii"), None
+
+
+def _default_profile(kb: Any) -> DeviceProfile | None:
+    profiles = kb.section("device-profiles")
+    found = profiles.get("default") or next(iter(profiles.values()), None)
+    return found
+
+
+# -- one session's live state ------
+@dataclass
+class _Turn:
+    """The open answer window of one pending turn."""
+
+    number: int
+    question: str
+    asked_at: float
+    window: AnswerWindow
+    timer: asyncio.Task[None] | None = None
+    audio: Any = None
+    """The recogniser stream of this turn's audio, if any."""
+
+
+class Channel:
+    """One session's live state: numbering, the outbox, the open turn, the device streams."""
+
+    def __init__(
+        self, hub: LiveHub, session: str, who: Principal, kind: str, summary: Mapping[str, Any]
+    ) -> None:
+        self.hub = hub
+        self.session = session
+        self.owner = who
+        self.kind = kind
+        self.summary = dict(summary)
+        self.lock = asyncio.Lock()
+        self.seq = 0
+        self.outbox: deque[dict[str, Any]] = deque(maxlen=OUTBOX)
+        self.last_client_seq = 0
+        self.socket: Connection | None = None
+        self.turn: _Turn | None = None
+        self.touch: TouchStream | None = None
+        self.touch_rate: float | None = None
+        self.audio_out = False
+        self.clock = StepClock(hub.profile.step_rate if hub.profile else 10.0)
+        self.audio_features: Any = None
+        self.video_features: Any = None
+        self.latest_audio: dict[str, Any] = {}
+        self.room: Room | None = None
+        self.player: str | None = None
+        policy = summary.get("policy")
+        policies = hub.kb.section("policies")
+        chosen = policies.get(policy) if isinstance(policy, str) else None
+        self.speech = True if chosen is None else bool(chosen.speech)
+        self.uses_touch = True if chosen is None else bool(chosen.touch)
+
+    # -- numbering and delivery -------------------------------------------------------------
+    def emit(self, message: dict[str, Any]) -> None:
+        """Number a stream message, keep it until acknowledged, deliver it if a socket is on."""
+        self.seq += 1
+        numbered = {**message, "seq": self.seq}
+        self.outbox.append(numbered)
+        if self.socket is not None:
+            self.socket.deliver(numbered)
+
+    def ack(self, upto: int) -> None:
+        """Forget the kept messages up to ``upto``."""
+        while self.outbox and self.outbox[0]["seq"] <= upto:
+            self.outbox.popleft()
+
+    def replay(self, after: int) -> list[dict[str, Any]]:
+        """Kept messages numbered above ``after``."""
+        return [m for m in self.outbox if m["seq"] > after]
+
+    def stop(self) -> None:
+        """Cancel the turn's timer (the channel is being forgotten)."""
+        if self.turn is not None and self.turn.timer is not None:
+            self.turn.timer.cancel()
+
+    # -- the conversation -------------------------------------------------------------------
+    def open_turn(self, pending: Mapping[str, Any]) -> _Turn:
+        """The answer window of a pending turn (asked now, or found pending after a restart)."""
+        asked = float(pending["asked_at"])
+        window = AnswerWindow.for_question(
+            asked,
+            asked + float(pending["answer_window"]),
+            self.speech,
+            self.uses_touch and bool(pending.get("touch_request")),
+            self.hub.grace,
+        )
+        turn = _Turn(int(pending["turn"]), str(pending["question"]), asked, window)
+        self.turn = turn
+        turn.timer = asyncio.create_task(self._expire(turn))
+        return turn
+
+    async def _expire(self, turn: _Turn) -> None:
+        """At the window's end (plus grace) answer whatever was heard: silence if nothing."""
+        with contextlib.suppress(asyncio.CancelledError):
+            delay = turn.window.deadline - self.hub.service.clock()
+            if delay > 0:
+                await asyncio.sleep(delay)
+            async with self.lock:
+                if self.turn is turn:
+                    try:
+                        await self.complete(self.hub.service.clock(), force=True)
+                    except (WireError, LiveError) as exc:
+                        log.warning(
+                            "session %s: closing turn %d: %s", self.session, turn.number, exc
+                        )
+                        if self.turn is turn:
+                            self.turn = None
+
+    async def complete(self, now: float, *, force: bool = False) -> bool:
+        """Answer the open turn if it is complete at ``now`` (or ``force``); True if answered."""
+        turn = self.turn
+        if turn is None:
+            return False
+        window = turn.window
+        if self.touch is not None:
+            for felt in self.touch.between(window.start, window.deadline):
+                if felt not in window.touches:
+                    window.feel(felt)
+        if not force and not window.complete(now):
+            return False
+        if turn.audio is not None and window.utterance is None:
+            await self._recognise(turn, now)
+        self.turn = None
+        if turn.timer is not None and turn.timer is not asyncio.current_task():
+            turn.timer.cancel()
+        touches = [
+            {
+                "position": t.position,
+                "at": max(0.0, (now if t.onset is None else t.onset) - turn.asked_at),
+                "duration": t.duration,
+                **({} if t.pressure is None else {"pressure": t.pressure}),
+            }
+            for t in sorted(window.touches, key=lambda t: now if t.onset is None else t.onset)
+        ]
+        said = None
+        if window.utterance is not None and window.said_at is not None:
+            said = max(0.0, window.said_at - turn.asked_at)
+        record = await self.hub.service.answer(
+            self.owner, self.session, turn.number, window.utterance, touches, said
+        )
+        await self.replied(record)
+        return True
+
+    async def replied(self, record: Mapping[str, Any]) -> None:
+        """Send a completed turn's record (and speak the reply when asked)."""
+        self.emit({"type": "reply", **record})
+        if self.audio_out and record.get("reply"):
+            audio, why = await self.hub.speak(str(record["reply"]))
+            say: dict[str, Any] = {"type": "say", "turn": record["turn"], "text": record["reply"]}
+            say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
+            self.emit(say)
+
+    async def _recognise(self, turn: _Turn, now: float) -> None:
+        stream, turn.audio = turn.audio, None
+        found = await asyncio.to_thread(stream.finish)
+        utterance = None if found is None else found.utterance
+        confidence = None if found is None else found.confidence
+        self.emit(
+            {
+                "type": "recognised",
+                "utterance": utterance,
+                "confidence": confidence,
+                "turn": turn.number,
+            }
+        )
+        if utterance:
+            turn.window.hear(utterance, now)
+
+
+# -- one socket ------
+Handler = Callable[["Connection", dict[str, Any]], Awaitable[None]]
+
+
+@dataclass
+class Connection:
+    """One WebSocket: who is on it, the session it is bound to, its outgoing queue."""
+
+    ws: WebSocket
+    hub: LiveHub
+    who: Principal | None = None
+    channel: Channel | None = None
+    controls: str | None = None
+    """The session an operator bound with ``hello`` (Wizard of Oz)."""
+    last_seq: int = 0
+    own_seq: int = 0
+    queue: asyncio.Queue[str | None] = field(default_factory=lambda: asyncio.Queue(SEND_QUEUE))
+    watches: list[asyncio.Task[None]] = field(default_factory=list)
+    closed: bool = False
+    errors: int = 0
+
+    def deliver(self, message: Mapping[str, Any]) -> None:
+        """Queue a message; a socket too slow to take it is closed (the session keeps it)."""
+        if self.closed:
+            return
+        try:
+            self.queue.put_nowait(json.dumps(message, allow_nan=False, separators=(",", ":")))
+        except asyncio.QueueFull:
+            log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
+            self.detach()
+            self.closed = True
+            with contextlib.suppress(asyncio.QueueFull):
+                self.queue.put_nowait(None)
+
+    def direct(self, message: dict[str, Any]) -> None:
+        """A connection-level message (welcome, error, pong, event): ``seq`` 0 or its own."""
+        if message.get("type") == "event":
+            self.own_seq += 1
+            message = {**message, "seq": self.own_seq}
+        else:
+            message = {**message, "seq": 0}
+        self.deliver(message)
+
+    def error(self, code: str, message: str, seq: Any = None, *, fatal: bool = False) -> None:
+        """Send an ``error``; count it in the server's metrics."""
+        self.errors += 1
+        metrics = getattr(self.hub.state, "metrics", None)
+        if metrics is not None:
+            metrics.error(code)
+        body: dict[str, Any] = {"type": "error", "code": code, "message": message}
+        if isinstance(seq, int) and not isinstance(seq, bool):
+            body["in_reply_to"] = seq
+        if fatal:
+            body["fatal"] = True
+        self.direct(body)
+
+    def detach(self) -> None:
+        """Leave the session's channel (it keeps its state for a resume)."""
+        if self.channel is not None and self.channel.socket is self:
+            self.channel.socket = None
+        for task in self.watches:
+            task.cancel()
+
+    async def sender(self) -> None:
+        """Write queued messages to the socket until told to stop."""
+        while True:
+            text = await self.queue.get()
+            if text is None:
+                break
+            try:
+                await self.ws.send_text(text)
+            except (WebSocketDisconnect, RuntimeError, OSError):
+                break
+        self.closed = True
+        with contextlib.suppress(Exception):
+            await self.ws.close(code=1013 if self.queue.full() else 1000)
+
+
+async def live_endpoint(ws: WebSocket) -> None:
+    """``GET /v1/live``: the receive loop; nothing a client sends ends it but ``bye``."""
+    await ws.accept()
+    conn = Connection(ws, LiveHub.of(ws.app.state))
+    sender = asyncio.create_task(conn.sender())
+    try:
+        await _receive_loop(conn)
+    finally:
+        conn.detach()
+        conn.closed = True
+        with contextlib.suppress(asyncio.QueueFull):
+            conn.queue.put_nowait(None)
+        with contextlib.suppress(asyncio.TimeoutError, asyncio.CancelledError, Exception):
+            await asyncio.wait_for(sender, 5.0)
+
+
+async def _receive_loop(conn: Connection) -> None:
+    while not conn.closed:
+        timeout = HELLO_SECONDS if conn.who is None else IDLE_SECONDS
+        try:
+            message = await asyncio.wait_for(conn.ws.receive(), timeout)
+        except TimeoutError:
+            code = "not-authenticated" if conn.who is None else "idle-timeout"
+            conn.error(code, f"nothing received for {timeout:g} s; closing", fatal=True)
+            return
+        except (WebSocketDisconnect, RuntimeError):
+            return
+        if message["type"] == "websocket.disconnect":
+            return
+        if not await _one(conn, message):
+            return
+
+
+async def _one(conn: Connection, message: Mapping[str, Any]) -> bool:
+    """Handle one WebSocket message; False when the socket should close."""
+    seq: Any = None
+    try:
+        body = _parse(message)
+        seq = body.get("seq")
+        kind = body.get("type")
+        if not isinstance(kind, str) or kind not in HANDLERS:
+            known = ", ".join(CLIENT_TYPES)
+            shown = json.dumps(kind)[:60] if kind is not None else "none"
+            raise LiveError("unknown-type", f"unknown message type {shown} (known: {known})")
+        check_message(kind, body)
+        if kind != "hello" and conn.who is None:
+            raise LiveError("not-authenticated", "say `hello` with a token first")
+        if kind not in ("hello", "ack", "ping") and not _fresh(conn, body["seq"]):
+            raise LiveError(
+                "duplicate-seq", f"seq {body['seq']} was already applied (last {conn.last_seq})"
+            )
+        await HANDLERS[kind](conn, body)
+        return not conn.closed
+    except LiveError as exc:
+        conn.error(exc.code, exc.message, seq, fatal=exc.fatal)
+        return not exc.fatal
+    except WireError as exc:
+        fatal = exc.code in ("unauthorized", "too-many-attempts")
+        conn.error(exc.code, exc.message, seq, fatal=fatal)
+        return not fatal
+    except InputError as exc:
+        conn.error("invalid-field", str(exc), seq)
+        return True
+    except Exception:  # a bug: say so, keep the socket and the session
+        log.exception("live: internal error on a %s message", message.get("type"))
+        conn.error("internal-error", "a bug in the server; the message was not applied", seq)
+        return True
+
+
+def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
+    text = message.get("text")
+    if text is None:
+        data = message.get("bytes") or b""
+        if len(data) > MAX_FRAME:
+            raise LiveError(
+                "frame-too-large", f"a {len(data)}-byte message; the limit is {MAX_FRAME}"
+            )
+        raise LiveError("binary-frame", "send JSON text messages, not binary ones")
+    if len(text) > MAX_FRAME // 4 and len(text.encode("utf-8", "replace")) > MAX_FRAME:
+        raise LiveError("frame-too-large", f"a message over {MAX_FRAME} bytes; send smaller chunks")
+    if not text.strip():
+        raise WireError("malformed-json", "an empty message is not a JSON object")
+    try:
+        value = json.loads(text, parse_constant=_not_finite, parse_float=_finite_float)
+    except _NotFinite as exc:
+        raise WireError("invalid-field", f"{exc}: send finite numbers") from None
+    except (ValueError, RecursionError):
+        return parse_json(text)  # which names the problem
+    if not isinstance(value, dict):
+        return parse_json(text)
+    return value  # nesting is bounded by the message schemas (no free-form objects)
+
+
+class _NotFinite(ValueError):
+    """NaN, Infinity or a number too large for a float."""
+
+
+def _not_finite(name: str) -> Any:
+    raise _NotFinite(f"{name} is not a JSON number")
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if value in (math.inf, -math.inf):
+        raise _NotFinite(f"{text[:30]} is too large for a number")
+    return value
+
+
+@functools.cache
+def _validator(kind: str) -> Any:
+    import jsonschema  # noqa: PLC0415
+
+    text = resources.files("empathy_rules.server").joinpath(f"_schemas/live-{kind}.schema.json")
+    return jsonschema.Draft202012Validator(json.loads(text.read_text(encoding="utf-8")))
+
+
+def check_message(kind: str, body: Mapping[str, Any]) -> None:
+    """Raise ``invalid-field`` / ``unknown-field`` unless ``body`` matches its type's schema."""
+    validator = _validator(kind)
+    if validator.is_valid(body):
+        return
+    import jsonschema  # noqa: PLC0415
+
+    best_match: Any = jsonschema.exceptions.best_match
+    error = best_match(validator.iter_errors(body))
+    where = "/".join(str(p) for p in error.absolute_path)
+    name = f"field `{where}`" if where else f"a `{kind}` message"
+    if error.validator == "additionalProperties":
+        known = set(error.schema.get("properties", {}))
+        extra = sorted(set(error.instance) - known) if isinstance(error.instance, dict) else []
+        shown = _short(extra[0] if extra else where)
+        listing = ", ".join(sorted(known)) or "none"
+        raise WireError("unknown-field", f"unknown field `{shown}` in {name} (known: {listing})")
+    if error.validator == "required":
+        missing = [k for k in error.validator_value if k not in error.instance]
+        raise WireError("invalid-field", f"{name} needs field `{missing[0] if missing else '?'}`")
+    if error.validator == "type":
+        wanted = error.validator_value
+        types = " or ".join(wanted) if isinstance(wanted, list) else wanted
+        got = type(error.instance).__name__.replace("NoneType", "null")
+        raise WireError("invalid-field", f"{name} must be {types}, not {got}")
+    raise WireError("invalid-field", f"{name}: {_short(error.message, 160)}")
+
+
+def _short(text: str, limit: int = 60) -> str:
+    text = "".join(c if c.isprintable() else "?" for c in str(text))
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _fresh(conn: Connection, seq: int) -> bool:
+    if seq <= conn.last_seq:
+        return False
+    conn.last_seq = seq
+    if conn.channel is not None:
+        conn.channel.last_client_seq = seq
+    return True
+
+
+# -- hello ------
+async def on_hello(conn: Connection, body: dict[str, Any]) -> None:
+    """Authenticate, then bind a session, a new one, or a room; send ``welcome`` and the replay."""
+    if conn.who is not None:
+        raise LiveError("already-bound", "this socket already said hello; open another socket")
+    address = conn.ws.client.host if conn.ws.client else "unknown"
+    who: Principal = await conn.hub.state.auth.authenticate(body["token"], address)
+    conn.who = who
+    conn.last_seq = int(body["seq"])
+    try:
+        await _bind(conn, who, body)
+    except BaseException:
+        conn.who = None  # nothing bound: the socket may say hello again
+        raise
+
+
+async def _bind(conn: Connection, who: Principal, body: dict[str, Any]) -> None:
+    hub = conn.hub
+    resumed = False
+    if "room" in body:
+        channel = await hub.rooms.join(who, str(body["room"]), body)
+    elif "create" in body:
+        create = body["create"]
+        summary = await hub.service.create(who, create)
+        channel = hub.channel(summary["session"], who, summary["kind"], summary)
+        if create.get("room") and create.get("game") == "tug-of-war":
+            await hub.rooms.open(channel, str(create["room"]))
+    elif "session" in body:
+        summary = await hub.service.get(who, str(body["session"]))
+        resumed = True
+        if who.is_operator and summary["owner"] != who.name:
+            conn.controls = summary["session"]
+            conn.direct(_welcome(None, who, hub, resumed=False, controls=summary))
+            return
+        channel = hub.channel(summary["session"], who, summary["kind"], summary)
+        if channel.turn is None and summary.get("pending") and summary["kind"] == "conversation":
+            channel.open_turn(summary["pending"])
+    elif who.is_operator:
+        conn.direct(_welcome(None, who, hub, resumed=False))
+        return
+    else:
+        raise LiveError("invalid-field", "a robot's hello needs `session`, `create` or `room`")
+    _attach(conn, channel, body, resumed)
+
+
+def _attach(conn: Connection, channel: Channel, body: Mapping[str, Any], resumed: bool) -> None:
+    previous = channel.socket
+    if previous is not None and previous is not conn:
+        previous.error("session-busy", "another socket took this session over", fatal=True)
+        previous.detach()
+        previous.closed = True
+        with contextlib.suppress(asyncio.QueueFull):
+            previous.queue.put_nowait(None)
+    channel.socket = conn
+    conn.channel = channel
+    channel.audio_out = bool(body.get("audio_out", channel.audio_out))
+    after = body.get("resume_from")
+    if isinstance(after, int) and after > channel.seq:
+        channel.seq = after  # a process that lost the channel numbers on from the robot's last
+    if resumed and isinstance(after, int):
+        conn.last_seq = max(conn.last_seq, channel.last_client_seq)
+    else:
+        channel.last_client_seq = conn.last_seq
+    replay = channel.replay(after) if isinstance(after, int) else []
+    welcome = _welcome(channel, conn.who, conn.hub, resumed=resumed)
+    welcome["replayed"] = len(replay)
+    conn.direct(welcome)
+    for message in replay:
+        conn.deliver(message)
+
+
+def _welcome(
+    channel: Channel | None,
+    who: Principal | None,
+    hub: LiveHub,
+    *,
+    resumed: bool,
+    controls: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    summary = channel.summary if channel is not None else (controls or {})
+    pending = None
+    if channel is not None and channel.turn is not None:
+        turn = channel.turn
+        pending = {"turn": turn.number, "question": turn.question, "asked_at": turn.asked_at}
+    return {
+        "type": "welcome",
+        "session": summary.get("session"),
+        "kind": summary.get("kind"),
+        "principal": {} if who is None else {"name": who.name, "role": who.role},
+        "profile": dict(getattr(hub.state, "profile", {}) or {}),
+        "resumed": resumed,
+        "last_seq": 0 if channel is None else channel.seq,
+        "last_client_seq": 0 if channel is None else channel.last_client_seq,
+        "replayed": 0,
+        "pending": pending,
+        "room": None if channel is None or channel.room is None else channel.room.describe(),
+        "player": None if channel is None else channel.player,
+        "feedback": (summary.get("emotion") or {}).get("feedback"),
+    }
+
+
+# -- conversation messages ------
+def _bound(conn: Connection, kind: str | None = None) -> Channel:
+    channel = conn.channel
+    if channel is None:
+        raise LiveError("no-session", "this socket is not bound to a session")
+    if kind is not None and channel.kind != kind:
+        raise WireError(
+            "wrong-kind", f"session `{channel.session}` is an {channel.kind} session, not a {kind}"
+        )
+    return channel
+
+
+async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
+    """Step 1 on the server: ``say`` the question; the answer window opens now."""
+    channel = _bound(conn, "conversation")
+    async with channel.lock:
+        pending = await conn.hub.service.ask(channel.owner, channel.session, body.get("question"))
+        if channel.turn is None or channel.turn.number != pending["turn"]:
+            if channel.turn is not None and channel.turn.timer is not None:
+                channel.turn.timer.cancel()
+            channel.open_turn(pending)
+        say: dict[str, Any] = {
+            "type": "say",
+            "turn": pending["turn"],
+            "text": pending["speech"],
+            "question": pending["question"],
+            "answer_window": pending["answer_window"],
+            "asked_at": pending["asked_at"],
+            "touch_request": bool(pending.get("touch_request")),
+        }
+        if channel.audio_out:
+            audio, why = await conn.hub.speak(str(pending["speech"]))
+            say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
+        channel.emit(say)
+
+
+def _open_turn(channel: Channel, body: Mapping[str, Any]) -> _Turn:
+    turn = channel.turn
+    if turn is None:
+        raise WireError("no-pending-turn", "no question is waiting for an answer; `ask` first")
+    given = body.get("turn")
+    if given is not None and given != turn.number:
+        raise WireError(
+            "turn-out-of-order", f"turn {given} is not the pending turn ({turn.number})"
+        )
+    return turn
+
+
+async def on_text(conn: Connection, body: dict[str, Any]) -> None:
+    """The robot's recogniser heard an utterance (at the server's clock: when it arrives)."""
+    channel = _bound(conn, "conversation")
+    async with channel.lock:
+        turn = _open_turn(channel, body)
+        now = conn.hub.service.clock()
+        turn.window.hear(str(body["utterance"]), now)
+        await channel.complete(now)
+
+
+async def on_touch(conn: Connection, body: dict[str, Any]) -> None:
+    """A touch event; ``at`` is seconds after the question (default: its arrival)."""
+    channel = _bound(conn, "conversation")
+    position = conn.hub.positions.resolve(str(body["position"]))
+    async with channel.lock:
+        turn = _open_turn(channel, body)
+        now = conn.hub.service.clock()
+        onset = now if body.get("at") is None else turn.asked_at + float(body["at"])
+        pressure = body.get("pressure")
+        turn.window.feel(
+            Touch(
+                position,
+                onset,
+                float(body.get("duration", 0.0)),
+                None if pressure is None else float(pressure),
+            )
+        )
+        await channel.complete(now)
+
+
+async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
+    """Raw pressure samples through the device layer's threshold processing."""
+    channel = _bound(conn)
+    import numpy as np  # noqa: PLC0415
+
+    profile = conn.hub.profile
+    if profile is None or profile.touch is None:
+        raise WireError("invalid-field", "the device profile has no touch array")
+    rate = float(body["rate"])
+    sensors: list[str] = body["sensors"]
+    expected = list(profile.touch.sensor_ids)
+    if sorted(sensors) != sorted(expected):
+        raise WireError(
+            "invalid-field",
+            f"field `sensors` must name the profile's sensors {', '.join(expected)} (in any order)",
+        )
+    rows = body["samples"]
+    if any(len(row) != len(sensors) for row in rows):
+        raise WireError("invalid-field", f"every row of `samples` needs {len(sensors)} values")
+    data = np.asarray(rows, dtype=np.float64).reshape(len(rows), len(sensors))
+    if not np.all(np.isfinite(data)):
+        raise WireError("invalid-field", "field `samples` holds a number that is not finite")
+    order = [sensors.index(s) for s in expected]
+    async with channel.lock:
+        if channel.touch is None:
+            channel.touch = TouchStream.of(profile, rate=rate)
+            channel.touch_rate = rate
+        elif rate != channel.touch_rate:
+            raise WireError(
+                "invalid-field", f"field `rate` changed from {channel.touch_rate:g} to {rate:g} Hz"
+            )
+        now = conn.hub.service.clock()
+        if data.shape[0]:
+            channel.touch.feed(data[:, order].T, now)
+        if channel.turn is not None:
+            await channel.complete(now)
+
+
+async def on_audio(conn: Connection, body: dict[str, Any]) -> None:
+    """PCM16 audio: to the recogniser in a conversation, to the voice features in a game."""
+    channel = _bound(conn)
+    try:
+        data = base64.b64decode(body["data"], validate=True)
+    except (binascii.Error, ValueError):
+        raise WireError("invalid-field", "field `data` is not base64") from None
+    if len(data) % 2:
+        raise WireError(
+            "invalid-field", "field `data` holds an odd number of bytes (PCM16 is 2 each)"
+        )
+    rate = float(body["rate"])
+    async with channel.lock:
+        if channel.kind == "conversation":
+            turn = _open_turn(channel, body)
+            if turn.audio is None:
+                turn.audio = conn.hub.recognizer().stream(rate)
+            turn.audio.feed(data)
+            return
+        await _game_audio(conn, channel, data, rate, body.get("at"))
+
+
+async def on_audio_end(conn: Connection, body: dict[str, Any]) -> None:
+    """The utterance's audio is complete: recognise it, then maybe answer the turn."""
+    channel = _bound(conn, "conversation")
+    async with channel.lock:
+        turn = _open_turn(channel, body)
+        now = conn.hub.service.clock()
+        if turn.audio is not None:
+            await channel._recognise(turn, now)
+        await channel.complete(now)
+
+
+async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
+    """Wizard of Oz: an operator's observed attributes answer the pending turn."""
+    who = conn.who
+    assert who is not None
+    session = conn.controls or (conn.channel.session if conn.channel else None)
+    if session is None:
+        raise LiveError("no-session", "say hello with the `session` to control first")
+    hub = conn.hub
+    channel = hub.channels.get(session)
+    args = (
+        who,
+        session,
+        body["turn"],
+        body["answer"],
+        body.get("touch"),
+        body.get("touched"),
+        body.get("utterance"),
+    )
+    if channel is None:
+        record = await hub.service.wizard(*args)
+        conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
+        return
+    async with channel.lock:
+        record = await hub.service.wizard(*args)
+        if channel.turn is not None and channel.turn.number == record["turn"]:
+            if channel.turn.timer is not None:
+                channel.turn.timer.cancel()
+            channel.turn = None
+        await channel.replied(record)
+    if conn.channel is not channel:
+        conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
+
+
+# -- emotion-game messages ------
+async def on_features(conn: Connection, body: dict[str, Any]) -> None:
+    """Precomputed features of one step: stepped at the model's rate on their ``at``."""
+    channel = _bound(conn, "emotion-game")
+    features = body["features"]
+    async with channel.lock:
+        await _push_record(conn, channel, dict(features), float(body["at"]))
+
+
+async def on_frame(conn: Connection, body: dict[str, Any]) -> None:
+    """A grey camera frame through the device layer's visual features."""
+    channel = _bound(conn, "emotion-game")
+    import numpy as np  # noqa: PLC0415
+
+    profile = conn.hub.profile
+    if profile is None or profile.camera is None:
+        raise WireError("invalid-field", "the device profile has no camera")
+    width, height = int(body["width"]), int(body["height"])
+    try:
+        data = base64.b64decode(body["data"], validate=True)
+    except (binascii.Error, ValueError):
+        raise WireError("invalid-field", "field `data` is not base64") from None
+    if len(data) != width * height:
+        raise WireError(
+            "invalid-field",
+            f"field `data` holds {len(data)} bytes, not width×height = {width * height}",
+        )
+    frame = np.frombuffer(data, dtype=np.uint8).reshape(height, width)
+    async with channel.lock:
+        if channel.video_features is None:
+            channel.video_features = _video_features(profile)
+        visual = channel.video_features.feed(frame)
+        record = {**channel.latest_audio, **visual}
+        await _push_record(conn, channel, record, float(body["at"]))
+
+
+def _video_features(profile: DeviceProfile) -> Any:
+    from empathy_rules.devices import HaarFaceDetector, VideoFeatures  # noqa: PLC0415
+
+    assert profile.camera is not None
+    try:
+        detector: Any = HaarFaceDetector(profile.camera)
+    except InputError:
+        detector = None
+    return VideoFeatures(profile.camera, detector=detector)
+
+
+async def _game_audio(
+    conn: Connection, channel: Channel, data: bytes, rate: float, at: Any
+) -> None:
+    from empathy_rules.devices import AudioFeatures  # noqa: PLC0415
+    from empathy_rules.speech import decode_pcm16  # noqa: PLC0415
+
+    profile = conn.hub.profile
+    if profile is None or profile.microphone is None:
+        raise WireError("invalid-field", "the device profile has no microphone")
+    if channel.audio_features is None:
+        channel.audio_features = AudioFeatures(profile.microphone, rate, rate=channel.clock.rate)
+    elif channel.audio_features.sample_rate != rate:
+        raise WireError("invalid-field", "field `rate` changed within the audio stream")
+    for record in channel.audio_features.feed(decode_pcm16(data)):
+        channel.latest_audio = {
+            k: v for k, v in record.items() if k != "t" and v is not None and not isinstance(v, str)
+        }  # categories (pitch_band) are not model inputs
+    if at is not None and channel.video_features is None:
+        await _push_record(conn, channel, {"facing": True, **channel.latest_audio}, float(at))
+
+
+async def _push_record(
+    conn: Connection, channel: Channel, record: dict[str, Any], at: float
+) -> None:
+    """One record into the step clock; each completed step goes to the model (or the room)."""
+    steps = channel.clock.push(record, at)
+    if channel.room is not None:
+        await channel.room.push(channel, steps)
+        return
+    for t, features in steps:
+        reply = await conn.hub.service.emotion_step(channel.owner, channel.session, features, at=t)
+        channel.emit({"type": "expression", **reply, "at": t})
+
+
+# -- operators and housekeeping ------
+async def on_watch(conn: Connection, body: dict[str, Any]) -> None:
+    """Operators: forward one session's events (or every session's) as ``event`` messages."""
+    who = conn.who
+    assert who is not None
+    if not who.is_operator:
+        raise WireError("forbidden", "only an operator token may watch sessions")
+    if len(conn.watches) >= MAX_WATCHES:
+        raise WireError("invalid-field", f"a socket may hold at most {MAX_WATCHES} watches")
+    session = body.get("session")
+    if session is not None:
+        await conn.hub.service.get(who, str(session))
+
+    async def forward() -> None:
+        with contextlib.suppress(asyncio.CancelledError):
+            async for event in conn.hub.service.subscribe(session):
+                if conn.closed:
+                    break
+                conn.direct({"type": "event", **event})
+
+    conn.watches.append(asyncio.create_task(forward()))
+
+
+async def on_ack(conn: Connection, body: dict[str, Any]) -> None:
+    """Forget the kept messages the client has (``ack``; or ``seq`` when ``ack`` is absent)."""
+    if conn.channel is not None:
+        conn.channel.ack(int(body.get("ack", body["seq"])))
+
+
+async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
+    """Leave: the channel is forgotten; ``close: true`` also closes the session."""
+    channel = conn.channel
+    conn.detach()
+    conn.closed = True
+    with contextlib.suppress(asyncio.QueueFull):
+        conn.queue.put_nowait(None)
+    if channel is None:
+        return
+    async with channel.lock:
+        if channel.turn is not None:
+            await channel.complete(conn.hub.service.clock(), force=True)
+        if body.get("close"):
+            await conn.hub.service.close(channel.owner, channel.session)
+    channel.stop()
+    conn.hub.channels.pop(channel.session, None)
+    if channel.room is not None:
+        conn.hub.rooms.leave(channel)
+
+
+async def on_ping(conn: Connection, body: dict[str, Any]) -> None:
+    """Keep-alive."""
+    conn.direct({"type": "pong"})
+
+
+HANDLERS: Mapping[str, Handler] = {
+    "hello": on_hello,
+    "ask": on_ask,
+    "text": on_text,
+    "touch": on_touch,
+    "touch-samples": on_touch_samples,
+    "audio": on_audio,
+    "audio-end": on_audio_end,
+    "features": on_features,
+    "frame": on_frame,
+    "wizard": on_wizard,
+    "watch": on_watch,
+    "ack": on_ack,
+    "bye": on_bye,
+    "ping": on_ping,
+}
+"""The handler of each client message type."""

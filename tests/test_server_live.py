@@ -1,0 +1,342 @@
+"""The live WebSocket channel through TestClient: turns on the server's clock, touch samples,
+resume, emotion steps, Tug of War rooms, operators, and every kind of bad input."""
+
+from __future__ import annotations
+
+import base64
+import json
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+pytest.importorskip("starlette")
+pytest.importorskip("httpx")
+
+import jsonschema
+
+from empathy_rules import load_default
+from empathy_rules.emotion import TugOfWarRules, play_tug_of_war
+from empathy_rules.server._bodies import schema
+from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES
+from tests.server_support import Site, site
+
+HEAD = "REQUEST/TOUCH/HEAD"
+KB = load_default()
+SENSORS = ["head", "left-hand", "right-hand", "left-foot", "right-foot", "abdomen"]
+LIKED = {"facing": True, "pitch_variance": 31.6, "face_motion_variance": 0.548}
+DISLIKED = {"facing": True, "pitch_variance": 6325.0, "face_motion_variance": 2.29}
+
+
+@pytest.fixture
+def web(tmp_path: Path) -> Iterator[Site]:
+    with site(tmp_path) as s:
+        s.client.app.state.live_grace = 0.3
+        yield s
+
+
+class Robot:
+    """A test-side live socket: numbered sends, every received message checked by its schema."""
+
+    def __init__(self, ws: Any) -> None:
+        self.ws = ws
+        self.seq = 0
+        self.seen: list[dict[str, Any]] = []
+
+    def send(self, kind: str, **fields: Any) -> int:
+        self.seq += 1
+        self.ws.send_text(json.dumps({"type": kind, "seq": self.seq, **fields}))
+        return self.seq
+
+    def recv(self) -> dict[str, Any]:
+        message: dict[str, Any] = self.ws.receive_json()
+        assert message["type"] in SERVER_TYPES, message
+        jsonschema.Draft202012Validator(schema(f"live-{message['type']}")).validate(message)
+        self.seen.append(message)
+        return message
+
+    def until(self, kind: str) -> dict[str, Any]:
+        for _ in range(200):
+            message = self.recv()
+            if message["type"] == kind:
+                return message
+            assert message["type"] != "error", message
+        raise AssertionError(f"no {kind}")
+
+    def hello(self, token: str, **fields: Any) -> dict[str, Any]:
+        self.send("hello", token=token, **fields)
+        return self.until("welcome")
+
+
+def connect(web: Site) -> Any:
+    return web.client.websocket_connect("/v1/live")
+
+
+def log_of(web: Site, session: str) -> list[dict[str, Any]]:
+    response = web.get(f"/v1/sessions/{session}/log")
+    assert response.status_code == 200
+    return [json.loads(line) for line in response.text.splitlines() if line.strip()]
+
+
+def test_every_message_type_has_a_schema() -> None:
+    for kind in (*CLIENT_TYPES, *SERVER_TYPES):
+        found = schema(f"live-{kind}")
+        jsonschema.Draft202012Validator.check_schema(found)
+        assert found["properties"]["type"] == {"const": kind}
+
+
+def test_a_turn_over_the_socket_gives_the_answer_record(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        welcome = robot.hello(web.tokens["r1"], create={"policy": "combined", "seed": 1})
+        assert welcome["kind"] == "conversation" and welcome["resumed"] is False
+        assert welcome["profile"]["touch"]["sample_rate"] == 100.0
+        robot.send("ask", question=HEAD)
+        say = robot.until("say")
+        assert say["question"] == HEAD and say["turn"] == 1 and say["seq"] == 1
+        robot.send("text", utterance="Yes, of course.")
+        robot.send("touch", position="head", at=0.5)
+        reply = robot.until("reply")
+    assert reply["touch"] == "TOUCHED" and reply["answer"] == "AFFIRMATIVE"
+    assert reply["reply"] == "Thanks, how nice of you. I can forget a headache."
+    assert reply["late"] is False and reply["seq"] == 2
+    elements = [r["element"] for r in log_of(web, welcome["session"])]
+    assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
+
+
+def test_the_window_closes_on_the_server_clock_and_a_late_answer_is_silence(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        welcome = robot.hello(web.tokens["r1"], create={"answer_window": 0.3, "seed": 2})
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        silent = robot.until("reply")  # nobody answers: the timer closes the turn
+        assert silent["touch"] == "NON-TOUCHED" and silent["utterance"] is None
+        web.client.app.state.live.grace = 30.0  # a loaded machine must not close it first
+        robot.send("ask", question="QUESTION/HUNGRY")
+        robot.until("say")
+        time.sleep(0.4)  # past the window, within the grace
+        robot.send("text", utterance="Yes, I am hungry.")
+        late = robot.until("reply")
+    assert late["late"] is True and late["trace"]["late"] is True
+    assert late["utterance"] == "Yes, I am hungry."
+    responses = [r for r in log_of(web, welcome["session"]) if r["element"] == "ROBOT RESPONSE"]
+    assert len(responses) == 2
+
+
+def test_touch_samples_go_through_the_device_layer(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"answer_window": 5.0})
+        robot.send("touch-samples", rate=100, sensors=SENSORS, samples=[[0.0] * 6] * 10)
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        robot.send("text", utterance="OK.")
+        pressed = [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]] * 5 + [[0.0, 0.9, 0.0, 0.0, 0.0, 0.0]] * 20
+        for start in range(0, len(pressed), 5):
+            robot.send(
+                "touch-samples", rate=100, sensors=SENSORS, samples=pressed[start : start + 5]
+            )
+        reply = robot.until("reply")
+    assert reply["touch"] == "MIS-TOUCHED" and reply["touched"] == "LEFT-HAND"
+
+
+def test_reconnecting_resumes_from_the_last_acknowledged_message(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        session = robot.hello(web.tokens["r1"], create={"answer_window": 30})["session"]
+        robot.send("ask", question=HEAD)
+        first = robot.until("say")
+        robot.send("ack", ack=first["seq"])
+        robot.send("text", utterance="Sure.")
+        robot.send("touch", position="head")
+        robot.until("reply")  # seen but not acknowledged; then the socket drops
+    with connect(web) as ws:
+        again = Robot(ws)
+        again.seq = 100
+        welcome = again.hello(web.tokens["r1"], session=session, resume_from=first["seq"])
+        assert welcome["resumed"] is True and welcome["replayed"] == 1
+        replayed = again.until("reply")
+        assert replayed["seq"] == first["seq"] + 1 and replayed["touch"] == "TOUCHED"
+        again.send("ask", question=HEAD)
+        assert again.until("say")["seq"] == replayed["seq"] + 1
+    elements = [r["element"] for r in log_of(web, session)]
+    assert elements.count("ROBOT RESPONSE") == 1 and elements.count("ROBOT APPROACH") == 2
+
+
+def test_a_dropped_robot_s_turn_still_closes_and_is_replayed(web: Site) -> None:
+    """Fault: the connection drops mid-stream; the window closes on time; resume gets it."""
+    with connect(web) as ws:
+        robot = Robot(ws)
+        session = robot.hello(web.tokens["r1"], create={"answer_window": 0.3})["session"]
+        robot.send("touch-samples", rate=100, sensors=SENSORS, samples=[[0.0] * 6] * 10)
+        robot.send("ask", question=HEAD)
+        say = robot.until("say")
+        time.sleep(0.1)  # the pressed samples are newer than the question
+        robot.send("touch-samples", rate=100, sensors=SENSORS, samples=[[0.8] + [0.0] * 5] * 5)
+    time.sleep(0.8)  # the robot is gone past the window and its grace
+    with connect(web) as ws:
+        again = Robot(ws)
+        again.hello(web.tokens["r1"], session=session, resume_from=say["seq"])
+        reply = again.until("reply")
+    assert reply["turn"] == 1 and reply["touch"] == "TOUCHED"
+    records = log_of(web, session)
+    assert [r["element"] for r in records] == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
+    assert [t["position"] for t in records[1]["touches"]] == ["HEAD"]
+
+
+def test_emotion_features_step_the_model_at_its_rate(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"kind": "emotion-game", "feedback": "motion+face"})
+        expressions = []
+        for i in range(61):  # two seconds at 30 Hz
+            robot.send("features", at=i / 30, features=LIKED)
+        robot.send("ping")
+        while (message := robot.recv())["type"] != "pong":
+            expressions.append(message)
+    assert [m["type"] for m in expressions] == ["expression"] * 20
+    assert [m["step"] for m in expressions] == list(range(20))
+    assert expressions[-1]["level"] >= 1 and expressions[-1]["score"] > 0
+
+
+def test_frames_go_through_the_visual_features(web: Site) -> None:
+    rng = np.random.default_rng(1)
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"kind": "emotion-game"})
+        for i in range(12):
+            frame = rng.integers(0, 255, size=(48, 64), dtype=np.uint8)
+            data = base64.b64encode(frame.tobytes()).decode()
+            robot.send("frame", at=i / 10, width=64, height=48, format="gray8", data=data)
+        expression = robot.until("expression")
+    assert expression["step"] == 0 and "face" in expression
+    robot_log = [r for r in robot.seen if r["type"] == "error"]
+    assert robot_log == []
+
+
+def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
+    steps = 30
+    with connect(web) as wa, connect(web) as wb:
+        a, b = Robot(wa), Robot(wb)
+        a.hello(
+            web.tokens["r1"], create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"}
+        )
+        joined = b.hello(web.tokens["r2"], room="r")
+        assert joined["player"] == "B" and joined["room"]["players"] == ["A", "B"]
+        for i in range(steps + 1):
+            a.send("features", at=i / 10, features=LIKED)
+            b.send("features", at=i / 10, features=DISLIKED)
+        seen_a = [a.until("expression") for _ in range(steps)]
+        seen_b = [b.until("expression") for _ in range(steps)]
+    assert [m["position"] for m in seen_a] == [m["position"] for m in seen_b]
+    rules: TugOfWarRules = KB.section("emotion-games")["tug-of-war"]
+    model = KB.section("emotion-models")[rules.model]
+    trial = play_tug_of_war(model, rules, ([LIKED] * steps, [DISLIKED] * steps))
+    assert [m["position"] for m in seen_a] == [s.offset for s in trial.steps]
+    assert seen_a[-1]["position"] > 0  # the robot likes A
+    assert seen_a[-1]["players"]["B"]["level"] < 0
+
+
+def test_an_operator_watches_and_plays_the_wizard(web: Site) -> None:
+    with connect(web) as wr, connect(web) as wo:
+        robot, operator = Robot(wr), Robot(wo)
+        session = robot.hello(web.tokens["r1"], create={"wizard": True})["session"]
+        operator.hello(web.tokens["op"], session=session)
+        operator.send("watch", session=session)
+        operator.send("ping")
+        operator.until("pong")
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        asked = operator.until("event")
+        assert asked["event"]["type"] == "asked"
+        operator.send(
+            "wizard", turn=1, answer="AFFIRMATIVE", touch="MIS-TOUCHED", touched="abdomen"
+        )
+        reply = robot.until("reply")
+        assert reply["wizard"] is True and reply["touch"] == "MIS-TOUCHED"
+        assert operator.until("event")["event"]["type"] == "replied"
+        # a robot may neither watch nor play the wizard
+        robot.send("watch")
+        error = robot.recv()
+        while error["type"] != "error":
+            error = robot.recv()
+        assert error["code"] == "forbidden"
+
+
+BAD: list[tuple[str, str]] = [
+    ("{", "malformed-json"),
+    ("[1, 2]", "body-not-object"),
+    ('{"type": "nope", "seq": 5}', "unknown-type"),
+    ('{"seq": 5}', "unknown-type"),
+    ('{"type": "text", "seq": 5}', "invalid-field"),
+    ('{"type": "text", "seq": 5, "utterance": 7}', "invalid-field"),
+    ('{"type": "text", "seq": "5", "utterance": "hi"}', "invalid-field"),
+    ('{"type": "text", "seq": 5, "utterance": "hi", "mood": 1}', "unknown-field"),
+    ('{"type": "text", "seq": 5, "utterance": "hi", "turn": 7}', "turn-out-of-order"),
+    ('{"type": "touch", "seq": 5, "position": "tail"}', "invalid-field"),
+    ('{"type": "touch", "seq": 5, "position": "head", "at": NaN}', "invalid-field"),
+    ('{"type": "touch", "seq": 5, "position": "head", "at": 1e999}', "invalid-field"),
+    ('{"type": "touch-samples", "seq": 5, "rate": 100, "sensors": ["head"], "samples": [[1]]}',
+     "invalid-field"),
+    ('{"type": "touch-samples", "seq": 5, "rate": 100, "sensors": ' + json.dumps(SENSORS)
+     + ', "samples": [[1, 2]]}', "invalid-field"),
+    ('{"type": "audio", "seq": 5, "rate": 16000, "format": "pcm16", "data": "!!"}',
+     "invalid-field"),
+    ('{"type": "features", "seq": 5, "at": 0, "features": {"facing": true}}', "wrong-kind"),
+    ('{"type": "wizard", "seq": 5, "turn": 1, "answer": "AFFIRMATIVE"}', "forbidden"),
+    ('{"type": "hello", "seq": 5, "token": "x"}', "already-bound"),
+    ("x" * (1024 * 1024 + 1), "frame-too-large"),
+]  # fmt: skip
+
+
+def test_bad_messages_get_a_code_and_a_sentence_and_the_session_goes_on(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        session = robot.hello(web.tokens["r1"], create={"answer_window": 30})["session"]
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        for text, code in BAD:
+            robot.seq += 1
+            ws.send_text(text.replace('"seq": 5', f'"seq": {robot.seq}'))
+            error = robot.recv()
+            assert error["type"] == "error" and error["code"] == code, (text[:80], error)
+            assert error["message"] and "Traceback" not in error["message"]
+        ws.send_bytes(b"\x00\x01")
+        assert robot.recv()["code"] == "binary-frame"
+        robot.send("text", utterance="Yes.")
+        robot.send("touch", position="head")
+        assert robot.until("reply")["touch"] == "TOUCHED"
+        robot.seq = 1
+        robot.send("ping")  # ping is not numbered against duplicates
+        robot.send("text", utterance="again")
+        assert robot.until("error")["code"] == "duplicate-seq"
+    assert [r["element"] for r in log_of(web, session)].count("ROBOT RESPONSE") == 1
+
+
+def test_a_socket_must_authenticate_first(web: Site) -> None:
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.send("ask", question=HEAD)
+        assert robot.recv()["code"] == "not-authenticated"
+        robot.send("hello", token="wrong")
+        error = robot.recv()
+        assert error["code"] == "unauthorized" and error["fatal"] is True
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.send("hello", token=web.tokens["r2"], session="s-0000000000000000")
+        assert robot.recv()["code"] == "session-not-found"
+        robot.send("hello", token=web.tokens["r2"])
+        assert robot.recv()["code"] == "invalid-field"  # a robot's hello binds something
+
+
+def test_another_robot_s_session_is_not_found(web: Site) -> None:
+    with connect(web) as ws:
+        session = Robot(ws).hello(web.tokens["r1"], create={})["session"]
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.send("hello", token=web.tokens["r2"], session=session)
+        assert robot.recv()["code"] == "session-not-found"
