@@ -30,6 +30,7 @@ VERBS: tuple[str, ...] = (
     "wizard",
     "serve",
     "robots",
+    "robot-sim",
 )
 """The verbs, in the order ``--help`` lists them."""
 

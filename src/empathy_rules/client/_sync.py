@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import inspect
 import time
 from collections.abc import Callable, Mapping, Sequence
 from types import TracebackType
@@ -125,7 +126,10 @@ class LiveSocket:
         from websockets.sync.client import connect  # noqa: PLC0415
 
         self._hello = dict(hello) or self._hello
-        self._ws = connect(self.url, open_timeout=self.timeout, max_size=4 * 1024 * 1024)
+        options: dict[str, Any] = {"open_timeout": self.timeout, "max_size": 4 * 1024 * 1024}
+        if "legacy" in inspect.signature(connect).parameters:
+            options["legacy"] = True  # a plain connection object, not only a context manager
+        self._ws = connect(self.url, compression=None, **options)
         self._ws.send(self.numbers.hello(self.token, self._hello, resume))
         self.welcome = self.expect("welcome")
         return self.welcome

@@ -924,9 +924,14 @@ async def on_frame(conn: Connection, body: dict[str, Any]) -> None:
     async with channel.lock:
         if channel.video_features is None:
             channel.video_features = _video_features(profile)
-        visual = channel.video_features.feed(frame)
+        visual = _numeric(channel.video_features.feed(frame))
         record = {**channel.latest_audio, **visual}
         await _push_record(conn, channel, record, float(body["at"]))
+
+
+def _numeric(record: Mapping[str, Any]) -> dict[str, Any]:
+    """A device record's numbers and booleans (the emotion-step body takes no strings)."""
+    return {k: v for k, v in record.items() if k != "t" and isinstance(v, int | float)}
 
 
 def _video_features(profile: DeviceProfile) -> Any:
@@ -954,9 +959,7 @@ async def _game_audio(
     elif channel.audio_features.sample_rate != rate:
         raise WireError("invalid-field", "field `rate` changed within the audio stream")
     for record in channel.audio_features.feed(decode_pcm16(data)):
-        channel.latest_audio = {
-            k: v for k, v in record.items() if k != "t" and v is not None and not isinstance(v, str)
-        }  # categories (pitch_band) are not model inputs
+        channel.latest_audio = _numeric(record)
     if at is not None and channel.video_features is None:
         await _push_record(conn, channel, {"facing": True, **channel.latest_audio}, float(at))
 
