@@ -1,0 +1,256 @@
+"""Helpers of the browser tests: media made in the test, a real uvicorn, headless Chromium.
+
+* :func:`make_y4m` writes a Y4M video of scikit-image's astronaut photo moved with a known
+  face-motion variance (``still``, ``low``, ``high``) — Chromium plays it as the fake camera.
+* :func:`make_speech_wav` speaks a sentence with espeak-ng into a WAV (the fake microphone).
+* :class:`LiveServer` runs the app on uvicorn, on 127.0.0.1 and a port the test picks.
+* :func:`chromium` starts headless Chromium through Selenium with the fake media devices.
+
+Nothing here talks to anything but loopback; Chromium runs with its background networking off.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import math
+import shutil
+import socket
+import subprocess
+import threading
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMEDRIVER = Path("/usr/bin/chromedriver")
+WIDTH, HEIGHT, FPS = 640, 480, 10
+
+
+# Where the photo is at each step (x offset in pixels of the 640-wide frame, the device
+# layer's unit). Paper 001's face-motion variance M is the variance of the per-step speeds
+# over 7 steps: ``still`` M = 0; ``low`` a slow sway, speeds |2.4 cos| px/step, M ~ 0.5
+# (the low band is 0.2 < M <= 1.5); ``high`` jerky jumps of 0..40 px, M ~ 130, above every
+# band, so the robot dislikes it whatever it wants.
+def positions(motion: str, steps: int) -> NDArray[np.float64]:
+    """The photo's x offset at each of ``steps`` frames."""
+    i = np.arange(steps, dtype=np.float64)
+    if motion == "still":
+        return np.zeros(steps)
+    if motion == "low":
+        return 14.0 * np.sin(2 * math.pi * i / 36)
+    if motion == "high":
+        jumps = np.random.default_rng(7).uniform(0.0, 40.0, steps)
+        sign = np.where(np.arange(steps) % 2 == 0, 1.0, -1.0)
+        walk: NDArray[np.float64] = np.clip(np.cumsum(jumps * sign) - jumps.mean() / 2, -90, 90)
+        return walk
+    raise ValueError(f"unknown motion {motion!r}")
+
+
+def browser_unavailable() -> str | None:
+    """Why the browser tests cannot run here, or None."""
+    for path in (CHROMIUM, CHROMEDRIVER):
+        if not path.exists():
+            return f"{path} is not installed (Debian packages chromium and chromium-driver)"
+    try:
+        import selenium  # noqa: F401
+    except ImportError:
+        return "selenium is not installed (pip install 'empathy-rules[test]')"
+    return None
+
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that was free a moment ago."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind(("127.0.0.1", 0))
+        port: int = s.getsockname()[1]
+        return port
+
+
+def _photo() -> NDArray[np.uint8]:
+    from skimage import data, transform
+
+    image = np.asarray(data.astronaut())  # type: ignore[no-untyped-call]  # 512 x 512 RGB
+    face = image[0:300, 100:400]  # head and shoulders, a frontal face
+    scaled = np.asarray(transform.resize(face, (400, 400), anti_aliasing=True))  # type: ignore[no-untyped-call]
+    photo: NDArray[np.uint8] = (np.clip(scaled, 0, 1) * 255 + 0.5).astype(np.uint8)
+    return photo
+
+
+def video_frames(motion: str, seconds: float = 12.0) -> Iterator[NDArray[np.uint8]]:
+    """RGB frames 640 x 480 at 10 fps: the photo at the offsets of :func:`positions`."""
+    photo = _photo()
+    for x in positions(motion, round(seconds * FPS)):
+        frame = np.full((HEIGHT, WIDTH, 3), 60, np.uint8)
+        left = round(120 + float(x))
+        frame[40:440, left : left + 400] = photo
+        yield frame
+
+
+def _yuv420(frame: NDArray[np.uint8]) -> bytes:
+    rgb = frame.astype(np.float32)
+    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
+    y = 16 + 0.257 * r + 0.504 * g + 0.098 * b
+    u = 128 - 0.148 * r - 0.291 * g + 0.439 * b
+    v = 128 + 0.439 * r - 0.368 * g - 0.071 * b
+    planes = [y, *(c.reshape(HEIGHT // 2, 2, WIDTH // 2, 2).mean(axis=(1, 3)) for c in (u, v))]
+    return b"".join(np.clip(p + 0.5, 0, 255).astype(np.uint8).tobytes() for p in planes)
+
+
+def make_y4m(path: Path, motion: str, seconds: float = 12.0) -> Path:
+    """The moving photo as Y4M (4:2:0, 10 fps) for ``--use-file-for-fake-video-capture``."""
+    with path.open("wb") as out:
+        out.write(f"YUV4MPEG2 W{WIDTH} H{HEIGHT} F{FPS}:1 Ip A1:1 C420jpeg\n".encode())
+        for frame in video_frames(motion, seconds):
+            out.write(b"FRAME\n" + _yuv420(frame))
+    return path
+
+
+def make_speech_wav(path: Path, text: str, *, silence: bool = False, seconds: float = 6.0) -> Path:
+    """espeak-ng speaking ``text`` (looped by Chromium), or ``seconds`` of silence."""
+    if silence:
+        from empathy_rules.devices import write_wav
+
+        write_wav(path, np.zeros(round(16000 * seconds), np.float32), 16000)
+        return path
+    espeak = shutil.which("espeak-ng")
+    if espeak is None:
+        raise FileNotFoundError("espeak-ng is not installed")
+    subprocess.run([espeak, "-s", "140", "-w", str(path), text], check=True, capture_output=True)
+    return path
+
+
+class LiveServer:
+    """The app on a real uvicorn in a thread, bound to 127.0.0.1:port; ``stop()`` ends it."""
+
+    def __init__(self, tmp: Path) -> None:
+        import uvicorn
+
+        import empathy_rules as er
+        from empathy_rules.server import create_app, new_token, open_store, token_hash
+
+        url = f"sqlite:///{tmp / 'server.sqlite3'}"
+        self.tokens = {"robot": new_token(), "robot2": new_token(), "operator": new_token()}
+
+        async def principals() -> None:
+            store = open_store(url)
+            await store.open()
+            for name, token in self.tokens.items():
+                role = "operator" if name == "operator" else "robot"
+                await store.add_principal(name, role, token_hash(token))
+            await store.close()
+
+        asyncio.run(principals())
+        self.port = free_port()
+        self.base = f"http://127.0.0.1:{self.port}"
+        app = create_app(er.load_default(), open_store(url))
+        config = uvicorn.Config(
+            app, host="127.0.0.1", port=self.port, log_level="warning", ws_max_size=2**21
+        )
+        self.server = uvicorn.Server(config)
+        self.thread = threading.Thread(target=self.server.run, daemon=True)
+        self.thread.start()
+        deadline = time.monotonic() + 20
+        while not self.server.started:
+            if time.monotonic() > deadline or not self.thread.is_alive():
+                raise RuntimeError("uvicorn did not start")
+            time.sleep(0.05)
+
+    def stop(self) -> None:
+        self.server.should_exit = True
+        self.thread.join(timeout=10)
+
+
+def chromium(
+    tmp: Path,
+    *,
+    video: Path | None = None,
+    audio: Path | None = None,
+    size: tuple[int, int] = (1280, 800),
+    downloads: Path | None = None,
+    deny_media: bool = False,
+) -> Any:
+    """Headless Chromium (Selenium) with fake camera/microphone files and a fresh profile;
+    ``deny_media`` refuses the camera and microphone as a person clicking "Block" would."""
+    from selenium import webdriver
+    from selenium.webdriver.chrome.service import Service
+
+    options = webdriver.ChromeOptions()
+    options.binary_location = str(CHROMIUM)
+    profile = tmp / f"profile-{time.monotonic_ns()}"
+    for flag in (
+        "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync",
+        "--no-first-run", "--no-default-browser-check", "--disable-extensions",
+        "--use-fake-device-for-media-stream",
+        "--autoplay-policy=no-user-gesture-required",
+        f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}",
+    ):  # fmt: skip
+        options.add_argument(flag)
+    options.add_argument(
+        "--deny-permission-prompts" if deny_media else "--use-fake-ui-for-media-stream"
+    )
+    if video is not None:
+        options.add_argument(f"--use-file-for-fake-video-capture={video}")
+    if audio is not None:
+        options.add_argument(f"--use-file-for-fake-audio-capture={audio}")
+    if downloads is not None:
+        options.add_experimental_option(
+            "prefs",
+            {"download.default_directory": str(downloads), "download.prompt_for_download": False},
+        )
+    driver = webdriver.Chrome(service=Service(str(CHROMEDRIVER)), options=options)
+    driver.set_window_size(*size)
+    if downloads is not None:
+        driver.execute_cdp_cmd(
+            "Page.setDownloadBehavior", {"behavior": "allow", "downloadPath": str(downloads)}
+        )
+    return driver
+
+
+def wait_for(
+    predicate: Callable[[], Any], timeout: float = 20.0, step: float = 0.1, what: str = "condition"
+) -> Any:
+    """Poll ``predicate`` until it returns something true; AssertionError after ``timeout``."""
+    deadline = time.monotonic() + timeout
+    last: Any = None
+    while time.monotonic() < deadline:
+        with contextlib.suppress(Exception):
+            last = predicate()
+            if last:
+                return last
+        time.sleep(step)
+    raise AssertionError(f"timed out after {timeout} s waiting for {what} (last: {last!r})")
+
+
+def layout_problems(driver: Any) -> list[str]:
+    """Visible elements that stick out of the viewport (nothing may be off-screen sideways),
+    and a page taller than the window only if it scrolls (vertical scrolling is allowed)."""
+    script = """
+      const w = document.documentElement.clientWidth;
+      const out = [];
+      const sw = document.documentElement.scrollWidth;
+      if (sw > w + 1) out.push(`page scrolls sideways: ${sw} > ${w}`);
+      for (const el of document.querySelectorAll('body *')) {
+        const r = el.getBoundingClientRect();
+        const s = getComputedStyle(el);
+        if (!r.width || !r.height || s.visibility === 'hidden' || s.display === 'none') continue;
+        if (el.closest('svg') && el.tagName.toLowerCase() !== 'svg') continue;
+        if (el.closest('.skip')) continue;
+        let clipped = false;  // inside a scrolling box: reachable by scrolling that box
+        for (let p = el.parentElement; p && p !== document.body; p = p.parentElement) {
+          if (getComputedStyle(p).overflowX !== 'visible') { clipped = true; break; }
+        }
+        if (clipped) continue;
+        const name = `${el.tagName.toLowerCase()}#${el.id}`;
+        if (r.left < -1 || r.right > w + 1)
+          out.push(`${name} spans ${Math.round(r.left)}..${Math.round(r.right)} of ${w}`);
+      }
+      return out.slice(0, 20);
+    """
+    problems: list[str] = driver.execute_script(script)
+    return problems
