@@ -340,3 +340,35 @@ def test_another_robot_s_session_is_not_found(web: Site) -> None:
         robot = Robot(ws)
         robot.send("hello", token=web.tokens["r2"], session=session)
         assert robot.recv()["code"] == "session-not-found"
+
+
+@pytest.mark.slow
+def test_audio_is_recognised_and_the_reply_is_spoken(web: Site) -> None:
+    """espeak-ng speech as PCM16 chunks at the profile's rate → recognised → the reply, spoken."""
+    pytest.importorskip("pocketsphinx", reason="the `speech` extra (pocketsphinx) is missing")
+    from empathy_rules.speech import EspeakSynthesizer, SpeechUnavailable, encode_pcm16
+    from empathy_rules.speech import read_wav_bytes as read
+
+    try:
+        voice = EspeakSynthesizer(speed=120)
+    except SpeechUnavailable as exc:
+        pytest.skip(str(exc))
+    rate, samples = read(voice.synthesize("yes I will", sample_rate=44_100))
+    pcm = encode_pcm16(samples)
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"policy": "dbc", "answer_window": 30}, audio_out=True)
+        robot.send("ask", question="QUESTION/HUNGRY")
+        say = robot.until("say")
+        assert say["audio"] and read(base64.b64decode(say["audio"]))[0] == 44_100
+        step = int(rate * 0.1) * 2
+        for start in range(0, len(pcm), step):
+            chunk = base64.b64encode(pcm[start : start + step]).decode()
+            robot.send("audio", rate=rate, format="pcm16", data=chunk)
+        robot.send("audio-end")
+        heard = robot.until("recognised")
+        reply = robot.until("reply")
+        spoken = robot.until("say")
+    assert heard["utterance"] and {"yes", "i", "will"} & set(heard["utterance"].split())
+    assert reply["utterance"] == heard["utterance"]
+    assert spoken["text"] == reply["reply"] and spoken["audio"]
