@@ -13,7 +13,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from empathy_rules import Conversation, EmotionModel, load_default
-from empathy_rules.server import Conflict, Principal, SessionService, open_store, token_hash
+from empathy_rules.server import (
+    Conflict,
+    Principal,
+    SessionService,
+    WireError,
+    open_store,
+    token_hash,
+)
 from empathy_rules.server._rng import SmallRandom
 from tests.server_support import needs_redis, redis_server
 
@@ -151,3 +158,59 @@ def test_two_services_racing_on_one_turn_log_it_once(store_url: str) -> None:
                 await store.close()
 
     asyncio.run(run())
+
+
+def test_a_stale_copy_in_one_process_never_decides_a_reply(store_url: str) -> None:
+    """Process A remembers the state it committed; B moves the session on; A still answers right."""
+
+    async def run() -> None:
+        stores = [open_store(store_url), open_store(store_url)]
+        for store in stores:
+            await store.open()
+        robot = Principal("r1", "robot")
+        a, b = (SessionService(KB, store) for store in stores)
+        try:
+            sid = (await a.create(robot, {"seed": 1}))["session"]
+            await a.ask(robot, sid, "REQUEST/TOUCH/HEAD")  # A now holds a copy: turn 1 pending
+            await b.answer(robot, sid, 1, "Yes.", [])
+            second = await b.ask(robot, sid, "QUESTION/TEMPERATURE/COLD")
+            assert (await a.ask(robot, sid, None))["turn"] == second["turn"] == 2  # not turn 1
+            reply = await a.answer(robot, sid, 2, "I am cold.", [])
+            assert reply["question"] == "QUESTION/TEMPERATURE/COLD"
+            components = [json.loads(x)["component"] for x in await stores[1].log(sid)]
+            assert components == [1, 1, 1, 2, 2, 2]
+        finally:
+            for store in stores:
+                await store.close()
+
+    asyncio.run(run())
+
+
+@needs_redis
+def test_the_redis_session_lock_keeps_out_a_second_request(tmp_path: Path) -> None:
+    import redis
+
+    with redis_server(tmp_path) as server:
+        url = f"{server.url}?lock_wait=0.3&lock_timeout=5"
+
+        async def run() -> None:
+            store = open_store(url)
+            await store.open()
+            service = SessionService(KB, store)
+            robot = Principal("r1", "robot")
+            try:
+                sid = (await service.create(robot, {}))["session"]
+                held = redis.Redis(port=server.port)
+                held.set(f"er:lock:{sid}", "another-process", px=5000)
+                with pytest.raises(WireError) as busy:
+                    await service.ask(robot, sid, "REQUEST/TOUCH/HEAD")
+                assert busy.value.code == "session-busy"
+                assert await store.log(sid) == []
+                held.delete(f"er:lock:{sid}")
+                assert (await service.ask(robot, sid, "REQUEST/TOUCH/HEAD"))["turn"] == 1
+                assert held.get(f"er:lock:{sid}") is None  # the commit released it
+                held.close()
+            finally:
+                await store.close()
+
+        asyncio.run(run())

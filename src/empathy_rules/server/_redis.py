@@ -1,9 +1,10 @@
 """The scale-out store: session state, logs and a per-session lock in Redis.
 
 Several server processes (on one machine or many) share one Redis: a request takes the
-session's lock (``SET NX PX``, as Rasa's lock store does; released by a token-checked script),
-reads the state and commits with one Lua script that checks the version, stores the turn's
-record (``HSETNX``: at most once), replaces the state and appends the log lines atomically.
+session's lock (``SET NX PX`` with a random token, as Rasa's lock store does) in the same
+script that reads the state, and commits with one Lua script that releases the lock, checks
+the version, stores the turn's record (``HSETNX``: at most once), replaces the state and
+appends the log lines atomically: two round trips per step.
 A lock that expired under a slow request cannot cause a duplicate: the version check refuses
 the late commit.
 
@@ -13,17 +14,20 @@ acknowledged component to survive a Redis crash (``everysec`` may lose the last 
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import json
+import secrets
 import time
 from collections.abc import AsyncIterator, Mapping, Sequence
 from contextlib import AbstractAsyncContextManager
 from typing import Any
+from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import WireError
-from empathy_rules.server._sqlite import dumps
+from empathy_rules.server._sqlite import LocalLocks, dumps
 from empathy_rules.server._store import Conflict
 
 __all__ = ["RedisStore"]
@@ -35,17 +39,30 @@ LOCK_WAIT = 5.0
 """Seconds a request waits for a session's lock before ``session-busy``."""
 
 _COMMIT = """
+if ARGV[1] ~= '' and redis.call('GET', KEYS[5]) == ARGV[1] then redis.call('DEL', KEYS[5]) end
 local v = redis.call('HGET', KEYS[1], 'version')
 if not v then return -1 end
-if v ~= ARGV[1] then return 0 end
-if ARGV[6] ~= '' then
-  if redis.call('HSETNX', KEYS[2], ARGV[6], ARGV[7]) == 0 then return -2 end
+if v ~= ARGV[2] then return 0 end
+if ARGV[7] ~= '' then
+  if redis.call('HSETNX', KEYS[2], ARGV[7], ARGV[8]) == 0 then return -2 end
 end
-redis.call('HSET', KEYS[1], 'version', ARGV[2], 'state', ARGV[3])
-if ARGV[4] == '1' then redis.call('SADD', KEYS[4], ARGV[5])
-else redis.call('SREM', KEYS[4], ARGV[5]) end
-for i = 8, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+redis.call('HSET', KEYS[1], 'version', ARGV[3], 'state', ARGV[4])
+if ARGV[5] == '1' then redis.call('SADD', KEYS[4], ARGV[6])
+else redis.call('SREM', KEYS[4], ARGV[6]) end
+for i = 9, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
 return 1
+"""
+
+_ACQUIRE = """
+if redis.call('SET', KEYS[1], ARGV[1], 'NX', 'PX', ARGV[2]) then
+  return {1, redis.call('HGET', KEYS[2], 'state')}
+end
+return {0, false}
+"""
+
+_RELEASE = """
+if redis.call('GET', KEYS[1]) == ARGV[1] then return redis.call('DEL', KEYS[1]) end
+return 0
 """
 
 _ADD_PRINCIPAL = """
@@ -73,11 +90,15 @@ return 1
 class RedisStore:
     """Sessions, logs, principals and session locks in Redis (``redis://HOST:PORT/DB``)."""
 
-    def __init__(self, url: str, *, lock_timeout: float = LOCK_TIMEOUT) -> None:
+    def __init__(self, url: str) -> None:
         self.url = url
-        self.lock_timeout = lock_timeout
+        self._connect_url, self.lock_timeout, self.lock_wait = _parse_url(url)
         self._redis: Any = None
         self._scripts: dict[str, Any] = {}
+        self._local = LocalLocks()
+        self._held: dict[str, str] = {}
+        """session -> this process's lock token, until released (by the commit or on exit)."""
+        self._prefetched: dict[str, str] = {}
 
     # -- connection ------------------------------------------------------------------------
     async def open(self) -> None:
@@ -92,7 +113,10 @@ class RedisStore:
             ) from None
         try:
             self._redis = aioredis.from_url(
-                self.url, decode_responses=True, socket_timeout=5.0, socket_connect_timeout=2.0
+                self._connect_url,
+                decode_responses=True,
+                socket_timeout=5.0,
+                socket_connect_timeout=2.0,
             )
         except ValueError as exc:
             raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
@@ -100,6 +124,8 @@ class RedisStore:
             ("commit", _COMMIT),
             ("add_principal", _ADD_PRINCIPAL),
             ("revoke", _REVOKE),
+            ("acquire", _ACQUIRE),
+            ("release", _RELEASE),
         ):
             self._scripts[name] = self._redis.register_script(source)
 
@@ -130,21 +156,36 @@ class RedisStore:
 
     @contextlib.asynccontextmanager
     async def _hold(self, session: str) -> AsyncIterator[None]:
-        from redis.exceptions import LockError  # noqa: PLC0415
-
-        lock = self.redis.lock(
-            f"{PREFIX}lock:{session}", timeout=self.lock_timeout, blocking_timeout=LOCK_WAIT
-        )
-        async with _errors():
-            acquired = await lock.acquire()
-        if not acquired:
-            raise WireError("session-busy", f"session `{session}` is busy in another request")
-        try:
-            yield
-        finally:
-            with contextlib.suppress(LockError, WireError):  # expired or Redis gone: harmless
+        """This process's lock, then Redis's: acquiring also fetches the state (one round
+        trip) and the commit releases it (one more), so a step costs two round trips."""
+        async with self._local.hold(session):
+            token = secrets.token_hex(8)
+            keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
+            px = str(int(self.lock_timeout * 1000))
+            deadline = time.monotonic() + self.lock_wait
+            delay = 0.002
+            while True:
                 async with _errors():
-                    await lock.release()
+                    acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
+                if int(acquired):
+                    break
+                if time.monotonic() > deadline:
+                    raise WireError(
+                        "session-busy", f"session `{session}` is busy in another request"
+                    )
+                await asyncio.sleep(delay)
+                delay = min(delay * 2, 0.05)
+            self._held[session] = token
+            if state is not None:
+                self._prefetched[session] = state
+            try:
+                yield
+            finally:
+                self._prefetched.pop(session, None)
+                if self._held.pop(session, None) is not None:  # not released by a commit
+                    with contextlib.suppress(WireError):  # Redis gone: the lock expires
+                        async with _errors():
+                            await self._scripts["release"](keys=keys[:1], args=[token])
 
     # -- sessions --------------------------------------------------------------------------
     async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
@@ -163,9 +204,11 @@ class RedisStore:
             raise Conflict(session)
 
     async def load(self, session: str) -> dict[str, Any] | None:
-        """The stored state, or None."""
-        async with _errors():
-            text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
+        """The stored state, or None (fetched with the lock when this process holds it)."""
+        text = self._prefetched.pop(session, None)
+        if text is None:
+            async with _errors():
+                text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
         return None if text is None else dict(json.loads(text))
 
     async def commit(
@@ -178,13 +221,16 @@ class RedisStore:
         turn: tuple[int, Mapping[str, Any]] | None = None,
     ) -> None:
         """One Lua script: version check, turn record, state, log lines."""
+        token = self._held.pop(session, "")
         keys = [
             f"{PREFIX}s:{session}",
             f"{PREFIX}turns:{session}",
             f"{PREFIX}log:{session}",
             f"{PREFIX}open",
+            f"{PREFIX}lock:{session}",
         ]
         args = [
+            token,
             str(version),
             str(state["version"]),
             dumps(state),
@@ -272,6 +318,26 @@ class RedisStore:
                 keys=[f"{PREFIX}principal:{name}"], args=[repr(time.time()), f"{PREFIX}token:"]
             )
         return bool(int(done))
+
+
+def _parse_url(url: str) -> tuple[str, float, float]:
+    """The URL without our options, and ``lock_timeout`` / ``lock_wait`` (seconds)."""
+    parts = urlsplit(url)
+    ours = {"lock_timeout": LOCK_TIMEOUT, "lock_wait": LOCK_WAIT}
+    rest = []
+    for key, value in parse_qsl(parts.query, keep_blank_values=True):
+        if key in ours:
+            try:
+                number = float(value)
+            except ValueError:
+                number = -1.0
+            if not 0 < number <= 3600:
+                raise InputError(f"store option {key} must be seconds in (0, 3600], not `{value}`")
+            ours[key] = number
+        else:
+            rest.append((key, value))
+    plain = urlunsplit(parts._replace(query=urlencode(rest)))
+    return plain, ours["lock_timeout"], ours["lock_wait"]
 
 
 @contextlib.asynccontextmanager

@@ -95,6 +95,7 @@ class SessionService:
         self.observe = observe
         self.scripts: Mapping[str, SessionScript] = kb.section(SCRIPTS)
         self._cache: dict[str, tuple[int, Any]] = {}
+        self._states: dict[str, dict[str, Any]] = {}
         self._watchers: set[tuple[str | None, asyncio.Queue[dict[str, Any]]]] = set()
 
     # -- create, list, get, close --------------------------------------------------------
@@ -301,14 +302,30 @@ class SessionService:
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         allow_closed: bool,
     ) -> tuple[dict[str, Any], bool]:
+        """One locked step. The state this process last committed is tried first (no read);
+        a failure, a no-op or a version conflict on that copy runs again on the stored state,
+        so a copy made stale by another process never decides a reply."""
         _check_id(session)
-        for _attempt in range(RETRIES):
+        for attempt in range(RETRIES):
             async with self.store.lock(session):
-                state = await self._load(who, session)
-                if state.get("closed") and not allow_closed:
-                    raise WireError("session-closed", f"session `{session}` was closed")
-                result = await compute(state)
+                state = self._states.pop(session, None) if attempt == 0 else None
+                trusted = state is None
+                if state is None:
+                    state = await self._load(who, session)
+                else:
+                    _check_owner(who, session, state)
+                try:
+                    if state.get("closed") and not allow_closed:
+                        raise WireError("session-closed", f"session `{session}` was closed")
+                    result = await compute(state)
+                except WireError:
+                    if trusted:
+                        raise
+                    continue
                 if result.state is state:  # nothing changed (a replay or a repeated ask)
+                    if not trusted:
+                        continue
+                    self._keep_state(session, state)
                     return result.reply, False
                 result.state["version"] = state["version"] + 1
                 try:
@@ -318,17 +335,24 @@ class SessionService:
                 except Conflict:
                     self._cache.pop(session, None)
                     continue
+                self._keep_state(session, result.state)
                 self._remember(session, result.state["version"], result.keep)
             if result.event is not None:
                 self._publish(session, result.event)
             return result.reply, True
         raise WireError("session-busy", f"session `{session}` kept changing under this request")
 
+    def _keep_state(self, session: str, state: dict[str, Any]) -> None:
+        if len(self._states) >= CACHE_LIMIT:
+            self._states.pop(next(iter(self._states)))
+        self._states[session] = state
+
     async def _load(self, who: Principal, session: str) -> dict[str, Any]:
         _check_id(session)
         state = await self.store.load(session)
-        if state is None or (not who.is_operator and state.get("owner") != who.name):
+        if state is None:
             raise WireError("session-not-found", f"no session `{_short(session)}` for `{who.name}`")
+        _check_owner(who, session, state)
         return state
 
     def _remember(self, session: str, version: int, engine: Any) -> None:
@@ -652,6 +676,11 @@ def _expect_kind(state: Mapping[str, Any], kind: str) -> None:
         raise WireError(
             "wrong-kind", f"session `{state['id']}` is an {state['kind']} session, not a {kind}"
         )
+
+
+def _check_owner(who: Principal, session: str, state: Mapping[str, Any]) -> None:
+    if not who.is_operator and state.get("owner") != who.name:
+        raise WireError("session-not-found", f"no session `{_short(session)}` for `{who.name}`")
 
 
 def _check_id(session: Any) -> None:
