@@ -21,6 +21,7 @@ import jsonschema
 from empathy_rules import load_default
 from empathy_rules.emotion import TugOfWarRules, play_tug_of_war
 from empathy_rules.server._bodies import schema
+from empathy_rules.server._check import compile_check
 from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES
 from tests.server_support import Site, site
 
@@ -85,7 +86,8 @@ def test_every_message_type_has_a_schema() -> None:
     for kind in (*CLIENT_TYPES, *SERVER_TYPES):
         found = schema(f"live-{kind}")
         jsonschema.Draft202012Validator.check_schema(found)
-        assert found["properties"]["type"] == {"const": kind}
+        assert found["properties"]["type"] == {"enum": [kind]}
+        compile_check(found)  # the fast check understands every keyword used
 
 
 def test_a_turn_over_the_socket_gives_the_answer_record(web: Site) -> None:

@@ -39,6 +39,7 @@ from empathy_rules.emotion import StepClock
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import parse_json
+from empathy_rules.server._check import compile_check
 from empathy_rules.server._errors import CATALOGUE, WireError
 
 if TYPE_CHECKING:
@@ -561,19 +562,35 @@ def _finite_float(text: str) -> float:
 
 
 @functools.cache
+def _schema(kind: str) -> dict[str, Any]:
+    text = resources.files("empathy_rules.server").joinpath(f"_schemas/live-{kind}.schema.json")
+    found: dict[str, Any] = json.loads(text.read_text(encoding="utf-8"))
+    return found
+
+
+@functools.cache
+def _fast(kind: str) -> Callable[[Any], bool]:
+    return compile_check(_schema(kind))
+
+
+@functools.cache
 def _validator(kind: str) -> Any:
     import jsonschema  # noqa: PLC0415
 
-    text = resources.files("empathy_rules.server").joinpath(f"_schemas/live-{kind}.schema.json")
-    return jsonschema.Draft202012Validator(json.loads(text.read_text(encoding="utf-8")))
+    return jsonschema.Draft202012Validator(_schema(kind))
 
 
 def check_message(kind: str, body: Mapping[str, Any]) -> None:
-    """Raise ``invalid-field`` / ``unknown-field`` unless ``body`` matches its type's schema."""
-    validator = _validator(kind)
-    if validator.is_valid(body):
+    """Raise ``invalid-field`` / ``unknown-field`` unless ``body`` matches its type's schema.
+
+    A compiled check answers yes or no in microseconds; only a failing message is handed to
+    ``jsonschema`` for the words of its error.
+    """
+    if _fast(kind)(body):
         return
     import jsonschema  # noqa: PLC0415
+
+    validator = _validator(kind)
 
     best_match: Any = jsonschema.exceptions.best_match
     error = best_match(validator.iter_errors(body))
