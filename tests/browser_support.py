@@ -12,7 +12,9 @@ Nothing here talks to anything but loopback; Chromium runs with its background n
 from __future__ import annotations
 
 import asyncio
+import base64
 import contextlib
+import json
 import math
 import shutil
 import socket
@@ -183,13 +185,21 @@ def chromium(
     options.binary_location = str(CHROMIUM)
     profile = tmp / f"profile-{time.monotonic_ns()}"
     for flag in (
-        "--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync",
-        "--no-first-run", "--no-default-browser-check", "--disable-extensions",
+        "--headless=new",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-dev-shm-usage",
+        "--disable-background-networking",
+        "--disable-component-update",
+        "--disable-sync",
+        "--no-first-run",
+        "--no-default-browser-check",
+        "--disable-extensions",
         "--use-fake-device-for-media-stream",
         "--autoplay-policy=no-user-gesture-required",
-        f"--user-data-dir={profile}", f"--window-size={size[0]},{size[1]}",
-    ):  # fmt: skip
+        f"--user-data-dir={profile}",
+        f"--window-size={size[0]},{size[1]}",
+    ):
         options.add_argument(flag)
     options.add_argument(
         "--deny-permission-prompts" if deny_media else "--use-fake-ui-for-media-stream"
@@ -227,10 +237,7 @@ def wait_for(
     raise AssertionError(f"timed out after {timeout} s waiting for {what} (last: {last!r})")
 
 
-def layout_problems(driver: Any) -> list[str]:
-    """Visible elements that stick out of the viewport (nothing may be off-screen sideways),
-    and a page taller than the window only if it scrolls (vertical scrolling is allowed)."""
-    script = """
+LAYOUT_SCRIPT = """
       const w = document.documentElement.clientWidth;
       const out = [];
       const sw = document.documentElement.scrollWidth;
@@ -251,6 +258,132 @@ def layout_problems(driver: Any) -> list[str]:
           out.push(`${name} spans ${Math.round(r.left)}..${Math.round(r.right)} of ${w}`);
       }
       return out.slice(0, 20);
-    """
-    problems: list[str] = driver.execute_script(script)
+"""
+"""A script body returning what sticks out of the viewport sideways (see layout_problems)."""
+
+
+def layout_problems(driver: Any) -> list[str]:
+    """Visible elements that stick out of the viewport (nothing may be off-screen sideways),
+    and a page taller than the window only if it scrolls (vertical scrolling is allowed)."""
+    problems: list[str] = driver.execute_script(LAYOUT_SCRIPT)
     return problems
+
+
+FIREFOX_PREFS = {
+    "media.navigator.streams.fake": True,  # Firefox's own fake camera and microphone
+    "media.navigator.permission.disabled": True,
+    "browser.shell.checkDefaultBrowser": False,
+    "datareporting.policy.dataSubmissionEnabled": False,
+    "toolkit.telemetry.reportingpolicy.firstRun": False,
+    "app.update.disabledForTesting": True,
+    "network.captive-portal-service.enabled": False,
+    "network.connectivity-service.enabled": False,
+    "browser.safebrowsing.malware.enabled": False,
+    "browser.safebrowsing.phishing.enabled": False,
+    "extensions.update.enabled": False,
+}
+
+
+def firefox_unavailable() -> str | None:
+    """Why the Firefox tests cannot run here, or None."""
+    if shutil.which("firefox-esr") is None and shutil.which("firefox") is None:
+        return "Firefox is not installed (Debian package firefox-esr)"
+    return None
+
+
+class Firefox:
+    """Headless Firefox driven over WebDriver BiDi (Firefox's own remote protocol, so no
+    geckodriver download): navigate, evaluate scripts, screenshots, viewport sizes."""
+
+    def __init__(self, tmp: Path) -> None:
+        from websockets.sync.client import connect
+
+        binary = shutil.which("firefox-esr") or shutil.which("firefox")
+        assert binary is not None
+        profile = tmp / f"firefox-{time.monotonic_ns()}"
+        profile.mkdir()
+        (profile / "user.js").write_text(
+            "".join(
+                f"user_pref({k!r}, {str(v).lower()});\n" for k, v in FIREFOX_PREFS.items()
+            ).replace("'", '"')
+        )
+        port = free_port()
+        self.process = subprocess.Popen(
+            [
+                binary,
+                "--headless",
+                "--no-remote",
+                "-profile",
+                str(profile),
+                f"--remote-debugging-port={port}",
+                "about:blank",
+            ],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        self.stack = contextlib.ExitStack()
+        deadline = time.monotonic() + 30
+        while True:
+            try:
+                self.ws = self.stack.enter_context(
+                    connect(f"ws://127.0.0.1:{port}/session", max_size=2**27)
+                )
+                break
+            except OSError:
+                if time.monotonic() > deadline or self.process.poll() is not None:
+                    self.process.kill()
+                    raise RuntimeError("Firefox did not open its remote protocol") from None
+                time.sleep(0.2)
+        self.ids = 0
+        self.call("session.new", {"capabilities": {}})
+        self.context = self.call("browsingContext.getTree", {})["contexts"][0]["context"]
+
+    def call(self, method: str, params: dict[str, Any]) -> Any:
+        """One BiDi command; its result (AssertionError on an error)."""
+        self.ids += 1
+        self.ws.send(json.dumps({"id": self.ids, "method": method, "params": params}))
+        while True:
+            message = json.loads(self.ws.recv(timeout=60))
+            if message.get("id") == self.ids:
+                assert message.get("type") == "success", message
+                return message["result"]
+
+    def get(self, url: str) -> None:
+        self.call(
+            "browsingContext.navigate", {"context": self.context, "url": url, "wait": "complete"}
+        )
+
+    def evaluate(self, expression: str) -> Any:
+        """The JSON value of a script expression (promises awaited)."""
+        result = self.call(
+            "script.evaluate",
+            {
+                "expression": f"(async () => JSON.stringify(await ({expression})))()",
+                "target": {"context": self.context},
+                "awaitPromise": True,
+            },
+        )
+        assert result["type"] == "success", result
+        value = result["result"].get("value")
+        return None if value is None else json.loads(value)
+
+    def screenshot(self, path: Path, width: int, height: int) -> None:
+        self.call(
+            "browsingContext.setViewport",
+            {"context": self.context, "viewport": {"width": width, "height": height}},
+        )
+        time.sleep(0.3)
+        data = self.call("browsingContext.captureScreenshot", {"context": self.context})["data"]
+        path.write_bytes(base64.b64decode(data))
+
+    def quit(self) -> None:
+        with contextlib.suppress(Exception):
+            self.call("session.end", {})
+        with contextlib.suppress(Exception):
+            self.stack.close()
+        self.process.terminate()
+        try:
+            self.process.wait(10)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait(5)

@@ -143,7 +143,7 @@ async function begin(me, welcome) {
   const at = () => (performance.now() - t0) / 1000;
   if (media) {
     sampler = new FrameSampler($("camera"), {
-      width: Number(params.width) || 320, height: Number(params.height) || 240, fps: 10,
+      width: Number(params.width) || 640, height: Number(params.height) || 480, fps: 10,
       onFrame: (frame) => live && live.send("frame", { at: at(), ...frame }),
     });
     sampler.start();

@@ -99,7 +99,7 @@ function wirePress(zone, sensor, onTouch) {
   };
   zone.addEventListener("pointerdown", (e) => {
     e.preventDefault();
-    zone.setPointerCapture?.(e.pointerId);
+    try { zone.setPointerCapture(e.pointerId); } catch { /* a pointer the browser no longer tracks */ }
     down(e.pointerType === "mouse" ? null : e.pressure);
   });
   zone.addEventListener("pointerup", up);
