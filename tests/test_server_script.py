@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import empathy_rules as er
-from empathy_rules.knowledge._compile import compile_rule_set
+from empathy_rules import compile_rule_set
 from tests.conftest import WriteRuleSet
 
 EXTENDS_DEFAULT = "kind: rule-set\nversion: 1\nname: mine\nextends: default\n"

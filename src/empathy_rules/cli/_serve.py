@@ -68,7 +68,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             f"serving needs the `server` extra ({exc.name} is missing): "
             "pip install 'empathy-rules[server]'"
         ) from None
-    from empathy_rules.knowledge import load  # noqa: PLC0415
+    from empathy_rules import load  # noqa: PLC0415
     from empathy_rules.server._config import ServerConfig  # noqa: PLC0415
     from empathy_rules.server._store import default_store_url, open_store  # noqa: PLC0415
 

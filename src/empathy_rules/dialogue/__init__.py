@@ -6,23 +6,36 @@ attributes and a :class:`Trace` of every decision.
 """
 
 from empathy_rules.dialogue._conversation import Conversation, Response, Turn
+from empathy_rules.dialogue._kinds import KINDS
 from empathy_rules.dialogue._live import AnswerWindow, LiveConversation, TouchStream
 from empathy_rules.dialogue._log import SCHEMA as LOG_SCHEMA
 from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import Policy, TouchSelection
+from empathy_rules.dialogue._rule_tests import (
+    Coverage,
+    DialogueTest,
+    TestOutcome,
+    coverage,
+    run_rule_tests,
+    tick_clock,
+)
 from empathy_rules.dialogue._touch import Touch, TouchPositions, TouchReading
 from empathy_rules.dialogue._trace import CellChoice, Trace
 
 __all__ = [
+    "KINDS",
     "LOG_SCHEMA",
     "AnswerWindow",
     "CellChoice",
     "Conversation",
+    "Coverage",
+    "DialogueTest",
     "InteractionLog",
     "LiveConversation",
     "Policy",
     "Response",
+    "TestOutcome",
     "Touch",
     "TouchPositions",
     "TouchReading",
@@ -30,5 +43,8 @@ __all__ = [
     "TouchStream",
     "Trace",
     "Turn",
+    "coverage",
     "match_answer",
+    "run_rule_tests",
+    "tick_clock",
 ]

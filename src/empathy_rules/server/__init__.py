@@ -16,12 +16,14 @@ if TYPE_CHECKING:
     from empathy_rules.server._auth import Principal, new_token, token_hash
     from empathy_rules.server._config import ServerConfig
     from empathy_rules.server._errors import CATALOGUE, WireError
+    from empathy_rules.server._kinds import KINDS
     from empathy_rules.server._script import ScriptStep, SessionScript
     from empathy_rules.server._sessions import SessionService
     from empathy_rules.server._store import Conflict, Store, default_store_url, open_store
 
 __all__ = [
     "CATALOGUE",
+    "KINDS",
     "Conflict",
     "Principal",
     "ScriptStep",
@@ -45,6 +47,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "ServerConfig": "_config",
     "CATALOGUE": "_errors",
     "WireError": "_errors",
+    "KINDS": "_kinds",
     "ScriptStep": "_script",
     "SessionScript": "_script",
     "SessionService": "_sessions",

@@ -32,7 +32,7 @@ from empathy_rules.server._sessions import SessionService
 from empathy_rules.server._store import Store, open_store
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge import KnowledgeBase
+    from empathy_rules import KnowledgeBase
 
 __all__ = ["CONFIG_ENV", "app_from_env", "create_app", "routes"]
 
@@ -197,7 +197,7 @@ def create_app(
 
 def app_from_env() -> Starlette:
     """The app a worker process builds from ``$EMPATHY_RULES_SERVE_CONFIG`` (``serve``)."""
-    from empathy_rules.knowledge import load  # noqa: PLC0415
+    from empathy_rules import load  # noqa: PLC0415
 
     config = ServerConfig.from_json(os.environ.get(CONFIG_ENV, "{}"))
     return create_app(load(config.rules), open_store(config.store), config=config)

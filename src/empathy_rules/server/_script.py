@@ -11,8 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._context import CompileContext, did_you_mean
-from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge import CompileContext, Document, did_you_mean, normalise_reference
 
 __all__ = [
     "SECTION",
@@ -114,8 +113,6 @@ def link_session_scripts(ctx: CompileContext) -> None:
 
 
 def _key(question: str) -> str:
-    from empathy_rules.knowledge._concepts import normalise_reference  # noqa: PLC0415
-
     return "/".join(normalise_reference(p) for p in question.split("/"))
 
 

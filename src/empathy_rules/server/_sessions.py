@@ -31,7 +31,7 @@ from empathy_rules.server._script import SessionScript
 from empathy_rules.server._store import Conflict, Store
 
 if TYPE_CHECKING:
-    from empathy_rules.knowledge import KnowledgeBase
+    from empathy_rules import KnowledgeBase
 
 __all__ = ["STATE_FORMAT", "SessionService"]
 
