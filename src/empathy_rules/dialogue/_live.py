@@ -116,42 +116,77 @@ class TouchStream:
     account for (the robot paused its stream), the stream clock moves on to its arrival —
     the gap is counted in ``realigned``; it never moves back. ``keep`` bounds the contacts
     remembered for :meth:`between`.
+
+    A chunk fed with ``now=False`` waits in a buffer until ``block`` seconds of samples have
+    come (or :meth:`flush`, or :meth:`between`): the threshold processing then runs once over
+    them all, which costs little more than one chunk — for a stream nobody is waiting on.
     """
 
-    def __init__(self, tracker: TouchTracker, *, keep: int = 256) -> None:
+    def __init__(self, tracker: TouchTracker, *, keep: int = 256, block: float = 1.0) -> None:
         self.tracker = tracker
         self.realigned = 0.0
+        self.block = max(1, round(_finite(block, "block") * tracker.config.sample_rate))
         self._events: deque[TouchEvent] = deque(maxlen=keep)
-        self._started = False
+        self._buffer: list[Any] = []
+        self._buffered = 0
+        self._end: float | None = None
 
     @classmethod
-    def of(cls, profile: DeviceProfile, *, rate: float | None = None) -> TouchStream:
+    def of(
+        cls, profile: DeviceProfile, *, rate: float | None = None, block: float = 1.0
+    ) -> TouchStream:
         """A stream for ``profile``'s touch array, at ``rate`` Hz (the profile's by default)."""
         from empathy_rules.devices import TouchTracker  # noqa: PLC0415 - numpy on first use
 
         if profile.touch is None:
             raise InputError(f"device profile `{profile.name}` has no touch array")
-        return cls(TouchTracker(profile.touch, sample_rate=rate))
+        return cls(TouchTracker(profile.touch, sample_rate=rate), block=block)
 
     @property
     def sensors(self) -> tuple[str, ...]:
         """Sensor ids in row order."""
         return self.tracker.config.sensor_ids
 
-    def feed(self, samples: ArrayLike, at: float) -> tuple[TouchEvent, ...]:
-        """Process a (sensors × n) chunk that arrived at ``at``; the contacts it started."""
+    def feed(self, samples: ArrayLike, at: float, *, now: bool = True) -> tuple[TouchEvent, ...]:
+        """Take a (sensors × n) chunk that arrived at ``at``; the contacts analysed samples
+        started (none while the chunk waits in the buffer)."""
         import numpy as np  # noqa: PLC0415
 
         chunk = np.asarray(samples, dtype=np.float64)
-        width = chunk.shape[1] if chunk.ndim == 2 else 0
-        start = _finite(at, "chunk time") - width / self.tracker.config.sample_rate
-        if not self._started:
-            self.tracker.t0 = start
-            self._started = True
-        elif start > self.tracker.time + 1.0 / self.tracker.config.sample_rate:
-            gap = start - self.tracker.time
+        if chunk.ndim != 2 or chunk.shape[0] != len(self.sensors):
+            raise InputError(
+                f"touch samples must be {len(self.sensors)} rows (one per sensor: "
+                f"{', '.join(self.sensors)}), got shape {chunk.shape}"
+            )
+        if not np.all(np.isfinite(chunk)):
+            raise InputError("touch samples must be finite numbers")
+        rate = self.tracker.config.sample_rate
+        start = _finite(at, "chunk time") - chunk.shape[1] / rate
+        started: tuple[TouchEvent, ...] = ()
+        if self._end is None:
+            self.tracker.t0 = self._end = start
+        elif start > self._end + 1.0 / rate:
+            started = self.flush()  # the samples before the pause keep their times
+            gap = start - self._end
             self.tracker.t0 += gap
             self.realigned += gap
+            self._end = start
+        self._end += chunk.shape[1] / rate
+        self._buffer.append(chunk)
+        self._buffered += chunk.shape[1]
+        if now or self._buffered >= self.block:
+            started += self.flush()
+        return started
+
+    def flush(self) -> tuple[TouchEvent, ...]:
+        """Analyse the buffered samples now; the contacts they started."""
+        if not self._buffer:
+            return ()
+        import numpy as np  # noqa: PLC0415
+
+        chunk = self._buffer[0] if len(self._buffer) == 1 else np.concatenate(self._buffer, axis=1)
+        self._buffer.clear()
+        self._buffered = 0
         changes = self.tracker.feed(chunk)
         for event in changes.finished:
             self._events.append(event)
@@ -161,6 +196,7 @@ class TouchStream:
         """Contacts (ended or in progress) with onset in ``[start, end)`` as engine touches."""
         from empathy_rules.devices import touches_between  # noqa: PLC0415
 
+        self.flush()
         events = [*self._events, *self.tracker.active()]
         chosen = sorted(touches_between(events, start, end), key=lambda e: e.onset)
         return tuple(Touch(e.position, e.onset, e.duration, e.peak) for e in chosen)

@@ -473,7 +473,8 @@ async def _receive_loop(conn: Connection) -> None:
     while not conn.closed:
         timeout = HELLO_SECONDS if conn.who is None else IDLE_SECONDS
         try:
-            message = await asyncio.wait_for(conn.ws.receive(), timeout)
+            async with asyncio.timeout(timeout):  # no task per message, unlike wait_for
+                message = await conn.ws.receive()
         except TimeoutError:
             code = "not-authenticated" if conn.who is None else "idle-timeout"
             conn.error(code, f"nothing received for {timeout:g} s; closing", fatal=True)
@@ -809,8 +810,6 @@ async def on_touch(conn: Connection, body: dict[str, Any]) -> None:
 async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
     """Raw pressure samples through the device layer's threshold processing."""
     channel = _bound(conn)
-    import numpy as np  # noqa: PLC0415
-
     profile = conn.hub.profile
     if profile is None or profile.touch is None:
         raise WireError("invalid-field", "the device profile has no touch array")
@@ -822,12 +821,7 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
             "invalid-field",
             f"field `sensors` must name the profile's sensors {', '.join(expected)} (in any order)",
         )
-    rows = body["samples"]
-    if any(len(row) != len(sensors) for row in rows):
-        raise WireError("invalid-field", f"every row of `samples` needs {len(sensors)} values")
-    data = np.asarray(rows, dtype=np.float64).reshape(len(rows), len(sensors))
-    if not np.all(np.isfinite(data)):
-        raise WireError("invalid-field", "field `samples` holds a number that is not finite")
+    data = _matrix(body["samples"], len(sensors))
     order = [sensors.index(s) for s in expected]
     async with channel.lock:
         if channel.touch is None:
@@ -838,10 +832,32 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
                 "invalid-field", f"field `rate` changed from {channel.touch_rate:g} to {rate:g} Hz"
             )
         now = conn.hub.service.clock()
-        if data.shape[0]:
-            channel.touch.feed(data[:, order].T, now)
-        if channel.turn is not None:
+        waiting = channel.turn is not None and channel.turn.window.touch
+        if data.shape[0]:  # analysed at once while a window waits for a touch, else in blocks
+            channel.touch.feed(data[:, order].T, now, now=waiting)
+        if waiting:
             await channel.complete(now)
+
+
+_NUMBERS = frozenset({int, float})
+
+
+def _matrix(rows: list[Any], width: int) -> Any:
+    """``samples`` as an (n × width) float array: rows of ``width`` finite numbers each.
+
+    The schema leaves the rows to this check: numpy does in microseconds what a per-number
+    schema walk does in hundreds.
+    """
+    import numpy as np  # noqa: PLC0415
+
+    if any(type(row) is not list or len(row) != width for row in rows):
+        raise WireError("invalid-field", f"every row of `samples` must be {width} numbers")
+    if not {type(x) for row in rows for x in row} <= _NUMBERS:
+        raise WireError("invalid-field", "field `samples` must hold numbers only")
+    data = np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
+    if not np.all(np.isfinite(data)):
+        raise WireError("invalid-field", "field `samples` holds a number that is not finite")
+    return data
 
 
 async def on_audio(conn: Connection, body: dict[str, Any]) -> None:
