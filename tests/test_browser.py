@@ -122,6 +122,14 @@ def check_layout(driver: Any, name: str, keys: list[str]) -> None:
             keys,
         )
         assert outside == [], (name, shape, outside)
+    # 200 % zoom of a 1280 x 800 screen is a 640 x 400 CSS viewport: it may scroll, not overflow
+    driver.execute_cdp_cmd(
+        "Emulation.setDeviceMetricsOverride",
+        {"width": 640, "height": 400, "deviceScaleFactor": 2, "mobile": False},
+    )
+    time.sleep(0.4)
+    driver.save_screenshot(str(artifacts() / f"{name}-zoom200.png"))
+    assert layout_problems(driver) == [], (name, "200% zoom")
     driver.execute_cdp_cmd("Emulation.clearDeviceMetricsOverride", {})
 
 

@@ -201,3 +201,43 @@ def test_export_holds_logs_annotations_and_trials(
     assert len(trials) == 1 and trials[0]["participant"] == "P7" and trials[0]["trial"] == "3"
     assert (trials[0]["feedback"], trials[0]["behaviour"]) == ("motion+score", "low")
     assert int(trials[0]["score"]) > 0
+
+
+def test_page_grey_and_pcm_agree_with_python(tmp_path: Path) -> None:
+    """The page's only signal code (grey frames, PCM16) against the device layer's."""
+    import numpy as np
+
+    from empathy_rules.devices._video import gray
+    from tests.browser_support import LiveServer, browser_unavailable, chromium
+
+    why = browser_unavailable()
+    if why is not None:
+        pytest.skip(why)
+    rng = np.random.default_rng(5)
+    rgb = rng.integers(0, 256, (16, 24, 3), dtype=np.uint8)
+    rgba = np.concatenate([rgb, np.full((16, 24, 1), 255, np.uint8)], axis=2)
+    samples = np.concatenate([rng.uniform(-1.2, 1.2, 300), [1.0, -1.0, 0.0]])
+    server = LiveServer(tmp_path)
+    driver = chromium(tmp_path)
+    try:
+        driver.get(f"{server.base}/")
+        page = driver.execute_async_script(
+            """
+            const [rgba, samples, done] = arguments;
+            import('/static/js/media.js').then((m) => done({
+              grey: Array.from(m.grayFromRGBA(Uint8ClampedArray.from(rgba))),
+              pcm: Array.from(
+                new Int16Array(m.decimateToPcm16(Float32Array.from(samples), 3).buffer)),
+            }));
+            """,
+            rgba.ravel().tolist(),
+            samples.tolist(),
+        )
+    finally:
+        driver.quit()
+        server.stop()
+    assert page["grey"] == gray(rgb).ravel().tolist()
+    wide = samples.astype(np.float32).astype(np.float64).reshape(-1, 3)
+    means = np.clip((wide[:, 0] + wide[:, 1] + wide[:, 2]) / 3, -1, 1)  # as the page adds them
+    expected = np.where(means < 0, np.round(means * 32768), np.round(means * 32767))
+    assert page["pcm"] == expected.astype(np.int16).tolist()
