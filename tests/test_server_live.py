@@ -12,6 +12,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip("starlette")
 pytest.importorskip("httpx")
@@ -22,7 +24,7 @@ from empathy_rules import load_default
 from empathy_rules.emotion import TugOfWarRules, play_tug_of_war
 from empathy_rules.server._bodies import schema
 from empathy_rules.server._check import compile_check
-from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES
+from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES, _touch_samples_ok
 from tests.server_support import Site, site
 
 HEAD = "REQUEST/TOUCH/HEAD"
@@ -374,3 +376,30 @@ def test_audio_is_recognised_and_the_reply_is_spoken(web: Site) -> None:
     assert heard["utterance"] and {"yes", "i", "will"} & set(heard["utterance"].split())
     assert reply["utterance"] == heard["utterance"]
     assert spoken["text"] == reply["reply"] and spoken["audio"]
+
+
+@settings(max_examples=400, deadline=None)
+@given(
+    st.dictionaries(
+        st.sampled_from(["seq", "rate", "sensors", "samples", "extra"]),
+        st.none()
+        | st.booleans()
+        | st.integers(-5, 2**54)
+        | st.floats(allow_nan=False, allow_infinity=False)
+        | st.text(max_size=3)
+        | st.lists(st.text(max_size=3) | st.integers(), max_size=4)
+        | st.lists(
+            st.lists(st.floats(allow_nan=False, allow_infinity=False), max_size=3), max_size=3
+        ),
+    )
+)
+@example({"seq": 3, "rate": 100, "sensors": ["head"], "samples": [[0.0]]})
+@example({"seq": 3, "rate": 0, "sensors": ["head"], "samples": []})
+def test_the_hand_written_touch_samples_check_accepts_only_what_the_schema_does(
+    fields: dict[str, Any],
+) -> None:
+    body = {"type": "touch-samples", **fields}
+    if fields == {"seq": 3, "rate": 100, "sensors": ["head"], "samples": [[0.0]]}:
+        assert _touch_samples_ok(body)
+    if _touch_samples_ok(body):
+        assert jsonschema.Draft202012Validator(schema("live-touch-samples")).is_valid(body)

@@ -25,6 +25,7 @@ import functools
 import json
 import logging
 import math
+import re
 from collections import deque
 from collections.abc import Awaitable, Callable, Mapping
 from dataclasses import dataclass, field
@@ -536,8 +537,9 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
         raise LiveError("frame-too-large", f"a message over {MAX_FRAME} bytes; send smaller chunks")
     if not text.strip():
         raise WireError("malformed-json", "an empty message is not a JSON object")
-    try:
-        value = json.loads(text, parse_constant=_not_finite, parse_float=_finite_float)
+    try:  # only a text with a 3-digit exponent can overflow: check its floats one by one
+        floats = _finite_float if _BIG_EXPONENT.search(text) else None
+        value = json.loads(text, parse_constant=_not_finite, parse_float=floats)
     except _NotFinite as exc:
         raise WireError("invalid-field", f"{exc}: send finite numbers") from None
     except (ValueError, RecursionError):
@@ -545,6 +547,9 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
     if not isinstance(value, dict):
         return parse_json(text)
     return value  # nesting is bounded by the message schemas (no free-form objects)
+
+
+_BIG_EXPONENT = re.compile(r"[eE][+]?0*[1-9][0-9]{2}|[0-9]{300}")
 
 
 class _NotFinite(ValueError):
@@ -581,12 +586,38 @@ def _validator(kind: str) -> Any:
     return jsonschema.Draft202012Validator(_schema(kind))
 
 
+def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
+    """The ``touch-samples`` schema, written out for the most frequent message (a test checks
+    it agrees with the schema); the rows are checked by :func:`_matrix`."""
+    seq: Any = body.get("seq")
+    rate: Any = body.get("rate")
+    sensors, samples = body.get("sensors"), body.get("samples")
+    return (
+        len(body) == 5
+        and type(seq) is int
+        and 0 <= seq <= 2**53
+        and type(rate) in _NUMBERS
+        and 0 < rate <= 10000
+        and type(sensors) is list
+        and len(sensors) <= 64
+        and all(type(s) is str and 0 < len(s) <= 100 for s in sensors)
+        and type(samples) is list
+        and len(samples) <= 10000
+    )
+
+
+_HOT: Mapping[str, Callable[[Mapping[str, Any]], bool]] = {"touch-samples": _touch_samples_ok}
+
+
 def check_message(kind: str, body: Mapping[str, Any]) -> None:
     """Raise ``invalid-field`` / ``unknown-field`` unless ``body`` matches its type's schema.
 
     A compiled check answers yes or no in microseconds; only a failing message is handed to
     ``jsonschema`` for the words of its error.
     """
+    hot = _HOT.get(kind)
+    if hot is not None and hot(body):
+        return
     if _fast(kind)(body):
         return
     import jsonschema  # noqa: PLC0415
@@ -843,7 +874,8 @@ _NUMBERS = frozenset({int, float})
 
 
 def _matrix(rows: list[Any], width: int) -> Any:
-    """``samples`` as an (n × width) float array: rows of ``width`` finite numbers each.
+    """``samples`` as an (n × width) float array: rows of ``width`` numbers each (NaN and
+    overflowing numbers never get past :func:`_parse`).
 
     The schema leaves the rows to this check: numpy does in microseconds what a per-number
     schema walk does in hundreds.
@@ -854,7 +886,10 @@ def _matrix(rows: list[Any], width: int) -> Any:
         raise WireError("invalid-field", f"every row of `samples` must be {width} numbers")
     if not {type(x) for row in rows for x in row} <= _NUMBERS:
         raise WireError("invalid-field", "field `samples` must hold numbers only")
-    data = np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
+    try:  # NaN and overflowing floats never get past _parse; a huge integer may
+        data = np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
+    except (OverflowError, ValueError):
+        raise WireError("invalid-field", "field `samples` holds a number too large") from None
     if not np.all(np.isfinite(data)):
         raise WireError("invalid-field", "field `samples` holds a number that is not finite")
     return data
