@@ -404,3 +404,25 @@ def test_refused_camera_and_microphone_are_explained(
     driver.find_element("id", "answer").send_keys("yes")
     driver.find_element("id", "send").click()
     assert reply_of(driver, 1)["answer"] == "AFFIRMATIVE"  # typed answers still work
+
+
+@pytest.mark.slow
+def test_touch_robot_hears_a_spoken_answer(
+    server: LiveServer, browsers: list[Any], tmp_path: Path
+) -> None:
+    pytest.importorskip("pocketsphinx", reason="the speech extra (pocketsphinx) is not installed")
+    voice = make_speech_wav(tmp_path / "yes.wav", "yes. yes, I am cold.")
+    driver = open_browser(browsers, tmp_path, audio=voice)
+    driver.get(touch_url(server, window=15, autostart="1", question="QUESTION/TEMPERATURE/COLD"))
+    asked(driver, 1)
+    driver.find_element("id", "talk").click()
+    wait_for(lambda: driver.find_element("id", "talk").get_attribute("aria-pressed") == "true", 10)
+    time.sleep(3.0)  # the fake microphone plays the sentence (looped)
+    driver.find_element("id", "talk").click()
+    heard = wait_for(
+        lambda: "Heard" in (t := driver.find_element("id", "heard").text) and t,
+        15,
+        what="the recogniser's words",
+    )
+    assert "yes" in heard.lower()
+    assert reply_of(driver, 1)["answer"] == "AFFIRMATIVE"

@@ -199,7 +199,14 @@ def test_console_watches_live_and_exports_what_metrics_reads(
         25,
         what="the state vector plotted live",
     )
-    robot.find_element("id", "stop").click()
+    # the experimenter stops the trial from the console; the participant's page ends it
+    row = console.find_element("css selector", f'#sessions tr[data-session="{session}"]')
+    next(b for b in row.find_elements("tag name", "button") if b.text == "Stop").click()
+    wait_for(
+        lambda: robot.execute_script("return document.body.dataset.trial") == "over",
+        15,
+        what="the robot page ending the stopped trial",
+    )
     # a touch conversation for the interaction log
     talk = chromium(tmp_path)
     browsers.append(talk)
