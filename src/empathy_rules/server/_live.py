@@ -24,8 +24,6 @@ import contextlib
 import functools
 import json
 import logging
-import math
-import re
 from collections import deque
 from collections.abc import Awaitable, Callable, Mapping
 from dataclasses import dataclass, field
@@ -537,9 +535,8 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
         raise LiveError("frame-too-large", f"a message over {MAX_FRAME} bytes; send smaller chunks")
     if not text.strip():
         raise WireError("malformed-json", "an empty message is not a JSON object")
-    try:  # only a text with a 3-digit exponent can overflow: check its floats one by one
-        floats = _finite_float if _BIG_EXPONENT.search(text) else None
-        value = json.loads(text, parse_constant=_not_finite, parse_float=floats)
+    try:  # a float that overflows to inf is refused by the schemas' bounds (or _matrix)
+        value = json.loads(text, parse_constant=_not_finite)
     except _NotFinite as exc:
         raise WireError("invalid-field", f"{exc}: send finite numbers") from None
     except (ValueError, RecursionError):
@@ -549,22 +546,12 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
     return value  # nesting is bounded by the message schemas (no free-form objects)
 
 
-_BIG_EXPONENT = re.compile(r"[eE][+]?0*[1-9][0-9]{2}|[0-9]{300}")
-
-
 class _NotFinite(ValueError):
-    """NaN, Infinity or a number too large for a float."""
+    """NaN or Infinity, which JSON does not have."""
 
 
 def _not_finite(name: str) -> Any:
     raise _NotFinite(f"{name} is not a JSON number")
-
-
-def _finite_float(text: str) -> float:
-    value = float(text)
-    if value in (math.inf, -math.inf):
-        raise _NotFinite(f"{text[:30]} is too large for a number")
-    return value
 
 
 @functools.cache
