@@ -36,14 +36,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run the sub-command against the store."""
-    from empathy_rules.server._store import open_store  # noqa: PLC0415
+    from empathy_rules.server import open_store  # noqa: PLC0415
 
     store = open_store(args.store)
     return asyncio.run(_run(store, args, out, err))
 
 
 async def _run(store: Any, args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from empathy_rules.server._errors import WireError  # noqa: PLC0415
+    from empathy_rules.server import WireError  # noqa: PLC0415
 
     try:
         await store.open()
@@ -59,7 +59,7 @@ async def _run(store: Any, args: argparse.Namespace, out: TextIO, err: TextIO) -
 
 
 async def _add(store: Any, args: argparse.Namespace, out: TextIO) -> int:
-    from empathy_rules.server._auth import new_token, token_hash  # noqa: PLC0415
+    from empathy_rules.server import new_token, token_hash  # noqa: PLC0415
 
     if not _NAME.match(args.name):
         raise InputError(

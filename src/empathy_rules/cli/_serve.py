@@ -60,17 +60,16 @@ def configure(parser: argparse.ArgumentParser) -> None:
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Check the rules and the store, then serve until interrupted."""
     try:
+        import starlette  # noqa: F401, PLC0415
         import uvicorn  # noqa: PLC0415
-
-        from empathy_rules.server._app import CONFIG_ENV, create_app  # noqa: PLC0415
     except ImportError as exc:
         raise InputError(
             f"serving needs the `server` extra ({exc.name} is missing): "
             "pip install 'empathy-rules[server]'"
         ) from None
+    from empathy_rules.server import CONFIG_ENV, create_app  # noqa: PLC0415
     from empathy_rules import load  # noqa: PLC0415
-    from empathy_rules.server._config import ServerConfig  # noqa: PLC0415
-    from empathy_rules.server._store import default_store_url, open_store  # noqa: PLC0415
+    from empathy_rules.server import ServerConfig, default_store_url, open_store  # noqa: PLC0415
 
     kb = load(args.rules)  # a RuleSetError is printed by the CLI core
     url = args.store or default_store_url()
@@ -91,7 +90,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     else:
         os.environ[CONFIG_ENV] = config.to_json()
         uvicorn.run(
-            "empathy_rules.server._app:app_from_env",
+            "empathy_rules.server:app_from_env",
             factory=True,
             host=args.host,
             port=args.port,
@@ -102,8 +101,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 
 async def _check_store(url: str) -> None:
-    from empathy_rules.server._errors import WireError  # noqa: PLC0415
-    from empathy_rules.server._store import open_store  # noqa: PLC0415
+    from empathy_rules.server import WireError, open_store  # noqa: PLC0415
 
     store = open_store(url)
     try:

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from empathy_rules._lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from empathy_rules.server._app import create_app
+    from empathy_rules.server._app import CONFIG_ENV, app_from_env, create_app
     from empathy_rules.server._auth import Principal, new_token, token_hash
     from empathy_rules.server._config import ServerConfig
     from empathy_rules.server._errors import CATALOGUE, WireError
@@ -23,6 +23,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CATALOGUE",
+    "CONFIG_ENV",
     "KINDS",
     "Conflict",
     "Principal",
@@ -32,6 +33,7 @@ __all__ = [
     "SessionService",
     "Store",
     "WireError",
+    "app_from_env",
     "create_app",
     "default_store_url",
     "new_token",
@@ -41,6 +43,8 @@ __all__ = [
 
 _WHERE: dict[str, str | tuple[str, str]] = {
     "create_app": "_app",
+    "CONFIG_ENV": "_app",
+    "app_from_env": "_app",
     "Principal": "_auth",
     "new_token": "_auth",
     "token_hash": "_auth",
