@@ -67,9 +67,14 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             f"serving needs the `server` extra ({exc.name} is missing): "
             "pip install 'empathy-rules[server]'"
         ) from None
-    from empathy_rules.server import CONFIG_ENV, create_app  # noqa: PLC0415
     from empathy_rules import load  # noqa: PLC0415
-    from empathy_rules.server import ServerConfig, default_store_url, open_store  # noqa: PLC0415
+    from empathy_rules.server import (  # noqa: PLC0415
+        CONFIG_ENV,
+        ServerConfig,
+        create_app,
+        default_store_url,
+        open_store,
+    )
 
     kb = load(args.rules)  # a RuleSetError is printed by the CLI core
     url = args.store or default_store_url()
