@@ -68,6 +68,8 @@ IDLE_SECONDS = 120.0
 HELLO_SECONDS = 10.0
 """A socket must say ``hello`` within this many seconds."""
 MAX_WATCHES = 8
+TOUCH_BLOCK = 2.0
+"""Seconds of touch samples analysed at once while no answer window waits for a touch."""
 DEFAULT_GRACE = 1.0
 
 CLIENT_TYPES = (
@@ -536,7 +538,7 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
     if not text.strip():
         raise WireError("malformed-json", "an empty message is not a JSON object")
     try:  # a float that overflows to inf is refused by the schemas' bounds (or _matrix)
-        value = json.loads(text, parse_constant=_not_finite)
+        value = _DECODER.decode(text)
     except _NotFinite as exc:
         raise WireError("invalid-field", f"{exc}: send finite numbers") from None
     except (ValueError, RecursionError):
@@ -552,6 +554,10 @@ class _NotFinite(ValueError):
 
 def _not_finite(name: str) -> Any:
     raise _NotFinite(f"{name} is not a JSON number")
+
+
+_DECODER = json.JSONDecoder(parse_constant=_not_finite)
+"""One decoder for every message (``json.loads`` with options builds a new one each call)."""
 
 
 @functools.cache
@@ -843,7 +849,7 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
     order = [sensors.index(s) for s in expected]
     async with channel.lock:
         if channel.touch is None:
-            channel.touch = TouchStream.of(profile, rate=rate)
+            channel.touch = TouchStream.of(profile, rate=rate, block=TOUCH_BLOCK)
             channel.touch_rate = rate
         elif rate != channel.touch_rate:
             raise WireError(
