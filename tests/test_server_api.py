@@ -281,3 +281,54 @@ def test_health_metrics_profile_and_openapi(web: Site) -> None:
     assert {s["id"] for s in profile["touch"]["sensors"]} >= {"head", "left-hand"}
     api = web.client.get("/v1/openapi.json").json()
     assert api["openapi"].startswith("3.") and "/v1/sessions/{session}/answer" in api["paths"]
+
+
+def test_a_client_that_vanishes_mid_body_changes_nothing(tmp_path: Path) -> None:
+    import asyncio
+
+    from empathy_rules.server import ServerConfig, create_app, open_store
+    from tests.server_support import add_principals
+
+    url = f"sqlite:///{tmp_path / 'gone.sqlite3'}"
+    tokens = add_principals(url, r1="robot")
+    app = create_app(load_default(), open_store(url), config=ServerConfig())
+    sent: list[dict[str, object]] = []
+    messages: list[dict[str, object]] = [
+        {"type": "http.request", "body": b'{"kind": "conv', "more_body": True},
+        {"type": "http.disconnect"},
+    ]
+
+    async def receive() -> dict[str, object]:
+        gone: dict[str, object] = {"type": "http.disconnect"}
+        return messages.pop(0) if messages else gone
+
+    async def send(message: dict[str, object]) -> None:
+        sent.append(message)
+
+    scope = {
+        "type": "http", "method": "POST", "path": "/v1/sessions", "raw_path": b"/v1/sessions",
+        "query_string": b"", "root_path": "", "scheme": "http", "http_version": "1.1",
+        "headers": [(b"authorization", f"Bearer {tokens['r1']}".encode())],
+        "client": ("127.0.0.1", 5000), "server": ("127.0.0.1", 8765),
+    }  # fmt: skip
+
+    async def run() -> int:
+        await app(scope, receive, send)  # type: ignore[arg-type]
+        store = open_store(url)
+        await store.open()
+        try:
+            return len(await store.sessions(None))
+        finally:
+            await store.close()
+
+    assert asyncio.run(run()) == 0
+    assert not [m for m in sent if m.get("status") == 500]
+
+
+def test_the_sqlite_store_is_private_to_its_owner(tmp_path: Path) -> None:
+    import stat
+
+    with site(tmp_path):
+        pass
+    mode = (tmp_path / "server.sqlite3").stat().st_mode
+    assert stat.S_IMODE(mode) == 0o600

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 
 from starlette.applications import Starlette
 from starlette.exceptions import HTTPException
-from starlette.requests import Request
+from starlette.requests import ClientDisconnect, Request
 from starlette.responses import JSONResponse, Response
 from starlette.routing import BaseRoute, Route
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
@@ -125,6 +125,8 @@ class _Guard:
 
         try:
             await self.app(scope, receive, tracked)
+        except ClientDisconnect:  # the client left mid-body: nobody to answer, nothing applied
+            return
         except Exception:
             log.exception("internal error on %s %s", scope.get("method", "WS"), scope.get("path"))
             self.metrics.error("internal-error")

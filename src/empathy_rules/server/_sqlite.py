@@ -15,6 +15,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import json
+import os
 import sqlite3
 import time
 from collections.abc import AsyncIterator, Mapping, Sequence
@@ -109,7 +110,7 @@ class SqliteStore:
             return
         try:
             if self.path != ":memory:":
-                Path(self.path).expanduser().parent.mkdir(parents=True, exist_ok=True)
+                _create_private(Path(self.path).expanduser())
             db = sqlite3.connect(
                 str(Path(self.path).expanduser()) if self.path != ":memory:" else ":memory:",
                 isolation_level=None,
@@ -284,6 +285,13 @@ class SqliteStore:
                 (time.time(), name),
             ).rowcount
         return bool(changed)
+
+
+def _create_private(path: Path) -> None:
+    """Create the file (and its folder) readable by its owner only: it holds what people said."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if not path.exists():
+        os.close(os.open(path, os.O_CREAT | os.O_WRONLY, 0o600))
 
 
 @contextlib.contextmanager
