@@ -403,3 +403,16 @@ def test_the_hand_written_touch_samples_check_accepts_only_what_the_schema_does(
         assert _touch_samples_ok(body)
     if _touch_samples_ok(body):
         assert jsonschema.Draft202012Validator(schema("live-touch-samples")).is_valid(body)
+
+
+def test_the_live_channel_section_documents_every_code_and_message() -> None:
+    from pathlib import Path as _Path
+
+    from empathy_rules.server._live import LIVE_ERRORS
+
+    doc = (_Path(__file__).resolve().parents[1] / "docs" / "server.md").read_text("utf-8")
+    section = doc[doc.index("## The live channel") : doc.index("## For developers")]
+    for code in LIVE_ERRORS:
+        assert f"| `{code}` |" in section, code
+    for kind in (*CLIENT_TYPES, *SERVER_TYPES):
+        assert f"`{kind}`" in section, kind
