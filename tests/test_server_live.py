@@ -416,3 +416,39 @@ def test_the_live_channel_section_documents_every_code_and_message() -> None:
         assert f"| `{code}` |" in section, code
     for kind in (*CLIENT_TYPES, *SERVER_TYPES):
         assert f"`{kind}`" in section, kind
+
+
+def test_a_slow_socket_is_closed_and_its_session_keeps_the_messages(web: Site) -> None:
+    import asyncio
+
+    from empathy_rules.server._live import SEND_QUEUE, Connection, LiveHub
+
+    class Stuck:
+        """A socket whose sends never finish (a robot that stopped reading)."""
+
+        client = None
+        closed_with: int | None = None
+
+        async def send_text(self, text: str) -> None:
+            await asyncio.Event().wait()
+
+        async def close(self, code: int = 1000) -> None:
+            self.closed_with = code
+
+    async def scenario() -> tuple[Connection, Any]:
+        hub = LiveHub.of(web.client.app.state)
+        who = await hub.state.auth.authenticate(web.tokens["r1"], "test")
+        summary = await hub.service.create(who, {})
+        channel = hub.channel(summary["session"], who, summary["kind"], summary)
+        conn = Connection(Stuck(), hub)  # type: ignore[arg-type]
+        channel.socket, conn.channel = conn, channel
+        sender = asyncio.create_task(conn.sender())
+        for i in range(SEND_QUEUE + 5):
+            channel.emit({"type": "recognised", "utterance": f"u{i}"})
+        await asyncio.sleep(0)
+        sender.cancel()
+        return conn, channel
+
+    conn, channel = web.client.portal.call(scenario)
+    assert conn.closed and conn.slow and channel.socket is None
+    assert len(channel.replay(0)) == SEND_QUEUE + 5  # nothing the session sent is lost

@@ -395,6 +395,7 @@ class Connection:
     queue: asyncio.Queue[str | None] = field(default_factory=lambda: asyncio.Queue(SEND_QUEUE))
     watches: list[asyncio.Task[None]] = field(default_factory=list)
     closed: bool = False
+    slow: bool = False
     errors: int = 0
 
     def deliver(self, message: Mapping[str, Any]) -> None:
@@ -406,9 +407,13 @@ class Connection:
         except asyncio.QueueFull:
             log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
             self.detach()
-            self.closed = True
-            with contextlib.suppress(asyncio.QueueFull):
-                self.queue.put_nowait(None)
+            self.closed = self.slow = True
+            while not self.queue.empty():  # the session keeps them for the resume
+                self.queue.get_nowait()
+            sentence = f"{SEND_QUEUE} messages waited for this socket; resume to get them"
+            error = {"type": "error", "code": "slow-client", "message": sentence, "seq": 0}
+            self.queue.put_nowait(json.dumps({**error, "fatal": True}))
+            self.queue.put_nowait(None)
 
     def direct(self, message: dict[str, Any]) -> None:
         """A connection-level message (welcome, error, pong, event): ``seq`` 0 or its own."""
@@ -451,7 +456,7 @@ class Connection:
                 break
         self.closed = True
         with contextlib.suppress(Exception):
-            await self.ws.close(code=1013 if self.queue.full() else 1000)
+            await self.ws.close(code=1013 if self.slow else 1000)
 
 
 async def live_endpoint(ws: WebSocket) -> None:
