@@ -14,6 +14,7 @@ from __future__ import annotations
 import asyncio
 import base64
 import contextlib
+import functools
 import json
 import math
 import shutil
@@ -73,17 +74,18 @@ def free_port() -> int:
         return port
 
 
+@functools.cache
 def _photo() -> NDArray[np.uint8]:
-    from skimage import data, transform
+    import cv2
+    from skimage import data
 
     image = np.asarray(data.astronaut())  # type: ignore[no-untyped-call]  # 512 x 512 RGB
     face = image[0:300, 100:400]  # head and shoulders, a frontal face
-    scaled = np.asarray(transform.resize(face, (400, 400), anti_aliasing=True))  # type: ignore[no-untyped-call]
-    photo: NDArray[np.uint8] = (np.clip(scaled, 0, 1) * 255 + 0.5).astype(np.uint8)
+    photo = np.asarray(cv2.resize(face, (400, 400), interpolation=cv2.INTER_AREA), np.uint8)
     return photo
 
 
-def video_frames(motion: str, seconds: float = 12.0) -> Iterator[NDArray[np.uint8]]:
+def video_frames(motion: str, seconds: float = 7.2) -> Iterator[NDArray[np.uint8]]:
     """RGB frames 640 x 480 at 10 fps: the photo at the offsets of :func:`positions`."""
     photo = _photo()
     for x in positions(motion, round(seconds * FPS)):
@@ -94,17 +96,17 @@ def video_frames(motion: str, seconds: float = 12.0) -> Iterator[NDArray[np.uint
 
 
 def _yuv420(frame: NDArray[np.uint8]) -> bytes:
-    rgb = frame.astype(np.float32)
-    r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
-    y = 16 + 0.257 * r + 0.504 * g + 0.098 * b
-    u = 128 - 0.148 * r - 0.291 * g + 0.439 * b
-    v = 128 + 0.439 * r - 0.368 * g - 0.071 * b
-    planes = [y, *(c.reshape(HEIGHT // 2, 2, WIDTH // 2, 2).mean(axis=(1, 3)) for c in (u, v))]
-    return b"".join(np.clip(p + 0.5, 0, 255).astype(np.uint8).tobytes() for p in planes)
+    import cv2
+
+    planes = np.asarray(cv2.cvtColor(frame, cv2.COLOR_RGB2YUV_I420), np.uint8)  # Y, U, V
+    return planes.tobytes()
 
 
-def make_y4m(path: Path, motion: str, seconds: float = 12.0) -> Path:
-    """The moving photo as Y4M (4:2:0, 10 fps) for ``--use-file-for-fake-video-capture``."""
+def make_y4m(path: Path, motion: str, seconds: float = 7.2) -> Path:
+    """The moving photo as Y4M (4:2:0, 10 fps) for ``--use-file-for-fake-video-capture``.
+
+    Chromium plays the file in a loop; 7.2 s is two periods of the ``low`` sway, so the loop
+    is seamless."""
     with path.open("wb") as out:
         out.write(f"YUV4MPEG2 W{WIDTH} H{HEIGHT} F{FPS}:1 Ip A1:1 C420jpeg\n".encode())
         for frame in video_frames(motion, seconds):

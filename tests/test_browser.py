@@ -426,3 +426,56 @@ def test_touch_robot_hears_a_spoken_answer(
     )
     assert "yes" in heard.lower()
     assert reply_of(driver, 1)["answer"] == "AFFIRMATIVE"
+
+
+def test_faces_motion_and_conditions_in_the_page_modules(
+    server: LiveServer, browsers: list[Any], tmp_path: Path
+) -> None:
+    driver = open_browser(browsers, tmp_path)
+    driver.get(f"{server.base}/")
+    found = driver.execute_async_script(
+        """
+        const done = arguments[arguments.length - 1];
+        const modules = [import('/static/js/faces.js'), import('/static/js/game.js')];
+        Promise.all(modules).then(([f, g]) => {
+          const faces = [-3, -2, -1, 0, 1, 2, 3].map((k) => f.faceSVG(k).outerHTML);
+          let state = {level: 0, distance: 150, score: 0, history: [], players: {}};
+          const trail = [];
+          for (const motion of [3, 3, -1, 1, -2, 2, -1]) {
+            const msg = {step: trail.length, level: 1, motion, score: 9};
+            state = {...state, ...g.stepOf(msg, state)};
+            trail.push([state.distance, g.oscillating(state.history)]);
+          }
+          done({
+            names: [-3, -2, -1, 0, 1, 2, 3].map((k) => f.FACES[k]),
+            distinct: new Set(faces).size,
+            hidden: f.faceSVG(2, 96, {hidden: true}).outerHTML.includes('ellipse'),
+            allows: ['motion', 'motion+face', 'motion+score', 'motion+face+score'].map(
+              (c) => [g.allows(c, 'face'), g.allows(c, 'score'), g.allows(c, 'motion')]),
+            trail, score: state.score,
+            far: g.stepOf({level: -3, motion: -3}, {distance: 299, history: []}).distance,
+          });
+        });
+        """
+    )
+    assert found["names"] == [
+        "scowling",
+        "frowning",
+        "wary",
+        "neutral",
+        "content",
+        "smiling",
+        "beaming",
+    ]
+    assert found["distinct"] == 7 and found["hidden"] is False
+    assert found["allows"] == [
+        [False, False, True],
+        [True, False, True],
+        [False, True, True],
+        [True, True, True],
+    ]
+    assert [d for d, _ in found["trail"]] == [147, 144, 145, 144, 146, 144, 145]
+    assert [o for _, o in found["trail"]][-1] is True  # back and forth: it oscillates
+    assert not any(o for _, o in found["trail"][:3])
+    assert found["score"] == 9 and found["far"] == 300  # never beyond the room's far end
+    check_layout(driver, "index", ["#token"])
