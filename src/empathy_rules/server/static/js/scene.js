@@ -25,7 +25,8 @@ export class RoomScene {
     this.far = far;
     this.showFace = showFace;
     svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
-    svg.setAttribute("preserveAspectRatio", "xMidYMid meet");
+    // a tall (portrait) scene shows the middle of the room, bigger, instead of letterboxing it
+    svg.setAttribute("preserveAspectRatio", "xMidYMid slice");
     svg.replaceChildren();
     el("rect", { x: 0, y: 0, width: W, height: HORIZON, fill: "#26313d" }, svg);
     el("polygon", { points: `0,${H} ${W},${H} ${W * 0.7},${HORIZON} ${W * 0.3},${HORIZON}`, fill: "#4a3b2c" }, svg);
@@ -65,6 +66,7 @@ export class RopeScene {
     this.reach = reach;
     this.showFace = showFace;
     svg.setAttribute("viewBox", `0 0 ${W} ${H}`);
+    svg.setAttribute("preserveAspectRatio", "xMidYMid meet");
     svg.replaceChildren();
     el("rect", { x: 0, y: 0, width: W, height: 430, fill: "#26313d" }, svg);
     el("rect", { x: 0, y: 430, width: W, height: H - 430, fill: "#3d5a2e" }, svg);
