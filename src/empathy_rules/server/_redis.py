@@ -33,6 +33,8 @@ from empathy_rules.server._store import Conflict
 __all__ = ["RedisStore"]
 
 PREFIX = "er:"
+EVENTS = f"{PREFIX}events"
+"""The pub/sub channel on which every process's committed steps are relayed to watchers."""
 LOCK_TIMEOUT = 10.0
 """Seconds a session lock lives if its holder dies (a request takes milliseconds)."""
 LOCK_WAIT = 5.0
@@ -42,14 +44,15 @@ _COMMIT = """
 if ARGV[1] ~= '' and redis.call('GET', KEYS[5]) == ARGV[1] then redis.call('DEL', KEYS[5]) end
 local v = redis.call('HGET', KEYS[1], 'version')
 if not v then return -1 end
-if v ~= ARGV[2] then return 0 end
-if ARGV[7] ~= '' then
-  if redis.call('HSETNX', KEYS[2], ARGV[7], ARGV[8]) == 0 then return -2 end
+if v ~= ARGV[3] then return 0 end
+if ARGV[8] ~= '' then
+  if redis.call('HSETNX', KEYS[2], ARGV[8], ARGV[9]) == 0 then return -2 end
 end
-redis.call('HSET', KEYS[1], 'version', ARGV[3], 'state', ARGV[4])
-if ARGV[5] == '1' then redis.call('SADD', KEYS[4], ARGV[6])
-else redis.call('SREM', KEYS[4], ARGV[6]) end
-for i = 9, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+redis.call('HSET', KEYS[1], 'version', ARGV[4], 'state', ARGV[5])
+if ARGV[6] == '1' then redis.call('SADD', KEYS[4], ARGV[7])
+else redis.call('SREM', KEYS[4], ARGV[7]) end
+for i = 10, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+if ARGV[2] ~= '' then redis.call('PUBLISH', KEYS[6], ARGV[2]) end
 return 1
 """
 
@@ -219,8 +222,9 @@ class RedisStore:
         *,
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
+        event: str | None = None,
     ) -> None:
-        """One Lua script: version check, turn record, state, log lines."""
+        """One Lua script: unlock, version check, turn record, state, log lines, event."""
         token = self._held.pop(session, "")
         keys = [
             f"{PREFIX}s:{session}",
@@ -228,9 +232,11 @@ class RedisStore:
             f"{PREFIX}log:{session}",
             f"{PREFIX}open",
             f"{PREFIX}lock:{session}",
+            EVENTS,
         ]
         args = [
             token,
+            event or "",
             str(version),
             str(state["version"]),
             dumps(state),
@@ -271,6 +277,28 @@ class RedisStore:
         """Sessions not closed."""
         async with _errors():
             return int(await self.redis.scard(f"{PREFIX}open"))
+
+    # -- events between processes -----------------------------------------------------------
+    async def publish(self, event: str) -> None:
+        """Relay one event (JSON) to every process's watchers."""
+        with contextlib.suppress(WireError):  # an event is not worth failing a request for
+            async with _errors():
+                await self.redis.publish(EVENTS, event)
+
+    async def listen(self) -> AsyncIterator[dict[str, Any]]:
+        """Every relayed event, as it comes (reconnecting after a Redis restart)."""
+        while True:
+            try:
+                async with self.redis.pubsub() as pubsub:
+                    await pubsub.subscribe(EVENTS)
+                    async for message in pubsub.listen():
+                        item = _event(message)
+                        if item is not None:
+                            yield item
+            except Exception as exc:
+                if not _is_connection_error(exc):
+                    raise
+            await asyncio.sleep(0.5)
 
     # -- principals ------------------------------------------------------------------------
     async def add_principal(self, name: str, role: str, token_hash: str) -> None:
@@ -318,6 +346,23 @@ class RedisStore:
                 keys=[f"{PREFIX}principal:{name}"], args=[repr(time.time()), f"{PREFIX}token:"]
             )
         return bool(int(done))
+
+
+def _event(message: Mapping[str, Any]) -> dict[str, Any] | None:
+    if message.get("type") != "message":
+        return None
+    try:
+        item = json.loads(message["data"])
+    except (ValueError, TypeError):
+        return None
+    return item if isinstance(item, dict) else None
+
+
+def _is_connection_error(exc: BaseException) -> bool:
+    from redis.exceptions import ConnectionError as RedisConnectionError  # noqa: PLC0415
+    from redis.exceptions import TimeoutError as RedisTimeoutError  # noqa: PLC0415
+
+    return isinstance(exc, (RedisConnectionError, RedisTimeoutError, OSError))
 
 
 def _parse_url(url: str) -> tuple[str, float, float]:

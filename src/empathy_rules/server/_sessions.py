@@ -28,6 +28,7 @@ from empathy_rules.server._errors import WireError
 from empathy_rules.server._rng import SmallRandom
 from empathy_rules.server._script import SECTION as SCRIPTS
 from empathy_rules.server._script import SessionScript
+from empathy_rules.server._sqlite import dumps
 from empathy_rules.server._store import Conflict, Store
 
 if TYPE_CHECKING:
@@ -97,6 +98,9 @@ class SessionService:
         self._cache: dict[str, tuple[int, Any]] = {}
         self._states: dict[str, dict[str, Any]] = {}
         self._watchers: set[tuple[str | None, asyncio.Queue[dict[str, Any]]]] = set()
+        self._listener: asyncio.Task[None] | None = None
+        self._origin = secrets.token_hex(6)
+        """This service's id on events other processes relay."""
 
     # -- create, list, get, close --------------------------------------------------------
     async def create(self, who: Principal, body: Mapping[str, Any]) -> dict[str, Any]:
@@ -115,7 +119,11 @@ class SessionService:
             raise
         self._observed("create", started, None)
         summary = _summary(state)
-        self._publish(session, {"type": "created", **summary})
+        event = {"type": "created", **summary}
+        self._publish(summary["session"], event)
+        publish = getattr(self.store, "publish", None)
+        if publish is not None:
+            await publish(self._relayed(summary["session"], event))
         return summary
 
     async def _insert(self, session: str, who: Principal, state: dict[str, Any]) -> None:
@@ -254,26 +262,47 @@ class SessionService:
 
     # -- watching -------------------------------------------------------------------------
     async def subscribe(self, session: str | None) -> AsyncIterator[dict[str, Any]]:
-        """Events of one session (None: all) in this process, for watchers (the console).
+        """Events of one session (None: all), for watchers (the console).
 
-        Each is ``{"session": ID, "event": {...}}``; a watcher that falls 1,000 events behind
-        misses the oldest.
+        Each is ``{"session": ID, "event": {...}}``. With a store that carries events between
+        processes (Redis), a watcher sees the steps every server process commits; with SQLite,
+        those of this process. A watcher that falls 1,000 events behind misses the oldest.
         """
         queue: asyncio.Queue[dict[str, Any]] = asyncio.Queue(maxsize=1000)
         entry = (session, queue)
         self._watchers.add(entry)
+        self._listen()
         try:
             while True:
                 yield await queue.get()
         finally:
             self._watchers.discard(entry)
+            if not self._watchers and self._listener is not None:
+                self._listener.cancel()
+                self._listener = None
 
-    def _publish(self, session: str, event: dict[str, Any]) -> None:
+    def _listen(self) -> None:
+        """Relay other processes' events to this process's watchers (stores that can)."""
+        listen = getattr(self.store, "listen", None)
+        if listen is None or self._listener is not None:
+            return
+
+        async def relay() -> None:
+            async for item in listen():
+                if item.get("origin") != self._origin and "session" in item:
+                    self._deliver(str(item["session"]), item.get("event", {}))
+
+        self._listener = asyncio.create_task(relay())
+
+    def _deliver(self, session: str, event: dict[str, Any]) -> None:
         for wanted, queue in tuple(self._watchers):
             if wanted is None or wanted == session:
                 if queue.full():
                     queue.get_nowait()
                 queue.put_nowait({"session": session, "event": event})
+
+    def _publish(self, session: str, event: dict[str, Any]) -> None:
+        self._deliver(session, event)
 
     # -- the locked step ------------------------------------------------------------------
     async def _run(
@@ -330,7 +359,14 @@ class SessionService:
                 result.state["version"] = state["version"] + 1
                 try:
                     await self.store.commit(
-                        session, state["version"], result.state, log=result.log, turn=result.turn
+                        session,
+                        state["version"],
+                        result.state,
+                        log=result.log,
+                        turn=result.turn,
+                        event=None
+                        if result.event is None
+                        else self._relayed(session, result.event),
                     )
                 except Conflict:
                     self._cache.pop(session, None)
@@ -341,6 +377,10 @@ class SessionService:
                 self._publish(session, result.event)
             return result.reply, True
         raise WireError("session-busy", f"session `{session}` kept changing under this request")
+
+    def _relayed(self, session: str, event: dict[str, Any]) -> str:
+        """The event as the store relays it to other processes (committed with the step)."""
+        return dumps({"origin": self._origin, "session": session, "event": event})
 
     def _keep_state(self, session: str, state: dict[str, Any]) -> None:
         if len(self._states) >= CACHE_LIMIT:
@@ -503,7 +543,13 @@ class SessionService:
             )
             raise WireError(code, f"turn {turn} is neither pending nor completed: {expected}")
         conversation = self._conversation(state)
-        q = self.kb.question(pending["question"])
+        try:
+            q = self.kb.question(pending["question"])
+        except InputError:  # the server restarted on rules without it
+            raise WireError(
+                "unknown-question",
+                f"the pending question `{pending['question']}` is not in this server's rules",
+            ) from None
         if state["answer_window"] is not None:
             q = dataclasses.replace(q, answer_window=float(state["answer_window"]))
         turn_ = Turn(q, pending["speech"], pending["asked_at"], pending["turn"], state["id"])
@@ -665,8 +711,6 @@ class SessionService:
         }
         new_emotion = {**emotion, "snapshot": model.snapshot(), "score": score, "last_at": at}
         new = {**state, "emotion": new_emotion}
-        from empathy_rules.server._sqlite import dumps  # noqa: PLC0415
-
         event = {"type": "expression", **reply}
         return _Step(new, reply, [dumps(record)], None, event, model)
 

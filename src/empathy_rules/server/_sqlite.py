@@ -174,8 +174,10 @@ class SqliteStore:
         *,
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
+        event: str | None = None,
     ) -> None:
-        """State, turn record and log lines in one transaction, if the version still holds."""
+        """State, turn record and log lines in one transaction, if the version still holds
+        (``event`` is not relayed: SQLite's watchers are this process's)."""
         db = self.db
         with _errors():
             db.execute("BEGIN IMMEDIATE")

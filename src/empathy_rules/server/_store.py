@@ -61,10 +61,12 @@ class Store(Protocol):
         *,
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
+        event: str | None = None,
     ) -> None:
         """Atomically replace the state read at ``version`` (the new state carries
         ``version + 1``), store the turn's record and append the log lines; :class:`Conflict`
-        if the stored version is no longer ``version``."""
+        if the stored version is no longer ``version``. A store that relays events between
+        processes publishes ``event`` (JSON) with the commit; others ignore it."""
 
     async def turn(self, session: str, turn: int) -> dict[str, Any] | None:
         """The stored record of a completed turn, or None."""
