@@ -60,6 +60,7 @@ def test_public_api_is_pinned() -> None:
             "FeatureDomain",
             "Leaf",
             "LevelRow",
+            "LiveEmotion",
             "OnePlayerRules",
             "OnePlayerStep",
             "OnePlayerTrial",
@@ -67,6 +68,7 @@ def test_public_api_is_pinned() -> None:
             "Pull",
             "Split",
             "StateComponent",
+            "StepClock",
             "TugOfWarRules",
             "TugOfWarStep",
             "TugOfWarTrial",
@@ -74,6 +76,7 @@ def test_public_api_is_pinned() -> None:
             "Winner",
             "play_one_player",
             "play_tug_of_war",
+            "drive_live",
         ]
     )
 
