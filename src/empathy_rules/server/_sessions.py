@@ -14,6 +14,7 @@ import asyncio
 import builtins
 import dataclasses
 import io
+import json
 import secrets
 import time
 from collections.abc import AsyncIterator, Awaitable, Callable, Mapping, Sequence
@@ -157,8 +158,6 @@ class SessionService:
 
     async def log(self, who: Principal, session: str) -> builtins.list[dict[str, Any]]:
         """The session's logged records, in order (interaction components or emotion steps)."""
-        import json  # noqa: PLC0415
-
         await self._load(who, session)
         return [json.loads(line) for line in await self.store.log(session)]
 
@@ -197,7 +196,8 @@ class SessionService:
         said_at: float | None = None,
     ) -> dict[str, Any]:
         """Steps 2-5 for the pending ``turn``; a completed turn's stored record again."""
-        body = {"turn": turn, "utterance": utterance, "touches": list(touches), "said_at": said_at}
+        given = list(touches) if isinstance(touches, tuple) else touches
+        body = {"turn": turn, "utterance": utterance, "touches": given, "said_at": said_at}
         validate("answer", body)
 
         async def step(state: dict[str, Any]) -> _Step:
