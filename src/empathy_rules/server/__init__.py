@@ -15,11 +15,11 @@ if TYPE_CHECKING:
     from empathy_rules.server._app import CONFIG_ENV, app_from_env, create_app
     from empathy_rules.server._auth import Principal, new_token, token_hash
     from empathy_rules.server._config import ServerConfig
-    from empathy_rules.server._errors import CATALOGUE, WireError
+    from empathy_rules.server._errors import CATALOGUE, Conflict, WireError
     from empathy_rules.server._kinds import KINDS
     from empathy_rules.server._script import ScriptStep, SessionScript
     from empathy_rules.server._sessions import SessionService
-    from empathy_rules.server._store import Conflict, Store, default_store_url, open_store
+    from empathy_rules.server._store import Store, default_store_url, open_store
 
 __all__ = [
     "CATALOGUE",
@@ -55,7 +55,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "ScriptStep": "_script",
     "SessionScript": "_script",
     "SessionService": "_sessions",
-    "Conflict": "_store",
+    "Conflict": "_errors",
     "Store": "_store",
     "default_store_url": "_store",
     "open_store": "_store",

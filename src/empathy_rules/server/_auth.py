@@ -15,12 +15,9 @@ import time
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Literal
+from typing import Literal, Protocol
 
 from empathy_rules.server._errors import WireError
-
-if TYPE_CHECKING:
-    from empathy_rules.server._store import Store
 
 __all__ = [
     "ROLES",
@@ -102,6 +99,13 @@ class FailureLimiter:
             self._failures.pop(next(iter(self._failures)))
 
 
+class PrincipalSource(Protocol):
+    """Where principals are looked up by token hash (every :class:`Store` is one)."""
+
+    async def principal(self, token_hash: str) -> tuple[str, Principal] | None:
+        """``(stored hash, principal)`` of an active token, or None."""
+
+
 class Authenticator:
     """Turns a bearer token into a :class:`Principal` (cached for ``ttl`` seconds).
 
@@ -110,7 +114,7 @@ class Authenticator:
 
     def __init__(
         self,
-        store: Store,
+        store: PrincipalSource,
         *,
         limiter: FailureLimiter | None = None,
         ttl: float = 1.0,

@@ -10,7 +10,7 @@ from __future__ import annotations
 from types import MappingProxyType
 from typing import Any
 
-__all__ = ["CATALOGUE", "WireError", "error_body"]
+__all__ = ["CATALOGUE", "Conflict", "WireError", "error_body"]
 
 CATALOGUE: MappingProxyType[str, tuple[int, str]] = MappingProxyType(
     {
@@ -62,6 +62,11 @@ class WireError(Exception):
 
     def __repr__(self) -> str:
         return f"WireError({self.code!r}, {self.message!r}, {self.status})"
+
+
+class Conflict(Exception):
+    """A store's answer: the session changed since it was read (another process committed
+    first), or a new session's id is taken; the service runs the step again."""
 
 
 def error_body(code: str, message: str) -> dict[str, Any]:

@@ -26,9 +26,8 @@ from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
-from empathy_rules.server._errors import WireError
+from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._sqlite import LocalLocks, dumps
-from empathy_rules.server._store import Conflict
 
 __all__ = ["RedisStore"]
 

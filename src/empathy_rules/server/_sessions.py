@@ -25,12 +25,12 @@ from empathy_rules.emotion import EmotionModel
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import validate
-from empathy_rules.server._errors import WireError
+from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._rng import SmallRandom
 from empathy_rules.server._script import SECTION as SCRIPTS
 from empathy_rules.server._script import SessionScript
 from empathy_rules.server._sqlite import dumps
-from empathy_rules.server._store import Conflict, Store
+from empathy_rules.server._store import Store
 
 if TYPE_CHECKING:
     from empathy_rules import KnowledgeBase

@@ -26,8 +26,7 @@ from urllib.parse import parse_qs, unquote
 
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
-from empathy_rules.server._errors import WireError
-from empathy_rules.server._store import Conflict
+from empathy_rules.server._errors import Conflict, WireError
 
 __all__ = ["LocalLocks", "SqliteStore", "dumps"]
 

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
 from empathy_rules.errors import InputError
+from empathy_rules.server._errors import Conflict
 
 if TYPE_CHECKING:
     from empathy_rules.server._auth import Principal
@@ -24,10 +25,6 @@ if TYPE_CHECKING:
 __all__ = ["Conflict", "Store", "default_store_url", "open_store"]
 
 STORE_ENV = "EMPATHY_RULES_STORE"
-
-
-class Conflict(Exception):
-    """The session changed since it was read (another process committed first)."""
 
 
 class Store(Protocol):
