@@ -452,3 +452,44 @@ def test_a_slow_socket_is_closed_and_its_session_keeps_the_messages(web: Site) -
     conn, channel = web.client.portal.call(scenario)
     assert conn.closed and conn.slow and channel.socket is None
     assert len(channel.replay(0)) == SEND_QUEUE + 5  # nothing the session sent is lost
+
+
+_VALUES = (
+    st.none()
+    | st.booleans()
+    | st.integers(-5, 2**54)
+    | st.floats(-1e13, 1e13, allow_nan=False)
+    | st.text(max_size=4)
+    | st.sampled_from(["AFFIRMATIVE", "pcm16", "gray8", "head", ""])
+    | st.lists(st.integers(0, 3), max_size=2)
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(kind=st.sampled_from(CLIENT_TYPES), data=st.data())
+def test_the_quick_checks_accept_only_what_the_schemas_do(kind: str, data: st.DataObject) -> None:
+    from empathy_rules.server._live import _quick
+
+    quick = _quick(kind)
+    found = schema(f"live-{kind}")
+    names = [*found["properties"], "extra"]
+    fields = data.draw(st.dictionaries(st.sampled_from(names), _VALUES))
+    body = {**fields, "type": kind} if data.draw(st.booleans()) else fields
+    if quick is not None and quick(body):
+        assert jsonschema.Draft202012Validator(found).is_valid(body), body
+    required = [k for k in found["required"] if k not in ("type", "seq")]
+    valid = {"type": kind, "seq": 1, **{k: _example(found["properties"][k]) for k in required}}
+    if quick is not None and kind not in ("touch-samples", "hello"):
+        assert quick(valid), valid  # the quick check does pass good messages
+
+
+def _example(spec: dict[str, Any]) -> Any:
+    if "enum" in spec:
+        return spec["enum"][0]
+    kind = spec.get("type")
+    kind = kind[0] if isinstance(kind, list) else kind
+    return {
+        "string": "a" * max(1, spec.get("minLength", 0)),
+        "integer": spec.get("minimum", 1),
+        "number": spec.get("minimum", 8),
+    }.get(str(kind))

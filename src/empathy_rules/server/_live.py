@@ -24,6 +24,7 @@ import contextlib
 import functools
 import json
 import logging
+import math
 from collections import deque
 from collections.abc import Awaitable, Callable, Mapping
 from dataclasses import dataclass, field
@@ -605,6 +606,64 @@ def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
 
 
 _HOT: Mapping[str, Callable[[Mapping[str, Any]], bool]] = {"touch-samples": _touch_samples_ok}
+_SCALARS: Mapping[str, tuple[type, ...]] = {
+    "integer": (int,),
+    "number": (int, float),
+    "string": (str,),
+    "boolean": (bool,),
+    "null": (type(None),),
+}
+
+
+def _flat_check(schema: Mapping[str, Any]) -> Callable[[Mapping[str, Any]], bool] | None:
+    """A one-loop check for a message whose fields are all scalars (None for another shape):
+    exact types, bounds and lengths, the required fields, no unknown field. Strictness only
+    errs towards refusing (an integer written ``5.0``), and a refused message goes on to the
+    full check, so this never changes an answer, only its speed."""
+    rules: dict[str, tuple[tuple[type, ...], float, float, int, int, tuple[Any, ...] | None]] = {}
+    for name, spec in schema.get("properties", {}).items():
+        if set(spec) - {"type", "enum", "minimum", "maximum", "minLength", "maxLength",
+                        "description"}:  # fmt: skip
+            return None
+        kinds = spec.get("type", "string")
+        names = [kinds] if isinstance(kinds, str) else list(kinds)
+        if any(k not in _SCALARS for k in names):
+            return None
+        types = tuple(t for k in names for t in _SCALARS[k])
+        enum = tuple(spec["enum"]) if "enum" in spec else None
+        rules[name] = (
+            types,
+            spec.get("minimum", -math.inf),
+            spec.get("maximum", math.inf),
+            spec.get("minLength", 0),
+            spec.get("maxLength", 1 << 62),
+            enum,
+        )
+    required = frozenset(schema.get("required", ()))
+
+    def check(body: Mapping[str, Any]) -> bool:
+        if not required <= body.keys():
+            return False
+        for key, value in body.items():
+            rule = rules.get(key)
+            if rule is None or type(value) not in rule[0]:
+                return False
+            kind = type(value)
+            if kind is str:
+                if not rule[3] <= len(value) <= rule[4]:
+                    return False
+            elif kind is not bool and value is not None and not rule[1] <= value <= rule[2]:
+                return False
+            if rule[5] is not None and value not in rule[5]:
+                return False
+        return True
+
+    return check
+
+
+@functools.cache
+def _quick(kind: str) -> Callable[[Mapping[str, Any]], bool] | None:
+    return _HOT.get(kind) or _flat_check(_schema(kind))
 
 
 def check_message(kind: str, body: Mapping[str, Any]) -> None:
@@ -613,8 +672,8 @@ def check_message(kind: str, body: Mapping[str, Any]) -> None:
     A compiled check answers yes or no in microseconds; only a failing message is handed to
     ``jsonschema`` for the words of its error.
     """
-    hot = _HOT.get(kind)
-    if hot is not None and hot(body):
+    quick = _quick(kind)
+    if quick is not None and quick(body):
         return
     if _fast(kind)(body):
         return
