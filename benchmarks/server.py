@@ -9,7 +9,7 @@ load on Redis with one server process and with two, and a closed-loop run (turns
 on each for the throughput and how it scales. Everything runs on 127.0.0.1 and stops by
 itself (bounded robots, seconds and turns). Prints JSON.
 
-    python benchmarks/server.py [--robots 1000] [--seconds 30] [--chunk 0.1] [--skip-redis]
+    python benchmarks/server.py [--robots 1000] [--seconds 30] [--chunk 0.25] [--skip-redis]
 """
 
 from __future__ import annotations
@@ -235,6 +235,7 @@ async def load(url: str, tokens: list[str], args: argparse.Namespace, closed_loo
                pid: int) -> dict[str, Any]:  # fmt: skip
     """Run the robots; latency, CPU and memory figures."""
     idle_cpu, idle_rss = usage(pid)
+    own0 = time.process_time()
     robots = [Robot(i, t) for i, t in enumerate(tokens)]
     ramp = time.monotonic()
     stop = ramp + args.ramp + args.seconds
@@ -251,6 +252,7 @@ async def load(url: str, tokens: list[str], args: argparse.Namespace, closed_loo
     results = await asyncio.gather(*tasks, return_exceptions=True)
     elapsed = time.monotonic() - measured
     cpu1, rss = usage(pid)
+    own = time.process_time() - own0
     turns = sorted(t for r in robots for t in r.turns)
     errors: dict[str, int] = {}
     for r in robots:
@@ -269,6 +271,11 @@ async def load(url: str, tokens: list[str], args: argparse.Namespace, closed_loo
         "touch_samples_per_s": round(sum(r.sent_samples for r in robots) / (elapsed + args.ramp)),
         "server_cpu_cores": round((cpu1 - cpu0) / elapsed, 3),
         "server_cpu_per_robot_pct_of_core": round(100 * (cpu1 - cpu0) / elapsed / len(robots), 4),
+        "server_cpu_ms_per_turn_with_its_samples": (
+            round(1000 * (cpu1 - cpu0) / len(turns), 3) if turns else None
+        ),
+        "load_generator_cpu_cores": round(own / (elapsed + args.ramp), 3),
+        "machine_load_average_1min": round(os.getloadavg()[0], 2),
         "server_rss_mib": round(rss / 2**20, 1),
         "server_rss_per_robot_kib": round((rss - idle_rss) / len(robots) / 1024, 1),
         "idle_server_cpu_s": round(idle_cpu, 2),
@@ -316,7 +323,7 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=30.0, help="measured seconds per run")
     parser.add_argument("--ramp", type=float, default=10.0, help="seconds to connect the robots")
     parser.add_argument("--period", type=float, default=2.0, help="seconds between turns")
-    parser.add_argument("--chunk", type=float, default=0.1, help="seconds of samples a message")
+    parser.add_argument("--chunk", type=float, default=0.25, help="seconds of samples a message")
     parser.add_argument("--closed-robots", type=int, default=50, help="robots of the closed loop")
     parser.add_argument("--skip-redis", action="store_true")
     args = parser.parse_args()
@@ -325,6 +332,9 @@ def main() -> None:
     inproc = in_process_turn()
     report: dict[str, Any] = {
         "machine_cpus": os.cpu_count(),
+        "machine_load_average_1min_at_start": round(os.getloadavg()[0], 2),
+        "chunk_s": args.chunk,
+        "period_s": args.period,
         "in_process_turn_ms": round(1000 * inproc, 4),
         "target_p99_ms": 50.0,
     }
