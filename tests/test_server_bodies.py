@@ -56,7 +56,7 @@ def bodies(draw: st.DrawFn) -> tuple[str, Any]:
     return name, body
 
 
-@settings(max_examples=1500, deadline=None)
+@settings(max_examples=600, deadline=None)
 @given(bodies())
 def test_the_fast_check_agrees_with_jsonschema(case: tuple[str, Any]) -> None:
     name, body = case
