@@ -325,6 +325,39 @@ def test_a_client_that_vanishes_mid_body_changes_nothing(tmp_path: Path) -> None
     assert not [m for m in sent if m.get("status") == 500]
 
 
+def test_a_slow_body_is_408_and_the_server_goes_on(tmp_path: Path) -> None:
+    import asyncio
+
+    from empathy_rules.server import ServerConfig, create_app, open_store
+    from tests.server_support import add_principals
+
+    url = f"sqlite:///{tmp_path / 'slow.sqlite3'}"
+    tokens = add_principals(url, r1="robot")
+    app = create_app(load_default(), open_store(url), config=ServerConfig(body_timeout=0.2))
+    sent: list[dict[str, object]] = []
+    first: list[dict[str, object]] = [{"type": "http.request", "body": b"{", "more_body": True}]
+
+    async def receive() -> dict[str, object]:
+        if first:
+            return first.pop()
+        await asyncio.sleep(30)  # the rest never comes
+        return {"type": "http.disconnect"}
+
+    async def send(message: dict[str, object]) -> None:
+        sent.append(message)
+
+    scope = {
+        "type": "http", "method": "POST", "path": "/v1/sessions", "raw_path": b"/v1/sessions",
+        "query_string": b"", "root_path": "", "scheme": "http", "http_version": "1.1",
+        "headers": [(b"authorization", f"Bearer {tokens['r1']}".encode())],
+        "client": ("127.0.0.1", 5000), "server": ("127.0.0.1", 8765),
+    }  # fmt: skip
+    asyncio.run(asyncio.wait_for(app(scope, receive, send), 10))  # type: ignore[arg-type]
+    assert [m["status"] for m in sent if m["type"] == "http.response.start"] == [408]
+    body = json.loads(b"".join(m.get("body", b"") for m in sent if "body" in m))  # type: ignore[misc]
+    assert body["error"]["code"] == "request-timeout"
+
+
 def test_the_sqlite_store_is_private_to_its_owner(tmp_path: Path) -> None:
     import stat
 

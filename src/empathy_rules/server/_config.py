@@ -23,6 +23,8 @@ class ServerConfig:
     workers: int = 1
     max_body: int = 64 * 1024
     """Largest accepted request body in bytes (``body-too-large`` above)."""
+    body_timeout: float = 10.0
+    """Seconds a request body may take to arrive (``request-timeout`` after)."""
     auth_failures: int = 10
     """Failed authentications per client address ..."""
     auth_window: float = 60.0

@@ -27,6 +27,7 @@ CATALOGUE: MappingProxyType[str, tuple[int, str]] = MappingProxyType(
         "script-finished": (409, "the session's script has no question left"),
         "session-closed": (409, "the session was closed"),
         "wrong-kind": (409, "a conversation request on an emotion-game session, or the reverse"),
+        "request-timeout": (408, "the body did not arrive within the server's time limit"),
         "body-too-large": (413, "the body is larger than the server's limit"),
         "invalid-field": (422, "a field has the wrong type, range or shape"),
         "unknown-field": (422, "a field the message does not define"),

@@ -6,6 +6,7 @@ Dependencies come from ``request.app.state`` (set by :func:`create_app`): ``sess
 
 from __future__ import annotations
 
+import asyncio
 import json
 from importlib import resources
 from typing import Any
@@ -59,6 +60,18 @@ async def read_body(request: Request, name: str) -> dict[str, Any]:
     declared = request.headers.get("content-length")
     if declared is not None and declared.isdigit() and int(declared) > limit:
         raise WireError("body-too-large", f"the body is over the limit of {limit} bytes")
+    seconds: float = request.app.state.config.body_timeout
+    try:
+        async with asyncio.timeout(seconds):
+            data = await _read(request, limit)
+    except TimeoutError:
+        raise WireError(
+            "request-timeout", f"the body did not arrive within {seconds:g} s"
+        ) from None
+    return validate(name, parse_json(data))
+
+
+async def _read(request: Request, limit: int) -> bytes:
     chunks: list[bytes] = []
     size = 0
     async for chunk in request.stream():
@@ -66,7 +79,7 @@ async def read_body(request: Request, name: str) -> dict[str, Any]:
         if size > limit:
             raise WireError("body-too-large", f"the body is over the limit of {limit} bytes")
         chunks.append(chunk)
-    return validate(name, parse_json(b"".join(chunks)))
+    return b"".join(chunks)
 
 
 def _session(request: Request) -> str:
