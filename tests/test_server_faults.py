@@ -19,6 +19,7 @@ import pytest
 httpx = pytest.importorskip("httpx")
 pytest.importorskip("uvicorn")
 
+from empathy_rules import EmotionModel, load_default  # noqa: E402
 from tests.server_support import (  # noqa: E402
     Uvicorn,
     add_principals,
@@ -30,6 +31,10 @@ from tests.server_support import (  # noqa: E402
 
 pytestmark = pytest.mark.slow
 HEAD = "REQUEST/TOUCH/HEAD"
+FEATURES = [
+    {"facing": i % 3 != 0, "pitch_variance": 20.0 + 7 * i, "face_motion_variance": 0.4 + 0.1 * i}
+    for i in range(6)
+]
 
 
 def _log(base: str, token: str, sid: str) -> list[dict[str, Any]]:
@@ -85,6 +90,9 @@ def test_kill_9_mid_session_then_restart_resumes_every_session(tmp_path: Path) -
             busy = [
                 client.post("/v1/sessions", json={"seed": i}).json()["session"] for i in range(4)
             ]
+            game = client.post("/v1/sessions", json={"kind": "emotion-game"}).json()["session"]
+            for features in FEATURES[:5]:
+                client.post(f"/v1/sessions/{game}/emotion", json={"features": features})
         robots = [Robot(server.url, tokens["r1"], sid) for sid in busy]
         for robot in robots:
             robot.start()
@@ -109,6 +117,12 @@ def test_kill_9_mid_session_then_restart_resumes_every_session(tmp_path: Path) -
                 )
                 client.post(f"/v1/sessions/{reference}/answer", json={"turn": turn})
             assert [s["speech"] for s in (*spoken, third)] == [e["speech"] for e in expected]
+            # the emotion state resumes where it was: step 5 as an uninterrupted model has it
+            after = client.post(f"/v1/sessions/{game}/emotion", json={"features": FEATURES[5]})
+            model = EmotionModel(load_default().section("emotion-models")["default"])
+            expected_step = [model.step(f) for f in FEATURES][-1]
+            assert after.json()["step"] == 5
+            assert after.json()["state"] == pytest.approx(expected_step.state)
         for robot in robots:
             done = _exactly_once(_log(server.url, tokens["r1"], robot.sid))
             assert set(robot.received) <= done  # every reply that left is logged
