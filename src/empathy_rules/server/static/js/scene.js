@@ -1,7 +1,7 @@
 // The simulated robot's world (paper 001 §4.1): the robot approaches and withdraws on a floor
 // seen from the participant's place; in Tug of War it stands on the rope between two players.
 
-import { drawFace, el } from "./faces.js";
+import { FACES, drawFace, el } from "./faces.js";
 
 const W = 1000;
 const H = 600;
@@ -16,6 +16,11 @@ function drawRobot(parent, level, showFace) {
   const head = el("g", { transform: "translate(0 -360) scale(0.98)" }, robot);
   head.appendChild(drawFace(level, { hidden: !showFace }));
   return robot;
+}
+
+function describe(level, showFace) {
+  const mood = level > 0 ? "comes closer" : level < 0 ? "backs away" : "stays where it is";
+  return showFace ? `the robot looks ${FACES[level]} and ${mood}` : `the robot ${mood}`;
 }
 
 /** One-player scene: distance 0 is at the participant, `far` is the back of the room. */
@@ -51,6 +56,7 @@ export class RoomScene {
       this.inner = el("g", {}, this.holder);
       drawRobot(this.inner, level, this.showFace);
       this.level = level;
+      this.svg.setAttribute("aria-label", describe(level, this.showFace));
     }
     this.holder.setAttribute("transform", `translate(${W * 0.56} ${y}) scale(${scale.toFixed(3)})`);
     this.holder.dataset.distance = String(Math.round(distance * 10) / 10);
@@ -91,6 +97,7 @@ export class RopeScene {
       this.inner = el("g", {}, this.holder);
       drawRobot(this.inner, level, this.showFace);
       this.level = level;
+      this.svg.setAttribute("aria-label", describe(level, this.showFace));
     }
     this.holder.setAttribute("transform", `translate(${x.toFixed(1)} 462) scale(0.55)`);
     this.holder.dataset.position = String(Math.round(p * 10) / 10);
