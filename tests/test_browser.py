@@ -304,6 +304,7 @@ def press(driver: Any, position: str, seconds: float = 0.5) -> None:
     ActionChains(driver).click_and_hold(zone).pause(seconds).release().perform()
 
 
+@pytest.mark.slow
 def test_touch_robot_head_left_hand_and_waiting(
     server: LiveServer, browsers: list[Any], tmp_path: Path
 ) -> None:
