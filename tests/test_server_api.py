@@ -277,6 +277,7 @@ def test_health_metrics_profile_and_openapi(web: Site) -> None:
     assert 'empathy_rules_errors_total{code="turn-out-of-order"} 1' in text
     assert 'empathy_rules_operation_seconds_bucket{operation="answer",le="+Inf"} 1' in text
     assert "empathy_rules_open_sessions 1" in text
+    assert 'empathy_rules_http_request_seconds_count{endpoint="answer"} 3' in text
     profile = web.get("/v1/profile").json()
     assert {s["id"] for s in profile["touch"]["sensors"]} >= {"head", "left-hand"}
     api = web.client.get("/v1/openapi.json").json()

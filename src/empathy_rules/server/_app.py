@@ -13,6 +13,7 @@ import importlib
 import json
 import logging
 import os
+import time
 from collections.abc import AsyncIterator, Callable
 from typing import TYPE_CHECKING, Any
 
@@ -123,8 +124,12 @@ class _Guard:
                 started = True
             await send(message)
 
+        begun = time.perf_counter()
         try:
             await self.app(scope, receive, tracked)
+            if scope["type"] == "http":
+                endpoint = getattr(scope.get("endpoint"), "__name__", "unrouted")
+                self.metrics.request(endpoint, time.perf_counter() - begun)
         except ClientDisconnect:  # the client left mid-body: nobody to answer, nothing applied
             return
         except Exception:

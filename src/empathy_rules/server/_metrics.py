@@ -1,4 +1,4 @@
-"""Prometheus text exposition, hand-written: turns, latency histogram, open sessions, errors.
+"""Prometheus text exposition, hand-written: turns, latency histograms, open sessions, errors.
 
 Counts are this process's; a scrape of each process (or summing in Prometheus) gives the
 whole deployment. ``open sessions`` is read from the store, so every process reports the same.
@@ -9,12 +9,43 @@ from __future__ import annotations
 import bisect
 from collections import Counter
 
-__all__ = ["BUCKETS", "Metrics"]
+__all__ = ["BUCKETS", "Histogram", "Metrics"]
 
 BUCKETS = (0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5)
 """Latency histogram upper bounds (seconds)."""
 
 TURN_OPERATIONS = frozenset({"answer", "wizard"})
+
+
+class Histogram:
+    """One histogram family: bucket counts and sums per label value."""
+
+    def __init__(self, name: str, label: str, help_text: str) -> None:
+        self.name, self.label, self.help = name, label, help_text
+        self._buckets: dict[str, list[int]] = {}
+        self._sums: dict[str, float] = {}
+
+    def observe(self, value: str, seconds: float) -> None:
+        """Count one observation."""
+        counts = self._buckets.get(value)
+        if counts is None:
+            counts = self._buckets[value] = [0] * (len(BUCKETS) + 1)
+        counts[bisect.bisect_left(BUCKETS, seconds)] += 1
+        self._sums[value] = self._sums.get(value, 0.0) + seconds
+
+    def render(self) -> list[str]:
+        """The family's lines (cumulative buckets, sum, count)."""
+        out = [f"# HELP {self.name} {self.help}", f"# TYPE {self.name} histogram"]
+        for value in sorted(self._buckets):
+            where = f'{self.label}="{value}"'
+            total = 0
+            for bound, count in zip((*BUCKETS, float("inf")), self._buckets[value], strict=True):
+                total += count
+                le = "+Inf" if bound == float("inf") else repr(bound)
+                out.append(f'{self.name}_bucket{{{where},le="{le}"}} {total}')
+            out.append(f"{self.name}_sum{{{where}}} {self._sums[value]:.6f}")
+            out.append(f"{self.name}_count{{{where}}} {total}")
+        return out
 
 
 class Metrics:
@@ -25,8 +56,16 @@ class Metrics:
         self.errors: Counter[str] = Counter()
         self.turns = 0
         self.steps = 0
-        self._buckets: dict[str, list[int]] = {}
-        self._sums: dict[str, float] = {}
+        self.service = Histogram(
+            "empathy_rules_operation_seconds",
+            "operation",
+            "Time in the session service (lock, engine, commit), by operation.",
+        )
+        self.http = Histogram(
+            "empathy_rules_http_request_seconds",
+            "endpoint",
+            "Time from a request's arrival to its reply's end, by endpoint.",
+        )
 
     def observe(self, operation: str, seconds: float, error: str | None) -> None:
         """Count one operation of the session service (and its error code, if any)."""
@@ -38,11 +77,11 @@ class Metrics:
             self.turns += 1
         elif operation == "emotion":
             self.steps += 1
-        counts = self._buckets.get(operation)
-        if counts is None:
-            counts = self._buckets[operation] = [0] * (len(BUCKETS) + 1)
-        counts[bisect.bisect_left(BUCKETS, seconds)] += 1
-        self._sums[operation] = self._sums.get(operation, 0.0) + seconds
+        self.service.observe(operation, seconds)
+
+    def request(self, endpoint: str, seconds: float) -> None:
+        """Count one HTTP request's time."""
+        self.http.observe(endpoint, seconds)
 
     def error(self, code: str) -> None:
         """Count an error the HTTP layer answered (auth, bad JSON, unknown route ...)."""
@@ -57,26 +96,8 @@ class Metrics:
             "# HELP empathy_rules_emotion_steps_total Emotion model steps.",
             "# TYPE empathy_rules_emotion_steps_total counter",
             f"empathy_rules_emotion_steps_total {self.steps}",
-            "# HELP empathy_rules_operation_seconds Time in the session service, by operation.",
-            "# TYPE empathy_rules_operation_seconds histogram",
-        ]
-        for operation in sorted(self._buckets):
-            total = 0
-            for bound, count in zip(
-                (*BUCKETS, float("inf")), self._buckets[operation], strict=True
-            ):
-                total += count
-                le = "+Inf" if bound == float("inf") else repr(bound)
-                out.append(
-                    f'empathy_rules_operation_seconds_bucket{{operation="{operation}",le="{le}"}} '
-                    f"{total}"
-                )
-            out.append(
-                f'empathy_rules_operation_seconds_sum{{operation="{operation}"}} '
-                f"{self._sums[operation]:.6f}"
-            )
-            out.append(f'empathy_rules_operation_seconds_count{{operation="{operation}"}} {total}')
-        out += [
+            *self.service.render(),
+            *self.http.render(),
             "# HELP empathy_rules_errors_total Requests answered with an error, by code.",
             "# TYPE empathy_rules_errors_total counter",
         ]
