@@ -18,10 +18,10 @@ pytest.importorskip("websockets")
 import uvicorn
 
 from empathy_rules import load_default
-from empathy_rules.client import AsyncRobotClient, ClientError, RobotClient, live_url
+from empathy_rules.client import AsyncRobotClient, ClientError, LiveSocket, RobotClient, live_url
 from empathy_rules.server import ServerConfig, create_app, open_store
 from tests.conftest import RunCli
-from tests.server_support import add_principals, free_port
+from tests.server_support import add_principals, free_port, needs_redis, redis_server
 
 HEAD = "REQUEST/TOUCH/HEAD"
 
@@ -147,3 +147,52 @@ def test_robot_sim_plays_a_conversation_and_a_game(
     assert out.count("step ") >= 9
     code, _, err = cli("robot-sim", "--url", served.url, "--token", "wrong")
     assert code == 1 and "unauthorized" in err
+
+
+@contextlib.contextmanager
+def serving_store(store: str) -> Iterator[Served]:
+    """The app on its own uvicorn thread over an existing store URL."""
+    app = create_app(load_default(), open_store(store), config=ServerConfig())
+    port = free_port()
+    server = uvicorn.Server(
+        uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on")
+    )
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    deadline = time.monotonic() + 20
+    while not server.started:
+        if time.monotonic() > deadline or not thread.is_alive():
+            raise RuntimeError("uvicorn did not start")
+        time.sleep(0.02)
+    try:
+        yield Served(f"http://127.0.0.1:{port}", {}, app)
+    finally:
+        server.should_exit = True
+        thread.join(20)
+
+
+@needs_redis
+def test_a_robot_resumes_its_live_session_on_another_server_process(tmp_path: Path) -> None:
+    """Scale-out: the socket drops from one server, the robot resumes on another on Redis."""
+    with redis_server(tmp_path) as redis:
+        tokens = add_principals(redis.url, r1="robot")
+        with serving_store(redis.url) as one, serving_store(redis.url) as two:
+            first = LiveSocket(one.url, tokens["r1"])
+            first.connect(create={"answer_window": 30, "seed": 3})
+            say = first.ask(HEAD)
+            touched = first.send("touch", position="head")
+            first.drop()  # gone mid-turn; the next connection lands on the other process
+            again = LiveSocket(two.url, tokens["r1"])
+            again.numbers = first.numbers  # the robot keeps its numbering
+            welcome = again.connect(resume=True)
+            assert welcome["resumed"] is True and welcome["pending"]["turn"] == say["turn"]
+            # an open turn's inputs live in the process that took them: this one did not
+            assert welcome["last_client_seq"] < touched
+            again.send("touch", position="head")
+            reply = again.text("Yes, of course.")
+            again.close()
+            assert reply is not None and reply["turn"] == say["turn"]
+            assert reply["answer"] == "AFFIRMATIVE"
+            log = RobotClient(two.url, tokens["r1"]).log(str(first.session))
+    elements = [r["element"] for r in log]
+    assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
