@@ -63,7 +63,7 @@ def test_the_window_closes_on_the_clock_as_non_touched_silence() -> None:
     response = driver.poll()
     assert response is not None
     assert response.touch is er.TouchAttribute.NON_TOUCHED
-    assert response.decision.utterance is None
+    assert response.trace.utterance is None
 
 
 def test_a_late_answer_is_silence_and_the_record_says_so() -> None:

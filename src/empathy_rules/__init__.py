@@ -24,9 +24,23 @@ if TYPE_CHECKING:
     )
     from empathy_rules.attributes import AnswerAttribute, TouchAttribute
     from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
-    from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch, Turn
+    from empathy_rules.dialogue import (
+        Conversation,
+        InteractionLogWriter,
+        Response,
+        TestRun,
+        Touch,
+        Turn,
+        run_tests,
+    )
     from empathy_rules.emotion import EmotionModel, Expression
-    from empathy_rules.errors import EmpathyRulesError, InputError, RuleSetError, UnknownNameError
+    from empathy_rules.errors import (
+        EmpathyRulesError,
+        InputError,
+        MissingExtraError,
+        RuleSetError,
+        UnknownNameError,
+    )
     from empathy_rules.knowledge import (
         Checks,
         ConceptHierarchy,
@@ -47,15 +61,17 @@ __all__ = [
     "EmpathyRulesError",
     "Expression",
     "InputError",
-    "InteractionLog",
+    "InteractionLogWriter",
     "Kind",
     "KindRegistry",
     "KnowledgeBase",
     "LoadLimits",
+    "MissingExtraError",
     "Response",
     "RuleSetError",
     "Severity",
     "SourceLocation",
+    "TestRun",
     "Touch",
     "TouchAttribute",
     "Turn",
@@ -66,6 +82,7 @@ __all__ = [
     "default_kinds",
     "load",
     "load_default",
+    "run_tests",
 ]
 
 _WHERE: dict[str, str | tuple[str, str]] = {
@@ -77,11 +94,15 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "EmpathyRulesError": "errors",
     "InputError": "errors",
     "RuleSetError": "errors",
+    "MissingExtraError": "errors",
     "UnknownNameError": "errors",
     "Conversation": "dialogue",
-    "InteractionLog": "dialogue",
+    "InteractionLogWriter": "dialogue",
+    "InteractionLog": ("dialogue", "InteractionLog"),  # deprecated: InteractionLogWriter
     "Response": "dialogue",
+    "TestRun": "dialogue",
     "Touch": "dialogue",
+    "run_tests": "dialogue",
     "Turn": "dialogue",
     "EmotionModel": "emotion",
     "Expression": "emotion",

@@ -15,11 +15,10 @@ import random
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
-from empathy_rules._frozen import positional_constructor
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
-from empathy_rules.dialogue._log import InteractionLog
+from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
@@ -30,10 +29,10 @@ from empathy_rules.dialogue._touch import (
     normalise_touches,
     read_touches,
 )
-from empathy_rules.dialogue._trace import CellChoice, Renderer, Trace
+from empathy_rules.dialogue._trace import Renderer, Trace
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import Cell, ConditionalQuestion, Reply, Winner, did_you_mean
-from empathy_rules.language import meaning as language_meaning
+from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, Reply, did_you_mean
+from empathy_rules.language import Language, language
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge import CompiledRuleSet
@@ -44,7 +43,7 @@ __all__ = ["Conversation", "Response", "Turn"]
 SPEECH_ORDERS = ("random", "cycle")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Turn:
     """Step 1 done: the robot asked ``speech`` (SPEECH(c_qi)) at ``asked_at``."""
 
@@ -60,30 +59,7 @@ class Turn:
         return (self.asked_at, self.asked_at + self.question.answer_window)
 
 
-class _Decision(NamedTuple):
-    """What ``_decide`` found; the :class:`Trace` is built from it only when someone asks."""
-
-    policy: str
-    question: str
-    step: str
-    utterance: str | None
-    late: bool
-    meaning: Meaning | None
-    answer: AnswerAttribute | None
-    touch: TouchReading | None
-    cell: Cell | None
-    table: str | None
-    chosen: str
-    variant: int | None
-    gir: bool
-    reply: str
-    action_spec: Reply | None
-    utterance_spec: Reply | None
-    policy_text: str | None
-    renderer: Renderer
-
-
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Response:
     """The robot's reply r for one turn, with the attributes and the trace behind it."""
 
@@ -96,43 +72,15 @@ class Response:
     touched: str | None
     policy: str
     wizard: bool
-    decision: _Decision = field(repr=False, compare=False)
-
-    @functools.cached_property
-    def trace(self) -> Trace:
-        """Every decision behind this reply (built on first use)."""
-        d = self.decision
-        cell = d.cell
-        return Trace(
-            policy=d.policy,
-            question=d.question,
-            step=d.step,
-            utterance=d.utterance,
-            late=d.late,
-            meaning=d.meaning,
-            answer=d.answer,
-            touch=d.touch,
-            cell=None
-            if cell is None
-            else CellChoice(
-                d.table, cell.answer, cell.touch, cell.use.value, cell.case, cell.explicit
-            ),
-            chosen=d.chosen,
-            variant=d.variant,
-            gir=d.gir,
-            reply=d.reply,
-            action_spec=d.action_spec,
-            utterance_spec=d.utterance_spec,
-            policy_text=d.policy_text,
-            renderer=d.renderer,
-        )
+    trace: Trace = field(repr=False, compare=False)
+    """Every decision behind this reply."""
 
     def to_json(self) -> dict[str, Any]:
         """The ``respond --json`` record."""
         return {
             "question": self.turn.question.id,
             "speech": self.turn.speech,
-            "utterance": self.decision.utterance,
+            "utterance": self.trace.utterance,
             "answer": None if self.answer is None else self.answer.value,
             "touch": None if self.touch is None else self.touch.value,
             "touched": self.touched,
@@ -148,16 +96,13 @@ class Response:
         }
 
 
-_response = positional_constructor(Response)
-
-
 class Conversation:
     """One robot–human session over a shared knowledge base.
 
     ``policy`` names a policy of the rule set (``combined``, ``tbc``, ``dbc`` in the default).
     ``clock`` returns seconds (tests pass a fake clock and never sleep). ``rng`` or ``seed``
     picks SPEECH variants when ``speech_order`` is ``random``; ``cycle`` takes them in order.
-    ``log`` is an :class:`InteractionLog`, a path (``str`` or ``os.PathLike``) to append JSON
+    ``log`` is an :class:`InteractionLogWriter`, a path (``str`` or ``os.PathLike``) to append JSON
     Lines records to, or a text stream with ``write``.
     ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
     A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
@@ -173,7 +118,7 @@ class Conversation:
         rng: random.Random | None = None,
         seed: int | None = None,
         speech_order: str = "random",
-        log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
+        log: InteractionLogWriter | str | os.PathLike[str] | TextIO | None = None,
         session: str = "session",
         wizard: bool = False,
     ) -> None:
@@ -194,7 +139,11 @@ class Conversation:
         self.speech_order = speech_order
         self.session = session
         self.wizard = wizard
-        self.log = log if log is None or isinstance(log, InteractionLog) else InteractionLog(log)
+        self.log = (
+            log
+            if log is None or isinstance(log, InteractionLogWriter)
+            else InteractionLogWriter(log)
+        )
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
@@ -209,6 +158,11 @@ class Conversation:
         Read on the first touch, so a speech-only conversation never compiles device profiles.
         """
         return TouchPositions.of(self.kb)
+
+    @functools.cached_property
+    def _language(self) -> Language:
+        """The rule set's language (compiled on the first utterance, then looked up once)."""
+        return language(self.kb)
 
     # -- state (for a server's store) --------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
@@ -238,7 +192,7 @@ class Conversation:
         *,
         clock: Callable[[], float] = time.monotonic,
         rng: random.Random | None = None,
-        log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
+        log: InteractionLogWriter | str | os.PathLike[str] | TextIO | None = None,
     ) -> Conversation:
         """The conversation a :meth:`snapshot` describes; ``rng`` is a generator of the
         snapshot's class to load the state into (default :class:`random.Random`)."""
@@ -305,7 +259,7 @@ class Conversation:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
         heard = None if late else utterance
-        meaning = language_meaning(self.kb, heard or "") if self.policy.speech else None
+        meaning = self._language.engine.meaning(heard or "") if self.policy.speech else None
         answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:
@@ -411,7 +365,7 @@ class Conversation:
         if answer is not None and reading is not None:
             cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
             action, spoken = cell.action, cell.utterance
-            if cell.use is Winner.ACTION and action is not None:
+            if cell.use is PriorityChoice.ACTION and action is not None:
                 chosen = "action"
                 text, variant, gir = render(action)
             else:
@@ -426,7 +380,7 @@ class Conversation:
             attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
             policy_text = text = self.policy.touch_replies[attribute].render(render.values)
             chosen, step, variant, gir = "policy", "TOUCH-ONLY", None, False
-        decision = _Decision(
+        trace = Trace(
             self.policy.name,
             q.id,
             "WIZARD" if wizard else step,
@@ -446,7 +400,7 @@ class Conversation:
             policy_text,
             render,
         )
-        return _response(
+        return Response(
             turn,
             text,
             answer,
@@ -456,7 +410,7 @@ class Conversation:
             None if reading is None else reading.touched,
             self.policy.name,
             wizard,
-            decision,
+            trace,
         )
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:

@@ -20,7 +20,7 @@ import time
 from collections.abc import AsyncIterator, Awaitable, Callable, Mapping, Sequence
 from typing import IO, TYPE_CHECKING, Any, cast
 
-from empathy_rules.dialogue import Conversation, InteractionLog, Touch, Turn
+from empathy_rules.dialogue import Conversation, InteractionLogWriter, Touch, Turn
 from empathy_rules.emotion import EmotionModel
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
@@ -56,9 +56,9 @@ class _Lines(io.TextIOBase):
         return len(text)
 
 
-def _log_into(lines: _Lines) -> InteractionLog:
+def _log_into(lines: _Lines) -> InteractionLogWriter:
     """An interaction log that writes into ``lines`` (committed with the step's state)."""
-    return InteractionLog(cast("IO[str]", lines), durable=False)
+    return InteractionLogWriter(cast("IO[str]", lines), durable=False)
 
 
 @dataclasses.dataclass
