@@ -13,15 +13,18 @@ from empathy_rules.experiments import (
     EXAMPLE_MEASURES,
     EXAMPLES,
     analyse_questionnaire,
+    analyse_survey,
     box_plots,
     example_file,
     example_reference,
     measure_interactions,
     measure_recognition,
     plot_report,
+    plot_survey,
     read_annotations,
     read_interaction_logs,
     read_responses,
+    read_survey,
     read_trials,
     render,
     simulate_study,
@@ -36,6 +39,7 @@ _FILES = {
     "interactions": ("interactions/sessions.jsonl", "interactions/annotations.csv"),
     "recognition": ("recognition/sessions.jsonl", "recognition/annotations.csv"),
     "anova": ("trials.csv", None),
+    "survey": ("survey.csv", None),
 }
 
 
@@ -116,6 +120,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
     a.add_argument("--trials-per-behaviour", type=int, default=3, help="trials each (3)")
     a.add_argument("--seconds", type=float, default=None, help="seconds per trial (the game's)")
     a.add_argument("--seed", type=int, default=0, help="seed of the simulation (0)")
+    a.add_argument(
+        "--learner",
+        default="default",
+        help="simulated participants who learn (an emotion-participants entry; default: "
+        "default), or `none` for participants who aim from the start",
+    )
+    v = measures.add_parser(
+        "survey", help="answers to a closing survey: counts per group, exact and chi-square tests"
+    )
+    v.add_argument("answers", nargs="?", help="CSV: participant, feedback, question, answer")
+    v.add_argument("--survey", default="paper-001", help="survey name (default: paper-001)")
     for name, sub in measures.choices.items():
         _common(sub)
         sub.add_argument(
@@ -165,80 +180,125 @@ def _usage(err: TextIO, message: str) -> int:
     return 2
 
 
+def _survey(args: argparse.Namespace, example: str | None) -> Any:
+    if (args.answers is None) == (example is None):
+        raise InputError("give a survey answers CSV or --example, not both")
+    surveys = _kb(args).surveys
+    if args.survey not in surveys:
+        raise InputError(f"unknown survey `{args.survey}` (the rule set has "
+                         f"{', '.join(sorted(surveys)) or 'none'})")  # fmt: skip
+    source = example_file(example, _FILES["survey"][0]) if example else args.answers
+    answers, skipped = read_survey(source, surveys[args.survey], skip_bad=args.skip_bad)
+    return analyse_survey(answers, surveys[args.survey], skipped=skipped)
+
+
+class _Usage(Exception):
+    """A combination of options that does not make sense (exit 2)."""
+
+
+def _questionnaire(args: argparse.Namespace, example: str | None) -> Any:
+    if (args.responses is None) == (example is None):
+        raise _Usage("give a responses CSV or --example, not both")
+    source = example_file(example, _FILES["questionnaire"][0]) if example else args.responses
+    questionnaires = _kb(args).questionnaires
+    if args.questionnaire not in questionnaires:
+        raise InputError(
+            f"unknown questionnaire `{args.questionnaire}` (the rule set has "
+            f"{', '.join(sorted(questionnaires)) or 'none'})"
+        )
+    responses = read_responses(source, questionnaires[args.questionnaire], skip_bad=args.skip_bad)
+    return analyse_questionnaire(
+        responses,
+        test=args.test,
+        alpha=args.alpha,
+        robots=tuple(args.compare) if args.compare else None,
+    )
+
+
+def _logged(args: argparse.Namespace, example: str | None, err: TextIO) -> Any:
+    """The interactions or recognition report of logs and annotations."""
+    if example is not None:
+        if args.logs or args.annotations:
+            raise _Usage("--example replaces the LOG files and --annotations")
+        log_name, notes_name = _FILES[args.measure]
+        logs: list[Any] = [example_file(example, log_name)]
+        annotations: Any = example_file(example, str(notes_name))
+    else:
+        if not args.logs or not args.annotations:
+            raise _Usage("give LOG files and --annotations, or --example")
+        logs, annotations = list(args.logs), args.annotations
+    log = read_interaction_logs(logs, skip_bad=args.skip_bad, progress=_bar(args, err, "files"))
+    notes = read_annotations(annotations, skip_bad=args.skip_bad)
+    if args.measure == "recognition":
+        return measure_recognition(log, notes, skip_bad=args.skip_bad)
+    return measure_interactions(
+        log,
+        notes,
+        sequence=args.sequence,
+        ce_min_level=args.ce_min_level,
+        skip_bad=args.skip_bad,
+    )
+
+
+def _anova(args: argparse.Namespace, example: str | None, err: TextIO) -> tuple[Any, str]:
+    """The study report of trials (a CSV, simulated participants or an example) and its note."""
+    given = [x for x in (args.trials, args.simulate or None, example) if x is not None]
+    if len(given) != 1:
+        raise _Usage("give one of a trials CSV, --simulate or --example")
+    note = ""
+    if args.simulate:
+        trials = simulate_study(
+            _kb(args),
+            participants=args.participants,
+            trials_per_behaviour=args.trials_per_behaviour,
+            seconds=args.seconds,
+            seed=args.seed,
+            progress=_bar(args, err, "trials"),
+            learner=None if args.learner == "none" else args.learner,
+        )
+        skipped: list[Any] = []
+        note = "simulated participants: a rehearsal of the analysis, not data"
+        if args.learner != "none":
+            note = f"simulated participants who learn (`{args.learner}`): a rehearsal, not data"
+    else:
+        source = example_file(example, _FILES["anova"][0]) if example else args.trials
+        trials, skipped = read_trials(source, skip_bad=args.skip_bad)
+    report = study_report(trials, skipped=skipped, simulated=args.simulate)
+    if args.plot:
+        source = ("constructed example data, not the paper's" if example else
+                  "simulated participants: a rehearsal" if args.simulate else "")  # fmt: skip
+        for path in box_plots(trials, args.plot, source=source):
+            err.write(f"wrote {os.fspath(path)}\n")
+    return report, note
+
+
+def _report(args: argparse.Namespace, example: str | None, err: TextIO) -> tuple[Any, str]:
+    """The report of the chosen measure, and a note of where its data came from."""
+    if args.measure == "questionnaire":
+        return _questionnaire(args, example), ""
+    if args.measure == "survey":
+        return _survey(args, example), ""
+    if args.measure in ("interactions", "recognition"):
+        return _logged(args, example, err), ""
+    return _anova(args, example, err)
+
+
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one measure and print its report."""
-    note = ""
     example = getattr(args, "example", None)
+    try:
+        report, note = _report(args, example, err)
+    except _Usage as usage:
+        return _usage(err, str(usage))
     if example is not None:
         note = f"example data {example}: {EXAMPLE_LABEL}"
-    report: Any
-    if args.measure == "questionnaire":
-        if (args.responses is None) == (example is None):
-            return _usage(err, "give a responses CSV or --example, not both")
-        source = example_file(example, _FILES["questionnaire"][0]) if example else args.responses
-        questionnaires = _kb(args).questionnaires
-        if args.questionnaire not in questionnaires:
-            raise InputError(
-                f"unknown questionnaire `{args.questionnaire}` (the rule set has "
-                f"{', '.join(sorted(questionnaires)) or 'none'})"
-            )
-        responses = read_responses(
-            source, questionnaires[args.questionnaire], skip_bad=args.skip_bad
-        )
-        report = analyse_questionnaire(
-            responses,
-            test=args.test,
-            alpha=args.alpha,
-            robots=tuple(args.compare) if args.compare else None,
-        )
-    elif args.measure in ("interactions", "recognition"):
-        if example is not None:
-            if args.logs or args.annotations:
-                return _usage(err, "--example replaces the LOG files and --annotations")
-            log_name, notes_name = _FILES[args.measure]
-            logs: list[Any] = [example_file(example, log_name)]
-            annotations: Any = example_file(example, str(notes_name))
-        else:
-            if not args.logs or not args.annotations:
-                return _usage(err, "give LOG files and --annotations, or --example")
-            logs, annotations = list(args.logs), args.annotations
-        log = read_interaction_logs(logs, skip_bad=args.skip_bad, progress=_bar(args, err, "files"))
-        notes = read_annotations(annotations, skip_bad=args.skip_bad)
-        if args.measure == "interactions":
-            report = measure_interactions(
-                log,
-                notes,
-                sequence=args.sequence,
-                ce_min_level=args.ce_min_level,
-                skip_bad=args.skip_bad,
-            )
-        else:
-            report = measure_recognition(log, notes, skip_bad=args.skip_bad)
-    else:
-        given = [x for x in (args.trials, args.simulate or None, example) if x is not None]
-        if len(given) != 1:
-            return _usage(err, "give one of a trials CSV, --simulate or --example")
-        if args.simulate:
-            trials = simulate_study(
-                _kb(args),
-                participants=args.participants,
-                trials_per_behaviour=args.trials_per_behaviour,
-                seconds=args.seconds,
-                seed=args.seed,
-                progress=_bar(args, err, "trials"),
-            )
-            skipped: list[Any] = []
-            note = "simulated participants: a rehearsal of the analysis, not data"
-        else:
-            source = example_file(example, _FILES["anova"][0]) if example else args.trials
-            trials, skipped = read_trials(source, skip_bad=args.skip_bad)
-        report = study_report(trials, skipped=skipped, simulated=args.simulate)
-        if args.plot:
-            for path in box_plots(trials, args.plot):
-                err.write(f"wrote {os.fspath(path)}\n")
     reference = example_reference(example, args.measure) if example else None
     out.write(render(report, args.format, note=note, reference=reference))
-    if args.plot and args.measure != "anova":
+    if args.plot and args.measure == "survey":
+        source = "constructed example data, not the paper's" if example else ""
+        for path in plot_survey(report, args.plot, source=source):
+            err.write(f"wrote {os.fspath(path)}\n")
+    if args.plot and args.measure not in ("anova", "survey"):
         for path in plot_report(report, args.plot):
             err.write(f"wrote {os.fspath(path)}\n")
     return 0

@@ -12,11 +12,17 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import KnowledgeBase, load
-from empathy_rules._extras import pyplot
 from empathy_rules.cli._common import finite_float
-from empathy_rules.devices import StreamStats, recorded_feature_steps
+from empathy_rules.devices import (
+    AUDIO_FEATURES,
+    VISUAL_FEATURES,
+    AudioConfig,
+    StreamStats,
+    recorded_feature_steps,
+)
 from empathy_rules.emotion import (
     Behaviour,
+    DecisionTree,
     EmotionModelSpec,
     OnePlayerRules,
     OnePlayerTrial,
@@ -24,8 +30,10 @@ from empathy_rules.emotion import (
     TugOfWarTrial,
     play_one_player,
     play_tug_of_war,
+    plot_trial,
 )
 from empathy_rules.errors import InputError
+from empathy_rules.experiments import simulate_study
 from empathy_rules.testing._participants import StochasticParticipant
 
 NAME = "simulate"
@@ -83,6 +91,19 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "(24 h at 10 steps/s) (default: the game's, one minute)",
     )
     parser.add_argument("--seed", type=int, default=0, help="participant seed (default: 0)")
+    _recording_arguments(parser)
+    _study_arguments(parser)
+    parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
+    parser.add_argument(
+        "--plot",
+        metavar="FILE.png",
+        default=None,
+        help="draw state, faces, score and position over time (needs matplotlib)",
+    )
+
+
+def _recording_arguments(parser: argparse.ArgumentParser) -> None:
+    """Player A from recordings instead of a simulated participant."""
     parser.add_argument(
         "--audio",
         metavar="FILE",
@@ -95,12 +116,26 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--assume", action="append", default=[], metavar="FEATURE=VALUE",
                         help="fill a feature the recordings do not provide, e.g. facing=1 with "
                              "--audio alone (no camera sees the person); repeatable")  # fmt: skip
-    parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")
+
+
+def _study_arguments(parser: argparse.ArgumentParser) -> None:
+    """A study of learning participants instead of one trial."""
+    study = {
+        "--participants": ("N", int, None, "a study: N simulated participants who learn, dealt "
+                           "to the --feedback conditions, each playing --trials trials"),
+        "--trials": ("K", int, 3, "with --participants: trials per participant (default: 3)"),
+        "--learner": ("NAME", str, "default", "with --participants: the emotion-participants "
+                      "entry (default: default)"),
+    }  # fmt: skip
+    for flag, (metavar, kind, default, text) in study.items():
+        parser.add_argument(flag, metavar=metavar, type=kind, default=default, help=text)
     parser.add_argument(
-        "--plot",
-        metavar="FILE.png",
-        default=None,
-        help="draw state, level and position over time (needs matplotlib)",
+        "--feedback",
+        action="append",
+        default=[],
+        metavar="CONDITION",
+        help="with --participants: a feedback condition (motion, motion+face, motion+score, "
+        "motion+face+score); repeatable (default: all)",
     )
 
 
@@ -118,6 +153,16 @@ def _behaviour(kb: KnowledgeBase, name: str) -> Any:
         raise InputError(f"unknown behaviour `{name}`; the rule set has: "
                          + ", ".join(sorted(behaviours)))  # fmt: skip
     return behaviours[name]
+
+
+def _audio(kb: KnowledgeBase) -> AudioConfig | None:
+    """The rule set's device profile's audio settings (its pitch bands), if it has one."""
+    profiles = kb.devices
+    if not profiles:
+        return None
+    profile = profiles.get("default", next(iter(profiles.values())))
+    audio: AudioConfig | None = profile.microphone
+    return audio
 
 
 def _assumptions(items: list[str]) -> dict[str, float]:
@@ -146,6 +191,33 @@ def _filled(
             yield step
 
 
+def _unprovided(
+    tree: DecisionTree, args: argparse.Namespace, assumed: Mapping[str, float]
+) -> list[str]:
+    """Warnings for each feature the tree reads that the recordings do not provide (it takes
+    the tree's default on every step); an InputError when the tree has no default for it."""
+    provided = set(AUDIO_FEATURES if args.audio is not None else ())
+    provided |= set(VISUAL_FEATURES if args.video is not None else ())
+    given = " and ".join(f"--{k}" for k in ("audio", "video") if getattr(args, k) is not None)
+    missing = [name for name in sorted(tree.features) if name not in provided | set(assumed)]
+    warnings: list[str] = []
+    for name in missing:
+        if name not in tree.defaults:
+            other = "--video" if args.video is None else "--audio"
+            raise InputError(
+                f"tree `{tree.name}` reads `{name}`, which {given} does not provide and the "
+                f"tree has no default for: add --assume {name}=VALUE"
+                + (" (e.g. facing=1)" if name == "facing" else "")
+                + f", or give {other}"
+            )
+        warnings.append(
+            f"tree `{tree.name}` reads `{name}`, which {given} does not provide: every step "
+            f"takes the tree's default {tree.defaults[name]!r}; say what to use with "
+            f"--assume {name}=VALUE"
+        )
+    return warnings
+
+
 def _state(expr: Any) -> dict[str, float]:
     return {"friend": expr.friend, "foe": expr.foe, "absorbed": expr.absorbed}
 
@@ -172,46 +244,28 @@ def _tug_rows(trial: TugOfWarTrial) -> Iterator[dict[str, Any]]:
                "offset_m": round(s.offset * trial.rules.unit, 9)}  # fmt: skip
 
 
-def _plot(path: str, trial: OnePlayerTrial | TugOfWarTrial) -> None:
-    plt = pyplot("--plot")
-    fig, axes = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    if isinstance(trial, OnePlayerTrial):
-        series = [("", [s.expression for s in trial.steps])]
-        position = [s.distance * trial.rules.unit for s in trial.steps]
-        where = "distance to the player (m)"
-    else:
-        series = [(" A", [s.a for s in trial.steps]), (" B", [s.b for s in trial.steps])]
-        position = [s.offset * trial.rules.unit for s in trial.steps]
-        where = "offset towards A (m)"
-    for label, exprs in series:
-        t = [e.t for e in exprs]
-        for part in ("friend", "foe", "absorbed"):
-            axes[0].plot(t, [getattr(e, part) for e in exprs], label=part + label)
-        axes[1].step(t, [e.level for e in exprs], where="post", label="level" + label)
-    axes[0].set_ylabel("state")
-    axes[0].legend(loc="upper right", fontsize="small")
-    axes[1].set_ylabel("expressed level")
-    axes[1].legend(loc="upper right", fontsize="small")
-    times = [e.t for e in series[0][1]]
-    axes[2].plot(times, position)
-    axes[2].set_ylabel(where)
-    axes[2].set_xlabel("time (s)")
-    fig.tight_layout()
-    try:
-        fig.savefig(path)
-    except OSError as exc:
-        raise InputError(f"cannot write the plot to {path}: {exc.strerror}") from None
-    finally:
-        plt.close(fig)
+def _about(args: argparse.Namespace) -> str:
+    """Behaviour(s), seed and game for a plot's title."""
+    if args.players == 2:
+        return (f"Tug of War, A {args.behaviour} vs B {args.opponent or args.behaviour}, "
+                f"seed {args.seed}")  # fmt: skip
+    return f"one player, behaviour {args.behaviour}, seed {args.seed}"
+
+
+def _source(args: argparse.Namespace) -> str:
+    """Where the player's data came from: recordings, or a simulated (aiming) participant."""
+    files = [Path(f).name for f in (args.audio, args.video) if f is not None]
+    if files:
+        return "recording " + " + ".join(files) + (" (B simulated)" if args.players == 2 else "")
+    return "simulated participant (aiming, no feedback condition)"
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run one trial and print it (text summary or JSON Lines); optionally plot it."""
-    if args.seed < 0:
-        raise InputError(f"--seed must be >= 0, got {args.seed}")
-    if args.seconds is not None and not args.seconds > 0:
-        raise InputError(f"--seconds must be above 0, got {args.seconds:g}")
+    _check_arguments(args)
     kb = load(args.rules)
+    if args.participants is not None:
+        return _study(kb, args, out)
     rules = _game(kb, args.players)
     model = kb.section("emotion-models")[rules.model]
     if args.seconds is not None:
@@ -221,39 +275,11 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     tree = kb.section("decision-trees")[behaviour.tree]
     spec = model.with_tree(tree)
     player: Iterable[Mapping[str, object]] = StochasticParticipant(
-        behaviour.participant, seed=args.seed
+        behaviour.participant, seed=args.seed, audio=_audio(kb)
     )
     repairs: tuple[StreamStats, dict[str, Path]] | None = None
     if args.audio is not None or args.video is not None:
-        profiles = kb.devices
-        if not profiles:
-            raise InputError("--audio/--video need a device profile in the rule set")
-        profile = profiles.get("default", next(iter(profiles.values())))
-        assumed = _assumptions(args.assume)
-        stats = StreamStats()
-        recorded = iter(
-            recorded_feature_steps(
-                audio=args.audio, video=args.video, rate=spec.rate, profile=profile, stats=stats
-            )
-        )
-        first = next(recorded, None)  # opens the recordings: a bad file is reported first
-        if first is not None:
-            recorded = itertools.chain([first], recorded)
-        needed = tree.numeric_features | tree.categorical_features
-        if (
-            args.video is None
-            and "facing" in needed
-            and "facing" not in tree.defaults
-            and "facing" not in assumed
-        ):
-            raise InputError(
-                "--audio without --video: no camera sees whether the person faces the robot; "
-                "add --assume facing=1 (or facing=0), or give --video"
-            )
-        player = _filled(recorded, assumed)
-        files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
-                 if name is not None}  # fmt: skip
-        repairs = (stats, files)
+        player, repairs = _recorded(kb, args, tree, spec.rate, err)
     try:
         trial, rows, summary = _play(kb, spec, rules, behaviour, player, args)
     finally:  # what the stream repaired is said even when the trial stops on a bad record
@@ -266,8 +292,80 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     else:
         out.write(summary + "\n")
     if args.plot:
-        _plot(args.plot, trial)
+        plot_trial(trial, spec, args.plot, about=_about(args), source=_source(args))
         err.write(f"plot written to {args.plot}\n")
+    return 0
+
+
+def _check_arguments(args: argparse.Namespace) -> None:
+    """The options' ranges and combinations that argparse does not check."""
+    if args.seed < 0:
+        raise InputError(f"--seed must be >= 0, got {args.seed}")
+    if args.seconds is not None and not args.seconds > 0:
+        raise InputError(f"--seconds must be above 0, got {args.seconds:g}")
+    if args.feedback and args.participants is None:
+        raise InputError("--feedback needs --participants N (a study of learning participants)")
+
+
+def _recorded(
+    kb: KnowledgeBase, args: argparse.Namespace, tree: DecisionTree, rate: float, err: TextIO
+) -> tuple[Iterable[Mapping[str, object]], tuple[StreamStats, dict[str, Path]]]:
+    """Player A from ``--audio``/``--video``: the feature steps (with ``--assume`` filled in),
+    and what the stream repairs, to be said afterwards."""
+    profiles = kb.devices
+    if not profiles:
+        raise InputError("--audio/--video need a device profile in the rule set")
+    profile = profiles.get("default", next(iter(profiles.values())))
+    assumed = _assumptions(args.assume)
+    stats = StreamStats()
+    recorded = iter(
+        recorded_feature_steps(
+            audio=args.audio, video=args.video, rate=rate, profile=profile, stats=stats
+        )
+    )
+    first = next(recorded, None)  # opens the recordings: a bad file is reported first
+    if first is not None:
+        recorded = itertools.chain([first], recorded)
+    for line in _unprovided(tree, args, assumed):
+        err.write(f"empathy-rules simulate: warning: {line}\n")
+    files = {kind: Path(name) for kind, name in (("audio", args.audio), ("video", args.video))
+             if name is not None}  # fmt: skip
+    return _filled(recorded, assumed), (stats, files)
+
+
+def _study(kb: KnowledgeBase, args: argparse.Namespace, out: TextIO) -> int:
+    """``--participants N``: learning participants in the --feedback conditions, one behaviour."""
+    if args.players != 1 or args.audio is not None or args.video is not None:
+        raise InputError("--participants runs one-player trials of simulated participants only")
+    if args.plot:
+        raise InputError("--plot draws one trial; with --participants use `metrics anova --plot`")
+    if args.trials < 1:
+        raise InputError(f"--trials must be >= 1, got {args.trials}")
+    if args.seconds is not None:
+        _check_steps(args.seconds, kb.emotion.models[_game(kb, 1).model].rate)
+    conditions = [c for item in args.feedback for c in item.split(",") if c]
+    trials = simulate_study(
+        kb, participants=args.participants, trials_per_behaviour=args.trials,
+        seconds=args.seconds, behaviours=[args.behaviour], seed=args.seed,
+        learner=args.learner, conditions=conditions or None,
+    )  # fmt: skip
+    if args.json:
+        for t in trials:
+            out.write(json.dumps({"simulated": True, "participant": t.participant,
+                                  "feedback": t.feedback, "behaviour": t.behaviour,
+                                  "trial": t.trial, "score": t.score}) + "\n")  # fmt: skip
+        return 0
+    out.write(
+        f"simulated participants who learn (`{args.learner}`), behaviour {args.behaviour}, "
+        f"seed {args.seed}: mean score per trial (a rehearsal, not data)\n"
+    )
+    for condition in dict.fromkeys(t.feedback for t in trials):
+        means = []
+        for k in range(1, args.trials + 1):
+            scores = [t.score for t in trials if t.feedback == condition and t.trial == k]
+            means.append(f"{sum(scores) / len(scores):7.1f}")
+        count = len({t.participant for t in trials if t.feedback == condition})
+        out.write(f"  {condition:<18} n={count:<3} " + " ".join(means) + "\n")
     return 0
 
 
@@ -289,7 +387,10 @@ def _play(
                    if trial.steps else "no steps")  # fmt: skip
     else:
         opponent = _behaviour(kb, args.opponent or args.behaviour)
-        pair = (player, StochasticParticipant(opponent.participant, seed=args.seed + 1))
+        pair = (
+            player,
+            StochasticParticipant(opponent.participant, seed=args.seed + 1, audio=_audio(kb)),
+        )
         trial = play_tug_of_war(spec, rules, pair)
         rows = _tug_rows(trial)
         last = trial.steps[-1] if trial.steps else None

@@ -16,6 +16,7 @@ from empathy_rules.emotion._games import (
     OnePlayerTrial,
     ParticipantProfile,
     Pull,
+    SharedAbsorbed,
     TugOfWarRules,
     TugOfWarStep,
     TugOfWarTrial,
@@ -24,16 +25,26 @@ from empathy_rules.emotion._games import (
     play_tug_of_war,
 )
 from empathy_rules.emotion._kinds import KINDS
+from empathy_rules.emotion._learners import (
+    Channel,
+    ChannelNoise,
+    LearnerProfile,
+    LearningParticipant,
+    Prior,
+)
 from empathy_rules.emotion._live import LiveEmotion, StepClock, drive_live
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
     EmotionModelSpec,
     Expression,
+    FallShape,
     LevelRow,
     StateComponent,
     WhileAbsorbed,
 )
+from empathy_rules.emotion._plot import plot_trial
+from empathy_rules.emotion._records import PitchBands, feature_record
 from empathy_rules.emotion._trees import (
     Band,
     Branch,
@@ -53,21 +64,29 @@ __all__ = [
     "Behaviour",
     "Branch",
     "Categories",
+    "Channel",
+    "ChannelNoise",
     "DecisionTree",
     "EmotionBatch",
     "EmotionModel",
     "EmotionModelSpec",
     "Ending",
     "Expression",
+    "FallShape",
     "FeatureDomain",
     "Leaf",
+    "LearnerProfile",
+    "LearningParticipant",
     "LevelRow",
     "LiveEmotion",
     "OnePlayerRules",
     "OnePlayerStep",
     "OnePlayerTrial",
     "ParticipantProfile",
+    "PitchBands",
+    "Prior",
     "Pull",
+    "SharedAbsorbed",
     "Split",
     "StateComponent",
     "StepClock",
@@ -77,6 +96,8 @@ __all__ = [
     "WhileAbsorbed",
     "Winner",
     "drive_live",
+    "feature_record",
     "play_one_player",
     "play_tug_of_war",
+    "plot_trial",
 ]
