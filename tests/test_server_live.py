@@ -4,6 +4,7 @@ resume, emotion steps, Tug of War rooms, operators, and every kind of bad input.
 from __future__ import annotations
 
 import base64
+import dataclasses
 import json
 import time
 from collections.abc import Iterator
@@ -21,7 +22,7 @@ pytest.importorskip("httpx")
 import jsonschema
 
 from empathy_rules import load_default
-from empathy_rules.emotion import TugOfWarRules, play_tug_of_war
+from empathy_rules.emotion import SharedAbsorbed, TugOfWarRules, play_tug_of_war
 from empathy_rules.server._bodies import schema
 from empathy_rules.server._check import compile_check
 from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES, _touch_samples_ok
@@ -239,7 +240,9 @@ def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
     assert [m["position"] for m in seen_a] == [m["position"] for m in seen_b]
     rules: TugOfWarRules = KB.section("emotion-games")["tug-of-war"]
     model = KB.section("emotion-models")[rules.model]
-    trial = play_tug_of_war(model, rules, ([LIKED] * steps, [DISLIKED] * steps))
+    # a live room keeps one model per player (each player's own stored session)
+    per_player = dataclasses.replace(rules, absorbed=SharedAbsorbed.PER_PLAYER)
+    trial = play_tug_of_war(model, per_player, ([LIKED] * steps, [DISLIKED] * steps))
     assert [m["position"] for m in seen_a] == [s.offset for s in trial.steps]
     assert seen_a[-1]["position"] > 0  # the robot likes A
     assert seen_a[-1]["players"]["B"]["level"] < 0
@@ -493,3 +496,30 @@ def _example(spec: dict[str, Any]) -> Any:
         "integer": spec.get("minimum", 1),
         "number": spec.get("minimum", 8),
     }.get(str(kind))
+
+
+def test_a_turn_the_store_refused_is_answered_again(web: Site) -> None:
+    from empathy_rules.server import WireError
+
+    service = web.client.app.state.sessions
+    real = service.answer
+    calls: list[int] = []
+
+    async def flaky(*args: Any, **kwargs: Any) -> Any:
+        calls.append(1)
+        if len(calls) == 1:
+            raise WireError("store-unavailable", "the store is away for a moment")
+        return await real(*args, **kwargs)
+
+    service.answer = flaky
+    with connect(web) as ws:
+        robot = Robot(ws)
+        session = robot.hello(web.tokens["r1"], create={"answer_window": 30})["session"]
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        robot.send("touch", position="head")
+        robot.send("text", utterance="Yes.")
+        assert robot.recv()["code"] == "store-unavailable"
+        reply = robot.until("reply")  # a second later, without the robot doing anything
+    assert reply["touch"] == "TOUCHED" and len(calls) == 2
+    assert [r["element"] for r in log_of(web, session)].count("ROBOT RESPONSE") == 1

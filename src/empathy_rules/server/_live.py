@@ -69,6 +69,8 @@ IDLE_SECONDS = 120.0
 HELLO_SECONDS = 10.0
 """A socket must say ``hello`` within this many seconds."""
 MAX_WATCHES = 8
+RETRIES = 30
+"""Times (a second apart) a turn is answered again while the store is unavailable."""
 TOUCH_BLOCK = 2.0
 """Seconds of touch samples analysed at once while no answer window waits for a touch."""
 DEFAULT_GRACE = 1.0
@@ -226,6 +228,7 @@ class _Turn:
     timer: asyncio.Task[None] | None = None
     audio: Any = None
     """The recogniser stream of this turn's audio, if any."""
+    retries: int = 0
 
 
 class Channel:
@@ -313,8 +316,6 @@ class Channel:
                         log.warning(
                             "session %s: closing turn %d: %s", self.session, turn.number, exc
                         )
-                        if self.turn is turn:
-                            self.turn = None
 
     async def complete(self, now: float, *, force: bool = False) -> bool:
         """Answer the open turn if it is complete at ``now`` (or ``force``); True if answered."""
@@ -330,9 +331,6 @@ class Channel:
             return False
         if turn.audio is not None and window.utterance is None:
             await self._recognise(turn, now)
-        self.turn = None
-        if turn.timer is not None and turn.timer is not asyncio.current_task():
-            turn.timer.cancel()
         touches = [
             {
                 "position": t.position,
@@ -345,11 +343,39 @@ class Channel:
         said = None
         if window.utterance is not None and window.said_at is not None:
             said = max(0.0, window.said_at - turn.asked_at)
-        record = await self.hub.service.answer(
-            self.owner, self.session, turn.number, window.utterance, touches, said
-        )
+        try:
+            record = await self.hub.service.answer(
+                self.owner, self.session, turn.number, window.utterance, touches, said
+            )
+        except WireError as exc:
+            if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
+                self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
+            elif turn.retries < RETRIES:  # a passing fault: answer it again in a second
+                turn.retries += 1
+                if turn.timer is not None and turn.timer is not asyncio.current_task():
+                    turn.timer.cancel()
+                turn.timer = asyncio.create_task(self._retry(turn))
+            else:
+                self._drop(turn)  # the store stayed away: the session's pending turn remains
+            raise
+        self._drop(turn)
         await self.replied(record)
         return True
+
+    def _drop(self, turn: _Turn) -> None:
+        if self.turn is turn:
+            self.turn = None
+        if turn.timer is not None and turn.timer is not asyncio.current_task():
+            turn.timer.cancel()
+
+    async def _retry(self, turn: _Turn) -> None:
+        """Answer a turn again a second later (the store was briefly unavailable)."""
+        with contextlib.suppress(asyncio.CancelledError):
+            await asyncio.sleep(1.0)
+            async with self.lock:
+                if self.turn is turn:
+                    with contextlib.suppress(WireError, LiveError):
+                        await self.complete(self.hub.service.clock(), force=True)
 
     async def replied(self, record: Mapping[str, Any]) -> None:
         """Send a completed turn's record (and speak the reply when asked)."""

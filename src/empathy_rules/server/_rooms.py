@@ -7,6 +7,10 @@ step ``i`` has come, the robot moves by the game's pull rule (the same as
 ``expression`` with both players' expressions and the robot's ``position`` (motion units from
 the middle towards player A; ``reach`` ends the game). The room lives in the process that made
 it; both players' sockets must reach that process (sticky routing on the room name).
+
+The robot keeps one model per player here (the game's ``absorbed: per-player`` reading), each
+player's state stored in their own session; the engine's ``absorbed: shared`` reading (one state
+vector for the robot, :func:`~empathy_rules.emotion.play_tug_of_war`'s default) is not live yet.
 """
 
 from __future__ import annotations
