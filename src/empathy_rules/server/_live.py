@@ -41,10 +41,11 @@ from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import parse_json
 from empathy_rules.server._check import compile_check
 from empathy_rules.server._errors import CATALOGUE, WireError
+from empathy_rules.server._rooms import RoomError, Rooms
 
 if TYPE_CHECKING:
     from empathy_rules.devices import DeviceProfile
-    from empathy_rules.server._rooms import Room, Rooms
+    from empathy_rules.server._rooms import Room
     from empathy_rules.server._sessions import SessionService
 
 __all__ = [
@@ -124,8 +125,6 @@ class LiveHub:
     """The live state of this process: a :class:`Channel` per session, rooms, speech."""
 
     def __init__(self, app_state: Any) -> None:
-        from empathy_rules.server._rooms import Rooms  # noqa: PLC0415 - one-way at runtime
-
         self.state = app_state
         self.service: SessionService = app_state.sessions
         self.kb = self.service.kb
@@ -543,6 +542,9 @@ async def _one(conn: Connection, message: Mapping[str, Any]) -> bool:
     except LiveError as exc:
         conn.error(exc.code, exc.message, seq, fatal=exc.fatal)
         return not exc.fatal
+    except RoomError as exc:
+        conn.error(exc.code, exc.message, seq)
+        return True
     except WireError as exc:
         fatal = exc.code in ("unauthorized", "too-many-attempts")
         conn.error(exc.code, exc.message, seq, fatal=fatal)

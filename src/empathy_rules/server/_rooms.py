@@ -17,19 +17,29 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from empathy_rules.emotion import AtTimeout, Pull, TugOfWarRules
 from empathy_rules.server._auth import Principal
 
-if TYPE_CHECKING:
-    from empathy_rules.server._live import Channel, LiveHub
+Channel = Any
+"""A session's live state (``server._live.Channel``; the channel imports the rooms, not back)."""
+LiveHub = Any
+"""The process's live state (``server._live.LiveHub``)."""
 
-__all__ = ["Room", "Rooms", "pull"]
+__all__ = ["Room", "RoomError", "Rooms", "pull"]
 
 MAX_ROOMS = 1000
 QUEUE = 600
 """Steps one player may run ahead of the other before the oldest are dropped."""
+
+
+class RoomError(Exception):
+    """A room cannot be made or joined: a live error ``code`` and a sentence."""
+
+    def __init__(self, code: str, message: str) -> None:
+        super().__init__(message)
+        self.code, self.message = code, message
 
 
 def pull(rule: Pull, a: int, b: int) -> int:
@@ -150,11 +160,9 @@ class Rooms:
 
     async def open(self, channel: Channel, name: str) -> Room:
         """A new room ``name`` with ``channel``'s session as player A."""
-        from empathy_rules.server._live import LiveError  # noqa: PLC0415
-
         existing = self.rooms.get(name)
         if existing is not None and existing.ending is None and existing.players:
-            raise LiveError("room-full", f"room `{name}` already exists; join it with hello `room`")
+            raise RoomError("room-full", f"room `{name}` already exists; join it with hello `room`")
         if len(self.rooms) >= MAX_ROOMS:
             self._forget_finished()
         games = self.hub.kb.section("emotion-games")
@@ -169,14 +177,12 @@ class Rooms:
 
     async def join(self, who: Principal, name: str, body: Mapping[str, Any]) -> Channel:
         """Player B joins ``name``: a session of their own in the same game."""
-        from empathy_rules.server._live import LiveError  # noqa: PLC0415
-
         room = self.rooms.get(name)
         if room is None:
-            raise LiveError("room-not-found", f"no Tug of War room `{name[:60]}` on this server")
+            raise RoomError("room-not-found", f"no Tug of War room `{name[:60]}` on this server")
         if "B" in room.players:
             if room.players["B"].owner != who:
-                raise LiveError("room-full", f"room `{name[:60]}` has both players")
+                raise RoomError("room-full", f"room `{name[:60]}` has both players")
             return room.players["B"]
         first = room.players["A"].summary.get("emotion") or {}
         create = {
