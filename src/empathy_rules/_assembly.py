@@ -108,6 +108,13 @@ BUILTIN_KINDS = KindRegistry(
         KindRef("emotion-participants", "empathy_rules.emotion", _ONE, ("emotion-learners",)),
         KindRef("questionnaire", "empathy_rules.experiments", _ONE, ("questionnaires",)),
         KindRef("survey", "empathy_rules.experiments", _ONE, ("surveys",)),
+        KindRef(
+            "session-script",
+            "empathy_rules.server",
+            _ONE,
+            ("session-scripts",),
+            needs=("conditional-questions", "policies", "device-profile"),
+        ),
     ]
 )
 """The kinds of the knowledge layer and of every engine, in compile order."""

@@ -30,6 +30,9 @@ VERBS: tuple[str, ...] = (
     "features",
     "metrics",
     "wizard",
+    "serve",
+    "robots",
+    "robot-sim",
 )
 """The verbs, in the order ``--help`` lists them."""
 

@@ -11,6 +11,7 @@ from typing import Any
 from empathy_rules.dialogue._clocks import tick_clock
 from empathy_rules.dialogue._conversation import Conversation, Response, Turn
 from empathy_rules.dialogue._kinds import KINDS
+from empathy_rules.dialogue._live import AnswerWindow, LiveConversation, TouchStream
 from empathy_rules.dialogue._log import LOG_SCHEMA, InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._policies import Policy, TouchSelection
@@ -27,11 +28,13 @@ from empathy_rules.dialogue._trace import CellChoice, Trace
 __all__ = [
     "KINDS",
     "LOG_SCHEMA",
+    "AnswerWindow",
     "CellChoice",
     "Conversation",
     "Coverage",
     "DialogueTest",
     "InteractionLogWriter",
+    "LiveConversation",
     "Policy",
     "Response",
     "TestOutcome",
@@ -40,6 +43,7 @@ __all__ = [
     "TouchPositions",
     "TouchReading",
     "TouchSelection",
+    "TouchStream",
     "Trace",
     "Turn",
     "match_answer",

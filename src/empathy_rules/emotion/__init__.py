@@ -32,6 +32,7 @@ from empathy_rules.emotion._learners import (
     LearningParticipant,
     Prior,
 )
+from empathy_rules.emotion._live import LiveEmotion, StepClock, drive_live
 from empathy_rules.emotion._model import (
     AbsorbedCycle,
     EmotionModel,
@@ -77,6 +78,7 @@ __all__ = [
     "LearnerProfile",
     "LearningParticipant",
     "LevelRow",
+    "LiveEmotion",
     "OnePlayerRules",
     "OnePlayerStep",
     "OnePlayerTrial",
@@ -87,11 +89,13 @@ __all__ = [
     "SharedAbsorbed",
     "Split",
     "StateComponent",
+    "StepClock",
     "TugOfWarRules",
     "TugOfWarStep",
     "TugOfWarTrial",
     "WhileAbsorbed",
     "Winner",
+    "drive_live",
     "feature_record",
     "play_one_player",
     "play_tug_of_war",

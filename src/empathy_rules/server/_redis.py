@@ -1,0 +1,396 @@
+"""The scale-out store: session state, logs and a per-session lock in Redis.
+
+Several server processes (on one machine or many) share one Redis: a request takes the
+session's lock (``SET NX PX`` with a random token, as Rasa's lock store does) in the same
+script that reads the state, and commits with one Lua script that releases the lock, checks
+the version, stores the turn's record (``HSETNX``: at most once), replaces the state and
+appends the log lines atomically: two round trips per step.
+A lock that expired under a slow request cannot cause a duplicate: the version check refuses
+the late commit.
+
+Durability is Redis's: run it with ``appendonly yes`` and ``appendfsync always`` for every
+acknowledged component to survive a Redis crash (``everysec`` may lose the last second).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import json
+import secrets
+import time
+from collections.abc import AsyncIterator, Mapping, Sequence
+from contextlib import AbstractAsyncContextManager
+from typing import Any
+from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
+
+from empathy_rules.errors import InputError
+from empathy_rules.server._auth import Principal
+from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._sqlite import LocalLocks, dumps
+
+__all__ = ["RedisStore"]
+
+PREFIX = "er:"
+EVENTS = f"{PREFIX}events"
+"""The pub/sub channel on which every process's committed steps are relayed to watchers."""
+LOCK_TIMEOUT = 10.0
+"""Seconds a session lock lives if its holder dies (a request takes milliseconds)."""
+LOCK_WAIT = 5.0
+"""Seconds a request waits for a session's lock before ``session-busy``."""
+
+_COMMIT = """
+if ARGV[1] ~= '' and redis.call('GET', KEYS[5]) == ARGV[1] then redis.call('DEL', KEYS[5]) end
+local v = redis.call('HGET', KEYS[1], 'version')
+if not v then return -1 end
+if v ~= ARGV[3] then return 0 end
+if ARGV[8] ~= '' then
+  if redis.call('HSETNX', KEYS[2], ARGV[8], ARGV[9]) == 0 then return -2 end
+end
+redis.call('HSET', KEYS[1], 'version', ARGV[4], 'state', ARGV[5])
+if ARGV[6] == '1' then redis.call('SADD', KEYS[4], ARGV[7])
+else redis.call('SREM', KEYS[4], ARGV[7]) end
+for i = 10, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+if ARGV[2] ~= '' then redis.call('PUBLISH', KEYS[6], ARGV[2]) end
+return 1
+"""
+
+_ACQUIRE = """
+if redis.call('SET', KEYS[1], ARGV[1], 'NX', 'PX', ARGV[2]) then
+  return {1, redis.call('HGET', KEYS[2], 'state')}
+end
+return {0, false}
+"""
+
+_RELEASE = """
+if redis.call('GET', KEYS[1]) == ARGV[1] then return redis.call('DEL', KEYS[1]) end
+return 0
+"""
+
+_ADD_PRINCIPAL = """
+local revoked = redis.call('HGET', KEYS[1], 'revoked')
+local hash = redis.call('HGET', KEYS[1], 'token_hash')
+if hash and (not revoked or revoked == '') then return 0 end
+if hash then redis.call('DEL', ARGV[5] .. hash) end
+redis.call('HSET', KEYS[1], 'role', ARGV[1], 'token_hash', ARGV[2], 'created', ARGV[3],
+           'revoked', '')
+redis.call('SET', KEYS[2], ARGV[4])
+redis.call('SADD', KEYS[3], ARGV[4])
+return 1
+"""
+
+_REVOKE = """
+local hash = redis.call('HGET', KEYS[1], 'token_hash')
+local revoked = redis.call('HGET', KEYS[1], 'revoked')
+if not hash or (revoked and revoked ~= '') then return 0 end
+redis.call('DEL', ARGV[2] .. hash)
+redis.call('HSET', KEYS[1], 'revoked', ARGV[1])
+return 1
+"""
+
+
+class RedisStore:
+    """Sessions, logs, principals and session locks in Redis (``redis://HOST:PORT/DB``)."""
+
+    def __init__(self, url: str) -> None:
+        self.url = url
+        self._connect_url, self.lock_timeout, self.lock_wait = _parse_url(url)
+        self._redis: Any = None
+        self._scripts: dict[str, Any] = {}
+        self._local = LocalLocks()
+        self._held: dict[str, str] = {}
+        """session -> this process's lock token, until released (by the commit or on exit)."""
+        self._prefetched: dict[str, str] = {}
+
+    # -- connection ------------------------------------------------------------------------
+    async def open(self) -> None:
+        """Connect (lazily: the first command opens the socket)."""
+        if self._redis is not None:
+            return
+        try:
+            import redis.asyncio as aioredis  # noqa: PLC0415
+        except ImportError:
+            raise InputError(
+                "the Redis store needs the `redis` package: pip install 'empathy-rules[server]'"
+            ) from None
+        try:
+            self._redis = aioredis.from_url(
+                self._connect_url,
+                decode_responses=True,
+                socket_timeout=5.0,
+                socket_connect_timeout=2.0,
+            )
+        except ValueError as exc:
+            raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
+        for name, source in (
+            ("commit", _COMMIT),
+            ("add_principal", _ADD_PRINCIPAL),
+            ("revoke", _REVOKE),
+            ("acquire", _ACQUIRE),
+            ("release", _RELEASE),
+        ):
+            self._scripts[name] = self._redis.register_script(source)
+
+    async def close(self) -> None:
+        """Close the connection pool."""
+        if self._redis is not None:
+            with contextlib.suppress(Exception):
+                await self._redis.aclose()
+            self._redis = None
+
+    @property
+    def redis(self) -> Any:
+        if self._redis is None:
+            raise WireError("store-unavailable", "the Redis store is not open")
+        return self._redis
+
+    async def ping(self) -> bool:
+        """True when Redis answers PING."""
+        try:
+            async with _errors():
+                return bool(await self.redis.ping())
+        except WireError:
+            return False
+
+    def lock(self, session: str) -> AbstractAsyncContextManager[None]:
+        """The session's lock in Redis, shared by every process."""
+        return self._hold(session)
+
+    @contextlib.asynccontextmanager
+    async def _hold(self, session: str) -> AsyncIterator[None]:
+        """This process's lock, then Redis's: acquiring also fetches the state (one round
+        trip) and the commit releases it (one more), so a step costs two round trips."""
+        async with self._local.hold(session):
+            token = secrets.token_hex(8)
+            keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
+            px = str(int(self.lock_timeout * 1000))
+            deadline = time.monotonic() + self.lock_wait
+            delay = 0.002
+            while True:
+                async with _errors():
+                    acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
+                if int(acquired):
+                    break
+                if time.monotonic() > deadline:
+                    raise WireError(
+                        "session-busy", f"session `{session}` is busy in another request"
+                    )
+                await asyncio.sleep(delay)
+                delay = min(delay * 2, 0.05)
+            self._held[session] = token
+            if state is not None:
+                self._prefetched[session] = state
+            try:
+                yield
+            finally:
+                self._prefetched.pop(session, None)
+                if self._held.pop(session, None) is not None:  # not released by a commit
+                    with contextlib.suppress(WireError):  # Redis gone: the lock expires
+                        async with _errors():
+                            await self._scripts["release"](keys=keys[:1], args=[token])
+
+    # -- sessions --------------------------------------------------------------------------
+    async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
+        """Store a new session and index it by owner."""
+        created = time.time()
+        async with _errors():
+            pipe = self.redis.pipeline(transaction=True)
+            pipe.hsetnx(f"{PREFIX}s:{session}", "version", str(state["version"]))
+            pipe.hset(f"{PREFIX}s:{session}", mapping={"state": dumps(state), "owner": owner})
+            pipe.zadd(f"{PREFIX}owner:{owner}", {session: created})
+            pipe.zadd(f"{PREFIX}sessions", {session: created})
+            if not state.get("closed"):
+                pipe.sadd(f"{PREFIX}open", session)
+            created_new, *_ = await pipe.execute()
+        if not created_new:
+            raise Conflict(session)
+
+    async def load(self, session: str) -> dict[str, Any] | None:
+        """The stored state, or None (fetched with the lock when this process holds it)."""
+        text = self._prefetched.pop(session, None)
+        if text is None:
+            async with _errors():
+                text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
+        return None if text is None else dict(json.loads(text))
+
+    async def commit(
+        self,
+        session: str,
+        version: int,
+        state: Mapping[str, Any],
+        *,
+        log: Sequence[str] = (),
+        turn: tuple[int, Mapping[str, Any]] | None = None,
+        event: str | None = None,
+    ) -> None:
+        """One Lua script: unlock, version check, turn record, state, log lines, event."""
+        token = self._held.pop(session, "")
+        keys = [
+            f"{PREFIX}s:{session}",
+            f"{PREFIX}turns:{session}",
+            f"{PREFIX}log:{session}",
+            f"{PREFIX}open",
+            f"{PREFIX}lock:{session}",
+            EVENTS,
+        ]
+        args = [
+            token,
+            event or "",
+            str(version),
+            str(state["version"]),
+            dumps(state),
+            "0" if state.get("closed") else "1",
+            session,
+            "" if turn is None else str(turn[0]),
+            "" if turn is None else dumps(turn[1]),
+            *log,
+        ]
+        async with _errors():
+            result = await self._scripts["commit"](keys=keys, args=args)
+        if int(result) != 1:
+            raise Conflict(session)
+
+    async def turn(self, session: str, turn: int) -> dict[str, Any] | None:
+        """A completed turn's record."""
+        async with _errors():
+            text = await self.redis.hget(f"{PREFIX}turns:{session}", str(turn))
+        return None if text is None else dict(json.loads(text))
+
+    async def log(self, session: str) -> list[str]:
+        """The session's log lines in order."""
+        async with _errors():
+            return list(await self.redis.lrange(f"{PREFIX}log:{session}", 0, -1))
+
+    async def sessions(self, owner: str | None) -> list[dict[str, Any]]:
+        """States of one owner's sessions (or all), oldest first."""
+        index = f"{PREFIX}sessions" if owner is None else f"{PREFIX}owner:{owner}"
+        async with _errors():
+            ids = await self.redis.zrange(index, 0, -1)
+            pipe = self.redis.pipeline(transaction=False)
+            for session in ids:
+                pipe.hget(f"{PREFIX}s:{session}", "state")
+            texts = await pipe.execute() if ids else []
+        return [dict(json.loads(t)) for t in texts if t is not None]
+
+    async def open_sessions(self) -> int:
+        """Sessions not closed."""
+        async with _errors():
+            return int(await self.redis.scard(f"{PREFIX}open"))
+
+    # -- events between processes -----------------------------------------------------------
+    async def publish(self, event: str) -> None:
+        """Relay one event (JSON) to every process's watchers."""
+        with contextlib.suppress(WireError):  # an event is not worth failing a request for
+            async with _errors():
+                await self.redis.publish(EVENTS, event)
+
+    async def listen(self) -> AsyncIterator[dict[str, Any]]:
+        """Every relayed event, as it comes (reconnecting after a Redis restart)."""
+        while True:
+            try:
+                async with self.redis.pubsub() as pubsub:
+                    await pubsub.subscribe(EVENTS)
+                    async for message in pubsub.listen():
+                        item = _event(message)
+                        if item is not None:
+                            yield item
+            except Exception as exc:
+                if not _is_connection_error(exc):
+                    raise
+            await asyncio.sleep(0.5)
+
+    # -- principals ------------------------------------------------------------------------
+    async def add_principal(self, name: str, role: str, token_hash: str) -> None:
+        """Add (or re-add a revoked) robot or operator."""
+        keys = [f"{PREFIX}principal:{name}", f"{PREFIX}token:{token_hash}", f"{PREFIX}principals"]
+        args = [role, token_hash, repr(time.time()), name, f"{PREFIX}token:"]
+        async with _errors():
+            added = await self._scripts["add_principal"](keys=keys, args=args)
+        if not int(added):
+            raise InputError(f"`{name}` already has a token; `robots revoke {name}` first")
+
+    async def principal(self, token_hash: str) -> tuple[str, Principal] | None:
+        """The active principal with this token hash."""
+        async with _errors():
+            name = await self.redis.get(f"{PREFIX}token:{token_hash}")
+            if name is None:
+                return None
+            record = await self.redis.hgetall(f"{PREFIX}principal:{name}")
+        if not record or record.get("revoked") or record.get("token_hash") != token_hash:
+            return None
+        return record["token_hash"], Principal(name, record["role"])
+
+    async def principals(self) -> list[dict[str, Any]]:
+        """Every principal, without hashes."""
+        async with _errors():
+            names = sorted(await self.redis.smembers(f"{PREFIX}principals"))
+            pipe = self.redis.pipeline(transaction=False)
+            for name in names:
+                pipe.hgetall(f"{PREFIX}principal:{name}")
+            records = await pipe.execute() if names else []
+        return [
+            {
+                "name": name,
+                "role": r.get("role"),
+                "created": float(r["created"]) if r.get("created") else None,
+                "revoked": float(r["revoked"]) if r.get("revoked") else None,
+            }
+            for name, r in zip(names, records, strict=True)
+        ]
+
+    async def revoke(self, name: str) -> bool:
+        """Revoke a name's token."""
+        async with _errors():
+            done = await self._scripts["revoke"](
+                keys=[f"{PREFIX}principal:{name}"], args=[repr(time.time()), f"{PREFIX}token:"]
+            )
+        return bool(int(done))
+
+
+def _event(message: Mapping[str, Any]) -> dict[str, Any] | None:
+    if message.get("type") != "message":
+        return None
+    try:
+        item = json.loads(message["data"])
+    except (ValueError, TypeError):
+        return None
+    return item if isinstance(item, dict) else None
+
+
+def _is_connection_error(exc: BaseException) -> bool:
+    from redis.exceptions import ConnectionError as RedisConnectionError  # noqa: PLC0415
+    from redis.exceptions import TimeoutError as RedisTimeoutError  # noqa: PLC0415
+
+    return isinstance(exc, (RedisConnectionError, RedisTimeoutError, OSError))
+
+
+def _parse_url(url: str) -> tuple[str, float, float]:
+    """The URL without our options, and ``lock_timeout`` / ``lock_wait`` (seconds)."""
+    parts = urlsplit(url)
+    ours = {"lock_timeout": LOCK_TIMEOUT, "lock_wait": LOCK_WAIT}
+    rest = []
+    for key, value in parse_qsl(parts.query, keep_blank_values=True):
+        if key in ours:
+            try:
+                number = float(value)
+            except ValueError:
+                number = -1.0
+            if not 0 < number <= 3600:
+                raise InputError(f"store option {key} must be seconds in (0, 3600], not `{value}`")
+            ours[key] = number
+        else:
+            rest.append((key, value))
+    plain = urlunsplit(parts._replace(query=urlencode(rest)))
+    return plain, ours["lock_timeout"], ours["lock_wait"]
+
+
+@contextlib.asynccontextmanager
+async def _errors() -> AsyncIterator[None]:
+    """Connection problems as ``store-unavailable`` (the client may retry)."""
+    from redis.exceptions import ConnectionError as RedisConnectionError  # noqa: PLC0415
+    from redis.exceptions import TimeoutError as RedisTimeoutError  # noqa: PLC0415
+
+    try:
+        yield
+    except (RedisConnectionError, RedisTimeoutError, OSError) as exc:
+        raise WireError("store-unavailable", f"the Redis store does not answer: {exc}") from None
