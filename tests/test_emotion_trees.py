@@ -214,8 +214,9 @@ def model(old: str, new: str) -> str:
     [
         ("w: 0.05 ", "w: 1.5 ", "E104", 10),
         ("w: 0.05 ", "w: 0 ", "E104", 10),
-        ("w: 0.05 ", "w: .nan ", "E712", 10),
-        ("rise: 0.06 ", "rise: .inf ", "E712", 21),
+        # .nan and .inf are refused by the loader (E014) before the emotion checks see them
+        ("w: 0.05 ", "w: .nan ", "E014", 10),
+        ("rise: 0.06 ", "rise: .inf ", "E014", 21),
         ("{level: 2, above: 0.65,", "{level: 2, above: 0.85,", "E705", 26),
         ("{level: -2, above: 0.65,", "{level: -2, above: 0.45,", "E705", 31),
         (
@@ -336,7 +337,7 @@ features:
         ("loudness: {type: count}", "E104", "'count' is not one of ['number', 'flag']"),
         ("loudness: {min: 0.0}", "E104", "'type' is a required property"),
         ("facing: {type: flag}", "E303", "defined again"),
-        ("loudness: {type: number, min: .nan}", "E712", "nan is not a usable number"),
+        ("loudness: {type: number, min: .nan}", "E014", "`.nan` is not finite"),
     ],
 )
 def test_bad_vocabulary_is_located(tmp_path: Path, feature: str, code: str, words: str) -> None:

@@ -106,6 +106,18 @@ _TABLE: tuple[Code, ...] = (
         "use plain names as keys",
     ),
     Code(
+        "E014",
+        "number is not finite, or outside the range of knowledge numbers",
+        "`rate: .inf`, `seconds: .nan`, `gt: 1.0e+999` (overflows), `step_rate: 5.0e-324`",
+        "write a finite number within the field's range (docs/knowledge.md, Numbers)",
+    ),
+    Code(
+        "E015",
+        "integer out of range",
+        "`version: 0xffff...` or a 5,000-digit integer (beyond ±(2**53 - 1))",
+        "use a number within the field's range (docs/knowledge.md, Numbers)",
+    ),
+    Code(
         "E012",
         "document is not a mapping",
         "a file whose top level is a list",
@@ -164,6 +176,12 @@ _TABLE: tuple[Code, ...] = (
         "manifest in the wrong place",
         "`kind: rule-set` in a file that is not the top-level `ruleset.yaml` of a folder",
         "name the manifest `ruleset.yaml`",
+    ),
+    Code(
+        "E210",
+        "relative `%import` in a grammar",
+        "`%import .shared (WORD)` in a grammar file (Lark would read it from the working folder)",
+        "copy the rules into the grammar; only Lark's `common` library may be imported",
     ),
     # -- concepts and entries -------------------------------------------------------------------
     Code(

@@ -8,6 +8,14 @@ boolean or null only where YAML 1.1 and YAML 1.2 agree that it is one, so a valu
 same to every YAML tool: ``yes``/``no``/``on``/``off`` stay strings (an utterance ``yes`` is
 never ``True``), and so do ``08``, ``1e5``, ``0o17`` and ``1_000``; write ``"..."`` or use the
 unambiguous forms (``8``, ``1.0e+5``) instead.
+
+Numbers follow one policy (``docs/knowledge.md``, "Numbers"): every number is finite — ``.inf``,
+``.nan`` and a float that overflows (``1.0e+999``, a 400-digit ``!!float``) are E014, and so is
+a float of magnitude above 1e15 or a non-zero one below 1e-12 (``5e-324`` would overflow the
+first division by it) — and an integer lies within ±(2**53 - 1), the range every JSON and YAML
+tool reads exactly; a larger one (a 5,000-digit literal, a long ``0x...``) is E015. Both are
+reported at the number's file:line:col, before any schema or run-time code sees it; each
+field's own range is its schema's ``minimum``/``maximum``.
 """
 
 from __future__ import annotations
@@ -25,7 +33,23 @@ import yaml
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._document import Path
 
-__all__ = ["LoadLimits", "RawDocument", "parse_yaml", "read_text"]
+__all__ = [
+    "MAX_FLOAT",
+    "MAX_INTEGER",
+    "MIN_FLOAT",
+    "LoadLimits",
+    "RawDocument",
+    "parse_yaml",
+    "read_text",
+]
+
+MAX_INTEGER = 2**53 - 1
+"""The largest magnitude of an integer in a knowledge file (E015 beyond it)."""
+MAX_FLOAT = 1e15
+"""The largest magnitude of a float in a knowledge file (E014 beyond it)."""
+MIN_FLOAT = 1e-12
+"""The smallest magnitude of a non-zero float in a knowledge file (E014 below it)."""
+_MAX_DIGITS = len(str(MAX_INTEGER))
 
 _PARSER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
@@ -336,11 +360,14 @@ class _Composer:
     def _scalar(self, event: Any) -> Any:
         value: str = event.value
         tag = event.tag
-        if tag is None and event.implicit[0]:
-            return _resolve_plain(value)
         if tag is None or tag in ("!", f"{_CORE}str"):
+            if tag is None and event.implicit[0]:
+                return self._number_policy(_resolve_plain(value), value, event)
             return value
-        resolved = _resolve_plain(value)
+        plain = _resolve_plain(value)
+        if tag == f"{_CORE}float" and isinstance(plain, (int, _TooLong)) and "x" not in value:
+            plain = float(value)  # `!!float 123...`: a float however many digits it has
+        resolved = self._number_policy(plain, value, event)
         expected = {
             f"{_CORE}int": int,
             f"{_CORE}float": float,
@@ -348,12 +375,55 @@ class _Composer:
             f"{_CORE}null": type(None),
         }[tag]
         if expected is float and isinstance(resolved, int) and not isinstance(resolved, bool):
-            return float(resolved)
+            return float(resolved)  # within ±MAX_INTEGER, so exact
         if not isinstance(resolved, expected) or (expected is int and isinstance(resolved, bool)):
             raise self.fail(
                 event.start_mark, "E005", f"`{value}` is not a valid {tag[len(_CORE) :]}"
             )
         return resolved
+
+    def _number_policy(self, resolved: Any, text: str, event: Any) -> Any:
+        """``resolved`` unchanged when it is a finite number in range (or not a number)."""
+        if isinstance(resolved, _TooLong) or (
+            isinstance(resolved, int)
+            and not isinstance(resolved, bool)
+            and abs(resolved) > MAX_INTEGER
+        ):
+            raise self.fail(
+                event.start_mark,
+                "E015",
+                f"integer `{_abbreviate(text)}` is out of range: integers in knowledge files "
+                f"lie within ±{MAX_INTEGER:,} (2**53 - 1)",
+                hint="use a smaller number; each field's range is in its schema",
+            )
+        if isinstance(resolved, float) and not math.isfinite(resolved):
+            raise self.fail(
+                event.start_mark,
+                "E014",
+                f"number `{_abbreviate(text)}` is not finite"
+                + (" (it overflows a float)" if text.lstrip("+-")[:1].isdigit() else "")
+                + ": knowledge files hold finite numbers only",
+                hint="write a finite number within the field's range (see its schema)",
+            )
+        if isinstance(resolved, float) and (
+            abs(resolved) > MAX_FLOAT or 0 < abs(resolved) < MIN_FLOAT
+        ):
+            raise self.fail(
+                event.start_mark,
+                "E014",
+                f"number `{_abbreviate(text)}` is outside the range of knowledge numbers "
+                f"(0, or a magnitude from {MIN_FLOAT:g} to {MAX_FLOAT:g})",
+                hint="write a number within the field's range (see its schema)",
+            )
+        return resolved
+
+
+class _TooLong:
+    """An integer literal with more digits than any allowed integer has (never converted)."""
+
+
+def _abbreviate(text: str, keep: int = 24) -> str:
+    return text if len(text) <= keep else f"{text[:keep]}... ({len(text):,} characters)"
 
 
 def _resolve_plain(value: str) -> Any:
@@ -362,13 +432,16 @@ def _resolve_plain(value: str) -> Any:
     if value in _BOOL:
         return _BOOL[value]
     if _INT.match(value):
+        digits = value[2:].lstrip("0") if value.startswith("0x") else value.lstrip("+-0")
+        if len(digits) > _MAX_DIGITS:  # never parse a 5,000-digit literal (ValueError, time)
+            return _TooLong()
         if value.startswith("0x"):
             return int(value[2:], 16)
         return int(value)
     if value in _SPECIAL_FLOAT:
         return _SPECIAL_FLOAT[value]
     if _FLOAT.match(value):
-        return float(value)
+        return float(value)  # a huge one overflows to inf, which the number policy refuses
     return value
 
 
