@@ -5,6 +5,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
@@ -53,6 +54,8 @@ class CompileContext:
     layer: int = 0
     verify: bool = True
     """False when the files passed every check before: kinds may skip expensive checks."""
+    roots: tuple[Path, ...] = ()
+    """The resolved folders of the rule set's layers: files a document names must lie inside."""
     _documents: dict[str, Document] = field(default_factory=dict, repr=False)
 
     # -- diagnostics -----------------------------------------------------------------------------

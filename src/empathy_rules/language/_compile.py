@@ -20,8 +20,10 @@ from lark.exceptions import GrammarError, LarkError, UnexpectedInput
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._concepts import resolve_ref
+from empathy_rules.knowledge._contained import read_contained, relative_imports
 from empathy_rules.knowledge._context import CompileContext, did_you_mean
 from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge._yaml import LoadLimits
 from empathy_rules.knowledge.resources import bundled
 from empathy_rules.language._engine import Engine
 from empathy_rules.language._model import (
@@ -316,12 +318,10 @@ def _grammar_position(lines: list[str], message: str) -> tuple[int, int]:
     return 1, 1
 
 
-def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
-    """Report a Lark grammar error at the grammar's file:line:col."""
-    try:
-        lines = path.read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError):
-        lines = []
+def _grammar_error(ctx: CompileContext, path: Path, error: Exception, text: str) -> None:
+    """Report a Lark grammar error at the grammar's file:line:col (``text``: the grammar as
+    read through the file gate; the file is not opened again)."""
+    lines = text.splitlines()
     text = str(error).strip()
     message = " ".join(part.strip() for part in text.splitlines() if part.strip())
     if "Reduce/Reduce collision" in message:
@@ -348,6 +348,28 @@ def _grammar_error(ctx: CompileContext, path: Path, error: Exception) -> None:
     )
 
 
+def _read_grammar(ctx: CompileContext, path: Path, at: SourceLocation) -> str | None:
+    """The grammar's text through the rule set's file gate (inside its folders, a regular
+    UTF-8 file, at most ``_MAX_GRAMMAR_BYTES``); relative ``%import``s are refused (E210)."""
+    roots = (*ctx.roots, bundled("grammars").resolve())
+    limits = LoadLimits(max_file_bytes=_MAX_GRAMMAR_BYTES)
+    text, problems = read_contained(path, roots, display_path(path), limits, at=at)
+    for problem in problems:  # through ctx, which attaches the vocabulary's source line
+        ctx.error(problem.code, problem.message, problem.location, problem.hint)
+    if text is None:
+        return None
+    for line, column, module in relative_imports(text):
+        ctx.error(
+            "E210",
+            f"relative `%import {module}` is not allowed: Lark would read it from the "
+            "working directory, outside the rule set",
+            SourceLocation(display_path(path), line, column),
+            hint="copy the rules into this grammar; only Lark's `common` library may be imported",
+        )
+        text = None
+    return text
+
+
 def _build(
     ctx: CompileContext, vocabulary: Vocabulary, intentions: dict[str, Intention]
 ) -> Language | None:
@@ -361,24 +383,15 @@ def _build(
             hint="put it next to the vocabulary file or name a bundled grammar (en.lark)",
         )
         return None
-    try:
-        if path.stat().st_size > _MAX_GRAMMAR_BYTES:
-            ctx.error(
-                "E504",
-                f"grammar file is larger than {_MAX_GRAMMAR_BYTES} bytes",
-                SourceLocation(display_path(path)),
-            )
-            return None
-        text = path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        ctx.error("E503", f"grammar file `{path}` cannot be read: {exc}", at)
+    text = _read_grammar(ctx, path, at)
+    if text is None:
         return None
     if ctx.concepts is None:  # the concept hierarchy failed; its errors are reported
         return None
     try:
         engine = Engine(vocabulary, text, ctx.concepts, intentions)
     except (GrammarError, LarkError) as exc:
-        _grammar_error(ctx, path, exc)
+        _grammar_error(ctx, path, exc, text)
         return None
     used = {s.category for senses in vocabulary.words.values() for s in senses}
     for category in sorted(used - engine.terminals):
