@@ -50,7 +50,7 @@ def rule_set_digest(texts: Iterable[tuple[str, str]]) -> str:
     """The digest of a rule set's files (display path and text, in load order)."""
     digest = hashlib.sha256(_library_digest().encode())
     for name, text in texts:
-        digest.update(b"\0" + name.encode() + b"\0" + text.encode())
+        digest.update(b"\0" + name.encode("utf-8", "surrogatepass") + b"\0" + text.encode())
     return digest.hexdigest()
 
 

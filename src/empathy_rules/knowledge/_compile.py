@@ -56,8 +56,36 @@ def compile_rule_set(
     Returns the knowledge base (None when there are errors) and every diagnostic, sorted.
     ``verify=True`` runs every check; ``None`` skips the expensive ones (schema validation,
     example parsing) for files that already passed them unchanged (see ``_cache``).
+    Anything that still goes wrong (a source that is not a path, a bug, memory running out)
+    is an E000 diagnostic, never an exception.
     """
+    try:
+        return _compile_rule_set(source, limits=limits, verify=verify)
+    except Exception as exc:  # the documented promise: diagnostics, never a traceback
+        shown = source if isinstance(source, str) else type(source).__name__
+        return None, [
+            Diagnostic(
+                SourceLocation(str(shown)[:200]),
+                Severity.ERROR,
+                "E000",
+                f"internal error while loading ({type(exc).__name__}); please report it",
+            )
+        ]
+
+
+def _compile_rule_set(
+    source: Source | None, *, limits: LoadLimits | None, verify: bool | None
+) -> tuple[KnowledgeBase | None, list[Diagnostic]]:
     limits = limits or LoadLimits()
+    if source is not None and not isinstance(source, (str, os.PathLike)):
+        return None, [
+            Diagnostic(
+                SourceLocation("?"),
+                Severity.ERROR,
+                "E001",
+                f"a rule set is named by a path, not {type(source).__name__}",
+            )
+        ]
     root = Path(source) if source is not None else bundled(f"rules/{DEFAULT_NAME}")
     layers, diagnostics = discover(root, limits)
     if not layers:
@@ -78,7 +106,7 @@ def compile_rule_set(
     ]
     key = rule_set_digest(t for layer_texts in texts for t in layer_texts)
     full = verify is not False and not (verify is None and is_verified(key))
-    ctx = CompileContext(verify=full)
+    ctx = CompileContext(verify=full, roots=tuple(layer.root for layer in layers))
     per_layer: list[list[Document]] = []
     for layer, layer_texts in zip(layers, texts, strict=True):
         docs = [

@@ -20,6 +20,7 @@ from empathy_rules.knowledge._context import CompileContext, did_you_mean
 from empathy_rules.knowledge._document import Document
 
 __all__ = [
+    "Ancestors",
     "Concept",
     "ConceptHierarchy",
     "attribute_keys",
@@ -97,12 +98,20 @@ class ConceptHierarchy:
 
     def is_a(self, concept: str, ancestor: str) -> bool:
         """True if ``concept`` is ``ancestor`` or descends from it."""
-        return ancestor in self.ancestors.get(concept, frozenset())
+        closure = self.ancestors
+        if isinstance(closure, Ancestors):
+            return closure.reaches(concept, ancestor)
+        return ancestor in closure.get(concept, frozenset())
 
     def contrasts(self, first: str, second: str) -> bool:
         """True if the two concepts (or any of their ancestors) are declared contrasting."""
         opposed = self.contrasted.get(first, frozenset())
-        return not opposed.isdisjoint(self.ancestors.get(second, frozenset()))
+        if not opposed:
+            return False
+        closure = self.ancestors
+        if isinstance(closure, Ancestors):
+            return any(a in opposed for a in closure.walk(second))
+        return not opposed.isdisjoint(closure.get(second, frozenset()))
 
     def parents(self, concept: str) -> tuple[str, ...]:
         """The direct is-a parents of ``concept``."""
@@ -208,11 +217,12 @@ def link_concepts(ctx: CompileContext) -> None:
             concept.location,
         )
 
-    ancestors = _ancestors(resolved, ctx)
+    order = _topological(resolved, ctx)
+    ancestors = Ancestors({name: resolved[name].parents for name in order})
     direct: dict[str, set[str]] = {name: set() for name in resolved}
     for name, concept in resolved.items():
         for other in concept.contrast:
-            if other == name or other in ancestors[name] or name in ancestors[other]:
+            if other == name or ancestors.reaches(name, other) or ancestors.reaches(other, name):
                 relation = "itself" if other == name else "a concept it is-a, or that is-a it"
                 ctx.error(
                     "E305",
@@ -223,46 +233,141 @@ def link_concepts(ctx: CompileContext) -> None:
                 continue
             direct[name].add(other)
             direct[other].add(name)
-    for name, opposed in direct.items():  # two concepts with a common descendant cannot contrast
-        for other in sorted(opposed):
-            if name >= other:
-                continue
-            both = _common_descendants(name, other, ancestors)
-            if both:
-                # report at the concept where the two lines meet (the fewest ancestors)
-                meet = min(both, key=lambda c: (len(ancestors[c]), c))
-                where = resolved[name].location
+    _report_common_descendants(resolved, order, direct, ctx)
+    ctx.concepts = ConceptHierarchy(
+        MappingProxyType(resolved),
+        MappingProxyType(aliases),
+        ancestors,
+        MappingProxyType(_inherited(resolved, order, direct)),
+    )
+
+
+class Ancestors(Mapping[str, frozenset[str]]):
+    """The reflexive-transitive is-a closure, kept as the parents of each concept.
+
+    A full ancestor set per concept is quadratic in an is-a chain (10,000 concepts deep: 50 M
+    entries); this mapping stores the parents only, and walks them when asked, so memory stays
+    linear in the hierarchy and :meth:`reaches` costs at most the concept's ancestry.
+    """
+
+    def __init__(self, parents: Mapping[str, tuple[str, ...]]) -> None:
+        self._parents = dict(parents)
+
+    def __getitem__(self, name: str) -> frozenset[str]:
+        if name not in self._parents:
+            raise KeyError(name)
+        return frozenset(self.walk(name))
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._parents)
+
+    def __len__(self) -> int:
+        return len(self._parents)
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._parents
+
+    def __eq__(self, other: object) -> bool:
+        if isinstance(other, Ancestors):
+            return self._parents == other._parents
+        return Mapping.__eq__(self, other)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def walk(self, name: str) -> Iterator[str]:
+        """``name`` and every concept it is-a, each once (cycles are safe)."""
+        if name not in self._parents:
+            return
+        seen = {name}
+        pending = [name]
+        while pending:
+            node = pending.pop()
+            yield node
+            for parent in self._parents.get(node, ()):
+                if parent not in seen:
+                    seen.add(parent)
+                    pending.append(parent)
+
+    def reaches(self, name: str, ancestor: str) -> bool:
+        """True if ``name`` is ``ancestor`` or descends from it."""
+        return any(node == ancestor for node in self.walk(name))
+
+
+def _shared_union(own: frozenset[str], inherited: list[frozenset[str]]) -> frozenset[str]:
+    """``own`` ∪ every inherited set, reusing an inherited set when it already holds the rest,
+    so a chain without new members shares one object instead of copying it at every link."""
+    parts = [part for part in inherited if part]
+    if own:
+        parts.append(own)
+    if not parts:
+        return frozenset()
+    if len(parts) == 1:
+        return parts[0]
+    largest = max(parts, key=len)
+    if all(part <= largest for part in parts):
+        return largest
+    return frozenset().union(*parts)
+
+
+def _propagate(
+    concepts: Mapping[str, Concept], order: list[str], own: Mapping[str, frozenset[str]]
+) -> dict[str, frozenset[str]]:
+    """For each concept, the union of ``own`` over its ancestry (parents before children)."""
+    found: dict[str, frozenset[str]] = {}
+    for name in order:
+        inherited = [found[p] for p in concepts[name].parents if p in found]
+        found[name] = _shared_union(own.get(name, frozenset()), inherited)
+    return found
+
+
+def _inherited(
+    concepts: Mapping[str, Concept], order: list[str], direct: Mapping[str, set[str]]
+) -> dict[str, frozenset[str]]:
+    """Each concept's contrasting concepts: those its ancestors (or itself) contrast."""
+    own = {name: frozenset(others) for name, others in direct.items() if others}
+    return _propagate(concepts, order, own)
+
+
+def _report_common_descendants(
+    concepts: Mapping[str, Concept],
+    order: list[str],
+    direct: Mapping[str, set[str]],
+    ctx: CompileContext,
+) -> None:
+    """E305 for two contrasting concepts with a common descendant, at the first concept (in
+    is-a order) where their lines meet."""
+    own = {name: frozenset({name}) for name, others in direct.items() if others}
+    lines = _propagate(concepts, order, own)
+    reported: set[tuple[str, str]] = set()
+    for meet in order:
+        mine = lines[meet]
+        if len(mine) < 2 or any(lines.get(p) is mine for p in concepts[meet].parents):
+            continue  # the same set as a parent's: any meeting was reported there
+        for name in sorted(mine):
+            for other in sorted(direct[name] & mine):
+                if name >= other or (name, other) in reported:
+                    continue
+                reported.add((name, other))
+                where = concepts[name].location
                 ctx.error(
                     "E305",
                     f"`{meet}` is-a both `{name}` and `{other}`, which contrast"
                     + (f" (declared at {where})" if where is not None else ""),
-                    resolved[meet].location or where or SourceLocation("?"),
+                    concepts[meet].location or where or SourceLocation("?"),
                     hint=f"drop one of `{meet}`'s is-a links, or the contrast",
                 )
-    contrasted = {
-        name: frozenset(c for a in ancestors[name] for c in direct.get(a, ())) for name in resolved
-    }
-    ctx.concepts = ConceptHierarchy(
-        MappingProxyType(resolved),
-        MappingProxyType(aliases),
-        MappingProxyType(ancestors),
-        MappingProxyType(contrasted),
-    )
 
 
-def _common_descendants(a: str, b: str, ancestors: Mapping[str, frozenset[str]]) -> list[str]:
-    return [c for c, anc in ancestors.items() if a in anc and b in anc]
-
-
-def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str, frozenset[str]]:
-    """Reflexive-transitive is-a closure; reports each cycle once (iterative DFS)."""
-    done: dict[str, frozenset[str]] = {}
+def _topological(concepts: Mapping[str, Concept], ctx: CompileContext) -> list[str]:
+    """Every concept, parents before children; reports each is-a cycle once (iterative DFS)."""
+    done: set[str] = set()
+    order: list[str] = []
     reported: set[frozenset[str]] = set()
     for root in concepts:
         if root in done:
             continue
         stack: list[tuple[str, int]] = [(root, 0)]
-        on_path: list[str] = [root]
+        on_path: dict[str, int] = {root: 0}
         while stack:
             node, index = stack[-1]
             parents = concepts[node].parents
@@ -270,7 +375,7 @@ def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str
                 stack[-1] = (node, index + 1)
                 parent = parents[index]
                 if parent in on_path:
-                    cycle = on_path[on_path.index(parent) :]
+                    cycle = [n for n, _ in stack[on_path[parent] :]]
                     if frozenset(cycle) not in reported:
                         reported.add(frozenset(cycle))
                         shown = " → ".join([*cycle, parent])
@@ -282,16 +387,14 @@ def _ancestors(concepts: Mapping[str, Concept], ctx: CompileContext) -> dict[str
                         )
                     continue
                 if parent not in done:
+                    on_path[parent] = len(stack)
                     stack.append((parent, 0))
-                    on_path.append(parent)
                 continue
             stack.pop()
-            on_path.pop()
-            closure = {node}
-            for parent in parents:
-                closure |= done.get(parent, {parent})
-            done[node] = frozenset(closure)
-    return done
+            del on_path[node]
+            done.add(node)
+            order.append(node)
+    return order
 
 
 def attribute_keys(

@@ -118,27 +118,74 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
         pending.extend(reversed(subfolders))
 
 
-def _glob_regex(pattern: str) -> re.Pattern[str]:
-    """Translate a ``**``-aware glob over POSIX relative paths into a regex."""
-    out = []
-    i = 0
-    while i < len(pattern):
-        if pattern.startswith("**/", i):
-            out.append("(?:.*/)?")
-            i += 3
-        elif pattern.startswith("**", i):
-            out.append(".*")
-            i += 2
-        elif pattern[i] == "*":
-            out.append("[^/]*")
-            i += 1
-        elif pattern[i] == "?":
-            out.append("[^/]")
-            i += 1
-        else:
-            out.append(re.escape(pattern[i]))
-            i += 1
-    return re.compile("".join(out) + r"\Z")
+class _Glob:
+    """A ``**``-aware glob over POSIX relative paths, matched in linear time.
+
+    ``**/`` is zero or more folders, ``**`` any text, ``*`` any text within one name, ``?`` one
+    character of a name; everything else is literal. The pattern is compiled to a small
+    automaton and run over the path with a set of live states, so matching costs at most
+    (pattern length x path length) steps: a backtracking regex (``(?:.*/)?`` repeated) takes
+    exponential time on ``**/*`` x 12 against a deep folder.
+    """
+
+    _ANY, _NAME = "any", "name"
+
+    def __init__(self, pattern: str) -> None:
+        # state i: (epsilon targets, [(accepts: char or class, target)])
+        self.states: list[tuple[list[int], list[tuple[str, int]]]] = []
+        i = 0
+        while i < len(pattern):
+            here = len(self.states)
+            if pattern.startswith("**/", i):  # (?:.*/)?: skip, or any text then a slash
+                self.states.append(([here + 1, here + 2], []))
+                self.states.append(([], [(self._ANY, here + 1), ("/", here + 2)]))
+                i += 3
+            elif pattern.startswith("**", i):
+                self.states.append(([here + 1], [(self._ANY, here)]))
+                i += 2
+            elif pattern[i] == "*":
+                self.states.append(([here + 1], [(self._NAME, here)]))
+                i += 1
+            else:
+                accepts = self._NAME if pattern[i] == "?" else pattern[i]
+                self.states.append(([], [(accepts, here + 1)]))
+                i += 1
+        self.final = len(self.states)
+
+    def _closure(self, states: set[int]) -> set[int]:
+        pending = list(states)
+        while pending:
+            state = pending.pop()
+            if state < self.final:
+                for target in self.states[state][0]:
+                    if target not in states:
+                        states.add(target)
+                        pending.append(target)
+        return states
+
+    def match(self, name: str) -> bool:
+        """True when the whole of ``name`` matches the pattern."""
+        live = self._closure({0})
+        for char in name:
+            step: set[int] = set()
+            for state in live:
+                if state == self.final:
+                    continue
+                for accepts, target in self.states[state][1]:
+                    if accepts in (char, self._ANY) or (accepts == self._NAME and char != "/"):
+                        step.add(target)
+            if not step:
+                return False
+            live = self._closure(step)
+        return self.final in live
+
+
+def _exists(path: Path) -> bool:
+    """``path.exists()``, False for a name the system refuses (too long, a NUL byte)."""
+    try:
+        return path.exists()
+    except (OSError, ValueError):
+        return False
 
 
 def _read_manifest(
@@ -174,9 +221,14 @@ def discover(source: Path, limits: LoadLimits) -> tuple[list[Layer], list[Diagno
         except FileNotFoundError:
             diagnostics.append(_error(display_path(current), "E001", "no such file or folder"))
             break
-        except (OSError, RuntimeError):
+        except (OSError, RuntimeError, ValueError):  # a loop, a too-long name, a NUL byte
             diagnostics.append(
-                _error(display_path(current), "E202", "symlink loop or broken symlink")
+                _error(
+                    display_path(current),
+                    "E202",
+                    "cannot be resolved: a symlink loop, a broken link or a name the system "
+                    "refuses",
+                )
             )
             break
         if resolved in seen:
@@ -205,10 +257,9 @@ def _layer(
     """Read one rule set; also return the rule set it extends (None at the end of the chain)."""
     if path.is_dir():
         root, manifest_path = path, path / MANIFEST
-        manifest = (
-            _read_manifest(manifest_path, limits, diagnostics) if manifest_path.is_file() else None
-        )
-        if manifest_path.is_file() and manifest is None:
+        present = _exists(manifest_path)  # a FIFO or device here is E001, not silently skipped
+        manifest = _read_manifest(manifest_path, limits, diagnostics) if present else None
+        if present and manifest is None:
             return None, None
     else:
         root = path.parent
@@ -265,13 +316,13 @@ def _extends(
             )
         )
         return None
-    except (OSError, RuntimeError):
+    except (OSError, RuntimeError, ValueError):  # a loop, a too-long name, a NUL byte
         at = manifest.loc("extends")
         diagnostics.append(
             _error(
                 at.file,
                 "E202",
-                f"`extends: {value}` is a symlink loop",
+                f"`extends: {value}` is a symlink loop or not a usable folder name",
                 line=at.line,
                 column=at.column,
             )
@@ -330,12 +381,11 @@ def _select(
                 )
             )
             continue
-        regex = _glob_regex(pattern)
-        matched = [p for name, p in relative.items() if regex.match(name)]
+        glob = _Glob(pattern)
+        matched = [p for name, p in relative.items() if glob.match(name)]
         if not matched:
             literal = not any(ch in pattern for ch in "*?[")
-            target = root / pattern
-            if literal and target.exists():
+            if literal and _exists(root / pattern):
                 diagnostics.append(
                     _error(
                         at.file,

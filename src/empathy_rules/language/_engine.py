@@ -206,24 +206,24 @@ def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None
     return None
 
 
-def _distances(concepts: ConceptHierarchy) -> dict[str, dict[str, int]]:
-    """For every concept, each ancestor (itself included) and its is-a distance."""
-    table: dict[str, dict[str, int]] = {}
-    for name in concepts:
-        seen = {name: 0}
-        frontier = [name]
-        depth = 0
-        while frontier:
-            depth += 1
-            nxt: list[str] = []
-            for node in frontier:
-                for parent in concepts.parents(node):
-                    if parent not in seen:
-                        seen[parent] = depth
-                        nxt.append(parent)
-            frontier = nxt
-        table[name] = seen
-    return table
+def _distances(concepts: ConceptHierarchy, name: str) -> dict[str, int]:
+    """Each ancestor of ``name`` (itself included) and its is-a distance; computed per call
+    (the callers' memo keeps the results), so memory stays linear in the hierarchy."""
+    if name not in concepts.concepts:
+        return {}
+    seen = {name: 0}
+    frontier = [name]
+    depth = 0
+    while frontier:
+        depth += 1
+        nxt: list[str] = []
+        for node in frontier:
+            for parent in concepts.parents(node):
+                if parent not in seen:
+                    seen[parent] = depth
+                    nxt.append(parent)
+        frontier = nxt
+    return seen
 
 
 class Engine:
@@ -274,7 +274,7 @@ class Engine:
         self._suffixes = vocabulary.suffixes
         self._fillers = vocabulary.fillers
         self._choose = dict(vocabulary.choose)
-        self._distance = _distances(concepts)
+        self._concepts = concepts
         self.intentions = dict(intentions)
         self._order = {iid: n for n, iid in enumerate(intentions)}
         # each rule is indexed once, by the first of key, subject, object it names, else by
@@ -548,9 +548,9 @@ class Engine:
     ) -> tuple[str | None, bool]:
         """Score every applicable rule: key 100, subject 105, object 60, shape 50, negation 5
         (minus is-a distances and the object's position); the best wins, the earlier on a tie."""
-        key_dist = self._distance.get(key, {}) if key is not None else {}
-        subj_dist = self._distance.get(subj, {}) if subj is not None else {}
-        obj_dists = [self._distance.get(o, {o: 0}) for o in objs]
+        key_dist = _distances(self._concepts, key) if key is not None else {}
+        subj_dist = _distances(self._concepts, subj) if subj is not None else {}
+        obj_dists = [_distances(self._concepts, o) or {o: 0} for o in objs]
         best: tuple[int, int, str, bool] | None = None
         empty: tuple[tuple[MatchRule, str], ...] = ()
         pools = [self._by_key.get(anc, empty) for anc in key_dist]
