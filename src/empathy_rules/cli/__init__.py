@@ -11,8 +11,9 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
-from typing import Any, NoReturn, TextIO
+from typing import Any, NoReturn, TextIO, cast
 
+from empathy_rules._safe_text import SafeStream
 from empathy_rules._version import __version__
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
 
@@ -87,8 +88,10 @@ def run(
     stdin: TextIO | None = None,
 ) -> int:
     """Run the command line with ``argv``; returns the exit code (0 ok, 1 failed, 2 usage)."""
-    out = stdout if stdout is not None else sys.stdout
-    err = stderr if stderr is not None else sys.stderr
+    # every byte the CLI prints goes through SafeStream: control and escape characters from
+    # rule sets, logs and utterances are shown as \uXXXX, never sent to the terminal
+    out = cast("TextIO", SafeStream(stdout if stdout is not None else sys.stdout))
+    err = cast("TextIO", SafeStream(stderr if stderr is not None else sys.stderr))
     parser, modules = _build(out, err)
     try:
         args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
@@ -119,4 +122,7 @@ def run(
 
 def main() -> None:
     """Console-script entry point."""
+    reconfigure = getattr(sys.stdin, "reconfigure", None)
+    if reconfigure is not None:  # non-UTF-8 input bytes become U+FFFD in the readers, not a crash
+        reconfigure(errors="surrogateescape")
     sys.exit(run())

@@ -19,9 +19,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
+from empathy_rules._untrusted import LineTooLong, read_capped_line, repaired_text
 from empathy_rules.cli._common import add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog, Response, Touch
 from empathy_rules.errors import InputError
+from empathy_rules.language import MAX_UTTERANCE
 
 NAME = "chat"
 HELP = "talk with the robot in the terminal (scripted input works too)"
@@ -74,7 +76,7 @@ def terminal_reader(history: Path | None) -> tuple[Reader, Callable[[], None]]:
 
     def read() -> str | None:
         try:
-            return input(PROMPT)
+            return repaired_text(input(PROMPT))
         except EOFError:
             return None
 
@@ -89,11 +91,15 @@ def terminal_reader(history: Path | None) -> tuple[Reader, Callable[[], None]]:
 
 
 def stream_reader(stdin: TextIO) -> Reader:
-    """Read scripted answers, one line of ``stdin`` each."""
+    """Read scripted answers, one line of ``stdin`` each; a line is capped as it is read (at
+    the engine's utterance limit), so a 300 MB line is never held whole: it is an error."""
 
     def read() -> str | None:
-        line = stdin.readline()
-        return line.rstrip("\r\n") if line else None
+        try:
+            line = read_capped_line(stdin, MAX_UTTERANCE + 2)  # room for the line ending
+        except LineTooLong as exc:
+            raise InputError(str(exc)) from None
+        return repaired_text(line.rstrip("\r\n")) if line else None
 
     return read
 

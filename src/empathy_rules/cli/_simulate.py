@@ -207,6 +207,8 @@ def _plot(path: str, trial: OnePlayerTrial | TugOfWarTrial) -> None:
         fig.savefig(path)
     except OSError as exc:
         raise InputError(f"cannot write the plot to {path}: {exc.strerror}") from None
+    except ValueError as exc:  # an unknown file type (`--plot out.txt`)
+        raise InputError(f"cannot write the plot to {path}: {exc}") from None
     finally:
         plt.close(fig)
 

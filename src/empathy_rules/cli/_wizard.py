@@ -10,20 +10,25 @@ from empathy_rules.cli._common import add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._wizard import WizardConsole
+from empathy_rules.knowledge._context import did_you_mean
 
 NAME = "wizard"
+DEFAULT_QUESTIONNAIRE = "paper-000-sd"
 HELP = "Wizard-of-Oz console: type the observed answer/touch attributes, the robot replies"
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
     add_session_options(parser)
-    parser.add_argument("--session", default="wizard", help="session id in the log")
+    parser.add_argument(
+        "--session", default=None, help="session id in the log (default: a unique name)"
+    )
     parser.add_argument("--turns", type=int, default=None, help="stop after this many turns")
     parser.add_argument(
         "--questionnaire",
-        default="paper-000-sd",
-        help="questionnaire whose test conditions (TC1 ...) may be typed as entries",
+        default=None,
+        help="questionnaire whose test conditions (TC1 ...) may be typed as entries "
+        f"(default: `{DEFAULT_QUESTIONNAIRE}` when the rule set has it)",
     )
     parser.add_argument(
         "--mis-touch-position",
@@ -39,7 +44,16 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise InputError(f"--turns must be 1 or more, not {args.turns}")
     kb = load_rules(args)
     questions = [kb.question(q).id for q in args.question] or sorted(kb.questions)
-    questionnaire = kb.section("questionnaires").get(args.questionnaire)
+    questionnaires = kb.section("questionnaires")
+    questionnaire = questionnaires.get(args.questionnaire or DEFAULT_QUESTIONNAIRE)
+    if args.questionnaire is not None and questionnaire is None:  # named, so it must exist
+        hint = did_you_mean(args.questionnaire, questionnaires)
+        known = ", ".join(sorted(questionnaires)) or "none"
+        raise InputError(
+            f"unknown questionnaire `{args.questionnaire}`"
+            + (f"; {hint}" if hint else "")
+            + f" (questionnaires: {known})"
+        )
     conditions = questionnaire.conditions if questionnaire is not None else ()
     stdin: TextIO = getattr(args, "stdin", None) or sys.stdin
     log = InteractionLog(args.log) if args.log else None

@@ -8,7 +8,6 @@ sources ``(t, samples[sensors, n])``; ``t`` is seconds on the source's clock.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import struct
@@ -17,11 +16,18 @@ import wave
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
+from empathy_rules._untrusted import (
+    JsonPolicyError,
+    LineTooLong,
+    read_capped_line,
+    regular_file,
+    strict_json,
+)
 from empathy_rules.devices._audio import as_audio
 from empathy_rules.devices._validate import as_finite_array, check_rate
 from empathy_rules.devices._video import MissingExtraError, as_frame
@@ -308,10 +314,7 @@ class FrameSource:
             for i, file in enumerate(files):
                 yield i / self.fps, self._image(file)
         elif self.path.suffix.lower() == ".npy":
-            try:
-                stack = np.load(self.path, allow_pickle=False, mmap_mode="r")
-            except (OSError, ValueError) as exc:
-                raise InputError(f"{self.path}: not a readable .npy array ({exc})") from None
+            stack = _load_npy(self.path, mmap_mode="r")
             if stack.ndim not in (3, 4):
                 raise InputError(
                     f"{self.path}: frames must have shape (T, H, W[, 3]), got {stack.shape}"
@@ -323,7 +326,7 @@ class FrameSource:
 
     def _image(self, file: Path) -> NDArray[np.uint8]:
         if file.suffix.lower() == ".npy":
-            return as_frame(np.load(file, allow_pickle=False), str(file))
+            return as_frame(_load_npy(file), str(file))
         image = _cv2().imread(str(file), 1)
         if image is None:
             raise InputError(f"{file}: not a readable image")
@@ -348,6 +351,21 @@ class FrameSource:
             capture.release()
 
 
+_NPY_ERRORS = (OSError, ValueError, SyntaxError, TypeError, KeyError, EOFError, OverflowError)
+"""What ``np.load`` raises on a malformed file (a bad header is parsed with ``literal_eval``)."""
+
+
+def _load_npy(path: Path, *, mmap_mode: Literal["r"] | None = None) -> NDArray[Any]:
+    """A ``.npy`` array (no pickles); InputError for anything that is not one."""
+    try:
+        array = np.load(path, allow_pickle=False, mmap_mode=mmap_mode)
+    except _NPY_ERRORS as exc:
+        raise InputError(f"{path}: not a readable .npy array ({type(exc).__name__})") from None
+    if not isinstance(array, np.ndarray):  # an .npz archive under a .npy name
+        raise InputError(f"{path}: not a .npy array")
+    return array
+
+
 # -- feature logs ------------------------------------------------------------------------------
 class FeatureLogSource:
     """Recorded feature records, one JSON object per line with a numeric ``"t"``."""
@@ -357,23 +375,22 @@ class FeatureLogSource:
 
     def records(self) -> Iterator[dict[str, Any]]:
         """Each record in file order; InputError for a bad line, NaN or a time going back."""
+        regular_file(self.path)  # /dev/zero or a FIFO would never end
         try:
             handle = self.path.open(encoding="utf-8")
         except OSError as exc:
             raise InputError(f"{self.path}: cannot read ({exc.strerror})") from None
 
-        def refuse(token: str) -> float:
-            raise InputError(f"{self.path}: `{token}` is not a feature value")
-
         last = -math.inf
         with handle:
-            for number, line in enumerate(handle, 1):
+            for number, line in _log_lines(handle, self.path):
                 if not line.strip():
                     continue
-                try:
-                    record = json.loads(line, parse_constant=refuse)
-                except json.JSONDecodeError as exc:
-                    raise InputError(f"{self.path}:{number}: not JSON ({exc.msg})") from None
+                try:  # NaN, 1e999, huge integers, duplicate keys and deep nesting are refused
+                    record = strict_json(line)
+                except JsonPolicyError as exc:
+                    what = "not JSON" if exc.syntax else "bad record"
+                    raise InputError(f"{self.path}:{number}: {what} ({exc.msg})") from None
                 if not isinstance(record, dict):
                     raise InputError(f"{self.path}:{number}: a record must be a JSON object")
                 t = record.get("t")
@@ -383,6 +400,29 @@ class FeatureLogSource:
                     raise InputError(f"{self.path}:{number}: time goes back ({t} after {last})")
                 last = float(t)
                 yield record
+
+
+_MAX_RECORD = 16 * 1024 * 1024
+"""Longest line of a feature log (a record is a few hundred bytes)."""
+
+
+def _log_lines(handle: Any, path: Path) -> Iterator[tuple[int, str]]:
+    """(number, line) of a text file, each line capped as it is read; a line that is not
+    UTF-8 or longer than :data:`_MAX_RECORD` is an InputError naming ``file:line``."""
+    number = 0
+    while True:
+        number += 1
+        try:
+            line = read_capped_line(handle, _MAX_RECORD)
+        except UnicodeDecodeError:
+            raise InputError(f"{path}:{number}: not UTF-8 text") from None
+        except LineTooLong:
+            raise InputError(
+                f"{path}:{number}: a line longer than {_MAX_RECORD:,} characters"
+            ) from None
+        if not line:
+            return
+        yield number, line
 
 
 # -- touch recordings and replay ---------------------------------------------------------------

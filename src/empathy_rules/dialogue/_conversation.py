@@ -7,17 +7,20 @@ immutable, so many conversations may run at once, from many threads.
 
 from __future__ import annotations
 
+import datetime
 import functools
 import itertools
 import math
 import os
 import random
+import secrets
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NamedTuple, TextIO
 
 from empathy_rules._frozen import positional_constructor
+from empathy_rules._untrusted import unicode_text
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._log import InteractionLog
 from empathy_rules.dialogue._match import match_answer
@@ -152,6 +155,12 @@ class Response:
 _response = positional_constructor(Response)
 
 
+def default_session(robot: str) -> str:
+    """A session name no other conversation shares: ``ROBOT-YYYYmmddTHHMMSSZ-PID-XXXX``."""
+    stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
+    return f"{robot}-{stamp}-{os.getpid()}-{secrets.token_hex(2)}"
+
+
 class Conversation:
     """One robot–human session over a shared knowledge base.
 
@@ -161,6 +170,8 @@ class Conversation:
     ``log`` is an :class:`InteractionLog`, a path (``str`` or ``os.PathLike``) to append JSON
     Lines records to, or a text stream with ``write``.
     ``wizard`` marks every logged record as wizard-controlled (a Wizard-of-Oz session).
+    ``session`` names the session in the log; by default a name unique to this conversation
+    (robot, UTC time, process, random suffix), so two sessions appended to one log stay apart.
     A touch names a position :attr:`touch_positions` accepts: one a sensor of the device
     profile provides (see :class:`~empathy_rules.dialogue.TouchPositions`).
     """
@@ -175,7 +186,7 @@ class Conversation:
         seed: int | None = None,
         speech_order: str = "random",
         log: InteractionLog | str | os.PathLike[str] | TextIO | None = None,
-        session: str = "session",
+        session: str | None = None,
         wizard: bool = False,
     ) -> None:
         policies: Mapping[str, Policy] = kb.section(POLICIES)
@@ -193,7 +204,7 @@ class Conversation:
         self.clock = clock
         self.rng = rng if rng is not None else random.Random(seed)
         self.speech_order = speech_order
-        self.session = session
+        self.session = session if session is not None else default_session(kb.name)
         self.wizard = wizard
         self.log = log if log is None or isinstance(log, InteractionLog) else InteractionLog(log)
         self.touch_positions = TouchPositions.of(kb)
@@ -237,6 +248,8 @@ class Conversation:
             raise InputError("respond() needs the Turn that ask() returned")
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
+        if utterance is not None:
+            unicode_text(utterance, "the utterance")
         q = turn.question
         touch_list = normalise_touches(touches, self.touch_positions, self._positions)
         window = turn.window
@@ -282,6 +295,8 @@ class Conversation:
         """Wizard-of-Oz: the reply to attributes an experimenter observed, skipping MATCH."""
         if not isinstance(turn, Turn):
             raise InputError("respond_attributes() needs the Turn that ask() returned")
+        if isinstance(utterance, str):
+            unicode_text(utterance, "the utterance")
         q = turn.question
         answer_attr = _enum(AnswerAttribute, answer, "answer attribute")
         touch_attr = None if touch is None else _enum(TouchAttribute, touch, "touch attribute")

@@ -16,6 +16,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import IO, Any
 
+from empathy_rules._untrusted import unicode_text
 from empathy_rules.errors import InputError
 
 __all__ = ["SCHEMA", "InteractionLog"]
@@ -70,11 +71,16 @@ class InteractionLog:
     def write(self, record: dict[str, Any]) -> None:
         """Append one record as one line."""
         line = json.dumps({"schema": SCHEMA, **record}, ensure_ascii=False, allow_nan=False)
+        unicode_text(line, "an interaction-log record")  # InputError, not a torn write
         with self._lock:
-            self._handle.write(line + "\n")
-            self._handle.flush()
-            if self.durable:
-                self._sync()
+            try:
+                self._handle.write(line + "\n")
+                self._handle.flush()
+                if self.durable:
+                    self._sync()
+            except OSError as exc:  # a full disk (/dev/full), a closed pipe
+                reason = exc.strerror or type(exc).__name__
+                raise InputError(f"cannot write the interaction log: {reason}") from None
 
     def _sync(self) -> None:
         if self._owned:
@@ -89,7 +95,7 @@ class InteractionLog:
 
     def close(self) -> None:
         """Close the file the log opened; a stream it was given is flushed, not closed."""
-        with self._lock:
+        with self._lock, contextlib.suppress(OSError):  # a write already reported the failure
             if self._owned:
                 self._handle.close()
             elif not getattr(self._handle, "closed", False):

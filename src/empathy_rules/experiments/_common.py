@@ -12,6 +12,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any, TextIO
 
+from empathy_rules._untrusted import regular_file
 from empathy_rules.errors import EmpathyRulesError, InputError
 
 __all__ = [
@@ -70,6 +71,10 @@ class Problems:
         self.skipped.append(row)
 
 
+MAX_INPUT_BYTES = 512 * 1024 * 1024
+"""Largest experiment file (CSV, JSON Lines) a reader accepts: it is read whole."""
+
+
 def display_name(source: Source) -> str:
     """The name of a source for messages."""
     if isinstance(source, str | os.PathLike):
@@ -83,14 +88,18 @@ def open_text(source: Source) -> tuple[str, str]:
     if not isinstance(source, str | os.PathLike):
         return name, source.read()
     path = Path(source)
+    regular_file(path, max_bytes=MAX_INPUT_BYTES)  # /dev/zero, a FIFO, a huge file: refused
     try:
-        data = path.read_bytes()
+        with path.open("rb") as handle:
+            data = handle.read(MAX_INPUT_BYTES + 1)
     except FileNotFoundError:
         raise InputError(f"{name}: no such file") from None
     except IsADirectoryError:
         raise InputError(f"{name}: is a folder, not a file") from None
     except OSError as exc:
         raise InputError(f"{name}: cannot be read ({exc.strerror})") from None
+    if len(data) > MAX_INPUT_BYTES:
+        raise InputError(f"{name}: grew past {MAX_INPUT_BYTES:,} bytes while read")
     try:
         return name, data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:

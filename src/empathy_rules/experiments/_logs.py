@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from empathy_rules._untrusted import JsonPolicyError, strict_json
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import (
@@ -200,13 +201,13 @@ def read_interaction_logs(
         for number, line, ended in _lines(text):
             if not line.strip():
                 continue
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError as exc:
+            try:  # NaN, 1e999, huge integers, duplicate keys and deep nesting are bad lines
+                record = strict_json(line)
+            except JsonPolicyError as exc:
                 why = (
                     "the log ends mid-record (a torn last line)"
-                    if not ended
-                    else f"not JSON ({exc.msg} at column {exc.colno})"
+                    if not ended and exc.syntax
+                    else (f"not JSON ({exc.msg})" if exc.syntax else f"bad record: {exc.msg}")
                 )
                 problems.bad(name, number, why)
                 continue

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 from typing import Any
 
@@ -60,7 +61,8 @@ def plot_report(report: Any, folder: str | os.PathLike[str]) -> list[Path]:
             ax.set_title(f"{factor.label} per test condition (* p < {report.alpha:g})")
             ax.legend()
             fig.tight_layout()
-            paths.append(target / f"{factor.label.lower()}-per-condition.png")
+            slug = re.sub(r"[^a-z0-9]+", "-", factor.label.lower()).strip("-") or factor.id
+            paths.append(target / f"{slug}-per-condition.png")  # never a path out of ``target``
             fig.savefig(paths[-1], dpi=100)
             plt.close(fig)
         return paths

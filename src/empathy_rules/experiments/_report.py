@@ -10,6 +10,7 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any, cast
 
+from empathy_rules._safe_text import csv_cell, markdown
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import SkippedRow
 from empathy_rules.experiments._interactions import (
@@ -21,7 +22,7 @@ from empathy_rules.experiments._interactions import (
 from empathy_rules.experiments._sd import QuestionnaireReport
 from empathy_rules.experiments._study import AnovaReport
 
-__all__ = ["ReportFormat", "paper_rounding", "render"]
+__all__ = ["ReportFormat", "note_line", "paper_rounding", "render"]
 
 
 class ReportFormat(enum.Enum):
@@ -55,20 +56,30 @@ def _p(value: float | None) -> str:
 
 
 def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], fmt: ReportFormat) -> str:
-    if fmt is ReportFormat.CSV:
+    if fmt is ReportFormat.CSV:  # cells a spreadsheet would run as formulas are quoted
         out = io.StringIO()
         writer = csv.writer(out, lineterminator="\n")
-        writer.writerow(headers)
-        writer.writerows(rows)
+        writer.writerow([csv_cell(h) for h in headers])
+        writer.writerows([csv_cell(c) for c in r] for r in rows)
         return out.getvalue()
-    if fmt is ReportFormat.MARKDOWN:
-        lines = ["| " + " | ".join(headers) + " |", "|" + "|".join(" --- " for _ in headers) + "|"]
-        lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
+    if fmt is ReportFormat.MARKDOWN:  # every cell is literal text: no `|` column, no HTML
+        lines = [
+            "| " + " | ".join(_md_cell(h) for h in headers) + " |",
+            "|" + "|".join(" --- " for _ in headers) + "|",
+        ]
+        lines += ["| " + " | ".join(_md_cell(c) for c in r) + " |" for r in rows]
         return "\n".join(lines) + "\n"
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
     lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True)).rstrip()]
     lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows]
     return "\n".join(lines) + "\n"
+
+
+def _md_cell(cell: str) -> str:
+    """A Markdown table cell: literal text, keeping the report's own bold (``**0.87%**``)."""
+    if len(cell) > 4 and cell.startswith("**") and cell.endswith("**"):
+        return f"**{markdown(cell[2:-2])}**"
+    return markdown(cell)
 
 
 def _grouped(skipped: Sequence[SkippedRow]) -> list[str]:
@@ -96,13 +107,17 @@ def _skipped(skipped: Sequence[SkippedRow], fmt: ReportFormat, *, group: bool = 
     entries = _grouped(skipped) if group else [str(s) for s in skipped]
     lines = [f"{len(skipped)} row(s) skipped:"] + [f"  {e}" for e in entries]
     if fmt is ReportFormat.MARKDOWN:
-        # double backticks: the reasons quote values in single ones
-        lines = [f"**{len(skipped)} row(s) skipped:**", ""] + [f"- `` {e} ``" for e in entries]
+        lines = [f"**{len(skipped)} row(s) skipped:**", ""] + [f"- {markdown(e)}" for e in entries]
     return "\n" + "\n".join(lines) + "\n"
 
 
 def _title(text: str, fmt: ReportFormat) -> str:
-    return f"### {text}\n\n" if fmt is ReportFormat.MARKDOWN else f"{text}\n"
+    return f"### {markdown(text)}\n\n" if fmt is ReportFormat.MARKDOWN else f"{text}\n"
+
+
+def note_line(note: str, fmt: ReportFormat) -> str:
+    """The report's note: italic Markdown (its text literal), or in parentheses."""
+    return f"_{markdown(note)}_\n" if fmt is ReportFormat.MARKDOWN else f"({note})\n"
 
 
 Reference = Mapping[str, Mapping[str, tuple[float, float]]]
@@ -128,7 +143,7 @@ def _questionnaire(
     bold = fmt is ReportFormat.MARKDOWN
     parts = []
     if note:
-        parts.append(f"_{note}_\n" if bold else f"({note})\n")
+        parts.append(note_line(note, fmt))
     for factor in report.factors:
         tests = [t for t in report.tests if t.factor == factor.id]
         title = (
@@ -175,7 +190,7 @@ def _interactions(report: InteractionReport, fmt: ReportFormat, note: str) -> st
     headers = ["", "Σ", "count(X)", "rate [%]", "paper's rounding"]
     parts = []
     if note:
-        parts.append(f"_{note}_\n" if fmt is ReportFormat.MARKDOWN else f"({note})\n")
+        parts.append(note_line(note, fmt))
     tables = (
         ("Table 11. Concentration rates", (Measure.IC, Measure.CC)),
         ("Table 12. Expression rates", (Measure.IE, Measure.CE, Measure.LTE)),
@@ -219,11 +234,7 @@ def _recognition(report: RecognitionReport, fmt: ReportFormat, note: str) -> str
              paper_rounding(report.rrv, 3)],
         ]  # fmt: skip
         return _table(["measure", "correct", "total", "rate", "paper_rounding"], rows, fmt)
-    head = (
-        f"_{note}_\n\n"
-        if note and fmt is ReportFormat.MARKDOWN
-        else (f"({note})\n\n" if note else "")
-    )
+    head = note_line(note, fmt) + "\n" if note else ""
     text = head + _title("Table 13. Recognition rates", fmt)
     text += _table(["Y'", "X'", "(Y'/X')100", "paper's rounding"], rows, fmt)
     if report.false_touches:

@@ -138,6 +138,7 @@ class AnovaReport:
             ReportFormat,
             _skipped,
             _table,
+            note_line,
         )
 
         form = ReportFormat(fmt)
@@ -154,7 +155,7 @@ class AnovaReport:
             return _table(["design", *headers], rows, form)
         md = form is ReportFormat.MARKDOWN
         head = "### " if md else ""
-        text = f"_{note}_\n\n" if note and md else (f"({note})\n\n" if note else "")
+        text = note_line(note, form) + "\n" if note else ""
         text += f"{head}One-way ANOVA per factor ({self.trials} trials pooled)\n\n"
         if reference:
             printed = reference
@@ -190,6 +191,8 @@ class AnovaReport:
 
 
 _COLUMNS = ("participant", "feedback", "behaviour", "trial", "score")
+MAX_SCORE = 1e12
+"""Largest magnitude of a trial number or score: sums of squares of larger ones overflow."""
 
 
 def read_trials(source: Source, *, skip_bad: bool = False) -> tuple[list[Trial], list[SkippedRow]]:
@@ -215,6 +218,9 @@ def read_trials(source: Source, *, skip_bad: bool = False) -> tuple[list[Trial],
             continue
         if not math.isfinite(score):
             problems.bad(name, line, f"score `{row['score']}` is not finite")
+            continue
+        if abs(score) > MAX_SCORE or abs(number) > MAX_SCORE:  # 1e200 squared overflows
+            problems.bad(name, line, f"trial/score beyond ±{MAX_SCORE:g} (the readable range)")
             continue
         who = row["participant"]
         if who in group and group[who][0] != row["feedback"]:

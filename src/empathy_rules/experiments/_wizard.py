@@ -21,6 +21,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, TextIO
 
+from empathy_rules._untrusted import LineTooLong, read_capped_line, repaired_text
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._questionnaire import Condition
 
@@ -28,6 +29,9 @@ if TYPE_CHECKING:
     from empathy_rules.dialogue import Conversation
 
 __all__ = ["WizardConsole", "WizardEntry", "parse_wizard_line"]
+
+_MAX_ENTRY = 64 * 1024
+"""Longest line the console reads (an observation entry is a few words)."""
 
 _ANSWERS = {
     "a": "AFFIRMATIVE", "yes": "AFFIRMATIVE", "affirmative": "AFFIRMATIVE",
@@ -151,10 +155,14 @@ class WizardConsole:
                 if self.prompt:
                     out.write("observed> ")
                 out.flush()
-                line = self.stdin.readline()
+                try:  # capped as it is read: an endless line is never held whole
+                    line = read_capped_line(self.stdin, _MAX_ENTRY)
+                except LineTooLong as exc:
+                    out.write(f"?? {exc}\n")
+                    continue
                 if not line:
                     return done
-                text = line.strip()
+                text = repaired_text(line).strip()
                 if not text:
                     continue
                 if text == ":quit":
