@@ -15,7 +15,7 @@ import math
 import os
 import stat
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, AnyStr
 
 from empathy_rules.errors import InputError
 
@@ -122,16 +122,17 @@ class LineTooLong(ValueError):
     """An input line longer than the cap; the rest of it was read and discarded."""
 
 
-def read_capped_line(stream: IO[str], cap: int) -> str:
-    """One line of ``stream`` (with its newline; ``""`` at the end), reading at most ``cap``
-    characters of it into memory. A longer line is consumed in pieces and discarded, then
-    :class:`LineTooLong` is raised, so the next call starts at the next line."""
+def read_capped_line(stream: IO[AnyStr], cap: int) -> AnyStr:
+    """One line of ``stream`` (text or bytes, with its newline; empty at the end), reading at
+    most ``cap`` characters of it into memory. A longer line is consumed in pieces and
+    discarded, then :class:`LineTooLong` is raised, so the next call starts at the next line."""
     line = stream.readline(cap + 1)
-    if len(line) <= cap or line.endswith("\n"):
+    newline: Any = "\n" if isinstance(line, str) else b"\n"
+    if len(line) <= cap or line.endswith(newline):
         return line
     while True:  # drain the rest of the over-long line without holding it
         rest = stream.readline(64 * 1024)
-        if not rest or rest.endswith("\n"):
+        if not rest or rest.endswith(newline):
             break
     raise LineTooLong(f"an input line is longer than {cap:,} characters; it was skipped")
 

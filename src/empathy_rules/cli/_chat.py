@@ -96,7 +96,7 @@ def stream_reader(stdin: TextIO) -> Reader:
 
     def read() -> str | None:
         try:
-            line = read_capped_line(stdin, MAX_UTTERANCE + 2)  # room for the line ending
+            line = read_capped_line(stdin, MAX_UTTERANCE + 1)  # room for a CR LF
         except LineTooLong as exc:
             raise InputError(str(exc)) from None
         return repaired_text(line.rstrip("\r\n")) if line else None

@@ -16,7 +16,7 @@ import wave
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Literal, Protocol, runtime_checkable
+from typing import IO, Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
@@ -351,15 +351,11 @@ class FrameSource:
             capture.release()
 
 
-_NPY_ERRORS = (OSError, ValueError, SyntaxError, TypeError, KeyError, EOFError, OverflowError)
-"""What ``np.load`` raises on a malformed file (a bad header is parsed with ``literal_eval``)."""
-
-
 def _load_npy(path: Path, *, mmap_mode: Literal["r"] | None = None) -> NDArray[Any]:
     """A ``.npy`` array (no pickles); InputError for anything that is not one."""
     try:
         array = np.load(path, allow_pickle=False, mmap_mode=mmap_mode)
-    except _NPY_ERRORS as exc:
+    except Exception as exc:  # a bad header raises SyntaxError, TokenError, ValueError, ...
         raise InputError(f"{path}: not a readable .npy array ({type(exc).__name__})") from None
     if not isinstance(array, np.ndarray):  # an .npz archive under a .npy name
         raise InputError(f"{path}: not a .npy array")
@@ -377,7 +373,7 @@ class FeatureLogSource:
         """Each record in file order; InputError for a bad line, NaN or a time going back."""
         regular_file(self.path)  # /dev/zero or a FIFO would never end
         try:
-            handle = self.path.open(encoding="utf-8")
+            handle = self.path.open("rb")  # decoded line by line: errors name their line
         except OSError as exc:
             raise InputError(f"{self.path}: cannot read ({exc.strerror})") from None
 
@@ -406,23 +402,22 @@ _MAX_RECORD = 16 * 1024 * 1024
 """Longest line of a feature log (a record is a few hundred bytes)."""
 
 
-def _log_lines(handle: Any, path: Path) -> Iterator[tuple[int, str]]:
-    """(number, line) of a text file, each line capped as it is read; a line that is not
-    UTF-8 or longer than :data:`_MAX_RECORD` is an InputError naming ``file:line``."""
+def _log_lines(handle: IO[bytes], path: Path) -> Iterator[tuple[int, str]]:
+    """(number, line) of a binary file, each line capped as it is read and decoded alone; a
+    line that is not UTF-8 or longer than :data:`_MAX_RECORD` is an InputError at file:line."""
     number = 0
     while True:
         number += 1
         try:
-            line = read_capped_line(handle, _MAX_RECORD)
-        except UnicodeDecodeError:
-            raise InputError(f"{path}:{number}: not UTF-8 text") from None
+            raw = read_capped_line(handle, _MAX_RECORD)
         except LineTooLong:
-            raise InputError(
-                f"{path}:{number}: a line longer than {_MAX_RECORD:,} characters"
-            ) from None
-        if not line:
+            raise InputError(f"{path}:{number}: a line longer than {_MAX_RECORD:,} bytes") from None
+        if not raw:
             return
-        yield number, line
+        try:
+            yield number, raw.decode("utf-8-sig" if number == 1 else "utf-8")
+        except UnicodeDecodeError as exc:
+            raise InputError(f"{path}:{number}: not UTF-8 text (byte {exc.start + 1})") from None
 
 
 # -- touch recordings and replay ---------------------------------------------------------------
