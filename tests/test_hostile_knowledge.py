@@ -10,8 +10,10 @@ from __future__ import annotations
 import json
 import os
 import re
+import resource
 import signal
-import tracemalloc
+import subprocess
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -22,6 +24,7 @@ from hypothesis import strategies as st
 
 import empathy_rules as er
 from empathy_rules.knowledge._ruleset import _Glob
+from empathy_rules.knowledge.resources import bundled
 from tests.conftest import EXTENDS_DEFAULT, RunCli, WriteRuleSet
 
 ALONE = "kind: rule-set\nversion: 1\nname: alone\n"
@@ -99,7 +102,7 @@ def test_relative_grammar_import_is_refused(
     # Lark resolves `%import .x` against the working folder: a file outside the rule set
     (tmp_path / "evil.lark").write_text(f'SECRET: "{SECRET}"\n', encoding="utf-8")
     monkeypatch.chdir(tmp_path)
-    grammar = (er.knowledge.resources.bundled("grammars/en.lark")).read_text(encoding="utf-8")
+    grammar = (bundled("grammars/en.lark")).read_text(encoding="utf-8")
     root = write_rule_set(
         {
             "ruleset.yaml": EXTENDS_DEFAULT,
@@ -114,23 +117,39 @@ def test_relative_grammar_import_is_refused(
 
 
 # -- 2. memory linear in an is-a chain ------------------------------------------------------------
+CHAIN_CHECK = """
+import resource, sys
+from empathy_rules.knowledge import compile_rule_set
+kb, found = compile_rule_set(sys.argv[1])
+assert kb is not None, found
+last = f"C{int(sys.argv[2]) - 1}"
+assert kb.concepts.is_a(last, "C0") and not kb.concepts.is_a("C0", "C1")
+assert len(kb.concepts.ancestors[last]) == int(sys.argv[2])
+print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+"""
+
+
 @pytest.mark.slow
 def test_ten_thousand_concept_chain_checks_in_bounded_memory(write_rule_set: WriteRuleSet) -> None:
     size = 10_000
     lines = ["kind: concept-hierarchy", "version: 1", "concepts:", "  C0: {}"]
     lines += [f"  C{i}: {{is_a: C{i - 1}}}" for i in range(1, size)]
     root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "chain.yaml": "\n".join(lines) + "\n"})
-    tracemalloc.start()
-    try:
-        kb, found = er.knowledge.compile_rule_set(root)
-        _, peak = tracemalloc.get_traced_memory()
-    finally:
-        tracemalloc.stop()
-    assert kb is not None, found
-    assert peak < 300 * 1024 * 1024  # a set per concept took 1.3 GB at 5,000
-    assert kb.concepts.is_a(f"C{size - 1}", "C0")
-    assert not kb.concepts.is_a("C0", "C1")
-    assert len(kb.concepts.ancestors[f"C{size - 1}"]) == size
+    limit = 300 * 1024 * 1024  # a set per concept took 1.3 GB at 5,000, MemoryError at 10,000
+
+    def cap() -> None:
+        resource.setrlimit(resource.RLIMIT_AS, (limit + 700 * 1024 * 1024,) * 2)
+
+    done = subprocess.run(
+        [sys.executable, "-c", CHAIN_CHECK, str(root), str(size)],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        preexec_fn=cap,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert int(done.stdout.strip()) * 1024 < limit  # peak resident memory (kB on Linux)
 
 
 def test_contrast_through_a_long_chain_is_still_found(write_rule_set: WriteRuleSet) -> None:
@@ -248,9 +267,7 @@ def test_numeric_field_ranges_are_checked(
 
 
 def test_huge_questionnaire_scale_is_a_schema_error(write_rule_set: WriteRuleSet) -> None:
-    text = er.knowledge.resources.bundled("rules/default/experiments/questionnaire.yaml").read_text(
-        encoding="utf-8"
-    )
+    text = bundled("rules/default/experiments/questionnaire.yaml").read_text(encoding="utf-8")
     bad = re.sub(r"max: \d+", "max: 1000000000", text, count=1)
     assert bad != text
     root = write_rule_set({"ruleset.yaml": "kind: rule-set\nversion: 1\n", "q.yaml": bad})
@@ -264,7 +281,7 @@ def test_every_numeric_schema_field_has_a_documented_range() -> None:
     bounds hold there meanwhile)."""
     unbounded = []
     pending = {"device-profile", "emotion-game", "emotion-model", "decision-trees"}
-    for path in sorted(er.knowledge.resources.bundled("schemas").glob("*.schema.json")):
+    for path in sorted(bundled("schemas").glob("*.schema.json")):
         if path.name.split(".")[0] in pending:
             continue
         for where, node in _numbers(json.loads(path.read_text(encoding="utf-8")), path.name):
