@@ -8,7 +8,14 @@ from collections.abc import Callable
 
 from empathy_rules.knowledge import KnowledgeBase, load
 
-__all__ = ["add_rules_option", "add_session_options", "finite_float", "load_rules"]
+__all__ = [
+    "SEED",
+    "add_rules_option",
+    "add_session_options",
+    "bounded_int",
+    "finite_float",
+    "load_rules",
+]
 
 
 def finite_float(low: float | None = None, high: float | None = None) -> Callable[[str], float]:
@@ -42,6 +49,34 @@ def finite_float(low: float | None = None, high: float | None = None) -> Callabl
     return parse
 
 
+def bounded_int(low: int, high: int) -> Callable[[str], int]:
+    """An argparse ``type``: a whole number from ``low`` to ``high`` inclusive.
+
+    A word, a fraction, or a number out of range (``10**5000`` is never parsed: its digits
+    are counted first) is an :class:`argparse.ArgumentTypeError`, a usage error (exit 2).
+    """
+    wanted = f"a whole number from {low:,} to {high:,}"
+    digits = len(str(max(abs(low), abs(high))))
+
+    def parse(text: str) -> int:
+        cleaned = text.strip().replace("_", "")
+        if len(cleaned.lstrip("+-")) > digits + 1:
+            raise argparse.ArgumentTypeError(f"`{text[:40]}` is not {wanted}")
+        try:
+            value = int(cleaned)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"`{text[:40]}` is not {wanted}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"`{text[:40]}` is not {wanted}")
+        return value
+
+    return parse
+
+
+SEED = bounded_int(-(2**63), 2**63 - 1)
+"""The ``--seed`` options: any 64-bit number (a verb may narrow it)."""
+
+
 def add_rules_option(parser: argparse.ArgumentParser) -> None:
     """``--rules PATH``: the rule set to use (default: the bundled one)."""
     parser.add_argument(
@@ -62,7 +97,7 @@ def add_session_options(parser: argparse.ArgumentParser) -> None:
         metavar="ID",
         help="ask these questions in turn (default: every question)",
     )
-    parser.add_argument("--seed", type=int, default=None, help="seed for SPEECH variants")
+    parser.add_argument("--seed", type=SEED, default=None, help="seed for SPEECH variants")
     parser.add_argument("--log", metavar="FILE", help="append the interaction log (JSON Lines)")
 
 

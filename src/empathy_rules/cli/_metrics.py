@@ -7,6 +7,7 @@ import os
 from collections.abc import Callable
 from typing import Any, TextIO
 
+from empathy_rules.cli._common import SEED, bounded_int, finite_float
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import (
     EXAMPLE_LABEL,
@@ -71,7 +72,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     q.add_argument("responses", nargs="?", help="CSV: subject, robot, tc, item, rating")
     q.add_argument("--questionnaire", default="paper-000-sd", help="questionnaire name")
     q.add_argument("--test", choices=("paired", "welch"), default="paired", help="t-test")
-    q.add_argument("--alpha", type=float, default=0.05, help="significance level (0.05)")
+    q.add_argument(
+        "--alpha", type=finite_float(1e-6, 0.5), default=0.05, help="significance level (0.05)"
+    )
     q.add_argument(
         "--compare",
         nargs=2,
@@ -111,10 +114,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
     a.add_argument(
         "--simulate", action="store_true", help="rehearse on simulated participants instead"
     )
-    a.add_argument("--participants", type=int, default=16, help="simulated participants (16)")
-    a.add_argument("--trials-per-behaviour", type=int, default=3, help="trials each (3)")
+    a.add_argument(
+        "--participants",
+        type=bounded_int(2, 10_000),
+        default=16,
+        help="simulated participants (16)",
+    )
+    a.add_argument(
+        "--trials-per-behaviour", type=bounded_int(1, 1_000), default=3, help="trials each (3)"
+    )
     a.add_argument("--seconds", type=float, default=None, help="seconds per trial (the game's)")
-    a.add_argument("--seed", type=int, default=0, help="seed of the simulation (0)")
+    a.add_argument("--seed", type=SEED, default=0, help="seed of the simulation (0)")
     for name, sub in measures.choices.items():
         _common(sub)
         sub.add_argument(

@@ -6,7 +6,7 @@ import argparse
 import json
 from typing import TextIO
 
-from empathy_rules.cli._common import add_rules_option, load_rules
+from empathy_rules.cli._common import SEED, add_rules_option, load_rules
 from empathy_rules.dialogue import Conversation, Touch
 from empathy_rules.dialogue._rule_tests import tick_clock
 
@@ -34,7 +34,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--policy", default="combined", help="response policy: combined (default), tbc or dbc"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed for choosing SPEECH variants")
+    parser.add_argument("--seed", type=SEED, default=0, help="seed for choosing SPEECH variants")
     parser.add_argument("--json", action="store_true", help="print the turn as JSON")
     parser.add_argument("--explain", action="store_true", help="print the decision trace")
 

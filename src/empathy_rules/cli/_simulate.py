@@ -11,7 +11,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any, TextIO
 
-from empathy_rules.cli._common import finite_float
+from empathy_rules.cli._common import SEED, finite_float
 from empathy_rules.devices import StreamStats, recorded_feature_steps
 from empathy_rules.devices._profile import SECTION as PROFILES
 from empathy_rules.emotion import (
@@ -82,7 +82,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="trial length in seconds, above 0 and at most 864,000 steps at the model's rate "
         "(24 h at 10 steps/s) (default: the game's, one minute)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="participant seed (default: 0)")
+    parser.add_argument("--seed", type=SEED, default=0, help="participant seed (default: 0)")
     parser.add_argument(
         "--audio",
         metavar="FILE",

@@ -6,7 +6,7 @@ import argparse
 import sys
 from typing import TextIO
 
-from empathy_rules.cli._common import add_session_options, load_rules
+from empathy_rules.cli._common import add_session_options, bounded_int, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLog
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._wizard import WizardConsole
@@ -23,7 +23,9 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--session", default=None, help="session id in the log (default: a unique name)"
     )
-    parser.add_argument("--turns", type=int, default=None, help="stop after this many turns")
+    parser.add_argument(
+        "--turns", type=bounded_int(1, 1_000_000), default=None, help="stop after this many turns"
+    )
     parser.add_argument(
         "--questionnaire",
         default=None,
