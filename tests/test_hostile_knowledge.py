@@ -119,7 +119,7 @@ def test_relative_grammar_import_is_refused(
 # -- 2. memory linear in an is-a chain ------------------------------------------------------------
 CHAIN_CHECK = """
 import resource, sys
-from empathy_rules.knowledge import compile_rule_set
+from empathy_rules import compile_rule_set
 kb, found = compile_rule_set(sys.argv[1])
 assert kb is not None, found
 last = f"C{int(sys.argv[2]) - 1}"

@@ -22,6 +22,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
+from empathy_rules import load_default
 from empathy_rules.devices import FeatureLogSource, FrameSource, TouchRecording, read_wav
 from empathy_rules.errors import EmpathyRulesError
 from empathy_rules.experiments import (
@@ -30,7 +31,6 @@ from empathy_rules.experiments import (
     read_responses,
 )
 from empathy_rules.experiments._study import read_trials
-from empathy_rules.knowledge import load_default
 from tests.fuzz.support import HOSTILE_JSON, bounded, examples, mutated_text
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "src" / "empathy_rules" / "_data" / "examples"
@@ -71,7 +71,7 @@ def text_seeds() -> dict[str, str]:
 
 @cache
 def _questionnaire() -> Any:
-    return next(iter(load_default().section("questionnaires").values()))
+    return next(iter(load_default().questionnaires.values()))
 
 
 TEXT_READERS: dict[str, tuple[str, Callable[[Path], object]]] = {

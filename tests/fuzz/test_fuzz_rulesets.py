@@ -17,10 +17,10 @@ from pathlib import Path
 from hypothesis import given
 from hypothesis import strategies as st
 
+from empathy_rules import compile_rule_set
 from empathy_rules._safe_text import visible
 from empathy_rules.dialogue import Conversation
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import compile_rule_set
 from empathy_rules.knowledge.resources import bundled
 from tests.fuzz.support import HOSTILE_SCALARS, bounded, examples, mutated_text
 

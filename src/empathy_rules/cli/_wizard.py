@@ -46,7 +46,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         raise InputError(f"--turns must be 1 or more, not {args.turns}")
     kb = load_rules(args)
     questions = [kb.question(q).id for q in args.question] or sorted(kb.questions)
-    questionnaires = kb.section("questionnaires")
+    questionnaires = kb.questionnaires
     questionnaire = questionnaires.get(args.questionnaire or DEFAULT_QUESTIONNAIRE)
     if args.questionnaire is not None and questionnaire is None:  # named, so it must exist
         hint = did_you_mean(args.questionnaire, questionnaires)

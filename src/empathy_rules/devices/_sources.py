@@ -437,9 +437,12 @@ class TouchRecording:
                 samples = as_finite_array(data["samples"], f"{path}: samples", ndim=2)
                 rate = check_rate(float(data["rate"]), f"{path}: rate")
                 sensors = tuple(str(s) for s in data["sensors"])
-        except (OSError, ValueError, KeyError) as exc:
+        except InputError:
+            raise
+        except Exception as exc:  # EOFError, BadZipFile, a complex or array rate, ...
             raise InputError(
-                f"{path}: not a touch recording (.npz with samples, rate, sensors): {exc}"
+                f"{path}: not a touch recording (.npz with samples, rate, sensors): "
+                f"{type(exc).__name__}: {exc}"
             ) from None
         if len(sensors) != samples.shape[0]:
             raise InputError(
