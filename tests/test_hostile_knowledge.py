@@ -11,6 +11,7 @@ import json
 import os
 import re
 import resource
+import shutil
 import signal
 import subprocess
 import sys
@@ -246,6 +247,42 @@ def test_numbers_outside_the_policy_are_located_errors(
     assert error.location.file.endswith("c.yaml")
 
 
+FIELDS = [  # (file, text to replace, line): numeric fields that gave E000 with 400 digits
+    ("devices/profile.yaml", "bpm_max: 240.0", 63),
+    ("devices/profile.yaml", "step_rate: 10.0", 9),
+    ("emotion/model.yaml", "rate: 10.0", 11),
+    ("emotion/games.yaml", "seconds: 60", 12),
+    ("emotion/trees.yaml", "gt: 1.0,", 29),
+    ("questions.yaml", "answer_window: 10.0", 5),
+]
+
+
+@pytest.mark.parametrize("digits", ["1" * 400, "1" * 400 + ".5"])
+def test_huge_values_in_numeric_fields_are_located_errors(tmp_path: Path, digits: str) -> None:
+    root = tmp_path / "rules"
+    shutil.copytree(bundled("rules/default"), root)
+    expected = set()
+    for name, text, line in FIELDS:
+        path = root / name
+        content = path.read_text(encoding="utf-8")
+        if text not in content:
+            continue
+        key = text.split(":")[0]
+        tail = "," if text.endswith(",") else ""
+        content = content.replace(text, f"{key}: {digits}{tail}", 1)
+        path.write_text(content, encoding="utf-8")
+        expected.add((name, line))
+    found = er.check(root)
+    assert not [d for d in found if d.code == "E000"]
+    located = {
+        (Path(d.location.file).relative_to(root).as_posix(), d.location.line)
+        for d in found
+        if d.code in ("E014", "E015")
+    }
+    for name, line in expected:
+        assert (name, line) in located, (name, line, located)
+
+
 def test_huge_version_is_a_located_error(write_rule_set: WriteRuleSet, cli: RunCli) -> None:
     root = write_rule_set({"ruleset.yaml": "kind: rule-set\nversion: 0x" + "f" * 5000 + "\n"})
     code, out, err = cli("check", str(root))
@@ -256,7 +293,14 @@ def test_huge_version_is_a_located_error(write_rule_set: WriteRuleSet, cli: RunC
 
 @pytest.mark.parametrize(
     ("value", "code"),
-    [("3601", "E104"), ("1.0e+300", "E014"), (".nan", "E014"), ("0", "E104"), ("30", None)],
+    [
+        ("3601", "E104"),
+        ("1.0e+300", "E014"),
+        (".nan", "E014"),
+        ("0", "E104"),
+        ("1e999", "E104"),  # YAML 1.1 and 1.2 disagree on `1e999`: a string, never inf
+        ("30", None),
+    ],
 )
 def test_numeric_field_ranges_are_checked(
     write_rule_set: WriteRuleSet, value: str, code: str | None

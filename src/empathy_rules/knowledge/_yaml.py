@@ -368,6 +368,8 @@ class _Composer:
         if tag == f"{_CORE}float" and isinstance(plain, (int, _TooLong)) and "x" not in value:
             plain = float(value)  # `!!float 123...`: a float however many digits it has
         resolved = self._number_policy(plain, value, event)
+        if resolved is None and plain is not None:
+            return None  # a number the policy refused: reported already
         expected = {
             f"{_CORE}int": int,
             f"{_CORE}float": float,
@@ -383,21 +385,23 @@ class _Composer:
         return resolved
 
     def _number_policy(self, resolved: Any, text: str, event: Any) -> Any:
-        """``resolved`` unchanged when it is a finite number in range (or not a number)."""
+        """``resolved`` when it is a finite number in range (or not a number); else the number is
+        reported (every one of a file, not just the first) and None stands in for it."""
         if isinstance(resolved, _TooLong) or (
             isinstance(resolved, int)
             and not isinstance(resolved, bool)
             and abs(resolved) > MAX_INTEGER
         ):
-            raise self.fail(
+            self.report(
                 event.start_mark,
                 "E015",
                 f"integer `{_abbreviate(text)}` is out of range: integers in knowledge files "
                 f"lie within ±{MAX_INTEGER:,} (2**53 - 1)",
                 hint="use a smaller number; each field's range is in its schema",
             )
+            return None  # reported; the document is refused, the scan goes on
         if isinstance(resolved, float) and not math.isfinite(resolved):
-            raise self.fail(
+            self.report(
                 event.start_mark,
                 "E014",
                 f"number `{_abbreviate(text)}` is not finite"
@@ -405,16 +409,18 @@ class _Composer:
                 + ": knowledge files hold finite numbers only",
                 hint="write a finite number within the field's range (see its schema)",
             )
+            return None
         if isinstance(resolved, float) and (
             abs(resolved) > MAX_FLOAT or 0 < abs(resolved) < MIN_FLOAT
         ):
-            raise self.fail(
+            self.report(
                 event.start_mark,
                 "E014",
                 f"number `{_abbreviate(text)}` is outside the range of knowledge numbers "
                 f"(0, or a magnitude from {MIN_FLOAT:g} to {MAX_FLOAT:g})",
                 hint="write a number within the field's range (see its schema)",
             )
+            return None
         return resolved
 
 
