@@ -1,9 +1,12 @@
 """What every fuzz test shares: example counts, the time and memory bound, hostile values.
 
 ``EMPATHY_FUZZ=large`` multiplies the examples (the local sweep); by default each test runs a
-small share so CI stays fast. Each example runs under :func:`bounded`: an alarm (time) and a
-soft ``RLIMIT_AS`` (address space) around the call, so a hang or a runaway allocation fails
-the example as TimeoutError / MemoryError instead of stalling or swapping the machine.
+small share so CI stays fast. ``EMPATHY_FUZZ_SHARE=0.3`` runs that part of the large count (to
+split a sweep over processes), and ``EMPATHY_FUZZ_LOG=FILE`` appends one line per example
+(``ok`` or ``FAIL``) so a sweep can be counted while it runs. Each example runs under
+:func:`bounded`: an alarm (time) and a soft ``RLIMIT_AS`` (address space) around the call, so
+a hang or a runaway allocation fails the example as TimeoutError / MemoryError instead of
+stalling or swapping the machine.
 """
 
 from __future__ import annotations
@@ -24,10 +27,14 @@ HEADROOM = 2 * 1024**3
 """Address space one example may add to the process (the issue's 2 GB sweep bound)."""
 
 
+SHARE = float(os.environ.get("EMPATHY_FUZZ_SHARE", "1") or 1)
+LOG = os.environ.get("EMPATHY_FUZZ_LOG")
+
+
 def examples(small: int, large: int) -> settings:
     """Hypothesis settings: ``small`` examples by default, ``large`` with EMPATHY_FUZZ=large."""
     return settings(
-        max_examples=large if LARGE else small,
+        max_examples=max(1, round(large * SHARE)) if LARGE else small,
         deadline=None,
         derandomize=not LARGE,  # CI replays the same small share; the local sweep explores
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
@@ -55,9 +62,14 @@ def bounded(seconds: int = SECONDS) -> Iterator[None]:
     previous = signal.signal(signal.SIGALRM, stop)
     resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
     signal.alarm(seconds)
+    outcome = "FAIL"
     try:
         yield
+        outcome = "ok"
     finally:
+        if LOG:
+            with open(LOG, "a", encoding="utf-8") as handle:  # noqa: PTH123 - a tally
+                handle.write(f"{outcome} {os.environ.get('PYTEST_CURRENT_TEST', '?')}\n")
         signal.alarm(0)
         signal.signal(signal.SIGALRM, previous)
         resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
