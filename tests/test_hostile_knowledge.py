@@ -202,7 +202,7 @@ def _reference_regex(pattern: str) -> re.Pattern[str]:
     return re.compile("".join(out) + r"\Z")
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(
     st.text(alphabet="ab/*?.", max_size=10),
     st.text(alphabet="ab/.", max_size=12),

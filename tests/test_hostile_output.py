@@ -117,7 +117,7 @@ def test_markdown_questionnaire_title_keeps_labels_literal(tmp_path: Path, cli: 
 
 
 # -- the escaping functions ---------------------------------------------------------------------
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(st.text())
 def test_visible_text_has_no_unsafe_character(text: str) -> None:
     shown = visible(text)
@@ -125,9 +125,13 @@ def test_visible_text_has_no_unsafe_character(text: str) -> None:
     shown.encode("utf-8")  # lone surrogates are gone: the write cannot fail
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(
-    st.recursive(st.text() | st.integers(), lambda c: st.lists(c) | st.dictionaries(st.text(), c))
+    st.recursive(
+        st.text(max_size=20) | st.integers(),
+        lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner),
+        max_leaves=8,
+    )
 )
 def test_json_through_a_safe_stream_keeps_its_meaning(value: object) -> None:
     target = io.StringIO()

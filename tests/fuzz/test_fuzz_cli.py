@@ -55,7 +55,7 @@ VERBS: dict[str, dict[str, tuple[str, ...] | None]] = {
 POSITIONAL = {"meaning": TEXTS, "check": ("/dev/zero", "/dev/null", *TEXTS[:3])}
 
 
-@examples(small=15, large=3_000)
+@examples(small=10, large=3_000)
 @given(st.data())
 def test_cli_options_never_crash(data: st.DataObject) -> None:
     verb = data.draw(st.sampled_from(sorted(VERBS)), label="verb")

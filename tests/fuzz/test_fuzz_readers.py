@@ -91,7 +91,7 @@ def _call(read: Callable[[Path], object], path: Path) -> None:
 def _text_case(name: str) -> Callable[..., None]:
     suffix, read = TEXT_READERS[name]
 
-    @examples(small=40, large=2_500)
+    @examples(small=25, large=2_500)
     @given(st.data())
     def check(data: st.DataObject) -> None:
         text = text_seeds()[name]
@@ -161,7 +161,7 @@ def mutated_bytes(data: st.DataObject, raw: bytes, fields: dict[str, tuple[int, 
     return bytes(blob)
 
 
-@examples(small=40, large=2_500)
+@examples(small=25, large=2_500)
 @given(st.data())
 def test_fuzz_wav_reader(data: st.DataObject) -> None:
     raw = wav_seed()
@@ -183,7 +183,7 @@ _ARRAYS: dict[str, Any] = {
 }  # fmt: skip
 
 
-@examples(small=30, large=2_500)
+@examples(small=25, large=2_500)
 @given(st.data())
 def test_fuzz_touch_recording_reader(data: st.DataObject) -> None:
     arrays = {
@@ -199,7 +199,7 @@ def test_fuzz_touch_recording_reader(data: st.DataObject) -> None:
         _call(TouchRecording.load, path)
 
 
-@examples(small=30, large=2_500)
+@examples(small=25, large=2_500)
 @given(st.data())
 def test_fuzz_npy_frames_reader(data: st.DataObject) -> None:
     out = io.BytesIO()

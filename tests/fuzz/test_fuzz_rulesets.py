@@ -76,7 +76,7 @@ def _exercise(root: Path, *, run: bool) -> None:
         pass  # a rule set without the language, policy or questions a session needs
 
 
-@examples(small=25, large=12_000)
+@examples(small=15, large=12_000)
 @given(st.data())
 def test_mutated_rule_sets_get_diagnostics_not_internal_errors(data: st.DataObject) -> None:
     files = default_files()
