@@ -43,18 +43,22 @@ words: {}
 
 @contextmanager
 def bounded(seconds: int) -> Iterator[None]:
-    """Fail (instead of hanging the suite) when the block runs past ``seconds``."""
+    """Fail (instead of hanging the suite) past ``seconds`` of CPU, or six times that of wall
+    clock (a blocked read uses no CPU); CPU time, so a loaded machine cannot fail it."""
 
     def stop(signum: int, frame: object) -> None:
-        raise TimeoutError(f"still running after {seconds} s")
+        raise TimeoutError(f"still running after {seconds} s ({signal.Signals(signum).name})")
 
-    previous = signal.signal(signal.SIGALRM, stop)
-    signal.alarm(seconds)
+    previous = {s: signal.signal(s, stop) for s in (signal.SIGALRM, signal.SIGPROF)}
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    signal.alarm(seconds * 6)
     try:
         yield
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
         signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
 
 
 def codes(diagnostics: list[er.Diagnostic]) -> set[str]:

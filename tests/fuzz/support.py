@@ -6,7 +6,8 @@ split a sweep over processes), and ``EMPATHY_FUZZ_LOG=FILE`` appends one line pe
 (``ok`` or ``FAIL``) so a sweep can be counted while it runs. Each example runs under
 :func:`bounded`: an alarm (time) and a soft ``RLIMIT_AS`` (address space) around the call, so
 a hang or a runaway allocation fails the example as TimeoutError / MemoryError instead of
-stalling or swapping the machine.
+stalling or swapping the machine. The time limit counts CPU seconds, so a loaded machine
+does not fail an example that is slow only because it waits for a core.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from hypothesis import strategies as st
 
 LARGE = os.environ.get("EMPATHY_FUZZ", "").lower() == "large"
 SECONDS = 20
-"""Longest one example may run."""
+"""Most CPU seconds one example may use (wall clock: ten times that)."""
 HEADROOM = 2 * 1024**3
 """Address space one example may add to the process (the issue's 2 GB sweep bound)."""
 
@@ -50,29 +51,36 @@ def _address_space() -> int:
 
 @contextmanager
 def bounded(seconds: int = SECONDS) -> Iterator[None]:
-    """Run the block under an alarm and an address-space limit; restore both afterwards."""
+    """Run the block under a CPU-time limit (``seconds`` of this process's CPU, so a loaded
+    machine does not fail a slow-but-finite example), a wall-clock limit ten times longer (a
+    block that waits without computing: a FIFO, a lock) and an address-space limit; restore
+    all three afterwards."""
 
     def stop(signum: int, frame: object) -> None:
-        raise TimeoutError(f"an example ran past {seconds} s")
+        what = "CPU" if signum == signal.SIGPROF else "wall-clock"
+        raise TimeoutError(f"an example ran past its {what} limit")
 
     soft, hard = resource.getrlimit(resource.RLIMIT_AS)
     limit = _address_space() + HEADROOM
     if hard != resource.RLIM_INFINITY:
         limit = min(limit, hard)
-    previous = signal.signal(signal.SIGALRM, stop)
+    previous = {s: signal.signal(s, stop) for s in (signal.SIGALRM, signal.SIGPROF)}
     resource.setrlimit(resource.RLIMIT_AS, (limit, hard))
-    signal.alarm(seconds)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    signal.alarm(seconds * 10)
     outcome = "FAIL"
     try:
         yield
         outcome = "ok"
     finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.alarm(0)
+        for number, handler in previous.items():
+            signal.signal(number, handler)
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
         if LOG:
             with open(LOG, "a", encoding="utf-8") as handle:  # noqa: PTH123 - a tally
                 handle.write(f"{outcome} {os.environ.get('PYTEST_CURRENT_TEST', '?')}\n")
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
-        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
 
 
 HOSTILE_SCALARS = (

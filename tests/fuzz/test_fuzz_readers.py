@@ -145,9 +145,8 @@ def mutated_bytes(data: st.DataObject, raw: bytes, fields: dict[str, tuple[int, 
         offset, form = fields[data.draw(st.sampled_from(sorted(fields)), label="field")]
         size = struct.calcsize(form)
         top = 2 ** (8 * size) - 1
-        value = data.draw(
-            st.sampled_from([0, 1, 3, top, top // 2 + 1, 2**31, 48_000]) | st.integers(0, top)
-        )
+        extremes = [v for v in (0, 1, 3, top, top // 2 + 1, 2**31, 48_000) if v <= top]
+        value = data.draw(st.sampled_from(extremes) | st.integers(0, top), label="value")
         blob[offset : offset + size] = struct.pack(form, value)
     elif kind == "bytes" and blob:
         at = data.draw(st.integers(0, len(blob) - 1), label="at")
