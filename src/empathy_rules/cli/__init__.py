@@ -13,8 +13,8 @@ import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO, cast
 
+from empathy_rules import __version__
 from empathy_rules._safe_text import SafeStream
-from empathy_rules._version import __version__
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
 
 __all__ = ["VERBS", "main", "run"]

@@ -11,12 +11,15 @@ from empathy_rules.cli._common import SEED, bounded_int, finite_float
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import (
     EXAMPLE_LABEL,
+    EXAMPLE_MEASURES,
     EXAMPLES,
     analyse_questionnaire,
     box_plots,
     example_file,
+    example_reference,
     measure_interactions,
     measure_recognition,
+    plot_report,
     read_annotations,
     read_interaction_logs,
     read_responses,
@@ -25,8 +28,6 @@ from empathy_rules.experiments import (
     simulate_study,
     study_report,
 )
-from empathy_rules.experiments._examples import EXAMPLE_MEASURES, example_reference
-from empathy_rules.experiments._plots import plot_report
 
 NAME = "metrics"
 HELP = "measure a study: questionnaire (FFV/EFV), interactions, recognition, anova"

@@ -7,10 +7,10 @@ import sys
 from typing import TextIO
 
 from empathy_rules.cli._common import add_session_options, bounded_int, load_rules
-from empathy_rules.dialogue import Conversation, InteractionLog
+from empathy_rules.dialogue import Conversation, InteractionLogWriter
 from empathy_rules.errors import InputError
-from empathy_rules.experiments._wizard import WizardConsole
-from empathy_rules.knowledge._context import did_you_mean
+from empathy_rules.experiments import WizardConsole
+from empathy_rules.knowledge import did_you_mean
 
 NAME = "wizard"
 DEFAULT_QUESTIONNAIRE = "paper-000-sd"
@@ -58,7 +58,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         )
     conditions = questionnaire.conditions if questionnaire is not None else ()
     stdin: TextIO = getattr(args, "stdin", None) or sys.stdin
-    log = InteractionLog(args.log) if args.log else None
+    log = InteractionLogWriter(args.log) if args.log else None
     try:
         conversation = Conversation(
             kb, policy=args.policy, seed=args.seed, log=log, session=args.session, wizard=True

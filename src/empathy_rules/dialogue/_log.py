@@ -19,12 +19,13 @@ from typing import IO, Any
 from empathy_rules._untrusted import unicode_text
 from empathy_rules.errors import InputError
 
-__all__ = ["SCHEMA", "InteractionLog"]
+__all__ = ["LOG_SCHEMA", "InteractionLogWriter"]
 
-SCHEMA = "empathy-rules/interaction-log/1"
+LOG_SCHEMA = "empathy-rules/interaction-log/1"
+"""The ``schema`` of every record; ``experiments.read_interaction_logs`` reads this one."""
 
 
-class InteractionLog:
+class InteractionLogWriter:
     """Append interaction records to a JSON Lines file (or any text stream with ``write``).
 
     ``target`` is a path (``str`` or ``os.PathLike``), opened for appending, or an open text
@@ -70,7 +71,7 @@ class InteractionLog:
 
     def write(self, record: dict[str, Any]) -> None:
         """Append one record as one line."""
-        line = json.dumps({"schema": SCHEMA, **record}, ensure_ascii=False, allow_nan=False)
+        line = json.dumps({"schema": LOG_SCHEMA, **record}, ensure_ascii=False, allow_nan=False)
         unicode_text(line, "an interaction-log record")  # InputError, not a torn write
         with self._lock:
             try:
@@ -101,7 +102,7 @@ class InteractionLog:
             elif not getattr(self._handle, "closed", False):
                 self._handle.flush()
 
-    def __enter__(self) -> InteractionLog:
+    def __enter__(self) -> InteractionLogWriter:
         return self
 
     def __exit__(
