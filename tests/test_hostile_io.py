@@ -279,6 +279,16 @@ def test_simulate_plot_with_an_unknown_file_type_is_an_error(tmp_path: Path, cli
     assert "cannot write the plot" in err
 
 
+@pytest.mark.parametrize("name", ["trace.txt", "missing/folder/trace.png"])
+def test_features_plot_it_cannot_write_is_an_error(tmp_path: Path, cli: RunCli, name: str) -> None:
+    pytest.importorskip("matplotlib")
+    frames = tmp_path / "frames.npy"
+    np.save(frames, np.zeros((3, 8, 8), dtype=np.uint8))
+    code, out, err = cli("features", str(frames), "--no-faces", "--plot", str(tmp_path / name))
+    assert code == 1, out + err
+    assert "cannot write the plot" in err
+
+
 def test_default_session_names_differ() -> None:
     kb = er.load_default()
     names = {er.Conversation(kb).session for _ in range(50)}

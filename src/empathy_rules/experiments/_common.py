@@ -192,3 +192,14 @@ def natural_key(text: str) -> tuple[Any, ...]:
     if letters:
         parts.append((1, letters))
     return tuple(parts)
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial's score: participant, feedback condition (between), behaviour (within)."""
+
+    participant: str
+    feedback: str
+    behaviour: str
+    trial: int
+    score: float
