@@ -16,9 +16,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from empathy_rules.devices._config import AudioConfig
+from empathy_rules.devices._praat import PraatStream
 from empathy_rules.devices._repairs import counted, not_said
-from empathy_rules.devices._validate import check_rate
-from empathy_rules.devices._yin import PitchTrack, YinSettings, yin
+from empathy_rules.devices._validate import (
+    MAX_AUDIO_RATE,
+    MAX_STEP_RATE,
+    MIN_STEP_RATE,
+    check_rate,
+)
+from empathy_rules.devices._yin import PitchStream, PitchTrack, YinSettings
 from empathy_rules.errors import InputError
 
 __all__ = [
@@ -110,17 +116,31 @@ def _settings(config: AudioConfig, sample_rate: float) -> YinSettings:
         fmax=config.fmax,
         window=config.window,
         hop=config.hop,
-        threshold=config.yin_threshold,
-        fallback_margin=config.fallback_margin,
+        analysis_rate=config.analysis_rate,
+        candidates=config.candidates,
+        octave_cost=config.octave_cost,
+        octave_jump_cost=config.octave_jump_cost,
+        voiced_unvoiced_cost=config.voiced_unvoiced_cost,
         voicing_threshold=config.voicing_threshold,
         energy_gate_db=config.energy_gate_db,
+        lookahead=config.lookahead,
+        pitch_memory=config.pitch_memory,
     )
 
 
 def pitch_track(samples: ArrayLike, sample_rate: float, config: AudioConfig) -> PitchTrack:
-    """YIN pitch per frame of a whole signal with the profile's settings."""
-    rate = check_rate(sample_rate, "audio sample rate")
-    return yin(as_audio(samples), _settings(config, rate))
+    """Pitch per frame of a whole signal with the profile's tracker and settings."""
+    rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
+    stream = _pitch_stream(config, rate, 0.0)
+    return PitchTrack.join([stream.feed(as_audio(samples)), stream.finish()])
+
+
+def _pitch_stream(config: AudioConfig, sample_rate: float, t0: float) -> PitchStream | PraatStream:
+    """The profile's pitch tracker for audio at ``sample_rate``."""
+    settings = _settings(config, sample_rate)
+    if config.tracker == "praat":
+        return PraatStream(config, sample_rate, t0=t0)
+    return PitchStream(settings, t0=t0)
 
 
 def _flux(frames: NDArray[np.float64], window: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -157,7 +177,7 @@ def onset_envelope(
     samples: ArrayLike, sample_rate: float, config: AudioConfig
 ) -> NDArray[np.float64]:
     """Spectral flux per hop: the half-wave rectified rise of log-magnitude spectra."""
-    rate = check_rate(sample_rate, "audio sample rate")
+    rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
     x = as_audio(samples)
     hop = max(1, round(config.hop * rate))
     size = max(16, round(config.rhythm_frame * rate))
@@ -169,35 +189,58 @@ def tempo(
 ) -> tuple[float | None, float]:
     """(BPM or None, confidence in [0, 1]) from an onset envelope by autocorrelation.
 
-    The confidence is the normalised autocorrelation at the chosen beat lag; lags are
-    weighted by a log-normal prior around ``bpm_prior``. BPM is None below
-    ``rhythm_min_confidence`` (speech and steady tones have no tempo).
+    A pulse needs onsets: the envelope's 99th percentile must be ``rhythm_peak_ratio``
+    times its median or more (a steady or gliding tone's flux only ripples, however
+    periodically, and has no tempo: confidence 0). The confidence is the normalised
+    autocorrelation at the strongest beat lag; lags are weighted by a log-normal prior around
+    ``bpm_prior``; when half the chosen lag is itself periodic (its autocorrelation at least
+    ``rhythm_double_ratio`` of the chosen one's), the faster level is the beat (alternating
+    accents, as kick and snare, are not half the tempo). BPM is None below
+    ``rhythm_min_confidence`` (speech has no tempo).
     """
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
     lag_max = math.ceil(60.0 * frame_rate / config.bpm_min)
     e = envelope - envelope.mean() if envelope.size else envelope
     if e.size < 2 * lag_max + 2:
         return None, 0.0
+    floor, peak = np.percentile(envelope, [50.0, 99.0])
+    if peak < config.rhythm_peak_ratio * floor:
+        return None, 0.0
     power = float(np.dot(e, e))
     if power <= 1e-12 * max(1.0, float(np.abs(envelope).max()) ** 2):
         return None, 0.0
     n = e.size
+    reach = max(lag_max, min(2 * lag_max, (n - 2) // 2))  # a slower level may be strongest
     nfft = 1 << (2 * n - 1).bit_length()
     spec = np.fft.rfft(e, nfft)
-    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: lag_max + 2]
+    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: reach + 2]
     ac = ac / power * n / (n - np.arange(ac.size))
-    lags = np.arange(lag_min, lag_max + 1)
+    lags = np.arange(lag_min, reach + 1)
     bpm_of = 60.0 * frame_rate / lags
     prior = np.exp(-0.5 * (np.log2(bpm_of / config.bpm_prior) / config.bpm_prior_octaves) ** 2)
-    score = ac[lags] * prior
-    best = int(lags[int(np.argmax(score))])
+    strongest = int(lags[int(np.argmax(ac[lags] * prior))])
+    best = _faster_level(ac, strongest, lag_min, lag_max, config.rhythm_double_ratio)
     y0, y1, y2 = ac[best - 1], ac[best], ac[best + 1]
     curve = y0 - 2 * y1 + y2
     shift = 0.5 * (y0 - y2) / curve if abs(curve) > 1e-12 else 0.0
     shift = float(np.clip(shift, -0.5, 0.5))
-    confidence = float(np.clip(y1, 0.0, 1.0))
+    confidence = float(np.clip(ac[strongest], 0.0, 1.0))  # how periodic the pulse is
     bpm = 60.0 * frame_rate / (best + shift)
     return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+
+
+def _faster_level(
+    ac: NDArray[np.float64], best: int, lag_min: int, lag_max: int, ratio: float
+) -> int:
+    """The shortest lag ``best / 2**k`` still holding ``ratio`` of ``ac[best]`` (and within
+    ``lag_max``: a level slower than ``bpm_min`` is always halved)."""
+    while best // 2 >= max(lag_min, 2):
+        around = np.arange(max(lag_min, best // 2 - 1), best // 2 + 2)
+        half = int(around[int(np.argmax(ac[around]))])
+        if best <= lag_max and ac[half] < ratio * ac[best]:
+            break
+        best = half
+    return best
 
 
 def pitch_summary(voiced_f0: NDArray[np.float64], config: AudioConfig) -> dict[str, Any]:
@@ -287,15 +330,15 @@ class AudioFeatures:
         stats: AudioStats | None = None,
     ) -> None:
         self.config = config
-        self.sample_rate = check_rate(sample_rate, "audio sample rate")
-        self.rate = check_rate(rate, "step rate")
+        self.sample_rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
+        self.rate = check_rate(rate, "step rate", MAX_STEP_RATE, low=MIN_STEP_RATE)
         self.t0 = float(t0)
-        self._yin = _settings(config, self.sample_rate)
+        self._pitch = _pitch_stream(config, self.sample_rate, self.t0)
+        self._hop = max(1, round(config.hop * self.sample_rate))  # onset-envelope hop
         self._rsize = max(16, round(config.rhythm_frame * self.sample_rate))
         self._rwindow = np.hanning(self._rsize)
-        self._buffer = np.zeros(0)
+        self._buffer = np.zeros(0)  # samples for the onset envelope
         self._buffer_start = 0  # absolute sample index of _buffer[0]
-        self._frames = 0  # pitch frames computed so far
         self._rframes = 0  # rhythm frames computed so far
         self._last_logmag: NDArray[np.float64] | None = None
         self._times = np.zeros(0)
@@ -303,13 +346,14 @@ class AudioFeatures:
         self._voiced = np.zeros(0, dtype=bool)
         self._envelope = np.zeros(0)
         self._steps = 0
+        self._ended = False
         self.stats = AudioStats() if stats is None else stats
         self.stats.clip_level = config.clip_level
 
     @property
     def hop_seconds(self) -> float:
-        """Seconds between pitch frames (and onset-envelope frames)."""
-        return self._yin.hop / self.sample_rate
+        """Seconds between onset-envelope frames (about the profile's pitch hop)."""
+        return self._hop / self.sample_rate
 
     def feed(self, samples: ArrayLike) -> list[dict[str, Any]]:
         """Add samples; returns the records of every step that became complete."""
@@ -321,6 +365,7 @@ class AudioFeatures:
             self.stats.samples += x.size
             self.stats.clipped_samples += int(np.count_nonzero(np.abs(x) >= self.config.clip_level))
             self._buffer = np.concatenate([self._buffer, x])
+            self._add_pitch(self._pitch.feed(x))
             self._analyse()
             records += self._emit(final=False)
             self._trim_history()
@@ -328,29 +373,30 @@ class AudioFeatures:
 
     def finish(self) -> list[dict[str, Any]]:
         """Records of the remaining steps that end within the audio fed."""
+        self._add_pitch(self._pitch.finish())
+        self._ended = True
         return self._emit(final=True)
 
     # -- internals -------------------------------------------------------------------------
-    def _analyse(self) -> None:
-        s = self._yin
-        end = self._buffer_start + self._buffer.size
-        count = 0 if end < s.frame else (end - s.frame) // s.hop + 1
-        if count > self._frames:
-            start = self._frames * s.hop - self._buffer_start
-            part = self._buffer[start : (count - 1) * s.hop + s.frame - self._buffer_start]
-            track = yin(part, s, first_frame=self._frames)
-            self._times = np.concatenate([self._times, self.t0 + track.times])
+    def _add_pitch(self, track: PitchTrack) -> None:
+        """Append decided pitch frames."""
+        if track.times.size:
+            self._times = np.concatenate([self._times, track.times])
             self._f0 = np.concatenate([self._f0, track.f0])
             self._voiced = np.concatenate([self._voiced, track.voiced])
-            self._frames = count
-        rcount = 0 if end < self._rsize else (end - self._rsize) // s.hop + 1
+
+    def _analyse(self) -> None:
+        """Onset-envelope frames of the buffered samples; drop samples no frame needs."""
+        hop = self._hop
+        end = self._buffer_start + self._buffer.size
+        rcount = 0 if end < self._rsize else (end - self._rsize) // hop + 1
         if rcount > self._rframes:
-            start = self._rframes * s.hop - self._buffer_start
-            part = self._buffer[start : (rcount - 1) * s.hop + self._rsize - self._buffer_start]
-            rise, self._last_logmag = _rises(part, self._rwindow, s.hop, self._last_logmag)
+            start = self._rframes * hop - self._buffer_start
+            part = self._buffer[start : (rcount - 1) * hop + self._rsize - self._buffer_start]
+            rise, self._last_logmag = _rises(part, self._rwindow, hop, self._last_logmag)
             self._envelope = np.concatenate([self._envelope, rise])
             self._rframes = rcount
-        keep_from = min(self._frames * s.hop, self._rframes * s.hop)
+        keep_from = self._rframes * hop
         drop = keep_from - self._buffer_start
         if drop > 0:
             self._buffer = self._buffer[drop:]
@@ -384,14 +430,10 @@ class AudioFeatures:
             envelope_to=envelope_to,
         )
 
-    def _next_frame_time(self) -> float:
-        s = self._yin
-        return self.t0 + (self._frames * s.hop + 0.5 * s.frame) / self.sample_rate
-
     def _envelope_end(self, t: float) -> int:
         """Number of onset-envelope frames centred before ``t``."""
         centre = (t - self.t0) * self.sample_rate - 0.5 * self._rsize
-        return max(0, math.ceil(centre / self._yin.hop - 1e-9))
+        return max(0, math.ceil(centre / self._hop - 1e-9))
 
     def _emit(self, *, final: bool) -> list[dict[str, Any]]:
         records: list[dict[str, Any]] = []
@@ -401,7 +443,7 @@ class AudioFeatures:
             if final:
                 if t > audio_end + 1e-9:
                     break
-            elif self._next_frame_time() < t or self._rframes < self._envelope_end(t):
+            elif self._pitch.next_time < t or self._rframes < self._envelope_end(t):
                 break
             records.append(self._record(t))
             self._steps += 1
