@@ -251,14 +251,15 @@ def test_numbers_outside_the_policy_are_located_errors(
     assert error.location.file.endswith("c.yaml")
 
 
-FIELDS = [  # (file, text to replace, line): numeric fields that gave E000 with 400 digits
-    ("devices/profile.yaml", "bpm_max: 240.0", 63),
-    ("devices/profile.yaml", "step_rate: 10.0", 9),
-    ("emotion/model.yaml", "rate: 10.0", 11),
-    ("emotion/games.yaml", "seconds: 60", 12),
-    ("emotion/trees.yaml", "gt: 1.0,", 29),
-    ("questions.yaml", "answer_window: 10.0", 5),
+FIELDS = [  # (file, text to replace): numeric fields that gave E000 with 400 digits
+    ("devices/profile.yaml", "bpm_max: "),
+    ("devices/profile.yaml", "step_rate: "),
+    ("emotion/model.yaml", "rate: "),
+    ("emotion/games.yaml", "seconds: "),
+    ("emotion/trees.yaml", "gt: "),
+    ("questions.yaml", "answer_window: "),
 ]
+_NUMBER = re.compile(r"-?\d+(?:\.\d+)?")
 
 
 @pytest.mark.parametrize("digits", ["1" * 400, "1" * 400 + ".5"])
@@ -266,25 +267,23 @@ def test_huge_values_in_numeric_fields_are_located_errors(tmp_path: Path, digits
     root = tmp_path / "rules"
     shutil.copytree(bundled("rules/default"), root)
     expected = set()
-    for name, text, line in FIELDS:
+    for name, key in FIELDS:
         path = root / name
         content = path.read_text(encoding="utf-8")
-        if text not in content:
-            continue
-        key = text.split(":")[0]
-        tail = "," if text.endswith(",") else ""
-        content = content.replace(text, f"{key}: {digits}{tail}", 1)
+        found = re.search(re.escape(key) + _NUMBER.pattern, content)
+        assert found is not None, (name, key)
+        at = found.start() + len(key)
+        content = content[:at] + digits + content[found.end() :]
         path.write_text(content, encoding="utf-8")
-        expected.add((name, line))
-    found = er.check(root)
-    assert not [d for d in found if d.code == "E000"]
+        expected.add((name, content.count("\n", 0, at) + 1))
+    found_all = er.check(root)
+    assert not [d for d in found_all if d.code == "E000"]
     located = {
         (Path(d.location.file).relative_to(root).as_posix(), d.location.line)
-        for d in found
+        for d in found_all
         if d.code in ("E014", "E015")
     }
-    for name, line in expected:
-        assert (name, line) in located, (name, line, located)
+    assert expected <= located, expected - located
 
 
 def test_huge_version_is_a_located_error(write_rule_set: WriteRuleSet, cli: RunCli) -> None:
