@@ -564,8 +564,8 @@ def _check_archive(name: str) -> None:
     try:
         with zipfile.ZipFile(name) as archive:
             total = sum(info.file_size for info in archive.infolist())
-    except (OSError, zipfile.BadZipFile, ValueError) as exc:
-        raise InputError(f"{name}: not an .npz archive ({exc})") from None
+    except Exception as exc:  # BadZipFile, OSError, NotImplementedError, a bad directory
+        raise InputError(f"{name}: not an .npz archive ({type(exc).__name__}: {exc})") from None
     if total > MAX_TOUCH_BYTES:
         raise InputError(
             f"{name}: the archive inflates to {total} bytes, more than the "
@@ -605,9 +605,13 @@ class TouchRecording:
         try:
             with np.load(name, allow_pickle=False) as data:
                 raw = {key: data[key] for key in ("samples", "rate", "sensors")}
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        except InputError:
+            raise
+        except Exception as exc:  # BadZipFile, EOFError, NotImplementedError (zip version),
+            # zlib.error, a malformed member header: whatever zipfile/numpy raise on a bad file
             raise InputError(
-                f"{name}: not a touch recording (.npz with samples, rate, sensors): {exc}"
+                f"{name}: not a touch recording (.npz with samples, rate, sensors): "
+                f"{type(exc).__name__}: {exc}"
             ) from None
         samples = as_finite_array(raw["samples"], f"{name}: samples", ndim=2)
         rate = check_rate(
