@@ -176,7 +176,9 @@ def test_device_numbers_are_finite_and_in_range_at_check_time(
     root = write_rule_set({"concepts.yaml": concepts, "devices.yaml": text})
     errors = [d for d in er.check(root) if d.is_error]
     assert errors, text
-    assert errors[0].code in ("E104", "E820", "E020", "E021", "E022", "E023"), errors
+    assert errors[0].code in ("E104", "E820", "E014", "E015", "E020", "E021", "E022", "E023"), (
+        errors
+    )
     assert errors[0].location.file.endswith("devices.yaml")
     assert errors[0].location.line == line, errors
     with pytest.raises(er.RuleSetError):

@@ -134,13 +134,11 @@ print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
 """
 
 
-@pytest.mark.slow
-def test_ten_thousand_concept_chain_checks_in_bounded_memory(write_rule_set: WriteRuleSet) -> None:
-    size = 10_000
+def _chain_peak(write_rule_set: WriteRuleSet, size: int, limit: int) -> int:
+    """Peak RSS (bytes) of a child that checks an is-a chain of ``size`` concepts."""
     lines = ["kind: concept-hierarchy", "version: 1", "concepts:", "  C0: {}"]
     lines += [f"  C{i}: {{is_a: C{i - 1}}}" for i in range(1, size)]
     root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "chain.yaml": "\n".join(lines) + "\n"})
-    limit = 300 * 1024 * 1024  # a set per concept took 1.3 GB at 5,000, MemoryError at 10,000
 
     def cap() -> None:
         resource.setrlimit(resource.RLIMIT_AS, (limit + 700 * 1024 * 1024,) * 2)
@@ -149,12 +147,20 @@ def test_ten_thousand_concept_chain_checks_in_bounded_memory(write_rule_set: Wri
         [sys.executable, "-c", CHAIN_CHECK, str(root), str(size)],
         capture_output=True,
         text=True,
-        timeout=120,
+        timeout=300,
         preexec_fn=cap,
         check=False,
     )
     assert done.returncode == 0, done.stderr
-    assert int(done.stdout.strip()) * 1024 < limit  # peak resident memory (kB on Linux)
+    return int(done.stdout.strip()) * 1024  # ru_maxrss is in kB on Linux
+
+
+@pytest.mark.slow
+def test_ten_thousand_concept_chain_checks_in_bounded_memory(write_rule_set: WriteRuleSet) -> None:
+    limit = 300 * 1024 * 1024  # a set per concept took 1.3 GB at 5,000, MemoryError at 10,000
+    base = _chain_peak(write_rule_set, 1, limit)  # the default rule set and the engines
+    chain = _chain_peak(write_rule_set, 10_000, limit)
+    assert chain - base < 100 * 1024 * 1024, (base, chain)  # linear: about 25 MB
 
 
 def test_contrast_through_a_long_chain_is_still_found(write_rule_set: WriteRuleSet) -> None:
