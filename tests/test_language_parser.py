@@ -105,16 +105,22 @@ def test_a_rule_named_key_something_is_a_shape(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize(
-    ("grammar", "words"),
+    ("grammar", "code", "words"),
     [
-        (GRAMMAR + "\n%import nosuchmodule.FOO\n", "import only from Lark's `common`"),
-        ("start: A\n" + "x" * 40_000 + "\n", "larger than"),
-        ("start: r0\n" + "".join(f"r{i}: A\n" for i in range(400)) + "%declare A\n", "rules"),
+        (GRAMMAR + "\n%import nosuchmodule.FOO\n", "E504", "import only from Lark's `common`"),
+        ("start: A\n" + "x" * 40_000 + "\n", "E004", "the limit is"),  # the file gate
+        (
+            "start: r0\n" + "".join(f"r{i}: A\n" for i in range(400)) + "%declare A\n",
+            "E504",
+            "rules",
+        ),
     ],
 )
-def test_hostile_grammars_are_e504(tmp_path: Path, grammar: str, words: str) -> None:
+def test_hostile_grammars_are_refused_before_lark(
+    tmp_path: Path, grammar: str, code: str, words: str
+) -> None:
     diagnostics = er.check(_rules(tmp_path, grammar))
-    found = [d for d in diagnostics if d.code == "E504"]
+    found = [d for d in diagnostics if d.code == code]
     assert found and words in found[0].message
 
 

@@ -151,8 +151,12 @@ def _plot(records: list[dict[str, Any]], target: str) -> None:
         axis.set_ylabel(key, fontsize=8)
     axes[-1, 0].set_xlabel("t (s)")
     figure.tight_layout()
-    figure.savefig(target)
-    plt.close(figure)
+    try:
+        figure.savefig(target)
+    except (OSError, ValueError) as exc:  # a missing folder, an unknown file type (.txt)
+        raise InputError(f"cannot write the plot to {target}: {exc}") from None
+    finally:
+        plt.close(figure)
 
 
 def _video(

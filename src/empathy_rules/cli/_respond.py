@@ -7,6 +7,7 @@ import json
 from typing import TextIO
 
 from empathy_rules.cli._common import (
+    SEED,
     add_answer_window_option,
     add_rules_option,
     finite_float,
@@ -38,7 +39,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--policy", default="combined", help="response policy: combined (default), tbc or dbc"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed for choosing SPEECH variants")
+    parser.add_argument("--seed", type=SEED, default=0, help="seed for choosing SPEECH variants")
     add_answer_window_option(parser)
     parser.add_argument(
         "--answered-after",

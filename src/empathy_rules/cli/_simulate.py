@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import KnowledgeBase, load
-from empathy_rules.cli._common import finite_float
+from empathy_rules.cli._common import SEED, finite_float
 from empathy_rules.devices import (
     AUDIO_FEATURES,
     VISUAL_FEATURES,
@@ -90,7 +90,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="trial length in seconds, above 0 and at most 864,000 steps at the model's rate "
         "(24 h at 10 steps/s) (default: the game's, one minute)",
     )
-    parser.add_argument("--seed", type=int, default=0, help="participant seed (default: 0)")
+    parser.add_argument("--seed", type=SEED, default=0, help="participant seed (default: 0)")
     _recording_arguments(parser)
     _study_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print JSON Lines, one object per step")

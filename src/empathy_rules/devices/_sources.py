@@ -8,7 +8,6 @@ sources ``(t, samples[sensors, n])``; ``t`` is seconds on the source's clock.
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import stat
@@ -19,11 +18,18 @@ import zipfile
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, BinaryIO, Protocol, runtime_checkable
+from typing import IO, Any, BinaryIO, Literal, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import NDArray
 
+from empathy_rules._untrusted import (
+    JsonPolicyError,
+    LineTooLong,
+    read_capped_line,
+    regular_file,
+    strict_json,
+)
 from empathy_rules.devices._audio import as_audio
 from empathy_rules.devices._validate import (
     MAX_AUDIO_RATE,
@@ -442,10 +448,7 @@ class FrameSource:
             for i, file in enumerate(files):
                 yield i / self.fps, self._image(file)
         elif self.path.suffix.lower() == ".npy":
-            try:
-                stack = np.load(self.path, allow_pickle=False, mmap_mode="r")
-            except (OSError, ValueError) as exc:
-                raise InputError(f"{self.path}: not a readable .npy array ({exc})") from None
+            stack = _load_npy(self.path, mmap_mode="r")
             if stack.ndim not in (3, 4):
                 raise InputError(
                     f"{self.path}: frames must have shape (T, H, W[, 3]), got {stack.shape}"
@@ -457,7 +460,7 @@ class FrameSource:
 
     def _image(self, file: Path) -> NDArray[np.uint8]:
         if file.suffix.lower() == ".npy":
-            return as_frame(np.load(file, allow_pickle=False), str(file))
+            return as_frame(_load_npy(file), str(file))
         image = _cv2().imread(str(file), 1)
         if image is None:
             raise InputError(f"{file}: not a readable image")
@@ -482,6 +485,17 @@ class FrameSource:
             capture.release()
 
 
+def _load_npy(path: Path, *, mmap_mode: Literal["r"] | None = None) -> NDArray[Any]:
+    """A ``.npy`` array (no pickles); InputError for anything that is not one."""
+    try:
+        array = np.load(path, allow_pickle=False, mmap_mode=mmap_mode)
+    except Exception as exc:  # a bad header raises SyntaxError, TokenError, ValueError, ...
+        raise InputError(f"{path}: not a readable .npy array ({type(exc).__name__})") from None
+    if not isinstance(array, np.ndarray):  # an .npz archive under a .npy name
+        raise InputError(f"{path}: not a .npy array")
+    return array
+
+
 # -- feature logs ------------------------------------------------------------------------------
 class FeatureLogSource:
     """Recorded feature records, one JSON object per line with a numeric ``"t"``."""
@@ -491,23 +505,22 @@ class FeatureLogSource:
 
     def records(self) -> Iterator[dict[str, Any]]:
         """Each record in file order; InputError for a bad line, NaN or a time going back."""
+        regular_file(self.path)  # /dev/zero or a FIFO would never end
         try:
-            handle = self.path.open(encoding="utf-8")
+            handle = self.path.open("rb")  # decoded line by line: errors name their line
         except OSError as exc:
             raise InputError(f"{self.path}: cannot read ({exc.strerror})") from None
 
-        def refuse(token: str) -> float:
-            raise InputError(f"{self.path}: `{token}` is not a feature value")
-
         last = -math.inf
         with handle:
-            for number, line in enumerate(handle, 1):
+            for number, line in _log_lines(handle, self.path):
                 if not line.strip():
                     continue
-                try:
-                    record = json.loads(line, parse_constant=refuse)
-                except json.JSONDecodeError as exc:
-                    raise InputError(f"{self.path}:{number}: not JSON ({exc.msg})") from None
+                try:  # NaN, 1e999, huge integers, duplicate keys and deep nesting are refused
+                    record = strict_json(line)
+                except JsonPolicyError as exc:
+                    what = "not JSON" if exc.syntax else "bad record"
+                    raise InputError(f"{self.path}:{number}: {what} ({exc.msg})") from None
                 if not isinstance(record, dict):
                     raise InputError(f"{self.path}:{number}: a record must be a JSON object")
                 t = record.get("t")
@@ -517,6 +530,28 @@ class FeatureLogSource:
                     raise InputError(f"{self.path}:{number}: time goes back ({t} after {last})")
                 last = float(t)
                 yield record
+
+
+_MAX_RECORD = 16 * 1024 * 1024
+"""Longest line of a feature log (a record is a few hundred bytes)."""
+
+
+def _log_lines(handle: IO[bytes], path: Path) -> Iterator[tuple[int, str]]:
+    """(number, line) of a binary file, each line capped as it is read and decoded alone; a
+    line that is not UTF-8 or longer than :data:`_MAX_RECORD` is an InputError at file:line."""
+    number = 0
+    while True:
+        number += 1
+        try:
+            raw = read_capped_line(handle, _MAX_RECORD)
+        except LineTooLong:
+            raise InputError(f"{path}:{number}: a line longer than {_MAX_RECORD:,} bytes") from None
+        if not raw:
+            return
+        try:
+            yield number, raw.decode("utf-8-sig" if number == 1 else "utf-8")
+        except UnicodeDecodeError as exc:
+            raise InputError(f"{path}:{number}: not UTF-8 text (byte {exc.start + 1})") from None
 
 
 # -- touch recordings and replay ---------------------------------------------------------------
@@ -529,8 +564,8 @@ def _check_archive(name: str) -> None:
     try:
         with zipfile.ZipFile(name) as archive:
             total = sum(info.file_size for info in archive.infolist())
-    except (OSError, zipfile.BadZipFile, ValueError) as exc:
-        raise InputError(f"{name}: not an .npz archive ({exc})") from None
+    except Exception as exc:  # BadZipFile, OSError, NotImplementedError, a bad directory
+        raise InputError(f"{name}: not an .npz archive ({type(exc).__name__}: {exc})") from None
     if total > MAX_TOUCH_BYTES:
         raise InputError(
             f"{name}: the archive inflates to {total} bytes, more than the "
@@ -570,9 +605,13 @@ class TouchRecording:
         try:
             with np.load(name, allow_pickle=False) as data:
                 raw = {key: data[key] for key in ("samples", "rate", "sensors")}
-        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile) as exc:
+        except InputError:
+            raise
+        except Exception as exc:  # BadZipFile, EOFError, NotImplementedError (zip version),
+            # zlib.error, a malformed member header: whatever zipfile/numpy raise on a bad file
             raise InputError(
-                f"{name}: not a touch recording (.npz with samples, rate, sensors): {exc}"
+                f"{name}: not a touch recording (.npz with samples, rate, sensors): "
+                f"{type(exc).__name__}: {exc}"
             ) from None
         samples = as_finite_array(raw["samples"], f"{name}: samples", ndim=2)
         rate = check_rate(

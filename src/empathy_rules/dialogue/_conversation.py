@@ -20,6 +20,7 @@ from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, TextIO
 
+from empathy_rules._untrusted import unicode_text
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLogWriter
@@ -299,6 +300,8 @@ class Conversation:
             raise InputError("respond() needs the Turn that ask() returned")
         if utterance is not None and not isinstance(utterance, str):
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
+        if utterance is not None:
+            unicode_text(utterance, "the utterance")
         q = turn.question
         touch_list = (
             ()
@@ -386,6 +389,8 @@ class Conversation:
         """Wizard-of-Oz: the reply to attributes an experimenter observed, skipping MATCH."""
         if not isinstance(turn, Turn):
             raise InputError("respond_attributes() needs the Turn that ask() returned")
+        if isinstance(utterance, str):
+            unicode_text(utterance, "the utterance")
         q = turn.question
         answer_attr = _enum(AnswerAttribute, answer, "answer attribute")
         touch_attr = None if touch is None else _enum(TouchAttribute, touch, "touch attribute")

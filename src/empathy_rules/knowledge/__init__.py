@@ -15,6 +15,7 @@ from empathy_rules.knowledge._concepts import (
     normalise_reference,
     resolve_ref,
 )
+from empathy_rules.knowledge._contained import read_contained, relative_imports
 from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._kb import CompiledRuleSet, Entries, Section, SectionTable
@@ -73,5 +74,7 @@ __all__ = [
     "entry_point_kinds",
     "load_rule_set",
     "normalise_reference",
+    "read_contained",
+    "relative_imports",
     "resolve_ref",
 ]

@@ -191,8 +191,36 @@ def compile_rule_set(
     """Compile the rule set at ``source`` (None: the bundled one); never raises for bad input.
 
     Returns the compiled rule set (None when there are errors) and every diagnostic, sorted.
+    Anything that still goes wrong (a source that is not a path, a bug, memory running out)
+    is an E000 diagnostic, never an exception.
     """
+    try:
+        return _compile_rule_set(source, kinds, limits=limits, checks=checks)
+    except Exception as exc:  # the documented promise: diagnostics, never a traceback
+        shown = source if isinstance(source, str) else type(source).__name__
+        return None, [
+            Diagnostic(
+                SourceLocation(str(shown)[:200]),
+                Severity.ERROR,
+                "E000",
+                f"internal error while loading ({type(exc).__name__}); please report it",
+            )
+        ]
+
+
+def _compile_rule_set(
+    source: Source | None, kinds: KindRegistry, *, limits: LoadLimits | None, checks: Checks
+) -> tuple[CompiledRuleSet | None, list[Diagnostic]]:
     limits = limits or LoadLimits()
+    if source is not None and not isinstance(source, (str, os.PathLike)):
+        return None, [
+            Diagnostic(
+                SourceLocation("?"),
+                Severity.ERROR,
+                "E001",
+                f"a rule set is named by a path, not {type(source).__name__}",
+            )
+        ]
     root = Path(source) if source is not None else bundled(f"rules/{DEFAULT_NAME}")
     layers, diagnostics = discover(root, limits, kinds)
     if not layers:
@@ -200,7 +228,8 @@ def compile_rule_set(
     if not any(layer.files for layer in layers) and not diagnostics:
         diagnostics.append(_no_files(root))
     key, full, per_layer = _documents(layers, limits, kinds, checks, diagnostics)
-    run = _Run(CompileContext(verify=full), kinds, per_layer, display_path(root), set())
+    context = CompileContext(verify=full, roots=tuple(layer.root for layer in layers))
+    run = _Run(context, kinds, per_layer, display_path(root), set())
     for layer in layers:
         if layer.manifest is not None:
             run.ctx.attach(layer.manifest)

@@ -265,7 +265,6 @@ def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     found: set[str] = set(index.get(word, ()))
     for key in _deletions(word):
         found.update(index.get(key, ()))
-    # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking"
     # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking";
     # a changed letter only in longer words ("sings" is not "songs"); the first letter stays
     doubled = any(word[i] == word[i + 1] for i in range(len(word) - 1))
@@ -314,24 +313,24 @@ def _markers_under(
     )
 
 
-def _distances(concepts: ConceptHierarchy) -> dict[str, dict[str, int]]:
-    """For every concept, each ancestor (itself included) and its is-a distance."""
-    table: dict[str, dict[str, int]] = {}
-    for name in concepts:
-        seen = {name: 0}
-        frontier = [name]
-        depth = 0
-        while frontier:
-            depth += 1
-            nxt: list[str] = []
-            for node in frontier:
-                for parent in concepts.parents(node):
-                    if parent not in seen:
-                        seen[parent] = depth
-                        nxt.append(parent)
-            frontier = nxt
-        table[name] = seen
-    return table
+def _distances(concepts: ConceptHierarchy, name: str) -> dict[str, int]:
+    """Each ancestor of ``name`` (itself included) and its is-a distance; computed per call
+    (the callers' memo keeps the results), so memory stays linear in the hierarchy."""
+    if name not in concepts.concepts:
+        return {}
+    seen = {name: 0}
+    frontier = [name]
+    depth = 0
+    while frontier:
+        depth += 1
+        nxt: list[str] = []
+        for node in frontier:
+            for parent in concepts.parents(node):
+                if parent not in seen:
+                    seen[parent] = depth
+                    nxt.append(parent)
+        frontier = nxt
+    return seen
 
 
 class Engine:
@@ -384,7 +383,7 @@ class Engine:
             + [w for w in vocabulary.markers if w.isalpha()]
         )
         self._choose = dict(vocabulary.choose)
-        self._distance = _distances(concepts)
+        self._concepts = concepts
         self.intentions = dict(intentions)
         self._order = {iid: n for n, iid in enumerate(intentions)}
         self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
@@ -714,9 +713,9 @@ class Engine:
     ) -> tuple[str | None, bool]:
         """Score every applicable rule: key 100, subject 105, object 60, shape 50, negation 5
         (minus is-a distances and the object's position); the best wins, the earlier on a tie."""
-        key_dist = self._distance.get(key, {}) if key is not None else {}
-        subj_dist = self._distance.get(subj, {}) if subj is not None else {}
-        obj_dists = [self._distance.get(o, {o: 0}) for o in objs]
+        key_dist = _distances(self._concepts, key) if key is not None else {}
+        subj_dist = _distances(self._concepts, subj) if subj is not None else {}
+        obj_dists = [_distances(self._concepts, o) or {o: 0} for o in objs]
         best: tuple[int, int, str, bool] | None = None
         empty: tuple[tuple[MatchRule, str], ...] = ()
         pools = [self._by_key.get(anc, empty) for anc in key_dist]
