@@ -1,21 +1,23 @@
-"""Benchmark: the 4×3 PRIORITY decision, ours beside peer rule engines, and full turns/s.
+"""Benchmark: the decision path and full turns, ours beside peers doing the same work.
 
-The same decision (answer attribute × touch attribute → reply) is evaluated for the same
-pre-generated inputs by: our compiled knowledge base, a plain dict lookup (the floor),
-rule-engine (12 Rule objects, first match), durable_rules (one post per decision) and experta
-(reset/declare/run) when it imports. Prints JSON with decisions/s and ratios, and full
-turns/s (MEANING(u) + MEANING(a) + MATCH + PRIORITY + REPLY) over the held-out utterances.
-Peers come from the ``bench`` extra (``pip install '.[bench]'``).
+Headline figures time the public API (``Conversation.respond_attributes``,
+``Conversation.respond``); the bare table lookup (``ConditionalQuestion.decide``) and a dict
+floor are reported beside them. Every peer produces the reply text too (the same 12 cells'
+templates, ``{touched}`` filled in) and must agree with ours on every input: rule-engine (12
+``Rule`` objects, first match), durable_rules (one post per decision), and Lark itself (lex +
+LALR parse of the same utterances with ``start: WORD+``). Cold cases: every utterance new (a
+new session and emptied language memos before each round), utterance length 10 → 10,000
+words, sessions 1 → 10,000 with memory per session. Timing: ``benchmarks/_timing.py``.
 
-    python benchmarks/decision.py [--decisions N]
+    python benchmarks/decision.py [--rounds R] [--out FILE.json] [--quick]
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+import gc
 import random
-import time
+import tracemalloc
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -23,201 +25,366 @@ from typing import Any
 import yaml
 
 import empathy_rules as er
-from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
+from _timing import figure, interleave, write_json
 from empathy_rules.dialogue import Conversation, Touch
 from empathy_rules.language import language
 
-HELD_OUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "language" / "heldout.yaml"
+ROOT = Path(__file__).resolve().parents[1]
+HELD_OUT = ROOT / "tests" / "data" / "language" / "heldout.yaml"
 QUESTION = "REQUEST/TOUCH/HEAD"
+ANSWERS = ("AFFIRMATIVE", "NEGATIVE", "NOTHING", "OTHERS")
+TOUCHES = ("TOUCHED", "MIS-TOUCHED", "NON-TOUCHED")
+MISPLACED = "left-hand"
+"""Where a MIS-TOUCHED input touched (the reply names it)."""
+LARK_GRAMMAR = "start: WORD+\n%import common.WORD\n%ignore /[^A-Za-z]+/\n"
+
+Inputs = list[tuple[str, str]]
 
 
-def best_rate(
-    run: Callable[[], int], repeat: int = 3, before: Callable[[], None] | None = None
-) -> float:
-    """Items per second of the fastest of ``repeat`` runs (the least disturbed one);
-    ``before`` runs untimed before each."""
-    best = float("inf")
-    count = 0
-    for _ in range(repeat):
-        if before is not None:
-            before()
-        start = time.perf_counter()
-        count = run()
-        best = min(best, time.perf_counter() - start)
-    return count / best
+def _clock() -> float:
+    return 0.0
 
 
-def decisions(kb: er.KnowledgeBase, n: int) -> dict[str, Any]:
-    """Decisions/s of each engine on the same inputs; every engine must agree with ours."""
+def _session(kb: er.KnowledgeBase) -> tuple[Conversation, Any]:
+    conversation = Conversation(kb, clock=_clock, seed=0)
+    return conversation, conversation.ask(QUESTION)
+
+
+def _texts(kb: er.KnowledgeBase) -> dict[tuple[str, str], str]:
+    """Each cell's reply template source, as a peer engine holds it."""
     question = kb.question(QUESTION)
+    return {key: cell.chosen.rules[0].template.source for key, cell in question.cells.items()}
+
+
+# -- the decision path -------------------------------------------------------------------------
+def decision(kb: er.KnowledgeBase, n: int, rounds: int) -> dict[str, Any]:
+    """Decisions/s: the public path and the bare lookup beside rule-engine and durable_rules."""
     rng = random.Random(0)
-    inputs = [(rng.choice(ANSWER_ATTRIBUTES), rng.choice(TOUCH_ATTRIBUTES)) for _ in range(n)]
-    cells = question.cells
-    text = {key: cell.chosen.rules[0].template.source for key, cell in cells.items()}
-    expected = [text[key] for key in inputs]
-
+    inputs: Inputs = [(rng.choice(ANSWERS), rng.choice(TOUCHES)) for _ in range(n)]
+    conversation, turn = _session(kb)
+    respond = conversation.respond_attributes
+    expected = [
+        respond(turn, answer=a, touch=t, touched=MISPLACED if t == "MIS-TOUCHED" else None).text
+        for a, t in inputs
+    ]
+    label = kb.concepts.label(kb.concepts.resolve(MISPLACED))
+    texts = _texts(kb)
+    question = kb.question(QUESTION)
     decide = question.decide
-    replies = {key: decide(*key) for key in cells}
-    expected_replies = [replies[key] for key in inputs]
 
-    def ours() -> int:
-        out = [decide(answer, touch) for answer, touch in inputs]
-        assert out == expected_replies
+    def public() -> int:
+        out = [
+            respond(turn, answer=a, touch=t, touched=MISPLACED if t == "MIS-TOUCHED" else None).text
+            for a, t in inputs
+        ]
+        if out != expected:
+            raise SystemExit("respond_attributes disagrees with itself")
         return len(out)
+
+    def bare() -> int:
+        for a, t in inputs:
+            decide(a, t)
+        return len(inputs)
 
     def floor() -> int:
-        out = [text[answer, touch] for answer, touch in inputs]
-        assert out == expected
+        out = [texts[key].format(touched=label) for key in inputs]
+        if out != expected:
+            raise SystemExit("dict floor disagrees")
         return len(out)
 
-    results: dict[str, Any] = {"ours": best_rate(ours), "dict_floor": best_rate(floor)}
-    results.update(_rule_engine(inputs, text, expected))
-    results.update(_durable(inputs, text, expected))
-    results.update(_experta(inputs, text, expected))
-    return results
+    sides: dict[str, Callable[[], int]] = {"public": public, "bare_decide": bare, "dict": floor}
+    sides.update(_peers(inputs, texts, label, expected))
+    result = interleave(sides, rounds)
+    report: dict[str, Any] = {
+        "decisions_per_s": {name: result.best(name) for name in sides},
+        "public_over_rule_engine": figure(
+            result.best("public"),
+            result.best("rule_engine"),
+            unit="decisions/s",
+            against="rule-engine, 12 rules, first match, reply text",
+            ratio=result.ratio("public", "rule_engine"),
+            goal=">= 25",
+        ),
+        "public_over_durable_rules": figure(
+            result.best("public"),
+            result.best("durable_rules"),
+            unit="decisions/s",
+            against="durable_rules, one post per decision, reply text",
+            ratio=result.ratio("public", "durable_rules"),
+            goal=">= 25",
+        ),
+        "bare_over_rule_engine": result.ratio("bare_decide", "rule_engine"),
+        "dict_over_public": result.ratio("dict", "public"),
+    }
+    for key in ("public_over_rule_engine", "public_over_durable_rules"):
+        report[key]["met"] = report[key]["ratio"] >= 25
+    return report
 
 
-def _rule_engine(
-    inputs: list[tuple[str, str]], text: dict[tuple[str, str], str], expected: list[str]
-) -> dict[str, Any]:
-    try:
-        import rule_engine
-    except ImportError as exc:
-        return {"rule_engine": None, "rule_engine_skipped": str(exc)}
+def _peers(
+    inputs: Inputs, texts: dict[tuple[str, str], str], label: str, expected: list[str]
+) -> dict[str, Callable[[], int]]:
+    import rule_engine
+    from durable.lang import m, post, ruleset, when_all
+
     rules = [
-        (rule_engine.Rule(f"answer == '{a}' and touch == '{t}'"), text[(a, t)]) for (a, t) in text
+        (rule_engine.Rule(f"answer == '{a}' and touch == '{t}'"), s) for (a, t), s in texts.items()
     ]
 
-    def run() -> int:
+    def with_rule_engine() -> int:
         out = []
         for answer, touch in inputs:
             thing = {"answer": answer, "touch": touch}
-            out.append(next(reply for rule, reply in rules if rule.matches(thing)))
-        assert out == expected
+            template = next(s for rule, s in rules if rule.matches(thing))
+            out.append(template.format(touched=label))
+        if out != expected:
+            raise SystemExit("rule-engine disagrees")
         return len(out)
 
-    return {"rule_engine": best_rate(run, repeat=1)}
-
-
-def _durable(
-    inputs: list[tuple[str, str]], text: dict[tuple[str, str], str], expected: list[str]
-) -> dict[str, Any]:
-    try:
-        from durable.lang import m, post, ruleset, when_all
-    except ImportError as exc:
-        return {"durable_rules": None, "durable_rules_skipped": str(exc)}
-    out: list[str] = []
+    said: list[str] = []
     name = f"priority_{random.randrange(10**9)}"
     with ruleset(name):
-        for (a, t), reply in text.items():
+        for (a, t), source in texts.items():
 
-            def make(reply: str) -> Callable[[Any], None]:
-                return lambda c: out.append(reply)
+            def reply(source: str) -> Callable[[Any], None]:
+                return lambda c: said.append(source.format(touched=label))
 
-            when_all((m.answer == a) & (m.touch == t))(make(reply))
+            when_all((m.answer == a) & (m.touch == t))(reply(source))
 
-    def run() -> int:
-        out.clear()
+    def with_durable() -> int:
+        said.clear()
         for answer, touch in inputs:
             post(name, {"answer": answer, "touch": touch})
-        assert out == expected
-        return len(out)
+        if said != expected:
+            raise SystemExit("durable_rules disagrees")
+        return len(said)
 
-    return {"durable_rules": best_rate(run, repeat=1)}
-
-
-def _experta(
-    inputs: list[tuple[str, str]], text: dict[tuple[str, str], str], expected: list[str]
-) -> dict[str, Any]:
-    try:
-        import experta  # noqa: F401
-    except Exception as exc:  # experta 1.9.4 fails to import on Python >= 3.10
-        return {"experta": None, "experta_skipped": f"{type(exc).__name__}: {exc}"}
-    return {"experta": None, "experta_skipped": "imported, but not wired in this benchmark"}
+    return {"rule_engine": with_rule_engine, "durable_rules": with_durable}
 
 
-def turns(kb: er.KnowledgeBase) -> dict[str, Any]:
-    """Full turns/s over the held-out utterances, touches cycling TOUCHED/MIS/NON.
+def rule_engine_decision(
+    inputs: Inputs, texts: dict[tuple[str, str], str], label: str
+) -> Callable[[], int]:
+    """rule-engine's 12-rule decision alone (no language at all), producing the reply text."""
+    import rule_engine
 
-    ``turns_per_s``: steady state, 20 passes over the utterances (the language engine's memos
-    of parse skeletons and readings warm, as in a long session; no memo is keyed by the text).
-    ``turns_per_s_unseen``: one pass in a new session with those memos emptied first, so every
-    category sequence is parsed afresh.
-    """
-    rows = yaml.safe_load(HELD_OUT.read_text(encoding="utf-8"))
-    utterances = [str(row[0]) for row in rows]
-    positions = ["head", "left-hand", None]  # TOUCHED, MIS-TOUCHED, NON-TOUCHED in turn
-    conversation = Conversation(kb, clock=lambda: 0.0)
-    turn = conversation.ask(QUESTION)
-
-    def inputs() -> list[tuple[str, list[Touch]]]:
-        """Pre-generated turns, each with touch objects of its own (as a device gives them)."""
-        return [
-            (u, [] if (p := positions[i % 3]) is None else [Touch(p)])
-            for i, u in enumerate(utterances)
-        ]
-
-    once = inputs()
-    work = [turn_input for _ in range(20) for turn_input in inputs()]
+    rules = [
+        (rule_engine.Rule(f"answer == '{a}' and touch == '{t}'"), s) for (a, t), s in texts.items()
+    ]
 
     def run() -> int:
-        for utterance, touches in work:
-            conversation.respond(turn, utterance, touches)
-        return len(work)
+        for answer, touch in inputs:
+            thing = {"answer": answer, "touch": touch}
+            next(s for rule, s in rules if rule.matches(thing)).format(touched=label)
+        return len(inputs)
 
+    return run
+
+
+# -- full turns ----------------------------------------------------------------------------------
+def _utterances() -> list[str]:
+    rows = yaml.safe_load(HELD_OUT.read_text(encoding="utf-8"))
+    return list(dict.fromkeys(str(row[0]) for row in rows))
+
+
+def _touches(i: int) -> list[Touch]:
+    place = ("head", MISPLACED, None)[i % 3]  # TOUCHED, MIS-TOUCHED, NON-TOUCHED in turn
+    return [] if place is None else [Touch(place)]
+
+
+def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
+    """Full turns/s (MEANING(u), MATCH, touches, PRIORITY, REPLY), seen and every one new."""
+    utterances = _utterances()
+    once = [(u, _touches(i)) for i, u in enumerate(utterances)]
+    seen = once * passes
+    conversation, turn = _session(kb)
+    answers = [conversation.respond(turn, u, t).answer for u, t in once]
+    attrs = [(a.value if a else "NOTHING", TOUCHES[i % 3]) for i, a in enumerate(answers)]
+    engine = language(kb).engine
     fresh: list[tuple[Conversation, Any]] = []
 
     def new_session() -> None:
-        language(kb).engine.clear_memos()
-        session = Conversation(kb, clock=lambda: 0.0)
-        fresh[:] = [(session, session.ask(QUESTION))]
+        engine.clear_memos()
+        fresh[:] = [_session(kb)]
 
-    def run_unseen() -> int:
+    def seen_turns() -> int:
+        for utterance, touches in seen:
+            conversation.respond(turn, utterance, touches)
+        return len(seen)
+
+    def unseen_turns() -> int:
         [(session, first)] = fresh
         for utterance, touches in once:
             session.respond(first, utterance, touches)
         return len(once)
 
-    steady = best_rate(run)
-    unseen = best_rate(run_unseen, repeat=10, before=new_session)
+    def unseen_meaning() -> int:
+        meaning = engine.meaning
+        for utterance in utterances:
+            meaning(utterance)
+        return len(utterances)
+
+    parse = _lark()
+
+    def lark_parse() -> int:
+        for utterance in utterances:
+            parse(utterance)
+        return len(utterances)
+
+    peer = rule_engine_decision(
+        attrs * passes, _texts(kb), kb.concepts.label(kb.concepts.resolve(MISPLACED))
+    )
+    result = interleave(
+        {
+            "seen": seen_turns,
+            "rule_engine_decision": peer,
+            "unseen": unseen_turns,
+            "unseen_meaning": unseen_meaning,
+            "lark_lex_parse": lark_parse,
+        },
+        rounds,
+        before={"unseen": new_session, "unseen_meaning": engine.clear_memos},
+    )
+    seen_rate, unseen_rate = result.best("seen"), result.best("unseen")
+    over_lark = 1 / result.ratio("unseen", "lark_lex_parse")
+    meaning_over_lark = 1 / result.ratio("unseen_meaning", "lark_lex_parse")
     return {
-        "turns_per_s": steady,
-        "turns_per_s_unseen": unseen,
         "utterances": len(utterances),
-        "target": 20_000,
+        "seen_turns_per_s": figure(
+            seen_rate,
+            100_000,
+            unit="turns/s",
+            against="goal 100k/s",
+            goal=">= 100000",
+            met=seen_rate >= 100_000,
+        ),
+        "seen_over_rule_engine_decision": figure(
+            seen_rate,
+            result.best("rule_engine_decision"),
+            unit="turns/s",
+            against="rule-engine's 12-rule decision alone (reply text, no language)",
+            ratio=result.ratio("seen", "rule_engine_decision"),
+            goal=">= 3",
+        ),
+        "unseen_turns_per_s": figure(
+            unseen_rate,
+            35_000,
+            unit="turns/s",
+            against="goal 35k/s",
+            goal=">= 35000",
+            met=unseen_rate >= 35_000,
+        ),
+        "unseen_turn_time_over_lark": figure(
+            1 / unseen_rate,
+            1 / result.best("lark_lex_parse"),
+            unit="s/turn",
+            against="Lark lex + LALR parse, start: WORD+, same text",
+            ratio=over_lark,
+            goal="<= 0.7",
+            met=over_lark <= 0.7,
+        ),
+        "unseen_meaning_time_over_lark": figure(
+            1 / result.best("unseen_meaning"),
+            1 / result.best("lark_lex_parse"),
+            unit="s/utterance",
+            against="Lark lex + LALR parse, start: WORD+, same text",
+            ratio=meaning_over_lark,
+            goal="<= 1.0",
+            met=meaning_over_lark <= 1.0,
+        ),
     }
+
+
+def _lark() -> Callable[[str], Any]:
+    from lark import Lark
+
+    return Lark(LARK_GRAMMAR, parser="lalr").parse
+
+
+# -- sweeps --------------------------------------------------------------------------------------
+def lengths(kb: er.KnowledgeBase, sizes: list[int], rounds: int) -> dict[str, Any]:
+    """``meaning`` on new utterances of 10 → 10,000 words, beside Lark on the same text."""
+    words = " ".join(_utterances()).split()
+    engine = language(kb).engine
+    parse = _lark()
+    report: dict[str, Any] = {}
+    for size in sizes:
+        rng = random.Random(size)
+        count = max(2, 2000 // size)
+        texts = [" ".join(rng.choice(words) for _ in range(size)) for _ in range(count)]
+
+        def ours(texts: list[str] = texts) -> int:
+            for text in texts:
+                engine.meaning(text)
+            return len(texts)
+
+        def lark(texts: list[str] = texts) -> int:
+            for text in texts:
+                parse(text)
+            return len(texts)
+
+        result = interleave(
+            {"meaning": ours, "lark": lark}, rounds, before={"meaning": engine.clear_memos}
+        )
+        report[str(size)] = figure(
+            1e6 / result.best("meaning"),
+            1e6 / result.best("lark"),
+            unit="us/utterance",
+            against="Lark lex + LALR parse, start: WORD+",
+            ratio=1 / result.ratio("meaning", "lark"),
+        )
+    return report
+
+
+def sessions(kb: er.KnowledgeBase, sizes: list[int], rounds: int) -> dict[str, Any]:
+    """N sessions, each asked once and answered (utterance + touch): turns/s and bytes/session."""
+    utterances = _utterances()
+    report: dict[str, Any] = {}
+    for size in sizes:
+        work = [(utterances[i % len(utterances)], _touches(i)) for i in range(size)]
+
+        def run(work: list[tuple[str, list[Touch]]] = work) -> int:
+            for utterance, touches in work:
+                conversation, turn = _session(kb)
+                conversation.respond(turn, utterance, touches)
+            return len(work)
+
+        result = interleave({"sessions": run}, max(3, rounds // 2))
+        gc.collect()
+        tracemalloc.start()
+        start = tracemalloc.get_traced_memory()[0]
+        alive = []
+        for utterance, touches in work:
+            conversation, turn = _session(kb)
+            alive.append((conversation, conversation.respond(turn, utterance, touches)))
+        used = tracemalloc.get_traced_memory()[0] - start
+        tracemalloc.stop()
+        del alive
+        report[str(size)] = {
+            "sessions_per_s": result.best("sessions"),
+            "bytes_per_session": used / size,
+        }
+    return report
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--decisions", type=int, default=100_000)
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--out", type=Path)
+    parser.add_argument("--quick", action="store_true", help="small sizes, for a smoke test")
     args = parser.parse_args()
     kb = er.load_default()
-    rates = decisions(kb, args.decisions)
-
-    def ratio(peer: str) -> float | None:
-        return rates["ours"] / rates[peer] if rates.get(peer) else None
-
-    ratios = {
-        "dict_floor_over_ours": rates["dict_floor"] / rates["ours"],
-        "ours_over_rule_engine": ratio("rule_engine"),
-        "ours_over_durable_rules": ratio("durable_rules"),
-    }
-    full = turns(kb)
-    print(
-        json.dumps(
-            {
-                "decisions_per_s": rates,
-                "ratios": ratios,
-                "targets": {
-                    "ours_over_peers": ">= 25",
-                    "dict_floor_over_ours": "<= 5",
-                    "turns_per_s": ">= 20000",
-                },
-                "full_turns": full,
-            },
-            indent=2,
-        )
+    quick = args.quick
+    write_json(
+        {
+            "decision": decision(kb, 2_000 if quick else 20_000, args.rounds),
+            "turns": turns(kb, args.rounds, 2 if quick else 20),
+            "utterance_length": lengths(
+                kb, [10, 100] if quick else [10, 100, 1000, 10_000], args.rounds
+            ),
+            "sessions": sessions(kb, [1, 100] if quick else [1, 100, 10_000], args.rounds),
+        },
+        args.out,
     )
 
 

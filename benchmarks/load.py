@@ -1,73 +1,79 @@
-"""Benchmark: import + load of the bundled default in a fresh process; compile cost vs size.
+"""Benchmark: loading, in fresh processes and by rule-set size, each beside its floor.
 
-Prints JSON. Times are medians of repeated runs; the fresh-process figure is reported beside
-the bare interpreter start-up measured in the same run (the physical floor), and compile cost
-per question at 10,000 questions is reported as a ratio to the cost at 100 (linear growth
-means a ratio near 1; the target is at most 2).
+Fresh processes are timed by their own CPU time (``benchmarks/_timing.child_cpu``), rounds
+interleaved with a bare ``python -c "import yaml, lark"`` (the floor: our two parsers' import):
+``load_default`` with the check-once cache warm, and the first-ever load (an empty cache folder
+each round). The warm process also answers one turn and reports whether numpy was imported. The
+size sweep loads rule sets of 100 → 10,000 generated questions in-process with the cache warm
+(``load``) and cold (``compile_rule_set``, every check), process CPU time per question.
 
-    python benchmarks/load.py [--repeat N]
+    python benchmarks/load.py [--rounds R] [--out FILE.json] [--quick]
 """
 
 from __future__ import annotations
 
 import argparse
-import json
+import functools
 import os
 import statistics
-import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
+from typing import Any
 
 import yaml
 
-from empathy_rules import compile_rule_set
+import empathy_rules as er
+from _timing import child_cpu, cpu, figure, write_json
 
-FRESH = (
-    "import time; t0 = time.perf_counter(); import empathy_rules as er; t1 = time.perf_counter();"
-    " er.load_default(); t2 = time.perf_counter(); print(t1 - t0, t2 - t1)"
+FLOOR = "import yaml, lark"
+WARM = (
+    "import sys; import empathy_rules as er; kb = er.load_default();"
+    " c = er.Conversation(kb); t = c.ask('REQUEST/TOUCH/HEAD'); c.respond(t, 'yes');"
+    " print('numpy' in sys.modules)"
 )
+LOAD = "import empathy_rules as er; er.load_default()"
 ANSWERS = ["AFFIRMATIVE", "NEGATIVE", "NOTHING", "OTHERS"]
 
 
-def first_ever_load() -> float:
-    """Import + load in a fresh process with an empty cache: every check runs once."""
-    with tempfile.TemporaryDirectory() as cache:
-        env = {**os.environ, "EMPATHY_RULES_CACHE": cache}
-        out = subprocess.run(
-            [sys.executable, "-c", FRESH], check=True, capture_output=True, text=True, env=env
-        ).stdout.split()
-    return float(out[0]) + float(out[1])
-
-
-def fresh_process(repeat: int) -> dict[str, float]:
-    """Wall time of a fresh interpreter importing and loading, against a bare interpreter.
-
-    The first run fills the check-once cache (``knowledge._cache``); the medians are of the
-    runs after it, as a robot that starts again would see them.
-    """
-    subprocess.run([sys.executable, "-c", FRESH], check=True, capture_output=True)
-    bare, total, imports, loads = [], [], [], []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        subprocess.run([sys.executable, "-c", "pass"], check=True)
-        bare.append(time.perf_counter() - start)
-        start = time.perf_counter()
-        out = subprocess.run(
-            [sys.executable, "-c", FRESH], check=True, capture_output=True, text=True
-        ).stdout.split()
-        total.append(time.perf_counter() - start)
-        imports.append(float(out[0]))
-        loads.append(float(out[1]))
+def fresh_processes(rounds: int) -> dict[str, Any]:
+    """CPU seconds of fresh processes: floor, warm-cache load, first-ever load, interleaved."""
+    python = sys.executable
+    with tempfile.TemporaryDirectory() as tmp:
+        warm_env = {**os.environ, "EMPATHY_RULES_CACHE": str(Path(tmp) / "warm")}
+        child_cpu([python, "-c", LOAD], warm_env)  # fills the cache
+        child_cpu([python, "-c", FLOOR])  # warms the OS file cache for both sides
+        floor, warm, cold, numpy = [], [], [], []
+        for index in range(rounds):
+            floor.append(child_cpu([python, "-c", FLOOR])[0])
+            out = child_cpu([python, "-c", WARM], warm_env)[1]
+            numpy.append(out.strip() == "True")
+            warm.append(child_cpu([python, "-c", LOAD], warm_env)[0])
+            cold_env = {**os.environ, "EMPATHY_RULES_CACHE": str(Path(tmp) / f"cold{index}")}
+            cold.append(child_cpu([python, "-c", LOAD], cold_env)[0])
+    ratios = [w / f for w, f in zip(warm, floor, strict=True)]
+    best_warm, best_cold = min(warm), min(cold)
+    ratio = statistics.median(ratios)
     return {
-        "bare_interpreter_s": statistics.median(bare),
-        "import_s": statistics.median(imports),
-        "load_default_s": statistics.median(loads),
-        "fresh_process_total_s": statistics.median(total),
-        "import_plus_load_s": statistics.median(imports) + statistics.median(loads),
-        "first_ever_import_plus_load_s": first_ever_load(),
-        "target_import_plus_load_s": 0.5,
+        "floor_import_yaml_lark_s": min(floor),
+        "load_default_warm_cache": figure(
+            best_warm,
+            min(floor),
+            unit="CPU s, whole process",
+            against='python -c "import yaml, lark"',
+            ratio=ratio,
+            goal="<= 0.2 s and <= 2x the floor",
+            met=best_warm <= 0.2 and ratio <= 2,
+        ),
+        "first_ever_load_cold_cache": figure(
+            best_cold,
+            0.5,
+            unit="CPU s, whole process",
+            against="goal",
+            goal="<= 0.5 s",
+            met=best_cold <= 0.5,
+        ),
+        "conversation_imported_numpy": any(numpy),
     }
 
 
@@ -95,52 +101,81 @@ def generated(folder: Path, questions: int) -> Path:
     return folder
 
 
-def compile_cost(sizes: list[int], repeat: int) -> dict[str, dict[str, float]]:
-    """Median compile time for each size, minus the default's own compile time."""
-    results: dict[str, dict[str, float]] = {}
+def sizes(counts: list[int], rounds: int) -> dict[str, Any]:
+    """Load CPU time per question (minus the default's own), cache warm and cold."""
+    report: dict[str, Any] = {}
     with tempfile.TemporaryDirectory() as tmp:
-        base = Path(tmp)
-        empty = generated(base / "q0", 0)
-        floor = statistics.median(_time(empty) for _ in range(repeat))
-        for size in sizes:
-            root = generated(base / f"q{size}", size)
-            runs = repeat if size <= 1000 else max(1, repeat // 2)
-            seconds = statistics.median(_time(root) for _ in range(runs))
-            results[str(size)] = {
-                "compile_s": seconds,
-                "compile_minus_default_s": seconds - floor,
-                "per_question_ms": 1000 * (seconds - floor) / size,
-            }
-    return results
+        previous = os.environ.get("EMPATHY_RULES_CACHE")
+        os.environ["EMPATHY_RULES_CACHE"] = str(Path(tmp) / "cache")
+        try:
+            base = Path(tmp)
+            empty = generated(base / "q0", 0)
+            er.load(empty)
+            floor_warm = min(cpu(functools.partial(_load, empty))[0] for _ in range(rounds))
+            floor_cold = min(cpu(functools.partial(_check, empty))[0] for _ in range(rounds))
+            for count in counts:
+                root = generated(base / f"q{count}", count)
+                runs = rounds if count <= 1000 else max(2, rounds // 3)
+                er.load(root)  # the first load checks everything and fills the cache
+                warm = min(cpu(functools.partial(_load, root))[0] for _ in range(runs))
+                cold = min(cpu(functools.partial(_check, root))[0] for _ in range(runs))
+                report[str(count)] = {
+                    "cached_load_s": warm,
+                    "cached_per_question_ms": 1000 * (warm - floor_warm) / count,
+                    "checked_compile_s": cold,
+                    "checked_per_question_ms": 1000 * (cold - floor_cold) / count,
+                }
+        finally:
+            if previous is None:
+                del os.environ["EMPATHY_RULES_CACHE"]
+            else:
+                os.environ["EMPATHY_RULES_CACHE"] = previous
+    low, high = str(counts[0]), str(counts[-1])
+    flat = report[high]["cached_per_question_ms"] / report[low]["cached_per_question_ms"]
+    report["cached_per_question_ratio"] = figure(
+        report[high]["cached_per_question_ms"],
+        report[low]["cached_per_question_ms"],
+        unit=f"ms/question at {high}",
+        against=f"ms/question at {low}",
+        ratio=flat,
+        goal="flat (~1)",
+    )
+    report["cached_load_at_max"] = figure(
+        report[high]["cached_load_s"],
+        2.0,
+        unit="CPU s",
+        against="goal",
+        goal="<= 2 s",
+        met=report[high]["cached_load_s"] <= 2.0,
+    )
+    return report
 
 
-def _time(root: Path) -> float:
-    start = time.perf_counter()
-    kb, diagnostics = compile_rule_set(root)
-    elapsed = time.perf_counter() - start
+def _load(root: Path) -> int:
+    er.load(root)
+    return 1
+
+
+def _check(root: Path) -> int:
+    kb, diagnostics = er.compile_rule_set(root)
     if kb is None:
         raise SystemExit("\n".join(d.format() for d in diagnostics if d.is_error))
-    return elapsed
+    return 1
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--rounds", type=int, default=7)
+    parser.add_argument("--out", type=Path)
+    parser.add_argument("--quick", action="store_true", help="small sizes, for a smoke test")
     args = parser.parse_args()
-    fresh = fresh_process(args.repeat)
-    sizes = compile_cost([10, 100, 1000, 10_000], args.repeat)
-    ratio = sizes["10000"]["per_question_ms"] / sizes["100"]["per_question_ms"]
-    print(
-        json.dumps(
-            {
-                "fresh_process": fresh,
-                "compile": sizes,
-                "per_question_ratio_10000_vs_100": ratio,
-                "target_ratio": 2.0,
-                "meets_targets": fresh["import_plus_load_s"] < 0.5 and ratio <= 2.0,
-            },
-            indent=2,
-        )
+    counts = [100, 1000] if args.quick else [100, 1000, 10_000]
+    write_json(
+        {
+            "fresh_process": fresh_processes(args.rounds),
+            "rule_set_size": sizes(counts, args.rounds),
+        },
+        args.out,
     )
 
 

@@ -11,9 +11,11 @@ rule set that passed its checks before imports an engine only when its sections 
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import gc
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -242,10 +244,28 @@ def compile_rule_set(
 ) -> tuple[KnowledgeBase | None, list[Diagnostic]]:
     """Compile a rule set (default: the bundled one) with every check; never raises for bad
     input. Returns the knowledge base (None when there are errors) and every diagnostic."""
-    compiled, diagnostics = compile_with(
-        source, kinds or default_kinds(), limits=limits, checks=checks
-    )
+    with _collector_paused():
+        compiled, diagnostics = compile_with(
+            source, kinds or default_kinds(), limits=limits, checks=checks
+        )
     return (None if compiled is None else _typed(compiled)), diagnostics
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """The cyclic garbage collector off while compiling (issue 17).
+
+    A compile allocates many long-lived objects and frees few cycles, so collections scan
+    an ever larger heap for nothing: per-question cost grew with the rule set. Reference
+    counting still frees everything; the collector runs again afterwards.
+    """
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def load(

@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any, TextIO
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
+from empathy_rules.dialogue._meaning_cache import MeaningCache
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import (
@@ -41,6 +42,9 @@ if TYPE_CHECKING:
 __all__ = ["Conversation", "Response", "Turn"]
 
 SPEECH_ORDERS = ("random", "cycle")
+_OBSERVED_LIMIT = 1024
+"""Wizard observations a session remembers the decision for (then it starts again)."""
+_Observed = tuple[AnswerAttribute, "TouchAttribute | None", tuple[Any, ...]]
 
 
 @dataclass(frozen=True, slots=True)
@@ -150,6 +154,8 @@ class Conversation:
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
+        self._misplacements: dict[tuple[str, str], str] = {}
+        self._observed: dict[tuple[Any, ...], _Observed] = {}
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
@@ -163,6 +169,11 @@ class Conversation:
     def _language(self) -> Language:
         """The rule set's language (compiled on the first utterance, then looked up once)."""
         return language(self.kb)
+
+    @functools.cached_property
+    def _meaning(self) -> MeaningCache:
+        """MEANING(u), remembered for this session's recently heard texts (see MeaningCache)."""
+        return MeaningCache(self._language.engine.meaning)
 
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
@@ -209,7 +220,7 @@ class Conversation:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
         heard = None if late else utterance
-        meaning = self._language.engine.meaning(heard or "") if self.policy.speech else None
+        meaning = self._meaning(heard or "") if self.policy.speech else None
         answer = self._match(q, meaning) if meaning is not None else None
         reading = None
         if q.is_touch_request and self.policy.touch:
@@ -242,36 +253,29 @@ class Conversation:
         touched: str | None = None,
         utterance: str | None = None,
     ) -> Response:
-        """Wizard-of-Oz: the reply to attributes an experimenter observed, skipping MATCH."""
+        """Wizard-of-Oz: the reply to attributes an experimenter observed, skipping MATCH.
+
+        The decision is a pure function of the question and the observation, so a session
+        remembers it for the observations it saw (bounded); only the Response is new per call.
+        """
         if not isinstance(turn, Turn):
             raise InputError("respond_attributes() needs the Turn that ask() returned")
-        q = turn.question
-        answer_attr = _enum(AnswerAttribute, answer, "answer attribute")
-        touch_attr = None if touch is None else _enum(TouchAttribute, touch, "touch attribute")
-        if q.is_touch_request and touch_attr is None and self.policy.touch:
-            raise InputError(f"`{q.id}` requests a touch: give the touch attribute too")
-        reading = None
-        if touch_attr is not None and q.is_touch_request:
-            assert q.touch_position is not None
-            position = None
-            if touch_attr is TouchAttribute.TOUCHED:
-                position = q.touch_position
-            elif touch_attr is TouchAttribute.MIS_TOUCHED:
-                if touched is None:
-                    raise InputError("MIS-TOUCHED needs the position that was touched")
-                position = self.touch_positions.resolve(touched)
-                if self.kb.concepts.is_a(position, q.touch_position):
-                    raise InputError(
-                        f"`{touched}` is the position `{q.id}` requests: that is TOUCHED, "
-                        "not MIS-TOUCHED"
-                    )
-            concepts = ("NOTHING", None) if position is None else ("TOUCH", position)
-            reading = TouchReading(touch_attr, concepts, position, (), ())
-        heard_answer = answer_attr if self.policy.speech else None
-        heard_touch = reading if self.policy.touch else None
-        response = self._decide(
-            turn, utterance, False, None, heard_answer, heard_touch, wizard=True
-        )
+        key = (turn.question.id, answer, touch, touched, utterance)
+        try:
+            known = self._observed.get(key)
+            hashable = True
+        except TypeError:  # something unhashable: decide without remembering
+            known, hashable = None, False
+        if known is None:
+            known = self._observe(turn, answer, touch, touched, utterance)
+            if hashable:
+                if len(self._observed) >= _OBSERVED_LIMIT:
+                    self._observed.clear()
+                self._observed[key] = known
+        answer_attr, touch_attr, fields = known
+        response = Response(turn, *fields)
+        if self.log is None:
+            return response
         self._write(
             turn,
             "HUMAN REACTION",
@@ -288,6 +292,57 @@ class Conversation:
         )
         self._write_response(response)
         return response
+
+    def _observe(
+        self,
+        turn: Turn,
+        answer: AnswerAttribute | str,
+        touch: TouchAttribute | str | None,
+        touched: str | None,
+        utterance: str | None,
+    ) -> _Observed:
+        """Validate an observation and decide the reply: (answer, touch, Response fields)."""
+        q = turn.question
+        answer_attr = _attribute(_ANSWERS, AnswerAttribute, answer, "answer attribute")
+        touch_attr = (
+            None
+            if touch is None
+            else _attribute(_TOUCHES, TouchAttribute, touch, "touch attribute")
+        )
+        if q.is_touch_request and touch_attr is None and self.policy.touch:
+            raise InputError(f"`{q.id}` requests a touch: give the touch attribute too")
+        reading = None
+        if touch_attr is not None and q.is_touch_request:
+            assert q.touch_position is not None
+            position = None
+            if touch_attr is TouchAttribute.TOUCHED:
+                position = q.touch_position
+            elif touch_attr is TouchAttribute.MIS_TOUCHED:
+                if touched is None:
+                    raise InputError("MIS-TOUCHED needs the position that was touched")
+                position = self._misplaced(q, touched)
+            concepts = ("NOTHING", None) if position is None else ("TOUCH", position)
+            reading = TouchReading(touch_attr, concepts, position, (), ())
+        heard_answer = answer_attr if self.policy.speech else None
+        heard_touch = reading if self.policy.touch else None
+        r = self._decide(turn, utterance, False, None, heard_answer, heard_touch, wizard=True)
+        fields = (r.text, r.answer, r.touch, r.meaning, r.action, r.touched, r.policy, r.wizard)
+        return answer_attr, touch_attr, (*fields, r.trace)
+
+    def _misplaced(self, q: ConditionalQuestion, touched: str) -> str:
+        """The canonical position a MIS-TOUCHED ``touched`` names (memoised per session)."""
+        assert q.touch_position is not None  # only touch requests ask
+        key = (q.id, touched)
+        found = self._misplacements.get(key)
+        if found is None:
+            position = self.touch_positions.resolve(touched)
+            if self.kb.concepts.is_a(position, q.touch_position):
+                raise InputError(
+                    f"`{touched}` is the position `{q.id}` requests: that is TOUCHED, "
+                    "not MIS-TOUCHED"
+                )
+            found = self._misplacements[key] = position
+        return found
 
     # -- the decision --------------------------------------------------------------------------
     def _decide(
@@ -443,6 +498,25 @@ def _finite(value: Any, what: str) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise InputError(f"{what} must give a finite number of seconds, not {value!r}")
     return float(value)
+
+
+def _members(kind: Any) -> Mapping[Any, Any]:
+    """Every member of an attribute enum by itself and by its value (the exact spellings)."""
+    return {**{m: m for m in kind}, **{m.value: m for m in kind}}
+
+
+_ANSWERS: Mapping[Any, AnswerAttribute] = _members(AnswerAttribute)
+_TOUCHES: Mapping[Any, TouchAttribute] = _members(TouchAttribute)
+"""Constant lookups built once at import (never mutated): the common spellings cost one get."""
+
+
+def _attribute(table: Mapping[Any, Any], kind: Any, value: Any, what: str) -> Any:
+    """The member ``value`` names: one lookup for the exact spellings, else :func:`_enum`."""
+    try:
+        found = table.get(value)
+    except TypeError:  # unhashable: not a member or a name
+        found = None
+    return found if found is not None else _enum(kind, value, what)
 
 
 def _enum(kind: Any, value: Any, what: str) -> Any:

@@ -8,7 +8,7 @@ import re
 from collections.abc import Iterator, Mapping
 from typing import Any
 
-from jsonschema import Draft202012Validator
+from jsonschema import Draft202012Validator, validators
 from jsonschema.exceptions import ValidationError, best_match
 
 from empathy_rules.diagnostics import Diagnostic, Severity
@@ -19,12 +19,48 @@ from empathy_rules.knowledge.resources import bundled
 __all__ = ["load_schema", "schema_diagnostics"]
 
 
+_ONE_OF = Draft202012Validator.VALIDATORS["oneOf"]
+
+
+def _one_of(validator: Any, one_of: Any, instance: Any, schema: Any) -> Iterator[ValidationError]:
+    """``oneOf`` without an exception per rejected branch when the value is valid (issue 17).
+
+    jsonschema's own ``oneOf`` builds a ValidationError for every branch a valid value does
+    not take (~22 per question of a rule set). Branches whose ``type`` the value does not have
+    are skipped without descending; when exactly one branch is left valid, nothing is built.
+    Otherwise jsonschema's ``oneOf`` runs, so every error reported is exactly its own.
+    """
+    valid = 0
+    for branch in one_of:
+        kind = branch.get("type") if isinstance(branch, dict) else None
+        if kind is not None:
+            kinds = [kind] if isinstance(kind, str) else kind
+            if not any(validator.is_type(instance, k) for k in kinds):
+                continue
+        if validator.evolve(schema=branch).is_valid(instance):
+            valid += 1
+            if valid > 1:
+                break
+    if valid != 1:
+        yield from _ONE_OF(validator, one_of, instance, schema)
+
+
+_Validator = validators.extend(Draft202012Validator, {"oneOf": _one_of})  # type: ignore[no-untyped-call]
+"""Draft 2020-12 with the quieter ``oneOf`` (the same verdicts and the same errors)."""
+
+
 @functools.cache
-def _validator(text: str) -> Any:
-    """The compiled validator for a schema's JSON text (checked against draft 2020-12)."""
+def _validator(text: str, trusted: bool = False) -> Any:
+    """The compiled validator for a schema's JSON text, built once per text.
+
+    A schema someone passes in is checked against draft 2020-12 first; the bundled schemas
+    are package data checked by the test suite (``tests/test_knowledge_schemas.py``), so a
+    load does not spend a third of its time validating them against the metaschema again.
+    """
     schema = json.loads(text)
-    Draft202012Validator.check_schema(schema)
-    return Draft202012Validator(schema)
+    if not trusted:
+        Draft202012Validator.check_schema(schema)
+    return _Validator(schema)
 
 
 @functools.cache
@@ -35,7 +71,7 @@ def _bundled_text(name: str) -> str:
 def load_schema(schema: Any) -> Any:
     """The validator for a kind's schema: a bundled file name, a path or file, or a mapping."""
     if isinstance(schema, str):
-        text = _bundled_text(schema)
+        return _validator(_bundled_text(schema), trusted=True)
     elif isinstance(schema, Mapping):
         text = json.dumps(schema, sort_keys=True)
     else:

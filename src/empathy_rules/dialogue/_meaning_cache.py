@@ -1,0 +1,59 @@
+"""A bounded LRU of MEANING(u) keyed by the utterance text, in front of the language engine.
+
+People repeat themselves ("yes", "ok"), and MEANING(u) is a pure function of the text for one
+language, so a session remembers the meanings of the texts it heard most recently. The cache
+belongs to one :class:`~empathy_rules.dialogue.Conversation` (one session), like its other
+memos, so no mutable state is shared between sessions or threads. A :class:`Meaning` is frozen,
+so handing out the remembered one is the same as computing it again.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from empathy_rules.language import Meaning
+
+__all__ = ["MeaningCache"]
+
+DEFAULT_SIZE = 256
+"""Texts remembered per session."""
+MAX_TEXT = 500
+"""Longer texts are not remembered (so the cache stays small: at most ~256 × 500 characters)."""
+
+
+class MeaningCache:
+    """``meaning(text)`` remembered for the ``size`` most recently heard texts."""
+
+    __slots__ = ("_compute", "_found", "size")
+
+    def __init__(self, compute: Callable[[str], Meaning], size: int = DEFAULT_SIZE) -> None:
+        if size < 1:
+            raise ValueError("a meaning cache holds at least one text")
+        self._compute = compute
+        self._found: OrderedDict[str, Meaning] = OrderedDict()
+        self.size = size
+
+    def __call__(self, text: str) -> Meaning:
+        """MEANING(text), from the cache when this session heard ``text`` recently."""
+        found = self._found
+        meaning = found.get(text)
+        if meaning is not None:
+            found.move_to_end(text)
+            return meaning
+        meaning = self._compute(text)
+        if len(text) > MAX_TEXT:
+            return meaning
+        found[text] = meaning
+        if len(found) > self.size:
+            found.popitem(last=False)
+        return meaning
+
+    def __len__(self) -> int:
+        return len(self._found)
+
+    def clear(self) -> None:
+        """Forget every remembered text."""
+        self._found.clear()
