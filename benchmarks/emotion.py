@@ -17,13 +17,12 @@ import shutil
 import statistics
 import sys
 import tempfile
-import time
-from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from _timing import cpu as _cpu
 from empathy_rules import load
 from empathy_rules.emotion import EmotionBatch, EmotionModel, EmotionModelSpec
 from empathy_rules.knowledge.resources import bundled
@@ -57,12 +56,6 @@ def _features(rng: np.random.Generator, n: int) -> list[dict[str, np.ndarray]]:
         }
         for _ in range(RECORDS)
     ]
-
-
-def _cpu(run: Callable[[], int]) -> tuple[float, int]:
-    start = time.process_time()
-    work = run()
-    return time.process_time() - start, work
 
 
 def _sides(spec: EmotionModelSpec, n: int, rng: np.random.Generator) -> tuple[Any, Any]:

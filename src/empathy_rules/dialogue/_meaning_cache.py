@@ -18,10 +18,10 @@ if TYPE_CHECKING:
 
 __all__ = ["MeaningCache"]
 
-DEFAULT_SIZE = 256
+DEFAULT_SIZE = 1024
 """Texts remembered per session."""
 MAX_TEXT = 500
-"""Longer texts are not remembered (so the cache stays small: at most ~256 × 500 characters)."""
+"""Longer texts are not remembered (the keys stay under ~1024 × 500 characters)."""
 
 
 class MeaningCache:
