@@ -294,3 +294,20 @@ def test_default_session_names_differ() -> None:
     names = {er.Conversation(kb).session for _ in range(50)}
     assert len(names) == 50
     assert all(name.startswith(f"{kb.name}-") and str(os.getpid()) in name for name in names)
+
+
+@pytest.mark.parametrize(
+    ("argv", "words"),
+    [
+        (["evaluate", "answers.tsv", "--min-accuracy", "nan"], "--min-accuracy"),
+        (["metrics", "anova", "--simulate", "--seconds", "1e9"], "--seconds"),
+        (["robot-sim", "--url", "http://127.0.0.1:9", "--token", "t", "--turns", "1e9"], "--turns"),
+        (["serve", "--max-body", "9" * 400], "--max-body"),
+        (["simulate", "--participants", "100000000"], "--participants"),
+        (["simulate", "--participants", "4", "--trials", "0"], "--trials"),
+    ],
+)
+def test_numeric_options_are_bounded_before_any_work(argv: list[str], words: str) -> None:
+    out, err = io.StringIO(), io.StringIO()
+    assert run(argv, stdout=out, stderr=err) == 2
+    assert words in err.getvalue() and "Traceback" not in err.getvalue()

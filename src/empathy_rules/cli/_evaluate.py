@@ -8,6 +8,7 @@ import json
 from typing import TextIO
 
 from empathy_rules import load
+from empathy_rules.cli._common import finite_float
 from empathy_rules.language import Evaluation, evaluate, read_answers
 
 NAME = "evaluate"
@@ -26,7 +27,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--min-accuracy",
         metavar="X",
-        type=float,
+        type=finite_float(0.0, 1.0),
         default=None,
         help="exit 1 when the accuracy is below X (0-1)",
     )

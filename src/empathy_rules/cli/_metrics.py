@@ -132,7 +132,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
     a.add_argument(
         "--trials-per-behaviour", type=bounded_int(1, 1_000), default=3, help="trials each (3)"
     )
-    a.add_argument("--seconds", type=float, default=None, help="seconds per trial (the game's)")
+    a.add_argument(
+        "--seconds",
+        type=finite_float(0.1, 86_400.0),
+        default=None,
+        help="seconds per trial (the game's)",
+    )
     a.add_argument("--seed", type=SEED, default=0, help="seed of the simulation (0)")
     a.add_argument(
         "--learner",

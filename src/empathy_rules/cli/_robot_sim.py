@@ -22,7 +22,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, TextIO
 
-from empathy_rules.cli._common import finite_float
+from empathy_rules.cli._common import SEED, bounded_int, finite_float
 from empathy_rules.errors import InputError
 
 NAME = "robot-sim"
@@ -48,10 +48,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help=f"{', '.join(PEOPLE)} (conversation) or a desired behaviour (emotion game)",
     )
     parser.add_argument("--session-script", metavar="NAME", help="the server's session script")
-    parser.add_argument("--turns", type=int, default=3, help="questions to ask without a script")
+    parser.add_argument(
+        "--turns", type=bounded_int(1, 100_000), default=3, help="questions to ask without a script"
+    )
     parser.add_argument("--question", default="REQUEST/TOUCH/HEAD", help="question without one")
     parser.add_argument("--policy", default="combined", help="combined, tbc or dbc")
-    parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--seed", type=SEED, default=1)
     parser.add_argument("--samples", action="store_true", help="send touches as raw samples")
     parser.add_argument(
         "--seconds", type=finite_float(0.1, 3600.0), default=5.0, help="emotion game length"

@@ -8,7 +8,7 @@ import ipaddress
 import os
 from typing import TextIO
 
-from empathy_rules.cli._common import add_rules_option
+from empathy_rules.cli._common import add_rules_option, bounded_int
 from empathy_rules.errors import InputError
 
 NAME = "serve"
@@ -50,7 +50,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--workers", type=_workers, default=1, help="server processes on this machine (default 1)"
     )
     parser.add_argument(
-        "--max-body", type=int, default=64 * 1024, metavar="BYTES", help="request body limit"
+        "--max-body",
+        type=bounded_int(1024, 64 * 1024 * 1024),
+        default=64 * 1024,
+        metavar="BYTES",
+        help="request body limit",
     )
     parser.add_argument(
         "--log-level", default="warning", choices=("critical", "error", "warning", "info", "debug")

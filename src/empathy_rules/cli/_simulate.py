@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import KnowledgeBase, load
-from empathy_rules.cli._common import SEED, finite_float
+from empathy_rules.cli._common import SEED, bounded_int, finite_float
 from empathy_rules.devices import (
     AUDIO_FEATURES,
     VISUAL_FEATURES,
@@ -120,15 +120,27 @@ def _recording_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _study_arguments(parser: argparse.ArgumentParser) -> None:
     """A study of learning participants instead of one trial."""
-    study = {
-        "--participants": ("N", int, None, "a study: N simulated participants who learn, dealt "
-                           "to the --feedback conditions, each playing --trials trials"),
-        "--trials": ("K", int, 3, "with --participants: trials per participant (default: 3)"),
-        "--learner": ("NAME", str, "default", "with --participants: the emotion-participants "
-                      "entry (default: default)"),
-    }  # fmt: skip
-    for flag, (metavar, kind, default, text) in study.items():
-        parser.add_argument(flag, metavar=metavar, type=kind, default=default, help=text)
+    parser.add_argument(
+        "--participants",
+        metavar="N",
+        type=bounded_int(1, 10_000),
+        default=None,
+        help="a study: N simulated participants who learn, dealt to the --feedback conditions, "
+        "each playing --trials trials",
+    )
+    parser.add_argument(
+        "--trials",
+        metavar="K",
+        type=bounded_int(1, 1_000),
+        default=3,
+        help="with --participants: trials per participant (default: 3)",
+    )
+    parser.add_argument(
+        "--learner",
+        metavar="NAME",
+        default="default",
+        help="with --participants: the emotion-participants entry (default: default)",
+    )
     parser.add_argument(
         "--feedback",
         action="append",
