@@ -13,23 +13,21 @@ from hypothesis import strategies as st
 
 from empathy_rules import KnowledgeBase
 from empathy_rules.emotion import (
+    FEATURE_KEYS,
     AtTimeout,
     EmotionModelSpec,
     Ending,
     OnePlayerRules,
     ParticipantProfile,
     Pull,
+    ScriptedParticipant,
+    StochasticParticipant,
     TugOfWarRules,
     Winner,
     play_one_player,
     play_tug_of_war,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.testing._participants import (
-    FEATURE_KEYS,
-    ScriptedParticipant,
-    StochasticParticipant,
-)
 from tests import emotion_support
 
 kb = emotion_support.kb  # the shared fixture

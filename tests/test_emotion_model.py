@@ -37,6 +37,9 @@ def test_public_api_is_pinned() -> None:
     assert sorted(emotion.__all__) == sorted(
         [
             "AbsorbedCycle",
+            "FEATURE_KEYS",
+            "ScriptedParticipant",
+            "StochasticParticipant",
             "KINDS",
             "AtTimeout",
             "Channel",

@@ -13,11 +13,11 @@ from empathy_rules.emotion import (
     EmotionModelSpec,
     Expression,
     FallShape,
+    ScriptedParticipant,
     SharedAbsorbed,
     TugOfWarRules,
     play_tug_of_war,
 )
-from empathy_rules.testing._participants import ScriptedParticipant
 from tests.emotion_support import emotion_rules
 
 LIKED = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 0.5}

@@ -196,7 +196,7 @@ async def send_press(socket: Any, profile: Mapping[str, Any], position: str) -> 
 async def _play_game(socket: Any, args: argparse.Namespace, out: TextIO) -> None:
     """Stream a simulated participant's features at the step rate; print the expressions."""
     from empathy_rules import load_default  # noqa: PLC0415
-    from empathy_rules.testing._participants import StochasticParticipant  # noqa: PLC0415
+    from empathy_rules.emotion import StochasticParticipant  # noqa: PLC0415
 
     behaviours = load_default().section("emotion-behaviours")
     if args.participant not in behaviours:

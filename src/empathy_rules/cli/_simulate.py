@@ -26,6 +26,7 @@ from empathy_rules.emotion import (
     EmotionModelSpec,
     OnePlayerRules,
     OnePlayerTrial,
+    StochasticParticipant,
     TugOfWarRules,
     TugOfWarTrial,
     play_one_player,
@@ -34,7 +35,6 @@ from empathy_rules.emotion import (
 )
 from empathy_rules.errors import InputError
 from empathy_rules.experiments import simulate_study
-from empathy_rules.testing._participants import StochasticParticipant
 
 NAME = "simulate"
 HELP = "play a simulated emotion-game trial (paper 001) and print or plot it"

@@ -43,6 +43,11 @@ from empathy_rules.emotion._model import (
     StateComponent,
     WhileAbsorbed,
 )
+from empathy_rules.emotion._participants import (
+    FEATURE_KEYS,
+    ScriptedParticipant,
+    StochasticParticipant,
+)
 from empathy_rules.emotion._plot import plot_trial
 from empathy_rules.emotion._records import PitchBands, feature_record
 from empathy_rules.emotion._trees import (
@@ -56,6 +61,7 @@ from empathy_rules.emotion._trees import (
 )
 
 __all__ = [
+    "FEATURE_KEYS",
     "KINDS",
     "AbsorbedCycle",
     "AtTimeout",
@@ -86,10 +92,12 @@ __all__ = [
     "PitchBands",
     "Prior",
     "Pull",
+    "ScriptedParticipant",
     "SharedAbsorbed",
     "Split",
     "StateComponent",
     "StepClock",
+    "StochasticParticipant",
     "TugOfWarRules",
     "TugOfWarStep",
     "TugOfWarTrial",

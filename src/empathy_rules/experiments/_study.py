@@ -401,8 +401,11 @@ def simulate_study(
     """
     import random  # noqa: PLC0415
 
-    from empathy_rules.emotion import OnePlayerRules, play_one_player  # noqa: PLC0415
-    from empathy_rules.testing._participants import StochasticParticipant  # noqa: PLC0415
+    from empathy_rules.emotion import (  # noqa: PLC0415
+        OnePlayerRules,
+        StochasticParticipant,
+        play_one_player,
+    )
 
     _check_design(participants, trials_per_behaviour, seed)
     if learner is not None:

@@ -14,7 +14,8 @@ from typing import Any
 import numpy as np
 
 from empathy_rules.devices import AudioConfig
-from empathy_rules.emotion import ParticipantProfile, feature_record
+from empathy_rules.emotion._games import ParticipantProfile
+from empathy_rules.emotion._records import feature_record
 from empathy_rules.errors import InputError
 
 __all__ = ["FEATURE_KEYS", "ScriptedParticipant", "StochasticParticipant"]
