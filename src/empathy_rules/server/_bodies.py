@@ -18,7 +18,7 @@ import jsonschema
 from empathy_rules.server._check import compile_check
 from empathy_rules.server._errors import WireError
 
-__all__ = ["BODIES", "parse_json", "schema", "validate"]
+__all__ = ["BODIES", "fast_check", "parse_json", "schema", "validate", "validator"]
 
 BODIES = ("create-session", "ask", "answer", "wizard", "emotion-step", "close")
 """The request bodies that have a schema in ``_schemas/``."""
@@ -75,12 +75,14 @@ def schema(name: str) -> dict[str, Any]:
 
 
 @functools.cache
-def _fast(name: str) -> Callable[[Any], bool]:
+def fast_check(name: str) -> Callable[[Any], bool]:
+    """The schema of ``name`` compiled to a fast yes/no check (jsonschema words the errors)."""
     return compile_check(schema(name))
 
 
 @functools.cache
-def _validator(name: str) -> Any:
+def validator(name: str) -> Any:
+    """jsonschema's validator of ``name``, used only to word a failing body's error."""
     return jsonschema.Draft202012Validator(schema(name))
 
 
@@ -90,9 +92,9 @@ def validate(name: str, body: Any) -> dict[str, Any]:
         raise WireError(
             "body-not-object", f"the body must be a JSON object, not {_json_type(body)}"
         )
-    if _fast(name)(body):
+    if fast_check(name)(body):
         return dict(body)
-    error = _best_match(_validator(name).iter_errors(body))
+    error = _best_match(validator(name).iter_errors(body))
     if error is None:
         return dict(body)
     where = "/".join(str(p) for p in error.absolute_path)

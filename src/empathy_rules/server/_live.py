@@ -28,7 +28,6 @@ import math
 from collections import deque
 from collections.abc import Awaitable, Callable, Mapping
 from dataclasses import dataclass, field
-from importlib import resources
 from typing import TYPE_CHECKING, Any
 
 from starlette.routing import BaseRoute, WebSocketRoute
@@ -38,8 +37,8 @@ from empathy_rules.dialogue import AnswerWindow, Touch, TouchPositions, TouchStr
 from empathy_rules.emotion import StepClock
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
-from empathy_rules.server._bodies import parse_json
-from empathy_rules.server._check import compile_check
+from empathy_rules.server._bodies import fast_check, parse_json, schema
+from empathy_rules.server._bodies import validator as schema_validator
 from empathy_rules.server._errors import CATALOGUE, WireError
 from empathy_rules.server._rooms import RoomError, Rooms
 
@@ -594,23 +593,9 @@ _DECODER = json.JSONDecoder(parse_constant=_not_finite)
 """One decoder for every message (``json.loads`` with options builds a new one each call)."""
 
 
-@functools.cache
 def _schema(kind: str) -> dict[str, Any]:
-    text = resources.files("empathy_rules.server").joinpath(f"_schemas/live-{kind}.schema.json")
-    found: dict[str, Any] = json.loads(text.read_text(encoding="utf-8"))
-    return found
-
-
-@functools.cache
-def _fast(kind: str) -> Callable[[Any], bool]:
-    return compile_check(_schema(kind))
-
-
-@functools.cache
-def _validator(kind: str) -> Any:
-    import jsonschema  # noqa: PLC0415
-
-    return jsonschema.Draft202012Validator(_schema(kind))
+    """The JSON Schema of one live message type (``_schemas/live-<kind>.schema.json``)."""
+    return schema(f"live-{kind}")
 
 
 def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
@@ -703,11 +688,11 @@ def check_message(kind: str, body: Mapping[str, Any]) -> None:
     quick = _quick(kind)
     if quick is not None and quick(body):
         return
-    if _fast(kind)(body):
+    if fast_check(f"live-{kind}")(body):
         return
     import jsonschema  # noqa: PLC0415
 
-    validator = _validator(kind)
+    validator = schema_validator(f"live-{kind}")
 
     best_match: Any = jsonschema.exceptions.best_match
     error = best_match(validator.iter_errors(body))
