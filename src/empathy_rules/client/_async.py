@@ -8,7 +8,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from empathy_rules.client._common import ClientError, Numbering, error_of, live_url
+from empathy_rules.client._common import ClientError, SocketState, error_of
 from empathy_rules.client._sync import _httpx
 
 __all__ = ["AsyncLiveSocket", "AsyncRobotClient"]
@@ -84,22 +84,8 @@ class AsyncRobotClient:
         return socket
 
 
-class AsyncLiveSocket:
+class AsyncLiveSocket(SocketState):
     """The live channel on asyncio: numbered messages, acknowledgements, resume."""
-
-    def __init__(self, url: str, token: str, *, timeout: float = 10.0) -> None:
-        self.url = live_url(url)
-        self.token = token
-        self.timeout = timeout
-        self.numbers = Numbering()
-        self.welcome: dict[str, Any] = {}
-        self._ws: Any = None
-        self._hello: dict[str, Any] = {}
-
-    @property
-    def session(self) -> str | None:
-        """The bound session."""
-        return self.numbers.session
 
     async def connect(self, *, resume: bool = False, **hello: Any) -> dict[str, Any]:
         """Open the socket and say hello; ``resume`` continues after the last message seen."""

@@ -8,7 +8,7 @@ from collections.abc import Mapping
 from typing import Any
 from urllib.parse import urlsplit, urlunsplit
 
-__all__ = ["ClientError", "Numbering", "error_of", "live_url"]
+__all__ = ["ClientError", "Numbering", "SocketState", "error_of", "live_url"]
 
 STREAM = frozenset({"say", "reply", "expression", "recognised"})
 """Server messages numbered per session (acknowledged and replayed on resume)."""
@@ -77,3 +77,21 @@ class Numbering:
             body.pop("create", None)
             body.pop("room", None)
         return self.message("hello", body)
+
+
+class SocketState:
+    """What a live socket remembers, blocking or asyncio: where, who, the numbering, the hello."""
+
+    def __init__(self, url: str, token: str, *, timeout: float = 10.0) -> None:
+        self.url = live_url(url)
+        self.token = token
+        self.timeout = timeout
+        self.numbers = Numbering()
+        self.welcome: dict[str, Any] = {}
+        self._ws: Any = None
+        self._hello: dict[str, Any] = {}
+
+    @property
+    def session(self) -> str | None:
+        """The bound session."""
+        return self.numbers.session

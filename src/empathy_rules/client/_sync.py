@@ -9,7 +9,7 @@ from collections.abc import Callable, Mapping, Sequence
 from types import TracebackType
 from typing import Any
 
-from empathy_rules.client._common import ClientError, Numbering, error_of, live_url
+from empathy_rules.client._common import ClientError, SocketState, error_of
 
 __all__ = ["LiveSocket", "RobotClient"]
 
@@ -104,22 +104,8 @@ class RobotClient:
         return socket
 
 
-class LiveSocket:
+class LiveSocket(SocketState):
     """The live channel, blocking: numbered messages, acknowledgements, resume."""
-
-    def __init__(self, url: str, token: str, *, timeout: float = 10.0) -> None:
-        self.url = live_url(url)
-        self.token = token
-        self.timeout = timeout
-        self.numbers = Numbering()
-        self.welcome: dict[str, Any] = {}
-        self._ws: Any = None
-        self._hello: dict[str, Any] = {}
-
-    @property
-    def session(self) -> str | None:
-        """The bound session."""
-        return self.numbers.session
 
     def connect(self, *, resume: bool = False, **hello: Any) -> dict[str, Any]:
         """Open the socket and say hello; ``resume`` continues after the last message seen."""
