@@ -11,7 +11,8 @@ data (``docs/language.md``):
    question's settings allow it (``others_answer`` / ``past_answers``).
 2. A clause about the question's own topic decides (relation ≠ 0: the focus, its contrast,
    or a concept ``relations`` / ``acts`` list for the focus or the question's speech act);
-   of several, the last one (after "but", the later, present clause answers "now").
+   of several, the last one (after "but", the later, present clause answers "now"). A
+   single topic word before an explicit yes/no only echoes the question ("Cold? No.").
 3. Otherwise an explicit yes/no decides (the last one); a yes/no about an unrelated object
    ("I hate music" to "do you like chocolates?") is not one.
 4. Otherwise OTHERS: GIR understands it. A clause left unfinished by unknown words never
@@ -230,7 +231,8 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         )
     topic: tuple[int, int] | None = None  # (clause index, sign)
     explicit: tuple[int, int] | None = None
-    signs: set[int] = set()
+    echo: int | None = None  # the sign of a topic word echoing the question ("Cold? No.")
+    signs: list[int] = []
     skipped = 0
     for index, clause in enumerate(meaning.clauses):
         if judge.silent(clause) is not None:
@@ -241,11 +243,15 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
             continue
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
         sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity
-        signs.add(sign)
+        signs.append(sign)
         if related:
             topic = (index, sign)
+            echo = sign if _echoes(clause, polarity) else None
         else:
             explicit = (index, sign)
+    if topic and explicit and echo is not None and explicit[0] > topic[0]:
+        signs.remove(echo)  # the question's topic word said back, then the answer to it
+        topic = None
     chosen = topic or explicit
     if chosen is None and any(c.concepts == (_NOTHING, None) for c in meaning.clauses):
         return _allowed(question, Answer(AnswerAttribute.NOTHING, 0.7, None, "declined"))
@@ -254,9 +260,15 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         return _allowed(question, Answer(AnswerAttribute.OTHERS, confidence, None, "others"))
     index, sign = chosen
     attribute = AnswerAttribute.AFFIRMATIVE if sign > 0 else AnswerAttribute.NEGATIVE
-    confidence = _confidence(meaning, meaning.clauses[index], judge, coverage, len(signs) > 1)
+    confidence = _confidence(meaning, meaning.clauses[index], judge, coverage, len(set(signs)) > 1)
     reason = "topic" if chosen is topic else "yes/no"
     return _allowed(question, Answer(attribute, confidence, index, reason))
+
+
+def _echoes(clause: ClauseMeaning, polarity: int) -> bool:
+    """A single topic word with no yes/no or negation of its own: the question said back."""
+    lo, hi = clause.span
+    return lo == hi >= 0 and not polarity and not clause.negated
 
 
 def _confidence(

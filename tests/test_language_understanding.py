@@ -1,0 +1,48 @@
+"""Kinds of answer the relevance-based MATCH must read as an annotator does.
+
+Each case stands for a class of answers (an echo of the question's topic word, a term of
+endearment, ...), not for one sentence: the parametrised rows vary the words of the class.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import empathy_rules as er
+from empathy_rules import KnowledgeBase
+from empathy_rules.language import answer, language
+
+
+@pytest.fixture(scope="module")
+def kb() -> KnowledgeBase:
+    return er.load_default()
+
+
+def _answer(kb: KnowledgeBase, question: str, text: str) -> tuple[str, float]:
+    relevance = language(kb).vocabulary.relevance
+    found = answer(kb.concepts, kb.question(question), kb.meaning(text), relevance)
+    return found.attribute.value, found.confidence
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "Cold? No.", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "chilly? not really", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "cold? yes, a bit", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "hot no", "NEGATIVE"),
+        ("QUESTION/TIRED", "Tired? Me? Never.", "NEGATIVE"),
+        ("QUESTION/PAIN", "Hurt? Nope.", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "Music? Not really.", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "chocolates? oh yes", "AFFIRMATIVE"),
+        # a topic clause that says more than the word still decides
+        ("QUESTION/TEMPERATURE/COLD", "no, I'm freezing", "AFFIRMATIVE"),
+    ],
+)
+def test_an_echoed_topic_word_is_not_the_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    got, confidence = _answer(kb, question, text)
+    assert got == expected
+    if expected == "NEGATIVE":  # the echo does not disagree with the answer after it
+        assert confidence >= 0.8
