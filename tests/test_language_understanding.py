@@ -46,3 +46,25 @@ def test_an_echoed_topic_word_is_not_the_answer(
     assert got == expected
     if expected == "NEGATIVE":  # the echo does not disagree with the answer after it
         assert confidence >= 0.8
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "no love", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "not really love", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no love, I don't", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no love, I'm fine", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "thanks love", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "alright love", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love them, love", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "yes love it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "love it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I love my music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no darling", "NEGATIVE"),
+    ],
+)
+def test_love_as_a_term_of_endearment(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -11,7 +11,8 @@ max_tokens: 48
 fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
   lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
-  all, much, more, extremely, totally, awfully, terribly, outside, here, up, out, over, by, as,
+  all, much, more, extremely, darling, sweetheart, honey, hun, hon,
+  dearie, duck, lovey, ducky, totally, awfully, terribly, outside, here, up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten]
 markers:
@@ -205,6 +206,15 @@ choose:
   like:
     - {prev: [START, ADJ, BE], category: ""}
     - {category: PREF}
+  never:
+    - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
+    - {category: NOT}
+  love:
+    # "love" after an answer, a thanks or a state and before no object is a term of
+    # endearment ("no love", "thanks love", "I'm fine, love"), not the verb ("love it")
+    - {next: [IT, POSS, NOUN, VERB, YOU, PREF], category: PREF}
+    - {prev: [ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
+    - {category: PREF}
 words:
   I:
     -: [i, me, myself, mine]
@@ -275,7 +285,7 @@ words:
                "not any more", "no longer", "i am afraid not", "no can do", "not very",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time"]
+               "not this time", never]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
