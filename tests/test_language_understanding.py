@@ -68,3 +68,19 @@ def test_love_as_a_term_of_endearment(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/LIKE/MUSIC", "my granddaughter plays the piano"),
+        ("QUESTION/LIKE/MUSIC", "my husband sings in a choir"),
+        ("QUESTION/SLEEPY", "my cat sleeps all day"),
+        ("QUESTION/HUNGRY", "my grandson eats like a horse"),
+        ("REQUEST/HOLD/HAND", "my daughter holds my hand"),
+    ],
+)
+def test_someone_else_doing_something_does_not_answer(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "OTHERS"
