@@ -84,3 +84,20 @@ def test_someone_else_doing_something_does_not_answer(
     kb: KnowledgeBase, question: str, text: str
 ) -> None:
     assert _answer(kb, question, text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/SHAKE-HANDS/ARM", "I'd like that", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "I would like that very much", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "oh I'd like that", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "I'd like to", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/FOOT", "I'd like to but I can't", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I'd like some soup", "AFFIRMATIVE"),
+    ],
+)
+def test_wanting_what_is_offered_is_a_yes(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -96,6 +96,8 @@ rewrites:
   "gotta": "have to"
   "okey": "okay"
   "let me": "i will"
+  "i would like that": "i would love that"
+  "i would like to": "i will"
   "i would like": "i want"
   "would you like": "do you like"
   "i would love to": "i will"
