@@ -101,3 +101,15 @@ def test_wanting_what_is_offered_is_a_yes(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "I'm not going to do that"),
+        ("REQUEST/PAT/ABDOMEN", "i'm not gonna pat your belly"),
+        ("REQUEST/HOLD/HAND", "no I'm not going to"),
+    ],
+)
+def test_a_negated_going_to_future_refuses(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
