@@ -113,3 +113,18 @@ def test_wanting_what_is_offered_is_a_yes(
 )
 def test_a_negated_going_to_future_refuses(kb: KnowledgeBase, question: str, text: str) -> None:
     assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "not a fan"),
+        ("QUESTION/LIKE/MUSIC", "not a big fan, no"),
+        ("QUESTION/LIKE/CHOCOLATE", "not really a fan"),
+        ("QUESTION/LIKE/MUSIC", "I'm not much of a fan"),
+    ],
+)
+def test_a_fan_without_a_subject_is_a_preference(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"

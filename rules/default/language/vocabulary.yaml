@@ -290,7 +290,8 @@ words:
                "not any more", "no longer", "i am afraid not", "no can do", "not very",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time", never]
+               "not this time", never,
+               "not a fan", "not a big fan", "not much of a fan", "not really a fan"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
