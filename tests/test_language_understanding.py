@@ -128,3 +128,16 @@ def test_a_fan_without_a_subject_is_a_preference(
     kb: KnowledgeBase, question: str, text: str
 ) -> None:
     assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/TIRED", "I need a rest"),
+        ("QUESTION/TIRED", "I could do with a sit down"),
+        ("QUESTION/TIRED", "I'd like to put my feet up"),
+        ("QUESTION/SLEEPY", "I need a lie down"),
+    ],
+)
+def test_needing_rest_presupposes_tiredness(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "AFFIRMATIVE"

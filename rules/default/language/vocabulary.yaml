@@ -408,14 +408,15 @@ words:
                   "switch the heating on"]
     NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
                    "heating down", "turn the heating down", "heating off"]
-    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap"]
+    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
+                rest, "a rest", "a lie down", "a sit down", "put my feet up"]
     PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
            arthritis, "sore throat"]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
     THIRSTY: [thirst]
-    SLEEPY: [rest, snooze]
+    SLEEPY: [snooze]
     SLEEP: [insomnia, dream, dreams, nightmare, nightmares]
     BED: [bed, bedtime]
     TOILET: [toilet, bathroom, loo, restroom, "the toilet", wee, pee]
