@@ -141,3 +141,15 @@ def test_a_fan_without_a_subject_is_a_preference(
 )
 def test_needing_rest_presupposes_tiredness(kb: KnowledgeBase, question: str, text: str) -> None:
     assert _answer(kb, question, text)[0] == "AFFIRMATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/FOOT", "I'm having my tea"),
+        ("REQUEST/PAT/ABDOMEN", "sorry, I'm having my lunch"),
+        ("REQUEST/HOLD/HAND", "not now, I'm having breakfast"),
+    ],
+)
+def test_being_at_a_meal_excuses_a_request(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"

@@ -487,7 +487,8 @@ words:
     GIVE: [give, gave, giving, bring, brought, gives, brings]
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
            "dropped by", comes, visits]
-    EAT: [eat, eating, munch, "a bite to eat", eats]
+    EAT: [eat, eating, munch, "a bite to eat", eats,
+          "having my tea", "having my lunch", "having my dinner", "having my breakfast", "having my supper", "having lunch", "having dinner", "having breakfast", "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
           "had my lunch"]
     DRINK: [drink, drank, drinking, drinks]
