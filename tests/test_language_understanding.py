@@ -153,3 +153,19 @@ def test_needing_rest_presupposes_tiredness(kb: KnowledgeBase, question: str, te
 )
 def test_being_at_a_meal_excuses_a_request(kb: KnowledgeBase, question: str, text: str) -> None:
     assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/TOUCH/FOOT", "I'm not rubbing your feet", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'm not holding your hand", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I'm not touching you", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'm holding it", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm stroking it now", "AFFIRMATIVE"),
+    ],
+)
+def test_the_requested_action_answers_the_request(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -58,6 +58,11 @@ relevance:
     LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
     PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
+    # a request's own action: doing it is a yes, "I'm not holding your hand" a no
+    TOUCH: {affirmative: [TOUCH]}
+    HOLD: {affirmative: [TOUCH]}
+    PAT: {affirmative: [TOUCH]}
+    SHAKE-HANDS: {affirmative: [TOUCH]}
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/MUSIC:
