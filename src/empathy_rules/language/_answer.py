@@ -66,8 +66,21 @@ class Answer:
         return f"{self.attribute.value} {self.confidence:.2f}: {self.reason}{at}"
 
 
+_Info = tuple[int, int, int, int, bool, int]
+"""What one concept is to one question: (polarity, relation to the focus, to the wider path,
+to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _HEDGE``)."""
+_OTHER, _PAST, _PRESENT, _HEDGE = 1, 2, 4, 8
+_UNKNOWN: _Info = (0, 0, 0, 0, False, 0)
+
+
 class _Judge:
-    """The question-dependent half of MATCH for one question (built per call; cheap)."""
+    """The question-dependent half of MATCH for one question.
+
+    Everything it asks of a concept is one lookup in a table filled on the concept's first
+    use (:meth:`info`): a pure function of the hierarchy, the question and the relevance
+    data, bounded by the hierarchy's size. A judge is shared by every matcher that answers
+    the same question of the same knowledge base (see :func:`_judge_of`).
+    """
 
     def __init__(
         self, concepts: ConceptHierarchy, question: ConditionalQuestion, relevance: Relevance
@@ -87,8 +100,37 @@ class _Judge:
         # ("my feet are cold too") is not what it asks about
         self.by_act = bool(act)
         self.topics = frozenset(self.path[1:])
-        self._related: dict[str, tuple[int, int, int]] = {}  # concept → its three relations
+        self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
+
+    def info(self, concept: str) -> _Info:
+        """What ``concept`` is to this question (computed once per concept)."""
+        found = self._info.get(concept)
+        if found is None:
+            found = self._info[concept] = self._describe(concept)
+        return found
+
+    def _describe(self, concept: str) -> _Info:
+        if concept not in self.concepts.ancestors:
+            return _UNKNOWN
+        ancestors = self.concepts.ancestors[concept]
+        rel = self.relevance
+        focus = self.focus_relation(concept)
+        flags = (
+            (_OTHER if not ancestors.isdisjoint(rel.others) else 0)
+            | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
+            | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
+            | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
+        )
+        off = not (
+            self.by_act
+            or focus
+            or not ancestors.isdisjoint(self.topics)
+            or not ancestors.isdisjoint(rel.free)
+        )
+        polarity = -1 if _NEGATIVE in ancestors else 1 if _AFFIRMATIVE in ancestors else 0
+        wider, act = self._polar(ancestors, self.wider), self._polar(ancestors, self.act)
+        return (polarity, focus, wider, act, off, flags)
 
     def is_any(self, concept: str, group: frozenset[str]) -> bool:
         """True if ``concept`` is-a any concept of ``group`` (memoised)."""
@@ -101,15 +143,9 @@ class _Judge:
         return found
 
     def relations(self, concept: str) -> tuple[int, int, int]:
-        """(to the focus, to the wider path, to the speech act) of ``concept``, memoised."""
-        found = self._related.get(concept)
-        if found is None:
-            found = self._related[concept] = (
-                self.focus_relation(concept),
-                self._polar(concept, self.wider),
-                self._polar(concept, self.act),
-            )
-        return found
+        """(to the focus, to the wider path, to the speech act) of ``concept``."""
+        _, focus, wider, act, _, _ = self.info(concept)
+        return focus, wider, act
 
     def focus_relation(self, concept: str) -> int:
         """+1 is-a the focus, -1 contrasts it, else what the focus's relations say."""
@@ -122,71 +158,97 @@ class _Judge:
                 return -1
             if hierarchy.is_a(concept, focus) or concept in hierarchy.parents(focus):
                 return 1
-        return self._polar(concept, self.own)
+        return self._polar(hierarchy.ancestors[concept], self.own)
 
-    def _polar(self, concept: str, tables: list[tuple[frozenset[str], frozenset[str]]]) -> int:
+    @staticmethod
+    def _polar(
+        ancestors: frozenset[str], tables: list[tuple[frozenset[str], frozenset[str]]]
+    ) -> int:
         for yes, no in tables:
-            if self.is_any(concept, no):
+            if not ancestors.isdisjoint(no):
                 return -1
-            if self.is_any(concept, yes):
+            if not ancestors.isdisjoint(yes):
                 return 1
         return 0
 
     def polarity(self, concept: str | None) -> int:
-        if concept is None or concept not in self.concepts.ancestors:
-            return 0
-        if self.concepts.is_a(concept, _NEGATIVE):
-            return -1
-        if self.concepts.is_a(concept, _AFFIRMATIVE):
-            return 1
-        return 0
+        """+1 is-a AFFIRMATIVE, -1 is-a NEGATIVE, else 0."""
+        return 0 if concept is None else self.info(concept)[0]
 
     def off_topic(self, obj: str | None) -> bool:
         """The clause's object is a thing the question is not about ("music" for chocolate)."""
-        if self.by_act or obj is None or obj not in self.concepts.ancestors:
-            return False
-        if self.relations(obj)[0] or self.is_any(obj, self.topics):
-            return False
-        return not self.is_any(obj, self.relevance.free)
+        return obj is not None and self.info(obj)[4]
 
     def judge(self, clause: ClauseMeaning) -> tuple[int, int]:
         """(polarity of c_u1, relation to the question) of one clause."""
+        info = self.info
         first, second = clause.concepts
-        polarity = self.polarity(first)
-        off = self.off_topic(second)
+        polarity = 0 if first is None else info(first)[0]
+        off = second is not None and info(second)[4]
+        mentions = clause.mentions
         if off:
             polarity = 0
         elif not polarity:  # "yes" read as a part of a larger clause still says yes
-            words = clause.mentions[: len(clause.mentions) - len(clause.markers)]
-            polarity = next((p for p in map(self.polarity, words) if p), 0)
-        candidates = [c for c in (second, *clause.mentions, first) if c is not None]
-        if polarity:  # a yes/no word gives the polarity; it does not relate it again
-            candidates = [c for c in candidates if not self.polarity(c)]
-        for concept in candidates:
-            focus, wider, act = self.relations(concept)
-            related = focus or (0 if off else wider)
+            for word in mentions[: len(mentions) - len(clause.markers)]:
+                polarity = info(word)[0]
+                if polarity:
+                    break
+        for concept in (second, *mentions, first):
+            if concept is None:
+                continue
+            found = info(concept)
+            if polarity and found[0]:  # a yes/no word gives the polarity, not a relation
+                continue
+            related = found[1] or (0 if off else found[2])
             if related:
                 return polarity, related
-            if act:  # an excuse or an acceptance is the answer itself
-                return 0, act
+            if found[3]:  # an excuse or an acceptance is the answer itself
+                return 0, found[3]
         return polarity, 0
 
     def silent(self, clause: ClauseMeaning) -> str | None:
         """Why a clause cannot answer this question (None: it can)."""
         if clause.unfinished:
             return "unfinished"
-        rel = self.relevance
+        settings = self.settings
         if (
-            not self.settings.others_answer
+            not settings.others_answer
             and clause.subject is not None
-            and self.is_any(clause.subject, rel.others)
+            and self.info(clause.subject)[5] & _OTHER
         ):
             return "someone else"
-        past = any(self.is_any(c, rel.past) for c in clause.mentions)
-        present = any(self.is_any(c, rel.present) for c in clause.mentions)
-        if past and not present and not self.settings.past_answers:
+        flags = 0
+        for concept in clause.mentions:
+            flags |= self.info(concept)[5]
+        if flags & _PAST and not flags & _PRESENT and not settings.past_answers:
             return "the past"
         return None
+
+    def hedged(self, clause: ClauseMeaning) -> bool:
+        """True if a word or marker of ``clause`` is-a hedge."""
+        return any(self.info(c)[5] & _HEDGE for c in clause.mentions)
+
+
+_SHARED_LIMIT = 512
+_shared: dict[int, _Judge] = {}
+
+
+def _judge_of(
+    concepts: ConceptHierarchy, question: ConditionalQuestion, relevance: Relevance
+) -> _Judge:
+    """The shared judge of ``question`` (a bounded table of derived data, keyed by the
+    question's identity; a judge holds its question, so the key stays that object's)."""
+    judge = _shared.get(id(question))
+    if (
+        judge is None
+        or judge.question is not question
+        or judge.concepts is not concepts
+        or judge.relevance is not relevance
+    ):
+        if len(_shared) >= _SHARED_LIMIT:
+            _shared.clear()
+        judge = _shared[id(question)] = _Judge(concepts, question, relevance)
+    return judge
 
 
 class AnswerMatcher:
@@ -203,7 +265,7 @@ class AnswerMatcher:
         """MATCH with relevance for one utterance (see :func:`answer`)."""
         judge = self._judges.get(question.id)
         if judge is None or judge.question is not question:
-            judge = self._judges[question.id] = _Judge(self.concepts, question, self.relevance)
+            judge = self._judges[question.id] = _judge_of(self.concepts, question, self.relevance)
         return _answer(judge, question, meaning)
 
 
@@ -214,7 +276,7 @@ def answer(
     relevance: Relevance,
 ) -> Answer:
     """MATCH(MEANING(u), [c, c_qi]) over c in CONDITION(c_qi), choosing the relevant clause."""
-    return _answer(_Judge(concepts, question, relevance), question, meaning)
+    return _answer(_judge_of(concepts, question, relevance), question, meaning)
 
 
 def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> Answer:
@@ -272,7 +334,7 @@ def _confidence(
         value *= 0.7
     if clause.intention is None and clause.concepts[1] is None and not clause.mentions[1:]:
         value *= 0.85  # a marker alone ("a little", "sometimes")
-    if any(judge.is_any(c, judge.relevance.hedges) for c in clause.mentions):
+    if judge.hedged(clause):
         value *= 0.88
     return value
 
