@@ -1,6 +1,5 @@
-"""The positional constructor the language engine still uses equals the dataclasses' own;
-the dialogue's per-turn records are plain frozen, slotted dataclasses (the trace a
-NamedTuple)."""
+"""The positional constructor equals the dataclasses' own; the per-turn records of the
+dialogue and the language engine are plain frozen, slotted dataclasses or NamedTuples."""
 
 from __future__ import annotations
 
@@ -12,7 +11,7 @@ import pytest
 import empathy_rules as er
 from empathy_rules._frozen import positional_constructor
 from empathy_rules.dialogue import Conversation, Response, Touch, TouchReading, Trace, Turn
-from empathy_rules.language import Tokens, language
+from empathy_rules.language import ClauseMeaning, Meaning, Tokens, language
 
 KB = er.load_default()
 
@@ -24,12 +23,27 @@ def _rebuilt(record: Any) -> tuple[Any, Any]:
 
 
 def test_records_built_fast_equal_those_built_by_the_class() -> None:
-    record = language(KB).engine.tokenize("I don't feel cold")
-    assert type(record) is Tokens
-    slow, fast = _rebuilt(record)
-    assert fast == slow == record and hash(fast) == hash(slow)
+    @dataclasses.dataclass(frozen=True)
+    class Record:
+        words: tuple[str, ...]
+        total: int
+
+    slow, fast = _rebuilt(Record(("i", "feel"), 2))
+    assert fast == slow and hash(fast) == hash(slow)
     with pytest.raises(dataclasses.FrozenInstanceError):
-        fast.text = "changed"
+        fast.total = 3  # type: ignore[misc]
+
+
+def test_the_language_records_are_named_tuples_built_the_ordinary_way() -> None:
+    engine = language(KB).engine
+    meaning = engine.meaning("no, I don't feel cold")
+    records = [engine.tokenize("I don't feel cold"), meaning, meaning.clauses[0]]
+    assert [type(r) for r in records] == [Tokens, Meaning, ClauseMeaning]
+    for record in records:
+        assert not hasattr(record, "__dict__")
+        assert type(record)(*record) == record
+        with pytest.raises(AttributeError):
+            setattr(record, record._fields[0], None)
 
 
 def test_the_turn_records_are_plain_frozen_slotted_dataclasses() -> None:

@@ -9,7 +9,6 @@ import pytest
 import empathy_rules as er
 from empathy_rules import KnowledgeBase
 from empathy_rules.language import Meaning, meaning
-from empathy_rules.language._engine import _meaning
 
 
 @pytest.fixture(scope="module")
@@ -162,14 +161,15 @@ def test_meaning_function_and_kb_method_agree(kb: KnowledgeBase) -> None:
     assert meaning(kb, "I feel cold") == kb.meaning("I feel cold")
 
 
-def test_fast_constructor_equals_the_dataclass() -> None:
-    args = (("FEEL", "COLD"), "STATE-COLD", True, 0.5, (1, 4), "r", "state", "COLD", None,
-            "en", True, (), 0, 4, 0)  # fmt: skip
-    made = _meaning(*args)
-    assert made == Meaning(*args)
-    assert hash(made) == hash(Meaning(*args))
+def test_a_meaning_is_an_immutable_record_built_the_ordinary_way(kb: KnowledgeBase) -> None:
+    found = kb.meaning("I don't feel cold")
+    assert type(found) is Meaning
+    rebuilt = Meaning(*found)
+    assert rebuilt == found and hash(rebuilt) == hash(found)
+    assert Meaning(**found._asdict()) == found
+    assert not hasattr(found, "__dict__")
     with pytest.raises(AttributeError):
-        made.negated = False  # type: ignore[misc]
+        found.negated = False  # type: ignore[misc]
 
 
 def test_meaning_to_json(kb: KnowledgeBase) -> None:

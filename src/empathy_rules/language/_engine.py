@@ -10,22 +10,19 @@ derived data and are kept per thread, so threads sharing one engine share no mut
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import hashlib
 import os
 import re
 import threading
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from itertools import islice
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from lark import Lark, Token, Transformer, Tree
 from lark.lexer import Lexer
 
-from empathy_rules._frozen import positional_constructor
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import ConceptHierarchy, cache_folder
 from empathy_rules.language._lalr import parser_for
@@ -151,9 +148,9 @@ class _Memos:
         ] = {}
 
 
-@dataclass(frozen=True)
-class Tokens:
-    """An utterance after normalisation: parallel per-token tuples plus word counts."""
+class Tokens(NamedTuple):
+    """An utterance after normalisation: parallel per-token tuples plus word counts (an
+    immutable named tuple)."""
 
     words: tuple[str, ...]
     categories: tuple[str, ...]
@@ -169,10 +166,6 @@ class Tokens:
     corrected: int = 0
     truncated: bool = False
 
-
-_tokens = positional_constructor(Tokens)
-_clause = positional_constructor(ClauseMeaning)
-_meaning = positional_constructor(Meaning)  # the hot path of every utterance
 
 _Index = dict[tuple[str, str], tuple[tuple[int, ...], frozenset[tuple[str, ...]]]]
 
@@ -498,7 +491,7 @@ class Engine:
             cut = text.rfind(" ", 0, window)
             tokens = self._tokenize(text[: cut if cut > 0 else window])
             if len(tokens.words) >= self.vocabulary.max_tokens:
-                return dataclasses.replace(tokens, truncated=True)
+                return tokens._replace(truncated=True)
         return self._tokenize(text)
 
     def _raw(self, text: str) -> tuple[list[str], list[int], list[int]]:
@@ -560,7 +553,7 @@ class Engine:
             for at in dropped:  # keep markers and unknown words before the same token
                 out.markers = [(p - (p > at), c) for p, c in out.markers]
                 out.unknown_at = [p - (p > at) for p in out.unknown_at]
-        return _tokens(
+        return Tokens(
             tuple(out.words),
             tuple(out.cats),
             tuple(out.concepts),
@@ -784,7 +777,7 @@ class Engine:
         if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
             if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
                 return Meaning((_NOTHING, None), None, False, 1.0, None, language=self.language)
-            return _meaning(
+            return Meaning(
                 (None, None), None, False, 0.0, None, None, None, None, None,
                 self.language, False, (), tokens.unknown, tokens.total, tokens.corrected,
             )  # fmt: skip
@@ -806,7 +799,7 @@ class Engine:
             factor *= 0.5  # an unread remainder lowers confidence
         spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
-        return _meaning(
+        return Meaning(
             pair,
             iid,
             negated,
@@ -889,7 +882,7 @@ class Engine:
         """A part of the answer with markers only ("a little", "definitely")."""
         iid, _ = self.resolve("bare", markers[0], None, (), False)
         found = self.intentions[iid] if iid is not None else None
-        clause = _clause(
+        clause = ClauseMeaning(
             (markers[0], None), iid, False, markers, segment, contrast, False, (-1, -1),
             found.weight if found else 0, found.reply if found else None, None, markers,
         )  # fmt: skip
@@ -927,7 +920,7 @@ class Engine:
         unfinished = shape in self._incomplete and (
             hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
-        clause = _clause(
+        clause = ClauseMeaning(
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
             unfinished, (lo, hi), intention.weight if intention else 0,
             intention.reply if intention else None, subj, markers,

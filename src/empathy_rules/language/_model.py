@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 from empathy_rules.diagnostics import SourceLocation
 
@@ -147,8 +147,7 @@ class Intention:
         return (self.layer,) * len(self.examples)
 
 
-@dataclass(frozen=True)
-class ClauseMeaning:
+class ClauseMeaning(NamedTuple):
     """One clause of an answer: its reading and the meaning beside the grammar.
 
     ``concepts``/``intention``/``negated`` as in :class:`Meaning`; ``mentions`` every concept
@@ -156,7 +155,8 @@ class ClauseMeaning:
     at boundaries such as "but" or a full stop); ``after_contrast`` whether a contrast marker
     opened that part; ``unfinished`` an incomplete shape followed by words nobody knows;
     ``span`` the first and last kept-token index (``(-1, -1)`` for markers alone), so one
-    reading serves every utterance with the same tokens.
+    reading serves every utterance with the same tokens. A per-turn record: an immutable
+    named tuple, built the ordinary way.
     """
 
     concepts: tuple[str | None, str | None]
@@ -173,13 +173,14 @@ class ClauseMeaning:
     markers: tuple[str, ...] = ()
 
 
-@dataclass(frozen=True)
-class Meaning:
+class Meaning(NamedTuple):
     """MEANING(u) = [c_u1, c_u2] plus how it was found.
 
     ``concepts`` uses None for NULL. ``negated`` is a negation the intention did not absorb
     ("I don't feel cold" → [FEEL, COLD], negated). ``span`` is the character range of the
-    clause read, in the original utterance. ``reply`` is GIR's empathetic reply.
+    clause read, in the original utterance. ``reply`` is GIR's empathetic reply. A per-turn
+    record: an immutable named tuple, built the ordinary way (it compares and hashes by its
+    fields, so a memo keyed by it is cheap).
     """
 
     concepts: tuple[str | None, str | None]
