@@ -169,3 +169,20 @@ def test_the_requested_action_answers_the_request(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "no not lonely", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "nope not hungry", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "not not cold", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'm not not tired", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's not not warm", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "not a cold day", "NEGATIVE"),
+    ],
+)
+def test_negations_keep_their_scope(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
