@@ -186,3 +186,24 @@ def test_negations_keep_their_scope(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "not very cold", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no not really cold", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I'm not that hungry", "NEGATIVE"),
+        ("QUESTION/TIRED", "not all that tired", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "Music? Not really.", "NEGATIVE"),
+        ("QUESTION/PAIN", "well not really", "NEGATIVE"),
+        ("QUESTION/PAIN", "Not really, I'm fine", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "not very", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm not", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not really, I love them", "AFFIRMATIVE"),
+    ],
+)
+def test_not_really_and_not_very_negate_what_follows(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

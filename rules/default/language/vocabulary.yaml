@@ -114,6 +114,8 @@ rewrites:
   "what is for": "what about"
   "if you do not mind": ""
   "do not really": "do not"
+  "not all that": "not"
+  "not that": "not"
   "does not really": "does not"
   "did not really": "did not"
   "am not really": "am not"
@@ -216,6 +218,12 @@ choose:
   like:
     - {prev: [START, ADJ, BE], category: ""}
     - {category: PREF}
+  not:
+    # "not" alone is an answer ("not really", "not very" with the fillers gone); before a
+    # word it negates it, so "not really cold" and "not very hungry" are "not cold/hungry"
+    - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
+       next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
+    - {category: NOT}
   never:
     - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
     - {category: NOT}
@@ -287,15 +295,15 @@ words:
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
                  "let us do it", "why not let us"]
-    NEGATIVE: ["no", nope, nah, "not really", "of course not", "not at all", "no thanks",
+    NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
                "not for me", "no sir", uh-uh, nuh-uh, "uh uh", mm-mm, "not much",
                "not that much", "not especially", "not particularly", "not anymore",
-               "not any more", "no longer", "i am afraid not", "no can do", "not very",
+               "not any more", "no longer", "i am afraid not", "no can do",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time", never,
+               "not this time", never, not,
                "not a fan", "not a big fan", "not much of a fan", "not really a fan"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
