@@ -207,3 +207,23 @@ def test_not_really_and_not_very_negate_what_follows(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/HUNGRY", "I ate breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I ate a big breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "could I have a biscuit", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "can I have some soup please", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "I'd like a sandwich", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "could I have a blanket", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "Can I have one?", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "can I have a cup of tea", "OTHERS"),
+        ("QUESTION/LIKE/MUSIC", "I want my tea", "OTHERS"),
+    ],
+)
+def test_food_is_what_is_eaten_or_asked_for_not_a_yes_by_itself(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

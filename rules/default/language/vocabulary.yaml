@@ -52,7 +52,7 @@ relevance:
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
-    HUNGRY: {affirmative: [FOOD, EAT], negative: [ATE, COMFORT]}
+    HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
@@ -104,6 +104,14 @@ rewrites:
   "i would like that": "i would love that"
   "i would like to": "i will"
   "i would like": "i want"
+  "could i have one": "yes please"
+  "can i have one": "yes please"
+  "may i have one": "yes please"
+  "could i have": "i want"
+  "can i have": "i want"
+  "may i have": "i want"
+  "could i get": "i want"
+  "can i get": "i want"
   "would you like": "do you like"
   "i would love to": "i will"
   "i would love": "i want"
