@@ -227,3 +227,19 @@ def test_food_is_what_is_eaten_or_asked_for_not_a_yes_by_itself(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/SLEEPY", "no I'd rather stay up", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "I'd rather stay up", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I'd rather have a biscuit", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "I'd rather you didn't", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'd prefer not to", "NEGATIVE"),
+    ],
+)
+def test_preferring_something_else_is_not_acceptance(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
