@@ -243,3 +243,8 @@ def test_preferring_something_else_is_not_acceptance(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+def test_someone_else_adoring_something_does_not_answer(kb: KnowledgeBase) -> None:
+    for text in ("my grandson adores chocolate", "my wife detests chocolate"):
+        assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", text)[0] == "OTHERS"

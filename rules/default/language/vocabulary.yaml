@@ -281,9 +281,9 @@ words:
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
-           "fond of", "crazy about", "a fan of", "keen on"]
+           "fond of", "crazy about", "a fan of", "keen on", adores]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
-              "fed up with", "tired of"]
+              "fed up with", "tired of", detests]
   WH:
     WHAT: [what, which]
     HOW: [how]
