@@ -248,3 +248,17 @@ def test_preferring_something_else_is_not_acceptance(
 def test_someone_else_adoring_something_does_not_answer(kb: KnowledgeBase) -> None:
     for text in ("my grandson adores chocolate", "my wife detests chocolate"):
         assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/HUNGRY", "I've had plenty", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "no, I've had enough thanks", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I've eaten plenty", "NEGATIVE"),
+    ],
+)
+def test_having_had_enough_is_not_hungry(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -515,7 +515,7 @@ words:
     EAT: [eat, eating, munch, "a bite to eat", eats,
           "having my tea", "having my lunch", "having my dinner", "having my breakfast", "having my supper", "having lunch", "having dinner", "having breakfast", "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
-          "had my lunch"]
+          "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty"]
     DRINK: [drink, drank, drinking, drinks]
     SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
     GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
