@@ -262,3 +262,21 @@ def test_having_had_enough_is_not_hungry(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "I don't think I'm cold"),
+        ("QUESTION/TEMPERATURE/COLD", "i dont think its cold"),
+        ("QUESTION/TEMPERATURE/COLD", "I wouldn't say that it's cold"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't think I like them"),
+        ("QUESTION/PAIN", "I don't believe it hurts"),
+        ("QUESTION/PAIN", "I don't think I have any pain"),
+        ("QUESTION/TIRED", "I wouldn't say I'm tired"),
+    ],
+)
+def test_a_negated_thought_negates_what_is_thought(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
