@@ -89,6 +89,7 @@ rewrites:
   "havent": "have not"
   "hasnt": "has not"
   "im": "i am"
+  "its": "it is"          # speech recognition drops the apostrophe; the possessive is rare
   "ive": "i have"
   "youre": "you are"
   "thats": "that is"
@@ -298,7 +299,7 @@ words:
   YOU:
     ROBOT: [you, yourself, ya, u]
   POSS:
-    -: [my, your, our, its]
+    -: [my, your, our]
     OTHER-PERSON: [his, her, their]
   BE:
     -: [am, is, are, be, being, seem, seems, look, looks, sound, sounds,
