@@ -280,3 +280,24 @@ def test_a_negated_thought_negates_what_is_thought(
     kb: KnowledgeBase, question: str, text: str
 ) -> None:
     assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "hardly", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm hardly cold", "NEGATIVE"),
+        ("QUESTION/TIRED", "far from it", "NEGATIVE"),
+        ("QUESTION/PAIN", "I doubt it", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I doubt I'm cold", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "not in the slightest", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I should think not", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I should say so", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'd say so", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "you could say that", "AFFIRMATIVE"),
+    ],
+)
+def test_idioms_that_answer_yes_or_no(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

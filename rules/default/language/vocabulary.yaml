@@ -157,6 +157,11 @@ rewrites:
   "i would not have said that i have": "i do not have"
   "i would not have said that i": "i do not"
   "i would not have said that it": "it does not"
+  "i doubt i am": "i am not"
+  "i doubt it is": "it is not"
+  "i doubt that i am": "i am not"
+  "i doubt that it is": "it is not"
+  "i doubt i": "i do not"
   "i would rather not": "i do not want to"
   "i would rather": "i prefer"
   "i would prefer not": "i do not want to"
@@ -278,6 +283,9 @@ choose:
     - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
        next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
     - {category: NOT}
+  hardly:
+    - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
+    - {category: NOT}
   never:
     - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
     - {category: NOT}
@@ -319,7 +327,7 @@ words:
   DO:
     -: [do, does, did]
   NOT:
-    -: [not, never, "no"]
+    -: [not, never, "no", hardly]
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
@@ -341,7 +349,9 @@ words:
                   mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
                   "who does not", "sure thing", "sure is", "sure am", "sure do", yes-yes,
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
-                  "sounds lovely", "that sounds nice"]
+                  "sounds lovely", "that sounds nice",
+                  "i should say so", "i should think so", "i would say so", "you could say that",
+                  "i will say"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
@@ -358,7 +368,10 @@ words:
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
                "not this time", never, not,
-               "not a fan", "not a big fan", "not much of a fan", "not really a fan"]
+               "not a fan", "not a big fan", "not much of a fan", "not really a fan",
+               "i would not say so", "i would not say that", "i doubt it", "far from it",
+               "not in the slightest",
+               "not likely", hardly, "i should think not", "i should hope not"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
