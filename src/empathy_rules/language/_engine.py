@@ -15,6 +15,7 @@ import hashlib
 import os
 import re
 import threading
+import weakref
 from collections.abc import Iterable, Mapping
 from itertools import islice
 from pathlib import Path
@@ -45,7 +46,7 @@ _WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+|[.!?;,]+(?=\s|$)")
 _PUNCT = frozenset(".!?;,")
 _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
 _FUZZY_MAX = 30
-_WINDOW_CHARS = 64  # characters scanned per kept token before the rest is left unread
+_WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
 _TEXT_MEMO_LIMIT = 4096  # MEANING(u) of the most recent texts, per thread
 _TEXT_MEMO_CHARS = 200  # longer texts are rarely said twice
@@ -67,6 +68,14 @@ _Reading = tuple[
     tuple[ClauseMeaning, ...],
 ]
 _TRAILING_RETRIES = 2
+_KEPT, _MARK, _STOP, _FILL, _UNKNOWN = range(5)
+_Word = tuple[int, str, str | None, str | None, bool, int]
+"""What one normalised word is: (kind, the word as kept (corrected), its category or marker
+concept, its concept, whether ``choose`` may pick another sense, 1 if it was corrected)."""
+_unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
+"""Per engine, a bounded memo of the words outside its vocabulary (misspellings corrected,
+unknown words): a pure function of the immutable vocabulary, kept beside the engine, never
+a memo of utterances; shared by threads (entries are only added whole, never changed)."""
 
 
 class _PassThrough(Lexer):
@@ -136,10 +145,9 @@ def cached_parser(grammar: str) -> Lark:
 class _Memos:
     """One thread's bounded memo tables: derived data only, never shared between threads."""
 
-    __slots__ = ("readings", "resolved", "skeletons", "texts", "typos")
+    __slots__ = ("readings", "resolved", "skeletons", "texts")
 
     def __init__(self) -> None:
-        self.typos: dict[str, str | None] = {}
         self.texts: dict[str, Meaning] = {}  # least recently used first
         self.readings: dict[tuple[Any, ...], _Reading] = {}
         self.skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
@@ -200,28 +208,6 @@ def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None
             if seq in keys:
                 return seq
     return None
-
-
-class _Collect:
-    """The growing token lists of one utterance (see :meth:`Engine._token`)."""
-
-    __slots__ = (
-        "ambiguous", "cats", "concepts", "corrected", "fillers", "last", "markers",
-        "spans", "unknown", "unknown_at", "words",
-    )  # fmt: skip
-
-    def __init__(self) -> None:
-        self.words: list[str] = []
-        self.cats: list[str] = []
-        self.concepts: list[str | None] = []
-        self.spans: list[tuple[int, int]] = []
-        self.ambiguous: list[int] = []
-        self.markers: list[tuple[int, str]] = []
-        self.unknown_at: list[int] = []
-        self.unknown = 0
-        self.fillers = 0
-        self.corrected = 0
-        self.last: str | None = None
 
 
 def _deletions(word: str) -> set[str]:
@@ -384,6 +370,18 @@ class Engine:
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
+        # every vocabulary word, marker and filler → what it is (the vocabulary is immutable)
+        self._lexicon: dict[str, _Word] = {
+            word: self._describe(word)
+            for word in (*self._entries, *self._markers, *self._fillers)
+            if word
+        }
+        # words a prefix must leave unread so that nothing read depends on the cut
+        self._margin = (
+            1
+            + max((len(k.split()) for k in (*vocabulary.words, *vocabulary.markers)), default=1)
+            + max((len(k.split()) + len(v) for k, v in vocabulary.rewrites.items()), default=0)
+        )
         self._local = threading.local()  # the memo tables, one set per thread
 
     def clear_memos(self) -> None:
@@ -397,7 +395,7 @@ class Engine:
         memos.skeletons.clear()
         memos.resolved.clear()
         memos.texts.clear()
-        memos.typos.clear()
+        _unknown_words.pop(self, None)
 
     def _memos(self) -> _Memos:
         """This thread's memo tables (made on the thread's first utterance)."""
@@ -483,15 +481,20 @@ class Engine:
     def tokenize(self, text: str) -> Tokens:
         """Normalise ``text``: case, contractions, fillers, markers, repeats, multi-word entries.
 
-        Only a window of the text long enough for the kept tokens is read when that fills
-        them; the rest is left unread (``truncated``), so the cost does not grow with it.
+        Reading stops at the kept tokens: a prefix of the text (a few characters per kept
+        token, growing fourfold while it does not fill them) is read, and the rest is left
+        unread (``truncated``; the word counts then cover the part read), so the cost does
+        not grow with the text's length.
         """
-        window = self.vocabulary.max_tokens * _WINDOW_CHARS
-        if len(text) > window:
+        limit = self.vocabulary.max_tokens
+        window = limit * _WINDOW_CHARS
+        while len(text) > window:
             cut = text.rfind(" ", 0, window)
-            tokens = self._tokenize(text[: cut if cut > 0 else window])
-            if len(tokens.words) >= self.vocabulary.max_tokens:
-                return tokens._replace(truncated=True)
+            # enough of the prefix is left unread that no multi-word entry crosses the cut
+            tokens = self._tokenize(text[: cut if cut > 0 else window], self._margin)
+            if len(tokens.words) >= limit and tokens.truncated:
+                return tokens
+            window *= 4
         return self._tokenize(text)
 
     def _raw(self, text: str) -> tuple[list[str], list[int], list[int]]:
@@ -522,18 +525,29 @@ class Engine:
                 at += len(part) + 1
         return out
 
-    def _tokenize(self, text: str) -> Tokens:
+    def _tokenize(self, text: str, margin: int = 0) -> Tokens:
+        """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e = self._raw(text)
         total = sum(1 for w in raw_w if w[0] not in _PUNCT)
         if self._rewrites or self._suffixes:
             apostrophe = "'" in text or "’" in text
             raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e, apostrophe)
-        out = _Collect()
-        limit = self.vocabulary.max_tokens
+        lexicon = self._lexicon
         index = self._word_index
+        negators = self.negators
+        limit = self.vocabulary.max_tokens
+        words: list[str] = []
+        cats: list[str] = []
+        concepts: list[str | None] = []
+        spans: list[tuple[int, int]] = []
+        ambiguous: list[int] = []
+        markers: list[tuple[int, str]] = []
+        unknown_at: list[int] = []
+        fillers = corrected = 0
+        last: str | None = None
         n = len(raw_w)
         i = 0
-        while i < n and len(out.words) < limit:
+        while i < n and len(words) < limit:
             word = raw_w[i]
             start = raw_s[i]
             if (
@@ -545,79 +559,82 @@ class Engine:
                 i += len(hit)
             else:
                 i += 1
-            self._token(out, word, start, raw_e[i - 1])
-        if out.ambiguous:
-            dropped = self._disambiguate(
-                out.words, out.cats, out.concepts, out.spans, out.ambiguous
-            )
+            kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
+            corrected += fixed
+            if kind == _KEPT:
+                if word == last and category not in negators:
+                    continue  # a repeated word ("yes yes", "I I am"), but "not not" is two
+                last = word
+                if choice:
+                    ambiguous.append(len(words))
+                words.append(word)
+                cats.append(category)  # type: ignore[arg-type]
+                concepts.append(concept)
+                spans.append((start, raw_e[i - 1]))
+            elif kind == _MARK:
+                markers.append((len(words), category))  # type: ignore[arg-type]
+            elif kind == _STOP:
+                if category is not None:
+                    markers.append((len(words), category))
+                last = None
+            elif kind == _FILL:
+                fillers += 1
+            else:
+                unknown_at.append(len(words))
+        if ambiguous:
+            dropped = self._disambiguate(words, cats, concepts, spans, ambiguous)
             for at in dropped:  # keep markers and unknown words before the same token
-                out.markers = [(p - (p > at), c) for p, c in out.markers]
-                out.unknown_at = [p - (p > at) for p in out.unknown_at]
+                markers = [(p - (p > at), c) for p, c in markers]
+                unknown_at = [p - (p > at) for p in unknown_at]
         return Tokens(
-            tuple(out.words),
-            tuple(out.cats),
-            tuple(out.concepts),
-            tuple(out.spans),
-            total,
-            out.unknown,
-            out.fillers,
-            tuple(out.markers),
-            tuple(out.unknown_at),
-            out.corrected,
-            i < n,
-        )
+            tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
+            fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
+        )  # fmt: skip
 
-    def _token(self, out: _Collect, word: str, start: int, end: int) -> None:
-        """Classify one normalised word: grammar token, marker, filler, unknown or typo."""
+    def _describe(self, word: str) -> _Word:
+        """What one normalised word is: punctuation (its stop marker), a kept grammar token,
+        a marker, a filler or unknown, after correcting a misspelling."""
         if word[0] in _PUNCT:
-            stop = self._markers.get(word[-1])
-            if stop is not None:
-                out.markers.append((len(out.words), stop))
-            out.last = None
-            return
+            return (_STOP, word, self._markers.get(word[-1]), None, False, 0)
         entry = self._entries.get(word)
+        fixed = 0
         if entry is None:
             marker = self._markers.get(word)
             if marker is None and word not in self._fillers:
-                fixed = self._correct(word)
-                if fixed is not None:
-                    out.corrected += 1
-                    word = fixed
+                found = self._correct(word)
+                if found is not None:
+                    fixed = 1
+                    word = found
                     entry = self._entries.get(word)
                     marker = self._markers.get(word)
             if entry is None:
                 if marker is not None:
-                    out.markers.append((len(out.words), marker))
-                elif word in self._fillers:
-                    out.fillers += 1
-                else:
-                    out.unknown += 1
-                    out.unknown_at.append(len(out.words))
-                return
+                    return (_MARK, word, marker, None, False, fixed)
+                if word in self._fillers:
+                    return (_FILL, word, None, None, False, fixed)
+                return (_UNKNOWN, word, None, None, False, fixed)
         category, concept, choice = entry
-        if word == out.last and category not in self.negators:
-            return  # a repeated word ("yes yes", "I I am"), but "not not" is two negations
-        out.last = word
-        if choice:
-            out.ambiguous.append(len(out.words))
-        out.words.append(word)
-        out.cats.append(category)
-        out.concepts.append(concept)
-        out.spans.append((start, end))
+        return (_KEPT, word, category, concept, choice, fixed)
+
+    def _lookup(self, word: str) -> _Word:
+        """:meth:`_describe` for a word outside the vocabulary, through the bounded memo of
+        such words this engine shares with every caller (see :data:`_unknown_words`)."""
+        memo = _unknown_words.get(self)
+        if memo is None:
+            memo = _unknown_words.setdefault(self, {})
+        found = memo.get(word)
+        if found is None:
+            found = self._describe(word)
+            if len(memo) >= _MEMO_LIMIT:
+                memo.clear()
+            memo[word] = found
+        return found
 
     def _correct(self, word: str) -> str | None:
         """The one vocabulary word ``word`` is a misspelling of (edit distance 1), if any."""
         if not _FUZZY_MIN <= len(word) <= _FUZZY_MAX or not word.isalpha():
             return None  # short words stay unknown, and no vocabulary word is that long
-        memo = self._memos().typos
-        found = memo.get(word, memo)
-        if found is not memo:
-            return found  # type: ignore[return-value]
-        result = _nearest(word, self._typo_index)
-        if len(memo) >= _MEMO_LIMIT:
-            memo.clear()
-        memo[word] = result
-        return result
+        return _nearest(word, self._typo_index)
 
     def _disambiguate(
         self,
