@@ -8,12 +8,19 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from lark import Lark
 
 import empathy_rules as er
 from empathy_rules.language import language
 from empathy_rules.language._engine import cached_parser
-from empathy_rules.language._lalr import LarkParser, TableParser, parser_for
+from empathy_rules.language._lalr import (
+    LarkParser,
+    TableParser,
+    _recover_by_retrying,
+    parser_for,
+)
 
 GRAMMAR = (Path(__file__).parents[1] / "grammars" / "en.lark").read_text(encoding="utf-8")
 
@@ -37,6 +44,32 @@ def test_table_driver_equals_lark_on_random_sequences(lark: Lark) -> None:
                 except ValueError:
                     outcomes.append(None)
             assert outcomes[0] == outcomes[1], seq
+
+
+def _terminals(lark: Lark) -> list[str]:
+    return sorted({str(s.name) for r in lark.rules for s in r.expansion if s.is_term})
+
+
+@settings(max_examples=200, deadline=None)
+@given(data=st.data())
+def test_one_pass_recovery_equals_parsing_again_from_scratch(lark: Lark, data: Any) -> None:
+    """Skipping and resuming from the saved stack gives what strict, skipping and
+    trailing-token retries from scratch give (and what Lark's own parser gives)."""
+    terminals = _terminals(lark)
+    seq = tuple(data.draw(st.lists(st.sampled_from(terminals), max_size=12)))
+    table = TableParser(lark)
+    found = table.recover(seq, 2)
+    assert found == _recover_by_retrying(table, seq, 2)
+    assert found == LarkParser(lark).recover(seq, 2)
+
+
+def test_recovery_resumes_before_an_unfinished_end(lark: Lark) -> None:
+    table = TableParser(lark)
+    engine = language(er.load_default()).engine
+    cats = engine.tokenize("I feel cold and my").categories
+    assert table.recover(cats, 2) == _recover_by_retrying(table, cats, 2)
+    found = table.recover(cats, 2)
+    assert found is not None and found[1]  # tokens were left out
 
 
 def test_the_startup_check_keeps_the_table_driver(lark: Lark) -> None:

@@ -684,23 +684,13 @@ class Engine:
         return result
 
     def _parse(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
-        """Parse with Lark's LALR tables; on failure skip unexpected tokens, then retry
-        without up to two unfinished tokens at the end; None when nothing parses."""
-        table = self._table
-        try:
-            clauses, _ = table.parse(categories)
-            return tuple(clauses), False
-        except ValueError:
-            pass
-        for drop in range(_TRAILING_RETRIES + 1):
-            if drop >= len(categories):
-                break
-            try:
-                clauses, _ = table.parse(categories[: len(categories) - drop], skip=True)
-                return tuple(clauses), True
-            except ValueError:
-                continue
-        return None
+        """Parse with Lark's LALR tables in one pass: skip unexpected tokens and, when the end
+        is unexpected, resume from the stack before each of the last two tokens (as if the
+        text ended there); whether any token was left out; None when nothing parses."""
+        found = self._table.recover(categories, _TRAILING_RETRIES)
+        if found is None:
+            return None
+        return tuple(found[0]), found[1]
 
     # -- intentions ----------------------------------------------------------------------------
     def resolve(

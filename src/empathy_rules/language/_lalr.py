@@ -32,6 +32,30 @@ class Parser(Protocol):
         """The clauses of ``categories`` and how many tokens were skipped."""
         ...
 
+    def recover(self, categories: tuple[str, ...], retries: int) -> tuple[Any, bool] | None:
+        """The clauses of ``categories`` and whether tokens were left out (see
+        :meth:`TableParser.recover`); None when nothing parses."""
+        ...
+
+
+def _recover_by_retrying(
+    parser: Parser, categories: tuple[str, ...], retries: int
+) -> tuple[Any, bool] | None:
+    """:meth:`Parser.recover` by parsing again: strictly, then skipping unexpected tokens,
+    then without up to ``retries`` unfinished tokens at the end."""
+    try:
+        return parser.parse(categories)[0], False
+    except ValueError:
+        pass
+    for drop in range(retries + 1):
+        if drop >= len(categories):
+            break
+        try:
+            return parser.parse(categories[: len(categories) - drop], skip=True)[0], True
+        except ValueError:
+            continue
+    return None
+
 
 class TableParser:
     """Parses a tuple of category names with a Lark LALR parser's tables."""
@@ -57,6 +81,20 @@ class TableParser:
         self._actions = actions
         self._start = table.start_states["start"]
         self._end = table.end_states["start"]
+        # the same table for the one-pass driver: a shift is the next state (>= 0), a
+        # reduction ~rule; after a reduction, goto[state][rule] is the next state
+        self._steps = {
+            state: {sym: arg if shift else ~arg for sym, (shift, arg) in row.items()}
+            for state, row in actions.items()
+        }
+        self._goto = {
+            state: {
+                index: row[name][1]
+                for index, (name, _, _) in enumerate(self._rules)
+                if name in row and row[name][0]
+            }
+            for state, row in actions.items()
+        }
 
     def parse(self, categories: tuple[str, ...], *, skip: bool = False) -> tuple[Any, int]:
         """The clauses of ``categories`` and how many tokens were skipped.
@@ -95,6 +133,79 @@ class TableParser:
             states.append(actions[states[-1]][name][1])
             if symbol is _END and states[-1] == self._end:
                 return values[-1], skipped
+
+    def recover(self, categories: tuple[str, ...], retries: int) -> tuple[Any, bool] | None:
+        """The clauses of ``categories`` in one pass, recovering from errors on the way.
+
+        A token the grammar does not expect is skipped (as ``parse(skip=True)``); when the
+        end is not expected, the parse resumes from the stack it had just before each of the
+        last ``retries`` tokens, as if the text had ended there (that stack is the same as
+        for the shorter text: every action before it saw the same lookahead). The result is
+        that of parsing strictly, then skipping, then without 1..``retries`` trailing tokens,
+        each from scratch; the flag says whether any token was left out. None when nothing
+        parses.
+        """
+        count = len(categories)
+        saved: list[tuple[list[int], list[Any], int]] = []  # the stack before token first + k
+        first = count - min(retries, count - 1) if count > 1 else count + 1
+        found = self._drive(categories, [self._start], [], 0, 0, first, saved)
+        if found is not None:
+            return found[0], found[1] > 0
+        for end in range(count - 1, first - 1, -1):
+            states, values, skipped = saved[end - first]
+            found = self._drive(categories[:end], states, values, end, skipped, count + 1, [])
+            if found is not None:
+                return found[0], True
+        return None
+
+    def _drive(
+        self,
+        categories: tuple[str, ...],
+        states: list[int],
+        values: list[Any],
+        position: int,
+        skipped: int,
+        first: int,
+        saved: list[tuple[list[int], list[Any], int]],
+    ) -> tuple[Any, int] | None:
+        """Run the table from a stack at ``position``, skipping unexpected tokens: (clauses,
+        tokens skipped), or None when the end is unexpected. Before each token after
+        ``first`` - 1, a copy of the stack is appended to ``saved``."""
+        steps = self._steps
+        goto = self._goto
+        rules = self._rules
+        end_state = self._end
+        count = len(categories)
+        while True:
+            symbol = categories[position] if position < count else _END
+            step = steps[states[-1]].get(symbol)
+            if step is None:
+                if symbol is _END:
+                    return None
+                skipped += 1
+                position += 1
+            elif step >= 0:
+                states.append(step)
+                values.append(position)
+                position += 1
+            else:
+                name, size, kind = rules[~step]
+                flat: list[Any] = []
+                if size:
+                    for child in values[-size:]:
+                        if type(child) is list:
+                            flat.extend(child)
+                        else:
+                            flat.append(child)
+                    del values[-size:]
+                    del states[-size:]
+                values.append(flat if kind == INLINE else reduce(name, kind, flat))
+                states.append(goto[states[-1]][~step])
+                if symbol is _END and states[-1] == end_state:
+                    return values[-1], skipped
+                continue
+            if position >= first:  # the stack before the token at `position`
+                saved.append((states[:], values[:], skipped))
 
 
 def _reduce(name: str, kind: int, children: list[Any]) -> Any:
@@ -135,6 +246,11 @@ class LarkParser:
             raise ValueError(str(exc)) from None
         return found, skipped
 
+    def recover(self, categories: tuple[str, ...], retries: int) -> tuple[Any, bool] | None:
+        """As :meth:`TableParser.recover`, by parsing again (Lark's parser keeps no stack
+        to resume from)."""
+        return _recover_by_retrying(self, categories, retries)
+
 
 def _probes(lark: Lark) -> list[tuple[str, ...]]:
     """A few category sequences to compare the two parsers on: each terminal alone and the
@@ -173,10 +289,12 @@ def parser_for(
 
 def _outcome(parser: Parser, probe: Iterable[str]) -> Any:
     categories = tuple(probe)
-    out: list[tuple[Any, int] | None] = []
+    out: list[Any] = []
     for skip in (False, True):
         try:
             out.append(parser.parse(categories, skip=skip))
         except ValueError:
             out.append(None)
+    for cut in (0, 1):  # the one-pass recovery, also on an unfinished text
+        out.append(parser.recover(categories[: len(categories) - cut] * 2, 2))
     return out
