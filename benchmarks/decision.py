@@ -27,7 +27,7 @@ import yaml
 import empathy_rules as er
 from _timing import figure, interleave, write_json
 from empathy_rules.dialogue import Conversation, Touch
-from empathy_rules.language import language
+from empathy_rules.language import Memo, language
 
 ROOT = Path(__file__).resolve().parents[1]
 HELD_OUT = ROOT / "tests" / "data" / "language" / "heldout.yaml"
@@ -202,10 +202,15 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
     attrs = [(a.value if a else "NOTHING", TOUCHES[i % 3]) for i, a in enumerate(answers)]
     engine = language(kb).engine
     fresh: list[tuple[Conversation, Any]] = []
+    memo = [Memo()]
 
-    def new_session() -> None:
+    def new_session() -> None:  # a new session's memos, and words the engine has not seen
         engine.clear_memos()
         fresh[:] = [_session(kb)]
+
+    def new_memo() -> None:
+        engine.clear_memos()
+        memo[:] = [Memo()]
 
     def seen_turns() -> int:
         for utterance, touches in seen:
@@ -218,7 +223,14 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             session.respond(first, utterance, touches)
         return len(once)
 
-    def unseen_meaning() -> int:
+    def unseen_meaning() -> int:  # as in a new session: its memo starts empty each round
+        meaning = engine.meaning
+        [mine] = memo
+        for utterance in utterances:
+            meaning(utterance, mine)
+        return len(utterances)
+
+    def unseen_meaning_no_memo() -> int:  # nothing derived is reused between utterances
         meaning = engine.meaning
         for utterance in utterances:
             meaning(utterance)
@@ -240,14 +252,20 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             "rule_engine_decision": peer,
             "unseen": unseen_turns,
             "unseen_meaning": unseen_meaning,
+            "unseen_meaning_no_memo": unseen_meaning_no_memo,
             "lark_lex_parse": lark_parse,
         },
         rounds,
-        before={"unseen": new_session, "unseen_meaning": engine.clear_memos},
+        before={
+            "unseen": new_session,
+            "unseen_meaning": new_memo,
+            "unseen_meaning_no_memo": engine.clear_memos,
+        },
     )
     seen_rate, unseen_rate = result.best("seen"), result.best("unseen")
     over_lark = 1 / result.ratio("unseen", "lark_lex_parse")
     meaning_over_lark = 1 / result.ratio("unseen_meaning", "lark_lex_parse")
+    no_memo_over_lark = 1 / result.ratio("unseen_meaning_no_memo", "lark_lex_parse")
     return {
         "utterances": len(utterances),
         "seen_turns_per_s": figure(
@@ -291,6 +309,13 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             ratio=meaning_over_lark,
             goal="<= 1.0",
             met=meaning_over_lark <= 1.0,
+        ),
+        "unseen_meaning_no_memo_time_over_lark": figure(
+            1 / result.best("unseen_meaning_no_memo"),
+            1 / result.best("lark_lex_parse"),
+            unit="s/utterance",
+            against="Lark lex + LALR parse, start: WORD+, same text (no memo at all on our side)",
+            ratio=no_memo_over_lark,
         ),
     }
 

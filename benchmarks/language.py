@@ -6,12 +6,12 @@ Prints one JSON object. Throughput is measured on the held-out corpus
 * ``bare_parse``: a bare Lark LALR parse (tree building, no interpretation) of the same
   utterances with the same grammar and the same pass-through lexer; the token lists are made
   before timing, so the baseline is the parse alone.
-* ``meaning``: ``kb.meaning(u)`` from the string (normalisation, the parse with Lark's LALR
-  tables run by the engine's own driver, interpretation), steady state (the engine's derived-data
-  memos, category sequence → parse and reading, are warm: the rule set's examples warm them
-  at load time and a first pass warms the rest).
-* ``meaning_cold``: ``kb.meaning(u)`` with every memo cleared before each pass, so each
-  utterance is normalised, parsed by Lark and interpreted from scratch.
+* ``meaning``: ``engine.meaning(u, memo)`` from the string (normalisation, the parse with
+  Lark's LALR tables run by the engine's own driver, interpretation), steady state (the
+  caller's :class:`~empathy_rules.language.Memo` — category sequence → parse and reading — is
+  warm from a first pass).
+* ``meaning_cold``: ``engine.meaning(u)`` with no memo and the engine's word memo emptied
+  before each pass, so each utterance is normalised, parsed and interpreted from scratch.
 
 Cold start: loading the bundled default in a fresh process state (parser built) against a
 second load (in-process grammar cache hit), and building the Lark parser with and without
@@ -33,7 +33,7 @@ import yaml
 from lark import Token
 
 import empathy_rules as er
-from empathy_rules.language import build_parser, language
+from empathy_rules.language import Memo, build_parser, language
 from empathy_rules.language._engine import cached_parser
 
 HELDOUT = Path(__file__).resolve().parents[1] / "tests" / "data" / "language" / "heldout.yaml"
@@ -92,20 +92,22 @@ def main(argv: list[str] | None = None) -> int:
             except Exception:  # a failed parse is part of the baseline
                 continue
 
-    meaning = kb.meaning
+    meaning = engine.meaning
+    memo = Memo()
 
     def run_meaning() -> None:
         for utterance in utterances:
+            meaning(utterance, memo)
+
+    def run_cold() -> None:
+        for utterance in utterances:
             meaning(utterance)
 
-    clear = engine.clear_memos
-
-    run_meaning()  # warm the memos (steady state)
+    run_meaning()  # warm the memo (steady state)
     n = len(utterances)
     bare_s = _best(args.repeat, run_bare)
     meaning_s = _best(args.repeat, run_meaning)
-    cold_s = _best(args.repeat, run_meaning, before=clear)
-    run_meaning()
+    cold_s = _best(args.repeat, run_cold, before=engine.clear_memos)
     report: dict[str, Any] = {
         "benchmark": "language",
         "utterances": n,

@@ -74,3 +74,10 @@ def test_repeated_turns_give_the_same_replies_as_fresh_sessions() -> None:
             expected.answer,
             expected.meaning,
         )
+
+
+def test_a_cache_made_for_an_engine_owns_its_memo_and_equals_the_engine() -> None:
+    cache = MeaningCache.of(ENGINE, size=8)
+    texts = ["I feel cold", "no, I'm fine", "I feel hot", "I feel cold"]
+    assert [cache(t) for t in texts] == [ENGINE.meaning(t) for t in texts]
+    assert len(cache) == 3

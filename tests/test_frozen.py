@@ -31,13 +31,13 @@ def test_records_built_fast_equal_those_built_by_the_class() -> None:
     slow, fast = _rebuilt(Record(("i", "feel"), 2))
     assert fast == slow and hash(fast) == hash(slow)
     with pytest.raises(dataclasses.FrozenInstanceError):
-        fast.total = 3  # type: ignore[misc]
+        fast.total = 3
 
 
 def test_the_language_records_are_named_tuples_built_the_ordinary_way() -> None:
     engine = language(KB).engine
     meaning = engine.meaning("no, I don't feel cold")
-    records = [engine.tokenize("I don't feel cold"), meaning, meaning.clauses[0]]
+    records: list[Any] = [engine.tokenize("I don't feel cold"), meaning, meaning.clauses[0]]
     assert [type(r) for r in records] == [Tokens, Meaning, ClauseMeaning]
     for record in records:
         assert not hasattr(record, "__dict__")

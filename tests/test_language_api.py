@@ -11,7 +11,8 @@ import empathy_rules.language as lang
 def test_public_names() -> None:
     assert sorted(lang.__all__) == sorted([
         "MAX_UTTERANCE", "KINDS", "SLOT", "Answer", "AnswerMatcher", "Choice", "ClauseMeaning",
-        "Evaluation", "Intention", "LabelledAnswer", "Language", "MatchRule", "Meaning", "Miss",
+        "Evaluation", "Intention", "LabelledAnswer", "Language", "MatchRule", "Meaning", "Memo",
+        "Miss",
         "QuestionRelevance", "Relevance", "Sense", "Tokens", "Vocabulary", "answer",
         "build_parser", "evaluate", "language", "meaning", "read_answers",
     ])  # fmt: skip
@@ -36,22 +37,35 @@ def test_one_engine_serves_many_threads() -> None:
     assert all(found == serial for found in results.values())
 
 
-def test_memo_tables_are_per_thread() -> None:
-    """Threads that share a knowledge base share no mutable state: each has its memos."""
+def test_memo_state_belongs_to_the_caller_not_the_engine() -> None:
+    """The engine keeps no memo of utterances: a caller's Memo holds what it derived, and
+    the results are the same with a memo, with another, or with none."""
     engine = lang.language(er.load_default()).engine
-    engine.clear_memos()
+    texts = ["I feel cold", "no, I'm fine", "I feel cold", "my grandson loves chocolate"]
+    plain = [engine.meaning(t) for t in texts]
+    mine, theirs = lang.Memo(), lang.Memo()
+    assert [engine.meaning(t, mine) for t in texts] == plain
+    assert len(mine) > 0 and len(theirs) == 0
     seen: list[int] = []
 
     def work() -> None:
-        engine.meaning("I feel cold")
-        memos = engine._memos()
-        seen.append(len(memos.readings) + len(memos.skeletons) + len(memos.resolved))
+        seen.append(len(mine))
+        assert [engine.meaning(t, theirs) for t in texts] == plain
 
     thread = threading.Thread(target=work)
     thread.start()
     thread.join()
-    mine = engine._memos()
-    assert seen[0] > 0
-    assert len(mine.readings) == len(mine.skeletons) == len(mine.resolved) == 0
-    engine.meaning("I feel cold")
-    assert len(mine.readings) == 1
+    assert len(theirs) == len(mine) == seen[0]
+    assert not hasattr(engine, "_local")
+
+
+def test_a_memo_is_bounded_and_starts_again_for_another_engine() -> None:
+    engine = lang.language(er.load_default()).engine
+    memo = lang.Memo(size=2)
+    texts = [f"I feel {w}" for w in ("cold", "hot", "tired", "hungry", "sad", "happy")]
+    assert [engine.meaning(t, memo) for t in texts] == [engine.meaning(t) for t in texts]
+    assert len(memo.readings) <= 2 and len(memo.skeletons) <= 2 and len(memo.resolved) <= 2
+    other = lang.language(er.load_default()).engine
+    assert other is not engine
+    assert other.meaning("I feel cold", memo) == engine.meaning("I feel cold")
+    assert len(memo.readings) == 1  # emptied, then this one text

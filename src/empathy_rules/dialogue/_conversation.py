@@ -270,7 +270,7 @@ class Conversation:
     @functools.cached_property
     def _meaning(self) -> MeaningCache:
         """MEANING(u), remembered for this session's recently heard texts (see MeaningCache)."""
-        return MeaningCache(self._language.engine.meaning)
+        return MeaningCache.of(self._language.engine)
 
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:

@@ -3,15 +3,19 @@
 People repeat themselves ("yes", "ok"), and MEANING(u) is a pure function of the text for one
 language, so a session remembers the meanings of the texts it heard most recently. The cache
 belongs to one :class:`~empathy_rules.dialogue.Conversation` (one session), like its other
-memos, so no mutable state is shared between sessions or threads. A :class:`Meaning` is frozen,
-so handing out the remembered one is the same as computing it again.
+memos, so no mutable state is shared between sessions or threads. A :class:`Meaning` is
+immutable, so handing out the remembered one is the same as computing it again. Made with
+:meth:`MeaningCache.of`, it also owns the session's :class:`~empathy_rules.language.Memo`,
+so a new text's parse and reading reuse what the session's earlier texts derived.
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
 from collections.abc import Callable
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
+
+from empathy_rules.language import Memo
 
 if TYPE_CHECKING:
     from empathy_rules.language import Meaning
@@ -35,6 +39,13 @@ class MeaningCache:
         self._compute = compute
         self._found: OrderedDict[str, Meaning] = OrderedDict()
         self.size = size
+
+    @classmethod
+    def of(cls, engine: Any, size: int = DEFAULT_SIZE) -> MeaningCache:
+        """A cache in front of ``engine.meaning`` (a language's engine, as
+        ``language(kb).engine``), with the session's own :class:`Memo`."""
+        memo = Memo()
+        return cls(lambda text: engine.meaning(text, memo), size)
 
     def __call__(self, text: str) -> Meaning:
         """MEANING(text), from the cache when this session heard ``text`` recently."""

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from empathy_rules.language._answer import Answer, AnswerMatcher, answer
 from empathy_rules.language._compile import Language
-from empathy_rules.language._engine import MAX_UTTERANCE, Tokens, build_parser
+from empathy_rules.language._engine import MAX_UTTERANCE, Memo, Tokens, build_parser
 from empathy_rules.language._evaluate import (
     Evaluation,
     LabelledAnswer,
@@ -45,6 +45,7 @@ __all__ = [
     "Language",
     "MatchRule",
     "Meaning",
+    "Memo",
     "Miss",
     "QuestionRelevance",
     "Relevance",

@@ -30,7 +30,7 @@ from empathy_rules.knowledge import (
     resolve_ref,
 )
 from empathy_rules.knowledge.resources import bundled
-from empathy_rules.language._engine import Engine
+from empathy_rules.language._engine import Engine, Memo
 from empathy_rules.language._model import (
     SLOT,
     Choice,
@@ -685,6 +685,7 @@ def _clash(ctx: CompileContext, item: _Example, owner: _Example) -> None:
 def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, Intention]) -> None:
     """Every example yields its own intention; no two intentions share an example."""
     owners: dict[tuple[str, ...], _Example] = {}
+    memo = Memo()
     for item in _examples(intentions):
         _, iid, example, at = item
         normal = engine.tokenize(example).words
@@ -693,7 +694,7 @@ def _check_examples(ctx: CompileContext, engine: Engine, intentions: dict[str, I
             _clash(ctx, item, owner)
         else:
             owners.setdefault(normal, item)
-        got = engine.meaning(example)
+        got = engine.meaning(example, memo)
         if got.intention != iid:
             shown = f"`{got.intention}`" if got.intention else "no intention"
             ctx.error(

@@ -3,9 +3,11 @@
 Everything that does not depend on the utterance is built once, in :class:`Engine`'s
 constructor: the Lark LALR analysis of the grammar (shared per grammar text), first-two-word
 indexes of multi-word entries and rewrites, is-a distances and the intention rules indexed
-by key concept; none of it changes afterwards. Three bounded memo tables (category sequence
-→ parse skeleton, clause → intention, token reading → MEANING without its span) hold only
-derived data and are kept per thread, so threads sharing one engine share no mutable state.
+by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
+Memo state lives outside the engine: a caller that wants work reused across utterances
+passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
+intention, token reading → MEANING without its span); the only table beside the engine is
+a bounded memo of words outside its vocabulary (:data:`_unknown_words`).
 """
 
 from __future__ import annotations
@@ -14,7 +16,6 @@ import functools
 import hashlib
 import os
 import re
-import threading
 import weakref
 from collections.abc import Iterable, Mapping
 from itertools import islice
@@ -37,7 +38,7 @@ from empathy_rules.language._model import (
 )
 from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
 
-__all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Tokens", "build_parser", "cached_parser"]
+__all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Memo", "Tokens", "build_parser", "cached_parser"]
 
 MAX_UTTERANCE = 1_000_000
 """The longest utterance (characters) :meth:`Engine.meaning` accepts."""
@@ -48,8 +49,6 @@ _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never func
 _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
-_TEXT_MEMO_LIMIT = 4096  # MEANING(u) of the most recent texts, per thread
-_TEXT_MEMO_CHARS = 200  # longer texts are rarely said twice
 _NOTHING = "NOTHING"
 
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
@@ -142,18 +141,45 @@ def cached_parser(grammar: str) -> Lark:
     return build_parser(grammar)
 
 
-class _Memos:
-    """One thread's bounded memo tables: derived data only, never shared between threads."""
+class Memo:
+    """Bounded memo tables of MEANING(u)'s derived data, owned by one caller.
 
-    __slots__ = ("readings", "resolved", "skeletons", "texts")
+    Category sequence → parse skeleton, clause → intention, token reading → MEANING without
+    its span: pure functions of an engine's immutable knowledge, so remembering them never
+    changes a result. Pass one to :meth:`Engine.meaning` to reuse that work across the
+    utterances of a session or an evaluation (a Conversation's meaning cache holds one). It
+    belongs to whoever made it — use one per thread — and each table keeps at most ``size``
+    entries (it is emptied when full). Used with another engine, it starts again empty.
+    """
 
-    def __init__(self) -> None:
-        self.texts: dict[str, Meaning] = {}  # least recently used first
+    __slots__ = ("_engine", "readings", "resolved", "size", "skeletons")
+
+    def __init__(self, size: int = _MEMO_LIMIT) -> None:
+        if size < 1:
+            raise ValueError("a memo holds at least one entry per table")
+        self.size = size
+        self._engine: Engine | None = None
         self.readings: dict[tuple[Any, ...], _Reading] = {}
         self.skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
         self.resolved: dict[
             tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
         ] = {}
+
+    def __len__(self) -> int:
+        return len(self.readings) + len(self.skeletons) + len(self.resolved)
+
+    def clear(self) -> None:
+        """Forget everything remembered."""
+        self.readings.clear()
+        self.skeletons.clear()
+        self.resolved.clear()
+
+    def of(self, engine: Engine) -> Memo:
+        """This memo, emptied first if it last served another engine."""
+        if self._engine is not engine:
+            self.clear()
+            self._engine = engine
+        return self
 
 
 class Tokens(NamedTuple):
@@ -382,28 +408,13 @@ class Engine:
             + max((len(k.split()) for k in (*vocabulary.words, *vocabulary.markers)), default=1)
             + max((len(k.split()) + len(v) for k, v in vocabulary.rewrites.items()), default=0)
         )
-        self._local = threading.local()  # the memo tables, one set per thread
 
     def clear_memos(self) -> None:
-        """Empty this thread's memo tables (parse skeletons, clause intentions, readings).
-
-        They hold only derived data and are bounded; clearing frees their memory or lets a
-        benchmark measure utterances the engine has not seen.
+        """Forget the words outside the vocabulary described so far (the only memo kept
+        beside the engine, see :data:`_unknown_words`): frees its memory, or lets a benchmark
+        measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
-        memos = self._memos()
-        memos.readings.clear()
-        memos.skeletons.clear()
-        memos.resolved.clear()
-        memos.texts.clear()
         _unknown_words.pop(self, None)
-
-    def _memos(self) -> _Memos:
-        """This thread's memo tables (made on the thread's first utterance)."""
-        try:
-            found: _Memos = self._local.memos
-        except AttributeError:
-            found = self._local.memos = _Memos()
-        return found
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -671,16 +682,20 @@ class Engine:
         return drop[::-1]
 
     # -- parsing -------------------------------------------------------------------------------
-    def skeleton(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
-        """The clauses of a category sequence and whether tokens had to be skipped (memoised)."""
-        memo = self._memos().skeletons
-        found = memo.get(categories, memo)
-        if found is not memo:
+    def skeleton(
+        self, categories: tuple[str, ...], memo: Memo | None = None
+    ) -> tuple[tuple[Clause, ...], bool] | None:
+        """The clauses of a category sequence and whether tokens had to be skipped."""
+        if memo is None:
+            return self._parse(categories)
+        table = memo.skeletons
+        found = table.get(categories, table)
+        if found is not table:
             return found  # type: ignore[return-value]
         result = self._parse(categories)
-        if len(memo) >= _MEMO_LIMIT:
-            memo.clear()
-        memo[categories] = result
+        if len(table) >= memo.size:
+            table.clear()
+        table[categories] = result
         return result
 
     def _parse(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
@@ -694,18 +709,26 @@ class Engine:
 
     # -- intentions ----------------------------------------------------------------------------
     def resolve(
-        self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
+        self,
+        shape: str,
+        key: str | None,
+        subj: str | None,
+        objs: tuple[str, ...],
+        negated: bool,
+        memo: Memo | None = None,
     ) -> tuple[str | None, bool]:
         """The intention for a clause and whether it absorbs the clause's negation."""
+        if memo is None:
+            return self._best(shape, key, subj, objs, negated)
         memo_key = (shape, key, subj, objs, negated)
-        memo = self._memos().resolved
-        found = memo.get(memo_key)
+        table = memo.resolved
+        found = table.get(memo_key)
         if found is not None:
             return found
         result = self._best(shape, key, subj, objs, negated)
-        if len(memo) >= _MEMO_LIMIT:
-            memo.clear()
-        memo[memo_key] = result
+        if len(table) >= memo.size:
+            table.clear()
+        table[memo_key] = result
         return result
 
     def _best(
@@ -758,8 +781,11 @@ class Engine:
         return best[2], best[3]
 
     # -- MEANING(u) ----------------------------------------------------------------------------
-    def meaning(self, utterance: str) -> Meaning:
-        """MEANING(u) for one utterance; never raises for a string within the size limit."""
+    def meaning(self, utterance: str, memo: Memo | None = None) -> Meaning:
+        """MEANING(u) for one utterance; never raises for a string within the size limit.
+
+        ``memo`` (the caller's) remembers derived data across calls; the result is the same
+        with or without it."""
         if not isinstance(utterance, str):
             raise InputError(f"an utterance is a string, not {type(utterance).__name__}")
         if len(utterance) > MAX_UTTERANCE:
@@ -767,19 +793,9 @@ class Engine:
                 f"utterance of {len(utterance):,} characters is longer than the limit of "
                 f"{MAX_UTTERANCE:,}"
             )
-        texts = self._memos().texts
-        known = texts.pop(utterance, None)
-        if known is not None:  # "yes" is said a lot: a bounded LRU by text
-            texts[utterance] = known
-            return known
-        found = self._meaning_of(utterance)
-        if len(utterance) <= _TEXT_MEMO_CHARS:
-            if len(texts) >= _TEXT_MEMO_LIMIT:
-                del texts[next(iter(texts))]
-            texts[utterance] = found
-        return found
+        return self._meaning_of(utterance, None if memo is None else memo.of(self))
 
-    def _meaning_of(self, utterance: str) -> Meaning:
+    def _meaning_of(self, utterance: str, memo: Memo | None) -> Meaning:
         tokens = self.tokenize(utterance)
         if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
             if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
@@ -788,12 +804,14 @@ class Engine:
                 (None, None), None, False, 0.0, None, None, None, None, None,
                 self.language, False, (), tokens.unknown, tokens.total, tokens.corrected,
             )  # fmt: skip
+        if memo is None:
+            return self._finish(tokens, self._read(tokens, None))
         memo_key = (tokens.categories, tokens.concepts, tokens.markers, tokens.unknown_at)
-        readings = self._memos().readings
+        readings = memo.readings
         reading = readings.get(memo_key)
         if reading is None:
-            reading = self._read(tokens)
-            if len(readings) >= _MEMO_LIMIT:
+            reading = self._read(tokens, memo)
+            if len(readings) >= memo.size:
                 readings.clear()
             readings[memo_key] = reading
         return self._finish(tokens, reading)
@@ -839,7 +857,7 @@ class Engine:
         bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
         return [b for b in bounds if b[1] > b[0] or b[3]]
 
-    def _read(self, tokens: Tokens) -> _Reading:
+    def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
@@ -848,7 +866,7 @@ class Engine:
                 alone = tuple(c for _, c in markers)
                 found.append((("", None, None, (), 0, -1, -1), number, contrast, alone, hi))
                 continue
-            parsed = self.skeleton(tokens.categories[lo:hi])
+            parsed = self.skeleton(tokens.categories[lo:hi], memo)
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
@@ -858,7 +876,7 @@ class Engine:
                     factor = min(factor, 0.75)
                     clauses += self._leftovers(tokens, clauses, lo, hi)
             found.extend((c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses)
-        return self._interpret(tokens, found, factor)
+        return self._interpret(tokens, found, factor, memo)
 
     def _leftovers(
         self, tokens: Tokens, clauses: tuple[Clause, ...], lo: int, hi: int
@@ -884,10 +902,10 @@ class Engine:
         return tuple(out)
 
     def _marker_clause(
-        self, markers: tuple[str, ...], segment: int, contrast: bool
+        self, markers: tuple[str, ...], segment: int, contrast: bool, memo: Memo | None
     ) -> tuple[ClauseMeaning, Intention | None, bool]:
         """A part of the answer with markers only ("a little", "definitely")."""
-        iid, _ = self.resolve("bare", markers[0], None, (), False)
+        iid, _ = self.resolve("bare", markers[0], None, (), False, memo)
         found = self.intentions[iid] if iid is not None else None
         clause = ClauseMeaning(
             (markers[0], None), iid, False, markers, segment, contrast, False, (-1, -1),
@@ -899,12 +917,13 @@ class Engine:
         self,
         tokens: Tokens,
         item: tuple[Clause, int, bool, tuple[str, ...], int],
+        memo: Memo | None,
     ) -> tuple[ClauseMeaning, Intention | None, bool]:
         """One clause's intention, concept pair and what stands beside it."""
         (shape, key_at, subj_at, obj_at, neg, lo, hi), segment, contrast, markers, end = item
         concepts = tokens.concepts
         if lo < 0:  # a segment of markers only: its first marker is its meaning
-            return self._marker_clause(markers, segment, contrast)
+            return self._marker_clause(markers, segment, contrast, memo)
         key = concepts[key_at] if key_at is not None else None
         # the subject: "he"/"his" (the first word's concept), else the noun of "my X"
         subj = concepts[lo]
@@ -913,7 +932,7 @@ class Engine:
         objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
         negated = neg % 2 == 1
         iid, absorbed = self.resolve(
-            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated
+            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
         )
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
@@ -939,12 +958,13 @@ class Engine:
         tokens: Tokens,
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]],
         factor: float,
+        memo: Memo | None,
     ) -> _Reading:
         """The clauses' meanings, and the main reading: the heaviest intention, later on a tie."""
         clauses: list[ClauseMeaning] = []
         best: tuple[int, Intention, ClauseMeaning, Clause] | None = None
         for item in found:
-            clause, intention, _ = self._clause_meaning(tokens, item)
+            clause, intention, _ = self._clause_meaning(tokens, item, memo)
             clauses.append(clause)
             if intention is not None and (best is None or intention.weight >= best[0]):
                 best = (intention.weight, intention, clause, item[0])

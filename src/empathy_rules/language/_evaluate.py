@@ -17,7 +17,8 @@ from typing import TYPE_CHECKING, Any
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.errors import InputError
 from empathy_rules.language._answer import Answer, AnswerMatcher
-from empathy_rules.language._meaning import language, meaning
+from empathy_rules.language._engine import Memo
+from empathy_rules.language._meaning import language
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge import CompiledRuleSet as KnowledgeBase
@@ -157,7 +158,9 @@ def evaluate(
     kb: KnowledgeBase, rows: Iterable[LabelledAnswer], *, language_code: str | None = None
 ) -> Evaluation:
     """MATCH every row's utterance against its question and tally the results."""
-    matcher = AnswerMatcher(kb.concepts, language(kb, language_code).vocabulary.relevance)
+    found_language = language(kb, language_code)
+    matcher = AnswerMatcher(kb.concepts, found_language.vocabulary.relevance)
+    engine, memo = found_language.engine, Memo()
     per_question: dict[str, list[int]] = {}
     per_label: dict[str, list[int]] = {}
     confusion: Counter[tuple[str, str]] = Counter()
@@ -169,7 +172,7 @@ def evaluate(
             question = kb.question(row.question)
         except (KeyError, InputError) as exc:
             raise InputError(f"line {row.line}: column 1: {exc}") from None
-        read = meaning(kb, row.utterance, language_code=language_code)
+        read = engine.meaning(row.utterance, memo)
         found = matcher.answer(question, read)
         got = found.attribute.value
         right = got == row.expected
