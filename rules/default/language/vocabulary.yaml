@@ -11,7 +11,8 @@ max_tokens: 48
 fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
   lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
-  all, much, more, extremely, totally, awfully, terribly, outside, here, up, out, over, by, as,
+  all, much, more, extremely, darling, sweetheart, honey, hun, hon,
+  dearie, duck, lovey, ducky, totally, awfully, terribly, outside, here, up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten]
 markers:
@@ -51,12 +52,17 @@ relevance:
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
-    HUNGRY: {affirmative: [FOOD, EAT], negative: [ATE, COMFORT]}
+    HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
     PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
+    # a request's own action: doing it is a yes, "I'm not holding your hand" a no
+    TOUCH: {affirmative: [TOUCH]}
+    HOLD: {affirmative: [TOUCH]}
+    PAT: {affirmative: [TOUCH]}
+    SHAKE-HANDS: {affirmative: [TOUCH]}
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/MUSIC:
@@ -95,7 +101,17 @@ rewrites:
   "gotta": "have to"
   "okey": "okay"
   "let me": "i will"
+  "i would like that": "i would love that"
+  "i would like to": "i will"
   "i would like": "i want"
+  "could i have one": "yes please"
+  "can i have one": "yes please"
+  "may i have one": "yes please"
+  "could i have": "i want"
+  "can i have": "i want"
+  "may i have": "i want"
+  "could i get": "i want"
+  "can i get": "i want"
   "would you like": "do you like"
   "i would love to": "i will"
   "i would love": "i want"
@@ -106,6 +122,8 @@ rewrites:
   "what is for": "what about"
   "if you do not mind": ""
   "do not really": "do not"
+  "not all that": "not"
+  "not that": "not"
   "does not really": "does not"
   "did not really": "did not"
   "am not really": "am not"
@@ -149,6 +167,9 @@ rewrites:
   "is it going to": "will it"
   "are you going to": "will you"
   "am i going to": "will i"
+  "am not going to": "will not"
+  "is not going to": "will not"
+  "are not going to": "will not"
   "am going to": "will"
   "is going to": "will"
   "are going to": "will"
@@ -204,6 +225,21 @@ choose:
     - {category: ANSWER}
   like:
     - {prev: [START, ADJ, BE], category: ""}
+    - {category: PREF}
+  not:
+    # "not" alone is an answer ("not really", "not very" with the fillers gone); before a
+    # word it negates it, so "not really cold" and "not very hungry" are "not cold/hungry"
+    - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
+       next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
+    - {category: NOT}
+  never:
+    - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
+    - {category: NOT}
+  love:
+    # "love" after an answer, a thanks or a state and before no object is a term of
+    # endearment ("no love", "thanks love", "I'm fine, love"), not the verb ("love it")
+    - {next: [IT, POSS, NOUN, VERB, YOU, PREF], category: PREF}
+    - {prev: [ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
     - {category: PREF}
 words:
   I:
@@ -267,15 +303,16 @@ words:
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
                  "let us do it", "why not let us"]
-    NEGATIVE: ["no", nope, nah, "not really", "of course not", "not at all", "no thanks",
+    NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
                "not for me", "no sir", uh-uh, nuh-uh, "uh uh", mm-mm, "not much",
                "not that much", "not especially", "not particularly", "not anymore",
-               "not any more", "no longer", "i am afraid not", "no can do", "not very",
+               "not any more", "no longer", "i am afraid not", "no can do",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time"]
+               "not this time", never, not,
+               "not a fan", "not a big fan", "not much of a fan", "not really a fan"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
@@ -392,14 +429,15 @@ words:
                   "switch the heating on"]
     NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
                    "heating down", "turn the heating down", "heating off"]
-    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap"]
+    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
+                rest, "a rest", "a lie down", "a sit down", "put my feet up"]
     PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
            arthritis, "sore throat"]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
     THIRSTY: [thirst]
-    SLEEPY: [rest, snooze]
+    SLEEPY: [snooze]
     SLEEP: [insomnia, dream, dreams, nightmare, nightmares]
     BED: [bed, bedtime]
     TOILET: [toilet, bathroom, loo, restroom, "the toilet", wee, pee]
@@ -460,42 +498,47 @@ words:
     ABDOMEN: [tummy, belly, stomach, abdomen, tum]
     MORNING: [breakfast time]
   VERB:
-    DO: [do, does, did, done, doing, make, manage, handle]
-    TRY: [try, tried, attempt]
+    DO: [do, does, did, done, doing, make, manage, handle, makes, manages]
+    TRY: [try, tried, attempt, tries]
     TOUCH: [touch, touching, touched, hold, holding, pet, petting, rub, rubbing, tickle,
-            cuddle, hug, squeeze, "hug me"]
-    STROKE: [stroke, stroking, stroked, pat, patting, caress]
-    SHAKE-HANDS: ["shake hands", shake, "shake your hand"]
-    GIVE: [give, gave, giving, bring, brought]
+            cuddle, hug, squeeze, "hug me",
+            touches, holds, rubs, tickles, cuddles, hugs, squeezes]
+    STROKE: [stroke, stroking, stroked, pat, patting, caress, strokes, pats]
+    SHAKE-HANDS: ["shake hands", shake, "shake your hand", shakes]
+    GIVE: [give, gave, giving, bring, brought, gives, brings]
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
-           "dropped by"]
-    EAT: [eat, eating, munch, "a bite to eat"]
+           "dropped by", comes, visits]
+    EAT: [eat, eating, munch, "a bite to eat", eats,
+          "having my tea", "having my lunch", "having my dinner", "having my breakfast", "having my supper", "having lunch", "having dinner", "having breakfast", "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
           "had my lunch"]
-    DRINK: [drink, drank, drinking]
-    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep]
-    GO: [go, went, gone, goes, leave, left, "go out", travel]
-    WALK: [walk, walked, walking, stroll, strolled, "went for a walk"]
-    SING: [sing, sang, singing, hum]
+    DRINK: [drink, drank, drinking, drinks]
+    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
+    GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
+    WALK: [walk, walked, walking, stroll, strolled, "went for a walk", walks]
+    SING: [sing, sang, singing, hum, sings, hums]
     TELL: [tell, told, telling, read, recite, share]
     SAY: [say, said, saying, meant]
     HEAR: [hear, heard, catch, understand, understood, follow]
     KNOW: [know, knew, think, thought, decide]
-    HELP: [help, helped, helping, assist, "help me", rescue, fell, "fallen down", "fell down"]
-    CALL: [call, called, phone, phoned, ring, rang, text, email, contact, "get in touch"]
-    PLAY: [play, played, playing]
-    LISTEN: [listen, listening, listened, "put on", "turn on", "switch on"]
+    HELP: [help, helped, helping, assist, "help me", rescue, fell, "fallen down", "fell down",
+           helps]
+    CALL: [call, called, phone, phoned, ring, rang, text, email, contact, "get in touch",
+           calls, phones, rings, texts]
+    PLAY: [play, played, playing, plays]
+    LISTEN: [listen, listening, listened, "put on", "turn on", "switch on", listens]
     REMIND: [remind, reminded, reminder, "set a reminder", "not forget", "do not forget"]
-    REMEMBER: [remember, remembered, recall, "think back", reminds]
+    REMEMBER: [remember, remembered, recall, "think back", reminds, remembers]
     TALK: [talk, talked, talking, chat, chatted, chatting, speak, "have a chat",
-           "keep me company"]
-    WATCH: [watch, watched, watching, saw, see, seen]
-    STOP: [stop, stopped, quit, "stop talking", "pipe down"]
-    MISS: [miss, missed, missing]
-    COOK: [cook, cooked, cooking, bake, baked, baking]
+           "keep me company", talks, chats, speaks]
+    WATCH: [watch, watched, watching, saw, see, seen, watches]
+    STOP: [stop, stopped, quit, "stop talking", "pipe down", stops]
+    MISS: [miss, missed, missing, misses]
+    COOK: [cook, cooked, cooking, bake, baked, baking, cooks, bakes]
     HOBBY: [knit, knitted, knitting, paint, painted, painting, draw, drew, sew, sewed, gardened,
-            planted, "did a crossword", "doing a puzzle", "did a puzzle"]
-    WORK: [work, worked, working, job, retired]
+            planted, "did a crossword", "doing a puzzle", "did a puzzle",
+            knits, paints, draws, sews]
+    WORK: [work, worked, working, job, retired, works]
     PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me"]
     ILL: [vomited, "threw up", "caught a cold", coughing, sneezing, "caught the flu"]
     OUTING: ["went out", "went shopping", "go shopping"]

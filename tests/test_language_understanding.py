@@ -1,0 +1,229 @@
+"""Kinds of answer the relevance-based MATCH must read as an annotator does.
+
+Each case stands for a class of answers (an echo of the question's topic word, a term of
+endearment, ...), not for one sentence: the parametrised rows vary the words of the class.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import empathy_rules as er
+from empathy_rules import KnowledgeBase
+from empathy_rules.language import answer, language
+
+
+@pytest.fixture(scope="module")
+def kb() -> KnowledgeBase:
+    return er.load_default()
+
+
+def _answer(kb: KnowledgeBase, question: str, text: str) -> tuple[str, float]:
+    relevance = language(kb).vocabulary.relevance
+    found = answer(kb.concepts, kb.question(question), kb.meaning(text), relevance)
+    return found.attribute.value, found.confidence
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "Cold? No.", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "chilly? not really", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "cold? yes, a bit", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "hot no", "NEGATIVE"),
+        ("QUESTION/TIRED", "Tired? Me? Never.", "NEGATIVE"),
+        ("QUESTION/PAIN", "Hurt? Nope.", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "Music? Not really.", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "chocolates? oh yes", "AFFIRMATIVE"),
+        # a topic clause that says more than the word still decides
+        ("QUESTION/TEMPERATURE/COLD", "no, I'm freezing", "AFFIRMATIVE"),
+    ],
+)
+def test_an_echoed_topic_word_is_not_the_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    got, confidence = _answer(kb, question, text)
+    assert got == expected
+    if expected == "NEGATIVE":  # the echo does not disagree with the answer after it
+        assert confidence >= 0.8
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "no love", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "not really love", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no love, I don't", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no love, I'm fine", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "thanks love", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "alright love", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love them, love", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "yes love it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "love it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I love my music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no darling", "NEGATIVE"),
+    ],
+)
+def test_love_as_a_term_of_endearment(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/LIKE/MUSIC", "my granddaughter plays the piano"),
+        ("QUESTION/LIKE/MUSIC", "my husband sings in a choir"),
+        ("QUESTION/SLEEPY", "my cat sleeps all day"),
+        ("QUESTION/HUNGRY", "my grandson eats like a horse"),
+        ("REQUEST/HOLD/HAND", "my daughter holds my hand"),
+    ],
+)
+def test_someone_else_doing_something_does_not_answer(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/SHAKE-HANDS/ARM", "I'd like that", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "I would like that very much", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "oh I'd like that", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "I'd like to", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/FOOT", "I'd like to but I can't", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I'd like some soup", "AFFIRMATIVE"),
+    ],
+)
+def test_wanting_what_is_offered_is_a_yes(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "I'm not going to do that"),
+        ("REQUEST/PAT/ABDOMEN", "i'm not gonna pat your belly"),
+        ("REQUEST/HOLD/HAND", "no I'm not going to"),
+    ],
+)
+def test_a_negated_going_to_future_refuses(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "not a fan"),
+        ("QUESTION/LIKE/MUSIC", "not a big fan, no"),
+        ("QUESTION/LIKE/CHOCOLATE", "not really a fan"),
+        ("QUESTION/LIKE/MUSIC", "I'm not much of a fan"),
+    ],
+)
+def test_a_fan_without_a_subject_is_a_preference(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/TIRED", "I need a rest"),
+        ("QUESTION/TIRED", "I could do with a sit down"),
+        ("QUESTION/TIRED", "I'd like to put my feet up"),
+        ("QUESTION/SLEEPY", "I need a lie down"),
+    ],
+)
+def test_needing_rest_presupposes_tiredness(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "AFFIRMATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/FOOT", "I'm having my tea"),
+        ("REQUEST/PAT/ABDOMEN", "sorry, I'm having my lunch"),
+        ("REQUEST/HOLD/HAND", "not now, I'm having breakfast"),
+    ],
+)
+def test_being_at_a_meal_excuses_a_request(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/TOUCH/FOOT", "I'm not rubbing your feet", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'm not holding your hand", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I'm not touching you", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'm holding it", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm stroking it now", "AFFIRMATIVE"),
+    ],
+)
+def test_the_requested_action_answers_the_request(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "no not lonely", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "nope not hungry", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "not not cold", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'm not not tired", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's not not warm", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "not a cold day", "NEGATIVE"),
+    ],
+)
+def test_negations_keep_their_scope(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "not very cold", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no not really cold", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I'm not that hungry", "NEGATIVE"),
+        ("QUESTION/TIRED", "not all that tired", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "Music? Not really.", "NEGATIVE"),
+        ("QUESTION/PAIN", "well not really", "NEGATIVE"),
+        ("QUESTION/PAIN", "Not really, I'm fine", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "not very", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm not", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not really, I love them", "AFFIRMATIVE"),
+    ],
+)
+def test_not_really_and_not_very_negate_what_follows(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/HUNGRY", "I ate breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I ate a big breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "could I have a biscuit", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "can I have some soup please", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "I'd like a sandwich", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "could I have a blanket", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "Can I have one?", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "can I have a cup of tea", "OTHERS"),
+        ("QUESTION/LIKE/MUSIC", "I want my tea", "OTHERS"),
+    ],
+)
+def test_food_is_what_is_eaten_or_asked_for_not_a_yes_by_itself(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
