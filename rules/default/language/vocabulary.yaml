@@ -116,6 +116,10 @@ rewrites:
   "i would love to": "i will"
   "i would love": "i want"
   "i would rather not": "i do not want to"
+  "i would rather": "i prefer"
+  "i would prefer not": "i do not want to"
+  "i would rather you did not": "i do not want to"
+  "i would prefer": "i prefer"
   "could do with": "want"
   "would not mind": "want"
   "fancy": "want"
@@ -277,9 +281,9 @@ words:
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
-           "fond of", "crazy about", "a fan of", "keen on"]
+           "fond of", "crazy about", "a fan of", "keen on", adores]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
-              "fed up with", "tired of"]
+              "fed up with", "tired of", detests]
   WH:
     WHAT: [what, which]
     HOW: [how]
