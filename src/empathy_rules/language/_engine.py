@@ -71,7 +71,10 @@ _KEPT, _MARK, _STOP, _FILL, _UNKNOWN = range(5)
 _Word = tuple[int, str, str | None, str | None, bool, int]
 """What one normalised word is: (kind, the word as kept (corrected), its category or marker
 concept, its concept, whether ``choose`` may pick another sense, 1 if it was corrected)."""
+_Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
+"""What one word found in the text becomes (see :meth:`Engine._pieces`)."""
 _unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
+_unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
 """Per engine, a bounded memo of the words outside its vocabulary (misspellings corrected,
 unknown words): a pure function of the immutable vocabulary, kept beside the engine, never
 a memo of utterances; shared by threads (entries are only added whole, never changed)."""
@@ -402,6 +405,12 @@ class Engine:
             for word in (*self._entries, *self._markers, *self._fillers)
             if word
         }
+        # every word of the vocabulary as found in a text → its pieces (see _pieces)
+        self._raw_words: dict[str, _Raw] = {
+            word: self._pieces(word)
+            for word in (*self._entries, *self._markers, *self._fillers, *self._single_rewrites)
+            if word and " " not in word
+        }
         # words a prefix must leave unread so that nothing read depends on the cut
         self._margin = (
             1
@@ -415,22 +424,13 @@ class Engine:
         measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
         _unknown_words.pop(self, None)
+        _unknown_raw.pop(self, None)
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
-        self, words: list[str], starts: list[int], ends: list[int], apostrophe: bool
+        self, ws: list[str], st: list[int], en: list[int]
     ) -> tuple[list[str], list[int], list[int]]:
-        """Expand contractions (single-word rewrites, suffixes), then multi-word rewrites.
-
-        ``apostrophe``: whether any word holds one (the suffix rules only apply then)."""
-        single = self._single_rewrites
-        ws: list[str] = []
-        st: list[int] = []
-        en: list[int] = []
-        if not apostrophe and single.keys().isdisjoint(words):
-            ws, st, en = words, starts, ends
-        else:
-            self._expand(words, starts, ends, ws, st, en)
+        """Multi-word rewrites ("kind of" → ...), after the single-word ones (:meth:`_raw`)."""
         index = self._rewrite_index
         if (
             not index
@@ -459,35 +459,76 @@ class Engine:
             i += 1
         return out_w, out_s, out_e
 
-    def _expand(
-        self,
-        words: list[str],
-        starts: list[int],
-        ends: list[int],
-        ws: list[str],
-        st: list[int],
-        en: list[int],
-    ) -> None:
-        """Single-word rewrites and suffix rules ("don't" → "do not"), into ws/st/en."""
-        single = self._single_rewrites
-        for word, start, end in zip(words, starts, ends, strict=True):
-            replaced = single.get(word)
-            if replaced is None and "'" in word:
-                for suffix, tail in self._suffixes:
-                    if word.endswith(suffix) and len(word) > len(suffix):
-                        replaced = (word[: -len(suffix)], *tail)
-                        break
-                else:
-                    replaced = (word.replace("'", ""),)
-            if replaced is None:
-                ws.append(word)
-                st.append(start)
-                en.append(end)
+    def _expand(self, word: str) -> tuple[str, ...] | None:
+        """A single-word rewrite or suffix rule of ``word`` ("don't" → "do not"), if any."""
+        if not (self._rewrites or self._suffixes):
+            return None
+        replaced = self._single_rewrites.get(word)
+        if replaced is None and "'" in word:
+            for suffix, tail in self._suffixes:
+                if word.endswith(suffix) and len(word) > len(suffix):
+                    return (word[: -len(suffix)], *tail)
+            return (word.replace("'", ""),)
+        return replaced
+
+    def _pieces(self, found: str) -> _Raw:
+        """What one word the pattern found (lower case) becomes: its pieces, each with its
+        span within it (-1: the word's end), or None when it stays whole; and how many words
+        it counts as. ``mm-hm`` stays one word when the vocabulary knows it, else it splits at
+        hyphens; ’ is '; contractions expand."""
+        if "-" in found and found not in self._entries and found not in self._markers:
+            parts: list[tuple[str, int, int]] = []
+            at = 0
+            for part in found.split("-"):
+                parts.append((part, at, at + len(part)))
+                at += len(part) + 1
+        else:
+            parts = [(found, 0, -1)]
+        out: list[tuple[str, int, int]] = []
+        count = 0
+        for part, start, end in parts:
+            word = part.replace("’", "'")
+            count += word[0] not in _PUNCT
+            out.extend((piece, start, end) for piece in self._expand(word) or (word,))
+        return (None if out == [(found, 0, -1)] else tuple(out)), count
+
+    def _raw(self, text: str) -> tuple[list[str], list[int], list[int], int]:
+        """Words (lower case, hyphens split, contractions expanded) with their character
+        spans, and how many words the text has."""
+        lowered = text.lower()
+        changed = len(lowered) != len(text)  # lower() changed lengths: match the original
+        known = self._raw_words
+        memo = None
+        words: list[str] = []
+        starts: list[int] = []
+        ends: list[int] = []
+        total = 0
+        for match in _WORD.finditer(text if changed else lowered):
+            found = match.group().lower() if changed else match.group()
+            described = known.get(found)
+            if described is None:
+                if memo is None:
+                    memo = _unknown_raw.get(self)
+                    if memo is None:
+                        memo = _unknown_raw.setdefault(self, {})
+                described = memo.get(found)
+                if described is None:
+                    if len(memo) >= _MEMO_LIMIT:
+                        memo.clear()
+                    described = memo[found] = self._pieces(found)
+            pieces, count = described
+            total += count
+            if pieces is None:
+                words.append(found)
+                starts.append(match.start())
+                ends.append(match.end())
                 continue
-            for part in replaced:
-                ws.append(part)
-                st.append(start)
-                en.append(end)
+            at = match.start()
+            for piece, start, end in pieces:
+                words.append(piece)
+                starts.append(at + start)
+                ends.append(match.end() if end < 0 else at + end)
+        return words, starts, ends, total
 
     def tokenize(self, text: str) -> Tokens:
         """Normalise ``text``: case, contractions, fillers, markers, repeats, multi-word entries.
@@ -508,41 +549,10 @@ class Engine:
             window *= 4
         return self._tokenize(text)
 
-    def _raw(self, text: str) -> tuple[list[str], list[int], list[int]]:
-        """Words (lower case) with their character spans; hyphenated unknowns split."""
-        lowered = text.lower()
-        if len(lowered) != len(text):  # lower() changed lengths: find words in the original
-            found = [(m.group().lower(), m.start(), m.end()) for m in _WORD.finditer(text)]
-        else:
-            found = [(m.group(), m.start(), m.end()) for m in _WORD.finditer(lowered)]
-        if "-" in text:
-            found = self._split_hyphens(found)
-        words = [w for w, _, _ in found]
-        if "’" in text:
-            words = [w.replace("’", "'") for w in words]
-        return words, [s for _, s, _ in found], [e for _, _, e in found]
-
-    def _split_hyphens(self, found: list[tuple[str, int, int]]) -> list[tuple[str, int, int]]:
-        """``mm-hm`` stays one word when the vocabulary knows it, else splits at hyphens."""
-        out: list[tuple[str, int, int]] = []
-        known = self._entries
-        for word, start, end in found:
-            if "-" not in word or word in known or word in self._markers:
-                out.append((word, start, end))
-                continue
-            at = start
-            for part in word.split("-"):
-                out.append((part, at, at + len(part)))
-                at += len(part) + 1
-        return out
-
     def _tokenize(self, text: str, margin: int = 0) -> Tokens:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
-        raw_w, raw_s, raw_e = self._raw(text)
-        total = sum(1 for w in raw_w if w[0] not in _PUNCT)
-        if self._rewrites or self._suffixes:
-            apostrophe = "'" in text or "’" in text
-            raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e, apostrophe)
+        raw_w, raw_s, raw_e, total = self._raw(text)
+        raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
         lexicon = self._lexicon
         index = self._word_index
         negators = self.negators
