@@ -301,3 +301,21 @@ def test_idioms_that_answer_yes_or_no(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "in a bit"),
+        ("REQUEST/HOLD/HAND", "hang on a sec"),
+        ("REQUEST/PAT/ABDOMEN", "just a sec, love"),
+        ("REQUEST/TOUCH/FOOT", "when I've finished"),
+        ("REQUEST/SHAKE-HANDS/ARM", "maybe tomorrow"),
+        ("QUESTION/HUNGRY", "not yet, in a bit"),
+        ("REQUEST/TOUCH/HEAD", "get someone else to do it"),
+    ],
+)
+def test_postponing_or_passing_on_a_request_declines_it(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"

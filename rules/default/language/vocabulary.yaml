@@ -377,9 +377,15 @@ words:
                 "dunno", "no idea", "no clue"]
     LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
-            "wait a moment", "some other time"]
+            "wait a moment", "some other time",
+            "in a bit", "in a little bit", "in a while", "in a little while", "in a moment",
+            "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
+            "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
+            "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
+            "once i have finished", "when i am done", "after my programme", "after this"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
-             "not a chance", "can not reach", "can not bend down", "ask someone else"]
+             "not a chance", "can not reach", "can not bend down", "ask someone else",
+             "get someone else", "someone else can do it"]
     NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
               "nothing to say", "no answer", "nothing really"]
     AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
