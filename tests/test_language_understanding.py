@@ -319,3 +319,18 @@ def test_postponing_or_passing_on_a_request_declines_it(
     kb: KnowledgeBase, question: str, text: str
 ) -> None:
     assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "I suppose so"),
+        ("REQUEST/HOLD/HAND", "I guess so, dear"),
+        ("REQUEST/PAT/ABDOMEN", "if you like"),
+        ("REQUEST/TOUCH/FOOT", "oh, if I must"),
+        ("REQUEST/TOUCH/HEAD", "you poor love"),
+        ("REQUEST/PAT/ABDOMEN", "aw, poor you"),
+    ],
+)
+def test_reluctant_or_sympathetic_acceptance(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "AFFIRMATIVE"

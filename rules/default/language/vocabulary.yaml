@@ -351,14 +351,17 @@ words:
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
                   "sounds lovely", "that sounds nice",
                   "i should say so", "i should think so", "i would say so", "you could say that",
-                  "i will say"]
+                  "i will say",
+                  "i suppose so", "i guess so", "if you like", "if you want", "if you must",
+                  "if i must"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
                  "fine by me", "put it there", "alright then", "okay then", "course",
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
-                 "let us do it", "why not let us"]
+                 "let us do it", "why not let us",
+                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
