@@ -473,7 +473,8 @@ words:
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
-    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
+    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+           cozy, content, serene,
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
@@ -577,7 +578,9 @@ words:
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
            "dropped by", comes, visits]
     EAT: [eat, eating, munch, "a bite to eat", eats,
-          "having my tea", "having my lunch", "having my dinner", "having my breakfast", "having my supper", "having lunch", "having dinner", "having breakfast", "having my tea now"]
+          "having my tea", "having my lunch", "having my dinner", "having my breakfast",
+          "having my supper", "having lunch", "having dinner", "having breakfast",
+          "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
           "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty"]
     DRINK: [drink, drank, drinking, drinks]
