@@ -334,3 +334,19 @@ def test_postponing_or_passing_on_a_request_declines_it(
 )
 def test_reluctant_or_sympathetic_acceptance(kb: KnowledgeBase, question: str, text: str) -> None:
     assert _answer(kb, question, text)[0] == "AFFIRMATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/PAIN", "never felt better"),
+        ("QUESTION/TIRED", "I've never been better"),
+        ("QUESTION/PAIN", "couldn't be better"),
+        ("QUESTION/PAIN", "can't complain"),
+        ("QUESTION/TIRED", "mustn't grumble"),
+    ],
+)
+def test_negated_comparatives_of_wellbeing_are_comfort(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"

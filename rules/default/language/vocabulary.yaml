@@ -457,7 +457,9 @@ words:
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy]
     FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
-           grand, "right as rain", "pain free", alright, okay, ok]
+           grand, "right as rain", "pain free", alright, okay, ok,
+           "never felt better", "never been better", "never better", "could not be better",
+           "can not complain", "must not grumble", "could be worse", "never felt so good"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
