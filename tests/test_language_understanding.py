@@ -350,3 +350,17 @@ def test_negated_comparatives_of_wellbeing_are_comfort(
     kb: KnowledgeBase, question: str, text: str
 ) -> None:
     assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "no one visits", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "nobody ever calls", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I've got no one", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "yes, no-one comes to see me", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no one", "OTHERS"),
+    ],
+)
+def test_nobody_is_no_company(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected

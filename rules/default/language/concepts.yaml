@@ -246,6 +246,7 @@ concepts:
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
+  NOBODY: {is_a: PERSON, description: "Nobody, no one: no company (a yes to feeling lonely)."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
   EXCUSE: {description: "Busy, my hands are full: a polite no to a request."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}

@@ -55,7 +55,7 @@ relevance:
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
-    LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
+    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
     PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
@@ -301,9 +301,10 @@ words:
   WE:
     -: [we, us, ourselves]
   IT:
-    -: [it, this, that, everything, something, everyone, nobody, him, them, there, things,
+    -: [it, this, that, everything, something, everyone, him, them, there, things,
         weather's]
     OTHER-PERSON: [he, she, they, somebody, someone]
+    NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
     ROBOT: [you, yourself, ya, u]
   POSS:
