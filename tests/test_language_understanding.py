@@ -364,3 +364,20 @@ def test_negated_comparatives_of_wellbeing_are_comfort(
 )
 def test_nobody_is_no_company(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "I like being on my own", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I don't mind being alone", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I enjoy my own company", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I've got the telly for company", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I miss having company", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I like being warm", "NEGATIVE"),
+    ],
+)
+def test_being_at_ease_in_a_state_is_not_suffering_it(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -199,6 +199,11 @@ rewrites:
   "what are you up to": "what are you doing"
   "do not let me forget": "remind me"
   "let us": ""
+  # liking or not minding a state is being at ease in it ("I like being on my own")
+  "like being": "am happy"
+  "love being": "am happy"
+  "enjoy being": "am happy"
+  "do not mind being": "am happy"
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "is feeling": "feels"
@@ -569,6 +574,7 @@ words:
     FOOT: [foot, feet, leg, legs, toes]
     ABDOMEN: [tummy, belly, stomach, abdomen, tum]
     MORNING: [breakfast time]
+    COMPANY: ["my own company", "own company", "for company"]
   VERB:
     DO: [do, does, did, done, doing, make, manage, handle, makes, manages]
     TRY: [try, tried, attempt, tries]
