@@ -381,3 +381,21 @@ def test_being_at_ease_in_a_state_is_not_suffering_it(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/PAIN", "the tablets helped", "OTHERS"),
+        ("QUESTION/PAIN", "when is the doctor coming", "OTHERS"),
+        ("QUESTION/PAIN", "can I have a painkiller", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "can you get me a painkiller", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "could you bring me my tablets", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "I need my pills", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "could you get me a blanket", "AFFIRMATIVE"),
+    ],
+)
+def test_asking_for_medicine_presupposes_pain_talking_of_it_does_not(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

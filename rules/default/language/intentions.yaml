@@ -150,7 +150,7 @@ intentions:
   STATE-PAIN:
     description: Being in pain somewhere.
     concepts: [PAIN, "*"]
-    match: [{key: PAIN}]
+    match: [{key: PAIN}, {shape: desire, object: HEALTH}, {key: GIVE, object: HEALTH}]
     weight: 3
     examples: ["it hurts", "my back hurts", "I have a pain in my knee", "ouch",
                "my legs are sore", "I'm in pain", "I have a toothache", "my hip aches",

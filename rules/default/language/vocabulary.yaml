@@ -56,7 +56,7 @@ relevance:
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
-    PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
+    PAIN: {affirmative: [ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
     TOUCH: {affirmative: [TOUCH]}
@@ -68,7 +68,7 @@ relevance:
     QUESTION/LIKE/MUSIC:
       relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG]}}
     QUESTION/PAIN:
-      relations: {PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT, NOTHING]}}
+      relations: {PAIN: {affirmative: [ILL], negative: [COMFORT, NOTHING]}}
 rewrites:
   "won't": "will not"
   "wont": "will not"
@@ -109,6 +109,11 @@ rewrites:
   "can i have one": "yes please"
   "may i have one": "yes please"
   "could i have": "i want"
+  "can you get me": "i want"
+  "could you get me": "i want"
+  "would you get me": "i want"
+  "will you get me": "i want"
+  "get me": "i want"
   "can i have": "i want"
   "may i have": "i want"
   "could i get": "i want"
