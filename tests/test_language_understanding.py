@@ -399,3 +399,18 @@ def test_asking_for_medicine_presupposes_pain_talking_of_it_does_not(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "the pain's gone",
+        "it's stopped hurting",
+        "the pain went away",
+        "my headache has gone",
+        "no, the pain has eased off now",
+        "my back has stopped aching",
+    ],
+)
+def test_a_pain_that_has_gone_is_no_pain(kb: KnowledgeBase, text: str) -> None:
+    assert _answer(kb, "QUESTION/PAIN", text)[0] == "NEGATIVE"
