@@ -498,9 +498,12 @@ words:
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy"]
-    PAIN: [sore, painful, aching, achy, hurting, ouch, ow]
+    PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
+           stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
+           "bothering me", "killing me"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
-          "not well", terrible, awful, horrible, rough, crappy, lousy]
+          "not well", terrible, awful, horrible, rough, crappy, lousy,
+          "upset stomach", "upset tummy", "tummy is upset", "stomach is upset", "dodgy tummy"]
     FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
            grand, "right as rain", "pain free", alright, okay, ok,
            "never felt better", "never been better", "never better", "could not be better",
