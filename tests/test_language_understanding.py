@@ -414,3 +414,21 @@ def test_asking_for_medicine_presupposes_pain_talking_of_it_does_not(
 )
 def test_a_pain_that_has_gone_is_no_pain(kb: KnowledgeBase, text: str) -> None:
     assert _answer(kb, "QUESTION/PAIN", text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/PAIN", "my back's been giving me gyp", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "it's been hurting since yesterday", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "I've been better", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's been cold all day", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I've been warm since the heating came on", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it was cold yesterday", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "I had been cold", "OTHERS"),
+    ],
+)
+def test_the_present_perfect_goes_on_now(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -243,6 +243,13 @@ rewrites:
   "love being": "am happy"
   "enjoy being": "am happy"
   "do not mind being": "am happy"
+  # the present perfect goes on now ("it's been cold all day"); "I've been better" is a complaint
+  "have been better": "am not great"
+  "has been better": "is not great"
+  "is been better": "is not great"
+  "have been": "am now"
+  "has been": "is now"
+  "is been": "is now"
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "is feeling": "feels"
