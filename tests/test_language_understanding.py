@@ -432,3 +432,18 @@ def test_the_present_perfect_goes_on_now(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/SLEEPY", "I only just got up", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "not really, I just woke up", "NEGATIVE"),
+        ("QUESTION/TIRED", "no, I've only just got up", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I got up", "OTHERS"),
+    ],
+)
+def test_having_just_got_up_is_not_sleepy(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -252,6 +252,7 @@ concepts:
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
   COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
+  AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}
   COMPANY: {description: "Having people around: not lonely."}
   NEED-WARMTH: {description: "Heating, a blanket, closing the window: presupposes feeling cold."}
   NEED-COOLING: {description: "A fan, opening the window: presupposes feeling hot."}

@@ -53,8 +53,8 @@ relevance:
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
-    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
-    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
+    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, AWAKE, COMFORT]}
+    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, AWAKE, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
     PAIN: {affirmative: [ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
@@ -673,3 +673,4 @@ words:
     OUTING: ["went out", "went shopping", "go shopping"]
     BE-QUIET: [hush, shush, shh, "be quiet", "keep quiet", "keep it down", "quiet down",
                "shut up"]
+    AWAKE: ["got up", "woke up", "just got up", "just woke up", "up and about"]
