@@ -447,3 +447,21 @@ def test_having_just_got_up_is_not_sleepy(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "only dark chocolate", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love white chocolate", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not the dark ones", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "too rich for me", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no, too sweet for me", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "too noisy", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "ooh yum", "AFFIRMATIVE"),
+    ],
+)
+def test_kinds_and_excesses_of_what_is_offered(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -12,7 +12,8 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very
   lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
-  dearie, duck, lovey, ducky, totally, awfully, terribly, outside, here, up, out, over, by, as,
+  dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
+  here, up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten]
 markers:
@@ -250,6 +251,12 @@ rewrites:
   "have been": "am now"
   "has been": "is now"
   "is been": "is now"
+  # too much of a quality is not liked ("too sweet for me")
+  "too sweet": "not for me"
+  "too rich": "not for me"
+  "too sugary": "not for me"
+  "too sickly": "not for me"
+  "too noisy": "not for me"
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "is feeling": "feels"
@@ -352,7 +359,7 @@ words:
   WE:
     -: [we, us, ourselves]
   IT:
-    -: [it, this, that, everything, something, everyone, him, them, there, things,
+    -: [it, this, that, everything, something, everyone, him, them, there, things, ones,
         weather's]
     OTHER-PERSON: [he, she, they, somebody, someone]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
@@ -405,7 +412,7 @@ words:
                   "i should say so", "i should think so", "i would say so", "you could say that",
                   "i will say",
                   "i suppose so", "i guess so", "if you like", "if you want", "if you must",
-                  "if i must"]
+                  "if i must", yum, yummy, "yum yum"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
