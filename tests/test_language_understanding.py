@@ -465,3 +465,17 @@ def test_kinds_and_excesses_of_what_is_offered(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/HOT", "I'm baking in here", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it's like an oven", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm baking", "NEGATIVE"),
+    ],
+)
+def test_cooking_in_here_is_heat_baking_alone_is_busy(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -497,7 +497,8 @@ words:
            "chilled to the bone", bitter, "like ice"]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
-          stuffy, melting, stifling, "sweating buckets"]
+          stuffy, melting, stifling, "sweating buckets",
+          "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna"]
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm"]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out"]
