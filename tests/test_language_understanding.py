@@ -479,3 +479,18 @@ def test_cooking_in_here_is_heat_baking_alone_is_busy(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "I've not long eaten",
+        "I had my breakfast",
+        "I've already eaten",
+        "I've had a snack",
+        "I've lost my appetite",
+        "no appetite",
+    ],
+)
+def test_having_eaten_or_no_appetite_is_not_hungry(kb: KnowledgeBase, text: str) -> None:
+    assert _answer(kb, "QUESTION/HUNGRY", text)[0] == "NEGATIVE"

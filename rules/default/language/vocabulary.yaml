@@ -509,7 +509,8 @@ words:
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling"]
-    FULL: [full, stuffed, "full up", satisfied]
+    FULL: [full, stuffed, "full up", satisfied,
+           "lost my appetite", "off my food", "gone off my food", "no appetite"]
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy"]
@@ -648,7 +649,10 @@ words:
           "having my supper", "having lunch", "having dinner", "having breakfast",
           "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
-          "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty"]
+          "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty",
+          "had my breakfast", "had my dinner", "had my supper", "had supper", "had a snack",
+          "had something to eat", "had a bite", "already eaten", "eaten already",
+          "not long eaten", "had a sandwich", "had my meal", "had a meal"]
     DRINK: [drink, drank, drinking, drinks]
     SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
     GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
