@@ -494,3 +494,20 @@ def test_cooking_in_here_is_heat_baking_alone_is_busy(
 )
 def test_having_eaten_or_no_appetite_is_not_hungry(kb: KnowledgeBase, text: str) -> None:
     assert _answer(kb, "QUESTION/HUNGRY", text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("yeh", "AFFIRMATIVE"),
+        ("yess", "AFFIRMATIVE"),
+        ("mm hm", "AFFIRMATIVE"),
+        ("mmhmm", "AFFIRMATIVE"),
+        ("nooo", "NEGATIVE"),
+        ("naw", "NEGATIVE"),
+        ("nuh uh", "NEGATIVE"),
+        ("nooo im fine", "NEGATIVE"),
+    ],
+)
+def test_spoken_spellings_of_yes_and_no(kb: KnowledgeBase, text: str, expected: str) -> None:
+    assert _answer(kb, "QUESTION/TEMPERATURE/COLD", text)[0] == expected

@@ -412,7 +412,8 @@ words:
                   "i should say so", "i should think so", "i would say so", "you could say that",
                   "i will say",
                   "i suppose so", "i guess so", "if you like", "if you want", "if you must",
-                  "if i must", yum, yummy, "yum yum"]
+                  "if i must", yum, yummy, "yum yum",
+                  yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
@@ -433,7 +434,8 @@ words:
                "not a fan", "not a big fan", "not much of a fan", "not really a fan",
                "i would not say so", "i would not say that", "i doubt it", "far from it",
                "not in the slightest",
-               "not likely", hardly, "i should think not", "i should hope not"]
+               "not likely", hardly, "i should think not", "i should hope not",
+               noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
