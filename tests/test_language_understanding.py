@@ -511,3 +511,32 @@ def test_having_eaten_or_no_appetite_is_not_hungry(kb: KnowledgeBase, text: str)
 )
 def test_spoken_spellings_of_yes_and_no(kb: KnowledgeBase, text: str, expected: str) -> None:
     assert _answer(kb, "QUESTION/TEMPERATURE/COLD", text)[0] == expected
+
+
+NON_ENGLISH = [
+    "ja",
+    "nein",
+    "bitte",
+    "Ja, bitte",
+    "Nein danke",
+    "ja gerne",
+    "Mir ist kalt",
+    "oui",
+    "non merci",
+    "J'ai froid",
+    "sí, un poco",
+    "Tengo frío",
+    "no grazie",
+    "ho fame",
+    "はい",
+    "いいえ",
+    "寒い",
+    "ik heb het koud",
+]
+
+
+@pytest.mark.parametrize("text", NON_ENGLISH)
+def test_other_languages_are_never_a_confident_yes_or_no(kb: KnowledgeBase, text: str) -> None:
+    for question in kb.questions:
+        got, confidence = _answer(kb, question, text)
+        assert got not in ("AFFIRMATIVE", "NEGATIVE") or confidence < 0.8, (question, got)

@@ -458,6 +458,9 @@ words:
                "that is not right", "i disagree", nonsense, rubbish]
     OFFER: ["here you go", "here you are", "there you go", "here it is"]
   SOCIAL:
+    # common words of other languages one edit from an English word ("bitte" / "bitter"):
+    # known, so spelling correction does not turn them into English; they mean nothing here
+    -: [bitte]
     GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
                "hello there", yo]
     MORNING: ["good morning", morning]
@@ -496,7 +499,7 @@ words:
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
-           "chilled to the bone", bitter, "like ice"]
+           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
