@@ -540,3 +540,19 @@ def test_other_languages_are_never_a_confident_yes_or_no(kb: KnowledgeBase, text
     for question in kb.questions:
         got, confidence = _answer(kb, question, text)
         assert got not in ("AFFIRMATIVE", "NEGATIVE") or confidence < 0.8, (question, got)
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "I love zorbleberries", "OTHERS"),
+        ("QUESTION/LIKE/MUSIC", "I like quibbling", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't like blorps", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love them", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I like chocolate ice cream", "AFFIRMATIVE"),
+    ],
+)
+def test_liking_something_unknown_is_not_liking_the_topic(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

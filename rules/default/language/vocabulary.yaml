@@ -43,7 +43,7 @@ relevance:
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
   hedges: [HEDGE]
-  incomplete: [short]          # "I am ..." with words nobody knows after it answers nothing
+  incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
   others_answer: false
