@@ -556,3 +556,20 @@ def test_liking_something_unknown_is_not_liking_the_topic(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "I love toffee", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love ice cream", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love sweets", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no, I don't like sweet things", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "I'd like a hot chocolate", "OTHERS"),
+        ("QUESTION/HUNGRY", "could I have some toast", "AFFIRMATIVE"),
+    ],
+)
+def test_other_foods_are_other_things(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

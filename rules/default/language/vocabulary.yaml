@@ -585,10 +585,18 @@ words:
     FOOD: [food, lunch, dinner, breakfast, supper, meal, snack, soup, rice, bread, sushi,
            curry, fish, meat, chicken, fruit, apple, apples, banana, bananas, vegetables,
            noodles, pasta, sandwich, cake, cakes, biscuits, cookies, pie, eggs, egg, stew,
-           porridge, cereal, salad, potatoes, cheese, pizza]
+           porridge, cereal, salad, potatoes, cheese, pizza,
+           toast, jam, nuts, crisps, biscuit, cookie, scone, scones, bacon, sausage, sausages,
+           beans, ham, tuna, yoghurt, yogurt, custard, strawberries, strawberry, grapes, orange,
+           oranges, pear, pears, peas, carrots, chips, fries, burger, crumpet, crumpets, muffin,
+           muffins, pancakes, marmalade, crackers, peanuts, raisins, omelette, popcorn, toffee,
+           toffees, fudge, jelly, trifle, mints, liquorice, licorice, caramel, caramels,
+           marshmallows, "ice cream", dessert, pudding]
     CHOCOLATE: [chocolate, chocolates]
-    SWEETS: [sweets, candy, "ice cream", dessert, pudding]
-    BEVERAGE: [beer, wine, water, juice, tea, coffee, milk, cuppa, "cup of tea"]
+    SWEETS: [sweets, candy, "sweet things", "something sweet"]
+    BEVERAGE: [beer, wine, water, juice, tea, coffee, milk, cuppa, "cup of tea",
+               cocoa, squash, lemonade, "hot chocolate", "cup of cocoa", "hot drink",
+               "cold drink"]
     FAMILY: [family, daughter, son, grandson, granddaughter, grandchildren, grandkids,
              children, kids, husband, wife, sister, brother, mother, father, mum, mom, dad,
              niece, nephew, cousin, "son in law", "daughter in law", grandchild, baby,
