@@ -573,3 +573,18 @@ def test_other_foods_are_other_things(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("I love Elvis", "AFFIRMATIVE"),
+        ("I like a bit of Mozart", "AFFIRMATIVE"),
+        ("I love a good sing-song", "AFFIRMATIVE"),
+        ("I don't like pop", "NEGATIVE"),
+    ],
+)
+def test_kinds_of_music_answer_the_music_question(
+    kb: KnowledgeBase, text: str, expected: str
+) -> None:
+    assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == expected

@@ -626,7 +626,11 @@ words:
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
     MUSIC: [music, tune, tunes, piano, guitar, concert, jazz, classical, opera, choir, dance,
-            dancing, beatles, sinatra]
+            dancing, beatles, sinatra,
+            elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
+            "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
+            soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
+            karaoke, orchestra, violin, band, bands, "the oldies"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
     JOKE: [joke, jokes, "something funny", riddle, laugh]
