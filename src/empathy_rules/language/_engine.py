@@ -49,6 +49,7 @@ _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never func
 _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
+_DISTANCE_TABLE = 5_000  # concepts up to which is-a distances are tabled when built
 _NOTHING = "NOTHING"
 
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
@@ -405,6 +406,13 @@ class Engine:
             for word in (*self._entries, *self._markers, *self._fillers)
             if word
         }
+        # is-a distances of every concept, when that stays small (the hierarchy's depth times
+        # its size); else computed per clause
+        self._distance = (
+            {c: _distances(concepts, c) for c in concepts.concepts}
+            if len(concepts.concepts) <= _DISTANCE_TABLE
+            else None
+        )
         # every word of the vocabulary as found in a text → its pieces (see _pieces)
         self._raw_words: dict[str, _Raw] = {
             word: self._pieces(word)
@@ -741,14 +749,23 @@ class Engine:
         table[memo_key] = result
         return result
 
+    def _distances(self, concept: str) -> dict[str, int]:
+        """Each ancestor of ``concept`` and its is-a distance (precomputed when the hierarchy
+        is small; never change the dict returned)."""
+        if self._distance is not None:
+            found = self._distance.get(concept)
+            if found is not None:
+                return found
+        return _distances(self._concepts, concept)
+
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
         """Score every applicable rule: key 100, subject 105, object 60, shape 50, negation 5
         (minus is-a distances and the object's position); the best wins, the earlier on a tie."""
-        key_dist = _distances(self._concepts, key) if key is not None else {}
-        subj_dist = _distances(self._concepts, subj) if subj is not None else {}
-        obj_dists = [_distances(self._concepts, o) or {o: 0} for o in objs]
+        key_dist = self._distances(key) if key is not None else {}
+        subj_dist = self._distances(subj) if subj is not None else {}
+        obj_dists = [self._distances(o) or {o: 0} for o in objs]
         best: tuple[int, int, str, bool] | None = None
         empty: tuple[tuple[MatchRule, str], ...] = ()
         pools = [self._by_key.get(anc, empty) for anc in key_dist]
@@ -854,6 +871,8 @@ class Engine:
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
         """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
+        if not tokens.markers:
+            return [(0, len(tokens.categories), False, ())] if tokens.categories else []
         bounds: list[tuple[int, int, bool, tuple[tuple[int, str], ...]]] = []
         start = 0
         contrast = False
@@ -1022,6 +1041,8 @@ def _attached(
 ) -> tuple[str, ...]:
     """The markers standing in ``clause``: inside its span, else right after its end when no
     clause starts there ("I was cold yesterday")."""
+    if not markers:
+        return ()
     lo, hi = clause[5], clause[6]
     starts = {c[5] for c in clauses}
     return tuple(
