@@ -25,8 +25,7 @@ corrected spellings, hedges and clauses that disagree all lower it. A question w
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
 
@@ -48,12 +47,12 @@ _NONE: frozenset[str] = frozenset()
 _MIN_COVERAGE = 0.4  # fewer known words than this: not understood (another language, noise)
 
 
-@dataclass(frozen=True)
-class Answer:
+class Answer(NamedTuple):
     """MATCH's answer attribute C_u1 with its confidence and the clause that decided it.
 
     ``clause`` indexes :attr:`Meaning.clauses` (None: no clause decided); ``reason`` says
     in a few words why (``topic``, ``yes/no``, ``others``, ``nothing``, ``not understood``).
+    A per-turn record: an immutable named tuple.
     """
 
     attribute: AnswerAttribute
