@@ -32,7 +32,6 @@ from empathy_rules.language._model import (
     SLOT,
     ClauseMeaning,
     Intention,
-    MatchRule,
     Meaning,
     Vocabulary,
 )
@@ -288,7 +287,13 @@ def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     return next(iter(found)) if len(found) == 1 else None
 
 
-_RuleTable = dict[str | None, tuple[tuple[MatchRule, str], ...]]
+_Rule = tuple[
+    frozenset[str] | None, str | None, str | None, str | None, bool | None, int, int, str, bool
+]
+"""A match rule compiled for scoring: (shapes, key, object, subject, negated, its fixed score
+— shape 50, negation 5 —, its intention's order (earlier is higher), the intention, whether it
+absorbs the negation)."""
+_RuleTable = dict[str | None, tuple[_Rule, ...]]
 
 
 def _rule_tables(
@@ -296,10 +301,14 @@ def _rule_tables(
 ) -> tuple[_RuleTable, _RuleTable, _RuleTable, _RuleTable]:
     """Each match rule indexed once, by the first of key, subject, object it names, else by
     each of its shapes (None: any shape): a clause looks up only what it could match."""
-    tables: tuple[dict[str | None, list[tuple[MatchRule, str]]], ...] = ({}, {}, {}, {})
-    for iid, intention in intentions.items():
+    tables: tuple[dict[str | None, list[_Rule]], ...] = ({}, {}, {}, {})
+    for order, (iid, intention) in enumerate(intentions.items()):
         for rule in intention.match:
-            item = (rule, iid)
+            fixed = (50 if rule.shape is not None else 0) + (5 if rule.negated is not None else 0)
+            item: _Rule = (
+                rule.shape, rule.key, rule.object, rule.subject, rule.negated, fixed, -order,
+                iid, bool(rule.negated),
+            )  # fmt: skip
             if rule.key is not None:
                 tables[0].setdefault(rule.key, []).append(item)
             elif rule.subject is not None:
@@ -394,7 +403,6 @@ class Engine:
         self._choose = dict(vocabulary.choose)
         self._concepts = concepts
         self.intentions = dict(intentions)
-        self._order = {iid: n for n, iid in enumerate(intentions)}
         self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
         relevance = vocabulary.relevance
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
@@ -767,42 +775,37 @@ class Engine:
         subj_dist = self._distances(subj) if subj is not None else {}
         obj_dists = [self._distances(o) or {o: 0} for o in objs]
         best: tuple[int, int, str, bool] | None = None
-        empty: tuple[tuple[MatchRule, str], ...] = ()
+        empty: tuple[_Rule, ...] = ()
         pools = [self._by_key.get(anc, empty) for anc in key_dist]
         pools.extend(self._by_subject.get(anc, empty) for anc in subj_dist)
         pools.extend(self._by_object.get(anc, empty) for d in obj_dists for anc in d)
         pools.append(self._by_shape.get(shape, empty))
         pools.append(self._by_shape.get(None, empty))
         for pool in pools:
-            for rule, iid in pool:
-                if rule.shape is not None and shape not in rule.shape:
+            for shapes, r_key, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
+                if shapes is not None and shape not in shapes:
                     continue
-                if rule.negated is not None and rule.negated != negated:
+                if r_neg is not None and r_neg != negated:
                     continue
-                score = 0
-                if rule.key is not None:
-                    score += 100 - key_dist[rule.key]
-                if rule.object is not None:
-                    found = [
-                        d[rule.object] + position
-                        for position, d in enumerate(obj_dists)
-                        if rule.object in d
-                    ]
-                    if not found:
+                score = fixed
+                if r_key is not None:
+                    score += 100 - key_dist[r_key]
+                if r_obj is not None:
+                    low = -1  # the nearest object's is-a distance plus its position
+                    for position, dist in enumerate(obj_dists):
+                        found = dist.get(r_obj)
+                        if found is not None and (low < 0 or found + position < low):
+                            low = found + position
+                    if low < 0:
                         continue
-                    score += 60 - min(found)
-                if rule.subject is not None:
-                    distance = subj_dist.get(rule.subject)
+                    score += 60 - low
+                if r_subj is not None:
+                    distance = subj_dist.get(r_subj)
                     if distance is None:
                         continue
                     score += 105 - distance
-                if rule.shape is not None:
-                    score += 50
-                if rule.negated is not None:
-                    score += 5
-                order = -self._order[iid]
-                if best is None or (score, order) > (best[0], best[1]):
-                    best = (score, order, iid, bool(rule.negated))
+                if best is None or score > best[0] or (score == best[0] and order > best[1]):
+                    best = (score, order, iid, absorbs)
         if best is None:
             return None, False
         return best[2], best[3]
