@@ -248,3 +248,136 @@ def test_preferring_something_else_is_not_acceptance(
 def test_someone_else_adoring_something_does_not_answer(kb: KnowledgeBase) -> None:
     for text in ("my grandson adores chocolate", "my wife detests chocolate"):
         assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/HUNGRY", "I've had plenty", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "no, I've had enough thanks", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I've eaten plenty", "NEGATIVE"),
+    ],
+)
+def test_having_had_enough_is_not_hungry(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "I don't think I'm cold"),
+        ("QUESTION/TEMPERATURE/COLD", "i dont think its cold"),
+        ("QUESTION/TEMPERATURE/COLD", "I wouldn't say that it's cold"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't think I like them"),
+        ("QUESTION/PAIN", "I don't believe it hurts"),
+        ("QUESTION/PAIN", "I don't think I have any pain"),
+        ("QUESTION/TIRED", "I wouldn't say I'm tired"),
+    ],
+)
+def test_a_negated_thought_negates_what_is_thought(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "hardly", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm hardly cold", "NEGATIVE"),
+        ("QUESTION/TIRED", "far from it", "NEGATIVE"),
+        ("QUESTION/PAIN", "I doubt it", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I doubt I'm cold", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "not in the slightest", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I should think not", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I should say so", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'd say so", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "you could say that", "AFFIRMATIVE"),
+    ],
+)
+def test_idioms_that_answer_yes_or_no(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "in a bit"),
+        ("REQUEST/HOLD/HAND", "hang on a sec"),
+        ("REQUEST/PAT/ABDOMEN", "just a sec, love"),
+        ("REQUEST/TOUCH/FOOT", "when I've finished"),
+        ("REQUEST/SHAKE-HANDS/ARM", "maybe tomorrow"),
+        ("QUESTION/HUNGRY", "not yet, in a bit"),
+        ("REQUEST/TOUCH/HEAD", "get someone else to do it"),
+    ],
+)
+def test_postponing_or_passing_on_a_request_declines_it(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "I suppose so"),
+        ("REQUEST/HOLD/HAND", "I guess so, dear"),
+        ("REQUEST/PAT/ABDOMEN", "if you like"),
+        ("REQUEST/TOUCH/FOOT", "oh, if I must"),
+        ("REQUEST/TOUCH/HEAD", "you poor love"),
+        ("REQUEST/PAT/ABDOMEN", "aw, poor you"),
+    ],
+)
+def test_reluctant_or_sympathetic_acceptance(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "AFFIRMATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/PAIN", "never felt better"),
+        ("QUESTION/TIRED", "I've never been better"),
+        ("QUESTION/PAIN", "couldn't be better"),
+        ("QUESTION/PAIN", "can't complain"),
+        ("QUESTION/TIRED", "mustn't grumble"),
+    ],
+)
+def test_negated_comparatives_of_wellbeing_are_comfort(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "no one visits", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "nobody ever calls", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I've got no one", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "yes, no-one comes to see me", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no one", "OTHERS"),
+    ],
+)
+def test_nobody_is_no_company(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "I like being on my own", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I don't mind being alone", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I enjoy my own company", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I've got the telly for company", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I miss having company", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I like being warm", "NEGATIVE"),
+    ],
+)
+def test_being_at_ease_in_a_state_is_not_suffering_it(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -55,7 +55,7 @@ relevance:
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
-    LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
+    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
     PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
@@ -89,6 +89,7 @@ rewrites:
   "havent": "have not"
   "hasnt": "has not"
   "im": "i am"
+  "its": "it is"          # speech recognition drops the apostrophe; the possessive is rare
   "ive": "i have"
   "youre": "you are"
   "thats": "that is"
@@ -115,6 +116,52 @@ rewrites:
   "would you like": "do you like"
   "i would love to": "i will"
   "i would love": "i want"
+  # negation raised over a thought or a saying: "I don't think I'm cold" is "I'm not cold"
+  "i do not think i am": "i am not"
+  "i do not think it is": "it is not"
+  "i do not think i have": "i do not have"
+  "i do not think i": "i do not"
+  "i do not think it": "it does not"
+  "i do not think that i am": "i am not"
+  "i do not think that it is": "it is not"
+  "i do not think that i have": "i do not have"
+  "i do not think that i": "i do not"
+  "i do not think that it": "it does not"
+  "i do not believe i am": "i am not"
+  "i do not believe it is": "it is not"
+  "i do not believe i have": "i do not have"
+  "i do not believe i": "i do not"
+  "i do not believe it": "it does not"
+  "i do not believe that i am": "i am not"
+  "i do not believe that it is": "it is not"
+  "i do not believe that i have": "i do not have"
+  "i do not believe that i": "i do not"
+  "i do not believe that it": "it does not"
+  "i would not say i am": "i am not"
+  "i would not say it is": "it is not"
+  "i would not say i have": "i do not have"
+  "i would not say i": "i do not"
+  "i would not say it": "it does not"
+  "i would not say that i am": "i am not"
+  "i would not say that it is": "it is not"
+  "i would not say that i have": "i do not have"
+  "i would not say that i": "i do not"
+  "i would not say that it": "it does not"
+  "i would not have said i am": "i am not"
+  "i would not have said it is": "it is not"
+  "i would not have said i have": "i do not have"
+  "i would not have said i": "i do not"
+  "i would not have said it": "it does not"
+  "i would not have said that i am": "i am not"
+  "i would not have said that it is": "it is not"
+  "i would not have said that i have": "i do not have"
+  "i would not have said that i": "i do not"
+  "i would not have said that it": "it does not"
+  "i doubt i am": "i am not"
+  "i doubt it is": "it is not"
+  "i doubt that i am": "i am not"
+  "i doubt that it is": "it is not"
+  "i doubt i": "i do not"
   "i would rather not": "i do not want to"
   "i would rather": "i prefer"
   "i would prefer not": "i do not want to"
@@ -152,6 +199,11 @@ rewrites:
   "what are you up to": "what are you doing"
   "do not let me forget": "remind me"
   "let us": ""
+  # liking or not minding a state is being at ease in it ("I like being on my own")
+  "like being": "am happy"
+  "love being": "am happy"
+  "enjoy being": "am happy"
+  "do not mind being": "am happy"
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "is feeling": "feels"
@@ -236,6 +288,9 @@ choose:
     - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
        next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
     - {category: NOT}
+  hardly:
+    - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
+    - {category: NOT}
   never:
     - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
     - {category: NOT}
@@ -251,13 +306,14 @@ words:
   WE:
     -: [we, us, ourselves]
   IT:
-    -: [it, this, that, everything, something, everyone, nobody, him, them, there, things,
+    -: [it, this, that, everything, something, everyone, him, them, there, things,
         weather's]
     OTHER-PERSON: [he, she, they, somebody, someone]
+    NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
     ROBOT: [you, yourself, ya, u]
   POSS:
-    -: [my, your, our, its]
+    -: [my, your, our]
     OTHER-PERSON: [his, her, their]
   BE:
     -: [am, is, are, be, being, seem, seems, look, looks, sound, sounds,
@@ -277,7 +333,7 @@ words:
   DO:
     -: [do, does, did]
   NOT:
-    -: [not, never, "no"]
+    -: [not, never, "no", hardly]
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
@@ -299,14 +355,19 @@ words:
                   mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
                   "who does not", "sure thing", "sure is", "sure am", "sure do", yes-yes,
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
-                  "sounds lovely", "that sounds nice"]
+                  "sounds lovely", "that sounds nice",
+                  "i should say so", "i should think so", "i would say so", "you could say that",
+                  "i will say",
+                  "i suppose so", "i guess so", "if you like", "if you want", "if you must",
+                  "if i must"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
                  "fine by me", "put it there", "alright then", "okay then", "course",
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
-                 "let us do it", "why not let us"]
+                 "let us do it", "why not let us",
+                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -316,15 +377,24 @@ words:
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
                "not this time", never, not,
-               "not a fan", "not a big fan", "not much of a fan", "not really a fan"]
+               "not a fan", "not a big fan", "not much of a fan", "not really a fan",
+               "i would not say so", "i would not say that", "i doubt it", "far from it",
+               "not in the slightest",
+               "not likely", hardly, "i should think not", "i should hope not"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
     LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
-            "wait a moment", "some other time"]
+            "wait a moment", "some other time",
+            "in a bit", "in a little bit", "in a while", "in a little while", "in a moment",
+            "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
+            "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
+            "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
+            "once i have finished", "when i am done", "after my programme", "after this"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
-             "not a chance", "can not reach", "can not bend down", "ask someone else"]
+             "not a chance", "can not reach", "can not bend down", "ask someone else",
+             "get someone else", "someone else can do it"]
     NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
               "nothing to say", "no answer", "nothing really"]
     AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
@@ -393,7 +463,9 @@ words:
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy]
     FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
-           grand, "right as rain", "pain free", alright, okay, ok]
+           grand, "right as rain", "pain free", alright, okay, ok,
+           "never felt better", "never been better", "never better", "could not be better",
+           "can not complain", "must not grumble", "could be worse", "never felt so good"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
@@ -409,7 +481,8 @@ words:
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
-    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
+    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+           cozy, content, serene,
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
@@ -501,6 +574,7 @@ words:
     FOOT: [foot, feet, leg, legs, toes]
     ABDOMEN: [tummy, belly, stomach, abdomen, tum]
     MORNING: [breakfast time]
+    COMPANY: ["my own company", "own company", "for company"]
   VERB:
     DO: [do, does, did, done, doing, make, manage, handle, makes, manages]
     TRY: [try, tried, attempt, tries]
@@ -513,9 +587,11 @@ words:
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
            "dropped by", comes, visits]
     EAT: [eat, eating, munch, "a bite to eat", eats,
-          "having my tea", "having my lunch", "having my dinner", "having my breakfast", "having my supper", "having lunch", "having dinner", "having breakfast", "having my tea now"]
+          "having my tea", "having my lunch", "having my dinner", "having my breakfast",
+          "having my supper", "having lunch", "having dinner", "having breakfast",
+          "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
-          "had my lunch"]
+          "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty"]
     DRINK: [drink, drank, drinking, drinks]
     SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
     GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
