@@ -1,4 +1,5 @@
-"""Intention accuracy on the labelled corpus: the rules' examples and the held-out file.
+"""Accuracy on the labelled corpora: intentions (the rules' examples, the held-out file) and
+answers (MATCH with relevance on ``answers.tsv`` and the fresh batches ``answers-fresh.tsv``).
 
 Run with ``-rP`` (or ``-s``) to see the accuracy report and its confusion pairs.
 Regenerate ``examples.yaml`` after editing the rules' examples with
@@ -15,10 +16,11 @@ import yaml
 
 import empathy_rules as er
 from empathy_rules import KnowledgeBase
-from empathy_rules.language import language
+from empathy_rules.language import Evaluation, evaluate, language, read_answers
 
 DATA = Path(__file__).parent / "data" / "language"
 HELDOUT_TARGET = 0.90
+ANSWER_FILES = ("answers.tsv", "answers-fresh.tsv")
 
 
 @pytest.fixture(scope="module")
@@ -66,6 +68,41 @@ def test_negation_labels_of_the_heldout_file(kb: KnowledgeBase) -> None:
     labelled = [(t, n) for t, _, n in _rows("heldout.yaml") if n is not None]
     assert labelled
     assert all(kb.meaning(t).negated is n for t, n in labelled)
+
+
+@pytest.fixture(scope="module")
+def answered(kb: KnowledgeBase) -> dict[str, Evaluation]:
+    return {name: evaluate(kb, read_answers(DATA / name)) for name in ANSWER_FILES}
+
+
+@pytest.mark.parametrize(("name", "accuracy"), [("answers.tsv", 0.95), ("answers-fresh.tsv", 0.97)])
+def test_answer_accuracy_and_flips(
+    answered: dict[str, Evaluation], name: str, accuracy: float
+) -> None:
+    """Each answer corpus: accuracy over its bound and at most 0.5% yes/no read as the opposite."""
+    found = answered[name]
+    print(f"\n{name}: {found.accuracy:.2%} accuracy, {found.flip_rate:.2%} yes/no flips")
+    assert found.total >= 800
+    assert found.accuracy >= accuracy
+    assert found.flip_rate <= 0.005
+
+
+def test_confident_answers_are_right_on_every_answer_corpus(
+    answered: dict[str, Evaluation],
+) -> None:
+    """Calibration: of all answers at confidence >= 0.8, at least 97% are right."""
+    bands = [band for found in answered.values() for band in found.calibration]
+    right = sum(c for lo, _, c, _ in bands if lo >= 0.8)
+    total = sum(t for lo, _, _, t in bands if lo >= 0.8)
+    assert total >= 1500
+    assert right / total >= 0.97
+
+
+def test_the_answer_corpora_cover_every_question(
+    kb: KnowledgeBase, answered: dict[str, Evaluation]
+) -> None:
+    for found in answered.values():
+        assert set(found.per_question) == set(kb.questions)
 
 
 def write_examples(kb: KnowledgeBase, path: Path = DATA / "examples.yaml") -> int:
