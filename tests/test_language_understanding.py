@@ -588,3 +588,16 @@ def test_kinds_of_music_answer_the_music_question(
     kb: KnowledgeBase, text: str, expected: str
 ) -> None:
     assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "it's getting colder", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's warmer today", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it's cooler now", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "I'm getting sleepier", "AFFIRMATIVE"),
+    ],
+)
+def test_comparatives_of_states(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected

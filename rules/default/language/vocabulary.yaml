@@ -499,26 +499,30 @@ words:
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
-           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly]
+           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
+           colder, chillier, cooler]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
-          "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna"]
-    WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm"]
+          "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
+          hotter]
+    WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
-            fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out"]
+            fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
+            tireder, wearier]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
              "full of energy", "full of beans", "fit as a fiddle"]
     EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
-             "tummy is rumbling", "stomach is rumbling"]
+             "tummy is rumbling", "stomach is rumbling", hungrier]
     FULL: [full, stuffed, "full up", satisfied,
            "lost my appetite", "off my food", "gone off my food", "no appetite"]
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
-             "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy"]
+             "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
+             sleepier]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me"]
@@ -537,7 +541,7 @@ words:
             chuffed, overjoyed]
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
           "in a bad mood", crying, tearful]
-    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself"]
+    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
     BORED: [bored, boring, dull, "nothing to do", "fed up"]
     WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
