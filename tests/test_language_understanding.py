@@ -601,3 +601,18 @@ def test_kinds_of_music_answer_the_music_question(
 )
 def test_comparatives_of_states(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/SHAKE-HANDS/ARM", "here's my hand", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "give me your hand then", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "let's be friends", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "I'm not shaking hands with a robot", "NEGATIVE"),
+    ],
+)
+def test_offering_a_hand_and_declining_to_shake(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -421,7 +421,9 @@ words:
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
                  "let us do it", "why not let us",
-                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear"]
+                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear",
+                 "give me your hand", "give me your arm", "give me your feet",
+                 "give me your paw", "give them here", "be friends", "let us be friends"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -456,7 +458,8 @@ words:
             "good idea", "fair enough", "i agree", "me too", "same here", precisely]
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish]
-    OFFER: ["here you go", "here you are", "there you go", "here it is"]
+    OFFER: ["here you go", "here you are", "there you go", "here it is",
+            "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
     # common words of other languages one edit from an English word ("bitte" / "bitter"):
     # known, so spelling correction does not turn them into English; they mean nothing here
@@ -661,7 +664,8 @@ words:
             cuddle, hug, squeeze, "hug me",
             touches, holds, rubs, tickles, cuddles, hugs, squeezes]
     STROKE: [stroke, stroking, stroked, pat, patting, caress, strokes, pats]
-    SHAKE-HANDS: ["shake hands", shake, "shake your hand", shakes]
+    SHAKE-HANDS: ["shake hands", shake, "shake your hand", shakes,
+                  shaking, "shaking hands", shook, "shook hands"]
     GIVE: [give, gave, giving, bring, brought, gives, brings]
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
            "dropped by", comes, visits]
