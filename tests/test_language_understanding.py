@@ -616,3 +616,17 @@ def test_offering_a_hand_and_declining_to_shake(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("I don't nap", "NEGATIVE"),
+        ("I never nap in the day", "NEGATIVE"),
+        ("I could nod off", "AFFIRMATIVE"),
+        ("I can't keep my eyes open", "AFFIRMATIVE"),
+        ("I'd like a nap", "AFFIRMATIVE"),
+    ],
+)
+def test_napping_answers_the_nap_question(kb: KnowledgeBase, text: str, expected: str) -> None:
+    assert _answer(kb, "QUESTION/SLEEPY", text)[0] == expected

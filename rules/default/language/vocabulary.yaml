@@ -525,7 +525,9 @@ words:
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
-             sleepier]
+             sleepier,
+             "can not keep my eyes open", "eyes are closing", "nod off", nodding,
+             "dropping off", "drop off"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me"]
@@ -679,7 +681,8 @@ words:
           "had something to eat", "had a bite", "already eaten", "eaten already",
           "not long eaten", "had a sandwich", "had my meal", "had a meal"]
     DRINK: [drink, drank, drinking, drinks]
-    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
+    SLEEP: [sleep, slept, sleeping, dozed, "fell asleep", asleep, sleeps]
+    NEED-REST: [nap, naps, napping, "have a nap", "take a nap", "have a lie down"]
     GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
     WALK: [walk, walked, walking, stroll, strolled, "went for a walk", walks]
     SING: [sing, sang, singing, hum, sings, hums]
