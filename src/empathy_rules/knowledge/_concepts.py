@@ -166,11 +166,35 @@ def compile_concepts(doc: Document, ctx: CompileContext) -> None:
 def link_concepts(ctx: CompileContext) -> None:
     """Check the hierarchy as a whole and publish it as ``ctx.concepts``."""
     entries = {name: d.value for name, d in ctx.section(SECTION).items()}
+    aliases = _aliases(entries, ctx)
+    resolved = _resolve(entries, aliases, ctx)
+    order = _topological(resolved, ctx)
+    ancestors = Ancestors({name: resolved[name].parents for name in order})
+    direct = _direct_contrasts(resolved, ancestors, ctx)
+    _report_common_descendants(resolved, order, direct, ctx)
+    ctx.concepts = ConceptHierarchy(
+        MappingProxyType(resolved),
+        MappingProxyType(aliases),
+        ancestors,
+        MappingProxyType(_inherited(resolved, order, direct)),
+    )
+
+
+_Entry = tuple[Concept, str, str]
+"""A defined concept as compiled from one file: the concept, its file and its name as written."""
+
+
+def _aliases(entries: Mapping[str, _Entry], ctx: CompileContext) -> dict[str, str]:
+    """Every name and synonym → the concept it names (E307 for a synonym taken twice)."""
     aliases: dict[str, str] = {name: name for name in entries}
     for name, (concept, file, raw) in entries.items():
         doc = ctx.document(file)
         for index, synonym in enumerate(concept.synonyms):
-            at = doc.loc("concepts", raw, "synonyms", index) if doc else concept.location
+            at = (
+                doc.loc("concepts", raw, "synonyms", index)
+                if doc
+                else concept.location or SourceLocation(file)
+            )
             owner = aliases.get(synonym)
             if owner is not None and owner != name:
                 ctx.error(
@@ -181,6 +205,13 @@ def link_concepts(ctx: CompileContext) -> None:
                 )
                 continue
             aliases[synonym] = name
+    return aliases
+
+
+def _resolve(
+    entries: Mapping[str, _Entry], aliases: Mapping[str, str], ctx: CompileContext
+) -> dict[str, Concept]:
+    """Each concept with its parents and contrasts resolved to names (E301 for an unknown one)."""
 
     def ref(value: str, file: str, path: tuple[str | int, ...], fallback: Any) -> str | None:
         found = aliases.get(normalise_reference(value))
@@ -216,9 +247,13 @@ def link_concepts(ctx: CompileContext) -> None:
             concept.description,
             concept.location,
         )
+    return resolved
 
-    order = _topological(resolved, ctx)
-    ancestors = Ancestors({name: resolved[name].parents for name in order})
+
+def _direct_contrasts(
+    resolved: Mapping[str, Concept], ancestors: Ancestors, ctx: CompileContext
+) -> dict[str, set[str]]:
+    """The declared contrasts made symmetric (E305 for one with itself or its own line)."""
     direct: dict[str, set[str]] = {name: set() for name in resolved}
     for name, concept in resolved.items():
         for other in concept.contrast:
@@ -233,13 +268,7 @@ def link_concepts(ctx: CompileContext) -> None:
                 continue
             direct[name].add(other)
             direct[other].add(name)
-    _report_common_descendants(resolved, order, direct, ctx)
-    ctx.concepts = ConceptHierarchy(
-        MappingProxyType(resolved),
-        MappingProxyType(aliases),
-        ancestors,
-        MappingProxyType(_inherited(resolved, order, direct)),
-    )
+    return direct
 
 
 class Ancestors(Mapping[str, frozenset[str]]):
