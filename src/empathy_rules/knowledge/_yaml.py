@@ -228,25 +228,9 @@ class _Composer:
                         hint="put each document in a file of its own",
                     )
             elif isinstance(event, yaml.ScalarEvent):
-                self._check_tag(event)
-                if self._expecting_key():
-                    self._take_key(event)
-                else:
-                    value = self._scalar(event)
-                    self._attach(value, 1, event.start_mark)
-                    if event.anchor:
-                        self.anchors[event.anchor] = (value, 1)
+                self._on_scalar(event)
             elif isinstance(event, yaml.AliasEvent):
-                if event.anchor not in self.anchors:
-                    raise self.fail(
-                        event.start_mark,
-                        "E005",
-                        f"alias `*{event.anchor}` refers to no finished anchor",
-                    )
-                if self._expecting_key():
-                    raise self.fail(event.start_mark, "E013", "an alias cannot be a mapping key")
-                value, size = self.anchors[event.anchor]
-                self._attach(value, size, event.start_mark)
+                self._on_alias(event)
             elif isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
                 self._check_tag(event)
                 if self._expecting_key():
@@ -258,6 +242,30 @@ class _Composer:
                 self._open(event)
             elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
                 self._close()
+
+    def _on_scalar(self, event: Any) -> None:
+        """A scalar: the next mapping key, or a value (kept under its anchor, if any)."""
+        self._check_tag(event)
+        if self._expecting_key():
+            self._take_key(event)
+            return
+        value = self._scalar(event)
+        self._attach(value, 1, event.start_mark)
+        if event.anchor:
+            self.anchors[event.anchor] = (value, 1)
+
+    def _on_alias(self, event: Any) -> None:
+        """An alias: the finished anchor's value again, counted at its full size."""
+        if event.anchor not in self.anchors:
+            raise self.fail(
+                event.start_mark,
+                "E005",
+                f"alias `*{event.anchor}` refers to no finished anchor",
+            )
+        if self._expecting_key():
+            raise self.fail(event.start_mark, "E013", "an alias cannot be a mapping key")
+        value, size = self.anchors[event.anchor]
+        self._attach(value, size, event.start_mark)
 
     def _expecting_key(self) -> bool:
         if not self.stack:
