@@ -21,8 +21,6 @@ ALLOWED: dict[str, int] = {
     "cli/_metrics.py::configure": 93,
     "dialogue/_conversation.py::Conversation._decide": 72,
     "dialogue/_conversation.py::Conversation.respond": 68,
-    "experiments/_logs.py::_component": 66,
-    "experiments/_logs.py::read_interaction_logs": 78,
     "experiments/_report.py::_questionnaire": 61,
     "experiments/_study.py::AnovaReport.render": 66,
     "experiments/_study.py::simulate_study": 83,

@@ -104,6 +104,17 @@ def _check_record(record: Any) -> str | None:
     """Why a parsed record is not a valid log record, or None."""
     if not isinstance(record, dict):
         return f"a record is a JSON object, not {type(record).__name__}"
+    reason = _check_common(record)
+    if reason is not None:
+        return reason
+    element = record["element"]
+    if element not in ELEMENTS:
+        return f"unknown element `{element}` (one of {', '.join(ELEMENTS)})"
+    return _ELEMENT_CHECKS[element](record)
+
+
+def _check_common(record: dict[str, Any]) -> str | None:
+    """Why the fields every element carries are wrong, or None."""
     for key, types in _COMMON.items():
         if key not in record:
             return f"missing `{key}`"
@@ -118,30 +129,45 @@ def _check_record(record: Any) -> str | None:
         return f"`component` must be 1 or more, not {record['component']}"
     if not math.isfinite(record["t"]):
         return f"`t` must be finite, not {record['t']}"
-    element = record["element"]
-    if element not in ELEMENTS:
-        return f"unknown element `{element}` (one of {', '.join(ELEMENTS)})"
-    if element == "ROBOT APPROACH" and not isinstance(record.get("speech"), str):
-        return "a ROBOT APPROACH needs `speech` (a string)"
-    if element == "HUMAN REACTION":
-        utterance = record.get("utterance", None)
-        if utterance is not None and not isinstance(utterance, str):
-            return "`utterance` must be a string or null"
-        touches = record.get("touches", [])
-        if not isinstance(touches, list) or not all(
-            isinstance(t, dict) and isinstance(t.get("position"), str) for t in touches
-        ):
-            return "`touches` must be a list of objects with a `position`"
-    if element == "ROBOT RESPONSE":
-        if not isinstance(record.get("reply"), str):
-            return "a ROBOT RESPONSE needs `reply` (a string)"
-        if "answer" not in record or "touch" not in record:
-            return "a ROBOT RESPONSE needs `answer` and `touch` (null when not read)"
-        if record["answer"] is not None and record["answer"] not in ANSWER_ATTRIBUTES:
-            return f"unknown answer attribute {json.dumps(record['answer'])}"
-        if record["touch"] is not None and record["touch"] not in TOUCH_ATTRIBUTES:
-            return f"unknown touch attribute {json.dumps(record['touch'])}"
     return None
+
+
+def _check_approach(record: dict[str, Any]) -> str | None:
+    if not isinstance(record.get("speech"), str):
+        return "a ROBOT APPROACH needs `speech` (a string)"
+    return None
+
+
+def _check_reaction(record: dict[str, Any]) -> str | None:
+    utterance = record.get("utterance")
+    if utterance is not None and not isinstance(utterance, str):
+        return "`utterance` must be a string or null"
+    touches = record.get("touches", [])
+    if not isinstance(touches, list) or not all(
+        isinstance(t, dict) and isinstance(t.get("position"), str) for t in touches
+    ):
+        return "`touches` must be a list of objects with a `position`"
+    return None
+
+
+def _check_response(record: dict[str, Any]) -> str | None:
+    if not isinstance(record.get("reply"), str):
+        return "a ROBOT RESPONSE needs `reply` (a string)"
+    if "answer" not in record or "touch" not in record:
+        return "a ROBOT RESPONSE needs `answer` and `touch` (null when not read)"
+    if record["answer"] is not None and record["answer"] not in ANSWER_ATTRIBUTES:
+        return f"unknown answer attribute {json.dumps(record['answer'])}"
+    if record["touch"] is not None and record["touch"] not in TOUCH_ATTRIBUTES:
+        return f"unknown touch attribute {json.dumps(record['touch'])}"
+    return None
+
+
+_ELEMENT_CHECKS: Mapping[str, Callable[[dict[str, Any]], str | None]] = {
+    "ROBOT APPROACH": _check_approach,
+    "HUMAN REACTION": _check_reaction,
+    "ROBOT RESPONSE": _check_response,
+}
+"""The checks particular to each element, after the common fields passed."""
 
 
 def _lines(text: str) -> Iterable[tuple[int, str, bool]]:
@@ -173,6 +199,22 @@ def read_interaction_logs(
     ROBOT APPROACH (the session ended before the human answered) is always left out and
     listed in ``skipped``.
     """
+    files = _log_files(sources)
+    problems = Problems(skip_bad=skip_bad)
+    grouped = _Records()
+    names: list[str] = []
+    for done, source in enumerate(files, start=1):
+        name, text = open_text(source)
+        names.append(name)
+        grouped.read(name, text, problems)
+        if progress is not None:
+            progress(done, len(files))
+    components = grouped.components(problems)
+    return InteractionLog(tuple(components), tuple(names), tuple(problems.skipped))
+
+
+def _log_files(sources: Source | Iterable[Source]) -> list[Source]:
+    """The sources given, each folder replaced by its ``*.jsonl`` files (in sorted order)."""
     if isinstance(sources, str | os.PathLike) or hasattr(sources, "read"):
         given: list[Source] = [sources]  # type: ignore[list-item]
     else:
@@ -188,14 +230,23 @@ def read_interaction_logs(
             files.append(source)
     if not files:
         raise InputError("no interaction logs given")
-    problems = Problems(skip_bad=skip_bad)
-    groups: dict[tuple[str, int], list[tuple[str, int, dict[str, Any]]]] = {}
-    broken: set[tuple[str, int]] = set()
-    session_order: dict[str, int] = {}
-    names: list[str] = []
-    for done, source in enumerate(files, start=1):
-        name, text = open_text(source)
-        names.append(name)
+    return files
+
+
+_Located = tuple[str, int, dict[str, Any]]
+"""A record with the file and line it was read from."""
+
+
+class _Records:
+    """The valid records of every file read so far, grouped by ``(session, component)``."""
+
+    def __init__(self) -> None:
+        self.groups: dict[tuple[str, int], list[_Located]] = {}
+        self.broken: set[tuple[str, int]] = set()
+        self.session_order: dict[str, int] = {}
+
+    def read(self, name: str, text: str, problems: Problems) -> None:
+        """Check and group every line of one file; a bad record marks its component broken."""
         for number, line, ended in _lines(text):
             if not line.strip():
                 continue
@@ -215,62 +266,44 @@ def read_interaction_logs(
                 if isinstance(record, dict):
                     sess, comp = record.get("session"), record.get("component")
                     if isinstance(sess, str) and isinstance(comp, int):
-                        broken.add((sess, comp))
+                        self.broken.add((sess, comp))
                 continue
             key = (record["session"], record["component"])
-            session_order.setdefault(record["session"], len(session_order))
-            groups.setdefault(key, []).append((name, number, record))
-        if progress is not None:
-            progress(done, len(files))
-    components: list[InteractionComponent] = []
-    final: dict[str, int] = {}
-    for session, number in groups:
-        final[session] = max(number, final.get(session, 0))
-    for key, records in groups.items():
-        if key in broken:
-            name, number, _ = records[0]
-            problems.bad(name, number, f"component {key[1]} of session `{key[0]}` has a bad record")
-            continue
-        built = _component(key, records, problems, last=key[1] == final[key[0]])
-        if built is not None:
-            components.append(built)
-    components.sort(key=lambda c: (session_order[c.session], c.component))
-    return InteractionLog(tuple(components), tuple(names), tuple(problems.skipped))
+            self.session_order.setdefault(record["session"], len(self.session_order))
+            self.groups.setdefault(key, []).append((name, number, record))
+
+    def components(self, problems: Problems) -> list[InteractionComponent]:
+        """The whole components, sessions in order of appearance, each in component order."""
+        components: list[InteractionComponent] = []
+        final: dict[str, int] = {}
+        for session, number in self.groups:
+            final[session] = max(number, final.get(session, 0))
+        for key, records in self.groups.items():
+            if key in self.broken:
+                name, number, _ = records[0]
+                problems.bad(
+                    name, number, f"component {key[1]} of session `{key[0]}` has a bad record"
+                )
+                continue
+            built = _component(key, records, problems, last=key[1] == final[key[0]])
+            if built is not None:
+                components.append(built)
+        components.sort(key=lambda c: (self.session_order[c.session], c.component))
+        return components
 
 
 def _component(
     key: tuple[str, int],
-    records: list[tuple[str, int, dict[str, Any]]],
+    records: list[_Located],
     problems: Problems,
     *,
     last: bool,
 ) -> InteractionComponent | None:
+    """The component of ``records``, or None (its problem noted) when they do not make one."""
     session, number = key
     what = f"component {number} of session `{session}`"
-    by_element: dict[str, tuple[str, int, dict[str, Any]]] = {}
-    for name, line, record in records:
-        element = record["element"]
-        if element in by_element:
-            first = by_element[element]
-            problems.bad(
-                name, line, f"{what} has a second {element} (first at {first[0]}:{first[1]})"
-            )
-            return None
-        expected = ELEMENTS[len(by_element)]
-        if element != expected:
-            problems.bad(name, line, f"{what}: {element} comes before its {expected}")
-            return None
-        by_element[element] = (name, line, record)
-    if len(by_element) < len(ELEMENTS):
-        name, line, _ = records[0]
-        lacking = [e for e in ELEMENTS if e not in by_element]
-        if last and list(by_element) == ["ROBOT APPROACH"]:
-            # the session ended after the robot asked: not an interaction component; named
-            problems.skipped.append(
-                SkippedRow(name, line, f"{what} was never answered (the session ended); left out")
-            )
-            return None
-        problems.bad(name, line, f"{what} has no {' or '.join(lacking)} (incomplete component)")
+    by_element = _in_order(what, records, problems, last=last)
+    if by_element is None:
         return None
     approach = by_element["ROBOT APPROACH"][2]
     reaction = by_element["HUMAN REACTION"][2]
@@ -304,3 +337,39 @@ def _component(
         file=name,
         line=line,
     )
+
+
+def _in_order(
+    what: str, records: list[_Located], problems: Problems, *, last: bool
+) -> dict[str, _Located] | None:
+    """The three elements by name, once each and in order; None (noted) otherwise.
+
+    A session's last component with only its ROBOT APPROACH was never answered: it is listed
+    in ``skipped`` whether or not bad rows are skipped.
+    """
+    by_element: dict[str, _Located] = {}
+    for name, line, record in records:
+        element = record["element"]
+        if element in by_element:
+            first = by_element[element]
+            problems.bad(
+                name, line, f"{what} has a second {element} (first at {first[0]}:{first[1]})"
+            )
+            return None
+        expected = ELEMENTS[len(by_element)]
+        if element != expected:
+            problems.bad(name, line, f"{what}: {element} comes before its {expected}")
+            return None
+        by_element[element] = (name, line, record)
+    if len(by_element) < len(ELEMENTS):
+        name, line, _ = records[0]
+        lacking = [e for e in ELEMENTS if e not in by_element]
+        if last and list(by_element) == ["ROBOT APPROACH"]:
+            # the session ended after the robot asked: not an interaction component; named
+            problems.skipped.append(
+                SkippedRow(name, line, f"{what} was never answered (the session ended); left out")
+            )
+            return None
+        problems.bad(name, line, f"{what} has no {' or '.join(lacking)} (incomplete component)")
+        return None
+    return by_element
