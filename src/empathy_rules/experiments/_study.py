@@ -34,6 +34,7 @@ from empathy_rules.experiments._common import (
     read_csv,
     scipy_stats,
 )
+from empathy_rules.experiments._report import ReportFormat, _skipped, _table, note_line
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge import CompiledRuleSet
@@ -131,53 +132,26 @@ class AnovaReport:
         """Text, Markdown or CSV tables (see :func:`empathy_rules.experiments.render`);
         ``reference`` holds printed values (effect -> {"F", "p"}) to show beside the one-way
         ANOVA."""
-        from empathy_rules.experiments._report import (  # noqa: PLC0415 - _report imports this
-            ReportFormat,
-            _skipped,
-            _table,
-            note_line,
-        )
-
         form = ReportFormat(fmt)
-
-        def cells(r: AnovaRow) -> list[str]:
-            return [r.effect, f"{r.ss:.4g}", f"{r.df:g}", f"{r.ms:.4g}",
-                    "-" if r.f is None else f"{r.f:.3f}", "-" if r.p is None else f"{r.p:.3g}",
-                    _es(r.eta_squared), _es(r.partial_eta_squared), r.error or ""]  # fmt: skip
-
-        headers = ["effect", "SS", "df", "MS", "F", "p", "η²", "partial η²", "error term"]
         if form is ReportFormat.CSV:
-            headers[6:8] = ["eta_squared", "partial_eta_squared"]
-            rows = [["one-way", *cells(r)] for r in self.one_way]
-            rows += [["mixed", *cells(r)] for r in self.mixed]
+            headers = [*_HEADERS[:6], "eta_squared", "partial_eta_squared", *_HEADERS[8:]]
+            rows = [["one-way", *_cells(r)] for r in self.one_way]
+            rows += [["mixed", *_cells(r)] for r in self.mixed]
             said = f"# {note}\n" if note else ""  # constructed or simulated data says so
             return said + _table(["design", *headers], rows, form)
-        md = form is ReportFormat.MARKDOWN
-        head = "### " if md else ""
+        head = "### " if form is ReportFormat.MARKDOWN else ""
         text = note_line(note, form) + "\n" if note else ""
         text += f"{head}One-way ANOVA per factor ({self.trials} trials pooled)\n\n"
-        if reference:
-            printed = reference
-
-            def with_paper(r: AnovaRow) -> list[str]:
-                found = printed.get(r.effect)
-                if found is None:
-                    return [*cells(r), "", ""]
-                shown = f"F {found['F']:g}, p {found['p']:g}"
-                rounded = "" if r.f is None or r.p is None else f"F {r.f:.2f}, p {r.p:.3f}"
-                return [*cells(r), rounded, shown]
-
-            text += _table(
-                [*headers, "rounded as the paper", "paper"],
-                [with_paper(r) for r in self.one_way],
-                form,
-            )
-        else:
-            text += _table(headers, [cells(r) for r in self.one_way], form)
+        text += _one_way_table(self.one_way, form, reference)
         text += f"\n{head}Mixed two-way ANOVA ({self.participants} participants; "
         text += "feedback between, behaviour within)\n\n"
-        text += _table(headers, [cells(r) for r in self.mixed], form)
+        text += _table(_HEADERS, [_cells(r) for r in self.mixed], form)
         text += f"\n{head}Mean score per behaviour and feedback\n\n"
+        text += self._means_table(form)
+        return text + _skipped(self.skipped, form, group=True)
+
+    def _means_table(self, form: ReportFormat) -> str:
+        """The mean score per behaviour (rows) and feedback condition (columns), then overall."""
         feedbacks = sorted(
             {f for v in self.means.values() for f in v if f != "all"}, key=natural_key
         )
@@ -185,8 +159,38 @@ class AnovaReport:
             [b, *(f"{v.get(f, math.nan):.2f}" for f in feedbacks), f"{v['all']:.2f}"]
             for b, v in self.means.items()
         ]
-        text += _table(["behaviour", *feedbacks, "all"], rows, form)
-        return text + _skipped(self.skipped, form, group=True)
+        return _table(["behaviour", *feedbacks, "all"], rows, form)
+
+
+_HEADERS = ("effect", "SS", "df", "MS", "F", "p", "η²", "partial η²", "error term")
+"""The columns of an ANOVA table (CSV spells the two effect sizes out)."""
+
+
+def _cells(r: AnovaRow) -> list[str]:
+    """One ANOVA row as the table shows it."""
+    return [r.effect, f"{r.ss:.4g}", f"{r.df:g}", f"{r.ms:.4g}",
+            "-" if r.f is None else f"{r.f:.3f}", "-" if r.p is None else f"{r.p:.3g}",
+            _es(r.eta_squared), _es(r.partial_eta_squared), r.error or ""]  # fmt: skip
+
+
+def _one_way_table(
+    rows: Sequence[AnovaRow],
+    form: ReportFormat,
+    printed: Mapping[str, Mapping[str, float]] | None,
+) -> str:
+    """The one-way ANOVA, with the paper's printed F and p beside ours when ``printed``."""
+    if not printed:
+        return _table(_HEADERS, [_cells(r) for r in rows], form)
+
+    def with_paper(r: AnovaRow) -> list[str]:
+        found = printed.get(r.effect)
+        if found is None:
+            return [*_cells(r), "", ""]
+        shown = f"F {found['F']:g}, p {found['p']:g}"
+        rounded = "" if r.f is None or r.p is None else f"F {r.f:.2f}, p {r.p:.3f}"
+        return [*_cells(r), rounded, shown]
+
+    return _table([*_HEADERS, "rounded as the paper", "paper"], [with_paper(r) for r in rows], form)
 
 
 _COLUMNS = ("participant", "feedback", "behaviour", "trial", "score")
