@@ -22,7 +22,6 @@ ALLOWED: dict[str, int] = {
     "dialogue/_conversation.py::Conversation._decide": 72,
     "dialogue/_conversation.py::Conversation.respond": 68,
     "experiments/_report.py::_questionnaire": 61,
-    "experiments/_study.py::simulate_study": 83,
 }
 
 

@@ -37,6 +37,7 @@ from empathy_rules.experiments._common import (
 from empathy_rules.experiments._report import ReportFormat, _skipped, _table, note_line
 
 if TYPE_CHECKING:
+    from empathy_rules.emotion import OnePlayerRules
     from empathy_rules.knowledge import CompiledRuleSet
 
 __all__ = [
@@ -403,14 +404,6 @@ def simulate_study(
     order. ``feedback`` maps each condition to a factor on the participant's spread
     (:data:`DEFAULT_FEEDBACK` is a rehearsal assumption). Same seed, same scores.
     """
-    import random  # noqa: PLC0415
-
-    from empathy_rules.emotion import (  # noqa: PLC0415
-        OnePlayerRules,
-        StochasticParticipant,
-        play_one_player,
-    )
-
     _check_design(participants, trials_per_behaviour, seed)
     if learner is not None:
         from empathy_rules.experiments._learning import design, learning_study  # noqa: PLC0415
@@ -421,19 +414,46 @@ def simulate_study(
         return learning_study(kb, plan, progress=progress)
     if not feedback or any(not (isinstance(v, int | float) and v > 0) for v in feedback.values()):
         raise InputError("feedback maps each condition to a positive spread factor")
-    games = kb.section("emotion-games")
-    rules = games.get(game)
+    rules = _one_player_rules(kb, game, seconds)
+    known = kb.section("emotion-behaviours")
+    names = list(behaviours) if behaviours is not None else sorted(known, key=natural_key)
+    for name in names:
+        if name not in known:
+            raise InputError(f"unknown behaviour `{name}` (the rule set has {', '.join(known)})")
+    return _play_design(kb, rules, names, participants, trials_per_behaviour, feedback, seed,
+                        progress)  # fmt: skip
+
+
+def _one_player_rules(kb: CompiledRuleSet, game: str, seconds: float | None) -> OnePlayerRules:
+    """The rule set's one-player ``game``, its trials ``seconds`` long when given."""
+    from empathy_rules.emotion import OnePlayerRules  # noqa: PLC0415 - numpy, on first use
+
+    rules: OnePlayerRules | None = kb.section("emotion-games").get(game)
     if not isinstance(rules, OnePlayerRules):
         raise InputError(f"`{game}` is not a one-player game of the rule set")
     if seconds is not None:
         if not seconds > 0:
             raise InputError(f"seconds must be positive, not {seconds}")
         rules = replace(rules, seconds=float(seconds))
+    return rules
+
+
+def _play_design(
+    kb: CompiledRuleSet,
+    rules: OnePlayerRules,
+    names: Sequence[str],
+    participants: int,
+    trials_per_behaviour: int,
+    feedback: Mapping[str, float],
+    seed: int,
+    progress: Callable[[int, int], None] | None,
+) -> list[Trial]:
+    """Every participant's trials: groups dealt round-robin, behaviours in a seeded order."""
+    import random  # noqa: PLC0415
+
+    from empathy_rules.emotion import StochasticParticipant, play_one_player  # noqa: PLC0415
+
     known = kb.section("emotion-behaviours")
-    names = list(behaviours) if behaviours is not None else sorted(known, key=natural_key)
-    for name in names:
-        if name not in known:
-            raise InputError(f"unknown behaviour `{name}` (the rule set has {', '.join(known)})")
     model = kb.section("emotion-models")[rules.model]
     trees = kb.section("decision-trees")
     conditions = list(feedback)
@@ -444,7 +464,7 @@ def simulate_study(
     for i in range(participants):
         who = f"P{i + 1:02d}"
         condition = conditions[i % len(conditions)]
-        order = names[:]
+        order = list(names)
         order_rng.shuffle(order)
         for name in order:
             behaviour = known[name]
