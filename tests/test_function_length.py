@@ -21,7 +21,6 @@ ALLOWED: dict[str, int] = {
     "cli/_metrics.py::configure": 93,
     "dialogue/_conversation.py::Conversation._decide": 72,
     "dialogue/_conversation.py::Conversation.respond": 68,
-    "experiments/_report.py::_questionnaire": 61,
 }
 
 

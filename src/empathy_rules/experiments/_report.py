@@ -127,25 +127,13 @@ def _questionnaire(
     report: QuestionnaireReport, fmt: ReportFormat, note: str, reference: Reference | None
 ) -> str:
     a, b = report.tests[0].robots if report.tests else ((*report.robots, "", ""))[:2]
-    conditions = {c.id: c for c in report.conditions}
     if fmt is ReportFormat.CSV:
-        headers = ["factor", "condition", "answer", "touch", f"robot_{a}", f"robot_{b}",
-                   "difference", "test", "t", "df", "p", "significant", "cohens_d"]  # fmt: skip
-        rows = []
-        for t in report.tests:
-            c = conditions.get(t.condition or "")
-            rows.append([t.label, t.condition or "all", (c.answer or "") if c else "",
-                         (c.touch or "") if c else "", repr(t.percents[0]), repr(t.percents[1]),
-                         repr(t.difference), t.test.value, _num(t.statistic), _num(t.df),
-                         _num(t.pvalue), str(t.significant).lower(),
-                         _num(t.cohens_d)])  # fmt: skip
-        return _table(headers, rows, fmt)
+        return _questionnaire_csv(report, a, b)
     bold = fmt is ReportFormat.MARKDOWN
     parts = []
     if note:
         parts.append(note_line(note, fmt))
     for factor in report.factors:
-        tests = [t for t in report.tests if t.factor == factor.id]
         title = (
             f"{factor.label} ({factor.description or factor.id}) of questionnaire "
             f"`{report.questionnaire}`, {report.subjects} subjects: robot {a} vs robot {b}, "
@@ -153,37 +141,65 @@ def _questionnaire(
             + ("in bold" if bold else "marked *")
             + "; d: Cohen's d"
         )
-        rows = []
-        for t in tests:
-            c = conditions.get(t.condition or "")
-
-            def starred(text: str, sig: bool = t.significant) -> str:
-                return (f"**{text}**" if bold else f"{text}*") if sig else text
-
-            def cell(value: float) -> str:
-                return f"{value:.2f}%"
-
-            rows.append([
-                t.condition or "all",
-                (c.answer or "") if c else "",
-                (c.touch or "") if c else "",
-                cell(t.percents[0]),
-                cell(t.percents[1]),
-                f"{t.difference:+.2f}",
-                _num(t.statistic, 3),
-                _num(t.df, 1),
-                starred(_p(t.pvalue)),
-                _num(t.cohens_d, 2),
-            ])  # fmt: skip
-            if reference is not None:
-                printed = reference.get(factor.label, {}).get(t.condition or "all")
-                rows[-1].append("-" if printed is None else f"{printed[0]:.1f} / {printed[1]:.1f}")
+        printed = None if reference is None else reference.get(factor.label, {})
+        rows = _factor_rows(report, factor.id, bold, printed)
         headers = ["TC", "answer", "touch", f"robot {a}", f"robot {b}", f"{a}-{b}", "t", "df", "p",
                    "d"]  # fmt: skip
         if reference is not None:
             headers.append(f"paper ({a} / {b})")
         parts.append(_title(title, fmt) + _table(headers, rows, fmt))
     return "\n".join(parts) + _skipped(report.skipped, fmt, group=True)
+
+
+def _factor_rows(
+    report: QuestionnaireReport,
+    factor: str,
+    bold: bool,
+    printed: Mapping[str, tuple[float, float]] | None,
+) -> list[list[str]]:
+    """One factor's t-tests as table rows, a significant p in bold (Markdown) or starred, and
+    the printed values per condition when ``printed`` is given."""
+    conditions = {c.id: c for c in report.conditions}
+    rows = []
+    for t in report.tests:
+        if t.factor != factor:
+            continue
+        c = conditions.get(t.condition or "")
+        p = _p(t.pvalue)
+        if t.significant:
+            p = f"**{p}**" if bold else f"{p}*"
+        rows.append([
+            t.condition or "all",
+            (c.answer or "") if c else "",
+            (c.touch or "") if c else "",
+            f"{t.percents[0]:.2f}%",
+            f"{t.percents[1]:.2f}%",
+            f"{t.difference:+.2f}",
+            _num(t.statistic, 3),
+            _num(t.df, 1),
+            p,
+            _num(t.cohens_d, 2),
+        ])  # fmt: skip
+        if printed is not None:
+            paper = printed.get(t.condition or "all")
+            rows[-1].append("-" if paper is None else f"{paper[0]:.1f} / {paper[1]:.1f}")
+    return rows
+
+
+def _questionnaire_csv(report: QuestionnaireReport, a: str, b: str) -> str:
+    """Every t-test of the report as one CSV row, values unrounded."""
+    conditions = {c.id: c for c in report.conditions}
+    headers = ["factor", "condition", "answer", "touch", f"robot_{a}", f"robot_{b}",
+               "difference", "test", "t", "df", "p", "significant", "cohens_d"]  # fmt: skip
+    rows = []
+    for t in report.tests:
+        c = conditions.get(t.condition or "")
+        rows.append([t.label, t.condition or "all", (c.answer or "") if c else "",
+                     (c.touch or "") if c else "", repr(t.percents[0]), repr(t.percents[1]),
+                     repr(t.difference), t.test.value, _num(t.statistic), _num(t.df),
+                     _num(t.pvalue), str(t.significant).lower(),
+                     _num(t.cohens_d)])  # fmt: skip
+    return _table(headers, rows, ReportFormat.CSV)
 
 
 def _interactions(report: InteractionReport, fmt: ReportFormat, note: str) -> str:
