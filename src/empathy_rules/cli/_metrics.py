@@ -7,7 +7,7 @@ import csv
 import os
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, TextIO, TypeAlias
 
 from empathy_rules.cli._common import SEED, bounded_int, finite_float
 from empathy_rules.errors import InputError
@@ -75,6 +75,35 @@ def configure(parser: argparse.ArgumentParser) -> None:
     measures = parser.add_subparsers(
         dest="measure", metavar="MEASURE", required=True, parser_class=type(parser)
     )
+    _add_questionnaire(measures)
+    _add_log_measures(measures)
+    _add_anova(measures)
+    v = measures.add_parser(
+        "survey", help="answers to a closing survey: counts per group, exact and chi-square tests"
+    )
+    v.add_argument("answers", nargs="?", help="CSV: participant, feedback, question, answer")
+    v.add_argument("--survey", default="paper-001", help="survey name (default: paper-001)")
+    for name, sub in measures.choices.items():
+        _common(sub)
+        sub.add_argument(
+            "--example",
+            choices=[e for e in EXAMPLES if name in EXAMPLE_MEASURES[e]],
+            help="run on a bundled example data set (constructed, not the paper's data)",
+        )
+    n = measures.add_parser(
+        "annotate", help="write the annotation CSV template (a row per component) from logs"
+    )
+    n.add_argument("logs", nargs="+", metavar="LOG", help="interaction logs, or folders of them")
+    n.add_argument("-o", "--output", metavar="CSV", help="write here (default: standard output)")
+    n.add_argument("--skip-bad", action="store_true", help="leave bad log lines out, named")
+
+
+Measures: TypeAlias = "argparse._SubParsersAction[argparse.ArgumentParser]"
+"""The table of sub-commands that ``add_subparsers`` returns."""
+
+
+def _add_questionnaire(measures: Measures) -> None:
+    """``metrics questionnaire``: FFV/EFV t-tests of a semantic-differential questionnaire."""
     q = measures.add_parser(
         "questionnaire", help="FFV/EFV per TC_n and robot with t-tests (Tables 7-9)"
     )
@@ -90,6 +119,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar=("ROBOT", "ROBOT"),
         help="the two robots to compare (default: the two in the data)",
     )
+
+
+def _add_log_measures(measures: Measures) -> None:
+    """``metrics interactions`` and ``metrics recognition``: measures read from logs."""
     for name, text in (
         ("interactions", "IC, CC, IE, CE, LTE and F(X, Y) per set TI/DI (Tables 11-12)"),
         ("recognition", "RRT and RRV from logs with the truth annotated (Table 13)"),
@@ -116,6 +149,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
                 default=1,
                 help="CE counts an unchanged ER at this level or above (default 1)",
             )
+
+
+def _add_anova(measures: Measures) -> None:
+    """``metrics anova``: the emotion study's ANOVA, on trials or simulated participants."""
     a = measures.add_parser(
         "anova", help="one-way and mixed ANOVA of emotion-game scores; plots (Figures 5-7)"
     )
@@ -145,24 +182,6 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="simulated participants who learn (an emotion-participants entry; default: "
         "default), or `none` for participants who aim from the start",
     )
-    v = measures.add_parser(
-        "survey", help="answers to a closing survey: counts per group, exact and chi-square tests"
-    )
-    v.add_argument("answers", nargs="?", help="CSV: participant, feedback, question, answer")
-    v.add_argument("--survey", default="paper-001", help="survey name (default: paper-001)")
-    for name, sub in measures.choices.items():
-        _common(sub)
-        sub.add_argument(
-            "--example",
-            choices=[e for e in EXAMPLES if name in EXAMPLE_MEASURES[e]],
-            help="run on a bundled example data set (constructed, not the paper's data)",
-        )
-    n = measures.add_parser(
-        "annotate", help="write the annotation CSV template (a row per component) from logs"
-    )
-    n.add_argument("logs", nargs="+", metavar="LOG", help="interaction logs, or folders of them")
-    n.add_argument("-o", "--output", metavar="CSV", help="write here (default: standard output)")
-    n.add_argument("--skip-bad", action="store_true", help="leave bad log lines out, named")
 
 
 class _Bar:
