@@ -9,7 +9,6 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from empathy_rules import load, load_default
-from empathy_rules._extras import pyplot
 from empathy_rules.cli._common import finite_float
 from empathy_rules.devices import (
     DeviceProfile,
@@ -24,6 +23,7 @@ from empathy_rules.devices import (
     feature_steps,
 )
 from empathy_rules.errors import InputError
+from empathy_rules.extras import pyplot
 
 NAME = "features"
 HELP = "print per-step features of audio (.wav), video (.npy, folder, video file) and touch (.npz)"

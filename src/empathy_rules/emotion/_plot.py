@@ -12,10 +12,10 @@ import os
 from collections.abc import Sequence
 from typing import Any
 
-from empathy_rules._extras import pyplot
 from empathy_rules.emotion._games import OnePlayerTrial, TugOfWarTrial
 from empathy_rules.emotion._model import EmotionModelSpec, Expression
 from empathy_rules.errors import InputError
+from empathy_rules.extras import pyplot
 
 __all__ = ["plot_trial"]
 

@@ -7,10 +7,10 @@ import re
 from pathlib import Path
 from typing import Any
 
-from empathy_rules._extras import pyplot
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._interactions import InteractionReport, RecognitionReport
 from empathy_rules.experiments._sd import QuestionnaireReport
+from empathy_rules.extras import pyplot
 
 __all__ = ["plot_report"]
 

@@ -1,4 +1,14 @@
-"""Optional dependencies, imported when a feature first needs them, with one message each."""
+"""Optional dependencies, imported when a feature first needs them, with one message each.
+
+Public so that a program built on the library (the CLI is one) plots the way the library does::
+
+    from empathy_rules.extras import pyplot
+
+    plt = pyplot("my feature plot")  # MissingExtraError naming the `plot` extra if absent
+
+A missing matplotlib is always ``<feature> needs matplotlib: pip install
+'empathy-rules[plot]'``, whichever part of the library asked.
+"""
 
 from __future__ import annotations
 
