@@ -75,3 +75,37 @@ def test_the_log_writer_has_its_own_name() -> None:
     read_back: object = experiments.InteractionLog  # the log read back: another thing
     assert read_back is not er.InteractionLogWriter
     assert experiments.LOG_SCHEMA is er.dialogue.LOG_SCHEMA
+
+
+def test_the_floor_modules_a_program_may_use_are_pinned() -> None:
+    from empathy_rules import extras, text
+
+    assert extras.__all__ == ["pyplot"]
+    assert sorted(text.__all__) == [
+        "JsonPolicyError",
+        "LineTooLong",
+        "SafeStream",
+        "csv_cell",
+        "html_text",
+        "markdown",
+        "read_capped_line",
+        "repaired_text",
+        "strict_json",
+        "visible",
+    ]
+    for name in text.__all__:
+        assert hasattr(text, name), name
+
+
+def test_safe_text_shows_escapes_and_caps_lines() -> None:
+    import io
+
+    from empathy_rules.text import LineTooLong, SafeStream, read_capped_line
+
+    shown = io.StringIO()
+    SafeStream(shown).write("a\x1b]0;title\x07b\n")
+    assert shown.getvalue() == "a\\u001b]0;title\\u0007b\n"
+    stream = io.StringIO("x" * 50 + "\nnext\n")
+    with pytest.raises(LineTooLong):
+        read_capped_line(stream, 10)
+    assert read_capped_line(stream, 10) == "next\n"

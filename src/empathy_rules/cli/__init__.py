@@ -14,9 +14,9 @@ from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO, cast
 
 from empathy_rules import __version__
-from empathy_rules._safe_text import SafeStream
 from empathy_rules.diagnostics import Diagnostic
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
+from empathy_rules.text import SafeStream
 
 __all__ = ["VERBS", "main", "run"]
 

@@ -23,11 +23,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TextIO
 
-from empathy_rules._untrusted import LineTooLong, read_capped_line, repaired_text
 from empathy_rules.cli._common import add_answer_window_option, add_session_options, load_rules
 from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch, Turn
 from empathy_rules.errors import InputError
 from empathy_rules.language import MAX_UTTERANCE
+from empathy_rules.text import LineTooLong, read_capped_line, repaired_text
 
 NAME = "chat"
 HELP = "talk with the robot in the terminal (scripted input works too)"
