@@ -39,6 +39,7 @@ def test_public_names_are_pinned() -> None:
             "check",
             "compile_rule_set",
             "default_kinds",
+            "is_inherited",
             "load",
             "load_default",
             "run_tests",

@@ -19,6 +19,7 @@ if TYPE_CHECKING:
         check,
         compile_rule_set,
         default_kinds,
+        is_inherited,
         load,
         load_default,
     )
@@ -80,6 +81,7 @@ __all__ = [
     "check",
     "compile_rule_set",
     "default_kinds",
+    "is_inherited",
     "load",
     "load_default",
     "run_tests",
@@ -116,6 +118,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "check": "_assembly",
     "compile_rule_set": "_assembly",
     "default_kinds": "_assembly",
+    "is_inherited": "_assembly",
     "load": "_assembly",
     "load_default": "_assembly",
 }

@@ -58,6 +58,7 @@ __all__ = [
     "check",
     "compile_rule_set",
     "default_kinds",
+    "is_inherited",
     "load",
     "load_default",
 ]
@@ -321,7 +322,11 @@ def check(
 
 
 def is_inherited(diagnostic: Diagnostic) -> bool:
-    """True for a warning located in the bundled default (not a user's own problem)."""
+    """True for a warning located in the bundled default (not a user's own problem).
+
+    ``check(..., inherited=False)`` leaves these out; a program that catches a
+    :class:`RuleSetError` from :func:`load` filters its ``diagnostics`` the same way.
+    """
     if diagnostic.is_error:
         return False
     from empathy_rules.knowledge.resources import bundled  # noqa: PLC0415 - cheap, rare

@@ -144,7 +144,7 @@ def _own(diagnostics: Sequence[Diagnostic], args: argparse.Namespace) -> list[Di
     """A user's rule set's diagnostics, without the bundled default's warnings."""
     if getattr(args, "rules", None) is None:
         return list(diagnostics)
-    from empathy_rules._assembly import is_inherited  # noqa: PLC0415 - only on failure
+    from empathy_rules import is_inherited  # noqa: PLC0415 - only on failure
 
     return [d for d in diagnostics if not is_inherited(d)]
 
