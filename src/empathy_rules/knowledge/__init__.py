@@ -8,13 +8,9 @@ those each engine declares. ``empathy_rules.load`` composes them; see ``docs/arc
 
 from empathy_rules.knowledge._cache import cache_folder
 from empathy_rules.knowledge._compile import Checks, compile_rule_set, load_rule_set
+from empathy_rules.knowledge._concept_compile import resolve_ref
 from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
-from empathy_rules.knowledge._concepts import (
-    Concept,
-    ConceptHierarchy,
-    normalise_reference,
-    resolve_ref,
-)
+from empathy_rules.knowledge._concepts import Concept, ConceptHierarchy, normalise_reference
 from empathy_rules.knowledge._contained import read_contained, relative_imports
 from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document

@@ -2,30 +2,19 @@
 
 from __future__ import annotations
 
-import difflib
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
+from empathy_rules.knowledge._names import did_you_mean  # the compile functions' hint, with ctx
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge._concepts import ConceptHierarchy
     from empathy_rules.knowledge._document import Document
 
 __all__ = ["CompileContext", "Defined", "did_you_mean"]
-
-
-def did_you_mean(name: str, candidates: Iterable[str]) -> str | None:
-    """A ``did you mean `X`?`` hint for a misspelt ``name``, or None."""
-    pool = list(candidates)
-    close = difflib.get_close_matches(name, pool, n=1, cutoff=0.6)
-    if not close:
-        upper = {c.upper(): c for c in pool}
-        close = difflib.get_close_matches(name.upper(), list(upper), n=1, cutoff=0.6)
-        close = [upper[c] for c in close]
-    return f"did you mean `{close[0]}`?" if close else None
 
 
 @dataclass(frozen=True)

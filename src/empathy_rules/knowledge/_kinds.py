@@ -19,8 +19,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from empathy_rules.errors import EmpathyRulesError
+from empathy_rules.knowledge._concept_compile import compile_concepts, link_concepts
 from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
-from empathy_rules.knowledge._concepts import compile_concepts, link_concepts
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._priority import SECTION as PRIORITY_TABLES

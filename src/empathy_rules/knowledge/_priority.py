@@ -10,7 +10,8 @@ from typing import Any
 
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._concepts import attribute_keys, normalise_reference
+from empathy_rules.knowledge._concept_compile import attribute_keys
+from empathy_rules.knowledge._concepts import normalise_reference
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
 

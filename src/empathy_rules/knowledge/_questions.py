@@ -15,12 +15,8 @@ from typing import Any
 
 from empathy_rules.attributes import ANSWER_ATTRIBUTES, TOUCH_ATTRIBUTES
 from empathy_rules.diagnostics import SourceLocation
-from empathy_rules.knowledge._concepts import (
-    ConceptHierarchy,
-    attribute_keys,
-    normalise_reference,
-    resolve_ref,
-)
+from empathy_rules.knowledge._concept_compile import attribute_keys, resolve_ref
+from empathy_rules.knowledge._concepts import ConceptHierarchy, normalise_reference
 from empathy_rules.knowledge._context import CompileContext, Defined, did_you_mean
 from empathy_rules.knowledge._document import Document, Path
 from empathy_rules.knowledge._priority import SECTION as PRIORITY_SECTION
