@@ -1,6 +1,6 @@
 """The one timing helper every benchmark uses, so no benchmark can flatter us by how it times.
 
-Rules (issue 17): every side does the same work and is warmed up first; rounds interleave the
+Rules: every side does the same work and is warmed up first; rounds interleave the
 sides (a load spike hits all of them, not one); each timing is process CPU time, not wall
 time (the machine is shared); a side's figure is its best round, and a comparison is the
 median of the per-round ratios. Fresh processes are timed by their own CPU time

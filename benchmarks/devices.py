@@ -3,7 +3,7 @@
 Run: ``.venv/bin/python benchmarks/devices.py [--quick]`` (prints one JSON object). Peers come
 from the ``bench`` extra (praat-parselmouth, librosa); a missing one is a note, not an error.
 Every timing is process CPU time, best of N rounds, the two sides interleaved round by round,
-with the median of the per-round ratios beside the best-of ratio. Targets (issue 12, 17):
+with the median of the per-round ratios beside the best-of ratio. Targets:
 
 * pitch vs Praat on espeak-ng speech (several voices and languages, 16-48 kHz): gross error
   ≤ 5 %, voicing agreement ≥ 85 %, per-step variance within 0.5-2x on ≥ 90 % of steps,
@@ -12,7 +12,7 @@ with the median of the per-round ratios beside the best-of ratio. Targets (issue
 * face motion on a photo moved by known offsets: mean error ≤ 1 px, M ≤ 0.2 on ≥ 90 % of
   true-zero steps, M band right on ≥ 80 %, no spike > 20 px where the face moved < 10 px;
 * touch: precision and recall ≥ 0.9 under drift (0.03/s) and ±0.3 steps; live ``feed`` with
-  100 ms chunks ≥ 1 M samples/s (≥ 5 M/s and ≤ 15x one numpy threshold pass, issue 17);
+  100 ms chunks ≥ 1 M samples/s (≥ 5 M/s and ≤ 15x one numpy threshold pass);
 * tempo: none on steady tones and speech; clicks, drums, metronomes at 60-150 BPM within 4 %.
 
 The script uses only the public API of ``empathy_rules.devices`` so that it also runs against

@@ -1,4 +1,4 @@
-"""Benchmark: resources of ``check`` on hostile rule sets (issue 18), each in a fresh process.
+"""Benchmark: resources of ``check`` on hostile rule sets, each in a fresh process.
 
 Prints JSON: CPU seconds and peak resident memory of ``empathy-rules check`` on an is-a chain
 of 1,000 / 5,000 / 10,000 concepts (on top of the bundled default) and on the nested ``**/*``

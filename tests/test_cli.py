@@ -129,7 +129,7 @@ def test_python_dash_m_runs_the_cli() -> None:
 
 
 def test_bundled_warnings_are_not_the_users(cli: RunCli, write_rule_set: WriteRuleSet) -> None:
-    """Issue 16: ``check --strict`` on the bundled default (and on an extension) exits 0."""
+    """``check --strict`` on the bundled default (and on an extension) exits 0."""
     root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT})
     code, out, err = cli("check", str(root), "--strict")
     assert code == 0 and "W701" not in out, out + err

@@ -100,7 +100,7 @@ def without_overlap_flags() -> dict[str, str]:
 
 
 def test_the_papers_overlap_is_marked_meant(tmp_path: Path) -> None:
-    """Issue 16: the bundled default's own W701 leaked into every check; it is marked meant."""
+    """The bundled default's own W701 leaked into every check; it is marked meant."""
     kb, diagnostics = compiled(tmp_path, "")
     assert kb is not None and codes(diagnostics) == []
 

@@ -22,7 +22,7 @@ PINNED = [
     "one_way_anova", "paper_rounding", "read_annotations", "read_interaction_logs",
     "read_responses", "read_trials", "render", "simulate_study", "study_report", "transitions",
     "Survey", "SurveyQuestion", "SurveyReport", "analyse_survey", "plot_survey", "read_survey",
-    "TEMPLATE_COLUMNS", "annotation_template",  # issue 16: metrics annotate
+    "TEMPLATE_COLUMNS", "annotation_template",  # metrics annotate
 ]  # fmt: skip
 
 

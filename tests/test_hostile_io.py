@@ -1,4 +1,4 @@
-"""Hostile runtime input (issue 18): logs, CSV, stdin, file types; an error, never a crash."""
+"""Hostile runtime input: logs, CSV, stdin, file types; an error, never a crash."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Hostile rule sets (issue 18): each case the adversarial sweep broke, with the code a user gets.
+"""Hostile rule sets: each case the adversarial sweep broke, with the code a user gets.
 
 Every test here failed before the fix: a traceback, a leak of a file outside the rule set,
 memory quadratic in the rule set, exponential glob matching, or a number that crashed

@@ -1,4 +1,4 @@
-"""Output safety (issue 18, case 15): user text escaped for the terminal, Markdown and CSV."""
+"""Output safety: user text escaped for the terminal, Markdown and CSV."""
 
 from __future__ import annotations
 

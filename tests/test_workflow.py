@@ -1,4 +1,4 @@
-"""Issue 16: a researcher's workflow — sessions, answer windows, templates, chat manners."""
+"""A researcher's workflow — sessions, answer windows, templates, chat manners."""
 
 from __future__ import annotations
 

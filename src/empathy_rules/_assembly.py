@@ -262,7 +262,7 @@ def compile_rule_set(
 
 @contextlib.contextmanager
 def _collector_paused() -> Iterator[None]:
-    """The cyclic garbage collector off while compiling (issue 17).
+    """The cyclic garbage collector off while compiling.
 
     A compile allocates many long-lived objects and frees few cycles, so collections scan
     an ever larger heap for nothing: per-question cost grew with the rule set. Reference

@@ -23,7 +23,7 @@ _ONE_OF = Draft202012Validator.VALIDATORS["oneOf"]
 
 
 def _one_of(validator: Any, one_of: Any, instance: Any, schema: Any) -> Iterator[ValidationError]:
-    """``oneOf`` without an exception per rejected branch when the value is valid (issue 17).
+    """``oneOf`` without an exception per rejected branch when the value is valid.
 
     jsonschema's own ``oneOf`` builds a ValidationError for every branch a valid value does
     not take (~22 per question of a rule set). Branches whose ``type`` the value does not have
