@@ -63,7 +63,7 @@ def _inside(path: Path, root: Path) -> bool:
     return path == root or root in path.parents
 
 
-def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:  # noqa: PLR0912
+def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:
     """Every YAML file below ``root`` (sorted), following symlinks that stay inside it."""
     visited: set[Path] = set()
     pending = [root]
@@ -85,30 +85,11 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:  # noqa:
             if entry.name.startswith("."):
                 continue
             if entry.is_symlink():
-                try:
-                    target = _resolve(path)
-                except (OSError, RuntimeError):
-                    if path.suffix in _SUFFIXES or not path.suffix:
-                        diagnostics.append(
-                            _error(
-                                display_path(path),
-                                "E202",
-                                "symlink loop or broken symlink",
-                                hint="remove or fix the link",
-                            )
-                        )
+                followed = _follow(path, root, diagnostics)
+                if followed is None:
                     continue
-                if not _inside(target, root):
-                    if target.is_dir() or path.suffix in _SUFFIXES:
-                        diagnostics.append(
-                            _error(
-                                display_path(path),
-                                "E201",
-                                f"symlink leads outside the rule-set folder (to {target})",
-                            )
-                        )
-                    continue
-                if target.is_dir():
+                target, is_folder = followed
+                if is_folder:
                     subfolders.append(target)
                 elif path.suffix in _SUFFIXES:
                     yield path
@@ -117,6 +98,35 @@ def _walk(root: Path, diagnostics: list[Diagnostic]) -> Iterator[Path]:  # noqa:
             elif path.suffix in _SUFFIXES:
                 yield path
         pending.extend(reversed(subfolders))
+
+
+def _follow(path: Path, root: Path, diagnostics: list[Diagnostic]) -> tuple[Path, bool] | None:
+    """A symlink's target and whether it is a folder; None (E202 or E201 noted when the link
+    looks like part of the rule set) for a broken link, a loop, or one leading outside."""
+    try:
+        target = _resolve(path)
+    except (OSError, RuntimeError):
+        if path.suffix in _SUFFIXES or not path.suffix:
+            diagnostics.append(
+                _error(
+                    display_path(path),
+                    "E202",
+                    "symlink loop or broken symlink",
+                    hint="remove or fix the link",
+                )
+            )
+        return None
+    if not _inside(target, root):
+        if target.is_dir() or path.suffix in _SUFFIXES:
+            diagnostics.append(
+                _error(
+                    display_path(path),
+                    "E201",
+                    f"symlink leads outside the rule-set folder (to {target})",
+                )
+            )
+        return None
+    return target, target.is_dir()
 
 
 class _Glob:
