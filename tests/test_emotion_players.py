@@ -7,7 +7,7 @@ from collections.abc import Callable
 
 import pytest
 
-from empathy_rules import KnowledgeBase, load
+from empathy_rules import KnowledgeBase
 from empathy_rules.emotion import (
     EmotionModel,
     EmotionModelSpec,
@@ -18,22 +18,15 @@ from empathy_rules.emotion import (
     TugOfWarRules,
     play_tug_of_war,
 )
-from tests.emotion_support import emotion_rules
+from tests import emotion_support
 
 LIKED = {"facing": True, "pitch_variance": 30.0, "face_motion_variance": 0.5}
 AWAY = {"facing": False, "pitch_variance": 30.0, "face_motion_variance": 0.5}
 RATE = 10  # steps per second, the bundled model's
 
 
-@pytest.fixture(scope="module")
-def kb(tmp_path_factory: pytest.TempPathFactory) -> KnowledgeBase:
-    return load(emotion_rules(tmp_path_factory.mktemp("emotion") / "rules"))
-
-
-@pytest.fixture(scope="module")
-def spec(kb: KnowledgeBase) -> EmotionModelSpec:
-    value: EmotionModelSpec = kb.section("emotion-models")["default"]
-    return value
+kb = emotion_support.kb  # the shared fixture
+spec = emotion_support.spec  # the shared fixture
 
 
 def run(spec: EmotionModelSpec, liked: Callable[[int], bool], steps: int) -> list[Expression]:
