@@ -33,7 +33,7 @@ from empathy_rules.devices import (
     write_wav,
 )
 from empathy_rules.errors import InputError
-from empathy_rules.testing._touch_sim import simulate_touch_stream
+from empathy_rules.testing import simulate_touch_stream
 from tests.wav_support import riff
 
 SR = 16_000

@@ -16,8 +16,14 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch, tick_clock
-from empathy_rules.dialogue._touch import TouchPositions
+from empathy_rules.dialogue import (
+    Conversation,
+    InteractionLogWriter,
+    Response,
+    Touch,
+    TouchPositions,
+    tick_clock,
+)
 from empathy_rules.knowledge import PriorityChoice
 from empathy_rules.testing import positions, turns, utterances
 

@@ -8,8 +8,12 @@ from typing import Any
 import pytest
 
 import empathy_rules as er
-from empathy_rules.emotion import StochasticParticipant, play_one_player, play_tug_of_war
-from empathy_rules.emotion._plot import plot_trial
+from empathy_rules.emotion import (
+    StochasticParticipant,
+    play_one_player,
+    play_tug_of_war,
+    plot_trial,
+)
 from tests.conftest import RunCli
 
 matplotlib = pytest.importorskip("matplotlib")

@@ -10,8 +10,13 @@ import pytest
 import empathy_rules as er
 from empathy_rules.emotion import Channel, LearningParticipant, play_one_player
 from empathy_rules.errors import InputError
-from empathy_rules.experiments import example_file, simulate_study, study_report
-from empathy_rules.experiments._survey import analyse_survey, read_survey
+from empathy_rules.experiments import (
+    analyse_survey,
+    example_file,
+    read_survey,
+    simulate_study,
+    study_report,
+)
 from tests.conftest import RunCli
 
 

@@ -291,7 +291,7 @@ def test_while_absorbed_is_data(tmp_path: Path) -> None:
 # -- the feature vocabulary ----------------------------------------------------------------------
 def test_the_vocabulary_covers_the_devices_numbers(kb: KnowledgeBase) -> None:
     """Every numeric or true/false feature the device layer reports has a domain."""
-    from empathy_rules.devices._config import AUDIO_FEATURES, VISUAL_FEATURES
+    from empathy_rules.devices import AUDIO_FEATURES, VISUAL_FEATURES
 
     domains = kb.section("emotion-features")
     assert set(domains) == set(VISUAL_FEATURES + AUDIO_FEATURES) - {"pitch_band"}

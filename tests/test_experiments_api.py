@@ -6,7 +6,7 @@ import io
 from pathlib import Path
 
 import empathy_rules.experiments as ex
-from empathy_rules.experiments._plots import plot_report
+from empathy_rules.experiments import plot_report
 
 PINNED = [
     "KINDS", "EXAMPLE_MEASURES", "WizardConsole", "plot_report",

@@ -11,8 +11,7 @@ import pytest
 import empathy_rules as er
 from empathy_rules.cli import run
 from empathy_rules.dialogue import Conversation, tick_clock
-from empathy_rules.experiments import read_interaction_logs
-from empathy_rules.experiments._wizard import WizardConsole
+from empathy_rules.experiments import WizardConsole, read_interaction_logs
 
 from .conftest import RunCli
 

@@ -14,18 +14,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import empathy_rules as er
-from empathy_rules._untrusted import (
-    MAX_JSON_DEPTH,
-    JsonPolicyError,
-    LineTooLong,
-    read_capped_line,
-    strict_json,
-)
+from empathy_rules._untrusted import MAX_JSON_DEPTH  # the limit itself, not public
 from empathy_rules.cli import run
 from empathy_rules.devices import FeatureLogSource
-from empathy_rules.experiments import read_interaction_logs
+from empathy_rules.experiments import read_interaction_logs, read_trials
 from empathy_rules.experiments._construct import _records, to_jsonl
-from empathy_rules.experiments._study import read_trials
+from empathy_rules.text import JsonPolicyError, LineTooLong, read_capped_line, strict_json
 from tests.conftest import RunCli
 
 COLD = "QUESTION/TEMPERATURE/COLD"

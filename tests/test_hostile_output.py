@@ -11,8 +11,9 @@ from pathlib import Path
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from empathy_rules._safe_text import _UNSAFE, SafeStream, csv_cell, html_text, markdown, visible
+from empathy_rules._safe_text import _UNSAFE  # the table of unsafe characters, not public
 from empathy_rules.knowledge.resources import bundled
+from empathy_rules.text import SafeStream, csv_cell, html_text, markdown, visible
 from tests.conftest import RunCli, WriteRuleSet
 
 ALONE = "kind: rule-set\nversion: 1\nname: alone\n"

@@ -8,8 +8,7 @@ from hypothesis import strategies as st
 
 import empathy_rules as er
 from empathy_rules import compile_rule_set
-from empathy_rules.knowledge import PriorityChoice, Template
-from empathy_rules.knowledge._templates import TemplateSyntaxError
+from empathy_rules.knowledge import PriorityChoice, Template, TemplateSyntaxError
 
 from .conftest import EXTENDS_DEFAULT, WriteRuleSet
 

@@ -204,7 +204,7 @@ def test_a_second_language_needs_no_python(write_rule_set: WriteRuleSet) -> None
     es = language(kb, "es")
     assert es.grammar_file == "es.lark"
     cold = er.load_default().question("QUESTION/TEMPERATURE/COLD")
-    from empathy_rules.dialogue._match import match_answer
+    from empathy_rules.dialogue import match_answer
     from empathy_rules.language import meaning
 
     found = meaning(kb, "Tengo frío", language_code="es")

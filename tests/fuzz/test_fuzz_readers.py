@@ -29,8 +29,8 @@ from empathy_rules.experiments import (
     read_annotations,
     read_interaction_logs,
     read_responses,
+    read_trials,
 )
-from empathy_rules.experiments._study import read_trials
 from tests.fuzz.support import HOSTILE_JSON, bounded, examples, mutated_text
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "src" / "empathy_rules" / "_data" / "examples"
