@@ -68,7 +68,7 @@ if TYPE_CHECKING:
         ScaleHigh,
         ScoreBasis,
     )
-    from empathy_rules.experiments._report import ReportFormat, paper_rounding, render
+    from empathy_rules.experiments._report import render
     from empathy_rules.experiments._sd import (
         FactorValue,
         QuestionnaireReport,
@@ -99,6 +99,7 @@ if TYPE_CHECKING:
         plot_survey,
         read_survey,
     )
+    from empathy_rules.experiments._tables import ReportFormat, paper_rounding
     from empathy_rules.experiments._wizard import WizardConsole
 
 __all__ = [
@@ -206,7 +207,7 @@ _WHERE: dict[str, tuple[str, str]] = {
     "QuestionnaireReport": ("_sd", "QuestionnaireReport"),
     "Rating": ("_sd", "Rating"),
     "RecognitionReport": ("_interactions", "RecognitionReport"),
-    "ReportFormat": ("_report", "ReportFormat"),
+    "ReportFormat": ("_tables", "ReportFormat"),
     "Responses": ("_sd", "Responses"),
     "Robot": ("_questionnaire", "Robot"),
     "Scale": ("_questionnaire", "Scale"),
@@ -230,7 +231,7 @@ _WHERE: dict[str, tuple[str, str]] = {
     "mixed_anova": ("_study", "mixed_anova"),
     "normalise_utterance": ("_interactions", "normalise_utterance"),
     "one_way_anova": ("_study", "one_way_anova"),
-    "paper_rounding": ("_report", "paper_rounding"),
+    "paper_rounding": ("_tables", "paper_rounding"),
     "read_annotations": ("_interactions", "read_annotations"),
     "read_interaction_logs": ("_logs", "read_interaction_logs"),
     "read_responses": ("_sd", "read_responses"),

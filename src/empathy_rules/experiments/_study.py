@@ -34,7 +34,7 @@ from empathy_rules.experiments._common import (
     read_csv,
     scipy_stats,
 )
-from empathy_rules.experiments._report import ReportFormat, _skipped, _table, note_line
+from empathy_rules.experiments._tables import ReportFormat, _skipped, _table, note_line
 
 if TYPE_CHECKING:
     from empathy_rules.emotion import OnePlayerRules

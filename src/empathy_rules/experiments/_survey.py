@@ -18,6 +18,7 @@ from typing import Any
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._common import Problems, SkippedRow, Source, read_csv, scipy_stats
+from empathy_rules.experiments._tables import ReportFormat, _skipped, _table
 from empathy_rules.knowledge import CompileContext, Document
 
 __all__ = [
@@ -195,8 +196,6 @@ class SurveyReport:
 
     def render(self, fmt: str, note: str = "") -> str:
         """Text, Markdown or CSV tables of the counts and tests."""
-        from empathy_rules.experiments._report import ReportFormat, _skipped, _table  # noqa: PLC0415
-
         form = ReportFormat(fmt)
         if form is ReportFormat.CSV:
             rows = [[r.question.id, g, a, str(n)] for r in self.results
