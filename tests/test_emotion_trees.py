@@ -100,7 +100,7 @@ def without_overlap_flags() -> dict[str, str]:
 
 
 def test_the_papers_overlap_is_marked_meant(tmp_path: Path) -> None:
-    """Issue 16: the bundled default's own W701 leaked into every check; it is marked meant."""
+    """The bundled default's own W701 leaked into every check; it is marked meant."""
     kb, diagnostics = compiled(tmp_path, "")
     assert kb is not None and codes(diagnostics) == []
 
@@ -291,7 +291,7 @@ def test_while_absorbed_is_data(tmp_path: Path) -> None:
 # -- the feature vocabulary ----------------------------------------------------------------------
 def test_the_vocabulary_covers_the_devices_numbers(kb: KnowledgeBase) -> None:
     """Every numeric or true/false feature the device layer reports has a domain."""
-    from empathy_rules.devices._config import AUDIO_FEATURES, VISUAL_FEATURES
+    from empathy_rules.devices import AUDIO_FEATURES, VISUAL_FEATURES
 
     domains = kb.section("emotion-features")
     assert set(domains) == set(VISUAL_FEATURES + AUDIO_FEATURES) - {"pitch_band"}
