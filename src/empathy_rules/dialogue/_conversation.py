@@ -339,6 +339,9 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        if touch_list and reading is None:  # touches this turn does not read: say so
+            trace = response.trace._replace(unheeded=tuple(touch_list))
+            response = dataclasses.replace(response, trace=trace)
         if (
             self.clarify_unclear
             and meaning is not None
@@ -552,6 +555,7 @@ class Conversation:
             spoken,
             policy_text,
             render,
+            self.kb,
         )
         return Response(
             turn,

@@ -13,10 +13,12 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
-from empathy_rules.dialogue._touch import TouchReading
+from empathy_rules.dialogue._explain import explain
+from empathy_rules.dialogue._touch import Touch, TouchReading
 from empathy_rules.knowledge import Cell, ConceptHierarchy, Reply
 
 if TYPE_CHECKING:
+    from empathy_rules.knowledge import CompiledRuleSet
     from empathy_rules.language import Meaning
 
 __all__ = ["CellChoice", "Renderer", "Trace"]
@@ -92,6 +94,11 @@ class Trace(NamedTuple):
     utterance_spec: Reply | None = None
     policy_text: str | None = None
     renderer: Renderer | None = None
+    rule_set: CompiledRuleSet | None = None
+    """The knowledge base that decided (read only when the trace is explained)."""
+    unheeded: tuple[Touch, ...] = ()
+    """Touches given on a turn that reads none (a question that requests no touch, or a
+    speech-only policy): ignored, and shown as such."""
 
     def __repr__(self) -> str:
         shown = ("policy", "question", "step", "utterance", "answer", "chosen", "reply")
@@ -152,6 +159,7 @@ class Trace(NamedTuple):
                 "considered": [t.to_json() for t in self.touch.considered],
                 "ignored": [t.to_json() for t in self.touch.ignored],
             },
+            "unheeded": [t.to_json() for t in self.unheeded],
             "cell": None if self.cell is None else self.cell.to_json(),
             "replies": {"action": self.action_reply, "utterance": self.utterance_reply},
             "chosen": self.chosen,
@@ -161,42 +169,5 @@ class Trace(NamedTuple):
         }
 
     def explain(self) -> str:
-        """The trace as numbered, human-readable steps."""
-        lines = [f"policy {self.policy}: {self.step} for {self.question}"]
-        meaning = self.meaning
-        if meaning is not None:
-            said = "(silence)" if self.utterance is None else repr(self.utterance)
-            late = " (after the answer window: read as silence)" if self.late else ""
-            lines.append(f"1. utterance {said}{late}")
-            lines.append(
-                f"2. grammar: shape {meaning.shape or '-'}, span {meaning.span}, "
-                f"confidence {meaning.confidence:.2f}" + (" (partial)" if meaning.partial else "")
-            )
-            lines.append(f"3. intention: {meaning.intention or '-'}")
-            c1, c2 = (c or "NULL" for c in meaning.concepts)
-            lines.append(f"4. MEANING(u) = [{c1}, {c2}]" + (", negated" if meaning.negated else ""))
-            if self.answer is not None:
-                lines.append(f"5. MATCH(C_u, C) → C_u1 = [{self.answer.value}, {self.question}]")
-        if self.touch is not None:
-            a1, a2 = (c or "NULL" for c in self.touch.concepts)
-            ignored = (
-                f", {len(self.touch.ignored)} outside the window" if self.touch.ignored else ""
-            )
-            lines.append(
-                f"6. MEANING(a) = [{a1}, {a2}] from {len(self.touch.considered)} touch(es)"
-                f"{ignored} → C_a1 = [{self.touch.attribute.value}, {self.question}]"
-            )
-        cell = self.cell
-        if cell is not None:
-            case = f", case {cell.case}" if cell.case else ""
-            source = "the question's own choice" if cell.explicit else f"{cell.table}"
-            lines.append(f"7. PRIORITY({cell.answer}, {cell.touch}) = {cell.use} ({source}{case})")
-        lines.append(f"   REPLY(C_a1) = {_show(self.action_reply)}")
-        lines.append(f"   REPLY(C_u1) = {_show(self.utterance_reply)}")
-        gir = " (GIR's reply)" if self.gir else ""
-        lines.append(f"8. reply ({self.chosen}{gir}): {self.reply!r}")
-        return "\n".join(lines)
-
-
-def _show(text: str | None) -> str:
-    return "NULL" if text is None else repr(text)
+        """The trace as numbered, human-readable steps: every step in order, and why."""
+        return explain(self)
