@@ -126,8 +126,8 @@ def test_a_kind_passed_explicitly(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     (tmp_path / "rules" / "misspelt.yaml").write_text(MISSPELT)
     kinds = er.default_kinds().with_kinds(lab_kinds.KIND)
     found = er.check(tmp_path / "rules", kinds=kinds)
-    assert _lab_codes(found) == [("gestures.yaml", "E999", 5), ("misspelt.yaml", "E104", 4),
-                                 ("misspelt.yaml", "E104", 4)]  # fmt: skip
+    # `hlod` for the required `hold` is one mistake: one E104 (unknown key, did you mean)
+    assert _lab_codes(found) == [("gestures.yaml", "E999", 5), ("misspelt.yaml", "E104", 4)]
     rendered = next(d for d in found if d.code == "E999").format(with_source=True)
     assert "gestures.yaml:5:" in rendered and "hold at most 10 s" in rendered
     unknown = er.check(tmp_path / "rules")  # without the kind, the files are unknown kinds

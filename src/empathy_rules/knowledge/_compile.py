@@ -276,8 +276,9 @@ def fold_cascade(early: list[Diagnostic], later: list[Diagnostic]) -> list[Diagn
         Severity.WARNING,
         "W230",
         f"{count} unknown-name error{'s' * (count != 1)} (the first: {first.message}) may "
-        f"follow from {names} not loading; not listed",
-        hint="fix the file that did not load and check again",
+        f"follow from the errors in {names} (what holds an error there did not load); "
+        "not listed",
+        hint="fix those errors and check again",
         source_line=first.source_line,
     )
     gone = {id(d) for d in folded}

@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge._prune import without_invalid_entries
 from empathy_rules.knowledge._yaml import RawDocument
 
 if TYPE_CHECKING:
@@ -76,7 +77,11 @@ def to_document(
     document = Document(raw.file, kind, version, data, raw.text, raw.values, raw.keys)
     if not validate:
         return document, []
-    from empathy_rules.knowledge._schema import schema_diagnostics  # noqa: PLC0415 - jsonschema loads only to validate
+    from empathy_rules.knowledge._schema import schema_problems  # noqa: PLC0415 - jsonschema loads only to validate
 
-    problems = schema_diagnostics(document, kinds.kind(kind).schema)
-    return (None if problems else document), problems
+    schema = kinds.kind(kind).schema
+    problems = schema_problems(document, schema)
+    if not problems:
+        return document, []
+    kept = without_invalid_entries(document, problems, lambda d: schema_problems(d, schema))
+    return kept, [d for _, d in problems]

@@ -16,7 +16,7 @@ from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document, Path
 from empathy_rules.knowledge.resources import bundled
 
-__all__ = ["load_schema", "schema_diagnostics"]
+__all__ = ["load_schema", "schema_diagnostics", "schema_problems"]
 
 
 _ONE_OF = Draft202012Validator.VALIDATORS["oneOf"]
@@ -119,17 +119,52 @@ def _leaves(error: ValidationError) -> Iterator[ValidationError]:
 
 def schema_diagnostics(document: Document, schema: Any) -> list[Diagnostic]:
     """Every schema violation of ``document`` against ``schema``, located and explained."""
+    return [d for _, d in schema_problems(document, schema)]
+
+
+def schema_problems(document: Document, schema: Any) -> list[tuple[Path, Diagnostic]]:
+    """Every schema violation with the data path it lies at, one per mistake: a missing
+    required key that an unknown key nearly spells (``speach`` for ``speech``) is the same
+    mistake, so only the unknown key (with its "did you mean") is reported."""
     validator = load_schema(schema)
-    found: list[Diagnostic] = []
+    found: list[tuple[Path, Diagnostic]] = []
     seen: set[tuple[int, int, str]] = set()
+    misspelt: set[tuple[Path, str]] = set()
+    required: list[tuple[Path, str, Diagnostic]] = []
     for top in validator.iter_errors(document.data):
         for error in _leaves(top):
+            path: Path = tuple(error.absolute_path)
             diagnostic = _diagnostic(document, error)
             key = (diagnostic.location.line, diagnostic.location.column, diagnostic.message)
-            if key not in seen:
-                seen.add(key)
-                found.append(diagnostic)
+            if key in seen:
+                continue
+            seen.add(key)
+            if error.validator == "required":
+                required.append((path, _missing(error), diagnostic))
+                continue
+            misspelt.update((path, name) for name in _near_misses(error))
+            found.append((path, diagnostic))
+    found += [(path, d) for path, name, d in required if (path, name) not in misspelt]
     return found
+
+
+def _missing(error: ValidationError) -> str:
+    """The key a ``required`` error says is missing."""
+    missing = [k for k in error.validator_value if k not in error.instance]
+    return str(missing[0]) if missing else ""
+
+
+def _near_misses(error: ValidationError) -> list[str]:
+    """The allowed keys an ``additionalProperties`` error's unknown keys nearly spell."""
+    if error.validator != "additionalProperties" or not isinstance(error.instance, dict):
+        return []
+    schema: Any = error.schema
+    allowed = set(schema.get("properties", {}))
+    near: list[str] = []
+    for extra in (k for k in error.instance if k not in allowed):
+        hint = did_you_mean(extra, allowed)
+        near += [k for k in allowed if hint is not None and f"`{k}`" in hint]
+    return near
 
 
 def _diagnostic(document: Document, error: ValidationError) -> Diagnostic:
