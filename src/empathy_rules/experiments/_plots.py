@@ -50,7 +50,8 @@ def plot_report(report: Any, folder: str | os.PathLike[str]) -> list[Path]:
             ax.set_ylabel(f"{factor.label} [%]")
             ax.set_ylim(0, 105)
             ax.set_title(f"{factor.label} per test condition (* p < {report.alpha:g})")
-            ax.legend()
+            # beside the axes, not in them: inside, "best" still covered a star of a tall bar
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
             fig.tight_layout()
             slug = re.sub(r"[^a-z0-9]+", "-", factor.label.lower()).strip("-") or factor.id
             paths.append(target / f"{slug}-per-condition.png")  # never a path out of ``target``
