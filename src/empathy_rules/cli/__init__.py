@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import io
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO, cast
@@ -34,6 +35,7 @@ VERBS: tuple[str, ...] = (
     "serve",
     "robots",
     "robot-sim",
+    "completion",
 )
 """The verbs, in the order ``--help`` lists them."""
 
@@ -97,6 +99,8 @@ def run(
     # rule sets, logs and utterances are shown as \uXXXX, never sent to the terminal
     out = cast("TextIO", SafeStream(stdout if stdout is not None else sys.stdout))
     err = cast("TextIO", SafeStream(stderr if stderr is not None else sys.stderr))
+    if argv is None:  # the real command line: a shell may be asking for completions
+        _complete()
     parser, modules = _build(out, err)
     try:
         args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
@@ -147,6 +151,16 @@ def _own(diagnostics: Sequence[Diagnostic], args: argparse.Namespace) -> list[Di
     from empathy_rules._assembly import is_inherited  # noqa: PLC0415 - only on failure
 
     return [d for d in diagnostics if not is_inherited(d)]
+
+
+def _complete() -> None:
+    """Answer a shell's completion request (argcomplete) and exit; nothing otherwise. The
+    parser argcomplete tries partial lines on writes its complaints nowhere."""
+    from empathy_rules.cli import _completion  # noqa: PLC0415 - only for the real command line
+
+    if _completion.asked():
+        quiet = io.StringIO()
+        _completion.autocomplete(_build(quiet, quiet)[0])
 
 
 def main() -> None:
