@@ -30,7 +30,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``completion``."""
     parser.add_argument("shell", choices=SHELLS, help="the shell to complete in")
     parser.epilog = (
-        "bash: eval \"$(empathy-rules completion bash)\" (e.g. in ~/.bashrc); "
+        'bash: eval "$(empathy-rules completion bash)" (e.g. in ~/.bashrc); '
         "zsh: the same in ~/.zshrc; "
         "fish: empathy-rules completion fish > ~/.config/fish/completions/empathy-rules.fish"
     )
