@@ -66,7 +66,7 @@ def test_the_questionnaire_legend_covers_no_star(
     assert code == 0, err
     stars = 0
     for fig in figures:
-        canvas = FigureCanvasAgg(fig)  # the figure was closed after saving
+        canvas: Any = FigureCanvasAgg(fig)  # the figure was closed after saving
         canvas.draw()
         renderer = canvas.get_renderer()
         for ax in fig.axes:
