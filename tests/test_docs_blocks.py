@@ -138,3 +138,19 @@ def test_block_runs_as_written(
     else:
         done = _shell(block.code, tmp_path)
         assert done.returncode == 0, f"{block} failed:\n{shlex.quote(block.code)}\n{done.stderr}"
+
+
+def test_the_readme_first_screen_says_what_shows_the_robot_and_gives_the_two_commands() -> None:
+    """What a newcomer sees first: what the library is, the robot, the two commands."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    first_screen = "\n".join(text.splitlines()[:32])
+    assert "A Python library" in first_screen
+    image = re.search(r"!\[[^\]]+\]\((docs/img/[\w-]+\.png)\)", first_screen)
+    assert image is not None, "the README's first screen shows no screenshot"
+    png = ROOT / image.group(1)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size < 100_000
+    commands = [b.code.strip() for b in BLOCKS if b.page == "README.md" and b.language == "sh"]
+    main_job = "pip install . && empathy-rules check && empathy-rules test"
+    tests = "pip install --quiet '.[dev]' && python -m pytest"
+    assert commands[0].endswith(main_job) and commands[0] in first_screen
+    assert commands[1].endswith(tests) and commands[1] in first_screen
