@@ -184,6 +184,19 @@ _TABLE: tuple[Code, ...] = (
         "fix the file that did not load first; the folded errors usually go with it",
     ),
     Code(
+        "E240",
+        "a partial override names what its base entry lacks",
+        "`override: merge` with `patch: {/root/branches/7/when/le: 800}` on a tree whose list has "
+        "3 items, or `dwell: null` deleting a key the base model lacks",
+        "name a path the base entry has (the hint lists the keys there)",
+    ),
+    Code(
+        "E241",
+        "a partial override with nothing to merge into",
+        "`override: merge` on a model `defualt` the base rule set does not define",
+        "check the name against the base, or define the whole entry without `override`",
+    ),
+    Code(
         "E210",
         "relative `%import` in a grammar",
         "`%import .shared (WORD)` in a grammar file (Lark would read it from the working folder)",

@@ -27,6 +27,7 @@ from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._header import to_document
 from empathy_rules.knowledge._kb import CompiledRuleSet, SectionTable
 from empathy_rules.knowledge._kinds import Kind, KindRegistry
+from empathy_rules.knowledge._merge import EntryMerger
 from empathy_rules.knowledge._ruleset import DEFAULT_NAME, Layer, discover, display_path
 from empathy_rules.knowledge._yaml import LoadLimits, parse_yaml, read_text
 from empathy_rules.knowledge.resources import bundled
@@ -59,11 +60,15 @@ def _document(
     limits: LoadLimits,
     kinds: KindRegistry,
     diagnostics: list[Diagnostic],
+    merger: EntryMerger,
     *,
     verify: bool,
 ) -> Document | None:
     raw, problems = parse_yaml(text, display, limits)
     diagnostics.extend(problems)
+    if raw is None:
+        return None
+    raw = merger.apply(raw, diagnostics)  # `override: merge` entries, before the schema check
     if raw is None:
         return None
     document, problems = to_document(raw, kinds, validate=verify)
@@ -170,14 +175,18 @@ def _documents(
     ]
     key = rule_set_digest((t for layer_texts in texts for t in layer_texts), kinds.fingerprint())
     full = checks is Checks.ALL or not is_verified(key)
-    documents = [
-        [
-            d
-            for display, text in layer_texts
-            if (d := _document(display, text, limits, kinds, diagnostics, verify=full)) is not None
-        ]
-        for layer_texts in texts
-    ]
+    merger = EntryMerger()
+    documents: list[list[Document]] = []
+    for layer_texts in texts:
+        documents.append(
+            [
+                d
+                for display, text in layer_texts
+                if (d := _document(display, text, limits, kinds, diagnostics, merger, verify=full))
+                is not None
+            ]
+        )
+        merger.next_layer()
     return key, full, documents
 
 
