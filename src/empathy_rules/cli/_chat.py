@@ -25,6 +25,12 @@ from typing import TextIO
 
 from empathy_rules._untrusted import LineTooLong, read_capped_line, repaired_text
 from empathy_rules.cli._common import add_answer_window_option, add_session_options, load_rules
+from empathy_rules.cli._touch_events import (
+    RecordedTouch,
+    add_touch_recording_option,
+    read_touch_recording,
+    touch_profile,
+)
 from empathy_rules.dialogue import Conversation, InteractionLogWriter, Response, Touch, Turn
 from empathy_rules.errors import InputError
 from empathy_rules.language import MAX_UTTERANCE
@@ -60,6 +66,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="session id in the log (default: a unique name: robot, UTC time, process, suffix)",
     )
     add_answer_window_option(parser)
+    add_touch_recording_option(parser)
     parser.add_argument(
         "--history",
         metavar="FILE",
@@ -151,8 +158,13 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             read, save_history = terminal_reader(history_file(args.history))
         else:
             read = _echoed(stream_reader(stdin), out)
+        recorded = (
+            read_touch_recording(args.touch_recording, touch_profile(kb.devices))
+            if args.touch_recording
+            else []
+        )
         out.write(f"(answer the robot; commands: {COMMANDS})\n")
-        return _session(conversation, questions, read, out)
+        return _session(conversation, questions, read, out, _Replay(recorded))
     finally:
         save_history()
         if log is not None:
@@ -196,11 +208,43 @@ def _reply(
     return conversation.respond(turn, utterance, touches, said_at=said)
 
 
-def _session(conversation: Conversation, questions: list[str], read: Reader, out: TextIO) -> int:
+class _Replay:
+    """A touch recording played along the session: its t = 0 is when the first question is
+    asked, and each contact goes to the turn it happened in (onset in the turn, by the time
+    the person answers), once."""
+
+    def __init__(self, recorded: list[RecordedTouch]) -> None:
+        self.pending = sorted(recorded, key=lambda e: e.onset)
+        self.start: float | None = None
+
+    def asked(self, turn: Turn) -> None:
+        if self.start is None:
+            self.start = turn.asked_at
+
+    def touches(self, turn: Turn, said: float) -> list[Touch]:
+        """The recorded contacts between the question and the answer (then used up)."""
+        if self.start is None or not self.pending:
+            return []
+        begin, now = turn.asked_at - self.start, said - self.start
+        self.pending = [e for e in self.pending if e.onset >= begin]
+        taken = [e for e in self.pending if e.onset <= now]
+        self.pending = self.pending[len(taken) :]
+        return [e.as_touch(self.start) for e in taken]
+
+
+def _session(
+    conversation: Conversation,
+    questions: list[str],
+    read: Reader,
+    out: TextIO,
+    replay: _Replay | None = None,
+) -> int:
     last: Response | None = None
     number = 0
+    replay = replay or _Replay([])
     while True:
         turn = conversation.ask(questions[number % len(questions)])
+        replay.asked(turn)
         number += 1
         out.write(f"robot: {turn.speech}\n")
         touches: list[Touch] = []
@@ -234,6 +278,7 @@ def _session(conversation: Conversation, questions: list[str], read: Reader, out
                 continue
             utterance = None if text in (":silence", "") else line
             said = conversation.clock()
+            touches += replay.touches(turn, said)
             try:
                 last = _reply(conversation, last, turn, utterance, touches, said)
             except InputError as exc:

@@ -11,6 +11,7 @@ from typing import Any, TextIO
 from empathy_rules import load, load_default
 from empathy_rules._extras import pyplot
 from empathy_rules.cli._common import finite_float
+from empathy_rules.cli._touch_events import RecordedTouch, read_touch_recording, write_events
 from empathy_rules.devices import (
     DeviceProfile,
     FaceDetector,
@@ -23,6 +24,7 @@ from empathy_rules.devices import (
     WavFileSource,
     feature_steps,
 )
+from empathy_rules.emotion import Band, Split
 from empathy_rules.errors import InputError
 
 NAME = "features"
@@ -63,10 +65,21 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="steps per second, 0.1 to 1000 (default: the profile's)",
     )
     parser.add_argument("--no-faces", action="store_true", help="skip face detection")
+    parser.add_argument(
+        "--touch-events",
+        metavar="FILE.npz",
+        default=None,
+        help="also save the touch recording's contacts (sensor, position, onset, duration, "
+        "peak, gesture) as an .npz of parallel arrays",
+    )
+
+
+def _rule_set(args: argparse.Namespace) -> Any:
+    return load(args.rules) if args.rules else load_default()
 
 
 def _profile(args: argparse.Namespace) -> DeviceProfile:
-    kb = load(args.rules) if args.rules else load_default()
+    kb = _rule_set(args)
     profiles = kb.devices
     found = profiles.get(args.profile)
     if not isinstance(found, DeviceProfile):
@@ -117,14 +130,68 @@ def _clean(value: Any) -> Any:
 def _text(record: dict[str, Any]) -> str:
     parts = [f"t={record['t']:.2f}"]
     for key, value in record.items():
-        if key == "t" or value is None or value == [] or value is False:
+        if key == "t" or value is None or value == [] or (value is False and key != "facing"):
+            continue  # other flags are shown when set; `facing` either way (trees read it)
+        if key == "touch_events":
+            parts.append("touch_events=[" + "; ".join(_event_text(e) for e in value) + "]")
             continue
         shown = f"{value:.4g}" if isinstance(value, float) else str(value)
         parts.append(f"{key}={shown}")
     return "  ".join(parts)
 
 
-def _plot(records: list[dict[str, Any]], target: str) -> None:
+def _event_text(event: dict[str, Any]) -> str:
+    return (
+        f"{event['position']} {event['onset']:.2f}+{event['duration']:.2f}s "
+        f"peak {event['peak']:.3g} {event['gesture']}"
+    )
+
+
+UNITS = {
+    "pitch": "Hz",
+    "pitch_mean": "Hz",
+    "pitch_variance": "Hz²",
+    "bpm": "beats/min",
+    "screen_motion": "fraction of pixels",
+    "face_motion_variance": "px²",
+}
+"""The unit of each plotted feature (the device layer's)."""
+
+
+def _bands(kb: Any) -> dict[str, list[float]]:
+    """Every finite band limit the rule set's decision trees test, per feature."""
+    found: dict[str, set[float]] = {}
+    pending = [tree.root for tree in kb.emotion.trees.values()]
+    while pending:
+        node = pending.pop()
+        if isinstance(node, Split):
+            for branch in node.branches:
+                if isinstance(branch.test, Band):
+                    limits = (branch.test.lower, branch.test.upper)
+                    found.setdefault(node.feature, set()).update(
+                        v for v in limits if math.isfinite(v)
+                    )
+                pending.append(branch.then)
+            pending.append(node.otherwise)
+    return {k: sorted(v) for k, v in found.items()}
+
+
+def _touch_panel(axis: Any, events: list[dict[str, Any]]) -> None:
+    """Each contact as a bar from onset to release on its position's row, named by gesture."""
+    rows = sorted({e["position"] for e in events})
+    for event in events:
+        y = rows.index(event["position"])
+        axis.broken_barh([(event["onset"], event["duration"])], (y - 0.35, 0.7))
+        axis.text(event["onset"], y + 0.4, event["gesture"].lower(), fontsize=7)
+    axis.set_yticks(range(len(rows)), [r.lower() for r in rows], fontsize=8)
+    axis.set_ylim(-0.6, len(rows) - 0.1)
+    axis.set_ylabel("touch [position]", fontsize=8)
+    axis.set_title("touches (onset to release, gesture)", fontsize=9, loc="left")
+
+
+def _plot(
+    records: list[dict[str, Any]], target: str, bands: dict[str, list[float]], title: str
+) -> None:
     plt = pyplot("--plot")
     keys = [
         k
@@ -138,18 +205,29 @@ def _plot(records: list[dict[str, Any]], target: str) -> None:
         )
         if any(r.get(k) is not None for r in records)
     ]
-    if not keys:
-        raise InputError("nothing to plot: no numeric features in the recordings")
-    figure, axes = plt.subplots(
-        len(keys), 1, figsize=(8, 1.8 * len(keys)), sharex=True, squeeze=False
-    )
+    events = [e for r in records for e in r.get("touch_events", [])]
+    if not keys and not events:
+        raise InputError("nothing to plot: no numeric features or touches in the recordings")
+    rows = len(keys) + (1 if events else 0)
+    figure, axes = plt.subplots(rows, 1, figsize=(8, 1.8 * rows), sharex=True, squeeze=False)
+    if events:
+        _touch_panel(axes[-1, 0], events)
     t = [r["t"] for r in records]
-    for axis, key in zip(axes[:, 0], keys, strict=True):
+    for axis, key in zip(axes[: len(keys), 0], keys, strict=True):
         axis.plot(
             t, [r.get(key) if r.get(key) is not None else float("nan") for r in records], ".-"
         )
-        axis.set_ylabel(key, fontsize=8)
-    axes[-1, 0].set_xlabel("t (s)")
+        axis.set_ylabel(f"{key} [{UNITS[key]}]", fontsize=8)
+        axis.set_title(key.replace("_", " "), fontsize=9, loc="left")
+        if key.endswith("variance"):  # bands span decades (1 to 40,000 Hz²)
+            axis.set_yscale("symlog", linthresh=1.0)
+        for limit in bands.get(key, []):  # the decision trees' band limits on this feature
+            axis.axhline(limit, color="grey", linestyle="--", linewidth=0.8)
+        if bands.get(key):
+            axis.text(1.0, 1.0, "-- tree band limits", transform=axis.transAxes, fontsize=7,
+                      ha="right", va="bottom", color="grey")  # fmt: skip
+    axes[-1, 0].set_xlabel("t [s]")
+    figure.suptitle(title, fontsize=10)
     figure.tight_layout()
     try:
         figure.savefig(target)
@@ -225,6 +303,11 @@ def _recorded(args: argparse.Namespace, chosen: dict[str, Path], err: TextIO) ->
         until="longest",
     )
     records = [_shown(dict(step.features), chosen) for step in steps]
+    if "touch" in chosen:
+        events = read_touch_recording(chosen["touch"], profile)
+        _attach_events(records, events)
+        if args.touch_events:
+            write_events(events, args.touch_events)
     for line in stats.warnings(chosen):
         err.write(f"empathy-rules features: warning: {line}\n")
     if not records:
@@ -233,6 +316,17 @@ def _recorded(args: argparse.Namespace, chosen: dict[str, Path], err: TextIO) ->
             "no features to print\n"
         )
     return records
+
+
+def _attach_events(records: list[dict[str, Any]], events: list[RecordedTouch]) -> None:
+    """Each contact goes into the step its onset falls in (``touch_events``); a contact
+    after the last step into the last step."""
+    pending = sorted(events, key=lambda e: e.onset)
+    for index, record in enumerate(records):
+        last = index == len(records) - 1
+        now = [e for e in pending if e.onset < record["t"] or last]
+        record["touch_events"] = [e.to_json() for e in now]
+        pending = pending[len(now) :]
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -248,6 +342,9 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         records = _recorded(args, chosen, err)
     for record in records:
         out.write((json.dumps(record, allow_nan=False) if args.json else _text(record)) + "\n")
+    if args.touch_events and "touch" not in chosen:
+        raise InputError("--touch-events needs a touch recording (.npz) among the FILEs")
     if args.plot:
-        _plot(records, args.plot)
+        names = ", ".join(Path(f).name for f in args.files)
+        _plot(records, args.plot, _bands(_rule_set(args)), f"features of {names}")
     return 0

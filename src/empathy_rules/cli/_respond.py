@@ -13,6 +13,11 @@ from empathy_rules.cli._common import (
     finite_float,
     load_rules,
 )
+from empathy_rules.cli._touch_events import (
+    add_touch_recording_option,
+    read_touch_recording,
+    touch_profile,
+)
 from empathy_rules.dialogue import Conversation, Touch, tick_clock
 
 NAME = "respond"
@@ -54,6 +59,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
         default="random",
         help="SPEECH variants: random (default) or cycle (the first, in the order written)",
     )
+    add_touch_recording_option(parser)
     parser.add_argument("--json", action="store_true", help="print the turn as JSON")
     parser.add_argument("--explain", action="store_true", help="print the decision trace")
 
@@ -72,16 +78,20 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     turn = conversation.ask(args.question)
     said = None if args.answered_after is None else turn.asked_at + args.answered_after
     onset = said if said is not None else None
-    response = conversation.respond(
-        turn, args.utterance, [Touch(p, onset=onset) for p in args.touch], said_at=said
-    )
+    touches = [Touch(p, onset=onset) for p in args.touch]
+    if args.touch_recording:  # the recording starts when the question is asked
+        profile = touch_profile(kb.devices)
+        recorded = read_touch_recording(args.touch_recording, profile)
+        touches += [e.as_touch(turn.asked_at) for e in recorded]
+    response = conversation.respond(turn, args.utterance, touches, said_at=said)
     if args.json:
         json.dump(response.to_json(), out, ensure_ascii=False, indent=2)
         out.write("\n")
         return 0
     out.write(f"robot: {turn.speech}\n")
     said = "(silence)" if args.utterance is None else args.utterance
-    touched = f"  [touches: {', '.join(args.touch)}]" if args.touch else ""
+    named = [*args.touch, *(_at(t, turn.asked_at) for t in touches[len(args.touch) :])]
+    touched = f"  [touches: {', '.join(named)}]" if named else ""
     out.write(f"you:   {said}{touched}\n")
     out.write(f"robot: {response.text}\n")
     attrs = [
@@ -97,3 +107,8 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.explain:
         out.write(response.trace.explain() + "\n")
     return 0
+
+
+def _at(touch: Touch, asked_at: float) -> str:
+    """A recorded touch as ``head@0.5s`` (seconds after the question)."""
+    return f"{touch.position}@{(touch.onset or asked_at) - asked_at:g}s"
