@@ -237,11 +237,10 @@ def _session(
     questions: list[str],
     read: Reader,
     out: TextIO,
-    replay: _Replay | None = None,
+    replay: _Replay,
 ) -> int:
     last: Response | None = None
     number = 0
-    replay = replay or _Replay([])
     while True:
         turn = conversation.ask(questions[number % len(questions)])
         replay.asked(turn)

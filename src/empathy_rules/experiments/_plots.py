@@ -50,8 +50,7 @@ def plot_report(report: Any, folder: str | os.PathLike[str]) -> list[Path]:
             ax.set_ylabel(f"{factor.label} [%]")
             ax.set_ylim(0, 105)
             ax.set_title(f"{factor.label} per test condition (* p < {report.alpha:g})")
-            # beside the axes, not in them: inside, "best" still covered a star of a tall bar
-            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # beside
             fig.tight_layout()
             slug = re.sub(r"[^a-z0-9]+", "-", factor.label.lower()).strip("-") or factor.id
             paths.append(target / f"{slug}-per-condition.png")  # never a path out of ``target``

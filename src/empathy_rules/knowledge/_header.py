@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
@@ -77,9 +77,13 @@ def to_document(
     document = Document(raw.file, kind, version, data, raw.text, raw.values, raw.keys)
     if not validate:
         return document, []
+    return _validated(document, kinds.kind(kind).schema)
+
+
+def _validated(document: Document, schema: Any) -> tuple[Document | None, list[Diagnostic]]:
+    """The document without its invalid entries (None: nothing valid) and the schema errors."""
     from empathy_rules.knowledge._schema import schema_problems  # noqa: PLC0415 - jsonschema loads only to validate
 
-    schema = kinds.kind(kind).schema
     problems = schema_problems(document, schema)
     if not problems:
         return document, []
