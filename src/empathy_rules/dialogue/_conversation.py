@@ -17,7 +17,7 @@ import random
 import secrets
 import time
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TextIO
 
 from empathy_rules._untrusted import unicode_text
@@ -37,7 +37,7 @@ from empathy_rules.dialogue._touch import (
 )
 from empathy_rules.dialogue._trace import Renderer, Trace
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, Reply, did_you_mean
+from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, did_you_mean
 from empathy_rules.language import Language, language
 
 if TYPE_CHECKING:
@@ -49,7 +49,7 @@ __all__ = ["Conversation", "Response", "Turn"]
 SPEECH_ORDERS = ("random", "cycle")
 _OBSERVED_LIMIT = 1024
 """Wizard observations a session remembers the decision for (then it starts again)."""
-_Observed = tuple[AnswerAttribute, "TouchAttribute | None", tuple[Any, ...]]
+_Observed = tuple[AnswerAttribute, "TouchAttribute | None", "Response"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -75,29 +75,95 @@ class Turn:
         return (self.asked_at, self.asked_at + self.seconds)
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(frozen=True, slots=True, eq=False)
 class Response:
-    """The robot's reply r for one turn, with the attributes and the trace behind it."""
+    """The robot's reply r for one turn: the turn, and the :class:`Trace` that decided it.
+
+    The trace is the one decision record; the reply's text and attributes are read from it.
+    Two responses are equal when their turn, text, attributes, policy and wizard flag are.
+    """
 
     turn: Turn
-    text: str
-    answer: AnswerAttribute | None
-    touch: TouchAttribute | None
-    meaning: Meaning | None
-    action: tuple[str | None, str | None] | None
-    touched: str | None
-    policy: str
-    wizard: bool
-    trace: Trace = field(repr=False, compare=False)
+    trace: Trace
     """Every decision behind this reply."""
     clarify: str | None = None
     """The clarifying question asked instead of a reply (answer it with
     :meth:`Conversation.clarify`); None when the robot replied."""
 
     @property
+    def text(self) -> str:
+        """What the robot says: the reply, or the clarifying question."""
+        return self.trace.reply if self.clarify is None else self.clarify
+
+    @property
+    def answer(self) -> AnswerAttribute | None:
+        """C_u1's attribute (None when speech was not used)."""
+        return self.trace.answer
+
+    @property
+    def touch(self) -> TouchAttribute | None:
+        """C_a1's attribute (None when touch was not used)."""
+        reading = self.trace.touch
+        return None if reading is None else reading.attribute
+
+    @property
+    def meaning(self) -> Meaning | None:
+        """MEANING(u) (None when speech was not used)."""
+        return self.trace.meaning
+
+    @property
+    def action(self) -> tuple[str | None, str | None] | None:
+        """MEANING(a) = [action concept, position] (None when touch was not used)."""
+        reading = self.trace.touch
+        return None if reading is None else reading.concepts
+
+    @property
+    def touched(self) -> str | None:
+        """The position that decided the touch attribute."""
+        reading = self.trace.touch
+        return None if reading is None else reading.touched
+
+    @property
+    def policy(self) -> str:
+        """The policy that replied."""
+        return self.trace.policy
+
+    @property
+    def wizard(self) -> bool:
+        """True when an experimenter's observation decided the reply."""
+        return self.trace.step == "WIZARD"
+
+    @property
     def needs_clarification(self) -> bool:
         """True when the robot asked "was that a yes?" instead of replying."""
         return self.clarify is not None
+
+    def _compared(self) -> tuple[Any, ...]:
+        return (
+            self.turn,
+            self.text,
+            self.answer,
+            self.touch,
+            self.meaning,
+            self.action,
+            self.touched,
+            self.policy,
+            self.wizard,
+            self.clarify,
+        )
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Response):
+            return NotImplemented
+        return self._compared() == other._compared()
+
+    def __hash__(self) -> int:
+        return hash(self._compared())
+
+    def __repr__(self) -> str:
+        shown = ("turn", "text", "answer", "touch", "meaning", "action", "touched", "policy")
+        fields = [*shown, "wizard", "clarify"]
+        return "Response(" + ", ".join(f"{k}={getattr(self, k)!r}" for k in fields) + ")"
 
     def to_json(self) -> dict[str, Any]:
         """The ``respond --json`` record."""
@@ -313,40 +379,17 @@ class Conversation:
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         if utterance is not None:
             unicode_text(utterance, "the utterance")
-        q = turn.question
         touch_list = (
             ()
             if isinstance(touches, tuple | list) and not touches
             else normalise_touches(touches, self.touch_positions, self._positions)
         )
-        window = turn.window
-        start, end = window
+        start, end = turn.window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
         if said < start:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
-        heard = None if late else utterance
-        meaning = self._meaning(heard or "") if self.policy.speech else None
-        answer = self._match(q, meaning) if meaning is not None else None
-        reading = None
-        if q.is_touch_request and self.policy.touch:
-            assert q.touch_position is not None  # is_touch_request
-            reading = read_touches(
-                touch_list,
-                q.touch_position,
-                self.kb.concepts,
-                window=window,
-                selection=self.policy.touch_selection,
-            )
-        response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
-        if (
-            self.clarify_unclear
-            and meaning is not None
-            and self._clarifier.unclear(q, self._clarifier.match(q, meaning), reading, meaning)
-        ):
-            response = dataclasses.replace(
-                response, text=CLARIFY_QUESTION, clarify=CLARIFY_QUESTION
-            )
+        response = self._decide_heard(turn, utterance, late, touch_list)
         if self.log is None:
             return response
         self._write(
@@ -361,10 +404,37 @@ class Conversation:
             at=said,
         )
         if response.clarify is not None:
-            tentative = answer.value if answer is not None else None
+            tentative = response.answer.value if response.answer is not None else None
             self._write(turn, "CLARIFY", {"speech": response.clarify, "tentative": tentative})
             return response
         self._write_response(response)
+        return response
+
+    def _decide_heard(
+        self, turn: Turn, utterance: str | None, late: bool, touch_list: tuple[Touch, ...]
+    ) -> Response:
+        """MEANING(u), MATCH, MEANING(a), PRIORITY and REPLY, then whether to ask again."""
+        q = turn.question
+        heard = None if late else utterance
+        meaning = self._meaning(heard or "") if self.policy.speech else None
+        answer = self._match(q, meaning) if meaning is not None else None
+        reading = None
+        if q.is_touch_request and self.policy.touch:
+            assert q.touch_position is not None  # is_touch_request
+            reading = read_touches(
+                touch_list,
+                q.touch_position,
+                self.kb.concepts,
+                window=turn.window,
+                selection=self.policy.touch_selection,
+            )
+        response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        if (
+            self.clarify_unclear
+            and meaning is not None
+            and self._clarifier.unclear(q, self._clarifier.match(q, meaning), reading, meaning)
+        ):
+            response = dataclasses.replace(response, clarify=CLARIFY_QUESTION)
         return response
 
     def clarify(self, response: Response, utterance: str | None) -> Response:
@@ -400,7 +470,8 @@ class Conversation:
         """Wizard-of-Oz: the reply to attributes an experimenter observed, skipping MATCH.
 
         The decision is a pure function of the question and the observation, so a session
-        remembers it for the observations it saw (bounded); only the Response is new per call.
+        remembers it for the observations it saw (bounded), with the Response for the turn
+        it was last given on (a Response is immutable).
         """
         if not isinstance(turn, Turn):
             raise InputError("respond_attributes() needs the Turn that ask() returned")
@@ -418,8 +489,11 @@ class Conversation:
                 if len(self._observed) >= _OBSERVED_LIMIT:
                     self._observed.clear()
                 self._observed[key] = known
-        answer_attr, touch_attr, fields = known
-        response = Response(turn, *fields)
+        answer_attr, touch_attr, response = known
+        if response.turn is not turn:  # the same observation on another turn
+            response = dataclasses.replace(response, turn=turn)
+            if hashable:
+                self._observed[key] = (answer_attr, touch_attr, response)
         if self.log is None:
             return response
         self._write(
@@ -449,7 +523,7 @@ class Conversation:
         touched: str | None,
         utterance: str | None,
     ) -> _Observed:
-        """Validate an observation and decide the reply: (answer, touch, Response fields)."""
+        """Validate an observation and decide the reply: (answer, touch, Response)."""
         q = turn.question
         answer_attr = _attribute(_ANSWERS, AnswerAttribute, answer, "answer attribute")
         touch_attr = (
@@ -473,9 +547,8 @@ class Conversation:
             reading = TouchReading(touch_attr, concepts, position, (), ())
         heard_answer = answer_attr if self.policy.speech else None
         heard_touch = reading if self.policy.touch else None
-        r = self._decide(turn, utterance, False, None, heard_answer, heard_touch, wizard=True)
-        fields = (r.text, r.answer, r.touch, r.meaning, r.action, r.touched, r.policy, r.wizard)
-        return answer_attr, touch_attr, (*fields, r.trace)
+        decided = self._decide(turn, utterance, False, None, heard_answer, heard_touch, wizard=True)
+        return answer_attr, touch_attr, decided
 
     def _misplaced(self, q: ConditionalQuestion, touched: str) -> str:
         """The canonical position a MIS-TOUCHED ``touched`` names (memoised per session)."""
@@ -504,6 +577,7 @@ class Conversation:
         *,
         wizard: bool,
     ) -> Response:
+        """Steps 3-5 on the attributes: the reply and its one decision record (the Trace)."""
         q = turn.question
         render = Renderer(
             self.kb.concepts,
@@ -511,60 +585,47 @@ class Conversation:
             self._values(q, reading),
             meaning,
         )
-        cell: Cell | None = None
-        action: Reply | None = None
-        spoken: Reply | None = None
-        policy_text: str | None = None
-        if answer is not None and reading is not None:
-            cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
-            action, spoken = cell.action, cell.utterance
-            if cell.use is PriorityChoice.ACTION and action is not None:
-                chosen = "action"
-                text, variant, gir = render(action)
-            else:
-                chosen = "utterance"
-                text, variant, gir = render(spoken)
-            step = "TBC"
-        elif answer is not None:
-            spoken = q.replies[answer.value]
-            text, variant, gir = render(spoken)
-            chosen, step = "utterance", "DBC"
-        else:
-            attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
-            policy_text = text = self.policy.touch_replies[attribute].render(render.values)
-            chosen, step, variant, gir = "policy", "TOUCH-ONLY", None, False
-        trace = Trace(
+        trace = functools.partial(
+            Trace,
             self.policy.name,
             q.id,
-            "WIZARD" if wizard else step,
-            utterance,
-            late,
-            meaning,
-            answer,
-            reading,
-            cell,
-            q.priority,
-            chosen,
-            variant,
-            gir,
-            text,
-            action,
-            spoken,
-            policy_text,
-            render,
+            utterance=utterance,
+            late=late,
+            meaning=meaning,
+            answer=answer,
+            touch=reading,
+            table=q.priority,
+            renderer=render,
         )
-        return Response(
-            turn,
-            text,
-            answer,
-            None if reading is None else reading.attribute,
-            meaning,
-            None if reading is None else reading.concepts,
-            None if reading is None else reading.touched,
-            self.policy.name,
-            wizard,
-            trace,
-        )
+        wizard_step = "WIZARD" if wizard else None
+        if answer is not None and reading is not None:  # Steps 4-5: PRIORITY of the cell
+            cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
+            decided = _by_priority(trace, cell, render, wizard_step or "TBC")
+        elif answer is not None:  # Step 3: the answer's reply
+            spoken = q.replies[answer.value]
+            text, variant, gir = render(spoken)
+            decided = trace(
+                step=wizard_step or "DBC",
+                priority_cell=None,
+                chosen="utterance",
+                variant=variant,
+                gir=gir,
+                reply=text,
+                utterance_spec=spoken,
+            )
+        else:  # a touch-only policy's own reply
+            attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
+            text = self.policy.touch_replies[attribute].render(render.values)
+            decided = trace(
+                step=wizard_step or "TOUCH-ONLY",
+                priority_cell=None,
+                chosen="policy",
+                variant=None,
+                gir=False,
+                reply=text,
+                policy_text=text,
+            )
+        return Response(turn, decided)
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
         """MATCH(C_u, C): the relevant clause's answer (language.answer), else the paper's."""
@@ -643,6 +704,22 @@ class Conversation:
             },
             wizard=response.wizard,
         )
+
+
+def _by_priority(trace: Callable[..., Trace], cell: Cell, render: Renderer, step: str) -> Trace:
+    """Steps 4-5: the cell's PRIORITY choice, REPLY(C_a1) or REPLY(C_u1), rendered."""
+    acting = cell.action if cell.use is PriorityChoice.ACTION else None
+    text, variant, gir = render(acting if acting is not None else cell.utterance)
+    return trace(
+        step=step,
+        priority_cell=cell,
+        chosen="utterance" if acting is None else "action",
+        variant=variant,
+        gir=gir,
+        reply=text,
+        action_spec=cell.action,
+        utterance_spec=cell.utterance,
+    )
 
 
 def _finite(value: Any, what: str) -> float:
