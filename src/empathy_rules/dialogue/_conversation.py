@@ -49,6 +49,8 @@ __all__ = ["Conversation", "Response", "Turn"]
 SPEECH_ORDERS = ("random", "cycle")
 _OBSERVED_LIMIT = 1024
 """Wizard observations a session remembers the decision for (then it starts again)."""
+_REPLIES_LIMIT = 1024
+"""Distinct inputs (question, utterance, touches) a session remembers the reply for."""
 _Observed = tuple[AnswerAttribute, "TouchAttribute | None", "Response"]
 
 
@@ -186,6 +188,34 @@ class Response:
         }
 
 
+class _Replies:
+    """A session's remembered replies for one policy (cleared when the policy changes or the
+    memo is full): the Conversation's memo, kept apart from the immutable records."""
+
+    __slots__ = ("_found", "_policy")
+
+    def __init__(self) -> None:
+        self._policy: Policy | None = None
+        self._found: dict[tuple[Any, ...], Response] = {}
+
+    def of(self, policy: Policy) -> _Replies:
+        """This memo, emptied first if it was filled under another policy."""
+        if policy is not self._policy:
+            self._policy = policy
+            self._found.clear()
+        return self
+
+    def get(self, key: tuple[Any, ...]) -> Response | None:
+        """The remembered reply, or None."""
+        return self._found.get(key)
+
+    def put(self, key: tuple[Any, ...], response: Response) -> None:
+        """Remember a reply (the memo starts again when it holds ``_REPLIES_LIMIT``)."""
+        if len(self._found) >= _REPLIES_LIMIT and key not in self._found:
+            self._found.clear()
+        self._found[key] = response
+
+
 def default_session(robot: str) -> str:
     """A session name no other conversation shares: ``ROBOT-YYYYmmddTHHMMSSZ-PID-XXXX``."""
     stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
@@ -269,6 +299,7 @@ class Conversation:
         False is the paper's algorithm exactly."""
         self._misplacements: dict[tuple[str, str], str] = {}
         self._observed: dict[tuple[Any, ...], _Observed] = {}
+        self._replies = _Replies()
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
@@ -389,7 +420,7 @@ class Conversation:
         if said < start:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > end
-        response = self._decide_heard(turn, utterance, late, touch_list)
+        response = self._reply(turn, utterance, late, touch_list)
         if self.log is None:
             return response
         self._write(
@@ -409,6 +440,34 @@ class Conversation:
             return response
         self._write_response(response)
         return response
+
+    def _reply(
+        self, turn: Turn, utterance: str | None, late: bool, touch_list: tuple[Touch, ...]
+    ) -> Response:
+        """Steps 2-5 for valid input, remembered per session for the inputs it saw (bounded).
+
+        The reply is a pure function of the question, the utterance, lateness, the touches
+        (and the answer window, when a touch has an onset), the policy and ``clarify_unclear``;
+        a Response is immutable, so the remembered one is handed out again for the same turn.
+        """
+        timed = any(t.onset is not None for t in touch_list)
+        key = (
+            turn.question.id,
+            utterance,
+            late,
+            touch_list,
+            turn.window if timed else None,
+            self.clarify_unclear,
+        )
+        memo = self._replies.of(self.policy)
+        known = memo.get(key)
+        if known is None:
+            known = self._decide_heard(turn, utterance, late, touch_list)
+            memo.put(key, known)
+        elif known.turn is not turn:
+            known = dataclasses.replace(known, turn=turn)
+            memo.put(key, known)
+        return known
 
     def _decide_heard(
         self, turn: Turn, utterance: str | None, late: bool, touch_list: tuple[Touch, ...]
