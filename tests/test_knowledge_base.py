@@ -50,10 +50,12 @@ def _run(script: str, cache: Path) -> dict[str, object]:
 @pytest.mark.slow
 def test_a_conversation_only_program_stays_light(tmp_path: Path) -> None:
     first = _run(LIGHT, tmp_path)  # checks everything, fills the cache
-    second = _run(LIGHT, tmp_path)  # the cached load: nothing heavy
-    assert first["reply"] == second["reply"] and first["touched"] == second["touched"]
-    assert second["spoken"] == []  # no numpy, jsonschema, emotion, experiments or devices
-    assert second["heavy"] == []  # a touch compiles the device profile, still without numpy
+    second = _run(LIGHT, tmp_path)  # the cached load: nothing heavy; keeps what it compiled
+    third = _run(LIGHT, tmp_path)  # reads the kept compile back
+    for later in (second, third):
+        assert first["reply"] == later["reply"] and first["touched"] == later["touched"]
+        assert later["spoken"] == []  # no numpy, jsonschema, emotion, experiments or devices
+        assert later["heavy"] == []  # a touch compiles the device profile, still without numpy
 
 
 def test_sections_are_typed_attributes() -> None:

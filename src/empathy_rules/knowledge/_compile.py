@@ -20,7 +20,13 @@ from typing import Any
 
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation, sort_key
 from empathy_rules.errors import RuleSetError
-from empathy_rules.knowledge._cache import is_verified, mark_verified, rule_set_digest
+from empathy_rules.knowledge._cache import (
+    is_verified,
+    mark_verified,
+    read_compiled,
+    rule_set_digest,
+    write_compiled,
+)
 from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
 from empathy_rules.knowledge._context import CompileContext
 from empathy_rules.knowledge._document import Document
@@ -156,29 +162,84 @@ def _no_files(root: Path) -> Diagnostic:
     )
 
 
-def _documents(
-    layers: list[Layer],
-    limits: LoadLimits,
-    kinds: KindRegistry,
-    checks: Checks,
-    diagnostics: list[Diagnostic],
-) -> tuple[str, bool, list[list[Document]]]:
-    """Read and parse every file: the rule set's digest, whether to check fully, the docs."""
+def _texts(
+    layers: list[Layer], limits: LoadLimits, kinds: KindRegistry, diagnostics: list[Diagnostic]
+) -> tuple[str, list[list[tuple[str, str]]]]:
+    """Read every file: the rule set's digest and each layer's (display path, text) pairs."""
     texts = [
         [read for p in layer.files if (read := _read(p, limits, diagnostics)) is not None]
         for layer in layers
     ]
     key = rule_set_digest((t for layer_texts in texts for t in layer_texts), kinds.fingerprint())
-    full = checks is Checks.ALL or not is_verified(key)
-    documents = [
+    return key, texts
+
+
+def _documents(
+    texts: list[list[tuple[str, str]]],
+    limits: LoadLimits,
+    kinds: KindRegistry,
+    diagnostics: list[Diagnostic],
+    *,
+    verify: bool,
+) -> list[list[Document]]:
+    """Parse every file (with every check when ``verify``)."""
+    return [
         [
             d
             for display, text in layer_texts
-            if (d := _document(display, text, limits, kinds, diagnostics, verify=full)) is not None
+            if (d := _document(display, text, limits, kinds, diagnostics, verify=verify))
+            is not None
         ]
         for layer_texts in texts
     ]
-    return key, full, documents
+
+
+@dataclass(frozen=True)
+class _Kept:
+    """A verified load's work, kept under its digest (``_cache.write_compiled``): what parsing
+    reported, the documents, and the context after the eager kinds compiled."""
+
+    diagnostics: list[Diagnostic]
+    documents: list[list[Document]]
+    ctx: CompileContext
+    done: frozenset[str]
+
+
+def _compiled_run(
+    texts: list[list[tuple[str, str]]],
+    layers: list[Layer],
+    kinds: KindRegistry,
+    limits: LoadLimits,
+    diagnostics: list[Diagnostic],
+    *,
+    root: str,
+    full: bool,
+) -> tuple[_Run, _Kept]:
+    """Parse the files and compile the eager kinds (every kind when ``full``)."""
+    parsed_from = len(diagnostics)
+    per_layer = _documents(texts, limits, kinds, diagnostics, verify=full)
+    context = CompileContext(verify=full, roots=tuple(layer.root for layer in layers))
+    run = _Run(context, kinds, per_layer, root, set())
+    for layer in layers:
+        if layer.manifest is not None:
+            run.ctx.attach(layer.manifest)
+    for doc in (d for docs in per_layer for d in docs):
+        run.ctx.attach(doc)
+    run.compile_phased(_eager(kinds, full))
+    kept = _Kept(diagnostics[parsed_from:], per_layer, run.ctx, frozenset(run.done))
+    return run, kept
+
+
+def _kept_run(
+    key: str, layers: list[Layer], kinds: KindRegistry, root: str
+) -> tuple[_Run, _Kept] | None:
+    """The run a previous verified load of these exact files kept, if it is there and ours."""
+    kept = read_compiled(key)
+    if not isinstance(kept, _Kept):
+        return None
+    kept.ctx.roots = tuple(layer.root for layer in layers)  # where the files are now
+    run = _Run(kept.ctx, kinds, kept.documents, root, set(kept.done))
+    return run, kept
 
 
 def compile_rule_set(
@@ -227,15 +288,17 @@ def _compile_rule_set(
         return None, sorted(diagnostics, key=sort_key)
     if not any(layer.files for layer in layers) and not diagnostics:
         diagnostics.append(_no_files(root))
-    key, full, per_layer = _documents(layers, limits, kinds, checks, diagnostics)
-    context = CompileContext(verify=full, roots=tuple(layer.root for layer in layers))
-    run = _Run(context, kinds, per_layer, display_path(root), set())
-    for layer in layers:
-        if layer.manifest is not None:
-            run.ctx.attach(layer.manifest)
-    for doc in (d for docs in per_layer for d in docs):
-        run.ctx.attach(doc)
-    run.compile_phased(_eager(kinds, full))
+    key, texts = _texts(layers, limits, kinds, diagnostics)
+    full = checks is Checks.ALL or not is_verified(key)
+    shown = display_path(root)
+    found = None if full else _kept_run(key, layers, kinds, shown)
+    if found is None:
+        run, kept = _compiled_run(texts, layers, kinds, limits, diagnostics, root=shown, full=full)
+        if not full and not any(d.is_error for d in (*diagnostics, *run.ctx.diagnostics)):
+            write_compiled(key, kept)  # before any deferred kind adds to the context
+    else:
+        run, kept = found
+        diagnostics.extend(kept.diagnostics)
     diagnostics.extend(fold_cascade(diagnostics, run.ctx.diagnostics))
     diagnostics.sort(key=sort_key)
     if any(d.is_error for d in diagnostics) or run.ctx.concepts is None:
