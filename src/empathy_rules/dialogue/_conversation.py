@@ -488,6 +488,9 @@ class Conversation:
                 selection=self.policy.touch_selection,
             )
         response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
+        if touch_list and reading is None:  # touches this turn does not read: say so
+            trace = response.trace._replace(unheeded=tuple(touch_list))
+            response = dataclasses.replace(response, trace=trace)
         if (
             self.clarify_unclear
             and meaning is not None
@@ -655,6 +658,7 @@ class Conversation:
             touch=reading,
             table=q.priority,
             renderer=render,
+            rule_set=self.kb,
         )
         wizard_step = "WIZARD" if wizard else None
         if answer is not None and reading is not None:  # Steps 4-5: PRIORITY of the cell
