@@ -3,7 +3,10 @@
 Fresh processes are timed by their own CPU time (``benchmarks/_timing.child_cpu``), rounds
 interleaved with a bare ``python -c "import yaml, lark"`` (the floor: our two parsers' import):
 ``load_default`` with the check-once cache warm, and the first-ever load (an empty cache folder
-each round). The warm process also answers one turn and reports whether numpy was imported. The
+each round). Both sides get the same bytecode treatment: the headline writes every module's
+bytecode once and reads it back, as for an installed package; the same figures without any
+bytecode written (an editable checkout under ``PYTHONDONTWRITEBYTECODE``) are reported beside.
+The warm process also answers one turn and reports whether numpy was imported. The
 size sweep loads rule sets of 100 → 10,000 generated questions in-process with the cache warm
 (``load``) and cold (``compile_rule_set``, every check), process CPU time per question.
 
@@ -36,25 +39,47 @@ LOAD = "import empathy_rules as er; er.load_default()"
 ANSWERS = ["AFFIRMATIVE", "NEGATIVE", "NOTHING", "OTHERS"]
 
 
-def fresh_processes(rounds: int) -> dict[str, Any]:
+def _bytecode_env(tmp: Path, *, bytecode: bool) -> dict[str, str]:
+    """The environment of every fresh process on both sides of one comparison.
+
+    With ``bytecode``, every module's compiled bytecode is written (once, in the untimed
+    first runs) and read back from one private folder, as it is for a package pip installed;
+    without it, nothing is written, so modules without a ``__pycache__`` (an editable
+    checkout under ``PYTHONDONTWRITEBYTECODE``) are compiled from source in every process.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    if bytecode:
+        env["PYTHONPYCACHEPREFIX"] = str(tmp / "bytecode")
+    else:
+        env["PYTHONDONTWRITEBYTECODE"] = "1"
+        env.pop("PYTHONPYCACHEPREFIX", None)
+    return env
+
+
+def fresh_processes(rounds: int, *, bytecode: bool = True) -> dict[str, Any]:
     """CPU seconds of fresh processes: floor, warm-cache load, first-ever load, interleaved."""
     python = sys.executable
     with tempfile.TemporaryDirectory() as tmp:
-        warm_env = {**os.environ, "EMPATHY_RULES_CACHE": str(Path(tmp) / "warm")}
-        child_cpu([python, "-c", LOAD], warm_env)  # fills the cache
-        child_cpu([python, "-c", FLOOR])  # warms the OS file cache for both sides
+        base = _bytecode_env(Path(tmp), bytecode=bytecode)
+        warm_env = {**base, "EMPATHY_RULES_CACHE": str(Path(tmp) / "warm")}
+        child_cpu([python, "-c", LOAD], warm_env)  # checks everything, marks it verified
+        child_cpu([python, "-c", LOAD], warm_env)  # keeps the compiled rule set
+        child_cpu([python, "-c", FLOOR], base)  # warms the OS file cache for both sides
         floor, warm, cold, numpy = [], [], [], []
         for index in range(rounds):
-            floor.append(child_cpu([python, "-c", FLOOR])[0])
+            floor.append(child_cpu([python, "-c", FLOOR], base)[0])
             out = child_cpu([python, "-c", WARM], warm_env)[1]
             numpy.append(out.strip() == "True")
             warm.append(child_cpu([python, "-c", LOAD], warm_env)[0])
-            cold_env = {**os.environ, "EMPATHY_RULES_CACHE": str(Path(tmp) / f"cold{index}")}
+            cold_env = {**base, "EMPATHY_RULES_CACHE": str(Path(tmp) / f"cold{index}")}
             cold.append(child_cpu([python, "-c", LOAD], cold_env)[0])
     ratios = [w / f for w, f in zip(warm, floor, strict=True)]
     best_warm, best_cold = min(warm), min(cold)
     ratio = statistics.median(ratios)
     return {
+        "bytecode": "written once and read back (as installed)"
+        if bytecode
+        else "never written: modules without __pycache__ compile from source every time",
         "floor_import_yaml_lark_s": min(floor),
         "load_default_warm_cache": figure(
             best_warm,
@@ -111,12 +136,14 @@ def sizes(counts: list[int], rounds: int) -> dict[str, Any]:
             base = Path(tmp)
             empty = generated(base / "q0", 0)
             er.load(empty)
+            er.load(empty)  # keeps the compiled rule set
             floor_warm = min(cpu(functools.partial(_load, empty))[0] for _ in range(rounds))
             floor_cold = min(cpu(functools.partial(_check, empty))[0] for _ in range(rounds))
             for count in counts:
                 root = generated(base / f"q{count}", count)
                 runs = rounds if count <= 1000 else max(2, rounds // 3)
                 er.load(root)  # the first load checks everything and fills the cache
+                er.load(root)  # the second keeps the compiled rule set
                 warm = min(cpu(functools.partial(_load, root))[0] for _ in range(runs))
                 cold = min(cpu(functools.partial(_check, root))[0] for _ in range(runs))
                 report[str(count)] = {
@@ -173,6 +200,7 @@ def main() -> None:
     write_json(
         {
             "fresh_process": fresh_processes(args.rounds),
+            "fresh_process_without_bytecode": fresh_processes(args.rounds, bytecode=False),
             "rule_set_size": sizes(counts, args.rounds),
         },
         args.out,
