@@ -171,3 +171,34 @@ def test_the_knowledge_layer_declares_no_engine_kind() -> None:
     for package, names in engines.items():
         module = __import__(f"empathy_rules.{package}", fromlist=["KINDS"])
         assert {kind.name for kind in module.KINDS} == names, package
+
+
+@pytest.mark.slow
+def test_no_package_declaring_kinds_spares_the_metadata_machinery(tmp_path: Path) -> None:
+    site = _lab_package(tmp_path)
+    script = textwrap.dedent(
+        """
+        import json, sys
+        if len(sys.argv) > 1:
+            sys.path.insert(0, sys.argv[1])
+        import empathy_rules as er
+        kinds = er.default_kinds()
+        print(json.dumps({"metadata": "importlib.metadata" in sys.modules,
+                          "lab": "lab-gestures" in kinds, "kinds": len(kinds)}))
+        """
+    )
+
+    def run(*argv: str) -> dict[str, object]:
+        out = subprocess.run(
+            [sys.executable, "-c", script, *argv],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=120,
+        )
+        result: dict[str, object] = json.loads(out.stdout)
+        return result
+
+    plain, with_lab = run(), run(str(site))
+    assert plain == {"metadata": False, "lab": False, "kinds": len(er.default_kinds())}
+    assert with_lab["lab"] is True and with_lab["metadata"] is True

@@ -12,9 +12,11 @@ from __future__ import annotations
 
 import hashlib
 import importlib
+import os
+import sys
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
-from importlib import metadata
+from importlib.machinery import PathFinder
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -177,8 +179,46 @@ def _code_identity(kind: Kind) -> str:
     return "\0".join(parts)
 
 
+def _declared_anywhere(group: str) -> bool:
+    """False only when no distribution on ``sys.path`` can declare ``group``: a scan of the
+    ``*.dist-info``/``*.egg-info`` folders' ``entry_points.txt`` that spares importing
+    :mod:`importlib.metadata` (~25 ms) in the common case. True whenever unsure."""
+    if any(
+        f is not PathFinder and getattr(f, "find_distributions", None) is not None
+        for f in sys.meta_path
+    ):
+        return True  # another finder may know distributions this scan cannot see
+    for entry in sys.path:
+        try:
+            children = list(os.scandir(entry or "."))
+        except (FileNotFoundError, NotADirectoryError):
+            if Path(entry).is_file():
+                return True  # a zip on the path
+            continue
+        except OSError:
+            return True
+        for child in children:
+            name = child.name.lower()
+            if name.endswith(".egg"):
+                return True
+            if not name.endswith((".dist-info", ".egg-info")):
+                continue
+            try:
+                if group.encode() in (Path(child.path) / "entry_points.txt").read_bytes():
+                    return True
+            except (FileNotFoundError, NotADirectoryError):
+                continue
+            except OSError:
+                return True
+    return False
+
+
 def entry_point_kinds() -> tuple[Kind, ...]:
     """Kinds that installed packages offer through the ``empathy_rules.kinds`` group."""
+    if not _declared_anywhere(ENTRY_POINT_GROUP):
+        return ()
+    from importlib import metadata  # noqa: PLC0415 - costly, and only when a package declares kinds
+
     found: list[Kind] = []
     for point in sorted(metadata.entry_points(group=ENTRY_POINT_GROUP), key=lambda p: p.name):
         value = point.load()
