@@ -42,7 +42,7 @@ import stat
 import sys
 import tempfile
 import types
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -75,15 +75,27 @@ def cache_folder() -> Path | None:
 
 @functools.cache
 def _library_digest() -> str:
-    """The schemas and the package's own source: a change to either re-checks everything."""
+    """The schemas and the package's own source: a change to either re-checks everything.
+
+    Each file counts by its path, size and modification time (reading all of them cost more
+    than the rest of a cached load); an edit, a reinstall or a new version changes them.
+    """
     digest = hashlib.sha256(__version__.encode())
-    roots = [bundled("schemas"), Path(__file__).resolve().parents[1]]
-    for root in roots:
-        for path in sorted(root.rglob("*")):
-            if path.suffix in (".json", ".py", ".lark") and path.is_file():
-                digest.update(path.name.encode())
-                digest.update(path.read_bytes())
+    for root in (bundled("schemas"), Path(__file__).resolve().parents[1]):
+        digest.update("\n".join(sorted(_signatures(str(root), ""))).encode("utf-8", "replace"))
     return digest.hexdigest()
+
+
+def _signatures(folder: str, prefix: str) -> Iterator[str]:
+    """``name size mtime`` of every schema, source and grammar file under ``folder``."""
+    with os.scandir(folder) as entries:
+        for entry in entries:
+            if entry.is_dir(follow_symlinks=False):
+                if entry.name != "__pycache__":
+                    yield from _signatures(entry.path, f"{prefix}{entry.name}/")
+            elif entry.name.endswith((".json", ".py", ".lark")):
+                info = entry.stat()
+                yield f"{prefix}{entry.name}\0{info.st_size}\0{info.st_mtime_ns}"
 
 
 def rule_set_digest(texts: Iterable[tuple[str, str]], kinds: str = "") -> str:
