@@ -37,7 +37,13 @@ from empathy_rules.dialogue._touch import (
 )
 from empathy_rules.dialogue._trace import Renderer, Trace
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import Cell, ConditionalQuestion, PriorityChoice, did_you_mean
+from empathy_rules.knowledge import (
+    Cell,
+    ConditionalQuestion,
+    PriorityChoice,
+    Reply,
+    did_you_mean,
+)
 from empathy_rules.language import Language, language
 
 if TYPE_CHECKING:
@@ -665,17 +671,7 @@ class Conversation:
             cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
             decided = _by_priority(trace, cell, render, wizard_step or "TBC")
         elif answer is not None:  # Step 3: the answer's reply
-            spoken = q.replies[answer.value]
-            text, variant, gir = render(spoken)
-            decided = trace(
-                step=wizard_step or "DBC",
-                priority_cell=None,
-                chosen="utterance",
-                variant=variant,
-                gir=gir,
-                reply=text,
-                utterance_spec=spoken,
-            )
+            decided = _by_answer(trace, q.replies[answer.value], render, wizard_step or "DBC")
         else:  # a touch-only policy's own reply
             attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
             text = self.policy.touch_replies[attribute].render(render.values)
@@ -782,6 +778,20 @@ def _by_priority(trace: Callable[..., Trace], cell: Cell, render: Renderer, step
         reply=text,
         action_spec=cell.action,
         utterance_spec=cell.utterance,
+    )
+
+
+def _by_answer(trace: Callable[..., Trace], spoken: Reply, render: Renderer, step: str) -> Trace:
+    """Step 3: the reply to the answer attribute alone, rendered."""
+    text, variant, gir = render(spoken)
+    return trace(
+        step=step,
+        priority_cell=None,
+        chosen="utterance",
+        variant=variant,
+        gir=gir,
+        reply=text,
+        utterance_spec=spoken,
     )
 
 
