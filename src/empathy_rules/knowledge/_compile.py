@@ -14,7 +14,7 @@ from __future__ import annotations
 import enum
 import os
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -204,6 +204,14 @@ class _Kept:
     ctx: CompileContext
     done: frozenset[str]
 
+    def trimmed(self) -> _Kept:
+        """Without the documents of the kinds already compiled: nothing reads them again
+        (they served only those kinds' own compile and diagnostics), and at 10,000
+        questions they were most of what a load read back."""
+        documents = [[d for d in docs if d.kind not in self.done] for docs in self.documents]
+        attached = {f: d for f, d in self.ctx._documents.items() if d.kind not in self.done}
+        return _Kept(self.diagnostics, documents, replace(self.ctx, _documents=attached), self.done)
+
 
 def _compiled_run(
     texts: list[list[tuple[str, str]]],
@@ -295,7 +303,7 @@ def _compile_rule_set(
     if found is None:
         run, kept = _compiled_run(texts, layers, kinds, limits, diagnostics, root=shown, full=full)
         if not full and not any(d.is_error for d in (*diagnostics, *run.ctx.diagnostics)):
-            write_compiled(key, kept)  # before any deferred kind adds to the context
+            write_compiled(key, kept.trimmed())  # before a deferred kind adds to it
     else:
         run, kept = found
         diagnostics.extend(kept.diagnostics)
