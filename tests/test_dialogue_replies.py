@@ -117,3 +117,15 @@ def test_a_late_answer_is_silence_even_after_the_same_answer_in_time() -> None:
     assert late.trace.late and not in_time.trace.late
     assert late.answer is er.AnswerAttribute.NOTHING
     assert in_time.answer is er.AnswerAttribute.AFFIRMATIVE
+
+
+def test_long_utterances_and_many_touches_are_answered_but_not_remembered() -> None:
+    conversation = Conversation(KB, seed=0, clock=lambda: 0.0)
+    turn = conversation.ask("REQUEST/TOUCH/HEAD")
+    long = "yes " * 1000
+    first = conversation.respond(turn, long)
+    again = conversation.respond(turn, long)
+    assert again == first and again is not first  # the same reply, decided again
+    many = [Touch("head")] * 40
+    assert conversation.respond(turn, "yes", many).touch is er.TouchAttribute.TOUCHED
+    assert conversation.respond(turn, "yes", many) is not conversation.respond(turn, "yes", many)

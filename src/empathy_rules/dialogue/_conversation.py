@@ -25,7 +25,7 @@ from empathy_rules.attributes import AnswerAttribute, TouchAttribute
 from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
-from empathy_rules.dialogue._meaning_cache import MeaningCache
+from empathy_rules.dialogue._meaning_cache import MAX_TEXT, MeaningCache
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import (
@@ -455,7 +455,10 @@ class Conversation:
         The reply is a pure function of the question, the utterance, lateness, the touches
         (and the answer window, when a touch has an onset), the policy and ``clarify_unclear``;
         a Response is immutable, so the remembered one is handed out again for the same turn.
+        Long utterances and many touches are not remembered (the memo's size stays bounded).
         """
+        if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
+            return self._decide_heard(turn, utterance, late, touch_list)
         timed = any(t.onset is not None for t in touch_list)
         key = (
             turn.question.id,
@@ -548,7 +551,7 @@ class Conversation:
         key = (turn.question.id, answer, touch, touched, utterance)
         try:
             known = self._observed.get(key)
-            hashable = True
+            hashable = not (isinstance(utterance, str) and len(utterance) > MAX_TEXT)
         except TypeError:  # something unhashable: decide without remembering
             known, hashable = None, False
         if known is None:
