@@ -161,6 +161,72 @@ def test_any_chunking_gives_the_same_events(sizes: list[int], seed: int) -> None
     assert [e.peak for e in pieces] == pytest.approx([e.peak for e in whole])
 
 
+def _fed(
+    cfg: TouchConfig, x: np.ndarray, sizes: list[int], *, reuse: bool = False
+) -> list[TouchEvent]:
+    """Every event of ``x`` fed in chunks of ``sizes`` (cycled), started and finished in the
+    order the tracker reported them; ``reuse``: through one buffer the caller overwrites."""
+    tracker = TouchTracker(cfg)
+    events: list[TouchEvent] = []
+    at, i = 0, 0
+    buffer = np.empty((x.shape[0], max(sizes)))
+    while at < x.shape[1]:
+        chunk = x[:, at : at + sizes[i % len(sizes)]]
+        if reuse:
+            view = buffer[:, : chunk.shape[1]]
+            view[:] = chunk
+            chunk = view
+        changes = tracker.feed(chunk)
+        events += [*changes.started, *changes.finished]
+        at, i = at + chunk.shape[1], i + 1
+        if reuse:
+            buffer[:] = np.nan  # the tracker must have kept its own copy
+    return [*events, *tracker.finish()]
+
+
+@settings(max_examples=30, deadline=None)
+@given(
+    st.lists(st.integers(1, 250), min_size=1, max_size=12),
+    st.integers(0, 50),
+    st.sampled_from(["clean", "drift", "step-up", "step-down"]),
+)
+def test_feeding_any_chunking_equals_the_whole_recording(
+    sizes: list[int], seed: int, change: str
+) -> None:
+    """Live chunks of any sizes give the one-shot events exactly (peaks included), also
+    while the baseline follows a drift or a step, and when the caller reuses its buffer."""
+    cfg = _config()
+    stream = simulate_touch_stream(seed, rate=cfg.sample_rate, duration=20.0)
+    x = stream.samples.copy()
+    n = x.shape[1]
+    if change == "drift":
+        x += 0.03 * np.arange(n) / cfg.sample_rate
+    elif change != "clean":
+        x[:, n // 3 :] += 0.3 if change == "step-up" else -0.3
+    whole = _fed(cfg, x, [n])
+    key = functools.partial(sorted, key=lambda e: (e.onset, e.sensor, e.release is None))
+    assert key(_fed(cfg, x, sizes)) == key(whole)
+    assert key(_fed(cfg, x, sizes, reuse=True)) == key(whole)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf, 2e12, -2e12])
+def test_a_bad_value_in_a_live_chunk_is_refused_and_changes_nothing(bad: float) -> None:
+    cfg = _config()
+    stream = simulate_touch_stream(2, rate=cfg.sample_rate, duration=10.0)
+    x = stream.samples
+    tracker = TouchTracker(cfg)
+    for at in range(0, 500, 10):
+        tracker.feed(x[:, at : at + 10])
+    chunk = x[:, 500:510].copy()
+    chunk[3, 4] = bad
+    with pytest.raises(InputError, match=r"non-finite|beyond"):
+        tracker.feed(chunk)
+    reference = TouchTracker(cfg)
+    reference.feed(x[:, :500])
+    rest = [tracker.feed(x[:, at : at + 10]) for at in range(500, x.shape[1], 10)]
+    assert rest == [reference.feed(x[:, at : at + 10]) for at in range(500, x.shape[1], 10)]
+
+
 def test_hysteresis_and_debounce_on_a_hand_made_signal() -> None:
     cfg = dataclasses.replace(_config(), baseline_init=1)
     x = np.zeros((6, 60))

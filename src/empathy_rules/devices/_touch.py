@@ -1,9 +1,9 @@
 """Touch array: raw pressure samples → touch events by threshold processing (paper 000 §2.2).
 
-Per sensor: a baseline that follows slow drift only while the sensor is untouched, a touch
+Per sensor: a baseline (a level and a slope) learnt from the samples at rest, a touch
 threshold and a lower release threshold (hysteresis), and an N-sample debounce on both edges.
-Everything inside a chunk is vectorised over sensors and time; :class:`TouchTracker` carries
-the few numbers a chunk boundary needs, so any chunking gives the same events.
+:class:`TouchTracker` keeps the few numbers per sensor a chunk boundary needs and walks only
+the stretches near an edge sample by sample, so any chunking gives the same events.
 """
 
 from __future__ import annotations
@@ -75,15 +75,19 @@ class Gesture:
     events: tuple[TouchEvent, ...] = field(repr=False)
 
 
-def _run_lengths(flags: NDArray[np.bool_], carry: NDArray[np.int64]) -> NDArray[np.int64]:
-    """Length of the run of True ending at each sample, continuing ``carry`` from before."""
-    n = flags.shape[1]
-    pos = np.arange(n, dtype=np.int64)
-    last_false = np.maximum.accumulate(np.where(flags, -1, pos), axis=1)
-    runs = pos - last_false
-    fresh = last_false < 0
-    runs = np.where(fresh, pos + 1 + carry[:, None], runs)
-    return np.where(flags, runs, 0)
+_MAX_ABS = 1e12
+"""Pressures beyond ±this are refused (as :func:`as_finite_array` refuses them)."""
+
+_FAST_ACCEPT = 0.999 * _MAX_ABS**2
+"""A chunk whose sum of squares is below this is finite and within ±``_MAX_ABS``; any
+other chunk gets the full check."""
+
+_FLOAT64 = np.dtype(np.float64)
+_vdot = np.vdot
+_highest = np.maximum.reduce
+
+_Bounds = tuple[list[float], list[float], list[float]]
+"""Per sensor: the baseline level, and the touch and release thresholds in sample units."""
 
 
 class TouchTracker:
@@ -92,6 +96,14 @@ class TouchTracker:
     The samples are at ``config.sample_rate`` unless ``sample_rate`` says otherwise; then
     the profile's sample counts are kept as durations (:meth:`TouchConfig.at_rate`) and
     ``self.config`` is the rescaled configuration.
+
+    Each sensor's state is a handful of Python numbers. A chunk is walked sensor by sensor,
+    a stretch (the part of it inside one baseline block) at a time: from each sensor's
+    highest and lowest sample a stretch that can start or end no contact (at rest and
+    below the release threshold, or in contact and above the touch threshold) costs no
+    per-sample work; only a sensor near an edge is walked sample by sample. Block statistics
+    are numpy reductions over a preallocated block buffer. The same code serves a 10-sample
+    live chunk and a whole recording, so any chunking gives the same events, bit for bit.
     """
 
     def __init__(
@@ -109,26 +121,37 @@ class TouchTracker:
         self.t0 = float(t0)
         k = len(config.sensors)
         self._k = k
-        block_s = config.baseline_block / config.sample_rate
-        self._alpha = -math.expm1(-block_s / config.baseline_time_constant)
+        block = config.baseline_block
+        block_s = block / config.sample_rate
+        alpha = -math.expm1(-block_s / config.baseline_time_constant)
+        self._log_keep = math.log1p(-alpha) / block  # per rest sample of a block
         self._beta = -math.expm1(-block_s / config.baseline_trend_time_constant)
         self._hold_blocks = max(1, math.ceil(config.max_hold / block_s))
         self._settle_blocks = max(1, math.ceil(config.rest_settle / block_s))
-        self._thresholds = np.array([config.touch_threshold, config.release_threshold])
         self._pending = np.empty((k, 0))
-        self._baseline: NDArray[np.float64] | None = None
         self._next_index = 0  # absolute index of the next sample to process
-        self._state = np.zeros(k, dtype=bool)
-        self._run_above = np.zeros(k, dtype=np.int64)
-        self._run_below = np.zeros(k, dtype=np.int64)
-        self._onset = np.zeros(k, dtype=np.int64)
-        self._candidate = np.full(k, -1, dtype=np.int64)  # first sample above since last quiet
-        self._peak = np.zeros(k)
-        self._slope = np.zeros(k)  # baseline change per block (Holt's trend)
-        self._block_parts: list[NDArray[np.float64]] = []  # the current block's samples
-        self._pressed = np.zeros(k, dtype=np.int64)  # blocks in a row without a rest sample
-        self._pos = np.arange(0)
-        self._rows = np.arange(k)[:, None]
+        # per sensor: in contact, runs above touch / below release, onset, first sample
+        # above the touch threshold since last quiet (-1: none), peak height
+        self._on = [False] * k
+        self._above = [0] * k
+        self._below = [0] * k
+        self._onset = [0] * k
+        self._candidate = [-1] * k
+        self._peak = [0.0] * k
+        # the baseline: level and slope (Holt), blocks in a row without a rest sample
+        self._bounds: _Bounds = ([], [], [])
+        self._started = False  # the first init samples have set the level
+        self._slope = [0.0] * k
+        self._pressed = [0] * k
+        self._block = np.empty((k, block))  # the current block's raw samples ...
+        self._fill = 0  # ... this many of them so far
+        self._room = block  # samples still to come in this block
+        self._walked = False  # some sensor of this block was walked sample by sample
+        self._out: tuple[list[TouchEvent], list[TouchEvent]] = ([], [])  # a chunk's events
+        self._stats = np.empty((2 * k, block))  # the rest samples, then the rest mask
+        self._masked, self._mask = self._stats[:k], self._stats[k:]
+        self._whole_weight = -math.expm1(block * self._log_keep)  # of a block all at rest
+        self._limit = np.empty((k, 1))  # level + release threshold: a block's rest samples
 
     # -- public ----------------------------------------------------------------------------
     @property
@@ -140,36 +163,70 @@ class TouchTracker:
         """Contacts in progress now (release None)."""
         end = self._next_index
         return tuple(
-            self._event(int(i), int(self._onset[i]), None, end) for i in np.flatnonzero(self._state)
+            self._event(i, self._onset[i], None, end) for i in range(self._k) if self._on[i]
         )
 
     def feed(self, samples: ArrayLike) -> TouchChanges:
         """Process a (sensors, samples) chunk; returns the contacts it started and ended."""
-        chunk = as_finite_array(samples, "touch samples", ndim=2)
-        if chunk.shape[0] != self._k:
-            raise InputError(
-                f"touch samples have {chunk.shape[0]} rows but the profile has {self._k} sensors"
-                f" ({', '.join(self.config.sensor_ids)})"
-            )
-        if self._baseline is None:
+        if (
+            type(samples) is np.ndarray
+            and samples.dtype is _FLOAT64
+            and samples.ndim == 2
+            and samples.shape[0] == self._k
+            and 0 < samples.shape[1] <= self._room
+            and self._started
+        ):
+            return self._live(samples)  # the usual live chunk: inside one block
+        chunk = self._checked(samples)
+        if not self._started:
             self._pending = np.concatenate([self._pending, chunk], axis=1)
-            if self._pending.shape[1] < self.config.baseline_init:
-                return TouchChanges()
-            self._baseline = np.median(self._pending[:, : self.config.baseline_init], axis=1)
+            init = self.config.baseline_init
+            if self._pending.shape[1] < init:
+                return _NO_CHANGES
+            self._set_level(np.median(self._pending[:, :init], axis=1).tolist())
+            self._started = True
             chunk, self._pending = self._pending, np.empty((self._k, 0))
         started: list[TouchEvent] = []
         finished: list[TouchEvent] = []
-        if chunk.shape[1]:
-            self._process(chunk, self._baselines(chunk), started, finished)
-        if not (started or finished):
-            return _NO_CHANGES
-        return TouchChanges(tuple(started), tuple(finished))
+        self._across_blocks(chunk, started, finished)
+        return _changes(started, finished)
 
     def finish(self) -> tuple[TouchEvent, ...]:
         """Contacts still in progress at the end of the stream (release None)."""
         return self.active()
 
     # -- internals -------------------------------------------------------------------------
+    def _checked(self, samples: ArrayLike) -> NDArray[np.float64]:
+        """The chunk as float64 (sensors, samples), finite and within ±1e12."""
+        chunk = as_finite_array(samples, "touch samples", ndim=2, max_abs=_MAX_ABS)
+        if chunk.shape[0] != self._k:
+            raise InputError(
+                f"touch samples have {chunk.shape[0]} rows but the profile has {self._k} sensors"
+                f" ({', '.join(self.config.sensor_ids)})"
+            )
+        return chunk
+
+    def _live(self, x: NDArray[np.float64]) -> TouchChanges:
+        """A float64 chunk inside one block: numpy checks it (its sum of squares) and finds
+        each sensor's highest sample, Python does the rest."""
+        if not _vdot(x, x) < _FAST_ACCEPT:  # NaN compares false
+            self._checked(x)  # names the bad value, or finds none
+        n = x.shape[1]
+        fill = self._fill
+        self._block[:, fill : fill + n] = x
+        started, finished = self._out
+        self._stretch(x, 0, n, _highest(x, axis=1).tolist(), None, started, finished)
+        self._next_index += n
+        if n == self._room:
+            self._end_block()
+            self._fill, self._room = 0, self.config.baseline_block
+        else:
+            self._fill, self._room = fill + n, self._room - n
+        if not (started or finished):
+            return _NO_CHANGES
+        self._out = ([], [])
+        return TouchChanges(tuple(started), tuple(finished))
+
     def _event(self, i: int, onset: int, release: int | None, end: int) -> TouchEvent:
         rate = self.config.sample_rate
         sensor = self.config.sensors[i]
@@ -180,190 +237,185 @@ class TouchTracker:
             onset=self.t0 + onset / rate,
             release=None if release is None else self.t0 + release / rate,
             duration=(stop - onset) / rate,
-            peak=float(self._peak[i]),
+            peak=self._peak[i],
         )
 
-    def _baselines(self, x: NDArray[np.float64]) -> NDArray[np.float64]:
-        """The baseline in force at every sample of a chunk (constant within a block; a
-        (sensors, 1) column when the chunk lies inside one block).
+    def _set_level(self, level: list[float]) -> None:
+        """A new baseline level per sensor, and the thresholds it puts in sample units."""
+        cfg = self.config
+        release_at = [b + cfg.release_threshold for b in level]
+        self._bounds = (level, [b + cfg.touch_threshold for b in level], release_at)
+        self._limit[:, 0] = release_at
 
-        A block's samples are kept until it completes; then its statistics update the
-        level and slope (see :class:`TouchConfig`). A chunk inside one block costs no array
-        operation, and any chunking gives the same sums.
-        """
-        assert self._baseline is not None  # set before the first chunk is processed
+    def _across_blocks(
+        self, x: NDArray[np.float64], started: list[TouchEvent], finished: list[TouchEvent]
+    ) -> None:
+        """Any chunk, cut at block ends: each stretch walked with the baseline in force,
+        each completed block then updating it (:meth:`_end_block`)."""
         block = self.config.baseline_block
         n = x.shape[1]
-        index, at = self._next_index, 0
-        levels: list[NDArray[np.float64]] = []
-        widths: list[int] = []
-        while at < n:
-            width = min(block - (index % block), n - at)
-            self._block_parts.append(x[:, at : at + width] if width < n else x)
-            levels.append(self._baseline)
-            widths.append(width)
-            index, at = index + width, at + width
-            if index % block == 0:
+        ends = [*range(self._room, n, block), n]  # where each stretch ends
+        starts = [0, *ends[:-1]]
+        highs = np.maximum.reduceat(x, starts, axis=1).T.tolist()
+        lows = np.minimum.reduceat(x, starts, axis=1).T.tolist()
+        fill = self._fill
+        for at, stop, high, low in zip(starts, ends, highs, lows, strict=True):
+            width = stop - at
+            self._block[:, fill : fill + width] = x[:, at:stop]
+            self._stretch(x, at, stop, high, low, started, finished)
+            fill += width
+            if fill == block:
                 self._end_block()
-        if len(levels) == 1:
-            return levels[0][:, None]  # broadcast over the chunk's samples
-        return np.repeat(np.stack(levels, axis=1), widths, axis=1)
+                fill = 0
+        self._fill, self._room = fill, block - fill
+        self._next_index += n
 
     def _end_block(self) -> None:
-        """Holt's update of level and slope from a completed block's rest samples."""
-        assert self._baseline is not None
-        cfg = self.config
-        part = np.concatenate(self._block_parts, axis=1)
-        self._block_parts = []
-        level, slope = self._baseline, self._slope
-        rest = part < (level + cfg.release_threshold)[:, None]
-        count = rest.sum(axis=1)
-        low, high = part.min(axis=1), part.max(axis=1)
-        predicted = level + slope
-        mean = (part * rest).sum(axis=1) / np.maximum(count, 1)
-        weight = -np.expm1(count / cfg.baseline_block * math.log1p(-self._alpha))
-        new = np.where(count > 0, predicted + weight * (mean - predicted), predicted)
-        trend = np.where(count > 0, slope + self._beta * (new - level - slope), slope)
-        # pressed a while, yet pressed and released on top of a floor within one block: the
-        # floor is the new rest level (a re-seated sensor), and touches ride on it
-        riding = (
-            (count == 0)
-            & (self._pressed >= self._settle_blocks)
-            & (high - low >= 2.0 * cfg.touch_threshold)
-        )
-        self._pressed = np.where(count > 0, 0, self._pressed + 1)
-        moved = self._pressed >= self._hold_blocks  # pressed too long: the rest level moved
-        if moved.any() or riding.any():
-            new = np.where(moved, part.mean(axis=1), new)
-            new = np.where(riding, low, new)
-            trend = np.where(moved | riding, 0.0, trend)
-            self._pressed = np.where(moved | riding, 0, self._pressed)
-        self._baseline, self._slope = new, trend
+        """Holt's update of level and slope from a completed block's rest samples.
 
-    def _steady(self, height: NDArray[np.float64]) -> bool:
-        """Fast path: no contact can start or end in this chunk (sensors in contact stay at
-        or above the release threshold, the others below it with no onset run pending);
-        then only the runs, peaks and candidates move. False: the full machine must run."""
-        cfg = self.config
-        state = self._state
-        if not state.any():  # every sensor at rest: the leanest case
-            if self._run_above.any() or not bool((height < cfg.release_threshold).all()):
-                return False
-            self._run_below += height.shape[1]
-            self._candidate[self._run_below >= cfg.debounce] = -1
-            self._next_index += height.shape[1]
-            return True
-        if bool((self._run_above * ~state).any()):
-            return False
-        n = height.shape[1]
-        low_n = (height < cfg.release_threshold).sum(axis=1)
-        if not bool(np.where(state, low_n == 0, low_n == n).all()):
-            return False
-        above = height > cfg.touch_threshold
-        above_n = above.sum(axis=1)
-        last_not = n - 1 - np.argmin(above[:, ::-1], axis=1)  # the last sample not above
-        run = np.where(above_n == n, self._run_above + n, n - 1 - last_not)
-        self._run_above = np.where(state, run, 0)
-        self._peak = np.where(state, np.maximum(self._peak, height.max(axis=1)), self._peak)
-        first = np.where(above_n > 0, self._next_index + above.argmax(axis=1), -1)
-        self._candidate = np.where(state & (self._candidate < 0), first, self._candidate)
-        self._run_below = np.where(state, 0, self._run_below + n)
-        self._candidate[~state & (self._run_below >= cfg.debounce)] = -1
-        self._next_index += n
-        return True
+        Unless some sensor was walked sample by sample in this block, each sensor either
+        rested below release all through it or was held above touch: its rest samples are
+        all of the block or none, and the mask is not needed.
+        """
+        k, block = self._k, self.config.baseline_block
+        if self._walked:
+            np.less(self._block, self._limit, out=self._mask)  # 1.0 at a rest sample
+            np.multiply(self._block, self._mask, out=self._masked)
+            found = np.add.reduce(self._stats, axis=1).tolist()  # rest sums, then counts
+            self._walked = False
+        else:
+            found = np.add.reduce(self._block, axis=1).tolist()
+            found += [0.0 if on else float(block) for on in self._on]
+        beta, keep, whole = self._beta, self._log_keep, self._whole_weight
+        slopes, pressed = self._slope, self._pressed
+        level: list[float] = []
+        for i, old, slope, count in zip(range(k), self._bounds[0], slopes, found[k:], strict=True):
+            predicted = old + slope
+            if count:
+                weight = whole if count == block else -math.expm1(count * keep)
+                new = predicted + weight * (found[i] / count - predicted)
+                slopes[i] = slope + beta * (new - old - slope)
+                pressed[i] = 0
+            else:
+                new = self._pressed_block(i, predicted)
+            level.append(new)
+        self._set_level(level)
 
-    def _process(
+    def _pressed_block(self, i: int, predicted: float) -> float:
+        """A block without a rest sample: the level moves along the slope, unless the sensor
+        has been pressed so long that its rest level must have moved.
+
+        Pressed ``rest_settle`` seconds, yet pressed and released on top of a floor within
+        this block (touches riding on a re-seated sensor): the floor is the new rest level.
+        Pressed ``max_hold`` seconds: the block's mean is.
+        """
+        row = self._block[i]
+        floor = None
+        if self._pressed[i] >= self._settle_blocks:
+            low = float(row.min())
+            if float(row.max()) - low >= 2.0 * self.config.touch_threshold:
+                floor = low
+        self._pressed[i] += 1
+        if floor is None and self._pressed[i] < self._hold_blocks:
+            return predicted
+        self._slope[i] = 0.0
+        self._pressed[i] = 0
+        return float(row.mean()) if floor is None else floor
+
+    def _stretch(
         self,
         x: NDArray[np.float64],
-        baseline: NDArray[np.float64],
+        at: int,
+        stop: int,
+        high: list[float],
+        low: list[float] | None,
         started: list[TouchEvent],
         finished: list[TouchEvent],
     ) -> None:
-        cfg = self.config
-        height = x - baseline
-        if self._steady(height):
-            return
-        above = height > cfg.touch_threshold
-        run_above = _run_lengths(above, self._run_above)
-        run_below = _run_lengths(height < cfg.release_threshold, self._run_below)
-        d = cfg.debounce
-        n = x.shape[1]
-        pos = self._positions(n)
-        event = np.where(run_above >= d, 1, np.where(run_below >= d, 0, -1))
-        last = np.maximum.accumulate(np.where(event >= 0, pos, -1), axis=1)
-        state = np.where(
-            last >= 0,
-            event[self._rows, np.maximum(last, 0)] == 1,
-            self._state[:, None],
-        )
-        quiet = np.maximum.accumulate(np.where(run_below >= d, pos, -1), axis=1)
-        cursor = self._edges(state, height, quiet, above, run_below, started, finished)
-        held = state[:, -1]
-        if held.any():  # the peak of contacts still in progress, from their last edge on
-            tail = np.where(pos >= cursor[:, None], height, -np.inf).max(axis=1)
-            self._peak = np.where(held, np.maximum(self._peak, tail), self._peak)
-        self._carry_candidates(quiet[:, -1], above, pos)
-        self._state = held.copy()
-        self._run_above = run_above[:, -1].copy()
-        self._run_below = run_below[:, -1].copy()
-        self._next_index += n
+        """Every sensor through the stretch ``x[:, at:stop]`` (inside one block), in sensor
+        order. ``high`` and ``low`` are each sensor's extremes in it (``low`` None: found
+        here, for sensors in contact): a sensor at rest staying below release, or in
+        contact staying above touch, needs no walk."""
+        on, below, candidate, above, peak = (
+            self._on, self._below, self._candidate, self._above, self._peak
+        )  # fmt: skip
+        debounce, width, first = self.config.debounce, stop - at, self._next_index + at
+        level, touch_at, release_at = self._bounds
+        for i in range(self._k):
+            values = None
+            if on[i]:
+                if low is None:
+                    values = x[i, at:stop].tolist()
+                    lowest = min(values)
+                else:
+                    lowest = low[i]
+                if lowest > touch_at[i]:  # held firmly throughout: no edge possible
+                    peak[i] = max(peak[i], high[i] - level[i])
+                    above[i] += width
+                    below[i] = 0
+                    if candidate[i] < 0:
+                        candidate[i] = first
+                    continue
+            elif not above[i] and high[i] < release_at[i]:
+                run = below[i] = below[i] + width  # at rest and staying there
+                if run >= debounce:
+                    candidate[i] = -1
+                continue
+            self._walked = True
+            if values is None:
+                values = x[i, at:stop].tolist()
+            self._sensor(i, values, first, started, finished)
 
-    def _positions(self, n: int) -> NDArray[np.int64]:
-        """``arange(n)`` (kept: live chunks are mostly of one size)."""
-        if self._pos.size != n:
-            self._pos = np.arange(n)
-        return self._pos
-
-    def _edges(
+    def _sensor(
         self,
-        state: NDArray[np.bool_],
-        height: NDArray[np.float64],
-        quiet: NDArray[np.int64],
-        above: NDArray[np.bool_],
-        run_below: NDArray[np.int64],
+        i: int,
+        values: list[float],
+        first: int,
         started: list[TouchEvent],
         finished: list[TouchEvent],
-    ) -> NDArray[np.int64]:
-        """Walk the (few) edges in time order; returns each sensor's last edge position."""
-        base = self._next_index
-        previous = np.concatenate([self._state[:, None], state[:, :-1]], axis=1)
-        cursor = np.zeros(self._k, dtype=np.int64)
-        for row, col in np.argwhere(state != previous):
-            i, t = int(row), int(col)
-            if state[i, t]:  # onset confirmed at t
-                self._onset[i] = self._start_of(i, t, quiet, above)
-                self._peak[i] = float(height[i, t])
-                started.append(self._event(i, int(self._onset[i]), None, base + t + 1))
-            else:  # release confirmed at t
-                seg = height[i, cursor[i] : t]
-                if seg.size:
-                    self._peak[i] = max(self._peak[i], float(seg.max()))
-                release = base + t - int(run_below[i, t]) + 1
-                finished.append(self._event(i, int(self._onset[i]), release, release))
-            cursor[i] = t
-        return cursor
-
-    def _carry_candidates(
-        self, quiet: NDArray[np.int64], above: NDArray[np.bool_], pos: NDArray[np.int64]
     ) -> None:
-        """Each sensor's first sample above the touch threshold since it was last quiet."""
-        base = self._next_index
-        after = above & (pos[None, :] > quiet[:, None])
-        since_quiet = np.where(after.any(axis=1), base + after.argmax(axis=1), -1)
-        first = np.where(above.any(axis=1), base + above.argmax(axis=1), -1)
-        keep = np.where(self._candidate < 0, first, self._candidate)
-        self._candidate = np.where(quiet >= 0, since_quiet, keep)
+        """One sensor through one stretch of samples, sample by sample.
 
-    def _start_of(self, i: int, t: int, quiet: NDArray[np.int64], above: NDArray[np.bool_]) -> int:
-        """Onset of a contact confirmed at chunk sample ``t``: its first sample above the
-        touch threshold since the sensor was last quiet (``debounce`` samples below release),
-        so chatter right after contact does not delay the onset."""
-        q = int(quiet[i, t])
-        if q >= 0:
-            return self._next_index + q + 1 + int(above[i, q + 1 : t + 1].argmax())
-        if self._candidate[i] >= 0:
-            return int(self._candidate[i])
-        return self._next_index + int(above[i, : t + 1].argmax())
+        Hysteresis and debounce: a contact is confirmed at the ``debounce``-th sample in a
+        row above the touch threshold and backdated to the first sample above it since the
+        sensor was last quiet; it ends at the ``debounce``-th in a row below release, dated
+        to the first of them. The peak is the highest height from confirmation on.
+        """
+        level, touch_at, release_at = self._bounds
+        base, touch, release = level[i], touch_at[i], release_at[i]
+        debounce = self.config.debounce
+        on, peak = self._on[i], self._peak[i]
+        up, down, candidate = self._above[i], self._below[i], self._candidate[i]
+        for j, value in enumerate(values, first):
+            if value > touch:
+                up, down = up + 1, 0
+                if candidate < 0:
+                    candidate = j
+                if up >= debounce and not on:  # onset confirmed
+                    on, peak, self._onset[i] = True, value - base, candidate
+                    self._peak[i] = peak
+                    started.append(self._event(i, candidate, None, j + 1))
+                    continue
+            elif value < release:
+                up, down = 0, down + 1
+                if down >= debounce:
+                    candidate = -1
+                    if on:  # release confirmed; the contact ended at the quiet run's start
+                        on, self._peak[i] = False, peak
+                        finished.append(self._event(i, self._onset[i], j - down + 1, j - down + 1))
+                        continue
+            else:
+                up = down = 0
+            if on and value - base > peak:
+                peak = value - base
+        self._on[i], self._peak[i] = on, peak
+        self._above[i], self._below[i], self._candidate[i] = up, down, candidate
+
+
+def _changes(started: list[TouchEvent], finished: list[TouchEvent]) -> TouchChanges:
+    if not (started or finished):
+        return _NO_CHANGES
+    return TouchChanges(tuple(started), tuple(finished))
 
 
 def detect_touches(
