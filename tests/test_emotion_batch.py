@@ -21,6 +21,7 @@ from empathy_rules.emotion import (
     WhileAbsorbed,
 )
 from empathy_rules.emotion._batch import SCALAR_BELOW
+from empathy_rules.emotion._trees import COUNT_FROM
 from empathy_rules.errors import InputError
 from tests import emotion_support
 
@@ -375,3 +376,42 @@ def test_a_batch_of_one(spec: EmotionModelSpec) -> None:
     assert out.friend.shape == (1,) and out.level.dtype == np.int64
     alone = EmotionModel(spec).step({"facing": True, "face_motion_variance": 0.5})
     assert out.friend[0] == alone.friend
+
+
+@pytest.mark.parametrize("n", [COUNT_FROM - 1, COUNT_FROM + 3])  # region searches, counts
+@pytest.mark.parametrize("per_agent", [False, True])
+def test_large_batches_equal_scalar_runs(spec: EmotionModelSpec, n: int, per_agent: bool) -> None:
+    """Around the size where regions are counted instead of searched, with one ``w`` for
+    all or one per agent (and per-agent dwell and rate limits), the batch is the scalar
+    model bit for bit."""
+    cycle = AbsorbedCycle(period=3.0, rise_time=1.0, rise=1.0, fall=2.0, phase=0.3)
+    base = spec.with_options(absorbed=cycle)
+    if per_agent:
+        specs = [
+            base.with_options(w=0.05 + 0.9 * (i % 7) / 7, dwell=1 + i % 3, rate_limit=1 + i % 2)
+            for i in range(n)
+        ]
+    else:
+        specs = [base] * n
+    _compare(specs, steps=40, seed=n)
+
+
+@pytest.mark.parametrize("n", [24, COUNT_FROM + 3])
+@pytest.mark.parametrize(
+    ("value", "words"),
+    [(math.nan, "finite"), (math.inf, "finite"), (-1.0, "outside its range")],
+)
+def test_a_refused_value_leaves_a_batch_as_it_was(
+    spec: EmotionModelSpec, n: int, value: float, words: str
+) -> None:
+    batch = EmotionBatch(spec, n)
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        batch.step(_features(rng, n))
+    before = (batch.friend, batch.level, batch.held)
+    features = _features(rng, n)
+    features["pitch_variance"][n // 2] = value
+    with pytest.raises(InputError, match=words):
+        batch.step(features)
+    after = (batch.friend, batch.level, batch.held)
+    assert all(np.array_equal(a, b) for a, b in zip(before, after, strict=True))

@@ -24,7 +24,7 @@ from empathy_rules.emotion._model import (
     next_level,
     target_level,
 )
-from empathy_rules.emotion._trees import SEARCH_UP_TO, DecisionTree, _check_number, _missing
+from empathy_rules.emotion._trees import COUNT_FROM, DecisionTree, _check_number, _missing
 from empathy_rules.errors import InputError
 
 __all__ = ["BatchExpression", "EmotionBatch"]
@@ -46,17 +46,22 @@ class BatchExpression:
     hands over tuples, turned into arrays when first read.
     """
 
-    __slots__ = ("_data", "step", "t")
+    __slots__ = ("_data", "_levels", "step", "t")
 
     def __init__(self, step: int, t: float, *values: Any) -> None:
         if len(values) != len(_FIELDS):
             raise InputError(f"a batch expression needs {len(_FIELDS)} arrays")
         self.step, self.t = step, t
         self._data = list(values)
+        self._levels: tuple[IntArray, IntArray, int] | None = None
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if type(value) is not np.ndarray or value.dtype != _DTYPES[k]:
+        if value is None:  # motion steps or score: looked up from the level when first read
+            assert self._levels is not None
+            steps, score, bottom = self._levels
+            value = self._data[k] = (steps if k == 5 else score).take(self._data[4] - bottom)
+        elif type(value) is not np.ndarray or value.dtype != _DTYPES[k]:
             value = self._data[k] = np.asarray(value, dtype=_DTYPES[k])
         return value
 
@@ -71,6 +76,8 @@ class BatchExpression:
 
 
 _new = object.__new__
+_add = np.add.reduce
+_any = np.logical_or.reduce
 
 SCALAR_BELOW = 16
 """Batches of fewer agents step agent by agent in plain Python (numpy's per-call overhead
@@ -100,8 +107,10 @@ def _thresholds(name: str, value: Any, n: int, default: tuple[float, ...]) -> Fl
         raise InputError(
             f"`{name}` must have shape ({len(default)},) or ({n}, {len(default)}), got {arr.shape}"
         )
-    for row in np.unique(arr, axis=0):
-        check_thresholds(name.split("_", maxsplit=1)[0], tuple(float(v) for v in row))
+    inside = (arr >= 0.5) & (arr < 1.0)  # NaN fails it
+    if not (inside.all() and (np.diff(arr, axis=1) > 0).all()):
+        for row in arr:  # the first bad row names the mistake
+            check_thresholds(name.split("_", maxsplit=1)[0], tuple(float(v) for v in row))
     return arr
 
 
@@ -221,11 +230,10 @@ class EmotionBatch:
     def reset(self) -> None:
         """Back to step 0: initial states, neutral levels."""
         n = self.n
-        self._friend = self._initial[:, 0].copy()
-        self._foe = self._initial[:, 1].copy()
-        self._absorbed = self._initial[:, 2].copy()
-        self._level = np.zeros(n, dtype=self._small)
-        self._held = np.zeros(n, dtype=np.int32)
+        self._s = np.ascontiguousarray(self._initial.T)  # friend, foe, absorbed rows
+        # levels in bytes where comparisons count them (large batches), else as searches give
+        self._level: IntArray = np.zeros(n, dtype=self._small if n >= COUNT_FROM else np.int64)
+        self._due = np.array(self.dwell, dtype=np.int64)  # the step each level may move at
         self._rows: list[list[Any]] | None = None
         if n < SCALAR_BELOW:  # friend, foe, absorbed, level, held per agent
             self._rows = [[*map(float, row), 0, 0] for row in self._initial]
@@ -234,8 +242,13 @@ class EmotionBatch:
     def _state(self, k: int) -> npt.NDArray[Any]:
         if self._rows is not None:
             return np.array([row[k] for row in self._rows], dtype=_DTYPES[k if k < 3 else 4])
-        state = (self._friend, self._foe, self._absorbed, self._level, self._held)[k]
-        return state if k < 3 else state.astype(np.int64)
+        if k < 3:
+            state: FloatArray = self._s[k].copy()
+            return state
+        if k == 3:
+            return self._level.astype(np.int64)
+        held: IntArray = self._step - (self._due - self.dwell)  # steps since the level moved
+        return held
 
     friend = property(lambda self: self._state(0), doc="s_friend per agent")
     foe = property(lambda self: self._state(1), doc="s_foe per agent")
@@ -264,6 +277,7 @@ class EmotionBatch:
         self._small: Any = np.int8 if widest <= 63 else np.int16
         self._steps_table = np.array([r.steps for r in reversed(spec.levels)], dtype=np.int64)
         self._score_table = np.array([r.score for r in reversed(spec.levels)], dtype=np.int64)
+        self._level_tables = (self._steps_table, self._score_table, self._bottom)
         self._steps_list = self._steps_table.tolist()
         self._score_list = self._score_table.tolist()
         self._params = [
@@ -273,6 +287,13 @@ class EmotionBatch:
             for i in range(self.n if self.n < SCALAR_BELOW else 0)
         ]  # fmt: skip
         self._names = sorted({name for tree in self.trees for name in tree.features})
+        self._f = np.empty((3, self.n))  # w * (f_friend, f_foe, f_absorbed) of a step
+        tables = self.trees[0].batch_tables() if len(self.trees) == 1 else None
+        self._w_uniform = float(self.w[0]) if (self.w == self.w[0]).all() else None
+        if tables is not None and self._w_uniform is not None:  # w * f per cell, once
+            tables = (self._w_uniform * tables[0], self._w_uniform * tables[1])
+        self._tables = tables
+        self._fast = self._fast_plan()
         tree = self.trees[0]
         one = self.n == 1 and bool(tree._plan) and tree.features == set(self._names)
         self._one = tree if one else None
@@ -313,87 +334,168 @@ class EmotionBatch:
             return self._one_step(features)
         if self._rows is not None:
             return self._scalar_step(features)
-        f_friend, f_foe = self._inputs(features)
+        if self._fast is not None:
+            return self._fast_step(features)
+        return self._vector_step(features)
+
+    def _vector_step(self, features: Mapping[str, object]) -> BatchExpression:
+        """The scalar model's operations, in its order, on every agent at once:
+        ``s_i + w * f_i``, divided by the sum; Figure 1's target; dwell and rate limit."""
         spec = self.spec
-        t = self._step / spec.rate
-        friend, foe, absorbed = self._update(f_friend, f_foe, spec.absorbed.value(t))
+        step = self._step
+        t = step / spec.rate
+        f = self._weighted_inputs(features, spec.absorbed.value(t))
+        state = self._s + f
+        state /= np.add.reduce(state, axis=0)  # (friend + foe) + absorbed, as the scalar
+        friend, foe, absorbed = state
         is_absorbed = absorbed > spec.absorbed.active_above
         # masks multiplied in: a masked store is several times slower on a random mask
         not_absorbed = ~is_absorbed if is_absorbed.any() else None  # None: nobody is absorbed
         target = self._target(friend, foe)
         if not_absorbed is not None:
             target *= not_absorbed  # an absorbed agent's target is neutral
-        level = self._advance(target, is_absorbed, not_absorbed)
-        row = level - self._bottom
-        step = self._step
-        self._step = step + 1
-        return BatchExpression(
-            step, t, friend, foe, absorbed, target, level,
-            self._steps_table.take(row), self._score_table.take(row), is_absorbed,
-        )  # fmt: skip
+        level = self._advance(target, step, is_absorbed, not_absorbed)
+        self._s, self._step = state, step + 1
+        out: BatchExpression = _new(BatchExpression)
+        out.step, out.t = step, t
+        out._data = [friend, foe, absorbed, target, level, None, None, is_absorbed]
+        out._levels = self._level_tables
+        return out
 
-    def _update(
-        self, f_friend: FloatArray, f_foe: FloatArray, f_absorbed: float
-    ) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """The scalar model's operations, in its order: ``s_i + w * f_i``, then divide by the
-        sum."""
-        w = self.w
-        friend = np.multiply(w, f_friend, out=f_friend)
-        friend += self._friend
-        foe = np.multiply(w, f_foe, out=f_foe)
-        foe += self._foe
-        absorbed = w * f_absorbed
-        absorbed += self._absorbed
-        total = friend + foe
-        total += absorbed
-        friend /= total
-        foe /= total
-        absorbed /= total
-        self._friend, self._foe, self._absorbed = friend, foe, absorbed
-        return friend, foe, absorbed
+    def _fast_plan(self) -> tuple[Any, ...] | None:
+        """What :meth:`_fast_step` reuses, when it applies: one tree with a checked table,
+        one ``w``, dwell, rate limit and threshold set for all, fewer than ``COUNT_FROM``."""
+        table = self.trees[0]._checked if len(self.trees) == 1 else None
+        if (
+            table is None
+            or self._tables is None
+            or self._w_uniform is None
+            or not self._shared_thresholds
+            or self._uniform_dwell is None
+            or self._uniform_limit is None
+            or self.n >= COUNT_FROM
+        ):
+            return None
+        friend, foe = self._tables
+        return (table.index, friend.take, foe.take, self._friend_edges.searchsorted,
+                self._foe_edges.searchsorted)  # fmt: skip
+
+    def _fast_step(self, features: Mapping[str, object]) -> BatchExpression:
+        """:meth:`_vector_step` for the usual batch (see :meth:`_fast_plan`) in as few numpy
+        calls as the arithmetic needs; anything unusual goes the general way."""
+        assert self._fast is not None
+        index_of, take_friend, take_foe, ups, downs = self._fast
+        index = index_of(features, self.n)
+        f = self._f
+        if index is None:
+            return self._vector_step(features)
+        take_friend(index, out=f[0], mode="clip")
+        take_foe(index, out=f[1], mode="clip")
+        if not math.isfinite(_add(f[0])):  # a refused value: the general way names it
+            return self._vector_step(features)
+        spec, step = self.spec, self._step
+        t = step / spec.rate
+        f[2] = self._w_uniform * spec.absorbed.value(t)  # type: ignore[operator]
+        state = self._s + f
+        state /= _add(state, axis=0)  # (friend + foe) + absorbed, as the scalar
+        friend, foe, absorbed = state
+        target = ups(friend)
+        target -= downs(foe)  # at most one side passes (see _target)
+        is_absorbed = absorbed > spec.absorbed.active_above
+        ready = self._due <= step
+        if _any(is_absorbed):
+            not_absorbed = ~is_absorbed
+            target *= not_absorbed
+            ready |= is_absorbed
+        else:
+            not_absorbed = None
+        level = self._level
+        limit: Any = self._uniform_limit
+        diff = target - level
+        if limit == 1:
+            diff = np.sign(diff)
+        else:
+            np.minimum(diff, limit, out=diff)
+            np.maximum(diff, -limit, out=diff)
+        diff *= ready
+        np.copyto(self._due, step + (self._uniform_dwell or 0), where=diff != 0)
+        diff += level
+        if self._absorbed_neutral and not_absorbed is not None:
+            diff *= not_absorbed
+        self._level, self._s, self._step = diff, state, step + 1
+        out: BatchExpression = _new(BatchExpression)
+        out.step, out.t = step, t
+        out._data = [friend, foe, absorbed, target, diff, None, None, is_absorbed]
+        out._levels = self._level_tables
+        return out
+
+    def _weighted_inputs(self, features: Mapping[str, object], f_absorbed: float) -> FloatArray:
+        """``w * (f_friend, f_foe, f_absorbed)`` per agent, before any state changes (an
+        error changes none): through the tree's checked table when the features are plain
+        arrays and valid, else through :meth:`_inputs` and its checks and messages."""
+        f, w, tables = self._f, self._w_uniform, self._tables
+        index = None if tables is None else self.trees[0].region_index(features, self.n)
+        if index is not None and tables is not None:
+            tables[0].take(index, out=f[0], mode="clip")
+            tables[1].take(index, out=f[1], mode="clip")
+            if not math.isfinite(np.add.reduce(f[0])):  # a NaN cell: a refused value
+                index = None
+        if index is None:
+            f[0], f[1] = self._inputs(features)
+            f[:2] *= self.w if w is None else w
+        elif w is None:
+            f[:2] *= self.w
+        if w is None:
+            np.multiply(self.w, f_absorbed, out=f[2])
+        else:
+            f[2] = w * f_absorbed
+        return f
 
     def _target(self, friend: FloatArray, foe: FloatArray) -> IntArray:
-        """Figure 1's level: thresholds rise strictly, so the count of those passed is it."""
-        if self._shared_thresholds and self.n <= SEARCH_UP_TO:  # the count of thresholds < x
-            ups = np.searchsorted(self._friend_edges, friend, side="left")
-            downs = np.searchsorted(self._foe_edges, foe, side="left")
-            return np.where(ups > 0, ups, -downs)
-        # bytes: a comparison's bools read as int8 and added up, the foe side only where no
-        # friend threshold is passed
-        small = self._small
-        up = np.zeros(self.n, dtype=small)
+        """Figure 1's level: thresholds rise strictly, so the count of those passed is it.
+        Every threshold is at least 1/2 and the state sums to 1, so at most one side
+        passes any (exactly, in floating point too): the level is ups - downs."""
+        if self._shared_thresholds and self.n < COUNT_FROM:  # the count of thresholds < x
+            ups: IntArray = self._friend_edges.searchsorted(friend)
+            ups -= self._foe_edges.searchsorted(foe)
+            return ups
+        # bytes: a comparison's bools read as int8 and added up
+        up = np.zeros(self.n, dtype=self._small)
         for column in self._friend_columns:
             up += (friend > column).view(np.int8)
-        down = np.zeros(self.n, dtype=small)
         for column in self._foe_columns:
-            down += (foe > column).view(np.int8)
-        down *= up == 0
-        up -= down
+            up -= (foe > column).view(np.int8)
         return up
 
     def _advance(
-        self, target: IntArray, is_absorbed: BoolArray, not_absorbed: BoolArray | None
+        self, target: IntArray, step: int, is_absorbed: BoolArray, not_absorbed: BoolArray | None
     ) -> IntArray:
-        """Dwell and rate limit towards ``target``; neutral at once while absorbed."""
+        """Dwell and rate limit towards ``target``; neutral at once while absorbed.
+
+        A level may move once it has been held ``dwell`` steps (``_due``: the step it may
+        move at), or at once while absorbed; it moves by at most the rate limit."""
         level = self._level
         diff = target - level
-        move = self._held >= (self._uniform_dwell or self.dwell)
+        ready = self._due <= step
         if not_absorbed is not None:
-            move |= is_absorbed
-        move &= diff != 0
-        limit: Any = self._uniform_limit or self.rate_limit
-        np.minimum(diff, limit, out=diff)
-        np.maximum(diff, -limit, out=diff)
-        diff *= move
+            ready |= is_absorbed
+        limit = self._uniform_limit
+        if limit == 1:
+            diff = np.sign(diff)
+        else:
+            bound: Any = limit or self.rate_limit
+            np.minimum(diff, bound, out=diff)
+            np.maximum(diff, -bound, out=diff)
+        diff *= ready
+        moved = diff != 0
         diff += level
         if self._absorbed_neutral and not_absorbed is not None:
             # neutral at once: overrides the rate limit and the dwell (an absorbed agent's
-            # target is 0, so ``move`` already holds where level != 0)
+            # target is 0, so it moved wherever its level was not 0)
             diff *= not_absorbed
-        held = self._held + 1
-        held *= ~move
-        held += move
-        self._held, self._level = held, diff
+        dwell: Any = self._uniform_dwell or self.dwell
+        np.copyto(self._due, step + dwell, where=moved)
+        self._level = diff
         return diff
 
     def _columns(self, features: Mapping[str, object]) -> dict[str, list[Any]]:

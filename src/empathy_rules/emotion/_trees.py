@@ -9,6 +9,7 @@ record through plain Python closures and a batch of records through numpy thresh
 from __future__ import annotations
 
 import bisect
+import functools
 import itertools
 import math
 import numbers
@@ -614,6 +615,24 @@ class DecisionTree:
             raise InputError(f"feature `{name}` (tree `{self.name}`) must be category names")
         return arr
 
+    @functools.cached_property
+    def _checked(self) -> _CheckedTable | None:
+        return _checked_table(self)
+
+    def batch_tables(self) -> tuple[FloatArray, FloatArray] | None:
+        """``(f_friend, f_foe)`` per cell of :meth:`region_index` (NaN where a value is
+        refused), or None when the tree has no such table (categories, too many cells)."""
+        table = self._checked
+        return None if table is None else (table.friend, table.foe)
+
+    def region_index(self, features: Mapping[str, object], n: int) -> npt.NDArray[Any] | None:
+        """Each agent's cell of :meth:`batch_tables` from float64 arrays (bools for flags),
+        defaults for missing features; None for anything else (the caller then takes the
+        checks of :meth:`arrays`). A refused value (NaN, infinite, outside its domain)
+        lands in a NaN cell."""
+        table = self._checked
+        return None if table is None else table.index(features, n)
+
     def evaluate_batch(
         self,
         features: Mapping[str, object],
@@ -705,6 +724,156 @@ def _region_table(tree: DecisionTree) -> _RegionTable | None:
     )
     return _RegionTable(names, doubled, tuple(strides), friend, foe, tuple(friend.tolist()),
                         tuple(foe.tolist()))  # fmt: skip
+
+
+COUNT_FROM = 512
+"""Batches from this size find regions by counting thresholds passed (one comparison per
+threshold is cheaper there than a binary search per value); smaller ones search."""
+
+
+@dataclass(frozen=True)
+class _Feature:
+    """How :class:`_CheckedTable` reads one feature: its thresholds (a region is how many
+    lie below the value) and stride; a flag's region of false and the stride times the
+    regions from false to true; a missing feature's default region."""
+
+    name: str
+    thresholds: FloatArray
+    stride: int | None  # None for 1
+    flag: tuple[int, Any] | None
+    default: int | None
+    search: Callable[[FloatArray], npt.NDArray[np.intp]] = field(repr=False)
+
+
+@dataclass(frozen=True)
+class _CheckedTable:
+    """A numeric tree as a table over regions that also check the values.
+
+    Per feature the thresholds are the tree's comparisons (``x > t``; ``x >= t`` is
+    ``x > t⁻``) plus the domain's bounds (±the largest float without one), so every region
+    is wholly inside or outside the domain; cells outside (and NaN, which no comparison
+    passes and a binary search puts last) hold NaN.
+    """
+
+    features: tuple[_Feature, ...]
+    friend: FloatArray
+    foe: FloatArray
+
+    def index(self, features: Mapping[str, object], n: int) -> npt.NDArray[Any] | None:
+        index: Any = 0
+        base = 0
+        count = n >= COUNT_FROM
+        for name, thresholds, stride, flag, default, search in self._plan:
+            raw: Any = features.get(name)
+            if raw is None:
+                if default is None:
+                    return None
+                base += default
+                continue
+            if type(raw) is not np.ndarray or raw.shape != (n,):
+                return None
+            kind = raw.dtype
+            if kind is _F64:
+                if count:  # int16 counts: an int16 stride keeps them small
+                    region = _count_passed(raw, thresholds)
+                    index = index + (region if stride is None else region * np.int16(stride))
+                else:
+                    region = search(raw)
+                    index = index + (region if stride is None else region * stride)
+            elif kind is _BOOL and flag is not None:
+                base += flag[0]
+                region = raw.view(np.uint8)
+                index = index + (region if flag[1] is None else region * flag[1])
+            else:
+                return None
+        if type(index) is int:
+            return np.full(n, index + base)
+        if base:
+            index += base
+        found: npt.NDArray[Any] = index
+        return found
+
+    @functools.cached_property
+    def _plan(self) -> tuple[tuple[Any, ...], ...]:
+        return tuple(
+            (f.name, f.thresholds, f.stride, f.flag, f.default, f.search) for f in self.features
+        )
+
+
+_BOOL = np.dtype(np.bool_)
+_F64 = np.dtype(np.float64)
+
+
+def _count_passed(x: FloatArray, thresholds: FloatArray) -> npt.NDArray[np.int16]:
+    """How many thresholds lie below each value (NaN: none), as int16."""
+    count = np.zeros(x.shape, dtype=np.int16)
+    for t in thresholds.tolist():
+        count += np.greater(x, t).view(np.int8)
+    return count
+
+
+def _checked_table(tree: DecisionTree) -> _CheckedTable | None:
+    """The tree's checked region table (see :class:`_CheckedTable`), or None."""
+    splits = _walk(tree.root)
+    if not splits or tree.categorical_features:
+        return None
+    cuts: dict[str, set[float]] = {name: set() for name in tree.numeric_features}
+    for split in splits:
+        for branch in split.branches:
+            band = branch.test
+            assert isinstance(band, Band)
+            found = cuts[split.feature]
+            if math.isfinite(band.lower):  # x > lower, or x >= lower: x > lower⁻
+                found.add(_below(band.lower) if band.lower_closed else band.lower)
+            if math.isfinite(band.upper):  # x <= upper: not x > upper; x < upper likewise
+                found.add(band.upper if band.upper_closed else _below(band.upper))
+    # flags last: a bool's region then needs no multiplication (stride 1)
+    is_flag = {n: (d := tree.domains.get(n)) is None or d.flag for n in cuts}
+    names = tuple(sorted(cuts, key=lambda n: (is_flag[n], n)))
+    bounds = []
+    for name in names:
+        domain = tree.domains.get(name)
+        lower, upper = (domain.lower, domain.upper) if domain else (-math.inf, math.inf)
+        lower, upper = max(lower, -_FMAX), min(upper, _FMAX)
+        cuts[name].update((_below(lower), upper))
+        bounds.append((lower, upper, domain))
+    thresholds = [sorted(cuts[name]) for name in names]
+    sizes = [len(t) + 1 for t in thresholds]
+    if math.prod(sizes) > _MAX_CELLS:
+        return None
+    strides = [math.prod(sizes[k + 1 :]) for k in range(len(sizes))]
+    reps = [[*t, math.inf] for t in thresholds]  # the highest value of each region
+    friend, foe = [], []
+    for cell in itertools.product(*reps):
+        if all(lo <= x <= hi for x, (lo, hi, _) in zip(cell, bounds, strict=True)):
+            leaf = tree._fn(dict(zip(names, cell, strict=True)))
+        else:
+            leaf = (math.nan, math.nan)
+        friend.append(leaf[0])
+        foe.append(leaf[1])
+    features = []
+    for name, t, stride, (_, _, domain) in zip(names, thresholds, strides, bounds, strict=True):
+        arr = np.array(t, dtype=np.float64)
+        flag = None
+        if domain is None or domain.flag:  # a bool reads as 0 or 1
+            false, true = int(arr.searchsorted(0.0)), int(arr.searchsorted(1.0))
+            step = (true - false) * stride
+            flag = (false * stride, None if step == 1 else np.int16(step))
+        default = tree.defaults.get(name)
+        at = None if default is None else int(arr.searchsorted(float(default))) * stride
+        scale = None if stride == 1 else stride  # a searched region is intp
+        features.append(_Feature(name, arr, scale, flag, at, arr.searchsorted))
+    return _CheckedTable(tuple(features), _frozen(friend), _frozen(foe))
+
+
+def _below(x: float) -> float:
+    return math.nextafter(x, -math.inf)
+
+
+def _frozen(values: list[float]) -> FloatArray:
+    arr = np.array(values, dtype=np.float64)
+    arr.flags.writeable = False
+    return arr
 
 
 def _evaluate_node(
