@@ -340,6 +340,27 @@ def test_a_socket_must_authenticate_first(web: Site) -> None:
         assert robot.recv()["code"] == "invalid-field"  # a robot's hello binds something
 
 
+def test_a_silent_socket_is_closed_with_a_code(
+    web: Site, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import empathy_rules.server._live as live
+
+    monkeypatch.setattr(live, "HELLO_SECONDS", 0.3)
+    monkeypatch.setattr(live, "IDLE_SECONDS", 0.6)
+    with connect(web) as ws:  # no hello in time
+        error = Robot(ws).recv()
+        assert (error["code"], error["fatal"]) == ("not-authenticated", True)
+    with connect(web) as ws:  # messages keep it open; then silence closes it
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={})
+        for _ in range(3):
+            time.sleep(0.3)
+            robot.send("ping")
+            assert robot.recv()["type"] == "pong"
+        error = robot.recv()
+        assert (error["code"], error["fatal"]) == ("idle-timeout", True)
+
+
 def test_another_robot_s_session_is_not_found(web: Site) -> None:
     with connect(web) as ws:
         session = Robot(ws).hello(web.tokens["r1"], create={})["session"]

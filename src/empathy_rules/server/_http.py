@@ -7,7 +7,6 @@ Dependencies come from ``request.app.state`` (set by :func:`create_app`): ``sess
 from __future__ import annotations
 
 import asyncio
-import json
 from importlib import resources
 from typing import Any
 
@@ -17,6 +16,7 @@ from starlette.responses import JSONResponse, PlainTextResponse, Response
 from empathy_rules.server._auth import Principal, bearer
 from empathy_rules.server._bodies import parse_json, validate
 from empathy_rules.server._errors import WireError
+from empathy_rules.server._json import dumps
 
 __all__ = [
     "answer",
@@ -41,9 +41,7 @@ class _JSON(JSONResponse):
     """JSON without NaN, in UTF-8."""
 
     def render(self, content: Any) -> bytes:
-        return json.dumps(
-            content, ensure_ascii=False, allow_nan=False, separators=(",", ":")
-        ).encode("utf-8")
+        return dumps(content).encode("utf-8")
 
 
 async def who(request: Request) -> Principal:

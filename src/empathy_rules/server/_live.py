@@ -40,6 +40,7 @@ from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import fast_check, parse_json, schema
 from empathy_rules.server._bodies import validator as schema_validator
 from empathy_rules.server._errors import CATALOGUE, WireError
+from empathy_rules.server._json import dumps, fast_loads
 from empathy_rules.server._rooms import RoomError, Rooms
 
 if TYPE_CHECKING:
@@ -428,7 +429,7 @@ class Connection:
         if self.closed:
             return
         try:
-            self.queue.put_nowait(json.dumps(message, allow_nan=False, separators=(",", ":")))
+            self.queue.put_nowait(dumps(message))
         except asyncio.QueueFull:
             log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
             self.detach()
@@ -500,22 +501,67 @@ async def live_endpoint(ws: WebSocket) -> None:
             await asyncio.wait_for(sender, 5.0)
 
 
+class _Idle:
+    """Cancels the receive loop when nothing arrived for ``seconds``.
+
+    One timer per socket, re-armed only when it fires (not per message, as a ``timeout``
+    context around each ``receive`` would be): a message just notes the time.
+    """
+
+    def __init__(self, seconds: float) -> None:
+        self.loop = asyncio.get_running_loop()
+        self.task = asyncio.current_task()
+        self.seconds = seconds
+        self.last = self.loop.time()
+        self.expired = False
+        self.busy = False
+        """True while a message is being handled (the limit covers waiting only)."""
+        self.handle = self.loop.call_at(self.last + seconds, self._fire)
+
+    def note(self, seconds: float) -> None:
+        """Something arrived; the next limit is ``seconds``."""
+        self.last, self.seconds = self.loop.time(), seconds
+
+    def _fire(self) -> None:
+        due = self.last + self.seconds
+        if self.busy:
+            self.handle = self.loop.call_at(self.loop.time() + self.seconds, self._fire)
+        elif self.loop.time() < due:
+            self.handle = self.loop.call_at(due, self._fire)
+        elif self.task is not None:
+            self.expired = True
+            self.task.cancel()
+
+    def stop(self) -> None:
+        """No more timeouts (the loop has ended)."""
+        self.handle.cancel()
+
+
 async def _receive_loop(conn: Connection) -> None:
-    while not conn.closed:
-        timeout = HELLO_SECONDS if conn.who is None else IDLE_SECONDS
-        try:
-            async with asyncio.timeout(timeout):  # no task per message, unlike wait_for
+    idle = _Idle(HELLO_SECONDS)
+    try:
+        while not conn.closed:
+            try:
                 message = await conn.ws.receive()
-        except TimeoutError:
-            code = "not-authenticated" if conn.who is None else "idle-timeout"
-            conn.error(code, f"nothing received for {timeout:g} s; closing", fatal=True)
-            return
-        except (WebSocketDisconnect, RuntimeError):
-            return
-        if message["type"] == "websocket.disconnect":
-            return
-        if not await _one(conn, message):
-            return
+            except asyncio.CancelledError:
+                if not idle.expired or idle.task is None:
+                    raise
+                idle.task.uncancel()
+                code = "not-authenticated" if conn.who is None else "idle-timeout"
+                sentence = f"nothing received for {idle.seconds:g} s; closing"
+                conn.error(code, sentence, fatal=True)
+                return
+            except (WebSocketDisconnect, RuntimeError):
+                return
+            if message["type"] == "websocket.disconnect":
+                return
+            idle.busy = True
+            if not await _one(conn, message):
+                return
+            idle.busy = False
+            idle.note(HELLO_SECONDS if conn.who is None else IDLE_SECONDS)
+    finally:
+        idle.stop()
 
 
 async def _one(conn: Connection, message: Mapping[str, Any]) -> bool:
@@ -570,6 +616,12 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
         raise LiveError("frame-too-large", f"a message over {MAX_FRAME} bytes; send smaller chunks")
     if not text.strip():
         raise WireError("malformed-json", "an empty message is not a JSON object")
+    try:  # orjson first; whatever it refuses, the stdlib decodes or words
+        value = fast_loads(text)
+    except ValueError:
+        value = None
+    if isinstance(value, dict):
+        return value
     try:  # a float that overflows to inf is refused by the schemas' bounds (or _matrix)
         value = _DECODER.decode(text)
     except _NotFinite as exc:
@@ -960,7 +1012,7 @@ def _matrix(rows: list[Any], width: int) -> Any:
         data = np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
     except (OverflowError, ValueError):
         raise WireError("invalid-field", "field `samples` holds a number too large") from None
-    if not np.all(np.isfinite(data)):
+    if not np.isfinite(data).all():
         raise WireError("invalid-field", "field `samples` holds a number that is not finite")
     return data
 

@@ -27,6 +27,7 @@ from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._json import loads
 from empathy_rules.server._sqlite import LocalLocks, dumps
 
 __all__ = ["RedisStore"]
@@ -211,7 +212,7 @@ class RedisStore:
         if text is None:
             async with _errors():
                 text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
-        return None if text is None else dict(json.loads(text))
+        return None if text is None else dict(loads(text))
 
     async def commit(
         self,
@@ -254,7 +255,7 @@ class RedisStore:
         """A completed turn's record."""
         async with _errors():
             text = await self.redis.hget(f"{PREFIX}turns:{session}", str(turn))
-        return None if text is None else dict(json.loads(text))
+        return None if text is None else dict(loads(text))
 
     async def log(self, session: str) -> list[str]:
         """The session's log lines in order."""
@@ -270,7 +271,7 @@ class RedisStore:
             for session in ids:
                 pipe.hget(f"{PREFIX}s:{session}", "state")
             texts = await pipe.execute() if ids else []
-        return [dict(json.loads(t)) for t in texts if t is not None]
+        return [dict(loads(t)) for t in texts if t is not None]
 
     async def open_sessions(self) -> int:
         """Sessions not closed."""
