@@ -216,32 +216,31 @@ def test_the_redis_session_lock_keeps_out_a_second_request(tmp_path: Path) -> No
         asyncio.run(run())
 
 
-@needs_redis
-def test_on_redis_a_watcher_sees_the_steps_another_process_commits(tmp_path: Path) -> None:
-    with redis_server(tmp_path) as server:
+def test_a_watcher_sees_the_steps_another_process_commits(store_url: str) -> None:
+    """With Redis through its pub/sub, with SQLite through the polled `events` table."""
 
-        async def run() -> list[tuple[bool, str]]:
-            stores = [open_store(server.url), open_store(server.url)]
-            for store in stores:
-                await store.open()
-            watching, working = (SessionService(KB, store) for store in stores)
-            robot = Principal("r1", "robot")
-            seen: list[tuple[str, str]] = []
+    async def run() -> list[tuple[bool, str]]:
+        stores = [open_store(store_url), open_store(store_url)]
+        for store in stores:
+            await store.open()
+        watching, working = (SessionService(KB, store) for store in stores)
+        robot = Principal("r1", "robot")
+        seen: list[tuple[str, str]] = []
 
-            async def watch() -> None:
-                async for item in watching.subscribe(None):
-                    seen.append((item["session"], item["event"]["type"]))
-                    if len(seen) == 3:
-                        return
+        async def watch() -> None:
+            async for item in watching.subscribe(None):
+                seen.append((item["session"], item["event"]["type"]))
+                if len(seen) == 3:
+                    return
 
-            watcher = asyncio.create_task(watch())
-            await asyncio.sleep(0.3)  # the relay subscribes
-            sid = (await working.create(robot, {}))["session"]
-            await working.ask(robot, sid, "REQUEST/TOUCH/HEAD")
-            await working.answer(robot, sid, 1, "Yes.", [])
-            await asyncio.wait_for(watcher, 10)
-            for store in stores:
-                await store.close()
-            return [(s == sid, kind) for s, kind in seen]
+        watcher = asyncio.create_task(watch())
+        await asyncio.sleep(0.3)  # the relay subscribes
+        sid = (await working.create(robot, {}))["session"]
+        await working.ask(robot, sid, "REQUEST/TOUCH/HEAD")
+        await working.answer(robot, sid, 1, "Yes.", [])
+        await asyncio.wait_for(watcher, 10)
+        for store in stores:
+            await store.close()
+        return [(s == sid, kind) for s, kind in seen]
 
-        assert asyncio.run(run()) == [(True, "created"), (True, "asked"), (True, "replied")]
+    assert asyncio.run(run()) == [(True, "created"), (True, "asked"), (True, "replied")]

@@ -5,16 +5,21 @@ the WAL before :meth:`commit` returns, so a committed component survives ``kill 
 server; only a power cut or OS crash may lose the last commits before the next checkpoint.
 ``sqlite:///PATH?synchronous=FULL`` fsyncs every commit and survives those too, slower.
 
-Calls run on the event loop's thread: each is a few indexed rows (tens of µs), cheaper than
-handing them to a thread. A per-session ``asyncio.Lock`` orders one process's requests; with
-several processes on one file the version check in :meth:`commit` makes the loser retry.
+Reads run on the event loop's thread: each is a few indexed rows (tens of µs), cheaper than
+handing them to a thread. Writes go to one writer thread that commits every write waiting in
+one transaction (``server._sqlite_writer``, group commit); each step still awaits its own
+commit before its reply is sent. A per-session ``asyncio.Lock`` orders one process's requests;
+with several processes on one file the version check in :meth:`commit` makes the loser retry.
+
+Watchers in other processes: each commit also writes the step's event to an ``events`` table,
+which :meth:`SqliteStore.listen` polls (``PRAGMA data_version`` first, so an idle poll reads
+no rows), so an operator watching on one process sees the steps every process commits.
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
-import json
 import os
 import sqlite3
 import time
@@ -27,6 +32,9 @@ from urllib.parse import parse_qs, unquote
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._json import dumps as _dumps
+from empathy_rules.server._json import loads
+from empathy_rules.server._sqlite_writer import GroupWriter, Write, apply_writes
 
 __all__ = ["LocalLocks", "SqliteStore", "dumps"]
 
@@ -47,12 +55,13 @@ CREATE TABLE IF NOT EXISTS turns (
 CREATE TABLE IF NOT EXISTS log (
     id INTEGER PRIMARY KEY, session TEXT NOT NULL, line TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
+CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY, line TEXT NOT NULL);
 """
 
 
 def dumps(value: Any) -> str:
-    """Compact JSON, refusing NaN and infinities."""
-    return json.dumps(value, ensure_ascii=False, allow_nan=False, separators=(",", ":"))
+    """Compact JSON (orjson when installed, see ``server._json``)."""
+    return _dumps(value)
 
 
 class LocalLocks:
@@ -100,6 +109,7 @@ class SqliteStore:
         self.url = url
         self.path, self.synchronous = parse_sqlite_url(url)
         self._db: sqlite3.Connection | None = None
+        self._writer: GroupWriter | None = None
         self._locks = LocalLocks()
 
     # -- connection ------------------------------------------------------------------------
@@ -110,25 +120,43 @@ class SqliteStore:
         try:
             if self.path != ":memory:":
                 _create_private(Path(self.path).expanduser())
-            db = sqlite3.connect(
-                str(Path(self.path).expanduser()) if self.path != ":memory:" else ":memory:",
-                isolation_level=None,
-                check_same_thread=False,
-                timeout=10.0,
-            )
-            db.execute("PRAGMA journal_mode=WAL")
-            db.execute(f"PRAGMA synchronous={self.synchronous}")
-            db.execute("PRAGMA busy_timeout=10000")
+            db = self._connect()
             db.executescript(_SCHEMA)
         except (sqlite3.Error, OSError) as exc:
             raise InputError(f"cannot open the SQLite store {self.path}: {exc}") from None
         self._db = db
+        if self.path != ":memory:":  # a second connection to :memory: is another database
+            self._writer = GroupWriter(self._connect)
+
+    def _connect(self) -> sqlite3.Connection:
+        memory = self.path == ":memory:"
+        db = sqlite3.connect(
+            ":memory:" if memory else str(Path(self.path).expanduser()),
+            isolation_level=None,
+            check_same_thread=False,
+            timeout=10.0,
+        )
+        db.execute("PRAGMA journal_mode=WAL")
+        db.execute(f"PRAGMA synchronous={self.synchronous}")
+        db.execute("PRAGMA busy_timeout=10000")
+        return db
 
     async def close(self) -> None:
-        """Close the connection."""
+        """Commit what is queued and close the connections."""
+        if self._writer is not None:
+            await asyncio.to_thread(self._writer.stop)
+            self._writer = None
         if self._db is not None:
             self._db.close()
             self._db = None
+
+    async def _write(self, write: Write) -> None:
+        if self._writer is not None:
+            await self._writer.write(write)
+            return
+        (result,) = apply_writes(self.db, [write])
+        if result is not None:
+            raise result
 
     @property
     def db(self) -> sqlite3.Connection:
@@ -151,19 +179,23 @@ class SqliteStore:
     # -- sessions --------------------------------------------------------------------------
     async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
         """Insert a new session."""
-        with _errors():
-            self.db.execute(
-                "INSERT INTO sessions (id, owner, open, version, created, state) "
-                "VALUES (?, ?, ?, ?, ?, ?)",
-                (session, owner, int(not state.get("closed")), state["version"], time.time(),
-                 dumps(state)),
-            )  # fmt: skip
+        self.db  # noqa: B018 - store-unavailable when not open
+        await self._write(
+            Write(
+                session,
+                dumps(state),
+                int(not state.get("closed")),
+                new_version=state["version"],
+                owner=owner,
+                created=time.time(),
+            )
+        )
 
     async def load(self, session: str) -> dict[str, Any] | None:
         """The stored state, or None."""
         with _errors():
             row = self.db.execute("SELECT state FROM sessions WHERE id = ?", (session,)).fetchone()
-        return None if row is None else dict(json.loads(row[0]))
+        return None if row is None else dict(loads(row[0]))
 
     async def commit(
         self,
@@ -175,34 +207,52 @@ class SqliteStore:
         turn: tuple[int, Mapping[str, Any]] | None = None,
         event: str | None = None,
     ) -> None:
-        """State, turn record and log lines in one transaction, if the version still holds
-        (``event`` is not relayed: SQLite's watchers are this process's)."""
-        db = self.db
+        """State, turn record, log lines and event in one transaction (with the other steps
+        waiting), if the version still holds; returns once committed."""
+        self.db  # noqa: B018 - store-unavailable when not open
+        await self._write(
+            Write(
+                session,
+                dumps(state),
+                int(not state.get("closed")),
+                version=version,
+                new_version=state["version"],
+                turn=None if turn is None else (turn[0], dumps(turn[1])),
+                log=log,
+                event=event,
+            )
+        )
+
+    async def publish(self, event: str) -> None:
+        """Relay one event (JSON) to every process's watchers (through the ``events`` table)."""
+        with contextlib.suppress(WireError):  # an event is not worth failing a request for
+            await self._write(Write("", None, 0, event=event))
+
+    async def listen(self, every: float = 0.2) -> AsyncIterator[dict[str, Any]]:
+        """Every event committed from now on, by any process on this file (polled)."""
         with _errors():
-            db.execute("BEGIN IMMEDIATE")
+            row = self.db.execute("SELECT coalesce(max(id), 0) FROM events").fetchone()
+        last, version = int(row[0]), None
+        while True:
+            await asyncio.sleep(every)
             try:
-                changed = db.execute(
-                    "UPDATE sessions SET state = ?, version = ?, open = ? "
-                    "WHERE id = ? AND version = ?",
-                    (dumps(state), state["version"], int(not state.get("closed")), session,
-                     version),
-                ).rowcount  # fmt: skip
-                if changed != 1:
-                    raise Conflict(session)
-                if turn is not None:
-                    db.execute(
-                        "INSERT INTO turns (session, turn, record) VALUES (?, ?, ?)",
-                        (session, turn[0], dumps(turn[1])),
-                    )
-                if log:
-                    db.executemany(
-                        "INSERT INTO log (session, line) VALUES (?, ?)",
-                        [(session, line) for line in log],
-                    )
-            except BaseException:
-                db.execute("ROLLBACK")
-                raise
-            db.execute("COMMIT")
+                seen = self.db.execute("PRAGMA data_version").fetchone()[0]
+                if seen == version:
+                    continue
+                version = seen
+                rows = self.db.execute(
+                    "SELECT id, line FROM events WHERE id > ? ORDER BY id LIMIT 1000", (last,)
+                ).fetchall()
+            except (sqlite3.Error, WireError):
+                continue
+            if len(rows) == 1000:
+                version = None  # more to read next time
+            for ident, line in rows:
+                last = ident
+                with contextlib.suppress(ValueError):
+                    item = loads(line)
+                    if isinstance(item, dict):
+                        yield item
 
     async def turn(self, session: str, turn: int) -> dict[str, Any] | None:
         """A completed turn's record."""
@@ -210,7 +260,7 @@ class SqliteStore:
             row = self.db.execute(
                 "SELECT record FROM turns WHERE session = ? AND turn = ?", (session, turn)
             ).fetchone()
-        return None if row is None else dict(json.loads(row[0]))
+        return None if row is None else dict(loads(row[0]))
 
     async def log(self, session: str) -> list[str]:
         """The session's log lines in order."""
@@ -229,7 +279,7 @@ class SqliteStore:
                 rows = self.db.execute(
                     "SELECT state FROM sessions WHERE owner = ? ORDER BY created", (owner,)
                 ).fetchall()
-        return [dict(json.loads(row[0])) for row in rows]
+        return [dict(loads(row[0])) for row in rows]
 
     async def open_sessions(self) -> int:
         """Sessions not closed."""
