@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import base64
 import contextlib
 import json
 import os
@@ -143,141 +144,287 @@ def usage(pid: int) -> tuple[float, int]:
     return cpu, rss
 
 
-class Robot:
-    """One simulated robot: its socket, numbering and latency samples."""
+# -- the load generator: separate processes, a bare WebSocket client each ------
+class Robot(asyncio.Protocol):
+    """One simulated robot on a bare WebSocket (RFC 6455 by hand: prebuilt masked frames with
+    a zero mask, a small frame parser), so the generator spends little CPU per message."""
 
-    def __init__(self, index: int, token: str) -> None:
-        self.index = index
-        self.token = token
+    def __init__(self, index: int, token: str, host: str, port: int) -> None:
+        self.index, self.token, self.host, self.port = index, token, host, port
         self.seq = 0
-        self.ws: Any = None
+        self.transport: Any = None
+        self.buffer = bytearray()
+        self.upgraded: asyncio.Future[None] = asyncio.get_running_loop().create_future()
         self.waiting: dict[str, asyncio.Future[dict[str, Any]]] = {}
         self.errors: dict[str, int] = {}
-        self.turns: list[float] = []
+        self.turns: list[tuple[float, float]] = []
         self.sent_samples = 0
+        self.lost = False
 
-    def text(self, kind: str, fields: str = "") -> str:
-        self.seq += 1
-        return f'{{"type":"{kind}","seq":{self.seq}{"," if fields else ""}{fields}}}'
+    # asyncio.Protocol
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        self.transport = transport
+        key = base64.b64encode(os.urandom(16)).decode()
+        self.transport.write(
+            f"GET /v1/live HTTP/1.1\r\nHost: {self.host}:{self.port}\r\nUpgrade: websocket\r\n"
+            f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13"
+            "\r\n\r\n".encode()
+        )
 
-    async def reader(self) -> None:
-        async for raw in self.ws:
-            message = json.loads(raw)
-            kind = message.get("type")
-            if kind == "error":
-                self.errors[message["code"]] = self.errors.get(message["code"], 0) + 1
-            future = self.waiting.pop(kind, None)
-            if future is not None and not future.done():
-                future.set_result(message)
+    def data_received(self, data: bytes) -> None:
+        self.buffer += data
+        if not self.upgraded.done():
+            end = self.buffer.find(b"\r\n\r\n")
+            if end < 0:
+                return
+            head = bytes(self.buffer[:end])
+            del self.buffer[: end + 4]
+            if b" 101 " not in head.split(b"\r\n", 1)[0]:
+                self.upgraded.set_exception(ConnectionError(head[:80].decode("latin-1")))
+                return
+            self.upgraded.set_result(None)
+        self._frames()
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        self.lost = True
+        for future in self.waiting.values():
+            if not future.done():
+                future.set_exception(ConnectionError("the server closed the socket"))
+
+    def _frames(self) -> None:
+        buffer = self.buffer
+        while len(buffer) >= 2:
+            opcode, size, start = buffer[0] & 0x0F, buffer[1] & 0x7F, 2
+            if size == 126:
+                if len(buffer) < 4:
+                    return
+                size, start = int.from_bytes(buffer[2:4], "big"), 4
+            elif size == 127:
+                if len(buffer) < 10:
+                    return
+                size, start = int.from_bytes(buffer[2:10], "big"), 10
+            if len(buffer) < start + size:
+                return
+            payload = bytes(buffer[start : start + size])
+            del buffer[: start + size]
+            if opcode == 1:
+                self._message(payload)
+            elif opcode == 9:
+                self._send(payload, 0xA)
+            elif opcode == 8 and self.transport is not None:
+                self.transport.close()
+
+    def _message(self, payload: bytes) -> None:
+        message = _loads(payload)
+        kind = str(message.get("type"))
+        if kind == "error":
+            self.errors[message["code"]] = self.errors.get(message["code"], 0) + 1
+        future = self.waiting.pop(kind, None)
+        if future is not None and not future.done():
+            future.set_result(message)
+
+    def _send(self, payload: bytes, opcode: int = 1) -> None:
+        size = len(payload)
+        if size < 126:
+            head = bytes((0x80 | opcode, 0x80 | size))
+        elif size < 65536:
+            head = bytes((0x80 | opcode, 0x80 | 126)) + size.to_bytes(2, "big")
+        else:
+            head = bytes((0x80 | opcode, 0x80 | 127)) + size.to_bytes(8, "big")
+        if self.transport is None or self.lost:
+            raise ConnectionError("the socket is closed")
+        self.transport.write(head + b"\0\0\0\0" + payload)  # a zero mask leaves it as it is
+
+    def send(self, kind: str, fields: str = "") -> None:
+        if kind not in ("ack", "ping"):
+            self.seq += 1
+        comma = "," if fields else ""
+        self._send(f'{{"type":"{kind}","seq":{self.seq}{comma}{fields}}}'.encode())
 
     def expect(self, kind: str) -> asyncio.Future[dict[str, Any]]:
         future: asyncio.Future[dict[str, Any]] = asyncio.get_running_loop().create_future()
         self.waiting[kind] = future
         return future
 
+    def close(self) -> None:
+        if self.transport is not None and not self.lost:
+            self._send(b"\x03\xe8", 0x8)
+            self.transport.close()
 
-async def run_robot(robot: Robot, url: str, period: float, chunk: float, stop: float,
+
+def _loads(payload: bytes) -> dict[str, Any]:
+    try:
+        import orjson
+
+        found: dict[str, Any] = orjson.loads(payload)
+    except ImportError:
+        found = json.loads(payload)
+    return found
+
+
+async def run_robot(robot: Robot, period: float, chunk: float, stop: float,
                     closed_loop: bool) -> None:  # fmt: skip
     """Connect, then turns every ``period`` s and samples every ``chunk`` s until ``stop``."""
-    from websockets.asyncio.client import connect
-
-    robot.ws = await connect(url, compression=None, max_size=2**22, open_timeout=60)
-    reader = asyncio.create_task(robot.reader())
+    loop = asyncio.get_running_loop()
+    await asyncio.wait_for(loop.create_connection(lambda: robot, robot.host, robot.port), 60)
+    await asyncio.wait_for(robot.upgraded, 60)
     welcome = robot.expect("welcome")
-    hello = f'"token":"{robot.token}","create":{{"policy":"combined","seed":{robot.index}}}'
-    await robot.ws.send(robot.text("hello", hello))
+    robot.send(
+        "hello", f'"token":"{robot.token}","create":{{"policy":"combined","seed":{robot.index}}}'
+    )
     await asyncio.wait_for(welcome, 60)
-    rows = json.dumps([[0.0] * len(SENSORS)] * max(1, round(100 * chunk)))
-    samples = f'"rate":100,"sensors":{json.dumps(SENSORS)},"samples":{rows}'
+    rows = json.dumps([[0.0] * len(SENSORS)] * max(1, round(100 * chunk)), separators=(",", ":"))
+    samples = f'"rate":100,"sensors":{json.dumps(SENSORS, separators=(",", ":"))},"samples":{rows}'
     sampler = None if closed_loop else asyncio.create_task(_sampler(robot, samples, chunk, stop))
     rng = random.Random(robot.index)
     await asyncio.sleep(0 if closed_loop else rng.uniform(0, period))
     try:
-        while time.monotonic() < stop:
-            started = time.monotonic()
+        while time.time() < stop:
+            started = time.time()
             await _turn(robot)
             if not closed_loop:
-                await asyncio.sleep(max(0.0, started + period - time.monotonic()))
+                await asyncio.sleep(max(0.0, started + period - time.time()))
     finally:
         if sampler is not None:
             sampler.cancel()
         with contextlib.suppress(Exception):
-            await robot.ws.send(robot.text("bye"))
-            await robot.ws.close()
-        reader.cancel()
+            robot.send("bye")
+            robot.close()
 
 
 async def _turn(robot: Robot) -> None:
     say = robot.expect("say")
+    started = time.time()
     t0 = time.perf_counter()
-    await robot.ws.send(robot.text("ask", f'"question":"{HEAD}"'))
+    robot.send("ask", f'"question":"{HEAD}"')
     await asyncio.wait_for(say, 30)
     asked = time.perf_counter() - t0
     reply = robot.expect("reply")
     t1 = time.perf_counter()
-    await robot.ws.send(robot.text("touch", '"position":"head"'))
-    await robot.ws.send(robot.text("text", '"utterance":"Yes, of course."'))
+    robot.send("touch", '"position":"head"')
+    robot.send("text", '"utterance":"Yes, of course."')
     await asyncio.wait_for(reply, 30)
-    robot.turns.append(asked + time.perf_counter() - t1)
-    await robot.ws.send(robot.text("ack", f'"ack":{robot.seq}'))
+    robot.turns.append((started, asked + time.perf_counter() - t1))
+    robot.send("ack", f'"ack":{robot.seq}')
 
 
 async def _sampler(robot: Robot, samples: str, chunk: float, stop: float) -> None:
     next_at = time.monotonic()
-    while time.monotonic() < stop:
-        await robot.ws.send(robot.text("touch-samples", samples))
-        robot.sent_samples += round(100 * chunk) * len(SENSORS)
-        next_at += chunk
-        await asyncio.sleep(max(0.0, next_at - time.monotonic()))
+    with contextlib.suppress(ConnectionError):
+        while time.time() < stop:
+            robot.send("touch-samples", samples)
+            robot.sent_samples += round(100 * chunk) * len(SENSORS)
+            next_at += chunk
+            await asyncio.sleep(max(0.0, next_at - time.monotonic()))
 
 
-async def load(url: str, tokens: list[str], args: argparse.Namespace, closed_loop: bool,
-               pid: int) -> dict[str, Any]:  # fmt: skip
-    """Run the robots; latency, CPU and memory figures."""
-    idle_cpu, idle_rss = usage(pid)
-    own0 = time.process_time()
-    robots = [Robot(i, t) for i, t in enumerate(tokens)]
-    ramp = time.monotonic()
-    stop = ramp + args.ramp + args.seconds
+async def generate(job: dict[str, Any]) -> dict[str, Any]:
+    """One generator process's robots (``job`` from the parent): turns and what it spent."""
+    tokens: list[str] = job["tokens"]
+    begin, ramp, stop = job["begin"], job["ramp"], job["stop"]
+    robots = [Robot(job["first"] + i, t, "127.0.0.1", job["port"]) for i, t in enumerate(tokens)]
     tasks = []
-    for robot in robots:  # connect at a bounded rate
+    await asyncio.sleep(max(0.0, begin - time.time()))
+    for i, robot in enumerate(robots):  # connect at a bounded rate during the ramp
         tasks.append(asyncio.create_task(
-            run_robot(robot, url, args.period, args.chunk, stop, closed_loop)))  # fmt: skip
-        await asyncio.sleep(args.ramp * 0.8 / len(robots))
-    await asyncio.sleep(max(0.0, ramp + args.ramp - time.monotonic()))
-    for robot in robots:
-        robot.turns.clear()  # measure after the ramp
-    cpu0, _ = usage(pid)
-    measured = time.monotonic()
+            run_robot(robot, job["period"], job["chunk"], stop, job["closed_loop"])))  # fmt: skip
+        await asyncio.sleep(max(0.0, begin + ramp * 0.8 * (i + 1) / len(robots) - time.time()))
     results = await asyncio.gather(*tasks, return_exceptions=True)
-    elapsed = time.monotonic() - measured
-    cpu1, rss = usage(pid)
-    own = time.process_time() - own0
-    turns = sorted(t for r in robots for t in r.turns)
+    measured_from = begin + ramp
     errors: dict[str, int] = {}
     for r in robots:
         for code, n in r.errors.items():
             errors[code] = errors.get(code, 0) + n
-    failed = [repr(x)[:120] for x in results if isinstance(x, BaseException)]
     return {
-        "robots": len(robots),
+        "turns": [t for r in robots for started, t in r.turns if started >= measured_from],
+        "sent_samples": sum(r.sent_samples for r in robots),
+        "errors": errors,
+        "failures": [repr(x)[:120] for x in results if isinstance(x, BaseException)],
+        "cpu_s": time.process_time(),
+    }
+
+
+def _generator_main() -> None:
+    """``server.py --generator``: read a job (JSON) on stdin, print the result as JSON."""
+    job = json.loads(sys.stdin.read())
+    with contextlib.suppress(ImportError):
+        import uvloop
+
+        uvloop.install()
+    print(json.dumps(asyncio.run(generate(job))))
+
+
+async def _watch_server(pid: int, begin: float, ramp: float, stop: float) -> tuple[float, float]:
+    """Server CPU seconds over the measured window, and its resident bytes at the end."""
+    await asyncio.sleep(max(0.0, begin + ramp - time.time()))
+    cpu0, _ = usage(pid)
+    t0 = time.time()
+    await asyncio.sleep(max(0.0, stop - time.time()))
+    cpu1, rss = usage(pid)
+    return (cpu1 - cpu0) / max(1e-9, time.time() - t0), rss
+
+
+def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bool,
+         pid: int) -> dict[str, Any]:  # fmt: skip
+    """Run the robots in ``--generators`` processes; latency, CPU and memory figures."""
+    idle_cpu, idle_rss = usage(pid)
+    begin = time.time() + 1.0
+    stop = begin + args.ramp + args.seconds
+    count = max(1, min(args.generators, len(tokens)))
+    share = -(-len(tokens) // count)
+    children = []
+    for g in range(count):
+        job = {
+            "tokens": tokens[g * share : (g + 1) * share], "first": g * share, "port": port,
+            "begin": begin, "ramp": args.ramp, "stop": stop, "period": args.period,
+            "chunk": args.chunk, "closed_loop": closed_loop,
+        }  # fmt: skip
+        child = subprocess.Popen(
+            [sys.executable, __file__, "--generator"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+        )  # fmt: skip
+        assert child.stdin is not None
+        child.stdin.write(json.dumps(job))
+        child.stdin.close()
+        children.append(child)
+    cores, rss = asyncio.run(_watch_server(pid, begin, args.ramp, stop))
+    load_average = os.getloadavg()[0]
+    parts: list[dict[str, Any]] = []
+    for child in children:
+        assert child.stdout is not None
+        out = child.stdout.read()
+        child.wait(120)
+        parts.append(json.loads(out) if out.strip() else {"turns": [], "sent_samples": 0,
+                     "errors": {}, "failures": ["generator died"], "cpu_s": 0.0})  # fmt: skip
+    turns = sorted(t for p in parts for t in p["turns"])
+    errors: dict[str, int] = {}
+    for p in parts:
+        for code, n in p["errors"].items():
+            errors[code] = errors.get(code, 0) + n
+    failed = [f for p in parts for f in p["failures"]]
+    sent = sum(p["sent_samples"] for p in parts)
+    generator_cpu = sum(p["cpu_s"] for p in parts)
+    robots = len(tokens)
+    return {
+        "robots": robots,
         "closed_loop": closed_loop,
-        "seconds": round(elapsed, 2),
+        "generator_processes": count,
+        "seconds": round(args.seconds, 2),
         "turns": len(turns),
-        "turns_per_s": round(len(turns) / elapsed, 1),
+        "turns_per_s": round(len(turns) / args.seconds, 1),
         "turn_p50_ms": _ms(turns, 0.5),
         "turn_p99_ms": _ms(turns, 0.99),
         "turn_max_ms": _ms(turns, 1.0),
-        "touch_samples_per_s": round(sum(r.sent_samples for r in robots) / (elapsed + args.ramp)),
-        "server_cpu_cores": round((cpu1 - cpu0) / elapsed, 3),
-        "server_cpu_per_robot_pct_of_core": round(100 * (cpu1 - cpu0) / elapsed / len(robots), 4),
+        "touch_samples_per_s": round(sent / (args.seconds + args.ramp)),
+        "server_cpu_cores": round(cores, 3),
+        "server_cpu_per_robot_pct_of_core": round(100 * cores / robots, 4),
         "server_cpu_ms_per_turn_with_its_samples": (
-            round(1000 * (cpu1 - cpu0) / len(turns), 3) if turns else None
+            round(1000 * cores * args.seconds / len(turns), 3) if turns else None
         ),
-        "load_generator_cpu_cores": round(own / (elapsed + args.ramp), 3),
-        "machine_load_average_1min": round(os.getloadavg()[0], 2),
+        "load_generator_cpu_cores": round(generator_cpu / (args.seconds + args.ramp + 1), 3),
+        "machine_load_average_1min": round(load_average, 2),
         "server_rss_mib": round(rss / 2**20, 1),
-        "server_rss_per_robot_kib": round((rss - idle_rss) / len(robots) / 1024, 1),
+        "server_rss_per_robot_kib": round((rss - idle_rss) / robots / 1024, 1),
         "idle_server_cpu_s": round(idle_cpu, 2),
         "errors": errors,
         "robots_failed": len(failed),
@@ -312,8 +459,7 @@ def phase(store: str, workers: int, robots: int, args: argparse.Namespace,
     """One load run against a fresh server."""
     tokens = add_robots(store, robots)
     with serve(store, workers) as (port, process):
-        result = asyncio.run(load(f"ws://127.0.0.1:{port}/v1/live", tokens, args, closed_loop,
-                                  process.pid))  # fmt: skip
+        result = load(port, tokens, args, closed_loop, process.pid)
     return {"store": store.split(":", 1)[0], "workers": workers, **result}
 
 
@@ -325,10 +471,18 @@ def main() -> None:
     parser.add_argument("--period", type=float, default=2.0, help="seconds between turns")
     parser.add_argument("--chunk", type=float, default=0.25, help="seconds of samples a message")
     parser.add_argument("--closed-robots", type=int, default=50, help="robots of the closed loop")
+    parser.add_argument(
+        "--generators",
+        type=int,
+        default=2,
+        help="load generator processes (each runs its share of the robots)",
+    )
     parser.add_argument("--skip-redis", action="store_true")
+    parser.add_argument("--out", type=Path, help="also write the JSON here")
     args = parser.parse_args()
-    if not (1 <= args.robots <= 5000 and 1 <= args.seconds <= 600 and args.chunk >= 0.01):
-        parser.error("robots 1..5000, seconds 1..600, chunk >= 0.01")
+    if not (1 <= args.robots <= 5000 and 1 <= args.seconds <= 600 and args.chunk >= 0.01
+            and 1 <= args.generators <= 16):  # fmt: skip
+        parser.error("robots 1..5000, seconds 1..600, chunk >= 0.01, generators 1..16")
     inproc = in_process_turn()
     report: dict[str, Any] = {
         "machine_cpus": os.cpu_count(),
@@ -359,8 +513,15 @@ def main() -> None:
             report["redis_throughput_scaling_2_over_1"] = round(two / one, 2) if one else None
         elif not args.skip_redis:
             report["redis"] = "skipped: redis-server is not installed"
-    print(json.dumps(report, indent=2))
+    text = json.dumps(report, indent=2)
+    print(text)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text + "\n", encoding="utf-8")
 
 
 if __name__ == "__main__":
-    main()
+    if sys.argv[1:] == ["--generator"]:
+        _generator_main()
+    else:
+        main()
