@@ -38,3 +38,11 @@ def test_every_http_route_is_documented_and_in_the_openapi_file() -> None:
     for route in core:
         assert route.path.replace("{session}", "{id}") in DOC or route.path in DOC, route.path
         assert route.path in render(), route.path
+
+
+def test_every_v1_route_of_any_part_is_in_the_openapi_file() -> None:
+    document = render()
+    api = [r for r in routes() if isinstance(r, Route) and r.path.startswith("/v1/")]
+    assert {"/v1/studies/plan", "/v1/export"} <= {r.path for r in api}
+    for route in api:
+        assert f'"{route.path}"' in document, route.path

@@ -63,6 +63,15 @@ def _paths() -> dict[str, Any]:
     log["responses"]["200"]["content"] = {"application/x-ndjson": {"schema": {"type": "string"}}}
     metrics = _op("Prometheus text (operator token)", "metrics")
     metrics["responses"]["200"]["content"] = {"text/plain": {"schema": {"type": "string"}}}
+    plan = _op("plan a study (operator): YAML in, its trials in running order out", "trials")
+    plan["requestBody"] = {
+        "required": True,
+        "content": {"application/yaml": {"schema": {"type": "string"}}},
+    }
+    export = _op("every session's logs and scores as a zip (operator)", "the zip")
+    export["responses"]["200"]["content"] = {
+        "application/zip": {"schema": {"type": "string", "contentMediaType": "application/zip"}}
+    }
     return {
         "/healthz": {"get": {**_op("the store answers", "ok"), "security": []}},
         "/metrics": {"get": metrics},
@@ -96,6 +105,8 @@ def _paths() -> dict[str, Any]:
             "post": _op("close the session", "closed", "close"),
         },
         "/v1/sessions/{session}/log": {"parameters": sid, "get": log},
+        "/v1/studies/plan": {"post": plan},
+        "/v1/export": {"get": export},
     }
 
 
