@@ -223,6 +223,33 @@ def test_frames_go_through_the_visual_features(web: Site) -> None:
     assert robot_log == []
 
 
+def test_a_slow_face_detector_never_holds_up_the_socket(
+    web: Site, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import empathy_rules.server._live as live
+
+    analysed: list[float] = []
+
+    class Slow:
+        def feed(self, frame: Any) -> dict[str, Any]:
+            time.sleep(0.3)
+            analysed.append(float(frame[0, 0]))
+            return {"facing": True, "face_motion_variance": 1.0}
+
+    monkeypatch.setattr(live, "_video_features", lambda profile: Slow())
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"kind": "emotion-game"})
+        for i in range(6):
+            frame = np.full((48, 64), i, dtype=np.uint8)
+            data = base64.b64encode(frame.tobytes()).decode()
+            robot.send("frame", at=i / 10, width=64, height=48, format="gray8", data=data)
+        robot.send("ping")
+        assert robot.recv()["type"] == "pong"  # answered while the first frame is analysed
+        assert robot.until("expression")["step"] == 0
+    assert analysed[0] == 0.0 and 5.0 in analysed and len(analysed) < 6  # stale ones dropped
+
+
 def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
     steps = 30
     with connect(web) as wa, connect(web) as wb:

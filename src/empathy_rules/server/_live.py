@@ -256,6 +256,10 @@ class Channel:
         self.latest_audio: dict[str, Any] = {}
         self.room: Room | None = None
         self.player: str | None = None
+        self.next_frame: tuple[Any, float, Any] | None = None
+        """The newest camera frame waiting for the face detector (frame, at, client seq)."""
+        self.frame_worker: asyncio.Task[None] | None = None
+        self.frames_dropped = 0
         policy = summary.get("policy")
         policies = hub.kb.section("policies")
         chosen = policies.get(policy) if isinstance(policy, str) else None
@@ -281,9 +285,12 @@ class Channel:
         return [m for m in self.outbox if m["seq"] > after]
 
     def stop(self) -> None:
-        """Cancel the turn's timer (the channel is being forgotten)."""
+        """Cancel the turn's timer and the frame worker (the channel is being forgotten)."""
         if self.turn is not None and self.turn.timer is not None:
             self.turn.timer.cancel()
+        self.next_frame = None
+        if self.frame_worker is not None:
+            self.frame_worker.cancel()
 
     # -- the conversation -------------------------------------------------------------------
     def open_turn(self, pending: Mapping[str, Any]) -> _Turn:
@@ -1093,7 +1100,13 @@ async def on_features(conn: Connection, body: dict[str, Any]) -> None:
 
 
 async def on_frame(conn: Connection, body: dict[str, Any]) -> None:
-    """A grey camera frame through the device layer's visual features."""
+    """A grey camera frame through the device layer's visual features.
+
+    Face detection takes ~20 ms a frame, so it runs in a worker thread, one frame of a session
+    at a time: a frame that arrives while one is analysed waits, and a newer one replaces it
+    (a stale frame is dropped, counted in ``Channel.frames_dropped``). The socket, and every
+    other robot, goes on meanwhile; the step's ``expression`` follows when the analysis ends.
+    """
     channel = _bound(conn, "emotion-game")
     import numpy as np  # noqa: PLC0415
 
@@ -1111,12 +1124,32 @@ async def on_frame(conn: Connection, body: dict[str, Any]) -> None:
             f"field `data` holds {len(data)} bytes, not width×height = {width * height}",
         )
     frame = np.frombuffer(data, dtype=np.uint8).reshape(height, width)
-    async with channel.lock:
-        if channel.video_features is None:
-            channel.video_features = _video_features(profile)
-        visual = _numeric(channel.video_features.feed(frame))
-        record = {**channel.latest_audio, **visual}
-        await _push_record(conn, channel, record, float(body["at"]))
+    if channel.video_features is None:
+        channel.video_features = _video_features(profile)
+    if channel.next_frame is not None:
+        channel.frames_dropped += 1
+    channel.next_frame = (frame, float(body["at"]), body.get("seq"))
+    if channel.frame_worker is None or channel.frame_worker.done():
+        channel.frame_worker = asyncio.create_task(_analyse_frames(conn, channel))
+
+
+async def _analyse_frames(conn: Connection, channel: Channel) -> None:
+    """Analyse the session's newest waiting frame until none waits (see :func:`on_frame`)."""
+    while channel.next_frame is not None:
+        frame, at, seq = channel.next_frame
+        channel.next_frame = None
+        try:
+            visual = _numeric(await asyncio.to_thread(channel.video_features.feed, frame))
+            async with channel.lock:
+                record = {**channel.latest_audio, **visual}
+                await _push_record(conn, channel, record, at)
+        except (WireError, LiveError) as exc:
+            conn.error(exc.code, exc.message, seq)
+        except InputError as exc:
+            conn.error("invalid-field", str(exc), seq)
+        except Exception:  # a bug: say so, keep the socket and the session
+            log.exception("live: internal error analysing a frame")
+            conn.error("internal-error", "a bug in the server; the frame was not applied", seq)
 
 
 def _numeric(record: Mapping[str, Any]) -> dict[str, Any]:
