@@ -189,3 +189,34 @@ def test_two_servers_on_redis_serve_one_robot_and_never_run_one_session_twice(
             done = _exactly_once(_log(a.url, tokens["r1"], sid))
             assert set(robots[0].received) | set(robots[1].received) <= done
             assert len(done) > 6
+
+
+@needs_redis
+def test_a_robot_resuming_on_another_process_gets_the_messages_it_missed(
+    tmp_path: Path,
+) -> None:
+    """The kept messages live in Redis: process B replays what process A sent unacknowledged."""
+    from empathy_rules.client import LiveSocket
+
+    with redis_server(tmp_path) as redis:
+        tokens = add_principals(redis.url, r1="robot")
+        with uvicorn_server(redis.url) as a, uvicorn_server(redis.url) as b:
+            first = LiveSocket(a.url, tokens["r1"])
+            first.connect(create={"seed": 3})
+            say = first.ask(HEAD)
+            first.ack()  # the robot has the question ...
+            first.send("touch", position="head")
+            reply = first.text("Yes, of course.")  # ... and the reply, but does not ack it
+            assert reply is not None
+            first.numbers.server_seq = say["seq"]  # as if the reply had not arrived
+            first.drop()
+            time.sleep(0.3)  # process A stores its kept messages within milliseconds
+            again = LiveSocket(b.url, tokens["r1"])
+            again.numbers = first.numbers
+            welcome = again.connect(resume=True)
+            assert (welcome["resumed"], welcome["replayed"]) == (True, 1)
+            replayed = again.recv()
+            assert replayed == reply  # the same message, with its number
+            say2 = again.ask(HEAD)
+            assert say2["seq"] == reply["seq"] + 1 and say2["turn"] == say["turn"] + 1
+            again.close()

@@ -41,6 +41,7 @@ from empathy_rules.server._bodies import fast_check, parse_json, schema
 from empathy_rules.server._bodies import validator as schema_validator
 from empathy_rules.server._errors import CATALOGUE, WireError
 from empathy_rules.server._json import dumps, fast_loads
+from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._rooms import RoomError, Rooms
 
 if TYPE_CHECKING:
@@ -61,7 +62,7 @@ log = logging.getLogger("empathy_rules.server.live")
 
 MAX_FRAME = 1024 * 1024
 """Largest accepted WebSocket message in bytes (``frame-too-large`` above)."""
-OUTBOX = 1024
+OUTBOX = KEPT
 """Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
@@ -137,6 +138,23 @@ class LiveHub:
         self._recognizer_error: str | None = None
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
+        self._kept: list[OutboxChange] = []
+        self._keeper: asyncio.Task[None] | None = None
+
+    def keep(self, change: OutboxChange) -> None:
+        """Queue a change to the store's kept messages; written in batches, in order, while
+        the socket goes on (a batch a store round trip)."""
+        self._kept.append(change)
+        if self._keeper is None or self._keeper.done():
+            self._keeper = asyncio.get_running_loop().create_task(self._write_kept())
+
+    async def _write_kept(self) -> None:
+        while self._kept:
+            batch, self._kept = self._kept, []
+            try:
+                await self.service.store.keep(batch)
+            except WireError as exc:  # the log has every component; only a resume elsewhere
+                log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
 
     @classmethod
     def of(cls, app_state: Any) -> LiveHub:
@@ -243,7 +261,9 @@ class Channel:
         self.summary = dict(summary)
         self.lock = asyncio.Lock()
         self.seq = 0
-        self.outbox: deque[dict[str, Any]] = deque(maxlen=OUTBOX)
+        self.outbox: deque[tuple[int, str]] = deque(maxlen=OUTBOX)
+        """Kept messages ``(seq, JSON text)``, oldest first."""
+        self.acked = 0
         self.last_client_seq = 0
         self.socket: Connection | None = None
         self.turn: _Turn | None = None
@@ -268,21 +288,34 @@ class Channel:
 
     # -- numbering and delivery -------------------------------------------------------------
     def emit(self, message: dict[str, Any]) -> None:
-        """Number a stream message, keep it until acknowledged, deliver it if a socket is on."""
+        """Number a stream message, keep it until acknowledged (here and in the store, so
+        another process can replay it), deliver it if a socket is on."""
         self.seq += 1
-        numbered = {**message, "seq": self.seq}
-        self.outbox.append(numbered)
+        text = dumps({**message, "seq": self.seq})
+        self.outbox.append((self.seq, text))
+        self.hub.keep((self.session, self.seq, text))
         if self.socket is not None:
-            self.socket.deliver(numbered)
+            self.socket.deliver_text(text)
 
     def ack(self, upto: int) -> None:
         """Forget the kept messages up to ``upto``."""
-        while self.outbox and self.outbox[0]["seq"] <= upto:
+        while self.outbox and self.outbox[0][0] <= upto:
             self.outbox.popleft()
+        if upto > self.acked:
+            self.acked = upto
+            self.hub.keep((self.session, upto, None))
 
-    def replay(self, after: int) -> list[dict[str, Any]]:
-        """Kept messages numbered above ``after``."""
-        return [m for m in self.outbox if m["seq"] > after]
+    def replay(self, after: int) -> list[str]:
+        """Kept messages numbered above ``after`` (JSON text)."""
+        return [text for seq, text in self.outbox if seq > after]
+
+    async def restore_kept(self) -> None:
+        """Take the kept messages from the store (a channel made after a restart or on
+        another process than the one that sent them)."""
+        for seq, text in await self.hub.service.store.kept(self.session, 0):
+            if seq > self.seq:
+                self.outbox.append((seq, text))
+                self.seq = seq
 
     def stop(self) -> None:
         """Cancel the turn's timer and the frame worker (the channel is being forgotten)."""
@@ -433,10 +466,14 @@ class Connection:
 
     def deliver(self, message: Mapping[str, Any]) -> None:
         """Queue a message; a socket too slow to take it is closed (the session keeps it)."""
+        self.deliver_text(dumps(message))
+
+    def deliver_text(self, text: str) -> None:
+        """Queue a message's JSON text (see :meth:`deliver`)."""
         if self.closed:
             return
         try:
-            self.queue.put_nowait(dumps(message))
+            self.queue.put_nowait(text)
         except asyncio.QueueFull:
             log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
             self.detach()
@@ -822,7 +859,10 @@ async def _bind(conn: Connection, who: Principal, body: dict[str, Any]) -> None:
             conn.controls = summary["session"]
             conn.direct(_welcome(None, who, hub, resumed=False, controls=summary))
             return
+        fresh = summary["session"] not in hub.channels
         channel = hub.channel(summary["session"], who, summary["kind"], summary)
+        if fresh:
+            await channel.restore_kept()
         if channel.turn is None and summary.get("pending") and summary["kind"] == "conversation":
             channel.open_turn(summary["pending"])
     elif who.is_operator:
@@ -855,8 +895,8 @@ def _attach(conn: Connection, channel: Channel, body: Mapping[str, Any], resumed
     welcome = _welcome(channel, conn.who, conn.hub, resumed=resumed)
     welcome["replayed"] = len(replay)
     conn.direct(welcome)
-    for message in replay:
-        conn.deliver(message)
+    for text in replay:
+        conn.deliver_text(text)
 
 
 def _welcome(
@@ -1244,6 +1284,7 @@ async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
         if body.get("close"):
             await conn.hub.service.close(channel.owner, channel.session)
     channel.stop()
+    conn.hub.keep((channel.session, channel.seq, None))  # left for good: nothing to resume
     conn.hub.channels.pop(channel.session, None)
     if channel.room is not None:
         conn.hub.rooms.leave(channel)

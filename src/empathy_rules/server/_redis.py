@@ -28,6 +28,7 @@ from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._json import loads
+from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._sqlite import LocalLocks, dumps
 
 __all__ = ["RedisStore"]
@@ -256,6 +257,32 @@ class RedisStore:
         async with _errors():
             text = await self.redis.hget(f"{PREFIX}turns:{session}", str(turn))
         return None if text is None else dict(loads(text))
+
+    async def keep(self, changes: Sequence[OutboxChange]) -> None:
+        """Keep or forget live-channel messages (see ``Store.keep``): one pipeline, a sorted
+        set per session (``er:out:ID``, scored by seq, expiring a day after its last change)."""
+        if not changes:
+            return
+        pipe = self.redis.pipeline(transaction=False)
+        for session, seq, text in changes:
+            key = f"{PREFIX}out:{session}"
+            if text is None:
+                pipe.zremrangebyscore(key, "-inf", seq)
+            else:
+                pipe.zremrangebyscore(key, seq, seq)
+                pipe.zadd(key, {text: seq})
+                pipe.zremrangebyrank(key, 0, -KEPT - 1)
+            pipe.expire(key, 86400)
+        async with _errors():
+            await pipe.execute()
+
+    async def kept(self, session: str, after: int) -> list[tuple[int, str]]:
+        """The session's kept messages numbered above ``after``."""
+        async with _errors():
+            found = await self.redis.zrangebyscore(
+                f"{PREFIX}out:{session}", f"({after}", "+inf", withscores=True
+            )
+        return [(int(seq), str(text)) for text, seq in found]
 
     async def log(self, session: str) -> list[str]:
         """The session's log lines in order."""

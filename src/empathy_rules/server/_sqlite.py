@@ -34,6 +34,7 @@ from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._json import dumps as _dumps
 from empathy_rules.server._json import loads
+from empathy_rules.server._kept import OutboxChange
 from empathy_rules.server._sqlite_writer import GroupWriter, Write, apply_writes
 
 __all__ = ["LocalLocks", "SqliteStore", "dumps"]
@@ -56,6 +57,9 @@ CREATE TABLE IF NOT EXISTS log (
     id INTEGER PRIMARY KEY, session TEXT NOT NULL, line TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
 CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY, line TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS outbox (
+    session TEXT NOT NULL, seq INTEGER NOT NULL, message TEXT NOT NULL,
+    PRIMARY KEY (session, seq)) WITHOUT ROWID;
 """
 
 
@@ -222,6 +226,21 @@ class SqliteStore:
                 event=event,
             )
         )
+
+    async def keep(self, changes: Sequence[OutboxChange]) -> None:
+        """Keep or forget live-channel messages (see ``Store.keep``), in one write."""
+        if changes:
+            self.db  # noqa: B018 - store-unavailable when not open
+            await self._write(Write("", None, 0, outbox=list(changes)))
+
+    async def kept(self, session: str, after: int) -> list[tuple[int, str]]:
+        """The session's kept messages numbered above ``after``."""
+        with _errors():
+            rows = self.db.execute(
+                "SELECT seq, message FROM outbox WHERE session = ? AND seq > ? ORDER BY seq",
+                (session, after),
+            ).fetchall()
+        return [(int(seq), str(text)) for seq, text in rows]
 
     async def publish(self, event: str) -> None:
         """Relay one event (JSON) to every process's watchers (through the ``events`` table)."""

@@ -21,6 +21,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._kept import KEPT
 
 __all__ = ["EVENTS_KEPT", "GroupWriter", "Write", "apply_writes"]
 
@@ -45,6 +46,8 @@ class Write:
     turn: tuple[int, str] | None = None
     log: Sequence[str] = ()
     event: str | None = None
+    outbox: Sequence[tuple[str, int, str | None]] = ()
+    """Changes to the kept live messages (see ``Store.keep``), with ``state`` None."""
     future: asyncio.Future[None] | None = field(default=None, repr=False)
     loop: asyncio.AbstractEventLoop | None = field(default=None, repr=False)
 
@@ -53,6 +56,7 @@ def _apply_one(db: sqlite3.Connection, write: Write) -> None:
     if write.state is None:
         if write.event is not None:
             db.execute("INSERT INTO events (line) VALUES (?)", (write.event,))
+        _apply_outbox(db, write.outbox)
         return
     if write.version is None:
         db.execute(
@@ -80,6 +84,19 @@ def _apply_one(db: sqlite3.Connection, write: Write) -> None:
         )
     if write.event is not None:
         db.execute("INSERT INTO events (line) VALUES (?)", (write.event,))
+
+
+def _apply_outbox(db: sqlite3.Connection, changes: Sequence[tuple[str, int, str | None]]) -> None:
+    for session, seq, text in changes:
+        if text is None:
+            db.execute("DELETE FROM outbox WHERE session = ? AND seq <= ?", (session, seq))
+            continue
+        db.execute(
+            "INSERT OR REPLACE INTO outbox (session, seq, message) VALUES (?, ?, ?)",
+            (session, seq, text),
+        )
+        if seq % 64 == 0:  # now and then: only the newest KEPT of a session stay
+            db.execute("DELETE FROM outbox WHERE session = ? AND seq <= ?", (session, seq - KEPT))
 
 
 def apply_writes(db: sqlite3.Connection, writes: Sequence[Write]) -> list[BaseException | None]:

@@ -18,11 +18,12 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from empathy_rules.errors import InputError
 from empathy_rules.server._errors import Conflict
+from empathy_rules.server._kept import KEPT, OutboxChange
 
 if TYPE_CHECKING:
     from empathy_rules.server._auth import Principal
 
-__all__ = ["Conflict", "Store", "default_store_url", "open_store"]
+__all__ = ["KEPT", "Conflict", "OutboxChange", "Store", "default_store_url", "open_store"]
 
 STORE_ENV = "EMPATHY_RULES_STORE"
 
@@ -67,6 +68,14 @@ class Store(Protocol):
 
     async def turn(self, session: str, turn: int) -> dict[str, Any] | None:
         """The stored record of a completed turn, or None."""
+
+    async def keep(self, changes: Sequence[OutboxChange]) -> None:
+        """Apply changes to the live channel's kept messages, in order: ``(session, seq,
+        text)`` keeps message ``seq`` (JSON text; the newest :data:`KEPT` of a session stay),
+        ``(session, seq, None)`` forgets those numbered ``seq`` or below (acknowledged)."""
+
+    async def kept(self, session: str, after: int) -> list[tuple[int, str]]:
+        """The session's kept messages numbered above ``after``, in order."""
 
     async def log(self, session: str) -> list[str]:
         """The session's log lines (JSON), in order."""
