@@ -191,8 +191,8 @@ class Site:
 
 
 @contextlib.contextmanager
-def site(folder: Path, url: str | None = None, **config: Any) -> Iterator[Site]:
-    """A started app (lifespan run) on its own store."""
+def site(folder: Path, url: str | None = None, kb: Any = None, **config: Any) -> Iterator[Site]:
+    """A started app (lifespan run) on its own store (on the bundled rules unless ``kb``)."""
     from starlette.testclient import TestClient
 
     from empathy_rules import load_default
@@ -200,6 +200,6 @@ def site(folder: Path, url: str | None = None, **config: Any) -> Iterator[Site]:
 
     url = url or f"sqlite:///{folder / 'server.sqlite3'}"
     tokens = add_principals(url, r1="robot", r2="robot", op="operator")
-    app = create_app(load_default(), open_store(url), config=ServerConfig(**config))
+    app = create_app(kb or load_default(), open_store(url), config=ServerConfig(**config))
     with TestClient(app, raise_server_exceptions=False) as client:
         yield Site(client, tokens, url)

@@ -4,8 +4,8 @@ resume, emotion steps, Tug of War rooms, operators, and every kind of bad input.
 from __future__ import annotations
 
 import base64
-import dataclasses
 import json
+import shutil
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,7 +21,7 @@ pytest.importorskip("httpx")
 
 import jsonschema
 
-from empathy_rules import load_default
+from empathy_rules import load, load_default
 from empathy_rules.emotion import SharedAbsorbed, TugOfWarRules, play_tug_of_war
 from empathy_rules.server._bodies import schema
 from empathy_rules.server._check import compile_check
@@ -30,6 +30,7 @@ from tests.server_support import Site, site
 
 HEAD = "REQUEST/TOUCH/HEAD"
 KB = load_default()
+ROOT = Path(__file__).resolve().parents[1]
 SENSORS = ["head", "left-hand", "right-hand", "left-foot", "right-foot", "abdomen"]
 LIKED = {"facing": True, "pitch_variance": 31.6, "face_motion_variance": 0.548}
 DISLIKED = {"facing": True, "pitch_variance": 6325.0, "face_motion_variance": 2.29}
@@ -250,8 +251,7 @@ def test_a_slow_face_detector_never_holds_up_the_socket(
     assert analysed[0] == 0.0 and 5.0 in analysed and len(analysed) < 6  # stale ones dropped
 
 
-def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
-    steps = 30
+def _play_room(web: Site, steps: int) -> list[dict[str, Any]]:
     with connect(web) as wa, connect(web) as wb:
         a, b = Robot(wa), Robot(wb)
         a.hello(
@@ -265,14 +265,31 @@ def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
         seen_a = [a.until("expression") for _ in range(steps)]
         seen_b = [b.until("expression") for _ in range(steps)]
     assert [m["position"] for m in seen_a] == [m["position"] for m in seen_b]
-    rules: TugOfWarRules = KB.section("emotion-games")["tug-of-war"]
-    model = KB.section("emotion-models")[rules.model]
-    # a live room keeps one model per player (each player's own stored session)
-    per_player = dataclasses.replace(rules, absorbed=SharedAbsorbed.PER_PLAYER)
-    trial = play_tug_of_war(model, per_player, ([LIKED] * steps, [DISLIKED] * steps))
-    assert [m["position"] for m in seen_a] == [s.offset for s in trial.steps]
-    assert seen_a[-1]["position"] > 0  # the robot likes A
-    assert seen_a[-1]["players"]["B"]["level"] < 0
+    return seen_a
+
+
+@pytest.mark.parametrize("absorbed", ["shared", "per-player"])
+def test_tug_of_war_room_pairs_two_players_like_the_engine(tmp_path: Path, absorbed: str) -> None:
+    steps = 30
+    rules_dir = tmp_path / "rules"
+    shutil.copytree(ROOT / "rules" / "default", rules_dir)
+    games = rules_dir / "emotion" / "games.yaml"
+    text = games.read_text("utf-8")
+    games.write_text(text.replace("absorbed: shared", f"absorbed: {absorbed}"), "utf-8")
+    kb = load(rules_dir)
+    with site(tmp_path, kb=kb) as web:
+        seen = _play_room(web, steps)
+    rules: TugOfWarRules = kb.section("emotion-games")["tug-of-war"]
+    assert rules.absorbed is SharedAbsorbed(absorbed)
+    model = kb.section("emotion-models")[rules.model]
+    trial = play_tug_of_war(model, rules, ([LIKED] * steps, [DISLIKED] * steps))
+    assert [m["position"] for m in seen] == [s.offset for s in trial.steps]
+    assert [m["players"]["A"]["state"]["absorbed"] for m in seen] == [
+        s.a.absorbed for s in trial.steps
+    ]
+    assert [m["players"]["B"]["level"] for m in seen] == [s.b.level for s in trial.steps]
+    assert seen[-1]["position"] > 0  # the robot likes A
+    assert seen[-1]["players"]["B"]["level"] < 0
 
 
 def test_an_operator_watches_and_plays_the_wizard(web: Site) -> None:
@@ -367,9 +384,7 @@ def test_a_socket_must_authenticate_first(web: Site) -> None:
         assert robot.recv()["code"] == "invalid-field"  # a robot's hello binds something
 
 
-def test_a_silent_socket_is_closed_with_a_code(
-    web: Site, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_a_silent_socket_is_closed_with_a_code(web: Site, monkeypatch: pytest.MonkeyPatch) -> None:
     import empathy_rules.server._live as live
 
     monkeypatch.setattr(live, "HELLO_SECONDS", 0.3)

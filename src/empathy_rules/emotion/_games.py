@@ -8,9 +8,11 @@ participant, a recording); a trial also ends when a player's stream ends.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.emotion._model import (
@@ -23,6 +25,9 @@ from empathy_rules.emotion._model import (
 )
 from empathy_rules.errors import InputError
 
+if TYPE_CHECKING:
+    from empathy_rules.emotion._trees import DecisionTree
+
 __all__ = [
     "AtTimeout",
     "Behaviour",
@@ -33,6 +38,7 @@ __all__ = [
     "ParticipantProfile",
     "Pull",
     "SharedAbsorbed",
+    "TugOfWarRobot",
     "TugOfWarRules",
     "TugOfWarStep",
     "TugOfWarTrial",
@@ -366,6 +372,32 @@ class _SharedRobot:
         )  # fmt: skip
 
 
+class TugOfWarRobot:
+    """The robot of one Tug of War game, stepped live: both players' features in, both
+    expressions out, under ``rules.absorbed`` (one shared state vector, or one model per
+    player), exactly as :func:`play_tug_of_war` steps it. ``tree`` replaces the model's
+    decision tree (a desired behaviour's)."""
+
+    def __init__(
+        self, model: EmotionModelSpec, rules: TugOfWarRules, *, tree: DecisionTree | None = None
+    ) -> None:
+        if tree is not None:
+            model = dataclasses.replace(model, tree=tree)
+        self.rules = rules
+        self._robot = (
+            _SharedRobot(model)
+            if rules.absorbed is SharedAbsorbed.SHARED
+            else _PerPlayerRobot(model)
+        )
+
+    def step(
+        self, fa: Mapping[str, object], fb: Mapping[str, object]
+    ) -> tuple[Expression, Expression]:
+        """One step: player A's and player B's feature records -> the robot's expression
+        towards each."""
+        return self._robot.step(fa, fb)
+
+
 def play_tug_of_war(
     model: EmotionModelSpec,
     rules: TugOfWarRules,
@@ -375,9 +407,7 @@ def play_tug_of_war(
     total = _check_model(model, rules)
     if not isinstance(players, tuple | list) or len(players) != 2:
         raise InputError("Tug of War needs exactly two players")
-    robot = (
-        _SharedRobot(model) if rules.absorbed is SharedAbsorbed.SHARED else _PerPlayerRobot(model)
-    )
+    robot = TugOfWarRobot(model, rules)
     stream_a = _stream(players[0], "player A")
     stream_b = _stream(players[1], "player B")
     offset = score_a = score_b = 0

@@ -8,9 +8,12 @@ step ``i`` has come, the robot moves by the game's pull rule (the same as
 the middle towards player A; ``reach`` ends the game). The room lives in the process that made
 it; both players' sockets must reach that process (sticky routing on the room name).
 
-The robot keeps one model per player here (the game's ``absorbed: per-player`` reading), each
-player's state stored in their own session; the engine's ``absorbed: shared`` reading (one state
-vector for the robot, :func:`~empathy_rules.emotion.play_tug_of_war`'s default) is not live yet.
+Under the game's ``absorbed: shared`` reading (the default) the room holds the engine's
+:class:`~empathy_rules.emotion.TugOfWarRobot`: one state vector for the robot, each player's
+expression read from their view of it, as :func:`~empathy_rules.emotion.play_tug_of_war` steps
+it (a test compares them); each player's session logs their expressions and score. The shared
+state lives in the room (in memory, like the room). Under ``absorbed: per-player`` the robot
+keeps one model per player, each player's state stored in their own session.
 """
 
 from __future__ import annotations
@@ -19,8 +22,10 @@ from collections import deque
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from empathy_rules.emotion import AtTimeout, Pull, TugOfWarRules
+from empathy_rules.emotion import AtTimeout, Pull, SharedAbsorbed, TugOfWarRobot, TugOfWarRules
+from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
+from empathy_rules.server._errors import WireError
 
 Channel = Any
 """A session's live state (``server._live.Channel``; the channel imports the rooms, not back)."""
@@ -56,10 +61,14 @@ def pull(rule: Pull, a: int, b: int) -> int:
 class Room:
     """One Tug of War game between players ``A`` (who made the room) and ``B``."""
 
-    def __init__(self, hub: LiveHub, name: str, rules: TugOfWarRules, rate: float) -> None:
+    def __init__(
+        self, hub: LiveHub, name: str, rules: TugOfWarRules, rate: float, robot: Any = None
+    ) -> None:
         self.hub = hub
         self.name = name
         self.rules = rules
+        self.robot: TugOfWarRobot | None = robot
+        """The engine's robot when its self-absorbed value is shared (one state for both)."""
         self.total = max(1, round(rules.seconds * rate))
         self.players: dict[str, Channel] = {}
         self.queues: dict[str, deque[tuple[float, Mapping[str, Any]]]] = {
@@ -101,8 +110,16 @@ class Room:
     ) -> None:
         service = self.hub.service
         ca, cb = self.players["A"], self.players["B"]
-        ra = await service.emotion_step(ca.owner, ca.session, fa[1], at=fa[0])
-        rb = await service.emotion_step(cb.owner, cb.session, fb[1], at=fb[0])
+        if self.robot is not None:  # one robot, one state: the engine steps both views
+            try:
+                ea, eb = self.robot.step(fa[1], fb[1])
+            except InputError as exc:
+                raise WireError("invalid-field", str(exc)) from None
+            ra = await service.record_expression(ca.owner, ca.session, fa[1], ea, at=fa[0])
+            rb = await service.record_expression(cb.owner, cb.session, fb[1], eb, at=fb[0])
+        else:  # one model per player, each stored in the player's own session
+            ra = await service.emotion_step(ca.owner, ca.session, fa[1], at=fa[0])
+            rb = await service.emotion_step(cb.owner, cb.session, fb[1], at=fb[0])
         reach = self.rules.reach
         moved = pull(self.rules.pull, int(ra["motion"]), int(rb["motion"]))
         self.offset = max(-reach, min(reach, self.offset + moved))
@@ -168,8 +185,12 @@ class Rooms:
         games = self.hub.kb.section("emotion-games")
         game = (channel.summary.get("emotion") or {}).get("game") or "tug-of-war"
         rules = games[game]
-        model = self.hub.kb.section("emotion-models")[rules.model]
-        room = Room(self.hub, name, rules, model.rate)
+        emotion = channel.summary.get("emotion") or {}
+        model = self.hub.kb.section("emotion-models")[emotion.get("model") or rules.model]
+        robot = None
+        if rules.absorbed is SharedAbsorbed.SHARED:
+            robot = TugOfWarRobot(model, rules, tree=self._tree(emotion.get("behaviour")))
+        room = Room(self.hub, name, rules, model.rate, robot)
         self.rooms[name] = room
         room.players["A"] = channel
         channel.room, channel.player = room, "A"
@@ -197,6 +218,13 @@ class Rooms:
         room.players["B"] = channel
         channel.room, channel.player = room, "B"
         return channel
+
+    def _tree(self, behaviour: str | None) -> Any:
+        """A desired behaviour's decision tree (None: the model's own)."""
+        if behaviour is None:
+            return None
+        found = self.hub.kb.section("emotion-behaviours").get(behaviour)
+        return None if found is None else self.hub.kb.section("decision-trees")[found.tree]
 
     def leave(self, channel: Channel) -> None:
         """A player left for good: the game ends (the other player keeps their session)."""

@@ -21,7 +21,7 @@ from collections.abc import AsyncIterator, Awaitable, Callable, Mapping, Sequenc
 from typing import IO, TYPE_CHECKING, Any, cast
 
 from empathy_rules.dialogue import Conversation, InteractionLogWriter, Touch, Turn
-from empathy_rules.emotion import EmotionModel
+from empathy_rules.emotion import EmotionModel, Expression
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import validate
@@ -257,6 +257,23 @@ class SessionService:
         async def step(state: dict[str, Any]) -> _Step:
             _expect_kind(state, "emotion-game")
             return self._emotion(state, features, at)
+
+        return await self._run("emotion", who, session, step)
+
+    async def record_expression(
+        self,
+        who: Principal,
+        session: str,
+        features: Mapping[str, Any],
+        expression: Expression,
+        at: float | None = None,
+    ) -> dict[str, Any]:
+        """Log one step a Tug of War room's shared robot computed (its state is the room's,
+        not this session's model): the expression, the features and the running score."""
+
+        async def step(state: dict[str, Any]) -> _Step:
+            _expect_kind(state, "emotion-game")
+            return self._expressed(state, features, at, expression, None)
 
         return await self._run("emotion", who, session, step)
 
@@ -691,6 +708,24 @@ class SessionService:
             expression = model.step(features)
         except InputError as exc:
             raise WireError("invalid-field", str(exc)) from None
+        return self._expressed(state, features, at, expression, model)
+
+    def _expressed(
+        self,
+        state: dict[str, Any],
+        features: Mapping[str, Any],
+        at: float | None,
+        expression: Expression,
+        model: EmotionModel | None,
+    ) -> _Step:
+        """Log one expression and add its score; ``model`` (None: a room's shared robot, whose
+        state is the room's) gives the session's new snapshot."""
+        emotion = state["emotion"]
+        if at is not None and emotion["last_at"] is not None and at < emotion["last_at"]:
+            raise WireError(
+                "invalid-field",
+                f"field `at` ({at}) is before the last step's ({emotion['last_at']})",
+            )
         score = emotion["score"] + expression.score
         reply = {
             "session": state["id"],
@@ -709,7 +744,10 @@ class SessionService:
             "features": dict(features),
             **reply,
         }
-        new_emotion = {**emotion, "snapshot": model.snapshot(), "score": score, "last_at": at}
+        snapshot = emotion["snapshot"] if model is None else model.snapshot()
+        if model is None:
+            snapshot = {**snapshot, "step": expression.step + 1}
+        new_emotion = {**emotion, "snapshot": snapshot, "score": score, "last_at": at}
         new = {**state, "emotion": new_emotion}
         event = {"type": "expression", **reply}
         return _Step(new, reply, [dumps(record)], None, event, model)
