@@ -292,6 +292,24 @@ def test_tug_of_war_room_pairs_two_players_like_the_engine(tmp_path: Path, absor
     assert seen[-1]["players"]["B"]["level"] < 0
 
 
+def test_a_room_on_another_process_is_refused_with_its_own_code(web: Site) -> None:
+    from starlette.testclient import TestClient
+
+    from empathy_rules.server import create_app, open_store
+
+    other = create_app(KB, open_store(web.url))  # a second process on the same store
+    with TestClient(other) as client, connect(web) as wa:
+        Robot(wa).hello(
+            web.tokens["r1"], create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"}
+        )
+        with client.websocket_connect("/v1/live") as wb:
+            b = Robot(wb)
+            b.send("hello", token=web.tokens["r2"], room="r")
+            assert b.recv()["code"] == "room-elsewhere"
+            b.send("hello", token=web.tokens["r2"], room="nowhere")
+            assert b.recv()["code"] == "room-not-found"
+
+
 def test_an_operator_watches_and_plays_the_wizard(web: Site) -> None:
     with connect(web) as wr, connect(web) as wo:
         robot, operator = Robot(wr), Robot(wo)

@@ -99,6 +99,7 @@ LIVE_ERRORS: Mapping[str, str] = {
     "speech-unavailable": "audio sent but this server has no recogniser (send `text`)",
     "room-not-found": "no Tug of War room with this name on this server",
     "room-full": "the Tug of War room has both players",
+    "room-elsewhere": "the Tug of War room is served by another server process (route by room)",
     "no-session": "the socket is not bound to a session (operators: hello with `session`)",
     "slow-client": "the socket read too slowly; it is closed and the session keeps its messages",
     "idle-timeout": "the socket sent nothing for too long; it is closed, the session stays",

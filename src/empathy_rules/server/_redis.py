@@ -284,6 +284,20 @@ class RedisStore:
             )
         return [(int(seq), str(text)) for text, seq in found]
 
+    async def claim_room(self, name: str, process: str | None) -> None:
+        """Note (or clear) the process that serves room ``name`` (``er:room:NAME``, a day)."""
+        async with _errors():
+            if process is None:
+                await self.redis.delete(f"{PREFIX}room:{name}")
+            else:
+                await self.redis.set(f"{PREFIX}room:{name}", process, ex=86400)
+
+    async def room_process(self, name: str) -> str | None:
+        """The process that claimed room ``name``, if any."""
+        async with _errors():
+            found = await self.redis.get(f"{PREFIX}room:{name}")
+        return None if found is None else str(found)
+
     async def log(self, session: str) -> list[str]:
         """The session's log lines in order."""
         async with _errors():

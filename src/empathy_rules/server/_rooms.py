@@ -6,7 +6,9 @@ step ``i`` has come, the robot moves by the game's pull rule (the same as
 :func:`~empathy_rules.emotion.play_tug_of_war`, tested to agree), and both players receive one
 ``expression`` with both players' expressions and the robot's ``position`` (motion units from
 the middle towards player A; ``reach`` ends the game). The room lives in the process that made
-it; both players' sockets must reach that process (sticky routing on the room name).
+it; both players' sockets must reach that process (sticky routing on the room name). The
+process notes its rooms in the store, so a player whose hello lands on another process gets
+``room-elsewhere`` (not ``room-not-found``) and the load balancer's routing can be fixed.
 
 Under the game's ``absorbed: shared`` reading (the default) the room holds the engine's
 :class:`~empathy_rules.emotion.TugOfWarRobot`: one state vector for the robot, each player's
@@ -18,6 +20,9 @@ keeps one model per player, each player's state stored in their own session.
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
+import secrets
 from collections import deque
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -174,6 +179,9 @@ class Rooms:
     def __init__(self, hub: LiveHub) -> None:
         self.hub = hub
         self.rooms: dict[str, Room] = {}
+        self.process = secrets.token_hex(6)
+        """This process's name on the rooms it claims in the store."""
+        self._tasks: set[asyncio.Task[None]] = set()
 
     async def open(self, channel: Channel, name: str) -> Room:
         """A new room ``name`` with ``channel``'s session as player A."""
@@ -191,6 +199,7 @@ class Rooms:
         if rules.absorbed is SharedAbsorbed.SHARED:
             robot = TugOfWarRobot(model, rules, tree=self._tree(emotion.get("behaviour")))
         room = Room(self.hub, name, rules, model.rate, robot)
+        await self.hub.service.store.claim_room(name, self.process)
         self.rooms[name] = room
         room.players["A"] = channel
         channel.room, channel.player = room, "A"
@@ -200,6 +209,13 @@ class Rooms:
         """Player B joins ``name``: a session of their own in the same game."""
         room = self.rooms.get(name)
         if room is None:
+            elsewhere = await self.hub.service.store.room_process(name)
+            if elsewhere is not None and elsewhere != self.process:
+                raise RoomError(
+                    "room-elsewhere",
+                    f"room `{name[:60]}` is served by another server process; both players of "
+                    "a room must reach the process that made it (route by room name)",
+                )
             raise RoomError("room-not-found", f"no Tug of War room `{name[:60]}` on this server")
         if "B" in room.players:
             if room.players["B"].owner != who:
@@ -236,7 +252,18 @@ class Rooms:
             room.ending = "left"
         if not room.players:
             self.rooms.pop(room.name, None)
+            self._unclaim(room.name)
 
     def _forget_finished(self) -> None:
         for name in [n for n, r in self.rooms.items() if r.ending is not None]:
             del self.rooms[name]
+            self._unclaim(name)
+
+    def _unclaim(self, name: str) -> None:
+        async def unclaim() -> None:
+            with contextlib.suppress(WireError):
+                await self.hub.service.store.claim_room(name, None)
+
+        task = asyncio.get_running_loop().create_task(unclaim())
+        self._tasks.add(task)
+        task.add_done_callback(self._tasks.discard)
