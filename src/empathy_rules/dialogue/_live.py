@@ -158,7 +158,7 @@ class TouchStream:
                 f"touch samples must be {len(self.sensors)} rows (one per sensor: "
                 f"{', '.join(self.sensors)}), got shape {chunk.shape}"
             )
-        if not np.all(np.isfinite(chunk)):
+        if not np.isfinite(chunk).all():
             raise InputError("touch samples must be finite numbers")
         rate = self.tracker.config.sample_rate
         start = _finite(at, "chunk time") - chunk.shape[1] / rate
