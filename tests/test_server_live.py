@@ -25,7 +25,7 @@ from empathy_rules import load, load_default
 from empathy_rules.emotion import SharedAbsorbed, TugOfWarRules, play_tug_of_war
 from empathy_rules.server._bodies import schema
 from empathy_rules.server._check import compile_check
-from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES, _touch_samples_ok
+from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES, _touch_ok
 from tests.server_support import Site, site
 
 HEAD = "REQUEST/TOUCH/HEAD"
@@ -148,6 +148,43 @@ def test_touch_samples_go_through_the_device_layer(web: Site) -> None:
             )
         reply = robot.until("reply")
     assert reply["touch"] == "MIS-TOUCHED" and reply["touched"] == "LEFT-HAND"
+
+
+@pytest.mark.parametrize("form", ["f32le", "f64le", "i16le", "u16le"])
+def test_packed_touch_samples_read_as_the_same_rows(web: Site, form: str) -> None:
+    dtype = {"f32le": "<f4", "f64le": "<f8", "i16le": "<i2", "u16le": "<u2"}[form]
+    scale = 1.0 if form.startswith("f") else 1000.0  # integer sensors: raw ADC counts
+
+    def packed(rows: list[list[float]]) -> str:
+        return base64.b64encode((np.asarray(rows) * scale).astype(dtype).tobytes()).decode()
+
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"answer_window": 5.0})
+        robot.send("touch-samples", rate=100, sensors=SENSORS, data=packed([[0.0] * 6] * 10),
+                   format=form)  # fmt: skip
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        robot.send("text", utterance="OK.")
+        pressed = [[0.0] * 6] * 5 + [[0.0, 0.9, 0.0, 0.0, 0.0, 0.0]] * 20
+        for start in range(0, len(pressed), 5):
+            data = packed(pressed[start : start + 5])
+            robot.send("touch-samples", rate=100, sensors=SENSORS, data=data, format=form)
+        reply = robot.until("reply")
+        assert reply["touch"] == "MIS-TOUCHED" and reply["touched"] == "LEFT-HAND"
+        bad: list[dict[str, Any]] = [
+            {"data": packed([[0.0] * 6])[:-4] + "AAA=", "format": form},  # not whole rows
+            {"data": "not base64!", "format": form},
+            {"data": packed([[0.0] * 6]), "format": "f16le"},
+            {"data": packed([[0.0] * 6]), "format": form, "samples": [[0.0] * 6]},
+            {},
+        ]
+        if form == "f32le":
+            nan = base64.b64encode(np.full(6, np.nan, dtype="<f4").tobytes()).decode()
+            bad.append({"data": nan, "format": form})
+        for fields in bad:
+            robot.send("touch-samples", rate=100, sensors=SENSORS, **fields)
+            assert robot.until("error")["code"] == "invalid-field", fields
 
 
 def test_reconnecting_resumes_from_the_last_acknowledged_message(web: Site) -> None:
@@ -465,12 +502,13 @@ def test_audio_is_recognised_and_the_reply_is_spoken(web: Site) -> None:
 @settings(max_examples=400, deadline=None)
 @given(
     st.dictionaries(
-        st.sampled_from(["seq", "rate", "sensors", "samples", "extra"]),
+        st.sampled_from(["seq", "rate", "sensors", "samples", "data", "format", "extra"]),
         st.none()
         | st.booleans()
         | st.integers(-5, 2**54)
         | st.floats(allow_nan=False, allow_infinity=False)
         | st.text(max_size=3)
+        | st.sampled_from(["f32le", "i16le", "AAAA"])
         | st.lists(st.text(max_size=3) | st.integers(), max_size=4)
         | st.lists(
             st.lists(st.floats(allow_nan=False, allow_infinity=False), max_size=3), max_size=3
@@ -479,13 +517,16 @@ def test_audio_is_recognised_and_the_reply_is_spoken(web: Site) -> None:
 )
 @example({"seq": 3, "rate": 100, "sensors": ["head"], "samples": [[0.0]]})
 @example({"seq": 3, "rate": 0, "sensors": ["head"], "samples": []})
+@example({"seq": 3, "rate": 100, "sensors": ["head"], "data": "AAAA", "format": "f32le"})
 def test_the_hand_written_touch_samples_check_accepts_only_what_the_schema_does(
     fields: dict[str, Any],
 ) -> None:
     body = {"type": "touch-samples", **fields}
     if fields == {"seq": 3, "rate": 100, "sensors": ["head"], "samples": [[0.0]]}:
-        assert _touch_samples_ok(body)
-    if _touch_samples_ok(body):
+        assert _touch_ok(body)
+    if fields == {"seq": 3, "rate": 100, "sensors": ["head"], "data": "AAAA", "format": "f32le"}:
+        assert _touch_ok(body)
+    if _touch_ok(body):
         assert jsonschema.Draft202012Validator(schema("live-touch-samples")).is_valid(body)
 
 

@@ -140,6 +140,7 @@ class LiveHub:
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
         self._kept: list[OutboxChange] = []
+        self._orders: dict[tuple[str, ...], list[int] | None] = {}
         self._keeper: asyncio.Task[None] | None = None
 
     def keep(self, change: OutboxChange) -> None:
@@ -156,6 +157,28 @@ class LiveHub:
                 await self.service.store.keep(batch)
             except WireError as exc:  # the log has every component; only a resume elsewhere
                 log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
+
+    def sensor_order(self, sensors: list[str]) -> list[int] | None:
+        """Column order that puts a message's ``sensors`` in the profile's order (None: already
+        in it); ``invalid-field`` unless they are the profile's sensors."""
+        key = tuple(sensors)
+        if key in self._orders:
+            return self._orders[key]
+        touch = self.profile.touch if self.profile is not None else None
+        if touch is None:
+            raise WireError("invalid-field", "the device profile has no touch array")
+        expected = list(touch.sensor_ids)
+        if sorted(sensors) != sorted(expected):
+            raise WireError(
+                "invalid-field",
+                f"field `sensors` must name the profile's sensors {', '.join(expected)} "
+                "(in any order)",
+            )
+        order = [sensors.index(s) for s in expected]
+        found = None if order == list(range(len(order))) else order
+        if len(self._orders) < 64:
+            self._orders[key] = found
+        return found
 
     @classmethod
     def of(cls, app_state: Any) -> LiveHub:
@@ -715,7 +738,31 @@ def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
     )
 
 
-_HOT: Mapping[str, Callable[[Mapping[str, Any]], bool]] = {"touch-samples": _touch_samples_ok}
+def _touch_packed_ok(body: Mapping[str, Any]) -> bool:
+    """The packed form of ``touch-samples`` (``data`` and ``format``), written out too."""
+    seq: Any = body.get("seq")
+    rate: Any = body.get("rate")
+    sensors, data = body.get("sensors"), body.get("data")
+    return (
+        len(body) == 6
+        and type(seq) is int
+        and 0 <= seq <= 2**53
+        and type(rate) in _NUMBERS
+        and 0 < rate <= 10000
+        and type(sensors) is list
+        and len(sensors) <= 64
+        and all(type(s) is str and 0 < len(s) <= 100 for s in sensors)
+        and type(data) is str
+        and len(data) <= 1398104
+        and body.get("format") in _PACKED
+    )
+
+
+def _touch_ok(body: Mapping[str, Any]) -> bool:
+    return _touch_samples_ok(body) if "samples" in body else _touch_packed_ok(body)
+
+
+_HOT: Mapping[str, Callable[[Mapping[str, Any]], bool]] = {"touch-samples": _touch_ok}
 _SCALARS: Mapping[str, tuple[type, ...]] = {
     "integer": (int,),
     "number": (int, float),
@@ -1016,14 +1063,15 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
         raise WireError("invalid-field", "the device profile has no touch array")
     rate = float(body["rate"])
     sensors: list[str] = body["sensors"]
-    expected = list(profile.touch.sensor_ids)
-    if sorted(sensors) != sorted(expected):
+    order = conn.hub.sensor_order(sensors)
+    if ("samples" in body) == ("data" in body):
         raise WireError(
-            "invalid-field",
-            f"field `sensors` must name the profile's sensors {', '.join(expected)} (in any order)",
+            "invalid-field", "a `touch-samples` message carries `samples` or `data`, not both"
         )
-    data = _matrix(body["samples"], len(sensors))
-    order = [sensors.index(s) for s in expected]
+    if "data" in body:
+        data = _packed(body["data"], body.get("format"), len(sensors))
+    else:
+        data = _matrix(body["samples"], len(sensors))
     async with channel.lock:
         if channel.touch is None:
             channel.touch = TouchStream.of(profile, rate=rate, block=TOUCH_BLOCK)
@@ -1035,12 +1083,38 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
         now = conn.hub.service.clock()
         waiting = channel.turn is not None and channel.turn.window.touch
         if data.shape[0]:  # analysed at once while a window waits for a touch, else in blocks
-            channel.touch.feed(data[:, order].T, now, now=waiting)
+            channel.touch.feed((data if order is None else data[:, order]).T, now, now=waiting)
         if waiting:
             await channel.complete(now)
 
 
 _NUMBERS = frozenset({int, float})
+_PACKED = {"f32le": "<f4", "f64le": "<f8", "i16le": "<i2", "u16le": "<u2"}
+"""The ``format`` of packed ``touch-samples`` data -> its numpy dtype."""
+
+
+def _packed(text: str, form: Any, width: int) -> Any:
+    """Packed ``data`` as an (n × width) float array (see the ``touch-samples`` schema)."""
+    import numpy as np  # noqa: PLC0415
+
+    if form not in _PACKED:
+        raise WireError("invalid-field", f"field `format` must be one of {', '.join(_PACKED)}")
+    try:
+        raw = base64.b64decode(text, validate=True)
+    except (binascii.Error, ValueError):
+        raise WireError("invalid-field", "field `data` is not base64") from None
+    dtype = np.dtype(_PACKED[form])
+    if len(raw) % (dtype.itemsize * width):
+        raise WireError(
+            "invalid-field",
+            f"field `data` holds {len(raw)} bytes, not whole rows of {width} {form} numbers",
+        )
+    data = np.frombuffer(raw, dtype=dtype).reshape(-1, width).astype(np.float64)
+    if data.shape[0] > 10_000:
+        raise WireError("invalid-field", "field `data` holds over 10,000 rows")
+    if not np.isfinite(data).all():
+        raise WireError("invalid-field", "field `data` holds a number that is not finite")
+    return data
 
 
 def _matrix(rows: list[Any], width: int) -> Any:
