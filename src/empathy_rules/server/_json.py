@@ -18,7 +18,7 @@ import json
 from collections.abc import Callable
 from typing import Any
 
-__all__ = ["FAST", "dumps", "fast_loads", "loads"]
+__all__ = ["FAST", "dumps", "fast_loads", "loads", "strict_fast_dumps"]
 
 _stdlib_dumps = json.JSONEncoder(ensure_ascii=False, allow_nan=False, separators=(",", ":")).encode
 
@@ -38,6 +38,14 @@ def _orjson_dumps(value: Any) -> str:
         text: str = _orjson.dumps(value).decode("utf-8")
     except TypeError:  # a type orjson does not know (an int over 64 bits): the stdlib's words
         return _stdlib_dumps(value)
+    return text
+
+
+def strict_fast_dumps(value: Any) -> str:
+    """orjson's text of ``value``; ``TypeError`` for what orjson cannot write (the caller goes
+    the stdlib's way). Only with :data:`FAST`."""
+    assert _orjson is not None
+    text: str = _orjson.dumps(value).decode("utf-8")
     return text
 
 

@@ -141,6 +141,7 @@ class LiveHub:
         self._synthesizer_error: str | None = None
         self._kept: list[OutboxChange] = []
         self._orders: dict[tuple[str, ...], list[int] | None] = {}
+        self._positions: dict[str, str] = {}
         self._keeper: asyncio.Task[None] | None = None
 
     def keep(self, change: OutboxChange) -> None:
@@ -157,6 +158,16 @@ class LiveHub:
                 await self.service.store.keep(batch)
             except WireError as exc:  # the log has every component; only a resume elsewhere
                 log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
+
+    def position(self, text: str) -> str:
+        """The canonical touch position ``text`` names (``TouchPositions.resolve``, whose
+        answers are remembered: a robot names the same few positions again and again)."""
+        found = self._positions.get(text)
+        if found is None:
+            found = self.positions.resolve(text)
+            if len(self._positions) < 256:
+                self._positions[text] = found
+        return found
 
     def sensor_order(self, sensors: list[str]) -> list[int] | None:
         """Column order that puts a message's ``sensors`` in the profile's order (None: already
@@ -1038,7 +1049,7 @@ async def on_text(conn: Connection, body: dict[str, Any]) -> None:
 async def on_touch(conn: Connection, body: dict[str, Any]) -> None:
     """A touch event; ``at`` is seconds after the question (default: its arrival)."""
     channel = _bound(conn, "conversation")
-    position = conn.hub.positions.resolve(str(body["position"]))
+    position = conn.hub.position(str(body["position"]))
     async with channel.lock:
         turn = _open_turn(channel, body)
         now = conn.hub.service.clock()

@@ -20,12 +20,14 @@ import time
 from collections.abc import AsyncIterator, Awaitable, Callable, Mapping, Sequence
 from typing import IO, TYPE_CHECKING, Any, cast
 
-from empathy_rules.dialogue import Conversation, InteractionLogWriter, Touch, Turn
+from empathy_rules.dialogue import LOG_SCHEMA, Conversation, InteractionLogWriter, Touch, Turn
 from empathy_rules.emotion import EmotionModel, Expression
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import validate
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._json import FAST as FAST_JSON
+from empathy_rules.server._json import strict_fast_dumps as fast_dumps
 from empathy_rules.server._rng import SmallRandom
 from empathy_rules.server._script import SECTION as SCRIPTS
 from empathy_rules.server._script import SessionScript
@@ -56,9 +58,31 @@ class _Lines(io.TextIOBase):
         return len(text)
 
 
+class _LinesLog(InteractionLogWriter):
+    """An interaction log that keeps each record's line in ``lines`` (committed with the
+    step's state), written by orjson: the stdlib encoder took a third of a turn's server
+    CPU on the ROBOT RESPONSE record and its trace. A record orjson cannot write (a lone
+    surrogate) goes the library's way, which checks and words it."""
+
+    def __init__(self, lines: _Lines) -> None:
+        super().__init__(cast("IO[str]", lines), durable=False)
+        self.lines = lines
+
+    def write(self, record: dict[str, Any]) -> None:
+        """Append one record as one line."""
+        if FAST_JSON:
+            try:
+                self.lines.lines.append(fast_dumps({"schema": LOG_SCHEMA, **record}))
+            except (TypeError, ValueError):
+                pass
+            else:
+                return
+        super().write(record)
+
+
 def _log_into(lines: _Lines) -> InteractionLogWriter:
     """An interaction log that writes into ``lines`` (committed with the step's state)."""
-    return InteractionLogWriter(cast("IO[str]", lines), durable=False)
+    return _LinesLog(lines)
 
 
 @dataclasses.dataclass
