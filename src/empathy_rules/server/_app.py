@@ -23,6 +23,7 @@ from starlette.requests import ClientDisconnect, Request
 from starlette.responses import JSONResponse, Response
 from starlette.routing import BaseRoute, Route
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.websockets import WebSocket
 
 from empathy_rules.server import _http as http
 from empathy_rules.server._auth import Authenticator, FailureLimiter
@@ -38,6 +39,8 @@ if TYPE_CHECKING:
 __all__ = ["CONFIG_ENV", "app_from_env", "create_app", "routes"]
 
 CONFIG_ENV = "EMPATHY_RULES_SERVE_CONFIG"
+LIVE_PATH = "/v1/live"
+"""The live channel's path (``server._live.live_routes`` declares the same route)."""
 log = logging.getLogger("empathy_rules.server")
 
 
@@ -116,6 +119,9 @@ class _Guard:
         if not self.opened:
             await self.store.open()
             self.opened = True
+        if scope["type"] == "websocket" and scope.get("path") == LIVE_PATH:
+            await self._live(scope, receive, send)
+            return
         started = False
 
         async def tracked(message: Message) -> None:
@@ -140,6 +146,17 @@ class _Guard:
                 await send({"type": "http.response.start", "status": 500,
                             "headers": [(b"content-type", b"application/json")]})  # fmt: skip
                 await send({"type": "http.response.body", "body": body.encode()})
+
+    async def _live(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """The live channel straight from here: its socket's every message skips the router
+        and the exception middleware's wrappers (the channel answers its own errors)."""
+        from empathy_rules.server._live import live_endpoint  # noqa: PLC0415
+
+        try:
+            await live_endpoint(WebSocket(scope, receive, send))
+        except Exception:
+            log.exception("internal error on the live channel")
+            self.metrics.error("internal-error")
 
 
 def _profile(kb: KnowledgeBase) -> dict[str, Any]:

@@ -138,18 +138,28 @@ class GroupWriter:
 
     def __init__(self, connect: Callable[[], sqlite3.Connection]) -> None:
         self._connect = connect
-        self._queue: queue.SimpleQueue[Write | None] = queue.SimpleQueue()
+        self._queue: queue.SimpleQueue[list[Write] | None] = queue.SimpleQueue()
         self._thread = threading.Thread(target=self._run, name="sqlite-writer", daemon=True)
         self._thread.start()
+        self._gathered: list[Write] = []
         self.batches = 0
         self.writes = 0
 
     async def write(self, write: Write) -> None:
-        """Queue ``write`` and wait until it is committed (or raise why it was not)."""
+        """Queue ``write`` and wait until it is committed (or raise why it was not).
+
+        The writes of one event-loop iteration go to the thread together (one wake-up of the
+        thread, one hand-over of the GIL, instead of one per step)."""
         loop = asyncio.get_running_loop()
         write.loop, write.future = loop, loop.create_future()
-        self._queue.put(write)
+        if not self._gathered:
+            loop.call_soon(self._hand_over)
+        self._gathered.append(write)
         await write.future
+
+    def _hand_over(self) -> None:
+        gathered, self._gathered = self._gathered, []
+        self._queue.put(gathered)
 
     def stop(self) -> None:
         """Commit what is queued, then end the thread."""
@@ -163,7 +173,7 @@ class GroupWriter:
                 first = self._queue.get()
                 if first is None:
                     return
-                batch, stop = [first], False
+                batch, stop = list(first), False
                 while len(batch) < BATCH:
                     try:
                         more = self._queue.get_nowait()
@@ -172,7 +182,7 @@ class GroupWriter:
                     if more is None:
                         stop = True
                         break
-                    batch.append(more)
+                    batch.extend(more)
                 self._commit(db, batch)
                 if stop:
                     return
