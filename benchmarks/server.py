@@ -262,8 +262,20 @@ def _loads(payload: bytes) -> dict[str, Any]:
     return found
 
 
+def samples_fields(chunk: float, form: str) -> str:
+    """The fields of one touch-samples message of ``chunk`` seconds (``json`` rows or packed)."""
+    rows = [[0.0] * len(SENSORS)] * max(1, round(100 * chunk))
+    sensors = json.dumps(SENSORS, separators=(",", ":"))
+    if form == "json":
+        return f'"rate":100,"sensors":{sensors},"samples":{json.dumps(rows, separators=(",", ":"))}'
+    import numpy as np
+
+    data = base64.b64encode(np.asarray(rows, dtype="<f4").tobytes()).decode()
+    return f'"rate":100,"sensors":{sensors},"format":"{form}","data":"{data}"'
+
+
 async def run_robot(robot: Robot, period: float, chunk: float, stop: float,
-                    closed_loop: bool) -> None:  # fmt: skip
+                    closed_loop: bool, form: str = "json") -> None:  # fmt: skip
     """Connect, then turns every ``period`` s and samples every ``chunk`` s until ``stop``."""
     loop = asyncio.get_running_loop()
     await asyncio.wait_for(loop.create_connection(lambda: robot, robot.host, robot.port), 60)
@@ -273,8 +285,7 @@ async def run_robot(robot: Robot, period: float, chunk: float, stop: float,
         "hello", f'"token":"{robot.token}","create":{{"policy":"combined","seed":{robot.index}}}'
     )
     await asyncio.wait_for(welcome, 60)
-    rows = json.dumps([[0.0] * len(SENSORS)] * max(1, round(100 * chunk)), separators=(",", ":"))
-    samples = f'"rate":100,"sensors":{json.dumps(SENSORS, separators=(",", ":"))},"samples":{rows}'
+    samples = samples_fields(chunk, form)
     sampler = None if closed_loop else asyncio.create_task(_sampler(robot, samples, chunk, stop))
     rng = random.Random(robot.index)
     await asyncio.sleep(0 if closed_loop else rng.uniform(0, period))
@@ -327,7 +338,8 @@ async def generate(job: dict[str, Any]) -> dict[str, Any]:
     await asyncio.sleep(max(0.0, begin - time.time()))
     for i, robot in enumerate(robots):  # connect at a bounded rate during the ramp
         tasks.append(asyncio.create_task(
-            run_robot(robot, job["period"], job["chunk"], stop, job["closed_loop"])))  # fmt: skip
+            run_robot(robot, job["period"], job["chunk"], stop, job["closed_loop"],
+                      job["samples"])))  # fmt: skip
         await asyncio.sleep(max(0.0, begin + ramp * 0.8 * (i + 1) / len(robots) - time.time()))
     results = await asyncio.gather(*tasks, return_exceptions=True)
     measured_from = begin + ramp
@@ -365,7 +377,7 @@ async def _watch_server(pid: int, begin: float, ramp: float, stop: float) -> tup
 
 
 def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bool,
-         pid: int) -> dict[str, Any]:  # fmt: skip
+         pid: int, form: str) -> dict[str, Any]:  # fmt: skip
     """Run the robots in ``--generators`` processes; latency, CPU and memory figures."""
     idle_cpu, idle_rss = usage(pid)
     begin = time.time() + 1.0
@@ -377,7 +389,7 @@ def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bo
         job = {
             "tokens": tokens[g * share : (g + 1) * share], "first": g * share, "port": port,
             "begin": begin, "ramp": args.ramp, "stop": stop, "period": args.period,
-            "chunk": args.chunk, "closed_loop": closed_loop,
+            "chunk": args.chunk, "closed_loop": closed_loop, "samples": form,
         }  # fmt: skip
         child = subprocess.Popen(
             [sys.executable, __file__, "--generator"],
@@ -408,6 +420,7 @@ def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bo
     return {
         "robots": robots,
         "closed_loop": closed_loop,
+        "samples_format": None if closed_loop else form,
         "generator_processes": count,
         "seconds": round(args.seconds, 2),
         "turns": len(turns),
@@ -455,12 +468,18 @@ def in_process_turn(repeat: int = 3000) -> float:
 
 
 def phase(store: str, workers: int, robots: int, args: argparse.Namespace,
-          closed_loop: bool = False) -> dict[str, Any]:  # fmt: skip
-    """One load run against a fresh server."""
+          closed_loop: bool = False, form: str = "json") -> dict[str, Any]:  # fmt: skip
+    """One load run against a fresh server (and a fresh store)."""
     tokens = add_robots(store, robots)
     with serve(store, workers) as (port, process):
-        result = load(port, tokens, args, closed_loop, process.pid)
+        result = load(port, tokens, args, closed_loop, process.pid, form)
     return {"store": store.split(":", 1)[0], "workers": workers, **result}
+
+
+def _with_ratio(run: dict[str, Any], inproc: float) -> dict[str, Any]:
+    p50 = run["turn_p50_ms"]
+    run["p50_over_in_process"] = None if p50 is None else round(p50 / (1000 * inproc), 1)
+    return run
 
 
 def main() -> None:
@@ -477,12 +496,20 @@ def main() -> None:
         default=2,
         help="load generator processes (each runs its share of the robots)",
     )
+    parser.add_argument(
+        "--samples",
+        default="json,f32le",
+        help="touch-samples forms, comma-separated: json (rows) and/or f32le, f64le, i16le, "
+        "u16le (packed); the first is used on Redis too",
+    )
     parser.add_argument("--skip-redis", action="store_true")
     parser.add_argument("--out", type=Path, help="also write the JSON here")
     args = parser.parse_args()
     if not (1 <= args.robots <= 5000 and 1 <= args.seconds <= 600 and args.chunk >= 0.01
             and 1 <= args.generators <= 16):  # fmt: skip
         parser.error("robots 1..5000, seconds 1..600, chunk >= 0.01, generators 1..16")
+    if not set(args.samples.split(",")) <= {"json", "f32le", "f64le", "i16le", "u16le"}:
+        parser.error("--samples takes json, f32le, f64le, i16le, u16le")
     inproc = in_process_turn()
     report: dict[str, Any] = {
         "machine_cpus": os.cpu_count(),
@@ -492,18 +519,24 @@ def main() -> None:
         "in_process_turn_ms": round(1000 * inproc, 4),
         "target_p99_ms": 50.0,
     }
+    forms = args.samples.split(",")
     with tempfile.TemporaryDirectory() as folder:
-        sqlite = f"sqlite:///{Path(folder) / 'bench.sqlite3'}"
-        main_run = phase(sqlite, 1, args.robots, args)
-        main_run["p50_over_in_process"] = (
-            None if main_run["turn_p50_ms"] is None
-            else round(main_run["turn_p50_ms"] / (1000 * inproc), 1)
-        )  # fmt: skip
-        report["sqlite_1_process"] = main_run
+
+        def sqlite(name: str) -> str:
+            return f"sqlite:///{Path(folder) / name}.sqlite3"
+
+        for form in forms:
+            key = "sqlite_1_process" + ("" if form == forms[0] else f"_{form}")
+            report[key] = _with_ratio(phase(sqlite(key), 1, args.robots, args, form=form), inproc)
+        report["sqlite_1_process_closed_loop"] = _with_ratio(
+            phase(sqlite("closed"), 1, args.closed_robots, args, closed_loop=True), inproc
+        )
         if not args.skip_redis and shutil.which("redis-server"):
             for workers in (1, 2):
                 with redis(Path(folder)) as url:
-                    report[f"redis_{workers}_process_load"] = phase(url, workers, args.robots, args)
+                    report[f"redis_{workers}_process_load"] = phase(
+                        url, workers, args.robots, args, form=forms[0]
+                    )
                 with redis(Path(folder)) as url:
                     report[f"redis_{workers}_process_closed_loop"] = phase(
                         url, workers, args.closed_robots, args, closed_loop=True
@@ -511,8 +544,12 @@ def main() -> None:
             one = report["redis_1_process_closed_loop"]["turns_per_s"]
             two = report["redis_2_process_closed_loop"]["turns_per_s"]
             report["redis_throughput_scaling_2_over_1"] = round(two / one, 2) if one else None
+            one = report["redis_1_process_load"]["turns_per_s"]
+            two = report["redis_2_process_load"]["turns_per_s"]
+            report["redis_load_turns_per_s_2_over_1"] = round(two / one, 2) if one else None
         elif not args.skip_redis:
             report["redis"] = "skipped: redis-server is not installed"
+    report["machine_load_average_1min_at_end"] = round(os.getloadavg()[0], 2)
     text = json.dumps(report, indent=2)
     print(text)
     if args.out is not None:
