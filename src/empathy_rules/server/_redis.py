@@ -27,6 +27,8 @@ from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._json import loads
+from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._sqlite import LocalLocks, dumps
 
 __all__ = ["RedisStore"]
@@ -211,7 +213,7 @@ class RedisStore:
         if text is None:
             async with _errors():
                 text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
-        return None if text is None else dict(json.loads(text))
+        return None if text is None else dict(loads(text))
 
     async def commit(
         self,
@@ -254,7 +256,47 @@ class RedisStore:
         """A completed turn's record."""
         async with _errors():
             text = await self.redis.hget(f"{PREFIX}turns:{session}", str(turn))
-        return None if text is None else dict(json.loads(text))
+        return None if text is None else dict(loads(text))
+
+    async def keep(self, changes: Sequence[OutboxChange]) -> None:
+        """Keep or forget live-channel messages (see ``Store.keep``): one pipeline, a sorted
+        set per session (``er:out:ID``, scored by seq, expiring a day after its last change)."""
+        if not changes:
+            return
+        pipe = self.redis.pipeline(transaction=False)
+        for session, seq, text in changes:
+            key = f"{PREFIX}out:{session}"
+            if text is None:
+                pipe.zremrangebyscore(key, "-inf", seq)
+            else:
+                pipe.zremrangebyscore(key, seq, seq)
+                pipe.zadd(key, {text: seq})
+                pipe.zremrangebyrank(key, 0, -KEPT - 1)
+            pipe.expire(key, 86400)
+        async with _errors():
+            await pipe.execute()
+
+    async def kept(self, session: str, after: int) -> list[tuple[int, str]]:
+        """The session's kept messages numbered above ``after``."""
+        async with _errors():
+            found = await self.redis.zrangebyscore(
+                f"{PREFIX}out:{session}", f"({after}", "+inf", withscores=True
+            )
+        return [(int(seq), str(text)) for text, seq in found]
+
+    async def claim_room(self, name: str, process: str | None) -> None:
+        """Note (or clear) the process that serves room ``name`` (``er:room:NAME``, a day)."""
+        async with _errors():
+            if process is None:
+                await self.redis.delete(f"{PREFIX}room:{name}")
+            else:
+                await self.redis.set(f"{PREFIX}room:{name}", process, ex=86400)
+
+    async def room_process(self, name: str) -> str | None:
+        """The process that claimed room ``name``, if any."""
+        async with _errors():
+            found = await self.redis.get(f"{PREFIX}room:{name}")
+        return None if found is None else str(found)
 
     async def log(self, session: str) -> list[str]:
         """The session's log lines in order."""
@@ -270,7 +312,7 @@ class RedisStore:
             for session in ids:
                 pipe.hget(f"{PREFIX}s:{session}", "state")
             texts = await pipe.execute() if ids else []
-        return [dict(json.loads(t)) for t in texts if t is not None]
+        return [dict(loads(t)) for t in texts if t is not None]
 
     async def open_sessions(self) -> int:
         """Sessions not closed."""
