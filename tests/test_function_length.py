@@ -18,8 +18,6 @@ LIMIT = 60
 ALLOWED: dict[str, int] = {
     # path relative to src/empathy_rules :: qualified name -> its length when it was listed.
     # Remove an entry once its function is split; the test fails while a listed one is short.
-    "dialogue/_conversation.py::Conversation._decide": 72,
-    "dialogue/_conversation.py::Conversation.respond": 68,
 }
 
 
