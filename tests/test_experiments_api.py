@@ -6,7 +6,7 @@ import io
 from pathlib import Path
 
 import empathy_rules.experiments as ex
-from empathy_rules.experiments._plots import plot_report
+from empathy_rules.experiments import plot_report
 
 PINNED = [
     "KINDS", "EXAMPLE_MEASURES", "WizardConsole", "plot_report",
@@ -22,7 +22,7 @@ PINNED = [
     "one_way_anova", "paper_rounding", "read_annotations", "read_interaction_logs",
     "read_responses", "read_trials", "render", "simulate_study", "study_report", "transitions",
     "Survey", "SurveyQuestion", "SurveyReport", "analyse_survey", "plot_survey", "read_survey",
-    "TEMPLATE_COLUMNS", "annotation_template",  # issue 16: metrics annotate
+    "TEMPLATE_COLUMNS", "annotation_template",  # metrics annotate
 ]  # fmt: skip
 
 
