@@ -303,6 +303,9 @@ def _recorded(args: argparse.Namespace, chosen: dict[str, Path], err: TextIO) ->
         until="longest",
     )
     records = [_shown(dict(step.features), chosen) for step in steps]
+    if "video" in chosen and detector is None:  # no face detection ran: facing is unknown
+        for record in records:
+            record.pop("facing", None)
     if "touch" in chosen:
         events = read_touch_recording(chosen["touch"], profile)
         _attach_events(records, events)
