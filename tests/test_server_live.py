@@ -4,8 +4,8 @@ resume, emotion steps, Tug of War rooms, operators, and every kind of bad input.
 from __future__ import annotations
 
 import base64
-import dataclasses
 import json
+import shutil
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,15 +21,16 @@ pytest.importorskip("httpx")
 
 import jsonschema
 
-from empathy_rules import load_default
+from empathy_rules import load, load_default
 from empathy_rules.emotion import SharedAbsorbed, TugOfWarRules, play_tug_of_war
 from empathy_rules.server._bodies import schema
 from empathy_rules.server._check import compile_check
-from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES, _touch_samples_ok
+from empathy_rules.server._live import CLIENT_TYPES, SERVER_TYPES, _touch_ok
 from tests.server_support import Site, site
 
 HEAD = "REQUEST/TOUCH/HEAD"
 KB = load_default()
+ROOT = Path(__file__).resolve().parents[1]
 SENSORS = ["head", "left-hand", "right-hand", "left-foot", "right-foot", "abdomen"]
 LIKED = {"facing": True, "pitch_variance": 31.6, "face_motion_variance": 0.548}
 DISLIKED = {"facing": True, "pitch_variance": 6325.0, "face_motion_variance": 2.29}
@@ -149,6 +150,43 @@ def test_touch_samples_go_through_the_device_layer(web: Site) -> None:
     assert reply["touch"] == "MIS-TOUCHED" and reply["touched"] == "LEFT-HAND"
 
 
+@pytest.mark.parametrize("form", ["f32le", "f64le", "i16le", "u16le"])
+def test_packed_touch_samples_read_as_the_same_rows(web: Site, form: str) -> None:
+    dtype = {"f32le": "<f4", "f64le": "<f8", "i16le": "<i2", "u16le": "<u2"}[form]
+    scale = 1.0 if form.startswith("f") else 1000.0  # integer sensors: raw ADC counts
+
+    def packed(rows: list[list[float]]) -> str:
+        return base64.b64encode((np.asarray(rows) * scale).astype(dtype).tobytes()).decode()
+
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"answer_window": 5.0})
+        robot.send("touch-samples", rate=100, sensors=SENSORS, data=packed([[0.0] * 6] * 10),
+                   format=form)  # fmt: skip
+        robot.send("ask", question=HEAD)
+        robot.until("say")
+        robot.send("text", utterance="OK.")
+        pressed = [[0.0] * 6] * 5 + [[0.0, 0.9, 0.0, 0.0, 0.0, 0.0]] * 20
+        for start in range(0, len(pressed), 5):
+            data = packed(pressed[start : start + 5])
+            robot.send("touch-samples", rate=100, sensors=SENSORS, data=data, format=form)
+        reply = robot.until("reply")
+        assert reply["touch"] == "MIS-TOUCHED" and reply["touched"] == "LEFT-HAND"
+        bad: list[dict[str, Any]] = [
+            {"data": packed([[0.0] * 6])[:-4] + "AAA=", "format": form},  # not whole rows
+            {"data": "not base64!", "format": form},
+            {"data": packed([[0.0] * 6]), "format": "f16le"},
+            {"data": packed([[0.0] * 6]), "format": form, "samples": [[0.0] * 6]},
+            {},
+        ]
+        if form == "f32le":
+            nan = base64.b64encode(np.full(6, np.nan, dtype="<f4").tobytes()).decode()
+            bad.append({"data": nan, "format": form})
+        for fields in bad:
+            robot.send("touch-samples", rate=100, sensors=SENSORS, **fields)
+            assert robot.until("error")["code"] == "invalid-field", fields
+
+
 def test_reconnecting_resumes_from_the_last_acknowledged_message(web: Site) -> None:
     with connect(web) as ws:
         robot = Robot(ws)
@@ -223,8 +261,34 @@ def test_frames_go_through_the_visual_features(web: Site) -> None:
     assert robot_log == []
 
 
-def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
-    steps = 30
+def test_a_slow_face_detector_never_holds_up_the_socket(
+    web: Site, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import empathy_rules.server._live as live
+
+    analysed: list[float] = []
+
+    class Slow:
+        def feed(self, frame: Any) -> dict[str, Any]:
+            time.sleep(0.3)
+            analysed.append(float(frame[0, 0]))
+            return {"facing": True, "face_motion_variance": 1.0}
+
+    monkeypatch.setattr(live, "_video_features", lambda profile: Slow())
+    with connect(web) as ws:
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={"kind": "emotion-game"})
+        for i in range(6):
+            frame = np.full((48, 64), i, dtype=np.uint8)
+            data = base64.b64encode(frame.tobytes()).decode()
+            robot.send("frame", at=i / 10, width=64, height=48, format="gray8", data=data)
+        robot.send("ping")
+        assert robot.recv()["type"] == "pong"  # answered while the first frame is analysed
+        assert robot.until("expression")["step"] == 0
+    assert analysed[0] == 0.0 and 5.0 in analysed and len(analysed) < 6  # stale ones dropped
+
+
+def _play_room(web: Site, steps: int) -> list[dict[str, Any]]:
     with connect(web) as wa, connect(web) as wb:
         a, b = Robot(wa), Robot(wb)
         a.hello(
@@ -238,14 +302,49 @@ def test_tug_of_war_room_pairs_two_players_like_the_engine(web: Site) -> None:
         seen_a = [a.until("expression") for _ in range(steps)]
         seen_b = [b.until("expression") for _ in range(steps)]
     assert [m["position"] for m in seen_a] == [m["position"] for m in seen_b]
-    rules: TugOfWarRules = KB.section("emotion-games")["tug-of-war"]
-    model = KB.section("emotion-models")[rules.model]
-    # a live room keeps one model per player (each player's own stored session)
-    per_player = dataclasses.replace(rules, absorbed=SharedAbsorbed.PER_PLAYER)
-    trial = play_tug_of_war(model, per_player, ([LIKED] * steps, [DISLIKED] * steps))
-    assert [m["position"] for m in seen_a] == [s.offset for s in trial.steps]
-    assert seen_a[-1]["position"] > 0  # the robot likes A
-    assert seen_a[-1]["players"]["B"]["level"] < 0
+    return seen_a
+
+
+@pytest.mark.parametrize("absorbed", ["shared", "per-player"])
+def test_tug_of_war_room_pairs_two_players_like_the_engine(tmp_path: Path, absorbed: str) -> None:
+    steps = 30
+    rules_dir = tmp_path / "rules"
+    shutil.copytree(ROOT / "rules" / "default", rules_dir)
+    games = rules_dir / "emotion" / "games.yaml"
+    text = games.read_text("utf-8")
+    games.write_text(text.replace("absorbed: shared", f"absorbed: {absorbed}"), "utf-8")
+    kb = load(rules_dir)
+    with site(tmp_path, kb=kb) as web:
+        seen = _play_room(web, steps)
+    rules: TugOfWarRules = kb.section("emotion-games")["tug-of-war"]
+    assert rules.absorbed is SharedAbsorbed(absorbed)
+    model = kb.section("emotion-models")[rules.model]
+    trial = play_tug_of_war(model, rules, ([LIKED] * steps, [DISLIKED] * steps))
+    assert [m["position"] for m in seen] == [s.offset for s in trial.steps]
+    assert [m["players"]["A"]["state"]["absorbed"] for m in seen] == [
+        s.a.absorbed for s in trial.steps
+    ]
+    assert [m["players"]["B"]["level"] for m in seen] == [s.b.level for s in trial.steps]
+    assert seen[-1]["position"] > 0  # the robot likes A
+    assert seen[-1]["players"]["B"]["level"] < 0
+
+
+def test_a_room_on_another_process_is_refused_with_its_own_code(web: Site) -> None:
+    from starlette.testclient import TestClient
+
+    from empathy_rules.server import create_app, open_store
+
+    other = create_app(KB, open_store(web.url))  # a second process on the same store
+    with TestClient(other) as client, connect(web) as wa:
+        Robot(wa).hello(
+            web.tokens["r1"], create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"}
+        )
+        with client.websocket_connect("/v1/live") as wb:
+            b = Robot(wb)
+            b.send("hello", token=web.tokens["r2"], room="r")
+            assert b.recv()["code"] == "room-elsewhere"
+            b.send("hello", token=web.tokens["r2"], room="nowhere")
+            assert b.recv()["code"] == "room-not-found"
 
 
 def test_an_operator_watches_and_plays_the_wizard(web: Site) -> None:
@@ -340,6 +439,25 @@ def test_a_socket_must_authenticate_first(web: Site) -> None:
         assert robot.recv()["code"] == "invalid-field"  # a robot's hello binds something
 
 
+def test_a_silent_socket_is_closed_with_a_code(web: Site, monkeypatch: pytest.MonkeyPatch) -> None:
+    import empathy_rules.server._live as live
+
+    monkeypatch.setattr(live, "HELLO_SECONDS", 0.3)
+    monkeypatch.setattr(live, "IDLE_SECONDS", 0.6)
+    with connect(web) as ws:  # no hello in time
+        error = Robot(ws).recv()
+        assert (error["code"], error["fatal"]) == ("not-authenticated", True)
+    with connect(web) as ws:  # messages keep it open; then silence closes it
+        robot = Robot(ws)
+        robot.hello(web.tokens["r1"], create={})
+        for _ in range(3):
+            time.sleep(0.3)
+            robot.send("ping")
+            assert robot.recv()["type"] == "pong"
+        error = robot.recv()
+        assert (error["code"], error["fatal"]) == ("idle-timeout", True)
+
+
 def test_another_robot_s_session_is_not_found(web: Site) -> None:
     with connect(web) as ws:
         session = Robot(ws).hello(web.tokens["r1"], create={})["session"]
@@ -384,12 +502,13 @@ def test_audio_is_recognised_and_the_reply_is_spoken(web: Site) -> None:
 @settings(max_examples=400, deadline=None)
 @given(
     st.dictionaries(
-        st.sampled_from(["seq", "rate", "sensors", "samples", "extra"]),
+        st.sampled_from(["seq", "rate", "sensors", "samples", "data", "format", "extra"]),
         st.none()
         | st.booleans()
         | st.integers(-5, 2**54)
         | st.floats(allow_nan=False, allow_infinity=False)
         | st.text(max_size=3)
+        | st.sampled_from(["f32le", "i16le", "AAAA"])
         | st.lists(st.text(max_size=3) | st.integers(), max_size=4)
         | st.lists(
             st.lists(st.floats(allow_nan=False, allow_infinity=False), max_size=3), max_size=3
@@ -398,13 +517,16 @@ def test_audio_is_recognised_and_the_reply_is_spoken(web: Site) -> None:
 )
 @example({"seq": 3, "rate": 100, "sensors": ["head"], "samples": [[0.0]]})
 @example({"seq": 3, "rate": 0, "sensors": ["head"], "samples": []})
+@example({"seq": 3, "rate": 100, "sensors": ["head"], "data": "AAAA", "format": "f32le"})
 def test_the_hand_written_touch_samples_check_accepts_only_what_the_schema_does(
     fields: dict[str, Any],
 ) -> None:
     body = {"type": "touch-samples", **fields}
     if fields == {"seq": 3, "rate": 100, "sensors": ["head"], "samples": [[0.0]]}:
-        assert _touch_samples_ok(body)
-    if _touch_samples_ok(body):
+        assert _touch_ok(body)
+    if fields == {"seq": 3, "rate": 100, "sensors": ["head"], "data": "AAAA", "format": "f32le"}:
+        assert _touch_ok(body)
+    if _touch_ok(body):
         assert jsonschema.Draft202012Validator(schema("live-touch-samples")).is_valid(body)
 
 

@@ -11,7 +11,9 @@ max_tokens: 48
 fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
   lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
-  all, much, more, extremely, totally, awfully, terribly, outside, here, up, out, over, by, as,
+  all, much, more, extremely, darling, sweetheart, honey, hun, hon,
+  dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
+  here, up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten]
 markers:
@@ -41,7 +43,7 @@ relevance:
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
   hedges: [HEDGE]
-  incomplete: [short]          # "I am ..." with words nobody knows after it answers nothing
+  incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
   others_answer: false
@@ -51,18 +53,23 @@ relevance:
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
-    HUNGRY: {affirmative: [FOOD, EAT], negative: [ATE, COMFORT]}
-    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, COMFORT]}
-    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, COMFORT]}
-    LONELY: {affirmative: [MISS, NEED-COMPANY], negative: [COMPANY, COMFORT, HAPPY]}
-    PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT]}
+    HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
+    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, AWAKE, COMFORT]}
+    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, AWAKE, COMFORT]}
+    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
+    PAIN: {affirmative: [ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
+    # a request's own action: doing it is a yes, "I'm not holding your hand" a no
+    TOUCH: {affirmative: [TOUCH]}
+    HOLD: {affirmative: [TOUCH]}
+    PAT: {affirmative: [TOUCH]}
+    SHAKE-HANDS: {affirmative: [TOUCH]}
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/MUSIC:
       relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG]}}
     QUESTION/PAIN:
-      relations: {PAIN: {affirmative: [HEALTH, ILL], negative: [COMFORT, NOTHING]}}
+      relations: {PAIN: {affirmative: [ILL], negative: [COMFORT, NOTHING]}}
 rewrites:
   "won't": "will not"
   "wont": "will not"
@@ -83,6 +90,7 @@ rewrites:
   "havent": "have not"
   "hasnt": "has not"
   "im": "i am"
+  "its": "it is"          # speech recognition drops the apostrophe; the possessive is rare
   "ive": "i have"
   "youre": "you are"
   "thats": "that is"
@@ -95,17 +103,84 @@ rewrites:
   "gotta": "have to"
   "okey": "okay"
   "let me": "i will"
+  "i would like that": "i would love that"
+  "i would like to": "i will"
   "i would like": "i want"
+  "could i have one": "yes please"
+  "can i have one": "yes please"
+  "may i have one": "yes please"
+  "could i have": "i want"
+  "can you get me": "i want"
+  "could you get me": "i want"
+  "would you get me": "i want"
+  "will you get me": "i want"
+  "get me": "i want"
+  "can i have": "i want"
+  "may i have": "i want"
+  "could i get": "i want"
+  "can i get": "i want"
   "would you like": "do you like"
   "i would love to": "i will"
   "i would love": "i want"
+  # negation raised over a thought or a saying: "I don't think I'm cold" is "I'm not cold"
+  "i do not think i am": "i am not"
+  "i do not think it is": "it is not"
+  "i do not think i have": "i do not have"
+  "i do not think i": "i do not"
+  "i do not think it": "it does not"
+  "i do not think that i am": "i am not"
+  "i do not think that it is": "it is not"
+  "i do not think that i have": "i do not have"
+  "i do not think that i": "i do not"
+  "i do not think that it": "it does not"
+  "i do not believe i am": "i am not"
+  "i do not believe it is": "it is not"
+  "i do not believe i have": "i do not have"
+  "i do not believe i": "i do not"
+  "i do not believe it": "it does not"
+  "i do not believe that i am": "i am not"
+  "i do not believe that it is": "it is not"
+  "i do not believe that i have": "i do not have"
+  "i do not believe that i": "i do not"
+  "i do not believe that it": "it does not"
+  "i would not say i am": "i am not"
+  "i would not say it is": "it is not"
+  "i would not say i have": "i do not have"
+  "i would not say i": "i do not"
+  "i would not say it": "it does not"
+  "i would not say that i am": "i am not"
+  "i would not say that it is": "it is not"
+  "i would not say that i have": "i do not have"
+  "i would not say that i": "i do not"
+  "i would not say that it": "it does not"
+  "i would not have said i am": "i am not"
+  "i would not have said it is": "it is not"
+  "i would not have said i have": "i do not have"
+  "i would not have said i": "i do not"
+  "i would not have said it": "it does not"
+  "i would not have said that i am": "i am not"
+  "i would not have said that it is": "it is not"
+  "i would not have said that i have": "i do not have"
+  "i would not have said that i": "i do not"
+  "i would not have said that it": "it does not"
+  "i doubt i am": "i am not"
+  "i doubt it is": "it is not"
+  "i doubt that i am": "i am not"
+  "i doubt that it is": "it is not"
+  "i doubt i": "i do not"
   "i would rather not": "i do not want to"
+  "i would rather": "i prefer"
+  "i would prefer not": "i do not want to"
+  "i would rather you did not": "i do not want to"
+  "i would prefer": "i prefer"
   "could do with": "want"
   "would not mind": "want"
   "fancy": "want"
   "what is for": "what about"
   "if you do not mind": ""
   "do not really": "do not"
+  "not all that": "not"
+  "not that": "not"
   "does not really": "does not"
   "did not really": "did not"
   "am not really": "am not"
@@ -120,6 +195,40 @@ rewrites:
   "do not care for": "do not like"
   "care for": "like"
   "nothing hurts": "it does not hurt"
+  # a pain that has gone, stopped or eased is no pain
+  "pain is gone": "no pain"
+  "pain has gone": "no pain"
+  "pain went away": "no pain"
+  "pain has gone away": "no pain"
+  "pain has passed": "no pain"
+  "pain has eased": "no pain"
+  "pain eased off": "no pain"
+  "pain has eased off": "no pain"
+  "pain has cleared up": "no pain"
+  "ache is gone": "no ache"
+  "ache has gone": "no ache"
+  "ache went away": "no ache"
+  "ache has gone away": "no ache"
+  "ache has passed": "no ache"
+  "ache has eased": "no ache"
+  "ache eased off": "no ache"
+  "ache has eased off": "no ache"
+  "ache has cleared up": "no ache"
+  "headache is gone": "no headache"
+  "headache has gone": "no headache"
+  "headache went away": "no headache"
+  "headache has gone away": "no headache"
+  "headache has passed": "no headache"
+  "headache has eased": "no headache"
+  "headache eased off": "no headache"
+  "headache has eased off": "no headache"
+  "headache has cleared up": "no headache"
+  "stopped hurting": "does not hurt"
+  "stopped aching": "does not hurt"
+  "has stopped hurting": "does not hurt"
+  "is stopped hurting": "does not hurt"
+  "does not hurt any more": "does not hurt"
+  "does not hurt anymore": "does not hurt"
   "nothing is hurting": "it does not hurt"
   "i do not feel like it": "i do not want to"
   "do not feel like it": "do not want to"
@@ -130,6 +239,24 @@ rewrites:
   "what are you up to": "what are you doing"
   "do not let me forget": "remind me"
   "let us": ""
+  # liking or not minding a state is being at ease in it ("I like being on my own")
+  "like being": "am happy"
+  "love being": "am happy"
+  "enjoy being": "am happy"
+  "do not mind being": "am happy"
+  # the present perfect goes on now ("it's been cold all day"); "I've been better" is a complaint
+  "have been better": "am not great"
+  "has been better": "is not great"
+  "is been better": "is not great"
+  "have been": "am now"
+  "has been": "is now"
+  "is been": "is now"
+  # too much of a quality is not liked ("too sweet for me")
+  "too sweet": "not for me"
+  "too rich": "not for me"
+  "too sugary": "not for me"
+  "too sickly": "not for me"
+  "too noisy": "not for me"
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "is feeling": "feels"
@@ -149,6 +276,9 @@ rewrites:
   "is it going to": "will it"
   "are you going to": "will you"
   "am i going to": "will i"
+  "am not going to": "will not"
+  "is not going to": "will not"
+  "are not going to": "will not"
   "am going to": "will"
   "is going to": "will"
   "are going to": "will"
@@ -205,19 +335,38 @@ choose:
   like:
     - {prev: [START, ADJ, BE], category: ""}
     - {category: PREF}
+  not:
+    # "not" alone is an answer ("not really", "not very" with the fillers gone); before a
+    # word it negates it, so "not really cold" and "not very hungry" are "not cold/hungry"
+    - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
+       next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
+    - {category: NOT}
+  hardly:
+    - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
+    - {category: NOT}
+  never:
+    - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
+    - {category: NOT}
+  love:
+    # "love" after an answer, a thanks or a state and before no object is a term of
+    # endearment ("no love", "thanks love", "I'm fine, love"), not the verb ("love it")
+    - {next: [IT, POSS, NOUN, VERB, YOU, PREF], category: PREF}
+    - {prev: [ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
+    - {category: PREF}
 words:
   I:
     -: [i, me, myself, mine]
   WE:
     -: [we, us, ourselves]
   IT:
-    -: [it, this, that, everything, something, everyone, nobody, him, them, there, things,
+    -: [it, this, that, everything, something, everyone, him, them, there, things, ones,
         weather's]
     OTHER-PERSON: [he, she, they, somebody, someone]
+    NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
     ROBOT: [you, yourself, ya, u]
   POSS:
-    -: [my, your, our, its]
+    -: [my, your, our]
     OTHER-PERSON: [his, her, their]
   BE:
     -: [am, is, are, be, being, seem, seems, look, looks, sound, sounds,
@@ -237,13 +386,13 @@ words:
   DO:
     -: [do, does, did]
   NOT:
-    -: [not, never, "no"]
+    -: [not, never, "no", hardly]
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
-           "fond of", "crazy about", "a fan of", "keen on"]
+           "fond of", "crazy about", "a fan of", "keen on", adores]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
-              "fed up with", "tired of"]
+              "fed up with", "tired of", detests]
   WH:
     WHAT: [what, which]
     HOW: [how]
@@ -259,31 +408,48 @@ words:
                   mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
                   "who does not", "sure thing", "sure is", "sure am", "sure do", yes-yes,
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
-                  "sounds lovely", "that sounds nice"]
+                  "sounds lovely", "that sounds nice",
+                  "i should say so", "i should think so", "i would say so", "you could say that",
+                  "i will say",
+                  "i suppose so", "i guess so", "if you like", "if you want", "if you must",
+                  "if i must", yum, yummy, "yum yum",
+                  yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
                  "fine by me", "put it there", "alright then", "okay then", "course",
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
-                 "let us do it", "why not let us"]
-    NEGATIVE: ["no", nope, nah, "not really", "of course not", "not at all", "no thanks",
+                 "let us do it", "why not let us",
+                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear"]
+    NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
                "not for me", "no sir", uh-uh, nuh-uh, "uh uh", mm-mm, "not much",
                "not that much", "not especially", "not particularly", "not anymore",
-               "not any more", "no longer", "i am afraid not", "no can do", "not very",
+               "not any more", "no longer", "i am afraid not", "no can do",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time"]
+               "not this time", never, not,
+               "not a fan", "not a big fan", "not much of a fan", "not really a fan",
+               "i would not say so", "i would not say that", "i doubt it", "far from it",
+               "not in the slightest",
+               "not likely", hardly, "i should think not", "i should hope not",
+               noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue"]
     LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
-            "wait a moment", "some other time"]
+            "wait a moment", "some other time",
+            "in a bit", "in a little bit", "in a while", "in a little while", "in a moment",
+            "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
+            "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
+            "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
+            "once i have finished", "when i am done", "after my programme", "after this"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
-             "not a chance", "can not reach", "can not bend down", "ask someone else"]
+             "not a chance", "can not reach", "can not bend down", "ask someone else",
+             "get someone else", "someone else can do it"]
     NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
               "nothing to say", "no answer", "nothing really"]
     AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
@@ -292,6 +458,9 @@ words:
                "that is not right", "i disagree", nonsense, rubbish]
     OFFER: ["here you go", "here you are", "there you go", "here it is"]
   SOCIAL:
+    # common words of other languages one edit from an English word ("bitte" / "bitter"):
+    # known, so spelling correction does not turn them into English; they mean nothing here
+    -: [bitte]
     GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
                "hello there", yo]
     MORNING: ["good morning", morning]
@@ -330,10 +499,11 @@ words:
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
-           "chilled to the bone", bitter, "like ice"]
+           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
-          stuffy, melting, stifling, "sweating buckets"]
+          stuffy, melting, stifling, "sweating buckets",
+          "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna"]
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm"]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out"]
@@ -344,15 +514,21 @@ words:
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling"]
-    FULL: [full, stuffed, "full up", satisfied]
+    FULL: [full, stuffed, "full up", satisfied,
+           "lost my appetite", "off my food", "gone off my food", "no appetite"]
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy"]
-    PAIN: [sore, painful, aching, achy, hurting, ouch, ow]
+    PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
+           stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
+           "bothering me", "killing me"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
-          "not well", terrible, awful, horrible, rough, crappy, lousy]
+          "not well", terrible, awful, horrible, rough, crappy, lousy,
+          "upset stomach", "upset tummy", "tummy is upset", "stomach is upset", "dodgy tummy"]
     FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
-           grand, "right as rain", "pain free", alright, okay, ok]
+           grand, "right as rain", "pain free", alright, okay, ok,
+           "never felt better", "never been better", "never better", "could not be better",
+           "can not complain", "must not grumble", "could be worse", "never felt so good"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
@@ -368,7 +544,8 @@ words:
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
-    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy, cozy, content, serene,
+    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+           cozy, content, serene,
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
@@ -392,14 +569,15 @@ words:
                   "switch the heating on"]
     NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
                    "heating down", "turn the heating down", "heating off"]
-    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap"]
+    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
+                rest, "a rest", "a lie down", "a sit down", "put my feet up"]
     PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
            arthritis, "sore throat"]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
     THIRSTY: [thirst]
-    SLEEPY: [rest, snooze]
+    SLEEPY: [snooze]
     SLEEP: [insomnia, dream, dreams, nightmare, nightmares]
     BED: [bed, bedtime]
     TOILET: [toilet, bathroom, loo, restroom, "the toilet", wee, pee]
@@ -407,10 +585,18 @@ words:
     FOOD: [food, lunch, dinner, breakfast, supper, meal, snack, soup, rice, bread, sushi,
            curry, fish, meat, chicken, fruit, apple, apples, banana, bananas, vegetables,
            noodles, pasta, sandwich, cake, cakes, biscuits, cookies, pie, eggs, egg, stew,
-           porridge, cereal, salad, potatoes, cheese, pizza]
+           porridge, cereal, salad, potatoes, cheese, pizza,
+           toast, jam, nuts, crisps, biscuit, cookie, scone, scones, bacon, sausage, sausages,
+           beans, ham, tuna, yoghurt, yogurt, custard, strawberries, strawberry, grapes, orange,
+           oranges, pear, pears, peas, carrots, chips, fries, burger, crumpet, crumpets, muffin,
+           muffins, pancakes, marmalade, crackers, peanuts, raisins, omelette, popcorn, toffee,
+           toffees, fudge, jelly, trifle, mints, liquorice, licorice, caramel, caramels,
+           marshmallows, "ice cream", dessert, pudding]
     CHOCOLATE: [chocolate, chocolates]
-    SWEETS: [sweets, candy, "ice cream", dessert, pudding]
-    BEVERAGE: [beer, wine, water, juice, tea, coffee, milk, cuppa, "cup of tea"]
+    SWEETS: [sweets, candy, "sweet things", "something sweet"]
+    BEVERAGE: [beer, wine, water, juice, tea, coffee, milk, cuppa, "cup of tea",
+               cocoa, squash, lemonade, "hot chocolate", "cup of cocoa", "hot drink",
+               "cold drink"]
     FAMILY: [family, daughter, son, grandson, granddaughter, grandchildren, grandkids,
              children, kids, husband, wife, sister, brother, mother, father, mum, mom, dad,
              niece, nephew, cousin, "son in law", "daughter in law", grandchild, baby,
@@ -440,7 +626,11 @@ words:
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
     MUSIC: [music, tune, tunes, piano, guitar, concert, jazz, classical, opera, choir, dance,
-            dancing, beatles, sinatra]
+            dancing, beatles, sinatra,
+            elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
+            "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
+            soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
+            karaoke, orchestra, violin, band, bands, "the oldies"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
     JOKE: [joke, jokes, "something funny", riddle, laugh]
@@ -459,45 +649,57 @@ words:
     FOOT: [foot, feet, leg, legs, toes]
     ABDOMEN: [tummy, belly, stomach, abdomen, tum]
     MORNING: [breakfast time]
+    COMPANY: ["my own company", "own company", "for company"]
   VERB:
-    DO: [do, does, did, done, doing, make, manage, handle]
-    TRY: [try, tried, attempt]
+    DO: [do, does, did, done, doing, make, manage, handle, makes, manages]
+    TRY: [try, tried, attempt, tries]
     TOUCH: [touch, touching, touched, hold, holding, pet, petting, rub, rubbing, tickle,
-            cuddle, hug, squeeze, "hug me"]
-    STROKE: [stroke, stroking, stroked, pat, patting, caress]
-    SHAKE-HANDS: ["shake hands", shake, "shake your hand"]
-    GIVE: [give, gave, giving, bring, brought]
+            cuddle, hug, squeeze, "hug me",
+            touches, holds, rubs, tickles, cuddles, hugs, squeezes]
+    STROKE: [stroke, stroking, stroked, pat, patting, caress, strokes, pats]
+    SHAKE-HANDS: ["shake hands", shake, "shake your hand", shakes]
+    GIVE: [give, gave, giving, bring, brought, gives, brings]
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
-           "dropped by"]
-    EAT: [eat, eating, munch, "a bite to eat"]
+           "dropped by", comes, visits]
+    EAT: [eat, eating, munch, "a bite to eat", eats,
+          "having my tea", "having my lunch", "having my dinner", "having my breakfast",
+          "having my supper", "having lunch", "having dinner", "having breakfast",
+          "having my tea now"]
     ATE: [ate, eaten, "had lunch", "had dinner", "had breakfast", "just eaten", "had my tea",
-          "had my lunch"]
-    DRINK: [drink, drank, drinking]
-    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep]
-    GO: [go, went, gone, goes, leave, left, "go out", travel]
-    WALK: [walk, walked, walking, stroll, strolled, "went for a walk"]
-    SING: [sing, sang, singing, hum]
+          "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty",
+          "had my breakfast", "had my dinner", "had my supper", "had supper", "had a snack",
+          "had something to eat", "had a bite", "already eaten", "eaten already",
+          "not long eaten", "had a sandwich", "had my meal", "had a meal"]
+    DRINK: [drink, drank, drinking, drinks]
+    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
+    GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
+    WALK: [walk, walked, walking, stroll, strolled, "went for a walk", walks]
+    SING: [sing, sang, singing, hum, sings, hums]
     TELL: [tell, told, telling, read, recite, share]
     SAY: [say, said, saying, meant]
     HEAR: [hear, heard, catch, understand, understood, follow]
     KNOW: [know, knew, think, thought, decide]
-    HELP: [help, helped, helping, assist, "help me", rescue, fell, "fallen down", "fell down"]
-    CALL: [call, called, phone, phoned, ring, rang, text, email, contact, "get in touch"]
-    PLAY: [play, played, playing]
-    LISTEN: [listen, listening, listened, "put on", "turn on", "switch on"]
+    HELP: [help, helped, helping, assist, "help me", rescue, fell, "fallen down", "fell down",
+           helps]
+    CALL: [call, called, phone, phoned, ring, rang, text, email, contact, "get in touch",
+           calls, phones, rings, texts]
+    PLAY: [play, played, playing, plays]
+    LISTEN: [listen, listening, listened, "put on", "turn on", "switch on", listens]
     REMIND: [remind, reminded, reminder, "set a reminder", "not forget", "do not forget"]
-    REMEMBER: [remember, remembered, recall, "think back", reminds]
+    REMEMBER: [remember, remembered, recall, "think back", reminds, remembers]
     TALK: [talk, talked, talking, chat, chatted, chatting, speak, "have a chat",
-           "keep me company"]
-    WATCH: [watch, watched, watching, saw, see, seen]
-    STOP: [stop, stopped, quit, "stop talking", "pipe down"]
-    MISS: [miss, missed, missing]
-    COOK: [cook, cooked, cooking, bake, baked, baking]
+           "keep me company", talks, chats, speaks]
+    WATCH: [watch, watched, watching, saw, see, seen, watches]
+    STOP: [stop, stopped, quit, "stop talking", "pipe down", stops]
+    MISS: [miss, missed, missing, misses]
+    COOK: [cook, cooked, cooking, bake, baked, baking, cooks, bakes]
     HOBBY: [knit, knitted, knitting, paint, painted, painting, draw, drew, sew, sewed, gardened,
-            planted, "did a crossword", "doing a puzzle", "did a puzzle"]
-    WORK: [work, worked, working, job, retired]
+            planted, "did a crossword", "doing a puzzle", "did a puzzle",
+            knits, paints, draws, sews]
+    WORK: [work, worked, working, job, retired, works]
     PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me"]
     ILL: [vomited, "threw up", "caught a cold", coughing, sneezing, "caught the flu"]
     OUTING: ["went out", "went shopping", "go shopping"]
     BE-QUIET: [hush, shush, shh, "be quiet", "keep quiet", "keep it down", "quiet down",
                "shut up"]
+    AWAKE: ["got up", "woke up", "just got up", "just woke up", "up and about"]

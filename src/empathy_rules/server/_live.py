@@ -40,6 +40,8 @@ from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import fast_check, parse_json, schema
 from empathy_rules.server._bodies import validator as schema_validator
 from empathy_rules.server._errors import CATALOGUE, WireError
+from empathy_rules.server._json import dumps, fast_loads
+from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._rooms import RoomError, Rooms
 
 if TYPE_CHECKING:
@@ -60,7 +62,7 @@ log = logging.getLogger("empathy_rules.server.live")
 
 MAX_FRAME = 1024 * 1024
 """Largest accepted WebSocket message in bytes (``frame-too-large`` above)."""
-OUTBOX = 1024
+OUTBOX = KEPT
 """Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
@@ -97,6 +99,7 @@ LIVE_ERRORS: Mapping[str, str] = {
     "speech-unavailable": "audio sent but this server has no recogniser (send `text`)",
     "room-not-found": "no Tug of War room with this name on this server",
     "room-full": "the Tug of War room has both players",
+    "room-elsewhere": "the Tug of War room is served by another server process (route by room)",
     "no-session": "the socket is not bound to a session (operators: hello with `session`)",
     "slow-client": "the socket read too slowly; it is closed and the session keeps its messages",
     "idle-timeout": "the socket sent nothing for too long; it is closed, the session stays",
@@ -136,6 +139,57 @@ class LiveHub:
         self._recognizer_error: str | None = None
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
+        self._kept: list[OutboxChange] = []
+        self._orders: dict[tuple[str, ...], list[int] | None] = {}
+        self._positions: dict[str, str] = {}
+        self._keeper: asyncio.Task[None] | None = None
+
+    def keep(self, change: OutboxChange) -> None:
+        """Queue a change to the store's kept messages; written in batches, in order, while
+        the socket goes on (a batch a store round trip)."""
+        self._kept.append(change)
+        if self._keeper is None or self._keeper.done():
+            self._keeper = asyncio.get_running_loop().create_task(self._write_kept())
+
+    async def _write_kept(self) -> None:
+        while self._kept:
+            batch, self._kept = self._kept, []
+            try:
+                await self.service.store.keep(batch)
+            except WireError as exc:  # the log has every component; only a resume elsewhere
+                log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
+
+    def position(self, text: str) -> str:
+        """The canonical touch position ``text`` names (``TouchPositions.resolve``, whose
+        answers are remembered: a robot names the same few positions again and again)."""
+        found = self._positions.get(text)
+        if found is None:
+            found = self.positions.resolve(text)
+            if len(self._positions) < 256:
+                self._positions[text] = found
+        return found
+
+    def sensor_order(self, sensors: list[str]) -> list[int] | None:
+        """Column order that puts a message's ``sensors`` in the profile's order (None: already
+        in it); ``invalid-field`` unless they are the profile's sensors."""
+        key = tuple(sensors)
+        if key in self._orders:
+            return self._orders[key]
+        touch = self.profile.touch if self.profile is not None else None
+        if touch is None:
+            raise WireError("invalid-field", "the device profile has no touch array")
+        expected = list(touch.sensor_ids)
+        if sorted(sensors) != sorted(expected):
+            raise WireError(
+                "invalid-field",
+                f"field `sensors` must name the profile's sensors {', '.join(expected)} "
+                "(in any order)",
+            )
+        order = [sensors.index(s) for s in expected]
+        found = None if order == list(range(len(order))) else order
+        if len(self._orders) < 64:
+            self._orders[key] = found
+        return found
 
     @classmethod
     def of(cls, app_state: Any) -> LiveHub:
@@ -242,7 +296,9 @@ class Channel:
         self.summary = dict(summary)
         self.lock = asyncio.Lock()
         self.seq = 0
-        self.outbox: deque[dict[str, Any]] = deque(maxlen=OUTBOX)
+        self.outbox: deque[tuple[int, str]] = deque(maxlen=OUTBOX)
+        """Kept messages ``(seq, JSON text)``, oldest first."""
+        self.acked = 0
         self.last_client_seq = 0
         self.socket: Connection | None = None
         self.turn: _Turn | None = None
@@ -255,6 +311,10 @@ class Channel:
         self.latest_audio: dict[str, Any] = {}
         self.room: Room | None = None
         self.player: str | None = None
+        self.next_frame: tuple[Any, float, Any] | None = None
+        """The newest camera frame waiting for the face detector (frame, at, client seq)."""
+        self.frame_worker: asyncio.Task[None] | None = None
+        self.frames_dropped = 0
         policy = summary.get("policy")
         policies = hub.kb.section("policies")
         chosen = policies.get(policy) if isinstance(policy, str) else None
@@ -263,26 +323,42 @@ class Channel:
 
     # -- numbering and delivery -------------------------------------------------------------
     def emit(self, message: dict[str, Any]) -> None:
-        """Number a stream message, keep it until acknowledged, deliver it if a socket is on."""
+        """Number a stream message, keep it until acknowledged (here and in the store, so
+        another process can replay it), deliver it if a socket is on."""
         self.seq += 1
-        numbered = {**message, "seq": self.seq}
-        self.outbox.append(numbered)
+        text = dumps({**message, "seq": self.seq})
+        self.outbox.append((self.seq, text))
+        self.hub.keep((self.session, self.seq, text))
         if self.socket is not None:
-            self.socket.deliver(numbered)
+            self.socket.deliver_text(text)
 
     def ack(self, upto: int) -> None:
         """Forget the kept messages up to ``upto``."""
-        while self.outbox and self.outbox[0]["seq"] <= upto:
+        while self.outbox and self.outbox[0][0] <= upto:
             self.outbox.popleft()
+        if upto > self.acked:
+            self.acked = upto
+            self.hub.keep((self.session, upto, None))
 
-    def replay(self, after: int) -> list[dict[str, Any]]:
-        """Kept messages numbered above ``after``."""
-        return [m for m in self.outbox if m["seq"] > after]
+    def replay(self, after: int) -> list[str]:
+        """Kept messages numbered above ``after`` (JSON text)."""
+        return [text for seq, text in self.outbox if seq > after]
+
+    async def restore_kept(self) -> None:
+        """Take the kept messages from the store (a channel made after a restart or on
+        another process than the one that sent them)."""
+        for seq, text in await self.hub.service.store.kept(self.session, 0):
+            if seq > self.seq:
+                self.outbox.append((seq, text))
+                self.seq = seq
 
     def stop(self) -> None:
-        """Cancel the turn's timer (the channel is being forgotten)."""
+        """Cancel the turn's timer and the frame worker (the channel is being forgotten)."""
         if self.turn is not None and self.turn.timer is not None:
             self.turn.timer.cancel()
+        self.next_frame = None
+        if self.frame_worker is not None:
+            self.frame_worker.cancel()
 
     # -- the conversation -------------------------------------------------------------------
     def open_turn(self, pending: Mapping[str, Any]) -> _Turn:
@@ -425,10 +501,14 @@ class Connection:
 
     def deliver(self, message: Mapping[str, Any]) -> None:
         """Queue a message; a socket too slow to take it is closed (the session keeps it)."""
+        self.deliver_text(dumps(message))
+
+    def deliver_text(self, text: str) -> None:
+        """Queue a message's JSON text (see :meth:`deliver`)."""
         if self.closed:
             return
         try:
-            self.queue.put_nowait(json.dumps(message, allow_nan=False, separators=(",", ":")))
+            self.queue.put_nowait(text)
         except asyncio.QueueFull:
             log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
             self.detach()
@@ -500,22 +580,67 @@ async def live_endpoint(ws: WebSocket) -> None:
             await asyncio.wait_for(sender, 5.0)
 
 
+class _Idle:
+    """Cancels the receive loop when nothing arrived for ``seconds``.
+
+    One timer per socket, re-armed only when it fires (not per message, as a ``timeout``
+    context around each ``receive`` would be): a message just notes the time.
+    """
+
+    def __init__(self, seconds: float) -> None:
+        self.loop = asyncio.get_running_loop()
+        self.task = asyncio.current_task()
+        self.seconds = seconds
+        self.last = self.loop.time()
+        self.expired = False
+        self.busy = False
+        """True while a message is being handled (the limit covers waiting only)."""
+        self.handle = self.loop.call_at(self.last + seconds, self._fire)
+
+    def note(self, seconds: float) -> None:
+        """Something arrived; the next limit is ``seconds``."""
+        self.last, self.seconds = self.loop.time(), seconds
+
+    def _fire(self) -> None:
+        due = self.last + self.seconds
+        if self.busy:
+            self.handle = self.loop.call_at(self.loop.time() + self.seconds, self._fire)
+        elif self.loop.time() < due:
+            self.handle = self.loop.call_at(due, self._fire)
+        elif self.task is not None:
+            self.expired = True
+            self.task.cancel()
+
+    def stop(self) -> None:
+        """No more timeouts (the loop has ended)."""
+        self.handle.cancel()
+
+
 async def _receive_loop(conn: Connection) -> None:
-    while not conn.closed:
-        timeout = HELLO_SECONDS if conn.who is None else IDLE_SECONDS
-        try:
-            async with asyncio.timeout(timeout):  # no task per message, unlike wait_for
+    idle = _Idle(HELLO_SECONDS)
+    try:
+        while not conn.closed:
+            try:
                 message = await conn.ws.receive()
-        except TimeoutError:
-            code = "not-authenticated" if conn.who is None else "idle-timeout"
-            conn.error(code, f"nothing received for {timeout:g} s; closing", fatal=True)
-            return
-        except (WebSocketDisconnect, RuntimeError):
-            return
-        if message["type"] == "websocket.disconnect":
-            return
-        if not await _one(conn, message):
-            return
+            except asyncio.CancelledError:
+                if not idle.expired or idle.task is None:
+                    raise
+                idle.task.uncancel()
+                code = "not-authenticated" if conn.who is None else "idle-timeout"
+                sentence = f"nothing received for {idle.seconds:g} s; closing"
+                conn.error(code, sentence, fatal=True)
+                return
+            except (WebSocketDisconnect, RuntimeError):
+                return
+            if message["type"] == "websocket.disconnect":
+                return
+            idle.busy = True
+            if not await _one(conn, message):
+                return
+            idle.busy = False
+            idle.note(HELLO_SECONDS if conn.who is None else IDLE_SECONDS)
+    finally:
+        idle.stop()
 
 
 async def _one(conn: Connection, message: Mapping[str, Any]) -> bool:
@@ -570,6 +695,12 @@ def _parse(message: Mapping[str, Any]) -> dict[str, Any]:
         raise LiveError("frame-too-large", f"a message over {MAX_FRAME} bytes; send smaller chunks")
     if not text.strip():
         raise WireError("malformed-json", "an empty message is not a JSON object")
+    try:  # orjson first; whatever it refuses, the stdlib decodes or words
+        value = fast_loads(text)
+    except ValueError:
+        value = None
+    if isinstance(value, dict):
+        return value
     try:  # a float that overflows to inf is refused by the schemas' bounds (or _matrix)
         value = _DECODER.decode(text)
     except _NotFinite as exc:
@@ -618,7 +749,31 @@ def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
     )
 
 
-_HOT: Mapping[str, Callable[[Mapping[str, Any]], bool]] = {"touch-samples": _touch_samples_ok}
+def _touch_packed_ok(body: Mapping[str, Any]) -> bool:
+    """The packed form of ``touch-samples`` (``data`` and ``format``), written out too."""
+    seq: Any = body.get("seq")
+    rate: Any = body.get("rate")
+    sensors, data = body.get("sensors"), body.get("data")
+    return (
+        len(body) == 6
+        and type(seq) is int
+        and 0 <= seq <= 2**53
+        and type(rate) in _NUMBERS
+        and 0 < rate <= 10000
+        and type(sensors) is list
+        and len(sensors) <= 64
+        and all(type(s) is str and 0 < len(s) <= 100 for s in sensors)
+        and type(data) is str
+        and len(data) <= 1398104
+        and body.get("format") in _PACKED
+    )
+
+
+def _touch_ok(body: Mapping[str, Any]) -> bool:
+    return _touch_samples_ok(body) if "samples" in body else _touch_packed_ok(body)
+
+
+_HOT: Mapping[str, Callable[[Mapping[str, Any]], bool]] = {"touch-samples": _touch_ok}
 _SCALARS: Mapping[str, tuple[type, ...]] = {
     "integer": (int,),
     "number": (int, float),
@@ -763,7 +918,10 @@ async def _bind(conn: Connection, who: Principal, body: dict[str, Any]) -> None:
             conn.controls = summary["session"]
             conn.direct(_welcome(None, who, hub, resumed=False, controls=summary))
             return
+        fresh = summary["session"] not in hub.channels
         channel = hub.channel(summary["session"], who, summary["kind"], summary)
+        if fresh:
+            await channel.restore_kept()
         if channel.turn is None and summary.get("pending") and summary["kind"] == "conversation":
             channel.open_turn(summary["pending"])
     elif who.is_operator:
@@ -796,8 +954,8 @@ def _attach(conn: Connection, channel: Channel, body: Mapping[str, Any], resumed
     welcome = _welcome(channel, conn.who, conn.hub, resumed=resumed)
     welcome["replayed"] = len(replay)
     conn.direct(welcome)
-    for message in replay:
-        conn.deliver(message)
+    for text in replay:
+        conn.deliver_text(text)
 
 
 def _welcome(
@@ -891,7 +1049,7 @@ async def on_text(conn: Connection, body: dict[str, Any]) -> None:
 async def on_touch(conn: Connection, body: dict[str, Any]) -> None:
     """A touch event; ``at`` is seconds after the question (default: its arrival)."""
     channel = _bound(conn, "conversation")
-    position = conn.hub.positions.resolve(str(body["position"]))
+    position = conn.hub.position(str(body["position"]))
     async with channel.lock:
         turn = _open_turn(channel, body)
         now = conn.hub.service.clock()
@@ -916,14 +1074,15 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
         raise WireError("invalid-field", "the device profile has no touch array")
     rate = float(body["rate"])
     sensors: list[str] = body["sensors"]
-    expected = list(profile.touch.sensor_ids)
-    if sorted(sensors) != sorted(expected):
+    order = conn.hub.sensor_order(sensors)
+    if ("samples" in body) == ("data" in body):
         raise WireError(
-            "invalid-field",
-            f"field `sensors` must name the profile's sensors {', '.join(expected)} (in any order)",
+            "invalid-field", "a `touch-samples` message carries `samples` or `data`, not both"
         )
-    data = _matrix(body["samples"], len(sensors))
-    order = [sensors.index(s) for s in expected]
+    if "data" in body:
+        data = _packed(body["data"], body.get("format"), len(sensors))
+    else:
+        data = _matrix(body["samples"], len(sensors))
     async with channel.lock:
         if channel.touch is None:
             channel.touch = TouchStream.of(profile, rate=rate, block=TOUCH_BLOCK)
@@ -935,12 +1094,38 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
         now = conn.hub.service.clock()
         waiting = channel.turn is not None and channel.turn.window.touch
         if data.shape[0]:  # analysed at once while a window waits for a touch, else in blocks
-            channel.touch.feed(data[:, order].T, now, now=waiting)
+            channel.touch.feed((data if order is None else data[:, order]).T, now, now=waiting)
         if waiting:
             await channel.complete(now)
 
 
 _NUMBERS = frozenset({int, float})
+_PACKED = {"f32le": "<f4", "f64le": "<f8", "i16le": "<i2", "u16le": "<u2"}
+"""The ``format`` of packed ``touch-samples`` data -> its numpy dtype."""
+
+
+def _packed(text: str, form: Any, width: int) -> Any:
+    """Packed ``data`` as an (n × width) float array (see the ``touch-samples`` schema)."""
+    import numpy as np  # noqa: PLC0415
+
+    if form not in _PACKED:
+        raise WireError("invalid-field", f"field `format` must be one of {', '.join(_PACKED)}")
+    try:
+        raw = base64.b64decode(text, validate=True)
+    except (binascii.Error, ValueError):
+        raise WireError("invalid-field", "field `data` is not base64") from None
+    dtype = np.dtype(_PACKED[form])
+    if len(raw) % (dtype.itemsize * width):
+        raise WireError(
+            "invalid-field",
+            f"field `data` holds {len(raw)} bytes, not whole rows of {width} {form} numbers",
+        )
+    data = np.frombuffer(raw, dtype=dtype).reshape(-1, width).astype(np.float64)
+    if data.shape[0] > 10_000:
+        raise WireError("invalid-field", "field `data` holds over 10,000 rows")
+    if not np.isfinite(data).all():
+        raise WireError("invalid-field", "field `data` holds a number that is not finite")
+    return data
 
 
 def _matrix(rows: list[Any], width: int) -> Any:
@@ -960,7 +1145,7 @@ def _matrix(rows: list[Any], width: int) -> Any:
         data = np.asarray(rows, dtype=np.float64).reshape(len(rows), width)
     except (OverflowError, ValueError):
         raise WireError("invalid-field", "field `samples` holds a number too large") from None
-    if not np.all(np.isfinite(data)):
+    if not np.isfinite(data).all():
         raise WireError("invalid-field", "field `samples` holds a number that is not finite")
     return data
 
@@ -1041,7 +1226,13 @@ async def on_features(conn: Connection, body: dict[str, Any]) -> None:
 
 
 async def on_frame(conn: Connection, body: dict[str, Any]) -> None:
-    """A grey camera frame through the device layer's visual features."""
+    """A grey camera frame through the device layer's visual features.
+
+    Face detection takes ~20 ms a frame, so it runs in a worker thread, one frame of a session
+    at a time: a frame that arrives while one is analysed waits, and a newer one replaces it
+    (a stale frame is dropped, counted in ``Channel.frames_dropped``). The socket, and every
+    other robot, goes on meanwhile; the step's ``expression`` follows when the analysis ends.
+    """
     channel = _bound(conn, "emotion-game")
     import numpy as np  # noqa: PLC0415
 
@@ -1059,12 +1250,32 @@ async def on_frame(conn: Connection, body: dict[str, Any]) -> None:
             f"field `data` holds {len(data)} bytes, not width×height = {width * height}",
         )
     frame = np.frombuffer(data, dtype=np.uint8).reshape(height, width)
-    async with channel.lock:
-        if channel.video_features is None:
-            channel.video_features = _video_features(profile)
-        visual = _numeric(channel.video_features.feed(frame))
-        record = {**channel.latest_audio, **visual}
-        await _push_record(conn, channel, record, float(body["at"]))
+    if channel.video_features is None:
+        channel.video_features = _video_features(profile)
+    if channel.next_frame is not None:
+        channel.frames_dropped += 1
+    channel.next_frame = (frame, float(body["at"]), body.get("seq"))
+    if channel.frame_worker is None or channel.frame_worker.done():
+        channel.frame_worker = asyncio.create_task(_analyse_frames(conn, channel))
+
+
+async def _analyse_frames(conn: Connection, channel: Channel) -> None:
+    """Analyse the session's newest waiting frame until none waits (see :func:`on_frame`)."""
+    while channel.next_frame is not None:
+        frame, at, seq = channel.next_frame
+        channel.next_frame = None
+        try:
+            visual = _numeric(await asyncio.to_thread(channel.video_features.feed, frame))
+            async with channel.lock:
+                record = {**channel.latest_audio, **visual}
+                await _push_record(conn, channel, record, at)
+        except (WireError, LiveError) as exc:
+            conn.error(exc.code, exc.message, seq)
+        except InputError as exc:
+            conn.error("invalid-field", str(exc), seq)
+        except Exception:  # a bug: say so, keep the socket and the session
+            log.exception("live: internal error analysing a frame")
+            conn.error("internal-error", "a bug in the server; the frame was not applied", seq)
 
 
 def _numeric(record: Mapping[str, Any]) -> dict[str, Any]:
@@ -1159,6 +1370,7 @@ async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
         if body.get("close"):
             await conn.hub.service.close(channel.owner, channel.session)
     channel.stop()
+    conn.hub.keep((channel.session, channel.seq, None))  # left for good: nothing to resume
     conn.hub.channels.pop(channel.session, None)
     if channel.room is not None:
         conn.hub.rooms.leave(channel)
