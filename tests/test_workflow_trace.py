@@ -121,3 +121,14 @@ def test_respond_json_and_chat_explain_carry_the_same_trace(tmp_path: Path, cli:
     run(["chat", "--question", COLD], stdout=stdout, stderr=io.StringIO(),
         stdin=io.StringIO("I feel cold\n:explain\n:quit\n"))  # fmt: skip
     assert _steps(stdout.getvalue()) == [1, 2, 3, 4, 5, 6, 7, 8]
+
+
+def test_a_wizard_turn_says_what_the_experimenter_observed() -> None:
+    robot = er.Conversation(er.load_default(), wizard=True, clock=tick_clock())
+    turn = robot.ask(HEAD)
+    text = robot.respond_attributes(
+        turn, answer="OTHERS", touch="MIS-TOUCHED", touched="left-hand"
+    ).trace.explain()
+    assert _steps(text) == [1, 2, 3, 4, 5, 6, 7, 8]
+    assert "5. MATCH: observed C_u1 = [OTHERS, REQUEST/TOUCH/HEAD]" in text
+    assert "6. MEANING(a) = [TOUCH, LEFT-HAND] observed by the experimenter" in text

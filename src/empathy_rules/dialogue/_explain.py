@@ -276,9 +276,14 @@ def _touch_step(trace: Trace, question: ConditionalQuestion | None) -> str:
         if reading.ignored:
             where = ", ".join(t.position for t in reading.ignored)
             ignored = f", {len(reading.ignored)} outside the window ({where})"
+        source = (
+            "observed by the experimenter"
+            if trace.step == "WIZARD"
+            else f"from {len(reading.considered)} touch(es){ignored}"
+        )
         return (
-            f"6. MEANING(a) = [{a1}, {a2}] from {len(reading.considered)} touch(es)"
-            f"{ignored} → C_a1 = [{reading.attribute.value}, {trace.question}]"
+            f"6. MEANING(a) = [{a1}, {a2}] {source}"
+            f" → C_a1 = [{reading.attribute.value}, {trace.question}]"
         )
     if question is not None and not question.is_touch_request:
         why = f"`{trace.question}` is no touch request (Step 2 → Step 3)"
