@@ -191,12 +191,13 @@ def tempo(
 
     A pulse needs onsets: the envelope's 99th percentile must be ``rhythm_peak_ratio``
     times its median or more (a steady or gliding tone's flux only ripples, however
-    periodically, and has no tempo: confidence 0). The confidence is the normalised
-    autocorrelation at the strongest beat lag; lags are weighted by a log-normal prior around
-    ``bpm_prior``; when half the chosen lag is itself periodic (its autocorrelation at least
-    ``rhythm_double_ratio`` of the chosen one's), the faster level is the beat (alternating
-    accents, as kick and snare, are not half the tempo). BPM is None below
-    ``rhythm_min_confidence`` (speech has no tempo).
+    periodically, and has no tempo: confidence 0). Periodicity is the normalised
+    autocorrelation of the log-compressed envelope; a lag scores its harmonic support (the
+    mean at the lag and at twice it) times a log-normal prior around ``bpm_prior``; when
+    half the winner is itself periodic (at least ``rhythm_double_ratio`` of the winner's),
+    the faster level is the beat (alternating accents, as kick and snare, are not half the
+    tempo). The confidence is the highest periodicity at the beat, twice or four times it;
+    BPM is None below ``rhythm_min_confidence`` (speech has no tempo).
     """
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
     lag_max = math.ceil(60.0 * frame_rate / config.bpm_min)
@@ -206,25 +207,36 @@ def tempo(
     floor, peak = np.percentile(envelope, [50.0, 99.0])
     if peak < config.rhythm_peak_ratio * floor:
         return None, 0.0
-    power = float(np.dot(e, e))
-    if power <= 1e-12 * max(1.0, float(np.abs(envelope).max()) ** 2):
+    if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(envelope).max()) ** 2):
         return None, 0.0
+    # periodicity of the compressed envelope: a loud snare does not drown the kick
+    e = np.log1p(envelope / max(float(floor), 1e-9 * float(envelope.max())))
+    e -= e.mean()
+    power = float(np.dot(e, e))
     n = e.size
     reach = max(lag_max, min(2 * lag_max, (n - 2) // 2))  # a slower level may be strongest
     nfft = 1 << (2 * n - 1).bit_length()
     spec = np.fft.rfft(e, nfft)
     ac = np.fft.irfft(spec * np.conj(spec), nfft)[: reach + 2]
     ac = ac / power * n / (n - np.arange(ac.size))
-    lags = np.arange(lag_min, reach + 1)
-    bpm_of = 60.0 * frame_rate / lags
+    every = np.arange(ac.size)
+    bpm_of = 60.0 * frame_rate / np.maximum(every, 1)
     prior = np.exp(-0.5 * (np.log2(bpm_of / config.bpm_prior) / config.bpm_prior_octaves) ** 2)
-    strongest = int(lags[int(np.argmax(ac[lags] * prior))])
+    # a beat's pulse repeats at twice its lag too (harmonic support): a swung off-beat's
+    # lag, or a triplet's, does not
+    support = ac.copy()
+    half = (ac.size + 1) // 2
+    support[:half] = 0.5 * (ac[:half] + ac[: 2 * half : 2])
+    strongest = lag_min + int(np.argmax((support * prior)[lag_min : reach + 1]))
     best = _faster_level(ac, strongest, lag_min, lag_max, config.rhythm_double_ratio)
     y0, y1, y2 = ac[best - 1], ac[best], ac[best + 1]
     curve = y0 - 2 * y1 + y2
     shift = 0.5 * (y0 - y2) / curve if abs(curve) > 1e-12 else 0.0
     shift = float(np.clip(shift, -0.5, 0.5))
-    confidence = float(np.clip(ac[strongest], 0.0, 1.0))  # how periodic the pulse is
+    # how periodic the pulse is: at the beat or at a slower level of it (a bar of
+    # alternating kick and snare repeats more exactly than one beat does)
+    levels = [k * best for k in (1, 2, 4) if k * best <= reach]
+    confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
     bpm = 60.0 * frame_rate / (best + shift)
     return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
 
