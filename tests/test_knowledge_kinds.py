@@ -126,8 +126,8 @@ def test_a_kind_passed_explicitly(tmp_path: Path, monkeypatch: pytest.MonkeyPatc
     (tmp_path / "rules" / "misspelt.yaml").write_text(MISSPELT)
     kinds = er.default_kinds().with_kinds(lab_kinds.KIND)
     found = er.check(tmp_path / "rules", kinds=kinds)
-    assert _lab_codes(found) == [("gestures.yaml", "E999", 5), ("misspelt.yaml", "E104", 4),
-                                 ("misspelt.yaml", "E104", 4)]  # fmt: skip
+    # `hlod` for the required `hold` is one mistake: one E104 (unknown key, did you mean)
+    assert _lab_codes(found) == [("gestures.yaml", "E999", 5), ("misspelt.yaml", "E104", 4)]
     rendered = next(d for d in found if d.code == "E999").format(with_source=True)
     assert "gestures.yaml:5:" in rendered and "hold at most 10 s" in rendered
     unknown = er.check(tmp_path / "rules")  # without the kind, the files are unknown kinds
@@ -171,3 +171,34 @@ def test_the_knowledge_layer_declares_no_engine_kind() -> None:
     for package, names in engines.items():
         module = __import__(f"empathy_rules.{package}", fromlist=["KINDS"])
         assert {kind.name for kind in module.KINDS} == names, package
+
+
+@pytest.mark.slow
+def test_no_package_declaring_kinds_spares_the_metadata_machinery(tmp_path: Path) -> None:
+    site = _lab_package(tmp_path)
+    script = textwrap.dedent(
+        """
+        import json, sys
+        if len(sys.argv) > 1:
+            sys.path.insert(0, sys.argv[1])
+        import empathy_rules as er
+        kinds = er.default_kinds()
+        print(json.dumps({"metadata": "importlib.metadata" in sys.modules,
+                          "lab": "lab-gestures" in kinds, "kinds": len(kinds)}))
+        """
+    )
+
+    def run(*argv: str) -> dict[str, object]:
+        out = subprocess.run(
+            [sys.executable, "-c", script, *argv],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=120,
+        )
+        result: dict[str, object] = json.loads(out.stdout)
+        return result
+
+    plain, with_lab = run(), run(str(site))
+    assert plain == {"metadata": False, "lab": False, "kinds": len(er.default_kinds())}
+    assert with_lab["lab"] is True and with_lab["metadata"] is True

@@ -9,14 +9,15 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import io
 import sys
 from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO, cast
 
 from empathy_rules import __version__
-from empathy_rules._safe_text import SafeStream
 from empathy_rules.diagnostics import Diagnostic
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
+from empathy_rules.text import SafeStream
 
 __all__ = ["VERBS", "main", "run"]
 
@@ -34,6 +35,7 @@ VERBS: tuple[str, ...] = (
     "serve",
     "robots",
     "robot-sim",
+    "completion",
 )
 """The verbs, in the order ``--help`` lists them."""
 
@@ -97,6 +99,8 @@ def run(
     # rule sets, logs and utterances are shown as \uXXXX, never sent to the terminal
     out = cast("TextIO", SafeStream(stdout if stdout is not None else sys.stdout))
     err = cast("TextIO", SafeStream(stderr if stderr is not None else sys.stderr))
+    if argv is None:  # the real command line: a shell may be asking for completions
+        _complete()
     parser, modules = _build(out, err)
     try:
         args = parser.parse_args(list(sys.argv[1:] if argv is None else argv))
@@ -144,9 +148,19 @@ def _own(diagnostics: Sequence[Diagnostic], args: argparse.Namespace) -> list[Di
     """A user's rule set's diagnostics, without the bundled default's warnings."""
     if getattr(args, "rules", None) is None:
         return list(diagnostics)
-    from empathy_rules._assembly import is_inherited  # noqa: PLC0415 - only on failure
+    from empathy_rules import is_inherited  # noqa: PLC0415 - only on failure
 
     return [d for d in diagnostics if not is_inherited(d)]
+
+
+def _complete() -> None:
+    """Answer a shell's completion request (argcomplete) and exit; nothing otherwise. The
+    parser argcomplete tries partial lines on writes its complaints nowhere."""
+    from empathy_rules.cli import _completion  # noqa: PLC0415 - only for the real command line
+
+    if _completion.asked():
+        quiet = io.StringIO()
+        _completion.autocomplete(_build(quiet, quiet)[0])
 
 
 def main() -> None:

@@ -7,10 +7,10 @@ import re
 from pathlib import Path
 from typing import Any
 
-from empathy_rules._extras import pyplot
 from empathy_rules.errors import InputError
 from empathy_rules.experiments._interactions import InteractionReport, RecognitionReport
 from empathy_rules.experiments._sd import QuestionnaireReport
+from empathy_rules.extras import pyplot
 
 __all__ = ["plot_report"]
 
@@ -50,7 +50,7 @@ def plot_report(report: Any, folder: str | os.PathLike[str]) -> list[Path]:
             ax.set_ylabel(f"{factor.label} [%]")
             ax.set_ylim(0, 105)
             ax.set_title(f"{factor.label} per test condition (* p < {report.alpha:g})")
-            ax.legend()
+            ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)  # beside
             fig.tight_layout()
             slug = re.sub(r"[^a-z0-9]+", "-", factor.label.lower()).strip("-") or factor.id
             paths.append(target / f"{slug}-per-condition.png")  # never a path out of ``target``

@@ -2,17 +2,12 @@
 
 from __future__ import annotations
 
-import csv
 import enum
-import io
 import json
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any, cast
 
-from empathy_rules._safe_text import csv_cell, markdown
 from empathy_rules.errors import InputError
-from empathy_rules.experiments._common import SkippedRow
 from empathy_rules.experiments._interactions import (
     InteractionReport,
     InteractionSet,
@@ -20,103 +15,18 @@ from empathy_rules.experiments._interactions import (
     RecognitionReport,
 )
 from empathy_rules.experiments._sd import QuestionnaireReport
+from empathy_rules.experiments._tables import (
+    ReportFormat,
+    _num,
+    _p,
+    _skipped,
+    _table,
+    _title,
+    note_line,
+    paper_rounding,
+)
 
-__all__ = ["ReportFormat", "note_line", "paper_rounding", "render"]
-
-
-class ReportFormat(enum.Enum):
-    """Output formats of a report."""
-
-    TEXT = "text"
-    """Aligned plain-text tables, shaped like the paper's."""
-    MARKDOWN = "markdown"
-    """GitHub-flavoured Markdown tables; significant values in bold."""
-    CSV = "csv"
-    """One CSV table, one row per value."""
-    JSON = "json"
-    """The report's ``to_dict()`` as JSON, for scripts."""
-
-
-def paper_rounding(value: float | None, digits: int = 2) -> str:
-    """``value`` to ``digits`` significant figures the way the paper prints it (0.87, 98, 55.5)."""
-    if value is None or not math.isfinite(value):
-        return "-"
-    return f"{value:.{digits}g}"
-
-
-def _num(value: float | None, places: int | None = None) -> str:
-    if value is None or not math.isfinite(value):
-        return "-"
-    return repr(value) if places is None else f"{value:.{places}f}"
-
-
-def _p(value: float | None) -> str:
-    return "-" if value is None else f"{value:.3g}"
-
-
-def _table(headers: Sequence[str], rows: Sequence[Sequence[str]], fmt: ReportFormat) -> str:
-    if fmt is ReportFormat.CSV:  # cells a spreadsheet would run as formulas are quoted
-        out = io.StringIO()
-        writer = csv.writer(out, lineterminator="\n")
-        writer.writerow([csv_cell(h) for h in headers])
-        writer.writerows([csv_cell(c) for c in r] for r in rows)
-        return out.getvalue()
-    if fmt is ReportFormat.MARKDOWN:  # every cell is literal text: no `|` column, no HTML
-        lines = [
-            "| " + " | ".join(_md_cell(h) for h in headers) + " |",
-            "|" + "|".join(" --- " for _ in headers) + "|",
-        ]
-        lines += ["| " + " | ".join(_md_cell(c) for c in r) + " |" for r in rows]
-        return "\n".join(lines) + "\n"
-    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(headers)]
-    lines = ["  ".join(h.ljust(w) for h, w in zip(headers, widths, strict=True)).rstrip()]
-    lines += ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in rows]
-    return "\n".join(lines) + "\n"
-
-
-def _md_cell(cell: str) -> str:
-    """A Markdown table cell: literal text, keeping the report's own bold (``**0.87%**``)."""
-    if len(cell) > 4 and cell.startswith("**") and cell.endswith("**"):
-        return f"**{markdown(cell[2:-2])}**"
-    return markdown(cell)
-
-
-def _grouped(skipped: Sequence[SkippedRow]) -> list[str]:
-    """One entry per run of consecutive rows of one file skipped for the same reason.
-
-    Every line number is kept: ``f.csv:2, 3, 4, 6: reason``.
-    """
-    runs: list[tuple[str, str, list[int]]] = []
-    for s in skipped:
-        if s.line is None:
-            runs.append((s.file, s.reason, []))
-        elif runs and runs[-1][:2] == (s.file, s.reason) and runs[-1][2]:
-            runs[-1][2].append(s.line)
-        else:
-            runs.append((s.file, s.reason, [s.line]))
-    return [
-        f"{file}:{', '.join(map(str, lines))}: {reason}" if lines else f"{file}: {reason}"
-        for file, reason, lines in runs
-    ]
-
-
-def _skipped(skipped: Sequence[SkippedRow], fmt: ReportFormat, *, group: bool = False) -> str:
-    if not skipped:
-        return ""
-    entries = _grouped(skipped) if group else [str(s) for s in skipped]
-    lines = [f"{len(skipped)} row(s) skipped:"] + [f"  {e}" for e in entries]
-    if fmt is ReportFormat.MARKDOWN:
-        lines = [f"**{len(skipped)} row(s) skipped:**", ""] + [f"- {markdown(e)}" for e in entries]
-    return "\n" + "\n".join(lines) + "\n"
-
-
-def _title(text: str, fmt: ReportFormat) -> str:
-    return f"### {markdown(text)}\n\n" if fmt is ReportFormat.MARKDOWN else f"{text}\n"
-
-
-def note_line(note: str, fmt: ReportFormat) -> str:
-    """The report's note: italic Markdown (its text literal), or in parentheses."""
-    return f"_{markdown(note)}_\n" if fmt is ReportFormat.MARKDOWN else f"({note})\n"
+__all__ = ["render"]
 
 
 Reference = Mapping[str, Mapping[str, tuple[float, float]]]
@@ -127,25 +37,13 @@ def _questionnaire(
     report: QuestionnaireReport, fmt: ReportFormat, note: str, reference: Reference | None
 ) -> str:
     a, b = report.tests[0].robots if report.tests else ((*report.robots, "", ""))[:2]
-    conditions = {c.id: c for c in report.conditions}
     if fmt is ReportFormat.CSV:
-        headers = ["factor", "condition", "answer", "touch", f"robot_{a}", f"robot_{b}",
-                   "difference", "test", "t", "df", "p", "significant", "cohens_d"]  # fmt: skip
-        rows = []
-        for t in report.tests:
-            c = conditions.get(t.condition or "")
-            rows.append([t.label, t.condition or "all", (c.answer or "") if c else "",
-                         (c.touch or "") if c else "", repr(t.percents[0]), repr(t.percents[1]),
-                         repr(t.difference), t.test.value, _num(t.statistic), _num(t.df),
-                         _num(t.pvalue), str(t.significant).lower(),
-                         _num(t.cohens_d)])  # fmt: skip
-        return _table(headers, rows, fmt)
+        return _questionnaire_csv(report, a, b)
     bold = fmt is ReportFormat.MARKDOWN
     parts = []
     if note:
         parts.append(note_line(note, fmt))
     for factor in report.factors:
-        tests = [t for t in report.tests if t.factor == factor.id]
         title = (
             f"{factor.label} ({factor.description or factor.id}) of questionnaire "
             f"`{report.questionnaire}`, {report.subjects} subjects: robot {a} vs robot {b}, "
@@ -153,37 +51,65 @@ def _questionnaire(
             + ("in bold" if bold else "marked *")
             + "; d: Cohen's d"
         )
-        rows = []
-        for t in tests:
-            c = conditions.get(t.condition or "")
-
-            def starred(text: str, sig: bool = t.significant) -> str:
-                return (f"**{text}**" if bold else f"{text}*") if sig else text
-
-            def cell(value: float) -> str:
-                return f"{value:.2f}%"
-
-            rows.append([
-                t.condition or "all",
-                (c.answer or "") if c else "",
-                (c.touch or "") if c else "",
-                cell(t.percents[0]),
-                cell(t.percents[1]),
-                f"{t.difference:+.2f}",
-                _num(t.statistic, 3),
-                _num(t.df, 1),
-                starred(_p(t.pvalue)),
-                _num(t.cohens_d, 2),
-            ])  # fmt: skip
-            if reference is not None:
-                printed = reference.get(factor.label, {}).get(t.condition or "all")
-                rows[-1].append("-" if printed is None else f"{printed[0]:.1f} / {printed[1]:.1f}")
+        printed = None if reference is None else reference.get(factor.label, {})
+        rows = _factor_rows(report, factor.id, bold, printed)
         headers = ["TC", "answer", "touch", f"robot {a}", f"robot {b}", f"{a}-{b}", "t", "df", "p",
                    "d"]  # fmt: skip
         if reference is not None:
             headers.append(f"paper ({a} / {b})")
         parts.append(_title(title, fmt) + _table(headers, rows, fmt))
     return "\n".join(parts) + _skipped(report.skipped, fmt, group=True)
+
+
+def _factor_rows(
+    report: QuestionnaireReport,
+    factor: str,
+    bold: bool,
+    printed: Mapping[str, tuple[float, float]] | None,
+) -> list[list[str]]:
+    """One factor's t-tests as table rows, a significant p in bold (Markdown) or starred, and
+    the printed values per condition when ``printed`` is given."""
+    conditions = {c.id: c for c in report.conditions}
+    rows = []
+    for t in report.tests:
+        if t.factor != factor:
+            continue
+        c = conditions.get(t.condition or "")
+        p = _p(t.pvalue)
+        if t.significant:
+            p = f"**{p}**" if bold else f"{p}*"
+        rows.append([
+            t.condition or "all",
+            (c.answer or "") if c else "",
+            (c.touch or "") if c else "",
+            f"{t.percents[0]:.2f}%",
+            f"{t.percents[1]:.2f}%",
+            f"{t.difference:+.2f}",
+            _num(t.statistic, 3),
+            _num(t.df, 1),
+            p,
+            _num(t.cohens_d, 2),
+        ])  # fmt: skip
+        if printed is not None:
+            paper = printed.get(t.condition or "all")
+            rows[-1].append("-" if paper is None else f"{paper[0]:.1f} / {paper[1]:.1f}")
+    return rows
+
+
+def _questionnaire_csv(report: QuestionnaireReport, a: str, b: str) -> str:
+    """Every t-test of the report as one CSV row, values unrounded."""
+    conditions = {c.id: c for c in report.conditions}
+    headers = ["factor", "condition", "answer", "touch", f"robot_{a}", f"robot_{b}",
+               "difference", "test", "t", "df", "p", "significant", "cohens_d"]  # fmt: skip
+    rows = []
+    for t in report.tests:
+        c = conditions.get(t.condition or "")
+        rows.append([t.label, t.condition or "all", (c.answer or "") if c else "",
+                     (c.touch or "") if c else "", repr(t.percents[0]), repr(t.percents[1]),
+                     repr(t.difference), t.test.value, _num(t.statistic), _num(t.df),
+                     _num(t.pvalue), str(t.significant).lower(),
+                     _num(t.cohens_d)])  # fmt: skip
+    return _table(headers, rows, ReportFormat.CSV)
 
 
 def _interactions(report: InteractionReport, fmt: ReportFormat, note: str) -> str:

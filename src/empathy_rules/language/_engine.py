@@ -3,29 +3,28 @@
 Everything that does not depend on the utterance is built once, in :class:`Engine`'s
 constructor: the Lark LALR analysis of the grammar (shared per grammar text), first-two-word
 indexes of multi-word entries and rewrites, is-a distances and the intention rules indexed
-by key concept; none of it changes afterwards. Three bounded memo tables (category sequence
-→ parse skeleton, clause → intention, token reading → MEANING without its span) hold only
-derived data and are kept per thread, so threads sharing one engine share no mutable state.
+by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
+Memo state lives outside the engine: a caller that wants work reused across utterances
+passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
+intention, token reading → MEANING without its span); the only table beside the engine is
+a bounded memo of words outside its vocabulary (:data:`_unknown_words`).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import hashlib
 import os
 import re
-import threading
+import weakref
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 from itertools import islice
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from lark import Lark, Token, Transformer, Tree
 from lark.lexer import Lexer
 
-from empathy_rules._frozen import positional_constructor
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import ConceptHierarchy, cache_folder
 from empathy_rules.language._lalr import parser_for
@@ -33,13 +32,12 @@ from empathy_rules.language._model import (
     SLOT,
     ClauseMeaning,
     Intention,
-    MatchRule,
     Meaning,
     Vocabulary,
 )
 from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
 
-__all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Tokens", "build_parser", "cached_parser"]
+__all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Memo", "Tokens", "build_parser", "cached_parser"]
 
 MAX_UTTERANCE = 1_000_000
 """The longest utterance (characters) :meth:`Engine.meaning` accepts."""
@@ -48,10 +46,9 @@ _WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+|[.!?;,]+(?=\s|$)")
 _PUNCT = frozenset(".!?;,")
 _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
 _FUZZY_MAX = 30
-_WINDOW_CHARS = 64  # characters scanned per kept token before the rest is left unread
+_WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
-_TEXT_MEMO_LIMIT = 4096  # MEANING(u) of the most recent texts, per thread
-_TEXT_MEMO_CHARS = 200  # longer texts are rarely said twice
+_DISTANCE_TABLE = 5_000  # concepts up to which is-a distances are tabled when built
 _NOTHING = "NOTHING"
 
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
@@ -70,6 +67,17 @@ _Reading = tuple[
     tuple[ClauseMeaning, ...],
 ]
 _TRAILING_RETRIES = 2
+_KEPT, _MARK, _STOP, _FILL, _UNKNOWN = range(5)
+_Word = tuple[int, str, str | None, str | None, bool, int]
+"""What one normalised word is: (kind, the word as kept (corrected), its category or marker
+concept, its concept, whether ``choose`` may pick another sense, 1 if it was corrected)."""
+_Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
+"""What one word found in the text becomes (see :meth:`Engine._pieces`)."""
+_unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
+_unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
+"""Per engine, a bounded memo of the words outside its vocabulary (misspellings corrected,
+unknown words): a pure function of the immutable vocabulary, kept beside the engine, never
+a memo of utterances; shared by threads (entries are only added whole, never changed)."""
 
 
 class _PassThrough(Lexer):
@@ -136,24 +144,50 @@ def cached_parser(grammar: str) -> Lark:
     return build_parser(grammar)
 
 
-class _Memos:
-    """One thread's bounded memo tables: derived data only, never shared between threads."""
+class Memo:
+    """Bounded memo tables of MEANING(u)'s derived data, owned by one caller.
 
-    __slots__ = ("readings", "resolved", "skeletons", "texts", "typos")
+    Category sequence → parse skeleton, clause → intention, token reading → MEANING without
+    its span: pure functions of an engine's immutable knowledge, so remembering them never
+    changes a result. Pass one to :meth:`Engine.meaning` to reuse that work across the
+    utterances of a session or an evaluation (a Conversation's meaning cache holds one). It
+    belongs to whoever made it — use one per thread — and each table keeps at most ``size``
+    entries (it is emptied when full). Used with another engine, it starts again empty.
+    """
 
-    def __init__(self) -> None:
-        self.typos: dict[str, str | None] = {}
-        self.texts: dict[str, Meaning] = {}  # least recently used first
+    __slots__ = ("_engine", "readings", "resolved", "size", "skeletons")
+
+    def __init__(self, size: int = _MEMO_LIMIT) -> None:
+        if size < 1:
+            raise ValueError("a memo holds at least one entry per table")
+        self.size = size
+        self._engine: Engine | None = None
         self.readings: dict[tuple[Any, ...], _Reading] = {}
         self.skeletons: dict[tuple[str, ...], tuple[tuple[Clause, ...], bool] | None] = {}
         self.resolved: dict[
             tuple[str, str | None, str | None, tuple[str, ...], bool], tuple[str | None, bool]
         ] = {}
 
+    def __len__(self) -> int:
+        return len(self.readings) + len(self.skeletons) + len(self.resolved)
 
-@dataclass(frozen=True)
-class Tokens:
-    """An utterance after normalisation: parallel per-token tuples plus word counts."""
+    def clear(self) -> None:
+        """Forget everything remembered."""
+        self.readings.clear()
+        self.skeletons.clear()
+        self.resolved.clear()
+
+    def of(self, engine: Engine) -> Memo:
+        """This memo, emptied first if it last served another engine."""
+        if self._engine is not engine:
+            self.clear()
+            self._engine = engine
+        return self
+
+
+class Tokens(NamedTuple):
+    """An utterance after normalisation: parallel per-token tuples plus word counts (an
+    immutable named tuple)."""
 
     words: tuple[str, ...]
     categories: tuple[str, ...]
@@ -169,10 +203,6 @@ class Tokens:
     corrected: int = 0
     truncated: bool = False
 
-
-_tokens = positional_constructor(Tokens)
-_clause = positional_constructor(ClauseMeaning)
-_meaning = positional_constructor(Meaning)  # the hot path of every utterance
 
 _Index = dict[tuple[str, str], tuple[tuple[int, ...], frozenset[tuple[str, ...]]]]
 
@@ -207,28 +237,6 @@ def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None
             if seq in keys:
                 return seq
     return None
-
-
-class _Collect:
-    """The growing token lists of one utterance (see :meth:`Engine._token`)."""
-
-    __slots__ = (
-        "ambiguous", "cats", "concepts", "corrected", "fillers", "last", "markers",
-        "spans", "unknown", "unknown_at", "words",
-    )  # fmt: skip
-
-    def __init__(self) -> None:
-        self.words: list[str] = []
-        self.cats: list[str] = []
-        self.concepts: list[str | None] = []
-        self.spans: list[tuple[int, int]] = []
-        self.ambiguous: list[int] = []
-        self.markers: list[tuple[int, str]] = []
-        self.unknown_at: list[int] = []
-        self.unknown = 0
-        self.fillers = 0
-        self.corrected = 0
-        self.last: str | None = None
 
 
 def _deletions(word: str) -> set[str]:
@@ -279,7 +287,13 @@ def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     return next(iter(found)) if len(found) == 1 else None
 
 
-_RuleTable = dict[str | None, tuple[tuple[MatchRule, str], ...]]
+_Rule = tuple[
+    frozenset[str] | None, str | None, str | None, str | None, bool | None, int, int, str, bool
+]
+"""A match rule compiled for scoring: (shapes, key, object, subject, negated, its fixed score
+— shape 50, negation 5 —, its intention's order (earlier is higher), the intention, whether it
+absorbs the negation)."""
+_RuleTable = dict[str | None, tuple[_Rule, ...]]
 
 
 def _rule_tables(
@@ -287,10 +301,14 @@ def _rule_tables(
 ) -> tuple[_RuleTable, _RuleTable, _RuleTable, _RuleTable]:
     """Each match rule indexed once, by the first of key, subject, object it names, else by
     each of its shapes (None: any shape): a clause looks up only what it could match."""
-    tables: tuple[dict[str | None, list[tuple[MatchRule, str]]], ...] = ({}, {}, {}, {})
-    for iid, intention in intentions.items():
+    tables: tuple[dict[str | None, list[_Rule]], ...] = ({}, {}, {}, {})
+    for order, (iid, intention) in enumerate(intentions.items()):
         for rule in intention.match:
-            item = (rule, iid)
+            fixed = (50 if rule.shape is not None else 0) + (5 if rule.negated is not None else 0)
+            item: _Rule = (
+                rule.shape, rule.key, rule.object, rule.subject, rule.negated, fixed, -order,
+                iid, bool(rule.negated),
+            )  # fmt: skip
             if rule.key is not None:
                 tables[0].setdefault(rule.key, []).append(item)
             elif rule.subject is not None:
@@ -385,50 +403,50 @@ class Engine:
         self._choose = dict(vocabulary.choose)
         self._concepts = concepts
         self.intentions = dict(intentions)
-        self._order = {iid: n for n, iid in enumerate(intentions)}
         self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
         relevance = vocabulary.relevance
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
-        self._local = threading.local()  # the memo tables, one set per thread
+        # every vocabulary word, marker and filler → what it is (the vocabulary is immutable)
+        self._lexicon: dict[str, _Word] = {
+            word: self._describe(word)
+            for word in (*self._entries, *self._markers, *self._fillers)
+            if word
+        }
+        # is-a distances of every concept, when that stays small (the hierarchy's depth times
+        # its size); else computed per clause
+        self._distance = (
+            {c: _distances(concepts, c) for c in concepts.concepts}
+            if len(concepts.concepts) <= _DISTANCE_TABLE
+            else None
+        )
+        # every word of the vocabulary as found in a text → its pieces (see _pieces)
+        self._raw_words: dict[str, _Raw] = {
+            word: self._pieces(word)
+            for word in (*self._entries, *self._markers, *self._fillers, *self._single_rewrites)
+            if word and " " not in word
+        }
+        # words a prefix must leave unread so that nothing read depends on the cut
+        self._margin = (
+            1
+            + max((len(k.split()) for k in (*vocabulary.words, *vocabulary.markers)), default=1)
+            + max((len(k.split()) + len(v) for k, v in vocabulary.rewrites.items()), default=0)
+        )
 
     def clear_memos(self) -> None:
-        """Empty this thread's memo tables (parse skeletons, clause intentions, readings).
-
-        They hold only derived data and are bounded; clearing frees their memory or lets a
-        benchmark measure utterances the engine has not seen.
+        """Forget the words outside the vocabulary described so far (the only memo kept
+        beside the engine, see :data:`_unknown_words`): frees its memory, or lets a benchmark
+        measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
-        memos = self._memos()
-        memos.readings.clear()
-        memos.skeletons.clear()
-        memos.resolved.clear()
-        memos.texts.clear()
-        memos.typos.clear()
-
-    def _memos(self) -> _Memos:
-        """This thread's memo tables (made on the thread's first utterance)."""
-        try:
-            found: _Memos = self._local.memos
-        except AttributeError:
-            found = self._local.memos = _Memos()
-        return found
+        _unknown_words.pop(self, None)
+        _unknown_raw.pop(self, None)
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
-        self, words: list[str], starts: list[int], ends: list[int], apostrophe: bool
+        self, ws: list[str], st: list[int], en: list[int]
     ) -> tuple[list[str], list[int], list[int]]:
-        """Expand contractions (single-word rewrites, suffixes), then multi-word rewrites.
-
-        ``apostrophe``: whether any word holds one (the suffix rules only apply then)."""
-        single = self._single_rewrites
-        ws: list[str] = []
-        st: list[int] = []
-        en: list[int] = []
-        if not apostrophe and single.keys().isdisjoint(words):
-            ws, st, en = words, starts, ends
-        else:
-            self._expand(words, starts, ends, ws, st, en)
+        """Multi-word rewrites ("kind of" → ...), after the single-word ones (:meth:`_raw`)."""
         index = self._rewrite_index
         if (
             not index
@@ -457,90 +475,116 @@ class Engine:
             i += 1
         return out_w, out_s, out_e
 
-    def _expand(
-        self,
-        words: list[str],
-        starts: list[int],
-        ends: list[int],
-        ws: list[str],
-        st: list[int],
-        en: list[int],
-    ) -> None:
-        """Single-word rewrites and suffix rules ("don't" → "do not"), into ws/st/en."""
-        single = self._single_rewrites
-        for word, start, end in zip(words, starts, ends, strict=True):
-            replaced = single.get(word)
-            if replaced is None and "'" in word:
-                for suffix, tail in self._suffixes:
-                    if word.endswith(suffix) and len(word) > len(suffix):
-                        replaced = (word[: -len(suffix)], *tail)
-                        break
-                else:
-                    replaced = (word.replace("'", ""),)
-            if replaced is None:
-                ws.append(word)
-                st.append(start)
-                en.append(end)
+    def _expand(self, word: str) -> tuple[str, ...] | None:
+        """A single-word rewrite or suffix rule of ``word`` ("don't" → "do not"), if any."""
+        if not (self._rewrites or self._suffixes):
+            return None
+        replaced = self._single_rewrites.get(word)
+        if replaced is None and "'" in word:
+            for suffix, tail in self._suffixes:
+                if word.endswith(suffix) and len(word) > len(suffix):
+                    return (word[: -len(suffix)], *tail)
+            return (word.replace("'", ""),)
+        return replaced
+
+    def _pieces(self, found: str) -> _Raw:
+        """What one word the pattern found (lower case) becomes: its pieces, each with its
+        span within it (-1: the word's end), or None when it stays whole; and how many words
+        it counts as. ``mm-hm`` stays one word when the vocabulary knows it, else it splits at
+        hyphens; ’ is '; contractions expand."""
+        if "-" in found and found not in self._entries and found not in self._markers:
+            parts: list[tuple[str, int, int]] = []
+            at = 0
+            for part in found.split("-"):
+                parts.append((part, at, at + len(part)))
+                at += len(part) + 1
+        else:
+            parts = [(found, 0, -1)]
+        out: list[tuple[str, int, int]] = []
+        count = 0
+        for part, start, end in parts:
+            word = part.replace("’", "'")
+            count += word[0] not in _PUNCT
+            out.extend((piece, start, end) for piece in self._expand(word) or (word,))
+        return (None if out == [(found, 0, -1)] else tuple(out)), count
+
+    def _raw(self, text: str) -> tuple[list[str], list[int], list[int], int]:
+        """Words (lower case, hyphens split, contractions expanded) with their character
+        spans, and how many words the text has."""
+        lowered = text.lower()
+        changed = len(lowered) != len(text)  # lower() changed lengths: match the original
+        known = self._raw_words
+        memo = None
+        words: list[str] = []
+        starts: list[int] = []
+        ends: list[int] = []
+        total = 0
+        for match in _WORD.finditer(text if changed else lowered):
+            found = match.group().lower() if changed else match.group()
+            described = known.get(found)
+            if described is None:
+                if memo is None:
+                    memo = _unknown_raw.get(self)
+                    if memo is None:
+                        memo = _unknown_raw.setdefault(self, {})
+                described = memo.get(found)
+                if described is None:
+                    if len(memo) >= _MEMO_LIMIT:
+                        memo.clear()
+                    described = memo[found] = self._pieces(found)
+            pieces, count = described
+            total += count
+            if pieces is None:
+                words.append(found)
+                starts.append(match.start())
+                ends.append(match.end())
                 continue
-            for part in replaced:
-                ws.append(part)
-                st.append(start)
-                en.append(end)
+            at = match.start()
+            for piece, start, end in pieces:
+                words.append(piece)
+                starts.append(at + start)
+                ends.append(match.end() if end < 0 else at + end)
+        return words, starts, ends, total
 
     def tokenize(self, text: str) -> Tokens:
         """Normalise ``text``: case, contractions, fillers, markers, repeats, multi-word entries.
 
-        Only a window of the text long enough for the kept tokens is read when that fills
-        them; the rest is left unread (``truncated``), so the cost does not grow with it.
+        Reading stops at the kept tokens: a prefix of the text (a few characters per kept
+        token, growing fourfold while it does not fill them) is read, and the rest is left
+        unread (``truncated``; the word counts then cover the part read), so the cost does
+        not grow with the text's length.
         """
-        window = self.vocabulary.max_tokens * _WINDOW_CHARS
-        if len(text) > window:
+        limit = self.vocabulary.max_tokens
+        window = limit * _WINDOW_CHARS
+        while len(text) > window:
             cut = text.rfind(" ", 0, window)
-            tokens = self._tokenize(text[: cut if cut > 0 else window])
-            if len(tokens.words) >= self.vocabulary.max_tokens:
-                return dataclasses.replace(tokens, truncated=True)
+            # enough of the prefix is left unread that no multi-word entry crosses the cut
+            tokens = self._tokenize(text[: cut if cut > 0 else window], self._margin)
+            if len(tokens.words) >= limit and tokens.truncated:
+                return tokens
+            window *= 4
         return self._tokenize(text)
 
-    def _raw(self, text: str) -> tuple[list[str], list[int], list[int]]:
-        """Words (lower case) with their character spans; hyphenated unknowns split."""
-        lowered = text.lower()
-        if len(lowered) != len(text):  # lower() changed lengths: find words in the original
-            found = [(m.group().lower(), m.start(), m.end()) for m in _WORD.finditer(text)]
-        else:
-            found = [(m.group(), m.start(), m.end()) for m in _WORD.finditer(lowered)]
-        if "-" in text:
-            found = self._split_hyphens(found)
-        words = [w for w, _, _ in found]
-        if "’" in text:
-            words = [w.replace("’", "'") for w in words]
-        return words, [s for _, s, _ in found], [e for _, _, e in found]
-
-    def _split_hyphens(self, found: list[tuple[str, int, int]]) -> list[tuple[str, int, int]]:
-        """``mm-hm`` stays one word when the vocabulary knows it, else splits at hyphens."""
-        out: list[tuple[str, int, int]] = []
-        known = self._entries
-        for word, start, end in found:
-            if "-" not in word or word in known or word in self._markers:
-                out.append((word, start, end))
-                continue
-            at = start
-            for part in word.split("-"):
-                out.append((part, at, at + len(part)))
-                at += len(part) + 1
-        return out
-
-    def _tokenize(self, text: str) -> Tokens:
-        raw_w, raw_s, raw_e = self._raw(text)
-        total = sum(1 for w in raw_w if w[0] not in _PUNCT)
-        if self._rewrites or self._suffixes:
-            apostrophe = "'" in text or "’" in text
-            raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e, apostrophe)
-        out = _Collect()
-        limit = self.vocabulary.max_tokens
+    def _tokenize(self, text: str, margin: int = 0) -> Tokens:
+        """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
+        raw_w, raw_s, raw_e, total = self._raw(text)
+        raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
+        lexicon = self._lexicon
         index = self._word_index
+        negators = self.negators
+        limit = self.vocabulary.max_tokens
+        words: list[str] = []
+        cats: list[str] = []
+        concepts: list[str | None] = []
+        spans: list[tuple[int, int]] = []
+        ambiguous: list[int] = []
+        markers: list[tuple[int, str]] = []
+        unknown_at: list[int] = []
+        fillers = corrected = 0
+        last: str | None = None
         n = len(raw_w)
         i = 0
-        while i < n and len(out.words) < limit:
+        while i < n and len(words) < limit:
             word = raw_w[i]
             start = raw_s[i]
             if (
@@ -552,79 +596,82 @@ class Engine:
                 i += len(hit)
             else:
                 i += 1
-            self._token(out, word, start, raw_e[i - 1])
-        if out.ambiguous:
-            dropped = self._disambiguate(
-                out.words, out.cats, out.concepts, out.spans, out.ambiguous
-            )
+            kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
+            corrected += fixed
+            if kind == _KEPT:
+                if word == last and category not in negators:
+                    continue  # a repeated word ("yes yes", "I I am"), but "not not" is two
+                last = word
+                if choice:
+                    ambiguous.append(len(words))
+                words.append(word)
+                cats.append(category)  # type: ignore[arg-type]
+                concepts.append(concept)
+                spans.append((start, raw_e[i - 1]))
+            elif kind == _MARK:
+                markers.append((len(words), category))  # type: ignore[arg-type]
+            elif kind == _STOP:
+                if category is not None:
+                    markers.append((len(words), category))
+                last = None
+            elif kind == _FILL:
+                fillers += 1
+            else:
+                unknown_at.append(len(words))
+        if ambiguous:
+            dropped = self._disambiguate(words, cats, concepts, spans, ambiguous)
             for at in dropped:  # keep markers and unknown words before the same token
-                out.markers = [(p - (p > at), c) for p, c in out.markers]
-                out.unknown_at = [p - (p > at) for p in out.unknown_at]
-        return _tokens(
-            tuple(out.words),
-            tuple(out.cats),
-            tuple(out.concepts),
-            tuple(out.spans),
-            total,
-            out.unknown,
-            out.fillers,
-            tuple(out.markers),
-            tuple(out.unknown_at),
-            out.corrected,
-            i < n,
-        )
+                markers = [(p - (p > at), c) for p, c in markers]
+                unknown_at = [p - (p > at) for p in unknown_at]
+        return Tokens(
+            tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
+            fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
+        )  # fmt: skip
 
-    def _token(self, out: _Collect, word: str, start: int, end: int) -> None:
-        """Classify one normalised word: grammar token, marker, filler, unknown or typo."""
+    def _describe(self, word: str) -> _Word:
+        """What one normalised word is: punctuation (its stop marker), a kept grammar token,
+        a marker, a filler or unknown, after correcting a misspelling."""
         if word[0] in _PUNCT:
-            stop = self._markers.get(word[-1])
-            if stop is not None:
-                out.markers.append((len(out.words), stop))
-            out.last = None
-            return
+            return (_STOP, word, self._markers.get(word[-1]), None, False, 0)
         entry = self._entries.get(word)
+        fixed = 0
         if entry is None:
             marker = self._markers.get(word)
             if marker is None and word not in self._fillers:
-                fixed = self._correct(word)
-                if fixed is not None:
-                    out.corrected += 1
-                    word = fixed
+                found = self._correct(word)
+                if found is not None:
+                    fixed = 1
+                    word = found
                     entry = self._entries.get(word)
                     marker = self._markers.get(word)
             if entry is None:
                 if marker is not None:
-                    out.markers.append((len(out.words), marker))
-                elif word in self._fillers:
-                    out.fillers += 1
-                else:
-                    out.unknown += 1
-                    out.unknown_at.append(len(out.words))
-                return
+                    return (_MARK, word, marker, None, False, fixed)
+                if word in self._fillers:
+                    return (_FILL, word, None, None, False, fixed)
+                return (_UNKNOWN, word, None, None, False, fixed)
         category, concept, choice = entry
-        if word == out.last and category not in self.negators:
-            return  # a repeated word ("yes yes", "I I am"), but "not not" is two negations
-        out.last = word
-        if choice:
-            out.ambiguous.append(len(out.words))
-        out.words.append(word)
-        out.cats.append(category)
-        out.concepts.append(concept)
-        out.spans.append((start, end))
+        return (_KEPT, word, category, concept, choice, fixed)
+
+    def _lookup(self, word: str) -> _Word:
+        """:meth:`_describe` for a word outside the vocabulary, through the bounded memo of
+        such words this engine shares with every caller (see :data:`_unknown_words`)."""
+        memo = _unknown_words.get(self)
+        if memo is None:
+            memo = _unknown_words.setdefault(self, {})
+        found = memo.get(word)
+        if found is None:
+            found = self._describe(word)
+            if len(memo) >= _MEMO_LIMIT:
+                memo.clear()
+            memo[word] = found
+        return found
 
     def _correct(self, word: str) -> str | None:
         """The one vocabulary word ``word`` is a misspelling of (edit distance 1), if any."""
         if not _FUZZY_MIN <= len(word) <= _FUZZY_MAX or not word.isalpha():
             return None  # short words stay unknown, and no vocabulary word is that long
-        memo = self._memos().typos
-        found = memo.get(word, memo)
-        if found is not memo:
-            return found  # type: ignore[return-value]
-        result = _nearest(word, self._typo_index)
-        if len(memo) >= _MEMO_LIMIT:
-            memo.clear()
-        memo[word] = result
-        return result
+        return _nearest(word, self._typo_index)
 
     def _disambiguate(
         self,
@@ -661,105 +708,114 @@ class Engine:
         return drop[::-1]
 
     # -- parsing -------------------------------------------------------------------------------
-    def skeleton(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
-        """The clauses of a category sequence and whether tokens had to be skipped (memoised)."""
-        memo = self._memos().skeletons
-        found = memo.get(categories, memo)
-        if found is not memo:
+    def skeleton(
+        self, categories: tuple[str, ...], memo: Memo | None = None
+    ) -> tuple[tuple[Clause, ...], bool] | None:
+        """The clauses of a category sequence and whether tokens had to be skipped."""
+        if memo is None:
+            return self._parse(categories)
+        table = memo.skeletons
+        found = table.get(categories, table)
+        if found is not table:
             return found  # type: ignore[return-value]
         result = self._parse(categories)
-        if len(memo) >= _MEMO_LIMIT:
-            memo.clear()
-        memo[categories] = result
+        if len(table) >= memo.size:
+            table.clear()
+        table[categories] = result
         return result
 
     def _parse(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
-        """Parse with Lark's LALR tables; on failure skip unexpected tokens, then retry
-        without up to two unfinished tokens at the end; None when nothing parses."""
-        table = self._table
-        try:
-            clauses, _ = table.parse(categories)
-            return tuple(clauses), False
-        except ValueError:
-            pass
-        for drop in range(_TRAILING_RETRIES + 1):
-            if drop >= len(categories):
-                break
-            try:
-                clauses, _ = table.parse(categories[: len(categories) - drop], skip=True)
-                return tuple(clauses), True
-            except ValueError:
-                continue
-        return None
+        """Parse with Lark's LALR tables in one pass: skip unexpected tokens and, when the end
+        is unexpected, resume from the stack before each of the last two tokens (as if the
+        text ended there); whether any token was left out; None when nothing parses."""
+        found = self._table.recover(categories, _TRAILING_RETRIES)
+        if found is None:
+            return None
+        return tuple(found[0]), found[1]
 
     # -- intentions ----------------------------------------------------------------------------
     def resolve(
-        self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
+        self,
+        shape: str,
+        key: str | None,
+        subj: str | None,
+        objs: tuple[str, ...],
+        negated: bool,
+        memo: Memo | None = None,
     ) -> tuple[str | None, bool]:
         """The intention for a clause and whether it absorbs the clause's negation."""
+        if memo is None:
+            return self._best(shape, key, subj, objs, negated)
         memo_key = (shape, key, subj, objs, negated)
-        memo = self._memos().resolved
-        found = memo.get(memo_key)
+        table = memo.resolved
+        found = table.get(memo_key)
         if found is not None:
             return found
         result = self._best(shape, key, subj, objs, negated)
-        if len(memo) >= _MEMO_LIMIT:
-            memo.clear()
-        memo[memo_key] = result
+        if len(table) >= memo.size:
+            table.clear()
+        table[memo_key] = result
         return result
+
+    def _distances(self, concept: str) -> dict[str, int]:
+        """Each ancestor of ``concept`` and its is-a distance (precomputed when the hierarchy
+        is small; never change the dict returned)."""
+        if self._distance is not None:
+            found = self._distance.get(concept)
+            if found is not None:
+                return found
+        return _distances(self._concepts, concept)
 
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
         """Score every applicable rule: key 100, subject 105, object 60, shape 50, negation 5
         (minus is-a distances and the object's position); the best wins, the earlier on a tie."""
-        key_dist = _distances(self._concepts, key) if key is not None else {}
-        subj_dist = _distances(self._concepts, subj) if subj is not None else {}
-        obj_dists = [_distances(self._concepts, o) or {o: 0} for o in objs]
+        key_dist = self._distances(key) if key is not None else {}
+        subj_dist = self._distances(subj) if subj is not None else {}
+        obj_dists = [self._distances(o) or {o: 0} for o in objs]
         best: tuple[int, int, str, bool] | None = None
-        empty: tuple[tuple[MatchRule, str], ...] = ()
+        empty: tuple[_Rule, ...] = ()
         pools = [self._by_key.get(anc, empty) for anc in key_dist]
         pools.extend(self._by_subject.get(anc, empty) for anc in subj_dist)
         pools.extend(self._by_object.get(anc, empty) for d in obj_dists for anc in d)
         pools.append(self._by_shape.get(shape, empty))
         pools.append(self._by_shape.get(None, empty))
         for pool in pools:
-            for rule, iid in pool:
-                if rule.shape is not None and shape not in rule.shape:
+            for shapes, r_key, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
+                if shapes is not None and shape not in shapes:
                     continue
-                if rule.negated is not None and rule.negated != negated:
+                if r_neg is not None and r_neg != negated:
                     continue
-                score = 0
-                if rule.key is not None:
-                    score += 100 - key_dist[rule.key]
-                if rule.object is not None:
-                    found = [
-                        d[rule.object] + position
-                        for position, d in enumerate(obj_dists)
-                        if rule.object in d
-                    ]
-                    if not found:
+                score = fixed
+                if r_key is not None:
+                    score += 100 - key_dist[r_key]
+                if r_obj is not None:
+                    low = -1  # the nearest object's is-a distance plus its position
+                    for position, dist in enumerate(obj_dists):
+                        found = dist.get(r_obj)
+                        if found is not None and (low < 0 or found + position < low):
+                            low = found + position
+                    if low < 0:
                         continue
-                    score += 60 - min(found)
-                if rule.subject is not None:
-                    distance = subj_dist.get(rule.subject)
+                    score += 60 - low
+                if r_subj is not None:
+                    distance = subj_dist.get(r_subj)
                     if distance is None:
                         continue
                     score += 105 - distance
-                if rule.shape is not None:
-                    score += 50
-                if rule.negated is not None:
-                    score += 5
-                order = -self._order[iid]
-                if best is None or (score, order) > (best[0], best[1]):
-                    best = (score, order, iid, bool(rule.negated))
+                if best is None or score > best[0] or (score == best[0] and order > best[1]):
+                    best = (score, order, iid, absorbs)
         if best is None:
             return None, False
         return best[2], best[3]
 
     # -- MEANING(u) ----------------------------------------------------------------------------
-    def meaning(self, utterance: str) -> Meaning:
-        """MEANING(u) for one utterance; never raises for a string within the size limit."""
+    def meaning(self, utterance: str, memo: Memo | None = None) -> Meaning:
+        """MEANING(u) for one utterance; never raises for a string within the size limit.
+
+        ``memo`` (the caller's) remembers derived data across calls; the result is the same
+        with or without it."""
         if not isinstance(utterance, str):
             raise InputError(f"an utterance is a string, not {type(utterance).__name__}")
         if len(utterance) > MAX_UTTERANCE:
@@ -767,33 +823,25 @@ class Engine:
                 f"utterance of {len(utterance):,} characters is longer than the limit of "
                 f"{MAX_UTTERANCE:,}"
             )
-        texts = self._memos().texts
-        known = texts.pop(utterance, None)
-        if known is not None:  # "yes" is said a lot: a bounded LRU by text
-            texts[utterance] = known
-            return known
-        found = self._meaning_of(utterance)
-        if len(utterance) <= _TEXT_MEMO_CHARS:
-            if len(texts) >= _TEXT_MEMO_LIMIT:
-                del texts[next(iter(texts))]
-            texts[utterance] = found
-        return found
+        return self._meaning_of(utterance, None if memo is None else memo.of(self))
 
-    def _meaning_of(self, utterance: str) -> Meaning:
+    def _meaning_of(self, utterance: str, memo: Memo | None) -> Meaning:
         tokens = self.tokenize(utterance)
         if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
             if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
                 return Meaning((_NOTHING, None), None, False, 1.0, None, language=self.language)
-            return _meaning(
+            return Meaning(
                 (None, None), None, False, 0.0, None, None, None, None, None,
                 self.language, False, (), tokens.unknown, tokens.total, tokens.corrected,
             )  # fmt: skip
+        if memo is None:
+            return self._finish(tokens, self._read(tokens, None))
         memo_key = (tokens.categories, tokens.concepts, tokens.markers, tokens.unknown_at)
-        readings = self._memos().readings
+        readings = memo.readings
         reading = readings.get(memo_key)
         if reading is None:
-            reading = self._read(tokens)
-            if len(readings) >= _MEMO_LIMIT:
+            reading = self._read(tokens, memo)
+            if len(readings) >= memo.size:
                 readings.clear()
             readings[memo_key] = reading
         return self._finish(tokens, reading)
@@ -806,7 +854,7 @@ class Engine:
             factor *= 0.5  # an unread remainder lowers confidence
         spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
-        return _meaning(
+        return Meaning(
             pair,
             iid,
             negated,
@@ -826,6 +874,8 @@ class Engine:
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
         """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
+        if not tokens.markers:
+            return [(0, len(tokens.categories), False, ())] if tokens.categories else []
         bounds: list[tuple[int, int, bool, tuple[tuple[int, str], ...]]] = []
         start = 0
         contrast = False
@@ -839,7 +889,7 @@ class Engine:
         bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
         return [b for b in bounds if b[1] > b[0] or b[3]]
 
-    def _read(self, tokens: Tokens) -> _Reading:
+    def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
@@ -848,7 +898,7 @@ class Engine:
                 alone = tuple(c for _, c in markers)
                 found.append((("", None, None, (), 0, -1, -1), number, contrast, alone, hi))
                 continue
-            parsed = self.skeleton(tokens.categories[lo:hi])
+            parsed = self.skeleton(tokens.categories[lo:hi], memo)
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
@@ -858,7 +908,7 @@ class Engine:
                     factor = min(factor, 0.75)
                     clauses += self._leftovers(tokens, clauses, lo, hi)
             found.extend((c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses)
-        return self._interpret(tokens, found, factor)
+        return self._interpret(tokens, found, factor, memo)
 
     def _leftovers(
         self, tokens: Tokens, clauses: tuple[Clause, ...], lo: int, hi: int
@@ -884,12 +934,12 @@ class Engine:
         return tuple(out)
 
     def _marker_clause(
-        self, markers: tuple[str, ...], segment: int, contrast: bool
+        self, markers: tuple[str, ...], segment: int, contrast: bool, memo: Memo | None
     ) -> tuple[ClauseMeaning, Intention | None, bool]:
         """A part of the answer with markers only ("a little", "definitely")."""
-        iid, _ = self.resolve("bare", markers[0], None, (), False)
+        iid, _ = self.resolve("bare", markers[0], None, (), False, memo)
         found = self.intentions[iid] if iid is not None else None
-        clause = _clause(
+        clause = ClauseMeaning(
             (markers[0], None), iid, False, markers, segment, contrast, False, (-1, -1),
             found.weight if found else 0, found.reply if found else None, None, markers,
         )  # fmt: skip
@@ -899,12 +949,13 @@ class Engine:
         self,
         tokens: Tokens,
         item: tuple[Clause, int, bool, tuple[str, ...], int],
+        memo: Memo | None,
     ) -> tuple[ClauseMeaning, Intention | None, bool]:
         """One clause's intention, concept pair and what stands beside it."""
         (shape, key_at, subj_at, obj_at, neg, lo, hi), segment, contrast, markers, end = item
         concepts = tokens.concepts
         if lo < 0:  # a segment of markers only: its first marker is its meaning
-            return self._marker_clause(markers, segment, contrast)
+            return self._marker_clause(markers, segment, contrast, memo)
         key = concepts[key_at] if key_at is not None else None
         # the subject: "he"/"his" (the first word's concept), else the noun of "my X"
         subj = concepts[lo]
@@ -913,7 +964,7 @@ class Engine:
         objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
         negated = neg % 2 == 1
         iid, absorbed = self.resolve(
-            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated
+            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
         )
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
@@ -927,7 +978,7 @@ class Engine:
         unfinished = shape in self._incomplete and (
             hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
-        clause = _clause(
+        clause = ClauseMeaning(
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
             unfinished, (lo, hi), intention.weight if intention else 0,
             intention.reply if intention else None, subj, markers,
@@ -939,12 +990,13 @@ class Engine:
         tokens: Tokens,
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]],
         factor: float,
+        memo: Memo | None,
     ) -> _Reading:
         """The clauses' meanings, and the main reading: the heaviest intention, later on a tie."""
         clauses: list[ClauseMeaning] = []
         best: tuple[int, Intention, ClauseMeaning, Clause] | None = None
         for item in found:
-            clause, intention, _ = self._clause_meaning(tokens, item)
+            clause, intention, _ = self._clause_meaning(tokens, item, memo)
             clauses.append(clause)
             if intention is not None and (best is None or intention.weight >= best[0]):
                 best = (intention.weight, intention, clause, item[0])
@@ -992,6 +1044,8 @@ def _attached(
 ) -> tuple[str, ...]:
     """The markers standing in ``clause``: inside its span, else right after its end when no
     clause starts there ("I was cold yesterday")."""
+    if not markers:
+        return ()
     lo, hi = clause[5], clause[6]
     starts = {c[5] for c in clauses}
     return tuple(
