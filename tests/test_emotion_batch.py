@@ -415,3 +415,20 @@ def test_a_refused_value_leaves_a_batch_as_it_was(
         batch.step(features)
     after = (batch.friend, batch.level, batch.held)
     assert all(np.array_equal(a, b) for a, b in zip(before, after, strict=True))
+
+
+@pytest.mark.parametrize("n", [40, COUNT_FROM + 3])
+def test_shared_thresholds_unlike_on_each_side(spec: EmotionModelSpec, n: int) -> None:
+    """One set of friend thresholds and another of foe thresholds for every agent."""
+    friend, foe = [0.5, 0.6, 0.95], [0.52, 0.7, 0.75]
+    batch = EmotionBatch(spec, n, friend_thresholds=friend, foe_thresholds=foe)
+    robots = [EmotionModel(_with_thresholds(spec, friend, foe)) for _ in range(n)]
+    rng = np.random.default_rng(n)
+    for _ in range(60):
+        features = _features(rng, n)
+        out = batch.step(features)
+        records = [{k: v[i].item() for k, v in features.items()} for i in range(n)]
+        expected = [robot.step(record) for robot, record in zip(robots, records, strict=True)]
+        assert out.target.tolist() == [e.target for e in expected]
+        assert out.level.tolist() == [e.level for e in expected]
+        assert out.friend.tolist() == [e.friend for e in expected]

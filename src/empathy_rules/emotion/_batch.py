@@ -377,8 +377,9 @@ class EmotionBatch:
         ):
             return None
         friend, foe = self._tables
-        return (table.index, friend.take, foe.take, self._friend_edges.searchsorted,
-                self._foe_edges.searchsorted)  # fmt: skip
+        same = np.array_equal(self._friend_edges, self._foe_edges)
+        downs = None if same else self._foe_edges.searchsorted
+        return (table.index, friend.take, foe.take, self._friend_edges.searchsorted, downs)
 
     def _fast_step(self, features: Mapping[str, object]) -> BatchExpression:
         """:meth:`_vector_step` for the usual batch (see :meth:`_fast_plan`) in as few numpy
@@ -399,8 +400,12 @@ class EmotionBatch:
         state = self._s + f
         state /= _add(state, axis=0)  # (friend + foe) + absorbed, as the scalar
         friend, foe, absorbed = state
-        target = ups(friend)
-        target -= downs(foe)  # at most one side passes (see _target)
+        if downs is None:  # friend and foe share their thresholds: one search for both
+            passed = ups(state[:2])
+            target = passed[0] - passed[1]  # at most one side passes (see _target)
+        else:
+            target = ups(friend)
+            target -= downs(foe)
         is_absorbed = absorbed > spec.absorbed.active_above
         ready = self._due <= step
         if _any(is_absorbed):
