@@ -588,3 +588,45 @@ def test_kinds_of_music_answer_the_music_question(
     kb: KnowledgeBase, text: str, expected: str
 ) -> None:
     assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "it's getting colder", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's warmer today", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it's cooler now", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "I'm getting sleepier", "AFFIRMATIVE"),
+    ],
+)
+def test_comparatives_of_states(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/SHAKE-HANDS/ARM", "here's my hand", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "give me your hand then", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "let's be friends", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "I'm not shaking hands with a robot", "NEGATIVE"),
+    ],
+)
+def test_offering_a_hand_and_declining_to_shake(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("I don't nap", "NEGATIVE"),
+        ("I never nap in the day", "NEGATIVE"),
+        ("I could nod off", "AFFIRMATIVE"),
+        ("I can't keep my eyes open", "AFFIRMATIVE"),
+        ("I'd like a nap", "AFFIRMATIVE"),
+    ],
+)
+def test_napping_answers_the_nap_question(kb: KnowledgeBase, text: str, expected: str) -> None:
+    assert _answer(kb, "QUESTION/SLEEPY", text)[0] == expected

@@ -421,7 +421,9 @@ words:
                  "poor thing", "you poor thing", "here you are then", "give it here",
                  "pleased to meet you", "nice to meet you", "i do not mind at all",
                  "let us do it", "why not let us",
-                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear"]
+                 "poor you", "you poor love", "poor love", "poor dear", "you poor dear",
+                 "give me your hand", "give me your arm", "give me your feet",
+                 "give me your paw", "give them here", "be friends", "let us be friends"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -456,7 +458,8 @@ words:
             "good idea", "fair enough", "i agree", "me too", "same here", precisely]
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish]
-    OFFER: ["here you go", "here you are", "there you go", "here it is"]
+    OFFER: ["here you go", "here you are", "there you go", "here it is",
+            "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
     # common words of other languages one edit from an English word ("bitte" / "bitter"):
     # known, so spelling correction does not turn them into English; they mean nothing here
@@ -499,26 +502,32 @@ words:
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
-           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly]
+           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
+           colder, chillier, cooler]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
-          "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna"]
-    WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm"]
+          "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
+          hotter]
+    WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
-            fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out"]
+            fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
+            tireder, wearier]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
              "full of energy", "full of beans", "fit as a fiddle"]
     EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
-             "tummy is rumbling", "stomach is rumbling"]
+             "tummy is rumbling", "stomach is rumbling", hungrier]
     FULL: [full, stuffed, "full up", satisfied,
            "lost my appetite", "off my food", "gone off my food", "no appetite"]
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
-             "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy"]
+             "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
+             sleepier,
+             "can not keep my eyes open", "eyes are closing", "nod off", nodding,
+             "dropping off", "drop off"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me"]
@@ -537,7 +546,7 @@ words:
             chuffed, overjoyed]
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
           "in a bad mood", crying, tearful]
-    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself"]
+    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
     BORED: [bored, boring, dull, "nothing to do", "fed up"]
     WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
@@ -657,7 +666,8 @@ words:
             cuddle, hug, squeeze, "hug me",
             touches, holds, rubs, tickles, cuddles, hugs, squeezes]
     STROKE: [stroke, stroking, stroked, pat, patting, caress, strokes, pats]
-    SHAKE-HANDS: ["shake hands", shake, "shake your hand", shakes]
+    SHAKE-HANDS: ["shake hands", shake, "shake your hand", shakes,
+                  shaking, "shaking hands", shook, "shook hands"]
     GIVE: [give, gave, giving, bring, brought, gives, brings]
     COME: [come, came, coming, visit, visited, visiting, "came over", "came round", "popped in",
            "dropped by", comes, visits]
@@ -671,7 +681,8 @@ words:
           "had something to eat", "had a bite", "already eaten", "eaten already",
           "not long eaten", "had a sandwich", "had my meal", "had a meal"]
     DRINK: [drink, drank, drinking, drinks]
-    SLEEP: [sleep, slept, sleeping, nap, napping, dozed, "fell asleep", asleep, sleeps, naps]
+    SLEEP: [sleep, slept, sleeping, dozed, "fell asleep", asleep, sleeps]
+    NEED-REST: [nap, naps, napping, "have a nap", "take a nap", "have a lie down"]
     GO: [go, went, gone, goes, leave, left, "go out", travel, travels]
     WALK: [walk, walked, walking, stroll, strolled, "went for a walk", walks]
     SING: [sing, sang, singing, hum, sings, hums]
