@@ -33,6 +33,7 @@ from empathy_rules.knowledge._document import Document
 from empathy_rules.knowledge._header import to_document
 from empathy_rules.knowledge._kb import CompiledRuleSet, SectionTable
 from empathy_rules.knowledge._kinds import Kind, KindRegistry
+from empathy_rules.knowledge._merge import EntryMerger
 from empathy_rules.knowledge._ruleset import DEFAULT_NAME, Layer, discover, display_path
 from empathy_rules.knowledge._yaml import LoadLimits, parse_yaml, read_text
 from empathy_rules.knowledge.resources import bundled
@@ -65,11 +66,15 @@ def _document(
     limits: LoadLimits,
     kinds: KindRegistry,
     diagnostics: list[Diagnostic],
+    merger: EntryMerger,
     *,
     verify: bool,
 ) -> Document | None:
     raw, problems = parse_yaml(text, display, limits)
     diagnostics.extend(problems)
+    if raw is None:
+        return None
+    raw = merger.apply(raw, diagnostics)  # `override: merge` entries, before the schema check
     if raw is None:
         return None
     document, problems = to_document(raw, kinds, validate=verify)
@@ -182,16 +187,18 @@ def _documents(
     *,
     verify: bool,
 ) -> list[list[Document]]:
-    """Parse every file (with every check when ``verify``)."""
-    return [
-        [
-            d
+    """Parse every file (with every check when ``verify``), layer by layer: ``override:
+    merge`` entries merge with the layers below them."""
+    merger = EntryMerger()
+    documents: list[list[Document]] = []
+    for layer_texts in texts:
+        parsed = (
+            _document(display, text, limits, kinds, diagnostics, merger, verify=verify)
             for display, text in layer_texts
-            if (d := _document(display, text, limits, kinds, diagnostics, verify=verify))
-            is not None
-        ]
-        for layer_texts in texts
-    ]
+        )
+        documents.append([d for d in parsed if d is not None])
+        merger.next_layer()
+    return documents
 
 
 @dataclass(frozen=True)
