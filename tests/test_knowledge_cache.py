@@ -235,3 +235,19 @@ def test_no_compile_is_kept_when_the_cache_is_off(
     write_compiled("0" * 64, {"x": 1})
     assert read_compiled("0" * 64) is None
     assert "EXTRA-A" in er.load(root).concepts
+
+
+def test_a_kept_compile_keeps_merged_overrides(
+    write_rule_set: WriteRuleSet, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    cache = tmp_path / "cache"
+    monkeypatch.setenv("EMPATHY_RULES_CACHE", str(cache))
+    merged = (
+        "kind: emotion-model\nversion: 1\nmodels:\n"
+        "  default:\n    override: merge\n    w: 0.2\n    absorbed: {period: 60.0}\n"
+    )
+    root = write_rule_set({"ruleset.yaml": EXTENDS_DEFAULT, "model.yaml": merged})
+    kb, _ = _loaded_twice(root, cache)
+    model = kb.emotion.models["default"]
+    assert model.w == 0.2 and model.absorbed.period == 60.0
+    _same(kb, root)
