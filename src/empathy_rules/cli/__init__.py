@@ -15,9 +15,9 @@ from collections.abc import Sequence
 from typing import Any, NoReturn, TextIO, cast
 
 from empathy_rules import __version__
-from empathy_rules._safe_text import SafeStream
 from empathy_rules.diagnostics import Diagnostic
 from empathy_rules.errors import EmpathyRulesError, RuleSetError
+from empathy_rules.text import SafeStream
 
 __all__ = ["VERBS", "main", "run"]
 
@@ -148,7 +148,7 @@ def _own(diagnostics: Sequence[Diagnostic], args: argparse.Namespace) -> list[Di
     """A user's rule set's diagnostics, without the bundled default's warnings."""
     if getattr(args, "rules", None) is None:
         return list(diagnostics)
-    from empathy_rules._assembly import is_inherited  # noqa: PLC0415 - only on failure
+    from empathy_rules import is_inherited  # noqa: PLC0415 - only on failure
 
     return [d for d in diagnostics if not is_inherited(d)]
 

@@ -187,16 +187,21 @@ def _documents(
     *,
     verify: bool,
 ) -> list[list[Document]]:
-    """Parse every file (with every check when ``verify``), layer by layer: ``override:
-    merge`` entries merge with the layers below them."""
+    """Parse every file (with every check when ``verify``); ``override: merge`` entries of a
+    layer apply to the layers below it."""
     merger = EntryMerger()
     documents: list[list[Document]] = []
     for layer_texts in texts:
-        parsed = (
-            _document(display, text, limits, kinds, diagnostics, merger, verify=verify)
-            for display, text in layer_texts
+        documents.append(
+            [
+                d
+                for display, text in layer_texts
+                if (
+                    d := _document(display, text, limits, kinds, diagnostics, merger, verify=verify)
+                )
+                is not None
+            ]
         )
-        documents.append([d for d in parsed if d is not None])
         merger.next_layer()
     return documents
 
