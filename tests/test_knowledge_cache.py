@@ -251,3 +251,29 @@ def test_a_kept_compile_keeps_merged_overrides(
     model = kb.emotion.models["default"]
     assert model.w == 0.2 and model.absorbed.period == 60.0
     _same(kb, root)
+
+
+def _lark_tables(folder: Path) -> list[Path]:
+    return sorted(folder.rglob("*.lark-cache")) if folder.exists() else []
+
+
+def test_lark_tables_are_kept_only_in_the_private_folder(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from empathy_rules.language._engine import cached_parser
+
+    grammar = 'start: WORD+\nWORD: /[a-z]+/\n%ignore " "\n'
+    monkeypatch.setenv("EMPATHY_RULES_CACHE", str(tmp_path / "cache"))
+    cached_parser.cache_clear()
+    cached_parser(grammar)
+    kept = _lark_tables(tmp_path / "cache")
+    assert [p.parent.name for p in kept] == ["compiled"]  # Lark reads them back with pickle
+
+    shared = tmp_path / "shared"
+    (shared / "compiled").mkdir(parents=True)
+    (shared / "compiled").chmod(0o777)  # anyone may plant a file here
+    monkeypatch.setenv("EMPATHY_RULES_CACHE", str(shared))
+    cached_parser.cache_clear()
+    assert cached_parser(grammar) is not None
+    assert _lark_tables(shared) == []
+    cached_parser.cache_clear()

@@ -6,7 +6,7 @@ its own (:data:`KINDS`: the manifest, concepts, PRIORITY tables, conditional que
 those each engine declares. ``empathy_rules.load`` composes them; see ``docs/architecture.md``.
 """
 
-from empathy_rules.knowledge._cache import cache_folder
+from empathy_rules.knowledge._cache import cache_folder, private_cache_folder
 from empathy_rules.knowledge._compile import Checks, compile_rule_set, load_rule_set
 from empathy_rules.knowledge._concept_compile import resolve_ref
 from empathy_rules.knowledge._concepts import SECTION as CONCEPTS
@@ -70,6 +70,7 @@ __all__ = [
     "entry_point_kinds",
     "load_rule_set",
     "normalise_reference",
+    "private_cache_folder",
     "read_contained",
     "relative_imports",
     "resolve_ref",

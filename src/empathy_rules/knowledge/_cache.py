@@ -149,6 +149,16 @@ def _private_folder(create: bool) -> Path | None:
     return target if private else None
 
 
+def private_cache_folder() -> Path | None:
+    """This user's private cache folder, made (mode 0700) when needed, or None.
+
+    None when the cache is off, or when the folder is not a real directory owned by this user
+    that no one else may write: only there may a file be read back with :mod:`pickle` (Lark's
+    own table cache is one), because no one else can have put or replaced a file in it.
+    """
+    return _private_folder(create=True)
+
+
 def _owned_file(descriptor: int, *, secret: bool) -> bool:
     """True for a regular file of this user that no one else may write (nor read: ``secret``)."""
     info = os.fstat(descriptor)

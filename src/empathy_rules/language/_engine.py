@@ -26,7 +26,7 @@ from lark import Lark, Token, Transformer, Tree
 from lark.lexer import Lexer
 
 from empathy_rules.errors import InputError
-from empathy_rules.knowledge import ConceptHierarchy, cache_folder
+from empathy_rules.knowledge import ConceptHierarchy, private_cache_folder
 from empathy_rules.language._lalr import parser_for
 from empathy_rules.language._model import (
     SLOT,
@@ -130,15 +130,17 @@ def cached_parser(grammar: str) -> Lark:
     """:func:`build_parser` memoised by grammar text: loading a rule set again is cheap.
 
     Within a process the parser is shared; across processes Lark's analysed tables are kept
-    in the library's cache folder (``EMPATHY_RULES_CACHE``; ``off`` disables it), keyed by the
-    grammar's digest. A Lark LALR parser with the stateless inline transformer is immutable
-    after construction, so sharing one between knowledge bases and threads is safe.
+    in the library's private cache folder (``EMPATHY_RULES_CACHE``; ``off`` disables it),
+    keyed by the grammar's digest. Lark reads that file back with pickle, so it is kept only
+    where no one but this user can write (:func:`~empathy_rules.knowledge.private_cache_folder`);
+    elsewhere the tables are built afresh. A Lark LALR parser with the stateless inline
+    transformer is immutable after construction, so sharing one between knowledge bases and
+    threads is safe.
     """
-    folder = cache_folder()
+    folder = private_cache_folder()
     if folder is not None:
         try:
-            (folder / "grammars").mkdir(parents=True, exist_ok=True)
-            return build_parser(grammar, cache_dir=folder / "grammars")
+            return build_parser(grammar, cache_dir=folder)
         except OSError:
             pass  # an unwritable cache only costs time
     return build_parser(grammar)
