@@ -142,6 +142,8 @@ class GroupWriter:
         self._thread = threading.Thread(target=self._run, name="sqlite-writer", daemon=True)
         self._thread.start()
         self._gathered: list[Write] = []
+        self._gathering = threading.Lock()
+        """Orders the hand-over when event loops in several threads share the store (tests)."""
         self.batches = 0
         self.writes = 0
 
@@ -152,14 +154,17 @@ class GroupWriter:
         thread, one hand-over of the GIL, instead of one per step)."""
         loop = asyncio.get_running_loop()
         write.loop, write.future = loop, loop.create_future()
-        if not self._gathered:
-            loop.call_soon(self._hand_over)
-        self._gathered.append(write)
+        with self._gathering:
+            if not self._gathered:
+                loop.call_soon(self._hand_over)
+            self._gathered.append(write)
         await write.future
 
     def _hand_over(self) -> None:
-        gathered, self._gathered = self._gathered, []
-        self._queue.put(gathered)
+        with self._gathering:
+            gathered, self._gathered = self._gathered, []
+        if gathered:
+            self._queue.put(gathered)
 
     def stop(self) -> None:
         """Commit what is queued, then end the thread."""
