@@ -58,6 +58,7 @@ __all__ = [
     "check",
     "compile_rule_set",
     "default_kinds",
+    "is_inherited",
     "load",
     "load_default",
 ]
@@ -261,7 +262,7 @@ def compile_rule_set(
 
 @contextlib.contextmanager
 def _collector_paused() -> Iterator[None]:
-    """The cyclic garbage collector off while compiling (issue 17).
+    """The cyclic garbage collector off while compiling.
 
     A compile allocates many long-lived objects and frees few cycles, so collections scan
     an ever larger heap for nothing: per-question cost grew with the rule set. Reference
@@ -321,7 +322,11 @@ def check(
 
 
 def is_inherited(diagnostic: Diagnostic) -> bool:
-    """True for a warning located in the bundled default (not a user's own problem)."""
+    """True for a warning located in the bundled default (not a user's own problem).
+
+    ``check(..., inherited=False)`` leaves these out; a program that catches a
+    :class:`RuleSetError` from :func:`load` filters its ``diagnostics`` the same way.
+    """
     if diagnostic.is_error:
         return False
     from empathy_rules.knowledge.resources import bundled  # noqa: PLC0415 - cheap, rare

@@ -246,11 +246,13 @@ concepts:
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
+  NOBODY: {is_a: PERSON, description: "Nobody, no one: no company (a yes to feeling lonely)."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
   EXCUSE: {description: "Busy, my hands are full: a polite no to a request."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
   COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
+  AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}
   COMPANY: {description: "Having people around: not lonely."}
   NEED-WARMTH: {description: "Heating, a blanket, closing the window: presupposes feeling cold."}
   NEED-COOLING: {description: "A fan, opening the window: presupposes feeling hot."}

@@ -1,0 +1,590 @@
+"""Kinds of answer the relevance-based MATCH must read as an annotator does.
+
+Each case stands for a class of answers (an echo of the question's topic word, a term of
+endearment, ...), not for one sentence: the parametrised rows vary the words of the class.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+import empathy_rules as er
+from empathy_rules import KnowledgeBase
+from empathy_rules.language import answer, language
+
+
+@pytest.fixture(scope="module")
+def kb() -> KnowledgeBase:
+    return er.load_default()
+
+
+def _answer(kb: KnowledgeBase, question: str, text: str) -> tuple[str, float]:
+    relevance = language(kb).vocabulary.relevance
+    found = answer(kb.concepts, kb.question(question), kb.meaning(text), relevance)
+    return found.attribute.value, found.confidence
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "Cold? No.", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "chilly? not really", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "cold? yes, a bit", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "hot no", "NEGATIVE"),
+        ("QUESTION/TIRED", "Tired? Me? Never.", "NEGATIVE"),
+        ("QUESTION/PAIN", "Hurt? Nope.", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "Music? Not really.", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "chocolates? oh yes", "AFFIRMATIVE"),
+        # a topic clause that says more than the word still decides
+        ("QUESTION/TEMPERATURE/COLD", "no, I'm freezing", "AFFIRMATIVE"),
+    ],
+)
+def test_an_echoed_topic_word_is_not_the_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    got, confidence = _answer(kb, question, text)
+    assert got == expected
+    if expected == "NEGATIVE":  # the echo does not disagree with the answer after it
+        assert confidence >= 0.8
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "no love", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "not really love", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no love, I don't", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no love, I'm fine", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "thanks love", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "alright love", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love them, love", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "yes love it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "love it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I love my music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no darling", "NEGATIVE"),
+    ],
+)
+def test_love_as_a_term_of_endearment(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/LIKE/MUSIC", "my granddaughter plays the piano"),
+        ("QUESTION/LIKE/MUSIC", "my husband sings in a choir"),
+        ("QUESTION/SLEEPY", "my cat sleeps all day"),
+        ("QUESTION/HUNGRY", "my grandson eats like a horse"),
+        ("REQUEST/HOLD/HAND", "my daughter holds my hand"),
+    ],
+)
+def test_someone_else_doing_something_does_not_answer(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/SHAKE-HANDS/ARM", "I'd like that", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "I would like that very much", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "oh I'd like that", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "I'd like to", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/FOOT", "I'd like to but I can't", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I'd like some soup", "AFFIRMATIVE"),
+    ],
+)
+def test_wanting_what_is_offered_is_a_yes(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "I'm not going to do that"),
+        ("REQUEST/PAT/ABDOMEN", "i'm not gonna pat your belly"),
+        ("REQUEST/HOLD/HAND", "no I'm not going to"),
+    ],
+)
+def test_a_negated_going_to_future_refuses(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "not a fan"),
+        ("QUESTION/LIKE/MUSIC", "not a big fan, no"),
+        ("QUESTION/LIKE/CHOCOLATE", "not really a fan"),
+        ("QUESTION/LIKE/MUSIC", "I'm not much of a fan"),
+    ],
+)
+def test_a_fan_without_a_subject_is_a_preference(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/TIRED", "I need a rest"),
+        ("QUESTION/TIRED", "I could do with a sit down"),
+        ("QUESTION/TIRED", "I'd like to put my feet up"),
+        ("QUESTION/SLEEPY", "I need a lie down"),
+    ],
+)
+def test_needing_rest_presupposes_tiredness(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "AFFIRMATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/FOOT", "I'm having my tea"),
+        ("REQUEST/PAT/ABDOMEN", "sorry, I'm having my lunch"),
+        ("REQUEST/HOLD/HAND", "not now, I'm having breakfast"),
+    ],
+)
+def test_being_at_a_meal_excuses_a_request(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("REQUEST/TOUCH/FOOT", "I'm not rubbing your feet", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'm not holding your hand", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I'm not touching you", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'm holding it", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm stroking it now", "AFFIRMATIVE"),
+    ],
+)
+def test_the_requested_action_answers_the_request(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "no not lonely", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "nope not hungry", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "not not cold", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'm not not tired", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's not not warm", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "not a cold day", "NEGATIVE"),
+    ],
+)
+def test_negations_keep_their_scope(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "not very cold", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no not really cold", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I'm not that hungry", "NEGATIVE"),
+        ("QUESTION/TIRED", "not all that tired", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "Music? Not really.", "NEGATIVE"),
+        ("QUESTION/PAIN", "well not really", "NEGATIVE"),
+        ("QUESTION/PAIN", "Not really, I'm fine", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "not very", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm not", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not really, I love them", "AFFIRMATIVE"),
+    ],
+)
+def test_not_really_and_not_very_negate_what_follows(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/HUNGRY", "I ate breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I ate a big breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "could I have a biscuit", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "can I have some soup please", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "I'd like a sandwich", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "could I have a blanket", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "Can I have one?", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "can I have a cup of tea", "OTHERS"),
+        ("QUESTION/LIKE/MUSIC", "I want my tea", "OTHERS"),
+    ],
+)
+def test_food_is_what_is_eaten_or_asked_for_not_a_yes_by_itself(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/SLEEPY", "no I'd rather stay up", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "I'd rather stay up", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I'd rather have a biscuit", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "I'd rather you didn't", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "I'd prefer not to", "NEGATIVE"),
+    ],
+)
+def test_preferring_something_else_is_not_acceptance(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+def test_someone_else_adoring_something_does_not_answer(kb: KnowledgeBase) -> None:
+    for text in ("my grandson adores chocolate", "my wife detests chocolate"):
+        assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/HUNGRY", "I've had plenty", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "no, I've had enough thanks", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I've eaten plenty", "NEGATIVE"),
+    ],
+)
+def test_having_had_enough_is_not_hungry(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "I don't think I'm cold"),
+        ("QUESTION/TEMPERATURE/COLD", "i dont think its cold"),
+        ("QUESTION/TEMPERATURE/COLD", "I wouldn't say that it's cold"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't think I like them"),
+        ("QUESTION/PAIN", "I don't believe it hurts"),
+        ("QUESTION/PAIN", "I don't think I have any pain"),
+        ("QUESTION/TIRED", "I wouldn't say I'm tired"),
+    ],
+)
+def test_a_negated_thought_negates_what_is_thought(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "hardly", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm hardly cold", "NEGATIVE"),
+        ("QUESTION/TIRED", "far from it", "NEGATIVE"),
+        ("QUESTION/PAIN", "I doubt it", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I doubt I'm cold", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "not in the slightest", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I should think not", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I should say so", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'd say so", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "you could say that", "AFFIRMATIVE"),
+    ],
+)
+def test_idioms_that_answer_yes_or_no(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "in a bit"),
+        ("REQUEST/HOLD/HAND", "hang on a sec"),
+        ("REQUEST/PAT/ABDOMEN", "just a sec, love"),
+        ("REQUEST/TOUCH/FOOT", "when I've finished"),
+        ("REQUEST/SHAKE-HANDS/ARM", "maybe tomorrow"),
+        ("QUESTION/HUNGRY", "not yet, in a bit"),
+        ("REQUEST/TOUCH/HEAD", "get someone else to do it"),
+    ],
+)
+def test_postponing_or_passing_on_a_request_declines_it(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("REQUEST/TOUCH/HEAD", "I suppose so"),
+        ("REQUEST/HOLD/HAND", "I guess so, dear"),
+        ("REQUEST/PAT/ABDOMEN", "if you like"),
+        ("REQUEST/TOUCH/FOOT", "oh, if I must"),
+        ("REQUEST/TOUCH/HEAD", "you poor love"),
+        ("REQUEST/PAT/ABDOMEN", "aw, poor you"),
+    ],
+)
+def test_reluctant_or_sympathetic_acceptance(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "AFFIRMATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/PAIN", "never felt better"),
+        ("QUESTION/TIRED", "I've never been better"),
+        ("QUESTION/PAIN", "couldn't be better"),
+        ("QUESTION/PAIN", "can't complain"),
+        ("QUESTION/TIRED", "mustn't grumble"),
+    ],
+)
+def test_negated_comparatives_of_wellbeing_are_comfort(
+    kb: KnowledgeBase, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "no one visits", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "nobody ever calls", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I've got no one", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "yes, no-one comes to see me", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no one", "OTHERS"),
+    ],
+)
+def test_nobody_is_no_company(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/FEELING/LONELY", "I like being on my own", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I don't mind being alone", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I enjoy my own company", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I've got the telly for company", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I miss having company", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I like being warm", "NEGATIVE"),
+    ],
+)
+def test_being_at_ease_in_a_state_is_not_suffering_it(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/PAIN", "the tablets helped", "OTHERS"),
+        ("QUESTION/PAIN", "when is the doctor coming", "OTHERS"),
+        ("QUESTION/PAIN", "can I have a painkiller", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "can you get me a painkiller", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "could you bring me my tablets", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "I need my pills", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "could you get me a blanket", "AFFIRMATIVE"),
+    ],
+)
+def test_asking_for_medicine_presupposes_pain_talking_of_it_does_not(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "the pain's gone",
+        "it's stopped hurting",
+        "the pain went away",
+        "my headache has gone",
+        "no, the pain has eased off now",
+        "my back has stopped aching",
+    ],
+)
+def test_a_pain_that_has_gone_is_no_pain(kb: KnowledgeBase, text: str) -> None:
+    assert _answer(kb, "QUESTION/PAIN", text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/PAIN", "my back's been giving me gyp", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "it's been hurting since yesterday", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "I've been better", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's been cold all day", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I've been warm since the heating came on", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it was cold yesterday", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "I had been cold", "OTHERS"),
+    ],
+)
+def test_the_present_perfect_goes_on_now(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/SLEEPY", "I only just got up", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "not really, I just woke up", "NEGATIVE"),
+        ("QUESTION/TIRED", "no, I've only just got up", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I got up", "OTHERS"),
+    ],
+)
+def test_having_just_got_up_is_not_sleepy(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "only dark chocolate", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love white chocolate", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not the dark ones", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "too rich for me", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no, too sweet for me", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "too noisy", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "ooh yum", "AFFIRMATIVE"),
+    ],
+)
+def test_kinds_and_excesses_of_what_is_offered(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/HOT", "I'm baking in here", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it's like an oven", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm baking", "NEGATIVE"),
+    ],
+)
+def test_cooking_in_here_is_heat_baking_alone_is_busy(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "I've not long eaten",
+        "I had my breakfast",
+        "I've already eaten",
+        "I've had a snack",
+        "I've lost my appetite",
+        "no appetite",
+    ],
+)
+def test_having_eaten_or_no_appetite_is_not_hungry(kb: KnowledgeBase, text: str) -> None:
+    assert _answer(kb, "QUESTION/HUNGRY", text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("yeh", "AFFIRMATIVE"),
+        ("yess", "AFFIRMATIVE"),
+        ("mm hm", "AFFIRMATIVE"),
+        ("mmhmm", "AFFIRMATIVE"),
+        ("nooo", "NEGATIVE"),
+        ("naw", "NEGATIVE"),
+        ("nuh uh", "NEGATIVE"),
+        ("nooo im fine", "NEGATIVE"),
+    ],
+)
+def test_spoken_spellings_of_yes_and_no(kb: KnowledgeBase, text: str, expected: str) -> None:
+    assert _answer(kb, "QUESTION/TEMPERATURE/COLD", text)[0] == expected
+
+
+NON_ENGLISH = [
+    "ja",
+    "nein",
+    "bitte",
+    "Ja, bitte",
+    "Nein danke",
+    "ja gerne",
+    "Mir ist kalt",
+    "oui",
+    "non merci",
+    "J'ai froid",
+    "sí, un poco",
+    "Tengo frío",
+    "no grazie",
+    "ho fame",
+    "はい",
+    "いいえ",
+    "寒い",
+    "ik heb het koud",
+]
+
+
+@pytest.mark.parametrize("text", NON_ENGLISH)
+def test_other_languages_are_never_a_confident_yes_or_no(kb: KnowledgeBase, text: str) -> None:
+    for question in kb.questions:
+        got, confidence = _answer(kb, question, text)
+        assert got not in ("AFFIRMATIVE", "NEGATIVE") or confidence < 0.8, (question, got)
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "I love zorbleberries", "OTHERS"),
+        ("QUESTION/LIKE/MUSIC", "I like quibbling", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't like blorps", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love them", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I like chocolate ice cream", "AFFIRMATIVE"),
+    ],
+)
+def test_liking_something_unknown_is_not_liking_the_topic(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "I love toffee", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love ice cream", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love sweets", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no, I don't like sweet things", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "I'd like a hot chocolate", "OTHERS"),
+        ("QUESTION/HUNGRY", "could I have some toast", "AFFIRMATIVE"),
+    ],
+)
+def test_other_foods_are_other_things(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("I love Elvis", "AFFIRMATIVE"),
+        ("I like a bit of Mozart", "AFFIRMATIVE"),
+        ("I love a good sing-song", "AFFIRMATIVE"),
+        ("I don't like pop", "NEGATIVE"),
+    ],
+)
+def test_kinds_of_music_answer_the_music_question(
+    kb: KnowledgeBase, text: str, expected: str
+) -> None:
+    assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == expected
