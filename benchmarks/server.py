@@ -363,7 +363,12 @@ def _generator_main() -> None:
         import uvloop
 
         uvloop.install()
-    print(json.dumps(asyncio.run(generate(job))))
+    result = json.dumps(asyncio.run(generate(job)))
+    # the event loop may leave the pipe non-blocking: a result over the pipe's 64 KiB buffer
+    # would then be cut short with BlockingIOError
+    os.set_blocking(sys.stdout.fileno(), True)
+    sys.stdout.write(result + "\n")
+    sys.stdout.flush()
 
 
 async def _watch_server(pid: int, begin: float, ramp: float, stop: float) -> tuple[float, float]:
