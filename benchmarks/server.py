@@ -21,6 +21,7 @@ import contextlib
 import json
 import os
 import random
+import select
 import shutil
 import signal
 import socket
@@ -363,12 +364,14 @@ def _generator_main() -> None:
         import uvloop
 
         uvloop.install()
-    result = json.dumps(asyncio.run(generate(job)))
-    # the event loop may leave the pipe non-blocking: a result over the pipe's 64 KiB buffer
-    # would then be cut short with BlockingIOError
-    os.set_blocking(sys.stdout.fileno(), True)
-    sys.stdout.write(result + "\n")
-    sys.stdout.flush()
+    data = memoryview((json.dumps(asyncio.run(generate(job))) + "\n").encode())
+    # uvloop leaves stdout non-blocking, and a buffered write of more than the pipe's 64 KiB
+    # was cut short there without an error: write the raw descriptor until all is out
+    while data:
+        try:
+            data = data[os.write(1, data) :]
+        except BlockingIOError:
+            select.select([], [1], [])
 
 
 async def _watch_server(pid: int, begin: float, ramp: float, stop: float) -> tuple[float, float]:
