@@ -363,6 +363,26 @@ class Engine:
     ) -> None:
         self.vocabulary = vocabulary
         self.language = vocabulary.language
+        self._init_grammar(grammar)
+        self._init_vocabulary(vocabulary)
+        self._concepts = concepts
+        self.intentions = dict(intentions)
+        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
+        relevance = vocabulary.relevance
+        self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
+        self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
+        self._incomplete = relevance.incomplete
+        self._init_lexicon(vocabulary)
+        # is-a distances of every concept, when that stays small (the hierarchy's depth times
+        # its size); else computed per clause
+        self._distance = (
+            {c: _distances(concepts, c) for c in concepts.concepts}
+            if len(concepts.concepts) <= _DISTANCE_TABLE
+            else None
+        )
+
+    def _init_grammar(self, grammar: str) -> None:
+        """The parser, its tables and what its rules name (terminals, shapes, negators)."""
         self.parser = cached_parser(grammar)
         self._table = parser_for(self.parser)
         self.terminals = frozenset(
@@ -377,6 +397,9 @@ class Engine:
             if r.origin.name == "neg"
             for sym in r.expansion
         )
+
+    def _init_vocabulary(self, vocabulary: Vocabulary) -> None:
+        """The vocabulary's words, rewrites and markers, indexed for the tokenizer."""
         self._words = dict(vocabulary.words)
         # word → (first sense's category, its concept, whether `choose` may pick another)
         self._entries = {
@@ -401,26 +424,15 @@ class Engine:
             + [w for w in vocabulary.markers if w.isalpha()]
         )
         self._choose = dict(vocabulary.choose)
-        self._concepts = concepts
-        self.intentions = dict(intentions)
-        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
-        relevance = vocabulary.relevance
-        self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
-        self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
-        self._incomplete = relevance.incomplete
+
+    def _init_lexicon(self, vocabulary: Vocabulary) -> None:
+        """Every word of the vocabulary described once, as read and as found in a text."""
         # every vocabulary word, marker and filler → what it is (the vocabulary is immutable)
         self._lexicon: dict[str, _Word] = {
             word: self._describe(word)
             for word in (*self._entries, *self._markers, *self._fillers)
             if word
         }
-        # is-a distances of every concept, when that stays small (the hierarchy's depth times
-        # its size); else computed per clause
-        self._distance = (
-            {c: _distances(concepts, c) for c in concepts.concepts}
-            if len(concepts.concepts) <= _DISTANCE_TABLE
-            else None
-        )
         # every word of the vocabulary as found in a text → its pieces (see _pieces)
         self._raw_words: dict[str, _Raw] = {
             word: self._pieces(word)
@@ -582,8 +594,7 @@ class Engine:
         unknown_at: list[int] = []
         fillers = corrected = 0
         last: str | None = None
-        n = len(raw_w)
-        i = 0
+        n, i = len(raw_w), 0
         while i < n and len(words) < limit:
             word = raw_w[i]
             start = raw_s[i]
@@ -591,7 +602,7 @@ class Engine:
                 i + 1 < n
                 and (word, raw_w[i + 1]) in index
                 and (hit := _longest(index, raw_w, i)) is not None
-            ):
+            ):  # a multi-word entry
                 word = " ".join(hit)
                 i += len(hit)
             else:
@@ -619,14 +630,30 @@ class Engine:
             else:
                 unknown_at.append(len(words))
         if ambiguous:
-            dropped = self._disambiguate(words, cats, concepts, spans, ambiguous)
-            for at in dropped:  # keep markers and unknown words before the same token
-                markers = [(p - (p > at), c) for p, c in markers]
-                unknown_at = [p - (p > at) for p in unknown_at]
+            markers, unknown_at = self._settle(
+                words, cats, concepts, spans, ambiguous, markers, unknown_at
+            )
         return Tokens(
             tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
             fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
         )  # fmt: skip
+
+    def _settle(
+        self,
+        words: list[str],
+        cats: list[str],
+        concepts: list[str | None],
+        spans: list[tuple[int, int]],
+        ambiguous: list[int],
+        markers: list[tuple[int, str]],
+        unknown_at: list[int],
+    ) -> tuple[list[tuple[int, str]], list[int]]:
+        """Pick the senses of ambiguous tokens (dropping some); the markers and unknown words
+        then stay before the same token."""
+        for at in self._disambiguate(words, cats, concepts, spans, ambiguous):
+            markers = [(p - (p > at), c) for p, c in markers]
+            unknown_at = [p - (p > at) for p in unknown_at]
+        return markers, unknown_at
 
     def _describe(self, word: str) -> _Word:
         """What one normalised word is: punctuation (its stop marker), a kept grammar token,
