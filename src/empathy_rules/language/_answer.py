@@ -25,7 +25,7 @@ corrected spellings, hedges and clauses that disagree all lower it. A question w
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
 
@@ -102,6 +102,7 @@ class _Judge:
         self.topics = frozenset(self.path[1:])
         self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
+        self._verdicts: dict[tuple[Any, ...], tuple[int, int] | None] = {}
 
     def info(self, concept: str) -> _Info:
         """What ``concept`` is to this question (computed once per concept)."""
@@ -206,6 +207,18 @@ class _Judge:
                 return 0, found[3]
         return polarity, 0
 
+    def verdict(self, clause: ClauseMeaning) -> tuple[int, int] | None:
+        """:meth:`judge` of a clause that may answer, None for a :meth:`silent` one; kept per
+        clause content (the fields the two read), as the answers of many utterances share it."""
+        key = (clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject)
+        verdicts = self._verdicts
+        if key in verdicts:
+            return verdicts[key]
+        if len(verdicts) >= _VERDICTS_LIMIT:
+            verdicts.clear()
+        found = verdicts[key] = None if self.silent(clause) is not None else self.judge(clause)
+        return found
+
     def silent(self, clause: ClauseMeaning) -> str | None:
         """Why a clause cannot answer this question (None: it can)."""
         if clause.unfinished:
@@ -230,6 +243,8 @@ class _Judge:
 
 
 _SHARED_LIMIT = 512
+_VERDICTS_LIMIT = 8192
+"""Distinct clauses a judge remembers the verdict of (then it starts again)."""
 _shared: dict[int, _Judge] = {}
 
 
@@ -296,10 +311,11 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     signs: list[int] = []
     skipped = 0
     for index, clause in enumerate(meaning.clauses):
-        if judge.silent(clause) is not None:
+        verdict = judge.verdict(clause)
+        if verdict is None:
             skipped += 1
             continue
-        polarity, related = judge.judge(clause)
+        polarity, related = verdict
         if not polarity and not related:
             continue
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
