@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, NoReturn, Protocol
 
@@ -165,6 +165,24 @@ def _number(value: Any, what: str, index: int) -> float | None:
 _SPELLINGS_LIMIT = 1024
 
 
+def _plain(given: Any, positions: dict[str, str] | None) -> Touch | None:
+    """The canonical touch of a plain :class:`Touch` (no onset, duration, pressure or
+    gesture) at a spelling already resolved; None for any other input."""
+    if (
+        positions is not None
+        and type(given) is Touch
+        and given.onset is None
+        and type(given.duration) is float
+        and given.duration == 0.0
+        and given.pressure is None
+        and given.gesture is None
+    ):
+        position = positions.get(given.position)
+        if position is not None:
+            return given if given.position == position else Touch(position)
+    return None
+
+
 def normalise_touches(
     touches: Iterable[Any], where: TouchPositions, positions: dict[str, str] | None = None
 ) -> tuple[Touch, ...]:
@@ -178,6 +196,9 @@ def normalise_touches(
     result: list[Touch] = []
     previous: float | None = None
     for index, given in enumerate(touches):
+        if (plain := _plain(given, positions)) is not None:
+            result.append(plain)
+            continue
         raw = Touch(given) if isinstance(given, str) else given
         position_text = getattr(raw, "position", None)
         if not isinstance(position_text, str):
@@ -194,10 +215,7 @@ def normalise_touches(
         duration = _number(getattr(raw, "duration", 0.0), "duration", index) or 0.0
         if duration < 0:
             raise InputError(f"touch {index + 1}: duration {duration} is negative")
-        if onset is not None and previous is not None and onset < previous:
-            _out_of_order(index, onset, previous)
-        if onset is not None:
-            previous = onset
+        previous = _in_order(index, onset, previous)
         pressure = getattr(raw, "pressure", None)
         if pressure is None:
             pressure = getattr(raw, "peak", None)
@@ -218,11 +236,24 @@ def normalise_touches(
     return tuple(result)
 
 
+def _in_order(index: int, onset: float | None, previous: float | None) -> float | None:
+    """The latest onset so far; InputError when ``onset`` comes before ``previous``."""
+    if onset is None:
+        return previous
+    if previous is not None and onset < previous:
+        _out_of_order(index, onset, previous)
+    return onset
+
+
 def _out_of_order(index: int, onset: float, previous: float) -> NoReturn:
     raise InputError(
         f"touch {index + 1}: onset {onset} is before the previous touch's onset "
         f"{previous}; give touches in time order"
     )
+
+
+_UNTOUCHED = TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), ())
+"""The reading of a turn without touches (immutable, so one for every such turn)."""
 
 
 def read_touches(
@@ -232,8 +263,15 @@ def read_touches(
     *,
     window: tuple[float, float] | None,
     selection: TouchSelection,
+    is_requested: Callable[[str], bool] | None = None,
 ) -> TouchReading:
-    """MEANING(a) then MATCH against [TOUCHED|MIS-TOUCHED|NON-TOUCHED, c_qi]."""
+    """MEANING(a) then MATCH against [TOUCHED|MIS-TOUCHED|NON-TOUCHED, c_qi].
+
+    ``is_requested(position)`` says whether a position is-a ``requested`` (a memo of
+    ``concepts.is_a``; by default asked of ``concepts``).
+    """
+    if not touches:
+        return _UNTOUCHED
     considered: list[Touch] = []
     ignored: list[Touch] = []
     for touch in touches:
@@ -241,20 +279,15 @@ def read_touches(
         (considered if inside else ignored).append(touch)
     if not considered:
         return TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), tuple(ignored))
+    hit = is_requested or (lambda position: concepts.is_a(position, requested))
     deciding: Touch
     if selection is TouchSelection.REQUESTED:
-        deciding = next(
-            (t for t in considered if concepts.is_a(t.position, requested)), considered[0]
-        )
+        deciding = next((t for t in considered if hit(t.position)), considered[0])
     elif selection is TouchSelection.FIRST:
         deciding = considered[0]
     else:
         deciding = considered[-1]
-    attribute = (
-        TouchAttribute.TOUCHED
-        if concepts.is_a(deciding.position, requested)
-        else TouchAttribute.MIS_TOUCHED
-    )
+    attribute = TouchAttribute.TOUCHED if hit(deciding.position) else TouchAttribute.MIS_TOUCHED
     action = (concepts.lookup(deciding.gesture) if deciding.gesture else None) or "TOUCH"
     return TouchReading(
         attribute,
