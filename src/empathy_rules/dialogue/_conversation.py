@@ -26,6 +26,7 @@ from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._meaning_cache import MAX_TEXT, MeaningCache
+from empathy_rules.dialogue._plan import Decision, plan_of
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import (
@@ -38,10 +39,8 @@ from empathy_rules.dialogue._touch import (
 from empathy_rules.dialogue._trace import Renderer, Trace
 from empathy_rules.errors import InputError
 from empathy_rules.knowledge import (
-    Cell,
     ConditionalQuestion,
     PriorityChoice,
-    Reply,
     did_you_mean,
 )
 from empathy_rules.language import Language, language
@@ -298,7 +297,6 @@ class Conversation:
         # per-session memos of pure functions of the knowledge base (no shared state)
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
-        self._labels: dict[tuple[str, str | None], dict[str, str]] = {}
         self._clarifier = Clarifier(kb)
         self.clarify_unclear = clarify
         """Whether an unclear answer gets "was that a yes?" (the rule set's thresholds);
@@ -485,7 +483,10 @@ class Conversation:
         q = turn.question
         heard = None if late else utterance
         meaning = self._meaning(heard or "") if self.policy.speech else None
-        answer = self._match(q, meaning) if meaning is not None else None
+        found = self._clarifier.match(q, meaning) if meaning is not None else None
+        answer = None
+        if meaning is not None:
+            answer = found.attribute if found is not None else self._match(q, meaning)
         reading = None
         if q.is_touch_request and self.policy.touch:
             assert q.touch_position is not None  # is_touch_request
@@ -495,15 +496,15 @@ class Conversation:
                 self.kb.concepts,
                 window=turn.window,
                 selection=self.policy.touch_selection,
+                is_requested=plan_of(self.kb, q).is_requested,
             )
-        response = self._decide(turn, utterance, late, meaning, answer, reading, wizard=False)
-        if touch_list and reading is None:  # touches this turn does not read: say so
-            trace = response.trace._replace(unheeded=tuple(touch_list))
-            response = dataclasses.replace(response, trace=trace)
+        response = self._decide(
+            turn, utterance, late, meaning, answer, reading, wizard=False, unheeded=touch_list
+        )
         if (
             self.clarify_unclear
             and meaning is not None
-            and self._clarifier.unclear(q, self._clarifier.match(q, meaning), reading, meaning)
+            and self._clarifier.unclear(q, found, reading, meaning)
         ):
             response = dataclasses.replace(response, clarify=CLARIFY_QUESTION)
         return response
@@ -647,47 +648,67 @@ class Conversation:
         reading: TouchReading | None,
         *,
         wizard: bool,
+        unheeded: tuple[Touch, ...] = (),
     ) -> Response:
-        """Steps 3-5 on the attributes: the reply and its one decision record (the Trace)."""
+        """Steps 3-5 on the attributes: the reply and its one decision record (the Trace).
+
+        What decides the reply (the step, the cell, the variant, its text) is remembered per
+        question (see :class:`QuestionPlan`); the Trace around it is built per turn.
+        ``unheeded``: the turn's touches, recorded as ignored when nothing reads them.
+        """
         q = turn.question
-        render = Renderer(
-            self.kb.concepts,
-            meaning.concepts if meaning is not None else (None, None),
-            self._values(q, reading),
-            meaning,
+        plan = plan_of(self.kb, q)
+        concepts = meaning.concepts if meaning is not None else (None, None)
+        gir_reply = meaning.reply if meaning is not None else None
+        touched = reading.touched if reading is not None else None
+        render = Renderer(self.kb.concepts, concepts, plan.values(touched), meaning)
+        decisions = plan.decisions(self.policy)
+        key = (
+            answer,
+            None if reading is None else reading.attribute,
+            touched,
+            concepts,
+            not gir_reply,
+            wizard,
         )
-        trace = functools.partial(
-            Trace,
-            self.policy.name,
-            q.id,
-            utterance=utterance,
-            late=late,
-            meaning=meaning,
-            answer=answer,
-            touch=reading,
-            table=q.priority,
-            renderer=render,
-            rule_set=self.kb,
-        )
+        made = decisions.get(key)
+        if made is None:
+            made = decisions[key] = self._decision(q, answer, reading, render, wizard)
+        step, cell, chosen, variant, gir, text, action_spec, utterance_spec, policy_text = made
+        reply = gir_reply if gir and gir_reply else text  # GIR: this meaning's own reply
+        trace = Trace(
+            self.policy.name, q.id, step, utterance, late, meaning, answer, reading, cell,
+            q.priority, chosen, variant, gir, reply, action_spec, utterance_spec, policy_text,
+            render, self.kb, unheeded if reading is None else (),
+        )  # fmt: skip
+        return Response(turn, trace)
+
+    def _decision(
+        self,
+        q: ConditionalQuestion,
+        answer: AnswerAttribute | None,
+        reading: TouchReading | None,
+        render: Renderer,
+        wizard: bool,
+    ) -> Decision:
+        """What decides one reply: (step, cell, chosen, variant, gir, text, the two replies,
+        the policy's text); the text is the meaning's own when ``gir``."""
         wizard_step = "WIZARD" if wizard else None
         if answer is not None and reading is not None:  # Steps 4-5: PRIORITY of the cell
             cell = q.cells[(answer._value_, reading.attribute._value_)]  # .value is slow
-            decided = _by_priority(trace, cell, render, wizard_step or "TBC")
-        elif answer is not None:  # Step 3: the answer's reply
-            decided = _by_answer(trace, q.replies[answer.value], render, wizard_step or "DBC")
-        else:  # a touch-only policy's own reply
-            attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
-            text = self.policy.touch_replies[attribute].render(render.values)
-            decided = trace(
-                step=wizard_step or "TOUCH-ONLY",
-                priority_cell=None,
-                chosen="policy",
-                variant=None,
-                gir=False,
-                reply=text,
-                policy_text=text,
-            )
-        return Response(turn, decided)
+            acting = cell.action if cell.use is PriorityChoice.ACTION else None
+            text, variant, gir = render(acting if acting is not None else cell.utterance)
+            chosen = "utterance" if acting is None else "action"
+            step = wizard_step or "TBC"
+            return step, cell, chosen, variant, gir, text, cell.action, cell.utterance, None
+        if answer is not None:  # Step 3: the answer's reply
+            spoken = q.replies[answer.value]
+            text, variant, gir = render(spoken)
+            return wizard_step or "DBC", None, "utterance", variant, gir, text, None, spoken, None
+        # a touch-only policy's own reply
+        attribute = reading.attribute.value if reading is not None else "NON-TOUCHED"
+        text = self.policy.touch_replies[attribute].render(render.values)
+        return wizard_step or "TOUCH-ONLY", None, "policy", None, False, text, None, None, text
 
     def _match(self, q: ConditionalQuestion, meaning: Meaning) -> AnswerAttribute:
         """MATCH(C_u, C): the relevant clause's answer (language.answer), else the paper's."""
@@ -698,19 +719,6 @@ class Conversation:
         found = self._answers.get(key)
         if found is None:
             found = self._answers[key] = match_answer(self.kb.concepts, q, meaning)
-        return found
-
-    def _values(self, q: ConditionalQuestion, reading: TouchReading | None) -> dict[str, str]:
-        if q.touch_position is None:
-            return {}
-        touched = reading.touched if reading is not None else None
-        key = (q.id, touched)
-        found = self._labels.get(key)
-        if found is None:
-            labels = self.kb.concepts.label
-            requested = labels(q.touch_position)
-            found = {"requested": requested, "touched": labels(touched) if touched else requested}
-            self._labels[key] = found
         return found
 
     # -- clock and log -------------------------------------------------------------------------
@@ -766,36 +774,6 @@ class Conversation:
             },
             wizard=response.wizard,
         )
-
-
-def _by_priority(trace: Callable[..., Trace], cell: Cell, render: Renderer, step: str) -> Trace:
-    """Steps 4-5: the cell's PRIORITY choice, REPLY(C_a1) or REPLY(C_u1), rendered."""
-    acting = cell.action if cell.use is PriorityChoice.ACTION else None
-    text, variant, gir = render(acting if acting is not None else cell.utterance)
-    return trace(
-        step=step,
-        priority_cell=cell,
-        chosen="utterance" if acting is None else "action",
-        variant=variant,
-        gir=gir,
-        reply=text,
-        action_spec=cell.action,
-        utterance_spec=cell.utterance,
-    )
-
-
-def _by_answer(trace: Callable[..., Trace], spoken: Reply, render: Renderer, step: str) -> Trace:
-    """Step 3: the reply to the answer attribute alone, rendered."""
-    text, variant, gir = render(spoken)
-    return trace(
-        step=step,
-        priority_cell=None,
-        chosen="utterance",
-        variant=variant,
-        gir=gir,
-        reply=text,
-        utterance_spec=spoken,
-    )
 
 
 def _finite(value: Any, what: str) -> float:
