@@ -416,7 +416,7 @@ class Conversation:
             unicode_text(utterance, "the utterance")
         touch_list = (
             ()
-            if isinstance(touches, tuple | list) and not touches
+            if isinstance(touches, (tuple, list)) and not touches
             else normalise_touches(touches, self.touch_positions, self._positions)
         )
         start, end = turn.window
@@ -457,7 +457,7 @@ class Conversation:
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
             return self._decide_heard(turn, utterance, late, touch_list)
-        timed = any(t.onset is not None for t in touch_list)
+        timed = bool(touch_list) and any(t.onset is not None for t in touch_list)
         key = (
             turn.question.id,
             utterance,

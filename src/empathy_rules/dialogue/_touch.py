@@ -272,6 +272,9 @@ def read_touches(
     """
     if not touches:
         return _UNTOUCHED
+    hit = is_requested or (lambda position: concepts.is_a(position, requested))
+    if len(touches) == 1 and touches[0].onset is None:  # one touch, in the window
+        return _reading(touches[0], hit, concepts, tuple(touches), ())
     considered: list[Touch] = []
     ignored: list[Touch] = []
     for touch in touches:
@@ -279,7 +282,6 @@ def read_touches(
         (considered if inside else ignored).append(touch)
     if not considered:
         return TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), tuple(ignored))
-    hit = is_requested or (lambda position: concepts.is_a(position, requested))
     deciding: Touch
     if selection is TouchSelection.REQUESTED:
         deciding = next((t for t in considered if hit(t.position)), considered[0])
@@ -287,12 +289,19 @@ def read_touches(
         deciding = considered[0]
     else:
         deciding = considered[-1]
+    return _reading(deciding, hit, concepts, tuple(considered), tuple(ignored))
+
+
+def _reading(
+    deciding: Touch,
+    hit: Callable[[str], bool],
+    concepts: ConceptHierarchy,
+    considered: tuple[Touch, ...],
+    ignored: tuple[Touch, ...],
+) -> TouchReading:
+    """The reading the ``deciding`` touch gives: TOUCHED when it is at the requested position."""
     attribute = TouchAttribute.TOUCHED if hit(deciding.position) else TouchAttribute.MIS_TOUCHED
     action = (concepts.lookup(deciding.gesture) if deciding.gesture else None) or "TOUCH"
     return TouchReading(
-        attribute,
-        (action, deciding.position),
-        deciding.position,
-        tuple(considered),
-        tuple(ignored),
+        attribute, (action, deciding.position), deciding.position, considered, ignored
     )

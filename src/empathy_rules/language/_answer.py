@@ -367,6 +367,6 @@ def _confidence(
 
 
 def _allowed(question: ConditionalQuestion, found: Answer) -> Answer:
-    if question.condition and found.attribute.value not in question.condition:
+    if question.condition and found.attribute._value_ not in question.condition:
         return Answer(AnswerAttribute.OTHERS, found.confidence, found.clause, found.reason)
     return found
