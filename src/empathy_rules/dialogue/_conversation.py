@@ -490,14 +490,17 @@ class Conversation:
         reading = None
         if q.is_touch_request and self.policy.touch:
             assert q.touch_position is not None  # is_touch_request
-            reading = read_touches(
-                touch_list,
-                q.touch_position,
-                self.kb.concepts,
-                window=turn.window,
-                selection=self.policy.touch_selection,
-                is_requested=plan_of(self.kb, q).is_requested,
-            )
+            if len(touch_list) == 1 and touch_list[0].onset is None:  # the usual one touch
+                reading = plan_of(self.kb, q).reading(touch_list[0])
+            else:
+                reading = read_touches(
+                    touch_list,
+                    q.touch_position,
+                    self.kb.concepts,
+                    window=turn.window,
+                    selection=self.policy.touch_selection,
+                    is_requested=plan_of(self.kb, q).is_requested,
+                )
         response = self._decide(
             turn, utterance, late, meaning, answer, reading, wizard=False, unheeded=touch_list
         )

@@ -14,6 +14,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from empathy_rules.dialogue._policies import TouchSelection
+from empathy_rules.dialogue._touch import Touch, TouchReading, read_touches
+
 if TYPE_CHECKING:
     from empathy_rules.dialogue._policies import Policy
     from empathy_rules.knowledge import Cell, CompiledRuleSet, ConditionalQuestion, Reply
@@ -34,7 +37,7 @@ _ENTRIES_LIMIT = 4096
 class QuestionPlan:
     """One question's derived data: decisions per policy, reply labels, requested positions."""
 
-    __slots__ = ("_decisions", "_labels", "_requested", "kb", "question")
+    __slots__ = ("_decisions", "_labels", "_readings", "_requested", "kb", "question")
 
     def __init__(self, kb: CompiledRuleSet, question: ConditionalQuestion) -> None:
         self.kb = kb
@@ -42,6 +45,7 @@ class QuestionPlan:
         self._decisions: dict[str, tuple[Policy, dict[tuple[Any, ...], Decision]]] = {}
         self._labels: dict[str | None, dict[str, str]] = {}
         self._requested: dict[str, bool] = {}
+        self._readings: dict[Touch, TouchReading] = {}
 
     def decisions(self, policy: Policy) -> dict[tuple[Any, ...], Decision]:
         """The decisions made under ``policy`` (a memo the conversation fills and reads)."""
@@ -79,6 +83,24 @@ class QuestionPlan:
             if len(self._requested) >= _ENTRIES_LIMIT:
                 self._requested.clear()
             found = self._requested[position] = self.kb.concepts.is_a(position, requested)
+        return found
+
+    def reading(self, touch: Touch) -> TouchReading:
+        """MEANING(a) and MATCH of one touch without an onset (any selection picks it)."""
+        found = self._readings.get(touch)
+        if found is None:
+            requested = self.question.touch_position
+            assert requested is not None  # only a touch request reads touches
+            if len(self._readings) >= _ENTRIES_LIMIT:
+                self._readings.clear()
+            found = self._readings[touch] = read_touches(
+                (touch,),
+                requested,
+                self.kb.concepts,
+                window=None,
+                selection=TouchSelection.REQUESTED,
+                is_requested=self.is_requested,
+            )
         return found
 
 

@@ -179,8 +179,19 @@ def _plain(given: Any, positions: dict[str, str] | None) -> Touch | None:
     ):
         position = positions.get(given.position)
         if position is not None:
-            return given if given.position == position else Touch(position)
+            if given.position == position:
+                return given
+            found = _PLAIN.get(position)
+            if found is None:
+                if len(_PLAIN) >= _SPELLINGS_LIMIT:
+                    _PLAIN.clear()
+                found = _PLAIN[position] = Touch(position)
+            return found
     return None
+
+
+_PLAIN: dict[str, Touch] = {}
+"""A plain touch per canonical position (a Touch is immutable: one object serves every turn)."""
 
 
 def normalise_touches(
