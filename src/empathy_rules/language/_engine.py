@@ -820,11 +820,7 @@ class Engine:
                 if r_key is not None:
                     score += 100 - key_dist[r_key]
                 if r_obj is not None:
-                    low = -1  # the nearest object's is-a distance plus its position
-                    for position, dist in enumerate(obj_dists):
-                        found = dist.get(r_obj)
-                        if found is not None and (low < 0 or found + position < low):
-                            low = found + position
+                    low = _nearest_object(obj_dists, r_obj)
                     if low < 0:
                         continue
                     score += 60 - low
@@ -1096,3 +1092,13 @@ def _shift(clause: Clause, offset: int) -> Clause:
         lo + offset,
         hi + offset,
     )
+
+
+def _nearest_object(obj_dists: list[dict[str, int]], concept: str) -> int:
+    """The nearest object's is-a distance to ``concept`` plus its position, or -1 if none is."""
+    low = -1
+    for position, dist in enumerate(obj_dists):
+        found = dist.get(concept)
+        if found is not None and (low < 0 or found + position < low):
+            low = found + position
+    return low
