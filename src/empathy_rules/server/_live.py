@@ -729,14 +729,13 @@ def _schema(kind: str) -> dict[str, Any]:
     return schema(f"live-{kind}")
 
 
-def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
-    """The ``touch-samples`` schema, written out for the most frequent message (a test checks
-    it agrees with the schema); the rows are checked by :func:`_matrix`."""
+def _touch_header_ok(body: Mapping[str, Any], fields: int) -> bool:
+    """The fields both forms of ``touch-samples`` share: ``seq``, ``rate`` and ``sensors``."""
     seq: Any = body.get("seq")
     rate: Any = body.get("rate")
-    sensors, samples = body.get("sensors"), body.get("samples")
+    sensors: Any = body.get("sensors")
     return (
-        len(body) == 5
+        len(body) == fields
         and type(seq) is int
         and 0 <= seq <= 2**53
         and type(rate) in _NUMBERS
@@ -744,25 +743,21 @@ def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
         and type(sensors) is list
         and len(sensors) <= 64
         and all(type(s) is str and 0 < len(s) <= 100 for s in sensors)
-        and type(samples) is list
-        and len(samples) <= 10000
     )
+
+
+def _touch_samples_ok(body: Mapping[str, Any]) -> bool:
+    """The ``touch-samples`` schema, written out for the most frequent message (a test checks
+    it agrees with the schema); the rows are checked by :func:`_matrix`."""
+    samples: Any = body.get("samples")
+    return _touch_header_ok(body, 5) and type(samples) is list and len(samples) <= 10000
 
 
 def _touch_packed_ok(body: Mapping[str, Any]) -> bool:
     """The packed form of ``touch-samples`` (``data`` and ``format``), written out too."""
-    seq: Any = body.get("seq")
-    rate: Any = body.get("rate")
-    sensors, data = body.get("sensors"), body.get("data")
+    data: Any = body.get("data")
     return (
-        len(body) == 6
-        and type(seq) is int
-        and 0 <= seq <= 2**53
-        and type(rate) in _NUMBERS
-        and 0 < rate <= 10000
-        and type(sensors) is list
-        and len(sensors) <= 64
-        and all(type(s) is str and 0 < len(s) <= 100 for s in sensors)
+        _touch_header_ok(body, 6)
         and type(data) is str
         and len(data) <= 1398104
         and body.get("format") in _PACKED
