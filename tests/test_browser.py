@@ -335,6 +335,8 @@ def test_touch_robot_head_left_hand_and_waiting(
     third = reply_of(driver, 3, timeout=20)
     assert third["touch"] == "NON-TOUCHED"
     assert third["text"] == "Oh, you might not hear."
+    # the status line no longer reports the previous question's left-hand touch
+    assert "left-hand" not in driver.find_element("id", "heard").text
     check_layout(driver, "touch-robot", ["#bear", "#question", "#reply", "#answer", "#send"])
 
 

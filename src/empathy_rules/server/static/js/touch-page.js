@@ -85,6 +85,7 @@ function onMessage(msg) {
       $("reply").textContent = "";
       $("reply").dataset.answer = "";
       $("reply").dataset.touch = "";
+      say($("heard"), ""); // what was touched or heard belongs to the last question
       speak(msg.text, msg.audio);
       startWindow(msg.answer_window);
       break;
