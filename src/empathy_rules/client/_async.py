@@ -8,7 +8,7 @@ import time
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from empathy_rules.client._common import ClientError, SocketState, error_of
+from empathy_rules.client._common import ClientError, SocketState, error_of, is_wanted
 from empathy_rules.client._sync import _httpx
 
 __all__ = ["AsyncLiveSocket", "AsyncRobotClient"]
@@ -159,10 +159,8 @@ class AsyncLiveSocket(SocketState):
                     message = await self.recv(left)
                 except TimeoutError:
                     raise ClientError("timeout", f"no `{kind}` message in time") from None
-                if message.get("type") == kind and (where is None or where(message)):
+                if is_wanted(message, kind, where):
                     return message
-                if message.get("type") == "error":
-                    raise ClientError(str(message.get("code")), str(message.get("message")))
                 skipped.append(message)
         finally:
             self.numbers.pending.extendleft(reversed(skipped))

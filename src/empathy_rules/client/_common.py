@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import json
 from collections import deque
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 from urllib.parse import urlsplit, urlunsplit
 
-__all__ = ["ClientError", "Numbering", "SocketState", "error_of", "live_url"]
+__all__ = ["ClientError", "Numbering", "SocketState", "error_of", "is_wanted", "live_url"]
 
 STREAM = frozenset({"say", "reply", "expression", "recognised"})
 """Server messages numbered per session (acknowledged and replayed on resume)."""
@@ -95,3 +95,15 @@ class SocketState:
     def session(self) -> str | None:
         """The bound session."""
         return self.numbers.session
+
+
+def is_wanted(
+    message: dict[str, Any], kind: str, where: Callable[[dict[str, Any]], bool] | None
+) -> bool:
+    """True for the ``kind`` message ``expect`` waits for; an ``error`` message raises it as a
+    :class:`ClientError`; anything else is kept for later reads (False)."""
+    if message.get("type") == kind and (where is None or where(message)):
+        return True
+    if message.get("type") == "error":
+        raise ClientError(str(message.get("code")), str(message.get("message")))
+    return False

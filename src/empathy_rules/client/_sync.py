@@ -9,7 +9,7 @@ from collections.abc import Callable, Mapping, Sequence
 from types import TracebackType
 from typing import Any
 
-from empathy_rules.client._common import ClientError, SocketState, error_of
+from empathy_rules.client._common import ClientError, SocketState, error_of, is_wanted
 
 __all__ = ["LiveSocket", "RobotClient"]
 
@@ -180,10 +180,8 @@ class LiveSocket(SocketState):
                 if left <= 0:
                     raise ClientError("timeout", f"no `{kind}` message in time")
                 message = self.recv(left)
-                if message.get("type") == kind and (where is None or where(message)):
+                if is_wanted(message, kind, where):
                     return message
-                if message.get("type") == "error":
-                    raise ClientError(str(message.get("code")), str(message.get("message")))
                 skipped.append(message)
         finally:
             self.numbers.pending.extendleft(reversed(skipped))
