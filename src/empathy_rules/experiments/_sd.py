@@ -140,25 +140,21 @@ class _Names:
 
     def condition(self, raw: str) -> str:
         """The condition a row names (any spelling), or ValueError saying which exist."""
-        if not self.conditions:
-            return raw
-        found = self.conditions.get(_canonical(raw))
-        if found is None:
-            raise ValueError(
-                f"unknown test condition `{raw}` (questionnaire `{self.q.name}` defines "
-                f"{', '.join(c.id for c in self.q.conditions)})"
-            )
-        return found
+        return self._named(self.conditions, raw, "test condition", "defines")
 
     def robot(self, raw: str) -> str:
         """The robot a row names (any spelling), or ValueError saying which are compared."""
-        if not self.robots:
+        return self._named(self.robots, raw, "robot", "compares")
+
+    def _named(self, ids: Mapping[str, str], raw: str, what: str, verb: str) -> str:
+        """``raw`` as one of ``ids`` (canonical spelling -> id); any name when there are none."""
+        if not ids:
             return raw
-        found = self.robots.get(_canonical(raw))
+        found = ids.get(_canonical(raw))
         if found is None:
             raise ValueError(
-                f"unknown robot `{raw}` (questionnaire `{self.q.name}` compares "
-                f"{', '.join(r.id for r in self.q.robots)})"
+                f"unknown {what} `{raw}` (questionnaire `{self.q.name}` {verb} "
+                f"{', '.join(ids.values())})"
             )
         return found
 
