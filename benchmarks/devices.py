@@ -52,7 +52,7 @@ from empathy_rules.devices import (
     read_wav,
 )
 from empathy_rules.knowledge.resources import bundled
-from empathy_rules.testing._touch_sim import SimulatedTouchStream, simulate_touch_stream
+from empathy_rules.testing import SimulatedTouchStream, drum_kit, simulate_touch_stream
 
 QUICK = "--quick" in sys.argv
 ROUNDS = 3 if QUICK else 7
@@ -323,33 +323,12 @@ def _tempo_signals(rate: int) -> dict[str, tuple[NDArray[np.float64], float | No
             metro[i : i + b] += np.sin(2 * np.pi * pitch * np.arange(b) / rate) * np.hanning(b)
         for name, x in (("clicks", clicks), ("drums", drums), ("metronome", metro)):
             out[f"{name}_{bpm:g}"] = (0.4 * x / float(np.abs(x).max()), bpm)
-        out[f"kit_loud_snare_{bpm:g}"] = (_kit(bpm, 10.0, None, rate, seconds), bpm)
-        out[f"kit_swung_hats_{bpm:g}"] = (_kit(bpm, 1.0, 0.33, rate, seconds), bpm)
+        out[f"kit_loud_snare_{bpm:g}"] = (
+            drum_kit(bpm, 10.0, None, rate=rate, seconds=seconds),
+            bpm,
+        )
+        out[f"kit_swung_hats_{bpm:g}"] = (drum_kit(bpm, 1.0, 0.33, rate=rate, seconds=seconds), bpm)
     return out
-
-
-def _kit(
-    bpm: float, snare: float, swing: float | None, rate: int, seconds: float
-) -> NDArray[np.float64]:
-    """Kick on beats 1 and 3, a snare ``snare`` times as loud on 2 and 4, and (unless
-    ``swing`` is None) quiet hi-hats on the beats and on off-beats delayed by ``swing``."""
-    rng = np.random.default_rng(round(bpm))
-    beat = 60.0 / bpm
-    x = np.zeros(round(seconds * rate))
-    t = np.arange(round(0.2 * rate)) / rate
-    kick = np.sin(2 * np.pi * (50 + 100 * np.exp(-t * 30)) * t) * np.exp(-t * 20)
-    noise = rng.standard_normal(t.size) * np.exp(-t * 25)
-    hit = snare * (noise + 0.5 * np.sin(2 * np.pi * 190 * t) * np.exp(-t * 30))
-    hat = 0.25 * rng.standard_normal(t.size // 4) * np.exp(-t[: t.size // 4] * 120)
-    for k, at in enumerate(np.arange(0.05, seconds, beat)):
-        parts = [(at, kick if k % 2 == 0 else hit)]
-        if swing is not None:
-            parts += [(at, hat), (at + beat * (0.5 + swing / 2), hat)]
-        for start, sound in parts:
-            i = int(start * rate)
-            m = max(0, min(sound.size, x.size - i))
-            x[i : i + m] += sound[:m]
-    return np.asarray(0.4 * x / np.abs(x).max(), dtype=np.float64)
 
 
 def bench_tempo(profile: DeviceProfile, speech: Any) -> dict[str, Any]:

@@ -28,6 +28,7 @@ from empathy_rules.devices import (
     read_wav,
 )
 from empathy_rules.errors import InputError
+from empathy_rules.testing import drum_kit
 
 SR = 44_100
 
@@ -460,28 +461,6 @@ def test_tempo_of_metronomes_within_4_percent(kind: str, bpm: float) -> None:
     assert all(b is not None and abs(b / bpm - 1) <= 0.04 for b in found), found
 
 
-def _kit(bpm: float, snare: float, swing: float | None, sr: int = 22_050) -> NDArray[np.float64]:
-    """Kick on beats 1 and 3, a snare ``snare`` times the kick's level on 2 and 4, and (unless
-    ``swing`` is None) quiet hi-hats on the beats and on off-beats delayed by ``swing``."""
-    rng = np.random.default_rng(round(bpm))
-    seconds, beat = 9.0, 60.0 / bpm
-    x = np.zeros(round(seconds * sr))
-    t = np.arange(round(0.2 * sr)) / sr
-    kick = np.sin(2 * np.pi * (50 + 100 * np.exp(-t * 30)) * t) * np.exp(-t * 20)
-    noise = rng.standard_normal(t.size) * np.exp(-t * 25)
-    hit = snare * (noise + 0.5 * np.sin(2 * np.pi * 190 * t) * np.exp(-t * 30))
-    hat = 0.25 * rng.standard_normal(t.size // 4) * np.exp(-t[: t.size // 4] * 120)
-    for k, at in enumerate(np.arange(0.05, seconds, beat)):
-        parts = [(at, kick if k % 2 == 0 else hit)]
-        if swing is not None:
-            parts += [(at, hat), (at + beat * (0.5 + swing / 2), hat)]
-        for start, sound in parts:
-            i = int(start * sr)
-            m = max(0, min(sound.size, x.size - i))
-            x[i : i + m] += sound[:m]
-    return np.asarray(0.4 * x / np.abs(x).max(), dtype=np.float64)
-
-
 @pytest.mark.parametrize(
     ("bpm", "snare", "swing"),
     [(bpm, snare, None) for bpm in (60.0, 75.0, 90.0, 120.0, 150.0) for snare in (0.3, 1, 3, 10)]
@@ -492,7 +471,7 @@ def test_tempo_of_drum_patterns_within_4_percent(
 ) -> None:
     """Kick and snare at any balance (a loud snare used to read half the tempo), with or
     without swung hi-hats: the beat, on every step once the rhythm window is full."""
-    records = list(audio_feature_steps(_kit(bpm, snare, swing), 22_050, _config()))
+    records = list(audio_feature_steps(drum_kit(bpm, snare, swing), 22_050, _config()))
     found = [r["bpm"] for r in records[60:]]
     assert all(b is not None and abs(b / bpm - 1) <= 0.04 for b in found), found
 

@@ -16,6 +16,7 @@ __all__ = [
     "StochasticParticipant",
     "TurnInput",
     "assert_valid",
+    "drum_kit",
     "positions",
     "rule_sets",
     "simulate_touch_stream",
@@ -42,6 +43,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "SimulatedTouchStream": "_touch_sim",
     "simulate_touch_stream": "_touch_sim",
     "tick_clock": ("empathy_rules.dialogue", "tick_clock"),
+    "drum_kit": "_signals",
 }
 
 
