@@ -283,6 +283,7 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             against="rule-engine's 12-rule decision alone (reply text, no language)",
             ratio=result.ratio("seen", "rule_engine_decision"),
             goal=">= 3",
+            met=result.ratio("seen", "rule_engine_decision") >= 3,
         ),
         "unseen_turns_per_s": figure(
             unseen_rate,
