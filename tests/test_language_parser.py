@@ -75,7 +75,7 @@ def test_recovery_resumes_before_an_unfinished_end(lark: Lark) -> None:
 def test_the_startup_check_keeps_the_table_driver(lark: Lark) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        assert isinstance(parser_for(lark), TableParser)
+        assert isinstance(parser_for(lark, check=True), TableParser)
 
 
 def test_a_different_lark_layout_falls_back_with_a_warning(lark: Lark) -> None:
@@ -93,7 +93,7 @@ def test_a_table_driver_that_disagrees_falls_back(lark: Lark) -> None:
             return (), 0
 
     with pytest.warns(RuntimeWarning):
-        assert isinstance(parser_for(lark, table=Wrong), LarkParser)
+        assert isinstance(parser_for(lark, table=Wrong, check=True), LarkParser)
 
 
 def test_meaning_through_lark_itself_is_the_same() -> None:

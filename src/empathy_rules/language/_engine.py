@@ -36,6 +36,7 @@ from empathy_rules.language._model import (
     Vocabulary,
 )
 from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
+from empathy_rules.language._tables import load_tables
 
 __all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Memo", "Tokens", "build_parser", "cached_parser"]
 
@@ -129,7 +130,9 @@ def build_parser(
 def cached_parser(grammar: str) -> Lark:
     """:func:`build_parser` memoised by grammar text: loading a rule set again is cheap.
 
-    Within a process the parser is shared; across processes Lark's analysed tables are kept
+    A bundled grammar's analysis is read from the tables shipped in the package
+    (:mod:`~._tables`, JSON checked by digest). Within a process the parser is shared; across
+    processes any other grammar's analysed tables are kept
     in the library's private cache folder (``EMPATHY_RULES_CACHE``; ``off`` disables it),
     keyed by the grammar's digest. Lark reads that file back with pickle, so it is kept only
     where no one but this user can write (:func:`~empathy_rules.knowledge.private_cache_folder`);
@@ -137,6 +140,9 @@ def cached_parser(grammar: str) -> Lark:
     transformer is immutable after construction, so sharing one between knowledge bases and
     threads is safe.
     """
+    shipped = load_tables(grammar, lexer=_PassThrough, transformer=_Skeleton())
+    if shipped is not None:  # a bundled grammar: its analysis ships with the package
+        return shipped
     folder = private_cache_folder()
     if folder is not None:
         try:

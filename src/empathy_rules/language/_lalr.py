@@ -19,6 +19,7 @@ from lark import Lark, Token
 from lark.exceptions import LarkError, UnexpectedInput
 
 from empathy_rules.language._skeleton import INLINE, kind_of, reduce
+from empathy_rules.language._tables import SHIPPED
 
 __all__ = ["LarkParser", "Parser", "TableParser", "parser_for"]
 
@@ -265,14 +266,23 @@ def _probes(lark: Lark) -> list[tuple[str, ...]]:
 
 
 def parser_for(
-    lark: Lark, *, table: Callable[[Lark], Parser] = TableParser, warn: bool = True
+    lark: Lark,
+    *,
+    table: Callable[[Lark], Parser] = TableParser,
+    warn: bool = True,
+    check: bool | None = None,
 ) -> Parser:
     """The table driver when Lark's internal layout is the one it was written for (it agrees
-    with :class:`LarkParser` on probe sequences), else Lark's own parser with a warning."""
+    with :class:`LarkParser` on probe sequences), else Lark's own parser with a warning.
+
+    ``check=None`` compares the two unless ``lark`` was built from a shipped table (the test
+    suite compares those: ``tests/test_language_tables.py``)."""
     reference = LarkParser(lark)
+    if check is None:
+        check = lark not in SHIPPED
     try:
         fast = table(lark)
-        for probe in _probes(lark):
+        for probe in _probes(lark) if check else ():
             if _outcome(fast, probe) != _outcome(reference, probe):
                 raise ValueError(f"the table driver and Lark disagree on {' '.join(probe)}")
     except (AttributeError, KeyError, TypeError, ValueError, IndexError) as exc:
