@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING, Any
 from empathy_rules.diagnostics import Diagnostic, Severity, SourceLocation
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document
+from empathy_rules.knowledge._fastcheck import compiled_check, schema_text
 from empathy_rules.knowledge._prune import without_invalid_entries
 from empathy_rules.knowledge._yaml import RawDocument
 
@@ -81,9 +82,23 @@ def to_document(
 
 
 def _validated(document: Document, schema: Any) -> tuple[Document | None, list[Diagnostic]]:
-    """The document without its invalid entries (None: nothing valid) and the schema errors."""
-    from empathy_rules.knowledge._schema import schema_problems  # noqa: PLC0415 - jsonschema loads only to validate
+    """The document without its invalid entries (None: nothing valid) and the schema errors.
 
+    The compiled yes/no check (``_fastcheck``) runs first; jsonschema is imported and run
+    only for a document it rejects (or a schema it does not implement), so every
+    diagnostic is jsonschema's own. A schema that is not bundled is checked against draft
+    2020-12 by jsonschema before either runs."""
+    if isinstance(schema, str):
+        check = compiled_check(schema_text(schema))
+        if check is not None and check(document.data):
+            return document, []
+    from empathy_rules.knowledge._schema import load_schema, schema_problems  # noqa: PLC0415 - jsonschema loads only when needed
+
+    if not isinstance(schema, str):
+        load_schema(schema)  # the metaschema check (raises for an invalid schema)
+        check = compiled_check(schema_text(schema))
+        if check is not None and check(document.data):
+            return document, []
     problems = schema_problems(document, schema)
     if not problems:
         return document, []

@@ -5,7 +5,7 @@ from __future__ import annotations
 import functools
 import json
 import re
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator
 from typing import Any
 
 from jsonschema import Draft202012Validator, validators
@@ -14,7 +14,7 @@ from jsonschema.exceptions import ValidationError, best_match
 from empathy_rules.diagnostics import Diagnostic, Severity
 from empathy_rules.knowledge._context import did_you_mean
 from empathy_rules.knowledge._document import Document, Path
-from empathy_rules.knowledge.resources import bundled
+from empathy_rules.knowledge._fastcheck import schema_text
 
 __all__ = ["load_schema", "schema_diagnostics", "schema_problems"]
 
@@ -63,20 +63,9 @@ def _validator(text: str, trusted: bool = False) -> Any:
     return _Validator(schema)
 
 
-@functools.cache
-def _bundled_text(name: str) -> str:
-    return bundled(f"schemas/{name}").read_text(encoding="utf-8")
-
-
 def load_schema(schema: Any) -> Any:
     """The validator for a kind's schema: a bundled file name, a path or file, or a mapping."""
-    if isinstance(schema, str):
-        return _validator(_bundled_text(schema), trusted=True)
-    elif isinstance(schema, Mapping):
-        text = json.dumps(schema, sort_keys=True)
-    else:
-        text = schema.read_text(encoding="utf-8")
-    return _validator(text)
+    return _validator(schema_text(schema), trusted=isinstance(schema, str))
 
 
 def _describe(path: Path) -> str:
