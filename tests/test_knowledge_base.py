@@ -52,6 +52,7 @@ def test_a_conversation_only_program_stays_light(tmp_path: Path) -> None:
     first = _run(LIGHT, tmp_path)  # checks everything, fills the cache
     second = _run(LIGHT, tmp_path)  # the cached load: nothing heavy; keeps what it compiled
     third = _run(LIGHT, tmp_path)  # reads the kept compile back
+    assert first["heavy"] == []  # even the first-ever load, every check run, is light
     for later in (second, third):
         assert first["reply"] == later["reply"] and first["touched"] == later["touched"]
         assert later["spoken"] == []  # no numpy, jsonschema, emotion, experiments or devices

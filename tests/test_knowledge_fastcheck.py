@@ -236,13 +236,15 @@ def test_a_researchers_schema_it_refuses_still_validates(tmp_path: Path) -> None
     assert not [d for d in diagnostics if d.is_error]
 
 
-def test_a_valid_load_never_imports_jsonschema(tmp_path: Path) -> None:
+def test_a_valid_first_load_imports_neither_jsonschema_nor_numpy(tmp_path: Path) -> None:
+    """Every check runs (an empty cache), yet the schemas are checked without jsonschema and
+    the emotion kinds compile to plain data without numpy."""
     code = (
         "import sys, empathy_rules as er; er.load_default();"
-        " print('jsonschema' in sys.modules)"
+        " print(sorted(m for m in ('jsonschema', 'numpy') if m in sys.modules))"
     )
     env = {"EMPATHY_RULES_CACHE": str(tmp_path / "cache"), "PATH": ""}
     done = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True
     )
-    assert done.stdout.strip() == "False"
+    assert done.stdout.strip() == "[]"

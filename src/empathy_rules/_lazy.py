@@ -7,7 +7,7 @@ import sys
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-__all__ = ["lazy_exports"]
+__all__ = ["LazyModule", "lazy_exports"]
 
 
 def lazy_exports(
@@ -34,3 +34,20 @@ def lazy_exports(
         return sorted(names)
 
     return get_attribute, list_names
+
+
+class LazyModule:
+    """A module imported on first attribute access, which then replaces this placeholder in
+    the namespace that holds it (so later uses cost nothing): ``np = LazyModule("numpy",
+    globals(), "np")`` keeps numpy out of a program that never touches it."""
+
+    def __init__(self, name: str, namespace: dict[str, Any], alias: str) -> None:
+        self._name = name
+        self._namespace = namespace
+        self._alias = alias
+
+    def __getattr__(self, attribute: str) -> Any:
+        module = importlib.import_module(self._name)
+        if self._namespace.get(self._alias) is self:
+            self._namespace[self._alias] = module
+        return getattr(module, attribute)

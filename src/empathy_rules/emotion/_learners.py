@@ -17,14 +17,18 @@ import enum
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
+from empathy_rules._lazy import LazyModule
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.emotion._games import OnePlayerStep
 from empathy_rules.emotion._model import Expression
 from empathy_rules.errors import InputError
+
+if TYPE_CHECKING:
+    import numpy as np
+else:
+    np = LazyModule("numpy", globals(), "np")  # compiling learner profiles needs no numpy
 
 __all__ = ["Channel", "ChannelNoise", "LearnerProfile", "LearningParticipant", "Prior"]
 

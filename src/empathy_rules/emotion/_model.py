@@ -16,13 +16,14 @@ import math
 import random
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.emotion._trees import DecisionTree
 from empathy_rules.errors import InputError
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = [
     "AbsorbedCycle",

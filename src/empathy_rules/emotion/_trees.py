@@ -13,16 +13,21 @@ import functools
 import itertools
 import math
 import numbers
+import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from types import MappingProxyType
-from typing import Any, Literal, TypeAlias, TypeVar
+from typing import TYPE_CHECKING, Any, Literal, TypeAlias, TypeVar
 
-import numpy as np
-import numpy.typing as npt
-
+from empathy_rules._lazy import LazyModule
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.errors import InputError
+
+if TYPE_CHECKING:
+    import numpy as np
+    import numpy.typing as npt
+else:
+    np = LazyModule("numpy", globals(), "np")  # compiling trees needs no numpy; running them does
 
 __all__ = [
     "Band",
@@ -39,8 +44,8 @@ __all__ = [
 FeatureValue: TypeAlias = float | int | bool | str
 """A feature a tree can read: a number (bool counts as 0/1) or a category name."""
 
-FloatArray: TypeAlias = npt.NDArray[np.float64]
-BoolArray: TypeAlias = npt.NDArray[np.bool_]
+FloatArray: TypeAlias = "npt.NDArray[np.float64]"
+BoolArray: TypeAlias = "npt.NDArray[np.bool_]"
 
 
 @dataclass(frozen=True)
@@ -219,7 +224,7 @@ class FeatureDomain:
         return f"{left}{_num(self.lower)}, {_num(self.upper)}{right}"
 
 
-_FMAX = float(np.finfo(np.float64).max)
+_FMAX = sys.float_info.max  # numpy's float64 maximum
 SEARCH_UP_TO = 2048
 """Batches up to this size look their leaves up in the region table (a binary search costs
 less than several masks while numpy's per-call overhead dominates); larger ones route with
@@ -289,7 +294,7 @@ def _check_number(
     tree: str, name: str, value: object, domain: FeatureDomain | None = None
 ) -> float:
     """``value`` as a float, or an InputError naming the feature (type, NaN, range)."""
-    if isinstance(value, bool | np.bool_):
+    if isinstance(value, bool) or _numpy_instance(value, "bool_"):
         if domain is not None and not domain.flag:
             raise InputError(
                 f"feature `{name}` (tree `{tree}`) must be a number, got bool {value!r}: "
@@ -306,6 +311,13 @@ def _check_number(
     raise InputError(
         f"feature `{name}` (tree `{tree}`) must be a number, got {type(value).__name__} {value!r}"
     )
+
+
+def _numpy_instance(value: object, *names: str) -> bool:
+    """Whether ``value`` is one of numpy's scalar types ``names`` (none can exist before numpy
+    is imported, so this never imports it)."""
+    numpy = sys.modules.get("numpy")
+    return numpy is not None and isinstance(value, tuple(getattr(numpy, n) for n in names))
 
 
 def _outside(tree: str, name: str, x: float, domain: FeatureDomain) -> str:
@@ -351,8 +363,9 @@ def _each_agent(
 def _check_category(tree: str, name: str, value: object) -> str | bool | int:
     if isinstance(value, str | bool | int):
         return value
-    if isinstance(value, np.bool_ | np.integer | np.str_):
-        converted: str | bool | int = value.item()
+    if _numpy_instance(value, "bool_", "integer", "str_"):
+        scalar: Any = value
+        converted: str | bool | int = scalar.item()
         return converted
     raise InputError(
         f"feature `{name}` (tree `{tree}`) must be a category name, "
@@ -424,8 +437,8 @@ class DecisionTree:
             by_name = {c[0]: c for c in checks}
             plan = tuple(
                 (name, by_name[name][2], by_name[name][3], by_name[name][4], by_name[name][5],
-                 tuple(edges.tolist()), stride)
-                for name, edges, stride in zip(table.features, table.edges, table.strides,
+                 edges, stride)
+                for name, edges, stride in zip(table.features, table.edge_values, table.strides,
                                                strict=True)
             )  # fmt: skip
         object.__setattr__(self, "_plan", plan)
@@ -667,12 +680,26 @@ class _RegionTable:
     """
 
     features: tuple[str, ...]
-    edges: tuple[FloatArray, ...]
+    edge_values: tuple[tuple[float, ...], ...]
     strides: tuple[int, ...]
-    friend: FloatArray
-    foe: FloatArray
-    friend_list: tuple[float, ...] = ()
-    foe_list: tuple[float, ...] = ()
+    friend_list: tuple[float, ...]
+    foe_list: tuple[float, ...]
+
+    # the arrays are built on first use: compiling a tree needs no numpy
+    @functools.cached_property
+    def edges(self) -> tuple[FloatArray, ...]:
+        """Per feature, each edge and its float predecessor, sorted."""
+        return tuple(np.array(e, dtype=np.float64) for e in self.edge_values)
+
+    @functools.cached_property
+    def friend(self) -> FloatArray:
+        """f_friend per region (read-only)."""
+        return _frozen(list(self.friend_list))
+
+    @functools.cached_property
+    def foe(self) -> FloatArray:
+        """f_foe per region (read-only)."""
+        return _frozen(list(self.foe_list))
 
     def evaluate(self, arrays: Mapping[str, npt.NDArray[Any]]) -> tuple[FloatArray, FloatArray]:
         """``(f_friend, f_foe)`` of every agent: a few binary searches and two lookups."""
@@ -715,15 +742,13 @@ def _region_table(tree: DecisionTree) -> _RegionTable | None:
     strides = [math.prod(sizes[k + 1 :]) for k in range(len(sizes))]
     cells = itertools.product(*(_representatives(e) for e in edges))
     leaves = [tree._fn(dict(zip(names, cell, strict=True))) for cell in cells]
-    friend = np.array([f for f, _ in leaves], dtype=np.float64)
-    foe = np.array([f for _, f in leaves], dtype=np.float64)
-    for arr in (friend, foe):
-        arr.flags.writeable = False
     doubled = tuple(
-        np.array(sorted(v for e in cut for v in (math.nextafter(e, -math.inf), e))) for cut in edges
+        tuple(sorted(float(v) for e in cut for v in (math.nextafter(e, -math.inf), e)))
+        for cut in edges
     )
-    return _RegionTable(names, doubled, tuple(strides), friend, foe, tuple(friend.tolist()),
-                        tuple(foe.tolist()))  # fmt: skip
+    friend = tuple(float(f) for f, _ in leaves)
+    foe = tuple(float(f) for _, f in leaves)
+    return _RegionTable(names, doubled, tuple(strides), friend, foe)
 
 
 COUNT_FROM = 512
@@ -763,6 +788,7 @@ class _CheckedTable:
         index: Any = 0
         base = 0
         count = n >= COUNT_FROM
+        f64, boolean = _dtypes()
         for name, thresholds, stride, flag, default, search in self._plan:
             raw: Any = features.get(name)
             if raw is None:
@@ -773,14 +799,14 @@ class _CheckedTable:
             if type(raw) is not np.ndarray or raw.shape != (n,):
                 return None
             kind = raw.dtype
-            if kind is _F64:
+            if kind is f64:
                 if count:  # int16 counts: an int16 stride keeps them small
                     region = _count_passed(raw, thresholds)
                     index = index + (region if stride is None else region * np.int16(stride))
                 else:
                     region = search(raw)
                     index = index + (region if stride is None else region * stride)
-            elif kind is _BOOL and flag is not None:
+            elif kind is boolean and flag is not None:
                 base += flag[0]
                 region = raw.view(np.uint8)
                 index = index + (region if flag[1] is None else region * flag[1])
@@ -800,8 +826,10 @@ class _CheckedTable:
         )
 
 
-_BOOL = np.dtype(np.bool_)
-_F64 = np.dtype(np.float64)
+@functools.cache
+def _dtypes() -> tuple[Any, Any]:
+    """numpy's float64 and bool dtypes (built on first use: numpy loads lazily here)."""
+    return np.dtype(np.float64), np.dtype(np.bool_)
 
 
 def _count_passed(x: FloatArray, thresholds: FloatArray) -> npt.NDArray[np.int16]:
