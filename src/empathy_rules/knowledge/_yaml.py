@@ -56,6 +56,8 @@ _PARSER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _CORE = "tag:yaml.org,2002:"
 _ALLOWED_TAGS = {f"{_CORE}{t}" for t in ("str", "int", "float", "bool", "null", "seq", "map")}
 _NULL = re.compile(r"^(?:~|null|Null|NULL|)$")
+_MAYBE_NOT_TEXT = frozenset("~nNtTfF0123456789+-.") | {""}
+"""First characters of every plain scalar that may resolve to a null, bool or number."""
 _BOOL = {"true": True, "True": True, "TRUE": True, "false": False, "False": False, "FALSE": False}
 _INT = re.compile(r"^[-+]?(?:0|[1-9][0-9]*)$|^0x[0-9a-fA-F]+$")
 _FLOAT = re.compile(r"^[-+]?(?:[0-9]+\.[0-9]*|\.[0-9]+)(?:[eE][-+][0-9]+)?$")
@@ -218,20 +220,12 @@ class _Composer:
     def run(self, events: Iterator[Any]) -> None:
         documents = 0
         for event in events:
-            if isinstance(event, yaml.DocumentStartEvent):
-                documents += 1
-                if documents > 1:
-                    raise self.fail(
-                        event.start_mark,
-                        "E006",
-                        "a knowledge file holds one YAML document; found a second one here",
-                        hint="put each document in a file of its own",
-                    )
-            elif isinstance(event, yaml.ScalarEvent):
+            kind = type(event)
+            if kind is yaml.ScalarEvent:
                 self._on_scalar(event)
-            elif isinstance(event, yaml.AliasEvent):
-                self._on_alias(event)
-            elif isinstance(event, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            elif kind is yaml.MappingEndEvent or kind is yaml.SequenceEndEvent:
+                self._close()
+            elif kind is yaml.MappingStartEvent or kind is yaml.SequenceStartEvent:
                 self._check_tag(event)
                 if self._expecting_key():
                     raise self.fail(
@@ -240,16 +234,33 @@ class _Composer:
                         "mapping keys must be plain scalars, not mappings or sequences",
                     )
                 self._open(event)
-            elif isinstance(event, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
-                self._close()
+            elif kind is yaml.AliasEvent:
+                self._on_alias(event)
+            elif kind is yaml.DocumentStartEvent:
+                documents += 1
+                if documents > 1:
+                    raise self.fail(
+                        event.start_mark,
+                        "E006",
+                        "a knowledge file holds one YAML document; found a second one here",
+                        hint="put each document in a file of its own",
+                    )
 
     def _on_scalar(self, event: Any) -> None:
         """A scalar: the next mapping key, or a value (kept under its anchor, if any)."""
-        self._check_tag(event)
-        if self._expecting_key():
-            self._take_key(event)
-            return
-        value = self._scalar(event)
+        tag = event.tag
+        if tag is not None and tag != "!" and tag not in _ALLOWED_TAGS:
+            self._check_tag(event)  # raises
+        stack = self.stack
+        if stack:
+            top = stack[-1]
+            if not top.has_key and type(top.container) is dict:
+                self._take_key(event)
+                return
+        if tag is None and event.implicit[0] and event.value[:1] not in _MAYBE_NOT_TEXT:
+            value: Any = event.value  # plain text that no null, bool or number starts like
+        else:
+            value = self._scalar(event)
         self._attach(value, 1, event.start_mark)
         if event.anchor:
             self.anchors[event.anchor] = (value, 1)
@@ -317,18 +328,25 @@ class _Composer:
             self.root, self.has_root = value, True
             self.values[()] = _pos(mark)
             return
-        path = self._child_path()
-        self.values.setdefault(path, _pos(mark))
         top = self.stack[-1]
         top.size += size
-        if isinstance(top.container, dict):
-            assert top.key is not None
-            if top.key not in top.container:
+        container = top.container
+        if type(container) is dict:
+            key = top.key
+            assert key is not None
+            path = (*top.path, key)
+            if path not in self.values:
+                self.values[path] = _pos(mark)
+            if key not in container:
                 self.keys[path] = top.key_mark
-            top.container[top.key] = value
+            container[key] = value
             top.key, top.has_key = None, False
         else:
-            top.container.append(value)
+            assert isinstance(container, list)
+            path = (*top.path, len(container))
+            if path not in self.values:
+                self.values[path] = _pos(mark)
+            container.append(value)
 
     def _open(self, event: Any) -> None:
         if len(self.stack) >= self.limits.max_depth:
@@ -459,6 +477,20 @@ def _resolve_plain(value: str) -> Any:
     return value
 
 
+def _events(text: str) -> Iterator[Any]:
+    """``yaml.parse`` without its ``check_event`` call per event (both parsers return None
+    after the last event)."""
+    loader = _PARSER(text)
+    try:
+        get = loader.get_event
+        event = get()
+        while event is not None:
+            yield event
+            event = get()
+    finally:
+        loader.dispose()
+
+
 def _pos(mark: Any) -> tuple[int, int]:
     if mark is None:
         return (1, 1)
@@ -472,7 +504,7 @@ def parse_yaml(
     limits = limits or LoadLimits()
     composer = _Composer(display, text, limits)
     try:
-        composer.run(yaml.parse(text, Loader=_PARSER))
+        composer.run(_events(text))
     except _Abort:
         return None, composer.diagnostics
     except yaml.MarkedYAMLError as exc:
