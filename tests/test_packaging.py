@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from empathy_rules.language._tables import table_file
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -44,6 +46,8 @@ def test_wheel_contains_rules_grammars_and_schemas(wheel: Path) -> None:
     assert "empathy_rules/_bundled/rules/default/ruleset.yaml" in names
     assert "empathy_rules/_bundled/schemas/conditional-questions.schema.json" in names
     assert not any(n.startswith(("rules/", "schemas/", "tests/")) for n in names)
+    grammar = (ROOT / "grammars" / "en.lark").read_text(encoding="utf-8")
+    assert f"empathy_rules/language/_tables/{table_file(grammar).name}" in names  # shipped
 
 
 @pytest.mark.slow
