@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import importlib
 import sys
 from collections.abc import Callable, Mapping, Sequence
@@ -26,7 +27,15 @@ def lazy_exports(
             raise AttributeError(f"module {package!r} has no attribute {name!r}")
         module, attribute = (target, name) if isinstance(target, str) else target
         path = module if "." in module.lstrip(".") else f"{package}.{module.lstrip('.')}"
-        value = getattr(importlib.import_module(path), attribute)
+        # an import allocates long-lived objects and frees few cycles: the cyclic collector
+        # would scan a growing heap for nothing (reference counting still frees everything)
+        enabled = gc.isenabled()
+        gc.disable()
+        try:
+            value = getattr(importlib.import_module(path), attribute)
+        finally:
+            if enabled:
+                gc.enable()
         setattr(sys.modules[package], name, value)
         return value
 
