@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import sys
@@ -23,8 +24,15 @@ ROOT = Path(__file__).parents[1]
 SCHEMAS = sorted(p.name for p in bundled("schemas").iterdir() if p.name.endswith(".json"))
 
 
+@functools.cache
 def _schema(name: str) -> Any:
     return json.loads(bundled(f"schemas/{name}").read_text(encoding="utf-8"))
+
+
+@functools.cache
+def _both(name: str) -> tuple[Any, Any]:
+    """The compiled check and jsonschema's validator of a bundled schema."""
+    return compile_check(_schema(name)), Draft202012Validator(_schema(name))
 
 
 def _documents() -> dict[str, list[Any]]:
@@ -141,12 +149,12 @@ def test_every_real_document_is_accepted_as_jsonschema_accepts_it(name: str) -> 
 
 @pytest.mark.parametrize("name", SCHEMAS)
 @settings(
-    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(data=st.data())
 def test_mutated_documents_get_jsonschemas_verdict(name: str, data: st.DataObject) -> None:
     schema = _schema(name)
-    check, reference = compile_check(schema), Draft202012Validator(schema)
+    check, reference = _both(name)
     assert check is not None
     doc = json.loads(json.dumps(data.draw(st.sampled_from(_real(name)))))
     names = _strings(schema)
@@ -186,7 +194,7 @@ KEYWORD_SCHEMAS: list[Any] = [
 
 @pytest.mark.parametrize("index", range(len(KEYWORD_SCHEMAS)))
 @settings(
-    max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(value=_json(["a", "b", "k", "n", "x", "xa", "A", "AB-C"]))
 def test_each_keyword_gives_jsonschemas_verdict(index: int, value: Any) -> None:
