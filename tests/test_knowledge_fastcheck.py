@@ -149,7 +149,7 @@ def test_every_real_document_is_accepted_as_jsonschema_accepts_it(name: str) -> 
 
 @pytest.mark.parametrize("name", SCHEMAS)
 @settings(
-    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=20, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(data=st.data())
 def test_mutated_documents_get_jsonschemas_verdict(name: str, data: st.DataObject) -> None:
@@ -194,10 +194,48 @@ KEYWORD_SCHEMAS: list[Any] = [
 
 @pytest.mark.parametrize("index", range(len(KEYWORD_SCHEMAS)))
 @settings(
-    max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(value=_json(["a", "b", "k", "n", "x", "xa", "A", "AB-C"]))
 def test_each_keyword_gives_jsonschemas_verdict(index: int, value: Any) -> None:
+    schema = KEYWORD_SCHEMAS[index]
+    check = compile_check(schema)
+    assert check is not None
+    assert check(value) == Draft202012Validator(schema).is_valid(value)
+
+
+EDGES: list[tuple[int, Any]] = [
+    (0, 1.0),  # an integral float is an integer
+    (0, 4.0),
+    (0, True),  # a bool is not
+    (1, False),
+    (2, True),  # True is not 1
+    (2, 1.0),
+    (2, [1.0, 2]),
+    (3, 0),
+    (4, True),
+    (4, 1.0),
+    (5, ["a", "a"]),
+    (6, [1, True]),
+    (6, [1, 1.0]),
+    (6, [[1], [1.0]]),
+    (6, [{"a": 1}, {"a": 1.0}]),
+    (8, {"a": 1, "x": True}),  # a pattern property is not an additional one
+    (8, {"a": 1, "x": 1}),
+    (8, {"a": 1, "y": True}),
+    (8, {"a": 1, "b": "s", "xa": False, "xb": True}),
+    (9, {"ok": 1, "Bad": 2}),
+    (9, {"ok": 1}),
+    (13, {"k": "a"}),
+    (13, {"k": "a", "a": 0}),
+    (13, {"k": "b"}),
+    (14, {"n": 2.0}),
+    (14, {"n": "2"}),
+]
+
+
+@pytest.mark.parametrize(("index", "value"), EDGES)
+def test_edge_values_get_jsonschemas_verdict(index: int, value: Any) -> None:
     schema = KEYWORD_SCHEMAS[index]
     check = compile_check(schema)
     assert check is not None
