@@ -39,6 +39,10 @@ from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
 
 __all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Memo", "Tokens", "build_parser", "cached_parser"]
 
+_new = tuple.__new__
+"""Builds a named tuple from all its fields without the generated ``__new__`` (a Python
+function call with keyword handling) on the per-utterance path."""
+
 MAX_UTTERANCE = 1_000_000
 """The longest utterance (characters) :meth:`Engine.meaning` accepts."""
 
@@ -75,6 +79,9 @@ _Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
 """What one word found in the text becomes (see :meth:`Engine._pieces`)."""
 _unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
 _unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
+_Chunk = tuple[tuple[str, ...], tuple[int, ...], tuple[int, ...], int]
+"""What a run of non-space characters becomes: :meth:`Engine._raw` of it alone."""
+_unknown_chunks: weakref.WeakKeyDictionary[Engine, dict[str, _Chunk]] = weakref.WeakKeyDictionary()
 """Per engine, a bounded memo of the words outside its vocabulary (misspellings corrected,
 unknown words): a pure function of the immutable vocabulary, kept beside the engine, never
 a memo of utterances; shared by threads (entries are only added whole, never changed)."""
@@ -441,6 +448,8 @@ class Engine:
             for word in (*self._entries, *self._markers, *self._fillers, *self._single_rewrites)
             if word and " " not in word
         }
+        # every vocabulary word standing alone between spaces → its raw words (see _chunk)
+        self._chunks: dict[str, _Chunk] = {word: self._read_chunk(word) for word in self._raw_words}
         # words a prefix must leave unread so that nothing read depends on the cut
         self._margin = (
             1
@@ -455,6 +464,7 @@ class Engine:
         """
         _unknown_words.pop(self, None)
         _unknown_raw.pop(self, None)
+        _unknown_chunks.pop(self, None)
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -522,9 +532,57 @@ class Engine:
             out.extend((piece, start, end) for piece in self._expand(word) or (word,))
         return (None if out == [(found, 0, -1)] else tuple(out)), count
 
+    def _read_chunk(self, chunk: str) -> _Chunk:
+        words, starts, ends, total = self._raw_words_of(chunk)
+        return tuple(words), tuple(starts), tuple(ends), total
+
+    def _chunk(self, chunk: str) -> _Chunk:
+        """:meth:`_read_chunk` of a run outside :attr:`_chunks`, through a bounded memo."""
+        memo = _unknown_chunks.get(self)
+        if memo is None:
+            memo = _unknown_chunks.setdefault(self, {})
+        found = memo.get(chunk)
+        if found is None:
+            if len(memo) >= _MEMO_LIMIT:
+                memo.clear()
+            found = memo[chunk] = self._read_chunk(chunk)
+        return found
+
     def _raw(self, text: str) -> tuple[list[str], list[int], list[int], int]:
         """Words (lower case, hyphens split, contractions expanded) with their character
-        spans, and how many words the text has."""
+        spans, and how many words the text has.
+
+        No word the pattern finds crosses a space, and lower-casing does not look across
+        one, so each run of non-space characters is read alone, once (a word-level memo:
+        the vocabulary's words precomputed, others remembered as met)."""
+        lowered = text.lower()
+        if len(lowered) != len(text):
+            return self._raw_words_of(text)
+        chunks = self._chunks
+        words: list[str] = []
+        starts: list[int] = []
+        ends: list[int] = []
+        total = 0
+        at = 0
+        find = lowered.find
+        for chunk in lowered.split():
+            at = find(chunk, at)
+            found = chunks.get(chunk) or self._chunk(chunk)
+            pieces, first, last, count = found
+            total += count
+            if len(pieces) == 1:
+                words.append(pieces[0])
+                starts.append(at + first[0])
+                ends.append(at + last[0])
+            elif pieces:
+                words.extend(pieces)
+                starts.extend(at + x for x in first)
+                ends.extend(at + x for x in last)
+            at += len(chunk)
+        return words, starts, ends, total
+
+    def _raw_words_of(self, text: str) -> tuple[list[str], list[int], list[int], int]:
+        """:meth:`_raw` by the pattern over the whole text."""
         lowered = text.lower()
         changed = len(lowered) != len(text)  # lower() changed lengths: match the original
         known = self._raw_words
@@ -635,10 +693,10 @@ class Engine:
             markers, unknown_at = self._settle(
                 words, cats, concepts, spans, ambiguous, markers, unknown_at
             )
-        return Tokens(
+        return _new(Tokens, (
             tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
             fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
-        )  # fmt: skip
+        ))  # fmt: skip
 
     def _settle(
         self,
@@ -879,23 +937,11 @@ class Engine:
             factor *= 0.5  # an unread remainder lowers confidence
         spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
-        return Meaning(
-            pair,
-            iid,
-            negated,
-            coverage * factor if iid is not None else 0.0,
-            span,
-            reply,
-            shape,
-            key,
-            obj,
-            self.language,
-            factor < 1.0,
-            clauses,
-            tokens.unknown,
-            tokens.total,
-            tokens.corrected,
-        )
+        return _new(Meaning, (
+            pair, iid, negated, coverage * factor if iid is not None else 0.0, span, reply,
+            shape, key, obj, self.language, factor < 1.0, clauses, tokens.unknown,
+            tokens.total, tokens.corrected,
+        ))  # fmt: skip
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
         """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
@@ -928,11 +974,16 @@ class Engine:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
             else:
-                clauses = tuple(_shift(c, lo) for c in parsed[0])
+                clauses = tuple([_shift(c, lo) for c in parsed[0]]) if lo else parsed[0]
                 if parsed[1]:
                     factor = min(factor, 0.75)
                     clauses += self._leftovers(tokens, clauses, lo, hi)
-            found.extend((c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses)
+            if markers:
+                found.extend(
+                    [(c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses]
+                )
+            else:
+                found.extend([(c, number, contrast, (), hi) for c in clauses])
         return self._interpret(tokens, found, factor, memo)
 
     def _leftovers(
@@ -986,7 +1037,7 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
+        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None])
         negated = neg % 2 == 1
         iid, absorbed = self.resolve(
             shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
@@ -997,17 +1048,17 @@ class Engine:
         if intention is not None:
             first, second = intention.concepts
             pair = (obj if first == SLOT else first, obj if second == SLOT else second)
-        mentions = tuple(c for c in concepts[lo : hi + 1] if c is not None)
+        mentions = tuple([c for c in concepts[lo : hi + 1] if c is not None])
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
             mentions = tuple(c for c in pair if c is not None)
         unfinished = shape in self._incomplete and (
             hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
-        clause = ClauseMeaning(
+        clause = _new(ClauseMeaning, (
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
             unfinished, (lo, hi), intention.weight if intention else 0,
             intention.reply if intention else None, subj, markers,
-        )  # fmt: skip
+        ))  # fmt: skip
         return clause, intention, negated and not absorbed
 
     def _interpret(
@@ -1058,10 +1109,11 @@ class Engine:
     def _object_of(tokens: Tokens, clause: Clause) -> str | None:
         """The clause's first object concept, else its subject's (the ``object`` field)."""
         _, _, subj_at, obj_at, _, _, _ = clause
-        obj = next((c for c in (tokens.concepts[i] for i in obj_at) if c is not None), None)
-        if obj is None and subj_at is not None:
-            obj = tokens.concepts[subj_at]
-        return obj
+        concepts = tokens.concepts
+        for at in obj_at:
+            if concepts[at] is not None:
+                return concepts[at]
+        return None if subj_at is None else concepts[subj_at]
 
 
 def _attached(
