@@ -83,18 +83,17 @@ class TableParser:
         self._end = table.end_states["start"]
         # the same table for the one-pass driver: a shift is the next state (>= 0), a
         # reduction ~rule; after a reduction, goto[state][rule] is the next state
-        self._steps = {
-            state: {sym: arg if shift else ~arg for sym, (shift, arg) in row.items()}
-            for state, row in actions.items()
-        }
-        self._goto = {
-            state: {
+        # (lists indexed by state number: Lark numbers its states 0..n-1)
+        size = max(actions) + 1
+        self._steps: list[dict[str, int]] = [{} for _ in range(size)]
+        self._goto: list[dict[int, int]] = [{} for _ in range(size)]
+        for state, row in actions.items():
+            self._steps[state] = {sym: arg if shift else ~arg for sym, (shift, arg) in row.items()}
+            self._goto[state] = {
                 index: row[name][1]
                 for index, (name, _, _) in enumerate(self._rules)
                 if name in row and row[name][0]
             }
-            for state, row in actions.items()
-        }
 
     def parse(self, categories: tuple[str, ...], *, skip: bool = False) -> tuple[Any, int]:
         """The clauses of ``categories`` and how many tokens were skipped.
