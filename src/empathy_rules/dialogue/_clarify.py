@@ -35,22 +35,14 @@ class Clarifier:
             self.relevance: Relevance | None = language(kb).vocabulary.relevance
         except InputError:  # a rule set without a language: the paper's MATCH only
             self.relevance = None
-        self._memo: dict[tuple[str, Meaning], Answer] = {}
         self._matcher = (
             AnswerMatcher(kb.concepts, self.relevance) if self.relevance is not None else None
         )
 
     def match(self, question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
         """The relevant answer with its confidence (None without a language)."""
-        if self._matcher is None:
-            return None
-        key = (question.id, meaning)
-        found = self._memo.get(key)
-        if found is None:
-            if len(self._memo) > 10_000:
-                self._memo.clear()
-            found = self._memo[key] = self._matcher.answer(question, meaning)
-        return found
+        matcher = self._matcher
+        return None if matcher is None else matcher.answer(question, meaning)
 
     def unclear(
         self,

@@ -57,6 +57,8 @@ _OBSERVED_LIMIT = 1024
 _REPLIES_LIMIT = 1024
 """Distinct inputs (question, utterance, touches) a session remembers the reply for."""
 _Observed = tuple[AnswerAttribute, "TouchAttribute | None", "Response"]
+_new = tuple.__new__
+"""Builds a named tuple from all its fields, skipping its generated ``__new__`` (per turn)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -664,11 +666,11 @@ class Conversation:
         concepts = meaning.concepts if meaning is not None else (None, None)
         gir_reply = meaning.reply if meaning is not None else None
         touched = reading.touched if reading is not None else None
-        render = Renderer(self.kb.concepts, concepts, plan.values(touched), meaning)
+        render = _new(Renderer, (self.kb.concepts, concepts, plan.values(touched), meaning))
         decisions = plan.decisions(self.policy)
-        key = (
-            answer,
-            None if reading is None else reading.attribute,
+        key = (  # the attributes by value: an Enum member hashes in Python
+            None if answer is None else answer._value_,
+            None if reading is None else reading.attribute._value_,
             touched,
             concepts,
             not gir_reply,
@@ -679,11 +681,11 @@ class Conversation:
             made = decisions[key] = self._decision(q, answer, reading, render, wizard)
         step, cell, chosen, variant, gir, text, action_spec, utterance_spec, policy_text = made
         reply = gir_reply if gir and gir_reply else text  # GIR: this meaning's own reply
-        trace = Trace(
+        trace = _new(Trace, (
             self.policy.name, q.id, step, utterance, late, meaning, answer, reading, cell,
             q.priority, chosen, variant, gir, reply, action_spec, utterance_spec, policy_text,
             render, self.kb, unheeded if reading is None else (),
-        )  # fmt: skip
+        ))  # fmt: skip
         return Response(turn, trace)
 
     def _decision(
