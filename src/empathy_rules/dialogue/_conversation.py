@@ -728,7 +728,10 @@ class Conversation:
 
     # -- clock and log -------------------------------------------------------------------------
     def _now(self) -> float:
-        return _finite(self.clock(), "the clock")
+        now = self.clock()
+        if type(now) is float and now - now == 0.0:  # finite (inf - inf and nan are nan)
+            return now
+        return _finite(now, "the clock")
 
     def _write(
         self,

@@ -103,6 +103,7 @@ class _Judge:
         self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
         self._verdicts: dict[tuple[Any, ...], tuple[int, int] | None] = {}
+        self._hedged: dict[tuple[str, ...], bool] = {}
 
     def info(self, concept: str) -> _Info:
         """What ``concept`` is to this question (computed once per concept)."""
@@ -239,7 +240,13 @@ class _Judge:
 
     def hedged(self, clause: ClauseMeaning) -> bool:
         """True if a word or marker of ``clause`` is-a hedge."""
-        return any(self.info(c)[5] & _HEDGE for c in clause.mentions)
+        mentions = clause.mentions
+        found = self._hedged.get(mentions)
+        if found is None:
+            if len(self._hedged) >= _VERDICTS_LIMIT:
+                self._hedged.clear()
+            found = self._hedged[mentions] = any(self.info(c)[5] & _HEDGE for c in mentions)
+        return found
 
 
 _SHARED_LIMIT = 512
