@@ -630,3 +630,36 @@ def test_offering_a_hand_and_declining_to_shake(
 )
 def test_napping_answers_the_nap_question(kb: KnowledgeBase, text: str, expected: str) -> None:
     assert _answer(kb, "QUESTION/SLEEPY", text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # asking the robot the same thing back is not an answer
+        ("QUESTION/TEMPERATURE/COLD", "why, are you cold?", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "are you", "OTHERS"),
+        ("QUESTION/TIRED", "are you tired yourself", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "do you like them?", "OTHERS"),
+        ("QUESTION/PAIN", "does it hurt?", "OTHERS"),
+        ("QUESTION/TEMPERATURE/HOT", "is it hot in here?", "OTHERS"),
+        ("QUESTION/HUNGRY", "what about you?", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "why?", "OTHERS"),
+        # a one-word echo or tag marked as a question only asks; the rest answers
+        ("QUESTION/TEMPERATURE/COLD", "Cold?", "OTHERS"),
+        ("REQUEST/HOLD/HAND", "in a minute, okay?", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "later, alright?", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "yes, what's for tea?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm freezing, aren't you?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's nippy, isn't it", "AFFIRMATIVE"),
+        # a request presupposes the answer, and an asked yes is still a yes
+        ("QUESTION/TEMPERATURE/COLD", "could you put the heater on?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "can you switch the fan on?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "would you open the window?", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "why not?", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "who wouldn't?", "AFFIRMATIVE"),
+    ],
+)
+def test_questions_back_to_the_robot_do_not_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -235,6 +235,7 @@ concepts:
   # -- meaning beside the grammar: markers and the relations relevance uses (docs/language.md) --
   BOUNDARY: {description: "Where an answer splits into parts that are read one by one."}
   SENTENCE-END: {is_a: BOUNDARY, description: "A full stop, question or exclamation mark."}
+  QUESTION-MARK: {is_a: SENTENCE-END, description: "A question mark: the clause it ends asks, it does not answer."}
   CONTRAST: {is_a: BOUNDARY, description: "But, though, although: the later part answers."}
   TIME-REFERENCE: {description: "When a clause is about."}
   PAST: {is_a: TIME-REFERENCE, description: "Yesterday, this morning, was: not an answer about now."}
@@ -247,6 +248,7 @@ concepts:
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
   NOBODY: {is_a: PERSON, description: "Nobody, no one: no company (a yes to feeling lonely)."}
+  RHETORICAL-YES: {is_a: AFFIRMATIVE, description: "Why not? Who doesn't? A yes even as a question."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
   EXCUSE: {description: "Busy, my hands are full: a polite no to a request."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}

@@ -18,7 +18,8 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very
   six, seven, eight, nine, ten]
 markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
-  SENTENCE-END: [".", "!", "?", ";", ","]
+  SENTENCE-END: [".", "!", ";", ","]
+  QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
   CONTRAST: [but, though, although, however, "even though", "mind you", "then again",
              whereas, "except that"]
   PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
@@ -46,6 +47,22 @@ relevance:
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
+  echo: 1                      # a topic clause this short before an explicit yes/no says the
+                               # question back ("Cold? No."): the yes/no decides; 0 never
+  asking:                      # questions back to the robot ("are you cold?", "why?") do not
+    shapes: [ask, query, wh]   # answer, unless they presuppose the answer through `relations`
+    concepts: [QUESTION]       # or `acts` ("could you turn the heating up?"): these shapes,
+    marks: [QUESTION-MARK]     # intentions whose first concept is-a QUESTION, and a clause of
+    words: 1                   # at most `words` words ending in a mark ("Cold?", "later, ok?")
+    answers: [RHETORICAL-YES]  # ... unless it is an answer asked ("why not?", "who doesn't?")
+    requests: [REQUEST]        # an intention that is-a REQUEST asks for something: it answers
+                               # as a statement would ("can you play some jazz?")
+  scoring:                     # points a match rule earns for what it names (less is-a distance);
+    key: 100                   # the best-scoring rule's intention is the clause's
+    subject: 105
+    object: 60
+    shape: 50
+    negation: 5
   others_answer: false
   past_answers: false
   acts:
@@ -307,10 +324,12 @@ choose:
     - {next: [END], category: SOCIAL}
     - {category: WH}
   does:
+    - {prev: [START], next: [IT], category: DO}   # "does it hurt?" asks
     - {prev: [MODAL, WANT, NOT, YOU], category: VERB}
     - {next: [IT, END], category: VERB}
     - {category: DO}
   did:
+    - {prev: [START], next: [IT], category: DO}   # "did it hurt?" asks
     - {prev: [MODAL, WANT, NOT, YOU], category: VERB}
     - {next: [IT, END, NOUN], category: VERB}
     - {category: DO}
@@ -402,11 +421,10 @@ words:
     WHO: [who, whom]
   ANSWER:
     AFFIRMATIVE: ["yes", yeah, yep, yup, yea, sure, okay, ok, alright, "all right", "of course",
-                  "why not", "i think so", "sounds good",
-                  "go ahead", "yes please", "you bet", "that would be nice", indeed, aye,
+                  "i think so", "sounds good", "go ahead", "you bet", "that would be nice", indeed, aye,
                   "i would love that", "with pleasure", "that is fine", uhuh, "mm hmm",
                   mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
-                  "who does not", "sure thing", "sure is", "sure am", "sure do", yes-yes,
+                  "sure thing", "sure is", "sure am", "sure do", yes-yes,
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
                   "sounds lovely", "that sounds nice",
                   "i should say so", "i should think so", "i would say so", "you could say that",
@@ -414,6 +432,9 @@ words:
                   "i suppose so", "i guess so", "if you like", "if you want", "if you must",
                   "if i must", yum, yummy, "yum yum",
                   yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
+    # answers that stay answers when said as a question ("why not?", "who doesn't?")
+    RHETORICAL-YES: ["why not", "who does not", "who would not", "yes please", "why ever not",
+                     "who can resist", "can you blame me"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",

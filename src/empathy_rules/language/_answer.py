@@ -8,11 +8,14 @@ data (``docs/language.md``):
 
 1. A clause about someone else (its subject is-a one of ``others``) or about the past (a
    word or marker is-a ``past`` and none is-a ``present``) does not answer, unless the
-   question's settings allow it (``others_answer`` / ``past_answers``).
+   question's settings allow it (``others_answer`` / ``past_answers``). A question back to
+   the robot (``asking``: its shape, its intention, or a short clause ended by "?") answers
+   only through what it presupposes ("could you turn the heating up?").
 2. A clause about the question's own topic decides (relation ≠ 0: the focus, its contrast,
    or a concept ``relations`` / ``acts`` list for the focus or the question's speech act);
    of several, the last one (after "but", the later, present clause answers "now"). A
-   single topic word before an explicit yes/no only echoes the question ("Cold? No.").
+   topic clause of at most ``echo`` words before an explicit yes/no only echoes the
+   question ("Cold, no.").
 3. Otherwise an explicit yes/no decides (the last one); a yes/no about an unrelated object
    ("I hate music" to "do you like chocolates?") is not one.
 4. Otherwise OTHERS: GIR understands it. A clause left unfinished by unknown words never
@@ -102,6 +105,7 @@ class _Judge:
         self.topics = frozenset(self.path[1:])
         self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
+        self._presupposed: dict[str, int] = {}
         self._verdicts: dict[tuple[Any, ...], tuple[int, int] | None] = {}
 
     def info(self, concept: str) -> _Info:
@@ -132,6 +136,22 @@ class _Judge:
         polarity = -1 if _NEGATIVE in ancestors else 1 if _AFFIRMATIVE in ancestors else 0
         wider, act = self._polar(ancestors, self.wider), self._polar(ancestors, self.act)
         return (polarity, focus, wider, act, off, flags)
+
+    def presupposed(self, concept: str) -> int:
+        """The answer a question back presupposes through ``concept``: a ``relations`` /
+        ``acts`` entry off the question's own path ("could you turn the heating up?"
+        presupposes cold; "do you like it?" presupposes nothing). Memoised."""
+        found = self._presupposed.get(concept)
+        if found is None:
+            ancestors = self.concepts.ancestors.get(concept, _NONE)
+            found = self._presupposed[concept] = (
+                0
+                if not ancestors or not ancestors.isdisjoint(self.topics)
+                else self._polar(ancestors, self.own)
+                or self.info(concept)[2]
+                or self.info(concept)[3]
+            )
+        return found
 
     def is_any(self, concept: str, group: frozenset[str]) -> bool:
         """True if ``concept`` is-a any concept of ``group`` (memoised)."""
@@ -180,10 +200,43 @@ class _Judge:
         """The clause's object is a thing the question is not about ("music" for chocolate)."""
         return obj is not None and self.info(obj)[4]
 
+    def asks(self, clause: ClauseMeaning) -> bool:
+        """The clause is a question back to the robot: an asking shape ("are you cold"), a
+        question mark, or an intention whose first concept asks (``relevance: asking:``)."""
+        first = clause.concepts[0]
+        rel = self.relevance
+        lo, hi = clause.span
+        if first is not None and self.is_any(first, rel.asking_requests):
+            return False  # "can you play some jazz?" is a request, and answers as one
+        return (
+            clause.shape in rel.asking_shapes
+            or (first is not None and self.is_any(first, rel.asking))
+            or (
+                hi - lo < rel.asking_words
+                and any(self.is_any(m, rel.asking_marks) for m in clause.markers)
+                and not any(self.is_any(m, rel.asked_answers) for m in clause.mentions)
+            )
+        )
+
+    def _asked(self, clause: ClauseMeaning) -> int:
+        """What a question back still answers: a relation it presupposes, or its intention's
+        reading when its words do not name the question's topic ("could you bring me my
+        tablets?" is read as pain; "is it cold?" only asks)."""
+        first, second = clause.concepts
+        for concept in (second, *clause.mentions, first):
+            if concept is not None and self.presupposed(concept):
+                return self.presupposed(concept)
+        words = clause.mentions[: len(clause.mentions) - len(clause.markers)]
+        if first is not None and not any(self.is_any(w, self.topics) for w in words):
+            return self.info(first)[1]
+        return 0
+
     def judge(self, clause: ClauseMeaning) -> tuple[int, int]:
         """(polarity of c_u1, relation to the question) of one clause."""
         info = self.info
         first, second = clause.concepts
+        if self.asks(clause):
+            return 0, self._asked(clause)
         polarity = 0 if first is None else info(first)[0]
         off = second is not None and info(second)[4]
         mentions = clause.mentions
@@ -210,7 +263,10 @@ class _Judge:
     def verdict(self, clause: ClauseMeaning) -> tuple[int, int] | None:
         """:meth:`judge` of a clause that may answer, None for a :meth:`silent` one; kept per
         clause content (the fields the two read), as the answers of many utterances share it."""
-        key = (clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject)
+        key = (
+            clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject,
+            clause.shape,
+        )  # fmt: skip
         verdicts = self._verdicts
         if key in verdicts:
             return verdicts[key]
@@ -323,7 +379,7 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         signs.append(sign)
         if related:
             topic = (index, sign)
-            echo = sign if _echoes(clause, polarity) else None
+            echo = sign if _echoes(clause, polarity, judge.settings.echo) else None
         else:
             explicit = (index, sign)
     if topic and explicit and echo is not None and explicit[0] > topic[0]:
@@ -342,10 +398,11 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     return _allowed(question, Answer(attribute, confidence, index, reason))
 
 
-def _echoes(clause: ClauseMeaning, polarity: int) -> bool:
-    """A single topic word with no yes/no or negation of its own: the question said back."""
+def _echoes(clause: ClauseMeaning, polarity: int, words: int) -> bool:
+    """A topic clause of at most ``words`` words (the ``echo`` setting) with no yes/no or
+    negation of its own: the question said back."""
     lo, hi = clause.span
-    return lo == hi >= 0 and not polarity and not clause.negated
+    return lo >= 0 and hi - lo < words and not polarity and not clause.negated
 
 
 def _confidence(

@@ -39,6 +39,7 @@ from empathy_rules.language._model import (
     Polar,
     QuestionRelevance,
     Relevance,
+    Scoring,
     Sense,
     Vocabulary,
 )
@@ -203,10 +204,7 @@ def _merge(base: Vocabulary, own: Vocabulary, data: Any) -> Vocabulary:
     words = {w: list(senses) for w, senses in own.words.items()}
     for word, senses in base.words.items():
         words.setdefault(word, []).extend(s for s in senses if s not in words[word])
-    relevance = own.relevance if "relevance" in data else base.relevance
-    if "relevance" in data:
-        questions = {**base.relevance.questions, **own.relevance.questions}
-        relevance = dataclasses.replace(relevance, questions=MappingProxyType(questions))
+    relevance = _merge_relevance(base.relevance, own.relevance, data.get("relevance"))
     return dataclasses.replace(
         own,
         words=MappingProxyType({k: tuple(v) for k, v in sorted(words.items())}),
@@ -220,6 +218,56 @@ def _merge(base: Vocabulary, own: Vocabulary, data: Any) -> Vocabulary:
         relevance=relevance,
         max_tokens=own.max_tokens if "max_tokens" in data else base.max_tokens,
     )
+
+
+_RELEVANCE_FIELDS = {"asking": (
+        "asking", "asking_shapes", "asking_marks", "asking_words", "asked_answers",
+        "asking_requests",
+    )
+}  # fmt: skip
+_QUESTION_FIELDS = ("others_answer", "past_answers", "clarify", "echo")
+
+
+def _merge_relevance(base: Relevance, own: Relevance, data: Any) -> Relevance:
+    """An extending rule set's ``relevance:`` over its base's, section by section: what it
+    names replaces the base's (``scoring`` weight by weight), the rest stays; per-question
+    settings and relations merge by key."""
+    if not data:
+        return base
+    changed: dict[str, Any] = {}
+    for name in data:
+        if name == "scoring":
+            weights = {**base.scoring._asdict(), **{k: int(v) for k, v in data[name].items()}}
+            changed[name] = Scoring(**weights)
+        elif name in _RELEVANCE_FIELDS:
+            changed.update({f: getattr(own, f) for f in _RELEVANCE_FIELDS[name]})
+        elif name in _RELEVANCE_SETS or name == "acts":
+            changed[name] = getattr(own, name)
+        elif name == "incomplete":
+            changed[name] = own.incomplete
+    default = dataclasses.replace(
+        base.default,
+        **{f: getattr(own.default, f) for f in _QUESTION_FIELDS if f in data},
+        relations=MappingProxyType({**base.default.relations, **own.default.relations}),
+    )
+    questions = {
+        qid: _inherit(settings, base.default, default) for qid, settings in base.questions.items()
+    }
+    questions.update(own.questions)
+    return dataclasses.replace(
+        base, **changed, default=default, questions=MappingProxyType(questions)
+    )
+
+
+def _inherit(
+    settings: QuestionRelevance, old: QuestionRelevance, new: QuestionRelevance
+) -> QuestionRelevance:
+    """A base question's settings under a changed default: what it inherited follows it."""
+    changed = {
+        f: getattr(new, f) for f in _QUESTION_FIELDS if getattr(settings, f) == getattr(old, f)
+    }
+    relations = {**new.relations, **settings.relations}
+    return dataclasses.replace(settings, **changed, relations=MappingProxyType(relations))
 
 
 def _markers(doc: Document, ctx: CompileContext, senses: dict[str, list[Sense]]) -> dict[str, str]:
@@ -278,25 +326,40 @@ def _question_relevance(
         past_answers=bool(body.get("past_answers", base.past_answers)),
         clarify=None if clarify is False else float(clarify),
         relations=MappingProxyType(relations),
+        echo=int(body.get("echo", base.echo)),
     )
+
+
+_RELEVANCE_SETS = ("others", "past", "present", "boundaries", "contrast", "hedges", "free")
 
 
 def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
     """The ``relevance:`` section: clause choice and clarification as data."""
     data = doc.data.get("relevance") or {}
     sets = {
-        name: _concept_set(doc, ctx, data.get(name), "relevance", name)
-        for name in ("others", "past", "present", "boundaries", "contrast", "hedges", "free")
+        name: _concept_set(doc, ctx, data.get(name), "relevance", name) for name in _RELEVANCE_SETS
     }
     default = _question_relevance(doc, ctx, data, QuestionRelevance(), "relevance")
     questions = {
         str(qid): _question_relevance(doc, ctx, body, default, "relevance", "questions", qid)
         for qid, body in (data.get("questions") or {}).items()
     }
+    asking = data.get("asking") or {}
     return Relevance(
         **sets,
         incomplete=frozenset(str(s) for s in data.get("incomplete", ())),
         acts=MappingProxyType(_polar(doc, ctx, data.get("acts"), "relevance", "acts")),
+        asking_shapes=frozenset(str(s) for s in asking.get("shapes", ())),
+        asking=_concept_set(doc, ctx, asking.get("concepts"), "relevance", "asking", "concepts"),
+        asking_marks=_concept_set(doc, ctx, asking.get("marks"), "relevance", "asking", "marks"),
+        asking_words=int(asking.get("words", 1)),
+        asked_answers=_concept_set(
+            doc, ctx, asking.get("answers"), "relevance", "asking", "answers"
+        ),
+        asking_requests=_concept_set(
+            doc, ctx, asking.get("requests"), "relevance", "asking", "requests"
+        ),
+        scoring=Scoring(**{k: int(v) for k, v in (data.get("scoring") or {}).items()}),
         default=default,
         questions=MappingProxyType(questions),
     )

@@ -33,6 +33,7 @@ from empathy_rules.language._model import (
     ClauseMeaning,
     Intention,
     Meaning,
+    Scoring,
     Vocabulary,
 )
 from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
@@ -293,20 +294,22 @@ _Rule = tuple[
     frozenset[str] | None, str | None, str | None, str | None, bool | None, int, int, str, bool
 ]
 """A match rule compiled for scoring: (shapes, key, object, subject, negated, its fixed score
-— shape 50, negation 5 —, its intention's order (earlier is higher), the intention, whether it
-absorbs the negation)."""
+— the shape and negation points of ``relevance: scoring:`` —, its intention's order (earlier
+is higher), the intention, whether it absorbs the negation)."""
 _RuleTable = dict[str | None, tuple[_Rule, ...]]
 
 
 def _rule_tables(
-    intentions: Mapping[str, Intention],
+    intentions: Mapping[str, Intention], scoring: Scoring
 ) -> tuple[_RuleTable, _RuleTable, _RuleTable, _RuleTable]:
     """Each match rule indexed once, by the first of key, subject, object it names, else by
     each of its shapes (None: any shape): a clause looks up only what it could match."""
     tables: tuple[dict[str | None, list[_Rule]], ...] = ({}, {}, {}, {})
     for order, (iid, intention) in enumerate(intentions.items()):
         for rule in intention.match:
-            fixed = (50 if rule.shape is not None else 0) + (5 if rule.negated is not None else 0)
+            fixed = (scoring.shape if rule.shape is not None else 0) + (
+                scoring.negation if rule.negated is not None else 0
+            )
             item: _Rule = (
                 rule.shape, rule.key, rule.object, rule.subject, rule.negated, fixed, -order,
                 iid, bool(rule.negated),
@@ -369,8 +372,12 @@ class Engine:
         self._init_vocabulary(vocabulary)
         self._concepts = concepts
         self.intentions = dict(intentions)
-        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
         relevance = vocabulary.relevance
+        self._scoring = relevance.scoring
+        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(
+            intentions, relevance.scoring
+        )
+        self._asking = _markers_under(vocabulary, concepts, relevance.asking_marks)
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
@@ -798,8 +805,10 @@ class Engine:
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
-        """Score every applicable rule: key 100, subject 105, object 60, shape 50, negation 5
-        (minus is-a distances and the object's position); the best wins, the earlier on a tie."""
+        """Score every applicable rule by the vocabulary's ``relevance: scoring:`` points (by
+        default key 100, subject 105, object 60, shape 50, negation 5), less is-a distances and
+        the object's position; the best wins, the earlier on a tie."""
+        points_key, points_subject, points_object, _, _ = self._scoring
         key_dist = self._distances(key) if key is not None else {}
         subj_dist = self._distances(subj) if subj is not None else {}
         obj_dists = [self._distances(o) or {o: 0} for o in objs]
@@ -818,17 +827,17 @@ class Engine:
                     continue
                 score = fixed
                 if r_key is not None:
-                    score += 100 - key_dist[r_key]
+                    score += points_key - key_dist[r_key]
                 if r_obj is not None:
                     low = _nearest_object(obj_dists, r_obj)
                     if low < 0:
                         continue
-                    score += 60 - low
+                    score += points_object - low
                 if r_subj is not None:
                     distance = subj_dist.get(r_subj)
                     if distance is None:
                         continue
-                    score += 105 - distance
+                    score += points_subject - distance
                 if best is None or score > best[0] or (score == best[0] and order > best[1]):
                     best = (score, order, iid, absorbs)
         if best is None:
@@ -907,6 +916,8 @@ class Engine:
         inside: list[tuple[int, str]] = []
         for at, concept in tokens.markers:
             if concept in self._boundary:
+                if concept in self._asking and at > start:  # "?" stays with what it asks
+                    inside.append((at, concept))
                 bounds.append((start, at, contrast, tuple(inside)))
                 start, contrast, inside = at, concept in self._contrast, []
             else:
@@ -1006,7 +1017,7 @@ class Engine:
         clause = ClauseMeaning(
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
             unfinished, (lo, hi), intention.weight if intention else 0,
-            intention.reply if intention else None, subj, markers,
+            intention.reply if intention else None, subj, markers, shape,
         )  # fmt: skip
         return clause, intention, negated and not absorbed
 

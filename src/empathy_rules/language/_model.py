@@ -16,6 +16,7 @@ __all__ = [
     "MatchRule",
     "Meaning",
     "Relevance",
+    "Scoring",
     "Sense",
     "Vocabulary",
 ]
@@ -58,6 +59,20 @@ class QuestionRelevance:
     past_answers: bool = False
     clarify: float | None = 0.5
     relations: Mapping[str, Polar] = field(default_factory=dict)
+    echo: int = 1
+    """A topic clause of at most this many words, with no yes/no or negation of its own,
+    followed by an explicit yes/no only says the question back ("Cold? No."); 0: never."""
+
+
+class Scoring(NamedTuple):
+    """How an intention's match rule is scored against a clause (``relevance: scoring:``):
+    each named field that matches adds its points (less the is-a distance); the best wins."""
+
+    key: int = 100
+    subject: int = 105
+    object: int = 60
+    shape: int = 50
+    negation: int = 5
 
 
 @dataclass(frozen=True)
@@ -68,6 +83,11 @@ class Relevance:
     (a token or marker is-a one of them); ``incomplete`` are shapes that need a complement;
     ``acts`` maps a question's speech act (REQUEST) and ``relations`` a question's focus to
     the concepts that answer it yes / no. ``questions`` overrides the defaults per question.
+    ``asking_shapes`` / ``asking`` (an intention's first concept) / ``asking_marks`` (a mark
+    ending a clause of at most ``asking_words`` words, unless it is-a ``asked_answers``:
+    "why not?"), unless their intention is-a ``asking_requests``, say which clauses are
+    questions back to the robot: they answer only through what they presuppose. ``scoring``
+    weighs match rules when an intention is chosen.
     """
 
     others: frozenset[str] = frozenset()
@@ -79,6 +99,13 @@ class Relevance:
     incomplete: frozenset[str] = frozenset()
     free: frozenset[str] = frozenset()
     acts: Mapping[str, Polar] = field(default_factory=dict)
+    asking_shapes: frozenset[str] = frozenset()
+    asking: frozenset[str] = frozenset()
+    asking_marks: frozenset[str] = frozenset()
+    asking_words: int = 1
+    asked_answers: frozenset[str] = frozenset()
+    asking_requests: frozenset[str] = frozenset()
+    scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
     questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
 
@@ -155,7 +182,8 @@ class ClauseMeaning(NamedTuple):
     at boundaries such as "but" or a full stop); ``after_contrast`` whether a contrast marker
     opened that part; ``unfinished`` an incomplete shape followed by words nobody knows;
     ``span`` the first and last kept-token index (``(-1, -1)`` for markers alone), so one
-    reading serves every utterance with the same tokens. A per-turn record: an immutable
+    reading serves every utterance with the same tokens; ``shape`` the grammar rule it parsed
+    as (None for markers alone). A per-turn record: an immutable
     named tuple, built the ordinary way.
     """
 
@@ -171,6 +199,7 @@ class ClauseMeaning(NamedTuple):
     reply: str | None = None
     subject: str | None = None
     markers: tuple[str, ...] = ()
+    shape: str | None = None
 
 
 class Meaning(NamedTuple):

@@ -1,0 +1,76 @@
+"""Relevance is data: the vocabulary's ``relevance:`` weights and rules change what MATCH does.
+
+An extending rule set that names one setting changes behaviour through the public API, and
+every other bundled setting stays (the sections merge).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import empathy_rules as er
+from empathy_rules import KnowledgeBase
+from empathy_rules.language import answer, language
+
+EXTENDS = "kind: rule-set\nversion: 1\nname: mine\nextends: default\n"
+HEAD = "kind: vocabulary\nversion: 1\nlanguage: en\ngrammar: en.lark\nwords: {}\n"
+
+
+def _extending(tmp_path: Path, relevance: str) -> KnowledgeBase:
+    (tmp_path / "ruleset.yaml").write_text(EXTENDS, encoding="utf-8")
+    (tmp_path / "vocabulary.yaml").write_text(HEAD + relevance, encoding="utf-8")
+    return er.load(tmp_path)
+
+
+def _answer(kb: KnowledgeBase, question: str, text: str) -> str:
+    relevance = language(kb).vocabulary.relevance
+    return answer(kb.concepts, kb.question(question), kb.meaning(text), relevance).attribute.value
+
+
+@pytest.fixture(scope="module")
+def kb() -> KnowledgeBase:
+    return er.load_default()
+
+
+def test_the_bundled_scoring_is_the_documented_default(kb: KnowledgeBase) -> None:
+    scoring = language(kb).vocabulary.relevance.scoring
+    expected = {"key": 100, "subject": 105, "object": 60, "shape": 50, "negation": 5}
+    assert scoring._asdict() == expected
+
+
+def test_scoring_weights_in_an_extending_rule_set_change_the_intention(
+    kb: KnowledgeBase, tmp_path: Path
+) -> None:
+    # fewer points for naming a shape: the hobby rule (a shape list) loses to the song rule
+    text = "Yes, I used to sing in a choir."
+    assert kb.meaning(text).intention == "TOPIC-HOBBY"
+    mine = _extending(tmp_path, "relevance:\n  scoring:\n    shape: 40\n")
+    assert mine.meaning(text).intention == "REQUEST-SONG"
+    scoring = language(mine).vocabulary.relevance.scoring
+    assert (scoring.key, scoring.subject, scoring.shape) == (100, 105, 40)  # the rest stay
+    # the bundled relevance data is kept: someone else's answer still does not answer
+    assert _answer(mine, "QUESTION/LIKE/CHOCOLATE", "my grandson loves chocolate") == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "echoed", "not_echoed"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "cold. no", "NEGATIVE", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "tired, nope", "NEGATIVE", "AFFIRMATIVE"),
+    ],
+)
+def test_the_echo_rule_is_a_setting(
+    kb: KnowledgeBase, tmp_path: Path, question: str, text: str, echoed: str, not_echoed: str
+) -> None:
+    assert _answer(kb, question, text) == echoed
+    mine = _extending(tmp_path, "relevance:\n  echo: 0\n")
+    assert _answer(mine, question, text) == not_echoed
+    assert _answer(mine, "QUESTION/TEMPERATURE/COLD", "no, I'm fine") == "NEGATIVE"
+
+
+def test_questions_back_can_be_allowed_to_answer(kb: KnowledgeBase, tmp_path: Path) -> None:
+    assert _answer(kb, "QUESTION/TEMPERATURE/COLD", "are you cold?") == "OTHERS"
+    mine = _extending(tmp_path, "relevance:\n  asking: {shapes: [], concepts: [], marks: []}\n")
+    assert _answer(mine, "QUESTION/TEMPERATURE/COLD", "are you cold?") == "AFFIRMATIVE"
