@@ -18,7 +18,6 @@ import os
 import re
 import weakref
 from collections.abc import Iterable, Mapping
-from itertools import islice
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -479,17 +478,17 @@ class Engine:
     ) -> tuple[list[str], list[int], list[int]]:
         """Multi-word rewrites ("kind of" → ...), after the single-word ones (:meth:`_raw`)."""
         index = self._rewrite_index
-        if (
-            not index
-            or self._rewrite_firsts.isdisjoint(ws)
-            or index.keys().isdisjoint(zip(ws, islice(ws, 1, None), strict=False))
-        ):
+        if not index or self._rewrite_firsts.isdisjoint(ws):
             return ws, st, en
-        out_w: list[str] = []
-        out_s: list[int] = []
-        out_e: list[int] = []
         n = len(ws)
         i = 0
+        while i + 1 < n:  # the first rewrite: the words before it stay as they are
+            if (ws[i], ws[i + 1]) in index and _longest(index, ws, i) is not None:
+                break
+            i += 1
+        else:
+            return ws, st, en
+        out_w, out_s, out_e = ws[:i], st[:i], en[:i]
         while i < n:
             hit = _longest(index, ws, i) if i + 1 < n and (ws[i], ws[i + 1]) in index else None
             if hit is not None:

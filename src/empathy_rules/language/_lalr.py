@@ -174,10 +174,11 @@ class TableParser:
         goto = self._goto
         rules = self._rules
         end_state = self._end
-        count = len(categories)
+        symbols = (*categories, _END)  # the end as a last symbol: one index per step
+        state = states[-1]
         while True:
-            symbol = categories[position] if position < count else _END
-            step = steps[states[-1]].get(symbol)
+            symbol = symbols[position]
+            step = steps[state].get(symbol)
             if step is None:
                 if symbol is _END:
                     return None
@@ -187,24 +188,39 @@ class TableParser:
                 states.append(step)
                 values.append(position)
                 position += 1
+                state = step
             else:
-                name, size, kind = rules[~step]
-                flat: list[Any] = []
-                if size:
-                    for child in values[-size:]:
-                        if type(child) is list:
-                            flat.extend(child)
-                        else:
-                            flat.append(child)
-                    del values[-size:]
-                    del states[-size:]
-                values.append(flat if kind == INLINE else reduce(name, kind, flat))
-                states.append(goto[states[-1]][~step])
-                if symbol is _END and states[-1] == end_state:
+                rule = ~step
+                name, size, kind = rules[rule]
+                if size == 1:  # most reductions: one child, replaced in place
+                    child = values[-1]
+                    flat = child if type(child) is list else [child]  # lists are never mutated
+                    values[-1] = flat if kind == INLINE else reduce(name, kind, flat)
+                    states.pop()
+                else:
+                    flat = _pop_children(states, values, size)
+                    values.append(flat if kind == INLINE else reduce(name, kind, flat))
+                state = goto[states[-1]][rule]
+                states.append(state)
+                if symbol is _END and state == end_state:
                     return values[-1], skipped
                 continue
             if position >= first:  # the stack before the token at `position`
                 saved.append((states[:], values[:], skipped))
+
+
+def _pop_children(states: list[int], values: list[Any], size: int) -> list[Any]:
+    """Take the top ``size`` entries off the stack: their values, inline lists flattened."""
+    flat: list[Any] = []
+    if size:
+        for child in values[-size:]:
+            if type(child) is list:
+                flat.extend(child)
+            else:
+                flat.append(child)
+        del values[-size:]
+        del states[-size:]
+    return flat
 
 
 def _reduce(name: str, kind: int, children: list[Any]) -> Any:
