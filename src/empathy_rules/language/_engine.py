@@ -47,7 +47,8 @@ MAX_UTTERANCE = 1_000_000
 """The longest utterance (characters) :meth:`Engine.meaning` accepts."""
 
 _WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+|[.!?;,]+(?=\s|$)")
-_PUNCT = frozenset(".!?;,")
+_PUNCTUATION = ".!?;,"
+_PUNCT = frozenset(_PUNCTUATION)
 _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
 _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
@@ -454,8 +455,16 @@ class Engine:
             for word in (*self._entries, *self._markers, *self._fillers, *self._single_rewrites)
             if word and " " not in word
         }
-        # every vocabulary word standing alone between spaces → its raw words (see _chunk)
-        self._chunks: dict[str, _Chunk] = {word: self._read_chunk(word) for word in self._raw_words}
+        # every vocabulary word standing alone between spaces, and every word of a multi-word
+        # entry or rewrite → its raw words (see _chunk)
+        parts = {
+            part
+            for key in (*vocabulary.words, *vocabulary.markers, *vocabulary.rewrites)
+            for part in key.split()
+        }
+        self._chunks: dict[str, _Chunk] = {
+            word: self._read_chunk(word) for word in (*self._raw_words, *parts)
+        }
         # words a prefix must leave unread so that nothing read depends on the cut
         self._margin = (
             1
@@ -551,8 +560,21 @@ class Engine:
         if found is None:
             if len(memo) >= _MEMO_LIMIT:
                 memo.clear()
-            found = memo[chunk] = self._read_chunk(chunk)
+            found = memo[chunk] = self._punctuated(chunk) or self._read_chunk(chunk)
         return found
+
+    def _punctuated(self, chunk: str) -> _Chunk | None:
+        """A known run followed by punctuation ("yes,"): its raw words and the punctuation
+        as one more (what the pattern finds there); None when that does not apply."""
+        core = chunk.rstrip(_PUNCTUATION)
+        known = self._chunks.get(core) if core and core != chunk else None
+        if known is None:
+            return None
+        mark = chunk[len(core) :]
+        if (self._raw_words.get(mark) or self._pieces(mark)) != (None, 0):
+            return None  # punctuation the vocabulary rewrites
+        words, starts, ends, count = known
+        return (*words, mark), (*starts, len(core)), (*ends, len(chunk)), count
 
     def _raw(self, text: str) -> tuple[list[str], list[int], list[int], int]:
         """Words (lower case, hyphens split, contractions expanded) with their character
