@@ -34,6 +34,7 @@ from empathy_rules.dialogue._touch import (
     TouchPositions,
     TouchReading,
     normalise_touches,
+    plain_touch,
     read_touches,
 )
 from empathy_rules.dialogue._trace import Renderer, Trace
@@ -416,11 +417,9 @@ class Conversation:
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         if utterance is not None:
             unicode_text(utterance, "the utterance")
-        touch_list = (
-            ()
-            if isinstance(touches, (tuple, list)) and not touches
-            else normalise_touches(touches, self.touch_positions, self._positions)
-        )
+        touch_list = _plain_touches(touches, self._positions)
+        if touch_list is None:
+            touch_list = normalise_touches(touches, self.touch_positions, self._positions)
         start, end = turn.window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
         if said < start:
@@ -459,7 +458,11 @@ class Conversation:
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
             return self._decide_heard(turn, utterance, late, touch_list)
-        timed = bool(touch_list) and any(t.onset is not None for t in touch_list)
+        timed = False
+        for touch in touch_list:
+            if touch.onset is not None:
+                timed = True
+                break
         key = (
             turn.question.id,
             utterance,
@@ -782,6 +785,19 @@ class Conversation:
             },
             wizard=response.wizard,
         )
+
+
+def _plain_touches(touches: Any, positions: dict[str, str]) -> tuple[Touch, ...] | None:
+    """No touches, or one plain touch at a spelling already resolved, as
+    :func:`normalise_touches` gives them; None for anything else (it validates those)."""
+    if type(touches) is list or type(touches) is tuple:
+        if not touches:
+            return ()
+        if len(touches) == 1:
+            plain = plain_touch(touches[0], positions)
+            if plain is not None:
+                return (plain,)
+    return None
 
 
 def _finite(value: Any, what: str) -> float:

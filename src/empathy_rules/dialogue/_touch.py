@@ -165,7 +165,7 @@ def _number(value: Any, what: str, index: int) -> float | None:
 _SPELLINGS_LIMIT = 1024
 
 
-def _plain(given: Any, positions: dict[str, str] | None) -> Touch | None:
+def plain_touch(given: Any, positions: dict[str, str] | None) -> Touch | None:
     """The canonical touch of a plain :class:`Touch` (no onset, duration, pressure or
     gesture) at a spelling already resolved; None for any other input."""
     if (
@@ -207,7 +207,7 @@ def normalise_touches(
     result: list[Touch] = []
     previous: float | None = None
     for index, given in enumerate(touches):
-        if (plain := _plain(given, positions)) is not None:
+        if (plain := plain_touch(given, positions)) is not None:
             result.append(plain)
             continue
         raw = Touch(given) if isinstance(given, str) else given
