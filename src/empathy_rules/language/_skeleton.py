@@ -36,32 +36,32 @@ def reduce(name: str, kind: int, items: list[Any]) -> Any:
         first = items[0]
         return (role, first if type(first) is int else first[1])
     if kind == START:  # only clauses stand at the top (a role used alone is dropped)
-        return tuple(item for item in items if type(item) is tuple and len(item) == 7)
+        return tuple([item for item in items if type(item) is tuple and len(item) == 7])
     key: int | None = None
     subj: int | None = None
     objs: list[int] = []
     neg = 0
     lo = 1 << 30
     hi = -1
-    for item in items:
-        if type(item) is tuple:
-            if len(item) == 7:  # a clause inside a shape: its tokens belong to this one
-                lo, hi = min(lo, item[5]), max(hi, item[6])
-                continue
+    for item in items:  # comparisons, not min()/max() calls: this runs on every reduction
+        if type(item) is not tuple:
+            index = item
+        elif len(item) == 7:  # a clause inside a shape: its tokens belong to this one
+            lo = item[5] if item[5] < lo else lo
+            hi = item[6] if item[6] > hi else hi
+            continue
+        else:
             role, index = item
             if role == "k":
-                if key is None:
-                    key = index
+                key = index if key is None else key
             elif role == "o":
                 objs.append(index)
             elif role == "s":
                 subj = index
             else:
                 neg += 1
-        else:
-            index = item
-        lo = min(lo, index)
-        hi = max(hi, index)
+        lo = index if index < lo else lo
+        hi = index if index > hi else hi
     if hi < 0:
         lo = hi = 0
     return (name, key, subj, tuple(objs), neg, lo, hi)
