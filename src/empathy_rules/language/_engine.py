@@ -237,8 +237,13 @@ def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None
     if at + 1 >= len(words):
         return None
     found = index.get((words[at], words[at + 1]))
-    if found is None:
-        return None
+    return None if found is None else _longest_of(found, words, at)
+
+
+def _longest_of(
+    found: tuple[tuple[int, ...], frozenset[tuple[str, ...]]], words: list[str], at: int
+) -> tuple[str, ...] | None:
+    """:func:`_longest` given the index entry of ``words[at]`` and the word after it."""
     lengths, keys = found
     left = len(words) - at
     for size in lengths:
@@ -669,9 +674,7 @@ class Engine:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e, total = self._raw(text)
         raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
-        lexicon = self._lexicon
-        index = self._word_index
-        negators = self.negators
+        lexicon, index, negators = self._lexicon, self._word_index, self.negators
         limit = self.vocabulary.max_tokens
         words: list[str] = []
         cats: list[str] = []
@@ -682,19 +685,16 @@ class Engine:
         unknown_at: list[int] = []
         fillers = corrected = 0
         last: str | None = None
-        n, i = len(raw_w), 0
-        while i < n and len(words) < limit:
+        n, i, kept = len(raw_w), 0, 0
+        while i < n and kept < limit:
             word = raw_w[i]
             start = raw_s[i]
-            if (
-                i + 1 < n
-                and (word, raw_w[i + 1]) in index
-                and (hit := _longest(index, raw_w, i)) is not None
-            ):  # a multi-word entry
-                word = " ".join(hit)
-                i += len(hit)
-            else:
-                i += 1
+            i += 1
+            if i < n and (entry := index.get((word, raw_w[i]))) is not None:
+                hit = _longest_of(entry, raw_w, i - 1)
+                if hit is not None:  # a multi-word entry
+                    word = " ".join(hit)
+                    i += len(hit) - 1
             kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
             corrected += fixed
             if kind == _KEPT:
@@ -702,21 +702,22 @@ class Engine:
                     continue  # a repeated word ("yes yes", "I I am"), but "not not" is two
                 last = word
                 if choice:
-                    ambiguous.append(len(words))
+                    ambiguous.append(kept)
+                kept += 1
                 words.append(word)
                 cats.append(category)  # type: ignore[arg-type]
                 concepts.append(concept)
                 spans.append((start, raw_e[i - 1]))
             elif kind == _MARK:
-                markers.append((len(words), category))  # type: ignore[arg-type]
+                markers.append((kept, category))  # type: ignore[arg-type]
             elif kind == _STOP:
                 if category is not None:
-                    markers.append((len(words), category))
+                    markers.append((kept, category))
                 last = None
             elif kind == _FILL:
                 fillers += 1
             else:
-                unknown_at.append(len(words))
+                unknown_at.append(kept)
         if ambiguous:
             markers, unknown_at = self._settle(
                 words, cats, concepts, spans, ambiguous, markers, unknown_at
