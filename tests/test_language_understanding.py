@@ -663,3 +663,42 @@ def test_questions_back_to_the_robot_do_not_answer(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a concession after an explicit yes/no qualifies it, whatever the concession says
+        ("QUESTION/LIKE/CHOCOLATE", "yes, although they're bad for me", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "Yes, though my dentist says I mustn't.", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "yes, though not as cold as yesterday", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "no, mind you I could do with a nap", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "no, although a biscuit would be nice", "NEGATIVE"),
+        ("QUESTION/PAIN", "yes, though it isn't too bad today", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "yes, even though I can't sing", "AFFIRMATIVE"),
+        # without an explicit answer before it, the later clause still answers
+        ("QUESTION/TEMPERATURE/COLD", "I was chilly earlier, though I'm warm now", "NEGATIVE"),
+        # "but" is a contrast, not a concession: the later, present clause answers
+        ("QUESTION/TEMPERATURE/HOT", "it was hot at noon but it's cool now", "NEGATIVE"),
+    ],
+)
+def test_a_concession_qualifies_an_explicit_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "no" before a comma or a concession is the answer, not "no tea" / "no pain"
+        ("QUESTION/HUNGRY", "no, soup is for lunch", "NEGATIVE"),
+        ("QUESTION/PAIN", "no, headaches are rare for me", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm quite warm, love", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "love em", "AFFIRMATIVE"),
+    ],
+)
+def test_a_boundary_is_an_edge_for_choosing_a_sense(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

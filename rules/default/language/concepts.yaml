@@ -236,7 +236,8 @@ concepts:
   BOUNDARY: {description: "Where an answer splits into parts that are read one by one."}
   SENTENCE-END: {is_a: BOUNDARY, description: "A full stop, question or exclamation mark."}
   QUESTION-MARK: {is_a: SENTENCE-END, description: "A question mark: the clause it ends asks, it does not answer."}
-  CONTRAST: {is_a: BOUNDARY, description: "But, though, although: the later part answers."}
+  CONTRAST: {is_a: BOUNDARY, description: "But, however: the later part answers."}
+  CONCESSION: {is_a: CONTRAST, description: "Though, although, mind you: qualifies an explicit yes/no before it."}
   TIME-REFERENCE: {description: "When a clause is about."}
   PAST: {is_a: TIME-REFERENCE, description: "Yesterday, this morning, was: not an answer about now."}
   PRESENT: {is_a: TIME-REFERENCE, description: "Now, today, at the moment: beats a past marker."}

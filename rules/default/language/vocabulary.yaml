@@ -20,8 +20,9 @@ markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
   SENTENCE-END: [".", "!", ";", ","]
   QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
-  CONTRAST: [but, though, although, however, "even though", "mind you", "then again",
-             whereas, "except that"]
+  CONTRAST: [but, however, whereas, "except that"]
+  CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
+               "that said", "having said that", "all the same"]
   PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
          earlier, ago, "an hour ago", "used to", "in the past", previously, before,
          "when i was younger", "the other day", once, formerly]
@@ -43,6 +44,7 @@ relevance:
   present: [PRESENT]
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
+  concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   free: [ACTION]               # committing to any action answers a request
@@ -370,7 +372,7 @@ choose:
     # "love" after an answer, a thanks or a state and before no object is a term of
     # endearment ("no love", "thanks love", "I'm fine, love"), not the verb ("love it")
     - {next: [IT, POSS, NOUN, VERB, YOU, PREF], category: PREF}
-    - {prev: [ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
+    - {prev: [START, ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
     - {category: PREF}
 words:
   I:
@@ -379,7 +381,7 @@ words:
     -: [we, us, ourselves]
   IT:
     -: [it, this, that, everything, something, everyone, him, them, there, things, ones,
-        weather's]
+        weather's, em, "'em"]
     OTHER-PERSON: [he, she, they, somebody, someone]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:

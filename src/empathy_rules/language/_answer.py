@@ -293,6 +293,10 @@ class _Judge:
             return "the past"
         return None
 
+    def concedes(self, clause: ClauseMeaning) -> bool:
+        """True if a concession marker ("though", "mind you") opens ``clause``."""
+        return any(self.is_any(m, self.relevance.concession) for m in clause.markers)
+
     def hedged(self, clause: ClauseMeaning) -> bool:
         """True if a word or marker of ``clause`` is-a hedge."""
         return any(self.info(c)[5] & _HEDGE for c in clause.mentions)
@@ -366,11 +370,15 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     echo: int | None = None  # the sign of a topic word echoing the question ("Cold? No.")
     signs: list[int] = []
     skipped = 0
+    conceded: set[int] = set()  # the parts of the answer a concession opened
     for index, clause in enumerate(meaning.clauses):
         verdict = judge.verdict(clause)
         if verdict is None:
             skipped += 1
             continue
+        if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
+            conceded.add(clause.segment)
+            continue  # "yes, though not much": a concession qualifies the answer before it
         polarity, related = verdict
         if not polarity and not related:
             continue

@@ -330,7 +330,9 @@ def _question_relevance(
     )
 
 
-_RELEVANCE_SETS = ("others", "past", "present", "boundaries", "contrast", "hedges", "free")
+_RELEVANCE_SETS = (
+    "others", "past", "present", "boundaries", "contrast", "hedges", "free", "concession",
+)  # fmt: skip
 
 
 def _relevance(doc: Document, ctx: CompileContext) -> Relevance:

@@ -378,6 +378,7 @@ class Engine:
             intentions, relevance.scoring
         )
         self._asking = _markers_under(vocabulary, concepts, relevance.asking_marks)
+        self._concession = _markers_under(vocabulary, concepts, relevance.concession)
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
@@ -659,7 +660,8 @@ class Engine:
     ) -> tuple[list[tuple[int, str]], list[int]]:
         """Pick the senses of ambiguous tokens (dropping some); the markers and unknown words
         then stay before the same token."""
-        for at in self._disambiguate(words, cats, concepts, spans, ambiguous):
+        stops = {p for p, c in markers if c in self._boundary}
+        for at in self._disambiguate(words, cats, concepts, spans, ambiguous, stops):
             markers = [(p - (p > at), c) for p, c in markers]
             unknown_at = [p - (p > at) for p in unknown_at]
         return markers, unknown_at
@@ -716,15 +718,17 @@ class Engine:
         concepts: list[str | None],
         spans: list[tuple[int, int]],
         ambiguous: list[int],
+        stops: set[int],
     ) -> list[int]:
-        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense);
+        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense; a
+        boundary marker before token ``i`` in ``stops`` is an edge: "no, tea" is not "no tea");
         the indexes of the words dropped, last first."""
         first = list(cats)
         drop: list[int] = []
         for at in ambiguous:
             rules = self._choose.get(words[at], ())
-            prev = first[at - 1] if at > 0 else "START"
-            nxt = first[at + 1] if at + 1 < len(first) else "END"
+            prev = first[at - 1] if at > 0 and at not in stops else "START"
+            nxt = first[at + 1] if at + 1 < len(first) and at + 1 not in stops else "END"
             for rule in rules:
                 if rule.prev is not None and prev not in rule.prev:
                     continue
@@ -920,10 +924,12 @@ class Engine:
                     inside.append((at, concept))
                 bounds.append((start, at, contrast, tuple(inside)))
                 start, contrast, inside = at, concept in self._contrast, []
+                if concept in self._concession:  # "though" stays with what it concedes
+                    inside.append((at, concept))
             else:
                 inside.append((at, concept))
         bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
-        return [b for b in bounds if b[1] > b[0] or b[3]]
+        return [b for b in bounds if b[1] > b[0] or any(c not in self._concession for _, c in b[3])]
 
     def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""

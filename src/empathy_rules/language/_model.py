@@ -87,7 +87,8 @@ class Relevance:
     ending a clause of at most ``asking_words`` words, unless it is-a ``asked_answers``:
     "why not?"), unless their intention is-a ``asking_requests``, say which clauses are
     questions back to the robot: they answer only through what they presuppose. ``scoring``
-    weighs match rules when an intention is chosen.
+    weighs match rules when an intention is chosen. A clause opened by a ``concession``
+    marker ("yes, though not much") does not override an explicit yes/no before it.
     """
 
     others: frozenset[str] = frozenset()
@@ -105,6 +106,7 @@ class Relevance:
     asking_words: int = 1
     asked_answers: frozenset[str] = frozenset()
     asking_requests: frozenset[str] = frozenset()
+    concession: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
     questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
