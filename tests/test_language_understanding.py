@@ -702,3 +702,26 @@ def test_a_boundary_is_an_edge_for_choosing_a_sense(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a vowel too many in a longer word is a typo; a consonant too many is another word
+        ("QUESTION/TIRED", "i'm exhuasted", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "yes, exhausated", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "a bit sleepey", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's freezeing", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i'm starvieng", "AFFIRMATIVE"),
+    ],
+)
+def test_an_extra_vowel_is_a_misspelling(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+def test_an_extra_consonant_is_not_corrected(kb: KnowledgeBase) -> None:
+    # "barking" is one letter more than "baking" (busy with cooking): not a misspelling
+    assert kb.meaning("barking").corrected == 0
+    assert kb.meaning("hungery").corrected == 1

@@ -271,20 +271,29 @@ def _one_edit(a: str, b: str) -> bool:
     return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
 
 
+def _extra_vowel(word: str, shorter: str) -> bool:
+    """``word`` is ``shorter`` with one vowel inserted, and longer than the fuzzy minimum."""
+    if len(word) <= _FUZZY_MIN:
+        return False
+    at = next((i for i in range(len(shorter)) if word[i] != shorter[i]), len(shorter))
+    return word[at] in "aeiou" and word[:at] + word[at + 1 :] == shorter
+
+
 def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     """The single word of ``index`` one edit from ``word`` (None if none or several)."""
     found: set[str] = set(index.get(word, ()))
     for key in _deletions(word):
         found.update(index.get(key, ()))
-    # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking";
-    # a changed letter only in longer words ("sings" is not "songs"); the first letter stays
+    # a letter too many is a typo only when doubled ("freezzing") or a vowel in a longer word
+    # ("hungery"): "barking" is not "baking"; a changed letter only in longer words ("sings"
+    # is not "songs"); the first letter stays
     doubled = any(word[i] == word[i + 1] for i in range(len(word) - 1))
     found = {
         w
         for w in found
         if w[0] == word[0]
         and _one_edit(word, w)
-        and (len(w) >= len(word) or doubled)
+        and (len(w) >= len(word) or doubled or _extra_vowel(word, w))
         and (len(w) != len(word) or len(word) > _FUZZY_MIN or sorted(w) == sorted(word))
     }
     return next(iter(found)) if len(found) == 1 else None
