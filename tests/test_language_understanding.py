@@ -725,3 +725,21 @@ def test_an_extra_consonant_is_not_corrected(kb: KnowledgeBase) -> None:
     # "barking" is one letter more than "baking" (busy with cooking): not a misspelling
     assert kb.meaning("barking").corrected == 0
     assert kb.meaning("hungery").corrected == 1
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # speech-recognition text: no comma after "no", drawn-out sounds, British words
+        ("QUESTION/TEMPERATURE/COLD", "no the fire is on", "NEGATIVE"),
+        ("QUESTION/PAIN", "no the pain has gone", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "no the kettle is boiling", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "brrrr", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i'm perished", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "no it's perishing", "NEGATIVE"),
+    ],
+)
+def test_speech_recognition_and_british_words(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -292,6 +292,7 @@ rewrites:
   "am tired of": "hate"
   "am fed up with": "hate"
   "o k": "okay"
+  "no the": "no ,"            # speech recognition drops the comma: "no the heating's on"
   "is it going to": "will it"
   "are you going to": "will you"
   "am i going to": "will i"
@@ -524,7 +525,8 @@ words:
     COMPLAINT: ["bad robot", "stupid robot", "go away", "what a pain", "you never listen",
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
-    COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
+    COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, brrr, brrrr,
+           perishing, perished, goosebumps,
            "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
            colder, chillier, cooler]
     FREEZING: [freezing]
