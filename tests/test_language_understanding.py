@@ -743,3 +743,24 @@ def test_speech_recognition_and_british_words(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "not fond of", "not crazy about" are dislikes; idioms of annoyance too
+        ("QUESTION/LIKE/CHOCOLATE", "I'm not fond of sweet things", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i'm not crazy about it", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "it drives me up the wall", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I can't abide it", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I can't bear them", "NEGATIVE"),
+        # "I'd love that/it" accepts; "I could murder a ..." wants
+        ("QUESTION/LIKE/MUSIC", "oh I'd love it", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "I'd love that", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "I could murder a sandwich", "AFFIRMATIVE"),
+    ],
+)
+def test_dislike_idioms_and_acceptances(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -139,6 +139,8 @@ rewrites:
   "could i get": "i want"
   "can i get": "i want"
   "would you like": "do you like"
+  "i would love that": "that would be lovely"   # an acceptance, not "i want that"
+  "i would love it": "that would be lovely"
   "i would love to": "i will"
   "i would love": "i want"
   # negation raised over a thought or a saying: "I don't think I'm cold" is "I'm not cold"
@@ -285,6 +287,15 @@ rewrites:
   "was feeling": "felt"
   "been feeling": "felt"
   "am fond of": "like"
+  "am not fond of": "do not like"
+  "am not very fond of": "do not like"
+  "is not fond of": "does not like"
+  "are not fond of": "do not like"
+  "not overly fond of": "do not like"
+  "am not crazy about": "do not like"
+  "am not mad about": "do not like"
+  "am not a lover of": "do not like"
+  "could murder": "want"      # "I could murder a cup of tea"
   "is fond of": "likes"
   "am a fan of": "like"
   "am keen on": "like"
@@ -414,7 +425,9 @@ words:
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
            "fond of", "crazy about", "a fan of", "keen on", adores]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
-              "fed up with", "tired of", detests]
+              "fed up with", "tired of", detests, "can not bear", "can not abide",
+              "drives me mad", "drives me crazy", "drives me up the wall", "does my head in",
+              "gets on my nerves", "get on my nerves"]
   WH:
     WHAT: [what, which]
     HOW: [how]
