@@ -764,3 +764,21 @@ def test_dislike_idioms_and_acceptances(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a comparison with the past is about now
+        ("QUESTION/TEMPERATURE/COLD", "it's chillier than yesterday", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "more tired than usual", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "my knee hurts more than before", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "hotter than last night", "AFFIRMATIVE"),
+        # the past on its own still does not answer about now
+        ("QUESTION/TEMPERATURE/COLD", "it was cold yesterday", "OTHERS"),
+    ],
+)
+def test_a_comparison_with_the_past_is_about_now(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -27,6 +27,9 @@ markers:
          earlier, ago, "an hour ago", "used to", "in the past", previously, before,
          "when i was younger", "the other day", once, formerly]
   PRESENT: [now, "right now", "at the moment", today, tonight, currently, "these days",
+            # a comparison with the past is about now ("colder than yesterday")
+            "than yesterday", "than before", "than earlier", "than last night",
+            "than this morning", "than usual", "than ever",
             anymore, "any more", "at present", "just now", "for now", presently]
   SOMEWHAT: ["a little", "a bit", "a little bit", "a wee bit", "wee bit", bit, little,
              slightly, somewhat, "kind of", "sort of", kinda, sorta, "a tad", tad,
