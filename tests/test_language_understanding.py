@@ -782,3 +782,31 @@ def test_a_comparison_with_the_past_is_about_now(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a state too strong to do it is an excuse to a request, and still the state itself
+        ("REQUEST/PAT/ABDOMEN", "sorry, I'm too worn out", "NEGATIVE"),
+        ("REQUEST/TOUCH/FOOT", "i'm too stiff to bend down today", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "not now, I'm too poorly", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm not up to it, dear", "NEGATIVE"),
+        ("QUESTION/TIRED", "I'm too tired to think", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "my back is too sore", "AFFIRMATIVE"),
+        # having eaten a (big, late, good) meal is not hungry
+        ("QUESTION/HUNGRY", "no I had a late breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I had a good dinner", "NEGATIVE"),
+        # wanting company presupposes loneliness; asking to be kept company too
+        ("QUESTION/FEELING/LONELY", "I'd like someone to talk to", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "will you sit with me for a while?", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "can you keep me company", "AFFIRMATIVE"),
+        # "not too bad" is a comfort state; "take my hand" an offer
+        ("QUESTION/TEMPERATURE/HOT", "not so bad thanks", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "there, take my hand", "AFFIRMATIVE"),
+    ],
+)
+def test_excuses_meals_company_and_offers(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

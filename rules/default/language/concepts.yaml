@@ -252,6 +252,10 @@ concepts:
   RHETORICAL-YES: {is_a: AFFIRMATIVE, description: "Why not? Who doesn't? A yes even as a question."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
   EXCUSE: {description: "Busy, my hands are full: a polite no to a request."}
+  TOO-TIRED: {is_a: [TIRED, EXCUSE], description: "Too tired (to do it): tired, and an excuse to a request."}
+  TOO-SORE: {is_a: [PAIN, EXCUSE], description: "Too stiff or sore (to do it): pain, and an excuse."}
+  TOO-ILL: {is_a: [ILL, EXCUSE], description: "Too poorly (to do it): ill, and an excuse."}
+  KEEP-COMPANY: {is_a: [TALK, NEED-COMPANY], description: "Keep me company: a request to talk that presupposes loneliness."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
   COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}

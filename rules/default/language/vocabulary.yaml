@@ -498,7 +498,8 @@ words:
             "good idea", "fair enough", "i agree", "me too", "same here", precisely]
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish]
-    OFFER: ["here you go", "here you are", "there you go", "here it is",
+    OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
+            "take my arm", "take it", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
     # common words of other languages one edit from an English word ("bitte" / "bitter"):
@@ -559,6 +560,12 @@ words:
     EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
+    # a state too strong to do what is asked: the state, and an excuse to a request
+    TOO-TIRED: ["too tired", "too worn out", "too exhausted", "too weak", "too knackered",
+                "not up to it", "not up to that", "not feeling up to it"]
+    TOO-SORE: ["too sore", "too stiff", "too achy", "back is too bad", "hands are too stiff",
+               "back is playing up", "too painful"]
+    TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling", hungrier]
     FULL: [full, stuffed, "full up", satisfied,
@@ -578,7 +585,8 @@ words:
     FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
            grand, "right as rain", "pain free", alright, okay, ok,
            "never felt better", "never been better", "never better", "could not be better",
-           "can not complain", "must not grumble", "could be worse", "never felt so good"]
+           "can not complain", "must not grumble", "could be worse", "never felt so good",
+           "not too bad", "not so bad", "not half bad"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
@@ -700,6 +708,8 @@ words:
     ABDOMEN: [tummy, belly, stomach, abdomen, tum]
     MORNING: [breakfast time]
     COMPANY: ["my own company", "own company", "for company"]
+    NEED-COMPANY: ["some company", "a bit of company", "more company", "someone to talk to",
+                   "somebody to talk to", "someone to talk with"]
   VERB:
     DO: [do, does, did, done, doing, make, manage, handle, makes, manages]
     TRY: [try, tried, attempt, tries]
@@ -720,7 +730,11 @@ words:
           "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty",
           "had my breakfast", "had my dinner", "had my supper", "had supper", "had a snack",
           "had something to eat", "had a bite", "already eaten", "eaten already",
-          "not long eaten", "had a sandwich", "had my meal", "had a meal"]
+          "not long eaten", "had a sandwich", "had my meal", "had a meal",
+          "had a big lunch", "had a big dinner", "had a big breakfast", "had a big meal",
+          "had a good lunch", "had a good dinner", "had a good breakfast", "had a huge lunch",
+          "had a late lunch", "had a late breakfast", "had a lovely lunch", "had a nice lunch",
+          "had a filling lunch", "had a big tea", "had a proper meal"]
     DRINK: [drink, drank, drinking, drinks]
     SLEEP: [sleep, slept, sleeping, dozed, "fell asleep", asleep, sleeps]
     NEED-REST: [nap, naps, napping, "have a nap", "take a nap", "have a lie down"]
@@ -740,7 +754,8 @@ words:
     REMIND: [remind, reminded, reminder, "set a reminder", "not forget", "do not forget"]
     REMEMBER: [remember, remembered, recall, "think back", reminds, remembers]
     TALK: [talk, talked, talking, chat, chatted, chatting, speak, "have a chat",
-           "keep me company", talks, chats, speaks]
+           talks, chats, speaks]
+    KEEP-COMPANY: ["keep me company", "sit with me", "stay with me"]
     WATCH: [watch, watched, watching, saw, see, seen, watches]
     STOP: [stop, stopped, quit, "stop talking", "pipe down", stops]
     MISS: [miss, missed, missing, misses]
