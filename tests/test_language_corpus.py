@@ -1,5 +1,6 @@
 """Accuracy on the labelled corpora: intentions (the rules' examples, the held-out file) and
-answers (MATCH with relevance on ``answers.tsv`` and the fresh batches ``answers-fresh.tsv``).
+answers (MATCH with relevance on ``answers.tsv`` and the fresh batches ``answers-fresh.tsv``
+and ``answers-fresh-3.tsv``).
 
 Run with ``-rP`` (or ``-s``) to see the accuracy report and its confusion pairs.
 Regenerate ``examples.yaml`` after editing the rules' examples with
@@ -20,7 +21,8 @@ from empathy_rules.language import Evaluation, evaluate, language, read_answers
 
 DATA = Path(__file__).parent / "data" / "language"
 HELDOUT_TARGET = 0.90
-ANSWER_FILES = ("answers.tsv", "answers-fresh.tsv")
+ANSWER_FILES = ("answers.tsv", "answers-fresh.tsv", "answers-fresh-3.tsv")
+SIZES = {"answers.tsv": 1500, "answers-fresh.tsv": 800, "answers-fresh-3.tsv": 400}
 
 
 @pytest.fixture(scope="module")
@@ -75,14 +77,17 @@ def answered(kb: KnowledgeBase) -> dict[str, Evaluation]:
     return {name: evaluate(kb, read_answers(DATA / name)) for name in ANSWER_FILES}
 
 
-@pytest.mark.parametrize(("name", "accuracy"), [("answers.tsv", 0.95), ("answers-fresh.tsv", 0.97)])
+@pytest.mark.parametrize(
+    ("name", "accuracy"),
+    [("answers.tsv", 0.95), ("answers-fresh.tsv", 0.97), ("answers-fresh-3.tsv", 0.97)],
+)
 def test_answer_accuracy_and_flips(
     answered: dict[str, Evaluation], name: str, accuracy: float
 ) -> None:
     """Each answer corpus: accuracy over its bound and at most 0.5% yes/no read as the opposite."""
     found = answered[name]
     print(f"\n{name}: {found.accuracy:.2%} accuracy, {found.flip_rate:.2%} yes/no flips")
-    assert found.total >= 800
+    assert found.total >= SIZES[name]
     assert found.accuracy >= accuracy
     assert found.flip_rate <= 0.005
 
@@ -90,12 +95,16 @@ def test_answer_accuracy_and_flips(
 def test_confident_answers_are_right_on_every_answer_corpus(
     answered: dict[str, Evaluation],
 ) -> None:
-    """Calibration: of all answers at confidence >= 0.8, at least 97% are right."""
+    """Calibration: of all answers at confidence >= 0.8, at least 97% are right (together, and
+    on each corpus alone)."""
     bands = [band for found in answered.values() for band in found.calibration]
     right = sum(c for lo, _, c, _ in bands if lo >= 0.8)
     total = sum(t for lo, _, _, t in bands if lo >= 0.8)
     assert total >= 1500
     assert right / total >= 0.97
+    for found in answered.values():
+        alone = [(c, t) for lo, _, c, t in found.calibration if lo >= 0.8]
+        assert sum(c for c, _ in alone) >= 0.97 * sum(t for _, t in alone)
 
 
 def test_the_answer_corpora_cover_every_question(
