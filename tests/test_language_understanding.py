@@ -810,3 +810,22 @@ def test_excuses_meals_company_and_offers(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a question back answers only through a need it asks for, not a state it asks about
+        ("QUESTION/TEMPERATURE/COLD", "could I have another blanket?", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "can I have a lie down?", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "have you eaten too much?", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "are you comfortable?", "OTHERS"),
+        # hesitations alone are nothing
+        ("QUESTION/HUNGRY", "uhm", "NOTHING"),
+        ("QUESTION/TIRED", "ehm...", "NOTHING"),
+    ],
+)
+def test_a_question_back_answers_only_through_a_need(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

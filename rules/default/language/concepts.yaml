@@ -261,10 +261,11 @@ concepts:
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
   AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}
   COMPANY: {description: "Having people around: not lonely."}
-  NEED-WARMTH: {description: "Heating, a blanket, closing the window: presupposes feeling cold."}
-  NEED-COOLING: {description: "A fan, opening the window: presupposes feeling hot."}
-  NEED-REST: {is_a: SLEEPY, description: "A nap, a lie down: presupposes being tired or sleepy."}
-  NEED-COMPANY: {description: "Wanting someone to talk to: presupposes feeling lonely."}
+  NEED: {description: "What a person asks for that presupposes a state: even asked as a question, it answers."}
+  NEED-WARMTH: {is_a: NEED, description: "Heating, a blanket, closing the window: presupposes feeling cold."}
+  NEED-COOLING: {is_a: NEED, description: "A fan, opening the window: presupposes feeling hot."}
+  NEED-REST: {is_a: [SLEEPY, NEED], description: "A nap, a lie down: presupposes being tired or sleepy."}
+  NEED-COMPANY: {is_a: NEED, description: "Wanting someone to talk to: presupposes feeling lonely."}
   ATE: {is_a: EAT, description: "Having eaten: not hungry."}
   PREFER: {is_a: PREFERENCE, description: "Liking one thing more than another (not a yes to the other)."}
   FAVOURITE: {is_a: LIKE, description: "A favourite thing is liked."}

@@ -9,7 +9,7 @@ description: >
   under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
 max_tokens: 48
 fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
-  lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
+  lot, lots, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
@@ -62,6 +62,8 @@ relevance:
     answers: [RHETORICAL-YES]  # ... unless it is an answer asked ("why not?", "who doesn't?")
     requests: [REQUEST]        # an intention that is-a REQUEST asks for something: it answers
                                # as a statement would ("can you play some jazz?")
+    presupposing: [NEED]       # a question back answers through these ("could you turn the
+                               # heating up?"), not through a comfort state ("is the heating on?")
   scoring:                     # points a match rule earns for what it names (less is-a distance);
     key: 100                   # the best-scoring rule's intention is the clause's
     subject: 105

@@ -138,18 +138,17 @@ class _Judge:
         return (polarity, focus, wider, act, off, flags)
 
     def presupposed(self, concept: str) -> int:
-        """The answer a question back presupposes through ``concept``: a ``relations`` /
-        ``acts`` entry off the question's own path ("could you turn the heating up?"
-        presupposes cold; "do you like it?" presupposes nothing). Memoised."""
+        """The answer a question back presupposes through ``concept``: a ``relations`` entry
+        that is-a ``asking: presupposing:`` (a need) off the question's own path ("could you
+        turn the heating up?" presupposes cold; "is the heating on?" nothing). Memoised."""
         found = self._presupposed.get(concept)
         if found is None:
             ancestors = self.concepts.ancestors.get(concept, _NONE)
             found = self._presupposed[concept] = (
                 0
-                if not ancestors or not ancestors.isdisjoint(self.topics)
-                else self._polar(ancestors, self.own)
-                or self.info(concept)[2]
-                or self.info(concept)[3]
+                if ancestors.isdisjoint(self.relevance.presupposing)
+                or not ancestors.isdisjoint(self.topics)
+                else self._polar(ancestors, self.own) or self.info(concept)[2]
             )
         return found
 

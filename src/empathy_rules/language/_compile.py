@@ -222,7 +222,7 @@ def _merge(base: Vocabulary, own: Vocabulary, data: Any) -> Vocabulary:
 
 _RELEVANCE_FIELDS = {"asking": (
         "asking", "asking_shapes", "asking_marks", "asking_words", "asked_answers",
-        "asking_requests",
+        "asking_requests", "presupposing",
     )
 }  # fmt: skip
 _QUESTION_FIELDS = ("others_answer", "past_answers", "clarify", "echo")
@@ -360,6 +360,9 @@ def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
         ),
         asking_requests=_concept_set(
             doc, ctx, asking.get("requests"), "relevance", "asking", "requests"
+        ),
+        presupposing=_concept_set(
+            doc, ctx, asking.get("presupposing"), "relevance", "asking", "presupposing"
         ),
         scoring=Scoring(**{k: int(v) for k, v in (data.get("scoring") or {}).items()}),
         default=default,

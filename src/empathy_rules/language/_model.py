@@ -86,7 +86,8 @@ class Relevance:
     ``asking_shapes`` / ``asking`` (an intention's first concept) / ``asking_marks`` (a mark
     ending a clause of at most ``asking_words`` words, unless it is-a ``asked_answers``:
     "why not?"), unless their intention is-a ``asking_requests``, say which clauses are
-    questions back to the robot: they answer only through what they presuppose. ``scoring``
+    questions back to the robot: they answer only through what they presuppose (a relation
+    to a concept that is-a ``presupposing``). ``scoring``
     weighs match rules when an intention is chosen. A clause opened by a ``concession``
     marker ("yes, though not much") does not override an explicit yes/no before it.
     """
@@ -106,6 +107,7 @@ class Relevance:
     asking_words: int = 1
     asked_answers: frozenset[str] = frozenset()
     asking_requests: frozenset[str] = frozenset()
+    presupposing: frozenset[str] = frozenset()
     concession: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
