@@ -597,6 +597,10 @@ def test_kinds_of_music_answer_the_music_question(
         ("QUESTION/TEMPERATURE/COLD", "it's warmer today", "NEGATIVE"),
         ("QUESTION/TEMPERATURE/HOT", "it's cooler now", "NEGATIVE"),
         ("QUESTION/SLEEPY", "I'm getting sleepier", "AFFIRMATIVE"),
+        # comparatives of feelings
+        ("QUESTION/FEELING/LONELY", "no, I feel much happier these days", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I used to be, but I'm cheerier now", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm cosier now, thanks", "NEGATIVE"),
     ],
 )
 def test_comparatives_of_states(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:

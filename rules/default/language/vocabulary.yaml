@@ -594,8 +594,9 @@ words:
     BAD: [bad, "not good", "not great", worse, poor]
     DIZZY: [dizzy, lightheaded, "light headed", giddy, faint, wobbly, spinning]
     HAPPY: [happy, glad, cheerful, joyful, delighted, pleased, merry, "in a good mood",
-            chuffed, overjoyed]
+            chuffed, overjoyed, happier, cheerier, "more cheerful"]
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
+          sadder,
           "in a bad mood", crying, tearful]
     LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
@@ -605,7 +606,7 @@ words:
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
     CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
-           cozy, content, serene,
+           cozy, content, serene, calmer, comfier, cosier, cozier, "more relaxed",
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
