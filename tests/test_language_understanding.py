@@ -833,3 +833,22 @@ def test_a_question_back_answers_only_through_a_need(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # ellipsis: "I don't" / "I do" stands for the question's own verb phrase
+        ("QUESTION/LIKE/MUSIC", "my husband likes it but I don't", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "the kids love them, but I don't", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I don't.", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "my wife doesn't but I do", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I do, yes", "AFFIRMATIVE"),
+        # a question back that starts with "have"
+        ("QUESTION/LIKE/CHOCOLATE", "have you tried them?", "OTHERS"),
+    ],
+)
+def test_ellipsis_and_auxiliary_answers(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
