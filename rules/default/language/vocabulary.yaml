@@ -9,7 +9,7 @@ description: >
   under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
 max_tokens: 48
 fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
-  lot, lots, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
+  lot, lots, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
@@ -20,12 +20,16 @@ markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
   SENTENCE-END: [".", "!", ";", ","]
   QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
-  CONTRAST: [but, though, although, however, "even though", "mind you", "then again",
-             whereas, "except that"]
+  CONTRAST: [but, however, whereas, "except that"]
+  CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
+               "that said", "having said that", "all the same"]
   PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
          earlier, ago, "an hour ago", "used to", "in the past", previously, before,
          "when i was younger", "the other day", once, formerly]
   PRESENT: [now, "right now", "at the moment", today, tonight, currently, "these days",
+            # a comparison with the past is about now ("colder than yesterday")
+            "than yesterday", "than before", "than earlier", "than last night",
+            "than this morning", "than usual", "than ever",
             anymore, "any more", "at present", "just now", "for now", presently]
   SOMEWHAT: ["a little", "a bit", "a little bit", "a wee bit", "wee bit", bit, little,
              slightly, somewhat, "kind of", "sort of", kinda, sorta, "a tad", tad,
@@ -43,6 +47,7 @@ relevance:
   present: [PRESENT]
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
+  concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   free: [ACTION]               # committing to any action answers a request
@@ -57,6 +62,8 @@ relevance:
     answers: [RHETORICAL-YES]  # ... unless it is an answer asked ("why not?", "who doesn't?")
     requests: [REQUEST]        # an intention that is-a REQUEST asks for something: it answers
                                # as a statement would ("can you play some jazz?")
+    presupposing: [NEED]       # a question back answers through these ("could you turn the
+                               # heating up?"), not through a comfort state ("is the heating on?")
   scoring:                     # points a match rule earns for what it names (less is-a distance);
     key: 100                   # the best-scoring rule's intention is the clause's
     subject: 105
@@ -137,6 +144,8 @@ rewrites:
   "could i get": "i want"
   "can i get": "i want"
   "would you like": "do you like"
+  "i would love that": "that would be lovely"   # an acceptance, not "i want that"
+  "i would love it": "that would be lovely"
   "i would love to": "i will"
   "i would love": "i want"
   # negation raised over a thought or a saying: "I don't think I'm cold" is "I'm not cold"
@@ -283,6 +292,15 @@ rewrites:
   "was feeling": "felt"
   "been feeling": "felt"
   "am fond of": "like"
+  "am not fond of": "do not like"
+  "am not very fond of": "do not like"
+  "is not fond of": "does not like"
+  "are not fond of": "do not like"
+  "not overly fond of": "do not like"
+  "am not crazy about": "do not like"
+  "am not mad about": "do not like"
+  "am not a lover of": "do not like"
+  "could murder": "want"      # "I could murder a cup of tea"
   "is fond of": "likes"
   "am a fan of": "like"
   "am keen on": "like"
@@ -290,6 +308,7 @@ rewrites:
   "am tired of": "hate"
   "am fed up with": "hate"
   "o k": "okay"
+  "no the": "no ,"            # speech recognition drops the comma: "no the heating's on"
   "is it going to": "will it"
   "are you going to": "will you"
   "am i going to": "will i"
@@ -370,7 +389,7 @@ choose:
     # "love" after an answer, a thanks or a state and before no object is a term of
     # endearment ("no love", "thanks love", "I'm fine, love"), not the verb ("love it")
     - {next: [IT, POSS, NOUN, VERB, YOU, PREF], category: PREF}
-    - {prev: [ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
+    - {prev: [START, ANSWER, NOT, SOCIAL, ADJ, PHRASE, IT, NOUN], category: ""}
     - {category: PREF}
 words:
   I:
@@ -379,7 +398,7 @@ words:
     -: [we, us, ourselves]
   IT:
     -: [it, this, that, everything, something, everyone, him, them, there, things, ones,
-        weather's]
+        weather's, em, "'em"]
     OTHER-PERSON: [he, she, they, somebody, someone]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
@@ -411,7 +430,9 @@ words:
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
            "fond of", "crazy about", "a fan of", "keen on", adores]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
-              "fed up with", "tired of", detests]
+              "fed up with", "tired of", detests, "can not bear", "can not abide",
+              "drives me mad", "drives me crazy", "drives me up the wall", "does my head in",
+              "gets on my nerves", "get on my nerves"]
   WH:
     WHAT: [what, which]
     HOW: [how]
@@ -479,7 +500,8 @@ words:
             "good idea", "fair enough", "i agree", "me too", "same here", precisely]
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish]
-    OFFER: ["here you go", "here you are", "there you go", "here it is",
+    OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
+            "take my arm", "take it", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
     # common words of other languages one edit from an English word ("bitte" / "bitter"):
@@ -522,7 +544,8 @@ words:
     COMPLAINT: ["bad robot", "stupid robot", "go away", "what a pain", "you never listen",
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
-    COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, goosebumps,
+    COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, brrr, brrrr,
+           perishing, perished, goosebumps,
            "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
            colder, chillier, cooler]
     FREEZING: [freezing]
@@ -539,6 +562,12 @@ words:
     EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
+    # a state too strong to do what is asked: the state, and an excuse to a request
+    TOO-TIRED: ["too tired", "too worn out", "too exhausted", "too weak", "too knackered",
+                "not up to it", "not up to that", "not feeling up to it"]
+    TOO-SORE: ["too sore", "too stiff", "too achy", "back is too bad", "hands are too stiff",
+               "back is playing up", "too painful"]
+    TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling", hungrier]
     FULL: [full, stuffed, "full up", satisfied,
@@ -558,14 +587,16 @@ words:
     FINE: [fine, well, "all good", better, "much better", "alright now", healthy, "okay now",
            grand, "right as rain", "pain free", alright, okay, ok,
            "never felt better", "never been better", "never better", "could not be better",
-           "can not complain", "must not grumble", "could be worse", "never felt so good"]
+           "can not complain", "must not grumble", "could be worse", "never felt so good",
+           "not too bad", "not so bad", "not half bad"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
     DIZZY: [dizzy, lightheaded, "light headed", giddy, faint, wobbly, spinning]
     HAPPY: [happy, glad, cheerful, joyful, delighted, pleased, merry, "in a good mood",
-            chuffed, overjoyed]
+            chuffed, overjoyed, happier, cheerier, "more cheerful"]
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
+          sadder,
           "in a bad mood", crying, tearful]
     LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
@@ -575,7 +606,7 @@ words:
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
     CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
-           cozy, content, serene,
+           cozy, content, serene, calmer, comfier, cosier, cozier, "more relaxed",
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
     SURPRISED: [surprised, amazed, shocked, astonished, wow, "oh my", "no way really",
@@ -680,6 +711,8 @@ words:
     ABDOMEN: [tummy, belly, stomach, abdomen, tum]
     MORNING: [breakfast time]
     COMPANY: ["my own company", "own company", "for company"]
+    NEED-COMPANY: ["some company", "a bit of company", "more company", "someone to talk to",
+                   "somebody to talk to", "someone to talk with"]
   VERB:
     DO: [do, does, did, done, doing, make, manage, handle, makes, manages]
     TRY: [try, tried, attempt, tries]
@@ -700,7 +733,11 @@ words:
           "had my lunch", "had enough", "had plenty", "eaten enough", "eaten plenty",
           "had my breakfast", "had my dinner", "had my supper", "had supper", "had a snack",
           "had something to eat", "had a bite", "already eaten", "eaten already",
-          "not long eaten", "had a sandwich", "had my meal", "had a meal"]
+          "not long eaten", "had a sandwich", "had my meal", "had a meal",
+          "had a big lunch", "had a big dinner", "had a big breakfast", "had a big meal",
+          "had a good lunch", "had a good dinner", "had a good breakfast", "had a huge lunch",
+          "had a late lunch", "had a late breakfast", "had a lovely lunch", "had a nice lunch",
+          "had a filling lunch", "had a big tea", "had a proper meal"]
     DRINK: [drink, drank, drinking, drinks]
     SLEEP: [sleep, slept, sleeping, dozed, "fell asleep", asleep, sleeps]
     NEED-REST: [nap, naps, napping, "have a nap", "take a nap", "have a lie down"]
@@ -720,7 +757,8 @@ words:
     REMIND: [remind, reminded, reminder, "set a reminder", "not forget", "do not forget"]
     REMEMBER: [remember, remembered, recall, "think back", reminds, remembers]
     TALK: [talk, talked, talking, chat, chatted, chatting, speak, "have a chat",
-           "keep me company", talks, chats, speaks]
+           talks, chats, speaks]
+    KEEP-COMPANY: ["keep me company", "sit with me", "stay with me"]
     WATCH: [watch, watched, watching, saw, see, seen, watches]
     STOP: [stop, stopped, quit, "stop talking", "pipe down", stops]
     MISS: [miss, missed, missing, misses]

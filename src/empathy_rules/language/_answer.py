@@ -139,18 +139,17 @@ class _Judge:
         return (polarity, focus, wider, act, off, flags)
 
     def presupposed(self, concept: str) -> int:
-        """The answer a question back presupposes through ``concept``: a ``relations`` /
-        ``acts`` entry off the question's own path ("could you turn the heating up?"
-        presupposes cold; "do you like it?" presupposes nothing). Memoised."""
+        """The answer a question back presupposes through ``concept``: a ``relations`` entry
+        that is-a ``asking: presupposing:`` (a need) off the question's own path ("could you
+        turn the heating up?" presupposes cold; "is the heating on?" nothing). Memoised."""
         found = self._presupposed.get(concept)
         if found is None:
             ancestors = self.concepts.ancestors.get(concept, _NONE)
             found = self._presupposed[concept] = (
                 0
-                if not ancestors or not ancestors.isdisjoint(self.topics)
-                else self._polar(ancestors, self.own)
-                or self.info(concept)[2]
-                or self.info(concept)[3]
+                if ancestors.isdisjoint(self.relevance.presupposing)
+                or not ancestors.isdisjoint(self.topics)
+                else self._polar(ancestors, self.own) or self.info(concept)[2]
             )
         return found
 
@@ -294,6 +293,10 @@ class _Judge:
             return "the past"
         return None
 
+    def concedes(self, clause: ClauseMeaning) -> bool:
+        """True if a concession marker ("though", "mind you") opens ``clause``."""
+        return any(self.is_any(m, self.relevance.concession) for m in clause.markers)
+
     def hedged(self, clause: ClauseMeaning) -> bool:
         """True if a word or marker of ``clause`` is-a hedge."""
         mentions = clause.mentions
@@ -373,11 +376,15 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     echo: int | None = None  # the sign of a topic word echoing the question ("Cold? No.")
     signs: list[int] = []
     skipped = 0
+    conceded: set[int] = set()  # the parts of the answer a concession opened
     for index, clause in enumerate(meaning.clauses):
         verdict = judge.verdict(clause)
         if verdict is None:
             skipped += 1
             continue
+        if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
+            conceded.add(clause.segment)
+            continue  # "yes, though not much": a concession qualifies the answer before it
         polarity, related = verdict
         if not polarity and not related:
             continue

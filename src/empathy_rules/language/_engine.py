@@ -283,20 +283,29 @@ def _one_edit(a: str, b: str) -> bool:
     return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
 
 
+def _extra_vowel(word: str, shorter: str) -> bool:
+    """``word`` is ``shorter`` with one vowel inserted, and longer than the fuzzy minimum."""
+    if len(word) <= _FUZZY_MIN:
+        return False
+    at = next((i for i in range(len(shorter)) if word[i] != shorter[i]), len(shorter))
+    return word[at] in "aeiou" and word[:at] + word[at + 1 :] == shorter
+
+
 def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     """The single word of ``index`` one edit from ``word`` (None if none or several)."""
     found: set[str] = set(index.get(word, ()))
     for key in _deletions(word):
         found.update(index.get(key, ()))
-    # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking";
-    # a changed letter only in longer words ("sings" is not "songs"); the first letter stays
+    # a letter too many is a typo only when doubled ("freezzing") or a vowel in a longer word
+    # ("hungery"): "barking" is not "baking"; a changed letter only in longer words ("sings"
+    # is not "songs"); the first letter stays
     doubled = any(word[i] == word[i + 1] for i in range(len(word) - 1))
     found = {
         w
         for w in found
         if w[0] == word[0]
         and _one_edit(word, w)
-        and (len(w) >= len(word) or doubled)
+        and (len(w) >= len(word) or doubled or _extra_vowel(word, w))
         and (len(w) != len(word) or len(word) > _FUZZY_MIN or sorted(w) == sorted(word))
     }
     return next(iter(found)) if len(found) == 1 else None
@@ -390,6 +399,7 @@ class Engine:
             intentions, relevance.scoring
         )
         self._asking = _markers_under(vocabulary, concepts, relevance.asking_marks)
+        self._concession = _markers_under(vocabulary, concepts, relevance.concession)
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
@@ -739,7 +749,8 @@ class Engine:
     ) -> tuple[list[tuple[int, str]], list[int]]:
         """Pick the senses of ambiguous tokens (dropping some); the markers and unknown words
         then stay before the same token."""
-        for at in self._disambiguate(words, cats, concepts, spans, ambiguous):
+        stops = {p for p, c in markers if c in self._boundary}
+        for at in self._disambiguate(words, cats, concepts, spans, ambiguous, stops):
             markers = [(p - (p > at), c) for p, c in markers]
             unknown_at = [p - (p > at) for p in unknown_at]
         return markers, unknown_at
@@ -796,15 +807,17 @@ class Engine:
         concepts: list[str | None],
         spans: list[tuple[int, int]],
         ambiguous: list[int],
+        stops: set[int],
     ) -> list[int]:
-        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense);
+        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense; a
+        boundary marker before token ``i`` in ``stops`` is an edge: "no, tea" is not "no tea");
         the indexes of the words dropped, last first."""
         first = list(cats)
         drop: list[int] = []
         for at in ambiguous:
             rules = self._choose.get(words[at], ())
-            prev = first[at - 1] if at > 0 else "START"
-            nxt = first[at + 1] if at + 1 < len(first) else "END"
+            prev = first[at - 1] if at > 0 and at not in stops else "START"
+            nxt = first[at + 1] if at + 1 < len(first) and at + 1 not in stops else "END"
             for rule in rules:
                 if rule.prev is not None and prev not in rule.prev:
                     continue
@@ -988,10 +1001,12 @@ class Engine:
                     inside.append((at, concept))
                 bounds.append((start, at, contrast, tuple(inside)))
                 start, contrast, inside = at, concept in self._contrast, []
+                if concept in self._concession:  # "though" stays with what it concedes
+                    inside.append((at, concept))
             else:
                 inside.append((at, concept))
         bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
-        return [b for b in bounds if b[1] > b[0] or b[3]]
+        return [b for b in bounds if b[1] > b[0] or any(c not in self._concession for _, c in b[3])]
 
     def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
