@@ -852,3 +852,10 @@ def test_ellipsis_and_auxiliary_answers(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    "text", ["I'm not in the mood", "sorry, I'm busy", "not now, I'm too tired", "I'm on the phone"]
+)
+def test_an_excuse_declines_the_music_invitation(kb: KnowledgeBase, text: str) -> None:
+    assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == "NEGATIVE"

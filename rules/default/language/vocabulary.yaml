@@ -91,7 +91,8 @@ relevance:
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/MUSIC:
-      relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG]}}
+      # "shall we listen to some music?" is also an invitation: an excuse declines it
+      relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG], negative: [EXCUSE]}}
     QUESTION/PAIN:
       relations: {PAIN: {affirmative: [ILL], negative: [COMFORT, NOTHING]}}
 rewrites:
