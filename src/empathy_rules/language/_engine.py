@@ -1027,8 +1027,9 @@ class Engine:
                     factor = min(factor, 0.75)
                     clauses += self._leftovers(tokens, clauses, lo, hi)
             if markers:
+                starts = {c[5] for c in clauses}
                 found.extend(
-                    [(c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses]
+                    [(c, number, contrast, _attached(c, starts, markers), hi) for c in clauses]
                 )
             else:
                 found.extend([(c, number, contrast, (), hi) for c in clauses])
@@ -1165,14 +1166,14 @@ class Engine:
 
 
 def _attached(
-    clause: Clause, clauses: tuple[Clause, ...], markers: tuple[tuple[int, str], ...]
+    clause: Clause, starts: set[int], markers: tuple[tuple[int, str], ...]
 ) -> tuple[str, ...]:
     """The markers standing in ``clause``: inside its span, else right after its end when no
-    clause starts there ("I was cold yesterday")."""
+    clause starts there ("I was cold yesterday"; ``starts``: the first tokens of the
+    segment's clauses)."""
     if not markers:
         return ()
     lo, hi = clause[5], clause[6]
-    starts = {c[5] for c in clauses}
     return tuple(
         concept for at, concept in markers if lo <= at <= hi or (at == hi + 1 and at not in starts)
     )
