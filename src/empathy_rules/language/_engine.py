@@ -6,8 +6,8 @@ indexes of multi-word entries and rewrites, is-a distances and the intention rul
 by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
 Memo state lives outside the engine: a caller that wants work reused across utterances
 passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
-intention, token reading → MEANING without its span); the only table beside the engine is
-a bounded memo of words outside its vocabulary (:data:`_unknown_words`).
+intention, token reading → MEANING without its span); the only tables beside the engine
+are bounded memos of words and runs of text outside its vocabulary (:data:`_unknown_words`).
 """
 
 from __future__ import annotations
@@ -53,6 +53,11 @@ _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never func
 _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
+_REMEMBERED = 64
+_CHUNKED = 2_000
+"""Texts up to this many characters are read run by run (see :meth:`Engine._raw`)."""
+"""Longer runs and words are read each time, never kept in the memos beside the engine (a
+memo's entries then stay small: its size is bounded by count and by length)."""
 _DISTANCE_TABLE = 5_000  # concepts up to which is-a distances are tabled when built
 _NOTHING = "NOTHING"
 
@@ -78,14 +83,15 @@ _Word = tuple[int, str, str | None, str | None, bool, int]
 concept, its concept, whether ``choose`` may pick another sense, 1 if it was corrected)."""
 _Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
 """What one word found in the text becomes (see :meth:`Engine._pieces`)."""
-_unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
-_unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
 _Chunk = tuple[tuple[str, ...], tuple[int, ...], tuple[int, ...], int]
 """What a run of non-space characters becomes: :meth:`Engine._raw` of it alone."""
+_unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
+_unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
 _unknown_chunks: weakref.WeakKeyDictionary[Engine, dict[str, _Chunk]] = weakref.WeakKeyDictionary()
-"""Per engine, a bounded memo of the words outside its vocabulary (misspellings corrected,
-unknown words): a pure function of the immutable vocabulary, kept beside the engine, never
-a memo of utterances; shared by threads (entries are only added whole, never changed)."""
+"""Per engine, bounded memos of the words and runs of text outside its vocabulary
+(misspellings corrected, unknown words; at most ``_MEMO_LIMIT`` entries of at most
+``_REMEMBERED`` characters): pure functions of the immutable vocabulary, kept beside the
+engine, never a memo of utterances; shared by threads (entries are only added whole)."""
 
 
 class _PassThrough(Lexer):
@@ -488,8 +494,8 @@ class Engine:
         )
 
     def clear_memos(self) -> None:
-        """Forget the words outside the vocabulary described so far (the only memo kept
-        beside the engine, see :data:`_unknown_words`): frees its memory, or lets a benchmark
+        """Forget the words outside the vocabulary described so far (the only memos kept
+        beside the engine, see :data:`_unknown_words`): frees their memory, or lets a benchmark
         measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
         _unknown_words.pop(self, None)
@@ -573,9 +579,11 @@ class Engine:
             memo = _unknown_chunks.setdefault(self, {})
         found = memo.get(chunk)
         if found is None:
-            if len(memo) >= _MEMO_LIMIT:
-                memo.clear()
-            found = memo[chunk] = self._punctuated(chunk) or self._read_chunk(chunk)
+            found = self._punctuated(chunk) or self._read_chunk(chunk)
+            if len(chunk) <= _REMEMBERED:
+                if len(memo) >= _MEMO_LIMIT:
+                    memo.clear()
+                memo[chunk] = found
         return found
 
     def _punctuated(self, chunk: str) -> _Chunk | None:
@@ -597,9 +605,10 @@ class Engine:
 
         No word the pattern finds crosses a space, and lower-casing does not look across
         one, so each run of non-space characters is read alone, once (a word-level memo:
-        the vocabulary's words precomputed, others remembered as met)."""
+        the vocabulary's words precomputed, others remembered as met). A long text goes
+        through the pattern (its C loop skips runs of symbols faster than a lookup each)."""
         lowered = text.lower()
-        if len(lowered) != len(text):
+        if len(lowered) != len(text) or len(text) > _CHUNKED:
             return self._raw_words_of(text)
         chunks = self._chunks
         words: list[str] = []
@@ -644,9 +653,11 @@ class Engine:
                         memo = _unknown_raw.setdefault(self, {})
                 described = memo.get(found)
                 if described is None:
-                    if len(memo) >= _MEMO_LIMIT:
-                        memo.clear()
-                    described = memo[found] = self._pieces(found)
+                    described = self._pieces(found)
+                    if len(found) <= _REMEMBERED:
+                        if len(memo) >= _MEMO_LIMIT:
+                            memo.clear()
+                        memo[found] = described
             pieces, count = described
             total += count
             if pieces is None:
@@ -789,9 +800,10 @@ class Engine:
         found = memo.get(word)
         if found is None:
             found = self._describe(word)
-            if len(memo) >= _MEMO_LIMIT:
-                memo.clear()
-            memo[word] = found
+            if len(word) <= _REMEMBERED:
+                if len(memo) >= _MEMO_LIMIT:
+                    memo.clear()
+                memo[word] = found
         return found
 
     def _correct(self, word: str) -> str | None:
