@@ -597,6 +597,10 @@ def test_kinds_of_music_answer_the_music_question(
         ("QUESTION/TEMPERATURE/COLD", "it's warmer today", "NEGATIVE"),
         ("QUESTION/TEMPERATURE/HOT", "it's cooler now", "NEGATIVE"),
         ("QUESTION/SLEEPY", "I'm getting sleepier", "AFFIRMATIVE"),
+        # comparatives of feelings
+        ("QUESTION/FEELING/LONELY", "no, I feel much happier these days", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I used to be, but I'm cheerier now", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm cosier now, thanks", "NEGATIVE"),
     ],
 )
 def test_comparatives_of_states(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
@@ -630,3 +634,228 @@ def test_offering_a_hand_and_declining_to_shake(
 )
 def test_napping_answers_the_nap_question(kb: KnowledgeBase, text: str, expected: str) -> None:
     assert _answer(kb, "QUESTION/SLEEPY", text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # asking the robot the same thing back is not an answer
+        ("QUESTION/TEMPERATURE/COLD", "why, are you cold?", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "are you", "OTHERS"),
+        ("QUESTION/TIRED", "are you tired yourself", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "do you like them?", "OTHERS"),
+        ("QUESTION/PAIN", "does it hurt?", "OTHERS"),
+        ("QUESTION/TEMPERATURE/HOT", "is it hot in here?", "OTHERS"),
+        ("QUESTION/HUNGRY", "what about you?", "OTHERS"),
+        ("REQUEST/TOUCH/HEAD", "why?", "OTHERS"),
+        # a one-word echo or tag marked as a question only asks; the rest answers
+        ("QUESTION/TEMPERATURE/COLD", "Cold?", "OTHERS"),
+        ("REQUEST/HOLD/HAND", "in a minute, okay?", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "later, alright?", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "yes, what's for tea?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm freezing, aren't you?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's nippy, isn't it", "AFFIRMATIVE"),
+        # a request presupposes the answer, and an asked yes is still a yes
+        ("QUESTION/TEMPERATURE/COLD", "could you put the heater on?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "can you switch the fan on?", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "would you open the window?", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "why not?", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "who wouldn't?", "AFFIRMATIVE"),
+    ],
+)
+def test_questions_back_to_the_robot_do_not_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a concession after an explicit yes/no qualifies it, whatever the concession says
+        ("QUESTION/LIKE/CHOCOLATE", "yes, although they're bad for me", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "Yes, though my dentist says I mustn't.", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "yes, though not as cold as yesterday", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "no, mind you I could do with a nap", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "no, although a biscuit would be nice", "NEGATIVE"),
+        ("QUESTION/PAIN", "yes, though it isn't too bad today", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "yes, even though I can't sing", "AFFIRMATIVE"),
+        # without an explicit answer before it, the later clause still answers
+        ("QUESTION/TEMPERATURE/COLD", "I was chilly earlier, though I'm warm now", "NEGATIVE"),
+        # "but" is a contrast, not a concession: the later, present clause answers
+        ("QUESTION/TEMPERATURE/HOT", "it was hot at noon but it's cool now", "NEGATIVE"),
+    ],
+)
+def test_a_concession_qualifies_an_explicit_answer(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "no" before a comma or a concession is the answer, not "no tea" / "no pain"
+        ("QUESTION/HUNGRY", "no, soup is for lunch", "NEGATIVE"),
+        ("QUESTION/PAIN", "no, headaches are rare for me", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I'm quite warm, love", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "love em", "AFFIRMATIVE"),
+    ],
+)
+def test_a_boundary_is_an_edge_for_choosing_a_sense(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a vowel too many in a longer word is a typo; a consonant too many is another word
+        ("QUESTION/TIRED", "i'm exhuasted", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "yes, exhausated", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "a bit sleepey", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's freezeing", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i'm starvieng", "AFFIRMATIVE"),
+    ],
+)
+def test_an_extra_vowel_is_a_misspelling(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+def test_an_extra_consonant_is_not_corrected(kb: KnowledgeBase) -> None:
+    # "barking" is one letter more than "baking" (busy with cooking): not a misspelling
+    assert kb.meaning("barking").corrected == 0
+    assert kb.meaning("hungery").corrected == 1
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # speech-recognition text: no comma after "no", drawn-out sounds, British words
+        ("QUESTION/TEMPERATURE/COLD", "no the fire is on", "NEGATIVE"),
+        ("QUESTION/PAIN", "no the pain has gone", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "no the kettle is boiling", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "brrrr", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i'm perished", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "no it's perishing", "NEGATIVE"),
+    ],
+)
+def test_speech_recognition_and_british_words(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "not fond of", "not crazy about" are dislikes; idioms of annoyance too
+        ("QUESTION/LIKE/CHOCOLATE", "I'm not fond of sweet things", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i'm not crazy about it", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "it drives me up the wall", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I can't abide it", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I can't bear them", "NEGATIVE"),
+        # "I'd love that/it" accepts; "I could murder a ..." wants
+        ("QUESTION/LIKE/MUSIC", "oh I'd love it", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "I'd love that", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "I could murder a sandwich", "AFFIRMATIVE"),
+    ],
+)
+def test_dislike_idioms_and_acceptances(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a comparison with the past is about now
+        ("QUESTION/TEMPERATURE/COLD", "it's chillier than yesterday", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "more tired than usual", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "my knee hurts more than before", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "hotter than last night", "AFFIRMATIVE"),
+        # the past on its own still does not answer about now
+        ("QUESTION/TEMPERATURE/COLD", "it was cold yesterday", "OTHERS"),
+    ],
+)
+def test_a_comparison_with_the_past_is_about_now(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a state too strong to do it is an excuse to a request, and still the state itself
+        ("REQUEST/PAT/ABDOMEN", "sorry, I'm too worn out", "NEGATIVE"),
+        ("REQUEST/TOUCH/FOOT", "i'm too stiff to bend down today", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "not now, I'm too poorly", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "I'm not up to it, dear", "NEGATIVE"),
+        ("QUESTION/TIRED", "I'm too tired to think", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "my back is too sore", "AFFIRMATIVE"),
+        # having eaten a (big, late, good) meal is not hungry
+        ("QUESTION/HUNGRY", "no I had a late breakfast", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I had a good dinner", "NEGATIVE"),
+        # wanting company presupposes loneliness; asking to be kept company too
+        ("QUESTION/FEELING/LONELY", "I'd like someone to talk to", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "will you sit with me for a while?", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "can you keep me company", "AFFIRMATIVE"),
+        # "not too bad" is a comfort state; "take my hand" an offer
+        ("QUESTION/TEMPERATURE/HOT", "not so bad thanks", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "there, take my hand", "AFFIRMATIVE"),
+    ],
+)
+def test_excuses_meals_company_and_offers(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a question back answers only through a need it asks for, not a state it asks about
+        ("QUESTION/TEMPERATURE/COLD", "could I have another blanket?", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "can I have a lie down?", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "have you eaten too much?", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "are you comfortable?", "OTHERS"),
+        # hesitations alone are nothing
+        ("QUESTION/HUNGRY", "uhm", "NOTHING"),
+        ("QUESTION/TIRED", "ehm...", "NOTHING"),
+    ],
+)
+def test_a_question_back_answers_only_through_a_need(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # ellipsis: "I don't" / "I do" stands for the question's own verb phrase
+        ("QUESTION/LIKE/MUSIC", "my husband likes it but I don't", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "the kids love them, but I don't", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "I don't.", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "my wife doesn't but I do", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I do, yes", "AFFIRMATIVE"),
+        # a question back that starts with "have"
+        ("QUESTION/LIKE/CHOCOLATE", "have you tried them?", "OTHERS"),
+    ],
+)
+def test_ellipsis_and_auxiliary_answers(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    "text", ["I'm not in the mood", "sorry, I'm busy", "not now, I'm too tired", "I'm on the phone"]
+)
+def test_an_excuse_declines_the_music_invitation(kb: KnowledgeBase, text: str) -> None:
+    assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == "NEGATIVE"

@@ -235,7 +235,9 @@ concepts:
   # -- meaning beside the grammar: markers and the relations relevance uses (docs/language.md) --
   BOUNDARY: {description: "Where an answer splits into parts that are read one by one."}
   SENTENCE-END: {is_a: BOUNDARY, description: "A full stop, question or exclamation mark."}
-  CONTRAST: {is_a: BOUNDARY, description: "But, though, although: the later part answers."}
+  QUESTION-MARK: {is_a: SENTENCE-END, description: "A question mark: the clause it ends asks, it does not answer."}
+  CONTRAST: {is_a: BOUNDARY, description: "But, however: the later part answers."}
+  CONCESSION: {is_a: CONTRAST, description: "Though, although, mind you: qualifies an explicit yes/no before it."}
   TIME-REFERENCE: {description: "When a clause is about."}
   PAST: {is_a: TIME-REFERENCE, description: "Yesterday, this morning, was: not an answer about now."}
   PRESENT: {is_a: TIME-REFERENCE, description: "Now, today, at the moment: beats a past marker."}
@@ -247,17 +249,23 @@ concepts:
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
   NOBODY: {is_a: PERSON, description: "Nobody, no one: no company (a yes to feeling lonely)."}
+  RHETORICAL-YES: {is_a: AFFIRMATIVE, description: "Why not? Who doesn't? A yes even as a question."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
   EXCUSE: {description: "Busy, my hands are full: a polite no to a request."}
+  TOO-TIRED: {is_a: [TIRED, EXCUSE], description: "Too tired (to do it): tired, and an excuse to a request."}
+  TOO-SORE: {is_a: [PAIN, EXCUSE], description: "Too stiff or sore (to do it): pain, and an excuse."}
+  TOO-ILL: {is_a: [ILL, EXCUSE], description: "Too poorly (to do it): ill, and an excuse."}
+  KEEP-COMPANY: {is_a: [TALK, NEED-COMPANY], description: "Keep me company: a request to talk that presupposes loneliness."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
   COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
   AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}
   COMPANY: {description: "Having people around: not lonely."}
-  NEED-WARMTH: {description: "Heating, a blanket, closing the window: presupposes feeling cold."}
-  NEED-COOLING: {description: "A fan, opening the window: presupposes feeling hot."}
-  NEED-REST: {is_a: SLEEPY, description: "A nap, a lie down: presupposes being tired or sleepy."}
-  NEED-COMPANY: {description: "Wanting someone to talk to: presupposes feeling lonely."}
+  NEED: {description: "What a person asks for that presupposes a state: even asked as a question, it answers."}
+  NEED-WARMTH: {is_a: NEED, description: "Heating, a blanket, closing the window: presupposes feeling cold."}
+  NEED-COOLING: {is_a: NEED, description: "A fan, opening the window: presupposes feeling hot."}
+  NEED-REST: {is_a: [SLEEPY, NEED], description: "A nap, a lie down: presupposes being tired or sleepy."}
+  NEED-COMPANY: {is_a: NEED, description: "Wanting someone to talk to: presupposes feeling lonely."}
   ATE: {is_a: EAT, description: "Having eaten: not hungry."}
   PREFER: {is_a: PREFERENCE, description: "Liking one thing more than another (not a yes to the other)."}
   FAVOURITE: {is_a: LIKE, description: "A favourite thing is liked."}

@@ -34,6 +34,7 @@ from empathy_rules.dialogue._touch import (
     TouchPositions,
     TouchReading,
     normalise_touches,
+    plain_touch,
     read_touches,
 )
 from empathy_rules.dialogue._trace import Renderer, Trace
@@ -57,6 +58,8 @@ _OBSERVED_LIMIT = 1024
 _REPLIES_LIMIT = 1024
 """Distinct inputs (question, utterance, touches) a session remembers the reply for."""
 _Observed = tuple[AnswerAttribute, "TouchAttribute | None", "Response"]
+_new = tuple.__new__
+"""Builds a named tuple from all its fields, skipping its generated ``__new__`` (per turn)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -414,11 +417,9 @@ class Conversation:
             raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
         if utterance is not None:
             unicode_text(utterance, "the utterance")
-        touch_list = (
-            ()
-            if isinstance(touches, (tuple, list)) and not touches
-            else normalise_touches(touches, self.touch_positions, self._positions)
-        )
+        touch_list = _plain_touches(touches, self._positions)
+        if touch_list is None:
+            touch_list = normalise_touches(touches, self.touch_positions, self._positions)
         start, end = turn.window
         said = self._now() if said_at is None else _finite(said_at, "said_at")
         if said < start:
@@ -457,7 +458,11 @@ class Conversation:
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
             return self._decide_heard(turn, utterance, late, touch_list)
-        timed = bool(touch_list) and any(t.onset is not None for t in touch_list)
+        timed = False
+        for touch in touch_list:
+            if touch.onset is not None:
+                timed = True
+                break
         key = (
             turn.question.id,
             utterance,
@@ -664,11 +669,11 @@ class Conversation:
         concepts = meaning.concepts if meaning is not None else (None, None)
         gir_reply = meaning.reply if meaning is not None else None
         touched = reading.touched if reading is not None else None
-        render = Renderer(self.kb.concepts, concepts, plan.values(touched), meaning)
+        render = _new(Renderer, (self.kb.concepts, concepts, plan.values(touched), meaning))
         decisions = plan.decisions(self.policy)
-        key = (
-            answer,
-            None if reading is None else reading.attribute,
+        key = (  # the attributes by value: an Enum member hashes in Python
+            None if answer is None else answer._value_,
+            None if reading is None else reading.attribute._value_,
             touched,
             concepts,
             not gir_reply,
@@ -679,11 +684,11 @@ class Conversation:
             made = decisions[key] = self._decision(q, answer, reading, render, wizard)
         step, cell, chosen, variant, gir, text, action_spec, utterance_spec, policy_text = made
         reply = gir_reply if gir and gir_reply else text  # GIR: this meaning's own reply
-        trace = Trace(
+        trace = _new(Trace, (
             self.policy.name, q.id, step, utterance, late, meaning, answer, reading, cell,
             q.priority, chosen, variant, gir, reply, action_spec, utterance_spec, policy_text,
             render, self.kb, unheeded if reading is None else (),
-        )  # fmt: skip
+        ))  # fmt: skip
         return Response(turn, trace)
 
     def _decision(
@@ -726,7 +731,10 @@ class Conversation:
 
     # -- clock and log -------------------------------------------------------------------------
     def _now(self) -> float:
-        return _finite(self.clock(), "the clock")
+        now = self.clock()
+        if type(now) is float and now - now == 0.0:  # finite (inf - inf and nan are nan)
+            return now
+        return _finite(now, "the clock")
 
     def _write(
         self,
@@ -777,6 +785,19 @@ class Conversation:
             },
             wizard=response.wizard,
         )
+
+
+def _plain_touches(touches: Any, positions: dict[str, str]) -> tuple[Touch, ...] | None:
+    """No touches, or one plain touch at a spelling already resolved, as
+    :func:`normalise_touches` gives them; None for anything else (it validates those)."""
+    if type(touches) is list or type(touches) is tuple:
+        if not touches:
+            return ()
+        if len(touches) == 1:
+            plain = plain_touch(touches[0], positions)
+            if plain is not None:
+                return (plain,)
+    return None
 
 
 def _finite(value: Any, what: str) -> float:

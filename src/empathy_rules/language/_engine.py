@@ -6,8 +6,8 @@ indexes of multi-word entries and rewrites, is-a distances and the intention rul
 by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
 Memo state lives outside the engine: a caller that wants work reused across utterances
 passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
-intention, token reading → MEANING without its span); the only table beside the engine is
-a bounded memo of words outside its vocabulary (:data:`_unknown_words`).
+intention, token reading → MEANING without its span); the only tables beside the engine
+are bounded memos of words and runs of text outside its vocabulary (:data:`_unknown_words`).
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ import os
 import re
 import weakref
 from collections.abc import Iterable, Mapping
-from itertools import islice
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -33,6 +32,7 @@ from empathy_rules.language._model import (
     ClauseMeaning,
     Intention,
     Meaning,
+    Scoring,
     Vocabulary,
 )
 from empathy_rules.language._skeleton import INLINE, SHAPE, kind_of, reduce
@@ -40,15 +40,25 @@ from empathy_rules.language._tables import load_tables
 
 __all__ = ["MAX_UTTERANCE", "Clause", "Engine", "Memo", "Tokens", "build_parser", "cached_parser"]
 
+_new = tuple.__new__
+"""Builds a named tuple from all its fields without the generated ``__new__`` (a Python
+function call with keyword handling) on the per-utterance path."""
+
 MAX_UTTERANCE = 1_000_000
 """The longest utterance (characters) :meth:`Engine.meaning` accepts."""
 
 _WORD = re.compile(r"[^\W\d_]+(?:['’-][^\W\d_]+)*|\d+|[.!?;,]+(?=\s|$)")
-_PUNCT = frozenset(".!?;,")
+_PUNCTUATION = ".!?;,"
+_PUNCT = frozenset(_PUNCTUATION)
 _FUZZY_MIN = 5  # misspellings are corrected only in words this long (never function words)
 _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
+_REMEMBERED = 64
+_CHUNKED = 2_000
+"""Texts up to this many characters are read run by run (see :meth:`Engine._raw`)."""
+"""Longer runs and words are read each time, never kept in the memos beside the engine (a
+memo's entries then stay small: its size is bounded by count and by length)."""
 _DISTANCE_TABLE = 5_000  # concepts up to which is-a distances are tabled when built
 _NOTHING = "NOTHING"
 
@@ -74,11 +84,15 @@ _Word = tuple[int, str, str | None, str | None, bool, int]
 concept, its concept, whether ``choose`` may pick another sense, 1 if it was corrected)."""
 _Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
 """What one word found in the text becomes (see :meth:`Engine._pieces`)."""
+_Chunk = tuple[tuple[str, ...], tuple[int, ...], tuple[int, ...], int]
+"""What a run of non-space characters becomes: :meth:`Engine._raw` of it alone."""
 _unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
 _unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
-"""Per engine, a bounded memo of the words outside its vocabulary (misspellings corrected,
-unknown words): a pure function of the immutable vocabulary, kept beside the engine, never
-a memo of utterances; shared by threads (entries are only added whole, never changed)."""
+_unknown_chunks: weakref.WeakKeyDictionary[Engine, dict[str, _Chunk]] = weakref.WeakKeyDictionary()
+"""Per engine, bounded memos of the words and runs of text outside its vocabulary
+(misspellings corrected, unknown words; at most ``_MEMO_LIMIT`` entries of at most
+``_REMEMBERED`` characters): pure functions of the immutable vocabulary, kept beside the
+engine, never a memo of utterances; shared by threads (entries are only added whole)."""
 
 
 class _PassThrough(Lexer):
@@ -235,8 +249,13 @@ def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None
     if at + 1 >= len(words):
         return None
     found = index.get((words[at], words[at + 1]))
-    if found is None:
-        return None
+    return None if found is None else _longest_of(found, words, at)
+
+
+def _longest_of(
+    found: tuple[tuple[int, ...], frozenset[tuple[str, ...]]], words: list[str], at: int
+) -> tuple[str, ...] | None:
+    """:func:`_longest` given the index entry of ``words[at]`` and the word after it."""
     lengths, keys = found
     left = len(words) - at
     for size in lengths:
@@ -276,20 +295,29 @@ def _one_edit(a: str, b: str) -> bool:
     return any(long_[:i] + long_[i + 1 :] == short for i in range(len(long_)))
 
 
+def _extra_vowel(word: str, shorter: str) -> bool:
+    """``word`` is ``shorter`` with one vowel inserted, and longer than the fuzzy minimum."""
+    if len(word) <= _FUZZY_MIN:
+        return False
+    at = next((i for i in range(len(shorter)) if word[i] != shorter[i]), len(shorter))
+    return word[at] in "aeiou" and word[:at] + word[at + 1 :] == shorter
+
+
 def _nearest(word: str, index: dict[str, frozenset[str]]) -> str | None:
     """The single word of ``index`` one edit from ``word`` (None if none or several)."""
     found: set[str] = set(index.get(word, ()))
     for key in _deletions(word):
         found.update(index.get(key, ()))
-    # a letter too many is a typo only when doubled ("freezzing"): "barking" is not "baking";
-    # a changed letter only in longer words ("sings" is not "songs"); the first letter stays
+    # a letter too many is a typo only when doubled ("freezzing") or a vowel in a longer word
+    # ("hungery"): "barking" is not "baking"; a changed letter only in longer words ("sings"
+    # is not "songs"); the first letter stays
     doubled = any(word[i] == word[i + 1] for i in range(len(word) - 1))
     found = {
         w
         for w in found
         if w[0] == word[0]
         and _one_edit(word, w)
-        and (len(w) >= len(word) or doubled)
+        and (len(w) >= len(word) or doubled or _extra_vowel(word, w))
         and (len(w) != len(word) or len(word) > _FUZZY_MIN or sorted(w) == sorted(word))
     }
     return next(iter(found)) if len(found) == 1 else None
@@ -299,20 +327,22 @@ _Rule = tuple[
     frozenset[str] | None, str | None, str | None, str | None, bool | None, int, int, str, bool
 ]
 """A match rule compiled for scoring: (shapes, key, object, subject, negated, its fixed score
-— shape 50, negation 5 —, its intention's order (earlier is higher), the intention, whether it
-absorbs the negation)."""
+— the shape and negation points of ``relevance: scoring:`` —, its intention's order (earlier
+is higher), the intention, whether it absorbs the negation)."""
 _RuleTable = dict[str | None, tuple[_Rule, ...]]
 
 
 def _rule_tables(
-    intentions: Mapping[str, Intention],
+    intentions: Mapping[str, Intention], scoring: Scoring
 ) -> tuple[_RuleTable, _RuleTable, _RuleTable, _RuleTable]:
     """Each match rule indexed once, by the first of key, subject, object it names, else by
     each of its shapes (None: any shape): a clause looks up only what it could match."""
     tables: tuple[dict[str | None, list[_Rule]], ...] = ({}, {}, {}, {})
     for order, (iid, intention) in enumerate(intentions.items()):
         for rule in intention.match:
-            fixed = (50 if rule.shape is not None else 0) + (5 if rule.negated is not None else 0)
+            fixed = (scoring.shape if rule.shape is not None else 0) + (
+                scoring.negation if rule.negated is not None else 0
+            )
             item: _Rule = (
                 rule.shape, rule.key, rule.object, rule.subject, rule.negated, fixed, -order,
                 iid, bool(rule.negated),
@@ -375,8 +405,13 @@ class Engine:
         self._init_vocabulary(vocabulary)
         self._concepts = concepts
         self.intentions = dict(intentions)
-        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(intentions)
         relevance = vocabulary.relevance
+        self._scoring = relevance.scoring
+        self._by_key, self._by_subject, self._by_object, self._by_shape = _rule_tables(
+            intentions, relevance.scoring
+        )
+        self._asking = _markers_under(vocabulary, concepts, relevance.asking_marks)
+        self._concession = _markers_under(vocabulary, concepts, relevance.concession)
         self._boundary = _markers_under(vocabulary, concepts, relevance.boundaries)
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
@@ -447,6 +482,16 @@ class Engine:
             for word in (*self._entries, *self._markers, *self._fillers, *self._single_rewrites)
             if word and " " not in word
         }
+        # every vocabulary word standing alone between spaces, and every word of a multi-word
+        # entry or rewrite → its raw words (see _chunk)
+        parts = {
+            part
+            for key in (*vocabulary.words, *vocabulary.markers, *vocabulary.rewrites)
+            for part in key.split()
+        }
+        self._chunks: dict[str, _Chunk] = {
+            word: self._read_chunk(word) for word in (*self._raw_words, *parts)
+        }
         # words a prefix must leave unread so that nothing read depends on the cut
         self._margin = (
             1
@@ -455,12 +500,13 @@ class Engine:
         )
 
     def clear_memos(self) -> None:
-        """Forget the words outside the vocabulary described so far (the only memo kept
-        beside the engine, see :data:`_unknown_words`): frees its memory, or lets a benchmark
+        """Forget the words outside the vocabulary described so far (the only memos kept
+        beside the engine, see :data:`_unknown_words`): frees their memory, or lets a benchmark
         measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
         _unknown_words.pop(self, None)
         _unknown_raw.pop(self, None)
+        _unknown_chunks.pop(self, None)
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -468,17 +514,17 @@ class Engine:
     ) -> tuple[list[str], list[int], list[int]]:
         """Multi-word rewrites ("kind of" → ...), after the single-word ones (:meth:`_raw`)."""
         index = self._rewrite_index
-        if (
-            not index
-            or self._rewrite_firsts.isdisjoint(ws)
-            or index.keys().isdisjoint(zip(ws, islice(ws, 1, None), strict=False))
-        ):
+        if not index or self._rewrite_firsts.isdisjoint(ws):
             return ws, st, en
-        out_w: list[str] = []
-        out_s: list[int] = []
-        out_e: list[int] = []
         n = len(ws)
         i = 0
+        while i + 1 < n:  # the first rewrite: the words before it stay as they are
+            if (ws[i], ws[i + 1]) in index and _longest(index, ws, i) is not None:
+                break
+            i += 1
+        else:
+            return ws, st, en
+        out_w, out_s, out_e = ws[:i], st[:i], en[:i]
         while i < n:
             hit = _longest(index, ws, i) if i + 1 < n and (ws[i], ws[i + 1]) in index else None
             if hit is not None:
@@ -528,9 +574,73 @@ class Engine:
             out.extend((piece, start, end) for piece in self._expand(word) or (word,))
         return (None if out == [(found, 0, -1)] else tuple(out)), count
 
+    def _read_chunk(self, chunk: str) -> _Chunk:
+        words, starts, ends, total = self._raw_words_of(chunk)
+        return tuple(words), tuple(starts), tuple(ends), total
+
+    def _chunk(self, chunk: str) -> _Chunk:
+        """:meth:`_read_chunk` of a run outside :attr:`_chunks`, through a bounded memo."""
+        memo = _unknown_chunks.get(self)
+        if memo is None:
+            memo = _unknown_chunks.setdefault(self, {})
+        found = memo.get(chunk)
+        if found is None:
+            found = self._punctuated(chunk) or self._read_chunk(chunk)
+            if len(chunk) <= _REMEMBERED:
+                if len(memo) >= _MEMO_LIMIT:
+                    memo.clear()
+                memo[chunk] = found
+        return found
+
+    def _punctuated(self, chunk: str) -> _Chunk | None:
+        """A known run followed by punctuation ("yes,"): its raw words and the punctuation
+        as one more (what the pattern finds there); None when that does not apply."""
+        core = chunk.rstrip(_PUNCTUATION)
+        known = self._chunks.get(core) if core and core != chunk else None
+        if known is None:
+            return None
+        mark = chunk[len(core) :]
+        if (self._raw_words.get(mark) or self._pieces(mark)) != (None, 0):
+            return None  # punctuation the vocabulary rewrites
+        words, starts, ends, count = known
+        return (*words, mark), (*starts, len(core)), (*ends, len(chunk)), count
+
     def _raw(self, text: str) -> tuple[list[str], list[int], list[int], int]:
         """Words (lower case, hyphens split, contractions expanded) with their character
-        spans, and how many words the text has."""
+        spans, and how many words the text has.
+
+        No word the pattern finds crosses a space, and lower-casing does not look across
+        one, so each run of non-space characters is read alone, once (a word-level memo:
+        the vocabulary's words precomputed, others remembered as met). A long text goes
+        through the pattern (its C loop skips runs of symbols faster than a lookup each)."""
+        lowered = text.lower()
+        if len(lowered) != len(text) or len(text) > _CHUNKED:
+            return self._raw_words_of(text)
+        chunks = self._chunks
+        words: list[str] = []
+        starts: list[int] = []
+        ends: list[int] = []
+        total = 0
+        at = 0
+        find = lowered.find
+        for chunk in lowered.split():
+            at = find(chunk, at)
+            found = chunks.get(chunk) or self._chunk(chunk)
+            pieces, first, last, count = found
+            total += count
+            if len(pieces) == 1:
+                words.append(pieces[0])
+                starts.append(at + first[0])
+                ends.append(at + last[0])
+            elif pieces:
+                words.extend(pieces)
+                starts.extend(at + x for x in first)
+                ends.extend(at + x for x in last)
+            at += len(chunk)
+        return words, starts, ends, total
+
+    def _raw_words_of(self, text: str) -> tuple[list[str], list[int], list[int], int]:
+        """:meth:`_raw` by the pattern over the whole text."""
         lowered = text.lower()
         changed = len(lowered) != len(text)  # lower() changed lengths: match the original
         known = self._raw_words
@@ -549,9 +659,11 @@ class Engine:
                         memo = _unknown_raw.setdefault(self, {})
                 described = memo.get(found)
                 if described is None:
-                    if len(memo) >= _MEMO_LIMIT:
-                        memo.clear()
-                    described = memo[found] = self._pieces(found)
+                    described = self._pieces(found)
+                    if len(found) <= _REMEMBERED:
+                        if len(memo) >= _MEMO_LIMIT:
+                            memo.clear()
+                        memo[found] = described
             pieces, count = described
             total += count
             if pieces is None:
@@ -589,9 +701,7 @@ class Engine:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e, total = self._raw(text)
         raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
-        lexicon = self._lexicon
-        index = self._word_index
-        negators = self.negators
+        lexicon, index, negators = self._lexicon, self._word_index, self.negators
         limit = self.vocabulary.max_tokens
         words: list[str] = []
         cats: list[str] = []
@@ -602,19 +712,16 @@ class Engine:
         unknown_at: list[int] = []
         fillers = corrected = 0
         last: str | None = None
-        n, i = len(raw_w), 0
-        while i < n and len(words) < limit:
+        n, i, kept = len(raw_w), 0, 0
+        while i < n and kept < limit:
             word = raw_w[i]
             start = raw_s[i]
-            if (
-                i + 1 < n
-                and (word, raw_w[i + 1]) in index
-                and (hit := _longest(index, raw_w, i)) is not None
-            ):  # a multi-word entry
-                word = " ".join(hit)
-                i += len(hit)
-            else:
-                i += 1
+            i += 1
+            if i < n and (entry := index.get((word, raw_w[i]))) is not None:
+                hit = _longest_of(entry, raw_w, i - 1)
+                if hit is not None:  # a multi-word entry
+                    word = " ".join(hit)
+                    i += len(hit) - 1
             kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
             corrected += fixed
             if kind == _KEPT:
@@ -622,29 +729,30 @@ class Engine:
                     continue  # a repeated word ("yes yes", "I I am"), but "not not" is two
                 last = word
                 if choice:
-                    ambiguous.append(len(words))
+                    ambiguous.append(kept)
+                kept += 1
                 words.append(word)
                 cats.append(category)  # type: ignore[arg-type]
                 concepts.append(concept)
                 spans.append((start, raw_e[i - 1]))
             elif kind == _MARK:
-                markers.append((len(words), category))  # type: ignore[arg-type]
+                markers.append((kept, category))  # type: ignore[arg-type]
             elif kind == _STOP:
                 if category is not None:
-                    markers.append((len(words), category))
+                    markers.append((kept, category))
                 last = None
             elif kind == _FILL:
                 fillers += 1
             else:
-                unknown_at.append(len(words))
+                unknown_at.append(kept)
         if ambiguous:
             markers, unknown_at = self._settle(
                 words, cats, concepts, spans, ambiguous, markers, unknown_at
             )
-        return Tokens(
+        return _new(Tokens, (
             tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
             fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
-        )  # fmt: skip
+        ))  # fmt: skip
 
     def _settle(
         self,
@@ -658,7 +766,8 @@ class Engine:
     ) -> tuple[list[tuple[int, str]], list[int]]:
         """Pick the senses of ambiguous tokens (dropping some); the markers and unknown words
         then stay before the same token."""
-        for at in self._disambiguate(words, cats, concepts, spans, ambiguous):
+        stops = {p for p, c in markers if c in self._boundary}
+        for at in self._disambiguate(words, cats, concepts, spans, ambiguous, stops):
             markers = [(p - (p > at), c) for p, c in markers]
             unknown_at = [p - (p > at) for p in unknown_at]
         return markers, unknown_at
@@ -697,9 +806,10 @@ class Engine:
         found = memo.get(word)
         if found is None:
             found = self._describe(word)
-            if len(memo) >= _MEMO_LIMIT:
-                memo.clear()
-            memo[word] = found
+            if len(word) <= _REMEMBERED:
+                if len(memo) >= _MEMO_LIMIT:
+                    memo.clear()
+                memo[word] = found
         return found
 
     def _correct(self, word: str) -> str | None:
@@ -715,15 +825,17 @@ class Engine:
         concepts: list[str | None],
         spans: list[tuple[int, int]],
         ambiguous: list[int],
+        stops: set[int],
     ) -> list[int]:
-        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense);
+        """Apply ``choose`` rules to ambiguous words (neighbours by their first sense; a
+        boundary marker before token ``i`` in ``stops`` is an edge: "no, tea" is not "no tea");
         the indexes of the words dropped, last first."""
         first = list(cats)
         drop: list[int] = []
         for at in ambiguous:
             rules = self._choose.get(words[at], ())
-            prev = first[at - 1] if at > 0 else "START"
-            nxt = first[at + 1] if at + 1 < len(first) else "END"
+            prev = first[at - 1] if at > 0 and at not in stops else "START"
+            nxt = first[at + 1] if at + 1 < len(first) and at + 1 not in stops else "END"
             for rule in rules:
                 if rule.prev is not None and prev not in rule.prev:
                     continue
@@ -804,8 +916,10 @@ class Engine:
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
-        """Score every applicable rule: key 100, subject 105, object 60, shape 50, negation 5
-        (minus is-a distances and the object's position); the best wins, the earlier on a tie."""
+        """Score every applicable rule by the vocabulary's ``relevance: scoring:`` points (by
+        default key 100, subject 105, object 60, shape 50, negation 5), less is-a distances and
+        the object's position; the best wins, the earlier on a tie."""
+        points_key, points_subject, points_object, _, _ = self._scoring
         key_dist = self._distances(key) if key is not None else {}
         subj_dist = self._distances(subj) if subj is not None else {}
         obj_dists = [self._distances(o) or {o: 0} for o in objs]
@@ -824,17 +938,17 @@ class Engine:
                     continue
                 score = fixed
                 if r_key is not None:
-                    score += 100 - key_dist[r_key]
+                    score += points_key - key_dist[r_key]
                 if r_obj is not None:
                     low = _nearest_object(obj_dists, r_obj)
                     if low < 0:
                         continue
-                    score += 60 - low
+                    score += points_object - low
                 if r_subj is not None:
                     distance = subj_dist.get(r_subj)
                     if distance is None:
                         continue
-                    score += 105 - distance
+                    score += points_subject - distance
                 if best is None or score > best[0] or (score == best[0] and order > best[1]):
                     best = (score, order, iid, absorbs)
         if best is None:
@@ -885,23 +999,11 @@ class Engine:
             factor *= 0.5  # an unread remainder lowers confidence
         spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
-        return Meaning(
-            pair,
-            iid,
-            negated,
-            coverage * factor if iid is not None else 0.0,
-            span,
-            reply,
-            shape,
-            key,
-            obj,
-            self.language,
-            factor < 1.0,
-            clauses,
-            tokens.unknown,
-            tokens.total,
-            tokens.corrected,
-        )
+        return _new(Meaning, (
+            pair, iid, negated, coverage * factor if iid is not None else 0.0, span, reply,
+            shape, key, obj, self.language, factor < 1.0, clauses, tokens.unknown,
+            tokens.total, tokens.corrected,
+        ))  # fmt: skip
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
         """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
@@ -913,12 +1015,16 @@ class Engine:
         inside: list[tuple[int, str]] = []
         for at, concept in tokens.markers:
             if concept in self._boundary:
+                if concept in self._asking and at > start:  # "?" stays with what it asks
+                    inside.append((at, concept))
                 bounds.append((start, at, contrast, tuple(inside)))
                 start, contrast, inside = at, concept in self._contrast, []
+                if concept in self._concession:  # "though" stays with what it concedes
+                    inside.append((at, concept))
             else:
                 inside.append((at, concept))
         bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
-        return [b for b in bounds if b[1] > b[0] or b[3]]
+        return [b for b in bounds if b[1] > b[0] or any(c not in self._concession for _, c in b[3])]
 
     def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
@@ -934,11 +1040,17 @@ class Engine:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
             else:
-                clauses = tuple(_shift(c, lo) for c in parsed[0])
+                clauses = tuple([_shift(c, lo) for c in parsed[0]]) if lo else parsed[0]
                 if parsed[1]:
                     factor = min(factor, 0.75)
                     clauses += self._leftovers(tokens, clauses, lo, hi)
-            found.extend((c, number, contrast, _attached(c, clauses, markers), hi) for c in clauses)
+            if markers:
+                starts = {c[5] for c in clauses}
+                found.extend(
+                    [(c, number, contrast, _attached(c, starts, markers), hi) for c in clauses]
+                )
+            else:
+                found.extend([(c, number, contrast, (), hi) for c in clauses])
         return self._interpret(tokens, found, factor, memo)
 
     def _leftovers(
@@ -992,7 +1104,7 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs = tuple(c for c in (concepts[i] for i in obj_at) if c is not None)
+        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None])
         negated = neg % 2 == 1
         iid, absorbed = self.resolve(
             shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
@@ -1003,17 +1115,17 @@ class Engine:
         if intention is not None:
             first, second = intention.concepts
             pair = (obj if first == SLOT else first, obj if second == SLOT else second)
-        mentions = tuple(c for c in concepts[lo : hi + 1] if c is not None)
+        mentions = tuple([c for c in concepts[lo : hi + 1] if c is not None])
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
             mentions = tuple(c for c in pair if c is not None)
         unfinished = shape in self._incomplete and (
             hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
-        clause = ClauseMeaning(
+        clause = _new(ClauseMeaning, (
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
             unfinished, (lo, hi), intention.weight if intention else 0,
-            intention.reply if intention else None, subj, markers,
-        )  # fmt: skip
+            intention.reply if intention else None, subj, markers, shape,
+        ))  # fmt: skip
         return clause, intention, negated and not absorbed
 
     def _interpret(
@@ -1064,21 +1176,22 @@ class Engine:
     def _object_of(tokens: Tokens, clause: Clause) -> str | None:
         """The clause's first object concept, else its subject's (the ``object`` field)."""
         _, _, subj_at, obj_at, _, _, _ = clause
-        obj = next((c for c in (tokens.concepts[i] for i in obj_at) if c is not None), None)
-        if obj is None and subj_at is not None:
-            obj = tokens.concepts[subj_at]
-        return obj
+        concepts = tokens.concepts
+        for at in obj_at:
+            if concepts[at] is not None:
+                return concepts[at]
+        return None if subj_at is None else concepts[subj_at]
 
 
 def _attached(
-    clause: Clause, clauses: tuple[Clause, ...], markers: tuple[tuple[int, str], ...]
+    clause: Clause, starts: set[int], markers: tuple[tuple[int, str], ...]
 ) -> tuple[str, ...]:
     """The markers standing in ``clause``: inside its span, else right after its end when no
-    clause starts there ("I was cold yesterday")."""
+    clause starts there ("I was cold yesterday"; ``starts``: the first tokens of the
+    segment's clauses)."""
     if not markers:
         return ()
     lo, hi = clause[5], clause[6]
-    starts = {c[5] for c in clauses}
     return tuple(
         concept for at, concept in markers if lo <= at <= hi or (at == hi + 1 and at not in starts)
     )

@@ -84,18 +84,17 @@ class TableParser:
         self._end = table.end_states["start"]
         # the same table for the one-pass driver: a shift is the next state (>= 0), a
         # reduction ~rule; after a reduction, goto[state][rule] is the next state
-        self._steps = {
-            state: {sym: arg if shift else ~arg for sym, (shift, arg) in row.items()}
-            for state, row in actions.items()
-        }
-        self._goto = {
-            state: {
+        # (lists indexed by state number: Lark numbers its states 0..n-1)
+        size = max(actions) + 1
+        self._steps: list[dict[str, int]] = [{} for _ in range(size)]
+        self._goto: list[dict[int, int]] = [{} for _ in range(size)]
+        for state, row in actions.items():
+            self._steps[state] = {sym: arg if shift else ~arg for sym, (shift, arg) in row.items()}
+            self._goto[state] = {
                 index: row[name][1]
                 for index, (name, _, _) in enumerate(self._rules)
                 if name in row and row[name][0]
             }
-            for state, row in actions.items()
-        }
 
     def parse(self, categories: tuple[str, ...], *, skip: bool = False) -> tuple[Any, int]:
         """The clauses of ``categories`` and how many tokens were skipped.
@@ -176,10 +175,11 @@ class TableParser:
         goto = self._goto
         rules = self._rules
         end_state = self._end
-        count = len(categories)
+        symbols = (*categories, _END)  # the end as a last symbol: one index per step
+        state = states[-1]
         while True:
-            symbol = categories[position] if position < count else _END
-            step = steps[states[-1]].get(symbol)
+            symbol = symbols[position]
+            step = steps[state].get(symbol)
             if step is None:
                 if symbol is _END:
                     return None
@@ -189,24 +189,39 @@ class TableParser:
                 states.append(step)
                 values.append(position)
                 position += 1
+                state = step
             else:
-                name, size, kind = rules[~step]
-                flat: list[Any] = []
-                if size:
-                    for child in values[-size:]:
-                        if type(child) is list:
-                            flat.extend(child)
-                        else:
-                            flat.append(child)
-                    del values[-size:]
-                    del states[-size:]
-                values.append(flat if kind == INLINE else reduce(name, kind, flat))
-                states.append(goto[states[-1]][~step])
-                if symbol is _END and states[-1] == end_state:
+                rule = ~step
+                name, size, kind = rules[rule]
+                if size == 1:  # most reductions: one child, replaced in place
+                    child = values[-1]
+                    flat = child if type(child) is list else [child]  # lists are never mutated
+                    values[-1] = flat if kind == INLINE else reduce(name, kind, flat)
+                    states.pop()
+                else:
+                    flat = _pop_children(states, values, size)
+                    values.append(flat if kind == INLINE else reduce(name, kind, flat))
+                state = goto[states[-1]][rule]
+                states.append(state)
+                if symbol is _END and state == end_state:
                     return values[-1], skipped
                 continue
             if position >= first:  # the stack before the token at `position`
                 saved.append((states[:], values[:], skipped))
+
+
+def _pop_children(states: list[int], values: list[Any], size: int) -> list[Any]:
+    """Take the top ``size`` entries off the stack: their values, inline lists flattened."""
+    flat: list[Any] = []
+    if size:
+        for child in values[-size:]:
+            if type(child) is list:
+                flat.extend(child)
+            else:
+                flat.append(child)
+        del values[-size:]
+        del states[-size:]
+    return flat
 
 
 def _reduce(name: str, kind: int, children: list[Any]) -> Any:
