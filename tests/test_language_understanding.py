@@ -859,3 +859,33 @@ def test_ellipsis_and_auxiliary_answers(
 )
 def test_an_excuse_declines_the_music_invitation(kb: KnowledgeBase, text: str) -> None:
     assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # colloquial, British and American words for the states and needs
+        ("QUESTION/TEMPERATURE/COLD", "my teeth are chattering", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "can you turn the heat up", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "yeah could you put the air con on", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it's a real scorcher today", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i'm zonked", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'm on my last legs", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "no, I'm fighting fit", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "no, bright eyed and raring to go", "NEGATIVE"),
+        ("QUESTION/PAIN", "there's a twinge in my knee", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "my hip's giving me grief", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "my tummy is grumbling", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I'm on my lonesome most days", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I'm mad about it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "tell me about it", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "no bother", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "by all means", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "sorry, my hands are shaking", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "yes and no", "OTHERS"),
+    ],
+)
+def test_colloquial_and_regional_words(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -429,7 +429,8 @@ words:
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
-           "fond of", "crazy about", "a fan of", "keen on", adores]
+           "fond of", "crazy about", "a fan of", "keen on", adores, "can not get enough of",
+           "mad about", "nuts about", "a sucker for"]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
               "fed up with", "tired of", detests, "can not bear", "can not abide",
               "drives me mad", "drives me crazy", "drives me up the wall", "does my head in",
@@ -446,7 +447,8 @@ words:
                   "i think so", "sounds good", "go ahead", "you bet", "that would be nice", indeed, aye,
                   "i would love that", "with pleasure", "that is fine", uhuh, "mm hmm",
                   mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
-                  "sure thing", "sure is", "sure am", "sure do", yes-yes,
+                  "sure thing", "tell me about it", "and how", "is it ever", "not half",
+                  "you can say that again", "you are not wrong", "too right", "sure is", "sure am", "sure do", yes-yes,
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
                   "sounds lovely", "that sounds nice",
                   "i should say so", "i should think so", "i would say so", "you could say that",
@@ -466,7 +468,10 @@ words:
                  "let us do it", "why not let us",
                  "poor you", "you poor love", "poor love", "poor dear", "you poor dear",
                  "give me your hand", "give me your arm", "give me your feet",
-                 "give me your paw", "give them here", "be friends", "let us be friends"]
+                 "give me your paw", "give them here", "be friends", "let us be friends",
+                 "no bother", "no bother at all", "not a problem", "no trouble",
+                 "no trouble at all", "be my guest", "by all means", "i would be delighted",
+                 gladly, "delighted to"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -483,7 +488,8 @@ words:
                noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
-                "dunno", "no idea", "no clue"]
+                "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
+                "can not tell", "not sure really"]
     LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
             "wait a moment", "some other time",
@@ -546,20 +552,28 @@ words:
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, brrr, brrrr,
-           perishing, perished, goosebumps,
+           perishing, perished, goosebumps, numb, chilled, frosty, chattering, nithered,
+           "teeth are chattering", "teeth chattering", "frozen stiff", "cold as ice",
+           "brass monkeys",
            "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
            colder, chillier, cooler]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
           "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
+          scorcher, "a scorcher", sticky, "like a furnace", "like a greenhouse", overheating,
+          overheated, tropical, "boiling hot",
           hotter]
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
-            tireder, wearier]
+            tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
+            "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
+            "running on empty", frazzled, whacked, "cream crackered"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
-             "full of energy", "full of beans", "fit as a fiddle"]
+             "full of energy", "full of beans", "fit as a fiddle", "raring to go",
+             "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
+             "on good form", perky, chipper]
     EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
@@ -568,9 +582,12 @@ words:
                 "not up to it", "not up to that", "not feeling up to it"]
     TOO-SORE: ["too sore", "too stiff", "too achy", "back is too bad", "hands are too stiff",
                "back is playing up", "too painful"]
-    TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky"]
+    TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky", "hands are shaking",
+              "hands are shaky", "hands shake", "hands are trembling"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
-             "tummy is rumbling", "stomach is rumbling", hungrier]
+             "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
+             "tummy is growling", "stomach is grumbling", "tummy is grumbling",
+             "belly is rumbling"]
     FULL: [full, stuffed, "full up", satisfied,
            "lost my appetite", "off my food", "gone off my food", "no appetite"]
     THIRSTY: [thirsty, parched, dry]
@@ -581,7 +598,8 @@ words:
              "dropping off", "drop off"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
-           "bothering me", "killing me"]
+           "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
+           stinging, smarting, "playing me up"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy,
           "upset stomach", "upset tummy", "tummy is upset", "stomach is upset", "dodgy tummy"]
@@ -599,7 +617,9 @@ words:
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
           sadder,
           "in a bad mood", crying, tearful]
-    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier]
+    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier, "on my tod",
+             "on my lonesome", "all by myself", "by my lonesome", "nobody to talk to",
+             "no one to talk to", "nobody to talk with", "no company"]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
     BORED: [bored, boring, dull, "nothing to do", "fed up"]
     WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
@@ -628,13 +648,18 @@ words:
     NEED-WARMTH: [heating, heater, blanket, blankets, "hot water bottle", "close the window",
                   "shut the window", "close the door", "shut the door", "heating up",
                   "turn the heating up", "turn the heating on", "put the heating on",
-                  "switch the heating on"]
+                  "switch the heating on", "turn up the heat", "turn the heat up",
+                  "crank up the heat", "crank the heat up", "put the heat on", "turn the heat on",
+                  "more heat", "light the fire", "put the fire on", "warm the room up",
+                  "warm up the room"]
     NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
-                   "heating down", "turn the heating down", "heating off"]
+                   "heating down", "turn the heating down", "heating off", ac, "air con",
+                   "turn the heat down", "turn the heat off", "some air", "fresh air",
+                   "let some air in", "cool it down", "cool the room down"]
     NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
                 rest, "a rest", "a lie down", "a sit down", "put my feet up"]
     PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
-           arthritis, "sore throat"]
+           arthritis, "sore throat", twinge, twinges, niggle, niggles]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
@@ -768,7 +793,8 @@ words:
             planted, "did a crossword", "doing a puzzle", "did a puzzle",
             knits, paints, draws, sews]
     WORK: [work, worked, working, job, retired, works]
-    PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me"]
+    PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me", stings, throbs,
+           smarts]
     ILL: [vomited, "threw up", "caught a cold", coughing, sneezing, "caught the flu"]
     OUTING: ["went out", "went shopping", "go shopping"]
     BE-QUIET: [hush, shush, shh, "be quiet", "keep quiet", "keep it down", "quiet down",
