@@ -889,3 +889,27 @@ def test_colloquial_and_regional_words(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # doing something now is an excuse; putting it off, even as a question, is a no
+        ("REQUEST/HOLD/HAND", "not now, I'm washing up", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I'm doing the ironing", "NEGATIVE"),
+        ("REQUEST/TOUCH/FOOT", "can that wait?", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "later?", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "give me a moment", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "oh don't be daft", "NEGATIVE"),
+        # a busy person is not lonely; allergies are no to liking; wrapped up is comfort
+        ("QUESTION/FEELING/LONELY", "no, I keep myself busy", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I'm allergic, sadly", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's chilly out but I'm snug", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "no, I'm bundled up and cosy", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "nothing for me, thank you", "NEGATIVE"),
+    ],
+)
+def test_busy_postponed_and_declined(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

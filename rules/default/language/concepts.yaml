@@ -257,6 +257,7 @@ concepts:
   TOO-ILL: {is_a: [ILL, EXCUSE], description: "Too poorly (to do it): ill, and an excuse."}
   KEEP-COMPANY: {is_a: [TALK, NEED-COMPANY], description: "Keep me company: a request to talk that presupposes loneliness."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
+  BUSY-HOBBY: {is_a: [HOBBY, BUSY-WITH], description: "Knitting, washing up: doing it now, so busy."}
   COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
   AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}

@@ -59,7 +59,8 @@ relevance:
     concepts: [QUESTION]       # or `acts` ("could you turn the heating up?"): these shapes,
     marks: [QUESTION-MARK]     # intentions whose first concept is-a QUESTION, and a clause of
     words: 1                   # at most `words` words ending in a mark ("Cold?", "later, ok?")
-    answers: [RHETORICAL-YES]  # ... unless it is an answer asked ("why not?", "who doesn't?")
+    answers: [RHETORICAL-YES, LATER]   # ... unless it is an answer asked ("why not?", "who
+                                       # doesn't?", "later?", "can it wait?")
     requests: [REQUEST]        # an intention that is-a REQUEST asks for something: it answers
                                # as a statement would ("can you play some jazz?")
     presupposing: [NEED]       # a question back answers through these ("could you turn the
@@ -80,7 +81,8 @@ relevance:
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, AWAKE, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, AWAKE, COMFORT]}
-    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
+    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY],
+             negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH]}   # "I keep busy"
     PAIN: {affirmative: [ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
@@ -483,7 +485,7 @@ words:
                "not this time", never, not,
                "not a fan", "not a big fan", "not much of a fan", "not really a fan",
                "i would not say so", "i would not say that", "i doubt it", "far from it",
-               "not in the slightest",
+               "not in the slightest", "nothing for me", "not for me thanks",
                "not likely", hardly, "i should think not", "i should hope not",
                noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
@@ -497,8 +499,11 @@ words:
             "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
             "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
             "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
-            "once i have finished", "when i am done", "after my programme", "after this"]
+            "once i have finished", "when i am done", "after my programme", "after this",
+            "can it wait", "can that wait", "could it wait", "give me a sec",
+            "give me a second", "give me a moment", "in a tick", "just a tick"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
+             "do not be silly", "do not be daft", "that is silly", "how silly",
              "not a chance", "can not reach", "can not bend down", "ask someone else",
              "get someone else", "someone else can do it"]
     NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
@@ -611,6 +616,7 @@ words:
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
     BAD: [bad, "not good", "not great", worse, poor]
+    DISLIKE: [allergic, intolerant]   # "I'm allergic": no to a liking question
     DIZZY: [dizzy, lightheaded, "light headed", giddy, faint, wobbly, spinning]
     HAPPY: [happy, glad, cheerful, joyful, delighted, pleased, merry, "in a good mood",
             chuffed, overjoyed, happier, cheerier, "more cheerful"]
@@ -627,6 +633,8 @@ words:
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
     CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+           "wrapped up", "wrapped up warm", "well wrapped up", "bundled up", snug,
+           "snug as a bug",
            cozy, content, serene, calmer, comfier, cosier, cozier, "more relaxed",
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
@@ -789,9 +797,13 @@ words:
     STOP: [stop, stopped, quit, "stop talking", "pipe down", stops]
     MISS: [miss, missed, missing, misses]
     COOK: [cook, cooked, cooking, bake, baked, baking, cooks, bakes]
-    HOBBY: [knit, knitted, knitting, paint, painted, painting, draw, drew, sew, sewed, gardened,
-            planted, "did a crossword", "doing a puzzle", "did a puzzle",
+    HOBBY: [knit, knitted, paint, painted, draw, drew, sew, sewed, gardened,
+            planted, "did a crossword", "did a puzzle",
             knits, paints, draws, sews]
+    # doing something now keeps a person from doing what is asked ("I'm knitting")
+    BUSY-HOBBY: [knitting, painting, "doing a puzzle", "doing the crossword",
+                 "doing my crossword", "washing up", "doing the washing up", "doing the dishes",
+                 hoovering, ironing, "tidying up", "doing the ironing", "in the bath"]
     WORK: [work, worked, working, job, retired, works]
     PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me", stings, throbs,
            smarts]
