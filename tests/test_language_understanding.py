@@ -913,3 +913,24 @@ def test_busy_postponed_and_declined(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "never" before a verb is a habitual no; having not eaten is hunger
+        ("QUESTION/TEMPERATURE/COLD", "I never feel the cold, me", "NEGATIVE"),
+        ("QUESTION/TIRED", "I never get tired", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I haven't eaten since breakfast", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "no, I can't face food today", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I can't feel my toes", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I haven't got anyone now", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I never touch the stuff", "NEGATIVE"),
+        # indifference is neither
+        ("QUESTION/LIKE/MUSIC", "I can take it or leave it", "OTHERS"),
+    ],
+)
+def test_habitual_negation_and_indirect_states(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -288,6 +288,8 @@ rewrites:
   "too noisy": "not for me"
   "am feeling": "feel"
   "am not feeling": "do not feel"
+  "never feel": "do not feel"   # "I never feel the cold": not now either
+  "never get": "do not get"
   "is feeling": "feels"
   "is not feeling": "does not feel"
   "are feeling": "feel"
@@ -486,12 +488,14 @@ words:
                "not a fan", "not a big fan", "not much of a fan", "not really a fan",
                "i would not say so", "i would not say that", "i doubt it", "far from it",
                "not in the slightest", "nothing for me", "not for me thanks",
+               "never touch it", "never touch the stuff",
                "not likely", hardly, "i should think not", "i should hope not",
                noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
-                "can not tell", "not sure really"]
+                "can not tell", "not sure really", "take it or leave it",
+                "i can take it or leave it", "can take it or leave it"]
     LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
             "wait a moment", "some other time",
@@ -513,7 +517,7 @@ words:
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish]
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
-            "take my arm", "take it", "hold on to me",
+            "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
     # common words of other languages one edit from an English word ("bitte" / "bitter"):
@@ -559,7 +563,8 @@ words:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, brrr, brrrr,
            perishing, perished, goosebumps, numb, chilled, frosty, chattering, nithered,
            "teeth are chattering", "teeth chattering", "frozen stiff", "cold as ice",
-           "brass monkeys",
+           "brass monkeys", "can not feel my fingers", "can not feel my toes",
+           "can not feel my feet", "can not feel my hands",
            "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
            colder, chillier, cooler]
     FREEZING: [freezing]
@@ -592,9 +597,11 @@ words:
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
              "tummy is growling", "stomach is grumbling", "tummy is grumbling",
-             "belly is rumbling"]
+             "belly is rumbling", "have not eaten", "had nothing to eat", "not eaten anything",
+             "not had anything to eat", "nothing to eat all day"]
     FULL: [full, stuffed, "full up", satisfied,
-           "lost my appetite", "off my food", "gone off my food", "no appetite"]
+           "lost my appetite", "off my food", "gone off my food", "no appetite",
+           "can not face food", "can not face eating", "could not eat a thing"]
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
@@ -625,7 +632,8 @@ words:
           "in a bad mood", crying, tearful]
     LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier, "on my tod",
              "on my lonesome", "all by myself", "by my lonesome", "nobody to talk to",
-             "no one to talk to", "nobody to talk with", "no company"]
+             "no one to talk to", "nobody to talk with", "no company", "do not have anyone",
+             "have not got anyone", "have not got anybody", "do not have anybody"]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
     BORED: [bored, boring, dull, "nothing to do", "fed up"]
     WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
