@@ -934,3 +934,23 @@ def test_habitual_negation_and_indirect_states(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # rambling speech-recognition text: "and now" starts the part that answers now
+        ("QUESTION/TIRED", "no I had forty winks earlier and now I feel grand", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it was nippy first thing and now it's lovely", "NEGATIVE"),
+        # negation raised over "think" with a demonstrative; a bad idea is a no
+        ("REQUEST/PAT/ABDOMEN", "no I don't think that's a good idea", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "that's not a very good idea", "NEGATIVE"),
+        # past habits of liking: "never cared for it"
+        ("QUESTION/LIKE/MUSIC", "I never really cared for it myself", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I didn't care for them", "NEGATIVE"),
+    ],
+)
+def test_rambling_answers_and_raised_negation(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

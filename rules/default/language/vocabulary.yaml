@@ -20,7 +20,7 @@ markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
   SENTENCE-END: [".", "!", ";", ","]
   QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
-  CONTRAST: [but, however, whereas, "except that"]
+  CONTRAST: [but, however, whereas, "except that", "and now", "and yet", "but now"]
   CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
                "that said", "having said that", "all the same"]
   PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
@@ -162,6 +162,8 @@ rewrites:
   "i do not think that i have": "i do not have"
   "i do not think that i": "i do not"
   "i do not think that it": "it does not"
+  "i do not think that is": "that is not"   # "I don't think that's a good idea"
+  "i do not think this is": "this is not"
   "i do not believe i am": "i am not"
   "i do not believe it is": "it is not"
   "i do not believe i have": "i do not have"
@@ -223,6 +225,10 @@ rewrites:
   "am a big fan": "like it"
   "do not care for": "do not like"
   "care for": "like"
+  "never cared for": "did not like"
+  "never really cared for": "did not like"
+  "did not care for": "did not like"
+  "cared for": "liked"
   "nothing hurts": "it does not hurt"
   # a pain that has gone, stopped or eased is no pain
   "pain is gone": "no pain"
@@ -515,7 +521,8 @@ words:
     AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
             "good idea", "fair enough", "i agree", "me too", "same here", precisely]
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
-               "that is not right", "i disagree", nonsense, rubbish]
+               "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
+               "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
