@@ -954,3 +954,23 @@ def test_rambling_answers_and_raised_negation(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a word before the topic noun does not make the clause about something else
+        ("QUESTION/LIKE/MUSIC", "I hate loud music", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I love quiet music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I hate milk chocolate", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't like milk chocolate", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love chocolate cake", "AFFIRMATIVE"),
+        # another thing alone still is another thing
+        ("QUESTION/LIKE/CHOCOLATE", "I hate music", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't like tea", "OTHERS"),
+    ],
+)
+def test_a_modifier_before_the_topic_keeps_the_topic(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

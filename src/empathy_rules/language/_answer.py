@@ -237,8 +237,10 @@ class _Judge:
         if self.asks(clause):
             return 0, self._asked(clause)
         polarity = 0 if first is None else info(first)[0]
-        off = second is not None and info(second)[4]
         mentions = clause.mentions
+        # the object is another thing, unless the clause also names the question's focus: a
+        # word before the noun ("loud music", "milk chocolate") is not what it is about
+        off = second is not None and info(second)[4] and not any(info(m)[1] > 0 for m in mentions)
         if off:
             polarity = 0
         elif not polarity:  # "yes" read as a part of a larger clause still says yes

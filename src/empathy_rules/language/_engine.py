@@ -1025,7 +1025,8 @@ class Engine:
             pair = (obj if first == SLOT else first, obj if second == SLOT else second)
         mentions = tuple(c for c in concepts[lo : hi + 1] if c is not None)
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
-            mentions = tuple(c for c in pair if c is not None)
+            # (its objects are not: "I don't like milk chocolate" is still about chocolate)
+            mentions = tuple(dict.fromkeys(c for c in (*pair, *objs) if c is not None))
         unfinished = shape in self._incomplete and (
             hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
