@@ -1,6 +1,6 @@
 """Accuracy on the labelled corpora: intentions (the rules' examples, the held-out file) and
 answers (MATCH with relevance on ``answers.tsv`` and the fresh batches ``answers-fresh.tsv``
-and ``answers-fresh-3.tsv``).
+and ``answers-fresh-3.tsv`` to ``answers-fresh-5.tsv``).
 
 Run with ``-rP`` (or ``-s``) to see the accuracy report and its confusion pairs.
 Regenerate ``examples.yaml`` after editing the rules' examples with
@@ -21,8 +21,14 @@ from empathy_rules.language import Evaluation, evaluate, language, read_answers
 
 DATA = Path(__file__).parent / "data" / "language"
 HELDOUT_TARGET = 0.90
-ANSWER_FILES = ("answers.tsv", "answers-fresh.tsv", "answers-fresh-3.tsv")
-SIZES = {"answers.tsv": 1500, "answers-fresh.tsv": 800, "answers-fresh-3.tsv": 400}
+SIZES = {
+    "answers.tsv": 1500,
+    "answers-fresh.tsv": 800,
+    "answers-fresh-3.tsv": 400,
+    "answers-fresh-4.tsv": 180,
+    "answers-fresh-5.tsv": 130,
+}
+ANSWER_FILES = tuple(SIZES)
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +85,13 @@ def answered(kb: KnowledgeBase) -> dict[str, Evaluation]:
 
 @pytest.mark.parametrize(
     ("name", "accuracy"),
-    [("answers.tsv", 0.95), ("answers-fresh.tsv", 0.97), ("answers-fresh-3.tsv", 0.97)],
+    [
+        ("answers.tsv", 0.95),
+        ("answers-fresh.tsv", 0.97),
+        ("answers-fresh-3.tsv", 0.97),
+        ("answers-fresh-4.tsv", 0.97),
+        ("answers-fresh-5.tsv", 0.97),
+    ],
 )
 def test_answer_accuracy_and_flips(
     answered: dict[str, Evaluation], name: str, accuracy: float

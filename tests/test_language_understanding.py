@@ -974,3 +974,17 @@ def test_a_modifier_before_the_topic_keeps_the_topic(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "could you shut that door", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "would you open that window", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "oh I love a good old sing along", "AFFIRMATIVE"),
+    ],
+)
+def test_demonstratives_and_intensifiers_in_phrases(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

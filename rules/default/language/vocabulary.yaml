@@ -320,6 +320,11 @@ rewrites:
   "am fed up with": "hate"
   "o k": "okay"
   "no the": "no ,"            # speech recognition drops the comma: "no the heating's on"
+  # a demonstrative names the same window or door ("close that window")
+  "close that": "close the"
+  "shut that": "shut the"
+  "open that": "open the"
+  "a good old": "a"           # "a good old sing-song": an intensifier
   "is it going to": "will it"
   "are you going to": "will you"
   "am i going to": "will i"
@@ -740,6 +745,7 @@ words:
             elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
+            "sing along", sing-along, "sing song",
             karaoke, orchestra, violin, band, bands, "the oldies"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
