@@ -988,3 +988,25 @@ def test_demonstratives_and_intensifiers_in_phrases(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # evaluating the thing asked about: "they" can be the chocolates, in a state
+        ("QUESTION/LIKE/CHOCOLATE", "they're scrumptious", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "ooh, delicious", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they are revolting", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "yuck", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they're far too rich", "NEGATIVE"),
+        # ... but people who like them are still someone else
+        ("QUESTION/LIKE/CHOCOLATE", "they love them", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "she adores them", "OTHERS"),
+        # and "they" are other people for the other questions
+        ("QUESTION/TEMPERATURE/COLD", "they're freezing", "OTHERS"),
+    ],
+)
+def test_evaluating_the_thing_asked_about(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

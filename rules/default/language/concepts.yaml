@@ -248,6 +248,9 @@ concepts:
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
+  THEY: {is_a: OTHER-PERSON, description: "They: other people, or the things a question asks about."}
+  TASTY: {is_a: GOOD, description: "Delicious, tasty: good to eat."}
+  NASTY: {is_a: BAD, description: "Disgusting, yuck: bad to eat or have."}
   NOBODY: {is_a: PERSON, description: "Nobody, no one: no company (a yes to feeling lonely)."}
   RHETORICAL-YES: {is_a: AFFIRMATIVE, description: "Why not? Who doesn't? A yes even as a question."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}

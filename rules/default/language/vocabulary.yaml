@@ -50,6 +50,8 @@ relevance:
   concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
+  thing_shapes: [state]        # a question's `things` ("they") answer as a state only: things
+                               # are delicious; only people like, want or do ("they love them")
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
   echo: 1                      # a topic clause this short before an explicit yes/no says the
@@ -92,6 +94,9 @@ relevance:
     SHAKE-HANDS: {affirmative: [TOUCH]}
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
+    QUESTION/LIKE/CHOCOLATE:
+      things: [THEY]            # "they're lovely": "they" can be the chocolates asked about
+      relations: {CHOCOLATE: {affirmative: [TASTY], negative: [NASTY]}}
     QUESTION/LIKE/MUSIC:
       # "shall we listen to some music?" is also an invitation: an excuse declines it
       relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG], negative: [EXCUSE]}}
@@ -415,7 +420,8 @@ words:
   IT:
     -: [it, this, that, everything, something, everyone, him, them, there, things, ones,
         weather's, em, "'em"]
-    OTHER-PERSON: [he, she, they, somebody, someone]
+    OTHER-PERSON: [he, she, somebody, someone]
+    THEY: [they]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
     ROBOT: [you, yourself, ya, u]
@@ -633,7 +639,10 @@ words:
            "can not complain", "must not grumble", "could be worse", "never felt so good",
            "not too bad", "not so bad", "not half bad"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
-           nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
+           nice, marvellous, splendid, pleasant, beautiful]
+    TASTY: [delicious, tasty, scrumptious, scrummy, moreish, "to die for", lush]
+    NASTY: [disgusting, revolting, yuck, yucky, horrid, vile, gross, eww,
+            "not nice", "horrible things"]
     BAD: [bad, "not good", "not great", worse, poor]
     DISLIKE: [allergic, intolerant]   # "I'm allergic": no to a liking question
     DIZZY: [dizzy, lightheaded, "light headed", giddy, faint, wobbly, spinning]

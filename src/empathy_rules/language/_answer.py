@@ -285,6 +285,10 @@ class _Judge:
             not settings.others_answer
             and clause.subject is not None
             and self.info(clause.subject)[5] & _OTHER
+            and not (
+                clause.shape in self.relevance.thing_shapes
+                and self.is_any(clause.subject, settings.things)
+            )
         ):
             return "someone else"
         flags = 0

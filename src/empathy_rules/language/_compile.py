@@ -225,7 +225,7 @@ _RELEVANCE_FIELDS = {"asking": (
         "asking_requests", "presupposing",
     )
 }  # fmt: skip
-_QUESTION_FIELDS = ("others_answer", "past_answers", "clarify", "echo")
+_QUESTION_FIELDS = ("others_answer", "past_answers", "clarify", "echo", "things")
 
 
 def _merge_relevance(base: Relevance, own: Relevance, data: Any) -> Relevance:
@@ -241,10 +241,8 @@ def _merge_relevance(base: Relevance, own: Relevance, data: Any) -> Relevance:
             changed[name] = Scoring(**weights)
         elif name in _RELEVANCE_FIELDS:
             changed.update({f: getattr(own, f) for f in _RELEVANCE_FIELDS[name]})
-        elif name in _RELEVANCE_SETS or name == "acts":
+        elif name in _RELEVANCE_SETS or name in ("acts", "incomplete", "thing_shapes"):
             changed[name] = getattr(own, name)
-        elif name == "incomplete":
-            changed[name] = own.incomplete
     default = dataclasses.replace(
         base.default,
         **{f: getattr(own.default, f) for f in _QUESTION_FIELDS if f in data},
@@ -327,6 +325,9 @@ def _question_relevance(
         clarify=None if clarify is False else float(clarify),
         relations=MappingProxyType(relations),
         echo=int(body.get("echo", base.echo)),
+        things=_concept_set(doc, ctx, body["things"], *path, "things")
+        if "things" in body
+        else base.things,
     )
 
 
@@ -350,6 +351,7 @@ def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
     return Relevance(
         **sets,
         incomplete=frozenset(str(s) for s in data.get("incomplete", ())),
+        thing_shapes=frozenset(str(s) for s in data.get("thing_shapes", ())),
         acts=MappingProxyType(_polar(doc, ctx, data.get("acts"), "relevance", "acts")),
         asking_shapes=frozenset(str(s) for s in asking.get("shapes", ())),
         asking=_concept_set(doc, ctx, asking.get("concepts"), "relevance", "asking", "concepts"),

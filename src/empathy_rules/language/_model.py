@@ -59,6 +59,8 @@ class QuestionRelevance:
     past_answers: bool = False
     clarify: float | None = 0.5
     relations: Mapping[str, Polar] = field(default_factory=dict)
+    things: frozenset[str] = frozenset()
+    """Subjects of ``others`` that can be the thing asked about ("they" for chocolates)."""
     echo: int = 1
     """A topic clause of at most this many words, with no yes/no or negation of its own,
     followed by an explicit yes/no only says the question back ("Cold? No."); 0: never."""
@@ -89,7 +91,8 @@ class Relevance:
     questions back to the robot: they answer only through what they presuppose (a relation
     to a concept that is-a ``presupposing``). ``scoring``
     weighs match rules when an intention is chosen. A clause opened by a ``concession``
-    marker ("yes, though not much") does not override an explicit yes/no before it.
+    marker ("yes, though not much") does not override an explicit yes/no before it. A
+    question's ``things`` subject answers only in ``thing_shapes`` ("they're delicious").
     """
 
     others: frozenset[str] = frozenset()
@@ -108,6 +111,7 @@ class Relevance:
     asked_answers: frozenset[str] = frozenset()
     asking_requests: frozenset[str] = frozenset()
     presupposing: frozenset[str] = frozenset()
+    thing_shapes: frozenset[str] = frozenset()
     concession: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
