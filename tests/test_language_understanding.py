@@ -859,3 +859,154 @@ def test_ellipsis_and_auxiliary_answers(
 )
 def test_an_excuse_declines_the_music_invitation(kb: KnowledgeBase, text: str) -> None:
     assert _answer(kb, "QUESTION/LIKE/MUSIC", text)[0] == "NEGATIVE"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # colloquial, British and American words for the states and needs
+        ("QUESTION/TEMPERATURE/COLD", "my teeth are chattering", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "can you turn the heat up", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "yeah could you put the air con on", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it's a real scorcher today", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i'm zonked", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'm on my last legs", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "no, I'm fighting fit", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "no, bright eyed and raring to go", "NEGATIVE"),
+        ("QUESTION/PAIN", "there's a twinge in my knee", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "my hip's giving me grief", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "my tummy is grumbling", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I'm on my lonesome most days", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I'm mad about it", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "tell me about it", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "no bother", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "by all means", "AFFIRMATIVE"),
+        ("REQUEST/HOLD/HAND", "sorry, my hands are shaking", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "yes and no", "OTHERS"),
+    ],
+)
+def test_colloquial_and_regional_words(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # doing something now is an excuse; putting it off, even as a question, is a no
+        ("REQUEST/HOLD/HAND", "not now, I'm washing up", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "I'm doing the ironing", "NEGATIVE"),
+        ("REQUEST/TOUCH/FOOT", "can that wait?", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "later?", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "give me a moment", "NEGATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "oh don't be daft", "NEGATIVE"),
+        # a busy person is not lonely; allergies are no to liking; wrapped up is comfort
+        ("QUESTION/FEELING/LONELY", "no, I keep myself busy", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I'm allergic, sadly", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's chilly out but I'm snug", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "no, I'm bundled up and cosy", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "nothing for me, thank you", "NEGATIVE"),
+    ],
+)
+def test_busy_postponed_and_declined(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "never" before a verb is a habitual no; having not eaten is hunger
+        ("QUESTION/TEMPERATURE/COLD", "I never feel the cold, me", "NEGATIVE"),
+        ("QUESTION/TIRED", "I never get tired", "NEGATIVE"),
+        ("QUESTION/HUNGRY", "I haven't eaten since breakfast", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "no, I can't face food today", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "I can't feel my toes", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "I haven't got anyone now", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I never touch the stuff", "NEGATIVE"),
+        # indifference is neither
+        ("QUESTION/LIKE/MUSIC", "I can take it or leave it", "OTHERS"),
+    ],
+)
+def test_habitual_negation_and_indirect_states(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # rambling speech-recognition text: "and now" starts the part that answers now
+        ("QUESTION/TIRED", "no I had forty winks earlier and now I feel grand", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it was nippy first thing and now it's lovely", "NEGATIVE"),
+        # negation raised over "think" with a demonstrative; a bad idea is a no
+        ("REQUEST/PAT/ABDOMEN", "no I don't think that's a good idea", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "that's not a very good idea", "NEGATIVE"),
+        # past habits of liking: "never cared for it"
+        ("QUESTION/LIKE/MUSIC", "I never really cared for it myself", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I didn't care for them", "NEGATIVE"),
+    ],
+)
+def test_rambling_answers_and_raised_negation(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a word before the topic noun does not make the clause about something else
+        ("QUESTION/LIKE/MUSIC", "I hate loud music", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "I love quiet music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I hate milk chocolate", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't like milk chocolate", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "I love chocolate cake", "AFFIRMATIVE"),
+        # another thing alone still is another thing
+        ("QUESTION/LIKE/CHOCOLATE", "I hate music", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "I don't like tea", "OTHERS"),
+    ],
+)
+def test_a_modifier_before_the_topic_keeps_the_topic(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        ("QUESTION/TEMPERATURE/COLD", "could you shut that door", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "would you open that window", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "oh I love a good old sing along", "AFFIRMATIVE"),
+    ],
+)
+def test_demonstratives_and_intensifiers_in_phrases(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # evaluating the thing asked about: "they" can be the chocolates, in a state
+        ("QUESTION/LIKE/CHOCOLATE", "they're scrumptious", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "ooh, delicious", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they are revolting", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "yuck", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they're far too rich", "NEGATIVE"),
+        # ... but people who like them are still someone else
+        ("QUESTION/LIKE/CHOCOLATE", "they love them", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "she adores them", "OTHERS"),
+        # and "they" are other people for the other questions
+        ("QUESTION/TEMPERATURE/COLD", "they're freezing", "OTHERS"),
+    ],
+)
+def test_evaluating_the_thing_asked_about(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -248,6 +248,9 @@ concepts:
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
+  THEY: {is_a: OTHER-PERSON, description: "They: other people, or the things a question asks about."}
+  TASTY: {is_a: GOOD, description: "Delicious, tasty: good to eat."}
+  NASTY: {is_a: BAD, description: "Disgusting, yuck: bad to eat or have."}
   NOBODY: {is_a: PERSON, description: "Nobody, no one: no company (a yes to feeling lonely)."}
   RHETORICAL-YES: {is_a: AFFIRMATIVE, description: "Why not? Who doesn't? A yes even as a question."}
   ACCEPTANCE: {is_a: AFFIRMATIVE, description: "Go on then, happy to, I don't mind: yes to a request."}
@@ -257,6 +260,7 @@ concepts:
   TOO-ILL: {is_a: [ILL, EXCUSE], description: "Too poorly (to do it): ill, and an excuse."}
   KEEP-COMPANY: {is_a: [TALK, NEED-COMPANY], description: "Keep me company: a request to talk that presupposes loneliness."}
   BUSY-WITH: {description: "Activities that keep a person from doing what is asked."}
+  BUSY-HOBBY: {is_a: [HOBBY, BUSY-WITH], description: "Knitting, washing up: doing it now, so busy."}
   COMFORT: {description: "Comfort states (fine, comfortable, lovely): no to a discomfort question."}
   ENERGY: {is_a: COMFORT, description: "Awake, rested, lively: not tired."}
   AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}

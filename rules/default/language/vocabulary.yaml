@@ -20,7 +20,7 @@ markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
   SENTENCE-END: [".", "!", ";", ","]
   QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
-  CONTRAST: [but, however, whereas, "except that"]
+  CONTRAST: [but, however, whereas, "except that", "and now", "and yet", "but now"]
   CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
                "that said", "having said that", "all the same"]
   PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
@@ -50,6 +50,8 @@ relevance:
   concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
+  thing_shapes: [state]        # a question's `things` ("they") answer as a state only: things
+                               # are delicious; only people like, want or do ("they love them")
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
   echo: 1                      # a topic clause this short before an explicit yes/no says the
@@ -59,7 +61,8 @@ relevance:
     concepts: [QUESTION]       # or `acts` ("could you turn the heating up?"): these shapes,
     marks: [QUESTION-MARK]     # intentions whose first concept is-a QUESTION, and a clause of
     words: 1                   # at most `words` words ending in a mark ("Cold?", "later, ok?")
-    answers: [RHETORICAL-YES]  # ... unless it is an answer asked ("why not?", "who doesn't?")
+    answers: [RHETORICAL-YES, LATER]   # ... unless it is an answer asked ("why not?", "who
+                                       # doesn't?", "later?", "can it wait?")
     requests: [REQUEST]        # an intention that is-a REQUEST asks for something: it answers
                                # as a statement would ("can you play some jazz?")
     presupposing: [NEED]       # a question back answers through these ("could you turn the
@@ -80,7 +83,8 @@ relevance:
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     TIRED: {affirmative: [NEED-REST], negative: [ENERGY, AWAKE, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, AWAKE, COMFORT]}
-    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY], negative: [COMPANY, COMFORT, HAPPY]}
+    LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY],
+             negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH]}   # "I keep busy"
     PAIN: {affirmative: [ILL], negative: [COMFORT]}
     LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
@@ -90,6 +94,9 @@ relevance:
     SHAKE-HANDS: {affirmative: [TOUCH]}
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
+    QUESTION/LIKE/CHOCOLATE:
+      things: [THEY]            # "they're lovely": "they" can be the chocolates asked about
+      relations: {CHOCOLATE: {affirmative: [TASTY], negative: [NASTY]}}
     QUESTION/LIKE/MUSIC:
       # "shall we listen to some music?" is also an invitation: an excuse declines it
       relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG], negative: [EXCUSE]}}
@@ -160,6 +167,8 @@ rewrites:
   "i do not think that i have": "i do not have"
   "i do not think that i": "i do not"
   "i do not think that it": "it does not"
+  "i do not think that is": "that is not"   # "I don't think that's a good idea"
+  "i do not think this is": "this is not"
   "i do not believe i am": "i am not"
   "i do not believe it is": "it is not"
   "i do not believe i have": "i do not have"
@@ -221,6 +230,10 @@ rewrites:
   "am a big fan": "like it"
   "do not care for": "do not like"
   "care for": "like"
+  "never cared for": "did not like"
+  "never really cared for": "did not like"
+  "did not care for": "did not like"
+  "cared for": "liked"
   "nothing hurts": "it does not hurt"
   # a pain that has gone, stopped or eased is no pain
   "pain is gone": "no pain"
@@ -286,6 +299,8 @@ rewrites:
   "too noisy": "not for me"
   "am feeling": "feel"
   "am not feeling": "do not feel"
+  "never feel": "do not feel"   # "I never feel the cold": not now either
+  "never get": "do not get"
   "is feeling": "feels"
   "is not feeling": "does not feel"
   "are feeling": "feel"
@@ -310,6 +325,11 @@ rewrites:
   "am fed up with": "hate"
   "o k": "okay"
   "no the": "no ,"            # speech recognition drops the comma: "no the heating's on"
+  # a demonstrative names the same window or door ("close that window")
+  "close that": "close the"
+  "shut that": "shut the"
+  "open that": "open the"
+  "a good old": "a"           # "a good old sing-song": an intensifier
   "is it going to": "will it"
   "are you going to": "will you"
   "am i going to": "will i"
@@ -400,7 +420,8 @@ words:
   IT:
     -: [it, this, that, everything, something, everyone, him, them, there, things, ones,
         weather's, em, "'em"]
-    OTHER-PERSON: [he, she, they, somebody, someone]
+    OTHER-PERSON: [he, she, somebody, someone]
+    THEY: [they]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
     ROBOT: [you, yourself, ya, u]
@@ -429,7 +450,8 @@ words:
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
-           "fond of", "crazy about", "a fan of", "keen on", adores]
+           "fond of", "crazy about", "a fan of", "keen on", adores, "can not get enough of",
+           "mad about", "nuts about", "a sucker for"]
     DISLIKE: [hate, hates, hated, dislike, dislikes, detest, "can not stand", "sick of",
               "fed up with", "tired of", detests, "can not bear", "can not abide",
               "drives me mad", "drives me crazy", "drives me up the wall", "does my head in",
@@ -446,7 +468,8 @@ words:
                   "i think so", "sounds good", "go ahead", "you bet", "that would be nice", indeed, aye,
                   "i would love that", "with pleasure", "that is fine", uhuh, "mm hmm",
                   mm-hm, mm-hmm, mhm, uh-huh, "uh huh", "i am afraid so", "i would not say no",
-                  "sure thing", "sure is", "sure am", "sure do", yes-yes,
+                  "sure thing", "tell me about it", "and how", "is it ever", "not half",
+                  "you can say that again", "you are not wrong", "too right", "sure is", "sure am", "sure do", yes-yes,
                   "would be lovely", "would be nice", "would be great", "that would be lovely",
                   "sounds lovely", "that sounds nice",
                   "i should say so", "i should think so", "i would say so", "you could say that",
@@ -466,7 +489,10 @@ words:
                  "let us do it", "why not let us",
                  "poor you", "you poor love", "poor love", "poor dear", "you poor dear",
                  "give me your hand", "give me your arm", "give me your feet",
-                 "give me your paw", "give them here", "be friends", "let us be friends"]
+                 "give me your paw", "give them here", "be friends", "let us be friends",
+                 "no bother", "no bother at all", "not a problem", "no trouble",
+                 "no trouble at all", "be my guest", "by all means", "i would be delighted",
+                 gladly, "delighted to"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -478,12 +504,15 @@ words:
                "not this time", never, not,
                "not a fan", "not a big fan", "not much of a fan", "not really a fan",
                "i would not say so", "i would not say that", "i doubt it", "far from it",
-               "not in the slightest",
+               "not in the slightest", "nothing for me", "not for me thanks",
+               "never touch it", "never touch the stuff",
                "not likely", hardly, "i should think not", "i should hope not",
                noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
-                "dunno", "no idea", "no clue"]
+                "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
+                "can not tell", "not sure really", "take it or leave it",
+                "i can take it or leave it", "can take it or leave it"]
     LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "another time", "not yet",
             "wait a moment", "some other time",
@@ -491,8 +520,11 @@ words:
             "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
             "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
             "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
-            "once i have finished", "when i am done", "after my programme", "after this"]
+            "once i have finished", "when i am done", "after my programme", "after this",
+            "can it wait", "can that wait", "could it wait", "give me a sec",
+            "give me a second", "give me a moment", "in a tick", "just a tick"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
+             "do not be silly", "do not be daft", "that is silly", "how silly",
              "not a chance", "can not reach", "can not bend down", "ask someone else",
              "get someone else", "someone else can do it"]
     NOTHING: [nothing, "never mind", "no comment", "nevermind", "skip", "pass", whatever,
@@ -500,9 +532,10 @@ words:
     AGREE: [agree, exactly, "true", "that is true", "that is right", "you are right",
             "good idea", "fair enough", "i agree", "me too", "same here", precisely]
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
-               "that is not right", "i disagree", nonsense, rubbish]
+               "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
+               "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
-            "take my arm", "take it", "hold on to me",
+            "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
     # common words of other languages one edit from an English word ("bitte" / "bitter"):
@@ -546,20 +579,29 @@ words:
                 "you are no help", "you are getting on my nerves", "you are doing it wrong"]
   ADJ:
     COLD: [cold, chilly, cool, nippy, icy, shivering, frozen, parky, brr, brrr, brrrr,
-           perishing, perished, goosebumps,
+           perishing, perished, goosebumps, numb, chilled, frosty, chattering, nithered,
+           "teeth are chattering", "teeth chattering", "frozen stiff", "cold as ice",
+           "brass monkeys", "can not feel my fingers", "can not feel my toes",
+           "can not feel my feet", "can not feel my hands",
            "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
            colder, chillier, cooler]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
           "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
+          scorcher, "a scorcher", sticky, "like a furnace", "like a greenhouse", overheating,
+          overheated, tropical, "boiling hot",
           hotter]
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
-            tireder, wearier]
+            tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
+            "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
+            "running on empty", frazzled, whacked, "cream crackered"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
-             "full of energy", "full of beans", "fit as a fiddle"]
+             "full of energy", "full of beans", "fit as a fiddle", "raring to go",
+             "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
+             "on good form", perky, chipper]
     EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
@@ -568,11 +610,16 @@ words:
                 "not up to it", "not up to that", "not feeling up to it"]
     TOO-SORE: ["too sore", "too stiff", "too achy", "back is too bad", "hands are too stiff",
                "back is playing up", "too painful"]
-    TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky"]
+    TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky", "hands are shaking",
+              "hands are shaky", "hands shake", "hands are trembling"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
-             "tummy is rumbling", "stomach is rumbling", hungrier]
+             "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
+             "tummy is growling", "stomach is grumbling", "tummy is grumbling",
+             "belly is rumbling", "have not eaten", "had nothing to eat", "not eaten anything",
+             "not had anything to eat", "nothing to eat all day"]
     FULL: [full, stuffed, "full up", satisfied,
-           "lost my appetite", "off my food", "gone off my food", "no appetite"]
+           "lost my appetite", "off my food", "gone off my food", "no appetite",
+           "can not face food", "can not face eating", "could not eat a thing"]
     THIRSTY: [thirsty, parched, dry]
     SLEEPY: [sleepy, drowsy, "half asleep", yawning, "nodding off", "dozing off",
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
@@ -581,7 +628,8 @@ words:
              "dropping off", "drop off"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
-           "bothering me", "killing me"]
+           "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
+           stinging, smarting, "playing me up"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy,
           "upset stomach", "upset tummy", "tummy is upset", "stomach is upset", "dodgy tummy"]
@@ -591,15 +639,22 @@ words:
            "can not complain", "must not grumble", "could be worse", "never felt so good",
            "not too bad", "not so bad", "not half bad"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
-           nice, marvellous, splendid, delicious, tasty, pleasant, beautiful]
+           nice, marvellous, splendid, pleasant, beautiful]
+    TASTY: [delicious, tasty, scrumptious, scrummy, moreish, "to die for", lush]
+    NASTY: [disgusting, revolting, yuck, yucky, horrid, vile, gross, eww,
+            "not nice", "horrible things"]
     BAD: [bad, "not good", "not great", worse, poor]
+    DISLIKE: [allergic, intolerant]   # "I'm allergic": no to a liking question
     DIZZY: [dizzy, lightheaded, "light headed", giddy, faint, wobbly, spinning]
     HAPPY: [happy, glad, cheerful, joyful, delighted, pleased, merry, "in a good mood",
             chuffed, overjoyed, happier, cheerier, "more cheerful"]
     SAD: [sad, unhappy, down, depressed, miserable, gloomy, blue, heartbroken, upset, low,
           sadder,
           "in a bad mood", crying, tearful]
-    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier]
+    LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier, "on my tod",
+             "on my lonesome", "all by myself", "by my lonesome", "nobody to talk to",
+             "no one to talk to", "nobody to talk with", "no company", "do not have anyone",
+             "have not got anyone", "have not got anybody", "do not have anybody"]
     COMPANY: ["plenty of company", "lots of friends", "good company"]
     BORED: [bored, boring, dull, "nothing to do", "fed up"]
     WORRIED: [worried, anxious, nervous, uneasy, concerned, stressed, tense, restless]
@@ -607,6 +662,8 @@ words:
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
     CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+           "wrapped up", "wrapped up warm", "well wrapped up", "bundled up", snug,
+           "snug as a bug",
            cozy, content, serene, calmer, comfier, cosier, cozier, "more relaxed",
            "just right", "nice and cosy"]
     EXCITED: [excited, thrilled, "looking forward", eager, "can not wait"]
@@ -628,13 +685,18 @@ words:
     NEED-WARMTH: [heating, heater, blanket, blankets, "hot water bottle", "close the window",
                   "shut the window", "close the door", "shut the door", "heating up",
                   "turn the heating up", "turn the heating on", "put the heating on",
-                  "switch the heating on"]
+                  "switch the heating on", "turn up the heat", "turn the heat up",
+                  "crank up the heat", "crank the heat up", "put the heat on", "turn the heat on",
+                  "more heat", "light the fire", "put the fire on", "warm the room up",
+                  "warm up the room"]
     NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
-                   "heating down", "turn the heating down", "heating off"]
+                   "heating down", "turn the heating down", "heating off", ac, "air con",
+                   "turn the heat down", "turn the heat off", "some air", "fresh air",
+                   "let some air in", "cool it down", "cool the room down"]
     NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
                 rest, "a rest", "a lie down", "a sit down", "put my feet up"]
     PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
-           arthritis, "sore throat"]
+           arthritis, "sore throat", twinge, twinges, niggle, niggles]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
@@ -692,6 +754,7 @@ words:
             elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
+            "sing along", sing-along, "sing song",
             karaoke, orchestra, violin, band, bands, "the oldies"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
@@ -764,11 +827,16 @@ words:
     STOP: [stop, stopped, quit, "stop talking", "pipe down", stops]
     MISS: [miss, missed, missing, misses]
     COOK: [cook, cooked, cooking, bake, baked, baking, cooks, bakes]
-    HOBBY: [knit, knitted, knitting, paint, painted, painting, draw, drew, sew, sewed, gardened,
-            planted, "did a crossword", "doing a puzzle", "did a puzzle",
+    HOBBY: [knit, knitted, paint, painted, draw, drew, sew, sewed, gardened,
+            planted, "did a crossword", "did a puzzle",
             knits, paints, draws, sews]
+    # doing something now keeps a person from doing what is asked ("I'm knitting")
+    BUSY-HOBBY: [knitting, painting, "doing a puzzle", "doing the crossword",
+                 "doing my crossword", "washing up", "doing the washing up", "doing the dishes",
+                 hoovering, ironing, "tidying up", "doing the ironing", "in the bath"]
     WORK: [work, worked, working, job, retired, works]
-    PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me"]
+    PAIN: [hurt, hurts, aches, throbbing, "is killing me", "are killing me", stings, throbs,
+           smarts]
     ILL: [vomited, "threw up", "caught a cold", coughing, sneezing, "caught the flu"]
     OUTING: ["went out", "went shopping", "go shopping"]
     BE-QUIET: [hush, shush, shh, "be quiet", "keep quiet", "keep it down", "quiet down",
