@@ -12,6 +12,11 @@ from empathy_rules.cli._common import add_rules_option, bounded_int
 from empathy_rules.errors import InputError
 
 NAME = "serve"
+WEBSOCKETS = {
+    "builtin": "empathy_rules.server:LiveWebSocketProtocol",
+    "uvicorn": "websockets-sansio",
+}
+"""``--websocket`` choices -> uvicorn's ``ws`` setting."""
 HELP = "run the robot server: HTTP + WebSocket API for many robots (loopback by default)"
 
 
@@ -59,6 +64,13 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--log-level", default="warning", choices=("critical", "error", "warning", "info", "debug")
     )
+    parser.add_argument(
+        "--websocket",
+        default="builtin",
+        choices=tuple(WEBSOCKETS),
+        help="WebSocket implementation: the server's own lean one (default) or uvicorn's "
+        "websockets-sansio; neither compresses messages",
+    )
 
 
 def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
@@ -93,18 +105,20 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         err.write(f"empathy-rules serve: binding {args.host}: reachable from other machines\n")
     out.write(f"empathy-rules serve: http://{args.host}:{args.port} (store {url})\n")
     out.flush()
+    options = {
+        "host": args.host,
+        "port": args.port,
+        "log_level": args.log_level,
+        "ws": WEBSOCKETS[args.websocket],
+        "ws_per_message_deflate": False,  # compression costs CPU per message, saves no time here
+    }
     if args.workers == 1:
         app = create_app(kb, open_store(url), config=config)
-        uvicorn.run(app, host=args.host, port=args.port, log_level=args.log_level)
+        uvicorn.run(app, **options)
     else:
         os.environ[CONFIG_ENV] = config.to_json()
         uvicorn.run(
-            "empathy_rules.server:app_from_env",
-            factory=True,
-            host=args.host,
-            port=args.port,
-            workers=args.workers,
-            log_level=args.log_level,
+            "empathy_rules.server:app_from_env", factory=True, workers=args.workers, **options
         )
     return 0
 

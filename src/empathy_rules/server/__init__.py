@@ -20,12 +20,14 @@ if TYPE_CHECKING:
     from empathy_rules.server._script import ScriptStep, SessionScript
     from empathy_rules.server._sessions import SessionService
     from empathy_rules.server._store import Store, default_store_url, open_store
+    from empathy_rules.server._websocket import LiveWebSocketProtocol
 
 __all__ = [
     "CATALOGUE",
     "CONFIG_ENV",
     "KINDS",
     "Conflict",
+    "LiveWebSocketProtocol",
     "Principal",
     "ScriptStep",
     "ServerConfig",
@@ -45,6 +47,7 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "create_app": "_app",
     "CONFIG_ENV": "_app",
     "app_from_env": "_app",
+    "LiveWebSocketProtocol": "_websocket",
     "Principal": "_auth",
     "new_token": "_auth",
     "token_hash": "_auth",

@@ -43,6 +43,7 @@ from empathy_rules.server._errors import CATALOGUE, WireError
 from empathy_rules.server._json import dumps, fast_loads
 from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._rooms import RoomError, Rooms
+from empathy_rules.server._websocket import DIRECT_SEND
 
 if TYPE_CHECKING:
     from empathy_rules.devices import DeviceProfile
@@ -66,6 +67,9 @@ OUTBOX = KEPT
 """Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
+SEND_BYTES = 1024 * 1024
+"""Bytes waiting in a slow socket's write buffer before it is closed (the server's own
+WebSocket protocol, which writes at once)."""
 IDLE_SECONDS = 120.0
 """A socket that sends nothing for this long is closed (the session stays)."""
 HELLO_SECONDS = 10.0
@@ -483,7 +487,14 @@ Handler = Callable[["Connection", dict[str, Any]], Awaitable[None]]
 
 @dataclass
 class Connection:
-    """One WebSocket: who is on it, the session it is bound to, its outgoing queue."""
+    """One WebSocket: who is on it, the session it is bound to, how messages go out.
+
+    On the server's own WebSocket protocol (``server._websocket``) a message is written to the
+    socket when it is delivered (``send_now``, no task and no ``await``) and a socket whose
+    write buffer holds over :data:`SEND_BYTES` is too slow; elsewhere (another ASGI server, the
+    test client) messages wait in ``queue`` for the :meth:`sender` task, and
+    :data:`SEND_QUEUE` waiting messages make a socket too slow.
+    """
 
     ws: WebSocket
     hub: LiveHub
@@ -498,27 +509,54 @@ class Connection:
     closed: bool = False
     slow: bool = False
     errors: int = 0
+    send_now: Callable[[str], int] | None = None
+    """The socket's synchronous send (the ``DIRECT_SEND`` extension), if it has one."""
+    closing: asyncio.Task[None] | None = None
 
     def deliver(self, message: Mapping[str, Any]) -> None:
-        """Queue a message; a socket too slow to take it is closed (the session keeps it)."""
+        """Send a message; a socket too slow to take it is closed (the session keeps it)."""
         self.deliver_text(dumps(message))
 
     def deliver_text(self, text: str) -> None:
-        """Queue a message's JSON text (see :meth:`deliver`)."""
+        """Send a message's JSON text (see :meth:`deliver`)."""
         if self.closed:
+            return
+        if self.send_now is not None:
+            if self.send_now(text) > SEND_BYTES:
+                self._too_slow(f"{SEND_BYTES} bytes")
             return
         try:
             self.queue.put_nowait(text)
         except asyncio.QueueFull:
-            log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
-            self.detach()
-            self.closed = self.slow = True
-            while not self.queue.empty():  # the session keeps them for the resume
-                self.queue.get_nowait()
-            sentence = f"{SEND_QUEUE} messages waited for this socket; resume to get them"
-            error = {"type": "error", "code": "slow-client", "message": sentence, "seq": 0}
-            self.queue.put_nowait(json.dumps({**error, "fatal": True}))
-            self.queue.put_nowait(None)
+            self._too_slow(f"{SEND_QUEUE} messages")
+
+    def _too_slow(self, waiting: str) -> None:
+        log.warning("live: closing a slow socket (%s waiting)", waiting)
+        self.detach()
+        self.closed = self.slow = True
+        sentence = f"{waiting} waited for this socket; resume to get them"
+        error = {"type": "error", "code": "slow-client", "message": sentence, "seq": 0}
+        text = json.dumps({**error, "fatal": True})
+        if self.send_now is not None:
+            self.send_now(text)
+            self.closing = asyncio.get_running_loop().create_task(self.close_socket())
+            return
+        while not self.queue.empty():  # the session keeps them for the resume
+            self.queue.get_nowait()
+        self.queue.put_nowait(text)
+        self.queue.put_nowait(None)
+
+    def stop(self) -> None:
+        """No more messages: the socket closes once what was sent is out."""
+        self.closed = True
+        if self.send_now is None:
+            with contextlib.suppress(asyncio.QueueFull):
+                self.queue.put_nowait(None)
+
+    async def close_socket(self) -> None:
+        """Close the WebSocket (1013 when it was too slow)."""
+        with contextlib.suppress(Exception):
+            await self.ws.close(code=1013 if self.slow else 1000)
 
     def direct(self, message: dict[str, Any]) -> None:
         """A connection-level message (welcome, error, pong, event): ``seq`` 0 or its own."""
@@ -560,24 +598,25 @@ class Connection:
             except (WebSocketDisconnect, RuntimeError, OSError):
                 break
         self.closed = True
-        with contextlib.suppress(Exception):
-            await self.ws.close(code=1013 if self.slow else 1000)
+        await self.close_socket()
 
 
 async def live_endpoint(ws: WebSocket) -> None:
     """``GET /v1/live``: the receive loop; nothing a client sends ends it but ``bye``."""
     await ws.accept()
     conn = Connection(ws, LiveHub.of(ws.app.state))
-    sender = asyncio.create_task(conn.sender())
+    conn.send_now = (ws.scope.get("extensions") or {}).get(DIRECT_SEND)
+    sender = None if conn.send_now is not None else asyncio.create_task(conn.sender())
     try:
         await _receive_loop(conn)
     finally:
         conn.detach()
-        conn.closed = True
-        with contextlib.suppress(asyncio.QueueFull):
-            conn.queue.put_nowait(None)
+        conn.stop()
         with contextlib.suppress(asyncio.TimeoutError, asyncio.CancelledError, Exception):
-            await asyncio.wait_for(sender, 5.0)
+            if sender is None:
+                await asyncio.wait_for(conn.close_socket(), 5.0)
+            else:
+                await asyncio.wait_for(sender, 5.0)
 
 
 class _Idle:
@@ -932,9 +971,7 @@ def _attach(conn: Connection, channel: Channel, body: Mapping[str, Any], resumed
     if previous is not None and previous is not conn:
         previous.error("session-busy", "another socket took this session over", fatal=True)
         previous.detach()
-        previous.closed = True
-        with contextlib.suppress(asyncio.QueueFull):
-            previous.queue.put_nowait(None)
+        previous.stop()
     channel.socket = conn
     conn.channel = channel
     channel.audio_out = bool(body.get("audio_out", channel.audio_out))
@@ -1354,9 +1391,7 @@ async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
     """Leave: the channel is forgotten; ``close: true`` also closes the session."""
     channel = conn.channel
     conn.detach()
-    conn.closed = True
-    with contextlib.suppress(asyncio.QueueFull):
-        conn.queue.put_nowait(None)
+    conn.stop()
     if channel is None:
         return
     async with channel.lock:
