@@ -22,6 +22,7 @@ import base64
 import binascii
 import contextlib
 import functools
+import itertools
 import json
 import logging
 import math
@@ -1155,7 +1156,7 @@ def _packed(text: str, form: Any, width: int) -> Any:
     data = np.frombuffer(raw, dtype=dtype).reshape(-1, width).astype(np.float64)
     if data.shape[0] > 10_000:
         raise WireError("invalid-field", "field `data` holds over 10,000 rows")
-    if not np.isfinite(data).all():
+    if dtype.kind == "f" and not _finite(data):
         raise WireError("invalid-field", "field `data` holds a number that is not finite")
     return data
 
@@ -1165,8 +1166,23 @@ def _matrix(rows: list[Any], width: int) -> Any:
     overflowing numbers never get past :func:`_parse`).
 
     The schema leaves the rows to this check: numpy does in microseconds what a per-number
-    schema walk does in hundreds.
+    schema walk does in hundreds. The usual message (every value an int or a float, rows
+    whole) takes one pass over the values' types and one conversion; anything else goes on to
+    :func:`_checked_matrix`, which words what is wrong.
     """
+    import numpy as np  # noqa: PLC0415
+
+    try:
+        plain = set(map(type, itertools.chain.from_iterable(rows))) <= _NUMBERS
+        data = np.array(rows, dtype=np.float64) if plain else None
+    except (TypeError, ValueError, OverflowError):  # a row that is no list, or ragged rows
+        data = None
+    if data is not None and data.shape == (len(rows), width) and _finite(data):
+        return data
+    return _checked_matrix(rows, width)
+
+
+def _checked_matrix(rows: list[Any], width: int) -> Any:
     import numpy as np  # noqa: PLC0415
 
     if any(type(row) is not list or len(row) != width for row in rows):
@@ -1180,6 +1196,13 @@ def _matrix(rows: list[Any], width: int) -> Any:
     if not np.isfinite(data).all():
         raise WireError("invalid-field", "field `samples` holds a number that is not finite")
     return data
+
+
+def _finite(data: Any) -> bool:
+    """True when every number in ``data`` is finite."""
+    import numpy as np  # noqa: PLC0415
+
+    return bool(np.isfinite(data).all())
 
 
 async def on_audio(conn: Connection, body: dict[str, Any]) -> None:

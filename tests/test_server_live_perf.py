@@ -1,0 +1,38 @@
+"""The live channel's fast paths give exactly the answers of the careful paths they skip."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+pytest.importorskip("starlette")
+
+from empathy_rules.server import WireError
+from empathy_rules.server._live import _checked_matrix, _matrix
+
+_CELLS = (
+    st.floats(allow_nan=False, allow_infinity=False)
+    | st.integers(-(2**70), 2**70)
+    | st.sampled_from([True, False, None, "1", 1e308, -1e308, [], [1.0]])
+    | st.floats()
+)
+_ROWS = st.lists(
+    st.lists(_CELLS, min_size=2, max_size=4) | st.sampled_from([None, 3.0, "abc", {"a": 1}]),
+    max_size=5,
+)
+
+
+def _outcome(function: Any, rows: Any, width: int) -> Any:
+    try:
+        return function(rows, width).tolist()
+    except WireError as exc:
+        return exc.code
+
+
+@settings(max_examples=600, deadline=None)
+@given(rows=_ROWS, width=st.integers(2, 4))
+def test_the_quick_samples_check_agrees_with_the_careful_one(rows: Any, width: int) -> None:
+    assert _outcome(_matrix, rows, width) == _outcome(_checked_matrix, rows, width)
