@@ -141,7 +141,9 @@ async def ask(request: Request) -> Response:
     """``POST /v1/sessions/{id}/ask`` ``{"question"?}``."""
     principal = await who(request)
     body = await read_body(request, "ask")
-    reply = await request.app.state.sessions.ask(principal, _session(request), body.get("question"))
+    reply = await request.app.state.sessions.ask(
+        principal, _session(request), body.get("question"), checked=True
+    )
     return _JSON(reply)
 
 
@@ -156,6 +158,7 @@ async def answer(request: Request) -> Response:
         body.get("utterance"),
         body.get("touches", []),
         body.get("said_at"),
+        checked=True,
     )
     return _JSON(reply)
 

@@ -424,8 +424,9 @@ class Channel:
             said = max(0.0, window.said_at - turn.asked_at)
         try:
             record = await self.hub.service.answer(
-                self.owner, self.session, turn.number, window.utterance, touches, said
-            )
+                self.owner, self.session, turn.number, window.utterance, touches, said,
+                checked=True,
+            )  # fmt: skip
         except WireError as exc:
             if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
                 self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
@@ -1037,7 +1038,9 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     """Step 1 on the server: ``say`` the question; the answer window opens now."""
     channel = _bound(conn, "conversation")
     async with channel.lock:
-        pending = await conn.hub.service.ask(channel.owner, channel.session, body.get("question"))
+        pending = await conn.hub.service.ask(
+            channel.owner, channel.session, body.get("question"), checked=True
+        )
         if channel.turn is None or channel.turn.number != pending["turn"]:
             if channel.turn is not None and channel.turn.timer is not None:
                 channel.turn.timer.cancel()

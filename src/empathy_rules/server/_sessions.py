@@ -35,7 +35,7 @@ from empathy_rules.server._sqlite import dumps
 from empathy_rules.server._store import Store
 
 if TYPE_CHECKING:
-    from empathy_rules import KnowledgeBase
+    from empathy_rules import ConditionalQuestion, KnowledgeBase
 
 __all__ = ["STATE_FORMAT", "SessionService"]
 
@@ -121,6 +121,7 @@ class SessionService:
         self.observe = observe
         self.scripts: Mapping[str, SessionScript] = kb.section(SCRIPTS)
         self._cache: dict[str, tuple[int, Any]] = {}
+        self._questions: dict[str, ConditionalQuestion] = {}
         self._states: dict[str, dict[str, Any]] = {}
         self._watchers: set[tuple[str | None, asyncio.Queue[dict[str, Any]]]] = set()
         self._listener: asyncio.Task[None] | None = None
@@ -191,9 +192,13 @@ class SessionService:
         return await self.store.log(session)
 
     # -- conversation ---------------------------------------------------------------------
-    async def ask(self, who: Principal, session: str, question: str | None) -> dict[str, Any]:
-        """Step 1: ask ``question`` (None: the script's next) and remember the pending turn."""
-        validate("ask", {"question": question})
+    async def ask(
+        self, who: Principal, session: str, question: str | None, *, checked: bool = False
+    ) -> dict[str, Any]:
+        """Step 1: ask ``question`` (None: the script's next) and remember the pending turn.
+        ``checked``: the caller already held its input to the ``ask`` schema."""
+        if not checked:
+            validate("ask", {"question": question})
 
         async def step(state: dict[str, Any]) -> _Step:
             _expect_kind(state, "conversation")
@@ -218,11 +223,16 @@ class SessionService:
         utterance: str | None,
         touches: Sequence[Mapping[str, Any]] = (),
         said_at: float | None = None,
+        *,
+        checked: bool = False,
     ) -> dict[str, Any]:
-        """Steps 2-5 for the pending ``turn``; a completed turn's stored record again."""
-        given = list(touches) if isinstance(touches, tuple) else touches
-        body = {"turn": turn, "utterance": utterance, "touches": given, "said_at": said_at}
-        validate("answer", body)
+        """Steps 2-5 for the pending ``turn``; a completed turn's stored record again.
+        ``checked``: the caller built the input from checked messages (the HTTP body's
+        schema, the live channel's); the engine still refuses what it cannot use."""
+        if not checked:
+            given = list(touches) if isinstance(touches, tuple) else touches
+            body = {"turn": turn, "utterance": utterance, "touches": given, "said_at": said_at}
+            validate("answer", body)
 
         async def step(state: dict[str, Any]) -> _Step:
             _expect_kind(state, "conversation")
@@ -510,11 +520,20 @@ class SessionService:
             "label": body.get("label"),
         }
 
+    def _question(self, reference: str) -> ConditionalQuestion:
+        """The question ``reference`` names (remembered: robots name the same few)."""
+        found = self._questions.get(reference)
+        if found is None:
+            try:
+                found = self.kb.question(reference)
+            except InputError as exc:
+                raise WireError("unknown-question", str(exc)) from None
+            if len(self._questions) < 1024:
+                self._questions[reference] = found
+        return found
+
     def _question_id(self, question: str) -> str:
-        try:
-            return self.kb.question(question).id
-        except InputError as exc:
-            raise WireError("unknown-question", str(exc)) from None
+        return self._question(question).id
 
     def _conversation(self, state: Mapping[str, Any]) -> Conversation:
         found = self._cached(state)
@@ -543,9 +562,8 @@ class SessionService:
                 )
             question, pause = script.steps[position].question, script.steps[position].pause
             position += 1
-        question_id = self._question_id(question)
+        q = self._question(question)
         conversation = self._conversation(state)
-        q = self.kb.question(question_id)
         if state["answer_window"] is not None:
             q = dataclasses.replace(q, answer_window=float(state["answer_window"]))
         lines = _Lines()
@@ -585,8 +603,8 @@ class SessionService:
             raise WireError(code, f"turn {turn} is neither pending nor completed: {expected}")
         conversation = self._conversation(state)
         try:
-            q = self.kb.question(pending["question"])
-        except InputError:  # the server restarted on rules without it
+            q = self._question(pending["question"])
+        except WireError:  # the server restarted on rules without it
             raise WireError(
                 "unknown-question",
                 f"the pending question `{pending['question']}` is not in this server's rules",
