@@ -36,3 +36,19 @@ def _outcome(function: Any, rows: Any, width: int) -> Any:
 @given(rows=_ROWS, width=st.integers(2, 4))
 def test_the_quick_samples_check_agrees_with_the_careful_one(rows: Any, width: int) -> None:
     assert _outcome(_matrix, rows, width) == _outcome(_checked_matrix, rows, width)
+
+
+def test_a_server_process_freezes_its_rule_set_out_of_the_collector() -> None:
+    import gc
+
+    from empathy_rules.server import tune_gc
+    from empathy_rules.server._app import GC_THRESHOLDS
+
+    before = gc.get_threshold()
+    try:
+        tune_gc()
+        assert gc.get_threshold() == GC_THRESHOLDS
+        assert gc.get_freeze_count() > 0
+    finally:
+        gc.unfreeze()
+        gc.set_threshold(*before)

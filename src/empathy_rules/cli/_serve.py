@@ -90,6 +90,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         create_app,
         default_store_url,
         open_store,
+        tune_gc,
     )
 
     kb = load(args.rules)  # a RuleSetError is printed by the CLI core
@@ -114,6 +115,7 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     }
     if args.workers == 1:
         app = create_app(kb, open_store(url), config=config)
+        tune_gc()
         uvicorn.run(app, **options)
     else:
         os.environ[CONFIG_ENV] = config.to_json()

@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from empathy_rules._lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from empathy_rules.server._app import CONFIG_ENV, app_from_env, create_app
+    from empathy_rules.server._app import CONFIG_ENV, app_from_env, create_app, tune_gc
     from empathy_rules.server._auth import Principal, new_token, token_hash
     from empathy_rules.server._config import ServerConfig
     from empathy_rules.server._errors import CATALOGUE, Conflict, WireError
@@ -41,12 +41,14 @@ __all__ = [
     "new_token",
     "open_store",
     "token_hash",
+    "tune_gc",
 ]
 
 _WHERE: dict[str, str | tuple[str, str]] = {
     "create_app": "_app",
     "CONFIG_ENV": "_app",
     "app_from_env": "_app",
+    "tune_gc": "_app",
     "LiveWebSocketProtocol": "_websocket",
     "Principal": "_auth",
     "new_token": "_auth",

@@ -9,6 +9,7 @@ logged here with its traceback and answered ``internal-error`` without one.
 from __future__ import annotations
 
 import contextlib
+import gc
 import importlib
 import json
 import logging
@@ -36,7 +37,7 @@ from empathy_rules.server._store import Store, open_store
 if TYPE_CHECKING:
     from empathy_rules import KnowledgeBase
 
-__all__ = ["CONFIG_ENV", "app_from_env", "create_app", "routes"]
+__all__ = ["CONFIG_ENV", "GC_THRESHOLDS", "app_from_env", "create_app", "routes", "tune_gc"]
 
 CONFIG_ENV = "EMPATHY_RULES_SERVE_CONFIG"
 LIVE_PATH = "/v1/live"
@@ -224,4 +225,23 @@ def app_from_env() -> Starlette:
     from empathy_rules import load  # noqa: PLC0415
 
     config = ServerConfig.from_json(os.environ.get(CONFIG_ENV, "{}"))
-    return create_app(load(config.rules), open_store(config.store), config=config)
+    app = create_app(load(config.rules), open_store(config.store), config=config)
+    tune_gc()
+    return app
+
+
+GC_THRESHOLDS = (10_000, 10, 100)
+"""The collector's thresholds in a server process (Python's: 700, 10, 10)."""
+
+
+def tune_gc() -> None:
+    """Set up a server process's garbage collector once its rule set is loaded.
+
+    What is alive now (the rule set, the compiled engines: tens of thousands of objects) is
+    frozen out of every later collection, and collections run less often: a full one walked
+    every live session's objects and paused every socket for tens of milliseconds. Each
+    turn's garbage is acyclic and freed by reference counting; the young generations still
+    collect the few cycles (asyncio's futures and exceptions)."""
+    gc.collect()
+    gc.freeze()
+    gc.set_threshold(*GC_THRESHOLDS)
