@@ -17,12 +17,25 @@ _CELLS = (
     st.floats(allow_nan=False, allow_infinity=False)
     | st.integers(-(2**70), 2**70)
     | st.sampled_from([True, False, None, "1", 1e308, -1e308, [], [1.0]])
-    | st.floats()
 )
+"""What a decoded message's cells may be: _parse lets no NaN or infinity through."""
 _ROWS = st.lists(
     st.lists(_CELLS, min_size=2, max_size=4) | st.sampled_from([None, 3.0, "abc", {"a": 1}]),
     max_size=5,
 )
+
+
+@pytest.mark.parametrize("number", ["NaN", "-Infinity", "1e400", "-1e999", "1" + "0" * 400])
+def test_no_decoded_message_holds_a_number_that_is_not_finite(number: str) -> None:
+    from empathy_rules.server._live import _parse
+
+    text = f'{{"type":"touch-samples","seq":1,"rate":100,"sensors":["a"],"samples":[[{number}]]}}'
+    try:
+        body = _parse({"text": text})
+    except WireError as exc:
+        assert exc.code in ("invalid-field", "malformed-json")
+        return
+    assert _outcome(_matrix, body["samples"], 1) == "invalid-field"  # too large for a double
 
 
 def _outcome(function: Any, rows: Any, width: int) -> Any:

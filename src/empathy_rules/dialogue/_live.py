@@ -124,6 +124,7 @@ class TouchStream:
 
     def __init__(self, tracker: TouchTracker, *, keep: int = 256, block: float = 1.0) -> None:
         self.tracker = tracker
+        self._sensors = tracker.config.sensor_ids
         self.realigned = 0.0
         self.block = max(1, round(_finite(block, "block") * tracker.config.sample_rate))
         self._events: deque[TouchEvent] = deque(maxlen=keep)
@@ -145,7 +146,7 @@ class TouchStream:
     @property
     def sensors(self) -> tuple[str, ...]:
         """Sensor ids in row order."""
-        return self.tracker.config.sensor_ids
+        return self._sensors
 
     def feed(self, samples: ArrayLike, at: float, *, now: bool = True) -> tuple[TouchEvent, ...]:
         """Take a (sensors × n) chunk that arrived at ``at``; the contacts analysed samples

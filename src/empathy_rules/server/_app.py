@@ -154,7 +154,7 @@ class _Guard:
         from empathy_rules.server._live import live_endpoint  # noqa: PLC0415
 
         try:
-            await live_endpoint(WebSocket(scope, receive, send))
+            await live_endpoint(WebSocket(scope, receive, send), receive)
         except Exception:
             log.exception("internal error on the live channel")
             self.metrics.error("internal-error")

@@ -514,6 +514,8 @@ class Connection:
     send_now: Callable[[str], int] | None = None
     """The socket's synchronous send (the ``DIRECT_SEND`` extension), if it has one."""
     closing: asyncio.Task[None] | None = None
+    receive: Callable[[], Awaitable[Mapping[str, Any]]] | None = None
+    """The socket's raw ASGI receive (else Starlette's ``ws.receive``)."""
 
     def deliver(self, message: Mapping[str, Any]) -> None:
         """Send a message; a socket too slow to take it is closed (the session keeps it)."""
@@ -603,10 +605,16 @@ class Connection:
         await self.close_socket()
 
 
-async def live_endpoint(ws: WebSocket) -> None:
-    """``GET /v1/live``: the receive loop; nothing a client sends ends it but ``bye``."""
+async def live_endpoint(
+    ws: WebSocket, receive: Callable[[], Awaitable[Mapping[str, Any]]] | None = None
+) -> None:
+    """``GET /v1/live``: the receive loop; nothing a client sends ends it but ``bye``.
+    ``receive``: the socket's ASGI receive, read directly once accepted (past Starlette's
+    state checks, a few µs of every message)."""
     await ws.accept()
     conn = Connection(ws, LiveHub.of(ws.app.state))
+    if receive is not None:
+        conn.receive = receive
     conn.send_now = (ws.scope.get("extensions") or {}).get(DIRECT_SEND)
     sender = None if conn.send_now is not None else asyncio.create_task(conn.sender())
     try:
@@ -662,7 +670,7 @@ async def _receive_loop(conn: Connection) -> None:
     try:
         while not conn.closed:
             try:
-                message = await conn.ws.receive()
+                message = await (conn.receive or conn.ws.receive)()
             except asyncio.CancelledError:
                 if not idle.expired or idle.task is None:
                     raise
@@ -761,8 +769,16 @@ def _not_finite(name: str) -> Any:
     raise _NotFinite(f"{name} is not a JSON number")
 
 
-_DECODER = json.JSONDecoder(parse_constant=_not_finite)
-"""One decoder for every message (``json.loads`` with options builds a new one each call)."""
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if math.isinf(value):
+        raise _NotFinite(f"{text[:40]} is too large for a double")
+    return value
+
+
+_DECODER = json.JSONDecoder(parse_constant=_not_finite, parse_float=_finite_float)
+"""One decoder for every message (``json.loads`` with options builds a new one each call).
+Neither it nor orjson yields NaN or an infinity, so a parsed message's numbers are finite."""
 
 
 def _schema(kind: str) -> dict[str, Any]:
@@ -1165,8 +1181,8 @@ def _packed(text: str, form: Any, width: int) -> Any:
 
 
 def _matrix(rows: list[Any], width: int) -> Any:
-    """``samples`` as an (n × width) float array: rows of ``width`` numbers each (NaN and
-    overflowing numbers never get past :func:`_parse`).
+    """``samples`` as an (n × width) float array: rows of ``width`` numbers each (NaN,
+    infinities and overflowing floats never get past :func:`_parse`).
 
     The schema leaves the rows to this check: numpy does in microseconds what a per-number
     schema walk does in hundreds. The usual message (every value an int or a float, rows
@@ -1180,8 +1196,8 @@ def _matrix(rows: list[Any], width: int) -> Any:
         data = np.array(rows, dtype=np.float64) if plain else None
     except (TypeError, ValueError, OverflowError):  # a row that is no list, or ragged rows
         data = None
-    if data is not None and data.shape == (len(rows), width) and _finite(data):
-        return data
+    if data is not None and data.shape == (len(rows), width):
+        return data  # finite: what _parse decodes is, and a too large integer overflowed
     return _checked_matrix(rows, width)
 
 
