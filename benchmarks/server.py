@@ -9,7 +9,7 @@ load on Redis with one server process and with two, and a closed-loop run (turns
 on each for the throughput and how it scales. Everything runs on 127.0.0.1 and stops by
 itself (bounded robots, seconds and turns). Prints JSON.
 
-    python benchmarks/server.py [--robots 1000] [--seconds 30] [--chunk 0.25] [--skip-redis]
+    python benchmarks/server.py [--robots 1000] [--seconds 30] [--phases json,closed] [--skip-redis]
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ import json
 import os
 import random
 import select
+import shlex
 import shutil
 import signal
 import socket
@@ -77,12 +78,14 @@ def add_robots(url: str, count: int) -> list[str]:
 
 
 @contextlib.contextmanager
-def serve(store: str, workers: int) -> Iterator[tuple[int, subprocess.Popen[bytes]]]:
+def serve(store: str, workers: int,
+          extra: str = "") -> Iterator[tuple[int, subprocess.Popen[bytes]]]:  # fmt: skip
     """``empathy-rules serve`` on a free loopback port; stopped afterwards."""
     port = free_port()
     process = subprocess.Popen(
         [sys.executable, "-m", "empathy_rules", "serve", "--host", "127.0.0.1", "--port",
-         str(port), "--store", store, "--workers", str(workers), "--log-level", "error"],
+         str(port), "--store", store, "--workers", str(workers), "--log-level", "error",
+         *shlex.split(extra)],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,
@@ -161,6 +164,10 @@ class Robot(asyncio.Protocol):
         self.turns: list[tuple[float, float]] = []
         self.sent_samples = 0
         self.lost = False
+        self.ready = False
+        """True once welcomed: the generator's sampler streams to it from then on."""
+        self.server_seq = 0
+        """The last stream message's number (what ``ack`` acknowledges)."""
 
     # asyncio.Protocol
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
@@ -216,10 +223,21 @@ class Robot(asyncio.Protocol):
                 self.transport.close()
 
     def _message(self, payload: bytes) -> None:
-        message = _loads(payload)
-        kind = str(message.get("type"))
+        """One server message: its type read from the text's start (the server writes
+        ``type`` first and ``seq`` last); only errors are decoded whole."""
+        kind = ""
+        if payload.startswith(b'{"type":"'):
+            kind = payload[9 : payload.find(b'"', 9)].decode()
+        message: dict[str, Any] = {}
+        if kind in ("", "error", "welcome"):
+            message = _loads(payload)
+            kind = str(message.get("type"))
         if kind == "error":
             self.errors[message["code"]] = self.errors.get(message["code"], 0) + 1
+        elif kind in ("say", "reply"):
+            at = payload.rfind(b'"seq":')
+            with contextlib.suppress(ValueError):
+                self.server_seq = int(payload[at + 6 : -1])
         future = self.waiting.pop(kind, None)
         if future is not None and not future.done():
             future.set_result(message)
@@ -275,9 +293,9 @@ def samples_fields(chunk: float, form: str) -> str:
     return f'"rate":100,"sensors":{sensors},"format":"{form}","data":"{data}"'
 
 
-async def run_robot(robot: Robot, period: float, chunk: float, stop: float,
-                    closed_loop: bool, form: str = "json") -> None:  # fmt: skip
-    """Connect, then turns every ``period`` s and samples every ``chunk`` s until ``stop``."""
+async def run_robot(robot: Robot, period: float, stop: float, mode: str) -> None:
+    """Connect, then play a turn every ``period`` s (``mode`` "open"), back to back
+    ("closed"), or none ("samples": the generator's sampler streams only) until ``stop``."""
     loop = asyncio.get_running_loop()
     await asyncio.wait_for(loop.create_connection(lambda: robot, robot.host, robot.port), 60)
     await asyncio.wait_for(robot.upgraded, 60)
@@ -286,19 +304,20 @@ async def run_robot(robot: Robot, period: float, chunk: float, stop: float,
         "hello", f'"token":"{robot.token}","create":{{"policy":"combined","seed":{robot.index}}}'
     )
     await asyncio.wait_for(welcome, 60)
-    samples = samples_fields(chunk, form)
-    sampler = None if closed_loop else asyncio.create_task(_sampler(robot, samples, chunk, stop))
+    robot.ready = True
     rng = random.Random(robot.index)
-    await asyncio.sleep(0 if closed_loop else rng.uniform(0, period))
+    await asyncio.sleep(rng.uniform(0, period) if mode == "open" else 0)
     try:
         while time.time() < stop:
+            if mode == "samples":
+                await asyncio.sleep(min(1.0, max(0.0, stop - time.time())))
+                continue
             started = time.time()
             await _turn(robot)
-            if not closed_loop:
+            if mode == "open":
                 await asyncio.sleep(max(0.0, started + period - time.time()))
     finally:
-        if sampler is not None:
-            sampler.cancel()
+        robot.ready = False
         with contextlib.suppress(Exception):
             robot.send("bye")
             robot.close()
@@ -317,32 +336,47 @@ async def _turn(robot: Robot) -> None:
     robot.send("text", '"utterance":"Yes, of course."')
     await asyncio.wait_for(reply, 30)
     robot.turns.append((started, asked + time.perf_counter() - t1))
-    robot.send("ack", f'"ack":{robot.seq}')
+    robot.send("ack", f'"ack":{robot.server_seq}')
 
 
-async def _sampler(robot: Robot, samples: str, chunk: float, stop: float) -> None:
-    next_at = time.monotonic()
-    with contextlib.suppress(ConnectionError):
-        while time.time() < stop:
-            robot.send("touch-samples", samples)
-            robot.sent_samples += round(100 * chunk) * len(SENSORS)
-            next_at += chunk
-            await asyncio.sleep(max(0.0, next_at - time.monotonic()))
+async def sample_all(robots: list[Robot], samples: str, chunk: float, stop: float,
+                     measured_from: float) -> None:  # fmt: skip
+    """Every welcomed robot sends one ``chunk``-second touch-samples message per ``chunk``
+    seconds, the robots spread over it: one task on a 10 ms tick for them all (not a timer
+    per robot, which cost the generator more CPU than the messages)."""
+    tick = 0.01
+    slots = max(1, round(chunk / tick))
+    groups = [robots[i::slots] for i in range(slots)]
+    per_message = round(100 * chunk) * len(SENSORS)
+    next_at, k = time.monotonic(), 0
+    while time.time() < stop:
+        counted = per_message if time.time() >= measured_from else 0
+        for robot in groups[k % slots]:
+            if robot.ready and not robot.lost:
+                with contextlib.suppress(ConnectionError):
+                    robot.send("touch-samples", samples)
+                    robot.sent_samples += counted
+        k += 1
+        next_at += tick
+        await asyncio.sleep(max(0.0, next_at - time.monotonic()))
 
 
 async def generate(job: dict[str, Any]) -> dict[str, Any]:
     """One generator process's robots (``job`` from the parent): turns and what it spent."""
     tokens: list[str] = job["tokens"]
-    begin, ramp, stop = job["begin"], job["ramp"], job["stop"]
+    begin, ramp, stop, mode = job["begin"], job["ramp"], job["stop"], job["mode"]
     robots = [Robot(job["first"] + i, t, "127.0.0.1", job["port"]) for i, t in enumerate(tokens)]
     tasks = []
     await asyncio.sleep(max(0.0, begin - time.time()))
+    if mode != "closed":
+        samples = samples_fields(job["chunk"], job["samples"])
+        sampler = asyncio.create_task(sample_all(robots, samples, job["chunk"], stop, begin + ramp))
     for i, robot in enumerate(robots):  # connect at a bounded rate during the ramp
-        tasks.append(asyncio.create_task(
-            run_robot(robot, job["period"], job["chunk"], stop, job["closed_loop"],
-                      job["samples"])))  # fmt: skip
+        tasks.append(asyncio.create_task(run_robot(robot, job["period"], stop, mode)))
         await asyncio.sleep(max(0.0, begin + ramp * 0.8 * (i + 1) / len(robots) - time.time()))
     results = await asyncio.gather(*tasks, return_exceptions=True)
+    if mode != "closed":
+        sampler.cancel()
     measured_from = begin + ramp
     errors: dict[str, int] = {}
     for r in robots:
@@ -384,20 +418,17 @@ async def _watch_server(pid: int, begin: float, ramp: float, stop: float) -> tup
     return (cpu1 - cpu0) / max(1e-9, time.time() - t0), rss
 
 
-def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bool,
-         pid: int, form: str) -> dict[str, Any]:  # fmt: skip
-    """Run the robots in ``--generators`` processes; latency, CPU and memory figures."""
-    idle_cpu, idle_rss = usage(pid)
-    begin = time.time() + 1.0
-    stop = begin + args.ramp + args.seconds
+def _start_generators(port: int, tokens: list[str], args: argparse.Namespace, mode: str,
+                      form: str, begin: float) -> list[subprocess.Popen[str]]:  # fmt: skip
+    """``--generators`` processes, each given its share of the robots as a JSON job."""
     count = max(1, min(args.generators, len(tokens)))
     share = -(-len(tokens) // count)
     children = []
     for g in range(count):
         job = {
             "tokens": tokens[g * share : (g + 1) * share], "first": g * share, "port": port,
-            "begin": begin, "ramp": args.ramp, "stop": stop, "period": args.period,
-            "chunk": args.chunk, "closed_loop": closed_loop, "samples": form,
+            "begin": begin, "ramp": args.ramp, "stop": begin + args.ramp + args.seconds,
+            "period": args.period, "chunk": args.chunk, "mode": mode, "samples": form,
         }  # fmt: skip
         child = subprocess.Popen(
             [sys.executable, __file__, "--generator"],
@@ -407,8 +438,10 @@ def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bo
         child.stdin.write(json.dumps(job))
         child.stdin.close()
         children.append(child)
-    cores, rss = asyncio.run(_watch_server(pid, begin, args.ramp, stop))
-    load_average = os.getloadavg()[0]
+    return children
+
+
+def _collect(children: list[subprocess.Popen[str]]) -> list[dict[str, Any]]:
     parts: list[dict[str, Any]] = []
     for child in children:
         assert child.stdout is not None
@@ -416,41 +449,53 @@ def load(port: int, tokens: list[str], args: argparse.Namespace, closed_loop: bo
         child.wait(120)
         parts.append(json.loads(out) if out.strip() else {"turns": [], "sent_samples": 0,
                      "errors": {}, "failures": ["generator died"], "cpu_s": 0.0})  # fmt: skip
+    return parts
+
+
+def load(port: int, tokens: list[str], args: argparse.Namespace, mode: str,
+         pid: int, form: str) -> dict[str, Any]:  # fmt: skip
+    """Run the robots in ``--generators`` processes; latency, CPU and memory figures."""
+    idle_cpu, idle_rss = usage(pid)
+    begin = time.time() + 1.0
+    children = _start_generators(port, tokens, args, mode, form, begin)
+    cores, rss = asyncio.run(_watch_server(pid, begin, args.ramp, begin + args.ramp + args.seconds))
+    load_average = os.getloadavg()[0]
+    parts = _collect(children)
     turns = sorted(t for p in parts for t in p["turns"])
     errors: dict[str, int] = {}
     for p in parts:
         for code, n in p["errors"].items():
             errors[code] = errors.get(code, 0) + n
     failed = [f for p in parts for f in p["failures"]]
-    sent = sum(p["sent_samples"] for p in parts)
-    generator_cpu = sum(p["cpu_s"] for p in parts)
+    sample_messages = sum(p["sent_samples"] for p in parts) / (round(100 * args.chunk) * 6)
+    window = args.seconds + args.ramp  # the generators' own CPU is counted over all of it
     robots = len(tokens)
     return {
-        "robots": robots,
-        "closed_loop": closed_loop,
-        "samples_format": None if closed_loop else form,
-        "generator_processes": count,
-        "seconds": round(args.seconds, 2),
-        "turns": len(turns),
-        "turns_per_s": round(len(turns) / args.seconds, 1),
-        "turn_p50_ms": _ms(turns, 0.5),
-        "turn_p99_ms": _ms(turns, 0.99),
+        "robots": robots, "mode": mode, "samples_format": None if mode == "closed" else form,
+        "generator_processes": len(children), "seconds": round(args.seconds, 2),
+        "offered_turns_per_s": round(robots / args.period, 1) if mode == "open" else None,
+        "turns": len(turns), "turns_per_s": round(len(turns) / args.seconds, 1),
+        "turn_p50_ms": _ms(turns, 0.5), "turn_p99_ms": _ms(turns, 0.99),
         "turn_max_ms": _ms(turns, 1.0),
-        "touch_samples_per_s": round(sent / (args.seconds + args.ramp)),
+        "touch_samples_per_s": round(sample_messages * round(100 * args.chunk) * 6 / args.seconds),
+        "touch_sample_messages_per_s": round(sample_messages / args.seconds),
         "server_cpu_cores": round(cores, 3),
         "server_cpu_per_robot_pct_of_core": round(100 * cores / robots, 4),
         "server_cpu_ms_per_turn_with_its_samples": (
             round(1000 * cores * args.seconds / len(turns), 3) if turns else None
         ),
-        "load_generator_cpu_cores": round(generator_cpu / (args.seconds + args.ramp + 1), 3),
+        "server_cpu_us_per_sample_message": (
+            round(1e6 * cores * args.seconds / sample_messages, 1)
+            if mode == "samples" and sample_messages
+            else None
+        ),
+        "load_generator_cpu_cores": round(sum(p["cpu_s"] for p in parts) / (window + 1), 3),
         "machine_load_average_1min": round(load_average, 2),
         "server_rss_mib": round(rss / 2**20, 1),
         "server_rss_per_robot_kib": round((rss - idle_rss) / robots / 1024, 1),
         "idle_server_cpu_s": round(idle_cpu, 2),
-        "errors": errors,
-        "robots_failed": len(failed),
-        "failures": failed[:3],
-    }
+        "errors": errors, "robots_failed": len(failed), "failures": failed[:3],
+    }  # fmt: skip
 
 
 def _ms(values: list[float], q: float) -> float | None:
@@ -476,11 +521,11 @@ def in_process_turn(repeat: int = 3000) -> float:
 
 
 def phase(store: str, workers: int, robots: int, args: argparse.Namespace,
-          closed_loop: bool = False, form: str = "json") -> dict[str, Any]:  # fmt: skip
+          mode: str = "open", form: str = "json") -> dict[str, Any]:  # fmt: skip
     """One load run against a fresh server (and a fresh store)."""
     tokens = add_robots(store, robots)
-    with serve(store, workers) as (port, process):
-        result = load(port, tokens, args, closed_loop, process.pid, form)
+    with serve(store, workers, args.serve_args) as (port, process):
+        result = load(port, tokens, args, mode, process.pid, form)
     return {"store": store.split(":", 1)[0], "workers": workers, **result}
 
 
@@ -490,73 +535,116 @@ def _with_ratio(run: dict[str, Any], inproc: float) -> dict[str, Any]:
     return run
 
 
-def main() -> None:
+PHASES = ("json", "packed", "samples", "closed", "workers2", "redis")
+"""``--phases``: SQLite 1 process with JSON rows; with packed samples (each ``--samples``
+form after the first); samples only (server CPU per message); the closed loop; SQLite with
+2 server processes; Redis with 1 and 2 processes (load and closed loop)."""
+
+
+def _sqlite_phases(report: dict[str, Any], args: argparse.Namespace, folder: Path,
+                   inproc: float) -> None:  # fmt: skip
+    forms, robots = args.samples.split(","), args.robots
+
+    def sqlite(name: str) -> str:
+        return f"sqlite:///{folder / name}.sqlite3"
+
+    if "json" in args.phases:
+        report["sqlite_1_process"] = _with_ratio(
+            phase(sqlite("json"), 1, robots, args, form=forms[0]), inproc
+        )
+    for form in forms[1:] if "packed" in args.phases else ():
+        report[f"sqlite_1_process_{form}"] = _with_ratio(
+            phase(sqlite(form), 1, robots, args, form=form), inproc
+        )
+    if "samples" in args.phases:
+        report["sqlite_1_process_samples_only"] = phase(
+            sqlite("samples"), 1, robots, args, mode="samples", form=forms[0]
+        )
+    if "closed" in args.phases:
+        report["sqlite_1_process_closed_loop"] = _with_ratio(
+            phase(sqlite("closed"), 1, args.closed_robots, args, mode="closed"), inproc
+        )
+    if "workers2" in args.phases:
+        report["sqlite_2_processes"] = _with_ratio(
+            phase(sqlite("workers2"), 2, robots, args, form=forms[0]), inproc
+        )
+
+
+def _redis_phases(report: dict[str, Any], args: argparse.Namespace, folder: Path,
+                  inproc: float) -> None:  # fmt: skip
+    if not shutil.which("redis-server"):
+        report["redis"] = "skipped: redis-server is not installed"
+        return
+    form = args.samples.split(",")[0]
+    for workers in (1, 2):
+        with redis(folder) as url:
+            report[f"redis_{workers}_process_load"] = _with_ratio(
+                phase(url, workers, args.robots, args, form=form), inproc
+            )
+        with redis(folder) as url:
+            report[f"redis_{workers}_process_closed_loop"] = phase(
+                url, workers, args.closed_robots, args, mode="closed"
+            )
+    for kind in ("closed_loop", "load"):
+        one = report[f"redis_1_process_{kind}"]["turns_per_s"]
+        two = report[f"redis_2_process_{kind}"]["turns_per_s"]
+        name = "throughput_scaling" if kind == "closed_loop" else "load_turns_per_s"
+        report[f"redis_{name}_2_over_1"] = round(two / one, 2) if one else None
+
+
+def _arguments() -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--robots", type=int, default=1000)
-    parser.add_argument("--seconds", type=float, default=30.0, help="measured seconds per run")
-    parser.add_argument("--ramp", type=float, default=10.0, help="seconds to connect the robots")
-    parser.add_argument("--period", type=float, default=2.0, help="seconds between turns")
-    parser.add_argument("--chunk", type=float, default=0.25, help="seconds of samples a message")
-    parser.add_argument("--closed-robots", type=int, default=50, help="robots of the closed loop")
-    parser.add_argument(
-        "--generators",
-        type=int,
-        default=2,
-        help="load generator processes (each runs its share of the robots)",
-    )
-    parser.add_argument(
+    add = parser.add_argument
+    add("--robots", type=int, default=1000)
+    add("--seconds", type=float, default=30.0, help="measured seconds per run")
+    add("--ramp", type=float, default=10.0, help="seconds to connect the robots")
+    add("--period", type=float, default=2.0, help="seconds between turns")
+    add("--chunk", type=float, default=0.25, help="seconds of samples a message")
+    add("--closed-robots", type=int, default=50, help="robots of the closed loop")
+    add("--generators", type=int, default=2, help="load generator processes")
+    add(
         "--samples",
         default="json,f32le",
-        help="touch-samples forms, comma-separated: json (rows) and/or f32le, f64le, i16le, "
-        "u16le (packed); the first is used on Redis too",
+        help="touch-samples forms, comma-separated: json "
+        "(rows) and/or f32le, f64le, i16le, u16le (packed); the first is used elsewhere",
     )
-    parser.add_argument("--skip-redis", action="store_true")
-    parser.add_argument("--out", type=Path, help="also write the JSON here")
+    add("--phases", default=",".join(PHASES), help=f"runs, comma-separated: {', '.join(PHASES)}")
+    add(
+        "--serve-args",
+        default="",
+        help="extra `empathy-rules serve` arguments, e.g. '--websocket uvicorn'",
+    )
+    add("--skip-redis", action="store_true", help="leave out the redis phase")
+    add("--out", type=Path, help="also write the JSON here")
     args = parser.parse_args()
     if not (1 <= args.robots <= 5000 and 1 <= args.seconds <= 600 and args.chunk >= 0.01
             and 1 <= args.generators <= 16):  # fmt: skip
         parser.error("robots 1..5000, seconds 1..600, chunk >= 0.01, generators 1..16")
     if not set(args.samples.split(",")) <= {"json", "f32le", "f64le", "i16le", "u16le"}:
         parser.error("--samples takes json, f32le, f64le, i16le, u16le")
+    args.phases = set(args.phases.split(",")) - ({"redis"} if args.skip_redis else set())
+    if not args.phases <= set(PHASES):
+        parser.error(f"--phases takes {', '.join(PHASES)}")
+    return args  # fmt: skip
+
+
+def main() -> None:
+    args = _arguments()
     inproc = in_process_turn()
     report: dict[str, Any] = {
+        "command": " ".join([Path(sys.argv[0]).name, *sys.argv[1:]]),
         "machine_cpus": os.cpu_count(),
         "machine_load_average_1min_at_start": round(os.getloadavg()[0], 2),
         "chunk_s": args.chunk,
         "period_s": args.period,
+        "serve_args": args.serve_args,
         "in_process_turn_ms": round(1000 * inproc, 4),
         "target_p99_ms": 50.0,
     }
-    forms = args.samples.split(",")
     with tempfile.TemporaryDirectory() as folder:
-
-        def sqlite(name: str) -> str:
-            return f"sqlite:///{Path(folder) / name}.sqlite3"
-
-        for form in forms:
-            key = "sqlite_1_process" + ("" if form == forms[0] else f"_{form}")
-            report[key] = _with_ratio(phase(sqlite(key), 1, args.robots, args, form=form), inproc)
-        report["sqlite_1_process_closed_loop"] = _with_ratio(
-            phase(sqlite("closed"), 1, args.closed_robots, args, closed_loop=True), inproc
-        )
-        if not args.skip_redis and shutil.which("redis-server"):
-            for workers in (1, 2):
-                with redis(Path(folder)) as url:
-                    report[f"redis_{workers}_process_load"] = phase(
-                        url, workers, args.robots, args, form=forms[0]
-                    )
-                with redis(Path(folder)) as url:
-                    report[f"redis_{workers}_process_closed_loop"] = phase(
-                        url, workers, args.closed_robots, args, closed_loop=True
-                    )
-            one = report["redis_1_process_closed_loop"]["turns_per_s"]
-            two = report["redis_2_process_closed_loop"]["turns_per_s"]
-            report["redis_throughput_scaling_2_over_1"] = round(two / one, 2) if one else None
-            one = report["redis_1_process_load"]["turns_per_s"]
-            two = report["redis_2_process_load"]["turns_per_s"]
-            report["redis_load_turns_per_s_2_over_1"] = round(two / one, 2) if one else None
-        elif not args.skip_redis:
-            report["redis"] = "skipped: redis-server is not installed"
+        _sqlite_phases(report, args, Path(folder), inproc)
+        if "redis" in args.phases:
+            _redis_phases(report, args, Path(folder), inproc)
     report["machine_load_average_1min_at_end"] = round(os.getloadavg()[0], 2)
     text = json.dumps(report, indent=2)
     print(text)
