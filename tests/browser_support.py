@@ -152,8 +152,13 @@ class LiveServer:
         self.port = free_port()
         self.base = f"http://127.0.0.1:{self.port}"
         app = create_app(er.load_default(), open_store(url))
-        config = uvicorn.Config(
-            app, host="127.0.0.1", port=self.port, log_level="warning", ws_max_size=2**21
+        config = uvicorn.Config(  # on the WebSocket protocol `serve` runs
+            app,
+            host="127.0.0.1",
+            port=self.port,
+            log_level="warning",
+            ws_max_size=2**21,
+            ws="empathy_rules.server:LiveWebSocketProtocol",
         )
         self.server = uvicorn.Server(config)
         self.thread = threading.Thread(target=self.server.run, daemon=True)

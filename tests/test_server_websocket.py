@@ -166,6 +166,8 @@ def test_messages_of_every_size_and_shape_come_back_whole(port: int) -> None:
             assert ws.recv(timeout=10) == text
         ws.send(b"\x00\xff" * 100)
         assert ws.recv(timeout=10) == b"\x00\xff" * 100
+        ws.send([b"\x01", b"\x02" * 70_000])  # fragmented binary
+        assert ws.recv(timeout=10) == b"\x01" + b"\x02" * 70_000
         ws.send(["frag", "mented ", "message"])  # a fragmented message
         assert ws.recv(timeout=10) == "fragmented message"
         ws.ping(b"hi").wait(10)
@@ -188,6 +190,14 @@ def test_compression_offered_by_the_client_is_declined(port: int) -> None:
         assert ws.recv(timeout=10) == "plain"
 
 
+def test_a_message_over_the_size_limit_closes_the_clients_socket_with_1009(port: int) -> None:
+    with connect(f"ws://127.0.0.1:{port}/x", compression=None, max_size=None) as ws:
+        ws.send("x" * (300 * 1024))
+        with pytest.raises(ConnectionClosed) as closed:
+            ws.recv(timeout=10)
+        assert closed.value.rcvd is not None and closed.value.rcvd.code == 1009
+
+
 def test_the_closing_handshake_both_ways(port: int) -> None:
     with connect(f"ws://127.0.0.1:{port}/x") as ws:
         ws.send("close:4001")
@@ -204,6 +214,8 @@ def test_a_refused_connection_is_403_and_a_broken_handshake_400(port: int) -> No
         (request("/refuse"), b"403"),
         (request(key=b"short"), b"400"),
         (request(version=b"8"), b"426"),
+        (request().replace(b"Sec-WebSocket-Key", b"X-Other"), b"400"),  # no key at all
+        (request().replace(b"Sec-WebSocket-Version: 13\r\n", b""), b"426"),  # no version
     ):
         sock, answer = handshake(port, head)
         sock.close()
@@ -218,6 +230,11 @@ def test_a_refused_connection_is_403_and_a_broken_handshake_400(port: int) -> No
         ([masked(0x0, b"lost")], 1002),  # a continuation without a message
         ([masked(0x1, b"a", fin=False), masked(0x1, b"b")], 1002),  # a message inside one
         ([masked(0x9, b"x", fin=False)], 1002),  # a fragmented control frame
+        ([masked(0x9, b"x" * 126)], 1002),  # a control frame over 125 bytes
+        ([masked(0x8, (1005).to_bytes(2, "big"))], 1002),  # a code a peer may not send
+        ([masked(0x8, (2999).to_bytes(2, "big"))], 1002),  # an unassigned code
+        ([masked(0x8, b"\x03\xe8\xff")], 1007),  # a reason that is not UTF-8
+        ([masked(0x8, b"\x03")], 1002),  # a one-byte closing frame
         ([masked(0x3, b"")], 1002),  # a reserved opcode
         ([bytes([0x81 | 0x40, 0x80]) + b"\0\0\0\0"], 1002),  # a reserved bit
         (  # a fragmented message over the size limit

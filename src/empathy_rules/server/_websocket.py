@@ -76,6 +76,10 @@ def frame(opcode: int, payload: bytes) -> bytes:
     return bytes((0x80 | opcode, 127)) + size.to_bytes(8, "big") + payload
 
 
+_CLOSE_CODES = frozenset({1000, 1001, 1002, 1003, 1007, 1008, 1009, 1010, 1011, 1012, 1013, 1014})
+"""Closing codes RFC 6455 §7.4 lets a peer send (and 3000-4999)."""
+
+
 class ClientDisconnected(OSError):
     """A send on a socket whose peer has gone (Starlette reads an ``OSError`` as a
     disconnect, as it does uvicorn's own)."""
@@ -294,7 +298,12 @@ class LiveWebSocketProtocol(asyncio.Protocol):
         if len(payload) == 1:
             raise _Failed(1002, "a closing frame of one byte")
         code = int.from_bytes(payload[:2], "big") if payload else 1005
-        reason = payload[2:].decode("utf-8", "replace")
+        if payload and not (code in _CLOSE_CODES or 3000 <= code <= 4999):
+            raise _Failed(1002, f"closing code {code} is not one a peer may send")
+        try:
+            reason = payload[2:].decode()
+        except UnicodeDecodeError:
+            raise _Failed(1007, "a closing reason that is not UTF-8") from None
         assert self.transport is not None
         if not self.close_sent:
             self.queue.put_nowait({"type": "websocket.disconnect", "code": code, "reason": reason})
