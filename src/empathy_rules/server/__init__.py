@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING
 from empathy_rules._lazy import lazy_exports
 
 if TYPE_CHECKING:
-    from empathy_rules.server._app import CONFIG_ENV, app_from_env, create_app
+    from empathy_rules.server._app import CONFIG_ENV, app_from_env, create_app, tune_gc
     from empathy_rules.server._auth import Principal, new_token, token_hash
     from empathy_rules.server._config import ServerConfig
     from empathy_rules.server._errors import CATALOGUE, Conflict, WireError
@@ -20,12 +20,14 @@ if TYPE_CHECKING:
     from empathy_rules.server._script import ScriptStep, SessionScript
     from empathy_rules.server._sessions import SessionService
     from empathy_rules.server._store import Store, default_store_url, open_store
+    from empathy_rules.server._websocket import LiveWebSocketProtocol
 
 __all__ = [
     "CATALOGUE",
     "CONFIG_ENV",
     "KINDS",
     "Conflict",
+    "LiveWebSocketProtocol",
     "Principal",
     "ScriptStep",
     "ServerConfig",
@@ -39,12 +41,15 @@ __all__ = [
     "new_token",
     "open_store",
     "token_hash",
+    "tune_gc",
 ]
 
 _WHERE: dict[str, str | tuple[str, str]] = {
     "create_app": "_app",
     "CONFIG_ENV": "_app",
     "app_from_env": "_app",
+    "tune_gc": "_app",
+    "LiveWebSocketProtocol": "_websocket",
     "Principal": "_auth",
     "new_token": "_auth",
     "token_hash": "_auth",
