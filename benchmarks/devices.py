@@ -14,7 +14,9 @@ with the median of the per-round ratios beside the best-of ratio. Targets:
 * touch: precision and recall ≥ 0.9 under drift (0.03/s) and ±0.3 steps; live ``feed`` with
   100 ms chunks ≥ 1 M samples/s (≥ 5 M/s and ≤ 15x one numpy threshold pass);
 * tempo: none on steady tones and speech; clicks, drums (also a snare 10x the kick, and swung
-  hi-hats), metronomes at 60-150 BPM within 4 %.
+  hi-hats), metronomes at 60-150 BPM within 4 %; the drum-pattern sweep (kits, hi-hats
+  straight, swung, sixteenths and open, hat and snare levels, noise) counted by class, on its
+  tuning half and its held-out half, and a grid of the plain kit.
 
 The script uses only the public API of ``empathy_rules.devices`` so that it also runs against
 an older checkout (``PYTHONPATH=old/src``) for before → after figures.
@@ -362,6 +364,77 @@ def bench_tempo(profile: DeviceProfile, speech: Any) -> dict[str, Any]:
     return rows
 
 
+def _sweep_verdict(mic: Any, x: NDArray[np.float64], bpm: float, rate: int) -> str:
+    """'right', or how the tempo of windows ending at 6.2 … 8.6 s is wrong: none / half /
+    double / other (every window must be within 4 %)."""
+    from empathy_rules import devices
+
+    strength = getattr(devices, "onset_strength", None)  # an older checkout has only the flux
+    env = strength(x, rate, mic) if strength else devices.onset_envelope(x, rate, mic)
+    hop = max(1, round(mic.hop * rate)) / rate
+    size = round(mic.rhythm_window / hop)
+    ends = [round(e / hop) for e in np.arange(6.2, 9.0, 0.4)]
+    got = [devices.tempo(env[..., e - size : e], 1.0 / hop, mic)[0] for e in ends]
+    if all(b is not None and abs(b / bpm - 1) <= 0.04 for b in got):
+        return "right"
+    found = [b for b in got if b is not None]
+    if len(found) < len(got):
+        return "none"
+    worst = max(found, key=lambda b: abs(math.log(b / bpm)))
+    return {0.5: "half", 2.0: "double"}.get(round(worst / bpm * 2) / 2, "other")
+
+
+def _tally(rows: list[tuple[dict[str, str], str]]) -> dict[str, Any]:
+    """Wrong / all per value of every key, and the wrong ones by kind of error."""
+    out: dict[str, Any] = {"wrong": 0, "cases": len(rows), "errors": {}}
+    for keys, verdict in rows:
+        out["wrong"] += verdict != "right"
+        if verdict != "right":
+            out["errors"][verdict] = out["errors"].get(verdict, 0) + 1
+        for key, value in keys.items():
+            cell = out.setdefault(f"by_{key}", {}).setdefault(value, [0, 0])
+            cell[0] += verdict != "right"
+            cell[1] += 1
+    for key in [k for k in out if k.startswith("by_")]:
+        out[key] = {v: f"{w}/{n}" for v, (w, n) in out[key].items()}
+    return out
+
+
+def bench_tempo_sweep(profile: DeviceProfile) -> dict[str, Any]:
+    """The drum-pattern sweep (``testing.drum_patterns``: tuned on "tune", reported on "held")
+    and a grid of the plain kit's straight and swung hi-hats, counted by class."""
+    from empathy_rules import testing
+
+    mic = profile.microphone
+    assert mic is not None
+    rate = 22_050
+    out: dict[str, Any] = {}
+    patterns: Callable[[str], Any] | None = getattr(testing, "drum_patterns", None)
+    for part in ("tune", "held") if patterns is not None else ():
+        rows = []
+        for p in patterns(part):  # type: ignore[misc]
+            o = p.options
+            keys = {"class": p.kind, "kit": o["kit"], "noise_db": str(o["noise_db"])}
+            keys |= {"hats": f"{o['hats']:g}", "snare": f"{o['snare']:g}"}
+            rows.append((keys, _sweep_verdict(mic, p.signal(rate), p.bpm, rate)))
+        out[part] = _tally(rows)
+    grid = []
+    for bpm in range(60, 151, 10):
+        for snare in (0.1, 0.3, 1.0, 3.0, 10.0):
+            for swing, hats in [(None, 1.0)] + [
+                (w, h) for w in (0.0, 0.1, 0.2, 1 / 3) for h in (1, 4)
+            ]:
+                kind = "no hats" if swing is None else "straight" if swing == 0 else "swung"
+                keys = {"class": f"{kind} hats x{hats:g}" if swing is not None else kind}
+                keys["bpm"] = "60-70" if bpm <= 70 else "80-120" if bpm <= 120 else "130-150"
+                x = drum_kit(
+                    float(bpm), snare, swing, rate=rate, **({"hats": hats} if hats != 1 else {})
+                )
+                grid.append((keys, _sweep_verdict(mic, x, float(bpm), rate)))
+    out["plain_kit_grid"] = _tally(grid)
+    return out
+
+
 # -- video -------------------------------------------------------------------------------------
 _FACE = (224.5, 113.5)
 
@@ -530,6 +603,7 @@ def main() -> None:
     }
     report["pitch"] = bench_pitch(profile)
     report["tempo"] = bench_tempo(profile, _speech())
+    report["tempo_sweep"] = bench_tempo_sweep(profile)
     report["video"] = bench_video(profile)
     report["touch"] = bench_touch(profile)
     print(json.dumps(report, indent=2))

@@ -20,8 +20,9 @@ def test_public_names_are_pinned() -> None:
             "YinSettings",
             "as_audio", "as_frame",
             "audio_feature_steps", "classify_gestures", "default_profile", "detect_touches",
-            "drive", "feature_steps", "onset_envelope", "pitch_summary", "pitch_track",
-            "read_wav", "recorded_feature_steps", "tempo", "touches_between", "write_wav", "yin",
+            "drive", "feature_steps", "onset_envelope", "onset_strength", "pitch_summary",
+            "pitch_track", "read_wav", "recorded_feature_steps", "tempo", "touches_between",
+            "write_wav", "yin",
         ]
     )  # fmt: skip
     for name in devices.__all__:

@@ -204,7 +204,7 @@ def _stream(x: NDArray[np.float64], sizes: list[int], sr: int) -> tuple[list[Any
         nonlocal held
         analyse()
         # internal state, read to show memory stays bounded on a long stream
-        held = max(held, stream._times.size, stream._envelope.size)
+        held = max(held, stream._times.size, stream._envelope.shape[-1])
 
     stream._analyse = watched  # type: ignore[method-assign]
     at, i = 0, 0

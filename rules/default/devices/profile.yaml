@@ -77,6 +77,13 @@ profiles:
         min_confidence: 0.35     # below this, no BPM (speech has no tempo)
         peak_ratio: 10.0         # onsets must reach this many times the envelope's median (tones: no tempo)
         double_ratio: 0.25       # half the beat lag this periodic: the faster level is the beat
+        spread_ratio: 10.0       # in noise: onsets this many times the floor's spread above its median …
+        min_rise: 20.0           # … and at least this much flux above it (tones' ripple stays below)
+        accent_hz: 250.0         # the accent band (kick and snare bodies) lies below this
+        accent_floor: 0.05       # accent rises are compressed as log(1 + rise / (floor × 99th percentile))
+        accent_share: 0.05       # the accent band counts when its rises reach this share of the whole spectrum's
+        accent_ratio: 0.5        # an off-beat with this share of the on-beat's accent is a beat of its own
+        tatum_ratio: 1.5         # … or with flux this many times the weaker on-beat's (a snare, not a hi-hat)
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

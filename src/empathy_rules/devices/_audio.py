@@ -33,6 +33,7 @@ __all__ = [
     "as_audio",
     "audio_feature_steps",
     "onset_envelope",
+    "onset_strength",
     "pitch_summary",
     "pitch_track",
     "tempo",
@@ -48,6 +49,9 @@ _CHECK_BLOCK = 1 << 16
 
 _BATCH = 512
 """Rhythm frames whose spectra are computed at a time (bounded memory, as in YIN)."""
+
+_ONSET_SHARE = 0.1
+"""An off-beat holds an onset when its flux reaches this share of the window's highest."""
 
 
 def as_audio(samples: ArrayLike, what: str = "audio samples") -> NDArray[np.float64]:
@@ -144,9 +148,8 @@ def _pitch_stream(config: AudioConfig, sample_rate: float, t0: float) -> PitchSt
 
 
 def _flux(frames: NDArray[np.float64], window: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Log-magnitude spectra of frames (one row each)."""
-    spectrum = np.abs(np.fft.rfft(frames * window, axis=1))
-    return np.log1p(100.0 * spectrum)
+    """Magnitude spectra of frames (one row each)."""
+    return np.abs(np.fft.rfft(frames * window, axis=1))
 
 
 def _rises(
@@ -154,34 +157,144 @@ def _rises(
     window: NDArray[np.float64],
     hop: int,
     previous: NDArray[np.float64] | None,
+    accent_bins: int = 0,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
-    """Spectral-flux rise of every complete frame of ``samples`` (frame k at sample k·hop).
+    """Onset strength of every complete frame of ``samples`` (frame k at sample k·hop).
 
-    ``previous`` is the log spectrum of the frame before the first (None: the first frame
-    rises by 0). Returns the rises and the log spectrum of the last frame. Frames are copied
-    and transformed ``_BATCH`` at a time, so memory does not grow with the signal.
+    Row 0 is the spectral-flux rise (the half-wave rectified rise of log-magnitude spectra);
+    row 1 the rise of the amplitude of the lowest ``accent_bins`` bins (the kick's and the
+    snare's body, where hi-hats have little energy), row 2 that of the whole spectrum.
+    ``previous`` is the last frame's log spectrum and amplitudes (None: the first frame
+    rises by 0); it is returned for the next call. Frames are copied and transformed
+    ``_BATCH`` at a time, so memory does not grow with the signal.
     """
     size = window.size
     count = 0 if samples.size < size else (samples.size - size) // hop + 1
     view = np.lib.stride_tricks.sliding_window_view(samples, size)[::hop][:count]
     rises: list[NDArray[np.float64]] = []
     for at in range(0, count, _BATCH):
-        logmag = _flux(np.ascontiguousarray(view[at : at + _BATCH]), window)
-        before = logmag[:1] if previous is None else previous[None, :]
-        rises.append(np.maximum(np.diff(logmag, axis=0, prepend=before), 0.0).sum(axis=1))
-        previous = logmag[-1].copy()  # a copy: the batch's spectra are not kept alive
-    return (np.concatenate(rises) if rises else np.zeros(0)), previous
+        spectrum = _flux(np.ascontiguousarray(view[at : at + _BATCH]), window)
+        state = np.empty((spectrum.shape[0], spectrum.shape[1] + 2))
+        np.log1p(100.0 * spectrum, out=state[:, :-2])
+        power = spectrum * spectrum
+        state[:, -2] = np.sqrt(power[:, :accent_bins].sum(axis=1))
+        state[:, -1] = np.sqrt(power.sum(axis=1))
+        before = state[:1] if previous is None else previous[None, :]
+        up = np.maximum(np.diff(state, axis=0, prepend=before), 0.0)
+        rises.append(np.stack([up[:, :-2].sum(axis=1), up[:, -2], up[:, -1]]))
+        previous = state[-1].copy()  # a copy: the batch's spectra are not kept alive
+    return (np.concatenate(rises, axis=1) if rises else np.zeros((3, 0))), previous
+
+
+def _accent_bins(config: AudioConfig, size: int, sample_rate: float) -> int:
+    """Spectral bins (of a ``size``-sample frame) at or below ``rhythm_accent_hz``."""
+    return max(1, min(size // 2 + 1, math.floor(config.rhythm_accent_hz * size / sample_rate) + 1))
+
+
+def onset_strength(
+    samples: ArrayLike, sample_rate: float, config: AudioConfig
+) -> NDArray[np.float64]:
+    """Onset strength per hop in three rows: the spectral flux (:func:`onset_envelope`),
+    the accent band's rise (of the amplitude below ``rhythm_accent_hz``) and the whole
+    spectrum's amplitude rise; :func:`tempo` reads them all."""
+    rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
+    x = as_audio(samples)
+    hop = max(1, round(config.hop * rate))
+    size = max(16, round(config.rhythm_frame * rate))
+    return _rises(x, np.hanning(size), hop, None, _accent_bins(config, size, rate))[0]
 
 
 def onset_envelope(
     samples: ArrayLike, sample_rate: float, config: AudioConfig
 ) -> NDArray[np.float64]:
     """Spectral flux per hop: the half-wave rectified rise of log-magnitude spectra."""
-    rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
-    x = as_audio(samples)
-    hop = max(1, round(config.hop * rate))
-    size = max(16, round(config.rhythm_frame * rate))
-    return _rises(x, np.hanning(size), hop, None)[0]
+    return np.asarray(onset_strength(samples, sample_rate, config)[0], dtype=np.float64)
+
+
+def _periodicity(e: NDArray[np.float64], reach: int) -> NDArray[np.float64]:
+    """Normalised autocorrelation of ``e`` (mean removed) at lags 0 … ``reach + 1``."""
+    e = e - e.mean()
+    power = float(np.dot(e, e))
+    n = e.size
+    nfft = 1 << (2 * n - 1).bit_length()
+    spec = np.fft.rfft(e, nfft)
+    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: reach + 2]
+    return np.asarray(ac / max(power, 1e-300) * n / (n - np.arange(ac.size)))
+
+
+def _strongest(
+    ac: NDArray[np.float64], prior: NDArray[np.float64], lag_min: int, reach: int
+) -> int:
+    """The lag of the highest harmonic support (the mean at the lag and at twice it: a
+    swung off-beat's or a triplet's lag does not repeat at twice itself) times the prior."""
+    support = ac.copy()
+    half = (ac.size + 1) // 2
+    support[:half] = 0.5 * (ac[:half] + ac[: 2 * half : 2])
+    return lag_min + int(np.argmax((support * prior)[lag_min : reach + 1]))
+
+
+def _peaks(e: NDArray[np.float64], at: NDArray[Any], reach: int = 2) -> NDArray[np.float64]:
+    """The highest value of ``e`` within ``reach`` frames of each (fractional) position."""
+    idx = np.rint(at).astype(np.int64)[:, None] + np.arange(-reach, reach + 1)[None, :]
+    return np.asarray(e[np.clip(idx, 0, e.size - 1)].max(axis=1))
+
+
+def _off_accented(
+    flux: NDArray[np.float64],
+    accent: NDArray[np.float64],
+    raw: NDArray[np.float64],
+    lag: float,
+    config: AudioConfig,
+) -> bool:
+    """Whether the half-way point of the period ``lag`` holds an accent, not a tatum.
+
+    The period's phase is where the accent band's onsets fold strongest. The off-beat (half
+    a period on) is an accent when the accent band has an onset there (``rhythm_accent_ratio``
+    of the on-beat's), or when its spectral flux stands out ``rhythm_tatum_ratio`` times above
+    the weaker of the alternate on-beats' (a snare over hi-hats; hi-hats alone at equal
+    strength on and off the beat are the tatum).
+    """
+    count = int((accent.size - 3) // lag)
+    if count < 4:
+        return False
+    k = np.arange(count)
+    starts = np.arange(max(1, math.floor(lag)))
+    fold = [float(_peaks(accent, a + k * lag, 1).sum()) for a in starts]
+    a0 = float(starts[int(np.argmax(fold))])
+    on_a, off_a = _peaks(raw, a0 + k * lag), _peaks(raw, a0 + (k + 0.5) * lag)
+    if np.median(off_a) >= config.rhythm_accent_ratio * np.median(on_a):
+        return True
+    on_f, off_f = _peaks(flux, a0 + k * lag), _peaks(flux, a0 + (k + 0.5) * lag)
+    weaker = min(float(np.median(on_f[::2])), float(np.median(on_f[1::2])))
+    off = float(np.median(off_f))
+    return off >= config.rhythm_tatum_ratio * weaker and off >= _ONSET_SHARE * float(flux.max())
+
+
+def _accent_beat(
+    envelope: NDArray[np.float64],
+    prior: NDArray[np.float64],
+    lags: tuple[int, int, int],
+    config: AudioConfig,
+) -> tuple[int, NDArray[np.float64]] | None:
+    """The beat lag the accent band's own pulse gives, with its periodicity, or None when
+    that band has no pulse (no low-band onsets: clicks, metronomes, hi-hats alone)."""
+    lag_min, lag_max, reach = lags
+    flux, accent = envelope[0], envelope[1]
+    peak = float(np.percentile(accent, 99.0))
+    if peak <= config.rhythm_accent_share * float(np.percentile(envelope[2], 99.0)):
+        return None  # the band's rises are leakage of higher sounds (a metronome's clicks)
+    compressed = np.log1p(accent / (config.rhythm_accent_floor * peak))
+    ac = _periodicity(compressed, reach)
+    best = _strongest(ac, prior, lag_min, reach)
+    levels = [k * best for k in (1, 2, 4) if k * best <= reach]
+    if max(ac[levels]) < config.rhythm_min_confidence:
+        return None
+    while best // 2 >= max(lag_min, 2) and (
+        best > lag_max or _off_accented(flux, compressed, accent, best + _vertex(ac, best), config)
+    ):
+        around = np.arange(max(lag_min, best // 2 - 1), best // 2 + 2)
+        best = int(around[int(np.argmax(ac[around]))])
+    return best, ac
 
 
 def tempo(
@@ -189,56 +302,57 @@ def tempo(
 ) -> tuple[float | None, float]:
     """(BPM or None, confidence in [0, 1]) from an onset envelope by autocorrelation.
 
-    A pulse needs onsets: the envelope's 99th percentile must be ``rhythm_peak_ratio``
-    times its median or more (a steady or gliding tone's flux only ripples, however
-    periodically, and has no tempo: confidence 0). Periodicity is the normalised
-    autocorrelation of the log-compressed envelope; a lag scores its harmonic support (the
-    mean at the lag and at twice it) times a log-normal prior around ``bpm_prior``; when
-    half the winner is itself periodic (at least ``rhythm_double_ratio`` of the winner's),
-    the faster level is the beat (alternating accents, as kick and snare, are not half the
-    tempo). The confidence is the highest periodicity at the beat, twice or four times it;
-    BPM is None below ``rhythm_min_confidence`` (speech has no tempo).
+    ``envelope`` is the spectral flux alone, or the rows of :func:`onset_strength`. A
+    pulse needs onsets: the flux's 99th percentile must be ``rhythm_peak_ratio`` times its
+    median or more (a steady or gliding tone's flux only ripples, however periodically, and
+    has no tempo: confidence 0). Periodicity is the normalised autocorrelation of the
+    log-compressed flux; a lag scores its harmonic support times a log-normal prior around
+    ``bpm_prior``; when half the winner is itself periodic (at least ``rhythm_double_ratio``
+    of the winner's), the faster level is the beat (alternating accents, as kick and snare,
+    are not half the tempo). When the accent band has a pulse of its own, the same search
+    on it chooses the beat level instead: hi-hats, however loud, mark the tatum, the kick
+    and snare the beat. The confidence is the flux's highest periodicity at the beat, twice
+    or four times it; BPM is None below ``rhythm_min_confidence`` (speech has no tempo).
     """
+    flux = envelope if envelope.ndim == 1 else envelope[0]
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
     lag_max = math.ceil(60.0 * frame_rate / config.bpm_min)
-    e = envelope - envelope.mean() if envelope.size else envelope
-    if e.size < 2 * lag_max + 2:
+    if flux.size < 2 * lag_max + 2:
         return None, 0.0
-    floor, peak = np.percentile(envelope, [50.0, 99.0])
-    if peak < config.rhythm_peak_ratio * floor:
+    low, floor, peak = np.percentile(flux, [10.0, 50.0, 99.0])
+    rise = peak - floor  # in noise: onsets far above the floor's spread, and large
+    noisy = rise >= config.rhythm_spread_ratio * (floor - low) and rise >= config.rhythm_min_rise
+    if peak < config.rhythm_peak_ratio * floor and not noisy:
         return None, 0.0
-    if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(envelope).max()) ** 2):
+    e = flux - flux.mean()
+    if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(flux).max()) ** 2):
         return None, 0.0
-    # periodicity of the compressed envelope: a loud snare does not drown the kick
-    e = np.log1p(envelope / max(float(floor), 1e-9 * float(envelope.max())))
-    e -= e.mean()
-    power = float(np.dot(e, e))
-    n = e.size
-    reach = max(lag_max, min(2 * lag_max, (n - 2) // 2))  # a slower level may be strongest
-    nfft = 1 << (2 * n - 1).bit_length()
-    spec = np.fft.rfft(e, nfft)
-    ac = np.fft.irfft(spec * np.conj(spec), nfft)[: reach + 2]
-    ac = ac / power * n / (n - np.arange(ac.size))
-    every = np.arange(ac.size)
-    bpm_of = 60.0 * frame_rate / np.maximum(every, 1)
+    reach = max(lag_max, min(2 * lag_max, (flux.size - 2) // 2))  # a slower level may win
+    # periodicity of the compressed flux: a loud snare does not drown the kick
+    ac = _periodicity(np.log1p(flux / max(float(floor), 1e-9 * float(flux.max()))), reach)
+    bpm_of = 60.0 * frame_rate / np.maximum(np.arange(ac.size), 1)
     prior = np.exp(-0.5 * (np.log2(bpm_of / config.bpm_prior) / config.bpm_prior_octaves) ** 2)
-    # a beat's pulse repeats at twice its lag too (harmonic support): a swung off-beat's
-    # lag, or a triplet's, does not
-    support = ac.copy()
-    half = (ac.size + 1) // 2
-    support[:half] = 0.5 * (ac[:half] + ac[: 2 * half : 2])
-    strongest = lag_min + int(np.argmax((support * prior)[lag_min : reach + 1]))
+    strongest = _strongest(ac, prior, lag_min, reach)
     best = _faster_level(ac, strongest, lag_min, lag_max, config.rhythm_double_ratio)
-    y0, y1, y2 = ac[best - 1], ac[best], ac[best + 1]
-    curve = y0 - 2 * y1 + y2
-    shift = 0.5 * (y0 - y2) / curve if abs(curve) > 1e-12 else 0.0
-    shift = float(np.clip(shift, -0.5, 0.5))
+    fine = ac
+    if envelope.ndim == 2:
+        accented = _accent_beat(envelope, prior, (lag_min, lag_max, reach), config)
+        if accented is not None:
+            best, fine = accented
     # how periodic the pulse is: at the beat or at a slower level of it (a bar of
     # alternating kick and snare repeats more exactly than one beat does)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
     confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
-    bpm = 60.0 * frame_rate / (best + shift)
+    bpm = 60.0 * frame_rate / (best + _vertex(fine, best))
     return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+
+
+def _vertex(ac: NDArray[np.float64], best: int) -> float:
+    """The parabolic peak's offset from ``best`` (within ±0.5 lag)."""
+    y0, y1, y2 = ac[best - 1], ac[best], ac[best + 1]
+    curve = y0 - 2 * y1 + y2
+    shift = 0.5 * (y0 - y2) / curve if abs(curve) > 1e-12 else 0.0
+    return float(np.clip(shift, -0.5, 0.5))
 
 
 def _faster_level(
@@ -349,6 +463,7 @@ class AudioFeatures:
         self._hop = max(1, round(config.hop * self.sample_rate))  # onset-envelope hop
         self._rsize = max(16, round(config.rhythm_frame * self.sample_rate))
         self._rwindow = np.hanning(self._rsize)
+        self._accent_bins = _accent_bins(config, self._rsize, self.sample_rate)
         self._buffer = np.zeros(0)  # samples for the onset envelope
         self._buffer_start = 0  # absolute sample index of _buffer[0]
         self._rframes = 0  # rhythm frames computed so far
@@ -356,7 +471,7 @@ class AudioFeatures:
         self._times = np.zeros(0)
         self._f0 = np.zeros(0)
         self._voiced = np.zeros(0, dtype=bool)
-        self._envelope = np.zeros(0)
+        self._envelope = np.zeros((3, 0))  # onset strength, as onset_strength's rows
         self._steps = 0
         self._ended = False
         self.stats = AudioStats() if stats is None else stats
@@ -405,8 +520,10 @@ class AudioFeatures:
         if rcount > self._rframes:
             start = self._rframes * hop - self._buffer_start
             part = self._buffer[start : (rcount - 1) * hop + self._rsize - self._buffer_start]
-            rise, self._last_logmag = _rises(part, self._rwindow, hop, self._last_logmag)
-            self._envelope = np.concatenate([self._envelope, rise])
+            rise, self._last_logmag = _rises(
+                part, self._rwindow, hop, self._last_logmag, self._accent_bins
+            )
+            self._envelope = np.concatenate([self._envelope, rise], axis=1)
             self._rframes = rcount
         keep_from = self._rframes * hop
         drop = keep_from - self._buffer_start
@@ -427,9 +544,9 @@ class AudioFeatures:
         if cut > 0:
             self._times, self._f0 = self._times[cut:], self._f0[cut:]
             self._voiced = self._voiced[cut:]
-        env_first = self._rframes - self._envelope.size
+        env_first = self._rframes - self._envelope.shape[1]
         if reads.envelope_from > env_first:
-            self._envelope = self._envelope[reads.envelope_from - env_first :]
+            self._envelope = self._envelope[:, reads.envelope_from - env_first :]
 
     def _reads(self, t: float) -> _Reads:
         """What the record of the step ending at ``t`` reads (:meth:`_record` and
@@ -472,11 +589,11 @@ class AudioFeatures:
         record: dict[str, Any] = {"t": round(t, 9), "pitch": pitch}
         record.update(pitch_summary(self._f0[window], cfg))
         wanted = reads.envelope_to - reads.envelope_from
-        env_first = self._rframes - self._envelope.size  # absolute index of _envelope[0]
+        env_first = self._rframes - self._envelope.shape[1]  # absolute index of column 0
         lo, hi = max(env_first, reads.envelope_from) - env_first, reads.envelope_to - env_first
         bpm, confidence = (None, 0.0)
         if hi - lo >= wanted // 2:
-            bpm, confidence = tempo(self._envelope[lo:hi], 1.0 / self.hop_seconds, cfg)
+            bpm, confidence = tempo(self._envelope[:, lo:hi], 1.0 / self.hop_seconds, cfg)
         record["bpm"] = bpm
         record["bpm_confidence"] = confidence
         if pitch is None and record["pitch_mean"] is None:

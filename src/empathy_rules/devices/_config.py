@@ -211,6 +211,13 @@ class AudioConfig:
     rhythm_min_confidence: float = 0.35
     rhythm_peak_ratio: float = 10.0
     rhythm_double_ratio: float = 0.25
+    rhythm_spread_ratio: float = 10.0
+    rhythm_min_rise: float = 20.0
+    rhythm_accent_hz: float = 250.0
+    rhythm_accent_floor: float = 0.05
+    rhythm_accent_share: float = 0.05
+    rhythm_accent_ratio: float = 0.5
+    rhythm_tatum_ratio: float = 1.5
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

@@ -312,6 +312,13 @@ _RHYTHM_KEYS = {
     "min_confidence": "rhythm_min_confidence",
     "peak_ratio": "rhythm_peak_ratio",
     "double_ratio": "rhythm_double_ratio",
+    "spread_ratio": "rhythm_spread_ratio",
+    "min_rise": "rhythm_min_rise",
+    "accent_hz": "rhythm_accent_hz",
+    "accent_floor": "rhythm_accent_floor",
+    "accent_share": "rhythm_accent_share",
+    "accent_ratio": "rhythm_accent_ratio",
+    "tatum_ratio": "rhythm_tatum_ratio",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",

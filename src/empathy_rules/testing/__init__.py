@@ -10,6 +10,7 @@ from empathy_rules._lazy import lazy_exports
 
 __all__ = [
     "FEATURE_KEYS",
+    "DrumPattern",
     "ScriptedParticipant",
     "SimulatedTouch",
     "SimulatedTouchStream",
@@ -17,6 +18,7 @@ __all__ = [
     "TurnInput",
     "assert_valid",
     "drum_kit",
+    "drum_patterns",
     "positions",
     "rule_sets",
     "simulate_touch_stream",
@@ -44,6 +46,8 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "simulate_touch_stream": "_touch_sim",
     "tick_clock": ("empathy_rules.dialogue", "tick_clock"),
     "drum_kit": "_signals",
+    "DrumPattern": "_signals",
+    "drum_patterns": "_signals",
 }
 
 
