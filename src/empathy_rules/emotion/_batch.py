@@ -57,7 +57,9 @@ class BatchExpression:
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if value is None:  # motion steps or score: looked up from the level when first read
+        if value is None and k == 7:  # nobody self-absorbed
+            value = self._data[k] = np.zeros(len(self._data[0]), dtype=np.bool_)
+        elif value is None:  # motion steps or score: looked up from the level when first read
             assert self._levels is not None
             steps, score, bottom = self._levels
             value = self._data[k] = (steps if k == 5 else score).take(self._data[4] - bottom)
@@ -77,7 +79,7 @@ class BatchExpression:
 
 _new = object.__new__
 _add = np.add.reduce
-_any = np.logical_or.reduce
+_all = np.logical_and.reduce
 
 SCALAR_BELOW = 16
 """Batches of fewer agents step agent by agent in plain Python (numpy's per-call overhead
@@ -379,24 +381,26 @@ class EmotionBatch:
         friend, foe = self._tables
         same = np.array_equal(self._friend_edges, self._foe_edges)
         downs = None if same else self._foe_edges.searchsorted
-        return (table.index, friend.take, foe.take, self._friend_edges.searchsorted, downs)
+        active = np.array(self.spec.absorbed.active_above, dtype=np.float64)
+        now = np.zeros((), dtype=np.int64)  # the step, as a 0-d array
+        ups = self._friend_edges.searchsorted
+        return (table.index, friend.take, foe.take, ups, downs, active, now)
 
     def _fast_step(self, features: Mapping[str, object]) -> BatchExpression:
         """:meth:`_vector_step` for the usual batch (see :meth:`_fast_plan`) in as few numpy
-        calls as the arithmetic needs; anything unusual goes the general way."""
+        calls as the arithmetic needs; anything unusual goes the general way. Scalars meet
+        arrays as 0-d arrays (a Python number is converted on every call)."""
         assert self._fast is not None
-        index_of, take_friend, take_foe, ups, downs = self._fast
+        index_of, take_friend, take_foe, ups, downs, active, now = self._fast
         index = index_of(features, self.n)
         f = self._f
         if index is None:
             return self._vector_step(features)
         take_friend(index, out=f[0], mode="clip")
         take_foe(index, out=f[1], mode="clip")
-        if not math.isfinite(_add(f[0])):  # a refused value: the general way names it
-            return self._vector_step(features)
         spec, step = self.spec, self._step
         t = step / spec.rate
-        f[2] = self._w_uniform * spec.absorbed.value(t)  # type: ignore[operator]
+        f[2].fill(self._w_uniform * spec.absorbed.value(t))  # type: ignore[operator]
         state = self._s + f
         state /= _add(state, axis=0)  # (friend + foe) + absorbed, as the scalar
         friend, foe, absorbed = state
@@ -406,24 +410,22 @@ class EmotionBatch:
         else:
             target = ups(friend)
             target -= downs(foe)
-        is_absorbed = absorbed > spec.absorbed.active_above
-        ready = self._due <= step
-        if _any(is_absorbed):
-            not_absorbed = ~is_absorbed
+        calm = absorbed <= active  # False where absorbed, and where a refused value is NaN
+        now.fill(step)
+        ready = self._due <= now
+        is_absorbed: BoolArray | None = None  # None: nobody (read as all False)
+        not_absorbed = None
+        if not _all(calm):
+            if not math.isfinite(_add(f[0])):  # a refused value: the general way names it
+                return self._vector_step(features)
+            is_absorbed, not_absorbed = ~calm, calm
             target *= not_absorbed
             ready |= is_absorbed
-        else:
-            not_absorbed = None
         level = self._level
-        limit: Any = self._uniform_limit
         diff = target - level
-        if limit == 1:
-            diff = np.sign(diff)
-        else:
-            np.minimum(diff, limit, out=diff)
-            np.maximum(diff, -limit, out=diff)
+        self._limit(diff)
         diff *= ready
-        np.copyto(self._due, step + (self._uniform_dwell or 0), where=diff != 0)
+        np.putmask(self._due, diff.astype(bool), step + (self._uniform_dwell or 0))
         diff += level
         if self._absorbed_neutral and not_absorbed is not None:
             diff *= not_absorbed
@@ -433,6 +435,15 @@ class EmotionBatch:
         out._data = [friend, foe, absorbed, target, diff, None, None, is_absorbed]
         out._levels = self._level_tables
         return out
+
+    def _limit(self, diff: IntArray) -> None:
+        """Clip the moves in ``diff`` to the shared rate limit, in place."""
+        limit: Any = self._uniform_limit
+        if limit == 1:
+            np.sign(diff, out=diff)
+        else:
+            np.minimum(diff, limit, out=diff)
+            np.maximum(diff, -limit, out=diff)
 
     def _weighted_inputs(self, features: Mapping[str, object], f_absorbed: float) -> FloatArray:
         """``w * (f_friend, f_foe, f_absorbed)`` per agent, before any state changes (an

@@ -760,10 +760,11 @@ class _CheckedTable:
     foe: FloatArray
 
     def index(self, features: Mapping[str, object], n: int) -> npt.NDArray[Any] | None:
+        if n < COUNT_FROM:
+            return self._searched_index(features, n)
         index: Any = 0
         base = 0
-        count = n >= COUNT_FROM
-        for name, thresholds, stride, flag, default, search in self._plan:
+        for name, thresholds, stride, flag, default in self._plan:
             raw: Any = features.get(name)
             if raw is None:
                 if default is None:
@@ -773,13 +774,9 @@ class _CheckedTable:
             if type(raw) is not np.ndarray or raw.shape != (n,):
                 return None
             kind = raw.dtype
-            if kind is _F64:
-                if count:  # int16 counts: an int16 stride keeps them small
-                    region = _count_passed(raw, thresholds)
-                    index = index + (region if stride is None else region * np.int16(stride))
-                else:
-                    region = search(raw)
-                    index = index + (region if stride is None else region * stride)
+            if kind is _F64:  # int16 counts: an int16 stride keeps them small
+                region = _count_passed(raw, thresholds)
+                index = index + (region if stride is None else region * np.int16(stride))
             elif kind is _BOOL and flag is not None:
                 base += flag[0]
                 region = raw.view(np.uint8)
@@ -793,11 +790,53 @@ class _CheckedTable:
         found: npt.NDArray[Any] = index
         return found
 
+    def _searched_index(self, features: Mapping[str, object], n: int) -> npt.NDArray[Any] | None:
+        """:meth:`index` of a small batch: per number one binary search and one lookup of
+        its region's offset (the stride times the region), per flag one lookup of its byte."""
+        index: Any = None
+        base = 0
+        for name, regions, flags, default, search in self._searched:
+            raw: Any = features.get(name)
+            if raw is None:
+                if default is None:
+                    return None
+                base += default
+                continue
+            if type(raw) is not np.ndarray or raw.shape != (n,):
+                return None
+            kind = raw.dtype
+            if kind is _F64:
+                region = regions(search(raw))
+            elif kind is _BOOL and flags is not None:
+                region = flags(raw.view(np.uint8))
+            else:
+                return None
+            if index is None:
+                index = region
+            else:
+                index += region  # a fresh array from the first lookup
+        if index is None:
+            return np.full(n, base)
+        if base:
+            index += base
+        found: npt.NDArray[Any] = index
+        return found
+
+    @functools.cached_property
+    def _searched(self) -> tuple[tuple[Any, ...], ...]:
+        plan = []
+        for f in self.features:
+            stride = f.stride or 1
+            numbers = np.arange(f.thresholds.size + 1, dtype=np.intp) * stride
+            flags = None
+            if f.flag is not None:  # false, and true a stride's regions on
+                flags = np.array([f.flag[0], f.flag[0] + (f.flag[1] or 1)], dtype=np.intp).take
+            plan.append((f.name, numbers.take, flags, f.default, f.search))
+        return tuple(plan)
+
     @functools.cached_property
     def _plan(self) -> tuple[tuple[Any, ...], ...]:
-        return tuple(
-            (f.name, f.thresholds, f.stride, f.flag, f.default, f.search) for f in self.features
-        )
+        return tuple((f.name, f.thresholds, f.stride, f.flag, f.default) for f in self.features)
 
 
 _BOOL = np.dtype(np.bool_)
