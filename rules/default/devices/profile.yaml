@@ -84,6 +84,8 @@ profiles:
         accent_share: 0.05       # the accent band counts when its rises reach this share of the whole spectrum's
         accent_ratio: 0.5        # an off-beat with this share of the on-beat's accent is a beat of its own
         tatum_ratio: 1.5         # … or with flux this many times the weaker on-beat's (a snare, not a hi-hat)
+        kick_ratio: 0.1          # … or with this share of the on-beat's accent …
+        kick_share: 0.6          # … of which this share of its whole-spectrum rise (a kick under a loud snare)
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

@@ -240,29 +240,39 @@ def _peaks(e: NDArray[np.float64], at: NDArray[Any], reach: int = 2) -> NDArray[
 
 
 def _off_accented(
-    flux: NDArray[np.float64],
+    envelope: NDArray[np.float64],
     accent: NDArray[np.float64],
-    raw: NDArray[np.float64],
     lag: float,
     config: AudioConfig,
 ) -> bool:
     """Whether the half-way point of the period ``lag`` holds an accent, not a tatum.
 
+    ``envelope`` holds :func:`onset_strength`'s rows, ``accent`` the compressed accent band.
     The period's phase is where the accent band's onsets fold strongest. The off-beat (half
     a period on) is an accent when the accent band has an onset there (``rhythm_accent_ratio``
-    of the on-beat's), or when its spectral flux stands out ``rhythm_tatum_ratio`` times above
-    the weaker of the alternate on-beats' (a snare over hi-hats; hi-hats alone at equal
-    strength on and off the beat are the tatum).
+    of the on-beat's, or ``rhythm_kick_ratio`` of it with at least ``rhythm_kick_share`` of
+    the off-beat's whole-spectrum rise in the band: a kick under a loud snare), or when its
+    spectral flux stands out ``rhythm_tatum_ratio`` times above the weaker of the alternate
+    on-beats' (a snare over hi-hats; hi-hats alone at equal strength on and off the beat are
+    the tatum).
     """
+    flux, raw, whole = envelope
     count = int((accent.size - 3) // lag)
-    if count < 4:
+    if count < 2:
         return False
     k = np.arange(count)
     starts = np.arange(max(1, math.floor(lag)))
     fold = [float(_peaks(accent, a + k * lag, 1).sum()) for a in starts]
     a0 = float(starts[int(np.argmax(fold))])
     on_a, off_a = _peaks(raw, a0 + k * lag), _peaks(raw, a0 + (k + 0.5) * lag)
-    if np.median(off_a) >= config.rhythm_accent_ratio * np.median(on_a):
+    off_accent = float(np.median(off_a))
+    if off_accent >= config.rhythm_accent_ratio * np.median(on_a):
+        return True
+    # a kick under a snare ten times louder: a weaker accent, but its rise lies in the band
+    off_whole = float(np.median(_peaks(whole, a0 + (k + 0.5) * lag)))
+    if off_accent >= config.rhythm_kick_ratio * np.median(
+        on_a
+    ) and off_accent >= config.rhythm_kick_share * max(off_whole, 1e-300):
         return True
     on_f, off_f = _peaks(flux, a0 + k * lag), _peaks(flux, a0 + (k + 0.5) * lag)
     weaker = min(float(np.median(on_f[::2])), float(np.median(on_f[1::2])))
@@ -279,7 +289,7 @@ def _accent_beat(
     """The beat lag the accent band's own pulse gives, with its periodicity, or None when
     that band has no pulse (no low-band onsets: clicks, metronomes, hi-hats alone)."""
     lag_min, lag_max, reach = lags
-    flux, accent = envelope[0], envelope[1]
+    accent = envelope[1]
     peak = float(np.percentile(accent, 99.0))
     if peak <= config.rhythm_accent_share * float(np.percentile(envelope[2], 99.0)):
         return None  # the band's rises are leakage of higher sounds (a metronome's clicks)
@@ -290,7 +300,7 @@ def _accent_beat(
     if max(ac[levels]) < config.rhythm_min_confidence:
         return None
     while best // 2 >= max(lag_min, 2) and (
-        best > lag_max or _off_accented(flux, compressed, accent, best + _vertex(ac, best), config)
+        best > lag_max or _off_accented(envelope, compressed, best + _vertex(ac, best), config)
     ):
         around = np.arange(max(lag_min, best // 2 - 1), best // 2 + 2)
         best = int(around[int(np.argmax(ac[around]))])

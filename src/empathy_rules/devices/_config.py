@@ -218,6 +218,8 @@ class AudioConfig:
     rhythm_accent_share: float = 0.05
     rhythm_accent_ratio: float = 0.5
     rhythm_tatum_ratio: float = 1.5
+    rhythm_kick_ratio: float = 0.1
+    rhythm_kick_share: float = 0.6
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

@@ -319,6 +319,8 @@ _RHYTHM_KEYS = {
     "accent_share": "rhythm_accent_share",
     "accent_ratio": "rhythm_accent_ratio",
     "tatum_ratio": "rhythm_tatum_ratio",
+    "kick_ratio": "rhythm_kick_ratio",
+    "kick_share": "rhythm_kick_share",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
