@@ -104,6 +104,18 @@ def test_batch_equals_scalar_property(
     _compare([model] * n, steps=60, seed=seed)
 
 
+@pytest.mark.parametrize("while_absorbed", list(WhileAbsorbed))
+@pytest.mark.parametrize("rate_limit", [2, 3])
+def test_one_shared_rate_limit_above_one(
+    spec: EmotionModelSpec, rate_limit: int, while_absorbed: WhileAbsorbed
+) -> None:
+    cycle = AbsorbedCycle(period=3.0, rise_time=1.0, rise=1.0, fall=2.0, phase=0.3)
+    model = spec.with_options(
+        w=0.3, dwell=2, rate_limit=rate_limit, absorbed=cycle, while_absorbed=while_absorbed
+    )
+    _compare([model] * (2 * SCALAR_BELOW + 8), steps=80, seed=rate_limit)
+
+
 def test_from_specs_needs_one_reading_of_absorption(spec: EmotionModelSpec) -> None:
     with pytest.raises(InputError, match="while_absorbed"):
         EmotionBatch.from_specs([spec, spec.with_options(while_absorbed="rate-limited")])

@@ -79,11 +79,39 @@ class BatchExpression:
 
 _new = object.__new__
 _add = np.add.reduce
-_all = np.logical_and.reduce
+_count = np.count_nonzero
+_F64 = np.dtype(np.float64)
+_BOOL = np.dtype(np.bool_)
 
 SCALAR_BELOW = 16
 """Batches of fewer agents step agent by agent in plain Python (numpy's per-call overhead
 would cost more than the arithmetic); the arithmetic is the same either way."""
+
+
+def _present_index(
+    numbers: tuple[tuple[str, Any, Any], ...],
+    flags: tuple[str, ...],
+    features: Mapping[str, object],
+    n: int,
+) -> IntArray | None:
+    """The cell of every agent, less the flags' shift (see ``_CheckedTable.present``),
+    when every feature is a float64 array (bools for flags) of n; else None."""
+    index: Any = None
+    for name, search, offsets in numbers:
+        raw: Any = features.get(name)
+        if type(raw) is not np.ndarray or raw.shape != (n,) or raw.dtype is not _F64:
+            return None
+        if index is None:
+            index = offsets(search(raw))  # a fresh array
+        else:
+            index += offsets(search(raw))
+    for name in flags:
+        raw = features.get(name)
+        if type(raw) is not np.ndarray or raw.shape != (n,) or raw.dtype is not _BOOL:
+            return None
+        index += raw
+    found: IntArray = index
+    return found
 
 
 def _per_agent(name: str, value: Any, n: int, default: Any, dtype: Any) -> npt.NDArray[Any]:
@@ -290,6 +318,7 @@ class EmotionBatch:
         ]  # fmt: skip
         self._names = sorted({name for tree in self.trees for name in tree.features})
         self._f = np.empty((3, self.n))  # w * (f_friend, f_foe, f_absorbed) of a step
+        self._f_rows = tuple(self._f)
         tables = self.trees[0].batch_tables() if len(self.trees) == 1 else None
         self._w_uniform = float(self.w[0]) if (self.w == self.w[0]).all() else None
         if tables is not None and self._w_uniform is not None:  # w * f per cell, once
@@ -384,42 +413,107 @@ class EmotionBatch:
         active = np.array(self.spec.absorbed.active_above, dtype=np.float64)
         now = np.zeros((), dtype=np.int64)  # the step, as a 0-d array
         ups = self._friend_edges.searchsorted
-        return (table.index, friend.take, foe.take, ups, downs, active, now)
+        present, moves = (table.present, self._moves()) if same else (None, None)
+        lean = None
+        if present is not None and moves is not None:  # see _lean_advance
+            numbers, flags, shift = present
+            lean = (numbers, flags, friend[shift:].take, foe[shift:].take, *moves)
+        return (table.index, friend.take, foe.take, ups, downs, active, now, lean)
+
+    def _moves(self) -> tuple[Any, Any, Any, Any] | None:
+        """Dwell and rate limit as one lookup: ``moves[targets[target] + offsets[level] +
+        ready]`` is the next level from Figure 1's, the level (a negative one indexes from
+        the end) and whether it may move, ``absorbed[level]`` an absorbed agent's; None
+        unless the levels run from minus the foe thresholds to the friend thresholds."""
+        ups, downs = len(self._friend_edges), len(self._foe_edges)
+        top, bottom = self.spec.levels[0].level, self._bottom
+        limit = self._uniform_limit
+        if (top, bottom) != (ups, -downs) or limit is None:
+            return None
+        size = top - bottom + 1
+        moves: list[int] = []
+        targets = np.zeros(size, dtype=np.int64)
+        for target in range(bottom, top + 1):
+            targets[target % size] = (target - bottom) * size * 2
+            for level in range(bottom, top + 1):  # not ready, then ready
+                moves += [level, level + max(-limit, min(limit, target - level))]
+        offsets = np.zeros(size, dtype=np.int64)
+        absorbed = np.zeros(size, dtype=np.int64)  # neutral, or towards it by the limit
+        for level in range(bottom, top + 1):
+            offsets[level % size] = 2 * (level - bottom)
+            if not self._absorbed_neutral:
+                absorbed[level % size] = level + max(-limit, min(limit, -level))
+        table = np.array(moves, dtype=np.int64)
+        return targets.__getitem__, offsets.__getitem__, table.__getitem__, absorbed.__getitem__
 
     def _fast_step(self, features: Mapping[str, object]) -> BatchExpression:
         """:meth:`_vector_step` for the usual batch (see :meth:`_fast_plan`) in as few numpy
         calls as the arithmetic needs; anything unusual goes the general way. Scalars meet
         arrays as 0-d arrays (a Python number is converted on every call)."""
         assert self._fast is not None
-        index_of, take_friend, take_foe, ups, downs, active, now = self._fast
-        index = index_of(features, self.n)
-        f = self._f
-        if index is None:
+        index_of, take_friend, take_foe, ups, _, active, now, lean = self._fast
+        index = None if lean is None else _present_index(lean[0], lean[1], features, self.n)
+        if index is not None:  # every feature a plain array: the tables shifted by the flags
+            take_friend, take_foe = lean[2], lean[3]
+        elif (index := index_of(features, self.n)) is None:
             return self._vector_step(features)
-        take_friend(index, out=f[0], mode="clip")
-        take_foe(index, out=f[1], mode="clip")
+        f_friend, f_foe, f_absorbed = self._f_rows
+        take_friend(index, out=f_friend, mode="clip")
+        take_foe(index, out=f_foe, mode="clip")
         spec, step = self.spec, self._step
         t = step / spec.rate
-        f[2].fill(self._w_uniform * spec.absorbed.value(t))  # type: ignore[operator]
-        state = self._s + f
+        f_absorbed.fill(self._w_uniform * spec.absorbed.value(t))  # type: ignore[operator]
+        state = self._s + self._f
         state /= _add(state, axis=0)  # (friend + foe) + absorbed, as the scalar
-        friend, foe, absorbed = state
+        calm = state[2] <= active  # False where absorbed, and where a refused value is NaN
+        now.fill(step)
+        ready = self._due <= now
+        out: BatchExpression = _new(BatchExpression)
+        if lean is not None:
+            passed = ups(state[:2])
+            target = passed[0] - passed[1]  # at most one side passes (see _target)
+            key = lean[4](target)
+            key += lean[5](self._level)
+            key += ready
+            level = lean[6](key)
+            is_absorbed = None
+            if _count(calm) != self.n:  # someone absorbed, or a refused value
+                if not math.isfinite(_add(f_friend)):
+                    return self._vector_step(features)
+                is_absorbed = ~calm  # an absorbed agent's target is neutral, its level lean[7]
+                np.copyto(level, lean[7](self._level), where=is_absorbed)
+                target *= calm
+            np.putmask(self._due, level != self._level, step + (self._uniform_dwell or 0))
+        else:
+            moved = self._fast_advance(state, calm, ready, step)
+            if moved is None:  # a refused value: the general way names it
+                return self._vector_step(features)
+            target, level, is_absorbed = moved
+        self._level, self._s, self._step = level, state, step + 1
+        out.step, out.t = step, t
+        out._data = [state[0], state[1], state[2], target, level, None, None, is_absorbed]
+        out._levels = self._level_tables
+        return out
+
+    def _fast_advance(
+        self, state: FloatArray, calm: BoolArray, ready: BoolArray, step: int
+    ) -> tuple[IntArray, IntArray, BoolArray | None] | None:
+        """Target, level and who is absorbed (None: nobody) of a :meth:`_fast_step` with
+        someone absorbed or unlike thresholds; None for a refused value (nothing changed)."""
+        assert self._fast is not None
+        ups, downs = self._fast[3], self._fast[4]
         if downs is None:  # friend and foe share their thresholds: one search for both
             passed = ups(state[:2])
             target = passed[0] - passed[1]  # at most one side passes (see _target)
         else:
-            target = ups(friend)
-            target -= downs(foe)
-        calm = absorbed <= active  # False where absorbed, and where a refused value is NaN
-        now.fill(step)
-        ready = self._due <= now
+            target = ups(state[0])
+            target -= downs(state[1])
         is_absorbed: BoolArray | None = None  # None: nobody (read as all False)
-        not_absorbed = None
-        if not _all(calm):
-            if not math.isfinite(_add(f[0])):  # a refused value: the general way names it
-                return self._vector_step(features)
-            is_absorbed, not_absorbed = ~calm, calm
-            target *= not_absorbed
+        if _count(calm) != self.n:
+            if not math.isfinite(_add(self._f[0])):
+                return None
+            is_absorbed = ~calm
+            target *= calm
             ready |= is_absorbed
         level = self._level
         diff = target - level
@@ -427,14 +521,9 @@ class EmotionBatch:
         diff *= ready
         np.putmask(self._due, diff.astype(bool), step + (self._uniform_dwell or 0))
         diff += level
-        if self._absorbed_neutral and not_absorbed is not None:
-            diff *= not_absorbed
-        self._level, self._s, self._step = diff, state, step + 1
-        out: BatchExpression = _new(BatchExpression)
-        out.step, out.t = step, t
-        out._data = [friend, foe, absorbed, target, diff, None, None, is_absorbed]
-        out._levels = self._level_tables
-        return out
+        if self._absorbed_neutral and is_absorbed is not None:
+            diff *= calm
+        return target, diff, is_absorbed
 
     def _limit(self, diff: IntArray) -> None:
         """Clip the moves in ``diff`` to the shared rate limit, in place."""

@@ -823,6 +823,27 @@ class _CheckedTable:
         return found
 
     @functools.cached_property
+    def present(self) -> tuple[tuple[tuple[str, Any, Any], ...], tuple[str, ...], int] | None:
+        """How a small batch reads a step where every feature is a plain array: per number
+        its name, binary search and region offsets (``offsets[search(x)]``), then the flags
+        (a bool adds 0 or 1), and ``shift``, the flags' regions of false, to be added to the
+        sum (the caller's tables start there instead). None when a number comes after a
+        flag or a flag's true lies more than one cell from its false."""
+        numbers: list[tuple[str, Any, Any]] = []
+        flags: list[str] = []
+        shift = 0
+        for f in self.features:
+            if f.flag is None and not flags:
+                offsets = np.arange(f.thresholds.size + 1, dtype=np.intp) * (f.stride or 1)
+                numbers.append((f.name, f.search, offsets.__getitem__))
+            elif f.flag is not None and f.flag[1] is None:
+                flags.append(f.name)
+                shift += f.flag[0]
+            else:
+                return None
+        return (tuple(numbers), tuple(flags), shift) if numbers else None
+
+    @functools.cached_property
     def _searched(self) -> tuple[tuple[Any, ...], ...]:
         plan = []
         for f in self.features:
