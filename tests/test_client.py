@@ -196,3 +196,20 @@ def test_a_robot_resumes_its_live_session_on_another_server_process(tmp_path: Pa
             log = RobotClient(two.url, tokens["r1"]).log(str(first.session))
     elements = [r["element"] for r in log]
     assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
+
+
+def test_the_starlette_test_client_imports_without_a_deprecation_warning() -> None:
+    """The test extra brings httpx2, starlette.testclient's supported transport (on plain
+    httpx it warns that it is deprecated, a ``StarletteDeprecationWarning``, which is a
+    UserWarning); no filter hides it: every warning is an error here."""
+    import subprocess
+    import sys
+
+    done = subprocess.run(
+        [sys.executable, "-W", "error", "-c", "import starlette.testclient"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
