@@ -161,6 +161,8 @@ class Robot(asyncio.Protocol):
         self.turns: list[tuple[float, float]] = []
         self.sent_samples = 0
         self.lost = False
+        self.ask: str | None = None
+        """The fields of the ask waiting for its ``say`` (sent again when ``overloaded``)."""
 
     # asyncio.Protocol
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
@@ -220,6 +222,9 @@ class Robot(asyncio.Protocol):
         kind = str(message.get("type"))
         if kind == "error":
             self.errors[message["code"]] = self.errors.get(message["code"], 0) + 1
+            if message["code"] == "overloaded" and self.ask is not None and "say" in self.waiting:
+                wait = float(message.get("retry_after", 0.5)) * random.uniform(0.5, 1.5)
+                asyncio.get_running_loop().call_later(wait, self._ask_again)  # as the client does
         future = self.waiting.pop(kind, None)
         if future is not None and not future.done():
             future.set_result(message)
@@ -235,6 +240,10 @@ class Robot(asyncio.Protocol):
         if self.transport is None or self.lost:
             raise ConnectionError("the socket is closed")
         self.transport.write(head + b"\0\0\0\0" + payload)  # a zero mask leaves it as it is
+
+    def _ask_again(self) -> None:
+        if self.ask is not None and "say" in self.waiting and not self.lost:
+            self.send("ask", self.ask)
 
     def send(self, kind: str, fields: str = "") -> None:
         if kind not in ("ack", "ping"):
@@ -308,8 +317,10 @@ async def _turn(robot: Robot) -> None:
     say = robot.expect("say")
     started = time.time()
     t0 = time.perf_counter()
-    robot.send("ask", f'"question":"{HEAD}"')
+    robot.ask = f'"question":"{HEAD}"'
+    robot.send("ask", robot.ask)
     await asyncio.wait_for(say, 30)
+    robot.ask = None
     asked = time.perf_counter() - t0
     reply = robot.expect("reply")
     t1 = time.perf_counter()

@@ -61,6 +61,12 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--delay", type=finite_float(0.0, 60.0), default=0.5, help="seconds before answering"
     )
+    parser.add_argument(
+        "--retries",
+        type=bounded_int(1, 100),
+        default=8,
+        help="attempts at a question or hello the server refuses as overloaded (1: no retry)",
+    )
     parser.add_argument("--json", action="store_true", help="one JSON line per message")
 
 
@@ -100,9 +106,10 @@ def _load_script(path: Path) -> list[dict[str, Any]]:
 
 
 async def _play(args: argparse.Namespace, turns: list[dict[str, Any]] | None, out: TextIO) -> None:
-    from empathy_rules.client import AsyncLiveSocket  # noqa: PLC0415
+    from empathy_rules.client import AsyncLiveSocket, Retry  # noqa: PLC0415
 
-    socket = AsyncLiveSocket(args.url, args.token)
+    retry = Retry(attempts=args.retries, rng=random.Random(args.seed))  # jitter, seeded
+    socket = AsyncLiveSocket(args.url, args.token, retry=retry)
     emotion = args.participant not in PEOPLE
     if emotion:
         create: dict[str, Any] = {"kind": "emotion-game", "behaviour": args.participant}

@@ -5,10 +5,17 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Awaitable, Callable, Mapping, Sequence
 from typing import Any
 
-from empathy_rules.client._common import ClientError, SocketState, error_of, is_wanted
+from empathy_rules.client._common import (
+    ClientError,
+    Retry,
+    SocketState,
+    error_of,
+    idempotent,
+    is_wanted,
+)
 from empathy_rules.client._sync import _httpx
 
 __all__ = ["AsyncLiveSocket", "AsyncRobotClient"]
@@ -17,10 +24,14 @@ __all__ = ["AsyncLiveSocket", "AsyncRobotClient"]
 class AsyncRobotClient:
     """The HTTP API for one token, on asyncio (``async with`` closes it)."""
 
-    def __init__(self, url: str, token: str, *, timeout: float = 10.0) -> None:
+    def __init__(
+        self, url: str, token: str, *, timeout: float = 10.0, retry: Retry | None = None
+    ) -> None:
         self.url = url.rstrip("/")
         self.token = token
         self.timeout = timeout
+        self.retry = Retry() if retry is None else retry
+        """When a refused request is sent again (``overloaded``: after its ``retry_after``)."""
         self._http = _httpx().AsyncClient(
             base_url=self.url, headers={"Authorization": f"Bearer {token}"}, timeout=timeout
         )
@@ -36,10 +47,20 @@ class AsyncRobotClient:
         await self._http.aclose()
 
     async def request(self, method: str, path: str, body: Mapping[str, Any] | None = None) -> Any:
-        """One request; the JSON answer, or :class:`ClientError` with the server's code."""
-        response = await self._http.request(method, path, json=None if body is None else dict(body))
-        if response.status_code >= 400:
-            raise error_of(response.status_code, response.text)
+        """One request; the JSON answer, or :class:`ClientError` with the server's code (sent
+        again while the server says it is overloaded, as :attr:`retry` allows)."""
+        waited, attempt = 0.0, 0
+        payload = None if body is None else dict(body)
+        while True:
+            response = await self._http.request(method, path, json=payload)
+            if response.status_code < 400:
+                break
+            error = error_of(
+                response.status_code, response.text, response.headers.get("retry-after")
+            )
+            wait = self.retry.delay(error, attempt, waited, idempotent=idempotent(method, path))
+            await asyncio.sleep(wait)
+            waited, attempt = waited + wait, attempt + 1
         if "ndjson" in response.headers.get("content-type", ""):
             import json  # noqa: PLC0415
 
@@ -79,7 +100,7 @@ class AsyncRobotClient:
 
     async def live(self, **hello: Any) -> AsyncLiveSocket:
         """A connected :class:`AsyncLiveSocket` after ``hello``."""
-        socket = AsyncLiveSocket(self.url, self.token, timeout=self.timeout)
+        socket = AsyncLiveSocket(self.url, self.token, timeout=self.timeout, retry=self.retry)
         await socket.connect(**hello)
         return socket
 
@@ -95,9 +116,30 @@ class AsyncLiveSocket(SocketState):
         self._ws = await connect(
             self.url, open_timeout=self.timeout, max_size=4 * 1024 * 1024, compression=None
         )
-        await self._ws.send(self.numbers.hello(self.token, self._hello, resume))
-        self.welcome = await self.expect("welcome")
+        ws = self._ws
+
+        async def say_hello() -> None:
+            await ws.send(self.numbers.hello(self.token, self._hello, resume))
+
+        self.welcome = await self._retried(say_hello, "welcome")
         return self.welcome
+
+    async def _retried(
+        self,
+        send: Callable[[], Awaitable[Any]],
+        kind: str,
+        where: Callable[[dict[str, Any]], bool] | None = None,
+    ) -> dict[str, Any]:
+        """Send, then expect ``kind``; sent again while refused as :attr:`retry` allows."""
+        waited, attempt = 0.0, 0
+        while True:
+            await send()
+            try:
+                return await self.expect(kind, where=where)
+            except ClientError as error:
+                wait = self.retry.delay(error, attempt, waited, idempotent=True)
+            await asyncio.sleep(wait)
+            waited, attempt = waited + wait, attempt + 1
 
     async def resume(self) -> dict[str, Any]:
         """Reconnect and resume: the server replays what was not seen."""
@@ -171,8 +213,12 @@ class AsyncLiveSocket(SocketState):
 
     async def ask(self, question: str | None = None) -> dict[str, Any]:
         """Ask; the ``say`` of the question."""
-        await self.send("ask", **({} if question is None else {"question": question}))
-        return await self.expect("say", where=lambda m: "question" in m)
+        fields = {} if question is None else {"question": question}
+
+        async def ask() -> None:
+            await self.send("ask", **fields)
+
+        return await self._retried(ask, "say", lambda m: "question" in m)
 
     async def text(self, utterance: str, *, wait: bool = True) -> dict[str, Any] | None:
         """Send an utterance; with ``wait`` the ``reply`` of the turn."""

@@ -3,12 +3,22 @@
 from __future__ import annotations
 
 import json
+import random
 from collections import deque
 from collections.abc import Callable, Mapping
 from typing import Any
 from urllib.parse import urlsplit, urlunsplit
 
-__all__ = ["ClientError", "Numbering", "SocketState", "error_of", "is_wanted", "live_url"]
+__all__ = [
+    "ClientError",
+    "Numbering",
+    "Retry",
+    "SocketState",
+    "error_of",
+    "idempotent",
+    "is_wanted",
+    "live_url",
+]
 
 STREAM = frozenset({"say", "reply", "expression", "recognised"})
 """Server messages numbered per session (acknowledged and replayed on resume)."""
@@ -17,20 +27,72 @@ STREAM = frozenset({"say", "reply", "expression", "recognised"})
 class ClientError(Exception):
     """The server refused a request or a message: its ``code`` and sentence."""
 
-    def __init__(self, code: str, message: str, status: int | None = None) -> None:
+    def __init__(
+        self,
+        code: str,
+        message: str,
+        status: int | None = None,
+        retry_after: float | None = None,
+    ) -> None:
         super().__init__(f"{code}: {message}")
         self.code = code
         self.message = message
         self.status = status
+        self.retry_after = retry_after
+        """Seconds the server asked the client to wait before sending it again, if it did."""
 
 
-def error_of(status: int, text: str) -> ClientError:
-    """The :class:`ClientError` of an HTTP error response."""
+def _seconds(value: Any) -> float | None:
+    try:
+        found = float(value)
+    except (TypeError, ValueError):
+        return None
+    return found if 0 <= found <= 3600 else None
+
+
+def error_of(status: int, text: str, retry_after: str | None = None) -> ClientError:
+    """The :class:`ClientError` of an HTTP error response (``retry_after``: its header)."""
     try:
         body = json.loads(text)["error"]
-        return ClientError(str(body["code"]), str(body["message"]), status)
-    except (ValueError, KeyError, TypeError):
+        wait = _seconds(body.get("retry_after", retry_after))
+        return ClientError(str(body["code"]), str(body["message"]), status, wait)
+    except (ValueError, KeyError, TypeError, AttributeError):
         return ClientError("http-error", f"HTTP {status}: {text[:200]}", status)
+
+
+NOT_APPLIED = frozenset({"overloaded", "session-busy"})
+"""Codes of requests the server refused before applying anything: always safe to resend."""
+MAYBE_APPLIED = frozenset({"store-unavailable"})
+"""Codes of requests that may have been applied: resent only when sending again is harmless."""
+
+
+class Retry:
+    """When to send a refused request again: bounded in attempts and in total waiting, after
+    the server's ``retry_after`` (else a doubling pause) times a random factor in [0.5, 1.5),
+    so robots refused together do not come back together."""
+
+    def __init__(
+        self, attempts: int = 8, budget: float = 30.0, rng: random.Random | None = None
+    ) -> None:
+        self.attempts = attempts
+        self.budget = budget
+        self.rng = rng or random.Random()
+
+    def delay(self, error: ClientError, attempt: int, waited: float, *, idempotent: bool) -> float:
+        """Seconds to wait before attempt ``attempt + 1``; re-raises ``error`` when it may not
+        be retried (its code, the attempts or the budget)."""
+        retryable = error.code in NOT_APPLIED or (idempotent and error.code in MAYBE_APPLIED)
+        if not retryable or attempt + 1 >= self.attempts:
+            raise error
+        base = error.retry_after if error.retry_after is not None else 0.1 * 2**attempt
+        wait = min(base, 10.0) * self.rng.uniform(0.5, 1.5)
+        if waited + wait > self.budget:
+            raise error
+        return wait
+
+
+NO_RETRY = Retry(attempts=1)
+"""Never send a refused request again."""
 
 
 def live_url(url: str) -> str:
@@ -82,10 +144,13 @@ class Numbering:
 class SocketState:
     """What a live socket remembers, blocking or asyncio: where, who, the numbering, the hello."""
 
-    def __init__(self, url: str, token: str, *, timeout: float = 10.0) -> None:
+    def __init__(
+        self, url: str, token: str, *, timeout: float = 10.0, retry: Retry | None = None
+    ) -> None:
         self.url = live_url(url)
         self.token = token
         self.timeout = timeout
+        self.retry = Retry() if retry is None else retry
         self.numbers = Numbering()
         self.welcome: dict[str, Any] = {}
         self._ws: Any = None
@@ -105,5 +170,12 @@ def is_wanted(
     if message.get("type") == kind and (where is None or where(message)):
         return True
     if message.get("type") == "error":
-        raise ClientError(str(message.get("code")), str(message.get("message")))
+        wait = _seconds(message.get("retry_after"))
+        raise ClientError(str(message.get("code")), str(message.get("message")), None, wait)
     return False
+
+
+def idempotent(method: str, path: str) -> bool:
+    """True for HTTP requests that may be sent twice with one effect (by the API's design:
+    asking again returns the pending turn, answers are idempotent by turn)."""
+    return method == "GET" or path.endswith(("/ask", "/answer", "/close", "/wizard"))

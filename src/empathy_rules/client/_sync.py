@@ -9,7 +9,14 @@ from collections.abc import Callable, Mapping, Sequence
 from types import TracebackType
 from typing import Any
 
-from empathy_rules.client._common import ClientError, SocketState, error_of, is_wanted
+from empathy_rules.client._common import (
+    ClientError,
+    Retry,
+    SocketState,
+    error_of,
+    idempotent,
+    is_wanted,
+)
 
 __all__ = ["LiveSocket", "RobotClient"]
 
@@ -27,10 +34,14 @@ def _httpx() -> Any:
 class RobotClient:
     """The HTTP API for one robot (or operator) token."""
 
-    def __init__(self, url: str, token: str, *, timeout: float = 10.0) -> None:
+    def __init__(
+        self, url: str, token: str, *, timeout: float = 10.0, retry: Retry | None = None
+    ) -> None:
         self.url = url.rstrip("/")
         self.token = token
         self.timeout = timeout
+        self.retry = Retry() if retry is None else retry
+        """When a refused request is sent again (``overloaded``: after its ``retry_after``)."""
         self._http = _httpx().Client(
             base_url=self.url, headers={"Authorization": f"Bearer {token}"}, timeout=timeout
         )
@@ -46,10 +57,19 @@ class RobotClient:
         self._http.close()
 
     def request(self, method: str, path: str, body: Mapping[str, Any] | None = None) -> Any:
-        """One request; the JSON answer, or :class:`ClientError` with the server's code."""
-        response = self._http.request(method, path, json=None if body is None else dict(body))
-        if response.status_code >= 400:
-            raise error_of(response.status_code, response.text)
+        """One request; the JSON answer, or :class:`ClientError` with the server's code (sent
+        again while the server says it is overloaded, as :attr:`retry` allows)."""
+        waited, attempt = 0.0, 0
+        while True:
+            response = self._http.request(method, path, json=None if body is None else dict(body))
+            if response.status_code < 400:
+                break
+            error = error_of(
+                response.status_code, response.text, response.headers.get("retry-after")
+            )
+            wait = self.retry.delay(error, attempt, waited, idempotent=idempotent(method, path))
+            time.sleep(wait)
+            waited, attempt = waited + wait, attempt + 1
         if "ndjson" in response.headers.get("content-type", ""):
             import json  # noqa: PLC0415
 
@@ -99,7 +119,7 @@ class RobotClient:
 
     def live(self, **hello: Any) -> LiveSocket:
         """A connected :class:`LiveSocket` (hello with ``create=``, ``session=`` or ``room=``)."""
-        socket = LiveSocket(self.url, self.token, timeout=self.timeout)
+        socket = LiveSocket(self.url, self.token, timeout=self.timeout, retry=self.retry)
         socket.connect(**hello)
         return socket
 
@@ -116,9 +136,28 @@ class LiveSocket(SocketState):
         if "legacy" in inspect.signature(connect).parameters:
             options["legacy"] = True  # a plain connection object, not only a context manager
         self._ws = connect(self.url, compression=None, **options)
-        self._ws.send(self.numbers.hello(self.token, self._hello, resume))
-        self.welcome = self.expect("welcome")
+        self.welcome = self._retried(
+            lambda: self._ws.send(self.numbers.hello(self.token, self._hello, resume)), "welcome"
+        )
         return self.welcome
+
+    def _retried(
+        self,
+        send: Callable[[], Any],
+        kind: str,
+        where: Callable[[dict[str, Any]], bool] | None = None,
+    ) -> dict[str, Any]:
+        """Send, then expect ``kind``; sent again while refused as :attr:`retry` allows (used
+        for ``hello`` and ``ask``, which a refusal left unapplied or which are safe twice)."""
+        waited, attempt = 0.0, 0
+        while True:
+            send()
+            try:
+                return self.expect(kind, where=where)
+            except ClientError as error:
+                wait = self.retry.delay(error, attempt, waited, idempotent=True)
+            time.sleep(wait)
+            waited, attempt = waited + wait, attempt + 1
 
     def resume(self) -> dict[str, Any]:
         """Reconnect and resume: the server replays what was not seen."""
@@ -192,8 +231,8 @@ class LiveSocket(SocketState):
 
     def ask(self, question: str | None = None) -> dict[str, Any]:
         """Ask; the ``say`` of the question."""
-        self.send("ask", **({} if question is None else {"question": question}))
-        return self.expect("say", where=lambda m: "question" in m)
+        fields = {} if question is None else {"question": question}
+        return self._retried(lambda: self.send("ask", **fields), "say", lambda m: "question" in m)
 
     def text(self, utterance: str, *, wait: bool = True) -> dict[str, Any] | None:
         """Send an utterance; with ``wait`` the ``reply`` of the turn."""

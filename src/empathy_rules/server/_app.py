@@ -12,6 +12,7 @@ import contextlib
 import importlib
 import json
 import logging
+import math
 import os
 import time
 from collections.abc import AsyncIterator, Callable
@@ -86,7 +87,9 @@ async def _wire_error(request: Request, exc: Exception) -> Response:
     if not exc.counted:
         request.app.state.metrics.error(exc.code)
     headers = {"Retry-After": "1"} if exc.status in (429, 503) else None
-    response = _error(exc.code, exc.message, exc.status)
+    if exc.retry_after is not None:  # whole seconds in the header, the exact wait in the body
+        headers = {"Retry-After": str(max(1, math.ceil(exc.retry_after)))}
+    response = JSONResponse(exc.to_json(), status_code=exc.status)
     if headers:
         response.headers.update(headers)
     return response
@@ -192,6 +195,7 @@ def create_app(
     config = ServerConfig() if config is None else config
     metrics = Metrics()
     sessions = SessionService(kb, store, synthesizer=synthesizer, observe=metrics.observe)
+    sessions.admission.lag_limit = config.overload_lag
 
     @contextlib.asynccontextmanager
     async def lifespan(app: Starlette) -> AsyncIterator[None]:

@@ -31,6 +31,9 @@ class ServerConfig:
     """... within this many seconds, before ``too-many-attempts``."""
     token_ttl: float = 1.0
     """Seconds a verified token is trusted without asking the store (revocation delay)."""
+    overload_lag: float = 1.0
+    """Event-loop lag in seconds above which new turns and sessions are refused with
+    ``overloaded`` (work in progress goes on); 0 never refuses."""
 
     def to_json(self) -> str:
         """The settings as JSON (passed to worker processes)."""

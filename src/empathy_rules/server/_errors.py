@@ -36,6 +36,11 @@ CATALOGUE: MappingProxyType[str, tuple[int, str]] = MappingProxyType(
         "unknown-script": (422, "no session script with this name in the rule set"),
         "unknown-model": (422, "no emotion model (or game) with this name in the rule set"),
         "too-many-attempts": (429, "too many failed authentications from this address"),
+        "overloaded": (
+            503,
+            "the server or its store is saturated; nothing was applied: retry after "
+            "`retry_after` seconds (the `Retry-After` header)",
+        ),
         "session-busy": (503, "another request of this session held its lock too long; retry"),
         "store-unavailable": (503, "the session store cannot be reached; retry"),
         "internal-error": (500, "a bug in the server; the request was not applied"),
@@ -56,10 +61,12 @@ class WireError(Exception):
         self.status = CATALOGUE[code][0] if status is None else status
         self.counted = False
         """True once a metrics counter has counted this error."""
+        self.retry_after: float | None = None
+        """Seconds after which the same request may succeed (``overloaded``), if known."""
 
     def to_json(self) -> dict[str, Any]:
         """The ``{"error": {...}}`` body."""
-        return error_body(self.code, self.message)
+        return error_body(self.code, self.message, self.retry_after)
 
     def __repr__(self) -> str:
         return f"WireError({self.code!r}, {self.message!r}, {self.status})"
@@ -70,6 +77,9 @@ class Conflict(Exception):
     first), or a new session's id is taken; the service runs the step again."""
 
 
-def error_body(code: str, message: str) -> dict[str, Any]:
-    """``{"error": {"code": code, "message": message}}``."""
-    return {"error": {"code": code, "message": message}}
+def error_body(code: str, message: str, retry_after: float | None = None) -> dict[str, Any]:
+    """``{"error": {"code": code, "message": message}}`` (and ``retry_after`` seconds)."""
+    body: dict[str, Any] = {"code": code, "message": message}
+    if retry_after is not None:
+        body["retry_after"] = retry_after
+    return {"error": body}

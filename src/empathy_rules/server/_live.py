@@ -529,7 +529,15 @@ class Connection:
             message = {**message, "seq": 0}
         self.deliver(message)
 
-    def error(self, code: str, message: str, seq: Any = None, *, fatal: bool = False) -> None:
+    def error(
+        self,
+        code: str,
+        message: str,
+        seq: Any = None,
+        *,
+        fatal: bool = False,
+        retry_after: float | None = None,
+    ) -> None:
         """Send an ``error``; count it in the server's metrics."""
         self.errors += 1
         metrics = getattr(self.hub.state, "metrics", None)
@@ -540,6 +548,8 @@ class Connection:
             body["in_reply_to"] = seq
         if fatal:
             body["fatal"] = True
+        if retry_after is not None:
+            body["retry_after"] = retry_after
         self.direct(body)
 
     def detach(self) -> None:
@@ -671,7 +681,7 @@ async def _one(conn: Connection, message: Mapping[str, Any]) -> bool:
         return True
     except WireError as exc:
         fatal = exc.code in ("unauthorized", "too-many-attempts")
-        conn.error(exc.code, exc.message, seq, fatal=fatal)
+        conn.error(exc.code, exc.message, seq, fatal=fatal, retry_after=exc.retry_after)
         return not fatal
     except InputError as exc:
         conn.error("invalid-field", str(exc), seq)

@@ -27,6 +27,7 @@ from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._gate import Slots
 from empathy_rules.server._json import loads
 from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._sqlite import LocalLocks, dumps
@@ -40,6 +41,8 @@ LOCK_TIMEOUT = 10.0
 """Seconds a session lock lives if its holder dies (a request takes milliseconds)."""
 LOCK_WAIT = 5.0
 """Seconds a request waits for a session's lock before ``session-busy``."""
+MAX_STEPS = 32
+"""Steps one process runs against Redis at once (``?max_steps=``); more wait, bounded."""
 
 _COMMIT = """
 if ARGV[1] ~= '' and redis.call('GET', KEYS[5]) == ARGV[1] then redis.call('DEL', KEYS[5]) end
@@ -96,7 +99,11 @@ class RedisStore:
 
     def __init__(self, url: str) -> None:
         self.url = url
-        self._connect_url, self.lock_timeout, self.lock_wait = _parse_url(url)
+        self._connect_url, options = _parse_url(url)
+        self.lock_timeout, self.lock_wait = options["lock_timeout"], options["lock_wait"]
+        self.max_steps = int(options["max_steps"])
+        self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0)
+        """Bounds this process's steps in flight (``overloaded`` past its queue)."""
         self._redis: Any = None
         self._scripts: dict[str, Any] = {}
         self._local = LocalLocks()
@@ -115,13 +122,17 @@ class RedisStore:
             raise InputError(
                 "the Redis store needs the `redis` package: pip install 'empathy-rules[server]'"
             ) from None
-        try:
-            self._redis = aioredis.from_url(
+        try:  # steps hold at most max_steps connections; the rest (keeps, reads, pub/sub)
+            pool = aioredis.BlockingConnectionPool.from_url(  # wait for a free one, bounded
                 self._connect_url,
                 decode_responses=True,
                 socket_timeout=5.0,
                 socket_connect_timeout=2.0,
+                max_connections=self.max_steps + 16,
+                timeout=5.0,
             )
+            self._redis = aioredis.Redis(connection_pool=pool)
+            self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0)  # on this loop
         except ValueError as exc:
             raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
         for name, source in (
@@ -162,7 +173,7 @@ class RedisStore:
     async def _hold(self, session: str) -> AsyncIterator[None]:
         """This process's lock, then Redis's: acquiring also fetches the state (one round
         trip) and the commit releases it (one more), so a step costs two round trips."""
-        async with self._local.hold(session):
+        async with self._local.hold(session), self.slots.take():
             token = secrets.token_hex(8)
             keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
             px = str(int(self.lock_timeout * 1000))
@@ -406,10 +417,11 @@ def _is_connection_error(exc: BaseException) -> bool:
     return isinstance(exc, (RedisConnectionError, RedisTimeoutError, OSError))
 
 
-def _parse_url(url: str) -> tuple[str, float, float]:
-    """The URL without our options, and ``lock_timeout`` / ``lock_wait`` (seconds)."""
+def _parse_url(url: str) -> tuple[str, dict[str, float]]:
+    """The URL without our options, and ``lock_timeout`` / ``lock_wait`` (seconds) and
+    ``max_steps`` (a count, 1..3600)."""
     parts = urlsplit(url)
-    ours = {"lock_timeout": LOCK_TIMEOUT, "lock_wait": LOCK_WAIT}
+    ours = {"lock_timeout": LOCK_TIMEOUT, "lock_wait": LOCK_WAIT, "max_steps": float(MAX_STEPS)}
     rest = []
     for key, value in parse_qsl(parts.query, keep_blank_values=True):
         if key in ours:
@@ -417,13 +429,13 @@ def _parse_url(url: str) -> tuple[str, float, float]:
                 number = float(value)
             except ValueError:
                 number = -1.0
-            if not 0 < number <= 3600:
-                raise InputError(f"store option {key} must be seconds in (0, 3600], not `{value}`")
+            if not 0 < number <= 3600 or (key == "max_steps" and number != int(number)):
+                raise InputError(f"store option {key} must be a number in (0, 3600], not `{value}`")
             ours[key] = number
         else:
             rest.append((key, value))
     plain = urlunsplit(parts._replace(query=urlencode(rest)))
-    return plain, ours["lock_timeout"], ours["lock_wait"]
+    return plain, ours
 
 
 @contextlib.asynccontextmanager

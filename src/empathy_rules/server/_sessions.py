@@ -26,6 +26,7 @@ from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import validate
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._gate import Admission
 from empathy_rules.server._json import FAST as FAST_JSON
 from empathy_rules.server._json import strict_fast_dumps as fast_dumps
 from empathy_rules.server._rng import SmallRandom
@@ -126,12 +127,15 @@ class SessionService:
         self._listener: asyncio.Task[None] | None = None
         self._origin = secrets.token_hex(6)
         """This service's id on events other processes relay."""
+        self.admission = Admission()
+        """Refuses new turns and sessions while the event loop lags (``overloaded``)."""
 
     # -- create, list, get, close --------------------------------------------------------
     async def create(self, who: Principal, body: Mapping[str, Any]) -> dict[str, Any]:
         """A new session owned by ``who`` (see the ``create-session`` schema)."""
         started = time.perf_counter()
         try:
+            self.admission.check("create")
             body = validate("create-session", body)
             session = "s-" + secrets.token_hex(8)
             if body.get("kind", "conversation") == "conversation":
@@ -358,6 +362,7 @@ class SessionService:
         """Lock, load, compute, commit (retrying when another process committed first)."""
         started = time.perf_counter()
         try:
+            self.admission.check(operation)
             reply, changed = await self._locked(session, who, compute, allow_closed)
         except WireError as exc:
             self._observed(operation, started, exc)

@@ -1,0 +1,180 @@
+"""Backpressure: an overloaded server refuses new work fast with ``overloaded`` and a wait,
+the clients send it again after that wait (with jitter, bounded), and nothing logged is lost
+or duplicated. The gates alone, then a real uvicorn on a real redis-server whose commands are
+paused (``CLIENT PAUSE``) while robots play.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import random
+import time
+from collections import Counter
+from pathlib import Path
+
+import pytest
+
+from empathy_rules.client import AsyncRobotClient, ClientError, Retry
+from empathy_rules.server import WireError
+from empathy_rules.server._gate import Admission, Slots, admit
+from tests.server_support import add_principals, needs_redis, redis_server, uvicorn_server
+
+HEAD = "REQUEST/TOUCH/HEAD"
+
+
+def test_a_lagging_event_loop_refuses_new_work_and_lets_work_in_progress_finish() -> None:
+    async def run() -> tuple[WireError, float]:
+        gate = Admission(lag_limit=0.1)
+        gate.check("ask")  # starts the monitor
+        await asyncio.sleep(0.06)
+        time.sleep(0.3)  # the loop is blocked: the next tick fires ~0.3 s late
+        await asyncio.sleep(0.01)
+        gate.check("answer")  # an open turn is finished, never shed
+        gate.check("emotion")
+        with pytest.raises(WireError) as refused:
+            gate.check("ask")
+        lagged = gate.lag
+        gate.stop()
+        return refused.value, lagged
+
+    error, lag = asyncio.run(run())
+    assert lag > 0.1  # the 0.3 s block counts half
+    assert error.code == "overloaded" and error.status == 503
+    assert error.retry_after is not None and error.retry_after >= 2 * 0.1
+
+
+def test_the_store_slots_bound_steps_in_flight_and_shed_only_new_work() -> None:
+    async def run() -> tuple[list[str], int]:
+        slots = Slots(1, queue=1, shed_wait=0.05, wait=5.0)
+        outcomes: list[str] = []
+        release = asyncio.Event()
+
+        async def holder() -> None:
+            admit("answer")
+            async with slots.take():
+                await release.wait()
+
+        async def step(operation: str) -> None:
+            admit(operation)
+            try:
+                async with slots.take():
+                    outcomes.append(f"{operation} ran")
+            except WireError as exc:
+                assert exc.retry_after is not None and exc.retry_after > 0
+                outcomes.append(f"{operation} {exc.code}")
+
+        held = asyncio.create_task(holder())
+        await asyncio.sleep(0)
+        finishing = asyncio.create_task(step("answer"))  # waits in the queue (its one place)
+        await asyncio.sleep(0)
+        await step("ask")  # the queue is full: refused at once
+        await asyncio.sleep(0.1)  # longer than shed_wait: the answer still waits
+        release.set()
+        await asyncio.gather(held, finishing)
+        await step("ask")
+        return outcomes, slots.refused
+
+    outcomes, refused = asyncio.run(run())
+    assert outcomes == ["ask overloaded", "answer ran", "ask ran"]
+    assert refused == 1
+
+
+class Recording(Retry):
+    """A retry policy that notes every refusal it lets the client retry."""
+
+    def __init__(self, seed: int) -> None:
+        super().__init__(attempts=12, budget=40.0, rng=random.Random(seed))
+        self.seen: list[tuple[str, float | None]] = []
+
+    def delay(self, error: ClientError, attempt: int, waited: float, *, idempotent: bool) -> float:
+        self.seen.append((error.code, error.retry_after))
+        return super().delay(error, attempt, waited, idempotent=idempotent)
+
+
+async def _robot(url: str, token: str, session: str, turns: int, retry: Recording) -> list[int]:
+    """Ask and answer ``turns`` turns over HTTP; the turns whose reply arrived."""
+    done = []
+    async with AsyncRobotClient(url, token, timeout=20.0, retry=retry) as robot:
+        for _ in range(turns):
+            asked = await robot.ask(session, HEAD)
+            reply = await robot.answer(session, asked["turn"], "Yes.", [{"position": "head"}])
+            done.append(int(reply["turn"]))
+    return done
+
+
+async def _live_robot(url: str, token: str, turns: int, retry: Recording) -> tuple[str, list[int]]:
+    """The same on the live channel (its ``ask`` is retried by the socket)."""
+    done = []
+    async with AsyncRobotClient(url, token, timeout=20.0, retry=retry) as robot:
+        live = await robot.live(create={"policy": "combined"})
+        for _ in range(turns):
+            await live.ask(HEAD)
+            await live.send("touch", position="head")
+            reply = await live.text("Yes.")
+            assert reply is not None
+            done.append(int(reply["turn"]))
+            await live.ack()
+        session = str(live.session)
+        await live.close()
+    return session, done
+
+
+def _pause(port: int, milliseconds: int) -> None:
+    import redis
+
+    held = redis.Redis(port=port)
+    try:
+        held.client_pause(milliseconds, all=True)
+    finally:
+        held.close()
+
+
+async def _play(
+    url: str, tokens: dict[str, str], port: int
+) -> tuple[dict[str, list[int]], list[Recording]]:
+    """Six HTTP robots (sessions made first) and four live ones start their turns while Redis
+    is paused; the turns each played, by session, and the robots' retry records."""
+    robots = sorted(n for n in tokens if n != "op")
+    sessions = {}
+    for name in robots[:6]:
+        async with AsyncRobotClient(url, tokens[name]) as robot:
+            sessions[name] = (await robot.create_session(policy="combined"))["session"]
+    retries = [Recording(i) for i in range(len(robots))]
+    _pause(port, 2500)  # Redis stalls while every robot starts a turn
+    http = [_robot(url, tokens[n], sessions[n], 3, retries[i]) for i, n in enumerate(robots[:6])]
+    live = [_live_robot(url, tokens[n], 3, retries[6 + i]) for i, n in enumerate(robots[6:])]
+    over_http, over_live = await asyncio.gather(asyncio.gather(*http), asyncio.gather(*live))
+    played = {sessions[n]: done for n, done in zip(robots[:6], over_http, strict=True)}
+    played.update(dict(over_live))
+    return played, retries
+
+
+@needs_redis
+@pytest.mark.slow
+def test_under_overload_robots_get_the_code_then_succeed_and_the_log_is_exact(
+    tmp_path: Path,
+) -> None:
+    pytest.importorskip("uvicorn")
+    import httpx
+
+    with redis_server(tmp_path) as redis:
+        tokens = add_principals(redis.url, **{f"r{i}": "robot" for i in range(10)}, op="operator")
+        with uvicorn_server(f"{redis.url}?max_steps=2") as server:
+            played, retries = asyncio.run(_play(server.url, tokens, redis.port))
+            codes = Counter(code for r in retries for code, _ in r.seen)
+            assert codes["overloaded"] >= 1, codes  # refused fast with the code ...
+            assert set(codes) <= {"overloaded", "session-busy"}, codes  # ... never unavailable
+            assert all(wait is not None and wait > 0 for r in retries for _, wait in r.seen)
+            assert len(played) == 10
+            for session, done in played.items():
+                assert done == [1, 2, 3]  # ... and then every robot played all its turns
+                log = httpx.get(
+                    f"{server.url}/v1/sessions/{session}/log",
+                    headers={"Authorization": f"Bearer {tokens['op']}"},
+                    timeout=10,
+                )
+                records = [json.loads(line) for line in log.text.splitlines()]
+                seen = Counter((r["component"], r["element"]) for r in records)
+                assert set(seen.values()) == {1}, seen  # nothing logged twice
+                assert {c for c, e in seen if e == "ROBOT RESPONSE"} == {1, 2, 3}  # nor lost
