@@ -1,7 +1,7 @@
 """Backpressure: an overloaded server refuses new work fast with ``overloaded`` and a wait,
 the clients send it again after that wait (with jitter, bounded), and nothing logged is lost
 or duplicated. The gates alone, then a real uvicorn on a real redis-server whose commands are
-paused (``CLIENT PAUSE``) while robots play.
+paused (``CLIENT PAUSE … WRITE``) while robots play.
 """
 
 from __future__ import annotations
@@ -125,7 +125,7 @@ def _pause(port: int, milliseconds: int) -> None:
 
     held = redis.Redis(port=port)
     try:
-        held.client_pause(milliseconds, all=True)
+        held.client_pause(milliseconds, all=False)  # writes (and scripts): auth still reads
     finally:
         held.close()
 

@@ -2,9 +2,28 @@
 
 from __future__ import annotations
 
-__all__ = ["KEPT", "OutboxChange"]
+from collections.abc import Callable, Mapping
+from typing import Any
+
+__all__ = ["KEPT", "OutboxChange", "Staged"]
 
 KEPT = 1024
 """Live-channel messages a store keeps per session until acknowledged (for resume)."""
 OutboxChange = tuple[str, int, "str | None"]
 """``(session, seq, JSON text)`` keeps a message; ``(session, seq, None)`` forgets up to seq."""
+
+
+class Staged:
+    """Live messages kept in the store *with* a step's commit (so a message is in the store
+    before it is sent): ``make(reply)`` gives ``(seq, JSON text)`` pairs from the step's reply
+    just before the commit; the service sets ``committed`` once that commit holds."""
+
+    def __init__(self, make: Callable[[Mapping[str, Any]], list[tuple[int, str]]]) -> None:
+        self.make = make
+        self.messages: list[tuple[int, str]] = []
+        self.committed = False
+
+    def build(self, reply: Mapping[str, Any]) -> list[tuple[int, str]]:
+        """The messages of this attempt's reply (an earlier attempt's are forgotten)."""
+        self.messages, self.committed = self.make(reply), False
+        return self.messages

@@ -41,7 +41,7 @@ from empathy_rules.server._bodies import fast_check, parse_json, schema
 from empathy_rules.server._bodies import validator as schema_validator
 from empathy_rules.server._errors import CATALOGUE, WireError
 from empathy_rules.server._json import dumps, fast_loads
-from empathy_rules.server._kept import KEPT, OutboxChange
+from empathy_rules.server._kept import KEPT, OutboxChange, Staged
 from empathy_rules.server._rooms import RoomError, Rooms
 
 if TYPE_CHECKING:
@@ -332,6 +332,27 @@ class Channel:
         if self.socket is not None:
             self.socket.deliver_text(text)
 
+    def staged(self, message_of: Callable[[Mapping[str, Any]], dict[str, Any]]) -> Staged:
+        """The message a step's reply makes, numbered next and kept in the store with the
+        step's commit (before it is sent); see :meth:`send_staged`."""
+
+        def make(reply: Mapping[str, Any]) -> list[tuple[int, str]]:
+            self.seq += 1  # reserved: an attempt that does not commit leaves a gap
+            return [(self.seq, dumps({**message_of(reply), "seq": self.seq}))]
+
+        return Staged(make)
+
+    def send_staged(self, staged: Staged, message: dict[str, Any]) -> None:
+        """Send a step's message: as kept with its commit, or (no commit held it: the step
+        changed nothing) numbered and kept as :meth:`emit` does."""
+        if not staged.committed or not staged.messages:
+            self.emit(message)
+            return
+        for seq, text in staged.messages:
+            self.outbox.append((seq, text))
+            if self.socket is not None:
+                self.socket.deliver_text(text)
+
     def ack(self, upto: int) -> None:
         """Forget the kept messages up to ``upto``."""
         while self.outbox and self.outbox[0][0] <= upto:
@@ -417,9 +438,16 @@ class Channel:
         said = None
         if window.utterance is not None and window.said_at is not None:
             said = max(0.0, window.said_at - turn.asked_at)
+        staged = self.staged(_reply_message)
         try:
             record = await self.hub.service.answer(
-                self.owner, self.session, turn.number, window.utterance, touches, said
+                self.owner,
+                self.session,
+                turn.number,
+                window.utterance,
+                touches,
+                said,
+                staged=staged,
             )
         except WireError as exc:
             if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
@@ -433,7 +461,7 @@ class Channel:
                 self._drop(turn)  # the store stayed away: the session's pending turn remains
             raise
         self._drop(turn)
-        await self.replied(record)
+        await self.replied(record, staged)
         return True
 
     def _drop(self, turn: _Turn) -> None:
@@ -451,9 +479,12 @@ class Channel:
                     with contextlib.suppress(WireError, LiveError):
                         await self.complete(self.hub.service.clock(), force=True)
 
-    async def replied(self, record: Mapping[str, Any]) -> None:
+    async def replied(self, record: Mapping[str, Any], staged: Staged | None = None) -> None:
         """Send a completed turn's record (and speak the reply when asked)."""
-        self.emit({"type": "reply", **record})
+        if staged is None:
+            self.emit(_reply_message(record))
+        else:
+            self.send_staged(staged, _reply_message(record))
         if self.audio_out and record.get("reply"):
             audio, why = await self.hub.speak(str(record["reply"]))
             say: dict[str, Any] = {"type": "say", "turn": record["turn"], "text": record["reply"]}
@@ -475,6 +506,10 @@ class Channel:
         )
         if utterance:
             turn.window.hear(utterance, now)
+
+
+def _reply_message(record: Mapping[str, Any]) -> dict[str, Any]:
+    return {"type": "reply", **record}
 
 
 # -- one socket ------
@@ -1009,24 +1044,34 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     """Step 1 on the server: ``say`` the question; the answer window opens now."""
     channel = _bound(conn, "conversation")
     async with channel.lock:
-        pending = await conn.hub.service.ask(channel.owner, channel.session, body.get("question"))
+        staged = None if channel.audio_out else channel.staged(_say)  # audio: made after
+        pending = await conn.hub.service.ask(
+            channel.owner, channel.session, body.get("question"), staged=staged
+        )
         if channel.turn is None or channel.turn.number != pending["turn"]:
             if channel.turn is not None and channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.open_turn(pending)
-        say: dict[str, Any] = {
-            "type": "say",
-            "turn": pending["turn"],
-            "text": pending["speech"],
-            "question": pending["question"],
-            "answer_window": pending["answer_window"],
-            "asked_at": pending["asked_at"],
-            "touch_request": bool(pending.get("touch_request")),
-        }
-        if channel.audio_out:
-            audio, why = await conn.hub.speak(str(pending["speech"]))
-            say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
+        say = _say(pending)
+        if staged is not None:
+            channel.send_staged(staged, say)
+            return
+        audio, why = await conn.hub.speak(str(pending["speech"]))
+        say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
         channel.emit(say)
+
+
+def _say(pending: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``say`` of an asked (pending) turn."""
+    return {
+        "type": "say",
+        "turn": pending["turn"],
+        "text": pending["speech"],
+        "question": pending["question"],
+        "answer_window": pending["answer_window"],
+        "asked_at": pending["asked_at"],
+        "touch_request": bool(pending.get("touch_request")),
+    }
 
 
 def _open_turn(channel: Channel, body: Mapping[str, Any]) -> _Turn:
@@ -1327,8 +1372,15 @@ async def _push_record(
         await channel.room.push(channel, steps)
         return
     for t, features in steps:
-        reply = await conn.hub.service.emotion_step(channel.owner, channel.session, features, at=t)
-        channel.emit({"type": "expression", **reply, "at": t})
+        staged = channel.staged(functools.partial(_expression, at=t))
+        reply = await conn.hub.service.emotion_step(
+            channel.owner, channel.session, features, at=t, staged=staged
+        )
+        channel.send_staged(staged, _expression(reply, at=t))
+
+
+def _expression(reply: Mapping[str, Any], *, at: float) -> dict[str, Any]:
+    return {"type": "expression", **reply, "at": at}
 
 
 # -- operators and housekeeping ------

@@ -3,8 +3,10 @@
 Several server processes (on one machine or many) share one Redis: a request takes the
 session's lock (``SET NX PX`` with a random token, as Rasa's lock store does) in the same
 script that reads the state, and commits with one Lua script that releases the lock, checks
-the version, stores the turn's record (``HSETNX``: at most once), replaces the state and
-appends the log lines atomically: two round trips per step.
+the version, stores the turn's record (``HSETNX``: at most once), replaces the state, appends
+the log lines and keeps the step's live messages atomically: two round trips per step, one
+when the step runs on the state this process last committed (the commit then refuses while
+another process holds the lock, and the step runs again under it).
 A lock that expired under a slow request cannot cause a duplicate: the version check refuses
 the late commit.
 
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import contextvars
 import json
 import secrets
 import time
@@ -45,7 +48,10 @@ MAX_STEPS = 32
 """Steps one process runs against Redis at once (``?max_steps=``); more wait, bounded."""
 
 _COMMIT = """
-if ARGV[1] ~= '' and redis.call('GET', KEYS[5]) == ARGV[1] then redis.call('DEL', KEYS[5]) end
+local held = redis.call('GET', KEYS[5])
+if ARGV[1] == '' then
+  if held then return 0 end
+elseif held == ARGV[1] then redis.call('DEL', KEYS[5]) end
 local v = redis.call('HGET', KEYS[1], 'version')
 if not v then return -1 end
 if v ~= ARGV[3] then return 0 end
@@ -55,10 +61,28 @@ end
 redis.call('HSET', KEYS[1], 'version', ARGV[4], 'state', ARGV[5])
 if ARGV[6] == '1' then redis.call('SADD', KEYS[4], ARGV[7])
 else redis.call('SREM', KEYS[4], ARGV[7]) end
-for i = 10, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+local n = tonumber(ARGV[10])
+for i = 11, 10 + n do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+if 11 + n < #ARGV then
+  for i = 11 + n, #ARGV - 1, 2 do
+    redis.call('ZREMRANGEBYSCORE', KEYS[7], ARGV[i], ARGV[i])
+    redis.call('ZADD', KEYS[7], ARGV[i], ARGV[i + 1])
+  end
+  redis.call('ZREMRANGEBYRANK', KEYS[7], 0, -KEPT - 1)
+  redis.call('EXPIRE', KEYS[7], 86400)
+end
 if ARGV[2] ~= '' then redis.call('PUBLISH', KEYS[6], ARGV[2]) end
 return 1
-"""
+""".replace("KEPT", str(KEPT))
+"""One step's commit. With the lock's token (ARGV[1]) it releases the lock; without one (the
+step ran on this process's last committed copy, no lock taken) it refuses while another holds
+the lock. Then: version check, the turn's record at most once, the state, the log lines
+(ARGV[10] of them), the kept live messages (seq, text pairs after them), the event."""
+
+_holding: contextvars.ContextVar[str | None] = contextvars.ContextVar(
+    "empathy_rules_redis_holding", default=None
+)
+"""The session whose lock the running task holds (its reads take Redis's lock)."""
 
 _ACQUIRE = """
 if redis.call('SET', KEYS[1], ARGV[1], 'NX', 'PX', ARGV[2]) then
@@ -109,7 +133,6 @@ class RedisStore:
         self._local = LocalLocks()
         self._held: dict[str, str] = {}
         """session -> this process's lock token, until released (by the commit or on exit)."""
-        self._prefetched: dict[str, str] = {}
 
     # -- connection ------------------------------------------------------------------------
     async def open(self) -> None:
@@ -171,36 +194,41 @@ class RedisStore:
 
     @contextlib.asynccontextmanager
     async def _hold(self, session: str) -> AsyncIterator[None]:
-        """This process's lock, then Redis's: acquiring also fetches the state (one round
-        trip) and the commit releases it (one more), so a step costs two round trips."""
+        """This process's lock and a step slot; Redis's lock is taken only when the step reads
+        the state (:meth:`load`: lock and state in one round trip). A step that runs on the
+        state this process last committed reads nothing and commits in one round trip that
+        refuses while another process holds the lock (then the step runs again, locked)."""
         async with self._local.hold(session), self.slots.take():
-            token = secrets.token_hex(8)
-            keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
-            px = str(int(self.lock_timeout * 1000))
-            deadline = time.monotonic() + self.lock_wait
-            delay = 0.002
-            while True:
-                async with _errors():
-                    acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
-                if int(acquired):
-                    break
-                if time.monotonic() > deadline:
-                    raise WireError(
-                        "session-busy", f"session `{session}` is busy in another request"
-                    )
-                await asyncio.sleep(delay)
-                delay = min(delay * 2, 0.05)
-            self._held[session] = token
-            if state is not None:
-                self._prefetched[session] = state
+            self._held[session] = ""
+            mark = _holding.set(session)
             try:
                 yield
             finally:
-                self._prefetched.pop(session, None)
-                if self._held.pop(session, None) is not None:  # not released by a commit
+                _holding.reset(mark)
+                token = self._held.pop(session, None)
+                if token:  # taken and not released by a commit
                     with contextlib.suppress(WireError):  # Redis gone: the lock expires
                         async with _errors():
-                            await self._scripts["release"](keys=keys[:1], args=[token])
+                            keys = [f"{PREFIX}lock:{session}"]
+                            await self._scripts["release"](keys=keys, args=[token])
+
+    async def _acquire(self, session: str) -> str | None:
+        """Take Redis's lock on ``session`` (polling up to ``lock_wait``); its state text."""
+        token = secrets.token_hex(8)
+        keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
+        px = str(int(self.lock_timeout * 1000))
+        deadline = time.monotonic() + self.lock_wait
+        delay = 0.002
+        while True:
+            async with _errors():
+                acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
+            if int(acquired):
+                self._held[session] = token
+                return None if state is None else str(state)
+            if time.monotonic() > deadline:
+                raise WireError("session-busy", f"session `{session}` is busy in another request")
+            await asyncio.sleep(delay)
+            delay = min(delay * 2, 0.05)
 
     # -- sessions --------------------------------------------------------------------------
     async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
@@ -219,9 +247,10 @@ class RedisStore:
             raise Conflict(session)
 
     async def load(self, session: str) -> dict[str, Any] | None:
-        """The stored state, or None (fetched with the lock when this process holds it)."""
-        text = self._prefetched.pop(session, None)
-        if text is None:
+        """The stored state, or None (inside :meth:`lock`: taking Redis's lock with it)."""
+        if _holding.get() == session and self._held.get(session) == "":
+            text = await self._acquire(session)
+        else:
             async with _errors():
                 text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
         return None if text is None else dict(loads(text))
@@ -235,9 +264,13 @@ class RedisStore:
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
         event: str | None = None,
+        kept: Sequence[tuple[int, str]] = (),
     ) -> None:
-        """One Lua script: unlock, version check, turn record, state, log lines, event."""
-        token = self._held.pop(session, "")
+        """One Lua script (see ``_COMMIT``): unlock (or check nobody holds the lock), version
+        check, turn record, state, log lines, kept live messages, event."""
+        token = self._held.get(session) or ""
+        if token:
+            self._held[session] = ""  # released by the script, whatever it answers
         keys = [
             f"{PREFIX}s:{session}",
             f"{PREFIX}turns:{session}",
@@ -245,6 +278,7 @@ class RedisStore:
             f"{PREFIX}open",
             f"{PREFIX}lock:{session}",
             EVENTS,
+            f"{PREFIX}out:{session}",
         ]
         args = [
             token,
@@ -256,7 +290,9 @@ class RedisStore:
             session,
             "" if turn is None else str(turn[0]),
             "" if turn is None else dumps(turn[1]),
+            str(len(log)),
             *log,
+            *(item for seq, text in kept for item in (str(seq), text)),
         ]
         async with _errors():
             result = await self._scripts["commit"](keys=keys, args=args)

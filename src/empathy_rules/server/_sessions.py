@@ -33,7 +33,7 @@ from empathy_rules.server._rng import SmallRandom
 from empathy_rules.server._script import SECTION as SCRIPTS
 from empathy_rules.server._script import SessionScript
 from empathy_rules.server._sqlite import dumps
-from empathy_rules.server._store import Store
+from empathy_rules.server._store import Staged, Store
 
 if TYPE_CHECKING:
     from empathy_rules import KnowledgeBase
@@ -195,8 +195,11 @@ class SessionService:
         return await self.store.log(session)
 
     # -- conversation ---------------------------------------------------------------------
-    async def ask(self, who: Principal, session: str, question: str | None) -> dict[str, Any]:
-        """Step 1: ask ``question`` (None: the script's next) and remember the pending turn."""
+    async def ask(
+        self, who: Principal, session: str, question: str | None, *, staged: Staged | None = None
+    ) -> dict[str, Any]:
+        """Step 1: ask ``question`` (None: the script's next) and remember the pending turn;
+        ``staged`` live messages (made from the reply) are kept with the step's commit."""
         validate("ask", {"question": question})
 
         async def step(state: dict[str, Any]) -> _Step:
@@ -212,7 +215,7 @@ class SessionService:
                 )
             return self._ask(state, question)
 
-        return await self._run("ask", who, session, step)
+        return await self._run("ask", who, session, step, staged=staged)
 
     async def answer(
         self,
@@ -222,6 +225,8 @@ class SessionService:
         utterance: str | None,
         touches: Sequence[Mapping[str, Any]] = (),
         said_at: float | None = None,
+        *,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Steps 2-5 for the pending ``turn``; a completed turn's stored record again."""
         given = list(touches) if isinstance(touches, tuple) else touches
@@ -235,7 +240,7 @@ class SessionService:
                 return _Step(state, stored, keep=False)
             return self._answer(state, int(turn), utterance, touches, said_at)
 
-        return await self._run("answer", who, session, step)
+        return await self._run("answer", who, session, step, staged=staged)
 
     async def wizard(
         self,
@@ -272,7 +277,13 @@ class SessionService:
 
     # -- emotion game ---------------------------------------------------------------------
     async def emotion_step(
-        self, who: Principal, session: str, features: Mapping[str, Any], at: float | None = None
+        self,
+        who: Principal,
+        session: str,
+        features: Mapping[str, Any],
+        at: float | None = None,
+        *,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """One step of the emotion model on one feature record (paper 001 §3.1)."""
         body: dict[str, Any] = {
@@ -286,7 +297,7 @@ class SessionService:
             _expect_kind(state, "emotion-game")
             return self._emotion(state, features, at)
 
-        return await self._run("emotion", who, session, step)
+        return await self._run("emotion", who, session, step, staged=staged)
 
     async def record_expression(
         self,
@@ -358,12 +369,13 @@ class SessionService:
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         *,
         allow_closed: bool = False,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Lock, load, compute, commit (retrying when another process committed first)."""
         started = time.perf_counter()
         try:
             self.admission.check(operation)
-            reply, changed = await self._locked(session, who, compute, allow_closed)
+            reply, changed = await self._locked(session, who, compute, allow_closed, staged)
         except WireError as exc:
             self._observed(operation, started, exc)
             raise
@@ -376,6 +388,7 @@ class SessionService:
         who: Principal,
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         allow_closed: bool,
+        staged: Staged | None = None,
     ) -> tuple[dict[str, Any], bool]:
         """One locked step. The state this process last committed is tried first (no read);
         a failure, a no-op or a version conflict on that copy runs again on the stored state,
@@ -413,10 +426,13 @@ class SessionService:
                         event=None
                         if result.event is None
                         else self._relayed(session, result.event),
+                        kept=() if staged is None else staged.build(result.reply),
                     )
                 except Conflict:
                     self._cache.pop(session, None)
                     continue
+                if staged is not None:
+                    staged.committed = True
                 self._keep_state(session, result.state)
                 self._remember(session, result.state["version"], result.keep)
             if result.event is not None:

@@ -212,9 +212,10 @@ class SqliteStore:
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
         event: str | None = None,
+        kept: Sequence[tuple[int, str]] = (),
     ) -> None:
-        """State, turn record, log lines and event in one transaction (with the other steps
-        waiting), if the version still holds; returns once committed."""
+        """State, turn record, log lines, event and kept live messages in one transaction
+        (with the other steps waiting), if the version still holds; returns once committed."""
         self.db  # noqa: B018 - store-unavailable when not open
         await self._write(
             Write(
@@ -226,6 +227,7 @@ class SqliteStore:
                 turn=None if turn is None else (turn[0], dumps(turn[1])),
                 log=log,
                 event=event,
+                outbox=[(session, seq, text) for seq, text in kept],
             )
         )
 

@@ -47,7 +47,8 @@ class Write:
     log: Sequence[str] = ()
     event: str | None = None
     outbox: Sequence[tuple[str, int, str | None]] = ()
-    """Changes to the kept live messages (see ``Store.keep``), with ``state`` None."""
+    """Changes to the kept live messages (see ``Store.keep``): alone (``state`` None) or
+    committed with a step."""
     future: asyncio.Future[None] | None = field(default=None, repr=False)
     loop: asyncio.AbstractEventLoop | None = field(default=None, repr=False)
 
@@ -84,6 +85,7 @@ def _apply_one(db: sqlite3.Connection, write: Write) -> None:
         )
     if write.event is not None:
         db.execute("INSERT INTO events (line) VALUES (?)", (write.event,))
+    _apply_outbox(db, write.outbox)  # the live messages sent with this step, kept with it
 
 
 def _apply_outbox(db: sqlite3.Connection, changes: Sequence[tuple[str, int, str | None]]) -> None:

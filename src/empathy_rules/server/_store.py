@@ -18,12 +18,20 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from empathy_rules.errors import InputError
 from empathy_rules.server._errors import Conflict
-from empathy_rules.server._kept import KEPT, OutboxChange
+from empathy_rules.server._kept import KEPT, OutboxChange, Staged
 
 if TYPE_CHECKING:
     from empathy_rules.server._auth import Principal
 
-__all__ = ["KEPT", "Conflict", "OutboxChange", "Store", "default_store_url", "open_store"]
+__all__ = [
+    "KEPT",
+    "Conflict",
+    "OutboxChange",
+    "Staged",
+    "Store",
+    "default_store_url",
+    "open_store",
+]
 
 STORE_ENV = "EMPATHY_RULES_STORE"
 
@@ -60,10 +68,12 @@ class Store(Protocol):
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
         event: str | None = None,
+        kept: Sequence[tuple[int, str]] = (),
     ) -> None:
         """Atomically replace the state read at ``version`` (the new state carries
-        ``version + 1``), store the turn's record and append the log lines; :class:`Conflict`
-        if the stored version is no longer ``version``. A store that relays events between
+        ``version + 1``), store the turn's record, append the log lines and keep the live
+        messages ``kept`` (``(seq, JSON text)``, as :meth:`keep` does); :class:`Conflict` if
+        the stored version is no longer ``version``. A store that relays events between
         processes publishes ``event`` (JSON) with the commit; others ignore it."""
 
     async def turn(self, session: str, turn: int) -> dict[str, Any] | None:

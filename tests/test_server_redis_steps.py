@@ -1,0 +1,172 @@
+"""How a step reaches the store: the live messages a step sends are kept in the store with the
+step's commit (not after it), on SQLite and Redis; and on Redis a turn costs few round trips,
+counted with ``MONITOR`` on a real redis-server."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import threading
+import time
+from collections import Counter
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip("starlette")
+
+from empathy_rules.server import open_store
+from tests.server_support import Site, needs_redis, redis_server, site
+
+HEAD = "REQUEST/TOUCH/HEAD"
+
+
+@pytest.fixture(params=["sqlite", pytest.param("redis", marks=needs_redis)])
+def store_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
+    if request.param == "sqlite":
+        yield f"sqlite:///{tmp_path / 'steps.sqlite3'}"
+        return
+    with redis_server(tmp_path) as server:
+        yield server.url
+
+
+def _kept(url: str, session: str) -> list[dict[str, Any]]:
+    async def read() -> list[tuple[int, str]]:
+        store = open_store(url)
+        await store.open()
+        try:
+            return await store.kept(session, 0)
+        finally:
+            await store.close()
+
+    return [{**json.loads(text), "kept_as": seq} for seq, text in asyncio.run(read())]
+
+
+def _send(ws: Any, seq: int, kind: str, **fields: Any) -> None:
+    ws.send_text(json.dumps({"type": kind, "seq": seq, **fields}))
+
+
+def _until(ws: Any, kind: str) -> dict[str, Any]:
+    for _ in range(100):
+        message: dict[str, Any] = ws.receive_json()
+        assert message["type"] != "error", message
+        if message["type"] == kind:
+            return message
+    raise AssertionError(f"no {kind}")
+
+
+def test_a_step_s_live_messages_are_in_the_store_without_the_batch_writer(
+    tmp_path: Path, store_url: str
+) -> None:
+    """The batch that keeps other messages after they are sent is switched off: the `say`,
+    `reply` and `expression` a step sends are in the store all the same, with their numbers,
+    because they were committed with the step."""
+    with site(tmp_path, store_url) as web:
+        store = web.client.app.state.sessions.store
+
+        async def lost(changes: Any) -> None:
+            return None
+
+        store.keep = lost
+        with web.client.websocket_connect("/v1/live") as ws:
+            _send(ws, 1, "hello", token=web.tokens["r1"], create={"policy": "combined"})
+            session = _until(ws, "welcome")["session"]
+            _send(ws, 2, "ask", question=HEAD)
+            say = _until(ws, "say")
+            _send(ws, 3, "touch", position="head")
+            _send(ws, 4, "text", utterance="Yes, of course.")
+            reply = _until(ws, "reply")
+        with web.client.websocket_connect("/v1/live") as ws:
+            _send(ws, 1, "hello", token=web.tokens["r1"], create={"kind": "emotion-game"})
+            game = _until(ws, "welcome")["session"]
+            for i in range(3):
+                features = {"facing": True, "pitch_variance": 31.6, "face_motion_variance": 0.5}
+                _send(ws, 2 + i, "features", at=i / 10 + 0.01, features=features)
+            expression = _until(ws, "expression")
+        kept = _kept(web.url, session)
+        assert [(m["type"], m["seq"]) for m in kept] == [
+            ("say", say["seq"]),
+            ("reply", reply["seq"]),
+        ]
+        assert all(m["seq"] == m["kept_as"] for m in kept)
+        assert kept[1]["reply"] == reply["reply"] and kept[0]["text"] == say["text"]
+        steps = _kept(web.url, game)
+        assert steps and steps[0]["type"] == "expression" and steps[0]["seq"] == expression["seq"]
+
+
+class Monitor:
+    """Redis's ``MONITOR`` in a thread: each command a client sent (scripts' own calls apart)."""
+
+    def __init__(self, port: int) -> None:
+        import redis
+
+        self.commands: list[str] = []
+        self._connection = redis.Redis(port=port)
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+        time.sleep(0.3)
+
+    def _run(self) -> None:
+        import redis
+
+        try:
+            with self._connection.monitor() as monitor:  # type: ignore[no-untyped-call]
+                for item in monitor.listen():
+                    if self._stop.is_set():
+                        return
+                    if item.get("client_type") != "lua":
+                        self.commands.append(str(item["command"]).split()[0].lower())
+        except redis.ConnectionError:
+            return
+
+    def stop(self) -> Counter[str]:
+        time.sleep(0.3)
+        self._stop.set()
+        found = Counter(self.commands)
+        self._connection.close()
+        return found
+
+
+def _http_turn(web: Site, session: str) -> None:
+    turn = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD}).json()["turn"]
+    assert web.post(
+        f"/v1/sessions/{session}/answer", {"turn": turn, "utterance": "Yes."}
+    ).is_success
+
+
+@needs_redis
+@pytest.mark.slow
+def test_a_turn_on_redis_costs_two_script_calls_and_its_ack_one_batch(tmp_path: Path) -> None:
+    """On the state this process last committed a step is one script call (no lock round
+    trip: the commit refuses while another process holds the lock); its live messages ride in
+    that commit. Main's code took 4 script calls and 3 pipelines (10 commands) a live turn."""
+    turns = 10
+    with redis_server(tmp_path) as redis, site(tmp_path, redis.url) as web:
+        session = web.session(policy="combined")
+        _http_turn(web, session)  # the first step reads the state (locked); later ones do not
+        time.sleep(1.1)  # past the token cache: the counts include one token check
+        monitor = Monitor(redis.port)
+        for _ in range(turns):
+            _http_turn(web, session)
+        http = monitor.stop()
+        with web.client.websocket_connect("/v1/live") as ws:
+            _send(ws, 1, "hello", token=web.tokens["r1"], session=session)
+            _until(ws, "welcome")
+            monitor = Monitor(redis.port)
+            for i in range(turns):
+                _send(ws, 2 + 3 * i, "ask", question=HEAD)
+                _until(ws, "say")
+                _send(ws, 3 + 3 * i, "touch", position="head")
+                _send(ws, 4 + 3 * i, "text", utterance="Yes.")
+                reply = _until(ws, "reply")
+                ws.send_text(json.dumps({"type": "ack", "seq": 0, "ack": reply["seq"]}))
+                time.sleep(0.02)  # the ack's batch goes out before the next turn
+            live = monitor.stop()
+    assert http["evalsha"] == 2 * turns, http
+    assert sum(http.values()) - http["evalsha"] <= 3, http  # the token check only
+    assert live["evalsha"] == 2 * turns, live
+    assert sum(live.values()) <= 4 * turns, live  # + one ack batch (2 commands) a turn
+    assert "zadd" not in live, live  # no kept message written after its send
