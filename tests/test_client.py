@@ -181,18 +181,20 @@ def test_a_robot_resumes_its_live_session_on_another_server_process(tmp_path: Pa
             first.connect(create={"answer_window": 30, "seed": 3})
             say = first.ask(HEAD)
             touched = first.send("touch", position="head")
+            first.send("ping")
+            first.expect("pong")  # the touch was applied ...
+            time.sleep(0.3)  # ... and its turn's inputs noted in the store (batched, ms)
             first.drop()  # gone mid-turn; the next connection lands on the other process
             again = LiveSocket(two.url, tokens["r1"])
             again.numbers = first.numbers  # the robot keeps its numbering
             welcome = again.connect(resume=True)
             assert welcome["resumed"] is True and welcome["pending"]["turn"] == say["turn"]
-            # an open turn's inputs live in the process that took them: this one did not
-            assert welcome["last_client_seq"] < touched
-            again.send("touch", position="head")
-            reply = again.text("Yes, of course.")
+            # the open turn's inputs are in the store: this process has the touch already
+            assert welcome["last_client_seq"] == touched
+            reply = again.text("Yes, of course.")  # so the robot sends only what came after
             again.close()
             assert reply is not None and reply["turn"] == say["turn"]
-            assert reply["answer"] == "AFFIRMATIVE"
+            assert (reply["answer"], reply["touch"]) == ("AFFIRMATIVE", "TOUCHED")
             log = RobotClient(two.url, tokens["r1"]).log(str(first.session))
     elements = [r["element"] for r in log]
     assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]

@@ -168,5 +168,6 @@ def test_a_turn_on_redis_costs_two_script_calls_and_its_ack_one_batch(tmp_path: 
     assert http["evalsha"] == 2 * turns, http
     assert sum(http.values()) - http["evalsha"] <= 3, http  # the token check only
     assert live["evalsha"] == 2 * turns, live
-    assert sum(live.values()) <= 4 * turns, live  # + one ack batch (2 commands) a turn
+    # + the open turn's inputs once the touch came (a SET) + the ack's batch (2 commands)
+    assert sum(live.values()) - live["hello"] <= 5 * turns, live
     assert "zadd" not in live, live  # no kept message written after its send

@@ -140,6 +140,7 @@ class LiveHub:
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
         self._kept: list[OutboxChange] = []
+        self._inputs: dict[str, str] = {}
         self._orders: dict[tuple[str, ...], list[int] | None] = {}
         self._positions: dict[str, str] = {}
         self._keeper: asyncio.Task[None] | None = None
@@ -148,14 +149,27 @@ class LiveHub:
         """Queue a change to the store's kept messages; written in batches, in order, while
         the socket goes on (a batch a store round trip)."""
         self._kept.append(change)
+        self._write_soon()
+
+    def note_inputs(self, session: str, text: str) -> None:
+        """Queue a session's open-turn inputs for the store (the newest replaces; batched
+        with the kept messages), so a resume on another process continues the turn."""
+        self._inputs[session] = text
+        self._write_soon()
+
+    def _write_soon(self) -> None:
         if self._keeper is None or self._keeper.done():
             self._keeper = asyncio.get_running_loop().create_task(self._write_kept())
 
     async def _write_kept(self) -> None:
-        while self._kept:
+        while self._kept or self._inputs:
             batch, self._kept = self._kept, []
+            inputs, self._inputs = list(self._inputs.items()), {}
             try:
-                await self.service.store.keep(batch)
+                if batch:
+                    await self.service.store.keep(batch)
+                if inputs:
+                    await self.service.store.note_inputs(inputs)
             except WireError as exc:  # the log has every component; only a resume elsewhere
                 log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
 
@@ -315,6 +329,8 @@ class Channel:
         """The newest camera frame waiting for the face detector (frame, at, client seq)."""
         self.frame_worker: asyncio.Task[None] | None = None
         self.frames_dropped = 0
+        self.noted: tuple[Any, ...] = ()
+        """What the store last heard of the open turn's inputs (see :meth:`note_inputs`)."""
         policy = summary.get("policy")
         policies = hub.kb.section("policies")
         chosen = policies.get(policy) if isinstance(policy, str) else None
@@ -423,6 +439,7 @@ class Channel:
                 if felt not in window.touches:
                     window.feel(felt)
         if not force and not window.complete(now):
+            self.note_inputs(turn)
             return False
         if turn.audio is not None and window.utterance is None:
             await self._recognise(turn, now)
@@ -463,6 +480,41 @@ class Channel:
         self._drop(turn)
         await self.replied(record, staged)
         return True
+
+    def note_inputs(self, turn: _Turn) -> None:
+        """Hand the open turn's inputs to the store when they changed (bounded: the first
+        utterance and at most 64 touches), so a resume elsewhere continues the turn."""
+        window = turn.window
+        mark = (turn.number, window.utterance, window.said_at, len(window.touches))
+        if mark == self.noted:
+            return
+        self.noted = mark
+        record = {
+            "turn": turn.number,
+            "client_seq": self.last_client_seq,
+            "utterance": window.utterance,
+            "said_at": window.said_at,
+            "touches": [[t.position, t.onset, t.duration, t.pressure] for t in window.touches[:64]],
+        }
+        self.hub.note_inputs(self.session, dumps(record))
+
+    async def restore_inputs(self, turn: _Turn) -> None:
+        """Take the open turn's inputs another process noted (a resume elsewhere)."""
+        text = await self.hub.service.store.inputs(self.session)
+        record = None if text is None else fast_loads(text)
+        if not isinstance(record, dict) or record.get("turn") != turn.number:
+            return
+        if record.get("utterance") is not None and record.get("said_at") is not None:
+            turn.window.hear(str(record["utterance"]), float(record["said_at"]))
+        for position, onset, duration, pressure in record.get("touches") or []:
+            turn.window.feel(Touch(position, onset, duration, pressure))
+        self.last_client_seq = max(self.last_client_seq, int(record.get("client_seq") or 0))
+        self.noted = (
+            turn.number,
+            turn.window.utterance,
+            turn.window.said_at,
+            len(turn.window.touches),
+        )
 
     def _drop(self, turn: _Turn) -> None:
         if self.turn is turn:
@@ -963,7 +1015,10 @@ async def _bind(conn: Connection, who: Principal, body: dict[str, Any]) -> None:
         if fresh:
             await channel.restore_kept()
         if channel.turn is None and summary.get("pending") and summary["kind"] == "conversation":
-            channel.open_turn(summary["pending"])
+            turn = channel.open_turn(summary["pending"])
+            await channel.restore_inputs(turn)  # what another process heard of this turn
+            async with channel.lock:
+                await channel.complete(hub.service.clock())
     elif who.is_operator:
         conn.direct(_welcome(None, who, hub, resumed=False))
         return

@@ -331,6 +331,22 @@ class RedisStore:
             )
         return [(int(seq), str(text)) for text, seq in found]
 
+    async def note_inputs(self, changes: Sequence[tuple[str, str]]) -> None:
+        """Each session's open-turn inputs (``er:in:ID``, a day): one pipeline."""
+        if not changes:
+            return
+        pipe = self.redis.pipeline(transaction=False)
+        for session, text in changes:
+            pipe.set(f"{PREFIX}in:{session}", text, ex=86400)
+        async with _errors():
+            await pipe.execute()
+
+    async def inputs(self, session: str) -> str | None:
+        """The session's last noted open-turn inputs."""
+        async with _errors():
+            found = await self.redis.get(f"{PREFIX}in:{session}")
+        return None if found is None else str(found)
+
     async def claim_room(self, name: str, process: str | None) -> None:
         """Note (or clear) the process that serves room ``name`` (``er:room:NAME``, a day)."""
         async with _errors():

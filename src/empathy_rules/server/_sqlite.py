@@ -59,6 +59,7 @@ CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
 CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY, line TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS rooms (
     name TEXT PRIMARY KEY, process TEXT NOT NULL, claimed REAL NOT NULL) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS inputs (session TEXT PRIMARY KEY, record TEXT NOT NULL) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS outbox (
     session TEXT NOT NULL, seq INTEGER NOT NULL, message TEXT NOT NULL,
     PRIMARY KEY (session, seq)) WITHOUT ROWID;
@@ -245,6 +246,20 @@ class SqliteStore:
                 (session, after),
             ).fetchall()
         return [(int(seq), str(text)) for seq, text in rows]
+
+    async def note_inputs(self, changes: Sequence[tuple[str, str]]) -> None:
+        """Each session's open-turn inputs (table ``inputs``), in one write."""
+        if changes:
+            self.db  # noqa: B018 - store-unavailable when not open
+            await self._write(Write("", None, 0, inputs=list(changes)))
+
+    async def inputs(self, session: str) -> str | None:
+        """The session's last noted open-turn inputs."""
+        with _errors():
+            row = self.db.execute(
+                "SELECT record FROM inputs WHERE session = ?", (session,)
+            ).fetchone()
+        return None if row is None else str(row[0])
 
     async def claim_room(self, name: str, process: str | None) -> None:
         """Note (or clear) the process that serves room ``name``."""

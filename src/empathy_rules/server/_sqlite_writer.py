@@ -49,6 +49,8 @@ class Write:
     outbox: Sequence[tuple[str, int, str | None]] = ()
     """Changes to the kept live messages (see ``Store.keep``): alone (``state`` None) or
     committed with a step."""
+    inputs: Sequence[tuple[str, str]] = ()
+    """Open-turn inputs to remember (see ``Store.note_inputs``), with ``state`` None."""
     future: asyncio.Future[None] | None = field(default=None, repr=False)
     loop: asyncio.AbstractEventLoop | None = field(default=None, repr=False)
 
@@ -58,6 +60,9 @@ def _apply_one(db: sqlite3.Connection, write: Write) -> None:
         if write.event is not None:
             db.execute("INSERT INTO events (line) VALUES (?)", (write.event,))
         _apply_outbox(db, write.outbox)
+        db.executemany(
+            "INSERT OR REPLACE INTO inputs (session, record) VALUES (?, ?)", write.inputs
+        )
         return
     if write.version is None:
         db.execute(

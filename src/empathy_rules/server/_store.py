@@ -87,6 +87,13 @@ class Store(Protocol):
     async def kept(self, session: str, after: int) -> list[tuple[int, str]]:
         """The session's kept messages numbered above ``after``, in order."""
 
+    async def note_inputs(self, changes: Sequence[tuple[str, str]]) -> None:
+        """Remember each session's open-turn inputs (``(session, JSON text)``: the turn, what
+        was heard and felt so far, the last client message applied; the newest replaces)."""
+
+    async def inputs(self, session: str) -> str | None:
+        """The session's last noted open-turn inputs (JSON text), if any."""
+
     async def claim_room(self, name: str, process: str | None) -> None:
         """Note which server process serves Tug of War room ``name`` (None: none now)."""
 
