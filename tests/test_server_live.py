@@ -329,7 +329,7 @@ def test_tug_of_war_room_pairs_two_players_like_the_engine(tmp_path: Path, absor
     assert seen[-1]["players"]["B"]["level"] < 0
 
 
-def test_a_room_on_another_process_is_refused_with_its_own_code(web: Site) -> None:
+def test_a_room_made_on_one_process_is_joined_from_another_on_the_same_store(web: Site) -> None:
     from starlette.testclient import TestClient
 
     from empathy_rules.server import create_app, open_store
@@ -341,10 +341,10 @@ def test_a_room_on_another_process_is_refused_with_its_own_code(web: Site) -> No
         )
         with client.websocket_connect("/v1/live") as wb:
             b = Robot(wb)
-            b.send("hello", token=web.tokens["r2"], room="r")
-            assert b.recv()["code"] == "room-elsewhere"
             b.send("hello", token=web.tokens["r2"], room="nowhere")
             assert b.recv()["code"] == "room-not-found"
+            joined = b.hello(web.tokens["r2"], room="r")  # the room is in the store
+            assert joined["player"] == "B" and joined["room"]["players"] == ["A", "B"]
 
 
 def test_an_operator_watches_and_plays_the_wizard(web: Site) -> None:

@@ -12,7 +12,7 @@ import dataclasses
 import enum
 from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.emotion._model import (
@@ -354,6 +354,30 @@ class _SharedRobot:
         self._step += 1
         return out[0], out[1]
 
+    def snapshot(self) -> dict[str, Any]:
+        return {
+            "a": list(self._a),
+            "b": list(self._b),
+            "absorbed": self._absorbed,
+            "levels": list(self._levels),
+            "held": list(self._held),
+            "step": self._step,
+        }
+
+    def restore(self, state: Mapping[str, Any]) -> None:
+        try:
+            a, b = [float(v) for v in state["a"]], [float(v) for v in state["b"]]
+            levels, held = [int(v) for v in state["levels"]], [int(v) for v in state["held"]]
+            absorbed, step = float(state["absorbed"]), int(state["step"])
+        except (KeyError, TypeError, ValueError) as exc:
+            raise InputError(f"not a Tug of War robot snapshot: {exc}") from None
+        if len(a) != 2 or len(b) != 2 or len(levels) != 2 or len(held) != 2 or step < 0:
+            raise InputError("not a Tug of War robot snapshot: wrong shape")
+        if not all(level in self._spec.rows for level in levels):
+            raise InputError(f"not a Tug of War robot snapshot of `{self._spec.name}`")
+        self._a, self._b, self._absorbed = a, b, absorbed
+        self._levels, self._held, self._step = levels, held, step
+
     def _express(self, k: int, t: float, is_absorbed: bool) -> Expression:
         spec = self._spec
         friend, foe = self._a if k == 0 else self._b
@@ -396,6 +420,35 @@ class TugOfWarRobot:
         """One step: player A's and player B's feature records -> the robot's expression
         towards each."""
         return self._robot.step(fa, fb)
+
+    def snapshot(self) -> dict[str, Any]:
+        """The robot's state as JSON data; :meth:`restore` continues from it exactly."""
+        robot = self._robot
+        if isinstance(robot, _SharedRobot):
+            return {"reading": "shared", **robot.snapshot()}
+        return {"reading": "per-player", "a": robot._a.snapshot(), "b": robot._b.snapshot()}
+
+    @classmethod
+    def restore(
+        cls,
+        model: EmotionModelSpec,
+        rules: TugOfWarRules,
+        state: Mapping[str, Any],
+        *,
+        tree: DecisionTree | None = None,
+    ) -> TugOfWarRobot:
+        """The robot a :meth:`snapshot` describes (the same model, rules and tree)."""
+        robot = cls(model, rules, tree=tree)
+        inner = robot._robot
+        if isinstance(inner, _SharedRobot) and state.get("reading") == "shared":
+            inner.restore(state)
+        elif isinstance(inner, _PerPlayerRobot) and state.get("reading") == "per-player":
+            spec = inner._a.spec
+            inner._a = EmotionModel.restore(spec, state["a"])
+            inner._b = EmotionModel.restore(spec, state["b"])
+        else:
+            raise InputError(f"not a snapshot of a Tug of War robot under `{rules.absorbed}`")
+        return robot
 
 
 def play_tug_of_war(

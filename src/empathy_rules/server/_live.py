@@ -97,9 +97,8 @@ LIVE_ERRORS: Mapping[str, str] = {
     "already-bound": "a second `hello` on one socket",
     "duplicate-seq": "a client `seq` at or below one already applied (ignored)",
     "speech-unavailable": "audio sent but this server has no recogniser (send `text`)",
-    "room-not-found": "no Tug of War room with this name on this server",
+    "room-not-found": "no Tug of War room with this name in this server's store",
     "room-full": "the Tug of War room has both players",
-    "room-elsewhere": "the Tug of War room is served by another server process (route by room)",
     "no-session": "the socket is not bound to a session (operators: hello with `session`)",
     "slow-client": "the socket read too slowly; it is closed and the session keeps its messages",
     "idle-timeout": "the socket sent nothing for too long; it is closed, the session stays",
@@ -1014,6 +1013,8 @@ async def _bind(conn: Connection, who: Principal, body: dict[str, Any]) -> None:
         channel = hub.channel(summary["session"], who, summary["kind"], summary)
         if fresh:
             await channel.restore_kept()
+        if summary["kind"] == "emotion-game":
+            await hub.rooms.attach(channel)  # back in its Tug of War room, if it has one
         if channel.turn is None and summary.get("pending") and summary["kind"] == "conversation":
             turn = channel.open_turn(summary["pending"])
             await channel.restore_inputs(turn)  # what another process heard of this turn
@@ -1485,7 +1486,7 @@ async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
     conn.hub.keep((channel.session, channel.seq, None))  # left for good: nothing to resume
     conn.hub.channels.pop(channel.session, None)
     if channel.room is not None:
-        conn.hub.rooms.leave(channel)
+        await conn.hub.rooms.leave(channel)
 
 
 async def on_ping(conn: Connection, body: dict[str, Any]) -> None:

@@ -198,7 +198,8 @@ class RedisStore:
         the state (:meth:`load`: lock and state in one round trip). A step that runs on the
         state this process last committed reads nothing and commits in one round trip that
         refuses while another process holds the lock (then the step runs again, locked)."""
-        async with self._local.hold(session), self.slots.take():
+        nested = _holding.get() is not None  # a room's step logging its players' steps
+        async with self._local.hold(session), self._slot(nested):
             self._held[session] = ""
             mark = _holding.set(session)
             try:
@@ -211,6 +212,11 @@ class RedisStore:
                         async with _errors():
                             keys = [f"{PREFIX}lock:{session}"]
                             await self._scripts["release"](keys=keys, args=[token])
+
+    def _slot(self, nested: bool) -> AbstractAsyncContextManager[None]:
+        """A step slot, or none inside another held lock (the outer step holds one: taking a
+        second could wait forever on slots the outer steps of others hold)."""
+        return contextlib.nullcontext() if nested else self.slots.take()
 
     async def _acquire(self, session: str) -> str | None:
         """Take Redis's lock on ``session`` (polling up to ``lock_wait``); its state text."""
@@ -345,20 +351,6 @@ class RedisStore:
         """The session's last noted open-turn inputs."""
         async with _errors():
             found = await self.redis.get(f"{PREFIX}in:{session}")
-        return None if found is None else str(found)
-
-    async def claim_room(self, name: str, process: str | None) -> None:
-        """Note (or clear) the process that serves room ``name`` (``er:room:NAME``, a day)."""
-        async with _errors():
-            if process is None:
-                await self.redis.delete(f"{PREFIX}room:{name}")
-            else:
-                await self.redis.set(f"{PREFIX}room:{name}", process, ex=86400)
-
-    async def room_process(self, name: str) -> str | None:
-        """The process that claimed room ``name``, if any."""
-        async with _errors():
-            found = await self.redis.get(f"{PREFIX}room:{name}")
         return None if found is None else str(found)
 
     async def log(self, session: str) -> list[str]:

@@ -44,6 +44,8 @@ STATE_FORMAT = 1
 """The ``format`` of a stored session state."""
 
 RETRIES = 8
+KINDS = ("conversation", "emotion-game")
+"""The kinds of session (the store also holds Tug of War rooms' records, of another kind)."""
 CACHE_LIMIT = 10_000
 
 
@@ -170,7 +172,7 @@ class SessionService:
     async def list(self, who: Principal) -> builtins.list[dict[str, Any]]:
         """Summaries of the sessions ``who`` may see."""
         states = await self.store.sessions(None if who.is_operator else who.name)
-        return [_summary(s) for s in states]
+        return [_summary(s) for s in states if s.get("kind") in KINDS]  # not rooms' records
 
     async def get(self, who: Principal, session: str) -> dict[str, Any]:
         """One session's summary."""
@@ -452,7 +454,7 @@ class SessionService:
     async def _load(self, who: Principal, session: str) -> dict[str, Any]:
         _check_id(session)
         state = await self.store.load(session)
-        if state is None:
+        if state is None or state.get("kind") not in KINDS:  # a room's record is no session
             raise WireError("session-not-found", f"no session `{_short(session)}` for `{who.name}`")
         _check_owner(who, session, state)
         return state

@@ -57,8 +57,6 @@ CREATE TABLE IF NOT EXISTS log (
     id INTEGER PRIMARY KEY, session TEXT NOT NULL, line TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
 CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY, line TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS rooms (
-    name TEXT PRIMARY KEY, process TEXT NOT NULL, claimed REAL NOT NULL) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS inputs (session TEXT PRIMARY KEY, record TEXT NOT NULL) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS outbox (
     session TEXT NOT NULL, seq INTEGER NOT NULL, message TEXT NOT NULL,
@@ -258,26 +256,6 @@ class SqliteStore:
         with _errors():
             row = self.db.execute(
                 "SELECT record FROM inputs WHERE session = ?", (session,)
-            ).fetchone()
-        return None if row is None else str(row[0])
-
-    async def claim_room(self, name: str, process: str | None) -> None:
-        """Note (or clear) the process that serves room ``name``."""
-        with _errors():
-            if process is None:
-                self.db.execute("DELETE FROM rooms WHERE name = ?", (name,))
-            else:
-                self.db.execute(
-                    "INSERT OR REPLACE INTO rooms (name, process, claimed) VALUES (?, ?, ?)",
-                    (name, process, time.time()),
-                )
-
-    async def room_process(self, name: str) -> str | None:
-        """The process that claimed room ``name`` within a day, if any."""
-        with _errors():
-            row = self.db.execute(
-                "SELECT process FROM rooms WHERE name = ? AND claimed > ?",
-                (name, time.time() - 86400),
             ).fetchone()
         return None if row is None else str(row[0])
 

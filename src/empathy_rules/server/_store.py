@@ -94,12 +94,6 @@ class Store(Protocol):
     async def inputs(self, session: str) -> str | None:
         """The session's last noted open-turn inputs (JSON text), if any."""
 
-    async def claim_room(self, name: str, process: str | None) -> None:
-        """Note which server process serves Tug of War room ``name`` (None: none now)."""
-
-    async def room_process(self, name: str) -> str | None:
-        """The server process that serves room ``name``, if one said so within a day."""
-
     async def log(self, session: str) -> list[str]:
         """The session's log lines (JSON), in order."""
 
