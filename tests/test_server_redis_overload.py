@@ -178,3 +178,24 @@ def test_under_overload_robots_get_the_code_then_succeed_and_the_log_is_exact(
                 seen = Counter((r["component"], r["element"]) for r in records)
                 assert set(seen.values()) == {1}, seen  # nothing logged twice
                 assert {c for c, e in seen if e == "ROBOT RESPONSE"} == {1, 2, 3}  # nor lost
+
+
+def test_an_http_refusal_carries_retry_after_and_changes_nothing(tmp_path: Path) -> None:
+    from tests.server_support import site
+
+    with site(tmp_path) as web:
+        session = web.session(policy="combined")
+        asked = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD})
+        assert asked.status_code == 200  # the lag monitor runs from the first check
+        web.client.app.state.sessions.admission.lag_limit = 1e-9  # any lag at all is too much
+        time.sleep(0.2)
+        refused = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD})
+        assert refused.status_code == 503, refused.text
+        error = refused.json()["error"]
+        assert error["code"] == "overloaded" and error["retry_after"] > 0
+        assert refused.headers["Retry-After"] == "1"  # whole seconds, at least one
+        answered = web.post(f"/v1/sessions/{session}/answer", {"turn": 1, "utterance": "Yes."})
+        assert answered.status_code == 200  # the open turn is work in progress: never shed
+        lines = web.get(f"/v1/sessions/{session}/log").text.splitlines()
+        elements = [json.loads(line)["element"] for line in lines]
+        assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
