@@ -80,6 +80,33 @@ def test_the_store_slots_bound_steps_in_flight_and_shed_only_new_work() -> None:
     assert refused == 1
 
 
+def test_new_work_the_queue_would_hold_too_long_is_refused_at_once() -> None:
+    async def run() -> tuple[float, WireError]:
+        slots = Slots(1, shed_wait=60.0)
+        slots._mean = 100.0  # steps take 100 s each: the one running means a 100 s wait
+        release = asyncio.Event()
+
+        async def holder() -> None:
+            async with slots.take():
+                await release.wait()
+
+        held = asyncio.create_task(holder())
+        await asyncio.sleep(0)
+        admit("ask")
+        started = time.monotonic()
+        with pytest.raises(WireError) as refused:
+            async with slots.take():
+                pass
+        waited = time.monotonic() - started
+        release.set()
+        await held
+        return waited, refused.value
+
+    waited, error = asyncio.run(run())
+    assert waited < 30.0  # not after shed_wait (60 s): at once
+    assert error.code == "overloaded" and error.retry_after == 10.0  # the longest advised
+
+
 class Recording(Retry):
     """A retry policy that notes every refusal it lets the client retry."""
 

@@ -9,8 +9,9 @@ is applied, so a client may always send the same request again:
   closing) goes on, so what was started finishes and the queue drains.
 * :class:`Slots` bounds the steps one process runs against a remote store at once (each holds a
   connection for its round trips). A step waits for a slot in order; new work that would wait
-  behind ``queue`` others, or longer than ``shed_wait``, is refused instead of queueing towards
-  the store's socket timeout. Work in progress waits up to ``wait``.
+  behind ``queue`` others, or (by the steps' mean time) longer than ``shed_wait``, is refused at
+  once, and new work still waiting after ``shed_wait`` is refused then, instead of queueing
+  towards the store's socket timeout. Work in progress waits up to ``wait``.
 
 Which work is new is set per task by :func:`admit` (a context variable the store reads).
 """
@@ -124,8 +125,8 @@ class Slots:
         """Hold a slot for one step (``overloaded`` instead of an unbounded wait)."""
         shed = sheddable()
         if self._free.locked() or self.waiting:
-            if shed and self.waiting >= self.queue:
-                self.refused += 1
+            if shed and (self.waiting >= self.queue or self.estimate() > self.shed_wait):
+                self.refused += 1  # at once: waiting first would only add to the robot's wait
                 raise overloaded("too many steps wait for the store", self.estimate())
             self.waiting += 1
             try:
