@@ -1,0 +1,53 @@
+"""Redis under overload: one load phase of ``benchmarks/server.py`` on its own.
+
+``python benchmarks/server_redis_overload.py --robots 300 --workers 2 --seconds 20`` starts its
+own ``redis-server`` and ``empathy-rules serve --workers N`` on it, runs the robots of
+``benchmarks/server.py`` (a full turn every 2 s, 100 Hz x 6 sensors of samples in 0.25 s
+chunks; a robot refused ``overloaded`` asks again after ``retry_after`` with jitter) and prints
+that phase's report: turns per second, p50/p99 turn latency (a turn's time includes its
+retries' waits), failed robots, errors by code, the server's CPU and the load average. Run it
+with another tree's interpreter from that tree to measure its code (interleave the two).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import server as bench  # benchmarks/server.py, beside this file
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--robots", type=int, default=300)
+    parser.add_argument("--workers", type=int, default=2, help="server processes on one Redis")
+    parser.add_argument("--seconds", type=float, default=20.0, help="measured seconds")
+    parser.add_argument("--out", type=Path, help="also write the JSON here")
+    args = parser.parse_args()
+    if not (1 <= args.robots <= 5000 and 1 <= args.workers <= 8 and 1 <= args.seconds <= 600):
+        parser.error("robots 1..5000, workers 1..8, seconds 1..600")
+    load = argparse.Namespace(
+        robots=args.robots, seconds=args.seconds, ramp=10.0, period=2.0, chunk=0.25,
+        closed_robots=50, generators=2, samples="json",
+    )  # fmt: skip
+    with tempfile.TemporaryDirectory() as folder, bench.redis(Path(folder)) as url:
+        start = os.getloadavg()[0]
+        result: dict[str, Any] = bench.phase(url, args.workers, args.robots, load, form="json")
+    result["load_average_1min_start_end"] = [round(start, 2), round(os.getloadavg()[0], 2)]
+    result["failures"] = result.get("failures", [])[:2]
+    text = json.dumps(result, indent=2)
+    print(text)
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        args.out.write_text(text + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
