@@ -1312,12 +1312,13 @@ async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
         return
     async with channel.lock:
-        record = await hub.service.wizard(*args)
+        staged = channel.staged(_reply_message)
+        record = await hub.service.wizard(*args, staged=staged)
         if channel.turn is not None and channel.turn.number == record["turn"]:
             if channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.turn = None
-        await channel.replied(record)
+        await channel.replied(record, staged)
     if conn.channel is not channel:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
 

@@ -253,6 +253,8 @@ class SessionService:
         touch: str | None = None,
         touched: str | None = None,
         utterance: str | None = None,
+        *,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Wizard of Oz (operators): reply to the attributes the experimenter observed."""
         validate("wizard", {"turn": turn, "answer": answer, "touch": touch, "touched": touched})
@@ -275,7 +277,7 @@ class SessionService:
                 raise WireError("invalid-field", str(exc)) from None
             return self._finish(state, conversation, response, lines.lines)
 
-        return await self._run("wizard", who, session, step)
+        return await self._run("wizard", who, session, step, staged=staged)
 
     # -- emotion game ---------------------------------------------------------------------
     async def emotion_step(
