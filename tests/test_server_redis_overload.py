@@ -27,9 +27,13 @@ def test_a_lagging_event_loop_refuses_new_work_and_lets_work_in_progress_finish(
     async def run() -> tuple[WireError, float]:
         gate = Admission(lag_limit=0.1)
         gate.check("ask")  # starts the monitor
-        await asyncio.sleep(0.06)
-        time.sleep(0.3)  # the loop is blocked: the next tick fires ~0.3 s late
-        await asyncio.sleep(0.01)
+        await asyncio.sleep(0.2)
+        time.sleep(0.3)  # one blocking call: one tick fires late ...
+        await asyncio.sleep(0)
+        gate.check("ask")  # ... which is no overload
+        for _ in range(8):  # a loop that cannot keep up: every tick is late
+            time.sleep(0.3)
+            await asyncio.sleep(0)
         gate.check("answer")  # an open turn is finished, never shed
         gate.check("emotion")
         with pytest.raises(WireError) as refused:
@@ -39,7 +43,7 @@ def test_a_lagging_event_loop_refuses_new_work_and_lets_work_in_progress_finish(
         return refused.value, lagged
 
     error, lag = asyncio.run(run())
-    assert lag > 0.1  # the 0.3 s block counts half
+    assert lag > 0.1
     assert error.code == "overloaded" and error.status == 503
     assert error.retry_after is not None and error.retry_after >= 2 * 0.1
 
@@ -215,7 +219,7 @@ def test_an_http_refusal_carries_retry_after_and_changes_nothing(tmp_path: Path)
         asked = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD})
         assert asked.status_code == 200  # the lag monitor runs from the first check
         web.client.app.state.sessions.admission.lag_limit = 1e-9  # any lag at all is too much
-        time.sleep(0.2)
+        time.sleep(0.3)  # a few ticks
         refused = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD})
         assert refused.status_code == 503, refused.text
         error = refused.json()["error"]

@@ -4,9 +4,11 @@ Two gates, both answering ``overloaded`` (503, with ``retry_after`` seconds) *be
 is applied, so a client may always send the same request again:
 
 * :class:`Admission` watches the event loop's lag (a timer that should fire every 50 ms; how
-  late it fires is the lag). While the lag is over ``lag_limit`` new work — a question asked, a
-  session created — is refused; work in progress (answering an open turn, an emotion step,
-  closing) goes on, so what was started finishes and the queue drains.
+  late it fires is the lag, and the lag is the least of the last three: one blocking call
+  makes one tick late, a loop that cannot keep up makes every tick late). While the lag is over
+  ``lag_limit`` new work — a question asked, a session created — is refused; work in
+  progress (answering an open turn, an emotion step, closing) goes on, so what was started
+  finishes and the queue drains.
 * :class:`Slots` bounds the steps one process runs against a remote store at once (each holds a
   connection for its round trips). A step waits for a slot in order; new work that would wait
   behind ``queue`` others, or (by the steps' mean time) longer than ``shed_wait``, is refused at
@@ -22,6 +24,7 @@ import asyncio
 import contextlib
 import contextvars
 import time
+from collections import deque
 from collections.abc import AsyncIterator
 
 from empathy_rules.server._errors import WireError
@@ -32,6 +35,8 @@ NEW_WORK = frozenset({"ask", "create"})
 """Operations that start something (refused under overload); the others finish something."""
 TICK = 0.05
 """Seconds between the lag monitor's timer fires."""
+TICKS = 3
+"""Consecutive late ticks that make a lag (one slow call is not an overload)."""
 
 _shed: contextvars.ContextVar[bool] = contextvars.ContextVar("empathy_rules_shed", default=False)
 
@@ -62,7 +67,8 @@ class Admission:
     def __init__(self, lag_limit: float = 1.0) -> None:
         self.lag_limit = lag_limit
         self.lag = 0.0
-        """The event loop's lag, smoothed (seconds)."""
+        """The event loop's lag: the least lateness of the last :data:`TICKS` ticks (s)."""
+        self._late: deque[float] = deque(maxlen=TICKS)
         self.refused = 0
         self._handle: asyncio.TimerHandle | None = None
         self._loop: asyncio.AbstractEventLoop | None = None
@@ -88,10 +94,8 @@ class Admission:
     def _tick(self) -> None:
         assert self._loop is not None
         now = self._loop.time()
-        late = max(0.0, now - self._due)
-        # smoothed: one blocking call of B seconds counts B/2 and fades in a few ticks, a
-        # loop that stays behind by L converges to L
-        self.lag = 0.5 * self.lag + 0.5 * late
+        self._late.append(max(0.0, now - self._due))
+        self.lag = min(self._late) if len(self._late) == TICKS else 0.0
         self._due = now + TICK
         self._handle = self._loop.call_at(self._due, self._tick)
 
