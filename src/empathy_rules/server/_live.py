@@ -22,6 +22,7 @@ import base64
 import binascii
 import contextlib
 import functools
+import itertools
 import json
 import logging
 import math
@@ -43,6 +44,7 @@ from empathy_rules.server._errors import CATALOGUE, WireError
 from empathy_rules.server._json import dumps, fast_loads
 from empathy_rules.server._kept import KEPT, OutboxChange, Staged
 from empathy_rules.server._rooms import RoomError, Rooms
+from empathy_rules.server._websocket import DIRECT_SEND
 
 if TYPE_CHECKING:
     from empathy_rules.devices import DeviceProfile
@@ -66,6 +68,9 @@ OUTBOX = KEPT
 """Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
+SEND_BYTES = 1024 * 1024
+"""Bytes waiting in a slow socket's write buffer before it is closed (the server's own
+WebSocket protocol, which writes at once)."""
 IDLE_SECONDS = 120.0
 """A socket that sends nothing for this long is closed (the session stays)."""
 HELLO_SECONDS = 10.0
@@ -457,14 +462,9 @@ class Channel:
         staged = self.staged(_reply_message)
         try:
             record = await self.hub.service.answer(
-                self.owner,
-                self.session,
-                turn.number,
-                window.utterance,
-                touches,
-                said,
-                staged=staged,
-            )
+                self.owner, self.session, turn.number, window.utterance, touches, said,
+                checked=True, staged=staged,
+            )  # fmt: skip
         except WireError as exc:
             if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
                 self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
@@ -569,7 +569,14 @@ Handler = Callable[["Connection", dict[str, Any]], Awaitable[None]]
 
 @dataclass
 class Connection:
-    """One WebSocket: who is on it, the session it is bound to, its outgoing queue."""
+    """One WebSocket: who is on it, the session it is bound to, how messages go out.
+
+    On the server's own WebSocket protocol (``server._websocket``) a message is written to the
+    socket when it is delivered (``send_now``, no task and no ``await``) and a socket whose
+    write buffer holds over :data:`SEND_BYTES` is too slow; elsewhere (another ASGI server, the
+    test client) messages wait in ``queue`` for the :meth:`sender` task, and
+    :data:`SEND_QUEUE` waiting messages make a socket too slow.
+    """
 
     ws: WebSocket
     hub: LiveHub
@@ -584,27 +591,54 @@ class Connection:
     closed: bool = False
     slow: bool = False
     errors: int = 0
+    send_now: Callable[[str], int] | None = None
+    """The socket's synchronous send (the ``DIRECT_SEND`` extension), if it has one."""
+    closing: asyncio.Task[None] | None = None
 
     def deliver(self, message: Mapping[str, Any]) -> None:
-        """Queue a message; a socket too slow to take it is closed (the session keeps it)."""
+        """Send a message; a socket too slow to take it is closed (the session keeps it)."""
         self.deliver_text(dumps(message))
 
     def deliver_text(self, text: str) -> None:
-        """Queue a message's JSON text (see :meth:`deliver`)."""
+        """Send a message's JSON text (see :meth:`deliver`)."""
         if self.closed:
+            return
+        if self.send_now is not None:
+            if self.send_now(text) > SEND_BYTES:
+                self._too_slow(f"{SEND_BYTES} bytes")
             return
         try:
             self.queue.put_nowait(text)
         except asyncio.QueueFull:
-            log.warning("live: closing a slow socket (%d messages waiting)", SEND_QUEUE)
-            self.detach()
-            self.closed = self.slow = True
-            while not self.queue.empty():  # the session keeps them for the resume
-                self.queue.get_nowait()
-            sentence = f"{SEND_QUEUE} messages waited for this socket; resume to get them"
-            error = {"type": "error", "code": "slow-client", "message": sentence, "seq": 0}
-            self.queue.put_nowait(json.dumps({**error, "fatal": True}))
-            self.queue.put_nowait(None)
+            self._too_slow(f"{SEND_QUEUE} messages")
+
+    def _too_slow(self, waiting: str) -> None:
+        log.warning("live: closing a slow socket (%s waiting)", waiting)
+        self.detach()
+        self.closed = self.slow = True
+        sentence = f"{waiting} waited for this socket; resume to get them"
+        error = {"type": "error", "code": "slow-client", "message": sentence, "seq": 0}
+        text = json.dumps({**error, "fatal": True})
+        if self.send_now is not None:
+            self.send_now(text)
+            self.closing = asyncio.get_running_loop().create_task(self.close_socket())
+            return
+        while not self.queue.empty():  # the session keeps them for the resume
+            self.queue.get_nowait()
+        self.queue.put_nowait(text)
+        self.queue.put_nowait(None)
+
+    def stop(self) -> None:
+        """No more messages: the socket closes once what was sent is out."""
+        self.closed = True
+        if self.send_now is None:
+            with contextlib.suppress(asyncio.QueueFull):
+                self.queue.put_nowait(None)
+
+    async def close_socket(self) -> None:
+        """Close the WebSocket (1013 when it was too slow)."""
+        with contextlib.suppress(Exception):
+            await self.ws.close(code=1013 if self.slow else 1000)
 
     def direct(self, message: dict[str, Any]) -> None:
         """A connection-level message (welcome, error, pong, event): ``seq`` 0 or its own."""
@@ -656,24 +690,25 @@ class Connection:
             except (WebSocketDisconnect, RuntimeError, OSError):
                 break
         self.closed = True
-        with contextlib.suppress(Exception):
-            await self.ws.close(code=1013 if self.slow else 1000)
+        await self.close_socket()
 
 
 async def live_endpoint(ws: WebSocket) -> None:
     """``GET /v1/live``: the receive loop; nothing a client sends ends it but ``bye``."""
     await ws.accept()
     conn = Connection(ws, LiveHub.of(ws.app.state))
-    sender = asyncio.create_task(conn.sender())
+    conn.send_now = (ws.scope.get("extensions") or {}).get(DIRECT_SEND)
+    sender = None if conn.send_now is not None else asyncio.create_task(conn.sender())
     try:
         await _receive_loop(conn)
     finally:
         conn.detach()
-        conn.closed = True
-        with contextlib.suppress(asyncio.QueueFull):
-            conn.queue.put_nowait(None)
+        conn.stop()
         with contextlib.suppress(asyncio.TimeoutError, asyncio.CancelledError, Exception):
-            await asyncio.wait_for(sender, 5.0)
+            if sender is None:
+                await asyncio.wait_for(conn.close_socket(), 5.0)
+            else:
+                await asyncio.wait_for(sender, 5.0)
 
 
 class _Idle:
@@ -1033,9 +1068,7 @@ def _attach(conn: Connection, channel: Channel, body: Mapping[str, Any], resumed
     if previous is not None and previous is not conn:
         previous.error("session-busy", "another socket took this session over", fatal=True)
         previous.detach()
-        previous.closed = True
-        with contextlib.suppress(asyncio.QueueFull):
-            previous.queue.put_nowait(None)
+        previous.stop()
     channel.socket = conn
     conn.channel = channel
     channel.audio_out = bool(body.get("audio_out", channel.audio_out))
@@ -1102,7 +1135,7 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     async with channel.lock:
         staged = None if channel.audio_out else channel.staged(_say)  # audio: made after
         pending = await conn.hub.service.ask(
-            channel.owner, channel.session, body.get("question"), staged=staged
+            channel.owner, channel.session, body.get("question"), checked=True, staged=staged
         )
         if channel.turn is None or channel.turn.number != pending["turn"]:
             if channel.turn is not None and channel.turn.timer is not None:
@@ -1229,7 +1262,7 @@ def _packed(text: str, form: Any, width: int) -> Any:
     data = np.frombuffer(raw, dtype=dtype).reshape(-1, width).astype(np.float64)
     if data.shape[0] > 10_000:
         raise WireError("invalid-field", "field `data` holds over 10,000 rows")
-    if not np.isfinite(data).all():
+    if dtype.kind == "f" and not _finite(data):
         raise WireError("invalid-field", "field `data` holds a number that is not finite")
     return data
 
@@ -1239,8 +1272,23 @@ def _matrix(rows: list[Any], width: int) -> Any:
     overflowing numbers never get past :func:`_parse`).
 
     The schema leaves the rows to this check: numpy does in microseconds what a per-number
-    schema walk does in hundreds.
+    schema walk does in hundreds. The usual message (every value an int or a float, rows
+    whole) takes one pass over the values' types and one conversion; anything else goes on to
+    :func:`_checked_matrix`, which words what is wrong.
     """
+    import numpy as np  # noqa: PLC0415
+
+    try:
+        plain = set(map(type, itertools.chain.from_iterable(rows))) <= _NUMBERS
+        data = np.array(rows, dtype=np.float64) if plain else None
+    except (TypeError, ValueError, OverflowError):  # a row that is no list, or ragged rows
+        data = None
+    if data is not None and data.shape == (len(rows), width) and _finite(data):
+        return data
+    return _checked_matrix(rows, width)
+
+
+def _checked_matrix(rows: list[Any], width: int) -> Any:
     import numpy as np  # noqa: PLC0415
 
     if any(type(row) is not list or len(row) != width for row in rows):
@@ -1254,6 +1302,13 @@ def _matrix(rows: list[Any], width: int) -> Any:
     if not np.isfinite(data).all():
         raise WireError("invalid-field", "field `samples` holds a number that is not finite")
     return data
+
+
+def _finite(data: Any) -> bool:
+    """True when every number in ``data`` is finite."""
+    import numpy as np  # noqa: PLC0415
+
+    return bool(np.isfinite(data).all())
 
 
 async def on_audio(conn: Connection, body: dict[str, Any]) -> None:
@@ -1473,9 +1528,7 @@ async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
     """Leave: the channel is forgotten; ``close: true`` also closes the session."""
     channel = conn.channel
     conn.detach()
-    conn.closed = True
-    with contextlib.suppress(asyncio.QueueFull):
-        conn.queue.put_nowait(None)
+    conn.stop()
     if channel is None:
         return
     async with channel.lock:
