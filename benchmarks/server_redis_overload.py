@@ -35,7 +35,7 @@ def main() -> None:
         parser.error("robots 1..5000, workers 1..8, seconds 1..600")
     load = argparse.Namespace(
         robots=args.robots, seconds=args.seconds, ramp=10.0, period=2.0, chunk=0.25,
-        closed_robots=50, generators=2, samples="json",
+        closed_robots=50, generators=2, samples="json", serve_args="",
     )  # fmt: skip
     with tempfile.TemporaryDirectory() as folder, bench.redis(Path(folder)) as url:
         start = os.getloadavg()[0]
