@@ -42,7 +42,7 @@ from empathy_rules.server._bodies import fast_check, parse_json, schema
 from empathy_rules.server._bodies import validator as schema_validator
 from empathy_rules.server._errors import CATALOGUE, WireError
 from empathy_rules.server._json import dumps, fast_loads
-from empathy_rules.server._kept import KEPT, OutboxChange
+from empathy_rules.server._kept import KEPT, OutboxChange, Staged
 from empathy_rules.server._rooms import RoomError, Rooms
 from empathy_rules.server._websocket import DIRECT_SEND
 
@@ -102,9 +102,8 @@ LIVE_ERRORS: Mapping[str, str] = {
     "already-bound": "a second `hello` on one socket",
     "duplicate-seq": "a client `seq` at or below one already applied (ignored)",
     "speech-unavailable": "audio sent but this server has no recogniser (send `text`)",
-    "room-not-found": "no Tug of War room with this name on this server",
+    "room-not-found": "no Tug of War room with this name in this server's store",
     "room-full": "the Tug of War room has both players",
-    "room-elsewhere": "the Tug of War room is served by another server process (route by room)",
     "no-session": "the socket is not bound to a session (operators: hello with `session`)",
     "slow-client": "the socket read too slowly; it is closed and the session keeps its messages",
     "idle-timeout": "the socket sent nothing for too long; it is closed, the session stays",
@@ -145,6 +144,7 @@ class LiveHub:
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
         self._kept: list[OutboxChange] = []
+        self._inputs: dict[str, str] = {}
         self._orders: dict[tuple[str, ...], list[int] | None] = {}
         self._positions: dict[str, str] = {}
         self._keeper: asyncio.Task[None] | None = None
@@ -153,14 +153,27 @@ class LiveHub:
         """Queue a change to the store's kept messages; written in batches, in order, while
         the socket goes on (a batch a store round trip)."""
         self._kept.append(change)
+        self._write_soon()
+
+    def note_inputs(self, session: str, text: str) -> None:
+        """Queue a session's open-turn inputs for the store (the newest replaces; batched
+        with the kept messages), so a resume on another process continues the turn."""
+        self._inputs[session] = text
+        self._write_soon()
+
+    def _write_soon(self) -> None:
         if self._keeper is None or self._keeper.done():
             self._keeper = asyncio.get_running_loop().create_task(self._write_kept())
 
     async def _write_kept(self) -> None:
-        while self._kept:
+        while self._kept or self._inputs:
             batch, self._kept = self._kept, []
+            inputs, self._inputs = list(self._inputs.items()), {}
             try:
-                await self.service.store.keep(batch)
+                if batch:
+                    await self.service.store.keep(batch)
+                if inputs:
+                    await self.service.store.note_inputs(inputs)
             except WireError as exc:  # the log has every component; only a resume elsewhere
                 log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
 
@@ -320,6 +333,8 @@ class Channel:
         """The newest camera frame waiting for the face detector (frame, at, client seq)."""
         self.frame_worker: asyncio.Task[None] | None = None
         self.frames_dropped = 0
+        self.noted: tuple[Any, ...] = ()
+        """What the store last heard of the open turn's inputs (see :meth:`note_inputs`)."""
         policy = summary.get("policy")
         policies = hub.kb.section("policies")
         chosen = policies.get(policy) if isinstance(policy, str) else None
@@ -336,6 +351,27 @@ class Channel:
         self.hub.keep((self.session, self.seq, text))
         if self.socket is not None:
             self.socket.deliver_text(text)
+
+    def staged(self, message_of: Callable[[Mapping[str, Any]], dict[str, Any]]) -> Staged:
+        """The message a step's reply makes, numbered next and kept in the store with the
+        step's commit (before it is sent); see :meth:`send_staged`."""
+
+        def make(reply: Mapping[str, Any]) -> list[tuple[int, str]]:
+            self.seq += 1  # reserved: an attempt that does not commit leaves a gap
+            return [(self.seq, dumps({**message_of(reply), "seq": self.seq}))]
+
+        return Staged(make)
+
+    def send_staged(self, staged: Staged, message: dict[str, Any]) -> None:
+        """Send a step's message: as kept with its commit, or (no commit held it: the step
+        changed nothing) numbered and kept as :meth:`emit` does."""
+        if not staged.committed or not staged.messages:
+            self.emit(message)
+            return
+        for seq, text in staged.messages:
+            self.outbox.append((seq, text))
+            if self.socket is not None:
+                self.socket.deliver_text(text)
 
     def ack(self, upto: int) -> None:
         """Forget the kept messages up to ``upto``."""
@@ -407,6 +443,7 @@ class Channel:
                 if felt not in window.touches:
                     window.feel(felt)
         if not force and not window.complete(now):
+            self.note_inputs(turn)
             return False
         if turn.audio is not None and window.utterance is None:
             await self._recognise(turn, now)
@@ -422,10 +459,11 @@ class Channel:
         said = None
         if window.utterance is not None and window.said_at is not None:
             said = max(0.0, window.said_at - turn.asked_at)
+        staged = self.staged(_reply_message)
         try:
             record = await self.hub.service.answer(
                 self.owner, self.session, turn.number, window.utterance, touches, said,
-                checked=True,
+                checked=True, staged=staged,
             )  # fmt: skip
         except WireError as exc:
             if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
@@ -439,8 +477,43 @@ class Channel:
                 self._drop(turn)  # the store stayed away: the session's pending turn remains
             raise
         self._drop(turn)
-        await self.replied(record)
+        await self.replied(record, staged)
         return True
+
+    def note_inputs(self, turn: _Turn) -> None:
+        """Hand the open turn's inputs to the store when they changed (bounded: the first
+        utterance and at most 64 touches), so a resume elsewhere continues the turn."""
+        window = turn.window
+        mark = (turn.number, window.utterance, window.said_at, len(window.touches))
+        if mark == self.noted:
+            return
+        self.noted = mark
+        record = {
+            "turn": turn.number,
+            "client_seq": self.last_client_seq,
+            "utterance": window.utterance,
+            "said_at": window.said_at,
+            "touches": [[t.position, t.onset, t.duration, t.pressure] for t in window.touches[:64]],
+        }
+        self.hub.note_inputs(self.session, dumps(record))
+
+    async def restore_inputs(self, turn: _Turn) -> None:
+        """Take the open turn's inputs another process noted (a resume elsewhere)."""
+        text = await self.hub.service.store.inputs(self.session)
+        record = None if text is None else fast_loads(text)
+        if not isinstance(record, dict) or record.get("turn") != turn.number:
+            return
+        if record.get("utterance") is not None and record.get("said_at") is not None:
+            turn.window.hear(str(record["utterance"]), float(record["said_at"]))
+        for position, onset, duration, pressure in record.get("touches") or []:
+            turn.window.feel(Touch(position, onset, duration, pressure))
+        self.last_client_seq = max(self.last_client_seq, int(record.get("client_seq") or 0))
+        self.noted = (
+            turn.number,
+            turn.window.utterance,
+            turn.window.said_at,
+            len(turn.window.touches),
+        )
 
     def _drop(self, turn: _Turn) -> None:
         if self.turn is turn:
@@ -457,9 +530,12 @@ class Channel:
                     with contextlib.suppress(WireError, LiveError):
                         await self.complete(self.hub.service.clock(), force=True)
 
-    async def replied(self, record: Mapping[str, Any]) -> None:
+    async def replied(self, record: Mapping[str, Any], staged: Staged | None = None) -> None:
         """Send a completed turn's record (and speak the reply when asked)."""
-        self.emit({"type": "reply", **record})
+        if staged is None:
+            self.emit(_reply_message(record))
+        else:
+            self.send_staged(staged, _reply_message(record))
         if self.audio_out and record.get("reply"):
             audio, why = await self.hub.speak(str(record["reply"]))
             say: dict[str, Any] = {"type": "say", "turn": record["turn"], "text": record["reply"]}
@@ -481,6 +557,10 @@ class Channel:
         )
         if utterance:
             turn.window.hear(utterance, now)
+
+
+def _reply_message(record: Mapping[str, Any]) -> dict[str, Any]:
+    return {"type": "reply", **record}
 
 
 # -- one socket ------
@@ -571,7 +651,15 @@ class Connection:
             message = {**message, "seq": 0}
         self.deliver(message)
 
-    def error(self, code: str, message: str, seq: Any = None, *, fatal: bool = False) -> None:
+    def error(
+        self,
+        code: str,
+        message: str,
+        seq: Any = None,
+        *,
+        fatal: bool = False,
+        retry_after: float | None = None,
+    ) -> None:
         """Send an ``error``; count it in the server's metrics."""
         self.errors += 1
         metrics = getattr(self.hub.state, "metrics", None)
@@ -582,6 +670,8 @@ class Connection:
             body["in_reply_to"] = seq
         if fatal:
             body["fatal"] = True
+        if retry_after is not None:
+            body["retry_after"] = retry_after
         self.direct(body)
 
     def detach(self) -> None:
@@ -720,7 +810,7 @@ async def _one(conn: Connection, message: Mapping[str, Any]) -> bool:
         return True
     except WireError as exc:
         fatal = exc.code in ("unauthorized", "too-many-attempts")
-        conn.error(exc.code, exc.message, seq, fatal=fatal)
+        conn.error(exc.code, exc.message, seq, fatal=fatal, retry_after=exc.retry_after)
         return not fatal
     except InputError as exc:
         conn.error("invalid-field", str(exc), seq)
@@ -974,8 +1064,13 @@ async def _bind(conn: Connection, who: Principal, body: dict[str, Any]) -> None:
         channel = hub.channel(summary["session"], who, summary["kind"], summary)
         if fresh:
             await channel.restore_kept()
+        if summary["kind"] == "emotion-game":
+            await hub.rooms.attach(channel)  # back in its Tug of War room, if it has one
         if channel.turn is None and summary.get("pending") and summary["kind"] == "conversation":
-            channel.open_turn(summary["pending"])
+            turn = channel.open_turn(summary["pending"])
+            await channel.restore_inputs(turn)  # what another process heard of this turn
+            async with channel.lock:
+                await channel.complete(hub.service.clock())
     elif who.is_operator:
         conn.direct(_welcome(None, who, hub, resumed=False))
         return
@@ -1054,26 +1149,34 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     """Step 1 on the server: ``say`` the question; the answer window opens now."""
     channel = _bound(conn, "conversation")
     async with channel.lock:
+        staged = None if channel.audio_out else channel.staged(_say)  # audio: made after
         pending = await conn.hub.service.ask(
-            channel.owner, channel.session, body.get("question"), checked=True
+            channel.owner, channel.session, body.get("question"), checked=True, staged=staged
         )
         if channel.turn is None or channel.turn.number != pending["turn"]:
             if channel.turn is not None and channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.open_turn(pending)
-        say: dict[str, Any] = {
-            "type": "say",
-            "turn": pending["turn"],
-            "text": pending["speech"],
-            "question": pending["question"],
-            "answer_window": pending["answer_window"],
-            "asked_at": pending["asked_at"],
-            "touch_request": bool(pending.get("touch_request")),
-        }
-        if channel.audio_out:
-            audio, why = await conn.hub.speak(str(pending["speech"]))
-            say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
+        say = _say(pending)
+        if staged is not None:
+            channel.send_staged(staged, say)
+            return
+        audio, why = await conn.hub.speak(str(pending["speech"]))
+        say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
         channel.emit(say)
+
+
+def _say(pending: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``say`` of an asked (pending) turn."""
+    return {
+        "type": "say",
+        "turn": pending["turn"],
+        "text": pending["speech"],
+        "question": pending["question"],
+        "answer_window": pending["answer_window"],
+        "asked_at": pending["asked_at"],
+        "touch_request": bool(pending.get("touch_request")),
+    }
 
 
 def _open_turn(channel: Channel, body: Mapping[str, Any]) -> _Turn:
@@ -1280,12 +1383,13 @@ async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
         return
     async with channel.lock:
-        record = await hub.service.wizard(*args)
+        staged = channel.staged(_reply_message)
+        record = await hub.service.wizard(*args, staged=staged)
         if channel.turn is not None and channel.turn.number == record["turn"]:
             if channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.turn = None
-        await channel.replied(record)
+        await channel.replied(record, staged)
     if conn.channel is not channel:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
 
@@ -1396,8 +1500,15 @@ async def _push_record(
         await channel.room.push(channel, steps)
         return
     for t, features in steps:
-        reply = await conn.hub.service.emotion_step(channel.owner, channel.session, features, at=t)
-        channel.emit({"type": "expression", **reply, "at": t})
+        staged = channel.staged(functools.partial(_expression, at=t))
+        reply = await conn.hub.service.emotion_step(
+            channel.owner, channel.session, features, at=t, staged=staged
+        )
+        channel.send_staged(staged, _expression(reply, at=t))
+
+
+def _expression(reply: Mapping[str, Any], *, at: float) -> dict[str, Any]:
+    return {"type": "expression", **reply, "at": at}
 
 
 # -- operators and housekeeping ------
@@ -1445,7 +1556,7 @@ async def on_bye(conn: Connection, body: dict[str, Any]) -> None:
     conn.hub.keep((channel.session, channel.seq, None))  # left for good: nothing to resume
     conn.hub.channels.pop(channel.session, None)
     if channel.room is not None:
-        conn.hub.rooms.leave(channel)
+        await conn.hub.rooms.leave(channel)
 
 
 async def on_ping(conn: Connection, body: dict[str, Any]) -> None:

@@ -3,8 +3,10 @@
 Several server processes (on one machine or many) share one Redis: a request takes the
 session's lock (``SET NX PX`` with a random token, as Rasa's lock store does) in the same
 script that reads the state, and commits with one Lua script that releases the lock, checks
-the version, stores the turn's record (``HSETNX``: at most once), replaces the state and
-appends the log lines atomically: two round trips per step.
+the version, stores the turn's record (``HSETNX``: at most once), replaces the state, appends
+the log lines and keeps the step's live messages atomically: two round trips per step, one
+when the step runs on the state this process last committed (the commit then refuses while
+another process holds the lock, and the step runs again under it).
 A lock that expired under a slow request cannot cause a duplicate: the version check refuses
 the late commit.
 
@@ -16,6 +18,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import contextvars
 import json
 import secrets
 import time
@@ -27,6 +30,7 @@ from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._gate import Slots
 from empathy_rules.server._json import loads
 from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._sqlite import LocalLocks, dumps
@@ -40,9 +44,14 @@ LOCK_TIMEOUT = 10.0
 """Seconds a session lock lives if its holder dies (a request takes milliseconds)."""
 LOCK_WAIT = 5.0
 """Seconds a request waits for a session's lock before ``session-busy``."""
+MAX_STEPS = 32
+"""Steps one process runs against Redis at once (``?max_steps=``); more wait, bounded."""
 
 _COMMIT = """
-if ARGV[1] ~= '' and redis.call('GET', KEYS[5]) == ARGV[1] then redis.call('DEL', KEYS[5]) end
+local held = redis.call('GET', KEYS[5])
+if ARGV[1] == '' then
+  if held then return 0 end
+elseif held == ARGV[1] then redis.call('DEL', KEYS[5]) end
 local v = redis.call('HGET', KEYS[1], 'version')
 if not v then return -1 end
 if v ~= ARGV[3] then return 0 end
@@ -52,10 +61,28 @@ end
 redis.call('HSET', KEYS[1], 'version', ARGV[4], 'state', ARGV[5])
 if ARGV[6] == '1' then redis.call('SADD', KEYS[4], ARGV[7])
 else redis.call('SREM', KEYS[4], ARGV[7]) end
-for i = 10, #ARGV do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+local n = tonumber(ARGV[10])
+for i = 11, 10 + n do redis.call('RPUSH', KEYS[3], ARGV[i]) end
+if 11 + n < #ARGV then
+  for i = 11 + n, #ARGV - 1, 2 do
+    redis.call('ZREMRANGEBYSCORE', KEYS[7], ARGV[i], ARGV[i])
+    redis.call('ZADD', KEYS[7], ARGV[i], ARGV[i + 1])
+  end
+  redis.call('ZREMRANGEBYRANK', KEYS[7], 0, -KEPT - 1)
+  redis.call('EXPIRE', KEYS[7], 86400)
+end
 if ARGV[2] ~= '' then redis.call('PUBLISH', KEYS[6], ARGV[2]) end
 return 1
-"""
+""".replace("KEPT", str(KEPT))
+"""One step's commit. With the lock's token (ARGV[1]) it releases the lock; without one (the
+step ran on this process's last committed copy, no lock taken) it refuses while another holds
+the lock. Then: version check, the turn's record at most once, the state, the log lines
+(ARGV[10] of them), the kept live messages (seq, text pairs after them), the event."""
+
+_holding: contextvars.ContextVar[str | None] = contextvars.ContextVar(
+    "empathy_rules_redis_holding", default=None
+)
+"""The session whose lock the running task holds (its reads take Redis's lock)."""
 
 _ACQUIRE = """
 if redis.call('SET', KEYS[1], ARGV[1], 'NX', 'PX', ARGV[2]) then
@@ -96,13 +123,16 @@ class RedisStore:
 
     def __init__(self, url: str) -> None:
         self.url = url
-        self._connect_url, self.lock_timeout, self.lock_wait = _parse_url(url)
+        self._connect_url, options = _parse_url(url)
+        self.lock_timeout, self.lock_wait = options["lock_timeout"], options["lock_wait"]
+        self.max_steps = int(options["max_steps"])
+        self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0)
+        """Bounds this process's steps in flight (``overloaded`` past its queue)."""
         self._redis: Any = None
         self._scripts: dict[str, Any] = {}
         self._local = LocalLocks()
         self._held: dict[str, str] = {}
         """session -> this process's lock token, until released (by the commit or on exit)."""
-        self._prefetched: dict[str, str] = {}
 
     # -- connection ------------------------------------------------------------------------
     async def open(self) -> None:
@@ -115,13 +145,17 @@ class RedisStore:
             raise InputError(
                 "the Redis store needs the `redis` package: pip install 'empathy-rules[server]'"
             ) from None
-        try:
-            self._redis = aioredis.from_url(
+        try:  # steps hold at most max_steps connections; the rest (keeps, reads, pub/sub)
+            pool = aioredis.BlockingConnectionPool.from_url(  # wait for a free one, bounded
                 self._connect_url,
                 decode_responses=True,
                 socket_timeout=5.0,
                 socket_connect_timeout=2.0,
+                max_connections=self.max_steps + 16,
+                timeout=5.0,
             )
+            self._redis = aioredis.Redis(connection_pool=pool)
+            self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0)  # on this loop
         except ValueError as exc:
             raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
         for name, source in (
@@ -160,36 +194,47 @@ class RedisStore:
 
     @contextlib.asynccontextmanager
     async def _hold(self, session: str) -> AsyncIterator[None]:
-        """This process's lock, then Redis's: acquiring also fetches the state (one round
-        trip) and the commit releases it (one more), so a step costs two round trips."""
-        async with self._local.hold(session):
-            token = secrets.token_hex(8)
-            keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
-            px = str(int(self.lock_timeout * 1000))
-            deadline = time.monotonic() + self.lock_wait
-            delay = 0.002
-            while True:
-                async with _errors():
-                    acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
-                if int(acquired):
-                    break
-                if time.monotonic() > deadline:
-                    raise WireError(
-                        "session-busy", f"session `{session}` is busy in another request"
-                    )
-                await asyncio.sleep(delay)
-                delay = min(delay * 2, 0.05)
-            self._held[session] = token
-            if state is not None:
-                self._prefetched[session] = state
+        """This process's lock and a step slot; Redis's lock is taken only when the step reads
+        the state (:meth:`load`: lock and state in one round trip). A step that runs on the
+        state this process last committed reads nothing and commits in one round trip that
+        refuses while another process holds the lock (then the step runs again, locked)."""
+        nested = _holding.get() is not None  # a room's step logging its players' steps
+        async with self._local.hold(session), self._slot(nested):
+            self._held[session] = ""
+            mark = _holding.set(session)
             try:
                 yield
             finally:
-                self._prefetched.pop(session, None)
-                if self._held.pop(session, None) is not None:  # not released by a commit
+                _holding.reset(mark)
+                token = self._held.pop(session, None)
+                if token:  # taken and not released by a commit
                     with contextlib.suppress(WireError):  # Redis gone: the lock expires
                         async with _errors():
-                            await self._scripts["release"](keys=keys[:1], args=[token])
+                            keys = [f"{PREFIX}lock:{session}"]
+                            await self._scripts["release"](keys=keys, args=[token])
+
+    def _slot(self, nested: bool) -> AbstractAsyncContextManager[None]:
+        """A step slot, or none inside another held lock (the outer step holds one: taking a
+        second could wait forever on slots the outer steps of others hold)."""
+        return contextlib.nullcontext() if nested else self.slots.take()
+
+    async def _acquire(self, session: str) -> str | None:
+        """Take Redis's lock on ``session`` (polling up to ``lock_wait``); its state text."""
+        token = secrets.token_hex(8)
+        keys = [f"{PREFIX}lock:{session}", f"{PREFIX}s:{session}"]
+        px = str(int(self.lock_timeout * 1000))
+        deadline = time.monotonic() + self.lock_wait
+        delay = 0.002
+        while True:
+            async with _errors():
+                acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
+            if int(acquired):
+                self._held[session] = token
+                return None if state is None else str(state)
+            if time.monotonic() > deadline:
+                raise WireError("session-busy", f"session `{session}` is busy in another request")
+            await asyncio.sleep(delay)
+            delay = min(delay * 2, 0.05)
 
     # -- sessions --------------------------------------------------------------------------
     async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
@@ -208,9 +253,10 @@ class RedisStore:
             raise Conflict(session)
 
     async def load(self, session: str) -> dict[str, Any] | None:
-        """The stored state, or None (fetched with the lock when this process holds it)."""
-        text = self._prefetched.pop(session, None)
-        if text is None:
+        """The stored state, or None (inside :meth:`lock`: taking Redis's lock with it)."""
+        if _holding.get() == session and self._held.get(session) == "":
+            text = await self._acquire(session)
+        else:
             async with _errors():
                 text = await self.redis.hget(f"{PREFIX}s:{session}", "state")
         return None if text is None else dict(loads(text))
@@ -224,9 +270,13 @@ class RedisStore:
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
         event: str | None = None,
+        kept: Sequence[tuple[int, str]] = (),
     ) -> None:
-        """One Lua script: unlock, version check, turn record, state, log lines, event."""
-        token = self._held.pop(session, "")
+        """One Lua script (see ``_COMMIT``): unlock (or check nobody holds the lock), version
+        check, turn record, state, log lines, kept live messages, event."""
+        token = self._held.get(session) or ""
+        if token:
+            self._held[session] = ""  # released by the script, whatever it answers
         keys = [
             f"{PREFIX}s:{session}",
             f"{PREFIX}turns:{session}",
@@ -234,6 +284,7 @@ class RedisStore:
             f"{PREFIX}open",
             f"{PREFIX}lock:{session}",
             EVENTS,
+            f"{PREFIX}out:{session}",
         ]
         args = [
             token,
@@ -245,7 +296,9 @@ class RedisStore:
             session,
             "" if turn is None else str(turn[0]),
             "" if turn is None else dumps(turn[1]),
+            str(len(log)),
             *log,
+            *(item for seq, text in kept for item in (str(seq), text)),
         ]
         async with _errors():
             result = await self._scripts["commit"](keys=keys, args=args)
@@ -284,18 +337,20 @@ class RedisStore:
             )
         return [(int(seq), str(text)) for text, seq in found]
 
-    async def claim_room(self, name: str, process: str | None) -> None:
-        """Note (or clear) the process that serves room ``name`` (``er:room:NAME``, a day)."""
+    async def note_inputs(self, changes: Sequence[tuple[str, str]]) -> None:
+        """Each session's open-turn inputs (``er:in:ID``, a day): one pipeline."""
+        if not changes:
+            return
+        pipe = self.redis.pipeline(transaction=False)
+        for session, text in changes:
+            pipe.set(f"{PREFIX}in:{session}", text, ex=86400)
         async with _errors():
-            if process is None:
-                await self.redis.delete(f"{PREFIX}room:{name}")
-            else:
-                await self.redis.set(f"{PREFIX}room:{name}", process, ex=86400)
+            await pipe.execute()
 
-    async def room_process(self, name: str) -> str | None:
-        """The process that claimed room ``name``, if any."""
+    async def inputs(self, session: str) -> str | None:
+        """The session's last noted open-turn inputs."""
         async with _errors():
-            found = await self.redis.get(f"{PREFIX}room:{name}")
+            found = await self.redis.get(f"{PREFIX}in:{session}")
         return None if found is None else str(found)
 
     async def log(self, session: str) -> list[str]:
@@ -406,10 +461,11 @@ def _is_connection_error(exc: BaseException) -> bool:
     return isinstance(exc, (RedisConnectionError, RedisTimeoutError, OSError))
 
 
-def _parse_url(url: str) -> tuple[str, float, float]:
-    """The URL without our options, and ``lock_timeout`` / ``lock_wait`` (seconds)."""
+def _parse_url(url: str) -> tuple[str, dict[str, float]]:
+    """The URL without our options, and ``lock_timeout`` / ``lock_wait`` (seconds) and
+    ``max_steps`` (a count, 1..3600)."""
     parts = urlsplit(url)
-    ours = {"lock_timeout": LOCK_TIMEOUT, "lock_wait": LOCK_WAIT}
+    ours = {"lock_timeout": LOCK_TIMEOUT, "lock_wait": LOCK_WAIT, "max_steps": float(MAX_STEPS)}
     rest = []
     for key, value in parse_qsl(parts.query, keep_blank_values=True):
         if key in ours:
@@ -417,13 +473,13 @@ def _parse_url(url: str) -> tuple[str, float, float]:
                 number = float(value)
             except ValueError:
                 number = -1.0
-            if not 0 < number <= 3600:
-                raise InputError(f"store option {key} must be seconds in (0, 3600], not `{value}`")
+            if not 0 < number <= 3600 or (key == "max_steps" and number != int(number)):
+                raise InputError(f"store option {key} must be a number in (0, 3600], not `{value}`")
             ours[key] = number
         else:
             rest.append((key, value))
     plain = urlunsplit(parts._replace(query=urlencode(rest)))
-    return plain, ours["lock_timeout"], ours["lock_wait"]
+    return plain, ours
 
 
 @contextlib.asynccontextmanager

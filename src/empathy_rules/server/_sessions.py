@@ -26,13 +26,14 @@ from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._bodies import validate
 from empathy_rules.server._errors import Conflict, WireError
+from empathy_rules.server._gate import Admission
 from empathy_rules.server._json import FAST as FAST_JSON
 from empathy_rules.server._json import strict_fast_dumps as fast_dumps
 from empathy_rules.server._rng import SmallRandom
 from empathy_rules.server._script import SECTION as SCRIPTS
 from empathy_rules.server._script import SessionScript
 from empathy_rules.server._sqlite import dumps
-from empathy_rules.server._store import Store
+from empathy_rules.server._store import Staged, Store
 
 if TYPE_CHECKING:
     from empathy_rules import ConditionalQuestion, KnowledgeBase
@@ -43,6 +44,8 @@ STATE_FORMAT = 1
 """The ``format`` of a stored session state."""
 
 RETRIES = 8
+KINDS = ("conversation", "emotion-game")
+"""The kinds of session (the store also holds Tug of War rooms' records, of another kind)."""
 CACHE_LIMIT = 10_000
 
 
@@ -127,12 +130,15 @@ class SessionService:
         self._listener: asyncio.Task[None] | None = None
         self._origin = secrets.token_hex(6)
         """This service's id on events other processes relay."""
+        self.admission = Admission()
+        """Refuses new turns and sessions while the event loop lags (``overloaded``)."""
 
     # -- create, list, get, close --------------------------------------------------------
     async def create(self, who: Principal, body: Mapping[str, Any]) -> dict[str, Any]:
         """A new session owned by ``who`` (see the ``create-session`` schema)."""
         started = time.perf_counter()
         try:
+            self.admission.check("create")
             body = validate("create-session", body)
             session = "s-" + secrets.token_hex(8)
             if body.get("kind", "conversation") == "conversation":
@@ -167,7 +173,7 @@ class SessionService:
     async def list(self, who: Principal) -> builtins.list[dict[str, Any]]:
         """Summaries of the sessions ``who`` may see."""
         states = await self.store.sessions(None if who.is_operator else who.name)
-        return [_summary(s) for s in states]
+        return [_summary(s) for s in states if s.get("kind") in KINDS]  # not rooms' records
 
     async def get(self, who: Principal, session: str) -> dict[str, Any]:
         """One session's summary."""
@@ -193,10 +199,17 @@ class SessionService:
 
     # -- conversation ---------------------------------------------------------------------
     async def ask(
-        self, who: Principal, session: str, question: str | None, *, checked: bool = False
+        self,
+        who: Principal,
+        session: str,
+        question: str | None,
+        *,
+        checked: bool = False,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Step 1: ask ``question`` (None: the script's next) and remember the pending turn.
-        ``checked``: the caller already held its input to the ``ask`` schema."""
+        ``checked``: the caller already held its input to the ``ask`` schema; ``staged`` live
+        messages (made from the reply) are kept with the step's commit."""
         if not checked:
             validate("ask", {"question": question})
 
@@ -213,7 +226,7 @@ class SessionService:
                 )
             return self._ask(state, question)
 
-        return await self._run("ask", who, session, step)
+        return await self._run("ask", who, session, step, staged=staged)
 
     async def answer(
         self,
@@ -225,6 +238,7 @@ class SessionService:
         said_at: float | None = None,
         *,
         checked: bool = False,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Steps 2-5 for the pending ``turn``; a completed turn's stored record again.
         ``checked``: the caller built the input from checked messages (the HTTP body's
@@ -241,7 +255,7 @@ class SessionService:
                 return _Step(state, stored, keep=False)
             return self._answer(state, int(turn), utterance, touches, said_at)
 
-        return await self._run("answer", who, session, step)
+        return await self._run("answer", who, session, step, staged=staged)
 
     async def wizard(
         self,
@@ -252,6 +266,8 @@ class SessionService:
         touch: str | None = None,
         touched: str | None = None,
         utterance: str | None = None,
+        *,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Wizard of Oz (operators): reply to the attributes the experimenter observed."""
         validate("wizard", {"turn": turn, "answer": answer, "touch": touch, "touched": touched})
@@ -274,11 +290,17 @@ class SessionService:
                 raise WireError("invalid-field", str(exc)) from None
             return self._finish(state, conversation, response, lines.lines)
 
-        return await self._run("wizard", who, session, step)
+        return await self._run("wizard", who, session, step, staged=staged)
 
     # -- emotion game ---------------------------------------------------------------------
     async def emotion_step(
-        self, who: Principal, session: str, features: Mapping[str, Any], at: float | None = None
+        self,
+        who: Principal,
+        session: str,
+        features: Mapping[str, Any],
+        at: float | None = None,
+        *,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """One step of the emotion model on one feature record (paper 001 §3.1)."""
         body: dict[str, Any] = {
@@ -292,7 +314,7 @@ class SessionService:
             _expect_kind(state, "emotion-game")
             return self._emotion(state, features, at)
 
-        return await self._run("emotion", who, session, step)
+        return await self._run("emotion", who, session, step, staged=staged)
 
     async def record_expression(
         self,
@@ -364,11 +386,13 @@ class SessionService:
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         *,
         allow_closed: bool = False,
+        staged: Staged | None = None,
     ) -> dict[str, Any]:
         """Lock, load, compute, commit (retrying when another process committed first)."""
         started = time.perf_counter()
         try:
-            reply, changed = await self._locked(session, who, compute, allow_closed)
+            self.admission.check(operation)
+            reply, changed = await self._locked(session, who, compute, allow_closed, staged)
         except WireError as exc:
             self._observed(operation, started, exc)
             raise
@@ -381,6 +405,7 @@ class SessionService:
         who: Principal,
         compute: Callable[[dict[str, Any]], Awaitable[_Step]],
         allow_closed: bool,
+        staged: Staged | None = None,
     ) -> tuple[dict[str, Any], bool]:
         """One locked step. The state this process last committed is tried first (no read);
         a failure, a no-op or a version conflict on that copy runs again on the stored state,
@@ -418,10 +443,13 @@ class SessionService:
                         event=None
                         if result.event is None
                         else self._relayed(session, result.event),
+                        kept=() if staged is None else staged.build(result.reply),
                     )
                 except Conflict:
                     self._cache.pop(session, None)
                     continue
+                if staged is not None:
+                    staged.committed = True
                 self._keep_state(session, result.state)
                 self._remember(session, result.state["version"], result.keep)
             if result.event is not None:
@@ -441,7 +469,7 @@ class SessionService:
     async def _load(self, who: Principal, session: str) -> dict[str, Any]:
         _check_id(session)
         state = await self.store.load(session)
-        if state is None:
+        if state is None or state.get("kind") not in KINDS:  # a room's record is no session
             raise WireError("session-not-found", f"no session `{_short(session)}` for `{who.name}`")
         _check_owner(who, session, state)
         return state

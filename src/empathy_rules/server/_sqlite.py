@@ -57,8 +57,7 @@ CREATE TABLE IF NOT EXISTS log (
     id INTEGER PRIMARY KEY, session TEXT NOT NULL, line TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
 CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY, line TEXT NOT NULL);
-CREATE TABLE IF NOT EXISTS rooms (
-    name TEXT PRIMARY KEY, process TEXT NOT NULL, claimed REAL NOT NULL) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS inputs (session TEXT PRIMARY KEY, record TEXT NOT NULL) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS outbox (
     session TEXT NOT NULL, seq INTEGER NOT NULL, message TEXT NOT NULL,
     PRIMARY KEY (session, seq)) WITHOUT ROWID;
@@ -212,9 +211,10 @@ class SqliteStore:
         log: Sequence[str] = (),
         turn: tuple[int, Mapping[str, Any]] | None = None,
         event: str | None = None,
+        kept: Sequence[tuple[int, str]] = (),
     ) -> None:
-        """State, turn record, log lines and event in one transaction (with the other steps
-        waiting), if the version still holds; returns once committed."""
+        """State, turn record, log lines, event and kept live messages in one transaction
+        (with the other steps waiting), if the version still holds; returns once committed."""
         self.db  # noqa: B018 - store-unavailable when not open
         await self._write(
             Write(
@@ -226,6 +226,7 @@ class SqliteStore:
                 turn=None if turn is None else (turn[0], dumps(turn[1])),
                 log=log,
                 event=event,
+                outbox=[(session, seq, text) for seq, text in kept],
             )
         )
 
@@ -244,23 +245,17 @@ class SqliteStore:
             ).fetchall()
         return [(int(seq), str(text)) for seq, text in rows]
 
-    async def claim_room(self, name: str, process: str | None) -> None:
-        """Note (or clear) the process that serves room ``name``."""
-        with _errors():
-            if process is None:
-                self.db.execute("DELETE FROM rooms WHERE name = ?", (name,))
-            else:
-                self.db.execute(
-                    "INSERT OR REPLACE INTO rooms (name, process, claimed) VALUES (?, ?, ?)",
-                    (name, process, time.time()),
-                )
+    async def note_inputs(self, changes: Sequence[tuple[str, str]]) -> None:
+        """Each session's open-turn inputs (table ``inputs``), in one write."""
+        if changes:
+            self.db  # noqa: B018 - store-unavailable when not open
+            await self._write(Write("", None, 0, inputs=list(changes)))
 
-    async def room_process(self, name: str) -> str | None:
-        """The process that claimed room ``name`` within a day, if any."""
+    async def inputs(self, session: str) -> str | None:
+        """The session's last noted open-turn inputs."""
         with _errors():
             row = self.db.execute(
-                "SELECT process FROM rooms WHERE name = ? AND claimed > ?",
-                (name, time.time() - 86400),
+                "SELECT record FROM inputs WHERE session = ?", (session,)
             ).fetchone()
         return None if row is None else str(row[0])
 
