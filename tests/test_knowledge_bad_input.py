@@ -29,7 +29,8 @@ def codes_for(
 @pytest.mark.parametrize(
     ("content", "code", "line", "column"),
     [
-        ("kind: concept-hierarchy\nversion: 1\nconcepts: [\n", "E005", 4, 1),
+        # the end of the file: the end of its last line, not the line after it
+        ("kind: concept-hierarchy\nversion: 1\nconcepts: [\n", "E005", 3, 12),
         ("kind: concept-hierarchy\nversion: 1\nconcepts:\n  A: {is_a: 3}\n", "E104", 4, 13),
         ("version: 1\nconcepts: {}\n", "E101", 1, 1),
         ("kind: concept-hierarchies\nversion: 1\n", "E102", 1, 7),

@@ -203,7 +203,7 @@ class _Composer:
         return _Abort()
 
     def report(self, mark: Any, code: str, message: str, hint: str | None = None) -> None:
-        line, column = _pos(mark)
+        line, column = _inside(_pos(mark), self.lines)
         source = self.lines[line - 1] if 0 < line <= len(self.lines) else None
         self.diagnostics.append(
             Diagnostic(
@@ -495,6 +495,14 @@ def _pos(mark: Any) -> tuple[int, int]:
     if mark is None:
         return (1, 1)
     return (int(mark.line) + 1, int(mark.column) + 1)
+
+
+def _inside(position: tuple[int, int], lines: list[str]) -> tuple[int, int]:
+    """``position`` moved onto the text: the parser marks the end of a file that ends with a
+    newline as the start of the line after the last, which no editor can jump to."""
+    if position[0] > len(lines) and lines:
+        return (len(lines), len(lines[-1]) + 1)
+    return position
 
 
 def parse_yaml(
