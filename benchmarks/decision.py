@@ -212,12 +212,22 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
         engine.clear_memos()
         memo[:] = [Memo()]
 
+    def new_session_cold() -> None:  # and no question's shared MATCH judge or decision plan
+        _forget_shared()
+        new_session()
+
     def seen_turns() -> int:
         for utterance, touches in seen:
             conversation.respond(turn, utterance, touches)
         return len(seen)
 
     def unseen_turns() -> int:
+        [(session, first)] = fresh
+        for utterance, touches in once:
+            session.respond(first, utterance, touches)
+        return len(once)
+
+    def unseen_cold_shared() -> int:
         [(session, first)] = fresh
         for utterance, touches in once:
             session.respond(first, utterance, touches)
@@ -251,6 +261,7 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             "seen": seen_turns,
             "rule_engine_decision": peer,
             "unseen": unseen_turns,
+            "unseen_cold_shared": unseen_cold_shared,
             "unseen_meaning": unseen_meaning,
             "unseen_meaning_no_memo": unseen_meaning_no_memo,
             "lark_lex_parse": lark_parse,
@@ -258,11 +269,13 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
         rounds,
         before={
             "unseen": new_session,
+            "unseen_cold_shared": new_session_cold,
             "unseen_meaning": new_memo,
             "unseen_meaning_no_memo": engine.clear_memos,
         },
     )
     seen_rate, unseen_rate = result.best("seen"), result.best("unseen")
+    cold_rate = result.best("unseen_cold_shared")
     over_lark = 1 / result.ratio("unseen", "lark_lex_parse")
     meaning_over_lark = 1 / result.ratio("unseen_meaning", "lark_lex_parse")
     no_memo_over_lark = 1 / result.ratio("unseen_meaning_no_memo", "lark_lex_parse")
@@ -293,6 +306,19 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             goal=">= 35000",
             met=unseen_rate >= 35_000,
         ),
+        "unseen_cold_shared_turns_per_s": {
+            **figure(
+                cold_rate,
+                35_000,
+                unit="turns/s",
+                against="goal 35k/s",
+                goal=">= 35000",
+                met=cold_rate >= 35_000,
+            ),
+            "note": "as unseen_turns_per_s (the headline: a running robot has its questions' "
+            "shared tables), and before each round every question's shared MATCH judge and "
+            "decision plan forgotten too",
+        },
         "unseen_turn_time_over_lark": figure(
             1 / unseen_rate,
             1 / result.best("lark_lex_parse"),
@@ -319,6 +345,16 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             ratio=no_memo_over_lark,
         ),
     }
+
+
+def _forget_shared() -> None:
+    """Forget the derived tables shared by every session (each question's MATCH judge and
+    decision plan): they are rebuilt on first use, as in a process that just started."""
+    from empathy_rules.dialogue import _plan
+    from empathy_rules.language import _answer
+
+    _answer._shared.clear()
+    _plan._plans.clear()
 
 
 def _lark() -> Callable[[str], Any]:
