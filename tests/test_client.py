@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -21,7 +20,13 @@ from empathy_rules import load_default
 from empathy_rules.client import AsyncRobotClient, ClientError, LiveSocket, RobotClient, live_url
 from empathy_rules.server import ServerConfig, create_app, open_store
 from tests.conftest import RunCli
-from tests.server_support import add_principals, free_port, needs_redis, redis_server
+from tests.server_support import (
+    add_principals,
+    free_port,
+    needs_redis,
+    redis_server,
+    uvicorn_thread,
+)
 
 HEAD = "REQUEST/TOUCH/HEAD"
 
@@ -39,21 +44,9 @@ def serving(folder: Path) -> Iterator[Served]:
     app = create_app(load_default(), open_store(store), config=ServerConfig())
     app.state.live_grace = 0.3
     port = free_port()
-    server = uvicorn.Server(
-        uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on")
-    )
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not server.started:
-        if time.monotonic() > deadline or not thread.is_alive():
-            raise RuntimeError("uvicorn did not start")
-        time.sleep(0.02)
-    try:
+    config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on")
+    with uvicorn_thread(config):
         yield Served(f"http://127.0.0.1:{port}", tokens, app)
-    finally:
-        server.should_exit = True
-        thread.join(20)
 
 
 @pytest.fixture(scope="module")
@@ -154,21 +147,9 @@ def serving_store(store: str) -> Iterator[Served]:
     """The app on its own uvicorn thread over an existing store URL."""
     app = create_app(load_default(), open_store(store), config=ServerConfig())
     port = free_port()
-    server = uvicorn.Server(
-        uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on")
-    )
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not server.started:
-        if time.monotonic() > deadline or not thread.is_alive():
-            raise RuntimeError("uvicorn did not start")
-        time.sleep(0.02)
-    try:
+    config = uvicorn.Config(app, host="127.0.0.1", port=port, log_level="warning", lifespan="on")
+    with uvicorn_thread(config):
         yield Served(f"http://127.0.0.1:{port}", {}, app)
-    finally:
-        server.should_exit = True
-        thread.join(20)
 
 
 @needs_redis

@@ -11,7 +11,6 @@ import base64
 import contextlib
 import os
 import socket
-import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -29,7 +28,7 @@ from websockets.sync.client import connect
 from empathy_rules import load_default
 from empathy_rules.server import LiveWebSocketProtocol, ServerConfig, create_app, open_store
 from empathy_rules.server._websocket import DIRECT_SEND, accept_key
-from tests.server_support import add_principals, free_port
+from tests.server_support import add_principals, free_port, uvicorn_thread
 
 PROTOCOL = "empathy_rules.server:LiveWebSocketProtocol"
 
@@ -70,19 +69,8 @@ def running(app: Any, **options: Any) -> Iterator[int]:
     config = uvicorn.Config(
         app, host="127.0.0.1", port=port, ws=PROTOCOL, log_level="warning", **options
     )
-    server = uvicorn.Server(config)
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not server.started:
-        if time.monotonic() > deadline or not thread.is_alive():
-            raise RuntimeError("uvicorn did not start")
-        time.sleep(0.02)
-    try:
+    with uvicorn_thread(config):
         yield port
-    finally:
-        server.should_exit = True
-        thread.join(20)
 
 
 @pytest.fixture(scope="module")
