@@ -76,6 +76,7 @@ profiles:
         prior_octaves: 1.0
         min_confidence: 0.35     # below this, no BPM (speech has no tempo)
         peak_ratio: 10.0         # onsets must reach this many times the envelope's median (tones: no tempo)
+        band_peak_ratio: 12.0    # … or the accent band's rises this many times their 75th percentile (drums in noise)
         double_ratio: 0.25       # half the beat lag this periodic: the faster level is the beat
         spread_ratio: 10.0       # in noise: onsets this many times the floor's spread above its median …
         min_rise: 20.0           # … and at least this much flux above it (tones' ripple stays below)

@@ -332,7 +332,7 @@ def tempo(
     low, floor, peak = np.percentile(flux, [10.0, 50.0, 99.0])
     rise = peak - floor  # in noise: onsets far above the floor's spread, and large
     noisy = rise >= config.rhythm_spread_ratio * (floor - low) and rise >= config.rhythm_min_rise
-    if peak < config.rhythm_peak_ratio * floor and not noisy:
+    if peak < config.rhythm_peak_ratio * floor and not noisy and not _band_onsets(envelope, config):
         return None, 0.0
     e = flux - flux.mean()
     if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(flux).max()) ** 2):
@@ -355,6 +355,19 @@ def tempo(
     confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
     bpm = 60.0 * frame_rate / (best + _vertex(fine, best))
     return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+
+
+def _band_onsets(envelope: NDArray[np.float64], config: AudioConfig) -> bool:
+    """Whether the accent band has onsets of its own: its 99th-percentile rise at least
+    ``rhythm_band_peak_ratio`` times its 75th percentile (white noise over drums hides the
+    flux's onsets, not the kick's and snare's amplitude rises; a tone's band barely moves)
+    and not mere leakage of higher sounds (``rhythm_accent_share``)."""
+    if envelope.ndim != 2:
+        return False
+    accent = envelope[1]
+    p75, p99 = np.percentile(accent, [75.0, 99.0])
+    share = config.rhythm_accent_share * float(np.percentile(envelope[2], 99.0))
+    return bool(p99 > share and p99 >= config.rhythm_band_peak_ratio * p75)
 
 
 def _vertex(ac: NDArray[np.float64], best: int) -> float:

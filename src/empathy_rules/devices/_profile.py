@@ -321,6 +321,7 @@ _RHYTHM_KEYS = {
     "tatum_ratio": "rhythm_tatum_ratio",
     "kick_ratio": "rhythm_kick_ratio",
     "kick_share": "rhythm_kick_share",
+    "band_peak_ratio": "rhythm_band_peak_ratio",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
