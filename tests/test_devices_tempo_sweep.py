@@ -65,6 +65,17 @@ def test_drums_in_noise_keep_their_tempo() -> None:
         assert _right(found, bpm), (bpm, found)
 
 
+@pytest.mark.parametrize("kit", ["synth", "acoustic"])
+@pytest.mark.parametrize("swing", [None, 1 / 3])
+def test_drums_at_6_db_snr_keep_their_tempo(kit: str, swing: float | None) -> None:
+    """At 6 dB the noise hides the flux's onsets; the kick's and snare's rises below the
+    accent band's edge still stand out, and their pulse is the tempo."""
+    cfg = _config()
+    for bpm in (70.0, 100.0, 130.0):
+        found = _tempi(drum_kit(bpm, 1.0, swing, kit=kit, noise_db=6.0, seed=3), cfg)
+        assert _right(found, bpm), (bpm, found)
+
+
 def test_noise_alone_has_no_tempo() -> None:
     rng = np.random.default_rng(5)
     found = _tempi(0.1 * rng.standard_normal(9 * RATE), _config())
