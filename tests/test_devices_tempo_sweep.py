@@ -84,13 +84,14 @@ def test_noise_alone_has_no_tempo() -> None:
 
 @pytest.mark.slow
 def test_the_held_out_drum_sweep_mostly_reads_the_beat() -> None:
-    """Every other case of the sweep's held-out half (never tuned on): at most 35 % of the
-    patterns wrong on any window (59 of the whole half's 208 when written; the flux alone
-    got 149). ``benchmarks/devices.py`` runs the whole sweep, by class."""
+    """Every other case of the sweep's held-out half (never tuned on): at most 27 % of the
+    patterns wrong on any window (21 of these 104 and 44 of the whole half's 208 when
+    written; the flux alone got 149 of 208). ``benchmarks/devices.py`` runs the whole sweep,
+    by class."""
     cfg = _config()
     cases = drum_patterns("held")[::2]
     wrong = [p.name for p in cases if not _right(_tempi(p.signal(RATE), cfg), p.bpm)]
-    assert len(wrong) <= math.floor(0.35 * len(cases)), wrong
+    assert len(wrong) <= math.floor(0.27 * len(cases)), wrong
 
 
 def test_the_sweep_is_split_once_and_covers_its_kinds() -> None:
