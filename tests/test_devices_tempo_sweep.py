@@ -85,7 +85,7 @@ def test_noise_alone_has_no_tempo() -> None:
 @pytest.mark.slow
 def test_the_held_out_drum_sweep_mostly_reads_the_beat() -> None:
     """Every other case of the sweep's held-out half (never tuned on): at most 27 % of the
-    patterns wrong on any window (21 of these 104 and 44 of the whole half's 208 when
+    patterns wrong on any window (20 of these 104 and 42 of the whole half's 208 when
     written; the flux alone got 149 of 208). ``benchmarks/devices.py`` runs the whole sweep,
     by class."""
     cfg = _config()

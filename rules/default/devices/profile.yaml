@@ -82,6 +82,7 @@ profiles:
         min_rise: 20.0           # … and at least this much flux above it (tones' ripple stays below)
         accent_hz: 250.0         # the accent band (kick and snare bodies) lies below this
         accent_floor: 0.05       # accent rises are compressed as log(1 + rise / (floor × 99th percentile))
+        accent_noise: 1.0        # … above this many times their 75th percentile (the noise's and hats' level)
         accent_share: 0.05       # the accent band counts when its rises reach this share of the whole spectrum's
         accent_ratio: 0.5        # an off-beat with this share of the on-beat's accent is a beat of its own
         tatum_ratio: 1.5         # … or with flux this many times the weaker on-beat's (a snare, not a hi-hat)

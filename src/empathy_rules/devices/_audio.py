@@ -293,7 +293,9 @@ def _accent_beat(
     peak = float(np.percentile(accent, 99.0))
     if peak <= config.rhythm_accent_share * float(np.percentile(envelope[2], 99.0)):
         return None  # the band's rises are leakage of higher sounds (a metronome's clicks)
-    compressed = np.log1p(accent / (config.rhythm_accent_floor * peak))
+    # rises above the band's usual level (noise, hi-hats' leakage), compressed
+    above = accent - config.rhythm_accent_noise * float(np.percentile(accent, 75.0))
+    compressed = np.log1p(np.maximum(above, 0.0) / (config.rhythm_accent_floor * peak))
     ac = _periodicity(compressed, reach)
     best = _strongest(ac, prior, lag_min, reach)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]

@@ -221,6 +221,7 @@ class AudioConfig:
     rhythm_kick_ratio: float = 0.1
     rhythm_kick_share: float = 0.6
     rhythm_band_peak_ratio: float = 12.0
+    rhythm_accent_noise: float = 1.0
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

@@ -322,6 +322,7 @@ _RHYTHM_KEYS = {
     "kick_ratio": "rhythm_kick_ratio",
     "kick_share": "rhythm_kick_share",
     "band_peak_ratio": "rhythm_band_peak_ratio",
+    "accent_noise": "rhythm_accent_noise",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
