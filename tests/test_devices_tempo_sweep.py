@@ -65,6 +65,17 @@ def test_drums_in_noise_keep_their_tempo() -> None:
         assert _right(found, bpm), (bpm, found)
 
 
+@pytest.mark.parametrize("kit", ["synth", "acoustic"])
+@pytest.mark.parametrize("swing", [None, 1 / 3])
+def test_drums_at_6_db_snr_keep_their_tempo(kit: str, swing: float | None) -> None:
+    """At 6 dB the noise hides the flux's onsets; the kick's and snare's rises below the
+    accent band's edge still stand out, and their pulse is the tempo."""
+    cfg = _config()
+    for bpm in (70.0, 100.0, 130.0):
+        found = _tempi(drum_kit(bpm, 1.0, swing, kit=kit, noise_db=6.0, seed=3), cfg)
+        assert _right(found, bpm), (bpm, found)
+
+
 def test_noise_alone_has_no_tempo() -> None:
     rng = np.random.default_rng(5)
     found = _tempi(0.1 * rng.standard_normal(9 * RATE), _config())
@@ -73,13 +84,14 @@ def test_noise_alone_has_no_tempo() -> None:
 
 @pytest.mark.slow
 def test_the_held_out_drum_sweep_mostly_reads_the_beat() -> None:
-    """Every other case of the sweep's held-out half (never tuned on): at most 35 % of the
-    patterns wrong on any window (59 of the whole half's 208 when written; the flux alone
-    got 149). ``benchmarks/devices.py`` runs the whole sweep, by class."""
+    """Every other case of the sweep's held-out half (never tuned on): at most 27 % of the
+    patterns wrong on any window (20 of these 104 and 42 of the whole half's 208 when
+    written; the flux alone got 149 of 208). ``benchmarks/devices.py`` runs the whole sweep,
+    by class."""
     cfg = _config()
     cases = drum_patterns("held")[::2]
     wrong = [p.name for p in cases if not _right(_tempi(p.signal(RATE), cfg), p.bpm)]
-    assert len(wrong) <= math.floor(0.35 * len(cases)), wrong
+    assert len(wrong) <= math.floor(0.27 * len(cases)), wrong
 
 
 def test_the_sweep_is_split_once_and_covers_its_kinds() -> None:

@@ -293,7 +293,9 @@ def _accent_beat(
     peak = float(np.percentile(accent, 99.0))
     if peak <= config.rhythm_accent_share * float(np.percentile(envelope[2], 99.0)):
         return None  # the band's rises are leakage of higher sounds (a metronome's clicks)
-    compressed = np.log1p(accent / (config.rhythm_accent_floor * peak))
+    # rises above the band's usual level (noise, hi-hats' leakage), compressed
+    above = accent - config.rhythm_accent_noise * float(np.percentile(accent, 75.0))
+    compressed = np.log1p(np.maximum(above, 0.0) / (config.rhythm_accent_floor * peak))
     ac = _periodicity(compressed, reach)
     best = _strongest(ac, prior, lag_min, reach)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
@@ -322,7 +324,8 @@ def tempo(
     are not half the tempo). When the accent band has a pulse of its own, the same search
     on it chooses the beat level instead: hi-hats, however loud, mark the tatum, the kick
     and snare the beat. The confidence is the flux's highest periodicity at the beat, twice
-    or four times it; BPM is None below ``rhythm_min_confidence`` (speech has no tempo).
+    or four times it (or the accent band's, when that band has onsets of its own); BPM is
+    None below ``rhythm_min_confidence`` (speech has no tempo).
     """
     flux = envelope if envelope.ndim == 1 else envelope[0]
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
@@ -332,7 +335,7 @@ def tempo(
     low, floor, peak = np.percentile(flux, [10.0, 50.0, 99.0])
     rise = peak - floor  # in noise: onsets far above the floor's spread, and large
     noisy = rise >= config.rhythm_spread_ratio * (floor - low) and rise >= config.rhythm_min_rise
-    if peak < config.rhythm_peak_ratio * floor and not noisy:
+    if peak < config.rhythm_peak_ratio * floor and not noisy and not _band_onsets(envelope, config):
         return None, 0.0
     e = flux - flux.mean()
     if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(flux).max()) ** 2):
@@ -353,8 +356,23 @@ def tempo(
     # alternating kick and snare repeats more exactly than one beat does)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
     confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
+    if fine is not ac and _band_onsets(envelope, config):  # noise dilutes the flux, not the band
+        confidence = max(confidence, float(np.clip(max(fine[levels]), 0.0, 1.0)))
     bpm = 60.0 * frame_rate / (best + _vertex(fine, best))
     return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+
+
+def _band_onsets(envelope: NDArray[np.float64], config: AudioConfig) -> bool:
+    """Whether the accent band has onsets of its own: its 99th-percentile rise at least
+    ``rhythm_band_peak_ratio`` times its 75th percentile (white noise over drums hides the
+    flux's onsets, not the kick's and snare's amplitude rises; a tone's band barely moves)
+    and not mere leakage of higher sounds (``rhythm_accent_share``)."""
+    if envelope.ndim != 2:
+        return False
+    accent = envelope[1]
+    p75, p99 = np.percentile(accent, [75.0, 99.0])
+    share = config.rhythm_accent_share * float(np.percentile(envelope[2], 99.0))
+    return bool(p99 > share and p99 >= config.rhythm_band_peak_ratio * p75)
 
 
 def _vertex(ac: NDArray[np.float64], best: int) -> float:
