@@ -179,9 +179,11 @@ _TABLE: tuple[Code, ...] = (
     ),
     Code(
         "W230",
-        "errors that may follow from a file that did not load",
-        "a rule test asking a question of `questions.yaml`, which has a YAML syntax error",
-        "fix the file that did not load first; the folded errors usually go with it",
+        "errors that may follow from a file or an entry that did not load",
+        "a rule test asking a question of `questions.yaml`, which has a YAML syntax error, or "
+        "naming a question dropped for a schema error in its own entry",
+        "fix the errors that kept the file or the entry out first; the folded errors usually "
+        "go with them",
     ),
     Code(
         "E240",
