@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import base64
 import contextlib
+import itertools
 import os
 import socket
 import time
@@ -17,6 +18,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip("uvicorn")
 pytest.importorskip("websockets")
@@ -286,3 +289,69 @@ def test_the_protocol_is_what_serve_runs() -> None:
 
     assert WEBSOCKETS["builtin"] == PROTOCOL
     assert PROTOCOL.rsplit(":", 1)[1] == LiveWebSocketProtocol.__name__
+
+
+def _message_frames(payload: bytes, cuts: list[int], ping: bool) -> bytes:
+    """A binary message as frames: fragmented at ``cuts``, with a ping between fragments."""
+    bounds = [0, *sorted({c for c in cuts if 0 < c < len(payload)}), len(payload)]
+    parts = [payload[a:b] for a, b in itertools.pairwise(bounds)] or [b""]
+    frames = []
+    for i, part in enumerate(parts):
+        frames.append(masked(0x2 if i == 0 else 0x0, part, fin=i == len(parts) - 1))
+        if ping and i == 0:
+            frames.append(masked(0x9, b"p"))
+    return b"".join(frames)
+
+
+def _server_messages(sock: socket.socket, count: int) -> list[bytes]:
+    """The payloads of the next ``count`` data frames the server sends (pongs skipped)."""
+    data = b""
+    found: list[bytes] = []
+    deadline = time.monotonic() + 10
+    while len(found) < count and time.monotonic() < deadline:
+        chunk = sock.recv(65536)
+        assert chunk, "the server closed the socket"
+        data += chunk
+        while len(data) >= 2:
+            opcode, size, head = data[0] & 0x0F, data[1] & 0x7F, 2
+            if size == 126:
+                size, head = int.from_bytes(data[2:4], "big"), 4
+            if len(data) < head + size:
+                break
+            if opcode != 0xA:
+                found.append(data[head : head + size])
+            data = data[head + size :]
+    return found
+
+
+@settings(
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    st.lists(
+        st.tuples(
+            st.binary(max_size=40) | st.binary(min_size=126, max_size=400),  # both header sizes
+            st.lists(st.integers(1, 399), max_size=3),
+            st.booleans(),
+        ),
+        min_size=1,
+        max_size=4,
+    ),
+    st.data(),
+)
+def test_frames_cut_at_any_byte_come_back_as_the_same_messages(
+    port: int, messages: list[tuple[bytes, list[int], bool]], data: st.DataObject
+) -> None:
+    """However the socket's reads cut the frames (inside a header, a mask or a payload), the
+    application gets the same messages: the parser keeps partial frames across reads."""
+    stream = b"".join(_message_frames(p, cuts, ping) for p, cuts, ping in messages)
+    reads = sorted(data.draw(st.sets(st.integers(1, len(stream) - 1), max_size=12)))
+    sock = raw(port)
+    sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+    try:
+        for a, b in itertools.pairwise([0, *reads, len(stream)]):
+            sock.sendall(stream[a:b])
+            time.sleep(0.002)  # loopback delivers each piece as its own read, mostly
+        assert _server_messages(sock, len(messages)) == [p for p, _, _ in messages]
+    finally:
+        sock.close()
