@@ -285,8 +285,8 @@ def test_features_plot_it_cannot_write_is_an_error(tmp_path: Path, cli: RunCli, 
 
 def test_default_session_names_differ() -> None:
     kb = er.load_default()
-    names = {er.Conversation(kb).session for _ in range(50)}
-    assert len(names) == 50
+    names = {er.Conversation(kb).session for _ in range(2000)}  # within a second or two
+    assert len(names) == 2000
     assert all(name.startswith(f"{kb.name}-") and str(os.getpid()) in name for name in names)
 
 

@@ -224,10 +224,15 @@ class _Replies:
         self._found[key] = response
 
 
+_OPENED = itertools.count(1)
+"""Sessions this process has named (so two names of one process never repeat)."""
+
+
 def default_session(robot: str) -> str:
-    """A session name no other conversation shares: ``ROBOT-YYYYmmddTHHMMSSZ-PID-XXXX``."""
+    """A session name no other conversation shares: ``ROBOT-YYYYmmddTHHMMSSZ-PID-N-XXXXXXXX``,
+    N counting this process's sessions and 32 random bits telling processes apart."""
     stamp = datetime.datetime.now(datetime.UTC).strftime("%Y%m%dT%H%M%SZ")
-    return f"{robot}-{stamp}-{os.getpid()}-{secrets.token_hex(2)}"
+    return f"{robot}-{stamp}-{os.getpid()}-{next(_OPENED)}-{secrets.token_hex(4)}"
 
 
 class Conversation:
