@@ -11,11 +11,9 @@ the batch >= 1x the loop at N = 1, >= 20x at N = 100, >= 150x at N = 10,000.
 from __future__ import annotations
 
 import argparse
-import json
 import platform
 import shutil
 import statistics
-import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -23,6 +21,7 @@ from typing import Any
 import numpy as np
 
 from _timing import cpu as _cpu
+from _timing import write_json
 from empathy_rules import load
 from empathy_rules.emotion import EmotionBatch, EmotionModel, EmotionModelSpec
 from empathy_rules.knowledge.resources import bundled
@@ -125,10 +124,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--rounds", type=int, default=5, help="interleaved rounds (5)")
     args = parser.parse_args(argv)
     result = measure(rounds=args.rounds)
-    text = json.dumps(result, indent=2)
-    sys.stdout.write(text + "\n")
-    if args.out is not None:
-        args.out.write_text(text + "\n", encoding="utf-8")
+    write_json(result, args.out)
     return result
 
 

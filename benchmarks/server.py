@@ -35,6 +35,8 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from _timing import write_json
+
 HEAD = "REQUEST/TOUCH/HEAD"
 SENSORS = ["head", "left-hand", "right-hand", "left-foot", "right-foot", "abdomen"]
 TICK = os.sysconf("SC_CLK_TCK")
@@ -657,11 +659,7 @@ def main() -> None:
         if "redis" in args.phases:
             _redis_phases(report, args, Path(folder), inproc)
     report["machine_load_average_1min_at_end"] = round(os.getloadavg()[0], 2)
-    text = json.dumps(report, indent=2)
-    print(text)
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n", encoding="utf-8")
+    write_json(report, args.out)
 
 
 if __name__ == "__main__":

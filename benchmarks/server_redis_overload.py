@@ -12,7 +12,6 @@ with another tree's interpreter from that tree to measure its code (interleave t
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import tempfile
@@ -22,6 +21,7 @@ from typing import Any
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import server as bench  # benchmarks/server.py, beside this file
+from _timing import write_json
 
 
 def main() -> None:
@@ -42,11 +42,7 @@ def main() -> None:
         result: dict[str, Any] = bench.phase(url, args.workers, args.robots, load, form="json")
     result["load_average_1min_start_end"] = [round(start, 2), round(os.getloadavg()[0], 2)]
     result["failures"] = result.get("failures", [])[:2]
-    text = json.dumps(result, indent=2)
-    print(text)
-    if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        args.out.write_text(text + "\n", encoding="utf-8")
+    write_json(result, args.out)
 
 
 if __name__ == "__main__":
