@@ -12,7 +12,7 @@ is immutable and computed from immutable knowledge, so sessions and threads shar
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from empathy_rules.dialogue._policies import TouchSelection
 from empathy_rules.dialogue._touch import Touch, TouchReading, read_touches
@@ -32,6 +32,9 @@ _PLANS_LIMIT = 512
 """Questions with a plan (then the table starts again)."""
 _ENTRIES_LIMIT = 4096
 """Decisions, labels or positions one plan remembers (then that memo starts again)."""
+
+K = TypeVar("K")
+V = TypeVar("V")
 
 
 class QuestionPlan:
@@ -69,9 +72,7 @@ class QuestionPlan:
                 label = self.kb.concepts.label
                 wanted = label(requested)
                 found = {"requested": wanted, "touched": label(touched) if touched else wanted}
-            if len(self._labels) >= _ENTRIES_LIMIT:
-                self._labels.clear()
-            self._labels[touched] = found
+            _keep(self._labels, touched, found)
         return found
 
     def is_requested(self, position: str) -> bool:
@@ -80,9 +81,7 @@ class QuestionPlan:
         if found is None:
             requested = self.question.touch_position
             assert requested is not None  # only a touch request reads touches
-            if len(self._requested) >= _ENTRIES_LIMIT:
-                self._requested.clear()
-            found = self._requested[position] = self.kb.concepts.is_a(position, requested)
+            found = _keep(self._requested, position, self.kb.concepts.is_a(position, requested))
         return found
 
     def reading(self, touch: Touch) -> TouchReading:
@@ -91,9 +90,7 @@ class QuestionPlan:
         if found is None:
             requested = self.question.touch_position
             assert requested is not None  # only a touch request reads touches
-            if len(self._readings) >= _ENTRIES_LIMIT:
-                self._readings.clear()
-            found = self._readings[touch] = read_touches(
+            reading = read_touches(
                 (touch,),
                 requested,
                 self.kb.concepts,
@@ -101,7 +98,16 @@ class QuestionPlan:
                 selection=TouchSelection.REQUESTED,
                 is_requested=self.is_requested,
             )
+            found = _keep(self._readings, touch, reading)
         return found
+
+
+def _keep(table: dict[K, V], key: K, value: V) -> V:
+    """``value`` remembered under ``key``; a table at its limit is emptied first (bounded)."""
+    if len(table) >= _ENTRIES_LIMIT:
+        table.clear()
+    table[key] = value
+    return value
 
 
 _plans: dict[int, QuestionPlan] = {}
