@@ -74,3 +74,29 @@ def test_questions_back_can_be_allowed_to_answer(kb: KnowledgeBase, tmp_path: Pa
     assert _answer(kb, "QUESTION/TEMPERATURE/COLD", "are you cold?") == "OTHERS"
     mine = _extending(tmp_path, "relevance:\n  asking: {shapes: [], concepts: [], marks: []}\n")
     assert _answer(mine, "QUESTION/TEMPERATURE/COLD", "are you cold?") == "AFFIRMATIVE"
+
+
+def test_one_setting_of_one_question_keeps_the_rest_of_that_question(
+    kb: KnowledgeBase, tmp_path: Path
+) -> None:
+    # naming a question's threshold must not drop its relations, nor the bundled default ones
+    mine = _extending(
+        tmp_path,
+        "relevance:\n  questions:\n"
+        "    QUESTION/PAIN: {clarify: 0.7}\n"
+        "    QUESTION/LIKE/CHOCOLATE: {echo: 0}\n"
+        "    QUESTION/TIRED: {past_answers: true}\n",
+    )
+    relevance = language(mine).vocabulary.relevance
+    bundled = language(kb).vocabulary.relevance
+    assert relevance.of("QUESTION/PAIN").clarify == 0.7
+    assert relevance.of("QUESTION/PAIN").relations == bundled.of("QUESTION/PAIN").relations
+    assert relevance.of("QUESTION/LIKE/CHOCOLATE").things == frozenset({"THEY"})
+    assert relevance.of("QUESTION/TIRED").relations == bundled.default.relations
+    for question, text, expected in [
+        ("QUESTION/PAIN", "I'm fine", "NEGATIVE"),
+        ("QUESTION/PAIN", "i feel poorly", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they are delicious", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "I'm fine", "NEGATIVE"),
+    ]:
+        assert _answer(mine, question, text) == _answer(kb, question, text) == expected

@@ -251,10 +251,24 @@ def _merge_relevance(base: Relevance, own: Relevance, data: Any) -> Relevance:
     questions = {
         qid: _inherit(settings, base.default, default) for qid, settings in base.questions.items()
     }
-    questions.update(own.questions)
+    bodies = {str(qid): body for qid, body in (data.get("questions") or {}).items()}
+    for qid, settings in own.questions.items():
+        start = questions.get(qid, default)
+        questions[qid] = _named(start, settings, own.default, bodies.get(qid) or {})
     return dataclasses.replace(
         base, **changed, default=default, questions=MappingProxyType(questions)
     )
+
+
+def _named(
+    start: QuestionRelevance, own: QuestionRelevance, own_default: QuestionRelevance, body: Any
+) -> QuestionRelevance:
+    """An extending rule set's entry for one question over what that question had: the
+    fields it names replace, its own relations merge by key, the rest stays."""
+    mine = {k: v for k, v in own.relations.items() if own_default.relations.get(k) != v}
+    relations = {**start.relations, **mine}
+    named = {f: getattr(own, f) for f in _QUESTION_FIELDS if f in body}
+    return dataclasses.replace(start, **named, relations=MappingProxyType(relations))
 
 
 def _inherit(
