@@ -1010,3 +1010,34 @@ def test_evaluating_the_thing_asked_about(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # emphatic "do": a clause with its subject, not loose words
+        ("QUESTION/LIKE/MUSIC", "oh i do love a bit of music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "my son does like chocolate", "OTHERS"),
+        ("QUESTION/FEELING/LONELY", "my sister does get lonely", "OTHERS"),
+        ("QUESTION/FEELING/LONELY", "i do get lonely in the evenings", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "i do miss my husband", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "my wife does feel the heat", "OTHERS"),
+    ],
+)
+def test_emphatic_do(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        # questions back without a question mark: "do you get ...", "does your X ..."
+        ("QUESTION/TEMPERATURE/COLD", "do you ever get cold"),
+        ("QUESTION/TIRED", "do you get tired"),
+        ("QUESTION/PAIN", "does your tummy hurt"),
+        ("QUESTION/PAIN", "is your head sore"),
+        ("QUESTION/TEMPERATURE/COLD", "are your hands cold"),
+    ],
+)
+def test_questions_back_about_the_robot(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "OTHERS"
