@@ -1041,3 +1041,26 @@ def test_emphatic_do(kb: KnowledgeBase, question: str, text: str, expected: str)
 )
 def test_questions_back_about_the_robot(kb: KnowledgeBase, question: str, text: str) -> None:
     assert _answer(kb, question, text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # the topic word said after the explicit answer only echoes the question
+        ("QUESTION/LIKE/MUSIC", "not really a music person", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not much of a chocolate eater", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no, sweets", "NEGATIVE"),
+        # tired and sleepy answer each other
+        ("QUESTION/SLEEPY", "no i'm not tired at all", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "i'm not tired", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "i'm ever so tired", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i feel a bit sleepy", "AFFIRMATIVE"),
+    ],
+)
+def test_an_echo_after_the_answer_and_tired_for_sleepy(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    got, confidence = _answer(kb, question, text)
+    assert got == expected
+    if text.startswith("no"):  # the echo does not disagree with the answer before it
+        assert confidence >= 0.8

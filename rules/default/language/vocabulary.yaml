@@ -54,7 +54,7 @@ relevance:
                                # are delicious; only people like, want or do ("they love them")
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
-  echo: 1                      # a topic clause this short before an explicit yes/no says the
+  echo: 1                      # a topic clause this short beside an explicit yes/no says the
                                # question back ("Cold? No."): the yes/no decides; 0 never
   asking:                      # questions back to the robot ("are you cold?", "why?") do not
     shapes: [ask, query, wh]   # answer, unless they presuppose the answer through `relations`
@@ -81,8 +81,9 @@ relevance:
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
-    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, AWAKE, COMFORT]}
-    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, AWAKE, COMFORT]}
+    # tired and sleepy answer each other ("I'm not tired" to "are you sleepy?")
+    TIRED: {affirmative: [NEED-REST, SLEEPY], negative: [ENERGY, AWAKE, COMFORT]}
+    SLEEPY: {affirmative: [NEED-REST, BED, TIRED], negative: [ENERGY, AWAKE, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY],
              negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH]}   # "I keep busy"
     PAIN: {affirmative: [ILL], negative: [COMFORT]}

@@ -14,7 +14,7 @@ data (``docs/language.md``):
 2. A clause about the question's own topic decides (relation ≠ 0: the focus, its contrast,
    or a concept ``relations`` / ``acts`` list for the focus or the question's speech act);
    of several, the last one (after "but", the later, present clause answers "now"). A
-   topic clause of at most ``echo`` words before an explicit yes/no only echoes the
+   topic clause of at most ``echo`` words beside an explicit yes/no only echoes the
    question ("Cold, no.").
 3. Otherwise an explicit yes/no decides (the last one); a yes/no about an unrelated object
    ("I hate music" to "do you like chocolates?") is not one.
@@ -402,8 +402,10 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
             echo = sign if _echoes(clause, polarity, judge.settings.echo) else None
         else:
             explicit = (index, sign)
-    if topic and explicit and echo is not None and explicit[0] > topic[0]:
-        signs.remove(echo)  # the question's topic word said back, then the answer to it
+    if topic and explicit and echo is not None:
+        # the question's topic word said back beside the answer to it ("Cold? No.", "not
+        # much of a chocolate person"): the explicit yes/no decides
+        signs.remove(echo)
         topic = None
     chosen = topic or explicit
     if chosen is None and any(c.concepts == (_NOTHING, None) for c in meaning.clauses):

@@ -63,7 +63,7 @@ class QuestionRelevance:
     """Subjects of ``others`` that can be the thing asked about ("they" for chocolates)."""
     echo: int = 1
     """A topic clause of at most this many words, with no yes/no or negation of its own,
-    followed by an explicit yes/no only says the question back ("Cold? No."); 0: never."""
+    beside an explicit yes/no only says the question back ("Cold? No."); 0: never."""
 
 
 class Scoring(NamedTuple):
