@@ -1064,3 +1064,27 @@ def test_an_echo_after_the_answer_and_tired_for_sleepy(
     assert got == expected
     if text.startswith("no"):  # the echo does not disagree with the answer before it
         assert confidence >= 0.8
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "and" / "so" start a clause of their own: the past part before it does not take
+        # the present answer with it, and a time word stays with the clause it ends
+        ("QUESTION/TIRED", "i walked to the shops this morning so i am worn out", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i used to play the piano and i still love music", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i was starving earlier and i had some toast", "NEGATIVE"),
+        # having had some food is having eaten; what has been on is on
+        ("QUESTION/HUNGRY", "i have had some cake thanks", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no the fire's been on", "NEGATIVE"),
+        # a filler inside a fixed phrase does not break it
+        ("REQUEST/HOLD/HAND", "my hands are all wet", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "sorry my hands are all dirty", "NEGATIVE"),
+        # "especially" starts an afterthought
+        ("QUESTION/LIKE/CHOCOLATE", "i do especially the ones with nuts", "AFFIRMATIVE"),
+    ],
+)
+def test_joined_clauses_fillers_in_phrases_and_having_eaten(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -18,7 +18,7 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very
   six, seven, eight, nine, ten]
 markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
-  SENTENCE-END: [".", "!", ";", ","]
+  SENTENCE-END: [".", "!", ";", ",", especially, specially]   # "I do, especially dark ones"
   QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
   CONTRAST: [but, however, whereas, "except that", "and now", "and yet", "but now"]
   CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
@@ -343,6 +343,24 @@ rewrites:
   "so much": ""
   "a lot": ""
   "to be honest": ""
+  # a clause joined by "and" / "so" is a clause of its own: a time word before it stays with
+  # the clause it ends ("I was up at four this morning so I could do with a lie down")
+  "and i": ", i"
+  "and it": ", it"
+  "and my": ", my"
+  "so i": ", i"
+  # a filler inside a fixed phrase ("my hands are all sticky") does not break it
+  "are all": "are"
+  "is all": "is"
+  "am all": "am"
+  # what has been on is on ("the heating's been on all morning")
+  "is been on": "is on"
+  "has been on": "is on"
+  "i had some": "i ate some"   # having had some food is having eaten ("I had some soup")
+  "i have had some": "i ate some"
+  "we had some": "we ate some"
+  "and i had some": ", i ate some"
+  "so i had some": ", i ate some"
   "you know": ""
   "i mean": ""
 suffixes:
