@@ -1088,3 +1088,32 @@ def test_joined_clauses_fillers_in_phrases_and_having_eaten(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # regional and older words and idioms
+        ("QUESTION/TEMPERATURE/COLD", "it's draughty in this room", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "i feel a bit dozy", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "my eyelids are heavy", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i'm washed out", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no aches and pains", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i have a sweet tooth", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i've gone off them", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i don't much care for chocolate", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "i miss my late wife", "AFFIRMATIVE"),
+        # busy, postponing and accepting in everyday words
+        ("REQUEST/TOUCH/FOOT", "i'm making the dinner", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "you will have to wait", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "give us your arm", "AFFIRMATIVE"),
+        # speech recognition's "know" for "no", first in the answer; the verb elsewhere
+        ("QUESTION/HUNGRY", "know thank you", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "know it's fine", "NEGATIVE"),
+        ("QUESTION/TIRED", "i don't know", "OTHERS"),
+    ],
+)
+def test_regional_words_and_a_misheard_no(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

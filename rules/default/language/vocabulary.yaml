@@ -361,6 +361,18 @@ rewrites:
   "we had some": "we ate some"
   "and i had some": ", i ate some"
   "so i had some": ", i ate some"
+  "my late": "my"            # "my late husband": the husband, not a time
+  "give us": "give me"       # British "give us your hand"
+  "do not much care for": "do not like"
+  "do not much like": "do not like"
+  "have gone off it": "do not like it"
+  "have gone off them": "do not like them"
+  "have gone off chocolate": "do not like chocolate"
+  "went off it": "do not like it"
+  "have got a sweet tooth": "love sweet things"
+  "have a sweet tooth": "love sweet things"
+  "got a sweet tooth": "love sweet things"
+  "chocoholic": "fan of chocolate"
   "you know": ""
   "i mean": ""
 suffixes:
@@ -419,6 +431,10 @@ choose:
     - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
        next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
     - {category: NOT}
+  know:
+    # speech recognition hears "no" as "know": first, before a thanks, a person or the end
+    - {prev: [START], next: [END, SOCIAL, I, IT, WE, ANSWER, NOT], category: ANSWER}
+    - {category: VERB}
   hardly:
     - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
     - {category: NOT}
@@ -526,7 +542,7 @@ words:
                "not in the slightest", "nothing for me", "not for me thanks",
                "never touch it", "never touch the stuff",
                "not likely", hardly, "i should think not", "i should hope not",
-               noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
+               noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no", know]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
@@ -541,7 +557,8 @@ words:
             "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
             "once i have finished", "when i am done", "after my programme", "after this",
             "can it wait", "can that wait", "could it wait", "give me a sec",
-            "give me a second", "give me a moment", "in a tick", "just a tick"]
+            "give me a second", "give me a moment", "in a tick", "just a tick", wait,
+            "have to wait", "will have to wait"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
              "do not be silly", "do not be daft", "that is silly", "how silly",
              "not a chance", "can not reach", "can not bend down", "ask someone else",
@@ -603,7 +620,8 @@ words:
            "brass monkeys", "can not feel my fingers", "can not feel my toes",
            "can not feel my feet", "can not feel my hands",
            "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
-           colder, chillier, cooler]
+           colder, chillier, cooler, draughty, drafty, "a draught", "a draft", "a cold draught",
+           "a cold draft"]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
@@ -616,7 +634,8 @@ words:
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
             tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
             "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
-            "running on empty", frazzled, whacked, "cream crackered"]
+            "running on empty", frazzled, whacked, "cream crackered", "tuckered out", tuckered,
+            "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
              "full of energy", "full of beans", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
@@ -644,7 +663,8 @@ words:
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
              sleepier,
              "can not keep my eyes open", "eyes are closing", "nod off", nodding,
-             "dropping off", "drop off"]
+             "dropping off", "drop off", dozy, "eyes are getting heavy", "eyes getting heavy",
+             "eyes feel heavy", "eyelids are heavy", "eyelids are getting heavy", "heavy eyes"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
@@ -714,7 +734,8 @@ words:
                    "let some air in", "cool it down", "cool the room down"]
     NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
                 rest, "a rest", "a lie down", "a sit down", "put my feet up"]
-    PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
+    PAIN: [pain, pains, "aches and pains", "aches or pains", ache, backache, toothache,
+           "stomach ache", stomachache, cramp, cramps,
            arthritis, "sore throat", twinge, twinges, niggle, niggles]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
@@ -850,7 +871,12 @@ words:
             planted, "did a crossword", "did a puzzle",
             knits, paints, draws, sews]
     # doing something now keeps a person from doing what is asked ("I'm knitting")
-    BUSY-HOBBY: [knitting, painting, "doing a puzzle", "doing the crossword",
+    BUSY-HOBBY: ["making the tea", "making tea", "making a cup of tea", "making a cuppa",
+                 "making the dinner", "making dinner", "making lunch", "making the lunch",
+                 "making my tea", "making my lunch", "making my dinner", "making breakfast",
+                 "making the bed", "putting the kettle on", "cooking dinner", "cooking the dinner",
+                 "cooking lunch", "doing the washing", "doing the laundry", "doing the cooking",
+                 knitting, painting, "doing a puzzle", "doing the crossword",
                  "doing my crossword", "washing up", "doing the washing up", "doing the dishes",
                  hoovering, ironing, "tidying up", "doing the ironing", "in the bath"]
     WORK: [work, worked, working, job, retired, works]
