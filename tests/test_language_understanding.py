@@ -1117,3 +1117,21 @@ def test_regional_words_and_a_misheard_no(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a preference with a known object is finished: words nobody knows after it only
+        # lower the confidence
+        ("QUESTION/LIKE/CHOCOLATE", "i like chocolate truffles", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i hate music videos", "NEGATIVE"),
+        # ... but with no known object it still answers nothing
+        ("QUESTION/LIKE/CHOCOLATE", "i love marmite", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "i'm partial to marmite", "OTHERS"),
+    ],
+)
+def test_a_known_object_finishes_a_preference(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

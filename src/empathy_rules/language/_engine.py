@@ -1119,7 +1119,9 @@ class Engine:
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
             # (its objects are not: "I don't like milk chocolate" is still about chocolate)
             mentions = tuple(dict.fromkeys(c for c in (*pair, *objs) if c is not None))
-        unfinished = shape in self._incomplete and (
+        # "I love ..." with words nobody knows after it: no answer; with a known object
+        # ("I like chocolate truffles") the unknown words only lower the confidence
+        unfinished = shape in self._incomplete and not objs and (
             hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
         )
         clause = _new(ClauseMeaning, (
