@@ -1135,3 +1135,30 @@ def test_a_known_object_finishes_a_preference(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # the reason first, then "so yes" / "so no": the reason's time word stays with it
+        ("QUESTION/TIRED", "i slept badly last night so yes", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i've just eaten so no", "NEGATIVE"),
+        # what came on is on
+        ("QUESTION/TEMPERATURE/COLD", "i was freezing but then the heating came on", "NEGATIVE"),
+        # "I could sleep" wants sleep; "I couldn't sleep" is how one slept
+        ("QUESTION/SLEEPY", "i could sleep all day", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "i couldn't sleep", "OTHERS"),
+        # acceptances and a hypothetical feeling as an excuse (not "I would ..." accepting)
+        ("REQUEST/HOLD/HAND", "come on then", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "seeing as you asked", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "i'd feel daft", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "i would feel stupid", "NEGATIVE"),
+        # Scottish; prepositions of time are not unknown words
+        ("QUESTION/TIRED", "i'm puggled", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i enjoy music until bedtime", "AFFIRMATIVE"),
+    ],
+)
+def test_reasons_before_the_answer_acceptances_and_excuses(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -142,7 +142,9 @@ intentions:
   STATE-SLEEPY:
     description: Being sleepy.
     concepts: [SLEEPY, null]
-    match: [{key: SLEEPY}, {shape: desire, object: SLEEP}, {shape: desire, object: BED}, {shape: desire, object: SLEEPY}]
+    # "I could sleep" wants sleep ("I couldn't sleep" is how one slept)
+    match: [{key: SLEEPY}, {shape: desire, object: SLEEP}, {shape: desire, object: BED}, {shape: desire, object: SLEEPY},
+            {shape: commit, object: SLEEP, negated: false}]
     weight: 3
     examples: ["I'm sleepy", "sleepy", "I want to sleep", "I feel drowsy",
                "I want to go to bed", "I need a nap", "I'm half asleep", "I want a rest"]

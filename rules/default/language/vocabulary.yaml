@@ -15,7 +15,7 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
   here, up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
-  six, seven, eight, nine, ten]
+  six, seven, eight, nine, ten, after, during, until, till, every]
 markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
   SENTENCE-END: [".", "!", ";", ",", especially, specially]   # "I do, especially dark ones"
@@ -349,6 +349,9 @@ rewrites:
   "and it": ", it"
   "and my": ", my"
   "so i": ", i"
+  "so yes": ", yes"          # the reason, then the answer ("I had a nap earlier so no")
+  "so yeah": ", yeah"
+  "so no": ", no"
   # a filler inside a fixed phrase ("my hands are all sticky") does not break it
   "are all": "are"
   "is all": "is"
@@ -356,6 +359,8 @@ rewrites:
   # what has been on is on ("the heating's been on all morning")
   "is been on": "is on"
   "has been on": "is on"
+  "came on": "is on"         # "the heating came on"
+  "has come on": "is on"
   "i had some": "i ate some"   # having had some food is having eaten ("I had some soup")
   "i have had some": "i ate some"
   "we had some": "we ate some"
@@ -527,7 +532,8 @@ words:
                  "give me your paw", "give them here", "be friends", "let us be friends",
                  "no bother", "no bother at all", "not a problem", "no trouble",
                  "no trouble at all", "be my guest", "by all means", "i would be delighted",
-                 gladly, "delighted to"]
+                 gladly, "delighted to", "come on then", "since you asked nicely",
+                 "since you asked", "seeing as you asked", "as you asked so nicely"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -635,12 +641,14 @@ words:
             tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
             "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
             "running on empty", frazzled, whacked, "cream crackered", "tuckered out", tuckered,
+            puggled, "fair puggled", "fair done in",
             "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
              "full of energy", "full of beans", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
              "on good form", perky, chipper]
-    EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
+    EXCUSE: ["feel silly", "feel daft", "feel stupid", "feel a fool",
+             busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     # a state too strong to do what is asked: the state, and an excuse to a request
