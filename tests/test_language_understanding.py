@@ -1162,3 +1162,37 @@ def test_reasons_before_the_answer_acceptances_and_excuses(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # litotes: a negation raised over "say" ("I can't say I am" is "I'm not")
+        ("QUESTION/TEMPERATURE/COLD", "i can't say that i am", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "can't say i like it", "NEGATIVE"),
+        ("QUESTION/PAIN", "i cannot say it is", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "i can't say i want to", "NEGATIVE"),
+        # wishing it were warmer / cooler
+        ("QUESTION/TEMPERATURE/COLD", "it could be a little warmer", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it could be a bit cooler in here", "AFFIRMATIVE"),
+        # American and Australian idiom; "no worries" is a yes only to a request
+        ("QUESTION/HUNGRY", "no i'm all set", "NEGATIVE"),
+        ("QUESTION/TIRED", "i reckon so", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "betcha", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "no worries at all", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no worries", "OTHERS"),
+        ("REQUEST/SHAKE-HANDS/ARM", "hiya", "AFFIRMATIVE"),
+        # states in older people's words
+        ("QUESTION/TIRED", "my legs are like lead", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "no i could run a marathon today", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "i fancy a kip", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "my tummy is empty", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i'm chock full", "NEGATIVE"),
+        ("QUESTION/PAIN", "my sciatica is flaring up", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i love the old ballads", "AFFIRMATIVE"),
+    ],
+)
+def test_litotes_wishes_and_american_and_australian_idiom(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -76,7 +76,7 @@ relevance:
   others_answer: false
   past_answers: false
   acts:
-    REQUEST: {affirmative: [ACCEPTANCE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
+    REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
@@ -92,7 +92,7 @@ relevance:
     TOUCH: {affirmative: [TOUCH]}
     HOLD: {affirmative: [TOUCH]}
     PAT: {affirmative: [TOUCH]}
-    SHAKE-HANDS: {affirmative: [TOUCH]}
+    SHAKE-HANDS: {affirmative: [TOUCH, GREETING]}   # "howdy!" to "shall we shake hands?"
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/CHOCOLATE:
@@ -200,6 +200,25 @@ rewrites:
   "i would not have said that i have": "i do not have"
   "i would not have said that i": "i do not"
   "i would not have said that it": "it does not"
+  "can not say i am": "i am not"           # litotes: "I can't say I am" is "I'm not"
+  "can not say that i am": "i am not"
+  "can not say i do": "i do not"
+  "can not say that i do": "i do not"
+  "can not say i have": "i do not have"
+  "can not say i feel": "i do not feel"
+  "can not say i like": "i do not like"
+  "can not say i want": "i do not want"
+  "can not say it is": "it is not"
+  "can not say that it is": "it is not"
+  "can not say it does": "it does not"
+  # wishing a room were warmer is finding it cold ("it could be warmer")
+  "could be warmer": "is a bit cold"
+  "could be a bit warmer": "is a bit cold"
+  "could be a little warmer": "is a bit cold"
+  "could be cooler": "is a bit hot"
+  "could be a bit cooler": "is a bit hot"
+  "could be a little cooler": "is a bit hot"
+  "am all set": "am fine"                 # American "I'm all set": no thanks
   "i doubt i am": "i am not"
   "i doubt it is": "it is not"
   "i doubt that i am": "i am not"
@@ -514,7 +533,7 @@ words:
                   "sounds lovely", "that sounds nice",
                   "i should say so", "i should think so", "i would say so", "you could say that",
                   "i will say",
-                  "i suppose so", "i guess so", "if you like", "if you want", "if you must",
+                  "i suppose so", "i guess so", "reckon so", "i reckon so", "you betcha", betcha, "if you like", "if you want", "if you must",
                   "if i must", yum, yummy, "yum yum",
                   yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
     # answers that stay answers when said as a question ("why not?", "who doesn't?")
@@ -597,8 +616,10 @@ words:
              grateful, appreciate, "thank you so much", "thank you very much", "ta"]
     APOLOGY: [sorry, "excuse me", apologise, apologize, apologies, "my bad", "my fault",
               "forgive me", "pardon me", "i am sorry", oops]
+    # "no worries": you're welcome, and a yes to a request (relevance: acts)
+    NO-TROUBLE: ["no worries", "no worries at all"]
     WELCOME: ["you are welcome", "do not mention it", "my pleasure",
-              "any time", anytime, "no worries", "not at all thank you", "it is nothing"]
+              "any time", anytime, "not at all thank you", "it is nothing"]
     AFFECTION: ["i love you", "i like you", "love you", "i missed you", "you are my friend",
                 "you are my best friend", "i adore you", "you mean a lot to me", kiss,
                 "i really like you", "i am fond of you", "i love you so much"]
@@ -641,10 +662,11 @@ words:
             tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
             "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
             "running on empty", frazzled, whacked, "cream crackered", "tuckered out", tuckered,
+            "legs feel like lead", "legs are like lead", "like lead",
             puggled, "fair puggled", "fair done in",
             "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
-             "full of energy", "full of beans", "fit as a fiddle", "raring to go",
+             "full of energy", "full of beans", "run a marathon", "could run a marathon", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
              "on good form", perky, chipper]
     EXCUSE: ["feel silly", "feel daft", "feel stupid", "feel a fool",
@@ -661,9 +683,10 @@ words:
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
              "tummy is growling", "stomach is grumbling", "tummy is grumbling",
-             "belly is rumbling", "have not eaten", "had nothing to eat", "not eaten anything",
+             "belly is rumbling", "stomach is empty", "tummy is empty", "belly is empty",
+             "have not eaten", "had nothing to eat", "not eaten anything",
              "not had anything to eat", "nothing to eat all day"]
-    FULL: [full, stuffed, "full up", satisfied,
+    FULL: [full, stuffed, "full up", satisfied, chockers, "chock full", "chock a block",
            "lost my appetite", "off my food", "gone off my food", "no appetite",
            "can not face food", "can not face eating", "could not eat a thing"]
     THIRSTY: [thirsty, parched, dry]
@@ -671,12 +694,13 @@ words:
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
              sleepier,
              "can not keep my eyes open", "eyes are closing", "nod off", nodding,
-             "dropping off", "drop off", dozy, "eyes are getting heavy", "eyes getting heavy",
+             "dropping off", "drop off", dozy, "eyes keep closing", "keep nodding off",
+             "keep dropping off", "eyes are getting heavy", "eyes getting heavy",
              "eyes feel heavy", "eyelids are heavy", "eyelids are getting heavy", "heavy eyes"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
-           stinging, smarting, "playing me up"]
+           stinging, smarting, "playing me up", "flaring up", "flared up", "playing up again"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy,
           "upset stomach", "upset tummy", "tummy is upset", "stomach is upset", "dodgy tummy"]
@@ -740,11 +764,13 @@ words:
                    "heating down", "turn the heating down", "heating off", ac, "air con",
                    "turn the heat down", "turn the heat off", "some air", "fresh air",
                    "let some air in", "cool it down", "cool the room down"]
-    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
+    NEED-REST: [kip, "a kip", "a snooze", "a doze", "shut eye", "some shut eye", "lie down",
+                "forty winks", "go to bed", "sit down", "a nap",
                 rest, "a rest", "a lie down", "a sit down", "put my feet up"]
     PAIN: [pain, pains, "aches and pains", "aches or pains", ache, backache, toothache,
            "stomach ache", stomachache, cramp, cramps,
-           arthritis, "sore throat", twinge, twinges, niggle, niggles]
+           arthritis, gout, sciatica, lumbago, rheumatism, neuralgia, "bad back", "stiff neck",
+           "sore throat", twinge, twinges, niggle, niggles]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
@@ -803,7 +829,8 @@ words:
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
             "sing along", sing-along, "sing song",
-            karaoke, orchestra, violin, band, bands, "the oldies"]
+            karaoke, orchestra, violin, band, bands, "the oldies", crooner, crooners, ballad,
+            ballads, waltz, waltzes, "big bands"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
     JOKE: [joke, jokes, "something funny", riddle, laugh]
