@@ -1196,3 +1196,18 @@ def test_litotes_wishes_and_american_and_australian_idiom(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # an answer word ends its clause: "yes is there any ..." is a yes, then a question
+        ("QUESTION/HUNGRY", "yes is there any cake", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "yes is it jazz", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "no is it lunchtime already", "NEGATIVE"),
+    ],
+)
+def test_an_answer_word_ends_its_clause(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
