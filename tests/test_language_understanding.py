@@ -1211,3 +1211,26 @@ def test_an_answer_word_ends_its_clause(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # everyday words of batch 9's kinds, in other words
+        ("QUESTION/TEMPERATURE/COLD", "my hands are like icicles", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "i'm baking", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "i'm baking a cake", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "i feel a bit clammy", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i've been run off my feet", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i like the crunchy ones", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they're ever so creamy", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i always have the wireless on", "AFFIRMATIVE"),
+        # "here" alone offers; elsewhere it is a filler
+        ("REQUEST/SHAKE-HANDS/ARM", "here", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's cold in here", "AFFIRMATIVE"),
+    ],
+)
+def test_everyday_states_flavours_and_offers(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

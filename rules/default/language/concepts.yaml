@@ -126,6 +126,7 @@ concepts:
   HEALTH: {is_a: TOPIC}
   MEMORY: {is_a: TOPIC}
   TV: {is_a: [TOPIC, HOBBY]}
+  RADIO: {is_a: [TV, MUSIC], description: "The radio: broadcasts, and mostly music."}
   FRIEND: {is_a: TOPIC}
   PET: {is_a: TOPIC}
   MUSIC: {is_a: [TOPIC, HOBBY]}

@@ -13,7 +13,7 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
-  here, up, out, over, by, as,
+  up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten, after, during, until, till, every]
 markers:
@@ -459,6 +459,14 @@ choose:
     # speech recognition hears "no" as "know": first, before a thanks, a person or the end
     - {prev: [START], next: [END, SOCIAL, I, IT, WE, ANSWER, NOT], category: ANSWER}
     - {category: VERB}
+  here:
+    # "here" alone offers ("here!" to "will you hold my hand?"); elsewhere it is a filler
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: ""}
+  baking:
+    # "I'm baking (in here)" is hot; "I'm baking a cake" is cooking
+    - {prev: [BE], next: [END, IT], category: ADJ}
+    - {category: VERB}
   hardly:
     - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
     - {category: NOT}
@@ -595,7 +603,7 @@ words:
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
-    OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
+    OFFER: [here, "here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
@@ -646,7 +654,8 @@ words:
            "teeth are chattering", "teeth chattering", "frozen stiff", "cold as ice",
            "brass monkeys", "can not feel my fingers", "can not feel my toes",
            "can not feel my feet", "can not feel my hands",
-           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
+           "chilled to the bone", bitter, "like ice", "like blocks of ice", "like a block of ice",
+           "like icicles", "bitterly cold", bitterly,
            colder, chillier, cooler, draughty, drafty, "a draught", "a draft", "a cold draught",
            "a cold draft"]
     FREEZING: [freezing]
@@ -654,7 +663,7 @@ words:
           stuffy, melting, stifling, "sweating buckets",
           "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
           scorcher, "a scorcher", sticky, "like a furnace", "like a greenhouse", overheating,
-          overheated, tropical, "boiling hot",
+          overheated, tropical, "boiling hot", baking, flushed, clammy, "hot and bothered",
           hotter]
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
@@ -662,7 +671,8 @@ words:
             tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
             "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
             "running on empty", frazzled, whacked, "cream crackered", "tuckered out", tuckered,
-            "legs feel like lead", "legs are like lead", "like lead",
+            "legs feel like lead", "legs are like lead", "like lead", "on my feet all day",
+            "on my feet all morning", "run off my feet",
             puggled, "fair puggled", "fair done in",
             "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
@@ -711,7 +721,8 @@ words:
            "not too bad", "not so bad", "not half bad"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, pleasant, beautiful]
-    TASTY: [delicious, tasty, scrumptious, scrummy, moreish, "to die for", lush]
+    TASTY: [delicious, tasty, scrumptious, scrummy, moreish, "to die for", lush, milky, creamy,
+            crunchy, nutty, chewy, fruity, minty, gooey]
     NASTY: [disgusting, revolting, yuck, yucky, horrid, vile, gross, eww,
             "not nice", "horrible things"]
     BAD: [bad, "not good", "not great", worse, poor]
@@ -819,7 +830,8 @@ words:
     OUTING: [park, shopping, shop, shops, market, garden, church, town, supermarket, trip,
              bus, beach, "day out", drive, library, cafe, outing]
     TV: [tv, television, telly, programme, program, show, news, film, movie, films, movies,
-         series, "quiz show", drama, documentary, channel, radio]
+         series, "quiz show", drama, documentary, channel]
+    RADIO: [radio, wireless]
     HOBBY: [gardening, book, books, reading, crossword, puzzle, puzzles,
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
