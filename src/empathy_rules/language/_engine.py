@@ -1121,8 +1121,10 @@ class Engine:
             mentions = tuple(dict.fromkeys(c for c in (*pair, *objs) if c is not None))
         # "I love ..." with words nobody knows after it: no answer; with a known object
         # ("I like chocolate truffles") the unknown words only lower the confidence
-        unfinished = shape in self._incomplete and not objs and (
-            hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at)
+        unfinished = (
+            shape in self._incomplete
+            and not objs
+            and (hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at))
         )
         clause = _new(ClauseMeaning, (
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
