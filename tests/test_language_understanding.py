@@ -1234,3 +1234,19 @@ def test_everyday_states_flavours_and_offers(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "fine" alone agrees to a request, and is at ease to a discomfort question
+        ("REQUEST/TOUCH/FOOT", "fine", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "oh fine", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "fine", "NEGATIVE"),
+        ("QUESTION/TIRED", "oh fine", "NEGATIVE"),
+        # "I'm fine" to a request is not an acceptance
+        ("REQUEST/TOUCH/FOOT", "i'm fine", "OTHERS"),
+    ],
+)
+def test_fine_alone(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -56,6 +56,7 @@ concepts:
   THANKS: {is_a: SOCIAL}
   APOLOGY: {is_a: SOCIAL}
   WELCOME: {is_a: SOCIAL}
+  FINE-BY-ME: {is_a: FINE, description: "\"Fine\" alone: at ease to a question, a yes to a request."}
   NO-TROUBLE: {is_a: WELCOME, description: "No worries: you're welcome, and a yes to a request."}
   AFFECTION: {is_a: SOCIAL}
   PRAISE: {is_a: SOCIAL}

@@ -76,7 +76,7 @@ relevance:
   others_answer: false
   past_answers: false
   acts:
-    REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
+    REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE, FINE-BY-ME], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
@@ -459,6 +459,10 @@ choose:
     # speech recognition hears "no" as "know": first, before a thanks, a person or the end
     - {prev: [START], next: [END, SOCIAL, I, IT, WE, ANSWER, NOT], category: ANSWER}
     - {category: VERB}
+  fine:
+    # "fine" alone agrees to a request ("fine!") and is a comfort state to a question
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: ADJ}
   here:
     # "here" alone offers ("here!" to "will you hold my hand?"); elsewhere it is a filler
     - {prev: [START], next: [END], category: ANSWER}
@@ -603,6 +607,7 @@ words:
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
+    FINE-BY-ME: [fine]   # "fine" alone (see choose: fine)
     OFFER: [here, "here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
