@@ -1250,3 +1250,23 @@ def test_everyday_states_flavours_and_offers(
 )
 def test_fine_alone(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # the rewrites that start a clause or drop a filler keep fixed phrases whole
+        ("QUESTION/TEMPERATURE/COLD", "me and my husband are both cold", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i'm all right", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's all right thanks", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no i've got my slippers and my blanket", "NEGATIVE"),
+        # "here" alone answers only a request; "baking" alone is hot, or busy to a request
+        ("QUESTION/HUNGRY", "here", "OTHERS"),
+        ("QUESTION/TEMPERATURE/HOT", "i'm baking", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "sorry i'm baking", "NEGATIVE"),
+    ],
+)
+def test_joining_rewrites_keep_phrases_and_senses_by_question(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

@@ -56,6 +56,8 @@ concepts:
   THANKS: {is_a: SOCIAL}
   APOLOGY: {is_a: SOCIAL}
   WELCOME: {is_a: SOCIAL}
+  BAKING: {is_a: [HOT, BUSY-WITH], description: "\"I'm baking\": hot, or busy baking (an excuse to a request)."}
+  HERE-YOU-ARE: {is_a: RESPONSE, description: "\"Here!\" alone, holding something out: a yes to a request only."}
   FINE-BY-ME: {is_a: FINE, description: "\"Fine\" alone: at ease to a question, a yes to a request."}
   NO-TROUBLE: {is_a: WELCOME, description: "No worries: you're welcome, and a yes to a request."}
   AFFECTION: {is_a: SOCIAL}

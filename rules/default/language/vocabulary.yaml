@@ -76,7 +76,7 @@ relevance:
   others_answer: false
   past_answers: false
   acts:
-    REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE, FINE-BY-ME], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
+    REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE, FINE-BY-ME, HERE-YOU-ARE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
@@ -367,6 +367,7 @@ rewrites:
   "and i": ", i"
   "and it": ", it"
   "and my": ", my"
+  "me and my": "me my"       # ... but "me and my husband are cold" keeps its subject
   "so i": ", i"
   "so yes": ", yes"          # the reason, then the answer ("I had a nap earlier so no")
   "so yeah": ", yeah"
@@ -375,6 +376,9 @@ rewrites:
   "are all": "are"
   "is all": "is"
   "am all": "am"
+  "am all right": "am alright"   # ... but "all right" stays one phrase
+  "is all right": "is alright"
+  "are all right": "are alright"
   # what has been on is on ("the heating's been on all morning")
   "is been on": "is on"
   "has been on": "is on"
@@ -468,7 +472,7 @@ choose:
     - {prev: [START], next: [END], category: ANSWER}
     - {category: ""}
   baking:
-    # "I'm baking (in here)" is hot; "I'm baking a cake" is cooking
+    # "I'm baking (in here)": hot, and busy baking (BAKING); "I'm baking a cake": cooking
     - {prev: [BE], next: [END, IT], category: ADJ}
     - {category: VERB}
   hardly:
@@ -608,7 +612,8 @@ words:
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
     FINE-BY-ME: [fine]   # "fine" alone (see choose: fine)
-    OFFER: [here, "here you go", "here you are", "there you go", "here it is", "take my hand",
+    HERE-YOU-ARE: [here]   # "here" alone, holding something out (see choose: here)
+    OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
@@ -668,8 +673,9 @@ words:
           stuffy, melting, stifling, "sweating buckets",
           "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
           scorcher, "a scorcher", sticky, "like a furnace", "like a greenhouse", overheating,
-          overheated, tropical, "boiling hot", baking, flushed, clammy, "hot and bothered",
+          overheated, tropical, "boiling hot", flushed, clammy, "hot and bothered",
           hotter]
+    BAKING: [baking]   # see choose: baking
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
