@@ -1270,3 +1270,22 @@ def test_joining_rewrites_keep_phrases_and_senses_by_question(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "this morning" is about now unless the verb is past
+        ("QUESTION/TEMPERATURE/COLD", "i'm a bit nippy this morning", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i feel worn out this afternoon", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i was freezing this morning", "OTHERS"),
+        ("QUESTION/HUNGRY", "i ate this morning", "NEGATIVE"),
+        # a state that has gone is over
+        ("QUESTION/PAIN", "my knee hurt earlier but it has passed", "NEGATIVE"),
+        ("QUESTION/TIRED", "i was tired after lunch but it went away", "NEGATIVE"),
+    ],
+)
+def test_this_morning_is_now_and_a_state_gone_is_over(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected

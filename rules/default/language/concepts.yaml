@@ -245,6 +245,7 @@ concepts:
   CONCESSION: {is_a: CONTRAST, description: "Though, although, mind you: qualifies an explicit yes/no before it."}
   TIME-REFERENCE: {description: "When a clause is about."}
   PAST: {is_a: TIME-REFERENCE, description: "Yesterday, this morning, was: not an answer about now."}
+  THIS-MORNING: {is_a: TIME-REFERENCE, description: "This morning: about now unless the verb is past."}
   PRESENT: {is_a: TIME-REFERENCE, description: "Now, today, at the moment: beats a past marker."}
   DEGREE: {description: "How much: a little, sometimes."}
   SOMEWHAT: {is_a: [DEGREE, AFFIRMATIVE], description: "A little, a bit: a weak yes on its own."}

@@ -23,7 +23,10 @@ markers:
   CONTRAST: [but, however, whereas, "except that", "and now", "and yet", "but now"]
   CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
                "that said", "having said that", "all the same"]
-  PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
+  # "this morning" is about now unless the verb is past ("I'm chilly this morning" / "I was
+  # cold this morning"): the verbs was, were, been, had carry PAST
+  THIS-MORNING: ["this morning", "this afternoon"]
+  PAST: [yesterday, "last night", "last week", "last month", "last year",
          earlier, ago, "an hour ago", "used to", "in the past", previously, before,
          "when i was younger", "the other day", once, formerly]
   PRESENT: [now, "right now", "at the moment", today, tonight, currently, "these days",
@@ -256,6 +259,13 @@ rewrites:
   "cared for": "liked"
   "nothing hurts": "it does not hurt"
   # a pain that has gone, stopped or eased is no pain
+  # a state that has gone is over ("my head hurt this morning but it's gone")
+  "it is gone": "it is better now"
+  "it has gone": "it is better now"
+  "it is gone now": "it is better now"
+  "it has gone now": "it is better now"
+  "it went away": "it is better now"
+  "it has passed": "it is better now"
   "pain is gone": "no pain"
   "pain has gone": "no pain"
   "pain went away": "no pain"
