@@ -1289,3 +1289,18 @@ def test_this_morning_is_now_and_a_state_gone_is_over(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # wanting something warm to wear is feeling cold; wearing it answers nothing alone
+        ("QUESTION/TEMPERATURE/COLD", "can i have my cardigan please", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i want my woolly hat", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "i could do with a sweater", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i don't need my scarf", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "i want my slippers", "OTHERS"),
+    ],
+)
+def test_wanting_warm_clothes(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected

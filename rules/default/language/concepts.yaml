@@ -146,6 +146,7 @@ concepts:
   NOISE: {is_a: TOPIC}
   ROBOT: {is_a: TOPIC}
   THING: {is_a: TOPIC, description: "Everyday objects."}
+  WARM-CLOTHES: {is_a: THING, description: "A shawl, a jumper: wanting one presupposes feeling cold."}
   BODY-PART: {description: "Parts of a person's body (the robot's are POSITIONs)."}
   # -- the 81 speech intentions ---------------------------------------------------------------
   INTENTION: {description: "A speech intention: what an utterance means to do (81 bundled)."}

@@ -100,7 +100,7 @@ intentions:
   STATE-COLD:
     description: Feeling cold (the answer Example 3.1 expects).
     concepts: [FEEL, COLD]
-    match: [{key: COLD}]
+    match: [{key: COLD}, {shape: desire, object: WARM-CLOTHES, negated: false}]
     weight: 3
     examples: ["I feel cold", "it's cold", "I'm freezing", "it is chilly in here",
                "my hands are cold", "I am cold", "so cold", "brr it's freezing",

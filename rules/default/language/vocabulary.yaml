@@ -868,8 +868,11 @@ words:
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
     JOKE: [joke, jokes, "something funny", riddle, laugh]
     GAME: [game, games, quiz, "game time"]
-    THING: [glasses, keys, phone, slippers, remote, cup, bag, coat, hat, scarf,
-            picture, clothes, present, gift, letter, box]
+    THING: [glasses, keys, phone, remote, cup, bag, picture, clothes, present, gift, letter,
+            box]
+    # warm things to wear: wanting one is feeling cold ("could I have my shawl?")
+    WARM-CLOTHES: [shawl, cardigan, jumper, sweater, jersey, coat, scarf, hat, gloves, slippers,
+                   "woolly hat", "bed socks", "thick socks", fleece, "dressing gown"]
     NAME: [name]
     TIME: [time, clock, oclock, hour, late, early]
     DATE: [date, day, month, year, week, monday, tuesday, wednesday, thursday, friday,
