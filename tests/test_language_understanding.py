@@ -1010,3 +1010,297 @@ def test_evaluating_the_thing_asked_about(
     kb: KnowledgeBase, question: str, text: str, expected: str
 ) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # emphatic "do": a clause with its subject, not loose words
+        ("QUESTION/LIKE/MUSIC", "oh i do love a bit of music", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "my son does like chocolate", "OTHERS"),
+        ("QUESTION/FEELING/LONELY", "my sister does get lonely", "OTHERS"),
+        ("QUESTION/FEELING/LONELY", "i do get lonely in the evenings", "AFFIRMATIVE"),
+        ("QUESTION/FEELING/LONELY", "i do miss my husband", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "my wife does feel the heat", "OTHERS"),
+    ],
+)
+def test_emphatic_do(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        # questions back without a question mark: "do you get ...", "does your X ..."
+        ("QUESTION/TEMPERATURE/COLD", "do you ever get cold"),
+        ("QUESTION/TIRED", "do you get tired"),
+        ("QUESTION/PAIN", "does your tummy hurt"),
+        ("QUESTION/PAIN", "is your head sore"),
+        ("QUESTION/TEMPERATURE/COLD", "are your hands cold"),
+    ],
+)
+def test_questions_back_about_the_robot(kb: KnowledgeBase, question: str, text: str) -> None:
+    assert _answer(kb, question, text)[0] == "OTHERS"
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # the topic word said after the explicit answer only echoes the question
+        ("QUESTION/LIKE/MUSIC", "not really a music person", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "not much of a chocolate eater", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "no, sweets", "NEGATIVE"),
+        # tired and sleepy answer each other
+        ("QUESTION/SLEEPY", "no i'm not tired at all", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "i'm not tired", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "i'm ever so tired", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i feel a bit sleepy", "AFFIRMATIVE"),
+    ],
+)
+def test_an_echo_after_the_answer_and_tired_for_sleepy(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    got, confidence = _answer(kb, question, text)
+    assert got == expected
+    if text.startswith("no"):  # the echo does not disagree with the answer before it
+        assert confidence >= 0.8
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "and" / "so" start a clause of their own: the past part before it does not take
+        # the present answer with it, and a time word stays with the clause it ends
+        ("QUESTION/TIRED", "i walked to the shops this morning so i am worn out", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i used to play the piano and i still love music", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i was starving earlier and i had some toast", "NEGATIVE"),
+        # having had some food is having eaten; what has been on is on
+        ("QUESTION/HUNGRY", "i have had some cake thanks", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no the fire's been on", "NEGATIVE"),
+        # a filler inside a fixed phrase does not break it
+        ("REQUEST/HOLD/HAND", "my hands are all wet", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "sorry my hands are all dirty", "NEGATIVE"),
+        # "especially" starts an afterthought
+        ("QUESTION/LIKE/CHOCOLATE", "i do especially the ones with nuts", "AFFIRMATIVE"),
+    ],
+)
+def test_joined_clauses_fillers_in_phrases_and_having_eaten(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # regional and older words and idioms
+        ("QUESTION/TEMPERATURE/COLD", "it's draughty in this room", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "i feel a bit dozy", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "my eyelids are heavy", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i'm washed out", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no aches and pains", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i have a sweet tooth", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i've gone off them", "NEGATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i don't much care for chocolate", "NEGATIVE"),
+        ("QUESTION/FEELING/LONELY", "i miss my late wife", "AFFIRMATIVE"),
+        # busy, postponing and accepting in everyday words
+        ("REQUEST/TOUCH/FOOT", "i'm making the dinner", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "you will have to wait", "NEGATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "give us your arm", "AFFIRMATIVE"),
+        # speech recognition's "know" for "no", first in the answer; the verb elsewhere
+        ("QUESTION/HUNGRY", "know thank you", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "know it's fine", "NEGATIVE"),
+        ("QUESTION/TIRED", "i don't know", "OTHERS"),
+    ],
+)
+def test_regional_words_and_a_misheard_no(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # a preference with a known object is finished: words nobody knows after it only
+        # lower the confidence
+        ("QUESTION/LIKE/CHOCOLATE", "i like chocolate truffles", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i hate music videos", "NEGATIVE"),
+        # ... but with no known object it still answers nothing
+        ("QUESTION/LIKE/CHOCOLATE", "i love marmite", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "i'm partial to marmite", "OTHERS"),
+    ],
+)
+def test_a_known_object_finishes_a_preference(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # the reason first, then "so yes" / "so no": the reason's time word stays with it
+        ("QUESTION/TIRED", "i slept badly last night so yes", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i've just eaten so no", "NEGATIVE"),
+        # what came on is on
+        ("QUESTION/TEMPERATURE/COLD", "i was freezing but then the heating came on", "NEGATIVE"),
+        # "I could sleep" wants sleep; "I couldn't sleep" is how one slept
+        ("QUESTION/SLEEPY", "i could sleep all day", "AFFIRMATIVE"),
+        ("QUESTION/SLEEPY", "i couldn't sleep", "OTHERS"),
+        # acceptances and a hypothetical feeling as an excuse (not "I would ..." accepting)
+        ("REQUEST/HOLD/HAND", "come on then", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "seeing as you asked", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "i'd feel daft", "NEGATIVE"),
+        ("REQUEST/TOUCH/HEAD", "i would feel stupid", "NEGATIVE"),
+        # Scottish; prepositions of time are not unknown words
+        ("QUESTION/TIRED", "i'm puggled", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i enjoy music until bedtime", "AFFIRMATIVE"),
+    ],
+)
+def test_reasons_before_the_answer_acceptances_and_excuses(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # litotes: a negation raised over "say" ("I can't say I am" is "I'm not")
+        ("QUESTION/TEMPERATURE/COLD", "i can't say that i am", "NEGATIVE"),
+        ("QUESTION/LIKE/MUSIC", "can't say i like it", "NEGATIVE"),
+        ("QUESTION/PAIN", "i cannot say it is", "NEGATIVE"),
+        ("REQUEST/HOLD/HAND", "i can't say i want to", "NEGATIVE"),
+        # wishing it were warmer / cooler
+        ("QUESTION/TEMPERATURE/COLD", "it could be a little warmer", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "it could be a bit cooler in here", "AFFIRMATIVE"),
+        # American and Australian idiom; "no worries" is a yes only to a request
+        ("QUESTION/HUNGRY", "no i'm all set", "NEGATIVE"),
+        ("QUESTION/TIRED", "i reckon so", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "betcha", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "no worries at all", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no worries", "OTHERS"),
+        ("REQUEST/SHAKE-HANDS/ARM", "hiya", "AFFIRMATIVE"),
+        # states in older people's words
+        ("QUESTION/TIRED", "my legs are like lead", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "no i could run a marathon today", "NEGATIVE"),
+        ("QUESTION/SLEEPY", "i fancy a kip", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "my tummy is empty", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i'm chock full", "NEGATIVE"),
+        ("QUESTION/PAIN", "my sciatica is flaring up", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i love the old ballads", "AFFIRMATIVE"),
+    ],
+)
+def test_litotes_wishes_and_american_and_australian_idiom(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # an answer word ends its clause: "yes is there any ..." is a yes, then a question
+        ("QUESTION/HUNGRY", "yes is there any cake", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "yes is it jazz", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "no is it lunchtime already", "NEGATIVE"),
+    ],
+)
+def test_an_answer_word_ends_its_clause(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # everyday words of batch 9's kinds, in other words
+        ("QUESTION/TEMPERATURE/COLD", "my hands are like icicles", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "i'm baking", "AFFIRMATIVE"),
+        ("REQUEST/TOUCH/HEAD", "i'm baking a cake", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "i feel a bit clammy", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i've been run off my feet", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "i like the crunchy ones", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/CHOCOLATE", "they're ever so creamy", "AFFIRMATIVE"),
+        ("QUESTION/LIKE/MUSIC", "i always have the wireless on", "AFFIRMATIVE"),
+        # "here" alone offers; elsewhere it is a filler
+        ("REQUEST/SHAKE-HANDS/ARM", "here", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's cold in here", "AFFIRMATIVE"),
+    ],
+)
+def test_everyday_states_flavours_and_offers(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "fine" alone agrees to a request, and is at ease to a discomfort question
+        ("REQUEST/TOUCH/FOOT", "fine", "AFFIRMATIVE"),
+        ("REQUEST/SHAKE-HANDS/ARM", "oh fine", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "fine", "NEGATIVE"),
+        ("QUESTION/TIRED", "oh fine", "NEGATIVE"),
+        # "I'm fine" to a request is not an acceptance
+        ("REQUEST/TOUCH/FOOT", "i'm fine", "OTHERS"),
+    ],
+)
+def test_fine_alone(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # the rewrites that start a clause or drop a filler keep fixed phrases whole
+        ("QUESTION/TEMPERATURE/COLD", "me and my husband are both cold", "AFFIRMATIVE"),
+        ("QUESTION/HUNGRY", "i'm all right", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "it's all right thanks", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "no i've got my slippers and my blanket", "NEGATIVE"),
+        # "here" alone answers only a request; "baking" alone is hot, or busy to a request
+        ("QUESTION/HUNGRY", "here", "OTHERS"),
+        ("QUESTION/TEMPERATURE/HOT", "i'm baking", "AFFIRMATIVE"),
+        ("REQUEST/PAT/ABDOMEN", "sorry i'm baking", "NEGATIVE"),
+    ],
+)
+def test_joining_rewrites_keep_phrases_and_senses_by_question(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "this morning" is about now unless the verb is past
+        ("QUESTION/TEMPERATURE/COLD", "i'm a bit nippy this morning", "AFFIRMATIVE"),
+        ("QUESTION/TIRED", "i feel worn out this afternoon", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i was freezing this morning", "OTHERS"),
+        ("QUESTION/HUNGRY", "i ate this morning", "NEGATIVE"),
+        # a state that has gone is over
+        ("QUESTION/PAIN", "my knee hurt earlier but it has passed", "NEGATIVE"),
+        ("QUESTION/TIRED", "i was tired after lunch but it went away", "NEGATIVE"),
+    ],
+)
+def test_this_morning_is_now_and_a_state_gone_is_over(
+    kb: KnowledgeBase, question: str, text: str, expected: str
+) -> None:
+    assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # wanting something warm to wear is feeling cold; wearing it answers nothing alone
+        ("QUESTION/TEMPERATURE/COLD", "can i have my cardigan please", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i want my woolly hat", "AFFIRMATIVE"),
+        ("QUESTION/TEMPERATURE/HOT", "i could do with a sweater", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "i don't need my scarf", "OTHERS"),
+        ("QUESTION/LIKE/CHOCOLATE", "i want my slippers", "OTHERS"),
+    ],
+)
+def test_wanting_warm_clothes(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected

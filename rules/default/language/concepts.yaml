@@ -56,6 +56,10 @@ concepts:
   THANKS: {is_a: SOCIAL}
   APOLOGY: {is_a: SOCIAL}
   WELCOME: {is_a: SOCIAL}
+  BAKING: {is_a: [HOT, BUSY-WITH], description: "\"I'm baking\": hot, or busy baking (an excuse to a request)."}
+  HERE-YOU-ARE: {is_a: RESPONSE, description: "\"Here!\" alone, holding something out: a yes to a request only."}
+  FINE-BY-ME: {is_a: FINE, description: "\"Fine\" alone: at ease to a question, a yes to a request."}
+  NO-TROUBLE: {is_a: WELCOME, description: "No worries: you're welcome, and a yes to a request."}
   AFFECTION: {is_a: SOCIAL}
   PRAISE: {is_a: SOCIAL}
   COMPLAINT: {is_a: SOCIAL}
@@ -125,6 +129,7 @@ concepts:
   HEALTH: {is_a: TOPIC}
   MEMORY: {is_a: TOPIC}
   TV: {is_a: [TOPIC, HOBBY]}
+  RADIO: {is_a: [TV, MUSIC], description: "The radio: broadcasts, and mostly music."}
   FRIEND: {is_a: TOPIC}
   PET: {is_a: TOPIC}
   MUSIC: {is_a: [TOPIC, HOBBY]}
@@ -141,6 +146,7 @@ concepts:
   NOISE: {is_a: TOPIC}
   ROBOT: {is_a: TOPIC}
   THING: {is_a: TOPIC, description: "Everyday objects."}
+  WARM-CLOTHES: {is_a: THING, description: "A shawl, a jumper: wanting one presupposes feeling cold."}
   BODY-PART: {description: "Parts of a person's body (the robot's are POSITIONs)."}
   # -- the 81 speech intentions ---------------------------------------------------------------
   INTENTION: {description: "A speech intention: what an utterance means to do (81 bundled)."}
@@ -240,6 +246,7 @@ concepts:
   CONCESSION: {is_a: CONTRAST, description: "Though, although, mind you: qualifies an explicit yes/no before it."}
   TIME-REFERENCE: {description: "When a clause is about."}
   PAST: {is_a: TIME-REFERENCE, description: "Yesterday, this morning, was: not an answer about now."}
+  THIS-MORNING: {is_a: TIME-REFERENCE, description: "This morning: about now unless the verb is past."}
   PRESENT: {is_a: TIME-REFERENCE, description: "Now, today, at the moment: beats a past marker."}
   DEGREE: {description: "How much: a little, sometimes."}
   SOMEWHAT: {is_a: [DEGREE, AFFIRMATIVE], description: "A little, a bit: a weak yes on its own."}

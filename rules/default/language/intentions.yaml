@@ -100,7 +100,7 @@ intentions:
   STATE-COLD:
     description: Feeling cold (the answer Example 3.1 expects).
     concepts: [FEEL, COLD]
-    match: [{key: COLD}]
+    match: [{key: COLD}, {shape: desire, object: WARM-CLOTHES, negated: false}]
     weight: 3
     examples: ["I feel cold", "it's cold", "I'm freezing", "it is chilly in here",
                "my hands are cold", "I am cold", "so cold", "brr it's freezing",
@@ -142,7 +142,9 @@ intentions:
   STATE-SLEEPY:
     description: Being sleepy.
     concepts: [SLEEPY, null]
-    match: [{key: SLEEPY}, {shape: desire, object: SLEEP}, {shape: desire, object: BED}, {shape: desire, object: SLEEPY}]
+    # "I could sleep" wants sleep ("I couldn't sleep" is how one slept)
+    match: [{key: SLEEPY}, {shape: desire, object: SLEEP}, {shape: desire, object: BED}, {shape: desire, object: SLEEPY},
+            {shape: commit, object: SLEEP, negated: false}]
     weight: 3
     examples: ["I'm sleepy", "sleepy", "I want to sleep", "I feel drowsy",
                "I want to go to bed", "I need a nap", "I'm half asleep", "I want a rest"]

@@ -13,17 +13,20 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
-  here, up, out, over, by, as,
+  up, out, over, by, as,
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
-  six, seven, eight, nine, ten]
+  six, seven, eight, nine, ten, after, during, until, till, every]
 markers:
   # meaning beside the grammar: kept out of the parse, attached to the clause they stand in
-  SENTENCE-END: [".", "!", ";", ","]
+  SENTENCE-END: [".", "!", ";", ",", especially, specially]   # "I do, especially dark ones"
   QUESTION-MARK: ["?"]   # a boundary that stays with the clause it ends (relevance: asking)
   CONTRAST: [but, however, whereas, "except that", "and now", "and yet", "but now"]
   CONCESSION: [though, although, "even though", "mind you", "then again", "even so",
                "that said", "having said that", "all the same"]
-  PAST: [yesterday, "this morning", "last night", "last week", "last month", "last year",
+  # "this morning" is about now unless the verb is past ("I'm chilly this morning" / "I was
+  # cold this morning"): the verbs was, were, been, had carry PAST
+  THIS-MORNING: ["this morning", "this afternoon"]
+  PAST: [yesterday, "last night", "last week", "last month", "last year",
          earlier, ago, "an hour ago", "used to", "in the past", previously, before,
          "when i was younger", "the other day", once, formerly]
   PRESENT: [now, "right now", "at the moment", today, tonight, currently, "these days",
@@ -54,7 +57,7 @@ relevance:
                                # are delicious; only people like, want or do ("they love them")
   free: [ACTION]               # committing to any action answers a request
   clarify: 0.5                 # ask once below this confidence; false reproduces the paper
-  echo: 1                      # a topic clause this short before an explicit yes/no says the
+  echo: 1                      # a topic clause this short beside an explicit yes/no says the
                                # question back ("Cold? No."): the yes/no decides; 0 never
   asking:                      # questions back to the robot ("are you cold?", "why?") do not
     shapes: [ask, query, wh]   # answer, unless they presuppose the answer through `relations`
@@ -76,13 +79,14 @@ relevance:
   others_answer: false
   past_answers: false
   acts:
-    REQUEST: {affirmative: [ACCEPTANCE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
+    REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE, FINE-BY-ME, HERE-YOU-ARE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
   relations:                   # focus (or a concept on the question's path) -> yes / no
     COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
     HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
-    TIRED: {affirmative: [NEED-REST], negative: [ENERGY, AWAKE, COMFORT]}
-    SLEEPY: {affirmative: [NEED-REST, BED], negative: [ENERGY, AWAKE, COMFORT]}
+    # tired and sleepy answer each other ("I'm not tired" to "are you sleepy?")
+    TIRED: {affirmative: [NEED-REST, SLEEPY], negative: [ENERGY, AWAKE, COMFORT]}
+    SLEEPY: {affirmative: [NEED-REST, BED, TIRED], negative: [ENERGY, AWAKE, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY],
              negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH]}   # "I keep busy"
     PAIN: {affirmative: [ILL], negative: [COMFORT]}
@@ -91,7 +95,7 @@ relevance:
     TOUCH: {affirmative: [TOUCH]}
     HOLD: {affirmative: [TOUCH]}
     PAT: {affirmative: [TOUCH]}
-    SHAKE-HANDS: {affirmative: [TOUCH]}
+    SHAKE-HANDS: {affirmative: [TOUCH, GREETING]}   # "howdy!" to "shall we shake hands?"
   questions:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/CHOCOLATE:
@@ -199,6 +203,25 @@ rewrites:
   "i would not have said that i have": "i do not have"
   "i would not have said that i": "i do not"
   "i would not have said that it": "it does not"
+  "can not say i am": "i am not"           # litotes: "I can't say I am" is "I'm not"
+  "can not say that i am": "i am not"
+  "can not say i do": "i do not"
+  "can not say that i do": "i do not"
+  "can not say i have": "i do not have"
+  "can not say i feel": "i do not feel"
+  "can not say i like": "i do not like"
+  "can not say i want": "i do not want"
+  "can not say it is": "it is not"
+  "can not say that it is": "it is not"
+  "can not say it does": "it does not"
+  # wishing a room were warmer is finding it cold ("it could be warmer")
+  "could be warmer": "is a bit cold"
+  "could be a bit warmer": "is a bit cold"
+  "could be a little warmer": "is a bit cold"
+  "could be cooler": "is a bit hot"
+  "could be a bit cooler": "is a bit hot"
+  "could be a little cooler": "is a bit hot"
+  "am all set": "am fine"                 # American "I'm all set": no thanks
   "i doubt i am": "i am not"
   "i doubt it is": "it is not"
   "i doubt that i am": "i am not"
@@ -236,6 +259,13 @@ rewrites:
   "cared for": "liked"
   "nothing hurts": "it does not hurt"
   # a pain that has gone, stopped or eased is no pain
+  # a state that has gone is over ("my head hurt this morning but it's gone")
+  "it is gone": "it is better now"
+  "it has gone": "it is better now"
+  "it is gone now": "it is better now"
+  "it has gone now": "it is better now"
+  "it went away": "it is better now"
+  "it has passed": "it is better now"
   "pain is gone": "no pain"
   "pain has gone": "no pain"
   "pain went away": "no pain"
@@ -342,6 +372,45 @@ rewrites:
   "so much": ""
   "a lot": ""
   "to be honest": ""
+  # a clause joined by "and" / "so" is a clause of its own: a time word before it stays with
+  # the clause it ends ("I was up at four this morning so I could do with a lie down")
+  "and i": ", i"
+  "and it": ", it"
+  "and my": ", my"
+  "me and my": "me my"       # ... but "me and my husband are cold" keeps its subject
+  "so i": ", i"
+  "so yes": ", yes"          # the reason, then the answer ("I had a nap earlier so no")
+  "so yeah": ", yeah"
+  "so no": ", no"
+  # a filler inside a fixed phrase ("my hands are all sticky") does not break it
+  "are all": "are"
+  "is all": "is"
+  "am all": "am"
+  "am all right": "am alright"   # ... but "all right" stays one phrase
+  "is all right": "is alright"
+  "are all right": "are alright"
+  # what has been on is on ("the heating's been on all morning")
+  "is been on": "is on"
+  "has been on": "is on"
+  "came on": "is on"         # "the heating came on"
+  "has come on": "is on"
+  "i had some": "i ate some"   # having had some food is having eaten ("I had some soup")
+  "i have had some": "i ate some"
+  "we had some": "we ate some"
+  "and i had some": ", i ate some"
+  "so i had some": ", i ate some"
+  "my late": "my"            # "my late husband": the husband, not a time
+  "give us": "give me"       # British "give us your hand"
+  "do not much care for": "do not like"
+  "do not much like": "do not like"
+  "have gone off it": "do not like it"
+  "have gone off them": "do not like them"
+  "have gone off chocolate": "do not like chocolate"
+  "went off it": "do not like it"
+  "have got a sweet tooth": "love sweet things"
+  "have a sweet tooth": "love sweet things"
+  "got a sweet tooth": "love sweet things"
+  "chocoholic": "fan of chocolate"
   "you know": ""
   "i mean": ""
 suffixes:
@@ -400,6 +469,22 @@ choose:
     - {prev: [START, ANSWER, SOCIAL, ADJ, NOUN, VERB],
        next: [END, I, WE, IT, YOU, POSS, ANSWER, SOCIAL, PREF], category: ANSWER}
     - {category: NOT}
+  know:
+    # speech recognition hears "no" as "know": first, before a thanks, a person or the end
+    - {prev: [START], next: [END, SOCIAL, I, IT, WE, ANSWER, NOT], category: ANSWER}
+    - {category: VERB}
+  fine:
+    # "fine" alone agrees to a request ("fine!") and is a comfort state to a question
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: ADJ}
+  here:
+    # "here" alone offers ("here!" to "will you hold my hand?"); elsewhere it is a filler
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: ""}
+  baking:
+    # "I'm baking (in here)": hot, and busy baking (BAKING); "I'm baking a cake": cooking
+    - {prev: [BE], next: [END, IT], category: ADJ}
+    - {category: VERB}
   hardly:
     - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
     - {category: NOT}
@@ -474,7 +559,7 @@ words:
                   "sounds lovely", "that sounds nice",
                   "i should say so", "i should think so", "i would say so", "you could say that",
                   "i will say",
-                  "i suppose so", "i guess so", "if you like", "if you want", "if you must",
+                  "i suppose so", "i guess so", "reckon so", "i reckon so", "you betcha", betcha, "if you like", "if you want", "if you must",
                   "if i must", yum, yummy, "yum yum",
                   yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
     # answers that stay answers when said as a question ("why not?", "who doesn't?")
@@ -492,7 +577,8 @@ words:
                  "give me your paw", "give them here", "be friends", "let us be friends",
                  "no bother", "no bother at all", "not a problem", "no trouble",
                  "no trouble at all", "be my guest", "by all means", "i would be delighted",
-                 gladly, "delighted to"]
+                 gladly, "delighted to", "come on then", "since you asked nicely",
+                 "since you asked", "seeing as you asked", "as you asked so nicely"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -507,7 +593,7 @@ words:
                "not in the slightest", "nothing for me", "not for me thanks",
                "never touch it", "never touch the stuff",
                "not likely", hardly, "i should think not", "i should hope not",
-               noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no"]
+               noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no", know]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
@@ -522,7 +608,8 @@ words:
             "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
             "once i have finished", "when i am done", "after my programme", "after this",
             "can it wait", "can that wait", "could it wait", "give me a sec",
-            "give me a second", "give me a moment", "in a tick", "just a tick"]
+            "give me a second", "give me a moment", "in a tick", "just a tick", wait,
+            "have to wait", "will have to wait"]
     REFUSE: ["no way", "leave me alone", "i refuse", "forget it", "do not bother me",
              "do not be silly", "do not be daft", "that is silly", "how silly",
              "not a chance", "can not reach", "can not bend down", "ask someone else",
@@ -534,6 +621,8 @@ words:
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
+    FINE-BY-ME: [fine]   # "fine" alone (see choose: fine)
+    HERE-YOU-ARE: [here]   # "here" alone, holding something out (see choose: here)
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
@@ -555,8 +644,10 @@ words:
              grateful, appreciate, "thank you so much", "thank you very much", "ta"]
     APOLOGY: [sorry, "excuse me", apologise, apologize, apologies, "my bad", "my fault",
               "forgive me", "pardon me", "i am sorry", oops]
+    # "no worries": you're welcome, and a yes to a request (relevance: acts)
+    NO-TROUBLE: ["no worries", "no worries at all"]
     WELCOME: ["you are welcome", "do not mention it", "my pleasure",
-              "any time", anytime, "no worries", "not at all thank you", "it is nothing"]
+              "any time", anytime, "not at all thank you", "it is nothing"]
     AFFECTION: ["i love you", "i like you", "love you", "i missed you", "you are my friend",
                 "you are my best friend", "i adore you", "you mean a lot to me", kiss,
                 "i really like you", "i am fond of you", "i love you so much"]
@@ -583,26 +674,34 @@ words:
            "teeth are chattering", "teeth chattering", "frozen stiff", "cold as ice",
            "brass monkeys", "can not feel my fingers", "can not feel my toes",
            "can not feel my feet", "can not feel my hands",
-           "chilled to the bone", bitter, "like ice", "bitterly cold", bitterly,
-           colder, chillier, cooler]
+           "chilled to the bone", bitter, "like ice", "like blocks of ice", "like a block of ice",
+           "like icicles", "bitterly cold", bitterly,
+           colder, chillier, cooler, draughty, drafty, "a draught", "a draft", "a cold draught",
+           "a cold draft"]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
           stuffy, melting, stifling, "sweating buckets",
           "baking in here", "cooking in here", "baking hot", "like an oven", "like a sauna",
           scorcher, "a scorcher", sticky, "like a furnace", "like a greenhouse", overheating,
-          overheated, tropical, "boiling hot",
+          overheated, tropical, "boiling hot", flushed, clammy, "hot and bothered",
           hotter]
+    BAKING: [baking]   # see choose: baking
     WARM: [warm, toasty, "warm enough", "warm as toast", "nice and warm", warmer]
     TIRED: [tired, exhausted, weary, worn, "worn out", "run down", drained, knackered,
             fatigued, beat, shattered, pooped, fading, "dead on my feet", "tired out",
             tireder, wearier, bushed, "wiped out", wiped, zonked, "done in", "dog tired",
             "dead tired", "ready to drop", "on my last legs", flagging, "out of steam",
-            "running on empty", frazzled, whacked, "cream crackered"]
+            "running on empty", frazzled, whacked, "cream crackered", "tuckered out", tuckered,
+            "legs feel like lead", "legs are like lead", "like lead", "on my feet all day",
+            "on my feet all morning", "run off my feet",
+            puggled, "fair puggled", "fair done in",
+            "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
-             "full of energy", "full of beans", "fit as a fiddle", "raring to go",
+             "full of energy", "full of beans", "run a marathon", "could run a marathon", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
              "on good form", perky, chipper]
-    EXCUSE: [busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
+    EXCUSE: ["feel silly", "feel daft", "feel stupid", "feel a fool",
+             busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     # a state too strong to do what is asked: the state, and an excuse to a request
@@ -615,9 +714,10 @@ words:
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
              "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
              "tummy is growling", "stomach is grumbling", "tummy is grumbling",
-             "belly is rumbling", "have not eaten", "had nothing to eat", "not eaten anything",
+             "belly is rumbling", "stomach is empty", "tummy is empty", "belly is empty",
+             "have not eaten", "had nothing to eat", "not eaten anything",
              "not had anything to eat", "nothing to eat all day"]
-    FULL: [full, stuffed, "full up", satisfied,
+    FULL: [full, stuffed, "full up", satisfied, chockers, "chock full", "chock a block",
            "lost my appetite", "off my food", "gone off my food", "no appetite",
            "can not face food", "can not face eating", "could not eat a thing"]
     THIRSTY: [thirsty, parched, dry]
@@ -625,11 +725,13 @@ words:
              "can barely keep my eyes open", "can hardly keep my eyes open", "eyes are heavy",
              sleepier,
              "can not keep my eyes open", "eyes are closing", "nod off", nodding,
-             "dropping off", "drop off"]
+             "dropping off", "drop off", dozy, "eyes keep closing", "keep nodding off",
+             "keep dropping off", "eyes are getting heavy", "eyes getting heavy",
+             "eyes feel heavy", "eyelids are heavy", "eyelids are getting heavy", "heavy eyes"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
-           stinging, smarting, "playing me up"]
+           stinging, smarting, "playing me up", "flaring up", "flared up", "playing up again"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
           "not well", terrible, awful, horrible, rough, crappy, lousy,
           "upset stomach", "upset tummy", "tummy is upset", "stomach is upset", "dodgy tummy"]
@@ -640,7 +742,8 @@ words:
            "not too bad", "not so bad", "not half bad"]
     GOOD: [good, great, wonderful, fantastic, lovely, excellent, brilliant, super, perfect,
            nice, marvellous, splendid, pleasant, beautiful]
-    TASTY: [delicious, tasty, scrumptious, scrummy, moreish, "to die for", lush]
+    TASTY: [delicious, tasty, scrumptious, scrummy, moreish, "to die for", lush, milky, creamy,
+            crunchy, nutty, chewy, fruity, minty, gooey]
     NASTY: [disgusting, revolting, yuck, yucky, horrid, vile, gross, eww,
             "not nice", "horrible things"]
     BAD: [bad, "not good", "not great", worse, poor]
@@ -693,10 +796,13 @@ words:
                    "heating down", "turn the heating down", "heating off", ac, "air con",
                    "turn the heat down", "turn the heat off", "some air", "fresh air",
                    "let some air in", "cool it down", "cool the room down"]
-    NEED-REST: ["lie down", "forty winks", "go to bed", "sit down", "a nap",
+    NEED-REST: [kip, "a kip", "a snooze", "a doze", "shut eye", "some shut eye", "lie down",
+                "forty winks", "go to bed", "sit down", "a nap",
                 rest, "a rest", "a lie down", "a sit down", "put my feet up"]
-    PAIN: [pain, ache, backache, toothache, "stomach ache", stomachache, cramp, cramps,
-           arthritis, "sore throat", twinge, twinges, niggle, niggles]
+    PAIN: [pain, pains, "aches and pains", "aches or pains", ache, backache, toothache,
+           "stomach ache", stomachache, cramp, cramps,
+           arthritis, gout, sciatica, lumbago, rheumatism, neuralgia, "bad back", "stiff neck",
+           "sore throat", twinge, twinges, niggle, niggles]
     ILL: [flu, fever, temperature, cough, "a cold", infection, virus, nausea, covid,
           "runny nose"]
     HUNGRY: [hunger, appetite]
@@ -745,7 +851,8 @@ words:
     OUTING: [park, shopping, shop, shops, market, garden, church, town, supermarket, trip,
              bus, beach, "day out", drive, library, cafe, outing]
     TV: [tv, television, telly, programme, program, show, news, film, movie, films, movies,
-         series, "quiz show", drama, documentary, channel, radio]
+         series, "quiz show", drama, documentary, channel]
+    RADIO: [radio, wireless]
     HOBBY: [gardening, book, books, reading, crossword, puzzle, puzzles,
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
@@ -755,13 +862,17 @@ words:
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
             "sing along", sing-along, "sing song",
-            karaoke, orchestra, violin, band, bands, "the oldies"]
+            karaoke, orchestra, violin, band, bands, "the oldies", crooner, crooners, ballad,
+            ballads, waltz, waltzes, "big bands"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]
     JOKE: [joke, jokes, "something funny", riddle, laugh]
     GAME: [game, games, quiz, "game time"]
-    THING: [glasses, keys, phone, slippers, remote, cup, bag, coat, hat, scarf,
-            picture, clothes, present, gift, letter, box]
+    THING: [glasses, keys, phone, remote, cup, bag, picture, clothes, present, gift, letter,
+            box]
+    # warm things to wear: wanting one is feeling cold ("could I have my shawl?")
+    WARM-CLOTHES: [shawl, cardigan, jumper, sweater, jersey, coat, scarf, hat, gloves, slippers,
+                   "woolly hat", "bed socks", "thick socks", fleece, "dressing gown"]
     NAME: [name]
     TIME: [time, clock, oclock, hour, late, early]
     DATE: [date, day, month, year, week, monday, tuesday, wednesday, thursday, friday,
@@ -831,7 +942,12 @@ words:
             planted, "did a crossword", "did a puzzle",
             knits, paints, draws, sews]
     # doing something now keeps a person from doing what is asked ("I'm knitting")
-    BUSY-HOBBY: [knitting, painting, "doing a puzzle", "doing the crossword",
+    BUSY-HOBBY: ["making the tea", "making tea", "making a cup of tea", "making a cuppa",
+                 "making the dinner", "making dinner", "making lunch", "making the lunch",
+                 "making my tea", "making my lunch", "making my dinner", "making breakfast",
+                 "making the bed", "putting the kettle on", "cooking dinner", "cooking the dinner",
+                 "cooking lunch", "doing the washing", "doing the laundry", "doing the cooking",
+                 knitting, painting, "doing a puzzle", "doing the crossword",
                  "doing my crossword", "washing up", "doing the washing up", "doing the dishes",
                  hoovering, ironing, "tidying up", "doing the ironing", "in the bath"]
     WORK: [work, worked, working, job, retired, works]
