@@ -416,6 +416,7 @@ class Engine:
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
         self._init_lexicon(vocabulary)
+        self._window = vocabulary.max_tokens * _WINDOW_CHARS  # texts read whole at once
         # is-a distances of every concept, when that stays small (the hierarchy's depth times
         # its size); else computed per clause
         self._distance = (
@@ -687,7 +688,7 @@ class Engine:
         not grow with the text's length.
         """
         limit = self.vocabulary.max_tokens
-        window = limit * _WINDOW_CHARS
+        window = self._window
         while len(text) > window:
             cut = text.rfind(" ", 0, window)
             # enough of the prefix is left unread that no multi-word entry crosses the cut
@@ -968,11 +969,14 @@ class Engine:
                 f"utterance of {len(utterance):,} characters is longer than the limit of "
                 f"{MAX_UTTERANCE:,}"
             )
-        return self._meaning_of(utterance, None if memo is None else memo.of(self))
+        if memo is not None and memo._engine is not self:
+            memo.of(self)
+        return self._meaning_of(utterance, memo)
 
     def _meaning_of(self, utterance: str, memo: Memo | None) -> Meaning:
-        tokens = self.tokenize(utterance)
-        if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
+        short = len(utterance) <= self._window
+        tokens = self._tokenize(utterance) if short else self.tokenize(utterance)
+        if not tokens[1] and all(c in self._boundary for _, c in tokens.markers):
             if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
                 return Meaning((_NOTHING, None), None, False, 1.0, None, language=self.language)
             return Meaning(
@@ -981,7 +985,8 @@ class Engine:
             )  # fmt: skip
         if memo is None:
             return self._finish(tokens, self._read(tokens, None))
-        memo_key = (tokens.categories, tokens.concepts, tokens.markers, tokens.unknown_at)
+        # categories, concepts, markers, unknown_at
+        memo_key = (tokens[1], tokens[2], tokens[7], tokens[8])
         readings = memo.readings
         reading = readings.get(memo_key)
         if reading is None:
@@ -994,15 +999,14 @@ class Engine:
     def _finish(self, tokens: Tokens, reading: _Reading) -> Meaning:
         """MEANING(u) from a (memoised) reading and this utterance's spans and counts."""
         pair, iid, negated, factor, lo, hi, shape, key, obj, reply, clauses = reading
-        coverage = (tokens.total - tokens.unknown) / tokens.total if tokens.total else 1.0
-        if tokens.truncated:
+        _, _, _, spans, total, unknown, _, _, _, corrected, truncated = tokens
+        coverage = (total - unknown) / total if total else 1.0
+        if truncated:
             factor *= 0.5  # an unread remainder lowers confidence
-        spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
         return _new(Meaning, (
             pair, iid, negated, coverage * factor if iid is not None else 0.0, span, reply,
-            shape, key, obj, self.language, factor < 1.0, clauses, tokens.unknown,
-            tokens.total, tokens.corrected,
+            shape, key, obj, self.language, factor < 1.0, clauses, unknown, total, corrected,
         ))  # fmt: skip
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
@@ -1030,12 +1034,18 @@ class Engine:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
-        for number, (lo, hi, contrast, markers) in enumerate(self._segments(tokens)):
+        categories = tokens.categories
+        segments = (
+            self._segments(tokens)
+            if tokens.markers or not categories
+            else ((0, len(categories), False, ()),)  # one segment, the whole utterance
+        )
+        for number, (lo, hi, contrast, markers) in enumerate(segments):
             if hi == lo:  # markers alone ("a little", "sometimes")
                 alone = tuple(c for _, c in markers)
                 found.append((("", None, None, (), 0, -1, -1), number, contrast, alone, hi))
                 continue
-            parsed = self.skeleton(tokens.categories[lo:hi], memo)
+            parsed = self.skeleton(categories[lo:hi], memo)
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
@@ -1104,7 +1114,7 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None])
+        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None]) if obj_at else ()
         negated = neg % 2 == 1
         iid, absorbed = self.resolve(
             shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
@@ -1144,7 +1154,7 @@ class Engine:
             clauses.append(clause)
             if intention is not None and (best is None or intention.weight >= best[0]):
                 best = (intention.weight, intention, clause, item[0])
-        last = max(len(tokens.categories) - 1, 0)
+        last = len(tokens.categories) - 1 if tokens.categories else 0
         if best is None:
             return (
                 (None, None),
