@@ -424,6 +424,10 @@ class Engine:
             if len(concepts.concepts) <= _DISTANCE_TABLE
             else None
         )
+        # with that table, each concept's rules as a clause's key, their key points included
+        self._keyed = (
+            {c: self._key_rules(c) for c in concepts.concepts} if self._distance is not None else {}
+        )
 
     def _init_grammar(self, grammar: str) -> None:
         """The parser, its tables and what its rules name (terminals, shapes, negators)."""
@@ -914,32 +918,45 @@ class Engine:
                 return found
         return _distances(self._concepts, concept)
 
+    def _key_rules(self, key: str) -> tuple[_Rule, ...]:
+        """The rules naming ``key`` or one of its ancestors as their key, nearest first, each
+        with its key points (``relevance: scoring:`` less the is-a distance) in its fixed score
+        and no key left to score."""
+        points = self._scoring.key
+        return tuple(
+            (shapes, None, r_obj, r_subj, r_neg, fixed + points - distance, order, iid, absorbs)
+            for anc, distance in self._distances(key).items()
+            for shapes, _, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in self._by_key.get(
+                anc, ()
+            )
+        )
+
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
         """Score every applicable rule by the vocabulary's ``relevance: scoring:`` points (by
         default key 100, subject 105, object 60, shape 50, negation 5), less is-a distances and
         the object's position; the best wins, the earlier on a tie."""
-        points_key, points_subject, points_object, _, _ = self._scoring
-        key_dist = self._distances(key) if key is not None else {}
-        subj_dist = self._distances(subj) if subj is not None else {}
-        obj_dists = [self._distances(o) or {o: 0} for o in objs]
-        best: tuple[int, int, str, bool] | None = None
+        _, points_subject, points_object, _, _ = self._scoring
         empty: tuple[_Rule, ...] = ()
-        pools = [self._by_key.get(anc, empty) for anc in key_dist]
-        pools.extend(self._by_subject.get(anc, empty) for anc in subj_dist)
-        pools.extend(self._by_object.get(anc, empty) for d in obj_dists for anc in d)
+        keyed = empty if key is None else self._keyed.get(key)
+        subj_dist = self._distances(subj) if subj is not None else {}
+        obj_dists = [self._distances(o) or {o: 0} for o in objs] if objs else []
+        best: tuple[int, int, str, bool] | None = None
+        pools = [self._key_rules(key) if keyed is None else keyed]  # type: ignore[arg-type]
+        if subj_dist:
+            pools.extend([self._by_subject.get(anc, empty) for anc in subj_dist])
+        if obj_dists:
+            pools.extend([self._by_object.get(anc, empty) for d in obj_dists for anc in d])
         pools.append(self._by_shape.get(shape, empty))
         pools.append(self._by_shape.get(None, empty))
         for pool in pools:
-            for shapes, r_key, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
+            for shapes, _, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
                 if shapes is not None and shape not in shapes:
                     continue
                 if r_neg is not None and r_neg != negated:
                     continue
-                score = fixed
-                if r_key is not None:
-                    score += points_key - key_dist[r_key]
+                score = fixed  # key points included (see _key_rules)
                 if r_obj is not None:
                     low = _nearest_object(obj_dists, r_obj)
                     if low < 0:
