@@ -1073,11 +1073,11 @@ class Engine:
                     clauses += self._leftovers(tokens, clauses, lo, hi)
             if markers:
                 starts = {c[5] for c in clauses}
-                found.extend(
-                    [(c, number, contrast, _attached(c, starts, markers), hi) for c in clauses]
-                )
+                for clause in clauses:
+                    found.append((clause, number, contrast, _attached(clause, starts, markers), hi))
             else:
-                found.extend([(c, number, contrast, (), hi) for c in clauses])
+                for clause in clauses:
+                    found.append((clause, number, contrast, (), hi))
         return self._interpret(tokens, found, factor, memo)
 
     def _leftovers(
@@ -1142,7 +1142,9 @@ class Engine:
         if intention is not None:
             first, second = intention.concepts
             pair = (obj if first == SLOT else first, obj if second == SLOT else second)
-        mentions = tuple([c for c in concepts[lo : hi + 1] if c is not None])
+        mentions = concepts[lo : hi + 1]
+        if None in mentions:
+            mentions = tuple([c for c in mentions if c is not None])
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
             # (its objects are not: "I don't like milk chocolate" is still about chocolate)
             mentions = tuple(dict.fromkeys(c for c in (*pair, *objs) if c is not None))
@@ -1186,29 +1188,25 @@ class Engine:
                 None,
                 tuple(clauses),
             )
-        _, intention, chosen, (shape, key_at, _, _, _, lo, hi) = best
+        _, intention, chosen, (shape, key_at, subj_at, obj_at, _, lo, hi) = best
         if lo < 0:  # a marker alone: its concept is the key, the span is the utterance's
             lo, hi = 0, last
             return (
                 chosen.concepts, intention.id, False, factor, lo, hi, "bare", chosen.concepts[0],
                 None, intention.reply, tuple(clauses),
             )  # fmt: skip
-        key = tokens.concepts[key_at] if key_at is not None else None
-        obj = self._object_of(tokens, best[3])
+        concepts = tokens.concepts
+        key = concepts[key_at] if key_at is not None else None
+        for at in obj_at:  # the clause's first object concept, else its subject's
+            if concepts[at] is not None:
+                obj = concepts[at]
+                break
+        else:
+            obj = None if subj_at is None else concepts[subj_at]
         return (
             chosen.concepts, intention.id, chosen.negated, factor, lo, hi, shape, key, obj,
             intention.reply, tuple(clauses),
         )  # fmt: skip
-
-    @staticmethod
-    def _object_of(tokens: Tokens, clause: Clause) -> str | None:
-        """The clause's first object concept, else its subject's (the ``object`` field)."""
-        _, _, subj_at, obj_at, _, _, _ = clause
-        concepts = tokens.concepts
-        for at in obj_at:
-            if concepts[at] is not None:
-                return concepts[at]
-        return None if subj_at is None else concepts[subj_at]
 
 
 def _attached(
