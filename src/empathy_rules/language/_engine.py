@@ -497,6 +497,12 @@ class Engine:
         self._chunks: dict[str, _Chunk] = {
             word: self._read_chunk(word) for word in (*self._raw_words, *parts)
         }
+        # those that are one raw word → (it, its span within the run, words counted)
+        self._single_chunks: dict[str, tuple[str, int, int, int]] = {
+            chunk: (words[0], starts[0], ends[0], count)
+            for chunk, (words, starts, ends, count) in self._chunks.items()
+            if len(words) == 1
+        }
         # words a prefix must leave unread so that nothing read depends on the cut
         self._margin = (
             1
@@ -621,7 +627,7 @@ class Engine:
         lowered = text.lower()
         if len(lowered) != len(text) or len(text) > _CHUNKED:
             return self._raw_words_of(text)
-        chunks = self._chunks
+        single, chunks = self._single_chunks, self._chunks
         words: list[str] = []
         starts: list[int] = []
         ends: list[int] = []
@@ -630,17 +636,23 @@ class Engine:
         find = lowered.find
         for chunk in lowered.split():
             at = find(chunk, at)
-            found = chunks.get(chunk) or self._chunk(chunk)
-            pieces, first, last, count = found
+            one = single.get(chunk)
+            if one is not None:  # most runs: one vocabulary word
+                word, first, last, count = one
+                words.append(word)
+                starts.append(at + first)
+                ends.append(at + last)
+            else:
+                pieces, firsts, lasts, count = chunks.get(chunk) or self._chunk(chunk)
+                if len(pieces) == 1:
+                    words.append(pieces[0])
+                    starts.append(at + firsts[0])
+                    ends.append(at + lasts[0])
+                elif pieces:
+                    words.extend(pieces)
+                    starts.extend([at + x for x in firsts])
+                    ends.extend([at + x for x in lasts])
             total += count
-            if len(pieces) == 1:
-                words.append(pieces[0])
-                starts.append(at + first[0])
-                ends.append(at + last[0])
-            elif pieces:
-                words.extend(pieces)
-                starts.extend(at + x for x in first)
-                ends.extend(at + x for x in last)
             at += len(chunk)
         return words, starts, ends, total
 
@@ -705,7 +717,11 @@ class Engine:
     def _tokenize(self, text: str, margin: int = 0) -> Tokens:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e, total = self._raw(text)
-        raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
+        raw_w, raw_s, raw_e = (  # no call when no word of the text starts a rewrite
+            (raw_w, raw_s, raw_e)
+            if self._rewrite_firsts.isdisjoint(raw_w)
+            else self._rewrite(raw_w, raw_s, raw_e)
+        )
         lexicon, index, negators = self._lexicon, self._word_index, self.negators
         limit = self.vocabulary.max_tokens
         words: list[str] = []
