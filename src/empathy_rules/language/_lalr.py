@@ -147,7 +147,7 @@ class TableParser:
         """
         count = len(categories)
         saved: list[tuple[list[int], list[Any], int]] = []  # the stack before token first + k
-        first = count - min(retries, count - 1) if count > 1 else count + 1
+        first = count - (retries if retries < count - 1 else count - 1) if count > 1 else count + 1
         found = self._drive(categories, [self._start], [], 0, 0, first, saved)
         if found is not None:
             return found[0], found[1] > 0
@@ -195,14 +195,17 @@ class TableParser:
                 name, size, kind = rules[rule]
                 if size == 1:  # most reductions: one child, replaced in place
                     child = values[-1]
-                    flat = child if type(child) is list else [child]  # lists are never mutated
-                    values[-1] = flat if kind == INLINE else reduce(name, kind, flat)
-                    states.pop()
+                    if type(child) is not list:  # lists are never mutated
+                        values[-1] = [child] if kind == INLINE else reduce(name, kind, [child])
+                    elif kind != INLINE:
+                        values[-1] = reduce(name, kind, child)
+                    state = goto[states[-2]][rule]
+                    states[-1] = state
                 else:
                     flat = _pop_children(states, values, size)
                     values.append(flat if kind == INLINE else reduce(name, kind, flat))
-                state = goto[states[-1]][rule]
-                states.append(state)
+                    state = goto[states[-1]][rule]
+                    states.append(state)
                 if symbol is _END and state == end_state:
                     return values[-1], skipped
                 continue
