@@ -6,8 +6,9 @@ indexes of multi-word entries and rewrites, is-a distances and the intention rul
 by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
 Memo state lives outside the engine: a caller that wants work reused across utterances
 passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
-intention, token reading → MEANING without its span); the only tables beside the engine
-are bounded memos of words and runs of text outside its vocabulary (:data:`_unknown_words`).
+intention, token reading → MEANING without its span); the only tables the engine fills
+as it goes are bounded memos of words and runs of text outside its vocabulary (see
+:meth:`Engine.clear_memos`).
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ import functools
 import hashlib
 import os
 import re
-import weakref
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -86,13 +86,6 @@ _Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
 """What one word found in the text becomes (see :meth:`Engine._pieces`)."""
 _Chunk = tuple[tuple[str, ...], tuple[int, ...], tuple[int, ...], int]
 """What a run of non-space characters becomes: :meth:`Engine._raw` of it alone."""
-_unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
-_unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
-_unknown_chunks: weakref.WeakKeyDictionary[Engine, dict[str, _Chunk]] = weakref.WeakKeyDictionary()
-"""Per engine, bounded memos of the words and runs of text outside its vocabulary
-(misspellings corrected, unknown words; at most ``_MEMO_LIMIT`` entries of at most
-``_REMEMBERED`` characters): pure functions of the immutable vocabulary, kept beside the
-engine, never a memo of utterances; shared by threads (entries are only added whole)."""
 
 
 class _PassThrough(Lexer):
@@ -401,6 +394,13 @@ class Engine:
     ) -> None:
         self.vocabulary = vocabulary
         self.language = vocabulary.language
+        # bounded memos of the words and runs of text outside the vocabulary (misspellings
+        # corrected, unknown words; at most _MEMO_LIMIT entries of at most _REMEMBERED
+        # characters): pure functions of the immutable vocabulary, never a memo of
+        # utterances; shared by threads (entries are only added whole)
+        self._unknown_words: dict[str, _Word] = {}
+        self._unknown_raw: dict[str, _Raw] = {}
+        self._unknown_chunks: dict[str, _Chunk] = {}
         self._init_grammar(grammar)
         self._init_vocabulary(vocabulary)
         self._concepts = concepts
@@ -512,12 +512,12 @@ class Engine:
 
     def clear_memos(self) -> None:
         """Forget the words outside the vocabulary described so far (the only memos kept
-        beside the engine, see :data:`_unknown_words`): frees their memory, or lets a benchmark
+        the engine fills as it goes): frees their memory, or lets a benchmark
         measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
-        _unknown_words.pop(self, None)
-        _unknown_raw.pop(self, None)
-        _unknown_chunks.pop(self, None)
+        self._unknown_words.clear()
+        self._unknown_raw.clear()
+        self._unknown_chunks.clear()
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -591,9 +591,7 @@ class Engine:
 
     def _chunk(self, chunk: str) -> _Chunk:
         """:meth:`_read_chunk` of a run outside :attr:`_chunks`, through a bounded memo."""
-        memo = _unknown_chunks.get(self)
-        if memo is None:
-            memo = _unknown_chunks.setdefault(self, {})
+        memo = self._unknown_chunks
         found = memo.get(chunk)
         if found is None:
             found = self._punctuated(chunk) or self._read_chunk(chunk)
@@ -661,7 +659,7 @@ class Engine:
         lowered = text.lower()
         changed = len(lowered) != len(text)  # lower() changed lengths: match the original
         known = self._raw_words
-        memo = None
+        memo = self._unknown_raw
         words: list[str] = []
         starts: list[int] = []
         ends: list[int] = []
@@ -670,10 +668,6 @@ class Engine:
             found = match.group().lower() if changed else match.group()
             described = known.get(found)
             if described is None:
-                if memo is None:
-                    memo = _unknown_raw.get(self)
-                    if memo is None:
-                        memo = _unknown_raw.setdefault(self, {})
                 described = memo.get(found)
                 if described is None:
                     described = self._pieces(found)
@@ -820,10 +814,8 @@ class Engine:
 
     def _lookup(self, word: str) -> _Word:
         """:meth:`_describe` for a word outside the vocabulary, through the bounded memo of
-        such words this engine shares with every caller (see :data:`_unknown_words`)."""
-        memo = _unknown_words.get(self)
-        if memo is None:
-            memo = _unknown_words.setdefault(self, {})
+        such words this engine shares with every caller (see :meth:`clear_memos`)."""
+        memo = self._unknown_words
         found = memo.get(word)
         if found is None:
             found = self._describe(word)
