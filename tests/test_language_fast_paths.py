@@ -1,13 +1,17 @@
 """The language engine's precomputed and shortcut paths give what the general ones give.
 
 Each fast path is checked against the plain definition it replaces, on generated input:
-a caller's memo against none, the tokenizer's read prefix against the whole text, the
-shared MATCH judge's per-concept table against the hierarchy's own is-a and contrasts.
+a caller's memo against none, the tokenizer's read prefix against the whole text, its
+run-by-run reading against the word pattern, intention scoring by the per-concept key rules
+against every match rule scored as documented, the shared MATCH judge's per-concept table
+against the hierarchy's own is-a and contrasts.
 """
 
 from __future__ import annotations
 
 import functools
+from pathlib import Path
+from typing import Any
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -18,6 +22,7 @@ from empathy_rules.language import AnswerMatcher, Memo, answer, language
 from empathy_rules.language._answer import _Judge, _judge_of
 
 KB = er.load_default()
+CORPORA = Path(__file__).parent / "data" / "language"
 LANGUAGE = language(KB)
 ENGINE = LANGUAGE.engine
 RELEVANCE = LANGUAGE.vocabulary.relevance
@@ -101,3 +106,94 @@ def test_a_shared_judge_answers_as_a_new_one(text: str, pick: int) -> None:
             fresh.judge(clause),
             fresh.silent(clause),
         )
+
+
+@settings(max_examples=150, deadline=None)
+@given(text=UTTERANCES)
+def test_reading_run_by_run_equals_the_word_pattern(text: str) -> None:
+    # each run between spaces read from the precomputed tables (one-word runs, general runs)
+    # against the pattern over the whole text
+    assert ENGINE._raw(text) == ENGINE._raw_words_of(text)
+
+
+def _plain_best(
+    shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], neg: bool
+) -> Any:
+    """The intention scoring as documented: every match rule of every intention, in order."""
+    scoring = RELEVANCE.scoring
+    distances = ENGINE._distances
+
+    def score(rule: Any) -> int | None:
+        if rule.shape is not None and shape not in rule.shape:
+            return None
+        if rule.negated is not None and rule.negated != neg:
+            return None
+        points = (scoring.shape if rule.shape is not None else 0) + (
+            scoring.negation if rule.negated is not None else 0
+        )
+        for wanted, concept, weight in (
+            (rule.key, key, scoring.key),
+            (rule.subject, subj, scoring.subject),
+        ):
+            if wanted is not None:
+                found = distances(concept).get(wanted) if concept is not None else None
+                if found is None:
+                    return None
+                points += weight - found
+        if rule.object is not None:
+            near = [
+                (distances(o) or {o: 0})[rule.object] + at
+                for at, o in enumerate(objs)
+                if rule.object in (distances(o) or {o: 0})
+            ]
+            if not near:
+                return None
+            points += scoring.object - min(near)
+        return points
+
+    best: tuple[int, int, str] | None = None
+    for order, (iid, intention) in enumerate(ENGINE.intentions.items()):
+        for rule in intention.match:
+            points = score(rule)
+            if points is not None and (best is None or (points, -order) > best[:2]):
+                best = (points, -order, iid)
+    return None if best is None else best[2]
+
+
+CONCEPTS = sorted(KB.concepts.concepts)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    shape=st.sampled_from(sorted(ENGINE.shapes | {"bare"})),
+    key=st.none() | st.sampled_from(CONCEPTS),
+    subj=st.none() | st.sampled_from(CONCEPTS),
+    objs=st.lists(st.sampled_from([*CONCEPTS, "NOT-A-CONCEPT"]), max_size=2),
+    neg=st.booleans(),
+)
+def test_scoring_by_the_precomputed_key_rules_equals_the_plain_scoring(
+    shape: str, key: str | None, subj: str | None, objs: list[str], neg: bool
+) -> None:
+    chosen, _ = ENGINE._best(shape, key, subj, tuple(objs), neg)
+    assert chosen == _plain_best(shape, key, subj, tuple(objs), neg)
+
+
+def test_scoring_the_clauses_of_the_corpora_equals_the_plain_scoring() -> None:
+    calls: list[tuple[Any, ...]] = []
+    scored = ENGINE._best
+
+    def record(*args: Any) -> Any:
+        calls.append(args)
+        return scored(*args)
+
+    ENGINE._best = record  # type: ignore[method-assign,assignment]
+    try:
+        for path in sorted(CORPORA.glob("*.tsv")):
+            for line in path.read_text(encoding="utf-8").splitlines():
+                if "\t" in line and not line.startswith("#"):
+                    ENGINE.meaning(line.split("\t")[1])
+    finally:
+        del ENGINE._best
+    assert len(calls) > 1000
+    for args in dict.fromkeys(calls):
+        assert scored(*args)[0] == _plain_best(*args)
