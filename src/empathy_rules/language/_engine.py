@@ -996,9 +996,6 @@ class Engine:
             )
         if memo is not None and memo._engine is not self:
             memo.of(self)
-        return self._meaning_of(utterance, memo)
-
-    def _meaning_of(self, utterance: str, memo: Memo | None) -> Meaning:
         short = len(utterance) <= self._window
         tokens = self._tokenize(utterance) if short else self.tokenize(utterance)
         if not tokens[1] and all(c in self._boundary for _, c in tokens.markers):

@@ -16,6 +16,7 @@ __all__ = ["INLINE", "SHAPE", "START", "kind_of", "reduce"]
 
 INLINE, KEY, OBJ, SUBJ, NEG, START, SHAPE = range(7)
 _ROLES = {KEY: "k", OBJ: "o", SUBJ: "s", NEG: "n"}
+_ROLE_OF = tuple(_ROLES.get(kind, "") for kind in range(START))
 _NAMED = {"obj": OBJ, "subj": SUBJ, "neg": NEG, "start": START, "key": KEY}
 
 
@@ -31,10 +32,9 @@ def kind_of(name: str) -> int:
 def reduce(name: str, kind: int, items: list[Any]) -> Any:
     """The value of reducing rule ``name`` over ``items`` (token indexes and role pairs,
     already flattened): a role pair, the tuple of clauses, or a clause."""
-    role = _ROLES.get(kind)
-    if role is not None:
+    if INLINE < kind < START:  # a role: KEY, OBJ, SUBJ, NEG
         first = items[0]
-        return (role, first if type(first) is int else first[1])
+        return (_ROLE_OF[kind], first if type(first) is int else first[1])
     if kind == START:  # only clauses stand at the top (a role used alone is dropped)
         return tuple([item for item in items if type(item) is tuple and len(item) == 7])
     key: int | None = None
