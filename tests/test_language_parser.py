@@ -178,5 +178,6 @@ def test_many_multi_word_entries_keep_meaning_linear(tmp_path: Path) -> None:
     )
     kb = er.load(root)
     engine = language(kb).engine
-    assert set(engine._word_index[("thank", "you")][0]) <= {2, 3, 4}  # a lookup per length
+    _, after = engine._word_index[("thank", "you")]  # a trie: one lookup per word
+    assert len(after) >= 20_000  # the third words, each a node of its own
     assert kb.meaning("thank you " * 5_000).intention is not None

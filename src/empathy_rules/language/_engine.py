@@ -219,44 +219,51 @@ class Tokens(NamedTuple):
     truncated: bool = False
 
 
-_Index = dict[tuple[str, str], tuple[tuple[int, ...], frozenset[tuple[str, ...]]]]
+_Node = list[Any]
+"""A node of the multi-word key trie: [the key its words make (joined by single spaces) or
+None, the next word → its node]."""
+_Index = dict[tuple[str, str], _Node]
 
 
 def _index(entries: Iterable[str]) -> _Index:
-    """First two words → (the lengths of the multi-word keys starting with them, longest
-    first; the keys). Finding the longest key at a word costs one set lookup per distinct
-    length, however many keys share the first two words."""
-    table: dict[tuple[str, str], set[tuple[str, ...]]] = {}
+    """First two words → the trie of the multi-word keys starting with them. Finding the
+    longest key at a word costs one lookup per word it covers, however many keys share the
+    first two words."""
+    table: _Index = {}
     for entry in entries:
-        parts = tuple(entry.split())
+        parts = entry.split()
         if len(parts) > 1:
-            table.setdefault((parts[0], parts[1]), set()).add(parts)
-    return {
-        k: (tuple(sorted({len(p) for p in v}, reverse=True)), frozenset(v))
-        for k, v in table.items()
-    }
+            node = table.setdefault((parts[0], parts[1]), [None, {}])
+            for part in parts[2:]:
+                node = node[1].setdefault(part, [None, {}])
+            node[0] = " ".join(parts)
+    return table
 
 
-def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None:
-    """The longest multi-word key of ``index`` starting at ``words[at]``, if any."""
+def _longest(index: _Index, words: list[str], at: int) -> tuple[str, int] | None:
+    """The longest multi-word key of ``index`` starting at ``words[at]`` and how many words
+    it covers, if any."""
     if at + 1 >= len(words):
         return None
     found = index.get((words[at], words[at + 1]))
     return None if found is None else _longest_of(found, words, at)
 
 
-def _longest_of(
-    found: tuple[tuple[int, ...], frozenset[tuple[str, ...]]], words: list[str], at: int
-) -> tuple[str, ...] | None:
-    """:func:`_longest` given the index entry of ``words[at]`` and the word after it."""
-    lengths, keys = found
-    left = len(words) - at
-    for size in lengths:
-        if size <= left:
-            seq = tuple(words[at : at + size])
-            if seq in keys:
-                return seq
-    return None
+def _longest_of(node: _Node, words: list[str], at: int) -> tuple[str, int] | None:
+    """:func:`_longest` given the trie of ``words[at]`` and the word after it."""
+    key, children = node
+    size = 0 if key is None else 2
+    end = len(words)
+    after = at + 2
+    while children and after < end:
+        node = children.get(words[after])
+        if node is None:
+            break
+        after += 1
+        if node[0] is not None:
+            key, size = node[0], after - at
+        children = node[1]
+    return (key, size) if size else None
 
 
 def _deletions(word: str) -> set[str]:
@@ -539,12 +546,13 @@ class Engine:
         while i < n:
             hit = _longest(index, ws, i) if i + 1 < n and (ws[i], ws[i + 1]) in index else None
             if hit is not None:
-                stop = en[i + len(hit) - 1]
-                for part in self._rewrites[" ".join(hit)]:
+                key, size = hit
+                stop = en[i + size - 1]
+                for part in self._rewrites[key]:
                     out_w.append(part)
                     out_s.append(st[i])
                     out_e.append(stop)
-                i += len(hit)
+                i += size
                 continue
             out_w.append(ws[i])
             out_s.append(st[i])
@@ -735,8 +743,8 @@ class Engine:
             if i < n and (entry := index.get((word, raw_w[i]))) is not None:
                 hit = _longest_of(entry, raw_w, i - 1)
                 if hit is not None:  # a multi-word entry
-                    word = " ".join(hit)
-                    i += len(hit) - 1
+                    word, size = hit
+                    i += size - 1
             kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
             corrected += fixed
             if kind == _KEPT:
