@@ -1,9 +1,10 @@
 """The run-time half of a language: tokenise, parse (Lark LALR tables), pick the intention.
 
 Everything that does not depend on the utterance is built once, in :class:`Engine`'s
-constructor: the Lark LALR analysis of the grammar (shared per grammar text), first-two-word
-indexes of multi-word entries and rewrites, is-a distances and the intention rules indexed
-by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
+constructor: the Lark LALR analysis of the grammar (shared per grammar text), tries of
+multi-word entries and rewrites under their first two words, is-a distances and the
+intention rules indexed by key concept (with each concept's key rules listed), a lexicon
+describing every vocabulary word and run; none of it changes afterwards.
 Memo state lives outside the engine: a caller that wants work reused across utterances
 passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
 intention, token reading → MEANING without its span); the only tables the engine fills
