@@ -65,6 +65,8 @@ _NOTHING = "NOTHING"
 
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
 """A parsed clause: (shape, key, subject, object token indexes, negations, first, last)."""
+_UNREAD: tuple[tuple[Clause, ...], bool] = ((), False)
+"""Stands for a parse a memo does not hold (compared by identity: never a real parse)."""
 _Reading = tuple[
     tuple[str | None, str | None],
     str | None,
@@ -1066,6 +1068,7 @@ class Engine:
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
         categories = tokens.categories
+        skeletons = None if memo is None else memo.skeletons
         segments = (
             self._segments(tokens)
             if tokens.markers or not categories
@@ -1076,7 +1079,10 @@ class Engine:
                 alone = tuple(c for _, c in markers)
                 found.append((("", None, None, (), 0, -1, -1), number, contrast, alone, hi))
                 continue
-            parsed = self.skeleton(categories[lo:hi], memo)
+            segment = categories[lo:hi]
+            parsed = _UNREAD if skeletons is None else skeletons.get(segment, _UNREAD)
+            if parsed is _UNREAD:  # not remembered (or no memo)
+                parsed = self.skeleton(segment, memo)
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
@@ -1147,9 +1153,9 @@ class Engine:
             subj = concepts[subj_at]
         objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None]) if obj_at else ()
         negated = neg % 2 == 1
-        iid, absorbed = self.resolve(
-            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
-        )
+        subject = concepts[subj_at] if subj_at is not None else None
+        known = None if memo is None else memo.resolved.get((shape, key, subject, objs, negated))
+        iid, absorbed = known or self.resolve(shape, key, subject, objs, negated, memo)
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
         pair: tuple[str | None, str | None] = (None, None)
