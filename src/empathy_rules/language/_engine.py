@@ -1,13 +1,15 @@
 """The run-time half of a language: tokenise, parse (Lark LALR tables), pick the intention.
 
 Everything that does not depend on the utterance is built once, in :class:`Engine`'s
-constructor: the Lark LALR analysis of the grammar (shared per grammar text), first-two-word
-indexes of multi-word entries and rewrites, is-a distances and the intention rules indexed
-by key concept, a lexicon describing every vocabulary word; none of it changes afterwards.
+constructor: the Lark LALR analysis of the grammar (shared per grammar text), tries of
+multi-word entries and rewrites under their first two words, is-a distances and the
+intention rules indexed by key concept (with each concept's key rules listed), a lexicon
+describing every vocabulary word and run; none of it changes afterwards.
 Memo state lives outside the engine: a caller that wants work reused across utterances
 passes its own bounded :class:`Memo` (category sequence → parse skeleton, clause →
-intention, token reading → MEANING without its span); the only tables beside the engine
-are bounded memos of words and runs of text outside its vocabulary (:data:`_unknown_words`).
+intention, token reading → MEANING without its span); the only tables the engine fills
+as it goes are bounded memos of words and runs of text outside its vocabulary (see
+:meth:`Engine.clear_memos`).
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ import functools
 import hashlib
 import os
 import re
-import weakref
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any, NamedTuple
@@ -64,6 +65,8 @@ _NOTHING = "NOTHING"
 
 Clause = tuple[str, int | None, int | None, tuple[int, ...], int, int, int]
 """A parsed clause: (shape, key, subject, object token indexes, negations, first, last)."""
+_UNREAD: tuple[tuple[Clause, ...], bool] = ((), False)
+"""Stands for a parse a memo does not hold (compared by identity: never a real parse)."""
 _Reading = tuple[
     tuple[str | None, str | None],
     str | None,
@@ -86,13 +89,6 @@ _Raw = tuple[tuple[tuple[str, int, int], ...] | None, int]
 """What one word found in the text becomes (see :meth:`Engine._pieces`)."""
 _Chunk = tuple[tuple[str, ...], tuple[int, ...], tuple[int, ...], int]
 """What a run of non-space characters becomes: :meth:`Engine._raw` of it alone."""
-_unknown_words: weakref.WeakKeyDictionary[Engine, dict[str, _Word]] = weakref.WeakKeyDictionary()
-_unknown_raw: weakref.WeakKeyDictionary[Engine, dict[str, _Raw]] = weakref.WeakKeyDictionary()
-_unknown_chunks: weakref.WeakKeyDictionary[Engine, dict[str, _Chunk]] = weakref.WeakKeyDictionary()
-"""Per engine, bounded memos of the words and runs of text outside its vocabulary
-(misspellings corrected, unknown words; at most ``_MEMO_LIMIT`` entries of at most
-``_REMEMBERED`` characters): pure functions of the immutable vocabulary, kept beside the
-engine, never a memo of utterances; shared by threads (entries are only added whole)."""
 
 
 class _PassThrough(Lexer):
@@ -226,44 +222,51 @@ class Tokens(NamedTuple):
     truncated: bool = False
 
 
-_Index = dict[tuple[str, str], tuple[tuple[int, ...], frozenset[tuple[str, ...]]]]
+_Node = list[Any]
+"""A node of the multi-word key trie: [the key its words make (joined by single spaces) or
+None, the next word → its node]."""
+_Index = dict[tuple[str, str], _Node]
 
 
 def _index(entries: Iterable[str]) -> _Index:
-    """First two words → (the lengths of the multi-word keys starting with them, longest
-    first; the keys). Finding the longest key at a word costs one set lookup per distinct
-    length, however many keys share the first two words."""
-    table: dict[tuple[str, str], set[tuple[str, ...]]] = {}
+    """First two words → the trie of the multi-word keys starting with them. Finding the
+    longest key at a word costs one lookup per word it covers, however many keys share the
+    first two words."""
+    table: _Index = {}
     for entry in entries:
-        parts = tuple(entry.split())
+        parts = entry.split()
         if len(parts) > 1:
-            table.setdefault((parts[0], parts[1]), set()).add(parts)
-    return {
-        k: (tuple(sorted({len(p) for p in v}, reverse=True)), frozenset(v))
-        for k, v in table.items()
-    }
+            node = table.setdefault((parts[0], parts[1]), [None, {}])
+            for part in parts[2:]:
+                node = node[1].setdefault(part, [None, {}])
+            node[0] = " ".join(parts)
+    return table
 
 
-def _longest(index: _Index, words: list[str], at: int) -> tuple[str, ...] | None:
-    """The longest multi-word key of ``index`` starting at ``words[at]``, if any."""
+def _longest(index: _Index, words: list[str], at: int) -> tuple[str, int] | None:
+    """The longest multi-word key of ``index`` starting at ``words[at]`` and how many words
+    it covers, if any."""
     if at + 1 >= len(words):
         return None
     found = index.get((words[at], words[at + 1]))
     return None if found is None else _longest_of(found, words, at)
 
 
-def _longest_of(
-    found: tuple[tuple[int, ...], frozenset[tuple[str, ...]]], words: list[str], at: int
-) -> tuple[str, ...] | None:
-    """:func:`_longest` given the index entry of ``words[at]`` and the word after it."""
-    lengths, keys = found
-    left = len(words) - at
-    for size in lengths:
-        if size <= left:
-            seq = tuple(words[at : at + size])
-            if seq in keys:
-                return seq
-    return None
+def _longest_of(node: _Node, words: list[str], at: int) -> tuple[str, int] | None:
+    """:func:`_longest` given the trie of ``words[at]`` and the word after it."""
+    key, children = node
+    size = 0 if key is None else 2
+    end = len(words)
+    after = at + 2
+    while children and after < end:
+        node = children.get(words[after])
+        if node is None:
+            break
+        after += 1
+        if node[0] is not None:
+            key, size = node[0], after - at
+        children = node[1]
+    return (key, size) if size else None
 
 
 def _deletions(word: str) -> set[str]:
@@ -401,6 +404,13 @@ class Engine:
     ) -> None:
         self.vocabulary = vocabulary
         self.language = vocabulary.language
+        # bounded memos of the words and runs of text outside the vocabulary (misspellings
+        # corrected, unknown words; at most _MEMO_LIMIT entries of at most _REMEMBERED
+        # characters): pure functions of the immutable vocabulary, never a memo of
+        # utterances; shared by threads (entries are only added whole)
+        self._unknown_words: dict[str, _Word] = {}
+        self._unknown_raw: dict[str, _Raw] = {}
+        self._unknown_chunks: dict[str, _Chunk] = {}
         self._init_grammar(grammar)
         self._init_vocabulary(vocabulary)
         self._concepts = concepts
@@ -416,12 +426,17 @@ class Engine:
         self._contrast = _markers_under(vocabulary, concepts, relevance.contrast)
         self._incomplete = relevance.incomplete
         self._init_lexicon(vocabulary)
+        self._window = vocabulary.max_tokens * _WINDOW_CHARS  # texts read whole at once
         # is-a distances of every concept, when that stays small (the hierarchy's depth times
         # its size); else computed per clause
         self._distance = (
             {c: _distances(concepts, c) for c in concepts.concepts}
             if len(concepts.concepts) <= _DISTANCE_TABLE
             else None
+        )
+        # with that table, each concept's rules as a clause's key, their key points included
+        self._keyed = (
+            {c: self._key_rules(c) for c in concepts.concepts} if self._distance is not None else {}
         )
 
     def _init_grammar(self, grammar: str) -> None:
@@ -492,6 +507,12 @@ class Engine:
         self._chunks: dict[str, _Chunk] = {
             word: self._read_chunk(word) for word in (*self._raw_words, *parts)
         }
+        # those that are one raw word → (it, its span within the run, words counted)
+        self._single_chunks: dict[str, tuple[str, int, int, int]] = {
+            chunk: (words[0], starts[0], ends[0], count)
+            for chunk, (words, starts, ends, count) in self._chunks.items()
+            if len(words) == 1
+        }
         # words a prefix must leave unread so that nothing read depends on the cut
         self._margin = (
             1
@@ -501,12 +522,12 @@ class Engine:
 
     def clear_memos(self) -> None:
         """Forget the words outside the vocabulary described so far (the only memos kept
-        beside the engine, see :data:`_unknown_words`): frees their memory, or lets a benchmark
+        the engine fills as it goes): frees their memory, or lets a benchmark
         measure words the engine has not seen. Callers' :class:`Memo` objects are their own.
         """
-        _unknown_words.pop(self, None)
-        _unknown_raw.pop(self, None)
-        _unknown_chunks.pop(self, None)
+        self._unknown_words.clear()
+        self._unknown_raw.clear()
+        self._unknown_chunks.clear()
 
     # -- normalisation -----------------------------------------------------------------------
     def _rewrite(
@@ -528,12 +549,13 @@ class Engine:
         while i < n:
             hit = _longest(index, ws, i) if i + 1 < n and (ws[i], ws[i + 1]) in index else None
             if hit is not None:
-                stop = en[i + len(hit) - 1]
-                for part in self._rewrites[" ".join(hit)]:
+                key, size = hit
+                stop = en[i + size - 1]
+                for part in self._rewrites[key]:
                     out_w.append(part)
                     out_s.append(st[i])
                     out_e.append(stop)
-                i += len(hit)
+                i += size
                 continue
             out_w.append(ws[i])
             out_s.append(st[i])
@@ -580,9 +602,7 @@ class Engine:
 
     def _chunk(self, chunk: str) -> _Chunk:
         """:meth:`_read_chunk` of a run outside :attr:`_chunks`, through a bounded memo."""
-        memo = _unknown_chunks.get(self)
-        if memo is None:
-            memo = _unknown_chunks.setdefault(self, {})
+        memo = self._unknown_chunks
         found = memo.get(chunk)
         if found is None:
             found = self._punctuated(chunk) or self._read_chunk(chunk)
@@ -616,7 +636,7 @@ class Engine:
         lowered = text.lower()
         if len(lowered) != len(text) or len(text) > _CHUNKED:
             return self._raw_words_of(text)
-        chunks = self._chunks
+        single, chunks = self._single_chunks, self._chunks
         words: list[str] = []
         starts: list[int] = []
         ends: list[int] = []
@@ -625,17 +645,23 @@ class Engine:
         find = lowered.find
         for chunk in lowered.split():
             at = find(chunk, at)
-            found = chunks.get(chunk) or self._chunk(chunk)
-            pieces, first, last, count = found
+            one = single.get(chunk)
+            if one is not None:  # most runs: one vocabulary word
+                word, first, last, count = one
+                words.append(word)
+                starts.append(at + first)
+                ends.append(at + last)
+            else:
+                pieces, firsts, lasts, count = chunks.get(chunk) or self._chunk(chunk)
+                if len(pieces) == 1:
+                    words.append(pieces[0])
+                    starts.append(at + firsts[0])
+                    ends.append(at + lasts[0])
+                elif pieces:
+                    words.extend(pieces)
+                    starts.extend([at + x for x in firsts])
+                    ends.extend([at + x for x in lasts])
             total += count
-            if len(pieces) == 1:
-                words.append(pieces[0])
-                starts.append(at + first[0])
-                ends.append(at + last[0])
-            elif pieces:
-                words.extend(pieces)
-                starts.extend(at + x for x in first)
-                ends.extend(at + x for x in last)
             at += len(chunk)
         return words, starts, ends, total
 
@@ -644,7 +670,7 @@ class Engine:
         lowered = text.lower()
         changed = len(lowered) != len(text)  # lower() changed lengths: match the original
         known = self._raw_words
-        memo = None
+        memo = self._unknown_raw
         words: list[str] = []
         starts: list[int] = []
         ends: list[int] = []
@@ -653,10 +679,6 @@ class Engine:
             found = match.group().lower() if changed else match.group()
             described = known.get(found)
             if described is None:
-                if memo is None:
-                    memo = _unknown_raw.get(self)
-                    if memo is None:
-                        memo = _unknown_raw.setdefault(self, {})
                 described = memo.get(found)
                 if described is None:
                     described = self._pieces(found)
@@ -687,7 +709,7 @@ class Engine:
         not grow with the text's length.
         """
         limit = self.vocabulary.max_tokens
-        window = limit * _WINDOW_CHARS
+        window = self._window
         while len(text) > window:
             cut = text.rfind(" ", 0, window)
             # enough of the prefix is left unread that no multi-word entry crosses the cut
@@ -700,7 +722,11 @@ class Engine:
     def _tokenize(self, text: str, margin: int = 0) -> Tokens:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e, total = self._raw(text)
-        raw_w, raw_s, raw_e = self._rewrite(raw_w, raw_s, raw_e)
+        raw_w, raw_s, raw_e = (  # no call when no word of the text starts a rewrite
+            (raw_w, raw_s, raw_e)
+            if self._rewrite_firsts.isdisjoint(raw_w)
+            else self._rewrite(raw_w, raw_s, raw_e)
+        )
         lexicon, index, negators = self._lexicon, self._word_index, self.negators
         limit = self.vocabulary.max_tokens
         words: list[str] = []
@@ -720,8 +746,8 @@ class Engine:
             if i < n and (entry := index.get((word, raw_w[i]))) is not None:
                 hit = _longest_of(entry, raw_w, i - 1)
                 if hit is not None:  # a multi-word entry
-                    word = " ".join(hit)
-                    i += len(hit) - 1
+                    word, size = hit
+                    i += size - 1
             kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
             corrected += fixed
             if kind == _KEPT:
@@ -799,10 +825,8 @@ class Engine:
 
     def _lookup(self, word: str) -> _Word:
         """:meth:`_describe` for a word outside the vocabulary, through the bounded memo of
-        such words this engine shares with every caller (see :data:`_unknown_words`)."""
-        memo = _unknown_words.get(self)
-        if memo is None:
-            memo = _unknown_words.setdefault(self, {})
+        such words this engine shares with every caller (see :meth:`clear_memos`)."""
+        memo = self._unknown_words
         found = memo.get(word)
         if found is None:
             found = self._describe(word)
@@ -913,32 +937,45 @@ class Engine:
                 return found
         return _distances(self._concepts, concept)
 
+    def _key_rules(self, key: str) -> tuple[_Rule, ...]:
+        """The rules naming ``key`` or one of its ancestors as their key, nearest first, each
+        with its key points (``relevance: scoring:`` less the is-a distance) in its fixed score
+        and no key left to score."""
+        points = self._scoring.key
+        return tuple(
+            (shapes, None, r_obj, r_subj, r_neg, fixed + points - distance, order, iid, absorbs)
+            for anc, distance in self._distances(key).items()
+            for shapes, _, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in self._by_key.get(
+                anc, ()
+            )
+        )
+
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
         """Score every applicable rule by the vocabulary's ``relevance: scoring:`` points (by
         default key 100, subject 105, object 60, shape 50, negation 5), less is-a distances and
         the object's position; the best wins, the earlier on a tie."""
-        points_key, points_subject, points_object, _, _ = self._scoring
-        key_dist = self._distances(key) if key is not None else {}
-        subj_dist = self._distances(subj) if subj is not None else {}
-        obj_dists = [self._distances(o) or {o: 0} for o in objs]
-        best: tuple[int, int, str, bool] | None = None
+        _, points_subject, points_object, _, _ = self._scoring
         empty: tuple[_Rule, ...] = ()
-        pools = [self._by_key.get(anc, empty) for anc in key_dist]
-        pools.extend(self._by_subject.get(anc, empty) for anc in subj_dist)
-        pools.extend(self._by_object.get(anc, empty) for d in obj_dists for anc in d)
+        keyed = empty if key is None else self._keyed.get(key)
+        subj_dist = self._distances(subj) if subj is not None else {}
+        obj_dists = [self._distances(o) or {o: 0} for o in objs] if objs else []
+        best: tuple[int, int, str, bool] | None = None
+        pools = [self._key_rules(key) if keyed is None else keyed]  # type: ignore[arg-type]
+        if subj_dist:
+            pools.extend([self._by_subject.get(anc, empty) for anc in subj_dist])
+        if obj_dists:
+            pools.extend([self._by_object.get(anc, empty) for d in obj_dists for anc in d])
         pools.append(self._by_shape.get(shape, empty))
         pools.append(self._by_shape.get(None, empty))
         for pool in pools:
-            for shapes, r_key, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
+            for shapes, _, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
                 if shapes is not None and shape not in shapes:
                     continue
                 if r_neg is not None and r_neg != negated:
                     continue
-                score = fixed
-                if r_key is not None:
-                    score += points_key - key_dist[r_key]
+                score = fixed  # key points included (see _key_rules)
                 if r_obj is not None:
                     low = _nearest_object(obj_dists, r_obj)
                     if low < 0:
@@ -968,11 +1005,11 @@ class Engine:
                 f"utterance of {len(utterance):,} characters is longer than the limit of "
                 f"{MAX_UTTERANCE:,}"
             )
-        return self._meaning_of(utterance, None if memo is None else memo.of(self))
-
-    def _meaning_of(self, utterance: str, memo: Memo | None) -> Meaning:
-        tokens = self.tokenize(utterance)
-        if not tokens.categories and all(c in self._boundary for _, c in tokens.markers):
+        if memo is not None and memo._engine is not self:
+            memo.of(self)
+        short = len(utterance) <= self._window
+        tokens = self._tokenize(utterance) if short else self.tokenize(utterance)
+        if not tokens[1] and all(c in self._boundary for _, c in tokens.markers):
             if tokens.total == tokens.fillers:  # silence, fillers, punctuation, emoji
                 return Meaning((_NOTHING, None), None, False, 1.0, None, language=self.language)
             return Meaning(
@@ -981,7 +1018,8 @@ class Engine:
             )  # fmt: skip
         if memo is None:
             return self._finish(tokens, self._read(tokens, None))
-        memo_key = (tokens.categories, tokens.concepts, tokens.markers, tokens.unknown_at)
+        # categories, concepts, markers, unknown_at
+        memo_key = (tokens[1], tokens[2], tokens[7], tokens[8])
         readings = memo.readings
         reading = readings.get(memo_key)
         if reading is None:
@@ -994,15 +1032,14 @@ class Engine:
     def _finish(self, tokens: Tokens, reading: _Reading) -> Meaning:
         """MEANING(u) from a (memoised) reading and this utterance's spans and counts."""
         pair, iid, negated, factor, lo, hi, shape, key, obj, reply, clauses = reading
-        coverage = (tokens.total - tokens.unknown) / tokens.total if tokens.total else 1.0
-        if tokens.truncated:
+        _, _, _, spans, total, unknown, _, _, _, corrected, truncated = tokens
+        coverage = (total - unknown) / total if total else 1.0
+        if truncated:
             factor *= 0.5  # an unread remainder lowers confidence
-        spans = tokens.spans
         span = (spans[lo][0], spans[hi][1]) if spans else None
         return _new(Meaning, (
             pair, iid, negated, coverage * factor if iid is not None else 0.0, span, reply,
-            shape, key, obj, self.language, factor < 1.0, clauses, tokens.unknown,
-            tokens.total, tokens.corrected,
+            shape, key, obj, self.language, factor < 1.0, clauses, unknown, total, corrected,
         ))  # fmt: skip
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
@@ -1030,12 +1067,22 @@ class Engine:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
-        for number, (lo, hi, contrast, markers) in enumerate(self._segments(tokens)):
+        categories = tokens.categories
+        skeletons = None if memo is None else memo.skeletons
+        segments = (
+            self._segments(tokens)
+            if tokens.markers or not categories
+            else ((0, len(categories), False, ()),)  # one segment, the whole utterance
+        )
+        for number, (lo, hi, contrast, markers) in enumerate(segments):
             if hi == lo:  # markers alone ("a little", "sometimes")
                 alone = tuple(c for _, c in markers)
                 found.append((("", None, None, (), 0, -1, -1), number, contrast, alone, hi))
                 continue
-            parsed = self.skeleton(tokens.categories[lo:hi], memo)
+            segment = categories[lo:hi]
+            parsed = _UNREAD if skeletons is None else skeletons.get(segment, _UNREAD)
+            if parsed is _UNREAD:  # not remembered (or no memo)
+                parsed = self.skeleton(segment, memo)
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
@@ -1046,11 +1093,11 @@ class Engine:
                     clauses += self._leftovers(tokens, clauses, lo, hi)
             if markers:
                 starts = {c[5] for c in clauses}
-                found.extend(
-                    [(c, number, contrast, _attached(c, starts, markers), hi) for c in clauses]
-                )
+                for clause in clauses:
+                    found.append((clause, number, contrast, _attached(clause, starts, markers), hi))
             else:
-                found.extend([(c, number, contrast, (), hi) for c in clauses])
+                for clause in clauses:
+                    found.append((clause, number, contrast, (), hi))
         return self._interpret(tokens, found, factor, memo)
 
     def _leftovers(
@@ -1104,18 +1151,20 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None])
+        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None]) if obj_at else ()
         negated = neg % 2 == 1
-        iid, absorbed = self.resolve(
-            shape, key, concepts[subj_at] if subj_at is not None else None, objs, negated, memo
-        )
+        subject = concepts[subj_at] if subj_at is not None else None
+        known = None if memo is None else memo.resolved.get((shape, key, subject, objs, negated))
+        iid, absorbed = known or self.resolve(shape, key, subject, objs, negated, memo)
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
         pair: tuple[str | None, str | None] = (None, None)
         if intention is not None:
             first, second = intention.concepts
             pair = (obj if first == SLOT else first, obj if second == SLOT else second)
-        mentions = tuple([c for c in concepts[lo : hi + 1] if c is not None])
+        mentions = concepts[lo : hi + 1]
+        if None in mentions:
+            mentions = tuple([c for c in mentions if c is not None])
         if negated and absorbed:  # "not hungry" read as FULL: its words are under the negation
             # (its objects are not: "I don't like milk chocolate" is still about chocolate)
             mentions = tuple(dict.fromkeys(c for c in (*pair, *objs) if c is not None))
@@ -1148,7 +1197,7 @@ class Engine:
             clauses.append(clause)
             if intention is not None and (best is None or intention.weight >= best[0]):
                 best = (intention.weight, intention, clause, item[0])
-        last = max(len(tokens.categories) - 1, 0)
+        last = len(tokens.categories) - 1 if tokens.categories else 0
         if best is None:
             return (
                 (None, None),
@@ -1163,29 +1212,25 @@ class Engine:
                 None,
                 tuple(clauses),
             )
-        _, intention, chosen, (shape, key_at, _, _, _, lo, hi) = best
+        _, intention, chosen, (shape, key_at, subj_at, obj_at, _, lo, hi) = best
         if lo < 0:  # a marker alone: its concept is the key, the span is the utterance's
             lo, hi = 0, last
             return (
                 chosen.concepts, intention.id, False, factor, lo, hi, "bare", chosen.concepts[0],
                 None, intention.reply, tuple(clauses),
             )  # fmt: skip
-        key = tokens.concepts[key_at] if key_at is not None else None
-        obj = self._object_of(tokens, best[3])
+        concepts = tokens.concepts
+        key = concepts[key_at] if key_at is not None else None
+        for at in obj_at:  # the clause's first object concept, else its subject's
+            if concepts[at] is not None:
+                obj = concepts[at]
+                break
+        else:
+            obj = None if subj_at is None else concepts[subj_at]
         return (
             chosen.concepts, intention.id, chosen.negated, factor, lo, hi, shape, key, obj,
             intention.reply, tuple(clauses),
         )  # fmt: skip
-
-    @staticmethod
-    def _object_of(tokens: Tokens, clause: Clause) -> str | None:
-        """The clause's first object concept, else its subject's (the ``object`` field)."""
-        _, _, subj_at, obj_at, _, _, _ = clause
-        concepts = tokens.concepts
-        for at in obj_at:
-            if concepts[at] is not None:
-                return concepts[at]
-        return None if subj_at is None else concepts[subj_at]
 
 
 def _attached(
