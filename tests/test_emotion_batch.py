@@ -444,3 +444,87 @@ def test_shared_thresholds_unlike_on_each_side(spec: EmotionModelSpec, n: int) -
         assert out.target.tolist() == [e.target for e in expected]
         assert out.level.tolist() == [e.level for e in expected]
         assert out.friend.tolist() == [e.friend for e in expected]
+
+
+def _plain_or_not(features: dict[str, np.ndarray], kind: int) -> dict[str, object]:
+    """The same values as plain arrays (kind 0), as lists, or with ints for one number."""
+    if kind == 1:
+        return {k: v.tolist() for k, v in features.items()}
+    if kind == 2:  # whole numbers: the caller rounded them
+        return features | {"pitch_variance": features["pitch_variance"].astype(int)}
+    return dict(features)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(SCALAR_BELOW, 3 * SCALAR_BELOW),
+    w=st.floats(0.01, 0.99),
+    dwell=st.integers(1, 6),
+    rate_limit=st.integers(1, 3),
+    phase=st.floats(0.0, 0.99),
+    while_absorbed=st.sampled_from(WhileAbsorbed),
+    kinds=st.lists(st.sampled_from([0, 0, 0, 1, 2]), min_size=150, max_size=150),
+)
+def test_levels_and_steps_held_equal_scalar_runs(
+    spec: EmotionModelSpec,
+    seed: int,
+    n: int,
+    w: float,
+    dwell: int,
+    rate_limit: int,
+    phase: float,
+    while_absorbed: WhileAbsorbed,
+    kinds: list[int],
+) -> None:
+    """Level, target, self-absorbed and the steps each level has been held stay the scalar
+    model's over long runs (levels held far beyond the dwell), whichever way each step's
+    features come (plain float arrays, lists, ints), under both readings of absorption."""
+    cycle = AbsorbedCycle(period=3.0, rise_time=1.0, rise=1.0, fall=2.0, phase=phase)
+    model = spec.with_options(
+        w=w, dwell=dwell, rate_limit=rate_limit, absorbed=cycle, while_absorbed=while_absorbed
+    )
+    batch = EmotionBatch(model, n)
+    robots = [EmotionModel(model) for _ in range(n)]
+    rng = np.random.default_rng(seed)
+    for step, kind in enumerate(kinds):
+        features = _features(rng, n)
+        if step % 40 >= 20:  # a calm stretch: levels stay put for many steps
+            features["pitch_variance"][:] = 30.0
+        if kind == 2:
+            features["pitch_variance"] = np.rint(features["pitch_variance"])
+        out = batch.step(_plain_or_not(features, kind))
+        expected = [
+            robot.step({k: v[i].item() for k, v in features.items()})
+            for i, robot in enumerate(robots)
+        ]
+        assert out.level.tolist() == [e.level for e in expected]
+        assert out.target.tolist() == [e.target for e in expected]
+        assert out.self_absorbed.tolist() == [e.self_absorbed for e in expected]
+        assert out.steps.tolist() == [e.steps for e in expected]
+        assert out.friend.tolist() == [e.friend for e in expected]
+        if step % 7 == 0 or step > 140:
+            assert batch.held.tolist() == [r.snapshot()["held"] for r in robots]
+            assert batch.level.tolist() == [r.level for r in robots]
+
+
+@pytest.mark.parametrize("n", [SCALAR_BELOW, 100])
+def test_a_refused_value_midway_changes_nothing(spec: EmotionModelSpec, n: int) -> None:
+    """After a refused value (NaN, infinite, negative) the batch goes on as if the step had
+    not been taken: the same outputs and steps held as robots that never saw it."""
+    model = spec.with_options(dwell=2, rate_limit=2)
+    batch = EmotionBatch(model, n)
+    robots = [EmotionModel(model) for _ in range(n)]
+    rng = np.random.default_rng(n)
+    for step in range(90):
+        features = _features(rng, n)
+        if step % 9 == 4:
+            bad = {k: v.copy() for k, v in features.items()}
+            bad["face_motion_variance"][step % n] = [math.nan, -math.inf, -2.0][step % 3]
+            with pytest.raises(InputError, match=f"agent {step % n}"):
+                batch.step(bad)
+        out = batch.step(features)
+        levels = [r.step({k: v[i].item() for k, v in features.items()}).level
+                  for i, r in enumerate(robots)]  # fmt: skip
+        assert out.level.tolist() == levels
+        assert batch.held.tolist() == [r.snapshot()["held"] for r in robots]

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from empathy_rules.emotion._levelcodes import SYNC, LevelCodes, level_codes, repeated
 from empathy_rules.emotion._model import (
     EmotionModelSpec,
     WhileAbsorbed,
@@ -46,7 +47,7 @@ class BatchExpression:
     hands over tuples, turned into arrays when first read.
     """
 
-    __slots__ = ("_data", "_levels", "step", "t")
+    __slots__ = ("_data", "_keys", "_levels", "step", "t")
 
     def __init__(self, step: int, t: float, *values: Any) -> None:
         if len(values) != len(_FIELDS):
@@ -54,15 +55,20 @@ class BatchExpression:
         self.step, self.t = step, t
         self._data = list(values)
         self._levels: tuple[IntArray, IntArray, int] | None = None
+        self._keys: tuple[IntArray, LevelCodes] | None = None
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if value is None and k == 7:  # nobody self-absorbed
+        if value is None and self._keys is not None and k in (3, 4, 7):  # from the step's keys
+            keys, codes = self._keys
+            table = codes.target if k == 3 else codes.level if k == 4 else codes.absorbed
+            value = self._data[k] = table.take(keys)
+        elif value is None and k == 7:  # nobody self-absorbed
             value = self._data[k] = np.zeros(len(self._data[0]), dtype=np.bool_)
         elif value is None:  # motion steps or score: looked up from the level when first read
             assert self._levels is not None
             steps, score, bottom = self._levels
-            value = self._data[k] = (steps if k == 5 else score).take(self._data[4] - bottom)
+            value = self._data[k] = (steps if k == 5 else score).take(self._get(4) - bottom)
         elif type(value) is not np.ndarray or value.dtype != _DTYPES[k]:
             value = self._data[k] = np.asarray(value, dtype=_DTYPES[k])
         return value
@@ -80,6 +86,9 @@ class BatchExpression:
 _new = object.__new__
 _add = np.add.reduce
 _count = np.count_nonzero
+_sum = np.add
+_divide = np.true_divide
+_ARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
 _BOOL = np.dtype(np.bool_)
 
@@ -159,6 +168,13 @@ class EmotionBatch:
     ``spec`` supplies everything; the keyword arrays (one value or one per agent) override
     per-agent parameters. ``trees`` with ``tree_index`` give each agent one of several trees.
     """
+
+    # levels as codes (see ``_levelcodes``): per agent the code, the steps held beyond the
+    # code's count at the last sync and that count; steps since the sync
+    _codep: IntArray
+    _extra: IntArray
+    _h_sync: IntArray
+    _since: int
 
     def __init__(
         self,
@@ -268,6 +284,10 @@ class EmotionBatch:
         if n < SCALAR_BELOW:  # friend, foe, absorbed, level, held per agent
             self._rows = [[*map(float, row), 0, 0] for row in self._initial]
         self._step = 0
+        self._coding = self._coded is not None
+        if self._coding:
+            zeros = np.zeros(n, dtype=np.int64)
+            self._set_codes(zeros, zeros)
 
     def _state(self, k: int) -> npt.NDArray[Any]:
         if self._rows is not None:
@@ -275,6 +295,9 @@ class EmotionBatch:
         if k < 3:
             state: FloatArray = self._s[k].copy()
             return state
+        if self._coding:
+            assert self._coded is not None
+            return self._coded[-1].levels.take(self._codep) if k == 3 else self._held_codes()
         if k == 3:
             return self._level.astype(np.int64)
         held: IntArray = self._step - (self._due - self.dwell)  # steps since the level moved
@@ -325,6 +348,7 @@ class EmotionBatch:
             tables = (self._w_uniform * tables[0], self._w_uniform * tables[1])
         self._tables = tables
         self._fast = self._fast_plan()
+        self._coded = self._coded_plan()
         tree = self.trees[0]
         one = self.n == 1 and bool(tree._plan) and tree.features == set(self._names)
         self._one = tree if one else None
@@ -365,6 +389,12 @@ class EmotionBatch:
             return self._one_step(features)
         if self._rows is not None:
             return self._scalar_step(features)
+        if self._coded is not None:
+            out = self._coded_step(features)
+            if out is not None:
+                return out
+            if self._coding:  # the general way holds levels and due steps
+                self._decode()
         if self._fast is not None:
             return self._fast_step(features)
         return self._vector_step(features)
@@ -390,7 +420,7 @@ class EmotionBatch:
         out: BatchExpression = _new(BatchExpression)
         out.step, out.t = step, t
         out._data = [friend, foe, absorbed, target, level, None, None, is_absorbed]
-        out._levels = self._level_tables
+        out._levels, out._keys = self._level_tables, None
         return out
 
     def _fast_plan(self) -> tuple[Any, ...] | None:
@@ -419,6 +449,123 @@ class EmotionBatch:
             numbers, flags, shift = present
             lean = (numbers, flags, friend[shift:].take, foe[shift:].take, *moves)
         return (table.index, friend.take, foe.take, ups, downs, active, now, lean)
+
+    def _coded_plan(self) -> tuple[Any, ...] | None:
+        """What :meth:`_coded_step` reuses: per number its search and its regions' offsets
+        (refused regions far past the tables' ends), the flags, the tables' lookups, the
+        searches of doubled thresholds and the level codes; None unless the lean path of
+        :meth:`_fast_plan` applies (its friend and foe thresholds may differ)."""
+        fast, table = self._fast, self.trees[0]._checked
+        if fast is None or table is None or table.present is None or self.n < SCALAR_BELOW:
+            return None
+        top, bottom = self.spec.levels[0].level, self._bottom
+        if (top, bottom) != (len(self._friend_edges), -len(self._foe_edges)):
+            return None
+        dwell, limit = self._uniform_dwell, self._uniform_limit
+        assert dwell is not None and limit is not None
+        codes = level_codes(top, bottom, dwell, limit, self._absorbed_neutral)
+        if codes is None:
+            return None
+        names, flags, shift = table.present
+        sizes = [f.thresholds.size + 1 for f in table.features]
+        refused = np.isnan(table.friend.reshape(sizes))
+        numbers = []
+        for axis, f in enumerate(table.features[: len(names)]):
+            others = tuple(k for k in range(len(sizes)) if k != axis)
+            offsets = np.arange(sizes[axis], dtype=np.intp) * (f.stride or 1)
+            offsets[refused.all(axis=others)] = 1 << 40  # any index from it is out of range
+            numbers.append((f.name, f.search, offsets.take))
+        friend, foe = self._tables if self._tables is not None else (table.friend, table.foe)
+        searches = (
+            repeated(self._friend_edges, codes.up).searchsorted,
+            repeated(self._foe_edges, codes.down).searchsorted,
+            np.array([self.spec.absorbed.active_above]).searchsorted,
+        )
+        takes = (friend[shift:].take, foe[shift:].take)
+        return (tuple(numbers), flags, *takes, *searches, codes)
+
+    def _coded_step(self, features: Mapping[str, object]) -> BatchExpression | None:
+        """:meth:`_fast_step` with the levels as codes (see ``_levelcodes``), when every
+        feature is a plain array of valid values; None (nothing changed) for anything else."""
+        assert self._coded is not None
+        numbers, flags, take_friend, take_foe, ups, downs, absorbed, codes = self._coded
+        shape, get = self._f_rows[0].shape, features.get
+        index: Any = None
+        for name, search, offsets in numbers:
+            raw: Any = get(name)
+            if type(raw) is not _ARRAY or raw.dtype is not _F64 or raw.shape != shape:
+                return None
+            region = offsets(search(raw))
+            index = region if index is None else _sum(index, region, index)
+        for name in flags:
+            raw = get(name)
+            if type(raw) is not _ARRAY or raw.dtype is not _BOOL or raw.shape != shape:
+                return None
+            _sum(index, raw, index)
+        f_friend, f_foe, f_absorbed = self._f_rows
+        try:
+            take_friend(index, out=f_friend)  # a refused value's region: an IndexError
+        except IndexError:
+            return None
+        take_foe(index, out=f_foe, mode="clip")
+        if not self._coding:
+            self._encode()
+        elif self._since == SYNC:
+            self._sync()
+        spec, step = self.spec, self._step
+        t = step / spec.rate
+        f_absorbed.fill(self._w_uniform * spec.absorbed.value(t))  # type: ignore[operator]
+        state = _sum(self._s, self._f)
+        friend, foe, absorbed_now = state[0], state[1], state[2]
+        total = _sum(friend, foe)  # (friend + foe) + absorbed, as the scalar
+        _sum(total, absorbed_now, total)
+        _divide(state, total, state)
+        keys = ups(friend)  # at most one side passes: both counts index the table
+        _sum(keys, downs(foe), keys)
+        _sum(keys, absorbed(absorbed_now), keys)
+        _sum(keys, self._codep, keys)
+        self._codep = codes.next.take(keys)
+        self._s, self._step, self._since = state, step + 1, self._since + 1
+        out: BatchExpression = _new(BatchExpression)
+        out.step, out.t = step, t
+        out._data = [friend, foe, absorbed_now, None, None, None, None, None]
+        out._levels, out._keys = self._level_tables, (keys, codes)
+        return out
+
+    def _held_codes(self) -> IntArray:
+        """The exact steps held from the codes, their counts since the last sync and extra."""
+        assert self._coded is not None
+        held: IntArray = self._coded[-1].held.take(self._codep)
+        held += self._extra * (held == self._h_sync + self._since)  # unmoved since the sync
+        return held
+
+    def _set_codes(self, level: IntArray, held: IntArray) -> None:
+        assert self._coded is not None
+        codes: LevelCodes = self._coded[-1]
+        capped = np.minimum(held, codes.dwell)
+        self._codep = codes.codep(level, capped)
+        self._extra = held - capped
+        self._h_sync = capped
+        self._since = 0
+
+    def _sync(self) -> None:
+        """Counts beyond the dwell out of the codes, into ``extra``."""
+        assert self._coded is not None
+        self._set_codes(self._coded[-1].levels.take(self._codep), self._held_codes())
+
+    def _decode(self) -> None:
+        """From codes to the general way's levels and due steps."""
+        assert self._coded is not None
+        held = self._held_codes()
+        self._level = self._coded[-1].levels.take(self._codep)
+        self._due = self._step + self._coded[-1].dwell - held
+        self._coding = False
+
+    def _encode(self) -> None:
+        """From the general way's levels and due steps to codes."""
+        held = self._step - (self._due - self.dwell)
+        self._set_codes(self._level.astype(np.int64), held)
+        self._coding = True
 
     def _moves(self) -> tuple[Any, Any, Any, Any] | None:
         """Dwell and rate limit as one lookup: ``moves[targets[target] + offsets[level] +
@@ -492,7 +639,7 @@ class EmotionBatch:
         self._level, self._s, self._step = level, state, step + 1
         out.step, out.t = step, t
         out._data = [state[0], state[1], state[2], target, level, None, None, is_absorbed]
-        out._levels = self._level_tables
+        out._levels, out._keys = self._level_tables, None
         return out
 
     def _fast_advance(
