@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -19,7 +19,9 @@ import numpy.typing as npt
 
 from empathy_rules.emotion._levelcodes import SYNC, LevelCodes, level_codes, repeated
 from empathy_rules.emotion._model import (
+    AbsorbedCycle,
     EmotionModelSpec,
+    FallShape,
     WhileAbsorbed,
     check_thresholds,
     next_level,
@@ -88,6 +90,7 @@ _add = np.add.reduce
 _count = np.count_nonzero
 _sum = np.add
 _divide = np.true_divide
+_subtract = np.subtract
 _ARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
 _BOOL = np.dtype(np.bool_)
@@ -121,6 +124,26 @@ def _present_index(
         index += raw
     found: IntArray = index
     return found
+
+
+def _cycle(cycle: AbsorbedCycle, w: float) -> Callable[[float], float]:
+    """``w * cycle.value(t)`` with the cycle's constants bound: the same operations, in the
+    same order, without the attribute and property lookups of each call."""
+    period, rise_time, rise, fall, peak = (
+        cycle.period, cycle.rise_time, cycle.rise, cycle.fall, cycle.peak
+    )  # fmt: skip
+    shift, fmod, exp = cycle.phase * cycle.period, math.fmod, math.exp
+    exponential = cycle.fall_shape is FallShape.EXPONENTIAL
+
+    def weighted(t: float) -> float:
+        u = fmod(t + shift, period)
+        if u < rise_time:
+            return w * min(1.0, rise * u)
+        if exponential:
+            return w * (peak * exp(-fall * (u - rise_time)))
+        return w * max(0.0, peak - fall * (u - rise_time))
+
+    return weighted
 
 
 def _per_agent(name: str, value: Any, n: int, default: Any, dtype: Any) -> npt.NDArray[Any]:
@@ -297,7 +320,7 @@ class EmotionBatch:
             return state
         if self._coding:
             assert self._coded is not None
-            return self._coded[-1].levels.take(self._codep) if k == 3 else self._held_codes()
+            return self._coded[4].levels.take(self._codep) if k == 3 else self._held_codes()
         if k == 3:
             return self._level.astype(np.int64)
         held: IntArray = self._step - (self._due - self.dwell)  # steps since the level moved
@@ -385,16 +408,16 @@ class EmotionBatch:
         """Read one array per feature (length n), update every agent and return the arrays."""
         if type(features) is not dict and not isinstance(features, Mapping):
             raise InputError(f"batch features must be a mapping, got {type(features).__name__}")
-        if self._one is not None:
-            return self._one_step(features)
-        if self._rows is not None:
-            return self._scalar_step(features)
         if self._coded is not None:
             out = self._coded_step(features)
             if out is not None:
                 return out
             if self._coding:  # the general way holds levels and due steps
                 self._decode()
+        elif self._one is not None:
+            return self._one_step(features)
+        elif self._rows is not None:
+            return self._scalar_step(features)
         if self._fast is not None:
             return self._fast_step(features)
         return self._vector_step(features)
@@ -463,7 +486,8 @@ class EmotionBatch:
             return None
         dwell, limit = self._uniform_dwell, self._uniform_limit
         assert dwell is not None and limit is not None
-        codes = level_codes(top, bottom, dwell, limit, self._absorbed_neutral)
+        same = np.array_equal(self._friend_edges, self._foe_edges)
+        codes = level_codes(top, bottom, dwell, limit, self._absorbed_neutral, same)
         if codes is None:
             return None
         names, flags, shift = table.present
@@ -478,18 +502,20 @@ class EmotionBatch:
         friend, foe = self._tables if self._tables is not None else (table.friend, table.foe)
         searches = (
             repeated(self._friend_edges, codes.up).searchsorted,
-            repeated(self._foe_edges, codes.down).searchsorted,
+            None if same else repeated(self._foe_edges, codes.down).searchsorted,
             np.array([self.spec.absorbed.active_above]).searchsorted,
         )
         takes = (friend[shift:].take, foe[shift:].take)
-        return (tuple(numbers), flags, *takes, *searches, codes)
+        assert self._w_uniform is not None
+        cycle = _cycle(self.spec.absorbed, self._w_uniform)
+        return (tuple(numbers), flags, takes, searches, codes, (self.n,), cycle, self.spec.rate)
 
     def _coded_step(self, features: Mapping[str, object]) -> BatchExpression | None:
         """:meth:`_fast_step` with the levels as codes (see ``_levelcodes``), when every
         feature is a plain array of valid values; None (nothing changed) for anything else."""
         assert self._coded is not None
-        numbers, flags, take_friend, take_foe, ups, downs, absorbed, codes = self._coded
-        shape, get = self._f_rows[0].shape, features.get
+        numbers, flags, takes, searches, codes, shape, weighted, rate = self._coded
+        get = features.get
         index: Any = None
         for name, search, offsets in numbers:
             raw: Any = get(name)
@@ -502,46 +528,49 @@ class EmotionBatch:
             if type(raw) is not _ARRAY or raw.dtype is not _BOOL or raw.shape != shape:
                 return None
             _sum(index, raw, index)
-        f_friend, f_foe, f_absorbed = self._f_rows
+        f = self._f
         try:
-            take_friend(index, out=f_friend)  # a refused value's region: an IndexError
+            takes[0](index, out=f[0])  # a refused value's region: an IndexError
         except IndexError:
             return None
-        take_foe(index, out=f_foe, mode="clip")
+        takes[1](index, out=f[1], mode="clip")
         if not self._coding:
             self._encode()
         elif self._since == SYNC:
             self._sync()
-        spec, step = self.spec, self._step
-        t = step / spec.rate
-        f_absorbed.fill(self._w_uniform * spec.absorbed.value(t))  # type: ignore[operator]
-        state = _sum(self._s, self._f)
-        friend, foe, absorbed_now = state[0], state[1], state[2]
+        step = self._step
+        t = step / rate
+        f[2].fill(weighted(t))  # w * f_absorbed
+        state = _sum(self._s, f)
+        friend, foe, absorbed = state[0], state[1], state[2]
         total = _sum(friend, foe)  # (friend + foe) + absorbed, as the scalar
-        _sum(total, absorbed_now, total)
-        _divide(state, total, state)
-        keys = ups(friend)  # at most one side passes: both counts index the table
-        _sum(keys, downs(foe), keys)
-        _sum(keys, absorbed(absorbed_now), keys)
+        _divide(state, _sum(total, absorbed, total), state)
+        if searches[1] is None:  # twice the thresholds passed on each side: one search
+            passed = searches[0](state[:2])
+            keys = _subtract(passed[0], passed[1])  # at most one side passes
+        else:
+            keys = searches[0](friend)  # each side's count premultiplied by its own search
+            _sum(keys, searches[1](foe), keys)
+        _sum(keys, searches[2](absorbed), keys)
         _sum(keys, self._codep, keys)
         self._codep = codes.next.take(keys)
         self._s, self._step, self._since = state, step + 1, self._since + 1
         out: BatchExpression = _new(BatchExpression)
         out.step, out.t = step, t
-        out._data = [friend, foe, absorbed_now, None, None, None, None, None]
+        out._data = [friend, foe, absorbed, None, None, None, None, None]
         out._levels, out._keys = self._level_tables, (keys, codes)
         return out
 
     def _held_codes(self) -> IntArray:
         """The exact steps held from the codes, their counts since the last sync and extra."""
         assert self._coded is not None
-        held: IntArray = self._coded[-1].held.take(self._codep)
+        held: IntArray = self._coded[4].held.take(self._codep)
         held += self._extra * (held == self._h_sync + self._since)  # unmoved since the sync
         return held
 
     def _set_codes(self, level: IntArray, held: IntArray) -> None:
         assert self._coded is not None
-        codes: LevelCodes = self._coded[-1]
+        codes: LevelCodes = self._coded[4]
         capped = np.minimum(held, codes.dwell)
         self._codep = codes.codep(level, capped)
         self._extra = held - capped
@@ -551,14 +580,14 @@ class EmotionBatch:
     def _sync(self) -> None:
         """Counts beyond the dwell out of the codes, into ``extra``."""
         assert self._coded is not None
-        self._set_codes(self._coded[-1].levels.take(self._codep), self._held_codes())
+        self._set_codes(self._coded[4].levels.take(self._codep), self._held_codes())
 
     def _decode(self) -> None:
         """From codes to the general way's levels and due steps."""
         assert self._coded is not None
         held = self._held_codes()
-        self._level = self._coded[-1].levels.take(self._codep)
-        self._due = self._step + self._coded[-1].dwell - held
+        self._level = self._coded[4].levels.take(self._codep)
+        self._due = self._step + self._coded[4].dwell - held
         self._coding = False
 
     def _encode(self) -> None:
