@@ -372,9 +372,13 @@ class EmotionBatch:
         self._tables = tables
         self._fast = self._fast_plan()
         self._coded = self._coded_plan()
+        self._cycle_value = _cycle(self.spec.absorbed, 1.0)  # f_absorbed(t) itself
         tree = self.trees[0]
         one = self.n == 1 and bool(tree._plan) and tree.features == set(self._names)
         self._one = tree if one else None
+        self._one_plan = tuple(
+            (*entry, entry[2] is None or entry[2].flag) for entry in (tree._plan if one else ())
+        )
         sizes = [self.n] if len(self.trees) == 1 else [g.size for g in self._groups]
         self._defaults = [t.default_arrays(k) for t, k in zip(self.trees, sizes, strict=True)]
 
@@ -819,7 +823,7 @@ class EmotionBatch:
         """``(f_friend, f_foe)`` of a batch of one: each feature read once, its region found by
         binary search (the checks of :meth:`DecisionTree.values`)."""
         index = 0
-        for name, default, domain, lower, upper, edges, stride in tree._plan:
+        for name, default, domain, lower, upper, edges, stride, flag in self._one_plan:
             raw = features.get(name)
             if type(raw) is np.ndarray and raw.shape == (1,):
                 x = raw.item()
@@ -831,7 +835,9 @@ class EmotionBatch:
                 x = default
                 if x is None:
                     raise _missing(name, tree.name, "the batch for agent 0")
-            if type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
+            if flag and type(x) is bool:  # a flag reads a bool as 0 or 1
+                x = 1.0 if x else 0.0
+            elif type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
                 try:
                     x = _check_number(tree.name, name, x, domain)
                 except InputError as exc:
@@ -851,7 +857,7 @@ class EmotionBatch:
         row = self._rows[0]
         friend = row[0] + w * f_friend
         foe = row[1] + w * f_foe
-        absorbed = row[2] + w * spec.absorbed.value(t)
+        absorbed = row[2] + w * self._cycle_value(t)
         total = friend + foe + absorbed
         friend /= total
         foe /= total
@@ -876,7 +882,7 @@ class EmotionBatch:
         inputs = self._scalar_inputs(features)
         spec = self.spec
         t = self._step / spec.rate
-        f_absorbed = spec.absorbed.value(t)
+        f_absorbed = self._cycle_value(t)
         active, neutral, bottom = spec.absorbed.active_above, self._absorbed_neutral, self._bottom
         out: list[tuple[Any, ...]] = []
         assert self._rows is not None
