@@ -57,14 +57,13 @@ class BatchExpression:
         self.step, self.t = step, t
         self._data = list(values)
         self._levels: tuple[IntArray, IntArray, int] | None = None
-        self._keys: tuple[IntArray, LevelCodes] | None = None
+        self._keys: tuple[IntArray, tuple[npt.NDArray[Any], ...]] | None = None
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if value is None and self._keys is not None and k in (3, 4, 7):  # from the step's keys
-            keys, codes = self._keys
-            table = codes.target if k == 3 else codes.level if k == 4 else codes.absorbed
-            value = self._data[k] = table.take(keys)
+        if value is None and self._keys is not None:  # looked up from the step's keys
+            keys, by_key = self._keys
+            value = self._data[k] = by_key[k - 3].take(keys)
         elif value is None and k == 7:  # nobody self-absorbed
             value = self._data[k] = np.zeros(len(self._data[0]), dtype=np.bool_)
         elif value is None:  # motion steps or score: looked up from the level when first read
@@ -512,13 +511,16 @@ class EmotionBatch:
         takes = (friend[shift:].take, foe[shift:].take)
         assert self._w_uniform is not None
         cycle = _cycle(self.spec.absorbed, self._w_uniform)
-        return (tuple(numbers), flags, takes, searches, codes, (self.n,), cycle, self.spec.rate)
+        steps, score = (t.take(codes.level - bottom) for t in self._level_tables[:2])
+        outputs = (codes.target, codes.level, steps, score, codes.absorbed)  # per key
+        plan = (tuple(numbers), flags, takes, searches, codes, (self.n,), cycle, self.spec.rate)
+        return (*plan, outputs)
 
     def _coded_step(self, features: Mapping[str, object]) -> BatchExpression | None:
         """:meth:`_fast_step` with the levels as codes (see ``_levelcodes``), when every
         feature is a plain array of valid values; None (nothing changed) for anything else."""
         assert self._coded is not None
-        numbers, flags, takes, searches, codes, shape, weighted, rate = self._coded
+        numbers, flags, takes, searches, codes, shape, weighted, rate, by_key = self._coded
         get = features.get
         index: Any = None
         for name, search, offsets in numbers:
@@ -562,7 +564,7 @@ class EmotionBatch:
         out: BatchExpression = _new(BatchExpression)
         out.step, out.t = step, t
         out._data = [friend, foe, absorbed, None, None, None, None, None]
-        out._levels, out._keys = self._level_tables, (keys, codes)
+        out._levels, out._keys = self._level_tables, (keys, by_key)
         return out
 
     def _held_codes(self) -> IntArray:
