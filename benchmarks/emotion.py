@@ -6,6 +6,11 @@ agent's record as a dict, the batch one array per feature), both are warmed up f
 alternate batch and loop, each timing is process CPU time, and the figure per N is the median
 of the per-round ratios (best-of-rounds rates are reported beside it). Goals (this machine):
 the batch >= 1x the loop at N = 1, >= 20x at N = 100, >= 150x at N = 10,000.
+
+A batch step computes some outputs (target, level, motion steps, score, self-absorbed) when
+they are first read; the loop builds every field of every Expression. So each round also times
+the batch reading every output array of every step (``ratio_reading_median``), the figure to
+quote beside the headline for a caller who uses all of them.
 """
 
 from __future__ import annotations
@@ -57,8 +62,12 @@ def _features(rng: np.random.Generator, n: int) -> list[dict[str, np.ndarray]]:
     ]
 
 
-def _sides(spec: EmotionModelSpec, n: int, rng: np.random.Generator) -> tuple[Any, Any]:
-    """The batch and the loop over the same records, each stepping until ~0.05 s of work."""
+_OUTPUTS = ("friend", "foe", "absorbed", "target", "level", "steps", "score", "self_absorbed")
+
+
+def _sides(spec: EmotionModelSpec, n: int, rng: np.random.Generator) -> tuple[Any, Any, Any]:
+    """The batch, the loop and the batch reading every output, over the same records, each
+    stepping until ~0.05 s of work."""
     features = _features(rng, n)
     rows = [[{k: v[i].item() for k, v in f.items()} for i in range(n)] for f in features]
     batch_steps = max(RECORDS, min(4000, 2_000_000 // n))
@@ -71,6 +80,15 @@ def _sides(spec: EmotionModelSpec, n: int, rng: np.random.Generator) -> tuple[An
             step(features[i % RECORDS])
         return batch_steps * n
 
+    def reading() -> int:
+        batch = EmotionBatch(spec, n)
+        step = batch.step
+        for i in range(batch_steps):
+            out = step(features[i % RECORDS])
+            for name in _OUTPUTS:
+                getattr(out, name)
+        return batch_steps * n
+
     def looped() -> int:
         robots = [EmotionModel(spec) for _ in range(n)]
         for i in range(loop_steps):
@@ -78,7 +96,7 @@ def _sides(spec: EmotionModelSpec, n: int, rng: np.random.Generator) -> tuple[An
                 robot.step(record)
         return loop_steps * n
 
-    return batched, looped
+    return batched, looped, reading
 
 
 def measure(sizes: tuple[int, ...] = SIZES, rounds: int = 5) -> dict[str, Any]:
@@ -93,21 +111,26 @@ def measure(sizes: tuple[int, ...] = SIZES, rounds: int = 5) -> dict[str, Any]:
         "sizes": {},
     }
     for n in sizes:
-        batched, looped = _sides(spec, n, rng)
-        batched(), looped()  # warm-up on both sides
-        ratios, batch_rates, loop_rates = [], [], []
+        batched, looped, reading = _sides(spec, n, rng)
+        batched(), looped(), reading()  # warm-up on every side
+        ratios, batch_rates, loop_rates, read_ratios, read_rates = [], [], [], [], []
         for _ in range(rounds):
             b_s, b_work = _cpu(batched)
             l_s, l_work = _cpu(looped)
+            r_s, r_work = _cpu(reading)
             batch_rates.append(b_work / b_s)
             loop_rates.append(l_work / l_s)
+            read_rates.append(r_work / r_s)
             ratios.append(batch_rates[-1] / loop_rates[-1])
+            read_ratios.append(read_rates[-1] / loop_rates[-1])
         result["sizes"][str(n)] = {
             "batch_agent_steps_per_s": max(batch_rates),
             "loop_agent_steps_per_s": max(loop_rates),
             "ratio_median": statistics.median(ratios),
             "ratio_best_of_rounds": max(batch_rates) / max(loop_rates),
             "goal": GOALS.get(n),
+            "batch_reading_agent_steps_per_s": max(read_rates),
+            "ratio_reading_median": statistics.median(read_ratios),
         }
     result["goals_met"] = {
         str(n): result["sizes"][str(n)]["ratio_median"] >= goal
