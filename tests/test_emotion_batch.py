@@ -528,3 +528,12 @@ def test_a_refused_value_midway_changes_nothing(spec: EmotionModelSpec, n: int) 
                   for i, r in enumerate(robots)]  # fmt: skip
         assert out.level.tolist() == levels
         assert batch.held.tolist() == [r.snapshot()["held"] for r in robots]
+
+
+@pytest.mark.parametrize(("dwell", "rate_limit"), [(1, 7), (3000, 1)])
+def test_level_tables_too_large_or_unusual_limits(
+    spec: EmotionModelSpec, dwell: int, rate_limit: int
+) -> None:
+    """A dwell too long for the level table steps the general way; a rate limit above the
+    levels' span moves straight to the target; both as the scalar model."""
+    _compare([spec.with_options(w=0.4, dwell=dwell, rate_limit=rate_limit)] * 40, steps=60, seed=9)
