@@ -24,7 +24,7 @@ from empathy_rules.emotion._model import next_level
 
 IntArray = npt.NDArray[np.int64]
 
-SYNC = 32
+SYNC = 64
 """Steps between the moves of held counts beyond the dwell out of the codes."""
 
 MAX_KEYS = 1 << 16
