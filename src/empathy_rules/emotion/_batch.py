@@ -11,14 +11,17 @@ from __future__ import annotations
 
 import bisect
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
+from empathy_rules.emotion._levelcodes import SYNC, LevelCodes, level_codes, repeated
 from empathy_rules.emotion._model import (
+    AbsorbedCycle,
     EmotionModelSpec,
+    FallShape,
     WhileAbsorbed,
     check_thresholds,
     next_level,
@@ -46,7 +49,7 @@ class BatchExpression:
     hands over tuples, turned into arrays when first read.
     """
 
-    __slots__ = ("_data", "_levels", "step", "t")
+    __slots__ = ("_data", "_keys", "_levels", "step", "t")
 
     def __init__(self, step: int, t: float, *values: Any) -> None:
         if len(values) != len(_FIELDS):
@@ -54,15 +57,19 @@ class BatchExpression:
         self.step, self.t = step, t
         self._data = list(values)
         self._levels: tuple[IntArray, IntArray, int] | None = None
+        self._keys: tuple[IntArray, tuple[npt.NDArray[Any], ...]] | None = None
 
     def _get(self, k: int) -> Any:
         value = self._data[k]
-        if value is None and k == 7:  # nobody self-absorbed
+        if value is None and self._keys is not None:  # looked up from the step's keys
+            keys, by_key = self._keys
+            value = self._data[k] = by_key[k - 3].take(keys)
+        elif value is None and k == 7:  # nobody self-absorbed
             value = self._data[k] = np.zeros(len(self._data[0]), dtype=np.bool_)
         elif value is None:  # motion steps or score: looked up from the level when first read
             assert self._levels is not None
             steps, score, bottom = self._levels
-            value = self._data[k] = (steps if k == 5 else score).take(self._data[4] - bottom)
+            value = self._data[k] = (steps if k == 5 else score).take(self._get(4) - bottom)
         elif type(value) is not np.ndarray or value.dtype != _DTYPES[k]:
             value = self._data[k] = np.asarray(value, dtype=_DTYPES[k])
         return value
@@ -80,6 +87,10 @@ class BatchExpression:
 _new = object.__new__
 _add = np.add.reduce
 _count = np.count_nonzero
+_sum = np.add
+_divide = np.true_divide
+_subtract = np.subtract
+_ARRAY = np.ndarray
 _F64 = np.dtype(np.float64)
 _BOOL = np.dtype(np.bool_)
 
@@ -112,6 +123,26 @@ def _present_index(
         index += raw
     found: IntArray = index
     return found
+
+
+def _cycle(cycle: AbsorbedCycle, w: float) -> Callable[[float], float]:
+    """``w * cycle.value(t)`` with the cycle's constants bound: the same operations, in the
+    same order, without the attribute and property lookups of each call."""
+    period, rise_time, rise, fall, peak = (
+        cycle.period, cycle.rise_time, cycle.rise, cycle.fall, cycle.peak
+    )  # fmt: skip
+    shift, fmod, exp = cycle.phase * cycle.period, math.fmod, math.exp
+    exponential = cycle.fall_shape is FallShape.EXPONENTIAL
+
+    def weighted(t: float) -> float:
+        u = fmod(t + shift, period)
+        if u < rise_time:
+            return w * min(1.0, rise * u)
+        if exponential:
+            return w * (peak * exp(-fall * (u - rise_time)))
+        return w * max(0.0, peak - fall * (u - rise_time))
+
+    return weighted
 
 
 def _per_agent(name: str, value: Any, n: int, default: Any, dtype: Any) -> npt.NDArray[Any]:
@@ -159,6 +190,13 @@ class EmotionBatch:
     ``spec`` supplies everything; the keyword arrays (one value or one per agent) override
     per-agent parameters. ``trees`` with ``tree_index`` give each agent one of several trees.
     """
+
+    # levels as codes (see ``_levelcodes``): per agent the code, the steps held beyond the
+    # code's count at the last sync and that count; steps since the sync
+    _codep: IntArray
+    _extra: IntArray
+    _h_sync: IntArray
+    _since: int
 
     def __init__(
         self,
@@ -268,6 +306,10 @@ class EmotionBatch:
         if n < SCALAR_BELOW:  # friend, foe, absorbed, level, held per agent
             self._rows = [[*map(float, row), 0, 0] for row in self._initial]
         self._step = 0
+        self._coding = self._coded is not None
+        if self._coding:
+            zeros = np.zeros(n, dtype=np.int64)
+            self._set_codes(zeros, zeros)
 
     def _state(self, k: int) -> npt.NDArray[Any]:
         if self._rows is not None:
@@ -275,6 +317,9 @@ class EmotionBatch:
         if k < 3:
             state: FloatArray = self._s[k].copy()
             return state
+        if self._coding:
+            assert self._coded is not None
+            return self._coded[4].levels.take(self._codep) if k == 3 else self._held_codes()
         if k == 3:
             return self._level.astype(np.int64)
         held: IntArray = self._step - (self._due - self.dwell)  # steps since the level moved
@@ -325,9 +370,14 @@ class EmotionBatch:
             tables = (self._w_uniform * tables[0], self._w_uniform * tables[1])
         self._tables = tables
         self._fast = self._fast_plan()
+        self._coded = self._coded_plan()
+        self._cycle_value = _cycle(self.spec.absorbed, 1.0)  # f_absorbed(t) itself
         tree = self.trees[0]
         one = self.n == 1 and bool(tree._plan) and tree.features == set(self._names)
         self._one = tree if one else None
+        self._one_plan = tuple(
+            (*entry, entry[2] is None or entry[2].flag) for entry in (tree._plan if one else ())
+        )
         sizes = [self.n] if len(self.trees) == 1 else [g.size for g in self._groups]
         self._defaults = [t.default_arrays(k) for t, k in zip(self.trees, sizes, strict=True)]
 
@@ -361,9 +411,15 @@ class EmotionBatch:
         """Read one array per feature (length n), update every agent and return the arrays."""
         if type(features) is not dict and not isinstance(features, Mapping):
             raise InputError(f"batch features must be a mapping, got {type(features).__name__}")
-        if self._one is not None:
+        if self._coded is not None:
+            out = self._coded_step(features)
+            if out is not None:
+                return out
+            if self._coding:  # the general way holds levels and due steps
+                self._decode()
+        elif self._one is not None:
             return self._one_step(features)
-        if self._rows is not None:
+        elif self._rows is not None:
             return self._scalar_step(features)
         if self._fast is not None:
             return self._fast_step(features)
@@ -390,7 +446,7 @@ class EmotionBatch:
         out: BatchExpression = _new(BatchExpression)
         out.step, out.t = step, t
         out._data = [friend, foe, absorbed, target, level, None, None, is_absorbed]
-        out._levels = self._level_tables
+        out._levels, out._keys = self._level_tables, None
         return out
 
     def _fast_plan(self) -> tuple[Any, ...] | None:
@@ -419,6 +475,132 @@ class EmotionBatch:
             numbers, flags, shift = present
             lean = (numbers, flags, friend[shift:].take, foe[shift:].take, *moves)
         return (table.index, friend.take, foe.take, ups, downs, active, now, lean)
+
+    def _coded_plan(self) -> tuple[Any, ...] | None:
+        """What :meth:`_coded_step` reuses: per number its search and its regions' offsets
+        (refused regions far past the tables' ends), the flags, the tables' lookups, the
+        searches of doubled thresholds and the level codes; None unless the lean path of
+        :meth:`_fast_plan` applies (its friend and foe thresholds may differ)."""
+        fast, table = self._fast, self.trees[0]._checked
+        if fast is None or table is None or table.present is None or self.n < SCALAR_BELOW:
+            return None
+        top, bottom = self.spec.levels[0].level, self._bottom
+        if (top, bottom) != (len(self._friend_edges), -len(self._foe_edges)):
+            return None
+        dwell, limit = self._uniform_dwell, self._uniform_limit
+        assert dwell is not None and limit is not None
+        same = np.array_equal(self._friend_edges, self._foe_edges)
+        codes = level_codes(top, bottom, dwell, limit, self._absorbed_neutral, same)
+        if codes is None:
+            return None
+        names, flags, shift = table.present
+        sizes = [f.thresholds.size + 1 for f in table.features]
+        refused = np.isnan(table.friend.reshape(sizes))
+        numbers = []
+        for axis, f in enumerate(table.features[: len(names)]):
+            others = tuple(k for k in range(len(sizes)) if k != axis)
+            offsets = np.arange(sizes[axis], dtype=np.intp) * (f.stride or 1)
+            offsets[refused.all(axis=others)] = 1 << 40  # any index from it is out of range
+            numbers.append((f.name, f.search, offsets.take))
+        friend, foe = self._tables if self._tables is not None else (table.friend, table.foe)
+        searches = (
+            repeated(self._friend_edges, codes.up).searchsorted,
+            None if same else repeated(self._foe_edges, codes.down).searchsorted,
+            np.array([self.spec.absorbed.active_above]).searchsorted,
+        )
+        takes = (friend[shift:].take, foe[shift:].take)
+        assert self._w_uniform is not None
+        cycle = _cycle(self.spec.absorbed, self._w_uniform)
+        steps, score = (t.take(codes.level - bottom) for t in self._level_tables[:2])
+        outputs = (codes.target, codes.level, steps, score, codes.absorbed)  # per key
+        plan = (tuple(numbers), flags, takes, searches, codes, (self.n,), cycle, self.spec.rate)
+        return (*plan, outputs)
+
+    def _coded_step(self, features: Mapping[str, object]) -> BatchExpression | None:
+        """:meth:`_fast_step` with the levels as codes (see ``_levelcodes``), when every
+        feature is a plain array of valid values; None (nothing changed) for anything else."""
+        assert self._coded is not None
+        numbers, flags, takes, searches, codes, shape, weighted, rate, by_key = self._coded
+        get = features.get
+        index: Any = None
+        for name, search, offsets in numbers:
+            raw: Any = get(name)
+            if type(raw) is not _ARRAY or raw.dtype is not _F64 or raw.shape != shape:
+                return None
+            region = offsets(search(raw))
+            index = region if index is None else _sum(index, region, index)
+        for name in flags:
+            raw = get(name)
+            if type(raw) is not _ARRAY or raw.dtype is not _BOOL or raw.shape != shape:
+                return None
+            _sum(index, raw, index)
+        f = self._f
+        try:
+            takes[0](index, out=f[0])  # a refused value's region: an IndexError
+        except IndexError:
+            return None
+        takes[1](index, out=f[1], mode="clip")
+        if not self._coding:
+            self._encode()
+        elif self._since == SYNC:
+            self._sync()
+        step = self._step
+        t = step / rate
+        f[2].fill(weighted(t))  # w * f_absorbed
+        state = _sum(self._s, f)
+        friend, foe, absorbed = state[0], state[1], state[2]
+        total = _sum(friend, foe)  # (friend + foe) + absorbed, as the scalar
+        _divide(state, _sum(total, absorbed, total), state)
+        if searches[1] is None:  # twice the thresholds passed on each side: one search
+            passed = searches[0](state[:2])
+            keys = _subtract(passed[0], passed[1])  # at most one side passes
+        else:
+            keys = searches[0](friend)  # each side's count premultiplied by its own search
+            _sum(keys, searches[1](foe), keys)
+        _sum(keys, searches[2](absorbed), keys)
+        _sum(keys, self._codep, keys)
+        self._codep = codes.next.take(keys)
+        self._s, self._step, self._since = state, step + 1, self._since + 1
+        out: BatchExpression = _new(BatchExpression)
+        out.step, out.t = step, t
+        out._data = [friend, foe, absorbed, None, None, None, None, None]
+        out._levels, out._keys = self._level_tables, (keys, by_key)
+        return out
+
+    def _held_codes(self) -> IntArray:
+        """The exact steps held from the codes, their counts since the last sync and extra."""
+        assert self._coded is not None
+        held: IntArray = self._coded[4].held.take(self._codep)
+        held += self._extra * (held == self._h_sync + self._since)  # unmoved since the sync
+        return held
+
+    def _set_codes(self, level: IntArray, held: IntArray) -> None:
+        assert self._coded is not None
+        codes: LevelCodes = self._coded[4]
+        capped = np.minimum(held, codes.dwell)
+        self._codep = codes.codep(level, capped)
+        self._extra = held - capped
+        self._h_sync = capped
+        self._since = 0
+
+    def _sync(self) -> None:
+        """Counts beyond the dwell out of the codes, into ``extra``."""
+        assert self._coded is not None
+        self._set_codes(self._coded[4].levels.take(self._codep), self._held_codes())
+
+    def _decode(self) -> None:
+        """From codes to the general way's levels and due steps."""
+        assert self._coded is not None
+        held = self._held_codes()
+        self._level = self._coded[4].levels.take(self._codep)
+        self._due = self._step + self._coded[4].dwell - held
+        self._coding = False
+
+    def _encode(self) -> None:
+        """From the general way's levels and due steps to codes."""
+        held = self._step - (self._due - self.dwell)
+        self._set_codes(self._level.astype(np.int64), held)
+        self._coding = True
 
     def _moves(self) -> tuple[Any, Any, Any, Any] | None:
         """Dwell and rate limit as one lookup: ``moves[targets[target] + offsets[level] +
@@ -492,7 +674,7 @@ class EmotionBatch:
         self._level, self._s, self._step = level, state, step + 1
         out.step, out.t = step, t
         out._data = [state[0], state[1], state[2], target, level, None, None, is_absorbed]
-        out._levels = self._level_tables
+        out._levels, out._keys = self._level_tables, None
         return out
 
     def _fast_advance(
@@ -643,7 +825,7 @@ class EmotionBatch:
         """``(f_friend, f_foe)`` of a batch of one: each feature read once, its region found by
         binary search (the checks of :meth:`DecisionTree.values`)."""
         index = 0
-        for name, default, domain, lower, upper, edges, stride in tree._plan:
+        for name, default, domain, lower, upper, edges, stride, flag in self._one_plan:
             raw = features.get(name)
             if type(raw) is np.ndarray and raw.shape == (1,):
                 x = raw.item()
@@ -655,7 +837,9 @@ class EmotionBatch:
                 x = default
                 if x is None:
                     raise _missing(name, tree.name, "the batch for agent 0")
-            if type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
+            if flag and type(x) is bool:  # a flag reads a bool as 0 or 1
+                x = 1.0 if x else 0.0
+            elif type(x) is not float or not lower <= x <= upper or not math.isfinite(x):
                 try:
                     x = _check_number(tree.name, name, x, domain)
                 except InputError as exc:
@@ -675,7 +859,7 @@ class EmotionBatch:
         row = self._rows[0]
         friend = row[0] + w * f_friend
         foe = row[1] + w * f_foe
-        absorbed = row[2] + w * spec.absorbed.value(t)
+        absorbed = row[2] + w * self._cycle_value(t)
         total = friend + foe + absorbed
         friend /= total
         foe /= total
@@ -700,7 +884,7 @@ class EmotionBatch:
         inputs = self._scalar_inputs(features)
         spec = self.spec
         t = self._step / spec.rate
-        f_absorbed = spec.absorbed.value(t)
+        f_absorbed = self._cycle_value(t)
         active, neutral, bottom = spec.absorbed.active_above, self._absorbed_neutral, self._bottom
         out: list[tuple[Any, ...]] = []
         assert self._rows is not None
