@@ -1304,3 +1304,16 @@ def test_this_morning_is_now_and_a_state_gone_is_over(
 )
 def test_wanting_warm_clothes(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
     assert _answer(kb, question, text)[0] == expected
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "expected"),
+    [
+        # "exactly!" agrees; inside a question back it only intensifies
+        ("REQUEST/SHAKE-HANDS/ARM", "who are you exactly", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "what is it exactly", "OTHERS"),
+        ("QUESTION/TEMPERATURE/COLD", "exactly", "AFFIRMATIVE"),
+    ],
+)
+def test_exactly_alone_agrees(kb: KnowledgeBase, question: str, text: str, expected: str) -> None:
+    assert _answer(kb, question, text)[0] == expected

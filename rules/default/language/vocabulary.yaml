@@ -477,6 +477,10 @@ choose:
     # "fine" alone agrees to a request ("fine!") and is a comfort state to a question
     - {prev: [START], next: [END], category: ANSWER}
     - {category: ADJ}
+  exactly:
+    # "exactly!" agrees; inside a clause it is an intensifier ("what are you exactly?")
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: ""}
   here:
     # "here" alone offers ("here!" to "will you hold my hand?"); elsewhere it is a filler
     - {prev: [START], next: [END], category: ANSWER}
