@@ -7,7 +7,6 @@ immutable, so many conversations may run at once, from many threads.
 
 from __future__ import annotations
 
-import dataclasses
 import datetime
 import functools
 import itertools
@@ -26,13 +25,14 @@ from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._meaning_cache import MAX_TEXT, MeaningCache
-from empathy_rules.dialogue._plan import Decision, plan_of
+from empathy_rules.dialogue._plan import Decision, QuestionPlan, plan_of
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import (
     Touch,
     TouchPositions,
     TouchReading,
+    is_plain,
     normalise_touches,
     plain_touch,
     read_touches,
@@ -60,6 +60,7 @@ _REPLIES_LIMIT = 1024
 _Observed = tuple[AnswerAttribute, "TouchAttribute | None", "Response"]
 _new = tuple.__new__
 """Builds a named tuple from all its fields, skipping its generated ``__new__`` (per turn)."""
+_NO_CONCEPTS = (None, None)
 
 
 @dataclass(frozen=True, slots=True)
@@ -196,6 +197,22 @@ class Response:
         }
 
 
+_blank = object.__new__
+_set_turn = vars(Response)["turn"].__set__
+_set_trace = vars(Response)["trace"].__set__
+_set_clarify = vars(Response)["clarify"].__set__
+
+
+def _response(turn: Turn, trace: Trace, clarify: str | None = None) -> Response:
+    """``Response(turn, trace, clarify)``, built by its slots (a frozen dataclass's
+    ``__init__`` sets each field through ``object.__setattr__``: twice the time, per turn)."""
+    response: Response = _blank(Response)
+    _set_turn(response, turn)
+    _set_trace(response, trace)
+    _set_clarify(response, clarify)
+    return response
+
+
 class _Replies:
     """A session's remembered replies for one policy (cleared when the policy changes or the
     memo is full): the Conversation's memo, kept apart from the immutable records."""
@@ -312,6 +329,7 @@ class Conversation:
         self._misplacements: dict[tuple[str, str], str] = {}
         self._observed: dict[tuple[Any, ...], _Observed] = {}
         self._replies = _Replies()
+        self._last_plan: QuestionPlan | None = None
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
@@ -425,11 +443,11 @@ class Conversation:
         touch_list = _plain_touches(touches, self._positions)
         if touch_list is None:
             touch_list = normalise_touches(touches, self.touch_positions, self._positions)
-        start, end = turn.window
+        start = turn.asked_at
         said = self._now() if said_at is None else _finite(said_at, "said_at")
         if said < start:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
-        late = utterance is not None and said > end
+        late = utterance is not None and said > start + turn.seconds
         response = self._reply(turn, utterance, late, touch_list)
         if self.log is None:
             return response
@@ -463,26 +481,23 @@ class Conversation:
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
             return self._decide_heard(turn, utterance, late, touch_list)
-        timed = False
-        for touch in touch_list:
-            if touch.onset is not None:
-                timed = True
-                break
-        key = (
-            turn.question.id,
-            utterance,
-            late,
-            touch_list,
-            turn.window if timed else None,
-            self.clarify_unclear,
-        )
+        touches: Any = touch_list
+        timed = None
+        if len(touch_list) == 1 and is_plain(touch_list[0]):
+            touches = touch_list[0].position  # hashes faster than the Touch, means the same
+        else:
+            for touch in touch_list:
+                if touch.onset is not None:
+                    timed = turn.window
+                    break
+        key = (turn.question.id, utterance, late, touches, timed, self.clarify_unclear)
         memo = self._replies.of(self.policy)
         known = memo.get(key)
         if known is None:
             known = self._decide_heard(turn, utterance, late, touch_list)
             memo.put(key, known)
         elif known.turn is not turn:
-            known = dataclasses.replace(known, turn=turn)
+            known = _response(turn, known.trace, known.clarify)
             memo.put(key, known)
         return known
 
@@ -491,36 +506,35 @@ class Conversation:
     ) -> Response:
         """MEANING(u), MATCH, MEANING(a), PRIORITY and REPLY, then whether to ask again."""
         q = turn.question
-        heard = None if late else utterance
-        meaning = self._meaning(heard or "") if self.policy.speech else None
-        found = self._clarifier.match(q, meaning) if meaning is not None else None
-        answer = None
-        if meaning is not None:
+        policy = self.policy
+        meaning = found = answer = reading = None
+        if policy.speech:
+            meaning = self._meaning("" if late or utterance is None else utterance)
+            found = self._clarifier.match(q, meaning)
             answer = found.attribute if found is not None else self._match(q, meaning)
-        reading = None
-        if q.is_touch_request and self.policy.touch:
-            assert q.touch_position is not None  # is_touch_request
+        plan = self._plan(q)
+        if policy.touch and q.touch_position is not None:  # a touch request reads touches
             if len(touch_list) == 1 and touch_list[0].onset is None:  # the usual one touch
-                reading = plan_of(self.kb, q).reading(touch_list[0])
+                reading = plan.reading(touch_list[0])
             else:
                 reading = read_touches(
                     touch_list,
                     q.touch_position,
                     self.kb.concepts,
                     window=turn.window,
-                    selection=self.policy.touch_selection,
-                    is_requested=plan_of(self.kb, q).is_requested,
+                    selection=policy.touch_selection,
+                    is_requested=plan.is_requested,
                 )
-        response = self._decide(
-            turn, utterance, late, meaning, answer, reading, wizard=False, unheeded=touch_list
+        trace = self._decide(
+            plan, q, utterance, late, meaning, answer, reading, wizard=False, unheeded=touch_list
         )
         if (
             self.clarify_unclear
             and meaning is not None
             and self._clarifier.unclear(q, found, reading, meaning)
         ):
-            response = dataclasses.replace(response, clarify=CLARIFY_QUESTION)
-        return response
+            return _response(turn, trace, CLARIFY_QUESTION)
+        return _response(turn, trace)
 
     def clarify(self, response: Response, utterance: str | None) -> Response:
         """The reply after asking "was that a yes?": MATCH ``utterance`` against the same
@@ -536,7 +550,10 @@ class Conversation:
         if found is None or self._clarifier.unclear(q, found, None, meaning):
             answer = AnswerAttribute.OTHERS
         reading = response.trace.touch
-        final = self._decide(turn, utterance, False, meaning, answer, reading, wizard=False)
+        trace = self._decide(
+            self._plan(q), q, utterance, False, meaning, answer, reading, wizard=False
+        )
+        final = _response(turn, trace)
         if self.log is not None:
             clarified: dict[str, Any] = {"utterance": utterance, "touches": [], "clarified": True}
             self._write(turn, "HUMAN REACTION", clarified)
@@ -576,7 +593,7 @@ class Conversation:
                 self._observed[key] = known
         answer_attr, touch_attr, response = known
         if response.turn is not turn:  # the same observation on another turn
-            response = dataclasses.replace(response, turn=turn)
+            response = _response(turn, response.trace, response.clarify)
             if hashable:
                 self._observed[key] = (answer_attr, touch_attr, response)
         if self.log is None:
@@ -632,8 +649,10 @@ class Conversation:
             reading = TouchReading(touch_attr, concepts, position, (), ())
         heard_answer = answer_attr if self.policy.speech else None
         heard_touch = reading if self.policy.touch else None
-        decided = self._decide(turn, utterance, False, None, heard_answer, heard_touch, wizard=True)
-        return answer_attr, touch_attr, decided
+        trace = self._decide(
+            self._plan(q), q, utterance, False, None, heard_answer, heard_touch, wizard=True
+        )
+        return answer_attr, touch_attr, _response(turn, trace)
 
     def _misplaced(self, q: ConditionalQuestion, touched: str) -> str:
         """The canonical position a MIS-TOUCHED ``touched`` names (memoised per session)."""
@@ -653,7 +672,8 @@ class Conversation:
     # -- the decision --------------------------------------------------------------------------
     def _decide(
         self,
-        turn: Turn,
+        plan: QuestionPlan,
+        q: ConditionalQuestion,
         utterance: str | None,
         late: bool,
         meaning: Meaning | None,
@@ -662,23 +682,26 @@ class Conversation:
         *,
         wizard: bool,
         unheeded: tuple[Touch, ...] = (),
-    ) -> Response:
-        """Steps 3-5 on the attributes: the reply and its one decision record (the Trace).
+    ) -> Trace:
+        """Steps 3-5 on the attributes: the turn's one decision record (the Trace).
 
         What decides the reply (the step, the cell, the variant, its text) is remembered per
         question (see :class:`QuestionPlan`); the Trace around it is built per turn.
         ``unheeded``: the turn's touches, recorded as ignored when nothing reads them.
         """
-        q = turn.question
-        plan = plan_of(self.kb, q)
-        concepts = meaning.concepts if meaning is not None else (None, None)
-        gir_reply = meaning.reply if meaning is not None else None
-        touched = reading.touched if reading is not None else None
+        if meaning is not None:
+            concepts, gir_reply = meaning.concepts, meaning.reply
+        else:
+            concepts, gir_reply = _NO_CONCEPTS, None
+        touched = touch = None
+        if reading is not None:
+            touched, touch = reading.touched, reading.attribute._value_
         render = _new(Renderer, (self.kb.concepts, concepts, plan.values(touched), meaning))
         decisions = plan.decisions(self.policy)
-        key = (  # the attributes by value: an Enum member hashes in Python
+        # the attributes by value: an Enum member hashes in Python
+        key = (
             None if answer is None else answer._value_,
-            None if reading is None else reading.attribute._value_,
+            touch,
             touched,
             concepts,
             not gir_reply,
@@ -689,12 +712,18 @@ class Conversation:
             made = decisions[key] = self._decision(q, answer, reading, render, wizard)
         step, cell, chosen, variant, gir, text, action_spec, utterance_spec, policy_text = made
         reply = gir_reply if gir and gir_reply else text  # GIR: this meaning's own reply
-        trace = _new(Trace, (
+        return _new(Trace, (
             self.policy.name, q.id, step, utterance, late, meaning, answer, reading, cell,
             q.priority, chosen, variant, gir, reply, action_spec, utterance_spec, policy_text,
             render, self.kb, unheeded if reading is None else (),
         ))  # fmt: skip
-        return Response(turn, trace)
+
+    def _plan(self, q: ConditionalQuestion) -> QuestionPlan:
+        """The shared plan of ``q``, looked up once per question in a row."""
+        plan = self._last_plan
+        if plan is None or plan.question is not q or plan.kb is not self.kb:
+            plan = self._last_plan = plan_of(self.kb, q)
+        return plan
 
     def _decision(
         self,

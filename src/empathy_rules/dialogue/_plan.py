@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from empathy_rules.dialogue._policies import TouchSelection
-from empathy_rules.dialogue._touch import Touch, TouchReading, read_touches
+from empathy_rules.dialogue._touch import Touch, TouchReading, is_plain, read_touches
 
 if TYPE_CHECKING:
     from empathy_rules.dialogue._policies import Policy
@@ -48,7 +48,7 @@ class QuestionPlan:
         self._decisions: dict[str, tuple[Policy, dict[tuple[Any, ...], Decision]]] = {}
         self._labels: dict[str | None, dict[str, str]] = {}
         self._requested: dict[str, bool] = {}
-        self._readings: dict[Touch, TouchReading] = {}
+        self._readings: dict[Touch | str, TouchReading] = {}
 
     def decisions(self, policy: Policy) -> dict[tuple[Any, ...], Decision]:
         """The decisions made under ``policy`` (a memo the conversation fills and reads)."""
@@ -86,7 +86,8 @@ class QuestionPlan:
 
     def reading(self, touch: Touch) -> TouchReading:
         """MEANING(a) and MATCH of one touch without an onset (any selection picks it)."""
-        found = self._readings.get(touch)
+        key = touch.position if is_plain(touch) else touch  # hashes faster, means the same
+        found = self._readings.get(key)
         if found is None:
             requested = self.question.touch_position
             assert requested is not None  # only a touch request reads touches
@@ -98,7 +99,7 @@ class QuestionPlan:
                 selection=TouchSelection.REQUESTED,
                 is_requested=self.is_requested,
             )
-            found = _keep(self._readings, touch, reading)
+            found = _keep(self._readings, key, reading)
         return found
 
 

@@ -194,6 +194,18 @@ _PLAIN: dict[str, Touch] = {}
 """A plain touch per canonical position (a Touch is immutable: one object serves every turn)."""
 
 
+def is_plain(touch: Touch) -> bool:
+    """True when ``touch`` equals ``Touch(touch.position)`` (no onset, duration, pressure or
+    gesture): its position alone then stands for it in a memo's key, and hashes faster."""
+    return (
+        type(touch) is Touch
+        and touch.onset is None
+        and touch.duration == 0.0
+        and touch.pressure is None
+        and touch.gesture is None
+    )
+
+
 def normalise_touches(
     touches: Iterable[Any], where: TouchPositions, positions: dict[str, str] | None = None
 ) -> tuple[Touch, ...]:
