@@ -8,6 +8,7 @@ so GIR or the question's OTHERS reply answers it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
@@ -38,11 +39,11 @@ class Clarifier:
         self._matcher = (
             AnswerMatcher(kb.concepts, self.relevance) if self.relevance is not None else None
         )
-
-    def match(self, question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
+        self.match: Callable[[ConditionalQuestion, Meaning], Answer | None] = (
+            _no_answer if self._matcher is None else self._matcher.answer
+        )
         """The relevant answer with its confidence (None without a language)."""
-        matcher = self._matcher
-        return None if matcher is None else matcher.answer(question, meaning)
+        self._thresholds: dict[str, float | None] = {}
 
     def unclear(
         self,
@@ -56,11 +57,21 @@ class Clarifier:
         understood (an OTHERS answer with an intention gets its own reply)."""
         if found is None or self.relevance is None:
             return False
-        if found.attribute is AnswerAttribute.OTHERS and meaning is not None and meaning.intention:
+        attribute = found.attribute
+        if attribute is AnswerAttribute.OTHERS and meaning is not None and meaning.intention:
             return False
-        threshold = self.relevance.of(question.id).clarify
-        if threshold is None or found.attribute is AnswerAttribute.NOTHING:
+        if attribute is AnswerAttribute.NOTHING:
             return False
         if reading is not None and reading.attribute is not TouchAttribute.NON_TOUCHED:
             return False
-        return found.confidence < threshold
+        qid = question.id
+        if qid in self._thresholds:
+            threshold = self._thresholds[qid]
+        else:
+            threshold = self._thresholds[qid] = self.relevance.of(qid).clarify
+        return threshold is not None and found.confidence < threshold
+
+
+def _no_answer(question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
+    """MATCH with relevance of a rule set without a language: none."""
+    return None

@@ -25,7 +25,7 @@ from empathy_rules.dialogue._clarify import CLARIFY_QUESTION, Clarifier
 from empathy_rules.dialogue._log import InteractionLogWriter
 from empathy_rules.dialogue._match import match_answer
 from empathy_rules.dialogue._meaning_cache import MAX_TEXT, MeaningCache
-from empathy_rules.dialogue._plan import Decision, QuestionPlan, plan_of
+from empathy_rules.dialogue._plan import ENTRIES_LIMIT, Decision, QuestionPlan, plan_of
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import (
@@ -214,31 +214,28 @@ def _response(turn: Turn, trace: Trace, clarify: str | None = None) -> Response:
 
 
 class _Replies:
-    """A session's remembered replies for one policy (cleared when the policy changes or the
-    memo is full): the Conversation's memo, kept apart from the immutable records."""
+    """A session's remembered replies for one policy (emptied when the policy changes or the
+    memo is full): the Conversation's memo, kept apart from the immutable records. The
+    conversation reads and fills :attr:`found` itself (a turn's hot path)."""
 
-    __slots__ = ("_found", "_policy")
+    __slots__ = ("found", "policy")
 
     def __init__(self) -> None:
-        self._policy: Policy | None = None
-        self._found: dict[tuple[Any, ...], Response] = {}
+        self.policy: Policy | None = None
+        self.found: dict[tuple[Any, ...], Response] = {}
 
-    def of(self, policy: Policy) -> _Replies:
-        """This memo, emptied first if it was filled under another policy."""
-        if policy is not self._policy:
-            self._policy = policy
-            self._found.clear()
-        return self
+    def restart(self, policy: Policy) -> None:
+        """Empty the memo for replies under ``policy``."""
+        self.policy = policy
+        self.found.clear()
 
-    def get(self, key: tuple[Any, ...]) -> Response | None:
-        """The remembered reply, or None."""
-        return self._found.get(key)
 
-    def put(self, key: tuple[Any, ...], response: Response) -> None:
-        """Remember a reply (the memo starts again when it holds ``_REPLIES_LIMIT``)."""
-        if len(self._found) >= _REPLIES_LIMIT and key not in self._found:
-            self._found.clear()
-        self._found[key] = response
+def _touches_key(touch_list: tuple[Touch, ...]) -> str | tuple[Touch, ...]:
+    """What valid touches are in the reply memo's key: one plain touch by its position (it
+    equals ``Touch(position)``; a str hashes faster), any others by themselves."""
+    if len(touch_list) == 1 and is_plain(touch_list[0]):
+        return touch_list[0].position
+    return touch_list
 
 
 _OPENED = itertools.count(1)
@@ -330,6 +327,12 @@ class Conversation:
         self._observed: dict[tuple[Any, ...], _Observed] = {}
         self._replies = _Replies()
         self._last_plan: QuestionPlan | None = None
+        self._decided: tuple[QuestionPlan | None, Policy | None, dict[Any, Decision]] = (
+            None,
+            None,
+            {},
+        )
+        """The last plan's decisions under the last policy (looked up once in a row)."""
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
@@ -436,21 +439,42 @@ class Conversation:
         """Steps 2-5: the reply to ``utterance`` (None: silence) and ``touches`` for ``turn``."""
         if not isinstance(turn, Turn):
             raise InputError("respond() needs the Turn that ask() returned")
-        if utterance is not None and not isinstance(utterance, str):
-            raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
-        if utterance is not None:
-            unicode_text(utterance, "the utterance")
-        touch_list = _plain_touches(touches, self._positions)
+        if utterance is not None and (type(utterance) is not str or not utterance.isascii()):
+            _check_utterance(utterance)
+        touch_list: tuple[Touch, ...] | None = None
+        key: str | tuple[Touch, ...] = ()  # what the touches are in the reply memo's key
+        if type(touches) is list or type(touches) is tuple:  # the usual: none or one plain
+            if not touches:
+                touch_list = ()
+            elif len(touches) == 1:
+                plain = plain_touch(touches[0], self._positions)
+                if plain is not None:
+                    touch_list, key = (plain,), plain.position
         if touch_list is None:
             touch_list = normalise_touches(touches, self.touch_positions, self._positions)
+            key = _touches_key(touch_list)
         start = turn.asked_at
-        said = self._now() if said_at is None else _finite(said_at, "said_at")
+        said = self.clock() if said_at is None else _finite(said_at, "said_at")
+        if type(said) is not float or said - said != 0.0:  # not finite: inf - inf is nan
+            said = _finite(said, "the clock")
         if said < start:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
         late = utterance is not None and said > start + turn.seconds
-        response = self._reply(turn, utterance, late, touch_list)
-        if self.log is None:
-            return response
+        response = self._reply(turn, utterance, late, touch_list, key)
+        if self.log is not None:
+            self._log_reaction(response, utterance, touch_list, late, said)
+        return response
+
+    def _log_reaction(
+        self,
+        response: Response,
+        utterance: str | None,
+        touch_list: tuple[Touch, ...],
+        late: bool,
+        said: float,
+    ) -> None:
+        """The log's HUMAN REACTION, then the ROBOT RESPONSE or the CLARIFY question."""
+        turn = response.turn
         self._write(
             turn,
             "HUMAN REACTION",
@@ -465,40 +489,46 @@ class Conversation:
         if response.clarify is not None:
             tentative = response.answer.value if response.answer is not None else None
             self._write(turn, "CLARIFY", {"speech": response.clarify, "tentative": tentative})
-            return response
+            return
         self._write_response(response)
-        return response
 
     def _reply(
-        self, turn: Turn, utterance: str | None, late: bool, touch_list: tuple[Touch, ...]
+        self,
+        turn: Turn,
+        utterance: str | None,
+        late: bool,
+        touch_list: tuple[Touch, ...],
+        touches: str | tuple[Touch, ...],
     ) -> Response:
         """Steps 2-5 for valid input, remembered per session for the inputs it saw (bounded).
 
         The reply is a pure function of the question, the utterance, lateness, the touches
-        (and the answer window, when a touch has an onset), the policy and ``clarify_unclear``;
-        a Response is immutable, so the remembered one is handed out again for the same turn.
-        Long utterances and many touches are not remembered (the memo's size stays bounded).
+        (``touches``: :func:`_touches_key`; and the answer window, when a touch has an
+        onset), the policy and ``clarify_unclear``; a Response is immutable, so the
+        remembered one is handed out again for the same turn. Long utterances and many
+        touches are not remembered (the memo's size stays bounded).
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
             return self._decide_heard(turn, utterance, late, touch_list)
-        touches: Any = touch_list
         timed = None
-        if len(touch_list) == 1 and is_plain(touch_list[0]):
-            touches = touch_list[0].position  # hashes faster than the Touch, means the same
-        else:
+        if touches is touch_list:  # not one plain touch
             for touch in touch_list:
                 if touch.onset is not None:
                     timed = turn.window
                     break
         key = (turn.question.id, utterance, late, touches, timed, self.clarify_unclear)
-        memo = self._replies.of(self.policy)
-        known = memo.get(key)
+        memo = self._replies
+        if memo.policy is not self.policy:
+            memo.restart(self.policy)
+        found = memo.found
+        known = found.get(key)
         if known is None:
             known = self._decide_heard(turn, utterance, late, touch_list)
-            memo.put(key, known)
+            if len(found) >= _REPLIES_LIMIT:
+                found.clear()
+            found[key] = known
         elif known.turn is not turn:
-            known = _response(turn, known.trace, known.clarify)
-            memo.put(key, known)
+            known = found[key] = _response(turn, known.trace, known.clarify)
         return known
 
     def _decide_heard(
@@ -696,8 +726,14 @@ class Conversation:
         touched = touch = None
         if reading is not None:
             touched, touch = reading.touched, reading.attribute._value_
-        render = _new(Renderer, (self.kb.concepts, concepts, plan.values(touched), meaning))
-        decisions = plan.decisions(self.policy)
+        values = plan.labels.get(touched)
+        if values is None:
+            values = plan.values(touched)
+        render = _new(Renderer, (self.kb.concepts, concepts, values, meaning))
+        decided = self._decided
+        if decided[0] is not plan or decided[1] is not self.policy:
+            decided = self._decided = (plan, self.policy, plan.decisions(self.policy))
+        decisions = decided[2]
         # the attributes by value: an Enum member hashes in Python
         key = (
             None if answer is None else answer._value_,
@@ -709,6 +745,8 @@ class Conversation:
         )
         made = decisions.get(key)
         if made is None:
+            if len(decisions) >= ENTRIES_LIMIT:
+                decisions.clear()
             made = decisions[key] = self._decision(q, answer, reading, render, wizard)
         step, cell, chosen, variant, gir, text, action_spec, utterance_spec, policy_text = made
         reply = gir_reply if gir and gir_reply else text  # GIR: this meaning's own reply
@@ -821,17 +859,11 @@ class Conversation:
         )
 
 
-def _plain_touches(touches: Any, positions: dict[str, str]) -> tuple[Touch, ...] | None:
-    """No touches, or one plain touch at a spelling already resolved, as
-    :func:`normalise_touches` gives them; None for anything else (it validates those)."""
-    if type(touches) is list or type(touches) is tuple:
-        if not touches:
-            return ()
-        if len(touches) == 1:
-            plain = plain_touch(touches[0], positions)
-            if plain is not None:
-                return (plain,)
-    return None
+def _check_utterance(utterance: Any) -> None:
+    """InputError unless ``utterance`` is valid Unicode text."""
+    if not isinstance(utterance, str):
+        raise InputError(f"an utterance is a string or None, not {type(utterance).__name__}")
+    unicode_text(utterance, "the utterance")
 
 
 def _finite(value: Any, what: str) -> float:

@@ -21,7 +21,7 @@ if TYPE_CHECKING:
     from empathy_rules.dialogue._policies import Policy
     from empathy_rules.knowledge import Cell, CompiledRuleSet, ConditionalQuestion, Reply
 
-__all__ = ["Decision", "QuestionPlan", "plan_of"]
+__all__ = ["ENTRIES_LIMIT", "Decision", "QuestionPlan", "plan_of"]
 
 Decision = tuple[
     str, "Cell | None", str, "int | None", bool, str, "Reply | None", "Reply | None", "str | None"
@@ -30,7 +30,7 @@ Decision = tuple[
 
 _PLANS_LIMIT = 512
 """Questions with a plan (then the table starts again)."""
-_ENTRIES_LIMIT = 4096
+ENTRIES_LIMIT = 4096
 """Decisions, labels or positions one plan remembers (then that memo starts again)."""
 
 K = TypeVar("K")
@@ -40,13 +40,14 @@ V = TypeVar("V")
 class QuestionPlan:
     """One question's derived data: decisions per policy, reply labels, requested positions."""
 
-    __slots__ = ("_decisions", "_labels", "_readings", "_requested", "kb", "question")
+    __slots__ = ("_decisions", "_readings", "_requested", "kb", "labels", "question")
 
     def __init__(self, kb: CompiledRuleSet, question: ConditionalQuestion) -> None:
         self.kb = kb
         self.question = question
         self._decisions: dict[str, tuple[Policy, dict[tuple[Any, ...], Decision]]] = {}
-        self._labels: dict[str | None, dict[str, str]] = {}
+        self.labels: dict[str | None, dict[str, str]] = {}
+        """:meth:`values` by touched position (read directly on a turn's hot path)."""
         self._requested: dict[str, bool] = {}
         self._readings: dict[Touch | str, TouchReading] = {}
 
@@ -56,14 +57,14 @@ class QuestionPlan:
         if found is None or found[0] is not policy:
             found = self._decisions[policy.name] = (policy, {})
         made = found[1]
-        if len(made) >= _ENTRIES_LIMIT:
+        if len(made) >= ENTRIES_LIMIT:
             made.clear()
         return made
 
     def values(self, touched: str | None) -> dict[str, str]:
         """The reply placeholders: ``requested`` and ``touched`` (the requested position's
         label when nothing else was touched); empty when the question requests no touch."""
-        found = self._labels.get(touched)
+        found = self.labels.get(touched)
         if found is None:
             requested = self.question.touch_position
             if requested is None:
@@ -72,7 +73,7 @@ class QuestionPlan:
                 label = self.kb.concepts.label
                 wanted = label(requested)
                 found = {"requested": wanted, "touched": label(touched) if touched else wanted}
-            _keep(self._labels, touched, found)
+            _keep(self.labels, touched, found)
         return found
 
     def is_requested(self, position: str) -> bool:
@@ -105,7 +106,7 @@ class QuestionPlan:
 
 def _keep(table: dict[K, V], key: K, value: V) -> V:
     """``value`` remembered under ``key``; a table at its limit is emptied first (bounded)."""
-    if len(table) >= _ENTRIES_LIMIT:
+    if len(table) >= ENTRIES_LIMIT:
         table.clear()
     table[key] = value
     return value
