@@ -47,6 +47,10 @@ _AFFIRMATIVE = AnswerAttribute.AFFIRMATIVE.value
 _NEGATIVE = AnswerAttribute.NEGATIVE.value
 _NOTHING = AnswerAttribute.NOTHING.value
 _NONE: frozenset[str] = frozenset()
+_NO_ANSWER = (_NOTHING, None)
+_NOTHING_ATTR = AnswerAttribute.NOTHING
+_OTHERS_ATTR = AnswerAttribute.OTHERS
+_new = tuple.__new__
 _MIN_COVERAGE = 0.4  # fewer known words than this: not understood (another language, noise)
 
 
@@ -367,24 +371,22 @@ def answer(
 
 
 def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> Answer:
-    if meaning.concepts == (_NOTHING, None) and meaning.intention is None:
-        return _allowed(
-            question, Answer(AnswerAttribute.NOTHING, meaning.confidence, None, "nothing")
-        )
+    clauses = meaning.clauses
+    if meaning.concepts == _NO_ANSWER and meaning.intention is None:
+        return _allowed_answer(question, _NOTHING_ATTR, meaning.confidence, None, "nothing")
     words = meaning.words or 1
     coverage = (words - meaning.unknown) / words
-    if not meaning.clauses or coverage < _MIN_COVERAGE:
-        return _allowed(
-            question, Answer(AnswerAttribute.OTHERS, 0.3 * coverage, None, "not understood")
-        )
+    if not clauses or coverage < _MIN_COVERAGE:
+        return _allowed_answer(question, _OTHERS_ATTR, 0.3 * coverage, None, "not understood")
     topic: tuple[int, int] | None = None  # (clause index, sign)
     explicit: tuple[int, int] | None = None
     echo: int | None = None  # the sign of a topic word echoing the question ("Cold? No.")
     signs: list[int] = []
     skipped = 0
     conceded: set[int] = set()  # the parts of the answer a concession opened
-    for index, clause in enumerate(meaning.clauses):
-        verdict = judge.verdict(clause)
+    verdict_of = judge.verdict
+    for index, clause in enumerate(clauses):
+        verdict = verdict_of(clause)
         if verdict is None:
             skipped += 1
             continue
@@ -406,16 +408,18 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         signs.remove(echo)  # the question's topic word said back, then the answer to it
         topic = None
     chosen = topic or explicit
-    if chosen is None and any(c.concepts == (_NOTHING, None) for c in meaning.clauses):
-        return _allowed(question, Answer(AnswerAttribute.NOTHING, 0.7, None, "declined"))
     if chosen is None:
+        for clause in clauses:
+            if clause.concepts == _NO_ANSWER:
+                return _allowed_answer(question, _NOTHING_ATTR, 0.7, None, "declined")
         confidence = 0.6 * coverage * (0.9 if skipped else 1.0)
-        return _allowed(question, Answer(AnswerAttribute.OTHERS, confidence, None, "others"))
+        return _allowed_answer(question, _OTHERS_ATTR, confidence, None, "others")
     index, sign = chosen
     attribute = AnswerAttribute.AFFIRMATIVE if sign > 0 else AnswerAttribute.NEGATIVE
-    confidence = _confidence(meaning, meaning.clauses[index], judge, coverage, len(set(signs)) > 1)
+    conflict = len(signs) > 1 and len(set(signs)) > 1
+    confidence = _confidence(meaning, clauses[index], judge, coverage, conflict)
     reason = "topic" if chosen is topic else "yes/no"
-    return _allowed(question, Answer(attribute, confidence, index, reason))
+    return _allowed_answer(question, attribute, confidence, index, reason)
 
 
 def _echoes(clause: ClauseMeaning, polarity: int, words: int) -> bool:
@@ -443,7 +447,16 @@ def _confidence(
     return value
 
 
-def _allowed(question: ConditionalQuestion, found: Answer) -> Answer:
-    if question.condition and found.attribute._value_ not in question.condition:
-        return Answer(AnswerAttribute.OTHERS, found.confidence, found.clause, found.reason)
-    return found
+def _allowed_answer(
+    question: ConditionalQuestion,
+    attribute: AnswerAttribute,
+    confidence: float,
+    clause: int | None,
+    reason: str,
+) -> Answer:
+    """The Answer, OTHERS when the question's CONDITION does not list ``attribute``; built
+    by ``tuple.__new__`` (a named tuple's class call costs ~10x as much, once per turn)."""
+    condition = question.condition
+    if condition and attribute._value_ not in condition:
+        attribute = _OTHERS_ATTR
+    return _new(Answer, (attribute, confidence, clause, reason))
