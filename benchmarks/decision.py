@@ -274,6 +274,7 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             "unseen_meaning_no_memo": engine.clear_memos,
         },
     )
+    collections = _collections(unseen_turns, new_session)
     seen_rate, unseen_rate = result.best("seen"), result.best("unseen")
     cold_rate = result.best("unseen_cold_shared")
     over_lark = 1 / result.ratio("unseen", "lark_lex_parse")
@@ -319,6 +320,11 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             "shared tables), and before each round every question's shared MATCH judge and "
             "decision plan forgotten too",
         },
+        "unseen_gc_collections_per_1000_turns": {
+            **collections,
+            "note": "garbage-collector runs per 1,000 unseen turns by generation, with the "
+            "default thresholds (3 untimed rounds, each after a new session)",
+        },
         "unseen_turn_time_over_lark": figure(
             1 / unseen_rate,
             1 / result.best("lark_lex_parse"),
@@ -344,6 +350,19 @@ def turns(kb: er.KnowledgeBase, rounds: int, passes: int) -> dict[str, Any]:
             against="Lark lex + LALR parse, start: WORD+, same text (no memo at all on our side)",
             ratio=no_memo_over_lark,
         ),
+    }
+
+
+def _collections(run: Callable[[], int], before: Callable[[], None]) -> dict[str, float]:
+    """Garbage-collector runs per 1,000 items of ``run``, by generation (as a user gets them)."""
+    items = 0
+    start = [stats["collections"] for stats in gc.get_stats()]
+    for _ in range(3):
+        before()
+        items += run()
+    end = [stats["collections"] for stats in gc.get_stats()]
+    return {
+        f"gen{i}": (b - a) * 1000 / items for i, (a, b) in enumerate(zip(start, end, strict=True))
     }
 
 
