@@ -61,6 +61,8 @@ _Observed = tuple[AnswerAttribute, "TouchAttribute | None", "Response"]
 _new = tuple.__new__
 """Builds a named tuple from all its fields, skipping its generated ``__new__`` (per turn)."""
 _NO_CONCEPTS = (None, None)
+_Decided = tuple["QuestionPlan | None", "Policy | None", dict[Any, Decision]]
+"""A session's last plan and policy with that plan's decisions under it (one lookup)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -327,12 +329,7 @@ class Conversation:
         self._observed: dict[tuple[Any, ...], _Observed] = {}
         self._replies = _Replies()
         self._last_plan: QuestionPlan | None = None
-        self._decided: tuple[QuestionPlan | None, Policy | None, dict[Any, Decision]] = (
-            None,
-            None,
-            {},
-        )
-        """The last plan's decisions under the last policy (looked up once in a row)."""
+        self._decided: _Decided = (None, None, {})  # the last plan's, under the last policy
 
     @functools.cached_property
     def touch_positions(self) -> TouchPositions:
