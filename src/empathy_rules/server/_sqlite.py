@@ -6,10 +6,12 @@ server; only a power cut or OS crash may lose the last commits before the next c
 ``sqlite:///PATH?synchronous=FULL`` fsyncs every commit and survives those too, slower.
 
 Reads run on the event loop's thread: each is a few indexed rows (tens of µs), cheaper than
-handing them to a thread. Writes go to one writer thread that commits every write waiting in
-one transaction (``server._sqlite_writer``, group commit); each step still awaits its own
-commit before its reply is sent. A per-session ``asyncio.Lock`` orders one process's requests;
-with several processes on one file the version check in :meth:`commit` makes the loser retry.
+handing them to a thread. Writes are group-committed: every write an event-loop iteration made
+goes in one transaction, on the loop's thread (``server._sqlite_writer``; a writer thread with
+``synchronous=FULL``), and each step still awaits its own commit before its reply is sent.
+WAL checkpoints (the fsyncs) run on a thread of their own, never inside a commit. A
+per-session ``asyncio.Lock`` orders one process's requests; with several processes on one
+file the version check in :meth:`commit` makes the loser retry.
 
 Watchers in other processes: each commit also writes the step's event to an ``events`` table,
 which :meth:`SqliteStore.listen` polls (``PRAGMA data_version`` first, so an idle poll reads
@@ -35,7 +37,13 @@ from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._json import dumps as _dumps
 from empathy_rules.server._json import loads
 from empathy_rules.server._kept import OutboxChange
-from empathy_rules.server._sqlite_writer import GroupWriter, Write, apply_writes
+from empathy_rules.server._sqlite_writer import (
+    Checkpointer,
+    GroupWriter,
+    LoopWriter,
+    Write,
+    apply_writes,
+)
 
 __all__ = ["LocalLocks", "SqliteStore", "dumps"]
 
@@ -114,7 +122,8 @@ class SqliteStore:
         self.url = url
         self.path, self.synchronous = parse_sqlite_url(url)
         self._db: sqlite3.Connection | None = None
-        self._writer: GroupWriter | None = None
+        self._writer: GroupWriter | LoopWriter | None = None
+        self._checkpointer: Checkpointer | None = None
         self._locks = LocalLocks()
 
     # -- connection ------------------------------------------------------------------------
@@ -130,27 +139,42 @@ class SqliteStore:
         except (sqlite3.Error, OSError) as exc:
             raise InputError(f"cannot open the SQLite store {self.path}: {exc}") from None
         self._db = db
-        if self.path != ":memory:":  # a second connection to :memory: is another database
+        if self.path == ":memory:":  # a second connection to :memory: is another database
+            return
+        if self.synchronous in ("FULL", "EXTRA"):  # each commit fsyncs: not on the loop
             self._writer = GroupWriter(self._connect)
+        else:
+            self._writer = LoopWriter(self._connect(wait=False))
+        self._checkpointer = Checkpointer(self._connect)
 
-    def _connect(self) -> sqlite3.Connection:
+    def _connect(self, *, wait: bool = True) -> sqlite3.Connection:
+        """A connection; ``wait`` False: ``busy_timeout`` 0 (the loop's writer). Commits
+        never checkpoint: the :class:`Checkpointer` does, on its own thread."""
         memory = self.path == ":memory:"
         db = sqlite3.connect(
             ":memory:" if memory else str(Path(self.path).expanduser()),
             isolation_level=None,
             check_same_thread=False,
-            timeout=10.0,
+            timeout=10.0 if wait else 0.0,
         )
         db.execute("PRAGMA journal_mode=WAL")
         db.execute(f"PRAGMA synchronous={self.synchronous}")
-        db.execute("PRAGMA busy_timeout=10000")
+        db.execute(f"PRAGMA busy_timeout={10000 if wait else 0}")
+        if not memory:
+            db.execute("PRAGMA wal_autocheckpoint=0")
         return db
 
     async def close(self) -> None:
         """Commit what is queued and close the connections."""
         if self._writer is not None:
-            await asyncio.to_thread(self._writer.stop)
+            if isinstance(self._writer, LoopWriter):
+                self._writer.stop()
+            else:
+                await asyncio.to_thread(self._writer.stop)
             self._writer = None
+        if self._checkpointer is not None:
+            await asyncio.to_thread(self._checkpointer.stop)
+            self._checkpointer = None
         if self._db is not None:
             self._db.close()
             self._db = None

@@ -1,13 +1,28 @@
-"""Group commit for the SQLite store: one writer thread, one transaction for many steps.
+"""Group commit for the SQLite store: one transaction for every step an event-loop turn made.
 
 Each step's write (a new session, or a version-checked state with its turn record, log lines
-and event) is queued with a future; the writer thread takes every write waiting, runs each in
-its own savepoint inside one ``BEGIN IMMEDIATE … COMMIT`` and then resolves the futures, so a
-step's ``await`` returns only once its rows are committed (the reply is still sent after the
-commit). A step whose version no longer holds is rolled back to its savepoint alone
-(:class:`Conflict`); the others commit. SQLite releases the GIL while it works, so the event
-loop goes on serving sockets during the commit and the WAL checkpoints (the fsyncs) that used
-to stall it.
+and event) is queued with a future. :class:`LoopWriter` (the default) takes every write waiting
+at the end of the loop's iteration and runs each in its own savepoint inside one ``BEGIN
+IMMEDIATE … COMMIT`` *on the loop's thread*, then resolves the futures, so a step's ``await``
+returns only once its rows are committed (the reply is still sent after the commit). A step
+whose version no longer holds is rolled back to its savepoint alone (:class:`Conflict`); the
+others commit.
+
+Why on the loop's thread: with ``synchronous=NORMAL`` a WAL commit is a few ``write()`` calls
+(no fsync), tens of µs for a batch. A writer thread needs the GIL back after every statement,
+and a busy loop gives it up only every switch interval (5 ms), so a batch of a few steps held
+SQLite's write lock for 15-40 ms (p99) while waiting for its own process's GIL, and a second
+server process on the file waited for that lock in turn. The write lock is taken without
+waiting (``busy_timeout`` 0): when another process holds it, the batch is tried again 0.5-4 ms
+later on a timer, the loop serving sockets meanwhile and new steps joining the batch.
+
+The slow part of WAL, the checkpoint (copying the WAL into the database, two fsyncs), is taken
+out of the commits (``wal_autocheckpoint`` 0) and run by a :class:`Checkpointer` thread on its
+own connection: a passive checkpoint every 0.25 s, and a restarting one (which resets the WAL
+to its start) once the WAL holds more than ``WAL_FRAMES`` pages.
+
+:class:`GroupWriter` (a writer thread, used for ``synchronous=FULL``/``EXTRA``, where each
+commit fsyncs and must not stall the loop) runs the same transactions on its own thread.
 """
 
 from __future__ import annotations
@@ -17,18 +32,23 @@ import contextlib
 import queue
 import sqlite3
 import threading
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._kept import KEPT
 
-__all__ = ["EVENTS_KEPT", "GroupWriter", "Write", "apply_writes"]
+__all__ = ["EVENTS_KEPT", "Checkpointer", "GroupWriter", "LoopWriter", "Write", "apply_writes"]
 
 BATCH = 256
 """Most writes in one transaction."""
 EVENTS_KEPT = 10_000
 """Relayed events kept in the ``events`` table for other processes' watchers."""
+BUSY_FOR = 10.0
+"""Seconds a batch waits for another process's write lock before it fails."""
+WAL_FRAMES = 4096
+"""WAL pages (4 KiB) above which the checkpointer resets the WAL to its start."""
 
 
 @dataclass
@@ -106,11 +126,15 @@ def _apply_outbox(db: sqlite3.Connection, changes: Sequence[tuple[str, int, str 
             db.execute("DELETE FROM outbox WHERE session = ? AND seq <= ?", (session, seq - KEPT))
 
 
-def apply_writes(db: sqlite3.Connection, writes: Sequence[Write]) -> list[BaseException | None]:
+def apply_writes(
+    db: sqlite3.Connection, writes: Sequence[Write], *, begun: bool = False
+) -> list[BaseException | None]:
     """Run ``writes`` in one transaction, each in its own savepoint: per write, None when it
-    committed or the exception that rolled it back. A failed ``BEGIN``/``COMMIT`` fails all."""
+    committed or the exception that rolled it back. A failed ``BEGIN``/``COMMIT`` fails all.
+    ``begun``: the caller has run ``BEGIN IMMEDIATE`` already."""
     try:
-        db.execute("BEGIN IMMEDIATE")
+        if not begun:
+            db.execute("BEGIN IMMEDIATE")
     except sqlite3.Error as exc:
         return [_unavailable(exc) for _ in writes]
     results: list[BaseException | None] = []
@@ -205,19 +229,36 @@ class GroupWriter:
         results = apply_writes(db, batch)
         self.batches += 1
         self.writes += len(batch)
-        if any(w.event is not None for w in batch) and self.batches % 512 == 0:
-            with contextlib.suppress(sqlite3.Error):
-                db.execute(
-                    "DELETE FROM events WHERE id <= (SELECT max(id) FROM events) - ?",
-                    (EVENTS_KEPT,),
-                )
-        by_loop: dict[asyncio.AbstractEventLoop, list[tuple[Write, BaseException | None]]] = {}
-        for write, result in zip(batch, results, strict=True):
-            if write.loop is not None:
-                by_loop.setdefault(write.loop, []).append((write, result))
-        for loop, done in by_loop.items():
-            with contextlib.suppress(RuntimeError):  # the loop has closed: nobody waits
-                loop.call_soon_threadsafe(_resolve, done)
+        _trim_events(db, batch, self.batches)
+        _hand_back(batch, results, None)
+
+
+def _trim_events(db: sqlite3.Connection, batch: Sequence[Write], batches: int) -> None:
+    """Now and then: only the newest ``EVENTS_KEPT`` relayed events stay."""
+    if batches % 512 == 0 and any(w.event is not None for w in batch):
+        with contextlib.suppress(sqlite3.Error):
+            db.execute(
+                "DELETE FROM events WHERE id <= (SELECT max(id) FROM events) - ?", (EVENTS_KEPT,)
+            )
+
+
+def _hand_back(
+    batch: Sequence[Write],
+    results: Sequence[BaseException | None],
+    here: asyncio.AbstractEventLoop | None,
+) -> None:
+    """Resolve each write's future: at once on the loop ``here``, through its own loop's
+    thread-safe call otherwise."""
+    by_loop: dict[asyncio.AbstractEventLoop, list[tuple[Write, BaseException | None]]] = {}
+    for write, result in zip(batch, results, strict=True):
+        if write.loop is not None:
+            by_loop.setdefault(write.loop, []).append((write, result))
+    for loop, done in by_loop.items():
+        if loop is here:
+            _resolve(done)
+            continue
+        with contextlib.suppress(RuntimeError):  # the loop has closed: nobody waits
+            loop.call_soon_threadsafe(_resolve, done)
 
 
 def _resolve(done: list[tuple[Write, BaseException | None]]) -> None:
@@ -229,3 +270,109 @@ def _resolve(done: list[tuple[Write, BaseException | None]]) -> None:
             future.set_result(None)
         else:
             future.set_exception(result)
+
+
+def _busy(exc: sqlite3.Error) -> bool:
+    return getattr(exc, "sqlite_errorcode", None) in (sqlite3.SQLITE_BUSY, sqlite3.SQLITE_LOCKED)
+
+
+class LoopWriter:
+    """Group commit on the event loop's thread (see the module's text); ``db`` is its own
+    connection, opened with ``busy_timeout`` 0 and ``wal_autocheckpoint`` 0."""
+
+    def __init__(self, db: sqlite3.Connection) -> None:
+        self._db = db
+        self._gathered: list[Write] = []
+        self._scheduled = False
+        self._mutex = threading.Lock()
+        """Orders the batches when event loops in several threads share the store (tests)."""
+        self.batches = 0
+        self.writes = 0
+        self.busy_retries = 0
+        """Times a batch found another process holding the write lock."""
+        self.busy_seconds = 0.0
+        """Time batches waited for another process's write lock, in all."""
+
+    async def write(self, write: Write) -> None:
+        """Queue ``write`` and wait until it is committed (or raise why it was not)."""
+        loop = asyncio.get_running_loop()
+        write.loop, write.future = loop, loop.create_future()
+        with self._mutex:
+            self._gathered.append(write)
+            schedule, self._scheduled = not self._scheduled, True
+        if schedule:
+            loop.call_soon(self._flush, loop, 0.0, 0)
+        await write.future
+
+    def _flush(self, loop: asyncio.AbstractEventLoop, since: float, tries: int) -> None:
+        """Commit every write gathered, or (the lock is another process's) try again soon."""
+        with self._mutex:
+            batch, self._gathered = self._gathered, []
+            if not batch:
+                self._scheduled = False
+                return
+            try:
+                self._db.execute("BEGIN IMMEDIATE")
+            except sqlite3.Error as exc:
+                if _busy(exc) and (tries == 0 or time.monotonic() - since < BUSY_FOR):
+                    self._gathered[:0] = batch  # the oldest first, the newest join them
+                    self.busy_retries += 1
+                    since = since or time.monotonic()
+                    loop.call_later(min(0.004, 0.0005 * 2**tries), self._flush, loop, since,
+                                    tries + 1)  # fmt: skip
+                    return
+                results: list[BaseException | None] = [_unavailable(exc) for _ in batch]
+            else:
+                results = apply_writes(self._db, batch, begun=True)
+            if since:
+                self.busy_seconds += time.monotonic() - since
+            self._scheduled = False
+            self.batches += 1
+            self.writes += len(batch)
+            _trim_events(self._db, batch, self.batches)
+        _hand_back(batch, results, loop)
+
+    def stop(self) -> None:
+        """Commit what is gathered (the loop may be gone), then close the connection."""
+        with self._mutex:
+            batch, self._gathered = self._gathered, []
+        if batch:
+            _hand_back(batch, apply_writes(self._db, batch), None)
+        self._db.close()
+
+
+class Checkpointer:
+    """The WAL's checkpoints, on a thread of their own (its own connection): passive every
+    ``every`` seconds, restarting once the WAL holds more than ``frames`` pages."""
+
+    def __init__(
+        self,
+        connect: Callable[[], sqlite3.Connection],
+        every: float = 0.25,
+        frames: int = WAL_FRAMES,
+    ) -> None:
+        self._connect, self.every, self.frames = connect, every, frames
+        self._stop = threading.Event()
+        self.passive = 0
+        self.restarts = 0
+        self._thread = threading.Thread(target=self._run, name="sqlite-checkpoint", daemon=True)
+        self._thread.start()
+
+    def _run(self) -> None:
+        db = self._connect()
+        try:
+            while not self._stop.wait(self.every):
+                with contextlib.suppress(sqlite3.Error):
+                    row = db.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
+                    frames = int(row[1])
+                    self.passive += 1
+                    if frames > self.frames:
+                        db.execute("PRAGMA wal_checkpoint(RESTART)").fetchone()
+                        self.restarts += 1
+        finally:
+            db.close()
+
+    def stop(self) -> None:
+        """End the thread (after the checkpoint it may be running)."""
+        self._stop.set()
+        self._thread.join(30.0)
