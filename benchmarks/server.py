@@ -172,6 +172,8 @@ class Robot(asyncio.Protocol):
         """True once welcomed: the generator's sampler streams to it from then on."""
         self.server_seq = 0
         """The last stream message's number (what ``ack`` acknowledges)."""
+        self.timed_out = 0
+        """Turns whose ``say`` or ``reply`` did not come within 30 s (counted at their wait)."""
 
     # asyncio.Protocol
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
@@ -324,7 +326,12 @@ async def run_robot(robot: Robot, period: float, stop: float, mode: str) -> None
                 await asyncio.sleep(min(1.0, max(0.0, stop - time.time())))
                 continue
             started = time.time()
-            await _turn(robot)
+            try:
+                await _turn(robot)
+            except TimeoutError:  # a turn that never came back still counts, at its wait
+                robot.turns.append((started, time.time() - started))
+                robot.timed_out += 1
+                raise
             if mode == "open":
                 await asyncio.sleep(max(0.0, started + period - time.time()))
     finally:
@@ -374,6 +381,16 @@ async def sample_all(robots: list[Robot], samples: str, chunk: float, stop: floa
         await asyncio.sleep(max(0.0, next_at - time.monotonic()))
 
 
+async def loop_lag(measured_from: float, stop: float, lags: list[float]) -> None:
+    """How late this generator's event loop runs a 10 ms timer, over the measured window: a
+    generator that lags adds its lag to every turn it times."""
+    while time.time() < stop:
+        before = time.perf_counter()
+        await asyncio.sleep(0.01)
+        if time.time() >= measured_from:
+            lags.append(time.perf_counter() - before - 0.01)
+
+
 async def generate(job: dict[str, Any]) -> dict[str, Any]:
     """One generator process's robots (``job`` from the parent): turns and what it spent."""
     tokens: list[str] = job["tokens"]
@@ -384,12 +401,15 @@ async def generate(job: dict[str, Any]) -> dict[str, Any]:
     if mode != "closed":
         samples = samples_fields(job["chunk"], job["samples"])
         sampler = asyncio.create_task(sample_all(robots, samples, job["chunk"], stop, begin + ramp))
+    lags: list[float] = []
+    lagging = asyncio.create_task(loop_lag(begin + ramp, stop, lags))
     for i, robot in enumerate(robots):  # connect at a bounded rate during the ramp
         tasks.append(asyncio.create_task(run_robot(robot, job["period"], stop, mode)))
         await asyncio.sleep(max(0.0, begin + ramp * 0.8 * (i + 1) / len(robots) - time.time()))
     results = await asyncio.gather(*tasks, return_exceptions=True)
     if mode != "closed":
         sampler.cancel()
+    lagging.cancel()
     measured_from = begin + ramp
     errors: dict[str, int] = {}
     for r in robots:
@@ -398,6 +418,8 @@ async def generate(job: dict[str, Any]) -> dict[str, Any]:
     return {
         "turns": [t for r in robots for started, t in r.turns if started >= measured_from],
         "sent_samples": sum(r.sent_samples for r in robots),
+        "timed_out": sum(r.timed_out for r in robots),
+        "lags": sorted(lags),
         "errors": errors,
         "failures": [repr(x)[:120] for x in results if isinstance(x, BaseException)],
         "cpu_s": time.process_time(),
@@ -461,7 +483,8 @@ def _collect(children: list[subprocess.Popen[str]]) -> list[dict[str, Any]]:
         out = child.stdout.read()
         child.wait(120)
         parts.append(json.loads(out) if out.strip() else {"turns": [], "sent_samples": 0,
-                     "errors": {}, "failures": ["generator died"], "cpu_s": 0.0})  # fmt: skip
+                     "errors": {}, "failures": ["generator died"], "cpu_s": 0.0,
+                     "timed_out": 0, "lags": []})  # fmt: skip
     return parts
 
 
@@ -502,7 +525,10 @@ def load(port: int, tokens: list[str], args: argparse.Namespace, mode: str,
             if mode == "samples" and sample_messages
             else None
         ),
+        "turns_timed_out": sum(p["timed_out"] for p in parts),
         "load_generator_cpu_cores": round(sum(p["cpu_s"] for p in parts) / (window + 1), 3),
+        "load_generator_lag_p99_ms": _ms(sorted(x for p in parts for x in p["lags"]), 0.99),
+        "load_generator_lag_max_ms": _ms(sorted(x for p in parts for x in p["lags"]), 1.0),
         "machine_load_average_1min": round(load_average, 2),
         "server_rss_mib": round(rss / 2**20, 1),
         "server_rss_per_robot_kib": round((rss - idle_rss) / robots / 1024, 1),
@@ -518,12 +544,16 @@ def _ms(values: list[float], q: float) -> float | None:
     return round(1000 * values[index], 2)
 
 
-def in_process_turn(repeat: int = 3000) -> float:
-    """Median seconds of the same turn (ask + respond) on a Conversation in this process."""
-    from empathy_rules import Conversation, Touch, load_default
+def in_process_turn(repeat: int = 3000, *, log: bool = False) -> float:
+    """Median seconds of the same turn (ask + respond) on a Conversation in this process;
+    ``log``: writing its interaction log to memory, as the server writes every turn's."""
+    import io
+
+    from empathy_rules import Conversation, InteractionLogWriter, Touch, load_default
 
     kb = load_default()
-    conversation = Conversation(kb, policy="combined", seed=1)
+    writer = InteractionLogWriter(io.StringIO(), durable=False) if log else None
+    conversation = Conversation(kb, policy="combined", seed=1, log=writer)
     times = []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -652,6 +682,7 @@ def main() -> None:
         "period_s": args.period,
         "serve_args": args.serve_args,
         "in_process_turn_ms": round(1000 * inproc, 4),
+        "in_process_turn_with_log_ms": round(1000 * in_process_turn(log=True), 4),
         "target_p99_ms": 50.0,
     }
     with tempfile.TemporaryDirectory() as folder:
