@@ -48,6 +48,11 @@ from empathy_rules.server._sqlite_writer import (
 __all__ = ["LocalLocks", "SqliteStore", "dumps"]
 
 SYNCHRONOUS = ("OFF", "NORMAL", "FULL", "EXTRA")
+CACHE_KIB = 32 * 1024
+"""Page cache of a connection (SQLite's default is 2 MiB). A step writes a random leaf of the
+sessions, turns, log index and outbox tables (each session's own): with 1,000 sessions that hot
+set is ~10-15 MiB, and a 2 MiB cache read most of it back from the file every commit. Pages
+are cached as they are used, so a small store stays small."""
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS principals (
@@ -149,7 +154,8 @@ class SqliteStore:
 
     def _connect(self, *, wait: bool = True) -> sqlite3.Connection:
         """A connection; ``wait`` False: ``busy_timeout`` 0 (the loop's writer). Commits
-        never checkpoint: the :class:`Checkpointer` does, on its own thread."""
+        never checkpoint: the :class:`Checkpointer` does, on its own thread. A larger page
+        cache (:data:`CACHE_KIB`)."""
         memory = self.path == ":memory:"
         db = sqlite3.connect(
             ":memory:" if memory else str(Path(self.path).expanduser()),
@@ -160,6 +166,7 @@ class SqliteStore:
         db.execute("PRAGMA journal_mode=WAL")
         db.execute(f"PRAGMA synchronous={self.synchronous}")
         db.execute(f"PRAGMA busy_timeout={10000 if wait else 0}")
+        db.execute(f"PRAGMA cache_size=-{CACHE_KIB}")
         if not memory:
             db.execute("PRAGMA wal_autocheckpoint=0")
         return db
