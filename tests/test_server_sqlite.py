@@ -4,11 +4,14 @@ without stalling the loop; the writer thread (synchronous=FULL); the WAL checkpo
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import sqlite3
 import time
 from pathlib import Path
 
-from empathy_rules.server import open_store
+import pytest
+
+from empathy_rules.server import Conflict, open_store
 from empathy_rules.server._sqlite import SqliteStore
 from empathy_rules.server._sqlite_writer import Checkpointer
 
@@ -96,3 +99,46 @@ def test_the_checkpointer_keeps_the_wal_short(tmp_path: Path) -> None:
     finally:
         checkpointer.stop()
         db.close()
+
+
+OLD_TABLES = """
+CREATE TABLE turns (
+    session TEXT NOT NULL, turn INTEGER NOT NULL, record TEXT NOT NULL,
+    PRIMARY KEY (session, turn)) WITHOUT ROWID;
+CREATE TABLE outbox (
+    session TEXT NOT NULL, seq INTEGER NOT NULL, message TEXT NOT NULL,
+    PRIMARY KEY (session, seq)) WITHOUT ROWID;
+"""
+
+
+@pytest.mark.parametrize("made_before", [False, True])
+def test_turns_and_kept_messages_on_either_table_layout(tmp_path: Path, made_before: bool) -> None:
+    """A store file made before the rowid layout of ``turns``/``outbox`` works as it is."""
+    path = tmp_path / "store.sqlite3"
+    if made_before:
+        with contextlib.closing(sqlite3.connect(path)) as db:
+            db.executescript(OLD_TABLES)
+
+    async def run() -> None:
+        store = open_store(f"sqlite:///{path}")
+        await store.open()
+        try:
+            state = {"id": "s-1", "version": 1, "closed": False}
+            await store.create("s-1", "r1", state)
+            await store.commit("s-1", 1, {**state, "version": 2}, turn=(1, {"reply": "a"}),
+                               kept=[(1, "m1"), (2, "m2")])  # fmt: skip
+            with pytest.raises(Conflict):  # the same turn twice is refused, as before
+                await store.commit("s-1", 2, {**state, "version": 3}, turn=(1, {"reply": "b"}))
+            await store.keep([("s-1", 1, None), ("s-1", 3, "m3")])
+            assert await store.turn("s-1", 1) == {"reply": "a"}
+            assert await store.turn("s-1", 2) is None
+            assert await store.kept("s-1", 0) == [(2, "m2"), (3, "m3")]
+            loaded = await store.load("s-1")
+            assert loaded is not None and loaded["version"] == 2
+        finally:
+            await store.close()
+
+    asyncio.run(run())
+    with contextlib.closing(sqlite3.connect(path)) as db:
+        (sql,) = db.execute("SELECT sql FROM sqlite_master WHERE name = 'turns'").fetchone()
+    assert ("WITHOUT ROWID" in sql) == made_before
