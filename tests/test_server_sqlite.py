@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import signal
 import sqlite3
 import time
 from pathlib import Path
@@ -142,3 +143,42 @@ def test_turns_and_kept_messages_on_either_table_layout(tmp_path: Path, made_bef
     with contextlib.closing(sqlite3.connect(path)) as db:
         (sql,) = db.execute("SELECT sql FROM sqlite_master WHERE name = 'turns'").fetchone()
     assert ("WITHOUT ROWID" in sql) == made_before
+
+
+@pytest.mark.slow
+def test_two_processes_writing_one_file_then_kill_9_log_every_reply_once(tmp_path: Path) -> None:
+    """Two servers on one SQLite file commit at once (each waits for the other's write lock);
+    one is killed mid-run. Every reply a robot received is in its log, and no component twice."""
+    httpx = pytest.importorskip("httpx")
+    pytest.importorskip("uvicorn")
+    from tests.server_support import Uvicorn, add_principals
+    from tests.test_server_faults import Robot, _exactly_once, _log
+
+    store = f"sqlite:///{tmp_path / 'two.sqlite3'}"
+    tokens = add_principals(store, r1="robot")
+    servers = [Uvicorn(store), Uvicorn(store)]
+    for server in servers:
+        server.start()
+    try:
+        robots = []
+        for i in range(6):
+            base = servers[i % 2].url
+            with httpx.Client(base_url=base, headers={"Authorization": f"Bearer {tokens['r1']}"},
+                              timeout=10) as client:  # fmt: skip
+                sid = client.post("/v1/sessions", json={"seed": i}).json()["session"]
+            robots.append(Robot(base, tokens["r1"], sid))
+        for robot in robots:
+            robot.start()
+        time.sleep(1.5)
+        servers[0].kill(signal.SIGKILL)  # mid-turn for its robots; the other process goes on
+        time.sleep(0.3)
+        for robot in robots:
+            robot.stop.set()
+            robot.join(10)
+        for robot in robots:
+            done = _exactly_once(_log(servers[1].url, tokens["r1"], robot.sid))
+            assert set(robot.received) <= done
+            assert robot.received  # every robot played turns on both processes' commits
+    finally:
+        for server in servers:
+            server.kill(signal.SIGTERM)
