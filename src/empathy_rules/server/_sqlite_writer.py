@@ -47,8 +47,12 @@ EVENTS_KEPT = 10_000
 """Relayed events kept in the ``events`` table for other processes' watchers."""
 BUSY_FOR = 10.0
 """Seconds a batch waits for another process's write lock before it fails."""
-WAL_FRAMES = 4096
-"""WAL pages (4 KiB) above which the checkpointer resets the WAL to its start."""
+WAL_FRAMES = 32768
+"""WAL pages (4 KiB: 128 MiB) above which the checkpointer resets the WAL to its start. The
+reset (``RESTART``) holds the write lock while it copies what the last passive checkpoint
+left and fsyncs: ~40 ms with no commit at load. Passive checkpoints never let a busy WAL
+restart by themselves (a commit always lands while they copy), so this bounds the file and
+sets how often that stall comes: at 4,096 pages every ~2 s under 500 steps/s, now every ~15 s."""
 
 
 @dataclass
