@@ -182,3 +182,33 @@ def test_two_processes_writing_one_file_then_kill_9_log_every_reply_once(tmp_pat
     finally:
         for server in servers:
             server.kill(signal.SIGTERM)
+
+
+def test_the_checkpointer_keeps_only_the_newest_relayed_events(tmp_path: Path) -> None:
+    path = tmp_path / "events.sqlite3"
+
+    async def run() -> None:
+        store = SqliteStore(f"sqlite:///{path}")
+        await store.open()
+        try:
+            for i in range(60):
+                await store.publish(f'{{"n": {i}}}')
+        finally:
+            await store.close()
+
+    asyncio.run(run())
+
+    def connect() -> sqlite3.Connection:
+        return sqlite3.connect(path, isolation_level=None, check_same_thread=False, timeout=10)
+
+    checkpointer = Checkpointer(connect, every=0.01, events=10)
+    try:
+        with contextlib.closing(connect()) as db:
+            for _ in range(500):
+                if db.execute("SELECT count(*) FROM events").fetchone()[0] <= 10:
+                    break
+                time.sleep(0.01)
+            lines = [row[0] for row in db.execute("SELECT line FROM events ORDER BY id")]
+    finally:
+        checkpointer.stop()
+    assert lines == [f'{{"n": {i}}}' for i in range(50, 60)]

@@ -233,17 +233,7 @@ class GroupWriter:
         results = apply_writes(db, batch)
         self.batches += 1
         self.writes += len(batch)
-        _trim_events(db, batch, self.batches)
         _hand_back(batch, results, None)
-
-
-def _trim_events(db: sqlite3.Connection, batch: Sequence[Write], batches: int) -> None:
-    """Now and then: only the newest ``EVENTS_KEPT`` relayed events stay."""
-    if batches % 512 == 0 and any(w.event is not None for w in batch):
-        with contextlib.suppress(sqlite3.Error):
-            db.execute(
-                "DELETE FROM events WHERE id <= (SELECT max(id) FROM events) - ?", (EVENTS_KEPT,)
-            )
 
 
 def _hand_back(
@@ -333,7 +323,6 @@ class LoopWriter:
             self._scheduled = False
             self.batches += 1
             self.writes += len(batch)
-            _trim_events(self._db, batch, self.batches)
         _hand_back(batch, results, loop)
 
     def stop(self) -> None:
@@ -347,15 +336,18 @@ class LoopWriter:
 
 class Checkpointer:
     """The WAL's checkpoints, on a thread of their own (its own connection): passive every
-    ``every`` seconds, restarting once the WAL holds more than ``frames`` pages."""
+    ``every`` seconds, restarting once the WAL holds more than ``frames`` pages; and every
+    fourth pass the ``events`` table trimmed to its newest ``events`` rows (a delete of a
+    second's relayed events frees hundreds of pages: not a thing to do inside a commit)."""
 
     def __init__(
         self,
         connect: Callable[[], sqlite3.Connection],
         every: float = 0.25,
         frames: int = WAL_FRAMES,
+        events: int = EVENTS_KEPT,
     ) -> None:
-        self._connect, self.every, self.frames = connect, every, frames
+        self._connect, self.every, self.frames, self.events = connect, every, frames, events
         self._stop = threading.Event()
         self.passive = 0
         self.restarts = 0
@@ -364,8 +356,10 @@ class Checkpointer:
 
     def _run(self) -> None:
         db = self._connect()
+        passes = 0
         try:
             while not self._stop.wait(self.every):
+                passes += 1
                 with contextlib.suppress(sqlite3.Error):
                     row = db.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
                     frames = int(row[1])
@@ -373,6 +367,12 @@ class Checkpointer:
                     if frames > self.frames:
                         db.execute("PRAGMA wal_checkpoint(RESTART)").fetchone()
                         self.restarts += 1
+                if passes % 4 == 0:
+                    with contextlib.suppress(sqlite3.Error):  # the table may not exist yet
+                        db.execute(
+                            "DELETE FROM events WHERE id <= (SELECT max(id) FROM events) - ?",
+                            (self.events,),
+                        )
         finally:
             db.close()
 
