@@ -60,8 +60,8 @@ def wait_port(port: int, timeout: float = 60.0) -> None:
     raise TimeoutError(f"nothing listens on 127.0.0.1:{port}")
 
 
-def add_robots(url: str, count: int) -> list[str]:
-    """``count`` robot tokens in the store at ``url``."""
+def add_robots(url: str, count: int, role: str = "robot") -> list[str]:
+    """``count`` robot (or operator) tokens in the store at ``url``."""
     from empathy_rules.server import new_token, open_store, token_hash
 
     tokens = [new_token() for _ in range(count)]
@@ -71,7 +71,7 @@ def add_robots(url: str, count: int) -> list[str]:
         await store.open()
         try:
             for i, token in enumerate(tokens):
-                await store.add_principal(f"bench-{i}", "robot", token_hash(token))
+                await store.add_principal(f"bench-{role}-{i}", role, token_hash(token))
         finally:
             await store.close()
 
@@ -567,9 +567,38 @@ def phase(store: str, workers: int, robots: int, args: argparse.Namespace,
           mode: str = "open", form: str = "json") -> dict[str, Any]:  # fmt: skip
     """One load run against a fresh server (and a fresh store)."""
     tokens = add_robots(store, robots)
+    operator = add_robots(store, 1, role="operator")[0]
     with serve(store, workers, args.serve_args) as (port, process):
         result = load(port, tokens, args, mode, process.pid, form)
+        if store.startswith("sqlite:"):
+            result["sqlite_processes"] = sqlite_counters(port, operator, workers)
     return {"store": store.split(":", 1)[0], "workers": workers, **result}
+
+
+def sqlite_counters(port: int, token: str, workers: int) -> list[dict[str, float]]:
+    """Each server process's SQLite counters from ``/metrics`` (read a few times: each
+    request reaches one process): commits, writes, write-lock waits, checkpoints. They count
+    the whole run, the ramp included."""
+    import urllib.request
+
+    seen: dict[str, dict[str, float]] = {}
+    for _ in range(4 * workers):
+        request = urllib.request.Request(
+            f"http://127.0.0.1:{port}/metrics", headers={"Authorization": f"Bearer {token}"}
+        )
+        with contextlib.suppress(OSError), urllib.request.urlopen(request, timeout=10) as got:
+            for line in got.read().decode().splitlines():
+                if line.startswith("empathy_rules_sqlite_"):
+                    name, _, value = line.rpartition(" ")
+                    metric, _, process = name.partition("{")
+                    found = seen.setdefault(process, {})
+                    found[metric.removeprefix("empathy_rules_sqlite_")] = float(value)
+    for found in seen.values():
+        batches = found.get("commit_batches_total", 0.0)
+        found["writes_per_batch"] = (
+            round(found.get("commit_writes_total", 0.0) / batches, 2) if batches else 0.0
+        )
+    return list(seen.values())
 
 
 def _with_ratio(run: dict[str, Any], inproc: float) -> dict[str, Any]:

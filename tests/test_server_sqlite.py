@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import os
 import signal
 import sqlite3
 import time
@@ -212,3 +213,21 @@ def test_the_checkpointer_keeps_only_the_newest_relayed_events(tmp_path: Path) -
     finally:
         checkpointer.stop()
     assert lines == [f'{{"n": {i}}}' for i in range(50, 60)]
+
+
+def test_metrics_count_the_sqlite_commits_of_this_process(tmp_path: Path) -> None:
+    pytest.importorskip("starlette")
+    from tests.server_support import site
+
+    with site(tmp_path) as web:
+        sid = web.session()
+        web.post(f"/v1/sessions/{sid}/ask", {"question": "REQUEST/TOUCH/HEAD"})
+        text = web.get("/metrics", "op").text
+    counts = {
+        line.split("{")[0]: float(line.rsplit(" ", 1)[1])
+        for line in text.splitlines()
+        if line.startswith("empathy_rules_sqlite_") and f'process="{os.getpid()}"' in line
+    }
+    assert counts["empathy_rules_sqlite_commit_writes_total"] >= 2  # the session, the ask
+    assert counts["empathy_rules_sqlite_commit_batches_total"] >= 1
+    assert counts["empathy_rules_sqlite_write_lock_wait_seconds_total"] >= 0

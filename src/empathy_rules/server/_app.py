@@ -195,6 +195,7 @@ def create_app(
     """The ASGI application serving ``kb`` from ``store``."""
     config = ServerConfig() if config is None else config
     metrics = Metrics()
+    metrics.store_stats = getattr(store, "stats", None)
     sessions = SessionService(kb, store, synthesizer=synthesizer, observe=metrics.observe)
     sessions.admission.lag_limit = config.overload_lag
 

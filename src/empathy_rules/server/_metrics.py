@@ -7,7 +7,9 @@ whole deployment. ``open sessions`` is read from the store, so every process rep
 from __future__ import annotations
 
 import bisect
+import os
 from collections import Counter
+from collections.abc import Callable, Mapping
 
 __all__ = ["BUCKETS", "Histogram", "Metrics"]
 
@@ -66,6 +68,8 @@ class Metrics:
             "endpoint",
             "Time from a request's arrival to its reply's end, by endpoint.",
         )
+        self.store_stats: Callable[[], Mapping[str, float]] | None = None
+        """The SQLite store's counters (``SqliteStore.stats``), labelled with this process."""
 
     def observe(self, operation: str, seconds: float, error: str | None) -> None:
         """Count one operation of the session service (and its error code, if any)."""
@@ -104,6 +108,8 @@ class Metrics:
         out += [
             f'empathy_rules_errors_total{{code="{c}"}} {n}' for c, n in sorted(self.errors.items())
         ]
+        if self.store_stats is not None:
+            out += _store_lines(self.store_stats())
         if open_sessions is not None:
             out += [
                 "# HELP empathy_rules_open_sessions Sessions not closed (from the store).",
@@ -111,3 +117,23 @@ class Metrics:
                 f"empathy_rules_open_sessions {open_sessions}",
             ]
         return "\n".join(out) + "\n"
+
+
+STORE_HELP = {
+    "commit_batches_total": "Transactions the SQLite group commit ran.",
+    "commit_writes_total": "Steps' writes those transactions held.",
+    "write_lock_busy_total": "Times a batch found another process holding the write lock.",
+    "write_lock_wait_seconds_total": "Seconds batches waited for another process's write lock.",
+    "checkpoints_total": "Passive WAL checkpoints run.",
+    "wal_restarts_total": "Restarting WAL checkpoints run (each holds the write lock).",
+}
+
+
+def _store_lines(stats: Mapping[str, float]) -> list[str]:
+    """The store's counters, each with this process's id (one scrape reaches one process)."""
+    out = []
+    for name, value in stats.items():
+        metric = f"empathy_rules_sqlite_{name}"
+        out += [f"# HELP {metric} {STORE_HELP.get(name, name)}", f"# TYPE {metric} counter"]
+        out.append(f'{metric}{{process="{os.getpid()}"}} {value:g}')
+    return out

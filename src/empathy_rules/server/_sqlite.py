@@ -199,6 +199,20 @@ class SqliteStore:
         if result is not None:
             raise result
 
+    def stats(self) -> dict[str, float]:
+        """This process's commit and checkpoint counters (``/metrics``): batches and writes
+        committed, times and seconds a batch waited for another process's write lock, passive
+        checkpoints and WAL restarts."""
+        writer, checkpointer = self._writer, self._checkpointer
+        return {
+            "commit_batches_total": float(getattr(writer, "batches", 0)),
+            "commit_writes_total": float(getattr(writer, "writes", 0)),
+            "write_lock_busy_total": float(getattr(writer, "busy_retries", 0)),
+            "write_lock_wait_seconds_total": float(getattr(writer, "busy_seconds", 0.0)),
+            "checkpoints_total": float(getattr(checkpointer, "passive", 0)),
+            "wal_restarts_total": float(getattr(checkpointer, "restarts", 0)),
+        }
+
     @property
     def db(self) -> sqlite3.Connection:
         if self._db is None:
