@@ -3,7 +3,8 @@
 The server's own WebSocket protocol (``server._websocket``) is driven through in-memory
 transports: each robot's frames go straight into ``data_received`` and its replies are read
 from what the transport was given, so the figures are the server's Python and SQLite work
-alone (no kernel, no load generator), measured as this thread's CPU time. It is the steady
+alone (no kernel, no load generator), measured as this thread's CPU time (the event loop's)
+and, for turns, the whole process's (a store's own threads included). It is the steady
 figure to compare changes by on a busy machine; ``benchmarks/server.py`` is the whole system.
 
     python benchmarks/server_cpu.py [--robots 300] [--rounds 40] [--store sqlite:///PATH]
@@ -168,14 +169,16 @@ async def measure(robots: list[Robot], store: Any, rounds: int) -> dict[str, Any
     writer = getattr(store, "_writer", None)
     writes0 = getattr(writer, "writes", 0)
     batches0 = getattr(writer, "batches", 0)
-    began = time.thread_time()
+    began, all_began = time.thread_time(), time.process_time()
     for _ in range(rounds):
         await turns(robots)
     turn_cpu = time.thread_time() - began
+    all_cpu = time.process_time() - all_began
     count = rounds * len(robots)
     return {
         "server_cpu_us_per_sample_message": round(1e6 * samples_cpu / count, 1),
         "server_cpu_us_per_turn": round(1e6 * turn_cpu / count, 1),
+        "server_cpu_us_per_turn_all_threads": round(1e6 * all_cpu / count, 1),
         "sqlite_writes_per_turn": round((getattr(writer, "writes", 0) - writes0) / count, 2),
         "sqlite_batches_per_turn": round((getattr(writer, "batches", 0) - batches0) / count, 3),
     }
