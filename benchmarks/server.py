@@ -60,8 +60,8 @@ def wait_port(port: int, timeout: float = 60.0) -> None:
     raise TimeoutError(f"nothing listens on 127.0.0.1:{port}")
 
 
-def add_robots(url: str, count: int) -> list[str]:
-    """``count`` robot tokens in the store at ``url``."""
+def add_robots(url: str, count: int, role: str = "robot") -> list[str]:
+    """``count`` robot (or operator) tokens in the store at ``url``."""
     from empathy_rules.server import new_token, open_store, token_hash
 
     tokens = [new_token() for _ in range(count)]
@@ -71,7 +71,7 @@ def add_robots(url: str, count: int) -> list[str]:
         await store.open()
         try:
             for i, token in enumerate(tokens):
-                await store.add_principal(f"bench-{i}", "robot", token_hash(token))
+                await store.add_principal(f"bench-{role}-{i}", role, token_hash(token))
         finally:
             await store.close()
 
@@ -172,6 +172,8 @@ class Robot(asyncio.Protocol):
         """True once welcomed: the generator's sampler streams to it from then on."""
         self.server_seq = 0
         """The last stream message's number (what ``ack`` acknowledges)."""
+        self.timed_out = 0
+        """Turns whose ``say`` or ``reply`` did not come within 30 s (counted at their wait)."""
 
     # asyncio.Protocol
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
@@ -324,7 +326,12 @@ async def run_robot(robot: Robot, period: float, stop: float, mode: str) -> None
                 await asyncio.sleep(min(1.0, max(0.0, stop - time.time())))
                 continue
             started = time.time()
-            await _turn(robot)
+            try:
+                await _turn(robot)
+            except TimeoutError:  # a turn that never came back still counts, at its wait
+                robot.turns.append((started, time.time() - started))
+                robot.timed_out += 1
+                raise
             if mode == "open":
                 await asyncio.sleep(max(0.0, started + period - time.time()))
     finally:
@@ -374,6 +381,16 @@ async def sample_all(robots: list[Robot], samples: str, chunk: float, stop: floa
         await asyncio.sleep(max(0.0, next_at - time.monotonic()))
 
 
+async def loop_lag(measured_from: float, stop: float, lags: list[float]) -> None:
+    """How late this generator's event loop runs a 10 ms timer, over the measured window: a
+    generator that lags adds its lag to every turn it times."""
+    while time.time() < stop:
+        before = time.perf_counter()
+        await asyncio.sleep(0.01)
+        if time.time() >= measured_from:
+            lags.append(time.perf_counter() - before - 0.01)
+
+
 async def generate(job: dict[str, Any]) -> dict[str, Any]:
     """One generator process's robots (``job`` from the parent): turns and what it spent."""
     tokens: list[str] = job["tokens"]
@@ -384,12 +401,15 @@ async def generate(job: dict[str, Any]) -> dict[str, Any]:
     if mode != "closed":
         samples = samples_fields(job["chunk"], job["samples"])
         sampler = asyncio.create_task(sample_all(robots, samples, job["chunk"], stop, begin + ramp))
+    lags: list[float] = []
+    lagging = asyncio.create_task(loop_lag(begin + ramp, stop, lags))
     for i, robot in enumerate(robots):  # connect at a bounded rate during the ramp
         tasks.append(asyncio.create_task(run_robot(robot, job["period"], stop, mode)))
         await asyncio.sleep(max(0.0, begin + ramp * 0.8 * (i + 1) / len(robots) - time.time()))
     results = await asyncio.gather(*tasks, return_exceptions=True)
     if mode != "closed":
         sampler.cancel()
+    lagging.cancel()
     measured_from = begin + ramp
     errors: dict[str, int] = {}
     for r in robots:
@@ -398,6 +418,8 @@ async def generate(job: dict[str, Any]) -> dict[str, Any]:
     return {
         "turns": [t for r in robots for started, t in r.turns if started >= measured_from],
         "sent_samples": sum(r.sent_samples for r in robots),
+        "timed_out": sum(r.timed_out for r in robots),
+        "lags": sorted(lags),
         "errors": errors,
         "failures": [repr(x)[:120] for x in results if isinstance(x, BaseException)],
         "cpu_s": time.process_time(),
@@ -461,7 +483,8 @@ def _collect(children: list[subprocess.Popen[str]]) -> list[dict[str, Any]]:
         out = child.stdout.read()
         child.wait(120)
         parts.append(json.loads(out) if out.strip() else {"turns": [], "sent_samples": 0,
-                     "errors": {}, "failures": ["generator died"], "cpu_s": 0.0})  # fmt: skip
+                     "errors": {}, "failures": ["generator died"], "cpu_s": 0.0,
+                     "timed_out": 0, "lags": []})  # fmt: skip
     return parts
 
 
@@ -502,7 +525,10 @@ def load(port: int, tokens: list[str], args: argparse.Namespace, mode: str,
             if mode == "samples" and sample_messages
             else None
         ),
+        "turns_timed_out": sum(p["timed_out"] for p in parts),
         "load_generator_cpu_cores": round(sum(p["cpu_s"] for p in parts) / (window + 1), 3),
+        "load_generator_lag_p99_ms": _ms(sorted(x for p in parts for x in p["lags"]), 0.99),
+        "load_generator_lag_max_ms": _ms(sorted(x for p in parts for x in p["lags"]), 1.0),
         "machine_load_average_1min": round(load_average, 2),
         "server_rss_mib": round(rss / 2**20, 1),
         "server_rss_per_robot_kib": round((rss - idle_rss) / robots / 1024, 1),
@@ -518,12 +544,16 @@ def _ms(values: list[float], q: float) -> float | None:
     return round(1000 * values[index], 2)
 
 
-def in_process_turn(repeat: int = 3000) -> float:
-    """Median seconds of the same turn (ask + respond) on a Conversation in this process."""
-    from empathy_rules import Conversation, Touch, load_default
+def in_process_turn(repeat: int = 3000, *, log: bool = False) -> float:
+    """Median seconds of the same turn (ask + respond) on a Conversation in this process;
+    ``log``: writing its interaction log to memory, as the server writes every turn's."""
+    import io
+
+    from empathy_rules import Conversation, InteractionLogWriter, Touch, load_default
 
     kb = load_default()
-    conversation = Conversation(kb, policy="combined", seed=1)
+    writer = InteractionLogWriter(io.StringIO(), durable=False) if log else None
+    conversation = Conversation(kb, policy="combined", seed=1, log=writer)
     times = []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -537,9 +567,38 @@ def phase(store: str, workers: int, robots: int, args: argparse.Namespace,
           mode: str = "open", form: str = "json") -> dict[str, Any]:  # fmt: skip
     """One load run against a fresh server (and a fresh store)."""
     tokens = add_robots(store, robots)
+    operator = add_robots(store, 1, role="operator")[0]
     with serve(store, workers, args.serve_args) as (port, process):
         result = load(port, tokens, args, mode, process.pid, form)
+        if store.startswith("sqlite:"):
+            result["sqlite_processes"] = sqlite_counters(port, operator, workers)
     return {"store": store.split(":", 1)[0], "workers": workers, **result}
+
+
+def sqlite_counters(port: int, token: str, workers: int) -> list[dict[str, float]]:
+    """Each server process's SQLite counters from ``/metrics`` (read a few times: each
+    request reaches one process): commits, writes, write-lock waits, checkpoints. They count
+    the whole run, the ramp included."""
+    import urllib.request
+
+    seen: dict[str, dict[str, float]] = {}
+    for _ in range(4 * workers):
+        request = urllib.request.Request(
+            f"http://127.0.0.1:{port}/metrics", headers={"Authorization": f"Bearer {token}"}
+        )
+        with contextlib.suppress(OSError), urllib.request.urlopen(request, timeout=10) as got:
+            for line in got.read().decode().splitlines():
+                if line.startswith("empathy_rules_sqlite_"):
+                    name, _, value = line.rpartition(" ")
+                    metric, _, process = name.partition("{")
+                    found = seen.setdefault(process, {})
+                    found[metric.removeprefix("empathy_rules_sqlite_")] = float(value)
+    for found in seen.values():
+        batches = found.get("commit_batches_total", 0.0)
+        found["writes_per_batch"] = (
+            round(found.get("commit_writes_total", 0.0) / batches, 2) if batches else 0.0
+        )
+    return list(seen.values())
 
 
 def _with_ratio(run: dict[str, Any], inproc: float) -> dict[str, Any]:
@@ -652,6 +711,7 @@ def main() -> None:
         "period_s": args.period,
         "serve_args": args.serve_args,
         "in_process_turn_ms": round(1000 * inproc, 4),
+        "in_process_turn_with_log_ms": round(1000 * in_process_turn(log=True), 4),
         "target_p99_ms": 50.0,
     }
     with tempfile.TemporaryDirectory() as folder:

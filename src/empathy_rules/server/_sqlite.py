@@ -6,10 +6,12 @@ server; only a power cut or OS crash may lose the last commits before the next c
 ``sqlite:///PATH?synchronous=FULL`` fsyncs every commit and survives those too, slower.
 
 Reads run on the event loop's thread: each is a few indexed rows (tens of µs), cheaper than
-handing them to a thread. Writes go to one writer thread that commits every write waiting in
-one transaction (``server._sqlite_writer``, group commit); each step still awaits its own
-commit before its reply is sent. A per-session ``asyncio.Lock`` orders one process's requests;
-with several processes on one file the version check in :meth:`commit` makes the loser retry.
+handing them to a thread. Writes are group-committed: every write an event-loop iteration made
+goes in one transaction, on the loop's thread (``server._sqlite_writer``; a writer thread with
+``synchronous=FULL``), and each step still awaits its own commit before its reply is sent.
+WAL checkpoints (the fsyncs) run on a thread of their own, never inside a commit. A
+per-session ``asyncio.Lock`` orders one process's requests; with several processes on one
+file the version check in :meth:`commit` makes the loser retry.
 
 Watchers in other processes: each commit also writes the step's event to an ``events`` table,
 which :meth:`SqliteStore.listen` polls (``PRAGMA data_version`` first, so an idle poll reads
@@ -35,11 +37,22 @@ from empathy_rules.server._errors import Conflict, WireError
 from empathy_rules.server._json import dumps as _dumps
 from empathy_rules.server._json import loads
 from empathy_rules.server._kept import OutboxChange
-from empathy_rules.server._sqlite_writer import GroupWriter, Write, apply_writes
+from empathy_rules.server._sqlite_writer import (
+    Checkpointer,
+    GroupWriter,
+    LoopWriter,
+    Write,
+    apply_writes,
+)
 
 __all__ = ["LocalLocks", "SqliteStore", "dumps"]
 
 SYNCHRONOUS = ("OFF", "NORMAL", "FULL", "EXTRA")
+CACHE_KIB = 32 * 1024
+"""Page cache of a connection (SQLite's default is 2 MiB). A step writes a random leaf of the
+sessions, turns, log index and outbox tables (each session's own): with 1,000 sessions that hot
+set is ~10-15 MiB, and a 2 MiB cache read most of it back from the file every commit. Pages
+are cached as they are used, so a small store stays small."""
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS principals (
@@ -52,7 +65,7 @@ CREATE TABLE IF NOT EXISTS sessions (
 CREATE INDEX IF NOT EXISTS sessions_owner ON sessions(owner, created);
 CREATE TABLE IF NOT EXISTS turns (
     session TEXT NOT NULL, turn INTEGER NOT NULL, record TEXT NOT NULL,
-    PRIMARY KEY (session, turn)) WITHOUT ROWID;
+    PRIMARY KEY (session, turn));
 CREATE TABLE IF NOT EXISTS log (
     id INTEGER PRIMARY KEY, session TEXT NOT NULL, line TEXT NOT NULL);
 CREATE INDEX IF NOT EXISTS log_session ON log(session, id);
@@ -60,8 +73,13 @@ CREATE TABLE IF NOT EXISTS events (id INTEGER PRIMARY KEY, line TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS inputs (session TEXT PRIMARY KEY, record TEXT NOT NULL) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS outbox (
     session TEXT NOT NULL, seq INTEGER NOT NULL, message TEXT NOT NULL,
-    PRIMARY KEY (session, seq)) WITHOUT ROWID;
+    PRIMARY KEY (session, seq));
 """
+"""``turns`` and ``outbox`` are rowid tables with their key as a unique index: their rows (a
+turn's record is ~1.2 KB) are appended in one place and only the small key goes to a random
+leaf. Files made before kept those two as ``WITHOUT ROWID``, where every row went to its
+session's leaf and split it every few rows (a step's SQL cost ~40% more CPU, the file ~75%
+more pages); the statements are the same for both, so such files need no migration."""
 
 
 def dumps(value: Any) -> str:
@@ -114,7 +132,8 @@ class SqliteStore:
         self.url = url
         self.path, self.synchronous = parse_sqlite_url(url)
         self._db: sqlite3.Connection | None = None
-        self._writer: GroupWriter | None = None
+        self._writer: GroupWriter | LoopWriter | None = None
+        self._checkpointer: Checkpointer | None = None
         self._locks = LocalLocks()
 
     # -- connection ------------------------------------------------------------------------
@@ -130,27 +149,44 @@ class SqliteStore:
         except (sqlite3.Error, OSError) as exc:
             raise InputError(f"cannot open the SQLite store {self.path}: {exc}") from None
         self._db = db
-        if self.path != ":memory:":  # a second connection to :memory: is another database
+        if self.path == ":memory:":  # a second connection to :memory: is another database
+            return
+        if self.synchronous in ("FULL", "EXTRA"):  # each commit fsyncs: not on the loop
             self._writer = GroupWriter(self._connect)
+        else:
+            self._writer = LoopWriter(self._connect(wait=False))
+        self._checkpointer = Checkpointer(self._connect)
 
-    def _connect(self) -> sqlite3.Connection:
+    def _connect(self, *, wait: bool = True) -> sqlite3.Connection:
+        """A connection; ``wait`` False: ``busy_timeout`` 0 (the loop's writer). Commits
+        never checkpoint: the :class:`Checkpointer` does, on its own thread. A larger page
+        cache (:data:`CACHE_KIB`)."""
         memory = self.path == ":memory:"
         db = sqlite3.connect(
             ":memory:" if memory else str(Path(self.path).expanduser()),
             isolation_level=None,
             check_same_thread=False,
-            timeout=10.0,
+            timeout=10.0 if wait else 0.0,
         )
         db.execute("PRAGMA journal_mode=WAL")
         db.execute(f"PRAGMA synchronous={self.synchronous}")
-        db.execute("PRAGMA busy_timeout=10000")
+        db.execute(f"PRAGMA busy_timeout={10000 if wait else 0}")
+        db.execute(f"PRAGMA cache_size=-{CACHE_KIB}")
+        if not memory:
+            db.execute("PRAGMA wal_autocheckpoint=0")
         return db
 
     async def close(self) -> None:
         """Commit what is queued and close the connections."""
         if self._writer is not None:
-            await asyncio.to_thread(self._writer.stop)
+            if isinstance(self._writer, LoopWriter):
+                self._writer.stop()
+            else:
+                await asyncio.to_thread(self._writer.stop)
             self._writer = None
+        if self._checkpointer is not None:
+            await asyncio.to_thread(self._checkpointer.stop)
+            self._checkpointer = None
         if self._db is not None:
             self._db.close()
             self._db = None
@@ -162,6 +198,20 @@ class SqliteStore:
         (result,) = apply_writes(self.db, [write])
         if result is not None:
             raise result
+
+    def stats(self) -> dict[str, float]:
+        """This process's commit and checkpoint counters (``/metrics``): batches and writes
+        committed, times and seconds a batch waited for another process's write lock, passive
+        checkpoints and WAL restarts."""
+        writer, checkpointer = self._writer, self._checkpointer
+        return {
+            "commit_batches_total": float(getattr(writer, "batches", 0)),
+            "commit_writes_total": float(getattr(writer, "writes", 0)),
+            "write_lock_busy_total": float(getattr(writer, "busy_retries", 0)),
+            "write_lock_wait_seconds_total": float(getattr(writer, "busy_seconds", 0.0)),
+            "checkpoints_total": float(getattr(checkpointer, "passive", 0)),
+            "wal_restarts_total": float(getattr(checkpointer, "restarts", 0)),
+        }
 
     @property
     def db(self) -> sqlite3.Connection:
