@@ -172,6 +172,8 @@ class Robot(asyncio.Protocol):
         """True once welcomed: the generator's sampler streams to it from then on."""
         self.server_seq = 0
         """The last stream message's number (what ``ack`` acknowledges)."""
+        self.refused = 0
+        """Refusals of the ask waiting for its ``say`` (the retry's backoff)."""
 
     # asyncio.Protocol
     def connection_made(self, transport: asyncio.BaseTransport) -> None:
@@ -239,8 +241,10 @@ class Robot(asyncio.Protocol):
         if kind == "error":
             self.errors[message["code"]] = self.errors.get(message["code"], 0) + 1
             if message["code"] == "overloaded" and self.ask is not None and "say" in self.waiting:
-                wait = float(message.get("retry_after", 0.5)) * random.uniform(0.5, 1.5)
-                asyncio.get_running_loop().call_later(wait, self._ask_again)  # as the client does
+                base = max(float(message.get("retry_after", 0.5)), 0.1 * 2.0**self.refused)
+                wait = min(base, 10.0) * random.uniform(1.0, 1.5)  # as the client's Retry does
+                self.refused += 1
+                asyncio.get_running_loop().call_later(wait, self._ask_again)
         elif kind in ("say", "reply"):
             at = payload.rfind(b'"seq":')
             with contextlib.suppress(ValueError):
@@ -338,7 +342,7 @@ async def _turn(robot: Robot) -> None:
     say = robot.expect("say")
     started = time.time()
     t0 = time.perf_counter()
-    robot.ask = f'"question":"{HEAD}"'
+    robot.ask, robot.refused = f'"question":"{HEAD}"', 0
     robot.send("ask", robot.ask)
     await asyncio.wait_for(say, 30)
     robot.ask = None

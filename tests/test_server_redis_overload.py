@@ -7,6 +7,7 @@ paused (``CLIENT PAUSE … WRITE``) while robots play.
 from __future__ import annotations
 
 import asyncio
+import itertools
 import json
 import random
 import time
@@ -17,7 +18,7 @@ import pytest
 
 from empathy_rules.client import AsyncRobotClient, ClientError, Retry
 from empathy_rules.server import WireError
-from empathy_rules.server._gate import Admission, Slots, admit
+from empathy_rules.server._gate import Admission, Pacer, Slots, admit
 from tests.server_support import add_principals, needs_redis, redis_server, uvicorn_server
 
 HEAD = "REQUEST/TOUCH/HEAD"
@@ -109,6 +110,103 @@ def test_new_work_the_queue_would_hold_too_long_is_refused_at_once() -> None:
     waited, error = asyncio.run(run())
     assert waited < 30.0  # not after shed_wait (60 s): at once
     assert error.code == "overloaded" and error.retry_after == 10.0  # the longest advised
+
+
+class Clock:
+    """A clock the test moves by hand."""
+
+    def __init__(self) -> None:
+        self.now = 100.0
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def _serve(pacer: Pacer, clock: Clock, per_second: int, seconds: float) -> None:
+    """New work served at ``per_second`` for ``seconds``."""
+    for _ in range(round(per_second * seconds)):
+        clock.now += 1.0 / per_second
+        pacer.served()
+
+
+def test_robots_refused_together_are_told_to_come_back_one_place_apart() -> None:
+    clock = Clock()
+    pacer = Pacer(clock=clock)
+    _serve(pacer, clock, 200, 2.0)  # the process serves 200 new turns a second
+    assert 150 < pacer.rate < 250
+    waits = [pacer.book(0.1, f"s{i}") for i in range(400)]  # a burst of 400 refusals
+    assert waits == sorted(waits)  # each after the one before: the wait grows with the backlog
+    gaps = [b - a for a, b in itertools.pairwise(waits)]
+    assert all(0.003 < g < 0.007 for g in gaps[:-1] if g > 0)  # one place, 1/200 s, apart
+    assert 0.1 + 400 / 250 < waits[-1] < 0.1 + 400 / 150 + 0.05  # the last: 400 places later
+    assert pacer.refused == 400 and pacer.backlog() == pytest.approx(waits[-1])
+    clock.now += 30.0  # the backlog has gone: the next robot refused waits a place again
+    _serve(pacer, clock, 200, 1.0)
+    assert pacer.book(0.1) < 0.2
+
+
+def test_a_refused_robot_is_let_in_when_its_place_comes_and_refused_again_before() -> None:
+    clock = Clock()
+    pacer = Pacer(clock=clock)
+    gate = Admission(lag_limit=0.0, pacer=pacer)
+
+    async def run() -> list[str]:
+        slots = Slots(1, queue=1, shed_wait=0.05, pacer=pacer)
+        release = asyncio.Event()
+        seen: list[str] = []
+
+        async def holder() -> None:
+            admit("answer")
+            async with slots.take():
+                await release.wait()
+
+        async def waiter() -> None:
+            admit("answer")
+            async with slots.take():
+                pass
+
+        held, queued = asyncio.create_task(holder()), asyncio.create_task(waiter())
+        await asyncio.sleep(0)  # one step runs, one waits: the queue is full
+        for when in (0.0, "early", "due"):
+            if when == "early":
+                clock.now += pacer.advised / 2
+            elif when == "due":
+                clock.now += pacer.advised
+            try:
+                gate.check("ask", slots, "s-1")
+                seen.append(f"{when}: let in")
+            except WireError as exc:
+                seen.append(f"{when}: {exc.code}")
+        gate.check("answer", slots, "s-2")  # work in progress is never refused at the door
+        gate.done("ask", "s-1")  # its ask ran: its place is used up
+        try:
+            gate.check("ask", slots, "s-1")
+        except WireError as exc:
+            seen.append(f"again: {exc.code}")
+        release.set()
+        await asyncio.gather(held, queued)
+        return seen
+
+    seen = asyncio.run(run())
+    assert seen == [
+        "0.0: overloaded",
+        "early: overloaded",  # back before its place came: refused, booked further back
+        "due: let in",  # its place came: in, although the queue is still full
+        "again: overloaded",
+    ]
+    assert pacer.refused == 3
+
+
+def test_the_clients_wait_at_least_the_advised_time_and_back_off() -> None:
+    retry = Retry(attempts=8, budget=60.0, rng=random.Random(3))
+    refused = ClientError("overloaded", "busy", 503, 0.8)
+    waits = [retry.delay(refused, 0, 0.0, idempotent=True) for _ in range(200)]
+    assert min(waits) >= 0.8 and max(waits) < 1.2  # never sooner than told, spread after it
+    unadvised = ClientError("overloaded", "busy", 503, None)
+    floors = [retry.delay(unadvised, k, 0.0, idempotent=True) for k in range(7)]
+    assert all(0.1 * 2**k <= w < 0.15 * 2**k for k, w in enumerate(floors))  # doubling
+    short = ClientError("overloaded", "busy", 503, 0.05)
+    assert retry.delay(short, 4, 0.0, idempotent=True) >= 1.6  # the fifth try waits longer
 
 
 class Recording(Retry):
@@ -230,3 +328,8 @@ def test_an_http_refusal_carries_retry_after_and_changes_nothing(tmp_path: Path)
         lines = web.get(f"/v1/sessions/{session}/log").text.splitlines()
         elements = [json.loads(line)["element"] for line in lines]
         assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
+        metrics = web.get("/metrics", who="op").text
+        assert 'empathy_rules_overload_refusals_total{gate="lag"} 1' in metrics
+        gauge = "empathy_rules_overload_retry_after_seconds"
+        advised = [x for x in metrics.splitlines() if x.startswith(gauge)]
+        assert float(advised[0].split()[1]) == pytest.approx(error["retry_after"], abs=0.01)

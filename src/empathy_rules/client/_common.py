@@ -67,9 +67,12 @@ MAYBE_APPLIED = frozenset({"store-unavailable"})
 
 
 class Retry:
-    """When to send a refused request again: bounded in attempts and in total waiting, after
-    the server's ``retry_after`` (else a doubling pause) times a random factor in [0.5, 1.5),
-    so robots refused together do not come back together."""
+    """When to send a refused request again: bounded in attempts and in total waiting.
+
+    The wait is the server's ``retry_after`` or a pause doubling with each attempt (0.1, 0.2,
+    0.4 ... s), whichever is longer, times a random factor in [1, 1.5): never sooner than the
+    server advised (it paces the robots it refuses), and robots refused together do not come
+    back together."""
 
     def __init__(
         self, attempts: int = 8, budget: float = 30.0, rng: random.Random | None = None
@@ -84,8 +87,8 @@ class Retry:
         retryable = error.code in NOT_APPLIED or (idempotent and error.code in MAYBE_APPLIED)
         if not retryable or attempt + 1 >= self.attempts:
             raise error
-        base = error.retry_after if error.retry_after is not None else 0.1 * 2**attempt
-        wait = min(base, 10.0) * self.rng.uniform(0.5, 1.5)
+        base = max(error.retry_after or 0.0, 0.1 * 2.0**attempt)
+        wait = min(base, 10.0) * self.rng.uniform(1.0, 1.5)
         if waited + wait > self.budget:
             raise error
         return wait

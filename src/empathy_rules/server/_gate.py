@@ -16,6 +16,14 @@ is applied, so a client may always send the same request again:
   towards the store's socket timeout. Work in progress waits up to ``wait``.
 
 Which work is new is set per task by :func:`admit` (a context variable the store reads).
+
+Both gates book their refusals with one :class:`Pacer`: under sustained overload each refused
+robot is told to come back one place after the last one refused (a place is the time this
+process takes to serve one piece of new work), so ``retry_after`` grows with the backlog and
+the refused robots return spread over the time it takes to serve them, not all at once and
+again and again (a retry storm, where a saturated process spends its CPU refusing).
+:meth:`Admission.check` with the store's slots refuses at the door, before a request's body is
+read or a lock taken.
 """
 
 from __future__ import annotations
@@ -25,11 +33,11 @@ import contextlib
 import contextvars
 import time
 from collections import deque
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 
 from empathy_rules.server._errors import WireError
 
-__all__ = ["NEW_WORK", "Admission", "Slots", "admit", "overloaded"]
+__all__ = ["NEW_WORK", "Admission", "Pacer", "Slots", "admit", "exposition", "overloaded"]
 
 NEW_WORK = frozenset({"ask", "create"})
 """Operations that start something (refused under overload); the others finish something."""
@@ -38,12 +46,19 @@ TICK = 0.05
 TICKS = 3
 """Consecutive late ticks that make a lag (one slow call is not an overload)."""
 
+PACE_WINDOW = 0.5
+"""Seconds over which the pacer counts the new work served (its rate is smoothed across)."""
+LONGEST = 10.0
+"""The longest ``retry_after`` advised (seconds)."""
+PROMISES = 20_000
+"""Refused robots (sessions) whose places a pacer remembers at most."""
+
 _shed: contextvars.ContextVar[bool] = contextvars.ContextVar("empathy_rules_shed", default=False)
 
 
 def overloaded(why: str, retry_after: float) -> WireError:
     """The ``overloaded`` error (nothing was applied; retry after ``retry_after`` seconds)."""
-    wait = round(min(max(retry_after, 0.05), 10.0), 2)
+    wait = round(min(max(retry_after, 0.05), LONGEST), 2)
     error = WireError("overloaded", f"the server is overloaded ({why}); retry in {wait:g} s")
     error.retry_after = wait
     return error
@@ -61,11 +76,90 @@ def sheddable() -> bool:
     return _shed.get()
 
 
+class Pacer:
+    """Books the robots a gate refuses into a virtual queue served at this process's rate.
+
+    :meth:`served` counts new work that ran; :meth:`book` gives a refused robot its wait:
+    past the work queued ahead of it (``ahead`` seconds) and one place after every robot
+    refused before it whose place has not come yet. A place is ``1 / rate`` (the new work
+    served per second, smoothed over :data:`PACE_WINDOW` windows), at most ``longest_place``.
+    A robot (its session) that comes back once its place has come is :meth:`due`: let in past
+    the gates, so it is refused once, not again behind robots that arrived after it.
+    """
+
+    def __init__(
+        self,
+        floor: float = 0.05,
+        longest_place: float = 0.5,
+        clock: Callable[[], float] = time.monotonic,
+    ) -> None:
+        self.floor, self.longest_place, self.clock = floor, longest_place, clock
+        self.rate = 0.0
+        """New work served per second (smoothed)."""
+        self.refused = 0
+        self.advised = 0.0
+        """The last ``retry_after`` given (seconds)."""
+        self._count = 0
+        self._since = self.clock()
+        self._horizon = 0.0
+        self._promised: dict[str, float] = {}
+        """Refused session -> when its place comes (monotonic seconds)."""
+
+    def served(self, who: str | None = None) -> None:
+        """One piece of new work ran (``who``'s place, if it had one, is used)."""
+        if who is not None and self._promised:
+            self._promised.pop(who, None)
+        self._count += 1
+        now = self.clock()
+        if now - self._since >= PACE_WINDOW:
+            self._roll(now)
+
+    def _roll(self, now: float) -> None:
+        current = self._count / (now - self._since)
+        self.rate = current if self.rate <= 0 else 0.5 * self.rate + 0.5 * current
+        self._count, self._since = 0, now
+
+    def place(self) -> float:
+        """Seconds one more robot adds to the virtual queue."""
+        now = self.clock()
+        if now - self._since >= PACE_WINDOW:
+            self._roll(now)
+        if self.rate <= 0:  # nothing served yet: no rate to go by
+            return self.floor
+        return min(1.0 / self.rate, self.longest_place)
+
+    def backlog(self) -> float:
+        """Seconds until the robots booked so far have come back."""
+        return max(0.0, self._horizon - self.clock())
+
+    def book(self, ahead: float, who: str | None = None) -> float:
+        """The wait of a robot refused now (counted as a refusal); ``who`` (its session)
+        is :meth:`due` once that wait is over."""
+        place = self.place()
+        now = self.clock()
+        self._horizon = max(self._horizon, now + ahead) + place
+        self.refused += 1
+        self.advised = min(max(self.floor, self._horizon - now), LONGEST)
+        if who is not None:
+            self._promised.pop(who, None)
+            if len(self._promised) >= PROMISES:
+                self._promised.pop(next(iter(self._promised)))
+            self._promised[who] = now + self.advised
+        return self.advised
+
+    def due(self, who: str) -> bool:
+        """True when ``who`` was refused and its place has come (until its work has run)."""
+        at = self._promised.get(who)
+        return at is not None and self.clock() >= at - 0.01
+
+
 class Admission:
     """Refuses new work while the event loop lags more than ``lag_limit`` seconds (0: never)."""
 
-    def __init__(self, lag_limit: float = 1.0) -> None:
+    def __init__(self, lag_limit: float = 1.0, pacer: Pacer | None = None) -> None:
         self.lag_limit = lag_limit
+        self.pacer = Pacer() if pacer is None else pacer
+        """Books this gate's refusals (shared with the store's slots, when it has them)."""
         self.lag = 0.0
         """The event loop's lag: the least lateness of the last :data:`TICKS` ticks (s)."""
         self._late: deque[float] = deque(maxlen=TICKS)
@@ -74,15 +168,31 @@ class Admission:
         self._loop: asyncio.AbstractEventLoop | None = None
         self._due = 0.0
 
-    def check(self, operation: str) -> None:
-        """Raise ``overloaded`` for new work while the loop lags; note which work this is."""
+    def check(self, operation: str, slots: Slots | None = None, who: str | None = None) -> None:
+        """Raise ``overloaded`` for new work while the loop lags (or, given the store's
+        ``slots``, while they would refuse it at once: the check at the door, before a body is
+        read or a lock taken); note which work this is. New work of ``who`` (a session) whose
+        place has come (:meth:`Pacer.due`) is let in and waits like work in progress."""
         new = admit(operation)
+        if not new:
+            return
+        if who is not None and self.pacer.due(who):
+            _shed.set(False)
+            return
+        if slots is not None:
+            slots.door(who)
         if self.lag_limit <= 0:
             return
         self._watch()
-        if new and self.lag > self.lag_limit:
+        if self.lag > self.lag_limit:
             self.refused += 1
-            raise overloaded(f"its event loop lags {self.lag:.2f} s", 2 * self.lag)
+            wait = self.pacer.book(2 * self.lag, who)
+            raise overloaded(f"its event loop lags {self.lag:.2f} s", wait)
+
+    def done(self, operation: str, who: str | None = None) -> None:
+        """``operation`` (of ``who``) ran: new work counts towards the pacer's rate."""
+        if operation in NEW_WORK:
+            self.pacer.served(who)
 
     def _watch(self) -> None:
         loop = asyncio.get_running_loop()
@@ -110,9 +220,17 @@ class Slots:
     """At most ``limit`` steps at once against the store; bounded, timed waiting for the rest."""
 
     def __init__(
-        self, limit: int = 32, *, queue: int = 256, shed_wait: float = 1.0, wait: float = 10.0
+        self,
+        limit: int = 32,
+        *,
+        queue: int = 256,
+        shed_wait: float = 1.0,
+        wait: float = 10.0,
+        pacer: Pacer | None = None,
     ) -> None:
         self.limit, self.queue, self.shed_wait, self.wait = limit, queue, shed_wait, wait
+        self.pacer = Pacer() if pacer is None else pacer
+        """Books the refusals (``retry_after`` past the queue and the robots refused before)."""
         self._free = asyncio.Semaphore(limit)
         self.waiting = 0
         self.busy = 0
@@ -124,21 +242,33 @@ class Slots:
         """Seconds until the steps waiting now have run."""
         return (self.waiting + self.busy) / self.limit * self._mean
 
+    def full(self) -> bool:
+        """True when new work would be refused at once (the queue is too long)."""
+        return (self._free.locked() or self.waiting > 0) and (
+            self.waiting >= self.queue or self.estimate() > self.shed_wait
+        )
+
+    def door(self, who: str | None = None) -> None:
+        """Refuse new work (of ``who``) at once while :meth:`full` (nothing done for it yet)."""
+        if self.full():
+            self.refused += 1  # at once: waiting first would only add to the robot's wait
+            wait = self.pacer.book(self.estimate(), who)
+            raise overloaded("too many steps wait for the store", wait)
+
     @contextlib.asynccontextmanager
-    async def take(self) -> AsyncIterator[None]:
-        """Hold a slot for one step (``overloaded`` instead of an unbounded wait)."""
+    async def take(self, who: str | None = None) -> AsyncIterator[None]:
+        """Hold a slot for one step of ``who`` (``overloaded`` instead of an unbounded wait)."""
         shed = sheddable()
         if self._free.locked() or self.waiting:
-            if shed and (self.waiting >= self.queue or self.estimate() > self.shed_wait):
-                self.refused += 1  # at once: waiting first would only add to the robot's wait
-                raise overloaded("too many steps wait for the store", self.estimate())
+            if shed:
+                self.door(who)
             self.waiting += 1
             try:
                 async with asyncio.timeout(self.shed_wait if shed else self.wait):
                     await self._free.acquire()
             except TimeoutError:
                 self.refused += 1
-                wait = max(self.estimate(), self.shed_wait)  # the store stalls: at least that
+                wait = self.pacer.book(max(self.estimate(), self.shed_wait), who)  # stalls
                 raise overloaded("the store is slow to answer", wait) from None
             finally:
                 self.waiting -= 1
@@ -152,3 +282,31 @@ class Slots:
             self.busy -= 1
             self._free.release()
             self._mean = 0.9 * self._mean + 0.1 * (time.perf_counter() - started)
+
+
+def exposition(admission: Admission, slots: Slots | None) -> str:
+    """The gates' Prometheus lines: refusals by gate, the pacing and the queue."""
+    pacer = admission.pacer
+    gauges = [
+        ("overload_retry_after_seconds", "The last retry_after advised.", pacer.advised),
+        ("overload_backlog_seconds", "Seconds until the robots refused so far are due back.",
+         pacer.backlog()),
+        ("new_work_per_second", "New work (asks, creates) served per second, smoothed.",
+         pacer.rate),
+        ("event_loop_lag_seconds", "The event loop's lag the lag gate reads.", admission.lag),
+    ]  # fmt: skip
+    if slots is not None:
+        gauges.append(("store_steps_waiting", "Steps waiting for a store slot.", slots.waiting))
+    out = [
+        "# HELP empathy_rules_overload_refusals_total New work refused `overloaded`, by gate.",
+        "# TYPE empathy_rules_overload_refusals_total counter",
+        f'empathy_rules_overload_refusals_total{{gate="lag"}} {admission.refused}',
+        f'empathy_rules_overload_refusals_total{{gate="steps"}} {slots.refused if slots else 0}',
+    ]
+    for name, help_text, value in gauges:
+        out += [
+            f"# HELP empathy_rules_{name} {help_text}",
+            f"# TYPE empathy_rules_{name} gauge",
+            f"empathy_rules_{name} {float(value):.6g}",
+        ]
+    return "\n".join(out) + "\n"

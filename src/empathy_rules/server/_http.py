@@ -16,6 +16,7 @@ from starlette.responses import JSONResponse, PlainTextResponse, Response
 from empathy_rules.server._auth import Principal, bearer
 from empathy_rules.server._bodies import parse_json, validate
 from empathy_rules.server._errors import WireError
+from empathy_rules.server._gate import exposition
 from empathy_rules.server._json import dumps
 
 __all__ = [
@@ -101,7 +102,9 @@ async def metrics(request: Request) -> Response:
         open_sessions: int | None = await request.app.state.sessions.store.open_sessions()
     except WireError:
         open_sessions = None
+    sessions = request.app.state.sessions
     text = request.app.state.metrics.render(open_sessions)
+    text += exposition(sessions.admission, getattr(sessions.store, "slots", None))
     return PlainTextResponse(text, media_type="text/plain; version=0.0.4")
 
 
@@ -121,6 +124,7 @@ async def profile(request: Request) -> Response:
 async def create_session(request: Request) -> Response:
     """``POST /v1/sessions`` -> 201 with the session's summary."""
     principal = await who(request)
+    request.app.state.sessions.door("create", f"+{principal.name}")  # before the body
     body = await read_body(request, "create-session")
     return _JSON(await request.app.state.sessions.create(principal, body), status_code=201)
 
@@ -140,6 +144,7 @@ async def get_session(request: Request) -> Response:
 async def ask(request: Request) -> Response:
     """``POST /v1/sessions/{id}/ask`` ``{"question"?}``."""
     principal = await who(request)
+    request.app.state.sessions.door("ask", _session(request))  # before the body is read
     body = await read_body(request, "ask")
     reply = await request.app.state.sessions.ask(
         principal, _session(request), body.get("question"), checked=True

@@ -1148,6 +1148,7 @@ def _bound(conn: Connection, kind: str | None = None) -> Channel:
 async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     """Step 1 on the server: ``say`` the question; the answer window opens now."""
     channel = _bound(conn, "conversation")
+    conn.hub.service.door("ask", channel.session)  # before the channel's lock is taken
     async with channel.lock:
         staged = None if channel.audio_out else channel.staged(_say)  # audio: made after
         pending = await conn.hub.service.ask(

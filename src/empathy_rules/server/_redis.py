@@ -30,7 +30,7 @@ from urllib.parse import parse_qsl, urlencode, urlsplit, urlunsplit
 from empathy_rules.errors import InputError
 from empathy_rules.server._auth import Principal
 from empathy_rules.server._errors import Conflict, WireError
-from empathy_rules.server._gate import Slots
+from empathy_rules.server._gate import Pacer, Slots
 from empathy_rules.server._json import loads
 from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._sqlite import LocalLocks, dumps
@@ -126,7 +126,9 @@ class RedisStore:
         self._connect_url, options = _parse_url(url)
         self.lock_timeout, self.lock_wait = options["lock_timeout"], options["lock_wait"]
         self.max_steps = int(options["max_steps"])
-        self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0)
+        self.pacer = Pacer()
+        """Books the refusals of this process's gates (the service's lag gate shares it)."""
+        self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0, pacer=self.pacer)
         """Bounds this process's steps in flight (``overloaded`` past its queue)."""
         self._redis: Any = None
         self._scripts: dict[str, Any] = {}
@@ -155,7 +157,7 @@ class RedisStore:
                 timeout=5.0,
             )
             self._redis = aioredis.Redis(connection_pool=pool)
-            self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0)  # on this loop
+            self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0, pacer=self.pacer)
         except ValueError as exc:
             raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
         for name, source in (
@@ -199,7 +201,7 @@ class RedisStore:
         state this process last committed reads nothing and commits in one round trip that
         refuses while another process holds the lock (then the step runs again, locked)."""
         nested = _holding.get() is not None  # a room's step logging its players' steps
-        async with self._local.hold(session), self._slot(nested):
+        async with self._local.hold(session), self._slot(session, nested):
             self._held[session] = ""
             mark = _holding.set(session)
             try:
@@ -213,10 +215,10 @@ class RedisStore:
                             keys = [f"{PREFIX}lock:{session}"]
                             await self._scripts["release"](keys=keys, args=[token])
 
-    def _slot(self, nested: bool) -> AbstractAsyncContextManager[None]:
+    def _slot(self, session: str, nested: bool) -> AbstractAsyncContextManager[None]:
         """A step slot, or none inside another held lock (the outer step holds one: taking a
         second could wait forever on slots the outer steps of others hold)."""
-        return contextlib.nullcontext() if nested else self.slots.take()
+        return contextlib.nullcontext() if nested else self.slots.take(session)
 
     async def _acquire(self, session: str) -> str | None:
         """Take Redis's lock on ``session`` (polling up to ``lock_wait``); its state text."""

@@ -130,15 +130,20 @@ class SessionService:
         self._listener: asyncio.Task[None] | None = None
         self._origin = secrets.token_hex(6)
         """This service's id on events other processes relay."""
-        self.admission = Admission()
+        self.admission = Admission(pacer=getattr(store, "pacer", None))
         """Refuses new turns and sessions while the event loop lags (``overloaded``)."""
+
+    def door(self, operation: str, session: str | None = None) -> None:
+        """Refuse new work (``overloaded``) before anything is done for it — its body read,
+        a lock taken — while a gate would refuse it anyway."""
+        self.admission.check(operation, getattr(self.store, "slots", None), session)
 
     # -- create, list, get, close --------------------------------------------------------
     async def create(self, who: Principal, body: Mapping[str, Any]) -> dict[str, Any]:
         """A new session owned by ``who`` (see the ``create-session`` schema)."""
         started = time.perf_counter()
         try:
-            self.admission.check("create")
+            self.admission.check("create", who=f"+{who.name}")  # a place per robot
             body = validate("create-session", body)
             session = "s-" + secrets.token_hex(8)
             if body.get("kind", "conversation") == "conversation":
@@ -150,6 +155,7 @@ class SessionService:
             self._observed("create", started, exc)
             raise
         self._observed("create", started, None)
+        self.admission.done("create", f"+{who.name}")
         summary = _summary(state)
         event = {"type": "created", **summary}
         self._publish(summary["session"], event)
@@ -391,12 +397,13 @@ class SessionService:
         """Lock, load, compute, commit (retrying when another process committed first)."""
         started = time.perf_counter()
         try:
-            self.admission.check(operation)
+            self.admission.check(operation, who=session)
             reply, changed = await self._locked(session, who, compute, allow_closed, staged)
         except WireError as exc:
             self._observed(operation, started, exc)
             raise
         self._observed(operation if changed else "replay", started, None)
+        self.admission.done(operation, session)
         return reply
 
     async def _locked(
