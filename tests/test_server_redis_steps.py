@@ -5,6 +5,7 @@ counted with ``MONITOR`` on a real redis-server."""
 from __future__ import annotations
 
 import asyncio
+import base64
 import json
 import threading
 import time
@@ -94,6 +95,66 @@ def test_a_step_s_live_messages_are_in_the_store_without_the_batch_writer(
         assert kept[1]["reply"] == reply["reply"] and kept[0]["text"] == say["text"]
         steps = _kept(web.url, game)
         assert steps and steps[0]["type"] == "expression" and steps[0]["seq"] == expression["seq"]
+
+
+class Hears:
+    """A recogniser that hears "yes of course" in any audio (the test's own, not PocketSphinx)."""
+
+    def stream(self, sample_rate: float) -> Any:
+        from empathy_rules.speech import Recognition
+
+        class Stream:
+            def feed(self, pcm16: bytes) -> None:
+                return None
+
+            def finish(self) -> Recognition:
+                return Recognition("yes of course", 0.9)
+
+        return Stream()
+
+
+class Speaks:
+    """A synthesizer whose WAV is a few bytes that name the text."""
+
+    def synthesize(self, text: str, *, sample_rate: float | None = None) -> bytes:
+        return f"WAV:{text}".encode()
+
+
+def test_recognised_spoken_and_replayed_messages_are_in_the_store_before_they_are_sent(
+    tmp_path: Path, store_url: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With the after-send batch switched off, what a spoken turn sends — the `say` with its
+    audio, the `recognised` of the robot's audio, the `reply` and its spoken `say` — and the
+    `say` of an ask repeated (a replay, no step to commit with) are all kept in the store."""
+    from empathy_rules.server._live import LiveHub
+
+    async def off(self: LiveHub) -> None:
+        self._kept, self._inputs = [], {}
+
+    monkeypatch.setattr(LiveHub, "_write_kept", off)
+    with site(tmp_path, store_url) as web:
+        web.client.app.state.live_recognizer = Hears()
+        web.client.app.state.live_synthesizer = Speaks()
+        with web.client.websocket_connect("/v1/live") as ws:
+            create = {"policy": "combined", "answer_window": 30}
+            _send(ws, 1, "hello", token=web.tokens["r1"], create=create, audio_out=True)
+            session = _until(ws, "welcome")["session"]
+            _send(ws, 2, "ask", question=HEAD)
+            asked = _until(ws, "say")
+            _send(ws, 3, "ask", question=HEAD)  # asked again: the same turn, a replay
+            again = _until(ws, "say")
+            _send(ws, 4, "touch", position="head")
+            _send(ws, 5, "audio", rate=16000, format="pcm16", data="AAAAAA==")
+            _send(ws, 6, "audio-end")
+            sent = [_until(ws, "recognised"), _until(ws, "reply"), _until(ws, "say")]
+        kept = {m["seq"]: m for m in _kept(web.url, session)}
+        assert again["turn"] == asked["turn"] and again["seq"] > asked["seq"]
+        for message in (asked, again, *sent):
+            assert kept[message["seq"]] == {**message, "kept_as": message["seq"]}
+        assert base64.b64decode(asked["audio"]) == f"WAV:{asked['text']}".encode()
+        heard, reply, spoken = sent
+        assert heard["utterance"] == reply["utterance"] == "yes of course"
+        assert spoken["text"] == reply["reply"] and spoken["audio"]
 
 
 class Monitor:

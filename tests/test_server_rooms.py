@@ -82,11 +82,23 @@ def _engine_positions(steps: int) -> list[int]:
 
 
 @needs_redis
-def test_two_players_on_two_processes_play_one_room(tmp_path: Path) -> None:
+@pytest.mark.parametrize("batch", ["on", "off"])
+def test_two_players_on_two_processes_play_one_room(
+    tmp_path: Path, batch: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Either process may run a step; each player's ``expression`` is sent from theirs. With
+    the batch that keeps messages after sending switched off, every expression is in the
+    store all the same, with its number (kept before it was sent)."""
     from starlette.testclient import TestClient
 
     from empathy_rules.server import create_app, open_store
+    from empathy_rules.server._live import LiveHub
 
+    async def off(self: LiveHub) -> None:
+        self._kept, self._inputs = [], {}
+
+    if batch == "off":
+        monkeypatch.setattr(LiveHub, "_write_kept", off)
     steps = 20
     with redis_server(tmp_path) as redis, site(tmp_path, redis.url) as one:
         other = create_app(KB, open_store(redis.url))  # a second server process's app
@@ -106,10 +118,29 @@ def test_two_players_on_two_processes_play_one_room(tmp_path: Path) -> None:
                 b.send("features", at=i / 10, features=DISLIKED)
             seen_a = [a.until("expression") for _ in range(steps)]
             seen_b = [b.until("expression") for _ in range(steps)]
+        for seen in (seen_a, seen_b):
+            kept = dict(_kept(redis.url, seen[0]["session"]))
+            assert all(json.loads(kept[m["seq"]]) == m for m in seen)
     expected = _engine_positions(steps)
     assert [m["position"] for m in seen_a] == expected  # A's steps ran on either process
     assert [m["position"] for m in seen_b] == expected
     assert [m["players"]["B"]["level"] for m in seen_a] == [m["level"] for m in seen_b]
+
+
+def _kept(url: str, session: str) -> list[tuple[int, str]]:
+    import asyncio
+
+    from empathy_rules.server import open_store
+
+    async def read() -> list[tuple[int, str]]:
+        store = open_store(url)
+        await store.open()
+        try:
+            return await store.kept(session, 0)
+        finally:
+            await store.close()
+
+    return asyncio.run(read())
 
 
 def _live(url: str, token: str, **hello: Any) -> Any:

@@ -27,7 +27,7 @@ import json
 import logging
 import math
 from collections import deque
-from collections.abc import Awaitable, Callable, Mapping
+from collections.abc import Awaitable, Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -287,6 +287,10 @@ def _default_profile(kb: Any) -> DeviceProfile | None:
 
 
 # -- one session's live state ------
+Compose = Callable[[Mapping[str, Any]], Awaitable[list[dict[str, Any]]]]
+"""What a step's reply makes into live messages (see :meth:`Channel.staged`)."""
+
+
 @dataclass
 class _Turn:
     """The open answer window of one pending turn."""
@@ -352,23 +356,45 @@ class Channel:
         if self.socket is not None:
             self.socket.deliver_text(text)
 
-    def staged(self, message_of: Callable[[Mapping[str, Any]], dict[str, Any]]) -> Staged:
-        """The message a step's reply makes, numbered next and kept in the store with the
-        step's commit (before it is sent); see :meth:`send_staged`."""
+    def staged(self, compose: Compose) -> Staged:
+        """The messages a step's reply makes (``compose``: awaited, so a spoken message's
+        audio is made then), numbered next and kept in the store with the step's commit
+        (before they are sent); see :meth:`send_staged`."""
 
-        def make(reply: Mapping[str, Any]) -> list[tuple[int, str]]:
-            self.seq += 1  # reserved: an attempt that does not commit leaves a gap
-            return [(self.seq, dumps({**message_of(reply), "seq": self.seq}))]
+        async def make(reply: Mapping[str, Any]) -> list[tuple[int, str]]:
+            made = []
+            for message in await compose(reply):
+                self.seq += 1  # reserved: an attempt that does not commit leaves a gap
+                made.append((self.seq, dumps({**message, "seq": self.seq})))
+            return made
 
         return Staged(make)
 
-    def send_staged(self, staged: Staged, message: dict[str, Any]) -> None:
-        """Send a step's message: as kept with its commit, or (no commit held it: the step
-        changed nothing) numbered and kept as :meth:`emit` does."""
+    async def send_staged(self, staged: Staged, compose: Compose, reply: Mapping[str, Any]) -> None:
+        """Send a step's messages: as kept with its commit, or (no commit held them: the step
+        changed nothing, a replay) numbered, kept in the store, then sent (:meth:`emit_kept`)."""
         if not staged.committed or not staged.messages:
-            self.emit(message)
+            await self.emit_kept(await compose(reply))
             return
         for seq, text in staged.messages:
+            self.outbox.append((seq, text))
+            if self.socket is not None:
+                self.socket.deliver_text(text)
+
+    async def emit_kept(self, messages: Sequence[dict[str, Any]]) -> None:
+        """:meth:`emit`, but in the store before they are sent (one round trip of their own:
+        for messages no step's commit carries); with the store away, kept as :meth:`emit`
+        keeps them."""
+        made: list[tuple[str, int, str]] = []
+        for message in messages:
+            self.seq += 1
+            made.append((self.session, self.seq, dumps({**message, "seq": self.seq})))
+        try:
+            await self.hub.service.store.keep(made)
+        except WireError:
+            for change in made:
+                self.hub.keep(change)
+        for _, seq, text in made:
             self.outbox.append((seq, text))
             if self.socket is not None:
                 self.socket.deliver_text(text)
@@ -432,8 +458,12 @@ class Channel:
                             "session %s: closing turn %d: %s", self.session, turn.number, exc
                         )
 
-    async def complete(self, now: float, *, force: bool = False) -> bool:
-        """Answer the open turn if it is complete at ``now`` (or ``force``); True if answered."""
+    async def complete(
+        self, now: float, *, force: bool = False, heard: dict[str, Any] | None = None
+    ) -> bool:
+        """Answer the open turn if it is complete at ``now`` (or ``force``); True if answered.
+        ``heard``: the ``recognised`` message of the turn's audio, sent with the reply (kept
+        with the answer's commit); when the turn is not answered the caller sends it."""
         turn = self.turn
         if turn is None:
             return False
@@ -446,39 +476,35 @@ class Channel:
             self.note_inputs(turn)
             return False
         if turn.audio is not None and window.utterance is None:
-            await self._recognise(turn, now)
-        touches = [
-            {
-                "position": t.position,
-                "at": max(0.0, (now if t.onset is None else t.onset) - turn.asked_at),
-                "duration": t.duration,
-                **({} if t.pressure is None else {"pressure": t.pressure}),
-            }
-            for t in sorted(window.touches, key=lambda t: now if t.onset is None else t.onset)
-        ]
-        said = None
-        if window.utterance is not None and window.said_at is not None:
-            said = max(0.0, window.said_at - turn.asked_at)
-        staged = self.staged(_reply_message)
+            heard = await self._recognise(turn, now)
+        touches, said = _answer_inputs(turn, now)
+        compose = self.replying(heard)
+        staged = self.staged(compose)
         try:
             record = await self.hub.service.answer(
                 self.owner, self.session, turn.number, window.utterance, touches, said,
                 checked=True, staged=staged,
             )  # fmt: skip
         except WireError as exc:
-            if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
-                self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
-            elif turn.retries < RETRIES:  # a passing fault: answer it again in a second
-                turn.retries += 1
-                if turn.timer is not None and turn.timer is not asyncio.current_task():
-                    turn.timer.cancel()
-                turn.timer = asyncio.create_task(self._retry(turn))
-            else:
-                self._drop(turn)  # the store stayed away: the session's pending turn remains
+            if heard is not None:  # the turn stays open; what was heard is told now
+                self.emit(heard)
+            self._failed(turn, exc)
             raise
         self._drop(turn)
-        await self.replied(record, staged)
+        await self.send_staged(staged, compose, record)
         return True
+
+    def _failed(self, turn: _Turn, exc: WireError) -> None:
+        """An answer the store refused: drop the turn, or answer it again in a second."""
+        if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
+            self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
+        elif turn.retries < RETRIES:  # a passing fault: answer it again in a second
+            turn.retries += 1
+            if turn.timer is not None and turn.timer is not asyncio.current_task():
+                turn.timer.cancel()
+            turn.timer = asyncio.create_task(self._retry(turn))
+        else:
+            self._drop(turn)  # the store stayed away: the session's pending turn remains
 
     def note_inputs(self, turn: _Turn) -> None:
         """Hand the open turn's inputs to the store when they changed (bounded: the first
@@ -530,37 +556,63 @@ class Channel:
                     with contextlib.suppress(WireError, LiveError):
                         await self.complete(self.hub.service.clock(), force=True)
 
-    async def replied(self, record: Mapping[str, Any], staged: Staged | None = None) -> None:
-        """Send a completed turn's record (and speak the reply when asked)."""
-        if staged is None:
-            self.emit(_reply_message(record))
-        else:
-            self.send_staged(staged, _reply_message(record))
-        if self.audio_out and record.get("reply"):
-            audio, why = await self.hub.speak(str(record["reply"]))
-            say: dict[str, Any] = {"type": "say", "turn": record["turn"], "text": record["reply"]}
-            say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
-            self.emit(say)
+    def replying(self, heard: dict[str, Any] | None = None) -> Compose:
+        """What a completed turn's step sends: ``heard`` (its ``recognised``), the ``reply``,
+        and the reply spoken (a ``say`` with audio, made before the commit) when asked."""
 
-    async def _recognise(self, turn: _Turn, now: float) -> None:
+        async def compose(record: Mapping[str, Any]) -> list[dict[str, Any]]:
+            messages = [] if heard is None else [heard]
+            messages.append(_reply_message(record))
+            if self.audio_out and record.get("reply"):
+                say = {"type": "say", "turn": record["turn"], "text": record["reply"]}
+                messages.append(await _spoken(self.hub, say, str(record["reply"])))
+            return messages
+
+        return compose
+
+    async def _recognise(self, turn: _Turn, now: float) -> dict[str, Any]:
+        """Finish the turn's audio: what was heard goes into the window; the ``recognised``
+        message (for the caller to send)."""
         stream, turn.audio = turn.audio, None
         found = await asyncio.to_thread(stream.finish)
         utterance = None if found is None else found.utterance
         confidence = None if found is None else found.confidence
-        self.emit(
-            {
-                "type": "recognised",
-                "utterance": utterance,
-                "confidence": confidence,
-                "turn": turn.number,
-            }
-        )
         if utterance:
             turn.window.hear(utterance, now)
+        return {
+            "type": "recognised",
+            "utterance": utterance,
+            "confidence": confidence,
+            "turn": turn.number,
+        }
+
+
+def _answer_inputs(turn: _Turn, now: float) -> tuple[list[dict[str, Any]], float | None]:
+    """The open turn's touches (in order, ``at`` after the question) and when it was said."""
+    window = turn.window
+    touches = [
+        {
+            "position": t.position,
+            "at": max(0.0, (now if t.onset is None else t.onset) - turn.asked_at),
+            "duration": t.duration,
+            **({} if t.pressure is None else {"pressure": t.pressure}),
+        }
+        for t in sorted(window.touches, key=lambda t: now if t.onset is None else t.onset)
+    ]
+    said = None
+    if window.utterance is not None and window.said_at is not None:
+        said = max(0.0, window.said_at - turn.asked_at)
+    return touches, said
 
 
 def _reply_message(record: Mapping[str, Any]) -> dict[str, Any]:
     return {"type": "reply", **record}
+
+
+async def _spoken(hub: LiveHub, say: dict[str, Any], text: str) -> dict[str, Any]:
+    """``say`` with ``text`` spoken (``audio``), or why not (``audio_error``)."""
+    audio, why = await hub.speak(text)
+    return {**say, **({"audio": audio} if audio else {"audio_error": why or "no voice"})}
 
 
 # -- one socket ------
@@ -1149,8 +1201,14 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     """Step 1 on the server: ``say`` the question; the answer window opens now."""
     channel = _bound(conn, "conversation")
     conn.hub.service.door("ask", channel.session)  # before the channel's lock is taken
+
+    async def compose(pending: Mapping[str, Any]) -> list[dict[str, Any]]:
+        if not channel.audio_out:
+            return [_say(pending)]
+        return [await _spoken(conn.hub, _say(pending), str(pending["speech"]))]
+
     async with channel.lock:
-        staged = None if channel.audio_out else channel.staged(_say)  # audio: made after
+        staged = channel.staged(compose)  # kept with the step's commit, audio and all
         pending = await conn.hub.service.ask(
             channel.owner, channel.session, body.get("question"), checked=True, staged=staged
         )
@@ -1158,13 +1216,7 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
             if channel.turn is not None and channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.open_turn(pending)
-        say = _say(pending)
-        if staged is not None:
-            channel.send_staged(staged, say)
-            return
-        audio, why = await conn.hub.speak(str(pending["speech"]))
-        say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
-        channel.emit(say)
+        await channel.send_staged(staged, compose, pending)
 
 
 def _say(pending: Mapping[str, Any]) -> dict[str, Any]:
@@ -1356,9 +1408,9 @@ async def on_audio_end(conn: Connection, body: dict[str, Any]) -> None:
     async with channel.lock:
         turn = _open_turn(channel, body)
         now = conn.hub.service.clock()
-        if turn.audio is not None:
-            await channel._recognise(turn, now)
-        await channel.complete(now)
+        heard = None if turn.audio is None else await channel._recognise(turn, now)
+        if not await channel.complete(now, heard=heard) and heard is not None:
+            channel.emit(heard)  # the turn waits on (a touch): what was heard is told now
 
 
 async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
@@ -1384,13 +1436,14 @@ async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
         return
     async with channel.lock:
-        staged = channel.staged(_reply_message)
+        compose = channel.replying()
+        staged = channel.staged(compose)
         record = await hub.service.wizard(*args, staged=staged)
         if channel.turn is not None and channel.turn.number == record["turn"]:
             if channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.turn = None
-        await channel.replied(record, staged)
+        await channel.send_staged(staged, compose, record)
     if conn.channel is not channel:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
 
@@ -1501,15 +1554,16 @@ async def _push_record(
         await channel.room.push(channel, steps)
         return
     for t, features in steps:
-        staged = channel.staged(functools.partial(_expression, at=t))
+        compose = functools.partial(_expressions, at=t)
+        staged = channel.staged(compose)
         reply = await conn.hub.service.emotion_step(
             channel.owner, channel.session, features, at=t, staged=staged
         )
-        channel.send_staged(staged, _expression(reply, at=t))
+        await channel.send_staged(staged, compose, reply)
 
 
-def _expression(reply: Mapping[str, Any], *, at: float) -> dict[str, Any]:
-    return {"type": "expression", **reply, "at": at}
+async def _expressions(reply: Mapping[str, Any], *, at: float) -> list[dict[str, Any]]:
+    return [{"type": "expression", **reply, "at": at}]
 
 
 # -- operators and housekeeping ------

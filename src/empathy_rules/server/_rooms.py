@@ -138,8 +138,7 @@ class Room:
                 log.warning("room %s: a step lost its lock; its messages are dropped", self.name)
                 return
             self.view = new
-        for session, message in messages:
-            self.rooms.deliver(session, message)
+        await self.rooms.deliver(messages)
 
     async def _run(self, state: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
         """Every step both queues allow (the state changes in place); the messages to send."""
@@ -337,21 +336,27 @@ class Rooms:
             async for item in self.hub.service.subscribe(channel.session):
                 event = item.get("event") or {}
                 if event.get("type") == RELAYED and isinstance(event.get("message"), dict):
-                    channel.emit(event["message"])
+                    await channel.emit_kept([event["message"]])
 
-    def deliver(self, session: str, message: dict[str, Any]) -> None:
-        """A room step's message for ``session``: to its channel here, else relayed."""
-        channel = self.hub.channels.get(session)
-        if channel is not None and channel.room is not None:
-            channel.emit(message)
-            return
+    async def deliver(self, messages: Sequence[tuple[str, dict[str, Any]]]) -> None:
+        """A room step's messages, each for a session: kept in the store, then sent to its
+        channel here (one round trip per channel), else relayed to the process that has it."""
+        here: dict[str, list[dict[str, Any]]] = {}
         service = self.hub.service
         publish = getattr(service.store, "publish", None)
-        if publish is not None:
-            event = service._relayed(session, {"type": RELAYED, "message": message})
-            task = asyncio.get_running_loop().create_task(publish(event))
-            self._tasks.add(task)
-            task.add_done_callback(self._tasks.discard)
+        for session, message in messages:
+            channel = self.hub.channels.get(session)
+            if channel is not None and channel.room is not None:
+                here.setdefault(session, []).append(message)
+            elif publish is not None:
+                event = service._relayed(session, {"type": RELAYED, "message": message})
+                task = asyncio.get_running_loop().create_task(publish(event))
+                self._tasks.add(task)
+                task.add_done_callback(self._tasks.discard)
+        for session, mine in here.items():
+            channel = self.hub.channels.get(session)
+            if channel is not None:
+                await channel.emit_kept(mine)
 
     async def leave(self, channel: Channel) -> None:
         """A player left for good: the game ends (the other player keeps their session)."""

@@ -450,7 +450,7 @@ class SessionService:
                         event=None
                         if result.event is None
                         else self._relayed(session, result.event),
-                        kept=() if staged is None else staged.build(result.reply),
+                        kept=() if staged is None else await staged.build(result.reply),
                     )
                 except Conflict:
                     self._cache.pop(session, None)
