@@ -65,6 +65,9 @@ log = logging.getLogger("empathy_rules.server.live")
 MAX_FRAME = 1024 * 1024
 """Largest accepted WebSocket message in bytes (``frame-too-large`` above)."""
 OUTBOX = KEPT
+KEEP_DELAY = 0.02
+"""Seconds the after-send batch gathers before its store round trip (acks, open-turn inputs:
+what arrives meanwhile rides along, and inputs of a turn answered meanwhile are not written)."""
 """Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
@@ -144,7 +147,7 @@ class LiveHub:
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
         self._kept: list[OutboxChange] = []
-        self._inputs: dict[str, str] = {}
+        self._inputs: dict[str, tuple[int, str]] = {}
         self._orders: dict[tuple[str, ...], list[int] | None] = {}
         self._positions: dict[str, str] = {}
         self._keeper: asyncio.Task[None] | None = None
@@ -155,10 +158,11 @@ class LiveHub:
         self._kept.append(change)
         self._write_soon()
 
-    def note_inputs(self, session: str, text: str) -> None:
-        """Queue a session's open-turn inputs for the store (the newest replaces; batched
-        with the kept messages), so a resume on another process continues the turn."""
-        self._inputs[session] = text
+    def note_inputs(self, session: str, turn: int, text: str) -> None:
+        """Queue a session's open-turn inputs (of ``turn``) for the store (the newest
+        replaces; batched with the kept messages), so a resume on another process continues
+        the turn."""
+        self._inputs[session] = (turn, text)
         self._write_soon()
 
     def _write_soon(self) -> None:
@@ -166,16 +170,28 @@ class LiveHub:
             self._keeper = asyncio.get_running_loop().create_task(self._write_kept())
 
     async def _write_kept(self) -> None:
+        await asyncio.sleep(KEEP_DELAY)
+        store = self.service.store
+        both = getattr(store, "keep_and_note", None)
         while self._kept or self._inputs:
             batch, self._kept = self._kept, []
-            inputs, self._inputs = list(self._inputs.items()), {}
+            inputs = [(s, text) for s, (turn, text) in self._inputs.items() if self._open(s, turn)]
+            self._inputs = {}
             try:
+                if both is not None:  # one round trip
+                    await both(batch, inputs)
+                    continue
                 if batch:
-                    await self.service.store.keep(batch)
+                    await store.keep(batch)
                 if inputs:
-                    await self.service.store.note_inputs(inputs)
+                    await store.note_inputs(inputs)
             except WireError as exc:  # the log has every component; only a resume elsewhere
                 log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
+
+    def _open(self, session: str, turn: int) -> bool:
+        """False once ``turn`` of ``session`` was answered here (its inputs are history)."""
+        channel = self.channels.get(session)
+        return channel is None or (channel.turn is not None and channel.turn.number == turn)
 
     def position(self, text: str) -> str:
         """The canonical touch position ``text`` names (``TouchPositions.resolve``, whose
@@ -521,7 +537,7 @@ class Channel:
             "said_at": window.said_at,
             "touches": [[t.position, t.onset, t.duration, t.pressure] for t in window.touches[:64]],
         }
-        self.hub.note_inputs(self.session, dumps(record))
+        self.hub.note_inputs(self.session, turn.number, dumps(record))
 
     async def restore_inputs(self, turn: _Turn) -> None:
         """Take the open turn's inputs another process noted (a resume elsewhere)."""

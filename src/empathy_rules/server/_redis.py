@@ -319,15 +319,20 @@ class RedisStore:
         if not changes:
             return
         pipe = self.redis.pipeline(transaction=False)
-        for session, seq, text in changes:
-            key = f"{PREFIX}out:{session}"
-            if text is None:
-                pipe.zremrangebyscore(key, "-inf", seq)
-            else:
-                pipe.zremrangebyscore(key, seq, seq)
-                pipe.zadd(key, {text: seq})
-                pipe.zremrangebyrank(key, 0, -KEPT - 1)
-            pipe.expire(key, 86400)
+        _keeping(pipe, changes)
+        async with _errors():
+            await pipe.execute()
+
+    async def keep_and_note(
+        self, changes: Sequence[OutboxChange], inputs: Sequence[tuple[str, str]]
+    ) -> None:
+        """:meth:`keep` and :meth:`note_inputs` in one pipeline (the live channel's batch)."""
+        if not changes and not inputs:
+            return
+        pipe = self.redis.pipeline(transaction=False)
+        _keeping(pipe, changes)
+        for session, text in inputs:
+            pipe.set(f"{PREFIX}in:{session}", text, ex=86400)
         async with _errors():
             await pipe.execute()
 
@@ -444,6 +449,25 @@ class RedisStore:
                 keys=[f"{PREFIX}principal:{name}"], args=[repr(time.time()), f"{PREFIX}token:"]
             )
         return bool(int(done))
+
+
+def _keeping(pipe: Any, changes: Sequence[OutboxChange]) -> None:
+    """Queue the commands of kept-message changes on ``pipe`` (a session's forgets collapse
+    into its last: forgetting up to the highest number forgets the lower ones too)."""
+    forget: dict[str, int] = {}
+    for session, seq, text in changes:
+        if text is None:
+            forget[session] = max(seq, forget.get(session, seq))
+            continue
+        key = f"{PREFIX}out:{session}"
+        pipe.zremrangebyscore(key, seq, seq)
+        pipe.zadd(key, {text: seq})
+        pipe.zremrangebyrank(key, 0, -KEPT - 1)
+        pipe.expire(key, 86400)
+    for session, seq in forget.items():
+        key = f"{PREFIX}out:{session}"
+        pipe.zremrangebyscore(key, "-inf", seq)
+        pipe.expire(key, 86400)
 
 
 def _event(message: Mapping[str, Any]) -> dict[str, Any] | None:
