@@ -244,3 +244,19 @@ def test_a_watcher_sees_the_steps_another_process_commits(store_url: str) -> Non
         return [(s == sid, kind) for s, kind in seen]
 
     assert asyncio.run(run()) == [(True, "created"), (True, "asked"), (True, "replied")]
+
+
+def test_a_unix_socket_redis_url_with_options_is_a_store(tmp_path: Path) -> None:
+    """``unix:///PATH?db=0&max_steps=4``: the store's own options are taken off and the rest
+    still names the socket (its empty authority kept)."""
+    pytest.importorskip("redis")
+    store = open_store(f"unix://{tmp_path / 'nothing.sock'}?db=0&max_steps=4")
+
+    async def run() -> bool:
+        await store.open()  # connects lazily: an unusable URL fails here
+        try:
+            return await store.ping()
+        finally:
+            await store.close()
+
+    assert asyncio.run(run()) is False  # a well-formed URL; nothing listens there

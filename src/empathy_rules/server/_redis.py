@@ -505,6 +505,9 @@ def _parse_url(url: str) -> tuple[str, dict[str, float]]:
         else:
             rest.append((key, value))
     plain = urlunsplit(parts._replace(query=urlencode(rest)))
+    if parts.scheme == "unix" and not parts.netloc:  # urlunsplit drops the empty authority
+        query = urlencode(rest)
+        plain = f"unix://{parts.path}" + (f"?{query}" if query else "")
     return plain, ours
 
 
