@@ -127,6 +127,41 @@ def test_two_players_on_two_processes_play_one_room(
     assert [m["players"]["B"]["level"] for m in seen_a] == [m["level"] for m in seen_b]
 
 
+def test_two_processes_on_one_sqlite_file_step_one_room_in_turn(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    """``serve --workers 2`` on SQLite: each process's lock is its own, so a room's steps are
+    also serialised by a file lock beside the database; no step is lost to the version check
+    and the game is the engine's."""
+    from starlette.testclient import TestClient
+
+    from empathy_rules.server import create_app, open_store
+
+    steps = 30
+    with site(tmp_path) as one:
+        other = create_app(KB, open_store(one.url))  # a second process on the same file
+        with (
+            TestClient(other) as two,
+            one.client.websocket_connect("/v1/live") as wa,
+            two.websocket_connect("/v1/live") as wb,
+        ):
+            a, b = Player(wa), Player(wb)
+            a.send("hello", token=one.tokens["r1"],
+                   create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"})  # fmt: skip
+            a.until("welcome")
+            b.send("hello", token=one.tokens["r2"], room="r")
+            assert b.until("welcome")["player"] == "B"
+            for i in range(steps + 1):
+                a.send("features", at=i / 10, features=LIKED)
+                b.send("features", at=i / 10, features=DISLIKED)
+            seen_a = [a.until("expression") for _ in range(steps)]
+            seen_b = [b.until("expression") for _ in range(steps)]
+    assert "lost its lock" not in caplog.text
+    expected = _engine_positions(steps)
+    assert [m["position"] for m in seen_a] == expected
+    assert [m["position"] for m in seen_b] == expected
+
+
 def _kept(url: str, session: str) -> list[tuple[int, str]]:
     import asyncio
 

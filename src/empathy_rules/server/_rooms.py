@@ -25,7 +25,10 @@ import asyncio
 import contextlib
 import hashlib
 import logging
-from collections.abc import Mapping, Sequence
+import os
+import time
+from collections.abc import AsyncIterator, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 from empathy_rules.emotion import AtTimeout, Pull, SharedAbsorbed, TugOfWarRobot, TugOfWarRules
@@ -50,6 +53,8 @@ QUEUE = 600
 """Steps one player may run ahead of the other before the oldest are dropped."""
 RELAYED = "room-step"
 """The type of the event that carries a room's ``expression`` to another process."""
+FILE_LOCK_WAIT = 10.0
+"""Seconds a room step waits for another process's step on the same SQLite file."""
 
 
 class RoomError(Exception):
@@ -74,6 +79,48 @@ def pull(rule: Pull, a: int, b: int) -> int:
 def room_id(name: str) -> str:
     """The store id of room ``name``."""
     return "room-" + hashlib.sha256(name.encode("utf-8", "replace")).hexdigest()[:32]
+
+
+@contextlib.asynccontextmanager
+async def room_lock(store: Any, room: str) -> AsyncIterator[None]:
+    """The room's lock in the store, and on a SQLite file (whose lock is one process's own:
+    ``serve --workers N`` share the file) an exclusive ``flock`` on a lock file of the room's
+    beside it too, so steps of two processes never run on one room at once."""
+    async with store.lock(room):
+        path = getattr(store, "path", None)
+        if not str(getattr(store, "url", "")).startswith("sqlite:") or path in (None, ":memory:"):
+            yield
+            return
+        async with _file_lock(Path(f"{path}.rooms") / f"{room}.lock"):
+            yield
+
+
+@contextlib.asynccontextmanager
+async def _file_lock(path: Path) -> AsyncIterator[None]:
+    try:
+        import fcntl  # noqa: PLC0415
+    except ImportError:  # no flock (Windows): one process per SQLite file
+        yield
+        return
+    path.parent.mkdir(mode=0o700, exist_ok=True)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
+    try:
+        deadline, delay = time.monotonic() + FILE_LOCK_WAIT, 0.002
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    raise WireError("session-busy", "the room is busy in another process") from None
+                await asyncio.sleep(delay)
+                delay = min(2 * delay, 0.02)
+        try:
+            yield
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
 
 
 def _winner(state: Mapping[str, Any], rules: TugOfWarRules) -> str:
@@ -123,7 +170,7 @@ class Room:
         if player is None or not steps:
             return
         store = self.rooms.hub.service.store
-        async with store.lock(self.id):
+        async with room_lock(store, self.id):
             state = await store.load(self.id)
             if state is None or state["ending"] is not None or len(state["players"]) < 2:
                 return  # the game runs from when both are in until it ends
@@ -250,7 +297,7 @@ class Rooms:
         name is replaced)."""
         store = self.hub.service.store
         rules, state = self._new(channel, name)
-        async with store.lock(state["id"]):
+        async with room_lock(store, state["id"]):
             existing = await store.load(state["id"])
             if existing is not None and existing["ending"] is None and existing["players"]:
                 raise RoomError(
@@ -302,7 +349,7 @@ class Rooms:
     async def _seat(self, room: Room, session: str, who: Principal) -> None:
         """Write player B into the room's record (under its lock)."""
         store = self.hub.service.store
-        async with store.lock(room.id):
+        async with room_lock(store, room.id):
             state = await store.load(room.id)
             if state is None or "B" in state["players"] or state["ending"] is not None:
                 raise RoomError("room-full", f"room `{room.name[:60]}` has both players")
@@ -368,7 +415,7 @@ class Rooms:
             return
         store = self.hub.service.store
         with contextlib.suppress(WireError, Conflict):
-            async with store.lock(room.id):
+            async with room_lock(store, room.id):
                 state = await store.load(room.id)
                 if state is not None and state["ending"] is None:
                     new = {**state, "ending": "left", "version": state["version"] + 1}
