@@ -157,6 +157,64 @@ def test_recognised_spoken_and_replayed_messages_are_in_the_store_before_they_ar
         assert spoken["text"] == reply["reply"] and spoken["audio"]
 
 
+class Counts:
+    """A recogniser that hears how many bytes of audio its stream was fed."""
+
+    def stream(self, sample_rate: float) -> Any:
+        from empathy_rules.speech import Recognition
+
+        class Stream:
+            fed = 0
+
+            def feed(self, pcm16: bytes) -> None:
+                self.fed += len(pcm16)
+
+            def finish(self) -> Recognition:
+                return Recognition(f"yes {self.fed}", 0.9)
+
+        return Stream()
+
+
+def test_audio_for_the_server_s_recogniser_is_resumed_on_another_process(
+    tmp_path: Path, store_url: str
+) -> None:
+    """A robot streams 2.5 s of audio to one process and drops; on another process sharing the
+    store its resume says which chunks the store holds (``last_client_seq``), the robot resends
+    the rest, and the new process's recogniser hears all of the audio, none twice: it was kept
+    in the open-turn inputs."""
+    from starlette.testclient import TestClient
+
+    from empathy_rules.server import create_app
+
+    chunk = base64.b64encode(bytes(32_000)).decode()  # 1 s at 16 kHz, PCM16
+    with site(tmp_path, store_url) as web:
+        other = create_app(web.client.app.state.kb, open_store(web.url))  # another process
+        for app in (web.client.app, other):
+            app.state.live_recognizer = Counts()
+        with web.client.websocket_connect("/v1/live") as ws:
+            create = {"policy": "combined", "answer_window": 30}
+            _send(ws, 1, "hello", token=web.tokens["r1"], create=create)
+            session = _until(ws, "welcome")["session"]
+            _send(ws, 2, "ask", question=HEAD)
+            say = _until(ws, "say")
+            for seq in (3, 4):
+                _send(ws, seq, "audio", rate=16000, format="pcm16", data=chunk)
+            half = base64.b64encode(bytes(16_000)).decode()
+            _send(ws, 5, "audio", rate=16000, format="pcm16", data=half)
+            _send(ws, 6, "ping")
+            _until(ws, "pong")
+            time.sleep(0.3)  # the inputs' batch goes out within milliseconds
+        with TestClient(other) as two, two.websocket_connect("/v1/live") as ws:
+            _send(ws, 7, "hello", token=web.tokens["r1"], session=session, resume_from=say["seq"])
+            welcome = _until(ws, "welcome")
+            # the inputs are noted after each second of audio: the store has messages 3 and 4
+            assert welcome["pending"]["turn"] == say["turn"] and welcome["last_client_seq"] == 4
+            _send(ws, 8, "audio", rate=16000, format="pcm16", data=half)  # resends only the rest
+            _send(ws, 9, "audio-end")
+            heard = _until(ws, "recognised")
+    assert heard["utterance"] == f"yes {2 * 32_000 + 16_000}"  # every byte, none twice
+
+
 class Monitor:
     """Redis's ``MONITOR`` in a thread: each command a client sent (scripts' own calls apart)."""
 

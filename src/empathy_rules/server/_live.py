@@ -82,6 +82,9 @@ MAX_WATCHES = 8
 RETRIES = 30
 """Times (a second apart) a turn is answered again while the store is unavailable."""
 TOUCH_BLOCK = 2.0
+AUDIO_KEPT = 320_000
+"""Bytes of a turn's audio for the server's recogniser kept in its open-turn inputs (10 s of
+16 kHz PCM16; longer audio is not kept: a robot resuming elsewhere resends it)."""
 """Seconds of touch samples analysed at once while no answer window waits for a touch."""
 DEFAULT_GRACE = 1.0
 
@@ -319,6 +322,16 @@ class _Turn:
     audio: Any = None
     """The recogniser stream of this turn's audio, if any."""
     retries: int = 0
+    heard: bytearray | None = None
+    """The audio fed to :attr:`audio` so far, for the open-turn inputs (None: none, or over
+    :data:`AUDIO_KEPT`)."""
+    audio_rate: float = 0.0
+    audio_from: int = 0
+    """The client message that began the audio (a robot resends from it when it is not kept)."""
+    audio_noted: int = 0
+    """Bytes of :attr:`heard` in the inputs last noted."""
+    audio_over: bool = False
+    """The audio outgrew :data:`AUDIO_KEPT` (it is not kept)."""
 
 
 class Channel:
@@ -524,20 +537,43 @@ class Channel:
 
     def note_inputs(self, turn: _Turn) -> None:
         """Hand the open turn's inputs to the store when they changed (bounded: the first
-        utterance and at most 64 touches), so a resume elsewhere continues the turn."""
+        utterance, at most 64 touches, the audio for the server's recogniser up to
+        :data:`AUDIO_KEPT`), so a resume elsewhere continues the turn."""
         window = turn.window
-        mark = (turn.number, window.utterance, window.said_at, len(window.touches))
+        heard = -1 if turn.audio_over or turn.heard is None else len(turn.heard)
+        mark = (turn.number, window.utterance, window.said_at, len(window.touches), heard)
         if mark == self.noted:
             return
         self.noted = mark
-        record = {
+        record: dict[str, Any] = {
             "turn": turn.number,
             "client_seq": self.last_client_seq,
             "utterance": window.utterance,
             "said_at": window.said_at,
             "touches": [[t.position, t.onset, t.duration, t.pressure] for t in window.touches[:64]],
         }
+        if turn.audio is not None and turn.audio_over:  # not kept: the robot resends it
+            record["client_seq"] = min(self.last_client_seq, turn.audio_from - 1)
+        elif turn.audio is not None and turn.heard is not None:
+            data = base64.b64encode(turn.heard).decode("ascii")
+            record["audio"] = {"rate": turn.audio_rate, "data": data, "from": turn.audio_from}
+            turn.audio_noted = len(turn.heard)
         self.hub.note_inputs(self.session, turn.number, dumps(record))
+
+    def keep_audio(self, turn: _Turn, data: bytes, rate: float) -> None:
+        """Keep a chunk fed to the turn's recogniser for its open-turn inputs (bounded by
+        :data:`AUDIO_KEPT`); noted after each second of new audio (and with any other input)."""
+        if turn.audio_over:
+            return
+        if turn.heard is None:
+            turn.heard, turn.audio_rate, turn.audio_from = bytearray(), rate, self.last_client_seq
+        if len(turn.heard) + len(data) > AUDIO_KEPT:
+            turn.heard, turn.audio_over = None, True
+            self.note_inputs(turn)
+            return
+        turn.heard += data
+        if len(turn.heard) - turn.audio_noted >= 2 * rate:
+            self.note_inputs(turn)
 
     async def restore_inputs(self, turn: _Turn) -> None:
         """Take the open turn's inputs another process noted (a resume elsewhere)."""
@@ -550,12 +586,23 @@ class Channel:
         for position, onset, duration, pressure in record.get("touches") or []:
             turn.window.feel(Touch(position, onset, duration, pressure))
         self.last_client_seq = max(self.last_client_seq, int(record.get("client_seq") or 0))
-        self.noted = (
-            turn.number,
-            turn.window.utterance,
-            turn.window.said_at,
-            len(turn.window.touches),
-        )
+        audio = record.get("audio")
+        if isinstance(audio, dict) and turn.audio is None:
+            self._restore_audio(turn, audio)
+        heard = -1 if turn.audio_over or turn.heard is None else len(turn.heard)
+        window = turn.window
+        self.noted = (turn.number, window.utterance, window.said_at, len(window.touches), heard)
+
+    def _restore_audio(self, turn: _Turn, audio: Mapping[str, Any]) -> None:
+        """Feed a new recogniser stream the audio another process kept of this turn."""
+        data, rate = base64.b64decode(str(audio["data"])), float(audio["rate"])
+        try:
+            turn.audio = self.hub.recognizer().stream(rate)
+        except LiveError:  # no recogniser here: the audio cannot be heard on this process
+            return
+        turn.audio.feed(bytes(data))
+        turn.heard, turn.audio_rate = bytearray(data), rate
+        turn.audio_from, turn.audio_noted = int(audio.get("from") or 0), len(data)
 
     def _drop(self, turn: _Turn) -> None:
         if self.turn is turn:
@@ -589,7 +636,7 @@ class Channel:
     async def _recognise(self, turn: _Turn, now: float) -> dict[str, Any]:
         """Finish the turn's audio: what was heard goes into the window; the ``recognised``
         message (for the caller to send)."""
-        stream, turn.audio = turn.audio, None
+        stream, turn.audio, turn.heard, turn.audio_over = turn.audio, None, None, False
         found = await asyncio.to_thread(stream.finish)
         utterance = None if found is None else found.utterance
         confidence = None if found is None else found.confidence
@@ -1414,6 +1461,7 @@ async def on_audio(conn: Connection, body: dict[str, Any]) -> None:
             if turn.audio is None:
                 turn.audio = conn.hub.recognizer().stream(rate)
             turn.audio.feed(data)
+            channel.keep_audio(turn, data, rate)
             return
         await _game_audio(conn, channel, data, rate, body.get("at"))
 
