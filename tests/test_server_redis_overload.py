@@ -13,6 +13,7 @@ import random
 import time
 from collections import Counter
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -328,8 +329,20 @@ def test_an_http_refusal_carries_retry_after_and_changes_nothing(tmp_path: Path)
         lines = web.get(f"/v1/sessions/{session}/log").text.splitlines()
         elements = [json.loads(line)["element"] for line in lines]
         assert elements == ["ROBOT APPROACH", "HUMAN REACTION", "ROBOT RESPONSE"]
+
+        def junk() -> Any:
+            path, headers = f"/v1/sessions/{session}/ask", web.headers("r1")
+            return web.client.post(path, content=b"{not json", headers=headers)
+
+        refused_junk = junk()  # refused at the door: the body is never read ...
+        assert refused_junk.json()["error"]["code"] == "overloaded"
+        web.client.app.state.sessions.admission.lag_limit = 1.0
+        assert junk().json()["error"]["code"] == "malformed-json"  # ... once admitted, it is
+        web.client.app.state.sessions.admission.lag_limit = 1e-9
         metrics = web.get("/metrics", who="op").text
-        assert 'empathy_rules_overload_refusals_total{gate="lag"} 1' in metrics
+        assert 'empathy_rules_overload_refusals_total{gate="lag"} 2' in metrics
         gauge = "empathy_rules_overload_retry_after_seconds"
         advised = [x for x in metrics.splitlines() if x.startswith(gauge)]
-        assert float(advised[0].split()[1]) == pytest.approx(error["retry_after"], abs=0.01)
+        assert float(advised[0].split()[1]) == pytest.approx(
+            refused_junk.json()["error"]["retry_after"], abs=0.01
+        )  # the last advised
