@@ -119,23 +119,26 @@ class Pacer:
         self.rate = current if self.rate <= 0 else 0.5 * self.rate + 0.5 * current
         self._count, self._since = 0, now
 
-    def place(self) -> float:
-        """Seconds one more robot adds to the virtual queue."""
+    def place(self, capacity: float = 0.0) -> float:
+        """Seconds one more robot adds to the virtual queue: one over the rate served (or
+        the gate's ``capacity`` in new work a second, when higher: a rate measured before the
+        load came is the load's, not what the process can do)."""
         now = self.clock()
         if now - self._since >= PACE_WINDOW:
             self._roll(now)
-        if self.rate <= 0:  # nothing served yet: no rate to go by
+        rate = max(self.rate, capacity)
+        if rate <= 0:  # nothing served yet: no rate to go by
             return self.floor
-        return min(1.0 / self.rate, self.longest_place)
+        return min(1.0 / rate, self.longest_place)
 
     def backlog(self) -> float:
         """Seconds until the robots booked so far have come back."""
         return max(0.0, self._horizon - self.clock())
 
-    def book(self, ahead: float, who: str | None = None) -> float:
+    def book(self, ahead: float, who: str | None = None, capacity: float = 0.0) -> float:
         """The wait of a robot refused now (counted as a refusal); ``who`` (its session)
-        is :meth:`due` once that wait is over."""
-        place = self.place()
+        is :meth:`due` once that wait is over; ``capacity``: see :meth:`place`."""
+        place = self.place(capacity)
         now = self.clock()
         self._horizon = max(self._horizon, now + ahead) + place
         self.refused += 1
@@ -242,6 +245,11 @@ class Slots:
         """Seconds until the steps waiting now have run."""
         return (self.waiting + self.busy) / self.limit * self._mean
 
+    def capacity(self) -> float:
+        """New work a second the slots can serve, by the steps' mean time (a new piece of
+        work is about two steps: its own and the one that finishes it)."""
+        return self.limit / max(self._mean, 1e-6) / 2
+
     def full(self) -> bool:
         """True when new work would be refused at once (the queue is too long)."""
         return (self._free.locked() or self.waiting > 0) and (
@@ -252,7 +260,7 @@ class Slots:
         """Refuse new work (of ``who``) at once while :meth:`full` (nothing done for it yet)."""
         if self.full():
             self.refused += 1  # at once: waiting first would only add to the robot's wait
-            wait = self.pacer.book(self.estimate(), who)
+            wait = self.pacer.book(self.estimate(), who, self.capacity())
             raise overloaded("too many steps wait for the store", wait)
 
     @contextlib.asynccontextmanager
