@@ -144,6 +144,8 @@ def test_robots_refused_together_are_told_to_come_back_one_place_apart() -> None
     clock.now += 30.0  # the backlog has gone: the next robot refused waits a place again
     _serve(pacer, clock, 200, 1.0)
     assert pacer.book(0.1) < 0.2
+    _serve(pacer, clock, 2, 3.0)  # a quiet spell: 2 a second came, the slots can do 1,000
+    assert pacer.place() > 0.1 and pacer.place(capacity=1000.0) == pytest.approx(0.001)
 
 
 def test_a_refused_robot_is_let_in_when_its_place_comes_and_refused_again_before() -> None:
