@@ -131,8 +131,9 @@ def test_two_processes_on_one_sqlite_file_step_one_room_in_turn(
     tmp_path: Path, caplog: pytest.LogCaptureFixture
 ) -> None:
     """``serve --workers 2`` on SQLite: each process's lock is its own, so a room's steps are
-    also serialised by a file lock beside the database; no step is lost to the version check
-    and the game is the engine's."""
+    also serialised by a file lock beside the database; no step is lost to the version check,
+    the game is the engine's, and each player gets their expressions in the order of the
+    steps (one relayed through the store's events, polled, waits for none run after it)."""
     from starlette.testclient import TestClient
 
     from empathy_rules.server import create_app, open_store
@@ -158,8 +159,10 @@ def test_two_processes_on_one_sqlite_file_step_one_room_in_turn(
             seen_b = [b.until("expression") for _ in range(steps)]
     assert "lost its lock" not in caplog.text
     expected = _engine_positions(steps)
-    assert [m["position"] for m in seen_a] == expected
-    assert [m["position"] for m in seen_b] == expected
+    for seen in (seen_a, seen_b):  # in the order of the steps, whichever process ran them
+        assert [m["step"] for m in seen] == list(range(steps))
+        assert [m["seq"] for m in seen] == sorted(m["seq"] for m in seen)
+        assert [m["position"] for m in seen] == expected
 
 
 def _kept(url: str, session: str) -> list[tuple[int, str]]:

@@ -346,6 +346,8 @@ class Channel:
         self.kind = kind
         self.summary = dict(summary)
         self.lock = asyncio.Lock()
+        self.sending = asyncio.Lock()
+        """Orders :meth:`emit_kept`'s messages (each awaits its store round trip)."""
         self.seq = 0
         self.outbox: deque[tuple[int, str]] = deque(maxlen=OUTBOX)
         """Kept messages ``(seq, JSON text)``, oldest first."""
@@ -414,19 +416,20 @@ class Channel:
         """:meth:`emit`, but in the store before they are sent (one round trip of their own:
         for messages no step's commit carries); with the store away, kept as :meth:`emit`
         keeps them."""
-        made: list[tuple[str, int, str]] = []
-        for message in messages:
-            self.seq += 1
-            made.append((self.session, self.seq, dumps({**message, "seq": self.seq})))
-        try:
-            await self.hub.service.store.keep(made)
-        except WireError:
-            for change in made:
-                self.hub.keep(change)
-        for _, seq, text in made:
-            self.outbox.append((seq, text))
-            if self.socket is not None:
-                self.socket.deliver_text(text)
+        async with self.sending:  # in their numbers' order, whichever keep returns first
+            made: list[tuple[str, int, str]] = []
+            for message in messages:
+                self.seq += 1
+                made.append((self.session, self.seq, dumps({**message, "seq": self.seq})))
+            try:
+                await self.hub.service.store.keep(made)
+            except WireError:
+                for change in made:
+                    self.hub.keep(change)
+            for _, seq, text in made:
+                self.outbox.append((seq, text))
+                if self.socket is not None:
+                    self.socket.deliver_text(text)
 
     def ack(self, upto: int) -> None:
         """Forget the kept messages up to ``upto``."""

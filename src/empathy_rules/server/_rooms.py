@@ -53,6 +53,9 @@ QUEUE = 600
 """Steps one player may run ahead of the other before the oldest are dropped."""
 RELAYED = "room-step"
 """The type of the event that carries a room's ``expression`` to another process."""
+ORDER_WAIT = 1.0
+"""Seconds a player's expression waits for an earlier step's (relayed from another process:
+SQLite polls its events every 0.2 s) before it is sent without it."""
 FILE_LOCK_WAIT = 10.0
 """Seconds a room step waits for another process's step on the same SQLite file."""
 
@@ -235,6 +238,37 @@ class Room:
         return ra, rb
 
 
+class _InOrder:
+    """One player's expressions put in the order of their ``step``: the next step expected,
+    and those that came early."""
+
+    def __init__(self, first: int) -> None:
+        self.next = first
+        self.held: dict[int, dict[str, Any]] = {}
+        self.timer: asyncio.Task[None] | None = None
+
+    def take(self, messages: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+        """The messages to send now, in order (a late or unnumbered one at once)."""
+        ready = []
+        for message in messages:
+            step = message.get("step")
+            if not isinstance(step, int) or step < self.next:
+                ready.append(message)
+            else:
+                self.held[step] = message
+        while self.next in self.held:
+            ready.append(self.held.pop(self.next))
+            self.next += 1
+        return ready
+
+    def give_up(self) -> list[dict[str, Any]]:
+        """Every held message, in order (the steps missing before them are skipped)."""
+        ready = [self.held.pop(step) for step in sorted(self.held)]
+        if ready:
+            self.next = int(ready[-1]["step"]) + 1
+        return ready
+
+
 class Rooms:
     """This process's handles on rooms, and the relay of other processes' room steps."""
 
@@ -243,6 +277,8 @@ class Rooms:
         self.rooms: dict[str, Room] = {}
         self._relays: dict[str, asyncio.Task[None]] = {}
         self._tasks: set[asyncio.Task[None]] = set()
+        self._order: dict[str, _InOrder] = {}
+        """Per player session: its expressions, sent in the order of their steps."""
 
     def _handle(self, name: str, rules: TugOfWarRules) -> Room:
         room = self.rooms.get(name)
@@ -373,6 +409,9 @@ class Rooms:
     def bind(self, channel: Channel, room: Room, player: str) -> None:
         """Seat ``channel`` as ``player`` and relay the room's steps other processes run."""
         channel.room, channel.player = room, player
+        if channel.session not in self._order:
+            first = int((channel.summary.get("emotion") or {}).get("step") or 0)
+            self._order[channel.session] = _InOrder(first)
         if channel.session not in self._relays:
             task = asyncio.get_running_loop().create_task(self._relay(channel))
             self._relays[channel.session] = task
@@ -383,7 +422,7 @@ class Rooms:
             async for item in self.hub.service.subscribe(channel.session):
                 event = item.get("event") or {}
                 if event.get("type") == RELAYED and isinstance(event.get("message"), dict):
-                    await channel.emit_kept([event["message"]])
+                    await self._hand(channel, [event["message"]])
 
     async def deliver(self, messages: Sequence[tuple[str, dict[str, Any]]]) -> None:
         """A room step's messages, each for a session: kept in the store, then sent to its
@@ -403,7 +442,28 @@ class Rooms:
         for session, mine in here.items():
             channel = self.hub.channels.get(session)
             if channel is not None:
-                await channel.emit_kept(mine)
+                await self._hand(channel, mine)
+
+    async def _hand(self, channel: Channel, messages: Sequence[dict[str, Any]]) -> None:
+        """Send a player's expressions in the order of their steps: a step run here may come
+        before an earlier one relayed from another process, so it waits for it (at most
+        :data:`ORDER_WAIT`, then goes without)."""
+        order = self._order.setdefault(channel.session, _InOrder(0))
+        ready = order.take(messages)
+        if ready:
+            await channel.emit_kept(ready)
+        if order.held and order.timer is None:
+            order.timer = asyncio.get_running_loop().create_task(self._late(channel, order))
+
+    async def _late(self, channel: Channel, order: _InOrder) -> None:
+        """After :data:`ORDER_WAIT`, send what still waits for a step that never came."""
+        try:
+            await asyncio.sleep(ORDER_WAIT)
+        finally:
+            order.timer = None
+        ready = order.give_up()
+        if ready:
+            await channel.emit_kept(ready)
 
     async def leave(self, channel: Channel) -> None:
         """A player left for good: the game ends (the other player keeps their session)."""
@@ -411,6 +471,9 @@ class Rooms:
         relay = self._relays.pop(channel.session, None)
         if relay is not None:
             relay.cancel()
+        order = self._order.pop(channel.session, None)
+        if order is not None and order.timer is not None:
+            order.timer.cancel()
         if room is None:
             return
         store = self.hub.service.store
