@@ -273,7 +273,7 @@ async def _play(
         async with AsyncRobotClient(url, tokens[name]) as robot:
             sessions[name] = (await robot.create_session(policy="combined"))["session"]
     retries = [Recording(i) for i in range(len(robots))]
-    _pause(port, 2500)  # Redis stalls while every robot starts a turn
+    _pause(port, 4000)  # Redis stalls while every robot starts a turn (loaded machines too)
     http = [_robot(url, tokens[n], sessions[n], 3, retries[i]) for i, n in enumerate(robots[:6])]
     live = [_live_robot(url, tokens[n], 3, retries[6 + i]) for i, n in enumerate(robots[6:])]
     over_http, over_live = await asyncio.gather(asyncio.gather(*http), asyncio.gather(*live))
