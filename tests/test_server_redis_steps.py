@@ -5,6 +5,7 @@ counted with ``MONITOR`` on a real redis-server."""
 from __future__ import annotations
 
 import asyncio
+import base64
 import json
 import threading
 import time
@@ -96,6 +97,124 @@ def test_a_step_s_live_messages_are_in_the_store_without_the_batch_writer(
         assert steps and steps[0]["type"] == "expression" and steps[0]["seq"] == expression["seq"]
 
 
+class Hears:
+    """A recogniser that hears "yes of course" in any audio (the test's own, not PocketSphinx)."""
+
+    def stream(self, sample_rate: float) -> Any:
+        from empathy_rules.speech import Recognition
+
+        class Stream:
+            def feed(self, pcm16: bytes) -> None:
+                return None
+
+            def finish(self) -> Recognition:
+                return Recognition("yes of course", 0.9)
+
+        return Stream()
+
+
+class Speaks:
+    """A synthesizer whose WAV is a few bytes that name the text."""
+
+    def synthesize(self, text: str, *, sample_rate: float | None = None) -> bytes:
+        return f"WAV:{text}".encode()
+
+
+def test_recognised_spoken_and_replayed_messages_are_in_the_store_before_they_are_sent(
+    tmp_path: Path, store_url: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """With the after-send batch switched off, what a spoken turn sends — the `say` with its
+    audio, the `recognised` of the robot's audio, the `reply` and its spoken `say` — and the
+    `say` of an ask repeated (a replay, no step to commit with) are all kept in the store."""
+    from empathy_rules.server._live import LiveHub
+
+    async def off(self: LiveHub) -> None:
+        self._kept, self._inputs = [], {}
+
+    monkeypatch.setattr(LiveHub, "_write_kept", off)
+    with site(tmp_path, store_url) as web:
+        web.client.app.state.live_recognizer = Hears()
+        web.client.app.state.live_synthesizer = Speaks()
+        with web.client.websocket_connect("/v1/live") as ws:
+            create = {"policy": "combined", "answer_window": 30}
+            _send(ws, 1, "hello", token=web.tokens["r1"], create=create, audio_out=True)
+            session = _until(ws, "welcome")["session"]
+            _send(ws, 2, "ask", question=HEAD)
+            asked = _until(ws, "say")
+            _send(ws, 3, "ask", question=HEAD)  # asked again: the same turn, a replay
+            again = _until(ws, "say")
+            _send(ws, 4, "touch", position="head")
+            _send(ws, 5, "audio", rate=16000, format="pcm16", data="AAAAAA==")
+            _send(ws, 6, "audio-end")
+            sent = [_until(ws, "recognised"), _until(ws, "reply"), _until(ws, "say")]
+        kept = {m["seq"]: m for m in _kept(web.url, session)}
+        assert again["turn"] == asked["turn"] and again["seq"] > asked["seq"]
+        for message in (asked, again, *sent):
+            assert kept[message["seq"]] == {**message, "kept_as": message["seq"]}
+        assert base64.b64decode(asked["audio"]) == f"WAV:{asked['text']}".encode()
+        heard, reply, spoken = sent
+        assert heard["utterance"] == reply["utterance"] == "yes of course"
+        assert spoken["text"] == reply["reply"] and spoken["audio"]
+
+
+class Counts:
+    """A recogniser that hears how many bytes of audio its stream was fed."""
+
+    def stream(self, sample_rate: float) -> Any:
+        from empathy_rules.speech import Recognition
+
+        class Stream:
+            fed = 0
+
+            def feed(self, pcm16: bytes) -> None:
+                self.fed += len(pcm16)
+
+            def finish(self) -> Recognition:
+                return Recognition(f"yes {self.fed}", 0.9)
+
+        return Stream()
+
+
+def test_audio_for_the_server_s_recogniser_is_resumed_on_another_process(
+    tmp_path: Path, store_url: str
+) -> None:
+    """A robot streams 2.5 s of audio to one process and drops; on another process sharing the
+    store its resume says which chunks the store holds (``last_client_seq``), the robot resends
+    the rest, and the new process's recogniser hears all of the audio, none twice: it was kept
+    in the open-turn inputs."""
+    from starlette.testclient import TestClient
+
+    from empathy_rules.server import create_app
+
+    chunk = base64.b64encode(bytes(32_000)).decode()  # 1 s at 16 kHz, PCM16
+    with site(tmp_path, store_url) as web:
+        other = create_app(web.client.app.state.kb, open_store(web.url))  # another process
+        for app in (web.client.app, other):
+            app.state.live_recognizer = Counts()
+        with web.client.websocket_connect("/v1/live") as ws:
+            create = {"policy": "combined", "answer_window": 30}
+            _send(ws, 1, "hello", token=web.tokens["r1"], create=create)
+            session = _until(ws, "welcome")["session"]
+            _send(ws, 2, "ask", question=HEAD)
+            say = _until(ws, "say")
+            for seq in (3, 4):
+                _send(ws, seq, "audio", rate=16000, format="pcm16", data=chunk)
+            half = base64.b64encode(bytes(16_000)).decode()
+            _send(ws, 5, "audio", rate=16000, format="pcm16", data=half)
+            _send(ws, 6, "ping")
+            _until(ws, "pong")
+            time.sleep(0.3)  # the inputs' batch goes out within milliseconds
+        with TestClient(other) as two, two.websocket_connect("/v1/live") as ws:
+            _send(ws, 7, "hello", token=web.tokens["r1"], session=session, resume_from=say["seq"])
+            welcome = _until(ws, "welcome")
+            # the inputs are noted after each second of audio: the store has messages 3 and 4
+            assert welcome["pending"]["turn"] == say["turn"] and welcome["last_client_seq"] == 4
+            _send(ws, 8, "audio", rate=16000, format="pcm16", data=half)  # resends only the rest
+            _send(ws, 9, "audio-end")
+            heard = _until(ws, "recognised")
+    assert heard["utterance"] == f"yes {2 * 32_000 + 16_000}"  # every byte, none twice
+
+
 class Monitor:
     """Redis's ``MONITOR`` in a thread: each command a client sent (scripts' own calls apart)."""
 
@@ -168,6 +287,10 @@ def test_a_turn_on_redis_costs_two_script_calls_and_its_ack_one_batch(tmp_path: 
     assert http["evalsha"] == 2 * turns, http
     assert sum(http.values()) - http["evalsha"] <= 3, http  # the token check only
     assert live["evalsha"] == 2 * turns, live
-    # + the open turn's inputs once the touch came (a SET) + the ack's batch (2 commands)
-    assert sum(live.values()) - live["hello"] <= 5 * turns, live
+    # + the ack's batch (2 commands); the open turn's inputs noted when the touch came are
+    # mostly not written: the text answered the turn before the batch went out (20 ms later;
+    # on a loaded machine the text may come later than that now and then)
+    sets = live.get("set", 0)
+    assert sets <= turns // 2, live
+    assert sum(live.values()) - live["hello"] - sets <= 4 * turns, live
     assert "zadd" not in live, live  # no kept message written after its send

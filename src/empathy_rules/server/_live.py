@@ -27,7 +27,7 @@ import json
 import logging
 import math
 from collections import deque
-from collections.abc import Awaitable, Callable, Mapping
+from collections.abc import Awaitable, Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -65,6 +65,9 @@ log = logging.getLogger("empathy_rules.server.live")
 MAX_FRAME = 1024 * 1024
 """Largest accepted WebSocket message in bytes (``frame-too-large`` above)."""
 OUTBOX = KEPT
+KEEP_DELAY = 0.02
+"""Seconds the after-send batch gathers before its store round trip (acks, open-turn inputs:
+what arrives meanwhile rides along, and inputs of a turn answered meanwhile are not written)."""
 """Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
@@ -79,6 +82,9 @@ MAX_WATCHES = 8
 RETRIES = 30
 """Times (a second apart) a turn is answered again while the store is unavailable."""
 TOUCH_BLOCK = 2.0
+AUDIO_KEPT = 320_000
+"""Bytes of a turn's audio for the server's recogniser kept in its open-turn inputs (10 s of
+16 kHz PCM16; longer audio is not kept: a robot resuming elsewhere resends it)."""
 """Seconds of touch samples analysed at once while no answer window waits for a touch."""
 DEFAULT_GRACE = 1.0
 
@@ -144,7 +150,7 @@ class LiveHub:
         self._synthesizer: Any = getattr(app_state, "live_synthesizer", None)
         self._synthesizer_error: str | None = None
         self._kept: list[OutboxChange] = []
-        self._inputs: dict[str, str] = {}
+        self._inputs: dict[str, tuple[int, str]] = {}
         self._orders: dict[tuple[str, ...], list[int] | None] = {}
         self._positions: dict[str, str] = {}
         self._keeper: asyncio.Task[None] | None = None
@@ -155,10 +161,11 @@ class LiveHub:
         self._kept.append(change)
         self._write_soon()
 
-    def note_inputs(self, session: str, text: str) -> None:
-        """Queue a session's open-turn inputs for the store (the newest replaces; batched
-        with the kept messages), so a resume on another process continues the turn."""
-        self._inputs[session] = text
+    def note_inputs(self, session: str, turn: int, text: str) -> None:
+        """Queue a session's open-turn inputs (of ``turn``) for the store (the newest
+        replaces; batched with the kept messages), so a resume on another process continues
+        the turn."""
+        self._inputs[session] = (turn, text)
         self._write_soon()
 
     def _write_soon(self) -> None:
@@ -166,16 +173,28 @@ class LiveHub:
             self._keeper = asyncio.get_running_loop().create_task(self._write_kept())
 
     async def _write_kept(self) -> None:
+        await asyncio.sleep(KEEP_DELAY)
+        store = self.service.store
+        both = getattr(store, "keep_and_note", None)
         while self._kept or self._inputs:
             batch, self._kept = self._kept, []
-            inputs, self._inputs = list(self._inputs.items()), {}
+            inputs = [(s, text) for s, (turn, text) in self._inputs.items() if self._open(s, turn)]
+            self._inputs = {}
             try:
+                if both is not None:  # one round trip
+                    await both(batch, inputs)
+                    continue
                 if batch:
-                    await self.service.store.keep(batch)
+                    await store.keep(batch)
                 if inputs:
-                    await self.service.store.note_inputs(inputs)
+                    await store.note_inputs(inputs)
             except WireError as exc:  # the log has every component; only a resume elsewhere
                 log.warning("live: %d kept messages not stored: %s", len(batch), exc.message)
+
+    def _open(self, session: str, turn: int) -> bool:
+        """False once ``turn`` of ``session`` was answered here (its inputs are history)."""
+        channel = self.channels.get(session)
+        return channel is None or (channel.turn is not None and channel.turn.number == turn)
 
     def position(self, text: str) -> str:
         """The canonical touch position ``text`` names (``TouchPositions.resolve``, whose
@@ -287,6 +306,10 @@ def _default_profile(kb: Any) -> DeviceProfile | None:
 
 
 # -- one session's live state ------
+Compose = Callable[[Mapping[str, Any]], Awaitable[list[dict[str, Any]]]]
+"""What a step's reply makes into live messages (see :meth:`Channel.staged`)."""
+
+
 @dataclass
 class _Turn:
     """The open answer window of one pending turn."""
@@ -299,6 +322,16 @@ class _Turn:
     audio: Any = None
     """The recogniser stream of this turn's audio, if any."""
     retries: int = 0
+    heard: bytearray | None = None
+    """The audio fed to :attr:`audio` so far, for the open-turn inputs (None: none, or over
+    :data:`AUDIO_KEPT`)."""
+    audio_rate: float = 0.0
+    audio_from: int = 0
+    """The client message that began the audio (a robot resends from it when it is not kept)."""
+    audio_noted: int = 0
+    """Bytes of :attr:`heard` in the inputs last noted."""
+    audio_over: bool = False
+    """The audio outgrew :data:`AUDIO_KEPT` (it is not kept)."""
 
 
 class Channel:
@@ -313,6 +346,8 @@ class Channel:
         self.kind = kind
         self.summary = dict(summary)
         self.lock = asyncio.Lock()
+        self.sending = asyncio.Lock()
+        """Orders :meth:`emit_kept`'s messages (each awaits its store round trip)."""
         self.seq = 0
         self.outbox: deque[tuple[int, str]] = deque(maxlen=OUTBOX)
         """Kept messages ``(seq, JSON text)``, oldest first."""
@@ -352,26 +387,49 @@ class Channel:
         if self.socket is not None:
             self.socket.deliver_text(text)
 
-    def staged(self, message_of: Callable[[Mapping[str, Any]], dict[str, Any]]) -> Staged:
-        """The message a step's reply makes, numbered next and kept in the store with the
-        step's commit (before it is sent); see :meth:`send_staged`."""
+    def staged(self, compose: Compose) -> Staged:
+        """The messages a step's reply makes (``compose``: awaited, so a spoken message's
+        audio is made then), numbered next and kept in the store with the step's commit
+        (before they are sent); see :meth:`send_staged`."""
 
-        def make(reply: Mapping[str, Any]) -> list[tuple[int, str]]:
-            self.seq += 1  # reserved: an attempt that does not commit leaves a gap
-            return [(self.seq, dumps({**message_of(reply), "seq": self.seq}))]
+        async def make(reply: Mapping[str, Any]) -> list[tuple[int, str]]:
+            made = []
+            for message in await compose(reply):
+                self.seq += 1  # reserved: an attempt that does not commit leaves a gap
+                made.append((self.seq, dumps({**message, "seq": self.seq})))
+            return made
 
         return Staged(make)
 
-    def send_staged(self, staged: Staged, message: dict[str, Any]) -> None:
-        """Send a step's message: as kept with its commit, or (no commit held it: the step
-        changed nothing) numbered and kept as :meth:`emit` does."""
+    async def send_staged(self, staged: Staged, compose: Compose, reply: Mapping[str, Any]) -> None:
+        """Send a step's messages: as kept with its commit, or (no commit held them: the step
+        changed nothing, a replay) numbered, kept in the store, then sent (:meth:`emit_kept`)."""
         if not staged.committed or not staged.messages:
-            self.emit(message)
+            await self.emit_kept(await compose(reply))
             return
         for seq, text in staged.messages:
             self.outbox.append((seq, text))
             if self.socket is not None:
                 self.socket.deliver_text(text)
+
+    async def emit_kept(self, messages: Sequence[dict[str, Any]]) -> None:
+        """:meth:`emit`, but in the store before they are sent (one round trip of their own:
+        for messages no step's commit carries); with the store away, kept as :meth:`emit`
+        keeps them."""
+        async with self.sending:  # in their numbers' order, whichever keep returns first
+            made: list[tuple[str, int, str]] = []
+            for message in messages:
+                self.seq += 1
+                made.append((self.session, self.seq, dumps({**message, "seq": self.seq})))
+            try:
+                await self.hub.service.store.keep(made)
+            except WireError:
+                for change in made:
+                    self.hub.keep(change)
+            for _, seq, text in made:
+                self.outbox.append((seq, text))
+                if self.socket is not None:
+                    self.socket.deliver_text(text)
 
     def ack(self, upto: int) -> None:
         """Forget the kept messages up to ``upto``."""
@@ -432,8 +490,12 @@ class Channel:
                             "session %s: closing turn %d: %s", self.session, turn.number, exc
                         )
 
-    async def complete(self, now: float, *, force: bool = False) -> bool:
-        """Answer the open turn if it is complete at ``now`` (or ``force``); True if answered."""
+    async def complete(
+        self, now: float, *, force: bool = False, heard: dict[str, Any] | None = None
+    ) -> bool:
+        """Answer the open turn if it is complete at ``now`` (or ``force``); True if answered.
+        ``heard``: the ``recognised`` message of the turn's audio, sent with the reply (kept
+        with the answer's commit); when the turn is not answered the caller sends it."""
         turn = self.turn
         if turn is None:
             return False
@@ -446,56 +508,75 @@ class Channel:
             self.note_inputs(turn)
             return False
         if turn.audio is not None and window.utterance is None:
-            await self._recognise(turn, now)
-        touches = [
-            {
-                "position": t.position,
-                "at": max(0.0, (now if t.onset is None else t.onset) - turn.asked_at),
-                "duration": t.duration,
-                **({} if t.pressure is None else {"pressure": t.pressure}),
-            }
-            for t in sorted(window.touches, key=lambda t: now if t.onset is None else t.onset)
-        ]
-        said = None
-        if window.utterance is not None and window.said_at is not None:
-            said = max(0.0, window.said_at - turn.asked_at)
-        staged = self.staged(_reply_message)
+            heard = await self._recognise(turn, now)
+        touches, said = _answer_inputs(turn, now)
+        compose = self.replying(heard)
+        staged = self.staged(compose)
         try:
             record = await self.hub.service.answer(
                 self.owner, self.session, turn.number, window.utterance, touches, said,
                 checked=True, staged=staged,
             )  # fmt: skip
         except WireError as exc:
-            if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
-                self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
-            elif turn.retries < RETRIES:  # a passing fault: answer it again in a second
-                turn.retries += 1
-                if turn.timer is not None and turn.timer is not asyncio.current_task():
-                    turn.timer.cancel()
-                turn.timer = asyncio.create_task(self._retry(turn))
-            else:
-                self._drop(turn)  # the store stayed away: the session's pending turn remains
+            if heard is not None:  # the turn stays open; what was heard is told now
+                self.emit(heard)
+            self._failed(turn, exc)
             raise
         self._drop(turn)
-        await self.replied(record, staged)
+        await self.send_staged(staged, compose, record)
         return True
+
+    def _failed(self, turn: _Turn, exc: WireError) -> None:
+        """An answer the store refused: drop the turn, or answer it again in a second."""
+        if exc.code in ("turn-out-of-order", "no-pending-turn", "session-closed"):
+            self._drop(turn)  # answered or closed elsewhere (HTTP, another process)
+        elif turn.retries < RETRIES:  # a passing fault: answer it again in a second
+            turn.retries += 1
+            if turn.timer is not None and turn.timer is not asyncio.current_task():
+                turn.timer.cancel()
+            turn.timer = asyncio.create_task(self._retry(turn))
+        else:
+            self._drop(turn)  # the store stayed away: the session's pending turn remains
 
     def note_inputs(self, turn: _Turn) -> None:
         """Hand the open turn's inputs to the store when they changed (bounded: the first
-        utterance and at most 64 touches), so a resume elsewhere continues the turn."""
+        utterance, at most 64 touches, the audio for the server's recogniser up to
+        :data:`AUDIO_KEPT`), so a resume elsewhere continues the turn."""
         window = turn.window
-        mark = (turn.number, window.utterance, window.said_at, len(window.touches))
+        heard = -1 if turn.audio_over or turn.heard is None else len(turn.heard)
+        mark = (turn.number, window.utterance, window.said_at, len(window.touches), heard)
         if mark == self.noted:
             return
         self.noted = mark
-        record = {
+        record: dict[str, Any] = {
             "turn": turn.number,
             "client_seq": self.last_client_seq,
             "utterance": window.utterance,
             "said_at": window.said_at,
             "touches": [[t.position, t.onset, t.duration, t.pressure] for t in window.touches[:64]],
         }
-        self.hub.note_inputs(self.session, dumps(record))
+        if turn.audio is not None and turn.audio_over:  # not kept: the robot resends it
+            record["client_seq"] = min(self.last_client_seq, turn.audio_from - 1)
+        elif turn.audio is not None and turn.heard is not None:
+            data = base64.b64encode(turn.heard).decode("ascii")
+            record["audio"] = {"rate": turn.audio_rate, "data": data, "from": turn.audio_from}
+            turn.audio_noted = len(turn.heard)
+        self.hub.note_inputs(self.session, turn.number, dumps(record))
+
+    def keep_audio(self, turn: _Turn, data: bytes, rate: float) -> None:
+        """Keep a chunk fed to the turn's recogniser for its open-turn inputs (bounded by
+        :data:`AUDIO_KEPT`); noted after each second of new audio (and with any other input)."""
+        if turn.audio_over:
+            return
+        if turn.heard is None:
+            turn.heard, turn.audio_rate, turn.audio_from = bytearray(), rate, self.last_client_seq
+        if len(turn.heard) + len(data) > AUDIO_KEPT:
+            turn.heard, turn.audio_over = None, True
+            self.note_inputs(turn)
+            return
+        turn.heard += data
+        if len(turn.heard) - turn.audio_noted >= 2 * rate:
+            self.note_inputs(turn)
 
     async def restore_inputs(self, turn: _Turn) -> None:
         """Take the open turn's inputs another process noted (a resume elsewhere)."""
@@ -508,12 +589,23 @@ class Channel:
         for position, onset, duration, pressure in record.get("touches") or []:
             turn.window.feel(Touch(position, onset, duration, pressure))
         self.last_client_seq = max(self.last_client_seq, int(record.get("client_seq") or 0))
-        self.noted = (
-            turn.number,
-            turn.window.utterance,
-            turn.window.said_at,
-            len(turn.window.touches),
-        )
+        audio = record.get("audio")
+        if isinstance(audio, dict) and turn.audio is None:
+            self._restore_audio(turn, audio)
+        heard = -1 if turn.audio_over or turn.heard is None else len(turn.heard)
+        window = turn.window
+        self.noted = (turn.number, window.utterance, window.said_at, len(window.touches), heard)
+
+    def _restore_audio(self, turn: _Turn, audio: Mapping[str, Any]) -> None:
+        """Feed a new recogniser stream the audio another process kept of this turn."""
+        data, rate = base64.b64decode(str(audio["data"])), float(audio["rate"])
+        try:
+            turn.audio = self.hub.recognizer().stream(rate)
+        except LiveError:  # no recogniser here: the audio cannot be heard on this process
+            return
+        turn.audio.feed(bytes(data))
+        turn.heard, turn.audio_rate = bytearray(data), rate
+        turn.audio_from, turn.audio_noted = int(audio.get("from") or 0), len(data)
 
     def _drop(self, turn: _Turn) -> None:
         if self.turn is turn:
@@ -530,37 +622,63 @@ class Channel:
                     with contextlib.suppress(WireError, LiveError):
                         await self.complete(self.hub.service.clock(), force=True)
 
-    async def replied(self, record: Mapping[str, Any], staged: Staged | None = None) -> None:
-        """Send a completed turn's record (and speak the reply when asked)."""
-        if staged is None:
-            self.emit(_reply_message(record))
-        else:
-            self.send_staged(staged, _reply_message(record))
-        if self.audio_out and record.get("reply"):
-            audio, why = await self.hub.speak(str(record["reply"]))
-            say: dict[str, Any] = {"type": "say", "turn": record["turn"], "text": record["reply"]}
-            say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
-            self.emit(say)
+    def replying(self, heard: dict[str, Any] | None = None) -> Compose:
+        """What a completed turn's step sends: ``heard`` (its ``recognised``), the ``reply``,
+        and the reply spoken (a ``say`` with audio, made before the commit) when asked."""
 
-    async def _recognise(self, turn: _Turn, now: float) -> None:
-        stream, turn.audio = turn.audio, None
+        async def compose(record: Mapping[str, Any]) -> list[dict[str, Any]]:
+            messages = [] if heard is None else [heard]
+            messages.append(_reply_message(record))
+            if self.audio_out and record.get("reply"):
+                say = {"type": "say", "turn": record["turn"], "text": record["reply"]}
+                messages.append(await _spoken(self.hub, say, str(record["reply"])))
+            return messages
+
+        return compose
+
+    async def _recognise(self, turn: _Turn, now: float) -> dict[str, Any]:
+        """Finish the turn's audio: what was heard goes into the window; the ``recognised``
+        message (for the caller to send)."""
+        stream, turn.audio, turn.heard, turn.audio_over = turn.audio, None, None, False
         found = await asyncio.to_thread(stream.finish)
         utterance = None if found is None else found.utterance
         confidence = None if found is None else found.confidence
-        self.emit(
-            {
-                "type": "recognised",
-                "utterance": utterance,
-                "confidence": confidence,
-                "turn": turn.number,
-            }
-        )
         if utterance:
             turn.window.hear(utterance, now)
+        return {
+            "type": "recognised",
+            "utterance": utterance,
+            "confidence": confidence,
+            "turn": turn.number,
+        }
+
+
+def _answer_inputs(turn: _Turn, now: float) -> tuple[list[dict[str, Any]], float | None]:
+    """The open turn's touches (in order, ``at`` after the question) and when it was said."""
+    window = turn.window
+    touches = [
+        {
+            "position": t.position,
+            "at": max(0.0, (now if t.onset is None else t.onset) - turn.asked_at),
+            "duration": t.duration,
+            **({} if t.pressure is None else {"pressure": t.pressure}),
+        }
+        for t in sorted(window.touches, key=lambda t: now if t.onset is None else t.onset)
+    ]
+    said = None
+    if window.utterance is not None and window.said_at is not None:
+        said = max(0.0, window.said_at - turn.asked_at)
+    return touches, said
 
 
 def _reply_message(record: Mapping[str, Any]) -> dict[str, Any]:
     return {"type": "reply", **record}
+
+
+async def _spoken(hub: LiveHub, say: dict[str, Any], text: str) -> dict[str, Any]:
+    """``say`` with ``text`` spoken (``audio``), or why not (``audio_error``)."""
+    audio, why = await hub.speak(text)
+    return {**say, **({"audio": audio} if audio else {"audio_error": why or "no voice"})}
 
 
 # -- one socket ------
@@ -1148,8 +1266,15 @@ def _bound(conn: Connection, kind: str | None = None) -> Channel:
 async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
     """Step 1 on the server: ``say`` the question; the answer window opens now."""
     channel = _bound(conn, "conversation")
+    conn.hub.service.door("ask", channel.session)  # before the channel's lock is taken
+
+    async def compose(pending: Mapping[str, Any]) -> list[dict[str, Any]]:
+        if not channel.audio_out:
+            return [_say(pending)]
+        return [await _spoken(conn.hub, _say(pending), str(pending["speech"]))]
+
     async with channel.lock:
-        staged = None if channel.audio_out else channel.staged(_say)  # audio: made after
+        staged = channel.staged(compose)  # kept with the step's commit, audio and all
         pending = await conn.hub.service.ask(
             channel.owner, channel.session, body.get("question"), checked=True, staged=staged
         )
@@ -1157,13 +1282,7 @@ async def on_ask(conn: Connection, body: dict[str, Any]) -> None:
             if channel.turn is not None and channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.open_turn(pending)
-        say = _say(pending)
-        if staged is not None:
-            channel.send_staged(staged, say)
-            return
-        audio, why = await conn.hub.speak(str(pending["speech"]))
-        say.update({"audio": audio} if audio else {"audio_error": why or "no voice"})
-        channel.emit(say)
+        await channel.send_staged(staged, compose, pending)
 
 
 def _say(pending: Mapping[str, Any]) -> dict[str, Any]:
@@ -1345,6 +1464,7 @@ async def on_audio(conn: Connection, body: dict[str, Any]) -> None:
             if turn.audio is None:
                 turn.audio = conn.hub.recognizer().stream(rate)
             turn.audio.feed(data)
+            channel.keep_audio(turn, data, rate)
             return
         await _game_audio(conn, channel, data, rate, body.get("at"))
 
@@ -1355,9 +1475,9 @@ async def on_audio_end(conn: Connection, body: dict[str, Any]) -> None:
     async with channel.lock:
         turn = _open_turn(channel, body)
         now = conn.hub.service.clock()
-        if turn.audio is not None:
-            await channel._recognise(turn, now)
-        await channel.complete(now)
+        heard = None if turn.audio is None else await channel._recognise(turn, now)
+        if not await channel.complete(now, heard=heard) and heard is not None:
+            channel.emit(heard)  # the turn waits on (a touch): what was heard is told now
 
 
 async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
@@ -1383,13 +1503,14 @@ async def on_wizard(conn: Connection, body: dict[str, Any]) -> None:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
         return
     async with channel.lock:
-        staged = channel.staged(_reply_message)
+        compose = channel.replying()
+        staged = channel.staged(compose)
         record = await hub.service.wizard(*args, staged=staged)
         if channel.turn is not None and channel.turn.number == record["turn"]:
             if channel.turn.timer is not None:
                 channel.turn.timer.cancel()
             channel.turn = None
-        await channel.replied(record, staged)
+        await channel.send_staged(staged, compose, record)
     if conn.channel is not channel:
         conn.direct({"type": "event", "session": session, "event": {"type": "replied", **record}})
 
@@ -1500,15 +1621,16 @@ async def _push_record(
         await channel.room.push(channel, steps)
         return
     for t, features in steps:
-        staged = channel.staged(functools.partial(_expression, at=t))
+        compose = functools.partial(_expressions, at=t)
+        staged = channel.staged(compose)
         reply = await conn.hub.service.emotion_step(
             channel.owner, channel.session, features, at=t, staged=staged
         )
-        channel.send_staged(staged, _expression(reply, at=t))
+        await channel.send_staged(staged, compose, reply)
 
 
-def _expression(reply: Mapping[str, Any], *, at: float) -> dict[str, Any]:
-    return {"type": "expression", **reply, "at": at}
+async def _expressions(reply: Mapping[str, Any], *, at: float) -> list[dict[str, Any]]:
+    return [{"type": "expression", **reply, "at": at}]
 
 
 # -- operators and housekeeping ------

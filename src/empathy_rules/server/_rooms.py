@@ -25,7 +25,10 @@ import asyncio
 import contextlib
 import hashlib
 import logging
-from collections.abc import Mapping, Sequence
+import os
+import time
+from collections.abc import AsyncIterator, Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 from empathy_rules.emotion import AtTimeout, Pull, SharedAbsorbed, TugOfWarRobot, TugOfWarRules
@@ -50,6 +53,11 @@ QUEUE = 600
 """Steps one player may run ahead of the other before the oldest are dropped."""
 RELAYED = "room-step"
 """The type of the event that carries a room's ``expression`` to another process."""
+ORDER_WAIT = 1.0
+"""Seconds a player's expression waits for an earlier step's (relayed from another process:
+SQLite polls its events every 0.2 s) before it is sent without it."""
+FILE_LOCK_WAIT = 10.0
+"""Seconds a room step waits for another process's step on the same SQLite file."""
 
 
 class RoomError(Exception):
@@ -74,6 +82,48 @@ def pull(rule: Pull, a: int, b: int) -> int:
 def room_id(name: str) -> str:
     """The store id of room ``name``."""
     return "room-" + hashlib.sha256(name.encode("utf-8", "replace")).hexdigest()[:32]
+
+
+@contextlib.asynccontextmanager
+async def room_lock(store: Any, room: str) -> AsyncIterator[None]:
+    """The room's lock in the store, and on a SQLite file (whose lock is one process's own:
+    ``serve --workers N`` share the file) an exclusive ``flock`` on a lock file of the room's
+    beside it too, so steps of two processes never run on one room at once."""
+    async with store.lock(room):
+        path = getattr(store, "path", None)
+        if not str(getattr(store, "url", "")).startswith("sqlite:") or path in (None, ":memory:"):
+            yield
+            return
+        async with _file_lock(Path(f"{path}.rooms") / f"{room}.lock"):
+            yield
+
+
+@contextlib.asynccontextmanager
+async def _file_lock(path: Path) -> AsyncIterator[None]:
+    try:
+        import fcntl  # noqa: PLC0415
+    except ImportError:  # no flock (Windows): one process per SQLite file
+        yield
+        return
+    path.parent.mkdir(mode=0o700, exist_ok=True)
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o600)
+    try:
+        deadline, delay = time.monotonic() + FILE_LOCK_WAIT, 0.002
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if time.monotonic() > deadline:
+                    raise WireError("session-busy", "the room is busy in another process") from None
+                await asyncio.sleep(delay)
+                delay = min(2 * delay, 0.02)
+        try:
+            yield
+        finally:
+            fcntl.flock(fd, fcntl.LOCK_UN)
+    finally:
+        os.close(fd)
 
 
 def _winner(state: Mapping[str, Any], rules: TugOfWarRules) -> str:
@@ -123,7 +173,7 @@ class Room:
         if player is None or not steps:
             return
         store = self.rooms.hub.service.store
-        async with store.lock(self.id):
+        async with room_lock(store, self.id):
             state = await store.load(self.id)
             if state is None or state["ending"] is not None or len(state["players"]) < 2:
                 return  # the game runs from when both are in until it ends
@@ -138,8 +188,7 @@ class Room:
                 log.warning("room %s: a step lost its lock; its messages are dropped", self.name)
                 return
             self.view = new
-        for session, message in messages:
-            self.rooms.deliver(session, message)
+        await self.rooms.deliver(messages)
 
     async def _run(self, state: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
         """Every step both queues allow (the state changes in place); the messages to send."""
@@ -189,6 +238,37 @@ class Room:
         return ra, rb
 
 
+class _InOrder:
+    """One player's expressions put in the order of their ``step``: the next step expected,
+    and those that came early."""
+
+    def __init__(self, first: int) -> None:
+        self.next = first
+        self.held: dict[int, dict[str, Any]] = {}
+        self.timer: asyncio.Task[None] | None = None
+
+    def take(self, messages: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+        """The messages to send now, in order (a late or unnumbered one at once)."""
+        ready = []
+        for message in messages:
+            step = message.get("step")
+            if not isinstance(step, int) or step < self.next:
+                ready.append(message)
+            else:
+                self.held[step] = message
+        while self.next in self.held:
+            ready.append(self.held.pop(self.next))
+            self.next += 1
+        return ready
+
+    def give_up(self) -> list[dict[str, Any]]:
+        """Every held message, in order (the steps missing before them are skipped)."""
+        ready = [self.held.pop(step) for step in sorted(self.held)]
+        if ready:
+            self.next = int(ready[-1]["step"]) + 1
+        return ready
+
+
 class Rooms:
     """This process's handles on rooms, and the relay of other processes' room steps."""
 
@@ -197,6 +277,8 @@ class Rooms:
         self.rooms: dict[str, Room] = {}
         self._relays: dict[str, asyncio.Task[None]] = {}
         self._tasks: set[asyncio.Task[None]] = set()
+        self._order: dict[str, _InOrder] = {}
+        """Per player session: its expressions, sent in the order of their steps."""
 
     def _handle(self, name: str, rules: TugOfWarRules) -> Room:
         room = self.rooms.get(name)
@@ -251,7 +333,7 @@ class Rooms:
         name is replaced)."""
         store = self.hub.service.store
         rules, state = self._new(channel, name)
-        async with store.lock(state["id"]):
+        async with room_lock(store, state["id"]):
             existing = await store.load(state["id"])
             if existing is not None and existing["ending"] is None and existing["players"]:
                 raise RoomError(
@@ -303,7 +385,7 @@ class Rooms:
     async def _seat(self, room: Room, session: str, who: Principal) -> None:
         """Write player B into the room's record (under its lock)."""
         store = self.hub.service.store
-        async with store.lock(room.id):
+        async with room_lock(store, room.id):
             state = await store.load(room.id)
             if state is None or "B" in state["players"] or state["ending"] is not None:
                 raise RoomError("room-full", f"room `{room.name[:60]}` has both players")
@@ -327,6 +409,9 @@ class Rooms:
     def bind(self, channel: Channel, room: Room, player: str) -> None:
         """Seat ``channel`` as ``player`` and relay the room's steps other processes run."""
         channel.room, channel.player = room, player
+        if channel.session not in self._order:
+            first = int((channel.summary.get("emotion") or {}).get("step") or 0)
+            self._order[channel.session] = _InOrder(first)
         if channel.session not in self._relays:
             task = asyncio.get_running_loop().create_task(self._relay(channel))
             self._relays[channel.session] = task
@@ -337,21 +422,48 @@ class Rooms:
             async for item in self.hub.service.subscribe(channel.session):
                 event = item.get("event") or {}
                 if event.get("type") == RELAYED and isinstance(event.get("message"), dict):
-                    channel.emit(event["message"])
+                    await self._hand(channel, [event["message"]])
 
-    def deliver(self, session: str, message: dict[str, Any]) -> None:
-        """A room step's message for ``session``: to its channel here, else relayed."""
-        channel = self.hub.channels.get(session)
-        if channel is not None and channel.room is not None:
-            channel.emit(message)
-            return
+    async def deliver(self, messages: Sequence[tuple[str, dict[str, Any]]]) -> None:
+        """A room step's messages, each for a session: kept in the store, then sent to its
+        channel here (one round trip per channel), else relayed to the process that has it."""
+        here: dict[str, list[dict[str, Any]]] = {}
         service = self.hub.service
         publish = getattr(service.store, "publish", None)
-        if publish is not None:
-            event = service._relayed(session, {"type": RELAYED, "message": message})
-            task = asyncio.get_running_loop().create_task(publish(event))
-            self._tasks.add(task)
-            task.add_done_callback(self._tasks.discard)
+        for session, message in messages:
+            channel = self.hub.channels.get(session)
+            if channel is not None and channel.room is not None:
+                here.setdefault(session, []).append(message)
+            elif publish is not None:
+                event = service._relayed(session, {"type": RELAYED, "message": message})
+                task = asyncio.get_running_loop().create_task(publish(event))
+                self._tasks.add(task)
+                task.add_done_callback(self._tasks.discard)
+        for session, mine in here.items():
+            channel = self.hub.channels.get(session)
+            if channel is not None:
+                await self._hand(channel, mine)
+
+    async def _hand(self, channel: Channel, messages: Sequence[dict[str, Any]]) -> None:
+        """Send a player's expressions in the order of their steps: a step run here may come
+        before an earlier one relayed from another process, so it waits for it (at most
+        :data:`ORDER_WAIT`, then goes without)."""
+        order = self._order.setdefault(channel.session, _InOrder(0))
+        ready = order.take(messages)
+        if ready:
+            await channel.emit_kept(ready)
+        if order.held and order.timer is None:
+            order.timer = asyncio.get_running_loop().create_task(self._late(channel, order))
+
+    async def _late(self, channel: Channel, order: _InOrder) -> None:
+        """After :data:`ORDER_WAIT`, send what still waits for a step that never came."""
+        try:
+            await asyncio.sleep(ORDER_WAIT)
+        finally:
+            order.timer = None
+        ready = order.give_up()
+        if ready:
+            await channel.emit_kept(ready)
 
     async def leave(self, channel: Channel) -> None:
         """A player left for good: the game ends (the other player keeps their session)."""
@@ -359,11 +471,14 @@ class Rooms:
         relay = self._relays.pop(channel.session, None)
         if relay is not None:
             relay.cancel()
+        order = self._order.pop(channel.session, None)
+        if order is not None and order.timer is not None:
+            order.timer.cancel()
         if room is None:
             return
         store = self.hub.service.store
         with contextlib.suppress(WireError, Conflict):
-            async with store.lock(room.id):
+            async with room_lock(store, room.id):
                 state = await store.load(room.id)
                 if state is not None and state["ending"] is None:
                     new = {**state, "ending": "left", "version": state["version"] + 1}
