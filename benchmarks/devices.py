@@ -16,7 +16,8 @@ with the median of the per-round ratios beside the best-of ratio. Targets:
 * tempo: none on steady tones and speech; clicks, drums (also a snare 10x the kick, and swung
   hi-hats), metronomes at 60-150 BPM within 4 %; the drum-pattern sweep (kits, hi-hats
   straight, swung, sixteenths and open, hat and snare levels, noise) counted by class, on its
-  tuning half and its held-out half, and a grid of the plain kit.
+  tuning half and its held-out half (with played-sounding takes that are never tuned on),
+  librosa's ``beat_track`` on the same windows as the reference, and a grid of the plain kit.
 
 The script uses only the public API of ``empathy_rules.devices`` so that it also runs against
 an older checkout (``PYTHONPATH=old/src``) for before → after figures.
@@ -25,6 +26,7 @@ an older checkout (``PYTHONPATH=old/src``) for before → after figures.
 from __future__ import annotations
 
 import functools
+import importlib.util
 import json
 import math
 import platform
@@ -364,9 +366,8 @@ def bench_tempo(profile: DeviceProfile, speech: Any) -> dict[str, Any]:
     return rows
 
 
-def _sweep_verdict(mic: Any, x: NDArray[np.float64], bpm: float, rate: int) -> str:
-    """'right', or how the tempo of windows ending at 6.2 … 8.6 s is wrong: none / half /
-    double / other (every window must be within 4 %)."""
+def _sweep_tempi(mic: Any, x: NDArray[np.float64], rate: int) -> list[float | None]:
+    """Our tempo of the 6 s windows ending at 6.2 … 8.6 s."""
     from empathy_rules import devices
 
     strength = getattr(devices, "onset_strength", None)  # an older checkout has only the flux
@@ -374,7 +375,24 @@ def _sweep_verdict(mic: Any, x: NDArray[np.float64], bpm: float, rate: int) -> s
     hop = max(1, round(mic.hop * rate)) / rate
     size = round(mic.rhythm_window / hop)
     ends = [round(e / hop) for e in np.arange(6.2, 9.0, 0.4)]
-    got = [devices.tempo(env[..., e - size : e], 1.0 / hop, mic)[0] for e in ends]
+    return [devices.tempo(env[..., e - size : e], 1.0 / hop, mic)[0] for e in ends]
+
+
+def _librosa_tempi(x: NDArray[np.float64], rate: int) -> list[float | None]:
+    """librosa's ``beat.beat_track`` tempo of the same windows (the reference figure)."""
+    import librosa
+
+    got: list[float | None] = []
+    for end in np.arange(6.2, 9.0, 0.4):
+        window = x[round((end - 6.0) * rate) : round(end * rate)]
+        bpm = float(np.atleast_1d(librosa.beat.beat_track(y=window, sr=rate)[0])[0])
+        got.append(bpm if bpm > 0 else None)
+    return got
+
+
+def _sweep_verdict(got: list[float | None], bpm: float) -> str:
+    """'right', or how the tempo of windows ending at 6.2 … 8.6 s is wrong: none / half /
+    double / other (every window must be within 4 %)."""
     if all(b is not None and abs(b / bpm - 1) <= 0.04 for b in got):
         return "right"
     found = [b for b in got if b is not None]
@@ -401,8 +419,10 @@ def _tally(rows: list[tuple[dict[str, str], str]]) -> dict[str, Any]:
 
 
 def bench_tempo_sweep(profile: DeviceProfile) -> dict[str, Any]:
-    """The drum-pattern sweep (``testing.drum_patterns``: tuned on "tune", reported on "held")
-    and a grid of the plain kit's straight and swung hi-hats, counted by class."""
+    """The drum-pattern sweep (``testing.drum_patterns``: tuned on "tune", reported on "held",
+    whose played-sounding takes are never tuned on) and a grid of the plain kit's straight and
+    swung hi-hats, counted by class; librosa's ``beat_track`` on the same windows of the
+    sweep's two parts is the reference (when librosa is installed: the ``bench`` extra)."""
     from empathy_rules import testing
 
     mic = profile.microphone
@@ -410,14 +430,27 @@ def bench_tempo_sweep(profile: DeviceProfile) -> dict[str, Any]:
     rate = 22_050
     out: dict[str, Any] = {}
     patterns: Callable[[str], Any] | None = getattr(testing, "drum_patterns", None)
+    librosa = importlib.util.find_spec("librosa") is not None
     for part in ("tune", "held") if patterns is not None else ():
-        rows = []
+        rows, reference = [], []
         for p in patterns(part):  # type: ignore[misc]
             o = p.options
             keys = {"class": p.kind, "kit": o["kit"], "noise_db": str(o["noise_db"])}
             keys |= {"hats": f"{o['hats']:g}", "snare": f"{o['snare']:g}"}
-            rows.append((keys, _sweep_verdict(mic, p.signal(rate), p.bpm, rate)))
+            keys["set"] = "take" if getattr(p, "take", False) else "kit"
+            x = p.signal(rate)
+            rows.append((keys, _sweep_verdict(_sweep_tempi(mic, x, rate), p.bpm)))
+            if librosa:
+                reference.append((keys, _sweep_verdict(_librosa_tempi(x, rate), p.bpm)))
         out[part] = _tally(rows)
+        if librosa:
+            out[f"{part}_librosa_beat_track"] = _tally(reference)
+    out["plain_kit_grid"] = _tally(_plain_grid(mic, rate))
+    return out
+
+
+def _plain_grid(mic: Any, rate: int) -> list[tuple[dict[str, str], str]]:
+    """The plain kit at 60-150 BPM by 10, snare 0.1-10, no / straight / swung hi-hats."""
     grid = []
     for bpm in range(60, 151, 10):
         for snare in (0.1, 0.3, 1.0, 3.0, 10.0):
@@ -430,9 +463,8 @@ def bench_tempo_sweep(profile: DeviceProfile) -> dict[str, Any]:
                 x = drum_kit(
                     float(bpm), snare, swing, rate=rate, **({"hats": hats} if hats != 1 else {})
                 )
-                grid.append((keys, _sweep_verdict(mic, x, float(bpm), rate)))
-    out["plain_kit_grid"] = _tally(grid)
-    return out
+                grid.append((keys, _sweep_verdict(_sweep_tempi(mic, x, rate), float(bpm))))
+    return grid
 
 
 # -- video -------------------------------------------------------------------------------------

@@ -9,7 +9,7 @@ import pytest
 from numpy.typing import NDArray
 
 from empathy_rules.devices import AudioConfig, onset_strength, tempo
-from empathy_rules.testing import drum_kit, drum_patterns
+from empathy_rules.testing import GROOVES, TAKE_KITS, drum_kit, drum_patterns, drum_take
 
 RATE = 22_050
 
@@ -89,7 +89,7 @@ def test_the_held_out_drum_sweep_mostly_reads_the_beat() -> None:
     written; the flux alone got 149 of 208). ``benchmarks/devices.py`` runs the whole sweep,
     by class."""
     cfg = _config()
-    cases = drum_patterns("held")[::2]
+    cases = [p for p in drum_patterns("held") if not p.take][::2]
     wrong = [p.name for p in cases if not _right(_tempi(p.signal(RATE), cfg), p.bpm)]
     assert len(wrong) <= math.floor(0.27 * len(cases)), wrong
 
@@ -101,4 +101,19 @@ def test_the_sweep_is_split_once_and_covers_its_kinds() -> None:
     assert not {p.name for p in tune} & {p.name for p in held}
     assert {p.kind for p in held} == {p.kind for p in every}
     assert all(60.0 <= p.bpm <= 150.0 for p in every)
-    assert {p.options["kit"] for p in held} == {"synth", "acoustic", "electronic"}
+    assert {p.options["kit"] for p in held} == {"synth", "acoustic", "electronic"} | set(TAKE_KITS)
+    assert all(p.held_out for p in every if p.take)  # the played-sounding takes: never tuned on
+    assert {p.kind for p in every if p.take} == {f"take_{g}" for g in GROOVES}
+
+
+def test_a_take_is_deterministic_and_its_drift_and_timing_are_bounded() -> None:
+    """Same seed, same audio, another seed other audio; the hits fall on the groove."""
+    a = drum_take(100.0, groove="rock", seed=4, drift=0.01)
+    assert np.array_equal(a, drum_take(100.0, groove="rock", seed=4, drift=0.01))
+    assert not np.array_equal(a, drum_take(100.0, groove="rock", seed=5, drift=0.01))
+    assert a.shape == (9 * RATE,) and float(np.abs(a).max()) == pytest.approx(0.4)
+    env = onset_strength(drum_take(100.0, groove="sparse", humanise=0.0, hats=0.0), RATE, _config())
+    hop = max(1, round(_config().hop * RATE)) / RATE
+    kicks = np.flatnonzero(env[2] > 0.2 * env[2].max()) * hop
+    gaps = np.diff(kicks[np.diff(kicks, prepend=-1.0) > 0.1])
+    assert np.allclose(gaps, 0.6, atol=0.03), gaps  # a kick or snare on every beat

@@ -10,6 +10,8 @@ from empathy_rules._lazy import lazy_exports
 
 __all__ = [
     "FEATURE_KEYS",
+    "GROOVES",
+    "TAKE_KITS",
     "DrumPattern",
     "ScriptedParticipant",
     "SimulatedTouch",
@@ -19,6 +21,7 @@ __all__ = [
     "assert_valid",
     "drum_kit",
     "drum_patterns",
+    "drum_take",
     "positions",
     "rule_sets",
     "simulate_touch_stream",
@@ -48,6 +51,9 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "drum_kit": "_signals",
     "DrumPattern": "_signals",
     "drum_patterns": "_signals",
+    "drum_take": "_takes",
+    "GROOVES": "_takes",
+    "TAKE_KITS": "_takes",
 }
 
 

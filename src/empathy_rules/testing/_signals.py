@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from empathy_rules.testing._takes import GROOVES, TAKE_KITS, drum_take
+
 __all__ = ["DrumPattern", "drum_kit", "drum_patterns"]
 
 KITS = ("synth", "acoustic", "electronic")
@@ -90,17 +92,20 @@ def drum_kit(
 
 @dataclass(frozen=True)
 class DrumPattern:
-    """One case of :func:`drum_patterns`: a class name, its tempo and ``drum_kit`` options."""
+    """One case of :func:`drum_patterns`: a class name, its tempo and the options of
+    ``drum_kit`` (or of ``drum_take`` when ``take``)."""
 
     name: str
     kind: str
     bpm: float
     options: dict[str, Any] = field(default_factory=dict)
     held_out: bool = False
+    take: bool = False
 
     def signal(self, rate: int = 22_050, seconds: float = 9.0) -> NDArray[np.float64]:
         """The pattern's audio."""
-        return drum_kit(self.bpm, rate=rate, seconds=seconds, **self.options)
+        make = drum_take if self.take else drum_kit
+        return make(self.bpm, rate=rate, seconds=seconds, **self.options)
 
 
 _HATS: dict[str, list[dict[str, Any]]] = {
@@ -116,8 +121,9 @@ def drum_patterns(part: str = "all", *, per_cell: int = 2) -> list[DrumPattern]:
     """A sweep of drum patterns at 60-150 BPM in kinds of hi-hat (``_HATS``), for every kit,
     hat level (1, 3 and 8 times the quiet default: 8 is as strong in spectral flux as the
     kick and snare), snare level (0.2, 1, 10 times the kick) and some noise, ``per_cell``
-    tempos drawn per combination. Half the cases (drawn once, by name) are held out:
-    ``part`` is "tune", "held" or "all"."""
+    tempos drawn per combination. Half the cases (drawn once, by name) are held out;
+    so are all the played-sounding takes (:func:`_takes`) that follow them: ``part`` is
+    "tune", "held" or "all"."""
     rng = np.random.default_rng(20261218)
     out: list[DrumPattern] = []
     for kind, styles in _HATS.items():
@@ -134,4 +140,29 @@ def drum_patterns(part: str = "all", *, per_cell: int = 2) -> list[DrumPattern]:
                             name = f"{kind}-{kit}-h{hats:g}-s{snare:g}-{bpm:g}"
                             held = zlib.crc32(f"{name}-{len(out)}".encode()) % 2 == 1
                             out.append(DrumPattern(name, kind, bpm, opts, held))
+    out += _takes(per_cell)
     return [p for p in out if part == "all" or p.held_out == (part == "held")]
+
+
+def _takes(per_cell: int) -> list[DrumPattern]:
+    """Held-out ``drum_take`` cases: every groove and take kit, snare 0.3 / 1 / 3 times the
+    kick, with hat levels, swing, open hats, tempo drift of up to 1 %, timing moved by up
+    to 10 ms, reverb and noise drawn per case (never tuned on)."""
+    rng = np.random.default_rng(20261219)
+    out: list[DrumPattern] = []
+    for groove in GROOVES:
+        for kit in TAKE_KITS:
+            for snare in (0.3, 1.0, 3.0):
+                for _ in range(2 * per_cell):
+                    bpm = float(np.round(rng.uniform(60.0, 150.0), 1))
+                    opts: dict[str, Any] = {"groove": groove, "kit": kit, "snare": snare}
+                    opts["hats"] = float(rng.choice([0.5, 1.0, 2.0]))
+                    opts["swing"] = float(rng.choice([0.0, 0.0, 0.15, 1 / 3]))
+                    opts["open_hats"] = bool(groove != "sparse" and rng.random() < 0.3)
+                    opts["drift"] = float(np.round(rng.uniform(-0.01, 0.01), 4))
+                    opts["reverb"] = float(rng.choice([0.0, 0.2, 0.4]))
+                    opts["noise_db"] = [None, None, 20.0, 6.0][int(rng.integers(4))]
+                    opts["seed"] = int(rng.integers(1 << 30))
+                    name = f"take_{groove}-{kit}-s{snare:g}-{bpm:g}"
+                    out.append(DrumPattern(name, f"take_{groove}", bpm, opts, True, True))
+    return out
