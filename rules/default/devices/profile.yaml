@@ -88,6 +88,7 @@ profiles:
         tatum_ratio: 1.5         # … or with flux this many times the weaker on-beat's (a snare, not a hi-hat)
         kick_ratio: 0.1          # … or with this share of the on-beat's accent …
         kick_share: 0.6          # … of which this share of its whole-spectrum rise (a kick under a loud snare)
+        smooth: 0.01             # s: the accent band is blurred by this much before its periodicity (played timing)
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

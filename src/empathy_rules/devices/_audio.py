@@ -222,6 +222,16 @@ def _periodicity(e: NDArray[np.float64], reach: int) -> NDArray[np.float64]:
     return np.asarray(ac / max(power, 1e-300) * n / (n - np.arange(ac.size)))
 
 
+def _smoothed(e: NDArray[np.float64], frames: float) -> NDArray[np.float64]:
+    """``e`` blurred by a Gaussian of ``frames`` standard deviation (none below 0.25): hits
+    played a few milliseconds early or late still line up at the beat's lag."""
+    if frames < 0.25:
+        return e
+    half = math.ceil(3 * frames)
+    kernel = np.exp(-0.5 * (np.arange(-half, half + 1) / frames) ** 2)
+    return np.asarray(np.convolve(e, kernel / kernel.sum(), mode="same"))
+
+
 def _strongest(
     ac: NDArray[np.float64], prior: NDArray[np.float64], lag_min: int, reach: int
 ) -> int:
@@ -285,6 +295,7 @@ def _accent_beat(
     prior: NDArray[np.float64],
     lags: tuple[int, int, int],
     config: AudioConfig,
+    frame_rate: float,
 ) -> tuple[int, NDArray[np.float64]] | None:
     """The beat lag the accent band's own pulse gives, with its periodicity, or None when
     that band has no pulse (no low-band onsets: clicks, metronomes, hi-hats alone)."""
@@ -296,7 +307,7 @@ def _accent_beat(
     # rises above the band's usual level (noise, hi-hats' leakage), compressed
     above = accent - config.rhythm_accent_noise * float(np.percentile(accent, 75.0))
     compressed = np.log1p(np.maximum(above, 0.0) / (config.rhythm_accent_floor * peak))
-    ac = _periodicity(compressed, reach)
+    ac = _periodicity(_smoothed(compressed, config.rhythm_smooth * frame_rate), reach)
     best = _strongest(ac, prior, lag_min, reach)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
     if max(ac[levels]) < config.rhythm_min_confidence:
@@ -349,7 +360,7 @@ def tempo(
     best = _faster_level(ac, strongest, lag_min, lag_max, config.rhythm_double_ratio)
     fine = ac
     if envelope.ndim == 2:
-        accented = _accent_beat(envelope, prior, (lag_min, lag_max, reach), config)
+        accented = _accent_beat(envelope, prior, (lag_min, lag_max, reach), config, frame_rate)
         if accented is not None:
             best, fine = accented
     # how periodic the pulse is: at the beat or at a slower level of it (a bar of

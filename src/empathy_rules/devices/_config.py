@@ -222,6 +222,7 @@ class AudioConfig:
     rhythm_kick_share: float = 0.6
     rhythm_band_peak_ratio: float = 12.0
     rhythm_accent_noise: float = 1.0
+    rhythm_smooth: float = 0.01
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

@@ -323,6 +323,7 @@ _RHYTHM_KEYS = {
     "kick_share": "rhythm_kick_share",
     "band_peak_ratio": "rhythm_band_peak_ratio",
     "accent_noise": "rhythm_accent_noise",
+    "smooth": "rhythm_smooth",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
