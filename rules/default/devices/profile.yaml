@@ -89,6 +89,10 @@ profiles:
         kick_ratio: 0.1          # … or with this share of the on-beat's accent …
         kick_share: 0.6          # … of which this share of its whole-spectrum rise (a kick under a loud snare)
         smooth: 0.01             # s: the accent band is blurred by this much before its periodicity (played timing)
+        body_hz: 2000.0          # a drum's body (kick, snare shell, clap) lies below this …
+        body_leak: 3.0           # … beyond this many times a flat spectrum's share there (noise-like hats: none)
+        body_ratio: 3.0          # an off-beat whose body rise is this many times the quarter positions' is a beat …
+        body_min: 0.1            # … when it is also this share of the on-beat's (a quiet snare under hats)
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

@@ -157,13 +157,16 @@ def _rises(
     window: NDArray[np.float64],
     hop: int,
     previous: NDArray[np.float64] | None,
-    accent_bins: int = 0,
+    bands: tuple[int, int, float] = (0, 1, 0.0),
 ) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
     """Onset strength of every complete frame of ``samples`` (frame k at sample k·hop).
 
-    Row 0 is the spectral-flux rise (the half-wave rectified rise of log-magnitude spectra);
-    row 1 the rise of the amplitude of the lowest ``accent_bins`` bins (the kick's and the
-    snare's body, where hi-hats have little energy), row 2 that of the whole spectrum.
+    ``bands`` is (accent bins, body bins, body leak). Row 0 is the spectral-flux rise (the
+    half-wave rectified rise of log-magnitude spectra); row 1 the rise of the amplitude of
+    the lowest accent bins (the kick's and the snare's body, where hi-hats have little
+    energy), row 2 that of the whole spectrum, row 3 that of the body bins' amplitude beyond
+    ``leak`` times what a flat spectrum at the level of the bins above would put there (a
+    drum's body; noise-like and high hi-hats leave none).
     ``previous`` is the last frame's log spectrum and amplitudes (None: the first frame
     rises by 0); it is returned for the next call. Frames are copied and transformed
     ``_BATCH`` at a time, so memory does not grow with the signal.
@@ -174,34 +177,44 @@ def _rises(
     rises: list[NDArray[np.float64]] = []
     for at in range(0, count, _BATCH):
         spectrum = _flux(np.ascontiguousarray(view[at : at + _BATCH]), window)
-        state = np.empty((spectrum.shape[0], spectrum.shape[1] + 2))
-        np.log1p(100.0 * spectrum, out=state[:, :-2])
+        width, (accent_bins, body_bins, leak) = spectrum.shape[1], bands
+        state = np.empty((spectrum.shape[0], width + 3))
+        np.log1p(100.0 * spectrum, out=state[:, :width])
         power = spectrum * spectrum
-        state[:, -2] = np.sqrt(power[:, :accent_bins].sum(axis=1))
-        state[:, -1] = np.sqrt(power.sum(axis=1))
+        low = power[:, :accent_bins].sum(axis=1)
+        body = low + power[:, accent_bins:body_bins].sum(axis=1)  # the accent band is in it
+        whole = body + power[:, body_bins:].sum(axis=1)
+        state[:, width], state[:, width + 1] = np.sqrt(low), np.sqrt(whole)
+        flat = (whole - body) * (body_bins / max(1, width - body_bins))
+        state[:, width + 2] = np.sqrt(np.maximum(body - leak * flat, 0.0))
         before = state[:1] if previous is None else previous[None, :]
         up = np.maximum(np.diff(state, axis=0, prepend=before), 0.0)
-        rises.append(np.stack([up[:, :-2].sum(axis=1), up[:, -2], up[:, -1]]))
+        rises.append(np.vstack([up[:, :width].sum(axis=1)[None, :], up[:, width:].T]))
         previous = state[-1].copy()  # a copy: the batch's spectra are not kept alive
-    return (np.concatenate(rises, axis=1) if rises else np.zeros((3, 0))), previous
+    return (np.concatenate(rises, axis=1) if rises else np.zeros((4, 0))), previous
 
 
-def _accent_bins(config: AudioConfig, size: int, sample_rate: float) -> int:
-    """Spectral bins (of a ``size``-sample frame) at or below ``rhythm_accent_hz``."""
-    return max(1, min(size // 2 + 1, math.floor(config.rhythm_accent_hz * size / sample_rate) + 1))
+def _bands(config: AudioConfig, size: int, sample_rate: float) -> tuple[int, int, float]:
+    """Spectral bins (of a ``size``-sample frame) at or below ``rhythm_accent_hz`` and below
+    ``rhythm_body_hz`` (at least one more, one fewer than all), and ``rhythm_body_leak``."""
+    top = size // 2 + 1
+    accent = max(1, min(top, math.floor(config.rhythm_accent_hz * size / sample_rate) + 1))
+    body = max(1, min(top - 1, math.floor(config.rhythm_body_hz * size / sample_rate) + 1))
+    return accent, body, config.rhythm_body_leak
 
 
 def onset_strength(
     samples: ArrayLike, sample_rate: float, config: AudioConfig
 ) -> NDArray[np.float64]:
-    """Onset strength per hop in three rows: the spectral flux (:func:`onset_envelope`),
-    the accent band's rise (of the amplitude below ``rhythm_accent_hz``) and the whole
-    spectrum's amplitude rise; :func:`tempo` reads them all."""
+    """Onset strength per hop in four rows: the spectral flux (:func:`onset_envelope`),
+    the accent band's rise (of the amplitude below ``rhythm_accent_hz``), the whole
+    spectrum's amplitude rise and the body's (below ``rhythm_body_hz``, beyond a flat
+    spectrum's share); :func:`tempo` reads them all."""
     rate = check_rate(sample_rate, "audio sample rate", MAX_AUDIO_RATE)
     x = as_audio(samples)
     hop = max(1, round(config.hop * rate))
     size = max(16, round(config.rhythm_frame * rate))
-    return _rises(x, np.hanning(size), hop, None, _accent_bins(config, size, rate))[0]
+    return _rises(x, np.hanning(size), hop, None, _bands(config, size, rate))[0]
 
 
 def onset_envelope(
@@ -266,7 +279,7 @@ def _off_accented(
     on-beats' (a snare over hi-hats; hi-hats alone at equal strength on and off the beat are
     the tatum).
     """
-    flux, raw, whole = envelope
+    flux, raw, whole = envelope[0], envelope[1], envelope[2]
     count = int((accent.size - 3) // lag)
     if count < 2:
         return False
@@ -284,10 +297,23 @@ def _off_accented(
         on_a
     ) and off_accent >= config.rhythm_kick_share * max(off_whole, 1e-300):
         return True
+    if envelope.shape[0] > 3 and _body_off(envelope[3], a0 + k * lag, lag, config):
+        return True
     on_f, off_f = _peaks(flux, a0 + k * lag), _peaks(flux, a0 + (k + 0.5) * lag)
     weaker = min(float(np.median(on_f[::2])), float(np.median(on_f[1::2])))
     off = float(np.median(off_f))
     return off >= config.rhythm_tatum_ratio * weaker and off >= _ONSET_SHARE * float(flux.max())
+
+
+def _body_off(body: NDArray[np.float64], on: NDArray[Any], lag: float, config: AudioConfig) -> bool:
+    """Whether the off-beat holds a drum's body (a snare, however quiet) where the quarter
+    positions hold none: its body rise ``rhythm_body_ratio`` times theirs and at least
+    ``rhythm_body_min`` of the on-beat's (hi-hats' noise-like or high spectra leave none)."""
+    off = float(np.median(_peaks(body, on + 0.5 * lag)))
+    quarters = np.concatenate([_peaks(body, on + q * lag) for q in (0.25, 0.75)])
+    floor = float(np.median(quarters)) + 1e-3 * float(body.max())
+    beat = config.rhythm_body_min * float(np.median(_peaks(body, on)))
+    return off > 0 and off >= config.rhythm_body_ratio * floor and off >= beat
 
 
 def _accent_beat(
@@ -502,7 +528,7 @@ class AudioFeatures:
         self._hop = max(1, round(config.hop * self.sample_rate))  # onset-envelope hop
         self._rsize = max(16, round(config.rhythm_frame * self.sample_rate))
         self._rwindow = np.hanning(self._rsize)
-        self._accent_bins = _accent_bins(config, self._rsize, self.sample_rate)
+        self._bands = _bands(config, self._rsize, self.sample_rate)
         self._buffer = np.zeros(0)  # samples for the onset envelope
         self._buffer_start = 0  # absolute sample index of _buffer[0]
         self._rframes = 0  # rhythm frames computed so far
@@ -510,7 +536,7 @@ class AudioFeatures:
         self._times = np.zeros(0)
         self._f0 = np.zeros(0)
         self._voiced = np.zeros(0, dtype=bool)
-        self._envelope = np.zeros((3, 0))  # onset strength, as onset_strength's rows
+        self._envelope = np.zeros((4, 0))  # onset strength, as onset_strength's rows
         self._steps = 0
         self._ended = False
         self.stats = AudioStats() if stats is None else stats
@@ -560,7 +586,7 @@ class AudioFeatures:
             start = self._rframes * hop - self._buffer_start
             part = self._buffer[start : (rcount - 1) * hop + self._rsize - self._buffer_start]
             rise, self._last_logmag = _rises(
-                part, self._rwindow, hop, self._last_logmag, self._accent_bins
+                part, self._rwindow, hop, self._last_logmag, self._bands
             )
             self._envelope = np.concatenate([self._envelope, rise], axis=1)
             self._rframes = rcount

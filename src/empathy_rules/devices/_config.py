@@ -223,6 +223,10 @@ class AudioConfig:
     rhythm_band_peak_ratio: float = 12.0
     rhythm_accent_noise: float = 1.0
     rhythm_smooth: float = 0.01
+    rhythm_body_hz: float = 2000.0
+    rhythm_body_leak: float = 3.0
+    rhythm_body_ratio: float = 3.0
+    rhythm_body_min: float = 0.1
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

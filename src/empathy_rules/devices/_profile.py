@@ -324,6 +324,10 @@ _RHYTHM_KEYS = {
     "band_peak_ratio": "rhythm_band_peak_ratio",
     "accent_noise": "rhythm_accent_noise",
     "smooth": "rhythm_smooth",
+    "body_hz": "rhythm_body_hz",
+    "body_leak": "rhythm_body_leak",
+    "body_ratio": "rhythm_body_ratio",
+    "body_min": "rhythm_body_min",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
