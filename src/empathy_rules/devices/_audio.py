@@ -362,7 +362,8 @@ def tempo(
     on it chooses the beat level instead: hi-hats, however loud, mark the tatum, the kick
     and snare the beat. The confidence is the flux's highest periodicity at the beat, twice
     or four times it (or the accent band's, when that band has onsets of its own); BPM is
-    None below ``rhythm_min_confidence`` (speech has no tempo).
+    None below ``rhythm_min_confidence`` (``rhythm_band_min_confidence`` when the band's
+    blurred periodicity carries it: speech has no tempo).
     """
     flux = envelope if envelope.ndim == 1 else envelope[0]
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
@@ -393,10 +394,12 @@ def tempo(
     # alternating kick and snare repeats more exactly than one beat does)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
     confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
+    least = config.rhythm_min_confidence
     if fine is not ac and _band_onsets(envelope, config):  # noise dilutes the flux, not the band
         confidence = max(confidence, float(np.clip(max(fine[levels]), 0.0, 1.0)))
+        least = config.rhythm_band_min_confidence  # its blur lifts a syllable's periodicity
     bpm = 60.0 * frame_rate / (best + _vertex(fine, best))
-    return (bpm if confidence >= config.rhythm_min_confidence else None), confidence
+    return (bpm if confidence >= least else None), confidence
 
 
 def _band_onsets(envelope: NDArray[np.float64], config: AudioConfig) -> bool:

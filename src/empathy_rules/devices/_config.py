@@ -223,6 +223,7 @@ class AudioConfig:
     rhythm_band_peak_ratio: float = 12.0
     rhythm_accent_noise: float = 1.0
     rhythm_smooth: float = 0.01
+    rhythm_band_min_confidence: float = 0.42
     rhythm_body_hz: float = 2000.0
     rhythm_body_leak: float = 3.0
     rhythm_body_ratio: float = 3.0

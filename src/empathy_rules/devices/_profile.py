@@ -324,6 +324,7 @@ _RHYTHM_KEYS = {
     "band_peak_ratio": "rhythm_band_peak_ratio",
     "accent_noise": "rhythm_accent_noise",
     "smooth": "rhythm_smooth",
+    "band_min_confidence": "rhythm_band_min_confidence",
     "body_hz": "rhythm_body_hz",
     "body_leak": "rhythm_body_leak",
     "body_ratio": "rhythm_body_ratio",
