@@ -323,6 +323,12 @@ _RHYTHM_KEYS = {
     "kick_share": "rhythm_kick_share",
     "band_peak_ratio": "rhythm_band_peak_ratio",
     "accent_noise": "rhythm_accent_noise",
+    "smooth": "rhythm_smooth",
+    "band_min_confidence": "rhythm_band_min_confidence",
+    "body_hz": "rhythm_body_hz",
+    "body_leak": "rhythm_body_leak",
+    "body_ratio": "rhythm_body_ratio",
+    "body_min": "rhythm_body_min",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
