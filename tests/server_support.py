@@ -46,6 +46,20 @@ def uvicorn_thread(config: Any) -> Iterator[Any]:
         thread.join(20)
 
 
+def kept_messages(url: str, session: str) -> list[tuple[int, str]]:
+    """The messages the store at ``url`` keeps for ``session``: (sequence number, JSON text)."""
+
+    async def read() -> list[tuple[int, str]]:
+        store = open_store(url)
+        await store.open()
+        try:
+            return await store.kept(session, 0)
+        finally:
+            await store.close()
+
+    return asyncio.run(read())
+
+
 def free_port() -> int:
     """A TCP port on 127.0.0.1 that was free a moment ago."""
     with socket.socket() as s:

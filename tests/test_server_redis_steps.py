@@ -4,7 +4,6 @@ counted with ``MONITOR`` on a real redis-server."""
 
 from __future__ import annotations
 
-import asyncio
 import base64
 import json
 import threading
@@ -19,7 +18,7 @@ import pytest
 pytest.importorskip("starlette")
 
 from empathy_rules.server import open_store
-from tests.server_support import Site, needs_redis, redis_server, site
+from tests.server_support import Site, kept_messages, needs_redis, redis_server, site
 
 HEAD = "REQUEST/TOUCH/HEAD"
 
@@ -34,15 +33,7 @@ def store_url(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[str]:
 
 
 def _kept(url: str, session: str) -> list[dict[str, Any]]:
-    async def read() -> list[tuple[int, str]]:
-        store = open_store(url)
-        await store.open()
-        try:
-            return await store.kept(session, 0)
-        finally:
-            await store.close()
-
-    return [{**json.loads(text), "kept_as": seq} for seq, text in asyncio.run(read())]
+    return [{**json.loads(text), "kept_as": seq} for seq, text in kept_messages(url, session)]
 
 
 def _send(ws: Any, seq: int, kind: str, **fields: Any) -> None:

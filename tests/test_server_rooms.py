@@ -19,7 +19,14 @@ pytest.importorskip("starlette")
 
 from empathy_rules import load_default
 from empathy_rules.emotion import SharedAbsorbed, TugOfWarRobot, TugOfWarRules, play_tug_of_war
-from tests.server_support import Uvicorn, add_principals, needs_redis, redis_server, site
+from tests.server_support import (
+    Uvicorn,
+    add_principals,
+    kept_messages,
+    needs_redis,
+    redis_server,
+    site,
+)
 
 KB = load_default()
 RULES: TugOfWarRules = KB.section("emotion-games")["tug-of-war"]
@@ -81,6 +88,24 @@ def _engine_positions(steps: int) -> list[int]:
     return [s.offset for s in trial.steps]
 
 
+def _one_room(
+    a: Player, b: Player, tokens: dict[str, str], steps: int
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Robot r1 opens room "r" as A, r2 joins as B; both send ``steps`` + 1 feature records
+    (A liked, B disliked); each player's first ``steps`` expressions."""
+    a.send("hello", token=tokens["r1"],
+           create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"})  # fmt: skip
+    a.until("welcome")
+    b.send("hello", token=tokens["r2"], room="r")
+    assert b.until("welcome")["player"] == "B"
+    for i in range(steps + 1):
+        a.send("features", at=i / 10, features=LIKED)
+        b.send("features", at=i / 10, features=DISLIKED)
+    return [a.until("expression") for _ in range(steps)], [
+        b.until("expression") for _ in range(steps)
+    ]
+
+
 @needs_redis
 @pytest.mark.parametrize("batch", ["on", "off"])
 def test_two_players_on_two_processes_play_one_room(
@@ -107,19 +132,9 @@ def test_two_players_on_two_processes_play_one_room(
             one.client.websocket_connect("/v1/live") as wa,
             two.websocket_connect("/v1/live") as wb,
         ):
-            a, b = Player(wa), Player(wb)
-            a.send("hello", token=one.tokens["r1"],
-                   create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"})  # fmt: skip
-            a.until("welcome")
-            b.send("hello", token=one.tokens["r2"], room="r")
-            assert b.until("welcome")["player"] == "B"
-            for i in range(steps + 1):
-                a.send("features", at=i / 10, features=LIKED)
-                b.send("features", at=i / 10, features=DISLIKED)
-            seen_a = [a.until("expression") for _ in range(steps)]
-            seen_b = [b.until("expression") for _ in range(steps)]
+            seen_a, seen_b = _one_room(Player(wa), Player(wb), one.tokens, steps)
         for seen in (seen_a, seen_b):
-            kept = dict(_kept(redis.url, seen[0]["session"]))
+            kept = dict(kept_messages(redis.url, seen[0]["session"]))
             assert all(json.loads(kept[m["seq"]]) == m for m in seen)
     expected = _engine_positions(steps)
     assert [m["position"] for m in seen_a] == expected  # A's steps ran on either process
@@ -146,39 +161,13 @@ def test_two_processes_on_one_sqlite_file_step_one_room_in_turn(
             one.client.websocket_connect("/v1/live") as wa,
             two.websocket_connect("/v1/live") as wb,
         ):
-            a, b = Player(wa), Player(wb)
-            a.send("hello", token=one.tokens["r1"],
-                   create={"kind": "emotion-game", "game": "tug-of-war", "room": "r"})  # fmt: skip
-            a.until("welcome")
-            b.send("hello", token=one.tokens["r2"], room="r")
-            assert b.until("welcome")["player"] == "B"
-            for i in range(steps + 1):
-                a.send("features", at=i / 10, features=LIKED)
-                b.send("features", at=i / 10, features=DISLIKED)
-            seen_a = [a.until("expression") for _ in range(steps)]
-            seen_b = [b.until("expression") for _ in range(steps)]
+            seen_a, seen_b = _one_room(Player(wa), Player(wb), one.tokens, steps)
     assert "lost its lock" not in caplog.text
     expected = _engine_positions(steps)
     for seen in (seen_a, seen_b):  # in the order of the steps, whichever process ran them
         assert [m["step"] for m in seen] == list(range(steps))
         assert [m["seq"] for m in seen] == sorted(m["seq"] for m in seen)
         assert [m["position"] for m in seen] == expected
-
-
-def _kept(url: str, session: str) -> list[tuple[int, str]]:
-    import asyncio
-
-    from empathy_rules.server import open_store
-
-    async def read() -> list[tuple[int, str]]:
-        store = open_store(url)
-        await store.open()
-        try:
-            return await store.kept(session, 0)
-        finally:
-            await store.close()
-
-    return asyncio.run(read())
 
 
 def _live(url: str, token: str, **hello: Any) -> Any:
