@@ -20,7 +20,7 @@ import os
 import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, TypeVar
 
 from lark import Lark, Token, Transformer, Tree
 from lark.lexer import Lexer
@@ -56,8 +56,21 @@ _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
 _REMEMBERED = 64
+_T = TypeVar("_T")
 _CHUNKED = 2_000
 """Texts up to this many characters are read run by run (see :meth:`Engine._raw`)."""
+
+
+def _remember(memo: dict[str, _T], key: str, value: _T) -> None:
+    """Keep ``value`` under ``key`` in a word-level memo: only keys of at most
+    ``_REMEMBERED`` characters (a 1 MB run is not kept), and a memo at ``_MEMO_LIMIT``
+    entries is emptied first (bounded)."""
+    if len(key) <= _REMEMBERED:
+        if len(memo) >= _MEMO_LIMIT:
+            memo.clear()
+        memo[key] = value
+
+
 """Longer runs and words are read each time, never kept in the memos beside the engine (a
 memo's entries then stay small: its size is bounded by count and by length)."""
 _DISTANCE_TABLE = 5_000  # concepts up to which is-a distances are tabled when built
@@ -606,10 +619,7 @@ class Engine:
         found = memo.get(chunk)
         if found is None:
             found = self._punctuated(chunk) or self._read_chunk(chunk)
-            if len(chunk) <= _REMEMBERED:
-                if len(memo) >= _MEMO_LIMIT:
-                    memo.clear()
-                memo[chunk] = found
+            _remember(memo, chunk, found)
         return found
 
     def _punctuated(self, chunk: str) -> _Chunk | None:
@@ -682,10 +692,7 @@ class Engine:
                 described = memo.get(found)
                 if described is None:
                     described = self._pieces(found)
-                    if len(found) <= _REMEMBERED:
-                        if len(memo) >= _MEMO_LIMIT:
-                            memo.clear()
-                        memo[found] = described
+                    _remember(memo, found, described)
             pieces, count = described
             total += count
             if pieces is None:
@@ -830,10 +837,7 @@ class Engine:
         found = memo.get(word)
         if found is None:
             found = self._describe(word)
-            if len(word) <= _REMEMBERED:
-                if len(memo) >= _MEMO_LIMIT:
-                    memo.clear()
-                memo[word] = found
+            _remember(memo, word, found)
         return found
 
     def _correct(self, word: str) -> str | None:
