@@ -19,6 +19,7 @@ import hashlib
 import os
 import re
 from collections.abc import Iterable, Mapping
+from itertools import pairwise
 from pathlib import Path
 from typing import Any, NamedTuple, TypeVar
 
@@ -256,6 +257,15 @@ def _index(entries: Iterable[str]) -> _Index:
     return table
 
 
+def _by_first(index: _Index) -> dict[str, dict[str, _Node]]:
+    """``index`` keyed by the first word, then the second: finding no key at a word costs
+    one lookup and builds no pair."""
+    table: dict[str, dict[str, _Node]] = {}
+    for (first, second), node in index.items():
+        table.setdefault(first, {})[second] = node
+    return table
+
+
 def _longest(index: _Index, words: list[str], at: int) -> tuple[str, int] | None:
     """The longest multi-word key of ``index`` starting at ``words[at]`` and how many words
     it covers, if any."""
@@ -408,6 +418,54 @@ def _distances(concepts: ConceptHierarchy, name: str) -> dict[str, int]:
 class Engine:
     """Turns utterances into :class:`Meaning` for one language (immutable after construction)."""
 
+    # slots: every attribute and method lookup on the per-utterance path is specialised
+    __slots__ = (
+        "__weakref__",
+        "_asking",
+        "_boundary",
+        "_by_key",
+        "_by_object",
+        "_by_shape",
+        "_by_subject",
+        "_choose",
+        "_chunks",
+        "_concepts",
+        "_concession",
+        "_contrast",
+        "_distance",
+        "_entries",
+        "_fillers",
+        "_incomplete",
+        "_keyed",
+        "_lexicon",
+        "_margin",
+        "_markers",
+        "_raw_words",
+        "_rewrite_firsts",
+        "_rewrite_index",
+        "_rewrites",
+        "_scoring",
+        "_single_chunks",
+        "_single_rewrites",
+        "_suffixes",
+        "_table",
+        "_typo_index",
+        "_unknown_chunks",
+        "_unknown_raw",
+        "_unknown_words",
+        "_window",
+        "_word_firsts",
+        "_word_index",
+        "_words",
+        "intentions",
+        "language",
+        "negators",
+        "parser",
+        "shapes",
+        "terminals",
+        "vocabulary",
+    )
+
     def __init__(
         self,
         vocabulary: Vocabulary,
@@ -486,6 +544,7 @@ class Engine:
         self._word_index = _index([*vocabulary.words, *vocabulary.markers])
         self._rewrite_index = _index(vocabulary.rewrites)
         self._rewrite_firsts = frozenset(first for first, _ in self._rewrite_index)
+        self._word_firsts = _by_first(self._word_index)
         self._single_rewrites = {k: v for k, v in vocabulary.rewrites.items() if " " not in k}
         self._suffixes = vocabulary.suffixes
         self._fillers = vocabulary.fillers
@@ -650,11 +709,13 @@ class Engine:
         words: list[str] = []
         starts: list[int] = []
         ends: list[int] = []
-        total = 0
-        at = 0
+        total = at = 0
         find = lowered.find
-        for chunk in lowered.split():
-            at = find(chunk, at)
+        runs = lowered.split()
+        spaced = lowered == " ".join(runs)  # one space between runs: no search for them
+        for chunk in runs:
+            if not spaced:
+                at = find(chunk, at)
             one = single.get(chunk)
             if one is not None:  # most runs: one vocabulary word
                 word, first, last, count = one
@@ -667,12 +728,13 @@ class Engine:
                     words.append(pieces[0])
                     starts.append(at + firsts[0])
                     ends.append(at + lasts[0])
-                elif pieces:
+                else:
                     words.extend(pieces)
-                    starts.extend([at + x for x in firsts])
-                    ends.extend([at + x for x in lasts])
+                    for first, last in zip(firsts, lasts, strict=True):
+                        starts.append(at + first)
+                        ends.append(at + last)
             total += count
-            at += len(chunk)
+            at += len(chunk) + spaced
         return words, starts, ends, total
 
     def _raw_words_of(self, text: str) -> tuple[list[str], list[int], list[int], int]:
@@ -729,12 +791,13 @@ class Engine:
     def _tokenize(self, text: str, margin: int = 0) -> Tokens:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e, total = self._raw(text)
-        raw_w, raw_s, raw_e = (  # no call when no word of the text starts a rewrite
+        raw_w, raw_s, raw_e = (  # no call when no two words of the text start a rewrite
             (raw_w, raw_s, raw_e)
             if self._rewrite_firsts.isdisjoint(raw_w)
+            or self._rewrite_index.keys().isdisjoint(pairwise(raw_w))
             else self._rewrite(raw_w, raw_s, raw_e)
         )
-        lexicon, index, negators = self._lexicon, self._word_index, self.negators
+        lexicon, firsts, negators = self._lexicon, self._word_firsts, self.negators
         limit = self.vocabulary.max_tokens
         words: list[str] = []
         cats: list[str] = []
@@ -750,7 +813,11 @@ class Engine:
             word = raw_w[i]
             start = raw_s[i]
             i += 1
-            if i < n and (entry := index.get((word, raw_w[i]))) is not None:
+            if (
+                i < n
+                and (nexts := firsts.get(word)) is not None
+                and (entry := nexts.get(raw_w[i])) is not None
+            ):
                 hit = _longest_of(entry, raw_w, i - 1)
                 if hit is not None:  # a multi-word entry
                     word, size = hit
