@@ -13,6 +13,7 @@ import functools
 from pathlib import Path
 from typing import Any
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,6 +21,7 @@ import empathy_rules as er
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.language import AnswerMatcher, Memo, answer, language
 from empathy_rules.language._answer import _Judge, _judge_of
+from empathy_rules.language._engine import Engine
 
 KB = er.load_default()
 CORPORA = Path(__file__).parent / "data" / "language"
@@ -178,22 +180,22 @@ def test_scoring_by_the_precomputed_key_rules_equals_the_plain_scoring(
     assert chosen == _plain_best(shape, key, subj, tuple(objs), neg)
 
 
-def test_scoring_the_clauses_of_the_corpora_equals_the_plain_scoring() -> None:
+def test_scoring_the_clauses_of_the_corpora_equals_the_plain_scoring(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     calls: list[tuple[Any, ...]] = []
     scored = ENGINE._best
 
-    def record(*args: Any) -> Any:
+    def record(engine: Engine, *args: Any) -> Any:
         calls.append(args)
         return scored(*args)
 
-    ENGINE._best = record  # type: ignore[method-assign,assignment]
-    try:
-        for path in sorted(CORPORA.glob("*.tsv")):
-            for line in path.read_text(encoding="utf-8").splitlines():
-                if "\t" in line and not line.startswith("#"):
-                    ENGINE.meaning(line.split("\t")[1])
-    finally:
-        del ENGINE._best
+    monkeypatch.setattr(Engine, "_best", record)
+    for path in sorted(CORPORA.glob("*.tsv")):
+        for line in path.read_text(encoding="utf-8").splitlines():
+            if "\t" in line and not line.startswith("#"):
+                ENGINE.meaning(line.split("\t")[1])
+    monkeypatch.undo()
     assert len(calls) > 1000
     for args in dict.fromkeys(calls):
         assert scored(*args)[0] == _plain_best(*args)
