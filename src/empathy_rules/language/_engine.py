@@ -1021,6 +1021,23 @@ class Engine:
             )
         )
 
+    def _pools(
+        self, shape: str, key: str | None, subj: dict[str, int], objs: list[dict[str, int]]
+    ) -> list[tuple[_Rule, ...]]:
+        """The rules :meth:`_best` scores: by key (with its key points), by each of the
+        subject's and objects' ancestors, by shape, for any shape."""
+        empty: tuple[_Rule, ...] = ()
+        keyed = empty if key is None else self._keyed.get(key)
+        pools = [self._key_rules(key) if keyed is None else keyed]  # type: ignore[arg-type]
+        for anc in subj:
+            pools.append(self._by_subject.get(anc, empty))
+        for d in objs:
+            for anc in d:
+                pools.append(self._by_object.get(anc, empty))
+        pools.append(self._by_shape.get(shape, empty))
+        pools.append(self._by_shape.get(None, empty))
+        return pools
+
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
@@ -1028,19 +1045,12 @@ class Engine:
         default key 100, subject 105, object 60, shape 50, negation 5), less is-a distances and
         the object's position; the best wins, the earlier on a tie."""
         _, points_subject, points_object, _, _ = self._scoring
-        empty: tuple[_Rule, ...] = ()
-        keyed = empty if key is None else self._keyed.get(key)
         subj_dist = self._distances(subj) if subj is not None else {}
-        obj_dists = [self._distances(o) or {o: 0} for o in objs] if objs else []
+        obj_dists: list[dict[str, int]] = []
+        for o in objs:  # loops, not comprehensions: each of those builds a function per call
+            obj_dists.append(self._distances(o) or {o: 0})
         best: tuple[int, int, str, bool] | None = None
-        pools = [self._key_rules(key) if keyed is None else keyed]  # type: ignore[arg-type]
-        if subj_dist:
-            pools.extend([self._by_subject.get(anc, empty) for anc in subj_dist])
-        if obj_dists:
-            pools.extend([self._by_object.get(anc, empty) for d in obj_dists for anc in d])
-        pools.append(self._by_shape.get(shape, empty))
-        pools.append(self._by_shape.get(None, empty))
-        for pool in pools:
+        for pool in self._pools(shape, key, subj_dist, obj_dists):
             for shapes, _, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
                 if shapes is not None and shape not in shapes:
                     continue
@@ -1115,13 +1125,14 @@ class Engine:
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
         """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
-        if not tokens.markers:
-            return [(0, len(tokens.categories), False, ())] if tokens.categories else []
+        markers, categories = tokens[7], tokens[1]  # named fields read by index (faster)
+        if not markers:
+            return [(0, len(categories), False, ())] if categories else []
         bounds: list[tuple[int, int, bool, tuple[tuple[int, str], ...]]] = []
         start = 0
         contrast = False
         inside: list[tuple[int, str]] = []
-        for at, concept in tokens.markers:
+        for at, concept in markers:
             if concept in self._boundary:
                 if concept in self._asking and at > start:  # "?" stays with what it asks
                     inside.append((at, concept))
@@ -1131,18 +1142,18 @@ class Engine:
                     inside.append((at, concept))
             else:
                 inside.append((at, concept))
-        bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
+        bounds.append((start, len(categories), contrast, tuple(inside)))
         return [b for b in bounds if b[1] > b[0] or any(c not in self._concession for _, c in b[3])]
 
     def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
-        categories = tokens.categories
+        categories = tokens[1]  # named fields read by index (faster)
         skeletons = None if memo is None else memo.skeletons
         segments = (
             self._segments(tokens)
-            if tokens.markers or not categories
+            if tokens[7] or not categories
             else ((0, len(categories), False, ()),)  # one segment, the whole utterance
         )
         for number, (lo, hi, contrast, markers) in enumerate(segments):
@@ -1214,7 +1225,7 @@ class Engine:
     ) -> tuple[ClauseMeaning, Intention | None, bool]:
         """One clause's intention, concept pair and what stands beside it."""
         (shape, key_at, subj_at, obj_at, neg, lo, hi), segment, contrast, markers, end = item
-        concepts = tokens.concepts
+        concepts = tokens[2]  # named fields read by index (faster)
         if lo < 0:  # a segment of markers only: its first marker is its meaning
             return self._marker_clause(markers, segment, contrast, memo)
         key = concepts[key_at] if key_at is not None else None
@@ -1222,7 +1233,14 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None]) if obj_at else ()
+        objs: tuple[str, ...] = ()
+        if obj_at:  # a loop, not comprehensions: each of those builds a function per call
+            named: list[str] = []
+            for i in obj_at:
+                concept = concepts[i]
+                if concept is not None:
+                    named.append(concept)
+            objs = tuple(named)
         negated = neg % 2 == 1
         subject = concepts[subj_at] if subj_at is not None else None
         known = None if memo is None else memo.resolved.get((shape, key, subject, objs, negated))
@@ -1244,7 +1262,7 @@ class Engine:
         unfinished = (
             shape in self._incomplete
             and not objs
-            and (hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at))
+            and (hi + 1 < end or any(lo < at <= end for at in tokens[8]))
         )
         clause = _new(ClauseMeaning, (
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
@@ -1268,7 +1286,8 @@ class Engine:
             clauses.append(clause)
             if intention is not None and (best is None or intention.weight >= best[0]):
                 best = (intention.weight, intention, clause, item[0])
-        last = len(tokens.categories) - 1 if tokens.categories else 0
+        categories = tokens[1]  # named fields read by index (faster)
+        last = len(categories) - 1 if categories else 0
         if best is None:
             return (
                 (None, None),
@@ -1287,10 +1306,10 @@ class Engine:
         if lo < 0:  # a marker alone: its concept is the key, the span is the utterance's
             lo, hi = 0, last
             return (
-                chosen.concepts, intention.id, False, factor, lo, hi, "bare", chosen.concepts[0],
+                chosen[0], intention.id, False, factor, lo, hi, "bare", chosen[0][0],
                 None, intention.reply, tuple(clauses),
             )  # fmt: skip
-        concepts = tokens.concepts
+        concepts = tokens[2]
         key = concepts[key_at] if key_at is not None else None
         for at in obj_at:  # the clause's first object concept, else its subject's
             if concepts[at] is not None:
@@ -1299,7 +1318,7 @@ class Engine:
         else:
             obj = None if subj_at is None else concepts[subj_at]
         return (
-            chosen.concepts, intention.id, chosen.negated, factor, lo, hi, shape, key, obj,
+            chosen[0], intention.id, chosen[2], factor, lo, hi, shape, key, obj,
             intention.reply, tuple(clauses),
         )  # fmt: skip
 

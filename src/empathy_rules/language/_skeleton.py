@@ -36,7 +36,7 @@ def reduce(name: str, kind: int, items: list[Any]) -> Any:
         first = items[0]
         return (_ROLE_OF[kind], first if type(first) is int else first[1])
     if kind == START:  # only clauses stand at the top (a role used alone is dropped)
-        return tuple([item for item in items if type(item) is tuple and len(item) == 7])
+        return _clauses(items)
     key: int | None = None
     subj: int | None = None
     objs: list[int] = []
@@ -65,3 +65,12 @@ def reduce(name: str, kind: int, items: list[Any]) -> Any:
     if hi < 0:
         lo = hi = 0
     return (name, key, subj, tuple(objs), neg, lo, hi)
+
+
+def _clauses(items: list[Any]) -> tuple[Any, ...]:
+    """The clauses among ``items`` (a loop, not a comprehension: that builds a function)."""
+    clauses = []
+    for item in items:
+        if type(item) is tuple and len(item) == 7:
+            clauses.append(item)
+    return tuple(clauses)
