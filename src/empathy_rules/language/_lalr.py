@@ -18,7 +18,7 @@ from typing import Any, Protocol
 from lark import Lark, Token
 from lark.exceptions import LarkError, UnexpectedInput
 
-from empathy_rules.language._skeleton import INLINE, kind_of, reduce
+from empathy_rules.language._skeleton import INLINE, ROLE_OF, START, kind_of, reduce
 from empathy_rules.language._tables import SHIPPED
 
 __all__ = ["LarkParser", "Parser", "TableParser", "parser_for"]
@@ -177,7 +177,8 @@ class TableParser:
         end_state = self._end
         symbols = (*categories, _END)  # the end as a last symbol: one index per step
         state = states[-1]
-        while True:
+        top = len(values) - 1  # values[top] is the top value, states[top + 1] the top state
+        while True:  # (indexes from the front: 3.11 specialises those, not negative ones)
             symbol = symbols[position]
             step = steps[state].get(symbol)
             if step is None:
@@ -190,21 +191,25 @@ class TableParser:
                 values.append(position)
                 position += 1
                 state = step
+                top += 1
             else:
                 rule = ~step
                 name, size, kind = rules[rule]
                 if size == 1:  # most reductions: one child, replaced in place
-                    child = values[-1]
-                    if type(child) is not list:  # lists are never mutated
-                        values[-1] = [child] if kind == INLINE else reduce(name, kind, [child])
-                    elif kind != INLINE:
-                        values[-1] = reduce(name, kind, child)
-                    state = goto[states[-2]][rule]
-                    states[-1] = state
+                    child = values[top]
+                    if type(child) is list:  # lists are never mutated
+                        values[top] = child if kind == INLINE else reduce(name, kind, child)
+                    elif INLINE < kind < START:  # a role of one token or pair, as reduce()
+                        values[top] = (ROLE_OF[kind], child if type(child) is int else child[1])
+                    else:
+                        values[top] = [child] if kind == INLINE else reduce(name, kind, [child])
+                    state = goto[states[top]][rule]
+                    states[top + 1] = state
                 else:
                     flat = _pop_children(states, values, size)
                     values.append(flat if kind == INLINE else reduce(name, kind, flat))
-                    state = goto[states[-1]][rule]
+                    top += 1 - size
+                    state = goto[states[top]][rule]
                     states.append(state)
                 if symbol is _END and state == end_state:
                     return values[-1], skipped

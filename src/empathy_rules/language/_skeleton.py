@@ -12,11 +12,12 @@ from __future__ import annotations
 
 from typing import Any
 
-__all__ = ["INLINE", "SHAPE", "START", "kind_of", "reduce"]
+__all__ = ["INLINE", "ROLE_OF", "SHAPE", "START", "kind_of", "reduce"]
 
 INLINE, KEY, OBJ, SUBJ, NEG, START, SHAPE = range(7)
 _ROLES = {KEY: "k", OBJ: "o", SUBJ: "s", NEG: "n"}
-_ROLE_OF = tuple(_ROLES.get(kind, "") for kind in range(START))
+ROLE_OF = tuple(_ROLES.get(kind, "") for kind in range(START))
+"""Each role kind's letter in the pair a role reduces to (by kind number)."""
 _NAMED = {"obj": OBJ, "subj": SUBJ, "neg": NEG, "start": START, "key": KEY}
 
 
@@ -34,7 +35,7 @@ def reduce(name: str, kind: int, items: list[Any]) -> Any:
     already flattened): a role pair, the tuple of clauses, or a clause."""
     if INLINE < kind < START:  # a role: KEY, OBJ, SUBJ, NEG
         first = items[0]
-        return (_ROLE_OF[kind], first if type(first) is int else first[1])
+        return (ROLE_OF[kind], first if type(first) is int else first[1])
     if kind == START:  # only clauses stand at the top (a role used alone is dropped)
         return _clauses(items)
     key: int | None = None
