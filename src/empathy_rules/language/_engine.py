@@ -851,7 +851,8 @@ class Engine:
             )
         return _new(Tokens, (
             tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
-            fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
+            fillers, tuple(markers) if markers else (), tuple(unknown_at) if unknown_at else (),
+            corrected, n - i > margin,
         ))  # fmt: skip
 
     def _settle(
@@ -1163,8 +1164,12 @@ class Engine:
                 continue
             segment = categories[lo:hi]
             parsed = _UNREAD if skeletons is None else skeletons.get(segment, _UNREAD)
-            if parsed is _UNREAD:  # not remembered (or no memo)
-                parsed = self.skeleton(segment, memo)
+            if parsed is _UNREAD:  # not remembered (or no memo): as skeleton(), looked up once
+                parsed = self._parse(segment)
+                if skeletons is not None:
+                    if len(skeletons) >= memo.size:  # type: ignore[union-attr]
+                        skeletons.clear()
+                    skeletons[segment] = parsed
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
