@@ -10,6 +10,7 @@ against the hierarchy's own is-a and contrasts.
 from __future__ import annotations
 
 import functools
+import itertools
 from pathlib import Path
 from typing import Any
 
@@ -199,3 +200,39 @@ def test_scoring_the_clauses_of_the_corpora_equals_the_plain_scoring(
     assert len(calls) > 1000
     for args in dict.fromkeys(calls):
         assert scored(*args)[0] == _plain_best(*args)
+
+
+REWRITE_WORDS = sorted({w for key in ENGINE.vocabulary.rewrites for w in key.split()})
+SPACES = st.sampled_from([" ", "  ", "\t", "\n", " \u00a0", "\r\n "])
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    words=st.lists(st.sampled_from(WORDS + REWRITE_WORDS), max_size=14),
+    gaps=st.lists(SPACES, min_size=15, max_size=15),
+    edges=st.tuples(st.sampled_from(["", " ", "\t"]), st.sampled_from(["", " ", "\n"])),
+)
+def test_runs_placed_by_length_or_by_search_equal_the_word_pattern(
+    words: list[str], gaps: list[str], edges: tuple[str, str]
+) -> None:
+    # single-spaced texts are placed by adding lengths, others by searching each run
+    text = edges[0] + "".join(w + g for w, g in zip(words, gaps, strict=False)).rstrip() + edges[1]
+    assert ENGINE._raw(text) == ENGINE._raw_words_of(text)
+    single = " ".join(words)
+    assert ENGINE._raw(single) == ENGINE._raw_words_of(single)
+
+
+@settings(max_examples=200, deadline=None)
+@given(words=st.lists(st.sampled_from(WORDS + REWRITE_WORDS), max_size=10))
+def test_the_rewrite_pass_is_skipped_only_when_it_changes_nothing(words: list[str]) -> None:
+    raw = ENGINE._raw(" ".join(words))[:3]
+    rewritten = ENGINE._rewrite(*raw)
+    if ENGINE._rewrite_index.keys().isdisjoint(itertools.pairwise(raw[0])):
+        assert rewritten == raw
+
+
+def test_the_first_word_index_holds_every_multi_word_pair() -> None:
+    firsts = ENGINE._word_firsts
+    pairs = {(a, b): node for a, nexts in firsts.items() for b, node in nexts.items()}
+    assert pairs.keys() == ENGINE._word_index.keys()
+    assert all(pairs[key] is node for key, node in ENGINE._word_index.items())
