@@ -240,6 +240,8 @@ _Node = list[Any]
 """A node of the multi-word key trie: [the key its words make (joined by single spaces) or
 None, the next word → its node]."""
 _Index = dict[tuple[str, str], _Node]
+_NO_PAIRS: dict[str, _Node] = {}
+"""The second words after a word that starts no multi-word entry (never filled)."""
 
 
 def _index(entries: Iterable[str]) -> _Index:
@@ -810,18 +812,12 @@ class Engine:
         last: str | None = None
         n, i, kept = len(raw_w), 0, 0
         while i < n and kept < limit:
-            word = raw_w[i]
-            start = raw_s[i]
+            word, start = raw_w[i], raw_s[i]
             i += 1
-            if (
-                i < n
-                and (nexts := firsts.get(word)) is not None
-                and (entry := nexts.get(raw_w[i])) is not None
-            ):
-                hit = _longest_of(entry, raw_w, i - 1)
-                if hit is not None:  # a multi-word entry
-                    word, size = hit
-                    i += size - 1
+            entry = firsts.get(word, _NO_PAIRS).get(raw_w[i]) if i < n else None
+            if entry is not None and (hit := _longest_of(entry, raw_w, i - 1)) is not None:
+                word, size = hit  # a multi-word entry
+                i += size - 1
             kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
             corrected += fixed
             if kind == _KEPT:
@@ -849,11 +845,9 @@ class Engine:
             markers, unknown_at = self._settle(
                 words, cats, concepts, spans, ambiguous, markers, unknown_at
             )
-        return _new(Tokens, (
-            tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
-            fillers, tuple(markers) if markers else (), tuple(unknown_at) if unknown_at else (),
-            corrected, n - i > margin,
-        ))  # fmt: skip
+        return _new(Tokens, (tuple(words), tuple(cats), tuple(concepts), tuple(spans), total,
+            len(unknown_at), fillers, tuple(markers) if markers else (),
+            tuple(unknown_at) if unknown_at else (), corrected, n - i > margin))  # fmt: skip
 
     def _settle(
         self,
@@ -1238,18 +1232,20 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs: tuple[str, ...] = ()
-        if obj_at:  # a loop, not comprehensions: each of those builds a function per call
-            named: list[str] = []
-            for i in obj_at:
-                concept = concepts[i]
-                if concept is not None:
-                    named.append(concept)
-            objs = tuple(named)
+        objs = _named(concepts, obj_at) if obj_at else ()
         negated = neg % 2 == 1
         subject = concepts[subj_at] if subj_at is not None else None
-        known = None if memo is None else memo.resolved.get((shape, key, subject, objs, negated))
-        iid, absorbed = known or self.resolve(shape, key, subject, objs, negated, memo)
+        if memo is None:
+            iid, absorbed = self._best(shape, key, subject, objs, negated)
+        else:  # as resolve(), with the key built and looked up once
+            resolved, memo_key = memo.resolved, (shape, key, subject, objs, negated)
+            known = resolved.get(memo_key)
+            if known is None:
+                known = self._best(shape, key, subject, objs, negated)
+                if len(resolved) >= memo.size:
+                    resolved.clear()
+                resolved[memo_key] = known
+            iid, absorbed = known
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
         pair: tuple[str | None, str | None] = (None, None)
@@ -1326,6 +1322,17 @@ class Engine:
             chosen[0], intention.id, chosen[2], factor, lo, hi, shape, key, obj,
             intention.reply, tuple(clauses),
         )  # fmt: skip
+
+
+def _named(concepts: tuple[str | None, ...], at: tuple[int, ...]) -> tuple[str, ...]:
+    """The concepts of the tokens at ``at`` that have one (a loop, not comprehensions: each
+    of those builds a function per call)."""
+    named: list[str] = []
+    for i in at:
+        concept = concepts[i]
+        if concept is not None:
+            named.append(concept)
+    return tuple(named)
 
 
 def _attached(
