@@ -10,9 +10,11 @@ against the hierarchy's own is-a and contrasts.
 from __future__ import annotations
 
 import functools
+import itertools
 from pathlib import Path
 from typing import Any
 
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -20,6 +22,7 @@ import empathy_rules as er
 from empathy_rules.attributes import AnswerAttribute
 from empathy_rules.language import AnswerMatcher, Memo, answer, language
 from empathy_rules.language._answer import _Judge, _judge_of
+from empathy_rules.language._engine import Engine
 
 KB = er.load_default()
 CORPORA = Path(__file__).parent / "data" / "language"
@@ -178,22 +181,58 @@ def test_scoring_by_the_precomputed_key_rules_equals_the_plain_scoring(
     assert chosen == _plain_best(shape, key, subj, tuple(objs), neg)
 
 
-def test_scoring_the_clauses_of_the_corpora_equals_the_plain_scoring() -> None:
+def test_scoring_the_clauses_of_the_corpora_equals_the_plain_scoring(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
     calls: list[tuple[Any, ...]] = []
     scored = ENGINE._best
 
-    def record(*args: Any) -> Any:
+    def record(engine: Engine, *args: Any) -> Any:
         calls.append(args)
         return scored(*args)
 
-    ENGINE._best = record  # type: ignore[method-assign,assignment]
-    try:
-        for path in sorted(CORPORA.glob("*.tsv")):
-            for line in path.read_text(encoding="utf-8").splitlines():
-                if "\t" in line and not line.startswith("#"):
-                    ENGINE.meaning(line.split("\t")[1])
-    finally:
-        del ENGINE._best
+    monkeypatch.setattr(Engine, "_best", record)
+    for path in sorted(CORPORA.glob("*.tsv")):
+        for line in path.read_text(encoding="utf-8").splitlines():
+            if "\t" in line and not line.startswith("#"):
+                ENGINE.meaning(line.split("\t")[1])
+    monkeypatch.undo()
     assert len(calls) > 1000
     for args in dict.fromkeys(calls):
         assert scored(*args)[0] == _plain_best(*args)
+
+
+REWRITE_WORDS = sorted({w for key in ENGINE.vocabulary.rewrites for w in key.split()})
+SPACES = st.sampled_from([" ", "  ", "\t", "\n", " \u00a0", "\r\n "])
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    words=st.lists(st.sampled_from(WORDS + REWRITE_WORDS), max_size=14),
+    gaps=st.lists(SPACES, min_size=15, max_size=15),
+    edges=st.tuples(st.sampled_from(["", " ", "\t"]), st.sampled_from(["", " ", "\n"])),
+)
+def test_runs_placed_by_length_or_by_search_equal_the_word_pattern(
+    words: list[str], gaps: list[str], edges: tuple[str, str]
+) -> None:
+    # single-spaced texts are placed by adding lengths, others by searching each run
+    text = edges[0] + "".join(w + g for w, g in zip(words, gaps, strict=False)).rstrip() + edges[1]
+    assert ENGINE._raw(text) == ENGINE._raw_words_of(text)
+    single = " ".join(words)
+    assert ENGINE._raw(single) == ENGINE._raw_words_of(single)
+
+
+@settings(max_examples=200, deadline=None)
+@given(words=st.lists(st.sampled_from(WORDS + REWRITE_WORDS), max_size=10))
+def test_the_rewrite_pass_is_skipped_only_when_it_changes_nothing(words: list[str]) -> None:
+    raw = ENGINE._raw(" ".join(words))[:3]
+    rewritten = ENGINE._rewrite(*raw)
+    if ENGINE._rewrite_index.keys().isdisjoint(itertools.pairwise(raw[0])):
+        assert rewritten == raw
+
+
+def test_the_first_word_index_holds_every_multi_word_pair() -> None:
+    firsts = ENGINE._word_firsts
+    pairs = {(a, b): node for a, nexts in firsts.items() for b, node in nexts.items()}
+    assert pairs.keys() == ENGINE._word_index.keys()
+    assert all(pairs[key] is node for key, node in ENGINE._word_index.items())

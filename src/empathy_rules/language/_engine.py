@@ -19,6 +19,7 @@ import hashlib
 import os
 import re
 from collections.abc import Iterable, Mapping
+from itertools import pairwise
 from pathlib import Path
 from typing import Any, NamedTuple, TypeVar
 
@@ -239,6 +240,8 @@ _Node = list[Any]
 """A node of the multi-word key trie: [the key its words make (joined by single spaces) or
 None, the next word → its node]."""
 _Index = dict[tuple[str, str], _Node]
+_NO_PAIRS: dict[str, _Node] = {}
+"""The second words after a word that starts no multi-word entry (never filled)."""
 
 
 def _index(entries: Iterable[str]) -> _Index:
@@ -253,6 +256,15 @@ def _index(entries: Iterable[str]) -> _Index:
             for part in parts[2:]:
                 node = node[1].setdefault(part, [None, {}])
             node[0] = " ".join(parts)
+    return table
+
+
+def _by_first(index: _Index) -> dict[str, dict[str, _Node]]:
+    """``index`` keyed by the first word, then the second: finding no key at a word costs
+    one lookup and builds no pair."""
+    table: dict[str, dict[str, _Node]] = {}
+    for (first, second), node in index.items():
+        table.setdefault(first, {})[second] = node
     return table
 
 
@@ -408,6 +420,54 @@ def _distances(concepts: ConceptHierarchy, name: str) -> dict[str, int]:
 class Engine:
     """Turns utterances into :class:`Meaning` for one language (immutable after construction)."""
 
+    # slots: every attribute and method lookup on the per-utterance path is specialised
+    __slots__ = (
+        "__weakref__",
+        "_asking",
+        "_boundary",
+        "_by_key",
+        "_by_object",
+        "_by_shape",
+        "_by_subject",
+        "_choose",
+        "_chunks",
+        "_concepts",
+        "_concession",
+        "_contrast",
+        "_distance",
+        "_entries",
+        "_fillers",
+        "_incomplete",
+        "_keyed",
+        "_lexicon",
+        "_margin",
+        "_markers",
+        "_raw_words",
+        "_rewrite_firsts",
+        "_rewrite_index",
+        "_rewrites",
+        "_scoring",
+        "_single_chunks",
+        "_single_rewrites",
+        "_suffixes",
+        "_table",
+        "_typo_index",
+        "_unknown_chunks",
+        "_unknown_raw",
+        "_unknown_words",
+        "_window",
+        "_word_firsts",
+        "_word_index",
+        "_words",
+        "intentions",
+        "language",
+        "negators",
+        "parser",
+        "shapes",
+        "terminals",
+        "vocabulary",
+    )
+
     def __init__(
         self,
         vocabulary: Vocabulary,
@@ -486,6 +546,7 @@ class Engine:
         self._word_index = _index([*vocabulary.words, *vocabulary.markers])
         self._rewrite_index = _index(vocabulary.rewrites)
         self._rewrite_firsts = frozenset(first for first, _ in self._rewrite_index)
+        self._word_firsts = _by_first(self._word_index)
         self._single_rewrites = {k: v for k, v in vocabulary.rewrites.items() if " " not in k}
         self._suffixes = vocabulary.suffixes
         self._fillers = vocabulary.fillers
@@ -650,11 +711,13 @@ class Engine:
         words: list[str] = []
         starts: list[int] = []
         ends: list[int] = []
-        total = 0
-        at = 0
+        total = at = 0
         find = lowered.find
-        for chunk in lowered.split():
-            at = find(chunk, at)
+        runs = lowered.split()
+        spaced = lowered == " ".join(runs)  # one space between runs: no search for them
+        for chunk in runs:
+            if not spaced:
+                at = find(chunk, at)
             one = single.get(chunk)
             if one is not None:  # most runs: one vocabulary word
                 word, first, last, count = one
@@ -667,12 +730,13 @@ class Engine:
                     words.append(pieces[0])
                     starts.append(at + firsts[0])
                     ends.append(at + lasts[0])
-                elif pieces:
+                else:
                     words.extend(pieces)
-                    starts.extend([at + x for x in firsts])
-                    ends.extend([at + x for x in lasts])
+                    for first, last in zip(firsts, lasts, strict=True):
+                        starts.append(at + first)
+                        ends.append(at + last)
             total += count
-            at += len(chunk)
+            at += len(chunk) + spaced
         return words, starts, ends, total
 
     def _raw_words_of(self, text: str) -> tuple[list[str], list[int], list[int], int]:
@@ -729,12 +793,13 @@ class Engine:
     def _tokenize(self, text: str, margin: int = 0) -> Tokens:
         """Tokens of ``text``; ``truncated`` when more than ``margin`` words are left."""
         raw_w, raw_s, raw_e, total = self._raw(text)
-        raw_w, raw_s, raw_e = (  # no call when no word of the text starts a rewrite
+        raw_w, raw_s, raw_e = (  # no call when no two words of the text start a rewrite
             (raw_w, raw_s, raw_e)
             if self._rewrite_firsts.isdisjoint(raw_w)
+            or self._rewrite_index.keys().isdisjoint(pairwise(raw_w))
             else self._rewrite(raw_w, raw_s, raw_e)
         )
-        lexicon, index, negators = self._lexicon, self._word_index, self.negators
+        lexicon, firsts, negators = self._lexicon, self._word_firsts, self.negators
         limit = self.vocabulary.max_tokens
         words: list[str] = []
         cats: list[str] = []
@@ -747,14 +812,12 @@ class Engine:
         last: str | None = None
         n, i, kept = len(raw_w), 0, 0
         while i < n and kept < limit:
-            word = raw_w[i]
-            start = raw_s[i]
+            word, start = raw_w[i], raw_s[i]
             i += 1
-            if i < n and (entry := index.get((word, raw_w[i]))) is not None:
-                hit = _longest_of(entry, raw_w, i - 1)
-                if hit is not None:  # a multi-word entry
-                    word, size = hit
-                    i += size - 1
+            entry = firsts.get(word, _NO_PAIRS).get(raw_w[i]) if i < n else None
+            if entry is not None and (hit := _longest_of(entry, raw_w, i - 1)) is not None:
+                word, size = hit  # a multi-word entry
+                i += size - 1
             kind, word, category, concept, choice, fixed = lexicon.get(word) or self._lookup(word)
             corrected += fixed
             if kind == _KEPT:
@@ -782,10 +845,9 @@ class Engine:
             markers, unknown_at = self._settle(
                 words, cats, concepts, spans, ambiguous, markers, unknown_at
             )
-        return _new(Tokens, (
-            tuple(words), tuple(cats), tuple(concepts), tuple(spans), total, len(unknown_at),
-            fillers, tuple(markers), tuple(unknown_at), corrected, n - i > margin,
-        ))  # fmt: skip
+        return _new(Tokens, (tuple(words), tuple(cats), tuple(concepts), tuple(spans), total,
+            len(unknown_at), fillers, tuple(markers) if markers else (),
+            tuple(unknown_at) if unknown_at else (), corrected, n - i > margin))  # fmt: skip
 
     def _settle(
         self,
@@ -954,6 +1016,23 @@ class Engine:
             )
         )
 
+    def _pools(
+        self, shape: str, key: str | None, subj: dict[str, int], objs: list[dict[str, int]]
+    ) -> list[tuple[_Rule, ...]]:
+        """The rules :meth:`_best` scores: by key (with its key points), by each of the
+        subject's and objects' ancestors, by shape, for any shape."""
+        empty: tuple[_Rule, ...] = ()
+        keyed = empty if key is None else self._keyed.get(key)
+        pools = [self._key_rules(key) if keyed is None else keyed]  # type: ignore[arg-type]
+        for anc in subj:
+            pools.append(self._by_subject.get(anc, empty))
+        for d in objs:
+            for anc in d:
+                pools.append(self._by_object.get(anc, empty))
+        pools.append(self._by_shape.get(shape, empty))
+        pools.append(self._by_shape.get(None, empty))
+        return pools
+
     def _best(
         self, shape: str, key: str | None, subj: str | None, objs: tuple[str, ...], negated: bool
     ) -> tuple[str | None, bool]:
@@ -961,19 +1040,12 @@ class Engine:
         default key 100, subject 105, object 60, shape 50, negation 5), less is-a distances and
         the object's position; the best wins, the earlier on a tie."""
         _, points_subject, points_object, _, _ = self._scoring
-        empty: tuple[_Rule, ...] = ()
-        keyed = empty if key is None else self._keyed.get(key)
         subj_dist = self._distances(subj) if subj is not None else {}
-        obj_dists = [self._distances(o) or {o: 0} for o in objs] if objs else []
+        obj_dists: list[dict[str, int]] = []
+        for o in objs:  # loops, not comprehensions: each of those builds a function per call
+            obj_dists.append(self._distances(o) or {o: 0})
         best: tuple[int, int, str, bool] | None = None
-        pools = [self._key_rules(key) if keyed is None else keyed]  # type: ignore[arg-type]
-        if subj_dist:
-            pools.extend([self._by_subject.get(anc, empty) for anc in subj_dist])
-        if obj_dists:
-            pools.extend([self._by_object.get(anc, empty) for d in obj_dists for anc in d])
-        pools.append(self._by_shape.get(shape, empty))
-        pools.append(self._by_shape.get(None, empty))
-        for pool in pools:
+        for pool in self._pools(shape, key, subj_dist, obj_dists):
             for shapes, _, r_obj, r_subj, r_neg, fixed, order, iid, absorbs in pool:
                 if shapes is not None and shape not in shapes:
                     continue
@@ -1048,13 +1120,14 @@ class Engine:
 
     def _segments(self, tokens: Tokens) -> list[tuple[int, int, bool, tuple[tuple[int, str], ...]]]:
         """Split at boundary markers: (first token, end, after a contrast, markers inside)."""
-        if not tokens.markers:
-            return [(0, len(tokens.categories), False, ())] if tokens.categories else []
+        markers, categories = tokens[7], tokens[1]  # named fields read by index (faster)
+        if not markers:
+            return [(0, len(categories), False, ())] if categories else []
         bounds: list[tuple[int, int, bool, tuple[tuple[int, str], ...]]] = []
         start = 0
         contrast = False
         inside: list[tuple[int, str]] = []
-        for at, concept in tokens.markers:
+        for at, concept in markers:
             if concept in self._boundary:
                 if concept in self._asking and at > start:  # "?" stays with what it asks
                     inside.append((at, concept))
@@ -1064,18 +1137,18 @@ class Engine:
                     inside.append((at, concept))
             else:
                 inside.append((at, concept))
-        bounds.append((start, len(tokens.categories), contrast, tuple(inside)))
+        bounds.append((start, len(categories), contrast, tuple(inside)))
         return [b for b in bounds if b[1] > b[0] or any(c not in self._concession for _, c in b[3])]
 
     def _read(self, tokens: Tokens, memo: Memo | None) -> _Reading:
         """Parse each segment (memoised by category sequence) and interpret the clauses."""
         found: list[tuple[Clause, int, bool, tuple[str, ...], int]] = []
         factor = 1.0
-        categories = tokens.categories
+        categories = tokens[1]  # named fields read by index (faster)
         skeletons = None if memo is None else memo.skeletons
         segments = (
             self._segments(tokens)
-            if tokens.markers or not categories
+            if tokens[7] or not categories
             else ((0, len(categories), False, ()),)  # one segment, the whole utterance
         )
         for number, (lo, hi, contrast, markers) in enumerate(segments):
@@ -1085,8 +1158,12 @@ class Engine:
                 continue
             segment = categories[lo:hi]
             parsed = _UNREAD if skeletons is None else skeletons.get(segment, _UNREAD)
-            if parsed is _UNREAD:  # not remembered (or no memo)
-                parsed = self.skeleton(segment, memo)
+            if parsed is _UNREAD:  # not remembered (or no memo): as skeleton(), looked up once
+                parsed = self._parse(segment)
+                if skeletons is not None:
+                    if len(skeletons) >= memo.size:  # type: ignore[union-attr]
+                        skeletons.clear()
+                    skeletons[segment] = parsed
             if parsed is None:
                 clauses = self._fallback(tokens, lo, hi)
                 factor = min(factor, 0.5)
@@ -1147,7 +1224,7 @@ class Engine:
     ) -> tuple[ClauseMeaning, Intention | None, bool]:
         """One clause's intention, concept pair and what stands beside it."""
         (shape, key_at, subj_at, obj_at, neg, lo, hi), segment, contrast, markers, end = item
-        concepts = tokens.concepts
+        concepts = tokens[2]  # named fields read by index (faster)
         if lo < 0:  # a segment of markers only: its first marker is its meaning
             return self._marker_clause(markers, segment, contrast, memo)
         key = concepts[key_at] if key_at is not None else None
@@ -1155,11 +1232,20 @@ class Engine:
         subj = concepts[lo]
         if subj_at is not None and (subj is None or lo == subj_at):
             subj = concepts[subj_at]
-        objs = tuple([c for c in [concepts[i] for i in obj_at] if c is not None]) if obj_at else ()
+        objs = _named(concepts, obj_at) if obj_at else ()
         negated = neg % 2 == 1
         subject = concepts[subj_at] if subj_at is not None else None
-        known = None if memo is None else memo.resolved.get((shape, key, subject, objs, negated))
-        iid, absorbed = known or self.resolve(shape, key, subject, objs, negated, memo)
+        if memo is None:
+            iid, absorbed = self._best(shape, key, subject, objs, negated)
+        else:  # as resolve(), with the key built and looked up once
+            resolved, memo_key = memo.resolved, (shape, key, subject, objs, negated)
+            known = resolved.get(memo_key)
+            if known is None:
+                known = self._best(shape, key, subject, objs, negated)
+                if len(resolved) >= memo.size:
+                    resolved.clear()
+                resolved[memo_key] = known
+            iid, absorbed = known
         intention = self.intentions[iid] if iid is not None else None
         obj = objs[0] if objs else (concepts[subj_at] if subj_at is not None else None)
         pair: tuple[str | None, str | None] = (None, None)
@@ -1177,7 +1263,7 @@ class Engine:
         unfinished = (
             shape in self._incomplete
             and not objs
-            and (hi + 1 < end or any(lo < at <= end for at in tokens.unknown_at))
+            and (hi + 1 < end or any(lo < at <= end for at in tokens[8]))
         )
         clause = _new(ClauseMeaning, (
             pair, iid, negated and not absorbed, mentions + markers, segment, contrast,
@@ -1201,7 +1287,8 @@ class Engine:
             clauses.append(clause)
             if intention is not None and (best is None or intention.weight >= best[0]):
                 best = (intention.weight, intention, clause, item[0])
-        last = len(tokens.categories) - 1 if tokens.categories else 0
+        categories = tokens[1]  # named fields read by index (faster)
+        last = len(categories) - 1 if categories else 0
         if best is None:
             return (
                 (None, None),
@@ -1220,10 +1307,10 @@ class Engine:
         if lo < 0:  # a marker alone: its concept is the key, the span is the utterance's
             lo, hi = 0, last
             return (
-                chosen.concepts, intention.id, False, factor, lo, hi, "bare", chosen.concepts[0],
+                chosen[0], intention.id, False, factor, lo, hi, "bare", chosen[0][0],
                 None, intention.reply, tuple(clauses),
             )  # fmt: skip
-        concepts = tokens.concepts
+        concepts = tokens[2]
         key = concepts[key_at] if key_at is not None else None
         for at in obj_at:  # the clause's first object concept, else its subject's
             if concepts[at] is not None:
@@ -1232,9 +1319,20 @@ class Engine:
         else:
             obj = None if subj_at is None else concepts[subj_at]
         return (
-            chosen.concepts, intention.id, chosen.negated, factor, lo, hi, shape, key, obj,
+            chosen[0], intention.id, chosen[2], factor, lo, hi, shape, key, obj,
             intention.reply, tuple(clauses),
         )  # fmt: skip
+
+
+def _named(concepts: tuple[str | None, ...], at: tuple[int, ...]) -> tuple[str, ...]:
+    """The concepts of the tokens at ``at`` that have one (a loop, not comprehensions: each
+    of those builds a function per call)."""
+    named: list[str] = []
+    for i in at:
+        concept = concepts[i]
+        if concept is not None:
+            named.append(concept)
+    return tuple(named)
 
 
 def _attached(
