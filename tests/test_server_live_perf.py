@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import asyncio
+import contextlib
+import gc
+import weakref
+from collections.abc import Iterator
 from typing import Any
 
 import pytest
@@ -51,17 +56,53 @@ def test_the_quick_samples_check_agrees_with_the_careful_one(rows: Any, width: i
     assert _outcome(_matrix, rows, width) == _outcome(_checked_matrix, rows, width)
 
 
-def test_a_server_process_freezes_its_rule_set_out_of_the_collector() -> None:
-    import gc
-
+@contextlib.contextmanager
+def _tuned_collector() -> Iterator[Any]:
+    """``tune_gc()`` for one test, the collector as it was afterwards."""
     from empathy_rules.server import tune_gc
-    from empathy_rules.server._app import GC_THRESHOLDS
+    from empathy_rules.server._app import _NURSERY
 
     before = gc.get_threshold()
     try:
         tune_gc()
-        assert gc.get_threshold() == GC_THRESHOLDS
-        assert gc.get_freeze_count() > 0
+        yield _NURSERY
     finally:
+        with contextlib.suppress(ValueError):
+            gc.callbacks.remove(_NURSERY.after_collection)
         gc.unfreeze()
         gc.set_threshold(*before)
+
+
+def test_a_server_process_freezes_its_rule_set_out_of_the_collector() -> None:
+    from empathy_rules.server._app import GC_THRESHOLDS
+
+    with _tuned_collector():
+        assert gc.get_threshold() == GC_THRESHOLDS
+        assert gc.get_freeze_count() > 0
+
+
+def test_what_survives_a_young_collection_is_frozen_and_a_sweep_frees_old_cycles() -> None:
+    class Node:
+        other: Any = None
+
+    async def run(nursery: Any) -> tuple[int, int, bool]:
+        frozen = gc.get_freeze_count()
+        kept = [Node() for _ in range(500)]
+        a, b = Node(), Node()
+        a.other, b.other = b, a  # a cycle, alive across the young collection
+        dead = weakref.ref(a)
+        gc.collect(0)  # the callback freezes the survivors
+        grown = gc.get_freeze_count() - frozen
+        del a, b
+        assert dead() is not None  # frozen: no collection frees it now
+        nursery.swept = 1  # the frozen objects have "grown": the next collection asks a sweep
+        gc.collect(0)
+        await asyncio.sleep(0)  # the sweep runs on the loop
+        return grown, len(kept), dead() is None
+
+    with _tuned_collector() as nursery:
+        sweeps = nursery.sweeps
+        grown, kept, freed = asyncio.run(run(nursery))
+        assert grown >= kept
+        assert freed
+        assert nursery.sweeps == sweeps + 1

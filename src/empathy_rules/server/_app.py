@@ -8,6 +8,7 @@ logged here with its traceback and answered ``internal-error`` without one.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import gc
 import importlib
@@ -237,16 +238,59 @@ def app_from_env() -> Starlette:
 
 GC_THRESHOLDS = (10_000, 10, 100)
 """The collector's thresholds in a server process (Python's: 700, 10, 10)."""
+SWEEP_GROWTH = 1.0
+"""Growth of the frozen objects (a fraction of those after the last full sweep) at which a
+server process sweeps them all once (the rule CPython itself uses for full collections)."""
 
 
 def tune_gc() -> None:
     """Set up a server process's garbage collector once its rule set is loaded.
 
     What is alive now (the rule set, the compiled engines: tens of thousands of objects) is
-    frozen out of every later collection, and collections run less often: a full one walked
-    every live session's objects and paused every socket for tens of milliseconds. Each
-    turn's garbage is acyclic and freed by reference counting; the young generations still
-    collect the few cycles (asyncio's futures and exceptions)."""
+    frozen out of every later collection, and collections run less often. After each young
+    collection what survived it is frozen too (``gc.freeze``, which moves lists, no walk):
+    a turn's garbage is acyclic and freed by reference counting, so what outlives a young
+    collection is long-lived (sessions, channels, remembered replies) and walking it again
+    in each older collection paused every socket for 10-50 ms. A full sweep (unfreeze,
+    collect, freeze) runs on the event loop once the frozen objects grew by
+    :data:`SWEEP_GROWTH` since the last one, so cycles that die old are still freed."""
     gc.collect()
     gc.freeze()
     gc.set_threshold(*GC_THRESHOLDS)
+    _NURSERY.swept = gc.get_freeze_count()
+    if _NURSERY.after_collection not in gc.callbacks:
+        gc.callbacks.append(_NURSERY.after_collection)
+
+
+class _Nursery:
+    """The collector callback of :func:`tune_gc` (survivors frozen, a sweep now and then)."""
+
+    def __init__(self) -> None:
+        self.swept = 0
+        self.sweeps = 0
+        self.pending = False
+
+    def after_collection(self, phase: str, info: dict[str, Any]) -> None:
+        if phase != "stop" or self.pending:
+            return
+        gc.freeze()
+        if gc.get_freeze_count() <= self.swept * (1 + SWEEP_GROWTH):
+            return
+        try:  # a collection inside a callback does nothing: the loop sweeps next
+            loop = asyncio.get_running_loop()
+        except RuntimeError:  # another thread allocated (a store's): the loop's turn comes
+            return
+        self.pending = True
+        loop.call_soon(self.sweep)
+
+    def sweep(self) -> None:
+        """Collect every object once (the frozen included), then freeze what is left."""
+        gc.unfreeze()
+        gc.collect()  # its own callback does nothing (pending)
+        gc.freeze()
+        self.swept = gc.get_freeze_count()
+        self.sweeps += 1
+        self.pending = False
+
+
+_NURSERY = _Nursery()
