@@ -500,20 +500,19 @@ class Conversation:
         """Steps 2-5 for valid input, remembered per session for the inputs it saw (bounded).
 
         The reply is a pure function of the question, the utterance, lateness, the touches
-        (``touches``: :func:`_touches_key`; and the answer window, when a touch has an
-        onset), the policy and ``clarify_unclear``; a Response is immutable, so the
-        remembered one is handed out again for the same turn. Long utterances and many
-        touches are not remembered (the memo's size stays bounded).
+        (``touches``: :func:`_touches_key`), the policy and ``clarify_unclear``; a Response is
+        immutable, so the remembered one is handed out again for the same turn. Long
+        utterances, many touches and touches with an onset (their key holds the turn's clock,
+        never seen again: a live server's every touch) are not remembered (the memo's size
+        stays bounded, and it holds only what may come again).
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
             return self._decide_heard(turn, utterance, late, touch_list)
-        timed = None
         if touches is touch_list:  # not one plain touch
             for touch in touch_list:
                 if touch.onset is not None:
-                    timed = turn.window
-                    break
-        key = (turn.question.id, utterance, late, touches, timed, self.clarify_unclear)
+                    return self._decide_heard(turn, utterance, late, touch_list)
+        key = (turn.question.id, utterance, late, touches, self.clarify_unclear)
         memo = self._replies
         if memo.policy is not self.policy:
             memo.restart(self.policy)
