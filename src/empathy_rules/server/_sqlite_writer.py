@@ -54,6 +54,11 @@ left and fsyncs: ~40 ms with no commit at load. Passive checkpoints never let a 
 restart by themselves (a commit always lands while they copy), so this bounds the file and
 sets how often that stall comes: at 4,096 pages every ~2 s under 500 steps/s, now every ~15 s."""
 
+RESTART_TAIL = 32
+"""WAL pages a restart may find not yet copied (see :meth:`Checkpointer._restart`)."""
+RESTART_PASSES = 4
+"""Passive checkpoints at most before a restart, to bring what is left down to that."""
+
 
 @dataclass
 class Write:
@@ -362,11 +367,9 @@ class Checkpointer:
                 passes += 1
                 with contextlib.suppress(sqlite3.Error):
                     row = db.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
-                    frames = int(row[1])
                     self.passive += 1
-                    if frames > self.frames:
-                        db.execute("PRAGMA wal_checkpoint(RESTART)").fetchone()
-                        self.restarts += 1
+                    if int(row[1]) > self.frames:
+                        self._restart(db, row)
                 if passes % 4 == 0:
                     with contextlib.suppress(sqlite3.Error):  # the table may not exist yet
                         db.execute(
@@ -375,6 +378,19 @@ class Checkpointer:
                         )
         finally:
             db.close()
+
+    def _restart(self, db: sqlite3.Connection, row: Sequence[int]) -> None:
+        """Reset the WAL to its start. The reset holds the write lock while it copies what
+        the passive checkpoints left and fsyncs (an fsync here takes 4 ms with a few pages
+        dirty, 25-50 ms with hundreds), so passive ones (no lock) first copy until at most
+        :data:`RESTART_TAIL` pages are left."""
+        for _ in range(RESTART_PASSES):
+            if int(row[1]) - int(row[2]) <= RESTART_TAIL:
+                break
+            row = db.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
+            self.passive += 1
+        db.execute("PRAGMA wal_checkpoint(RESTART)").fetchone()
+        self.restarts += 1
 
     def stop(self) -> None:
         """End the thread (after the checkpoint it may be running)."""
