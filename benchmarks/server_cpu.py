@@ -8,17 +8,25 @@ and, for turns, the whole process's (a store's own threads included). It is the 
 figure to compare changes by on a busy machine; ``benchmarks/server.py`` is the whole system.
 
     python benchmarks/server_cpu.py [--robots 300] [--rounds 40] [--store sqlite:///PATH]
+        [--samples json|f32le|i16le|...] [--wave N]
 
-Reported: µs of server CPU per touch-samples message (25 rows × 6 sensors, JSON) and per full
-turn (ask → say, touch + text → reply, ack), the SQLite writes and batches per turn, and the
-same turn in-process on a ``Conversation`` (with its log) for scale. Prints JSON.
+Reported: µs of server CPU per touch-samples message (25 rows × 6 sensors, ``--samples``: JSON
+rows or a packed form) and per full turn (ask → say, touch + text → reply, ack), the SQLite
+writes and batches per turn, and the same turn in-process on a ``Conversation`` (with its log)
+for scale. The collector is set up as ``serve`` sets it (``tune_gc``); its collections while
+the turns ran are reported per generation (how many per 1,000 turns, their mean and largest
+CPU ms: each is a pause of every socket). ``--wave N`` starts the turns N robots at a time
+(a server at 500 turns/s holds a few at once; all at once fills the young generation with
+in-flight steps). Prints JSON.
 """
 
 from __future__ import annotations
 
 import argparse
 import asyncio
+import base64
 import contextlib
+import gc
 import json
 import os
 import sys
@@ -146,19 +154,52 @@ async def connect(count: int, url: str) -> tuple[list[Robot], Any]:
     return robots, store
 
 
-def samples_fields() -> str:
+def samples_fields(form: str = "json") -> str:
+    """One touch-samples message's fields: 25 rows × 6 sensors, JSON rows or ``form`` packed."""
     rows = [[0.0] * len(SENSORS)] * 25
     sensors = json.dumps(SENSORS, separators=(",", ":"))
-    return f'"rate":100,"sensors":{sensors},"samples":{json.dumps(rows, separators=(",", ":"))}'
+    if form == "json":
+        return f'"rate":100,"sensors":{sensors},"samples":{json.dumps(rows, separators=(",", ":"))}'
+    import numpy as np
+
+    dtype = {"f32le": "<f4", "f64le": "<f8", "i16le": "<i2", "u16le": "<u2"}[form]
+    data = base64.b64encode(np.asarray(rows, dtype=dtype).tobytes()).decode()
+    return f'"rate":100,"sensors":{sensors},"format":"{form}","data":"{data}"'
 
 
-async def measure(robots: list[Robot], store: Any, rounds: int) -> dict[str, Any]:
+class Pauses:
+    """The collector's collections (CPU time of each, by generation) while installed."""
+
+    def __init__(self) -> None:
+        self.by_gen: dict[int, list[float]] = {}
+        self._began = 0.0
+
+    def __call__(self, phase: str, info: dict[str, Any]) -> None:
+        if phase == "start":
+            self._began = time.thread_time()
+        else:
+            spent = time.thread_time() - self._began
+            self.by_gen.setdefault(info["generation"], []).append(spent)
+
+    def report(self, turns: int) -> dict[str, Any]:
+        return {
+            f"gen{gen}": {
+                "per_1000_turns": round(1000 * len(spent) / turns, 2),
+                "mean_ms": round(1e3 * sum(spent) / len(spent), 2),
+                "max_ms": round(1e3 * max(spent), 2),
+            }
+            for gen, spent in sorted(self.by_gen.items())
+        }
+
+
+async def measure(robots: list[Robot], store: Any, args: argparse.Namespace) -> dict[str, Any]:
     """CPU per samples message and per turn (this thread's, which runs the server's loop)."""
-    fields = samples_fields()
+    rounds, wave = args.rounds, args.wave or len(robots)
+    fields = samples_fields(args.samples)
     for _ in range(2):  # warm: the touch streams exist, the engines are cached
         for robot in robots:
             robot.send("touch-samples", fields)
-        await turns(robots)
+        await turns(robots, wave)
     began = time.thread_time()
     for _ in range(rounds):
         for robot in robots:
@@ -169,33 +210,42 @@ async def measure(robots: list[Robot], store: Any, rounds: int) -> dict[str, Any
     writer = getattr(store, "_writer", None)
     writes0 = getattr(writer, "writes", 0)
     batches0 = getattr(writer, "batches", 0)
+    pauses = Pauses()
+    gc.callbacks.append(pauses)
     began, all_began = time.thread_time(), time.process_time()
     for _ in range(rounds):
-        await turns(robots)
+        await turns(robots, wave)
     turn_cpu = time.thread_time() - began
     all_cpu = time.process_time() - all_began
+    gc.callbacks.remove(pauses)
     count = rounds * len(robots)
     return {
+        "samples_format": args.samples,
+        "wave": wave,
         "server_cpu_us_per_sample_message": round(1e6 * samples_cpu / count, 1),
         "server_cpu_us_per_turn": round(1e6 * turn_cpu / count, 1),
         "server_cpu_us_per_turn_all_threads": round(1e6 * all_cpu / count, 1),
         "sqlite_writes_per_turn": round((getattr(writer, "writes", 0) - writes0) / count, 2),
         "sqlite_batches_per_turn": round((getattr(writer, "batches", 0) - batches0) / count, 3),
+        "collections_during_turns": pauses.report(count),
     }
 
 
-async def turns(robots: list[Robot]) -> None:
-    """One full turn on every robot at once (as many robots' turns overlap on a server)."""
-    for robot in robots:
-        robot.send("ask", f'"question":"{HEAD}"')
-    await until(robots, b'"type":"say"')
-    for robot in robots:
-        robot.send("touch", '"position":"head"')
-        robot.send("text", '"utterance":"Yes, of course."')
-    await until(robots, b'"type":"reply"')
-    for robot in robots:
-        robot.send("ack", f'"ack":{robot.server_seq}')
-    await asyncio.sleep(0)
+async def turns(robots: list[Robot], wave: int) -> None:
+    """One full turn on every robot, ``wave`` robots at once (as many robots' turns overlap
+    on a server)."""
+    for at in range(0, len(robots), wave):
+        group = robots[at : at + wave]
+        for robot in group:
+            robot.send("ask", f'"question":"{HEAD}"')
+        await until(group, b'"type":"say"')
+        for robot in group:
+            robot.send("touch", '"position":"head"')
+            robot.send("text", '"utterance":"Yes, of course."')
+        await until(group, b'"type":"reply"')
+        for robot in group:
+            robot.send("ack", f'"ack":{robot.server_seq}')
+        await asyncio.sleep(0)
 
 
 def in_process_turn_us(repeat: int = 2000) -> float:
@@ -218,7 +268,7 @@ def in_process_turn_us(repeat: int = 2000) -> float:
 async def run(args: argparse.Namespace, url: str) -> dict[str, Any]:
     robots, store = await connect(args.robots, url)
     try:
-        return await measure(robots, store, args.rounds)
+        return await measure(robots, store, args)
     finally:
         for robot in robots:
             robot.send("bye")
@@ -231,10 +281,18 @@ def main() -> None:
     parser.add_argument("--robots", type=int, default=300)
     parser.add_argument("--rounds", type=int, default=40, help="messages and turns per robot")
     parser.add_argument("--store", help="store URL (default: a fresh SQLite file)")
+    forms = ["json", "f32le", "f64le", "i16le", "u16le"]
+    parser.add_argument("--samples", default="json", choices=forms, help="JSON rows or packed")
+    parser.add_argument("--wave", type=int, default=0, help="robots starting turns at once")
     parser.add_argument("--out", type=Path, help="also write the JSON here")
     args = parser.parse_args()
-    if not (1 <= args.robots <= 5000 and 1 <= args.rounds <= 1000):
-        parser.error("robots 1..5000, rounds 1..1000")
+    if not (1 <= args.robots <= 5000 and 1 <= args.rounds <= 1000 and args.wave >= 0):
+        parser.error("robots 1..5000, rounds 1..1000, wave >= 0")
+    from empathy_rules import load_default
+    from empathy_rules.server import tune_gc
+
+    load_default()
+    tune_gc()  # as `serve` does once its rule set is loaded
     runner: Any = asyncio.run
     with contextlib.suppress(ImportError):
         import uvloop
