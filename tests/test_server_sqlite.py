@@ -231,3 +231,35 @@ def test_metrics_count_the_sqlite_commits_of_this_process(tmp_path: Path) -> Non
     assert counts["empathy_rules_sqlite_commit_writes_total"] >= 2  # the session, the ask
     assert counts["empathy_rules_sqlite_commit_batches_total"] >= 1
     assert counts["empathy_rules_sqlite_write_lock_wait_seconds_total"] >= 0
+
+
+def test_a_failing_write_in_a_batch_rolls_back_alone(tmp_path: Path) -> None:
+    """One transaction for a batch: a stale write and a repeated turn fail by themselves, the
+    others commit with all their rows."""
+    path = tmp_path / "store.sqlite3"
+
+    async def run() -> None:
+        store = open_store(f"sqlite:///{path}")
+        await store.open()
+        try:
+            states = {s: {"id": s, "version": 1, "closed": False} for s in ("a", "b", "c", "d")}
+            for session, state in states.items():
+                await store.create(session, "r1", state)
+            await store.commit("d", 1, {**states["d"], "version": 2}, turn=(1, {"reply": "d"}))
+            results = await asyncio.gather(  # one loop iteration: one batch
+                store.commit("a", 1, {**states["a"], "version": 2}, log=["a1"], turn=(1, {})),
+                store.commit("b", 7, {**states["b"], "version": 8}, log=["b1"]),  # stale
+                store.commit("c", 1, {**states["c"], "version": 2}, log=["c1"], kept=[(1, "m")]),
+                store.commit("d", 2, {**states["d"], "version": 3}, turn=(1, {"reply": "x"})),
+                return_exceptions=True,
+            )
+            assert [type(r).__name__ for r in results] == ["NoneType", "Conflict", "NoneType",
+                                                           "Conflict"]  # fmt: skip
+            assert [(await store.load(s) or {})["version"] for s in "abcd"] == [2, 1, 2, 2]
+            assert await store.log("a") == ["a1"] and await store.log("b") == []
+            assert await store.log("c") == ["c1"] and await store.kept("c", 0) == [(1, "m")]
+            assert await store.turn("d", 1) == {"reply": "d"}
+        finally:
+            await store.close()
+
+    asyncio.run(run())
