@@ -81,7 +81,11 @@ def test_a_server_process_freezes_its_rule_set_out_of_the_collector() -> None:
         assert gc.get_freeze_count() > 0
 
 
-def test_what_survives_a_young_collection_is_frozen_and_a_sweep_frees_old_cycles() -> None:
+def test_what_survives_a_young_collection_is_frozen_and_a_sweep_frees_old_cycles(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from empathy_rules.server import _app
+
     class Node:
         other: Any = None
 
@@ -91,15 +95,15 @@ def test_what_survives_a_young_collection_is_frozen_and_a_sweep_frees_old_cycles
         a, b = Node(), Node()
         a.other, b.other = b, a  # a cycle, alive across the young collection
         dead = weakref.ref(a)
-        gc.collect(0)  # the callback freezes the survivors
+        gc.collect(0)  # the callback freezes the survivors (and plans a sweep in 0.05 s)
         grown = gc.get_freeze_count() - frozen
         del a, b
-        assert dead() is not None  # frozen: no collection frees it now
-        nursery.swept = 1  # the frozen objects have "grown": the next collection asks a sweep
         gc.collect(0)
-        await asyncio.sleep(0)  # the sweep runs on the loop
+        assert dead() is not None  # frozen: no young collection frees it
+        await asyncio.sleep(0.2)  # the sweep runs on the loop
         return grown, len(kept), dead() is None
 
+    monkeypatch.setattr(_app, "SWEEP_EVERY", 0.05)
     with _tuned_collector() as nursery:
         sweeps = nursery.sweeps
         grown, kept, freed = asyncio.run(run(nursery))

@@ -238,9 +238,8 @@ def app_from_env() -> Starlette:
 
 GC_THRESHOLDS = (10_000, 10, 100)
 """The collector's thresholds in a server process (Python's: 700, 10, 10)."""
-SWEEP_GROWTH = 1.0
-"""Growth of the frozen objects (a fraction of those after the last full sweep) at which a
-server process sweeps them all once (the rule CPython itself uses for full collections)."""
+SWEEP_EVERY = 600.0
+"""Seconds between a server process's full sweeps of the frozen objects (see :func:`tune_gc`)."""
 
 
 def tune_gc() -> None:
@@ -250,47 +249,49 @@ def tune_gc() -> None:
     frozen out of every later collection, and collections run less often. After each young
     collection what survived it is frozen too (``gc.freeze``, which moves lists, no walk):
     a turn's garbage is acyclic and freed by reference counting, so what outlives a young
-    collection is long-lived (sessions, channels, remembered replies) and walking it again
-    in each older collection paused every socket for 10-50 ms. A full sweep (unfreeze,
-    collect, freeze) runs on the event loop once the frozen objects grew by
-    :data:`SWEEP_GROWTH` since the last one, so cycles that die old are still freed."""
+    collection is long-lived (sessions, channels) or soon freed by its count, and walking it
+    again in each older collection paused every socket for 10-100 ms. Every
+    :data:`SWEEP_EVERY` seconds a full sweep (unfreeze, collect, freeze) runs on the event
+    loop, so cycles that die frozen are still freed."""
     gc.collect()
     gc.freeze()
     gc.set_threshold(*GC_THRESHOLDS)
-    _NURSERY.swept = gc.get_freeze_count()
     if _NURSERY.after_collection not in gc.callbacks:
         gc.callbacks.append(_NURSERY.after_collection)
 
 
 class _Nursery:
-    """The collector callback of :func:`tune_gc` (survivors frozen, a sweep now and then)."""
+    """The collector callback of :func:`tune_gc` (survivors frozen, a sweep now and then).
+    Nothing here walks the frozen objects (``gc.get_freeze_count`` does: 20 ms a call)."""
 
     def __init__(self) -> None:
-        self.swept = 0
         self.sweeps = 0
-        self.pending = False
+        self.sweeping = False
+        self.loop: asyncio.AbstractEventLoop | None = None
 
     def after_collection(self, phase: str, info: dict[str, Any]) -> None:
-        if phase != "stop" or self.pending:
+        if phase != "stop" or self.sweeping:
             return
         gc.freeze()
-        if gc.get_freeze_count() <= self.swept * (1 + SWEEP_GROWTH):
-            return
-        try:  # a collection inside a callback does nothing: the loop sweeps next
+        try:
             loop = asyncio.get_running_loop()
         except RuntimeError:  # another thread allocated (a store's): the loop's turn comes
             return
-        self.pending = True
-        loop.call_soon(self.sweep)
+        if loop is not self.loop:  # the next sweep, on this loop
+            self.loop = loop
+            loop.call_later(SWEEP_EVERY, self.sweep)
 
     def sweep(self) -> None:
         """Collect every object once (the frozen included), then freeze what is left."""
-        gc.unfreeze()
-        gc.collect()  # its own callback does nothing (pending)
-        gc.freeze()
-        self.swept = gc.get_freeze_count()
+        self.sweeping = True
+        try:
+            gc.unfreeze()
+            gc.collect()
+            gc.freeze()
+        finally:
+            self.sweeping = False
         self.sweeps += 1
-        self.pending = False
+        self.loop = None  # the next collection schedules the next sweep
 
 
 _NURSERY = _Nursery()
