@@ -157,3 +157,25 @@ def test_a_window_is_complete_by_its_deadline_and_never_before_its_inputs(
     if window.complete(now) and now < window.deadline:
         late = window.said_at is not None and window.said_at > window.end
         assert late or ((heard or not window.speech) and (has_touch or not window.touch))
+
+
+@pytest.mark.parametrize(
+    ("value", "fine"),
+    [(float("nan"), False), (float("inf"), False), (-float("inf"), False), (1e200, True),
+     (-1e300, True), (0.0, True)],
+)  # fmt: skip
+def test_a_touch_stream_refuses_samples_that_are_not_finite(value: float, fine: bool) -> None:
+    import numpy as np
+
+    from empathy_rules import load_default
+    from empathy_rules.dialogue import TouchStream
+
+    profile = next(p for p in load_default().section("device-profiles").values() if p.touch)
+    stream = TouchStream.of(profile, block=2.0)
+    chunk = np.zeros((25, len(stream.sensors)))
+    chunk[7, 1] = value
+    if fine:
+        stream.feed(chunk.T, 1.0, now=False)  # a transposed view, as the server feeds
+    else:
+        with pytest.raises(InputError, match="finite"):
+            stream.feed(chunk.T, 1.0, now=False)

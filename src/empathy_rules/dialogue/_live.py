@@ -159,7 +159,10 @@ class TouchStream:
                 f"touch samples must be {len(self.sensors)} rows (one per sensor: "
                 f"{', '.join(self.sensors)}), got shape {chunk.shape}"
             )
-        if not np.isfinite(chunk).all():
+        flat = chunk.ravel(order="K")  # a view in memory order: no copy
+        if not np.vdot(flat, flat) < math.inf and not np.isfinite(chunk).all():
+            # NaN or an infinity makes the sum of squares NaN or inf (a fast test of every
+            # value); finite values too large to square are then looked at one by one
             raise InputError("touch samples must be finite numbers")
         rate = self.tracker.config.sample_rate
         start = _finite(at, "chunk time") - chunk.shape[1] / rate
