@@ -179,3 +179,27 @@ def test_a_touch_stream_refuses_samples_that_are_not_finite(value: float, fine: 
     else:
         with pytest.raises(InputError, match="finite"):
             stream.feed(chunk.T, 1.0, now=False)
+
+
+@pytest.mark.parametrize("chunk", [7, 25, 33, 100])
+def test_a_buffered_touch_stream_finds_the_contacts_of_one_fed_at_once(chunk: int) -> None:
+    import numpy as np
+
+    from empathy_rules import load_default
+    from empathy_rules.dialogue import TouchStream
+
+    profile = next(p for p in load_default().section("device-profiles").values() if p.touch)
+    rng = np.random.default_rng(chunk)
+    signal = rng.normal(0.0, 0.002, (len(profile.touch.sensor_ids), 1200))
+    for start, sensor in ((150, 0), (420, 2), (700, 0), (980, 4)):  # presses of 0.6 s
+        signal[sensor, start : start + 60] += 0.8
+    buffered, direct = TouchStream.of(profile, block=2.0), TouchStream.of(profile, block=2.0)
+    rate = buffered.tracker.config.sample_rate
+    for at in range(0, signal.shape[1], chunk):
+        piece = signal[:, at : at + chunk]
+        end = (at + piece.shape[1]) / rate
+        buffered.feed(piece, end, now=False)
+        direct.feed(piece, end, now=True)
+    found = buffered.between(0.0, 100.0)
+    assert found == direct.between(0.0, 100.0)
+    assert len(found) == 4

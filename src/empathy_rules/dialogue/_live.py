@@ -130,6 +130,7 @@ class TouchStream:
         self._events: deque[TouchEvent] = deque(maxlen=keep)
         self._buffer: list[Any] = []
         self._buffered = 0
+        self._fed = 0  # samples handed to the tracker
         self._end: float | None = None
 
     @classmethod
@@ -191,10 +192,25 @@ class TouchStream:
         chunk = self._buffer[0] if len(self._buffer) == 1 else np.concatenate(self._buffer, axis=1)
         self._buffer.clear()
         self._buffered = 0
-        changes = self.tracker.feed(chunk)
-        for event in changes.finished:
-            self._events.append(event)
-        return changes.started
+        started: tuple[TouchEvent, ...] = ()
+        for piece in self._pieces(chunk):
+            changes = self.tracker.feed(piece)
+            for event in changes.finished:
+                self._events.append(event)
+            started += changes.started
+        return started
+
+    def _pieces(self, chunk: Any) -> list[Any]:
+        """``chunk`` cut where the tracker's baseline blocks end (they start at the stream's
+        first sample): a piece inside one block takes the tracker's fast path, about half the
+        CPU of a longer chunk (the events are the same however a stream is cut)."""
+        block = self.tracker.config.baseline_block
+        if self._fed < self.tracker.config.baseline_init:  # the tracker starts on its own
+            self._fed += chunk.shape[1]
+            return [chunk]
+        cuts = [*range(block - self._fed % block, chunk.shape[1], block), chunk.shape[1]]
+        self._fed += chunk.shape[1]
+        return [chunk[:, at:end] for at, end in zip([0, *cuts[:-1]], cuts, strict=True)]
 
     def between(self, start: float, end: float) -> tuple[Touch, ...]:
         """Contacts (ended or in progress) with onset in ``[start, end)`` as engine touches."""
