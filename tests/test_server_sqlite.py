@@ -263,3 +263,33 @@ def test_a_failing_write_in_a_batch_rolls_back_alone(tmp_path: Path) -> None:
             await store.close()
 
     asyncio.run(run())
+
+
+def test_a_session_lock_orders_its_holders_and_is_dropped_when_free() -> None:
+    from empathy_rules.server._sqlite import LocalLocks
+
+    async def run() -> None:
+        locks, inside, order = LocalLocks(), [], []
+
+        async def hold(name: str, key: str) -> None:
+            async with locks.hold(key):
+                inside.append(key)
+                try:
+                    assert inside.count(key) == 1  # one holder of a key at a time
+                    await asyncio.sleep(0.001)
+                    order.append(name)
+                finally:
+                    inside.remove(key)
+
+        first = asyncio.create_task(hold("a1", "a"))
+        await asyncio.sleep(0)  # a1 holds "a"
+        waiter = asyncio.create_task(hold("cancelled", "a"))
+        await asyncio.sleep(0)  # it waits for "a" ...
+        waiter.cancel()  # ... and gives up
+        await asyncio.gather(first, hold("b1", "b"), hold("a2", "a"))
+        with contextlib.suppress(asyncio.CancelledError):
+            await waiter
+        assert order.index("a1") < order.index("a2") and "cancelled" not in order
+        assert locks._locks == {}  # nobody holds or waits: no lock kept
+
+    asyncio.run(run())

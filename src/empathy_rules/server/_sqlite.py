@@ -93,20 +93,43 @@ class LocalLocks:
     def __init__(self) -> None:
         self._locks: dict[str, list[Any]] = {}
 
-    @contextlib.asynccontextmanager
-    async def hold(self, key: str) -> AsyncIterator[None]:
+    def hold(self, key: str) -> _Held:
         """Hold the key's lock for the ``async with`` block."""
-        entry = self._locks.get(key)
+        return _Held(self._locks, key)
+
+
+class _Held:
+    """One ``async with`` on a :class:`LocalLocks` key (a class, not a generator-based
+    context manager: two of these per turn, and the generator's machinery cost more than the
+    lock)."""
+
+    __slots__ = ("_entry", "_key", "_locks")
+
+    def __init__(self, locks: dict[str, list[Any]], key: str) -> None:
+        self._locks, self._key = locks, key
+        self._entry: list[Any] = []
+
+    async def __aenter__(self) -> None:
+        entry = self._locks.get(self._key)
         if entry is None:
-            entry = self._locks[key] = [asyncio.Lock(), 0]
+            entry = self._locks[self._key] = [asyncio.Lock(), 0]
         entry[1] += 1
+        self._entry = entry
         try:
-            async with entry[0]:
-                yield
-        finally:
-            entry[1] -= 1
-            if entry[1] == 0:
-                self._locks.pop(key, None)
+            await entry[0].acquire()
+        except BaseException:  # cancelled while waiting: not held
+            self._done()
+            raise
+
+    async def __aexit__(self, *exc: object) -> None:
+        self._entry[0].release()
+        self._done()
+
+    def _done(self) -> None:
+        entry = self._entry
+        entry[1] -= 1
+        if entry[1] == 0 and self._locks.get(self._key) is entry:
+            del self._locks[self._key]
 
 
 def parse_sqlite_url(url: str) -> tuple[str, str]:
