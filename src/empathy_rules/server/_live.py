@@ -1357,20 +1357,33 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
         data = _packed(body["data"], body.get("format"), len(sensors))
     else:
         data = _matrix(body["samples"], len(sensors))
+    if not channel.lock.locked() and (channel.turn is None or not channel.turn.window.touch):
+        _feed_samples(conn, channel, rate, data, order)  # no await: nothing runs meanwhile
+        return
     async with channel.lock:
-        if channel.touch is None:
-            channel.touch = TouchStream.of(profile, rate=rate, block=TOUCH_BLOCK)
-            channel.touch_rate = rate
-        elif rate != channel.touch_rate:
-            raise WireError(
-                "invalid-field", f"field `rate` changed from {channel.touch_rate:g} to {rate:g} Hz"
-            )
-        now = conn.hub.service.clock()
-        waiting = channel.turn is not None and channel.turn.window.touch
-        if data.shape[0]:  # analysed at once while a window waits for a touch, else in blocks
-            channel.touch.feed((data if order is None else data[:, order]).T, now, now=waiting)
-        if waiting:
-            await channel.complete(now)
+        waited_at = _feed_samples(conn, channel, rate, data, order)
+        if waited_at is not None:
+            await channel.complete(waited_at)
+
+
+def _feed_samples(
+    conn: Connection, channel: Channel, rate: float, data: Any, order: Any
+) -> float | None:
+    """Feed a samples message to the channel's touch stream (analysed at once while a window
+    waits for a touch, else in blocks); the time it arrived when a window waits for a touch."""
+    if channel.touch is None:
+        assert conn.hub.profile is not None
+        channel.touch = TouchStream.of(conn.hub.profile, rate=rate, block=TOUCH_BLOCK)
+        channel.touch_rate = rate
+    elif rate != channel.touch_rate:
+        raise WireError(
+            "invalid-field", f"field `rate` changed from {channel.touch_rate:g} to {rate:g} Hz"
+        )
+    now = conn.hub.service.clock()
+    waiting = channel.turn is not None and channel.turn.window.touch
+    if data.shape[0]:
+        channel.touch.feed((data if order is None else data[:, order]).T, now, now=waiting)
+    return now if waiting else None
 
 
 _NUMBERS = frozenset({int, float})
