@@ -318,7 +318,8 @@ class _Turn:
     question: str
     asked_at: float
     window: AnswerWindow
-    timer: asyncio.Task[None] | None = None
+    timer: asyncio.Task[None] | asyncio.TimerHandle | None = None
+    """The window's timer (a handle until it fires), or the retry's task."""
     audio: Any = None
     """The recogniser stream of this turn's audio, if any."""
     retries: int = 0
@@ -472,8 +473,15 @@ class Channel:
         )
         turn = _Turn(int(pending["turn"]), str(pending["question"]), asked, window)
         self.turn = turn
-        turn.timer = asyncio.create_task(self._expire(turn))
+        delay = max(0.0, window.deadline - self.hub.service.clock())
+        turn.timer = asyncio.get_running_loop().call_later(delay, self._expire_now, turn)
         return turn
+
+    def _expire_now(self, turn: _Turn) -> None:
+        """The window has closed: answer the turn in a task of its own (most turns are
+        answered before, and their timer is a cancelled handle: no task made and woken)."""
+        if self.turn is turn:
+            turn.timer = asyncio.get_running_loop().create_task(self._expire(turn))
 
     async def _expire(self, turn: _Turn) -> None:
         """At the window's end (plus grace) answer whatever was heard: silence if nothing."""
