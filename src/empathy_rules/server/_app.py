@@ -8,6 +8,7 @@ logged here with its traceback and answered ``internal-error`` without one.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import gc
 import importlib
@@ -237,16 +238,60 @@ def app_from_env() -> Starlette:
 
 GC_THRESHOLDS = (10_000, 10, 100)
 """The collector's thresholds in a server process (Python's: 700, 10, 10)."""
+SWEEP_EVERY = 600.0
+"""Seconds between a server process's full sweeps of the frozen objects (see :func:`tune_gc`)."""
 
 
 def tune_gc() -> None:
     """Set up a server process's garbage collector once its rule set is loaded.
 
     What is alive now (the rule set, the compiled engines: tens of thousands of objects) is
-    frozen out of every later collection, and collections run less often: a full one walked
-    every live session's objects and paused every socket for tens of milliseconds. Each
-    turn's garbage is acyclic and freed by reference counting; the young generations still
-    collect the few cycles (asyncio's futures and exceptions)."""
+    frozen out of every later collection, and collections run less often. After each young
+    collection what survived it is frozen too (``gc.freeze``, which moves lists, no walk):
+    a turn's garbage is acyclic and freed by reference counting, so what outlives a young
+    collection is long-lived (sessions, channels) or soon freed by its count, and walking it
+    again in each older collection paused every socket for 10-100 ms. Every
+    :data:`SWEEP_EVERY` seconds a full sweep (unfreeze, collect, freeze) runs on the event
+    loop, so cycles that die frozen are still freed."""
     gc.collect()
     gc.freeze()
     gc.set_threshold(*GC_THRESHOLDS)
+    if _NURSERY.after_collection not in gc.callbacks:
+        gc.callbacks.append(_NURSERY.after_collection)
+
+
+class _Nursery:
+    """The collector callback of :func:`tune_gc` (survivors frozen, a sweep now and then).
+    Nothing here walks the frozen objects (``gc.get_freeze_count`` does: 20 ms a call)."""
+
+    def __init__(self) -> None:
+        self.sweeps = 0
+        self.sweeping = False
+        self.loop: asyncio.AbstractEventLoop | None = None
+
+    def after_collection(self, phase: str, info: dict[str, Any]) -> None:
+        if phase != "stop" or self.sweeping:
+            return
+        gc.freeze()
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:  # another thread allocated (a store's): the loop's turn comes
+            return
+        if loop is not self.loop:  # the next sweep, on this loop
+            self.loop = loop
+            loop.call_later(SWEEP_EVERY, self.sweep)
+
+    def sweep(self) -> None:
+        """Collect every object once (the frozen included), then freeze what is left."""
+        self.sweeping = True
+        try:
+            gc.unfreeze()
+            gc.collect()
+            gc.freeze()
+        finally:
+            self.sweeping = False
+        self.sweeps += 1
+        self.loop = None  # the next collection schedules the next sweep
+
+
+_NURSERY = _Nursery()

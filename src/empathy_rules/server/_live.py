@@ -318,7 +318,8 @@ class _Turn:
     question: str
     asked_at: float
     window: AnswerWindow
-    timer: asyncio.Task[None] | None = None
+    timer: asyncio.Task[None] | asyncio.TimerHandle | None = None
+    """The window's timer (a handle until it fires), or the retry's task."""
     audio: Any = None
     """The recogniser stream of this turn's audio, if any."""
     retries: int = 0
@@ -472,8 +473,15 @@ class Channel:
         )
         turn = _Turn(int(pending["turn"]), str(pending["question"]), asked, window)
         self.turn = turn
-        turn.timer = asyncio.create_task(self._expire(turn))
+        delay = max(0.0, window.deadline - self.hub.service.clock())
+        turn.timer = asyncio.get_running_loop().call_later(delay, self._expire_now, turn)
         return turn
+
+    def _expire_now(self, turn: _Turn) -> None:
+        """The window has closed: answer the turn in a task of its own (most turns are
+        answered before, and their timer is a cancelled handle: no task made and woken)."""
+        if self.turn is turn:
+            turn.timer = asyncio.get_running_loop().create_task(self._expire(turn))
 
     async def _expire(self, turn: _Turn) -> None:
         """At the window's end (plus grace) answer whatever was heard: silence if nothing."""
@@ -1357,20 +1365,33 @@ async def on_touch_samples(conn: Connection, body: dict[str, Any]) -> None:
         data = _packed(body["data"], body.get("format"), len(sensors))
     else:
         data = _matrix(body["samples"], len(sensors))
+    if not channel.lock.locked() and (channel.turn is None or not channel.turn.window.touch):
+        _feed_samples(conn, channel, rate, data, order)  # no await: nothing runs meanwhile
+        return
     async with channel.lock:
-        if channel.touch is None:
-            channel.touch = TouchStream.of(profile, rate=rate, block=TOUCH_BLOCK)
-            channel.touch_rate = rate
-        elif rate != channel.touch_rate:
-            raise WireError(
-                "invalid-field", f"field `rate` changed from {channel.touch_rate:g} to {rate:g} Hz"
-            )
-        now = conn.hub.service.clock()
-        waiting = channel.turn is not None and channel.turn.window.touch
-        if data.shape[0]:  # analysed at once while a window waits for a touch, else in blocks
-            channel.touch.feed((data if order is None else data[:, order]).T, now, now=waiting)
-        if waiting:
-            await channel.complete(now)
+        waited_at = _feed_samples(conn, channel, rate, data, order)
+        if waited_at is not None:
+            await channel.complete(waited_at)
+
+
+def _feed_samples(
+    conn: Connection, channel: Channel, rate: float, data: Any, order: Any
+) -> float | None:
+    """Feed a samples message to the channel's touch stream (analysed at once while a window
+    waits for a touch, else in blocks); the time it arrived when a window waits for a touch."""
+    if channel.touch is None:
+        assert conn.hub.profile is not None
+        channel.touch = TouchStream.of(conn.hub.profile, rate=rate, block=TOUCH_BLOCK)
+        channel.touch_rate = rate
+    elif rate != channel.touch_rate:
+        raise WireError(
+            "invalid-field", f"field `rate` changed from {channel.touch_rate:g} to {rate:g} Hz"
+        )
+    now = conn.hub.service.clock()
+    waiting = channel.turn is not None and channel.turn.window.touch
+    if data.shape[0]:
+        channel.touch.feed((data if order is None else data[:, order]).T, now, now=waiting)
+    return now if waiting else None
 
 
 _NUMBERS = frozenset({int, float})
