@@ -114,18 +114,40 @@ def make_y4m(path: Path, motion: str, seconds: float = 7.2) -> Path:
     return path
 
 
-def make_speech_wav(path: Path, text: str, *, silence: bool = False, seconds: float = 6.0) -> Path:
-    """espeak-ng speaking ``text`` (looped by Chromium), or ``seconds`` of silence."""
-    if silence:
-        from empathy_rules.devices import write_wav
+def make_speech_wav(
+    path: Path,
+    text: str,
+    *,
+    silence: bool = False,
+    seconds: float = 6.0,
+    lead: float = 0.0,
+    tail: float = 0.0,
+) -> Path:
+    """espeak-ng speaking ``text`` (looped by Chromium unless told), or ``seconds`` of silence;
+    ``lead``/``tail``: seconds of silence before and after the speech."""
+    from empathy_rules.devices import read_wav, write_wav
 
+    if silence:
         write_wav(path, np.zeros(round(16000 * seconds), np.float32), 16000)
         return path
     espeak = shutil.which("espeak-ng")
     if espeak is None:
         raise FileNotFoundError("espeak-ng is not installed")
     subprocess.run([espeak, "-s", "140", "-w", str(path), text], check=True, capture_output=True)
+    if lead or tail:
+        wav = read_wav(path)
+        rate = int(wav.sample_rate)
+        pad = [np.zeros(round(rate * s), np.float32) for s in (lead, tail)]
+        write_wav(path, np.concatenate([pad[0], np.asarray(wav.samples, np.float32), pad[1]]), rate)
     return path
+
+
+def wav_seconds(path: Path) -> float:
+    """How long a WAV file plays."""
+    from empathy_rules.devices import read_wav
+
+    wav = read_wav(path)
+    return float(len(wav.samples) / wav.sample_rate)
 
 
 class LiveServer:
@@ -179,12 +201,14 @@ def chromium(
     *,
     video: Path | None = None,
     audio: Path | None = None,
+    audio_loop: bool = True,
     size: tuple[int, int] = (1280, 800),
     downloads: Path | None = None,
     deny_media: bool = False,
 ) -> Any:
     """Headless Chromium (Selenium) with fake camera/microphone files and a fresh profile;
-    ``deny_media`` refuses the camera and microphone as a person clicking "Block" would."""
+    ``deny_media`` refuses the camera and microphone as a person clicking "Block" would;
+    ``audio_loop=False``: the microphone plays ``audio`` once, then silence."""
     from selenium import webdriver
     from selenium.webdriver.chrome.service import Service
 
@@ -214,7 +238,8 @@ def chromium(
     if video is not None:
         options.add_argument(f"--use-file-for-fake-video-capture={video}")
     if audio is not None:
-        options.add_argument(f"--use-file-for-fake-audio-capture={audio}")
+        once = "" if audio_loop else "%noloop"
+        options.add_argument(f"--use-file-for-fake-audio-capture={audio}{once}")
     if downloads is not None:
         options.add_experimental_option(
             "prefs",

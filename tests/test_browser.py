@@ -23,6 +23,7 @@ from tests.browser_support import (
     make_speech_wav,
     make_y4m,
     wait_for,
+    wav_seconds,
 )
 
 pytest.importorskip("starlette", reason="the server extra (starlette, uvicorn) is not installed")
@@ -414,21 +415,31 @@ def test_touch_robot_hears_a_spoken_answer(
     server: LiveServer, browsers: list[Any], tmp_path: Path
 ) -> None:
     pytest.importorskip("pocketsphinx", reason="the speech extra (pocketsphinx) is not installed")
-    voice = make_speech_wav(tmp_path / "yes.wav", "yes. yes, I am cold.")
-    driver = open_browser(browsers, tmp_path, audio=voice)
-    driver.get(touch_url(server, window=15, autostart="1", question="QUESTION/TEMPERATURE/COLD"))
+    # What is heard must not hang on timing: the fake microphone plays the file once (then
+    # silence) and its lead-in silence covers a late start (a looped file captured from a
+    # moment late clipped the first word); the button is released once the page has sent the
+    # whole file, and the waits allow for decoding on a starved CPU (~2 s of CPU took 23 s).
+    voice = make_speech_wav(tmp_path / "yes.wav", "yes. yes, I am cold.", lead=1.0, tail=0.5)
+    driver = open_browser(browsers, tmp_path, audio=voice, audio_loop=False)
+    driver.get(touch_url(server, window=300, autostart="1", question="QUESTION/TEMPERATURE/COLD"))
     asked(driver, 1)
-    driver.find_element("id", "talk").click()
-    wait_for(lambda: driver.find_element("id", "talk").get_attribute("aria-pressed") == "true", 10)
-    time.sleep(3.0)  # the fake microphone plays the sentence (looped)
-    driver.find_element("id", "talk").click()
+    talk = driver.find_element("id", "talk")
+    talk.click()
+    wait_for(lambda: talk.get_attribute("aria-pressed") == "true", 30, what="the microphone")
+    whole = wav_seconds(voice) + 0.5
+    wait_for(
+        lambda: float(talk.get_attribute("data-seconds") or 0) >= whole,
+        60,
+        what=f"{whole:.1f} s of audio sent",
+    )
+    talk.click()
     heard = wait_for(
         lambda: "Heard" in (t := driver.find_element("id", "heard").text) and t,
-        15,
+        120,
         what="the recogniser's words",
     )
     assert "yes" in heard.lower()
-    assert reply_of(driver, 1)["answer"] == "AFFIRMATIVE"
+    assert reply_of(driver, 1, timeout=60)["answer"] == "AFFIRMATIVE"
 
 
 def test_faces_motion_and_conditions_in_the_page_modules(

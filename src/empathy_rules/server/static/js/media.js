@@ -126,6 +126,7 @@ export class PcmStreamer {
     this.factor = Math.max(1, Math.floor(context.sampleRate / this.target));
     this.rate = context.sampleRate / this.factor;
     this.chunk = Math.round(context.sampleRate * this.chunkSeconds / this.factor) * this.factor;
+    this.chunkSeconds = this.chunk / context.sampleRate; // what one chunk really holds
     const source = context.createMediaStreamSource(this.stream);
     const take = (block) => this.take(block);
     if (context.audioWorklet) {

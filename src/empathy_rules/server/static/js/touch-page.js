@@ -161,7 +161,12 @@ async function toggleTalk() {
     }
     mic = opened.stream;
   }
-  pcm = new PcmStreamer(mic, { onChunk: (chunk) => live.send("audio", chunk) });
+  let sent = 0; // seconds of audio the server was sent, shown on the button (data-seconds)
+  const streamer = new PcmStreamer(mic, { onChunk: (chunk) => {
+    if (live.send("audio", chunk)) $("talk").dataset.seconds = (sent += streamer.chunkSeconds).toFixed(2);
+  } });
+  pcm = streamer;
+  $("talk").dataset.seconds = "0";
   await pcm.start();
   $("talk").textContent = "Stop speaking";
   $("talk").setAttribute("aria-pressed", "true");
