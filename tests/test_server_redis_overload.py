@@ -224,23 +224,38 @@ class Recording(Retry):
         return super().delay(error, attempt, waited, idempotent=idempotent)
 
 
-async def _robot(url: str, token: str, session: str, turns: int, retry: Recording) -> list[int]:
-    """Ask and answer ``turns`` turns over HTTP; the turns whose reply arrived."""
+class Start:
+    """Every robot ready (connected, its session made), then all go at once."""
+
+    def __init__(self, robots: int) -> None:
+        self.ready = asyncio.Barrier(robots + 1)
+        self.go = asyncio.Event()
+
+    async def wait(self) -> None:
+        await self.ready.wait()
+        await self.go.wait()
+
+
+async def _robot(url: str, token: str, session: str, retry: Recording, go: Start) -> list[int]:
+    """Ask and answer three turns over HTTP, all starting at ``go``; the turns replied."""
     done = []
     async with AsyncRobotClient(url, token, timeout=20.0, retry=retry) as robot:
-        for _ in range(turns):
+        await robot.log(session)  # connected (and the client made) before the store stalls
+        await go.wait()
+        for _ in range(3):
             asked = await robot.ask(session, HEAD)
             reply = await robot.answer(session, asked["turn"], "Yes.", [{"position": "head"}])
             done.append(int(reply["turn"]))
     return done
 
 
-async def _live_robot(url: str, token: str, turns: int, retry: Recording) -> tuple[str, list[int]]:
+async def _live_robot(url: str, token: str, retry: Recording, go: Start) -> tuple[str, list[int]]:
     """The same on the live channel (its ``ask`` is retried by the socket)."""
     done = []
     async with AsyncRobotClient(url, token, timeout=20.0, retry=retry) as robot:
         live = await robot.live(create={"policy": "combined"})
-        for _ in range(turns):
+        await go.wait()
+        for _ in range(3):
             await live.ask(HEAD)
             await live.send("touch", position="head")
             reply = await live.text("Yes.")
@@ -252,34 +267,48 @@ async def _live_robot(url: str, token: str, turns: int, retry: Recording) -> tup
     return session, done
 
 
-def _pause(port: int, milliseconds: int) -> None:
-    import redis
+async def _stall(port: int, start: Start, retries: list[Recording]) -> bool:
+    """Pause Redis's writes once every robot is ready, let them all start a turn, and resume
+    Redis as soon as one was refused (at most 4 s: the server's Redis socket timeout is 5 s);
+    True when a refusal came while Redis was paused."""
+    import redis.asyncio as aioredis
 
-    held = redis.Redis(port=port)
+    held = aioredis.Redis(port=port)
     try:
-        held.client_pause(milliseconds, all=False)  # writes (and scripts): auth still reads
+        await start.ready.wait()
+        await held.client_pause(4000, all=False)  # writes (and scripts): auth still reads
+        start.go.set()  # every robot starts a turn now: more than the two step slots
+        deadline = time.monotonic() + 3.5
+        while not any(r.seen for r in retries) and time.monotonic() < deadline:
+            await asyncio.sleep(0.01)
+        refused = any(r.seen for r in retries)
+        await held.client_unpause()
+        return refused
     finally:
-        held.close()
+        await held.aclose()
 
 
 async def _play(
     url: str, tokens: dict[str, str], port: int
-) -> tuple[dict[str, list[int]], list[Recording]]:
-    """Six HTTP robots (sessions made first) and four live ones start their turns while Redis
-    is paused; the turns each played, by session, and the robots' retry records."""
+) -> tuple[dict[str, list[int]], list[Recording], bool]:
+    """Six HTTP robots (sessions made first) and four live ones, connected, start their turns
+    together while Redis is paused; the turns each played, by session, the robots' retry
+    records, and whether one was refused before Redis resumed."""
     robots = sorted(n for n in tokens if n != "op")
     sessions = {}
     for name in robots[:6]:
         async with AsyncRobotClient(url, tokens[name]) as robot:
             sessions[name] = (await robot.create_session(policy="combined"))["session"]
     retries = [Recording(i) for i in range(len(robots))]
-    _pause(port, 4000)  # Redis stalls while every robot starts a turn (loaded machines too)
-    http = [_robot(url, tokens[n], sessions[n], 3, retries[i]) for i, n in enumerate(robots[:6])]
-    live = [_live_robot(url, tokens[n], 3, retries[6 + i]) for i, n in enumerate(robots[6:])]
-    over_http, over_live = await asyncio.gather(asyncio.gather(*http), asyncio.gather(*live))
+    go = Start(len(robots))
+    http = [_robot(url, tokens[n], sessions[n], retries[i], go) for i, n in enumerate(robots[:6])]
+    live = [_live_robot(url, tokens[n], retries[6 + i], go) for i, n in enumerate(robots[6:])]
+    over_http, over_live, stalled = await asyncio.gather(
+        asyncio.gather(*http), asyncio.gather(*live), _stall(port, go, retries)
+    )
     played = {sessions[n]: done for n, done in zip(robots[:6], over_http, strict=True)}
     played.update(dict(over_live))
-    return played, retries
+    return played, retries, stalled
 
 
 @needs_redis
@@ -293,9 +322,9 @@ def test_under_overload_robots_get_the_code_then_succeed_and_the_log_is_exact(
     with redis_server(tmp_path) as redis:
         tokens = add_principals(redis.url, **{f"r{i}": "robot" for i in range(10)}, op="operator")
         with uvicorn_server(f"{redis.url}?max_steps=2") as server:
-            played, retries = asyncio.run(_play(server.url, tokens, redis.port))
+            played, retries, stalled = asyncio.run(_play(server.url, tokens, redis.port))
             codes = Counter(code for r in retries for code, _ in r.seen)
-            assert codes["overloaded"] >= 1, codes  # refused fast with the code ...
+            assert stalled and codes["overloaded"] >= 1, codes  # refused fast with the code ...
             assert set(codes) <= {"overloaded", "session-busy"}, codes  # ... never unavailable
             assert all(wait is not None and wait > 0 for r in retries for _, wait in r.seen)
             assert len(played) == 10
