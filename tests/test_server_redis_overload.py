@@ -19,7 +19,8 @@ import pytest
 
 from empathy_rules.client import AsyncRobotClient, ClientError, Retry
 from empathy_rules.server import WireError
-from empathy_rules.server._gate import Admission, Pacer, Slots, admit
+from empathy_rules.server._gate import Admission, Pacer, Slots, admit, overloaded
+from tests.conftest import RunCli
 from tests.server_support import add_principals, needs_redis, redis_server, uvicorn_server
 
 HEAD = "REQUEST/TOUCH/HEAD"
@@ -377,3 +378,76 @@ def test_an_http_refusal_carries_retry_after_and_changes_nothing(tmp_path: Path)
         assert float(advised[0].split()[1]) == pytest.approx(
             refused_junk.json()["error"]["retry_after"], abs=0.01
         )  # the last advised
+
+
+def test_the_pacing_settings_cap_the_wait_and_set_the_counting_window() -> None:
+    clock = Clock()
+    pacer = Pacer(clock=clock, longest=2.5, window=2.0)
+    _serve(pacer, clock, 200, 1.0)  # a second served: the 2 s window has not closed yet ...
+    assert pacer.rate == 0.0 and pacer.place() == pacer.floor  # ... so no rate to go by
+    _serve(pacer, clock, 200, 1.5)
+    assert 150 < pacer.rate < 250
+    waits = [pacer.book(0.1, f"s{i}") for i in range(2000)]  # 10 s of places behind
+    assert waits[-1] == 2.5 and max(waits) == 2.5  # never past the cap
+    default = Pacer(clock=clock)
+    _serve(default, clock, 200, 0.6)  # the default window (0.5 s) has closed
+    assert default.rate > 0
+    assert max(default.book(0.1) for _ in range(4000)) == 10.0  # the default cap
+    assert overloaded("a test", 100.0, pacer.longest).retry_after == 2.5
+
+
+def test_the_server_advises_at_most_its_configured_longest_wait(tmp_path: Path) -> None:
+    from tests.server_support import site
+
+    def advised(**config: Any) -> list[float]:
+        with site(tmp_path / str(len(config)), **config) as web:
+            session = web.session(policy="combined")
+            web.client.app.state.sessions.admission.lag_limit = 1e-9  # any lag is too much
+            time.sleep(0.3)  # a few ticks
+            waits = []
+            for _ in range(80):  # 80 refusals, one place (0.05 s: no rate yet) apart: 4 s
+                refused = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD})
+                assert refused.status_code == 503
+                waits.append(refused.json()["error"]["retry_after"])
+            return waits
+
+    capped = advised(overload_retry_max=1.5)
+    assert max(capped) == 1.5 and capped[-1] == 1.5 and capped == sorted(capped)
+    assert max(advised()) > 3.0  # the default cap (10 s) is far off
+
+
+@pytest.mark.parametrize(
+    ("setting", "value", "code"),
+    [
+        ("overload_retry_max", 0.0, "E690"),
+        ("overload_retry_max", 3601.0, "E690"),
+        ("overload_retry_max", float("nan"), "E690"),
+        ("overload_retry_max", "10", "E690"),
+        ("overload_pace_window", 0.0, "E691"),
+        ("overload_pace_window", float("inf"), "E691"),
+        ("overload_pace_window", True, "E691"),
+    ],
+)
+def test_a_pacing_setting_out_of_range_is_refused_with_its_code(
+    setting: str, value: Any, code: str
+) -> None:
+    from empathy_rules.errors import InputError
+    from empathy_rules.server import ServerConfig
+
+    with pytest.raises(InputError, match=rf"^\[{code}\] the server setting {setting} ") as bad:
+        ServerConfig(**{setting: value})
+    assert "must be a number of seconds from" in str(bad.value)
+    good = ServerConfig(overload_retry_max=30.0, overload_pace_window=2.0)
+    assert ServerConfig.from_json(good.to_json()) == good  # the workers' copy: the same
+    with pytest.raises(InputError, match=code):
+        ServerConfig.from_json(json.dumps({setting: value}))
+
+
+def test_serve_refuses_a_pacing_setting_out_of_range_before_it_starts(cli: RunCli) -> None:
+    code, _, err = cli("serve", "--overload-retry-max", "0", "--port", "1")
+    assert code == 1 and "[E690] the server setting overload_retry_max" in err, err
+    assert "--overload-retry-max" in err and "Traceback" not in err
+    code, _, err = cli("serve", "--overload-pace-window", "600", "--port", "1")
+    assert code == 1 and "[E691]" in err and "from 0.05 to 60, not 600" in err, err
+    code, _, err = cli("serve", "--overload-pace-window", "soon")
+    assert code == 2 and "`soon` is not a number of seconds" in err

@@ -353,6 +353,18 @@ _TABLE: tuple[Code, ...] = (
         "name a `device-profile` entry of the rule set",
     ),
     Code(
+        "E690",
+        "server overload retry cap out of range",
+        "`empathy-rules serve --overload-retry-max 0` (or `ServerConfig(overload_retry_max=0)`)",
+        "give the longest `retry_after` to advise, in seconds from 0.1 to 3600 (default 10)",
+    ),
+    Code(
+        "E691",
+        "server overload pacing window out of range",
+        "`empathy-rules serve --overload-pace-window 120`",
+        "give the seconds over which served work is counted, from 0.05 to 60 (default 0.5)",
+    ),
+    Code(
         "W401",
         "unreachable or shadowed entry",
         "a reply variant after an unconditional one, or a "

@@ -40,6 +40,14 @@ def _workers(text: str) -> int:
     return value
 
 
+def _seconds(text: str) -> float:
+    """A number (its range is the server's to check: ``ServerConfig``, E690/E691)."""
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"`{text}` is not a number of seconds") from None
+
+
 def configure(parser: argparse.ArgumentParser) -> None:
     """Add the verb's arguments."""
     add_rules_option(parser)
@@ -60,6 +68,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         default=64 * 1024,
         metavar="BYTES",
         help="request body limit",
+    )
+    parser.add_argument(
+        "--overload-retry-max",
+        type=_seconds,
+        default=10.0,
+        metavar="SECONDS",
+        help="the longest retry_after an `overloaded` refusal advises (default 10)",
+    )
+    parser.add_argument(
+        "--overload-pace-window",
+        type=_seconds,
+        default=0.5,
+        metavar="SECONDS",
+        help="seconds over which served work is counted to pace refused robots (default 0.5)",
     )
     parser.add_argument(
         "--log-level", default="warning", choices=("critical", "error", "warning", "info", "debug")
@@ -93,15 +115,16 @@ def execute(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         tune_gc,
     )
 
-    kb = load(args.rules)  # a RuleSetError is printed by the CLI core
-    url = args.store or default_store_url()
-    asyncio.run(_check_store(url))
     if args.max_body < 1024:
         raise InputError("--max-body must be at least 1024 bytes")
-    config = ServerConfig(
+    url = args.store or default_store_url()
+    config = ServerConfig(  # checks its settings (InputError) before anything starts
         rules=args.rules, host=args.host, port=args.port, store=url, workers=args.workers,
-        max_body=args.max_body,
+        max_body=args.max_body, overload_retry_max=args.overload_retry_max,
+        overload_pace_window=args.overload_pace_window,
     )  # fmt: skip
+    kb = load(args.rules)  # a RuleSetError is printed by the CLI core
+    asyncio.run(_check_store(url))
     if not _loopback(args.host):
         err.write(f"empathy-rules serve: binding {args.host}: reachable from other machines\n")
     out.write(f"empathy-rules serve: http://{args.host}:{args.port} (store {url})\n")

@@ -198,6 +198,8 @@ def create_app(
     metrics.store_stats = getattr(store, "stats", None)
     sessions = SessionService(kb, store, synthesizer=synthesizer, observe=metrics.observe)
     sessions.admission.lag_limit = config.overload_lag
+    pacer = sessions.admission.pacer  # shared with the store's step slots, when it has them
+    pacer.longest, pacer.window = config.overload_retry_max, config.overload_pace_window
 
     @contextlib.asynccontextmanager
     async def lifespan(app: Starlette) -> AsyncIterator[None]:

@@ -47,18 +47,21 @@ TICKS = 3
 """Consecutive late ticks that make a lag (one slow call is not an overload)."""
 
 PACE_WINDOW = 0.5
-"""Seconds over which the pacer counts the new work served (its rate is smoothed across)."""
+"""Seconds over which the pacer counts the new work served (its rate is smoothed across);
+the default of ``ServerConfig.overload_pace_window``."""
 LONGEST = 10.0
-"""The longest ``retry_after`` advised (seconds)."""
+"""The longest ``retry_after`` advised (seconds); the default of
+``ServerConfig.overload_retry_max``."""
 PROMISES = 20_000
 """Refused robots (sessions) whose places a pacer remembers at most."""
 
 _shed: contextvars.ContextVar[bool] = contextvars.ContextVar("empathy_rules_shed", default=False)
 
 
-def overloaded(why: str, retry_after: float) -> WireError:
-    """The ``overloaded`` error (nothing was applied; retry after ``retry_after`` seconds)."""
-    wait = round(min(max(retry_after, 0.05), LONGEST), 2)
+def overloaded(why: str, retry_after: float, longest: float = LONGEST) -> WireError:
+    """The ``overloaded`` error (nothing was applied; retry after ``retry_after`` seconds,
+    at most ``longest``)."""
+    wait = round(min(max(retry_after, 0.05), longest), 2)
     error = WireError("overloaded", f"the server is overloaded ({why}); retry in {wait:g} s")
     error.retry_after = wait
     return error
@@ -82,9 +85,10 @@ class Pacer:
     :meth:`served` counts new work that ran; :meth:`book` gives a refused robot its wait:
     past the work queued ahead of it (``ahead`` seconds) and one place after every robot
     refused before it whose place has not come yet. A place is ``1 / rate`` (the new work
-    served per second, smoothed over :data:`PACE_WINDOW` windows), at most ``longest_place``.
-    A robot (its session) that comes back once its place has come is :meth:`due`: let in past
-    the gates, so it is refused once, not again behind robots that arrived after it.
+    served per second, counted over ``window`` seconds and smoothed), at most
+    ``longest_place``; no wait is longer than ``longest``. A robot (its session) that comes
+    back once its place has come is :meth:`due`: let in past the gates, so it is refused once,
+    not again behind robots that arrived after it.
     """
 
     def __init__(
@@ -92,8 +96,15 @@ class Pacer:
         floor: float = 0.05,
         longest_place: float = 0.5,
         clock: Callable[[], float] = time.monotonic,
+        *,
+        longest: float = LONGEST,
+        window: float = PACE_WINDOW,
     ) -> None:
         self.floor, self.longest_place, self.clock = floor, longest_place, clock
+        self.longest = longest
+        """The longest wait advised (seconds; ``ServerConfig.overload_retry_max``)."""
+        self.window = window
+        """Seconds over which new work served is counted (``overload_pace_window``)."""
         self.rate = 0.0
         """New work served per second (smoothed)."""
         self.refused = 0
@@ -111,7 +122,7 @@ class Pacer:
             self._promised.pop(who, None)
         self._count += 1
         now = self.clock()
-        if now - self._since >= PACE_WINDOW:
+        if now - self._since >= self.window:
             self._roll(now)
 
     def _roll(self, now: float) -> None:
@@ -124,7 +135,7 @@ class Pacer:
         the gate's ``capacity`` in new work a second, when higher: a rate measured before the
         load came is the load's, not what the process can do)."""
         now = self.clock()
-        if now - self._since >= PACE_WINDOW:
+        if now - self._since >= self.window:
             self._roll(now)
         rate = max(self.rate, capacity)
         if rate <= 0:  # nothing served yet: no rate to go by
@@ -142,7 +153,7 @@ class Pacer:
         now = self.clock()
         self._horizon = max(self._horizon, now + ahead) + place
         self.refused += 1
-        self.advised = min(max(self.floor, self._horizon - now), LONGEST)
+        self.advised = min(max(self.floor, self._horizon - now), self.longest)
         if who is not None:
             self._promised.pop(who, None)
             if len(self._promised) >= PROMISES:
@@ -190,7 +201,7 @@ class Admission:
         if self.lag > self.lag_limit:
             self.refused += 1
             wait = self.pacer.book(2 * self.lag, who)
-            raise overloaded(f"its event loop lags {self.lag:.2f} s", wait)
+            raise overloaded(f"its event loop lags {self.lag:.2f} s", wait, self.pacer.longest)
 
     def done(self, operation: str, who: str | None = None) -> None:
         """``operation`` (of ``who``) ran: new work counts towards the pacer's rate."""
@@ -261,7 +272,7 @@ class Slots:
         if self.full():
             self.refused += 1  # at once: waiting first would only add to the robot's wait
             wait = self.pacer.book(self.estimate(), who, self.capacity())
-            raise overloaded("too many steps wait for the store", wait)
+            raise overloaded("too many steps wait for the store", wait, self.pacer.longest)
 
     @contextlib.asynccontextmanager
     async def take(self, who: str | None = None) -> AsyncIterator[None]:
@@ -277,7 +288,7 @@ class Slots:
             except TimeoutError:
                 self.refused += 1
                 wait = self.pacer.book(max(self.estimate(), self.shed_wait), who)  # stalls
-                raise overloaded("the store is slow to answer", wait) from None
+                raise overloaded("the store is slow to answer", wait, self.pacer.longest) from None
             finally:
                 self.waiting -= 1
         else:
