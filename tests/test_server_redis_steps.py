@@ -4,6 +4,7 @@ counted with ``MONITOR`` on a real redis-server."""
 
 from __future__ import annotations
 
+import asyncio
 import base64
 import json
 import threading
@@ -285,3 +286,51 @@ def test_a_turn_on_redis_costs_two_script_calls_and_its_ack_one_batch(tmp_path: 
     assert sets <= turns // 2, live
     assert sum(live.values()) - live["hello"] - sets <= 4 * turns, live
     assert "zadd" not in live, live  # no kept message written after its send
+
+
+@needs_redis
+def test_the_steps_of_one_loop_turn_share_a_round_trip_and_are_answered_each_alone(
+    tmp_path: Path,
+) -> None:
+    """Twenty sessions commit at once: one pipeline carries the twenty scripts; the stale one
+    is refused alone and writes nothing, the others commit once each. After Redis forgets its
+    scripts (a restart, here ``SCRIPT FLUSH``) the next batch loads them and runs once."""
+    import redis as sync_redis
+
+    from empathy_rules.server import Conflict
+    from empathy_rules.server._redis import RedisStore
+
+    async def run(url: str, port: int) -> tuple[list[Any], list[list[str]], int, int]:
+        store = open_store(url)
+        assert isinstance(store, RedisStore)
+        await store.open()
+        assert store._batch is not None
+        try:
+            for i in range(21):
+                await store.create(f"s-{i}", "r1", {"id": f"s-{i}", "version": 1, "closed": False})
+
+            def commit(i: int, version: int, line: str) -> Any:
+                state = {"id": f"s-{i}", "version": version + 1, "closed": False}
+                return store.commit(f"s-{i}", 5 if i == 7 else version, state, log=[line])
+
+            await commit(20, 1, "a20")  # Redis learns the scripts (the batch sends them)
+            batches = store._batch.batches
+            first = await asyncio.gather(
+                *(commit(i, 1, f"a{i}") for i in range(20)), return_exceptions=True
+            )
+            one = store._batch.batches - batches
+            sync_redis.Redis(port=port).script_flush()
+            await asyncio.gather(*(commit(i, 2, f"b{i}") for i in range(20) if i != 7))
+            logs = [await store.log(f"s-{i}") for i in range(20)]
+            return first, logs, one, store._batch.batches - batches - one
+        finally:
+            await store.close()
+
+    with redis_server(tmp_path) as redis:
+        first, logs, one, after_flush = asyncio.run(run(redis.url, redis.port))
+    assert isinstance(first[7], Conflict)
+    assert [r for i, r in enumerate(first) if i != 7] == [None] * 19
+    assert one == 1  # twenty commits, one round trip
+    assert after_flush == 2  # refused NOSCRIPT (nothing ran), then sent again once loaded
+    assert logs[7] == []
+    assert all(logs[i] == [f"a{i}", f"b{i}"] for i in range(20) if i != 7), logs

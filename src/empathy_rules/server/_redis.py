@@ -4,9 +4,12 @@ Several server processes (on one machine or many) share one Redis: a request tak
 session's lock (``SET NX PX`` with a random token, as Rasa's lock store does) in the same
 script that reads the state, and commits with one Lua script that releases the lock, checks
 the version, stores the turn's record (``HSETNX``: at most once), replaces the state, appends
-the log lines and keeps the step's live messages atomically: two round trips per step, one
-when the step runs on the state this process last committed (the commit then refuses while
-another process holds the lock, and the step runs again under it).
+the log lines and keeps the step's live messages atomically: two scripts per step, one when
+the step runs on the state this process last committed (the commit then refuses while another
+process holds the lock, and the step runs again under it). The scripts that the steps of one
+event-loop iteration call go to Redis in one pipeline (:class:`ScriptBatch`): one round trip
+for all of them, each still atomic and answered on its own, each step waiting for its own
+answer before it goes on (a commit is in Redis before its reply is sent).
 A lock that expired under a slow request cannot cause a duplicate: the version check refuses
 the late commit.
 
@@ -35,7 +38,7 @@ from empathy_rules.server._json import loads
 from empathy_rules.server._kept import KEPT, OutboxChange
 from empathy_rules.server._sqlite import LocalLocks, dumps
 
-__all__ = ["RedisStore"]
+__all__ = ["RedisStore", "ScriptBatch"]
 
 PREFIX = "er:"
 EVENTS = f"{PREFIX}events"
@@ -78,6 +81,97 @@ return 1
 step ran on this process's last committed copy, no lock taken) it refuses while another holds
 the lock. Then: version check, the turn's record at most once, the state, the log lines
 (ARGV[10] of them), the kept live messages (seq, text pairs after them), the event."""
+
+
+class ScriptBatch:
+    """The script calls made in one event-loop iteration, sent as one pipeline.
+
+    :meth:`call` queues a script (by name) and waits for its own result; the first call of an
+    iteration schedules the send for the loop's next turn, so every step that reached its
+    store call meanwhile shares the round trip (and the connection, and the client's CPU per
+    command). Redis runs the scripts in order, each atomically, so each keeps its meaning (a
+    lock, a version check) exactly as when sent alone; one that fails fails alone. A script
+    Redis does not know (a restarted Redis) is loaded and that call sent again (it did not
+    run). A connection error fails every call of the batch, as it would have failed each.
+    """
+
+    def __init__(self, redis: Any, sources: Mapping[str, str]) -> None:
+        import hashlib  # noqa: PLC0415
+
+        self.redis, self.sources = redis, dict(sources)
+        self.shas = {n: hashlib.sha1(t.encode()).hexdigest() for n, t in sources.items()}
+        self._pending: list[_Call] = []
+        self._tasks: set[asyncio.Task[None]] = set()
+        self.batches = 0
+        """Pipelines sent (round trips)."""
+        self.calls = 0
+        """Script calls sent in them."""
+
+    async def call(self, name: str, keys: Sequence[str], args: Sequence[str]) -> Any:
+        """Run script ``name`` on ``keys``/``args`` with this iteration's others; its result."""
+        loop = asyncio.get_running_loop()
+        done: asyncio.Future[Any] = loop.create_future()
+        if not self._pending:
+            loop.call_soon(self._send)
+        self._pending.append((name, keys, args, done))
+        return await done
+
+    def _send(self) -> None:
+        batch, self._pending = self._pending, []
+        if batch:
+            task = asyncio.get_running_loop().create_task(self._run(batch))
+            self._tasks.add(task)
+            task.add_done_callback(self._tasks.discard)
+
+    async def _run(self, batch: list[_Call]) -> None:
+        """Send ``batch``; each call gets its result or error (a script Redis lacks: loaded,
+        and its calls sent once more)."""
+        for attempt in range(2):
+            pipe = self.redis.pipeline(transaction=False)
+            for name, keys, args, _ in batch:
+                pipe.evalsha(self.shas[name], len(keys), *keys, *args)
+            self.batches, self.calls = self.batches + 1, self.calls + len(batch)
+            try:
+                results = await pipe.execute(raise_on_error=False)
+            except asyncio.CancelledError:
+                for *_, done in batch:
+                    done.cancel()
+                raise
+            except Exception as exc:  # the connection: every waiting step hears of it
+                for *_, done in batch:
+                    if not done.done():
+                        done.set_exception(exc)
+                return
+            batch = _settle(batch, results, last=attempt == 1)
+            if not batch:
+                return
+            for name in {call[0] for call in batch}:
+                with contextlib.suppress(Exception):  # a failure shows in the resend
+                    await self.redis.script_load(self.sources[name])
+
+
+_Call = tuple[str, Sequence[str], Sequence[str], "asyncio.Future[Any]"]
+"""A queued script call: name, keys, args, and the future its caller awaits."""
+
+
+def _settle(batch: list[_Call], results: Sequence[Any], *, last: bool) -> list[_Call]:
+    """Give each call its result or error; the calls Redis lacked the script of (unless
+    ``last``: then that error too) are returned to be sent again."""
+    from redis.exceptions import NoScriptError  # noqa: PLC0415
+
+    again = []
+    for call, result in zip(batch, results, strict=True):
+        done = call[3]
+        if isinstance(result, NoScriptError) and not last:
+            again.append(call)
+        elif done.done():
+            continue
+        elif isinstance(result, BaseException):
+            done.set_exception(result)
+        else:
+            done.set_result(result)
+    return again
+
 
 _holding: contextvars.ContextVar[str | None] = contextvars.ContextVar(
     "empathy_rules_redis_holding", default=None
@@ -132,6 +226,8 @@ class RedisStore:
         """Bounds this process's steps in flight (``overloaded`` past its queue)."""
         self._redis: Any = None
         self._scripts: dict[str, Any] = {}
+        self._batch: ScriptBatch | None = None
+        """The steps' scripts (acquire, commit, release), one pipeline per loop iteration."""
         self._local = LocalLocks()
         self._held: dict[str, str] = {}
         """session -> this process's lock token, until released (by the commit or on exit)."""
@@ -168,13 +264,15 @@ class RedisStore:
             ("release", _RELEASE),
         ):
             self._scripts[name] = self._redis.register_script(source)
+        steps = {"commit": _COMMIT, "acquire": _ACQUIRE, "release": _RELEASE}
+        self._batch = ScriptBatch(self._redis, steps)
 
     async def close(self) -> None:
         """Close the connection pool."""
         if self._redis is not None:
             with contextlib.suppress(Exception):
                 await self._redis.aclose()
-            self._redis = None
+            self._redis = self._batch = None
 
     @property
     def redis(self) -> Any:
@@ -213,7 +311,7 @@ class RedisStore:
                     with contextlib.suppress(WireError):  # Redis gone: the lock expires
                         async with _errors():
                             keys = [f"{PREFIX}lock:{session}"]
-                            await self._scripts["release"](keys=keys, args=[token])
+                            await self._step_script("release", keys, [token])
 
     def _slot(self, session: str, nested: bool) -> AbstractAsyncContextManager[None]:
         """A step slot, or none inside another held lock (the outer step holds one: taking a
@@ -229,7 +327,7 @@ class RedisStore:
         delay = 0.002
         while True:
             async with _errors():
-                acquired, state = await self._scripts["acquire"](keys=keys, args=[token, px])
+                acquired, state = await self._step_script("acquire", keys, [token, px])
             if int(acquired):
                 self._held[session] = token
                 return None if state is None else str(state)
@@ -237,6 +335,12 @@ class RedisStore:
                 raise WireError("session-busy", f"session `{session}` is busy in another request")
             await asyncio.sleep(delay)
             delay = min(delay * 2, 0.05)
+
+    async def _step_script(self, name: str, keys: Sequence[str], args: Sequence[str]) -> Any:
+        """A step's script, in this loop iteration's pipeline (see :class:`ScriptBatch`)."""
+        if self._batch is None:
+            raise WireError("store-unavailable", "the Redis store is not open")
+        return await self._batch.call(name, keys, args)
 
     # -- sessions --------------------------------------------------------------------------
     async def create(self, session: str, owner: str, state: Mapping[str, Any]) -> None:
@@ -303,7 +407,7 @@ class RedisStore:
             *(item for seq, text in kept for item in (str(seq), text)),
         ]
         async with _errors():
-            result = await self._scripts["commit"](keys=keys, args=args)
+            result = await self._step_script("commit", keys, args)
         if int(result) != 1:
             raise Conflict(session)
 
