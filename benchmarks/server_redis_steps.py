@@ -6,7 +6,8 @@ transports), on a Redis store (a redis-server of its own on a free loopback port
 and every pipeline sent is one), so the count needs nothing from the server's code and the
 same script measures any tree. Reported per full turn (ask → say, touch + text → reply,
 ack): round trips, the commands sent (alone or in pipelines), the server's CPU (the event
-loop's thread) and redis-server's CPU (from ``INFO cpu``). Robots play their turns in groups
+loop's thread; the robots wait for the server's writes instead of polling, so waiting on
+Redis is not counted) and redis-server's CPU (from ``INFO cpu``). Robots play their turns in groups
 of ``--group`` at once (all of them by default; 1: one robot at a time, nothing overlaps).
 
     python benchmarks/server_redis_steps.py [--robots 200] [--rounds 10] [--group N] [--store URL]
@@ -61,6 +62,46 @@ def count_round_trips() -> None:
 
     client.Redis.execute_command = execute_command  # type: ignore[method-assign]
     client.Pipeline.execute = execute  # type: ignore[method-assign]
+
+
+DIRTY: set[Any] = set()
+"""Transports written to since the robots last looked (so waiting costs no polling)."""
+WRITTEN: asyncio.Event | None = None
+
+
+def wait_without_polling() -> None:
+    """Make ``server_cpu``'s robots wait for the server's writes instead of polling every
+    loop turn: on Redis a step waits on the network, and polling would be counted as the
+    server's CPU (the measure is this thread's time)."""
+    write = server_cpu.Transport.write
+
+    def written(self: Any, data: bytes) -> None:
+        write(self, data)
+        DIRTY.add(self)
+        if WRITTEN is not None:
+            WRITTEN.set()
+
+    async def until(robots: list[Any], kind: bytes, limit: float = 30.0) -> None:
+        global WRITTEN  # noqa: PLW0603 - one event per loop (made in it)
+        WRITTEN = WRITTEN or asyncio.Event()
+        waiting = {id(r.transport): r for r in robots}
+        deadline = time.monotonic() + limit
+        while waiting:
+            WRITTEN.clear()
+            for transport in [t for t in DIRTY if id(t) in waiting]:
+                DIRTY.discard(transport)
+                robot = waiting[id(transport)]
+                for data in robot.take():
+                    if kind in data:
+                        at = data.rfind(b'"seq":')
+                        if at >= 0 and kind in (b'"type":"say"', b'"type":"reply"'):
+                            robot.server_seq = int(data[at + 6 : data.rfind(b"}")])
+                        waiting.pop(id(transport), None)
+            if waiting:
+                await asyncio.wait_for(WRITTEN.wait(), max(0.0, deadline - time.monotonic()))
+
+    server_cpu.Transport.write = written  # type: ignore[method-assign]
+    server_cpu.until = until
 
 
 @contextlib.contextmanager
@@ -126,7 +167,9 @@ def main() -> None:
     parser.add_argument("--robots", type=int, default=200)
     parser.add_argument("--rounds", type=int, default=10, help="turns per robot")
     parser.add_argument("--group", type=int, help="robots playing a turn at once (all)")
-    parser.add_argument("--store", help="a Redis URL (default: a redis-server of its own)")
+    parser.add_argument(
+        "--store", help="an empty Redis database's URL (default: a redis-server of its own)"
+    )
     parser.add_argument("--out", type=Path, help="also write the JSON here")
     args = parser.parse_args()
     args.group = args.group or args.robots
@@ -135,6 +178,7 @@ def main() -> None:
     if args.store is None and not shutil.which("redis-server"):
         parser.error("redis-server is not installed (or give --store redis://...)")
     count_round_trips()
+    wait_without_polling()
     runner: Any = asyncio.run
     with contextlib.suppress(ImportError):
         import uvloop
