@@ -54,6 +54,11 @@ left and fsyncs: ~40 ms with no commit at load. Passive checkpoints never let a 
 restart by themselves (a commit always lands while they copy), so this bounds the file and
 sets how often that stall comes: at 4,096 pages every ~2 s under 500 steps/s, now every ~15 s."""
 
+RESTART_TAIL = 32
+"""WAL pages a restart may find not yet copied (see :meth:`Checkpointer._restart`)."""
+RESTART_PASSES = 4
+"""Passive checkpoints at most before a restart, to bring what is left down to that."""
+
 
 @dataclass
 class Write:
@@ -133,14 +138,44 @@ def _apply_outbox(db: sqlite3.Connection, changes: Sequence[tuple[str, int, str 
 def apply_writes(
     db: sqlite3.Connection, writes: Sequence[Write], *, begun: bool = False
 ) -> list[BaseException | None]:
-    """Run ``writes`` in one transaction, each in its own savepoint: per write, None when it
-    committed or the exception that rolled it back. A failed ``BEGIN``/``COMMIT`` fails all.
-    ``begun``: the caller has run ``BEGIN IMMEDIATE`` already."""
+    """Run ``writes`` in one transaction, each as if in its own savepoint: per write, None
+    when it committed or the exception that rolled it back. A failed ``BEGIN``/``COMMIT``
+    fails all. ``begun``: the caller has run ``BEGIN IMMEDIATE`` already.
+
+    The usual batch fails nowhere, so it runs under one savepoint; only when a write fails
+    is that rolled back and the batch run again with a savepoint per write (two statements
+    a write saved: ~2% of a turn's server CPU)."""
     try:
         if not begun:
             db.execute("BEGIN IMMEDIATE")
     except sqlite3.Error as exc:
         return [_unavailable(exc) for _ in writes]
+    if len(writes) > 1:
+        db.execute("SAVEPOINT batch")
+        try:
+            for write in writes:
+                _apply_one(db, write)
+        except (Conflict, sqlite3.Error):
+            db.execute("ROLLBACK TO batch")
+            db.execute("RELEASE batch")
+            results = _each_in_savepoint(db, writes)
+        else:
+            db.execute("RELEASE batch")
+            results = [None for _ in writes]
+    else:
+        results = _each_in_savepoint(db, writes)
+    try:
+        db.execute("COMMIT")
+    except sqlite3.Error as exc:
+        with contextlib.suppress(sqlite3.Error):
+            db.execute("ROLLBACK")
+        return [_unavailable(exc) for _ in writes]
+    return results
+
+
+def _each_in_savepoint(
+    db: sqlite3.Connection, writes: Sequence[Write]
+) -> list[BaseException | None]:
     results: list[BaseException | None] = []
     for write in writes:
         db.execute("SAVEPOINT step")
@@ -155,12 +190,6 @@ def apply_writes(
         else:
             results.append(None)
         db.execute("RELEASE step")
-    try:
-        db.execute("COMMIT")
-    except sqlite3.Error as exc:
-        with contextlib.suppress(sqlite3.Error):
-            db.execute("ROLLBACK")
-        return [_unavailable(exc) for _ in writes]
     return results
 
 
@@ -362,11 +391,9 @@ class Checkpointer:
                 passes += 1
                 with contextlib.suppress(sqlite3.Error):
                     row = db.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
-                    frames = int(row[1])
                     self.passive += 1
-                    if frames > self.frames:
-                        db.execute("PRAGMA wal_checkpoint(RESTART)").fetchone()
-                        self.restarts += 1
+                    if int(row[1]) > self.frames:
+                        self._restart(db, row)
                 if passes % 4 == 0:
                     with contextlib.suppress(sqlite3.Error):  # the table may not exist yet
                         db.execute(
@@ -375,6 +402,19 @@ class Checkpointer:
                         )
         finally:
             db.close()
+
+    def _restart(self, db: sqlite3.Connection, row: Sequence[int]) -> None:
+        """Reset the WAL to its start. The reset holds the write lock while it copies what
+        the passive checkpoints left and fsyncs (an fsync here takes 4 ms with a few pages
+        dirty, 25-50 ms with hundreds), so passive ones (no lock) first copy until at most
+        :data:`RESTART_TAIL` pages are left."""
+        for _ in range(RESTART_PASSES):
+            if int(row[1]) - int(row[2]) <= RESTART_TAIL:
+                break
+            row = db.execute("PRAGMA wal_checkpoint(PASSIVE)").fetchone()
+            self.passive += 1
+        db.execute("PRAGMA wal_checkpoint(RESTART)").fetchone()
+        self.restarts += 1
 
     def stop(self) -> None:
         """End the thread (after the checkpoint it may be running)."""
