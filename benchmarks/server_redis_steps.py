@@ -134,14 +134,13 @@ async def run(args: argparse.Namespace, url: str) -> dict[str, Any]:
     robots, store = await server_cpu.connect(args.robots, url)
     try:
         for _ in range(2):  # warm: scripts loaded, engines cached, every session cached
-            await server_cpu.turns(robots)
+            await server_cpu.turns(robots, len(robots))
         await asyncio.sleep(0.2)
         SENT.clear()
         before = await store.redis.info("cpu")
         began = time.thread_time()
         for _ in range(args.rounds):
-            for start in range(0, len(robots), args.group):
-                await server_cpu.turns(robots[start : start + args.group])
+            await server_cpu.turns(robots, args.group)
         cpu = time.thread_time() - began
         await asyncio.sleep(0.1)  # the after-send batches
         after = await store.redis.info("cpu")
