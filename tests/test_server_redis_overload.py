@@ -19,7 +19,8 @@ import pytest
 
 from empathy_rules.client import AsyncRobotClient, ClientError, Retry
 from empathy_rules.server import WireError
-from empathy_rules.server._gate import Admission, Pacer, Slots, admit
+from empathy_rules.server._gate import Admission, Pacer, Slots, admit, overloaded
+from tests.conftest import RunCli
 from tests.server_support import add_principals, needs_redis, redis_server, uvicorn_server
 
 HEAD = "REQUEST/TOUCH/HEAD"
@@ -224,23 +225,38 @@ class Recording(Retry):
         return super().delay(error, attempt, waited, idempotent=idempotent)
 
 
-async def _robot(url: str, token: str, session: str, turns: int, retry: Recording) -> list[int]:
-    """Ask and answer ``turns`` turns over HTTP; the turns whose reply arrived."""
+class Start:
+    """Every robot ready (connected, its session made), then all go at once."""
+
+    def __init__(self, robots: int) -> None:
+        self.ready = asyncio.Barrier(robots + 1)
+        self.go = asyncio.Event()
+
+    async def wait(self) -> None:
+        await self.ready.wait()
+        await self.go.wait()
+
+
+async def _robot(url: str, token: str, session: str, retry: Recording, go: Start) -> list[int]:
+    """Ask and answer three turns over HTTP, all starting at ``go``; the turns replied."""
     done = []
     async with AsyncRobotClient(url, token, timeout=20.0, retry=retry) as robot:
-        for _ in range(turns):
+        await robot.log(session)  # connected (and the client made) before the store stalls
+        await go.wait()
+        for _ in range(3):
             asked = await robot.ask(session, HEAD)
             reply = await robot.answer(session, asked["turn"], "Yes.", [{"position": "head"}])
             done.append(int(reply["turn"]))
     return done
 
 
-async def _live_robot(url: str, token: str, turns: int, retry: Recording) -> tuple[str, list[int]]:
+async def _live_robot(url: str, token: str, retry: Recording, go: Start) -> tuple[str, list[int]]:
     """The same on the live channel (its ``ask`` is retried by the socket)."""
     done = []
     async with AsyncRobotClient(url, token, timeout=20.0, retry=retry) as robot:
         live = await robot.live(create={"policy": "combined"})
-        for _ in range(turns):
+        await go.wait()
+        for _ in range(3):
             await live.ask(HEAD)
             await live.send("touch", position="head")
             reply = await live.text("Yes.")
@@ -252,34 +268,48 @@ async def _live_robot(url: str, token: str, turns: int, retry: Recording) -> tup
     return session, done
 
 
-def _pause(port: int, milliseconds: int) -> None:
-    import redis
+async def _stall(port: int, start: Start, retries: list[Recording]) -> bool:
+    """Pause Redis's writes once every robot is ready, let them all start a turn, and resume
+    Redis as soon as one was refused (at most 4 s: the server's Redis socket timeout is 5 s);
+    True when a refusal came while Redis was paused."""
+    import redis.asyncio as aioredis
 
-    held = redis.Redis(port=port)
+    held = aioredis.Redis(port=port)
     try:
-        held.client_pause(milliseconds, all=False)  # writes (and scripts): auth still reads
+        await start.ready.wait()
+        await held.client_pause(4000, all=False)  # writes (and scripts): auth still reads
+        start.go.set()  # every robot starts a turn now: more than the two step slots
+        deadline = time.monotonic() + 3.5
+        while not any(r.seen for r in retries) and time.monotonic() < deadline:
+            await asyncio.sleep(0.01)
+        refused = any(r.seen for r in retries)
+        await held.client_unpause()
+        return refused
     finally:
-        held.close()
+        await held.aclose()
 
 
 async def _play(
     url: str, tokens: dict[str, str], port: int
-) -> tuple[dict[str, list[int]], list[Recording]]:
-    """Six HTTP robots (sessions made first) and four live ones start their turns while Redis
-    is paused; the turns each played, by session, and the robots' retry records."""
+) -> tuple[dict[str, list[int]], list[Recording], bool]:
+    """Six HTTP robots (sessions made first) and four live ones, connected, start their turns
+    together while Redis is paused; the turns each played, by session, the robots' retry
+    records, and whether one was refused before Redis resumed."""
     robots = sorted(n for n in tokens if n != "op")
     sessions = {}
     for name in robots[:6]:
         async with AsyncRobotClient(url, tokens[name]) as robot:
             sessions[name] = (await robot.create_session(policy="combined"))["session"]
     retries = [Recording(i) for i in range(len(robots))]
-    _pause(port, 4000)  # Redis stalls while every robot starts a turn (loaded machines too)
-    http = [_robot(url, tokens[n], sessions[n], 3, retries[i]) for i, n in enumerate(robots[:6])]
-    live = [_live_robot(url, tokens[n], 3, retries[6 + i]) for i, n in enumerate(robots[6:])]
-    over_http, over_live = await asyncio.gather(asyncio.gather(*http), asyncio.gather(*live))
+    go = Start(len(robots))
+    http = [_robot(url, tokens[n], sessions[n], retries[i], go) for i, n in enumerate(robots[:6])]
+    live = [_live_robot(url, tokens[n], retries[6 + i], go) for i, n in enumerate(robots[6:])]
+    over_http, over_live, stalled = await asyncio.gather(
+        asyncio.gather(*http), asyncio.gather(*live), _stall(port, go, retries)
+    )
     played = {sessions[n]: done for n, done in zip(robots[:6], over_http, strict=True)}
     played.update(dict(over_live))
-    return played, retries
+    return played, retries, stalled
 
 
 @needs_redis
@@ -293,9 +323,9 @@ def test_under_overload_robots_get_the_code_then_succeed_and_the_log_is_exact(
     with redis_server(tmp_path) as redis:
         tokens = add_principals(redis.url, **{f"r{i}": "robot" for i in range(10)}, op="operator")
         with uvicorn_server(f"{redis.url}?max_steps=2") as server:
-            played, retries = asyncio.run(_play(server.url, tokens, redis.port))
+            played, retries, stalled = asyncio.run(_play(server.url, tokens, redis.port))
             codes = Counter(code for r in retries for code, _ in r.seen)
-            assert codes["overloaded"] >= 1, codes  # refused fast with the code ...
+            assert stalled and codes["overloaded"] >= 1, codes  # refused fast with the code ...
             assert set(codes) <= {"overloaded", "session-busy"}, codes  # ... never unavailable
             assert all(wait is not None and wait > 0 for r in retries for _, wait in r.seen)
             assert len(played) == 10
@@ -348,3 +378,76 @@ def test_an_http_refusal_carries_retry_after_and_changes_nothing(tmp_path: Path)
         assert float(advised[0].split()[1]) == pytest.approx(
             refused_junk.json()["error"]["retry_after"], abs=0.01
         )  # the last advised
+
+
+def test_the_pacing_settings_cap_the_wait_and_set_the_counting_window() -> None:
+    clock = Clock()
+    pacer = Pacer(clock=clock, longest=2.5, window=2.0)
+    _serve(pacer, clock, 200, 1.0)  # a second served: the 2 s window has not closed yet ...
+    assert pacer.rate == 0.0 and pacer.place() == pacer.floor  # ... so no rate to go by
+    _serve(pacer, clock, 200, 1.5)
+    assert 150 < pacer.rate < 250
+    waits = [pacer.book(0.1, f"s{i}") for i in range(2000)]  # 10 s of places behind
+    assert waits[-1] == 2.5 and max(waits) == 2.5  # never past the cap
+    default = Pacer(clock=clock)
+    _serve(default, clock, 200, 0.6)  # the default window (0.5 s) has closed
+    assert default.rate > 0
+    assert max(default.book(0.1) for _ in range(4000)) == 10.0  # the default cap
+    assert overloaded("a test", 100.0, pacer.longest).retry_after == 2.5
+
+
+def test_the_server_advises_at_most_its_configured_longest_wait(tmp_path: Path) -> None:
+    from tests.server_support import site
+
+    def advised(**config: Any) -> list[float]:
+        with site(tmp_path / str(len(config)), **config) as web:
+            session = web.session(policy="combined")
+            web.client.app.state.sessions.admission.lag_limit = 1e-9  # any lag is too much
+            time.sleep(0.3)  # a few ticks
+            waits = []
+            for _ in range(80):  # 80 refusals, one place (0.05 s: no rate yet) apart: 4 s
+                refused = web.post(f"/v1/sessions/{session}/ask", {"question": HEAD})
+                assert refused.status_code == 503
+                waits.append(refused.json()["error"]["retry_after"])
+            return waits
+
+    capped = advised(overload_retry_max=1.5)
+    assert max(capped) == 1.5 and capped[-1] == 1.5 and capped == sorted(capped)
+    assert max(advised()) > 3.0  # the default cap (10 s) is far off
+
+
+@pytest.mark.parametrize(
+    ("setting", "value", "code"),
+    [
+        ("overload_retry_max", 0.0, "E690"),
+        ("overload_retry_max", 3601.0, "E690"),
+        ("overload_retry_max", float("nan"), "E690"),
+        ("overload_retry_max", "10", "E690"),
+        ("overload_pace_window", 0.0, "E691"),
+        ("overload_pace_window", float("inf"), "E691"),
+        ("overload_pace_window", True, "E691"),
+    ],
+)
+def test_a_pacing_setting_out_of_range_is_refused_with_its_code(
+    setting: str, value: Any, code: str
+) -> None:
+    from empathy_rules.errors import InputError
+    from empathy_rules.server import ServerConfig
+
+    with pytest.raises(InputError, match=rf"^\[{code}\] the server setting {setting} ") as bad:
+        ServerConfig(**{setting: value})
+    assert "must be a number of seconds from" in str(bad.value)
+    good = ServerConfig(overload_retry_max=30.0, overload_pace_window=2.0)
+    assert ServerConfig.from_json(good.to_json()) == good  # the workers' copy: the same
+    with pytest.raises(InputError, match=code):
+        ServerConfig.from_json(json.dumps({setting: value}))
+
+
+def test_serve_refuses_a_pacing_setting_out_of_range_before_it_starts(cli: RunCli) -> None:
+    code, _, err = cli("serve", "--overload-retry-max", "0", "--port", "1")
+    assert code == 1 and "[E690] the server setting overload_retry_max" in err, err
+    assert "--overload-retry-max" in err and "Traceback" not in err
+    code, _, err = cli("serve", "--overload-pace-window", "600", "--port", "1")
+    assert code == 1 and "[E691]" in err and "from 0.05 to 60, not 600" in err, err
+    code, _, err = cli("serve", "--overload-pace-window", "soon")
+    assert code == 2 and "`soon` is not a number of seconds" in err
