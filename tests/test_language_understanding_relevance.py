@@ -100,3 +100,37 @@ def test_one_setting_of_one_question_keeps_the_rest_of_that_question(
         ("QUESTION/TIRED", "I'm fine", "NEGATIVE"),
     ]:
         assert _answer(mine, question, text) == _answer(kb, question, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "bundled"),
+    [
+        ("can you sing", "OTHERS"),  # what the robot can do: a question back
+        ("can you play the piano", "OTHERS"),
+        ("can you sing for me", "AFFIRMATIVE"),  # a request for music: yes to the invitation
+        ("could you sing", "AFFIRMATIVE"),
+        ("can you play some jazz", "AFFIRMATIVE"),
+    ],
+)
+def test_an_ability_question_is_a_question_back_and_the_modals_are_data(
+    kb: KnowledgeBase, tmp_path: Path, text: str, bundled: str
+) -> None:
+    assert _answer(kb, "QUESTION/LIKE/MUSIC", text) == bundled
+    mine = _extending(tmp_path, "relevance:\n  abilities: []\n")
+    assert _answer(mine, "QUESTION/LIKE/MUSIC", text) == "AFFIRMATIVE"  # every request answers
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/SLEEPY", "no i'll sleep later"),
+        ("QUESTION/HUNGRY", "no i'll eat later"),
+        ("QUESTION/SLEEPY", "i'll have a nap later"),
+    ],
+)
+def test_a_topic_clause_put_off_till_later_does_not_answer_now(
+    kb: KnowledgeBase, tmp_path: Path, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text) == "NEGATIVE"
+    mine = _extending(tmp_path, "relevance:\n  later: []\n")
+    assert _answer(mine, question, text) == "AFFIRMATIVE"  # the topic clause answers again

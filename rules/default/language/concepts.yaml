@@ -81,6 +81,7 @@ concepts:
   MODALITY: {description: "Will, can, must."}
   WILL: {is_a: MODALITY}
   CAN: {is_a: MODALITY}
+  ABLE: {is_a: CAN, description: "\"Can\": being able to (\"can you sing?\" asks it); \"could\" is CAN."}
   WANT: {is_a: EXPERIENCE}
   PREFERENCE: {description: "Liking and disliking."}
   LIKE: {is_a: PREFERENCE, contrast: DISLIKE}
@@ -97,14 +98,15 @@ concepts:
   GO: {is_a: ACTIVITY}
   WALK: {is_a: OUTING}
   OUTING: {is_a: ACTIVITY}
-  SING: {is_a: ACTIVITY}
+  SKILL: {description: "What one can be able to do: sing, play, an instrument."}
+  SING: {is_a: [ACTIVITY, SKILL]}
   TELL: {is_a: ACTIVITY}
   SAY: {is_a: ACTIVITY}
   HEAR: {is_a: ACTIVITY}
   KNOW: {is_a: ACTIVITY}
   HELP: {is_a: ACTIVITY}
   CALL: {is_a: ACTIVITY}
-  PLAY: {is_a: ACTIVITY}
+  PLAY: {is_a: [ACTIVITY, SKILL]}
   LISTEN: {is_a: ACTIVITY}
   REMIND: {is_a: ACTIVITY}
   REMEMBER: {is_a: [ACTIVITY, MEMORY]}
@@ -134,6 +136,7 @@ concepts:
   PET: {is_a: TOPIC}
   MUSIC: {is_a: [TOPIC, HOBBY]}
   SONG: {is_a: MUSIC}
+  INSTRUMENT: {is_a: [MUSIC, SKILL], description: "A musical instrument: playing one is a skill."}
   STORY: {is_a: TOPIC}
   JOKE: {is_a: TOPIC}
   GAME: {is_a: [TOPIC, HOBBY]}
@@ -252,6 +255,7 @@ concepts:
   SOMEWHAT: {is_a: [DEGREE, AFFIRMATIVE], description: "A little, a bit: a weak yes on its own."}
   SOMETIMES: {is_a: [DEGREE, AFFIRMATIVE], description: "Sometimes, now and then: a weak yes on its own."}
   YES-DEGREE: {is_a: [DEGREE, AFFIRMATIVE], description: "Absolutely, definitely: a yes on its own."}
+  USUAL-TIME: {description: "In the evenings, at night: when something happens, neither past nor present."}
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}

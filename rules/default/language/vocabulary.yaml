@@ -8,7 +8,7 @@ description: >
   Multi-word entries ("thank you", "of course not") win over their parts. A word listed
   under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
 max_tokens: 48
-fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
+fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, quite, too,
   lot, lots, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
@@ -38,11 +38,21 @@ markers:
              slightly, somewhat, "kind of", "sort of", kinda, sorta, "a tad", tad,
              "a touch", "a smidge", "a little yes", partly]
   SOMETIMES: [sometimes, "now and then", "now and again", occasionally, "from time to time",
-              "at times", "quite often", often, "every now and then"]
+              "at times", "quite often", often, "every now and then",
+              # how often is how much: "on and off", "usually", "most days" alone are a yes
+              "on and off", "off and on", "every so often", "every now and again", usually,
+              mostly, "most days", "some days", "most of the time", "a lot of the time",
+              "much of the time", "all the time", "more often than not",
+              frequently, "most evenings", "most nights", "some nights", "some evenings"]
   YES-DEGREE: [absolutely, definitely, certainly, totally, completely, "very much",
-               "very much so", "for sure"]
+               "very much so", "for sure",
+               very]   # "very!" alone; inside a clause an intensifier ("not very" is "not")
+  # when something happens ("usually in the evenings"): no time of its own, past or present
+  USUAL-TIME: ["in the evenings", "in the evening", "at night", "at nights", "in the mornings",
+                "in the afternoons", "at weekends", "on weekends", "at the weekends", evenings,
+                nights, mornings, afternoons, weekends, "of an evening", "of a night"]
   HEDGE: [probably, "i reckon", "i would say", apparently, presumably, "i believe",
-          "more or less", rather, usually, always, lately, recently, still, already]
+          "more or less", rather, always, lately, recently, still, already]
 relevance:
   # which clause answers a question (docs/language.md); a researcher edits this, not Python
   others: [OTHER-PERSON, FAMILY, FRIEND, PET]   # subjects that are someone else
@@ -51,6 +61,9 @@ relevance:
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
   concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
+  later: [LATER]               # a topic clause followed by "later" is about later ("I'll eat later")
+  abilities: [ABLE]            # "can you sing?", "can you play the piano?": a request asked with
+  skills: [SKILL]              # "can" and ending in a skill asks what the robot can do
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   thing_shapes: [state]        # a question's `things` ("they") answer as a state only: things
@@ -531,7 +544,8 @@ words:
   MODAL:
     WILL: [will, would, shall, should, must, might, may, "going to", "have to", "has to",
            "had to", "need to", "try to", "ought"]
-    CAN: [can, could]
+    CAN: [could]
+    ABLE: [can]     # "can you sing?" asks what the robot can do (relevance: abilities)
   DO:
     -: [do, does, did]
   NOT:
@@ -568,7 +582,11 @@ words:
                   yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
     # answers that stay answers when said as a question ("why not?", "who doesn't?")
     RHETORICAL-YES: ["why not", "who does not", "who would not", "yes please", "why ever not",
-                     "who can resist", "can you blame me"]
+                     "who can resist", "can you blame me",
+                     # "when am I not?": always, a dry yes
+                     "when am i not", "when is it not", "when do i not", "when have i not",
+                     "when are they not", "when does it not", "is the pope catholic",
+                     "is the pope a catholic", "does a bear", "do bears"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
@@ -582,7 +600,15 @@ words:
                  "no bother", "no bother at all", "not a problem", "no trouble",
                  "no trouble at all", "be my guest", "by all means", "i would be delighted",
                  gladly, "delighted to", "come on then", "since you asked nicely",
-                 "since you asked", "seeing as you asked", "as you asked so nicely"]
+                 "since you asked", "seeing as you asked", "as you asked so nicely",
+                 # a condition that grants the request ("if you're quick", "if it helps")
+                 "if you are quick", "if you are quick about it", "if it is quick",
+                 "as long as you are quick", "as long as it is quick", "only if you are quick",
+                 "if it helps", "if it helps you", "if it will help", "if it makes you happy",
+                 "if it makes you feel better", "if you insist", "if you really want",
+                 "if you really want to", "if you want me to", "if you would like",
+                 "if you wish", "if i have to", "just this once", "just the once",
+                 "if it is only quick", "if you are gentle", "as long as you are gentle"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -860,13 +886,16 @@ words:
     HOBBY: [gardening, book, books, reading, crossword, puzzle, puzzles,
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
-    MUSIC: [music, tune, tunes, piano, guitar, concert, jazz, classical, opera, choir, dance,
+    INSTRUMENT: [piano, guitar, violin, drums, drum, harmonica, accordion, organ, trumpet,
+                 flute, ukulele, banjo, saxophone, sax, cello, harp, keyboard, clarinet,
+                 fiddle, recorder, trombone, bagpipes, "mouth organ"]
+    MUSIC: [music, tune, tunes, concert, jazz, classical, opera, choir, dance,
             dancing, beatles, sinatra,
             elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
             "sing along", sing-along, "sing song",
-            karaoke, orchestra, violin, band, bands, "the oldies", crooner, crooners, ballad,
+            karaoke, orchestra, band, bands, "the oldies", crooner, crooners, ballad,
             ballads, waltz, waltzes, "big bands"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]

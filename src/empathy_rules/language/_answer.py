@@ -210,7 +210,11 @@ class _Judge:
         first = clause.concepts[0]
         rel = self.relevance
         lo, hi = clause.span
-        if first is not None and self.is_any(first, rel.asking_requests):
+        if (
+            first is not None
+            and self.is_any(first, rel.asking_requests)
+            and not self.ability(clause)
+        ):
             return False  # "can you play some jazz?" is a request, and answers as one
         return (
             clause.shape in rel.asking_shapes
@@ -220,6 +224,35 @@ class _Judge:
                 and any(self.is_any(m, rel.asking_marks) for m in clause.markers)
                 and not any(self.is_any(m, rel.asked_answers) for m in clause.mentions)
             )
+        )
+
+    def ability(self, clause: ClauseMeaning) -> bool:
+        """An asked request that only asks what the robot can do: an ``abilities`` modal
+        first, every word a concept, the last one its verb or a ``skills`` object ("can you
+        sing?", "can you play the piano?"; not "can you sing for me?", "can you play some
+        jazz?")."""
+        mentions = clause.mentions
+        words = len(mentions) - len(clause.markers)
+        lo, hi = clause.span
+        rel = self.relevance
+        return (
+            words == hi - lo + 1 > 2
+            and clause.shape in rel.asking_shapes
+            and self.is_any(mentions[0], rel.abilities)
+            and self.is_any(mentions[words - 1], rel.skills)
+        )
+
+    def postponed(self, clauses: tuple[ClauseMeaning, ...], index: int) -> bool:
+        """The clause is followed in its part by a ``later`` answer ("I'll eat later"): it
+        is about later, not now."""
+        if index + 1 >= len(clauses):
+            return False
+        clause, after = clauses[index], clauses[index + 1]
+        first = after.concepts[0]
+        return (
+            after.segment == clause.segment
+            and first is not None
+            and self.is_any(first, self.relevance.later)
         )
 
     def _asked(self, clause: ClauseMeaning) -> int:
@@ -269,9 +302,10 @@ class _Judge:
     def verdict(self, clause: ClauseMeaning) -> tuple[int, int] | None:
         """:meth:`judge` of a clause that may answer, None for a :meth:`silent` one; kept per
         clause content (the fields the two read), as the answers of many utterances share it."""
+        lo, hi = clause.span
         key = (
             clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject,
-            clause.shape,
+            clause.shape, hi - lo,
         )  # fmt: skip
         verdicts = self._verdicts
         if key in verdicts:
@@ -394,8 +428,8 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
         polarity, related = verdict
-        if not polarity and not related:
-            continue
+        if (not related and not polarity) or (related and judge.postponed(clauses, index)):
+            continue  # no answer; or "no, I'll eat later": about later, the postponement is
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
         sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity
         signs.append(sign)

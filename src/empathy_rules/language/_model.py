@@ -93,6 +93,9 @@ class Relevance:
     weighs match rules when an intention is chosen. A clause opened by a ``concession``
     marker ("yes, though not much") does not override an explicit yes/no before it. A
     question's ``things`` subject answers only in ``thing_shapes`` ("they're delicious").
+    A topic clause followed in its part by a ``later`` answer is about later ("I'll eat
+    later"); a request asked with an ``abilities`` modal and ending in its verb or a
+    ``skills`` object asks what the robot can do ("can you sing?").
     """
 
     others: frozenset[str] = frozenset()
@@ -113,6 +116,9 @@ class Relevance:
     presupposing: frozenset[str] = frozenset()
     thing_shapes: frozenset[str] = frozenset()
     concession: frozenset[str] = frozenset()
+    later: frozenset[str] = frozenset()
+    abilities: frozenset[str] = frozenset()
+    skills: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
     questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
