@@ -89,9 +89,9 @@ def test_evaluate_cli_and_bad_tsv(tmp_path: Path) -> None:
         ["evaluate", str(DATA / "answers-dev.tsv"), "--format", "json"], stdout=out, stderr=err
     )
     assert code == 0 and '"accuracy"' in out.getvalue()
-    code = run(
-        ["evaluate", str(DATA / "answers-dev.tsv"), "--min-accuracy", "1"], stdout=out, stderr=err
-    )
+    wrong = tmp_path / "wrong.tsv"  # one answer labelled the opposite: below 100%
+    wrong.write_text("QUESTION/TEMPERATURE/COLD\tyes\tNEGATIVE\n", encoding="utf-8")
+    code = run(["evaluate", str(wrong), "--min-accuracy", "1"], stdout=out, stderr=err)
     assert code == 1
     bad = tmp_path / "bad.tsv"
     bad.write_text("QUESTION/TEMPERATURE/COLD\tyes\tMAYBE\n", encoding="utf-8")

@@ -134,3 +134,23 @@ def test_a_topic_clause_put_off_till_later_does_not_answer_now(
     assert _answer(kb, question, text) == "NEGATIVE"
     mine = _extending(tmp_path, "relevance:\n  later: []\n")
     assert _answer(mine, question, text) == "AFFIRMATIVE"  # the topic clause answers again
+
+
+@pytest.mark.parametrize(
+    ("text", "bundled"),
+    [("my children never visit", "AFFIRMATIVE"), ("my daughter visits every day", "NEGATIVE")],
+)
+def test_someone_elses_visit_is_about_the_person_and_the_acts_are_data(
+    kb: KnowledgeBase, tmp_path: Path, text: str, bundled: str
+) -> None:
+    assert _answer(kb, "QUESTION/FEELING/LONELY", text) == bundled
+    mine = _extending(tmp_path, "relevance:\n  visits: []\n")
+    assert _answer(mine, "QUESTION/FEELING/LONELY", text) == "OTHERS"  # someone else again
+
+
+def test_a_duty_after_a_yes_only_qualifies_it(kb: KnowledgeBase, tmp_path: Path) -> None:
+    text = "yes, but i shouldn't eat too many"
+    assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", text) == "AFFIRMATIVE"
+    assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", "i never eat it") == "NEGATIVE"
+    mine = _extending(tmp_path, "relevance:\n  concession: [CONCESSION]\n")
+    assert _answer(mine, "QUESTION/LIKE/CHOCOLATE", text) == "NEGATIVE"  # "never eat" decides

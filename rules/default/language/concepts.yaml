@@ -13,6 +13,7 @@ concepts:
   AGREE: {is_a: [RESPONSE, AFFIRMATIVE], contrast: DISAGREE}
   DISAGREE: {is_a: [RESPONSE, NEGATIVE]}
   LATER: {is_a: [RESPONSE, NEGATIVE], description: "Postponing: not now, later."}
+  PUT-OFF: {is_a: LATER, description: "Later, another time: what it follows is about then, not now."}
   REFUSE: {is_a: [RESPONSE, NEGATIVE]}
   OFFER: {is_a: [RESPONSE, AFFIRMATIVE], description: "Here you go."}
   # -- evaluations and states -----------------------------------------------------------------
@@ -81,6 +82,7 @@ concepts:
   MODALITY: {description: "Will, can, must."}
   WILL: {is_a: MODALITY}
   CAN: {is_a: MODALITY}
+  SHOULD: {is_a: MODALITY, description: "Should, ought: a duty (\"I shouldn't\" is neither yes nor no)."}
   ABLE: {is_a: CAN, description: "\"Can\": being able to (\"can you sing?\" asks it); \"could\" is CAN."}
   WANT: {is_a: EXPERIENCE}
   PREFERENCE: {description: "Liking and disliking."}
@@ -136,6 +138,7 @@ concepts:
   PET: {is_a: TOPIC}
   MUSIC: {is_a: [TOPIC, HOBBY]}
   SONG: {is_a: MUSIC}
+  DANCE: {is_a: [MUSIC, SKILL], description: "Dancing: music, and a skill (\"can you dance?\")."}
   INSTRUMENT: {is_a: [MUSIC, SKILL], description: "A musical instrument: playing one is a skill."}
   STORY: {is_a: TOPIC}
   JOKE: {is_a: TOPIC}

@@ -31,7 +31,8 @@ intentions:
   ANSWER-MAYBE:
     description: Neither yes nor no.
     concepts: [UNCERTAIN, null]
-    match: [{key: UNCERTAIN}, {key: AFFIRMATIVE, negated: true}, {key: KNOW, negated: true}]
+    match: [{key: UNCERTAIN}, {key: AFFIRMATIVE, negated: true}, {key: KNOW, negated: true},
+            {shape: commit, key: SHOULD}]   # "I should", "I shouldn't": a duty, no answer
     weight: 2
     examples: ["maybe", "perhaps", "I'm not sure", "I don't know", "it depends",
                "hard to say", "who knows", "possibly", "no idea"]
@@ -152,7 +153,8 @@ intentions:
   STATE-PAIN:
     description: Being in pain somewhere.
     concepts: [PAIN, "*"]
-    match: [{key: PAIN}, {shape: desire, object: HEALTH}, {key: GIVE, object: HEALTH}]
+    match: [{key: PAIN}, {shape: desire, object: HEALTH}, {key: GIVE, object: HEALTH},
+            {shape: bare, key: BODY-PART}]   # "my back": where it hurts
     weight: 3
     examples: ["it hurts", "my back hurts", "I have a pain in my knee", "ouch",
                "my legs are sore", "I'm in pain", "I have a toothache", "my hip aches",

@@ -60,10 +60,13 @@ relevance:
   present: [PRESENT]
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
-  concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
-  later: [LATER]               # a topic clause followed by "later" is about later ("I'll eat later")
+  concession: [CONCESSION, SHOULD]   # "yes, though not much", "yes, but I shouldn't eat
+                               # too many": a concession or a duty qualifies the yes/no before it
+  later: [PUT-OFF]             # a clause followed by "later" is about later ("I'll eat later")
   abilities: [ABLE]            # "can you sing?", "can you play the piano?": a request asked with
   skills: [SKILL]              # "can" and ending in a skill asks what the robot can do
+  visits: [COME, CALL]         # someone else's visit or call is about the person: "my
+                               # children never visit" answers "do you feel lonely?"
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   thing_shapes: [state]        # a question's `things` ("they") answer as a state only: things
@@ -101,9 +104,12 @@ relevance:
     TIRED: {affirmative: [NEED-REST, SLEEPY], negative: [ENERGY, AWAKE, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED, TIRED], negative: [ENERGY, AWAKE, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY],
-             negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH]}   # "I keep busy"
+             negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH, COME, CALL]}   # "I keep
+                               # busy", "my daughter visits every day", "my son rings me"
     PAIN: {affirmative: [ILL], negative: [COMFORT]}
-    LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
+    # what gives a person a headache or makes them ill is not liked ("music gives me a
+    # headache", "chocolate makes me sick", "they're horrible")
+    LIKE: {affirmative: [LIKE], negative: [DISLIKE, HEADACHE, ILL]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
     TOUCH: {affirmative: [TOUCH]}
     HOLD: {affirmative: [TOUCH]}
@@ -113,7 +119,8 @@ relevance:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/CHOCOLATE:
       things: [THEY]            # "they're lovely": "they" can be the chocolates asked about
-      relations: {CHOCOLATE: {affirmative: [TASTY], negative: [NASTY]}}
+      # eating it is liking it ("I could eat it all day"), never eating it is not ("I never eat it")
+      relations: {CHOCOLATE: {affirmative: [TASTY, EAT], negative: [NASTY]}}
     QUESTION/LIKE/MUSIC:
       # "shall we listen to some music?" is also an invitation: an excuse declines it
       relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG], negative: [EXCUSE]}}
@@ -526,7 +533,7 @@ words:
     THEY: [they]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
-    ROBOT: [you, yourself, ya, u]
+    ROBOT: [you, yourself, ya, u, robots]   # "do robots eat chocolate?" asks the robot
   POSS:
     -: [my, your, our]
     OTHER-PERSON: [his, her, their]
@@ -542,8 +549,9 @@ words:
   WANT:
     WANT: [want, wants, wanted, need, needs, needed, wish, hope]
   MODAL:
-    WILL: [will, would, shall, should, must, might, may, "going to", "have to", "has to",
-           "had to", "need to", "try to", "ought"]
+    SHOULD: [should, ought]   # "yes, but I shouldn't": a duty, not a promise or a refusal
+    WILL: [will, would, shall, must, might, may, "going to", "have to", "has to",
+           "had to", "need to", "try to"]
     CAN: [could]
     ABLE: [can]     # "can you sing?" asks what the robot can do (relevance: abilities)
   DO:
@@ -629,13 +637,15 @@ words:
                 "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
                 "can not tell", "not sure really", "take it or leave it",
                 "i can take it or leave it", "can take it or leave it"]
-    LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
-            "give me a minute", "just a moment", "one moment", "another time", "not yet",
-            "wait a moment", "some other time",
-            "in a bit", "in a little bit", "in a while", "in a little while", "in a moment",
+    # putting it off to another time: a clause it follows is about then ("I'll eat later")
+    PUT-OFF: [later, "later on", "maybe later", "another time", "some other time", "another day",
+              "maybe tomorrow", "in a bit", "in a little bit", "in a while", "in a little while"]
+    LATER: ["not now", "wait a minute", "in a minute", "hold on",
+            "give me a minute", "just a moment", "one moment", "not yet",
+            "wait a moment", "in a moment",
             "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
             "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
-            "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
+            "in a mo", "just a mo", "when i have finished",
             "once i have finished", "when i am done", "after my programme", "after this",
             "can it wait", "can that wait", "could it wait", "give me a sec",
             "give me a second", "give me a moment", "in a tick", "just a tick", wait,
@@ -661,7 +671,7 @@ words:
     # known, so spelling correction does not turn them into English; they mean nothing here
     -: [bitte]
     GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
-               "hello there", yo]
+               "hello there", yo, "how do you do"]   # a formula, not a question
     MORNING: ["good morning", morning]
     AFTERNOON: ["good afternoon", afternoon]
     EVENING: ["good evening", evening]
@@ -690,7 +700,7 @@ words:
              "i did not hear", "i did not catch that", "repeat", "once more", "one more time",
              "i can not hear you", "speak up", "what was that", eh, huh, "sorry what", what]
   PHRASE:
-    HOW: ["how are you", "how are you doing", "how do you do", "how is it going",
+    HOW: ["how are you", "how are you doing", "how is it going",
           "how are things", "how have you been", "how is everything", "how are you today"]
     PRAISE: ["good robot", "well done", "good job", "nice job", "clever robot", "good boy",
              "good girl", "you are the best", "you are amazing", "you are so cute",
@@ -889,8 +899,8 @@ words:
     INSTRUMENT: [piano, guitar, violin, drums, drum, harmonica, accordion, organ, trumpet,
                  flute, ukulele, banjo, saxophone, sax, cello, harp, keyboard, clarinet,
                  fiddle, recorder, trombone, bagpipes, "mouth organ"]
-    MUSIC: [music, tune, tunes, concert, jazz, classical, opera, choir, dance,
-            dancing, beatles, sinatra,
+    DANCE: [dance, dancing]   # "can you dance?" asks what the robot can do
+    MUSIC: [music, tune, tunes, concert, jazz, classical, opera, choir, beatles, sinatra,
             elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,

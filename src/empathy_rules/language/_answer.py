@@ -75,8 +75,9 @@ class Answer(NamedTuple):
 
 _Info = tuple[int, int, int, int, bool, int]
 """What one concept is to one question: (polarity, relation to the focus, to the wider path,
-to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _HEDGE``)."""
-_OTHER, _PAST, _PRESENT, _HEDGE = 1, 2, 4, 8
+to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _HEDGE |
+_VISIT``)."""
+_OTHER, _PAST, _PRESENT, _HEDGE, _VISIT = 1, 2, 4, 8, 16
 _UNKNOWN: _Info = (0, 0, 0, 0, False, 0)
 
 
@@ -131,6 +132,7 @@ class _Judge:
             | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
             | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
             | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
+            | (_VISIT if not ancestors.isdisjoint(rel.visits) else 0)
         )
         off = not (
             self.by_act
@@ -243,16 +245,14 @@ class _Judge:
         )
 
     def postponed(self, clauses: tuple[ClauseMeaning, ...], index: int) -> bool:
-        """The clause is followed in its part by a ``later`` answer ("I'll eat later"): it
-        is about later, not now."""
+        """The clause is followed in its part by a ``later`` answer ("I'll eat later", "I'll
+        have something later"): it is about later, not now."""
         if index + 1 >= len(clauses):
             return False
-        clause, after = clauses[index], clauses[index + 1]
-        first = after.concepts[0]
-        return (
-            after.segment == clause.segment
-            and first is not None
-            and self.is_any(first, self.relevance.later)
+        after = clauses[index + 1]
+        later = self.relevance.later
+        return after.segment == clauses[index].segment and any(
+            self.is_any(m, later) for m in after.mentions
         )
 
     def _asked(self, clause: ClauseMeaning) -> int:
@@ -320,26 +320,28 @@ class _Judge:
         if clause.unfinished:
             return "unfinished"
         settings = self.settings
+        flags = 0
+        for concept in clause.mentions:
+            flags |= self.info(concept)[5]
         if (
             not settings.others_answer
             and clause.subject is not None
             and self.info(clause.subject)[5] & _OTHER
+            and not flags & _VISIT  # "my children never visit" is about the person
             and not (
                 clause.shape in self.relevance.thing_shapes
                 and self.is_any(clause.subject, settings.things)
             )
         ):
             return "someone else"
-        flags = 0
-        for concept in clause.mentions:
-            flags |= self.info(concept)[5]
         if flags & _PAST and not flags & _PRESENT and not settings.past_answers:
             return "the past"
         return None
 
     def concedes(self, clause: ClauseMeaning) -> bool:
-        """True if a concession marker ("though", "mind you") opens ``clause``."""
-        return any(self.is_any(m, self.relevance.concession) for m in clause.markers)
+        """True if a concession marker ("though", "mind you") opens ``clause`` or one of its
+        words concedes ("yes, but I shouldn't eat too many")."""
+        return any(self.is_any(m, self.relevance.concession) for m in clause.mentions)
 
     def hedged(self, clause: ClauseMeaning) -> bool:
         """True if a word or marker of ``clause`` is-a hedge."""
@@ -428,7 +430,7 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
         polarity, related = verdict
-        if (not related and not polarity) or (related and judge.postponed(clauses, index)):
+        if (not related and not polarity) or judge.postponed(clauses, index):
             continue  # no answer; or "no, I'll eat later": about later, the postponement is
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
         sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity

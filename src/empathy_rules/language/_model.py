@@ -95,7 +95,8 @@ class Relevance:
     question's ``things`` subject answers only in ``thing_shapes`` ("they're delicious").
     A topic clause followed in its part by a ``later`` answer is about later ("I'll eat
     later"); a request asked with an ``abilities`` modal and ending in its verb or a
-    ``skills`` object asks what the robot can do ("can you sing?").
+    ``skills`` object asks what the robot can do ("can you sing?"). Someone else's act that
+    is-a ``visits`` is about the person ("my children never visit").
     """
 
     others: frozenset[str] = frozenset()
@@ -119,6 +120,7 @@ class Relevance:
     later: frozenset[str] = frozenset()
     abilities: frozenset[str] = frozenset()
     skills: frozenset[str] = frozenset()
+    visits: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
     questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
