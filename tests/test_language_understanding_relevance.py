@@ -154,3 +154,19 @@ def test_a_duty_after_a_yes_only_qualifies_it(kb: KnowledgeBase, tmp_path: Path)
     assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", "i never eat it") == "NEGATIVE"
     mine = _extending(tmp_path, "relevance:\n  concession: [CONCESSION]\n")
     assert _answer(mine, "QUESTION/LIKE/CHOCOLATE", text) == "NEGATIVE"  # "never eat" decides
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "bundled", "as_english"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "me gusta el chocolate", "OTHERS", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no me duele nada", "OTHERS", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "ja ja i'm freezing", "AFFIRMATIVE", "AFFIRMATIVE"),
+    ],
+)
+def test_an_answer_mostly_in_another_language_is_not_understood(
+    kb: KnowledgeBase, tmp_path: Path, question: str, text: str, bundled: str, as_english: str
+) -> None:
+    assert _answer(kb, question, text) == bundled
+    mine = _extending(tmp_path, "relevance:\n  foreign: []\n")  # its English words decide
+    assert _answer(mine, question, text) == as_english

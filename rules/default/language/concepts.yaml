@@ -259,6 +259,7 @@ concepts:
   SOMETIMES: {is_a: [DEGREE, AFFIRMATIVE], description: "Sometimes, now and then: a weak yes on its own."}
   YES-DEGREE: {is_a: [DEGREE, AFFIRMATIVE], description: "Absolutely, definitely: a yes on its own."}
   USUAL-TIME: {description: "In the evenings, at night: when something happens, neither past nor present."}
+  FOREIGN: {description: "A common word of another language: such answers are not understood, not read as English."}
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}

@@ -14,6 +14,7 @@ fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, quit
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
   up, out, over, by, as,
+  ooh, oooh, aw, aww, awww, phew, whew, mmm, mmmm, ahh, ahhh, ooo,   # interjections
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten, after, during, until, till, every]
 markers:
@@ -65,6 +66,7 @@ relevance:
   later: [PUT-OFF]             # a clause followed by "later" is about later ("I'll eat later")
   abilities: [ABLE]            # "can you sing?", "can you play the piano?": a request asked with
   skills: [SKILL]              # "can" and ending in a skill asks what the robot can do
+  foreign: [FOREIGN]           # "me gusta el chocolate": at least half another language
   visits: [COME, CALL]         # someone else's visit or call is about the person: "my
                                # children never visit" answers "do you feel lonely?"
   hedges: [HEDGE]
@@ -667,9 +669,21 @@ words:
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
-    # common words of other languages one edit from an English word ("bitte" / "bitter"):
-    # known, so spelling correction does not turn them into English; they mean nothing here
-    -: [bitte]
+    # common words of other languages (none an English word): known, so spelling correction
+    # does not turn them into English ("bitte" / "bitter"); an answer that is at least half
+    # of them is not English (relevance: foreign), "ja ja, I'm freezing" is
+    FOREIGN: [bitte, danke, nein, ich, bin, nicht, sehr, und, ist, mir, mich, habe, kalt,
+              auch, das, der, schokolade, musik, müde, ja,
+              el, los, las, muy, tengo, gusta, nada, gracias, bueno, frio, frío, calor,
+              hambre, sueño, estoy, pero, mucho, poco, una, por, sí, también,
+              je, suis, pas, très, tres, oui, merci, les, du, des, est, froid, chaud, faim,
+              fatigué, beaucoup, bien, moi, aime, chocolat, musique,
+              sono, freddo, caldo, stanco, grazie, molto, piace, io, anche, bene,
+              ik, niet, heb, het, een, koud, muziek, hou,
+              não, obrigado, obrigada, estou, muito,
+              iie, desu, samui, atsui, arigatou, arigato, onaka, daijoubu, sumimasen,
+              si, un, mi, le, de, que, es, il, fait, et, duele, dolor, cansado, cansada,
+              encanta, j'adore, j'aime, c'est, j'ai, ça, va]
     GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
                "hello there", yo, "how do you do"]   # a formula, not a question
     MORNING: ["good morning", morning]

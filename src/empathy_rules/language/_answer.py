@@ -255,6 +255,18 @@ class _Judge:
             self.is_any(m, later) for m in after.mentions
         )
 
+    def foreign(self, clauses: tuple[ClauseMeaning, ...], known: int) -> bool:
+        """Words of another language (``foreign``) are at least half the known words: the
+        answer is not English ("me gusta el chocolate"; "ja ja, I'm freezing" is)."""
+        group = self.relevance.foreign
+        if not group:
+            return False
+        found = 0
+        for clause in clauses:
+            if clause.mentions and self.is_any(clause.mentions[0], group):
+                found += clause.span[1] - clause.span[0] + 1
+        return found > 0 and 2 * found >= known
+
     def _asked(self, clause: ClauseMeaning) -> int:
         """What a question back still answers: a relation it presupposes, or its intention's
         reading when its words do not name the question's topic ("could you bring me my
@@ -412,7 +424,7 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         return _allowed_answer(question, _NOTHING_ATTR, meaning.confidence, None, "nothing")
     words = meaning.words or 1
     coverage = (words - meaning.unknown) / words
-    if not clauses or coverage < _MIN_COVERAGE:
+    if not clauses or coverage < _MIN_COVERAGE or judge.foreign(clauses, words - meaning.unknown):
         return _allowed_answer(question, _OTHERS_ATTR, 0.3 * coverage, None, "not understood")
     topic: tuple[int, int] | None = None  # (clause index, sign)
     explicit: tuple[int, int] | None = None

@@ -347,7 +347,7 @@ def _question_relevance(
 
 _RELEVANCE_SETS = (
     "others", "past", "present", "boundaries", "contrast", "hedges", "free", "concession",
-    "later", "abilities", "skills", "visits",
+    "later", "abilities", "skills", "visits", "foreign",
 )  # fmt: skip
 
 

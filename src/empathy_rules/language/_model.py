@@ -96,7 +96,8 @@ class Relevance:
     A topic clause followed in its part by a ``later`` answer is about later ("I'll eat
     later"); a request asked with an ``abilities`` modal and ending in its verb or a
     ``skills`` object asks what the robot can do ("can you sing?"). Someone else's act that
-    is-a ``visits`` is about the person ("my children never visit").
+    is-a ``visits`` is about the person ("my children never visit"). An answer whose words
+    of another language (``foreign``) are at least half its known words is not understood.
     """
 
     others: frozenset[str] = frozenset()
@@ -121,6 +122,7 @@ class Relevance:
     abilities: frozenset[str] = frozenset()
     skills: frozenset[str] = frozenset()
     visits: frozenset[str] = frozenset()
+    foreign: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
     questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
