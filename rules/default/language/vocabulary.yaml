@@ -433,6 +433,28 @@ rewrites:
   "have a sweet tooth": "love sweet things"
   "got a sweet tooth": "love sweet things"
   "chocoholic": "fan of chocolate"
+  # unsure how much is a little: "maybe a little" is a (weak) yes
+  "maybe a little": "a little"
+  "maybe a bit": "a bit"
+  "maybe a little bit": "a little bit"
+  "maybe slightly": "slightly"
+  "perhaps a little": "a little"
+  "perhaps a bit": "a bit"
+  "perhaps a little bit": "a little bit"
+  "possibly a little": "a little"
+  "possibly a bit": "a bit"
+  # things that are lovely are liked: "they" are the chocolates asked about (things:)
+  "they are lovely": "they are delicious"
+  "they are nice": "they are delicious"
+  "they are gorgeous": "they are delicious"
+  "they are great": "they are delicious"
+  "they are good": "they are delicious"
+  "they are beautiful": "they are delicious"
+  "they are wonderful": "they are delicious"
+  "they are divine": "they are delicious"
+  "they are heavenly": "they are delicious"
+  "they are my favourite": "they are delicious"
+  "they are my favorite": "they are delicious"
   "you know": ""
   "i mean": ""
 suffixes:
@@ -507,6 +529,10 @@ choose:
     # "here" alone offers ("here!" to "will you hold my hand?"); elsewhere it is a filler
     - {prev: [START], next: [END], category: ANSWER}
     - {category: ""}
+  there:
+    # ... and so does "there" alone; elsewhere it is a pronoun ("there is a draught")
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: IT}
   baking:
     # "I'm baking (in here)": hot, and busy baking (BAKING); "I'm baking a cake": cooking
     - {prev: [BE], next: [END, IT], category: ADJ}
@@ -664,7 +690,7 @@ words:
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
     FINE-BY-ME: [fine]   # "fine" alone (see choose: fine)
-    HERE-YOU-ARE: [here]   # "here" alone, holding something out (see choose: here)
+    HERE-YOU-ARE: [here, there]   # "here!", "there!" alone, holding something out (choose)
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
@@ -756,6 +782,8 @@ words:
              "on good form", perky, chipper]
     EXCUSE: ["feel silly", "feel daft", "feel stupid", "feel a fool",
              busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
+             "hands are covered", "hands are busy", "hands are mucky", "hands are greasy",
+             "hands are messy", "hands are filthy", "covered in flour", "hands are floury",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     # a state too strong to do what is asked: the state, and an excuse to a request
@@ -782,7 +810,8 @@ words:
              "dropping off", "drop off", dozy, "eyes keep closing", "keep nodding off",
              "keep dropping off", "eyes are getting heavy", "eyes getting heavy",
              "eyes feel heavy", "eyelids are heavy", "eyelids are getting heavy", "heavy eyes"]
-    PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
+    PAIN: [sore, painful, aching, achy, hurting, ouch, ow, "in agony", agony, agonising,
+           agonizing, excruciating, "in pain",
            stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
            "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
            stinging, smarting, "playing me up", "flaring up", "flared up", "playing up again"]
