@@ -721,7 +721,13 @@ words:
                "see ya", farewell, cheerio, "talk to you later", "catch you later",
                "see you soon", "see you tomorrow"]
     THANKS: [thanks, "thank you", thx, cheers, "many thanks", "thanks a lot", "much obliged",
-             grateful, appreciate, "thank you so much", "thank you very much", "ta"]
+             grateful, appreciate, "thank you so much", "thank you very much", "ta",
+             # politeness, not a degree ("kind of you to ask, but no"; "kind of" is SOMEWHAT)
+             "kind of you", "that is kind of you", "how kind of you", "very kind of you",
+             "that is very kind of you", "kind of you to ask", "nice of you to ask",
+             "good of you to ask", "sweet of you to ask", "thank you for asking",
+             "thanks for asking", "how kind", "that is kind", "that is very kind",
+             "that is nice of you", "nice of you"]
     APOLOGY: [sorry, "excuse me", apologise, apologize, apologies, "my bad", "my fault",
               "forgive me", "pardon me", "i am sorry", oops]
     # "no worries": you're welcome, and a yes to a request (relevance: acts)
