@@ -433,6 +433,17 @@ rewrites:
   "have a sweet tooth": "love sweet things"
   "got a sweet tooth": "love sweet things"
   "chocoholic": "fan of chocolate"
+  # a degree inside a fixed phrase ("my hands are a bit sticky") does not break it
+  "hands are a bit": "hands are"
+  "hands are a little": "hands are"
+  "hands are a little bit": "hands are"
+  # a duty under a condition is not a promise: "I'd have to get up" is an excuse, not a yes
+  "would have to": "should"
+  "would need to": "should"
+  # a room that has cooled is cooler ("it was hot earlier but it's cooled down")
+  "cooled down": "cooler"
+  "cooled off": "cooler"
+  "cooled right down": "cooler"
   # unsure how much is a little: "maybe a little" is a (weak) yes
   "maybe a little": "a little"
   "maybe a bit": "a bit"
@@ -644,7 +655,10 @@ words:
                  "if it makes you feel better", "if you insist", "if you really want",
                  "if you really want to", "if you want me to", "if you would like",
                  "if you wish", "if i have to", "just this once", "just the once",
-                 "if it is only quick", "if you are gentle", "as long as you are gentle"]
+                 "if it is only quick", "if you are gentle", "as long as you are gentle",
+                 "only for a minute", "just for a minute", "for a minute", "only for a moment",
+                 "just for a moment", "but only for a minute", "but just for a minute",
+                 "just quickly", "but quickly", "quickly then"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -783,6 +797,10 @@ words:
             puggled, "fair puggled", "fair done in",
             "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
+             # a rest taken is rest had ("I was tired after lunch but I had a nap")
+             "had a nap", "had a rest", "had a lie down", "had a kip", "had a snooze",
+             "had a sleep", "had a good sleep", "had a lovely sleep", "had a good rest",
+             "had forty winks", "had a doze", "have had a nap", "have had a rest",
              "full of energy", "full of beans", "run a marathon", "could run a marathon", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
              "on good form", perky, chipper]
@@ -804,7 +822,10 @@ words:
              "tummy is growling", "stomach is grumbling", "tummy is grumbling",
              "belly is rumbling", "stomach is empty", "tummy is empty", "belly is empty",
              "have not eaten", "had nothing to eat", "not eaten anything",
-             "not had anything to eat", "nothing to eat all day"]
+             "not had anything to eat", "nothing to eat all day", "not had anything",
+             "have not had anything", "not had a thing", "have not had a thing",
+             "have had nothing", "not eaten since", "have not eaten since", "not had my lunch",
+             "not had my dinner", "not had my breakfast", "not had my tea"]
     FULL: [full, stuffed, "full up", satisfied, chockers, "chock full", "chock a block",
            "lost my appetite", "off my food", "gone off my food", "no appetite",
            "can not face food", "can not face eating", "could not eat a thing"]
