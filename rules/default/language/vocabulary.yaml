@@ -454,6 +454,18 @@ rewrites:
   "perhaps a little bit": "a little bit"
   "possibly a little": "a little"
   "possibly a bit": "a bit"
+  "maybe a touch": "a touch"
+  "perhaps a touch": "a touch"
+  "maybe a tad": "a tad"
+  "maybe a wee bit": "a wee bit"
+  "i suppose a bit": "a bit"
+  "i suppose a little": "a little"
+  "i guess a bit": "a bit"
+  "i guess a little": "a little"
+  "i would say a bit": "a bit"
+  "i would say a little": "a little"
+  "am partial": "like it"            # "I'm partial (to it)"
+  "partial to it": "like it"
   # things that are lovely are liked: "they" are the chocolates asked about (things:)
   "they are lovely": "they are delicious"
   "they are nice": "they are delicious"
@@ -531,6 +543,10 @@ choose:
   fine:
     # "fine" alone agrees to a request ("fine!") and is a comfort state to a question
     - {prev: [START], next: [END], category: ANSWER}
+    - {category: ADJ}
+  cool:
+    # "cool" before a thanks is "fine" ("I'm cool, thanks"); elsewhere, alone too, cool air
+    - {next: [SOCIAL], category: ANSWER}
     - {category: ADJ}
   exactly:
     # "exactly!" agrees; inside a clause it is an intensifier ("what are you exactly?")
@@ -667,7 +683,8 @@ words:
                "not any more", "no longer", "i am afraid not", "no can do",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time", never, not,
+               "not this time", never, not, "not fussed", "not bothered", "not that bothered",
+               "not that fussed", "not too bothered", "not too fussed",
                "not a fan", "not a big fan", "not much of a fan", "not really a fan",
                "i would not say so", "i would not say that", "i doubt it", "far from it",
                "not in the slightest", "nothing for me", "not for me thanks",
@@ -703,7 +720,7 @@ words:
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
-    FINE-BY-ME: [fine]   # "fine" alone (see choose: fine)
+    FINE-BY-ME: [fine, cool]   # "fine" alone (see choose: fine); "cool, thanks" (see choose: cool)
     HERE-YOU-ARE: [here, there]   # "here!", "there!" alone, holding something out (choose)
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
@@ -725,7 +742,7 @@ words:
               si, un, mi, le, de, que, es, il, fait, et, duele, dolor, cansado, cansada,
               encanta, j'adore, j'aime, c'est, j'ai, ça, va]
     GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
-               "hello there", yo, "how do you do"]   # a formula, not a question
+               "hello there", yo, "how do you do", "g'day", gday, "good day to you"]   # a formula, not a question
     MORNING: ["good morning", morning]
     AFTERNOON: ["good afternoon", afternoon]
     EVENING: ["good evening", evening]
@@ -839,7 +856,7 @@ words:
              "eyes feel heavy", "eyelids are heavy", "eyelids are getting heavy", "heavy eyes"]
     PAIN: [sore, painful, aching, achy, hurting, ouch, ow, "in agony", agony, agonising,
            agonizing, excruciating, "in pain",
-           stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
+           stiff, "playing up", "acting up", "giving me gyp", "giving me jip", "giving me gip", "giving me trouble",
            "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
            stinging, smarting, "playing me up", "flaring up", "flared up", "playing up again"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
