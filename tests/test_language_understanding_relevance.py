@@ -170,3 +170,13 @@ def test_an_answer_mostly_in_another_language_is_not_understood(
     assert _answer(kb, question, text) == bundled
     mine = _extending(tmp_path, "relevance:\n  foreign: []\n")  # its English words decide
     assert _answer(mine, question, text) == as_english
+
+
+def test_later_after_a_clause_that_cannot_answer_is_that_clause_s_time(
+    kb: KnowledgeBase, tmp_path: Path
+) -> None:
+    text = "my daughter is bringing fish and chips later"  # someone else's, then when
+    assert _answer(kb, "QUESTION/HUNGRY", text) == "OTHERS"
+    assert _answer(kb, "QUESTION/HUNGRY", "no, maybe later") == "NEGATIVE"
+    mine = _extending(tmp_path, "relevance:\n  later: []\n")
+    assert _answer(mine, "QUESTION/HUNGRY", text) == "NEGATIVE"  # "later" alone answers

@@ -250,10 +250,12 @@ class _Judge:
         if index + 1 >= len(clauses):
             return False
         after = clauses[index + 1]
+        return after.segment == clauses[index].segment and self.puts_off(after)
+
+    def puts_off(self, clause: ClauseMeaning) -> bool:
+        """A word of ``clause`` is-a ``later`` ("later", "another time")."""
         later = self.relevance.later
-        return after.segment == clauses[index].segment and any(
-            self.is_any(m, later) for m in after.mentions
-        )
+        return any(self.is_any(m, later) for m in clause.mentions)
 
     def foreign(self, clauses: tuple[ClauseMeaning, ...], known: int) -> bool:
         """Words of another language (``foreign``) are at least half the known words: the
@@ -433,11 +435,14 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     skipped = 0
     conceded: set[int] = set()  # the parts of the answer a concession opened
     verdict_of = judge.verdict
+    quiet = -1  # the part of a clause that cannot answer: a "later" right after it is its time
     for index, clause in enumerate(clauses):
         verdict = verdict_of(clause)
-        if verdict is None:
-            skipped += 1
+        if verdict is None or (quiet == clause.segment and judge.puts_off(clause)):
+            skipped += 1  # ("my daughter is bringing fish and chips later")
+            quiet = clause.segment
             continue
+        quiet = -1
         if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
