@@ -281,6 +281,8 @@ concepts:
   AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}
   COMPANY: {description: "Having people around: not lonely."}
   NEED: {description: "What a person asks for that presupposes a state: even asked as a question, it answers."}
+  HEATER: {description: "The heating, a heater: wanting it is feeling cold; asking whether it is on presupposes nothing."}
+  COOLER: {description: "A fan, air conditioning: wanting it is feeling hot; asking about it presupposes nothing."}
   NEED-WARMTH: {is_a: NEED, description: "Heating, a blanket, closing the window: presupposes feeling cold."}
   NEED-COOLING: {is_a: NEED, description: "A fan, opening the window: presupposes feeling hot."}
   NEED-REST: {is_a: [SLEEPY, NEED], description: "A nap, a lie down: presupposes being tired or sleepy."}

@@ -99,8 +99,8 @@ relevance:
   acts:
     REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE, FINE-BY-ME, HERE-YOU-ARE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
   relations:                   # focus (or a concept on the question's path) -> yes / no
-    COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
-    HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
+    COLD: {affirmative: [NEED-WARMTH, HEATER], negative: [NEED-COOLING, COOLER, COMFORT]}
+    HOT: {affirmative: [NEED-COOLING, COOLER], negative: [NEED-WARMTH, HEATER, COMFORT]}
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     # tired and sleepy answer each other ("I'm not tired" to "are you sleepy?")
     TIRED: {affirmative: [NEED-REST, SLEEPY], negative: [ENERGY, AWAKE, COMFORT]}
@@ -891,7 +891,8 @@ words:
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
-    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+    CALM: ["heating is on", "fire is on", "got the fire on", "got the heating on",
+           "got the heater on", "fire is lit", "heating is up", calm, relaxed, peaceful, "at ease", comfortable, cosy,
            "wrapped up", "wrapped up warm", "well wrapped up", "bundled up", snug,
            "snug as a bug",
            cozy, content, serene, calmer, comfier, cosier, cozier, "more relaxed",
@@ -912,15 +913,24 @@ words:
   NOUN:
     COLD: ["cold feet", "cold hands"]
     HEADACHE: [headache, migraine, "head ache", "sore head", "splitting headache", pounding]
-    NEED-WARMTH: [heating, heater, blanket, blankets, "hot water bottle", "close the window",
+    # the heating or a fan by name: wanted, a yes; asked about ("is the heating on?"), nothing
+    HEATER: [heating, heater, radiator, radiators, fire]
+    COOLER: [fan, "air conditioning", aircon, ac, "air con"]
+    NEED-WARMTH: [blanket, blankets, "turn the heater on", "put the heater on",
+                  "switch the heater on", "turn on the heating", "put on the heating",
+                  "switch on the heating", "turn on the heater", "turn the fire on",
+                  "switch the fire on", "hot water bottle", "close the window",
                   "shut the window", "close the door", "shut the door", "heating up",
                   "turn the heating up", "turn the heating on", "put the heating on",
                   "switch the heating on", "turn up the heat", "turn the heat up",
                   "crank up the heat", "crank the heat up", "put the heat on", "turn the heat on",
                   "more heat", "light the fire", "put the fire on", "warm the room up",
                   "warm up the room"]
-    NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
-                   "heating down", "turn the heating down", "heating off", ac, "air con",
+    NEED-COOLING: ["open the window", "open a window", "put the fan on", "turn the fan on",
+                   "switch the fan on", "turn on the fan", "put on the fan", "put the air con on",
+                   "turn the air con on", "turn on the air con", "put the air conditioning on",
+                   "turn the air conditioning on", "turn the heater off", "turn the heater down",
+                   "heating down", "turn the heating down", "heating off",
                    "turn the heat down", "turn the heat off", "some air", "fresh air",
                    "let some air in", "cool it down", "cool the room down"]
     NEED-REST: [kip, "a kip", "a snooze", "a doze", "shut eye", "some shut eye", "lie down",
