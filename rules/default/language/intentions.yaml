@@ -182,7 +182,7 @@ intentions:
     description: Feeling fine or well.
     concepts: [FINE, null]
     match: [{key: FINE}, {shape: state, key: GOOD}, {key: BAD, negated: true},
-            {key: ILL, negated: true}, {shape: bare, key: GOOD}, {shape: state, key: AFFIRMATIVE}]
+            {key: ILL, negated: true}, {shape: bare, key: GOOD}]
     weight: 3
     examples: ["I'm fine", "I'm good", "not bad", "I feel great", "I feel better",
                "I'm okay", "pretty good", "I am well", "I'm not sick"]

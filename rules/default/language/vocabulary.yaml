@@ -9,7 +9,7 @@ description: >
   under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
 max_tokens: 48
 fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, quite, too,
-  lot, lots, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
+  lot, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
@@ -44,9 +44,15 @@ markers:
               "on and off", "off and on", "every so often", "every now and again", usually,
               mostly, "most days", "some days", "most of the time", "a lot of the time",
               "much of the time", "all the time", "more often than not",
-              frequently, "most evenings", "most nights", "some nights", "some evenings"]
+              frequently, "most evenings", "most nights", "some nights", "some evenings",
+              "every day", "every night", "every evening", "once in a while", "comes and goes",
+              "it comes and goes", "on and off all day"]
   YES-DEGREE: [absolutely, definitely, certainly, totally, completely, "very much",
                "very much so", "for sure",
+               # how much: "loads", "a lot", "too much" alone are a yes
+               "a lot", lots, loads, "quite a lot", "an awful lot", "a great deal", hugely,
+               tons, heaps, "loads and loads", "too much", "far too much", enormously,
+               massively, "big time", "like mad", "no end",
                very]   # "very!" alone; inside a clause an intensifier ("not very" is "not")
   # when something happens ("usually in the evenings"): no time of its own, past or present
   USUAL-TIME: ["in the evenings", "in the evening", "at night", "at nights", "in the mornings",
@@ -352,6 +358,13 @@ rewrites:
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "never feel": "do not feel"   # "I never feel the cold": not now either
+  "rarely feel": "do not feel"
+  "seldom feel": "do not feel"
+  "hardly feel": "do not feel"
+  "hardly ever feel": "do not feel"
+  "rarely get": "do not get"
+  "seldom get": "do not get"
+  "hardly ever get": "do not get"
   "never get": "do not get"
   "is feeling": "feels"
   "is not feeling": "does not feel"
@@ -392,7 +405,7 @@ rewrites:
   "is going to": "will"
   "are going to": "will"
   "so much": ""
-  "a lot": ""
+  "not since": "not any more"   # "not since Tuesday": not now
   "to be honest": ""
   # a clause joined by "and" / "so" is a clause of its own: a time word before it stays with
   # the clause it ends ("I was up at four this morning so I could do with a lie down")
@@ -567,6 +580,12 @@ choose:
   hardly:
     - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
     - {category: NOT}
+  rarely:
+    - {next: [END], category: ANSWER}   # "rarely!"; "I rarely feel the cold" negates
+    - {category: NOT}
+  seldom:
+    - {next: [END], category: ANSWER}
+    - {category: NOT}
   never:
     - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
     - {category: NOT}
@@ -612,7 +631,7 @@ words:
   DO:
     -: [do, does, did]
   NOT:
-    -: [not, never, "no", hardly]
+    -: [not, never, "no", hardly, rarely, seldom]
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
@@ -689,7 +708,7 @@ words:
                "i would not say so", "i would not say that", "i doubt it", "far from it",
                "not in the slightest", "nothing for me", "not for me thanks",
                "never touch it", "never touch the stuff",
-               "not likely", hardly, "i should think not", "i should hope not",
+               "not likely", hardly, rarely, seldom, "not a lot", "not lots", "not loads", "i should think not", "i should hope not",
                noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no", know]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
