@@ -154,6 +154,7 @@ rewrites:
   "havent": "have not"
   "hasnt": "has not"
   "im": "i am"
+  "night's": "nights"      # "a good night's sleep" (not "night is")
   "its": "it is"          # speech recognition drops the apostrophe; the possessive is rare
   "ive": "i have"
   "youre": "you are"
@@ -813,6 +814,7 @@ words:
            "chilled to the bone", bitter, "like ice", "like blocks of ice", "like a block of ice",
            "like icicles", "bitterly cold", bitterly,
            colder, chillier, cooler, draughty, drafty, "a draught", "a draft", "a cold draught",
+           "window is open", "door is open", "windows are open", "back door is open",
            "a cold draft"]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
@@ -837,6 +839,8 @@ words:
              "had a nap", "had a rest", "had a lie down", "had a kip", "had a snooze",
              "had a sleep", "had a good sleep", "had a lovely sleep", "had a good rest",
              "had forty winks", "had a doze", "have had a nap", "have had a rest",
+             "good nights sleep", "had a good night",
+             "had a lie in", "had a lie-in", "had a long lie",
              "full of energy", "full of beans", "run a marathon", "could run a marathon", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
              "on good form", perky, chipper]
@@ -861,7 +865,9 @@ words:
              "not had anything to eat", "nothing to eat all day", "not had anything",
              "have not had anything", "not had a thing", "have not had a thing",
              "have had nothing", "not eaten since", "have not eaten since", "not had my lunch",
-             "not had my dinner", "not had my breakfast", "not had my tea"]
+             "not had my dinner", "not had my breakfast", "not had my tea", "skipped lunch",
+             "skipped breakfast", "skipped dinner", "skipped my lunch", "skipped my breakfast",
+             "missed lunch", "missed my lunch", "missed breakfast", "missed my breakfast"]
     FULL: [full, stuffed, "full up", satisfied, chockers, "chock full", "chock a block",
            "lost my appetite", "off my food", "gone off my food", "no appetite",
            "can not face food", "can not face eating", "could not eat a thing"]
@@ -911,6 +917,7 @@ words:
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
     CALM: ["heating is on", "fire is on", "got the fire on", "got the heating on",
+           "radiator is on", "radiators are on", "heater is on", "heaters are on",
            "got the heater on", "fire is lit", "heating is up", calm, relaxed, peaceful, "at ease", comfortable, cosy,
            "wrapped up", "wrapped up warm", "well wrapped up", "bundled up", snug,
            "snug as a bug",
