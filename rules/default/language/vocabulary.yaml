@@ -391,6 +391,8 @@ rewrites:
   "am fed up with": "hate"
   "o k": "okay"
   "no the": "no ,"            # speech recognition drops the comma: "no the heating's on"
+  "not really the": "not really ,"   # "not really the neighbours are very good"
+  "not at all the": "not at all ,"
   # a demonstrative names the same window or door ("close that window")
   "close that": "close the"
   "shut that": "shut the"
@@ -418,6 +420,9 @@ rewrites:
   "so yes": ", yes"          # the reason, then the answer ("I had a nap earlier so no")
   "so yeah": ", yeah"
   "so no": ", no"
+  "and yes": ", yes"         # "... the house feels very empty and yes I do get lonely"
+  "and no": ", no"
+  "yes and no": "it depends"   # ... but "yes and no" stays unsure
   # a filler inside a fixed phrase ("my hands are all sticky") does not break it
   "are all": "are"
   "is all": "is"
@@ -858,6 +863,7 @@ words:
     TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky", "hands are shaking",
               "hands are shaky", "hands shake", "hands are trembling"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
+             rumbling,   # "my stomach's been rumbling for an hour"
              "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
              "tummy is growling", "stomach is grumbling", "tummy is grumbling",
              "belly is rumbling", "stomach is empty", "tummy is empty", "belly is empty",
@@ -907,6 +913,8 @@ words:
           sadder,
           "in a bad mood", crying, tearful]
     LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier, "on my tod",
+             "house feels empty", "house is empty", "house feels very empty", "feels so empty",
+             "house is so empty", "place feels empty", "house is very quiet", "house feels quiet",
              "on my lonesome", "all by myself", "by my lonesome", "nobody to talk to",
              "no one to talk to", "nobody to talk with", "no company", "do not have anyone",
              "have not got anyone", "have not got anybody", "do not have anybody"]
