@@ -76,8 +76,8 @@ class Answer(NamedTuple):
 _Info = tuple[int, int, int, int, bool, int]
 """What one concept is to one question: (polarity, relation to the focus, to the wider path,
 to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _HEDGE |
-_VISIT``)."""
-_OTHER, _PAST, _PRESENT, _HEDGE, _VISIT = 1, 2, 4, 8, 16
+_VISIT | _LATER | _FOREIGN | _CONCEDE``)."""
+_OTHER, _PAST, _PRESENT, _HEDGE, _VISIT, _LATER, _FOREIGN, _CONCEDE = 1, 2, 4, 8, 16, 32, 64, 128
 _UNKNOWN: _Info = (0, 0, 0, 0, False, 0)
 
 
@@ -133,6 +133,9 @@ class _Judge:
             | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
             | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
             | (_VISIT if not ancestors.isdisjoint(rel.visits) else 0)
+            | (_LATER if not ancestors.isdisjoint(rel.later) else 0)
+            | (_FOREIGN if not ancestors.isdisjoint(rel.foreign) else 0)
+            | (_CONCEDE if not ancestors.isdisjoint(rel.concession) else 0)
         )
         off = not (
             self.by_act
@@ -254,20 +257,17 @@ class _Judge:
 
     def puts_off(self, clause: ClauseMeaning) -> bool:
         """A word of ``clause`` is-a ``later`` ("later", "another time")."""
-        later = self.relevance.later
-        return any(self.is_any(m, later) for m in clause.mentions)
+        info = self.info
+        return any(info(m)[5] & _LATER for m in clause.mentions)
 
-    def foreign(self, clauses: tuple[ClauseMeaning, ...], known: int) -> bool:
-        """Words of another language (``foreign``) are at least half the known words: the
-        answer is not English ("me gusta el chocolate"; "ja ja, I'm freezing" is)."""
-        group = self.relevance.foreign
-        if not group:
-            return False
-        found = 0
-        for clause in clauses:
-            if clause.mentions and self.is_any(clause.mentions[0], group):
-                found += clause.span[1] - clause.span[0] + 1
-        return found > 0 and 2 * found >= known
+    def foreign(self, clause: ClauseMeaning) -> int:
+        """How many words of another language (``foreign``) a clause is: such a clause does
+        not answer, and an answer at least half of them is not English ("me gusta el
+        chocolate"; "ja ja, I'm freezing" is)."""
+        mentions = clause.mentions
+        if mentions and self.info(mentions[0])[5] & _FOREIGN:
+            return clause.span[1] - clause.span[0] + 1
+        return 0
 
     def _asked(self, clause: ClauseMeaning) -> int:
         """What a question back still answers: a relation it presupposes, or its intention's
@@ -333,6 +333,8 @@ class _Judge:
         """Why a clause cannot answer this question (None: it can)."""
         if clause.unfinished:
             return "unfinished"
+        if self.foreign(clause):
+            return "another language"
         settings = self.settings
         flags = 0
         for concept in clause.mentions:
@@ -355,7 +357,8 @@ class _Judge:
     def concedes(self, clause: ClauseMeaning) -> bool:
         """True if a concession marker ("though", "mind you") opens ``clause`` or one of its
         words concedes ("yes, but I shouldn't eat too many")."""
-        return any(self.is_any(m, self.relevance.concession) for m in clause.mentions)
+        info = self.info
+        return any(info(m)[5] & _CONCEDE for m in clause.mentions)
 
     def hedged(self, clause: ClauseMeaning) -> bool:
         """True if a word or marker of ``clause`` is-a hedge."""
@@ -425,8 +428,9 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     if meaning.concepts == _NO_ANSWER and meaning.intention is None:
         return _allowed_answer(question, _NOTHING_ATTR, meaning.confidence, None, "nothing")
     words = meaning.words or 1
-    coverage = (words - meaning.unknown) / words
-    if not clauses or coverage < _MIN_COVERAGE or judge.foreign(clauses, words - meaning.unknown):
+    known = words - meaning.unknown
+    coverage = known / words
+    if not clauses or coverage < _MIN_COVERAGE:
         return _allowed_answer(question, _OTHERS_ATTR, 0.3 * coverage, None, "not understood")
     topic: tuple[int, int] | None = None  # (clause index, sign)
     explicit: tuple[int, int] | None = None
@@ -435,19 +439,22 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     skipped = 0
     conceded: set[int] = set()  # the parts of the answer a concession opened
     verdict_of = judge.verdict
+    last = len(clauses) - 1
+    foreign = 0  # words of another language (relevance: foreign)
     quiet = -1  # the part of a clause that cannot answer: a "later" right after it is its time
     for index, clause in enumerate(clauses):
         verdict = verdict_of(clause)
         if verdict is None or (quiet == clause.segment and judge.puts_off(clause)):
             skipped += 1  # ("my daughter is bringing fish and chips later")
             quiet = clause.segment
+            foreign += judge.foreign(clause)
             continue
         quiet = -1
         if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
         polarity, related = verdict
-        if (not related and not polarity) or judge.postponed(clauses, index):
+        if (not related and not polarity) or (index < last and judge.postponed(clauses, index)):
             continue  # no answer; or "no, I'll eat later": about later, the postponement is
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
         sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity
@@ -462,12 +469,13 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         # much of a chocolate person"): the explicit yes/no decides
         signs.remove(echo)
         topic = None
-    chosen = topic or explicit
+    chosen = (topic or explicit) if 2 * foreign < known else None  # half foreign: not English
     if chosen is None:
         for clause in clauses:
             if clause.concepts == _NO_ANSWER:
                 return _allowed_answer(question, _NOTHING_ATTR, 0.7, None, "declined")
-        confidence = 0.6 * coverage * (0.9 if skipped else 1.0)
+        # words of another language count as not understood
+        confidence = 0.6 * (coverage - foreign / words) * (0.9 if skipped else 1.0)
         return _allowed_answer(question, _OTHERS_ATTR, confidence, None, "others")
     index, sign = chosen
     attribute = AnswerAttribute.AFFIRMATIVE if sign > 0 else AnswerAttribute.NEGATIVE
