@@ -1,6 +1,6 @@
 """Accuracy on the labelled corpora: intentions (the rules' examples, the held-out file) and
 answers (MATCH with relevance on ``answers.tsv`` and the fresh batches ``answers-fresh.tsv``
-and ``answers-fresh-3.tsv`` to ``answers-fresh-12.tsv``).
+and ``answers-fresh-3.tsv`` to ``answers-fresh-13.tsv``).
 
 Run with ``-rP`` (or ``-s``) to see the accuracy report and its confusion pairs.
 Regenerate ``examples.yaml`` after editing the rules' examples with
@@ -34,6 +34,7 @@ SIZES = {
     "answers-fresh-10.tsv": 130,
     "answers-fresh-11.tsv": 240,
     "answers-fresh-12.tsv": 240,
+    "answers-fresh-13.tsv": 150,
 }
 ANSWER_FILES = tuple(SIZES)
 
@@ -105,6 +106,7 @@ def answered(kb: KnowledgeBase) -> dict[str, Evaluation]:
         ("answers-fresh-10.tsv", 0.97),
         ("answers-fresh-11.tsv", 0.97),
         ("answers-fresh-12.tsv", 0.97),
+        ("answers-fresh-13.tsv", 0.97),
     ],
 )
 def test_answer_accuracy_and_flips(

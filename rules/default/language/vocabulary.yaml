@@ -69,7 +69,8 @@ relevance:
   contrast: [CONTRAST]
   concession: [CONCESSION, SHOULD]   # "yes, though not much", "yes, but I shouldn't eat
                                # too many": a concession or a duty qualifies the yes/no before it
-  later: [PUT-OFF]             # a clause followed by "later" is about later ("I'll eat later")
+  later: [PUT-OFF]             # a promise followed by "later" is about later ("I'll eat later",
+  promises: [commit]           # "I'll go to bed at ten"), not now
   abilities: [ABLE]            # "can you sing?", "can you play the piano?": a request asked with
   skills: [SKILL]              # "can" and ending in a skill asks what the robot can do
   foreign: [FOREIGN]           # "me gusta el chocolate": at least half another language
@@ -723,7 +724,11 @@ words:
                 "i can take it or leave it", "can take it or leave it"]
     # putting it off to another time: a clause it follows is about then ("I'll eat later")
     PUT-OFF: [later, "later on", "maybe later", "another time", "some other time", "another day",
-              "maybe tomorrow", "in a bit", "in a little bit", "in a while", "in a little while"]
+              "maybe tomorrow", "in a bit", "in a little bit", "in a while", "in a little while",
+              # a time on the clock ("I'll go to bed at ten")
+              "at one", "at two", "at three", "at four", "at five", "at six", "at seven",
+              "at eight", "at nine", "at ten", "at eleven", "at twelve", "at bedtime",
+              "at teatime", "at lunchtime", "at dinnertime", "later tonight", "later today"]
     LATER: ["not now", "wait a minute", "in a minute", "hold on",
             "give me a minute", "just a moment", "one moment", "not yet",
             "wait a moment", "in a moment",

@@ -127,12 +127,15 @@ class _Judge:
         ancestors = self.concepts.ancestors[concept]
         rel = self.relevance
         focus = self.focus_relation(concept)
+        wider, act = self._polar(ancestors, self.wider), self._polar(ancestors, self.act)
+        # someone else's visit is about the person only where it answers ("never visit")
+        visit = (focus or wider) and not ancestors.isdisjoint(rel.visits)
         flags = (
             (_OTHER if not ancestors.isdisjoint(rel.others) else 0)
             | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
             | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
             | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
-            | (_VISIT if not ancestors.isdisjoint(rel.visits) else 0)
+            | (_VISIT if visit else 0)
             | (_LATER if not ancestors.isdisjoint(rel.later) else 0)
             | (_FOREIGN if not ancestors.isdisjoint(rel.foreign) else 0)
             | (_CONCEDE if not ancestors.isdisjoint(rel.concession) else 0)
@@ -144,7 +147,6 @@ class _Judge:
             or not ancestors.isdisjoint(rel.free)
         )
         polarity = -1 if _NEGATIVE in ancestors else 1 if _AFFIRMATIVE in ancestors else 0
-        wider, act = self._polar(ancestors, self.wider), self._polar(ancestors, self.act)
         return (polarity, focus, wider, act, off, flags)
 
     def presupposed(self, concept: str) -> int:
@@ -248,12 +250,16 @@ class _Judge:
         )
 
     def postponed(self, clauses: tuple[ClauseMeaning, ...], index: int) -> bool:
-        """The clause is followed in its part by a ``later`` answer ("I'll eat later", "I'll
-        have something later"): it is about later, not now."""
+        """The clause promises (``promises``: "I'll eat") and is followed in its part by a
+        ``later`` word ("I'll eat later", "I'll go to bed at ten"): about then, not now."""
         if index + 1 >= len(clauses):
             return False
-        after = clauses[index + 1]
-        return after.segment == clauses[index].segment and self.puts_off(after)
+        clause, after = clauses[index], clauses[index + 1]
+        return (
+            clause.shape in self.relevance.promises
+            and after.segment == clause.segment
+            and self.puts_off(after)
+        )
 
     def puts_off(self, clause: ClauseMeaning) -> bool:
         """A word of ``clause`` is-a ``later`` ("later", "another time")."""

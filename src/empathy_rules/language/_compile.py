@@ -241,7 +241,7 @@ def _merge_relevance(base: Relevance, own: Relevance, data: Any) -> Relevance:
             changed[name] = Scoring(**weights)
         elif name in _RELEVANCE_FIELDS:
             changed.update({f: getattr(own, f) for f in _RELEVANCE_FIELDS[name]})
-        elif name in _RELEVANCE_SETS or name in ("acts", "incomplete", "thing_shapes"):
+        elif name in _RELEVANCE_SETS or name in ("acts", "incomplete", "thing_shapes", "promises"):
             changed[name] = getattr(own, name)
     default = dataclasses.replace(
         base.default,
@@ -367,6 +367,7 @@ def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
         **sets,
         incomplete=frozenset(str(s) for s in data.get("incomplete", ())),
         thing_shapes=frozenset(str(s) for s in data.get("thing_shapes", ())),
+        promises=frozenset(str(s) for s in data.get("promises", ())),
         acts=MappingProxyType(_polar(doc, ctx, data.get("acts"), "relevance", "acts")),
         asking_shapes=frozenset(str(s) for s in asking.get("shapes", ())),
         asking=_concept_set(doc, ctx, asking.get("concepts"), "relevance", "asking", "concepts"),

@@ -93,10 +93,11 @@ class Relevance:
     weighs match rules when an intention is chosen. A clause opened by a ``concession``
     marker ("yes, though not much") does not override an explicit yes/no before it. A
     question's ``things`` subject answers only in ``thing_shapes`` ("they're delicious").
-    A topic clause followed in its part by a ``later`` answer is about later ("I'll eat
-    later"); a request asked with an ``abilities`` modal and ending in its verb or a
-    ``skills`` object asks what the robot can do ("can you sing?"). Someone else's act that
-    is-a ``visits`` is about the person ("my children never visit"). An answer whose words
+    A clause of a ``promises`` shape followed in its part by a ``later`` answer is about
+    later ("I'll eat later"); a request asked with an ``abilities`` modal and ending in its
+    verb or a ``skills`` object asks what the robot can do ("can you sing?"). Someone
+    else's act that is-a ``visits`` is about the person ("my children never visit") where it
+    answers. An answer whose words
     of another language (``foreign``) are at least half its known words is not understood.
     """
 
@@ -123,6 +124,7 @@ class Relevance:
     skills: frozenset[str] = frozenset()
     visits: frozenset[str] = frozenset()
     foreign: frozenset[str] = frozenset()
+    promises: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
     questions: Mapping[str, QuestionRelevance] = field(default_factory=dict)
