@@ -108,6 +108,10 @@ class _Judge:
         # ("my feet are cold too") is not what it asks about
         self.by_act = bool(act)
         self.topics = frozenset(self.path[1:])
+        self._flagged = frozenset().union(  # every concept group a flag stands for
+            relevance.others, relevance.past, relevance.present, relevance.hedges,
+            relevance.visits, relevance.later, relevance.foreign, relevance.concession,
+        )  # fmt: skip
         self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
         self._presupposed: dict[str, int] = {}
@@ -131,14 +135,18 @@ class _Judge:
         # someone else's visit is about the person only where it answers ("never visit")
         visit = (focus or wider) and not ancestors.isdisjoint(rel.visits)
         flags = (
-            (_OTHER if not ancestors.isdisjoint(rel.others) else 0)
-            | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
-            | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
-            | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
-            | (_VISIT if visit else 0)
-            | (_LATER if not ancestors.isdisjoint(rel.later) else 0)
-            | (_FOREIGN if not ancestors.isdisjoint(rel.foreign) else 0)
-            | (_CONCEDE if not ancestors.isdisjoint(rel.concession) else 0)
+            0
+            if ancestors.isdisjoint(self._flagged)
+            else (
+                (_OTHER if not ancestors.isdisjoint(rel.others) else 0)
+                | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
+                | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
+                | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
+                | (_VISIT if visit else 0)
+                | (_LATER if not ancestors.isdisjoint(rel.later) else 0)
+                | (_FOREIGN if not ancestors.isdisjoint(rel.foreign) else 0)
+                | (_CONCEDE if not ancestors.isdisjoint(rel.concession) else 0)
+            )
         )
         off = not (
             self.by_act
@@ -450,7 +458,7 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     quiet = -1  # the part of a clause that cannot answer: a "later" right after it is its time
     for index, clause in enumerate(clauses):
         verdict = verdict_of(clause)
-        if verdict is None or (quiet == clause.segment and judge.puts_off(clause)):
+        if verdict is None or (quiet >= 0 and quiet == clause.segment and judge.puts_off(clause)):
             skipped += 1  # ("my daughter is bringing fish and chips later")
             quiet = clause.segment
             foreign += judge.foreign(clause)
