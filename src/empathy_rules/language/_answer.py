@@ -79,6 +79,11 @@ to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _
 _VISIT | _LATER | _FOREIGN | _CONCEDE``)."""
 _OTHER, _PAST, _PRESENT, _HEDGE, _VISIT, _LATER, _FOREIGN, _CONCEDE = 1, 2, 4, 8, 16, 32, 64, 128
 _UNKNOWN: _Info = (0, 0, 0, 0, False, 0)
+_Verdict = tuple[int, int, int]
+"""What one clause is to one question: (polarity, relation, marks); marks are the bits
+``_SILENT | _CONCEDES | _PUTS_OFF | _PROMISE`` and, from bit 4 on, its words of another
+language."""
+_SILENT, _CONCEDES, _PUTS_OFF, _PROMISE = 1, 2, 4, 8
 
 
 class _Judge:
@@ -115,7 +120,7 @@ class _Judge:
         self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
         self._presupposed: dict[str, int] = {}
-        self._verdicts: dict[tuple[Any, ...], tuple[int, int] | None] = {}
+        self._verdicts: dict[tuple[Any, ...], _Verdict] = {}
         self._hedged: dict[tuple[str, ...], bool] = {}
 
     def info(self, concept: str) -> _Info:
@@ -258,16 +263,12 @@ class _Judge:
         )
 
     def postponed(self, clauses: tuple[ClauseMeaning, ...], index: int) -> bool:
-        """The clause promises (``promises``: "I'll eat") and is followed in its part by a
+        """The clause (a promise, ``promises``: "I'll eat") is followed in its part by a
         ``later`` word ("I'll eat later", "I'll go to bed at ten"): about then, not now."""
         if index + 1 >= len(clauses):
             return False
-        clause, after = clauses[index], clauses[index + 1]
-        return (
-            clause.shape in self.relevance.promises
-            and after.segment == clause.segment
-            and self.puts_off(after)
-        )
+        after = clauses[index + 1]
+        return after.segment == clauses[index].segment and bool(self.verdict(after)[2] & _PUTS_OFF)
 
     def puts_off(self, clause: ClauseMeaning) -> bool:
         """A word of ``clause`` is-a ``later`` ("later", "another time")."""
@@ -327,9 +328,10 @@ class _Judge:
                 return 0, found[3]
         return polarity, 0
 
-    def verdict(self, clause: ClauseMeaning) -> tuple[int, int] | None:
-        """:meth:`judge` of a clause that may answer, None for a :meth:`silent` one; kept per
-        clause content (the fields the two read), as the answers of many utterances share it."""
+    def verdict(self, clause: ClauseMeaning) -> _Verdict:
+        """:meth:`judge` of a clause that may answer ((0, 0) for a :meth:`silent` one) and its
+        marks; kept per clause content (the fields they read), as the answers of many
+        utterances share it."""
         lo, hi = clause.span
         key = (
             clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject,
@@ -340,7 +342,15 @@ class _Judge:
             return verdicts[key]
         if len(verdicts) >= _VERDICTS_LIMIT:
             verdicts.clear()
-        found = verdicts[key] = None if self.silent(clause) is not None else self.judge(clause)
+        marks = (
+            (_CONCEDES if self.concedes(clause) else 0)
+            | (_PUTS_OFF if self.puts_off(clause) else 0)
+            | (_PROMISE if clause.shape in self.relevance.promises else 0)
+        )
+        if self.silent(clause) is not None:
+            found = verdicts[key] = (0, 0, marks | _SILENT | self.foreign(clause) << 4)
+        else:
+            found = verdicts[key] = (*self.judge(clause), marks)
         return found
 
     def silent(self, clause: ClauseMeaning) -> str | None:
@@ -453,22 +463,20 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     skipped = 0
     conceded: set[int] = set()  # the parts of the answer a concession opened
     verdict_of = judge.verdict
-    last = len(clauses) - 1
     foreign = 0  # words of another language (relevance: foreign)
     quiet = -1  # the part of a clause that cannot answer: a "later" right after it is its time
     for index, clause in enumerate(clauses):
-        verdict = verdict_of(clause)
-        if verdict is None or (quiet >= 0 and quiet == clause.segment and judge.puts_off(clause)):
+        polarity, related, marks = verdict_of(clause)
+        if marks & _SILENT or (quiet >= 0 and marks & _PUTS_OFF and quiet == clause.segment):
             skipped += 1  # ("my daughter is bringing fish and chips later")
             quiet = clause.segment
-            foreign += judge.foreign(clause)
+            foreign += marks >> 4
             continue
         quiet = -1
-        if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
+        if explicit is not None and (marks & _CONCEDES or clause.segment in conceded):
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
-        polarity, related = verdict
-        if (not related and not polarity) or (index < last and judge.postponed(clauses, index)):
+        if (not related and not polarity) or (marks & _PROMISE and judge.postponed(clauses, index)):
             continue  # no answer; or "no, I'll eat later": about later, the postponement is
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
         sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity
