@@ -81,9 +81,8 @@ _OTHER, _PAST, _PRESENT, _HEDGE, _VISIT, _LATER, _FOREIGN, _CONCEDE = 1, 2, 4, 8
 _UNKNOWN: _Info = (0, 0, 0, 0, False, 0)
 _Verdict = tuple[int, int, int]
 """What one clause is to one question: (polarity, relation, marks); marks are the bits
-``_SILENT | _CONCEDES | _PUTS_OFF | _PROMISE`` and, from bit 4 on, its words of another
-language."""
-_SILENT, _CONCEDES, _PUTS_OFF, _PROMISE = 1, 2, 4, 8
+``_SILENT | _PROMISE`` and, from bit 4 on, its words of another language."""
+_SILENT, _PROMISE = 1, 8
 
 
 class _Judge:
@@ -268,7 +267,7 @@ class _Judge:
         if index + 1 >= len(clauses):
             return False
         after = clauses[index + 1]
-        return after.segment == clauses[index].segment and bool(self.verdict(after)[2] & _PUTS_OFF)
+        return after.segment == clauses[index].segment and self.puts_off(after)
 
     def puts_off(self, clause: ClauseMeaning) -> bool:
         """A word of ``clause`` is-a ``later`` ("later", "another time")."""
@@ -330,8 +329,8 @@ class _Judge:
 
     def verdict(self, clause: ClauseMeaning) -> _Verdict:
         """:meth:`judge` of a clause that may answer ((0, 0) for a :meth:`silent` one) and its
-        marks; kept per clause content (the fields they read), as the answers of many
-        utterances share it."""
+        marks (silent, a promise, its foreign words); kept per clause content (the fields they
+        read), as the answers of many utterances share it."""
         lo, hi = clause.span
         key = (
             clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject,
@@ -342,11 +341,7 @@ class _Judge:
             return verdicts[key]
         if len(verdicts) >= _VERDICTS_LIMIT:
             verdicts.clear()
-        marks = (
-            (_CONCEDES if self.concedes(clause) else 0)
-            | (_PUTS_OFF if self.puts_off(clause) else 0)
-            | (_PROMISE if clause.shape in self.relevance.promises else 0)
-        )
+        marks = _PROMISE if clause.shape in self.relevance.promises else 0
         if self.silent(clause) is not None:
             found = verdicts[key] = (0, 0, marks | _SILENT | self.foreign(clause) << 4)
         else:
@@ -467,13 +462,13 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     quiet = -1  # the part of a clause that cannot answer: a "later" right after it is its time
     for index, clause in enumerate(clauses):
         polarity, related, marks = verdict_of(clause)
-        if marks & _SILENT or (quiet >= 0 and marks & _PUTS_OFF and quiet == clause.segment):
+        if marks & _SILENT or (quiet == clause.segment and judge.puts_off(clause)):
             skipped += 1  # ("my daughter is bringing fish and chips later")
             quiet = clause.segment
             foreign += marks >> 4
             continue
         quiet = -1
-        if explicit is not None and (marks & _CONCEDES or clause.segment in conceded):
+        if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
         if (not related and not polarity) or (marks & _PROMISE and judge.postponed(clauses, index)):
