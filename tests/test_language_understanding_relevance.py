@@ -100,3 +100,83 @@ def test_one_setting_of_one_question_keeps_the_rest_of_that_question(
         ("QUESTION/TIRED", "I'm fine", "NEGATIVE"),
     ]:
         assert _answer(mine, question, text) == _answer(kb, question, text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "bundled"),
+    [
+        ("can you sing", "OTHERS"),  # what the robot can do: a question back
+        ("can you play the piano", "OTHERS"),
+        ("can you sing for me", "AFFIRMATIVE"),  # a request for music: yes to the invitation
+        ("could you sing", "AFFIRMATIVE"),
+        ("can you play some jazz", "AFFIRMATIVE"),
+    ],
+)
+def test_an_ability_question_is_a_question_back_and_the_modals_are_data(
+    kb: KnowledgeBase, tmp_path: Path, text: str, bundled: str
+) -> None:
+    assert _answer(kb, "QUESTION/LIKE/MUSIC", text) == bundled
+    mine = _extending(tmp_path, "relevance:\n  abilities: []\n")
+    assert _answer(mine, "QUESTION/LIKE/MUSIC", text) == "AFFIRMATIVE"  # every request answers
+
+
+@pytest.mark.parametrize(
+    ("question", "text"),
+    [
+        ("QUESTION/SLEEPY", "no i'll sleep later"),
+        ("QUESTION/HUNGRY", "no i'll eat later"),
+        ("QUESTION/SLEEPY", "i'll have a nap later"),
+    ],
+)
+def test_a_topic_clause_put_off_till_later_does_not_answer_now(
+    kb: KnowledgeBase, tmp_path: Path, question: str, text: str
+) -> None:
+    assert _answer(kb, question, text) == "NEGATIVE"
+    mine = _extending(tmp_path, "relevance:\n  later: []\n")
+    assert _answer(mine, question, text) == "AFFIRMATIVE"  # the topic clause answers again
+
+
+@pytest.mark.parametrize(
+    ("text", "bundled"),
+    [("my children never visit", "AFFIRMATIVE"), ("my daughter visits every day", "NEGATIVE")],
+)
+def test_someone_elses_visit_is_about_the_person_and_the_acts_are_data(
+    kb: KnowledgeBase, tmp_path: Path, text: str, bundled: str
+) -> None:
+    assert _answer(kb, "QUESTION/FEELING/LONELY", text) == bundled
+    mine = _extending(tmp_path, "relevance:\n  visits: []\n")
+    assert _answer(mine, "QUESTION/FEELING/LONELY", text) == "OTHERS"  # someone else again
+
+
+def test_a_duty_after_a_yes_only_qualifies_it(kb: KnowledgeBase, tmp_path: Path) -> None:
+    text = "yes, but i shouldn't eat too many"
+    assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", text) == "AFFIRMATIVE"
+    assert _answer(kb, "QUESTION/LIKE/CHOCOLATE", "i never eat it") == "NEGATIVE"
+    mine = _extending(tmp_path, "relevance:\n  concession: [CONCESSION]\n")
+    assert _answer(mine, "QUESTION/LIKE/CHOCOLATE", text) == "NEGATIVE"  # "never eat" decides
+
+
+@pytest.mark.parametrize(
+    ("question", "text", "bundled", "as_english"),
+    [
+        ("QUESTION/LIKE/CHOCOLATE", "me gusta el chocolate", "OTHERS", "AFFIRMATIVE"),
+        ("QUESTION/PAIN", "no me duele nada", "OTHERS", "NEGATIVE"),
+        ("QUESTION/TEMPERATURE/COLD", "ja ja i'm freezing", "AFFIRMATIVE", "AFFIRMATIVE"),
+    ],
+)
+def test_an_answer_mostly_in_another_language_is_not_understood(
+    kb: KnowledgeBase, tmp_path: Path, question: str, text: str, bundled: str, as_english: str
+) -> None:
+    assert _answer(kb, question, text) == bundled
+    mine = _extending(tmp_path, "relevance:\n  foreign: []\n")  # its English words decide
+    assert _answer(mine, question, text) == as_english
+
+
+def test_later_after_a_clause_that_cannot_answer_is_that_clause_s_time(
+    kb: KnowledgeBase, tmp_path: Path
+) -> None:
+    text = "my daughter is bringing fish and chips later"  # someone else's, then when
+    assert _answer(kb, "QUESTION/HUNGRY", text) == "OTHERS"
+    assert _answer(kb, "QUESTION/HUNGRY", "no, maybe later") == "NEGATIVE"
+    mine = _extending(tmp_path, "relevance:\n  later: []\n")
+    assert _answer(mine, "QUESTION/HUNGRY", text) == "NEGATIVE"  # "later" alone answers

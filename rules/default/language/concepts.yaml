@@ -13,6 +13,7 @@ concepts:
   AGREE: {is_a: [RESPONSE, AFFIRMATIVE], contrast: DISAGREE}
   DISAGREE: {is_a: [RESPONSE, NEGATIVE]}
   LATER: {is_a: [RESPONSE, NEGATIVE], description: "Postponing: not now, later."}
+  PUT-OFF: {is_a: LATER, description: "Later, another time: what it follows is about then, not now."}
   REFUSE: {is_a: [RESPONSE, NEGATIVE]}
   OFFER: {is_a: [RESPONSE, AFFIRMATIVE], description: "Here you go."}
   # -- evaluations and states -----------------------------------------------------------------
@@ -81,6 +82,8 @@ concepts:
   MODALITY: {description: "Will, can, must."}
   WILL: {is_a: MODALITY}
   CAN: {is_a: MODALITY}
+  SHOULD: {is_a: MODALITY, description: "Should, ought: a duty (\"I shouldn't\" is neither yes nor no)."}
+  ABLE: {is_a: CAN, description: "\"Can\": being able to (\"can you sing?\" asks it); \"could\" is CAN."}
   WANT: {is_a: EXPERIENCE}
   PREFERENCE: {description: "Liking and disliking."}
   LIKE: {is_a: PREFERENCE, contrast: DISLIKE}
@@ -97,14 +100,15 @@ concepts:
   GO: {is_a: ACTIVITY}
   WALK: {is_a: OUTING}
   OUTING: {is_a: ACTIVITY}
-  SING: {is_a: ACTIVITY}
+  SKILL: {description: "What one can be able to do: sing, play, an instrument."}
+  SING: {is_a: [ACTIVITY, SKILL]}
   TELL: {is_a: ACTIVITY}
   SAY: {is_a: ACTIVITY}
   HEAR: {is_a: ACTIVITY}
   KNOW: {is_a: ACTIVITY}
   HELP: {is_a: ACTIVITY}
   CALL: {is_a: ACTIVITY}
-  PLAY: {is_a: ACTIVITY}
+  PLAY: {is_a: [ACTIVITY, SKILL]}
   LISTEN: {is_a: ACTIVITY}
   REMIND: {is_a: ACTIVITY}
   REMEMBER: {is_a: [ACTIVITY, MEMORY]}
@@ -134,6 +138,8 @@ concepts:
   PET: {is_a: TOPIC}
   MUSIC: {is_a: [TOPIC, HOBBY]}
   SONG: {is_a: MUSIC}
+  DANCE: {is_a: [MUSIC, SKILL], description: "Dancing: music, and a skill (\"can you dance?\")."}
+  INSTRUMENT: {is_a: [MUSIC, SKILL], description: "A musical instrument: playing one is a skill."}
   STORY: {is_a: TOPIC}
   JOKE: {is_a: TOPIC}
   GAME: {is_a: [TOPIC, HOBBY]}
@@ -252,6 +258,8 @@ concepts:
   SOMEWHAT: {is_a: [DEGREE, AFFIRMATIVE], description: "A little, a bit: a weak yes on its own."}
   SOMETIMES: {is_a: [DEGREE, AFFIRMATIVE], description: "Sometimes, now and then: a weak yes on its own."}
   YES-DEGREE: {is_a: [DEGREE, AFFIRMATIVE], description: "Absolutely, definitely: a yes on its own."}
+  USUAL-TIME: {description: "In the evenings, at night: when something happens, neither past nor present."}
+  FOREIGN: {description: "A common word of another language: such answers are not understood, not read as English."}
   HEDGE: {description: "Probably, I reckon: lowers the confidence of what it stands in."}
   PERSON: {description: "People an answer can be about."}
   OTHER-PERSON: {is_a: PERSON, description: "He, she, they: a subject that is someone else."}
@@ -273,6 +281,8 @@ concepts:
   AWAKE: {is_a: ACTIVITY, description: "Just got up, woke up: not sleepy or tired."}
   COMPANY: {description: "Having people around: not lonely."}
   NEED: {description: "What a person asks for that presupposes a state: even asked as a question, it answers."}
+  HEATER: {description: "The heating, a heater: wanting it is feeling cold; asking whether it is on presupposes nothing."}
+  COOLER: {description: "A fan, air conditioning: wanting it is feeling hot; asking about it presupposes nothing."}
   NEED-WARMTH: {is_a: NEED, description: "Heating, a blanket, closing the window: presupposes feeling cold."}
   NEED-COOLING: {is_a: NEED, description: "A fan, opening the window: presupposes feeling hot."}
   NEED-REST: {is_a: [SLEEPY, NEED], description: "A nap, a lie down: presupposes being tired or sleepy."}

@@ -31,7 +31,8 @@ intentions:
   ANSWER-MAYBE:
     description: Neither yes nor no.
     concepts: [UNCERTAIN, null]
-    match: [{key: UNCERTAIN}, {key: AFFIRMATIVE, negated: true}, {key: KNOW, negated: true}]
+    match: [{key: UNCERTAIN}, {key: AFFIRMATIVE, negated: true}, {key: KNOW, negated: true},
+            {shape: commit, key: SHOULD}]   # "I should", "I shouldn't": a duty, no answer
     weight: 2
     examples: ["maybe", "perhaps", "I'm not sure", "I don't know", "it depends",
                "hard to say", "who knows", "possibly", "no idea"]
@@ -152,7 +153,8 @@ intentions:
   STATE-PAIN:
     description: Being in pain somewhere.
     concepts: [PAIN, "*"]
-    match: [{key: PAIN}, {shape: desire, object: HEALTH}, {key: GIVE, object: HEALTH}]
+    match: [{key: PAIN}, {shape: desire, object: HEALTH}, {key: GIVE, object: HEALTH},
+            {shape: bare, key: BODY-PART}]   # "my back": where it hurts
     weight: 3
     examples: ["it hurts", "my back hurts", "I have a pain in my knee", "ouch",
                "my legs are sore", "I'm in pain", "I have a toothache", "my hip aches",
@@ -180,7 +182,7 @@ intentions:
     description: Feeling fine or well.
     concepts: [FINE, null]
     match: [{key: FINE}, {shape: state, key: GOOD}, {key: BAD, negated: true},
-            {key: ILL, negated: true}, {shape: bare, key: GOOD}, {shape: state, key: AFFIRMATIVE}]
+            {key: ILL, negated: true}, {shape: bare, key: GOOD}]
     weight: 3
     examples: ["I'm fine", "I'm good", "not bad", "I feel great", "I feel better",
                "I'm okay", "pretty good", "I am well", "I'm not sick"]

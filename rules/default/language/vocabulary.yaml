@@ -8,12 +8,13 @@ description: >
   Multi-word entries ("thank you", "of course not") win over their parts. A word listed
   under two senses needs a `choose` rule, or the first sense is used (and `check` warns).
 max_tokens: 48
-fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, very, quite, too,
-  lot, lots, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
+fillers: [um, umm, uh, uhh, er, erm, hmm, hm, mm, ah, oh, so, just, really, quite, too,
+  lot, uhm, ehm, a, an, the, some, any, these, those, of, to, for, at, in, on, with, about, from,
   and, or, then, again, also, actually, honestly, please, anyway, sort, robot, dear, sweetie,
   all, much, more, extremely, darling, sweetheart, honey, hun, hon,
   dearie, duck, lovey, ducky, only, dark, white, plain, totally, awfully, terribly, outside,
   up, out, over, by, as,
+  ooh, oooh, aw, aww, awww, phew, whew, mmm, mmmm, ahh, ahhh, ooo,   # interjections
   if, because, since, even, ever, yet, inside, around, back, away, one, two, three, four, five,
   six, seven, eight, nine, ten, after, during, until, till, every]
 markers:
@@ -38,11 +39,27 @@ markers:
              slightly, somewhat, "kind of", "sort of", kinda, sorta, "a tad", tad,
              "a touch", "a smidge", "a little yes", partly]
   SOMETIMES: [sometimes, "now and then", "now and again", occasionally, "from time to time",
-              "at times", "quite often", often, "every now and then"]
+              "at times", "quite often", often, "every now and then",
+              # how often is how much: "on and off", "usually", "most days" alone are a yes
+              "on and off", "off and on", "every so often", "every now and again", usually,
+              mostly, "most days", "some days", "most of the time", "a lot of the time",
+              "much of the time", "all the time", "more often than not",
+              frequently, "most evenings", "most nights", "some nights", "some evenings",
+              "every day", "every night", "every evening", "once in a while", "comes and goes",
+              "it comes and goes", "on and off all day"]
   YES-DEGREE: [absolutely, definitely, certainly, totally, completely, "very much",
-               "very much so", "for sure"]
+               "very much so", "for sure",
+               # how much: "loads", "a lot", "too much" alone are a yes
+               "a lot", lots, loads, "quite a lot", "an awful lot", "a great deal", hugely,
+               tons, heaps, "loads and loads", "too much", "far too much", enormously,
+               massively, "big time", "like mad", "no end",
+               very]   # "very!" alone; inside a clause an intensifier ("not very" is "not")
+  # when something happens ("usually in the evenings"): no time of its own, past or present
+  USUAL-TIME: ["in the evenings", "in the evening", "at night", "at nights", "in the mornings",
+                "in the afternoons", "at weekends", "on weekends", "at the weekends", evenings,
+                nights, mornings, afternoons, weekends, "of an evening", "of a night"]
   HEDGE: [probably, "i reckon", "i would say", apparently, presumably, "i believe",
-          "more or less", rather, usually, always, lately, recently, still, already]
+          "more or less", rather, always, lately, recently, still, already]
 relevance:
   # which clause answers a question (docs/language.md); a researcher edits this, not Python
   others: [OTHER-PERSON, FAMILY, FRIEND, PET]   # subjects that are someone else
@@ -50,7 +67,15 @@ relevance:
   present: [PRESENT]
   boundaries: [BOUNDARY]
   contrast: [CONTRAST]
-  concession: [CONCESSION]     # "yes, though not much": qualifies the yes/no before it
+  concession: [CONCESSION, SHOULD]   # "yes, though not much", "yes, but I shouldn't eat
+                               # too many": a concession or a duty qualifies the yes/no before it
+  later: [PUT-OFF]             # a promise followed by "later" is about later ("I'll eat later",
+  promises: [commit]           # "I'll go to bed at ten"), not now
+  abilities: [ABLE]            # "can you sing?", "can you play the piano?": a request asked with
+  skills: [SKILL]              # "can" and ending in a skill asks what the robot can do
+  foreign: [FOREIGN]           # "me gusta el chocolate": at least half another language
+  visits: [COME, CALL]         # someone else's visit or call is about the person: "my
+                               # children never visit" answers "do you feel lonely?"
   hedges: [HEDGE]
   incomplete: [short, taste]   # "I am ...", "I love ..." with words nobody knows after: no answer
   thing_shapes: [state]        # a question's `things` ("they") answer as a state only: things
@@ -81,16 +106,19 @@ relevance:
   acts:
     REQUEST: {affirmative: [ACCEPTANCE, NO-TROUBLE, FINE-BY-ME, HERE-YOU-ARE], negative: [EXCUSE, BUSY-WITH, EAT, ATE]}
   relations:                   # focus (or a concept on the question's path) -> yes / no
-    COLD: {affirmative: [NEED-WARMTH], negative: [NEED-COOLING, COMFORT]}
-    HOT: {affirmative: [NEED-COOLING], negative: [NEED-WARMTH, COMFORT]}
+    COLD: {affirmative: [NEED-WARMTH, HEATER], negative: [NEED-COOLING, COOLER, COMFORT]}
+    HOT: {affirmative: [NEED-COOLING, COOLER], negative: [NEED-WARMTH, HEATER, COMFORT]}
     HUNGRY: {affirmative: [EAT], negative: [ATE, COMFORT]}
     # tired and sleepy answer each other ("I'm not tired" to "are you sleepy?")
     TIRED: {affirmative: [NEED-REST, SLEEPY], negative: [ENERGY, AWAKE, COMFORT]}
     SLEEPY: {affirmative: [NEED-REST, BED, TIRED], negative: [ENERGY, AWAKE, COMFORT]}
     LONELY: {affirmative: [MISS, NEED-COMPANY, NOBODY],
-             negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH]}   # "I keep busy"
+             negative: [COMPANY, COMFORT, HAPPY, EXCUSE, BUSY-WITH, COME, CALL]}   # "I keep
+                               # busy", "my daughter visits every day", "my son rings me"
     PAIN: {affirmative: [ILL], negative: [COMFORT]}
-    LIKE: {affirmative: [LIKE], negative: [DISLIKE]}
+    # what gives a person a headache or makes them ill is not liked ("music gives me a
+    # headache", "chocolate makes me sick", "they're horrible")
+    LIKE: {affirmative: [LIKE], negative: [DISLIKE, HEADACHE, ILL]}
     # a request's own action: doing it is a yes, "I'm not holding your hand" a no
     TOUCH: {affirmative: [TOUCH]}
     HOLD: {affirmative: [TOUCH]}
@@ -100,7 +128,8 @@ relevance:
     QUESTION/TEMPERATURE/COLD: {}   # the paper's question: the defaults
     QUESTION/LIKE/CHOCOLATE:
       things: [THEY]            # "they're lovely": "they" can be the chocolates asked about
-      relations: {CHOCOLATE: {affirmative: [TASTY], negative: [NASTY]}}
+      # eating it is liking it ("I could eat it all day"), never eating it is not ("I never eat it")
+      relations: {CHOCOLATE: {affirmative: [TASTY, EAT], negative: [NASTY]}}
     QUESTION/LIKE/MUSIC:
       # "shall we listen to some music?" is also an invitation: an excuse declines it
       relations: {MUSIC: {affirmative: [PLAY, LISTEN, SING, SONG], negative: [EXCUSE]}}
@@ -126,6 +155,7 @@ rewrites:
   "havent": "have not"
   "hasnt": "has not"
   "im": "i am"
+  "night's": "nights"      # "a good night's sleep" (not "night is")
   "its": "it is"          # speech recognition drops the apostrophe; the possessive is rare
   "ive": "i have"
   "youre": "you are"
@@ -330,6 +360,13 @@ rewrites:
   "am feeling": "feel"
   "am not feeling": "do not feel"
   "never feel": "do not feel"   # "I never feel the cold": not now either
+  "rarely feel": "do not feel"
+  "seldom feel": "do not feel"
+  "hardly feel": "do not feel"
+  "hardly ever feel": "do not feel"
+  "rarely get": "do not get"
+  "seldom get": "do not get"
+  "hardly ever get": "do not get"
   "never get": "do not get"
   "is feeling": "feels"
   "is not feeling": "does not feel"
@@ -355,6 +392,8 @@ rewrites:
   "am fed up with": "hate"
   "o k": "okay"
   "no the": "no ,"            # speech recognition drops the comma: "no the heating's on"
+  "not really the": "not really ,"   # "not really the neighbours are very good"
+  "not at all the": "not at all ,"
   # a demonstrative names the same window or door ("close that window")
   "close that": "close the"
   "shut that": "shut the"
@@ -370,7 +409,7 @@ rewrites:
   "is going to": "will"
   "are going to": "will"
   "so much": ""
-  "a lot": ""
+  "not since": "not any more"   # "not since Tuesday": not now
   "to be honest": ""
   # a clause joined by "and" / "so" is a clause of its own: a time word before it stays with
   # the clause it ends ("I was up at four this morning so I could do with a lie down")
@@ -382,6 +421,9 @@ rewrites:
   "so yes": ", yes"          # the reason, then the answer ("I had a nap earlier so no")
   "so yeah": ", yeah"
   "so no": ", no"
+  "and yes": ", yes"         # "... the house feels very empty and yes I do get lonely"
+  "and no": ", no"
+  "yes and no": "it depends"   # ... but "yes and no" stays unsure
   # a filler inside a fixed phrase ("my hands are all sticky") does not break it
   "are all": "are"
   "is all": "is"
@@ -411,6 +453,51 @@ rewrites:
   "have a sweet tooth": "love sweet things"
   "got a sweet tooth": "love sweet things"
   "chocoholic": "fan of chocolate"
+  # a degree inside a fixed phrase ("my hands are a bit sticky") does not break it
+  "hands are a bit": "hands are"
+  "hands are a little": "hands are"
+  "hands are a little bit": "hands are"
+  # a duty under a condition is not a promise: "I'd have to get up" is an excuse, not a yes
+  "would have to": "should"
+  "would need to": "should"
+  # a room that has cooled is cooler ("it was hot earlier but it's cooled down")
+  "cooled down": "cooler"
+  "cooled off": "cooler"
+  "cooled right down": "cooler"
+  # unsure how much is a little: "maybe a little" is a (weak) yes
+  "maybe a little": "a little"
+  "maybe a bit": "a bit"
+  "maybe a little bit": "a little bit"
+  "maybe slightly": "slightly"
+  "perhaps a little": "a little"
+  "perhaps a bit": "a bit"
+  "perhaps a little bit": "a little bit"
+  "possibly a little": "a little"
+  "possibly a bit": "a bit"
+  "maybe a touch": "a touch"
+  "perhaps a touch": "a touch"
+  "maybe a tad": "a tad"
+  "maybe a wee bit": "a wee bit"
+  "i suppose a bit": "a bit"
+  "i suppose a little": "a little"
+  "i guess a bit": "a bit"
+  "i guess a little": "a little"
+  "i would say a bit": "a bit"
+  "i would say a little": "a little"
+  "am partial": "like it"            # "I'm partial (to it)"
+  "partial to it": "like it"
+  # things that are lovely are liked: "they" are the chocolates asked about (things:)
+  "they are lovely": "they are delicious"
+  "they are nice": "they are delicious"
+  "they are gorgeous": "they are delicious"
+  "they are great": "they are delicious"
+  "they are good": "they are delicious"
+  "they are beautiful": "they are delicious"
+  "they are wonderful": "they are delicious"
+  "they are divine": "they are delicious"
+  "they are heavenly": "they are delicious"
+  "they are my favourite": "they are delicious"
+  "they are my favorite": "they are delicious"
   "you know": ""
   "i mean": ""
 suffixes:
@@ -477,6 +564,10 @@ choose:
     # "fine" alone agrees to a request ("fine!") and is a comfort state to a question
     - {prev: [START], next: [END], category: ANSWER}
     - {category: ADJ}
+  cool:
+    # "cool" before a thanks is "fine" ("I'm cool, thanks"); elsewhere, alone too, cool air
+    - {next: [SOCIAL], category: ANSWER}
+    - {category: ADJ}
   exactly:
     # "exactly!" agrees; inside a clause it is an intensifier ("what are you exactly?")
     - {prev: [START], next: [END], category: ANSWER}
@@ -485,12 +576,22 @@ choose:
     # "here" alone offers ("here!" to "will you hold my hand?"); elsewhere it is a filler
     - {prev: [START], next: [END], category: ANSWER}
     - {category: ""}
+  there:
+    # ... and so does "there" alone; elsewhere it is a pronoun ("there is a draught")
+    - {prev: [START], next: [END], category: ANSWER}
+    - {category: IT}
   baking:
     # "I'm baking (in here)": hot, and busy baking (BAKING); "I'm baking a cake": cooking
     - {prev: [BE], next: [END, IT], category: ADJ}
     - {category: VERB}
   hardly:
     - {next: [END], category: ANSWER}   # "hardly!"; "I'm hardly cold" negates
+    - {category: NOT}
+  rarely:
+    - {next: [END], category: ANSWER}   # "rarely!"; "I rarely feel the cold" negates
+    - {category: NOT}
+  seldom:
+    - {next: [END], category: ANSWER}
     - {category: NOT}
   never:
     - {next: [END], category: ANSWER}   # "never!", "Tired? Me? Never."
@@ -513,7 +614,7 @@ words:
     THEY: [they]
     NOBODY: [nobody, "no one", noone, no-one, "not a soul", "nobody at all"]
   YOU:
-    ROBOT: [you, yourself, ya, u]
+    ROBOT: [you, yourself, ya, u, robots]   # "do robots eat chocolate?" asks the robot
   POSS:
     -: [my, your, our]
     OTHER-PERSON: [his, her, their]
@@ -529,13 +630,15 @@ words:
   WANT:
     WANT: [want, wants, wanted, need, needs, needed, wish, hope]
   MODAL:
-    WILL: [will, would, shall, should, must, might, may, "going to", "have to", "has to",
-           "had to", "need to", "try to", "ought"]
-    CAN: [can, could]
+    SHOULD: [should, ought]   # "yes, but I shouldn't": a duty, not a promise or a refusal
+    WILL: [will, would, shall, must, might, may, "going to", "have to", "has to",
+           "had to", "need to", "try to"]
+    CAN: [could]
+    ABLE: [can]     # "can you sing?" asks what the robot can do (relevance: abilities)
   DO:
     -: [do, does, did]
   NOT:
-    -: [not, never, "no", hardly]
+    -: [not, never, "no", hardly, rarely, seldom]
   PREF:
     PREFER: [prefer, prefers, preferred]
     LIKE: [like, likes, liked, love, loves, loved, enjoy, enjoys, enjoyed, adore,
@@ -568,7 +671,11 @@ words:
                   yeh, yess, yesss, yeahh, yah, mhmm, mmhmm, "mm hm", "mmm hmm"]
     # answers that stay answers when said as a question ("why not?", "who doesn't?")
     RHETORICAL-YES: ["why not", "who does not", "who would not", "yes please", "why ever not",
-                     "who can resist", "can you blame me"]
+                     "who can resist", "can you blame me",
+                     # "when am I not?": always, a dry yes
+                     "when am i not", "when is it not", "when do i not", "when have i not",
+                     "when are they not", "when does it not", "is the pope catholic",
+                     "is the pope a catholic", "does a bear", "do bears"]
     ACCEPTANCE: ["go on then", "go on", "happy to", "i am happy to", "i do not mind",
                  "do not mind", "i would be glad to", "glad to", "i would be happy to",
                  "no problem", "come here", "there there", "okie dokie", "okey dokey",
@@ -582,7 +689,18 @@ words:
                  "no bother", "no bother at all", "not a problem", "no trouble",
                  "no trouble at all", "be my guest", "by all means", "i would be delighted",
                  gladly, "delighted to", "come on then", "since you asked nicely",
-                 "since you asked", "seeing as you asked", "as you asked so nicely"]
+                 "since you asked", "seeing as you asked", "as you asked so nicely",
+                 # a condition that grants the request ("if you're quick", "if it helps")
+                 "if you are quick", "if you are quick about it", "if it is quick",
+                 "as long as you are quick", "as long as it is quick", "only if you are quick",
+                 "if it helps", "if it helps you", "if it will help", "if it makes you happy",
+                 "if it makes you feel better", "if you insist", "if you really want",
+                 "if you really want to", "if you want me to", "if you would like",
+                 "if you wish", "if i have to", "just this once", "just the once",
+                 "if it is only quick", "if you are gentle", "as long as you are gentle",
+                 "only for a minute", "just for a minute", "for a minute", "only for a moment",
+                 "just for a moment", "but only for a minute", "but just for a minute",
+                 "just quickly", "but quickly", "quickly then"]
     NEGATIVE: ["no", nope, nah, "of course not", "not at all", "no thanks",
                "no thank you", "i do not think so", "absolutely not", "definitely not",
                "certainly not", "not today", "not exactly", "i would rather not",
@@ -591,25 +709,32 @@ words:
                "not any more", "no longer", "i am afraid not", "no can do",
                "not my thing", "not my cup of tea", "not keen", "i am not keen",
                "not so much", "not just now", "not at the moment", "not right now",
-               "not this time", never, not,
+               "not this time", never, not, "not fussed", "not bothered", "not that bothered",
+               "not that fussed", "not too bothered", "not too fussed",
                "not a fan", "not a big fan", "not much of a fan", "not really a fan",
                "i would not say so", "i would not say that", "i doubt it", "far from it",
                "not in the slightest", "nothing for me", "not for me thanks",
                "never touch it", "never touch the stuff",
-               "not likely", hardly, "i should think not", "i should hope not",
+               "not likely", hardly, rarely, seldom, "not a lot", "not lots", "not loads", "i should think not", "i should hope not",
                noo, nooo, noooo, naw, nay, nae, "nuh uh", "no no no", know]
     UNCERTAIN: [maybe, perhaps, possibly, "it depends", "hard to say", "who knows",
                 "not sure", "i guess", "i suppose", "i wonder", "could be", "i do not know",
                 "dunno", "no idea", "no clue", "yes and no", "can not say", "hard to tell",
                 "can not tell", "not sure really", "take it or leave it",
                 "i can take it or leave it", "can take it or leave it"]
-    LATER: [later, "not now", "maybe later", "wait a minute", "in a minute", "hold on",
-            "give me a minute", "just a moment", "one moment", "another time", "not yet",
-            "wait a moment", "some other time",
-            "in a bit", "in a little bit", "in a while", "in a little while", "in a moment",
+    # putting it off to another time: a clause it follows is about then ("I'll eat later")
+    PUT-OFF: [later, "later on", "maybe later", "another time", "some other time", "another day",
+              "maybe tomorrow", "in a bit", "in a little bit", "in a while", "in a little while",
+              # a time on the clock ("I'll go to bed at ten")
+              "at one", "at two", "at three", "at four", "at five", "at six", "at seven",
+              "at eight", "at nine", "at ten", "at eleven", "at twelve", "at bedtime",
+              "at teatime", "at lunchtime", "at dinnertime", "later tonight", "later today"]
+    LATER: ["not now", "wait a minute", "in a minute", "hold on",
+            "give me a minute", "just a moment", "one moment", "not yet",
+            "wait a moment", "in a moment",
             "in a sec", "in a second", "just a sec", "just a second", "one sec", "one second",
             "hang on", "hang on a sec", "hang on a minute", "hang on a second", "half a mo",
-            "in a mo", "just a mo", "maybe tomorrow", "another day", "when i have finished",
+            "in a mo", "just a mo", "when i have finished",
             "once i have finished", "when i am done", "after my programme", "after this",
             "can it wait", "can that wait", "could it wait", "give me a sec",
             "give me a second", "give me a moment", "in a tick", "just a tick", wait,
@@ -625,17 +750,29 @@ words:
     DISAGREE: [disagree, "you are wrong", "that is wrong", "not true", "that is not true",
                "that is not right", "i disagree", nonsense, rubbish, "not a good idea",
                "bad idea", "a bad idea", "not a very good idea", "not such a good idea"]
-    FINE-BY-ME: [fine]   # "fine" alone (see choose: fine)
-    HERE-YOU-ARE: [here]   # "here" alone, holding something out (see choose: here)
+    FINE-BY-ME: [fine, cool]   # "fine" alone (see choose: fine); "cool, thanks" (see choose: cool)
+    HERE-YOU-ARE: [here, there]   # "here!", "there!" alone, holding something out (choose)
     OFFER: ["here you go", "here you are", "there you go", "here it is", "take my hand",
             "take my arm", "hold on to me",
             "here is my hand", "here is my arm", "there is my hand", "here is my hand then"]
   SOCIAL:
-    # common words of other languages one edit from an English word ("bitte" / "bitter"):
-    # known, so spelling correction does not turn them into English; they mean nothing here
-    -: [bitte]
+    # common words of other languages (none an English word): known, so spelling correction
+    # does not turn them into English ("bitte" / "bitter"); an answer that is at least half
+    # of them is not English (relevance: foreign), "ja ja, I'm freezing" is
+    FOREIGN: [bitte, danke, nein, ich, bin, nicht, sehr, und, ist, mir, mich, habe, kalt,
+              auch, das, der, schokolade, musik, müde, ja,
+              el, los, las, muy, tengo, gusta, nada, gracias, bueno, frio, frío, calor,
+              hambre, sueño, estoy, pero, mucho, poco, una, por, sí, también,
+              je, suis, pas, très, tres, oui, merci, les, du, des, est, froid, chaud, faim,
+              fatigué, beaucoup, bien, moi, aime, chocolat, musique,
+              sono, freddo, caldo, stanco, grazie, molto, piace, io, anche, bene,
+              ik, niet, heb, het, een, koud, muziek, hou,
+              não, obrigado, obrigada, estou, muito,
+              iie, desu, samui, atsui, arigatou, arigato, onaka, daijoubu, sumimasen,
+              si, un, mi, le, de, que, es, il, fait, et, duele, dolor, cansado, cansada,
+              encanta, j'adore, j'aime, c'est, j'ai, ça, va]
     GREETING: [hello, hi, hey, hiya, howdy, greetings, "good day", "hi there",
-               "hello there", yo]
+               "hello there", yo, "how do you do", "g'day", gday, "good day to you"]   # a formula, not a question
     MORNING: ["good morning", morning]
     AFTERNOON: ["good afternoon", afternoon]
     EVENING: ["good evening", evening]
@@ -645,7 +782,13 @@ words:
                "see ya", farewell, cheerio, "talk to you later", "catch you later",
                "see you soon", "see you tomorrow"]
     THANKS: [thanks, "thank you", thx, cheers, "many thanks", "thanks a lot", "much obliged",
-             grateful, appreciate, "thank you so much", "thank you very much", "ta"]
+             grateful, appreciate, "thank you so much", "thank you very much", "ta",
+             # politeness, not a degree ("kind of you to ask, but no"; "kind of" is SOMEWHAT)
+             "kind of you", "that is kind of you", "how kind of you", "very kind of you",
+             "that is very kind of you", "kind of you to ask", "nice of you to ask",
+             "good of you to ask", "sweet of you to ask", "thank you for asking",
+             "thanks for asking", "how kind", "that is kind", "that is very kind",
+             "that is nice of you", "nice of you"]
     APOLOGY: [sorry, "excuse me", apologise, apologize, apologies, "my bad", "my fault",
               "forgive me", "pardon me", "i am sorry", oops]
     # "no worries": you're welcome, and a yes to a request (relevance: acts)
@@ -664,7 +807,7 @@ words:
              "i did not hear", "i did not catch that", "repeat", "once more", "one more time",
              "i can not hear you", "speak up", "what was that", eh, huh, "sorry what", what]
   PHRASE:
-    HOW: ["how are you", "how are you doing", "how do you do", "how is it going",
+    HOW: ["how are you", "how are you doing", "how is it going",
           "how are things", "how have you been", "how is everything", "how are you today"]
     PRAISE: ["good robot", "well done", "good job", "nice job", "clever robot", "good boy",
              "good girl", "you are the best", "you are amazing", "you are so cute",
@@ -681,6 +824,7 @@ words:
            "chilled to the bone", bitter, "like ice", "like blocks of ice", "like a block of ice",
            "like icicles", "bitterly cold", bitterly,
            colder, chillier, cooler, draughty, drafty, "a draught", "a draft", "a cold draught",
+           "window is open", "door is open", "windows are open", "back door is open",
            "a cold draft"]
     FREEZING: [freezing]
     HOT: [hot, boiling, sweaty, sweating, sweltering, scorching, humid, muggy, roasting,
@@ -701,11 +845,19 @@ words:
             puggled, "fair puggled", "fair done in",
             "washed out", jiggered, "dead beat", "bone tired"]
     ENERGY: [energetic, lively, awake, "wide awake", rested, "well rested", fresh, refreshed,
+             # a rest taken is rest had ("I was tired after lunch but I had a nap")
+             "had a nap", "had a rest", "had a lie down", "had a kip", "had a snooze",
+             "had a sleep", "had a good sleep", "had a lovely sleep", "had a good rest",
+             "had forty winks", "had a doze", "have had a nap", "have had a rest",
+             "good nights sleep", "had a good night",
+             "had a lie in", "had a lie-in", "had a long lie",
              "full of energy", "full of beans", "run a marathon", "could run a marathon", "fit as a fiddle", "raring to go",
              "full of life", "bright eyed", "bright and breezy", "fighting fit", "on top form",
              "on good form", perky, chipper]
     EXCUSE: ["feel silly", "feel daft", "feel stupid", "feel a fool",
              busy, "hands are full", "hands full", "hands are wet", "hands are dirty",
+             "hands are covered", "hands are busy", "hands are mucky", "hands are greasy",
+             "hands are messy", "hands are filthy", "covered in flour", "hands are floury",
              "hands are sticky", "in the middle of something", "in a hurry", rushing,
              "on my way out", "not in the mood", "too busy", occupied, "on the phone"]
     # a state too strong to do what is asked: the state, and an excuse to a request
@@ -716,11 +868,17 @@ words:
     TOO-ILL: ["too poorly", "too unwell", "too ill", "too sick", "too shaky", "hands are shaking",
               "hands are shaky", "hands shake", "hands are trembling"]
     HUNGRY: [hungry, starving, starved, peckish, famished, ravenous, starvin, "could eat a horse",
+             rumbling,   # "my stomach's been rumbling for an hour"
              "tummy is rumbling", "stomach is rumbling", hungrier, "stomach is growling",
              "tummy is growling", "stomach is grumbling", "tummy is grumbling",
              "belly is rumbling", "stomach is empty", "tummy is empty", "belly is empty",
              "have not eaten", "had nothing to eat", "not eaten anything",
-             "not had anything to eat", "nothing to eat all day"]
+             "not had anything to eat", "nothing to eat all day", "not had anything",
+             "have not had anything", "not had a thing", "have not had a thing",
+             "have had nothing", "not eaten since", "have not eaten since", "not had my lunch",
+             "not had my dinner", "not had my breakfast", "not had my tea", "skipped lunch",
+             "skipped breakfast", "skipped dinner", "skipped my lunch", "skipped my breakfast",
+             "missed lunch", "missed my lunch", "missed breakfast", "missed my breakfast"]
     FULL: [full, stuffed, "full up", satisfied, chockers, "chock full", "chock a block",
            "lost my appetite", "off my food", "gone off my food", "no appetite",
            "can not face food", "can not face eating", "could not eat a thing"]
@@ -732,8 +890,9 @@ words:
              "dropping off", "drop off", dozy, "eyes keep closing", "keep nodding off",
              "keep dropping off", "eyes are getting heavy", "eyes getting heavy",
              "eyes feel heavy", "eyelids are heavy", "eyelids are getting heavy", "heavy eyes"]
-    PAIN: [sore, painful, aching, achy, hurting, ouch, ow,
-           stiff, "playing up", "acting up", "giving me gyp", "giving me trouble",
+    PAIN: [sore, painful, aching, achy, hurting, ouch, ow, "in agony", agony, agonising,
+           agonizing, excruciating, "in pain",
+           stiff, "playing up", "acting up", "giving me gyp", "giving me jip", "giving me gip", "giving me trouble",
            "bothering me", "killing me", tender, "giving me grief", niggling, twinging,
            stinging, smarting, "playing me up", "flaring up", "flared up", "playing up again"]
     ILL: [sick, ill, unwell, poorly, feverish, nauseous, queasy, "under the weather",
@@ -759,6 +918,8 @@ words:
           sadder,
           "in a bad mood", crying, tearful]
     LONELY: [lonely, alone, lonesome, isolated, "on my own", "by myself", lonelier, "on my tod",
+             "house feels empty", "house is empty", "house feels very empty", "feels so empty",
+             "house is so empty", "place feels empty", "house is very quiet", "house feels quiet",
              "on my lonesome", "all by myself", "by my lonesome", "nobody to talk to",
              "no one to talk to", "nobody to talk with", "no company", "do not have anyone",
              "have not got anyone", "have not got anybody", "do not have anybody"]
@@ -768,7 +929,9 @@ words:
     SCARED: [scared, afraid, frightened, terrified, fearful, spooked, "scared of"]
     ANGRY: [angry, mad, annoyed, furious, irritated, cross, grumpy, frustrated, livid,
             irritable]
-    CALM: ["heating is on", "fire is on", calm, relaxed, peaceful, "at ease", comfortable, cosy,
+    CALM: ["heating is on", "fire is on", "got the fire on", "got the heating on",
+           "radiator is on", "radiators are on", "heater is on", "heaters are on",
+           "got the heater on", "fire is lit", "heating is up", calm, relaxed, peaceful, "at ease", comfortable, cosy,
            "wrapped up", "wrapped up warm", "well wrapped up", "bundled up", snug,
            "snug as a bug",
            cozy, content, serene, calmer, comfier, cosier, cozier, "more relaxed",
@@ -789,15 +952,24 @@ words:
   NOUN:
     COLD: ["cold feet", "cold hands"]
     HEADACHE: [headache, migraine, "head ache", "sore head", "splitting headache", pounding]
-    NEED-WARMTH: [heating, heater, blanket, blankets, "hot water bottle", "close the window",
+    # the heating or a fan by name: wanted, a yes; asked about ("is the heating on?"), nothing
+    HEATER: [heating, heater, radiator, radiators, fire]
+    COOLER: [fan, "air conditioning", aircon, ac, "air con"]
+    NEED-WARMTH: [blanket, blankets, "turn the heater on", "put the heater on",
+                  "switch the heater on", "turn on the heating", "put on the heating",
+                  "switch on the heating", "turn on the heater", "turn the fire on",
+                  "switch the fire on", "hot water bottle", "close the window",
                   "shut the window", "close the door", "shut the door", "heating up",
                   "turn the heating up", "turn the heating on", "put the heating on",
                   "switch the heating on", "turn up the heat", "turn the heat up",
                   "crank up the heat", "crank the heat up", "put the heat on", "turn the heat on",
                   "more heat", "light the fire", "put the fire on", "warm the room up",
                   "warm up the room"]
-    NEED-COOLING: [fan, "open the window", "open a window", "air conditioning", aircon,
-                   "heating down", "turn the heating down", "heating off", ac, "air con",
+    NEED-COOLING: ["open the window", "open a window", "put the fan on", "turn the fan on",
+                   "switch the fan on", "turn on the fan", "put on the fan", "put the air con on",
+                   "turn the air con on", "turn on the air con", "put the air conditioning on",
+                   "turn the air conditioning on", "turn the heater off", "turn the heater down",
+                   "heating down", "turn the heating down", "heating off",
                    "turn the heat down", "turn the heat off", "some air", "fresh air",
                    "let some air in", "cool it down", "cool the room down"]
     NEED-REST: [kip, "a kip", "a snooze", "a doze", "shut eye", "some shut eye", "lie down",
@@ -860,13 +1032,16 @@ words:
     HOBBY: [gardening, book, books, reading, crossword, puzzle, puzzles,
             drawing, sewing, chess, cards, bingo, jigsaw, flowers, plants,
             novel, magazine, newspaper, paper, hobby]
-    MUSIC: [music, tune, tunes, piano, guitar, concert, jazz, classical, opera, choir, dance,
-            dancing, beatles, sinatra,
+    INSTRUMENT: [piano, guitar, violin, drums, drum, harmonica, accordion, organ, trumpet,
+                 flute, ukulele, banjo, saxophone, sax, cello, harp, keyboard, clarinet,
+                 fiddle, recorder, trombone, bagpipes, "mouth organ"]
+    DANCE: [dance, dancing]   # "can you dance?" asks what the robot can do
+    MUSIC: [music, tune, tunes, concert, jazz, classical, opera, choir, beatles, sinatra,
             elvis, abba, mozart, beethoven, bach, "vera lynn", "glenn miller", "frank sinatra",
             "rock and roll", "rock n roll", pop, rock, folk, country, swing, hymns, hymn, blues,
             soul, oldies, "big band", "brass band", musicals, musical, singalong, sing-song,
             "sing along", sing-along, "sing song",
-            karaoke, orchestra, violin, band, bands, "the oldies", crooner, crooners, ballad,
+            karaoke, orchestra, band, bands, "the oldies", crooner, crooners, ballad,
             ballads, waltz, waltzes, "big bands"]
     SONG: [song, songs, lullaby, "a song"]
     STORY: [story, stories, tale, "fairy tale", "bedtime story", "story time"]

@@ -75,9 +75,14 @@ class Answer(NamedTuple):
 
 _Info = tuple[int, int, int, int, bool, int]
 """What one concept is to one question: (polarity, relation to the focus, to the wider path,
-to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _HEDGE``)."""
-_OTHER, _PAST, _PRESENT, _HEDGE = 1, 2, 4, 8
+to the speech act, off-topic as an object, flags ``_OTHER | _PAST | _PRESENT | _HEDGE |
+_VISIT | _LATER | _FOREIGN | _CONCEDE``)."""
+_OTHER, _PAST, _PRESENT, _HEDGE, _VISIT, _LATER, _FOREIGN, _CONCEDE = 1, 2, 4, 8, 16, 32, 64, 128
 _UNKNOWN: _Info = (0, 0, 0, 0, False, 0)
+_Verdict = tuple[int, int, int]
+"""What one clause is to one question: (polarity, relation, marks); marks are the bits
+``_SILENT | _PROMISE`` and, from bit 4 on, its words of another language."""
+_SILENT, _PROMISE = 1, 8
 
 
 class _Judge:
@@ -107,10 +112,14 @@ class _Judge:
         # ("my feet are cold too") is not what it asks about
         self.by_act = bool(act)
         self.topics = frozenset(self.path[1:])
+        self._flagged = frozenset().union(  # every concept group a flag stands for
+            relevance.others, relevance.past, relevance.present, relevance.hedges,
+            relevance.visits, relevance.later, relevance.foreign, relevance.concession,
+        )  # fmt: skip
         self._info: dict[str, _Info] = {}  # concept → what it is to this question
         self._is: dict[tuple[str, frozenset[str]], bool] = {}
         self._presupposed: dict[str, int] = {}
-        self._verdicts: dict[tuple[Any, ...], tuple[int, int] | None] = {}
+        self._verdicts: dict[tuple[Any, ...], _Verdict] = {}
         self._hedged: dict[tuple[str, ...], bool] = {}
 
     def info(self, concept: str) -> _Info:
@@ -126,11 +135,22 @@ class _Judge:
         ancestors = self.concepts.ancestors[concept]
         rel = self.relevance
         focus = self.focus_relation(concept)
+        wider, act = self._polar(ancestors, self.wider), self._polar(ancestors, self.act)
+        # someone else's visit is about the person only where it answers ("never visit")
+        visit = (focus or wider) and not ancestors.isdisjoint(rel.visits)
         flags = (
-            (_OTHER if not ancestors.isdisjoint(rel.others) else 0)
-            | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
-            | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
-            | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
+            0
+            if ancestors.isdisjoint(self._flagged)
+            else (
+                (_OTHER if not ancestors.isdisjoint(rel.others) else 0)
+                | (_PAST if not ancestors.isdisjoint(rel.past) else 0)
+                | (_PRESENT if not ancestors.isdisjoint(rel.present) else 0)
+                | (_HEDGE if not ancestors.isdisjoint(rel.hedges) else 0)
+                | (_VISIT if visit else 0)
+                | (_LATER if not ancestors.isdisjoint(rel.later) else 0)
+                | (_FOREIGN if not ancestors.isdisjoint(rel.foreign) else 0)
+                | (_CONCEDE if not ancestors.isdisjoint(rel.concession) else 0)
+            )
         )
         off = not (
             self.by_act
@@ -139,7 +159,6 @@ class _Judge:
             or not ancestors.isdisjoint(rel.free)
         )
         polarity = -1 if _NEGATIVE in ancestors else 1 if _AFFIRMATIVE in ancestors else 0
-        wider, act = self._polar(ancestors, self.wider), self._polar(ancestors, self.act)
         return (polarity, focus, wider, act, off, flags)
 
     def presupposed(self, concept: str) -> int:
@@ -210,7 +229,11 @@ class _Judge:
         first = clause.concepts[0]
         rel = self.relevance
         lo, hi = clause.span
-        if first is not None and self.is_any(first, rel.asking_requests):
+        if (
+            first is not None
+            and self.is_any(first, rel.asking_requests)
+            and not self.ability(clause)
+        ):
             return False  # "can you play some jazz?" is a request, and answers as one
         return (
             clause.shape in rel.asking_shapes
@@ -221,6 +244,44 @@ class _Judge:
                 and not any(self.is_any(m, rel.asked_answers) for m in clause.mentions)
             )
         )
+
+    def ability(self, clause: ClauseMeaning) -> bool:
+        """An asked request that only asks what the robot can do: an ``abilities`` modal
+        first, every word a concept, the last one its verb or a ``skills`` object ("can you
+        sing?", "can you play the piano?"; not "can you sing for me?", "can you play some
+        jazz?")."""
+        mentions = clause.mentions
+        words = len(mentions) - len(clause.markers)
+        lo, hi = clause.span
+        rel = self.relevance
+        return (
+            words == hi - lo + 1 > 2
+            and clause.shape in rel.asking_shapes
+            and self.is_any(mentions[0], rel.abilities)
+            and self.is_any(mentions[words - 1], rel.skills)
+        )
+
+    def postponed(self, clauses: tuple[ClauseMeaning, ...], index: int) -> bool:
+        """The clause (a promise, ``promises``: "I'll eat") is followed in its part by a
+        ``later`` word ("I'll eat later", "I'll go to bed at ten"): about then, not now."""
+        if index + 1 >= len(clauses):
+            return False
+        after = clauses[index + 1]
+        return after.segment == clauses[index].segment and self.puts_off(after)
+
+    def puts_off(self, clause: ClauseMeaning) -> bool:
+        """A word of ``clause`` is-a ``later`` ("later", "another time")."""
+        info = self.info
+        return any(info(m)[5] & _LATER for m in clause.mentions)
+
+    def foreign(self, clause: ClauseMeaning) -> int:
+        """How many words of another language (``foreign``) a clause is: such a clause does
+        not answer, and an answer at least half of them is not English ("me gusta el
+        chocolate"; "ja ja, I'm freezing" is)."""
+        mentions = clause.mentions
+        if mentions and self.info(mentions[0])[5] & _FOREIGN:
+            return clause.span[1] - clause.span[0] + 1
+        return 0
 
     def _asked(self, clause: ClauseMeaning) -> int:
         """What a question back still answers: a relation it presupposes, or its intention's
@@ -266,46 +327,57 @@ class _Judge:
                 return 0, found[3]
         return polarity, 0
 
-    def verdict(self, clause: ClauseMeaning) -> tuple[int, int] | None:
-        """:meth:`judge` of a clause that may answer, None for a :meth:`silent` one; kept per
-        clause content (the fields the two read), as the answers of many utterances share it."""
+    def verdict(self, clause: ClauseMeaning) -> _Verdict:
+        """:meth:`judge` of a clause that may answer ((0, 0) for a :meth:`silent` one) and its
+        marks (silent, a promise, its foreign words); kept per clause content (the fields they
+        read), as the answers of many utterances share it."""
+        lo, hi = clause.span
         key = (
             clause.concepts, clause.mentions, clause.markers, clause.unfinished, clause.subject,
-            clause.shape,
+            clause.shape, hi - lo,
         )  # fmt: skip
         verdicts = self._verdicts
         if key in verdicts:
             return verdicts[key]
         if len(verdicts) >= _VERDICTS_LIMIT:
             verdicts.clear()
-        found = verdicts[key] = None if self.silent(clause) is not None else self.judge(clause)
+        marks = _PROMISE if clause.shape in self.relevance.promises else 0
+        if self.silent(clause) is not None:
+            found = verdicts[key] = (0, 0, marks | _SILENT | self.foreign(clause) << 4)
+        else:
+            found = verdicts[key] = (*self.judge(clause), marks)
         return found
 
     def silent(self, clause: ClauseMeaning) -> str | None:
         """Why a clause cannot answer this question (None: it can)."""
         if clause.unfinished:
             return "unfinished"
+        if self.foreign(clause):
+            return "another language"
         settings = self.settings
+        flags = 0
+        for concept in clause.mentions:
+            flags |= self.info(concept)[5]
         if (
             not settings.others_answer
             and clause.subject is not None
             and self.info(clause.subject)[5] & _OTHER
+            and not flags & _VISIT  # "my children never visit" is about the person
             and not (
                 clause.shape in self.relevance.thing_shapes
                 and self.is_any(clause.subject, settings.things)
             )
         ):
             return "someone else"
-        flags = 0
-        for concept in clause.mentions:
-            flags |= self.info(concept)[5]
         if flags & _PAST and not flags & _PRESENT and not settings.past_answers:
             return "the past"
         return None
 
     def concedes(self, clause: ClauseMeaning) -> bool:
-        """True if a concession marker ("though", "mind you") opens ``clause``."""
-        return any(self.is_any(m, self.relevance.concession) for m in clause.markers)
+        """True if a concession marker ("though", "mind you") opens ``clause`` or one of its
+        words concedes ("yes, but I shouldn't eat too many")."""
+        info = self.info
+        return any(info(m)[5] & _CONCEDE for m in clause.mentions)
 
     def hedged(self, clause: ClauseMeaning) -> bool:
         """True if a word or marker of ``clause`` is-a hedge."""
@@ -375,7 +447,8 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     if meaning.concepts == _NO_ANSWER and meaning.intention is None:
         return _allowed_answer(question, _NOTHING_ATTR, meaning.confidence, None, "nothing")
     words = meaning.words or 1
-    coverage = (words - meaning.unknown) / words
+    known = words - meaning.unknown
+    coverage = known / words
     if not clauses or coverage < _MIN_COVERAGE:
         return _allowed_answer(question, _OTHERS_ATTR, 0.3 * coverage, None, "not understood")
     topic: tuple[int, int] | None = None  # (clause index, sign)
@@ -385,17 +458,21 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
     skipped = 0
     conceded: set[int] = set()  # the parts of the answer a concession opened
     verdict_of = judge.verdict
+    foreign = 0  # words of another language (relevance: foreign)
+    quiet = -1  # the part of a clause that cannot answer: a "later" right after it is its time
     for index, clause in enumerate(clauses):
-        verdict = verdict_of(clause)
-        if verdict is None:
-            skipped += 1
+        polarity, related, marks = verdict_of(clause)
+        if marks & _SILENT or (quiet == clause.segment and judge.puts_off(clause)):
+            skipped += 1  # ("my daughter is bringing fish and chips later")
+            quiet = clause.segment
+            foreign += marks >> 4
             continue
+        quiet = -1
         if explicit is not None and (clause.segment in conceded or judge.concedes(clause)):
             conceded.add(clause.segment)
             continue  # "yes, though not much": a concession qualifies the answer before it
-        polarity, related = verdict
-        if not polarity and not related:
-            continue
+        if (not related and not polarity) or (marks & _PROMISE and judge.postponed(clauses, index)):
+            continue  # no answer; or "no, I'll eat later": about later, the postponement is
         # an explicit answer word keeps its polarity ("I'm not, no"); a relation is negated
         sign = (polarity or 1) * related * (-1 if clause.negated else 1) if related else polarity
         signs.append(sign)
@@ -409,12 +486,13 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         # much of a chocolate person"): the explicit yes/no decides
         signs.remove(echo)
         topic = None
-    chosen = topic or explicit
+    chosen = (topic or explicit) if 2 * foreign < known else None  # half foreign: not English
     if chosen is None:
         for clause in clauses:
             if clause.concepts == _NO_ANSWER:
                 return _allowed_answer(question, _NOTHING_ATTR, 0.7, None, "declined")
-        confidence = 0.6 * coverage * (0.9 if skipped else 1.0)
+        # words of another language count as not understood
+        confidence = 0.6 * (coverage - foreign / words) * (0.9 if skipped else 1.0)
         return _allowed_answer(question, _OTHERS_ATTR, confidence, None, "others")
     index, sign = chosen
     attribute = AnswerAttribute.AFFIRMATIVE if sign > 0 else AnswerAttribute.NEGATIVE
