@@ -37,7 +37,7 @@ profiles:
         - {{name: low, low: 0, high: 150}}
         - {{name: medium, low: {medium}, high: 300}}
         - {{name: high, low: 300}}
-      rhythm: {{bpm_min: {bpm_min}, bpm_max: 200}}
+      rhythm: {{bpm_min: {bpm_min}, bpm_max: 200, beat_max: {beat_max}}}
 """
 
 GOOD = {
@@ -51,6 +51,7 @@ GOOD = {
     "fmin": 60,
     "medium": 150,
     "bpm_min": 40,
+    "beat_max": 156,
 }
 
 
@@ -85,6 +86,7 @@ def test_a_good_profile_compiles_equal_twice(write_rule_set: WriteRuleSet) -> No
         ({"medium": 160}, "E804", 21, "leaves a gap"),
         ({"fmin": 600}, "E805", 18, "fmin"),
         ({"bpm_min": 300}, "E806", 23, "bpm_min"),
+        ({"beat_max": 100}, "E850", 23, "twice beat_min"),
         ({"low": 3.0}, "E807", 15, "min_duration above max_duration"),
         ({"position": "ABDOMAN"}, "E301", 12, "unknown position concept `ABDOMAN`"),
         ({"gesture": "STROKED"}, "E301", 15, "unknown gesture concept"),
@@ -113,7 +115,7 @@ def test_sensor_on_a_non_position_is_a_warning(write_rule_set: WriteRuleSet) -> 
 
 
 def test_every_device_code_is_documented() -> None:
-    for code in ("E801", "E802", "E803", "E804", "E805", "E806", "E807", "E820", "W801"):
+    for code in ("E801", "E802", "E803", "E804", "E805", "E806", "E807", "E820", "E850", "W801"):
         assert CODES[code].title and CODES[code].fix
 
 

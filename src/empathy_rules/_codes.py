@@ -403,6 +403,12 @@ _TABLE: tuple[Code, ...] = (
         "make bpm_min lower than bpm_max",
     ),
     Code(
+        "E850",
+        "beat range narrower than an octave",
+        "`beat_min: 80` with `beat_max: 120`",
+        "make beat_max at least twice beat_min (the beat level people tap is taken by octaves into it)",
+    ),
+    Code(
         "E807",
         "gesture rule bounds inverted",
         "`min_duration: 2.0` with `max_duration: 0.5`",

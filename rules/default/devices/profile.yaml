@@ -94,6 +94,9 @@ profiles:
         body_leak: 3.0           # … beyond this many times a flat spectrum's share there (noise-like hats: none)
         body_ratio: 3.0          # an off-beat whose body rise is this many times the quarter positions' is a beat …
         body_min: 0.1            # … when it is also this share of the on-beat's (a quiet snare under hats)
+        beat_min: 58.0           # the beat level people tap: a tempo is taken by octaves into
+        beat_max: 156.0          # … beat_min … beat_max (at least an octave wide)
+        own_periodicity: 0.1     # the beat must repeat itself this much (a looped clip's period is no beat)
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

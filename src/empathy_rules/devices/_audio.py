@@ -388,18 +388,44 @@ def tempo(
     fine = ac
     if envelope.ndim == 2:
         accented = _accent_beat(envelope, prior, (lag_min, lag_max, reach), config, frame_rate)
-        if accented is not None:
+        if accented is not None and _corroborated(envelope, ac, accented, reach, config):
             best, fine = accented
     # how periodic the pulse is: at the beat or at a slower level of it (a bar of
     # alternating kick and snare repeats more exactly than one beat does)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
     confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
+    if max(ac[best], fine[best]) < config.rhythm_own_periodicity:
+        confidence = 0.0  # only a slower level repeats (a looped clip): no beat
     least = config.rhythm_min_confidence
     if fine is not ac and _band_onsets(envelope, config):  # noise dilutes the flux, not the band
         confidence = max(confidence, float(np.clip(max(fine[levels]), 0.0, 1.0)))
         least = config.rhythm_band_min_confidence  # its blur lifts a syllable's periodicity
-    bpm = 60.0 * frame_rate / (best + _vertex(fine, best))
+    bpm = _folded(60.0 * frame_rate / (best + _vertex(fine, best)), config)
     return (bpm if confidence >= least else None), confidence
+
+
+def _folded(bpm: float, config: AudioConfig) -> float:
+    """``bpm`` taken by octaves into ``rhythm_beat_min`` … ``rhythm_beat_max``."""
+    while bpm < config.rhythm_beat_min and 2 * bpm <= config.rhythm_beat_max:
+        bpm *= 2
+    while bpm > config.rhythm_beat_max and 0.5 * bpm >= config.rhythm_beat_min:
+        bpm *= 0.5
+    return bpm
+
+
+def _corroborated(
+    envelope: NDArray[np.float64],
+    ac: NDArray[np.float64],
+    accented: tuple[int, NDArray[np.float64]],
+    reach: int,
+    config: AudioConfig,
+) -> bool:
+    """Whether the accent band's beat is a pulse of the whole sound: the band has onsets of
+    its own, or the flux is periodic at that beat (a chord's or a hum's beating in the band
+    has its own period, which the flux does not share)."""
+    best = accented[0]
+    levels = [k * best for k in (1, 2, 4) if k * best <= reach]
+    return _band_onsets(envelope, config) or max(ac[levels]) >= config.rhythm_min_confidence
 
 
 def _band_onsets(envelope: NDArray[np.float64], config: AudioConfig) -> bool:

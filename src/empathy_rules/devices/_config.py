@@ -228,6 +228,9 @@ class AudioConfig:
     rhythm_body_leak: float = 3.0
     rhythm_body_ratio: float = 3.0
     rhythm_body_min: float = 0.1
+    rhythm_beat_min: float = 58.0
+    rhythm_beat_max: float = 156.0
+    rhythm_own_periodicity: float = 0.1
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

@@ -271,12 +271,22 @@ def _tempo_range(
     rhythm = body.get("rhythm", {})
     bpm_min = float(rhythm.get("bpm_min", base.bpm_min))
     bpm_max = float(rhythm.get("bpm_max", base.bpm_max))
-    if bpm_min < bpm_max:
+    if bpm_min >= bpm_max:
+        ctx.error(
+            "E806",
+            f"rhythm bpm_min ({bpm_min:g}) must be below bpm_max ({bpm_max:g})",
+            doc.loc(*at, "rhythm", "bpm_min"),
+        )
+        return False
+    beat_min = float(rhythm.get("beat_min", base.rhythm_beat_min))
+    beat_max = float(rhythm.get("beat_max", base.rhythm_beat_max))
+    if 2 * beat_min <= beat_max:
         return True
     ctx.error(
-        "E806",
-        f"rhythm bpm_min ({bpm_min:g}) must be below bpm_max ({bpm_max:g})",
-        doc.loc(*at, "rhythm", "bpm_min"),
+        "E850",
+        f"rhythm beat_max ({beat_max:g}) must be at least twice beat_min ({beat_min:g}):"
+        " a tempo is taken by octaves into that range",
+        doc.loc(*at, "rhythm", "beat_min" if "beat_min" in rhythm else "beat_max"),
     )
     return False
 
@@ -329,6 +339,9 @@ _RHYTHM_KEYS = {
     "body_leak": "rhythm_body_leak",
     "body_ratio": "rhythm_body_ratio",
     "body_min": "rhythm_body_min",
+    "beat_min": "rhythm_beat_min",
+    "beat_max": "rhythm_beat_max",
+    "own_periodicity": "rhythm_own_periodicity",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
