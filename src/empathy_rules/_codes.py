@@ -406,7 +406,7 @@ _TABLE: tuple[Code, ...] = (
         "E850",
         "beat range narrower than an octave",
         "`beat_min: 80` with `beat_max: 120`",
-        "make beat_max at least twice beat_min (the beat level people tap is taken by octaves into it)",
+        "make beat_max at least twice beat_min (a tempo is taken by octaves into the range)",
     ),
     Code(
         "E807",

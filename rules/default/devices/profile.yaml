@@ -97,6 +97,7 @@ profiles:
         beat_min: 58.0           # the beat level people tap: a tempo is taken by octaves into
         beat_max: 156.0          # … beat_min … beat_max (at least an octave wide)
         own_periodicity: 0.1     # the beat must repeat itself this much (a looped clip's period is no beat)
+        whole_peak_ratio: 12.0   # … or the whole spectrum's amplitude rises this many times their 75th percentile (clicks in noise)
     camera:
       description: Webcam 640×480, 24-bit colour, 10 fps (paper 001 §4.1).
       width: 640

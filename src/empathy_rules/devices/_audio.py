@@ -363,45 +363,111 @@ def tempo(
     and snare the beat. The confidence is the flux's highest periodicity at the beat, twice
     or four times it (or the accent band's, when that band has onsets of its own); BPM is
     None below ``rhythm_min_confidence`` (``rhythm_band_min_confidence`` when the band's
-    blurred periodicity carries it: speech has no tempo).
+    blurred periodicity carries it: speech has no tempo); when the accents' beat falls short
+    the pulse's own is tried, and then the whole spectrum's amplitude rise (:func:`_pulses`).
+    The tempo is taken by octaves into ``rhythm_beat_min`` … ``rhythm_beat_max``.
     """
     flux = envelope if envelope.ndim == 1 else envelope[0]
     lag_min = max(1, math.floor(60.0 * frame_rate / config.bpm_max))
     lag_max = math.ceil(60.0 * frame_rate / config.bpm_min)
     if flux.size < 2 * lag_max + 2:
         return None, 0.0
-    low, floor, peak = np.percentile(flux, [10.0, 50.0, 99.0])
-    rise = peak - floor  # in noise: onsets far above the floor's spread, and large
-    noisy = rise >= config.rhythm_spread_ratio * (floor - low) and rise >= config.rhythm_min_rise
-    if peak < config.rhythm_peak_ratio * floor and not noisy and not _band_onsets(envelope, config):
-        return None, 0.0
-    e = flux - flux.mean()
-    if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(flux).max()) ** 2):
-        return None, 0.0
     reach = max(lag_max, min(2 * lag_max, (flux.size - 2) // 2))  # a slower level may win
-    # periodicity of the compressed flux: a loud snare does not drown the kick
-    ac = _periodicity(np.log1p(flux / max(float(floor), 1e-9 * float(flux.max()))), reach)
+    found: tuple[float | None, float] = (None, 0.0)
+    for series, whole in _pulses(envelope, config):
+        bpm, confidence = _beat(
+            envelope, series, whole, frame_rate, (lag_min, lag_max, reach), config
+        )
+        if bpm is not None:
+            return bpm, confidence
+        found = (None, max(found[1], confidence))
+    return found
+
+
+def _beat(
+    envelope: NDArray[np.float64],
+    series: NDArray[np.float64],
+    whole: bool,
+    frame_rate: float,
+    lags: tuple[int, int, int],
+    config: AudioConfig,
+) -> tuple[float | None, float]:
+    """(BPM or None, confidence) of one onset ``series`` (:func:`tempo`'s steps 2-5)."""
+    lag_min, lag_max, reach = lags
+    ac = _periodicity(series, reach)
     bpm_of = 60.0 * frame_rate / np.maximum(np.arange(ac.size), 1)
     prior = np.exp(-0.5 * (np.log2(bpm_of / config.bpm_prior) / config.bpm_prior_octaves) ** 2)
     strongest = _strongest(ac, prior, lag_min, reach)
     best = _faster_level(ac, strongest, lag_min, lag_max, config.rhythm_double_ratio)
-    fine = ac
+    choices = [(best, ac)]
     if envelope.ndim == 2:
-        accented = _accent_beat(envelope, prior, (lag_min, lag_max, reach), config, frame_rate)
+        accented = _accent_beat(envelope, prior, lags, config, frame_rate)
         if accented is not None and _corroborated(envelope, ac, accented, reach, config):
-            best, fine = accented
+            choices.insert(0, accented)  # the accents' beat, else the pulse's own
+    confidence = 0.0
+    for best, fine in choices:  # a fallback from the accents is held to the stricter bar
+        strict = whole or (len(choices) > 1 and fine is ac)
+        bpm, confidence = _judged(envelope, ac, fine, best, strict, reach, config)
+        if bpm is not None:
+            return _folded(60.0 * frame_rate / bpm, config), confidence
+    return None, confidence
+
+
+def _judged(
+    envelope: NDArray[np.float64],
+    ac: NDArray[np.float64],
+    fine: NDArray[np.float64],
+    best: int,
+    whole: bool,
+    reach: int,
+    config: AudioConfig,
+) -> tuple[float | None, float]:
+    """(the beat's lag in frames, or None below the confidence bar; the confidence)."""
     # how periodic the pulse is: at the beat or at a slower level of it (a bar of
     # alternating kick and snare repeats more exactly than one beat does)
     levels = [k * best for k in (1, 2, 4) if k * best <= reach]
     confidence = float(np.clip(max(ac[levels]), 0.0, 1.0))
     if max(ac[best], fine[best]) < config.rhythm_own_periodicity:
         confidence = 0.0  # only a slower level repeats (a looped clip): no beat
-    least = config.rhythm_min_confidence
+    least = config.rhythm_band_min_confidence if whole else config.rhythm_min_confidence
     if fine is not ac and _band_onsets(envelope, config):  # noise dilutes the flux, not the band
         confidence = max(confidence, float(np.clip(max(fine[levels]), 0.0, 1.0)))
         least = config.rhythm_band_min_confidence  # its blur lifts a syllable's periodicity
-    bpm = _folded(60.0 * frame_rate / (best + _vertex(fine, best)), config)
-    return (bpm if confidence >= least else None), confidence
+    lag = best + _vertex(fine, best)
+    return (lag if confidence >= least else None), confidence
+
+
+def _pulses(
+    envelope: NDArray[np.float64], config: AudioConfig
+) -> list[tuple[NDArray[np.float64], bool]]:
+    """The onset series whose periodicity may be the tempo, each with whether it is the
+    whole spectrum's amplitude rise; none when nothing has onsets.
+
+    The flux, compressed as ``log(1 + flux / median)`` (a loud snare does not drown the
+    kick), when its peaks stand ``rhythm_peak_ratio`` above its median, or far above the
+    floor's spread in noise, or when the accent band has onsets of its own. Otherwise the
+    whole spectrum's amplitude rise, when its 99th percentile is ``rhythm_whole_peak_ratio``
+    times its 75th (a metronome's clicks in steady noise: the noise's log spectra rise and
+    fall in every bin and hide the clicks in the flux, not in the amplitude), tried after
+    the flux when that gives no tempo.
+    """
+    flux = envelope if envelope.ndim == 1 else envelope[0]
+    low, floor, peak = np.percentile(flux, [10.0, 50.0, 99.0])
+    rise = peak - floor  # in noise: onsets far above the floor's spread, and large
+    noisy = rise >= config.rhythm_spread_ratio * (floor - low) and rise >= config.rhythm_min_rise
+    e = flux - flux.mean()
+    if float(np.dot(e, e)) <= 1e-12 * max(1.0, float(np.abs(flux).max()) ** 2):
+        return []
+    out: list[tuple[NDArray[np.float64], bool]] = []
+    if peak >= config.rhythm_peak_ratio * floor or noisy or _band_onsets(envelope, config):
+        out.append((np.log1p(flux / max(float(floor), 1e-9 * float(flux.max()))), False))
+    if envelope.ndim == 2:
+        whole = envelope[2]
+        p75, p99 = np.percentile(whole, [75.0, 99.0])
+        if p99 > 0 and p99 >= config.rhythm_whole_peak_ratio * p75:
+            above = np.maximum(whole - config.rhythm_accent_noise * p75, 0.0)
+            out.append((np.log1p(above / (config.rhythm_accent_floor * p99)), True))
+    return out
 
 
 def _folded(bpm: float, config: AudioConfig) -> float:

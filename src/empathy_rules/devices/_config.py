@@ -231,6 +231,7 @@ class AudioConfig:
     rhythm_beat_min: float = 58.0
     rhythm_beat_max: float = 156.0
     rhythm_own_periodicity: float = 0.1
+    rhythm_whole_peak_ratio: float = 12.0
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

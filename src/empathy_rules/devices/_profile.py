@@ -342,6 +342,7 @@ _RHYTHM_KEYS = {
     "beat_min": "rhythm_beat_min",
     "beat_max": "rhythm_beat_max",
     "own_periodicity": "rhythm_own_periodicity",
+    "whole_peak_ratio": "rhythm_whole_peak_ratio",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
