@@ -94,6 +94,8 @@ profiles:
         body_leak: 3.0           # … beyond this many times a flat spectrum's share there (noise-like hats: none)
         body_ratio: 3.0          # an off-beat whose body rise is this many times the quarter positions' is a beat …
         body_min: 0.1            # … when it is also this share of the on-beat's (a quiet snare under hats)
+        off_contrast: 3.0        # an off-beat whose accent rise is this many times the quieter quarter position's …
+        off_min: 0.05            # … and this share of the on-beat's is a beat (a quiet snare)
         beat_min: 58.0           # the beat level people tap: a tempo is taken by octaves into
         beat_max: 156.0          # … beat_min … beat_max (at least an octave wide)
         own_periodicity: 0.1     # the beat must repeat itself this much (a looped clip's period is no beat)

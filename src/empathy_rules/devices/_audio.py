@@ -299,6 +299,8 @@ def _off_accented(
         return True
     if envelope.shape[0] > 3 and _body_off(envelope[3], a0 + k * lag, lag, config):
         return True
+    if _contrast_off(raw, a0 + k * lag, lag, config):
+        return True
     on_f, off_f = _peaks(flux, a0 + k * lag), _peaks(flux, a0 + (k + 0.5) * lag)
     weaker = min(float(np.median(on_f[::2])), float(np.median(on_f[1::2])))
     off = float(np.median(off_f))
@@ -314,6 +316,20 @@ def _body_off(body: NDArray[np.float64], on: NDArray[Any], lag: float, config: A
     floor = float(np.median(quarters)) + 1e-3 * float(body.max())
     beat = config.rhythm_body_min * float(np.median(_peaks(body, on)))
     return off > 0 and off >= config.rhythm_body_ratio * floor and off >= beat
+
+
+def _contrast_off(
+    raw: NDArray[np.float64], on: NDArray[Any], lag: float, config: AudioConfig
+) -> bool:
+    """Whether the off-beat holds a quiet accent that the quarter positions lack: its accent
+    band rise at least ``rhythm_off_min`` of the on-beat's and ``rhythm_off_contrast`` times
+    the quieter quarter position's (a snare a third of the kick, where the beat's
+    subdivisions, hi-hats or a pushed kick on one side, leave the band all but silent)."""
+    off = float(np.median(_peaks(raw, on + 0.5 * lag)))
+    quarter = min(float(np.median(_peaks(raw, on + q * lag))) for q in (0.25, 0.75))
+    floor = quarter + 1e-3 * float(raw.max())
+    beat = config.rhythm_off_min * float(np.median(_peaks(raw, on)))
+    return off > 0 and off >= config.rhythm_off_contrast * floor and off >= beat
 
 
 def _accent_beat(

@@ -232,6 +232,8 @@ class AudioConfig:
     rhythm_beat_max: float = 156.0
     rhythm_own_periodicity: float = 0.1
     rhythm_whole_peak_ratio: float = 12.0
+    rhythm_off_min: float = 0.05
+    rhythm_off_contrast: float = 3.0
     clip_level: float = 0.999
 
     def band_of(self, pitch: float) -> str:

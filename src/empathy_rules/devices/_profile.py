@@ -343,6 +343,8 @@ _RHYTHM_KEYS = {
     "beat_max": "rhythm_beat_max",
     "own_periodicity": "rhythm_own_periodicity",
     "whole_peak_ratio": "rhythm_whole_peak_ratio",
+    "off_min": "rhythm_off_min",
+    "off_contrast": "rhythm_off_contrast",
 }
 _MIC_KEYS = {
     "sample_rate": "sample_rate",
