@@ -9,6 +9,8 @@ from __future__ import annotations
 from empathy_rules._lazy import lazy_exports
 
 __all__ = [
+    "BEDS",
+    "CLICKS",
     "FEATURE_KEYS",
     "GROOVES",
     "TAKE_KITS",
@@ -22,6 +24,7 @@ __all__ = [
     "drum_kit",
     "drum_patterns",
     "drum_take",
+    "metronome",
     "positions",
     "rule_sets",
     "simulate_touch_stream",
@@ -54,6 +57,9 @@ _WHERE: dict[str, str | tuple[str, str]] = {
     "drum_take": "_takes",
     "GROOVES": "_takes",
     "TAKE_KITS": "_takes",
+    "metronome": "_takes",
+    "BEDS": "_takes",
+    "CLICKS": "_takes",
 }
 
 

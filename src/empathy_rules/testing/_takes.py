@@ -9,11 +9,19 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["GROOVES", "TAKE_KITS", "drum_take"]
+__all__ = ["BEDS", "CLICKS", "GROOVES", "TAKE_KITS", "drum_take", "metronome"]
 
 TAKE_KITS = ("studio", "room", "machine")
 """Sounds of :func:`drum_take`: a close-miked kit, a brighter kit in a room, a drum machine
 (long kick, hand clap, metallic hats)."""
+
+CLICKS = ("beep", "wood", "click", "noise")
+"""Sounds of :func:`metronome`: a Hann-shaped beep, a woodblock's decaying sine, a 1 ms
+click, a noise burst (the downbeat's beep and woodblock are higher)."""
+
+BEDS = ("tone", "chord", "hum", "noise")
+"""Other sounds :func:`metronome` can play under the clicks: a steady sine, a four-note
+chord, a harmonic hum with a slow vibrato, white noise."""
 
 GROOVES: dict[str, dict[str, tuple[tuple[int, float], ...]]] = {
     # sixteenth steps of one bar with a velocity: kick, snare, hi-hat
@@ -159,3 +167,59 @@ def drum_take(
     if noise_db is not None:
         x += np.sqrt(float(np.mean(x**2)) / 10.0 ** (noise_db / 10.0)) * rng.standard_normal(x.size)
     return np.asarray(0.4 * x / max(float(np.abs(x).max()), 1e-12), dtype=np.float64)
+
+
+def _click(sound: str, down: bool, size: int, rng: np.random.Generator, rate: int) -> NDArray[Any]:
+    """One metronome click of ``sound`` (a higher one on the downbeat)."""
+    t = np.arange(size) / rate
+    if sound == "beep":
+        return np.sin(2 * np.pi * (1500.0 if down else 1000.0) * t) * np.hanning(2 * size)[size:]
+    if sound == "wood":
+        return np.sin(2 * np.pi * (1800.0 if down else 1100.0) * t) * np.exp(-t * 120)
+    if sound == "click":
+        return np.where(t < 0.001, 1.0, 0.0)
+    return rng.standard_normal(size) * np.exp(-t * 300)
+
+
+def _bed(bed: str, n: int, rng: np.random.Generator, rate: int) -> NDArray[Any]:
+    """``bed`` (one of ``BEDS``) at unit peak-ish level."""
+    t = np.arange(n) / rate
+    if bed == "tone":
+        return np.sin(2 * np.pi * rng.uniform(100, 400) * t)
+    if bed == "chord":
+        return 0.5 * sum(np.sin(2 * np.pi * f * t) for f in (220.0, 277.2, 329.6, 440.0))
+    if bed == "hum":
+        phase = 2 * np.pi * np.cumsum(100.0 + 10.0 * np.sin(2 * np.pi * 0.3 * t)) / rate
+        return 0.6 * sum((0.6**k) * np.sin((k + 1) * phase) for k in range(5))
+    return 0.1 * rng.standard_normal(n)
+
+
+def metronome(
+    bpm: float,
+    *,
+    meter: int = 4,
+    sound: str = "beep",
+    accent: float = 2.0,
+    bed: str | None = None,
+    bed_level: float = 0.2,
+    seed: int = 0,
+    rate: int = 22_050,
+    seconds: float = 9.0,
+) -> NDArray[np.float64]:
+    """A metronome at ``bpm``: 40 ms clicks of ``sound`` (one of ``CLICKS``), every
+    ``meter``-th one (none when 1) a downbeat ``accent`` times louder and higher, starting
+    somewhere in the first 0.3 s, optionally over ``bed`` (one of ``BEDS``) at ``bed_level``
+    against the clicks' peak of 0.4. Deterministic for a seed."""
+    rng = np.random.default_rng(seed)
+    n = round(seconds * rate)
+    x = np.zeros(n)
+    size = round(0.04 * rate)
+    for k, at in enumerate(np.arange(0.05 + rng.uniform(0.0, 0.3), seconds, 60.0 / bpm)):
+        i = int(at * rate)
+        down = meter > 1 and k % meter == 0
+        m = min(size, n - i)
+        x[i : i + m] += (accent if down else 1.0) * _click(sound, down, size, rng, rate)[:m]
+    x = 0.4 * x / max(float(np.abs(x).max()), 1e-12)
+    if bed is not None:
+        x = x + bed_level * _bed(bed, n, rng, rate)
+    return np.asarray(x, dtype=np.float64)
