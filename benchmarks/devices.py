@@ -17,7 +17,8 @@ with the median of the per-round ratios beside the best-of ratio. Targets:
   hi-hats), metronomes at 60-150 BPM within 4 %; the drum-pattern sweep (kits, hi-hats
   straight, swung, sixteenths and open, hat and snare levels, noise) counted by class, on its
   tuning half and its held-out half (with played-sounding takes that are never tuned on),
-  librosa's ``beat_track`` on the same windows as the reference, and a grid of the plain kit.
+  librosa's ``beat_track`` on the same windows as the reference, a grid of the plain kit, and
+  96 metronomes with accented downbeats over other sounds (``testing.metronome``).
 
 The script uses only the public API of ``empathy_rules.devices`` so that it also runs against
 an older checkout (``PYTHONPATH=old/src``) for before → after figures.
@@ -446,7 +447,28 @@ def bench_tempo_sweep(profile: DeviceProfile) -> dict[str, Any]:
         if librosa:
             out[f"{part}_librosa_beat_track"] = _tally(reference)
     out["plain_kit_grid"] = _tally(_plain_grid(mic, rate))
+    if hasattr(testing, "metronome"):
+        out["metronomes"] = _tally(_metronomes(mic, testing))
     return out
+
+
+def _metronomes(mic: Any, testing: Any) -> list[tuple[dict[str, str], str]]:
+    """96 drawn metronomes (``testing.metronome``): 60-150 BPM, meter 1-4, every click
+    sound, accents 1-3x, alone or over each bed, at 16 / 22.05 / 44.1 kHz."""
+    rng = np.random.default_rng(777)
+    rows = []
+    for _ in range(96):
+        bpm = float(np.round(rng.uniform(60, 150), 1))
+        meter, sound = int(rng.choice([1, 2, 3, 4])), str(rng.choice(testing.CLICKS))
+        accent = float(rng.uniform(1, 3))
+        bed = [None, None, *testing.BEDS][int(rng.integers(len(testing.BEDS) + 2))]
+        seed, rate = int(rng.integers(1 << 30)), int(rng.choice([16_000, 22_050, 44_100]))
+        x = testing.metronome(
+            bpm, meter=meter, sound=sound, accent=accent, bed=bed, seed=seed, rate=rate
+        )
+        keys = {"class": sound, "bed": str(bed), "meter": str(meter)}
+        rows.append((keys, _sweep_verdict(_sweep_tempi(mic, x, rate), bpm)))
+    return rows
 
 
 def _plain_grid(mic: Any, rate: int) -> list[tuple[dict[str, str], str]]:

@@ -69,7 +69,7 @@ def test_metronomes_over_other_sounds_keep_their_tempo() -> None:
     for bpm, options in _metronomes(2027, 24):
         rate = options["rate"]
         assert isinstance(rate, int)
-        found = _tempi(metronome(bpm, **options), rate, cfg)  # type: ignore[arg-type]
+        found = _tempi(metronome(bpm, **options), rate, cfg)
         if not _right(found, bpm):
             wrong.append((bpm, options, found))
     assert len(wrong) <= 2, wrong

@@ -187,10 +187,12 @@ def _bed(bed: str, n: int, rng: np.random.Generator, rate: int) -> NDArray[Any]:
     if bed == "tone":
         return np.sin(2 * np.pi * rng.uniform(100, 400) * t)
     if bed == "chord":
-        return 0.5 * sum(np.sin(2 * np.pi * f * t) for f in (220.0, 277.2, 329.6, 440.0))
+        parts = [np.sin(2 * np.pi * f * t) for f in (220.0, 277.2, 329.6, 440.0)]
+        return np.asarray(0.5 * np.sum(parts, axis=0), dtype=np.float64)
     if bed == "hum":
         phase = 2 * np.pi * np.cumsum(100.0 + 10.0 * np.sin(2 * np.pi * 0.3 * t)) / rate
-        return 0.6 * sum((0.6**k) * np.sin((k + 1) * phase) for k in range(5))
+        parts = [(0.6**k) * np.sin((k + 1) * phase) for k in range(5)]
+        return np.asarray(0.6 * np.sum(parts, axis=0), dtype=np.float64)
     return 0.1 * rng.standard_normal(n)
 
 
