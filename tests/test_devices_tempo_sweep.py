@@ -84,14 +84,14 @@ def test_noise_alone_has_no_tempo() -> None:
 
 @pytest.mark.slow
 def test_the_held_out_drum_sweep_mostly_reads_the_beat() -> None:
-    """Every other case of the sweep's held-out half (never tuned on): at most 27 % of the
-    patterns wrong on any window (20 of these 104 and 42 of the whole half's 208 when
-    written; the flux alone got 149 of 208). ``benchmarks/devices.py`` runs the whole sweep,
-    by class."""
+    """Every other case of the sweep's held-out half (never tuned on): at most 15 % of the
+    patterns wrong on any window (10 of these 104 and 20 of the whole half's 208 now; 20 and
+    46 before the beat range, the fallback from the accents and the quiet snare's contrast;
+    the flux alone got 149 of 208). ``benchmarks/devices.py`` runs the whole sweep, by class."""
     cfg = _config()
     cases = [p for p in drum_patterns("held") if not p.take][::2]
     wrong = [p.name for p in cases if not _right(_tempi(p.signal(RATE), cfg), p.bpm)]
-    assert len(wrong) <= math.floor(0.27 * len(cases)), wrong
+    assert len(wrong) <= math.floor(0.15 * len(cases)), wrong
 
 
 def test_the_sweep_is_split_once_and_covers_its_kinds() -> None:
