@@ -57,19 +57,24 @@ class Clarifier:
         understood (an OTHERS answer with an intention gets its own reply)."""
         if found is None or self.relevance is None:
             return False
-        attribute = found.attribute
-        if attribute is AnswerAttribute.OTHERS and meaning is not None and meaning.intention:
+        attribute = found[0]  # .attribute (by index: read per turn)
+        if attribute is _OTHERS and meaning is not None and meaning.intention:
             return False
-        if attribute is AnswerAttribute.NOTHING:
+        if attribute is _NOTHING:
             return False
-        if reading is not None and reading.attribute is not TouchAttribute.NON_TOUCHED:
+        if reading is not None and reading.attribute is not _NON_TOUCHED:
             return False
         qid = question.id
         if qid in self._thresholds:
             threshold = self._thresholds[qid]
         else:
             threshold = self._thresholds[qid] = self.relevance.of(qid).clarify
-        return threshold is not None and found.confidence < threshold
+        return threshold is not None and found[1] < threshold  # .confidence
+
+
+_OTHERS = AnswerAttribute.OTHERS
+_NOTHING = AnswerAttribute.NOTHING
+_NON_TOUCHED = TouchAttribute.NON_TOUCHED
 
 
 def _no_answer(question: ConditionalQuestion, meaning: Meaning) -> Answer | None:

@@ -8,7 +8,6 @@ immutable, so many conversations may run at once, from many threads.
 from __future__ import annotations
 
 import datetime
-import functools
 import itertools
 import math
 import os
@@ -16,7 +15,7 @@ import random
 import secrets
 import time
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import FrozenInstanceError, dataclass
 from typing import TYPE_CHECKING, Any, TextIO
 
 from empathy_rules._untrusted import unicode_text
@@ -29,6 +28,7 @@ from empathy_rules.dialogue._plan import ENTRIES_LIMIT, Decision, QuestionPlan, 
 from empathy_rules.dialogue._policies import SECTION as POLICIES
 from empathy_rules.dialogue._policies import Policy
 from empathy_rules.dialogue._touch import (
+    UNTOUCHED,
     Touch,
     TouchPositions,
     TouchReading,
@@ -88,25 +88,78 @@ class Turn:
         return (self.asked_at, self.asked_at + self.seconds)
 
 
-@dataclass(frozen=True, slots=True, eq=False)
+Record = tuple[
+    str,
+    "QuestionPlan",
+    Policy,
+    Decision,
+    "str | None",
+    bool,
+    "Meaning | None",
+    "AnswerAttribute | None",
+    "TouchReading | None",
+    "tuple[Touch, ...]",
+]
+"""What a turn decided, kept compact: (reply text, plan, policy, decision, utterance, late,
+MEANING(u), answer, touch reading, the turn's touches). Its :class:`Trace` is built from it
+when first read: the same fields, from the same immutable values, whenever it is read."""
+
+
 class Response:
     """The robot's reply r for one turn: the turn, and the :class:`Trace` that decided it.
 
-    The trace is the one decision record; the reply's text and attributes are read from it.
-    Two responses are equal when their turn, text, attributes, policy and wizard flag are.
+    The trace is the one decision record; the reply's text and attributes are read from it
+    (it is built when first read, from what the turn decided). Immutable; two responses are
+    equal when their turn, text, attributes, policy and wizard flag are.
     """
 
+    __slots__ = ("_record", "_trace", "clarify", "turn")
+    __match_args__ = ("turn", "trace", "clarify")
+
     turn: Turn
-    trace: Trace
-    """Every decision behind this reply."""
-    clarify: str | None = None
+    clarify: str | None
     """The clarifying question asked instead of a reply (answer it with
     :meth:`Conversation.clarify`); None when the robot replied."""
+    _record: Record | None
+    _trace: Trace
+
+    def __init__(self, turn: Turn, trace: Trace, clarify: str | None = None) -> None:
+        _set_turn(self, turn)
+        _set_trace(self, trace)
+        _set_clarify(self, clarify)
+        _set_record(self, None)
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise FrozenInstanceError(f"cannot assign to field {name!r}")
+
+    def __delattr__(self, name: str) -> None:
+        raise FrozenInstanceError(f"cannot delete field {name!r}")
+
+    def __getstate__(self) -> tuple[Any, ...]:
+        return (self.turn, self.trace, self.clarify)
+
+    def __setstate__(self, state: tuple[Any, ...]) -> None:
+        Response.__init__(self, *state)
+
+    @property
+    def trace(self) -> Trace:
+        """Every decision behind this reply."""
+        try:
+            return self._trace
+        except AttributeError:  # not read before: build it from the turn's record
+            record = self._record
+            assert record is not None
+            trace = _trace_of(record)
+            _set_trace(self, trace)
+            return trace
 
     @property
     def text(self) -> str:
         """What the robot says: the reply, or the clarifying question."""
-        return self.trace.reply if self.clarify is None else self.clarify
+        if self.clarify is not None:
+            return self.clarify
+        record = self._record
+        return self.trace.reply if record is None else record[0]
 
     @property
     def answer(self) -> AnswerAttribute | None:
@@ -201,18 +254,45 @@ class Response:
 
 _blank = object.__new__
 _set_turn = vars(Response)["turn"].__set__
-_set_trace = vars(Response)["trace"].__set__
+_set_trace = vars(Response)["_trace"].__set__
 _set_clarify = vars(Response)["clarify"].__set__
+_set_record = vars(Response)["_record"].__set__
 
 
-def _response(turn: Turn, trace: Trace, clarify: str | None = None) -> Response:
-    """``Response(turn, trace, clarify)``, built by its slots (a frozen dataclass's
-    ``__init__`` sets each field through ``object.__setattr__``: twice the time, per turn)."""
+def _response(turn: Turn, record: Record, clarify: str | None = None) -> Response:
+    """The Response of ``record``, built by its slots (its trace is built when first read)."""
     response: Response = _blank(Response)
     _set_turn(response, turn)
-    _set_trace(response, trace)
+    _set_record(response, record)
     _set_clarify(response, clarify)
     return response
+
+
+def _again(turn: Turn, known: Response) -> Response:
+    """``known`` for another turn (the same record, and its trace if it was read)."""
+    response: Response = _blank(Response)
+    _set_turn(response, turn)
+    _set_record(response, known._record)
+    _set_clarify(response, known.clarify)
+    trace = getattr(known, "_trace", None)
+    if trace is not None:  # else built from the record when read
+        _set_trace(response, trace)
+    return response
+
+
+def _trace_of(record: Record) -> Trace:
+    """The Trace of a turn's record: every field as the turn decided it."""
+    reply, plan, policy, made, utterance, late, meaning, answer, reading, unheeded = record
+    step, cell, chosen, variant, gir, _, action_spec, utterance_spec, policy_text = made
+    q, kb = plan.question, plan.kb
+    touched = None if reading is None else reading.touched
+    concepts = _NO_CONCEPTS if meaning is None else meaning.concepts
+    render = Renderer(kb.concepts, concepts, plan.values(touched), meaning)
+    return Trace(
+        policy.name, q.id, step, utterance, late, meaning, answer, reading, cell, q.priority,
+        chosen, variant, gir, reply, action_spec, utterance_spec, policy_text, render, kb,
+        unheeded if reading is None else (),
+    )  # fmt: skip
 
 
 class _Replies:
@@ -316,33 +396,49 @@ class Conversation:
             if log is None or isinstance(log, InteractionLogWriter)
             else InteractionLogWriter(log)
         )
+        self.clarify_unclear = clarify
+        """Whether an unclear answer gets "was that a yes?" (the rule set's thresholds);
+        False is the paper's algorithm exactly."""
+        self._start()
+
+    def _start(self) -> None:
+        """The session's own state and memos, empty."""
         self._last_speech: dict[str, int] = {}
         self._components = itertools.count(1)
         # per-session memos of pure functions of the knowledge base (no shared state)
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
-        self._clarifier = Clarifier(kb)
-        self.clarify_unclear = clarify
-        """Whether an unclear answer gets "was that a yes?" (the rule set's thresholds);
-        False is the paper's algorithm exactly."""
+        self._clarifier = Clarifier(self.kb)
+        self._relevant = self._clarifier.match  # read per turn
         self._misplacements: dict[tuple[str, str], str] = {}
         self._observed: dict[tuple[Any, ...], _Observed] = {}
         self._replies = _Replies()
         self._last_plan: QuestionPlan | None = None
         self._decided: _Decided = (None, None, {})  # the last plan's, under the last policy
+        # built on first use (plain attributes, not cached properties: an instance whose
+        # attributes stay in its inline values has its attributes read fast, per turn)
+        self._touch_positions: TouchPositions | None = None
+        self._language_found: Language | None = None
+        self._meanings: MeaningCache | None = None
 
-    @functools.cached_property
+    @property
     def touch_positions(self) -> TouchPositions:
         """Where a touch may be: the device profile's sensor positions (and narrower ones).
 
         Read on the first touch, so a speech-only conversation never compiles device profiles.
         """
-        return TouchPositions.of(self.kb)
+        found = self._touch_positions
+        if found is None:
+            found = self._touch_positions = TouchPositions.of(self.kb)
+        return found
 
-    @functools.cached_property
+    @property
     def _language(self) -> Language:
         """The rule set's language (compiled on the first utterance, then looked up once)."""
-        return language(self.kb)
+        found = self._language_found
+        if found is None:
+            found = self._language_found = language(self.kb)
+        return found
 
     # -- state (for a server's store) --------------------------------------------------------
     def snapshot(self) -> dict[str, Any]:
@@ -394,10 +490,13 @@ class Conversation:
             raise InputError(f"not a conversation snapshot: {type(exc).__name__}: {exc}") from None
         return conversation
 
-    @functools.cached_property
+    @property
     def _meaning(self) -> MeaningCache:
         """MEANING(u), remembered for this session's recently heard texts (see MeaningCache)."""
-        return MeaningCache.of(self._language.engine)
+        found = self._meanings
+        if found is None:
+            found = self._meanings = MeaningCache.of(self._language.engine)
+        return found
 
     # -- Step 1 ------------------------------------------------------------------------------
     def ask(self, question: str | ConditionalQuestion) -> Turn:
@@ -451,12 +550,15 @@ class Conversation:
             touch_list = normalise_touches(touches, self.touch_positions, self._positions)
             key = _touches_key(touch_list)
         start = turn.asked_at
-        said = self.clock() if said_at is None else _finite(said_at, "said_at")
+        clock = self.clock  # called, not a method: read as an attribute (faster)
+        said = clock() if said_at is None else _finite(said_at, "said_at")
         if type(said) is not float or said - said != 0.0:  # not finite: inf - inf is nan
             said = _finite(said, "the clock")
         if said < start:
             raise InputError(f"said_at {said} is before the question was asked ({start})")
-        late = utterance is not None and said > start + turn.seconds
+        window = turn.answer_window  # turn.seconds, read in place
+        seconds = turn.question.answer_window if window is None else window
+        late = utterance is not None and said > start + seconds
         response = self._reply(turn, utterance, late, touch_list, key)
         if self.log is not None:
             self._log_reaction(response, utterance, touch_list, late, said)
@@ -506,7 +608,7 @@ class Conversation:
         touches are not remembered (the memo's size stays bounded).
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
-            return self._decide_heard(turn, utterance, late, touch_list)
+            return self._decide_heard(turn, utterance, late, touch_list, touches)
         timed = None
         if touches is touch_list:  # not one plain touch
             for touch in touch_list:
@@ -520,48 +622,67 @@ class Conversation:
         found = memo.found
         known = found.get(key)
         if known is None:
-            known = self._decide_heard(turn, utterance, late, touch_list)
+            known = self._decide_heard(turn, utterance, late, touch_list, touches)
             if len(found) >= _REPLIES_LIMIT:
                 found.clear()
             found[key] = known
         elif known.turn is not turn:
-            known = found[key] = _response(turn, known.trace, known.clarify)
+            known = found[key] = _again(turn, known)
         return known
 
     def _decide_heard(
-        self, turn: Turn, utterance: str | None, late: bool, touch_list: tuple[Touch, ...]
+        self,
+        turn: Turn,
+        utterance: str | None,
+        late: bool,
+        touch_list: tuple[Touch, ...],
+        touches: str | tuple[Touch, ...],
     ) -> Response:
-        """MEANING(u), MATCH, MEANING(a), PRIORITY and REPLY, then whether to ask again."""
+        """MEANING(u), MATCH, MEANING(a), PRIORITY and REPLY, then whether to ask again.
+        ``touches``: the touches as the reply memo keys them (one plain touch: its position)."""
         q = turn.question
         policy = self.policy
         meaning = found = answer = reading = None
         if policy.speech:
-            meaning = self._meaning("" if late or utterance is None else utterance)
-            found = self._clarifier.match(q, meaning)
-            answer = found.attribute if found is not None else self._match(q, meaning)
-        plan = self._plan(q)
-        if policy.touch and q.touch_position is not None:  # a touch request reads touches
-            if len(touch_list) == 1 and touch_list[0].onset is None:  # the usual one touch
-                reading = plan.reading(touch_list[0])
-            else:
-                reading = read_touches(
-                    touch_list,
-                    q.touch_position,
-                    self.kb.concepts,
-                    window=turn.window,
-                    selection=policy.touch_selection,
-                    is_requested=plan.is_requested,
-                )
-        trace = self._decide(
-            plan, q, utterance, late, meaning, answer, reading, wizard=False, unheeded=touch_list
-        )
+            cache = self._meanings
+            if cache is None:
+                cache = self._meaning
+            meaning = cache("" if late or utterance is None else utterance)
+            relevant = self._relevant
+            found = relevant(q, meaning)
+            answer = found[0] if found is not None else self._match(q, meaning)  # .attribute
+        plan = self._last_plan
+        if plan is None or plan.question is not q or plan.kb is not self.kb:
+            plan = self._plan(q)
+        if policy.touch and plan.requested is not None:  # a touch request reads touches
+            if type(touches) is str:  # one plain touch, read before at its position
+                reading = plan.readings.get(touches)
+            if reading is None:
+                reading = self._read(turn, plan, touch_list)
+        record = self._decide(plan, utterance, late, meaning, answer, reading, False, touch_list)
         if (
             self.clarify_unclear
             and meaning is not None
             and self._clarifier.unclear(q, found, reading, meaning)
         ):
-            return _response(turn, trace, CLARIFY_QUESTION)
-        return _response(turn, trace)
+            return _response(turn, record, CLARIFY_QUESTION)
+        return _response(turn, record)
+
+    def _read(self, turn: Turn, plan: QuestionPlan, touch_list: tuple[Touch, ...]) -> TouchReading:
+        """MEANING(a) and MATCH of a touch request's touches (remembered for one plain touch)."""
+        if not touch_list:
+            return UNTOUCHED
+        if len(touch_list) == 1 and touch_list[0].onset is None:  # the usual one touch
+            return plan.reading(touch_list[0])
+        assert plan.requested is not None  # only a touch request reads touches
+        return read_touches(
+            touch_list,
+            plan.requested,
+            self.kb.concepts,
+            window=turn.window,
+            selection=self.policy.touch_selection,
+            is_requested=plan.is_requested,
+        )
 
     def clarify(self, response: Response, utterance: str | None) -> Response:
         """The reply after asking "was that a yes?": MATCH ``utterance`` against the same
@@ -577,10 +698,8 @@ class Conversation:
         if found is None or self._clarifier.unclear(q, found, None, meaning):
             answer = AnswerAttribute.OTHERS
         reading = response.trace.touch
-        trace = self._decide(
-            self._plan(q), q, utterance, False, meaning, answer, reading, wizard=False
-        )
-        final = _response(turn, trace)
+        record = self._decide(self._plan(q), utterance, False, meaning, answer, reading, False)
+        final = _response(turn, record)
         if self.log is not None:
             clarified: dict[str, Any] = {"utterance": utterance, "touches": [], "clarified": True}
             self._write(turn, "HUMAN REACTION", clarified)
@@ -620,7 +739,7 @@ class Conversation:
                 self._observed[key] = known
         answer_attr, touch_attr, response = known
         if response.turn is not turn:  # the same observation on another turn
-            response = _response(turn, response.trace, response.clarify)
+            response = _again(turn, response)
             if hashable:
                 self._observed[key] = (answer_attr, touch_attr, response)
         if self.log is None:
@@ -676,10 +795,10 @@ class Conversation:
             reading = TouchReading(touch_attr, concepts, position, (), ())
         heard_answer = answer_attr if self.policy.speech else None
         heard_touch = reading if self.policy.touch else None
-        trace = self._decide(
-            self._plan(q), q, utterance, False, None, heard_answer, heard_touch, wizard=True
+        record = self._decide(
+            self._plan(q), utterance, False, None, heard_answer, heard_touch, True
         )
-        return answer_attr, touch_attr, _response(turn, trace)
+        return answer_attr, touch_attr, _response(turn, record)
 
     def _misplaced(self, q: ConditionalQuestion, touched: str) -> str:
         """The canonical position a MIS-TOUCHED ``touched`` names (memoised per session)."""
@@ -700,36 +819,31 @@ class Conversation:
     def _decide(
         self,
         plan: QuestionPlan,
-        q: ConditionalQuestion,
         utterance: str | None,
         late: bool,
         meaning: Meaning | None,
         answer: AnswerAttribute | None,
         reading: TouchReading | None,
-        *,
         wizard: bool,
         unheeded: tuple[Touch, ...] = (),
-    ) -> Trace:
-        """Steps 3-5 on the attributes: the turn's one decision record (the Trace).
+    ) -> Record:
+        """Steps 3-5 on the attributes: the turn's decision record (its Trace when read).
 
         What decides the reply (the step, the cell, the variant, its text) is remembered per
-        question (see :class:`QuestionPlan`); the Trace around it is built per turn.
+        question (see :class:`QuestionPlan`); the record around it is built per turn.
         ``unheeded``: the turn's touches, recorded as ignored when nothing reads them.
         """
         if meaning is not None:
-            concepts, gir_reply = meaning.concepts, meaning.reply
+            concepts, gir_reply = meaning[0], meaning[5]  # .concepts, .reply (read by index)
         else:
             concepts, gir_reply = _NO_CONCEPTS, None
         touched = touch = None
         if reading is not None:
             touched, touch = reading.touched, reading.attribute._value_
-        values = plan.labels.get(touched)
-        if values is None:
-            values = plan.values(touched)
-        render = _new(Renderer, (self.kb.concepts, concepts, values, meaning))
+        policy = self.policy
         decided = self._decided
-        if decided[0] is not plan or decided[1] is not self.policy:
-            decided = self._decided = (plan, self.policy, plan.decisions(self.policy))
+        if decided[0] is not plan or decided[1] is not policy:
+            decided = self._decided = (plan, policy, plan.decisions(policy))
         decisions = decided[2]
         # the attributes by value: an Enum member hashes in Python
         key = (
@@ -744,14 +858,12 @@ class Conversation:
         if made is None:
             if len(decisions) >= ENTRIES_LIMIT:
                 decisions.clear()
-            made = decisions[key] = self._decision(q, answer, reading, render, wizard)
-        step, cell, chosen, variant, gir, text, action_spec, utterance_spec, policy_text = made
-        reply = gir_reply if gir and gir_reply else text  # GIR: this meaning's own reply
-        return _new(Trace, (
-            self.policy.name, q.id, step, utterance, late, meaning, answer, reading, cell,
-            q.priority, chosen, variant, gir, reply, action_spec, utterance_spec, policy_text,
-            render, self.kb, unheeded if reading is None else (),
-        ))  # fmt: skip
+            values = plan.values(touched)
+            render = _new(Renderer, (self.kb.concepts, concepts, values, meaning))
+            made = decisions[key] = self._decision(plan.question, answer, reading, render, wizard)
+        # GIR: this meaning's own reply
+        reply = gir_reply if made[4] and gir_reply else made[5]  # gir, text
+        return (reply, plan, policy, made, utterance, late, meaning, answer, reading, unheeded)
 
     def _plan(self, q: ConditionalQuestion) -> QuestionPlan:
         """The shared plan of ``q``, looked up once per question in a row."""

@@ -11,7 +11,6 @@ so a new text's parse and reading reuse what the session's earlier texts derived
 
 from __future__ import annotations
 
-from collections import OrderedDict
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
@@ -31,35 +30,40 @@ MAX_TEXT = 500
 class MeaningCache:
     """``meaning(text)`` remembered for the ``size`` most recently heard texts."""
 
-    __slots__ = ("_compute", "_found", "size")
+    __slots__ = ("_compute", "_found", "_memo", "size")
 
-    def __init__(self, compute: Callable[[str], Meaning], size: int = DEFAULT_SIZE) -> None:
+    def __init__(
+        self, compute: Callable[..., Meaning], size: int = DEFAULT_SIZE, memo: Memo | None = None
+    ) -> None:
+        """``compute(text)``, or ``compute(text, memo)`` when a ``memo`` is given."""
         if size < 1:
             raise ValueError("a meaning cache holds at least one text")
         self._compute = compute
-        self._found: OrderedDict[str, Meaning] = OrderedDict()
+        self._memo = memo
+        self._found: dict[str, Meaning] = {}  # least recently heard first
         self.size = size
 
     @classmethod
     def of(cls, engine: Any, size: int = DEFAULT_SIZE) -> MeaningCache:
         """A cache in front of ``engine.meaning`` (a language's engine, as
         ``language(kb).engine``), with the session's own :class:`Memo`."""
-        memo = Memo()
-        return cls(lambda text: engine.meaning(text, memo), size)
+        return cls(engine.meaning, size, Memo())
 
     def __call__(self, text: str) -> Meaning:
         """MEANING(text), from the cache when this session heard ``text`` recently."""
         found = self._found
         meaning = found.get(text)
         if meaning is not None:
-            found.move_to_end(text)
+            del found[text]  # heard again: now the most recent
+            found[text] = meaning
             return meaning
-        meaning = self._compute(text)
+        compute, memo = self._compute, self._memo
+        meaning = compute(text) if memo is None else compute(text, memo)
         if len(text) > MAX_TEXT:
             return meaning
         found[text] = meaning
         if len(found) > self.size:
-            found.popitem(last=False)
+            del found[next(iter(found))]
         return meaning
 
     def __len__(self) -> int:

@@ -40,16 +40,19 @@ V = TypeVar("V")
 class QuestionPlan:
     """One question's derived data: decisions per policy, reply labels, requested positions."""
 
-    __slots__ = ("_decisions", "_readings", "_requested", "kb", "labels", "question")
+    __slots__ = ("_decisions", "_requested", "kb", "labels", "question", "readings", "requested")
 
     def __init__(self, kb: CompiledRuleSet, question: ConditionalQuestion) -> None:
         self.kb = kb
         self.question = question
+        self.requested = question.touch_position
+        """The position the question requests a touch at (None: not a touch request)."""
         self._decisions: dict[str, tuple[Policy, dict[tuple[Any, ...], Decision]]] = {}
         self.labels: dict[str | None, dict[str, str]] = {}
         """:meth:`values` by touched position (read directly on a turn's hot path)."""
         self._requested: dict[str, bool] = {}
-        self._readings: dict[Touch | str, TouchReading] = {}
+        self.readings: dict[Touch | str, TouchReading] = {}
+        """:meth:`reading` by its key (read directly on a turn's hot path)."""
 
     def decisions(self, policy: Policy) -> dict[tuple[Any, ...], Decision]:
         """The decisions made under ``policy`` (a memo the conversation fills and reads)."""
@@ -88,7 +91,7 @@ class QuestionPlan:
     def reading(self, touch: Touch) -> TouchReading:
         """MEANING(a) and MATCH of one touch without an onset (any selection picks it)."""
         key = touch.position if is_plain(touch) else touch  # hashes faster, means the same
-        found = self._readings.get(key)
+        found = self.readings.get(key)
         if found is None:
             requested = self.question.touch_position
             assert requested is not None  # only a touch request reads touches
@@ -100,7 +103,7 @@ class QuestionPlan:
                 selection=TouchSelection.REQUESTED,
                 is_requested=self.is_requested,
             )
-            found = _keep(self._readings, key, reading)
+            found = _keep(self.readings, key, reading)
         return found
 
 

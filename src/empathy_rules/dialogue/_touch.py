@@ -16,7 +16,7 @@ if TYPE_CHECKING:
     from empathy_rules.devices import DeviceProfile
     from empathy_rules.knowledge import CompiledRuleSet
 
-__all__ = ["Touch", "TouchPositions", "TouchReading", "read_touches"]
+__all__ = ["UNTOUCHED", "Touch", "TouchPositions", "TouchReading", "read_touches"]
 
 DEVICE_PROFILES = "device-profiles"
 """The device layer's section of profiles (``devices.PROFILES``), read by its name so that a
@@ -275,7 +275,7 @@ def _out_of_order(index: int, onset: float, previous: float) -> NoReturn:
     )
 
 
-_UNTOUCHED = TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), ())
+UNTOUCHED = TouchReading(TouchAttribute.NON_TOUCHED, ("NOTHING", None), None, (), ())
 """The reading of a turn without touches (immutable, so one for every such turn)."""
 
 
@@ -294,7 +294,7 @@ def read_touches(
     ``concepts.is_a``; by default asked of ``concepts``).
     """
     if not touches:
-        return _UNTOUCHED
+        return UNTOUCHED
     hit = is_requested or (lambda position: concepts.is_a(position, requested))
     if len(touches) == 1 and touches[0].onset is None:  # one touch, in the window
         return _reading(touches[0], hit, concepts, tuple(touches), ())
