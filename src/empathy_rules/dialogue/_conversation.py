@@ -608,7 +608,7 @@ class Conversation:
         touches are not remembered (the memo's size stays bounded).
         """
         if (utterance is not None and len(utterance) > MAX_TEXT) or len(touch_list) > 16:
-            return self._decide_heard(turn, utterance, late, touch_list, touches)
+            return self._decide_heard(turn, utterance, late, touch_list)
         timed = None
         if touches is touch_list:  # not one plain touch
             for touch in touch_list:
@@ -636,7 +636,7 @@ class Conversation:
         utterance: str | None,
         late: bool,
         touch_list: tuple[Touch, ...],
-        touches: str | tuple[Touch, ...],
+        touches: str | tuple[Touch, ...] = (),
     ) -> Response:
         """MEANING(u), MATCH, MEANING(a), PRIORITY and REPLY, then whether to ask again.
         ``touches``: the touches as the reply memo keys them (one plain touch: its position)."""
