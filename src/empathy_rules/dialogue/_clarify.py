@@ -9,6 +9,7 @@ so GIR or the question's OTHERS reply answers it.
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import TYPE_CHECKING
 
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
@@ -43,6 +44,10 @@ class Clarifier:
             _no_answer if self._matcher is None else self._matcher.answer
         )
         """The relevant answer with its confidence (None without a language)."""
+        self.answerer: Callable[[ConditionalQuestion], Callable[[Meaning], Answer | None]] = (
+            _no_answerer if self._matcher is None else self._matcher.answerer
+        )
+        """:attr:`match` for one question, as one call."""
         self._thresholds: dict[str, float | None] = {}
 
     def unclear(
@@ -80,3 +85,8 @@ _NON_TOUCHED = TouchAttribute.NON_TOUCHED
 def _no_answer(question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
     """MATCH with relevance of a rule set without a language: none."""
     return None
+
+
+def _no_answerer(question: ConditionalQuestion) -> Callable[[Meaning], Answer | None]:
+    """MATCH with relevance for one question of a rule set without a language: none."""
+    return partial(_no_answer, question)

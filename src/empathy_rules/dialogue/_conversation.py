@@ -48,7 +48,7 @@ from empathy_rules.language import Language, language
 
 if TYPE_CHECKING:
     from empathy_rules.knowledge import CompiledRuleSet
-    from empathy_rules.language import Meaning
+    from empathy_rules.language import Answer, Meaning
 
 __all__ = ["Conversation", "Response", "Turn"]
 
@@ -409,7 +409,8 @@ class Conversation:
         self._positions: dict[str, str] = {}
         self._answers: dict[tuple[str, tuple[str | None, str | None], bool], AnswerAttribute] = {}
         self._clarifier = Clarifier(self.kb)
-        self._relevant = self._clarifier.match  # read per turn
+        self._relevant: Callable[[Meaning], Answer | None] = _no_relevant
+        """The relevant answer to the last plan's question (MATCH with relevance)."""
         self._misplacements: dict[tuple[str, str], str] = {}
         self._observed: dict[tuple[Any, ...], _Observed] = {}
         self._replies = _Replies()
@@ -642,18 +643,18 @@ class Conversation:
         ``touches``: the touches as the reply memo keys them (one plain touch: its position)."""
         q = turn.question
         policy = self.policy
+        plan = self._last_plan
+        if plan is None or plan.question is not q or plan.kb is not self.kb:
+            plan = self._plan(q)
         meaning = found = answer = reading = None
         if policy.speech:
             cache = self._meanings
             if cache is None:
                 cache = self._meaning
             meaning = cache("" if late or utterance is None else utterance)
-            relevant = self._relevant
-            found = relevant(q, meaning)
+            relevant = self._relevant  # the plan's question's (set with the plan)
+            found = relevant(meaning)
             answer = found[0] if found is not None else self._match(q, meaning)  # .attribute
-        plan = self._last_plan
-        if plan is None or plan.question is not q or plan.kb is not self.kb:
-            plan = self._plan(q)
         if policy.touch and plan.requested is not None:  # a touch request reads touches
             if type(touches) is str:  # one plain touch, read before at its position
                 reading = plan.readings.get(touches)
@@ -870,6 +871,7 @@ class Conversation:
         plan = self._last_plan
         if plan is None or plan.question is not q or plan.kb is not self.kb:
             plan = self._last_plan = plan_of(self.kb, q)
+            self._relevant = self._clarifier.answerer(q)
         return plan
 
     def _decision(
@@ -966,6 +968,11 @@ class Conversation:
             },
             wizard=response.wizard,
         )
+
+
+def _no_relevant(meaning: Meaning) -> None:
+    """What :attr:`Conversation._relevant` is before the first plan: never read."""
+    raise AssertionError("read before the first plan")  # pragma: no cover
 
 
 def _check_utterance(utterance: Any) -> None:

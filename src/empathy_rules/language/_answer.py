@@ -28,6 +28,8 @@ corrected spellings, hedges and clauses that disagree all lower it. A question w
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
@@ -358,6 +360,10 @@ class AnswerMatcher:
         if judge is None or judge.question is not question:
             judge = self._judges[question.id] = _judge_of(self.concepts, question, self.relevance)
         return _answer(judge, question, meaning)
+
+    def answerer(self, question: ConditionalQuestion) -> Callable[[Meaning], Answer]:
+        """:meth:`answer` for one question, as one call: ``answerer(q)(m) == answer(q, m)``."""
+        return partial(_answer, _judge_of(self.concepts, question, self.relevance), question)
 
 
 def answer(
