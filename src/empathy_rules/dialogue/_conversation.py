@@ -661,13 +661,18 @@ class Conversation:
             if reading is None:
                 reading = self._read(turn, plan, touch_list)
         record = self._decide(plan, utterance, late, meaning, answer, reading, False, touch_list)
-        if (
-            self.clarify_unclear
+        response: Response = _blank(Response)  # _response(turn, record, clarify), in place
+        _set_turn(response, turn)
+        _set_record(response, record)
+        _set_clarify(
+            response,
+            CLARIFY_QUESTION
+            if self.clarify_unclear
             and meaning is not None
             and self._clarifier.unclear(q, found, reading, meaning)
-        ):
-            return _response(turn, record, CLARIFY_QUESTION)
-        return _response(turn, record)
+            else None,
+        )
+        return response
 
     def _read(self, turn: Turn, plan: QuestionPlan, touch_list: tuple[Touch, ...]) -> TouchReading:
         """MEANING(a) and MATCH of a touch request's touches (remembered for one plain touch)."""
