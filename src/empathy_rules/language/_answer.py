@@ -276,8 +276,9 @@ class _Judge:
             clause.shape,
         )  # fmt: skip
         verdicts = self._verdicts
-        if key in verdicts:
-            return verdicts[key]
+        found = verdicts.get(key, _UNSEEN)  # one lookup (the key hashes its tuples each time)
+        if found is not _UNSEEN:
+            return found  # type: ignore[no-any-return]
         if len(verdicts) >= _VERDICTS_LIMIT:
             verdicts.clear()
         found = verdicts[key] = None if self.silent(clause) is not None else self.judge(clause)
@@ -323,6 +324,8 @@ class _Judge:
 _SHARED_LIMIT = 512
 _VERDICTS_LIMIT = 8192
 """Distinct clauses a judge remembers the verdict of (then it starts again)."""
+_UNSEEN: Any = object()
+"""A verdict not remembered yet (a remembered one may be None)."""
 _shared: dict[int, _Judge] = {}
 
 
