@@ -15,7 +15,7 @@ import random
 import secrets
 import time
 from collections.abc import Callable, Iterable, Mapping
-from dataclasses import FrozenInstanceError, dataclass
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, TextIO
 
 from empathy_rules._untrusted import unicode_text
@@ -105,53 +105,41 @@ MEANING(u), answer, touch reading, the turn's touches). Its :class:`Trace` is bu
 when first read: the same fields, from the same immutable values, whenever it is read."""
 
 
-class Response:
+class _Recorded:
+    """Where a :class:`Response` keeps its turn's record (None: it was made from a Trace)."""
+
+    __slots__ = ("_record",)
+    _record: Record | None
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Response(_Recorded):
     """The robot's reply r for one turn: the turn, and the :class:`Trace` that decided it.
 
     The trace is the one decision record; the reply's text and attributes are read from it
-    (it is built when first read, from what the turn decided). Immutable; two responses are
-    equal when their turn, text, attributes, policy and wizard flag are.
+    (it is built when first read, from what the turn decided). Two responses are equal when
+    their turn, text, attributes, policy and wizard flag are.
     """
 
-    __slots__ = ("_record", "_trace", "clarify", "turn")
-    __match_args__ = ("turn", "trace", "clarify")
-
     turn: Turn
-    clarify: str | None
+    trace: Trace
+    """Every decision behind this reply (built when first read)."""
+    clarify: str | None = None
     """The clarifying question asked instead of a reply (answer it with
     :meth:`Conversation.clarify`); None when the robot replied."""
-    _record: Record | None
-    _trace: Trace
 
-    def __init__(self, turn: Turn, trace: Trace, clarify: str | None = None) -> None:
-        _set_turn(self, turn)
-        _set_trace(self, trace)
-        _set_clarify(self, clarify)
+    def __post_init__(self) -> None:
         _set_record(self, None)
-
-    def __setattr__(self, name: str, value: Any) -> None:
-        raise FrozenInstanceError(f"cannot assign to field {name!r}")
-
-    def __delattr__(self, name: str) -> None:
-        raise FrozenInstanceError(f"cannot delete field {name!r}")
 
     def __getstate__(self) -> tuple[Any, ...]:
         return (self.turn, self.trace, self.clarify)
 
     def __setstate__(self, state: tuple[Any, ...]) -> None:
-        Response.__init__(self, *state)
-
-    @property
-    def trace(self) -> Trace:
-        """Every decision behind this reply."""
-        try:
-            return self._trace
-        except AttributeError:  # not read before: build it from the turn's record
-            record = self._record
-            assert record is not None
-            trace = _trace_of(record)
-            _set_trace(self, trace)
-            return trace
+        turn, trace, clarify = state
+        _set_turn(self, turn)
+        _set_trace(self, trace)
+        _set_clarify(self, clarify)
+        _set_record(self, None)
 
     @property
     def text(self) -> str:
@@ -254,9 +242,27 @@ class Response:
 
 _blank = object.__new__
 _set_turn = vars(Response)["turn"].__set__
-_set_trace = vars(Response)["_trace"].__set__
 _set_clarify = vars(Response)["clarify"].__set__
-_set_record = vars(Response)["_record"].__set__
+_set_record = vars(_Recorded)["_record"].__set__
+_trace_slot = vars(Response)["trace"]
+_set_trace = _trace_slot.__set__
+_get_trace = _trace_slot.__get__
+
+
+def _read_trace(response: Response) -> Trace:
+    """:attr:`Response.trace`: the slot's Trace, built from the turn's record when first read."""
+    try:
+        trace: Trace = _get_trace(response)
+    except AttributeError:  # not read before
+        record = response._record
+        assert record is not None
+        trace = _trace_of(record)
+        _set_trace(response, trace)
+    return trace
+
+
+# the trace field read through its slot, built on first read (the dataclass sets the slot)
+type.__setattr__(Response, "trace", property(_read_trace, _set_trace, doc=_read_trace.__doc__))
 
 
 def _response(turn: Turn, record: Record, clarify: str | None = None) -> Response:
@@ -274,9 +280,10 @@ def _again(turn: Turn, known: Response) -> Response:
     _set_turn(response, turn)
     _set_record(response, known._record)
     _set_clarify(response, known.clarify)
-    trace = getattr(known, "_trace", None)
-    if trace is not None:  # else built from the record when read
-        _set_trace(response, trace)
+    try:
+        _set_trace(response, _get_trace(known))
+    except AttributeError:  # not read yet: built from the record when read
+        return response
     return response
 
 
