@@ -9,6 +9,7 @@ so GIR or the question's OTHERS reply answers it.
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import TYPE_CHECKING
 
 from empathy_rules.attributes import AnswerAttribute, TouchAttribute
@@ -43,6 +44,10 @@ class Clarifier:
             _no_answer if self._matcher is None else self._matcher.answer
         )
         """The relevant answer with its confidence (None without a language)."""
+        self.answerer: Callable[[ConditionalQuestion], Callable[[Meaning], Answer | None]] = (
+            _no_answerer if self._matcher is None else self._matcher.answerer
+        )
+        """:attr:`match` for one question, as one call."""
         self._thresholds: dict[str, float | None] = {}
 
     def unclear(
@@ -57,21 +62,31 @@ class Clarifier:
         understood (an OTHERS answer with an intention gets its own reply)."""
         if found is None or self.relevance is None:
             return False
-        attribute = found.attribute
-        if attribute is AnswerAttribute.OTHERS and meaning is not None and meaning.intention:
+        attribute = found[0]  # .attribute (by index: read per turn)
+        if attribute is _OTHERS and meaning is not None and meaning.intention:
             return False
-        if attribute is AnswerAttribute.NOTHING:
+        if attribute is _NOTHING:
             return False
-        if reading is not None and reading.attribute is not TouchAttribute.NON_TOUCHED:
+        if reading is not None and reading.attribute is not _NON_TOUCHED:
             return False
         qid = question.id
         if qid in self._thresholds:
             threshold = self._thresholds[qid]
         else:
             threshold = self._thresholds[qid] = self.relevance.of(qid).clarify
-        return threshold is not None and found.confidence < threshold
+        return threshold is not None and found[1] < threshold  # .confidence
+
+
+_OTHERS = AnswerAttribute.OTHERS
+_NOTHING = AnswerAttribute.NOTHING
+_NON_TOUCHED = TouchAttribute.NON_TOUCHED
 
 
 def _no_answer(question: ConditionalQuestion, meaning: Meaning) -> Answer | None:
     """MATCH with relevance of a rule set without a language: none."""
     return None
+
+
+def _no_answerer(question: ConditionalQuestion) -> Callable[[Meaning], Answer | None]:
+    """MATCH with relevance for one question of a rule set without a language: none."""
+    return partial(_no_answer, question)

@@ -28,6 +28,8 @@ corrected spellings, hedges and clauses that disagree all lower it. A question w
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 from empathy_rules.attributes import AnswerAttribute
@@ -337,8 +339,9 @@ class _Judge:
             clause.shape, hi - lo,
         )  # fmt: skip
         verdicts = self._verdicts
-        if key in verdicts:
-            return verdicts[key]
+        found = verdicts.get(key, _UNSEEN)  # one lookup (the key hashes its tuples each time)
+        if found is not _UNSEEN:
+            return found  # type: ignore[no-any-return]
         if len(verdicts) >= _VERDICTS_LIMIT:
             verdicts.clear()
         marks = _PROMISE if clause.shape in self.relevance.promises else 0
@@ -393,6 +396,8 @@ class _Judge:
 _SHARED_LIMIT = 512
 _VERDICTS_LIMIT = 8192
 """Distinct clauses a judge remembers the verdict of (then it starts again)."""
+_UNSEEN: Any = object()
+"""A verdict not remembered yet (a remembered one may be None)."""
 _shared: dict[int, _Judge] = {}
 
 
@@ -430,6 +435,10 @@ class AnswerMatcher:
         if judge is None or judge.question is not question:
             judge = self._judges[question.id] = _judge_of(self.concepts, question, self.relevance)
         return _answer(judge, question, meaning)
+
+    def answerer(self, question: ConditionalQuestion) -> Callable[[Meaning], Answer]:
+        """:meth:`answer` for one question, as one call: ``answerer(q)(m) == answer(q, m)``."""
+        return partial(_answer, _judge_of(self.concepts, question, self.relevance), question)
 
 
 def answer(
