@@ -265,15 +265,20 @@ def in_process_turn_us(repeat: int = 2000) -> float:
     return 1e6 * (time.thread_time() - began) / repeat
 
 
+async def close(robots: list[Robot], store: Any) -> None:
+    """Say goodbye from every robot, then close the store."""
+    for robot in robots:
+        robot.send("bye")
+    await asyncio.sleep(0.05)
+    await store.close()
+
+
 async def run(args: argparse.Namespace, url: str) -> dict[str, Any]:
     robots, store = await connect(args.robots, url)
     try:
         return await measure(robots, store, args)
     finally:
-        for robot in robots:
-            robot.send("bye")
-        await asyncio.sleep(0.05)
-        await store.close()
+        await close(robots, store)
 
 
 def main() -> None:

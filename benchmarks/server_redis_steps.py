@@ -24,14 +24,13 @@ import collections
 import contextlib
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+import server
 import server_cpu
 from _timing import write_json
 
@@ -104,32 +103,6 @@ def wait_without_polling() -> None:
     server_cpu.until = until
 
 
-@contextlib.contextmanager
-def redis_server(folder: Path) -> Iterator[str]:
-    """A redis-server of the benchmark's own on a free loopback port."""
-    import socket
-
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    process = subprocess.Popen(
-        ["redis-server", "--port", str(port), "--bind", "127.0.0.1", "--dir", str(folder),
-         "--save", "", "--appendonly", "no"],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )  # fmt: skip
-    try:
-        deadline = time.monotonic() + 10
-        while time.monotonic() < deadline:
-            with contextlib.suppress(OSError), socket.create_connection(("127.0.0.1", port), 0.2):
-                break
-            time.sleep(0.05)
-        yield f"redis://127.0.0.1:{port}/0"
-    finally:
-        process.terminate()
-        process.wait(10)
-
-
 async def run(args: argparse.Namespace, url: str) -> dict[str, Any]:
     robots, store = await server_cpu.connect(args.robots, url)
     try:
@@ -155,10 +128,7 @@ async def run(args: argparse.Namespace, url: str) -> dict[str, Any]:
             "redis_cpu_us_per_turn": round(1e6 * redis_cpu / turns, 1),
         }
     finally:
-        for robot in robots:
-            robot.send("bye")
-        await asyncio.sleep(0.05)
-        await store.close()
+        await server_cpu.close(robots, store)
 
 
 def main() -> None:
@@ -184,7 +154,7 @@ def main() -> None:
 
         runner = uvloop.run  # as `serve` runs
     with tempfile.TemporaryDirectory() as folder, contextlib.ExitStack() as stack:
-        url = args.store or stack.enter_context(redis_server(Path(folder)))
+        url = args.store or stack.enter_context(server.redis(Path(folder)))
         result = runner(run(args, url))
     report = {
         "command": " ".join(["server_redis_steps.py", *sys.argv[1:]]),
