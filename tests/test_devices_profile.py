@@ -37,7 +37,7 @@ profiles:
         - {{name: low, low: 0, high: 150}}
         - {{name: medium, low: {medium}, high: 300}}
         - {{name: high, low: 300}}
-      rhythm: {{bpm_min: {bpm_min}, bpm_max: 200, beat_max: {beat_max}}}
+      rhythm: {{bpm_min: {bpm_min}, bpm_max: 200, beat_max: {beat_max}, body_hz: {body_hz}}}
 """
 
 GOOD = {
@@ -52,6 +52,7 @@ GOOD = {
     "medium": 150,
     "bpm_min": 40,
     "beat_max": 156,
+    "body_hz": 2000,
 }
 
 
@@ -87,6 +88,7 @@ def test_a_good_profile_compiles_equal_twice(write_rule_set: WriteRuleSet) -> No
         ({"fmin": 600}, "E805", 18, "fmin"),
         ({"bpm_min": 300}, "E806", 23, "bpm_min"),
         ({"beat_max": 100}, "E850", 23, "twice beat_min"),
+        ({"body_hz": 200}, "E806", 23, "accent_hz (250 Hz) must be below body_hz (200 Hz)"),
         ({"low": 3.0}, "E807", 15, "min_duration above max_duration"),
         ({"position": "ABDOMAN"}, "E301", 12, "unknown position concept `ABDOMAN`"),
         ({"gesture": "STROKED"}, "E301", 15, "unknown gesture concept"),

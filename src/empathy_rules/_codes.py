@@ -411,8 +411,8 @@ _TABLE: tuple[Code, ...] = (
     Code(
         "E806",
         "impossible tempo range",
-        "`bpm_min: 200` with `bpm_max: 120`",
-        "make bpm_min lower than bpm_max",
+        "`bpm_min: 200` with `bpm_max: 120`; `body_hz` at or below `accent_hz`",
+        "make bpm_min lower than bpm_max, and accent_hz lower than body_hz",
     ),
     Code(
         "E850",

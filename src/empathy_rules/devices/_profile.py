@@ -21,6 +21,7 @@ from empathy_rules.devices._config import (
     TouchSensor,
     VideoConfig,
 )
+from empathy_rules.diagnostics import SourceLocation
 from empathy_rules.knowledge import CompileContext, Document, resolve_ref
 
 __all__ = ["SECTION", "compile_device_profiles"]
@@ -208,6 +209,25 @@ def _touch(
     )
 
 
+def _below(
+    ctx: CompileContext,
+    code: str,
+    low: tuple[str, float, str],
+    high: tuple[str, float, str],
+    where: SourceLocation,
+) -> bool:
+    """True if ``low``'s value is below ``high``'s (each: name, value, unit); else an error."""
+    (low_name, low_value, unit), (high_name, high_value, _) = low, high
+    if low_value < high_value:
+        return True
+    ctx.error(
+        code,
+        f"{low_name} ({low_value:g}{unit}) must be below {high_name} ({high_value:g}{unit})",
+        where,
+    )
+    return False
+
+
 def _pitch_range(
     doc: Document, ctx: CompileContext, body: Mapping[str, Any], at: tuple[str, ...]
 ) -> bool:
@@ -216,12 +236,8 @@ def _pitch_range(
     fmin, fmax = float(pitch.get("fmin", base.fmin)), float(pitch.get("fmax", base.fmax))
     rate = float(body["sample_rate"])
     min_rate = float(body.get("min_sample_rate", base.min_sample_rate))
-    if fmin >= fmax:
-        ctx.error(
-            "E805",
-            f"pitch fmin ({fmin:g} Hz) must be below fmax ({fmax:g} Hz)",
-            doc.loc(*at, "pitch", "fmin"),
-        )
+    if not _below(ctx, "E805", ("pitch fmin", fmin, " Hz"), ("fmax", fmax, " Hz"),
+                  doc.loc(*at, "pitch", "fmin")):  # fmt: skip
         return False
     if min(rate, min_rate) < 2.5 * fmax:
         ctx.error(
@@ -271,13 +287,15 @@ def _tempo_range(
     rhythm = body.get("rhythm", {})
     bpm_min = float(rhythm.get("bpm_min", base.bpm_min))
     bpm_max = float(rhythm.get("bpm_max", base.bpm_max))
-    if bpm_min >= bpm_max:
-        ctx.error(
-            "E806",
-            f"rhythm bpm_min ({bpm_min:g}) must be below bpm_max ({bpm_max:g})",
-            doc.loc(*at, "rhythm", "bpm_min"),
-        )
+    if not _below(ctx, "E806", ("rhythm bpm_min", bpm_min, ""), ("bpm_max", bpm_max, ""),
+                  doc.loc(*at, "rhythm", "bpm_min")):  # fmt: skip
         return False
+    accent = float(rhythm.get("accent_hz", base.rhythm_accent_hz))
+    body_hz = float(rhythm.get("body_hz", base.rhythm_body_hz))
+    where = "body_hz" if "body_hz" in rhythm else "accent_hz"
+    if not _below(ctx, "E806", ("rhythm accent_hz", accent, " Hz"), ("body_hz", body_hz, " Hz"),
+                  doc.loc(*at, "rhythm", where)):  # fmt: skip
+        return False  # the body band holds the accent band (its rows are sums over both)
     beat_min = float(rhythm.get("beat_min", base.rhythm_beat_min))
     beat_max = float(rhythm.get("beat_max", base.rhythm_beat_max))
     if 2 * beat_min <= beat_max:
