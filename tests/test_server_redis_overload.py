@@ -211,6 +211,11 @@ def test_the_clients_wait_at_least_the_advised_time_and_back_off() -> None:
     assert all(0.1 * 2**k <= w < 0.15 * 2**k for k, w in enumerate(floors))  # doubling
     short = ClientError("overloaded", "busy", 503, 0.05)
     assert retry.delay(short, 4, 0.0, idempotent=True) >= 1.6  # the fifth try waits longer
+    patient = Retry(attempts=20, budget=600.0, rng=random.Random(3))
+    paced = ClientError("overloaded", "busy", 503, 30.0)  # a server set to pace up to minutes
+    assert patient.delay(paced, 0, 0.0, idempotent=True) >= 30.0  # its place is kept till then
+    late = [patient.delay(unadvised, 15, 0.0, idempotent=True) for _ in range(50)]
+    assert min(late) >= 10.0 and max(late) <= 15.0  # the client's own doubling stops at 10 s
 
 
 class Recording(Retry):

@@ -87,8 +87,10 @@ class Retry:
         retryable = error.code in NOT_APPLIED or (idempotent and error.code in MAYBE_APPLIED)
         if not retryable or attempt + 1 >= self.attempts:
             raise error
-        base = max(error.retry_after or 0.0, 0.1 * 2.0**attempt)
-        wait = min(base, 10.0) * self.rng.uniform(1.0, 1.5)
+        # the client's own doubling stops at 10 s; the server's advice is followed as given
+        # (its pacer keeps the place until then: an earlier retry would lose it)
+        base = max(error.retry_after or 0.0, min(0.1 * 2.0**attempt, 10.0))
+        wait = base * self.rng.uniform(1.0, 1.5)
         if waited + wait > self.budget:
             raise error
         return wait
