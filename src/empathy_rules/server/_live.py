@@ -65,10 +65,10 @@ log = logging.getLogger("empathy_rules.server.live")
 MAX_FRAME = 1024 * 1024
 """Largest accepted WebSocket message in bytes (``frame-too-large`` above)."""
 OUTBOX = KEPT
+"""Server messages kept per session until acknowledged (for resume)."""
 KEEP_DELAY = 0.02
 """Seconds the after-send batch gathers before its store round trip (acks, open-turn inputs:
 what arrives meanwhile rides along, and inputs of a turn answered meanwhile are not written)."""
-"""Server messages kept per session until acknowledged (for resume)."""
 SEND_QUEUE = 512
 """Messages waiting for a slow socket before it is closed (the session keeps them)."""
 SEND_BYTES = 1024 * 1024
@@ -82,10 +82,10 @@ MAX_WATCHES = 8
 RETRIES = 30
 """Times (a second apart) a turn is answered again while the store is unavailable."""
 TOUCH_BLOCK = 2.0
+"""Seconds of touch samples analysed at once while no answer window waits for a touch."""
 AUDIO_KEPT = 320_000
 """Bytes of a turn's audio for the server's recogniser kept in its open-turn inputs (10 s of
 16 kHz PCM16; longer audio is not kept: a robot resuming elsewhere resends it)."""
-"""Seconds of touch samples analysed at once while no answer window waits for a touch."""
 DEFAULT_GRACE = 1.0
 
 CLIENT_TYPES = (
