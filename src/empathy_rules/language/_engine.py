@@ -57,6 +57,8 @@ _FUZZY_MAX = 30
 _WINDOW_CHARS = 8  # characters first read per kept token (the window grows fourfold)
 _MEMO_LIMIT = 50_000
 _REMEMBERED = 64
+"""Longer runs and words are read each time, never kept in the memos beside the engine (a
+memo's entries then stay small: its size is bounded by count and by length)."""
 _T = TypeVar("_T")
 _CHUNKED = 2_000
 """Texts up to this many characters are read run by run (see :meth:`Engine._raw`)."""
@@ -72,8 +74,6 @@ def _remember(memo: dict[str, _T], key: str, value: _T) -> None:
         memo[key] = value
 
 
-"""Longer runs and words are read each time, never kept in the memos beside the engine (a
-memo's entries then stay small: its size is bounded by count and by length)."""
 _DISTANCE_TABLE = 5_000  # concepts up to which is-a distances are tabled when built
 _NOTHING = "NOTHING"
 
@@ -945,22 +945,6 @@ class Engine:
         return drop[::-1]
 
     # -- parsing -------------------------------------------------------------------------------
-    def skeleton(
-        self, categories: tuple[str, ...], memo: Memo | None = None
-    ) -> tuple[tuple[Clause, ...], bool] | None:
-        """The clauses of a category sequence and whether tokens had to be skipped."""
-        if memo is None:
-            return self._parse(categories)
-        table = memo.skeletons
-        found = table.get(categories, table)
-        if found is not table:
-            return found  # type: ignore[return-value]
-        result = self._parse(categories)
-        if len(table) >= memo.size:
-            table.clear()
-        table[categories] = result
-        return result
-
     def _parse(self, categories: tuple[str, ...]) -> tuple[tuple[Clause, ...], bool] | None:
         """Parse with Lark's LALR tables in one pass: skip unexpected tokens and, when the end
         is unexpected, resume from the stack before each of the last two tokens (as if the
