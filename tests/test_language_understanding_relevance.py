@@ -170,6 +170,9 @@ def test_an_answer_mostly_in_another_language_is_not_understood(
     assert _answer(kb, question, text) == bundled
     mine = _extending(tmp_path, "relevance:\n  foreign: []\n")  # its English words decide
     assert _answer(mine, question, text) == as_english
+    (tmp_path / "share").mkdir()  # a setting: with 0.9, three foreign words of four answer
+    tolerant = _extending(tmp_path / "share", "relevance:\n  foreign_share: 0.9\n")
+    assert _answer(tolerant, question, text) == as_english
 
 
 def test_later_after_a_clause_that_cannot_answer_is_that_clause_s_time(

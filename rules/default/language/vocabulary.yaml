@@ -74,6 +74,7 @@ relevance:
   abilities: [ABLE]            # "can you sing?", "can you play the piano?": a request asked with
   skills: [SKILL]              # "can" and ending in a skill asks what the robot can do
   foreign: [FOREIGN]           # "me gusta el chocolate": at least half another language
+  foreign_share: 0.5           # ... when its words are at least this share of the known ones
   visits: [COME, CALL]         # someone else's visit or call is about the person: "my
                                # children never visit" answers "do you feel lonely?"
   hedges: [HEDGE]

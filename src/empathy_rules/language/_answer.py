@@ -495,7 +495,8 @@ def _answer(judge: _Judge, question: ConditionalQuestion, meaning: Meaning) -> A
         # much of a chocolate person"): the explicit yes/no decides
         signs.remove(echo)
         topic = None
-    chosen = (topic or explicit) if 2 * foreign < known else None  # half foreign: not English
+    share = judge.relevance.foreign_share
+    chosen = (topic or explicit) if foreign < share * known else None  # foreign: not English
     if chosen is None:
         for clause in clauses:
             if clause.concepts == _NO_ANSWER:

@@ -225,6 +225,7 @@ _RELEVANCE_FIELDS = {"asking": (
         "asking_requests", "presupposing",
     )
 }  # fmt: skip
+_RELEVANCE_OTHERS = ("acts", "incomplete", "thing_shapes", "promises", "foreign_share")
 _QUESTION_FIELDS = ("others_answer", "past_answers", "clarify", "echo", "things")
 
 
@@ -241,7 +242,7 @@ def _merge_relevance(base: Relevance, own: Relevance, data: Any) -> Relevance:
             changed[name] = Scoring(**weights)
         elif name in _RELEVANCE_FIELDS:
             changed.update({f: getattr(own, f) for f in _RELEVANCE_FIELDS[name]})
-        elif name in _RELEVANCE_SETS or name in ("acts", "incomplete", "thing_shapes", "promises"):
+        elif name in _RELEVANCE_SETS or name in _RELEVANCE_OTHERS:
             changed[name] = getattr(own, name)
     default = dataclasses.replace(
         base.default,
@@ -368,6 +369,7 @@ def _relevance(doc: Document, ctx: CompileContext) -> Relevance:
         incomplete=frozenset(str(s) for s in data.get("incomplete", ())),
         thing_shapes=frozenset(str(s) for s in data.get("thing_shapes", ())),
         promises=frozenset(str(s) for s in data.get("promises", ())),
+        foreign_share=float(data.get("foreign_share", Relevance.foreign_share)),
         acts=MappingProxyType(_polar(doc, ctx, data.get("acts"), "relevance", "acts")),
         asking_shapes=frozenset(str(s) for s in asking.get("shapes", ())),
         asking=_concept_set(doc, ctx, asking.get("concepts"), "relevance", "asking", "concepts"),

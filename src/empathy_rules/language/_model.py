@@ -124,6 +124,9 @@ class Relevance:
     skills: frozenset[str] = frozenset()
     visits: frozenset[str] = frozenset()
     foreign: frozenset[str] = frozenset()
+    foreign_share: float = 0.5
+    """An answer whose ``foreign`` words are at least this share of its known words is not
+    understood."""
     promises: frozenset[str] = frozenset()
     scoring: Scoring = field(default_factory=Scoring)
     default: QuestionRelevance = field(default_factory=QuestionRelevance)
