@@ -256,13 +256,7 @@ class RedisStore:
             self.slots = Slots(self.max_steps, wait=self.lock_wait + 5.0, pacer=self.pacer)
         except ValueError as exc:
             raise InputError(f"not a Redis URL `{self.url}`: {exc}") from None
-        for name, source in (
-            ("commit", _COMMIT),
-            ("add_principal", _ADD_PRINCIPAL),
-            ("revoke", _REVOKE),
-            ("acquire", _ACQUIRE),
-            ("release", _RELEASE),
-        ):
+        for name, source in (("add_principal", _ADD_PRINCIPAL), ("revoke", _REVOKE)):
             self._scripts[name] = self._redis.register_script(source)
         steps = {"commit": _COMMIT, "acquire": _ACQUIRE, "release": _RELEASE}
         self._batch = ScriptBatch(self._redis, steps)
